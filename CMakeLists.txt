@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.25)
+project(lieact VERSION 0.1.0 DESCRIPTION "Sensor-based robot control on Lie algebras" LANGUAGES C CXX ASM)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Test and firmware builds keep asserts on (they go to the board's assert handler);
+# release images and benchmarks define NDEBUG per target.
+set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "" FORCE)
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "" FORCE)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+set(LIEACT_BOARD "host" CACHE STRING
+    "Board to build for: host, qemu-mps2-an385, qemu-mps2-an386, netduinoplus2, linux")
+set_property(CACHE LIEACT_BOARD PROPERTY STRINGS host qemu-mps2-an385 qemu-mps2-an386 netduinoplus2 linux)
+option(LIEACT_SANITIZE "Build with address and undefined-behaviour sanitizers (host)" OFF)
+option(LIEACT_BUILD_TESTS "Build the test suites" ON)
+option(LIEACT_BUILD_BENCH "Build the benchmarks (host and boards)" ON)
+
+if(LIEACT_BOARD MATCHES "^(qemu-mps2-an38[56]|netduinoplus2)$")
+  set(LIEACT_CORTEX_M ON)
+else()
+  set(LIEACT_CORTEX_M OFF)
+endif()
+if(LIEACT_CORTEX_M AND NOT CMAKE_CROSSCOMPILING)
+  message(FATAL_ERROR "LIEACT_BOARD=${LIEACT_BOARD} needs the arm-none-eabi toolchain: use its preset")
+endif()
+
+# Eigen 3.4, header-only. On the host the exported package target; for cross builds the same
+# headers from the build machine (fixed-size use only, no system library involved).
+find_package(Eigen3 3.4 QUIET NO_MODULE)
+if(NOT TARGET Eigen3::Eigen)
+  find_path(LIEACT_EIGEN_INCLUDE_DIR Eigen/Core PATHS /usr/include/eigen3 NO_CMAKE_FIND_ROOT_PATH REQUIRED)
+  add_library(Eigen3::Eigen INTERFACE IMPORTED)
+  set_target_properties(Eigen3::Eigen PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${LIEACT_EIGEN_INCLUDE_DIR}")
+endif()
+
+# Warning policy: firmware and board code is warning-clean under the strict set.
+add_library(lieact_strict_warnings INTERFACE)
+target_compile_options(lieact_strict_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wdouble-promotion -Wcast-align
+  -Wnon-virtual-dtor -Wold-style-cast -Werror)
+add_library(lieact_test_warnings INTERFACE)
+target_compile_options(lieact_test_warnings INTERFACE -Wall -Wextra -Wshadow -Wdouble-promotion -Werror)
+
+if(LIEACT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(firmware)
+add_subdirectory(boards)
+if(LIEACT_BUILD_TESTS OR LIEACT_BUILD_BENCH)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,52 @@
+# Boards: startup, vectors, console and fault/assert handlers per board, and the function that
+# turns an executable into a board image (linker script, memory map, size report, no_heap).
+add_library(lieact_board_api INTERFACE)
+target_include_directories(lieact_board_api INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
+
+set(LIEACT_QEMU_RUN ${CMAKE_CURRENT_SOURCE_DIR}/cortex-m/qemu-run.sh CACHE INTERNAL "")
+
+if(LIEACT_CORTEX_M)
+  if(LIEACT_BOARD STREQUAL "qemu-mps2-an385")
+    set(_mem mps2-an385)
+    set(LIEACT_QEMU_MACHINE mps2-an385 CACHE INTERNAL "")
+  elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an386")
+    set(_mem mps2-an386)
+    set(LIEACT_QEMU_MACHINE mps2-an386 CACHE INTERNAL "")
+  else()
+    set(_mem stm32f405)
+    set(LIEACT_QEMU_MACHINE netduinoplus2 CACHE INTERNAL "")
+  endif()
+  set(LIEACT_LINKER_DIR ${CMAKE_BINARY_DIR}/linker CACHE INTERNAL "")
+  configure_file(${PROJECT_SOURCE_DIR}/linker/memory/${_mem}.ld ${LIEACT_LINKER_DIR}/lieact_board_memory.ld COPYONLY)
+
+  add_library(lieact_board OBJECT
+    cortex-m/startup.cpp cortex-m/console.cpp cortex-m/fault.cpp cortex-m/handlers.cpp
+    ${LIEACT_BOARD}/board.cpp)
+  target_link_libraries(lieact_board PUBLIC lieact_board_api PRIVATE lieact::core lieact_strict_warnings)
+elseif(LIEACT_BOARD STREQUAL "linux")
+  add_library(lieact_board OBJECT linux/board.cpp)
+  target_link_libraries(lieact_board PUBLIC lieact_board_api PRIVATE lieact::core lieact_strict_warnings)
+endif()
+
+# lieact_board_image(<target>): link <target> as an image for the configured board.
+function(lieact_board_image target)
+  if(NOT TARGET lieact_board)
+    return()
+  endif()
+  target_link_libraries(${target} PRIVATE lieact_board)
+  if(LIEACT_CORTEX_M)
+    target_link_options(${target} PRIVATE
+      -T${PROJECT_SOURCE_DIR}/linker/cortex-m.ld
+      -L${LIEACT_LINKER_DIR} -L${PROJECT_SOURCE_DIR}/linker
+      -Wl,--print-memory-usage -Wl,-Map=$<TARGET_FILE:${target}>.map)
+    set_target_properties(${target} PROPERTIES SUFFIX ".elf"
+      LINK_DEPENDS "${PROJECT_SOURCE_DIR}/linker/cortex-m.ld;${PROJECT_SOURCE_DIR}/linker/no_heap.ld;${LIEACT_LINKER_DIR}/lieact_board_memory.ld")
+    add_custom_command(TARGET ${target} POST_BUILD
+      COMMAND ${CMAKE_SIZE} --format=berkeley $<TARGET_FILE:${target}>
+      COMMENT "size of ${target} (${LIEACT_BOARD})" VERBATIM)
+  endif()
+endfunction()
+
+if(TARGET lieact_board)
+  add_subdirectory(apps)
+endif()

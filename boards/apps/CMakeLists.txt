@@ -1,0 +1,1 @@
+# Board applications: the Lie demo (main job until the control task lands).

@@ -1,0 +1,110 @@
+// Fault and assert reporting for the Cortex-M boards. A fault prints which exception fired,
+// the decoded fault status bits, the fault address where valid and the stacked registers, then
+// exits with lieact::board::kFatalExitCode. A failed assert (lieact's, Eigen's, newlib's
+// __assert_func) prints the expression and location and exits the same way. No printf, no heap.
+#include <lieact/board/board.hpp>
+#include <lieact/util/format.hpp>
+
+#include <cstdint>
+
+namespace {
+
+volatile std::uint32_t& reg(std::uint32_t addr) { return *reinterpret_cast<volatile std::uint32_t*>(addr); }
+
+void put(const char* s) { lieact::board::write(s); }
+
+void put_hex(const char* label, std::uint32_t v) {
+  char buf[16];
+  put(label);
+  lieact::fmt::put_hex32(buf, sizeof buf, v);
+  put(buf);
+}
+
+struct Bit {
+  std::uint32_t mask;
+  const char* name;
+};
+
+constexpr Bit kCfsrBits[] = {
+    {1u << 0, " IACCVIOL"},  {1u << 1, " DACCVIOL"},   {1u << 3, " MUNSTKERR"},
+    {1u << 4, " MSTKERR"},   {1u << 5, " MLSPERR"},    {1u << 7, " MMARVALID"},
+    {1u << 8, " IBUSERR"},   {1u << 9, " PRECISERR"},  {1u << 10, " IMPRECISERR"},
+    {1u << 11, " UNSTKERR"}, {1u << 12, " STKERR"},    {1u << 13, " LSPERR"},
+    {1u << 15, " BFARVALID"}, {1u << 16, " UNDEFINSTR"}, {1u << 17, " INVSTATE"},
+    {1u << 18, " INVPC"},    {1u << 19, " NOCP"},      {1u << 24, " UNALIGNED"},
+    {1u << 25, " DIVBYZERO"},
+};
+
+const char* exception_name(std::uint32_t ipsr) {
+  switch (ipsr & 0x1FFu) {
+    case 2: return "NMI";
+    case 3: return "HardFault";
+    case 4: return "MemManage";
+    case 5: return "BusFault";
+    case 6: return "UsageFault";
+    default: return "unexpected exception";
+  }
+}
+
+}  // namespace
+
+extern "C" [[noreturn]] __attribute__((used)) void lieact_fault_report(const std::uint32_t* frame, std::uint32_t exc_return) {
+  std::uint32_t ipsr;
+  asm volatile("mrs %0, ipsr" : "=r"(ipsr));
+  const std::uint32_t cfsr = reg(0xE000ED28u);
+  const std::uint32_t hfsr = reg(0xE000ED2Cu);
+  put("\n*** FAULT: ");
+  put(exception_name(ipsr));
+  put_hex(" (exception ", ipsr & 0x1FFu);
+  put(")\n  CFSR");
+  put_hex(" = ", cfsr);
+  put(":");
+  for (const Bit& b : kCfsrBits)
+    if ((cfsr & b.mask) != 0u) put(b.name);
+  put_hex("\n  HFSR = ", hfsr);
+  if ((hfsr & (1u << 30)) != 0u) put(" FORCED");
+  if ((hfsr & (1u << 1)) != 0u) put(" VECTTBL");
+  if ((cfsr & (1u << 7)) != 0u) put_hex("\n  MMFAR = ", reg(0xE000ED34u));
+  if ((cfsr & (1u << 15)) != 0u) put_hex("\n  BFAR = ", reg(0xE000ED38u));
+  put_hex("\n  PC = ", frame[6]);
+  put_hex("  LR = ", frame[5]);
+  put_hex("  xPSR = ", frame[7]);
+  put_hex("\n  R0 = ", frame[0]);
+  put_hex("  R1 = ", frame[1]);
+  put_hex("  R2 = ", frame[2]);
+  put_hex("  R3 = ", frame[3]);
+  put_hex("  R12 = ", frame[4]);
+  put_hex("\n  EXC_RETURN = ", exc_return);
+  put("\n");
+  lieact_board_exit(lieact::board::kFatalExitCode);
+}
+
+/// Entry for HardFault, MemManage, BusFault, UsageFault and NMI: pass the stacked frame of the
+/// interrupted context (MSP or PSP, from EXC_RETURN bit 2) to the reporter.
+extern "C" __attribute__((naked, used)) void lieact_fault_entry() {
+  asm volatile(
+      "tst lr, #4\n\t"
+      "ite eq\n\t"
+      "mrseq r0, msp\n\t"
+      "mrsne r0, psp\n\t"
+      "mov r1, lr\n\t"
+      "b lieact_fault_report\n\t");
+}
+
+extern "C" [[noreturn]] void lieact_assert_failed(const char* expr, const char* file, int line) {
+  char buf[24];
+  put("\n*** ASSERT FAILED: ");
+  put(expr != nullptr ? expr : "?");
+  put("\n  at ");
+  put(file != nullptr ? file : "?");
+  put(":");
+  lieact::fmt::put_i64(buf, sizeof buf, line);
+  put(buf);
+  put("\n");
+  lieact_board_exit(lieact::board::kFatalExitCode);
+}
+
+/// newlib's assert() lands here; route it to the same handler.
+extern "C" [[noreturn]] void __assert_func(const char* file, int line, const char*, const char* expr) {
+  lieact_assert_failed(expr, file, line);
+}

@@ -1,0 +1,26 @@
+#pragma once
+/// Project-wide configuration included first by every lieact header.
+///
+/// Programmer errors (violated preconditions, Eigen's own asserts) go to one handler,
+/// `lieact_assert_failed`, which every board provides (semihosting report and exit on the
+/// QEMU boards; stderr + abort in the host library's weak default). Nothing here pulls in
+/// printf, malloc or exceptions.
+
+#include <cstdint>
+
+extern "C" [[noreturn]] void lieact_assert_failed(const char* expr, const char* file, int line);
+
+#if defined(NDEBUG) && !defined(LIEACT_KEEP_ASSERTS)
+#define LIEACT_ASSERT(cond) static_cast<void>(0)
+#else
+#define LIEACT_ASSERT(cond) \
+  ((cond) ? static_cast<void>(0) : ::lieact_assert_failed(#cond, __FILE__, __LINE__))
+#endif
+
+// Route Eigen's internal checks to the same handler (only effective when this header is seen
+// before the first Eigen include, which every lieact header guarantees).
+#ifndef eigen_assert
+#define eigen_assert(x) LIEACT_ASSERT(x)
+#endif
+
+#include <Eigen/Core>

@@ -1,0 +1,8 @@
+/* QEMU mps2-an386 (Cortex-M4F): ZBT SSRAM1 at 0 holds the image, SSRAM2/3 is data. */
+MEMORY
+{
+  FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4M
+  RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
+}
+LIEACT_STACK_SIZE = 64K;
+LIEACT_MEMORY_DEFINED = 1;

@@ -1,0 +1,66 @@
+// The test registry shared by both runners: cases in registration order, seed and scale.
+#include "registry.hpp"
+
+namespace lieact::test {
+namespace {
+Case* g_head = nullptr;
+Case* g_tail = nullptr;
+std::uint64_t g_seed = kDefaultSeed;
+std::uint32_t g_scale = 1;
+}  // namespace
+
+void register_case(Case* c) noexcept {
+  c->next = nullptr;
+  if (g_tail == nullptr) {
+    g_head = c;
+  } else {
+    g_tail->next = c;
+  }
+  g_tail = c;
+}
+
+Case* first_case() noexcept { return g_head; }
+std::uint64_t seed() noexcept { return g_seed; }
+std::uint32_t scale() noexcept { return g_scale; }
+void set_seed(std::uint64_t s) noexcept { g_seed = s; }
+void set_scale(std::uint32_t s) noexcept { g_scale = s == 0 ? 1 : s; }
+
+bool parse_u64(const char* s, std::uint64_t& out) noexcept {
+  if (s == nullptr || *s == '\0') return false;
+  std::uint64_t v = 0;
+  int base = 10;
+  if (s[0] == '0' && (s[1] == 'x' || s[1] == 'X')) {
+    base = 16;
+    s += 2;
+    if (*s == '\0') return false;
+  }
+  for (; *s != '\0' && *s != ' '; ++s) {
+    int d;
+    if (*s >= '0' && *s <= '9') {
+      d = *s - '0';
+    } else if (base == 16 && *s >= 'a' && *s <= 'f') {
+      d = *s - 'a' + 10;
+    } else if (base == 16 && *s >= 'A' && *s <= 'F') {
+      d = *s - 'A' + 10;
+    } else {
+      return false;
+    }
+    v = v * static_cast<std::uint64_t>(base) + static_cast<std::uint64_t>(d);
+  }
+  out = v;
+  return true;
+}
+
+void apply_options(const char* cmdline) noexcept {
+  if (cmdline == nullptr) return;
+  for (const char* p = cmdline; *p != '\0'; ++p) {
+    const bool at_word = p == cmdline || p[-1] == ' ';
+    if (!at_word) continue;
+    std::uint64_t v = 0;
+    if (p[0] == 's' && p[1] == 'e' && p[2] == 'e' && p[3] == 'd' && p[4] == '=' && parse_u64(p + 5, v)) set_seed(v);
+    if (p[0] == 's' && p[1] == 'c' && p[2] == 'a' && p[3] == 'l' && p[4] == 'e' && p[5] == '=' && parse_u64(p + 6, v))
+      set_scale(static_cast<std::uint32_t>(v));
+  }
+}
+
+}  // namespace lieact::test

@@ -1,0 +1,13 @@
+#pragma once
+// Internal to the runners.
+#include <lieact_test/test.hpp>
+
+namespace lieact::test {
+inline constexpr std::uint64_t kDefaultSeed = 0x11EAC7u;  // fixed; override with seed=N
+Case* first_case() noexcept;
+void set_seed(std::uint64_t s) noexcept;
+void set_scale(std::uint32_t s) noexcept;
+bool parse_u64(const char* s, std::uint64_t& out) noexcept;
+/// Reads "seed=N" and "scale=N" words.
+void apply_options(const char* cmdline) noexcept;
+}  // namespace lieact::test

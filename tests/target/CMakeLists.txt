@@ -1,0 +1,26 @@
+# Board-level checks: the runner itself, fault and assert reporting, the no_heap guard.
+lieact_add_suite(test_support SOURCES format_tests.cpp TIMEOUT 120)
+
+if(LIEACT_CORTEX_M)
+  # An image that faults or asserts on request; the report must name what happened.
+  add_executable(test_fault_probe fault_probe.cpp)
+  target_link_libraries(test_fault_probe PRIVATE lieact::core lieact_test_warnings)
+  lieact_board_image(test_fault_probe)
+  foreach(_kind udf divzero badread assert eigen)
+    add_test(NAME fault_report_${_kind} COMMAND test_fault_probe ${_kind})
+  endforeach()
+  set_tests_properties(fault_report_udf PROPERTIES PASS_REGULAR_EXPRESSION "UsageFault.*UNDEFINSTR")
+  set_tests_properties(fault_report_divzero PROPERTIES PASS_REGULAR_EXPRESSION "UsageFault.*DIVBYZERO")
+  set_tests_properties(fault_report_badread PROPERTIES PASS_REGULAR_EXPRESSION "BusFault.*PRECISERR.*BFAR = 0x")
+  set_tests_properties(fault_report_assert PROPERTIES PASS_REGULAR_EXPRESSION "ASSERT FAILED: probe_value == 42")
+  set_tests_properties(fault_report_eigen PROPERTIES PASS_REGULAR_EXPRESSION "ASSERT FAILED: .*index")
+
+  # no_heap: an image that calls malloc must not link. The target is excluded from the build
+  # and built by the test, which passes when the build fails with the guard's message.
+  add_executable(test_no_heap_canary EXCLUDE_FROM_ALL no_heap_canary.cpp)
+  target_link_libraries(test_no_heap_canary PRIVATE lieact::core)
+  lieact_board_image(test_no_heap_canary)
+  add_test(NAME no_heap_guard_refuses_malloc
+    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target test_no_heap_canary)
+  set_tests_properties(no_heap_guard_refuses_malloc PROPERTIES PASS_REGULAR_EXPRESSION "no_heap: malloc is referenced")
+endif()
