@@ -1,0 +1,84 @@
+#pragma once
+#include <lieact/config.hpp>
+#include <lieact/scalar/traits.hpp>
+
+/// Scalar coefficient functions of the closed-form exp / log (thesis eq. 3.32, 3.37, 3.39),
+/// evaluated in cancellation-free forms (ERRATA 3.27, 3.32, 3.39). Below
+/// ScalarTraits<S>::series_threshold() each uses its Taylor series up to t^4, whose truncation
+/// error is below epsilon there.
+
+namespace lieact::detail {
+
+/// Coefficients of the so(3)/se(3) exponential at angle t = |w|:
+///   a = sin t / t, b = (1 - cos t) / t^2, c = (t - sin t) / t^3, cos = cos t,
+/// so R = I + a W + b W^2 (eq. 3.37) and V = I + b W + c W^2 (eq. 3.39).
+/// b uses 1 - cos t = 2 sin^2(t/2) (no cancellation); one sincos of t/2 gives everything.
+template <typename S>
+struct ExpCoefficients {
+  S a;
+  S b;
+  S c;
+  S cos;
+  S theta;
+};
+
+template <typename S>
+ExpCoefficients<S> exp_coefficients(S theta_sq) noexcept {
+  using T = ScalarTraits<S>;
+  constexpr S tau = T::series_threshold();
+  ExpCoefficients<S> k;
+  if (theta_sq < tau * tau) {
+    const S t2 = theta_sq;
+    k.a = S(1) - t2 * (S(1.0 / 6.0) - t2 * S(1.0 / 120.0));
+    k.b = S(0.5) - t2 * (S(1.0 / 24.0) - t2 * S(1.0 / 720.0));
+    k.c = S(1.0 / 6.0) - t2 * (S(1.0 / 120.0) - t2 * S(1.0 / 5040.0));
+    k.cos = S(1) - t2 * k.b;
+    k.theta = T::sqrt(theta_sq);
+    return k;
+  }
+  const S t = T::sqrt(theta_sq);
+  const S half = S(0.5) * t;
+  S sh;
+  S ch;
+  T::sincos(half, sh, ch);
+  const S sinc_half = sh / half;
+  const S sin_t = S(2) * sh * ch;
+  k.a = sinc_half * ch;
+  k.b = S(0.5) * sinc_half * sinc_half;
+  k.c = (t - sin_t) / (t * theta_sq);
+  k.cos = (ch - sh) * (ch + sh);
+  k.theta = t;
+  return k;
+}
+
+/// (t/2) cot(t/2) from s = sin t, c = cos t (any common positive scale), cancellation free on
+/// [0, pi]: (t/2) (1 + c) / s for c > 0, (t/2) s / (1 - c) otherwise. Requires t > 0.
+template <typename S>
+S half_cot_half(S theta, S s, S c) noexcept {
+  if (c > S(0)) return S(0.5) * theta * (S(1) + c) / s;
+  return S(0.5) * theta * s / (S(1) - c);
+}
+
+/// Coefficient of W^2 in V^-1 = I - W/2 + d W^2 (ERRATA eq. 3.32):
+///   d = (1 - t sin t / (2 (1 - cos t))) / t^2 = (1 - (t/2) cot(t/2)) / t^2,
+/// series 1/12 + t^2/720 + t^4/30240 near 0; finite (1/pi^2) at t = pi.
+template <typename S>
+S log_v_inverse_coefficient(S theta, S s, S c) noexcept {
+  constexpr S tau = ScalarTraits<S>::series_threshold();
+  const S t2 = theta * theta;
+  if (theta < tau) return S(1.0 / 12.0) + t2 * (S(1.0 / 720.0) + t2 * S(1.0 / 30240.0));
+  return (S(1) - half_cot_half(theta, s, c)) / t2;
+}
+
+/// x / sin x with the series 1 + x^2/6 + 7x^4/360 + 31x^6/15120 below the threshold.
+template <typename S>
+S x_over_sin_x(S x, S sin_x) noexcept {
+  constexpr S tau = ScalarTraits<S>::series_threshold();
+  if (x < tau) {
+    const S x2 = x * x;
+    return S(1) + x2 * (S(1.0 / 6.0) + x2 * (S(7.0 / 360.0) + x2 * S(31.0 / 15120.0)));
+  }
+  return x / sin_x;
+}
+
+}  // namespace lieact::detail

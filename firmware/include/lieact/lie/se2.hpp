@@ -1,0 +1,151 @@
+#pragma once
+#include <lieact/config.hpp>
+#include <lieact/lie/detail/coefficients.hpp>
+#include <lieact/lie/result.hpp>
+#include <lieact/lie/so2.hpp>
+#include <lieact/lie/types.hpp>
+
+/// SE(2), stored as (SO2, Vec2 t); tangent Twist2 = (w, vx, vy).
+///
+/// With J = [[0,-1],[1,0]]: exp gives t = V v, V = (sin t / t) I + ((1 - cos t) / t) J;
+/// log uses V^-1 = (t/2) cot(t/2) I - (t/2) J, finite on the whole range [-pi, pi].
+
+namespace lieact {
+
+template <typename S>
+class SE2 {
+ public:
+  using Scalar = S;
+  using Tangent = Twist2<S>;
+  using MatrixType = Mat3<S>;
+  static constexpr int DoF = 3;
+
+  SE2() noexcept : r_(), t_(Vec2<S>::Zero()) {}
+  SE2(const SO2<S>& r, const Vec2<S>& t) noexcept : r_(r), t_(t) {}
+
+  static SE2 identity() noexcept { return SE2(); }
+  /// Non-finite input gives the identity.
+  static SE2 exp(const Twist2<S>& x) noexcept;
+  static Checked<SE2> exp_checked(const Twist2<S>& x) noexcept {
+    if (!detail::all_finite(x)) return {SE2(), LieError::NonFinite};
+    return {exp(x), LieError::None};
+  }
+  /// Rotation = nearest rotation of the top-left 2x2, translation = last column, bottom row
+  /// ignored; non-finite input gives the identity.
+  static SE2 from_matrix(const Mat3<S>& m) noexcept {
+    if (!detail::all_finite(m)) return SE2();
+    return SE2(SO2<S>::from_matrix(m.template topLeftCorner<2, 2>()),
+               Vec2<S>(m(0, 2), m(1, 2)));
+  }
+  static Checked<SE2> from_matrix_checked(const Mat3<S>& m, S tol) noexcept {
+    using T = ScalarTraits<S>;
+    if (!detail::all_finite(m)) return {SE2(), LieError::NonFinite};
+    if (!(tol >= S(0))) return {SE2(), LieError::BadArgument};
+    const Checked<SO2<S>> r = SO2<S>::from_matrix_checked(m.template topLeftCorner<2, 2>(), tol);
+    if (!r) return {SE2(), r.error};
+    if (T::abs(m(2, 0)) > tol || T::abs(m(2, 1)) > tol || T::abs(m(2, 2) - S(1)) > tol)
+      return {SE2(), LieError::NotRigid};
+    return {SE2(r.value, Vec2<S>(m(0, 2), m(1, 2))), LieError::None};
+  }
+  static SE2 from_rotation_translation_unchecked(S c, S s, const Vec2<S>& t) noexcept {
+    return SE2(SO2<S>::from_complex_unchecked(c, s), t);
+  }
+
+  /// (w, v) with w in [-pi, pi].
+  Twist2<S> log() const noexcept;
+
+  Mat3<S> matrix() const noexcept {
+    Mat3<S> m = Mat3<S>::Identity();
+    m.template topLeftCorner<2, 2>() = r_.matrix();
+    m(0, 2) = t_(0);
+    m(1, 2) = t_(1);
+    return m;
+  }
+  const SO2<S>& rotation() const noexcept { return r_; }
+  const SO2<S>& so2() const noexcept { return r_; }
+  const Vec2<S>& translation() const noexcept { return t_; }
+
+  SE2 inverse() const noexcept {
+    const SO2<S> ri = r_.inverse();
+    return SE2(ri, Vec2<S>(-ri.act(t_)));
+  }
+  SE2 operator*(const SE2& o) const noexcept { return SE2(r_ * o.r_, Vec2<S>(r_.act(o.t_) + t_)); }
+  Vec2<S> act(const Vec2<S>& p) const noexcept { return r_.act(p) + t_; }
+  Vec2<S> operator*(const Vec2<S>& p) const noexcept { return act(p); }
+  /// Ad(T) for (w, vx, vy): [[1, 0, 0], [t_y, R], [-t_x, R]] (first column = -J t).
+  Mat3<S> adjoint() const noexcept {
+    Mat3<S> a = Mat3<S>::Zero();
+    a(0, 0) = S(1);
+    a(1, 0) = t_(1);
+    a(2, 0) = -t_(0);
+    a.template bottomRightCorner<2, 2>() = r_.matrix();
+    return a;
+  }
+  SE2 normalized() const noexcept { return SE2(r_.normalized(), t_); }
+
+  template <typename T>
+  SE2<T> cast() const noexcept {
+    return SE2<T>(r_.template cast<T>(), t_.template cast<T>());
+  }
+
+ private:
+  SO2<S> r_;
+  Vec2<S> t_;
+};
+
+template <typename S>
+SE2<S> SE2<S>::exp(const Twist2<S>& x) noexcept {
+  using T = ScalarTraits<S>;
+  if (!T::isfinite(x(0) + x(1) + x(2))) return SE2();
+  const S theta = x(0);
+  const S t2 = theta * theta;
+  constexpr S tau = T::series_threshold();
+  S c;
+  S s;
+  S a;  // sin t / t
+  S b;  // (1 - cos t) / t
+  if (t2 < tau * tau) {
+    a = S(1) - t2 * (S(1.0 / 6.0) - t2 * S(1.0 / 120.0));
+    b = theta * (S(0.5) - t2 * (S(1.0 / 24.0) - t2 * S(1.0 / 720.0)));
+    c = S(1) - theta * b;
+    s = theta * a;
+  } else {
+    const S half = S(0.5) * theta;
+    S sh;
+    S ch;
+    T::sincos(half, sh, ch);
+    s = S(2) * sh * ch;
+    c = (ch - sh) * (ch + sh);
+    a = s / theta;
+    b = S(2) * sh * sh / theta;
+  }
+  const Vec2<S> t(a * x(1) - b * x(2), b * x(1) + a * x(2));
+  return SE2(SO2<S>::from_complex_unchecked(c, s), t);
+}
+
+template <typename S>
+Twist2<S> SE2<S>::log() const noexcept {
+  using T = ScalarTraits<S>;
+  const S theta = r_.angle();
+  const S at = T::abs(theta);
+  constexpr S tau = T::series_threshold();
+  S alpha;  // (t/2) cot(t/2), even in t
+  if (at < tau) {
+    const S t2 = theta * theta;
+    alpha = S(1) - t2 * (S(1.0 / 12.0) + t2 * S(1.0 / 720.0));
+  } else {
+    alpha = detail::half_cot_half(at, T::abs(r_.sin()), r_.cos());
+  }
+  const S h = S(0.5) * theta;
+  return Twist2<S>(theta, alpha * t_(0) + h * t_(1), -h * t_(0) + alpha * t_(1));
+}
+
+using SE2d = SE2<double>;
+using SE2f = SE2<float>;
+
+#ifndef LIEACT_NO_EXTERN_TEMPLATES
+extern template class SE2<double>;
+extern template class SE2<float>;
+#endif
+
+}  // namespace lieact
