@@ -24,3 +24,15 @@ if(LIEACT_CORTEX_M)
     COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target test_no_heap_canary)
   set_tests_properties(no_heap_guard_refuses_malloc PROPERTIES PASS_REGULAR_EXPRESSION "no_heap: malloc is referenced")
 endif()
+
+# Accuracy on every platform against tables generated on the host with a __float128 reference
+# (no wide floating type exists on the boards). The host also regenerates the table and checks
+# that the committed one is current.
+lieact_add_suite(test_lie_target_accuracy SOURCES lie_target_accuracy.cpp TIMEOUT 300)
+if(LIEACT_HOST_NATIVE)
+  add_executable(gen_lie_tables gen_lie_tables.cpp)
+  target_link_libraries(gen_lie_tables PRIVATE lieact_test_support quadmath)
+  add_test(NAME lie_reference_tables_are_current
+    COMMAND ${CMAKE_COMMAND} -DGEN=$<TARGET_FILE:gen_lie_tables> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/lie_reference_tables.inc
+            -DCOMMITTED=${CMAKE_CURRENT_SOURCE_DIR}/lie_reference_tables.inc -P ${CMAKE_CURRENT_SOURCE_DIR}/check_tables.cmake)
+endif()

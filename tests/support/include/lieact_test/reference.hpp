@@ -89,6 +89,19 @@ M4<R> operator*(const M4<R>& a, const M4<R>& b) {
     }
   return p;
 }
+/// Product of two matrices whose bottom rows are (0, 0, 0, d) (se(3) elements, rigid motions
+/// and their sums): 39 instead of 64 multiplications.
+template <class R>
+M4<R> mul_affine(const M4<R>& a, const M4<R>& b) {
+  M4<R> p;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c)
+      p.m[r][c] = a.m[r][0] * b.m[0][c] + a.m[r][1] * b.m[1][c] + a.m[r][2] * b.m[2][c] +
+                  (c == 3 ? a.m[r][3] * b.m[3][3] : R(0));
+  for (int c = 0; c < 3; ++c) p.m[3][c] = R(0);
+  p.m[3][3] = a.m[3][3] * b.m[3][3];
+  return p;
+}
 template <class R>
 M4<R> operator+(const M4<R>& a, const M4<R>& b) {
   M4<R> p;
@@ -192,11 +205,11 @@ M4<R> expm(const M4<R>& a) {
   M4<R> sum = eye4<R>();
   M4<R> term = eye4<R>();
   for (int k = 1; k < 60; ++k) {
-    term = scaled(term * b, R(1) / R(k));
+    term = scaled(mul_affine(term, b), R(1) / R(k));
     sum = sum + term;
     if (norm_inf(term) <= Num<R>::eps * R(1e-3)) break;
   }
-  for (int i = 0; i < s; ++i) sum = sum * sum;
+  for (int i = 0; i < s; ++i) sum = mul_affine(sum, sum);
   return sum;
 }
 
@@ -226,20 +239,17 @@ M4<R> inverse(const M4<R>& t) {
 }
 template <class R>
 M4<R> compose(const M4<R>& a, const M4<R>& b) {
-  M4<R> p = a * b;
-  for (int c = 0; c < 3; ++c) p.m[3][c] = R(0);
-  p.m[3][3] = R(1);
-  return p;
+  return mul_affine(a, b);
 }
 
-/// Mercator series log(I + E) for ||E|| < 1/2 (any 4x4, not only rigid motions).
+/// Mercator series log(I + E) for ||E|| < 1/2; T's bottom row must be (0, 0, 0, 1).
 template <class R>
 M4<R> log_near_identity(const M4<R>& t) {
   const M4<R> e = t - eye4<R>();
   M4<R> sum = e;
   M4<R> pw = e;
   for (int k = 2; k < 400; ++k) {
-    pw = pw * e;
+    pw = mul_affine(pw, e);
     const R c = (k % 2 == 0 ? R(-1) : R(1)) / R(k);
     sum = sum + scaled(pw, c);
     if (norm_inf(pw) <= Num<R>::eps * R(1e-3)) break;
@@ -339,12 +349,14 @@ V6<R> log_se3(const M4<R>& t, const V6<R>* guess = nullptr) {
   for (int it = 0; it < 30; ++it) {
     const V6<R> r = vee(log_near_identity(compose(inverse(exp_se3(x)), t)));
     const V6<R> dx = jr_inv_apply(x, r);
-    R n = R(0);
+    R n = R(0), size = R(1);
     for (int i = 0; i < 6; ++i) {
       x[i] += dx[i];
       n = max_(n, abs_(dx[i]));
+      size = max_(size, abs_(x[i]));
     }
-    if (n <= Num<R>::eps * R(1e-2)) break;
+    // Quadratic convergence: a step at rounding level means the previous one already was.
+    if (n <= R(16) * Num<R>::eps * size) break;
   }
   return x;
 }
@@ -393,7 +405,7 @@ M4<R> project(const M4<R>& m) {
         d = max_(d, abs_(nx - x[r][c]));
         x[r][c] = nx;
       }
-    if (d <= Num<R>::eps) break;
+    if (d <= R(16) * Num<R>::eps) break;
   }
   M4<R> t = eye4<R>();
   for (int r = 0; r < 3; ++r) {
@@ -419,9 +431,10 @@ struct PoseError {
 };
 template <class R>
 PoseError<R> group_error(const M4<R>& t_ref, const M4<R>& t) {
-  M4<R> d = inverse(t_ref) * t;
-  for (int c = 0; c < 3; ++c) d.m[3][c] = R(0);
-  d.m[3][3] = R(1);
+  M4<R> tt = t;
+  for (int c = 0; c < 3; ++c) tt.m[3][c] = R(0);
+  tt.m[3][3] = R(1);
+  const M4<R> d = mul_affine(inverse(t_ref), tt);
   M4<R> l;
   if (norm_inf(d - eye4<R>()) < R(0.25)) {
     l = log_near_identity(d);
@@ -453,3 +466,51 @@ M4<R> from_rows(const Mat& a, bool has_translation) {
 }
 
 }  // namespace lieact::test::ref
+
+/// Accuracy harness: measures the core against the reference above, zone by zone.
+/// Declared here (core-free), implemented in tests/support/src/reference.cpp, which links
+/// against lieact::core. Shared by tests/unit/lie_accuracy.cpp and tests/bench/accuracy_table.cpp.
+namespace lieact::test::accuracy {
+
+enum class Op : int { so3_exp, so3_log, se3_exp, se3_log, compose, bch, exp_log_round_trip, count };
+enum class Zone : int { zero, small, generic, near_pi, pi, count };
+enum class Scalar : int { f64, f32, count };
+
+const char* name(Op op) noexcept;
+const char* name(Zone z) noexcept;
+const char* name(Scalar s) noexcept;
+/// Zone as a Markdown column heading, e.g. "[1e-9, 1e-3]".
+const char* heading(Zone z) noexcept;
+
+/// Required tolerance in the units of `Cell::max_err`: 1e-13 (double, absolute, rad and m for
+/// |t| <= 2 m) and 2e-6 (float: rotation in rad, translation relative to max(1, |t|)).
+double tolerance(Scalar s) noexcept;
+
+/// Maximum over the cases of a zone. Per case the error is
+///   e = max(e_rot, e_trans / scale), scale = 1 (double) or max(1, |t|) (float),
+/// with e_rot in rad and e_trans in m measured
+///   - directly (|x_core - x_ref| of the rotation / translation parts) for twists (log, bch)
+///     whose reference rotation angle is below pi - 1e-9 (double) or pi - 1e-4 (float; nearer
+///     to pi float cannot tell the two sides apart),
+///   - on the group, |log_ref(T_ref^-1 exp_ref(x_core))|, for twists near and at pi (where the
+///     branch is ambiguous) and for every pose result (exp, compose, round trip).
+/// Logs whose rotation angle exceeds pi (1 + 8 eps_S) count as branch violations.
+struct Cell {
+  int cases = 0;
+  double max_err = 0.0;    ///< as above (NaN-safe: a NaN result sets +inf)
+  double max_rot = 0.0;    ///< rad
+  double max_trans = 0.0;  ///< m, absolute
+  int branch_violations = 0;
+  int worst_case = -1;     ///< index of the case giving max_err
+  int n_inputs = 0;        ///< used entries of worst_input
+  double worst_input[24] = {};  ///< the worst case's inputs, exactly as passed to the core
+  bool pass = true;
+};
+
+/// Runs `n` seeded cases; case i of a cell depends only on (seed, op, scalar, zone, i).
+Cell measure(Op op, Scalar s, Zone z, int n, std::uint64_t seed) noexcept;
+
+/// What the worst-case inputs mean, e.g. "x = (w, v) twist" or "M1 (3x4 rows), M2 (3x4 rows)".
+const char* input_layout(Op op) noexcept;
+
+}  // namespace lieact::test::accuracy
