@@ -1,1 +1,10 @@
-# Board applications: the Lie demo (main job until the control task lands).
+# Board applications. Release images (NDEBUG, own instantiation): the no_heap guard and the
+# size report apply to them as to the debug test images.
+add_executable(lieact_lie_demo lie_demo.cpp)
+target_compile_definitions(lieact_lie_demo PRIVATE NDEBUG LIEACT_NO_EXTERN_TEMPLATES)
+target_link_libraries(lieact_lie_demo PRIVATE lieact::core lieact_strict_warnings)
+lieact_board_image(lieact_lie_demo)
+if(CMAKE_CROSSCOMPILING AND LIEACT_BUILD_TESTS)
+  add_test(NAME lie_demo_runs COMMAND lieact_lie_demo)
+  set_tests_properties(lie_demo_runs PROPERTIES PASS_REGULAR_EXPRESSION "all errors within tolerance" TIMEOUT 120)
+endif()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs a board image under QEMU with semihosting, as CMAKE_CROSSCOMPILING_EMULATOR does:
 #   qemu-run.sh <machine> <image.elf> [word ...]
-# The words go to the image's semihosting command line (e.g. seed=5 scale=10).
+# The words go to the image's semihosting command line (e.g. seed=5 scale=10); the image's
+# semihosting console goes to stdout, QEMU's own messages to stderr.
 # Exit status: the image's own (semihosting exit), 124 on timeout, 125 when QEMU logged guest
 # errors (-d guest_errors must stay clean). LIEACT_QEMU_TIMEOUT overrides the 300 s limit,
 # LIEACT_QEMU_ICOUNT=<shift> runs with -icount shift=<shift> for repeatable tick counts.
@@ -15,7 +16,8 @@ icount=()
 if [ -n "${LIEACT_QEMU_ICOUNT:-}" ]; then icount=(-icount "shift=${LIEACT_QEMU_ICOUNT}"); fi
 args="$*"
 timeout --foreground "${LIEACT_QEMU_TIMEOUT:-300}" qemu-system-arm -M "$machine" -nographic -monitor none \
-  -serial none "${icount[@]}" -semihosting-config "enable=on,target=native,arg=${image##*/}${args:+,arg=${args// /,arg=}}" \
+  -serial none "${icount[@]}" -chardev file,id=semihosting,path=/dev/stdout,append=on \
+  -semihosting-config "enable=on,target=native,chardev=semihosting,arg=${image##*/}${args:+,arg=${args// /,arg=}}" \
   -d guest_errors -D "$log" -kernel "$image"
 rc=$?
 if [ -s "$log" ]; then

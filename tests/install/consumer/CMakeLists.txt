@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.25)
+project(lieact_consumer LANGUAGES CXX)
+find_package(lieact 0.1 REQUIRED)
+add_executable(lieact_consumer main.cpp)
+target_link_libraries(lieact_consumer PRIVATE lieact::core)

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The test command: installs what it needs, then configures, builds and tests every preset.
+#   tests/run.sh [preset ...]     (default: all; LIEACT_JOBS overrides the parallelism)
+# host, host-asan, cortex-m4f and cortex-m3 run their full suites; stm32f405 and aarch64-linux
+# build everything and run their suites too (smaller default case counts on the boards).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+host/tools/install-deps.sh
+presets=("$@")
+[ ${#presets[@]} -gt 0 ] || presets=(host host-asan cortex-m4f cortex-m3 stm32f405 aarch64-linux)
+mkdir -p build
+jobs=${LIEACT_JOBS:-$(nproc)}
+failed=()
+for p in "${presets[@]}"; do
+  echo "=== preset $p: configure + build"
+  start=$(date +%s)
+  if ! cmake --preset "$p" >"build/$p.configure.log" 2>&1; then
+    cat "build/$p.configure.log"; failed+=("$p(configure)"); continue
+  fi
+  rm -f "build/$p.configure.log"
+  if ! cmake --build --preset "$p" -j "$jobs"; then failed+=("$p(build)"); continue; fi
+  echo "=== preset $p: test"
+  if ! ctest --preset "$p" -j "$jobs"; then failed+=("$p(test)"); fi
+  echo "=== preset $p: $(( $(date +%s) - start )) s"
+done
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "FAILED presets: ${failed[*]}"
+  exit 1
+fi
+echo "all presets passed: ${presets[*]}"
