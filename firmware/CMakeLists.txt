@@ -1,5 +1,8 @@
 # lieact::core — the firmware library: header-only templates plus one explicit-instantiation
 # unit per module and scalar, so tests and applications do not re-instantiate Eigen-heavy code.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
 file(GLOB LIEACT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(lieact_core STATIC ${LIEACT_CORE_SOURCES})
 add_library(lieact::core ALIAS lieact_core)
@@ -18,8 +21,6 @@ if(NOT LIEACT_CORTEX_M AND NOT LIEACT_BOARD STREQUAL "linux")
   target_sources(lieact_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host/assert_default.cpp)
 endif()
 
-include(GNUInstallDirs)
-include(CMakePackageConfigHelpers)
 install(TARGETS lieact_core EXPORT lieactTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/lieact DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT lieactTargets NAMESPACE lieact:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lieact)

@@ -373,7 +373,8 @@ LIEACT_TEST(bch_exact_and_series) {
     LIEACT_CHECK_LE(max_abs(bch(a, Twist<double>(Twist<double>::Zero())) - a), 1e-13);
     // Bracket: antisymmetry, Jacobi identity, matrix commutator.
     const Twist<double> c = random_twist(rng, 1.0, 1.0);
-    LIEACT_CHECK_LE(max_abs(bracket(a, b) + bracket(b, a)), 0.0);
+    // Antisymmetric up to rounding (fused multiply-add evaluates a*b - c*d asymmetrically).
+    LIEACT_CHECK_LE(max_abs(bracket(a, b) + bracket(b, a)), 8.0 * 0x1.0p-52 * a.squaredNorm() * b.squaredNorm() + 1e-300);
     const Twist<double> jac = bracket(a, Twist<double>(bracket(b, c))) +
                               bracket(b, Twist<double>(bracket(c, a))) +
                               bracket(c, Twist<double>(bracket(a, b)));
