@@ -16,7 +16,7 @@ icount=()
 if [ -n "${LIEACT_QEMU_ICOUNT:-}" ]; then icount=(-icount "shift=${LIEACT_QEMU_ICOUNT}"); fi
 args="$*"
 timeout --foreground "${LIEACT_QEMU_TIMEOUT:-300}" qemu-system-arm -M "$machine" -nographic -monitor none \
-  -serial none "${icount[@]}" -chardev file,id=semihosting,path=/dev/stdout,append=on \
+  -serial none "${icount[@]}" -chardev stdio,id=semihosting,signal=off \
   -semihosting-config "enable=on,target=native,chardev=semihosting,arg=${image##*/}${args:+,arg=${args// /,arg=}}" \
   -d guest_errors -D "$log" -kernel "$image"
 rc=$?

@@ -36,3 +36,7 @@ elseif(LIEACT_CORTEX_M)
   add_test(NAME bench_lie_target_smoke COMMAND bench_lie_target calls=8)
   set_tests_properties(bench_lie_target_smoke PROPERTIES PASS_REGULAR_EXPRESSION "SE3 exp")
 endif()
+
+foreach(_module kinematics motion)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${_module}.cmake OPTIONAL)
+endforeach()

@@ -10,7 +10,9 @@ void BM_lie(benchmark::State& state) {
   const auto op = static_cast<lieact::bench::Op>(state.range(0));
   state.SetLabel(lieact::bench::op_name(op));
   for (auto _ : state) lieact::bench::run(op, in, 64);
-  state.SetItemsProcessed(state.iterations() * 64);
+  // Time per call (not per 64-call iteration).
+  state.counters["per_call"] = benchmark::Counter(static_cast<double>(state.iterations()) * 64.0,
+                                                  benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 }  // namespace
 

@@ -33,6 +33,9 @@ void start_systick() {
   reg(kSysTickRvr) = kReload;
   reg(kSysTickCvr) = 0u;
   reg(kSysTickCsr) = 0x7u;  // processor clock, interrupt on wrap, enable
+  // The counter reads 0 until its first reload; that reload is not a wrap.
+  while (reg(kSysTickCvr) == 0u) {
+  }
 }
 
 __attribute__((noinline)) void known_loop(std::uint32_t n) {
@@ -91,7 +94,14 @@ int main() {
 
   put("lieact Lie-group cost on ");
   put(lieact_board_name());
-  put(" (instructions per call, QEMU -icount, baseline loop subtracted)\n\n");
+  put(" (instructions per call, QEMU -icount, baseline loop subtracted)\n");
+  {
+    char buf[24];
+    put("calibration: ");
+    lieact::fmt::put_u64(buf, sizeof buf, c1 - c0);
+    put(buf);
+    put(" SysTick ticks for 400000 instructions\n\n");
+  }
   put("| operation | float | double |\n|---|---:|---:|\n");
   using lieact::bench::Op;
   const double base_f = instructions_per_call(Op::baseline, g_in_f, calls, ticks_per_instruction);

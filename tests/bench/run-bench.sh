@@ -47,7 +47,7 @@ mkdir -p build/reports
   echo
   echo "Goals: SE3 exp <= 400 and SE3 log <= 190 instructions in double."
   echo
-  echo "## Host time per call (Google Benchmark, 64 calls per iteration)"
+  echo "## Host time (Google Benchmark; Time is per 64 calls, per_call is one call)"
   echo
   echo '```'
   build/host/tests/bench/bench_lie_gbench --benchmark_min_time=0.05 2>/dev/null | grep -E 'BM_|Benchmark' || true
