@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/scalar/fast_math.hpp>
 
 /// ScalarTraits<S>: everything the Lie-group code needs to know about its scalar type.
 ///
@@ -56,7 +57,8 @@ struct ScalarTraits<double> {
     s = __builtin_sin(x);
     c = __builtin_cos(x);
   }
-  static double atan2(double y, double x) noexcept { return __builtin_atan2(y, x); }
+  /// Inline, < 2.3 ulp (lieact/scalar/fast_math.hpp; atan2(+-inf, +-inf) is NaN).
+  static double atan2(double y, double x) noexcept { return fast_math::atan2(y, x); }
   static double acos(double x) noexcept { return __builtin_acos(x); }
   static double asin(double x) noexcept { return __builtin_asin(x); }
   static double abs(double x) noexcept { return __builtin_fabs(x); }
@@ -83,7 +85,8 @@ struct ScalarTraits<float> {
     s = __builtin_sinf(x);
     c = __builtin_cosf(x);
   }
-  static float atan2(float y, float x) noexcept { return __builtin_atan2f(y, x); }
+  /// Inline, < 2.1 ulp (lieact/scalar/fast_math.hpp; atan2(+-inf, +-inf) is NaN).
+  static float atan2(float y, float x) noexcept { return fast_math::atan2(y, x); }
   static float acos(float x) noexcept { return __builtin_acosf(x); }
   static float asin(float x) noexcept { return __builtin_asinf(x); }
   static float abs(float x) noexcept { return __builtin_fabsf(x); }
