@@ -105,7 +105,7 @@ Checked<SE3<S>> SE3<S>::exp_checked(const Twist<S>& x) noexcept {
 template <typename S>
 Twist<S> SE3<S>::log() const noexcept {
   const detail::So3Log<S> l = detail::so3_log(r_.matrix());
-  const S d = detail::log_v_inverse_coefficient(l.theta, l.s, l.c);
+  const S d = detail::log_v_inverse_coefficient_from_half_cot(l.theta, l.half_cot);
   const Vec3<S> wt = cross(l.w, t_);
   Twist<S> x;
   x.template head<3>() = l.w;

@@ -19,13 +19,16 @@ namespace detail {
 
 /// log of a rotation matrix and the by-products SE3::log reuses.
 /// theta = atan2(|vee(R - R^T)|/2, (tr R - 1)/2) in [0, pi] (ERRATA 3.27 / 3.30);
-/// s = sin theta, c = cos theta as read from R.
+/// s = sin theta, c = cos theta as read from R; half_cot = (theta/2) cot(theta/2), which
+/// SE3::log needs for V^-1 (see half_cot_half; from the theta / s this function forms anyway
+/// when c > 0). Callers that ignore a field lose its cost: the function is always inlined.
 template <typename S>
 struct So3Log {
   Vec3<S> w;
   S theta;
   S s;
   S c;
+  S half_cot;
 };
 
 /// For c > 0: w = theta / (2 sin theta) vee(R - R^T) (eq. 3.27, series near 0).
@@ -34,7 +37,7 @@ struct So3Log {
 /// diagonal, with the sign of n fixed by vee(R - R^T). At theta = pi either sign is a valid
 /// branch.
 template <typename S>
-So3Log<S> so3_log(const Mat3<S>& r) noexcept {
+[[gnu::always_inline]] inline So3Log<S> so3_log(const Mat3<S>& r) noexcept {
   using T = ScalarTraits<S>;
   const Vec3<S> d(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
   So3Log<S> out;
@@ -42,9 +45,12 @@ So3Log<S> so3_log(const Mat3<S>& r) noexcept {
   out.c = S(0.5) * (r(0, 0) + r(1, 1) + r(2, 2) - S(1));
   out.theta = T::atan2(out.s, out.c);
   if (out.c > S(0)) {
-    out.w = (S(0.5) * x_over_sin_x(out.theta, out.s)) * d;
+    const S theta_over_s = x_over_sin_x(out.theta, out.s);
+    out.w = (S(0.5) * theta_over_s) * d;
+    out.half_cot = S(0.5) * (S(1) + out.c) * theta_over_s;
     return out;
   }
+  out.half_cot = S(0.5) * out.theta * out.s / (S(1) - out.c);
   int k = 0;
   if (r(1, 1) > r(k, k)) k = 1;
   if (r(2, 2) > r(k, k)) k = 2;

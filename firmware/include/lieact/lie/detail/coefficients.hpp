@@ -62,12 +62,20 @@ S half_cot_half(S theta, S s, S c) noexcept {
 /// Coefficient of W^2 in V^-1 = I - W/2 + d W^2 (ERRATA eq. 3.32):
 ///   d = (1 - t sin t / (2 (1 - cos t))) / t^2 = (1 - (t/2) cot(t/2)) / t^2,
 /// series 1/12 + t^2/720 + t^4/30240 near 0; finite (1/pi^2) at t = pi.
+/// The same from h = (t/2) cot(t/2) already at hand (e.g. So3Log::half_cot).
 template <typename S>
-S log_v_inverse_coefficient(S theta, S s, S c) noexcept {
+S log_v_inverse_coefficient_from_half_cot(S theta, S h) noexcept {
   constexpr S tau = ScalarTraits<S>::series_threshold();
   const S t2 = theta * theta;
   if (theta < tau) return S(1.0 / 12.0) + t2 * (S(1.0 / 720.0) + t2 * S(1.0 / 30240.0));
-  return (S(1) - half_cot_half(theta, s, c)) / t2;
+  return (S(1) - h) / t2;
+}
+
+template <typename S>
+S log_v_inverse_coefficient(S theta, S s, S c) noexcept {
+  constexpr S tau = ScalarTraits<S>::series_threshold();
+  if (theta < tau) return log_v_inverse_coefficient_from_half_cot(theta, S(1));
+  return log_v_inverse_coefficient_from_half_cot(theta, half_cot_half(theta, s, c));
 }
 
 /// x / sin x with the series 1 + x^2/6 + 7x^4/360 + 31x^6/15120 below the threshold.
