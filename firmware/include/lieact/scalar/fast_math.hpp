@@ -14,8 +14,10 @@
 /// [0, tan^2(pi/8)] in 60-digit arithmetic, coefficients rounded to the target precision).
 /// Fit error |z (P - P*)|: double (11 terms) 6.8e-18, float (5 terms) 2.6e-9, i.e. a few
 /// hundredths of an ulp of u; the total error is dominated by the rounding of u and of the
-/// final sum. Measured against a 113-bit reference (tests/unit/lie_fast_math.cpp):
-/// double < 2 ulp, float < 2 ulp of the result, and below 2 eps absolute everywhere.
+/// final sum (worst near the sector boundaries, where u carries ~1.5 eps relative error).
+/// Measured (4e6 random directions/magnitudes/edge pairs against __float128 atan2q; the unit
+/// test repeats it against atan2l): double <= 2.35 ulp, float <= 2.1 ulp of the result,
+/// absolute error <= 1.45 eps (3.2e-16 in double) everywhere.
 ///
 /// Special values: NaN in -> NaN out; atan2(+-0, +0) = +-0, atan2(+-0, -0) = +-pi,
 /// atan2(+-0, x < 0) = +-pi, atan2(+-0, x > 0) = +-0; atan2(y, +-inf) and atan2(+-inf, x)

@@ -57,7 +57,7 @@ struct ScalarTraits<double> {
     s = __builtin_sin(x);
     c = __builtin_cos(x);
   }
-  /// Inline, < 2.3 ulp (lieact/scalar/fast_math.hpp; atan2(+-inf, +-inf) is NaN).
+  /// Inline, <= 2.35 ulp (lieact/scalar/fast_math.hpp; atan2(+-inf, +-inf) is NaN).
   static double atan2(double y, double x) noexcept { return fast_math::atan2(y, x); }
   static double acos(double x) noexcept { return __builtin_acos(x); }
   static double asin(double x) noexcept { return __builtin_asin(x); }
@@ -85,7 +85,7 @@ struct ScalarTraits<float> {
     s = __builtin_sinf(x);
     c = __builtin_cosf(x);
   }
-  /// Inline, < 2.1 ulp (lieact/scalar/fast_math.hpp; atan2(+-inf, +-inf) is NaN).
+  /// Inline, <= 2.1 ulp (lieact/scalar/fast_math.hpp; atan2(+-inf, +-inf) is NaN).
   static float atan2(float y, float x) noexcept { return fast_math::atan2(y, x); }
   static float acos(float x) noexcept { return __builtin_acosf(x); }
   static float asin(float x) noexcept { return __builtin_asinf(x); }
