@@ -12,5 +12,6 @@ add_test(NAME install_and_find_package
     -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -DCONSUMER_BUILD=${_consumer_build}
     -DGENERATOR=${CMAKE_GENERATOR}
+    -DCONSUMER_FLAGS=$<$<BOOL:${LIEACT_SANITIZE}>:-fsanitize=address,undefined>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_install_test.cmake)
 set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "consumer: ok")
