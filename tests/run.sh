@@ -2,12 +2,13 @@
 # The test command: installs what it needs, then configures, builds and tests every preset.
 #   tests/run.sh [preset ...]     (default: all; LIEACT_JOBS overrides the parallelism)
 # host, host-asan, cortex-m4f and cortex-m3 run their full suites; stm32f405 and aarch64-linux
-# build everything and run their suites too (smaller default case counts on the boards).
+# build everything and run their suites too (smaller default case counts on the boards);
+# host-fuzz runs every decoder's libFuzzer target for a bounded count (LIEACT_FUZZ_RUNS).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 host/tools/install-deps.sh
 presets=("$@")
-[ ${#presets[@]} -gt 0 ] || presets=(host host-asan cortex-m4f cortex-m3 stm32f405 aarch64-linux)
+[ ${#presets[@]} -gt 0 ] || presets=(host host-asan host-fuzz cortex-m4f cortex-m3 stm32f405 aarch64-linux)
 mkdir -p build
 jobs=${LIEACT_JOBS:-$(nproc)}
 failed=()
