@@ -1,0 +1,371 @@
+#pragma once
+#include <lieact/config.hpp>
+
+#include <lieact/kinematics/error.hpp>
+#include <lieact/kinematics/models.hpp>
+#include <lieact/lie/se3.hpp>
+#include <lieact/lie/types.hpp>
+
+/// The Jacobian inverse: joint increments from pose increments (thesis eq. 4.3, 4.7) by the
+/// transpose, the pseudo-inverse or damped least squares, with manipulability, the smallest
+/// singular value and the classification of approaching singularities.
+///
+/// Frames (ERRATA 4.5, 4.21). The solvers take a SpatialIncrement: the spatial twist x with
+/// exp(x) base_T_next = ... i.e. base_T_next = exp(x) base_T_now, x = log(T_next T_now^-1),
+/// matching the spatial Jacobian (x = J dq to first order). A body-frame increment
+/// log(T_now^-1 T_next) (thesis eq. 4.5 as printed) must be converted with to_spatial; a
+/// decoupled increment (rotation w about the flange point p, translation dp of p, eq. 4.21)
+/// becomes (w, dp - w x p) with spatial_from_decoupled.
+///
+/// Weighting and scaling. With the task scale L (metres; translation rows divided by L so all
+/// rows are rad-like) and positive joint weights W (a larger weight makes a joint move less):
+///   Js = diag(1, 1, 1, 1/L, 1/L, 1/L) J,  e = the same scaling of x,
+///   A  = Js W^-1 Js^T (6 x 6, symmetric),
+///   DLS:            dq = W^-1 Js^T (A + lambda^2 I)^-1 e   (minimises |Js dq - e|^2 + lambda^2 |dq|_W^2)
+///   pseudo-inverse: lambda = 0; refused (KinError::Singular) when sigma_min is below
+///                   sqrt(eps) |Js|, dq = 0 then
+///   transpose:      dq = alpha W^-1 Js^T e, alpha = <e, A e> / |A e|^2 (Buss 2009).
+/// One LDL^T factorisation of A gives the manipulability
+/// sqrt(det A) = sqrt(prod d_i) exactly; sigma_min^2 = lambda_min(A) comes from a few inverse
+/// iterations with the same factors (no SVD). Near a singularity lambda_min is well separated
+/// and the estimate converges fast; far from it the estimate may exceed the true value, which
+/// does not matter because damping is then off. Damping grows smoothly (C1) as sigma_min falls
+/// below sigma_0: lambda^2 = lambda_max^2 (1 - (sigma_min / sigma_0)^2)^2, 0 above sigma_0.
+///
+/// Requires N >= 6 (A is rank deficient otherwise). For N > 6 the damped minimum-norm solution
+/// can carry a null-space term: dq += z - W^-1 Js^T (A + lambda^2 I)^-1 Js z, which is the
+/// projection (I - J^+ J) z for lambda = 0 and its damped counterpart otherwise.
+
+namespace lieact {
+
+/// A twist increment in the base (spatial) frame: base_T_next = exp(twist) base_T_now.
+template <typename S>
+struct SpatialIncrement {
+  Twist<S> twist;
+};
+
+/// A twist increment in the moving frame: frame_T_next = frame_T_now exp(twist).
+template <typename S>
+struct BodyIncrement {
+  Twist<S> twist;
+};
+
+/// log(base_T_next base_T_now^-1).
+template <typename S>
+SpatialIncrement<S> spatial_increment(const SE3<S>& base_T_now, const SE3<S>& base_T_next) noexcept {
+  return {(base_T_next * base_T_now.inverse()).log()};
+}
+
+/// log(base_T_now^-1 base_T_next) (thesis eq. 4.5 as printed).
+template <typename S>
+BodyIncrement<S> body_increment(const SE3<S>& base_T_now, const SE3<S>& base_T_next) noexcept {
+  return {(base_T_now.inverse() * base_T_next).log()};
+}
+
+/// A body increment of the frame at base_T_frame as a spatial one: Ad(base_T_frame) x.
+template <typename S>
+SpatialIncrement<S> to_spatial(const BodyIncrement<S>& b, const SE3<S>& base_T_frame) noexcept {
+  return {base_T_frame.adjoint_times(b.twist)};
+}
+
+/// ERRATA 4.21: rotate by w_dt about the point p and move p by p_dt (both base frame):
+/// the spatial twist is (w_dt, p_dt - w_dt x p).
+template <typename S>
+SpatialIncrement<S> spatial_from_decoupled(const Vec3<S>& p, const Vec3<S>& w_dt, const Vec3<S>& p_dt) noexcept {
+  Twist<S> x;
+  x.template head<3>() = w_dt;
+  x.template tail<3>() = p_dt - cross(w_dt, p);
+  return {x};
+}
+
+enum class InverseMethod : std::uint8_t { Transpose, PseudoInverse, DampedLeastSquares };
+
+/// Bit flags of SingularityReport::kinds.
+enum SingularityKind : std::uint8_t {
+  kSingularityNone = 0,
+  kSingularityWrist = 1,     ///< the three wrist axes become coplanar (|det[w4 w5 w6]| small)
+  kSingularityElbow = 2,     ///< the arm stretches or folds (upper arm and forearm aligned)
+  kSingularityShoulder = 4,  ///< the wrist point reaches the plane of axes 1 and 2
+  kSingularityRankLoss = 8,  ///< sigma_min below its margin and none of the above explains it
+};
+
+/// Margins below which a measure is reported (so the report comes before the arm gets there).
+template <typename S>
+struct SingularityMargins {
+  S sigma = S(0.02);     ///< smallest singular value of the scaled, weighted Jacobian
+  S wrist = S(0.10);     ///< |det[w_a w_b w_c]| (unitless; = |sin q5| for the shipped 6R arms)
+  S elbow = S(0.10);     ///< |sin| of the elbow angle (unitless)
+  S shoulder = S(0.05);  ///< distance of the wrist point from the plane of axes 1, 2 (m)
+};
+
+template <typename S>
+struct SingularityReport {
+  std::uint8_t kinds = kSingularityNone;
+  S sigma_min = S(0);       ///< estimate of the smallest singular value of Js W^-1/2
+  S manipulability = S(0);  ///< sqrt(det(Js W^-1 Js^T)) (Yoshikawa)
+  S wrist = S(-1);          ///< measures as in SingularityMargins; -1 = not classified
+  S elbow = S(-1);
+  S shoulder = S(-1);
+
+  bool any() const noexcept { return kinds != kSingularityNone; }
+  bool has(SingularityKind k) const noexcept { return (kinds & k) != 0; }
+};
+
+template <typename S, int N>
+struct InverseConfig {
+  InverseMethod method = InverseMethod::DampedLeastSquares;
+  S length_scale = S(1);     ///< L in metres (> 0)
+  S sigma_0 = S(0.04);       ///< damping starts below this sigma_min (> 0)
+  S lambda_max = S(0.04);    ///< damping at sigma_min = 0 (>= 0)
+  JointVector<S, N> weights = JointVector<S, N>::Ones();  ///< W diagonal (> 0)
+  int sigma_iterations = 3;  ///< inverse iterations for sigma_min (1..8)
+  SingularityMargins<S> margins{};
+  SingularityGeometry geometry{};
+
+  [[nodiscard]] KinError validate() const noexcept {
+    if (!ScalarTraits<S>::isfinite(length_scale) || !ScalarTraits<S>::isfinite(sigma_0) ||
+        !ScalarTraits<S>::isfinite(lambda_max) || !detail::all_finite(weights))
+      return KinError::NonFinite;
+    if (!(length_scale > S(0)) || !(sigma_0 > S(0)) || !(lambda_max >= S(0))) return KinError::BadArgument;
+    if (sigma_iterations < 1 || sigma_iterations > 8) return KinError::BadArgument;
+    for (int i = 0; i < N; ++i)
+      if (!(weights(i) > S(0))) return KinError::BadArgument;
+    return KinError::None;
+  }
+};
+
+template <typename S, int N>
+struct [[nodiscard]] InverseResult {
+  JointVector<S, N> dq;  ///< joint increment (zero on error)
+  S lambda;              ///< damping used
+  SingularityReport<S> singularity;
+  KinError error;
+
+  bool ok() const noexcept { return error == KinError::None; }
+};
+
+namespace detail {
+
+/// LDL^T of a symmetric positive definite 6 x 6 matrix (lower triangle read).
+template <typename S>
+struct Ldlt6 {
+  Mat6<S> l;
+  Twist<S> d;
+  Twist<S> d_inv;
+
+  /// False if a pivot is not positive (then the matrix is not numerically SPD).
+  bool factor(const Mat6<S>& a) noexcept {
+    for (int j = 0; j < 6; ++j) {
+      S dj = a(j, j);
+      for (int k = 0; k < j; ++k) dj -= l(j, k) * l(j, k) * d(k);
+      if (!(dj > S(0))) return false;
+      d(j) = dj;
+      d_inv(j) = S(1) / dj;
+      for (int i = j + 1; i < 6; ++i) {
+        S v = a(i, j);
+        for (int k = 0; k < j; ++k) v -= l(i, k) * l(j, k) * d(k);
+        l(i, j) = v * d_inv(j);
+      }
+    }
+    return true;
+  }
+
+  Twist<S> solve(const Twist<S>& b) const noexcept {
+    Twist<S> y;
+    for (int i = 0; i < 6; ++i) {
+      S v = b(i);
+      for (int k = 0; k < i; ++k) v -= l(i, k) * y(k);
+      y(i) = v;
+    }
+    for (int i = 0; i < 6; ++i) y(i) *= d_inv(i);
+    for (int i = 5; i >= 0; --i) {
+      S v = y(i);
+      for (int k = i + 1; k < 6; ++k) v -= l(k, i) * y(k);
+      y(i) = v;
+    }
+    return y;
+  }
+};
+
+/// Point on the line (pa, wa) closest to the line (pb, wb); pa if they are parallel.
+template <typename S>
+Vec3<S> closest_point(const Vec3<S>& pa, const Vec3<S>& wa, const Vec3<S>& pb, const Vec3<S>& wb) noexcept {
+  const Vec3<S> d = pb - pa;
+  const S c = wa.dot(wb);
+  const S denom = S(1) - c * c;
+  if (!(denom > ScalarTraits<S>::sqrt_epsilon())) return pa;
+  return pa + ((wa.dot(d) - c * wb.dot(d)) / denom) * wa;
+}
+
+}  // namespace detail
+
+/// Geometric singularity measures of a 6R arm from its spatial Jacobian alone: axis i has
+/// direction w_i (top of column i) and foot point p_i = w_i x v_i. With the indices of
+/// `g` (see SingularityGeometry):
+///   wrist    = |det[w_a, w_b, w_c]| of the three wrist axes
+///   elbow    = |w_u . (u x f)| / (|u| |f|), u = (p_e - p_u) and f = (p_45 - p_e) projected
+///              perpendicular to the (parallel) upper-arm and elbow axes, p_45 the point of the
+///              second wrist axis nearest the first (the wrist centre of a spherical wrist)
+///   shoulder = |(w_s x (p_56 - p_s)) . w_u|, p_56 the point of the third wrist axis nearest the
+///              second: the distance of that point from the plane of axes 1 and 2 (metres).
+/// These are the factors of det J of the RV-6S/RV-6SL/UR5 type arms (for the UR5,
+/// det J = s3 s5 a2 a3 (a2 c2 + a3 c23 + d5 s234)). kinds is filled from `m`; sigma is left.
+template <typename S, int N>
+SingularityReport<S> singularity_geometry(const Jacobian<S, N>& j, const SingularityGeometry& g,
+                                          const SingularityMargins<S>& m) noexcept {
+  using T = ScalarTraits<S>;
+  SingularityReport<S> r;
+  auto axis = [&](int i) { return Vec3<S>(j.template block<3, 1>(0, i)); };
+  auto foot = [&](int i) { return cross(axis(i), Vec3<S>(j.template block<3, 1>(3, i))); };
+  const bool wrist_ok = g.wrist[0] >= 0 && g.wrist[1] >= 0 && g.wrist[2] >= 0;
+  if (wrist_ok) {
+    Mat3<S> w;
+    w.col(0) = axis(g.wrist[0]);
+    w.col(1) = axis(g.wrist[1]);
+    w.col(2) = axis(g.wrist[2]);
+    r.wrist = T::abs(det3(w));
+    if (r.wrist < m.wrist) r.kinds |= kSingularityWrist;
+  }
+  if (wrist_ok && g.upper_arm >= 0 && g.elbow >= 0) {
+    const Vec3<S> wu = axis(g.upper_arm);
+    const Vec3<S> we = axis(g.elbow);
+    const Vec3<S> pu = foot(g.upper_arm);
+    const Vec3<S> pe = foot(g.elbow);
+    const Vec3<S> p45 = detail::closest_point(foot(g.wrist[1]), axis(g.wrist[1]), foot(g.wrist[0]), axis(g.wrist[0]));
+    Vec3<S> u = pe - pu;
+    u -= wu.dot(u) * wu;
+    Vec3<S> f = p45 - pe;
+    f -= we.dot(f) * we;
+    const S nn = T::sqrt(u.squaredNorm() * f.squaredNorm());
+    r.elbow = nn > S(0) ? T::abs(wu.dot(cross(u, f))) / nn : S(0);
+    if (r.elbow < m.elbow) r.kinds |= kSingularityElbow;
+  }
+  if (wrist_ok && g.shoulder >= 0 && g.upper_arm >= 0) {
+    const Vec3<S> p56 = detail::closest_point(foot(g.wrist[2]), axis(g.wrist[2]), foot(g.wrist[1]), axis(g.wrist[1]));
+    r.shoulder = T::abs(cross(axis(g.shoulder), Vec3<S>(p56 - foot(g.shoulder))).dot(axis(g.upper_arm)));
+    if (r.shoulder < m.shoulder) r.kinds |= kSingularityShoulder;
+  }
+  return r;
+}
+
+/// Joint increment for the spatial increment dx at the configuration whose spatial Jacobian is
+/// j (see the file comment). `null_space` (N > 6 only, may be null) is a desired joint increment
+/// projected onto the null space. Errors: NonFinite (j, dx or null_space), BadArgument (cfg),
+/// Singular (pseudo-inverse or transpose with no usable direction); dq = 0 then, never NaN.
+template <typename S, int N>
+InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, const SpatialIncrement<S>& dx,
+                                    const InverseConfig<S, N>& cfg,
+                                    const JointVector<S, N>* null_space = nullptr) noexcept {
+  static_assert(N >= 6, "solve_increment needs at least 6 joints");
+  using T = ScalarTraits<S>;
+  InverseResult<S, N> out{JointVector<S, N>::Zero(), S(0), SingularityReport<S>{}, KinError::None};
+  const KinError bad = cfg.validate();
+  if (bad != KinError::None) {
+    out.error = bad;
+    return out;
+  }
+  if (!detail::all_finite(j) || !detail::all_finite(dx.twist) || (null_space != nullptr && !detail::all_finite(*null_space))) {
+    out.error = KinError::NonFinite;
+    return out;
+  }
+  const S inv_l = S(1) / cfg.length_scale;
+  Jacobian<S, N> js = j;
+  js.template bottomRows<3>() *= inv_l;
+  Twist<S> e = dx.twist;
+  e.template tail<3>() *= inv_l;
+  JointVector<S, N> w_inv;
+  for (int i = 0; i < N; ++i) w_inv(i) = S(1) / cfg.weights(i);
+  // A = Js W^-1 Js^T (lower triangle, then mirrored).
+  Mat6<S> a;
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c <= r; ++c) {
+      S v = S(0);
+      for (int i = 0; i < N; ++i) v += js(r, i) * w_inv(i) * js(c, i);
+      a(r, c) = v;
+      a(c, r) = v;
+    }
+  const S trace = a.trace();
+  detail::Ldlt6<S> f;
+  SingularityReport<S> rep = singularity_geometry<S, N>(j, cfg.geometry, cfg.margins);
+  S sigma = S(0);
+  // A is factored as it is; only if that fails (rank lost to rounding) an eps-sized
+  // regularisation keeps the damped factorisation below defined.
+  Mat6<S> ar = a;
+  const bool factored = f.factor(a);
+  if (factored) {
+    S det = S(1);
+    for (int k = 0; k < 6; ++k) det *= f.d(k);
+    rep.manipulability = T::sqrt(det);
+    Twist<S> y;
+    y << S(1), S(0.9), S(0.8), S(0.7), S(0.6), S(0.5);
+    for (int it = 0; it < cfg.sigma_iterations; ++it) {
+      y = f.solve(y);
+      y /= T::sqrt(y.squaredNorm());
+    }
+    const S rq = y.dot(Twist<S>(a * y));  // Rayleigh quotient of A, |y| = 1
+    sigma = rq > S(0) ? T::sqrt(rq) : S(0);
+  } else {
+    const S delta = S(16) * T::epsilon() * (trace > S(0) ? trace : S(1));
+    for (int k = 0; k < 6; ++k) ar(k, k) += delta;
+  }
+  rep.sigma_min = sigma;
+  if (sigma < cfg.margins.sigma && !rep.any()) rep.kinds |= kSingularityRankLoss;
+  out.singularity = rep;
+
+  if (cfg.method == InverseMethod::Transpose) {
+    JointVector<S, N> g = w_inv.cwiseProduct(Jacobian<S, N>(js).transpose() * e);
+    const Twist<S> je = js * g;
+    const S den = je.squaredNorm();
+    if (!(den > S(0))) {
+      out.error = KinError::Singular;
+      return out;
+    }
+    out.dq = (e.dot(je) / den) * g;
+    return out;
+  }
+  S lambda2 = S(0);
+  if (cfg.method == InverseMethod::DampedLeastSquares && sigma < cfg.sigma_0) {
+    const S r = sigma / cfg.sigma_0;
+    const S s = S(1) - r * r;
+    lambda2 = cfg.lambda_max * cfg.lambda_max * s * s;
+  }
+  if (cfg.method == InverseMethod::PseudoInverse &&
+      (!factored || !(sigma > T::sqrt_epsilon() * T::sqrt(trace > S(0) ? trace : S(0))))) {
+    out.error = KinError::Singular;
+    return out;
+  }
+  if (lambda2 > S(0) || !factored) {
+    Mat6<S> ad = ar;
+    for (int k = 0; k < 6; ++k) ad(k, k) += lambda2;
+    if (!f.factor(ad)) {  // only when J is zero and lambda_max = 0
+      out.error = KinError::Singular;
+      return out;
+    }
+  }
+  out.lambda = T::sqrt(lambda2);
+  const Twist<S> y = f.solve(e);
+  JointVector<S, N> dq;
+  for (int i = 0; i < N; ++i) dq(i) = w_inv(i) * js.col(i).dot(y);
+  if (null_space != nullptr) {
+    const Twist<S> jz = js * *null_space;
+    const Twist<S> yz = f.solve(jz);
+    for (int i = 0; i < N; ++i) dq(i) += (*null_space)(i) - w_inv(i) * js.col(i).dot(yz);
+  }
+  out.dq = dq;
+  return out;
+}
+
+/// Null-space increment for joint-limit avoidance: z = -k dt grad H with
+/// H = sum ((q_i - mid_i) / range_i)^2, so z_i = -2 k dt (q_i - mid_i) / range_i^2.
+template <typename S, int N>
+JointVector<S, N> joint_limit_avoidance(const JointVector<S, N>& q, const JointLimits<S, N>& lim, S gain_dt) noexcept {
+  JointVector<S, N> z;
+  for (int i = 0; i < N; ++i) {
+    const S mid = S(0.5) * (lim.lower(i) + lim.upper(i));
+    const S range = lim.upper(i) - lim.lower(i);
+    z(i) = -S(2) * gain_dt * (q(i) - mid) / (range * range);
+  }
+  return z;
+}
+
+}  // namespace lieact

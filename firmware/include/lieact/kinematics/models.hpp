@@ -1,0 +1,148 @@
+#pragma once
+#include <lieact/config.hpp>
+
+#include <lieact/kinematics/chain.hpp>
+#include <lieact/kinematics/dh.hpp>
+#include <lieact/kinematics/error.hpp>
+#include <lieact/kinematics/limits.hpp>
+#include <lieact/lie/se3.hpp>
+
+#include <array>
+
+/// Robot models: kinematic chain, joint limits, Cartesian limits and the workspace the control
+/// task accepts targets in. Board builds use the compile-time tables of
+/// `lieact/kinematics/models/*.hpp`, generated on the host from `host/data/robots/*.json` by
+/// `host/tools/gen_robot_models` (docs/kinematics.md lists where each value comes from and
+/// which are conservative choices of ours).
+
+namespace lieact {
+
+/// Bounds on the Euclidean norms of the tool's linear and angular velocity, acceleration and
+/// jerk (m/s, m/s^2, m/s^3, rad/s, rad/s^2, rad/s^3); the fields of MotionLimits.
+template <typename S>
+struct CartesianLimits {
+  S v_lin;
+  S a_lin;
+  S j_lin;
+  S v_ang;
+  S a_ang;
+  S j_ang;
+};
+
+/// Targets (tool origin, base frame) are accepted inside a vertical cylinder shell about the
+/// base z axis, r_min <= sqrt(x^2 + y^2) <= r_max, z_min <= z <= z_max, intersected with the
+/// ball of radius `reach` about `center` (the shoulder). r_min keeps targets away from the
+/// shoulder singularity (wrist point on axis 1).
+template <typename S>
+struct Workspace {
+  S r_min;
+  S r_max;
+  S z_min;
+  S z_max;
+  S reach;
+  Vec3<S> center;
+
+  [[nodiscard]] bool contains(const Vec3<S>& p) const noexcept {
+    const S r2 = p(0) * p(0) + p(1) * p(1);
+    return r2 >= r_min * r_min && r2 <= r_max * r_max && p(2) >= z_min && p(2) <= z_max &&
+           (p - center).squaredNorm() <= reach * reach;
+  }
+};
+
+/// Joint indices (0-based, -1 = not classified) of the classical singularities of a 6R arm
+/// (see SingularityReport in inverse.hpp): shoulder axis, the two parallel arm axes (upper arm
+/// and elbow), and the three wrist axes.
+struct SingularityGeometry {
+  int shoulder = -1;
+  int upper_arm = -1;
+  int elbow = -1;
+  int wrist[3] = {-1, -1, -1};
+};
+
+template <typename S, int N>
+struct RobotModel {
+  const char* name;
+  Chain<S, N> chain;
+  JointLimits<S, N> limits;
+  CartesianLimits<S> cartesian;
+  Workspace<S> workspace;
+  SingularityGeometry geometry;
+  JointVector<S, N> ready;  ///< a regular configuration well inside the limits
+
+  /// NonFinite / OutsideLimits for joint positions (see JointLimits::check_position).
+  [[nodiscard]] KinError check_joints(const JointVector<S, N>& q, int* joint = nullptr) const noexcept {
+    return limits.check_position(q, joint);
+  }
+  /// NonFinite, NotRigid (rotation off by more than tol), OutsideWorkspace for the tool origin.
+  [[nodiscard]] KinError check_target(const SE3<S>& base_T_tool, S tol) const noexcept {
+    const Mat3<S>& r = base_T_tool.rotation_matrix();
+    if (!detail::all_finite(r) || !detail::all_finite(base_T_tool.translation())) return KinError::NonFinite;
+    const Mat3<S> e = detail::transpose3(r) * r - Mat3<S>::Identity();
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        if (ScalarTraits<S>::abs(e(a, b)) > tol) return KinError::NotRigid;
+    if (!(det3(r) > S(0))) return KinError::NotRigid;
+    if (!workspace.contains(base_T_tool.translation())) return KinError::OutsideWorkspace;
+    return KinError::None;
+  }
+};
+
+/// Compile-time description of a model (double tables; converted to S when the model is
+/// built, so a fixed-point scalar converts through ScalarTraits<S>::from_double).
+template <int N>
+struct RobotModelTable {
+  const char* name;
+  DhConvention convention;
+  double dh[N][4];             ///< rows (a, alpha, d, theta_offset) as in DhRow
+  double last_T_flange[3][4];  ///< rotation | translation after the last DH frame
+  double lower[N];
+  double upper[N];
+  double velocity[N];
+  double acceleration[N];
+  double jerk[N];
+  double cartesian[6];  ///< v_lin, a_lin, j_lin, v_ang, a_ang, j_ang
+  double workspace[8];  ///< r_min, r_max, z_min, z_max, reach, center x, y, z
+  int geometry[6];      ///< shoulder, upper_arm, elbow, wrist[0..2]
+  double ready[N];
+};
+
+template <typename S, int N>
+RobotModel<S, N> make_model(const RobotModelTable<N>& t) noexcept {
+  using T = ScalarTraits<S>;
+  std::array<DhRow<S>, detail::ix(N)> rows;
+  RobotModel<S, N> m;
+  m.name = t.name;
+  for (int i = 0; i < N; ++i) {
+    const double* r = t.dh[i];
+    rows[detail::ix(i)] = DhRow<S>{T::from_double(r[0]), T::from_double(r[1]), T::from_double(r[2]),
+                                   T::from_double(r[3])};
+    m.limits.lower(i) = T::from_double(t.lower[i]);
+    m.limits.upper(i) = T::from_double(t.upper[i]);
+    m.limits.velocity(i) = T::from_double(t.velocity[i]);
+    m.limits.acceleration(i) = T::from_double(t.acceleration[i]);
+    m.limits.jerk(i) = T::from_double(t.jerk[i]);
+    m.ready(i) = T::from_double(t.ready[i]);
+  }
+  Mat3<S> fr;
+  Vec3<S> ft;
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) fr(a, b) = T::from_double(t.last_T_flange[a][b]);
+    ft(a) = T::from_double(t.last_T_flange[a][3]);
+  }
+  m.chain = chain_from_dh<S, N>(rows, t.convention, SE3<S>::from_rotation_translation_unchecked(fr, ft));
+  m.cartesian = CartesianLimits<S>{T::from_double(t.cartesian[0]), T::from_double(t.cartesian[1]),
+                                   T::from_double(t.cartesian[2]), T::from_double(t.cartesian[3]),
+                                   T::from_double(t.cartesian[4]), T::from_double(t.cartesian[5])};
+  m.workspace = Workspace<S>{T::from_double(t.workspace[0]), T::from_double(t.workspace[1]),
+                             T::from_double(t.workspace[2]), T::from_double(t.workspace[3]),
+                             T::from_double(t.workspace[4]),
+                             Vec3<S>(T::from_double(t.workspace[5]), T::from_double(t.workspace[6]),
+                                     T::from_double(t.workspace[7]))};
+  m.geometry.shoulder = t.geometry[0];
+  m.geometry.upper_arm = t.geometry[1];
+  m.geometry.elbow = t.geometry[2];
+  for (int k = 0; k < 3; ++k) m.geometry.wrist[k] = t.geometry[3 + k];
+  return m;
+}
+
+}  // namespace lieact

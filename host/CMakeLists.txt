@@ -1,0 +1,19 @@
+# Host tools (OS, heap, exceptions allowed). Only in host builds.
+if(NOT LIEACT_BOARD STREQUAL "host")
+  return()
+endif()
+
+find_package(nlohmann_json 3 QUIET)
+if(NOT nlohmann_json_FOUND)
+  message(STATUS "lieact host: nlohmann-json not found (host/tools/install-deps.sh); robot model loader skipped")
+  return()
+endif()
+
+add_library(lieact_host STATIC src/robot_model.cpp)
+add_library(lieact::host ALIAS lieact_host)
+target_include_directories(lieact_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(lieact_host PUBLIC lieact::core nlohmann_json::nlohmann_json PRIVATE lieact_test_warnings)
+target_compile_definitions(lieact_host PUBLIC LIEACT_HOST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/robots")
+
+add_executable(gen_robot_models tools/gen_robot_models.cpp)
+target_link_libraries(gen_robot_models PRIVATE lieact_host lieact_test_warnings)

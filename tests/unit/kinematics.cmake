@@ -1,0 +1,22 @@
+# Kinematics suites. kinematics_unit runs on the host and on the boards (fewer cases there);
+# the KDL comparison and the model-file tests need host libraries.
+lieact_add_suite(test_kinematics_unit SOURCES kinematics_chain.cpp kinematics_inverse.cpp TIMEOUT 300)
+
+if(LIEACT_HOST_NATIVE)
+  find_package(orocos_kdl QUIET)
+  if(orocos_kdl_FOUND)
+    lieact_add_suite(test_kinematics_kdl HOST_ONLY SOURCES kinematics_kdl.cpp TIMEOUT 120)
+    target_include_directories(test_kinematics_kdl SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+    target_link_libraries(test_kinematics_kdl PRIVATE ${orocos_kdl_LIBRARIES})
+  else()
+    message(WARNING "orocos-kdl not found (liborocos-kdl-dev): KDL comparison suite skipped")
+  endif()
+endif()
+
+if(LIEACT_HOST_NATIVE AND TARGET gen_robot_models)
+  add_test(NAME kinematics_models_are_current
+    COMMAND ${CMAKE_COMMAND} -DGEN=$<TARGET_FILE:gen_robot_models> -DDATA=${PROJECT_SOURCE_DIR}/host/data/robots
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated_models
+            -DCOMMITTED=${PROJECT_SOURCE_DIR}/firmware/include/lieact/kinematics/models
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/kinematics_models_current.cmake)
+endif()

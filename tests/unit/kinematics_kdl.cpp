@@ -1,0 +1,154 @@
+/// FK and Jacobians of the four shipped robots against Orocos KDL (an independent
+/// implementation: chains built from the same DH numbers with KDL's own Frame::DH /
+/// Frame::DH_Craig1989, recursive FK and ChainJntToJacSolver). 1000 seeded random
+/// configurations within limits per robot. Tolerances: double 1e-12 (matrix entries, metres,
+/// Jacobian entries); float 5e-6 (float rounding of ~20 chained products on lengths <= 1.3 m; measured <= 6e-7).
+#include "kinematics_support.hpp"
+
+#include <lieact/kinematics/chain.hpp>
+
+#include <kdl/chain.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+#include <kdl/frames.hpp>
+#include <kdl/jacobian.hpp>
+#include <kdl/jntarray.hpp>
+
+using namespace lieact;
+using namespace lieact::kin_test;
+
+namespace {
+
+template <int N>
+KDL::Chain kdl_chain(const RobotModelTable<N>& t) {
+  KDL::Chain c;
+  const auto& f = t.last_T_flange;
+  const KDL::Frame flange(KDL::Rotation(f[0][0], f[0][1], f[0][2], f[1][0], f[1][1], f[1][2], f[2][0], f[2][1], f[2][2]),
+                          KDL::Vector(f[0][3], f[1][3], f[2][3]));
+  if (t.convention == DhConvention::Standard) {
+    for (int i = 0; i < N; ++i) {
+      KDL::Frame tip = KDL::Frame::DH(t.dh[i][0], t.dh[i][1], t.dh[i][2], t.dh[i][3]);
+      if (i == N - 1) tip = tip * flange;
+      c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), tip));
+    }
+  } else {
+    // Craig: Rx(alpha) Tx(a) Rz(theta + q) Tz(d); KDL's joint sits at a segment's root, so the
+    // Rx Tx part of row i+1 goes into segment i's tip.
+    auto pre = [&](int i) { return KDL::Frame(KDL::Rotation::RotX(t.dh[i][1])) * KDL::Frame(KDL::Vector(t.dh[i][0], 0, 0)); };
+    auto post = [&](int i) { return KDL::Frame(KDL::Rotation::RotZ(t.dh[i][3])) * KDL::Frame(KDL::Vector(0, 0, t.dh[i][2])); };
+    c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), pre(0)));
+    for (int i = 0; i < N; ++i)
+      c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), i == N - 1 ? post(i) * flange : post(i) * pre(i + 1)));
+  }
+  return c;
+}
+
+Mat4<double> kdl_matrix(const KDL::Frame& f) {
+  Mat4<double> m = Mat4<double>::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) m(r, c) = f.M(r, c);
+    m(r, 3) = f.p(r);
+  }
+  return m;
+}
+
+struct Errors {
+  double fk_d = 0, jac_d = 0, fk_f = 0, jac_f = 0;
+};
+
+template <int N>
+Errors compare(const RobotModelTable<N>& table, std::uint64_t salt) {
+  Rng rng = lieact::test::rng_for(salt);
+  const RobotModel<double, N> md = make_model<double, N>(table);
+  const RobotModel<float, N> mf = make_model<float, N>(table);
+  const KDL::Chain kc = kdl_chain(table);
+  LIEACT_CHECK(kc.getNrOfJoints() == static_cast<unsigned>(N));
+  KDL::ChainFkSolverPos_recursive fk(kc);
+  KDL::ChainJntToJacSolver js(kc);
+  KDL::JntArray kq(N);
+  KDL::Frame kf;
+  KDL::Jacobian kj(N);
+  Errors e;
+  const int n = cases(1000, 0);
+  for (int k = 0; k < n; ++k) {
+    const JointVector<double, N> q = random_q(md, rng);
+    for (int i = 0; i < N; ++i) kq(i) = q(i);
+    LIEACT_CHECK(fk.JntToCart(kq, kf) >= 0);
+    LIEACT_CHECK(js.JntToJac(kq, kj) >= 0);
+    Jacobian<double, N> ref;  // KDL (v, w) -> lieact (w, v)
+    for (int c = 0; c < N; ++c)
+      for (int r = 0; r < 3; ++r) {
+        ref(r, c) = kj(r + 3, c);
+        ref(r + 3, c) = kj(r, c);
+      }
+    const Mat4<double> kt = kdl_matrix(kf);
+    const double efk = max_abs(md.chain.forward(q).matrix() - kt);
+    const double ej = max_abs(md.chain.point_jacobian(q) - ref);
+    const JointVector<float, N> qf = q.template cast<float>();
+    const double efkf = max_abs(mf.chain.forward(qf).matrix().template cast<double>() - kt);
+    const double ejf = max_abs(mf.chain.point_jacobian(qf).template cast<double>() - ref);
+    if (!(efk <= e.fk_d)) e.fk_d = efk;
+    if (!(ej <= e.jac_d)) e.jac_d = ej;
+    if (!(efkf <= e.fk_f)) e.fk_f = efkf;
+    if (!(ejf <= e.jac_f)) e.jac_f = ejf;
+  }
+  lieact::test::print(table.name);
+  lieact::test::print_value("  max |FK - KDL| double", e.fk_d);
+  lieact::test::print_value("  max |J_point - KDL| double", e.jac_d);
+  lieact::test::print_value("  max |FK - KDL| float", e.fk_f);
+  lieact::test::print_value("  max |J_point - KDL| float", e.jac_f);
+  LIEACT_CHECK_LE(e.fk_d, 1e-12);
+  LIEACT_CHECK_LE(e.jac_d, 1e-12);
+  LIEACT_CHECK_LE(e.fk_f, 5e-6);
+  LIEACT_CHECK_LE(e.jac_f, 5e-6);
+  return e;
+}
+
+}  // namespace
+
+LIEACT_TEST(kdl_rv6s) { (void)compare(models::rv6s_table, 4101); }
+LIEACT_TEST(kdl_rv6sl) { (void)compare(models::rv6sl_table, 4102); }
+LIEACT_TEST(kdl_ur5) { (void)compare(models::ur5_table, 4103); }
+LIEACT_TEST(kdl_panda) { (void)compare(models::panda_table, 4104); }
+
+/// The tool frame: KDL with an extra fixed segment vs forward_tool / point_jacobian_tool.
+LIEACT_TEST(kdl_tool_frame_ur5) {
+  Rng rng = lieact::test::rng_for(4105);
+  RobotModel<double, 6> m = models::ur5<double>();
+  const SE3<double> flange_T_tool = SE3<double>::exp((Twist<double>() << 0.3, -0.2, 0.5, 0.01, 0.02, 0.15).finished());
+  m.chain.set_flange_T_tool(flange_T_tool);
+  KDL::Chain kc = kdl_chain(models::ur5_table);
+  KDL::Frame tool;
+  const Mat4<double> tm = flange_T_tool.matrix();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) tool.M(r, c) = tm(r, c);
+    tool.p(r) = tm(r, 3);
+  }
+  kc.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), tool));
+  KDL::ChainFkSolverPos_recursive fk(kc);
+  KDL::ChainJntToJacSolver js(kc);
+  KDL::JntArray kq(6);
+  KDL::Frame kf;
+  KDL::Jacobian kj(6);
+  double efk = 0, ej = 0;
+  for (int k = 0; k < 200; ++k) {
+    const JointVector<double, 6> q = random_q(m, rng);
+    for (int i = 0; i < 6; ++i) kq(i) = q(i);
+    (void)fk.JntToCart(kq, kf);
+    (void)js.JntToJac(kq, kj);
+    Jacobian<double, 6> ref;
+    for (int c = 0; c < 6; ++c)
+      for (int r = 0; r < 3; ++r) {
+        ref(r, c) = kj(r + 3, c);
+        ref(r + 3, c) = kj(r, c);
+      }
+    const double a = max_abs(m.chain.forward_tool(q).matrix() - kdl_matrix(kf));
+    const double b = max_abs(m.chain.point_jacobian_tool(q) - ref);
+    if (a > efk) efk = a;
+    if (b > ej) ej = b;
+  }
+  lieact::test::print_value("ur5 tool: max |FK - KDL|", efk);
+  lieact::test::print_value("ur5 tool: max |J_point - KDL|", ej);
+  LIEACT_CHECK_LE(efk, 1e-12);
+  LIEACT_CHECK_LE(ej, 1e-12);
+}
