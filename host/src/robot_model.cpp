@@ -197,7 +197,7 @@ LoadResult parse_robot(const std::string& model_text, const std::string& overlay
     json m;
     try {
       m = json::parse(model_text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // syntax errors and number overflow (1e999)
       throw Bad(std::string("model: malformed JSON: ") + e.what());
     }
     parse_model(m, d);
@@ -205,7 +205,7 @@ LoadResult parse_robot(const std::string& model_text, const std::string& overlay
       json o;
       try {
         o = json::parse(overlay_text);
-      } catch (const json::parse_error& e) {
+      } catch (const json::exception& e) {
         throw Bad(std::string("overlay: malformed JSON: ") + e.what());
       }
       parse_overlay(o, d);

@@ -1,6 +1,6 @@
 # Kinematics suites. kinematics_unit runs on the host and on the boards (fewer cases there);
 # the KDL comparison and the model-file tests need host libraries.
-lieact_add_suite(test_kinematics_unit SOURCES kinematics_chain.cpp kinematics_inverse.cpp TIMEOUT 300)
+lieact_add_suite(test_kinematics_unit SOURCES kinematics_chain.cpp kinematics_inverse.cpp kinematics_limits.cpp TIMEOUT 300)
 
 if(LIEACT_HOST_NATIVE)
   find_package(orocos_kdl QUIET)
@@ -19,4 +19,8 @@ if(LIEACT_HOST_NATIVE AND TARGET gen_robot_models)
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated_models
             -DCOMMITTED=${PROJECT_SOURCE_DIR}/firmware/include/lieact/kinematics/models
             -P ${CMAKE_CURRENT_SOURCE_DIR}/kinematics_models_current.cmake)
+endif()
+
+if(LIEACT_HOST_NATIVE AND TARGET lieact_host)
+  lieact_add_suite(test_kinematics_models HOST_ONLY SOURCES kinematics_models.cpp LIBS lieact_host TIMEOUT 60)
 endif()
