@@ -1,0 +1,306 @@
+#pragma once
+#include <lieact/config.hpp>
+#include <lieact/scalar/traits.hpp>
+
+/// Online jerk-limited 1-D law (the S-ramp of thesis 4.1.1/4.1.2 with the ERRATA 4.29 fix).
+///
+/// Model. A 1-D axis is a triple integrator sampled at period T whose jerk is constant within
+/// each period and chosen anew every cycle from the current state (p, v, a) and the goal g:
+///   a' = a + j T,  v' = v + a T + j T^2/2,  p' = p + v T + a T^2/2 + j T^3/6     (exact).
+/// Because the trajectory between samples is this exact polynomial, the finite differences of
+/// the emitted samples are averages of the continuous derivatives: (p'-p)/T is the mean
+/// velocity of the period, the second difference / T^2 a triangle-weighted mean of a(t), the
+/// third difference / T^3 a weighted mean of j. Bounding |j| <= J, |a| at the samples <= A
+/// (a(t) is piecewise linear) and the mean velocity of each period <= V therefore bounds the
+/// finite differences of the emitted positions by the limits, which is what the tests check.
+///
+/// Choice of j each cycle (no memory of past plans, so the goal may move at every cycle):
+///  1. Feasible interval [lo, hi] of jerks that keep the next state inside the envelope
+///       |j| <= J,  |a'| <= A,  |mean velocity| <= V,  W(v', a') <= V,  W(-v', -a') <= V,
+///     where W(v, a) = v + a|a|/(2J) + a T/2 is the velocity at which a ramp of a to zero
+///     (jerk -J per full period, then one partial period) ends, plus the gap that makes the
+///     envelope invariant under that ramp. The ramp is always feasible from inside the
+///     envelope, so the interval is never empty there (proof sketch in docs/motion.md).
+///  2. If the 3-step dead-beat jerks that land exactly on (g, 0, 0) are feasible, take the first
+///     (this is what makes the axis stop exactly on the goal in discrete time).
+///  3. Otherwise the stop surface: the stop position P(j) = p' + D(v', a') of the next state,
+///     with D the distance of the time-optimal stop under (A, J) (ERRATA 4.29: it accounts for
+///     the acceleration already built up), is increasing in j. Take j = hi if P(hi) <= g,
+///     j = lo if P(lo) >= g, else the root of P(j) = g by a fixed number of Illinois steps.
+/// Cost: a fixed maximum of evaluations (kRootIterations + 3), no data-dependent loops.
+
+namespace lieact::motion {
+
+template <typename S>
+constexpr S lit(double x) noexcept {
+  return ScalarTraits<S>::from_double(x);
+}
+
+template <typename S>
+constexpr S min_of(S a, S b) noexcept {
+  return b < a ? b : a;
+}
+template <typename S>
+constexpr S max_of(S a, S b) noexcept {
+  return a < b ? b : a;
+}
+template <typename S>
+constexpr S clamp_to(S x, S lo, S hi) noexcept {
+  return x < lo ? lo : (hi < x ? hi : x);
+}
+
+/// floor(x) for 0 <= x, saturated at 2^30 (motion-local: ScalarTraits has no floor; the
+/// integer conversion truncates toward zero, which is floor for x >= 0).
+template <typename S>
+S floor_bounded(S x) noexcept {
+  const S cap = lit<S>(1073741824.0);
+  if (!(x > lit<S>(0.0))) return lit<S>(0.0);
+  if (!(x < cap)) return cap;
+  return static_cast<S>(static_cast<std::int32_t>(x));
+}
+
+/// Limits of one axis: |velocity| <= v, |acceleration| <= a, |jerk| <= j (all > 0).
+template <typename S>
+struct AxisLimits {
+  S v;
+  S a;
+  S j;
+};
+
+/// Continuous state of one axis at a sample instant.
+template <typename S>
+struct AxisState {
+  S p;
+  S v;
+  S a;
+};
+
+/// Exact constant-jerk step of length t.
+template <typename S>
+constexpr AxisState<S> advance(const AxisState<S>& x, S j, S t) noexcept {
+  const S h = lit<S>(0.5);
+  const S sixth = lit<S>(1.0 / 6.0);
+  return {x.p + t * (x.v + t * (h * x.a + sixth * t * j)), x.v + t * (x.a + h * t * j), x.a + t * j};
+}
+
+/// Displacement of the time-optimal stop (to v = 0, a = 0) from (v, a) under |a| <= A,
+/// |j| <= J (thesis 4.29 as corrected: the built-up acceleration is part of the braking).
+/// The stop first drives a to a1 (jerk -J, or +J when |a| > A on entry), holds a1 = -A if
+/// needed, then releases with +J; a1^2 = J v + a^2/2 without a plateau. Mirrored when the
+/// release velocity v + a|a|/(2J) is negative.
+template <typename S>
+S stop_displacement(S v, S a, S A, S J) noexcept {
+  using ST = ScalarTraits<S>;
+  const S h = lit<S>(0.5);
+  S sgn = lit<S>(1.0);
+  if (v + a * ST::abs(a) / (lit<S>(2.0) * J) < lit<S>(0.0)) {
+    v = -v;
+    a = -a;
+    sgn = lit<S>(-1.0);
+  }
+  const S a1sq = max_of(J * v + h * a * a, lit<S>(0.0));
+  const S a1 = -ST::sqrt(a1sq);
+  AxisState<S> x{lit<S>(0.0), v, a};
+  if (a1 >= -A) {
+    x = advance(x, -J, max_of((a - a1) / J, lit<S>(0.0)));
+    x = advance(x, J, max_of(-x.a / J, lit<S>(0.0)));
+    return sgn * x.p;
+  }
+  // Plateau at -A.
+  if (a > -A) {
+    x = advance(x, -J, (a + A) / J);
+  } else {
+    x = advance(x, J, (-A - a) / J);
+  }
+  x.a = -A;
+  const S v_release = A * A / (lit<S>(2.0) * J);
+  const S t2 = max_of((x.v - v_release) / A, lit<S>(0.0));
+  x = advance(x, lit<S>(0.0), t2);
+  x = advance(x, J, A / J);
+  return sgn * x.p;
+}
+
+/// Largest jerk j with W(v', a') <= vmax for the next state (W as in the file comment);
+/// W(next(j)) is increasing in j, solved in closed form in the unknown x = a'.
+template <typename S>
+S jerk_bound_velocity(S v, S a, S vmax, S J, S T) noexcept {
+  using ST = ScalarTraits<S>;
+  const S c = v + lit<S>(0.5) * a * T - vmax;
+  S x;
+  if (c <= lit<S>(0.0)) {  // root with a' >= 0: x^2/(2J) + x T + c = 0
+    x = J * (-T + ST::sqrt(T * T - lit<S>(2.0) * c / J));
+  } else {  // root with a' < 0: -x^2/(2J) + x T + c = 0
+    x = J * T - ST::sqrt(J * J * T * T + lit<S>(2.0) * J * c);
+  }
+  return (x - a) / T;
+}
+
+/// The jerk j for which the next state's release velocity v' + a'|a'|/(2J) is zero
+/// (closed form in x = a', as jerk_bound_velocity but without the envelope gap).
+template <typename S>
+S jerk_zero_release(S v, S a, S J, S T) noexcept {
+  using ST = ScalarTraits<S>;
+  const S c = v + lit<S>(0.5) * a * T;
+  S x;
+  if (c <= lit<S>(0.0)) {
+    x = J * (lit<S>(-0.5) * T + ST::sqrt(lit<S>(0.25) * T * T - lit<S>(2.0) * c / J));
+  } else {
+    x = lit<S>(0.5) * (J * T - ST::sqrt(J * J * T * T + lit<S>(8.0) * J * c));
+  }
+  return (x - a) / T;
+}
+
+/// Number of root-finding steps of the stop-surface law (fixed: bounded cost per cycle).
+inline constexpr int kRootIterations = 6;
+
+/// What the law is asked to do.
+enum class AxisMode : std::uint8_t {
+  Track,  ///< reach the goal position and rest there
+  Stop,   ///< come to rest as fast as the limits allow (protective stop)
+};
+
+/// The feasible jerk interval of step 1 (see file comment). `ok` is false when the state is
+/// outside the envelope (after state injection or a lowered limit); the interval is then the
+/// one-point set of the recovery jerk that returns to the envelope fastest.
+template <typename S>
+struct JerkInterval {
+  S lo;
+  S hi;
+  bool ok;
+};
+
+template <typename S>
+JerkInterval<S> feasible_jerks(const AxisState<S>& x, const AxisLimits<S>& lim, S T) noexcept {
+  const S J = lim.j;
+  S lo = -J;
+  S hi = J;
+  hi = min_of(hi, (lim.a - x.a) / T);
+  lo = max_of(lo, (-lim.a - x.a) / T);
+  if (hi < lo) {  // |a| > A on entry: reduce |a| at full jerk
+    const S r = x.a > lit<S>(0.0) ? -J : J;
+    return {r, r, false};
+  }
+  const S six_over_t2 = lit<S>(6.0) / (T * T);
+  const S mean_base = x.v + lit<S>(0.5) * x.a * T;
+  hi = min_of(hi, jerk_bound_velocity(x.v, x.a, lim.v, J, T));
+  hi = min_of(hi, (lim.v - mean_base) * six_over_t2);
+  lo = max_of(lo, -jerk_bound_velocity(-x.v, -x.a, lim.v, J, T));
+  lo = max_of(lo, (-lim.v - mean_base) * six_over_t2);
+  if (hi < lo) {  // velocity outside the envelope: brake the side that is exceeded
+    const S r = x.v > lit<S>(0.0) ? clamp_to(hi, -J, J) : clamp_to(lo, -J, J);
+    const S ra = clamp_to(r, (-lim.a - x.a) / T, (lim.a - x.a) / T);
+    return {ra, ra, false};
+  }
+  return {lo, hi, true};
+}
+
+/// 3-step dead-beat jerks to (g, 0, 0): with x~ = (p - g, v T, a T^2) and u = j T^3,
+/// u = -K x~, K = [[1, 2, 11/6], [-2, -3, -7/6], [1, 1, 1/3]] (inverse of the 3-step
+/// reachability matrix times Phi^3). Returns false if any step leaves the envelope.
+template <typename S>
+bool deadbeat_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, S lo, S hi,
+                   S& j_out) noexcept {
+  using ST = ScalarTraits<S>;
+  const S e = x.p - goal;
+  const S vt = x.v * T;
+  const S at = x.a * T * T;
+  const S t3 = T * T * T;
+  const S u1 = -(e + lit<S>(2.0) * vt + lit<S>(11.0 / 6.0) * at);
+  const S u2 = -(lit<S>(-2.0) * e - lit<S>(3.0) * vt - lit<S>(7.0 / 6.0) * at);
+  const S u3 = -(e + vt + lit<S>(1.0 / 3.0) * at);
+  const S j1 = u1 / t3;
+  if (!(j1 >= lo && j1 <= hi)) return false;
+  const S j2 = u2 / t3;
+  const S j3 = u3 / t3;
+  if (!(ST::abs(j2) <= lim.j && ST::abs(j3) <= lim.j)) return false;
+  AxisState<S> y = advance(x, j1, T);
+  const S js[2] = {j2, j3};
+  for (int k = 0; k < 2; ++k) {
+    const S mean = y.v + T * (lit<S>(0.5) * y.a + lit<S>(1.0 / 6.0) * T * js[k]);
+    y = advance(y, js[k], T);
+    if (!(ST::abs(y.a) <= lim.a && ST::abs(y.v) <= lim.v && ST::abs(mean) <= lim.v)) return false;
+  }
+  j_out = j1;
+  return true;
+}
+
+/// Root of the increasing function f on [lo, hi] with f(lo) < 0 < f(hi): Illinois steps,
+/// a fixed count; returns the lower bracket end (f <= 0) if `low_side`, else the upper one.
+template <typename S, class F>
+S illinois_root(F&& f, S lo, S hi, S flo, S fhi, bool low_side) noexcept {
+  int side = 0;
+  for (int it = 0; it < kRootIterations; ++it) {
+    const S den = fhi - flo;
+    S m = den > lit<S>(0.0) ? (lo * fhi - hi * flo) / den : lit<S>(0.5) * (lo + hi);
+    if (!(m > lo && m < hi)) m = lit<S>(0.5) * (lo + hi);
+    const S fm = f(m);
+    if (fm == lit<S>(0.0)) return m;
+    if (fm < lit<S>(0.0)) {
+      lo = m;
+      flo = fm;
+      if (side == -1) fhi = fhi * lit<S>(0.5);
+      side = -1;
+    } else {
+      hi = m;
+      fhi = fm;
+      if (side == 1) flo = flo * lit<S>(0.5);
+      side = 1;
+    }
+  }
+  (void)low_side;
+  // Final secant estimate inside the bracket (closer than either end).
+  const S den = fhi - flo;
+  const S m = den > lit<S>(0.0) ? (lo * fhi - hi * flo) / den : lit<S>(0.5) * (lo + hi);
+  return clamp_to(m, lo, hi);
+}
+
+/// Jerk toward the goal under `lim` (the law of the file comment). Precondition: lim > 0,
+/// T > 0, finite state.
+template <typename S>
+S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
+              AxisMode mode = AxisMode::Track) noexcept {
+  const JerkInterval<S> iv = feasible_jerks(x, lim, T);
+  if (!iv.ok) return iv.lo;
+  if (mode == AxisMode::Stop) {
+    // Velocity target 0: the root of W(next(j)) = 0, clipped to the interval.
+    const S j0 = jerk_bound_velocity(x.v, x.a, lit<S>(0.0), lim.j, T);
+    return clamp_to(j0, iv.lo, iv.hi);
+  }
+  S jd;
+  if (deadbeat_jerk(x, goal, lim, T, iv.lo, iv.hi, jd)) return jd;
+  // The stop is planned with the acceleration bound lowered by min(J T/8, A/4): the ramp
+  // into the braking plateau generally ends inside a period, where a constant jerk lags the
+  // continuous plan by up to J T^2/8 in velocity; the reserve lets the next periods catch up,
+  // so the state stays on the stop surface instead of overshooting.
+  const S a_plan = lim.a - min_of(lim.j * T * lit<S>(0.125), lim.a * lit<S>(0.25));
+  auto f = [&](S j) {
+    const AxisState<S> y = advance(x, j, T);
+    return y.p + stop_displacement(y.v, y.a, a_plan, lim.j) - goal;
+  };
+  const S fhi = f(iv.hi);
+  if (fhi <= lit<S>(0.0)) return iv.hi;
+  const S flo = f(iv.lo);
+  if (flo >= lit<S>(0.0)) return iv.lo;
+  // D has a kink where the release velocity of the next state is zero (the stop is then
+  // the bare release ramp, exactly the last phase of a time-optimal stop, so roots sit on it):
+  // split the bracket there and search the smooth piece.
+  S lo = iv.lo;
+  S hi = iv.hi;
+  S f_lo = flo;
+  S f_hi = fhi;
+  const S jk = jerk_zero_release(x.v, x.a, lim.j, T);
+  if (jk > lo && jk < hi) {
+    const S fk = f(jk);
+    if (fk == lit<S>(0.0)) return jk;
+    if (fk < lit<S>(0.0)) {
+      lo = jk;
+      f_lo = fk;
+    } else {
+      hi = jk;
+      f_hi = fk;
+    }
+  }
+  return illinois_root(f, lo, hi, f_lo, f_hi, x.p <= goal);
+}
+
+}  // namespace lieact::motion

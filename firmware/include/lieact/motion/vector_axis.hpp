@@ -1,0 +1,155 @@
+#pragma once
+#include <lieact/config.hpp>
+#include <lieact/lie/types.hpp>
+#include <lieact/motion/sramp.hpp>
+
+/// A 3-D jerk-limited axis whose limits bound Euclidean norms: |v| <= V, |a| <= A, |j| <= J.
+/// Used twice by the SE(3) generator: for the translation of the controlled frame's origin and
+/// for its rotation (then "position" is the accumulated rotation vector, see generator.hpp).
+///
+/// The desired jerk comes from the 1-D law of sramp.hpp applied along the unit vector u toward
+/// the goal (thesis 4.1.2: the distance to the moving target is re-planned every cycle from
+/// the current state), plus a cross-track part that brings the velocity component normal to u
+/// to rest with the 1-D stop law. The state vectors v and a are never reset, so velocity and
+/// acceleration are continuous whatever the target does (the worst case of eq. 4.44, a
+/// reversal, flips only the jerk).
+///
+/// The hard guarantee comes from a final projection onto the invariant envelope
+///   E = { |v| <= V, |a| <= A, |v + a (|a|/(2J) + T/2)| <= V },
+/// the 3-D form of the 1-D envelope: from any state in E the "ramp" jerk (-J a/|a| for full
+/// periods, then -a/T) keeps the state in E, moves v monotonically along a segment inside the
+/// ball, and so keeps the sampled and the mean velocity of every period inside the ball. The
+/// projection clips |j| to J, projects a' onto the ball of radius A (non-expansive, so |j|
+/// stays <= J), and if the next state would leave E, bisects between the desired jerk and the
+/// ramp jerk (kNetIterations fixed steps, the ramp end always feasible).
+
+namespace lieact::motion {
+
+inline constexpr int kNetIterations = 8;
+
+template <typename S>
+Vec3<S> clip_norm(const Vec3<S>& x, S r) noexcept {
+  using ST = ScalarTraits<S>;
+  const S n2 = x.squaredNorm();
+  if (n2 <= r * r) return x;
+  return x * (r / ST::sqrt(n2));
+}
+
+/// True if the next state (after jerk j for one period) is inside the envelope E of the
+/// limits `h` and its mean velocity over the period is inside the velocity ball.
+template <typename S>
+bool next_in_envelope(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j,
+                      const AxisLimits<S>& h, S T) noexcept {
+  using ST = ScalarTraits<S>;
+  const S half = lit<S>(0.5);
+  const Vec3<S> a1 = a + T * j;
+  const S na1 = ST::sqrt(a1.squaredNorm());
+  if (!(na1 <= h.a)) return false;
+  const Vec3<S> v1 = v + T * (a + half * T * j);
+  const Vec3<S> mean = v + T * (half * a + lit<S>(1.0 / 6.0) * T * j);
+  const Vec3<S> rel = v1 + a1 * (na1 / (lit<S>(2.0) * h.j) + half * T);
+  const S v2 = h.v * h.v;
+  return v1.squaredNorm() <= v2 && mean.squaredNorm() <= v2 && rel.squaredNorm() <= v2;
+}
+
+/// The state itself inside E, with a relative slack for rounding.
+template <typename S>
+bool in_envelope(const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& h, S T,
+                 S slack) noexcept {
+  using ST = ScalarTraits<S>;
+  const S na = ST::sqrt(a.squaredNorm());
+  const S vr = h.v * (lit<S>(1.0) + slack);
+  const Vec3<S> rel = v + a * (na / (lit<S>(2.0) * h.j) + lit<S>(0.5) * T);
+  return na <= h.a * (lit<S>(1.0) + slack) && v.squaredNorm() <= vr * vr &&
+         rel.squaredNorm() <= vr * vr;
+}
+
+/// Projection of a desired jerk onto the jerks that keep the state in E (file comment).
+/// Outside E (injected state), |a| > A is reduced at full jerk, otherwise the acceleration is
+/// driven toward -A v/|v| at full jerk, so jerk and acceleration stay bounded and |v| falls.
+template <typename S>
+Vec3<S> safe_jerk(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j_des,
+                  const AxisLimits<S>& h, S T) noexcept {
+  using ST = ScalarTraits<S>;
+  const S na = ST::sqrt(a.squaredNorm());
+  const S slack = lit<S>(64.0) * ST::epsilon();
+  if (na > h.a * (lit<S>(1.0) + slack)) return a * (-h.j / na);
+  Vec3<S> j1 = clip_norm(j_des, h.j);
+  Vec3<S> a1 = a + T * j1;
+  const S na1 = ST::sqrt(a1.squaredNorm());
+  if (na1 > h.a) {
+    a1 = a1 * (h.a / na1);
+    j1 = clip_norm(Vec3<S>((a1 - a) / T), h.j);
+  }
+  if (next_in_envelope(v, a, j1, h, T)) return j1;
+  if (!in_envelope(v, a, h, T, slack)) {
+    const S nv = ST::sqrt(v.squaredNorm());
+    const Vec3<S> a_goal = nv > lit<S>(0.0) ? Vec3<S>(v * (-h.a / nv)) : Vec3<S>::Zero();
+    return clip_norm(Vec3<S>((a_goal - a) / T), h.j);
+  }
+  const Vec3<S> jr = na >= h.j * T ? Vec3<S>(a * (-h.j / na)) : Vec3<S>(-a / T);
+  S lo = lit<S>(0.0);
+  S hi = lit<S>(1.0);
+  for (int it = 0; it < kNetIterations; ++it) {
+    const S m = lit<S>(0.5) * (lo + hi);
+    if (next_in_envelope(v, a, Vec3<S>(jr + m * (j1 - jr)), h, T)) {
+      lo = m;
+    } else {
+      hi = m;
+    }
+  }
+  return jr + lo * (j1 - jr);
+}
+
+/// A unit vector along x, else along y, else along z-fallback (exact zero tests only).
+template <typename S>
+Vec3<S> direction_or(const Vec3<S>& x, const Vec3<S>& y, bool& found) noexcept {
+  using ST = ScalarTraits<S>;
+  const S nx = ST::sqrt(x.squaredNorm());
+  found = true;
+  if (nx > lit<S>(0.0)) return x / nx;
+  const S ny = ST::sqrt(y.squaredNorm());
+  if (ny > lit<S>(0.0)) return y / ny;
+  found = false;
+  return Vec3<S>(lit<S>(1.0), lit<S>(0.0), lit<S>(0.0));
+}
+
+/// Cross-track part: the velocity component normal to the track is brought to rest with the
+/// 1-D stop law along its own direction; acceleration normal to both is released.
+template <typename S>
+Vec3<S> cross_stop_jerk(const Vec3<S>& vc, const Vec3<S>& ac, const AxisLimits<S>& w,
+                        S T) noexcept {
+  bool found = false;
+  const Vec3<S> c = direction_or(vc, ac, found);
+  if (!found) return Vec3<S>::Zero();
+  const S acc = ac.dot(c);
+  const AxisState<S> x{lit<S>(0.0), vc.dot(c), acc};
+  const S jc = choose_jerk(x, lit<S>(0.0), w, T, AxisMode::Stop);
+  const Vec3<S> rest = ac - acc * c;
+  return jc * c - clip_norm(Vec3<S>(rest / T), w.j);
+}
+
+/// Desired jerk for error vector e = goal - position under the working limits `w`.
+template <typename S>
+Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a,
+                     const AxisLimits<S>& w, S T, AxisMode mode) noexcept {
+  bool found = false;
+  if (mode == AxisMode::Stop) {
+    const Vec3<S> u = direction_or(v, a, found);
+    if (!found) return Vec3<S>::Zero();
+    const S ap = a.dot(u);
+    const S jp = choose_jerk(AxisState<S>{lit<S>(0.0), v.dot(u), ap}, lit<S>(0.0), w, T, mode);
+    return jp * u - clip_norm(Vec3<S>((a - ap * u) / T), w.j);
+  }
+  const Vec3<S> u = direction_or(e, v, found);
+  if (!found) {  // at the goal with v = 0: release a
+    return clip_norm(Vec3<S>(-a / T), w.j);
+  }
+  const S d = e.dot(u);
+  const S vp = v.dot(u);
+  const S ap = a.dot(u);
+  const S jp = choose_jerk(AxisState<S>{lit<S>(0.0), vp, ap}, d, w, T, AxisMode::Track);
+  return jp * u + cross_stop_jerk(Vec3<S>(v - vp * u), Vec3<S>(a - ap * u), w, T);
+}
+
+}  // namespace lieact::motion
