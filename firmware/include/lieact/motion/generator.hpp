@@ -168,8 +168,8 @@ class MotionGenerator {
   const MotionLimits<S>& limits() const noexcept { return lim_; }
   S period() const noexcept { return period_; }
 
-  /// Reach tolerances: position 64 eps (1 + |p_target|_inf) metres, rotation 64 eps rad;
-  /// velocity tolerance = position tolerance / T, acceleration = velocity tolerance / T.
+  /// Reach tolerances: position 64 eps (1 + |p_target|_inf) metres, rotation 64 eps rad,
+  /// at rest (see step()).
   S reach_tolerance_lin() const noexcept {
     return motion::lit<S>(64.0) * ScalarTraits<S>::epsilon() *
            (S(1) + target_.translation().cwiseAbs().maxCoeff());
@@ -195,6 +195,7 @@ class MotionGenerator {
     j_ang_w_ = lim_.j_ang / (s_ang * s_ang * s_ang);
   }
   void set_sync_for_target() noexcept;
+  bool sync_fits(const Vec& v, const Vec& a, const Vec& e, const Limits1& l) const noexcept;
 
   MotionLimits<S> lim_;
   S period_;
@@ -218,9 +219,10 @@ class MotionGenerator {
 template <typename S>
 void MotionGenerator<S>::set_sync_for_target() noexcept {
   using motion::SRampProfile;
-  const S d_lin = ScalarTraits<S>::sqrt((target_.translation() - pose_.translation()).squaredNorm());
-  const S d_ang = ScalarTraits<S>::sqrt(
-      (target_.rotation() * pose_.rotation().inverse()).log().squaredNorm());
+  const Vec e_lin = target_.translation() - pose_.translation();
+  const Vec e_ang = (target_.rotation() * pose_.rotation().inverse()).log();
+  const S d_lin = ScalarTraits<S>::sqrt(e_lin.squaredNorm());
+  const S d_ang = ScalarTraits<S>::sqrt(e_ang.squaredNorm());
   const S v_lin = lim_.v_lin * override_;
   const S v_ang = lim_.v_ang * override_;
   if (!(v_lin > S(0)) || !(v_ang > S(0))) {
@@ -229,13 +231,33 @@ void MotionGenerator<S>::set_sync_for_target() noexcept {
   }
   const S t_lin = SRampProfile<S>::plan(d_lin, Limits1{v_lin, lim_.a_lin, lim_.j_lin}).duration();
   const S t_ang = SRampProfile<S>::plan(d_ang, Limits1{v_ang, lim_.a_ang, lim_.j_ang}).duration();
-  if (t_lin > S(0) && t_ang > t_lin) {
-    set_sync(t_ang / t_lin, S(1));
-  } else if (t_ang > S(0) && t_lin > t_ang) {
-    set_sync(S(1), t_lin / t_ang);
-  } else {
-    set_sync(S(1), S(1));
+  S s_lin = S(1);
+  S s_ang = S(1);
+  if (t_lin > S(0) && t_ang > t_lin) s_lin = t_ang / t_lin;
+  if (t_ang > S(0) && t_lin > t_ang) s_ang = t_lin / t_ang;
+  // Slowing a part down is only safe if its current state fits the slowed limits: inside
+  // their envelope and able to stop within the remaining distance. Otherwise (a target
+  // changed while moving fast) that part keeps its own limits and the arrival is not
+  // synchronised for this target.
+  if (s_lin > S(1) && !sync_fits(v_, a_, e_lin, Limits1{v_lin / s_lin, lim_.a_lin / (s_lin * s_lin),
+                                                         lim_.j_lin / (s_lin * s_lin * s_lin)})) {
+    s_lin = S(1);
   }
+  if (s_ang > S(1) && !sync_fits(w_, alpha_, e_ang, Limits1{v_ang / s_ang, lim_.a_ang / (s_ang * s_ang),
+                                                             lim_.j_ang / (s_ang * s_ang * s_ang)})) {
+    s_ang = S(1);
+  }
+  set_sync(s_lin, s_ang);
+}
+
+template <typename S>
+bool MotionGenerator<S>::sync_fits(const Vec& v, const Vec& a, const Vec& e, const Limits1& l) const noexcept {
+  if (!motion::in_envelope(v, a, l, period_, S(0))) return false;
+  const S d = ScalarTraits<S>::sqrt(e.squaredNorm());
+  const S nv = ScalarTraits<S>::sqrt(v.squaredNorm());
+  if (!(nv > S(0))) return true;
+  const Vec u = v / nv;
+  return motion::stop_displacement(nv, a.dot(u), l.a, l.j) <= d && (d > S(0) ? e.dot(u) >= S(0) : true);
 }
 
 template <typename S>
@@ -282,15 +304,19 @@ MotionSample<S> MotionGenerator<S>::step() noexcept {
   const Vec e_lin = target_.translation() - pose_.translation();
   const Vec e_ang = (target_.rotation() * pose_.rotation().inverse()).log();
 
-  // Override 0: the working velocity limit is 0, i.e. come to rest (stop law), keep target.
-  const AxisMode mode_lin = override_ > S(0) ? mode : AxisMode::Stop;
-  Limits1 wl = working_lin();
-  Limits1 wa = working_ang();
-  if (!(wl.v > S(0))) wl.v = lim_.v_lin;
-  if (!(wa.v > S(0))) wa.v = lim_.v_ang;
+  // Within the reach tolerance an axis settles with the stop law (no position feedback, so
+  // rounding of absolute poses cannot make it dither); override 0 brings both to rest.
+  const S tol_p = reach_tolerance_lin();
+  const S tol_r = reach_tolerance_ang();
+  const bool still = stopping_ || !(override_ > S(0));
+  const AxisMode mode_lin = (still || e_lin.squaredNorm() <= tol_p * tol_p) ? AxisMode::Stop : mode;
+  const AxisMode mode_ang = (still || e_ang.squaredNorm() <= tol_r * tol_r) ? AxisMode::Stop : mode;
+  // A stop (protective, or override 0) uses the hard limits: as fast as they allow.
+  const Limits1 wl = still ? hard_lin : working_lin();
+  const Limits1 wa = still ? hard_ang : working_ang();
 
   const Vec jd_lin = desired_jerk(e_lin, v_, a_, wl, T, mode_lin);
-  const Vec jd_ang = desired_jerk(e_ang, w_, alpha_, wa, T, mode_lin);
+  const Vec jd_ang = desired_jerk(e_ang, w_, alpha_, wa, T, mode_ang);
   const Vec j_lin = safe_jerk(v_, a_, jd_lin, hard_lin, T);
   const Vec j_ang = safe_jerk(w_, alpha_, jd_ang, hard_ang, T);
 
@@ -304,20 +330,22 @@ MotionSample<S> MotionGenerator<S>::step() noexcept {
   alpha_ = alpha_ + T * j_ang;
   pose_ = SE3<S>(SO3<S>::exp(phi) * pose_.rotation(), Vec(pose_.translation() + dp));
 
-  // Rest / reach detection: within tolerance and at rest -> hold exactly (v = a = 0).
-  const S tol_p = reach_tolerance_lin();
-  const S tol_r = reach_tolerance_ang();
-  const S tv = tol_p / T;
+  // Rest: |v| <= 8 eps X / T, |a| <= 8 eps X / T^2 (X = 1 + |p_target|_inf for translation,
+  // 4 for rotation): holding (v = a = 0) then changes the finite differences of the emitted
+  // poses by no more than the rounding of those differences themselves.
+  const S k = lit<S>(8.0) * ScalarTraits<S>::epsilon();
+  const S xs = S(1) + target_.translation().cwiseAbs().maxCoeff();
+  const S tv = k * xs / T;
   const S ta = tv / T;
-  const S tw = tol_r / T;
+  const S tw = lit<S>(4.0) * k / T;
   const S tal = tw / T;
   const bool rest = v_.squaredNorm() <= tv * tv && a_.squaredNorm() <= ta * ta &&
                     w_.squaredNorm() <= tw * tw && alpha_.squaredNorm() <= tal * tal;
   bool reached = false;
   if (rest) {
-    if (stopping_ || override_ == S(0)) {
-      held_ = stopping_;
-    } else {
+    if (stopping_) {
+      held_ = true;
+    } else if (override_ > S(0)) {
       const S el = (target_.translation() - pose_.translation()).squaredNorm();
       const S ea = (target_.rotation() * pose_.rotation().inverse()).log().squaredNorm();
       reached = el <= tol_p * tol_p && ea <= tol_r * tol_r;

@@ -87,7 +87,8 @@ class JointMotionGenerator {
     resync();
   }
 
-  /// One period. reached: every joint within 64 eps (1 + |q_target|) of its target and held.
+  /// One period. reached: every joint within 64 eps (1 + |q_target|) of its target, at rest
+  /// (|v| <= 8 eps (1 + |q_target|) / T, |a| <= that / T) and held.
   JointSample<S, N> step() noexcept {
     using namespace motion;
     const S T = period_;
@@ -96,15 +97,18 @@ class JointMotionGenerator {
       bool all_there = true;
       for (int i = 0; i < N; ++i) {
         const std::size_t k = static_cast<std::size_t>(i);
-        const Limits1 w = working(i);
-        const AxisMode mode = (stopping_ || override_ == S(0)) ? AxisMode::Stop : AxisMode::Track;
+        const Limits1 w = (stopping_ || override_ == S(0)) ? lim_[k] : working(i);
+        const S tol = tolerance(i);
+        const bool near = ScalarTraits<S>::abs(x_[k].p - target_(i)) <= tol;
+        const AxisMode mode =
+            (stopping_ || override_ == S(0) || near) ? AxisMode::Stop : AxisMode::Track;
         const S j = choose_jerk(x_[k], target_(i), w, T, mode);
         // Hard envelope: the working limits never exceed the hard ones, so the law's own
         // interval already bounds j, a and v by the hard limits; clip for rounding only.
         x_[k] = advance(x_[k], clamp_to(j, -lim_[k].j, lim_[k].j), T);
-        const S tol = tolerance(i);
-        all_rest = all_rest && ScalarTraits<S>::abs(x_[k].v) <= tol / T &&
-                   ScalarTraits<S>::abs(x_[k].a) <= tol / (T * T);
+        const S kr = lit<S>(8.0) * ScalarTraits<S>::epsilon() * (S(1) + ScalarTraits<S>::abs(target_(i)));
+        all_rest = all_rest && ScalarTraits<S>::abs(x_[k].v) <= kr / T &&
+                   ScalarTraits<S>::abs(x_[k].a) <= kr / (T * T);
         all_there = all_there && ScalarTraits<S>::abs(x_[k].p - target_(i)) <= tol;
       }
       if (all_rest && (stopping_ || all_there)) {
@@ -147,7 +151,15 @@ class JointMotionGenerator {
       t_max = motion::max_of(t_max, t[k]);
     }
     for (std::size_t k = 0; k < static_cast<std::size_t>(N); ++k) {
-      scale_[k] = t[k] > S(0) ? t_max / t[k] : S(1);
+      S s = t[k] > S(0) ? t_max / t[k] : S(1);
+      // Only slow a joint whose state fits the slowed limits (see MotionGenerator).
+      const motion::AxisState<S>& x = x_[k];
+      const Limits1 l{lim_[k].v * override_ / s, lim_[k].a / (s * s), lim_[k].j / (s * s * s)};
+      const S e = target_(static_cast<int>(k)) - x.p;
+      const bool fits = motion::feasible_jerks(x, l, period_).ok &&
+                        ScalarTraits<S>::abs(motion::stop_displacement(x.v, x.a, l.a, l.j)) <= ScalarTraits<S>::abs(e) &&
+                        x.v * e >= S(0);
+      scale_[k] = fits ? s : S(1);
     }
   }
 

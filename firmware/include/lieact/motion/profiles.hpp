@@ -11,11 +11,13 @@
 namespace lieact::motion {
 
 /// x^(1/3) for x >= 0 by a fixed number of Newton steps (no cbrt in ScalarTraits; motion-local
-/// helper). Starts above the root, where Newton on r^3 - x converges monotonically.
+/// helper). Starts above the root (x^(1/4) for x < 1, x^(1/2) otherwise), where Newton on
+/// r^3 - x converges monotonically; a handful of steps in the usual range.
 template <typename S>
 S cube_root(S x) noexcept {
+  using ST = ScalarTraits<S>;
   if (!(x > lit<S>(0.0))) return lit<S>(0.0);
-  S r = max_of(x, lit<S>(1.0));
+  S r = x < lit<S>(1.0) ? ST::sqrt(ST::sqrt(x)) : ST::sqrt(x);
   for (int it = 0; it < 64; ++it) {
     const S next = r - (r * r * r - x) / (lit<S>(3.0) * r * r);
     if (!(next < r)) break;

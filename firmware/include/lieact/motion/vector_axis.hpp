@@ -149,7 +149,11 @@ Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a,
   const S vp = v.dot(u);
   const S ap = a.dot(u);
   const S jp = choose_jerk(AxisState<S>{lit<S>(0.0), vp, ap}, d, w, T, AxisMode::Track);
-  return jp * u + cross_stop_jerk(Vec3<S>(v - vp * u), Vec3<S>(a - ap * u), w, T);
+  // The cross-track part has priority on the jerk budget: otherwise the along-track pull can
+  // balance it and hold the frame on an orbit around a target it never reaches.
+  const Vec3<S> jc = cross_stop_jerk(Vec3<S>(v - vp * u), Vec3<S>(a - ap * u), w, T);
+  const S budget = ScalarTraits<S>::sqrt(max_of(w.j * w.j - jc.squaredNorm(), lit<S>(0.0)));
+  return clamp_to(jp, -budget, budget) * u + jc;
 }
 
 }  // namespace lieact::motion

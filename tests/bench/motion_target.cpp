@@ -1,0 +1,103 @@
+// Board cost of the motion generator: instructions per cycle, float and double, static target
+// and a target that changes every cycle, measured with SysTick under QEMU -icount (ticks are
+// proportional to executed instructions there; calibrated against a loop of known length;
+// the counter reads 0 until its first reload, so timing starts after it). Run through
+// `LIEACT_QEMU_ICOUNT=0 boards/cortex-m/qemu-run.sh <machine> bench_motion_target.elf [cycles=N]`.
+#include <lieact/board/board.hpp>
+#include <lieact/util/format.hpp>
+
+#include <cstring>
+
+#include "motion_scenarios.hpp"
+
+namespace {
+
+volatile std::uint32_t& reg(std::uint32_t addr) { return *reinterpret_cast<volatile std::uint32_t*>(addr); }
+constexpr std::uint32_t kCsr = 0xE000E010u;
+constexpr std::uint32_t kRvr = 0xE000E014u;
+constexpr std::uint32_t kCvr = 0xE000E018u;
+constexpr std::uint32_t kReload = 0x00FFFFFFu;
+volatile std::uint32_t g_wraps = 0;
+
+std::uint64_t ticks() {
+  for (;;) {
+    const std::uint32_t w0 = g_wraps;
+    const std::uint32_t cv = reg(kCvr);
+    const std::uint32_t w1 = g_wraps;
+    if (w0 == w1) return static_cast<std::uint64_t>(w0) * (kReload + 1u) + (kReload - cv);
+  }
+}
+
+void start_systick() {
+  reg(kRvr) = kReload;
+  reg(kCvr) = 0u;
+  reg(kCsr) = 0x7u;
+  while (reg(kCvr) == 0u) {
+  }
+}
+
+__attribute__((noinline)) void known_loop(std::uint32_t n) {
+  asm volatile("1:\n\tsubs %0, %0, #1\n\tbne 1b\n\t" : "+r"(n) : : "cc");
+}
+
+void put(const char* s) { lieact::board::write(s); }
+void put_u(std::uint64_t v) {
+  char buf[24];
+  lieact::fmt::put_u64(buf, sizeof buf, v);
+  put(buf);
+}
+
+volatile float g_sink_f = 0;
+volatile double g_sink_d = 0;
+
+template <typename S>
+double per_cycle(const lieact::bench::MotionInputs<S>& in, int scenario, int cycles, double tpi) {
+  const std::uint64_t t0 = ticks();
+  const S a = lieact::bench::run_motion(in, scenario, cycles);
+  const std::uint64_t t1 = ticks();
+  const S b = lieact::bench::run_motion(in, scenario, 2 * cycles);
+  const std::uint64_t t2 = ticks();
+  if (sizeof(S) == 4) g_sink_f = static_cast<float>(a + b); else g_sink_d = static_cast<double>(a + b);
+  // Difference of two runs: construction and the first cycles cancel.
+  return (static_cast<double>(t2 - t1) - static_cast<double>(t1 - t0)) / tpi / cycles;
+}
+
+lieact::bench::MotionInputs<float> g_in_f(0x5EEDu);
+lieact::bench::MotionInputs<double> g_in_d(0x5EEDu);
+
+}  // namespace
+
+extern "C" void lieact_systick_handler() { g_wraps = g_wraps + 1u; }
+
+int main() {
+  int cycles = 400;
+  char cmd[128];
+  if (lieact_board_cmdline(cmd, sizeof cmd) >= 0) {
+    if (const char* p = std::strstr(cmd, "cycles=")) {
+      int v = 0;
+      for (p += 7; *p >= '0' && *p <= '9'; ++p) v = v * 10 + (*p - '0');
+      if (v > 0) cycles = v;
+    }
+  }
+  start_systick();
+  constexpr std::uint32_t kLoop = 200000u;
+  const std::uint64_t c0 = ticks();
+  known_loop(kLoop);
+  const std::uint64_t c1 = ticks();
+  const double tpi = static_cast<double>(c1 - c0) / (2.0 * kLoop);
+  put("lieact motion generator cost on ");
+  put(lieact_board_name());
+  put(" (instructions per cycle, QEMU -icount)\n\n| scenario | float | double |\n|---|---:|---:|\n");
+  const char* names[2] = {"static target", "target changes every cycle"};
+  for (int s = 0; s < 2; ++s) {
+    put("| ");
+    put(names[s]);
+    put(" | ");
+    put_u(static_cast<std::uint64_t>(per_cycle(g_in_f, s, cycles, tpi)));
+    put(" | ");
+    put_u(static_cast<std::uint64_t>(per_cycle(g_in_d, s, cycles, tpi)));
+    put(" |\n");
+  }
+  put("\n");
+  return 0;
+}
