@@ -253,11 +253,12 @@ void MotionGenerator<S>::set_sync_for_target() noexcept {
 template <typename S>
 bool MotionGenerator<S>::sync_fits(const Vec& v, const Vec& a, const Vec& e, const Limits1& l) const noexcept {
   if (!motion::in_envelope(v, a, l, period_, S(0))) return false;
+  // Conservative: the stop distance as if all of |a| pushed along v, and v toward the goal.
   const S d = ScalarTraits<S>::sqrt(e.squaredNorm());
   const S nv = ScalarTraits<S>::sqrt(v.squaredNorm());
-  if (!(nv > S(0))) return true;
-  const Vec u = v / nv;
-  return motion::stop_displacement(nv, a.dot(u), l.a, l.j) <= d && (d > S(0) ? e.dot(u) >= S(0) : true);
+  const S na = ScalarTraits<S>::sqrt(a.squaredNorm());
+  if (!(motion::stop_displacement(nv, na, l.a, l.j) <= d)) return false;
+  return !(nv > S(0)) || e.dot(v) >= S(0);
 }
 
 template <typename S>

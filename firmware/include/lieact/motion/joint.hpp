@@ -157,7 +157,8 @@ class JointMotionGenerator {
       const Limits1 l{lim_[k].v * override_ / s, lim_[k].a / (s * s), lim_[k].j / (s * s * s)};
       const S e = target_(static_cast<int>(k)) - x.p;
       const bool fits = motion::feasible_jerks(x, l, period_).ok &&
-                        ScalarTraits<S>::abs(motion::stop_displacement(x.v, x.a, l.a, l.j)) <= ScalarTraits<S>::abs(e) &&
+                        ScalarTraits<S>::abs(motion::stop_displacement(ScalarTraits<S>::abs(x.v), ScalarTraits<S>::abs(x.a), l.a, l.j)) <=
+                            ScalarTraits<S>::abs(e) &&
                         x.v * e >= S(0);
       scale_[k] = fits ? s : S(1);
     }
