@@ -1,0 +1,251 @@
+#pragma once
+#include <lieact/config.hpp>
+
+#include <cstdint>
+
+/// lieact::Fixed<FracBits>: signed fixed point, value = raw * 2^-FracBits, int32 storage,
+/// int64 intermediates. Range [-2^(31-F), 2^(31-F) - 2^-F], resolution 1 LSB = 2^-F
+/// (Q28: +-8, 3.7e-9).
+///
+/// Arithmetic rules (every operation, operators and status functions alike):
+///  - results are rounded to nearest, ties to even (unbiased) in *, /, conversions from
+///    double/float and between formats; + and - are exact unless they saturate;
+///  - a result outside the range saturates to max() or lowest();
+///  - x / 0 saturates with the sign of x (max() for x > 0, lowest() for x < 0); 0 / 0 = 0;
+///  - NaN converts to 0, +-inf and out-of-range doubles saturate.
+///
+/// Overflow reporting (ISR-safe, no global state): the operators saturate silently; the
+/// free functions add/sub/mul/div/neg/convert taking a `FixedStatus&` compute the identical
+/// value and additionally OR what happened into that status. FixedStatus is a plain value
+/// the caller owns (typically on its own stack frame), so an ISR and the control loop never
+/// share one unless the caller makes them; it is sticky: check it once after a sequence.
+
+namespace lieact {
+
+/// Sticky record of what a sequence of fixed-point operations did. Caller-owned.
+struct FixedStatus {
+  static constexpr std::uint8_t kOverflow = 1u;   ///< a result saturated to max()/lowest()
+  static constexpr std::uint8_t kDivByZero = 2u;  ///< a division by zero (saturated or 0/0)
+  static constexpr std::uint8_t kDomain = 4u;     ///< a math argument outside its domain
+  std::uint8_t flags = 0;
+
+  constexpr bool ok() const noexcept { return flags == 0; }
+  constexpr bool overflow() const noexcept { return (flags & kOverflow) != 0; }
+  constexpr bool div_by_zero() const noexcept { return (flags & kDivByZero) != 0; }
+  constexpr bool domain() const noexcept { return (flags & kDomain) != 0; }
+  constexpr void set(std::uint8_t f) noexcept { flags = static_cast<std::uint8_t>(flags | f); }
+  constexpr void merge(FixedStatus other) noexcept { set(other.flags); }
+  constexpr void clear() noexcept { flags = 0; }
+};
+
+namespace detail::fixed {
+
+inline constexpr std::int64_t kRawMax = 2147483647;
+inline constexpr std::int64_t kRawMin = -2147483647 - 1;
+
+/// Saturates v to int32, recording kOverflow.
+constexpr std::int32_t saturate(std::int64_t v, std::uint8_t& flags) noexcept {
+  if (v > kRawMax) {
+    flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
+    return static_cast<std::int32_t>(kRawMax);
+  }
+  if (v < kRawMin) {
+    flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
+    return static_cast<std::int32_t>(kRawMin);
+  }
+  return static_cast<std::int32_t>(v);
+}
+
+/// round(v / 2^sh), ties to even, 0 < sh < 63. Arithmetic >> (C++20) is floor division.
+constexpr std::int64_t round_shift(std::int64_t v, int sh) noexcept {
+  const std::int64_t q = v >> sh;
+  const std::int64_t rem = v - q * (std::int64_t{1} << sh);  // in [0, 2^sh)
+  const std::int64_t half = std::int64_t{1} << (sh - 1);
+  if (rem > half || (rem == half && (q & 1) != 0)) return q + 1;
+  return q;
+}
+
+/// round(n / d), ties to even, d != 0, |n| < 2^62, |d| <= 2^32.
+constexpr std::int64_t round_div(std::int64_t n, std::int64_t d) noexcept {
+  const std::int64_t q = n / d;  // truncates toward zero
+  const std::int64_t r = n % d;
+  const std::int64_t ar = r < 0 ? -r : r;
+  const std::int64_t ad = d < 0 ? -d : d;
+  if (2 * ar > ad || (2 * ar == ad && (q & 1) != 0)) return ((n < 0) != (d < 0)) ? q - 1 : q + 1;
+  return q;
+}
+
+/// round(x * 2^frac), ties to even, saturated; NaN -> 0. Usable in constant expressions.
+constexpr std::int32_t raw_from_double(double x, int frac, std::uint8_t& flags) noexcept {
+  if (!(x == x)) {
+    flags = static_cast<std::uint8_t>(flags | FixedStatus::kDomain);
+    return 0;
+  }
+  const double s = x * static_cast<double>(std::int64_t{1} << frac);  // exact scaling
+  if (s >= 2147483648.0) return saturate(kRawMax + 1, flags);
+  if (s < -2147483648.5) return saturate(kRawMin - 1, flags);
+  std::int64_t t = static_cast<std::int64_t>(s);  // truncates toward zero, exact below 2^53
+  const double f = s - static_cast<double>(t);     // exact
+  if (f > 0.5 || (f == 0.5 && (t & 1) != 0)) ++t;
+  if (f < -0.5 || (f == -0.5 && (t & 1) != 0)) --t;
+  return saturate(t, flags);
+}
+
+}  // namespace detail::fixed
+
+template <int FracBits>
+class Fixed {
+  static_assert(FracBits >= 1 && FracBits <= 30, "Fixed<F>: 1 <= F <= 30");
+
+ public:
+  static constexpr int kFracBits = FracBits;
+  static constexpr int kIntBits = 31 - FracBits;  ///< magnitude bits (sign excluded)
+  static constexpr std::int32_t kOneRaw = std::int32_t{1} << FracBits;
+
+  constexpr Fixed() noexcept = default;
+  /// Round to nearest even, saturating; NaN -> 0.
+  explicit constexpr Fixed(double x) noexcept : raw_(from_double_raw(x)) {}
+  explicit constexpr Fixed(float x) noexcept : raw_(from_double_raw(static_cast<double>(x))) {}
+  /// Exact when in range, saturating otherwise.
+  explicit constexpr Fixed(int x) noexcept : raw_(from_int_raw(x)) {}
+
+  static constexpr Fixed from_raw(std::int32_t r) noexcept {
+    Fixed f;
+    f.raw_ = r;
+    return f;
+  }
+  static constexpr Fixed from_double(double x, FixedStatus& st) noexcept {
+    std::uint8_t fl = 0;
+    const Fixed f = from_raw(detail::fixed::raw_from_double(x, FracBits, fl));
+    st.set(fl);
+    return f;
+  }
+  static constexpr Fixed max() noexcept { return from_raw(INT32_MAX); }
+  static constexpr Fixed lowest() noexcept { return from_raw(INT32_MIN); }
+  static constexpr Fixed lsb() noexcept { return from_raw(1); }
+  static constexpr Fixed one() noexcept { return from_raw(kOneRaw); }
+
+  constexpr std::int32_t raw() const noexcept { return raw_; }
+  constexpr double to_double() const noexcept {
+    return static_cast<double>(raw_) / static_cast<double>(std::int64_t{1} << FracBits);
+  }
+  /// Nearest float (the exact value through double, then one rounding to float).
+  constexpr float to_float() const noexcept { return static_cast<float>(to_double()); }
+  explicit constexpr operator double() const noexcept { return to_double(); }
+  explicit constexpr operator float() const noexcept { return to_float(); }
+
+  /// This value in format B: exact when B >= F and in range; otherwise rounded to nearest
+  /// even; saturated when out of B's range.
+  template <int B>
+  constexpr Fixed<B> convert(FixedStatus& st) const noexcept {
+    std::uint8_t fl = 0;
+    std::int64_t v = raw_;
+    if constexpr (B > FracBits) {
+      v *= std::int64_t{1} << (B - FracBits);
+    } else if constexpr (B < FracBits) {
+      v = detail::fixed::round_shift(v, FracBits - B);
+    }
+    const std::int32_t r = detail::fixed::saturate(v, fl);
+    st.set(fl);
+    return Fixed<B>::from_raw(r);
+  }
+  template <int B>
+  constexpr Fixed<B> convert() const noexcept {
+    FixedStatus st;
+    return convert<B>(st);
+  }
+
+  // Core operations on raw values, recording into fl.
+  static constexpr Fixed add_raw(Fixed a, Fixed b, std::uint8_t& fl) noexcept {
+    return from_raw(detail::fixed::saturate(std::int64_t{a.raw_} + b.raw_, fl));
+  }
+  static constexpr Fixed sub_raw(Fixed a, Fixed b, std::uint8_t& fl) noexcept {
+    return from_raw(detail::fixed::saturate(std::int64_t{a.raw_} - b.raw_, fl));
+  }
+  static constexpr Fixed mul_raw(Fixed a, Fixed b, std::uint8_t& fl) noexcept {
+    const std::int64_t p = std::int64_t{a.raw_} * b.raw_;  // |p| <= 2^62
+    return from_raw(detail::fixed::saturate(detail::fixed::round_shift(p, FracBits), fl));
+  }
+  static constexpr Fixed div_raw(Fixed a, Fixed b, std::uint8_t& fl) noexcept {
+    if (b.raw_ == 0) {
+      fl = static_cast<std::uint8_t>(fl | FixedStatus::kDivByZero);
+      if (a.raw_ == 0) return Fixed{};
+      fl = static_cast<std::uint8_t>(fl | FixedStatus::kOverflow);
+      return a.raw_ > 0 ? max() : lowest();
+    }
+    const std::int64_t n = std::int64_t{a.raw_} * (std::int64_t{1} << FracBits);  // < 2^61
+    return from_raw(detail::fixed::saturate(detail::fixed::round_div(n, b.raw_), fl));
+  }
+
+  friend constexpr Fixed operator+(Fixed a, Fixed b) noexcept {
+    std::uint8_t fl = 0;
+    return add_raw(a, b, fl);
+  }
+  friend constexpr Fixed operator-(Fixed a, Fixed b) noexcept {
+    std::uint8_t fl = 0;
+    return sub_raw(a, b, fl);
+  }
+  friend constexpr Fixed operator*(Fixed a, Fixed b) noexcept {
+    std::uint8_t fl = 0;
+    return mul_raw(a, b, fl);
+  }
+  friend constexpr Fixed operator/(Fixed a, Fixed b) noexcept {
+    std::uint8_t fl = 0;
+    return div_raw(a, b, fl);
+  }
+  /// -lowest() saturates to max().
+  friend constexpr Fixed operator-(Fixed a) noexcept {
+    std::uint8_t fl = 0;
+    return from_raw(detail::fixed::saturate(-std::int64_t{a.raw_}, fl));
+  }
+  friend constexpr Fixed operator+(Fixed a) noexcept { return a; }
+  constexpr Fixed& operator+=(Fixed b) noexcept { return *this = *this + b; }
+  constexpr Fixed& operator-=(Fixed b) noexcept { return *this = *this - b; }
+  constexpr Fixed& operator*=(Fixed b) noexcept { return *this = *this * b; }
+  constexpr Fixed& operator/=(Fixed b) noexcept { return *this = *this / b; }
+
+  friend constexpr bool operator==(Fixed a, Fixed b) noexcept { return a.raw_ == b.raw_; }
+  friend constexpr auto operator<=>(Fixed a, Fixed b) noexcept { return a.raw_ <=> b.raw_; }
+
+ private:
+  static constexpr std::int32_t from_double_raw(double x) noexcept {
+    std::uint8_t fl = 0;
+    return detail::fixed::raw_from_double(x, FracBits, fl);
+  }
+  static constexpr std::int32_t from_int_raw(int x) noexcept {
+    std::uint8_t fl = 0;
+    return detail::fixed::saturate(std::int64_t{x} * (std::int64_t{1} << FracBits), fl);
+  }
+
+  std::int32_t raw_ = 0;
+};
+
+/// Status-reporting arithmetic: same value as the operator, what happened ORed into st.
+template <int F>
+constexpr Fixed<F> add(Fixed<F> a, Fixed<F> b, FixedStatus& st) noexcept {
+  const Fixed<F> r = Fixed<F>::add_raw(a, b, st.flags);
+  return r;
+}
+template <int F>
+constexpr Fixed<F> sub(Fixed<F> a, Fixed<F> b, FixedStatus& st) noexcept {
+  return Fixed<F>::sub_raw(a, b, st.flags);
+}
+template <int F>
+constexpr Fixed<F> mul(Fixed<F> a, Fixed<F> b, FixedStatus& st) noexcept {
+  return Fixed<F>::mul_raw(a, b, st.flags);
+}
+template <int F>
+constexpr Fixed<F> div(Fixed<F> a, Fixed<F> b, FixedStatus& st) noexcept {
+  return Fixed<F>::div_raw(a, b, st.flags);
+}
+template <int F>
+constexpr Fixed<F> neg(Fixed<F> a, FixedStatus& st) noexcept {
+  return Fixed<F>::from_raw(detail::fixed::saturate(-std::int64_t{a.raw()}, st.flags));
+}
+/// |a|; abs(lowest()) saturates to max().
+template <int F>
+constexpr Fixed<F> abs(Fixed<F> a) noexcept {
+  return a.raw() < 0 ? -a : a;
+}
+
+}  // namespace lieact

@@ -1,0 +1,3 @@
+# Fixed-point scalar (firmware/include/lieact/scalar/fixed*.hpp): arithmetic and math
+# functions, on the host and every board.
+lieact_add_suite(test_fixed SOURCES fixed_arith.cpp TIMEOUT 300)

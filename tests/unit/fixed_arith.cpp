@@ -1,0 +1,242 @@
+/// Unit tests of lieact/scalar/fixed.hpp: constexpr construction, conversions from/to double
+/// and between formats, + - * / against exact integer references (round to nearest even
+/// checked exactly: 2|error| <= 1 LSB, ties even), saturation both ways, division by zero,
+/// and the caller-owned FixedStatus. Seeded random raws of all magnitudes plus edge raws
+/// (0, +-1 LSB, +-1, max, lowest, lowest + 1).
+
+#include <lieact/scalar/fixed.hpp>
+#include <lieact_test/test.hpp>
+
+#include <cstdint>
+
+namespace {
+
+using lieact::Fixed;
+using lieact::FixedStatus;
+using Q28 = Fixed<28>;
+using Q16 = Fixed<16>;
+
+// Constant expressions.
+static_assert(Q28(0.5).raw() == (1 << 27));
+static_assert(Q28(1).raw() == (1 << 28));
+static_assert(Q28(-2.25f).raw() == -(9 << 26));
+static_assert(Q28(100.0) == Q28::max());
+static_assert(Q28(-100) == Q28::lowest());
+static_assert((Q28(0.5) * Q28(0.25)).raw() == (1 << 25));
+static_assert(Q28(1.5) + Q28(2) == Q28(3.5));
+static_assert(Q28(0.75).convert<16>() == Q16(0.75));
+static_assert(Q28(1) / Q28(0) == Q28::max());
+static_assert(Q28(0.1).to_double() > 0.0999999 && Q28(0.1).to_double() < 0.1000001);
+// Ties to even when constructing: 0.5 LSB -> 0, 1.5 LSB -> 2, -2.5 LSB -> -2.
+static_assert(Q28(0x1.0p-29).raw() == 0);
+static_assert(Q28(3 * 0x1.0p-29).raw() == 2);
+static_assert(Q28(-5 * 0x1.0p-29).raw() == -2);
+
+constexpr std::int64_t kMax = 2147483647;
+constexpr std::int64_t kMin = -2147483648LL;
+
+std::int32_t random_raw(lieact::test::Rng& rng) noexcept {
+  // Magnitudes spread over all bit lengths, plus edges.
+  const std::uint32_t kind = rng.below(8);
+  if (kind == 0) {
+    constexpr std::int32_t edges[] = {0, 1, -1, 2, -2, 1 << 28, -(1 << 28), INT32_MAX, INT32_MIN,
+                                      INT32_MIN + 1, INT32_MAX - 1, 1 << 27, -(1 << 27)};
+    return edges[rng.below(sizeof(edges) / sizeof(edges[0]))];
+  }
+  const int bits = static_cast<int>(rng.below(32));
+  const std::uint64_t mask = (std::uint64_t{1} << bits) - 1u;
+  const std::int64_t mag = static_cast<std::int64_t>(rng.next_u64() & mask);
+  return static_cast<std::int32_t>((rng.below(2) == 0u) ? mag : -mag);
+}
+
+std::uint32_t count(std::uint32_t host, std::uint32_t target) noexcept {
+  return (lieact::test::on_target() ? target : host) * lieact::test::scale();
+}
+
+/// Exact check that r is n / 2^sh rounded to nearest even, or the saturated value.
+template <int F>
+void check_rounded(std::int64_t r, std::int64_t num, std::int64_t den, FixedStatus st) {
+  // Value n/d (den > 0). Saturation expected when the true quotient leaves the range.
+  const std::int64_t err = r * den - num;  // (r - n/d) * d
+  const bool sat_hi = r == kMax && err < 0;
+  const bool sat_lo = r == kMin && err > 0;
+  if (sat_hi || sat_lo) {
+    LIEACT_CHECK(2 * (err < 0 ? -err : err) > den || r == kMax || r == kMin);
+    LIEACT_CHECK(st.overflow() || 2 * (err < 0 ? -err : err) <= den);
+    return;
+  }
+  const std::int64_t aerr = err < 0 ? -err : err;
+  LIEACT_CHECK(2 * aerr <= den);
+  if (2 * aerr == den) LIEACT_CHECK((r & 1) == 0);
+  LIEACT_CHECK(!st.overflow());
+}
+
+template <int F>
+void arith_against_integers(std::uint64_t salt) {
+  using Q = Fixed<F>;
+  auto rng = lieact::test::rng_for(salt);
+  const std::uint32_t n = count(200000, 3000);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const Q a = Q::from_raw(random_raw(rng));
+    const Q b = Q::from_raw(random_raw(rng));
+    const std::int64_t ra = a.raw();
+    const std::int64_t rb = b.raw();
+
+    FixedStatus s_add;
+    const Q sum = lieact::add(a, b, s_add);
+    const std::int64_t es = ra + rb;
+    LIEACT_CHECK(sum == a + b);
+    LIEACT_CHECK(sum.raw() == (es > kMax ? kMax : es < kMin ? kMin : es));
+    LIEACT_CHECK(s_add.overflow() == (es > kMax || es < kMin));
+
+    FixedStatus s_sub;
+    const Q dif = lieact::sub(a, b, s_sub);
+    const std::int64_t ed = ra - rb;
+    LIEACT_CHECK(dif == a - b);
+    LIEACT_CHECK(dif.raw() == (ed > kMax ? kMax : ed < kMin ? kMin : ed));
+    LIEACT_CHECK(s_sub.overflow() == (ed > kMax || ed < kMin));
+
+    FixedStatus s_mul;
+    const Q prod = lieact::mul(a, b, s_mul);
+    LIEACT_CHECK(prod == a * b);
+    check_rounded<F>(prod.raw(), ra * rb, std::int64_t{1} << F, s_mul);
+
+    FixedStatus s_div;
+    const Q quo = lieact::div(a, b, s_div);
+    LIEACT_CHECK(quo == a / b);
+    if (rb == 0) {
+      LIEACT_CHECK(s_div.div_by_zero());
+      LIEACT_CHECK(quo.raw() == (ra > 0 ? kMax : ra < 0 ? kMin : 0));
+    } else {
+      const std::int64_t num = (rb < 0 ? -ra : ra) * (std::int64_t{1} << F);
+      check_rounded<F>(quo.raw(), num, rb < 0 ? -rb : rb, s_div);
+      LIEACT_CHECK(!s_div.div_by_zero());
+    }
+
+    FixedStatus s_neg;
+    const Q ng = lieact::neg(a, s_neg);
+    LIEACT_CHECK(ng == -a);
+    LIEACT_CHECK(ng.raw() == (ra == kMin ? kMax : -ra));
+    LIEACT_CHECK(s_neg.overflow() == (ra == kMin));
+
+    // Round trip through double is exact (31 bits fit in 53).
+    LIEACT_CHECK(Q(a.to_double()) == a);
+  }
+}
+
+LIEACT_TEST(fixed_arith_q28) { arith_against_integers<28>(1); }
+LIEACT_TEST(fixed_arith_q16) { arith_against_integers<16>(2); }
+LIEACT_TEST(fixed_arith_q30) { arith_against_integers<30>(3); }
+
+LIEACT_TEST(fixed_edges_and_saturation) {
+  const Q28 mx = Q28::max();
+  const Q28 lo = Q28::lowest();
+  const Q28 e = Q28::lsb();
+  FixedStatus st;
+  LIEACT_CHECK(lieact::add(mx, e, st) == mx);
+  LIEACT_CHECK(st.overflow());
+  st.clear();
+  LIEACT_CHECK(lieact::sub(lo, e, st) == lo);
+  LIEACT_CHECK(st.overflow());
+  st.clear();
+  LIEACT_CHECK(lieact::add(mx, -e, st).raw() == INT32_MAX - 1);
+  LIEACT_CHECK(st.ok());
+  LIEACT_CHECK(lieact::mul(mx, mx, st) == mx);
+  LIEACT_CHECK(st.overflow());
+  st.clear();
+  LIEACT_CHECK(lieact::mul(mx, lo, st) == lo);
+  LIEACT_CHECK(st.overflow());
+  st.clear();
+  LIEACT_CHECK(lieact::mul(lo, lo, st) == mx);
+  LIEACT_CHECK(st.overflow());
+  st.clear();
+  LIEACT_CHECK(-lo == mx);
+  LIEACT_CHECK(lieact::abs(lo) == mx);
+  LIEACT_CHECK(lieact::abs(-e) == e);
+  // Ties in multiplication: (1 LSB) * 0.5 = 0.5 LSB -> 0; (3 LSB) * 0.5 -> 2; (-3 LSB) * 0.5 -> -2.
+  LIEACT_CHECK((e * Q28(0.5)).raw() == 0);
+  LIEACT_CHECK((Q28::from_raw(3) * Q28(0.5)).raw() == 2);
+  LIEACT_CHECK((Q28::from_raw(-3) * Q28(0.5)).raw() == -2);
+  LIEACT_CHECK((Q28::from_raw(-5) * Q28(0.5)).raw() == -2);
+  LIEACT_CHECK((Q28::from_raw(5) * Q28(0.5)).raw() == 2);
+  // Ties in division: 1 LSB / 2 -> 0, 3 LSB / 2 -> 2, -3 LSB / 2 -> -2, 5 LSB / -2 -> -2.
+  LIEACT_CHECK((e / Q28(2)).raw() == 0);
+  LIEACT_CHECK((Q28::from_raw(3) / Q28(2)).raw() == 2);
+  LIEACT_CHECK((Q28::from_raw(-3) / Q28(2)).raw() == -2);
+  LIEACT_CHECK((Q28::from_raw(5) / Q28(-2)).raw() == -2);
+  // Division by zero.
+  LIEACT_CHECK(lieact::div(Q28(3), Q28(0), st) == mx);
+  LIEACT_CHECK(st.div_by_zero() && st.overflow());
+  st.clear();
+  LIEACT_CHECK(lieact::div(-e, Q28(0), st) == lo);
+  LIEACT_CHECK(st.div_by_zero());
+  st.clear();
+  LIEACT_CHECK(lieact::div(Q28(0), Q28(0), st) == Q28(0));
+  LIEACT_CHECK(st.div_by_zero() && !st.overflow());
+  st.clear();
+  LIEACT_CHECK(lieact::div(Q28(1), e, st) == mx);  // 2^28 out of range
+  LIEACT_CHECK(st.overflow() && !st.div_by_zero());
+  st.clear();
+  // Conversions from double: saturation, NaN, infinities, status.
+  LIEACT_CHECK(Q28::from_double(8.0, st) == mx);
+  LIEACT_CHECK(st.overflow());
+  st.clear();
+  LIEACT_CHECK(Q28::from_double(-8.0, st) == lo);
+  LIEACT_CHECK(st.ok());
+  LIEACT_CHECK(Q28::from_double(-8.0 - 0x1.0p-29, st) == lo);  // tie to even = lowest, exact
+  LIEACT_CHECK(st.ok());
+  LIEACT_CHECK(Q28::from_double(-8.0 - 0x1.0p-28, st) == lo);
+  LIEACT_CHECK(st.overflow());
+  st.clear();
+  LIEACT_CHECK(Q28::from_double(__builtin_inf(), st) == mx);
+  LIEACT_CHECK(Q28::from_double(-__builtin_inf(), st) == lo);
+  LIEACT_CHECK(st.overflow());
+  st.clear();
+  LIEACT_CHECK(Q28::from_double(__builtin_nan(""), st) == Q28(0));
+  LIEACT_CHECK(st.domain());
+  st.clear();
+  LIEACT_CHECK(mx.to_double() == 8.0 - 0x1.0p-28);
+  LIEACT_CHECK(lo.to_double() == -8.0);
+  LIEACT_CHECK(Q28(0.1).to_float() == 0.1f);
+  LIEACT_CHECK(Q28(7) == Q28(7.0));
+  LIEACT_CHECK(Q28(8) == mx);
+  // Compound ops and comparisons.
+  Q28 x(1.25);
+  x += Q28(0.5);
+  x -= Q28(0.25);
+  x *= Q28(2);
+  x /= Q28(4);
+  LIEACT_CHECK(x == Q28(0.75));
+  LIEACT_CHECK(Q28(-1) < Q28(0.5) && Q28(0.5) <= Q28(0.5) && Q28(2) > Q28(1) && Q28(1) != Q28(2));
+}
+
+LIEACT_TEST(fixed_format_conversion) {
+  FixedStatus st;
+  // Widening fraction: exact or saturating.
+  LIEACT_CHECK(Q16(7.5).convert<28>(st) == Q28(7.5));
+  LIEACT_CHECK(st.ok());
+  LIEACT_CHECK(Q16(9).convert<28>(st) == Q28::max());
+  LIEACT_CHECK(st.overflow());
+  st.clear();
+  LIEACT_CHECK(Q16(-9).convert<28>(st) == Q28::lowest());
+  LIEACT_CHECK(st.overflow());
+  st.clear();
+  // Narrowing: round to nearest even. 2^-17 (half a Q16 LSB) -> 0, 3*2^-17 -> 2 LSB.
+  LIEACT_CHECK(Q28(0x1.0p-17).convert<16>(st).raw() == 0);
+  LIEACT_CHECK(Q28(3 * 0x1.0p-17).convert<16>(st).raw() == 2);
+  LIEACT_CHECK(Q28(-3 * 0x1.0p-17).convert<16>(st).raw() == -2);
+  LIEACT_CHECK(Q28::max().convert<16>(st).raw() == 8 << 16);  // 8 - 2^-28 rounds to 8
+  LIEACT_CHECK(st.ok());
+  auto rng = lieact::test::rng_for(4);
+  const std::uint32_t n = count(100000, 2000);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const Q28 a = Q28::from_raw(random_raw(rng));
+    LIEACT_CHECK(a.convert<16>() == Q16(a.to_double()));  // both round to nearest even
+    const Q16 b = Q16::from_raw(random_raw(rng));
+    LIEACT_CHECK(b.convert<28>() == Q28(b.to_double()));
+    LIEACT_CHECK(b.convert<28>().convert<16>() == b || b.convert<28>() == Q28::max() ||
+                 b.convert<28>() == Q28::lowest());
+  }
+}
+
+}  // namespace
