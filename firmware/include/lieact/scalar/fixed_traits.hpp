@@ -1,0 +1,76 @@
+#pragma once
+#include <lieact/config.hpp>
+#include <lieact/scalar/fixed.hpp>
+#include <lieact/scalar/fixed_math.hpp>
+#include <lieact/scalar/traits.hpp>
+
+#include <Eigen/Core>
+
+/// ScalarTraits<Fixed<F>> and Eigen::NumTraits<Fixed<F>>: plug Fixed<F> into the Lie core
+/// and into fixed-size Eigen matrices. Thresholds follow the float/double derivation with
+/// epsilon = 1 LSB = 2^-F (traits.hpp): series_threshold = (5040 LSB)^(1/6) (Q28: 0.163,
+/// 43.8e6 LSB), sqrt_epsilon = 2^(-F/2). Angles need pi in range: F <= 29 (Q28 is the
+/// default format of the Lie core, range +-8).
+
+namespace lieact {
+
+template <int F>
+struct ScalarTraits<Fixed<F>> {
+  static_assert(F <= 29, "ScalarTraits<Fixed<F>>: pi must be representable, F <= 29");
+  using Scalar = Fixed<F>;
+  static constexpr Scalar epsilon() noexcept { return Scalar::lsb(); }
+  static constexpr Scalar pi() noexcept { return Scalar(3.141592653589793238462643383279502884); }
+  static constexpr Scalar half_pi() noexcept {
+    return Scalar(1.570796326794896619231321691639751442);
+  }
+  static constexpr Scalar sqrt_epsilon() noexcept {
+    return Scalar(detail::constexpr_root(epsilon().to_double(), 2));
+  }
+  static constexpr Scalar series_threshold() noexcept {
+    return Scalar(detail::constexpr_root(5040.0 * epsilon().to_double(), 6));
+  }
+
+  /// Max errors in LSBs: lieact/scalar/fixed_math.hpp.
+  static constexpr Scalar sqrt(Scalar x) noexcept { return lieact::sqrt(x); }
+  static constexpr Scalar sin(Scalar x) noexcept { return lieact::sin(x); }
+  static constexpr Scalar cos(Scalar x) noexcept { return lieact::cos(x); }
+  static constexpr void sincos(Scalar x, Scalar& s, Scalar& c) noexcept { lieact::sincos(x, s, c); }
+  static constexpr Scalar atan2(Scalar y, Scalar x) noexcept { return lieact::atan2(y, x); }
+  static constexpr Scalar acos(Scalar x) noexcept { return lieact::acos(x); }
+  static constexpr Scalar asin(Scalar x) noexcept { return lieact::asin(x); }
+  static constexpr Scalar abs(Scalar x) noexcept { return lieact::abs(x); }
+  /// Every Fixed value is finite (saturation is reported through FixedStatus instead).
+  static constexpr bool isfinite(Scalar) noexcept { return true; }
+  static constexpr double to_double(Scalar x) noexcept { return x.to_double(); }
+  static constexpr Scalar from_double(double x) noexcept { return Scalar(x); }
+};
+
+}  // namespace lieact
+
+namespace Eigen {
+
+template <int F>
+struct NumTraits<lieact::Fixed<F>> : GenericNumTraits<lieact::Fixed<F>> {
+  using Real = lieact::Fixed<F>;
+  using NonInteger = Real;
+  using Literal = Real;
+  using Nested = Real;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 0,
+    ReadCost = 1,
+    AddCost = 1,
+    MulCost = 4,  // 32x32->64 multiply, rounding, saturation
+  };
+  static constexpr Real epsilon() noexcept { return Real::lsb(); }
+  /// isApprox tolerance: 2^(-F/2) (Q28: 6.1e-5).
+  static constexpr Real dummy_precision() noexcept { return Real::from_raw(std::int32_t{1} << (F - F / 2)); }
+  static constexpr Real highest() noexcept { return Real::max(); }
+  static constexpr Real lowest() noexcept { return Real::lowest(); }
+  static constexpr int digits() noexcept { return F; }
+  static constexpr int digits10() noexcept { return (F * 30103) / 100000; }  // floor(F log10 2)
+};
+
+}  // namespace Eigen
