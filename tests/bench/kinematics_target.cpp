@@ -8,57 +8,18 @@
 
 #include <cstring>
 
+#include "board_ticks.hpp"
+
 #include "kinematics_ops.hpp"
 
 namespace {
 
-volatile std::uint32_t& reg(std::uint32_t addr) { return *reinterpret_cast<volatile std::uint32_t*>(addr); }
-constexpr std::uint32_t kSysTickCsr = 0xE000E010u;
-constexpr std::uint32_t kSysTickRvr = 0xE000E014u;
-constexpr std::uint32_t kSysTickCvr = 0xE000E018u;
-constexpr std::uint32_t kReload = 0x00FFFFFFu;
-
-volatile std::uint32_t g_wraps = 0;
-
-/// Monotonic tick count: wraps counted by the SysTick interrupt, re-read on a race.
-std::uint64_t ticks() {
-  for (;;) {
-    const std::uint32_t w0 = g_wraps;
-    const std::uint32_t cv = reg(kSysTickCvr);
-    const std::uint32_t w1 = g_wraps;
-    if (w0 == w1) return static_cast<std::uint64_t>(w0) * (kReload + 1u) + (kReload - cv);
-  }
-}
-
-void start_systick() {
-  reg(kSysTickRvr) = kReload;
-  reg(kSysTickCvr) = 0u;
-  reg(kSysTickCsr) = 0x7u;  // processor clock, interrupt on wrap, enable
-  // The counter reads 0 until its first reload; that reload is not a wrap.
-  while (reg(kSysTickCvr) == 0u) {
-  }
-}
-
-__attribute__((noinline)) void known_loop(std::uint32_t n) {
-  asm volatile(
-      "1:\n\t"
-      "subs %0, %0, #1\n\t"
-      "bne 1b\n\t"
-      : "+r"(n)
-      :
-      : "cc");
-}
+namespace board_ticks = lieact::bench::board_ticks;
+using board_ticks::known_loop;
+using board_ticks::ticks;
 
 void put(const char* s) { lieact::board::write(s); }
-void put_fixed(double v) {  // one decimal
-  char buf[24];
-  const auto whole = static_cast<std::uint64_t>(v);
-  lieact::fmt::put_u64(buf, sizeof buf, whole);
-  put(buf);
-  put(".");
-  lieact::fmt::put_u64(buf, sizeof buf, static_cast<std::uint64_t>((v - static_cast<double>(whole)) * 10.0));
-  put(buf);
-}
+using board_ticks::put_fixed;
 
 template <typename S>
 double instructions_per_call(lieact::bench::KinOp op, const lieact::bench::KinInputs<S>& in, int calls,
@@ -74,8 +35,6 @@ lieact::bench::KinInputs<double>* g_in_d = nullptr;
 
 }  // namespace
 
-extern "C" void lieact_systick_handler() { g_wraps = g_wraps + 1u; }
-
 int main() {
   int calls = 200;
   char cmd[128];
@@ -86,7 +45,7 @@ int main() {
       if (v > 0) calls = v;
     }
   }
-  start_systick();
+  board_ticks::start();
   constexpr std::uint32_t kLoop = 200000u;
   const std::uint64_t c0 = ticks();
   known_loop(kLoop);

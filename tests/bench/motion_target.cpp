@@ -8,37 +8,15 @@
 
 #include <cstring>
 
+#include "board_ticks.hpp"
+
 #include "motion_scenarios.hpp"
 
 namespace {
 
-volatile std::uint32_t& reg(std::uint32_t addr) { return *reinterpret_cast<volatile std::uint32_t*>(addr); }
-constexpr std::uint32_t kCsr = 0xE000E010u;
-constexpr std::uint32_t kRvr = 0xE000E014u;
-constexpr std::uint32_t kCvr = 0xE000E018u;
-constexpr std::uint32_t kReload = 0x00FFFFFFu;
-volatile std::uint32_t g_wraps = 0;
-
-std::uint64_t ticks() {
-  for (;;) {
-    const std::uint32_t w0 = g_wraps;
-    const std::uint32_t cv = reg(kCvr);
-    const std::uint32_t w1 = g_wraps;
-    if (w0 == w1) return static_cast<std::uint64_t>(w0) * (kReload + 1u) + (kReload - cv);
-  }
-}
-
-void start_systick() {
-  reg(kRvr) = kReload;
-  reg(kCvr) = 0u;
-  reg(kCsr) = 0x7u;
-  while (reg(kCvr) == 0u) {
-  }
-}
-
-__attribute__((noinline)) void known_loop(std::uint32_t n) {
-  asm volatile("1:\n\tsubs %0, %0, #1\n\tbne 1b\n\t" : "+r"(n) : : "cc");
-}
+namespace board_ticks = lieact::bench::board_ticks;
+using board_ticks::known_loop;
+using board_ticks::ticks;
 
 void put(const char* s) { lieact::board::write(s); }
 void put_u(std::uint64_t v) {
@@ -67,8 +45,6 @@ lieact::bench::MotionInputs<double> g_in_d(0x5EEDu);
 
 }  // namespace
 
-extern "C" void lieact_systick_handler() { g_wraps = g_wraps + 1u; }
-
 int main() {
   int cycles = 400;
   char cmd[128];
@@ -79,7 +55,7 @@ int main() {
       if (v > 0) cycles = v;
     }
   }
-  start_systick();
+  board_ticks::start();
   constexpr std::uint32_t kLoop = 200000u;
   const std::uint64_t c0 = ticks();
   known_loop(kLoop);
