@@ -6,6 +6,7 @@
 #include <lieact/board/board.hpp>
 #include <lieact/util/format.hpp>
 
+#include <cstddef>
 #include <cstdint>
 
 namespace lieact::bench::board_ticks {
@@ -45,6 +46,33 @@ __attribute__((noinline)) inline void known_loop(std::uint32_t n) {
       : "+r"(n)
       :
       : "cc");
+}
+
+/// Starts SysTick and measures the loop of known length: returns the ticks it took for
+/// 2 * kCalibrationLoop instructions.
+inline constexpr std::uint32_t kCalibrationLoop = 200000u;
+inline std::uint64_t calibrate() {
+  start();
+  const std::uint64_t c0 = ticks();
+  known_loop(kCalibrationLoop);
+  return ticks() - c0;
+}
+
+/// The value of a "word=N" on the image's command line (N > 0), or `fallback`.
+inline int cmdline_count(const char* word, int fallback) {
+  char cmd[128];
+  if (lieact_board_cmdline(cmd, sizeof cmd) < 0) return fallback;
+  std::size_t len = 0;
+  while (word[len] != '\0') ++len;
+  for (const char* p = cmd; *p != '\0'; ++p) {
+    std::size_t k = 0;
+    while (k < len && p[k] == word[k]) ++k;
+    if (k != len) continue;
+    int v = 0;
+    for (const char* q = p + len; *q >= '0' && *q <= '9'; ++q) v = v * 10 + (*q - '0');
+    return v > 0 ? v : fallback;
+  }
+  return fallback;
 }
 
 /// Writes v with one decimal.

@@ -6,7 +6,6 @@
 #include <lieact/board/board.hpp>
 #include <lieact/util/format.hpp>
 
-#include <cstring>
 
 #include "board_ticks.hpp"
 
@@ -15,7 +14,6 @@
 namespace {
 
 namespace board_ticks = lieact::bench::board_ticks;
-using board_ticks::known_loop;
 using board_ticks::ticks;
 
 void put(const char* s) { lieact::board::write(s); }
@@ -36,21 +34,9 @@ lieact::bench::KinInputs<double>* g_in_d = nullptr;
 }  // namespace
 
 int main() {
-  int calls = 200;
-  char cmd[128];
-  if (lieact_board_cmdline(cmd, sizeof cmd) >= 0) {
-    if (const char* p = std::strstr(cmd, "calls=")) {
-      int v = 0;
-      for (p += 6; *p >= '0' && *p <= '9'; ++p) v = v * 10 + (*p - '0');
-      if (v > 0) calls = v;
-    }
-  }
-  board_ticks::start();
-  constexpr std::uint32_t kLoop = 200000u;
-  const std::uint64_t c0 = ticks();
-  known_loop(kLoop);
-  const std::uint64_t c1 = ticks();
-  const double ticks_per_instruction = static_cast<double>(c1 - c0) / (2.0 * kLoop);
+  const int calls = board_ticks::cmdline_count("calls=", 200);
+  const std::uint64_t calibration = board_ticks::calibrate();
+  const double ticks_per_instruction = static_cast<double>(calibration) / (2.0 * board_ticks::kCalibrationLoop);
 
   static lieact::bench::KinInputs<float> in_f(0x4B1Eu);
   static lieact::bench::KinInputs<double> in_d(0x4B1Eu);
@@ -62,7 +48,7 @@ int main() {
   {
     char buf[24];
     put("calibration: ");
-    lieact::fmt::put_u64(buf, sizeof buf, c1 - c0);
+    lieact::fmt::put_u64(buf, sizeof buf, calibration);
     put(buf);
     put(" SysTick ticks for 400000 instructions\n\n");
   }

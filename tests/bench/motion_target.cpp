@@ -6,7 +6,6 @@
 #include <lieact/board/board.hpp>
 #include <lieact/util/format.hpp>
 
-#include <cstring>
 
 #include "board_ticks.hpp"
 
@@ -15,7 +14,6 @@
 namespace {
 
 namespace board_ticks = lieact::bench::board_ticks;
-using board_ticks::known_loop;
 using board_ticks::ticks;
 
 void put(const char* s) { lieact::board::write(s); }
@@ -46,21 +44,9 @@ lieact::bench::MotionInputs<double> g_in_d(0x5EEDu);
 }  // namespace
 
 int main() {
-  int cycles = 400;
-  char cmd[128];
-  if (lieact_board_cmdline(cmd, sizeof cmd) >= 0) {
-    if (const char* p = std::strstr(cmd, "cycles=")) {
-      int v = 0;
-      for (p += 7; *p >= '0' && *p <= '9'; ++p) v = v * 10 + (*p - '0');
-      if (v > 0) cycles = v;
-    }
-  }
-  board_ticks::start();
-  constexpr std::uint32_t kLoop = 200000u;
-  const std::uint64_t c0 = ticks();
-  known_loop(kLoop);
-  const std::uint64_t c1 = ticks();
-  const double tpi = static_cast<double>(c1 - c0) / (2.0 * kLoop);
+  const int cycles = board_ticks::cmdline_count("cycles=", 400);
+  const std::uint64_t calibration = board_ticks::calibrate();
+  const double tpi = static_cast<double>(calibration) / (2.0 * board_ticks::kCalibrationLoop);
   put("lieact motion generator cost on ");
   put(lieact_board_name());
   put(" (instructions per cycle, QEMU -icount)\n\n| scenario | float | double |\n|---|---:|---:|\n");
