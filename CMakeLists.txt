@@ -53,6 +53,7 @@ if(LIEACT_SANITIZE)
 endif()
 
 add_subdirectory(firmware)
+add_subdirectory(hal)
 add_subdirectory(boards)
 if(EXISTS ${PROJECT_SOURCE_DIR}/host/CMakeLists.txt)
   add_subdirectory(host)
