@@ -39,7 +39,7 @@ function(lieact_add_suite name)
 endfunction()
 
 file(GLOB _subdirs RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
-foreach(_f unit property target bench install fuzz)
+foreach(_f unit property target hil bench install fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_f}/CMakeLists.txt)
     add_subdirectory(${_f})
   endif()
