@@ -20,6 +20,9 @@ set_property(CACHE LIEACT_BOARD PROPERTY STRINGS host qemu-mps2-an385 qemu-mps2-
 option(LIEACT_SANITIZE "Build with address and undefined-behaviour sanitizers (host)" OFF)
 option(LIEACT_BUILD_TESTS "Build the test suites" ON)
 option(LIEACT_BUILD_BENCH "Build the benchmarks (host and boards)" ON)
+set(LIEACT_TEST_SET "full" CACHE STRING
+    "Suites to build: full (every suite) or smoke (the suites marked SMOKE: boards that share an ISA with a fully tested one)")
+set_property(CACHE LIEACT_TEST_SET PROPERTY STRINGS full smoke)
 
 if(LIEACT_BOARD MATCHES "^(qemu-mps2-an38[56]|netduinoplus2)$")
   set(LIEACT_CORTEX_M ON)
@@ -48,6 +51,10 @@ add_library(lieact_test_warnings INTERFACE)
 target_compile_options(lieact_test_warnings INTERFACE -Wall -Wextra -Wshadow -Wdouble-promotion -Werror)
 
 if(LIEACT_SANITIZE)
+  # -O1 keeps sanitizer builds of the Eigen-heavy suites affordable in CI; the bugs they look
+  # for do not depend on the optimisation level (the -O2 host build runs the same suites).
+  set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O1 -g" CACHE STRING "" FORCE)
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g" CACHE STRING "" FORCE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()

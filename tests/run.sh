@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The test command: installs what it needs, then configures, builds and tests every preset.
 #   tests/run.sh [preset ...]     (default: all; LIEACT_JOBS overrides the parallelism)
-# host, host-asan, cortex-m4f and cortex-m3 run their full suites; stm32f405 and aarch64-linux
-# build everything and run their suites too (smaller default case counts on the boards);
+# host, host-asan (at -O1), cortex-m4f and cortex-m3 run their full suites (smaller default case
+# counts on the boards); stm32f405 (same core as cortex-m4f) and aarch64-linux build the library
+# and the suites marked SMOKE (LIEACT_TEST_SET=smoke) and run them;
 # host-fuzz runs every decoder's libFuzzer target for a bounded count (LIEACT_FUZZ_RUNS).
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -1,5 +1,5 @@
 # Board-level checks: the runner itself, fault and assert reporting, the no_heap guard.
-lieact_add_suite(test_support SOURCES format_tests.cpp TIMEOUT 120)
+lieact_add_suite(test_support SMOKE SOURCES format_tests.cpp TIMEOUT 120)
 
 if(LIEACT_CORTEX_M)
   # An image that faults or asserts on request; the report must name what happened.
@@ -28,7 +28,7 @@ endif()
 # Accuracy on every platform against tables generated on the host with a __float128 reference
 # (no wide floating type exists on the boards). The host also regenerates the table and checks
 # that the committed one is current.
-lieact_add_suite(test_lie_target_accuracy SOURCES lie_target_accuracy.cpp TIMEOUT 300)
+lieact_add_suite(test_lie_target_accuracy SMOKE SOURCES lie_target_accuracy.cpp TIMEOUT 300)
 if(LIEACT_HOST_NATIVE)
   add_executable(gen_lie_tables gen_lie_tables.cpp)
   target_link_libraries(gen_lie_tables PRIVATE lieact_test_support quadmath)

@@ -1,6 +1,6 @@
 # Kinematics suites. kinematics_unit runs on the host and on the boards (fewer cases there);
 # the KDL comparison and the model-file tests need host libraries.
-lieact_add_suite(test_kinematics_unit SOURCES kinematics_chain.cpp kinematics_inverse.cpp kinematics_limits.cpp TIMEOUT 300)
+lieact_add_suite(test_kinematics_unit SMOKE SOURCES kinematics_chain.cpp kinematics_inverse.cpp kinematics_limits.cpp TIMEOUT 300)
 
 if(LIEACT_HOST_NATIVE)
   find_package(orocos_kdl QUIET)

@@ -2,7 +2,7 @@
 # test_activation_unit and test_wire_unit run on the host and every board; the thread races
 # of the SPSC queue and the 64-bit clock need threads and run on the host only.
 lieact_add_suite(test_activation_unit SOURCES activation_feature.cpp activation_buffers.cpp TIMEOUT 300)
-lieact_add_suite(test_wire_unit SOURCES wire_crc_cobs.cpp wire_frames.cpp wire_clock_sync.cpp TIMEOUT 300)
+lieact_add_suite(test_wire_unit SMOKE SOURCES wire_crc_cobs.cpp wire_frames.cpp wire_clock_sync.cpp TIMEOUT 300)
 if(LIEACT_HOST_NATIVE)
   find_package(Threads REQUIRED)
   lieact_add_suite(test_activation_race HOST_ONLY SOURCES activation_race.cpp LIBS Threads::Threads TIMEOUT 120)
