@@ -15,5 +15,12 @@ target_include_directories(lieact_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_link_libraries(lieact_host PUBLIC lieact::core nlohmann_json::nlohmann_json PRIVATE lieact_test_warnings)
 target_compile_definitions(lieact_host PUBLIC LIEACT_HOST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/robots")
 
+# Reports: order statistics, SVG plots, the cyclictest baseline.
+add_library(lieact_host_report STATIC src/report.cpp)
+add_library(lieact::host_report ALIAS lieact_host_report)
+target_include_directories(lieact_host_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(lieact_host_report PUBLIC nlohmann_json::nlohmann_json PRIVATE lieact_test_warnings)
+target_compile_features(lieact_host_report PUBLIC cxx_std_20)
+
 add_executable(gen_robot_models tools/gen_robot_models.cpp)
 target_link_libraries(gen_robot_models PRIVATE lieact_host lieact_test_warnings)
