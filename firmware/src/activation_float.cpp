@@ -10,30 +10,6 @@
 #include <lieact/activation/time.hpp>
 
 namespace lieact {
-
-template struct Feature<float, Twist<float>>;
-template struct Feature<float, Vec3<float>>;
-template Feature<float, Twist<float>> combine(const Feature<float, Twist<float>>&,
-                                        const Feature<float, Twist<float>>&) noexcept;
-template Feature<float, Vec3<float>> combine(const Feature<float, Vec3<float>>&,
-                                       const Feature<float, Vec3<float>>&) noexcept;
-template float feature_distance(const Feature<float, Twist<float>>&, const Feature<float, Twist<float>>&,
-                             float) noexcept;
-template float feature_distance(const Feature<float, Vec3<float>>&, const Feature<float, Vec3<float>>&,
-                             float) noexcept;
-template float weighted_feature_distance(const Feature<float, Twist<float>>&,
-                                      const Feature<float, Twist<float>>&, float, float) noexcept;
-template SE3<float> apply(const Feature<float, Twist<float>>&) noexcept;
-template SO3<float> apply(const Feature<float, Vec3<float>>&) noexcept;
-template struct CorrespondenceThresholds<float>;
-template Correspondence<float> correspondence(const Feature<float, Twist<float>>&,
-                                           const Feature<float, Twist<float>>&,
-                                           const CorrespondenceThresholds<float>&) noexcept;
-template Correspondence<float> correspondence(const Feature<float, Vec3<float>>&,
-                                           const Feature<float, Vec3<float>>&,
-                                           const CorrespondenceThresholds<float>&) noexcept;
-template class RingBuffer<Feature<float, Twist<float>>, 8>;
-template class PriorityQueue<float, 8>;
-template class SpscQueue<Feature<float, Twist<float>>, 8>;
-
+using S = float;
+#include "activation_instances.inc"
 }  // namespace lieact

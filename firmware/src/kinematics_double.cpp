@@ -3,8 +3,6 @@
 #include <lieact/kinematics/chain.hpp>
 
 namespace lieact {
-
-template class Chain<double, 6>;
-template class Chain<double, 7>;
-
+using S = double;
+#include "kinematics_instances.inc"
 }  // namespace lieact

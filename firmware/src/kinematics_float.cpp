@@ -3,8 +3,6 @@
 #include <lieact/kinematics/chain.hpp>
 
 namespace lieact {
-
-template class Chain<float, 6>;
-template class Chain<float, 7>;
-
+using S = float;
+#include "kinematics_instances.inc"
 }  // namespace lieact
