@@ -22,7 +22,18 @@ if(LIEACT_CORTEX_M)
   add_library(lieact_board OBJECT
     cortex-m/startup.cpp cortex-m/console.cpp cortex-m/fault.cpp cortex-m/handlers.cpp
     ${LIEACT_BOARD}/board.cpp)
+  target_include_directories(lieact_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cortex-m/include)
   target_link_libraries(lieact_board PUBLIC lieact_board_api PRIVATE lieact::core lieact_strict_warnings)
+
+  # Drivers: a static library, so an image links a driver (and the interrupt entries it
+  # defines, which replace the board's weak ones) only when it uses it.
+  set(_drivers cortex-m/systick_clock.cpp)
+  if(LIEACT_BOARD MATCHES "^qemu-mps2-an38[56]$")
+    list(APPEND _drivers cortex-m/cmsdk_uart.cpp)
+  endif()
+  add_library(lieact_board_drivers STATIC ${_drivers})
+  target_include_directories(lieact_board_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cortex-m/include)
+  target_link_libraries(lieact_board_drivers PUBLIC lieact_board_api lieact::hal PRIVATE lieact_strict_warnings)
 elseif(LIEACT_BOARD STREQUAL "linux")
   add_library(lieact_board OBJECT linux/board.cpp)
   target_link_libraries(lieact_board PUBLIC lieact_board_api PRIVATE lieact::core lieact_strict_warnings)
@@ -34,6 +45,9 @@ function(lieact_board_image target)
     return()
   endif()
   target_link_libraries(${target} PRIVATE lieact_board)
+  if(TARGET lieact_board_drivers)
+    target_link_libraries(${target} PRIVATE lieact_board_drivers)
+  endif()
   if(LIEACT_CORTEX_M)
     target_link_options(${target} PRIVATE
       -T${PROJECT_SOURCE_DIR}/linker/cortex-m.ld

@@ -6,6 +6,10 @@
 # Exit status: the image's own (semihosting exit), 124 on timeout, 125 when QEMU logged guest
 # errors (-d guest_errors must stay clean). LIEACT_QEMU_TIMEOUT overrides the 300 s limit,
 # LIEACT_QEMU_ICOUNT=<shift> runs with -icount shift=<shift> for repeatable tick counts.
+# LIEACT_QEMU_UART=<spec> attaches the first UART (UART0 on mps2) to a QEMU character device
+# instead of none; <spec> is any `-serial` argument, e.g. unix:/tmp/x.sock (QEMU connects to
+# a listening unix socket), unix:/tmp/x.sock,server=on,wait=off, tcp:127.0.0.1:5555, pty,
+# chardev:<id>. The semihosting console stays on stdio either way.
 set -u
 machine=$1
 image=$2
@@ -15,8 +19,10 @@ trap 'rm -f "$log"' EXIT
 icount=()
 if [ -n "${LIEACT_QEMU_ICOUNT:-}" ]; then icount=(-icount "shift=${LIEACT_QEMU_ICOUNT}"); fi
 args="$*"
+serial=(-serial none)
+if [ -n "${LIEACT_QEMU_UART:-}" ]; then serial=(-serial "${LIEACT_QEMU_UART}"); fi
 timeout --foreground "${LIEACT_QEMU_TIMEOUT:-300}" qemu-system-arm -M "$machine" -nographic -monitor none \
-  -serial none "${icount[@]}" -chardev stdio,id=semihosting,signal=off \
+  "${serial[@]}" "${icount[@]}" -chardev stdio,id=semihosting,signal=off \
   -semihosting-config "enable=on,target=native,chardev=semihosting,arg=${image##*/}${args:+,arg=${args// /,arg=}}" \
   -d guest_errors -D "$log" -kernel "$image"
 rc=$?

@@ -1,9 +1,9 @@
 // Board qemu-mps2-an385: Cortex-M3 without FPU (QEMU mps2-an385): the fixed-point board.
 #include <lieact/board/board.hpp>
 
-#include "../cortex-m/vectors.hpp"
+#include "../cortex-m/mps2_vectors.hpp"
 
 extern "C" const char* lieact_board_name(void) { return "qemu-mps2-an385"; }
 
-__attribute__((section(".vectors"), used)) constexpr lieact::board::VectorTable<32> lieact_vector_table =
-    lieact::board::make_vector_table<32>();
+__attribute__((section(".vectors"), used)) constexpr lieact::board::VectorTable<lieact::board::mps2::kDeviceIrqs>
+    lieact_vector_table = lieact::board::make_mps2_vector_table();

@@ -36,3 +36,4 @@ if(LIEACT_HOST_NATIVE)
     COMMAND ${CMAKE_COMMAND} -DGEN=$<TARGET_FILE:gen_lie_tables> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/lie_reference_tables.inc
             -DCOMMITTED=${CMAKE_CURRENT_SOURCE_DIR}/lie_reference_tables.inc -P ${CMAKE_CURRENT_SOURCE_DIR}/check_tables.cmake)
 endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/boards.cmake)

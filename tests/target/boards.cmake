@@ -1,0 +1,14 @@
+# Board drivers under QEMU: the CMSDK UART end to end against a host harness on a unix socket
+# (mps2 boards), and the SysTick clock.
+if(LIEACT_BOARD MATCHES "^qemu-mps2-an38[56]$")
+  find_package(Python3 COMPONENTS Interpreter)
+  add_executable(test_uart_loopback uart_loopback.cpp)
+  target_link_libraries(test_uart_loopback PRIVATE lieact::core lieact::hal lieact_strict_warnings)
+  lieact_board_image(test_uart_loopback)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME test_uart_loopback
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/uart_harness.py
+              --run ${LIEACT_QEMU_RUN} --machine ${LIEACT_QEMU_MACHINE} --image $<TARGET_FILE:test_uart_loopback>)
+    set_tests_properties(test_uart_loopback PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "uart_harness: PASS")
+  endif()
+endif()
