@@ -69,3 +69,13 @@ endfunction()
 if(TARGET lieact_board)
   add_subdirectory(apps)
 endif()
+
+# Linux board runtime (periodic real-time runner): for the Linux board and the host, where its
+# unit test runs.
+if(LIEACT_BOARD STREQUAL "linux" OR LIEACT_BOARD STREQUAL "host")
+  find_package(Threads REQUIRED)
+  add_library(lieact_board_linux_rt STATIC linux/periodic_runner.cpp)
+  add_library(lieact::board_linux_rt ALIAS lieact_board_linux_rt)
+  target_include_directories(lieact_board_linux_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/linux/include)
+  target_link_libraries(lieact_board_linux_rt PUBLIC lieact::hal Threads::Threads PRIVATE lieact_strict_warnings)
+endif()

@@ -18,3 +18,8 @@ if(LIEACT_CORTEX_M)
   add_test(NAME test_systick_clock_icount COMMAND test_systick_clock icount=1)
   set_tests_properties(test_systick_clock_icount PROPERTIES ENVIRONMENT "LIEACT_QEMU_ICOUNT=0" TIMEOUT 300)
 endif()
+
+# Linux board runtime: on the host (cmocka) and on the Linux board presets.
+if(TARGET lieact_board_linux_rt)
+  lieact_add_suite(test_periodic_runner SOURCES periodic_runner_tests.cpp LIBS lieact::board_linux_rt TIMEOUT 120)
+endif()
