@@ -3,6 +3,15 @@ if(NOT LIEACT_BOARD STREQUAL "host")
   return()
 endif()
 
+# Streaming library (links, COBS framing, scenarios, sessions) and the lieact_stream tool:
+# reused by the hardware-in-the-loop tests.
+add_library(lieact_host_stream STATIC src/stream/link.cpp src/stream/scenario.cpp src/stream/session.cpp)
+add_library(lieact::host_stream ALIAS lieact_host_stream)
+target_include_directories(lieact_host_stream PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(lieact_host_stream PUBLIC lieact::core PRIVATE lieact_test_warnings)
+add_executable(lieact_stream tools/lieact_stream.cpp)
+target_link_libraries(lieact_stream PRIVATE lieact_host_stream lieact_test_warnings)
+
 find_package(nlohmann_json 3 QUIET)
 if(NOT nlohmann_json_FOUND)
   message(STATUS "lieact host: nlohmann-json not found (host/tools/install-deps.sh); robot model loader skipped")

@@ -1,0 +1,89 @@
+#pragma once
+/// A streaming session against a controller over a Link: clock-offset exchange, scenario
+/// playback (features stamped in controller time), and reception of status frames, with
+/// counts and an optional CSV log. Single-threaded: sending and receiving interleave through
+/// Link::poll, so a HIL test can drive it step by step (send_step, pump) or all at once (run).
+
+#include <cstdint>
+#include <fstream>
+#include <functional>
+#include <iosfwd>
+#include <map>
+#include <optional>
+#include <string>
+
+#include <lieact/host/stream/link.hpp>
+#include <lieact/host/stream/scenario.hpp>
+#include <lieact/wire/clock_sync.hpp>
+#include <lieact/wire/codec.hpp>
+
+namespace lieact::host::stream {
+
+/// CLOCK_MONOTONIC in ns: the host clock of the clock-offset exchange.
+TimeNs host_now();
+
+struct SessionOptions {
+  std::string status_csv;       ///< write every decoded status here ("" = no file)
+  bool print_status = false;    ///< also print each status line to stdout
+  std::uint64_t seed = 20261213;  ///< garbage bytes of malformed steps (printed by the tool)
+  std::uint16_t source_id = 7;  ///< feature source id on the wire
+  int sync_rounds = 8;          ///< clock-offset requests before the scenario
+  TimeNs sync_timeout = 200'000'000;  ///< wait per request (ns)
+  TimeNs linger = 300'000'000;  ///< keep receiving after the last step (ns)
+};
+
+struct SessionCounts {
+  std::map<std::string, std::uint64_t> sent;      ///< by step kind
+  std::uint64_t frames_sent = 0;
+  std::uint64_t status_frames = 0;
+  std::uint64_t clock_responses = 0;
+  std::uint64_t clock_samples = 0;   ///< responses that gave a valid sample
+  std::uint64_t other_frames = 0;    ///< valid frames of other types
+  std::uint64_t cobs_errors = 0;
+  std::uint64_t unsynced_stamps = 0;  ///< features stamped without an offset estimate
+  std::map<std::string, std::uint64_t> rejected;  ///< received frames refused, by WireError
+};
+
+class StreamSession {
+ public:
+  StreamSession(Link& link, SessionOptions opt);
+
+  /// Sends `rounds` requests, each answered or timed out before the next; returns the number
+  /// of valid samples gathered.
+  int sync_clock(int rounds, TimeNs timeout_each);
+  /// Plays the scenario in host time (steps at start + step.at), receiving in between, then
+  /// lingers for options.linger.
+  void run(const Scenario& sc);
+  /// Sends one step now.
+  void send_step(const Step& st);
+  /// Receives for `duration` ns (at least one poll). False when the peer closed the link.
+  bool pump(TimeNs duration);
+
+  /// Controller time now, from the best offset sample; nullopt before any sample.
+  std::optional<TimeNs> controller_now() const;
+  const wire::ClockOffsetEstimator<16>& clock() const { return clock_; }
+  const SessionCounts& counts() const { return counts_; }
+  const std::optional<wire::Status<double>>& last_status() const { return last_status_; }
+  void print_summary(std::ostream& os) const;
+
+  /// Called for every decoded status (after counting and logging), with the host receive time.
+  std::function<void(const wire::Status<double>&, TimeNs)> on_status;
+
+ private:
+  void on_frame(const std::uint8_t* f, std::size_t n);
+  void send_frame(const std::uint8_t* f, std::size_t n, const char* kind);
+  std::uint32_t next_seq() { return seq_++; }
+
+  Link& link_;
+  SessionOptions opt_;
+  wire::ClockOffsetEstimator<16> clock_;
+  SessionCounts counts_;
+  std::optional<wire::Status<double>> last_status_;
+  std::ofstream csv_;
+  std::uint32_t seq_ = 1;
+  std::uint32_t pending_sync_seq_ = 0;
+  bool sync_answered_ = false;
+  std::uint64_t rng_;
+};
+
+}  // namespace lieact::host::stream

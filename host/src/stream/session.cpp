@@ -1,0 +1,301 @@
+// StreamSession (include/lieact/host/stream/session.hpp).
+#include <lieact/host/stream/session.hpp>
+
+#include <Eigen/Geometry>
+#include <time.h>
+
+#include <cstring>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+namespace lieact::host::stream {
+namespace {
+
+std::uint64_t splitmix(std::uint64_t& s) {
+  std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+void put_crc(std::uint8_t* frame, std::size_t body) {
+  const std::uint32_t c = wire::crc32c(frame, body);
+  for (int i = 0; i < 4; ++i) frame[body + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(c >> (8 * i));
+}
+
+const char* state_name(wire::WireState s) {
+  switch (s) {
+    case wire::WireState::Init: return "init";
+    case wire::WireState::Idle: return "idle";
+    case wire::WireState::Moving: return "moving";
+    case wire::WireState::Stopping: return "stopping";
+    case wire::WireState::Stopped: return "stopped";
+    case wire::WireState::Fault: return "fault";
+  }
+  return "?";
+}
+
+}  // namespace
+
+TimeNs host_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<TimeNs>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+StreamSession::StreamSession(Link& link, SessionOptions opt) : link_(link), opt_(std::move(opt)), rng_(opt_.seed) {
+  if (!opt_.status_csv.empty()) {
+    csv_.open(opt_.status_csv);
+    if (!csv_) throw std::runtime_error("cannot write " + opt_.status_csv);
+    csv_ << "host_rx_ns,seq,time_ns,state,faults,joints";
+    for (int i = 0; i < 8; ++i) csv_ << ",q" << i;
+    for (int i = 0; i < 8; ++i) csv_ << ",qd" << i;
+    csv_ << ",qw,qx,qy,qz,x,y,z,gripper_width\n";
+  }
+}
+
+std::optional<TimeNs> StreamSession::controller_now() const {
+  const auto c = clock_.to_controller(host_now());
+  if (!c.ok()) return std::nullopt;
+  return c.value;
+}
+
+void StreamSession::send_frame(const std::uint8_t* f, std::size_t n, const char* kind) {
+  link_.send_frame(f, n);
+  ++counts_.frames_sent;
+  ++counts_.sent[kind];
+}
+
+int StreamSession::sync_clock(int rounds, TimeNs timeout_each) {
+  const std::uint64_t before = counts_.clock_samples;
+  for (int i = 0; i < rounds; ++i) {
+    std::uint8_t buf[wire::kMaxFrameSize];
+    pending_sync_seq_ = next_seq();
+    sync_answered_ = false;
+    const auto e = wire::encode_clock_request({host_now()}, pending_sync_seq_, buf, sizeof buf);
+    if (!e.ok()) throw std::runtime_error("encode clock request failed");
+    send_frame(buf, e.size, "sync");
+    const TimeNs until = host_now() + timeout_each;
+    while (!sync_answered_) {
+      const TimeNs left = until - host_now();
+      if (left <= 0) break;
+      if (!pump(left < 5'000'000 ? left : 5'000'000)) return static_cast<int>(counts_.clock_samples - before);
+    }
+  }
+  return static_cast<int>(counts_.clock_samples - before);
+}
+
+void StreamSession::send_step(const Step& st) {
+  std::uint8_t buf[wire::kMaxFrameSize + 8];
+  const TimeNs host = host_now();
+  TimeNs ctrl = host;
+  const auto c = clock_.to_controller(host);
+  const bool synced = c.ok();
+  if (synced) ctrl = c.value;
+
+  auto make_feature = [&](std::uint8_t* out, std::size_t cap) -> std::size_t {
+    if (!synced) ++counts_.unsynced_stamps;
+    wire::FeatureMessage<double> m;
+    m.source = opt_.source_id;
+    for (int i = 0; i < 6; ++i) m.feature.s(i) = st.s[i];
+    m.feature.p = SE3<double>(SO3<double>(), Eigen::Vector3d(st.p[0], st.p[1], st.p[2]));
+    TimeNs end = ctrl - st.age;
+    if (end < 0) end = 0;
+    if (end > kTimeMax) end = kTimeMax;
+    TimeNs begin = end - st.span;
+    if (begin < 0) begin = 0;
+    m.feature.t = TimeSpan{begin, end};
+    const auto e = wire::encode_feature(m, next_seq(), out, cap);
+    if (!e.ok()) throw std::runtime_error(std::string("encode feature: ") + wire::to_string(e.error));
+    return e.size;
+  };
+
+  switch (st.kind) {
+    case StepKind::Feature: {
+      const std::size_t n = make_feature(buf, sizeof buf);
+      send_frame(buf, n, "feature");
+      return;
+    }
+    case StepKind::AbsoluteTarget:
+    case StepKind::RelativeTarget:
+    case StepKind::Stop:
+    case StepKind::Reset: {
+      wire::Command<double> cmd;
+      cmd.stamp = ctrl;
+      if (st.kind == StepKind::AbsoluteTarget) {
+        cmd.kind = wire::CommandKind::AbsoluteTarget;
+        cmd.target = SE3<double>(SO3<double>(), Eigen::Vector3d(st.p[0], st.p[1], st.p[2]));
+      } else if (st.kind == StepKind::RelativeTarget) {
+        cmd.kind = wire::CommandKind::RelativeTarget;
+        for (int i = 0; i < 6; ++i) cmd.increment(i) = st.s[i];
+      } else {
+        cmd.kind = st.kind == StepKind::Stop ? wire::CommandKind::Stop : wire::CommandKind::Reset;
+      }
+      const auto e = wire::encode_command(cmd, next_seq(), buf, sizeof buf);
+      if (!e.ok()) throw std::runtime_error(std::string("encode command: ") + wire::to_string(e.error));
+      send_frame(buf, e.size, to_string(st.kind));
+      return;
+    }
+    case StepKind::ClockSync: {
+      pending_sync_seq_ = next_seq();
+      sync_answered_ = false;
+      const auto e = wire::encode_clock_request({host}, pending_sync_seq_, buf, sizeof buf);
+      if (!e.ok()) throw std::runtime_error("encode clock request failed");
+      send_frame(buf, e.size, "sync");
+      return;
+    }
+    case StepKind::BadCrc: {
+      const std::size_t n = make_feature(buf, sizeof buf);
+      buf[n - 1] ^= 0xA5u;
+      send_frame(buf, n, "bad_crc");
+      return;
+    }
+    case StepKind::Truncated: {
+      const std::size_t n = make_feature(buf, sizeof buf);
+      send_frame(buf, n - 5, "truncated");
+      return;
+    }
+    case StepKind::WrongVersion: {
+      const std::size_t n = make_feature(buf, sizeof buf);
+      buf[0] = static_cast<std::uint8_t>(wire::kWireVersion + 1);
+      put_crc(buf, n - wire::kCrcSize);
+      send_frame(buf, n, "wrong_version");
+      return;
+    }
+    case StepKind::BadLength: {
+      // One payload byte more than a feature has, with a correct CRC: BadLength.
+      const std::size_t n = make_feature(buf, sizeof buf);
+      const std::size_t body = n - wire::kCrcSize;
+      buf[body] = 0;
+      const auto len = static_cast<std::uint16_t>(body + 1 - wire::kHeaderSize);
+      buf[2] = static_cast<std::uint8_t>(len & 0xFFu);
+      buf[3] = static_cast<std::uint8_t>(len >> 8);
+      put_crc(buf, body + 1);
+      send_frame(buf, n + 1, "bad_length");
+      return;
+    }
+    case StepKind::Garbage: {
+      std::uint8_t g[24];
+      for (auto& b : g) b = static_cast<std::uint8_t>(splitmix(rng_));
+      send_frame(g, sizeof g, "garbage");
+      return;
+    }
+    case StepKind::BadCobs: {
+      // A code byte announcing 4 data bytes followed by 2 and the delimiter: COBS Truncated.
+      static const std::uint8_t bad[] = {0x05, 0x11, 0x22, 0x00};
+      link_.send_raw(bad, link_.datagram() ? 3 : sizeof bad);
+      ++counts_.frames_sent;
+      ++counts_.sent["bad_cobs"];
+      return;
+    }
+  }
+}
+
+void StreamSession::run(const Scenario& sc) {
+  const TimeNs start = host_now();
+  for (const Step& st : sc.steps) {
+    for (;;) {
+      const TimeNs left = start + st.at - host_now();
+      if (left <= 0) break;
+      if (!pump(left)) return;
+    }
+    send_step(st);
+    if (!pump(0)) return;
+  }
+  const TimeNs until = host_now() + opt_.linger;
+  for (;;) {
+    const TimeNs left = until - host_now();
+    if (left <= 0) break;
+    if (!pump(left)) return;
+  }
+}
+
+bool StreamSession::pump(TimeNs duration) {
+  const TimeNs until = host_now() + duration;
+  bool first = true;
+  for (;;) {
+    const TimeNs left = until - host_now();
+    if (!first && left <= 0) return true;
+    first = false;
+    const bool open = link_.poll(
+        left > 0 ? left : 0, [this](const std::uint8_t* f, std::size_t n) { on_frame(f, n); },
+        [this](wire::CobsError) { ++counts_.cobs_errors; });
+    if (!open) return false;
+    if (left <= 0) return true;
+  }
+}
+
+void StreamSession::on_frame(const std::uint8_t* f, std::size_t n) {
+  const TimeNs t4 = host_now();
+  const wire::FrameView v = wire::check_frame(f, n);
+  if (!v.ok()) {
+    ++counts_.rejected[wire::to_string(v.error)];
+    return;
+  }
+  if (v.header.type == wire::FrameType::ClockSyncResponse) {
+    const auto r = wire::decode_clock_response(f, n);
+    if (!r.ok()) {
+      ++counts_.rejected[wire::to_string(r.error)];
+      return;
+    }
+    ++counts_.clock_responses;
+    const auto s = wire::clock_sample(r.value, t4);
+    if (s.ok()) {
+      clock_.add(s.value);
+      ++counts_.clock_samples;
+    } else {
+      ++counts_.rejected[wire::to_string(s.error)];
+    }
+    if (r.sequence == pending_sync_seq_) sync_answered_ = true;
+    return;
+  }
+  if (v.header.type != wire::FrameType::Status) {
+    ++counts_.other_frames;
+    return;
+  }
+  const auto st = wire::decode_status<double>(f, n);
+  if (!st.ok()) {
+    ++counts_.rejected[wire::to_string(st.error)];
+    return;
+  }
+  ++counts_.status_frames;
+  const wire::Status<double>& s = st.value;
+  last_status_ = s;
+  if (csv_.is_open() || opt_.print_status) {
+    std::ostringstream line;
+    line.precision(9);
+    line << t4 << ',' << st.sequence << ',' << s.time << ',' << state_name(s.state) << ',' << s.faults << ','
+         << static_cast<int>(s.joint_count);
+    for (double q : s.q) line << ',' << q;
+    for (double qd : s.qd) line << ',' << qd;
+    const Eigen::Quaterniond q(s.pose.rotation().matrix());
+    const auto& t = s.pose.translation();
+    line << ',' << q.w() << ',' << q.x() << ',' << q.y() << ',' << q.z() << ',' << t.x() << ',' << t.y() << ','
+         << t.z() << ',' << s.gripper_width << '\n';
+    if (csv_.is_open()) csv_ << line.str();
+    if (opt_.print_status) std::cout << "status," << line.str();
+  }
+  if (on_status) on_status(s, t4);
+}
+
+void StreamSession::print_summary(std::ostream& os) const {
+  os << "link " << link_.description() << ": " << link_.bytes_sent() << " B sent, " << link_.bytes_received()
+     << " B received\n";
+  os << "sent " << counts_.frames_sent << " frames:";
+  for (const auto& [k, v] : counts_.sent) os << ' ' << k << '=' << v;
+  os << "\nreceived: status=" << counts_.status_frames << " clock_responses=" << counts_.clock_responses
+     << " clock_samples=" << counts_.clock_samples << " other=" << counts_.other_frames
+     << " cobs_errors=" << counts_.cobs_errors;
+  for (const auto& [k, v] : counts_.rejected) os << " rejected[" << k << "]=" << v;
+  os << '\n';
+  if (clock_.has_estimate()) {
+    const auto b = clock_.best();
+    os << "clock offset (controller - host) " << b.offset << " ns, within +-" << b.delay / 2 << " ns\n";
+  } else {
+    os << "clock offset: no estimate\n";
+  }
+  if (counts_.unsynced_stamps > 0) os << "features stamped without an offset: " << counts_.unsynced_stamps << '\n';
+}
+
+}  // namespace lieact::host::stream

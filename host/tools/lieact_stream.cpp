@@ -1,0 +1,88 @@
+// lieact_stream: streams a scenario of wire frames to a controller and logs its status.
+//
+//   lieact_stream --link <spec> [--scenario <name|file>] [--rate <Hz>] [--csv <file>] [--print]
+//                 [--sync <rounds>] [--linger-ms <ms>] [--seed <n>]
+//   lieact_stream --list
+//
+// <spec>: unix:<path> | unix-listen:<path> | tcp:<port> | tcp-listen:<port> | udp:<port> |
+// pty:<path> | /dev/<tty> (loopback only; see host/include/lieact/host/stream/link.hpp).
+// The clock-offset exchange runs first (--sync rounds, default 8) so features carry controller
+// time. Exit status: 0 when the link worked and the controller answered at least one clock
+// request (or --sync 0), 1 otherwise, 2 on bad usage.
+#include <lieact/host/stream/link.hpp>
+#include <lieact/host/stream/scenario.hpp>
+#include <lieact/host/stream/session.hpp>
+
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <string>
+
+namespace {
+
+int usage(const char* msg) {
+  if (msg != nullptr) std::cerr << "lieact_stream: " << msg << "\n";
+  std::cerr << "usage: lieact_stream --link <spec> [--scenario <name|file>] [--rate <Hz>] [--csv <file>] [--print]\n"
+               "                     [--sync <rounds>] [--linger-ms <ms>] [--seed <n>]\n"
+               "       lieact_stream --list\n";
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace ls = lieact::host::stream;
+  std::string link_spec;
+  std::string scenario = "all";
+  double rate = 100.0;
+  ls::SessionOptions opt;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
+      return argv[++i];
+    };
+    try {
+      if (a == "--link") link_spec = value();
+      else if (a == "--scenario") scenario = value();
+      else if (a == "--rate") rate = std::stod(value());
+      else if (a == "--csv") opt.status_csv = value();
+      else if (a == "--print") opt.print_status = true;
+      else if (a == "--sync") opt.sync_rounds = std::stoi(value());
+      else if (a == "--linger-ms") opt.linger = static_cast<lieact::TimeNs>(std::stod(value()) * 1e6);
+      else if (a == "--seed") opt.seed = std::stoull(value());
+      else if (a == "--list") {
+        for (const auto& n : ls::builtin_scenario_names()) std::cout << n << "\n";
+        return 0;
+      } else if (a == "--help" || a == "-h") {
+        return usage(nullptr);
+      } else {
+        return usage(("unknown argument " + a).c_str());
+      }
+    } catch (const std::exception& e) {
+      return usage(e.what());
+    }
+  }
+  if (link_spec.empty()) return usage("--link is required");
+
+  try {
+    bool builtin = false;
+    for (const auto& n : ls::builtin_scenario_names()) builtin = builtin || n == scenario;
+    const ls::Scenario sc = builtin ? ls::builtin_scenario(scenario, rate) : ls::load_scenario_file(scenario);
+    std::cout << "lieact_stream: scenario " << sc.name << " (" << sc.steps.size() << " steps, "
+              << static_cast<double>(sc.duration()) * 1e-6 << " ms), seed " << opt.seed << "\n";
+    auto link = ls::open_link(link_spec);
+    ls::StreamSession session(*link, opt);
+    int samples = 0;
+    if (opt.sync_rounds > 0) {
+      samples = session.sync_clock(opt.sync_rounds, opt.sync_timeout);
+      std::cout << "lieact_stream: clock sync " << samples << "/" << opt.sync_rounds << " answered\n";
+    }
+    session.run(sc);
+    session.print_summary(std::cout);
+    return (opt.sync_rounds == 0 || samples > 0) ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "lieact_stream: " << e.what() << "\n";
+    return 1;
+  }
+}
