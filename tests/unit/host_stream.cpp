@@ -1,0 +1,314 @@
+// Host streaming library: COBS framing over arbitrary chunking, the scenario format and the
+// built-ins, and a whole session against a fake controller over a socketpair and over a pty
+// (clock-offset exchange, features stamped in controller time, status decoding, malformed
+// frames rejected with their reasons). Ordering and counting checks only; the one bound on
+// the clock offset is the exchange's own guarantee (error <= delay / 2).
+#include <lieact/host/stream/link.hpp>
+#include <lieact/host/stream/scenario.hpp>
+#include <lieact/host/stream/session.hpp>
+#include <lieact_test/test.hpp>
+
+#include <fcntl.h>
+#include <stdlib.h>
+#include <sys/socket.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <map>
+#include <sstream>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+namespace ls = lieact::host::stream;
+namespace wire = lieact::wire;
+using lieact::TimeNs;
+
+constexpr TimeNs kTrueOffset = 5'000'000'000;  // fake controller clock = host clock + 5 s
+
+/// A controller stand-in on the far end of a link: answers clock requests, decodes features
+/// and commands, counts every rejection by reason, and answers each valid feature with a
+/// status frame.
+class FakeController {
+ public:
+  explicit FakeController(int fd, bool datagram = false) : link_(fd, datagram, "fake controller") {
+    thread_ = std::thread([this] { loop(); });
+  }
+  ~FakeController() { finish(); }
+  void finish() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+
+  struct Received {
+    TimeNs ctrl_rx;
+    wire::FeatureMessage<double> msg;
+  };
+  std::mutex mu;
+  std::vector<Received> features;
+  std::map<std::string, int> rejected;
+  std::map<int, int> commands;
+  int cobs_errors = 0;
+  int sync_requests = 0;
+
+ private:
+  static TimeNs now() { return ls::host_now() + kTrueOffset; }
+  void loop() {
+    while (!stop_) {
+      try {
+        if (!link_.poll(
+                2'000'000, [this](const std::uint8_t* f, std::size_t n) { on_frame(f, n); },
+                [this](wire::CobsError) {
+                  std::lock_guard<std::mutex> g(mu);
+                  ++cobs_errors;
+                }))
+          return;
+      } catch (const std::exception&) {
+        return;
+      }
+    }
+  }
+  void on_frame(const std::uint8_t* f, std::size_t n) {
+    const TimeNs t2 = now();
+    std::lock_guard<std::mutex> g(mu);
+    const wire::FrameView v = wire::check_frame(f, n);
+    if (!v.ok()) {
+      ++rejected[wire::to_string(v.error)];
+      return;
+    }
+    std::uint8_t out[wire::kMaxFrameSize];
+    if (v.header.type == wire::FrameType::ClockSyncRequest) {
+      const auto q = wire::decode_clock_request(f, n);
+      if (!q.ok()) {
+        ++rejected[wire::to_string(q.error)];
+        return;
+      }
+      ++sync_requests;
+      const auto e = wire::encode_clock_response(wire::answer(q.value, t2, now()), q.sequence, out, sizeof out);
+      if (e.ok()) link_.send_frame(out, e.size);
+      return;
+    }
+    if (v.header.type == wire::FrameType::Command) {
+      const auto c = wire::decode_command<double>(f, n);
+      if (!c.ok()) ++rejected[wire::to_string(c.error)];
+      else ++commands[static_cast<int>(c.value.kind)];
+      return;
+    }
+    const auto d = wire::decode_feature<double>(f, n);
+    if (!d.ok()) {
+      ++rejected[wire::to_string(d.error)];
+      return;
+    }
+    features.push_back({t2, d.value});
+    wire::Status<double> st;
+    st.time = now();
+    st.state = wire::WireState::Moving;
+    st.joint_count = 6;
+    st.q[0] = 0.25;
+    st.pose = d.value.feature.p;
+    const auto e = wire::encode_status(st, seq_++, out, sizeof out);
+    if (e.ok()) link_.send_frame(out, e.size);
+  }
+
+  ls::Link link_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  std::uint32_t seq_ = 1;
+};
+
+ls::SessionOptions quick_options() {
+  ls::SessionOptions o;
+  o.linger = 100'000'000;
+  o.sync_timeout = 2'000'000'000;  // a hang guard only
+  return o;
+}
+
+}  // namespace
+
+LIEACT_TEST(host_stream_framing_survives_any_chunking) {
+  auto rng = lieact::test::rng_for(11);
+  lieact::test::print_u64("seed ", lieact::test::seed());
+  std::vector<std::vector<std::uint8_t>> frames;
+  std::vector<std::uint8_t> stream;
+  for (int i = 0; i < 50; ++i) {
+    std::vector<std::uint8_t> f(1 + rng.below(300));
+    for (auto& b : f) b = rng.below(4) == 0 ? 0 : static_cast<std::uint8_t>(rng.below(256));
+    if (f.size() > 500) f.resize(500);
+    const auto enc = ls::cobs_frame(f.data(), f.size());
+    LIEACT_CHECK(enc.back() == 0);
+    for (std::size_t k = 0; k + 1 < enc.size(); ++k) LIEACT_CHECK(enc[k] != 0);
+    stream.insert(stream.end(), enc.begin(), enc.end());
+    frames.push_back(f);
+  }
+  stream.push_back(0);  // an empty frame is skipped
+  const std::uint8_t broken[] = {0x05, 0x11, 0x22, 0x00};
+  stream.insert(stream.end(), broken, broken + 4);
+  ls::Deframer d;
+  std::vector<std::vector<std::uint8_t>> got;
+  int errors = 0;
+  std::size_t i = 0;
+  while (i < stream.size()) {
+    const std::size_t chunk = 1 + rng.below(40);
+    const std::size_t n = std::min(chunk, stream.size() - i);
+    d.feed(stream.data() + i, n, [&](const std::uint8_t* f, std::size_t m) { got.emplace_back(f, f + m); },
+           [&](wire::CobsError e) {
+             ++errors;
+             LIEACT_CHECK(e == wire::CobsError::Truncated);
+           });
+    i += n;
+  }
+  LIEACT_CHECK(got.size() == frames.size());
+  LIEACT_CHECK(got == frames);
+  LIEACT_CHECK(errors == 1);
+}
+
+LIEACT_TEST(host_stream_scenario_format) {
+  const std::string text =
+      "# comment\n"
+      "\n"
+      "20 feature 0.4 0 0.45  0 0 0  0.01 0 0  age=5 span=2 label=first\n"
+      "10 target 0.5 0.1 0.3\n"
+      "30 relative 0 0 0.1 0 0 0\n"
+      "40 sync\n"
+      "50 bad_crc   # malformed\n"
+      "60 stop\n";
+  const ls::Scenario sc = ls::parse_scenario(text, "inline");
+  LIEACT_CHECK(sc.steps.size() == 6);
+  LIEACT_CHECK(sc.steps[0].kind == ls::StepKind::AbsoluteTarget);  // sorted by time
+  LIEACT_CHECK(sc.steps[1].kind == ls::StepKind::Feature);
+  LIEACT_CHECK(sc.steps[1].label == "first");
+  LIEACT_CHECK(sc.steps[1].age == 5'000'000 && sc.steps[1].span == 2'000'000);
+  LIEACT_CHECK(sc.steps[1].s[3] == 0.01);
+  LIEACT_CHECK(sc.steps[2].s[2] == 0.1);
+  LIEACT_CHECK(ls::is_malformed(sc.steps[4].kind));
+  LIEACT_CHECK(sc.duration() == 60'000'000);
+  int thrown = 0;
+  for (const char* bad : {"10 fly\n", "x feature 1 2 3\n", "10 feature 1 2\n", "10 stop 1\n", "10 target 1 2 q\n"}) {
+    try {
+      (void)ls::parse_scenario(bad);
+    } catch (const std::runtime_error&) {
+      ++thrown;
+    }
+  }
+  LIEACT_CHECK(thrown == 5);
+
+  const ls::Scenario all = ls::builtin_scenario("all", 100.0);
+  std::map<std::string, int> labels;
+  int malformed = 0;
+  for (std::size_t k = 0; k < all.steps.size(); ++k) {
+    ++labels[all.steps[k].label];
+    if (ls::is_malformed(all.steps[k].kind)) ++malformed;
+    if (k > 0) LIEACT_CHECK(all.steps[k].at >= all.steps[k - 1].at);
+  }
+  LIEACT_CHECK(labels["jump"] == 1 && labels["reverse"] == 1 && labels["move"] > 200);
+  LIEACT_CHECK(labels["outside_workspace"] == 2 && labels["stale"] == 1 && labels["future"] == 1);
+  LIEACT_CHECK(malformed == 18);
+  LIEACT_CHECK(labels["stop"] == 1 && labels["reset"] == 1);
+}
+
+LIEACT_TEST(host_stream_session_against_a_fake_controller) {
+  int sv[2];
+  LIEACT_CHECK(socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) == 0);
+  FakeController ctrl(sv[1]);
+  ls::Link link(sv[0], false, "socketpair");
+  ls::StreamSession session(link, quick_options());
+  int statuses_seen = 0;
+  session.on_status = [&](const wire::Status<double>& s, TimeNs) {
+    ++statuses_seen;
+    LIEACT_CHECK(s.joint_count == 6);
+  };
+  LIEACT_CHECK(session.sync_clock(8, 2'000'000'000) == 8);
+  LIEACT_CHECK(session.clock().has_estimate());
+  const auto best = session.clock().best();
+  const TimeNs err = best.offset > kTrueOffset ? best.offset - kTrueOffset : kTrueOffset - best.offset;
+  LIEACT_CHECK(err <= best.delay / 2 + 1);  // the exchange's guarantee
+
+  ls::Scenario sc = ls::builtin_scenario("stale");
+  const ls::Scenario bad = ls::builtin_scenario("malformed");
+  for (ls::Step st : bad.steps) {
+    st.at += 100'000'000;
+    sc.steps.push_back(st);
+  }
+  ls::Step stop;
+  stop.kind = ls::StepKind::Stop;
+  stop.at = sc.duration() + 10'000'000;
+  sc.steps.push_back(stop);
+  session.run(sc);
+  ctrl.finish();
+
+  std::lock_guard<std::mutex> g(ctrl.mu);
+  LIEACT_CHECK(ctrl.sync_requests == 8);
+  LIEACT_CHECK(ctrl.features.size() == 3);  // stale, future, fresh: valid frames all
+  LIEACT_CHECK(ctrl.rejected["bad crc"] == 3);
+  LIEACT_CHECK(ctrl.rejected["truncated"] >= 3);
+  LIEACT_CHECK(ctrl.rejected["wrong version"] >= 3);
+  LIEACT_CHECK(ctrl.rejected["bad length"] == 3);
+  int rejected = 0;
+  for (const auto& [k, v] : ctrl.rejected) rejected += v;
+  LIEACT_CHECK(rejected == 15);  // 5 malformed kinds x 3; garbage lands on some reason
+  LIEACT_CHECK(ctrl.cobs_errors == 3);
+  LIEACT_CHECK(ctrl.commands[static_cast<int>(wire::CommandKind::Stop)] == 1);
+  const auto& c = session.counts();
+  LIEACT_CHECK(c.status_frames == 3);
+  LIEACT_CHECK(statuses_seen == 3);
+  LIEACT_CHECK(c.unsynced_stamps == 0);
+  LIEACT_CHECK(c.sent.at("feature") == 3 && c.sent.at("bad_cobs") == 3 && c.sent.at("sync") == 8);
+  if (ctrl.features.size() == 3) {
+    // Stamped in controller time: never later than the controller's clock at reception by
+    // more than the offset's error bound; the stale one 2 s, the future one 2 s the other way.
+    const auto& stale = ctrl.features[0];
+    const auto& future = ctrl.features[1];
+    const auto& fresh = ctrl.features[2];
+    LIEACT_CHECK(fresh.msg.feature.t.end <= fresh.ctrl_rx + best.delay / 2 + 1);
+    LIEACT_CHECK(stale.msg.feature.t.end <= stale.ctrl_rx - 2'000'000'000 + best.delay / 2 + 1);
+    LIEACT_CHECK(future.msg.feature.t.end - stale.msg.feature.t.end >= 4'000'000'000);
+    LIEACT_CHECK(stale.msg.feature.t.end < fresh.msg.feature.t.end);
+  }
+  std::ostringstream os;
+  session.print_summary(os);
+  lieact::test::print(os.str().c_str());
+}
+
+LIEACT_TEST(host_stream_over_a_pty) {
+  const int master = posix_openpt(O_RDWR | O_NOCTTY);
+  LIEACT_CHECK(master >= 0);
+  if (master < 0) return;
+  LIEACT_CHECK(grantpt(master) == 0 && unlockpt(master) == 0);
+  const std::string slave = ptsname(master);
+  auto link = ls::open_link("pty:" + slave);
+  {
+    // Raw mode on the controller side too, so no byte is translated.
+    termios t{};
+    tcgetattr(master, &t);
+    cfmakeraw(&t);
+    tcsetattr(master, TCSANOW, &t);
+  }
+  FakeController ctrl(master);
+  ls::StreamSession session(*link, quick_options());
+  LIEACT_CHECK(session.sync_clock(3, 2'000'000'000) == 3);
+  ls::Scenario sc = ls::parse_scenario("0 feature 0.4 0 0.45\n5 feature 0.41 0 0.45 0 0 0 0.01 0 0\n10 bad_crc\n");
+  session.run(sc);
+  ctrl.finish();
+  std::lock_guard<std::mutex> g(ctrl.mu);
+  LIEACT_CHECK(ctrl.features.size() == 2);
+  LIEACT_CHECK(ctrl.rejected["bad crc"] == 1);
+  LIEACT_CHECK(session.counts().status_frames == 2);
+  LIEACT_CHECK(session.last_status().has_value());
+}
+
+LIEACT_TEST(host_stream_link_specs) {
+  int thrown = 0;
+  for (const char* spec : {"carrier-pigeon:1", "tcp:0", "tcp:70000", "unix:/nonexistent/lieact.sock"}) {
+    try {
+      (void)ls::open_link(spec);
+    } catch (const std::exception&) {
+      ++thrown;
+    }
+  }
+  LIEACT_CHECK(thrown == 4);
+}
