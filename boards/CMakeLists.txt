@@ -22,7 +22,23 @@ if(LIEACT_CORTEX_M)
   add_library(lieact_board OBJECT
     cortex-m/startup.cpp cortex-m/console.cpp cortex-m/fault.cpp cortex-m/handlers.cpp
     ${LIEACT_BOARD}/board.cpp)
+  target_include_directories(lieact_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cortex-m/include)
   target_link_libraries(lieact_board PUBLIC lieact_board_api PRIVATE lieact::core lieact_strict_warnings)
+
+  # Drivers: a static library, so an image links a driver (and the interrupt entries it
+  # defines, which replace the board's weak ones) only when it uses it.
+  set(_drivers cortex-m/systick_clock.cpp)
+  if(LIEACT_BOARD MATCHES "^qemu-mps2-an38[56]$")
+    list(APPEND _drivers cortex-m/cmsdk_uart.cpp)
+    set(_cpu_hz 25000000)   # MPS2 SYSCLK (QEMU hw/arm/mps2.c)
+  else()
+    set(_cpu_hz 168000000)  # STM32F405 SYSCLK as QEMU's netduinoplus2 models it
+  endif()
+  add_library(lieact_board_drivers STATIC ${_drivers})
+  target_include_directories(lieact_board_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cortex-m/include)
+  target_link_libraries(lieact_board_drivers PUBLIC lieact_board_api lieact::hal PRIVATE lieact_strict_warnings)
+  # Processor clock of the board (SysTick input), for SysTickClock users.
+  target_compile_definitions(lieact_board_drivers PUBLIC LIEACT_BOARD_CPU_HZ=${_cpu_hz}u)
 elseif(LIEACT_BOARD STREQUAL "linux")
   add_library(lieact_board OBJECT linux/board.cpp)
   target_link_libraries(lieact_board PUBLIC lieact_board_api PRIVATE lieact::core lieact_strict_warnings)
@@ -34,6 +50,9 @@ function(lieact_board_image target)
     return()
   endif()
   target_link_libraries(${target} PRIVATE lieact_board)
+  if(TARGET lieact_board_drivers)
+    target_link_libraries(${target} PRIVATE lieact_board_drivers)
+  endif()
   if(LIEACT_CORTEX_M)
     target_link_options(${target} PRIVATE
       -T${PROJECT_SOURCE_DIR}/linker/cortex-m.ld
@@ -49,4 +68,14 @@ endfunction()
 
 if(TARGET lieact_board)
   add_subdirectory(apps)
+endif()
+
+# Linux board runtime (periodic real-time runner): for the Linux board and the host, where its
+# unit test runs.
+if(LIEACT_BOARD STREQUAL "linux" OR LIEACT_BOARD STREQUAL "host")
+  find_package(Threads REQUIRED)
+  add_library(lieact_board_linux_rt STATIC linux/periodic_runner.cpp)
+  add_library(lieact::board_linux_rt ALIAS lieact_board_linux_rt)
+  target_include_directories(lieact_board_linux_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/linux/include)
+  target_link_libraries(lieact_board_linux_rt PUBLIC lieact::hal Threads::Threads PRIVATE lieact_strict_warnings)
 endif()
