@@ -1,0 +1,10 @@
+# HAL: one contract suite per interface (tests/unit/hal_contract/*.hpp), run against every
+# backend that implements it — the simulators everywhere (host and boards), the POSIX backends
+# on the host — plus the simulators' own closed-form checks and the cmocka mocks (host).
+set(_hal_contract_sources hal_contract_clock.cpp hal_contract_serial.cpp hal_contract_can.cpp
+    hal_contract_datagram.cpp hal_contract_arm.cpp hal_contract_gripper.cpp)
+set(_hal_libs lieact::hal_sim)
+if(TARGET lieact_hal_posix)
+  list(APPEND _hal_libs lieact::hal_posix)
+endif()
+lieact_add_suite(test_hal_contract SOURCES ${_hal_contract_sources} LIBS ${_hal_libs} TIMEOUT 300)
