@@ -76,10 +76,12 @@ struct SimArmConfig {
 ///   lag     v = alpha (r_k - q_k) / dt with alpha = 1 - exp(-dt / tau) (alpha = 1 for tau = 0),
 ///           the exact discretisation of tau q' = r - q: for a constant r and no saturation
 ///           q_k = r + (q_0 - r) exp(-k dt / tau),
-///   braking |v| <= a dt m with m (m + 1) / 2 = |r - q| / (a dt^2), the largest speed from which
-///           whole-cycle decelerations a stop at the target (only where qdd_max > 0),
+///   braking |v| <= a dt m, the largest speed from which whole-cycle decelerations by a dt stop
+///           exactly at the target: (n + 1)(m - n / 2) = |r - q| / (a dt^2), n = floor(m)
+///           (only where qdd_max > 0),
 ///   limits  |v| <= qd_max, |v - v_prev| <= qdd_max dt, then q_{k+1} = q_k + v dt, kept in
-///           [q_min, q_max] (a last-resort clamp, counted: position_clamps()).
+///           [q_min, q_max] (a last-resort clamp; overshoots beyond rounding are counted:
+///           position_clamps(), zero unless the limits above cannot be met together).
 /// A set-point outside [q_min, q_max] is clamped and latches a Fault with code
 /// kSimArmFaultPositionLimit (the arm holds still); stop() then start() clears it.
 ///
@@ -280,10 +282,15 @@ class SimArm final : public RobotArm<S, N> {
       S v = alpha_ * e / dt;
       const S a = cfg_.qdd_max(i);
       if (a > S(0)) {
-        const S ae = T::abs(e);
-        const S m = (T::sqrt(S(1) + S(8) * ae / (a * dt * dt)) - S(1)) / S(2);
-        const S vb = a * dt * m;
-        if (T::abs(v) > vb) v = e >= S(0) ? vb : -vb;
+        const S ed = T::abs(e) / (a * dt * dt);  // distance to go in units of a dt^2
+        if (ed < S(1e9)) {
+          // Braking from v = a dt m at a per cycle travels a dt^2 (n + 1)(m - n / 2),
+          // n = floor(m); invert it: n from n (n + 1) / 2 <= ed, then m.
+          const S n = static_cast<S>(static_cast<std::int32_t>((T::sqrt(S(1) + S(8) * ed) - S(1)) / S(2)));
+          const S m = ed / (n + S(1)) + n / S(2);
+          const S vb = a * dt * m;
+          if (T::abs(v) > vb) v = e >= S(0) ? vb : -vb;
+        }
       }
       const S vmax = cfg_.qd_max(i);
       if (v > vmax) v = vmax;
@@ -295,14 +302,22 @@ class SimArm final : public RobotArm<S, N> {
         if (v > hi) v = hi;
       }
       S qn = q_(i) + v * dt;
+      // Rounding may step a few ulps past a limit the arm was braking towards: clamp those
+      // silently; count only real overshoots.
+      const S ulps = S(16) * T::epsilon() * (T::abs(cfg_.q_max(i)) + T::abs(cfg_.q_min(i)) + S(1));
+      // (v is kept then, so the reported acceleration stays within its limit.)
       if (qn > cfg_.q_max(i)) {
+        if (qn - cfg_.q_max(i) > ulps) {
+          ++position_clamps_;
+          v = (cfg_.q_max(i) - q_(i)) / dt;
+        }
         qn = cfg_.q_max(i);
-        v = (qn - q_(i)) / dt;
-        ++position_clamps_;
       } else if (qn < cfg_.q_min(i)) {
+        if (cfg_.q_min(i) - qn > ulps) {
+          ++position_clamps_;
+          v = (cfg_.q_min(i) - q_(i)) / dt;
+        }
         qn = cfg_.q_min(i);
-        v = (qn - q_(i)) / dt;
-        ++position_clamps_;
       }
       qdd_(i) = (v - qd_(i)) / dt;
       qd_(i) = v;

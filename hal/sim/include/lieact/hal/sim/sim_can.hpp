@@ -158,8 +158,9 @@ class SimCanNetwork {
   /// Endpoint i in [0, MaxNodes); the same object on every call.
   Endpoint& endpoint(std::size_t i) noexcept { return nodes_[i < MaxNodes ? i : MaxNodes - 1]; }
 
-  /// Transmits every queued frame of every sending node, lowest identifier first (ties keep
-  /// each node's queue order), stamping receive time `now`. Returns the frames put on the bus.
+  /// Transmits every queued frame of every sending node, stamping receive time `now`. Each
+  /// node sends its queue in order (one transmit FIFO, no priority mailboxes); among the
+  /// nodes' queue heads the lowest identifier wins arbitration. Returns the frames sent.
   std::size_t deliver(TimeNs now) noexcept {
     std::size_t n = 0;
     for (;;) {

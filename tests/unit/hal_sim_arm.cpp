@@ -1,0 +1,252 @@
+/// SimArm against closed forms: first-order step response, command latency in whole cycles,
+/// velocity and acceleration saturation, feedback loss and injected faults; built from every
+/// generated robot model. Seeds fixed and printed by the runner.
+#include <lieact/hal/sim/sim_arm.hpp>
+#include <lieact/kinematics/models/panda.hpp>
+#include <lieact/kinematics/models/rv6s.hpp>
+#include <lieact/kinematics/models/ur5.hpp>
+#include <lieact_test/test.hpp>
+
+#include <cmath>
+
+using namespace lieact;
+using namespace lieact::hal;
+
+namespace {
+
+template <typename S>
+double tol() {
+  return sizeof(S) == 4 ? 2e-5 : 1e-12;
+}
+
+template <typename S>
+SimArmConfig<S, 2> lag_config(double tau, int latency) {
+  Eigen::Matrix<S, 2, 1> lo, hi, v;
+  lo << S(-2), S(-2);
+  hi << S(2), S(2);
+  v << S(100), S(100);  // never binding in these tests
+  auto c = SimArmConfig<S, 2>::from_arrays(lo, hi, v, 1'000'000);
+  c.q_start.setZero();
+  c.tau_s = tau;
+  c.latency_cycles = latency;
+  return c;
+}
+
+/// tau q' = r - q with a step r at t = 0: q_k = r (1 - exp(-k dt / tau)) exactly at the
+/// samples (zero-order-hold discretisation), for every k.
+template <typename S>
+void first_order_step() {
+  const double tau = 0.025, dt = 1e-3;
+  SimArm<S, 2> arm(lag_config<S>(tau, 0));
+  LIEACT_CHECK(arm.start() == HalStatus::Ok);
+  Eigen::Matrix<S, 2, 1> r;
+  r << S(0.5), S(-0.25);
+  LIEACT_CHECK(arm.command(r, arm.now()) == HalStatus::Ok);
+  for (int k = 1; k <= 200; ++k) {
+    arm.step();
+    const double e = std::exp(-k * dt / tau);
+    LIEACT_CHECK_NEAR(arm.position()(0), 0.5 * (1 - e), tol<S>());
+    LIEACT_CHECK_NEAR(arm.position()(1), -0.25 * (1 - e), tol<S>());
+    // Velocity reported = the increment of the cycle / dt = r exp(-(k-1) dt/tau) alpha / dt.
+    const double v0 = 0.5 * std::exp(-(k - 1) * dt / tau) * (1 - std::exp(-dt / tau)) / dt;
+    LIEACT_CHECK_NEAR(arm.velocity()(0), v0, sizeof(S) == 4 ? 1e-2 : 1e-8);
+  }
+}
+
+/// With latency k the first k steps after a command keep the arm still; with no lag it
+/// reaches the set-point in step k + 1 exactly.
+template <typename S>
+void latency_cycles() {
+  for (int k = 0; k <= 5; ++k) {
+    SimArm<S, 2> arm(lag_config<S>(0.0, k));
+    LIEACT_CHECK(arm.start() == HalStatus::Ok);
+    Eigen::Matrix<S, 2, 1> r;
+    r << S(0.05), S(-0.08);  // within one cycle's travel (qd_max dt = 0.1)
+    LIEACT_CHECK(arm.command(r, arm.now()) == HalStatus::Ok);
+    for (int s = 0; s < k; ++s) {
+      arm.step();
+      LIEACT_CHECK(arm.position()(0) == S(0) && arm.position()(1) == S(0));
+    }
+    arm.step();
+    LIEACT_CHECK_NEAR(arm.position()(0), 0.05, tol<S>());
+    LIEACT_CHECK_NEAR(arm.position()(1), -0.08, tol<S>());
+  }
+}
+
+/// A step larger than one cycle at qd_max allows: the arm moves at exactly qd_max,
+/// q_k = q_0 + k qd_max dt, until the set-point is within one cycle's travel.
+template <typename S>
+void velocity_saturation() {
+  auto c = lag_config<S>(0.0, 0);
+  c.qd_max << S(0.5), S(2);
+  SimArm<S, 2> arm(c);
+  LIEACT_CHECK(arm.start() == HalStatus::Ok);
+  Eigen::Matrix<S, 2, 1> r;
+  r << S(1), S(-1);
+  LIEACT_CHECK(arm.command(r, arm.now()) == HalStatus::Ok);
+  for (int k = 1; k <= 400; ++k) {
+    arm.step();
+    LIEACT_CHECK_NEAR(arm.position()(0), 0.5e-3 * k, 1e3 * tol<S>());
+    LIEACT_CHECK_NEAR(arm.position()(1), k < 500 ? -2e-3 * k : -1.0, 1e3 * tol<S>());
+  }
+  LIEACT_CHECK_LE(static_cast<double>(arm.peak_velocity()(0)), 0.5 * (1 + tol<S>()));
+  LIEACT_CHECK_LE(static_cast<double>(arm.peak_velocity()(1)), 2.0 * (1 + tol<S>()));
+  LIEACT_CHECK(arm.position_clamps() == 0u);
+}
+
+/// Random set-point jumps with acceleration limits: peaks of |qd| and |qdd| stay within the
+/// limits, positions within [q_min, q_max], and the last-resort position clamp never fires.
+template <typename S, int N>
+void random_jumps(const SimArmConfig<S, N>& cfg, std::uint64_t salt, int n) {
+  SimArm<S, N> arm(cfg);
+  LIEACT_CHECK(arm.start() == HalStatus::Ok);
+  auto rng = test::rng_for(salt);
+  Eigen::Matrix<S, N, 1> r = cfg.q_start;
+  bool inside = true;
+  for (int k = 0; k < n; ++k) {
+    if (rng.below(25) == 0) {
+      for (int i = 0; i < N; ++i) {
+        const double u = rng.uniform();
+        r(i) = u < 0.1 ? cfg.q_min(i) : u > 0.9 ? cfg.q_max(i)
+                                                : static_cast<S>(rng.uniform(static_cast<double>(cfg.q_min(i)),
+                                                                             static_cast<double>(cfg.q_max(i))));
+      }
+    }
+    LIEACT_CHECK(arm.command(r, arm.now()) == HalStatus::Ok);
+    arm.step();
+    for (int i = 0; i < N; ++i)
+      inside = inside && arm.position()(i) >= cfg.q_min(i) && arm.position()(i) <= cfg.q_max(i);
+  }
+  LIEACT_CHECK(inside);
+  if (arm.position_clamps() != 0u) test::print_u64("position clamps", arm.position_clamps());
+  LIEACT_CHECK(arm.position_clamps() == 0u);
+  LIEACT_CHECK(!arm.command_exceeded_limits());
+  for (int i = 0; i < N; ++i) {
+    LIEACT_CHECK_LE(static_cast<double>(arm.peak_velocity()(i)), static_cast<double>(cfg.qd_max(i)) * (1 + 1e-4));
+    if (cfg.qdd_max(i) > S(0))
+      LIEACT_CHECK_LE(static_cast<double>(arm.peak_acceleration()(i)), static_cast<double>(cfg.qdd_max(i)) * (1 + 1e-3));
+  }
+}
+
+int cases(int host, int board) {
+  return static_cast<int>(test::scale()) * (test::on_target() ? board : host);
+}
+
+}  // namespace
+
+LIEACT_TEST(hal_sim_arm_first_order_step_double) { first_order_step<double>(); }
+LIEACT_TEST(hal_sim_arm_first_order_step_float) { first_order_step<float>(); }
+LIEACT_TEST(hal_sim_arm_latency_double) { latency_cycles<double>(); }
+LIEACT_TEST(hal_sim_arm_latency_float) { latency_cycles<float>(); }
+LIEACT_TEST(hal_sim_arm_velocity_saturation_double) { velocity_saturation<double>(); }
+LIEACT_TEST(hal_sim_arm_velocity_saturation_float) { velocity_saturation<float>(); }
+
+LIEACT_TEST(hal_sim_arm_models_random_jumps) {
+  const TimeNs dt = 4'000'000;
+  {
+    auto c = SimArmConfig<double, 6>::from_model(models::rv6s<double>(), dt);
+    c.tau_s = 0.03;
+    c.latency_cycles = 2;
+    random_jumps<double, 6>(c, 1, cases(20000, 2000));
+  }
+  {
+    auto c = SimArmConfig<float, 6>::from_model(models::ur5<float>(), dt);
+    random_jumps<float, 6>(c, 2, cases(20000, 2000));
+  }
+  {
+    auto c = SimArmConfig<double, 7>::from_model(models::panda<double>(), 1'000'000);
+    c.tau_s = 0.005;
+    random_jumps<double, 7>(c, 3, cases(20000, 2000));
+  }
+}
+
+/// Dropped feedback: WouldBlock while the silence is within the timeout, LinkDown (state
+/// Lost) once it exceeds it, commands refused; the next sample brings the link back Up.
+LIEACT_TEST(hal_sim_arm_feedback_loss) {
+  auto c = SimArmConfig<double, 6>::from_model(models::rv6s<double>(), 4'000'000);
+  c.feedback_timeout_ns = 10'000'000;  // 2.5 periods
+  SimArm<double, 6> arm(c);
+  LIEACT_CHECK(arm.start() == HalStatus::Ok);
+  JointFeedback<double, 6> fb;
+  arm.step();
+  LIEACT_CHECK(arm.read_feedback(fb) == HalStatus::Ok);
+  const std::uint32_t seq = fb.sequence;
+  arm.set_feedback_dropped(true);
+  arm.step();  // 4 ms silent
+  LIEACT_CHECK(arm.state() == LinkState::Up);
+  LIEACT_CHECK(arm.read_feedback(fb) == HalStatus::WouldBlock);
+  arm.step();  // 8 ms
+  LIEACT_CHECK(arm.state() == LinkState::Up);
+  arm.step();  // 12 ms > 10 ms
+  LIEACT_CHECK(arm.state() == LinkState::Lost);
+  LIEACT_CHECK(arm.read_feedback(fb) == HalStatus::LinkDown);
+  LIEACT_CHECK(arm.command(c.q_start, arm.now()) == HalStatus::LinkDown);
+  arm.set_feedback_dropped(false);
+  arm.step();
+  LIEACT_CHECK(arm.state() == LinkState::Up);
+  LIEACT_CHECK(arm.read_feedback(fb) == HalStatus::Ok);
+  LIEACT_CHECK(fb.sequence == seq + 1u);  // samples not taken are not numbered
+  LIEACT_CHECK(fb.time == arm.now());
+}
+
+/// Injected drive fault: the arm stops, feedback carries the code, commands return Fault;
+/// clear_fault() resumes from where it stopped. Unreachable arm: start() LinkDown.
+LIEACT_TEST(hal_sim_arm_injected_faults) {
+  auto c = SimArmConfig<float, 6>::from_model(models::ur5<float>(), 2'000'000);
+  SimArm<float, 6> arm(c);
+  arm.set_reachable(false);
+  LIEACT_CHECK(arm.start() == HalStatus::LinkDown);
+  arm.set_reachable(true);
+  LIEACT_CHECK(arm.start() == HalStatus::Ok);
+  Eigen::Matrix<float, 6, 1> r = c.q_start;
+  r(0) += 0.5f;
+  LIEACT_CHECK(arm.command(r, arm.now()) == HalStatus::Ok);
+  for (int k = 0; k < 20; ++k) arm.step();
+  arm.inject_fault(0x4242);
+  LIEACT_CHECK(arm.state() == LinkState::Fault);
+  const float stopped_at = arm.position()(0);
+  JointFeedback<float, 6> fb;
+  arm.step();
+  LIEACT_CHECK(arm.read_feedback(fb) == HalStatus::Fault);
+  LIEACT_CHECK(fb.fault_code == 0x4242u);
+  LIEACT_CHECK(fb.qd.isZero());
+  LIEACT_CHECK(arm.command(r, arm.now()) == HalStatus::Fault);
+  for (int k = 0; k < 20; ++k) arm.step();
+  LIEACT_CHECK(arm.position()(0) == stopped_at);
+  arm.clear_fault();
+  LIEACT_CHECK(arm.state() == LinkState::Up);
+  LIEACT_CHECK(arm.command(r, arm.now()) == HalStatus::Ok);
+  for (int k = 0; k < 2000; ++k) arm.step();
+  LIEACT_CHECK_NEAR(arm.position()(0), r(0), 1e-5);
+  LIEACT_CHECK(arm.read_feedback(fb) == HalStatus::Ok);
+  LIEACT_CHECK(fb.fault_code == 0u);
+}
+
+/// Out-of-range set-point: clamped, recorded, Fault with kSimArmFaultPositionLimit; an
+/// invalid configuration refuses to start.
+LIEACT_TEST(hal_sim_arm_limit_fault_and_bad_config) {
+  auto c = SimArmConfig<double, 6>::from_model(models::rv6s<double>(), 4'000'000);
+  SimArm<double, 6> arm(c);
+  LIEACT_CHECK(arm.start() == HalStatus::Ok);
+  Eigen::Matrix<double, 6, 1> r = c.q_max;
+  r(3) += 0.1;
+  LIEACT_CHECK(arm.command(r, arm.now()) == HalStatus::Ok);
+  LIEACT_CHECK(arm.command_exceeded_limits());
+  LIEACT_CHECK(arm.clamped_commands() == 1u);
+  LIEACT_CHECK(arm.setpoint()(3) == c.q_max(3));
+  LIEACT_CHECK(arm.fault_code() == kSimArmFaultPositionLimit);
+  LIEACT_CHECK(arm.state() == LinkState::Fault);
+
+  auto bad = c;
+  bad.q_min(2) = bad.q_max(2);
+  SimArm<double, 6> b1(bad);
+  LIEACT_CHECK(b1.start() == HalStatus::IoError);
+  bad = c;
+  bad.latency_cycles = SimArm<double, 6>::kMaxLatency + 1;
+  SimArm<double, 6> b2(bad);
+  LIEACT_CHECK(b2.start() == HalStatus::IoError);
+  bad = c;
+  bad.period_ns = 0;
+  SimArm<double, 6> b3(bad);
+  LIEACT_CHECK(b3.start() == HalStatus::IoError);
+}
