@@ -5,6 +5,7 @@
 #include "hal_contract/serial.hpp"
 
 #ifdef LIEACT_HAL_POSIX
+#include <lieact/hal/posix/posix_clock.hpp>
 #include <lieact/hal/posix/serial.hpp>
 #endif
 
