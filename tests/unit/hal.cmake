@@ -12,3 +12,6 @@ lieact_add_suite(test_hal_sim SOURCES hal_sim_arm.cpp hal_sim_devices.cpp LIBS l
 if(TARGET lieact_hal_posix)
   lieact_add_suite(test_hal_posix HOST_ONLY SOURCES hal_posix.cpp LIBS lieact::hal_posix TIMEOUT 120)
 endif()
+if(TARGET lieact_hal_mock)
+  lieact_add_suite(test_hal_mock HOST_ONLY SOURCES hal_mock.cpp LIBS lieact::hal_mock TIMEOUT 60)
+endif()

@@ -34,6 +34,9 @@ struct JointFeedback {
 ///   NotStarted, BadArgument (a non-finite entry: nothing is sent), LinkDown, Fault. The backend
 ///   never moves the arm beyond its own limits: a set-point out of range is clamped by the arm
 ///   and reported as Fault by the arm's feedback, not silently accepted.
+/// - Recovery: a Fault (drive error, limit) stays latched; stop() followed by start() clears
+///   it and the arm starts again holding its current position. Lost becomes Up by itself once
+///   feedback arrives again.
 template <typename S, int N>
 class RobotArm {
  public:

@@ -1,0 +1,11 @@
+# lieact::hal_mock — cmocka mocks of every HAL interface, for host unit tests.
+if(NOT LIEACT_BOARD STREQUAL "host")
+  return()
+endif()
+find_library(LIEACT_CMOCKA_LIB cmocka REQUIRED)
+find_path(LIEACT_CMOCKA_INCLUDE cmocka.h REQUIRED)
+add_library(lieact_hal_mock INTERFACE)
+add_library(lieact::hal_mock ALIAS lieact_hal_mock)
+target_include_directories(lieact_hal_mock INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(lieact_hal_mock SYSTEM INTERFACE ${LIEACT_CMOCKA_INCLUDE})
+target_link_libraries(lieact_hal_mock INTERFACE lieact::hal ${LIEACT_CMOCKA_LIB})
