@@ -1,0 +1,17 @@
+# HAL: one contract suite per interface (tests/unit/hal_contract/*.hpp), run against every
+# backend that implements it — the simulators everywhere (host and boards), the POSIX backends
+# on the host — plus the simulators' own closed-form checks and the cmocka mocks (host).
+set(_hal_contract_sources hal_contract_clock.cpp hal_contract_serial.cpp hal_contract_can.cpp
+    hal_contract_datagram.cpp hal_contract_arm.cpp hal_contract_gripper.cpp)
+set(_hal_libs lieact::hal_sim)
+if(TARGET lieact_hal_posix)
+  list(APPEND _hal_libs lieact::hal_posix)
+endif()
+lieact_add_suite(test_hal_contract SOURCES ${_hal_contract_sources} LIBS ${_hal_libs} TIMEOUT 300)
+lieact_add_suite(test_hal_sim SOURCES hal_sim_arm.cpp hal_sim_devices.cpp LIBS lieact::hal_sim TIMEOUT 300)
+if(TARGET lieact_hal_posix)
+  lieact_add_suite(test_hal_posix HOST_ONLY SOURCES hal_posix.cpp LIBS lieact::hal_posix TIMEOUT 120)
+endif()
+if(TARGET lieact_hal_mock)
+  lieact_add_suite(test_hal_mock HOST_ONLY SOURCES hal_mock.cpp LIBS lieact::hal_mock TIMEOUT 60)
+endif()
