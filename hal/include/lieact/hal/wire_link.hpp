@@ -1,0 +1,183 @@
+#pragma once
+// WireLink: the communication side of a controller on a byte stream (UART, pty, socket).
+// Reads COBS-delimited wire frames from a SerialPort, decodes them and hands features and
+// commands to a sink (the control task's inbox), answers clock-offset requests with controller
+// time, and writes status frames. Every byte and every frame is accounted for: frames accepted,
+// rejected per WireError, COBS errors, inbox full, bytes that did not fit the transmit buffer.
+//
+// Contract: one context calls poll() and publish() (the control task between cycles, or a
+// communication thread that is the inbox's only producer). Bounded work per call: poll() reads
+// at most kMaxBytesPerPoll bytes. No allocation.
+#include <cstddef>
+#include <cstdint>
+#include <lieact/activation/time.hpp>
+#include <lieact/hal/clock.hpp>
+#include <lieact/hal/serial_port.hpp>
+#include <lieact/wire/clock_sync.hpp>
+#include <lieact/wire/cobs.hpp>
+#include <lieact/wire/codec.hpp>
+#include <lieact/wire/frames.hpp>
+
+namespace lieact::hal {
+
+inline constexpr std::size_t kWireErrorCount = static_cast<std::size_t>(wire::WireError::BufferTooSmall) + 1;
+
+struct WireLinkCounters {
+  std::uint64_t bytes_in = 0;
+  std::uint64_t frames_in = 0;        ///< complete COBS frames received (valid or not)
+  std::uint64_t features = 0;         ///< decoded and handed to the sink
+  std::uint64_t commands = 0;
+  std::uint64_t clock_requests = 0;   ///< answered
+  std::uint64_t unexpected = 0;       ///< valid frames of a type a controller does not accept
+  std::uint64_t sink_full = 0;        ///< decoded but the sink refused (inbox full)
+  std::uint64_t cobs_errors = 0;      ///< frames dropped by the COBS layer
+  std::uint64_t serial_overflow = 0;  ///< read() reported bytes lost before they reached us
+  std::uint64_t status_sent = 0;
+  std::uint64_t tx_short = 0;         ///< frames (status/responses) cut short by a full transmit buffer
+  std::uint32_t rejected[kWireErrorCount] = {};  ///< per WireError of the decoder
+  std::uint32_t rejected_total() const noexcept {
+    std::uint32_t n = 0;
+    for (std::uint32_t r : rejected) n += r;
+    return n;
+  }
+};
+
+/// Sink: any type with `bool push_feature(const wire::FeatureMessage<S>&)` and
+/// `bool push_command(const wire::Command<S>&)` (e.g. control::ControlTask).
+template <typename S, class Sink>
+class WireLink {
+ public:
+  static constexpr std::size_t kMaxBytesPerPoll = 512;
+  static constexpr std::size_t kFrameCapacity = wire::cobs_max_encoded_size(wire::kMaxFrameSize) + 2;
+
+  WireLink(SerialPort& port, const Clock& clock, Sink& sink) noexcept
+      : port_(port), clock_(clock), sink_(sink) {}
+
+  /// Reads what arrived (bounded), decodes complete frames and dispatches them.
+  void poll() noexcept {
+    std::uint8_t buf[64];
+    std::size_t total = 0;
+    while (total < kMaxBytesPerPoll) {
+      std::size_t got = 0;
+      const HalStatus s = port_.read(buf, sizeof buf, got);
+      if (s == HalStatus::Overflow) ++c_.serial_overflow;
+      if (s != HalStatus::Ok && s != HalStatus::Overflow) break;
+      if (got == 0) {
+        if (s == HalStatus::Overflow) continue;
+        break;
+      }
+      total += got;
+      c_.bytes_in += got;
+      for (std::size_t i = 0; i < got; ++i) feed(buf[i]);
+    }
+  }
+
+  /// Encodes and writes one status frame; false when it did not fit (counted).
+  bool publish(const wire::Status<S>& st) noexcept {
+    std::uint8_t frame[wire::kMaxFrameSize];
+    const wire::Encoded e = wire::encode_status(st, tx_seq_++, frame, sizeof frame);
+    if (!e.ok()) return false;
+    if (!send(frame, e.size)) return false;
+    ++c_.status_sent;
+    return true;
+  }
+
+  const WireLinkCounters& counters() const noexcept { return c_; }
+
+ private:
+  void feed(std::uint8_t b) noexcept {
+    using Ev = typename wire::CobsStreamDecoder<kFrameCapacity>::Event;
+    const Ev ev = dec_.feed(b);
+    if (ev == Ev::Error) {
+      ++c_.cobs_errors;
+      return;
+    }
+    if (ev != Ev::Frame) return;
+    ++c_.frames_in;
+    dispatch(dec_.frame(), dec_.frame_size());
+  }
+
+  void reject(wire::WireError e) noexcept {
+    const auto i = static_cast<std::size_t>(e);
+    if (i < kWireErrorCount) ++c_.rejected[i];
+  }
+
+  void dispatch(const std::uint8_t* f, std::size_t n) noexcept {
+    const wire::FrameView v = wire::check_frame(f, n);
+    if (!v.ok()) {
+      reject(v.error);
+      return;
+    }
+    switch (v.header.type) {
+      case wire::FrameType::Feature: {
+        const auto d = wire::decode_feature<S>(f, n);
+        if (!d.ok()) {
+          reject(d.error);
+          return;
+        }
+        ++c_.features;
+        if (!sink_.push_feature(d.value)) ++c_.sink_full;
+        return;
+      }
+      case wire::FrameType::Command: {
+        const auto d = wire::decode_command<S>(f, n);
+        if (!d.ok()) {
+          reject(d.error);
+          return;
+        }
+        ++c_.commands;
+        if (!sink_.push_command(d.value)) ++c_.sink_full;
+        return;
+      }
+      case wire::FrameType::ClockSyncRequest: {
+        const TimeNs t2 = clock_.now();
+        const auto d = wire::decode_clock_request(f, n);
+        if (!d.ok()) {
+          reject(d.error);
+          return;
+        }
+        std::uint8_t out[wire::kMaxFrameSize];
+        const TimeNs t3 = clock_.now();
+        const wire::Encoded e = wire::encode_clock_response(wire::answer(d.value, t2, t3), tx_seq_++, out, sizeof out);
+        if (e.ok() && send(out, e.size)) ++c_.clock_requests;
+        return;
+      }
+      case wire::FrameType::Status:
+      case wire::FrameType::ClockSyncResponse:
+        ++c_.unexpected;
+        return;
+    }
+    ++c_.unexpected;
+  }
+
+  /// COBS-encodes and writes a frame with a leading and a trailing delimiter. A frame that does
+  /// not fit is cut short; the trailing delimiter still ends it, so the peer's decoder drops
+  /// the fragment and resynchronises.
+  bool send(const std::uint8_t* frame, std::size_t n) noexcept {
+    std::uint8_t enc[kFrameCapacity];
+    enc[0] = 0;
+    const wire::CobsResult r = wire::cobs_encode(frame, n, enc + 1, sizeof enc - 2);
+    if (!r.ok()) return false;
+    enc[1 + r.size] = 0;
+    const std::size_t total = r.size + 2;
+    std::size_t written = 0;
+    const HalStatus s = port_.write(enc, total, written);
+    if (s == HalStatus::Ok && written == total) return true;
+    ++c_.tx_short;
+    if (written > 0 && written < total) {
+      const std::uint8_t zero = 0;
+      std::size_t w2 = 0;
+      static_cast<void>(port_.write(&zero, 1, w2));
+    }
+    return false;
+  }
+
+  SerialPort& port_;
+  const Clock& clock_;
+  Sink& sink_;
+  wire::CobsStreamDecoder<kFrameCapacity> dec_{};
+  WireLinkCounters c_{};
+  std::uint32_t tx_seq_ = 0;
+};
+
+}  // namespace lieact::hal
