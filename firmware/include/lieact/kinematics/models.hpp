@@ -93,17 +93,17 @@ template <int N>
 struct RobotModelTable {
   const char* name;
   DhConvention convention;
-  double dh[N][4];             ///< rows (a, alpha, d, theta_offset) as in DhRow
+  double dh[detail::ix(N)][4];  ///< rows (a, alpha, d, theta_offset) as in DhRow
   double last_T_flange[3][4];  ///< rotation | translation after the last DH frame
-  double lower[N];
-  double upper[N];
-  double velocity[N];
-  double acceleration[N];
-  double jerk[N];
+  double lower[detail::ix(N)];
+  double upper[detail::ix(N)];
+  double velocity[detail::ix(N)];
+  double acceleration[detail::ix(N)];
+  double jerk[detail::ix(N)];
   double cartesian[6];  ///< v_lin, a_lin, j_lin, v_ang, a_ang, j_ang
   double workspace[8];  ///< r_min, r_max, z_min, z_max, reach, center x, y, z
   int geometry[6];      ///< shoulder, upper_arm, elbow, wrist[0..2]
-  double ready[N];
+  double ready[detail::ix(N)];
 };
 
 template <typename S, int N>
