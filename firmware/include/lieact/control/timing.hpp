@@ -1,0 +1,119 @@
+#pragma once
+#include <lieact/config.hpp>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+/// Fixed-capacity timing statistics for the control loop (STYLE 10: p50, p99, p99.9 and the
+/// maximum, never only a mean). No heap, no floating point: usable on every board.
+///
+/// Histogram with log-spaced bins (the HDR scheme): values below 2^B are counted exactly, above
+/// that each octave [2^e, 2^(e+1)) is split into 2^B equal bins, so a bin is at most 2^-B of its
+/// lower edge wide. A quantile is reported as the upper edge of the bin holding the rank
+/// (clamped to the exact maximum), so it never underestimates and overestimates by less than
+/// 2^-B relative (6.25 % for the default B = 4). Values at or above 2^E land in the last bin
+/// (their exact maximum is still kept). Storage: (E - B + 1) 2^B + 1 counters of 32 bits
+/// (593 counters, 2.3 KiB for B = 4, E = 40, i.e. up to 18 minutes in ns).
+
+namespace lieact::control {
+
+template <int B = 4, int E = 40>
+class TimingStats {
+  static_assert(B >= 1 && B <= 8, "TimingStats: 1 <= B <= 8 sub-bin bits");
+  static_assert(E > B && E <= 62, "TimingStats: B < E <= 62");
+
+ public:
+  /// 2^B exact bins, (E - B) octaves of 2^B bins, one overflow bin for values >= 2^E.
+  static constexpr std::size_t kBins = (static_cast<std::size_t>(E - B + 1) << B) + 1;
+
+  /// threshold_ns: samples strictly above it count as overruns (0 = every positive sample).
+  explicit constexpr TimingStats(std::int64_t overrun_threshold_ns = 0) noexcept
+      : threshold_(overrun_threshold_ns) {}
+
+  /// Adds one sample (ns); negative values count as 0.
+  void add(std::int64_t ns) noexcept {
+    const std::uint64_t v = ns > 0 ? static_cast<std::uint64_t>(ns) : 0u;
+    std::uint32_t& c = bins_[bin_of(v)];
+    if (c != UINT32_MAX) ++c;
+    ++count_;
+    sum_ += v;
+    if (count_ == 1 || v > max_) max_ = v;
+    if (count_ == 1 || v < min_) min_ = v;
+    if (ns > threshold_) ++overruns_;
+  }
+
+  void reset() noexcept {
+    bins_.fill(0u);
+    count_ = 0;
+    sum_ = 0;
+    max_ = 0;
+    min_ = 0;
+    overruns_ = 0;
+  }
+
+  void set_overrun_threshold(std::int64_t ns) noexcept { threshold_ = ns; }
+  std::int64_t overrun_threshold() const noexcept { return threshold_; }
+
+  std::uint64_t count() const noexcept { return count_; }
+  std::uint64_t overruns() const noexcept { return overruns_; }
+  std::int64_t max() const noexcept { return static_cast<std::int64_t>(max_); }
+  std::int64_t min() const noexcept { return static_cast<std::int64_t>(min_); }
+  /// Integer mean (sum / count), 0 when empty; for reports beside the quantiles only.
+  std::int64_t mean() const noexcept {
+    return count_ == 0 ? 0 : static_cast<std::int64_t>(sum_ / count_);
+  }
+
+  /// The smallest bin edge x with at least ceil(q_ppm * count / 1e6) samples <= x, clamped to
+  /// max(); q in parts per million (500000 = p50, 990000 = p99, 999000 = p99.9). 0 when empty.
+  std::int64_t quantile_ppm(std::uint32_t q_ppm) const noexcept {
+    if (count_ == 0) return 0;
+    if (q_ppm > 1000000u) q_ppm = 1000000u;
+    // rank = ceil(q count / 1e6), at least 1 (computed without overflow for count < 2^44).
+    std::uint64_t rank = (static_cast<std::uint64_t>(q_ppm) * count_ + 999999u) / 1000000u;
+    if (rank == 0) rank = 1;
+    std::uint64_t seen = 0;
+    for (std::size_t i = 0; i < kBins; ++i) {
+      seen += bins_[i];
+      if (seen >= rank) {
+        const std::uint64_t edge = upper_edge(i);
+        return static_cast<std::int64_t>(edge < max_ ? edge : max_);
+      }
+    }
+    return static_cast<std::int64_t>(max_);
+  }
+  std::int64_t p50() const noexcept { return quantile_ppm(500000u); }
+  std::int64_t p99() const noexcept { return quantile_ppm(990000u); }
+  std::int64_t p999() const noexcept { return quantile_ppm(999000u); }
+
+  /// Bin index of a value and the largest value of a bin (exposed for tests).
+  static constexpr std::size_t bin_of(std::uint64_t v) noexcept {
+    constexpr std::uint64_t sub = std::uint64_t{1} << B;
+    if (v < sub) return static_cast<std::size_t>(v);
+    const int e = 63 - __builtin_clzll(v);  // 2^e <= v < 2^(e+1), e >= B
+    if (e >= E) return kBins - 1;
+    const int shift = e - B;
+    const std::uint64_t mantissa = (v >> shift) & (sub - 1u);
+    return static_cast<std::size_t>((static_cast<std::uint64_t>(e - B + 1) << B) + mantissa);
+  }
+  static constexpr std::uint64_t upper_edge(std::size_t i) noexcept {
+    constexpr std::uint64_t sub = std::uint64_t{1} << B;
+    if (i < sub) return i;
+    if (i == kBins - 1) return UINT64_MAX;
+    const int octave = static_cast<int>(i >> B);  // >= 1
+    const std::uint64_t mantissa = i & (sub - 1u);
+    const int shift = octave - 1;
+    return ((sub + mantissa + 1u) << shift) - 1u;
+  }
+
+ private:
+  std::array<std::uint32_t, kBins> bins_{};
+  std::uint64_t count_ = 0;
+  std::uint64_t sum_ = 0;
+  std::uint64_t max_ = 0;
+  std::uint64_t min_ = 0;
+  std::uint64_t overruns_ = 0;
+  std::int64_t threshold_ = 0;
+};
+
+}  // namespace lieact::control

@@ -1,0 +1,374 @@
+#pragma once
+#include <lieact/config.hpp>
+
+#include <array>
+#include <cstdint>
+
+#include <lieact/activation/time.hpp>
+#include <lieact/kinematics/inverse.hpp>
+#include <lieact/kinematics/models.hpp>
+#include <lieact/motion/generator.hpp>
+#include <lieact/wire/codec.hpp>
+
+/// Vocabulary of the control task (docs/control.md): configuration, inbox items, the inputs
+/// and outputs of one cycle, states, reasons and events. HAL-agnostic: the gripper units
+/// (integer um, um/s, mN) match lieact/hal/gripper.hpp, the feedback fields match
+/// hal::JointFeedback, but nothing here includes the HAL.
+
+namespace lieact::control {
+
+// ------------------------------------------------------------------------------------------
+// States, reasons, events
+
+/// States of the control task. Every transition carries a Reason.
+enum class State : std::uint8_t {
+  Idle = 0,            ///< at rest, no target (after start or reset); holds the set-point
+  Following = 1,       ///< moving toward the global target (or a joint jog)
+  Holding = 2,         ///< target reached, at rest; a new target starts Following again
+  ProtectiveStop = 3,  ///< jerk-limited stop (commanded or by a fault), latched until Reset
+  Fault = 4,           ///< the arm cannot be trusted (lost or bad feedback, drive fault); latched
+};
+
+constexpr const char* to_string(State s) noexcept {
+  switch (s) {
+    case State::Idle: return "idle";
+    case State::Following: return "following";
+    case State::Holding: return "holding";
+    case State::ProtectiveStop: return "protective stop";
+    case State::Fault: return "fault";
+  }
+  return "?";
+}
+
+/// Why a transition happened.
+enum class Reason : std::uint8_t {
+  None = 0,
+  FeedbackSynced,    ///< first valid feedback: set-point and target taken from the arm
+  NewTarget,         ///< a feature or target command moved the global target
+  JointJog,          ///< a joint jog started
+  TargetReached,     ///< the generator reached the target and holds it
+  JogFinished,       ///< the joint jog ended at rest
+  StopCommand,       ///< Stop command
+  ResetCommand,      ///< Reset command accepted
+  SingularityAhead,  ///< the singularity report flags a measure that is getting smaller
+  JointLimit,        ///< a joint would reach its position limit (braking distance + margin)
+  LostFeedback,      ///< watchdog: no fresh feedback for longer than watchdog_ns
+  BadFeedback,       ///< feedback not finite or outside the joint limits
+  DriveFault,        ///< the arm reports a fault code
+  LateCycle,         ///< overrun_stop_count consecutive overruns
+  SolverFailure,     ///< the inverse refused the increment (non-finite state)
+};
+
+constexpr const char* to_string(Reason r) noexcept {
+  switch (r) {
+    case Reason::None: return "none";
+    case Reason::FeedbackSynced: return "feedback synced";
+    case Reason::NewTarget: return "new target";
+    case Reason::JointJog: return "joint jog";
+    case Reason::TargetReached: return "target reached";
+    case Reason::JogFinished: return "jog finished";
+    case Reason::StopCommand: return "stop command";
+    case Reason::ResetCommand: return "reset command";
+    case Reason::SingularityAhead: return "singularity ahead";
+    case Reason::JointLimit: return "joint limit";
+    case Reason::LostFeedback: return "lost feedback";
+    case Reason::BadFeedback: return "bad feedback";
+    case Reason::DriveFault: return "drive fault";
+    case Reason::LateCycle: return "late cycle";
+    case Reason::SolverFailure: return "solver failure";
+  }
+  return "?";
+}
+
+/// Why an inbox item was refused (each counted in Counters::rejected).
+enum class Reject : std::uint8_t {
+  Stale = 0,        ///< time span ended more than freshness.max_age before now
+  Future,           ///< time span begins more than freshness.max_lead after now
+  InvalidTime,      ///< not a valid span / instant
+  NonFinite,        ///< NaN or infinite value
+  NotRigid,         ///< a pose whose rotation is not orthonormal
+  OutOfWorkspace,   ///< the resulting target's tool origin is outside the model's workspace
+  TooLarge,         ///< |s.w| or |s.v| (feature, relative target) above the magnitude bounds
+  OutOfRange,       ///< jog velocity / duration, gripper width / speed / force out of range
+  BadState,         ///< not accepted in the current state (e.g. a target during a stop)
+  UnknownKind,      ///< an item or command kind the task does not know
+  Count_,
+};
+inline constexpr std::size_t kRejectCount = static_cast<std::size_t>(Reject::Count_);
+
+constexpr const char* to_string(Reject r) noexcept {
+  switch (r) {
+    case Reject::Stale: return "stale";
+    case Reject::Future: return "future";
+    case Reject::InvalidTime: return "invalid time";
+    case Reject::NonFinite: return "non-finite";
+    case Reject::NotRigid: return "not rigid";
+    case Reject::OutOfWorkspace: return "out of workspace";
+    case Reject::TooLarge: return "too large";
+    case Reject::OutOfRange: return "out of range";
+    case Reject::BadState: return "bad state";
+    case Reject::UnknownKind: return "unknown kind";
+    case Reject::Count_: break;
+  }
+  return "?";
+}
+
+/// Task-side view of the gripper (the device's hal::GripperState plus what was requested).
+enum class GripperPhase : std::uint8_t {
+  Unknown = 0,  ///< no status seen yet
+  Idle,         ///< at rest, nothing requested
+  Requested,    ///< a request was sent, the device has not reported motion yet
+  Moving,       ///< the device executes the request
+  Holding,      ///< grip: contact made, force held
+  Lost,         ///< grip closed without contact
+  Fault,        ///< device fault, or no reaction within gripper_timeout_ns; needs Reset
+};
+
+enum class EventKind : std::uint8_t {
+  Transition = 0,     ///< from -> to with reason
+  Rejected,           ///< an inbox item was refused (reject)
+  Overrun,            ///< this cycle started late or the previous one ran too long
+  GripperTransition,  ///< gripper phase from -> to (gripper_from, gripper_to)
+  LimitRescaled,      ///< the joint limits slowed the arm (scale < 1), first cycle of a run
+};
+
+struct Event {
+  EventKind kind = EventKind::Transition;
+  State from = State::Idle;
+  State to = State::Idle;
+  Reason reason = Reason::None;
+  Reject reject = Reject::Stale;
+  GripperPhase gripper_from = GripperPhase::Unknown;
+  GripperPhase gripper_to = GripperPhase::Unknown;
+  TimeNs time = 0;
+};
+
+// ------------------------------------------------------------------------------------------
+// Inbox
+
+enum class ItemKind : std::uint8_t { Feature = 1, Command = 2 };
+
+/// One decoded wire message, as the communication side pushes it.
+template <typename S>
+struct InboxItem {
+  ItemKind kind = ItemKind::Command;
+  wire::FeatureMessage<S> feature{};
+  wire::Command<S> command{};
+};
+
+// ------------------------------------------------------------------------------------------
+// Gripper (units of lieact/hal/gripper.hpp)
+
+enum class GripperDeviceState : std::uint8_t {
+  Unknown = 0, Idle = 1, Moving = 2, Holding = 3, Lost = 4, Fault = 5,  ///< = hal::GripperState
+};
+
+struct GripperFeedback {
+  GripperDeviceState state = GripperDeviceState::Unknown;
+  std::int32_t width_um = 0;
+  std::int32_t force_mN = 0;
+  std::uint32_t fault_code = 0;
+  bool valid = false;  ///< false when the device could not be polled this cycle
+};
+
+enum class GripperAction : std::uint8_t { None = 0, Open, Close, Move, Grip, Reset };
+
+struct GripperRequest {
+  GripperAction action = GripperAction::None;
+  std::int32_t width_um = 0;
+  std::int32_t speed_um_s = 0;
+  std::int32_t force_mN = 0;
+};
+
+struct GripperConfig {
+  std::int32_t min_width_um = 0;
+  std::int32_t max_width_um = 85000;
+  std::int32_t max_speed_um_s = 150000;
+  std::int32_t max_force_mN = 100000;
+  TimeNs timeout_ns = 500000000;  ///< request without a reaction of the device -> Fault
+};
+
+// ------------------------------------------------------------------------------------------
+// Configuration
+
+template <typename S, int N>
+struct ControlConfig {
+  RobotModel<S, N> model;             ///< chain (with its tool frame), joint limits, workspace
+  MotionLimits<S> motion;             ///< Cartesian limits of the tool frame
+  InverseConfig<S, N> inverse;        ///< DLS settings and singularity margins
+  TimeNs period_ns = 4000000;         ///< control period
+  FreshnessWindow freshness{100000000, 5000000};  ///< features / commands (max_age, max_lead)
+  TimeNs watchdog_ns = 20000000;      ///< no fresh feedback for longer -> Fault(LostFeedback)
+  TimeNs late_tolerance_ns = 1000000; ///< start later than period + this -> overrun
+  TimeNs cycle_budget_ns = 4000000;   ///< previous cycle's execution above this -> overrun
+  std::uint32_t overrun_stop_count = 3;  ///< consecutive overruns -> ProtectiveStop(LateCycle)
+  S max_feature_rotation = S(0.5);     ///< |s.w| bound of one feature / relative target (rad)
+  S max_feature_translation = S(0.2);  ///< |s.v| bound (m)
+  S joint_margin = S(0.02);            ///< rad kept free before a position limit
+  TimeNs max_jog_ns = 2000000000;      ///< longest joint jog
+  std::uint32_t max_items_per_cycle = 8;  ///< inbox items drained per cycle (>= 1)
+  S override_recovery_per_s = S(2);    ///< speed override regained per second after rescaling
+  /// The joint increment is always rescaled to the position and velocity limits (hard). The
+  /// joint acceleration / jerk limits are added to the rescaling only when these are set: a
+  /// one-cycle rescale is itself a Cartesian jerk far above the generator's limits, so with
+  /// Cartesian limits that are consistent with the joint rates they are best left off.
+  bool limit_joint_acceleration = false;
+  bool limit_joint_jerk = false;
+  GripperConfig gripper{};
+};
+
+/// Why create() refused a configuration.
+enum class ConfigError : std::uint8_t {
+  None = 0,
+  BadJointLimits,   ///< JointLimits::validate failed
+  BadMotionLimits,  ///< non-finite or non-positive Cartesian limits
+  BadInverse,       ///< InverseConfig::validate failed
+  BadPeriod,        ///< period_ns <= 0 or above 1 s
+  BadWindow,        ///< freshness bounds negative or beyond kTimeMax
+  BadWatchdog,      ///< watchdog shorter than one period
+  BadOverrun,       ///< negative tolerance / budget, or overrun_stop_count 0
+  BadMagnitude,     ///< feature bounds not finite and > 0
+  BadMargin,        ///< joint margin negative, not finite, or half a joint range or more
+  BadDrain,         ///< max_items_per_cycle 0
+  BadRecovery,      ///< override recovery not finite and > 0
+  BadGripper,       ///< gripper range empty, speed / force / timeout <= 0
+  BadWorkspace,     ///< workspace bounds not finite or empty
+  BadReady,         ///< the model's ready configuration is outside the limits
+};
+
+constexpr const char* to_string(ConfigError e) noexcept {
+  switch (e) {
+    case ConfigError::None: return "none";
+    case ConfigError::BadJointLimits: return "bad joint limits";
+    case ConfigError::BadMotionLimits: return "bad motion limits";
+    case ConfigError::BadInverse: return "bad inverse config";
+    case ConfigError::BadPeriod: return "bad period";
+    case ConfigError::BadWindow: return "bad freshness window";
+    case ConfigError::BadWatchdog: return "bad watchdog";
+    case ConfigError::BadOverrun: return "bad overrun settings";
+    case ConfigError::BadMagnitude: return "bad magnitude bounds";
+    case ConfigError::BadMargin: return "bad joint margin";
+    case ConfigError::BadDrain: return "bad drain count";
+    case ConfigError::BadRecovery: return "bad override recovery";
+    case ConfigError::BadGripper: return "bad gripper config";
+    case ConfigError::BadWorkspace: return "bad workspace";
+    case ConfigError::BadReady: return "ready configuration outside limits";
+  }
+  return "?";
+}
+
+/// A configuration for `model` with the defaults above, its Cartesian limits as the motion
+/// limits and its singularity geometry in the inverse.
+template <typename S, int N>
+ControlConfig<S, N> default_config(const RobotModel<S, N>& model, TimeNs period_ns = 4000000) noexcept {
+  ControlConfig<S, N> c{model, MotionLimits<S>{}, InverseConfig<S, N>{}};
+  c.motion = MotionLimits<S>{model.cartesian.v_lin, model.cartesian.a_lin, model.cartesian.j_lin,
+                             model.cartesian.v_ang, model.cartesian.a_ang, model.cartesian.j_ang};
+  c.inverse.geometry = model.geometry;
+  c.period_ns = period_ns;
+  c.cycle_budget_ns = period_ns;
+  c.watchdog_ns = 5 * period_ns;
+  return c;
+}
+
+template <typename S, int N>
+ConfigError validate(const ControlConfig<S, N>& c) noexcept {
+  using T = ScalarTraits<S>;
+  if (c.model.limits.validate() != KinError::None) return ConfigError::BadJointLimits;
+  if (validate_limits(c.motion, S(1)) != MotionError::None) return ConfigError::BadMotionLimits;
+  if (c.inverse.validate() != KinError::None) return ConfigError::BadInverse;
+  if (!(c.period_ns > 0 && c.period_ns <= 1000000000)) return ConfigError::BadPeriod;
+  if (!(c.freshness.max_age >= 0 && c.freshness.max_age <= kTimeMax && c.freshness.max_lead >= 0 &&
+        c.freshness.max_lead <= kTimeMax))
+    return ConfigError::BadWindow;
+  if (!(c.watchdog_ns >= c.period_ns && c.watchdog_ns <= kTimeMax)) return ConfigError::BadWatchdog;
+  if (!(c.late_tolerance_ns >= 0 && c.late_tolerance_ns <= kTimeMax && c.cycle_budget_ns > 0 &&
+        c.cycle_budget_ns <= kTimeMax && c.overrun_stop_count >= 1))
+    return ConfigError::BadOverrun;
+  if (!(T::isfinite(c.max_feature_rotation) && T::isfinite(c.max_feature_translation) &&
+        c.max_feature_rotation > S(0) && c.max_feature_translation > S(0)))
+    return ConfigError::BadMagnitude;
+  if (!(T::isfinite(c.joint_margin) && c.joint_margin >= S(0))) return ConfigError::BadMargin;
+  for (int i = 0; i < N; ++i)
+    if (!(S(2) * c.joint_margin < c.model.limits.upper(i) - c.model.limits.lower(i)))
+      return ConfigError::BadMargin;
+  if (!(c.max_jog_ns > 0 && c.max_jog_ns <= kTimeMax)) return ConfigError::BadPeriod;
+  if (c.max_items_per_cycle < 1) return ConfigError::BadDrain;
+  if (!(T::isfinite(c.override_recovery_per_s) && c.override_recovery_per_s > S(0)))
+    return ConfigError::BadRecovery;
+  const GripperConfig& g = c.gripper;
+  if (!(g.min_width_um >= 0 && g.min_width_um < g.max_width_um && g.max_speed_um_s > 0 &&
+        g.max_force_mN > 0 && g.timeout_ns > 0 && g.timeout_ns <= kTimeMax))
+    return ConfigError::BadGripper;
+  const Workspace<S>& w = c.model.workspace;
+  if (!(T::isfinite(w.r_min) && T::isfinite(w.r_max) && T::isfinite(w.z_min) && T::isfinite(w.z_max) &&
+        T::isfinite(w.reach) && w.center.allFinite() && w.r_min >= S(0) && w.r_min < w.r_max &&
+        w.z_min < w.z_max && w.reach > S(0)))
+    return ConfigError::BadWorkspace;
+  if (c.model.limits.check_position(c.model.ready) != KinError::None) return ConfigError::BadReady;
+  return ConfigError::None;
+}
+
+// ------------------------------------------------------------------------------------------
+// One cycle
+
+/// Arm feedback as the HAL delivers it (hal::JointFeedback plus what read_feedback returned).
+template <typename S, int N>
+struct ArmFeedback {
+  TimeNs time = 0;             ///< when the arm took the sample (controller time)
+  std::uint32_t sequence = 0;  ///< the arm's sample counter
+  JointVector<S, N> q = JointVector<S, N>::Zero();   ///< rad
+  JointVector<S, N> qd = JointVector<S, N>::Zero();  ///< rad/s
+  std::uint32_t fault_code = 0;  ///< 0 = none
+  bool fresh = false;  ///< a new sample arrived this cycle (read_feedback returned Ok or Fault)
+  bool valid = false;  ///< q / qd hold a sample (the newest one, possibly old)
+};
+
+template <typename S, int N>
+struct CycleInput {
+  TimeNs now = 0;  ///< controller time at the start of this cycle
+  /// Execution time of the previous cycle (ns) as measured by the caller; < 0 = unknown.
+  TimeNs last_cycle_ns = -1;
+  ArmFeedback<S, N> arm{};
+  GripperFeedback gripper{};
+};
+
+inline constexpr std::size_t kMaxEvents = 16;
+
+template <typename S, int N>
+struct CycleOutput {
+  bool send_command = false;  ///< false until the first valid feedback
+  JointVector<S, N> q_command = JointVector<S, N>::Zero();  ///< joint set-point (rad)
+  GripperRequest gripper{};   ///< at most one gripper request per cycle
+  wire::Status<S> status{};   ///< to publish
+  State state = State::Idle;
+  Reason reason = Reason::None;  ///< reason of the last transition into `state`
+  S limit_scale = S(1);       ///< joint-limit scale applied this cycle (1 = not slowed)
+  S speed_override = S(1);    ///< generator override after this cycle
+  std::array<Event, kMaxEvents> events{};
+  std::uint32_t event_count = 0;
+  std::uint32_t events_dropped = 0;  ///< events beyond kMaxEvents this cycle (counted only)
+};
+
+/// Counters since start (monotonic; never reset by Reset).
+struct Counters {
+  std::uint64_t cycles = 0;
+  std::uint64_t features_accepted = 0;
+  std::uint64_t commands_accepted = 0;
+  std::array<std::uint32_t, kRejectCount> rejected{};
+  std::uint64_t overruns = 0;
+  std::uint64_t late_starts = 0;
+  std::uint64_t long_cycles = 0;
+  std::uint64_t rescaled_cycles = 0;
+  std::uint64_t missed_feedback = 0;  ///< cycles without a fresh sample
+  std::uint64_t solver_singular = 0;  ///< cycles the singularity report flagged something
+
+  std::uint32_t rejected_total() const noexcept {
+    std::uint32_t n = 0;
+    for (std::uint32_t r : rejected) n += r;
+    return n;
+  }
+  std::uint32_t count(Reject r) const noexcept { return rejected[static_cast<std::size_t>(r)]; }
+};
+
+}  // namespace lieact::control
