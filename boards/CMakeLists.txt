@@ -70,6 +70,15 @@ if(TARGET lieact_board)
   add_subdirectory(apps)
 endif()
 
+# The native Linux controller, built in the host preset too (the host is a Linux PC): the same
+# application as on the linux board, for the hardware-in-the-loop run on this machine.
+if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
+  add_executable(lieact_controller apps/controller_linux.cpp linux/board.cpp)
+  target_compile_definitions(lieact_controller PRIVATE NDEBUG)
+  target_link_libraries(lieact_controller PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_posix
+    lieact_board_api lieact_strict_warnings)
+endif()
+
 # Linux board runtime (periodic real-time runner): for the Linux board and the host, where its
 # unit test runs.
 if(LIEACT_BOARD STREQUAL "linux" OR LIEACT_BOARD STREQUAL "host")

@@ -1,0 +1,61 @@
+// The controller on the MPS2 boards (Cortex-M4F AN386 by default): SysTick clock, UART0 for
+// the wire stream (attach it with LIEACT_QEMU_UART, boards/cortex-m/qemu-run.sh), the simulated
+// arm and gripper inside the firmware. Arguments: cycles=<n> (default 1400, about 10 s at the
+// MXT period), period_us=<p> (default 7110). Prints "controller: ready" once the stream may
+// start, and the report at the end; exit 0 when the limits were respected.
+#include "controller_node.hpp"
+
+#include <lieact/board/cmsdk_uart.hpp>
+#include <lieact/board/mps2.hpp>
+#include <lieact/board/systick_clock.hpp>
+
+#include <cstring>
+#include <new>
+
+namespace {
+
+namespace board = lieact::board;
+
+std::uint32_t arg(const char* cmd, const char* word, std::uint32_t fallback) {
+  const char* p = std::strstr(cmd, word);
+  if (p == nullptr) return fallback;
+  p += std::strlen(word);
+  std::uint32_t v = 0;
+  bool any = false;
+  for (; *p >= '0' && *p <= '9'; ++p) {
+    v = v * 10u + static_cast<std::uint32_t>(*p - '0');
+    any = true;
+  }
+  return any ? v : fallback;
+}
+
+board::SysTickClock g_clock(LIEACT_BOARD_CPU_HZ, 10000u);  // 100 us interrupts
+board::CmsdkUart<2048, 4096> g_uart({board::mps2::kUart[0].base, board::mps2::kUart[0].rx_irq,
+                                     board::mps2::kUart[0].tx_irq, 0, board::mps2::kSysClkHz});
+alignas(lieact::app::ControllerNode) unsigned char g_node_storage[sizeof(lieact::app::ControllerNode)];
+
+}  // namespace
+
+int main() {
+  char cmd[128];
+  if (lieact_board_cmdline(cmd, sizeof cmd) < 0) cmd[0] = '\0';
+  lieact::app::NodeOptions opt;
+  opt.period_ns = static_cast<lieact::TimeNs>(arg(cmd, "period_us=", 7110u)) * 1000;
+  const std::uint32_t cycles = arg(cmd, "cycles=", 1400u);
+  if (g_clock.start() != lieact::hal::HalStatus::Ok || g_uart.start(921600) != lieact::hal::HalStatus::Ok) {
+    board::write("controller: clock or UART did not start\n");
+    lieact_board_exit(2);
+  }
+  auto* node = new (g_node_storage) lieact::app::ControllerNode(g_clock, g_uart, opt);
+  if (!node->start()) {
+    static_cast<void>(node->report());
+    lieact_board_exit(3);
+  }
+  board::write("controller: ready\n");
+  for (std::uint32_t i = 0; i < cycles; ++i) {
+    node->cycle();
+    static_cast<void>(node->wait_next());
+  }
+  const int bad = node->report();
+  lieact_board_exit(bad == 0 ? 0 : 1);
+}

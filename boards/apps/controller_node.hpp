@@ -1,0 +1,291 @@
+#pragma once
+// The controller application shared by the boards: the control task driving the simulated arm
+// (RV-6S model, servo lag and latency) and the simulated gripper, fed by wire frames on a byte
+// stream (UART on the Cortex-M boards, a socket on the Linux board), publishing a status frame
+// every cycle. It watches its own output against the model's limits (commanded joint
+// position, velocity, acceleration and jerk by finite differences) and prints a report at the
+// end. Allocation-free; the board supplies the clock, the stream and the loop.
+#include <cstdint>
+#include <lieact/board/board.hpp>
+#include <lieact/control/control.hpp>
+#include <lieact/hal/control_loop.hpp>
+#include <lieact/hal/sim/sim.hpp>
+#include <lieact/hal/wire_link.hpp>
+#include <lieact/kinematics/models/rv6s.hpp>
+#include <lieact/util/format.hpp>
+
+namespace lieact::app {
+
+using Scalar = float;
+inline constexpr int kJoints = 6;
+using Task = control::ControlTask<Scalar, kJoints>;
+using JointVec = Eigen::Matrix<Scalar, kJoints, 1>;
+
+struct NodeOptions {
+  TimeNs period_ns = 7'110'000;  ///< the MXT cycle
+  std::uint32_t servo_latency_cycles = 1;
+  Scalar servo_tau_s = Scalar(0.004);
+};
+
+/// Ratio of the commanded joint rates to the model's limits (finite differences of the
+/// set-points at the control period), and the closest approach to a position limit.
+class LimitMonitor {
+ public:
+  LimitMonitor(const JointLimits<Scalar, kJoints>& l, TimeNs period_ns) noexcept
+      : lim_(l), t_(static_cast<double>(period_ns) * 1e-9) {}
+
+  void add(const JointVec& q) noexcept {
+    for (int i = 0; i < kJoints; ++i) {
+      const double x = static_cast<double>(q(i));
+      const double lo = static_cast<double>(lim_.lower(i)), hi = static_cast<double>(lim_.upper(i));
+      const double margin = x - lo < hi - x ? x - lo : hi - x;
+      if (margin < min_margin_) min_margin_ = margin;
+      if (n_ >= 1) ratio(v_, (x - h_[0][i]) / t_, lim_.velocity(i));
+      if (n_ >= 2) ratio(a_, (x - 2 * h_[0][i] + h_[1][i]) / (t_ * t_), lim_.acceleration(i));
+      if (n_ >= 3) ratio(j_, (x - 3 * h_[0][i] + 3 * h_[1][i] - h_[2][i]) / (t_ * t_ * t_), lim_.jerk(i));
+    }
+    for (int i = 0; i < kJoints; ++i) {
+      h_[2][i] = h_[1][i];
+      h_[1][i] = h_[0][i];
+      h_[0][i] = static_cast<double>(q(i));
+    }
+    if (n_ < 3) ++n_;
+  }
+  /// A gap in the set-point stream (no command this cycle): differences restart.
+  void gap() noexcept { n_ = 0; }
+
+  double velocity_ratio() const noexcept { return v_; }
+  double acceleration_ratio() const noexcept { return a_; }
+  double jerk_ratio() const noexcept { return j_; }
+  double min_margin() const noexcept { return min_margin_; }
+
+ private:
+  static void ratio(double& worst, double rate, Scalar limit) noexcept {
+    const double r = (rate < 0 ? -rate : rate) / static_cast<double>(limit);
+    if (r > worst) worst = r;
+  }
+  JointLimits<Scalar, kJoints> lim_;
+  double t_;
+  double h_[3][kJoints] = {};
+  int n_ = 0;
+  double v_ = 0, a_ = 0, j_ = 0, min_margin_ = 1e9;
+};
+
+inline control::ControlConfig<Scalar, kJoints> controller_config(const NodeOptions& o) noexcept {
+  control::ControlConfig<Scalar, kJoints> c = control::default_config(models::rv6s<Scalar>(), o.period_ns);
+  // Features may be stamped up to 150 ms before they arrive (host pipeline + link); later
+  // ones are stale. The watchdog allows for the servo latency plus a few cycles.
+  c.freshness = FreshnessWindow{150'000'000, 20'000'000};
+  c.watchdog_ns = 8 * o.period_ns;
+  // The board's own cycle budget: a cycle longer than half the period counts as an overrun.
+  c.cycle_budget_ns = o.period_ns / 2;
+  c.late_tolerance_ns = o.period_ns / 2;
+  return c;
+}
+
+inline hal::SimArmConfig<Scalar, kJoints> arm_config(const NodeOptions& o) noexcept {
+  hal::SimArmConfig<Scalar, kJoints> a = hal::SimArmConfig<Scalar, kJoints>::from_model(models::rv6s<Scalar>(), o.period_ns);
+  a.tau_s = o.servo_tau_s;
+  a.latency_cycles = static_cast<int>(o.servo_latency_cycles);
+  a.feedback_timeout_ns = 4 * o.period_ns;
+  return a;
+}
+
+class ControllerNode {
+ public:
+  ControllerNode(hal::Clock& clock, hal::SerialPort& port, const NodeOptions& o) noexcept
+      : clock_(clock),
+        opt_(o),
+        made_(Task::create(controller_config(o))),
+        arm_(arm_config(o)),
+        gripper_(),
+        loop_(clock, arm_, gripper_, made_.task),
+        link_(port, clock, made_.task),
+        monitor_(made_.task.config().model.limits, o.period_ns) {}
+
+  ControllerNode(const ControllerNode&) = delete;
+  ControllerNode& operator=(const ControllerNode&) = delete;
+
+  /// Ok, or why the node cannot run (bad configuration, arm not reachable).
+  bool start() noexcept {
+    if (!made_.ok()) return false;
+    return loop_.start() == hal::HalStatus::Ok;
+  }
+
+  /// One control period: the simulated arm catches up with the clock, the link is drained
+  /// into the inbox, the task runs, the status goes out.
+  void cycle() noexcept {
+    static_cast<void>(arm_.run_until(clock_.now()));
+    link_.poll();
+    const control::CycleOutput<Scalar, kJoints>& out = loop_.run_cycle();
+    if (out.send_command) {
+      monitor_.add(out.q_command);
+    } else {
+      monitor_.gap();
+    }
+    static_cast<void>(link_.publish(out.status));
+  }
+
+  hal::HalStatus wait_next() noexcept { return loop_.wait_next(); }
+
+  const Task& task() const noexcept { return made_.task; }
+  const hal::ControlLoop<Scalar, kJoints>& loop() const noexcept { return loop_; }
+  const hal::WireLinkCounters& link() const noexcept { return link_.counters(); }
+  const LimitMonitor& monitor() const noexcept { return monitor_; }
+  const hal::SimArm<Scalar, kJoints>& arm() const noexcept { return arm_; }
+
+  /// The end-of-run report on the board console. Returns the number of findings that make the
+  /// run a failure (limit exceeded, arm clamped, configuration refused).
+  int report() const noexcept {
+    int bad = 0;
+    const Task& t = made_.task;
+    say("controller: board ");
+    say(lieact_board_name());
+    say(", robot ");
+    say(t.config().model.name);
+    say(", period ");
+    num_fixed(static_cast<double>(opt_.period_ns) * 1e-6, 3);
+    say(" ms\n");
+    if (!made_.ok()) {
+      say("controller: configuration refused: ");
+      say(control::to_string(made_.error));
+      say("\n");
+      return 1;
+    }
+    const control::Counters& c = t.counters();
+    kv("cycles", c.cycles);
+    say("state: ");
+    say(control::to_string(t.state()));
+    say(" (");
+    say(control::to_string(t.reason()));
+    say("), faults ");
+    char hex[12];
+    fmt::put_hex32(hex, sizeof hex, t.faults());
+    say(hex);
+    say("\n");
+    kv("features_accepted", c.features_accepted);
+    kv("commands_accepted", c.commands_accepted);
+    for (std::size_t r = 0; r < control::kRejectCount; ++r) {
+      if (c.rejected[r] == 0) continue;
+      say("rejected_task[");
+      say(control::to_string(static_cast<control::Reject>(r)));
+      say("]: ");
+      num_u(c.rejected[r]);
+      say("\n");
+    }
+    const hal::WireLinkCounters& l = link_.counters();
+    for (std::size_t r = 0; r < hal::kWireErrorCount; ++r) {
+      if (l.rejected[r] == 0) continue;
+      say("rejected_wire[");
+      say(wire::to_string(static_cast<wire::WireError>(r)));
+      say("]: ");
+      num_u(l.rejected[r]);
+      say("\n");
+    }
+    kv("cobs_errors", l.cobs_errors);
+    kv("inbox_full", l.sink_full);
+    kv("serial_overflow", l.serial_overflow);
+    kv("status_sent", l.status_sent);
+    kv("status_short", l.tx_short);
+    kv("clock_requests", l.clock_requests);
+    kv("overruns", c.overruns);
+    kv("rescaled_cycles", c.rescaled_cycles);
+    kv("missed_feedback", c.missed_feedback);
+    kv("missed_deadlines", loop_.errors().missed_deadlines);
+    timing("exec_ns", loop_.execution());
+    timing("jitter_ns", loop_.jitter());
+    ratio("limit_ratio_velocity", monitor_.velocity_ratio(), bad);
+    ratio("limit_ratio_acceleration", monitor_.acceleration_ratio(), bad);
+    ratio("limit_ratio_jerk", monitor_.jerk_ratio(), bad);
+    say("min_position_margin_rad: ");
+    num_fixed(monitor_.min_margin(), 4);
+    say("\n");
+    if (monitor_.min_margin() < 0) ++bad;
+    kv("arm_clamped_commands", arm_.clamped_commands());
+    if (arm_.clamped_commands() != 0) ++bad;
+    say(bad == 0 ? "controller: limits respected\n" : "controller: LIMITS EXCEEDED\n");
+    return bad;
+  }
+
+ private:
+  static void say(const char* s) noexcept { board::write(s); }
+  static void num_u(std::uint64_t v) noexcept {
+    char b[24];
+    fmt::put_u64(b, sizeof b, v);
+    say(b);
+  }
+  static void num_i(std::int64_t v) noexcept {
+    char b[24];
+    fmt::put_i64(b, sizeof b, v);
+    say(b);
+  }
+  /// Fixed-point decimal without floating-point formatting support.
+  static void num_fixed(double v, int decimals) noexcept {
+    if (v < 0) {
+      say("-");
+      v = -v;
+    }
+    std::uint64_t scale = 1;
+    for (int i = 0; i < decimals; ++i) scale *= 10u;
+    const auto whole = static_cast<std::uint64_t>(v);
+    auto frac = static_cast<std::uint64_t>((v - static_cast<double>(whole)) * static_cast<double>(scale) + 0.5);
+    std::uint64_t w = whole;
+    if (frac >= scale) {
+      frac -= scale;
+      ++w;
+    }
+    num_u(w);
+    say(".");
+    char b[24];
+    fmt::put_u64(b, sizeof b, frac);
+    std::size_t n = 0;
+    while (b[n] != '\0') ++n;
+    for (int i = static_cast<int>(n); i < decimals; ++i) say("0");
+    say(b);
+  }
+  static void kv(const char* k, std::uint64_t v) noexcept {
+    say(k);
+    say(": ");
+    num_u(v);
+    say("\n");
+  }
+  template <class Stats>
+  static void timing(const char* k, const Stats& s) noexcept {
+    say(k);
+    say(": n ");
+    num_u(s.count());
+    say(" p50 ");
+    num_i(s.p50());
+    say(" p99 ");
+    num_i(s.p99());
+    say(" p99.9 ");
+    num_i(s.p999());
+    say(" max ");
+    num_i(s.max());
+    say(" overruns ");
+    num_u(s.overruns());
+    say("\n");
+  }
+  static void ratio(const char* k, double r, int& bad) noexcept {
+    say(k);
+    say(": ");
+    num_fixed(r, 4);
+    // Set-points are float: allow rounding of the finite differences (1e-3 of the limit).
+    if (r > 1.001) {
+      say(" EXCEEDED");
+      ++bad;
+    }
+    say("\n");
+  }
+
+  hal::Clock& clock_;
+  NodeOptions opt_;
+  control::Created<Task> made_;
+  hal::SimArm<Scalar, kJoints> arm_;
+  hal::SimGripper gripper_;
+  hal::ControlLoop<Scalar, kJoints> loop_;
+  hal::WireLink<Scalar, Task> link_;
+  LimitMonitor monitor_;
+};
+
+}  // namespace lieact::app
