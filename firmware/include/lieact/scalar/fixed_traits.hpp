@@ -18,6 +18,8 @@ template <int F>
 struct ScalarTraits<Fixed<F>> {
   static_assert(F <= 29, "ScalarTraits<Fixed<F>>: pi must be representable, F <= 29");
   using Scalar = Fixed<F>;
+  /// Range +-2^(31-F): the Lie code orders its intermediates to stay in range (traits.hpp).
+  static constexpr bool bounded = true;
   static constexpr Scalar epsilon() noexcept { return Scalar::lsb(); }
   static constexpr Scalar pi() noexcept { return Scalar(3.141592653589793238462643383279502884); }
   static constexpr Scalar half_pi() noexcept {
@@ -39,6 +41,26 @@ struct ScalarTraits<Fixed<F>> {
   static constexpr Scalar acos(Scalar x) noexcept { return lieact::acos(x); }
   static constexpr Scalar asin(Scalar x) noexcept { return lieact::asin(x); }
   static constexpr Scalar abs(Scalar x) noexcept { return lieact::abs(x); }
+  /// sqrt(x^2 + y^2 + z^2) correctly rounded: the squares are summed exactly on the raw
+  /// values (uint64, < 3 * 2^62) and the integer square root rounded once, so small vectors
+  /// keep full precision (their squares would vanish in Q(F)) and large ones do not overflow
+  /// before the root. Saturates (max()) only when the norm itself is out of range.
+  static constexpr Scalar hypot3(Scalar x, Scalar y, Scalar z) noexcept {
+    FixedStatus st;
+    return hypot3(x, y, z, st);
+  }
+  static constexpr Scalar hypot3(Scalar x, Scalar y, Scalar z, FixedStatus& st) noexcept {
+    const auto sq = [](Scalar a) {
+      const std::int64_t r = a.raw();
+      return static_cast<std::uint64_t>(r * r);  // r^2 <= 2^62
+    };
+    const std::uint64_t n = detail::fixed::isqrt64_round(sq(x) + sq(y) + sq(z));
+    if (n > static_cast<std::uint64_t>(detail::fixed::kRawMax)) {
+      st.set(FixedStatus::kOverflow);
+      return Scalar::max();
+    }
+    return Scalar::from_raw(static_cast<std::int32_t>(n));
+  }
   /// Every Fixed value is finite (saturation is reported through FixedStatus instead).
   static constexpr bool isfinite(Scalar) noexcept { return true; }
   static constexpr double to_double(Scalar x) noexcept { return x.to_double(); }

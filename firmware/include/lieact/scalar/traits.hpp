@@ -15,6 +15,12 @@
 ///   exp/log coefficients (sinc, (1-cos t)/t^2, (t-sin t)/t^3, (1-(t/2)cot(t/2))/t^2, ...),
 ///   truncated after the t^4 term, has a truncation error below eps (the largest omitted term
 ///   is t^6/5040 relative). double: 1.01e-2, float: 0.291.
+///
+/// `bounded` is true for scalars with a small range that saturate instead of overflowing to
+/// infinity (Fixed<F>: +-2^(31-F)). The Lie code then evaluates its formulas in an order whose
+/// intermediates stay below the largest output (lie/detail/coefficients.hpp); float and double
+/// keep the shorter forms. A bounded scalar also provides `hypot3(x, y, z)` = sqrt(x^2+y^2+z^2)
+/// without forming the squares in S (exact where x^2 would underflow or overflow S).
 
 namespace lieact {
 
@@ -41,6 +47,7 @@ struct ScalarTraits;
 template <>
 struct ScalarTraits<double> {
   using Scalar = double;
+  static constexpr bool bounded = false;
   static constexpr double epsilon() noexcept { return 0x1.0p-52; }
   static constexpr double pi() noexcept { return 3.141592653589793238462643383279502884; }
   static constexpr double half_pi() noexcept { return 1.570796326794896619231321691639751442; }
@@ -70,6 +77,7 @@ struct ScalarTraits<double> {
 template <>
 struct ScalarTraits<float> {
   using Scalar = float;
+  static constexpr bool bounded = false;
   static constexpr float epsilon() noexcept { return 0x1.0p-23f; }
   static constexpr float pi() noexcept { return 3.14159265358979323846f; }
   static constexpr float half_pi() noexcept { return 1.57079632679489661923f; }
