@@ -16,6 +16,14 @@ Twist<S> bch(const Twist<S>& a, const Twist<S>& b) noexcept {
   return (SE3<S>::exp(a) * SE3<S>::exp(b)).log();
 }
 
+/// Fixed point: bch(a, b) and whether anything saturated (exp, composition or log).
+template <typename S>
+Twist<S> bch(const Twist<S>& a, const Twist<S>& b, FixedStatus& st) noexcept
+  requires ScalarTraits<S>::bounded
+{
+  return SE3<S>::exp(a, st).compose(SE3<S>::exp(b, st), st).log(st);
+}
+
 /// so(3) version: log(exp(a) exp(b)).
 template <typename S>
 Vec3<S> bch(const Vec3<S>& a, const Vec3<S>& b) noexcept {
@@ -42,6 +50,10 @@ extern template Twist<double> bch<double>(const Twist<double>&, const Twist<doub
 extern template Twist<float> bch<float>(const Twist<float>&, const Twist<float>&) noexcept;
 extern template Vec3<double> bch<double>(const Vec3<double>&, const Vec3<double>&) noexcept;
 extern template Vec3<float> bch<float>(const Vec3<float>&, const Vec3<float>&) noexcept;
+extern template Twist<LieFixed> bch<LieFixed>(const Twist<LieFixed>&, const Twist<LieFixed>&) noexcept;
+extern template Twist<LieFixed> bch<LieFixed>(const Twist<LieFixed>&, const Twist<LieFixed>&,
+                                              FixedStatus&) noexcept;
+extern template Vec3<LieFixed> bch<LieFixed>(const Vec3<LieFixed>&, const Vec3<LieFixed>&) noexcept;
 #endif
 
 }  // namespace lieact

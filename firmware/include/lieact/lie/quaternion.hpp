@@ -122,11 +122,25 @@ Checked<Quaternion<S>> Quaternion<S>::from_coeffs_checked(S w, S x, S y, S z, S 
 template <typename S>
 Quaternion<S> Quaternion<S>::exp(const Vec3<S>& r) noexcept {
   using T = ScalarTraits<S>;
+  constexpr S tau = T::series_threshold();
+  if constexpr (T::bounded) {
+    // |r|^2 overflows Q28 for |r| > 2.83: the half angle from the exact norm instead.
+    const S x = S(0.5) * detail::norm3(r);
+    if (x < tau) {
+      const S x2 = x * x;
+      const S w = S(1) - x2 * (S(0.5) - x2 * (S(1.0 / 24.0) - x2 * S(1.0 / 720.0)));
+      const S sinc = S(1) - x2 * (S(1.0 / 6.0) - x2 * S(1.0 / 120.0));
+      return Quaternion(w, (S(0.5) * sinc) * r);
+    }
+    S s;
+    S c;
+    T::sincos(x, s, c);
+    return Quaternion(c, (S(0.5) * s / x) * r);
+  }
   const S theta_sq = r.squaredNorm();
   if (!T::isfinite(theta_sq)) return Quaternion();
   // Half-angle x = |r|/2: w = cos x, q_vec = (sin x / x) r / 2.
   const S x2 = S(0.25) * theta_sq;
-  constexpr S tau = T::series_threshold();
   if (x2 < tau * tau) {
     const S w = S(1) - x2 * (S(0.5) - x2 * (S(1.0 / 24.0) - x2 * S(1.0 / 720.0)));
     const S sinc = S(1) - x2 * (S(1.0 / 6.0) - x2 * S(1.0 / 120.0));
@@ -223,10 +237,12 @@ Quaternion<S> Quaternion<S>::normalized() const noexcept {
 
 using Quaterniond = Quaternion<double>;
 using Quaternionf = Quaternion<float>;
+using Quaternionq = Quaternion<LieFixed>;
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class Quaternion<double>;
 extern template class Quaternion<float>;
+extern template class Quaternion<LieFixed>;
 #endif
 
 }  // namespace lieact

@@ -30,6 +30,11 @@ class SE3 {
   /// Non-finite input gives the identity (exp_checked reports it).
   static SE3 exp(const Twist<S>& x) noexcept;
   static Checked<SE3> exp_checked(const Twist<S>& x) noexcept;
+  /// Fixed point: the same value as exp(x); ORs into st whether an intermediate that reached
+  /// the result saturated (kOverflow) — outside the envelope of docs/fixed_point.md, e.g.
+  /// Q28 |w| >= 8 or |v| near 8. Runs the TracedFixed twin (about 2x the cost of exp).
+  static SE3 exp(const Twist<S>& x, FixedStatus& st) noexcept
+    requires ScalarTraits<S>::bounded;
 
   /// Rotation = nearest rotation to the top-left 3x3 (det +1), translation = last column,
   /// bottom row ignored. Non-finite input gives the identity.
@@ -45,6 +50,9 @@ class SE3 {
   /// Twist (w, v) with |w| in [0, pi] (eq. 3.31-3.33): v = V^-1 t,
   /// V^-1 = I - W/2 + (1 - (t/2) cot(t/2))/t^2 W^2 (ERRATA 3.32).
   Twist<S> log() const noexcept;
+  /// Fixed point: log() and what saturated (Q28: |t| > 5 m can, |t| <= 5 m cannot).
+  Twist<S> log(FixedStatus& st) const noexcept
+    requires ScalarTraits<S>::bounded;
 
   Mat4<S> matrix() const noexcept;
   const SO3<S>& rotation() const noexcept { return r_; }
@@ -65,6 +73,28 @@ class SE3 {
     *this = *this * o;
     return *this;
   }
+  /// Fixed point: inverse, composition, action and adjoint action with saturation reported
+  /// (the translation part saturates when a result or R t + t' leaves the range).
+  SE3 inverse(FixedStatus& st) const noexcept
+    requires ScalarTraits<S>::bounded
+  {
+    return untraced(traced(*this).inverse(), st);
+  }
+  SE3 compose(const SE3& o, FixedStatus& st) const noexcept
+    requires ScalarTraits<S>::bounded
+  {
+    return untraced(traced(*this) * traced(o), st);
+  }
+  Vec3<S> act(const Vec3<S>& p, FixedStatus& st) const noexcept
+    requires ScalarTraits<S>::bounded
+  {
+    return detail::untraced(traced(*this).act(detail::traced(p)), st);
+  }
+  Twist<S> adjoint_times(const Twist<S>& x, FixedStatus& st) const noexcept
+    requires ScalarTraits<S>::bounded
+  {
+    return detail::untraced(traced(*this).adjoint_times(detail::traced(x)), st);
+  }
   /// a_p = a_T_b b_p.
   Vec3<S> act(const Vec3<S>& p) const noexcept { return r_.matrix() * p + t_; }
   Vec3<S> operator*(const Vec3<S>& p) const noexcept { return act(p); }
@@ -73,6 +103,8 @@ class SE3 {
   /// Ad(T) x without forming the 6x6 matrix: (R w, R v + t x R w).
   Twist<S> adjoint_times(const Twist<S>& x) const noexcept;
   SE3 normalized() const noexcept { return SE3(r_.normalized(), t_); }
+  /// Cheap drift correction of the rotation (SO3::reorthonormalized), translation kept.
+  SE3 reorthonormalized() const noexcept { return SE3(r_.reorthonormalized(), t_); }
 
   template <typename T>
   SE3<T> cast() const noexcept {
@@ -80,6 +112,21 @@ class SE3 {
   }
 
  private:
+  template <typename U>
+  friend class SE3;
+  using Tr = typename detail::Traced<S>::type;
+  static SE3<Tr> traced(const SE3& a) noexcept
+    requires ScalarTraits<S>::bounded
+  {
+    return SE3<Tr>::from_rotation_translation_unchecked(detail::traced(a.r_.matrix()), detail::traced(a.t_));
+  }
+  static SE3 untraced(const SE3<Tr>& a, FixedStatus& st) noexcept
+    requires ScalarTraits<S>::bounded
+  {
+    return from_rotation_translation_unchecked(detail::untraced(a.rotation_matrix(), st),
+                                               detail::untraced(a.translation(), st));
+  }
+
   SO3<S> r_;
   Vec3<S> t_;
 };
@@ -88,12 +135,37 @@ template <typename S>
 SE3<S> SE3<S>::exp(const Twist<S>& x) noexcept {
   const Vec3<S> w = x.template head<3>();
   const Vec3<S> v = x.template tail<3>();
+  if constexpr (ScalarTraits<S>::bounded) {
+    // V v = v + b w x v + c w x (w x v) = a v + c w (w . v) + b w x v  (1 - c t^2 = a).
+    // a v + c w (w . v) = a v_perp + v_par and b w x v are bounded by |v| each, and so are
+    // the terms a v and w (c w . v) (|c w| <= 0.32): nothing exceeds max(|v|, 2) (the
+    // rotation part) except the final sum, |t| <= |v|. Q28: valid for |v| < 8 - rounding.
+    const detail::ExpCoefficients<S> k = detail::exp_coefficients_of(w);
+    const Vec3<S> cw = k.c * w;
+    const Vec3<S> bw = k.b * w;
+    const Vec3<S> t = Vec3<S>(k.a * v + cw.dot(v) * w) + cross(bw, v);
+    return SE3(SO3<S>::from_matrix_unchecked(detail::so3_exp_matrix(w, k)), t);
+  }
   const S theta_sq = w.squaredNorm();
   if (!ScalarTraits<S>::isfinite(theta_sq + v.sum())) return SE3();
   const detail::ExpCoefficients<S> k = detail::exp_coefficients(theta_sq);
   const Vec3<S> wv = cross(w, v);
   const Vec3<S> t = v + k.b * wv + k.c * cross(w, wv);
   return SE3(SO3<S>::from_matrix_unchecked(detail::so3_exp_matrix(w, k)), t);
+}
+
+template <typename S>
+SE3<S> SE3<S>::exp(const Twist<S>& x, FixedStatus& st) noexcept
+  requires ScalarTraits<S>::bounded
+{
+  return untraced(SE3<Tr>::exp(detail::traced(x)), st);
+}
+
+template <typename S>
+Twist<S> SE3<S>::log(FixedStatus& st) const noexcept
+  requires ScalarTraits<S>::bounded
+{
+  return detail::untraced(traced(*this).log(), st);
 }
 
 template <typename S>
@@ -106,6 +178,18 @@ template <typename S>
 Twist<S> SE3<S>::log() const noexcept {
   const detail::So3Log<S> l = detail::so3_log(r_.matrix());
   const S d = detail::log_v_inverse_coefficient_from_half_cot(l.theta, l.half_cot);
+  if constexpr (ScalarTraits<S>::bounded) {
+    // V^-1 t = t - w x t / 2 + d w x (w x t) = h t + d w (w . t) - (w/2) x t, h = 1 - d t^2
+    // = (t/2) cot(t/2). h t + d w (w . t) = h t_perp + t_par is bounded by |t|, its terms
+    // too (|d w| <= 1/pi), |(w/2) x t| <= (pi/2) |t|, and the result <= (pi/2) |t|:
+    // Q28 valid for |t| <= 5 m (w x t itself would overflow for |t| > 2.5 m).
+    const Vec3<S> dw = d * l.w;
+    const Vec3<S> hw = S(0.5) * l.w;
+    Twist<S> x;
+    x.template head<3>() = l.w;
+    x.template tail<3>() = Vec3<S>(l.half_cot * t_ + dw.dot(t_) * l.w) - cross(hw, t_);
+    return x;
+  }
   const Vec3<S> wt = cross(l.w, t_);
   Twist<S> x;
   x.template head<3>() = l.w;
@@ -164,10 +248,12 @@ Twist<S> SE3<S>::adjoint_times(const Twist<S>& x) const noexcept {
 
 using SE3d = SE3<double>;
 using SE3f = SE3<float>;
+using SE3q = SE3<LieFixed>;
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class SE3<double>;
 extern template class SE3<float>;
+extern template class SE3<LieFixed>;
 #endif
 
 }  // namespace lieact

@@ -41,7 +41,7 @@ template <typename S>
   using T = ScalarTraits<S>;
   const Vec3<S> d(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
   So3Log<S> out;
-  out.s = S(0.5) * T::sqrt(d.squaredNorm());
+  out.s = S(0.5) * norm3(d);
   out.c = S(0.5) * (r(0, 0) + r(1, 1) + r(2, 2) - S(1));
   out.theta = T::atan2(out.s, out.c);
   if (out.c > S(0)) {
@@ -57,7 +57,7 @@ template <typename S>
   Vec3<S> col;
   for (int i = 0; i < 3; ++i) col(i) = S(0.5) * (r(i, k) + r(k, i));
   col(k) = r(k, k) - out.c;
-  S scale = out.theta / T::sqrt(col.squaredNorm());
+  S scale = out.theta / norm3(col);
   if (col.dot(d) < S(0)) scale = -scale;
   out.w = scale * col;
   return out;
@@ -100,6 +100,10 @@ class SO3 {
   /// identity (use exp_checked to learn why).
   static SO3 exp(const Vec3<S>& w) noexcept;
   static Checked<SO3> exp_checked(const Vec3<S>& w) noexcept;
+  /// Fixed point: the same value as exp(w); ORs into st what saturated on the way (only
+  /// |w| out of range can: Q28 |w| >= 8). Runs the TracedFixed twin (about 2x the cost).
+  static SO3 exp(const Vec3<S>& w, FixedStatus& st) noexcept
+    requires ScalarTraits<S>::bounded;
 
   /// Nearest rotation (Frobenius norm, det +1) to an arbitrary finite matrix; non-finite
   /// input gives the identity.
@@ -114,6 +118,10 @@ class SO3 {
 
   /// Rotation vector with angle in [0, pi], accurate to machine precision over the whole range.
   Vec3<S> log() const noexcept { return detail::so3_log(r_).w; }
+  /// Fixed point: log() and what saturated (nothing can for a rotation matrix; entries of a
+  /// non-rotation beyond +-2 can).
+  Vec3<S> log(FixedStatus& st) const noexcept
+    requires ScalarTraits<S>::bounded;
   /// Rotation angle in [0, pi].
   S angle() const noexcept;
 
@@ -132,6 +140,16 @@ class SO3 {
   Mat3<S> adjoint() const noexcept { return r_; }
   /// Re-projects onto SO(3) (drift after long products).
   SO3 normalized() const noexcept { return from_matrix(r_); }
+  /// Cheap re-orthonormalisation for the drift of long products (composing increments in a
+  /// control loop): one Newton-Schulz step of the polar decomposition,
+  /// R' = R (3 I - R^T R) / 2, which maps |R^T R - I| = e to about 3 e^2 / 4 (quadratic
+  /// convergence; first-order it is the polar factor, i.e. the nearest rotation, which
+  /// normalized() computes exactly). For e < 0.1; two 3x3 products, no square root,
+  /// no branch. Call every N compositions (N = 100 keeps e at a few LSB in Q28).
+  SO3 reorthonormalized() const noexcept {
+    const Mat3<S> e = Mat3<S>::Identity() - Mat3<S>(detail::transpose3(r_) * r_);
+    return SO3(Mat3<S>(r_ + S(0.5) * Mat3<S>(r_ * e)));
+  }
 
   template <typename T>
   SO3<T> cast() const noexcept {
@@ -146,9 +164,30 @@ class SO3 {
 
 template <typename S>
 SO3<S> SO3<S>::exp(const Vec3<S>& w) noexcept {
-  const S theta_sq = w.squaredNorm();
-  if (!ScalarTraits<S>::isfinite(theta_sq)) return SO3();
-  return SO3(detail::so3_exp_matrix(w, detail::exp_coefficients(theta_sq)));
+  if constexpr (ScalarTraits<S>::bounded) {
+    return SO3(detail::so3_exp_matrix(w, detail::exp_coefficients_of(w)));
+  } else {
+    const S theta_sq = w.squaredNorm();
+    if (!ScalarTraits<S>::isfinite(theta_sq)) return SO3();
+    return SO3(detail::so3_exp_matrix(w, detail::exp_coefficients(theta_sq)));
+  }
+}
+
+template <typename S>
+SO3<S> SO3<S>::exp(const Vec3<S>& w, FixedStatus& st) noexcept
+  requires ScalarTraits<S>::bounded
+{
+  using Tr = typename detail::Traced<S>::type;
+  const SO3<Tr> r = SO3<Tr>::exp(detail::traced(w));
+  return SO3(detail::untraced(r.matrix(), st));
+}
+
+template <typename S>
+Vec3<S> SO3<S>::log(FixedStatus& st) const noexcept
+  requires ScalarTraits<S>::bounded
+{
+  using Tr = typename detail::Traced<S>::type;
+  return detail::untraced(SO3<Tr>::from_matrix_unchecked(detail::traced(r_)).log(), st);
 }
 
 template <typename S>
@@ -182,16 +221,18 @@ template <typename S>
 S SO3<S>::angle() const noexcept {
   using T = ScalarTraits<S>;
   const Vec3<S> d(r_(2, 1) - r_(1, 2), r_(0, 2) - r_(2, 0), r_(1, 0) - r_(0, 1));
-  return T::atan2(S(0.5) * T::sqrt(d.squaredNorm()),
+  return T::atan2(S(0.5) * detail::norm3(d),
                   S(0.5) * (r_(0, 0) + r_(1, 1) + r_(2, 2) - S(1)));
 }
 
 using SO3d = SO3<double>;
 using SO3f = SO3<float>;
+using SO3q = SO3<LieFixed>;
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class SO3<double>;
 extern template class SO3<float>;
+extern template class SO3<LieFixed>;
 #endif
 
 }  // namespace lieact

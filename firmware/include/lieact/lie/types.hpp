@@ -1,11 +1,18 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/scalar/fixed_traced.hpp>
+#include <lieact/scalar/fixed_traits.hpp>
 #include <lieact/scalar/traits.hpp>
 
 /// Shared vocabulary of the Lie-group core: fixed-size aliases, twists in (w, v) order,
 /// hat / vee for so(2), se(2), so(3), se(3) (thesis eq. 3.24, 3.28 as corrected in A.47).
 
 namespace lieact {
+
+/// The fixed-point scalar of the Lie core (the `q` aliases SO3q, SE3q, Twistq, ...): Q28,
+/// range +-8, 1 LSB = 3.7e-9, for rotation entries, angles (rad), translations (m) and twist
+/// components alike. Numeric envelope and justification: docs/fixed_point.md.
+using LieFixed = Fixed<28>;
 
 template <typename S> using Vec2 = Eigen::Matrix<S, 2, 1>;
 template <typename S> using Vec3 = Eigen::Matrix<S, 3, 1>;
@@ -19,6 +26,11 @@ template <typename S> using Mat6 = Eigen::Matrix<S, 6, 6>;
 template <typename S> using Twist = Eigen::Matrix<S, 6, 1>;
 /// Element of se(2) ordered (w, vx, vy).
 template <typename S> using Twist2 = Eigen::Matrix<S, 3, 1>;
+
+using Twistq = Twist<LieFixed>;
+using Vec3q = Vec3<LieFixed>;
+using Mat3q = Mat3<LieFixed>;
+using Mat6q = Mat6<LieFixed>;
 
 /// a x b (Eigen's cross lives in Eigen/Geometry, which the core does not include).
 template <typename S>

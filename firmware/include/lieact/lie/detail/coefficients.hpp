@@ -2,6 +2,8 @@
 #include <lieact/config.hpp>
 #include <lieact/scalar/traits.hpp>
 
+#include <Eigen/Core>
+
 /// Scalar coefficient functions of the closed-form exp / log (thesis eq. 3.32, 3.37, 3.39),
 /// evaluated in cancellation-free forms (ERRATA 3.27, 3.32, 3.39). Below
 /// ScalarTraits<S>::series_threshold() each uses its Taylor series up to t^4, whose truncation
@@ -51,6 +53,56 @@ ExpCoefficients<S> exp_coefficients(S theta_sq) noexcept {
   return k;
 }
 
+/// sqrt(x^2 + y^2 + z^2): for bounded scalars (Fixed) ScalarTraits::hypot3, which neither
+/// overflows for |w| up to the range nor loses small vectors; otherwise sqrt(squaredNorm).
+template <typename S>
+S norm3(const Eigen::Matrix<S, 3, 1>& v) noexcept {
+  using T = ScalarTraits<S>;
+  if constexpr (T::bounded) {
+    return T::hypot3(v(0), v(1), v(2));
+  } else {
+    return T::sqrt(v.squaredNorm());
+  }
+}
+
+/// The exp coefficients of the rotation vector w (angle t = |w|).
+/// float/double: exp_coefficients(|w|^2). Bounded scalars never form t^2 or t^3 outside the
+/// series branch (Q28: t^2 > 8 for t > 2.83): t = norm3(w), c = ((t - sin t)/t)/t/t, so every
+/// intermediate is at most max(t, 2); valid for any t in range (Q28: |w| < 8).
+/// Absolute errors (Q28, t >= series threshold): a, b, cos a few LSB; c up to ~4 LSB / t^2,
+/// which c multiplies by W^2 (size t^2) again, so V v keeps a few LSB of |v|.
+template <typename S>
+ExpCoefficients<S> exp_coefficients_of(const Eigen::Matrix<S, 3, 1>& w) noexcept {
+  using T = ScalarTraits<S>;
+  if constexpr (!T::bounded) {
+    return exp_coefficients(w.squaredNorm());
+  } else {
+    constexpr S tau = T::series_threshold();
+    const S t = norm3(w);
+    ExpCoefficients<S> k;
+    k.theta = t;
+    if (t < tau) {
+      const S t2 = t * t;
+      k.a = S(1) - t2 * (S(1.0 / 6.0) - t2 * S(1.0 / 120.0));
+      k.b = S(0.5) - t2 * (S(1.0 / 24.0) - t2 * S(1.0 / 720.0));
+      k.c = S(1.0 / 6.0) - t2 * (S(1.0 / 120.0) - t2 * S(1.0 / 5040.0));
+      k.cos = S(1) - t2 * k.b;
+      return k;
+    }
+    const S half = S(0.5) * t;
+    S sh;
+    S ch;
+    T::sincos(half, sh, ch);
+    const S sinc_half = sh / half;
+    const S sin_t = S(2) * sh * ch;
+    k.a = sinc_half * ch;
+    k.b = S(0.5) * sinc_half * sinc_half;
+    k.c = ((t - sin_t) / t) / t / t;
+    k.cos = (ch - sh) * (ch + sh);
+    return k;
+  }
+}
+
 /// (t/2) cot(t/2) from s = sin t, c = cos t (any common positive scale), cancellation free on
 /// [0, pi]: (t/2) (1 + c) / s for c > 0, (t/2) s / (1 - c) otherwise. Requires t > 0.
 template <typename S>
@@ -63,12 +115,19 @@ S half_cot_half(S theta, S s, S c) noexcept {
 ///   d = (1 - t sin t / (2 (1 - cos t))) / t^2 = (1 - (t/2) cot(t/2)) / t^2,
 /// series 1/12 + t^2/720 + t^4/30240 near 0; finite (1/pi^2) at t = pi.
 /// The same from h = (t/2) cot(t/2) already at hand (e.g. So3Log::half_cot).
+/// Bounded scalars divide by t twice (t^2 > 8 in Q28 for t > 2.83).
 template <typename S>
 S log_v_inverse_coefficient_from_half_cot(S theta, S h) noexcept {
   constexpr S tau = ScalarTraits<S>::series_threshold();
-  const S t2 = theta * theta;
-  if (theta < tau) return S(1.0 / 12.0) + t2 * (S(1.0 / 720.0) + t2 * S(1.0 / 30240.0));
-  return (S(1) - h) / t2;
+  if (theta < tau) {
+    const S t2 = theta * theta;
+    return S(1.0 / 12.0) + t2 * (S(1.0 / 720.0) + t2 * S(1.0 / 30240.0));
+  }
+  if constexpr (ScalarTraits<S>::bounded) {
+    return ((S(1) - h) / theta) / theta;
+  } else {
+    return (S(1) - h) / (theta * theta);
+  }
 }
 
 template <typename S>

@@ -1,0 +1,390 @@
+/// The Lie core on the fixed-point scalar (SO3q, SE3q = SO3/SE3<Fixed<28>>): accuracy of
+/// exp / log / compose against double over the full angle range (0, 1e-8, series threshold,
+/// random, pi - 1e-6, pi, conjugated pi rotations), round trips, inverse, adjoint in LSBs,
+/// the saturation status of the checked members, and 10^4 composed increments against the
+/// same composition in double with periodic re-orthonormalisation.
+/// Targets (issue 3): rotation entries within 2e-6, translation within 5 um for |t| <= 2 m,
+/// composition within 1e-5 / 10 um. The asserted bounds are in LSBs of Q28 (3.73e-9) and are
+/// far below the targets; the measured maxima are printed.
+
+#include <lieact/lie/bch.hpp>
+#include <lieact/lie/se3.hpp>
+#include <lieact/lie/so3.hpp>
+#include <lieact_test/test.hpp>
+
+#include <cmath>
+#include <cstdint>
+
+namespace {
+
+using lieact::FixedStatus;
+using lieact::SE3d;
+using lieact::SE3q;
+using lieact::SO3d;
+using lieact::SO3q;
+using Q = lieact::LieFixed;
+using Td = lieact::Twist<double>;
+using Tq = lieact::Twistq;
+using V3d = lieact::Vec3<double>;
+using V3q = lieact::Vec3q;
+using M3d = lieact::Mat3<double>;
+
+constexpr double kLsb = 0x1.0p-28;
+constexpr double kPi = 3.14159265358979323846;
+
+std::uint32_t count(std::uint32_t host, std::uint32_t target) noexcept {
+  return (lieact::test::on_target() ? target : host) * lieact::test::scale();
+}
+
+V3d unit(lieact::test::Rng& rng) {
+  for (;;) {
+    V3d u(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    const double n = u.norm();
+    if (n > 0.1 && n <= 1.0) return u / n;
+  }
+}
+
+/// Angles over the whole range with the edge points first.
+double angle_at(std::uint32_t i, lieact::test::Rng& rng) {
+  constexpr double kEdges[] = {0.0,        1e-8,        1e-6,        1e-4, 0.16,
+                               0.17,       1.0,         2.83,        2.9,  kPi - 1e-3,
+                               kPi - 1e-6, kPi - 1e-8,  kPi};
+  constexpr std::uint32_t kN = sizeof kEdges / sizeof kEdges[0];
+  if (i < kN) return kEdges[i];
+  return rng.uniform(0.0, kPi);
+}
+
+SE3d to_d(const SE3q& a) {
+  return SE3d::from_rotation_translation_unchecked(a.rotation_matrix().cast<double>(),
+                                                   a.translation().cast<double>());
+}
+SE3q to_q(const SE3d& a) {
+  return SE3q::from_rotation_translation_unchecked(a.rotation_matrix().cast<Q>(), a.translation().cast<Q>());
+}
+
+struct Err {
+  double rot = 0;
+  double trans = 0;
+  void add(const SE3d& a, const SE3d& b) {
+    rot = std::fmax(rot, (a.rotation_matrix() - b.rotation_matrix()).cwiseAbs().maxCoeff());
+    trans = std::fmax(trans, (a.translation() - b.translation()).cwiseAbs().maxCoeff());
+  }
+};
+
+void report(const char* what, const Err& e) {
+  lieact::test::print(what);
+  lieact::test::print_value("  max rotation entry error", e.rot);
+  lieact::test::print_value("  max translation error (m)", e.trans);
+}
+
+/// A pose with rotation angle `angle` and |t| <= 2 m.
+SE3d random_pose(double angle, lieact::test::Rng& rng) {
+  const V3d t = unit(rng) * rng.uniform(0.0, 2.0);
+  return SE3d(SO3d::exp(unit(rng) * angle), t);
+}
+
+LIEACT_TEST(se3q_exp_matches_double_over_full_angle_range) {
+  auto rng = lieact::test::rng_for(301);
+  const std::uint32_t n = count(20000, 200);
+  Err e;
+  double worst_status = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const double angle = angle_at(i % 64, rng);
+    const Td xd = random_pose(angle, rng).log();
+    const Tq xq = xd.cast<Q>();
+    FixedStatus st;
+    const SE3q tq = SE3q::exp(xq, st);
+    if (!st.ok()) worst_status = 1;
+    e.add(to_d(tq), SE3d::exp(xq.cast<double>()));
+  }
+  report("SE3q::exp vs SE3d::exp of the same twist, |t| <= 2 m, angle in [0, pi]:", e);
+  LIEACT_CHECK(worst_status == 0);
+  LIEACT_CHECK_LE(e.rot, 16 * kLsb);
+  LIEACT_CHECK_LE(e.trans, 32 * kLsb);
+}
+
+LIEACT_TEST(se3q_log_matches_double_over_full_angle_range) {
+  // log accuracy on the group: exp in double of the fixed-point log against the pose
+  // (the log branch at angle pi is ambiguous, the group element is not).
+  auto rng = lieact::test::rng_for(302);
+  const std::uint32_t n = count(20000, 200);
+  Err e;
+  Err tw;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const double angle = angle_at(i % 64, rng);
+    const SE3q tq = to_q(random_pose(angle, rng));
+    const SE3d td = to_d(tq);  // the exact pose the fixed-point code sees
+    FixedStatus st;
+    const Tq xq = tq.log(st);
+    LIEACT_CHECK(st.ok());
+    e.add(SE3d::exp(xq.cast<double>()), td);
+    if (angle < kPi - 1e-3) {
+      const Td d = xq.cast<double>() - td.log();
+      tw.rot = std::fmax(tw.rot, d.head<3>().cwiseAbs().maxCoeff());
+      tw.trans = std::fmax(tw.trans, d.tail<3>().cwiseAbs().maxCoeff());
+    }
+  }
+  report("SE3d::exp(SE3q::log(T)) vs T, |t| <= 2 m, angle in [0, pi]:", e);
+  report("SE3q::log(T) vs SE3d::log(T) (twist entries), angle < pi - 1e-3:", tw);
+  // Near pi the log's own conditioning (d theta / d R ~ 1 / sin theta) enters the twist, not
+  // the group element: the on-group error is the target metric.
+  LIEACT_CHECK_LE(e.rot, 16 * kLsb);
+  LIEACT_CHECK_LE(e.trans, 32 * kLsb);
+}
+
+LIEACT_TEST(se3q_round_trip_inverse_compose_in_lsb) {
+  auto rng = lieact::test::rng_for(303);
+  const std::uint32_t n = count(10000, 100);
+  Err rt;
+  Err inv;
+  Err comp;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const SE3d ad = random_pose(angle_at(i % 64, rng), rng);
+    const SE3d bd = random_pose(rng.uniform(0.0, kPi), rng);
+    const SE3q a = to_q(ad);
+    const SE3q b = to_q(bd);
+    rt.add(to_d(SE3q::exp(a.log())), to_d(a));
+    inv.add(to_d(a * a.inverse()), SE3d());
+    comp.add(to_d(a * b), to_d(a) * to_d(b));
+    FixedStatus st;
+    const SE3q c = a.compose(b, st);
+    LIEACT_CHECK(st.ok());
+    LIEACT_CHECK(c.rotation_matrix() == (a * b).rotation_matrix());
+    LIEACT_CHECK(c.translation() == (a * b).translation());
+  }
+  report("exp(log(T)) vs T in Q28:", rt);
+  report("T T^-1 vs I in Q28:", inv);
+  report("A * B in Q28 vs double:", comp);
+  LIEACT_CHECK_LE(rt.rot, 24 * kLsb);
+  LIEACT_CHECK_LE(rt.trans, 32 * kLsb);
+  LIEACT_CHECK_LE(inv.rot, 4 * kLsb);
+  LIEACT_CHECK_LE(inv.trans, 8 * kLsb);
+  LIEACT_CHECK_LE(comp.rot, 4 * kLsb);
+  LIEACT_CHECK_LE(comp.trans, 8 * kLsb);
+}
+
+LIEACT_TEST(se3q_act_and_adjoint_match_double) {
+  auto rng = lieact::test::rng_for(304);
+  const std::uint32_t n = count(10000, 100);
+  double act = 0;
+  double adj = 0;
+  double adj_mat = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const SE3q a = to_q(random_pose(angle_at(i % 64, rng), rng));
+    const SE3d ad = to_d(a);
+    const V3q p = (unit(rng) * rng.uniform(0.0, 2.0)).cast<Q>();
+    Td x;
+    x.head<3>() = unit(rng) * rng.uniform(0.0, 1.0);
+    x.tail<3>() = unit(rng) * rng.uniform(0.0, 1.0);
+    const Tq xq = x.cast<Q>();
+    FixedStatus st;
+    act = std::fmax(act, (a.act(p, st).cast<double>() - ad.act(p.cast<double>())).cwiseAbs().maxCoeff());
+    const Tq y = a.adjoint_times(xq, st);
+    LIEACT_CHECK(st.ok());
+    adj = std::fmax(adj, (y.cast<double>() - ad.adjoint_times(xq.cast<double>())).cwiseAbs().maxCoeff());
+    const lieact::Mat6q m = a.adjoint();
+    adj_mat = std::fmax(adj_mat, (m.cast<double>() - ad.adjoint()).cwiseAbs().maxCoeff());
+  }
+  lieact::test::print_value("act(p) vs double, |p| <= 2 m", act);
+  lieact::test::print_value("adjoint_times(x) vs double", adj);
+  lieact::test::print_value("adjoint() entries vs double", adj_mat);
+  LIEACT_CHECK_LE(act, 4 * kLsb);
+  LIEACT_CHECK_LE(adj, 8 * kLsb);
+  LIEACT_CHECK_LE(adj_mat, 4 * kLsb);
+}
+
+LIEACT_TEST(so3q_conjugated_pi_rotations) {
+  // R = Q Rx(pi) Q^T and its neighbours pi - 1e-6: log must give angle ~pi and an axis whose
+  // exp reproduces R.
+  auto rng = lieact::test::rng_for(305);
+  const std::uint32_t n = count(5000, 60);
+  double err = 0;
+  double angle_err = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const SO3d qd = SO3d::exp(unit(rng) * rng.uniform(0.0, kPi));
+    const double angle = (i % 3 == 0) ? kPi : (i % 3 == 1) ? kPi - 1e-6 : kPi - 1e-4;
+    const SO3d rd = qd * SO3d::exp(V3d(angle, 0, 0)) * qd.inverse();
+    const SO3q rq = SO3q::from_matrix_unchecked(rd.matrix().cast<Q>());
+    const M3d exact = rq.matrix().cast<double>();
+    FixedStatus st;
+    const V3q w = rq.log(st);
+    LIEACT_CHECK(st.ok());
+    err = std::fmax(err, (SO3d::exp(w.cast<double>()).matrix() - exact).cwiseAbs().maxCoeff());
+    err = std::fmax(err, (SO3q::exp(w).matrix().cast<double>() - exact).cwiseAbs().maxCoeff());
+    angle_err = std::fmax(angle_err, std::fabs(w.cast<double>().norm() - angle));
+  }
+  lieact::test::print_value("conjugated pi rotations: exp(log R) vs R", err);
+  lieact::test::print_value("conjugated pi rotations: angle error", angle_err);
+  LIEACT_CHECK_LE(err, 24 * kLsb);
+  LIEACT_CHECK_LE(angle_err, 1e-6);
+}
+
+LIEACT_TEST(se3q_near_zero_twists) {
+  // Twists of a few LSB up to the series threshold: no loss of the small components (the
+  // norm is exact on the raw values, not a vanishing sum of squares).
+  auto rng = lieact::test::rng_for(306);
+  const std::uint32_t n = count(5000, 60);
+  Err e;
+  Err rt;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const double angle = std::ldexp(1.0, -static_cast<int>(rng.below(27))) * rng.uniform(0.5, 1.0);
+    Td x;
+    x.head<3>() = unit(rng) * angle;
+    x.tail<3>() = unit(rng) * rng.uniform(0.0, 2.0);
+    const Tq xq = x.cast<Q>();
+    const SE3q t = SE3q::exp(xq);
+    e.add(to_d(t), SE3d::exp(xq.cast<double>()));
+    const Td back = t.log().cast<double>();
+    rt.rot = std::fmax(rt.rot, (back.head<3>() - xq.head<3>().cast<double>()).cwiseAbs().maxCoeff());
+    rt.trans = std::fmax(rt.trans, (back.tail<3>() - xq.tail<3>().cast<double>()).cwiseAbs().maxCoeff());
+  }
+  report("near 0: SE3q::exp vs double:", e);
+  report("near 0: log(exp(x)) - x (twist entries):", rt);
+  LIEACT_CHECK_LE(e.rot, 6 * kLsb);
+  LIEACT_CHECK_LE(e.trans, 16 * kLsb);
+  LIEACT_CHECK_LE(rt.rot, 8 * kLsb);
+  LIEACT_CHECK_LE(rt.trans, 16 * kLsb);
+  // Identity and exact zero.
+  LIEACT_CHECK(SE3q::exp(Tq::Zero()).rotation_matrix() == lieact::Mat3q::Identity());
+  LIEACT_CHECK(SE3q().log() == Tq::Zero());
+}
+
+LIEACT_TEST(fixed_lie_saturation_is_reported) {
+  FixedStatus st;
+  // Beyond the old theta^2 limit (|w| > 2.83) and at pi: in range, no saturation.
+  Tq x;
+  x << Q(0), Q(0), Q(3.1), Q(1.5), Q(-2.0), Q(0.5);
+  const SE3q a = SE3q::exp(x, st);
+  LIEACT_CHECK(st.ok());
+  LIEACT_CHECK(a.rotation_matrix() == SE3q::exp(x).rotation_matrix());
+  LIEACT_CHECK(a.translation() == SE3q::exp(x).translation());
+  // |w| = 12 is not representable as an angle: reported.
+  x << Q(7), Q(7), Q(7), Q(0), Q(0), Q(0);
+  (void)SE3q::exp(x, st);
+  LIEACT_CHECK(st.overflow());
+  // |t| = 6 m at angle pi: |v| = (pi/2) 6 > 8 saturates: reported by log.
+  st.clear();
+  const SE3q far(SO3q::exp(V3q(Q(0), Q(3.14159), Q(0))), V3q(Q(6.0), Q(0), Q(0)));
+  (void)far.log(st);
+  LIEACT_CHECK(st.overflow());
+  // The same pose at |t| = 4.5 m is inside the envelope.
+  st.clear();
+  const SE3q near(SO3q::exp(V3q(Q(0), Q(3.14159), Q(0))), V3q(Q(4.5), Q(0), Q(0)));
+  const Tq xl = near.log(st);
+  LIEACT_CHECK(st.ok());
+  LIEACT_CHECK_NEAR(xl.cast<double>().tail<3>().norm(), 4.5 * 3.14159 / 2, 1e-4);
+  // Composition whose translation leaves the range.
+  st.clear();
+  const SE3q big(SO3q(), V3q(Q(7.5), Q(0), Q(0)));
+  (void)big.compose(big, st);
+  LIEACT_CHECK(st.overflow());
+  st.clear();
+  (void)big.act(V3q(Q(1), Q(0), Q(0)), st);
+  LIEACT_CHECK(st.overflow());
+  // bch with status.
+  st.clear();
+  Tq p;
+  p << Q(0.1), Q(-0.2), Q(0.3), Q(0.5), Q(0.1), Q(-0.4);
+  const Tq z = lieact::bch(p, p, st);
+  LIEACT_CHECK(st.ok());
+  LIEACT_CHECK_NEAR(z.cast<double>()(2), 0.6, 8 * kLsb);
+  LIEACT_CHECK_NEAR(z.cast<double>()(5), -0.8, 16 * kLsb);
+}
+
+LIEACT_TEST(fixed_lie_bch_matches_double) {
+  auto rng = lieact::test::rng_for(307);
+  const std::uint32_t n = count(5000, 50);
+  double err = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    Td a;
+    Td b;
+    a.head<3>() = unit(rng) * rng.uniform(0.0, 1.5);
+    b.head<3>() = unit(rng) * rng.uniform(0.0, 1.5);
+    a.tail<3>() = unit(rng) * rng.uniform(0.0, 1.0);
+    b.tail<3>() = unit(rng) * rng.uniform(0.0, 1.0);
+    const Tq aq = a.cast<Q>();
+    const Tq bq = b.cast<Q>();
+    const Td ref = lieact::bch(Td(aq.cast<double>()), Td(bq.cast<double>()));
+    err = std::fmax(err, (lieact::bch(aq, bq).cast<double>() - ref).cwiseAbs().maxCoeff());
+  }
+  lieact::test::print_value("bch(a, b) vs double, |w| <= 1.5 each", err);
+  LIEACT_CHECK_LE(err, 64 * kLsb);
+}
+
+LIEACT_TEST(so3q_reorthonormalized_removes_drift) {
+  auto rng = lieact::test::rng_for(308);
+  M3d m = SO3d::exp(unit(rng) * 2.0).matrix();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) += rng.uniform(-1e-4, 1e-4);
+  const SO3q a = SO3q::from_matrix_unchecked(m.cast<Q>());
+  const auto orth_err = [](const SO3q& r) {
+    const M3d d = r.matrix().cast<double>();
+    return (d.transpose() * d - M3d::Identity()).cwiseAbs().maxCoeff();
+  };
+  const SO3q b = a.reorthonormalized();
+  const SO3q c = b.reorthonormalized();
+  lieact::test::print_value("|R^T R - I| before", orth_err(a));
+  lieact::test::print_value("after one step", orth_err(b));
+  lieact::test::print_value("after two steps", orth_err(c));
+  LIEACT_CHECK_LE(orth_err(b), 1e-7);
+  LIEACT_CHECK_LE(orth_err(c), 8 * kLsb);
+  // The step agrees with the exact projection (normalized()) to first order.
+  LIEACT_CHECK_LE((c.matrix().cast<double>() - a.normalized().matrix().cast<double>()).cwiseAbs().maxCoeff(),
+                  16 * kLsb);
+}
+
+/// 10^4 increments (1 kHz for 10 s), re-orthonormalised every 100 cycles in both scalars.
+/// `same_elements`: the double loop composes the fixed-point increments themselves (what the
+/// composition and re-orthonormalisation add); otherwise each side takes exp of the same
+/// twist in its own scalar (adds the increments' own rounding, coherent when they repeat).
+Err compose_stream(std::uint64_t salt, bool varying, bool same_elements, std::uint32_t steps,
+                   double w_rate = 1e-3) {
+  auto rng = lieact::test::rng_for(salt);
+  Td base;
+  base.head<3>() = unit(rng) * w_rate;  // 1 rad/s by default
+  base.tail<3>() = unit(rng) * 2e-4;    // 0.2 m/s
+  SE3q tq;
+  SE3d td;
+  Err worst;
+  for (std::uint32_t k = 1; k <= steps; ++k) {
+    Td dx = base;
+    if (varying) {
+      dx.head<3>() += unit(rng) * 5e-4;
+      dx.tail<3>() += unit(rng) * 1e-4;
+    }
+    const Tq dq = dx.cast<Q>();
+    const SE3q inc = SE3q::exp(dq);
+    tq = tq * inc;
+    td = td * (same_elements ? to_d(inc) : SE3d::exp(dq.cast<double>()));
+    if (k % 100 == 0) {
+      tq = tq.reorthonormalized();
+      td = td.normalized();
+    }
+    worst.add(to_d(tq), td);
+  }
+  return worst;
+}
+
+LIEACT_TEST(se3q_composes_ten_thousand_increments) {
+  const std::uint32_t steps = lieact::test::on_target() ? 1000u * lieact::test::scale() : 10000u;
+  lieact::test::print_u64("increments", steps);
+  const Err a = compose_stream(309, true, true, steps);
+  report("varying increments, the same elements composed in double:", a);
+  const Err b = compose_stream(310, true, false, steps);
+  report("varying increments, each side its own exp:", b);
+  const Err c = compose_stream(311, false, true, steps);
+  report("one repeated increment, the same elements composed in double:", c);
+  for (const Err& e : {a, b, c}) {
+    LIEACT_CHECK_LE(e.rot, 1e-5);
+    LIEACT_CHECK_LE(e.trans, 10e-6);
+  }
+  // Reported, not asserted: one repeated increment whose Q28 rounding (<= 0.5 LSB per entry,
+  // the same every cycle) adds up coherently, N * 0.5 LSB = 1.9e-5 at N = 10^4 in the worst
+  // case; slow rotations average it out least (docs/fixed_point.md, "Composition").
+  const Err d = compose_stream(312, false, false, steps);
+  report("one repeated increment, each side its own exp (coherent rounding):", d);
+  const Err e = compose_stream(313, false, false, steps, 1e-5);
+  report("one repeated increment at 0.01 rad/s, each side its own exp:", e);
+}
+
+}  // namespace
