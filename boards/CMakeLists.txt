@@ -34,6 +34,11 @@ function(lieact_board_image target)
     return()
   endif()
   target_link_libraries(${target} PRIVATE lieact_board)
+  # Application images (names without "test" or "bench") of a board without an FPU must
+  # contain no floating-point code: collected for the no_float_in_app_images test.
+  if(NOT target MATCHES "test|bench")
+    set_property(GLOBAL APPEND PROPERTY LIEACT_APP_IMAGES ${target})
+  endif()
   if(LIEACT_CORTEX_M)
     target_link_options(${target} PRIVATE
       -T${PROJECT_SOURCE_DIR}/linker/cortex-m.ld
@@ -49,4 +54,23 @@ endfunction()
 
 if(TARGET lieact_board)
   add_subdirectory(apps)
+endif()
+
+# The cortex-m3 (mps2-an385, no FPU) rule: no floating point in application images. Defined
+# at the end of the top-level configure so that images added anywhere are included; checks
+# the linked images with nm (build them first: the test reports an image that is missing).
+function(lieact_add_no_float_test)
+  get_property(_apps GLOBAL PROPERTY LIEACT_APP_IMAGES)
+  set(_files "")
+  foreach(_t IN LISTS _apps)
+    list(APPEND _files $<TARGET_FILE:${_t}>)
+  endforeach()
+  list(JOIN _files "|" _files)
+  add_test(NAME no_float_in_app_images
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DIMAGES=${_files}"
+            -P ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/check_no_float.cmake)
+  set_tests_properties(no_float_in_app_images PROPERTIES FAIL_REGULAR_EXPRESSION "no_float: .*links")
+endfunction()
+if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND LIEACT_BUILD_TESTS)
+  cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL lieact_add_no_float_test)
 endif()

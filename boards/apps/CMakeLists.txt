@@ -1,10 +1,30 @@
 # Board applications. Release images (NDEBUG, own instantiation): the no_heap guard and the
 # size report apply to them as to the debug test images.
-add_executable(lieact_lie_demo lie_demo.cpp)
-target_compile_definitions(lieact_lie_demo PRIVATE NDEBUG LIEACT_NO_EXTERN_TEMPLATES)
-target_link_libraries(lieact_lie_demo PRIVATE lieact::core lieact_strict_warnings)
-lieact_board_image(lieact_lie_demo)
+#
+# lieact_lie_demo: float and double on boards with an FPU; on the cortex-m3 (no FPU, the
+# fixed-point build) it is the fixed-point demo, since application images there must contain
+# no floating-point code. lieact_lie_demo_fixed: the fixed-point demo on every board.
+add_executable(lieact_lie_demo_fixed lie_demo_fixed.cpp)
+if(LIEACT_BOARD STREQUAL "qemu-mps2-an385")
+  add_executable(lieact_lie_demo lie_demo_fixed.cpp)
+else()
+  add_executable(lieact_lie_demo lie_demo.cpp)
+endif()
+foreach(_app lieact_lie_demo lieact_lie_demo_fixed)
+  target_compile_definitions(${_app} PRIVATE NDEBUG LIEACT_NO_EXTERN_TEMPLATES)
+  target_link_libraries(${_app} PRIVATE lieact::core lieact_strict_warnings)
+  lieact_board_image(${_app})
+endforeach()
+
+# The demos run as tests on the boards; registered at the end of the top-level configure
+# (enable_testing() comes after the boards directory there).
+function(lieact_add_demo_tests)
+  foreach(_app lieact_lie_demo lieact_lie_demo_fixed)
+    string(REPLACE "lieact_" "" _name ${_app})
+    add_test(NAME ${_name}_runs COMMAND ${_app})
+    set_tests_properties(${_name}_runs PROPERTIES PASS_REGULAR_EXPRESSION "all errors within tolerance" TIMEOUT 120)
+  endforeach()
+endfunction()
 if(CMAKE_CROSSCOMPILING AND LIEACT_BUILD_TESTS)
-  add_test(NAME lie_demo_runs COMMAND lieact_lie_demo)
-  set_tests_properties(lie_demo_runs PROPERTIES PASS_REGULAR_EXPRESSION "all errors within tolerance" TIMEOUT 120)
+  cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL lieact_add_demo_tests)
 endif()

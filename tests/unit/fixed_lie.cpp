@@ -85,7 +85,7 @@ SE3d random_pose(double angle, lieact::test::Rng& rng) {
 
 LIEACT_TEST(se3q_exp_matches_double_over_full_angle_range) {
   auto rng = lieact::test::rng_for(301);
-  const std::uint32_t n = count(20000, 200);
+  const std::uint32_t n = count(20000, 2000);
   Err e;
   double worst_status = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -107,7 +107,7 @@ LIEACT_TEST(se3q_log_matches_double_over_full_angle_range) {
   // log accuracy on the group: exp in double of the fixed-point log against the pose
   // (the log branch at angle pi is ambiguous, the group element is not).
   auto rng = lieact::test::rng_for(302);
-  const std::uint32_t n = count(20000, 200);
+  const std::uint32_t n = count(20000, 2000);
   Err e;
   Err tw;
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -134,7 +134,7 @@ LIEACT_TEST(se3q_log_matches_double_over_full_angle_range) {
 
 LIEACT_TEST(se3q_round_trip_inverse_compose_in_lsb) {
   auto rng = lieact::test::rng_for(303);
-  const std::uint32_t n = count(10000, 100);
+  const std::uint32_t n = count(10000, 1000);
   Err rt;
   Err inv;
   Err comp;
@@ -165,7 +165,7 @@ LIEACT_TEST(se3q_round_trip_inverse_compose_in_lsb) {
 
 LIEACT_TEST(se3q_act_and_adjoint_match_double) {
   auto rng = lieact::test::rng_for(304);
-  const std::uint32_t n = count(10000, 100);
+  const std::uint32_t n = count(10000, 1000);
   double act = 0;
   double adj = 0;
   double adj_mat = 0;
@@ -197,7 +197,7 @@ LIEACT_TEST(so3q_conjugated_pi_rotations) {
   // R = Q Rx(pi) Q^T and its neighbours pi - 1e-6: log must give angle ~pi and an axis whose
   // exp reproduces R.
   auto rng = lieact::test::rng_for(305);
-  const std::uint32_t n = count(5000, 60);
+  const std::uint32_t n = count(5000, 500);
   double err = 0;
   double angle_err = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -223,7 +223,7 @@ LIEACT_TEST(se3q_near_zero_twists) {
   // Twists of a few LSB up to the series threshold: no loss of the small components (the
   // norm is exact on the raw values, not a vanishing sum of squares).
   auto rng = lieact::test::rng_for(306);
-  const std::uint32_t n = count(5000, 60);
+  const std::uint32_t n = count(5000, 500);
   Err e;
   Err rt;
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -293,7 +293,7 @@ LIEACT_TEST(fixed_lie_saturation_is_reported) {
 
 LIEACT_TEST(fixed_lie_bch_matches_double) {
   auto rng = lieact::test::rng_for(307);
-  const std::uint32_t n = count(5000, 50);
+  const std::uint32_t n = count(5000, 500);
   double err = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
     Td a;
@@ -366,7 +366,7 @@ Err compose_stream(std::uint64_t salt, bool varying, bool same_elements, std::ui
 }
 
 LIEACT_TEST(se3q_composes_ten_thousand_increments) {
-  const std::uint32_t steps = lieact::test::on_target() ? 1000u * lieact::test::scale() : 10000u;
+  const std::uint32_t steps = 10000u * lieact::test::scale();
   lieact::test::print_u64("increments", steps);
   const Err a = compose_stream(309, true, true, steps);
   report("varying increments, the same elements composed in double:", a);

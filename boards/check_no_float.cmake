@@ -1,0 +1,47 @@
+# cmake -DNM=<arm-none-eabi-nm> -DIMAGES=<a.elf|b.elf> -P check_no_float.cmake
+# Fails when an application image links floating-point code: the soft-float helpers of the
+# ARM EABI and libgcc (__aeabi_f*, __aeabi_d*, __aeabi_*2f, __aeabi_*2d, __addsf3, __muldf3,
+# __floatsidf, __fixdfsi, __extendsfdf2, ...) or the float/double libm entry points.
+set(_re_list
+  "^__aeabi_[fd][a-z0-9]*$"
+  "^__aeabi_[a-z0-9]+2[fd]$"
+  "^__[a-z]*(sf|df)[a-z0-9]*$"
+  "^(sin|cos|tan|sqrt|atan2|atan|asin|acos|exp|log|pow|fmod|floor|ceil|round|sincos)f?$")
+set(_bad 0)
+string(REPLACE "|" ";" IMAGES "${IMAGES}")
+foreach(_img IN LISTS IMAGES)
+  if(NOT EXISTS "${_img}")
+    message(SEND_ERROR "no_float: image ${_img} not built")
+    set(_bad 1)
+    continue()
+  endif()
+  execute_process(COMMAND ${NM} "${_img}" OUTPUT_VARIABLE _out RESULT_VARIABLE _rc)
+  if(NOT _rc EQUAL 0)
+    message(SEND_ERROR "no_float: ${NM} failed on ${_img}")
+    set(_bad 1)
+    continue()
+  endif()
+  string(REPLACE "\n" ";" _lines "${_out}")
+  set(_found "")
+  foreach(_l IN LISTS _lines)
+    string(REGEX REPLACE "^.* " "" _sym "${_l}")
+    foreach(_re IN LISTS _re_list)
+      if(_sym MATCHES "${_re}")
+        list(APPEND _found ${_sym})
+      endif()
+    endforeach()
+  endforeach()
+  list(REMOVE_DUPLICATES _found)
+  get_filename_component(_name "${_img}" NAME)
+  if(_found)
+    list(JOIN _found " " _f)
+    message(SEND_ERROR "no_float: ${_name} links floating-point code: ${_f}")
+    set(_bad 1)
+  else()
+    message(STATUS "no_float: ${_name}: no floating-point symbols")
+  endif()
+endforeach()
+if(_bad)
+  message(FATAL_ERROR "no_float: floating-point code in application images")
+endif()
+message(STATUS "no_float: all application images are float-free")
