@@ -1,4 +1,5 @@
-// Board cost table: instructions per call of the Lie operations, float and double, measured
+// Board cost table: instructions per call of the Lie operations, float, double and the
+// fixed-point SE3q/SO3q (Fixed<28>, integer only), measured
 // with SysTick under QEMU -icount (ticks are proportional to executed instructions there; the
 // ratio is calibrated against a loop of known length). Run through
 // `LIEACT_QEMU_ICOUNT=0 boards/cortex-m/qemu-run.sh <machine> bench_lie_target.elf [calls=N]`.
@@ -29,6 +30,7 @@ double instructions_per_call(lieact::bench::Op op, const lieact::bench::LieInput
 
 lieact::bench::LieInputs<float> g_in_f(0x11EAC7u);
 lieact::bench::LieInputs<double> g_in_d(0x11EAC7u);
+lieact::bench::LieInputs<lieact::LieFixed> g_in_q(0x11EAC7u);
 
 }  // namespace
 
@@ -47,20 +49,26 @@ int main() {
     put(buf);
     put(" SysTick ticks for 400000 instructions\n\n");
   }
-  put("| operation | float | double |\n|---|---:|---:|\n");
+  put("| operation | float | double | fixed Q28 | float / fixed |\n|---|---:|---:|---:|---:|\n");
   using lieact::bench::Op;
   const double base_f = instructions_per_call(Op::baseline, g_in_f, calls, ticks_per_instruction);
   const double base_d = instructions_per_call(Op::baseline, g_in_d, calls, ticks_per_instruction);
+  const double base_q = instructions_per_call(Op::baseline, g_in_q, calls, ticks_per_instruction);
   for (int k = 1; k < static_cast<int>(Op::count); ++k) {
     const auto op = static_cast<Op>(k);
     const double f = instructions_per_call(op, g_in_f, calls, ticks_per_instruction) - base_f;
     const double d = instructions_per_call(op, g_in_d, calls, ticks_per_instruction) - base_d;
+    const double q = instructions_per_call(op, g_in_q, calls, ticks_per_instruction) - base_q;
     put("| ");
     put(lieact::bench::op_name(op));
     put(" | ");
     put_fixed(f);
     put(" | ");
     put_fixed(d);
+    put(" | ");
+    put_fixed(q);
+    put(" | ");
+    put_fixed(q > 0 ? f / q : 0.0);
     put(" |\n");
   }
   put("\n");
