@@ -57,12 +57,11 @@ constexpr std::int32_t saturate(std::int64_t v, std::uint8_t& flags) noexcept {
 }
 
 /// round(v / 2^sh), ties to even, 0 < sh < 63. Arithmetic >> (C++20) is floor division.
+/// Branch-free: adding half - 1 plus the parity of floor(v / 2^sh) rounds up exactly when
+/// the remainder exceeds half, or equals it with an odd quotient. |v| < 2^62.
 constexpr std::int64_t round_shift(std::int64_t v, int sh) noexcept {
-  const std::int64_t q = v >> sh;
-  const std::int64_t rem = v - q * (std::int64_t{1} << sh);  // in [0, 2^sh)
   const std::int64_t half = std::int64_t{1} << (sh - 1);
-  if (rem > half || (rem == half && (q & 1) != 0)) return q + 1;
-  return q;
+  return (v + (half - 1) + ((v >> sh) & 1)) >> sh;
 }
 
 /// round(n / d), ties to even, d != 0, |n| < 2^62, |d| <= 2^32.
