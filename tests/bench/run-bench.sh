@@ -5,6 +5,7 @@
 # - host: instructions per call under callgrind (difference of two call counts, baseline
 #   loop subtracted) and ns per call with Google Benchmark, -O3 baseline x86-64
 # - boards: instructions per call on cortex-m4f and cortex-m3 under QEMU -icount shift=0
+# - the fixed-point Lie core (SE3q, Fixed<28>) beside float and double on the host and boards
 # Writes build/reports/lie-bench.md and prints it.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -28,8 +29,8 @@ mkdir -p build/reports
   echo
   echo "## Host instructions per call (callgrind, -O3 -march=x86-64)"
   echo
-  echo "| operation | float | double |"
-  echo "|---|---:|---:|"
+  echo "| operation | float | double | fixed Q28 |"
+  echo "|---|---:|---:|---:|"
   count() {  # scalar op calls -> total instructions
     valgrind --tool=callgrind --callgrind-out-file=/dev/null build/host/tests/bench/bench_lie_count "$1" "$2" "$3" 2>&1 |
       sed -n 's/.*Collected : \([0-9]*\).*/\1/p'
@@ -40,9 +41,9 @@ mkdir -p build/reports
     echo $(( (b - a) / calls ))
   }
   names=("baseline" "SE3 exp" "SE3 log" "SE3 compose+log" "bch (exact)" "SO3 exp" "SO3 log")
-  base_f=$(per_call float 0); base_d=$(per_call double 0)
+  base_f=$(per_call float 0); base_d=$(per_call double 0); base_q=$(per_call fixed 0)
   for i in 1 2 3 4 5 6; do
-    echo "| ${names[$i]} | $(( $(per_call float $i) - base_f )) | $(( $(per_call double $i) - base_d )) |"
+    echo "| ${names[$i]} | $(( $(per_call float $i) - base_f )) | $(( $(per_call double $i) - base_d )) | $(( $(per_call fixed $i) - base_q )) |"
   done
   echo
   echo "Goals: SE3 exp <= 400 and SE3 log <= 190 instructions in double."
