@@ -1,4 +1,4 @@
-// The controller on the MPS2 boards (Cortex-M4F AN386 by default): SysTick clock, UART0 for
+// The controller on the MPS2 AN386 board (Cortex-M4F; the float control task needs the FPU): SysTick clock, UART0 for
 // the wire stream (attach it with LIEACT_QEMU_UART, boards/cortex-m/qemu-run.sh), the simulated
 // arm and gripper inside the firmware. Arguments: cycles=<n> (default 1400, about 10 s at the
 // MXT period), period_us=<p> (default 7110). Prints "controller: ready" once the stream may
