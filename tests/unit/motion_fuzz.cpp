@@ -11,8 +11,10 @@
 ///
 /// Scenarios per case (chosen at random): a static target; a new random target every cycle;
 /// reversals between two poses every m cycles (eq. 4.44's worst case); a target at the
-/// current pose and exact zeros; a target moving at constant speed; jumps mixed with speed
-/// override changes and state injection. Each ends with a static target that must be reached
+/// current pose and exact zeros; a target moving at constant speed (set every cycle, half of
+/// them with the twist for feed-forward); jumps mixed with speed override changes and state
+/// injection; a feed-forward target whose pose jumps and whose velocity reverses or changes
+/// (up to 1.5 V) every m cycles, extrapolated by the generator in between. Each ends with a static target that must be reached
 /// and held at rest. Limits range over six decades, periods over two.
 
 #include "motion_support.hpp"
@@ -79,7 +81,7 @@ void run_case(Rng& rng, Stats& st) {
     return SE3<double>(SO3<double>::exp(Vec3<double>(f * dr)) * from.rotation(),
                        Vec3<double>(from.translation() + f * dt));
   };
-  const std::uint32_t scenario = rng.below(6);
+  const std::uint32_t scenario = rng.below(7);
   const int n_moving = scenario == 0 ? 0 : static_cast<int>(rng.below(600)) + 1;
   SE3<double> final_goal = shrink(start, random_pose(rng, start));
   if (rng.below(10) == 0) final_goal = start;  // target at the current pose
@@ -110,6 +112,16 @@ void run_case(Rng& rng, Stats& st) {
     gd.set_target(t);
     gf.set_target(to_f(t));
   };
+  auto moving_twist = [](const Vec3<double>& w, const Vec3<double>& pdot, const SE3<double>& at) {
+    Twist<double> t;
+    t.head<3>() = w;
+    t.tail<3>() = pdot - cross(w, at.translation());
+    return t;
+  };
+  auto both_twist = [&](const SE3<double>& t, const Twist<double>& tw) {
+    gd.set_target(t, tw);
+    gf.set_target(to_f(t), Twist<float>(tw.cast<float>()));
+  };
   auto one_step = [&]() {
     const MotionSample<double> sd = gd.step();
     const MotionSample<float> sf = gf.step();
@@ -135,10 +147,27 @@ void run_case(Rng& rng, Stats& st) {
       case 1: both_targets(shrink(gd.pose(), random_pose(rng, gd.pose()))); break;
       case 2: both_targets((k / m) % 2 ? pa : pb); break;
       case 3: both_targets(k % 2 ? gd.pose() : start); break;
-      case 4: {
+      case 4: {  // constant speed; with feed-forward in every other case (twist given)
         const double t = k * T;
-        both_targets(SE3<double>(SO3<double>::exp(Vec3<double>(t * spin)) * pa.rotation(),
-                                 Vec3<double>(pa.translation() + t * drift)));
+        const SE3<double> tk(SO3<double>::exp(Vec3<double>(t * spin)) * pa.rotation(),
+                             Vec3<double>(pa.translation() + t * drift));
+        if (m % 2 == 0) {
+          both_twist(tk, moving_twist(spin, drift, tk));
+        } else {
+          both_targets(tk);
+        }
+        break;
+      }
+      case 6: {  // feed-forward target set every m cycles: new pose (jump) and/or velocity
+        // (reversal, up to 1.5 V), extrapolated by the generators in between
+        if (k % m == 0) {
+          const std::uint32_t kind = rng.below(3);
+          const SE3<double> at = kind == 0 ? shrink(gd.pose(), random_pose(rng, gd.pose())) : gd.target();
+          const double sgn = kind == 1 ? -1.0 : 1.0;
+          const Vec3<double> dv = kind == 2 ? Vec3<double>(unit3(rng) * lim.v_lin * rng.uniform(0.0, 1.5))
+                                            : Vec3<double>(sgn * drift);
+          both_twist(at, moving_twist(Vec3<double>(sgn * spin), dv, at));
+        }
         break;
       }
       default: {

@@ -105,8 +105,25 @@ class MotionGenerator {
   }
 
   /// New global target (may change at every cycle). Re-plans from the current state, so
-  /// velocity and acceleration stay continuous.
+  /// velocity and acceleration stay continuous. A static target: equivalent to
+  /// set_target(base_T_target, zero twist).
   void set_target(const SE3<S>& base_T_target) noexcept;
+  /// Moving target with feed-forward: the target is at `base_T_target` now and moves with the
+  /// constant spatial twist `target_twist` (w, v), v = velocity of the point at the base origin
+  /// (the convention of MotionSample::twist); its origin moves at p_dot = v + w x p and its
+  /// rotation as R(t) = exp(w t) R. The generator extrapolates the target with this twist
+  /// every step (target() returns the extrapolated pose) until the next set_target, and plans
+  /// the time-optimal jerk-limited rendezvous with the moving target, so a target whose origin
+  /// velocity and angular velocity are constant and within the (overridden) velocity limits is
+  /// tracked with zero steady-state error. Faster targets are followed at the velocity limit.
+  /// No synchronisation of translation and rotation for moving targets; `reached` is false
+  /// while the twist is non-zero. A zero twist is a static target.
+  void set_target(const SE3<S>& base_T_target, const Twist<S>& target_twist) noexcept;
+  MotionError set_target_checked(const SE3<S>& base_T_target, const Twist<S>& target_twist) noexcept {
+    if (!finite_pose(base_T_target) || !target_twist.allFinite()) return MotionError::NonFinite;
+    set_target(base_T_target, target_twist);
+    return MotionError::None;
+  }
   /// Checked form: refuses non-finite poses and keeps the previous target.
   MotionError set_target_checked(const SE3<S>& base_T_target) noexcept {
     if (!finite_pose(base_T_target)) return MotionError::NonFinite;
@@ -136,8 +153,14 @@ class MotionGenerator {
   void inject_state(const SE3<S>& pose, const Twist<S>& twist, const Twist<S>& accel) noexcept;
 
   /// Protective stop: from any state, come to rest as fast as the limits allow, jerk-limited.
-  /// Latched until resume(); targets set meanwhile are kept for resume().
-  void protective_stop() noexcept { stopping_ = true; }
+  /// Latched until resume(); targets set meanwhile are kept for resume(). A moving target's
+  /// velocity reference ends here: the target freezes at its current extrapolated pose (its
+  /// twist becomes zero, also for moving targets set while stopping); set it again after
+  /// resume().
+  void protective_stop() noexcept {
+    stopping_ = true;
+    clear_target_velocity();
+  }
   void resume() noexcept {
     stopping_ = false;
     held_ = false;
@@ -149,6 +172,15 @@ class MotionGenerator {
 
   const SE3<S>& pose() const noexcept { return pose_; }
   const SE3<S>& target() const noexcept { return target_; }
+  /// Spatial twist of the (moving) target, zero for a static target.
+  Twist<S> target_twist() const noexcept {
+    Twist<S> t;
+    t.template head<3>() = u_ang_;
+    t.template tail<3>() = u_lin_ - cross(u_ang_, target_.translation());
+    return t;
+  }
+  /// True while the target moves (non-zero target twist).
+  bool target_moving() const noexcept { return moving_; }
   /// Spatial twist (w, p_dot - w x p) of the current state.
   Twist<S> twist() const noexcept {
     Twist<S> t;
@@ -195,6 +227,11 @@ class MotionGenerator {
     j_ang_w_ = lim_.j_ang / (s_ang * s_ang * s_ang);
   }
   void set_sync_for_target() noexcept;
+  void clear_target_velocity() noexcept {
+    u_lin_.setZero();
+    u_ang_.setZero();
+    moving_ = false;
+  }
   bool sync_fits(const Vec& v, const Vec& a, const Vec& e, const Limits1& l) const noexcept;
 
   MotionLimits<S> lim_;
@@ -212,6 +249,9 @@ class MotionGenerator {
   S j_lin_w_{S(1)};
   S a_ang_w_{S(1)};
   S j_ang_w_{S(1)};
+  Vec u_lin_{Vec::Zero()};  ///< target origin velocity (feed-forward)
+  Vec u_ang_{Vec::Zero()};  ///< target angular velocity (base frame)
+  bool moving_{false};
   bool stopping_{false};
   bool held_{true};
 };
@@ -219,6 +259,10 @@ class MotionGenerator {
 template <typename S>
 void MotionGenerator<S>::set_sync_for_target() noexcept {
   using motion::SRampProfile;
+  if (moving_) {  // rendezvous with a moving target: each part as fast as it can
+    set_sync(S(1), S(1));
+    return;
+  }
   const Vec e_lin = target_.translation() - pose_.translation();
   const Vec e_ang = (target_.rotation() * pose_.rotation().inverse()).log();
   const S d_lin = ScalarTraits<S>::sqrt(e_lin.squaredNorm());
@@ -263,12 +307,27 @@ bool MotionGenerator<S>::sync_fits(const Vec& v, const Vec& a, const Vec& e, con
 
 template <typename S>
 void MotionGenerator<S>::set_target(const SE3<S>& base_T_target) noexcept {
-  const bool same = base_T_target.translation() == target_.translation() &&
+  const bool same = !moving_ && base_T_target.translation() == target_.translation() &&
                     base_T_target.rotation_matrix() == target_.rotation_matrix();
   target_ = base_T_target;
   if (same) return;
+  clear_target_velocity();
   held_ = false;
   set_sync_for_target();
+}
+
+template <typename S>
+void MotionGenerator<S>::set_target(const SE3<S>& base_T_target, const Twist<S>& target_twist) noexcept {
+  if (stopping_ || target_twist.isZero(S(0))) {
+    set_target(base_T_target);
+    return;
+  }
+  target_ = base_T_target;
+  u_ang_ = target_twist.template head<3>();
+  u_lin_ = target_twist.template tail<3>() + cross(u_ang_, base_T_target.translation());
+  moving_ = true;
+  held_ = false;
+  set_sync(S(1), S(1));
 }
 
 template <typename S>
@@ -316,8 +375,12 @@ MotionSample<S> MotionGenerator<S>::step() noexcept {
   const Limits1 wl = still ? hard_lin : working_lin();
   const Limits1 wa = still ? hard_ang : working_ang();
 
-  const Vec jd_lin = desired_jerk(e_lin, v_, a_, wl, T, mode_lin);
-  const Vec jd_ang = desired_jerk(e_ang, w_, alpha_, wa, T, mode_ang);
+  // Feed-forward of the target velocity (zero for static targets and for stops to rest).
+  const Vec zero = Vec::Zero();
+  const Vec& u_lin = still ? zero : u_lin_;
+  const Vec& u_ang = still ? zero : u_ang_;
+  const Vec jd_lin = desired_jerk(e_lin, v_, a_, u_lin, wl, T, mode_lin);
+  const Vec jd_ang = desired_jerk(e_ang, w_, alpha_, u_ang, wa, T, mode_ang);
   const Vec j_lin = safe_jerk(v_, a_, jd_lin, hard_lin, T);
   const Vec j_ang = safe_jerk(w_, alpha_, jd_ang, hard_ang, T);
 
@@ -330,6 +393,11 @@ MotionSample<S> MotionGenerator<S>::step() noexcept {
   w_ = w_ + T * (alpha_ + h * T * j_ang);
   alpha_ = alpha_ + T * j_ang;
   pose_ = SE3<S>(SO3<S>::exp(phi) * pose_.rotation(), Vec(pose_.translation() + dp));
+  if (moving_) {  // extrapolate the moving target by one period (same integrator form)
+    const Vec phi_t = T * u_ang_;
+    target_ = SE3<S>(SO3<S>::exp(phi_t) * target_.rotation(), Vec(target_.translation() + T * u_lin_));
+    return {pose_, twist(), false};
+  }
 
   // Rest: |v| <= 8 eps X / T, |a| <= 8 eps X / T^2 (X = 1 + |p_target|_inf for translation,
   // 4 for rotation): holding (v = a = 0) then changes the finite differences of the emitted

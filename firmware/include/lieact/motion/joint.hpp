@@ -61,11 +61,31 @@ class JointMotionGenerator {
   }
 
   void set_target(const VecN& q_target) noexcept {
-    if (q_target == target_) return;
+    if (!moving_ && q_target == target_) return;
     target_ = q_target;
+    target_vel_.setZero();
+    moving_ = false;
     held_ = false;
     resync();
   }
+  /// Moving joint target with feed-forward: at q_target now, moving at the constant joint
+  /// velocity qd_target (extrapolated every step until the next set_target); each joint plans
+  /// the jerk-limited rendezvous with its moving target (sramp.hpp, choose_jerk), so constant
+  /// velocities within the limits are tracked with zero steady-state error. No
+  /// synchronisation while moving; reached is false. A zero velocity is a static target.
+  void set_target(const VecN& q_target, const VecN& qd_target) noexcept {
+    if (stopping_ || qd_target.isZero(S(0))) {
+      set_target(q_target);
+      return;
+    }
+    target_ = q_target;
+    target_vel_ = qd_target;
+    moving_ = true;
+    held_ = false;
+    resync();
+  }
+  const VecN& target() const noexcept { return target_; }
+  const VecN& target_velocity() const noexcept { return target_vel_; }
   void set_speed_override(S k) noexcept {
     override_ = motion::clamp_to(k, S(0), S(1));
     held_ = false;
@@ -77,9 +97,12 @@ class JointMotionGenerator {
     held_ = false;
     resync();
   }
+  /// As MotionGenerator::protective_stop: a moving target freezes where it is.
   void protective_stop() noexcept {
     stopping_ = true;
     held_ = false;
+    target_vel_.setZero();
+    moving_ = false;
   }
   void resume() noexcept {
     stopping_ = false;
@@ -102,7 +125,8 @@ class JointMotionGenerator {
         const bool near = ScalarTraits<S>::abs(x_[k].p - target_(i)) <= tol;
         const AxisMode mode =
             (stopping_ || override_ == S(0) || near) ? AxisMode::Stop : AxisMode::Track;
-        const S j = choose_jerk(x_[k], target_(i), w, T, mode);
+        const S u = (stopping_ || override_ == S(0)) ? S(0) : target_vel_(i);
+        const S j = choose_jerk(x_[k], target_(i), w, T, mode, u);
         // Hard envelope: the working limits never exceed the hard ones, so the law's own
         // interval already bounds j, a and v by the hard limits; clip for rounding only.
         x_[k] = advance(x_[k], clamp_to(j, -lim_[k].j, lim_[k].j), T);
@@ -111,7 +135,9 @@ class JointMotionGenerator {
                    ScalarTraits<S>::abs(x_[k].a) <= kr / (T * T);
         all_there = all_there && ScalarTraits<S>::abs(x_[k].p - target_(i)) <= tol;
       }
-      if (all_rest && (stopping_ || all_there)) {
+      if (moving_) {
+        target_ += T * target_vel_;
+      } else if (all_rest && (stopping_ || all_there)) {
         held_ = true;
         for (AxisState<S>& x : x_) {
           x.v = S(0);
@@ -141,6 +167,10 @@ class JointMotionGenerator {
 
  private:
   void resync() noexcept {
+    if (moving_) {
+      scale_.fill(S(1));
+      return;
+    }
     S t_max = S(0);
     JointArray<S, N> t{};
     for (int i = 0; i < N; ++i) {
@@ -167,9 +197,11 @@ class JointMotionGenerator {
   JointArray<Limits1, N> lim_;
   S period_;
   VecN target_;
+  VecN target_vel_{VecN::Zero()};
   JointArray<motion::AxisState<S>, N> x_{};
   JointArray<S, N> scale_{};
   S override_{S(1)};
+  bool moving_{false};
   bool stopping_{false};
   bool held_{true};
 };

@@ -23,6 +23,7 @@
 ///     envelope, so the interval is never empty there (proof sketch in docs/motion.md).
 ///  2. If the 3-step dead-beat jerks that land exactly on (g, 0, 0) are feasible, take the first
 ///     (this is what makes the axis stop exactly on the goal in discrete time).
+///     With a moving goal the same steps run in the frame moving with the goal (choose_jerk).
 ///  3. Otherwise the stop surface: the stop position P(j) = p' + D(v', a') of the next state,
 ///     with D the distance of the time-optimal stop under (A, J) (ERRATA 4.29: it accounts for
 ///     the acceleration already built up), is increasing in j. Take j = hi if P(hi) <= g,
@@ -169,59 +170,78 @@ struct JerkInterval {
   bool ok;
 };
 
+/// The interval of step 1 in the frame moving with the target velocity u (see choose_jerk):
+/// x is the relative state (p - g, v - u, a) and the absolute bound |v| <= V becomes the
+/// asymmetric relative bound -vlo <= v - u <= vhi with vhi = V - u, vlo = V + u (both >= 0
+/// for |u| <= V). The W conditions are the 1-D envelope of the absolute velocity, unchanged
+/// by the shift because u is constant (a and j are the same in both frames).
 template <typename S>
-JerkInterval<S> feasible_jerks(const AxisState<S>& x, const AxisLimits<S>& lim, S T) noexcept {
-  const S J = lim.j;
+JerkInterval<S> feasible_jerks_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T) noexcept {
   S lo = -J;
   S hi = J;
-  hi = min_of(hi, (lim.a - x.a) / T);
-  lo = max_of(lo, (-lim.a - x.a) / T);
+  hi = min_of(hi, (A - x.a) / T);
+  lo = max_of(lo, (-A - x.a) / T);
   if (hi < lo) {  // |a| > A on entry: reduce |a| at full jerk
     const S r = x.a > lit<S>(0.0) ? -J : J;
     return {r, r, false};
   }
   const S six_over_t2 = lit<S>(6.0) / (T * T);
   const S mean_base = x.v + lit<S>(0.5) * x.a * T;
-  hi = min_of(hi, jerk_bound_velocity(x.v, x.a, lim.v, J, T));
-  hi = min_of(hi, (lim.v - mean_base) * six_over_t2);
-  lo = max_of(lo, -jerk_bound_velocity(-x.v, -x.a, lim.v, J, T));
-  lo = max_of(lo, (-lim.v - mean_base) * six_over_t2);
+  hi = min_of(hi, jerk_bound_velocity(x.v, x.a, vhi, J, T));
+  hi = min_of(hi, (vhi - mean_base) * six_over_t2);
+  lo = max_of(lo, -jerk_bound_velocity(-x.v, -x.a, vlo, J, T));
+  lo = max_of(lo, (-vlo - mean_base) * six_over_t2);
   if (hi < lo) {  // velocity outside the envelope: brake the side that is exceeded
-    const S r = x.v > lit<S>(0.0) ? clamp_to(hi, -J, J) : clamp_to(lo, -J, J);
-    const S ra = clamp_to(r, (-lim.a - x.a) / T, (lim.a - x.a) / T);
+    // Absolute velocity v = x.v + u > 0  <=>  x.v > (vhi - vlo) / 2.
+    const S r = x.v > lit<S>(0.5) * (vhi - vlo) ? clamp_to(hi, -J, J) : clamp_to(lo, -J, J);
+    const S ra = clamp_to(r, (-A - x.a) / T, (A - x.a) / T);
     return {ra, ra, false};
   }
   return {lo, hi, true};
 }
 
-/// 3-step dead-beat jerks to (g, 0, 0): with x~ = (p - g, v T, a T^2) and u = j T^3,
-/// u = -K x~, K = [[1, 2, 11/6], [-2, -3, -7/6], [1, 1, 1/3]] (inverse of the 3-step
-/// reachability matrix times Phi^3). Returns false if any step leaves the envelope.
 template <typename S>
-bool deadbeat_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, S lo, S hi,
-                   S& j_out) noexcept {
+JerkInterval<S> feasible_jerks(const AxisState<S>& x, const AxisLimits<S>& lim, S T) noexcept {
+  return feasible_jerks_rel(x, lim.a, lim.j, lim.v, lim.v, T);
+}
+
+/// 3-step dead-beat jerks to the relative rest (0, 0, 0): with x~ = (p_rel, v_rel T, a T^2)
+/// and u = j T^3, u = -K x~, K = [[1, 2, 11/6], [-2, -3, -7/6], [1, 1, 1/3]] (inverse of the
+/// 3-step reachability matrix times Phi^3). x is relative (see feasible_jerks_rel); returns
+/// false if any step leaves the envelope of the absolute limits.
+template <typename S>
+bool deadbeat_jerk_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo, S hi,
+                       S& j_out) noexcept {
   using ST = ScalarTraits<S>;
-  const S e = x.p - goal;
+  const S e = x.p;
   const S vt = x.v * T;
   const S at = x.a * T * T;
   const S t3 = T * T * T;
   const S u1 = -(e + lit<S>(2.0) * vt + lit<S>(11.0 / 6.0) * at);
-  const S u2 = -(lit<S>(-2.0) * e - lit<S>(3.0) * vt - lit<S>(7.0 / 6.0) * at);
-  const S u3 = -(e + vt + lit<S>(1.0 / 3.0) * at);
   const S j1 = u1 / t3;
   if (!(j1 >= lo && j1 <= hi)) return false;
+  const S u2 = -(lit<S>(-2.0) * e - lit<S>(3.0) * vt - lit<S>(7.0 / 6.0) * at);
+  const S u3 = -(e + vt + lit<S>(1.0 / 3.0) * at);
   const S j2 = u2 / t3;
   const S j3 = u3 / t3;
-  if (!(ST::abs(j2) <= lim.j && ST::abs(j3) <= lim.j)) return false;
+  if (!(ST::abs(j2) <= J && ST::abs(j3) <= J)) return false;
   AxisState<S> y = advance(x, j1, T);
   const S js[2] = {j2, j3};
   for (int k = 0; k < 2; ++k) {
     const S mean = y.v + T * (lit<S>(0.5) * y.a + lit<S>(1.0 / 6.0) * T * js[k]);
     y = advance(y, js[k], T);
-    if (!(ST::abs(y.a) <= lim.a && ST::abs(y.v) <= lim.v && ST::abs(mean) <= lim.v)) return false;
+    if (!(ST::abs(y.a) <= A && y.v <= vhi && -y.v <= vlo && mean <= vhi && -mean <= vlo)) return false;
   }
   j_out = j1;
   return true;
+}
+
+/// Absolute-frame form (goal g at rest), kept for callers of the static law.
+template <typename S>
+bool deadbeat_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, S lo, S hi,
+                   S& j_out) noexcept {
+  return deadbeat_jerk_rel(AxisState<S>{x.p - goal, x.v, x.a}, lim.a, lim.j, lim.v, lim.v, T, lo,
+                           hi, j_out);
 }
 
 /// Root of the increasing function f on [lo, hi] with f(lo) < 0 < f(hi): Illinois steps,
@@ -256,26 +276,40 @@ S illinois_root(F&& f, S lo, S hi, S flo, S fhi, bool low_side) noexcept {
 
 /// Jerk toward the goal under `lim` (the law of the file comment). Precondition: lim > 0,
 /// T > 0, finite state.
+///
+/// Moving goal (feed-forward): `u` is the goal's velocity, assumed constant over the plan
+/// (the goal is at g + u t). The law runs in the frame moving with the goal: relative state
+/// (p - g, v - u, a), relative goal (0, 0, 0) = absolute (g, u, 0), so the plan is the
+/// time-optimal jerk-limited rendezvous with the moving goal; the velocity bound applies to
+/// the absolute velocity (relative bounds [-(V + u), V - u]). u is clamped to [-V, V]: a goal
+/// faster than V is followed at V. Because p_rel evolves by the same exact integrator
+/// (the goal moves by u T per period), the law's relative state is exact and a goal at
+/// constant u is tracked with zero steady-state error. Stop mode brings the *relative*
+/// velocity to zero (u = 0 for a protective stop).
 template <typename S>
 S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
-              AxisMode mode = AxisMode::Track) noexcept {
-  const JerkInterval<S> iv = feasible_jerks(x, lim, T);
+              AxisMode mode = AxisMode::Track, S u = lit<S>(0.0)) noexcept {
+  const S uu = clamp_to(u, -lim.v, lim.v);
+  const AxisState<S> xr{x.p - goal, x.v - uu, x.a};
+  const S vhi = lim.v - uu;
+  const S vlo = lim.v + uu;
+  const JerkInterval<S> iv = feasible_jerks_rel(xr, lim.a, lim.j, vhi, vlo, T);
   if (!iv.ok) return iv.lo;
   if (mode == AxisMode::Stop) {
-    // Velocity target 0: the root of W(next(j)) = 0, clipped to the interval.
-    const S j0 = jerk_bound_velocity(x.v, x.a, lit<S>(0.0), lim.j, T);
+    // Relative velocity target 0: the root of W(next(j)) = 0, clipped to the interval.
+    const S j0 = jerk_bound_velocity(xr.v, xr.a, lit<S>(0.0), lim.j, T);
     return clamp_to(j0, iv.lo, iv.hi);
   }
   S jd;
-  if (deadbeat_jerk(x, goal, lim, T, iv.lo, iv.hi, jd)) return jd;
+  if (deadbeat_jerk_rel(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd)) return jd;
   // The stop is planned with the acceleration bound lowered by min(J T/8, A/4): the ramp
   // into the braking plateau generally ends inside a period, where a constant jerk lags the
   // continuous plan by up to J T^2/8 in velocity; the reserve lets the next periods catch up,
   // so the state stays on the stop surface instead of overshooting.
   const S a_plan = lim.a - min_of(lim.j * T * lit<S>(0.125), lim.a * lit<S>(0.25));
   auto f = [&](S j) {
-    const AxisState<S> y = advance(x, j, T);
-    return y.p + stop_displacement(y.v, y.a, a_plan, lim.j) - goal;
+    const AxisState<S> y = advance(xr, j, T);
+    return y.p + stop_displacement(y.v, y.a, a_plan, lim.j);
   };
   const S fhi = f(iv.hi);
   if (fhi <= lit<S>(0.0)) return iv.hi;
@@ -288,7 +322,7 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
   S hi = iv.hi;
   S f_lo = flo;
   S f_hi = fhi;
-  const S jk = jerk_zero_release(x.v, x.a, lim.j, T);
+  const S jk = jerk_zero_release(xr.v, xr.a, lim.j, T);
   if (jk > lo && jk < hi) {
     const S fk = f(jk);
     if (fk == lit<S>(0.0)) return jk;
@@ -300,7 +334,7 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
       f_hi = fk;
     }
   }
-  return illinois_root(f, lo, hi, f_lo, f_hi, x.p <= goal);
+  return illinois_root(f, lo, hi, f_lo, f_hi, xr.p <= lit<S>(0.0));
 }
 
 }  // namespace lieact::motion

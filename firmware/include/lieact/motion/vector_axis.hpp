@@ -114,46 +114,77 @@ Vec3<S> direction_or(const Vec3<S>& x, const Vec3<S>& y, bool& found) noexcept {
   return Vec3<S>(lit<S>(1.0), lit<S>(0.0), lit<S>(0.0));
 }
 
-/// Cross-track part: the velocity component normal to the track is brought to rest with the
-/// 1-D stop law along its own direction; acceleration normal to both is released.
+/// Cross-track part: the velocity component normal to the track, relative to the goal's
+/// velocity (vc = (v - u) normal to the track), is brought to rest with the 1-D stop law along
+/// its own direction c (absolute velocity bounds through uc = u . c); acceleration normal to
+/// both is released.
 template <typename S>
-Vec3<S> cross_stop_jerk(const Vec3<S>& vc, const Vec3<S>& ac, const AxisLimits<S>& w,
-                        S T) noexcept {
+Vec3<S> cross_stop_jerk(const Vec3<S>& vc, const Vec3<S>& ac, const Vec3<S>& u,
+                        const AxisLimits<S>& w, S T) noexcept {
   bool found = false;
   const Vec3<S> c = direction_or(vc, ac, found);
   if (!found) return Vec3<S>::Zero();
   const S acc = ac.dot(c);
-  const AxisState<S> x{lit<S>(0.0), vc.dot(c), acc};
-  const S jc = choose_jerk(x, lit<S>(0.0), w, T, AxisMode::Stop);
+  const S uc = u.dot(c);
+  const AxisState<S> x{lit<S>(0.0), vc.dot(c) + uc, acc};
+  const S jc = choose_jerk(x, lit<S>(0.0), w, T, AxisMode::Stop, uc);
   const Vec3<S> rest = ac - acc * c;
   return jc * c - clip_norm(Vec3<S>(rest / T), w.j);
 }
 
-/// Desired jerk for error vector e = goal - position under the working limits `w`.
+template <typename S>
+Vec3<S> cross_stop_jerk(const Vec3<S>& vc, const Vec3<S>& ac, const AxisLimits<S>& w,
+                        S T) noexcept {
+  return cross_stop_jerk(vc, ac, Vec3<S>(Vec3<S>::Zero()), w, T);
+}
+
+/// Desired jerk for error vector e = goal - position under the working limits `w`, for a goal
+/// moving at velocity u (zero for a static goal; feed-forward, see choose_jerk). The track is
+/// the direction u_e of e (or of the relative velocity v - u when e = 0). Along it the 1-D law
+/// runs in the goal's frame with the absolute speed bound sqrt(V^2 - |u_perp|^2), the speed
+/// left once the cross-track relative velocity is at rest (absolute cross velocity u_perp);
+/// across it the relative velocity is stopped. In Stop mode the velocity relative to u is
+/// brought to rest (pass u = 0 for a protective stop).
+template <typename S>
+Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
+                     const AxisLimits<S>& w, S T, AxisMode mode) noexcept {
+  using ST = ScalarTraits<S>;
+  bool found = false;
+  const Vec3<S> vr = v - u;
+  if (mode == AxisMode::Stop) {
+    const Vec3<S> d = direction_or(vr, a, found);
+    if (!found) return Vec3<S>::Zero();
+    const S ap = a.dot(d);
+    const S ud = u.dot(d);
+    const S jp = choose_jerk(AxisState<S>{lit<S>(0.0), vr.dot(d) + ud, ap}, lit<S>(0.0), w, T,
+                             mode, ud);
+    return jp * d - clip_norm(Vec3<S>((a - ap * d) / T), w.j);
+  }
+  const Vec3<S> t = direction_or(e, vr, found);
+  if (!found) {  // at the goal with the goal's velocity: release a
+    return clip_norm(Vec3<S>(-a / T), w.j);
+  }
+  const S d = e.dot(t);
+  const S vp = vr.dot(t);
+  const S ap = a.dot(t);
+  const S up = u.dot(t);
+  AxisLimits<S> wp = w;
+  const Vec3<S> u_perp = u - up * t;
+  const S up2 = u_perp.squaredNorm();
+  if (up2 > lit<S>(0.0)) wp.v = ST::sqrt(max_of(w.v * w.v - up2, lit<S>(0.0)));
+  const S jp = choose_jerk(AxisState<S>{lit<S>(0.0), vp + up, ap}, d, wp, T, AxisMode::Track, up);
+  // The cross-track part has priority on the jerk budget: otherwise the along-track pull can
+  // balance it and hold the frame on an orbit around a target it never reaches.
+  const Vec3<S> jc = cross_stop_jerk(Vec3<S>(vr - vp * t), Vec3<S>(a - ap * t), u, w, T);
+  const S budget = ST::sqrt(max_of(w.j * w.j - jc.squaredNorm(), lit<S>(0.0)));
+  return clamp_to(jp, -budget, budget) * t + jc;
+}
+
+/// Static goal (u = 0).
 template <typename S>
 Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a,
                      const AxisLimits<S>& w, S T, AxisMode mode) noexcept {
-  bool found = false;
-  if (mode == AxisMode::Stop) {
-    const Vec3<S> u = direction_or(v, a, found);
-    if (!found) return Vec3<S>::Zero();
-    const S ap = a.dot(u);
-    const S jp = choose_jerk(AxisState<S>{lit<S>(0.0), v.dot(u), ap}, lit<S>(0.0), w, T, mode);
-    return jp * u - clip_norm(Vec3<S>((a - ap * u) / T), w.j);
-  }
-  const Vec3<S> u = direction_or(e, v, found);
-  if (!found) {  // at the goal with v = 0: release a
-    return clip_norm(Vec3<S>(-a / T), w.j);
-  }
-  const S d = e.dot(u);
-  const S vp = v.dot(u);
-  const S ap = a.dot(u);
-  const S jp = choose_jerk(AxisState<S>{lit<S>(0.0), vp, ap}, d, w, T, AxisMode::Track);
-  // The cross-track part has priority on the jerk budget: otherwise the along-track pull can
-  // balance it and hold the frame on an orbit around a target it never reaches.
-  const Vec3<S> jc = cross_stop_jerk(Vec3<S>(v - vp * u), Vec3<S>(a - ap * u), w, T);
-  const S budget = ScalarTraits<S>::sqrt(max_of(w.j * w.j - jc.squaredNorm(), lit<S>(0.0)));
-  return clamp_to(jp, -budget, budget) * u + jc;
+  return desired_jerk(e, v, a, Vec3<S>(Vec3<S>::Zero()), w, T, mode);
 }
 
 }  // namespace lieact::motion
