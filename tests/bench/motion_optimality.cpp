@@ -97,6 +97,8 @@ int main(int argc, char** argv) {
   std::printf("| scenario | cases | median | p99 | max |\n|---|---:|---:|---:|---:|\n");
   std::vector<double> jump;   // time to within 1 mm / 1 mrad after a jump, / T_opt(jump) from rest
   std::vector<double> track;  // time to within 1 mm / 1 mrad of a target moving at u < V
+  std::vector<double> track_exact;  // time to within 1e-9 m / rad (zero lag)
+  std::vector<double> lag_nofw;     // lag after 5 s without feed-forward [mm]
   for (int c = 0; c < n / 20; ++c) {
     MotionGenerator<double> g(ml, T, SE3<double>());
     const Vec3<double> dir = Vec3<double>(rng.u() - 0.5, rng.u() - 0.5, rng.u() - 0.5).normalized();
@@ -115,24 +117,48 @@ int main(int argc, char** argv) {
         break;
     }
     jump.push_back(k * T / to);
-    // Constant-speed target: starts 0.2 m away, moves at u in [0.1, 0.6] V.
-    MotionGenerator<double> h(ml, T, SE3<double>());
+    // Constant-speed target: starts 0.2 m away, moves at u in [0.1, 0.6] V, turns at 0.3 rad/s.
+    // With feed-forward (set_target(pose, twist) every cycle): time to 1 mm / 1 mrad and to
+    // 1e-9; without (set_target(pose)): the steady lag after 5 s.
     const double u = 0.1 + 0.5 * rng.u();
-    k = 1;
-    for (; k < 100000; ++k) {
-      const Vec3<double> p = 0.2 * dir + u * (k * T) * Vec3<double>(dir(1), -dir(0), 0).normalized();
-      const SE3<double> t(SO3<double>::exp(Vec3<double>(0, 0, 0.3 * k * T)), p);
-      h.set_target(t);
+    const Vec3<double> side = Vec3<double>(dir(1), -dir(0), 0).normalized();
+    auto target_at = [&](int kk) {
+      return SE3<double>(SO3<double>::exp(Vec3<double>(0, 0, 0.3 * kk * T)), Vec3<double>(0.2 * dir + u * (kk * T) * side));
+    };
+    Twist<double> tw;
+    tw.head<3>() = Vec3<double>(0, 0, 0.3);
+    MotionGenerator<double> h(ml, T, SE3<double>());
+    int k_mm = -1, k_exact = -1;
+    for (k = 0; k < 20000 && k_exact < 0; ++k) {
+      const SE3<double> t = target_at(k);
+      tw.tail<3>() = u * side - cross(Vec3<double>(tw.head<3>()), t.translation());
+      h.set_target(t, tw);
       const MotionSample<double> s = h.step();
-      if ((s.pose.translation() - p).norm() < 1e-3 && (t.rotation() * s.pose.rotation().inverse()).log().norm() < 1e-3) break;
+      const SE3<double> tn = target_at(k + 1);
+      const double el = (s.pose.translation() - tn.translation()).norm();
+      const double ea = (tn.rotation() * s.pose.rotation().inverse()).log().norm();
+      if (k_mm < 0 && el < 1e-3 && ea < 1e-3) k_mm = k + 1;
+      if (el < 1e-9 && ea < 1e-9) k_exact = k + 1;
     }
-    track.push_back(k * T);
+    track.push_back(k_mm * T);
+    track_exact.push_back(k_exact < 0 ? 1e9 : k_exact * T);
+    MotionGenerator<double> h0(ml, T, SE3<double>());
+    double lag = 0;
+    for (k = 0; k < 5000; ++k) {
+      h0.set_target(target_at(k));
+      lag = (h0.step().pose.translation() - target_at(k + 1).translation()).norm();
+    }
+    lag_nofw.push_back(lag * 1e3);
   }
   std::sort(jump.begin(), jump.end());
   std::sort(track.begin(), track.end());
+  std::sort(track_exact.begin(), track_exact.end());
+  std::sort(lag_nofw.begin(), lag_nofw.end());
   auto q = [](const std::vector<double>& r, double p) { return r[static_cast<std::size_t>(p * static_cast<double>(r.size() - 1))]; };
   std::printf("| jump while moving: time to 1 mm / 1 mrad, / T_opt(jump from rest) | %zu | %.3f | %.3f | %.3f |\n", jump.size(), q(jump, 0.5), q(jump, 0.99), jump.back());
-  std::printf("| constant-speed target (0.1..0.6 V, 0.3 rad/s): time to 1 mm / 1 mrad [s] | %zu | %.3f | %.3f | %.3f |\n", track.size(), q(track, 0.5), q(track, 0.99), track.back());
+  std::printf("| constant-speed target (0.1..0.6 V, 0.3 rad/s), feed-forward: time to 1 mm / 1 mrad [s] | %zu | %.3f | %.3f | %.3f |\n", track.size(), q(track, 0.5), q(track, 0.99), track.back());
+  std::printf("| same, time to 1e-9 m / 1e-9 rad (zero lag) [s] | %zu | %.3f | %.3f | %.3f |\n", track_exact.size(), q(track_exact, 0.5), q(track_exact, 0.99), track_exact.back());
+  std::printf("| same without feed-forward (set_target(pose)): lag after 5 s [mm] | %zu | %.1f | %.1f | %.1f |\n", lag_nofw.size(), q(lag_nofw, 0.5), q(lag_nofw, 0.99), lag_nofw.back());
 
   // ns per cycle (steady clock around many cycles; p50/p99 over batches).
   std::printf("\n## Host time per cycle (ns, target changes every cycle, batches of 1000 cycles)\n\n| scalar | p50 | p99 | max |\n|---|---:|---:|---:|\n");
