@@ -204,7 +204,22 @@ void run_case(Rng& rng, Stats& st) {
   for (int k = 0; k < 200000 && reached && !f_reached && float_in; ++k) one_step();
   // Held at rest afterwards.
   for (int k = 0; k < 5 && reached; ++k) reached = one_step();
-  if (float_in && !f_reached) ++st.float_unreached;
+  if (float_in && !f_reached) {
+    ++st.float_unreached;
+    if (st.float_unreached <= 3) {  // diagnostics: how far from settling the float run is
+      const SE3<float> tf = gf.target();
+      const double e = 1.1920928955078125e-07;
+      lieact::test::print_u64("motion fuzz: float unreached, case", static_cast<std::uint64_t>(st.cases));
+      lieact::test::print_u64("  scenario", scenario);
+      lieact::test::print_value("  lin error / tol", double((gf.pose().translation() - tf.translation()).norm() / gf.reach_tolerance_lin()));
+      lieact::test::print_value("  ang error / tol", double((tf.rotation() * gf.pose().rotation().inverse()).log().norm() / gf.reach_tolerance_ang()));
+      lieact::test::print_value("  |v|", double(gf.origin_velocity().norm()));
+      lieact::test::print_value("  |w|", double(gf.twist().head<3>().norm()));
+      lieact::test::print_value("  |p_target|", double(tf.translation().norm()));
+      lieact::test::print_value("  J_lin T^3 / eps", lim.j_lin * T * T * T / e);
+      lieact::test::print_value("  J_ang T^3 / eps", lim.j_ang * T * T * T / e);
+    }
+  }
   if (float_in && f_reached) st.worst_pose_f = case_pose_f > st.worst_pose_f ? case_pose_f : st.worst_pose_f;
   if (!reached && !float_in) ++st.unreached_outside;
   if (!reached && float_in) {

@@ -232,7 +232,7 @@ class MotionGenerator {
     u_ang_.setZero();
     moving_ = false;
   }
-  bool sync_fits(const Vec& v, const Vec& a, const Vec& e, const Limits1& l) const noexcept;
+  bool sync_fits(const Vec& v, const Vec& a, const Vec& e, S d, const Limits1& l) const noexcept;
 
   MotionLimits<S> lim_;
   S period_;
@@ -249,9 +249,12 @@ class MotionGenerator {
   S j_lin_w_{S(1)};
   S a_ang_w_{S(1)};
   S j_ang_w_{S(1)};
+  Vec e_lin_{Vec::Zero()};  ///< target origin - origin (valid while err_cached_)
+  Vec e_ang_{Vec::Zero()};  ///< log(R_target R^T) (valid while err_cached_)
   Vec u_lin_{Vec::Zero()};  ///< target origin velocity (feed-forward)
   Vec u_ang_{Vec::Zero()};  ///< target angular velocity (base frame)
   bool moving_{false};
+  bool err_cached_{false};
   bool stopping_{false};
   bool held_{true};
 };
@@ -260,11 +263,17 @@ template <typename S>
 void MotionGenerator<S>::set_sync_for_target() noexcept {
   using motion::SRampProfile;
   if (moving_) {  // rendezvous with a moving target: each part as fast as it can
+    err_cached_ = false;
     set_sync(S(1), S(1));
     return;
   }
-  const Vec e_lin = target_.translation() - pose_.translation();
-  const Vec e_ang = (target_.rotation() * pose_.rotation().inverse()).log();
+  // The error vectors are kept for the next step() (same pose and target): one SO(3) log
+  // per cycle instead of two when the target changes every cycle.
+  e_lin_ = target_.translation() - pose_.translation();
+  e_ang_ = (target_.rotation() * pose_.rotation().inverse()).log();
+  err_cached_ = true;
+  const Vec& e_lin = e_lin_;
+  const Vec& e_ang = e_ang_;
   const S d_lin = ScalarTraits<S>::sqrt(e_lin.squaredNorm());
   const S d_ang = ScalarTraits<S>::sqrt(e_ang.squaredNorm());
   const S v_lin = lim_.v_lin * override_;
@@ -283,11 +292,11 @@ void MotionGenerator<S>::set_sync_for_target() noexcept {
   // their envelope and able to stop within the remaining distance. Otherwise (a target
   // changed while moving fast) that part keeps its own limits and the arrival is not
   // synchronised for this target.
-  if (s_lin > S(1) && !sync_fits(v_, a_, e_lin, Limits1{v_lin / s_lin, lim_.a_lin / (s_lin * s_lin),
+  if (s_lin > S(1) && !sync_fits(v_, a_, e_lin, d_lin, Limits1{v_lin / s_lin, lim_.a_lin / (s_lin * s_lin),
                                                          lim_.j_lin / (s_lin * s_lin * s_lin)})) {
     s_lin = S(1);
   }
-  if (s_ang > S(1) && !sync_fits(w_, alpha_, e_ang, Limits1{v_ang / s_ang, lim_.a_ang / (s_ang * s_ang),
+  if (s_ang > S(1) && !sync_fits(w_, alpha_, e_ang, d_ang, Limits1{v_ang / s_ang, lim_.a_ang / (s_ang * s_ang),
                                                              lim_.j_ang / (s_ang * s_ang * s_ang)})) {
     s_ang = S(1);
   }
@@ -295,10 +304,9 @@ void MotionGenerator<S>::set_sync_for_target() noexcept {
 }
 
 template <typename S>
-bool MotionGenerator<S>::sync_fits(const Vec& v, const Vec& a, const Vec& e, const Limits1& l) const noexcept {
+bool MotionGenerator<S>::sync_fits(const Vec& v, const Vec& a, const Vec& e, S d, const Limits1& l) const noexcept {
   if (!motion::in_envelope(v, a, l, period_, S(0))) return false;
   // Conservative: the stop distance as if all of |a| pushed along v, and v toward the goal.
-  const S d = ScalarTraits<S>::sqrt(e.squaredNorm());
   const S nv = ScalarTraits<S>::sqrt(v.squaredNorm());
   const S na = ScalarTraits<S>::sqrt(a.squaredNorm());
   if (!(motion::stop_displacement(nv, na, l.a, l.j) <= d)) return false;
@@ -327,6 +335,7 @@ void MotionGenerator<S>::set_target(const SE3<S>& base_T_target, const Twist<S>&
   u_lin_ = target_twist.template tail<3>() + cross(u_ang_, base_T_target.translation());
   moving_ = true;
   held_ = false;
+  err_cached_ = false;
   set_sync(S(1), S(1));
 }
 
@@ -360,9 +369,14 @@ MotionSample<S> MotionGenerator<S>::step() noexcept {
   const AxisMode mode = stopping_ ? AxisMode::Stop : AxisMode::Track;
   if (held_) return {pose_, twist(), !stopping_};
 
-  // Error vectors toward the target (spatial frame).
-  const Vec e_lin = target_.translation() - pose_.translation();
-  const Vec e_ang = (target_.rotation() * pose_.rotation().inverse()).log();
+  // Error vectors toward the target (spatial frame), cached by set_sync_for_target().
+  if (!err_cached_) {
+    e_lin_ = target_.translation() - pose_.translation();
+    e_ang_ = (target_.rotation() * pose_.rotation().inverse()).log();
+  }
+  err_cached_ = false;  // the pose (and a moving target) change below
+  const Vec& e_lin = e_lin_;
+  const Vec& e_ang = e_ang_;
 
   // Within the reach tolerance an axis settles with the stop law (no position feedback, so
   // rounding of absolute poses cannot make it dither); override 0 brings both to rest.

@@ -293,13 +293,21 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
   const AxisState<S> xr{x.p - goal, x.v - uu, x.a};
   const S vhi = lim.v - uu;
   const S vlo = lim.v + uu;
+  S j0 = lit<S>(0.0);
+  if (mode == AxisMode::Stop) {
+    // Relative velocity target 0: j0 = the root of W(next(j)) = 0. W is odd and increasing in
+    // j, so j0 lies between the two W bounds of the interval (W(next) = -vlo <= 0 <= vhi):
+    // if j0 also meets |j| <= J, |a'| <= A and the mean-velocity bounds it is the clipped
+    // result itself, and the W bounds (two square roots) need not be computed.
+    j0 = jerk_bound_velocity(xr.v, xr.a, lit<S>(0.0), lim.j, T);
+    const S mean = xr.v + T * (lit<S>(0.5) * xr.a + lit<S>(1.0 / 6.0) * T * j0);
+    const S a1 = xr.a + T * j0;
+    if (j0 >= -lim.j && j0 <= lim.j && a1 >= -lim.a && a1 <= lim.a && mean <= vhi && -mean <= vlo)
+      return j0;
+  }
   const JerkInterval<S> iv = feasible_jerks_rel(xr, lim.a, lim.j, vhi, vlo, T);
   if (!iv.ok) return iv.lo;
-  if (mode == AxisMode::Stop) {
-    // Relative velocity target 0: the root of W(next(j)) = 0, clipped to the interval.
-    const S j0 = jerk_bound_velocity(xr.v, xr.a, lit<S>(0.0), lim.j, T);
-    return clamp_to(j0, iv.lo, iv.hi);
-  }
+  if (mode == AxisMode::Stop) return clamp_to(j0, iv.lo, iv.hi);
   S jd;
   if (deadbeat_jerk_rel(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd)) return jd;
   // The stop is planned with the acceleration bound lowered by min(J T/8, A/4): the ramp
