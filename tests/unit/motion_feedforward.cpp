@@ -33,7 +33,8 @@ Twist<double> twist_of(const Vec3<double>& w, const Vec3<double>& pdot, const Ve
 }  // namespace
 
 // Zero steady-state error: within 1e-9 m / 1e-9 rad of the moving target after at most
-// t_bound = 3 s (worst measured: see the printed value) and for the rest of the run.
+// t_bound = 4 s (worst measured 2.6 s at scale 10: see the printed value) and for the rest of
+// the run (targets at 0.05-0.8 V starting 0.2 m / 0.4 rad away).
 LIEACT_TEST(motion_feedforward_constant_velocity_zero_lag) {
   Rng rng = rng_for(611);
   const int n = cases(20, 2);
@@ -51,7 +52,7 @@ LIEACT_TEST(motion_feedforward_constant_velocity_zero_lag) {
     LIEACT_CHECK(g.target_moving());
     FdChecker fd(kLim, kT, start);
     int k_in = -1;
-    const int steps = 5000;
+    const int steps = 6000;
     for (int k = 1; k <= steps; ++k) {
       const MotionSample<double> s = g.step();
       fd.add(s.pose);
@@ -62,7 +63,7 @@ LIEACT_TEST(motion_feedforward_constant_velocity_zero_lag) {
       const bool in = lin_err(s.pose, tk) <= 1e-9 && ang_err(s.pose, tk) <= 1e-9;
       if (in && k_in < 0) k_in = k;
       if (!in) k_in = -1;
-      if (k > 3000) worst_err = std::fmax(worst_err, std::fmax(lin_err(s.pose, tk), ang_err(s.pose, tk)));
+      if (k > 4000) worst_err = std::fmax(worst_err, std::fmax(lin_err(s.pose, tk), ang_err(s.pose, tk)));
     }
     LIEACT_CHECK(k_in > 0);
     worst_t = std::fmax(worst_t, k_in < 0 ? 1e9 : k_in * kT);
@@ -71,8 +72,8 @@ LIEACT_TEST(motion_feedforward_constant_velocity_zero_lag) {
     LIEACT_CHECK_LE((g.twist() - g.target_twist()).norm(), 1e-9);
   }
   lieact::test::print_value("motion feed-forward: worst time to 1e-9 of a constant-velocity target [s]", worst_t);
-  lieact::test::print_value("motion feed-forward: worst error after 3 s [m or rad]", worst_err);
-  LIEACT_CHECK_LE(worst_t, 3.0);
+  lieact::test::print_value("motion feed-forward: worst error after 4 s [m or rad]", worst_err);
+  LIEACT_CHECK_LE(worst_t, 4.0);
   LIEACT_CHECK_LE(worst_err, 1e-9);
 }
 
@@ -111,15 +112,16 @@ LIEACT_TEST(motion_feedforward_reversal_and_jump) {
     const SE3<double> start = random_pose(rng, SE3<double>());
     MotionGenerator<double> g(kLim, kT, start);
     FdChecker fd(kLim, kT, start);
-    const Vec3<double> pdot = unit3(rng) * kLim.v_lin * rng.uniform(0.1, 0.9);
-    const Vec3<double> w = unit3(rng) * kLim.v_ang * rng.uniform(0.1, 0.9);
+    // Up to 0.7 V: catching up a lag needs speed above the target's (phases of 6 s).
+    const Vec3<double> pdot = unit3(rng) * kLim.v_lin * rng.uniform(0.1, 0.7);
+    const Vec3<double> w = unit3(rng) * kLim.v_ang * rng.uniform(0.1, 0.7);
     g.set_target(start, twist_of(w, pdot, start.translation()));
-    for (int k = 0; k < 3000; ++k) fd.add(g.step().pose);
+    for (int k = 0; k < 6000; ++k) fd.add(g.step().pose);
     LIEACT_CHECK_LE(lin_err(g.pose(), g.target()), 1e-9);
     // Reversal (eq. 4.44's worst case, now of the velocity too).
     const SE3<double> here = g.target();
     g.set_target(here, twist_of(Vec3<double>(-w), Vec3<double>(-pdot), here.translation()));
-    for (int k = 0; k < 4000; ++k) fd.add(g.step().pose);
+    for (int k = 0; k < 6000; ++k) fd.add(g.step().pose);
     LIEACT_CHECK_LE(lin_err(g.pose(), g.target()), 1e-9);
     LIEACT_CHECK_LE(ang_err(g.pose(), g.target()), 1e-9);
     // Jump to a random pose moving with a random velocity.

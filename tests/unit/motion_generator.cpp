@@ -234,6 +234,7 @@ LIEACT_TEST(motion_joint_mode_synchronised_within_limits) {
   Rng rng = rng_for(603);
   const int n = cases(30, 1);
   using Vec6 = Eigen::Matrix<double, 6, 1>;
+  double worst_spread = 0;
   for (int i = 0; i < n; ++i) {
     std::array<motion::AxisLimits<double>, 6> jl;
     for (auto& l : jl) l = {log_uniform(rng, 0.5, 3), log_uniform(rng, 2, 20), log_uniform(rng, 20, 400)};
@@ -271,5 +272,7 @@ LIEACT_TEST(motion_joint_mode_synchronised_within_limits) {
       hi = j > hi ? j : hi;
     }
     LIEACT_CHECK_LE(hi - lo, 0.08 * k + 5);  // time scaling synchronises up to the law's optimality gap
+    worst_spread = std::fmax(worst_spread, (hi - lo) / static_cast<double>(k));
   }
+  lieact::test::print_value("motion joint mode: worst arrival spread / motion time", worst_spread);
 }
