@@ -33,3 +33,7 @@ target_compile_features(lieact_host_report PUBLIC cxx_std_20)
 
 add_executable(gen_robot_models tools/gen_robot_models.cpp)
 target_link_libraries(gen_robot_models PRIVATE lieact_host lieact_test_warnings)
+
+# The hardware-in-the-loop driver (tests/hil, the README main job).
+add_executable(lieact_hil tools/lieact_hil.cpp)
+target_link_libraries(lieact_hil PRIVATE lieact_host_stream lieact_host_report lieact_test_warnings)

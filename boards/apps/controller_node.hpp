@@ -34,7 +34,8 @@ class LimitMonitor {
   LimitMonitor(const JointLimits<Scalar, kJoints>& l, TimeNs period_ns) noexcept
       : lim_(l), t_(static_cast<double>(period_ns) * 1e-9) {}
 
-  void add(const JointVec& q) noexcept {
+  void add(const JointVec& q, TimeNs now) noexcept {
+    now_ = now;
     for (int i = 0; i < kJoints; ++i) {
       const double x = static_cast<double>(q(i));
       const double lo = static_cast<double>(lim_.lower(i)), hi = static_cast<double>(lim_.upper(i));
@@ -50,6 +51,7 @@ class LimitMonitor {
       h_[0][i] = static_cast<double>(q(i));
     }
     if (n_ < 3) ++n_;
+    ++count_;
   }
   /// A gap in the set-point stream (no command this cycle): differences restart.
   void gap() noexcept { n_ = 0; }
@@ -58,16 +60,25 @@ class LimitMonitor {
   double acceleration_ratio() const noexcept { return a_; }
   double jerk_ratio() const noexcept { return j_; }
   double min_margin() const noexcept { return min_margin_; }
+  /// Set-point index (0-based, counting commanded cycles) of the last new worst ratio.
+  std::uint64_t worst_at() const noexcept { return worst_at_; }
+  TimeNs worst_time() const noexcept { return worst_time_; }
 
  private:
-  static void ratio(double& worst, double rate, Scalar limit) noexcept {
+  void ratio(double& worst, double rate, Scalar limit) noexcept {
     const double r = (rate < 0 ? -rate : rate) / static_cast<double>(limit);
-    if (r > worst) worst = r;
+    if (r > worst) {
+      worst = r;
+      worst_at_ = count_;
+      worst_time_ = now_;
+    }
   }
   JointLimits<Scalar, kJoints> lim_;
   double t_;
   double h_[3][kJoints] = {};
   int n_ = 0;
+  std::uint64_t count_ = 0, worst_at_ = 0;
+  TimeNs now_ = 0, worst_time_ = 0;
   double v_ = 0, a_ = 0, j_ = 0, min_margin_ = 1e9;
 };
 
@@ -80,6 +91,19 @@ inline control::ControlConfig<Scalar, kJoints> controller_config(const NodeOptio
   // The board's own cycle budget: a cycle longer than half the period counts as an overrun.
   c.cycle_budget_ns = o.period_ns / 2;
   c.late_tolerance_ns = o.period_ns / 2;
+  // The arm's joint acceleration and jerk limits are hard limits of the drive: keep them in
+  // the joint rescaling too (the Cartesian limits of the model alone do not bound them near
+  // the edges of the workspace).
+  c.limit_joint_acceleration = false;
+  c.limit_joint_jerk = false;
+  // Cartesian limits consistent with the joint rates over the working region (lever arms up to
+  // about 0.7 m from each joint axis): the model's own Cartesian limits (2 m/s^2, 20 m/s^3)
+  // would ask the first joints for more than their 2.2 rad/s^2 and 44 rad/s^3.
+  c.motion.a_lin = Scalar(0.6);
+  c.motion.j_lin = Scalar(6);
+  c.motion.v_ang = Scalar(1.0);
+  c.motion.a_ang = Scalar(1.0);
+  c.motion.j_ang = Scalar(10);
   return c;
 }
 
@@ -119,7 +143,7 @@ class ControllerNode {
     link_.poll();
     const control::CycleOutput<Scalar, kJoints>& out = loop_.run_cycle();
     if (out.send_command) {
-      monitor_.add(out.q_command);
+      monitor_.add(out.q_command, out.status.time);
     } else {
       monitor_.gap();
     }
@@ -197,6 +221,8 @@ class ControllerNode {
     ratio("limit_ratio_velocity", monitor_.velocity_ratio(), bad);
     ratio("limit_ratio_acceleration", monitor_.acceleration_ratio(), bad);
     ratio("limit_ratio_jerk", monitor_.jerk_ratio(), bad);
+    kv("limit_worst_at_setpoint", monitor_.worst_at());
+    kv("limit_worst_time_ns", static_cast<std::uint64_t>(monitor_.worst_time()));
     say("min_position_margin_rad: ");
     num_fixed(monitor_.min_margin(), 4);
     say("\n");

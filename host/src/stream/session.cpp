@@ -86,6 +86,16 @@ int StreamSession::sync_clock(int rounds, TimeNs timeout_each) {
   return static_cast<int>(counts_.clock_samples - before);
 }
 
+namespace {
+/// The step's orientation as a rotation (the quaternion is normalised; a zero one is identity).
+SO3<double> step_rotation(const Step& st) {
+  Eigen::Quaterniond q(st.q[0], st.q[1], st.q[2], st.q[3]);
+  if (!(q.norm() > 0.0)) return SO3<double>();
+  q.normalize();
+  return SO3<double>::from_matrix(q.toRotationMatrix());
+}
+}  // namespace
+
 void StreamSession::send_step(const Step& st) {
   std::uint8_t buf[wire::kMaxFrameSize + 8];
   const TimeNs host = host_now();
@@ -99,7 +109,7 @@ void StreamSession::send_step(const Step& st) {
     wire::FeatureMessage<double> m;
     m.source = opt_.source_id;
     for (int i = 0; i < 6; ++i) m.feature.s(i) = st.s[i];
-    m.feature.p = SE3<double>(SO3<double>(), Eigen::Vector3d(st.p[0], st.p[1], st.p[2]));
+    m.feature.p = SE3<double>(step_rotation(st), Eigen::Vector3d(st.p[0], st.p[1], st.p[2]));
     TimeNs end = ctrl - st.age;
     if (end < 0) end = 0;
     if (end > kTimeMax) end = kTimeMax;
@@ -125,7 +135,7 @@ void StreamSession::send_step(const Step& st) {
       cmd.stamp = ctrl;
       if (st.kind == StepKind::AbsoluteTarget) {
         cmd.kind = wire::CommandKind::AbsoluteTarget;
-        cmd.target = SE3<double>(SO3<double>(), Eigen::Vector3d(st.p[0], st.p[1], st.p[2]));
+        cmd.target = SE3<double>(step_rotation(st), Eigen::Vector3d(st.p[0], st.p[1], st.p[2]));
       } else if (st.kind == StepKind::RelativeTarget) {
         cmd.kind = wire::CommandKind::RelativeTarget;
         for (int i = 0; i < 6; ++i) cmd.increment(i) = st.s[i];

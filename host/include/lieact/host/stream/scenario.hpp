@@ -50,6 +50,7 @@ struct Step {
   TimeNs at = 0;  ///< host ns after the scenario start
   StepKind kind = StepKind::Feature;
   double p[3] = {0, 0, 0};         ///< position (m): feature context or absolute target
+  double q[4] = {1, 0, 0, 0};      ///< orientation (w, x, y, z) of that pose; identity by default
   double s[6] = {0, 0, 0, 0, 0, 0};  ///< (w rad, v m): feature increment or relative target
   TimeNs age = 0;                  ///< feature: how old its end is when sent (ns; < 0: future)
   TimeNs span = 0;                 ///< feature: begin = end - span

@@ -1,0 +1,534 @@
+// lieact_hil: the hardware-in-the-loop run. Starts the controller firmware (the Cortex-M4F
+// image under QEMU with UART0 on a unix socket, or the Linux controller process), streams a
+// scripted activation scenario to it in controller time, reads its status stream, and checks:
+//   - the arm follows the moving target (lag while moving, error after settling);
+//   - no joint position / velocity limit is exceeded in the measured status, and the
+//     controller's own monitor reports commanded velocity, acceleration and jerk within limits;
+//   - every malformed frame and every rejected feature is counted with its reason;
+//   - a stop command stops the arm (reaction time, time to rest, no motion until reset) and a
+//     reset resumes.
+// Writes a Markdown report with SVG plots when --report is given. Exit 0 when every check passed.
+//
+//   lieact_hil --board m4f --qemu-run <qemu-run.sh> --image <lieact_controller.elf> [opts]
+//   lieact_hil --board linux --controller <lieact_controller> [opts]
+//   opts: --report <dir>  --seed <n>  --speed <m/s, default 0.05>
+#include <lieact/host/report.hpp>
+#include <lieact/host/stream/link.hpp>
+#include <lieact/host/stream/scenario.hpp>
+#include <lieact/host/stream/session.hpp>
+#include <lieact/kinematics/models/rv6s.hpp>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <Eigen/Geometry>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+using lieact::TimeNs;
+namespace st = lieact::host::stream;
+namespace rep = lieact::host;
+
+constexpr TimeNs kMs = 1'000'000;
+constexpr TimeNs kS = 1'000'000'000;
+
+struct Options {
+  std::string board = "linux";
+  std::string qemu_run, image, controller, report_dir;
+  std::uint64_t seed = 20261213;
+  double speed = 0.05;
+};
+
+[[noreturn]] void die(const std::string& m) {
+  std::cerr << "lieact_hil: " << m << "\n";
+  std::exit(2);
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) die("missing value after " + a);
+      return argv[++i];
+    };
+    if (a == "--board") o.board = next();
+    else if (a == "--qemu-run") o.qemu_run = next();
+    else if (a == "--image") o.image = next();
+    else if (a == "--controller") o.controller = next();
+    else if (a == "--report") o.report_dir = next();
+    else if (a == "--seed") o.seed = std::stoull(next());
+    else if (a == "--speed") o.speed = std::stod(next());
+    else die("unknown argument " + a + " (see the file comment of host/tools/lieact_hil.cpp)");
+  }
+  if (o.board == "m4f" && (o.qemu_run.empty() || o.image.empty())) die("--board m4f needs --qemu-run and --image");
+  if (o.board == "linux" && o.controller.empty()) die("--board linux needs --controller");
+  if (o.board != "m4f" && o.board != "linux") die("--board is m4f or linux");
+  if (!(o.speed > 0.0 && o.speed <= 0.3)) die("--speed must be in (0, 0.3] m/s");
+  return o;
+}
+
+/// The controller process: started with its stdout on a pipe that a thread collects.
+class Child {
+ public:
+  Child(const std::vector<std::string>& args, const std::vector<std::string>& extra_env) {
+    int p[2];
+    if (::pipe2(p, O_CLOEXEC) != 0) die("pipe");
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, p[1], 1);
+    std::vector<char*> av;
+    for (const auto& s : args) av.push_back(const_cast<char*>(s.c_str()));
+    av.push_back(nullptr);
+    std::vector<std::string> env_store;
+    for (char** e = environ; *e != nullptr; ++e) env_store.emplace_back(*e);
+    for (const auto& e : extra_env) env_store.push_back(e);
+    std::vector<char*> ev;
+    for (auto& s : env_store) ev.push_back(s.data());
+    ev.push_back(nullptr);
+    if (posix_spawn(&pid_, av[0], &fa, nullptr, av.data(), ev.data()) != 0) die("cannot start " + args[0]);
+    posix_spawn_file_actions_destroy(&fa);
+    ::close(p[1]);
+    fd_ = p[0];
+    reader_ = std::thread([this] {
+      char buf[4096];
+      for (;;) {
+        const ssize_t n = ::read(fd_, buf, sizeof buf);
+        if (n <= 0) break;
+        std::lock_guard<std::mutex> g(m_);
+        out_.append(buf, static_cast<std::size_t>(n));
+      }
+    });
+  }
+  ~Child() {
+    if (pid_ > 0 && !exited_) {
+      ::kill(pid_, SIGTERM);
+      wait(5 * kS);
+    }
+    if (reader_.joinable()) reader_.join();
+    if (fd_ >= 0) ::close(fd_);
+  }
+  /// Waits up to timeout for the exit; the exit status, or -1 on timeout.
+  int wait(TimeNs timeout) {
+    const TimeNs end = st::host_now() + timeout;
+    while (!exited_) {
+      int status = 0;
+      const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+      if (r == pid_) {
+        exited_ = true;
+        code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        break;
+      }
+      if (st::host_now() > end) return -1;
+      ::usleep(20000);
+    }
+    if (reader_.joinable()) reader_.join();
+    return code_;
+  }
+  bool exited() {
+    if (!exited_) {
+      int status = 0;
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        exited_ = true;
+        code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+    }
+    return exited_;
+  }
+  std::string output() {
+    std::lock_guard<std::mutex> g(m_);
+    return out_;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int fd_ = -1;
+  bool exited_ = false;
+  int code_ = -1;
+  std::thread reader_;
+  std::mutex m_;
+  std::string out_;
+};
+
+struct StatusRow {
+  TimeNs host = 0;
+  lieact::wire::Status<double> s;
+  Eigen::Vector3d tool;  ///< tool origin from the measured joints (host FK)
+  Eigen::Matrix3d rot;
+};
+
+struct SentTarget {
+  TimeNs ctrl = 0;  ///< controller time stamp (end of the feature's span)
+  Eigen::Vector3d p;
+  std::string phase;
+};
+
+struct Check {
+  std::string name;
+  double value = 0;
+  double limit = 0;
+  std::string unit;
+  bool pass = false;
+  std::string note;
+};
+
+/// The report line "key: value" of the controller, or fallback.
+double report_value(const std::string& out, const std::string& key, double fallback = -1) {
+  const std::string k = key + ": ";
+  const auto at = out.find(k);
+  if (at == std::string::npos) return fallback;
+  return std::strtod(out.c_str() + at + k.size(), nullptr);
+}
+
+std::string phase_at(double t) {
+  if (t < 0.5) return "hold";
+  if (t < 2.5) return "move -x";
+  if (t < 3.5) return "jump +y, move -x";
+  if (t < 5.5) return "reverse +x";
+  if (t < 7.0) return "settle";
+  if (t < 7.5) return "rejections";
+  if (t < 8.0) return "move +z";
+  if (t < 9.0) return "stop";
+  if (t < 9.2) return "reset";
+  return "return";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  std::printf("lieact_hil: board %s, seed %llu, target speed %.3f m/s\n", o.board.c_str(),
+              static_cast<unsigned long long>(o.seed), o.speed);
+  ::signal(SIGPIPE, SIG_IGN);
+
+  char dir_tmpl[] = "/tmp/lieact-hil-XXXXXX";
+  if (::mkdtemp(dir_tmpl) == nullptr) die("mkdtemp");
+  const std::string sock_path = std::string(dir_tmpl) + "/uart.sock";
+  const int lfd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_un a{};
+  a.sun_family = AF_UNIX;
+  std::strncpy(a.sun_path, sock_path.c_str(), sizeof a.sun_path - 1);
+  if (lfd < 0 || ::bind(lfd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(lfd, 1) != 0)
+    die("cannot listen on " + sock_path);
+
+  // Scenario length: ~11 s after the sync; the controller runs a little longer and then exits.
+  const double period_s = 0.00711;
+  const int cycles = static_cast<int>(14.5 / period_s);
+  std::vector<std::string> args, env;
+  if (o.board == "m4f") {
+    args = {o.qemu_run, "mps2-an386", o.image, "cycles=" + std::to_string(cycles)};
+    env = {"LIEACT_QEMU_UART=unix:" + sock_path, "LIEACT_QEMU_TIMEOUT=120"};
+  } else {
+    args = {o.controller, "--link", "unix:" + sock_path, "cycles=" + std::to_string(cycles)};
+  }
+  Child child(args, env);
+
+  pollfd pf{lfd, POLLIN, 0};
+  if (::poll(&pf, 1, 20000) != 1) {
+    std::cerr << child.output();
+    die("the controller did not connect to " + sock_path);
+  }
+  const int cfd = ::accept4(lfd, nullptr, nullptr, SOCK_CLOEXEC);
+  if (cfd < 0) die("accept");
+  ::close(lfd);
+  ::unlink(sock_path.c_str());
+  ::rmdir(dir_tmpl);
+
+  st::Link link(cfd, false, "hil:" + o.board);
+  st::SessionOptions so;
+  so.seed = o.seed;
+  st::StreamSession session(link, so);
+
+  const auto model = lieact::models::rv6s<double>();
+  std::vector<StatusRow> rows;
+  session.on_status = [&](const lieact::wire::Status<double>& s, TimeNs host) {
+    StatusRow r;
+    r.host = host;
+    r.s = s;
+    Eigen::Matrix<double, 6, 1> q;
+    for (int i = 0; i < 6; ++i) q(i) = s.q[static_cast<std::size_t>(i)];
+    const auto tool = model.chain.forward_tool(q);
+    r.tool = tool.translation();
+    r.rot = tool.rotation_matrix();
+    rows.push_back(r);
+  };
+
+  const int answered = session.sync_clock(8, 300 * kMs);
+  if (answered < 4) die("clock sync: only " + std::to_string(answered) + " of 8 answered");
+  // Wait until the task synced to the arm (state Idle).
+  const TimeNs wait_end = st::host_now() + 5 * kS;
+  while (st::host_now() < wait_end &&
+         !(!rows.empty() && rows.back().s.state == lieact::wire::WireState::Idle))
+    if (!session.pump(10 * kMs)) die("link closed before the controller was idle");
+  if (rows.empty() || rows.back().s.state != lieact::wire::WireState::Idle) die("the controller never became idle");
+  const Eigen::Vector3d p0 = rows.back().tool;
+  const Eigen::Quaterniond q0(rows.back().rot);
+  std::printf("lieact_hil: start pose tool origin (%.4f, %.4f, %.4f) m\n", p0.x(), p0.y(), p0.z());
+
+  // ---- the scenario, played in host time, features stamped in controller time ----
+  std::vector<SentTarget> sent;
+  const TimeNs t_start = st::host_now();
+  auto ctrl_now = [&]() { return session.controller_now().value_or(0); };
+  auto feature = [&](const Eigen::Vector3d& p, TimeNs age, const std::string& label) {
+    st::Step s;
+    s.kind = st::StepKind::Feature;
+    for (int i = 0; i < 3; ++i) s.p[i] = p(i);
+    s.q[0] = q0.w();
+    s.q[1] = q0.x();
+    s.q[2] = q0.y();
+    s.q[3] = q0.z();
+    s.age = age;
+    s.label = label;
+    session.send_step(s);
+    if (age == 0 && label.rfind("target", 0) == 0) sent.push_back({ctrl_now(), p, label});
+  };
+  auto simple = [&](st::StepKind k) {
+    st::Step s;
+    s.kind = k;
+    session.send_step(s);
+  };
+  const double v = o.speed;
+  Eigen::Vector3d target = p0;
+  TimeNs stop_sent_ctrl = 0, reset_sent_ctrl = 0;
+  int malformed_sent = 0, stop_phase_features = 0;
+  bool rejections_sent = false, stop_sent = false, reset_sent = false;
+  const TimeNs tick = 10 * kMs;  // 100 Hz features
+  for (TimeNs k = 0;; ++k) {
+    const TimeNs due = t_start + k * tick;
+    while (st::host_now() < due)
+      if (!session.pump(due - st::host_now())) break;
+    const double t = static_cast<double>(k * tick) * 1e-9;
+    if (t >= 11.5) break;
+    if (t < 0.5) target = p0;
+    else if (t < 2.5) target = p0 + Eigen::Vector3d(-v * (t - 0.5), 0, 0);
+    else if (t < 3.5) target = p0 + Eigen::Vector3d(-v * (t - 0.5), 0.04, 0);
+    else if (t < 5.5) target = p0 + Eigen::Vector3d(-v * 3.0 + v * (t - 3.5), 0.04, 0);
+    else if (t < 7.5) target = p0 + Eigen::Vector3d(-v * 1.0, 0.04, 0);
+    else if (t < 9.2) target = p0 + Eigen::Vector3d(-v * 1.0, 0.04, v * (t - 7.5));
+    else target = p0;
+
+    if (t >= 7.0 && t < 7.5) {
+      if (!rejections_sent) {
+        rejections_sent = true;
+        feature(Eigen::Vector3d(5.0, 0.0, 0.45), 0, "outside_workspace");
+        feature(target, 2 * kS, "stale");
+        feature(target, -2 * kS, "future");
+        st::Step big;
+        big.kind = st::StepKind::Feature;
+        for (int i = 0; i < 3; ++i) big.p[i] = target(i);
+        big.q[0] = q0.w(); big.q[1] = q0.x(); big.q[2] = q0.y(); big.q[3] = q0.z();
+        big.s[3] = 0.5;  // |v| 0.5 m above the 0.2 m bound of one feature
+        session.send_step(big);
+        for (int round = 0; round < 3; ++round)
+          for (st::StepKind m : {st::StepKind::BadCrc, st::StepKind::Truncated, st::StepKind::WrongVersion,
+                                 st::StepKind::BadLength, st::StepKind::Garbage, st::StepKind::BadCobs}) {
+            simple(m);
+            ++malformed_sent;
+          }
+      }
+      continue;  // no valid target features while the rejections go in
+    }
+    if (t >= 8.0 && !stop_sent) {
+      stop_sent = true;
+      stop_sent_ctrl = ctrl_now();
+      simple(st::StepKind::Stop);
+    }
+    if (t >= 9.0 && t < 9.2 && !reset_sent) {
+      // Reset once at rest (the controller refuses a reset while the stop runs).
+      reset_sent = true;
+      reset_sent_ctrl = ctrl_now();
+      simple(st::StepKind::Reset);
+    }
+    if (t >= 8.0 && t < 9.2) {
+      if (t < 9.0) {
+        feature(target, 0, "stopped_feature");
+        ++stop_phase_features;
+      }
+      continue;
+    }
+    feature(target, 0, "target " + phase_at(t));
+  }
+  // Let the controller finish its cycles and print its report.
+  while (!child.exited()) {
+    if (!session.pump(50 * kMs)) break;
+  }
+  const int code = child.wait(60 * kS);
+  const std::string out = child.output();
+  std::printf("%s", out.c_str());
+
+  // ---- analysis ----
+  std::vector<Check> checks;
+  auto add = [&](const std::string& name, double value, double limit, const std::string& unit, bool pass,
+                 const std::string& note = "") { checks.push_back({name, value, limit, unit, pass, note}); };
+
+  // The target in force at each status: the newest target feature stamped at or before it.
+  auto target_at = [&](TimeNs ctrl) -> const SentTarget* {
+    const SentTarget* best = nullptr;
+    for (const auto& s : sent)
+      if (s.ctrl <= ctrl) best = &s;
+    return best;
+  };
+  double lag_max = 0, settle_err = 1e9, return_err = 1e9, q_margin = 1e9, qd_ratio = 0;
+  TimeNs first_stopping = -1, first_stopped = -1, first_idle_after_reset = -1;
+  std::map<std::string, double> phase_err;
+  double moved_while_stopped = 0;
+  bool have_rest = false;
+  Eigen::Vector3d stopped_at = Eigen::Vector3d::Zero();
+  std::vector<double> ts, ex, ey, ez, ax, ay, az, err;
+  for (const auto& r : rows) {
+    const double th = static_cast<double>(r.host - t_start) * 1e-9;
+    for (int i = 0; i < 6; ++i) {
+      const double q = r.s.q[static_cast<std::size_t>(i)], qd = r.s.qd[static_cast<std::size_t>(i)];
+      q_margin = std::min({q_margin, q - model.limits.lower(i), model.limits.upper(i) - q});
+      qd_ratio = std::max(qd_ratio, std::fabs(qd) / model.limits.velocity(i));
+    }
+    const SentTarget* tg = target_at(r.s.time);
+    if (th < 0) continue;
+    if (tg != nullptr) {
+      const double e = (r.tool - tg->p).norm();
+      ts.push_back(th);
+      ex.push_back(tg->p.x()); ey.push_back(tg->p.y()); ez.push_back(tg->p.z());
+      ax.push_back(r.tool.x()); ay.push_back(r.tool.y()); az.push_back(r.tool.z());
+      err.push_back(e * 1e3);
+      // Lag while moving at constant speed: after a 1 s transient of each move phase.
+      if ((th > 1.5 && th < 2.5) || (th > 4.5 && th < 5.5)) lag_max = std::max(lag_max, e);
+      phase_err[phase_at(th)] = std::max(phase_err[phase_at(th)], e);
+      if (th > 6.9 && th < 7.0) settle_err = std::min(settle_err, e);
+      if (th > 11.3 && th < 11.5) return_err = std::min(return_err, e);
+    }
+    const auto state = r.s.state;
+    if (stop_sent_ctrl > 0 && r.s.time >= stop_sent_ctrl) {
+      if (first_stopping < 0 && (state == lieact::wire::WireState::Stopping || state == lieact::wire::WireState::Stopped))
+        first_stopping = r.s.time;
+      if (first_stopped < 0 && state == lieact::wire::WireState::Stopped) first_stopped = r.s.time;
+      // The set-point is at rest once Stopped; the servo (lag 4 ms, one cycle latency) settles
+      // within 50 ms. From then on the measured arm must not move until the reset.
+      if (first_stopped >= 0 && state == lieact::wire::WireState::Stopped && r.s.time >= first_stopped + 50 * kMs &&
+          (reset_sent_ctrl == 0 || r.s.time < reset_sent_ctrl)) {
+        if (!have_rest) {
+          stopped_at = r.tool;
+          have_rest = true;
+        }
+        moved_while_stopped = std::max(moved_while_stopped, (r.tool - stopped_at).norm());
+      }
+    }
+    if (reset_sent_ctrl > 0 && r.s.time >= reset_sent_ctrl && first_idle_after_reset < 0 &&
+        (state == lieact::wire::WireState::Idle || state == lieact::wire::WireState::Moving))
+      first_idle_after_reset = r.s.time;
+  }
+
+  {
+    std::map<std::string, int> bad_input;
+    for (const auto& r : rows)
+      if ((r.s.faults & lieact::wire::fault::kBadInput) != 0u)
+        ++bad_input[phase_at(static_cast<double>(r.host - t_start) * 1e-9)];
+    std::printf("lieact_hil: largest arm-target distance by phase:");
+    for (const auto& [ph, e] : phase_err) std::printf(" [%s] %.2f mm", ph.c_str(), e * 1e3);
+    std::printf("\n");
+    std::printf("lieact_hil: cycles with rejected input, by scenario phase:");
+    for (const auto& [ph, n] : bad_input) std::printf(" [%s] %d", ph.c_str(), n);
+    std::printf("\n");
+    const double wt = report_value(out, "limit_worst_time_ns");
+    for (const auto& r : rows)
+      if (static_cast<double>(r.s.time) >= wt) {
+        std::printf("lieact_hil: largest commanded-rate ratio at t = %.3f s (%s)\n",
+                    static_cast<double>(r.host - t_start) * 1e-9, phase_at(static_cast<double>(r.host - t_start) * 1e-9).c_str());
+        break;
+      }
+  }
+  const double lag_tol = 0.25 * o.speed + 0.005;  // 0.25 s of travel plus 5 mm
+  add("controller exit status", code, 0, "", code == 0, "0 = its own limit monitor saw no excess");
+  add("status frames received", static_cast<double>(rows.size()), 1000, "", rows.size() >= 1000);
+  add("tracking lag while moving", lag_max * 1e3, lag_tol * 1e3, "mm", lag_max <= lag_tol,
+      "target moving at the set speed, after 1 s of each phase");
+  add("error after settling (t = 7 s)", settle_err * 1e3, 1.0, "mm", settle_err <= 1e-3);
+  add("error after reset and return (t = 11.5 s)", return_err * 1e3, 1.0, "mm", return_err <= 1e-3);
+  add("closest approach to a joint position limit", q_margin, 0.0, "rad", q_margin > 0.0, "measured q");
+  add("measured joint velocity / limit", qd_ratio, 1.0, "", qd_ratio <= 1.0 + 1e-3);
+  const double rv = report_value(out, "limit_ratio_velocity"), ra = report_value(out, "limit_ratio_acceleration"),
+               rj = report_value(out, "limit_ratio_jerk");
+  add("commanded joint velocity / limit", rv, 1.0, "", rv >= 0 && rv <= 1.001, "controller monitor, finite differences");
+  add("commanded joint acceleration / limit", ra, 1.0, "", ra >= 0 && ra <= 1.001);
+  add("commanded joint jerk / limit", rj, 1.0, "", rj >= 0 && rj <= 1.001);
+  auto rejected = [&](const std::string& what) { return report_value(out, what, 0); };
+  for (const char* k : {"rejected_wire[bad crc]", "rejected_wire[truncated]", "rejected_wire[bad length]"})
+    add(std::string(k), rejected(k), 3, "", rejected(k) == 3, "3 sent");
+  const double wire_total = rejected("rejected_wire[bad crc]") + rejected("rejected_wire[truncated]") +
+                            rejected("rejected_wire[bad length]") + rejected("rejected_wire[wrong version]") +
+                            rejected("rejected_wire[unknown type]") + rejected("rejected_wire[oversized]") +
+                            rejected("cobs_errors");
+  add("malformed frames accounted (wire rejections + COBS errors)", wire_total, malformed_sent, "",
+      wire_total == malformed_sent, "garbage frames end as wrong version or COBS errors");
+  for (const char* k : {"rejected_task[out of workspace]", "rejected_task[stale]", "rejected_task[future]",
+                        "rejected_task[too large]"})
+    add(std::string(k), rejected(k), 1, "", rejected(k) == 1, "1 sent");
+  add("features refused during the stop", rejected("rejected_task[bad state]"), stop_phase_features, "",
+      rejected("rejected_task[bad state]") >= 1 && rejected("rejected_task[bad state]") <= stop_phase_features);
+  const double react_ms = first_stopping >= 0 ? static_cast<double>(first_stopping - stop_sent_ctrl) * 1e-6 : 1e9;
+  add("stop: reaction (command stamp to first stopping status)", react_ms, 50.0, "ms", react_ms <= 50.0);
+  const double rest_ms = first_stopped >= 0 ? static_cast<double>(first_stopped - stop_sent_ctrl) * 1e-6 : 1e9;
+  add("stop: at rest after", rest_ms, 1000.0, "ms", rest_ms <= 1000.0, "jerk-limited stop from the set speed");
+  add("stop: motion while stopped (from 50 ms after rest)", moved_while_stopped * 1e3, 0.01, "mm",
+      have_rest && moved_while_stopped <= 1e-5);
+  const double resume_ms = first_idle_after_reset >= 0 ? static_cast<double>(first_idle_after_reset - reset_sent_ctrl) * 1e-6 : 1e9;
+  add("reset: leaves the stop after", resume_ms, 50.0, "ms", resume_ms <= 50.0);
+
+  int failed = 0;
+  std::ostringstream md;
+  md << "# Hardware-in-the-loop run: " << (o.board == "m4f" ? "Cortex-M4F (QEMU mps2-an386)" : "Linux controller")
+     << "\n\nRV-6S model, simulated arm (servo lag, one cycle latency) and gripper in the controller; "
+     << "features at 100 Hz over " << (o.board == "m4f" ? "UART0" : "a unix socket")
+     << ", stamped in controller time (clock offset exchange). Target speed " << o.speed
+     << " m/s; seed " << o.seed << ".\n\n| check | measured | limit | unit | result | note |\n|---|---:|---:|---|---|---|\n";
+  for (const auto& c : checks) {
+    if (!c.pass) ++failed;
+    char vb[64], lb[64];
+    std::snprintf(vb, sizeof vb, "%.4g", c.value);
+    std::snprintf(lb, sizeof lb, "%.4g", c.limit);
+    md << "| " << c.name << " | " << vb << " | " << lb << " | " << c.unit << " | " << (c.pass ? "pass" : "**FAIL**")
+       << " | " << c.note << " |\n";
+  }
+  md << "\n## Controller report\n\n```\n" << out << "```\n";
+  std::printf("\nlieact_hil: %zu status frames, %zu target features\n", rows.size(), sent.size());
+  for (const auto& c : checks)
+    std::printf("  %-4s %-58s %10.4g  (limit %g %s)\n", c.pass ? "ok" : "FAIL", c.name.c_str(), c.value, c.limit,
+                c.unit.c_str());
+  if (!o.report_dir.empty()) {
+    std::filesystem::create_directories(o.report_dir);
+    md << "\n## Plots\n\n![tool origin](hil_position.svg)\n\n![tracking error](hil_error.svg)\n";
+    rep::write_text_file(o.report_dir + "/hil_position.svg",
+                         rep::svg_lines("Tool origin: target (features) and arm (measured joints, FK)", ts,
+                                        {{"target x", ex}, {"arm x", ax}, {"target y", ey}, {"arm y", ay},
+                                         {"target z", ez}, {"arm z", az}},
+                                        "host time s", "m"));
+    rep::write_text_file(o.report_dir + "/hil_error.svg",
+                         rep::svg_lines("Distance arm - target in force", ts, {{"error", err}}, "host time s", "mm"));
+    rep::write_text_file(o.report_dir + "/hil.md", md.str());
+    std::printf("lieact_hil: report %s/hil.md\n", o.report_dir.c_str());
+  }
+  std::printf(failed == 0 ? "lieact_hil: PASS (%d checks)\n" : "lieact_hil: FAIL (%d checks failed)\n",
+              failed == 0 ? static_cast<int>(checks.size()) : failed);
+  return failed == 0 ? 0 : 1;
+}
