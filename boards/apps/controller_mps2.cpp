@@ -5,6 +5,7 @@
 // start, and the report at the end; exit 0 when the limits were respected.
 #include "controller_node.hpp"
 
+#include <lieact/board/apb_timer_clock.hpp>
 #include <lieact/board/cmsdk_uart.hpp>
 #include <lieact/board/mps2.hpp>
 #include <lieact/board/systick_clock.hpp>
@@ -29,7 +30,10 @@ std::uint32_t arg(const char* cmd, const char* word, std::uint32_t fallback) {
   return any ? v : fallback;
 }
 
-board::SysTickClock g_clock(LIEACT_BOARD_CPU_HZ, 10000u);  // 100 us interrupts
+// Time from the free-running APB timer (no time lost when the emulator's host is busy);
+// SysTick at 1 kHz only wakes the WFI of wait_until.
+board::ApbTimerClock g_clock(board::mps2::kTimer0Base, board::mps2::kSysClkHz);
+board::SysTickClock g_wakeup(LIEACT_BOARD_CPU_HZ, 1000u);
 board::CmsdkUart<2048, 4096> g_uart({board::mps2::kUart[0].base, board::mps2::kUart[0].rx_irq,
                                      board::mps2::kUart[0].tx_irq, 0, board::mps2::kSysClkHz});
 alignas(lieact::app::ControllerNode) unsigned char g_node_storage[sizeof(lieact::app::ControllerNode)];
@@ -42,7 +46,8 @@ int main() {
   lieact::app::NodeOptions opt;
   opt.period_ns = static_cast<lieact::TimeNs>(arg(cmd, "period_us=", 7110u)) * 1000;
   const std::uint32_t cycles = arg(cmd, "cycles=", 1400u);
-  if (g_clock.start() != lieact::hal::HalStatus::Ok || g_uart.start(921600) != lieact::hal::HalStatus::Ok) {
+  if (g_wakeup.start() != lieact::hal::HalStatus::Ok || g_clock.start() != lieact::hal::HalStatus::Ok ||
+      g_uart.start(921600) != lieact::hal::HalStatus::Ok) {
     board::write("controller: clock or UART did not start\n");
     lieact_board_exit(2);
   }

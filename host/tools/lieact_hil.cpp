@@ -444,6 +444,13 @@ int main(int argc, char** argv) {
     for (const auto& r : rows)
       if ((r.s.faults & lieact::wire::fault::kBadInput) != 0u)
         ++bad_input[phase_at(static_cast<double>(r.host - t_start) * 1e-9)];
+    if (rows.size() > 10) {
+      const auto& f = rows[5];
+      const auto& l = rows.back();
+      const double drift = (static_cast<double>(l.s.time - f.s.time) - static_cast<double>(l.host - f.host)) * 1e-6;
+      std::printf("lieact_hil: controller clock drift against the host over %.1f s: %.1f ms\n",
+                  static_cast<double>(l.host - f.host) * 1e-9, drift);
+    }
     std::printf("lieact_hil: largest arm-target distance by phase:");
     for (const auto& [ph, e] : phase_err) std::printf(" [%s] %.2f mm", ph.c_str(), e * 1e3);
     std::printf("\n");

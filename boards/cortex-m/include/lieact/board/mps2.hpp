@@ -24,6 +24,9 @@ inline constexpr UartInfo kUart[kUartCount] = {
     {0x40006000u, 4u, 5u},
 };
 inline constexpr unsigned kUartOverflowIrq = 12u;
+/// CMSDK APB timers (32-bit down counters at the APB clock; IRQ 8 and 9).
+inline constexpr std::uintptr_t kTimer0Base = 0x40000000u;
+inline constexpr std::uintptr_t kTimer1Base = 0x40001000u;
 inline constexpr unsigned kDeviceIrqs = 32u;
 
 }  // namespace lieact::board::mps2

@@ -1,0 +1,67 @@
+#pragma once
+/// ApbTimerClock: a hal::Clock from a free-running CMSDK APB timer (MPS2 boards). The 32-bit
+/// down counter runs at the APB clock (25 MHz: 40 ns resolution, one wrap every 171 s) and is
+/// extended to 64 bits in software on every read, so time cannot be lost to late or coalesced
+/// interrupts (which a SysTick-reload count suffers under an emulator whose host is busy).
+/// Contract: now() from any context (the extension runs with interrupts masked for a few
+/// instructions); now() must be called at least once per counter wrap (the control task reads
+/// it every cycle). wait_until() sleeps with WFI and needs a periodic interrupt to wake it
+/// (the board keeps SysTick running for that); returns Ok, BadArgument for an invalid deadline,
+/// Unsupported before start().
+#include <cstdint>
+#include <lieact/board/cortex_m.hpp>
+#include <lieact/hal/clock.hpp>
+
+namespace lieact::board {
+
+class ApbTimerClock final : public hal::Clock {
+  using InterruptLock = cortex_m::InterruptLock;
+  static volatile std::uint32_t& reg32(std::uintptr_t a) noexcept { return cortex_m::reg32(a); }
+ public:
+  constexpr ApbTimerClock(std::uintptr_t base, std::uint32_t hz) noexcept : base_(base), hz_(hz) {}
+
+  /// Starts the counter from 0xFFFFFFFF, no interrupt. Ok, AlreadyStarted, BadArgument (hz 0).
+  hal::HalStatus start() noexcept {
+    if (started_) return hal::HalStatus::AlreadyStarted;
+    if (hz_ == 0) return hal::HalStatus::BadArgument;
+    reg32(base_ + kCtrl) = 0;
+    reg32(base_ + kReload) = 0xFFFFFFFFu;
+    reg32(base_ + kValue) = 0xFFFFFFFFu;
+    last_ = 0xFFFFFFFFu;
+    ticks_ = 0;
+    reg32(base_ + kCtrl) = 1u;  // enable
+    started_ = true;
+    return hal::HalStatus::Ok;
+  }
+
+  TimeNs now() const noexcept override {
+    if (!started_) return 0;
+    std::uint64_t t = 0;
+    {
+      InterruptLock lock;
+      const std::uint32_t v = reg32(base_ + kValue);
+      ticks_ += static_cast<std::uint32_t>(last_ - v);  // down counter, modulo 2^32
+      last_ = v;
+      t = ticks_;
+    }
+    const std::uint64_t hz = hz_;
+    return static_cast<TimeNs>((t / hz) * 1'000'000'000u + (t % hz) * 1'000'000'000u / hz);
+  }
+
+  hal::HalStatus wait_until(TimeNs deadline) noexcept override {
+    if (!time_valid(deadline)) return hal::HalStatus::BadArgument;
+    if (!started_) return hal::HalStatus::Unsupported;
+    while (now() < deadline) cortex_m::wait_for_interrupt();
+    return hal::HalStatus::Ok;
+  }
+
+ private:
+  static constexpr std::uintptr_t kCtrl = 0x0, kValue = 0x4, kReload = 0x8;
+  std::uintptr_t base_;
+  std::uint32_t hz_;
+  bool started_ = false;
+  mutable std::uint32_t last_ = 0xFFFFFFFFu;
+  mutable std::uint64_t ticks_ = 0;
+};
+
+}  // namespace lieact::board
