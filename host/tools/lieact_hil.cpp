@@ -311,7 +311,7 @@ int main(int argc, char** argv) {
   };
   const double v = o.speed;
   Eigen::Vector3d target = p0;
-  TimeNs stop_sent_ctrl = 0, reset_sent_ctrl = 0;
+  TimeNs stop_sent_ctrl = 0, reset_sent_ctrl = 0, gripper_close_ctrl = 0, gripper_open_ctrl = 0;
   int malformed_sent = 0, stop_phase_features = 0;
   bool rejections_sent = false, stop_sent = false, reset_sent = false;
   const TimeNs tick = 10 * kMs;  // 100 Hz features
@@ -368,6 +368,14 @@ int main(int argc, char** argv) {
       }
       continue;
     }
+    if (k == 560 || k == 930) {  // t = 5.6 s: close to 40 mm; t = 9.3 s: open again
+      st::Step g;
+      g.kind = st::StepKind::Gripper;
+      g.gripper[0] = k == 560 ? 0.040 : 0.085;
+      g.gripper[1] = 0.1;
+      session.send_step(g);
+      (k == 560 ? gripper_close_ctrl : gripper_open_ctrl) = ctrl_now();
+    }
     feature(target, 0, "target " + phase_at(t));
   }
   // Let the controller finish its cycles and print its report.
@@ -393,6 +401,8 @@ int main(int argc, char** argv) {
   double lag_max = 0, settle_err = 1e9, return_err = 1e9, q_margin = 1e9, qd_ratio = 0;
   TimeNs first_stopping = -1, first_stopped = -1, first_idle_after_reset = -1;
   std::map<std::string, double> phase_err;
+  double width_closed = -1, width_open = -1;  // gripper width 1 s after each command
+  std::vector<double> wt, ww;
   double moved_while_stopped = 0;
   bool have_rest = false;
   Eigen::Vector3d stopped_at = Eigen::Vector3d::Zero();
@@ -406,6 +416,10 @@ int main(int argc, char** argv) {
     }
     const SentTarget* tg = target_at(r.s.time);
     if (th < 0) continue;
+    wt.push_back(th);
+    ww.push_back(r.s.gripper_width * 1e3);
+    if (gripper_close_ctrl > 0 && width_closed < 0 && r.s.time >= gripper_close_ctrl + kS) width_closed = r.s.gripper_width;
+    if (gripper_open_ctrl > 0 && width_open < 0 && r.s.time >= gripper_open_ctrl + kS) width_open = r.s.gripper_width;
     if (tg != nullptr) {
       const double e = (r.tool - tg->p).norm();
       ts.push_back(th);
@@ -457,9 +471,9 @@ int main(int argc, char** argv) {
     std::printf("lieact_hil: cycles with rejected input, by scenario phase:");
     for (const auto& [ph, n] : bad_input) std::printf(" [%s] %d", ph.c_str(), n);
     std::printf("\n");
-    const double wt = report_value(out, "limit_worst_time_ns");
+    const double worst_t = report_value(out, "limit_worst_time_ns");
     for (const auto& r : rows)
-      if (static_cast<double>(r.s.time) >= wt) {
+      if (static_cast<double>(r.s.time) >= worst_t) {
         std::printf("lieact_hil: largest commanded-rate ratio at t = %.3f s (%s)\n",
                     static_cast<double>(r.host - t_start) * 1e-9, phase_at(static_cast<double>(r.host - t_start) * 1e-9).c_str());
         break;
@@ -499,6 +513,9 @@ int main(int argc, char** argv) {
   add("stop: at rest after", rest_ms, 1000.0, "ms", rest_ms <= 1000.0, "jerk-limited stop from the set speed");
   add("stop: motion while stopped (from 50 ms after rest)", moved_while_stopped * 1e3, 0.01, "mm",
       have_rest && moved_while_stopped <= 1e-5);
+  add("gripper: width 1 s after 'move to 40 mm'", width_closed * 1e3, 40.0, "mm", std::fabs(width_closed - 0.040) <= 1e-3,
+      "0.1 m/s from 85 mm: 0.45 s");
+  add("gripper: width 1 s after 'open'", width_open * 1e3, 85.0, "mm", std::fabs(width_open - 0.085) <= 1e-3);
   const double resume_ms = first_idle_after_reset >= 0 ? static_cast<double>(first_idle_after_reset - reset_sent_ctrl) * 1e-6 : 1e9;
   add("reset: leaves the stop after", resume_ms, 50.0, "ms", resume_ms <= 50.0);
 
@@ -524,12 +541,14 @@ int main(int argc, char** argv) {
                 c.unit.c_str());
   if (!o.report_dir.empty()) {
     std::filesystem::create_directories(o.report_dir);
-    md << "\n## Plots\n\n![tool origin](hil_position.svg)\n\n![tracking error](hil_error.svg)\n";
+    md << "\n## Plots\n\n![tool origin](hil_position.svg)\n\n![tracking error](hil_error.svg)\n\n![gripper](hil_gripper.svg)\n";
     rep::write_text_file(o.report_dir + "/hil_position.svg",
                          rep::svg_lines("Tool origin: target (features) and arm (measured joints, FK)", ts,
                                         {{"target x", ex}, {"arm x", ax}, {"target y", ey}, {"arm y", ay},
                                          {"target z", ez}, {"arm z", az}},
                                         "host time s", "m"));
+    rep::write_text_file(o.report_dir + "/hil_gripper.svg",
+                         rep::svg_lines("Gripper width (status)", wt, {{"width", ww}}, "host time s", "mm"));
     rep::write_text_file(o.report_dir + "/hil_error.svg",
                          rep::svg_lines("Distance arm - target in force", ts, {{"error", err}}, "host time s", "mm"));
     rep::write_text_file(o.report_dir + "/hil.md", md.str());

@@ -23,6 +23,7 @@ constexpr KindName kKinds[] = {
     {StepKind::BadCrc, "bad_crc"},         {StepKind::Truncated, "truncated"},
     {StepKind::WrongVersion, "wrong_version"}, {StepKind::BadLength, "bad_length"},
     {StepKind::Garbage, "garbage"},        {StepKind::BadCobs, "bad_cobs"},
+    {StepKind::Gripper, "gripper"},
 };
 
 TimeNs ms_to_ns(double ms) { return static_cast<TimeNs>(std::llround(ms * 1e6)); }
@@ -195,6 +196,10 @@ Scenario parse_scenario(const std::string& text, const std::string& name) {
       case StepKind::RelativeTarget:
         need(6, 6);
         for (int i = 0; i < 6; ++i) st.s[i] = nums[static_cast<std::size_t>(i)];
+        break;
+      case StepKind::Gripper:
+        need(3, 3);
+        for (int i = 0; i < 3; ++i) st.gripper[i] = nums[static_cast<std::size_t>(i)];
         break;
       default: need(0, 0); break;
     }

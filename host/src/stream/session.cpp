@@ -130,7 +130,8 @@ void StreamSession::send_step(const Step& st) {
     case StepKind::AbsoluteTarget:
     case StepKind::RelativeTarget:
     case StepKind::Stop:
-    case StepKind::Reset: {
+    case StepKind::Reset:
+    case StepKind::Gripper: {
       wire::Command<double> cmd;
       cmd.stamp = ctrl;
       if (st.kind == StepKind::AbsoluteTarget) {
@@ -139,6 +140,11 @@ void StreamSession::send_step(const Step& st) {
       } else if (st.kind == StepKind::RelativeTarget) {
         cmd.kind = wire::CommandKind::RelativeTarget;
         for (int i = 0; i < 6; ++i) cmd.increment(i) = st.s[i];
+      } else if (st.kind == StepKind::Gripper) {
+        cmd.kind = wire::CommandKind::Gripper;
+        cmd.gripper_width = st.gripper[0];
+        cmd.gripper_speed = st.gripper[1];
+        cmd.gripper_force = st.gripper[2];
       } else {
         cmd.kind = st.kind == StepKind::Stop ? wire::CommandKind::Stop : wire::CommandKind::Reset;
       }

@@ -10,6 +10,7 @@
 ///   <t_ms> target   <px> <py> <pz>       absolute target command (identity rotation)
 ///   <t_ms> relative <wx> <wy> <wz> <vx> <vy> <vz>   relative target command, base frame
 ///   <t_ms> stop | reset                   commands
+///   <t_ms> gripper <width_m> <speed_m/s> <force_N>   gripper command (force > 0: grip)
 ///   <t_ms> sync                           one clock-offset request
 ///   <t_ms> bad_crc | truncated | wrong_version | bad_length | garbage | bad_cobs
 ///        malformed input: a valid feature frame with its CRC broken, its last bytes cut, its
@@ -40,6 +41,7 @@ enum class StepKind {
   BadLength,
   Garbage,
   BadCobs,
+  Gripper,
 };
 
 const char* to_string(StepKind k);
@@ -51,6 +53,7 @@ struct Step {
   StepKind kind = StepKind::Feature;
   double p[3] = {0, 0, 0};         ///< position (m): feature context or absolute target
   double q[4] = {1, 0, 0, 0};      ///< orientation (w, x, y, z) of that pose; identity by default
+  double gripper[3] = {0, 0, 0};   ///< gripper command: width (m), speed (m/s), force (N)
   double s[6] = {0, 0, 0, 0, 0, 0};  ///< (w rad, v m): feature increment or relative target
   TimeNs age = 0;                  ///< feature: how old its end is when sent (ns; < 0: future)
   TimeNs span = 0;                 ///< feature: begin = end - span
