@@ -109,7 +109,7 @@ inline control::ControlConfig<Scalar, kJoints> controller_config(const NodeOptio
 
 inline hal::SimArmConfig<Scalar, kJoints> arm_config(const NodeOptions& o) noexcept {
   hal::SimArmConfig<Scalar, kJoints> a = hal::SimArmConfig<Scalar, kJoints>::from_model(models::rv6s<Scalar>(), o.period_ns);
-  a.tau_s = o.servo_tau_s;
+  a.tau_s = static_cast<decltype(a.tau_s)>(o.servo_tau_s);
   a.latency_cycles = static_cast<int>(o.servo_latency_cycles);
   a.feedback_timeout_ns = 4 * o.period_ns;
   return a;

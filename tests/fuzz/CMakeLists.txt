@@ -1,4 +1,5 @@
-# Fuzzing of every wire decoder (feature, command, status, clock-sync frames; COBS).
+# Fuzzing of every wire decoder (feature, command, status, clock-sync frames; COBS) and of the
+# controller's communication side that dispatches them (WireLink).
 #
 # With LIEACT_FUZZ=ON (preset host-fuzz: clang++-14) each target is a libFuzzer binary with
 # AddressSanitizer and UBSan; its CTest test (label "fuzz") runs it for a bounded time from
@@ -9,7 +10,7 @@
 # checked by each host build.
 option(LIEACT_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
-set(LIEACT_FUZZ_DECODERS feature command status clock_sync cobs)
+set(LIEACT_FUZZ_DECODERS feature command status clock_sync cobs wire_link)
 set(LIEACT_FUZZ_RUNS 200000 CACHE STRING "libFuzzer -runs per target in the fuzz tests")
 set(LIEACT_FUZZ_MAX_TIME 10 CACHE STRING "libFuzzer -max_total_time (s) per target in the fuzz tests")
 
@@ -19,7 +20,7 @@ if(LIEACT_FUZZ)
   endif()
   foreach(_d ${LIEACT_FUZZ_DECODERS})
     add_executable(fuzz_${_d} fuzz_${_d}.cpp)
-    target_link_libraries(fuzz_${_d} PRIVATE lieact::core)
+    target_link_libraries(fuzz_${_d} PRIVATE lieact::core lieact::hal_sim)
     target_compile_options(fuzz_${_d} PRIVATE -fsanitize=fuzzer,address,undefined
                            -fno-sanitize-recover=all -fno-omit-frame-pointer)
     target_link_options(fuzz_${_d} PRIVATE -fsanitize=fuzzer,address,undefined)
@@ -35,7 +36,7 @@ if(LIEACT_FUZZ)
 elseif(LIEACT_HOST_NATIVE)
   foreach(_d ${LIEACT_FUZZ_DECODERS})
     add_executable(fuzz_replay_${_d} fuzz_${_d}.cpp replay_main.cpp)
-    target_link_libraries(fuzz_replay_${_d} PRIVATE lieact::core lieact_test_warnings)
+    target_link_libraries(fuzz_replay_${_d} PRIVATE lieact::core lieact::hal_sim lieact_test_warnings)
     file(GLOB _seeds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${_d}/*)
     add_test(NAME fuzz_replay_${_d} COMMAND fuzz_replay_${_d} ${_seeds})
     set_tests_properties(fuzz_replay_${_d} PROPERTIES LABELS fuzz-replay TIMEOUT 60)

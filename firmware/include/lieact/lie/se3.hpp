@@ -115,14 +115,10 @@ class SE3 {
   template <typename U>
   friend class SE3;
   using Tr = typename detail::Traced<S>::type;
-  static SE3<Tr> traced(const SE3& a) noexcept
-    requires ScalarTraits<S>::bounded
-  {
+  static SE3<Tr> traced(const SE3& a) noexcept {
     return SE3<Tr>::from_rotation_translation_unchecked(detail::traced(a.r_.matrix()), detail::traced(a.t_));
   }
-  static SE3 untraced(const SE3<Tr>& a, FixedStatus& st) noexcept
-    requires ScalarTraits<S>::bounded
-  {
+  static SE3 untraced(const SE3<Tr>& a, FixedStatus& st) noexcept {
     return from_rotation_translation_unchecked(detail::untraced(a.rotation_matrix(), st),
                                                detail::untraced(a.translation(), st));
   }

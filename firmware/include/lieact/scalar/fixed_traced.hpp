@@ -169,6 +169,18 @@ Eigen::Matrix<Fixed<F>, R, C> untraced(const Eigen::Matrix<TracedFixed<F>, R, C>
   return out;
 }
 
+/// Other scalars are their own traced twin: identity (these make the fixed-only checked members
+/// well-formed for every scalar, which compilers that instantiate constrained members of an
+/// explicitly instantiated class (clang before 16) need; they are never called for float/double).
+template <typename S, int R, int C>
+const Eigen::Matrix<S, R, C>& traced(const Eigen::Matrix<S, R, C>& m) noexcept {
+  return m;
+}
+template <typename S, int R, int C>
+Eigen::Matrix<S, R, C> untraced(const Eigen::Matrix<S, R, C>& m, FixedStatus&) noexcept {
+  return m;
+}
+
 /// The traced twin of a scalar: TracedFixed<F> for Fixed<F>; other scalars are their own.
 template <typename S>
 struct Traced {
