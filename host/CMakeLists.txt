@@ -37,3 +37,15 @@ target_link_libraries(gen_robot_models PRIVATE lieact_host lieact_test_warnings)
 # The hardware-in-the-loop driver (tests/hil, the README main job).
 add_executable(lieact_hil tools/lieact_hil.cpp)
 target_link_libraries(lieact_hil PRIVATE lieact_host_stream lieact_host_report lieact_test_warnings)
+
+# The timing and jitter report (docs/timing.md): the controller node on the Linux board
+# runtime, the cyclictest baseline, instructions per cycle of the M4F image under QEMU.
+if(TARGET lieact_board_linux_rt AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
+  add_executable(lieact_timing tools/lieact_timing.cpp ${PROJECT_SOURCE_DIR}/boards/linux/board.cpp)
+  target_compile_definitions(lieact_timing PRIVATE NDEBUG)
+  target_link_libraries(lieact_timing PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_posix
+    lieact::board_linux_rt lieact_board_api lieact_host_stream lieact_host_report lieact_test_warnings)
+  # The tool replaces the global operator new/delete (malloc/free) to count allocations in the
+  # timed cycle; GCC then misreads the inlined pairs as mismatched.
+  target_compile_options(lieact_timing PRIVATE -Wno-mismatched-new-delete)
+endif()

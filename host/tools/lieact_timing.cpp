@@ -1,0 +1,759 @@
+// lieact_timing: the timing and jitter report (docs/timing.md).
+//
+// 1. Linux: the control cycle of the controller application (boards/apps/controller_node.hpp:
+//    control task + simulated RV-6S arm and gripper + WireLink) on the Linux board runtime
+//    (PeriodicRunner: SCHED_FIFO and mlockall where permitted, absolute deadlines), fed
+//    in-process through a SimSerialLink with COBS-framed feature frames of a target moving on a
+//    circle around the start tool pose. Per cycle: period error (start - deadline) and the
+//    execution time of node.cycle(). Allocations inside the timed cycle are counted.
+// 2. cyclictest (rt-tests) for the same duration and interval: the machine's own latency
+//    baseline, and the ratio of the control task's period error to it (p99, max).
+// 3. QEMU (optional): instructions per control cycle of the Cortex-M4F controller image under
+//    -icount shift=0 (1 instruction = 1 ns of guest time), its UART on a unix socket, fed with
+//    a moving target; read from the image's "exec_ns:" report line.
+// Writes timing.md and SVG histograms with --out. Reports numbers only: no pass/fail on wall
+// clock; the exit status is non-zero only on tool errors.
+//
+//   lieact_timing [--period-us <us>]... [--cycles <n>] [--out <dir>] [--priority <1..99>]
+//                 [--cpu <n>] [--no-cyclictest] [--cyclictest <path>]
+//                 [--m4f-image <elf> --qemu-run <qemu-run.sh> [--m4f-cycles <n>]]
+#include "../../boards/apps/controller_node.hpp"
+
+#include <lieact/board/periodic_runner.hpp>
+#include <lieact/hal/posix/posix_clock.hpp>
+#include <lieact/hal/sim/sim_serial.hpp>
+#include <lieact/host/report.hpp>
+#include <lieact/host/stream/link.hpp>
+#include <lieact/host/stream/scenario.hpp>
+#include <lieact/host/stream/session.hpp>
+#include <lieact/kinematics/models/rv6s.hpp>
+#include <lieact/wire/cobs.hpp>
+#include <lieact/wire/codec.hpp>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <sys/utsname.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <Eigen/Geometry>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <new>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+extern "C" void lieact_board_set_args(int argc, char** argv);
+
+// ---- allocation counter: every operator new while a timed cycle runs is counted ----
+namespace {
+std::atomic<bool> g_in_cycle{false};
+std::atomic<std::uint64_t> g_cycle_allocs{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_in_cycle.load(std::memory_order_relaxed)) g_cycle_allocs.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return ::operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+using lieact::TimeNs;
+namespace rep = lieact::host;
+namespace st = lieact::host::stream;
+namespace app = lieact::app;
+
+constexpr TimeNs kMs = 1'000'000;
+constexpr TimeNs kS = 1'000'000'000;
+
+struct Options {
+  std::vector<std::uint32_t> periods_us;
+  std::uint64_t cycles = 5000;
+  std::string out_dir;
+  int priority = 80;
+  int cpu = -1;
+  bool cyclictest = true;
+  std::string cyclictest_path = "cyclictest";
+  std::string m4f_image, qemu_run;
+  std::uint32_t m4f_cycles = 700;
+  double radius_m = 0.03;   ///< target circle radius
+  double rev_s = 4.0;       ///< seconds per revolution
+};
+
+[[noreturn]] void die(const std::string& m) {
+  std::cerr << "lieact_timing: " << m << "\n";
+  std::exit(2);
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) die("missing value after " + a);
+      return argv[++i];
+    };
+    try {
+      if (a == "--period-us") o.periods_us.push_back(static_cast<std::uint32_t>(std::stoul(next())));
+      else if (a == "--cycles") o.cycles = std::stoull(next());
+      else if (a == "--out") o.out_dir = next();
+      else if (a == "--priority") o.priority = std::stoi(next());
+      else if (a == "--cpu") o.cpu = std::stoi(next());
+      else if (a == "--no-cyclictest") o.cyclictest = false;
+      else if (a == "--cyclictest") o.cyclictest_path = next();
+      else if (a == "--m4f-image") o.m4f_image = next();
+      else if (a == "--qemu-run") o.qemu_run = next();
+      else if (a == "--m4f-cycles") o.m4f_cycles = static_cast<std::uint32_t>(std::stoul(next()));
+      else if (a == "--help" || a == "-h") {
+        std::printf("see the file comment of host/tools/lieact_timing.cpp and docs/timing.md\n");
+        std::exit(0);
+      } else die("unknown argument " + a + " (see docs/timing.md)");
+    } catch (const std::logic_error&) {
+      die("bad number after " + a);
+    }
+  }
+  if (o.periods_us.empty()) o.periods_us = {1000, 7110};
+  for (auto p : o.periods_us)
+    if (p < 50 || p > 1'000'000) die("--period-us must be in [50, 1000000]");
+  if (o.cycles < 10 || o.cycles > 10'000'000) die("--cycles must be in [10, 1e7]");
+  if (o.priority < 1 || o.priority > 99) die("--priority must be in 1..99");
+  if (!o.m4f_image.empty() && o.qemu_run.empty()) die("--m4f-image needs --qemu-run");
+  if (o.m4f_cycles < 50) die("--m4f-cycles must be >= 50");
+  return o;
+}
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+std::string read_first_line(const std::string& path) {
+  std::ifstream f(path);
+  std::string s;
+  std::getline(f, s);
+  return s;
+}
+
+struct Machine {
+  std::string kernel, version, cpu_model, loadavg;
+  long cores = 0;
+  bool preempt_rt = false;
+};
+
+Machine machine_facts() {
+  Machine m;
+  utsname u{};
+  if (::uname(&u) == 0) {
+    m.kernel = std::string(u.sysname) + " " + u.release + " " + u.machine;
+    m.version = u.version;
+  }
+  m.cores = ::sysconf(_SC_NPROCESSORS_ONLN);
+  m.preempt_rt = read_first_line("/sys/kernel/realtime") == "1" || m.version.find("PREEMPT_RT") != std::string::npos;
+  std::ifstream ci("/proc/cpuinfo");
+  for (std::string line; std::getline(ci, line);)
+    if (line.rfind("model name", 0) == 0) {
+      const auto c = line.find(':');
+      if (c != std::string::npos) m.cpu_model = line.substr(c + 2);
+      break;
+    }
+  m.loadavg = read_first_line("/proc/loadavg");
+  return m;
+}
+
+// ------------------------------------------------------------------------------------------
+// 1. The control cycle on the Linux board runtime
+
+struct LinuxRun {
+  std::uint32_t period_us = 0;
+  std::vector<double> period_error_us, exec_us;
+  rep::Percentiles pe, ex;
+  std::uint64_t overruns_exec = 0;  ///< execution of node.cycle() > period
+  lieact::board::RunnerStats stats{};
+  std::uint64_t allocs = 0;
+  std::uint64_t features_sent = 0, features_accepted = 0, commands_accepted = 0, status_sent = 0;
+  std::uint64_t rejected_task = 0, rejected_wire = 0, cobs_errors = 0, serial_overflow = 0;
+  std::string state;
+  double max_target_dist_mm = 0;
+  bool started = false;
+};
+
+/// The feeder and the timed cycle: everything fixed before the runner starts, nothing
+/// allocated in the callable.
+class CycleHarness {
+ public:
+  using Link = lieact::hal::SimSerialLink<2048, 2048>;
+  CycleHarness(app::ControllerNode& node, Link& link, lieact::hal::PosixClock& clock,
+               const lieact::SE3<double>& start, const Options& o, std::vector<TimeNs>& exec)
+      : node_(node), link_(link), clock_(clock), start_(start), radius_(o.radius_m),
+        omega_(2.0 * M_PI / o.rev_s), exec_(exec) {}
+
+  void operator()(const lieact::board::CycleInfo& c) noexcept {
+    const TimeNs now = clock_.now();
+    if (t0_ < 0) t0_ = now;
+    if (now - last_feature_ >= kFeatureEvery) {
+      feed(now);
+      last_feature_ = now;
+    }
+    static_cast<void>(link_.transfer());
+    g_in_cycle.store(true, std::memory_order_relaxed);
+    const TimeNs a = lieact::board::monotonic_now();
+    node_.cycle();
+    const TimeNs b = lieact::board::monotonic_now();
+    g_in_cycle.store(false, std::memory_order_relaxed);
+    if (c.index < exec_.size()) exec_[c.index] = b - a;
+    static_cast<void>(link_.transfer());
+    std::size_t got = 0;
+    while (link_.a().read(drain_, sizeof drain_, got) != lieact::hal::HalStatus::WouldBlock && got > 0) {
+    }
+  }
+  std::uint64_t features_sent() const noexcept { return features_sent_; }
+  std::uint64_t feed_errors() const noexcept { return feed_errors_; }
+
+ private:
+  static constexpr TimeNs kFeatureEvery = 10 * kMs;  // 100 Hz, as the host streams them
+  void feed(TimeNs now) noexcept {
+    const double ang = omega_ * static_cast<double>(now - t0_) * 1e-9;
+    // A circle through the start pose (no jump at the start), in the base x-y plane.
+    const Eigen::Vector3d p = start_.translation() + radius_ * Eigen::Vector3d(std::cos(ang) - 1.0, std::sin(ang), 0.0);
+    lieact::wire::FeatureMessage<double> m;
+    m.source = 7;
+    m.feature.s.setZero();
+    m.feature.p = lieact::SE3<double>(start_.rotation(), p);
+    m.feature.t = lieact::TimeSpan{now, now};
+    const auto e = lieact::wire::encode_feature(m, seq_++, frame_, sizeof frame_);
+    if (!e.ok()) {
+      ++feed_errors_;
+      return;
+    }
+    const auto r = lieact::wire::cobs_encode(frame_, e.size, enc_, sizeof enc_ - 1);
+    if (!r.ok()) {
+      ++feed_errors_;
+      return;
+    }
+    enc_[r.size] = 0;
+    std::size_t written = 0;
+    if (link_.a().write(enc_, r.size + 1, written) != lieact::hal::HalStatus::Ok) ++feed_errors_;
+    ++features_sent_;
+  }
+
+  app::ControllerNode& node_;
+  Link& link_;
+  lieact::hal::PosixClock& clock_;
+  lieact::SE3<double> start_;
+  double radius_, omega_;
+  std::vector<TimeNs>& exec_;
+  TimeNs t0_ = -1, last_feature_ = -kS;
+  std::uint32_t seq_ = 1;
+  std::uint64_t features_sent_ = 0, feed_errors_ = 0;
+  std::uint8_t frame_[lieact::wire::kMaxFrameSize] = {};
+  std::uint8_t enc_[lieact::wire::cobs_max_encoded_size(lieact::wire::kMaxFrameSize) + 1] = {};
+  std::uint8_t drain_[512] = {};
+};
+
+LinuxRun run_linux(const Options& o, std::uint32_t period_us) {
+  LinuxRun r;
+  r.period_us = period_us;
+  const TimeNs period = static_cast<TimeNs>(period_us) * 1000;
+  // Constructed before the loop: the timed cycle never allocates (counted below).
+  auto clock = std::make_unique<lieact::hal::PosixClock>();
+  auto link = std::make_unique<CycleHarness::Link>();
+  if (link->a().start(115200) != lieact::hal::HalStatus::Ok || link->b().start(115200) != lieact::hal::HalStatus::Ok)
+    die("sim serial link did not start");
+  app::NodeOptions no;
+  no.period_ns = period;
+  auto node = std::make_unique<app::ControllerNode>(*clock, link->b(), no);
+  if (!node->start()) {
+    static_cast<void>(node->report());
+    die("the controller node did not start (configuration refused or arm not reachable)");
+  }
+  r.started = true;
+  const auto model = lieact::models::rv6s<double>();
+  Eigen::Matrix<double, 6, 1> q0;
+  for (int i = 0; i < 6; ++i) q0(i) = static_cast<double>(node->arm().position()(i));
+  const lieact::SE3<double> start = model.chain.forward_tool(q0);
+
+  std::vector<TimeNs> exec(o.cycles, -1);
+  std::vector<lieact::board::CycleSample> samples(o.cycles);
+  CycleHarness h(*node, *link, *clock, start, o, exec);
+  lieact::board::RunnerConfig rc;
+  rc.period_ns = period;
+  rc.priority = o.priority;
+  rc.lock_memory = true;
+  rc.max_cycles = o.cycles;
+  rc.cpu = o.cpu;
+  rc.quiet = true;
+  lieact::board::PeriodicRunner runner;
+  g_cycle_allocs.store(0);
+  if (runner.start(rc, h, std::span<lieact::board::CycleSample>(samples)) != lieact::hal::HalStatus::Ok)
+    die("the periodic runner did not start");
+  runner.join();
+  r.allocs = g_cycle_allocs.load();
+  r.stats = runner.stats();
+  const std::size_t n = runner.samples(samples.data(), samples.size());
+  for (std::size_t i = 0; i < n; ++i) r.period_error_us.push_back(static_cast<double>(samples[i].period_error()) * 1e-3);
+  for (TimeNs e : exec) {
+    if (e < 0) continue;
+    r.exec_us.push_back(static_cast<double>(e) * 1e-3);
+    if (e > period) ++r.overruns_exec;
+  }
+  r.pe = rep::percentiles(r.period_error_us);
+  r.ex = rep::percentiles(r.exec_us);
+  r.features_sent = h.features_sent();
+  const auto& c = node->task().counters();
+  r.features_accepted = c.features_accepted;
+  r.commands_accepted = c.commands_accepted;
+  for (std::size_t k = 0; k < lieact::control::kRejectCount; ++k) r.rejected_task += c.rejected[k];
+  const auto& l = node->link();
+  for (std::size_t k = 0; k < lieact::hal::kWireErrorCount; ++k) r.rejected_wire += l.rejected[k];
+  r.cobs_errors = l.cobs_errors;
+  r.serial_overflow = l.serial_overflow;
+  r.status_sent = l.status_sent;
+  r.state = lieact::control::to_string(node->task().state());
+  if (h.feed_errors() != 0) die("feature encoding failed " + std::to_string(h.feed_errors()) + " times");
+  return r;
+}
+
+// ------------------------------------------------------------------------------------------
+// 2. cyclictest baseline
+
+struct CyclicRun {
+  bool ran = false;
+  std::string note;  ///< why it did not run, or how it ran
+  std::string cmdline;
+  rep::CyclictestResult res;
+  rep::Percentiles p;  ///< from the histogram; max from cyclictest's own max
+};
+
+bool have_program(const std::string& prog) {
+  return std::system(("command -v '" + prog + "' >/dev/null 2>&1").c_str()) == 0;
+}
+
+CyclicRun run_cyclictest(const Options& o, std::uint32_t period_us, std::uint64_t cycles, bool rt, const std::string& dir) {
+  CyclicRun c;
+  if (!o.cyclictest) {
+    c.note = "not run (--no-cyclictest)";
+    return c;
+  }
+  if (!have_program(o.cyclictest_path)) {
+    c.note = "cyclictest not found (" + o.cyclictest_path + "; Debian rt-tests, host/tools/install-deps.sh): no baseline";
+    return c;
+  }
+  const auto secs = static_cast<std::uint64_t>(std::ceil(static_cast<double>(cycles) * period_us * 1e-6));
+  const std::string json = dir + "/cyclictest_" + std::to_string(period_us) + "us.json";
+  const std::string log = dir + "/cyclictest_" + std::to_string(period_us) + "us.log";
+  const std::uint32_t hist_us = 20000;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const bool with_rt = rt && attempt == 0;
+    std::string cmd = o.cyclictest_path + " -q";
+    if (with_rt) cmd += " -m -p " + std::to_string(o.priority);
+    cmd += " -i " + std::to_string(period_us) + " -D " + std::to_string(secs < 1 ? 1 : secs) + " -h " +
+           std::to_string(hist_us) + " --json=" + json;
+    std::filesystem::remove(json);
+    const int rc = std::system((cmd + " >'" + log + "' 2>&1").c_str());
+    std::ifstream f(json);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    std::string err;
+    auto res = f ? rep::parse_cyclictest_json(ss.str(), err) : std::nullopt;
+    if (rc == 0 && res) {
+      c.ran = true;
+      c.cmdline = cmd;
+      c.res = *res;
+      c.p = rep::percentiles(res->histogram_us);
+      c.p.max = res->max_us;  // includes samples beyond the histogram range
+      c.note = with_rt ? "SCHED_FIFO priority " + std::to_string(o.priority) + ", memory locked"
+                       : "normal priority (SCHED_FIFO / mlockall not permitted or not granted)";
+      return c;
+    }
+    c.note = "cyclictest failed (exit " + std::to_string(rc) + (err.empty() ? "" : ", " + err) + "; log " + log + ")";
+    if (!with_rt) break;
+  }
+  return c;
+}
+
+// ------------------------------------------------------------------------------------------
+// 3. QEMU: instructions per cycle on the Cortex-M4F controller image
+
+class Child {
+ public:
+  Child(const std::vector<std::string>& args, const std::vector<std::string>& extra_env) {
+    int p[2];
+    if (::pipe2(p, O_CLOEXEC) != 0) die("pipe");
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, p[1], 1);
+    std::vector<char*> av;
+    for (const auto& s : args) av.push_back(const_cast<char*>(s.c_str()));
+    av.push_back(nullptr);
+    std::vector<std::string> env_store;
+    for (char** e = environ; *e != nullptr; ++e) env_store.emplace_back(*e);
+    for (const auto& e : extra_env) env_store.push_back(e);
+    std::vector<char*> ev;
+    for (auto& s : env_store) ev.push_back(s.data());
+    ev.push_back(nullptr);
+    if (posix_spawn(&pid_, av[0], &fa, nullptr, av.data(), ev.data()) != 0) die("cannot start " + args[0]);
+    posix_spawn_file_actions_destroy(&fa);
+    ::close(p[1]);
+    fd_ = p[0];
+    reader_ = std::thread([this] {
+      char buf[4096];
+      for (;;) {
+        const ssize_t n = ::read(fd_, buf, sizeof buf);
+        if (n <= 0) break;
+        std::lock_guard<std::mutex> g(m_);
+        out_.append(buf, static_cast<std::size_t>(n));
+      }
+    });
+  }
+  ~Child() {
+    if (pid_ > 0 && !exited_) {
+      ::kill(pid_, SIGTERM);
+      wait(5 * kS);
+    }
+    if (reader_.joinable()) reader_.join();
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  int wait(TimeNs timeout) {
+    const TimeNs end = st::host_now() + timeout;
+    while (!exited()) {
+      if (st::host_now() > end) return -1;
+      ::usleep(20000);
+    }
+    if (reader_.joinable()) reader_.join();
+    return code_;
+  }
+  bool exited() {
+    if (!exited_) {
+      int status = 0;
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        exited_ = true;
+        code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+    }
+    return exited_;
+  }
+  std::string output() {
+    std::lock_guard<std::mutex> g(m_);
+    return out_;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int fd_ = -1;
+  bool exited_ = false;
+  int code_ = -1;
+  std::thread reader_;
+  std::mutex m_;
+  std::string out_;
+};
+
+struct QemuRun {
+  bool ran = false;
+  std::string note;
+  double n = 0, p50 = 0, p99 = 0, p999 = 0, max = 0;  ///< exec_ns = instructions (icount shift=0)
+  double jitter_p50 = 0, jitter_max = 0;
+  double cycles = 0, features_accepted = 0, features_sent = 0;
+  int exit_code = -1;
+  std::string exec_line;
+};
+
+/// "key: n A p50 B p99 C p99.9 D max E ..." -> the values; false when the line is missing.
+bool parse_stats_line(const std::string& out, const std::string& key, double v[5], std::string* line = nullptr) {
+  const auto at = out.find("\n" + key + ": n ");
+  const std::size_t start = at == std::string::npos ? (out.rfind(key + ": n ", 0) == 0 ? 0 : std::string::npos) : at + 1;
+  if (start == std::string::npos) return false;
+  const std::string l = out.substr(start, out.find('\n', start) - start);
+  if (line != nullptr) *line = l;
+  const char* names[5] = {" n ", " p50 ", " p99 ", " p99.9 ", " max "};
+  for (int i = 0; i < 5; ++i) {
+    const auto k = l.find(names[i]);
+    if (k == std::string::npos) return false;
+    v[i] = std::strtod(l.c_str() + k + std::strlen(names[i]), nullptr);
+  }
+  return true;
+}
+
+double report_value(const std::string& out, const std::string& key, double fallback = -1) {
+  const std::string k = "\n" + key + ": ";
+  const auto at = out.find(k);
+  if (at == std::string::npos) return fallback;
+  return std::strtod(out.c_str() + at + k.size(), nullptr);
+}
+
+QemuRun run_qemu(const Options& o) {
+  QemuRun q;
+  if (o.m4f_image.empty()) {
+    q.note = "skipped: no --m4f-image given";
+    return q;
+  }
+  if (!std::filesystem::exists(o.m4f_image) || !std::filesystem::exists(o.qemu_run)) {
+    q.note = "skipped: " + o.m4f_image + " or " + o.qemu_run + " does not exist";
+    return q;
+  }
+  char dir_tmpl[] = "/tmp/lieact-timing-XXXXXX";
+  if (::mkdtemp(dir_tmpl) == nullptr) die("mkdtemp");
+  const std::string sock_path = std::string(dir_tmpl) + "/uart.sock";
+  const int lfd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_un a{};
+  a.sun_family = AF_UNIX;
+  std::strncpy(a.sun_path, sock_path.c_str(), sizeof a.sun_path - 1);
+  if (lfd < 0 || ::bind(lfd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(lfd, 1) != 0)
+    die("cannot listen on " + sock_path);
+  Child child({o.qemu_run, "mps2-an386", o.m4f_image, "cycles=" + std::to_string(o.m4f_cycles)},
+              {"LIEACT_QEMU_UART=unix:" + sock_path, "LIEACT_QEMU_ICOUNT=0", "LIEACT_QEMU_TIMEOUT=180"});
+  pollfd pf{lfd, POLLIN, 0};
+  if (::poll(&pf, 1, 20000) != 1) {
+    ::close(lfd);
+    std::cerr << child.output();
+    q.note = "QEMU did not connect to the UART socket";
+    return q;
+  }
+  const int cfd = ::accept4(lfd, nullptr, nullptr, SOCK_CLOEXEC);
+  ::close(lfd);
+  ::unlink(sock_path.c_str());
+  ::rmdir(dir_tmpl);
+  if (cfd < 0) die("accept");
+  {
+    st::Link link(cfd, false, "timing:m4f");
+    st::SessionOptions so;
+    st::StreamSession session(link, so);
+    const auto model = lieact::models::rv6s<double>();
+    std::optional<lieact::SE3<double>> start;
+    session.on_status = [&](const lieact::wire::Status<double>& s, TimeNs) {
+      if (start) return;
+      Eigen::Matrix<double, 6, 1> qv;
+      for (int i = 0; i < 6; ++i) qv(i) = s.q[static_cast<std::size_t>(i)];
+      start = model.chain.forward_tool(qv);
+    };
+    static_cast<void>(session.sync_clock(8, 300 * kMs));
+    const TimeNs wait_end = st::host_now() + 5 * kS;
+    while (!start && st::host_now() < wait_end)
+      if (!session.pump(10 * kMs)) break;
+    if (start) {
+      const Eigen::Quaterniond qr(start->rotation().matrix());
+      const TimeNs t0 = st::host_now();
+      for (TimeNs k = 0; !child.exited(); ++k) {
+        const TimeNs due = t0 + k * 10 * kMs;
+        bool open = true;
+        while (open && st::host_now() < due) open = session.pump(due - st::host_now());
+        if (!open) break;
+        const double ang = 2.0 * M_PI / o.rev_s * static_cast<double>(due - t0) * 1e-9;
+        const Eigen::Vector3d p = start->translation() + o.radius_m * Eigen::Vector3d(std::cos(ang) - 1.0, std::sin(ang), 0.0);
+        st::Step s;
+        s.kind = st::StepKind::Feature;
+        for (int i = 0; i < 3; ++i) s.p[i] = p(i);
+        s.q[0] = qr.w();
+        s.q[1] = qr.x();
+        s.q[2] = qr.y();
+        s.q[3] = qr.z();
+        s.label = "circle";
+        session.send_step(s);
+        q.features_sent += 1;
+      }
+    } else {
+      q.note = "no status from the image within 5 s; ";
+    }
+    while (!child.exited())
+      if (!session.pump(50 * kMs)) break;
+  }
+  q.exit_code = child.wait(60 * kS);
+  const std::string out = child.output();
+  double v[5];
+  if (!parse_stats_line(out, "exec_ns", v, &q.exec_line)) {
+    std::cerr << out;
+    q.note += "the image printed no exec_ns line (exit " + std::to_string(q.exit_code) + ")";
+    return q;
+  }
+  q.ran = true;
+  q.n = v[0];
+  q.p50 = v[1];
+  q.p99 = v[2];
+  q.p999 = v[3];
+  q.max = v[4];
+  if (parse_stats_line(out, "jitter_ns", v)) {
+    q.jitter_p50 = v[1];
+    q.jitter_max = v[4];
+  }
+  q.cycles = report_value(out, "cycles");
+  q.features_accepted = report_value(out, "features_accepted");
+  return q;
+}
+
+// ------------------------------------------------------------------------------------------
+// Report
+
+std::string svg_of(const std::string& title, const std::vector<double>& v, const rep::Percentiles& p) {
+  double lo = p.min, hi = p.max;
+  if (!(hi > lo)) hi = lo + 1.0;
+  return rep::svg_histogram(title, rep::histogram(v, lo, hi, 80), "us", p);
+}
+
+std::string ratio(double a, double b) { return b > 0 ? fmt("%.2f", a / b) : std::string("n/a"); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  lieact_board_set_args(argc, argv);
+  ::signal(SIGPIPE, SIG_IGN);
+  const Options o = parse(argc, argv);
+  const std::string dir = o.out_dir.empty() ? std::string() : o.out_dir;
+  std::string work = dir;
+  if (!dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) die("cannot create " + dir + ": " + ec.message());
+  } else {
+    work = std::filesystem::temp_directory_path().string();
+  }
+  const Machine m = machine_facts();
+  std::printf("lieact_timing: %s, %ld cores, load %s\n", m.kernel.c_str(), m.cores, m.loadavg.c_str());
+
+  std::vector<LinuxRun> runs;
+  std::vector<CyclicRun> cts;
+  for (std::uint32_t p : o.periods_us) {
+    std::printf("lieact_timing: control cycle at %u us for %llu cycles ...\n", p, static_cast<unsigned long long>(o.cycles));
+    std::fflush(stdout);
+    runs.push_back(run_linux(o, p));
+    const LinuxRun& r = runs.back();
+    std::printf("  period error us: p50 %.1f p99 %.1f p99.9 %.1f max %.1f | exec us: p50 %.1f p99 %.1f p99.9 %.1f max %.1f"
+                " | overruns %llu, missed %llu, allocs %llu, SCHED_FIFO %s\n",
+                r.pe.p50, r.pe.p99, r.pe.p999, r.pe.max, r.ex.p50, r.ex.p99, r.ex.p999, r.ex.max,
+                static_cast<unsigned long long>(r.overruns_exec), static_cast<unsigned long long>(r.stats.missed_periods),
+                static_cast<unsigned long long>(r.allocs), r.stats.realtime ? "yes" : "no");
+    std::printf("  cyclictest -i %u ...\n", p);
+    std::fflush(stdout);
+    cts.push_back(run_cyclictest(o, p, o.cycles, r.stats.realtime, work));
+    const CyclicRun& c = cts.back();
+    if (c.ran)
+      std::printf("  cyclictest us: p50 %.0f p99 %.0f max %.0f (%s) | ratio control/cyclictest p99 %s max %s\n", c.p.p50,
+                  c.p.p99, c.p.max, c.note.c_str(), ratio(r.pe.p99, c.p.p99).c_str(), ratio(r.pe.max, c.p.max).c_str());
+    else
+      std::printf("  cyclictest: %s\n", c.note.c_str());
+  }
+  if (!o.m4f_image.empty()) std::printf("lieact_timing: QEMU -icount shift=0, %u cycles of the M4F image ...\n", o.m4f_cycles);
+  std::fflush(stdout);
+  const QemuRun q = run_qemu(o);
+  if (q.ran)
+    std::printf("  M4F instructions per cycle: p50 %.0f p99 %.0f p99.9 %.0f max %.0f (n %.0f, features accepted %.0f)\n",
+                q.p50, q.p99, q.p999, q.max, q.n, q.features_accepted);
+  else
+    std::printf("  QEMU: %s\n", q.note.c_str());
+
+  if (dir.empty()) return 0;
+
+  std::ostringstream md;
+  md << "# Timing and jitter report\n\n"
+     << "The control cycle of the controller application (`boards/apps/controller_node.hpp`: control task, "
+        "simulated RV-6S arm and gripper, wire link) on the Linux board runtime (`PeriodicRunner`, absolute "
+        "deadlines on CLOCK_MONOTONIC), fed in-process through a simulated serial link with COBS-framed feature "
+        "frames at 100 Hz of a target moving on a circle of "
+     << fmt("%.0f", o.radius_m * 100) << " cm radius (" << fmt("%.1f", o.rev_s)
+     << " s per revolution) around the start tool pose. Wall-clock numbers of a shared machine: reported, "
+        "never asserted. See docs/timing.md.\n\n"
+     << "## Machine\n\n| | |\n|---|---|\n"
+     << "| kernel | " << m.kernel << " |\n| kernel version | " << m.version << " |\n"
+     << "| PREEMPT_RT | " << (m.preempt_rt ? "yes" : "no") << " |\n"
+     << "| online cores | " << m.cores << " |\n| CPU | " << m.cpu_model << " |\n"
+     << "| load average at start | " << m.loadavg << " |\n";
+  if (!runs.empty())
+    md << "| SCHED_FIFO granted (priority " << o.priority << ") | " << (runs[0].stats.realtime ? "yes" : "no") << " |\n"
+       << "| mlockall granted | " << (runs[0].stats.memory_locked ? "yes" : "no") << " |\n"
+       << "| CPU affinity | " << (o.cpu < 0 ? std::string("none") : std::to_string(o.cpu)) << " |\n";
+  md << "\n## Control cycle on Linux\n\n"
+     << "Period error = actual start of the cycle - its deadline; execution time = `node.cycle()` "
+        "(arm catch-up, inbox drain, generator, DLS, limits, status encode). Units: microseconds.\n\n"
+     << rep::markdown_percentile_header("period / quantity");
+  for (const auto& r : runs) {
+    md << rep::markdown_percentile_row(std::to_string(r.period_us) + " us: period error", r.pe, 1.0, 1)
+       << rep::markdown_percentile_row(std::to_string(r.period_us) + " us: execution time", r.ex, 1.0, 1);
+  }
+  md << "\n| period us | cycles | overruns (exec > period) | runner overruns (end after next deadline) | missed periods "
+        "| allocations in timed cycles | features sent / accepted | commands accepted | rejected (task / wire / COBS) "
+        "| status frames | final state |\n|---:|---:|---:|---:|---:|---:|---|---:|---|---:|---|\n";
+  for (const auto& r : runs)
+    md << "| " << r.period_us << " | " << r.stats.cycles << " | " << r.overruns_exec << " | " << r.stats.overruns << " | "
+       << r.stats.missed_periods << " | " << r.allocs << " | " << r.features_sent << " / " << r.features_accepted << " | "
+       << r.commands_accepted << " | " << r.rejected_task << " / " << r.rejected_wire << " / " << r.cobs_errors << " | "
+       << r.status_sent << " | " << r.state << " |\n";
+  md << "\nMeans (for completeness only, never read alone):";
+  for (const auto& r : runs)
+    md << " " << r.period_us << " us: period error " << fmt("%.1f", r.pe.mean) << ", execution " << fmt("%.1f", r.ex.mean)
+       << ";";
+  md << "\n\n## cyclictest baseline\n\n"
+     << "`cyclictest` (rt-tests) for the same duration and interval, after each control run: the latency of a "
+        "bare timer wake-up on this machine. Ratio = control task period error / cyclictest latency (1 = as good "
+        "as the machine allows; the control task also runs work before it sleeps).\n\n"
+     << "| period us | how | n | p50 | p99 | max | ratio p99 | ratio max |\n|---:|---|---:|---:|---:|---:|---:|---:|\n";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const auto& c = cts[i];
+    const auto& r = runs[i];
+    if (c.ran)
+      md << "| " << r.period_us << " | " << c.note << " | " << c.res.cycles << " | " << fmt("%.0f", c.p.p50) << " | "
+         << fmt("%.0f", c.p.p99) << " | " << fmt("%.0f", c.p.max) << " | " << ratio(r.pe.p99, c.p.p99) << " | "
+         << ratio(r.pe.max, c.p.max) << " |\n";
+    else
+      md << "| " << r.period_us << " | " << c.note << " | | | | | | |\n";
+  }
+  for (const auto& c : cts)
+    if (c.ran) {
+      md << "\nCommand: `" << c.cmdline << "` (kernel reported realtime: " << (c.res.realtime_kernel ? "yes" : "no")
+         << "). cyclictest reports whole microseconds.\n";
+      break;
+    }
+  md << "\n## Instructions per cycle under QEMU (Cortex-M4F)\n\n";
+  if (q.ran) {
+    md << "`" << o.m4f_image << "` on mps2-an386 with `-icount shift=0` (1 instruction = 1 ns of guest time), "
+       << o.m4f_cycles << " cycles at 7.11 ms, UART0 on a unix socket fed with the same circle at 100 Hz ("
+       << fmt("%.0f", q.features_sent) << " sent, " << fmt("%.0f", q.features_accepted)
+       << " accepted). The image's execution-time statistics (`exec_ns`, read from its free-running timer) are "
+          "therefore instruction counts; the timer's tick bounds their resolution.\n\n"
+       << "| quantity | n | p50 | p99 | p99.9 | max |\n|---|---:|---:|---:|---:|---:|\n"
+       << "| instructions per control cycle | " << fmt("%.0f", q.n) << " | " << fmt("%.0f", q.p50) << " | "
+       << fmt("%.0f", q.p99) << " | " << fmt("%.0f", q.p999) << " | " << fmt("%.0f", q.max) << " |\n\n"
+       << "Image report line: `" << q.exec_line << "`; image exit status " << q.exit_code << ".\n";
+  } else {
+    md << q.note << ".\n";
+  }
+  md << "\n## Histograms\n\n(log-scaled counts)\n\n";
+  for (const auto& r : runs) {
+    const std::string pe_svg = "period_error_" + std::to_string(r.period_us) + "us.svg";
+    const std::string ex_svg = "exec_" + std::to_string(r.period_us) + "us.svg";
+    bool ok = rep::write_text_file(dir + "/" + pe_svg,
+                                   svg_of("Period error at " + std::to_string(r.period_us) + " us (start - deadline)",
+                                          r.period_error_us, r.pe));
+    ok = rep::write_text_file(dir + "/" + ex_svg,
+                              svg_of("Execution time of node.cycle() at " + std::to_string(r.period_us) + " us",
+                                     r.exec_us, r.ex)) && ok;
+    if (!ok) die("cannot write the SVG files in " + dir);
+    md << "![period error " << r.period_us << " us](" << pe_svg << ")\n\n![execution time " << r.period_us << " us]("
+       << ex_svg << ")\n\n";
+  }
+  if (!rep::write_text_file(dir + "/timing.md", md.str())) die("cannot write " + dir + "/timing.md");
+  std::printf("lieact_timing: report %s/timing.md\n", dir.c_str());
+  return 0;
+}
