@@ -479,7 +479,7 @@ struct QemuRun {
   double jitter_p50 = 0, jitter_max = 0;
   double cycles = 0, features_accepted = 0, features_sent = 0;
   int exit_code = -1;
-  std::string exec_line;
+  std::string exec_line, output;
 };
 
 /// "key: n A p50 B p99 C p99.9 D max E ..." -> the values; false when the line is missing.
@@ -538,13 +538,15 @@ QemuRun run_qemu(const Options& o) {
   ::unlink(sock_path.c_str());
   ::rmdir(dir_tmpl);
   if (cfd < 0) die("accept");
-  {
+  try {
     st::Link link(cfd, false, "timing:m4f");
     st::SessionOptions so;
     st::StreamSession session(link, so);
     const auto model = lieact::models::rv6s<double>();
     std::optional<lieact::SE3<double>> start;
+    TimeNs last_ctrl = 0;
     session.on_status = [&](const lieact::wire::Status<double>& s, TimeNs) {
+      last_ctrl = s.time;
       if (start) return;
       Eigen::Matrix<double, 6, 1> qv;
       for (int i = 0; i < 6; ++i) qv(i) = s.q[static_cast<std::size_t>(i)];
@@ -572,6 +574,12 @@ QemuRun run_qemu(const Options& o) {
         s.q[2] = qr.y();
         s.q[3] = qr.z();
         s.label = "circle";
+        // The guest clock under -icount does not keep pace with the host: stamp each feature
+        // with the controller time of the newest status received (by construction in the
+        // controller's past, a few ms old) rather than with a host-derived estimate.
+        const auto cn = session.controller_now();
+        s.age = cn ? *cn - last_ctrl : 0;
+        if (s.age < 0) s.age = 0;
         session.send_step(s);
         q.features_sent += 1;
       }
@@ -580,9 +588,13 @@ QemuRun run_qemu(const Options& o) {
     }
     while (!child.exited())
       if (!session.pump(50 * kMs)) break;
+  } catch (const std::exception& e) {
+    // The image closes the UART when it ends; its report is on the console either way.
+    q.note = std::string("link ended: ") + e.what() + "; ";
   }
   q.exit_code = child.wait(60 * kS);
   const std::string out = child.output();
+  q.output = out;
   double v[5];
   if (!parse_stats_line(out, "exec_ns", v, &q.exec_line)) {
     std::cerr << out;
@@ -735,7 +747,11 @@ int main(int argc, char** argv) {
        << "| quantity | n | p50 | p99 | p99.9 | max |\n|---|---:|---:|---:|---:|---:|\n"
        << "| instructions per control cycle | " << fmt("%.0f", q.n) << " | " << fmt("%.0f", q.p50) << " | "
        << fmt("%.0f", q.p99) << " | " << fmt("%.0f", q.p999) << " | " << fmt("%.0f", q.max) << " |\n\n"
-       << "Image report line: `" << q.exec_line << "`; image exit status " << q.exit_code << ".\n";
+       << (q.features_accepted > 0 ? "" : "**The image accepted no feature: these are cycles of the idle task (no "
+                                          "tracking work); see the rejections in the console below.**\n\n")
+       << "Image report line: `" << q.exec_line << "`; image exit status " << q.exit_code << "."
+       << (q.note.empty() ? std::string() : " Note: " + q.note) << "\n\n<details><summary>image console</summary>\n\n```\n"
+       << q.output << "```\n\n</details>\n";
   } else {
     md << q.note << ".\n";
   }
