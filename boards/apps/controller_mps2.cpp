@@ -1,7 +1,8 @@
 // The controller on the MPS2 AN386 board (Cortex-M4F; the float control task needs the FPU): SysTick clock, UART0 for
 // the wire stream (attach it with LIEACT_QEMU_UART, boards/cortex-m/qemu-run.sh), the simulated
 // arm and gripper inside the firmware. Arguments: cycles=<n> (default 1400, about 10 s at the
-// MXT period), period_us=<p> (default 7110). Prints "controller: ready" once the stream may
+// MXT period), period_us=<p> (default 7110), selffeed=1 (no host: the node moves its own
+// target on a circle, for instruction counts under -icount). Prints "controller: ready" once the stream may
 // start, and the report at the end; exit 0 when the limits were respected.
 #include "controller_node.hpp"
 
@@ -46,6 +47,7 @@ int main() {
   lieact::app::NodeOptions opt;
   opt.period_ns = static_cast<lieact::TimeNs>(arg(cmd, "period_us=", 7110u)) * 1000;
   const std::uint32_t cycles = arg(cmd, "cycles=", 1400u);
+  opt.self_feed = arg(cmd, "selffeed=", 0u) != 0;
   if (g_wakeup.start() != lieact::hal::HalStatus::Ok || g_clock.start() != lieact::hal::HalStatus::Ok ||
       g_uart.start(921600) != lieact::hal::HalStatus::Ok) {
     board::write("controller: clock or UART did not start\n");

@@ -5,6 +5,7 @@
 // every cycle. It watches its own output against the model's limits (commanded joint
 // position, velocity, acceleration and jerk by finite differences) and prints a report at the
 // end. Allocation-free; the board supplies the clock, the stream and the loop.
+#include <cmath>
 #include <cstdint>
 #include <lieact/board/board.hpp>
 #include <lieact/control/control.hpp>
@@ -25,6 +26,9 @@ struct NodeOptions {
   TimeNs period_ns = 7'110'000;  ///< the MXT cycle
   std::uint32_t servo_latency_cycles = 1;
   Scalar servo_tau_s = Scalar(0.004);
+  /// Benchmarks without a host: the node feeds itself one feature per cycle, a target moving on
+  /// a 3 cm circle (4 s per revolution) around the pose the task synced to.
+  bool self_feed = false;
 };
 
 /// Ratio of the commanded joint rates to the model's limits (finite differences of the
@@ -141,6 +145,7 @@ class ControllerNode {
   void cycle() noexcept {
     static_cast<void>(arm_.run_until(clock_.now()));
     link_.poll();
+    if (opt_.self_feed) self_feed();
     const control::CycleOutput<Scalar, kJoints>& out = loop_.run_cycle();
     if (out.send_command) {
       monitor_.add(out.q_command, out.status.time);
@@ -151,6 +156,25 @@ class ControllerNode {
   }
 
   hal::HalStatus wait_next() noexcept { return loop_.wait_next(); }
+
+  void self_feed() noexcept {
+    Task& t = made_.task;
+    if (!t.synced()) return;
+    if (!have_center_) {
+      center_ = t.target();
+      have_center_ = true;
+    }
+    const Scalar step = Scalar(6.2831853) * static_cast<Scalar>(static_cast<double>(opt_.period_ns) * 1e-9) / Scalar(4);
+    phase_ += step;
+    if (phase_ > Scalar(6.2831853)) phase_ -= Scalar(6.2831853);
+    wire::FeatureMessage<Scalar> m;
+    m.source = 1;
+    const Vec3<Scalar> p = center_.translation() +
+                           Scalar(0.03) * Vec3<Scalar>(std::cos(phase_) - Scalar(1), std::sin(phase_), Scalar(0));
+    m.feature.p = SE3<Scalar>(center_.rotation(), p);
+    m.feature.t = TimeSpan::at(clock_.now());
+    static_cast<void>(t.push_feature(m));
+  }
 
   const Task& task() const noexcept { return made_.task; }
   const hal::ControlLoop<Scalar, kJoints>& loop() const noexcept { return loop_; }
@@ -312,6 +336,9 @@ class ControllerNode {
   hal::ControlLoop<Scalar, kJoints> loop_;
   hal::WireLink<Scalar, Task> link_;
   LimitMonitor monitor_;
+  SE3<Scalar> center_{};
+  bool have_center_ = false;
+  Scalar phase_ = Scalar(0);
 };
 
 }  // namespace lieact::app

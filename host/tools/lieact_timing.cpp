@@ -515,83 +515,10 @@ QemuRun run_qemu(const Options& o) {
     q.note = "skipped: " + o.m4f_image + " or " + o.qemu_run + " does not exist";
     return q;
   }
-  char dir_tmpl[] = "/tmp/lieact-timing-XXXXXX";
-  if (::mkdtemp(dir_tmpl) == nullptr) die("mkdtemp");
-  const std::string sock_path = std::string(dir_tmpl) + "/uart.sock";
-  const int lfd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  sockaddr_un a{};
-  a.sun_family = AF_UNIX;
-  std::strncpy(a.sun_path, sock_path.c_str(), sizeof a.sun_path - 1);
-  if (lfd < 0 || ::bind(lfd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(lfd, 1) != 0)
-    die("cannot listen on " + sock_path);
-  Child child({o.qemu_run, "mps2-an386", o.m4f_image, "cycles=" + std::to_string(o.m4f_cycles)},
-              {"LIEACT_QEMU_UART=unix:" + sock_path, "LIEACT_QEMU_ICOUNT=0", "LIEACT_QEMU_TIMEOUT=180"});
-  pollfd pf{lfd, POLLIN, 0};
-  if (::poll(&pf, 1, 20000) != 1) {
-    ::close(lfd);
-    std::cerr << child.output();
-    q.note = "QEMU did not connect to the UART socket";
-    return q;
-  }
-  const int cfd = ::accept4(lfd, nullptr, nullptr, SOCK_CLOEXEC);
-  ::close(lfd);
-  ::unlink(sock_path.c_str());
-  ::rmdir(dir_tmpl);
-  if (cfd < 0) die("accept");
-  try {
-    st::Link link(cfd, false, "timing:m4f");
-    st::SessionOptions so;
-    st::StreamSession session(link, so);
-    const auto model = lieact::models::rv6s<double>();
-    std::optional<lieact::SE3<double>> start;
-    TimeNs last_ctrl = 0;
-    session.on_status = [&](const lieact::wire::Status<double>& s, TimeNs) {
-      last_ctrl = s.time;
-      if (start) return;
-      Eigen::Matrix<double, 6, 1> qv;
-      for (int i = 0; i < 6; ++i) qv(i) = s.q[static_cast<std::size_t>(i)];
-      start = model.chain.forward_tool(qv);
-    };
-    static_cast<void>(session.sync_clock(8, 300 * kMs));
-    const TimeNs wait_end = st::host_now() + 5 * kS;
-    while (!start && st::host_now() < wait_end)
-      if (!session.pump(10 * kMs)) break;
-    if (start) {
-      const Eigen::Quaterniond qr(start->rotation().matrix());
-      const TimeNs t0 = st::host_now();
-      for (TimeNs k = 0; !child.exited(); ++k) {
-        const TimeNs due = t0 + k * 10 * kMs;
-        bool open = true;
-        while (open && st::host_now() < due) open = session.pump(due - st::host_now());
-        if (!open) break;
-        const double ang = 2.0 * M_PI / o.rev_s * static_cast<double>(due - t0) * 1e-9;
-        const Eigen::Vector3d p = start->translation() + o.radius_m * Eigen::Vector3d(std::cos(ang) - 1.0, std::sin(ang), 0.0);
-        st::Step s;
-        s.kind = st::StepKind::Feature;
-        for (int i = 0; i < 3; ++i) s.p[i] = p(i);
-        s.q[0] = qr.w();
-        s.q[1] = qr.x();
-        s.q[2] = qr.y();
-        s.q[3] = qr.z();
-        s.label = "circle";
-        // The guest clock under -icount does not keep pace with the host: stamp each feature
-        // with the controller time of the newest status received (by construction in the
-        // controller's past, a few ms old) rather than with a host-derived estimate.
-        const auto cn = session.controller_now();
-        s.age = cn ? *cn - last_ctrl : 0;
-        if (s.age < 0) s.age = 0;
-        session.send_step(s);
-        q.features_sent += 1;
-      }
-    } else {
-      q.note = "no status from the image within 5 s; ";
-    }
-    while (!child.exited())
-      if (!session.pump(50 * kMs)) break;
-  } catch (const std::exception& e) {
-    // The image closes the UART when it ends; its report is on the console either way.
-    q.note = std::string("link ended: ") + e.what() + "; ";
-  }
+  // The image feeds itself (selffeed=1: a target on a 3 cm circle, one feature per cycle), so
+  // the count does not depend on a host stream whose clock the -icount guest cannot follow.
+  Child child({o.qemu_run, "mps2-an386", o.m4f_image, "cycles=" + std::to_string(o.m4f_cycles), "selffeed=1"},
+              {"LIEACT_QEMU_ICOUNT=0", "LIEACT_QEMU_TIMEOUT=180"});
   q.exit_code = child.wait(60 * kS);
   const std::string out = child.output();
   q.output = out;
@@ -740,8 +667,9 @@ int main(int argc, char** argv) {
   md << "\n## Instructions per cycle under QEMU (Cortex-M4F)\n\n";
   if (q.ran) {
     md << "`" << o.m4f_image << "` on mps2-an386 with `-icount shift=0` (1 instruction = 1 ns of guest time), "
-       << o.m4f_cycles << " cycles at 7.11 ms, UART0 on a unix socket fed with the same circle at 100 Hz ("
-       << fmt("%.0f", q.features_sent) << " sent, " << fmt("%.0f", q.features_accepted)
+       << o.m4f_cycles << " cycles at 7.11 ms; the image feeds itself one feature per cycle (`selffeed=1`: a target "
+          "on a 3 cm circle around its start pose, "
+       << fmt("%.0f", q.features_accepted)
        << " accepted). The image's execution-time statistics (`exec_ns`, read from its free-running timer) are "
           "therefore instruction counts; the timer's tick bounds their resolution.\n\n"
        << "| quantity | n | p50 | p99 | p99.9 | max |\n|---|---:|---:|---:|---:|---:|\n"
