@@ -47,5 +47,5 @@ if(TARGET lieact_board_linux_rt AND TARGET lieact_hal_posix AND TARGET lieact_ha
     lieact::board_linux_rt lieact_board_api lieact_host_stream lieact_host_report lieact_test_warnings)
   # The tool replaces the global operator new/delete (malloc/free) to count allocations in the
   # timed cycle; GCC then misreads the inlined pairs as mismatched.
-  target_compile_options(lieact_timing PRIVATE -Wno-mismatched-new-delete)
+  target_compile_options(lieact_timing PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
 endif()

@@ -4,3 +4,8 @@
 lieact_add_suite(test_control_unit SOURCES control_task.cpp control_timing.cpp TIMEOUT 600)
 lieact_add_suite(test_control_loop SOURCES control_loop.cpp LIBS lieact::hal TIMEOUT 300)
 lieact_add_suite(test_control_noalloc HOST_ONLY SOURCES control_noalloc.cpp TIMEOUT 120)
+if(TARGET test_control_noalloc)
+  # The test replaces the global operator new/delete with counting malloc/free wrappers; GCC
+  # (at -O1, the sanitizer build) pairs the inlined new/delete and misreads them as mismatched.
+  target_compile_options(test_control_noalloc PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
+endif()
