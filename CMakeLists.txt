@@ -21,8 +21,8 @@ option(LIEACT_SANITIZE "Build with address and undefined-behaviour sanitizers (h
 option(LIEACT_BUILD_TESTS "Build the test suites" ON)
 option(LIEACT_BUILD_BENCH "Build the benchmarks (host and boards)" ON)
 set(LIEACT_TEST_SET "full" CACHE STRING
-    "Suites to build: full (every suite) or smoke (the suites marked SMOKE: boards that share an ISA with a fully tested one)")
-set_property(CACHE LIEACT_TEST_SET PROPERTY STRINGS full smoke)
+    "Suites to build: full (every suite), smoke (the suites marked SMOKE: boards that share an ISA with a fully tested one) or fixed (SMOKE + FIXED: the FPU-less board)")
+set_property(CACHE LIEACT_TEST_SET PROPERTY STRINGS full smoke fixed)
 
 if(LIEACT_BOARD MATCHES "^(qemu-mps2-an38[56]|netduinoplus2)$")
   set(LIEACT_CORTEX_M ON)

@@ -10,11 +10,21 @@ if(LIEACT_BOARD STREQUAL "host")
   find_path(LIEACT_CMOCKA_INCLUDE cmocka.h REQUIRED)
 endif()
 
-# lieact_add_suite(<name> SOURCES ... [HOST_ONLY] [TARGET_ONLY] [SMOKE] [LIBS ...] [TIMEOUT s] [ARGS ...])
+# lieact_add_suite(<name> SOURCES ... [HOST_ONLY] [TARGET_ONLY] [SMOKE] [FIXED] [NO_SANITIZE]
+#                  [LIBS ...] [TIMEOUT s] [ARGS ...])
 # SMOKE: also built when LIEACT_TEST_SET=smoke (presets whose ISA another preset tests fully).
+# FIXED: also built when LIEACT_TEST_SET=fixed (the FPU-less board: fixed-point suites + SMOKE).
+# NO_SANITIZE: skipped in sanitizer builds (pure fixed-size arithmetic, run by the plain host
+# build; the sanitizer build is for memory and undefined behaviour in input handling).
 function(lieact_add_suite name)
-  cmake_parse_arguments(S "HOST_ONLY;TARGET_ONLY;SMOKE" "TIMEOUT" "SOURCES;LIBS;ARGS" ${ARGN})
+  cmake_parse_arguments(S "HOST_ONLY;TARGET_ONLY;SMOKE;FIXED;NO_SANITIZE" "TIMEOUT" "SOURCES;LIBS;ARGS" ${ARGN})
   if(LIEACT_TEST_SET STREQUAL "smoke" AND NOT S_SMOKE)
+    return()
+  endif()
+  if(LIEACT_TEST_SET STREQUAL "fixed" AND NOT S_SMOKE AND NOT S_FIXED)
+    return()
+  endif()
+  if(LIEACT_SANITIZE AND S_NO_SANITIZE)
     return()
   endif()
   if(S_HOST_ONLY AND NOT LIEACT_HOST_NATIVE)

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The test command: installs what it needs, then configures, builds and tests every preset.
 #   tests/run.sh [preset ...]     (default: all; LIEACT_JOBS overrides the parallelism)
-# host, host-asan (at -O1), cortex-m4f and cortex-m3 run their full suites (smaller default case
-# counts on the boards); stm32f405 (same core as cortex-m4f) and aarch64-linux build the library
-# and the suites marked SMOKE (LIEACT_TEST_SET=smoke) and run them;
+# host and cortex-m4f run every suite (smaller default case counts on the board; the HIL runs on
+# both); host-asan (at -O1) every suite except the NO_SANITIZE arithmetic ones; cortex-m3 the
+# fixed-point and SMOKE suites and the float-free image check (LIEACT_TEST_SET=fixed);
+# stm32f405 (same core as cortex-m4f) and aarch64-linux the SMOKE suites (LIEACT_TEST_SET=smoke);
 # host-fuzz runs every decoder's libFuzzer target for a bounded count (LIEACT_FUZZ_RUNS).
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -28,8 +28,8 @@ endif()
 # Accuracy on every platform against tables generated on the host with a __float128 reference
 # (no wide floating type exists on the boards). The host also regenerates the table and checks
 # that the committed one is current.
-lieact_add_suite(test_lie_target_accuracy SMOKE SOURCES lie_target_accuracy.cpp TIMEOUT 300)
-if(LIEACT_HOST_NATIVE)
+lieact_add_suite(test_lie_target_accuracy NO_SANITIZE SMOKE SOURCES lie_target_accuracy.cpp TIMEOUT 300)
+if(LIEACT_HOST_NATIVE AND NOT LIEACT_SANITIZE)
   add_executable(gen_lie_tables gen_lie_tables.cpp)
   target_link_libraries(gen_lie_tables PRIVATE lieact_test_support quadmath)
   add_test(NAME lie_reference_tables_are_current

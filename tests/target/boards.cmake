@@ -14,7 +14,7 @@ if(LIEACT_BOARD MATCHES "^qemu-mps2-an38[56]$")
 endif()
 
 if(LIEACT_CORTEX_M)
-  lieact_add_suite(test_systick_clock TARGET_ONLY SOURCES systick_clock_tests.cpp LIBS lieact::hal TIMEOUT 300)
+  lieact_add_suite(test_systick_clock FIXED TARGET_ONLY SOURCES systick_clock_tests.cpp LIBS lieact::hal TIMEOUT 300)
   add_test(NAME test_systick_clock_icount COMMAND test_systick_clock icount=1)
   set_tests_properties(test_systick_clock_icount PROPERTIES ENVIRONMENT "LIEACT_QEMU_ICOUNT=0" TIMEOUT 300)
 endif()

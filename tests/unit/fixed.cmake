@@ -1,6 +1,6 @@
 # Fixed-point scalar (firmware/include/lieact/scalar/fixed*.hpp): arithmetic and math
 # functions, on the host and every board.
-lieact_add_suite(test_fixed SOURCES fixed_arith.cpp fixed_math.cpp fixed_traits.cpp TIMEOUT 300)
+lieact_add_suite(test_fixed FIXED SOURCES fixed_arith.cpp fixed_math.cpp fixed_traits.cpp TIMEOUT 300)
 # The Lie core on Fixed<28> (SO3q, SE3q): accuracy against double, LSB properties, saturation
 # status, composition drift. Host: 2e4 cases per zone; boards: ~200 (scale=N for more).
-lieact_add_suite(test_fixed_lie SOURCES fixed_lie.cpp TIMEOUT 300)
+lieact_add_suite(test_fixed_lie FIXED SOURCES fixed_lie.cpp TIMEOUT 300)
