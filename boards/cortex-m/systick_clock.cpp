@@ -28,6 +28,7 @@ hal::HalStatus SysTickClock::start() noexcept {
   if (!g_clock.compare_exchange_strong(expected, this)) return hal::HalStatus::AlreadyStarted;
   reg32(kCsr) = 0u;
   base_.store(0);
+  last_ticks_ = 0;
   wraps_.store(0, std::memory_order_relaxed);
   cortex_m::systick_set_priority(0u);
   reg32(kRvr) = reload_;
@@ -78,7 +79,19 @@ TimeNs SysTickClock::to_ns(std::uint64_t t) const noexcept {
   return static_cast<TimeNs>(q * kNsPerS + rem * kNsPerS / cpu_hz_);
 }
 
-TimeNs SysTickClock::now() const noexcept { return to_ns(ticks()); }
+TimeNs SysTickClock::now() const noexcept {
+  // QEMU may show the reloaded counter before its timer callback sets the SysTick pending bit;
+  // ticks() then reads one period short. Never report less than before (the clock then holds
+  // for at most one period instead of stepping back).
+  const std::uint64_t t = ticks();
+  std::uint64_t r = 0;
+  {
+    cortex_m::InterruptLock lock;
+    if (t > last_ticks_) last_ticks_ = t;
+    r = last_ticks_;
+  }
+  return to_ns(r);
+}
 
 hal::HalStatus SysTickClock::wait_until(TimeNs deadline) noexcept {
   if (!time_valid(deadline)) return hal::HalStatus::BadArgument;

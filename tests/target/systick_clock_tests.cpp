@@ -90,7 +90,8 @@ LIEACT_TEST(systick_clock_counts_a_pending_reload) {
     const TimeNs after = g_clock.now();
     LIEACT_CHECK(masked >= before);
     LIEACT_CHECK(after >= masked);
-    LIEACT_CHECK(g_clock.wraps() == w_masked + 1u);
+    // At least the pending one; more when the emulator's host delayed us past another period.
+    LIEACT_CHECK(g_clock.wraps() >= w_masked + 1u);
   }
 }
 

@@ -62,6 +62,9 @@ class SysTickClock final : public hal::Clock {
   Clock64 base_;
   std::atomic<std::uint32_t> wraps_{0};
   std::atomic<bool> started_{false};
+  /// Largest tick count returned so far (updated with interrupts masked): keeps now()
+  /// monotonic when an emulator shows a reloaded counter before it sets the pending bit.
+  mutable std::uint64_t last_ticks_ = 0;
 };
 
 }  // namespace lieact::board
