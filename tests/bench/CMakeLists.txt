@@ -1,6 +1,8 @@
 # Benchmarks: reported, never asserted (shared, noisy machines). Host: instruction counts
 # under callgrind and ns with Google Benchmark, built -O3 for the baseline x86-64 ISA. Boards:
 # instructions per call under QEMU -icount. tests/bench/run-bench.sh produces the tables.
+# The timing report's smoke test runs in every host build (the tool is a host tool).
+include(${CMAKE_CURRENT_SOURCE_DIR}/timing.cmake)
 if(NOT LIEACT_BUILD_BENCH)
   return()
 endif()
@@ -37,6 +39,6 @@ elseif(LIEACT_CORTEX_M)
   set_tests_properties(bench_lie_target_smoke PROPERTIES PASS_REGULAR_EXPRESSION "SE3 exp")
 endif()
 
-foreach(_module kinematics motion timing)
+foreach(_module kinematics motion)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${_module}.cmake OPTIONAL)
 endforeach()

@@ -13,7 +13,7 @@ calls=2000
 [ "${1:-}" = "--calls" ] && calls=$2
 host/tools/install-deps.sh >/dev/null
 for p in host cortex-m4f cortex-m3; do
-  cmake --preset "$p" >/dev/null
+  cmake --preset "$p" -DLIEACT_BUILD_BENCH=ON >/dev/null
   cmake --build --preset "$p" --target $( [ $p = host ] && echo "bench_lie_count bench_lie_gbench bench_accuracy_table" || echo bench_lie_target ) >/dev/null
 done
 out=build/reports/lie-bench.md

@@ -10,7 +10,7 @@ cd "$(dirname "$0")/../.."
 calls=1000
 [ "${1:-}" = "--calls" ] && calls=$2
 for p in host cortex-m4f cortex-m3; do
-  cmake --preset "$p" >/dev/null
+  cmake --preset "$p" -DLIEACT_BUILD_BENCH=ON >/dev/null
   cmake --build --preset "$p" --target $( [ $p = host ] && echo "bench_kinematics_count bench_kinematics_time" || echo bench_kinematics_target ) >/dev/null
 done
 out=build/reports/kinematics-bench.md

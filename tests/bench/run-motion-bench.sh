@@ -20,7 +20,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 for p in host cortex-m4f cortex-m3; do
-  cmake --preset "$p" >/dev/null
+  cmake --preset "$p" -DLIEACT_BUILD_BENCH=ON >/dev/null
   if [ "$p" = host ]; then
     cmake --build --preset host -j2 --target bench_motion_optimality bench_motion_count bench_motion_plots >/dev/null
   else

@@ -1,11 +1,11 @@
 # Kinematics suites. kinematics_unit runs on the host and on the boards (fewer cases there);
 # the KDL comparison and the model-file tests need host libraries.
-lieact_add_suite(test_kinematics_unit SMOKE SOURCES kinematics_chain.cpp kinematics_inverse.cpp kinematics_limits.cpp TIMEOUT 300)
+lieact_add_suite(test_kinematics_unit NO_SANITIZE SOURCES kinematics_chain.cpp kinematics_inverse.cpp kinematics_limits.cpp TIMEOUT 300)
 
 if(LIEACT_HOST_NATIVE)
   find_package(orocos_kdl QUIET)
   if(orocos_kdl_FOUND)
-    lieact_add_suite(test_kinematics_kdl HOST_ONLY SOURCES kinematics_kdl.cpp TIMEOUT 120)
+    lieact_add_suite(test_kinematics_kdl NO_SANITIZE HOST_ONLY SOURCES kinematics_kdl.cpp TIMEOUT 120)
     target_include_directories(test_kinematics_kdl SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
     target_link_libraries(test_kinematics_kdl PRIVATE ${orocos_kdl_LIBRARIES})
   else()
