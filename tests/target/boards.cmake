@@ -15,8 +15,10 @@ endif()
 
 if(LIEACT_CORTEX_M)
   lieact_add_suite(test_systick_clock FIXED TARGET_ONLY SOURCES systick_clock_tests.cpp LIBS lieact::hal TIMEOUT 300)
-  add_test(NAME test_systick_clock_icount COMMAND test_systick_clock icount=1)
-  set_tests_properties(test_systick_clock_icount PROPERTIES ENVIRONMENT "LIEACT_QEMU_ICOUNT=0" TIMEOUT 300)
+  if(TARGET test_systick_clock)
+    add_test(NAME test_systick_clock_icount COMMAND test_systick_clock icount=1)
+    set_tests_properties(test_systick_clock_icount PROPERTIES ENVIRONMENT "LIEACT_QEMU_ICOUNT=0" TIMEOUT 300)
+  endif()
 endif()
 
 # Linux board runtime: on the host (cmocka) and on the Linux board presets.
