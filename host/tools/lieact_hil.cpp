@@ -12,6 +12,7 @@
 //   lieact_hil --board m4f --qemu-run <qemu-run.sh> --image <lieact_controller.elf> [opts]
 //   lieact_hil --board linux --controller <lieact_controller> [opts]
 //   opts: --report <dir>  --seed <n>  --speed <m/s, default 0.05>
+#include <lieact/host/child_process.hpp>
 #include <lieact/host/report.hpp>
 #include <lieact/host/stream/link.hpp>
 #include <lieact/host/stream/scenario.hpp>
@@ -39,11 +40,10 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
-
-extern char** environ;
 
 namespace {
 
@@ -91,86 +91,6 @@ Options parse(int argc, char** argv) {
 }
 
 /// The controller process: started with its stdout on a pipe that a thread collects.
-class Child {
- public:
-  Child(const std::vector<std::string>& args, const std::vector<std::string>& extra_env) {
-    int p[2];
-    if (::pipe2(p, O_CLOEXEC) != 0) die("pipe");
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_adddup2(&fa, p[1], 1);
-    std::vector<char*> av;
-    for (const auto& s : args) av.push_back(const_cast<char*>(s.c_str()));
-    av.push_back(nullptr);
-    std::vector<std::string> env_store;
-    for (char** e = environ; *e != nullptr; ++e) env_store.emplace_back(*e);
-    for (const auto& e : extra_env) env_store.push_back(e);
-    std::vector<char*> ev;
-    for (auto& s : env_store) ev.push_back(s.data());
-    ev.push_back(nullptr);
-    if (posix_spawn(&pid_, av[0], &fa, nullptr, av.data(), ev.data()) != 0) die("cannot start " + args[0]);
-    posix_spawn_file_actions_destroy(&fa);
-    ::close(p[1]);
-    fd_ = p[0];
-    reader_ = std::thread([this] {
-      char buf[4096];
-      for (;;) {
-        const ssize_t n = ::read(fd_, buf, sizeof buf);
-        if (n <= 0) break;
-        std::lock_guard<std::mutex> g(m_);
-        out_.append(buf, static_cast<std::size_t>(n));
-      }
-    });
-  }
-  ~Child() {
-    if (pid_ > 0 && !exited_) {
-      ::kill(pid_, SIGTERM);
-      wait(5 * kS);
-    }
-    if (reader_.joinable()) reader_.join();
-    if (fd_ >= 0) ::close(fd_);
-  }
-  /// Waits up to timeout for the exit; the exit status, or -1 on timeout.
-  int wait(TimeNs timeout) {
-    const TimeNs end = st::host_now() + timeout;
-    while (!exited_) {
-      int status = 0;
-      const pid_t r = ::waitpid(pid_, &status, WNOHANG);
-      if (r == pid_) {
-        exited_ = true;
-        code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        break;
-      }
-      if (st::host_now() > end) return -1;
-      ::usleep(20000);
-    }
-    if (reader_.joinable()) reader_.join();
-    return code_;
-  }
-  bool exited() {
-    if (!exited_) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        exited_ = true;
-        code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-    }
-    return exited_;
-  }
-  std::string output() {
-    std::lock_guard<std::mutex> g(m_);
-    return out_;
-  }
-
- private:
-  pid_t pid_ = -1;
-  int fd_ = -1;
-  bool exited_ = false;
-  int code_ = -1;
-  std::thread reader_;
-  std::mutex m_;
-  std::string out_;
-};
 
 struct StatusRow {
   TimeNs host = 0;
@@ -243,11 +163,16 @@ int main(int argc, char** argv) {
   } else {
     args = {o.controller, "--link", "unix:" + sock_path, "cycles=" + std::to_string(cycles)};
   }
-  Child child(args, env);
+  std::optional<lieact::host::ChildProcess> child;
+  try {
+    child.emplace(args, env);
+  } catch (const std::exception& e) {
+    die(e.what());
+  }
 
   pollfd pf{lfd, POLLIN, 0};
   if (::poll(&pf, 1, 20000) != 1) {
-    std::cerr << child.output();
+    std::cerr << child->output();
     die("the controller did not connect to " + sock_path);
   }
   const int cfd = ::accept4(lfd, nullptr, nullptr, SOCK_CLOEXEC);
@@ -379,11 +304,11 @@ int main(int argc, char** argv) {
     feature(target, 0, "target " + phase_at(t));
   }
   // Let the controller finish its cycles and print its report.
-  while (!child.exited()) {
+  while (!child->exited()) {
     if (!session.pump(50 * kMs)) break;
   }
-  const int code = child.wait(60 * kS);
-  const std::string out = child.output();
+  const int code = child->wait(60 * kS);
+  const std::string out = child->output();
   std::printf("%s", out.c_str());
 
   // ---- analysis ----

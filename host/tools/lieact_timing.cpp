@@ -22,6 +22,7 @@
 #include <lieact/board/periodic_runner.hpp>
 #include <lieact/hal/posix/posix_clock.hpp>
 #include <lieact/hal/sim/sim_serial.hpp>
+#include <lieact/host/child_process.hpp>
 #include <lieact/host/report.hpp>
 #include <lieact/host/stream/link.hpp>
 #include <lieact/host/stream/scenario.hpp>
@@ -397,80 +398,6 @@ CyclicRun run_cyclictest(const Options& o, std::uint32_t period_us, std::uint64_
 // ------------------------------------------------------------------------------------------
 // 3. QEMU: instructions per cycle on the Cortex-M4F controller image
 
-class Child {
- public:
-  Child(const std::vector<std::string>& args, const std::vector<std::string>& extra_env) {
-    int p[2];
-    if (::pipe2(p, O_CLOEXEC) != 0) die("pipe");
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_adddup2(&fa, p[1], 1);
-    std::vector<char*> av;
-    for (const auto& s : args) av.push_back(const_cast<char*>(s.c_str()));
-    av.push_back(nullptr);
-    std::vector<std::string> env_store;
-    for (char** e = environ; *e != nullptr; ++e) env_store.emplace_back(*e);
-    for (const auto& e : extra_env) env_store.push_back(e);
-    std::vector<char*> ev;
-    for (auto& s : env_store) ev.push_back(s.data());
-    ev.push_back(nullptr);
-    if (posix_spawn(&pid_, av[0], &fa, nullptr, av.data(), ev.data()) != 0) die("cannot start " + args[0]);
-    posix_spawn_file_actions_destroy(&fa);
-    ::close(p[1]);
-    fd_ = p[0];
-    reader_ = std::thread([this] {
-      char buf[4096];
-      for (;;) {
-        const ssize_t n = ::read(fd_, buf, sizeof buf);
-        if (n <= 0) break;
-        std::lock_guard<std::mutex> g(m_);
-        out_.append(buf, static_cast<std::size_t>(n));
-      }
-    });
-  }
-  ~Child() {
-    if (pid_ > 0 && !exited_) {
-      ::kill(pid_, SIGTERM);
-      wait(5 * kS);
-    }
-    if (reader_.joinable()) reader_.join();
-    if (fd_ >= 0) ::close(fd_);
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-  int wait(TimeNs timeout) {
-    const TimeNs end = st::host_now() + timeout;
-    while (!exited()) {
-      if (st::host_now() > end) return -1;
-      ::usleep(20000);
-    }
-    if (reader_.joinable()) reader_.join();
-    return code_;
-  }
-  bool exited() {
-    if (!exited_) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        exited_ = true;
-        code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-    }
-    return exited_;
-  }
-  std::string output() {
-    std::lock_guard<std::mutex> g(m_);
-    return out_;
-  }
-
- private:
-  pid_t pid_ = -1;
-  int fd_ = -1;
-  bool exited_ = false;
-  int code_ = -1;
-  std::thread reader_;
-  std::mutex m_;
-  std::string out_;
-};
 
 struct QemuRun {
   bool ran = false;
@@ -517,10 +444,15 @@ QemuRun run_qemu(const Options& o) {
   }
   // The image feeds itself (selffeed=1: a target on a 3 cm circle, one feature per cycle), so
   // the count does not depend on a host stream whose clock the -icount guest cannot follow.
-  Child child({o.qemu_run, "mps2-an386", o.m4f_image, "cycles=" + std::to_string(o.m4f_cycles), "selffeed=1"},
-              {"LIEACT_QEMU_ICOUNT=0", "LIEACT_QEMU_TIMEOUT=180"});
-  q.exit_code = child.wait(60 * kS);
-  const std::string out = child.output();
+  std::optional<lieact::host::ChildProcess> child;
+  try {
+    child.emplace(std::vector<std::string>{o.qemu_run, "mps2-an386", o.m4f_image, "cycles=" + std::to_string(o.m4f_cycles), "selffeed=1"},
+                  std::vector<std::string>{"LIEACT_QEMU_ICOUNT=0", "LIEACT_QEMU_TIMEOUT=180"});
+  } catch (const std::exception& e) {
+    die(e.what());
+  }
+  q.exit_code = child->wait(60 * kS);
+  const std::string out = child->output();
   q.output = out;
   double v[5];
   if (!parse_stats_line(out, "exec_ns", v, &q.exec_line)) {
