@@ -71,44 +71,26 @@ inline Encoded encode_clock_response(const ClockSyncResponse& p, std::uint32_t s
 inline Decoded<ClockSyncRequest> decode_clock_request(const std::uint8_t* data,
                                                       std::size_t n) noexcept {
   Decoded<ClockSyncRequest> d;
-  FrameView v = check_frame(data, n);
-  if (v.ok() && v.header.type != FrameType::ClockSyncRequest) v.error = WireError::WrongType;
-  d.sequence = v.header.sequence;
-  if (!v.ok()) {
-    d.error = v.error;
-  } else if (v.header.length != kClockRequestPayload) {
-    d.error = WireError::BadLength;
-  } else {
-    ByteReader r(v.payload, v.header.length);
-    const TimeNs t1 = r.i64();
-    if (!time_valid(t1)) d.error = WireError::BadTime;
-    else d.value.t1 = t1;
-  }
-  return d;
+  FrameView v;
+  if (!open_payload(d, v, data, n, FrameType::ClockSyncRequest, kClockRequestPayload)) return d;
+  ByteReader r(v.payload, v.header.length);
+  ClockSyncRequest p;
+  p.t1 = r.i64();
+  return close_payload(d, p, time_valid(p.t1) ? WireError::None : WireError::BadTime);
 }
 
 inline Decoded<ClockSyncResponse> decode_clock_response(const std::uint8_t* data,
                                                         std::size_t n) noexcept {
   Decoded<ClockSyncResponse> d;
-  FrameView v = check_frame(data, n);
-  if (v.ok() && v.header.type != FrameType::ClockSyncResponse) v.error = WireError::WrongType;
-  d.sequence = v.header.sequence;
-  if (!v.ok()) {
-    d.error = v.error;
-  } else if (v.header.length != kClockResponsePayload) {
-    d.error = WireError::BadLength;
-  } else {
-    ByteReader r(v.payload, v.header.length);
-    ClockSyncResponse p;
-    p.t1 = r.i64();
-    p.t2 = r.i64();
-    p.t3 = r.i64();
-    if (!time_valid(p.t1) || !time_valid(p.t2) || !time_valid(p.t3) || p.t2 > p.t3)
-      d.error = WireError::BadTime;
-    else
-      d.value = p;
-  }
-  return d;
+  FrameView v;
+  if (!open_payload(d, v, data, n, FrameType::ClockSyncResponse, kClockResponsePayload)) return d;
+  ByteReader r(v.payload, v.header.length);
+  ClockSyncResponse p;
+  p.t1 = r.i64();
+  p.t2 = r.i64();
+  p.t3 = r.i64();
+  const bool valid = time_valid(p.t1) && time_valid(p.t2) && time_valid(p.t3) && p.t2 <= p.t3;
+  return close_payload(d, p, valid ? WireError::None : WireError::BadTime);
 }
 
 /// One completed exchange. offset: controller minus host clock (ns); delay: round trip minus

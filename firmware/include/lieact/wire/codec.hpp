@@ -256,13 +256,6 @@ bool non_negative(S x) noexcept {
   return x >= S(0);
 }
 
-/// Envelope check plus the expected type.
-inline FrameView open_frame(const std::uint8_t* data, std::size_t n, FrameType want) noexcept {
-  FrameView v = check_frame(data, n);
-  if (v.ok() && v.header.type != want) v.error = WireError::WrongType;
-  return v;
-}
-
 inline Encoded close_frame(ByteWriter& w, std::uint8_t* out, WireError e) noexcept {
   if (e != WireError::None) return {0, e};
   const std::size_t n = finish_frame(w, out);
@@ -298,16 +291,8 @@ Encoded encode_feature(const FeatureMessage<S>& m, std::uint32_t sequence, std::
 template <typename S>
 Decoded<FeatureMessage<S>> decode_feature(const std::uint8_t* data, std::size_t n) noexcept {
   Decoded<FeatureMessage<S>> d;
-  const FrameView v = detail::open_frame(data, n, FrameType::Feature);
-  d.sequence = v.header.sequence;
-  if (!v.ok()) {
-    d.error = v.error;
-    return d;
-  }
-  if (v.header.length != kFeaturePayload) {
-    d.error = WireError::BadLength;
-    return d;
-  }
+  FrameView v;
+  if (!open_payload(d, v, data, n, FrameType::Feature, kFeaturePayload)) return d;
   ByteReader r(v.payload, v.header.length);
   WireError e = WireError::None;
   FeatureMessage<S> m;
@@ -319,12 +304,7 @@ Decoded<FeatureMessage<S>> decode_feature(const std::uint8_t* data, std::size_t 
   m.feature.t.begin = detail::get_time(r, e);
   m.feature.t.end = detail::get_time(r, e);
   if (e == WireError::None && m.feature.t.begin > m.feature.t.end) e = WireError::BadTime;
-  if (e != WireError::None) {
-    d.error = e;
-    return d;
-  }
-  d.value = m;
-  return d;
+  return close_payload(d, m, e);
 }
 
 // ------------------------------------------------------------------------------------------
@@ -387,16 +367,8 @@ Encoded encode_command(const Command<S>& c, std::uint32_t sequence, std::uint8_t
 template <typename S>
 Decoded<Command<S>> decode_command(const std::uint8_t* data, std::size_t n) noexcept {
   Decoded<Command<S>> d;
-  const FrameView v = detail::open_frame(data, n, FrameType::Command);
-  d.sequence = v.header.sequence;
-  if (!v.ok()) {
-    d.error = v.error;
-    return d;
-  }
-  if (v.header.length < kCommandHeader) {
-    d.error = WireError::BadLength;
-    return d;
-  }
+  FrameView v;
+  if (!open_payload(d, v, data, n, FrameType::Command, kCommandHeader, true)) return d;
   ByteReader r(v.payload, v.header.length);
   const std::uint8_t kind = r.u8();
   if (!command_kind_known(kind)) {
@@ -449,12 +421,7 @@ Decoded<Command<S>> decode_command(const std::uint8_t* data, std::size_t n) noex
     case CommandKind::Reset:
       break;
   }
-  if (e != WireError::None) {
-    d.error = e;
-    return d;
-  }
-  d.value = c;
-  return d;
+  return close_payload(d, c, e);
 }
 
 // ------------------------------------------------------------------------------------------
@@ -490,16 +457,8 @@ Encoded encode_status(const Status<S>& s, std::uint32_t sequence, std::uint8_t* 
 template <typename S>
 Decoded<Status<S>> decode_status(const std::uint8_t* data, std::size_t n) noexcept {
   Decoded<Status<S>> d;
-  const FrameView v = detail::open_frame(data, n, FrameType::Status);
-  d.sequence = v.header.sequence;
-  if (!v.ok()) {
-    d.error = v.error;
-    return d;
-  }
-  if (v.header.length != kStatusPayload) {
-    d.error = WireError::BadLength;
-    return d;
-  }
+  FrameView v;
+  if (!open_payload(d, v, data, n, FrameType::Status, kStatusPayload)) return d;
   ByteReader r(v.payload, v.header.length);
   WireError e = WireError::None;
   Status<S> s;
@@ -519,12 +478,7 @@ Decoded<Status<S>> decode_status(const std::uint8_t* data, std::size_t n) noexce
   s.pose = detail::get_pose<S>(r, e);
   s.gripper_width = detail::get_f32<S>(r, e);
   if (e == WireError::None && !detail::non_negative(s.gripper_width)) e = WireError::OutOfRange;
-  if (e != WireError::None) {
-    d.error = e;
-    return d;
-  }
-  d.value = s;
-  return d;
+  return close_payload(d, s, e);
 }
 
 }  // namespace lieact::wire

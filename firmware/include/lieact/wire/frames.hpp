@@ -156,6 +156,34 @@ inline FrameView check_frame(const std::uint8_t* data, std::size_t n) noexcept {
   return v;
 }
 
+/// The common first step of every decoder: checks the envelope and the frame type, copies the
+/// sequence number into d, and checks the payload length (exactly `length`, or at least it
+/// when `at_least`). On failure sets d.error and returns false; on success `v` holds the view.
+template <typename T>
+bool open_payload(Decoded<T>& d, FrameView& v, const std::uint8_t* data, std::size_t n,
+                  FrameType want, std::size_t length, bool at_least = false) noexcept {
+  v = check_frame(data, n);
+  if (v.ok() && v.header.type != want) v.error = WireError::WrongType;
+  d.sequence = v.header.sequence;
+  if (!v.ok()) {
+    d.error = v.error;
+    return false;
+  }
+  if (at_least ? v.header.length < length : v.header.length != length) {
+    d.error = WireError::BadLength;
+    return false;
+  }
+  return true;
+}
+
+/// The common last step: the decoded value if no field check failed, else the first error.
+template <typename T>
+Decoded<T> close_payload(Decoded<T>& d, const T& value, WireError e) noexcept {
+  if (e != WireError::None) d.error = e;
+  else d.value = value;
+  return d;
+}
+
 /// Writes a header with a zero length placeholder; finish_frame fills length and CRC.
 inline void begin_frame(ByteWriter& w, FrameType type, std::uint32_t sequence) noexcept {
   w.u8(kWireVersion);

@@ -102,6 +102,13 @@ class WireLink {
     if (i < kWireErrorCount) ++c_.rejected[i];
   }
 
+  /// True for a decoded frame; a refused one is counted by its reason.
+  template <typename T>
+  bool accepted(const wire::Decoded<T>& d) noexcept {
+    if (!d.ok()) reject(d.error);
+    return d.ok();
+  }
+
   void dispatch(const std::uint8_t* f, std::size_t n) noexcept {
     const wire::FrameView v = wire::check_frame(f, n);
     if (!v.ok()) {
@@ -111,20 +118,14 @@ class WireLink {
     switch (v.header.type) {
       case wire::FrameType::Feature: {
         const auto d = wire::decode_feature<S>(f, n);
-        if (!d.ok()) {
-          reject(d.error);
-          return;
-        }
+        if (!accepted(d)) return;
         ++c_.features;
         if (!sink_.push_feature(d.value)) ++c_.sink_full;
         return;
       }
       case wire::FrameType::Command: {
         const auto d = wire::decode_command<S>(f, n);
-        if (!d.ok()) {
-          reject(d.error);
-          return;
-        }
+        if (!accepted(d)) return;
         ++c_.commands;
         if (!sink_.push_command(d.value)) ++c_.sink_full;
         return;
@@ -132,10 +133,7 @@ class WireLink {
       case wire::FrameType::ClockSyncRequest: {
         const TimeNs t2 = clock_.now();
         const auto d = wire::decode_clock_request(f, n);
-        if (!d.ok()) {
-          reject(d.error);
-          return;
-        }
+        if (!accepted(d)) return;
         std::uint8_t out[wire::kMaxFrameSize];
         const TimeNs t3 = clock_.now();
         const wire::Encoded e = wire::encode_clock_response(wire::answer(d.value, t2, t3), tx_seq_++, out, sizeof out);
