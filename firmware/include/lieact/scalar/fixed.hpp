@@ -64,8 +64,55 @@ constexpr std::int64_t round_shift(std::int64_t v, int sh) noexcept {
   return (v + (half - 1) + ((v >> sh) & 1)) >> sh;
 }
 
-/// round(n / d), ties to even, d != 0, |n| < 2^62, |d| <= 2^32.
+/// floor(n / d) and n mod d for a quotient that fits 32 bits ((n >> 32) < d, so d != 0),
+/// from 32-bit divisions only (ARMv7-M has a 32 / 32 divide; a 64 / 64 one is a library call
+/// of 100+ instructions): long division by the normalised divisor in two base-2^16 digits,
+/// each estimated from the divisor's top half and corrected at most twice (Knuth, TAOCP
+/// 4.3.1 algorithm D; the two corrections are written out, so the cost is bounded).
+constexpr std::uint32_t udivrem64_32(std::uint64_t n, std::uint32_t d, std::uint32_t& rem) noexcept {
+  const int s = __builtin_clz(d);
+  const std::uint32_t v = d << s;  // top bit set
+  const std::uint64_t un = n << s;  // exact: n < d 2^32
+  const std::uint32_t vh = v >> 16;
+  const std::uint32_t vl = v & 0xFFFFu;
+  const auto u32 = static_cast<std::uint32_t>(un >> 32);  // < v
+  const auto lo = static_cast<std::uint32_t>(un);
+  const std::uint32_t u1 = lo >> 16;
+  const std::uint32_t u0 = lo & 0xFFFFu;
+  // One digit: q = floor((top 2^16 + next) / v) for top < v, from floor(top / vh).
+  const auto digit = [vh, vl](std::uint32_t top, std::uint32_t next) {
+    std::uint32_t q = top / vh;
+    std::uint32_t r = top - q * vh;
+    for (int k = 0; k < 2; ++k) {
+      if (r <= 0xFFFFu && (q > 0xFFFFu || q * vl > ((r << 16) | next))) {
+        --q;
+        r += vh;
+      }
+    }
+    return q;
+  };
+  const std::uint32_t q1 = digit(u32, u1);
+  const std::uint32_t mid = ((u32 << 16) | u1) - q1 * v;  // the partial remainder, < v
+  const std::uint32_t q0 = digit(mid, u0);
+  rem = (((mid << 16) | u0) - q0 * v) >> s;
+  return (q1 << 16) | q0;
+}
+
+/// round(n / d), ties to even, d != 0, |n| < 2^62, |d| <= 2^32. When |d| < 2^32 and the
+/// quotient fits 32 bits (every division whose result does not saturate) it runs on
+/// udivrem64_32; otherwise on the 64-bit library division. Both give the same value.
 constexpr std::int64_t round_div(std::int64_t n, std::int64_t d) noexcept {
+  const std::uint64_t un = static_cast<std::uint64_t>(n < 0 ? -n : n);
+  const std::uint64_t ud = static_cast<std::uint64_t>(d < 0 ? -d : d);
+  if ((ud >> 32) == 0 && (un >> 32) < ud) {
+    std::uint32_t r = 0;
+    const auto d32 = static_cast<std::uint32_t>(ud);
+    std::uint64_t q = udivrem64_32(un, d32, r);
+    const std::uint32_t other = d32 - r;  // > 0; r > d/2 iff r > d - r
+    if (r > other || (r == other && (q & 1u) != 0)) ++q;
+    const auto sq = static_cast<std::int64_t>(q);
+    return ((n < 0) != (d < 0)) ? -sq : sq;
+  }
   const std::int64_t q = n / d;  // truncates toward zero
   const std::int64_t r = n % d;
   const std::int64_t ar = r < 0 ? -r : r;

@@ -45,8 +45,9 @@ constexpr std::int64_t q31(double v) noexcept {
   return static_cast<std::int64_t>(s < 0 ? s - 0.5 : s + 0.5);
 }
 
-/// floor(sqrt(n)), n < 2^64, 32 fixed steps (bit by bit).
-constexpr std::uint64_t isqrt64(std::uint64_t n) noexcept {
+/// floor(sqrt(n)) for n < 2^64 by the bit-by-bit method (32 fixed steps): the reference
+/// isqrt64 is tested against, kept for that only.
+constexpr std::uint64_t isqrt64_bitwise(std::uint64_t n) noexcept {
   std::uint64_t rem = n;
   std::uint64_t root = 0;
   std::uint64_t bit = std::uint64_t{1} << 62;
@@ -60,6 +61,40 @@ constexpr std::uint64_t isqrt64(std::uint64_t n) noexcept {
     bit >>= 2;
   }
   return root;
+}
+
+/// floor(sqrt(n)), n < 2^64, straight-line code on 32-bit operations (about 60 instructions
+/// on ARMv7-M against about 500 for the bit-by-bit loop). n is shifted by an even amount so
+/// that m = n 2^(2k) >= 2^62; the 16-bit root y of the top word (>= 2^30) comes from three
+/// integer Newton steps from a tangent-line over-estimate (y0 >= sqrt, 6% high at most; the
+/// steps keep y >= floor(sqrt) and leave floor or floor + 1: checked for every top word),
+/// one correction makes it exact; then one step of Zimmermann's divide-and-conquer square
+/// root with base 2^16 (one 32-bit division by y, the result exact or one too large,
+/// decided by the sign of the remainder) gives floor(sqrt(m)); floor(sqrt(n)) is that
+/// shifted back by k (floor(floor(x) / 2^k) = floor(x / 2^k)).
+constexpr std::uint64_t isqrt64(std::uint64_t n) noexcept {
+  if (n == 0) return 0;
+  const int sh = __builtin_clzll(n) & ~1;
+  const std::uint64_t m = n << sh;
+  const auto hi = static_cast<std::uint32_t>(m >> 32);  // [2^30, 2^32)
+  // Tangent of sqrt at 2^31, rounded up: y0 = 23170.5 + hi / (2 sqrt(2^31)).
+  std::uint32_t y = 23171u + static_cast<std::uint32_t>((std::uint64_t{hi} * 46341u) >> 32);
+  y = (y + hi / y) >> 1;
+  y = (y + hi / y) >> 1;
+  y = (y + hi / y) >> 1;
+  if (std::uint64_t{y} * y > hi) --y;
+  const std::uint32_t r1 = hi - y * y;  // <= 2 y < 2^17
+  const auto a1 = static_cast<std::uint32_t>(m >> 16) & 0xFFFFu;
+  const auto a0 = static_cast<std::uint32_t>(m) & 0xFFFFu;
+  // q = floor((r1 2^16 + a1) / (2 y)) = floor(floor((r1 2^16 + a1) / 2) / y), dividend < 2^32.
+  const std::uint32_t half = (r1 << 15) | (a1 >> 1);
+  const std::uint32_t q = half / y;
+  const std::uint32_t u = ((half - q * y) << 1) | (a1 & 1u);  // remainder, < 2 y
+  std::uint64_t s = (std::uint64_t{y} << 16) + q;
+  const std::int64_t rem =
+      std::int64_t{u} * 65536 + std::int64_t{a0} - static_cast<std::int64_t>(std::uint64_t{q} * q);
+  if (rem < 0) --s;
+  return s >> (sh >> 1);
 }
 
 /// round(sqrt(n)) (never a tie for integer n).
