@@ -121,6 +121,38 @@ void arith_against_integers(std::uint64_t salt) {
 
     // Round trip through double is exact (31 bits fit in 53).
     LIEACT_CHECK(Q(a.to_double()) == a);
+
+    // dot3: the exact sum of three products rounded once. Reference without a 128-bit type:
+    // products split as 4 (p >> 2) + (p & 3), so the sum of the high parts cannot overflow.
+    const Q c = Q::from_raw(random_raw(rng));
+    const Q d = Q::from_raw(random_raw(rng));
+    const Q e = Q::from_raw(random_raw(rng));
+    const Q g = Q::from_raw(random_raw(rng));
+    const Q h4 = Q::from_raw(random_raw(rng));
+    const Q k4 = Q::from_raw(random_raw(rng));
+    FixedStatus s_dot;
+    const Q dt = lieact::dot3(a, b, c, d, e, g, s_dot);
+    LIEACT_CHECK(dt == lieact::dot3(a, b, c, d, e, g));
+    FixedStatus s_dot4;
+    const Q dt4 = lieact::dot4(a, b, c, d, e, g, h4, k4, s_dot4);
+    const std::int64_t p[4] = {ra * rb, std::int64_t{c.raw()} * d.raw(), std::int64_t{e.raw()} * g.raw(),
+                               std::int64_t{h4.raw()} * k4.raw()};
+    for (int terms = 3; terms <= 4; ++terms) {
+      std::int64_t hi = 0;
+      std::int64_t lo = 0;
+      for (int t = 0; t < terms; ++t) {
+        hi += p[t] >> 2;
+        lo += p[t] & 3;
+      }
+      const Q got = terms == 3 ? dt : dt4;
+      const FixedStatus st = terms == 3 ? s_dot : s_dot4;
+      if (hi >= (std::int64_t{1} << 60) || hi < -(std::int64_t{1} << 60)) {
+        LIEACT_CHECK(got.raw() == (hi > 0 ? kMax : kMin));  // |sum| >= 2^62 - 12: out of range
+        LIEACT_CHECK(st.overflow());
+      } else {
+        check_rounded<F>(got.raw(), 4 * hi + lo, std::int64_t{1} << F, st);
+      }
+    }
   }
 }
 

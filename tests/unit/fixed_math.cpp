@@ -167,4 +167,29 @@ LIEACT_TEST(fixed_math_special_values_and_status) {
   }
 }
 
+/// The straight-line integer square root and the 32-bit long division against their
+/// references: the bit-by-bit isqrt64_bitwise and the 64-bit library division, on integers
+/// of every bit length, perfect squares and their neighbours, and quotients up to 2^32 - 1.
+LIEACT_TEST(fixed_integer_kernels) {
+  namespace fx = lieact::detail::fixed;
+  static_assert(fx::isqrt64(0) == 0 && fx::isqrt64(1) == 1 && fx::isqrt64(~std::uint64_t{0}) == 0xFFFFFFFFu);
+  auto rng = lieact::test::rng_for(7);
+  const std::uint32_t n = count(200000, 1500);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint64_t v = rng.next_u64() >> rng.below(64);
+    LIEACT_CHECK(fx::isqrt64(v) == fx::isqrt64_bitwise(v));
+    const std::uint64_t k = rng.next_u64() >> (32 + rng.below(32));
+    for (const std::uint64_t sq : {k * k, k * k - 1, k * k + 1, k * k + 2 * k}) {
+      LIEACT_CHECK(fx::isqrt64(sq) == fx::isqrt64_bitwise(sq));
+    }
+    const auto d = static_cast<std::uint32_t>(rng.next_u64() >> (32 + rng.below(32)));
+    if (d != 0) {
+      const std::uint64_t num = (rng.next_u64() >> rng.below(64)) % (std::uint64_t{d} << 32);
+      std::uint32_t rem = 0;
+      const std::uint32_t q = fx::udivrem64_32(num, d, rem);
+      LIEACT_CHECK(q == num / d && rem == num % d);
+    }
+  }
+}
+
 }  // namespace

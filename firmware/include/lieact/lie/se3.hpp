@@ -63,11 +63,19 @@ class SE3 {
   /// b_T_a from a_T_b: (R^T, -R^T t).
   SE3 inverse() const noexcept {
     const Mat3<S> rt = detail::transpose3(r_.matrix());
-    return SE3(SO3<S>::from_matrix_unchecked(rt), -(rt * t_));
+    if constexpr (ScalarTraits<S>::bounded) {
+      return SE3(SO3<S>::from_matrix_unchecked(rt), -detail::fused_mat3t_vec(r_.matrix(), t_));
+    } else {
+      return SE3(SO3<S>::from_matrix_unchecked(rt), -(rt * t_));
+    }
   }
-  /// a_T_c = a_T_b * b_T_c.
+  /// a_T_c = a_T_b * b_T_c. Bounded scalars: R t' + t as one fused sum per entry.
   SE3 operator*(const SE3& o) const noexcept {
-    return SE3(r_ * o.r_, Vec3<S>(r_.matrix() * o.t_ + t_));
+    if constexpr (ScalarTraits<S>::bounded) {
+      return SE3(r_ * o.r_, detail::fused_mat3_vec_add(r_.matrix(), o.t_, t_));
+    } else {
+      return SE3(r_ * o.r_, Vec3<S>(r_.matrix() * o.t_ + t_));
+    }
   }
   SE3& operator*=(const SE3& o) noexcept {
     *this = *this * o;
@@ -96,7 +104,13 @@ class SE3 {
     return detail::untraced(traced(*this).adjoint_times(detail::traced(x)), st);
   }
   /// a_p = a_T_b b_p.
-  Vec3<S> act(const Vec3<S>& p) const noexcept { return r_.matrix() * p + t_; }
+  Vec3<S> act(const Vec3<S>& p) const noexcept {
+    if constexpr (ScalarTraits<S>::bounded) {
+      return detail::fused_mat3_vec_add(r_.matrix(), p, t_);
+    } else {
+      return r_.matrix() * p + t_;
+    }
+  }
   Vec3<S> operator*(const Vec3<S>& p) const noexcept { return act(p); }
   /// Ad(T) = [[R, 0], [hat(t) R, R]] in (w, v) order: T hat(x) T^-1 = hat(Ad(T) x).
   Mat6<S> adjoint() const noexcept;
@@ -136,10 +150,19 @@ SE3<S> SE3<S>::exp(const Twist<S>& x) noexcept {
     // a v + c w (w . v) = a v_perp + v_par and b w x v are bounded by |v| each, and so are
     // the terms a v and w (c w . v) (|c w| <= 0.32): nothing exceeds max(|v|, 2) (the
     // rotation part) except the final sum, |t| <= |v|. Q28: valid for |v| < 8 - rounding.
+    // Each entry of t is one fused sum of four products (one rounding; no partial sum can
+    // saturate). -bw is exact (|b w| <= 0.73).
+    using T = ScalarTraits<S>;
     const detail::ExpCoefficients<S> k = detail::exp_coefficients_of(w);
     const Vec3<S> cw = k.c * w;
     const Vec3<S> bw = k.b * w;
-    const Vec3<S> t = Vec3<S>(k.a * v + cw.dot(v) * w) + cross(bw, v);
+    const S cwv = T::dot3(cw(0), v(0), cw(1), v(1), cw(2), v(2));
+    Vec3<S> t;
+    for (int i = 0; i < 3; ++i) {
+      const int j = (i + 1) % 3;
+      const int l = (i + 2) % 3;
+      t(i) = T::dot4(k.a, v(i), cwv, w(i), bw(j), v(l), -bw(l), v(j));
+    }
     return SE3(SO3<S>::from_matrix_unchecked(detail::so3_exp_matrix(w, k)), t);
   }
   const S theta_sq = w.squaredNorm();
@@ -179,11 +202,18 @@ Twist<S> SE3<S>::log() const noexcept {
     // = (t/2) cot(t/2). h t + d w (w . t) = h t_perp + t_par is bounded by |t|, its terms
     // too (|d w| <= 1/pi), |(w/2) x t| <= (pi/2) |t|, and the result <= (pi/2) |t|:
     // Q28 valid for |t| <= 5 m (w x t itself would overflow for |t| > 2.5 m).
+    // One fused sum of four products per entry; -(w/2) is exact (|w/2| <= pi/2).
+    using T = ScalarTraits<S>;
     const Vec3<S> dw = d * l.w;
     const Vec3<S> hw = S(0.5) * l.w;
+    const S dwt = T::dot3(dw(0), t_(0), dw(1), t_(1), dw(2), t_(2));
     Twist<S> x;
     x.template head<3>() = l.w;
-    x.template tail<3>() = Vec3<S>(l.half_cot * t_ + dw.dot(t_) * l.w) - cross(hw, t_);
+    for (int i = 0; i < 3; ++i) {
+      const int j = (i + 1) % 3;
+      const int m = (i + 2) % 3;
+      x(3 + i) = T::dot4(l.half_cot, t_(i), dwt, l.w(i), -hw(j), t_(m), hw(m), t_(j));
+    }
     return x;
   }
   const Vec3<S> wt = cross(l.w, t_);
@@ -236,6 +266,12 @@ Mat6<S> SE3<S>::adjoint() const noexcept {
 template <typename S>
 Twist<S> SE3<S>::adjoint_times(const Twist<S>& x) const noexcept {
   Twist<S> y;
+  if constexpr (ScalarTraits<S>::bounded) {
+    const Vec3<S> rw = detail::fused_mat3_vec(r_.matrix(), Vec3<S>(x.template head<3>()));
+    y.template head<3>() = rw;
+    y.template tail<3>() = detail::fused_mat3_vec(r_.matrix(), Vec3<S>(x.template tail<3>())) + cross(t_, rw);
+    return y;
+  }
   const Vec3<S> rw = r_.matrix() * x.template head<3>();
   y.template head<3>() = rw;
   y.template tail<3>() = r_.matrix() * x.template tail<3>() + cross(t_, rw);

@@ -129,13 +129,26 @@ class SO3 {
   Quaternion<S> quaternion() const noexcept { return Quaternion<S>::from_rotation_matrix(r_); }
 
   SO3 inverse() const noexcept { return SO3(detail::transpose3(r_)); }
-  SO3 operator*(const SO3& o) const noexcept { return SO3(Mat3<S>(r_ * o.r_)); }
+  /// Bounded scalars: each entry one fused dot product (one rounding; detail::fused_mat3_mul).
+  SO3 operator*(const SO3& o) const noexcept {
+    if constexpr (ScalarTraits<S>::bounded) {
+      return SO3(detail::fused_mat3_mul(r_, o.r_));
+    } else {
+      return SO3(Mat3<S>(r_ * o.r_));
+    }
+  }
   SO3& operator*=(const SO3& o) noexcept {
-    r_ = Mat3<S>(r_ * o.r_);
+    *this = *this * o;
     return *this;
   }
-  Vec3<S> act(const Vec3<S>& p) const noexcept { return r_ * p; }
-  Vec3<S> operator*(const Vec3<S>& p) const noexcept { return r_ * p; }
+  Vec3<S> act(const Vec3<S>& p) const noexcept {
+    if constexpr (ScalarTraits<S>::bounded) {
+      return detail::fused_mat3_vec(r_, p);
+    } else {
+      return r_ * p;
+    }
+  }
+  Vec3<S> operator*(const Vec3<S>& p) const noexcept { return act(p); }
   /// Ad(R) = R: R hat(w) R^T = hat(R w).
   Mat3<S> adjoint() const noexcept { return r_; }
   /// Re-projects onto SO(3) (drift after long products).
@@ -147,8 +160,13 @@ class SO3 {
   /// normalized() computes exactly). For e < 0.1; two 3x3 products, no square root,
   /// no branch. Call every N compositions (N = 100 keeps e at a few LSB in Q28).
   SO3 reorthonormalized() const noexcept {
-    const Mat3<S> e = Mat3<S>::Identity() - Mat3<S>(detail::transpose3(r_) * r_);
-    return SO3(Mat3<S>(r_ + S(0.5) * Mat3<S>(r_ * e)));
+    if constexpr (ScalarTraits<S>::bounded) {
+      const Mat3<S> e = Mat3<S>::Identity() - detail::fused_mat3_mul(detail::transpose3(r_), r_);
+      return SO3(Mat3<S>(r_ + S(0.5) * detail::fused_mat3_mul(r_, e)));
+    } else {
+      const Mat3<S> e = Mat3<S>::Identity() - Mat3<S>(detail::transpose3(r_) * r_);
+      return SO3(Mat3<S>(r_ + S(0.5) * Mat3<S>(r_ * e)));
+    }
   }
 
   template <typename T>

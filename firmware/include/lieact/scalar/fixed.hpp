@@ -1,6 +1,7 @@
 #pragma once
 #include <lieact/config.hpp>
 
+#include <cstddef>
 #include <cstdint>
 
 /// lieact::Fixed<FracBits>: signed fixed point, value = raw * 2^-FracBits, int32 storage,
@@ -43,25 +44,70 @@ namespace detail::fixed {
 inline constexpr std::int64_t kRawMax = 2147483647;
 inline constexpr std::int64_t kRawMin = -2147483647 - 1;
 
-/// Saturates v to int32, recording kOverflow.
+/// Saturates v to int32, recording kOverflow. v fits exactly when its high word is the sign
+/// extension of its low word (one compare on a 32-bit machine instead of two 64-bit ones).
 constexpr std::int32_t saturate(std::int64_t v, std::uint8_t& flags) noexcept {
-  if (v > kRawMax) {
+  const auto lo = static_cast<std::int32_t>(v);  // modular (C++20)
+  if (static_cast<std::int32_t>(v >> 32) != (lo >> 31)) [[unlikely]] {
     flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
-    return static_cast<std::int32_t>(kRawMax);
+    return static_cast<std::int32_t>(v < 0 ? kRawMin : kRawMax);
   }
-  if (v < kRawMin) {
+  return lo;
+}
+
+/// a + b and a - b saturated, recording kOverflow (the 32-bit overflow flag, no widening).
+constexpr std::int32_t add_sat(std::int32_t a, std::int32_t b, std::uint8_t& flags) noexcept {
+  std::int32_t r = 0;
+  if (__builtin_add_overflow(a, b, &r)) [[unlikely]] {
     flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
-    return static_cast<std::int32_t>(kRawMin);
+    return static_cast<std::int32_t>(a < 0 ? kRawMin : kRawMax);
   }
-  return static_cast<std::int32_t>(v);
+  return r;
+}
+constexpr std::int32_t sub_sat(std::int32_t a, std::int32_t b, std::uint8_t& flags) noexcept {
+  std::int32_t r = 0;
+  if (__builtin_sub_overflow(a, b, &r)) [[unlikely]] {
+    flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
+    return static_cast<std::int32_t>(a < 0 ? kRawMin : kRawMax);
+  }
+  return r;
 }
 
 /// round(v / 2^sh), ties to even, 0 < sh < 63. Arithmetic >> (C++20) is floor division.
 /// Branch-free: adding half - 1 plus the parity of floor(v / 2^sh) rounds up exactly when
 /// the remainder exceeds half, or equals it with an odd quotient. |v| < 2^62.
+/// For sh < 32 the bias is formed in 32 bits (one 64-bit addition instead of two).
 constexpr std::int64_t round_shift(std::int64_t v, int sh) noexcept {
+  if (sh < 32) {
+    const auto bias = static_cast<std::int32_t>(((std::int32_t{1} << (sh - 1)) - 1) +
+                                                static_cast<std::int32_t>((static_cast<std::uint32_t>(v) >> sh) & 1u));
+    return (v + bias) >> sh;
+  }
   const std::int64_t half = std::int64_t{1} << (sh - 1);
   return (v + (half - 1) + ((v >> sh) & 1)) >> sh;
+}
+
+/// round((a[0] b[0] + ... + a[N-1] b[N-1]) / 2^F) saturated, recording kOverflow: the exact
+/// sum of the products rounded once (ties to even). The products (|p| <= 2^62) are summed
+/// modulo 2^64, which is the exact sum whenever that fits int64; whether it does comes from
+/// H = sum of (high word >> 2) = floor-ish sum / 2^34, with sum / 2^34 in [H, H + N):
+/// -2^27 - N <= H <= 2^27 means |sum| < 2^62 (exact, and round_shift's domain), otherwise
+/// |sum| > 2^61 + 2^34, which is out of range for every F <= 30: saturate with H's sign.
+template <int F, std::size_t N>
+constexpr std::int32_t dot_sat(const std::int32_t (&a)[N], const std::int32_t (&b)[N], std::uint8_t& flags) noexcept {
+  static_assert(N >= 1 && N <= 8 && F <= 30);
+  std::uint64_t sum = 0;
+  std::int32_t h = 0;
+  for (std::size_t k = 0; k < N; ++k) {
+    const std::int64_t p = std::int64_t{a[k]} * b[k];
+    sum += static_cast<std::uint64_t>(p);
+    h += static_cast<std::int32_t>(p >> 32) >> 2;
+  }
+  if (h > (std::int32_t{1} << 27) || h < -(std::int32_t{1} << 27) - static_cast<std::int32_t>(N)) [[unlikely]] {
+    flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
+    return static_cast<std::int32_t>(h < 0 ? kRawMin : kRawMax);
+  }
+  return saturate(round_shift(static_cast<std::int64_t>(sum), F), flags);
 }
 
 /// floor(n / d) and n mod d for a quotient that fits 32 bits ((n >> 32) < d, so d != 0),
@@ -203,10 +249,24 @@ class Fixed {
 
   // Core operations on raw values, recording into fl.
   static constexpr Fixed add_raw(Fixed a, Fixed b, std::uint8_t& fl) noexcept {
-    return from_raw(detail::fixed::saturate(std::int64_t{a.raw_} + b.raw_, fl));
+    return from_raw(detail::fixed::add_sat(a.raw_, b.raw_, fl));
   }
   static constexpr Fixed sub_raw(Fixed a, Fixed b, std::uint8_t& fl) noexcept {
-    return from_raw(detail::fixed::saturate(std::int64_t{a.raw_} - b.raw_, fl));
+    return from_raw(detail::fixed::sub_sat(a.raw_, b.raw_, fl));
+  }
+  /// round((a0 b0 + a1 b1 + a2 b2) 2^-F): one rounding and one saturation for the sum.
+  static constexpr Fixed dot3_raw(Fixed a0, Fixed b0, Fixed a1, Fixed b1, Fixed a2, Fixed b2,
+                                  std::uint8_t& fl) noexcept {
+    const std::int32_t a[3] = {a0.raw_, a1.raw_, a2.raw_};
+    const std::int32_t b[3] = {b0.raw_, b1.raw_, b2.raw_};
+    return from_raw(detail::fixed::dot_sat<FracBits, 3>(a, b, fl));
+  }
+  /// The same for four products.
+  static constexpr Fixed dot4_raw(Fixed a0, Fixed b0, Fixed a1, Fixed b1, Fixed a2, Fixed b2, Fixed a3,
+                                  Fixed b3, std::uint8_t& fl) noexcept {
+    const std::int32_t a[4] = {a0.raw_, a1.raw_, a2.raw_, a3.raw_};
+    const std::int32_t b[4] = {b0.raw_, b1.raw_, b2.raw_, b3.raw_};
+    return from_raw(detail::fixed::dot_sat<FracBits, 4>(a, b, fl));
   }
   static constexpr Fixed mul_raw(Fixed a, Fixed b, std::uint8_t& fl) noexcept {
     const std::int64_t p = std::int64_t{a.raw_} * b.raw_;  // |p| <= 2^62
@@ -283,6 +343,23 @@ constexpr Fixed<F> mul(Fixed<F> a, Fixed<F> b, FixedStatus& st) noexcept {
 template <int F>
 constexpr Fixed<F> div(Fixed<F> a, Fixed<F> b, FixedStatus& st) noexcept {
   return Fixed<F>::div_raw(a, b, st.flags);
+}
+/// round((a0 b0 + a1 b1 + a2 b2) 2^-F) saturated: the exact sum rounded once (more accurate
+/// than a0 * b0 + a1 * b1 + a2 * b2, which rounds three times and saturates five times).
+template <int F>
+constexpr Fixed<F> dot3(Fixed<F> a0, Fixed<F> b0, Fixed<F> a1, Fixed<F> b1, Fixed<F> a2, Fixed<F> b2,
+                        FixedStatus& st) noexcept {
+  return Fixed<F>::dot3_raw(a0, b0, a1, b1, a2, b2, st.flags);
+}
+template <int F>
+constexpr Fixed<F> dot3(Fixed<F> a0, Fixed<F> b0, Fixed<F> a1, Fixed<F> b1, Fixed<F> a2, Fixed<F> b2) noexcept {
+  std::uint8_t fl = 0;
+  return Fixed<F>::dot3_raw(a0, b0, a1, b1, a2, b2, fl);
+}
+template <int F>
+constexpr Fixed<F> dot4(Fixed<F> a0, Fixed<F> b0, Fixed<F> a1, Fixed<F> b1, Fixed<F> a2, Fixed<F> b2,
+                        Fixed<F> a3, Fixed<F> b3, FixedStatus& st) noexcept {
+  return Fixed<F>::dot4_raw(a0, b0, a1, b1, a2, b2, a3, b3, st.flags);
 }
 template <int F>
 constexpr Fixed<F> neg(Fixed<F> a, FixedStatus& st) noexcept {

@@ -136,6 +136,21 @@ struct ScalarTraits<TracedFixed<F>> {
     const Fixed<F> r = B::hypot3(x.value(), y.value(), z.value(), st);
     return Scalar(r, st.flags);
   }
+  /// The value of ScalarTraits<Fixed<F>>::dot3 / dot4; flags of the operands and of the sum.
+  static constexpr Scalar dot3(Scalar a0, Scalar b0, Scalar a1, Scalar b1, Scalar a2, Scalar b2) noexcept {
+    std::uint8_t fl = static_cast<std::uint8_t>(a0.flags() | b0.flags() | a1.flags() | b1.flags() | a2.flags() |
+                                                b2.flags());
+    const Fixed<F> r = Fixed<F>::dot3_raw(a0.value(), b0.value(), a1.value(), b1.value(), a2.value(), b2.value(), fl);
+    return Scalar(r, fl);
+  }
+  static constexpr Scalar dot4(Scalar a0, Scalar b0, Scalar a1, Scalar b1, Scalar a2, Scalar b2, Scalar a3,
+                               Scalar b3) noexcept {
+    std::uint8_t fl = static_cast<std::uint8_t>(a0.flags() | b0.flags() | a1.flags() | b1.flags() | a2.flags() |
+                                                b2.flags() | a3.flags() | b3.flags());
+    const Fixed<F> r = Fixed<F>::dot4_raw(a0.value(), b0.value(), a1.value(), b1.value(), a2.value(), b2.value(),
+                                          a3.value(), b3.value(), fl);
+    return Scalar(r, fl);
+  }
   static constexpr bool isfinite(Scalar) noexcept { return true; }
   static constexpr double to_double(Scalar x) noexcept { return x.to_double(); }
   static constexpr Scalar from_double(double x) noexcept { return Scalar(x); }

@@ -61,6 +61,18 @@ struct ScalarTraits<Fixed<F>> {
     }
     return Scalar::from_raw(static_cast<std::int32_t>(n));
   }
+  /// a0 b0 + a1 b1 + a2 b2 (+ a3 b3) with one rounding and one saturation (the exact sum in
+  /// int64): what the bounded branches of the Lie core use for dot products, 3x3 products and
+  /// matrix-vector products. More accurate than the chain of * and +, and about 3x cheaper.
+  static constexpr Scalar dot3(Scalar a0, Scalar b0, Scalar a1, Scalar b1, Scalar a2, Scalar b2) noexcept {
+    std::uint8_t fl = 0;
+    return Scalar::dot3_raw(a0, b0, a1, b1, a2, b2, fl);
+  }
+  static constexpr Scalar dot4(Scalar a0, Scalar b0, Scalar a1, Scalar b1, Scalar a2, Scalar b2, Scalar a3,
+                               Scalar b3) noexcept {
+    std::uint8_t fl = 0;
+    return Scalar::dot4_raw(a0, b0, a1, b1, a2, b2, a3, b3, fl);
+  }
   /// Every Fixed value is finite (saturation is reported through FixedStatus instead).
   static constexpr bool isfinite(Scalar) noexcept { return true; }
   static constexpr double to_double(Scalar x) noexcept { return x.to_double(); }
