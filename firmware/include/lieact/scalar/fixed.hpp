@@ -1,7 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
 
-#include <cstddef>
 #include <cstdint>
 
 /// lieact::Fixed<FracBits>: signed fixed point, value = raw * 2^-FracBits, int32 storage,
@@ -87,23 +86,19 @@ constexpr std::int64_t round_shift(std::int64_t v, int sh) noexcept {
   return (v + (half - 1) + ((v >> sh) & 1)) >> sh;
 }
 
-/// round((a[0] b[0] + ... + a[N-1] b[N-1]) / 2^F) saturated, recording kOverflow: the exact
-/// sum of the products rounded once (ties to even). The products (|p| <= 2^62) are summed
+/// round((p_1 + ... + p_N) / 2^F) for products p_k = a_k b_k of int32 raws, saturated,
+/// recording kOverflow: the exact sum rounded once (ties to even). The products (|p| <= 2^62) are summed
 /// modulo 2^64, which is the exact sum whenever that fits int64; whether it does comes from
 /// H = sum of (high word >> 2) = floor-ish sum / 2^34, with sum / 2^34 in [H, H + N):
 /// -2^27 - N <= H <= 2^27 means |sum| < 2^62 (exact, and round_shift's domain), otherwise
 /// |sum| > 2^61 + 2^34, which is out of range for every F <= 30: saturate with H's sign.
-template <int F, std::size_t N>
-constexpr std::int32_t dot_sat(const std::int32_t (&a)[N], const std::int32_t (&b)[N], std::uint8_t& flags) noexcept {
-  static_assert(N >= 1 && N <= 8 && F <= 30);
-  std::uint64_t sum = 0;
-  std::int32_t h = 0;
-  for (std::size_t k = 0; k < N; ++k) {
-    const std::int64_t p = std::int64_t{a[k]} * b[k];
-    sum += static_cast<std::uint64_t>(p);
-    h += static_cast<std::int32_t>(p >> 32) >> 2;
-  }
-  if (h > (std::int32_t{1} << 27) || h < -(std::int32_t{1} << 27) - static_cast<std::int32_t>(N)) [[unlikely]] {
+template <int F, typename... P>
+constexpr std::int32_t sum_products_sat(std::uint8_t& flags, P... p) noexcept {
+  constexpr auto n = static_cast<std::int32_t>(sizeof...(P));
+  static_assert(n >= 1 && n <= 8 && F <= 30);
+  const std::uint64_t sum = (static_cast<std::uint64_t>(p) + ...);
+  const std::int32_t h = ((static_cast<std::int32_t>(p >> 32) >> 2) + ...);
+  if (h > (std::int32_t{1} << 27) || h < -(std::int32_t{1} << 27) - n) [[unlikely]] {
     flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
     return static_cast<std::int32_t>(h < 0 ? kRawMin : kRawMax);
   }
@@ -257,16 +252,15 @@ class Fixed {
   /// round((a0 b0 + a1 b1 + a2 b2) 2^-F): one rounding and one saturation for the sum.
   static constexpr Fixed dot3_raw(Fixed a0, Fixed b0, Fixed a1, Fixed b1, Fixed a2, Fixed b2,
                                   std::uint8_t& fl) noexcept {
-    const std::int32_t a[3] = {a0.raw_, a1.raw_, a2.raw_};
-    const std::int32_t b[3] = {b0.raw_, b1.raw_, b2.raw_};
-    return from_raw(detail::fixed::dot_sat<FracBits, 3>(a, b, fl));
+    return from_raw(detail::fixed::sum_products_sat<FracBits>(
+        fl, std::int64_t{a0.raw_} * b0.raw_, std::int64_t{a1.raw_} * b1.raw_, std::int64_t{a2.raw_} * b2.raw_));
   }
   /// The same for four products.
   static constexpr Fixed dot4_raw(Fixed a0, Fixed b0, Fixed a1, Fixed b1, Fixed a2, Fixed b2, Fixed a3,
                                   Fixed b3, std::uint8_t& fl) noexcept {
-    const std::int32_t a[4] = {a0.raw_, a1.raw_, a2.raw_, a3.raw_};
-    const std::int32_t b[4] = {b0.raw_, b1.raw_, b2.raw_, b3.raw_};
-    return from_raw(detail::fixed::dot_sat<FracBits, 4>(a, b, fl));
+    return from_raw(detail::fixed::sum_products_sat<FracBits>(
+        fl, std::int64_t{a0.raw_} * b0.raw_, std::int64_t{a1.raw_} * b1.raw_, std::int64_t{a2.raw_} * b2.raw_,
+        std::int64_t{a3.raw_} * b3.raw_));
   }
   static constexpr Fixed mul_raw(Fixed a, Fixed b, std::uint8_t& fl) noexcept {
     const std::int64_t p = std::int64_t{a.raw_} * b.raw_;  // |p| <= 2^62

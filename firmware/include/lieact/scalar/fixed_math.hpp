@@ -39,11 +39,21 @@ constexpr std::int64_t mul31(std::int64_t a, std::int64_t b) noexcept {
   return (a * b + (std::int64_t{1} << 30)) >> 31;
 }
 
+/// mul31 for operands that fit int32 (|a|, |b| < 2^31): the same value from one 32x32->64
+/// multiply (the int64 form costs a 64x64 multiply on a 32-bit machine). The polynomial
+/// variables of sincos31 / atan31_small all fit (|z|, |t| < 0.8, coefficients < 1).
+constexpr std::int32_t mul31_32(std::int32_t a, std::int32_t b) noexcept {
+  return static_cast<std::int32_t>((std::int64_t{a} * b + (std::int64_t{1} << 30)) >> 31);
+}
+
 /// v in Q31 from a double, for compile-time coefficients.
 constexpr std::int64_t q31(double v) noexcept {
   const double s = v * 2147483648.0;
   return static_cast<std::int64_t>(s < 0 ? s - 0.5 : s + 0.5);
 }
+
+/// q31 of a coefficient below 1 in magnitude, as int32.
+constexpr std::int32_t q31_32(double v) noexcept { return static_cast<std::int32_t>(q31(v)); }
 
 /// floor(sqrt(n)) for n < 2^64 by the bit-by-bit method (32 fixed steps): the reference
 /// isqrt64 is tested against, kept for that only.
@@ -105,36 +115,38 @@ constexpr std::uint64_t isqrt64_round(std::uint64_t n) noexcept {
 
 /// sin z and cos z in Q31 for |z| <= pi/4 + small (Q31): Taylor to z^13 / z^14, whose
 /// truncation error is below 2^-37.
-constexpr void sincos31(std::int64_t z, std::int64_t& s, std::int64_t& c) noexcept {
-  const std::int64_t u = mul31(z, z);
+constexpr void sincos31(std::int64_t z64, std::int64_t& s, std::int64_t& c) noexcept {
+  const auto z = static_cast<std::int32_t>(z64);  // |z| <= pi/4 + 2^-30 < 2^31
+  const std::int32_t u = mul31_32(z, z);
   // sin z = z + z u (-1/3! + u (1/5! - ...)), cos z = 1 + u (-1/2! + u (1/4! - ...)).
   // Coefficients are integer constants (no floating point at run time).
-  constexpr std::int64_t kSin[] = {q31(-1.0 / 39916800.0), q31(1.0 / 362880.0),
-                                   q31(-1.0 / 5040.0), q31(1.0 / 120.0), q31(-1.0 / 6.0)};
-  constexpr std::int64_t kCos[] = {q31(1.0 / 479001600.0), q31(-1.0 / 3628800.0),
-                                   q31(1.0 / 40320.0),     q31(-1.0 / 720.0),
-                                   q31(1.0 / 24.0),        q31(-0.5)};
-  constexpr std::int64_t kSin13 = q31(1.0 / 6227020800.0);
-  constexpr std::int64_t kCos14 = q31(-1.0 / 87178291200.0);
-  std::int64_t ps = kSin13;
-  for (std::int64_t k : kSin) ps = k + mul31(u, ps);
-  s = z + mul31(z, mul31(u, ps));
-  std::int64_t pc = kCos14;
-  for (std::int64_t k : kCos) pc = k + mul31(u, pc);
-  c = kQ31One + mul31(u, pc);
+  constexpr std::int32_t kSin[] = {q31_32(-1.0 / 39916800.0), q31_32(1.0 / 362880.0),
+                                   q31_32(-1.0 / 5040.0), q31_32(1.0 / 120.0), q31_32(-1.0 / 6.0)};
+  constexpr std::int32_t kCos[] = {q31_32(1.0 / 479001600.0), q31_32(-1.0 / 3628800.0),
+                                   q31_32(1.0 / 40320.0),     q31_32(-1.0 / 720.0),
+                                   q31_32(1.0 / 24.0),        q31_32(-0.5)};
+  constexpr std::int32_t kSin13 = q31_32(1.0 / 6227020800.0);
+  constexpr std::int32_t kCos14 = q31_32(-1.0 / 87178291200.0);
+  std::int32_t ps = kSin13;
+  for (std::int32_t k : kSin) ps = k + mul31_32(u, ps);
+  s = std::int64_t{z} + mul31_32(z, mul31_32(u, ps));
+  std::int32_t pc = kCos14;
+  for (std::int32_t k : kCos) pc = k + mul31_32(u, pc);
+  c = kQ31One + mul31_32(u, pc);
 }
 
 /// atan(t) in Q31 for |t| <= tan(pi/8) + small (Q31): Taylor to t^23 (error < 2^-36).
-constexpr std::int64_t atan31_small(std::int64_t t) noexcept {
-  const std::int64_t u = mul31(t, t);
-  constexpr std::int64_t kInv[] = {q31(1.0 / 21.0), q31(-1.0 / 19.0), q31(1.0 / 17.0),
-                                   q31(-1.0 / 15.0), q31(1.0 / 13.0), q31(-1.0 / 11.0),
-                                   q31(1.0 / 9.0),   q31(-1.0 / 7.0), q31(1.0 / 5.0),
-                                   q31(-1.0 / 3.0)};
-  constexpr std::int64_t kInv23 = q31(-1.0 / 23.0);
-  std::int64_t p = kInv23;
-  for (std::int64_t k : kInv) p = k + mul31(u, p);
-  return t + mul31(t, mul31(u, p));
+constexpr std::int64_t atan31_small(std::int64_t t64) noexcept {
+  const auto t = static_cast<std::int32_t>(t64);  // |t| <= tan(pi/8) + 2^-31 < 2^31
+  const std::int32_t u = mul31_32(t, t);
+  constexpr std::int32_t kInv[] = {q31_32(1.0 / 21.0), q31_32(-1.0 / 19.0), q31_32(1.0 / 17.0),
+                                   q31_32(-1.0 / 15.0), q31_32(1.0 / 13.0), q31_32(-1.0 / 11.0),
+                                   q31_32(1.0 / 9.0),   q31_32(-1.0 / 7.0), q31_32(1.0 / 5.0),
+                                   q31_32(-1.0 / 3.0)};
+  constexpr std::int32_t kInv23 = q31_32(-1.0 / 23.0);
+  std::int32_t p = kInv23;
+  for (std::int32_t k : kInv) p = k + mul31_32(u, p);
+  return std::int64_t{t} + mul31_32(t, mul31_32(u, p));
 }
 
 /// atan2(y, x) in Q31 for integers with |y|, |x| < 2^31 (any common scale); 0 for (0, 0).
