@@ -1,16 +1,39 @@
 #!/usr/bin/env bash
 # Produces the Lie-group accuracy and cost tables (docs: README "Benchmarks"):
-#   tests/bench/run-bench.sh [--calls N]
+#   tests/bench/run-bench.sh [--calls N] [--board-only cortex-m3|cortex-m4f]
 # - accuracy: max error per zone and scalar against the extended-precision reference
 # - host: instructions per call under callgrind (difference of two call counts, baseline
 #   loop subtracted) and ns per call with Google Benchmark, -O3 baseline x86-64
 # - boards: instructions per call on cortex-m4f and cortex-m3 under QEMU -icount shift=0
 # - the fixed-point Lie core (SE3q, Fixed<28>) beside float and double on the host and boards
 # Writes build/reports/lie-bench.md and prints it.
+# --board-only P builds and runs only board preset P's table (build/reports/lie-bench-P.md):
+# the cortex-m3 fixed / soft-float comparison without the host and other board builds.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 calls=2000
-[ "${1:-}" = "--calls" ] && calls=$2
+only=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --calls) calls=$2; shift 2 ;;
+    --board-only) only=$2; shift 2 ;;
+    *) echo "usage: $0 [--calls N] [--board-only cortex-m3|cortex-m4f]" >&2; exit 2 ;;
+  esac
+done
+if [ -n "$only" ]; then
+  machine=$( [ "$only" = cortex-m4f ] && echo mps2-an386 || echo mps2-an385 )
+  cmake --preset "$only" -DLIEACT_BUILD_BENCH=ON >/dev/null
+  cmake --build --preset "$only" --target bench_lie_target >/dev/null
+  out=build/reports/lie-bench-$only.md
+  mkdir -p build/reports
+  {
+    echo "## $only ($machine), calls=$calls, $(arm-none-eabi-g++ --version | head -1)"
+    echo
+    LIEACT_QEMU_ICOUNT=0 boards/cortex-m/qemu-run.sh "$machine" "build/$only/tests/bench/bench_lie_target.elf" "calls=$calls" | sed '1,2d'
+  } > "$out"
+  cat "$out"
+  exit 0
+fi
 host/tools/install-deps.sh >/dev/null
 for p in host cortex-m4f cortex-m3; do
   cmake --preset "$p" -DLIEACT_BUILD_BENCH=ON >/dev/null
