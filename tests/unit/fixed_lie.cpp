@@ -159,8 +159,11 @@ LIEACT_TEST(se3q_round_trip_inverse_compose_in_lsb) {
   LIEACT_CHECK_LE(rt.trans, 32 * kLsb);
   LIEACT_CHECK_LE(inv.rot, 4 * kLsb);
   LIEACT_CHECK_LE(inv.trans, 8 * kLsb);
-  LIEACT_CHECK_LE(comp.rot, 4 * kLsb);
-  LIEACT_CHECK_LE(comp.trans, 8 * kLsb);
+  // Each entry of R R' and R t' + t is one fused sum (ScalarTraits::dot3 / dot4): correctly
+  // rounded from the Q28 operands, so within half an LSB of the double product (1e-15 for
+  // the rounding of double itself).
+  LIEACT_CHECK_LE(comp.rot, 0.5 * kLsb + 1e-15);
+  LIEACT_CHECK_LE(comp.trans, 0.5 * kLsb + 1e-15);
 }
 
 LIEACT_TEST(se3q_act_and_adjoint_match_double) {
@@ -188,7 +191,7 @@ LIEACT_TEST(se3q_act_and_adjoint_match_double) {
   lieact::test::print_value("act(p) vs double, |p| <= 2 m", act);
   lieact::test::print_value("adjoint_times(x) vs double", adj);
   lieact::test::print_value("adjoint() entries vs double", adj_mat);
-  LIEACT_CHECK_LE(act, 4 * kLsb);
+  LIEACT_CHECK_LE(act, 0.5 * kLsb + 1e-15);  // R p + t: one fused sum, correctly rounded
   LIEACT_CHECK_LE(adj, 8 * kLsb);
   LIEACT_CHECK_LE(adj_mat, 4 * kLsb);
 }
