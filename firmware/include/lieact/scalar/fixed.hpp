@@ -43,29 +43,117 @@ namespace detail::fixed {
 inline constexpr std::int64_t kRawMax = 2147483647;
 inline constexpr std::int64_t kRawMin = -2147483647 - 1;
 
-/// Saturates v to int32, recording kOverflow.
+/// Saturates v to int32, recording kOverflow. v fits exactly when its high word is the sign
+/// extension of its low word (one compare on a 32-bit machine instead of two 64-bit ones).
 constexpr std::int32_t saturate(std::int64_t v, std::uint8_t& flags) noexcept {
-  if (v > kRawMax) {
+  const auto lo = static_cast<std::int32_t>(v);  // modular (C++20)
+  if (static_cast<std::int32_t>(v >> 32) != (lo >> 31)) [[unlikely]] {
     flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
-    return static_cast<std::int32_t>(kRawMax);
+    return static_cast<std::int32_t>(v < 0 ? kRawMin : kRawMax);
   }
-  if (v < kRawMin) {
+  return lo;
+}
+
+/// a + b and a - b saturated, recording kOverflow (the 32-bit overflow flag, no widening).
+constexpr std::int32_t add_sat(std::int32_t a, std::int32_t b, std::uint8_t& flags) noexcept {
+  std::int32_t r = 0;
+  if (__builtin_add_overflow(a, b, &r)) [[unlikely]] {
     flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
-    return static_cast<std::int32_t>(kRawMin);
+    return static_cast<std::int32_t>(a < 0 ? kRawMin : kRawMax);
   }
-  return static_cast<std::int32_t>(v);
+  return r;
+}
+constexpr std::int32_t sub_sat(std::int32_t a, std::int32_t b, std::uint8_t& flags) noexcept {
+  std::int32_t r = 0;
+  if (__builtin_sub_overflow(a, b, &r)) [[unlikely]] {
+    flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
+    return static_cast<std::int32_t>(a < 0 ? kRawMin : kRawMax);
+  }
+  return r;
 }
 
 /// round(v / 2^sh), ties to even, 0 < sh < 63. Arithmetic >> (C++20) is floor division.
 /// Branch-free: adding half - 1 plus the parity of floor(v / 2^sh) rounds up exactly when
 /// the remainder exceeds half, or equals it with an odd quotient. |v| < 2^62.
+/// For sh < 32 the bias is formed in 32 bits (one 64-bit addition instead of two).
 constexpr std::int64_t round_shift(std::int64_t v, int sh) noexcept {
+  if (sh < 32) {
+    const auto bias = static_cast<std::int32_t>(((std::int32_t{1} << (sh - 1)) - 1) +
+                                                static_cast<std::int32_t>((static_cast<std::uint32_t>(v) >> sh) & 1u));
+    return (v + bias) >> sh;
+  }
   const std::int64_t half = std::int64_t{1} << (sh - 1);
   return (v + (half - 1) + ((v >> sh) & 1)) >> sh;
 }
 
-/// round(n / d), ties to even, d != 0, |n| < 2^62, |d| <= 2^32.
+/// round((p_1 + ... + p_N) / 2^F) for products p_k = a_k b_k of int32 raws, saturated,
+/// recording kOverflow: the exact sum rounded once (ties to even). The products (|p| <= 2^62) are summed
+/// modulo 2^64, which is the exact sum whenever that fits int64; whether it does comes from
+/// H = sum of (high word >> 2) = floor-ish sum / 2^34, with sum / 2^34 in [H, H + N):
+/// -2^27 - N <= H <= 2^27 means |sum| < 2^62 (exact, and round_shift's domain), otherwise
+/// |sum| > 2^61 + 2^34, which is out of range for every F <= 30: saturate with H's sign.
+template <int F, typename... P>
+constexpr std::int32_t sum_products_sat(std::uint8_t& flags, P... p) noexcept {
+  constexpr auto n = static_cast<std::int32_t>(sizeof...(P));
+  static_assert(n >= 1 && n <= 8 && F <= 30);
+  const std::uint64_t sum = (static_cast<std::uint64_t>(p) + ...);
+  const std::int32_t h = ((static_cast<std::int32_t>(p >> 32) >> 2) + ...);
+  if (h > (std::int32_t{1} << 27) || h < -(std::int32_t{1} << 27) - n) [[unlikely]] {
+    flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
+    return static_cast<std::int32_t>(h < 0 ? kRawMin : kRawMax);
+  }
+  return saturate(round_shift(static_cast<std::int64_t>(sum), F), flags);
+}
+
+/// floor(n / d) and n mod d for a quotient that fits 32 bits ((n >> 32) < d, so d != 0),
+/// from 32-bit divisions only (ARMv7-M has a 32 / 32 divide; a 64 / 64 one is a library call
+/// of 100+ instructions): long division by the normalised divisor in two base-2^16 digits,
+/// each estimated from the divisor's top half and corrected at most twice (Knuth, TAOCP
+/// 4.3.1 algorithm D; the two corrections are written out, so the cost is bounded).
+constexpr std::uint32_t udivrem64_32(std::uint64_t n, std::uint32_t d, std::uint32_t& rem) noexcept {
+  const int s = __builtin_clz(d);
+  const std::uint32_t v = d << s;  // top bit set
+  const std::uint64_t un = n << s;  // exact: n < d 2^32
+  const std::uint32_t vh = v >> 16;
+  const std::uint32_t vl = v & 0xFFFFu;
+  const auto u32 = static_cast<std::uint32_t>(un >> 32);  // < v
+  const auto lo = static_cast<std::uint32_t>(un);
+  const std::uint32_t u1 = lo >> 16;
+  const std::uint32_t u0 = lo & 0xFFFFu;
+  // One digit: q = floor((top 2^16 + next) / v) for top < v, from floor(top / vh).
+  const auto digit = [vh, vl](std::uint32_t top, std::uint32_t next) {
+    std::uint32_t q = top / vh;
+    std::uint32_t r = top - q * vh;
+    for (int k = 0; k < 2; ++k) {
+      if (r <= 0xFFFFu && (q > 0xFFFFu || q * vl > ((r << 16) | next))) {
+        --q;
+        r += vh;
+      }
+    }
+    return q;
+  };
+  const std::uint32_t q1 = digit(u32, u1);
+  const std::uint32_t mid = ((u32 << 16) | u1) - q1 * v;  // the partial remainder, < v
+  const std::uint32_t q0 = digit(mid, u0);
+  rem = (((mid << 16) | u0) - q0 * v) >> s;
+  return (q1 << 16) | q0;
+}
+
+/// round(n / d), ties to even, d != 0, |n| < 2^62, |d| <= 2^32. When |d| < 2^32 and the
+/// quotient fits 32 bits (every division whose result does not saturate) it runs on
+/// udivrem64_32; otherwise on the 64-bit library division. Both give the same value.
 constexpr std::int64_t round_div(std::int64_t n, std::int64_t d) noexcept {
+  const std::uint64_t un = static_cast<std::uint64_t>(n < 0 ? -n : n);
+  const std::uint64_t ud = static_cast<std::uint64_t>(d < 0 ? -d : d);
+  if ((ud >> 32) == 0 && (un >> 32) < ud) {
+    std::uint32_t r = 0;
+    const auto d32 = static_cast<std::uint32_t>(ud);
+    std::uint64_t q = udivrem64_32(un, d32, r);
+    const std::uint32_t other = d32 - r;  // > 0; r > d/2 iff r > d - r
+    if (r > other || (r == other && (q & 1u) != 0)) ++q;
+    const auto sq = static_cast<std::int64_t>(q);
+    return ((n < 0) != (d < 0)) ? -sq : sq;
+  }
   const std::int64_t q = n / d;  // truncates toward zero
   const std::int64_t r = n % d;
   const std::int64_t ar = r < 0 ? -r : r;
@@ -156,10 +244,23 @@ class Fixed {
 
   // Core operations on raw values, recording into fl.
   static constexpr Fixed add_raw(Fixed a, Fixed b, std::uint8_t& fl) noexcept {
-    return from_raw(detail::fixed::saturate(std::int64_t{a.raw_} + b.raw_, fl));
+    return from_raw(detail::fixed::add_sat(a.raw_, b.raw_, fl));
   }
   static constexpr Fixed sub_raw(Fixed a, Fixed b, std::uint8_t& fl) noexcept {
-    return from_raw(detail::fixed::saturate(std::int64_t{a.raw_} - b.raw_, fl));
+    return from_raw(detail::fixed::sub_sat(a.raw_, b.raw_, fl));
+  }
+  /// round((a0 b0 + a1 b1 + a2 b2) 2^-F): one rounding and one saturation for the sum.
+  static constexpr Fixed dot3_raw(Fixed a0, Fixed b0, Fixed a1, Fixed b1, Fixed a2, Fixed b2,
+                                  std::uint8_t& fl) noexcept {
+    return from_raw(detail::fixed::sum_products_sat<FracBits>(
+        fl, std::int64_t{a0.raw_} * b0.raw_, std::int64_t{a1.raw_} * b1.raw_, std::int64_t{a2.raw_} * b2.raw_));
+  }
+  /// The same for four products.
+  static constexpr Fixed dot4_raw(Fixed a0, Fixed b0, Fixed a1, Fixed b1, Fixed a2, Fixed b2, Fixed a3,
+                                  Fixed b3, std::uint8_t& fl) noexcept {
+    return from_raw(detail::fixed::sum_products_sat<FracBits>(
+        fl, std::int64_t{a0.raw_} * b0.raw_, std::int64_t{a1.raw_} * b1.raw_, std::int64_t{a2.raw_} * b2.raw_,
+        std::int64_t{a3.raw_} * b3.raw_));
   }
   static constexpr Fixed mul_raw(Fixed a, Fixed b, std::uint8_t& fl) noexcept {
     const std::int64_t p = std::int64_t{a.raw_} * b.raw_;  // |p| <= 2^62
@@ -236,6 +337,23 @@ constexpr Fixed<F> mul(Fixed<F> a, Fixed<F> b, FixedStatus& st) noexcept {
 template <int F>
 constexpr Fixed<F> div(Fixed<F> a, Fixed<F> b, FixedStatus& st) noexcept {
   return Fixed<F>::div_raw(a, b, st.flags);
+}
+/// round((a0 b0 + a1 b1 + a2 b2) 2^-F) saturated: the exact sum rounded once (more accurate
+/// than a0 * b0 + a1 * b1 + a2 * b2, which rounds three times and saturates five times).
+template <int F>
+constexpr Fixed<F> dot3(Fixed<F> a0, Fixed<F> b0, Fixed<F> a1, Fixed<F> b1, Fixed<F> a2, Fixed<F> b2,
+                        FixedStatus& st) noexcept {
+  return Fixed<F>::dot3_raw(a0, b0, a1, b1, a2, b2, st.flags);
+}
+template <int F>
+constexpr Fixed<F> dot3(Fixed<F> a0, Fixed<F> b0, Fixed<F> a1, Fixed<F> b1, Fixed<F> a2, Fixed<F> b2) noexcept {
+  std::uint8_t fl = 0;
+  return Fixed<F>::dot3_raw(a0, b0, a1, b1, a2, b2, fl);
+}
+template <int F>
+constexpr Fixed<F> dot4(Fixed<F> a0, Fixed<F> b0, Fixed<F> a1, Fixed<F> b1, Fixed<F> a2, Fixed<F> b2,
+                        Fixed<F> a3, Fixed<F> b3, FixedStatus& st) noexcept {
+  return Fixed<F>::dot4_raw(a0, b0, a1, b1, a2, b2, a3, b3, st.flags);
 }
 template <int F>
 constexpr Fixed<F> neg(Fixed<F> a, FixedStatus& st) noexcept {

@@ -39,14 +39,25 @@ constexpr std::int64_t mul31(std::int64_t a, std::int64_t b) noexcept {
   return (a * b + (std::int64_t{1} << 30)) >> 31;
 }
 
+/// mul31 for operands that fit int32 (|a|, |b| < 2^31): the same value from one 32x32->64
+/// multiply (the int64 form costs a 64x64 multiply on a 32-bit machine). The polynomial
+/// variables of sincos31 / atan31_small all fit (|z|, |t| < 0.8, coefficients < 1).
+constexpr std::int32_t mul31_32(std::int32_t a, std::int32_t b) noexcept {
+  return static_cast<std::int32_t>((std::int64_t{a} * b + (std::int64_t{1} << 30)) >> 31);
+}
+
 /// v in Q31 from a double, for compile-time coefficients.
 constexpr std::int64_t q31(double v) noexcept {
   const double s = v * 2147483648.0;
   return static_cast<std::int64_t>(s < 0 ? s - 0.5 : s + 0.5);
 }
 
-/// floor(sqrt(n)), n < 2^64, 32 fixed steps (bit by bit).
-constexpr std::uint64_t isqrt64(std::uint64_t n) noexcept {
+/// q31 of a coefficient below 1 in magnitude, as int32.
+constexpr std::int32_t q31_32(double v) noexcept { return static_cast<std::int32_t>(q31(v)); }
+
+/// floor(sqrt(n)) for n < 2^64 by the bit-by-bit method (32 fixed steps): the reference
+/// isqrt64 is tested against, kept for that only.
+constexpr std::uint64_t isqrt64_bitwise(std::uint64_t n) noexcept {
   std::uint64_t rem = n;
   std::uint64_t root = 0;
   std::uint64_t bit = std::uint64_t{1} << 62;
@@ -62,6 +73,40 @@ constexpr std::uint64_t isqrt64(std::uint64_t n) noexcept {
   return root;
 }
 
+/// floor(sqrt(n)), n < 2^64, straight-line code on 32-bit operations (about 60 instructions
+/// on ARMv7-M against about 500 for the bit-by-bit loop). n is shifted by an even amount so
+/// that m = n 2^(2k) >= 2^62; the 16-bit root y of the top word (>= 2^30) comes from three
+/// integer Newton steps from a tangent-line over-estimate (y0 >= sqrt, 6% high at most; the
+/// steps keep y >= floor(sqrt) and leave floor or floor + 1: checked for every top word),
+/// one correction makes it exact; then one step of Zimmermann's divide-and-conquer square
+/// root with base 2^16 (one 32-bit division by y, the result exact or one too large,
+/// decided by the sign of the remainder) gives floor(sqrt(m)); floor(sqrt(n)) is that
+/// shifted back by k (floor(floor(x) / 2^k) = floor(x / 2^k)).
+constexpr std::uint64_t isqrt64(std::uint64_t n) noexcept {
+  if (n == 0) return 0;
+  const int sh = __builtin_clzll(n) & ~1;
+  const std::uint64_t m = n << sh;
+  const auto hi = static_cast<std::uint32_t>(m >> 32);  // [2^30, 2^32)
+  // Tangent of sqrt at 2^31, rounded up: y0 = 23170.5 + hi / (2 sqrt(2^31)).
+  std::uint32_t y = 23171u + static_cast<std::uint32_t>((std::uint64_t{hi} * 46341u) >> 32);
+  y = (y + hi / y) >> 1;
+  y = (y + hi / y) >> 1;
+  y = (y + hi / y) >> 1;
+  if (std::uint64_t{y} * y > hi) --y;
+  const std::uint32_t r1 = hi - y * y;  // <= 2 y < 2^17
+  const auto a1 = static_cast<std::uint32_t>(m >> 16) & 0xFFFFu;
+  const auto a0 = static_cast<std::uint32_t>(m) & 0xFFFFu;
+  // q = floor((r1 2^16 + a1) / (2 y)) = floor(floor((r1 2^16 + a1) / 2) / y), dividend < 2^32.
+  const std::uint32_t half = (r1 << 15) | (a1 >> 1);
+  const std::uint32_t q = half / y;
+  const std::uint32_t u = ((half - q * y) << 1) | (a1 & 1u);  // remainder, < 2 y
+  std::uint64_t s = (std::uint64_t{y} << 16) + q;
+  const std::int64_t rem =
+      std::int64_t{u} * 65536 + std::int64_t{a0} - static_cast<std::int64_t>(std::uint64_t{q} * q);
+  if (rem < 0) --s;
+  return s >> (sh >> 1);
+}
+
 /// round(sqrt(n)) (never a tie for integer n).
 constexpr std::uint64_t isqrt64_round(std::uint64_t n) noexcept {
   const std::uint64_t r = isqrt64(n);
@@ -70,36 +115,38 @@ constexpr std::uint64_t isqrt64_round(std::uint64_t n) noexcept {
 
 /// sin z and cos z in Q31 for |z| <= pi/4 + small (Q31): Taylor to z^13 / z^14, whose
 /// truncation error is below 2^-37.
-constexpr void sincos31(std::int64_t z, std::int64_t& s, std::int64_t& c) noexcept {
-  const std::int64_t u = mul31(z, z);
+constexpr void sincos31(std::int64_t z64, std::int64_t& s, std::int64_t& c) noexcept {
+  const auto z = static_cast<std::int32_t>(z64);  // |z| <= pi/4 + 2^-30 < 2^31
+  const std::int32_t u = mul31_32(z, z);
   // sin z = z + z u (-1/3! + u (1/5! - ...)), cos z = 1 + u (-1/2! + u (1/4! - ...)).
   // Coefficients are integer constants (no floating point at run time).
-  constexpr std::int64_t kSin[] = {q31(-1.0 / 39916800.0), q31(1.0 / 362880.0),
-                                   q31(-1.0 / 5040.0), q31(1.0 / 120.0), q31(-1.0 / 6.0)};
-  constexpr std::int64_t kCos[] = {q31(1.0 / 479001600.0), q31(-1.0 / 3628800.0),
-                                   q31(1.0 / 40320.0),     q31(-1.0 / 720.0),
-                                   q31(1.0 / 24.0),        q31(-0.5)};
-  constexpr std::int64_t kSin13 = q31(1.0 / 6227020800.0);
-  constexpr std::int64_t kCos14 = q31(-1.0 / 87178291200.0);
-  std::int64_t ps = kSin13;
-  for (std::int64_t k : kSin) ps = k + mul31(u, ps);
-  s = z + mul31(z, mul31(u, ps));
-  std::int64_t pc = kCos14;
-  for (std::int64_t k : kCos) pc = k + mul31(u, pc);
-  c = kQ31One + mul31(u, pc);
+  constexpr std::int32_t kSin[] = {q31_32(-1.0 / 39916800.0), q31_32(1.0 / 362880.0),
+                                   q31_32(-1.0 / 5040.0), q31_32(1.0 / 120.0), q31_32(-1.0 / 6.0)};
+  constexpr std::int32_t kCos[] = {q31_32(1.0 / 479001600.0), q31_32(-1.0 / 3628800.0),
+                                   q31_32(1.0 / 40320.0),     q31_32(-1.0 / 720.0),
+                                   q31_32(1.0 / 24.0),        q31_32(-0.5)};
+  constexpr std::int32_t kSin13 = q31_32(1.0 / 6227020800.0);
+  constexpr std::int32_t kCos14 = q31_32(-1.0 / 87178291200.0);
+  std::int32_t ps = kSin13;
+  for (std::int32_t k : kSin) ps = k + mul31_32(u, ps);
+  s = std::int64_t{z} + mul31_32(z, mul31_32(u, ps));
+  std::int32_t pc = kCos14;
+  for (std::int32_t k : kCos) pc = k + mul31_32(u, pc);
+  c = kQ31One + mul31_32(u, pc);
 }
 
 /// atan(t) in Q31 for |t| <= tan(pi/8) + small (Q31): Taylor to t^23 (error < 2^-36).
-constexpr std::int64_t atan31_small(std::int64_t t) noexcept {
-  const std::int64_t u = mul31(t, t);
-  constexpr std::int64_t kInv[] = {q31(1.0 / 21.0), q31(-1.0 / 19.0), q31(1.0 / 17.0),
-                                   q31(-1.0 / 15.0), q31(1.0 / 13.0), q31(-1.0 / 11.0),
-                                   q31(1.0 / 9.0),   q31(-1.0 / 7.0), q31(1.0 / 5.0),
-                                   q31(-1.0 / 3.0)};
-  constexpr std::int64_t kInv23 = q31(-1.0 / 23.0);
-  std::int64_t p = kInv23;
-  for (std::int64_t k : kInv) p = k + mul31(u, p);
-  return t + mul31(t, mul31(u, p));
+constexpr std::int64_t atan31_small(std::int64_t t64) noexcept {
+  const auto t = static_cast<std::int32_t>(t64);  // |t| <= tan(pi/8) + 2^-31 < 2^31
+  const std::int32_t u = mul31_32(t, t);
+  constexpr std::int32_t kInv[] = {q31_32(1.0 / 21.0), q31_32(-1.0 / 19.0), q31_32(1.0 / 17.0),
+                                   q31_32(-1.0 / 15.0), q31_32(1.0 / 13.0), q31_32(-1.0 / 11.0),
+                                   q31_32(1.0 / 9.0),   q31_32(-1.0 / 7.0), q31_32(1.0 / 5.0),
+                                   q31_32(-1.0 / 3.0)};
+  constexpr std::int32_t kInv23 = q31_32(-1.0 / 23.0);
+  std::int32_t p = kInv23;
+  for (std::int32_t k : kInv) p = k + mul31_32(u, p);
+  return std::int64_t{t} + mul31_32(t, mul31_32(u, p));
 }
 
 /// atan2(y, x) in Q31 for integers with |y|, |x| < 2^31 (any common scale); 0 for (0, 0).
