@@ -108,11 +108,29 @@ template <typename S>
 Checked<SO3<S>> from_axis_angle_checked(const Vec3<S>& axis, S angle, S tol) noexcept {
   using T = ScalarTraits<S>;
   if (!detail::all_finite(axis) || !T::isfinite(angle)) return {SO3<S>(), LieError::NonFinite};
-  const S n2 = axis.squaredNorm();
-  if (!(n2 > S(0))) return {SO3<S>(), LieError::Zero};
-  const S n = T::sqrt(n2);
-  if (T::abs(n - S(1)) > tol) return {SO3<S>(), LieError::NotUnit};
-  return {SO3<S>::exp(Vec3<S>((angle / n) * axis)), LieError::None};
+  if constexpr (T::bounded) {
+    // |axis| by hypot3: axis.squaredNorm() overflows Q28 for |axis| > 2.83.
+    const S n = detail::norm3(axis);
+    if (!(n > S(0))) return {SO3<S>(), LieError::Zero};
+    if (T::abs(n - S(1)) > tol) return {SO3<S>(), LieError::NotUnit};
+    return {SO3<S>::exp(Vec3<S>((angle / n) * axis)), LieError::None};
+  } else {
+    const S n2 = axis.squaredNorm();
+    if (!(n2 > S(0))) return {SO3<S>(), LieError::Zero};
+    const S n = T::sqrt(n2);
+    if (T::abs(n - S(1)) > tol) return {SO3<S>(), LieError::NotUnit};
+    return {SO3<S>::exp(Vec3<S>((angle / n) * axis)), LieError::None};
+  }
 }
+
+#ifndef LIEACT_NO_EXTERN_TEMPLATES
+// LieFixed (Q28) instances (firmware/src/lie_fixed.cpp); the rest are one-line reorderings.
+extern template SO3<LieFixed> to_so3<LieFixed>(const SO2<LieFixed>&) noexcept;
+extern template SE3<LieFixed> to_se3<LieFixed>(const SE2<LieFixed>&) noexcept;
+extern template DualQuaternion<LieFixed> to_dual_quaternion<LieFixed>(const SE3<LieFixed>&) noexcept;
+extern template SE3<LieFixed> to_se3<LieFixed>(const DualQuaternion<LieFixed>&) noexcept;
+extern template Checked<SO3<LieFixed>> from_axis_angle_checked<LieFixed>(const Vec3<LieFixed>&, LieFixed,
+                                                                         LieFixed) noexcept;
+#endif
 
 }  // namespace lieact

@@ -28,21 +28,36 @@ S rotation_distance(const SE3<S>& a_T_b, const SE3<S>& a_T_c) noexcept {
 }
 
 /// |v| of log(a_T_c a_T_b^-1), in metres.
+/// Bounded scalars: |v| by ScalarTraits::hypot3 (|v|^2 overflows Q28 for |v| > 2.83 m).
 template <typename S>
 S translation_distance(const SE3<S>& a_T_b, const SE3<S>& a_T_c) noexcept {
   const Twist<S> x = (a_T_c * a_T_b.inverse()).log();
-  return ScalarTraits<S>::sqrt(x.template tail<3>().squaredNorm());
+  if constexpr (ScalarTraits<S>::bounded) {
+    return detail::norm3(Vec3<S>(x.template tail<3>()));
+  } else {
+    return ScalarTraits<S>::sqrt(x.template tail<3>().squaredNorm());
+  }
 }
 
 /// sqrt(|w|^2 + (|v| / length_scale)^2) of log(a_T_c a_T_b^-1) (eq. 3.19 with units).
 /// Precondition: length_scale > 0.
+/// Bounded scalars: hypot3(|w|, |v| / L, 0) with |w|, |v| from hypot3, no squares.
+/// Q28 envelope: the relative translation |t| <= 5 m (SE3q::log) and the result < 8
+/// (|w|^2 + (|v|/L)^2 < 64, e.g. any pose pair within 4.5 m for L >= 1 m); outside it the
+/// value saturates and the overload taking a FixedStatus& reports kOverflow.
 template <typename S>
 S distance(const SE3<S>& a_T_b, const SE3<S>& a_T_c, S length_scale) noexcept {
   LIEACT_ASSERT(length_scale > S(0));
   const Twist<S> x = (a_T_c * a_T_b.inverse()).log();
-  const S inv = S(1) / length_scale;
-  return ScalarTraits<S>::sqrt(x.template head<3>().squaredNorm() +
-                               inv * inv * x.template tail<3>().squaredNorm());
+  if constexpr (ScalarTraits<S>::bounded) {
+    const S nw = detail::norm3(Vec3<S>(x.template head<3>()));
+    const S nv = detail::norm3(Vec3<S>(x.template tail<3>())) / length_scale;
+    return ScalarTraits<S>::hypot3(nw, nv, S(0));
+  } else {
+    const S inv = S(1) / length_scale;
+    return ScalarTraits<S>::sqrt(x.template head<3>().squaredNorm() +
+                                 inv * inv * x.template tail<3>().squaredNorm());
+  }
 }
 
 /// w_xy * distance (eq. 3.23), the weight clamped to [0, 1] (a NaN weight counts as 0).
@@ -54,9 +69,46 @@ S weighted_distance(const SE3<S>& a_T_b, const SE3<S>& a_T_c, S w_xy, S length_s
   return w * distance(a_T_b, a_T_c, length_scale);
 }
 
+namespace detail {
+template <typename S>
+SE3<typename Traced<S>::type> traced_pose(const SE3<S>& a) noexcept {
+  return SE3<typename Traced<S>::type>::from_rotation_translation_unchecked(
+      traced(a.rotation_matrix()), traced(a.translation()));
+}
+}  // namespace detail
+
+/// Fixed point: the same values as the plain forms, and OR into st whether anything that
+/// reached the result saturated (outside the envelope above; TracedFixed twin).
+template <typename S>
+  requires ScalarTraits<S>::bounded
+S translation_distance(const SE3<S>& a_T_b, const SE3<S>& a_T_c, FixedStatus& st) noexcept {
+  const auto r = translation_distance(detail::traced_pose(a_T_b), detail::traced_pose(a_T_c));
+  st.set(r.flags());
+  return r.value();
+}
+
+template <typename S>
+  requires ScalarTraits<S>::bounded
+S distance(const SE3<S>& a_T_b, const SE3<S>& a_T_c, S length_scale, FixedStatus& st) noexcept {
+  using Tr = typename detail::Traced<S>::type;
+  const Tr r = distance(detail::traced_pose(a_T_b), detail::traced_pose(a_T_c), Tr(length_scale));
+  st.set(r.flags());
+  return r.value();
+}
+
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template double distance<double>(const SE3<double>&, const SE3<double>&, double) noexcept;
 extern template float distance<float>(const SE3<float>&, const SE3<float>&, float) noexcept;
+extern template LieFixed distance<LieFixed>(const SE3<LieFixed>&, const SE3<LieFixed>&, LieFixed) noexcept;
+extern template LieFixed distance<LieFixed>(const SE3<LieFixed>&, const SE3<LieFixed>&, LieFixed,
+                                            FixedStatus&) noexcept;
+extern template LieFixed translation_distance<LieFixed>(const SE3<LieFixed>&, const SE3<LieFixed>&) noexcept;
+extern template LieFixed translation_distance<LieFixed>(const SE3<LieFixed>&, const SE3<LieFixed>&,
+                                                        FixedStatus&) noexcept;
+extern template LieFixed rotation_distance<LieFixed>(const SE3<LieFixed>&, const SE3<LieFixed>&) noexcept;
+extern template LieFixed rotation_distance<LieFixed>(const SO3<LieFixed>&, const SO3<LieFixed>&) noexcept;
+extern template LieFixed weighted_distance<LieFixed>(const SE3<LieFixed>&, const SE3<LieFixed>&, LieFixed,
+                                                     LieFixed) noexcept;
 #endif
 
 }  // namespace lieact

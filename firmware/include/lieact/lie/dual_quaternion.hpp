@@ -93,6 +93,33 @@ class DualQuaternion {
   /// Restores the invariants: r / |r|, and d with its component along r removed, / |r|.
   DualQuaternion normalized() const noexcept;
 
+  /// Fixed point: the same values as exp / log / * / act, and OR into st whether an
+  /// intermediate that reached the result saturated (DualQuaternion<TracedFixed> twin).
+  /// Q28 envelope: exp and log as SE3q (|v| < 8; log |t| <= 5 m); act while R p + t stays
+  /// in range. The dual part holds t / 2, so a composition may carry translations up to 16 m
+  /// without saturating; it is where t is formed (translation(), to_se3, act, log) that
+  /// entries beyond 8 m saturate, and act(p, st) / log(st) report it.
+  static DualQuaternion exp(const Twist<S>& x, FixedStatus& st) noexcept
+    requires ScalarTraits<S>::bounded
+  {
+    return untraced(DualQuaternion<Tr>::exp(detail::traced(x)), st);
+  }
+  Twist<S> log(FixedStatus& st) const noexcept
+    requires ScalarTraits<S>::bounded
+  {
+    return detail::untraced(traced(*this).log(), st);
+  }
+  DualQuaternion compose(const DualQuaternion& o, FixedStatus& st) const noexcept
+    requires ScalarTraits<S>::bounded
+  {
+    return untraced(traced(*this) * traced(o), st);
+  }
+  Vec3<S> act(const Vec3<S>& p, FixedStatus& st) const noexcept
+    requires ScalarTraits<S>::bounded
+  {
+    return detail::untraced(traced(*this).act(detail::traced(p)), st);
+  }
+
   template <typename T>
   DualQuaternion<T> cast() const noexcept {
     return DualQuaternion<T>::from_coeffs_unchecked(r_.coeffs().template cast<T>(),
@@ -101,6 +128,16 @@ class DualQuaternion {
 
  private:
   DualQuaternion(const Quaternion<S>& r, const Vec4<S>& d) noexcept : r_(r), d_(d) {}
+
+  using Tr = typename detail::Traced<S>::type;
+  static DualQuaternion<Tr> traced(const DualQuaternion& a) noexcept {
+    return DualQuaternion<Tr>::from_coeffs_unchecked(detail::traced(a.r_.coeffs()),
+                                                     detail::traced(a.d_));
+  }
+  static DualQuaternion untraced(const DualQuaternion<Tr>& a, FixedStatus& st) noexcept {
+    return from_coeffs_unchecked(detail::untraced(a.real().coeffs(), st),
+                                 detail::untraced(a.dual(), st));
+  }
 
   Quaternion<S> r_;
   Vec4<S> d_;
@@ -142,10 +179,12 @@ DualQuaternion<S> DualQuaternion<S>::normalized() const noexcept {
 
 using DualQuaterniond = DualQuaternion<double>;
 using DualQuaternionf = DualQuaternion<float>;
+using DualQuaternionq = DualQuaternion<LieFixed>;
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class DualQuaternion<double>;
 extern template class DualQuaternion<float>;
+extern template class DualQuaternion<LieFixed>;
 #endif
 
 }  // namespace lieact

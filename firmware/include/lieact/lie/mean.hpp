@@ -1,9 +1,15 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/lie/dual_quaternion.hpp>
+#include <lieact/lie/se2.hpp>
+#include <lieact/lie/se3.hpp>
+#include <lieact/lie/so2.hpp>
+#include <lieact/lie/so3.hpp>
 #include <lieact/scalar/traits.hpp>
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 
 /// Averages and geodesic interpolation on any lieact group G (SO2, SE2, SO3, SE3,
 /// DualQuaternion: anything with exp, log, inverse, operator* and a Tangent type).
@@ -13,8 +19,45 @@
 /// (Karcher / Frechet mean in the left-invariant sense): mu <- mu exp(sum_i w_i log(mu^-1 x_i)),
 /// which is exact for identical inputs and converges quadratically near the solution when the
 /// inputs lie within a geodesic ball of radius < pi/2.
+///
+/// Bounded scalars (Fixed): 1/n is formed on the raw value (n itself does not fit Q28 for
+/// n >= 8), the sums accumulate the already weighted terms (a sum of n logs would overflow),
+/// and the iteration stops once every entry of the update is <= 8 LSB (the rounding floor of
+/// log; a squared norm would vanish below 2^-14.5 and stop it early). Envelope: the logs of
+/// mu^-1 x_i within the group's log envelope (SE3q: relative translations <= 5 m); for
+/// mean_weighted the weights must sum to < 8 (pass normalised weights).
 
 namespace lieact {
+
+namespace detail {
+
+/// 1 / n in S; bounded scalars round 2^F / n on the raw value.
+template <typename S>
+S reciprocal_of_count(std::size_t n) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    const auto d = static_cast<std::int64_t>(n);
+    return S::from_raw(static_cast<std::int32_t>(((std::int64_t{1} << S::kFracBits) + d / 2) / d));
+  } else {
+    return S(1) / static_cast<S>(n);
+  }
+}
+
+/// The stopping test of the iterative means: the update is below the scalar's resolution.
+template <class V>
+bool update_is_negligible(const V& delta) noexcept {
+  using S = typename V::Scalar;
+  using T = ScalarTraits<S>;
+  if constexpr (T::bounded) {
+    const S tol = S::from_raw(8);
+    for (Eigen::Index i = 0; i < delta.size(); ++i)
+      if (T::abs(delta(i)) > tol) return false;
+    return true;
+  } else {
+    return !(delta.squaredNorm() > T::epsilon() * T::epsilon());
+  }
+}
+
+}  // namespace detail
 
 /// Geodesic interpolation a_T_b exp(t log(a_T_b^-1 a_T_c)): t = 0 gives a_T_b, t = 1 gives
 /// a_T_c; the path is the constant-velocity body-frame screw between them.
@@ -30,8 +73,14 @@ G average_first_order(const G* x, std::size_t n) noexcept {
   using S = typename G::Scalar;
   LIEACT_ASSERT(n >= 1);
   typename G::Tangent sum = G::Tangent::Zero();
-  for (std::size_t i = 0; i < n; ++i) sum += x[i].log();
-  return G::exp(typename G::Tangent(sum * (S(1) / static_cast<S>(n))));
+  if constexpr (ScalarTraits<S>::bounded) {
+    const S inv = detail::reciprocal_of_count<S>(n);
+    for (std::size_t i = 0; i < n; ++i) sum += inv * x[i].log();
+    return G::exp(sum);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) sum += x[i].log();
+    return G::exp(typename G::Tangent(sum * (S(1) / static_cast<S>(n))));
+  }
 }
 
 /// Weighted iterative mean; weights are normalised by their sum (must be > 0), started at
@@ -41,19 +90,25 @@ template <class G>
 G mean_weighted(const G* x, const typename G::Scalar* weights, std::size_t n,
                 int max_iterations = 10) noexcept {
   using S = typename G::Scalar;
-  using T = ScalarTraits<S>;
   LIEACT_ASSERT(n >= 1);
   S wsum = S(0);
   for (std::size_t i = 0; i < n; ++i) wsum += weights[i];
   LIEACT_ASSERT(wsum > S(0));
-  const S inv = S(1) / wsum;
+  [[maybe_unused]] const S inv = S(1) / wsum;
   G mu = x[0];
   for (int it = 0; it < max_iterations; ++it) {
     const G mu_inv = mu.inverse();
     typename G::Tangent delta = G::Tangent::Zero();
-    for (std::size_t i = 0; i < n; ++i) delta += (weights[i] * inv) * (mu_inv * x[i]).log();
+    for (std::size_t i = 0; i < n; ++i) {
+      // Bounded: w_i / sum (<= 1; 1 / sum overflows Q28 for sums below 1/8).
+      if constexpr (ScalarTraits<S>::bounded) {
+        delta += (weights[i] / wsum) * (mu_inv * x[i]).log();
+      } else {
+        delta += (weights[i] * inv) * (mu_inv * x[i]).log();
+      }
+    }
     mu = mu * G::exp(delta);
-    if (!(delta.squaredNorm() > T::epsilon() * T::epsilon())) break;
+    if (detail::update_is_negligible(delta)) break;
   }
   return mu;
 }
@@ -62,17 +117,20 @@ G mean_weighted(const G* x, const typename G::Scalar* weights, std::size_t n,
 template <class G>
 G mean(const G* x, std::size_t n, int max_iterations = 10) noexcept {
   using S = typename G::Scalar;
-  using T = ScalarTraits<S>;
   LIEACT_ASSERT(n >= 1);
-  const S inv = S(1) / static_cast<S>(n);
+  const S inv = detail::reciprocal_of_count<S>(n);
   G mu = x[0];
   for (int it = 0; it < max_iterations; ++it) {
     const G mu_inv = mu.inverse();
     typename G::Tangent delta = G::Tangent::Zero();
-    for (std::size_t i = 0; i < n; ++i) delta += (mu_inv * x[i]).log();
-    delta *= inv;
+    if constexpr (ScalarTraits<S>::bounded) {
+      for (std::size_t i = 0; i < n; ++i) delta += inv * (mu_inv * x[i]).log();
+    } else {
+      for (std::size_t i = 0; i < n; ++i) delta += (mu_inv * x[i]).log();
+      delta *= inv;
+    }
     mu = mu * G::exp(delta);
-    if (!(delta.squaredNorm() > T::epsilon() * T::epsilon())) break;
+    if (detail::update_is_negligible(delta)) break;
   }
   return mu;
 }
@@ -88,5 +146,26 @@ G average_first_order(const std::array<G, N>& x) noexcept {
   static_assert(N >= 1, "average of no elements");
   return average_first_order(x.data(), N);
 }
+
+#ifndef LIEACT_NO_EXTERN_TEMPLATES
+// LieFixed (Q28) instances (firmware/src/lie_fixed.cpp).
+extern template SO2q interpolate<SO2q>(const SO2q&, const SO2q&, LieFixed) noexcept;
+extern template SE2q interpolate<SE2q>(const SE2q&, const SE2q&, LieFixed) noexcept;
+extern template SO3q interpolate<SO3q>(const SO3q&, const SO3q&, LieFixed) noexcept;
+extern template SE3q interpolate<SE3q>(const SE3q&, const SE3q&, LieFixed) noexcept;
+extern template DualQuaternionq interpolate<DualQuaternionq>(const DualQuaternionq&, const DualQuaternionq&,
+                                                             LieFixed) noexcept;
+extern template SO2q average_first_order<SO2q>(const SO2q*, std::size_t) noexcept;
+extern template SE2q average_first_order<SE2q>(const SE2q*, std::size_t) noexcept;
+extern template SO3q average_first_order<SO3q>(const SO3q*, std::size_t) noexcept;
+extern template SE3q average_first_order<SE3q>(const SE3q*, std::size_t) noexcept;
+extern template SO2q mean<SO2q>(const SO2q*, std::size_t, int) noexcept;
+extern template SE2q mean<SE2q>(const SE2q*, std::size_t, int) noexcept;
+extern template SO3q mean<SO3q>(const SO3q*, std::size_t, int) noexcept;
+extern template SE3q mean<SE3q>(const SE3q*, std::size_t, int) noexcept;
+extern template DualQuaternionq mean<DualQuaternionq>(const DualQuaternionq*, std::size_t, int) noexcept;
+extern template SO3q mean_weighted<SO3q>(const SO3q*, const LieFixed*, std::size_t, int) noexcept;
+extern template SE3q mean_weighted<SE3q>(const SE3q*, const LieFixed*, std::size_t, int) noexcept;
+#endif
 
 }  // namespace lieact

@@ -12,6 +12,19 @@
 
 namespace lieact {
 
+namespace detail {
+/// Scalar untraced: the value, its flags ORed into st (other scalars are their own twin).
+template <int F>
+Fixed<F> untraced_scalar(TracedFixed<F> x, FixedStatus& st) noexcept {
+  st.set(x.flags());
+  return x.value();
+}
+template <typename S>
+S untraced_scalar(S x, FixedStatus&) noexcept {
+  return x;
+}
+}  // namespace detail
+
 template <typename S>
 class SE2 {
  public:
@@ -54,6 +67,47 @@ class SE2 {
   /// (w, v) with w in [-pi, pi].
   Twist2<S> log() const noexcept;
 
+  /// Fixed point: the same values as exp / log / inverse / * / act, and OR into st whether
+  /// an intermediate that reached the result saturated (SE2<TracedFixed> twin, ~2x the cost).
+  /// Q28 envelope: exp |v| < 8 (|t| <= |v|), log |t| <= 5 m (|v| <= (pi/2) |t|), compose and
+  /// act while R t' + t, R p + t stay in range.
+  static SE2 exp(const Twist2<S>& x, FixedStatus& st) noexcept
+    requires ScalarTraits<S>::bounded
+  {
+    return untraced(SE2<Tr>::exp(detail::traced(x)), st);
+  }
+  Twist2<S> log(FixedStatus& st) const noexcept
+    requires ScalarTraits<S>::bounded
+  {
+    return detail::untraced(traced(*this).log(), st);
+  }
+  SE2 inverse(FixedStatus& st) const noexcept
+    requires ScalarTraits<S>::bounded
+  {
+    // The operations of inverse() in the traced scalar, written out: the SE2<TracedFixed>
+    // round trip (as compose uses) is miscompiled here by GCC 12 -O2 (x86-64: translation 0
+    // when the whole lie_fixed.cpp is instantiated in one TU; clang and -O1 are right).
+    const Tr c(r_.cos());
+    const Tr ms = -Tr(r_.sin());
+    const Tr x(t_(0));
+    const Tr y(t_(1));
+    const Tr ix = -(c * x - ms * y);
+    const Tr iy = -(ms * x + c * y);
+    return from_rotation_translation_unchecked(
+        detail::untraced_scalar(c, st), detail::untraced_scalar(ms, st),
+        Vec2<S>(detail::untraced_scalar(ix, st), detail::untraced_scalar(iy, st)));
+  }
+  SE2 compose(const SE2& o, FixedStatus& st) const noexcept
+    requires ScalarTraits<S>::bounded
+  {
+    return untraced(traced(*this) * traced(o), st);
+  }
+  Vec2<S> act(const Vec2<S>& p, FixedStatus& st) const noexcept
+    requires ScalarTraits<S>::bounded
+  {
+    return detail::untraced(traced(*this).act(detail::traced(p)), st);
+  }
+
   Mat3<S> matrix() const noexcept {
     Mat3<S> m = Mat3<S>::Identity();
     m.template topLeftCorner<2, 2>() = r_.matrix();
@@ -89,6 +143,19 @@ class SE2 {
   }
 
  private:
+  template <typename U>
+  friend class SE2;
+  using Tr = typename detail::Traced<S>::type;
+  static SE2<Tr> traced(const SE2& a) noexcept {
+    return SE2<Tr>::from_rotation_translation_unchecked(Tr(a.r_.cos()), Tr(a.r_.sin()),
+                                                        detail::traced(a.t_));
+  }
+  static SE2 untraced(const SE2<Tr>& a, FixedStatus& st) noexcept {
+    const S c = detail::untraced_scalar(a.rotation().cos(), st);
+    const S s = detail::untraced_scalar(a.rotation().sin(), st);
+    return from_rotation_translation_unchecked(c, s, detail::untraced(a.translation(), st));
+  }
+
   SO2<S> r_;
   Vec2<S> t_;
 };
@@ -96,15 +163,22 @@ class SE2 {
 template <typename S>
 SE2<S> SE2<S>::exp(const Twist2<S>& x) noexcept {
   using T = ScalarTraits<S>;
-  if (!T::isfinite(x(0) + x(1) + x(2))) return SE2();
   const S theta = x(0);
-  const S t2 = theta * theta;
   constexpr S tau = T::series_threshold();
   S c;
   S s;
   S a;  // sin t / t
   S b;  // (1 - cos t) / t
-  if (t2 < tau * tau) {
+  bool series;
+  if constexpr (T::bounded) {
+    // theta^2 overflows Q28 for |theta| > 2.83: decide on |theta|, square only below tau.
+    series = T::abs(theta) < tau;
+  } else {
+    if (!T::isfinite(x(0) + x(1) + x(2))) return SE2();
+    series = theta * theta < tau * tau;
+  }
+  if (series) {
+    const S t2 = theta * theta;
     a = S(1) - t2 * (S(1.0 / 6.0) - t2 * S(1.0 / 120.0));
     b = theta * (S(0.5) - t2 * (S(1.0 / 24.0) - t2 * S(1.0 / 720.0)));
     c = S(1) - theta * b;
@@ -142,10 +216,12 @@ Twist2<S> SE2<S>::log() const noexcept {
 
 using SE2d = SE2<double>;
 using SE2f = SE2<float>;
+using SE2q = SE2<LieFixed>;
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class SE2<double>;
 extern template class SE2<float>;
+extern template class SE2<LieFixed>;
 #endif
 
 }  // namespace lieact

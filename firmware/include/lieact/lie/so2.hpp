@@ -49,8 +49,24 @@ class SO2 {
     if (bad) return {SO2(), LieError::NotOrthonormal};
     return {from_matrix(m), LieError::None};
   }
+  /// Bounded scalars (Fixed): |(c, s)| from ScalarTraits::hypot3 (no c^2 + s^2, which
+  /// overflows Q28 for |(c, s)| > 2.83 and vanishes for tiny inputs), then c / n, s / n;
+  /// any representable (c, s) != 0.
   static SO2 from_complex_normalized(S c, S s) noexcept {
     using T = ScalarTraits<S>;
+    if constexpr (T::bounded) {
+      // Small inputs are first doubled (exactly) until max(|c|, |s|) >= 1, so that n and
+      // the quotients keep full relative precision (n is rounded to 1 LSB absolute).
+      S m = T::abs(c) > T::abs(s) ? T::abs(c) : T::abs(s);
+      if (!(m > S(0))) return SO2();
+      while (m < S(1)) {
+        c = c + c;
+        s = s + s;
+        m = m + m;
+      }
+      const S n = T::hypot3(c, s, S(0));
+      return SO2(c / n, s / n);
+    }
     const S n2 = c * c + s * s;
     if (!T::isfinite(n2) || !(n2 > S(0))) return SO2();
     const S inv = S(1) / T::sqrt(n2);
@@ -96,10 +112,14 @@ class SO2 {
 
 using SO2d = SO2<double>;
 using SO2f = SO2<float>;
+/// Fixed point (Q28): every member is range safe for a unit complex number; act(p) for
+/// |p| < 8 (docs/fixed_point.md, "The rest of the Lie room").
+using SO2q = SO2<LieFixed>;
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class SO2<double>;
 extern template class SO2<float>;
+extern template class SO2<LieFixed>;
 #endif
 
 }  // namespace lieact
