@@ -169,15 +169,28 @@ SE2<S> SE2<S>::exp(const Twist2<S>& x) noexcept {
   S s;
   S a;  // sin t / t
   S b;  // (1 - cos t) / t
-  bool series;
   if constexpr (T::bounded) {
-    // theta^2 overflows Q28 for |theta| > 2.83: decide on |theta|, square only below tau.
-    series = T::abs(theta) < tau;
+    // theta^2 overflows Q28 for |theta| > 2.83: decide on |theta|. Below 1 the series to
+    // t^10 (truncation < 0.1 LSB at 1): sin t / t and (1 - cos t) / t from sincos just above
+    // the threshold 0.163 would turn 1 LSB of sin t into 6 LSB of a (30 LSB of t at |v| = 2).
+    if (T::abs(theta) < S(1)) {
+      const S t2 = theta * theta;
+      a = S(1) - t2 * (S(1.0 / 6.0) -
+                       t2 * (S(1.0 / 120.0) -
+                             t2 * (S(1.0 / 5040.0) - t2 * (S(1.0 / 362880.0) - t2 * S(1.0 / 39916800.0)))));
+      b = theta *
+          (S(0.5) - t2 * (S(1.0 / 24.0) -
+                          t2 * (S(1.0 / 720.0) -
+                                t2 * (S(1.0 / 40320.0) - t2 * (S(1.0 / 3628800.0) - t2 * S(1.0 / 479001600.0))))));
+      c = S(1) - theta * b;
+      s = theta * a;
+      const Vec2<S> t(a * x(1) - b * x(2), b * x(1) + a * x(2));
+      return SE2(SO2<S>::from_complex_unchecked(c, s), t);
+    }
   } else {
     if (!T::isfinite(x(0) + x(1) + x(2))) return SE2();
-    series = theta * theta < tau * tau;
   }
-  if (series) {
+  if (!ScalarTraits<S>::bounded && theta * theta < tau * tau) {
     const S t2 = theta * theta;
     a = S(1) - t2 * (S(1.0 / 6.0) - t2 * S(1.0 / 120.0));
     b = theta * (S(0.5) - t2 * (S(1.0 / 24.0) - t2 * S(1.0 / 720.0)));
