@@ -75,11 +75,15 @@ double angle_at(std::uint32_t i, lieact::test::Rng& rng) {
   return rng.uniform(0.0, kPi);
 }
 
-double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
+/// Fixed-size only (the board images have no heap).
+template <typename D>
+double max_abs(const Eigen::MatrixBase<D>& m) {
+  return m.cwiseAbs().maxCoeff();
+}
 
 template <typename M>
-Eigen::MatrixXd dbl(const M& m) {
-  return m.template cast<double>();
+auto dbl(const M& m) {
+  return m.template cast<double>().eval();
 }
 
 SE3d to_d(const SE3q& a) {
