@@ -2,3 +2,6 @@
 # whose case count scales with LIEACT_TEST_SCALE / scale=N (docs/motion.md).
 lieact_add_suite(test_motion_unit SOURCES motion_profiles.cpp motion_generator.cpp motion_feedforward.cpp TIMEOUT 600)
 lieact_add_suite(test_motion_fuzz SOURCES motion_fuzz.cpp TIMEOUT 900)
+# The motion module on fixed point (docs/motion.md "Fixed point"): the planning scalar
+# WideFixed<32> (int64 raw, 128-bit intermediates) and the generators instantiated with it.
+lieact_add_suite(test_wide_fixed FIXED SOURCES wide_fixed.cpp TIMEOUT 300)

@@ -1,0 +1,221 @@
+/// WideFixed<F> (scalar/wide_fixed.hpp), the planning scalar of the fixed-point motion module:
+/// + - * / sqrt against exact references (long double / __int128 on the host, exact integer
+/// identities on the boards), rounding to nearest even, saturation, division by zero, the
+/// portable 32-bit path against the __int128 path (host), hypot3 and conversions to Fixed<28>.
+/// Seeded random raw values over the whole range and over the motion envelope.
+
+#include <lieact/scalar/wide_fixed.hpp>
+#include <lieact_test/test.hpp>
+
+#include <cmath>
+#include <cstdint>
+
+namespace {
+
+using W = lieact::PlanFixed;  // WideFixed<32>
+
+std::uint32_t count(std::uint32_t host, std::uint32_t target) noexcept {
+  return (lieact::test::on_target() ? target : host) * lieact::test::scale();
+}
+
+/// Random raw value with a log-uniform magnitude (2^0 .. 2^62) and a random sign.
+std::int64_t random_raw(lieact::test::Rng& rng) {
+  const int bits = static_cast<int>(rng.below(63));
+  std::uint64_t m = rng.next_u64() >> (64 - (bits + 1));
+  if ((rng.next_u64() & 1u) != 0) return -static_cast<std::int64_t>(m);
+  return static_cast<std::int64_t>(m);
+}
+
+/// Exact references on 2x64-bit magnitudes (valid on every target, no __int128 needed):
+/// a * b = q 2^F + r checked through the identity q_lo*2^F ~ a*b with |error| <= 2^(F-1).
+using lieact::detail::wide::U128;
+
+LIEACT_TEST(wide_fixed_constants_and_conversions) {
+  constexpr W one(1.0);
+  static_assert(one.raw() == (std::int64_t{1} << 32));
+  static_assert(W(0.5).raw() == (std::int64_t{1} << 31));
+  static_assert(W(-2).raw() == -(std::int64_t{2} << 32));
+  static_assert(W(1e30).raw() == INT64_MAX);
+  static_assert(W(-1e30).raw() == INT64_MIN);
+  // ties to even: 1.5 LSB -> 2, 2.5 LSB -> 2, -0.5 LSB -> 0
+  static_assert(W(1.5 * 0x1.0p-32).raw() == 2);
+  static_assert(W(2.5 * 0x1.0p-32).raw() == 2);
+  static_assert(W(-0.5 * 0x1.0p-32).raw() == 0);
+  static_assert(W(lieact::Fixed<28>::from_raw(-3)).raw() == -48);
+  LIEACT_CHECK(W(std::nan("")).raw() == 0);
+  // to_fixed<28>: round to nearest even on 4 bits, saturate beyond +-8.
+  LIEACT_CHECK(W::from_raw(24).to_fixed<28>().raw() == 2);   // 1.5 -> 2
+  LIEACT_CHECK(W::from_raw(40).to_fixed<28>().raw() == 2);   // 2.5 -> 2
+  LIEACT_CHECK(W::from_raw(-24).to_fixed<28>().raw() == -2);
+  lieact::FixedStatus st;
+  LIEACT_CHECK(W(9.0).to_fixed<28>(st).raw() == INT32_MAX);
+  LIEACT_CHECK(st.overflow());
+  st.clear();
+  LIEACT_CHECK(W(-8.0).to_fixed<28>(st).raw() == INT32_MIN);
+  LIEACT_CHECK(st.ok());
+  LIEACT_CHECK(lieact::ScalarTraits<W>::epsilon().raw() == 1);
+}
+
+LIEACT_TEST(wide_fixed_saturation_and_division_by_zero) {
+  const W mx = W::max();
+  const W lo = W::lowest();
+  LIEACT_CHECK(mx + W::lsb() == mx);
+  LIEACT_CHECK(lo - W::lsb() == lo);
+  LIEACT_CHECK(-lo == mx);
+  LIEACT_CHECK(lieact::abs(lo) == mx);
+  LIEACT_CHECK(W(70000) * W(70000) == mx);
+  LIEACT_CHECK(W(70000) * W(-70000) == lo);
+  LIEACT_CHECK(W(1) / W(0) == mx);
+  LIEACT_CHECK(W(-1) / W(0) == lo);
+  LIEACT_CHECK(W(0) / W(0) == W(0));
+  LIEACT_CHECK(W(1e9) / W::lsb() == mx);
+  lieact::FixedStatus st;
+  (void)lieact::div(W(1), W(0), st);
+  LIEACT_CHECK(st.div_by_zero() && st.overflow());
+  st.clear();
+  (void)lieact::mul(W(3), W(4), st);
+  LIEACT_CHECK(st.ok());
+  LIEACT_CHECK(lieact::sqrt(W(-1)) == W(0));
+  LIEACT_CHECK(lieact::sqrt(W(4)) == W(2));
+  LIEACT_CHECK(lieact::sqrt(mx).raw() > 0);
+}
+
+/// Exact check of a rounded product: |a b - q 2^F| <= 2^(F-1), with ties to even, on the
+/// 128-bit magnitudes (independent of the operators).
+bool product_exact(std::int64_t a, std::int64_t b, std::int64_t q) {
+  using namespace lieact::detail::wide;
+  const bool neg = (a < 0) != (b < 0);
+  const U128 p = mul_u64(mag(a), mag(b));
+  // saturated results: the exact product must be beyond the range
+  const U128 lim = shl(U128{0, neg ? kMagMin : kMagMax}, 32);
+  if (q == INT64_MAX || q == INT64_MIN) {
+    if (!less(p, sub(lim, shl(U128{0, 1}, 31)))) return true;
+  }
+  const std::uint64_t mq = mag(q);
+  if ((q < 0) != neg && q != 0) return false;
+  const U128 qs = shl(U128{0, mq}, 32);
+  const U128 half = shl(U128{0, 1}, 31);
+  const U128 diff = less(p, qs) ? sub(qs, p) : sub(p, qs);
+  if (less(half, diff)) return false;
+  if (diff.hi == half.hi && diff.lo == half.lo) return (mq & 1u) == 0;
+  return true;
+}
+
+/// Exact check of a rounded quotient: |a 2^F - q b| <= |b| / 2, ties to even.
+bool quotient_exact(std::int64_t a, std::int64_t b, std::int64_t q) {
+  using namespace lieact::detail::wide;
+  const bool neg = (a < 0) != (b < 0);
+  const U128 n = shl(U128{0, mag(a)}, 32);
+  const std::uint64_t mq = mag(q);
+  const U128 qb = mul_u64(mq, mag(b));
+  if (q == INT64_MAX || q == INT64_MIN) {
+    // exact quotient beyond the range: n >= (|q| - 1/2) |b|
+    const U128 lower = sub(qb, shr(U128{0, mag(b)}, 1));
+    if (!less(n, lower)) return true;
+  }
+  if ((q < 0) != neg && q != 0) return false;
+  const U128 diff = less(n, qb) ? sub(qb, n) : sub(n, qb);
+  const U128 d2 = shl(diff, 1);
+  const U128 bb{0, mag(b)};
+  if (less(bb, d2)) return false;
+  if (d2.hi == bb.hi && d2.lo == bb.lo) return (mq & 1u) == 0;
+  return true;
+}
+
+LIEACT_TEST(wide_fixed_mul_div_exactly_rounded) {
+  auto rng = lieact::test::rng_for(501);
+  const std::uint32_t n = count(200000, 3000);
+  std::uint32_t bad_mul = 0;
+  std::uint32_t bad_div = 0;
+  std::uint32_t bad_port = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const W a = W::from_raw(random_raw(rng));
+    W b = W::from_raw(random_raw(rng));
+    if (b.raw() == 0) b = W::lsb();
+    const W p = a * b;
+    const W q = a / b;
+    if (!product_exact(a.raw(), b.raw(), p.raw())) ++bad_mul;
+    if (!quotient_exact(a.raw(), b.raw(), q.raw())) ++bad_div;
+    std::uint8_t fl = 0;
+    if (W::mul_portable(a, b, fl) != p || W::div_portable(a, b, fl) != q) ++bad_port;
+  }
+  lieact::test::print_u64("cases", n);
+  lieact::test::print_u64("products not correctly rounded", bad_mul);
+  lieact::test::print_u64("quotients not correctly rounded", bad_div);
+  lieact::test::print_u64("portable path != operator (host: __int128 path)", bad_port);
+  LIEACT_CHECK(bad_mul == 0);
+  LIEACT_CHECK(bad_div == 0);
+  LIEACT_CHECK(bad_port == 0);
+}
+
+LIEACT_TEST(wide_fixed_sqrt_and_hypot3_correctly_rounded) {
+  using namespace lieact::detail::wide;
+  auto rng = lieact::test::rng_for(502);
+  const std::uint32_t n = count(100000, 1500);
+  std::uint32_t bad_sqrt = 0;
+  std::uint32_t bad_hyp = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::int64_t r = random_raw(rng);
+    const W x = W::from_raw(r < 0 ? -r : r);
+    const W s = lieact::sqrt(x);
+    // correctly rounded: (s - 1/2)^2 <= x 2^32 < (s + 1/2)^2 on raw values, i.e.
+    // s^2 - s < x 2^32 <= s^2 + s (ties impossible: x 2^32 is an integer).
+    const std::uint64_t m = static_cast<std::uint64_t>(s.raw());
+    const U128 rad = shl(U128{0, static_cast<std::uint64_t>(x.raw())}, 32);
+    const U128 sq = mul_u64(m, m);
+    const U128 lo = sub(sq, U128{0, m});
+    const U128 hi = add(sq, U128{0, m});
+    if (!(less(lo, rad) && !less(hi, rad)) && x.raw() != 0) ++bad_sqrt;
+    // hypot3 on the motion envelope (entries up to 2^20) against long double.
+    const double c[3] = {rng.uniform(-1, 1) * std::ldexp(1.0, -static_cast<int>(rng.below(50))),
+                         rng.uniform(-1, 1) * std::ldexp(1.0, -static_cast<int>(rng.below(50))),
+                         rng.uniform(-1, 1) * std::ldexp(1.0, 20 - static_cast<int>(rng.below(70)))};
+    const W v[3] = {W(c[0]), W(c[1]), W(c[2])};
+    const W h = lieact::ScalarTraits<W>::hypot3(v[0], v[1], v[2]);
+    const long double e0 = static_cast<long double>(v[0].raw());
+    const long double e1 = static_cast<long double>(v[1].raw());
+    const long double e2 = static_cast<long double>(v[2].raw());
+    const long double exact = std::sqrt(e0 * e0 + e1 * e1 + e2 * e2);
+    const long double err = std::fabs(static_cast<long double>(h.raw()) - exact);
+    // 0.5 LSB plus the long double rounding of the reference (64-bit mantissa on x86,
+    // 53 on the boards: relative 2^-52 of values < 2^53 LSB).
+    if (!(err <= 0.5L + exact * 0x1.0p-51L)) ++bad_hyp;
+  }
+  lieact::test::print_u64("cases", n);
+  lieact::test::print_u64("sqrt not correctly rounded", bad_sqrt);
+  lieact::test::print_u64("hypot3 beyond 0.5 LSB", bad_hyp);
+  LIEACT_CHECK(bad_sqrt == 0);
+  LIEACT_CHECK(bad_hyp == 0);
+  // tiny vectors keep their precision (x^2 would be 0 in Q32): |(3, 4, 0) LSB| = 5 LSB
+  LIEACT_CHECK(lieact::ScalarTraits<W>::hypot3(W::from_raw(3), W::from_raw(4), W(0)).raw() == 5);
+  // large entries: pre-shifted, still within 4 LSB
+  const W big = lieact::ScalarTraits<W>::hypot3(W(1e9), W(1e9), W(0));
+  LIEACT_CHECK_NEAR(big.to_double(), 1e9 * std::sqrt(2.0), 4 * 0x1.0p-32 * 1e9);
+  LIEACT_CHECK(lieact::ScalarTraits<W>::hypot3(W::max(), W::max(), W(0)) == W::max());
+}
+
+LIEACT_TEST(wide_fixed_matches_double_on_motion_quantities) {
+  // The planner's typical expressions in SI units (T = 1 ms, J up to 1e4): relative error of
+  // the fixed result against double of the same (converted) inputs.
+  auto rng = lieact::test::rng_for(503);
+  const std::uint32_t n = count(20000, 500);
+  double worst = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const double J = std::exp(rng.uniform(0.0, std::log(1e4)));
+    const double v = rng.uniform(-5, 5);
+    const double T = 1e-3;
+    const W Jw(J), vw(v), Tw(T);
+    const double ref = 2.0 * vw.to_double() / Jw.to_double();
+    const double got = (W(2) * vw / Jw).to_double();
+    const double e = std::fabs(got - ref) / 0x1.0p-32;
+    worst = e > worst ? e : worst;
+    const double ref2 = Jw.to_double() * Tw.to_double();
+    const double got2 = (Jw * Tw).to_double();
+    const double e2 = std::fabs(got2 - ref2) / 0x1.0p-32;
+    worst = e2 > worst ? e2 : worst;
+  }
+  lieact::test::print_value("max error of 2v/J and J T (LSB)", worst);
+  LIEACT_CHECK_LE(worst, 1.0 + 1e-6);
+}
+
+}  // namespace
