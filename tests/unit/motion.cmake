@@ -5,3 +5,4 @@ lieact_add_suite(test_motion_fuzz SOURCES motion_fuzz.cpp TIMEOUT 900)
 # The motion module on fixed point (docs/motion.md "Fixed point"): the planning scalar
 # WideFixed<32> (int64 raw, 128-bit intermediates) and the generators instantiated with it.
 lieact_add_suite(test_wide_fixed FIXED SOURCES wide_fixed.cpp TIMEOUT 300)
+lieact_add_suite(test_motion_fixed FIXED SOURCES motion_fixed.cpp TIMEOUT 600)

@@ -12,7 +12,8 @@
 
 namespace {
 
-using W = lieact::PlanFixed;  // WideFixed<32>
+using W = lieact::WideFixed<32>;
+using W40 = lieact::WideFixed<40>;  // PlanFixed
 
 std::uint32_t count(std::uint32_t host, std::uint32_t target) noexcept {
   return (lieact::test::on_target() ? target : host) * lieact::test::scale();
@@ -82,19 +83,20 @@ LIEACT_TEST(wide_fixed_saturation_and_division_by_zero) {
 
 /// Exact check of a rounded product: |a b - q 2^F| <= 2^(F-1), with ties to even, on the
 /// 128-bit magnitudes (independent of the operators).
+template <int F>
 bool product_exact(std::int64_t a, std::int64_t b, std::int64_t q) {
   using namespace lieact::detail::wide;
   const bool neg = (a < 0) != (b < 0);
   const U128 p = mul_u64(mag(a), mag(b));
   // saturated results: the exact product must be beyond the range
-  const U128 lim = shl(U128{0, neg ? kMagMin : kMagMax}, 32);
+  const U128 lim = shl(U128{0, neg ? kMagMin : kMagMax}, F);
   if (q == INT64_MAX || q == INT64_MIN) {
-    if (!less(p, sub(lim, shl(U128{0, 1}, 31)))) return true;
+    if (!less(p, sub(lim, shl(U128{0, 1}, F - 1)))) return true;
   }
   const std::uint64_t mq = mag(q);
   if ((q < 0) != neg && q != 0) return false;
-  const U128 qs = shl(U128{0, mq}, 32);
-  const U128 half = shl(U128{0, 1}, 31);
+  const U128 qs = shl(U128{0, mq}, F);
+  const U128 half = shl(U128{0, 1}, F - 1);
   const U128 diff = less(p, qs) ? sub(qs, p) : sub(p, qs);
   if (less(half, diff)) return false;
   if (diff.hi == half.hi && diff.lo == half.lo) return (mq & 1u) == 0;
@@ -102,10 +104,11 @@ bool product_exact(std::int64_t a, std::int64_t b, std::int64_t q) {
 }
 
 /// Exact check of a rounded quotient: |a 2^F - q b| <= |b| / 2, ties to even.
+template <int F>
 bool quotient_exact(std::int64_t a, std::int64_t b, std::int64_t q) {
   using namespace lieact::detail::wide;
   const bool neg = (a < 0) != (b < 0);
-  const U128 n = shl(U128{0, mag(a)}, 32);
+  const U128 n = shl(U128{0, mag(a)}, F);
   const std::uint64_t mq = mag(q);
   const U128 qb = mul_u64(mq, mag(b));
   if (q == INT64_MAX || q == INT64_MIN) {
@@ -122,23 +125,25 @@ bool quotient_exact(std::int64_t a, std::int64_t b, std::int64_t q) {
   return true;
 }
 
-LIEACT_TEST(wide_fixed_mul_div_exactly_rounded) {
-  auto rng = lieact::test::rng_for(501);
+template <class V>
+void check_mul_div(std::uint64_t salt) {
+  auto rng = lieact::test::rng_for(salt);
   const std::uint32_t n = count(200000, 3000);
   std::uint32_t bad_mul = 0;
   std::uint32_t bad_div = 0;
   std::uint32_t bad_port = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
-    const W a = W::from_raw(random_raw(rng));
-    W b = W::from_raw(random_raw(rng));
-    if (b.raw() == 0) b = W::lsb();
-    const W p = a * b;
-    const W q = a / b;
-    if (!product_exact(a.raw(), b.raw(), p.raw())) ++bad_mul;
-    if (!quotient_exact(a.raw(), b.raw(), q.raw())) ++bad_div;
+    const V a = V::from_raw(random_raw(rng));
+    V b = V::from_raw(random_raw(rng));
+    if (b.raw() == 0) b = V::lsb();
+    const V p = a * b;
+    const V q = a / b;
+    if (!product_exact<V::kFracBits>(a.raw(), b.raw(), p.raw())) ++bad_mul;
+    if (!quotient_exact<V::kFracBits>(a.raw(), b.raw(), q.raw())) ++bad_div;
     std::uint8_t fl = 0;
-    if (W::mul_portable(a, b, fl) != p || W::div_portable(a, b, fl) != q) ++bad_port;
+    if (V::mul_portable(a, b, fl) != p || V::div_portable(a, b, fl) != q) ++bad_port;
   }
+  lieact::test::print_u64("F", static_cast<std::uint64_t>(V::kFracBits));
   lieact::test::print_u64("cases", n);
   lieact::test::print_u64("products not correctly rounded", bad_mul);
   lieact::test::print_u64("quotients not correctly rounded", bad_div);
@@ -146,6 +151,11 @@ LIEACT_TEST(wide_fixed_mul_div_exactly_rounded) {
   LIEACT_CHECK(bad_mul == 0);
   LIEACT_CHECK(bad_div == 0);
   LIEACT_CHECK(bad_port == 0);
+}
+
+LIEACT_TEST(wide_fixed_mul_div_exactly_rounded) {
+  check_mul_div<W>(501);
+  check_mul_div<W40>(504);
 }
 
 LIEACT_TEST(wide_fixed_sqrt_and_hypot3_correctly_rounded) {

@@ -26,6 +26,17 @@ S cube_root(S x) noexcept {
   return r;
 }
 
+/// Largest synchronisation time scale s for bounded (fixed-point) scalars: the working jerk
+/// J / s^3 must keep J T^3 / s^3 >= 2^8 LSB, else the law near the goal works with a jerk
+/// step of a few LSB of position per period and creeps (seen in the fixed-point fuzz at
+/// 4 LSB); also s <= 64. 1 when J T^3 itself is below 2^8 LSB (then no synchronisation).
+/// docs/motion.md, "Fixed point". Not used for float/double (their scale is unbounded).
+template <typename S>
+S max_sync_scale(S J, S T) noexcept {
+  const S r = ((J * T) * T) * T / (lit<S>(256.0) * ScalarTraits<S>::epsilon());
+  return clamp_to(cube_root(r), lit<S>(1.0), lit<S>(64.0));
+}
+
 template <typename S>
 struct ProfileSample {
   S p;

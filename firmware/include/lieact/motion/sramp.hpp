@@ -127,6 +127,14 @@ template <typename S>
 S jerk_bound_velocity(S v, S a, S vmax, S J, S T) noexcept {
   using ST = ScalarTraits<S>;
   const S c = v + lit<S>(0.5) * a * T - vmax;
+  if constexpr (ST::bounded) {
+    // Both branches as x = -2c sqrt(J) / (sqrt(J) T + sqrt(J T^2 + 2|c|)) (the roots above
+    // multiplied out): no J^2 T^2 (out of range), no T^2 alone (few significant bits), no
+    // difference of nearly equal roots; every intermediate is bounded by max(J T, |c|, 1e2).
+    const S sj = ST::sqrt(J);
+    const S x = -(lit<S>(2.0) * c * sj) / (sj * T + ST::sqrt(J * T * T + lit<S>(2.0) * ST::abs(c)));
+    return (x - a) / T;
+  }
   S x;
   if (c <= lit<S>(0.0)) {  // root with a' >= 0: x^2/(2J) + x T + c = 0
     x = J * (-T + ST::sqrt(T * T - lit<S>(2.0) * c / J));
@@ -142,6 +150,11 @@ template <typename S>
 S jerk_zero_release(S v, S a, S J, S T) noexcept {
   using ST = ScalarTraits<S>;
   const S c = v + lit<S>(0.5) * a * T;
+  if constexpr (ST::bounded) {  // x = -4c sqrt(J) / (sqrt(J) T + sqrt(J T^2 + 8|c|)), as above
+    const S sj = ST::sqrt(J);
+    const S x = -(lit<S>(4.0) * c * sj) / (sj * T + ST::sqrt(J * T * T + lit<S>(8.0) * ST::abs(c)));
+    return (x - a) / T;
+  }
   S x;
   if (c <= lit<S>(0.0)) {
     x = J * (lit<S>(-0.5) * T + ST::sqrt(lit<S>(0.25) * T * T - lit<S>(2.0) * c / J));
@@ -185,12 +198,17 @@ JerkInterval<S> feasible_jerks_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo
     const S r = x.a > lit<S>(0.0) ? -J : J;
     return {r, r, false};
   }
-  const S six_over_t2 = lit<S>(6.0) / (T * T);
   const S mean_base = x.v + lit<S>(0.5) * x.a * T;
   hi = min_of(hi, jerk_bound_velocity(x.v, x.a, vhi, J, T));
-  hi = min_of(hi, (vhi - mean_base) * six_over_t2);
   lo = max_of(lo, -jerk_bound_velocity(-x.v, -x.a, vlo, J, T));
-  lo = max_of(lo, (-vlo - mean_base) * six_over_t2);
+  if constexpr (ScalarTraits<S>::bounded) {  // 6 dv / T^2 without forming T^2
+    hi = min_of(hi, (lit<S>(6.0) * (vhi - mean_base) / T) / T);
+    lo = max_of(lo, (lit<S>(6.0) * (-vlo - mean_base) / T) / T);
+  } else {
+    const S six_over_t2 = lit<S>(6.0) / (T * T);
+    hi = min_of(hi, (vhi - mean_base) * six_over_t2);
+    lo = max_of(lo, (-vlo - mean_base) * six_over_t2);
+  }
   if (hi < lo) {  // velocity outside the envelope: brake the side that is exceeded
     // Absolute velocity v = x.v + u > 0  <=>  x.v > (vhi - vlo) / 2.
     const S r = x.v > lit<S>(0.5) * (vhi - vlo) ? clamp_to(hi, -J, J) : clamp_to(lo, -J, J);
@@ -214,16 +232,29 @@ bool deadbeat_jerk_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo,
                        S& j_out) noexcept {
   using ST = ScalarTraits<S>;
   const S e = x.p;
-  const S vt = x.v * T;
-  const S at = x.a * T * T;
-  const S t3 = T * T * T;
-  const S u1 = -(e + lit<S>(2.0) * vt + lit<S>(11.0 / 6.0) * at);
-  const S j1 = u1 / t3;
-  if (!(j1 >= lo && j1 <= hi)) return false;
-  const S u2 = -(lit<S>(-2.0) * e - lit<S>(3.0) * vt - lit<S>(7.0 / 6.0) * at);
-  const S u3 = -(e + vt + lit<S>(1.0 / 3.0) * at);
-  const S j2 = u2 / t3;
-  const S j3 = u3 / t3;
+  S j1;
+  S j2;
+  S j3;
+  if constexpr (ST::bounded) {
+    // j = u / T^3 in Horner form in 1/T: ((k0 e / T + k1 v) / T + k2 a) / T. Each stage is
+    // rounded in its own unit (m/s, m/s^2, m/s^3) instead of T^3 = 1e-9 being 4 LSB of Q32;
+    // only the last division can saturate, so a saturated jerk keeps its sign.
+    j1 = -(((e / T + lit<S>(2.0) * x.v) / T + lit<S>(11.0 / 6.0) * x.a) / T);
+    if (!(j1 >= lo && j1 <= hi)) return false;
+    j2 = ((lit<S>(2.0) * e / T + lit<S>(3.0) * x.v) / T + lit<S>(7.0 / 6.0) * x.a) / T;
+    j3 = -(((e / T + x.v) / T + lit<S>(1.0 / 3.0) * x.a) / T);
+  } else {
+    const S vt = x.v * T;
+    const S at = x.a * T * T;
+    const S t3 = T * T * T;
+    const S u1 = -(e + lit<S>(2.0) * vt + lit<S>(11.0 / 6.0) * at);
+    j1 = u1 / t3;
+    if (!(j1 >= lo && j1 <= hi)) return false;
+    const S u2 = -(lit<S>(-2.0) * e - lit<S>(3.0) * vt - lit<S>(7.0 / 6.0) * at);
+    const S u3 = -(e + vt + lit<S>(1.0 / 3.0) * at);
+    j2 = u2 / t3;
+    j3 = u3 / t3;
+  }
   if (!(ST::abs(j2) <= J && ST::abs(j3) <= J)) return false;
   AxisState<S> y = advance(x, j1, T);
   const S js[2] = {j2, j3};

@@ -27,12 +27,41 @@ namespace lieact::motion {
 
 inline constexpr int kNetIterations = 8;
 
+/// |x|. Bounded (fixed-point) scalars: ScalarTraits::hypot3, exact sum of squares and one
+/// rounding, since |x|^2 of a small vector vanishes in the format (|x| = 1e-5 has |x|^2 = 0.4
+/// LSB of Q32); float and double: sqrt(squaredNorm), unchanged.
+template <typename S>
+S norm_of(const Vec3<S>& x) noexcept {
+  using ST = ScalarTraits<S>;
+  if constexpr (ST::bounded) {
+    return ST::hypot3(x(0), x(1), x(2));
+  } else {
+    return ST::sqrt(x.squaredNorm());
+  }
+}
+
+/// |x| <= r (r >= 0): compared on norms for bounded scalars, on squares otherwise.
+template <typename S>
+bool norm_le(const Vec3<S>& x, S r) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    return norm_of(x) <= r;
+  } else {
+    return x.squaredNorm() <= r * r;
+  }
+}
+
 template <typename S>
 Vec3<S> clip_norm(const Vec3<S>& x, S r) noexcept {
   using ST = ScalarTraits<S>;
-  const S n2 = x.squaredNorm();
-  if (n2 <= r * r) return x;
-  return x * (r / ST::sqrt(n2));
+  if constexpr (ST::bounded) {
+    const S n = norm_of(x);
+    if (n <= r) return x;
+    return x * (r / n);
+  } else {
+    const S n2 = x.squaredNorm();
+    if (n2 <= r * r) return x;
+    return x * (r / ST::sqrt(n2));
+  }
 }
 
 /// True if the next state (after jerk j for one period) is inside the envelope E of the
@@ -40,28 +69,34 @@ Vec3<S> clip_norm(const Vec3<S>& x, S r) noexcept {
 template <typename S>
 bool next_in_envelope(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j,
                       const AxisLimits<S>& h, S T) noexcept {
-  using ST = ScalarTraits<S>;
   const S half = lit<S>(0.5);
   const Vec3<S> a1 = a + T * j;
-  const S na1 = ST::sqrt(a1.squaredNorm());
+  const S na1 = norm_of(a1);
   if (!(na1 <= h.a)) return false;
   const Vec3<S> v1 = v + T * (a + half * T * j);
   const Vec3<S> mean = v + T * (half * a + lit<S>(1.0 / 6.0) * T * j);
   const Vec3<S> rel = v1 + a1 * (na1 / (lit<S>(2.0) * h.j) + half * T);
-  const S v2 = h.v * h.v;
-  return v1.squaredNorm() <= v2 && mean.squaredNorm() <= v2 && rel.squaredNorm() <= v2;
+  if constexpr (ScalarTraits<S>::bounded) {
+    return norm_le(v1, h.v) && norm_le(mean, h.v) && norm_le(rel, h.v);
+  } else {
+    const S v2 = h.v * h.v;
+    return v1.squaredNorm() <= v2 && mean.squaredNorm() <= v2 && rel.squaredNorm() <= v2;
+  }
 }
 
 /// The state itself inside E, with a relative slack for rounding.
 template <typename S>
 bool in_envelope(const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& h, S T,
                  S slack) noexcept {
-  using ST = ScalarTraits<S>;
-  const S na = ST::sqrt(a.squaredNorm());
+  const S na = norm_of(a);
   const S vr = h.v * (lit<S>(1.0) + slack);
   const Vec3<S> rel = v + a * (na / (lit<S>(2.0) * h.j) + lit<S>(0.5) * T);
-  return na <= h.a * (lit<S>(1.0) + slack) && v.squaredNorm() <= vr * vr &&
-         rel.squaredNorm() <= vr * vr;
+  if constexpr (ScalarTraits<S>::bounded) {
+    return na <= h.a * (lit<S>(1.0) + slack) && norm_le(v, vr) && norm_le(rel, vr);
+  } else {
+    return na <= h.a * (lit<S>(1.0) + slack) && v.squaredNorm() <= vr * vr &&
+           rel.squaredNorm() <= vr * vr;
+  }
 }
 
 /// Projection of a desired jerk onto the jerks that keep the state in E (file comment).
@@ -71,19 +106,19 @@ template <typename S>
 Vec3<S> safe_jerk(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j_des,
                   const AxisLimits<S>& h, S T) noexcept {
   using ST = ScalarTraits<S>;
-  const S na = ST::sqrt(a.squaredNorm());
+  const S na = norm_of(a);
   const S slack = lit<S>(64.0) * ST::epsilon();
   if (na > h.a * (lit<S>(1.0) + slack)) return a * (-h.j / na);
   Vec3<S> j1 = clip_norm(j_des, h.j);
   Vec3<S> a1 = a + T * j1;
-  const S na1 = ST::sqrt(a1.squaredNorm());
+  const S na1 = norm_of(a1);
   if (na1 > h.a) {
     a1 = a1 * (h.a / na1);
     j1 = clip_norm(Vec3<S>((a1 - a) / T), h.j);
   }
   if (next_in_envelope(v, a, j1, h, T)) return j1;
   if (!in_envelope(v, a, h, T, slack)) {
-    const S nv = ST::sqrt(v.squaredNorm());
+    const S nv = norm_of(v);
     const Vec3<S> a_goal = nv > lit<S>(0.0) ? Vec3<S>(v * (-h.a / nv)) : Vec3<S>::Zero();
     return clip_norm(Vec3<S>((a_goal - a) / T), h.j);
   }
@@ -104,11 +139,10 @@ Vec3<S> safe_jerk(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j_des,
 /// A unit vector along x, else along y, else along z-fallback (exact zero tests only).
 template <typename S>
 Vec3<S> direction_or(const Vec3<S>& x, const Vec3<S>& y, bool& found) noexcept {
-  using ST = ScalarTraits<S>;
-  const S nx = ST::sqrt(x.squaredNorm());
+  const S nx = norm_of(x);
   found = true;
   if (nx > lit<S>(0.0)) return x / nx;
-  const S ny = ST::sqrt(y.squaredNorm());
+  const S ny = norm_of(y);
   if (ny > lit<S>(0.0)) return y / ny;
   found = false;
   return Vec3<S>(lit<S>(1.0), lit<S>(0.0), lit<S>(0.0));
@@ -170,13 +204,24 @@ Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const
   const S up = u.dot(t);
   AxisLimits<S> wp = w;
   const Vec3<S> u_perp = u - up * t;
-  const S up2 = u_perp.squaredNorm();
-  if (up2 > lit<S>(0.0)) wp.v = ST::sqrt(max_of(w.v * w.v - up2, lit<S>(0.0)));
+  if constexpr (ST::bounded) {  // V sqrt((1 - r)(1 + r)), r = |u_perp| / V: no squares
+    const S r = min_of(norm_of(u_perp) / w.v, lit<S>(1.0));
+    if (r > lit<S>(0.0)) wp.v = w.v * ST::sqrt((lit<S>(1.0) - r) * (lit<S>(1.0) + r));
+  } else {
+    const S up2 = u_perp.squaredNorm();
+    if (up2 > lit<S>(0.0)) wp.v = ST::sqrt(max_of(w.v * w.v - up2, lit<S>(0.0)));
+  }
   const S jp = choose_jerk(AxisState<S>{lit<S>(0.0), vp + up, ap}, d, wp, T, AxisMode::Track, up);
   // The cross-track part has priority on the jerk budget: otherwise the along-track pull can
   // balance it and hold the frame on an orbit around a target it never reaches.
   const Vec3<S> jc = cross_stop_jerk(Vec3<S>(vr - vp * t), Vec3<S>(a - ap * t), u, w, T);
-  const S budget = ST::sqrt(max_of(w.j * w.j - jc.squaredNorm(), lit<S>(0.0)));
+  S budget;
+  if constexpr (ST::bounded) {  // J sqrt((1 - r)(1 + r)), r = |jc| / J (J^2 = 1e8 is out of range)
+    const S r = min_of(norm_of(jc) / w.j, lit<S>(1.0));
+    budget = w.j * ST::sqrt((lit<S>(1.0) - r) * (lit<S>(1.0) + r));
+  } else {
+    budget = ST::sqrt(max_of(w.j * w.j - jc.squaredNorm(), lit<S>(0.0)));
+  }
   return clamp_to(jp, -budget, budget) * t + jc;
 }
 

@@ -8,10 +8,10 @@
 #include <cstdint>
 
 /// lieact::WideFixed<F>: the planning scalar of the motion module on fixed point (issue 5).
-/// value = raw * 2^-F, int64 storage, 128-bit intermediates. WideFixed<32> (`PlanFixed`):
-/// range [-2^31, 2^31), 1 LSB = 2^-32 = 2.3e-10 - SI limits (jerks up to 1e4 m/s^3 and their
-/// squares), durations of hours and positions of metres in one format (docs/motion.md,
-/// "Fixed point").
+/// value = raw * 2^-F, int64 storage, 128-bit intermediates. The motion module uses
+/// WideFixed<40> (`PlanFixed`): range [-2^23, 2^23), 1 LSB = 2^-40 = 9.1e-13 - SI limits
+/// (jerks up to 1e4 m/s^3), durations of hours and positions of metres in one format
+/// (docs/motion.md, "Fixed point").
 ///
 /// Arithmetic rules, the same as Fixed<F> (fixed.hpp):
 ///  - * and / round to nearest, ties to even; + and - are exact unless they saturate;
@@ -134,6 +134,7 @@ constexpr std::uint64_t mag(std::int64_t x) noexcept {
 
 #if defined(__SIZEOF_INT128__)
 inline constexpr bool kHaveInt128 = true;
+__extension__ typedef __int128 int128;  // GNU extension (pedantic-clean through __extension__)
 #else
 inline constexpr bool kHaveInt128 = false;
 #endif
@@ -155,9 +156,8 @@ class WideFixed {
   constexpr WideFixed() noexcept = default;
   explicit constexpr WideFixed(double x) noexcept : raw_(raw_from_double(x)) {}
   explicit constexpr WideFixed(float x) noexcept : raw_(raw_from_double(static_cast<double>(x))) {}
-  explicit constexpr WideFixed(int x) noexcept : raw_(static_cast<std::int64_t>(x) * kOneRaw) {
-    static_assert(FracBits <= 32, "int construction exact only for F <= 32");
-  }
+  /// Exact when in range, saturating otherwise.
+  explicit constexpr WideFixed(int x) noexcept : raw_(raw_from_int(x)) {}
   /// Exact widening of a Fixed<B> with B <= F.
   template <int B>
   explicit constexpr WideFixed(Fixed<B> x) noexcept
@@ -254,9 +254,9 @@ class WideFixed {
   static constexpr WideFixed mul_raw(WideFixed a, WideFixed b, std::uint8_t& fl) noexcept {
 #if defined(__SIZEOF_INT128__)
     if (!__builtin_is_constant_evaluated()) {
-      const __int128 p = static_cast<__int128>(a.raw_) * b.raw_;
-      const __int128 half = static_cast<__int128>(1) << (FracBits - 1);
-      const __int128 q = (p + (half - 1) + ((p >> FracBits) & 1)) >> FracBits;
+      const detail::wide::int128 p = static_cast<detail::wide::int128>(a.raw_) * b.raw_;
+      const detail::wide::int128 half = static_cast<detail::wide::int128>(1) << (FracBits - 1);
+      const detail::wide::int128 q = (p + (half - 1) + ((p >> FracBits) & 1)) >> FracBits;
       return from_raw(sat128(q, fl));
     }
 #endif
@@ -266,12 +266,12 @@ class WideFixed {
 #if defined(__SIZEOF_INT128__)
     if (!__builtin_is_constant_evaluated()) {
       if (b.raw_ == 0) return div_by_zero(a, fl);
-      const __int128 n = static_cast<__int128>(a.raw_) * kOneRaw;
-      const __int128 d = b.raw_;
-      __int128 q = n / d;
-      const __int128 r = n % d;
-      const __int128 ar = r < 0 ? -r : r;
-      const __int128 ad = d < 0 ? -d : d;
+      const detail::wide::int128 n = static_cast<detail::wide::int128>(a.raw_) * kOneRaw;
+      const detail::wide::int128 d = b.raw_;
+      detail::wide::int128 q = n / d;
+      const detail::wide::int128 r = n % d;
+      const detail::wide::int128 ar = r < 0 ? -r : r;
+      const detail::wide::int128 ad = d < 0 ? -d : d;
       if (2 * ar > ad || (2 * ar == ad && (q & 1) != 0)) q += ((n < 0) != (d < 0)) ? -1 : 1;
       return from_raw(sat128(q, fl));
     }
@@ -326,12 +326,12 @@ class WideFixed {
     return a.raw_ > 0 ? max() : lowest();
   }
 #if defined(__SIZEOF_INT128__)
-  static constexpr std::int64_t sat128(__int128 q, std::uint8_t& fl) noexcept {
-    if (q > static_cast<__int128>(INT64_MAX)) {
+  static constexpr std::int64_t sat128(detail::wide::int128 q, std::uint8_t& fl) noexcept {
+    if (q > static_cast<detail::wide::int128>(INT64_MAX)) {
       fl = static_cast<std::uint8_t>(fl | FixedStatus::kOverflow);
       return INT64_MAX;
     }
-    if (q < static_cast<__int128>(INT64_MIN)) {
+    if (q < static_cast<detail::wide::int128>(INT64_MIN)) {
       fl = static_cast<std::uint8_t>(fl | FixedStatus::kOverflow);
       return INT64_MIN;
     }
@@ -363,12 +363,19 @@ class WideFixed {
     std::uint8_t fl = 0;
     return raw_from_double(x, fl);
   }
+  static constexpr std::int64_t raw_from_int(int x) noexcept {
+    std::int64_t r = 0;
+    if (__builtin_mul_overflow(static_cast<std::int64_t>(x), kOneRaw, &r)) return x < 0 ? INT64_MIN : INT64_MAX;
+    return r;
+  }
 
   std::int64_t raw_ = 0;
 };
 
-/// The planning scalar of the fixed-point motion generator: Q32 in int64 (docs/motion.md).
-using PlanFixed = WideFixed<32>;
+/// The planning scalar of the fixed-point motion generator: Q40 in int64, range +-2^23
+/// (8.4e6), 1 LSB = 2^-40 = 9.1e-13 (docs/motion.md, "Fixed point": J T^3 of a 1 m/s^3 jerk
+/// at T = 1 ms is 1100 LSB; Q32 left it 4 LSB and small-jerk axes did not settle).
+using PlanFixed = WideFixed<40>;
 
 template <int F>
 constexpr WideFixed<F> abs(WideFixed<F> a) noexcept {

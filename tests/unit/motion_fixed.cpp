@@ -1,0 +1,295 @@
+/// The motion module on fixed point (docs/motion.md, "Fixed point"): the 1-D law and the
+/// joint-space generator on the planning scalar PlanFixed = WideFixed<32> (Q32 in int64),
+/// run against a double generator fed the same inputs (the targets and limits converted
+/// exactly from their fixed-point values).
+///
+/// Checked per cycle on the fixed generator's own state (rounding of absolute positions does
+/// not swamp its differences: the state is integrated exactly up to 1 LSB per step):
+/// |j| <= J, |a| <= A + tol, |v| <= V + tol with the stated per-scalar tolerance; the
+/// emitted positions against the double run (bound in rad or m); a static target reached and
+/// held at rest; protective stop comes to rest; determinism (two runs bit-identical).
+/// Seeded fuzz: random targets every cycle, reversals, jumps, targets at the current
+/// position, tiny and large distances, moving targets with feed-forward, override changes,
+/// limits from small (J = 1) to Franka's (J = 7500 rad/s^3 / 6500 m/s^3).
+/// Case counts: cases(host, board) x scale (LIEACT_TEST_SCALE / scale=N).
+
+#include "motion_support.hpp"
+
+#include <lieact/scalar/wide_fixed.hpp>
+
+#include <cmath>
+#include <cstdint>
+
+using namespace lieact;
+using namespace lieact::motion_test;
+using lieact::test::rng_for;
+
+namespace {
+
+using W = PlanFixed;
+constexpr double kLsb = 0x1.0p-40;
+constexpr int kJ = 6;
+using JGw = JointMotionGenerator<W, kJ>;
+using JGd = JointMotionGenerator<double, kJ>;
+using VNw = JGw::VecN;
+using VNd = JGd::VecN;
+
+double d(W x) { return x.to_double(); }
+/// The double nearest to x, then exactly the fixed value (the double run sees what the
+/// fixed run sees).
+W w(double x) { return W(x); }
+
+/// Limits inside the fixed-point envelope (docs/motion.md): V in [0.02, 5], A in [0.2, 50],
+/// J in [1, 1e4]; `kind` 0 random, 1 Franka joint 1 (2.175, 15, 7500), 2 small (0.05, 0.5, 1).
+motion::AxisLimits<double> random_axis(Rng& rng, int kind) {
+  if (kind == 1) return {2.175, 15.0, 7500.0};
+  if (kind == 2) return {0.05, 0.5, 1.0};
+  return {log_uniform(rng, 0.02, 5.0), log_uniform(rng, 0.2, 50.0), log_uniform(rng, 1.0, 1e4)};
+}
+
+struct JointRun {
+  double worst_v = 0;  // max (|v| - V) / V over the fixed run's own state
+  double worst_a = 0;
+  double worst_j = 0;  // max |j| / J - 1 (j from consecutive accelerations)
+  double worst_dev = 0;  // max |q_fixed - q_double| (rad)
+  bool reached = false;
+  bool reached_d = false;
+  double final_gap = 0;  // max |q_fixed - q_double| once both hold the final target
+  std::uint64_t steps = 0;
+};
+
+/// Scenario of one joint case: 0 static target, 1 new target every cycle, 2 reversals every
+/// m cycles, 3 target = current position / zero move, 4 moving target with feed-forward then
+/// static, 5 jumps with override changes and a protective stop + resume; each ends with a
+/// static target held for `settle` cycles.
+JointRun run_joint_case(Rng& rng, int scenario, int settle) {
+  const int kind = static_cast<int>(rng.below(4));
+  JointArray<motion::AxisLimits<W>, kJ> lw;
+  JointArray<motion::AxisLimits<double>, kJ> ld;
+  for (int i = 0; i < kJ; ++i) {
+    const motion::AxisLimits<double> l = random_axis(rng, kind < 3 ? kind : 0);
+    lw[static_cast<std::size_t>(i)] = {w(l.v), w(l.a), w(l.j)};
+    ld[static_cast<std::size_t>(i)] = {d(w(l.v)), d(w(l.a)), d(w(l.j))};
+  }
+  const double Tr = rng.below(2) == 0 ? 1e-3 : log_uniform(rng, 2.5e-4, 4e-3);
+  const W Tw = w(Tr);
+  const double T = d(Tw);
+  VNw q0w;
+  VNd q0d;
+  for (int i = 0; i < kJ; ++i) {
+    q0w(i) = w(rng.uniform(-3, 3));
+    q0d(i) = d(q0w(i));
+  }
+  JGw gw(lw, Tw, q0w);
+  JGd gd(ld, T, q0d);
+  JointRun r;
+  VNw tw = q0w;
+  auto random_target = [&](double spread) {
+    for (int i = 0; i < kJ; ++i) {
+      const std::uint32_t k = rng.below(6);
+      const double dist = k == 0 ? 0.0 : (k == 1 ? log_uniform(rng, 1e-9, 1e-5) : log_uniform(rng, 1e-3, spread));
+      tw(i) = w(std::fmax(-5.0, std::fmin(5.0, d(gw.joint_state(i).p) + (rng.below(2) ? dist : -dist))));
+    }
+  };
+  auto set_both = [&](const VNw& q) {
+    gw.set_target(q);
+    VNd qd;
+    for (int i = 0; i < kJ; ++i) qd(i) = d(q(i));
+    gd.set_target(qd);
+  };
+  double a_prev[kJ] = {0, 0, 0, 0, 0, 0};
+  auto step_both = [&]() {
+    const JointSample<W, kJ> sw = gw.step();
+    const JointSample<double, kJ> sd = gd.step();
+    for (int i = 0; i < kJ; ++i) {
+      const motion::AxisState<W>& x = gw.joint_state(i);
+      const motion::AxisLimits<double>& l = ld[static_cast<std::size_t>(i)];
+      r.worst_v = std::fmax(r.worst_v, (std::fabs(d(x.v)) - l.v) / l.v);
+      r.worst_a = std::fmax(r.worst_a, (std::fabs(d(x.a)) - l.a) / l.a);
+      // allowance: the hold at rest sets a = 0 from |a| <= 8 LSB X / T^2 (joint.hpp)
+      const double j = std::fabs(d(x.a) - a_prev[i]) / T - 16 * kLsb * 6.0 / (T * T * T);
+      a_prev[i] = d(x.a);
+      r.worst_j = std::fmax(r.worst_j, j / l.j - 1.0);
+      r.worst_dev = std::fmax(r.worst_dev, std::fabs(d(sw.q(i)) - sd.q(i)));
+    }
+    ++r.steps;
+    r.reached = sw.reached;
+    r.reached_d = sd.reached;
+  };
+  const int n = 200 + static_cast<int>(rng.below(600));
+  if (scenario == 0 || scenario == 3) {
+    if (scenario == 0) random_target(2.0);
+    set_both(tw);
+  } else if (scenario == 4) {
+    VNw qd;
+    VNd qdd;
+    random_target(0.5);
+    for (int i = 0; i < kJ; ++i) {
+      qd(i) = w(rng.uniform(-0.8, 0.8) * d(lw[static_cast<std::size_t>(i)].v));
+      qdd(i) = d(qd(i));
+    }
+    VNd td;
+    for (int i = 0; i < kJ; ++i) td(i) = d(tw(i));
+    gw.set_target(tw, qd);
+    gd.set_target(td, qdd);
+  }
+  const int m = 1 + static_cast<int>(rng.below(200));
+  VNw other = tw;
+  for (int c = 0; c < n; ++c) {
+    if (scenario == 1) {
+      random_target(1.0);
+      set_both(tw);
+    } else if (scenario == 2 && c % m == 0) {
+      if (c == 0) {
+        random_target(1.0);
+        other = gw.target();
+      }
+      set_both(c / m % 2 == 0 ? other : q0w);
+    } else if (scenario == 5 && c % m == 0) {
+      const std::uint32_t k = rng.below(4);
+      if (k == 0) {
+        random_target(2.0);
+        set_both(tw);
+      } else if (k == 1) {
+        const double o = rng.uniform(0.0, 1.0);
+        gw.set_speed_override(w(o));
+        gd.set_speed_override(d(w(o)));
+      } else if (k == 2) {
+        gw.protective_stop();
+        gd.protective_stop();
+      } else {
+        gw.resume();
+        gd.resume();
+      }
+    }
+    step_both();
+  }
+  // End: static target at full speed, must be reached and held.
+  gw.resume();
+  gd.resume();
+  gw.set_speed_override(W(1));
+  gd.set_speed_override(1.0);
+  random_target(1.0);
+  set_both(tw);
+  r.reached = false;
+  r.reached_d = false;
+  for (int c = 0; c < settle && !(r.reached && r.reached_d); ++c) step_both();
+  for (int c = 0; c < 50; ++c) step_both();  // held
+  for (int i = 0; i < kJ; ++i)
+    r.final_gap = std::fmax(r.final_gap, std::fabs(d(gw.joint_state(i).p) - gd.joint_state(i).p));
+  return r;
+}
+
+}  // namespace
+
+LIEACT_TEST(motion_fixed_joint_fuzz_against_double) {
+  auto rng = rng_for(601);
+  const int n = cases(240, 3);
+  double wv = 0, wa = 0, wj = 0, dev_static = 0, dev_all = 0, gap = 0;
+  int unreached = 0;
+  std::uint64_t steps = 0;
+  for (int c = 0; c < n; ++c) {
+    const int scenario = c % 6;
+    const JointRun r = run_joint_case(rng, scenario, 200000);
+    wv = std::fmax(wv, r.worst_v);
+    wa = std::fmax(wa, r.worst_a);
+    wj = std::fmax(wj, r.worst_j);
+    dev_all = std::fmax(dev_all, r.worst_dev);
+    if (r.reached && r.reached_d) gap = std::fmax(gap, r.final_gap);
+    if (scenario == 0 || scenario == 3) dev_static = std::fmax(dev_static, r.worst_dev);
+    if (!r.reached) {
+      ++unreached;
+      if (unreached <= 12) {
+        test::print_u64("  unreached: case", static_cast<std::uint64_t>(c));
+        test::print_u64("    scenario", static_cast<std::uint64_t>(scenario));
+        test::print_u64("    double reached", r.reached_d ? 1u : 0u);
+      }
+    }
+    steps += r.steps;
+  }
+  test::print_u64("joint cases (6 joints)", static_cast<std::uint64_t>(n));
+  test::print_u64("cycles", steps);
+  test::print_value("max (|v| - V) / V, fixed own state", wv);
+  test::print_value("max (|a| - A) / A, fixed own state", wa);
+  test::print_value("max |j| / J - 1, fixed own state", wj);
+  test::print_value("max |q_fixed - q_double|, rest-to-rest (rad)", dev_static);
+  test::print_value("max |q_fixed - q_double|, all scenarios (rad)", dev_all);
+  test::print_value("max |q_fixed - q_double| at the held final target (rad)", gap);
+  test::print_u64("fixed runs whose final static target was not reached and held", static_cast<std::uint64_t>(unreached));
+  LIEACT_CHECK_LE(wv, 1e-6);
+  LIEACT_CHECK_LE(wa, 1e-6);
+  LIEACT_CHECK_LE(wj, 1e-6);
+  LIEACT_CHECK(unreached == 0);
+  // Both hold the same target: within the sum of the reach tolerances, 64 LSB (1 + |q|) each
+  // (double's is far smaller), |q| <= 5.
+  LIEACT_CHECK_LE(gap, 64 * kLsb * 6.0 + 1e-12);
+  // The trajectories themselves differ by design (the fixed synchronisation scale is capped,
+  // max_sync_scale), so their distance is reported, not bounded here; the unsynchronised law
+  // is compared cycle by cycle in motion_fixed_law_matches_double.
+}
+
+/// The 1-D law alone (choose_jerk + advance, no synchronisation) on the same inputs in
+/// fixed and double: static goals, a new goal every m cycles (jumps and reversals), moving
+/// goals with feed-forward, and protective stops; emitted positions compared each cycle.
+LIEACT_TEST(motion_fixed_law_matches_double) {
+  auto rng = rng_for(602);
+  const int n = cases(800, 8);
+  double dev = 0;
+  double dev_rel = 0;
+  double wv = 0, wa = 0;
+  int close_cases = 0;
+  std::uint64_t steps = 0;
+  for (int c = 0; c < n; ++c) {
+    const motion::AxisLimits<double> l0 = random_axis(rng, static_cast<int>(rng.below(4)) % 3);
+    const motion::AxisLimits<W> lw{w(l0.v), w(l0.a), w(l0.j)};
+    const motion::AxisLimits<double> ld{d(lw.v), d(lw.a), d(lw.j)};
+    const W Tw = w(rng.below(2) == 0 ? 1e-3 : log_uniform(rng, 2.5e-4, 4e-3));
+    const double T = d(Tw);
+    motion::AxisState<W> xw{w(rng.uniform(-2, 2)), W(0), W(0)};
+    motion::AxisState<double> xd{d(xw.p), 0.0, 0.0};
+    W gw = xw.p;
+    W uw = W(0);
+    const int m = 1 + static_cast<int>(rng.below(300));
+    const int len = 300 + static_cast<int>(rng.below(3000));
+    bool stop = false;
+    double case_dev = 0;
+    for (int k = 0; k < len; ++k) {
+      if (k % m == 0) {
+        const std::uint32_t kind = rng.below(5);
+        stop = kind == 4;
+        const double dist = kind == 0 ? 0.0 : log_uniform(rng, 1e-9, 2.0);
+        gw = w(std::fmax(-5.0, std::fmin(5.0, d(xw.p) + (rng.below(2) ? dist : -dist))));
+        uw = kind == 3 ? w(rng.uniform(-0.8, 0.8) * ld.v) : W(0);
+      }
+      const motion::AxisMode mode = stop ? motion::AxisMode::Stop : motion::AxisMode::Track;
+      const W jw = motion::choose_jerk(xw, gw, lw, Tw, mode, stop ? W(0) : uw);
+      const double jd = motion::choose_jerk(xd, d(gw), ld, T, mode, stop ? 0.0 : d(uw));
+      xw = motion::advance(xw, motion::clamp_to(jw, -lw.j, lw.j), Tw);
+      xd = motion::advance(xd, motion::clamp_to(jd, -ld.j, ld.j), T);
+      if (!stop) gw = gw + Tw * uw;
+      const double e = std::fabs(d(xw.p) - xd.p);
+      dev = std::fmax(dev, e);
+      case_dev = std::fmax(case_dev, e);
+      // relative to the distance covered per period at full speed (V T)
+      dev_rel = std::fmax(dev_rel, e / (ld.v * T));
+      wv = std::fmax(wv, (std::fabs(d(xw.v)) - ld.v) / ld.v);
+      wa = std::fmax(wa, (std::fabs(d(xw.a)) - ld.a) / ld.a);
+      ++steps;
+    }
+    if (case_dev <= 1e-9) ++close_cases;
+  }
+  test::print_u64("1-D cases", static_cast<std::uint64_t>(n));
+  test::print_u64("cycles", steps);
+  test::print_value("max |p_fixed - p_double| (m)", dev);
+  test::print_value("max |p_fixed - p_double| / (V T)", dev_rel);
+  test::print_u64("cases within 1e-9 m of double at every cycle", static_cast<std::uint64_t>(close_cases));
+  test::print_value("max (|v| - V) / V, fixed", wv);
+  test::print_value("max (|a| - A) / A, fixed", wa);
+  LIEACT_CHECK_LE(wv, 1e-6);
+  LIEACT_CHECK_LE(wa, 1e-6);
+  // Where a discrete decision (dead-beat feasible or not, bracket side) falls differently on
+  // its boundary the two runs part by up to tens of V T before meeting again at the goal
+  // (measured 2.5e-2 m = 54 V T at 2000 cases); most runs agree to 1e-9 m throughout.
+  LIEACT_CHECK_LE(dev_rel, 200.0);
+  LIEACT_CHECK(close_cases * 2 >= n);
+}
