@@ -15,6 +15,8 @@
 
 #include "motion_support.hpp"
 
+#include <lieact/lie/se3.hpp>
+#include <lieact/scalar/fixed_traits.hpp>
 #include <lieact/scalar/wide_fixed.hpp>
 
 #include <cmath>
@@ -292,4 +294,227 @@ LIEACT_TEST(motion_fixed_law_matches_double) {
   // (measured 2.5e-2 m = 54 V T at 2000 cases); most runs agree to 1e-9 m throughout.
   LIEACT_CHECK_LE(dev_rel, 200.0);
   LIEACT_CHECK(close_cases * 2 >= n);
+}
+
+// ---------------------------------------------------------------------------------------
+// SE(3): MotionGenerator<PlanFixed, LieFixed> (planning in Q40, poses SE3q) against
+// MotionGenerator<double> fed the same (exactly converted) inputs.
+
+namespace {
+
+using Q = LieFixed;
+using Gq = MotionGenerator<W, Q>;
+using Gd = MotionGenerator<double>;
+
+SE3d to_d(const SE3q& a) {
+  return SE3d::from_rotation_translation_unchecked(a.rotation_matrix().cast<double>(), a.translation().cast<double>());
+}
+SE3q to_q(const SE3d& a) {
+  return SE3q::from_rotation_translation_unchecked(a.rotation_matrix().cast<Q>(), a.translation().cast<Q>());
+}
+
+/// kind 0 random inside the envelope, 1 Franka Cartesian (1.7 m/s, 13 m/s^2, 6500 m/s^3;
+/// 2.5 rad/s, 25 rad/s^2, 12500 rad/s^3), 2 small (0.05, 0.5, 1; 0.1, 1, 2).
+MotionLimits<double> se3_limits(Rng& rng, int kind) {
+  if (kind == 1) return {1.7, 13.0, 6500.0, 2.5, 25.0, 12500.0};
+  if (kind == 2) return {0.05, 0.5, 1.0, 0.1, 1.0, 2.0};
+  return {log_uniform(rng, 0.02, 3.0), log_uniform(rng, 0.2, 30.0), log_uniform(rng, 1.0, 1e4),
+          log_uniform(rng, 0.02, 3.0), log_uniform(rng, 0.2, 30.0), log_uniform(rng, 1.0, 1e4)};
+}
+
+double rot_dist(const SE3d& a, const SE3d& b) { return (a.rotation() * b.rotation().inverse()).log().norm(); }
+
+struct Se3Run {
+  double worst_state = 0;  // max over v, a, j (lin, ang) of (|x| - allowance) / limit - 1
+  double dev_lin = 0;      // max |p_q - p_d| (m)
+  double dev_ang = 0;      // max rotation distance (rad)
+  bool reached = false;
+  bool reached_d = false;
+  double final_lin = 0;    // pose vs target once held (m, rad)
+  double final_ang = 0;
+  std::uint64_t steps = 0;
+  double v_end = 0, w_end = 0, j_lin = 0, j_ang = 0, T = 0;
+  std::uint64_t hash = 1469598103934665603ull;  // FNV-1a over the emitted raw values
+};
+
+/// scenario: 0 static, 1 target every cycle, 2 reversals every m cycles, 3 target at the
+/// current pose, 4 moving target with feed-forward, 5 jumps + override + protective stop.
+Se3Run run_se3_case(Rng& rng, int scenario, int settle) {
+  const MotionLimits<double> l0 = se3_limits(rng, static_cast<int>(rng.below(4)) % 3);
+  const MotionLimits<W> lq{w(l0.v_lin), w(l0.a_lin), w(l0.j_lin), w(l0.v_ang), w(l0.a_ang), w(l0.j_ang)};
+  const MotionLimits<double> ld{d(lq.v_lin), d(lq.a_lin), d(lq.j_lin), d(lq.v_ang), d(lq.a_ang), d(lq.j_ang)};
+  const W Tw = w(rng.below(2) == 0 ? 1e-3 : log_uniform(rng, 5e-4, 4e-3));
+  const double T = d(Tw);
+  auto clampd = [](const SE3d& x) {  // keep |t|_inf <= 3 m (SE3q envelope +-5 m)
+    return SE3d(x.rotation(), Vec3<double>(x.translation().cwiseMax(-3.0).cwiseMin(3.0)));
+  };
+  const SE3q start = to_q(clampd(random_pose(rng, SE3d())));
+  Gq gq(lq, Tw, start);
+  Gd gd(ld, T, to_d(start));
+  Se3Run r;
+  Vec3<double> a_prev = Vec3<double>::Zero();
+  Vec3<double> al_prev = Vec3<double>::Zero();
+  auto set_both = [&](const SE3q& t) {
+    gq.set_target(t);
+    gd.set_target(to_d(t));
+  };
+  auto step_both = [&]() {
+    const MotionSample<Q> sq = gq.step();
+    const MotionSample<double> sd = gd.step();
+    const SE3d pq = to_d(sq.pose);
+    r.dev_lin = std::fmax(r.dev_lin, (pq.translation() - sd.pose.translation()).norm());
+    r.dev_ang = std::fmax(r.dev_ang, rot_dist(pq, sd.pose));
+    // own state in S
+    const Vec3<double> v = gq.origin_velocity().cast<double>();
+    const Vec3<double> a = gq.origin_acceleration().cast<double>();
+    const Vec3<double> om = gq.angular_velocity().cast<double>();
+    const Vec3<double> al = gq.angular_acceleration().cast<double>();
+    const double hold = 16 * kLsb * 4.0 / (T * T * T);  // hold at rest: a set to 0 from <= 8 LSB X / T^2
+    const double rs[6] = {v.norm() / ld.v_lin, a.norm() / ld.a_lin,
+                          ((a - a_prev).norm() / T - hold) / ld.j_lin, om.norm() / ld.v_ang,
+                          al.norm() / ld.a_ang, ((al - al_prev).norm() / T - hold) / ld.j_ang};
+    for (double x : rs) r.worst_state = std::fmax(r.worst_state, x - 1.0);
+    a_prev = a;
+    al_prev = al;
+    for (int i = 0; i < 3; ++i) {
+      const std::uint32_t xs[2] = {static_cast<std::uint32_t>(sq.pose.translation()(i).raw()),
+                                   static_cast<std::uint32_t>(sq.pose.rotation_matrix()(i, i).raw())};
+      for (std::uint32_t x : xs) r.hash = (r.hash ^ x) * 1099511628211ull;
+    }
+    r.reached = sq.reached;
+    r.reached_d = sd.reached;
+    ++r.steps;
+  };
+  const int n = 100 + static_cast<int>(rng.below(500));
+  const int m = 1 + static_cast<int>(rng.below(150));
+  SE3q a_pose = start;
+  SE3q b_pose = to_q(clampd(random_pose(rng, to_d(start))));
+  if (scenario == 0) set_both(b_pose);
+  if (scenario == 3) set_both(gq.pose());
+  if (scenario == 4) {
+    Twist<double> tw;
+    tw.head<3>() = unit3(rng) * (rng.uniform(0.0, 0.6) * ld.v_ang);
+    tw.tail<3>() = unit3(rng) * (rng.uniform(0.0, 0.6) * ld.v_lin);
+    tw.tail<3>() -= cross(Vec3<double>(tw.head<3>()), to_d(b_pose).translation());  // origin speed <= 0.6 V
+    const Twist<Q> twq = tw.cast<Q>();
+    gq.set_target(b_pose, twq);
+    gd.set_target(to_d(b_pose), twq.cast<double>());
+  }
+  for (int c = 0; c < n; ++c) {
+    if (scenario == 1) {
+      set_both(to_q(clampd(random_pose(rng, to_d(gq.pose())))));
+    } else if (scenario == 2 && c % m == 0) {
+      set_both(c / m % 2 == 0 ? b_pose : a_pose);
+    } else if (scenario == 5 && c % m == 0) {
+      const std::uint32_t k = rng.below(4);
+      if (k == 0) {
+        set_both(to_q(clampd(random_pose(rng, to_d(gq.pose())))));
+      } else if (k == 1) {
+        const W o = w(rng.uniform(0.0, 1.0));
+        gq.set_speed_override(o);
+        gd.set_speed_override(d(o));
+      } else if (k == 2) {
+        gq.protective_stop();
+        gd.protective_stop();
+      } else {
+        gq.resume();
+        gd.resume();
+      }
+    }
+    step_both();
+  }
+  gq.resume();
+  gd.resume();
+  gq.set_speed_override(W(1));
+  gd.set_speed_override(1.0);
+  // Final static target near the current pose (reached within seconds even at the small
+  // limits; far targets were exercised above).
+  const SE3d here = to_d(gq.pose());
+  const SE3q fin = to_q(clampd(SE3d(SO3d::exp(Vec3<double>(unit3(rng) * rng.uniform(0.0, 0.5))) * here.rotation(),
+                                    Vec3<double>(here.translation() + unit3(rng) * rng.uniform(0.0, 0.05)))));
+  set_both(fin);
+  r.reached = false;
+  r.reached_d = false;
+  for (int c = 0; c < settle && !(r.reached && r.reached_d); ++c) {
+    step_both();
+  }
+  for (int c = 0; c < 20; ++c) step_both();
+  const SE3d pq = to_d(gq.pose());
+  r.final_lin = (pq.translation() - to_d(fin).translation()).norm();
+  r.final_ang = rot_dist(pq, to_d(fin));
+  r.v_end = gq.origin_velocity().cast<double>().norm();
+  r.w_end = gq.angular_velocity().cast<double>().norm();
+  r.j_lin = ld.j_lin;
+  r.j_ang = ld.j_ang;
+  r.T = T;
+  return r;
+}
+
+}  // namespace
+
+LIEACT_TEST(motion_fixed_se3_fuzz_against_double) {
+  auto rng = rng_for(603);
+  const int n = cases(64, 2);
+  double ws = 0, dl = 0, da = 0, dl_static = 0, da_static = 0, fl = 0, fa = 0;
+  int unreached = 0;
+  std::uint64_t steps = 0;
+  for (int c = 0; c < n; ++c) {
+    const int scenario = lieact::test::on_target() ? (c == 0 ? 0 : 5) : c % 6;
+    const Se3Run r = run_se3_case(rng, scenario, 100000);
+    ws = std::fmax(ws, r.worst_state);
+    dl = std::fmax(dl, r.dev_lin);
+    da = std::fmax(da, r.dev_ang);
+    if (scenario == 0 || scenario == 3) {
+      dl_static = std::fmax(dl_static, r.dev_lin);
+      da_static = std::fmax(da_static, r.dev_ang);
+    }
+    if (!r.reached) {
+      ++unreached;
+      if (unreached <= 4) {
+        test::print_u64("  not reached: case", static_cast<std::uint64_t>(c));
+        test::print_u64("    scenario", static_cast<std::uint64_t>(scenario));
+        test::print_u64("    double reached", r.reached_d ? 1u : 0u);
+        test::print_value("    translation error (m)", r.final_lin);
+        test::print_value("    rotation error (rad)", r.final_ang);
+        test::print_value("    |v| (m/s)", r.v_end);
+        test::print_value("    |w| (rad/s)", r.w_end);
+        test::print_value("    J_lin", r.j_lin);
+        test::print_value("    J_ang", r.j_ang);
+        test::print_value("    T", r.T);
+      }
+    } else {
+      fl = std::fmax(fl, r.final_lin);
+      fa = std::fmax(fa, r.final_ang);
+    }
+    steps += r.steps;
+  }
+  test::print_u64("SE(3) cases", static_cast<std::uint64_t>(n));
+  test::print_u64("cycles", steps);
+  test::print_value("max limit ratio - 1, fixed own state (v, a, j; lin, ang)", ws);
+  test::print_value("max |p_q - p_d| rest-to-rest (m)", dl_static);
+  test::print_value("max rotation distance rest-to-rest (rad)", da_static);
+  test::print_value("max |p_q - p_d| all scenarios (m)", dl);
+  test::print_value("max rotation distance all scenarios (rad)", da);
+  test::print_value("held pose vs target: translation (m)", fl);
+  test::print_value("held pose vs target: rotation (rad)", fa);
+  test::print_u64("fixed runs not reached and held", static_cast<std::uint64_t>(unreached));
+  LIEACT_CHECK_LE(ws, 1e-6);
+  LIEACT_CHECK(unreached == 0);
+  // Held pose: the origin within the S reach tolerance plus the rounding to Q28; the rotation
+  // within 64 LSB of Q28 (reach_tolerance_ang) plus the double evaluation.
+  LIEACT_CHECK_LE(fl, 4 * 0x1.0p-28);
+  LIEACT_CHECK_LE(fa, 80 * 0x1.0p-28);
+  // Rest to rest the runs agree up to discrete decisions taken differently on their boundary
+  // and the capped synchronisation scale (measured 2.1e-2 m, 1.0e-3 rad at 48 cases).
+  LIEACT_CHECK_LE(dl_static, 0.1);
+  LIEACT_CHECK_LE(da_static, 0.02);
+}
+
+LIEACT_TEST(motion_fixed_se3_deterministic_bit_identical) {
+  std::uint64_t h[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    auto rng = rng_for(604);
+    h[k] = run_se3_case(rng, 5, 20000).hash;
+  }
+  LIEACT_CHECK(h[0] == h[1]);
 }

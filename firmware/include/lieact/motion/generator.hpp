@@ -6,6 +6,8 @@
 #include <lieact/motion/sramp.hpp>
 #include <lieact/motion/vector_axis.hpp>
 
+#include <type_traits>
+
 /// The SE(3) motion generator for freely moving Cartesian targets (thesis 4.1.1-4.1.2 with
 /// ERRATA 4.17, 4.20, 4.21, 4.29, 4.5).
 ///
@@ -26,6 +28,13 @@
 ///
 /// Twist: (w, v) with v = p_dot - w x p, the velocity of the point at the base origin
 /// (ERRATA 4.21), so J^-1 twist gives joint velocities for a spatial Jacobian.
+///
+/// Two scalars: S plans (limits, state, errors), P holds the poses (SE3<P> at the API). For
+/// float and double both are the same type. On fixed point S = PlanFixed (WideFixed<40>, SI
+/// limits fit) and P = LieFixed (Q28, the Lie core): the origin is integrated in S and
+/// rounded to P only when emitted, the rotation increment phi is computed in S and applied as
+/// exp(phi) R in P (its rounding carried to the next cycle), the error log(R_t R^T) is taken
+/// in P and widened to S (docs/motion.md, "Fixed point").
 
 namespace lieact {
 
@@ -80,34 +89,37 @@ MotionError validate_limits(const MotionLimits<S>& l, S period_s) noexcept {
   return MotionError::None;
 }
 
-template <typename S>
+template <typename S, typename P = S>
 class MotionGenerator {
  public:
   using Vec = Vec3<S>;
   using Limits1 = motion::AxisLimits<S>;
+  using Pose = SE3<P>;
+  using PTwist = Twist<P>;
 
   /// Starts at rest at `start`, its target = start. Preconditions (unchecked): limits finite
   /// and > 0, period_s > 0, start finite; see create() for the checked form.
-  MotionGenerator(const MotionLimits<S>& limits, S period_s, const SE3<S>& start) noexcept
-      : lim_(limits), period_(period_s), pose_(start), target_(start) {
+  MotionGenerator(const MotionLimits<S>& limits, S period_s, const Pose& start) noexcept
+      : lim_(limits), period_(period_s), pose_(start), target_(start),
+        p_(start.translation().template cast<S>()), target_p_(p_) {
     set_sync(S(1), S(1));
   }
 
   /// Checked construction: refuses non-finite or non-positive limits and period, non-finite
   /// start poses; on error the value is a valid generator with unit limits at the identity.
   static MotionChecked<MotionGenerator> create(const MotionLimits<S>& limits, S period_s,
-                                               const SE3<S>& start) noexcept {
+                                               const Pose& start) noexcept {
     const MotionLimits<S> unit{S(1), S(1), S(1), S(1), S(1), S(1)};
     MotionError e = validate_limits(limits, period_s);
     if (e == MotionError::None && !finite_pose(start)) e = MotionError::NonFinite;
-    if (e != MotionError::None) return {MotionGenerator(unit, motion::lit<S>(0.001), SE3<S>()), e};
+    if (e != MotionError::None) return {MotionGenerator(unit, motion::lit<S>(0.001), Pose()), e};
     return {MotionGenerator(limits, period_s, start), MotionError::None};
   }
 
   /// New global target (may change at every cycle). Re-plans from the current state, so
   /// velocity and acceleration stay continuous. A static target: equivalent to
   /// set_target(base_T_target, zero twist).
-  void set_target(const SE3<S>& base_T_target) noexcept;
+  void set_target(const Pose& base_T_target) noexcept;
   /// Moving target with feed-forward: the target is at `base_T_target` now and moves with the
   /// constant spatial twist `target_twist` (w, v), v = velocity of the point at the base origin
   /// (the convention of MotionSample::twist); its origin moves at p_dot = v + w x p and its
@@ -118,21 +130,21 @@ class MotionGenerator {
   /// tracked with zero steady-state error. Faster targets are followed at the velocity limit.
   /// No synchronisation of translation and rotation for moving targets; `reached` is false
   /// while the twist is non-zero. A zero twist is a static target.
-  void set_target(const SE3<S>& base_T_target, const Twist<S>& target_twist) noexcept;
-  MotionError set_target_checked(const SE3<S>& base_T_target, const Twist<S>& target_twist) noexcept {
+  void set_target(const Pose& base_T_target, const PTwist& target_twist) noexcept;
+  MotionError set_target_checked(const Pose& base_T_target, const PTwist& target_twist) noexcept {
     if (!finite_pose(base_T_target) || !target_twist.allFinite()) return MotionError::NonFinite;
     set_target(base_T_target, target_twist);
     return MotionError::None;
   }
   /// Checked form: refuses non-finite poses and keeps the previous target.
-  MotionError set_target_checked(const SE3<S>& base_T_target) noexcept {
+  MotionError set_target_checked(const Pose& base_T_target) noexcept {
     if (!finite_pose(base_T_target)) return MotionError::NonFinite;
     set_target(base_T_target);
     return MotionError::None;
   }
 
   /// One control period: the next pose, its spatial twist and whether the target is reached.
-  MotionSample<S> step() noexcept;
+  MotionSample<P> step() noexcept;
 
   /// Speed override k in [0, 1] (clamped): the working velocity limits become k V. The
   /// state is not touched, so velocity and acceleration stay continuous; a lowered limit is
@@ -150,7 +162,7 @@ class MotionGenerator {
   /// angular acceleration and acceleration of the frame origin, base frame) the arm actually
   /// has. The next step continues from exactly this state. A state outside the limits is
   /// brought back at the hard jerk limit (jerk and acceleration bounds keep holding).
-  void inject_state(const SE3<S>& pose, const Twist<S>& twist, const Twist<S>& accel) noexcept;
+  void inject_state(const Pose& pose, const PTwist& twist, const PTwist& accel) noexcept;
 
   /// Protective stop: from any state, come to rest as fast as the limits allow, jerk-limited.
   /// Latched until resume(); targets set meanwhile are kept for resume(). A moving target's
@@ -170,44 +182,53 @@ class MotionGenerator {
   /// At rest (v = a = 0 exactly, held).
   bool at_rest() const noexcept { return held_; }
 
-  const SE3<S>& pose() const noexcept { return pose_; }
-  const SE3<S>& target() const noexcept { return target_; }
+  const Pose& pose() const noexcept { return pose_; }
+  const Pose& target() const noexcept { return target_; }
+  /// Origin of the controlled frame and of the target in the planning scalar (S; pose()
+  /// and target() round them to P).
+  const Vec& origin() const noexcept { return p_; }
+  const Vec& target_origin() const noexcept { return target_p_; }
   /// Spatial twist of the (moving) target, zero for a static target.
-  Twist<S> target_twist() const noexcept {
-    Twist<S> t;
-    t.template head<3>() = u_ang_;
-    t.template tail<3>() = u_lin_ - cross(u_ang_, target_.translation());
+  PTwist target_twist() const noexcept {
+    PTwist t;
+    t.template head<3>() = u_ang_.template cast<P>();
+    t.template tail<3>() = Vec(u_lin_ - cross(u_ang_, target_p_)).template cast<P>();
     return t;
   }
   /// True while the target moves (non-zero target twist).
   bool target_moving() const noexcept { return moving_; }
   /// Spatial twist (w, p_dot - w x p) of the current state.
-  Twist<S> twist() const noexcept {
-    Twist<S> t;
-    t.template head<3>() = w_;
-    t.template tail<3>() = v_ - cross(w_, pose_.translation());
+  PTwist twist() const noexcept {
+    PTwist t;
+    t.template head<3>() = w_.template cast<P>();
+    t.template tail<3>() = Vec(v_ - cross(w_, p_)).template cast<P>();
     return t;
   }
   /// (alpha, p_ddot) of the current state.
-  Twist<S> acceleration() const noexcept {
-    Twist<S> t;
-    t.template head<3>() = alpha_;
-    t.template tail<3>() = a_;
+  PTwist acceleration() const noexcept {
+    PTwist t;
+    t.template head<3>() = alpha_.template cast<P>();
+    t.template tail<3>() = a_.template cast<P>();
     return t;
   }
+  /// The same in the planning scalar (w, p_dot, alpha, p_ddot; no rounding to P).
+  const Vec& angular_velocity() const noexcept { return w_; }
+  const Vec& origin_acceleration() const noexcept { return a_; }
+  const Vec& angular_acceleration() const noexcept { return alpha_; }
   /// Velocity of the frame origin p_dot.
   const Vec& origin_velocity() const noexcept { return v_; }
   const MotionLimits<S>& limits() const noexcept { return lim_; }
   S period() const noexcept { return period_; }
 
   /// Reach tolerances: position 64 eps (1 + |p_target|_inf) metres, rotation 64 eps rad,
-  /// at rest (see step()).
+  /// at rest (see step()). eps of S for the position (integrated in S), of P for the
+  /// rotation (held and compared in P).
   S reach_tolerance_lin() const noexcept {
     return motion::lit<S>(64.0) * ScalarTraits<S>::epsilon() *
-           (S(1) + target_.translation().cwiseAbs().maxCoeff());
+           (S(1) + target_p_.cwiseAbs().maxCoeff());
   }
   S reach_tolerance_ang() const noexcept {
-    return motion::lit<S>(64.0) * ScalarTraits<S>::epsilon();
+    return motion::lit<S>(64.0) * static_cast<S>(ScalarTraits<P>::epsilon());
   }
 
   /// Working (time-scaled, overridden) limits of translation and rotation this cycle.
@@ -215,7 +236,7 @@ class MotionGenerator {
   Limits1 working_ang() const noexcept { return {lim_.v_ang * override_ / s_ang_, a_ang_w_, j_ang_w_}; }
 
  private:
-  static bool finite_pose(const SE3<S>& x) noexcept {
+  static bool finite_pose(const Pose& x) noexcept {
     return x.rotation_matrix().allFinite() && x.translation().allFinite();
   }
   void set_sync(S s_lin, S s_ang) noexcept {
@@ -236,8 +257,12 @@ class MotionGenerator {
 
   MotionLimits<S> lim_;
   S period_;
-  SE3<S> pose_;
-  SE3<S> target_;
+  Pose pose_;
+  Pose target_;
+  Vec p_;         ///< origin (S; pose_.translation() is its rounding to P)
+  Vec target_p_;  ///< target origin (S)
+  Vec phi_carry_{Vec::Zero()};  ///< rounding of the last rotation increment to P (P != S)
+  std::uint32_t cycles_{0};     ///< re-orthonormalisation counter (bounded P)
   Vec v_{Vec::Zero()};      ///< p_dot
   Vec a_{Vec::Zero()};      ///< p_ddot
   Vec w_{Vec::Zero()};      ///< angular velocity (base frame)
@@ -259,8 +284,8 @@ class MotionGenerator {
   bool held_{true};
 };
 
-template <typename S>
-void MotionGenerator<S>::set_sync_for_target() noexcept {
+template <typename S, typename P>
+void MotionGenerator<S, P>::set_sync_for_target() noexcept {
   using motion::SRampProfile;
   if (moving_) {  // rendezvous with a moving target: each part as fast as it can
     err_cached_ = false;
@@ -269,13 +294,13 @@ void MotionGenerator<S>::set_sync_for_target() noexcept {
   }
   // The error vectors are kept for the next step() (same pose and target): one SO(3) log
   // per cycle instead of two when the target changes every cycle.
-  e_lin_ = target_.translation() - pose_.translation();
-  e_ang_ = (target_.rotation() * pose_.rotation().inverse()).log();
+  e_lin_ = target_p_ - p_;
+  e_ang_ = (target_.rotation() * pose_.rotation().inverse()).log().template cast<S>();
   err_cached_ = true;
   const Vec& e_lin = e_lin_;
   const Vec& e_ang = e_ang_;
-  const S d_lin = ScalarTraits<S>::sqrt(e_lin.squaredNorm());
-  const S d_ang = ScalarTraits<S>::sqrt(e_ang.squaredNorm());
+  const S d_lin = motion::norm_of(e_lin);
+  const S d_ang = motion::norm_of(e_ang);
   const S v_lin = lim_.v_lin * override_;
   const S v_ang = lim_.v_ang * override_;
   if (!(v_lin > S(0)) || !(v_ang > S(0))) {
@@ -288,6 +313,10 @@ void MotionGenerator<S>::set_sync_for_target() noexcept {
   S s_ang = S(1);
   if (t_lin > S(0) && t_ang > t_lin) s_lin = t_ang / t_lin;
   if (t_ang > S(0) && t_lin > t_ang) s_ang = t_lin / t_ang;
+  if constexpr (ScalarTraits<S>::bounded) {  // working jerks keep their resolution (profiles.hpp)
+    s_lin = motion::min_of(s_lin, motion::max_sync_scale(lim_.j_lin, period_));
+    s_ang = motion::min_of(s_ang, motion::max_sync_scale(lim_.j_ang, period_));
+  }
   // Slowing a part down is only safe if its current state fits the slowed limits: inside
   // their envelope and able to stop within the remaining distance. Otherwise (a target
   // changed while moving fast) that part keeps its own limits and the arrival is not
@@ -303,44 +332,46 @@ void MotionGenerator<S>::set_sync_for_target() noexcept {
   set_sync(s_lin, s_ang);
 }
 
-template <typename S>
-bool MotionGenerator<S>::sync_fits(const Vec& v, const Vec& a, const Vec& e, S d, const Limits1& l) const noexcept {
+template <typename S, typename P>
+bool MotionGenerator<S, P>::sync_fits(const Vec& v, const Vec& a, const Vec& e, S d, const Limits1& l) const noexcept {
   if (!motion::in_envelope(v, a, l, period_, S(0))) return false;
   // Conservative: the stop distance as if all of |a| pushed along v, and v toward the goal.
-  const S nv = ScalarTraits<S>::sqrt(v.squaredNorm());
-  const S na = ScalarTraits<S>::sqrt(a.squaredNorm());
+  const S nv = motion::norm_of(v);
+  const S na = motion::norm_of(a);
   if (!(motion::stop_displacement(nv, na, l.a, l.j) <= d)) return false;
   return !(nv > S(0)) || e.dot(v) >= S(0);
 }
 
-template <typename S>
-void MotionGenerator<S>::set_target(const SE3<S>& base_T_target) noexcept {
+template <typename S, typename P>
+void MotionGenerator<S, P>::set_target(const Pose& base_T_target) noexcept {
   const bool same = !moving_ && base_T_target.translation() == target_.translation() &&
                     base_T_target.rotation_matrix() == target_.rotation_matrix();
   target_ = base_T_target;
-  if (same) return;
+  if (same) return;  // target_p_ keeps its S value (e.g. a frozen moving target)
+  target_p_ = base_T_target.translation().template cast<S>();
   clear_target_velocity();
   held_ = false;
   set_sync_for_target();
 }
 
-template <typename S>
-void MotionGenerator<S>::set_target(const SE3<S>& base_T_target, const Twist<S>& target_twist) noexcept {
-  if (stopping_ || target_twist.isZero(S(0))) {
+template <typename S, typename P>
+void MotionGenerator<S, P>::set_target(const Pose& base_T_target, const PTwist& target_twist) noexcept {
+  if (stopping_ || target_twist.isZero(P(0))) {
     set_target(base_T_target);
     return;
   }
   target_ = base_T_target;
-  u_ang_ = target_twist.template head<3>();
-  u_lin_ = target_twist.template tail<3>() + cross(u_ang_, base_T_target.translation());
+  target_p_ = base_T_target.translation().template cast<S>();
+  u_ang_ = target_twist.template head<3>().template cast<S>();
+  u_lin_ = Vec(target_twist.template tail<3>().template cast<S>()) + cross(u_ang_, target_p_);
   moving_ = true;
   held_ = false;
   err_cached_ = false;
   set_sync(S(1), S(1));
 }
 
-template <typename S>
-void MotionGenerator<S>::set_speed_override(S k) noexcept {
+template <typename S, typename P>
+void MotionGenerator<S, P>::set_speed_override(S k) noexcept {
   const S kk = motion::clamp_to(k, S(0), S(1));
   if (kk == override_) return;
   override_ = kk;
@@ -348,20 +379,22 @@ void MotionGenerator<S>::set_speed_override(S k) noexcept {
   set_sync_for_target();
 }
 
-template <typename S>
-void MotionGenerator<S>::inject_state(const SE3<S>& pose, const Twist<S>& twist,
-                                      const Twist<S>& accel) noexcept {
+template <typename S, typename P>
+void MotionGenerator<S, P>::inject_state(const Pose& pose, const PTwist& twist,
+                                         const PTwist& accel) noexcept {
   pose_ = pose;
-  w_ = twist.template head<3>();
-  v_ = twist.template tail<3>() + cross(w_, pose.translation());
-  alpha_ = accel.template head<3>();
-  a_ = accel.template tail<3>();
+  p_ = pose.translation().template cast<S>();
+  phi_carry_.setZero();
+  w_ = twist.template head<3>().template cast<S>();
+  v_ = Vec(twist.template tail<3>().template cast<S>()) + cross(w_, p_);
+  alpha_ = accel.template head<3>().template cast<S>();
+  a_ = accel.template tail<3>().template cast<S>();
   held_ = false;
   set_sync_for_target();
 }
 
-template <typename S>
-MotionSample<S> MotionGenerator<S>::step() noexcept {
+template <typename S, typename P>
+MotionSample<P> MotionGenerator<S, P>::step() noexcept {
   using namespace motion;
   const S T = period_;
   const Limits1 hard_lin{lim_.v_lin, lim_.a_lin, lim_.j_lin};
@@ -371,8 +404,8 @@ MotionSample<S> MotionGenerator<S>::step() noexcept {
 
   // Error vectors toward the target (spatial frame), cached by set_sync_for_target().
   if (!err_cached_) {
-    e_lin_ = target_.translation() - pose_.translation();
-    e_ang_ = (target_.rotation() * pose_.rotation().inverse()).log();
+    e_lin_ = target_p_ - p_;
+    e_ang_ = (target_.rotation() * pose_.rotation().inverse()).log().template cast<S>();
   }
   err_cached_ = false;  // the pose (and a moving target) change below
   const Vec& e_lin = e_lin_;
@@ -383,8 +416,8 @@ MotionSample<S> MotionGenerator<S>::step() noexcept {
   const S tol_p = reach_tolerance_lin();
   const S tol_r = reach_tolerance_ang();
   const bool still = stopping_ || !(override_ > S(0));
-  const AxisMode mode_lin = (still || e_lin.squaredNorm() <= tol_p * tol_p) ? AxisMode::Stop : mode;
-  const AxisMode mode_ang = (still || e_ang.squaredNorm() <= tol_r * tol_r) ? AxisMode::Stop : mode;
+  const AxisMode mode_lin = (still || norm_le(e_lin, tol_p)) ? AxisMode::Stop : mode;
+  const AxisMode mode_ang = (still || norm_le(e_ang, tol_r)) ? AxisMode::Stop : mode;
   // A stop (protective, or override 0) uses the hard limits: as fast as they allow.
   const Limits1 wl = still ? hard_lin : working_lin();
   const Limits1 wa = still ? hard_ang : working_ang();
@@ -406,10 +439,24 @@ MotionSample<S> MotionGenerator<S>::step() noexcept {
   a_ = a_ + T * j_lin;
   w_ = w_ + T * (alpha_ + h * T * j_ang);
   alpha_ = alpha_ + T * j_ang;
-  pose_ = SE3<S>(SO3<S>::exp(phi) * pose_.rotation(), Vec(pose_.translation() + dp));
+  p_ = p_ + dp;
+  if constexpr (std::is_same_v<S, P>) {
+    pose_ = Pose(SO3<P>::exp(phi) * pose_.rotation(), p_);
+  } else {
+    // phi rounded to P with the rounding carried to the next cycle (the integral of the
+    // applied increments stays within 1/2 LSB of P of the model's); periodic Newton-Schulz
+    // re-orthonormalisation against the drift of the composed rotation in P.
+    const Vec phi_s = phi + phi_carry_;
+    const Vec3<P> phi_p = phi_s.template cast<P>();
+    phi_carry_ = phi_s - phi_p.template cast<S>();
+    SO3<P> r = SO3<P>::exp(phi_p) * pose_.rotation();
+    if ((++cycles_ & 63u) == 0u) r = r.reorthonormalized();
+    pose_ = Pose(r, p_.template cast<P>());
+  }
   if (moving_) {  // extrapolate the moving target by one period (same integrator form)
     const Vec phi_t = T * u_ang_;
-    target_ = SE3<S>(SO3<S>::exp(phi_t) * target_.rotation(), Vec(target_.translation() + T * u_lin_));
+    target_p_ = target_p_ + T * u_lin_;
+    target_ = Pose(SO3<P>::exp(phi_t.template cast<P>()) * target_.rotation(), target_p_.template cast<P>());
     return {pose_, twist(), false};
   }
 
@@ -417,21 +464,20 @@ MotionSample<S> MotionGenerator<S>::step() noexcept {
   // 4 for rotation): holding (v = a = 0) then changes the finite differences of the emitted
   // poses by no more than the rounding of those differences themselves.
   const S k = lit<S>(8.0) * ScalarTraits<S>::epsilon();
-  const S xs = S(1) + target_.translation().cwiseAbs().maxCoeff();
+  const S xs = S(1) + target_p_.cwiseAbs().maxCoeff();
   const S tv = k * xs / T;
   const S ta = tv / T;
   const S tw = lit<S>(4.0) * k / T;
   const S tal = tw / T;
-  const bool rest = v_.squaredNorm() <= tv * tv && a_.squaredNorm() <= ta * ta &&
-                    w_.squaredNorm() <= tw * tw && alpha_.squaredNorm() <= tal * tal;
+  const bool rest = norm_le(v_, tv) && norm_le(a_, ta) && norm_le(w_, tw) && norm_le(alpha_, tal);
   bool reached = false;
   if (rest) {
     if (stopping_) {
       held_ = true;
     } else if (override_ > S(0)) {
-      const S el = (target_.translation() - pose_.translation()).squaredNorm();
-      const S ea = (target_.rotation() * pose_.rotation().inverse()).log().squaredNorm();
-      reached = el <= tol_p * tol_p && ea <= tol_r * tol_r;
+      const Vec el = target_p_ - p_;
+      const Vec ea = (target_.rotation() * pose_.rotation().inverse()).log().template cast<S>();
+      reached = norm_le(el, tol_p) && norm_le(ea, tol_r);
       held_ = reached;
     }
     if (held_) {

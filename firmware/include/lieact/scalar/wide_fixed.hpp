@@ -211,6 +211,11 @@ class WideFixed {
     FixedStatus st;
     return to_fixed<B>(st);
   }
+  /// static_cast / Eigen cast<Fixed<B>>(): to_fixed<B>() (rounded, saturated).
+  template <int B>
+  explicit constexpr operator Fixed<B>() const noexcept {
+    return to_fixed<B>();
+  }
 
   static constexpr WideFixed add_raw(WideFixed a, WideFixed b, std::uint8_t& fl) noexcept {
     std::int64_t r = 0;
