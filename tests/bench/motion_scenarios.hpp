@@ -4,8 +4,11 @@
 /// cycle re-plans both parts, including root finding on the stop surface), precomputed so the
 /// measured loop only calls set_target + step.
 #include <lieact/motion/generator.hpp>
+#include <lieact/scalar/fixed_traits.hpp>
+#include <lieact/scalar/wide_fixed.hpp>
 
 #include <array>
+#include <cstdint>
 
 namespace lieact::bench {
 
@@ -39,6 +42,35 @@ S run_motion(const MotionInputs<S>& in, int scenario, int cycles) noexcept {
     if (scenario == 1) g.set_target(in.targets[static_cast<std::size_t>(k % MotionInputs<S>::kTargets)]);
     const MotionSample<S> s = g.step();
     sum += s.pose.translation()(0);
+  }
+  return sum;
+}
+
+/// The same inputs for the fixed-point generator MotionGenerator<PlanFixed, LieFixed>:
+/// targets built in double and converted to SE3q, limits in PlanFixed (Q40).
+struct MotionInputsFixed {
+  static constexpr int kTargets = MotionInputs<double>::kTargets;
+  std::array<SE3q, kTargets> targets;
+  MotionLimits<PlanFixed> limits{PlanFixed(1), PlanFixed(4), PlanFixed(40), PlanFixed(2), PlanFixed(8), PlanFixed(80)};
+  explicit MotionInputsFixed(std::uint64_t seed) noexcept {
+    const MotionInputs<double> d(seed);
+    for (int k = 0; k < kTargets; ++k) {
+      const SE3d& t = d.targets[static_cast<std::size_t>(k)];
+      targets[static_cast<std::size_t>(k)] = SE3q::from_rotation_translation_unchecked(
+          t.rotation_matrix().cast<LieFixed>(), t.translation().cast<LieFixed>());
+    }
+  }
+};
+
+/// run_motion for the fixed-point generator; the checksum is the sum of raw x translations.
+inline std::int64_t run_motion(const MotionInputsFixed& in, int scenario, int cycles) noexcept {
+  MotionGenerator<PlanFixed, LieFixed> g(in.limits, PlanFixed(0.001), SE3q());
+  g.set_target(in.targets[0]);
+  std::int64_t sum = 0;
+  for (int k = 0; k < cycles; ++k) {
+    if (scenario == 1) g.set_target(in.targets[static_cast<std::size_t>(k % MotionInputsFixed::kTargets)]);
+    const MotionSample<LieFixed> s = g.step();
+    sum += s.pose.translation()(0).raw();
   }
   return sum;
 }

@@ -4,7 +4,7 @@
 # - time optimality: N (default 10000) random 1-D rest-to-rest motions with T_opt >= 50 periods
 #   and N/5 coupled SE(3) motions, against the analytic 7-phase T_opt; moving-target tables
 # - host: instructions per cycle under callgrind (difference of two cycle counts), -O3 baseline
-#   x86-64, double and float; ns per cycle (p50/p99/max)
+#   x86-64, double, float and fixed point (MotionGenerator<PlanFixed, LieFixed>)
 # - boards: instructions per cycle on cortex-m4f and cortex-m3 under QEMU -icount shift=0
 # - SVG plots (static target, jump, reversal, moving target) into build/reports/motion-plots/
 # Writes build/reports/motion-bench.md and prints it.
@@ -48,10 +48,10 @@ per_cycle() {
   echo
   echo "## Host instructions per cycle (callgrind, -O3 -march=x86-64)"
   echo
-  echo "| scenario | float | double |"
-  echo "|---|---:|---:|"
-  echo "| static target, reached and held | $(per_cycle float 0) | $(per_cycle double 0) |"
-  echo "| target changes every cycle (incl. set_target) | $(per_cycle float 1) | $(per_cycle double 1) |"
+  echo "| scenario | float | double | fixed |"
+  echo "|---|---:|---:|---:|"
+  echo "| static target, reached and held | $(per_cycle float 0) | $(per_cycle double 0) | $(per_cycle fixed 0) |"
+  echo "| target changes every cycle (incl. set_target) | $(per_cycle float 1) | $(per_cycle double 1) | $(per_cycle fixed 1) |"
   echo
   echo "Goal: <= 3000 instructions per cycle in double with the target changing every cycle."
   echo

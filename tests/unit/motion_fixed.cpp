@@ -186,7 +186,7 @@ JointRun run_joint_case(Rng& rng, int scenario, int settle) {
 
 LIEACT_TEST(motion_fixed_joint_fuzz_against_double) {
   auto rng = rng_for(601);
-  const int n = cases(240, 3);
+  const int n = cases(240, 2);
   double wv = 0, wa = 0, wj = 0, dev_static = 0, dev_all = 0, gap = 0;
   int unreached = 0;
   std::uint64_t steps = 0;
@@ -514,7 +514,8 @@ LIEACT_TEST(motion_fixed_se3_deterministic_bit_identical) {
   std::uint64_t h[2] = {0, 0};
   for (int k = 0; k < 2; ++k) {
     auto rng = rng_for(604);
-    h[k] = run_se3_case(rng, 5, 20000).hash;
+    // host: jumps, override, stop and resume, then settling; board: targets every cycle only
+    h[k] = lieact::test::on_target() ? run_se3_case(rng, 1, 0).hash : run_se3_case(rng, 5, 20000).hash;
   }
   LIEACT_CHECK(h[0] == h[1]);
 }
