@@ -229,3 +229,33 @@ LIEACT_TEST(wide_fixed_matches_double_on_motion_quantities) {
 }
 
 }  // namespace
+
+LIEACT_TEST(wide_fixed_hypot3_le_exact) {
+  auto rng = lieact::test::rng_for(505);
+  const std::uint32_t n = count(100000, 1500);
+  std::uint32_t bad = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const W v[3] = {W::from_raw(random_raw(rng) >> 2), W::from_raw(random_raw(rng) >> 2),
+                    W::from_raw(random_raw(rng) >> 2)};
+    const W h = lieact::ScalarTraits<W>::hypot3(v[0], v[1], v[2]);
+    // around the rounded norm: h - 1 LSB is below the exact norm only if h rounded up, etc.
+    for (int dr = -1; dr <= 1; ++dr) {
+      const W r = W::from_raw(h.raw() + dr);
+      if (r.raw() < 0) {  // |x| <= negative: never
+        if (lieact::ScalarTraits<W>::hypot3_le(v[0], v[1], v[2], r)) ++bad;
+        continue;
+      }
+      const long double e0 = static_cast<long double>(v[0].raw());
+      const long double e1 = static_cast<long double>(v[1].raw());
+      const long double e2 = static_cast<long double>(v[2].raw());
+      const long double rr = static_cast<long double>(r.raw());
+      const long double sum = e0 * e0 + e1 * e1 + e2 * e2;
+      const long double rsq = rr * rr;
+      // decide only where long double is exact enough (relative gap > 2^-50)
+      if (std::fabs(sum - rsq) <= sum * 0x1.0p-50L) continue;
+      if (lieact::ScalarTraits<W>::hypot3_le(v[0], v[1], v[2], r) != (sum <= rsq)) ++bad;
+    }
+  }
+  lieact::test::print_u64("hypot3_le disagreements with the exact comparison", bad);
+  LIEACT_CHECK(bad == 0);
+}

@@ -43,7 +43,10 @@ S norm_of(const Vec3<S>& x) noexcept {
 /// |x| <= r (r >= 0): compared on norms for bounded scalars, on squares otherwise.
 template <typename S>
 bool norm_le(const Vec3<S>& x, S r) noexcept {
-  if constexpr (ScalarTraits<S>::bounded) {
+  using ST = ScalarTraits<S>;
+  if constexpr (requires { ST::hypot3_le(x(0), x(1), x(2), r); }) {
+    return ST::hypot3_le(x(0), x(1), x(2), r);  // exact, no square root (WideFixed)
+  } else if constexpr (ST::bounded) {
     return norm_of(x) <= r;
   } else {
     return x.squaredNorm() <= r * r;

@@ -109,13 +109,15 @@ constexpr std::uint64_t div_128_64(U128 n, std::uint64_t d, std::uint64_t& rem) 
   return q;
 }
 
-/// floor(sqrt(n)) for n < 2^126 (result < 2^63) and whether n > r^2 + r (round up): fixed
-/// 64 steps of the bitwise method.
+/// round(sqrt(n)) for n < 2^126 (result < 2^63): the bitwise method from the highest power
+/// of 4 <= n, at most 64 steps (bounded; one step per 2 significant bits of n).
 constexpr std::uint64_t isqrt_128_round(U128 n) noexcept {
+  if (n.hi == 0 && n.lo == 0) return 0;
+  const int msb = n.hi != 0 ? 127 - __builtin_clzll(n.hi) : 63 - __builtin_clzll(n.lo);
   U128 rem = n;
   U128 res{0, 0};
-  U128 bit = shl(U128{0, 1}, 126);
-  for (int i = 0; i < 64; ++i) {
+  U128 bit = shl(U128{0, 1}, msb & ~1);
+  while (bit.hi != 0 || bit.lo != 0) {
     const U128 t = add(res, bit);
     res = shr(res, 1);
     if (!less(rem, t)) {
@@ -435,6 +437,17 @@ struct ScalarTraits<WideFixed<F>> {
     const std::uint64_t r = isqrt_128_round(s);  // < 2^62 * sqrt(3) < 2^63
     if (sh != 0 && (r >> 61) != 0) return Scalar::max();
     return Scalar::from_raw(static_cast<std::int64_t>(r << sh));
+  }
+  /// sqrt(x^2 + y^2 + z^2) <= r decided exactly on the 128-bit sum of squares (no square
+  /// root: the motion envelope tests compare norms with limits several times per cycle).
+  static constexpr bool hypot3_le(Scalar x, Scalar y, Scalar z, Scalar r) noexcept {
+    using namespace detail::wide;
+    if (r.raw() < 0) return false;
+    const std::uint64_t m[3] = {mag(x.raw()), mag(y.raw()), mag(z.raw())};
+    if (((m[0] | m[1] | m[2]) >> 62) != 0) return hypot3(x, y, z) <= r;
+    const U128 s = add(add(mul_u64(m[0], m[0]), mul_u64(m[1], m[1])), mul_u64(m[2], m[2]));
+    const std::uint64_t rr = static_cast<std::uint64_t>(r.raw());
+    return !less(mul_u64(rr, rr), s);
   }
   static constexpr bool isfinite(Scalar) noexcept { return true; }
   static constexpr double to_double(Scalar x) noexcept { return x.to_double(); }
