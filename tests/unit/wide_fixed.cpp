@@ -259,3 +259,25 @@ LIEACT_TEST(wide_fixed_hypot3_le_exact) {
   lieact::test::print_u64("hypot3_le disagreements with the exact comparison", bad);
   LIEACT_CHECK(bad == 0);
 }
+
+LIEACT_TEST(wide_fixed_div_128_64_matches_bitwise) {
+  // the digit-estimate division against the 64-step restoring reference, on numerators and
+  // divisors with random magnitudes (n.hi < d), including divisors with few significant bits
+  using namespace lieact::detail::wide;
+  auto rng = lieact::test::rng_for(506);
+  const std::uint32_t n = count(200000, 3000);
+  std::uint32_t bad = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    std::uint64_t d = rng.next_u64() >> rng.below(64);
+    if (d == 0) d = 1;
+    const std::uint64_t hi = (rng.next_u64() >> rng.below(64)) % d;
+    const std::uint64_t lo = rng.next_u64() >> rng.below(64);
+    std::uint64_t r1 = 0;
+    std::uint64_t r2 = 0;
+    const std::uint64_t q1 = div_128_64(U128{hi, lo}, d, r1);
+    const std::uint64_t q2 = div_128_64_bitwise(U128{hi, lo}, d, r2);
+    if (q1 != q2 || r1 != r2) ++bad;
+  }
+  lieact::test::print_u64("div_128_64 != bitwise reference", bad);
+  LIEACT_CHECK(bad == 0);
+}

@@ -20,8 +20,8 @@
 ///  - conversion from double rounds to nearest even, NaN -> 0, +-inf saturate (constexpr, so
 ///    literals fold at compile time: no floating point at run time).
 /// The 128-bit products and quotients are formed from 32x32->64 partial products and a
-/// restoring long division with a fixed count of 64 steps (no __int128 on 32-bit ARM, no
-/// data-dependent loop counts); the host may use __int128 instead (`kUseInt128`), and the
+/// schoolbook division with 32-bit digits (two 64/32 digit estimates, at most two corrections
+/// each; no __int128 on 32-bit ARM, bounded cost); the host may use __int128 instead (`kUseInt128`), and the
 /// tests check both paths against each other. sqrt is a correctly rounded integer square root
 /// of a 128-bit radicand, also with a fixed step count.
 
@@ -90,8 +90,41 @@ constexpr U128 round_shift(U128 m, int s) noexcept {
   return q;
 }
 
-/// n / d for d != 0 with n.hi < d (quotient < 2^64): 64 restoring steps; remainder out.
+/// n / d for d != 0 with n.hi < d (quotient < 2^64), remainder out: schoolbook division
+/// with 32-bit digits (Knuth D): the divisor is normalised, each of the two quotient digits
+/// is estimated by a 64/32 division and corrected at most twice (bounded cost; the 64/32
+/// division is the compiler's, __aeabi_uldivmod on ARMv7-M, integer only).
 constexpr std::uint64_t div_128_64(U128 n, std::uint64_t d, std::uint64_t& rem) noexcept {
+  constexpr std::uint64_t kB = std::uint64_t{1} << 32;
+  const int s = __builtin_clzll(d);
+  const std::uint64_t v = d << s;
+  const std::uint64_t vn1 = v >> 32;
+  const std::uint64_t vn0 = v & 0xffffffffu;
+  const std::uint64_t un32 = s == 0 ? n.hi : (n.hi << s) | (n.lo >> (64 - s));
+  const std::uint64_t un10 = n.lo << s;
+  const std::uint64_t un1 = un10 >> 32;
+  const std::uint64_t un0 = un10 & 0xffffffffu;
+  std::uint64_t q1 = un32 / vn1;
+  std::uint64_t rhat = un32 - q1 * vn1;
+  for (int k = 0; k < 2 && (q1 >= kB || q1 * vn0 > kB * rhat + un1); ++k) {
+    --q1;
+    rhat += vn1;
+    if (rhat >= kB) break;
+  }
+  const std::uint64_t un21 = un32 * kB + un1 - q1 * v;  // mod 2^64, exact (< v)
+  std::uint64_t q0 = un21 / vn1;
+  rhat = un21 - q0 * vn1;
+  for (int k = 0; k < 2 && (q0 >= kB || q0 * vn0 > kB * rhat + un0); ++k) {
+    --q0;
+    rhat += vn1;
+    if (rhat >= kB) break;
+  }
+  rem = (un21 * kB + un0 - q0 * v) >> s;
+  return q1 * kB + q0;
+}
+
+/// Reference: 64 restoring steps (tests compare div_128_64 with it).
+constexpr std::uint64_t div_128_64_bitwise(U128 n, std::uint64_t d, std::uint64_t& rem) noexcept {
   std::uint64_t r = n.hi;  // < d
   std::uint64_t lo = n.lo;
   std::uint64_t q = 0;
@@ -242,7 +275,7 @@ class WideFixed {
     const U128 p = round_shift(mul_u64(mag(a.raw_), mag(b.raw_)), FracBits);
     return from_raw(saturate(neg, p, fl));
   }
-  /// Portable quotient: round((|a| 2^F) / |b|) by a 64-step long division.
+  /// Portable quotient: round((|a| 2^F) / |b|) by a 128/64 schoolbook division.
   static constexpr WideFixed div_portable(WideFixed a, WideFixed b, std::uint8_t& fl) noexcept {
     using namespace detail::wide;
     if (b.raw_ == 0) return div_by_zero(a, fl);
