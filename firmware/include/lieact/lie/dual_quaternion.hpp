@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/lie/detail/literal.hpp>
 #include <lieact/lie/quaternion.hpp>
 #include <lieact/lie/result.hpp>
 #include <lieact/lie/se3.hpp>
@@ -47,7 +48,7 @@ class DualQuaternion {
   static DualQuaternion from_rotation_translation(const Quaternion<S>& r,
                                                   const Vec3<S>& t) noexcept {
     const Vec4<S> tq(S(0), t(0), t(1), t(2));
-    return DualQuaternion(r, Vec4<S>(S(0.5) * detail::quat_mul(tq, r.coeffs())));
+    return DualQuaternion(r, Vec4<S>(detail::lit<S>(0.5) * detail::quat_mul(tq, r.coeffs())));
   }
   static DualQuaternion from_se3(const SE3<S>& a_T_b) noexcept {
     return from_rotation_translation(a_T_b.rotation().quaternion(), a_T_b.translation());

@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/lie/detail/literal.hpp>
 #include <lieact/lie/detail/coefficients.hpp>
 #include <lieact/lie/types.hpp>
 
@@ -56,24 +57,24 @@ ScaledJacobianCoefficients<S> scaled_jacobian_coefficients(const Vec3<S>& w) noe
   if (t < S(1)) {
     // Horner in t^2 (<= 1); a = 1 - t^2 c1, b = 1/2 - t^2 c2, h = 1 - t^2 d.
     const S t2 = t * t;
-    const S c1 = S(1.0 / 6.0) -
-                 t2 * (S(1.0 / 120.0) -
-                       t2 * (S(1.0 / 5040.0) - t2 * (S(1.0 / 362880.0) - t2 * S(1.0 / 39916800.0))));
-    const S c2 = S(1.0 / 24.0) -
-                 t2 * (S(1.0 / 720.0) -
-                       t2 * (S(1.0 / 40320.0) - t2 * (S(1.0 / 3628800.0) - t2 * S(1.0 / 479001600.0))));
-    const S c3 = S(1.0 / 120.0) -
-                 t2 * (S(1.0 / 2520.0) -
-                       t2 * (S(1.0 / 120960.0) - t2 * (S(1.0 / 9979200.0) - t2 * S(1.0 / 1245404160.0))));
-    const S d = S(1.0 / 12.0) +
-                t2 * (S(1.0 / 720.0) +
-                      t2 * (S(1.0 / 30240.0) + t2 * (S(1.0 / 1209600.0) + t2 * S(1.0 / 47900160.0))));
+    const S c1 = detail::lit<S>(1.0 / 6.0) -
+                 t2 * (detail::lit<S>(1.0 / 120.0) -
+                       t2 * (detail::lit<S>(1.0 / 5040.0) - t2 * (detail::lit<S>(1.0 / 362880.0) - t2 * detail::lit<S>(1.0 / 39916800.0))));
+    const S c2 = detail::lit<S>(1.0 / 24.0) -
+                 t2 * (detail::lit<S>(1.0 / 720.0) -
+                       t2 * (detail::lit<S>(1.0 / 40320.0) - t2 * (detail::lit<S>(1.0 / 3628800.0) - t2 * detail::lit<S>(1.0 / 479001600.0))));
+    const S c3 = detail::lit<S>(1.0 / 120.0) -
+                 t2 * (detail::lit<S>(1.0 / 2520.0) -
+                       t2 * (detail::lit<S>(1.0 / 120960.0) - t2 * (detail::lit<S>(1.0 / 9979200.0) - t2 * detail::lit<S>(1.0 / 1245404160.0))));
+    const S d = detail::lit<S>(1.0 / 12.0) +
+                t2 * (detail::lit<S>(1.0 / 720.0) +
+                      t2 * (detail::lit<S>(1.0 / 30240.0) + t2 * (detail::lit<S>(1.0 / 1209600.0) + t2 * detail::lit<S>(1.0 / 47900160.0))));
     k.x = w;
     k.a = S(1) - t2 * c1;
-    k.kb = S(0.5) - t2 * c2;
+    k.kb = detail::lit<S>(0.5) - t2 * c2;
     k.kc = c1;
     k.h = S(1) - t2 * d;
-    k.half_s = S(0.5);
+    k.half_s = detail::lit<S>(0.5);
     k.kd = d;
     k.k1 = c1;
     k.k1s = c1;
@@ -81,7 +82,7 @@ ScaledJacobianCoefficients<S> scaled_jacobian_coefficients(const Vec3<S>& w) noe
     k.k3 = c3;
     return k;
   }
-  const S half = S(0.5) * t;
+  const S half = detail::lit<S>(0.5) * t;
   S sh;
   S ch;
   T::sincos(half, sh, ch);
@@ -97,8 +98,8 @@ ScaledJacobianCoefficients<S> scaled_jacobian_coefficients(const Vec3<S>& w) noe
   k.kd = S(1) - k.h;
   k.k1 = (S(1) - k.a) / t;
   k.k1s = S(1) - k.a;
-  k.k2 = S(0.5) - one_minus_cos_over_t / t;
-  k.k3 = (S(1) - S(1.5) * k.a + S(0.5) * cos_t) / t;
+  k.k2 = detail::lit<S>(0.5) - one_minus_cos_over_t / t;
+  k.k3 = (S(1) - detail::lit<S>(1.5) * k.a + detail::lit<S>(0.5) * cos_t) / t;
   return k;
 }
 
@@ -126,7 +127,7 @@ Mat3<S> se3_q_scaled(const ScaledJacobianCoefficients<S>& k, const Vec3<S>& v) n
   const Mat3<S> vxx = vx * xh;
   const Mat3<S> xvxx = xvx * xh;
   const Mat3<S> xxvx = xh * xvx;
-  return Mat3<S>(S(0.5) * vh + k.k1 * Mat3<S>(xv + vx) + (k.k1s - S(3) * k.k2) * xvx +
+  return Mat3<S>(detail::lit<S>(0.5) * vh + k.k1 * Mat3<S>(xv + vx) + (k.k1s - S(3) * k.k2) * xvx +
                  k.k2 * Mat3<S>(xxv + vxx) + k.k3 * Mat3<S>(xvxx + xxvx));
 }
 

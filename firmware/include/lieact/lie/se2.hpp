@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/lie/detail/literal.hpp>
 #include <lieact/lie/detail/coefficients.hpp>
 #include <lieact/lie/result.hpp>
 #include <lieact/lie/so2.hpp>
@@ -175,13 +176,13 @@ SE2<S> SE2<S>::exp(const Twist2<S>& x) noexcept {
     // the threshold 0.163 would turn 1 LSB of sin t into 6 LSB of a (30 LSB of t at |v| = 2).
     if (T::abs(theta) < S(1)) {
       const S t2 = theta * theta;
-      a = S(1) - t2 * (S(1.0 / 6.0) -
-                       t2 * (S(1.0 / 120.0) -
-                             t2 * (S(1.0 / 5040.0) - t2 * (S(1.0 / 362880.0) - t2 * S(1.0 / 39916800.0)))));
+      a = S(1) - t2 * (detail::lit<S>(1.0 / 6.0) -
+                       t2 * (detail::lit<S>(1.0 / 120.0) -
+                             t2 * (detail::lit<S>(1.0 / 5040.0) - t2 * (detail::lit<S>(1.0 / 362880.0) - t2 * detail::lit<S>(1.0 / 39916800.0)))));
       b = theta *
-          (S(0.5) - t2 * (S(1.0 / 24.0) -
-                          t2 * (S(1.0 / 720.0) -
-                                t2 * (S(1.0 / 40320.0) - t2 * (S(1.0 / 3628800.0) - t2 * S(1.0 / 479001600.0))))));
+          (detail::lit<S>(0.5) - t2 * (detail::lit<S>(1.0 / 24.0) -
+                          t2 * (detail::lit<S>(1.0 / 720.0) -
+                                t2 * (detail::lit<S>(1.0 / 40320.0) - t2 * (detail::lit<S>(1.0 / 3628800.0) - t2 * detail::lit<S>(1.0 / 479001600.0))))));
       c = S(1) - theta * b;
       s = theta * a;
       const Vec2<S> t(a * x(1) - b * x(2), b * x(1) + a * x(2));
@@ -192,12 +193,12 @@ SE2<S> SE2<S>::exp(const Twist2<S>& x) noexcept {
   }
   if (!ScalarTraits<S>::bounded && theta * theta < tau * tau) {
     const S t2 = theta * theta;
-    a = S(1) - t2 * (S(1.0 / 6.0) - t2 * S(1.0 / 120.0));
-    b = theta * (S(0.5) - t2 * (S(1.0 / 24.0) - t2 * S(1.0 / 720.0)));
+    a = S(1) - t2 * (detail::lit<S>(1.0 / 6.0) - t2 * detail::lit<S>(1.0 / 120.0));
+    b = theta * (detail::lit<S>(0.5) - t2 * (detail::lit<S>(1.0 / 24.0) - t2 * detail::lit<S>(1.0 / 720.0)));
     c = S(1) - theta * b;
     s = theta * a;
   } else {
-    const S half = S(0.5) * theta;
+    const S half = detail::lit<S>(0.5) * theta;
     S sh;
     S ch;
     T::sincos(half, sh, ch);
@@ -219,11 +220,11 @@ Twist2<S> SE2<S>::log() const noexcept {
   S alpha;  // (t/2) cot(t/2), even in t
   if (at < tau) {
     const S t2 = theta * theta;
-    alpha = S(1) - t2 * (S(1.0 / 12.0) + t2 * S(1.0 / 720.0));
+    alpha = S(1) - t2 * (detail::lit<S>(1.0 / 12.0) + t2 * detail::lit<S>(1.0 / 720.0));
   } else {
     alpha = detail::half_cot_half(at, T::abs(r_.sin()), r_.cos());
   }
-  const S h = S(0.5) * theta;
+  const S h = detail::lit<S>(0.5) * theta;
   return Twist2<S>(theta, alpha * t_(0) + h * t_(1), -h * t_(0) + alpha * t_(1));
 }
 
