@@ -1,6 +1,8 @@
 # Kinematics suites. kinematics_unit runs on the host and on the boards (fewer cases there);
 # the KDL comparison and the model-file tests need host libraries.
 lieact_add_suite(test_kinematics_unit NO_SANITIZE SOURCES kinematics_chain.cpp kinematics_inverse.cpp kinematics_limits.cpp TIMEOUT 300)
+# Kinematics on Fixed<28> against double (host and the cortex-m3 board; fewer cases there).
+lieact_add_suite(test_kinematics_fixed FIXED NO_SANITIZE SOURCES kinematics_fixed.cpp TIMEOUT 300)
 
 if(LIEACT_HOST_NATIVE)
   find_package(orocos_kdl QUIET)

@@ -69,6 +69,35 @@ void rotate_z_right(Mat3<S>& r, S s, S c) noexcept {
   }
 }
 
+/// Bounded scalars (Fixed<28>, range +-8): positions of joint frames and of the flange must
+/// stay below this many metres per coordinate (|v| = |o x w| <= |o| of a joint screw, and
+/// a Jacobian's linear rows, then stay below it too). 6 m leaves room for the arm's own reach
+/// (<= 1.3 m for the shipped models) on top of a base frame "within a few metres".
+template <typename S>
+constexpr S kTranslationEnvelope = S(6);
+
+template <typename S>
+bool within_envelope(const Vec3<S>& p) noexcept {
+  for (int k = 0; k < 3; ++k)
+    if (!(ScalarTraits<S>::abs(p(k)) < kTranslationEnvelope<S>)) return false;
+  return true;
+}
+
+/// Wraps an angle into (-pi, pi] for bounded scalars (so that products like |q| |v| of a joint
+/// twist x_i q_i stay in range); the identity for float / double. Inputs |q| < 8 (Q28).
+template <typename S>
+S wrap_angle(S q) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    using T = ScalarTraits<S>;
+    const S two_pi = T::pi() + T::pi();
+    if (q > T::pi()) q -= two_pi;
+    if (q > T::pi()) q -= two_pi;
+    if (!(q > -T::pi())) q += two_pi;
+    if (!(q > -T::pi())) q += two_pi;
+  }
+  return q;
+}
+
 }  // namespace detail
 
 template <typename S, int N>
@@ -100,10 +129,22 @@ class Chain {
   }
   /// base_T_tool(q) = base_T_flange(q) flange_T_tool.
   SE3<S> forward_tool(const JointVec& q) const noexcept { return forward(q) * flange_T_tool_; }
-  /// NonFinite (value: identity) if any q_i is NaN or infinite.
+  /// NonFinite (value: identity) if any q_i is NaN or infinite. Bounded scalars (Fixed):
+  /// OutOfRange (value: identity) if a joint frame origin or the flange position reaches
+  /// kTranslationEnvelope (the base frame too far from the robot: a translation would saturate).
   KinChecked<SE3<S>> forward_checked(const JointVec& q) const noexcept {
     if (!detail::all_finite(q)) return {SE3<S>(), KinError::NonFinite};
-    return {forward(q), KinError::None};
+    if constexpr (ScalarTraits<S>::bounded) {
+      std::array<SE3<S>, detail::ix(N)> frames;
+      sweep(q, nullptr, nullptr, &frames);
+      for (int i = 0; i < N; ++i)
+        if (!detail::within_envelope(frames[detail::ix(i)].translation())) return {SE3<S>(), KinError::OutOfRange};
+      const SE3<S> t = forward(q);
+      if (!detail::within_envelope(t.translation())) return {SE3<S>(), KinError::OutOfRange};
+      return {t, KinError::None};
+    } else {
+      return {forward(q), KinError::None};
+    }
   }
 
   /// Columns = current spatial joint screws xi_i(q) (eq. 2.76, ERRATA 2.76-2.77). The same
@@ -227,7 +268,7 @@ void Chain<S, N>::sweep(const JointVec& q, SE3<S>* pose, Jac* j,
     if (frames != nullptr)
       (*frames)[detail::ix(i)] = SE3<S>::from_rotation_translation_unchecked(r, t);
     S s, c;
-    T::sincos(q(i), s, c);
+    T::sincos(detail::wrap_angle(q(i)), s, c);
     detail::rotate_z_right(r, s, c);
     const SE3<S>& a = link_[detail::ix(i + 1)];
     t = r * a.translation() + t;
@@ -266,6 +307,8 @@ extern template class Chain<double, 6>;
 extern template class Chain<double, 7>;
 extern template class Chain<float, 6>;
 extern template class Chain<float, 7>;
+extern template class Chain<LieFixed, 6>;
+extern template class Chain<LieFixed, 7>;
 #endif
 
 }  // namespace lieact

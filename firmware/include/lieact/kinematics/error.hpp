@@ -20,6 +20,7 @@ enum class KinError : std::uint8_t {
   BadArgument,    ///< a scalar argument outside its documented range (period, tolerance, weight)
   Singular,       ///< the (weighted) Jacobian has lost rank and the method cannot damp it
   OutsideWorkspace,  ///< a Cartesian target lies outside the model's workspace
+  OutOfRange,     ///< a bounded (fixed-point) scalar would saturate: input outside its envelope
 };
 
 /// Short stable name of a reason, for logs and test output.
@@ -35,6 +36,7 @@ constexpr const char* to_string(KinError e) noexcept {
     case KinError::BadArgument: return "bad argument";
     case KinError::Singular: return "singular";
     case KinError::OutsideWorkspace: return "outside workspace";
+    case KinError::OutOfRange: return "outside the fixed-point range";
   }
   return "?";
 }

@@ -18,7 +18,9 @@
 /// instead (E = B Rz B^T) feeds their non-orthogonality back and grows exponentially. The
 /// flange rotation is projected back onto SO(3) every `renormalise_every` cycles, and every
 /// `rederive_every` cycles (0 = never) everything is re-derived from absolute FK at the
-/// accumulated q.
+/// accumulated q. Fixed<28>: the joint increments dq_j are small (|dq| < 8 rad per cycle), the
+/// accumulated q is kept for reset() (wrap it into (-pi, pi] before it leaves +-8 if a joint turns
+/// endlessly); the re-projection is the Newton-Schulz step SE3::reorthonormalized.
 
 namespace lieact {
 
@@ -72,7 +74,9 @@ class IncrementalFk {
     if (rederive_every_ > 0 && cycles_ % rederive_every_ == 0) {
       reset(q_);
     } else if (renormalise_every_ > 0 && cycles_ % renormalise_every_ == 0) {
-      base_T_flange_ = base_T_flange_.normalized();
+      // Bounded scalars: one Newton-Schulz step (SE3::reorthonormalized, no Jacobi sweeps).
+      if constexpr (ScalarTraits<S>::bounded) base_T_flange_ = base_T_flange_.reorthonormalized();
+      else base_T_flange_ = base_T_flange_.normalized();
     }
   }
 

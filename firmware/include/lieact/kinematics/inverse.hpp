@@ -38,6 +38,15 @@
 
 namespace lieact {
 
+namespace detail {
+/// A literal as S, evaluated at compile time (a fixed-point constant never becomes run-time
+/// double arithmetic on the board).
+template <typename S>
+consteval S kconst(double x) noexcept {
+  return S(x);
+}
+}  // namespace detail
+
 /// A twist increment in the base (spatial) frame: base_T_next = exp(twist) base_T_now.
 template <typename S>
 struct SpatialIncrement {
@@ -92,10 +101,10 @@ enum SingularityKind : std::uint8_t {
 /// Margins below which a measure is reported (so the report comes before the arm gets there).
 template <typename S>
 struct SingularityMargins {
-  S sigma = S(0.02);     ///< smallest singular value of the scaled, weighted Jacobian
-  S wrist = S(0.10);     ///< |det[w_a w_b w_c]| (unitless; = |sin q5| for the shipped 6R arms)
-  S elbow = S(0.10);     ///< |sin| of the elbow angle (unitless)
-  S shoulder = S(0.05);  ///< distance of the wrist point from the plane of axes 1, 2 (m)
+  S sigma = detail::kconst<S>(0.02);     ///< smallest singular value of the scaled, weighted Jacobian
+  S wrist = detail::kconst<S>(0.10);     ///< |det[w_a w_b w_c]| (unitless; = |sin q5| for the shipped 6R arms)
+  S elbow = detail::kconst<S>(0.10);     ///< |sin| of the elbow angle (unitless)
+  S shoulder = detail::kconst<S>(0.05);  ///< distance of the wrist point from the plane of axes 1, 2 (m)
 };
 
 template <typename S>
@@ -115,8 +124,8 @@ template <typename S, int N>
 struct InverseConfig {
   InverseMethod method = InverseMethod::DampedLeastSquares;
   S length_scale = S(1);     ///< L in metres (> 0)
-  S sigma_0 = S(0.04);       ///< damping starts below this sigma_min (> 0)
-  S lambda_max = S(0.04);    ///< damping at sigma_min = 0 (>= 0)
+  S sigma_0 = detail::kconst<S>(0.04);       ///< damping starts below this sigma_min (> 0)
+  S lambda_max = detail::kconst<S>(0.04);    ///< damping at sigma_min = 0 (>= 0)
   JointVector<S, N> weights = JointVector<S, N>::Ones();  ///< W diagonal (> 0)
   int sigma_iterations = 3;  ///< inverse iterations for sigma_min (1..8)
   SingularityMargins<S> margins{};
@@ -187,13 +196,125 @@ struct Ldlt6 {
   }
 };
 
+/// LDL^T with diagonal pivoting, P A P^T = L D L^T, for bounded (fixed-point) scalars: the
+/// largest remaining diagonal is the next pivot, so |l_ij| <= 1, every Schur complement entry
+/// stays below the largest diagonal of A, and the small pivots come last. No reciprocal of a
+/// pivot is formed (1/d leaves Q28 for d < 1/8); the solve divides.
+template <typename S>
+struct Ldlt6Pivoted {
+  Mat6<S> l;
+  Twist<S> d;
+  int perm[6] = {0, 1, 2, 3, 4, 5};
+
+  bool factor(const Mat6<S>& a) noexcept {
+    Mat6<S> m = a;
+    for (int k = 0; k < 6; ++k) perm[k] = k;
+    l.setIdentity();
+    for (int j = 0; j < 6; ++j) {
+      int p = j;
+      for (int i = j + 1; i < 6; ++i)
+        if (m(i, i) > m(p, p)) p = i;
+      if (p != j) {
+        m.row(j).swap(m.row(p));
+        m.col(j).swap(m.col(p));
+        for (int k = 0; k < j; ++k) {
+          const S t = l(j, k);
+          l(j, k) = l(p, k);
+          l(p, k) = t;
+        }
+        const int t = perm[j];
+        perm[j] = perm[p];
+        perm[p] = t;
+      }
+      const S dj = m(j, j);
+      if (!(dj > S(0))) return false;
+      d(j) = dj;
+      for (int i = j + 1; i < 6; ++i) l(i, j) = m(i, j) / dj;
+      for (int i = j + 1; i < 6; ++i)
+        for (int c = j + 1; c < 6; ++c) m(i, c) -= l(i, j) * m(j, c);
+    }
+    return true;
+  }
+
+  S min_pivot() const noexcept { return d.minCoeff(); }
+
+  /// A^-1 b.
+  Twist<S> solve(const Twist<S>& b) const noexcept {
+    Twist<S> y;
+    for (int i = 0; i < 6; ++i) {
+      S v = b(perm[i]);
+      for (int k = 0; k < i; ++k) v -= l(i, k) * y(k);
+      y(i) = v;
+    }
+    for (int i = 0; i < 6; ++i) y(i) /= d(i);
+    for (int i = 5; i >= 0; --i) {
+      S v = y(i);
+      for (int k = i + 1; k < 6; ++k) v -= l(k, i) * y(k);
+      y(i) = v;
+    }
+    Twist<S> x;
+    for (int i = 0; i < 6; ++i) x(perm[i]) = y(i);
+    return x;
+  }
+};
+
+/// x 2^k for a Fixed<F> scalar, on the raw value (|k| <= 30): exact for k >= 0 unless it
+/// saturates, rounded to nearest even for k < 0.
+template <typename S>
+S scale_pow2(S x, int k) noexcept {
+  const std::int64_t r = x.raw();
+  const std::int64_t v = k >= 0 ? r * (std::int64_t{1} << k) : (k == 0 ? r : fixed::round_shift(r, -k));
+  if (v > fixed::kRawMax) return S::max();
+  if (v < fixed::kRawMin) return S::lowest();
+  return S::from_raw(static_cast<std::int32_t>(v));
+}
+template <typename S, int R, int C>
+Eigen::Matrix<S, R, C> scale_pow2(const Eigen::Matrix<S, R, C>& m, int k) noexcept {
+  Eigen::Matrix<S, R, C> out;
+  for (int c = 0; c < C; ++c)
+    for (int r = 0; r < R; ++r) out(r, c) = scale_pow2(m(r, c), k);
+  return out;
+}
+
+template <typename S, int R>
+S max_abs_of(const Eigen::Matrix<S, R, 1>& v) noexcept {
+  S m = S(0);
+  for (int i = 0; i < R; ++i)
+    if (ScalarTraits<S>::abs(v(i)) > m) m = ScalarTraits<S>::abs(v(i));
+  return m;
+}
+
+/// The k with |v|_inf 2^k in (target / 2, target] (k in [-kmax, kmax]); 0 for v = 0.
+template <typename S, int R>
+int pow2_exponent(const Eigen::Matrix<S, R, 1>& v, S target, int kmax) noexcept {
+  S m = S(0);
+  for (int i = 0; i < R; ++i) {
+    const S a = ScalarTraits<S>::abs(v(i));
+    if (a > m) m = a;
+  }
+  if (!(m > S(0))) return 0;
+  int k = 0;
+  while (k < kmax && !(m > target / S(2)) && m < S(2)) {
+    m += m;
+    ++k;
+  }
+  while (k > -kmax && m > target) {
+    m /= S(2);
+    --k;
+  }
+  return k;
+}
+
 /// Point on the line (pa, wa) closest to the line (pb, wb); pa if they are parallel.
 template <typename S>
 Vec3<S> closest_point(const Vec3<S>& pa, const Vec3<S>& wa, const Vec3<S>& pb, const Vec3<S>& wb) noexcept {
   const Vec3<S> d = pb - pa;
   const S c = wa.dot(wb);
   const S denom = S(1) - c * c;
-  if (!(denom > ScalarTraits<S>::sqrt_epsilon())) return pa;
+  // Bounded scalars: the quotient below must stay in range (|d| < 8 m): lines closer than
+  // ~7 deg to parallel count as parallel (the shipped wrists have perpendicular axes).
+  const S min_denom = ScalarTraits<S>::bounded ? kconst<S>(1.0 / 64) : ScalarTraits<S>::sqrt_epsilon();
+  if (!(denom > min_denom)) return pa;
   return pa + ((wa.dot(d) - c * wb.dot(d)) / denom) * wa;
 }
 
@@ -248,6 +369,238 @@ SingularityReport<S> singularity_geometry(const Jacobian<S, N>& j, const Singula
   return r;
 }
 
+namespace detail {
+
+/// solve_increment for bounded (fixed-point) scalars, Q28 range +-8. The same mathematics as
+/// the float / double path, reordered so that no intermediate leaves the range:
+/// - Js' = c Js with c = 1/2 and A' = Js' W^-1 Js'^T = c^2 A: the diagonal of A is a sum of N
+///   terms w_i^-1 |row entry|^2 (<= N w^-1 for the rotation rows, <= N w^-1 |o_i / L|^2 for the
+///   translation rows, o_i the joint screw points), up to ~10 for N = 7 with unit weights and
+///   L = 1 m; c^2 = 1/4 brings it to <= 2.5 for the four shipped robots (measured <= 1.6).
+///   Every entry and every Schur complement of A' is bounded by its largest diagonal, which
+///   is checked: >= 6 gives OutOfRange (choose a larger L, weights >= 1/2, keep the base frame
+///   near the robot). Weights below 1/2 are refused (BadArgument).
+/// - the LDL^T is pivoted (Ldlt6Pivoted) and divides by the pivots instead of multiplying by
+///   their reciprocals, so |l_ij| <= 1.
+/// - right-hand sides are scaled by a power of two 2^k so |b|_inf ~ mu / 4, mu = the estimate
+///   of lambda_min(A' + lambda'^2 I): then |(A' + lambda'^2 I)^-1 b| stays ~<= 1, however small
+///   or large the requested increment; the solution is scaled back by 2^-k at the end.
+/// - inverse iteration multiplies by the smallest pivot before each solve (lambda_min <= every
+///   pivot) and normalises by the largest entry before the 2-norm.
+/// - the pseudo-inverse refusal threshold is in LSBs: sigma'^2 > 4096 LSB trace(A').
+/// Results are the same as the double path up to rounding (tests/unit/kinematics_fixed.cpp).
+template <typename S, int N>
+InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const SpatialIncrement<S>& dx,
+                                            const InverseConfig<S, N>& cfg,
+                                            const JointVector<S, N>* null_space) noexcept {
+  using T = ScalarTraits<S>;
+  InverseResult<S, N> out{JointVector<S, N>::Zero(), S(0), SingularityReport<S>{}, KinError::None};
+  const KinError bad = cfg.validate();
+  if (bad != KinError::None) {
+    out.error = bad;
+    return out;
+  }
+  constexpr S c = kconst<S>(0.5);
+  constexpr S a_limit = kconst<S>(6.0);
+  for (int i = 0; i < N; ++i)
+    if (cfg.weights(i) < c) {
+      out.error = KinError::BadArgument;
+      return out;
+    }
+  const S inv_l = S(1) / cfg.length_scale;
+  Jacobian<S, N> js = j;
+  js.template bottomRows<3>() *= inv_l;
+  js *= c;
+  JointVector<S, N> w_inv;
+  for (int i = 0; i < N; ++i) w_inv(i) = S(1) / cfg.weights(i);
+  Mat6<S> a;
+  for (int r = 0; r < 6; ++r)
+    for (int k = 0; k <= r; ++k) {
+      S v = S(0);
+      for (int i = 0; i < N; ++i) v += js(r, i) * w_inv(i) * js(k, i);
+      a(r, k) = v;
+      a(k, r) = v;
+    }
+  for (int r = 0; r < 6; ++r)
+    if (!(a(r, r) < a_limit)) {
+      out.error = KinError::OutOfRange;
+      return out;
+    }
+  // e' = c e (dq = W^-1 Js'^T (A' + lambda'^2 I)^-1 c e equals the unscaled formula).
+  Twist<S> e = dx.twist;
+  e.template tail<3>() *= inv_l;
+  const S trace = a.trace();
+  SingularityReport<S> rep = singularity_geometry<S, N>(j, cfg.geometry, cfg.margins);
+  Ldlt6Pivoted<S> f;
+  S sigma = S(0);  // of Js (unscaled): 2 sigma'
+  S sigma2s = S(0);  // sigma'^2 (scaled)
+  Mat6<S> ar = a;
+  const bool factored = f.factor(a);
+  bool usable = false;  // factored and lambda_min resolved: the undamped factors may be used
+  if (factored) {
+    S manip = S(1);  // sqrt(det A) = prod sqrt(d_k) / c
+    for (int k = 0; k < 6; ++k) manip *= T::sqrt(f.d(k)) / c;
+    rep.manipulability = manip;
+    // Inverse iteration on unit vectors y with the right-hand side s y scaled so the solution
+    // z = A'^-1 s y stays ~1 (the substitutions have room up to 8): s = smallest pivot / 64
+    // first (lambda_min <= every pivot), repeated 2^-8 smaller while z could have saturated,
+    // then s / |z|_inf. The estimate is the inverse Rayleigh quotient lambda ~ s / <y, z>
+    // (>= lambda_min like the Rayleigh quotient, but its error is weighted by lambda_min /
+    // lambda_i instead of lambda_i / lambda_min: the Q28 rounding of the iterates, ~LSB / s,
+    // does not reach it).
+    Twist<S> y;
+    y << S(1), kconst<S>(0.9), kconst<S>(0.8), kconst<S>(0.7), kconst<S>(0.6), kconst<S>(0.5);
+    y /= T::sqrt(y.squaredNorm());
+    S scale = f.min_pivot() / S(64);
+    bool iteration_ok = true;
+    S lambda_est = S(0);
+    for (int it = 0; it < cfg.sigma_iterations; ++it) {
+      Twist<S> z = f.solve(Twist<S>(scale * y));
+      S m = max_abs_of<S, 6>(z);
+      for (int retry = 0; retry < 3 && !(m < S(2)); ++retry) {
+        scale /= S(256);
+        z = f.solve(Twist<S>(scale * y));
+        m = max_abs_of<S, 6>(z);
+      }
+      const S yz = y.dot(z);
+      if (!(m > S(0)) || !(m < S(2)) || !(yz > S(0))) {  // lambda_min below the resolution of A'
+        iteration_ok = false;
+        break;
+      }
+      lambda_est = scale / yz;
+      y = z / m;
+      y /= T::sqrt(y.squaredNorm());
+      const S next = scale / m;
+      scale = next < S(1) ? next : S(1);
+    }
+    // Both the Rayleigh quotient of A' (as the float / double path) and the inverse one are
+    // upper bounds of lambda_min: the smaller is kept. Far from singularities the Rayleigh
+    // quotient is the better one, near them (lambda_min of a few thousand LSB, where the
+    // rounding of the iterates enters the Rayleigh quotient times lambda_max) the inverse.
+    const S rq = y.dot(Twist<S>(a * y));
+    sigma2s = S(0);
+    if (iteration_ok) sigma2s = rq > S(0) && rq < lambda_est ? rq : lambda_est;
+    sigma = T::sqrt(sigma2s) / c;
+    usable = iteration_ok;
+  } else {
+    const S delta = S(64) * T::epsilon() * (trace > S(1) ? trace : S(1));
+    for (int k = 0; k < 6; ++k) ar(k, k) += delta;
+  }
+  rep.sigma_min = sigma;
+  if (sigma < cfg.margins.sigma && !rep.any()) rep.kinds |= kSingularityRankLoss;
+  out.singularity = rep;
+
+  if (cfg.method == InverseMethod::Transpose) {
+    // dq = alpha g; alpha' = <e', je'> / |je'|^2 is ~1 / (an eigenvalue of A'), up to 1 / mu:
+    // it is formed as (num / (den 2^m)) 2^m so that the quotient stays below 4.
+    const int k = pow2_exponent<S, 6>(e, kconst<S>(0.125), 28);
+    const Twist<S> en = scale_pow2(e, k);
+    const JointVector<S, N> g = w_inv.cwiseProduct(Jacobian<S, N>(js).transpose() * en);
+    Twist<S> je = js * g;
+    if (!(max_abs_of<S, 6>(je) > S(0))) {
+      out.error = KinError::Singular;
+      return out;
+    }
+    const int p = pow2_exponent<S, 6>(je, kconst<S>(0.5), 28);  // |je 2^p| in (1/4, 1/2]
+    je = scale_pow2(je, p);
+    const S den = je.squaredNorm();
+    const S num = en.dot(je);  // alpha = 2^p num / den
+    int m = 0;
+    S d2 = den;
+    while (m < 24 && !(T::abs(num) < S(4) * d2) && d2 < S(2)) {
+      d2 += d2;
+      ++m;
+    }
+    if (!(T::abs(num) < S(4) * d2)) {
+      out.error = KinError::OutOfRange;
+      return out;
+    }
+    const S alpha = num / d2;
+    out.dq = scale_pow2(JointVector<S, N>(alpha * g), p + m - k - 1);  // 2^(p+m) c 2^-k, c = 1/2
+    return out;
+  }
+  S lambda2 = S(0);  // unscaled lambda^2
+  if (cfg.method == InverseMethod::DampedLeastSquares && sigma < cfg.sigma_0) {
+    const S r = sigma / cfg.sigma_0;
+    const S s1 = S(1) - r * r;
+    lambda2 = cfg.lambda_max * cfg.lambda_max * s1 * s1;
+  }
+  if (cfg.method == InverseMethod::PseudoInverse &&
+      (!usable || !(sigma2s > S(4096) * T::epsilon() * (trace > S(0) ? trace : S(0))))) {
+    out.error = KinError::Singular;
+    return out;
+  }
+  const S lambda2s = c * c * lambda2;
+  S mu = sigma2s + lambda2s;  // ~ lambda_min(A' + lambda'^2 I)
+  if (lambda2 > S(0) || !usable) {
+    Mat6<S> ad = ar;
+    for (int k = 0; k < 6; ++k) ad(k, k) += lambda2s;
+    if (!f.factor(ad)) {
+      out.error = KinError::Singular;
+      return out;
+    }
+    if (!usable && !(lambda2s > S(0))) mu = f.min_pivot() / S(64);
+  }
+  if (!(mu > S(0))) mu = T::epsilon();
+  out.lambda = T::sqrt(lambda2);
+  const S target = mu / S(4);
+  // b is the right-hand side times 2^-pre (pre = 1: c e formed by the same shift, so a small
+  // e keeps its bits).
+  auto solve_scaled = [&](const Twist<S>& b, int pre, JointVector<S, N>& x) {
+    // First pass: |rhs| ~ mu / 4, safe for the worst direction; second pass: the rhs scaled up
+    // (|y| ~ 1/2, |rhs| <= 1/4) so a solution that is not along the weakest direction keeps
+    // its bits too (the first pass would lose up to a factor cond(A')).
+    int k = pow2_exponent<S, 6>(b, target + target, 28);  // (b 2^-pre) 2^k ~ target
+    Twist<S> y = f.solve(scale_pow2(b, k - pre));
+    S ym = max_abs_of<S, 6>(y);
+    for (int retry = 0; retry < 2 && !(ym < S(4)); ++retry) {  // mu overestimated: 2^-8 smaller
+      k -= 8;
+      y = f.solve(scale_pow2(b, k - pre));
+      ym = max_abs_of<S, 6>(y);
+    }
+    if (!(ym < S(4))) return false;
+    if (ym > S(0)) {
+      int up = 0;
+      S yy = ym;
+      S bb = max_abs_of<S, 6>(scale_pow2(b, k - pre));
+      while (up < 24 && yy < kconst<S>(0.25) && bb < kconst<S>(0.125)) {
+        yy += yy;
+        bb += bb;
+        ++up;
+      }
+      if (up > 0) {
+        k += up;
+        y = f.solve(scale_pow2(b, k - pre));
+      }
+    }
+    for (int i = 0; i < 6; ++i)
+      if (!(T::abs(y(i)) < kconst<S>(7.5))) return false;
+    for (int i = 0; i < N; ++i) x(i) = w_inv(i) * js.col(i).dot(y);
+    for (int i = 0; i < N; ++i)
+      if (!(T::abs(x(i)) < kconst<S>(7.5))) return false;
+    x = scale_pow2(x, -k);
+    return true;
+  };
+  JointVector<S, N> dq;
+  if (!solve_scaled(e, 1, dq)) {
+    out.error = KinError::OutOfRange;
+    return out;
+  }
+  if (null_space != nullptr) {
+    const Twist<S> jz = js * *null_space;
+    JointVector<S, N> pz;
+    if (!solve_scaled(jz, 0, pz)) {
+      out.error = KinError::OutOfRange;
+      return out;
+    }
+    dq += *null_space - pz;
+  }
+  out.dq = dq;
+  return out;
+}
+
+}  // namespace detail
+
 /// Joint increment for the spatial increment dx at the configuration whose spatial Jacobian is
 /// j (see the file comment). `null_space` (N > 6 only, may be null) is a desired joint increment
 /// projected onto the null space. Errors: NonFinite (j, dx or null_space), BadArgument (cfg),
@@ -257,6 +610,9 @@ InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, const SpatialIncrem
                                     const InverseConfig<S, N>& cfg,
                                     const JointVector<S, N>* null_space = nullptr) noexcept {
   static_assert(N >= 6, "solve_increment needs at least 6 joints");
+  if constexpr (ScalarTraits<S>::bounded) {
+    return detail::solve_increment_bounded<S, N>(j, dx, cfg, null_space);
+  } else {
   using T = ScalarTraits<S>;
   InverseResult<S, N> out{JointVector<S, N>::Zero(), S(0), SingularityReport<S>{}, KinError::None};
   const KinError bad = cfg.validate();
@@ -297,7 +653,8 @@ InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, const SpatialIncrem
     for (int k = 0; k < 6; ++k) det *= f.d(k);
     rep.manipulability = T::sqrt(det);
     Twist<S> y;
-    y << S(1), S(0.9), S(0.8), S(0.7), S(0.6), S(0.5);
+    y << S(1), detail::kconst<S>(0.9), detail::kconst<S>(0.8), detail::kconst<S>(0.7),
+        detail::kconst<S>(0.6), detail::kconst<S>(0.5);
     for (int it = 0; it < cfg.sigma_iterations; ++it) {
       y = f.solve(y);
       y /= T::sqrt(y.squaredNorm());
@@ -353,6 +710,7 @@ InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, const SpatialIncrem
   }
   out.dq = dq;
   return out;
+  }
 }
 
 /// Null-space increment for joint-limit avoidance: z = -k dt grad H with
@@ -361,9 +719,17 @@ template <typename S, int N>
 JointVector<S, N> joint_limit_avoidance(const JointVector<S, N>& q, const JointLimits<S, N>& lim, S gain_dt) noexcept {
   JointVector<S, N> z;
   for (int i = 0; i < N; ++i) {
-    const S mid = S(0.5) * (lim.lower(i) + lim.upper(i));
-    const S range = lim.upper(i) - lim.lower(i);
-    z(i) = -S(2) * gain_dt * (q(i) - mid) / (range * range);
+    if constexpr (ScalarTraits<S>::bounded) {
+      // range = 4 pi does not fit Q28: with h = range / 2, z_i = -(k dt / 2) ((q - mid) / h) / h.
+      constexpr S half = detail::kconst<S>(0.5);
+      const S mid = half * lim.lower(i) + half * lim.upper(i);
+      const S h = half * lim.upper(i) - half * lim.lower(i);
+      z(i) = -(half * gain_dt) * ((q(i) - mid) / h) / h;
+    } else {
+      const S mid = S(0.5) * (lim.lower(i) + lim.upper(i));
+      const S range = lim.upper(i) - lim.lower(i);
+      z(i) = -S(2) * gain_dt * (q(i) - mid) / (range * range);
+    }
   }
   return z;
 }

@@ -140,10 +140,19 @@ void intersect(Interval<S>& iv, S a, S lo, S hi, int joint, LimitKind kind) noex
 template <typename S, int N>
 S least_violation(const JointVector<S, N>& a, const JointVector<S, N>& b, const JointVector<S, N>& c,
                   S lo, S hi, int& joint) noexcept {
+  // Bounded scalars: the normalised violation can exceed the range (|a s - b| >> c); it is
+  // multiplied by c_min (a positive constant: the same order, the same minimiser) as
+  // (|a s - b| - c) (c_min / c), which stays below |a s - b|.
+  S c_min = c(0);
+  for (int i = 1; i < N; ++i)
+    if (c(i) < c_min) c_min = c(i);
   auto worst = [&](S s, int& arg) {
     S w = S(-1);
+    if constexpr (ScalarTraits<S>::bounded) w = -c_min;
     for (int i = 0; i < N; ++i) {
-      const S v = (ScalarTraits<S>::abs(a(i) * s - b(i)) - c(i)) / c(i);
+      S v;
+      if constexpr (ScalarTraits<S>::bounded) v = (ScalarTraits<S>::abs(a(i) * s - b(i)) - c(i)) * (c_min / c(i));
+      else v = (ScalarTraits<S>::abs(a(i) * s - b(i)) - c(i)) / c(i);
       if (v > w) {
         w = v;
         arg = i;
@@ -161,6 +170,30 @@ S least_violation(const JointVector<S, N>& a, const JointVector<S, N>& b, const 
   const S s = S(0.5) * (lo + hi);
   worst(s, joint);
   return s;
+}
+
+/// Acceleration then jerk within the hard interval (shared by limit_scale and
+/// limit_scale_cycle): |aa s - ab| <= ac, |ja s - jb| <= jc.
+template <typename S, int N>
+LimitScale<S> rate_scale(const Interval<S>& hard, const JointVector<S, N>& aa, const JointVector<S, N>& ab,
+                         const JointVector<S, N>& ac, const JointVector<S, N>& ja, const JointVector<S, N>& jb,
+                         const JointVector<S, N>& jc) noexcept {
+  Interval<S> acc = hard;
+  for (int i = 0; i < N; ++i) intersect(acc, aa(i), ab(i) - ac(i), ab(i) + ac(i), i, LimitKind::Acceleration);
+  if (acc.lo > acc.hi) {
+    int joint = -1;
+    const S s = least_violation(aa, ab, ac, hard.lo, hard.hi, joint);
+    return {s, joint, LimitKind::Acceleration, false, KinError::None};
+  }
+  Interval<S> jrk = acc;
+  for (int i = 0; i < N; ++i) intersect(jrk, ja(i), jb(i) - jc(i), jb(i) + jc(i), i, LimitKind::Jerk);
+  if (jrk.lo > jrk.hi) {
+    int joint = -1;
+    const S s = least_violation(ja, jb, jc, acc.lo, acc.hi, joint);
+    return {s, joint, LimitKind::Jerk, false, KinError::None};
+  }
+  const bool bound = jrk.hi < S(1);
+  return {jrk.hi, bound ? jrk.hi_joint : -1, bound ? jrk.hi_kind : LimitKind::None, true, KinError::None};
 }
 
 }  // namespace detail
@@ -197,24 +230,75 @@ LimitScale<S> limit_scale(const JointLimits<S, N>& lim, const JointState<S, N>& 
     jb(i) = (state.qd(i) * inv_dt + state.qdd(i)) * inv_dt;
     jc(i) = lim.jerk(i);
   }
-  detail::Interval<S> acc = hard;
-  for (int i = 0; i < N; ++i)
-    detail::intersect(acc, aa(i), ab(i) - ac(i), ab(i) + ac(i), i, LimitKind::Acceleration);
-  if (acc.lo > acc.hi) {
-    int joint = -1;
-    const S s = detail::least_violation(aa, ab, ac, hard.lo, hard.hi, joint);
-    return {s, joint, LimitKind::Acceleration, false, KinError::None};
+  return detail::rate_scale(hard, aa, ab, ac, ja, jb, jc);
+}
+
+/// Joint limits per control cycle, for scalars whose range does not hold SI rate limits
+/// (Fixed<28>: +-8, while jerk limits are 1e2..1e4 rad/s^3): position limits (rad) and the
+/// largest joint step v dt, change of step a dt^2 and change of that change j dt^3 (rad),
+/// all well inside +-8 for periods of a few ms. Built from a model table by
+/// cycle_limit_table / make_cycle_limits (models.hpp) or from SI limits by from_si.
+template <typename S, int N>
+struct CycleLimits {
+  JointVector<S, N> lower;
+  JointVector<S, N> upper;
+  JointVector<S, N> step;          ///< v_max dt
+  JointVector<S, N> step_change;   ///< a_max dt^2
+  JointVector<S, N> step_change2;  ///< j_max dt^3
+
+  /// From SI limits (host / tests; runs double arithmetic when S is not double).
+  static CycleLimits from_si(const JointLimits<double, N>& l, double period) noexcept {
+    CycleLimits c;
+    for (int i = 0; i < N; ++i) {
+      c.lower(i) = ScalarTraits<S>::from_double(l.lower(i));
+      c.upper(i) = ScalarTraits<S>::from_double(l.upper(i));
+      c.step(i) = ScalarTraits<S>::from_double(l.velocity(i) * period);
+      c.step_change(i) = ScalarTraits<S>::from_double(l.acceleration(i) * period * period);
+      c.step_change2(i) = ScalarTraits<S>::from_double(l.jerk(i) * period * period * period);
+    }
+    return c;
   }
-  detail::Interval<S> jrk = acc;
-  for (int i = 0; i < N; ++i)
-    detail::intersect(jrk, ja(i), jb(i) - jc(i), jb(i) + jc(i), i, LimitKind::Jerk);
-  if (jrk.lo > jrk.hi) {
-    int joint = -1;
-    const S s = detail::least_violation(ja, jb, jc, acc.lo, acc.hi, joint);
-    return {s, joint, LimitKind::Jerk, false, KinError::None};
+};
+
+/// The rate state of CycleLimits: position, the last applied step and the change of step
+/// (dq_prev = qd dt, ddq_prev = qdd dt^2 of JointState).
+template <typename S, int N>
+struct CycleState {
+  JointVector<S, N> q = JointVector<S, N>::Zero();
+  JointVector<S, N> dq_prev = JointVector<S, N>::Zero();
+  JointVector<S, N> ddq_prev = JointVector<S, N>::Zero();
+
+  void advance(const JointVector<S, N>& dq) noexcept {
+    ddq_prev = dq - dq_prev;
+    dq_prev = dq;
+    q += dq;
   }
-  const bool bound = jrk.hi < S(1);
-  return {jrk.hi, bound ? jrk.hi_joint : -1, bound ? jrk.hi_kind : LimitKind::None, true, KinError::None};
+};
+
+/// limit_scale in per-cycle units: the same constraints multiplied by dt, dt^2, dt^3
+///   lower <= q + s dq <= upper,  |s dq| <= step,  |s dq - dq_prev| <= step_change,
+///   |s dq - dq_prev - ddq_prev| <= step_change2,
+/// the same s, binding joint and kind (up to rounding). No division by the period, so every
+/// intermediate of a fixed-point scalar stays in range (interval ends beyond [0, 1] may
+/// saturate, which keeps their order against 0 and 1). Errors: NonFinite (then s = 0).
+template <typename S, int N>
+LimitScale<S> limit_scale_cycle(const CycleLimits<S, N>& lim, const CycleState<S, N>& state,
+                                const JointVector<S, N>& dq) noexcept {
+  if (!detail::all_finite(dq) || !detail::all_finite(state.q) || !detail::all_finite(state.dq_prev) ||
+      !detail::all_finite(state.ddq_prev))
+    return {S(0), -1, LimitKind::None, false, KinError::NonFinite};
+  detail::Interval<S> hard{S(0), S(1)};
+  for (int i = 0; i < N; ++i) {
+    S room_lo = lim.lower(i) - state.q(i);
+    S room_hi = lim.upper(i) - state.q(i);
+    if (room_lo > S(0)) room_lo = S(0);
+    if (room_hi < S(0)) room_hi = S(0);
+    detail::intersect(hard, dq(i), room_lo, room_hi, i, LimitKind::Position);
+    detail::intersect(hard, dq(i), -lim.step(i), lim.step(i), i, LimitKind::Velocity);
+  }
+  LIEACT_ASSERT(hard.lo <= hard.hi);
+  const JointVector<S, N> jb = state.dq_prev + state.ddq_prev;
+  return detail::rate_scale(hard, dq, state.dq_prev, lim.step_change, dq, jb, lim.step_change2);
 }
 
 }  // namespace lieact

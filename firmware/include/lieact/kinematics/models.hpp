@@ -8,6 +8,8 @@
 #include <lieact/lie/se3.hpp>
 
 #include <array>
+#include <bit>
+#include <cstdint>
 
 /// Robot models: kinematic chain, joint limits, Cartesian limits and the workspace the control
 /// task accepts targets in. Board builds use the compile-time tables of
@@ -106,9 +108,104 @@ struct RobotModelTable {
   double ready[detail::ix(N)];
 };
 
+namespace detail {
+
+/// round(x * 2^frac) to nearest even, saturated to int32, NaN -> 0: the value of
+/// Fixed<frac>(x), computed from the bits of x with integer operations only (no floating-point
+/// instruction or soft-float call at run time, and usable in constant expressions). This is
+/// how the double model tables become Fixed constants on an FPU-less board.
+constexpr std::int32_t fixed_raw_from_double_bits(double x, int frac) noexcept {
+  const std::uint64_t u = std::bit_cast<std::uint64_t>(x);
+  const bool neg = (u >> 63) != 0;
+  const int e = static_cast<int>((u >> 52) & 0x7ffu);
+  const std::uint64_t man = u & ((std::uint64_t{1} << 52) - 1);
+  constexpr std::int64_t kMax = 2147483647;
+  if (e == 0x7ff) {
+    if (man != 0) return 0;  // NaN
+    return neg ? static_cast<std::int32_t>(-kMax - 1) : static_cast<std::int32_t>(kMax);
+  }
+  if (e == 0) return 0;  // zero and subnormals round to 0
+  const std::uint64_t m = man | (std::uint64_t{1} << 52);
+  const int sh = e - 1075 + frac;  // raw = m * 2^sh
+  std::int64_t mag = 0;
+  if (sh >= 0) {
+    if (sh > 10) return neg ? static_cast<std::int32_t>(-kMax - 1) : static_cast<std::int32_t>(kMax);
+    mag = static_cast<std::int64_t>(m << sh);
+  } else {
+    const int rs = -sh;
+    if (rs >= 54) return 0;  // |x| 2^frac < 0.5
+    std::uint64_t q = m >> rs;
+    const std::uint64_t rem = m & ((std::uint64_t{1} << rs) - 1);
+    const std::uint64_t half = std::uint64_t{1} << (rs - 1);
+    if (rem > half || (rem == half && (q & 1u) != 0)) ++q;
+    mag = static_cast<std::int64_t>(q);
+  }
+  const std::int64_t v = neg ? -mag : mag;
+  if (v > kMax) return static_cast<std::int32_t>(kMax);
+  if (v < -kMax - 1) return static_cast<std::int32_t>(-kMax - 1);
+  return static_cast<std::int32_t>(v);
+}
+
+/// A table value as S: ScalarTraits<S>::from_double for float / double; the integer-only
+/// conversion above for bounded (fixed-point) scalars.
+template <typename S>
+constexpr S table_value(double x) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    return S::from_raw(fixed_raw_from_double_bits(x, S::kFracBits));
+  } else {
+    return ScalarTraits<S>::from_double(x);
+  }
+}
+
+}  // namespace detail
+
+/// Per-cycle joint limits of a model as constants (see CycleLimits in limits.hpp): position
+/// limits and v dt, a dt^2, j dt^3 for the control period `period` (s). constexpr: declare the
+/// result `constexpr` and no double arithmetic reaches the board.
+template <typename S, int N>
+struct CycleLimitTable {
+  S lower[detail::ix(N)];
+  S upper[detail::ix(N)];
+  S step[detail::ix(N)];
+  S step_change[detail::ix(N)];
+  S step_change2[detail::ix(N)];
+};
+
+template <typename S, int N>
+constexpr CycleLimitTable<S, N> cycle_limit_table(const RobotModelTable<N>& t, double period) noexcept {
+  CycleLimitTable<S, N> c{};
+  for (int i = 0; i < N; ++i) {
+    c.lower[i] = detail::table_value<S>(t.lower[i]);
+    c.upper[i] = detail::table_value<S>(t.upper[i]);
+    c.step[i] = detail::table_value<S>(t.velocity[i] * period);
+    c.step_change[i] = detail::table_value<S>(t.acceleration[i] * period * period);
+    c.step_change2[i] = detail::table_value<S>(t.jerk[i] * period * period * period);
+  }
+  return c;
+}
+
+template <typename S, int N>
+CycleLimits<S, N> make_cycle_limits(const CycleLimitTable<S, N>& t) noexcept {
+  CycleLimits<S, N> c;
+  for (int i = 0; i < N; ++i) {
+    c.lower(i) = t.lower[i];
+    c.upper(i) = t.upper[i];
+    c.step(i) = t.step[i];
+    c.step_change(i) = t.step_change[i];
+    c.step_change2(i) = t.step_change2[i];
+  }
+  return c;
+}
+
+/// Builds the model for S. For bounded (fixed-point) S the table values are converted by
+/// integer code (detail::table_value), so no floating-point code runs on an FPU-less board;
+/// note that SI rate limits above the format's range saturate there (Q28: > 8 rad/s^2, e.g.
+/// every jerk limit): a fixed-point controller uses CycleLimits (cycle_limit_table) instead.
 template <typename S, int N>
 RobotModel<S, N> make_model(const RobotModelTable<N>& t) noexcept {
-  using T = ScalarTraits<S>;
+  struct T {
+    static constexpr S from_double(double x) noexcept { return detail::table_value<S>(x); }
+  };
   std::array<DhRow<S>, detail::ix(N)> rows;
   RobotModel<S, N> m;
   m.name = t.name;
