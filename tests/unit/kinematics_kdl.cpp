@@ -2,7 +2,9 @@
 /// implementation: chains built from the same DH numbers with KDL's own Frame::DH /
 /// Frame::DH_Craig1989, recursive FK and ChainJntToJacSolver). 1000 seeded random
 /// configurations within limits per robot. Tolerances: double 1e-12 (matrix entries, metres,
-/// Jacobian entries); float 5e-6 (float rounding of ~20 chained products on lengths <= 1.3 m; measured <= 6e-7).
+/// Jacobian entries); float 5e-6 (float rounding of ~20 chained products on lengths <= 1.3 m; measured <= 6e-7);
+/// fixed point (LieFixed = Fixed<28>, joint values rounded to Q28 and KDL fed the same rounded
+/// values) 5e-8 (~13 LSB of 3.7e-9: model constants rounded to Q28 plus the chained products).
 #include "kinematics_support.hpp"
 
 #include <lieact/kinematics/chain.hpp>
@@ -53,7 +55,7 @@ Mat4<double> kdl_matrix(const KDL::Frame& f) {
 }
 
 struct Errors {
-  double fk_d = 0, jac_d = 0, fk_f = 0, jac_f = 0;
+  double fk_d = 0, jac_d = 0, fk_f = 0, jac_f = 0, fk_q = 0, jac_q = 0;
 };
 
 template <int N>
@@ -61,6 +63,7 @@ Errors compare(const RobotModelTable<N>& table, std::uint64_t salt) {
   Rng rng = lieact::test::rng_for(salt);
   const RobotModel<double, N> md = make_model<double, N>(table);
   const RobotModel<float, N> mf = make_model<float, N>(table);
+  const RobotModel<LieFixed, N> mq = make_model<LieFixed, N>(table);
   const KDL::Chain kc = kdl_chain(table);
   LIEACT_CHECK(kc.getNrOfJoints() == static_cast<unsigned>(N));
   KDL::ChainFkSolverPos_recursive fk(kc);
@@ -71,7 +74,9 @@ Errors compare(const RobotModelTable<N>& table, std::uint64_t salt) {
   Errors e;
   const int n = cases(1000, 0);
   for (int k = 0; k < n; ++k) {
-    const JointVector<double, N> q = random_q(md, rng);
+    // Rounded to Q28 first, so the fixed-point chain and KDL see the same joint values.
+    const JointVector<LieFixed, N> qq = random_q(md, rng).template cast<LieFixed>();
+    const JointVector<double, N> q = qq.template cast<double>();
     for (int i = 0; i < N; ++i) kq(i) = q(i);
     LIEACT_CHECK(fk.JntToCart(kq, kf) >= 0);
     LIEACT_CHECK(js.JntToJac(kq, kj) >= 0);
@@ -87,6 +92,10 @@ Errors compare(const RobotModelTable<N>& table, std::uint64_t salt) {
     const JointVector<float, N> qf = q.template cast<float>();
     const double efkf = max_abs(mf.chain.forward(qf).matrix().template cast<double>() - kt);
     const double ejf = max_abs(mf.chain.point_jacobian(qf).template cast<double>() - ref);
+    const double efkq = max_abs(mq.chain.forward(qq).matrix().template cast<double>() - kt);
+    const double ejq = max_abs(mq.chain.point_jacobian(qq).template cast<double>() - ref);
+    if (!(efkq <= e.fk_q)) e.fk_q = efkq;
+    if (!(ejq <= e.jac_q)) e.jac_q = ejq;
     if (!(efk <= e.fk_d)) e.fk_d = efk;
     if (!(ej <= e.jac_d)) e.jac_d = ej;
     if (!(efkf <= e.fk_f)) e.fk_f = efkf;
@@ -97,6 +106,10 @@ Errors compare(const RobotModelTable<N>& table, std::uint64_t salt) {
   lieact::test::print_value("  max |J_point - KDL| double", e.jac_d);
   lieact::test::print_value("  max |FK - KDL| float", e.fk_f);
   lieact::test::print_value("  max |J_point - KDL| float", e.jac_f);
+  lieact::test::print_value("  max |FK - KDL| fixed Q28", e.fk_q);
+  lieact::test::print_value("  max |J_point - KDL| fixed Q28", e.jac_q);
+  LIEACT_CHECK_LE(e.fk_q, 5e-8);
+  LIEACT_CHECK_LE(e.jac_q, 5e-8);
   LIEACT_CHECK_LE(e.fk_d, 1e-12);
   LIEACT_CHECK_LE(e.jac_d, 1e-12);
   LIEACT_CHECK_LE(e.fk_f, 5e-6);
