@@ -3,7 +3,7 @@
 /// within limits and small spatial increments), shared by the host instruction counter and the
 /// board benchmark. Ops: baseline (copy + keep), FK, FK + spatial Jacobian, the full cycle
 /// (FK + Jacobian + damped least squares with sigma_min, manipulability and singularity
-/// report), and the cycle plus joint-limit rescaling.
+/// report), and the cycle plus joint-limit rescaling (limit_scale; limit_scale_cycle for Fixed).
 #include <lieact/kinematics/chain.hpp>
 #include <lieact/kinematics/inverse.hpp>
 #include <lieact/kinematics/limits.hpp>
@@ -23,12 +23,14 @@ template <typename S>
 struct KinInputs {
   RobotModel<S, 6> model;
   InverseConfig<S, 6> cfg;
+  CycleLimits<S, 6> cycle_limits;  ///< per-cycle limits (the fixed-point rescaling)
   JointVector<S, 6> q[kKinInputs];
   SpatialIncrement<S> dx[kKinInputs];
 
   explicit KinInputs(std::uint64_t seed) : model(models::rv6s<S>()) {
     lieact::test::Rng rng(seed);
     cfg.geometry = model.geometry;
+    cycle_limits = make_cycle_limits(cycle_limit_table<S, 6>(models::rv6s_table, 0.00711));
     for (int i = 0; i < kKinInputs; ++i) {
       for (int k = 0; k < 6; ++k) {
         q[i](k) = static_cast<S>(rng.uniform(static_cast<double>(model.limits.lower(k)) + 0.1,
@@ -96,15 +98,24 @@ __attribute__((noinline)) void run_kin(KinOp op, const KinInputs<S>& in, int n) 
         st.q = in.q[i & (kKinInputs - 1)];
         in.model.chain.forward_and_jacobian(st.q, t, j);
         const InverseResult<S, 6> r = solve_increment<S, 6>(j, in.dx[i & (kKinInputs - 1)], in.cfg);
-        const LimitScale<S> s = limit_scale(in.model.limits, st, r.dq, dt);
+        if constexpr (ScalarTraits<S>::bounded) {
+          // SI rate limits do not fit Q28: the per-cycle form (same constraints).
+          CycleState<S, 6> cs;
+          cs.q = st.q;
+          const LimitScale<S> s = limit_scale_cycle(in.cycle_limits, cs, r.dq);
+          keep_kin(s);
+        } else {
+          const LimitScale<S> s = limit_scale(in.model.limits, st, r.dq, dt);
+          keep_kin(s);
+        }
         keep_kin(t);
         keep_kin(r);
-        keep_kin(s);
       }
       break;
     case KinOp::count:
       break;
   }
+  (void)dt;
 }
 
 }  // namespace lieact::bench

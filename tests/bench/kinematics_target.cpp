@@ -1,5 +1,5 @@
-// Board cost table: instructions per call of one control cycle's kinematics (RV-6S), float and
-// double, measured
+// Board cost table: instructions per call of one control cycle's kinematics (RV-6S), float,
+// double and fixed Q28 (LieFixed), measured
 // with SysTick under QEMU -icount (ticks are proportional to executed instructions there; the
 // ratio is calibrated against a loop of known length). Run through
 // `LIEACT_QEMU_ICOUNT=0 boards/cortex-m/qemu-run.sh <machine> bench_kinematics_target.elf [calls=N]`.
@@ -30,6 +30,7 @@ double instructions_per_call(lieact::bench::KinOp op, const lieact::bench::KinIn
 
 lieact::bench::KinInputs<float>* g_in_f = nullptr;
 lieact::bench::KinInputs<double>* g_in_d = nullptr;
+lieact::bench::KinInputs<lieact::LieFixed>* g_in_q = nullptr;
 
 }  // namespace
 
@@ -40,8 +41,10 @@ int main() {
 
   static lieact::bench::KinInputs<float> in_f(0x4B1Eu);
   static lieact::bench::KinInputs<double> in_d(0x4B1Eu);
+  static lieact::bench::KinInputs<lieact::LieFixed> in_q(0x4B1Eu);
   g_in_f = &in_f;
   g_in_d = &in_d;
+  g_in_q = &in_q;
   put("lieact kinematics cost on ");
   put(lieact_board_name());
   put(" (instructions per call, QEMU -icount, baseline loop subtracted)\n");
@@ -52,20 +55,24 @@ int main() {
     put(buf);
     put(" SysTick ticks for 400000 instructions\n\n");
   }
-  put("| operation | float | double |\n|---|---:|---:|\n");
+  put("| operation | float | double | fixed Q28 |\n|---|---:|---:|---:|\n");
   using lieact::bench::KinOp;
   const double base_f = instructions_per_call(KinOp::baseline, *g_in_f, calls, ticks_per_instruction);
   const double base_d = instructions_per_call(KinOp::baseline, *g_in_d, calls, ticks_per_instruction);
+  const double base_q = instructions_per_call(KinOp::baseline, *g_in_q, calls, ticks_per_instruction);
   for (int k = 1; k < static_cast<int>(KinOp::count); ++k) {
     const auto op = static_cast<KinOp>(k);
     const double f = instructions_per_call(op, *g_in_f, calls, ticks_per_instruction) - base_f;
     const double d = instructions_per_call(op, *g_in_d, calls, ticks_per_instruction) - base_d;
+    const double fq = instructions_per_call(op, *g_in_q, calls, ticks_per_instruction) - base_q;
     put("| ");
     put(lieact::bench::kin_op_name(op));
     put(" | ");
     put_fixed(f);
     put(" | ");
     put_fixed(d);
+    put(" | ");
+    put_fixed(fq);
     put(" |\n");
   }
   put("\n");

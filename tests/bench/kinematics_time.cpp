@@ -30,5 +30,6 @@ int main() {
   std::printf("| operation | scalar | p50 ns | p99 ns | max ns |\n|---|---|---:|---:|---:|\n");
   table<double>("double");
   table<float>("float");
+  table<lieact::LieFixed>("fixed Q28");
   return 0;
 }

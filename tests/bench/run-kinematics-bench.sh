@@ -22,8 +22,8 @@ mkdir -p build/reports
   echo
   echo "## Host instructions per call (callgrind, -O3 -march=x86-64)"
   echo
-  echo "| operation | float | double |"
-  echo "|---|---:|---:|"
+  echo "| operation | float | double | fixed Q28 |"
+  echo "|---|---:|---:|---:|"
   count() {
     valgrind --tool=callgrind --callgrind-out-file=/dev/null build/host/tests/bench/bench_kinematics_count "$1" "$2" "$3" 2>&1 |
       sed -n 's/.*Collected : \([0-9]*\).*/\1/p'
@@ -34,9 +34,9 @@ mkdir -p build/reports
     echo $(( (b - a) / calls ))
   }
   names=("baseline" "FK" "FK + Jacobian" "FK + Jacobian + DLS solve" "cycle + limit rescaling")
-  base_f=$(per_call float 0); base_d=$(per_call double 0)
+  base_f=$(per_call float 0); base_d=$(per_call double 0); base_q=$(per_call fixed 0)
   for i in 1 2 3 4; do
-    echo "| ${names[$i]} | $(( $(per_call float $i) - base_f )) | $(( $(per_call double $i) - base_d )) |"
+    echo "| ${names[$i]} | $(( $(per_call float $i) - base_f )) | $(( $(per_call double $i) - base_d )) | $(( $(per_call fixed $i) - base_q )) |"
   done
   echo
   echo "Goal: FK + Jacobian + DLS solve <= 6000 instructions in double (KDL FK + Jacobian + WDLS: about 58000)."
