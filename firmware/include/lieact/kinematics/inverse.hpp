@@ -376,7 +376,9 @@ namespace detail {
 /// - Js' = c Js with c = 1/2 and A' = Js' W^-1 Js'^T = c^2 A: the diagonal of A is a sum of N
 ///   terms w_i^-1 |row entry|^2 (<= N w^-1 for the rotation rows, <= N w^-1 |o_i / L|^2 for the
 ///   translation rows, o_i the joint screw points), up to ~10 for N = 7 with unit weights and
-///   L = 1 m; c^2 = 1/4 brings it to <= 2.5 for the four shipped robots (measured <= 1.6).
+///   L = 1 m; c^2 = 1/4 brings that bound to <= 2.5 (measured over 1e5 random configurations
+///   within limits of each shipped robot: max diagonal of A' = 0.75 RV-6S/RV-6SL, 1.0 UR5 and
+///   Panda, so <= 2.0 with the smallest accepted weights 1/2).
 ///   Every entry and every Schur complement of A' is bounded by its largest diagonal, which
 ///   is checked: >= 6 gives OutOfRange (choose a larger L, weights >= 1/2, keep the base frame
 ///   near the robot). Weights below 1/2 are refused (BadArgument).
