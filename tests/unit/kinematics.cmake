@@ -1,6 +1,8 @@
 # Kinematics suites. kinematics_unit runs on the host and on the boards (fewer cases there);
 # the KDL comparison and the model-file tests need host libraries.
 lieact_add_suite(test_kinematics_unit NO_SANITIZE SOURCES kinematics_chain.cpp kinematics_inverse.cpp kinematics_limits.cpp TIMEOUT 300)
+# Kinematics on Fixed<28> against double (host and the cortex-m3 board; fewer cases there).
+lieact_add_suite(test_kinematics_fixed FIXED NO_SANITIZE SOURCES kinematics_fixed.cpp TIMEOUT 300)
 
 if(LIEACT_HOST_NATIVE)
   find_package(orocos_kdl QUIET)
@@ -25,4 +27,15 @@ endif()
 
 if(LIEACT_HOST_NATIVE AND TARGET lieact_host)
   lieact_add_suite(test_kinematics_models HOST_ONLY SOURCES kinematics_models.cpp LIBS lieact_host TIMEOUT 60)
+endif()
+
+# The fixed-point kinematics object of the cortex-m3 library (Chain, IncrementalFk, the solve,
+# the per-cycle limits and make_model on Fixed<28>, firmware/src/kinematics_fixed.cpp) links no
+# floating-point code: the model tables convert by integer code, constants fold.
+if(LIEACT_CORTEX_M AND LIEACT_TEST_SET STREQUAL "fixed" AND CMAKE_NM)
+  add_test(NAME kinematics_fixed_object_is_float_free
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
+            -DIMAGES=${PROJECT_BINARY_DIR}/firmware/CMakeFiles/lieact_core.dir/src/kinematics_fixed.cpp${CMAKE_CXX_OUTPUT_EXTENSION}
+            -P ${PROJECT_SOURCE_DIR}/boards/check_no_float.cmake)
+  set_tests_properties(kinematics_fixed_object_is_float_free PROPERTIES FAIL_REGULAR_EXPRESSION "no_float: .*links")
 endif()
