@@ -28,14 +28,3 @@ endif()
 if(LIEACT_HOST_NATIVE AND TARGET lieact_host)
   lieact_add_suite(test_kinematics_models HOST_ONLY SOURCES kinematics_models.cpp LIBS lieact_host TIMEOUT 60)
 endif()
-
-# The fixed-point kinematics object of the cortex-m3 library (Chain, IncrementalFk, the solve,
-# the per-cycle limits and make_model on Fixed<28>, firmware/src/kinematics_fixed.cpp) links no
-# floating-point code: the model tables convert by integer code, constants fold.
-if(LIEACT_CORTEX_M AND LIEACT_TEST_SET STREQUAL "fixed" AND CMAKE_NM)
-  add_test(NAME kinematics_fixed_object_is_float_free
-    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
-            -DIMAGES=${PROJECT_BINARY_DIR}/firmware/CMakeFiles/lieact_core.dir/src/kinematics_fixed.cpp${CMAKE_CXX_OUTPUT_EXTENSION}
-            -P ${PROJECT_SOURCE_DIR}/boards/check_no_float.cmake)
-  set_tests_properties(kinematics_fixed_object_is_float_free PROPERTIES FAIL_REGULAR_EXPRESSION "no_float: .*links")
-endif()

@@ -39,9 +39,9 @@ V bch_series(const V& a, const V& b, int order) noexcept {
   V z = a + b;
   if (order < 2) return z;
   const V ab = bracket(a, b);
-  z += S(0.5) * ab;
+  z += detail::lit<S>(0.5) * ab;
   if (order < 3) return z;
-  z += S(1.0 / 12.0) * (bracket(a, ab) - bracket(b, ab));
+  z += detail::lit<S>(1.0 / 12.0) * (bracket(a, ab) - bracket(b, ab));
   return z;
 }
 

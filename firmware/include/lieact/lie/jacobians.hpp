@@ -157,12 +157,12 @@ Mat3<S> se3_q(const Vec3<S>& w, const Vec3<S>& v) noexcept {
   S c2;
   S c3;
   if (t2 < tau * tau) {
-    c2 = S(1.0 / 24.0) - t2 * (S(1.0 / 720.0) - t2 * S(1.0 / 40320.0));
-    c3 = S(1.0 / 120.0) - t2 * (S(1.0 / 2520.0) - t2 * S(1.0 / 120960.0));
+    c2 = detail::lit<S>(1.0 / 24.0) - t2 * (detail::lit<S>(1.0 / 720.0) - t2 * detail::lit<S>(1.0 / 40320.0));
+    c3 = detail::lit<S>(1.0 / 120.0) - t2 * (detail::lit<S>(1.0 / 2520.0) - t2 * detail::lit<S>(1.0 / 120960.0));
   } else {
     const S t = k.theta;
     const S sin_t = k.a * t;
-    c2 = (S(0.5) - k.b) / t2;
+    c2 = (detail::lit<S>(0.5) - k.b) / t2;
     c3 = (S(2) * t - S(3) * sin_t + t * k.cos) / (S(2) * t2 * t2 * t);
   }
   const Mat3<S> wh = hat(w);
@@ -172,7 +172,7 @@ Mat3<S> se3_q(const Vec3<S>& w, const Vec3<S>& v) noexcept {
   const Mat3<S> wvw = wv * wh;
   const Mat3<S> wwv = wh * wv;
   const Mat3<S> vww = vw * wh;
-  return Mat3<S>(S(0.5) * vh + k.c * (wv + vw + wvw) + c2 * (wwv + vww - S(3) * wvw) +
+  return Mat3<S>(detail::lit<S>(0.5) * vh + k.c * (wv + vw + wvw) + c2 * (wwv + vww - S(3) * wvw) +
                  c3 * (Mat3<S>(wvw * wh) + Mat3<S>(wh * wvw)));
 }
 
@@ -257,7 +257,7 @@ Mat3<S> so3_right_jacobian_inverse(const Vec3<S>& w) noexcept {
     const detail::ScaledJacobianCoefficients<S> k = detail::scaled_jacobian_coefficients(w);
     return detail::diag_skew_outer(k.x, k.h, k.half_s, k.kd);
   }
-  return detail::so3_jacobian_inverse_from(w, S(0.5));
+  return detail::so3_jacobian_inverse_from(w, detail::lit<S>(0.5));
 }
 
 /// Fixed point: the same values as the plain forms, and OR into st whether an intermediate

@@ -125,32 +125,32 @@ Quaternion<S> Quaternion<S>::exp(const Vec3<S>& r) noexcept {
   constexpr S tau = T::series_threshold();
   if constexpr (T::bounded) {
     // |r|^2 overflows Q28 for |r| > 2.83: the half angle from the exact norm instead.
-    const S x = S(0.5) * detail::norm3(r);
+    const S x = detail::lit<S>(0.5) * detail::norm3(r);
     if (x < tau) {
       const S x2 = x * x;
-      const S w = S(1) - x2 * (S(0.5) - x2 * (S(1.0 / 24.0) - x2 * S(1.0 / 720.0)));
-      const S sinc = S(1) - x2 * (S(1.0 / 6.0) - x2 * S(1.0 / 120.0));
-      return Quaternion(w, (S(0.5) * sinc) * r);
+      const S w = S(1) - x2 * (detail::lit<S>(0.5) - x2 * (detail::lit<S>(1.0 / 24.0) - x2 * detail::lit<S>(1.0 / 720.0)));
+      const S sinc = S(1) - x2 * (detail::lit<S>(1.0 / 6.0) - x2 * detail::lit<S>(1.0 / 120.0));
+      return Quaternion(w, (detail::lit<S>(0.5) * sinc) * r);
     }
     S s;
     S c;
     T::sincos(x, s, c);
-    return Quaternion(c, (S(0.5) * s / x) * r);
+    return Quaternion(c, (detail::lit<S>(0.5) * s / x) * r);
   }
   const S theta_sq = r.squaredNorm();
   if (!T::isfinite(theta_sq)) return Quaternion();
   // Half-angle x = |r|/2: w = cos x, q_vec = (sin x / x) r / 2.
-  const S x2 = S(0.25) * theta_sq;
+  const S x2 = detail::lit<S>(0.25) * theta_sq;
   if (x2 < tau * tau) {
-    const S w = S(1) - x2 * (S(0.5) - x2 * (S(1.0 / 24.0) - x2 * S(1.0 / 720.0)));
-    const S sinc = S(1) - x2 * (S(1.0 / 6.0) - x2 * S(1.0 / 120.0));
-    return Quaternion(w, (S(0.5) * sinc) * r);
+    const S w = S(1) - x2 * (detail::lit<S>(0.5) - x2 * (detail::lit<S>(1.0 / 24.0) - x2 * detail::lit<S>(1.0 / 720.0)));
+    const S sinc = S(1) - x2 * (detail::lit<S>(1.0 / 6.0) - x2 * detail::lit<S>(1.0 / 120.0));
+    return Quaternion(w, (detail::lit<S>(0.5) * sinc) * r);
   }
   const S x = T::sqrt(x2);
   S s;
   S c;
   T::sincos(x, s, c);
-  return Quaternion(c, (S(0.5) * s / x) * r);
+  return Quaternion(c, (detail::lit<S>(0.5) * s / x) * r);
 }
 
 template <typename S>
@@ -180,28 +180,28 @@ Quaternion<S> Quaternion<S>::from_rotation_matrix(const Mat3<S>& r) noexcept {
   // Divide by the largest of 4w^2, 4x^2, 4y^2, 4z^2 (Shepperd 1978).
   if (tr >= r(0, 0) && tr >= r(1, 1) && tr >= r(2, 2)) {
     const S s = T::sqrt(S(1) + tr) * S(2);
-    w = S(0.25) * s;
+    w = detail::lit<S>(0.25) * s;
     x = (r(2, 1) - r(1, 2)) / s;
     y = (r(0, 2) - r(2, 0)) / s;
     z = (r(1, 0) - r(0, 1)) / s;
   } else if (r(0, 0) >= r(1, 1) && r(0, 0) >= r(2, 2)) {
     const S s = T::sqrt(S(1) + r(0, 0) - r(1, 1) - r(2, 2)) * S(2);
     w = (r(2, 1) - r(1, 2)) / s;
-    x = S(0.25) * s;
+    x = detail::lit<S>(0.25) * s;
     y = (r(0, 1) + r(1, 0)) / s;
     z = (r(0, 2) + r(2, 0)) / s;
   } else if (r(1, 1) >= r(2, 2)) {
     const S s = T::sqrt(S(1) + r(1, 1) - r(0, 0) - r(2, 2)) * S(2);
     w = (r(0, 2) - r(2, 0)) / s;
     x = (r(0, 1) + r(1, 0)) / s;
-    y = S(0.25) * s;
+    y = detail::lit<S>(0.25) * s;
     z = (r(1, 2) + r(2, 1)) / s;
   } else {
     const S s = T::sqrt(S(1) + r(2, 2) - r(0, 0) - r(1, 1)) * S(2);
     w = (r(1, 0) - r(0, 1)) / s;
     x = (r(0, 2) + r(2, 0)) / s;
     y = (r(1, 2) + r(2, 1)) / s;
-    z = S(0.25) * s;
+    z = detail::lit<S>(0.25) * s;
   }
   return from_coeffs_normalized(w, x, y, z).canonical();
 }

@@ -205,7 +205,7 @@ Twist<S> SE3<S>::log() const noexcept {
     // One fused sum of four products per entry; -(w/2) is exact (|w/2| <= pi/2).
     using T = ScalarTraits<S>;
     const Vec3<S> dw = d * l.w;
-    const Vec3<S> hw = S(0.5) * l.w;
+    const Vec3<S> hw = detail::lit<S>(0.5) * l.w;
     const S dwt = T::dot3(dw(0), t_(0), dw(1), t_(1), dw(2), t_(2));
     Twist<S> x;
     x.template head<3>() = l.w;
@@ -219,7 +219,7 @@ Twist<S> SE3<S>::log() const noexcept {
   const Vec3<S> wt = cross(l.w, t_);
   Twist<S> x;
   x.template head<3>() = l.w;
-  x.template tail<3>() = t_ - S(0.5) * wt + d * cross(l.w, wt);
+  x.template tail<3>() = t_ - detail::lit<S>(0.5) * wt + d * cross(l.w, wt);
   return x;
 }
 

@@ -41,21 +41,21 @@ template <typename S>
   using T = ScalarTraits<S>;
   const Vec3<S> d(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
   So3Log<S> out;
-  out.s = S(0.5) * norm3(d);
-  out.c = S(0.5) * (r(0, 0) + r(1, 1) + r(2, 2) - S(1));
+  out.s = detail::lit<S>(0.5) * norm3(d);
+  out.c = detail::lit<S>(0.5) * (r(0, 0) + r(1, 1) + r(2, 2) - S(1));
   out.theta = T::atan2(out.s, out.c);
   if (out.c > S(0)) {
     const S theta_over_s = x_over_sin_x(out.theta, out.s);
-    out.w = (S(0.5) * theta_over_s) * d;
-    out.half_cot = S(0.5) * (S(1) + out.c) * theta_over_s;
+    out.w = (detail::lit<S>(0.5) * theta_over_s) * d;
+    out.half_cot = detail::lit<S>(0.5) * (S(1) + out.c) * theta_over_s;
     return out;
   }
-  out.half_cot = S(0.5) * out.theta * out.s / (S(1) - out.c);
+  out.half_cot = detail::lit<S>(0.5) * out.theta * out.s / (S(1) - out.c);
   int k = 0;
   if (r(1, 1) > r(k, k)) k = 1;
   if (r(2, 2) > r(k, k)) k = 2;
   Vec3<S> col;
-  for (int i = 0; i < 3; ++i) col(i) = S(0.5) * (r(i, k) + r(k, i));
+  for (int i = 0; i < 3; ++i) col(i) = detail::lit<S>(0.5) * (r(i, k) + r(k, i));
   col(k) = r(k, k) - out.c;
   S scale = out.theta / norm3(col);
   if (col.dot(d) < S(0)) scale = -scale;
@@ -162,10 +162,10 @@ class SO3 {
   SO3 reorthonormalized() const noexcept {
     if constexpr (ScalarTraits<S>::bounded) {
       const Mat3<S> e = Mat3<S>::Identity() - detail::fused_mat3_mul(detail::transpose3(r_), r_);
-      return SO3(Mat3<S>(r_ + S(0.5) * detail::fused_mat3_mul(r_, e)));
+      return SO3(Mat3<S>(r_ + detail::lit<S>(0.5) * detail::fused_mat3_mul(r_, e)));
     } else {
       const Mat3<S> e = Mat3<S>::Identity() - Mat3<S>(detail::transpose3(r_) * r_);
-      return SO3(Mat3<S>(r_ + S(0.5) * Mat3<S>(r_ * e)));
+      return SO3(Mat3<S>(r_ + detail::lit<S>(0.5) * Mat3<S>(r_ * e)));
     }
   }
 
@@ -239,8 +239,8 @@ template <typename S>
 S SO3<S>::angle() const noexcept {
   using T = ScalarTraits<S>;
   const Vec3<S> d(r_(2, 1) - r_(1, 2), r_(0, 2) - r_(2, 0), r_(1, 0) - r_(0, 1));
-  return T::atan2(S(0.5) * detail::norm3(d),
-                  S(0.5) * (r_(0, 0) + r_(1, 1) + r_(2, 2) - S(1)));
+  return T::atan2(detail::lit<S>(0.5) * detail::norm3(d),
+                  detail::lit<S>(0.5) * (r_(0, 0) + r_(1, 1) + r_(2, 2) - S(1)));
 }
 
 using SO3d = SO3<double>;

@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/lie/detail/literal.hpp>
 #include <lieact/scalar/fixed_traced.hpp>
 #include <lieact/scalar/fixed_traits.hpp>
 #include <lieact/scalar/traits.hpp>
@@ -59,8 +60,8 @@ Mat3<S> hat(const Vec3<S>& w) noexcept {
 /// Inverse of hat; reads the skew part (M - M^T)/2 so it is exact on skew input.
 template <typename S>
 Vec3<S> vee(const Mat3<S>& m) noexcept {
-  return Vec3<S>(S(0.5) * (m(2, 1) - m(1, 2)), S(0.5) * (m(0, 2) - m(2, 0)),
-                 S(0.5) * (m(1, 0) - m(0, 1)));
+  return Vec3<S>(detail::lit<S>(0.5) * (m(2, 1) - m(1, 2)), detail::lit<S>(0.5) * (m(0, 2) - m(2, 0)),
+                 detail::lit<S>(0.5) * (m(1, 0) - m(0, 1)));
 }
 
 /// se(3) hat (eq. 3.24): [[hat(w), v], [0, 0]].
@@ -91,7 +92,7 @@ Mat2<S> hat2(S w) noexcept {
 
 template <typename S>
 S vee2(const Mat2<S>& m) noexcept {
-  return S(0.5) * (m(1, 0) - m(0, 1));
+  return detail::lit<S>(0.5) * (m(1, 0) - m(0, 1));
 }
 
 /// se(2) hat: [[0, -w, vx], [w, 0, vy], [0, 0, 0]] for x = (w, vx, vy).

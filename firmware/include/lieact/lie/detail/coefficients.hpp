@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/lie/detail/literal.hpp>
 #include <lieact/scalar/traits.hpp>
 
 #include <Eigen/Core>
@@ -31,22 +32,22 @@ ExpCoefficients<S> exp_coefficients(S theta_sq) noexcept {
   ExpCoefficients<S> k;
   if (theta_sq < tau * tau) {
     const S t2 = theta_sq;
-    k.a = S(1) - t2 * (S(1.0 / 6.0) - t2 * S(1.0 / 120.0));
-    k.b = S(0.5) - t2 * (S(1.0 / 24.0) - t2 * S(1.0 / 720.0));
-    k.c = S(1.0 / 6.0) - t2 * (S(1.0 / 120.0) - t2 * S(1.0 / 5040.0));
+    k.a = S(1) - t2 * (detail::lit<S>(1.0 / 6.0) - t2 * detail::lit<S>(1.0 / 120.0));
+    k.b = detail::lit<S>(0.5) - t2 * (detail::lit<S>(1.0 / 24.0) - t2 * detail::lit<S>(1.0 / 720.0));
+    k.c = detail::lit<S>(1.0 / 6.0) - t2 * (detail::lit<S>(1.0 / 120.0) - t2 * detail::lit<S>(1.0 / 5040.0));
     k.cos = S(1) - t2 * k.b;
     k.theta = T::sqrt(theta_sq);
     return k;
   }
   const S t = T::sqrt(theta_sq);
-  const S half = S(0.5) * t;
+  const S half = detail::lit<S>(0.5) * t;
   S sh;
   S ch;
   T::sincos(half, sh, ch);
   const S sinc_half = sh / half;
   const S sin_t = S(2) * sh * ch;
   k.a = sinc_half * ch;
-  k.b = S(0.5) * sinc_half * sinc_half;
+  k.b = detail::lit<S>(0.5) * sinc_half * sinc_half;
   k.c = (t - sin_t) / (t * theta_sq);
   k.cos = (ch - sh) * (ch + sh);
   k.theta = t;
@@ -122,20 +123,20 @@ ExpCoefficients<S> exp_coefficients_of(const Eigen::Matrix<S, 3, 1>& w) noexcept
     k.theta = t;
     if (t < tau) {
       const S t2 = t * t;
-      k.a = S(1) - t2 * (S(1.0 / 6.0) - t2 * S(1.0 / 120.0));
-      k.b = S(0.5) - t2 * (S(1.0 / 24.0) - t2 * S(1.0 / 720.0));
-      k.c = S(1.0 / 6.0) - t2 * (S(1.0 / 120.0) - t2 * S(1.0 / 5040.0));
+      k.a = S(1) - t2 * (detail::lit<S>(1.0 / 6.0) - t2 * detail::lit<S>(1.0 / 120.0));
+      k.b = detail::lit<S>(0.5) - t2 * (detail::lit<S>(1.0 / 24.0) - t2 * detail::lit<S>(1.0 / 720.0));
+      k.c = detail::lit<S>(1.0 / 6.0) - t2 * (detail::lit<S>(1.0 / 120.0) - t2 * detail::lit<S>(1.0 / 5040.0));
       k.cos = S(1) - t2 * k.b;
       return k;
     }
-    const S half = S(0.5) * t;
+    const S half = detail::lit<S>(0.5) * t;
     S sh;
     S ch;
     T::sincos(half, sh, ch);
     const S sinc_half = sh / half;
     const S sin_t = S(2) * sh * ch;
     k.a = sinc_half * ch;
-    k.b = S(0.5) * sinc_half * sinc_half;
+    k.b = detail::lit<S>(0.5) * sinc_half * sinc_half;
     k.c = ((t - sin_t) / t) / t / t;
     k.cos = (ch - sh) * (ch + sh);
     return k;
@@ -146,8 +147,8 @@ ExpCoefficients<S> exp_coefficients_of(const Eigen::Matrix<S, 3, 1>& w) noexcept
 /// [0, pi]: (t/2) (1 + c) / s for c > 0, (t/2) s / (1 - c) otherwise. Requires t > 0.
 template <typename S>
 S half_cot_half(S theta, S s, S c) noexcept {
-  if (c > S(0)) return S(0.5) * theta * (S(1) + c) / s;
-  return S(0.5) * theta * s / (S(1) - c);
+  if (c > S(0)) return detail::lit<S>(0.5) * theta * (S(1) + c) / s;
+  return detail::lit<S>(0.5) * theta * s / (S(1) - c);
 }
 
 /// Coefficient of W^2 in V^-1 = I - W/2 + d W^2 (ERRATA eq. 3.32):
@@ -160,7 +161,7 @@ S log_v_inverse_coefficient_from_half_cot(S theta, S h) noexcept {
   constexpr S tau = ScalarTraits<S>::series_threshold();
   if (theta < tau) {
     const S t2 = theta * theta;
-    return S(1.0 / 12.0) + t2 * (S(1.0 / 720.0) + t2 * S(1.0 / 30240.0));
+    return detail::lit<S>(1.0 / 12.0) + t2 * (detail::lit<S>(1.0 / 720.0) + t2 * detail::lit<S>(1.0 / 30240.0));
   }
   if constexpr (ScalarTraits<S>::bounded) {
     return ((S(1) - h) / theta) / theta;
@@ -182,7 +183,7 @@ S x_over_sin_x(S x, S sin_x) noexcept {
   constexpr S tau = ScalarTraits<S>::series_threshold();
   if (x < tau) {
     const S x2 = x * x;
-    return S(1) + x2 * (S(1.0 / 6.0) + x2 * (S(7.0 / 360.0) + x2 * S(31.0 / 15120.0)));
+    return S(1) + x2 * (detail::lit<S>(1.0 / 6.0) + x2 * (detail::lit<S>(7.0 / 360.0) + x2 * detail::lit<S>(31.0 / 15120.0)));
   }
   return x / sin_x;
 }

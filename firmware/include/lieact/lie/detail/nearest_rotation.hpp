@@ -74,7 +74,7 @@ Vec4<S> nearest_rotation_quaternion(const Mat3<S>& m) noexcept {
           const S theta = (k(r, r) - k(p, p)) / (S(2) * apq);
           const S at = T::abs(theta);
           if (at * T::sqrt_epsilon() > S(1)) {
-            t = S(0.5) / theta;
+            t = detail::lit<S>(0.5) / theta;
           } else {
             t = S(1) / (at + T::sqrt(at * at + S(1)));
             if (theta < S(0)) t = -t;
