@@ -330,6 +330,7 @@ struct Se3Run {
   double dev_ang = 0;      // max rotation distance (rad)
   bool reached = false;
   bool reached_d = false;
+  double rest_angle = 0;   // scenario 0: rotation distance from the start to the target (rad)
   double final_lin = 0;    // pose vs target once held (m, rad)
   double final_ang = 0;
   std::uint64_t steps = 0;
@@ -389,7 +390,10 @@ Se3Run run_se3_case(Rng& rng, int scenario, int settle) {
   const int m = 1 + static_cast<int>(rng.below(150));
   SE3q a_pose = start;
   SE3q b_pose = to_q(clampd(random_pose(rng, to_d(start))));
-  if (scenario == 0) set_both(b_pose);
+  if (scenario == 0) {
+    set_both(b_pose);
+    r.rest_angle = rot_dist(to_d(b_pose), to_d(start));
+  }
   if (scenario == 3) set_both(gq.pose());
   if (scenario == 4) {
     Twist<double> tw;
@@ -457,6 +461,7 @@ LIEACT_TEST(motion_fixed_se3_fuzz_against_double) {
   const int n = cases(64, 2);
   double ws = 0, dl = 0, da = 0, dl_static = 0, da_static = 0, fl = 0, fa = 0;
   int unreached = 0;
+  int near_pi = 0;
   std::uint64_t steps = 0;
   for (int c = 0; c < n; ++c) {
     const int scenario = lieact::test::on_target() ? (c == 0 ? 0 : 5) : c % 6;
@@ -466,7 +471,10 @@ LIEACT_TEST(motion_fixed_se3_fuzz_against_double) {
     da = std::fmax(da, r.dev_ang);
     if (scenario == 0 || scenario == 3) {
       dl_static = std::fmax(dl_static, r.dev_lin);
-      da_static = std::fmax(da_static, r.dev_ang);
+      // A rotation by (nearly) pi has two geodesics; which one each run takes is decided by
+      // the rounding of log near pi, so such runs are not compared (both must still arrive).
+      if (r.rest_angle > 3.141592653589793 - 1e-3) ++near_pi;
+      else da_static = std::fmax(da_static, r.dev_ang);
     }
     if (!r.reached) {
       ++unreached;
@@ -492,7 +500,9 @@ LIEACT_TEST(motion_fixed_se3_fuzz_against_double) {
   test::print_u64("cycles", steps);
   test::print_value("max limit ratio - 1, fixed own state (v, a, j; lin, ang)", ws);
   test::print_value("max |p_q - p_d| rest-to-rest (m)", dl_static);
-  test::print_value("max rotation distance rest-to-rest (rad)", da_static);
+  test::print_value("max rotation distance rest-to-rest (rad), rotations below pi - 1e-3", da_static);
+  test::print_u64("rest-to-rest rotations within 1e-3 of pi (geodesic ambiguous, not compared)",
+                  static_cast<std::uint64_t>(near_pi));
   test::print_value("max |p_q - p_d| all scenarios (m)", dl);
   test::print_value("max rotation distance all scenarios (rad)", da);
   test::print_value("held pose vs target: translation (m)", fl);
