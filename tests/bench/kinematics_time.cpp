@@ -1,11 +1,9 @@
 // Host ns per call of the kinematics ops (steady_clock; p50 / p99 / max over 200 batches of
 // 64 calls): `bench_kinematics_time`.
 #include "kinematics_ops.hpp"
+#include "ns_stats.hpp"
 
-#include <algorithm>
-#include <chrono>
 #include <cstdio>
-#include <vector>
 
 template <typename S>
 void table(const char* scalar) {
@@ -13,16 +11,9 @@ void table(const char* scalar) {
   using lieact::bench::KinOp;
   for (int k = 1; k < static_cast<int>(KinOp::count); ++k) {
     const auto op = static_cast<KinOp>(k);
-    std::vector<double> ns;
-    for (int b = 0; b < 200; ++b) {
-      const auto t0 = std::chrono::steady_clock::now();
-      lieact::bench::run_kin(op, in, 64);
-      const auto t1 = std::chrono::steady_clock::now();
-      ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / 64.0);
-    }
-    std::sort(ns.begin(), ns.end());
-    std::printf("| %s | %s | %.0f | %.0f | %.0f |\n", lieact::bench::kin_op_name(op), scalar, ns[ns.size() / 2],
-                ns[ns.size() * 99 / 100], ns.back());
+    const lieact::bench::NsStats t =
+        lieact::bench::time_batches([&] { lieact::bench::run_kin(op, in, 64); }, 200, 64);
+    std::printf("| %s | %s | %.0f | %.0f | %.0f |\n", lieact::bench::kin_op_name(op), scalar, t.p50, t.p99, t.max);
   }
 }
 

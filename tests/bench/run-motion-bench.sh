@@ -22,7 +22,7 @@ done
 for p in host cortex-m4f cortex-m3; do
   cmake --preset "$p" -DLIEACT_BUILD_BENCH=ON >/dev/null
   if [ "$p" = host ]; then
-    cmake --build --preset host -j2 --target bench_motion_optimality bench_motion_count bench_motion_plots >/dev/null
+    cmake --build --preset host -j2 --target bench_motion_optimality bench_motion_count bench_motion_plots bench_motion_time >/dev/null
   else
     cmake --build --preset "$p" -j2 --target bench_motion_target >/dev/null
   fi
@@ -54,6 +54,10 @@ per_cycle() {
   echo "| target changes every cycle (incl. set_target) | $(per_cycle float 1) | $(per_cycle double 1) | $(per_cycle fixed 1) |"
   echo
   echo "Goal: <= 3000 instructions per cycle in double with the target changing every cycle."
+  echo
+  echo "## Host ns per cycle (steady_clock, 200 runs of 1000 cycles; shared machine, indicative)"
+  echo
+  build/host/tests/bench/bench_motion_time 200
   echo
   for p in cortex-m4f cortex-m3; do
     machine=$( [ $p = cortex-m4f ] && echo mps2-an386 || echo mps2-an385 )
