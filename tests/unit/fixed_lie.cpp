@@ -12,11 +12,19 @@
 #include <lieact/lie/so3.hpp>
 #include <lieact_test/test.hpp>
 
+#include "fixed_lie_support.hpp"
+
 #include <cmath>
 #include <cstdint>
 
 namespace {
 
+using lieact::fixed_lie_test::count;
+using lieact::fixed_lie_test::kLsb;
+using lieact::fixed_lie_test::kPi;
+using lieact::fixed_lie_test::to_d;
+using lieact::fixed_lie_test::to_q;
+using lieact::fixed_lie_test::unit;
 using lieact::FixedStatus;
 using lieact::SE3d;
 using lieact::SE3q;
@@ -29,20 +37,6 @@ using V3d = lieact::Vec3<double>;
 using V3q = lieact::Vec3q;
 using M3d = lieact::Mat3<double>;
 
-constexpr double kLsb = 0x1.0p-28;
-constexpr double kPi = 3.14159265358979323846;
-
-std::uint32_t count(std::uint32_t host, std::uint32_t target) noexcept {
-  return (lieact::test::on_target() ? target : host) * lieact::test::scale();
-}
-
-V3d unit(lieact::test::Rng& rng) {
-  for (;;) {
-    V3d u(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-    const double n = u.norm();
-    if (n > 0.1 && n <= 1.0) return u / n;
-  }
-}
 
 /// Angles over the whole range with the edge points first.
 double angle_at(std::uint32_t i, lieact::test::Rng& rng) {
@@ -54,13 +48,6 @@ double angle_at(std::uint32_t i, lieact::test::Rng& rng) {
   return rng.uniform(0.0, kPi);
 }
 
-SE3d to_d(const SE3q& a) {
-  return SE3d::from_rotation_translation_unchecked(a.rotation_matrix().cast<double>(),
-                                                   a.translation().cast<double>());
-}
-SE3q to_q(const SE3d& a) {
-  return SE3q::from_rotation_translation_unchecked(a.rotation_matrix().cast<Q>(), a.translation().cast<Q>());
-}
 
 struct Err {
   double rot = 0;

@@ -20,11 +20,19 @@
 #include <lieact/lie/so3.hpp>
 #include <lieact_test/test.hpp>
 
+#include "fixed_lie_support.hpp"
+
 #include <cmath>
 #include <cstdint>
 
 namespace {
 
+using lieact::fixed_lie_test::count;
+using lieact::fixed_lie_test::kLsb;
+using lieact::fixed_lie_test::kPi;
+using lieact::fixed_lie_test::to_d;
+using lieact::fixed_lie_test::to_q;
+using lieact::fixed_lie_test::unit;
 using lieact::FixedStatus;
 using Q = lieact::LieFixed;
 using lieact::DualQuaterniond;
@@ -50,20 +58,6 @@ using M6d = lieact::Mat6<double>;
 using M3q = lieact::Mat3q;
 using M6q = lieact::Mat6q;
 
-constexpr double kLsb = 0x1.0p-28;
-constexpr double kPi = 3.14159265358979323846;
-
-std::uint32_t count(std::uint32_t host, std::uint32_t target) noexcept {
-  return (lieact::test::on_target() ? target : host) * lieact::test::scale();
-}
-
-V3d unit(lieact::test::Rng& rng) {
-  for (;;) {
-    V3d u(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-    const double n = u.norm();
-    if (n > 0.1 && n <= 1.0) return u / n;
-  }
-}
 
 /// Angles in [0, pi] with the edge points first (both series thresholds: 0.163 of the exp
 /// coefficients, 1.0 of the fixed-point Jacobian series).
@@ -86,13 +80,6 @@ auto dbl(const M& m) {
   return m.template cast<double>().eval();
 }
 
-SE3d to_d(const SE3q& a) {
-  return SE3d::from_rotation_translation_unchecked(a.rotation_matrix().cast<double>(),
-                                                   a.translation().cast<double>());
-}
-SE3q to_q(const SE3d& a) {
-  return SE3q::from_rotation_translation_unchecked(a.rotation_matrix().cast<Q>(), a.translation().cast<Q>());
-}
 SE2d to_d(const SE2q& a) {
   return SE2d::from_rotation_translation_unchecked(a.rotation().cos().to_double(), a.rotation().sin().to_double(),
                                                    a.translation().cast<double>());

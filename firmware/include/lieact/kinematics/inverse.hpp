@@ -155,6 +155,21 @@ struct [[nodiscard]] InverseResult {
 
 namespace detail {
 
+/// A = Js W^-1 Js^T (6 x 6, symmetric): the lower triangle summed term by term in joint
+/// order, then mirrored. Shared by the floating-point and the bounded solve.
+template <typename S, int N>
+Mat6<S> weighted_gram(const Jacobian<S, N>& js, const JointVector<S, N>& w_inv) noexcept {
+  Mat6<S> a;
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c <= r; ++c) {
+      S v = S(0);
+      for (int i = 0; i < N; ++i) v += js(r, i) * w_inv(i) * js(c, i);
+      a(r, c) = v;
+      a(c, r) = v;
+    }
+  return a;
+}
+
 /// LDL^T of a symmetric positive definite 6 x 6 matrix (lower triangle read).
 template <typename S>
 struct Ldlt6 {
@@ -415,14 +430,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
   js *= c;
   JointVector<S, N> w_inv;
   for (int i = 0; i < N; ++i) w_inv(i) = S(1) / cfg.weights(i);
-  Mat6<S> a;
-  for (int r = 0; r < 6; ++r)
-    for (int k = 0; k <= r; ++k) {
-      S v = S(0);
-      for (int i = 0; i < N; ++i) v += js(r, i) * w_inv(i) * js(k, i);
-      a(r, k) = v;
-      a(k, r) = v;
-    }
+  const Mat6<S> a = weighted_gram<S, N>(js, w_inv);
   for (int r = 0; r < 6; ++r)
     if (!(a(r, r) < a_limit)) {
       out.error = KinError::OutOfRange;
@@ -633,15 +641,7 @@ InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, const SpatialIncrem
   e.template tail<3>() *= inv_l;
   JointVector<S, N> w_inv;
   for (int i = 0; i < N; ++i) w_inv(i) = S(1) / cfg.weights(i);
-  // A = Js W^-1 Js^T (lower triangle, then mirrored).
-  Mat6<S> a;
-  for (int r = 0; r < 6; ++r)
-    for (int c = 0; c <= r; ++c) {
-      S v = S(0);
-      for (int i = 0; i < N; ++i) v += js(r, i) * w_inv(i) * js(c, i);
-      a(r, c) = v;
-      a(c, r) = v;
-    }
+  const Mat6<S> a = detail::weighted_gram<S, N>(js, w_inv);
   const S trace = a.trace();
   detail::Ldlt6<S> f;
   SingularityReport<S> rep = singularity_geometry<S, N>(j, cfg.geometry, cfg.margins);
