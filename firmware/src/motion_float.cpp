@@ -7,4 +7,10 @@ namespace lieact {
 template class MotionGenerator<float>;
 template class JointMotionGenerator<float, 6>;
 
+// The closed-form rest-to-rest profiles (profiles.hpp).
+template struct motion::ConstantVelocityProfile<float>;
+template struct motion::TrapezoidalProfile<float>;
+template struct motion::MinimumJerkProfile<float>;
+template struct motion::SRampProfile<float>;
+
 }  // namespace lieact
