@@ -8,3 +8,6 @@ lieact_add_suite(test_wide_fixed FIXED SOURCES wide_fixed.cpp TIMEOUT 300)
 # NO_SANITIZE: 65 s under host-asan (ran clean there once, 2026-12-14); the integer arithmetic
 # underneath stays sanitized through test_wide_fixed.
 lieact_add_suite(test_motion_fixed FIXED NO_SANITIZE SOURCES motion_fixed.cpp TIMEOUT 600)
+# The closed-form profiles (profiles.hpp) on PlanFixed against double: durations, samples,
+# limits, exact ends, the normalising roots and the min-jerk phase inference.
+lieact_add_suite(test_motion_profiles_fixed FIXED SOURCES motion_profiles_fixed.cpp TIMEOUT 300)
