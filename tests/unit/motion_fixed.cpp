@@ -1,5 +1,5 @@
 /// The motion module on fixed point (docs/motion.md, "Fixed point"): the 1-D law and the
-/// joint-space generator on the planning scalar PlanFixed = WideFixed<32> (Q32 in int64),
+/// joint-space generator on the planning scalar PlanFixed = WideFixed<40> (Q40 in int64),
 /// run against a double generator fed the same inputs (the targets and limits converted
 /// exactly from their fixed-point values).
 ///

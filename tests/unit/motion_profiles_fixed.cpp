@@ -7,10 +7,11 @@
 /// keep ~1 LSB also for tiny arguments), and a sample is the exact polynomial of those
 /// durations evaluated with a rounding of a few LSB per product. A duration error dT moves a
 /// sample by at most (peak rate of the next derivative) x dT: p by V dT, v by A dT, a by J dT.
-/// So each tolerance is  k LSB (1 + |x|max)  +  (rate) x dT_tol, with dT_tol the duration
-/// tolerance (absolute in LSB, since tiny moves last microseconds, plus a relative part for
-/// the S-ramp cruise, whose length is taken from the sampled plateau velocity: that velocity
-/// is V within a few LSB (1 + V / A), a relative error of up to ~1e-10 over the cruise).
+/// So each tolerance is  64 LSB (1 + |x|max)  +  (rate) x dT_tol, with dT_tol the duration
+/// tolerance 16 LSB (1 + T) (absolute for tiny moves, which last microseconds; relative for
+/// long ones, where d / V rounds in both scalars) plus, for an S-ramp with a cruise, the
+/// cruise error: its length is d / v_c with v_c the sampled plateau velocity, V within
+/// 64 LSB (1 + tj + ta), so tv 64 LSB (1 + tj + ta) / V (1e-3 s for 1e6 s at V = 1e-3).
 /// Quantities that jump at a phase boundary (a of the trapezoid, j of the S-ramp, v of the
 /// constant-velocity profile) are compared only away from the double boundaries.
 /// Seeded fuzz: d = 0, tiny d (1e-9 .. 1e-6), normal and large d (up to 1e3 m); V 0.001..10,
