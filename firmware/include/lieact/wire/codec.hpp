@@ -11,6 +11,7 @@
 #include <lieact/lie/quaternion.hpp>
 #include <lieact/lie/se3.hpp>
 #include <lieact/wire/bytes.hpp>
+#include <lieact/wire/f32_fixed.hpp>
 #include <lieact/wire/frames.hpp>
 
 /// Codecs of the version-1 payloads: features, commands, status (docs/wire.md has every
@@ -20,8 +21,9 @@
 ///   - a pose is a unit quaternion (w, x, y, z), Hamilton convention, encoded with w >= 0,
 ///     then the translation (x, y, z) in m: the pose a_T_b maps b-coordinates to a;
 ///   - times are int64 ns of the controller clock, valid in [0, 2^62].
-/// S is the scalar of the decoded values (float, double, or the fixed-point type through
-/// ScalarTraits<S>::from_double / to_double). Encoders check values with the same predicates
+/// S is the scalar of the decoded values (float, double through ScalarTraits<S>::from_double /
+/// to_double; Fixed<F> by integer operations on the binary32 bits, f32_fixed.hpp, with the same
+/// values as the double path). Encoders check values with the same predicates
 /// as the decoders after rounding to binary32, so an encoded frame always decodes.
 
 namespace lieact::wire {
@@ -129,15 +131,18 @@ namespace detail {
 
 template <typename S>
 float to_f32(S x) noexcept {
-  return static_cast<float>(ScalarTraits<S>::to_double(x));
+  if constexpr (kIsFixed<S>) return f32_from_fixed(x);
+  else return static_cast<float>(ScalarTraits<S>::to_double(x));
 }
 
 template <typename S>
 S from_f32(float x) noexcept {
-  return ScalarTraits<S>::from_double(static_cast<double>(x));
+  if constexpr (kIsFixed<S>) return fixed_from_f32<S::kFracBits>(x);
+  else return ScalarTraits<S>::from_double(static_cast<double>(x));
 }
 
-inline bool f32_finite(float x) noexcept { return __builtin_isfinite(x); }
+/// On the bits (= __builtin_isfinite; no soft-float comparison on an FPU-less board).
+inline bool f32_finite(float x) noexcept { return f32_bits_finite(std::bit_cast<std::uint32_t>(x)); }
 
 /// Keeps the first error seen.
 inline void note(WireError& e, WireError now) noexcept {
