@@ -9,3 +9,7 @@ if(TARGET test_control_noalloc)
   # (at -O1, the sanitizer build) pairs the inlined new/delete and misreads them as mismatched.
   target_compile_options(test_control_noalloc PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
 endif()
+# The control task on fixed point (LieFixed poses, PlanFixed planning) against the double task
+# on the same wire inputs, and the integer binary32 / ns / um conversions; host and the boards
+# (cortex-m3: shorter scenarios).
+lieact_add_suite(test_control_fixed FIXED SOURCES control_fixed.cpp TIMEOUT 900)

@@ -8,14 +8,14 @@ lieact_add_suite(test_fixed_lie FIXED SOURCES fixed_lie.cpp TIMEOUT 300)
 # mean): accuracy against double, saturation status. Host ~1e4 cases per check; boards ~200.
 lieact_add_suite(test_fixed_lie_ext FIXED SOURCES fixed_lie_ext.cpp TIMEOUT 300)
 
-# The fixed-point objects of the cortex-m3 library (lie_fixed, kinematics_fixed, motion_fixed:
-# every class instantiated on Fixed<28> / WideFixed<40>) link no floating-point code: constants
+# The fixed-point objects of the cortex-m3 library (lie_fixed, kinematics_fixed, motion_fixed,
+# control_fixed: every class instantiated on Fixed<28> / WideFixed<40>) link no floating-point code: constants
 # fold at compile time (detail::lit, consteval), model tables convert by integer code. This
 # guards what an application on the FPU-less board may use, beyond the demo images that
 # no_float_in_app_images checks.
 if(LIEACT_CORTEX_M AND LIEACT_TEST_SET STREQUAL "fixed" AND CMAKE_NM)
   set(_objs "")
-  foreach(_m lie_fixed kinematics_fixed motion_fixed)
+  foreach(_m lie_fixed kinematics_fixed motion_fixed control_fixed)
     list(APPEND _objs ${PROJECT_BINARY_DIR}/firmware/CMakeFiles/lieact_core.dir/src/${_m}.cpp${CMAKE_CXX_OUTPUT_EXTENSION})
   endforeach()
   list(JOIN _objs "|" _objs)

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include <lieact/activation/feature.hpp>
 #include <lieact/activation/spsc_queue.hpp>
@@ -15,6 +16,8 @@
 #include <lieact/lie/so3.hpp>
 #include <lieact/motion/generator.hpp>
 #include <lieact/motion/joint.hpp>
+#include <lieact/scalar/fixed_traits.hpp>
+#include <lieact/scalar/wide_fixed.hpp>
 #include <lieact/wire/codec.hpp>
 
 /// The control task (thesis 4.1.3, "a low-level robot controller"; docs/control.md).
@@ -47,15 +50,20 @@ struct [[nodiscard]] Created {
   bool ok() const noexcept { return error == ConfigError::None; }
 };
 
-template <typename S, int N, std::size_t InboxCapacity = 16>
+/// S: poses, joint values and the inbox / status scalar; P: the planning scalar of the motion
+/// generators (P = S for float and double; ControlTask<LieFixed, 6, 16, PlanFixed> plans in
+/// WideFixed<40>: SI rates, stop times and the singularity / joint-limit extrapolations are
+/// computed in P, the joint increment is rescaled with per-cycle limits, docs/fixed_point.md).
+template <typename S, int N, std::size_t InboxCapacity = 16, typename P = S>
 class ControlTask {
  public:
-  using Config = ControlConfig<S, N>;
+  using Config = ControlConfig<S, N, P>;
   using Input = CycleInput<S, N>;
   using Output = CycleOutput<S, N>;
   using Item = InboxItem<S>;
   using Inbox = SpscQueue<Item, InboxCapacity>;
   using Vec = JointVector<S, N>;
+  using PVec = JointVector<P, N>;
   using Pose = SE3<S>;
 
   /// Builds the task. A configuration refused by validate() gives an inert task: config_error()
@@ -64,10 +72,12 @@ class ControlTask {
   explicit ControlTask(const Config& cfg) noexcept
       : cfg_(cfg),
         error_(validate(cfg)),
-        period_(ScalarTraits<S>::from_double(static_cast<double>(cfg.period_ns) * 1e-9)),
-        gen_(cfg.motion, period_, Pose()),
-        jog_(joint_limits(cfg), period_, cfg.model.ready),
-        scale_limits_(rescale_limits(cfg)) {}
+        period_(scalar_from_decimal<S>(cfg.period_ns, 9)),
+        period_p_(plan_period(cfg, period_)),
+        gen_(cfg.motion, period_p_, Pose()),
+        jog_(joint_limits(cfg), period_p_, cfg.model.ready.template cast<P>()),
+        scale_limits_(rescale_limits(cfg)),
+        cycle_limits_(cycle_limits(cfg, period_p_)) {}
 
   ControlTask(const ControlTask&) = delete;
   ControlTask& operator=(const ControlTask&) = delete;
@@ -115,42 +125,80 @@ class ControlTask {
   const Output& output() const noexcept { return out_; }
   const Pose& target() const noexcept { return target_; }
   const JointState<S, N>& commanded() const noexcept { return js_; }
-  const MotionGenerator<S>& generator() const noexcept { return gen_; }
+  const MotionGenerator<P, S>& generator() const noexcept { return gen_; }
   GripperPhase gripper_phase() const noexcept { return gphase_; }
   S period_s() const noexcept { return period_; }
+  /// The period in the planning scalar (= period_s() when P = S; 9e-13 s LSB for PlanFixed).
+  P plan_period_s() const noexcept { return period_p_; }
   /// Wire state of the current task state (docs/control.md has the table).
   wire::WireState wire_state() const noexcept;
 
  private:
-  static JointArray<motion::AxisLimits<S>, N> joint_limits(const Config& c) noexcept {
-    JointArray<motion::AxisLimits<S>, N> l;
+  static constexpr bool kCycleUnits = !std::is_same_v<S, P>;  ///< rescale with CycleLimits
+  static P to_p(S x) noexcept { return static_cast<P>(x); }
+  static S to_s(P x) noexcept { return static_cast<S>(x); }
+  static P plan_period(const Config& c, S period) noexcept {
+    if constexpr (std::is_same_v<S, P>) return period;
+    else return scalar_from_decimal<P>(c.period_ns, 9);
+  }
+  static JointArray<motion::AxisLimits<P>, N> joint_limits(const Config& c) noexcept {
+    JointArray<motion::AxisLimits<P>, N> l;
     for (int i = 0; i < N; ++i) {
-      l[static_cast<std::size_t>(i)] = {c.model.limits.velocity(i), c.model.limits.acceleration(i),
-                                        c.model.limits.jerk(i)};
+      l[static_cast<std::size_t>(i)] = {joint_velocity_limit(c, i), joint_acceleration_limit(c, i),
+                                        joint_jerk_limit(c, i)};
+    }
+    return l;
+  }
+  /// Per-cycle limits of the fixed-point rescaling (v dt, a dt^2, j dt^3 computed in P and
+  /// rounded to S); the rates that are off become max() (no increment of one cycle reaches it).
+  static CycleLimits<S, N> cycle_limits(const Config& c, P dt) noexcept {
+    CycleLimits<S, N> l;
+    if constexpr (kCycleUnits) {
+      for (int i = 0; i < N; ++i) {
+        l.lower(i) = c.model.limits.lower(i);
+        l.upper(i) = c.model.limits.upper(i);
+        l.step(i) = to_s(joint_velocity_limit(c, i) * dt);
+        l.step_change(i) = c.limit_joint_acceleration ? to_s(joint_acceleration_limit(c, i) * dt * dt) : S::max();
+        l.step_change2(i) = c.limit_joint_acceleration && c.limit_joint_jerk
+                                ? to_s(joint_jerk_limit(c, i) * dt * dt * dt)
+                                : S::max();
+      }
+    } else {
+      (void)c;
+      (void)dt;
+      l.lower.setZero();
+      l.upper.setZero();
+      l.step.setZero();
+      l.step_change.setZero();
+      l.step_change2.setZero();
     }
     return l;
   }
   static JointLimits<S, N> rescale_limits(const Config& c) noexcept {
     JointLimits<S, N> l = c.model.limits;
-    // Off = a bound no increment of one period can reach.
-    const S huge = motion::lit<S>(1e30);
-    if (!c.limit_joint_acceleration) l.acceleration.setConstant(huge);
-    if (!c.limit_joint_acceleration || !c.limit_joint_jerk) l.jerk.setConstant(huge);
+    if constexpr (!kCycleUnits) {  // (P != S: unused, cycle_limits)
+      // Off = a bound no increment of one period can reach.
+      const S huge = motion::lit<S>(1e30);
+      if (!c.limit_joint_acceleration) l.acceleration.setConstant(huge);
+      if (!c.limit_joint_acceleration || !c.limit_joint_jerk) l.jerk.setConstant(huge);
+    }
     return l;
   }
   static S norm3(const Vec3<S>& v) noexcept { return ScalarTraits<S>::sqrt(v.squaredNorm()); }
+  static P norm3p(const Vec3<P>& v) noexcept { return ScalarTraits<P>::sqrt(v.squaredNorm()); }
   static bool finite_pose(const Pose& p) noexcept {
     return p.rotation_matrix().allFinite() && p.translation().allFinite();
   }
   Pose tool_pose(const Vec& q) const noexcept { return cfg_.model.chain.forward_tool(q); }
   /// Time the generator needs to stop from its current speed (v/A + A/J, the larger of the
   /// linear and the angular part; an upper bound of the jerk-limited stop from zero acceleration).
-  S stop_time() const noexcept {
-    const MotionLimits<S>& l = cfg_.motion;
-    const S vl = norm3(gen_.origin_velocity());
-    const S va = norm3(Vec3<S>(gen_.twist().template head<3>()));
-    const S tl = vl / l.a_lin + l.a_lin / l.j_lin;
-    const S ta = va / l.a_ang + l.a_ang / l.j_ang;
+  /// In P (angular_velocity() is the angular part of twist(), kept in P).
+  P stop_time() const noexcept {
+    const MotionLimits<P>& l = cfg_.motion;
+    const P vl = norm3p(gen_.origin_velocity());
+    const P va = norm3p(gen_.angular_velocity());
+    const P tl = vl / l.a_lin + l.a_lin / l.j_lin;
+    const P ta = va / l.a_ang + l.a_ang / l.j_ang;
     return tl > ta ? tl : ta;
   }
   bool stopped_state() const noexcept { return state_ == State::ProtectiveStop || state_ == State::Fault; }
@@ -228,9 +276,12 @@ class ControlTask {
   Config cfg_;
   ConfigError error_;
   S period_;
-  MotionGenerator<S> gen_;
-  JointMotionGenerator<S, N> jog_;
-  JointLimits<S, N> scale_limits_;  ///< limits the increment is rescaled to
+  P period_p_;
+  MotionGenerator<P, S> gen_;
+  JointMotionGenerator<P, N> jog_;
+  JointLimits<S, N> scale_limits_;  ///< limits the increment is rescaled to (SI, P = S)
+  CycleLimits<S, N> cycle_limits_;  ///< the same per cycle (P != S)
+  CycleState<S, N> cs_{};           ///< rate state of cycle_limits_ (P != S)
   Inbox inbox_{};
   std::atomic<std::uint32_t> dropped_{0};
 
@@ -248,8 +299,8 @@ class ControlTask {
   TimeNs last_fresh_ = 0;
   std::uint32_t consecutive_overruns_ = 0;
   std::uint32_t faults_ = 0;
-  S override_ = S(1);
-  S ratio_prev_[4] = {S(0), S(0), S(0), S(0)};
+  P override_ = P(1);
+  P ratio_prev_[4] = {P(0), P(0), P(0), P(0)};
   bool have_ratio_ = false;
 
   JointState<S, N> js_{};        ///< commanded q and the rates of the applied increments
@@ -267,13 +318,13 @@ class ControlTask {
 
 // ------------------------------------------------------------------------------------------
 
-template <typename S, int N, std::size_t C>
-Created<ControlTask<S, N, C>> ControlTask<S, N, C>::create(const Config& cfg) noexcept {
+template <typename S, int N, std::size_t C, typename P>
+Created<ControlTask<S, N, C, P>> ControlTask<S, N, C, P>::create(const Config& cfg) noexcept {
   return Created<ControlTask>{ControlTask(cfg), validate(cfg)};
 }
 
-template <typename S, int N, std::size_t C>
-wire::WireState ControlTask<S, N, C>::wire_state() const noexcept {
+template <typename S, int N, std::size_t C, typename P>
+wire::WireState ControlTask<S, N, C, P>::wire_state() const noexcept {
   if (error_ != ConfigError::None) return wire::WireState::Fault;
   switch (state_) {
     case State::Idle: return synced_ ? wire::WireState::Idle : wire::WireState::Init;
@@ -288,8 +339,8 @@ wire::WireState ControlTask<S, N, C>::wire_state() const noexcept {
   return wire::WireState::Fault;
 }
 
-template <typename S, int N, std::size_t C>
-const typename ControlTask<S, N, C>::Output& ControlTask<S, N, C>::cycle(const Input& in) noexcept {
+template <typename S, int N, std::size_t C, typename P>
+const typename ControlTask<S, N, C, P>::Output& ControlTask<S, N, C, P>::cycle(const Input& in) noexcept {
   out_.event_count = 0;
   out_.events_dropped = 0;
   out_.gripper = GripperRequest{};
@@ -327,13 +378,13 @@ const typename ControlTask<S, N, C>::Output& ControlTask<S, N, C>::cycle(const I
   out_.q_command = js_.q;
   out_.state = state_;
   out_.reason = reason_;
-  out_.speed_override = override_;
+  out_.speed_override = to_s(override_);
   fill_status(in);
   return out_;
 }
 
-template <typename S, int N, std::size_t C>
-void ControlTask<S, N, C>::check_overrun(const Input& in) noexcept {
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::check_overrun(const Input& in) noexcept {
   bool over = false;
   if (have_prev_now_ && now_ - prev_now_ > cfg_.period_ns + cfg_.late_tolerance_ns) {
     ++counters_.late_starts;
@@ -360,8 +411,8 @@ void ControlTask<S, N, C>::check_overrun(const Input& in) noexcept {
     enter_stop(Reason::LateCycle, wire::fault::kLateCycle);
 }
 
-template <typename S, int N, std::size_t C>
-void ControlTask<S, N, C>::check_feedback(const Input& in) noexcept {
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::check_feedback(const Input& in) noexcept {
   const ArmFeedback<S, N>& fb = in.arm;
   if (fb.fresh && fb.valid) {
     last_fresh_ = now_;
@@ -393,39 +444,44 @@ void ControlTask<S, N, C>::check_feedback(const Input& in) noexcept {
   if (since > cfg_.watchdog_ns) enter_fault(Reason::LostFeedback, wire::fault::kLinkLost);
 }
 
-template <typename S, int N, std::size_t C>
-void ControlTask<S, N, C>::sync_from(const Vec& q) noexcept {
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::sync_from(const Vec& q) noexcept {
   js_ = JointState<S, N>{};
   js_.q = q;
+  cs_ = CycleState<S, N>{};
+  cs_.q = q;
   restart_cartesian_at_command();
   jog_mode_ = false;
   synced_ = true;
 }
 
-template <typename S, int N, std::size_t C>
-void ControlTask<S, N, C>::restart_cartesian_at_command() noexcept {
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::restart_cartesian_at_command() noexcept {
   const Pose p = tool_pose(js_.q);
-  gen_ = MotionGenerator<S>(cfg_.motion, period_, p);
-  override_ = S(1);
+  gen_ = MotionGenerator<P, S>(cfg_.motion, period_p_, p);
+  override_ = P(1);
   target_ = p;
   cmd_pose_ = p;
   js_.qd.setZero();
   js_.qdd.setZero();
+  cs_.q = js_.q;
+  cs_.dq_prev.setZero();
+  cs_.ddq_prev.setZero();
   have_ratio_ = false;
   rescaling_ = false;
 }
 
 // ---- inbox ----
 
-template <typename S, int N, std::size_t C>
-void ControlTask<S, N, C>::handle(const Item& it) noexcept {
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::handle(const Item& it) noexcept {
   if (it.kind == ItemKind::Feature) handle_feature(it.feature);
   else if (it.kind == ItemKind::Command) handle_command(it.command);
   else reject(Reject::UnknownKind);
 }
 
-template <typename S, int N, std::size_t C>
-bool ControlTask<S, N, C>::accepts_targets() noexcept {
+template <typename S, int N, std::size_t C, typename P>
+bool ControlTask<S, N, C, P>::accepts_targets() noexcept {
   if (!synced_ || stopped_state() || jog_mode_) {
     reject(Reject::BadState);
     return false;
@@ -433,8 +489,8 @@ bool ControlTask<S, N, C>::accepts_targets() noexcept {
   return true;
 }
 
-template <typename S, int N, std::size_t C>
-bool ControlTask<S, N, C>::check_pose_target(const Pose& t) noexcept {
+template <typename S, int N, std::size_t C, typename P>
+bool ControlTask<S, N, C, P>::check_pose_target(const Pose& t) noexcept {
   const KinError e = cfg_.model.check_target(t, motion::lit<S>(1e-4));
   switch (e) {
     case KinError::None: return true;
@@ -444,15 +500,15 @@ bool ControlTask<S, N, C>::check_pose_target(const Pose& t) noexcept {
   }
 }
 
-template <typename S, int N, std::size_t C>
-void ControlTask<S, N, C>::set_global_target(const Pose& t) noexcept {
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::set_global_target(const Pose& t) noexcept {
   target_ = t;
   gen_.set_target(t);
   if (state_ == State::Idle || state_ == State::Holding) transition(State::Following, Reason::NewTarget);
 }
 
-template <typename S, int N, std::size_t C>
-void ControlTask<S, N, C>::handle_feature(const wire::FeatureMessage<S>& m) noexcept {
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::handle_feature(const wire::FeatureMessage<S>& m) noexcept {
   const FeatureSE3<S>& f = m.feature;
   switch (check_time(f.t, now_, cfg_.freshness)) {
     case TimeCheck::Ok: break;
@@ -481,8 +537,8 @@ void ControlTask<S, N, C>::handle_feature(const wire::FeatureMessage<S>& m) noex
   set_global_target(t);
 }
 
-template <typename S, int N, std::size_t C>
-void ControlTask<S, N, C>::handle_command(const wire::Command<S>& c) noexcept {
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::handle_command(const wire::Command<S>& c) noexcept {
   using wire::CommandKind;
   if (c.kind == CommandKind::Stop) {  // a stop is honoured whatever its stamp
     ++counters_.commands_accepted;
@@ -538,16 +594,16 @@ void ControlTask<S, N, C>::handle_command(const wire::Command<S>& c) noexcept {
         reject(Reject::NonFinite);
         return;
       }
-      S ratio = S(0);
+      P ratio = P(0);
       for (int i = 0; i < N; ++i) {
-        const S r = ScalarTraits<S>::abs(v(i)) / cfg_.model.limits.velocity(i);
-        if (r > S(1)) {
+        const P r = to_p(ScalarTraits<S>::abs(v(i))) / joint_velocity_limit(cfg_, i);
+        if (r > P(1)) {
           reject(Reject::OutOfRange);
           return;
         }
         if (r > ratio) ratio = r;
       }
-      const S d = ScalarTraits<S>::from_double(static_cast<double>(c.jog_duration) * 1e-9);
+      const S d = scalar_from_decimal<S>(c.jog_duration, 9);
       Vec qt = js_.q + d * v;
       for (int i = 0; i < N; ++i) {
         const S lo = cfg_.model.limits.lower(i) + cfg_.joint_margin;
@@ -559,10 +615,10 @@ void ControlTask<S, N, C>::handle_command(const wire::Command<S>& c) noexcept {
         if (qt(i) > hi_i) qt(i) = hi_i;
       }
       ++counters_.commands_accepted;
-      jog_.inject_state(js_.q, Vec::Zero(), Vec::Zero());
+      jog_.inject_state(js_.q.template cast<P>(), PVec::Zero(), PVec::Zero());
       jog_.resume();
-      jog_.set_speed_override(ratio > S(0) ? ratio : S(1));
-      jog_.set_target(qt);
+      jog_.set_speed_override(ratio > P(0) ? ratio : P(1));
+      jog_.set_target(qt.template cast<P>());
       jog_mode_ = true;
       transition(State::Following, Reason::JointJog);
       return;
@@ -574,21 +630,58 @@ void ControlTask<S, N, C>::handle_command(const wire::Command<S>& c) noexcept {
   reject(Reject::UnknownKind);
 }
 
-template <typename S, int N, std::size_t C>
-void ControlTask<S, N, C>::gripper_command(const wire::Command<S>& c) noexcept {
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::gripper_command(const wire::Command<S>& c) noexcept {
   using T = ScalarTraits<S>;
   if (!T::isfinite(c.gripper_width) || !T::isfinite(c.gripper_speed) || !T::isfinite(c.gripper_force)) {
     reject(Reject::NonFinite);
     return;
   }
   const GripperConfig& g = cfg_.gripper;
-  // Range checks in double before the integer conversion (no overflow for huge values).
-  const double w = T::to_double(c.gripper_width) * 1e6;
-  const double v = T::to_double(c.gripper_speed) * 1e6;
-  const double f = T::to_double(c.gripper_force) * 1e3;
-  if (!(w >= static_cast<double>(g.min_width_um) - 0.5 && w <= static_cast<double>(g.max_width_um) + 0.5 &&
-        v >= 0.0 && v <= static_cast<double>(g.max_speed_um_s) + 0.5 && f >= 0.0 &&
-        f <= static_cast<double>(g.max_force_mN) + 0.5)) {
+  // Width and speed in um (um/s), force in mN, rounded half up; range checks before the
+  // integer conversion (no overflow for huge values).
+  bool in_range = false;
+  std::int32_t w_um = 0, v_um = 0, f_mN = 0;
+  bool v_pos = false, f_pos = false;
+  if constexpr (ScalarTraits<S>::bounded) {
+    // Exact: x = raw 10^k 2^-F in units of 2^-F (|raw| < 2^31, so below 2^51); the double
+    // path computes the same products exactly.
+    constexpr int F = S::kFracBits;
+    const std::int64_t W = static_cast<std::int64_t>(c.gripper_width.raw()) * 1000000;
+    const std::int64_t V = static_cast<std::int64_t>(c.gripper_speed.raw()) * 1000000;
+    const std::int64_t Fo = static_cast<std::int64_t>(c.gripper_force.raw()) * 1000;
+    // x >= b - 0.5  <=>  2 x 2^F >= (2 b - 1) 2^F
+    auto ge = [](std::int64_t x, std::int32_t b) { return 2 * x >= (2 * static_cast<std::int64_t>(b) - 1) * (std::int64_t{1} << F); };
+    auto le = [](std::int64_t x, std::int32_t b) { return 2 * x <= (2 * static_cast<std::int64_t>(b) + 1) * (std::int64_t{1} << F); };
+    in_range = ge(W, g.min_width_um) && le(W, g.max_width_um) && V >= 0 && le(V, g.max_speed_um_s) && Fo >= 0 &&
+               le(Fo, g.max_force_mN);
+    auto round = [](std::int64_t x) {  // x >= -2^(F-1) here
+      return static_cast<std::int32_t>((x + (std::int64_t{1} << (F - 1))) >> F);
+    };
+    if (in_range) {
+      w_um = round(W);
+      v_um = round(V);
+      f_mN = round(Fo);
+      v_pos = V > 0;
+      f_pos = Fo > 0;
+    }
+  } else {
+    const double w = T::to_double(c.gripper_width) * 1e6;
+    const double v = T::to_double(c.gripper_speed) * 1e6;
+    const double f = T::to_double(c.gripper_force) * 1e3;
+    in_range = w >= static_cast<double>(g.min_width_um) - 0.5 && w <= static_cast<double>(g.max_width_um) + 0.5 &&
+               v >= 0.0 && v <= static_cast<double>(g.max_speed_um_s) + 0.5 && f >= 0.0 &&
+               f <= static_cast<double>(g.max_force_mN) + 0.5;
+    auto round = [](double x) { return static_cast<std::int32_t>(x + 0.5); };
+    if (in_range) {
+      w_um = round(w);
+      v_um = round(v);
+      f_mN = round(f);
+      v_pos = v > 0.0;
+      f_pos = f > 0.0;
+    }
+  }
+  if (!in_range) {
     reject(Reject::OutOfRange);
     return;
   }
@@ -596,17 +689,16 @@ void ControlTask<S, N, C>::gripper_command(const wire::Command<S>& c) noexcept {
     reject(Reject::BadState);
     return;
   }
-  auto round = [](double x) { return static_cast<std::int32_t>(x + 0.5); };
   GripperRequest r;
-  r.width_um = round(w);
+  r.width_um = w_um;
   if (r.width_um < g.min_width_um) r.width_um = g.min_width_um;
   if (r.width_um > g.max_width_um) r.width_um = g.max_width_um;
-  if (f > 0.0) {
+  if (f_pos) {
     r.action = GripperAction::Grip;
-    r.force_mN = round(f) > 0 ? round(f) : 1;
-  } else if (v > 0.0) {
+    r.force_mN = f_mN > 0 ? f_mN : 1;
+  } else if (v_pos) {
     r.action = GripperAction::Move;
-    r.speed_um_s = round(v) > 0 ? round(v) : 1;
+    r.speed_um_s = v_um > 0 ? v_um : 1;
   } else if (r.width_um >= g.max_width_um) {
     r.action = GripperAction::Open;
   } else if (r.width_um <= g.min_width_um) {
@@ -624,8 +716,8 @@ void ControlTask<S, N, C>::gripper_command(const wire::Command<S>& c) noexcept {
   set_gripper_phase(GripperPhase::Requested);
 }
 
-template <typename S, int N, std::size_t C>
-void ControlTask<S, N, C>::reset_command() noexcept {
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::reset_command() noexcept {
   if (!synced_ && state_ != State::Fault) {
     reject(Reject::BadState);
     return;
@@ -664,30 +756,46 @@ void ControlTask<S, N, C>::reset_command() noexcept {
 
 // ---- motion ----
 
-template <typename S, int N, std::size_t C>
-void ControlTask<S, N, C>::apply_increment(const Vec& dq, S& scale_out) noexcept {
-  const LimitScale<S> ls = limit_scale(scale_limits_, js_, dq, period_);
-  S s = ls.error == KinError::None ? ls.scale : S(0);
-  if (s > S(1)) s = S(1);
-  if (!(s >= S(0))) s = S(0);
-  js_.advance(s * dq, period_);
-  scale_out = s;
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::apply_increment(const Vec& dq, S& scale_out) noexcept {
+  if constexpr (kCycleUnits) {
+    const LimitScale<S> ls = limit_scale_cycle(cycle_limits_, cs_, dq);
+    S s = ls.error == KinError::None ? ls.scale : S(0);
+    if (s > S(1)) s = S(1);
+    if (!(s >= S(0))) s = S(0);
+    const Vec applied = s * dq;
+    cs_.advance(applied);
+    // The SI view (status, commanded()): qd = dq / dt fits (|dq| <= v dt); qdd saturates
+    // beyond the Q28 range (it is reported only).
+    const Vec qd_new = applied / period_;
+    js_.qdd = (qd_new - js_.qd) / period_;
+    js_.qd = qd_new;
+    js_.q = cs_.q;
+    scale_out = s;
+  } else {
+    const LimitScale<S> ls = limit_scale(scale_limits_, js_, dq, period_);
+    S s = ls.error == KinError::None ? ls.scale : S(0);
+    if (s > S(1)) s = S(1);
+    if (!(s >= S(0))) s = S(0);
+    js_.advance(s * dq, period_);
+    scale_out = s;
+  }
 }
 
-template <typename S, int N, std::size_t C>
-void ControlTask<S, N, C>::step_jog() noexcept {
-  const JointSample<S, N> smp = jog_.step();
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::step_jog() noexcept {
+  const JointSample<P, N> smp = jog_.step();
   S s = S(1);
-  apply_increment(Vec(smp.q - js_.q), s);
+  apply_increment(Vec(smp.q.template cast<S>() - js_.q), s);
   out_.limit_scale = s;
   if (s < motion::lit<S>(1.0) - S(64) * ScalarTraits<S>::epsilon()) {
     ++counters_.rescaled_cycles;
-    Vec qd, qdd;
+    PVec qd, qdd;
     for (int i = 0; i < N; ++i) {
-      qd(i) = s * jog_.joint_state(i).v;
-      qdd(i) = s * jog_.joint_state(i).a;
+      qd(i) = to_p(s) * jog_.joint_state(i).v;
+      qdd(i) = to_p(s) * jog_.joint_state(i).a;
     }
-    jog_.inject_state(js_.q, qd, qdd);
+    jog_.inject_state(js_.q.template cast<P>(), qd, qdd);
   }
   if (smp.reached && state_ == State::Following) {
     jog_mode_ = false;
@@ -696,8 +804,8 @@ void ControlTask<S, N, C>::step_jog() noexcept {
   }
 }
 
-template <typename S, int N, std::size_t C>
-void ControlTask<S, N, C>::step_motion() noexcept {
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::step_motion() noexcept {
   using T = ScalarTraits<S>;
   const MotionSample<S> smp = gen_.step();
   if (smp.reached && state_ == State::Following) transition(State::Holding, Reason::TargetReached);
@@ -723,17 +831,17 @@ void ControlTask<S, N, C>::step_motion() noexcept {
   const SingularityReport<S>& rep = r.singularity;
   const SingularityMargins<S>& m = cfg_.inverse.margins;
   if (rep.any()) ++counters_.solver_singular;
-  const S ratio[4] = {rep.sigma_min / m.sigma, rep.wrist / m.wrist, rep.elbow / m.elbow,
-                      rep.shoulder / m.shoulder};
+  const P ratio[4] = {to_p(rep.sigma_min) / to_p(m.sigma), to_p(rep.wrist) / to_p(m.wrist),
+                      to_p(rep.elbow) / to_p(m.elbow), to_p(rep.shoulder) / to_p(m.shoulder)};
   const bool classified[4] = {true, rep.wrist >= S(0), rep.elbow >= S(0), rep.shoulder >= S(0)};
-  const S t_stop = stop_time();
+  const P t_stop = stop_time();
   bool ahead = false;
   for (int k = 0; k < 4; ++k) {
     const std::size_t u = static_cast<std::size_t>(k);
     if (!classified[u]) continue;
     if (have_ratio_ && ratio[u] < ratio_prev_[u]) {
-      const S rate = (ratio_prev_[u] - ratio[u]) / period_;  // > 0: approaching
-      if (ratio[u] - rate * t_stop < S(1)) ahead = true;
+      const P rate = (ratio_prev_[u] - ratio[u]) / period_p_;  // > 0: approaching
+      if (ratio[u] - rate * t_stop < P(1)) ahead = true;
     }
     ratio_prev_[u] = ratio[u];
   }
@@ -745,13 +853,13 @@ void ControlTask<S, N, C>::step_motion() noexcept {
   // constant mapping), at least v^2 / (2 a_max) of the joint itself.
   if (state_ == State::Following) {
     for (int i = 0; i < N; ++i) {
-      const S v = r.dq(i) / period_;
-      const S b_joint = v * v / (S(2) * cfg_.model.limits.acceleration(i));
-      const S b_cart = T::abs(v) * t_stop;
-      const S brake = b_joint > b_cart ? b_joint : b_cart;
-      const S qn = js_.q(i) + r.dq(i);
-      if ((v > S(0) && qn + brake > cfg_.model.limits.upper(i) - cfg_.joint_margin) ||
-          (v < S(0) && qn - brake < cfg_.model.limits.lower(i) + cfg_.joint_margin)) {
+      const P v = to_p(r.dq(i)) / period_p_;
+      const P b_joint = v * v / (P(2) * joint_acceleration_limit(cfg_, i));
+      const P b_cart = ScalarTraits<P>::abs(v) * t_stop;
+      const P brake = b_joint > b_cart ? b_joint : b_cart;
+      const P qn = to_p(js_.q(i) + r.dq(i));
+      if ((v > P(0) && qn + brake > to_p(cfg_.model.limits.upper(i) - cfg_.joint_margin)) ||
+          (v < P(0) && qn - brake < to_p(cfg_.model.limits.lower(i) + cfg_.joint_margin))) {
         enter_stop(Reason::JointLimit, wire::fault::kJointLimit);
         break;
       }
@@ -768,9 +876,9 @@ void ControlTask<S, N, C>::step_motion() noexcept {
   // rescale itself) and a working speed the arm achieved.
   const Pose prev = cmd_pose_;
   cmd_pose_ = s < S(1) ? Pose(Pose::exp(Twist<S>(s * x.twist)) * now_pose) : smp.pose;
-  const S inv_t = S(1) / period_;
-  const Vec3<S> v_new = (cmd_pose_.translation() - prev.translation()) * inv_t;
-  const Vec3<S> w_new = (cmd_pose_.rotation() * prev.rotation().inverse()).log() * inv_t;
+  const P inv_t = P(1) / period_p_;  // in P: 1 / dt is beyond the Q28 range
+  const Vec3<P> v_new = Vec3<S>(cmd_pose_.translation() - prev.translation()).template cast<P>() * inv_t;
+  const Vec3<P> w_new = Vec3<S>((cmd_pose_.rotation() * prev.rotation().inverse()).log()).template cast<P>() * inv_t;
 
   const S rescale_tol = motion::lit<S>(1.0) - S(64) * T::epsilon();
   if (s < rescale_tol) {
@@ -783,26 +891,32 @@ void ControlTask<S, N, C>::step_motion() noexcept {
       emit(e);
     }
     rescaling_ = true;
-    const Vec3<S> w = s * Vec3<S>(gen_.twist().template head<3>());
-    const Vec3<S> v = s * gen_.origin_velocity();
-    Twist<S> tw;
+    // In P (angular_velocity() = the angular part of twist()); the twist and acceleration
+    // are rounded to S for inject_state (Q28: accelerations above 8 m/s^2, rad/s^2 saturate).
+    const P sp = to_p(s);
+    const Vec3<P> w = sp * gen_.angular_velocity();
+    const Vec3<P> v = sp * gen_.origin_velocity();
+    Twist<P> tw;
     tw.template head<3>() = w;
-    tw.template tail<3>() = v - cross(w, cmd_pose_.translation());
-    gen_.inject_state(cmd_pose_, tw, Twist<S>(s * gen_.acceleration()));
+    tw.template tail<3>() = v - cross(w, Vec3<P>(cmd_pose_.translation().template cast<P>()));
+    Twist<P> acc;
+    acc.template head<3>() = sp * gen_.angular_acceleration();
+    acc.template tail<3>() = sp * gen_.origin_acceleration();
+    gen_.inject_state(cmd_pose_, tw.template cast<S>(), acc.template cast<S>());
     if (!stopped_state()) {
-      const S ratio_lin = norm3(v_new) / cfg_.motion.v_lin;
-      const S ratio_ang = norm3(w_new) / cfg_.motion.v_ang;
-      S k = (ratio_lin > ratio_ang ? ratio_lin : ratio_ang) * motion::lit<S>(0.95);
+      const P ratio_lin = norm3p(v_new) / cfg_.motion.v_lin;
+      const P ratio_ang = norm3p(w_new) / cfg_.motion.v_ang;
+      P k = (ratio_lin > ratio_ang ? ratio_lin : ratio_ang) * motion::lit<P>(0.95);
       if (k > override_) k = override_;
-      if (k < motion::lit<S>(0.02)) k = motion::lit<S>(0.02);
+      if (k < motion::lit<P>(0.02)) k = motion::lit<P>(0.02);
       override_ = k;
       gen_.set_speed_override(override_);
     }
   } else {
     rescaling_ = false;
-    if (override_ < S(1) && !stopped_state()) {
-      override_ += cfg_.override_recovery_per_s * period_;
-      if (override_ > S(1)) override_ = S(1);
+    if (override_ < P(1) && !stopped_state()) {
+      override_ += to_p(cfg_.override_recovery_per_s) * period_p_;
+      if (override_ > P(1)) override_ = P(1);
       gen_.set_speed_override(override_);
     }
   }
@@ -810,8 +924,8 @@ void ControlTask<S, N, C>::step_motion() noexcept {
 
 // ---- gripper ----
 
-template <typename S, int N, std::size_t C>
-void ControlTask<S, N, C>::step_gripper(const GripperFeedback& g) noexcept {
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::step_gripper(const GripperFeedback& g) noexcept {
   if (g.valid) {
     const GripperDeviceState d = g.state;
     if (d == GripperDeviceState::Fault) {
@@ -848,8 +962,8 @@ void ControlTask<S, N, C>::step_gripper(const GripperFeedback& g) noexcept {
 
 // ---- status ----
 
-template <typename S, int N, std::size_t C>
-void ControlTask<S, N, C>::fill_status(const Input& in) noexcept {
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::fill_status(const Input& in) noexcept {
   wire::Status<S>& st = out_.status;
   st.time = time_valid(now_) ? now_ : 0;
   st.state = wire_state();
@@ -867,12 +981,13 @@ void ControlTask<S, N, C>::fill_status(const Input& in) noexcept {
   }
   st.pose = (have || synced_) ? cfg_.model.chain.forward(q) : Pose();
   const std::int32_t w = in.gripper.valid && in.gripper.width_um > 0 ? in.gripper.width_um : 0;
-  st.gripper_width = ScalarTraits<S>::from_double(static_cast<double>(w) * 1e-6);
+  st.gripper_width = scalar_from_decimal<S>(w, 6);
 }
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class ControlTask<double, 6>;
 extern template class ControlTask<float, 6>;
+extern template class ControlTask<LieFixed, 6, 16, PlanFixed>;
 #endif
 
 }  // namespace lieact::control

@@ -3,10 +3,13 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
+#include <type_traits>
 
 #include <lieact/activation/time.hpp>
 #include <lieact/kinematics/inverse.hpp>
 #include <lieact/kinematics/models.hpp>
+#include <lieact/lie/detail/literal.hpp>
 #include <lieact/motion/generator.hpp>
 #include <lieact/wire/codec.hpp>
 
@@ -191,10 +194,65 @@ struct GripperConfig {
 // ------------------------------------------------------------------------------------------
 // Configuration
 
+/// n * 10^-k (n ns -> s with k = 9, um -> m with k = 6) as S. Fixed-point S (int32 or int64
+/// raw, kFracBits >= k): round(n 2^F / 10^k) to nearest by integer arithmetic (n = q 10^k + r,
+/// r 2^(F-k) / 5^k; 5^k is odd, so there are no ties), saturated; float / double:
+/// from_double(n * 10^-k) as before.
+template <typename S>
+S scalar_from_decimal(std::int64_t n, int k) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    constexpr int F = S::kFracBits;
+    using Raw = decltype(S{}.raw());
+    constexpr std::uint64_t kMax = static_cast<std::uint64_t>(std::numeric_limits<Raw>::max());
+    static_assert(F >= 9 && F <= 40, "scalar_from_decimal: 9 <= F <= 40");
+    LIEACT_ASSERT(k >= 0 && k <= 9);
+    std::uint64_t unit = 1;
+    std::uint64_t five = 1;
+    for (int i = 0; i < k; ++i) {
+      unit *= 10u;
+      five *= 5u;
+    }
+    const bool neg = n < 0;
+    const std::uint64_t m = neg ? 0u - static_cast<std::uint64_t>(n) : static_cast<std::uint64_t>(n);
+    const std::uint64_t q = m / unit;
+    const std::uint64_t r = m % unit;  // < 2^30
+    const std::uint64_t frac = ((r << (F - k)) + five / 2u) / five;  // r 2^(F-k) < 2^61
+    std::uint64_t mag = kMax;
+    if (q <= (kMax >> F)) {
+      mag = (q << F) + frac;
+      if (mag > kMax) mag = kMax;
+    }
+    const std::int64_t v = neg ? -static_cast<std::int64_t>(mag) : static_cast<std::int64_t>(mag);
+    return S::from_raw(static_cast<Raw>(v));
+  } else {
+    double scale = 1.0;
+    if (k == 9) scale = 1e-9;
+    else if (k == 6) scale = 1e-6;
+    else
+      for (int i = 0; i < k; ++i) scale *= 0.1;
+    return ScalarTraits<S>::from_double(static_cast<double>(n) * scale);
+  }
+}
+
+/// Joint rate limits in the planning scalar P (rad/s, rad/s^2, rad/s^3) of a fixed-point task
+/// (P != S): the SI accelerations and jerks of model.limits do not fit Q28 (they saturate
+/// there and the task does not use them). Empty when P == S: the task uses model.limits.
+template <typename S, typename P, int N>
+struct PlanJointRates {
+  JointVector<P, N> velocity = JointVector<P, N>::Zero();
+  JointVector<P, N> acceleration = JointVector<P, N>::Zero();
+  JointVector<P, N> jerk = JointVector<P, N>::Zero();
+};
 template <typename S, int N>
+struct PlanJointRates<S, S, N> {};
+
+/// S: poses, joint values, feature / command values (the Lie and kinematics scalar); P: the
+/// planning scalar of the motion generators (P = S for float and double; PlanFixed for
+/// LieFixed, docs/fixed_point.md "The control task on fixed point").
+template <typename S, int N, typename P = S>
 struct ControlConfig {
   RobotModel<S, N> model;             ///< chain (with its tool frame), joint limits, workspace
-  MotionLimits<S> motion;             ///< Cartesian limits of the tool frame
+  MotionLimits<P> motion;             ///< Cartesian limits of the tool frame
   InverseConfig<S, N> inverse;        ///< DLS settings and singularity margins
   TimeNs period_ns = 4000000;         ///< control period
   FreshnessWindow freshness{100000000, 5000000};  ///< features / commands (max_age, max_lead)
@@ -202,9 +260,9 @@ struct ControlConfig {
   TimeNs late_tolerance_ns = 1000000; ///< start later than period + this -> overrun
   TimeNs cycle_budget_ns = 4000000;   ///< previous cycle's execution above this -> overrun
   std::uint32_t overrun_stop_count = 3;  ///< consecutive overruns -> ProtectiveStop(LateCycle)
-  S max_feature_rotation = S(0.5);     ///< |s.w| bound of one feature / relative target (rad)
-  S max_feature_translation = S(0.2);  ///< |s.v| bound (m)
-  S joint_margin = S(0.02);            ///< rad kept free before a position limit
+  S max_feature_rotation = ::lieact::detail::lit<S>(0.5);     ///< |s.w| bound of one feature / relative target (rad)
+  S max_feature_translation = ::lieact::detail::lit<S>(0.2);  ///< |s.v| bound (m)
+  S joint_margin = ::lieact::detail::lit<S>(0.02);            ///< rad kept free before a position limit
   TimeNs max_jog_ns = 2000000000;      ///< longest joint jog
   std::uint32_t max_items_per_cycle = 8;  ///< inbox items drained per cycle (>= 1)
   S override_recovery_per_s = S(2);    ///< speed override regained per second after rescaling
@@ -215,7 +273,26 @@ struct ControlConfig {
   bool limit_joint_acceleration = false;
   bool limit_joint_jerk = false;
   GripperConfig gripper{};
+  /// Joint rate limits in P when P != S (see PlanJointRates); nothing when P == S.
+  [[no_unique_address]] PlanJointRates<S, P, N> rates{};
 };
+
+/// The joint rate limits the task plans with: model.limits (P == S) or cfg.rates (P != S).
+template <typename S, int N, typename P>
+P joint_velocity_limit(const ControlConfig<S, N, P>& c, int i) noexcept {
+  if constexpr (std::is_same_v<S, P>) return c.model.limits.velocity(i);
+  else return c.rates.velocity(i);
+}
+template <typename S, int N, typename P>
+P joint_acceleration_limit(const ControlConfig<S, N, P>& c, int i) noexcept {
+  if constexpr (std::is_same_v<S, P>) return c.model.limits.acceleration(i);
+  else return c.rates.acceleration(i);
+}
+template <typename S, int N, typename P>
+P joint_jerk_limit(const ControlConfig<S, N, P>& c, int i) noexcept {
+  if constexpr (std::is_same_v<S, P>) return c.model.limits.jerk(i);
+  else return c.rates.jerk(i);
+}
 
 /// Why create() refused a configuration.
 enum class ConfigError : std::uint8_t {
@@ -271,11 +348,18 @@ ControlConfig<S, N> default_config(const RobotModel<S, N>& model, TimeNs period_
   return c;
 }
 
-template <typename S, int N>
-ConfigError validate(const ControlConfig<S, N>& c) noexcept {
+template <typename S, int N, typename P>
+ConfigError validate(const ControlConfig<S, N, P>& c) noexcept {
   using T = ScalarTraits<S>;
   if (c.model.limits.validate() != KinError::None) return ConfigError::BadJointLimits;
-  if (validate_limits(c.motion, S(1)) != MotionError::None) return ConfigError::BadMotionLimits;
+  if constexpr (!std::is_same_v<S, P>) {
+    for (int i = 0; i < N; ++i) {
+      const P r[3] = {c.rates.velocity(i), c.rates.acceleration(i), c.rates.jerk(i)};
+      for (const P x : r)
+        if (!ScalarTraits<P>::isfinite(x) || !(x > P(0))) return ConfigError::BadJointLimits;
+    }
+  }
+  if (validate_limits(c.motion, P(1)) != MotionError::None) return ConfigError::BadMotionLimits;
   if (c.inverse.validate() != KinError::None) return ConfigError::BadInverse;
   if (!(c.period_ns > 0 && c.period_ns <= 1000000000)) return ConfigError::BadPeriod;
   if (!(c.freshness.max_age >= 0 && c.freshness.max_age <= kTimeMax && c.freshness.max_lead >= 0 &&
