@@ -38,16 +38,21 @@ using TD = ControlTask<double, 6>;
 using TQ = FixedControlTask;
 
 constexpr double kLsb = 0x1.0p-28;
-/// Joint set-point tolerance against double (rad). The runs differ by the Q28 rounding of the
-/// model (DH values within 0.5 LSB), of each pose and Jacobian and of the DLS solve (a few
-/// 1e-8 rad per increment, docs/kinematics.md); the increment is re-solved each cycle from
-/// the set-point's own forward kinematics, so errors do not integrate in Cartesian space, but
-/// the joint set-point of a redundant-free 6R arm follows the Cartesian error through J^-1
-/// (|J^-1| up to ~10 near the UR5 ready pose). Measured max: printed per scenario
-/// ("max |dq|"); the bound is 2^12 LSB = 1.5e-5 rad (15 um at 1 m).
-constexpr double kJointTol = 4096.0 * kLsb;
-/// Transitions may happen a few cycles apart: the fixed generator's reach tolerance is
-/// 64 LSB of Q28 in rotation (2.4e-7 rad) against 64 eps of double.
+/// Joint set-point tolerance against double during a motion (rad). The runs differ by the Q28
+/// rounding of the model (DH values within 0.5 LSB), of each pose, Jacobian and DLS solve (a
+/// few 1e-8 rad per increment, docs/kinematics.md) and by the Q40 rounding of the plan: its
+/// durations and synchronisation factors differ from double in the last bits, which shifts the
+/// trajectory in time by microseconds; at joint speeds up to pi rad/s a 10 us shift is 3e-5 rad.
+/// Errors do not integrate (each increment is solved from the set-point's own forward
+/// kinematics). Measured max over 8 seeds x scale 4: 9.2e-6 rad (2460 LSB); bound 2^13 LSB =
+/// 3.1e-5 rad. At rest (both holding the same target) the bound is kRestTol.
+constexpr double kJointTol = 8192.0 * kLsb;
+/// Both at rest on the same target: the joint solutions of the same pose, apart by the Q28
+/// forward kinematics (a few LSB in position, J^-1 up to ~10) and the hold jitter; 256 LSB.
+constexpr double kRestTol = 256.0 * kLsb;
+/// Transitions may happen some cycles apart: the fixed generator's reach tolerance is 64 LSB of
+/// Q28 in rotation (2.4e-7 rad) against 64 eps of double, and its plan ends microseconds off.
+/// Measured max 13 cycles (feature targets with rotation); bound 25.
 constexpr int kCycleSlack = 25;
 
 int cases(int host, int board) {
@@ -147,6 +152,12 @@ struct Pair {
   }
   void run(int n) noexcept {
     for (int i = 0; i < n; ++i) cycle();
+  }
+  /// max |q_fixed - q_double| of the current set-points (rad).
+  double gap() const noexcept {
+    double g = 0.0;
+    for (int i = 0; i < 6; ++i) g = std::fmax(g, std::fabs(q.q_arm(i).to_double() - d.q_arm(i)));
+    return g;
   }
   /// Runs until both tasks left `s` (at most n cycles).
   void run_while(State s, int n) noexcept {
@@ -445,8 +456,9 @@ LIEACT_TEST(control_fixed_sync_move_reach_and_hold) {
     LIEACT_CHECK(p.tq.state() == State::Idle && p.tq.reason() == Reason::FeedbackSynced);
     const SE3<double> home = tool_d(p);
     // Absolute target (k = 0: the documented 5 cm / -3 cm move) or a feature s applied to p.
-    const double dx = k == 0 ? 0.05 : rng.uniform(-0.15, 0.15);
-    const double dy = k == 0 ? 0.0 : rng.uniform(-0.15, 0.15);
+    // Inside the feature bounds (|s.v| <= 0.2 m, |s.w| <= 0.5 rad) and the UR5 workspace.
+    const double dx = k == 0 ? 0.05 : rng.uniform(-0.11, 0.11);
+    const double dy = k == 0 ? 0.0 : rng.uniform(-0.11, 0.11);
     const double dz = k == 0 ? -0.03 : rng.uniform(-0.1, 0.1);
     if (k % 2 == 0) {
       LIEACT_CHECK(p.command(absolute(shifted(home, dx, dy, dz), p.d.now)));
@@ -478,6 +490,8 @@ LIEACT_TEST(control_fixed_sync_move_reach_and_hold) {
         moved_d = std::fmax(moved_d, std::fabs(p.d.q_arm(i) - held_d(i)));
       }
     }
+    lieact::test::print_value("  at rest: |q fixed - q double| (LSB)", p.gap() / kLsb);
+    LIEACT_CHECK_LE(p.gap(), kRestTol);
     lieact::test::print_value("  hold: max set-point motion fixed (LSB)", moved);
     lieact::test::print_value("  hold: max set-point motion double (rad)", moved_d);
     LIEACT_CHECK(moved <= 64);
@@ -513,6 +527,8 @@ LIEACT_TEST(control_fixed_target_changes_every_cycle) {
   }
   p.run_while(State::Following, 1500);
   LIEACT_CHECK(p.tq.state() == State::Holding);
+  lieact::test::print_value("  at rest: |q fixed - q double| (LSB)", p.gap() / kLsb);
+  LIEACT_CHECK_LE(p.gap(), kRestTol);
   LIEACT_CHECK(!p.rescaled);
   p.check_same("target changing every cycle");
 }
