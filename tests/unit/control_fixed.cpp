@@ -357,6 +357,69 @@ LIEACT_TEST(control_fixed_integer_time_and_length_conversions) {
   }
 }
 
+LIEACT_TEST(control_fixed_codec_decodes_like_double) {
+  // Feature frames with random twists and quaternions whose norm is near the NotUnit edges
+  // (1 -+ 1e-3) or anywhere in [0.99, 1.01]: both decoders give the same error, the fixed
+  // fields are the Q28 rounding of the double decoder's (bit for bit), and the decoded poses
+  // agree within a few LSB. The NotUnit decision of the fixed decoder (integer, Q30 components)
+  // may differ from double's within ~2e-9 of an edge only: such cases are counted, not failed.
+  auto rng = rng_for(704);
+  const int n = cases(20000, 500);
+  std::uint32_t mismatches = 0;
+  std::uint32_t edge = 0;
+  std::uint32_t not_unit = 0;
+  double worst_r = 0.0;
+  for (int k = 0; k < n; ++k) {
+    Vec3<double> axis(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+    if (axis.norm() < 1e-3) axis = Vec3<double>(0.0, 0.0, 1.0);
+    axis.normalize();
+    const double ang = rng.uniform(0.0, 3.1);
+    double scale = 1.0 + (rng.below(2) == 0 ? 1.0 : -1.0) * (1e-3 + rng.uniform(-1e-6, 1e-6));
+    if (rng.below(3) == 0) scale = rng.uniform(0.99, 1.01);
+    wire::FeatureMessage<double> m;
+    m.source = 3;
+    for (int i = 0; i < 6; ++i) m.feature.s(i) = rng.uniform(-7.9, 7.9) * std::ldexp(1.0, -static_cast<int>(rng.below(30)));
+    m.feature.p = SE3<double>(SO3<double>::exp(Vec3<double>(ang * axis)), Vec3<double>(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2)));
+    m.feature.t = TimeSpan{1000, 2000};
+    std::uint8_t buf[wire::kMaxFrameSize];
+    const wire::Encoded e = wire::encode_feature(m, 1, buf, sizeof buf);
+    LIEACT_CHECK(e.ok());
+    // Scale the quaternion on the wire (payload offset 28..43) and re-seal.
+    for (int i = 0; i < 4; ++i) {
+      float f;
+      std::memcpy(&f, buf + wire::kHeaderSize + 28 + 4 * i, 4);
+      f = static_cast<float>(static_cast<double>(f) * scale);
+      std::memcpy(buf + wire::kHeaderSize + 28 + 4 * i, &f, 4);
+    }
+    const std::uint32_t c = wire::crc32c(buf, e.size - 4);
+    for (int i = 0; i < 4; ++i) buf[e.size - 4 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(c >> (8 * i));
+    const wire::Decoded<wire::FeatureMessage<double>> a = wire::decode_feature<double>(buf, e.size);
+    const wire::Decoded<wire::FeatureMessage<Q>> b = wire::decode_feature<Q>(buf, e.size);
+    if (a.error != b.error) {
+      if (std::fabs(std::fabs(scale - 1.0) - 1e-3) < 1e-8) ++edge;
+      else ++mismatches;
+      continue;
+    }
+    if (!a.ok()) {
+      ++not_unit;
+      continue;
+    }
+    for (int i = 0; i < 6; ++i)
+      if (Q(a.value.feature.s(i)).raw() != b.value.feature.s(i).raw()) ++mismatches;
+    for (int i = 0; i < 3; ++i)
+      if (Q(a.value.feature.p.translation()(i)).raw() != b.value.feature.p.translation()(i).raw()) ++mismatches;
+    const Mat3<double> rq = b.value.feature.p.rotation_matrix().template cast<double>();
+    worst_r = std::fmax(worst_r, (rq - a.value.feature.p.rotation_matrix()).cwiseAbs().maxCoeff());
+  }
+  lieact::test::print_u64("codec: mismatches", mismatches);
+  lieact::test::print_u64("codec: NotUnit decisions differing within 1e-8 of an edge", edge);
+  lieact::test::print_u64("codec: NotUnit (both)", not_unit);
+  lieact::test::print_value("codec: max |R fixed - R double| (LSB)", worst_r / kLsb);
+  LIEACT_CHECK(mismatches == 0u);
+  LIEACT_CHECK(not_unit > 0u);
+  LIEACT_CHECK_LE(worst_r, 16.0 * kLsb);
+}
+
 // ------------------------------------------------------------------------------------------
 // Configuration
 
@@ -531,6 +594,50 @@ LIEACT_TEST(control_fixed_target_changes_every_cycle) {
   LIEACT_CHECK_LE(p.gap(), kRestTol);
   LIEACT_CHECK(!p.rescaled);
   p.check_same("target changing every cycle");
+}
+
+LIEACT_TEST(control_fixed_slow_joints_rescale) {
+  // Joint speeds at 10 %: the limits bind, the per-cycle rescaling slows the fixed arm, the
+  // generator gets the injected state and a lower override (the paths the normal scenarios
+  // never take) and still arrives: the same transitions, |dq_i| <= v_i dt (+ the Q28 rounding
+  // of v dt, 1e-5 relative), the target reached, the set-points within kJointTol of double
+  // (measured 1.2e-6 rad, 57 rescaled cycles in both runs).
+  ControlConfig<double, 6> cd = double_config();
+  FixedControlConfig<6> cq = fixed_config<6>(models::ur5_table, 4000000);
+  for (int i = 0; i < 6; ++i) {
+    cd.model.limits.velocity(i) *= 0.1;
+    cq.model.limits.velocity(i) = Q(cd.model.limits.velocity(i));
+    cq.rates.velocity(i) = PlanFixed(cd.model.limits.velocity(i));
+  }
+  TD& td = fresh<TD>(cd);
+  TQ& tq = fresh<TQ>(cq);
+  alignas(Pair) static unsigned char storage[sizeof(Pair)];
+  Pair& p = *::new (static_cast<void*>(storage)) Pair(td, tq);
+  p.cycle();
+  LIEACT_CHECK(p.command(absolute(shifted(tool_d(p), 0.1, -0.06, 0.05), p.d.now)));
+  double worst_v = 0.0;
+  JointVector<Q, 6> prev = p.q.q_arm;
+  for (int k = 0; k < 4000 && (p.td.state() != State::Holding || p.tq.state() != State::Holding); ++k) {
+    p.cycle();
+    for (int i = 0; i < 6; ++i)
+      worst_v = std::fmax(worst_v, std::fabs((p.q.q_arm(i) - prev(i)).to_double()) / (cd.model.limits.velocity(i) * 0.004));
+    prev = p.q.q_arm;
+  }
+  lieact::test::print_value("slow joints fixed: worst |dq|/(v_max T)", worst_v);
+  lieact::test::print_u64("slow joints fixed: rescaled cycles", p.tq.counters().rescaled_cycles);
+  lieact::test::print_u64("slow joints double: rescaled cycles", p.td.counters().rescaled_cycles);
+  lieact::test::print_value("slow joints: max |dq| fixed - double (rad)", p.max_dq);
+  LIEACT_CHECK(p.tq.counters().rescaled_cycles > 0u);
+  LIEACT_CHECK_LE(worst_v, 1.0 + 1e-5);
+  LIEACT_CHECK_LE(p.max_dq, kJointTol);
+  LIEACT_CHECK(p.tq.state() == State::Holding && p.tq.reason() == Reason::TargetReached);
+  LIEACT_CHECK(p.nd == p.nq);
+  for (int i = 0; i < p.nd && i < p.nq; ++i) LIEACT_CHECK(p.log_d[i].reason == p.log_q[i].reason);
+  const SE3<Q> tool = p.tq.config().model.chain.forward_tool(p.q.q_arm);
+  const double e = (tool.translation() - p.tq.target().translation()).template cast<double>().norm();
+  lieact::test::print_value("slow joints fixed: tool - target (m)", e);
+  LIEACT_CHECK_LE(e, 1e-6);
+  LIEACT_CHECK(!p.saturated);
 }
 
 LIEACT_TEST(control_fixed_stop_command_latched_until_reset) {

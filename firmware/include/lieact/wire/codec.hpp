@@ -180,6 +180,24 @@ inline TimeNs get_time(ByteReader& r, WireError& e) noexcept {
   return t;
 }
 
+/// ||q| - 1| <= kUnitTolerance for four finite binary32 values, by integer code (the decoders
+/// of fixed-point scalars; no soft float on an FPU-less board): each |c| < 1.5 rounded to Q30,
+/// the squares summed in Q60 (< 9 2^60) and compared with (1 -+ tol)^2. Agrees with the double
+/// test except within ~2e-9 of the two edges (the Q30 rounding of the components).
+inline bool near_unit_bits(const float (&c)[4]) noexcept {
+  constexpr double kScale = 1152921504606846976.0;  // 2^60
+  constexpr std::uint64_t kLo = static_cast<std::uint64_t>((1.0 - kUnitTolerance) * (1.0 - kUnitTolerance) * kScale);
+  constexpr std::uint64_t kHi = static_cast<std::uint64_t>((1.0 + kUnitTolerance) * (1.0 + kUnitTolerance) * kScale);
+  std::uint64_t sum = 0;
+  for (float x : c) {
+    const std::uint32_t a = std::bit_cast<std::uint32_t>(x) & 0x7fffffffu;
+    if (a >= 0x3fc00000u) return false;  // |c| >= 1.5: |q| > 1 + tol
+    const std::uint64_t r = static_cast<std::uint64_t>(fixed_raw_from_f32_bits(a, 30));
+    sum += r * r;
+  }
+  return sum >= kLo && sum <= kHi;
+}
+
 /// Pose: quaternion (w, x, y, z) with w >= 0, then translation (x, y, z); 28 bytes.
 template <typename S>
 void put_pose(ByteWriter& w, const SE3<S>& a_T_b, WireError& e) noexcept {
@@ -201,11 +219,17 @@ SE3<S> get_pose(ByteReader& r, WireError& e) noexcept {
   if (!rotation_ok) {
     note(e, WireError::NonFinite);
   } else {
-    // Norm in double: squares of large finite binary32 values overflow in float.
-    double n2 = 0.0;
-    for (float x : c) n2 += static_cast<double>(x) * static_cast<double>(x);
-    const double n = __builtin_sqrt(n2);
-    if (!(n >= 1.0 - kUnitTolerance && n <= 1.0 + kUnitTolerance)) {
+    bool unit = false;
+    if constexpr (kIsFixed<S>) {
+      unit = near_unit_bits(c);
+    } else {
+      // Norm in double: squares of large finite binary32 values overflow in float.
+      double n2 = 0.0;
+      for (float x : c) n2 += static_cast<double>(x) * static_cast<double>(x);
+      const double n = __builtin_sqrt(n2);
+      unit = n >= 1.0 - kUnitTolerance && n <= 1.0 + kUnitTolerance;
+    }
+    if (!unit) {
       note(e, WireError::NotUnit);
       rotation_ok = false;
     }
