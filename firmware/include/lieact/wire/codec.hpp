@@ -11,6 +11,7 @@
 #include <lieact/lie/quaternion.hpp>
 #include <lieact/lie/se3.hpp>
 #include <lieact/wire/bytes.hpp>
+#include <lieact/wire/f32_fixed.hpp>
 #include <lieact/wire/frames.hpp>
 
 /// Codecs of the version-1 payloads: features, commands, status (docs/wire.md has every
@@ -20,8 +21,9 @@
 ///   - a pose is a unit quaternion (w, x, y, z), Hamilton convention, encoded with w >= 0,
 ///     then the translation (x, y, z) in m: the pose a_T_b maps b-coordinates to a;
 ///   - times are int64 ns of the controller clock, valid in [0, 2^62].
-/// S is the scalar of the decoded values (float, double, or the fixed-point type through
-/// ScalarTraits<S>::from_double / to_double). Encoders check values with the same predicates
+/// S is the scalar of the decoded values (float, double through ScalarTraits<S>::from_double /
+/// to_double; Fixed<F> by integer operations on the binary32 bits, f32_fixed.hpp, with the same
+/// values as the double path). Encoders check values with the same predicates
 /// as the decoders after rounding to binary32, so an encoded frame always decodes.
 
 namespace lieact::wire {
@@ -129,15 +131,18 @@ namespace detail {
 
 template <typename S>
 float to_f32(S x) noexcept {
-  return static_cast<float>(ScalarTraits<S>::to_double(x));
+  if constexpr (kIsFixed<S>) return f32_from_fixed(x);
+  else return static_cast<float>(ScalarTraits<S>::to_double(x));
 }
 
 template <typename S>
 S from_f32(float x) noexcept {
-  return ScalarTraits<S>::from_double(static_cast<double>(x));
+  if constexpr (kIsFixed<S>) return fixed_from_f32<S::kFracBits>(x);
+  else return ScalarTraits<S>::from_double(static_cast<double>(x));
 }
 
-inline bool f32_finite(float x) noexcept { return __builtin_isfinite(x); }
+/// On the bits (= __builtin_isfinite; no soft-float comparison on an FPU-less board).
+inline bool f32_finite(float x) noexcept { return f32_bits_finite(std::bit_cast<std::uint32_t>(x)); }
 
 /// Keeps the first error seen.
 inline void note(WireError& e, WireError now) noexcept {
@@ -175,6 +180,24 @@ inline TimeNs get_time(ByteReader& r, WireError& e) noexcept {
   return t;
 }
 
+/// ||q| - 1| <= kUnitTolerance for four finite binary32 values, by integer code (the decoders
+/// of fixed-point scalars; no soft float on an FPU-less board): each |c| < 1.5 rounded to Q30,
+/// the squares summed in Q60 (< 9 2^60) and compared with (1 -+ tol)^2. Agrees with the double
+/// test except within ~2e-9 of the two edges (the Q30 rounding of the components).
+inline bool near_unit_bits(const float (&c)[4]) noexcept {
+  constexpr double kScale = 1152921504606846976.0;  // 2^60
+  constexpr std::uint64_t kLo = static_cast<std::uint64_t>((1.0 - kUnitTolerance) * (1.0 - kUnitTolerance) * kScale);
+  constexpr std::uint64_t kHi = static_cast<std::uint64_t>((1.0 + kUnitTolerance) * (1.0 + kUnitTolerance) * kScale);
+  std::uint64_t sum = 0;
+  for (float x : c) {
+    const std::uint32_t a = std::bit_cast<std::uint32_t>(x) & 0x7fffffffu;
+    if (a >= 0x3fc00000u) return false;  // |c| >= 1.5: |q| > 1 + tol
+    const std::uint64_t r = static_cast<std::uint64_t>(fixed_raw_from_f32_bits(a, 30));
+    sum += r * r;
+  }
+  return sum >= kLo && sum <= kHi;
+}
+
 /// Pose: quaternion (w, x, y, z) with w >= 0, then translation (x, y, z); 28 bytes.
 template <typename S>
 void put_pose(ByteWriter& w, const SE3<S>& a_T_b, WireError& e) noexcept {
@@ -196,11 +219,17 @@ SE3<S> get_pose(ByteReader& r, WireError& e) noexcept {
   if (!rotation_ok) {
     note(e, WireError::NonFinite);
   } else {
-    // Norm in double: squares of large finite binary32 values overflow in float.
-    double n2 = 0.0;
-    for (float x : c) n2 += static_cast<double>(x) * static_cast<double>(x);
-    const double n = __builtin_sqrt(n2);
-    if (!(n >= 1.0 - kUnitTolerance && n <= 1.0 + kUnitTolerance)) {
+    bool unit = false;
+    if constexpr (kIsFixed<S>) {
+      unit = near_unit_bits(c);
+    } else {
+      // Norm in double: squares of large finite binary32 values overflow in float.
+      double n2 = 0.0;
+      for (float x : c) n2 += static_cast<double>(x) * static_cast<double>(x);
+      const double n = __builtin_sqrt(n2);
+      unit = n >= 1.0 - kUnitTolerance && n <= 1.0 + kUnitTolerance;
+    }
+    if (!unit) {
       note(e, WireError::NotUnit);
       rotation_ok = false;
     }
