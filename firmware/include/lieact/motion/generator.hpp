@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/lie/quaternion.hpp>
 #include <lieact/lie/se3.hpp>
 #include <lieact/lie/so3.hpp>
 #include <lieact/motion/profiles.hpp>
@@ -19,6 +20,16 @@
 /// velocity from consecutive poses, log(R' R^T)/T, is exactly the mean of the model's w over
 /// the period and the limits hold for the emitted poses. The rotation error is the spatial
 /// vector log(R_target R^T) (geodesic, accurate near pi; replaces eq. 4.17/4.20).
+///
+/// Error state: the errors toward the target are integrated, not re-derived from the rounded
+/// absolute poses each cycle. The origin error e = p_target - p loses dp (and gains the
+/// target's T u) each cycle and the emitted origin is p_target - e; for float and double the
+/// rotation error is held as the unit quaternion of E = R_target R^T, updated as
+/// q(phi_target) q_E q(-phi) (its vector part keeps relative precision as E -> I), and the
+/// emitted rotation is E^T R_target. So the rounding of poses far from the base origin (a
+/// float ulp at 12 m is 1e-6 m) or of a rotation matrix (eps per entry) never feeds back into
+/// the law: the errors shrink to zero at the precision of the errors themselves. The errors
+/// are re-derived from the poses only when the target or the state is set from outside.
 ///
 /// Synchronisation (eq. 4.21, c = min(c_R, c_T), done in time): when the target changes, the
 /// time-optimal rest-to-rest durations T_lin, T_ang of both distances are computed; the faster
@@ -102,6 +113,10 @@ class MotionGenerator {
   MotionGenerator(const MotionLimits<S>& limits, S period_s, const Pose& start) noexcept
       : lim_(limits), period_(period_s), pose_(start), target_(start),
         p_(start.translation().template cast<S>()), target_p_(p_) {
+    if constexpr (kQuatError) {
+      q_p_ = start.rotation().quaternion();
+      q_t_ = q_p_;
+    }
     set_sync(S(1), S(1));
   }
 
@@ -248,6 +263,48 @@ class MotionGenerator {
     j_ang_w_ = lim_.j_ang / (s_ang * s_ang * s_ang);
   }
   void set_sync_for_target() noexcept;
+  /// Float and double: the rotations as unit quaternions (fixed point: from the poses).
+  static constexpr bool kQuatError = std::is_same_v<S, P>;
+  /// The errors re-derived from the pose and the target (after a new target or an injected
+  /// state): q_E = q_target q_pose^-1.
+  void rebase_error() noexcept {
+    e_lin_ = target_p_ - p_;
+    if constexpr (ScalarTraits<S>::bounded) {
+      (void)0;  // exact
+    } else {
+      // e = (p_target - tp_carry) - p exactly as e_lin_ - e_carry_: the rounding of the
+      // subtraction (TwoSum) goes into the carry, so the next emitted origin continues from
+      // p itself, not from p rounded at ulp(|p_target|) (a target far ahead, set every cycle).
+      const Vec bb = e_lin_ - target_p_;
+      const Vec err = Vec(target_p_ - Vec(e_lin_ - bb)) + Vec(-p_ - bb);
+      e_carry_ = tp_carry_ - err;
+    }
+    if constexpr (kQuatError) q_err_ = q_t_ * q_p_.conjugate();
+    err_cached_ = false;
+  }
+  /// sum += x with the compensation carry (sum - carry is the exact sum to about eps^2).
+  static void kahan_add(Vec& sum, Vec& carry, const Vec& x) noexcept {
+    const Vec y = x - carry;
+    const Vec t = sum + y;
+    carry = (t - sum) - y;
+    sum = t;
+  }
+  /// q (3 - |q|^2) / 2: first-order renormalisation (no square root; |q| within a few eps of
+  /// 1 stays there).
+  static Quaternion<S> renormalized(const Quaternion<S>& q) noexcept {
+    const S k = motion::lit<S>(0.5) * (motion::lit<S>(3.0) - q.squared_norm());
+    return Quaternion<S>::from_coeffs_unchecked(k * q.w(), k * q.x(), k * q.y(), k * q.z());
+  }
+  /// e_ang_ valid for this state (the quaternion's log, or the log of R_t R^T).
+  void refresh_error() noexcept {
+    if (err_cached_) return;
+    if constexpr (kQuatError) {
+      e_ang_ = q_err_.log();
+    } else {
+      e_ang_ = (target_.rotation() * pose_.rotation().inverse()).log().template cast<S>();
+    }
+    err_cached_ = true;
+  }
   void clear_target_velocity() noexcept {
     u_lin_.setZero();
     u_ang_.setZero();
@@ -274,8 +331,13 @@ class MotionGenerator {
   S j_lin_w_{S(1)};
   S a_ang_w_{S(1)};
   S j_ang_w_{S(1)};
-  Vec e_lin_{Vec::Zero()};  ///< target origin - origin (valid while err_cached_)
+  Vec e_lin_{Vec::Zero()};  ///< target origin - origin (integrated state)
+  Vec e_carry_{Vec::Zero()};  ///< compensation of e_lin_'s sum (floating point)
+  Vec tp_carry_{Vec::Zero()};  ///< compensation of a moving target's origin (floating point)
   Vec e_ang_{Vec::Zero()};  ///< log(R_target R^T) (valid while err_cached_)
+  Quaternion<S> q_err_{};   ///< unit quaternion of R_target R^T (kQuatError)
+  Quaternion<S> q_p_{};     ///< unit quaternion of the pose's rotation (kQuatError)
+  Quaternion<S> q_t_{};     ///< unit quaternion of the target's rotation (kQuatError)
   Vec u_lin_{Vec::Zero()};  ///< target origin velocity (feed-forward)
   Vec u_ang_{Vec::Zero()};  ///< target angular velocity (base frame)
   bool moving_{false};
@@ -292,11 +354,9 @@ void MotionGenerator<S, P>::set_sync_for_target() noexcept {
     set_sync(S(1), S(1));
     return;
   }
-  // The error vectors are kept for the next step() (same pose and target): one SO(3) log
-  // per cycle instead of two when the target changes every cycle.
-  e_lin_ = target_p_ - p_;
-  e_ang_ = (target_.rotation() * pose_.rotation().inverse()).log().template cast<S>();
-  err_cached_ = true;
+  // The error vectors are kept for the next step() (same pose and target): one rotation
+  // log per cycle instead of two when the target changes every cycle.
+  refresh_error();
   const Vec& e_lin = e_lin_;
   const Vec& e_ang = e_ang_;
   const S d_lin = motion::norm_of(e_lin);
@@ -349,8 +409,11 @@ void MotionGenerator<S, P>::set_target(const Pose& base_T_target) noexcept {
   target_ = base_T_target;
   if (same) return;  // target_p_ keeps its S value (e.g. a frozen moving target)
   target_p_ = base_T_target.translation().template cast<S>();
+  tp_carry_.setZero();
+  if constexpr (kQuatError) q_t_ = base_T_target.rotation().quaternion();
   clear_target_velocity();
   held_ = false;
+  rebase_error();
   set_sync_for_target();
 }
 
@@ -362,11 +425,13 @@ void MotionGenerator<S, P>::set_target(const Pose& base_T_target, const PTwist& 
   }
   target_ = base_T_target;
   target_p_ = base_T_target.translation().template cast<S>();
+  tp_carry_.setZero();
+  if constexpr (kQuatError) q_t_ = base_T_target.rotation().quaternion();
   u_ang_ = target_twist.template head<3>().template cast<S>();
   u_lin_ = Vec(target_twist.template tail<3>().template cast<S>()) + cross(u_ang_, target_p_);
   moving_ = true;
   held_ = false;
-  err_cached_ = false;
+  rebase_error();
   set_sync(S(1), S(1));
 }
 
@@ -384,12 +449,14 @@ void MotionGenerator<S, P>::inject_state(const Pose& pose, const PTwist& twist,
                                          const PTwist& accel) noexcept {
   pose_ = pose;
   p_ = pose.translation().template cast<S>();
+  if constexpr (kQuatError) q_p_ = pose.rotation().quaternion();
   phi_carry_.setZero();
   w_ = twist.template head<3>().template cast<S>();
   v_ = Vec(twist.template tail<3>().template cast<S>()) + cross(w_, p_);
   alpha_ = accel.template head<3>().template cast<S>();
   a_ = accel.template tail<3>().template cast<S>();
   held_ = false;
+  rebase_error();
   set_sync_for_target();
 }
 
@@ -403,13 +470,10 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
   if (held_) return {pose_, twist(), !stopping_};
 
   // Error vectors toward the target (spatial frame), cached by set_sync_for_target().
-  if (!err_cached_) {
-    e_lin_ = target_p_ - p_;
-    e_ang_ = (target_.rotation() * pose_.rotation().inverse()).log().template cast<S>();
-  }
+  refresh_error();
   err_cached_ = false;  // the pose (and a moving target) change below
-  const Vec& e_lin = e_lin_;
-  const Vec& e_ang = e_ang_;
+  const Vec e_lin = e_lin_;
+  const Vec e_ang = e_ang_;
 
   // Within the reach tolerance an axis settles with the stop law (no position feedback, so
   // rounding of absolute poses cannot make it dither); override 0 brings both to rest.
@@ -439,9 +503,37 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
   a_ = a_ + T * j_lin;
   w_ = w_ + T * (alpha_ + h * T * j_ang);
   alpha_ = alpha_ + T * j_ang;
-  p_ = p_ + dp;
-  if constexpr (std::is_same_v<S, P>) {
-    pose_ = Pose(SO3<P>::exp(phi) * pose_.rotation(), p_);
+  // e' = e + T u - dp, a moving target's origin advances by T u. Fixed point: exact.
+  // Floating point: both sums compensated (Kahan: e_lin_ - e_carry_ and target_p_ -
+  // tp_carry_ are the values to about eps^2), so the emitted origin
+  // (p_target - e) + (e_carry - tp_carry) is as fine as ulp(p) although e is held at ulp(|e|)
+  // (a long motion starts with |e| >> |p|) and a far moving target at ulp(|p_target|), and
+  // the target's extrapolation has no rounding bias for the feed-forward to miss.
+  const Vec de = moving_ ? Vec(T * u_lin_ - dp) : Vec(-dp);
+  if constexpr (ScalarTraits<S>::bounded) {
+    if (moving_) target_p_ = target_p_ + T * u_lin_;
+    e_lin_ = e_lin_ + de;
+    p_ = target_p_ - e_lin_;
+  } else {
+    if (moving_) kahan_add(target_p_, tp_carry_, Vec(T * u_lin_));
+    kahan_add(e_lin_, e_carry_, de);
+    p_ = Vec(target_p_ - e_lin_) + Vec(e_carry_ - tp_carry_);
+  }
+  if constexpr (kQuatError) {
+    // E' = exp(phi_t) E exp(-phi), R_t' = exp(phi_t) R_t; the emitted rotation
+    // E'^-1 R_t' = exp(phi) R. The pose is the matrix of a unit quaternion each cycle, so
+    // it stays orthonormal to a few eps and re-deriving E from it (rebase) is as exact.
+    Quaternion<S> q = q_err_ * Quaternion<S>::exp(-phi);
+    if (moving_) {
+      const Quaternion<S> qt = Quaternion<S>::exp(T * u_ang_);
+      q = qt * q;
+      q_t_ = renormalized(qt * q_t_);
+      target_ = Pose(SO3<P>::from_quaternion(q_t_), target_p_);
+    }
+    q_err_ = renormalized(q);
+    q_p_ = q_err_.conjugate() * q_t_;
+    pose_ = Pose(SO3<P>::from_quaternion(q_p_), p_);
+    if (moving_) return {pose_, twist(), false};
   } else {
     // phi rounded to P with the rounding carried to the next cycle (the integral of the
     // applied increments stays within 1/2 LSB of P of the model's); periodic Newton-Schulz
@@ -452,12 +544,11 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
     SO3<P> r = SO3<P>::exp(phi_p) * pose_.rotation();
     if ((++cycles_ & 63u) == 0u) r = r.reorthonormalized();
     pose_ = Pose(r, p_.template cast<P>());
-  }
-  if (moving_) {  // extrapolate the moving target by one period (same integrator form)
-    const Vec phi_t = T * u_ang_;
-    target_p_ = target_p_ + T * u_lin_;
-    target_ = Pose(SO3<P>::exp(phi_t.template cast<P>()) * target_.rotation(), target_p_.template cast<P>());
-    return {pose_, twist(), false};
+    if (moving_) {
+      const Vec phi_t = T * u_ang_;
+      target_ = Pose(SO3<P>::exp(phi_t.template cast<P>()) * target_.rotation(), target_p_.template cast<P>());
+      return {pose_, twist(), false};
+    }
   }
 
   // Rest: |v| <= 8 eps X / T, |a| <= 8 eps X / T^2 (X = 1 + |p_target|_inf for translation,
@@ -475,9 +566,8 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
     if (stopping_) {
       held_ = true;
     } else if (override_ > S(0)) {
-      const Vec el = target_p_ - p_;
-      const Vec ea = (target_.rotation() * pose_.rotation().inverse()).log().template cast<S>();
-      reached = norm_le(el, tol_p) && norm_le(ea, tol_r);
+      refresh_error();
+      reached = norm_le(e_lin_, tol_p) && norm_le(e_ang_, tol_r);
       held_ = reached;
     }
     if (held_) {
