@@ -65,8 +65,11 @@ double state_ratio(const MotionGenerator<float>& g, const Vec3<float>& a_prev, c
 
 void run_case(Rng& rng, Stats& st) {
   const bool extreme = rng.below(4) == 0;
-  const MotionLimits<double> lim = random_limits(rng, extreme);
+  MotionLimits<double> lim = random_limits(rng, extreme);
   const double T = log_uniform(rng, 2e-4, 1e-2);
+  // At most 0.5 rad per period (create() refuses more than 1 rad; finite differences of the
+  // poses cannot measure a turn of pi per period). Seed 777 at scale 30 found 6.5 rad.
+  if (lim.v_ang * T > 0.5) lim.v_ang = 0.5 / T;
   const SE3<double> start = random_pose(rng, SE3<double>());
   // Keep rest-to-rest motions below ~4000 periods: distances scaled to the limits.
   const motion::AxisLimits<double> ll{lim.v_lin, lim.a_lin, lim.j_lin};

@@ -47,6 +47,9 @@ LIEACT_TEST(motion_checked_construction_refuses_bad_input) {
   LIEACT_CHECK(MotionGenerator<double>::create(bad, kT, id).error == MotionError::NonFinite);
   LIEACT_CHECK(MotionGenerator<double>::create(kLim, 0.0, id).error == MotionError::NonPositivePeriod);
   LIEACT_CHECK(MotionGenerator<double>::create(kLim, INFINITY, id).error == MotionError::NonFinite);
+  // More than 1 rad of rotation per period at the angular velocity limit (v_ang = 2 rad/s).
+  LIEACT_CHECK(MotionGenerator<double>::create(kLim, 0.5, id).ok());
+  LIEACT_CHECK(MotionGenerator<double>::create(kLim, 0.51, id).error == MotionError::BadArgument);
   const SE3<double> nan_pose(SO3<double>(), Vec3<double>(std::nan(""), 0, 0));
   LIEACT_CHECK(MotionGenerator<double>::create(kLim, kT, nan_pose).error == MotionError::NonFinite);
   MotionGenerator<double> g(kLim, kT, id);

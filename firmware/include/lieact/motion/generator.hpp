@@ -113,19 +113,19 @@ class MotionGenerator {
   MotionGenerator(const MotionLimits<S>& limits, S period_s, const Pose& start) noexcept
       : lim_(limits), period_(period_s), pose_(start), target_(start),
         p_(start.translation().template cast<S>()), target_p_(p_) {
-    if constexpr (kQuatError) {
-      q_p_ = start.rotation().quaternion();
-      q_t_ = q_p_;
-    }
     set_sync(S(1), S(1));
   }
 
   /// Checked construction: refuses non-finite or non-positive limits and period, non-finite
-  /// start poses; on error the value is a valid generator with unit limits at the identity.
+  /// start poses, and (BadArgument) an angular velocity limit that turns more than 1 rad in
+  /// one period (from 1 rad on, consecutive poses no longer tell the rotation's direction:
+  /// at pi the twist from log(R' R^T) is ambiguous). On error the value is a valid generator
+  /// with unit limits at the identity.
   static MotionChecked<MotionGenerator> create(const MotionLimits<S>& limits, S period_s,
                                                const Pose& start) noexcept {
     const MotionLimits<S> unit{S(1), S(1), S(1), S(1), S(1), S(1)};
     MotionError e = validate_limits(limits, period_s);
+    if (e == MotionError::None && limits.v_ang * period_s > S(1)) e = MotionError::BadArgument;
     if (e == MotionError::None && !finite_pose(start)) e = MotionError::NonFinite;
     if (e != MotionError::None) return {MotionGenerator(unit, motion::lit<S>(0.001), Pose()), e};
     return {MotionGenerator(limits, period_s, start), MotionError::None};
@@ -263,24 +263,39 @@ class MotionGenerator {
     j_ang_w_ = lim_.j_ang / (s_ang * s_ang * s_ang);
   }
   void set_sync_for_target() noexcept;
-  /// Float and double: the rotations as unit quaternions (fixed point: from the poses).
-  static constexpr bool kQuatError = std::is_same_v<S, P>;
-  /// The errors re-derived from the pose and the target (after a new target or an injected
-  /// state): q_E = q_target q_pose^-1.
+  /// Float and double (S = P): the error state described in the file comment, entered at
+  /// the first step after the target or the state was set from outside; the step right
+  /// after such a change integrates the poses (the errors are re-derived from them anyway
+  /// if the target changes again, so a target set every cycle costs no conversions).
+  /// Fixed point: the origin error is integrated exactly, the rotation error comes from
+  /// the poses.
+  static constexpr bool kErrorState = std::is_same_v<S, P>;
+  /// The target or the state was set from outside: errors from the poses.
   void rebase_error() noexcept {
     e_lin_ = target_p_ - p_;
-    if constexpr (ScalarTraits<S>::bounded) {
-      (void)0;  // exact
-    } else {
-      // e = (p_target - tp_carry) - p exactly as e_lin_ - e_carry_: the rounding of the
-      // subtraction (TwoSum) goes into the carry, so the next emitted origin continues from
-      // p itself, not from p rounded at ulp(|p_target|) (a target far ahead, set every cycle).
-      const Vec bb = e_lin_ - target_p_;
-      const Vec err = Vec(target_p_ - Vec(e_lin_ - bb)) + Vec(-p_ - bb);
-      e_carry_ = tp_carry_ - err;
-    }
-    if constexpr (kQuatError) q_err_ = q_t_ * q_p_.conjugate();
     err_cached_ = false;
+    if constexpr (kErrorState) {
+      err_state_ = false;
+      fresh_ = true;
+    }
+  }
+  /// Float and double: the error state from the poses. e = p_target - p exactly as
+  /// e_lin_ - e_carry_ (TwoSum: the rounding of the subtraction goes into the carry, so the
+  /// emitted origin continues from p itself, not from p rounded at ulp(|p_target|)); the
+  /// quaternions of the target, the pose (projecting its rounding drift, at most a few eps
+  /// after the periodic re-orthonormalisation) and q_E = q_target q_pose^-1.
+  void enter_error_state() noexcept {
+    if constexpr (kErrorState) {
+      e_lin_ = target_p_ - p_;
+      const Vec bb = e_lin_ - target_p_;
+      e_carry_ = -Vec(Vec(target_p_ - Vec(e_lin_ - bb)) + Vec(-p_ - bb));
+      tp_carry_.setZero();
+      q_t_ = target_.rotation().quaternion();
+      q_p_ = pose_.rotation().quaternion();
+      q_err_ = q_t_ * q_p_.conjugate();
+      err_state_ = true;
+      err_cached_ = false;
+    }
   }
   /// sum += x with the compensation carry (sum - carry is the exact sum to about eps^2).
   static void kahan_add(Vec& sum, Vec& carry, const Vec& x) noexcept {
@@ -298,8 +313,8 @@ class MotionGenerator {
   /// e_ang_ valid for this state (the quaternion's log, or the log of R_t R^T).
   void refresh_error() noexcept {
     if (err_cached_) return;
-    if constexpr (kQuatError) {
-      e_ang_ = q_err_.log();
+    if constexpr (kErrorState) {
+      e_ang_ = err_state_ ? q_err_.log() : (target_.rotation() * pose_.rotation().inverse()).log();
     } else {
       e_ang_ = (target_.rotation() * pose_.rotation().inverse()).log().template cast<S>();
     }
@@ -335,9 +350,11 @@ class MotionGenerator {
   Vec e_carry_{Vec::Zero()};  ///< compensation of e_lin_'s sum (floating point)
   Vec tp_carry_{Vec::Zero()};  ///< compensation of a moving target's origin (floating point)
   Vec e_ang_{Vec::Zero()};  ///< log(R_target R^T) (valid while err_cached_)
-  Quaternion<S> q_err_{};   ///< unit quaternion of R_target R^T (kQuatError)
-  Quaternion<S> q_p_{};     ///< unit quaternion of the pose's rotation (kQuatError)
-  Quaternion<S> q_t_{};     ///< unit quaternion of the target's rotation (kQuatError)
+  Quaternion<S> q_err_{};   ///< unit quaternion of R_target R^T (error state)
+  Quaternion<S> q_p_{};     ///< unit quaternion of the pose's rotation (error state)
+  Quaternion<S> q_t_{};     ///< unit quaternion of the target's rotation (error state)
+  bool err_state_{false};   ///< float/double: the errors are the integrated state
+  bool fresh_{true};        ///< float/double: target or state set since the last step
   Vec u_lin_{Vec::Zero()};  ///< target origin velocity (feed-forward)
   Vec u_ang_{Vec::Zero()};  ///< target angular velocity (base frame)
   bool moving_{false};
@@ -410,7 +427,6 @@ void MotionGenerator<S, P>::set_target(const Pose& base_T_target) noexcept {
   if (same) return;  // target_p_ keeps its S value (e.g. a frozen moving target)
   target_p_ = base_T_target.translation().template cast<S>();
   tp_carry_.setZero();
-  if constexpr (kQuatError) q_t_ = base_T_target.rotation().quaternion();
   clear_target_velocity();
   held_ = false;
   rebase_error();
@@ -426,7 +442,6 @@ void MotionGenerator<S, P>::set_target(const Pose& base_T_target, const PTwist& 
   target_ = base_T_target;
   target_p_ = base_T_target.translation().template cast<S>();
   tp_carry_.setZero();
-  if constexpr (kQuatError) q_t_ = base_T_target.rotation().quaternion();
   u_ang_ = target_twist.template head<3>().template cast<S>();
   u_lin_ = Vec(target_twist.template tail<3>().template cast<S>()) + cross(u_ang_, target_p_);
   moving_ = true;
@@ -449,7 +464,6 @@ void MotionGenerator<S, P>::inject_state(const Pose& pose, const PTwist& twist,
                                          const PTwist& accel) noexcept {
   pose_ = pose;
   p_ = pose.translation().template cast<S>();
-  if constexpr (kQuatError) q_p_ = pose.rotation().quaternion();
   phi_carry_.setZero();
   w_ = twist.template head<3>().template cast<S>();
   v_ = Vec(twist.template tail<3>().template cast<S>()) + cross(w_, p_);
@@ -468,12 +482,17 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
   const Limits1 hard_ang{lim_.v_ang, lim_.a_ang, lim_.j_ang};
   const AxisMode mode = stopping_ ? AxisMode::Stop : AxisMode::Track;
   if (held_) return {pose_, twist(), !stopping_};
+  if constexpr (kErrorState) {
+    const bool fresh = fresh_;
+    fresh_ = false;
+    if (!fresh && !err_state_) enter_error_state();
+  }
 
   // Error vectors toward the target (spatial frame), cached by set_sync_for_target().
   refresh_error();
   err_cached_ = false;  // the pose (and a moving target) change below
-  const Vec e_lin = e_lin_;
-  const Vec e_ang = e_ang_;
+  const Vec& e_lin = e_lin_;  // (both updated only after the law below)
+  const Vec& e_ang = e_ang_;
 
   // Within the reach tolerance an axis settles with the stop law (no position feedback, so
   // rounding of absolute poses cannot make it dither); override 0 brings both to rest.
@@ -503,38 +522,53 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
   a_ = a_ + T * j_lin;
   w_ = w_ + T * (alpha_ + h * T * j_ang);
   alpha_ = alpha_ + T * j_ang;
-  // e' = e + T u - dp, a moving target's origin advances by T u. Fixed point: exact.
-  // Floating point: both sums compensated (Kahan: e_lin_ - e_carry_ and target_p_ -
-  // tp_carry_ are the values to about eps^2), so the emitted origin
-  // (p_target - e) + (e_carry - tp_carry) is as fine as ulp(p) although e is held at ulp(|e|)
-  // (a long motion starts with |e| >> |p|) and a far moving target at ulp(|p_target|), and
-  // the target's extrapolation has no rounding bias for the feed-forward to miss.
-  const Vec de = moving_ ? Vec(T * u_lin_ - dp) : Vec(-dp);
-  if constexpr (ScalarTraits<S>::bounded) {
-    if (moving_) target_p_ = target_p_ + T * u_lin_;
-    e_lin_ = e_lin_ + de;
-    p_ = target_p_ - e_lin_;
-  } else {
-    if (moving_) kahan_add(target_p_, tp_carry_, Vec(T * u_lin_));
-    kahan_add(e_lin_, e_carry_, de);
-    p_ = Vec(target_p_ - e_lin_) + Vec(e_carry_ - tp_carry_);
-  }
-  if constexpr (kQuatError) {
-    // E' = exp(phi_t) E exp(-phi), R_t' = exp(phi_t) R_t; the emitted rotation
-    // E'^-1 R_t' = exp(phi) R. The pose is the matrix of a unit quaternion each cycle, so
-    // it stays orthonormal to a few eps and re-deriving E from it (rebase) is as exact.
-    Quaternion<S> q = q_err_ * Quaternion<S>::exp(-phi);
-    if (moving_) {
-      const Quaternion<S> qt = Quaternion<S>::exp(T * u_ang_);
-      q = qt * q;
-      q_t_ = renormalized(qt * q_t_);
-      target_ = Pose(SO3<P>::from_quaternion(q_t_), target_p_);
+  if constexpr (kErrorState) {
+    if (!err_state_) {
+      // The step after a new target or state: the poses integrated as the increments
+      // (R' = exp(phi) R, as fast as before the error state existed), the errors re-derived
+      // next cycle. Entering the error state projects R's rounding drift away (quaternion
+      // of R), a step in the emitted rotation: a Newton-Schulz step every 16 such cycles in
+      // a row keeps it at a few eps (a longer drift shows in third differences).
+      p_ = p_ + dp;
+      if (moving_) target_p_ = target_p_ + T * u_lin_;
+      e_lin_ = target_p_ - p_;
+      SO3<P> r = SO3<P>::exp(phi) * pose_.rotation();
+      if ((++cycles_ & 15u) == 0u) r = r.reorthonormalized();
+      pose_ = Pose(r, p_);
+      if (moving_) {
+        target_ = Pose(SO3<P>::exp(Vec(T * u_ang_)) * target_.rotation(), target_p_);
+        return {pose_, twist(), false};
+      }
+    } else {
+      // e' = e + T u - dp and a moving target's origin advances by T u, both sums
+      // compensated (Kahan: e_lin_ - e_carry_ and target_p_ - tp_carry_ are the values to
+      // about eps^2), so the emitted origin (p_target - e) + (e_carry - tp_carry) is as fine
+      // as ulp(p) although e is held at ulp(|e|) (a long motion starts with |e| >> |p|) and
+      // a far moving target at ulp(|p_target|), and the target's extrapolation has no
+      // rounding bias for the feed-forward to miss.
+      const Vec de = moving_ ? Vec(T * u_lin_ - dp) : Vec(-dp);
+      if (moving_) kahan_add(target_p_, tp_carry_, Vec(T * u_lin_));
+      kahan_add(e_lin_, e_carry_, de);
+      p_ = Vec(target_p_ - e_lin_) + Vec(e_carry_ - tp_carry_);
+      // E' = exp(phi_t) E exp(-phi), R_t' = exp(phi_t) R_t; the emitted rotation
+      // E'^-1 R_t' = exp(phi) R, the matrix of a unit quaternion.
+      Quaternion<S> q = q_err_ * Quaternion<S>::exp(-phi);
+      if (moving_) {
+        const Quaternion<S> qt = Quaternion<S>::exp(Vec(T * u_ang_));
+        q = qt * q;
+        q_t_ = renormalized(qt * q_t_);
+        target_ = Pose(SO3<P>::from_quaternion(q_t_), target_p_);
+      }
+      q_err_ = renormalized(q);
+      q_p_ = q_err_.conjugate() * q_t_;
+      pose_ = Pose(SO3<P>::from_quaternion(q_p_), p_);
+      if (moving_) return {pose_, twist(), false};
     }
-    q_err_ = renormalized(q);
-    q_p_ = q_err_.conjugate() * q_t_;
-    pose_ = Pose(SO3<P>::from_quaternion(q_p_), p_);
-    if (moving_) return {pose_, twist(), false};
   } else {
+    // Fixed point: e' = e + T u - dp exactly, the emitted origin p_target - e.
+    if (moving_) target_p_ = target_p_ + T * u_lin_;
+    e_lin_ = e_lin_ + (moving_ ? Vec(T * u_lin_ - dp) : Vec(-dp));
+    p_ = target_p_ - e_lin_;
     // phi rounded to P with the rounding carried to the next cycle (the integral of the
     // applied increments stays within 1/2 LSB of P of the model's); periodic Newton-Schulz
     // re-orthonormalisation against the drift of the composed rotation in P.
