@@ -8,8 +8,20 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # Test and firmware builds keep asserts on (they go to the board's assert handler);
 # release images and benchmarks define NDEBUG per target.
-set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "" FORCE)
-set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "" FORCE)
+# Debug information: full (-g, the default: variables for gdb) or lines (-g1: line tables
+# for backtraces and sanitizer reports; about a third less compile time on the Eigen-heavy
+# units). tests/run.sh builds with lines.
+set(LIEACT_DEBUG_INFO "full" CACHE STRING "Debug information: full (-g) or lines (-g1)")
+set_property(CACHE LIEACT_DEBUG_INFO PROPERTY STRINGS full lines)
+if(LIEACT_DEBUG_INFO STREQUAL "lines")
+  set(_lieact_g "-g1")
+elseif(LIEACT_DEBUG_INFO STREQUAL "full")
+  set(_lieact_g "-g")
+else()
+  message(FATAL_ERROR "LIEACT_DEBUG_INFO must be full or lines, not '${LIEACT_DEBUG_INFO}'")
+endif()
+set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O2 ${_lieact_g}" CACHE STRING "" FORCE)
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 ${_lieact_g}" CACHE STRING "" FORCE)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
 endif()
@@ -53,8 +65,8 @@ target_compile_options(lieact_test_warnings INTERFACE -Wall -Wextra -Wshadow -Wd
 if(LIEACT_SANITIZE)
   # -O1 keeps sanitizer builds of the Eigen-heavy suites affordable in CI; the bugs they look
   # for do not depend on the optimisation level (the -O2 host build runs the same suites).
-  set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O1 -g" CACHE STRING "" FORCE)
-  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g" CACHE STRING "" FORCE)
+  set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O1 ${_lieact_g}" CACHE STRING "" FORCE)
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 ${_lieact_g}" CACHE STRING "" FORCE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()

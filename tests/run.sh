@@ -6,6 +6,8 @@
 # fixed-point and SMOKE suites and the float-free image check (LIEACT_TEST_SET=fixed);
 # stm32f405 (same core as cortex-m4f) and aarch64-linux the SMOKE suites (LIEACT_TEST_SET=smoke);
 # host-fuzz runs every decoder's libFuzzer target for a bounded count (LIEACT_FUZZ_RUNS).
+# Builds carry line tables only (LIEACT_DEBUG_INFO=lines, -g1): backtraces and sanitizer
+# reports keep file:line, compile time drops by about a third.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 host/tools/install-deps.sh
@@ -17,7 +19,7 @@ failed=()
 for p in "${presets[@]}"; do
   echo "=== preset $p: configure + build"
   start=$(date +%s)
-  if ! cmake --preset "$p" >"build/$p.configure.log" 2>&1; then
+  if ! cmake --preset "$p" -DLIEACT_DEBUG_INFO=lines >"build/$p.configure.log" 2>&1; then
     cat "build/$p.configure.log"; failed+=("$p(configure)"); continue
   fi
   rm -f "build/$p.configure.log"
