@@ -420,6 +420,43 @@ LIEACT_TEST(control_fixed_codec_decodes_like_double) {
   LIEACT_CHECK_LE(worst_r, 16.0 * kLsb);
 }
 
+LIEACT_TEST(control_fixed_codec_refuses_values_outside_q28) {
+  // Values a double decoder takes but Q28 cannot hold (|x| >= 8) are refused with OutOfRange
+  // by the fixed decoder, never saturated: a 20 N grip, a 9 m target, a feature twist of 8.
+  std::uint8_t buf[wire::kMaxFrameSize];
+  wire::Command<double> g = simple<double>(CommandKind::Gripper, 1000);
+  g.gripper_width = 0.04;
+  g.gripper_force = 20.0;
+  wire::Encoded e = wire::encode_command(g, 1, buf, sizeof buf);
+  LIEACT_CHECK(e.ok());
+  LIEACT_CHECK(wire::decode_command<double>(buf, e.size).ok());
+  LIEACT_CHECK(wire::decode_command<Q>(buf, e.size).error == wire::WireError::OutOfRange);
+  g.gripper_force = 7.99;  // just inside
+  e = wire::encode_command(g, 2, buf, sizeof buf);
+  const wire::Decoded<wire::Command<Q>> in = wire::decode_command<Q>(buf, e.size);
+  LIEACT_CHECK(in.ok());
+  LIEACT_CHECK_NEAR(in.value.gripper_force.to_double(), 7.99, 1e-6);
+  for (double x : {8.0, -8.0, 9.0, -1e30}) {
+    wire::FeatureMessage<double> m;
+    m.feature.p = SE3<double>(SO3<double>(), Vec3<double>(0.1, x, 0.2));
+    m.feature.t = TimeSpan{1000, 2000};
+    e = wire::encode_feature(m, 3, buf, sizeof buf);
+    LIEACT_CHECK(e.ok());
+    LIEACT_CHECK(wire::decode_feature<double>(buf, e.size).ok());
+    LIEACT_CHECK(wire::decode_feature<Q>(buf, e.size).error == wire::WireError::OutOfRange);
+    m.feature.p = SE3<double>();
+    m.feature.s(2) = x;
+    e = wire::encode_feature(m, 4, buf, sizeof buf);
+    LIEACT_CHECK(wire::decode_feature<Q>(buf, e.size).error == wire::WireError::OutOfRange);
+  }
+  // The largest binary32 below 8 is taken (saturating only its last half LSB).
+  wire::FeatureMessage<double> m;
+  m.feature.p = SE3<double>(SO3<double>(), Vec3<double>(0.0, static_cast<double>(std::nextafter(8.0f, 0.0f)), 0.0));
+  m.feature.t = TimeSpan{1000, 2000};
+  e = wire::encode_feature(m, 5, buf, sizeof buf);
+  LIEACT_CHECK(wire::decode_feature<Q>(buf, e.size).ok());
+}
+
 // ------------------------------------------------------------------------------------------
 // Configuration
 
@@ -691,7 +728,7 @@ LIEACT_TEST(control_fixed_joint_jog) {
   LIEACT_CHECK_NEAR(dq5, 0.2, 1e-6);
   // Out of range / bad jogs refused with the same reasons.
   jog.stamp = p.d.now;
-  jog.joint_velocity[4] = 10.0;
+  jog.joint_velocity[4] = 7.5;  // above the joint's limit, inside Q28 (|x| >= 8: refused at decode)
   LIEACT_CHECK(p.command(jog));
   jog.joint_velocity[4] = 0.1;
   jog.jog_duration = 0;

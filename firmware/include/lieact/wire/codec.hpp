@@ -163,6 +163,15 @@ S get_f32(ByteReader& r, WireError& e) noexcept {
     note(e, WireError::NonFinite);
     return S(0);
   }
+  if constexpr (kIsFixed<S>) {
+    // |f| >= 2^(31-F) is outside Fixed<F>'s range: refused (OutOfRange) rather than saturated,
+    // so a 20 N grip or a 9 m target never silently becomes 8 in Q28.
+    constexpr std::uint32_t kLimit = static_cast<std::uint32_t>(127 + 31 - S::kFracBits) << 23;
+    if ((std::bit_cast<std::uint32_t>(f) & 0x7fffffffu) >= kLimit) {
+      note(e, WireError::OutOfRange);
+      return S(0);
+    }
+  }
   return from_f32<S>(f);
 }
 
