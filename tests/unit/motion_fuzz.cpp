@@ -1,9 +1,9 @@
 /// Trajectory fuzzing (STYLE.md item 9): seeded random target sequences against the SE(3)
 /// generator, in double (limits checked by finite differences of the emitted poses) and in
 /// float (limits checked on the generator's own state; emitted poses compared with the double
-/// run on the same inputs). Float reaching is reported and bounded to 1 % of the runs (see
-/// docs/motion.md: in float, rounding of absolute poses can keep the final settling above the
-/// rest threshold).
+/// run on the same inputs). Every run inside the envelope reaches and holds its final static
+/// target, in double and in float (the generator integrates its errors, so rounding of
+/// absolute poses does not keep float from settling; docs/motion.md "Error state").
 ///
 /// Case count: cases(1000, 4) times the scale (LIEACT_TEST_SCALE=N or scale=N on the host,
 /// scale=N on the boards). A million-case run: LIEACT_TEST_SCALE=1000 ctest -R motion_fuzz
@@ -37,7 +37,7 @@ struct Stats {
   int unreached = 0;
   int unreached_outside = 0;  // double runs outside the envelope that did not reach (reported)
   int float_outside = 0;
-  int float_unreached = 0;  // float runs inside the envelope that did not reach (reported)  // cases outside the float envelope (J T^3 below float resolution)
+  int float_unreached = 0;  // float runs inside the envelope that did not reach
   int nan = 0;
 };
 
@@ -275,5 +275,5 @@ LIEACT_TEST(motion_fuzz_random_target_sequences) {
   LIEACT_CHECK_LE(st.worst_state_f, 1.0 + state_tolerance<float>());
   LIEACT_CHECK_LE(st.worst_overshoot, 1.0);
   LIEACT_CHECK_LE(st.worst_pose_f, 5e-2);  // discrete branch decisions differ, not only rounding
-  LIEACT_CHECK_LE(st.float_unreached, st.cases / 100 + 1);
+  LIEACT_CHECK(st.float_unreached == 0);
 }
