@@ -203,8 +203,11 @@ void run_case(Rng& rng, Stats& st) {
       overshoot = o > overshoot ? o : overshoot;
     }
   }
-  // The float run gets as many extra steps as the double one needed again.
-  for (int k = 0; k < 200000 && reached && !f_reached && float_in; ++k) one_step();
+  // The float run gets extra steps once the double one reached: its discrete decisions can
+  // part from double's in the moving phases and leave it much farther away (seed 0, scale 15,
+  // case 6380: 38 m from the goal at J = 1 m/s^3, moving at 0.65 m/s after 400 000 steps; it
+  // settles well within 4e6).
+  for (int k = 0; k < 4000000 && reached && !f_reached && float_in; ++k) one_step();
   // Held at rest afterwards.
   for (int k = 0; k < 5 && reached; ++k) reached = one_step();
   if (float_in && !f_reached) {

@@ -284,7 +284,7 @@ class MotionGenerator {
   /// emitted origin continues from p itself, not from p rounded at ulp(|p_target|)); the
   /// quaternions of the target, the pose (projecting its rounding drift, at most a few eps
   /// after the periodic re-orthonormalisation) and q_E = q_target q_pose^-1.
-  void enter_error_state() noexcept {
+  [[gnu::noinline]] void enter_error_state() noexcept {  // (rare: out of the hot path)
     if constexpr (kErrorState) {
       e_lin_ = target_p_ - p_;
       const Vec bb = e_lin_ - target_p_;
@@ -328,6 +328,8 @@ class MotionGenerator {
   bool sync_fits(const Vec& v, const Vec& a, const Vec& e, S d, const Limits1& l) const noexcept;
 
   MotionLimits<S> lim_;
+  Limits1 hard_lin_{lim_.v_lin, lim_.a_lin, lim_.j_lin};  ///< (after lim_: initialised from it)
+  Limits1 hard_ang_{lim_.v_ang, lim_.a_ang, lim_.j_ang};
   S period_;
   Pose pose_;
   Pose target_;
@@ -478,8 +480,8 @@ template <typename S, typename P>
 MotionSample<P> MotionGenerator<S, P>::step() noexcept {
   using namespace motion;
   const S T = period_;
-  const Limits1 hard_lin{lim_.v_lin, lim_.a_lin, lim_.j_lin};
-  const Limits1 hard_ang{lim_.v_ang, lim_.a_ang, lim_.j_ang};
+  const Limits1& hard_lin = hard_lin_;
+  const Limits1& hard_ang = hard_ang_;
   const AxisMode mode = stopping_ ? AxisMode::Stop : AxisMode::Track;
   if (held_) return {pose_, twist(), !stopping_};
   if constexpr (kErrorState) {
@@ -496,7 +498,8 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
 
   // Within the reach tolerance an axis settles with the stop law (no position feedback, so
   // rounding of absolute poses cannot make it dither); override 0 brings both to rest.
-  const S tol_p = reach_tolerance_lin();
+  const S xs = S(1) + target_p_.cwiseAbs().maxCoeff();  // (static target: the same below)
+  const S tol_p = lit<S>(64.0) * ScalarTraits<S>::epsilon() * xs;
   const S tol_r = reach_tolerance_ang();
   const bool still = stopping_ || !(override_ > S(0));
   const AxisMode mode_lin = (still || norm_le(e_lin, tol_p)) ? AxisMode::Stop : mode;
@@ -527,13 +530,13 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
       // The step after a new target or state: the poses integrated as the increments
       // (R' = exp(phi) R, as fast as before the error state existed), the errors re-derived
       // next cycle. Entering the error state projects R's rounding drift away (quaternion
-      // of R), a step in the emitted rotation: a Newton-Schulz step every 16 such cycles in
+      // of R), a step in the emitted rotation: a Newton-Schulz step every 64 such cycles in
       // a row keeps it at a few eps (a longer drift shows in third differences).
       p_ = p_ + dp;
       if (moving_) target_p_ = target_p_ + T * u_lin_;
       e_lin_ = target_p_ - p_;
       SO3<P> r = SO3<P>::exp(phi) * pose_.rotation();
-      if ((++cycles_ & 15u) == 0u) r = r.reorthonormalized();
+      if ((++cycles_ & 63u) == 0u) r = r.reorthonormalized();
       pose_ = Pose(r, p_);
       if (moving_) {
         target_ = Pose(SO3<P>::exp(Vec(T * u_ang_)) * target_.rotation(), target_p_);
@@ -589,7 +592,6 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
   // 4 for rotation): holding (v = a = 0) then changes the finite differences of the emitted
   // poses by no more than the rounding of those differences themselves.
   const S k = lit<S>(8.0) * ScalarTraits<S>::epsilon();
-  const S xs = S(1) + target_p_.cwiseAbs().maxCoeff();
   const S tv = k * xs / T;
   const S ta = tv / T;
   const S tw = lit<S>(4.0) * k / T;
