@@ -64,6 +64,14 @@ LIEACT_TEST(control_create_refuses_bad_config) {
     LIEACT_CHECK(validate(b) == ConfigError::BadMotionLimits);
   }
   {
+    // More than 1 rad per period at the angular velocity limit.
+    ControlConfig<double, 6> b = c;
+    b.motion.v_ang = 1.01e9 / static_cast<double>(b.period_ns);
+    LIEACT_CHECK(validate(b) == ConfigError::BadMotionLimits);
+    b.motion.v_ang = 0.99e9 / static_cast<double>(b.period_ns);
+    LIEACT_CHECK(validate(b) == ConfigError::None);
+  }
+  {
     ControlConfig<double, 6> b = c;
     b.model.limits.velocity(2) = -1.0;
     LIEACT_CHECK(validate(b) == ConfigError::BadJointLimits);

@@ -362,6 +362,9 @@ ConfigError validate(const ControlConfig<S, N, P>& c) noexcept {
   if (validate_limits(c.motion, P(1)) != MotionError::None) return ConfigError::BadMotionLimits;
   if (c.inverse.validate() != KinError::None) return ConfigError::BadInverse;
   if (!(c.period_ns > 0 && c.period_ns <= 1000000000)) return ConfigError::BadPeriod;
+  // At most 1 rad per period at the angular velocity limit (MotionGenerator::create's bound:
+  // beyond it consecutive set-points no longer tell a turn's direction).
+  if (c.motion.v_ang * scalar_from_decimal<P>(c.period_ns, 9) > P(1)) return ConfigError::BadMotionLimits;
   if (!(c.freshness.max_age >= 0 && c.freshness.max_age <= kTimeMax && c.freshness.max_lead >= 0 &&
         c.freshness.max_lead <= kTimeMax))
     return ConfigError::BadWindow;
