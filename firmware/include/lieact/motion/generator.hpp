@@ -246,6 +246,13 @@ class MotionGenerator {
     return motion::lit<S>(64.0) * static_cast<S>(ScalarTraits<P>::epsilon());
   }
 
+  /// Rounding of the error vectors (4 eps of the position scale, 4 eps of P for rotation):
+  /// below it an error's direction is not known (motion::on_line).
+  S noise_lin() const noexcept {
+    return motion::lit<S>(4.0) * ScalarTraits<S>::epsilon() * (S(1) + target_p_.cwiseAbs().maxCoeff());
+  }
+  S noise_ang() const noexcept { return motion::lit<S>(4.0) * static_cast<S>(ScalarTraits<P>::epsilon()); }
+
   /// Working (time-scaled, overridden) limits of translation and rotation this cycle.
   Limits1 working_lin() const noexcept { return {lim_.v_lin * override_ / s_lin_, a_lin_w_, j_lin_w_}; }
   Limits1 working_ang() const noexcept { return {lim_.v_ang * override_ / s_ang_, a_ang_w_, j_ang_w_}; }
@@ -400,6 +407,11 @@ void MotionGenerator<S, P>::set_sync_for_target() noexcept {
   // their envelope and able to stop within the remaining distance. Otherwise (a target
   // changed while moving fast) that part keeps its own limits and the arrival is not
   // synchronised for this target.
+  // Only a part on one line with its error (rest, a straight approach) is slowed: a target
+  // that jitters every cycle would otherwise re-scale the limits of a part that is following
+  // the jitter with its per-axis law (vector_axis.hpp) every cycle.
+  if (s_lin > S(1) && !motion::on_line(e_lin, v_, a_, hard_lin_, noise_lin())) s_lin = S(1);
+  if (s_ang > S(1) && !motion::on_line(e_ang, w_, alpha_, hard_ang_, noise_ang())) s_ang = S(1);
   if (s_lin > S(1) && !sync_fits(v_, a_, e_lin, d_lin, Limits1{v_lin / s_lin, lim_.a_lin / (s_lin * s_lin),
                                                          lim_.j_lin / (s_lin * s_lin * s_lin)})) {
     s_lin = S(1);
@@ -512,8 +524,8 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
   const Vec zero = Vec::Zero();
   const Vec& u_lin = still ? zero : u_lin_;
   const Vec& u_ang = still ? zero : u_ang_;
-  const Vec jd_lin = desired_jerk(e_lin, v_, a_, u_lin, wl, T, mode_lin);
-  const Vec jd_ang = desired_jerk(e_ang, w_, alpha_, u_ang, wa, T, mode_ang);
+  const Vec jd_lin = desired_jerk(e_lin, v_, a_, u_lin, wl, T, mode_lin, noise_lin());
+  const Vec jd_ang = desired_jerk(e_ang, w_, alpha_, u_ang, wa, T, mode_ang, noise_ang());
   const Vec j_lin = safe_jerk(v_, a_, jd_lin, hard_lin, T);
   const Vec j_ang = safe_jerk(w_, alpha_, jd_ang, hard_ang, T);
 

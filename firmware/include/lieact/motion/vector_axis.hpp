@@ -175,6 +175,70 @@ Vec3<S> cross_stop_jerk(const Vec3<S>& vc, const Vec3<S>& ac, const AxisLimits<S
   return cross_stop_jerk(vc, ac, Vec3<S>(Vec3<S>::Zero()), w, T);
 }
 
+/// True if the relative velocity vr = v - u, the acceleration a and the goal's velocity u
+/// all lie on the line of the unit error direction t (within 1e-6 of their own size or of
+/// the working limits, and the direction's own uncertainty e_noise / |e| from the rounding of
+/// e): the states of a rest-to-rest motion, of a straight approach and of a target moving
+/// along the error. The along/cross-track law is time-optimal there; anywhere else the
+/// per-axis law runs (desired_jerk).
+template <typename S>
+bool on_line(const Vec3<S>& e, const Vec3<S>& t, const Vec3<S>& vr, const Vec3<S>& a, const Vec3<S>& u,
+             const AxisLimits<S>& w, S e_noise) noexcept {
+  using ST = ScalarTraits<S>;
+  const S ne = norm_of(e);
+  const S rel = max_of(lit<S>(1e-6), lit<S>(1024.0) * ST::epsilon());
+  const S tol = rel + (ne > e_noise ? e_noise / ne : lit<S>(1.0));
+  const S vp = vr.dot(t);
+  const S ap = a.dot(t);
+  const S up = u.dot(t);
+  return norm_le(Vec3<S>(vr - vp * t), tol * ST::abs(vp) + rel * w.v) &&
+         norm_le(Vec3<S>(a - ap * t), tol * ST::abs(ap) + rel * w.a) &&
+         norm_le(Vec3<S>(u - up * t), tol * ST::abs(up) + rel * w.v);
+}
+
+/// The same for a static goal, t = e / |e| (true for e = 0 with v = a = 0).
+template <typename S>
+bool on_line(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& w, S e_noise) noexcept {
+  bool found = false;
+  const Vec3<S> t = direction_or(e, v, found);
+  if (!found) return norm_le(a, lit<S>(0.0));
+  return on_line(e, t, v, a, Vec3<S>(Vec3<S>::Zero()), w, e_noise);
+}
+
+/// Per-axis law (the fallback of desired_jerk for states that are not on one line with the
+/// error): the 1-D law on each base axis with the limits c_i (V, A, J), |c| = 1, so the
+/// Euclidean norms of the three axes' velocity, acceleration and jerk bounds are (V, A, J).
+/// The shares c come from the continuous part of the state (velocity, acceleration, the goal's
+/// velocity, all jerk-limited or piecewise constant) plus a floor that falls with the speed,
+/// never from the direction of the error: a target that jitters every cycle changes only the
+/// goals e_i, each axis keeps a consistent 1-D problem, and the 1-D law's behaviour under a
+/// jittering goal is what every axis inherits.
+template <typename S>
+Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
+                      const AxisLimits<S>& w, S T) noexcept {
+  using ST = ScalarTraits<S>;
+  const S one = lit<S>(1.0);
+  Vec3<S> m;
+  for (int i = 0; i < 3; ++i) {
+    m(i) = min_of(ST::abs(u(i)) / w.v, one);
+  }
+  const S q = m.squaredNorm();
+  Vec3<S> c;
+  if (q < one) {  // the needs first, the rest of the budget shared equally: |c| = 1
+    const S rest = (one - q) * lit<S>(1.0 / 3.0);
+    for (int i = 0; i < 3; ++i) c(i) = ST::sqrt(m(i) * m(i) + rest);
+  } else {
+    c = m / ST::sqrt(q);
+  }
+  for (int i = 0; i < 3; ++i) c(i) = max_of(c(i), lit<S>(1.0 / 64.0));  // (safe_jerk keeps |j| <= J)
+  Vec3<S> j;
+  for (int i = 0; i < 3; ++i) {
+    const AxisLimits<S> li{w.v * c(i), w.a * c(i), w.j * c(i)};
+    j(i) = choose_jerk(AxisState<S>{lit<S>(0.0), v(i), a(i)}, e(i), li, T, AxisMode::Track, u(i));
+  }
+  return j;
+}
+
 /// Desired jerk for error vector e = goal - position under the working limits `w`, for a goal
 /// moving at velocity u (zero for a static goal; feed-forward, see choose_jerk). The track is
 /// the direction u_e of e (or of the relative velocity v - u when e = 0). Along it the 1-D law
@@ -184,7 +248,7 @@ Vec3<S> cross_stop_jerk(const Vec3<S>& vc, const Vec3<S>& ac, const AxisLimits<S
 /// brought to rest (pass u = 0 for a protective stop).
 template <typename S>
 Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
-                     const AxisLimits<S>& w, S T, AxisMode mode) noexcept {
+                     const AxisLimits<S>& w, S T, AxisMode mode, S e_noise = S(0)) noexcept {
   using ST = ScalarTraits<S>;
   bool found = false;
   const Vec3<S> vr = v - u;
@@ -207,6 +271,7 @@ Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const
   const S up = u.dot(t);
   AxisLimits<S> wp = w;
   const Vec3<S> u_perp = u - up * t;
+  if (!on_line(e, t, vr, a, u, w, e_noise)) return per_axis_jerk(e, v, a, u, w, T);
   if constexpr (ST::bounded) {  // V sqrt((1 - r)(1 + r)), r = |u_perp| / V: no squares
     const S r = min_of(norm_of(u_perp) / w.v, lit<S>(1.0));
     if (r > lit<S>(0.0)) wp.v = w.v * ST::sqrt((lit<S>(1.0) - r) * (lit<S>(1.0) + r));
