@@ -1,7 +1,7 @@
 # Motion benchmarks (issue 5): time optimality and moving-target tables, SVG plots, per-cycle
 # cost (host callgrind/ns, boards QEMU -icount). tests/bench/run-motion-bench.sh runs them.
 if(LIEACT_HOST_NATIVE)
-  foreach(t bench_motion_optimality bench_motion_count bench_motion_plots bench_motion_time)
+  foreach(t bench_motion_optimality bench_motion_count bench_motion_plots bench_motion_time bench_motion_tracking)
     string(REPLACE "bench_" "" _src ${t})
     add_executable(${t} ${_src}.cpp)
     target_compile_options(${t} PRIVATE -O3 -march=x86-64 -mtune=generic)
@@ -11,6 +11,7 @@ if(LIEACT_HOST_NATIVE)
   add_test(NAME bench_motion_count_smoke COMMAND bench_motion_count double 1 10)
   add_test(NAME bench_motion_optimality_smoke COMMAND bench_motion_optimality 40)
   add_test(NAME bench_motion_time_smoke COMMAND bench_motion_time 2)
+  add_test(NAME bench_motion_tracking_smoke COMMAND bench_motion_tracking table 300)
 elseif(LIEACT_CORTEX_M)
   add_executable(bench_motion_target motion_target.cpp)
   target_compile_definitions(bench_motion_target PRIVATE NDEBUG LIEACT_NO_EXTERN_TEMPLATES)

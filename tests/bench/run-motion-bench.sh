@@ -22,7 +22,7 @@ done
 for p in host cortex-m4f cortex-m3; do
   cmake --preset "$p" -DLIEACT_BUILD_BENCH=ON >/dev/null
   if [ "$p" = host ]; then
-    cmake --build --preset host -j2 --target bench_motion_optimality bench_motion_count bench_motion_plots bench_motion_time >/dev/null
+    cmake --build --preset host -j2 --target bench_motion_optimality bench_motion_count bench_motion_plots bench_motion_time bench_motion_tracking >/dev/null
   else
     cmake --build --preset "$p" -j2 --target bench_motion_target >/dev/null
   fi
@@ -54,6 +54,27 @@ per_cycle() {
   echo "| target changes every cycle (incl. set_target) | $(per_cycle float 1) | $(per_cycle double 1) | $(per_cycle fixed 1) |"
   echo
   echo "Goal: <= 3000 instructions per cycle in double with the target changing every cycle."
+  echo
+  echo "## Tracking sensor-driven targets (double, 10 s at 1 kHz, limits {1, 4, 40, 2, 8, 80})"
+  echo
+  echo "Error |target - pose| per cycle; reference: the per-axis time-optimal follower with box"
+  echo "limits (V, A, J) on every axis (a superset of the Euclidean limits: a lower bound)."
+  echo
+  build/host/tests/bench/bench_motion_tracking table 10000
+  echo
+  echo "## Host instructions per cycle by scenario (callgrind, double)"
+  echo
+  echo "| scenario | instructions per cycle |"
+  echo "|---|---:|"
+  i=0
+  while IFS= read -r name; do
+    a=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null build/host/tests/bench/bench_motion_tracking count $i 2000 2>&1 | sed -n 's/.*Collected : \([0-9]*\).*/\1/p')
+    b=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null build/host/tests/bench/bench_motion_tracking count $i 4000 2>&1 | sed -n 's/.*Collected : \([0-9]*\).*/\1/p')
+    echo "| $name | $(( (b - a) / 2000 )) |"
+    i=$((i + 1))
+  done < <(build/host/tests/bench/bench_motion_tracking names)
+  echo
+  echo "Goals: <= 3000 with the target changing every cycle, <= 300 at rest on a reached static target."
   echo
   echo "## Host ns per cycle (steady_clock, 200 runs of 1000 cycles; shared machine, indicative)"
   echo

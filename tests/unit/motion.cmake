@@ -5,6 +5,7 @@ lieact_add_suite(test_motion_fuzz SOURCES motion_fuzz.cpp TIMEOUT 900)
 # Sensor-driven targets (issue 12): random walks and white-noise jitter set every cycle,
 # against a per-axis time-optimal reference follower; the jitter fuzz.
 lieact_add_suite(test_motion_jitter SOURCES motion_jitter.cpp TIMEOUT 600)
+lieact_add_suite(test_motion_jitter_fixed FIXED SOURCES motion_jitter_fixed.cpp TIMEOUT 600)
 # The motion module on fixed point (docs/motion.md "Fixed point"): the planning scalar
 # PlanFixed = WideFixed<40> (int64 raw, 128-bit intermediates) and the generators instantiated with it.
 lieact_add_suite(test_wide_fixed FIXED SOURCES wide_fixed.cpp TIMEOUT 300)

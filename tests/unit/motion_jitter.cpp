@@ -39,22 +39,7 @@ constexpr double kDriftSlack = 1.5;
 constexpr double kJitterMargin = 1.0;
 constexpr double kFloorJerk = 64.0;
 
-/// Per-axis time-optimal reference on a 3-vector (file comment).
-struct Reference {
-  motion::AxisLimits<double> lim;
-  double T;
-  Vec3<double> p = Vec3<double>::Zero(), v = Vec3<double>::Zero(), a = Vec3<double>::Zero();
-  void step(const Vec3<double>& goal) {
-    for (int i = 0; i < 3; ++i) {
-      const motion::AxisState<double> x{p(i), v(i), a(i)};
-      const double j = motion::choose_jerk(x, goal(i), lim, T);
-      const motion::AxisState<double> y = motion::advance(x, j, T);
-      p(i) = y.p;
-      v(i) = y.v;
-      a(i) = y.a;
-    }
-  }
-};
+using Reference = AxisReference;
 
 struct Walk {
   int dims;          // 1, 2 or 3 axes walk

@@ -58,6 +58,26 @@ inline SE3<double> random_pose(Rng& rng, const SE3<double>& around) noexcept {
   return SE3<double>(r, Vec3<double>(around.translation() + dist * unit3(rng)));
 }
 
+/// Reference follower for sensor-driven targets (test_motion_jitter*): the 1-D time-optimal
+/// law run independently on each base axis with the full limits per axis. Its limit box
+/// contains the Euclidean balls of the generator's limits, so its tracking error is a lower
+/// bound for any follower with those limits.
+struct AxisReference {
+  motion::AxisLimits<double> lim;
+  double T;
+  Vec3<double> p = Vec3<double>::Zero(), v = Vec3<double>::Zero(), a = Vec3<double>::Zero();
+  void step(const Vec3<double>& goal) noexcept {
+    for (int i = 0; i < 3; ++i) {
+      const motion::AxisState<double> x{p(i), v(i), a(i)};
+      const double j = motion::choose_jerk(x, goal(i), lim, T);
+      const motion::AxisState<double> y = motion::advance(x, j, T);
+      p(i) = y.p;
+      v(i) = y.v;
+      a(i) = y.a;
+    }
+  }
+};
+
 /// Finite-difference limit checker on emitted poses (file comment).
 class FdChecker {
  public:

@@ -246,8 +246,9 @@ class MotionGenerator {
     return motion::lit<S>(64.0) * static_cast<S>(ScalarTraits<P>::epsilon());
   }
 
-  /// Rounding of the error vectors (4 eps of the position scale, 4 eps of P for rotation):
-  /// below it an error's direction is not known (motion::on_line).
+  /// Rounding of the error vectors: below it an error's direction is not known
+  /// (motion::on_line). Position 4 eps of the position scale (integrated in S), rotation 4
+  /// eps of P.
   S noise_lin() const noexcept {
     return motion::lit<S>(4.0) * ScalarTraits<S>::epsilon() * (S(1) + target_p_.cwiseAbs().maxCoeff());
   }
@@ -367,6 +368,8 @@ class MotionGenerator {
   Vec u_lin_{Vec::Zero()};  ///< target origin velocity (feed-forward)
   Vec u_ang_{Vec::Zero()};  ///< target angular velocity (base frame)
   bool moving_{false};
+  bool line_lin_{true};     ///< translation on its error's line at the last step (on_line)
+  bool line_ang_{true};     ///< rotation likewise
   bool err_cached_{false};
   bool stopping_{false};
   bool held_{true};
@@ -389,7 +392,16 @@ void MotionGenerator<S, P>::set_sync_for_target() noexcept {
   const S d_ang = motion::norm_of(e_ang);
   const S v_lin = lim_.v_lin * override_;
   const S v_ang = lim_.v_ang * override_;
-  if (!(v_lin > S(0)) || !(v_ang > S(0))) {
+  // Only a part on one line with its error (rest, a straight approach) is slowed: a target
+  // that jitters every cycle would otherwise re-scale the limits of a part that is following
+  // the jitter with its per-axis law (vector_axis.hpp) every cycle. Neither on its line: no
+  // synchronisation, and no rest-to-rest plans to compute.
+  // (A part with no distance to go has duration 0 and slows nothing.)
+  const bool both = d_lin > S(0) && d_ang > S(0);
+  const Vec zero = Vec::Zero();
+  const bool line_lin = both && motion::on_line(e_lin, v_, a_, zero, hard_lin_, noise_lin(), line_lin_);
+  const bool line_ang = both && motion::on_line(e_ang, w_, alpha_, zero, hard_ang_, noise_ang(), line_ang_);
+  if (!(v_lin > S(0)) || !(v_ang > S(0)) || (!line_lin && !line_ang)) {
     set_sync(S(1), S(1));
     return;
   }
@@ -407,11 +419,8 @@ void MotionGenerator<S, P>::set_sync_for_target() noexcept {
   // their envelope and able to stop within the remaining distance. Otherwise (a target
   // changed while moving fast) that part keeps its own limits and the arrival is not
   // synchronised for this target.
-  // Only a part on one line with its error (rest, a straight approach) is slowed: a target
-  // that jitters every cycle would otherwise re-scale the limits of a part that is following
-  // the jitter with its per-axis law (vector_axis.hpp) every cycle.
-  if (s_lin > S(1) && !motion::on_line(e_lin, v_, a_, hard_lin_, noise_lin())) s_lin = S(1);
-  if (s_ang > S(1) && !motion::on_line(e_ang, w_, alpha_, hard_ang_, noise_ang())) s_ang = S(1);
+  if (!line_lin) s_lin = S(1);
+  if (!line_ang) s_ang = S(1);
   if (s_lin > S(1) && !sync_fits(v_, a_, e_lin, d_lin, Limits1{v_lin / s_lin, lim_.a_lin / (s_lin * s_lin),
                                                          lim_.j_lin / (s_lin * s_lin * s_lin)})) {
     s_lin = S(1);
@@ -524,8 +533,12 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
   const Vec zero = Vec::Zero();
   const Vec& u_lin = still ? zero : u_lin_;
   const Vec& u_ang = still ? zero : u_ang_;
-  const Vec jd_lin = desired_jerk(e_lin, v_, a_, u_lin, wl, T, mode_lin, noise_lin());
-  const Vec jd_ang = desired_jerk(e_ang, w_, alpha_, u_ang, wa, T, mode_ang, noise_ang());
+  // Which law each part runs (vector_axis.hpp, on_line): along/cross-track while the part's
+  // state is on its error's line, per axis otherwise; with hysteresis (line_lin_, line_ang_).
+  line_lin_ = motion::on_line(e_lin, v_, a_, u_lin, hard_lin, noise_lin(), line_lin_);
+  line_ang_ = motion::on_line(e_ang, w_, alpha_, u_ang, hard_ang, noise_ang(), line_ang_);
+  const Vec jd_lin = desired_jerk(e_lin, v_, a_, u_lin, wl, T, mode_lin, line_lin_);
+  const Vec jd_ang = desired_jerk(e_ang, w_, alpha_, u_ang, wa, T, mode_ang, line_ang_);
   const Vec j_lin = safe_jerk(v_, a_, jd_lin, hard_lin, T);
   const Vec j_ang = safe_jerk(w_, alpha_, jd_ang, hard_ang, T);
 

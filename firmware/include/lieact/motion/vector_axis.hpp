@@ -175,34 +175,55 @@ Vec3<S> cross_stop_jerk(const Vec3<S>& vc, const Vec3<S>& ac, const AxisLimits<S
   return cross_stop_jerk(vc, ac, Vec3<S>(Vec3<S>::Zero()), w, T);
 }
 
+/// Tolerances of the law choice: kLineStay for a part on its line (the rounding of a long
+/// straight motion, up to about 1e-5 relative on fixed point where the rotation error comes
+/// from Q28 poses, must not push it off; a target that jitters makes the cross parts of the
+/// order of the along parts and does), line_enter for "at rest" when coming back.
+inline constexpr double kLineStay = 1e-3;
+template <typename S>
+constexpr double line_enter() noexcept {
+  const double e1024 = 1024.0 * static_cast<double>(ScalarTraits<S>::epsilon());
+  return e1024 > 1e-6 ? e1024 : 1e-6;
+}
+
 /// True if the relative velocity vr = v - u, the acceleration a and the goal's velocity u
-/// all lie on the line of the unit error direction t (within 1e-6 of their own size or of
-/// the working limits, and the direction's own uncertainty e_noise / |e| from the rounding of
-/// e): the states of a rest-to-rest motion, of a straight approach and of a target moving
-/// along the error. The along/cross-track law is time-optimal there; anywhere else the
-/// per-axis law runs (desired_jerk).
+/// all lie on the line of the unit error direction t: each component normal to t within
+/// tol x its along-track size + rel x the (hard) limit w, tol = rel + e_noise / |e|
+/// (the direction's own uncertainty from the rounding of e). The states of a rest-to-rest
+/// motion, of a straight approach and of a target moving along the error are on their line;
+/// the along/cross-track law is time-optimal there, anywhere else the per-axis law runs.
 template <typename S>
 bool on_line(const Vec3<S>& e, const Vec3<S>& t, const Vec3<S>& vr, const Vec3<S>& a, const Vec3<S>& u,
-             const AxisLimits<S>& w, S e_noise) noexcept {
+             const AxisLimits<S>& w, S e_noise, S rel) noexcept {
   using ST = ScalarTraits<S>;
   const S ne = norm_of(e);
-  const S rel = max_of(lit<S>(1e-6), lit<S>(1024.0) * ST::epsilon());
+  const S floor = rel;
   const S tol = rel + (ne > e_noise ? e_noise / ne : lit<S>(1.0));
   const S vp = vr.dot(t);
   const S ap = a.dot(t);
   const S up = u.dot(t);
-  return norm_le(Vec3<S>(vr - vp * t), tol * ST::abs(vp) + rel * w.v) &&
-         norm_le(Vec3<S>(a - ap * t), tol * ST::abs(ap) + rel * w.a) &&
-         norm_le(Vec3<S>(u - up * t), tol * ST::abs(up) + rel * w.v);
+  return norm_le(Vec3<S>(vr - vp * t), tol * ST::abs(vp) + floor * w.v) &&
+         norm_le(Vec3<S>(a - ap * t), tol * ST::abs(ap) + floor * w.a) &&
+         norm_le(Vec3<S>(u - up * t), tol * ST::abs(up) + floor * w.v);
 }
 
-/// The same for a static goal, t = e / |e| (true for e = 0 with v = a = 0).
+/// The law choice of a part with error e, state (v, a) and goal velocity u, with
+/// hysteresis on `was`, the part's previous verdict: a part on its line stays there while
+/// on_line holds with kLineStay; a part off its line comes back only at rest relative to the
+/// goal (|v - u| and |a| within line_enter of the limits), where any error is a line. So the
+/// per-axis law, once it runs, runs until the part is at rest (or tracking its moving goal):
+/// no switching back on a chance alignment, which rounding would decide differently for
+/// each scalar.
 template <typename S>
-bool on_line(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& w, S e_noise) noexcept {
+bool on_line(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u, const AxisLimits<S>& w,
+             S e_noise, bool was) noexcept {
+  const Vec3<S> vr = v - u;
+  const S floor = lit<S>(line_enter<S>());
+  if (!was) return norm_le(vr, floor * w.v) && norm_le(a, floor * w.a);
   bool found = false;
-  const Vec3<S> t = direction_or(e, v, found);
-  if (!found) return norm_le(a, lit<S>(0.0));
-  return on_line(e, t, v, a, Vec3<S>(Vec3<S>::Zero()), w, e_noise);
+  const Vec3<S> t = direction_or(e, vr, found);
+  if (!found) return true;
+  return on_line(e, t, vr, a, u, w, e_noise, lit<S>(kLineStay));
 }
 
 /// Per-axis law (the fallback of desired_jerk for states that are not on one line with the
@@ -248,7 +269,7 @@ Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, cons
 /// brought to rest (pass u = 0 for a protective stop).
 template <typename S>
 Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
-                     const AxisLimits<S>& w, S T, AxisMode mode, S e_noise = S(0)) noexcept {
+                     const AxisLimits<S>& w, S T, AxisMode mode, bool line = true) noexcept {
   using ST = ScalarTraits<S>;
   bool found = false;
   const Vec3<S> vr = v - u;
@@ -271,7 +292,7 @@ Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const
   const S up = u.dot(t);
   AxisLimits<S> wp = w;
   const Vec3<S> u_perp = u - up * t;
-  if (!on_line(e, t, vr, a, u, w, e_noise)) return per_axis_jerk(e, v, a, u, w, T);
+  if (!line) return per_axis_jerk(e, v, a, u, w, T);
   if constexpr (ST::bounded) {  // V sqrt((1 - r)(1 + r)), r = |u_perp| / V: no squares
     const S r = min_of(norm_of(u_perp) / w.v, lit<S>(1.0));
     if (r > lit<S>(0.0)) wp.v = w.v * ST::sqrt((lit<S>(1.0) - r) * (lit<S>(1.0) + r));
