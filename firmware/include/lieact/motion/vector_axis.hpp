@@ -229,11 +229,11 @@ bool on_line(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>
 /// Per-axis law (the fallback of desired_jerk for states that are not on one line with the
 /// error): the 1-D law on each base axis with the limits c_i (V, A, J), |c| = 1, so the
 /// Euclidean norms of the three axes' velocity, acceleration and jerk bounds are (V, A, J).
-/// The shares c come from the continuous part of the state (velocity, acceleration, the goal's
-/// velocity, all jerk-limited or piecewise constant) plus a floor that falls with the speed,
-/// never from the direction of the error: a target that jitters every cycle changes only the
-/// goals e_i, each axis keeps a consistent 1-D problem, and the 1-D law's behaviour under a
-/// jittering goal is what every axis inherits.
+/// The shares come from the goal's velocity u only (piecewise constant: c_i^2 = u_i^2/V^2 +
+/// (1 - |u|^2/V^2)/3), never from the direction of the error or from the state (shares that
+/// follow the state feed it back into the limits and oscillate): a target that jitters every
+/// cycle changes only the goals e_i, each axis keeps a consistent 1-D problem, and the 1-D
+/// law's behaviour under a jittering goal is what every axis inherits.
 template <typename S>
 Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
                       const AxisLimits<S>& w, S T) noexcept {
