@@ -2,7 +2,7 @@
 // deadlines, SCHED_FIFO and locked memory where permitted, the wire stream on a unix socket
 // (the host tool listens; this process connects) or a pseudo-terminal. The simulated arm and
 // gripper run in the process, as on the boards.
-//   lieact_controller --link unix:<path> | --pty   [cycles=<n>] [period_us=<p>]
+//   lieact_controller --link unix:<path> | --pty   [cycles=<n>] [period_us=<p>] [deadman_ms=<t>]
 #include "controller_node.hpp"
 
 #include <lieact/hal/posix/posix_clock.hpp>
@@ -75,6 +75,9 @@ int main(int argc, char** argv) {
   lieact::app::NodeOptions opt;
   opt.period_ns = static_cast<lieact::TimeNs>(arg(argc, argv, "period_us=", 7110u)) * 1000;
   const std::uint32_t cycles = arg(argc, argv, "cycles=", 1400u);
+  // The whole socket receive buffer (about 208 KiB by default) in one cycle, if need be.
+  opt.link_bytes_per_cycle = 256u * 1024u;
+  opt.command_timeout_ns = static_cast<lieact::TimeNs>(arg(argc, argv, "deadman_ms=", 500u)) * 1'000'000;
 
   std::unique_ptr<lieact::hal::FdSerialPort> port;
   if (link != nullptr && std::strncmp(link, "unix:", 5) == 0) {

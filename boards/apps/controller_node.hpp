@@ -29,6 +29,13 @@ struct NodeOptions {
   /// Benchmarks without a host: the node feeds itself one feature per cycle, a target moving on
   /// a 3 cm circle (4 s per revolution) around the pose the task synced to.
   bool self_feed = false;
+  /// Bytes the wire link decodes per cycle at most: at least what the port buffers between two
+  /// cycles, so a stop behind a flood is seen in the next cycle (Linux: the socket buffer;
+  /// M4F: the UART ring).
+  std::size_t link_bytes_per_cycle = 4096;
+  /// Deadman of the command link (docs/control.md): no feature, command or heartbeat for this
+  /// long -> protective stop "link lost". The host tools send a heartbeat every 100 ms.
+  TimeNs command_timeout_ns = 500'000'000;
 };
 
 /// Ratio of the commanded joint rates to the model's limits (finite differences of the
@@ -92,6 +99,10 @@ inline control::ControlConfig<Scalar, kJoints> controller_config(const NodeOptio
   // ones are stale. The watchdog allows for the servo latency plus a few cycles.
   c.freshness = FreshnessWindow{150'000'000, 20'000'000};
   c.watchdog_ns = 8 * o.period_ns;
+  c.command_timeout_ns = o.command_timeout_ns;
+  // Servo lag (one cycle latency plus tau 4 ms) at the joint velocity limits stays below
+  // 0.1 rad; 0.2 rad apart is a following error.
+  c.following_error = Scalar(0.2);
   // The board's own cycle budget: a cycle longer than half the period counts as an overrun.
   c.cycle_budget_ns = o.period_ns / 2;
   c.late_tolerance_ns = o.period_ns / 2;
@@ -128,7 +139,7 @@ class ControllerNode {
         arm_(arm_config(o)),
         gripper_(),
         loop_(clock, arm_, gripper_, made_.task),
-        link_(port, clock, made_.task),
+        link_(port, clock, made_.task, o.link_bytes_per_cycle),
         monitor_(made_.task.config().model.limits, o.period_ns) {}
 
   ControllerNode(const ControllerNode&) = delete;
@@ -213,6 +224,10 @@ class ControllerNode {
     say("\n");
     kv("features_accepted", c.features_accepted);
     kv("commands_accepted", c.commands_accepted);
+    kv("stop_requests", c.stop_requests);
+    kv("reset_requests", c.reset_requests);
+    kv("heartbeats", c.heartbeats);
+    kv("frozen_feedback", c.frozen_feedback);
     for (std::size_t r = 0; r < control::kRejectCount; ++r) {
       if (c.rejected[r] == 0) continue;
       say("rejected_task[");

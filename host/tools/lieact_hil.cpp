@@ -61,9 +61,44 @@ struct Options {
   double speed = 0.05;
 };
 
+/// The temporary directory of the UART socket: removed on every exit path (die() included).
+std::string g_tmp_dir;
+std::string g_sock_path;
+void remove_tmp() {
+  if (!g_sock_path.empty()) ::unlink(g_sock_path.c_str());
+  if (!g_tmp_dir.empty()) ::rmdir(g_tmp_dir.c_str());
+  g_sock_path.clear();
+  g_tmp_dir.clear();
+}
+
 [[noreturn]] void die(const std::string& m) {
   std::cerr << "lieact_hil: " << m << "\n";
+  remove_tmp();
   std::exit(2);
+}
+
+double number_arg(const std::string& opt, const std::string& v) {
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (v.empty() || used != v.size() || !std::isfinite(x)) die("bad value '" + v + "' for " + opt + " (a number)");
+  return x;
+}
+
+std::uint64_t unsigned_arg(const std::string& opt, const std::string& v) {
+  std::size_t used = 0;
+  std::uint64_t x = 0;
+  try {
+    x = std::stoull(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (v.empty() || used != v.size() || v[0] == '-') die("bad value '" + v + "' for " + opt + " (an unsigned integer)");
+  return x;
 }
 
 Options parse(int argc, char** argv) {
@@ -79,8 +114,8 @@ Options parse(int argc, char** argv) {
     else if (a == "--image") o.image = next();
     else if (a == "--controller") o.controller = next();
     else if (a == "--report") o.report_dir = next();
-    else if (a == "--seed") o.seed = std::stoull(next());
-    else if (a == "--speed") o.speed = std::stod(next());
+    else if (a == "--seed") o.seed = unsigned_arg(a, next());
+    else if (a == "--speed") o.speed = number_arg(a, next());
     else die("unknown argument " + a + " (see the file comment of host/tools/lieact_hil.cpp)");
   }
   if (o.board == "m4f" && (o.qemu_run.empty() || o.image.empty())) die("--board m4f needs --qemu-run and --image");
@@ -145,7 +180,9 @@ int main(int argc, char** argv) {
 
   char dir_tmpl[] = "/tmp/lieact-hil-XXXXXX";
   if (::mkdtemp(dir_tmpl) == nullptr) die("mkdtemp");
+  g_tmp_dir = dir_tmpl;
   const std::string sock_path = std::string(dir_tmpl) + "/uart.sock";
+  g_sock_path = sock_path;
   const int lfd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
   sockaddr_un a{};
   a.sun_family = AF_UNIX;
@@ -153,9 +190,9 @@ int main(int argc, char** argv) {
   if (lfd < 0 || ::bind(lfd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(lfd, 1) != 0)
     die("cannot listen on " + sock_path);
 
-  // Scenario length: ~11 s after the sync; the controller runs a little longer and then exits.
+  // Scenario length: ~16.5 s after the sync (11.5 s tracking, stop, reset; then three floods); the controller runs a little longer and then exits.
   const double period_s = 0.00711;
-  const int cycles = static_cast<int>(14.5 / period_s);
+  const int cycles = static_cast<int>(19.5 / period_s);
   std::vector<std::string> args, env;
   if (o.board == "m4f") {
     args = {o.qemu_run, "mps2-an386", o.image, "cycles=" + std::to_string(cycles)};
@@ -178,12 +215,12 @@ int main(int argc, char** argv) {
   const int cfd = ::accept4(lfd, nullptr, nullptr, SOCK_CLOEXEC);
   if (cfd < 0) die("accept");
   ::close(lfd);
-  ::unlink(sock_path.c_str());
-  ::rmdir(dir_tmpl);
+  remove_tmp();
 
   st::Link link(cfd, false, "hil:" + o.board);
   st::SessionOptions so;
   so.seed = o.seed;
+  so.heartbeat = 100 * kMs;  // the controller's deadman is 500 ms
   st::StreamSession session(link, so);
 
   const auto model = lieact::models::rv6s<double>();
@@ -303,6 +340,62 @@ int main(int argc, char** argv) {
     }
     feature(target, 0, "target " + phase_at(t));
   }
+  // ---- floods (issue 13: a stop always wins): each while the arm moves toward a target 3 cm
+  // away, one burst of input and a stop behind it; the reaction is measured from the moment the
+  // host's write of the stop returned. A reset and a pause follow each one.
+  const std::optional<lieact::wire::Status<double>> before_floods = session.last_status();
+  struct Flood {
+    std::string name;
+    TimeNs stop_ctrl = 0;   ///< controller time when the write of the stop had returned
+    TimeNs start_ctrl = 0;  ///< controller time when the burst began
+    std::size_t bytes = 0;
+    double reaction_ms = 1e9;
+  };
+  std::vector<Flood> floods;
+  std::uint64_t rng = o.seed ^ 0x9E3779B97F4A7C15ull;
+  auto next_rand = [&rng]() {
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
+    return rng;
+  };
+  auto pump_for = [&](TimeNs d) {
+    const TimeNs until = st::host_now() + d;
+    while (st::host_now() < until)
+      if (!session.pump(until - st::host_now())) break;
+  };
+  for (int f = 0; f < 3; ++f) {
+    Flood fl;
+    fl.name = f == 0 ? "features (4200 frames, 355 kB)" : f == 1 ? "line noise (200 kB)" : "commands (30 resets, 2000 targets)";
+    const Eigen::Vector3d goal = p0 + Eigen::Vector3d(f % 2 == 0 ? 0.03 : -0.03, 0, 0);
+    for (int k = 0; k < 20; ++k) {  // 200 ms: accelerating toward the goal
+      feature(goal, 0, "flood approach");
+      pump_for(10 * kMs);
+    }
+    const std::uint64_t sent0 = link.bytes_sent();
+    fl.start_ctrl = ctrl_now();
+    if (f == 0) {
+      for (int k = 0; k < 4200; ++k) feature(goal, 0, "flood");
+    } else if (f == 1) {
+      std::vector<std::uint8_t> noise(200 * 1024);
+      for (auto& b : noise) b = static_cast<std::uint8_t>(next_rand());
+      link.send_raw(noise.data(), noise.size());
+    } else {
+      for (int k = 0; k < 30; ++k) simple(st::StepKind::Reset);
+      st::Step tg;
+      tg.kind = st::StepKind::AbsoluteTarget;
+      for (int i = 0; i < 3; ++i) tg.p[i] = goal(i);
+      tg.q[0] = q0.w(); tg.q[1] = q0.x(); tg.q[2] = q0.y(); tg.q[3] = q0.z();
+      for (int k = 0; k < 2000; ++k) session.send_step(tg);
+    }
+    simple(st::StepKind::Stop);
+    fl.stop_ctrl = ctrl_now();
+    fl.bytes = static_cast<std::size_t>(link.bytes_sent() - sent0);
+    pump_for(700 * kMs);  // the stop runs to rest
+    simple(st::StepKind::Reset);
+    pump_for(200 * kMs);
+    floods.push_back(fl);
+  }
   // Let the controller finish its cycles and print its report.
   while (!child->exited()) {
     if (!session.pump(50 * kMs)) break;
@@ -420,18 +513,16 @@ int main(int argc, char** argv) {
   add("commanded joint jerk / limit", rj, 1.0, "", rj >= 0 && rj <= 1.001);
   auto rejected = [&](const std::string& what) { return report_value(out, what, 0); };
   for (const char* k : {"rejected_wire[bad crc]", "rejected_wire[truncated]", "rejected_wire[bad length]"})
-    add(std::string(k), rejected(k), 3, "", rejected(k) == 3, "3 sent");
-  const double wire_total = rejected("rejected_wire[bad crc]") + rejected("rejected_wire[truncated]") +
-                            rejected("rejected_wire[bad length]") + rejected("rejected_wire[wrong version]") +
-                            rejected("rejected_wire[unknown type]") + rejected("rejected_wire[oversized]") +
-                            rejected("cobs_errors");
-  add("malformed frames accounted (wire rejections + COBS errors)", wire_total, malformed_sent, "",
+    add(std::string(k), rejected(k), 3, "", rejected(k) >= 3, "3 sent (more from the noise flood)");
+  // Before the floods, from the status frames' own counter.
+  const double wire_total = before_floods ? static_cast<double>(before_floods->link_errors) : -1.0;
+  add("malformed frames accounted (status link_errors before the floods)", wire_total, malformed_sent, "",
       wire_total == malformed_sent, "garbage frames end as wrong version or COBS errors");
   for (const char* k : {"rejected_task[out of workspace]", "rejected_task[stale]", "rejected_task[future]",
                         "rejected_task[too large]"})
     add(std::string(k), rejected(k), 1, "", rejected(k) == 1, "1 sent");
   add("features refused during the stop", rejected("rejected_task[bad state]"), stop_phase_features, "",
-      rejected("rejected_task[bad state]") >= 1 && rejected("rejected_task[bad state]") <= stop_phase_features);
+      rejected("rejected_task[bad state]") >= 1, "and the floods' input behind their stops");
   const double react_ms = first_stopping >= 0 ? static_cast<double>(first_stopping - stop_sent_ctrl) * 1e-6 : 1e9;
   add("stop: reaction (command stamp to first stopping status)", react_ms, 50.0, "ms", react_ms <= 50.0);
   const double rest_ms = first_stopped >= 0 ? static_cast<double>(first_stopped - stop_sent_ctrl) * 1e-6 : 1e9;
@@ -443,6 +534,32 @@ int main(int argc, char** argv) {
   add("gripper: width 1 s after 'open'", width_open * 1e3, 85.0, "mm", std::fabs(width_open - 0.085) <= 1e-3);
   const double resume_ms = first_idle_after_reset >= 0 ? static_cast<double>(first_idle_after_reset - reset_sent_ctrl) * 1e-6 : 1e9;
   add("reset: leaves the stop after", resume_ms, 50.0, "ms", resume_ms <= 50.0);
+  // Floods: the first stopping status after the burst began; the reaction counts from the
+  // moment the host's write of the stop had returned (the stop can be read earlier: 0).
+  for (auto& fl : floods) {
+    for (const auto& r : rows)
+      if (r.s.time >= fl.start_ctrl &&
+          (r.s.state == lieact::wire::WireState::Stopping || r.s.state == lieact::wire::WireState::Stopped)) {
+        fl.reaction_ms = std::max(0.0, static_cast<double>(r.s.time - fl.stop_ctrl) * 1e-6);
+        break;
+      }
+    // One cycle plus the stop frame's own transfer (a few us on this link), and the status
+    // cycle that reports it: two periods.
+    const double bound = 2.0 * period_s * 1e3;
+    add("stop behind a flood of " + fl.name + ": reaction", fl.reaction_ms, bound, "ms", fl.reaction_ms <= bound,
+        std::to_string(fl.bytes) + " B written before the stop");
+  }
+  {
+    const auto& last = rows.empty() ? lieact::wire::Status<double>{} : rows.back().s;
+    const double dropped = last.inbox_dropped;
+    const double errs = last.link_errors - (before_floods ? before_floods->link_errors : 0u);
+    add("floods: inbox overflow visible in the status (inbox_dropped)", dropped, 1, "", dropped >= 1,
+        "features and targets beyond the 16-slot inbox");
+    add("floods: link errors visible in the status (link_errors during the noise)", errs, 1, "", errs >= 1);
+    bool flagged = false;
+    for (const auto& r : rows) flagged = flagged || (r.s.faults & lieact::wire::fault::kInputDropped) != 0u;
+    add("floods: input-dropped flag seen in a status", flagged ? 1 : 0, 1, "", flagged);
+  }
 
   int failed = 0;
   std::ostringstream md;

@@ -1,18 +1,24 @@
 // lieact_stream: streams a scenario of wire frames to a controller and logs its status.
 //
 //   lieact_stream --link <spec> [--scenario <name|file>] [--rate <Hz>] [--csv <file>] [--print]
-//                 [--sync <rounds>] [--linger-ms <ms>] [--seed <n>]
+//                 [--sync <rounds>] [--linger-ms <ms>] [--seed <n>] [--heartbeat-ms <ms>]
 //   lieact_stream --list
 //
 // <spec>: unix:<path> | unix-listen:<path> | tcp:<port> | tcp-listen:<port> | udp:<port> |
 // pty:<path> | /dev/<tty> (loopback only; see host/include/lieact/host/stream/link.hpp).
 // The clock-offset exchange runs first (--sync rounds, default 8) so features carry controller
-// time. Exit status: 0 when the link worked and the controller answered at least one clock
-// request (or --sync 0), 1 otherwise, 2 on bad usage.
+// time; a heartbeat command goes out whenever nothing was sent for --heartbeat-ms (default 100,
+// 0 = off), so the controller's command-link deadman stays quiet between steps. Exit status: 0
+// when the link worked, the whole scenario was sent and the controller answered at least one
+// clock request (or --sync 0); 1 otherwise (also when the controller closed the link before
+// the scenario's end, or the link failed), 2 on bad usage.
 #include <lieact/host/stream/link.hpp>
 #include <lieact/host/stream/scenario.hpp>
 #include <lieact/host/stream/session.hpp>
 
+#include <signal.h>
+
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -23,9 +29,37 @@ namespace {
 int usage(const char* msg) {
   if (msg != nullptr) std::cerr << "lieact_stream: " << msg << "\n";
   std::cerr << "usage: lieact_stream --link <spec> [--scenario <name|file>] [--rate <Hz>] [--csv <file>] [--print]\n"
-               "                     [--sync <rounds>] [--linger-ms <ms>] [--seed <n>]\n"
+               "                     [--sync <rounds>] [--linger-ms <ms>] [--seed <n>] [--heartbeat-ms <ms>]\n"
                "       lieact_stream --list\n";
   return 2;
+}
+
+/// A whole-token number of an option, or an error naming the option and the value.
+double number_arg(const std::string& opt, const std::string& v, double lo, double hi) {
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (v.empty() || used != v.size() || !std::isfinite(x) || x < lo || x > hi)
+    throw std::runtime_error("bad value '" + v + "' for " + opt + " (a number in [" + std::to_string(lo) + ", " +
+                             std::to_string(hi) + "])");
+  return x;
+}
+
+std::uint64_t unsigned_arg(const std::string& opt, const std::string& v) {
+  std::size_t used = 0;
+  std::uint64_t x = 0;
+  try {
+    x = std::stoull(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (v.empty() || used != v.size() || v[0] == '-')
+    throw std::runtime_error("bad value '" + v + "' for " + opt + " (an unsigned integer)");
+  return x;
 }
 
 }  // namespace
@@ -36,6 +70,10 @@ int main(int argc, char** argv) {
   std::string scenario = "all";
   double rate = 100.0;
   ls::SessionOptions opt;
+  opt.heartbeat = 100'000'000;
+  // A controller that exits closes the stream: writes then fail with EPIPE (reported), instead
+  // of killing this process silently.
+  ::signal(SIGPIPE, SIG_IGN);
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -45,12 +83,13 @@ int main(int argc, char** argv) {
     try {
       if (a == "--link") link_spec = value();
       else if (a == "--scenario") scenario = value();
-      else if (a == "--rate") rate = std::stod(value());
+      else if (a == "--rate") rate = number_arg(a, value(), 1e-3, 10000.0);
       else if (a == "--csv") opt.status_csv = value();
       else if (a == "--print") opt.print_status = true;
-      else if (a == "--sync") opt.sync_rounds = std::stoi(value());
-      else if (a == "--linger-ms") opt.linger = static_cast<lieact::TimeNs>(std::stod(value()) * 1e6);
-      else if (a == "--seed") opt.seed = std::stoull(value());
+      else if (a == "--sync") opt.sync_rounds = static_cast<int>(number_arg(a, value(), 0, 1000));
+      else if (a == "--linger-ms") opt.linger = static_cast<lieact::TimeNs>(number_arg(a, value(), 0, 1e7) * 1e6);
+      else if (a == "--heartbeat-ms") opt.heartbeat = static_cast<lieact::TimeNs>(number_arg(a, value(), 0, 1e6) * 1e6);
+      else if (a == "--seed") opt.seed = unsigned_arg(a, value());
       else if (a == "--list") {
         for (const auto& n : ls::builtin_scenario_names()) std::cout << n << "\n";
         return 0;
@@ -80,6 +119,10 @@ int main(int argc, char** argv) {
     }
     session.run(sc);
     session.print_summary(std::cout);
+    if (session.closed_early()) {
+      std::cerr << "lieact_stream: the controller closed the link before the scenario's end\n";
+      return 1;
+    }
     return (opt.sync_rounds == 0 || samples > 0) ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << "lieact_stream: " << e.what() << "\n";

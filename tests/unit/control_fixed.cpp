@@ -457,6 +457,43 @@ LIEACT_TEST(control_fixed_codec_refuses_values_outside_q28) {
   LIEACT_CHECK(wire::decode_feature<Q>(buf, e.size).ok());
 }
 
+// Defect 5: a gripper value in (-2^-29, 0) rounds to 0 in Q28; the sign is judged on the wire
+// value, so the fixed decoder refuses it as the double decoder does (and -0.0 passes both).
+LIEACT_TEST(control_fixed_codec_gripper_sign_like_double) {
+  std::uint8_t buf[wire::kMaxFrameSize];
+  for (int field = 0; field < 3; ++field) {
+    for (float x : {-std::ldexp(1.0f, -30), -std::ldexp(1.0f, -40), -1e-45f, -0.0f, std::ldexp(1.0f, -30)}) {
+      wire::Command<double> g = simple<double>(CommandKind::Gripper, 1000);
+      g.gripper_width = 0.04;
+      const wire::Encoded e = wire::encode_command(g, 1, buf, sizeof buf);
+      LIEACT_CHECK(e.ok());
+      std::uint32_t bits = 0;
+      std::memcpy(&bits, &x, 4);
+      for (int k = 0; k < 4; ++k)
+        buf[wire::kHeaderSize + 12 + 4 * static_cast<std::size_t>(field) + static_cast<std::size_t>(k)] =
+            static_cast<std::uint8_t>(bits >> (8 * k));
+      const std::uint32_t c = wire::crc32c(buf, e.size - 4);
+      for (int k = 0; k < 4; ++k) buf[e.size - 4 + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(c >> (8 * k));
+      const wire::WireError d = wire::decode_command<double>(buf, e.size).error;
+      const wire::WireError q = wire::decode_command<Q>(buf, e.size).error;
+      LIEACT_CHECK(d == q);
+      LIEACT_CHECK((d == wire::WireError::OutOfRange) == (x < 0.0f));
+    }
+  }
+  wire::Status<double> st;
+  st.gripper_width = 0.01;
+  const wire::Encoded e = wire::encode_status(st, 1, buf, sizeof buf);
+  LIEACT_CHECK(e.ok());
+  const float neg = -std::ldexp(1.0f, -31);
+  std::uint32_t bits = 0;
+  std::memcpy(&bits, &neg, 4);
+  for (int k = 0; k < 4; ++k) buf[wire::kHeaderSize + 108 + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(bits >> (8 * k));
+  const std::uint32_t c = wire::crc32c(buf, e.size - 4);
+  for (int k = 0; k < 4; ++k) buf[e.size - 4 + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(c >> (8 * k));
+  LIEACT_CHECK(wire::decode_status<double>(buf, e.size).error == wire::WireError::OutOfRange);
+  LIEACT_CHECK(wire::decode_status<Q>(buf, e.size).error == wire::WireError::OutOfRange);
+}
+
 // ------------------------------------------------------------------------------------------
 // Configuration
 

@@ -51,6 +51,7 @@ struct FakeArm final : hal::RobotArm<double, 6> {
     out.q = q;
     out.qd.setZero();
     out.sequence = ++seq;
+    out.time = static_cast<TimeNs>(seq) * 1000;  // a new stamp per sample (else: frozen feedback)
     out.fault_code = fault;
     return fault != 0u ? HalStatus::Fault : HalStatus::Ok;
   }

@@ -238,13 +238,16 @@ LIEACT_TEST(control_inbox_is_bounded) {
   Task<double>& t = fresh_task(cfg);
   Bench<double> b(t);
   b.cycle();
-  for (int i = 0; i < 16; ++i) LIEACT_CHECK(t.push_command(simple<double>(CommandKind::Reset, b.now)));
-  LIEACT_CHECK(!t.push_command(simple<double>(CommandKind::Reset, b.now)));
+  for (int i = 0; i < 16; ++i) LIEACT_CHECK(t.push_command(simple<double>(CommandKind::Heartbeat, b.now)));
+  LIEACT_CHECK(!t.push_command(simple<double>(CommandKind::Heartbeat, b.now)));
   LIEACT_CHECK(t.inbox_dropped() == 1u);
+  // Stop and Reset never enter the inbox: never refused (latched, command_path tests).
+  LIEACT_CHECK(t.push_command(simple<double>(CommandKind::Reset, b.now)));
   b.cycle();
-  LIEACT_CHECK(t.counters().commands_accepted == 5u);
+  LIEACT_CHECK(t.counters().heartbeats == 5u);
+  LIEACT_CHECK(t.counters().commands_accepted == 1u);  // the reset
   b.run(3);
-  LIEACT_CHECK(t.counters().commands_accepted == 16u);
+  LIEACT_CHECK(t.counters().heartbeats == 16u);
 }
 
 namespace {

@@ -4,8 +4,10 @@
 /// the far side, and a transmit buffer too small for a frame cuts it with a delimiter so the
 /// peer resynchronises on the next one.
 
+#include <lieact/control/control.hpp>
 #include <lieact/hal/sim/sim.hpp>
 #include <lieact/hal/wire_link.hpp>
+#include <lieact/kinematics/models/ur5.hpp>
 #include <lieact_test/test.hpp>
 
 #include <cstring>
@@ -37,8 +39,9 @@ struct Sink {
 using Link = SimSerialLink<512, 512>;
 
 /// Writes frame bytes COBS-encoded with delimiters from the peer end.
-void send_frame(Link::End& end, const std::uint8_t* f, std::size_t n) {
-  std::uint8_t enc[300];
+template <class End>
+void send_frame(End& end, const std::uint8_t* f, std::size_t n) {
+  std::uint8_t enc[400];
   enc[0] = 0;
   const auto r = wire::cobs_encode(f, n, enc + 1, sizeof enc - 2);
   LIEACT_CHECK(r.ok());
@@ -200,4 +203,78 @@ LIEACT_TEST(wire_link_status_and_short_transmit) {
   for (std::size_t i = 0; i < n; ++i)
     if (d.feed(buf[i]) == decltype(d)::Event::Frame && wire::decode_status<float>(d.frame(), d.frame_size()).ok()) ++frames;
   LIEACT_CHECK(frames == 0);
+}
+
+// Defect 2 at the link: a stop written behind a flood of 400 feature frames (about 34 kB) into
+// a ControlTask: a poll bounded at the port's buffer size decodes the whole backlog, the stop is
+// latched (the inbox overflows, the stop does not) and acted on in the next cycle. The same
+// backlog at the old bound of 512 bytes per poll leaves the stop unread.
+LIEACT_TEST(wire_link_stop_behind_a_flood_acts_next_cycle) {
+  using Big = SimSerialLink<65536, 65536>;
+  using Task = control::ControlTask<float, 6>;
+  static Big link;
+  static Task task(control::default_config<float, 6>(models::ur5<float>(), 4000000));
+  SimClock clock;
+  LIEACT_CHECK(link.a().start(1) == HalStatus::Ok && link.b().start(1) == HalStatus::Ok);
+  for (int bound : {512, 65536}) {
+    WireLink<float, Task> wl(link.a(), clock, task, static_cast<std::size_t>(bound));
+    std::uint8_t f[wire::kMaxFrameSize];
+    for (int i = 0; i < 400; ++i) {
+      const std::size_t n = feature_frame(f, sizeof f, 0.0f);
+      f[4] = static_cast<std::uint8_t>(i);  // (sequence bytes; CRC refreshed below)
+      const std::uint32_t c = wire::crc32c(f, n - 4);
+      for (int k = 0; k < 4; ++k) f[n - 4 + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(c >> (8 * k));
+      send_frame(link.b(), f, n);
+    }
+    wire::Command<float> stop;
+    stop.kind = wire::CommandKind::Stop;
+    const auto e = wire::encode_command(stop, 1000, f, sizeof f);
+    LIEACT_CHECK(e.ok());
+    send_frame(link.b(), f, e.size);
+    link.transfer();
+    const std::uint64_t before = task.counters().stop_requests;
+    wl.poll();
+    control::CycleInput<float, 6> in;
+    in.now = 1000000000;
+    static_cast<void>(task.cycle(in));
+    const bool seen = task.counters().stop_requests == before + 1;
+    LIEACT_CHECK(seen == (bound == 65536));
+    if (bound == 65536) LIEACT_CHECK(wl.counters().sink_full >= 400 - 16);
+    for (int k = 0; k < 200; ++k) wl.poll();  // drain the rest before the next round
+    static_cast<void>(task.cycle(in));
+  }
+}
+
+// Overload visible: link errors and receive overflow set their flags in the next status frame
+// and count in every one.
+LIEACT_TEST(wire_link_status_carries_link_counters) {
+  Link link;
+  SimClock clock;
+  Sink sink;
+  LIEACT_CHECK(link.a().start(1) == HalStatus::Ok && link.b().start(1) == HalStatus::Ok);
+  WireLink<float, Sink> wl(link.a(), clock, sink);
+  std::uint8_t f[wire::kMaxFrameSize];
+  const std::size_t n = feature_frame(f, sizeof f, 0.0f);
+  f[n - 1] ^= 0x55u;  // bad CRC
+  send_frame(link.b(), f, n);
+  link.transfer();
+  wl.poll();
+  wire::Status<float> st;
+  LIEACT_CHECK(wl.publish(st));
+  LIEACT_CHECK(wl.publish(st));
+  link.transfer();
+  wire::CobsStreamDecoder<300> d;
+  std::uint8_t buf[600];
+  std::size_t got = 0;
+  static_cast<void>(link.b().read(buf, sizeof buf, got));
+  int k = 0;
+  for (std::size_t i = 0; i < got; ++i)
+    if (d.feed(buf[i]) == decltype(d)::Event::Frame) {
+      const auto s = wire::decode_status<float>(d.frame(), d.frame_size());
+      LIEACT_CHECK(s.ok() && s.value.link_errors == 1u);
+      const bool flag = (s.value.faults & wire::fault::kLinkError) != 0u;
+      LIEACT_CHECK(flag == (k == 0));  // new errors since the previous status only
+      ++k;
+    }
+  LIEACT_CHECK(k == 2);
 }

@@ -140,8 +140,8 @@ LIEACT_TEST(host_stream_framing_survives_any_chunking) {
     for (auto& b : f) b = rng.below(4) == 0 ? 0 : static_cast<std::uint8_t>(rng.below(256));
     if (f.size() > 500) f.resize(500);
     const auto enc = ls::cobs_frame(f.data(), f.size());
-    LIEACT_CHECK(enc.back() == 0);
-    for (std::size_t k = 0; k + 1 < enc.size(); ++k) LIEACT_CHECK(enc[k] != 0);
+    LIEACT_CHECK(enc.front() == 0 && enc.back() == 0);  // delimiters on both sides
+    for (std::size_t k = 1; k + 1 < enc.size(); ++k) LIEACT_CHECK(enc[k] != 0);
     stream.insert(stream.end(), enc.begin(), enc.end());
     frames.push_back(f);
   }
@@ -165,6 +165,47 @@ LIEACT_TEST(host_stream_framing_survives_any_chunking) {
   LIEACT_CHECK(got.size() == frames.size());
   LIEACT_CHECK(got == frames);
   LIEACT_CHECK(errors == 1);
+}
+
+// Defect 3: a frame sent after line noise (no trailing delimiter) is not merged into it.
+LIEACT_TEST(host_stream_first_frame_after_noise_survives) {
+  auto rng = lieact::test::rng_for(13);
+  std::vector<std::uint8_t> stream;
+  for (int i = 0; i < 200; ++i) stream.push_back(static_cast<std::uint8_t>(1 + rng.below(255)));  // no 0x00
+  wire::Command<double> stop;
+  stop.kind = wire::CommandKind::Stop;
+  std::uint8_t f[wire::kMaxFrameSize];
+  const auto e = wire::encode_command(stop, 42, f, sizeof f);
+  LIEACT_CHECK(e.ok());
+  const auto enc = ls::cobs_frame(f, e.size);
+  stream.insert(stream.end(), enc.begin(), enc.end());
+  // The controller's deframer (firmware) and the host's both see the stop.
+  wire::CobsStreamDecoder<300> d;
+  int stops = 0;
+  for (std::uint8_t b : stream)
+    if (d.feed(b) == decltype(d)::Event::Frame) {
+      const auto c = wire::decode_command<float>(d.frame(), d.frame_size());
+      if (c.ok() && c.value.kind == wire::CommandKind::Stop && c.sequence == 42u) ++stops;
+    }
+  LIEACT_CHECK(stops == 1);
+}
+
+// Defect 7: bad numbers and out-of-range times name the file and the line.
+LIEACT_TEST(host_stream_scenario_errors_name_file_and_line) {
+  for (const char* bad : {"1e300 stop\n", "10 feature 0.4 0 0.45 age=abc\n", "10 feature 0.4 0 0.45 span=1e300\n",
+                          "-5 stop\n", "nan stop\n", "10 feature 0.4 0 nan\n"}) {
+    std::string what;
+    try {
+      (void)ls::parse_scenario(std::string("# first line\n") + bad, "sc.txt");
+    } catch (const std::runtime_error& e) {
+      what = e.what();
+    }
+    LIEACT_CHECK(what.rfind("sc.txt:2: ", 0) == 0);
+    lieact::test::print(what.c_str());
+  }
+  const ls::Scenario ok = ls::parse_scenario("1e8 stop\n5 heartbeat\n", "ok");
+  LIEACT_CHECK(ok.steps.size() == 2 && ok.steps[0].kind == ls::StepKind::Heartbeat);
+  LIEACT_CHECK(ok.duration() == 100'000'000'000'000);
 }
 
 LIEACT_TEST(host_stream_scenario_format) {

@@ -153,9 +153,14 @@ LIEACT_TEST(wire_status_layout_offsets) {
   st.qd[1] = 0.25;
   st.pose = SE3<double>(SO3<double>(), Vec3<double>(0.0, 1.0, 0.0));
   st.gripper_width = 0.5;
+  st.inbox_dropped = 0x11223344u;
+  st.link_errors = 5u;
+  st.input_lost = 6u;
+  st.rejected = 7u;
+  st.last_sequence = 0xA0B0C0D0u;
   std::uint8_t out[kMaxFrameSize];
   const Encoded e = encode_status(st, 3, out, sizeof out);
-  LIEACT_CHECK(e.ok() && e.size == 124);
+  LIEACT_CHECK(e.ok() && e.size == 144);
   const std::uint8_t* p = out + kHeaderSize;
   const std::uint8_t time_le[] = {0x08, 0x07, 0x06, 0x05, 0x04, 0x03, 0x02, 0x01};
   LIEACT_CHECK(std::memcmp(p, time_le, 8) == 0);
@@ -171,7 +176,11 @@ LIEACT_TEST(wire_status_layout_offsets) {
   LIEACT_CHECK(std::memcmp(p + 80, one, 4) == 0);   // quaternion w
   LIEACT_CHECK(std::memcmp(p + 100, one, 4) == 0);  // translation y
   LIEACT_CHECK(std::memcmp(p + 108, q0, 4) == 0);   // gripper width 0.5
+  const std::uint8_t counters[] = {0x44, 0x33, 0x22, 0x11, 5, 0, 0, 0, 6, 0, 0, 0, 7, 0, 0, 0, 0xD0, 0xC0, 0xB0, 0xA0};
+  LIEACT_CHECK(std::memcmp(p + 112, counters, sizeof counters) == 0);
   const auto d = decode_status<float>(out, e.size);
+  LIEACT_CHECK(d.value.inbox_dropped == 0x11223344u && d.value.link_errors == 5u && d.value.input_lost == 6u &&
+               d.value.rejected == 7u && d.value.last_sequence == 0xA0B0C0D0u);
   LIEACT_CHECK(d.ok() && d.value.state == WireState::Moving && d.value.joint_count == 2);
   LIEACT_CHECK(d.value.faults == (fault::kJointLimit | fault::kLateCycle));
   LIEACT_CHECK(d.value.q[1] == -2.0f && d.value.qd[1] == 0.25f && d.value.gripper_width == 0.5f);
@@ -207,7 +216,7 @@ void round_trips() {
     if (ef > e_feat) e_feat = ef;
 
     Command<S> c;
-    c.kind = static_cast<CommandKind>(1 + rng.below(6));
+    c.kind = static_cast<CommandKind>(1 + rng.below(7));
     c.stamp = static_cast<TimeNs>(rng.next_u64() >> 2);
     c.target = SE3<S>::exp(random_twist<S>(rng, 3.0, 2.0));
     c.increment = random_twist<S>(rng, 0.1, 0.01);
@@ -242,7 +251,8 @@ void round_trips() {
         break;
       }
       case CommandKind::Stop:
-      case CommandKind::Reset: break;
+      case CommandKind::Reset:
+      case CommandKind::Heartbeat: break;
     }
     if (ec > e_cmd) e_cmd = ec;
 
@@ -257,11 +267,19 @@ void round_trips() {
     }
     s.pose = SE3<S>::exp(random_twist<S>(rng, 3.0, 1.0));
     s.gripper_width = static_cast<S>(rng.uniform(0, 0.1));
+    s.inbox_dropped = static_cast<std::uint32_t>(rng.next_u64());
+    s.link_errors = static_cast<std::uint32_t>(rng.next_u64());
+    s.input_lost = static_cast<std::uint32_t>(rng.next_u64());
+    s.rejected = static_cast<std::uint32_t>(rng.next_u64());
+    s.last_sequence = static_cast<std::uint32_t>(rng.next_u64());
     e = encode_status(s, seq, out, sizeof out);
     ok = ok && e.ok() && e.size == kStatusPayload + kFrameOverhead;
     const auto ds = decode_status<S>(out, e.size);
     ok = ok && ds.ok() && ds.value.time == s.time && ds.value.state == s.state &&
-         ds.value.joint_count == s.joint_count && ds.value.faults == s.faults;
+         ds.value.joint_count == s.joint_count && ds.value.faults == s.faults &&
+         ds.value.inbox_dropped == s.inbox_dropped && ds.value.link_errors == s.link_errors &&
+         ds.value.input_lost == s.input_lost && ds.value.rejected == s.rejected &&
+         ds.value.last_sequence == s.last_sequence;
     double es = pose_error(ds.value.pose, s.pose);
     for (std::size_t k = 0; k < kWireMaxJoints; ++k) {
       const double dq = static_cast<double>(ds.value.q[k] - s.q[k]) / 3.0;
@@ -295,7 +313,7 @@ LIEACT_TEST(wire_envelope_rejections) {
   // Oversized: trailing bytes, or a length above kMaxPayload.
   f[n] = 0;
   LIEACT_CHECK(decode_feature<float>(f, n + 1).error == WireError::Oversized);
-  f[2] = 113;
+  f[2] = static_cast<std::uint8_t>(kMaxPayload + 1);
   LIEACT_CHECK(decode_feature<float>(f, n).error == WireError::Oversized);
   f[2] = 0x48;
   f[3] = 0x01;  // length 0x148
@@ -391,7 +409,7 @@ LIEACT_TEST(wire_command_payload_rejections) {
   };
   const std::size_t ns = sizeof kStopGolden;
   std::memcpy(f, kStopGolden, ns);
-  f[8] = 7;  // kind
+  f[8] = 8;  // kind
   LIEACT_CHECK(decode(ns) == WireError::BadEnum);
   f[8] = 0;
   LIEACT_CHECK(decode(ns) == WireError::BadEnum);
@@ -508,7 +526,7 @@ LIEACT_TEST(wire_status_payload_rejections) {
   put_f32_at(f, 8 + 108, -0.01f);
   LIEACT_CHECK(decode(e.size) == WireError::OutOfRange);
   std::memcpy(f, base, e.size);
-  f[2] = 111;
+  f[2] = 131;
   LIEACT_CHECK(decode(e.size - 1) == WireError::BadLength);
 }
 
@@ -516,7 +534,7 @@ LIEACT_TEST(wire_encoder_refusals) {
   std::uint8_t out[kMaxFrameSize];
   FeatureMessage<float> m;
   LIEACT_CHECK(encode_feature(m, 1, out, sizeof out).ok());
-  LIEACT_CHECK(encode_feature(m, 1, out, kMaxFrameSize - 41).error == WireError::BufferTooSmall);
+  LIEACT_CHECK(encode_feature(m, 1, out, kFeaturePayload + kFrameOverhead - 1).error == WireError::BufferTooSmall);
   LIEACT_CHECK(encode_feature(m, 1, out, 0).error == WireError::BufferTooSmall);
   m.feature.t = TimeSpan{5, 4};
   LIEACT_CHECK(encode_feature(m, 1, out, sizeof out).error == WireError::BadTime);
@@ -538,7 +556,7 @@ LIEACT_TEST(wire_encoder_refusals) {
   c.gripper_force = -1.0f;
   LIEACT_CHECK(encode_command(c, 1, out, sizeof out).error == WireError::OutOfRange);
   Status<float> s;
-  s.faults = 0x80u;
+  s.faults = fault::kMask + 1u;  // the first reserved bit
   LIEACT_CHECK(encode_status(s, 1, out, sizeof out).error == WireError::Reserved);
   s.faults = 0;
   s.joint_count = 9;

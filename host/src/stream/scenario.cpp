@@ -23,10 +23,35 @@ constexpr KindName kKinds[] = {
     {StepKind::BadCrc, "bad_crc"},         {StepKind::Truncated, "truncated"},
     {StepKind::WrongVersion, "wrong_version"}, {StepKind::BadLength, "bad_length"},
     {StepKind::Garbage, "garbage"},        {StepKind::BadCobs, "bad_cobs"},
-    {StepKind::Gripper, "gripper"},
+    {StepKind::Gripper, "gripper"},        {StepKind::Heartbeat, "heartbeat"},
 };
 
 TimeNs ms_to_ns(double ms) { return static_cast<TimeNs>(std::llround(ms * 1e6)); }
+
+/// A number token of a scenario line, or an error naming the file and the line.
+double number(const std::string& tok, const std::string& where, const char* what) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(tok, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != tok.size() || tok.empty() || !std::isfinite(v))
+    throw std::runtime_error(where + ": bad number '" + tok + "' (" + what + ")");
+  return v;
+}
+
+/// A time in ms of a scenario line as ns: |t| at most kScenarioMaxMs (about 1.2 days; far
+/// inside int64 ns), else an error naming the file and the line.
+constexpr double kScenarioMaxMs = 1e8;
+TimeNs ms_field(const std::string& tok, const std::string& where, const char* what, bool allow_negative) {
+  const double v = number(tok, where, what);
+  if (v > kScenarioMaxMs || v < (allow_negative ? -kScenarioMaxMs : 0.0))
+    throw std::runtime_error(where + ": " + what + " " + tok + " ms outside [" + (allow_negative ? "-1e8" : "0") +
+                             ", 1e8] ms");
+  return ms_to_ns(v);
+}
 
 Step feature_at(TimeNs at, double x, double y, double z, double vx, double vy, double vz, const char* label) {
   Step s;
@@ -140,46 +165,32 @@ Scenario parse_scenario(const std::string& text, const std::string& name) {
     const auto hash = line.find('#');
     if (hash != std::string::npos) line.erase(hash);
     std::istringstream ls(line);
-    double t_ms = 0;
+    const std::string where = name + ":" + std::to_string(lineno);
+    std::string t_tok;
     std::string word;
-    if (!(ls >> t_ms)) {
-      std::string rest;
-      std::istringstream chk(line);
-      if (chk >> rest) throw std::runtime_error(name + ":" + std::to_string(lineno) + ": expected a time in ms");
-      continue;
-    }
-    if (!(ls >> word)) throw std::runtime_error(name + ":" + std::to_string(lineno) + ": expected a step kind");
+    if (!(ls >> t_tok)) continue;  // blank or comment
     Step st;
-    st.at = ms_to_ns(t_ms);
+    st.at = ms_field(t_tok, where, "time", false);
+    if (!(ls >> word)) throw std::runtime_error(where + ": expected a step kind");
     bool known = false;
     for (const auto& kn : kKinds)
       if (word == kn.name) {
         st.kind = kn.kind;
         known = true;
       }
-    if (!known) throw std::runtime_error(name + ":" + std::to_string(lineno) + ": unknown step '" + word + "'");
+    if (!known) throw std::runtime_error(where + ": unknown step '" + word + "'");
     st.label = word;
     std::vector<double> nums;
     std::string tok;
     while (ls >> tok) {
-      if (tok.rfind("age=", 0) == 0) st.age = ms_to_ns(std::stod(tok.substr(4)));
-      else if (tok.rfind("span=", 0) == 0) st.span = ms_to_ns(std::stod(tok.substr(5)));
+      if (tok.rfind("age=", 0) == 0) st.age = ms_field(tok.substr(4), where, "age=", true);
+      else if (tok.rfind("span=", 0) == 0) st.span = ms_field(tok.substr(5), where, "span=", false);
       else if (tok.rfind("label=", 0) == 0) st.label = tok.substr(6);
-      else {
-        std::size_t used = 0;
-        double v = 0;
-        try {
-          v = std::stod(tok, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != tok.size()) throw std::runtime_error(name + ":" + std::to_string(lineno) + ": bad number '" + tok + "'");
-        nums.push_back(v);
-      }
+      else nums.push_back(number(tok, where, "value"));
     }
     auto need = [&](std::size_t a, std::size_t b) {
       if (nums.size() != a && nums.size() != b)
-        throw std::runtime_error(name + ":" + std::to_string(lineno) + ": '" + word + "' takes " + std::to_string(a) +
+ throw std::runtime_error(where + ": '" + word + "' takes " + std::to_string(a) +
                                  (a != b ? " or " + std::to_string(b) : std::string()) + " numbers");
     };
     switch (st.kind) {

@@ -51,7 +51,7 @@ StreamSession::StreamSession(Link& link, SessionOptions opt) : link_(link), opt_
     csv_ << "host_rx_ns,seq,time_ns,state,faults,joints";
     for (int i = 0; i < 8; ++i) csv_ << ",q" << i;
     for (int i = 0; i < 8; ++i) csv_ << ",qd" << i;
-    csv_ << ",qw,qx,qy,qz,x,y,z,gripper_width\n";
+    csv_ << ",qw,qx,qy,qz,x,y,z,gripper_width,inbox_dropped,link_errors,input_lost,rejected,last_sequence\n";
   }
 }
 
@@ -63,8 +63,17 @@ std::optional<TimeNs> StreamSession::controller_now() const {
 
 void StreamSession::send_frame(const std::uint8_t* f, std::size_t n, const char* kind) {
   link_.send_frame(f, n);
+  last_sent_ = host_now();
   ++counts_.frames_sent;
   ++counts_.sent[kind];
+}
+
+void StreamSession::send_heartbeat_if_due() {
+  // Only in controller time (a heartbeat is stamped like any command).
+  if (opt_.heartbeat <= 0 || !clock_.has_estimate() || host_now() - last_sent_ < opt_.heartbeat) return;
+  Step hb;
+  hb.kind = StepKind::Heartbeat;
+  send_step(hb);
 }
 
 int StreamSession::sync_clock(int rounds, TimeNs timeout_each) {
@@ -131,6 +140,7 @@ void StreamSession::send_step(const Step& st) {
     case StepKind::RelativeTarget:
     case StepKind::Stop:
     case StepKind::Reset:
+    case StepKind::Heartbeat:
     case StepKind::Gripper: {
       wire::Command<double> cmd;
       cmd.stamp = ctrl;
@@ -145,6 +155,8 @@ void StreamSession::send_step(const Step& st) {
         cmd.gripper_width = st.gripper[0];
         cmd.gripper_speed = st.gripper[1];
         cmd.gripper_force = st.gripper[2];
+      } else if (st.kind == StepKind::Heartbeat) {
+        cmd.kind = wire::CommandKind::Heartbeat;
       } else {
         cmd.kind = st.kind == StepKind::Stop ? wire::CommandKind::Stop : wire::CommandKind::Reset;
       }
@@ -214,16 +226,22 @@ void StreamSession::run(const Scenario& sc) {
     for (;;) {
       const TimeNs left = start + st.at - host_now();
       if (left <= 0) break;
-      if (!pump(left)) return;
+      if (!pump(left)) {
+        closed_early_ = true;
+        return;
+      }
     }
     send_step(st);
-    if (!pump(0)) return;
+    if (!pump(0)) {
+      closed_early_ = true;
+      return;
+    }
   }
   const TimeNs until = host_now() + opt_.linger;
   for (;;) {
     const TimeNs left = until - host_now();
     if (left <= 0) break;
-    if (!pump(left)) return;
+    if (!pump(left)) return;  // closing while lingering is the controller's normal end
   }
 }
 
@@ -234,8 +252,11 @@ bool StreamSession::pump(TimeNs duration) {
     const TimeNs left = until - host_now();
     if (!first && left <= 0) return true;
     first = false;
+    send_heartbeat_if_due();
+    TimeNs wait = left > 0 ? left : 0;
+    if (opt_.heartbeat > 0 && wait > opt_.heartbeat / 2) wait = opt_.heartbeat / 2;
     const bool open = link_.poll(
-        left > 0 ? left : 0, [this](const std::uint8_t* f, std::size_t n) { on_frame(f, n); },
+        wait, [this](const std::uint8_t* f, std::size_t n) { on_frame(f, n); },
         [this](wire::CobsError) { ++counts_.cobs_errors; });
     if (!open) return false;
     if (left <= 0) return true;
@@ -288,7 +309,8 @@ void StreamSession::on_frame(const std::uint8_t* f, std::size_t n) {
     const Eigen::Quaterniond q(s.pose.rotation().matrix());
     const auto& t = s.pose.translation();
     line << ',' << q.w() << ',' << q.x() << ',' << q.y() << ',' << q.z() << ',' << t.x() << ',' << t.y() << ','
-         << t.z() << ',' << s.gripper_width << '\n';
+         << t.z() << ',' << s.gripper_width << ',' << s.inbox_dropped << ',' << s.link_errors << ',' << s.input_lost
+         << ',' << s.rejected << ',' << s.last_sequence << '\n';
     if (csv_.is_open()) csv_ << line.str();
     if (opt_.print_status) std::cout << "status," << line.str();
   }

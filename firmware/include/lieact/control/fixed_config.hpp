@@ -167,6 +167,9 @@ FixedConfigResult<N> to_fixed_config(const ControlConfig<double, N>& d) noexcept
   c.period_ns = d.period_ns;
   c.freshness = d.freshness;
   c.watchdog_ns = d.watchdog_ns;
+  c.max_span_ns = d.max_span_ns;
+  c.command_timeout_ns = d.command_timeout_ns;
+  c.following_error = q_of(d.following_error, ConfigError::BadLink);
   c.late_tolerance_ns = d.late_tolerance_ns;
   c.cycle_budget_ns = d.cycle_budget_ns;
   c.overrun_stop_count = d.overrun_stop_count;

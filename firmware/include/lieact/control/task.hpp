@@ -89,7 +89,19 @@ class ControlTask {
   // ---- producer side (one context) ----
 
   /// Queues an item for the next cycles; false (counted in inbox_dropped()) when full.
+  /// Stop and Reset never enter the inbox and are never refused: a Stop sets a latched request,
+  /// a Reset's stamp goes to a small queue of its own (a fifth pending reset is merged with the
+  /// four before it). Both are acted on at the start of the next cycle, ahead of every queued
+  /// item: pending resets first, then the stop, so a stop always wins.
   [[nodiscard]] bool push(const Item& item) noexcept {
+    if (item.kind == ItemKind::Command && item.command.kind == wire::CommandKind::Stop) {
+      stop_req_.fetch_add(1u, std::memory_order_release);
+      return true;
+    }
+    if (item.kind == ItemKind::Command && item.command.kind == wire::CommandKind::Reset) {
+      if (!resets_.try_push(item.command.stamp)) resets_merged_.fetch_add(1u, std::memory_order_relaxed);
+      return true;
+    }
     if (inbox_.try_push(item)) return true;
     dropped_.fetch_add(1u, std::memory_order_relaxed);
     return false;
@@ -106,6 +118,26 @@ class ControlTask {
     it.command = c;
     return push(it);
   }
+  /// The same with the frame's sequence number (the wire link): checked for order.
+  [[nodiscard]] bool push_feature(const wire::FeatureMessage<S>& m, std::uint32_t sequence) noexcept {
+    Item it;
+    it.kind = ItemKind::Feature;
+    it.sequenced = true;
+    it.sequence = sequence;
+    it.feature = m;
+    return push(it);
+  }
+  [[nodiscard]] bool push_command(const wire::Command<S>& c, std::uint32_t sequence) noexcept {
+    Item it;
+    it.kind = ItemKind::Command;
+    it.sequenced = true;
+    it.sequence = sequence;
+    it.command = c;
+    return push(it);
+  }
+  /// A new peer on the command link (its sequence numbers start afresh): the next sequenced
+  /// item is accepted whatever its number. Producer side.
+  void restart_sequence() noexcept { seq_restart_.fetch_add(1u, std::memory_order_release); }
   std::uint32_t inbox_dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
 
   // ---- consumer side ----
@@ -259,6 +291,9 @@ class ControlTask {
   void check_feedback(const Input& in) noexcept;
   void sync_from(const Vec& q) noexcept;
   void restart_cartesian_at_command() noexcept;
+  void take_latched() noexcept;
+  void check_link() noexcept;
+  bool in_sequence(const Item& it) noexcept;
   void handle(const Item& it) noexcept;
   void handle_feature(const wire::FeatureMessage<S>& m) noexcept;
   void handle_command(const wire::Command<S>& c) noexcept;
@@ -267,6 +302,7 @@ class ControlTask {
   bool check_pose_target(const Pose& t) noexcept;
   void gripper_command(const wire::Command<S>& c) noexcept;
   void reset_command() noexcept;
+  void stop_command() noexcept;
   void step_motion() noexcept;
   void step_jog() noexcept;
   void apply_increment(const Vec& dq, S& scale_out) noexcept;
@@ -284,6 +320,24 @@ class ControlTask {
   CycleState<S, N> cs_{};           ///< rate state of cycle_limits_ (P != S)
   Inbox inbox_{};
   std::atomic<std::uint32_t> dropped_{0};
+  SpscQueue<TimeNs, 4> resets_{};                 ///< latched Reset stamps
+  std::atomic<std::uint32_t> stop_req_{0};        ///< latched Stop requests
+  std::atomic<std::uint32_t> resets_merged_{0};   ///< resets merged into pending ones
+  std::atomic<std::uint32_t> seq_restart_{0};
+  std::uint32_t seq_restart_seen_ = 0;
+  std::uint32_t dropped_seen_ = 0;
+  bool have_seq_ = false;
+  std::uint32_t last_seq_ = 0;
+  bool have_feature_stamp_ = false;
+  bool have_command_stamp_ = false;
+  TimeNs last_feature_stamp_ = 0;
+  TimeNs last_command_stamp_ = 0;
+  bool input_seen_ = false;       ///< any item arrived since start (arms the deadman)
+  TimeNs last_input_ = 0;
+  bool have_prev_sample_ = false;
+  bool frozen_ = false;
+  std::uint32_t prev_sample_seq_ = 0;
+  TimeNs prev_sample_time_ = 0;
 
   State state_ = State::Idle;
   Reason reason_ = Reason::None;
@@ -351,6 +405,9 @@ const typename ControlTask<S, N, C, P>::Output& ControlTask<S, N, C, P>::cycle(c
   if (error_ != ConfigError::None) {
     Item it;
     for (std::uint32_t k = 0; k < 8u && inbox_.try_pop(it); ++k) reject(Reject::BadState);
+    TimeNs stamp = 0;
+    while (resets_.try_pop(stamp)) reject(Reject::BadState);
+    if (stop_req_.exchange(0u, std::memory_order_acquire) != 0u) reject(Reject::BadState);
     out_.send_command = false;
     out_.state = State::Fault;
     out_.reason = Reason::None;
@@ -362,11 +419,16 @@ const typename ControlTask<S, N, C, P>::Output& ControlTask<S, N, C, P>::cycle(c
   check_overrun(in);
   check_feedback(in);
 
+  take_latched();
   Item it;
   for (std::uint32_t k = 0; k < cfg_.max_items_per_cycle; ++k) {
     if (!inbox_.try_pop(it)) break;
+    input_seen_ = true;
+    last_input_ = now_;
+    if (!in_sequence(it)) continue;
     handle(it);
   }
+  check_link();
 
   if (synced_) {
     if (jog_mode_) step_jog();
@@ -414,9 +476,24 @@ void ControlTask<S, N, C, P>::check_overrun(const Input& in) noexcept {
 template <typename S, int N, std::size_t C, typename P>
 void ControlTask<S, N, C, P>::check_feedback(const Input& in) noexcept {
   const ArmFeedback<S, N>& fb = in.arm;
-  if (fb.fresh && fb.valid) {
+  bool fresh = fb.fresh && fb.valid;
+  if (fresh) {
+    // A "new" sample with the previous sequence number or stamp is the old one again (a hung
+    // drive or driver): not fresh, so the watchdog runs; it ends in FrozenFeedback.
+    const bool frozen = have_prev_sample_ && (fb.sequence == prev_sample_seq_ || fb.time == prev_sample_time_);
+    have_prev_sample_ = true;
+    prev_sample_seq_ = fb.sequence;
+    prev_sample_time_ = fb.time;
+    if (frozen) {
+      ++counters_.frozen_feedback;
+      frozen_ = true;
+      fresh = false;
+    }
+  }
+  if (fresh) {
     last_fresh_ = now_;
     have_fresh_ = true;
+    frozen_ = false;
     last_fb_ = fb;
     bool finite = fb.q.allFinite() && fb.qd.allFinite();
     bool inside = finite;
@@ -436,12 +513,25 @@ void ControlTask<S, N, C, P>::check_feedback(const Input& in) noexcept {
     if (!synced_ && state_ == State::Idle) {
       sync_from(fb.q);
       transition(State::Idle, Reason::FeedbackSynced);
+    } else if (synced_ && state_ != State::Fault && cfg_.following_error > S(0)) {
+      // Measured against the set-point sent last cycle (js_ before this cycle's step).
+      const S bound = cfg_.following_error;
+      for (int i = 0; i < N; ++i) {
+        const S e = fb.q(i) - js_.q(i);
+        if (e > bound || e < -bound) {
+          enter_fault(Reason::FollowingError, wire::fault::kFollowingError);
+          break;
+        }
+      }
     }
   } else {
     ++counters_.missed_feedback;
   }
   const TimeNs since = have_fresh_ ? now_ - last_fresh_ : now_ - first_now_;
-  if (since > cfg_.watchdog_ns) enter_fault(Reason::LostFeedback, wire::fault::kLinkLost);
+  if (since > cfg_.watchdog_ns) {
+    if (frozen_) enter_fault(Reason::FrozenFeedback, wire::fault::kFrozenFeedback);
+    else enter_fault(Reason::LostFeedback, wire::fault::kLinkLost);
+  }
 }
 
 template <typename S, int N, std::size_t C, typename P>
@@ -469,6 +559,68 @@ void ControlTask<S, N, C, P>::restart_cartesian_at_command() noexcept {
   cs_.ddq_prev.setZero();
   have_ratio_ = false;
   rescaling_ = false;
+}
+
+// ---- latched requests, order, deadman ----
+
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::take_latched() noexcept {
+  const std::uint32_t restart = seq_restart_.load(std::memory_order_acquire);
+  if (restart != seq_restart_seen_) {
+    seq_restart_seen_ = restart;
+    have_seq_ = false;
+  }
+  counters_.resets_coalesced += resets_merged_.exchange(0u, std::memory_order_relaxed);
+  TimeNs stamp = 0;
+  for (std::uint32_t k = 0; k < 4u && resets_.try_pop(stamp); ++k) {
+    ++counters_.reset_requests;
+    input_seen_ = true;
+    last_input_ = now_;
+    switch (check_time(TimeSpan::at(stamp), now_, cfg_.freshness)) {
+      case TimeCheck::Ok: reset_command(); break;
+      case TimeCheck::Stale: reject(Reject::Stale); break;
+      case TimeCheck::Future: reject(Reject::Future); break;
+      case TimeCheck::Invalid: reject(Reject::InvalidTime); break;
+    }
+  }
+  const std::uint32_t stops = stop_req_.exchange(0u, std::memory_order_acquire);
+  if (stops != 0u) {
+    counters_.stop_requests += stops;
+    input_seen_ = true;
+    last_input_ = now_;
+    stop_command();
+  }
+}
+
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::stop_command() noexcept {
+  // A stop is honoured whatever its stamp; before the first feedback there is nothing to stop
+  // (the task does not command yet): refused, and counted only as refused.
+  if (!synced_) {
+    reject(Reject::BadState);
+    return;
+  }
+  ++counters_.commands_accepted;
+  enter_stop(Reason::StopCommand, 0u);
+}
+
+template <typename S, int N, std::size_t C, typename P>
+bool ControlTask<S, N, C, P>::in_sequence(const Item& it) noexcept {
+  if (!it.sequenced) return true;
+  // Serial-number order: newer when 0 < seq - last < 2^31.
+  if (have_seq_ && static_cast<std::int32_t>(it.sequence - last_seq_) <= 0) {
+    reject(Reject::Repeated);
+    return false;
+  }
+  have_seq_ = true;
+  last_seq_ = it.sequence;
+  return true;
+}
+
+template <typename S, int N, std::size_t C, typename P>
+void ControlTask<S, N, C, P>::check_link() noexcept {
+  if (cfg_.command_timeout_ns > 0 && input_seen_ && synced_ && now_ - last_input_ > cfg_.command_timeout_ns)
+    enter_stop(Reason::LinkLost, wire::fault::kCommandLinkLost);
 }
 
 // ---- inbox ----
@@ -516,6 +668,14 @@ void ControlTask<S, N, C, P>::handle_feature(const wire::FeatureMessage<S>& m) n
     case TimeCheck::Future: reject(Reject::Future); return;
     case TimeCheck::Invalid: reject(Reject::InvalidTime); return;
   }
+  if (f.t.end - f.t.begin > cfg_.max_span_ns) {
+    reject(Reject::LongSpan);
+    return;
+  }
+  if (have_feature_stamp_ && f.t.end < last_feature_stamp_) {
+    reject(Reject::Older);
+    return;
+  }
   if (!f.s.allFinite() || !finite_pose(f.p)) {
     reject(Reject::NonFinite);
     return;
@@ -534,16 +694,16 @@ void ControlTask<S, N, C, P>::handle_feature(const wire::FeatureMessage<S>& m) n
   if (!check_pose_target(t)) return;
   if (!accepts_targets()) return;
   ++counters_.features_accepted;
+  have_feature_stamp_ = true;
+  last_feature_stamp_ = f.t.end;
   set_global_target(t);
 }
 
 template <typename S, int N, std::size_t C, typename P>
 void ControlTask<S, N, C, P>::handle_command(const wire::Command<S>& c) noexcept {
   using wire::CommandKind;
-  if (c.kind == CommandKind::Stop) {  // a stop is honoured whatever its stamp
-    ++counters_.commands_accepted;
-    if (synced_) enter_stop(Reason::StopCommand, 0u);
-    else reject(Reject::BadState);
+  if (c.kind == CommandKind::Stop) {  // (latched by push(); kept for items built by hand)
+    stop_command();
     return;
   }
   switch (check_time(TimeSpan::at(c.stamp), now_, cfg_.freshness)) {
@@ -552,11 +712,18 @@ void ControlTask<S, N, C, P>::handle_command(const wire::Command<S>& c) noexcept
     case TimeCheck::Future: reject(Reject::Future); return;
     case TimeCheck::Invalid: reject(Reject::InvalidTime); return;
   }
+  const bool target_kind = c.kind == CommandKind::AbsoluteTarget || c.kind == CommandKind::RelativeTarget;
+  if (target_kind && have_command_stamp_ && c.stamp < last_command_stamp_) {
+    reject(Reject::Older);
+    return;
+  }
   switch (c.kind) {
     case CommandKind::AbsoluteTarget: {
       if (!check_pose_target(c.target)) return;
       if (!accepts_targets()) return;
       ++counters_.commands_accepted;
+      have_command_stamp_ = true;
+      last_command_stamp_ = c.stamp;
       set_global_target(c.target);
       return;
     }
@@ -575,6 +742,8 @@ void ControlTask<S, N, C, P>::handle_command(const wire::Command<S>& c) noexcept
       if (!check_pose_target(t)) return;
       if (!accepts_targets()) return;
       ++counters_.commands_accepted;
+      have_command_stamp_ = true;
+      last_command_stamp_ = c.stamp;
       set_global_target(t);
       return;
     }
@@ -625,6 +794,7 @@ void ControlTask<S, N, C, P>::handle_command(const wire::Command<S>& c) noexcept
     }
     case CommandKind::Gripper: gripper_command(c); return;
     case CommandKind::Reset: reset_command(); return;
+    case CommandKind::Heartbeat: ++counters_.heartbeats; return;
     case CommandKind::Stop: return;  // handled above
   }
   reject(Reject::UnknownKind);
@@ -969,9 +1139,16 @@ void ControlTask<S, N, C, P>::fill_status(const Input& in) noexcept {
   st.state = wire_state();
   static_assert(N <= static_cast<int>(wire::kWireMaxJoints), "status carries at most 8 joints");
   st.joint_count = static_cast<std::uint8_t>(N);
+  const std::uint32_t dropped = dropped_.load(std::memory_order_relaxed);
+  const bool dropped_now = dropped != dropped_seen_;
+  dropped_seen_ = dropped;
   st.faults = (faults_ | (rejected_this_cycle_ ? wire::fault::kBadInput : 0u) |
+               (dropped_now ? wire::fault::kInputDropped : 0u) |
                (gphase_ == GripperPhase::Fault ? wire::fault::kGripper : 0u)) &
               wire::fault::kMask;
+  st.inbox_dropped = dropped;
+  st.rejected = counters_.rejected_total();
+  st.last_sequence = last_seq_;
   const bool have = last_fb_.valid && last_fb_.q.allFinite() && last_fb_.qd.allFinite();
   const Vec q = have ? last_fb_.q : js_.q;
   const Vec qd = have ? last_fb_.qd : js_.qd;

@@ -60,6 +60,9 @@ enum class Reason : std::uint8_t {
   DriveFault,        ///< the arm reports a fault code
   LateCycle,         ///< overrun_stop_count consecutive overruns
   SolverFailure,     ///< the inverse refused the increment (non-finite state)
+  LinkLost,          ///< deadman: no feature, command or heartbeat for command_timeout_ns
+  FrozenFeedback,    ///< the arm repeats its sample (same sequence or stamp) for watchdog_ns
+  FollowingError,    ///< measured and commanded joints apart by more than following_error
 };
 
 constexpr const char* to_string(Reason r) noexcept {
@@ -79,6 +82,9 @@ constexpr const char* to_string(Reason r) noexcept {
     case Reason::DriveFault: return "drive fault";
     case Reason::LateCycle: return "late cycle";
     case Reason::SolverFailure: return "solver failure";
+    case Reason::LinkLost: return "link lost";
+    case Reason::FrozenFeedback: return "frozen feedback";
+    case Reason::FollowingError: return "following error";
   }
   return "?";
 }
@@ -95,6 +101,9 @@ enum class Reject : std::uint8_t {
   OutOfRange,       ///< jog velocity / duration, gripper width / speed / force out of range
   BadState,         ///< not accepted in the current state (e.g. a target during a stop)
   UnknownKind,      ///< an item or command kind the task does not know
+  LongSpan,         ///< time span longer than freshness max_span_ns (a replayable frame)
+  Repeated,         ///< sequence number not newer than the last one seen (duplicate, reordered)
+  Older,            ///< target stamped before the target in force (same kind: feature / command)
   Count_,
 };
 inline constexpr std::size_t kRejectCount = static_cast<std::size_t>(Reject::Count_);
@@ -111,6 +120,9 @@ constexpr const char* to_string(Reject r) noexcept {
     case Reject::OutOfRange: return "out of range";
     case Reject::BadState: return "bad state";
     case Reject::UnknownKind: return "unknown kind";
+    case Reject::LongSpan: return "long span";
+    case Reject::Repeated: return "repeated sequence";
+    case Reject::Older: return "older target";
     case Reject::Count_: break;
   }
   return "?";
@@ -151,10 +163,14 @@ struct Event {
 
 enum class ItemKind : std::uint8_t { Feature = 1, Command = 2 };
 
-/// One decoded wire message, as the communication side pushes it.
+/// One decoded wire message, as the communication side pushes it. `sequenced`: the frame
+/// header's sequence number is known (wire link); the task then refuses items whose sequence is
+/// not newer than the last one (serial-number order, a window of 2^31).
 template <typename S>
 struct InboxItem {
   ItemKind kind = ItemKind::Command;
+  bool sequenced = false;
+  std::uint32_t sequence = 0;
   wire::FeatureMessage<S> feature{};
   wire::Command<S> command{};
 };
@@ -257,6 +273,16 @@ struct ControlConfig {
   TimeNs period_ns = 4000000;         ///< control period
   FreshnessWindow freshness{100000000, 5000000};  ///< features / commands (max_age, max_lead)
   TimeNs watchdog_ns = 20000000;      ///< no fresh feedback for longer -> Fault(LostFeedback)
+  /// Longest time span of a feature (end - begin): a longer one stays "fresh" for its whole
+  /// length and could be replayed, so it is refused (Reject::LongSpan).
+  TimeNs max_span_ns = 1000000000;
+  /// Deadman of the command link: once any item has arrived, no feature, command or heartbeat
+  /// for longer than this -> ProtectiveStop(LinkLost). 0 = off.
+  TimeNs command_timeout_ns = 0;
+  /// Following error: |q_measured - q_commanded| of a joint above this (rad) on a fresh
+  /// sample -> Fault(FollowingError). 0 = off. The commanded value is the set-point sent the
+  /// cycle before, so the bound must cover the servo's lag at the joint velocity limit.
+  S following_error = ::lieact::detail::lit<S>(0.2);
   TimeNs late_tolerance_ns = 1000000; ///< start later than period + this -> overrun
   TimeNs cycle_budget_ns = 4000000;   ///< previous cycle's execution above this -> overrun
   std::uint32_t overrun_stop_count = 3;  ///< consecutive overruns -> ProtectiveStop(LateCycle)
@@ -311,6 +337,8 @@ enum class ConfigError : std::uint8_t {
   BadGripper,       ///< gripper range empty, speed / force / timeout <= 0
   BadWorkspace,     ///< workspace bounds not finite or empty
   BadReady,         ///< the model's ready configuration is outside the limits
+  BadLink,          ///< max_span_ns <= 0, command timeout negative or shorter than a period,
+                    ///< following error negative or not finite
 };
 
 constexpr const char* to_string(ConfigError e) noexcept {
@@ -328,6 +356,7 @@ constexpr const char* to_string(ConfigError e) noexcept {
     case ConfigError::BadDrain: return "bad drain count";
     case ConfigError::BadRecovery: return "bad override recovery";
     case ConfigError::BadGripper: return "bad gripper config";
+    case ConfigError::BadLink: return "bad link watch settings";
     case ConfigError::BadWorkspace: return "bad workspace";
     case ConfigError::BadReady: return "ready configuration outside limits";
   }
@@ -387,6 +416,10 @@ ConfigError validate(const ControlConfig<S, N, P>& c) noexcept {
   if (!(g.min_width_um >= 0 && g.min_width_um < g.max_width_um && g.max_speed_um_s > 0 &&
         g.max_force_mN > 0 && g.timeout_ns > 0 && g.timeout_ns <= kTimeMax))
     return ConfigError::BadGripper;
+  if (!(c.max_span_ns > 0 && c.max_span_ns <= kTimeMax && c.command_timeout_ns >= 0 &&
+        c.command_timeout_ns <= kTimeMax && (c.command_timeout_ns == 0 || c.command_timeout_ns >= c.period_ns) &&
+        T::isfinite(c.following_error) && c.following_error >= S(0)))
+    return ConfigError::BadLink;
   const Workspace<S>& w = c.model.workspace;
   if (!(T::isfinite(w.r_min) && T::isfinite(w.r_max) && T::isfinite(w.z_min) && T::isfinite(w.z_max) &&
         T::isfinite(w.reach) && w.center.allFinite() && w.r_min >= S(0) && w.r_min < w.r_max &&
@@ -449,6 +482,11 @@ struct Counters {
   std::uint64_t rescaled_cycles = 0;
   std::uint64_t missed_feedback = 0;  ///< cycles without a fresh sample
   std::uint64_t solver_singular = 0;  ///< cycles the singularity report flagged something
+  std::uint64_t frozen_feedback = 0;  ///< fresh samples that repeated the previous sequence / stamp
+  std::uint64_t stop_requests = 0;    ///< Stop commands latched (outside the inbox)
+  std::uint64_t reset_requests = 0;   ///< Reset commands latched
+  std::uint64_t resets_coalesced = 0; ///< resets merged because 4 were already pending
+  std::uint64_t heartbeats = 0;       ///< Heartbeat commands
 
   std::uint32_t rejected_total() const noexcept {
     std::uint32_t n = 0;

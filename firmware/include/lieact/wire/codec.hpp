@@ -53,6 +53,7 @@ enum class CommandKind : std::uint8_t {
   Gripper = 4,         ///< gripper width, speed, force
   Stop = 5,            ///< jerk-limited protective stop
   Reset = 6,           ///< acknowledge faults and leave the stopped state
+  Heartbeat = 7,       ///< no action: keeps the command link's deadman alive
 };
 
 /// The frame an increment is expressed in (ERRATA 4.5: keep the frame of every increment
@@ -86,6 +87,7 @@ constexpr std::size_t command_payload_size(CommandKind k) noexcept {
     case CommandKind::Gripper: return kCommandHeader + 12;
     case CommandKind::Stop: return kCommandHeader;
     case CommandKind::Reset: return kCommandHeader;
+    case CommandKind::Heartbeat: return kCommandHeader;
   }
   return 0;
 }
@@ -109,7 +111,17 @@ inline constexpr std::uint32_t kLateCycle = 1u << 3;
 inline constexpr std::uint32_t kBadInput = 1u << 4;
 inline constexpr std::uint32_t kDrive = 1u << 5;
 inline constexpr std::uint32_t kGripper = 1u << 6;
-inline constexpr std::uint32_t kMask = 0x7Fu;
+/// Input dropped this cycle: the inbox was full, or the serial port lost bytes (per cycle).
+inline constexpr std::uint32_t kInputDropped = 1u << 7;
+/// A frame was refused by the link layer (wire error, COBS error) since the last status.
+inline constexpr std::uint32_t kLinkError = 1u << 8;
+/// Command-link deadman expired (latched until Reset).
+inline constexpr std::uint32_t kCommandLinkLost = 1u << 9;
+/// The arm's feedback repeated its sequence number or stamp (latched until Reset).
+inline constexpr std::uint32_t kFrozenFeedback = 1u << 10;
+/// Measured and commanded joints apart by more than the stated bound (latched until Reset).
+inline constexpr std::uint32_t kFollowingError = 1u << 11;
+inline constexpr std::uint32_t kMask = 0xFFFu;
 }  // namespace fault
 
 template <typename S>
@@ -122,6 +134,12 @@ struct Status {
   std::array<S, kWireMaxJoints> qd{};  ///< rad/s; unused slots 0
   SE3<S> pose{};                       ///< base_T_flange
   S gripper_width = S(0);              ///< m, >= 0
+  // Overload counters since start (wrap at 2^32), in every status frame:
+  std::uint32_t inbox_dropped = 0;  ///< items the control task's full inbox refused
+  std::uint32_t link_errors = 0;    ///< frames the link refused (wire decoder or COBS errors)
+  std::uint32_t input_lost = 0;     ///< serial receive overflows (bytes lost before decoding)
+  std::uint32_t rejected = 0;       ///< items the control task refused (any Reject reason)
+  std::uint32_t last_sequence = 0;  ///< newest frame sequence number the task accepted in order
 };
 
 // ------------------------------------------------------------------------------------------
@@ -157,8 +175,7 @@ void put_f32(ByteWriter& w, S x, WireError& e) noexcept {
 }
 
 template <typename S>
-S get_f32(ByteReader& r, WireError& e) noexcept {
-  const float f = r.f32();
+S checked_f32(float f, WireError& e) noexcept {
   if (!f32_finite(f)) {
     note(e, WireError::NonFinite);
     return S(0);
@@ -173,6 +190,11 @@ S get_f32(ByteReader& r, WireError& e) noexcept {
     }
   }
   return from_f32<S>(f);
+}
+
+template <typename S>
+S get_f32(ByteReader& r, WireError& e) noexcept {
+  return checked_f32<S>(r.f32(), e);
 }
 
 inline void put_time(ByteWriter& w, TimeNs t, WireError& e) noexcept {
@@ -294,6 +316,17 @@ bool non_negative(S x) noexcept {
   return x >= S(0);
 }
 
+/// A field that must be >= 0 (gripper width, speed, force): read like get_f32, and the sign is
+/// judged on the binary32 value itself (-0.0 counts as 0), before any rounding to S, so a
+/// fixed-point decoder refuses -2^-30 like the double one does (it would round to 0 first).
+template <typename S>
+S get_f32_non_negative(ByteReader& r, WireError& e, bool& negative) noexcept {
+  const float f = r.f32();
+  const std::uint32_t bits = std::bit_cast<std::uint32_t>(f);
+  if ((bits & 0x80000000u) != 0u && (bits & 0x7fffffffu) != 0u) negative = true;
+  return checked_f32<S>(f, e);
+}
+
 inline Encoded close_frame(ByteWriter& w, std::uint8_t* out, WireError e) noexcept {
   if (e != WireError::None) return {0, e};
   const std::size_t n = finish_frame(w, out);
@@ -354,9 +387,9 @@ Decoded<FeatureMessage<S>> decode_feature(const std::uint8_t* data, std::size_t 
 //   JointJog (56):       12 u8 count (1..8) | 13 u8[3] reserved | 16 f32[8] rad/s |
 //                        48 i64 duration ns
 //   Gripper (24):        12 f32 width m | 16 f32 speed m/s | 20 f32 force N  (all >= 0)
-//   Stop (12), Reset (12): no body
+//   Stop (12), Reset (12), Heartbeat (12): no body
 
-constexpr bool command_kind_known(std::uint8_t k) noexcept { return k >= 1 && k <= 6; }
+constexpr bool command_kind_known(std::uint8_t k) noexcept { return k >= 1 && k <= 7; }
 
 template <typename S>
 Encoded encode_command(const Command<S>& c, std::uint32_t sequence, std::uint8_t* out,
@@ -397,6 +430,7 @@ Encoded encode_command(const Command<S>& c, std::uint32_t sequence, std::uint8_t
       break;
     case CommandKind::Stop:
     case CommandKind::Reset:
+    case CommandKind::Heartbeat:
       break;
   }
   return detail::close_frame(w, out, e);
@@ -446,17 +480,17 @@ Decoded<Command<S>> decode_command(const std::uint8_t* data, std::size_t n) noex
       c.jog_duration = detail::get_time(r, e);
       break;
     }
-    case CommandKind::Gripper:
-      c.gripper_width = detail::get_f32<S>(r, e);
-      c.gripper_speed = detail::get_f32<S>(r, e);
-      c.gripper_force = detail::get_f32<S>(r, e);
-      if (e == WireError::None &&
-          !(detail::non_negative(c.gripper_width) && detail::non_negative(c.gripper_speed) &&
-            detail::non_negative(c.gripper_force)))
-        e = WireError::OutOfRange;
+    case CommandKind::Gripper: {
+      bool negative = false;
+      c.gripper_width = detail::get_f32_non_negative<S>(r, e, negative);
+      c.gripper_speed = detail::get_f32_non_negative<S>(r, e, negative);
+      c.gripper_force = detail::get_f32_non_negative<S>(r, e, negative);
+      if (e == WireError::None && negative) e = WireError::OutOfRange;
       break;
+    }
     case CommandKind::Stop:
     case CommandKind::Reset:
+    case CommandKind::Heartbeat:
       break;
   }
   return close_payload(d, c, e);
@@ -467,7 +501,8 @@ Decoded<Command<S>> decode_command(const std::uint8_t* data, std::size_t n) noex
 //   0 i64 time ns | 8 u8 state (0..5) | 9 u8 joint count (0..8) | 10 u16 reserved (0) |
 //   12 u32 faults (bits outside fault::kMask zero) | 16 f32[8] q rad | 48 f32[8] qd rad/s |
 //   80 f32[4] base_T_flange quaternion (w, x, y, z) | 96 f32[3] translation m |
-//   108 f32 gripper width m (>= 0)
+//   108 f32 gripper width m (>= 0) | 112 u32 inbox dropped | 116 u32 link errors |
+//   120 u32 input lost | 124 u32 rejected | 128 u32 last sequence   (counters, wrap at 2^32)
 
 template <typename S>
 Encoded encode_status(const Status<S>& s, std::uint32_t sequence, std::uint8_t* out,
@@ -489,6 +524,11 @@ Encoded encode_status(const Status<S>& s, std::uint32_t sequence, std::uint8_t* 
   detail::put_pose(w, s.pose, e);
   detail::put_f32(w, s.gripper_width, e);
   if (e == WireError::None && !detail::non_negative(s.gripper_width)) e = WireError::OutOfRange;
+  w.u32(s.inbox_dropped);
+  w.u32(s.link_errors);
+  w.u32(s.input_lost);
+  w.u32(s.rejected);
+  w.u32(s.last_sequence);
   return detail::close_frame(w, out, e);
 }
 
@@ -514,8 +554,14 @@ Decoded<Status<S>> decode_status(const std::uint8_t* data, std::size_t n) noexce
   s.q = detail::get_joints<S>(r, used, e);
   s.qd = detail::get_joints<S>(r, used, e);
   s.pose = detail::get_pose<S>(r, e);
-  s.gripper_width = detail::get_f32<S>(r, e);
-  if (e == WireError::None && !detail::non_negative(s.gripper_width)) e = WireError::OutOfRange;
+  bool negative = false;
+  s.gripper_width = detail::get_f32_non_negative<S>(r, e, negative);
+  if (e == WireError::None && negative) e = WireError::OutOfRange;
+  s.inbox_dropped = r.u32();
+  s.link_errors = r.u32();
+  s.input_lost = r.u32();
+  s.rejected = r.u32();
+  s.last_sequence = r.u32();
   return close_payload(d, s, e);
 }
 

@@ -37,11 +37,11 @@ enum class FrameType : std::uint8_t {
 /// Payload sizes of version 1 (a command's size depends on its kind, see codec.hpp).
 inline constexpr std::size_t kFeaturePayload = 72;
 inline constexpr std::size_t kCommandHeader = 12;
-inline constexpr std::size_t kStatusPayload = 112;
+inline constexpr std::size_t kStatusPayload = 132;
 inline constexpr std::size_t kClockRequestPayload = 8;
 inline constexpr std::size_t kClockResponsePayload = 24;
-inline constexpr std::size_t kMaxPayload = 112;
-inline constexpr std::size_t kMaxFrameSize = kMaxPayload + kFrameOverhead;  // 124
+inline constexpr std::size_t kMaxPayload = 132;
+inline constexpr std::size_t kMaxFrameSize = kMaxPayload + kFrameOverhead;  // 144
 
 /// Why a decoder refused a frame (or an encoder its input). Checks run in this order:
 /// Truncated (< 8 bytes), WrongVersion, Oversized (length > kMaxPayload), Truncated

@@ -7,7 +7,14 @@
 //
 // Contract: one context calls poll() and publish() (the control task between cycles, or a
 // communication thread that is the inbox's only producer). Bounded work per call: poll() reads
-// at most kMaxBytesPerPoll bytes. No allocation.
+// at most max_bytes_per_poll bytes (constructor; choose it at least the bytes the port can hold
+// between two polls, so a stop behind a flood is decoded in the same poll: the Linux board
+// drains its whole socket buffer, the M4F its whole UART ring). Stop and reset reach a
+// ControlTask sink through its latch, so a full inbox does not drop them. No allocation.
+//
+// Every status frame carries the link's counters (link errors, input lost) and the flags
+// fault::kLinkError (a frame refused since the previous status) and fault::kInputDropped (the
+// port lost bytes since the previous status).
 #include <cstddef>
 #include <cstdint>
 #include <lieact/activation/time.hpp>
@@ -43,23 +50,26 @@ struct WireLinkCounters {
 };
 
 /// Sink: any type with `bool push_feature(const wire::FeatureMessage<S>&)` and
-/// `bool push_command(const wire::Command<S>&)` (e.g. control::ControlTask).
+/// `bool push_command(const wire::Command<S>&)`, or the same with a second argument, the frame's
+/// sequence number (`std::uint32_t`), which is then passed (control::ControlTask).
 template <typename S, class Sink>
 class WireLink {
  public:
-  static constexpr std::size_t kMaxBytesPerPoll = 512;
+  static constexpr std::size_t kMaxBytesPerPoll = 512;  ///< default bound of one poll()
   static constexpr std::size_t kFrameCapacity = wire::cobs_max_encoded_size(wire::kMaxFrameSize) + 2;
 
-  WireLink(SerialPort& port, const Clock& clock, Sink& sink) noexcept
-      : port_(port), clock_(clock), sink_(sink) {}
+  WireLink(SerialPort& port, const Clock& clock, Sink& sink,
+           std::size_t max_bytes_per_poll = kMaxBytesPerPoll) noexcept
+      : port_(port), clock_(clock), sink_(sink), max_bytes_(max_bytes_per_poll > 0 ? max_bytes_per_poll : 1) {}
 
-  /// Reads what arrived (bounded), decodes complete frames and dispatches them.
+  /// Reads what arrived (at most max_bytes_per_poll), decodes complete frames and dispatches them.
   void poll() noexcept {
-    std::uint8_t buf[64];
+    std::uint8_t buf[128];
     std::size_t total = 0;
-    while (total < kMaxBytesPerPoll) {
+    while (total < max_bytes_) {
       std::size_t got = 0;
-      const HalStatus s = port_.read(buf, sizeof buf, got);
+      const std::size_t want = max_bytes_ - total < sizeof buf ? max_bytes_ - total : sizeof buf;
+      const HalStatus s = port_.read(buf, want, got);
       if (s == HalStatus::Overflow) ++c_.serial_overflow;
       if (s != HalStatus::Ok && s != HalStatus::Overflow) break;
       if (got == 0) {
@@ -72,8 +82,17 @@ class WireLink {
     }
   }
 
-  /// Encodes and writes one status frame; false when it did not fit (counted).
-  bool publish(const wire::Status<S>& st) noexcept {
+  /// Encodes and writes one status frame with the link's counters and flags added; false when
+  /// it did not fit (counted).
+  bool publish(const wire::Status<S>& status) noexcept {
+    wire::Status<S> st = status;
+    const std::uint64_t errors = static_cast<std::uint64_t>(c_.rejected_total()) + c_.cobs_errors;
+    st.link_errors = static_cast<std::uint32_t>(errors);
+    st.input_lost = static_cast<std::uint32_t>(c_.serial_overflow);
+    if (errors != errors_seen_) st.faults |= wire::fault::kLinkError;
+    if (c_.serial_overflow != overflow_seen_) st.faults |= wire::fault::kInputDropped;
+    errors_seen_ = errors;
+    overflow_seen_ = c_.serial_overflow;
     std::uint8_t frame[wire::kMaxFrameSize];
     const wire::Encoded e = wire::encode_status(st, tx_seq_++, frame, sizeof frame);
     if (!e.ok()) return false;
@@ -120,14 +139,20 @@ class WireLink {
         const auto d = wire::decode_feature<S>(f, n);
         if (!accepted(d)) return;
         ++c_.features;
-        if (!sink_.push_feature(d.value)) ++c_.sink_full;
+        bool ok = false;
+        if constexpr (requires { sink_.push_feature(d.value, d.sequence); }) ok = sink_.push_feature(d.value, d.sequence);
+        else ok = sink_.push_feature(d.value);
+        if (!ok) ++c_.sink_full;
         return;
       }
       case wire::FrameType::Command: {
         const auto d = wire::decode_command<S>(f, n);
         if (!accepted(d)) return;
         ++c_.commands;
-        if (!sink_.push_command(d.value)) ++c_.sink_full;
+        bool ok = false;
+        if constexpr (requires { sink_.push_command(d.value, d.sequence); }) ok = sink_.push_command(d.value, d.sequence);
+        else ok = sink_.push_command(d.value);
+        if (!ok) ++c_.sink_full;
         return;
       }
       case wire::FrameType::ClockSyncRequest: {
@@ -175,6 +200,9 @@ class WireLink {
   Sink& sink_;
   wire::CobsStreamDecoder<kFrameCapacity> dec_{};
   WireLinkCounters c_{};
+  std::size_t max_bytes_;
+  std::uint64_t errors_seen_ = 0;
+  std::uint64_t overflow_seen_ = 0;
   std::uint32_t tx_seq_ = 0;
 };
 

@@ -30,7 +30,7 @@ struct LinkError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// COBS-encodes one frame and appends the 0x00 delimiter.
+/// COBS-encodes one frame between two 0x00 delimiters (the leading one ends any noise before it).
 std::vector<std::uint8_t> cobs_frame(const std::uint8_t* frame, std::size_t n);
 
 /// Byte-stream deframer: feed any chunks, get whole frames (decoded COBS) or COBS errors.

@@ -42,6 +42,7 @@ enum class StepKind {
   Garbage,
   BadCobs,
   Gripper,
+  Heartbeat,
 };
 
 const char* to_string(StepKind k);

@@ -30,6 +30,9 @@ struct SessionOptions {
   int sync_rounds = 8;          ///< clock-offset requests before the scenario
   TimeNs sync_timeout = 200'000'000;  ///< wait per request (ns)
   TimeNs linger = 300'000'000;  ///< keep receiving after the last step (ns)
+  /// Send a Heartbeat command when nothing was sent for this long (ns; 0 = never): keeps the
+  /// controller's command-link deadman alive between steps.
+  TimeNs heartbeat = 0;
 };
 
 struct SessionCounts {
@@ -64,6 +67,8 @@ class StreamSession {
   const wire::ClockOffsetEstimator<16>& clock() const { return clock_; }
   const SessionCounts& counts() const { return counts_; }
   const std::optional<wire::Status<double>>& last_status() const { return last_status_; }
+  /// True when run() ended because the peer closed the link before the scenario's end.
+  bool closed_early() const { return closed_early_; }
   void print_summary(std::ostream& os) const;
 
   /// Called for every decoded status (after counting and logging), with the host receive time.
@@ -72,6 +77,7 @@ class StreamSession {
  private:
   void on_frame(const std::uint8_t* f, std::size_t n);
   void send_frame(const std::uint8_t* f, std::size_t n, const char* kind);
+  void send_heartbeat_if_due();
   std::uint32_t next_seq() { return seq_++; }
 
   Link& link_;
@@ -81,6 +87,8 @@ class StreamSession {
   std::optional<wire::Status<double>> last_status_;
   std::ofstream csv_;
   std::uint32_t seq_ = 1;
+  TimeNs last_sent_ = 0;
+  bool closed_early_ = false;
   std::uint32_t pending_sync_seq_ = 0;
   bool sync_answered_ = false;
   std::uint64_t rng_;
