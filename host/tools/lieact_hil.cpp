@@ -63,6 +63,7 @@ struct Options {
 
 /// The temporary directory of the UART socket: removed on every exit path (die() included).
 std::string g_tmp_dir;
+lieact::host::ChildProcess* g_child = nullptr;  ///< the controller, for its output on a failure
 std::string g_sock_path;
 void remove_tmp() {
   if (!g_sock_path.empty()) ::unlink(g_sock_path.c_str());
@@ -172,7 +173,7 @@ std::string phase_at(double t) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   const Options o = parse(argc, argv);
   std::printf("lieact_hil: board %s, seed %llu, target speed %.3f m/s\n", o.board.c_str(),
               static_cast<unsigned long long>(o.seed), o.speed);
@@ -203,6 +204,7 @@ int main(int argc, char** argv) {
   std::optional<lieact::host::ChildProcess> child;
   try {
     child.emplace(args, env);
+    g_child = &*child;
   } catch (const std::exception& e) {
     die(e.what());
   }
@@ -244,7 +246,12 @@ int main(int argc, char** argv) {
   while (st::host_now() < wait_end &&
          !(!rows.empty() && rows.back().s.state == lieact::wire::WireState::Idle))
     if (!session.pump(10 * kMs)) die("link closed before the controller was idle");
-  if (rows.empty() || rows.back().s.state != lieact::wire::WireState::Idle) die("the controller never became idle");
+  if (rows.empty() || rows.back().s.state != lieact::wire::WireState::Idle) {
+    std::cerr << child->output();
+    session.print_summary(std::cerr);
+    die("the controller never became idle (" + std::to_string(rows.size()) + " status frames, last state " +
+        std::to_string(rows.empty() ? -1 : static_cast<int>(rows.back().s.state)) + ", faults " + std::to_string(rows.empty() ? 0u : rows.back().s.faults) + ")");
+  }
   const Eigen::Vector3d p0 = rows.back().tool;
   const Eigen::Quaterniond q0(rows.back().rot);
   std::printf("lieact_hil: start pose tool origin (%.4f, %.4f, %.4f) m\n", p0.x(), p0.y(), p0.z());
@@ -366,7 +373,17 @@ int main(int argc, char** argv) {
   };
   for (int f = 0; f < 3; ++f) {
     Flood fl;
-    fl.name = f == 0 ? "features (4200 frames, 355 kB)" : f == 1 ? "line noise (200 kB)" : "commands (30 resets, 2000 targets)";
+    // The Linux controller reads its socket at memory speed: the flood sizes. The M4F
+    // gets its bytes through the emulated UART (one byte per receive interrupt, slower than
+    // the 921600 baud line it stands for): floods of about 2 UART rings, which the line itself
+    // would carry in under 40 ms.
+    const bool m4f = o.board == "m4f";
+    const int n_features = m4f ? 48 : 4200;
+    const std::size_t n_noise = m4f ? 4096 : 200 * 1024;
+    const int n_targets = m4f ? 48 : 2000;
+    fl.name = f == 0   ? "features (" + std::to_string(n_features) + " frames)"
+              : f == 1 ? "line noise (" + std::to_string(n_noise) + " B)"
+                       : "commands (30 resets, " + std::to_string(n_targets) + " targets)";
     const Eigen::Vector3d goal = p0 + Eigen::Vector3d(f % 2 == 0 ? 0.03 : -0.03, 0, 0);
     for (int k = 0; k < 20; ++k) {  // 200 ms: accelerating toward the goal
       feature(goal, 0, "flood approach");
@@ -375,9 +392,9 @@ int main(int argc, char** argv) {
     const std::uint64_t sent0 = link.bytes_sent();
     fl.start_ctrl = ctrl_now();
     if (f == 0) {
-      for (int k = 0; k < 4200; ++k) feature(goal, 0, "flood");
+      for (int k = 0; k < n_features; ++k) feature(goal, 0, "flood");
     } else if (f == 1) {
-      std::vector<std::uint8_t> noise(200 * 1024);
+      std::vector<std::uint8_t> noise(n_noise);
       for (auto& b : noise) b = static_cast<std::uint8_t>(next_rand());
       link.send_raw(noise.data(), noise.size());
     } else {
@@ -386,7 +403,7 @@ int main(int argc, char** argv) {
       tg.kind = st::StepKind::AbsoluteTarget;
       for (int i = 0; i < 3; ++i) tg.p[i] = goal(i);
       tg.q[0] = q0.w(); tg.q[1] = q0.x(); tg.q[2] = q0.y(); tg.q[3] = q0.z();
-      for (int k = 0; k < 2000; ++k) session.send_step(tg);
+      for (int k = 0; k < n_targets; ++k) session.send_step(tg);
     }
     simple(st::StepKind::Stop);
     fl.stop_ctrl = ctrl_now();
@@ -543,9 +560,11 @@ int main(int argc, char** argv) {
         fl.reaction_ms = std::max(0.0, static_cast<double>(r.s.time - fl.stop_ctrl) * 1e-6);
         break;
       }
-    // One cycle plus the stop frame's own transfer (a few us on this link), and the status
-    // cycle that reports it: two periods.
-    const double bound = 2.0 * period_s * 1e3;
+    // One cycle plus the stop frame's own transfer, and the status cycle that reports it: two
+    // periods; on the UART (M4F) plus the line time of the bytes ahead of the stop at 921600
+    // baud (10 bits a byte), which the host's write does not wait for.
+    const double line_ms = o.board == "m4f" ? static_cast<double>(fl.bytes) * 10.0 / 921600.0 * 1e3 : 0.0;
+    const double bound = 2.0 * period_s * 1e3 + line_ms;
     add("stop behind a flood of " + fl.name + ": reaction", fl.reaction_ms, bound, "ms", fl.reaction_ms <= bound,
         std::to_string(fl.bytes) + " B written before the stop");
   }
@@ -599,4 +618,19 @@ int main(int argc, char** argv) {
   std::printf(failed == 0 ? "lieact_hil: PASS (%d checks)\n" : "lieact_hil: FAIL (%d checks failed)\n",
               failed == 0 ? static_cast<int>(checks.size()) : failed);
   return failed == 0 ? 0 : 1;
+}
+
+int main(int argc, char** argv) {
+  // A link that fails (the controller exited or reset the connection) is reported, not an
+  // uncaught exception (exit 2, temporary directory removed).
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fflush(stdout);
+    if (g_child != nullptr) {
+      static_cast<void>(g_child->wait(5 * kS));
+      std::cerr << g_child->output();
+    }
+    die(std::string("link failed: ") + e.what());
+  }
 }
