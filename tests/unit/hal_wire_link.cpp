@@ -205,21 +205,21 @@ LIEACT_TEST(wire_link_status_and_short_transmit) {
   LIEACT_CHECK(frames == 0);
 }
 
-// Defect 2 at the link: a stop written behind a flood of 400 feature frames (about 34 kB) into
+// Defect 2 at the link: a stop written behind a flood of 150 feature frames (about 13 kB) into
 // a ControlTask: a poll bounded at the port's buffer size decodes the whole backlog, the stop is
 // latched (the inbox overflows, the stop does not) and acted on in the next cycle. The same
 // backlog at the old bound of 512 bytes per poll leaves the stop unread.
 LIEACT_TEST(wire_link_stop_behind_a_flood_acts_next_cycle) {
-  using Big = SimSerialLink<65536, 65536>;
+  using Big = SimSerialLink<16384, 16384>;  // (static: also on the boards)
   using Task = control::ControlTask<float, 6>;
   static Big link;
   static Task task(control::default_config<float, 6>(models::ur5<float>(), 4000000));
   SimClock clock;
   LIEACT_CHECK(link.a().start(1) == HalStatus::Ok && link.b().start(1) == HalStatus::Ok);
-  for (int bound : {512, 65536}) {
+  for (int bound : {512, 16384}) {
     WireLink<float, Task> wl(link.a(), clock, task, static_cast<std::size_t>(bound));
     std::uint8_t f[wire::kMaxFrameSize];
-    for (int i = 0; i < 400; ++i) {
+    for (int i = 0; i < 150; ++i) {
       const std::size_t n = feature_frame(f, sizeof f, 0.0f);
       f[4] = static_cast<std::uint8_t>(i);  // (sequence bytes; CRC refreshed below)
       const std::uint32_t c = wire::crc32c(f, n - 4);
@@ -238,8 +238,8 @@ LIEACT_TEST(wire_link_stop_behind_a_flood_acts_next_cycle) {
     in.now = 1000000000;
     static_cast<void>(task.cycle(in));
     const bool seen = task.counters().stop_requests == before + 1;
-    LIEACT_CHECK(seen == (bound == 65536));
-    if (bound == 65536) LIEACT_CHECK(wl.counters().sink_full >= 400 - 16);
+    LIEACT_CHECK(seen == (bound == 16384));
+    if (bound == 16384) LIEACT_CHECK(wl.counters().sink_full >= 150 - 16);
     for (int k = 0; k < 200; ++k) wl.poll();  // drain the rest before the next round
     static_cast<void>(task.cycle(in));
   }
