@@ -42,7 +42,7 @@ class Deframer {
   void reset() { dec_.reset(); }
 
  private:
-  // A frame is at most 124 bytes (126 encoded); the slack lets oversized frames reach the
+  // A frame is at most 144 bytes (146 encoded); the slack lets oversized frames reach the
   // wire decoder, which names them (Oversized) rather than the deframer.
   wire::CobsStreamDecoder<512> dec_;
 };
