@@ -2,7 +2,8 @@
 // the wire stream (attach it with LIEACT_QEMU_UART, boards/cortex-m/qemu-run.sh), the simulated
 // arm and gripper inside the firmware. Arguments: cycles=<n> (default 1400, about 10 s at the
 // MXT period), period_us=<p> (default 7110), selffeed=1 (no host: the node moves its own
-// target on a circle, for instruction counts under -icount). Prints "controller: ready" once the stream may
+// target on a circle, for instruction counts under -icount), deadman_ms=<t> (command-link deadman,
+// default 500; 0 = off). Prints "controller: ready" once the stream may
 // start, and the report at the end; exit 0 when the limits were respected.
 #include "controller_node.hpp"
 
