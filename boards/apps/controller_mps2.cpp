@@ -50,6 +50,7 @@ int main() {
   const std::uint32_t cycles = arg(cmd, "cycles=", 1400u);
   opt.self_feed = arg(cmd, "selffeed=", 0u) != 0;
   opt.link_bytes_per_cycle = 2 * decltype(g_uart)::rx_capacity();  // the whole ring
+  opt.status_every = arg(cmd, "status_every=", 2u);  // the emulated UART's throughput (controller_node.hpp)
   opt.command_timeout_ns = static_cast<lieact::TimeNs>(arg(cmd, "deadman_ms=", 500u)) * 1'000'000;
   if (g_wakeup.start() != lieact::hal::HalStatus::Ok || g_clock.start() != lieact::hal::HalStatus::Ok ||
       g_uart.start(921600) != lieact::hal::HalStatus::Ok) {

@@ -36,6 +36,10 @@ struct NodeOptions {
   /// Deadman of the command link (docs/control.md): no feature, command or heartbeat for this
   /// long -> protective stop "link lost". The host tools send a heartbeat every 100 ms.
   TimeNs command_timeout_ns = 500'000'000;
+  /// A status frame every this many cycles (1 = every cycle). The M4F under QEMU uses 2: its
+  /// emulated UART carries about 25-30 kB/s in both directions together, which 148-byte
+  /// status frames at 140 Hz (21 kB/s) plus a 100 Hz feature stream (9 kB/s) exceed.
+  std::uint32_t status_every = 1;
 };
 
 /// Ratio of the commanded joint rates to the model's limits (finite differences of the
@@ -163,7 +167,10 @@ class ControllerNode {
     } else {
       monitor_.gap();
     }
-    static_cast<void>(link_.publish(out.status));
+    if (++status_phase_ >= opt_.status_every) {
+      status_phase_ = 0;
+      static_cast<void>(link_.publish(out.status));
+    }
   }
 
   hal::HalStatus wait_next() noexcept { return loop_.wait_next(); }
@@ -353,6 +360,7 @@ class ControllerNode {
   LimitMonitor monitor_;
   SE3<Scalar> center_{};
   bool have_center_ = false;
+  std::uint32_t status_phase_ = 0;
   Scalar phase_ = Scalar(0);
 };
 

@@ -355,6 +355,7 @@ int run(int argc, char** argv) {
     std::string name;
     TimeNs stop_ctrl = 0;   ///< controller time when the write of the stop had returned
     TimeNs start_ctrl = 0;  ///< controller time when the burst began
+    std::uint32_t marker_seq = 0;  ///< heartbeat sent just before the stop (its arrival is seen in last_sequence)
     std::size_t bytes = 0;
     double reaction_ms = 1e9;
   };
@@ -405,6 +406,8 @@ int run(int argc, char** argv) {
       tg.q[0] = q0.w(); tg.q[1] = q0.x(); tg.q[2] = q0.y(); tg.q[3] = q0.z();
       for (int k = 0; k < n_targets; ++k) session.send_step(tg);
     }
+    simple(st::StepKind::Heartbeat);
+    fl.marker_seq = session.last_sequence_sent();
     simple(st::StepKind::Stop);
     fl.stop_ctrl = ctrl_now();
     fl.bytes = static_cast<std::size_t>(link.bytes_sent() - sent0);
@@ -554,30 +557,50 @@ int run(int argc, char** argv) {
   // Floods: the first stopping status after the burst began; the reaction counts from the
   // moment the host's write of the stop had returned (the stop can be read earlier: 0).
   for (auto& fl : floods) {
-    for (const auto& r : rows)
-      if (r.s.time >= fl.start_ctrl &&
-          (r.s.state == lieact::wire::WireState::Stopping || r.s.state == lieact::wire::WireState::Stopped)) {
-        fl.reaction_ms = std::max(0.0, static_cast<double>(r.s.time - fl.stop_ctrl) * 1e-6);
+    // Linux: from the moment the host's write of the stop had returned (the stop can be read
+    // earlier: 0). M4F: the emulated UART delivers the burst over a few hundred ms, so from the
+    // first status showing that the heartbeat sent just before the stop was accepted
+    // (last_sequence), i.e. from the stop frame's arrival.
+    const bool m4f = o.board == "m4f";
+    TimeNs from = fl.stop_ctrl;
+    bool arrived = !m4f;
+    bool moving = false;
+    int first_state = -1;
+    for (const auto& r : rows) {
+      if (r.s.time < fl.start_ctrl) {  // the state the burst found: the last status before it
+        moving = r.s.state == lieact::wire::WireState::Moving;
+        first_state = static_cast<int>(r.s.state);
+        continue;
+      }
+      if (m4f && !arrived && static_cast<std::int32_t>(r.s.last_sequence - fl.marker_seq) >= 0) {
+        arrived = true;
+        from = r.s.time;
+      }
+      if (r.s.state == lieact::wire::WireState::Stopping || r.s.state == lieact::wire::WireState::Stopped) {
+        if (arrived || !m4f) fl.reaction_ms = std::max(0.0, static_cast<double>(r.s.time - from) * 1e-6);
         break;
       }
-    // One cycle plus the stop frame's own transfer, and the status cycle that reports it: two
-    // periods; on the UART (M4F) plus the line time of the bytes ahead of the stop at 921600
-    // baud (10 bits a byte), which the host's write does not wait for.
-    const double line_ms = o.board == "m4f" ? static_cast<double>(fl.bytes) * 10.0 / 921600.0 * 1e3 : 0.0;
-    const double bound = 2.0 * period_s * 1e3 + line_ms;
-    add("stop behind a flood of " + fl.name + ": reaction", fl.reaction_ms, bound, "ms", fl.reaction_ms <= bound,
-        std::to_string(fl.bytes) + " B written before the stop");
+    }
+    // One cycle plus the stop frame's own transfer, and the status that reports it: two
+    // periods; three on the M4F (a status every second cycle).
+    const double bound = (m4f ? 3.0 : 2.0) * period_s * 1e3;
+    add("stop behind a flood of " + fl.name + ": reaction", fl.reaction_ms, bound, "ms",
+        moving && fl.reaction_ms <= bound,
+        std::to_string(fl.bytes) + " B written before the stop" + (moving ? "" : "; NOT moving at the burst (state " + std::to_string(first_state) + ")") +
+            (m4f ? "; from the stop frame's arrival" : "; from the end of the write"));
   }
   {
     const auto& last = rows.empty() ? lieact::wire::Status<double>{} : rows.back().s;
     const double dropped = last.inbox_dropped;
     const double errs = last.link_errors - (before_floods ? before_floods->link_errors : 0u);
-    add("floods: inbox overflow visible in the status (inbox_dropped)", dropped, 1, "", dropped >= 1,
-        "features and targets beyond the 16-slot inbox");
+    // The emulated UART trickles the burst in (no inbox overflow on the M4F): Linux only.
+    if (o.board != "m4f")
+      add("floods: inbox overflow visible in the status (inbox_dropped)", dropped, 1, "", dropped >= 1,
+          "features and targets beyond the 16-slot inbox");
     add("floods: link errors visible in the status (link_errors during the noise)", errs, 1, "", errs >= 1);
     bool flagged = false;
     for (const auto& r : rows) flagged = flagged || (r.s.faults & lieact::wire::fault::kInputDropped) != 0u;
-    add("floods: input-dropped flag seen in a status", flagged ? 1 : 0, 1, "", flagged);
+    if (o.board != "m4f") add("floods: input-dropped flag seen in a status", flagged ? 1 : 0, 1, "", flagged);
   }
 
   int failed = 0;

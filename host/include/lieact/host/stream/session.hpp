@@ -67,6 +67,8 @@ class StreamSession {
   const wire::ClockOffsetEstimator<16>& clock() const { return clock_; }
   const SessionCounts& counts() const { return counts_; }
   const std::optional<wire::Status<double>>& last_status() const { return last_status_; }
+  /// Sequence number of the last frame sent (0 before any).
+  std::uint32_t last_sequence_sent() const { return seq_ - 1; }
   /// True when run() ended because the peer closed the link before the scenario's end.
   bool closed_early() const { return closed_early_; }
   void print_summary(std::ostream& os) const;
