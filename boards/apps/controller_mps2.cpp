@@ -2,7 +2,8 @@
 // the wire stream (attach it with LIEACT_QEMU_UART, boards/cortex-m/qemu-run.sh), the simulated
 // arm and gripper inside the firmware. Arguments: cycles=<n> (default 1400, about 10 s at the
 // MXT period), period_us=<p> (default 7110), selffeed=1 (no host: the node moves its own
-// target on a circle, for instruction counts under -icount). Prints "controller: ready" once the stream may
+// target on a circle, for instruction counts under -icount), deadman_ms=<t> (command-link deadman,
+// default 500; 0 = off). Prints "controller: ready" once the stream may
 // start, and the report at the end; exit 0 when the limits were respected.
 #include "controller_node.hpp"
 
@@ -48,6 +49,9 @@ int main() {
   opt.period_ns = static_cast<lieact::TimeNs>(arg(cmd, "period_us=", 7110u)) * 1000;
   const std::uint32_t cycles = arg(cmd, "cycles=", 1400u);
   opt.self_feed = arg(cmd, "selffeed=", 0u) != 0;
+  opt.link_bytes_per_cycle = 2 * decltype(g_uart)::rx_capacity();  // the whole ring
+  opt.status_every = arg(cmd, "status_every=", 2u);  // the emulated UART's throughput (controller_node.hpp)
+  opt.command_timeout_ns = static_cast<lieact::TimeNs>(arg(cmd, "deadman_ms=", 500u)) * 1'000'000;
   if (g_wakeup.start() != lieact::hal::HalStatus::Ok || g_clock.start() != lieact::hal::HalStatus::Ok ||
       g_uart.start(921600) != lieact::hal::HalStatus::Ok) {
     board::write("controller: clock or UART did not start\n");

@@ -29,6 +29,17 @@ struct NodeOptions {
   /// Benchmarks without a host: the node feeds itself one feature per cycle, a target moving on
   /// a 3 cm circle (4 s per revolution) around the pose the task synced to.
   bool self_feed = false;
+  /// Bytes the wire link decodes per cycle at most: at least what the port buffers between two
+  /// cycles, so a stop behind a flood is seen in the next cycle (Linux: the socket buffer;
+  /// M4F: the UART ring).
+  std::size_t link_bytes_per_cycle = 4096;
+  /// Deadman of the command link (docs/control.md): no feature, command or heartbeat for this
+  /// long -> protective stop "link lost". The host tools send a heartbeat every 100 ms.
+  TimeNs command_timeout_ns = 500'000'000;
+  /// A status frame every this many cycles (1 = every cycle). The M4F under QEMU uses 2: its
+  /// emulated UART carries about 25-30 kB/s in both directions together, which 148-byte
+  /// status frames at 140 Hz (21 kB/s) plus a 100 Hz feature stream (9 kB/s) exceed.
+  std::uint32_t status_every = 1;
 };
 
 /// Ratio of the commanded joint rates to the model's limits (finite differences of the
@@ -92,6 +103,10 @@ inline control::ControlConfig<Scalar, kJoints> controller_config(const NodeOptio
   // ones are stale. The watchdog allows for the servo latency plus a few cycles.
   c.freshness = FreshnessWindow{150'000'000, 20'000'000};
   c.watchdog_ns = 8 * o.period_ns;
+  c.command_timeout_ns = o.command_timeout_ns;
+  // Servo lag (one cycle latency plus tau 4 ms) at the joint velocity limits stays below
+  // 0.1 rad; 0.2 rad apart is a following error.
+  c.following_error = Scalar(0.2);
   // The board's own cycle budget: a cycle longer than half the period counts as an overrun.
   c.cycle_budget_ns = o.period_ns / 2;
   c.late_tolerance_ns = o.period_ns / 2;
@@ -128,7 +143,7 @@ class ControllerNode {
         arm_(arm_config(o)),
         gripper_(),
         loop_(clock, arm_, gripper_, made_.task),
-        link_(port, clock, made_.task),
+        link_(port, clock, made_.task, o.link_bytes_per_cycle),
         monitor_(made_.task.config().model.limits, o.period_ns) {}
 
   ControllerNode(const ControllerNode&) = delete;
@@ -152,7 +167,10 @@ class ControllerNode {
     } else {
       monitor_.gap();
     }
-    static_cast<void>(link_.publish(out.status));
+    if (++status_phase_ >= opt_.status_every) {
+      status_phase_ = 0;
+      static_cast<void>(link_.publish(out.status));
+    }
   }
 
   hal::HalStatus wait_next() noexcept { return loop_.wait_next(); }
@@ -213,6 +231,10 @@ class ControllerNode {
     say("\n");
     kv("features_accepted", c.features_accepted);
     kv("commands_accepted", c.commands_accepted);
+    kv("stop_requests", c.stop_requests);
+    kv("reset_requests", c.reset_requests);
+    kv("heartbeats", c.heartbeats);
+    kv("frozen_feedback", c.frozen_feedback);
     for (std::size_t r = 0; r < control::kRejectCount; ++r) {
       if (c.rejected[r] == 0) continue;
       say("rejected_task[");
@@ -338,6 +360,7 @@ class ControllerNode {
   LimitMonitor monitor_;
   SE3<Scalar> center_{};
   bool have_center_ = false;
+  std::uint32_t status_phase_ = 0;
   Scalar phase_ = Scalar(0);
 };
 

@@ -30,7 +30,7 @@ struct LinkError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// COBS-encodes one frame and appends the 0x00 delimiter.
+/// COBS-encodes one frame between two 0x00 delimiters (the leading one ends any noise before it).
 std::vector<std::uint8_t> cobs_frame(const std::uint8_t* frame, std::size_t n);
 
 /// Byte-stream deframer: feed any chunks, get whole frames (decoded COBS) or COBS errors.
@@ -42,7 +42,7 @@ class Deframer {
   void reset() { dec_.reset(); }
 
  private:
-  // A frame is at most 124 bytes (126 encoded); the slack lets oversized frames reach the
+  // A frame is at most 144 bytes (146 encoded); the slack lets oversized frames reach the
   // wire decoder, which names them (Oversized) rather than the deframer.
   wire::CobsStreamDecoder<512> dec_;
 };
