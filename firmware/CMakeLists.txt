@@ -20,6 +20,7 @@ if(NOT LIEACT_CORTEX_M AND NOT LIEACT_BOARD STREQUAL "linux")
   # Host library: a default assert handler (stderr + abort); boards provide their own.
   target_sources(lieact_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host/assert_default.cpp)
 endif()
+add_subdirectory(mbedtls)
 
 install(TARGETS lieact_core EXPORT lieactTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/lieact DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -8,6 +8,7 @@ packages=(
   g++-aarch64-linux-gnu qemu-user-static
   libeigen3-dev libcmocka-dev libbenchmark-dev liborocos-kdl-dev nlohmann-json3-dev
   clang-14 libclang-rt-14-dev rt-tests python3
+  libmbedtls-dev
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -15,10 +16,12 @@ for p in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-echo "install-deps: installing ${missing[*]}"
-sudo_cmd=()
-[ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
-"${sudo_cmd[@]}" apt-get update -qq
-DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# Sources the board builds compile (Debian source packages, cached under build/_sources).
+"$(dirname "$0")/fetch-sources.sh"

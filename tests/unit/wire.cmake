@@ -7,3 +7,11 @@ if(LIEACT_HOST_NATIVE)
   find_package(Threads REQUIRED)
   lieact_add_suite(test_activation_race HOST_ONLY SOURCES activation_race.cpp LIBS Threads::Threads TIMEOUT 120)
 endif()
+# Wire v2 authenticated session: host and boards (the M4F full set); needs lieact::mbedcrypto
+# (Debian's libmbedcrypto on the host, the board library built from the fetched sources).
+if(TARGET lieact::mbedcrypto)
+  lieact_add_suite(test_wire_session SOURCES wire_session.cpp LIBS lieact::mbedcrypto TIMEOUT 300)
+  if(TARGET test_wire_session AND LIEACT_HOST_NATIVE)
+    target_compile_definitions(test_wire_session PRIVATE LIEACT_SESSION_MD_REFERENCE=1)
+  endif()
+endif()
