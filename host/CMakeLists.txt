@@ -12,6 +12,14 @@ target_link_libraries(lieact_host_stream PUBLIC lieact::core PRIVATE lieact_test
 add_executable(lieact_stream tools/lieact_stream.cpp)
 target_link_libraries(lieact_stream PRIVATE lieact_host_stream lieact_test_warnings)
 
+# Wire v2 key provisioning: the key file parser and the key generator (docs/wire.md).
+add_library(lieact_host_session STATIC src/session_key.cpp)
+add_library(lieact::host_session ALIAS lieact_host_session)
+target_include_directories(lieact_host_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(lieact_host_session PUBLIC lieact::core PRIVATE lieact_test_warnings)
+add_executable(lieact_keygen tools/lieact_keygen.cpp)
+target_link_libraries(lieact_keygen PRIVATE lieact_host_session lieact_test_warnings)
+
 find_package(nlohmann_json 3 QUIET)
 if(NOT nlohmann_json_FOUND)
   message(STATUS "lieact host: nlohmann-json not found (host/tools/install-deps.sh); robot model loader skipped")

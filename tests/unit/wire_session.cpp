@@ -12,6 +12,8 @@
 #include <lieact/wire/session.hpp>
 #include <lieact_test/test.hpp>
 
+#include <lieact/board/wire_key.hpp>  // generated from tests/unit/data/wire_test.key
+
 #include <cstdint>
 #include <cstring>
 
@@ -578,4 +580,19 @@ LIEACT_TEST(session_random_garbage_is_never_accepted) {
   LIEACT_CHECK(accepted == 0);
   LIEACT_CHECK(p.ctrl.counters().opened == 1);
   LIEACT_CHECK(p.ctrl.receive(f, s.size).ok());
+}
+
+LIEACT_TEST(session_key_embedded_at_build_time) {
+  namespace wk = lieact::board::wire_key;
+  LIEACT_CHECK(wk::kKeyId == 0x2Au);
+  LIEACT_CHECK(wk::kKeySize == 32);
+  for (std::size_t i = 0; i < wk::kKeySize; ++i) LIEACT_CHECK(wk::kKey[i] == i);
+  Sess host(Role::Host);
+  Sess ctrl(Role::Controller);
+  LIEACT_CHECK(host.set_key(wk::kKeyId, wk::kKey, wk::kKeySize));
+  LIEACT_CHECK(ctrl.set_key(wk::kKeyId, wk::kKey, wk::kKeySize));
+  std::uint8_t nh[16], buf[kMaxSessionFrameSize];
+  fill_nonce(nh, 3);
+  const Sealed h = host.hello(nh, buf, sizeof buf);
+  LIEACT_CHECK(h.ok() && ctrl.receive(buf, h.size).reply_needed);
 }
