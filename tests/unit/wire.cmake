@@ -15,6 +15,8 @@ if(TARGET lieact::mbedcrypto)
     # The board provisioning path, with the committed test-only key.
     lieact_wire_key(test_wire_session ${CMAKE_CURRENT_SOURCE_DIR}/data/wire_test.key)
   endif()
+  # The unchanged v1 WireLink on an authenticated link (hal/session_port.hpp).
+  lieact_add_suite(test_hal_session_port SOURCES hal_session_port.cpp LIBS lieact::hal_sim lieact::mbedcrypto TIMEOUT 120)
   if(TARGET test_wire_session AND LIEACT_HOST_NATIVE)
     target_compile_definitions(test_wire_session PRIVATE LIEACT_SESSION_MD_REFERENCE=1)
   endif()

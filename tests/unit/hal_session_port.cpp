@@ -1,0 +1,243 @@
+/// SessionPort (hal/session_port.hpp): the unchanged v1 WireLink on an authenticated v2 link,
+/// over a simulated null-modem pair, with the host side played by a wire::Session. Commands
+/// and clock-sync requests reach the controller only sealed; raw v1, forged, tampered and
+/// replayed frames never reach the sink and are counted; status and clock-sync answers leave
+/// sealed and authenticate on the host; nothing is sent before a session; a flood of sealed
+/// commands in one write loses none; the insecure policy passes v1 through by name only.
+
+#include <lieact/hal/session_port.hpp>
+#include <lieact/hal/sim/sim.hpp>
+#include <lieact/hal/wire_link.hpp>
+#include <lieact/wire/clock_sync.hpp>
+#include <lieact/wire/hmac_sha256.hpp>
+#include <lieact_test/test.hpp>
+
+#include <cstring>
+
+using namespace lieact;
+using namespace lieact::hal;
+using Sess = wire::Session<wire::HmacSha256>;
+using Port = SessionPort<wire::HmacSha256>;
+
+namespace {
+
+constexpr std::uint8_t kKey[32] = {9, 8, 7, 6, 5, 4, 3, 2, 1, 0, 11, 22, 33, 44, 55, 66,
+                                   77, 88, 99, 110, 121, 132, 143, 154, 165, 176, 187, 198, 209, 220, 231, 242};
+constexpr std::uint32_t kKeyId = 0x51u;
+
+struct Sink {
+  int features = 0, commands = 0;
+  wire::Command<float> last_command{};
+  bool push_feature(const wire::FeatureMessage<float>&) {
+    ++features;
+    return true;
+  }
+  bool push_command(const wire::Command<float>& c) {
+    ++commands;
+    last_command = c;
+    return true;
+  }
+};
+
+/// A deterministic nonce source for the test (a board uses its random source).
+struct CountingNonces final : NonceSource {
+  std::uint8_t next = 1;
+  bool fill(std::uint8_t* out, std::size_t n) noexcept override {
+    for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<std::uint8_t>(next * 31 + i);
+    ++next;
+    return true;
+  }
+};
+
+using Link = SimSerialLink<8192, 8192>;
+
+/// The controller side: WireLink on a SessionPort on the raw end a().
+struct Rig {
+  Link link;
+  SimClock clock{1000};
+  Sink sink;
+  CountingNonces nonces;
+  Sess ctrl_session{wire::Role::Controller};
+  Sess host{wire::Role::Host};
+  Port port;
+  WireLink<float, Sink> wl;
+  explicit Rig(Port::Policy policy = Port::Policy::V2Only)
+      : port(link.a(), ctrl_session, nonces, policy), wl(port, clock, sink) {
+    LIEACT_CHECK(link.a().start(115200) == HalStatus::Ok && link.b().start(115200) == HalStatus::Ok);
+    LIEACT_CHECK(ctrl_session.set_key(kKeyId, kKey, sizeof kKey) && host.set_key(kKeyId, kKey, sizeof kKey));
+  }
+  void cycle() {
+    link.transfer();
+    wl.poll();
+    link.transfer();
+  }
+  /// Writes frame f COBS-encoded between delimiters on the host end.
+  void send_raw(const std::uint8_t* f, std::size_t n) {
+    std::uint8_t enc[400];
+    enc[0] = 0;
+    const auto r = wire::cobs_encode(f, n, enc + 1, sizeof enc - 2);
+    LIEACT_CHECK(r.ok());
+    enc[r.size + 1] = 0;
+    std::size_t w = 0;
+    LIEACT_CHECK(link.b().write(enc, r.size + 2, w) == HalStatus::Ok && w == r.size + 2);
+  }
+  std::size_t seal(const std::uint8_t* inner, std::size_t n, std::uint8_t* out) {
+    const wire::Sealed s = host.seal(inner, n, out, wire::kMaxSessionFrameSize);
+    LIEACT_CHECK(s.ok());
+    return s.size;
+  }
+  /// Host side: reads every frame arriving at b() and lets the host session check it.
+  /// Returns the number of Data frames accepted; the last inner frame is copied to `inner`.
+  int drain(std::uint8_t* inner = nullptr, std::size_t* inner_n = nullptr) {
+    wire::CobsStreamDecoder<300> d;
+    std::uint8_t buf[64];
+    int n = 0;
+    for (;;) {
+      std::size_t got = 0;
+      if (link.b().read(buf, sizeof buf, got) != HalStatus::Ok) break;
+      for (std::size_t i = 0; i < got; ++i) {
+        if (d.feed(buf[i]) != decltype(d)::Event::Frame) continue;
+        const wire::Received r = host.receive(d.frame(), d.frame_size());
+        if (r.ok() && r.kind == wire::SessionKind::Data) {
+          ++n;
+          if (inner) std::memcpy(inner, r.inner, r.inner_size);
+          if (inner_n) *inner_n = r.inner_size;
+        }
+      }
+    }
+    return n;
+  }
+  bool handshake(std::uint8_t salt) {
+    std::uint8_t nh[wire::kNonceSize], f[wire::kMaxSessionFrameSize];
+    for (std::size_t i = 0; i < sizeof nh; ++i) nh[i] = static_cast<std::uint8_t>(salt + i);
+    const wire::Sealed h = host.hello(nh, f, sizeof f);
+    if (!h.ok()) return false;
+    send_raw(f, h.size);
+    cycle();
+    drain();
+    return host.established();
+  }
+};
+
+std::size_t command_frame(std::uint8_t* out, wire::CommandKind kind, std::uint32_t seq) {
+  wire::Command<float> c;
+  c.kind = kind;
+  c.stamp = 500;
+  const auto e = wire::encode_command(c, seq, out, wire::kMaxFrameSize);
+  LIEACT_CHECK(e.ok());
+  return e.size;
+}
+
+}  // namespace
+
+LIEACT_TEST(session_port_commands_and_status_only_sealed) {
+  Rig r;
+  std::uint8_t inner[wire::kMaxFrameSize], f[wire::kMaxSessionFrameSize];
+  // Before any session: a raw v1 stop is refused, and status is not sent.
+  std::size_t n = command_frame(inner, wire::CommandKind::Stop, 1);
+  r.send_raw(inner, n);
+  r.cycle();
+  LIEACT_CHECK(r.sink.commands == 0);
+  LIEACT_CHECK(r.port.session_counters().v1_refused == 1);
+  wire::Status<float> st;
+  st.state = wire::WireState::Stopped;
+  LIEACT_CHECK(!r.wl.publish(st));
+  LIEACT_CHECK(r.port.session_counters().tx_no_session == 1);
+
+  LIEACT_CHECK(r.handshake(0x10));
+  LIEACT_CHECK(r.port.session_counters().accepts_sent == 1);
+  // A sealed reset reaches the sink (and completes the switch on the controller).
+  n = command_frame(inner, wire::CommandKind::Reset, 2);
+  std::size_t fn = r.seal(inner, n, f);
+  r.send_raw(f, fn);
+  r.cycle();
+  LIEACT_CHECK(r.sink.commands == 1 && r.sink.last_command.kind == wire::CommandKind::Reset);
+  LIEACT_CHECK(r.ctrl_session.established());
+  // The same frame again (replay), and the raw v1 frame: refused, not delivered.
+  r.send_raw(f, fn);
+  r.send_raw(inner, n);
+  r.cycle();
+  LIEACT_CHECK(r.sink.commands == 1);
+  LIEACT_CHECK(r.ctrl_session.counters().refused[static_cast<std::size_t>(wire::SessionError::Replayed)] == 1);
+  LIEACT_CHECK(r.port.session_counters().v1_refused == 2);
+  // A tampered stop (the command kind byte flipped) is refused.
+  n = command_frame(inner, wire::CommandKind::Stop, 3);
+  fn = r.seal(inner, n, f);
+  f[12 + 8] ^= 0x03u;
+  r.send_raw(f, fn);
+  r.cycle();
+  LIEACT_CHECK(r.sink.commands == 1);
+  LIEACT_CHECK(r.ctrl_session.counters().refused[static_cast<std::size_t>(wire::SessionError::BadTag)] == 1);
+
+  // Status leaves sealed and authenticates on the host.
+  LIEACT_CHECK(r.wl.publish(st));
+  r.link.transfer();
+  std::size_t in_n = 0;
+  LIEACT_CHECK(r.drain(inner, &in_n) == 1);
+  const auto ds = wire::decode_status<float>(inner, in_n);
+  LIEACT_CHECK(ds.ok() && ds.value.state == wire::WireState::Stopped);
+  // A clock-sync request is answered, sealed.
+  const auto q = wire::encode_clock_request(wire::ClockSyncRequest{123}, 9, inner, sizeof inner);
+  LIEACT_CHECK(q.ok());
+  fn = r.seal(inner, q.size, f);
+  r.send_raw(f, fn);
+  r.cycle();
+  LIEACT_CHECK(r.drain(inner, &in_n) == 1);
+  const auto dr = wire::decode_clock_response(inner, in_n);
+  LIEACT_CHECK(dr.ok() && dr.value.t1 == 123);
+  LIEACT_CHECK(r.host.counters().refused_total() == 0);
+}
+
+LIEACT_TEST(session_port_flood_loses_no_sealed_frame) {
+  Rig r;
+  LIEACT_CHECK(r.handshake(0x20));
+  std::uint8_t inner[wire::kMaxFrameSize], f[wire::kMaxSessionFrameSize];
+  // 60 sealed commands and a stop, written in one go, then polled cycle by cycle.
+  for (int i = 0; i < 60; ++i) {
+    const std::size_t n = command_frame(inner, wire::CommandKind::Reset, static_cast<std::uint32_t>(i));
+    r.send_raw(f, r.seal(inner, n, f));
+  }
+  const std::size_t n = command_frame(inner, wire::CommandKind::Stop, 60);
+  r.send_raw(f, r.seal(inner, n, f));
+  for (int k = 0; k < 40 && r.sink.commands < 61; ++k) r.cycle();
+  LIEACT_CHECK(r.sink.commands == 61);
+  LIEACT_CHECK(r.sink.last_command.kind == wire::CommandKind::Stop);
+  LIEACT_CHECK(r.port.session_counters().up_full == 0);
+  LIEACT_CHECK(r.port.session_counters().delivered == 61);
+}
+
+LIEACT_TEST(session_port_a_new_handshake_replaces_the_session) {
+  Rig r;
+  LIEACT_CHECK(r.handshake(0x30));
+  std::uint8_t inner[wire::kMaxFrameSize], f[wire::kMaxSessionFrameSize], old[wire::kMaxSessionFrameSize];
+  std::size_t n = command_frame(inner, wire::CommandKind::Reset, 1);
+  const std::size_t on = r.seal(inner, n, old);
+  r.send_raw(old, on);
+  r.cycle();
+  LIEACT_CHECK(r.sink.commands == 1);
+  const std::size_t old2 = r.seal(inner, n, f);  // recorded, never delivered
+  std::uint8_t kept[wire::kMaxSessionFrameSize];
+  std::memcpy(kept, f, old2);
+  LIEACT_CHECK(r.handshake(0x40));
+  n = command_frame(inner, wire::CommandKind::Stop, 2);
+  r.send_raw(f, r.seal(inner, n, f));
+  r.cycle();
+  LIEACT_CHECK(r.sink.commands == 2 && r.sink.last_command.kind == wire::CommandKind::Stop);
+  // The old session's unused frame is refused now.
+  r.send_raw(kept, old2);
+  r.cycle();
+  LIEACT_CHECK(r.sink.commands == 2);
+  LIEACT_CHECK(r.port.session_counters().accepts_sent == 2);
+}
+
+LIEACT_TEST(session_port_insecure_policy_passes_v1_by_name) {
+  Rig r(Port::Policy::InsecureV1);
+  LIEACT_CHECK(r.port.policy() == Port::Policy::InsecureV1);
+  std::uint8_t inner[wire::kMaxFrameSize];
+  const std::size_t n = command_frame(inner, wire::CommandKind::Stop, 1);
+  r.send_raw(inner, n);
+  r.cycle();
+  LIEACT_CHECK(r.sink.commands == 1);
+  wire::Status<float> st;
+  LIEACT_CHECK(r.wl.publish(st));
+}
