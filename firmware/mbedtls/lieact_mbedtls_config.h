@@ -7,7 +7,8 @@
 #define LIEACT_MBEDTLS_CONFIG_H
 
 #define MBEDTLS_SHA256_C
-#define MBEDTLS_SHA256_SMALLER /* rolled loop: about a third of the code, a little slower */
+/* MBEDTLS_SHA256_SMALLER (rolled loop) would save 1.5 KB of flash (1.6 KB instead of 3.1 KB)
+ * for about 25 % more instructions per frame (docs/wire.md): not set. */
 
 #define MBEDTLS_PLATFORM_C
 #define MBEDTLS_PLATFORM_MEMORY
