@@ -1,5 +1,5 @@
-# Wire v2 session cost per frame on the Cortex-M boards (session_target.cpp; docs/wire.md).
-if(LIEACT_CORTEX_M AND TARGET lieact::mbedcrypto)
+# Wire v2 session cost per frame on the M4F board (session_target.cpp; docs/wire.md).
+if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact::mbedcrypto)
   add_executable(bench_session_target session_target.cpp)
   target_compile_definitions(bench_session_target PRIVATE NDEBUG)
   target_link_libraries(bench_session_target PRIVATE lieact::core lieact::mbedcrypto lieact_test_support lieact_test_warnings)
