@@ -19,6 +19,13 @@ target_include_directories(lieact_host_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(lieact_host_session PUBLIC lieact::core PRIVATE lieact_test_warnings)
 add_executable(lieact_keygen tools/lieact_keygen.cpp)
 target_link_libraries(lieact_keygen PRIVATE lieact_host_session lieact_test_warnings)
+# The host end of an authenticated link (stream::Link + wire v2 session).
+if(TARGET lieact::mbedcrypto)
+  add_library(lieact_host_secure_link STATIC src/secure_link.cpp)
+  add_library(lieact::host_secure_link ALIAS lieact_host_secure_link)
+  target_link_libraries(lieact_host_secure_link PUBLIC lieact_host_session lieact_host_stream lieact::mbedcrypto
+                        PRIVATE lieact_test_warnings)
+endif()
 
 find_package(nlohmann_json 3 QUIET)
 if(NOT nlohmann_json_FOUND)

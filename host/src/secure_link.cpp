@@ -1,0 +1,67 @@
+#include <lieact/host/secure_link.hpp>
+
+#include <sys/random.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <string>
+
+namespace lieact::host {
+
+SecureLink::SecureLink(stream::Link& link, const SessionKey& key) : link_(link) {
+  if (!session_.set_key(key.key_id, key.bytes, key.size))
+    throw stream::LinkError("wire v2: key refused (16..64 bytes)");
+}
+
+void SecureLink::start_handshake() {
+  std::uint8_t nh[wire::kNonceSize];
+  std::size_t got = 0;
+  while (got < sizeof nh) {
+    const ssize_t r = ::getrandom(nh + got, sizeof nh - got, 0);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) throw stream::LinkError(std::string("getrandom: ") + std::strerror(errno));
+    got += static_cast<std::size_t>(r);
+  }
+  std::uint8_t f[wire::kHelloFrameSize];
+  const wire::Sealed h = session_.hello(nh, f, sizeof f);
+  if (!h.ok()) throw stream::LinkError(std::string("wire v2 hello: ") + wire::to_string(h.error));
+  link_.send_frame(f, h.size);
+}
+
+bool SecureLink::handshake(std::int64_t timeout_ns) {
+  const std::uint64_t before = session_.counters().sessions;
+  start_handshake();
+  const auto end = std::chrono::steady_clock::now() + std::chrono::nanoseconds(timeout_ns);
+  while (session_.counters().sessions == before) {
+    const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(end - std::chrono::steady_clock::now()).count();
+    if (left <= 0) return false;
+    if (!poll(left, [](const std::uint8_t*, std::size_t) {})) return false;
+  }
+  return true;
+}
+
+void SecureLink::send_frame(const std::uint8_t* frame, std::size_t n) {
+  std::uint8_t f[wire::kMaxSessionFrameSize];
+  const wire::Sealed s = session_.seal(frame, n, f, sizeof f);
+  if (!s.ok()) throw stream::LinkError(std::string("wire v2 seal: ") + wire::to_string(s.error));
+  link_.send_frame(f, s.size);
+}
+
+bool SecureLink::poll(std::int64_t timeout_ns, const FrameFn& on_frame, const RefusedFn& on_refused) {
+  return link_.poll(
+      timeout_ns,
+      [&](const std::uint8_t* f, std::size_t n) {
+        const wire::Received r = session_.receive(f, n);
+        if (!r.ok()) {
+          if (on_refused) on_refused(r.error);
+          return;
+        }
+        if (r.kind == wire::SessionKind::Data) on_frame(r.inner, r.inner_size);
+      },
+      [&](wire::CobsError) {
+        if (on_refused) on_refused(wire::SessionError::Truncated);
+      });
+}
+
+}  // namespace lieact::host
