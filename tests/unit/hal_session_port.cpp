@@ -241,3 +241,56 @@ LIEACT_TEST(session_port_insecure_policy_passes_v1_by_name) {
   wire::Status<float> st;
   LIEACT_CHECK(r.wl.publish(st));
 }
+
+LIEACT_TEST(session_port_stop_behind_noise_in_one_poll) {
+  // 6 kB of line noise and a forged stop, then a sealed stop, all before one poll: with the
+  // raw bound at least the backlog, the stop is opened in that poll (with the default bound
+  // of 512 bytes it is not: the poll ends on the first read that delivers nothing).
+  Link link;
+  SimClock clock{1000};
+  Sink sink;
+  CountingNonces nonces;
+  Sess ctrl{wire::Role::Controller};
+  Sess host{wire::Role::Host};
+  Port port(link.a(), ctrl, nonces, Port::Policy::V2Only, 8192);
+  WireLink<float, Sink> wl(port, clock, sink);
+  LIEACT_CHECK(link.a().start(115200) == HalStatus::Ok && link.b().start(115200) == HalStatus::Ok);
+  LIEACT_CHECK(ctrl.set_key(kKeyId, kKey, sizeof kKey) && host.set_key(kKeyId, kKey, sizeof kKey));
+  std::uint8_t nh[wire::kNonceSize] = {1, 2, 3}, f[wire::kMaxSessionFrameSize + 8], enc[400];
+  auto send = [&](const std::uint8_t* p, std::size_t n) {
+    enc[0] = 0;
+    const auto r = wire::cobs_encode(p, n, enc + 1, sizeof enc - 2);
+    enc[r.size + 1] = 0;
+    std::size_t w = 0;
+    LIEACT_CHECK(link.b().write(enc, r.size + 2, w) == HalStatus::Ok);
+  };
+  wire::Sealed s = host.hello(nh, f, sizeof f);
+  send(f, s.size);
+  link.transfer();
+  wl.poll();
+  link.transfer();
+  wire::CobsStreamDecoder<300> d;
+  std::uint8_t b[64];
+  std::size_t got = 0;
+  while (link.b().read(b, sizeof b, got) == HalStatus::Ok)
+    for (std::size_t i = 0; i < got; ++i)
+      if (d.feed(b[i]) == decltype(d)::Event::Frame) LIEACT_CHECK(host.receive(d.frame(), d.frame_size()).ok());
+  LIEACT_CHECK(host.established());
+  lieact::test::Rng rng = lieact::test::rng_for(0x5709);
+  std::uint8_t noise[256];
+  for (int k = 0; k < 24; ++k) {
+    for (std::uint8_t& x : noise) x = static_cast<std::uint8_t>(rng.next_u64());
+    std::size_t w = 0;
+    LIEACT_CHECK(link.b().write(noise, sizeof noise, w) == HalStatus::Ok);
+  }
+  std::uint8_t inner[wire::kMaxFrameSize];
+  const std::size_t n = command_frame(inner, wire::CommandKind::Stop, 1);
+  s = host.seal(inner, n, f, sizeof f);
+  f[s.size - 1] ^= 1u;  // a forged copy first
+  send(f, s.size);
+  f[s.size - 1] ^= 1u;
+  send(f, s.size);
+  link.transfer();
+  wl.poll();
+  LIEACT_CHECK(sink.commands == 1 && sink.last_command.kind == wire::CommandKind::Stop);
+}

@@ -17,7 +17,10 @@
 // unchanged in both directions, for benches and old hosts; it must be asked for by name.
 //
 // Contract: as SerialPort (never blocks; control task only); read() consumes at most
-// kMaxRawPerRead raw bytes per call. No allocation.
+// max_raw_per_read raw bytes per call (constructor, default kMaxRawPerRead). A call that
+// consumed only refused bytes returns WouldBlock, which ends the caller's poll: choose the
+// bound at least the bytes the raw port can hold between two polls, so a stop behind a flood
+// of noise or forged frames is still opened in the same poll. No allocation.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -69,8 +72,9 @@ class SessionPort final : public SerialPort {
   static constexpr std::size_t kUpCapacity = 4 * kInnerCapacity;
 
   SessionPort(SerialPort& raw, wire::Session<Mac>& session, NonceSource& nonces,
-              Policy policy = Policy::V2Only) noexcept
-      : raw_(raw), session_(session), nonces_(nonces), policy_(policy) {}
+              Policy policy = Policy::V2Only, std::size_t max_raw_per_read = kMaxRawPerRead) noexcept
+      : raw_(raw), session_(session), nonces_(nonces), policy_(policy),
+        max_raw_(max_raw_per_read > 0 ? max_raw_per_read : 1) {}
 
   HalStatus start(std::uint32_t baud) noexcept override { return raw_.start(baud); }
   void stop() noexcept override { raw_.stop(); }
@@ -86,10 +90,11 @@ class SessionPort final : public SerialPort {
     bool overflow = false;
     std::size_t consumed = 0;
     // Pull raw bytes while a chunk's frames are sure to fit above.
-    while (consumed < kMaxRawPerRead && up_size_ + 2 * kInnerCapacity <= kUpCapacity) {
+    while (consumed < max_raw_ && up_size_ + 2 * kInnerCapacity <= kUpCapacity) {
       std::uint8_t chunk[64];
       std::size_t n = 0;
-      const HalStatus s = raw_.read(chunk, sizeof chunk, n);
+      const std::size_t want = max_raw_ - consumed < sizeof chunk ? max_raw_ - consumed : sizeof chunk;
+      const HalStatus s = raw_.read(chunk, want, n);
       if (s == HalStatus::Overflow) overflow = true;
       if (s != HalStatus::Ok && s != HalStatus::Overflow) break;
       if (n == 0) {
@@ -219,6 +224,7 @@ class SessionPort final : public SerialPort {
   wire::Session<Mac>& session_;
   NonceSource& nonces_;
   Policy policy_;
+  std::size_t max_raw_;
   wire::CobsStreamDecoder<kRawCapacity> rx_{};
   wire::CobsStreamDecoder<kInnerCapacity> tx_{};
   std::uint8_t up_[kUpCapacity] = {};
