@@ -1,5 +1,5 @@
 # Wire v2 session fuzz target (fuzz_session.cpp): libFuzzer with LIEACT_FUZZ, a seed-corpus
-# replay on the plain host build. Count argument for long runs: -runs=N (e.g. 10000000).
+# replay on the plain host build. Long runs: fuzz_session -runs=10000000 -max_len=512 <dir> corpus/session.
 if(NOT TARGET lieact::mbedcrypto)
   return()
 endif()
@@ -13,7 +13,7 @@ if(LIEACT_FUZZ)
   file(MAKE_DIRECTORY ${_work} ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
   add_test(NAME fuzz_session
     COMMAND fuzz_session -runs=${LIEACT_FUZZ_RUNS} -max_total_time=${LIEACT_FUZZ_MAX_TIME}
-            -seed=1 -print_final_stats=1
+            -max_len=512 -seed=1 -print_final_stats=1
             -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/artifacts/session-
             ${_work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/session)
   set_tests_properties(fuzz_session PROPERTIES LABELS fuzz TIMEOUT 120)
