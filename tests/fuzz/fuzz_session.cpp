@@ -79,14 +79,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::uint64_t handshake_frames_to_host = 0;
   std::uint64_t hellos_to_ctrl = 0;
 
+  // The nonces depend on the whole input (its CRC), as real ones are unpredictable: otherwise
+  // the fuzzer learns a frame sealed in one execution (the same deterministic session) and
+  // injects it into the next, a "forgery" only a fixed nonce makes possible.
+  const std::uint32_t mix = lieact::wire::crc32c(data, size);
   auto handshake = [&](std::uint8_t salt) {
-    for (std::size_t i = 0; i < kNonceSize; ++i) nonce[i] = static_cast<std::uint8_t>(salt + 3 * i + epoch);
+    for (std::size_t i = 0; i < kNonceSize; ++i)
+      nonce[i] = static_cast<std::uint8_t>(salt + 3 * i + epoch + (mix >> (8 * (i % 4))));
     const Sealed h = host.hello(nonce, buf, sizeof buf);
     LIEACT_FUZZ_REQUIRE(h.ok());
     const Received rh = ctrl.receive(buf, h.size);
     ++hellos_to_ctrl;
     LIEACT_FUZZ_REQUIRE(rh.ok() && rh.reply_needed);
-    for (std::size_t i = 0; i < kNonceSize; ++i) nonce[i] = static_cast<std::uint8_t>(~salt + 5 * i + epoch);
+    for (std::size_t i = 0; i < kNonceSize; ++i)
+      nonce[i] = static_cast<std::uint8_t>(~salt + 5 * i + epoch + (mix >> (8 * ((i + 1) % 4))));
     const Sealed a = ctrl.accept(nonce, buf, sizeof buf);
     LIEACT_FUZZ_REQUIRE(a.ok());
     const Received ra = host.receive(buf, a.size);
