@@ -84,15 +84,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // injects it into the next, a "forgery" only a fixed nonce makes possible.
   const std::uint32_t mix = lieact::wire::crc32c(data, size);
   auto handshake = [&](std::uint8_t salt) {
+    // Bytes 0..3 are the handshake number: nonces never repeat within an execution (a
+    // repeated pair of nonces would, as documented, make an old session's frames valid again;
+    // 8-bit nonce arithmetic let the fuzzer find that after 128 handshakes).
     for (std::size_t i = 0; i < kNonceSize; ++i)
-      nonce[i] = static_cast<std::uint8_t>(salt + 3 * i + epoch + (mix >> (8 * (i % 4))));
+      nonce[i] = i < 4 ? static_cast<std::uint8_t>(epoch >> (8 * i))
+                       : static_cast<std::uint8_t>(salt + 3 * i + (mix >> (8 * (i % 4))));
     const Sealed h = host.hello(nonce, buf, sizeof buf);
     LIEACT_FUZZ_REQUIRE(h.ok());
     const Received rh = ctrl.receive(buf, h.size);
     ++hellos_to_ctrl;
     LIEACT_FUZZ_REQUIRE(rh.ok() && rh.reply_needed);
     for (std::size_t i = 0; i < kNonceSize; ++i)
-      nonce[i] = static_cast<std::uint8_t>(~salt + 5 * i + epoch + (mix >> (8 * ((i + 1) % 4))));
+      nonce[i] = i < 4 ? static_cast<std::uint8_t>(epoch >> (8 * i))
+                       : static_cast<std::uint8_t>(~salt + 5 * i + (mix >> (8 * ((i + 1) % 4))));
     const Sealed a = ctrl.accept(nonce, buf, sizeof buf);
     LIEACT_FUZZ_REQUIRE(a.ok());
     const Received ra = host.receive(buf, a.size);
