@@ -12,6 +12,8 @@ target_link_libraries(lieact_host_stream PUBLIC lieact::core PRIVATE lieact_test
 add_executable(lieact_stream tools/lieact_stream.cpp)
 target_link_libraries(lieact_stream PRIVATE lieact_host_stream lieact_test_warnings)
 
+include(${CMAKE_CURRENT_SOURCE_DIR}/vision.cmake)
+
 find_package(nlohmann_json 3 QUIET)
 if(NOT nlohmann_json_FOUND)
   message(STATUS "lieact host: nlohmann-json not found (host/tools/install-deps.sh); robot model loader skipped")

@@ -8,6 +8,7 @@ packages=(
   g++-aarch64-linux-gnu qemu-user-static
   libeigen3-dev libcmocka-dev libbenchmark-dev liborocos-kdl-dev nlohmann-json3-dev
   clang-14 libclang-rt-14-dev rt-tests python3
+  libopencv-dev opencv-data opencv-doc visp-images-data
 )
 missing=()
 for p in "${packages[@]}"; do

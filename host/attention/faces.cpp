@@ -1,0 +1,295 @@
+#include <lieact/host/attention/faces.hpp>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace lieact::attention {
+
+Intrinsics Intrinsics::from_fov(cv::Size image, double horizontal_fov_rad) {
+  Intrinsics k;
+  k.fx = k.fy = 0.5 * image.width / std::tan(0.5 * horizontal_fov_rad);
+  k.cx = 0.5 * image.width;
+  k.cy = 0.5 * image.height;
+  return k;
+}
+
+SE3<double> face_pose(const cv::Rect2d& box, const Intrinsics& k, double face_width_m) {
+  const double z = k.fx * face_width_m / box.width;
+  const double u = box.x + 0.5 * box.width, v = box.y + 0.5 * box.height;
+  return SE3<double>(SO3<double>(), Vec3<double>((u - k.cx) * z / k.fx, (v - k.cy) * z / k.fy, z));
+}
+
+double iou(const cv::Rect2d& a, const cv::Rect2d& b) {
+  const double i = (a & b).area();
+  const double u = a.area() + b.area() - i;
+  return u > 0 ? i / u : 0.0;
+}
+
+namespace {
+
+cv::Rect clip(const cv::Rect2d& r, cv::Size s) {
+  return cv::Rect(static_cast<int>(std::lround(r.x)), static_cast<int>(std::lround(r.y)),
+                  static_cast<int>(std::lround(r.width)), static_cast<int>(std::lround(r.height))) &
+         cv::Rect(0, 0, s.width, s.height);
+}
+
+cv::Rect2d grow(const cv::Rect2d& r, double f) {
+  return {r.x - f * r.width, r.y - f * r.height, r.width * (1 + 2 * f), r.height * (1 + 2 * f)};
+}
+
+void hue_backprojection(const cv::Mat& bgr_roi, const cv::Mat& hist, cv::Mat& bp) {
+  cv::Mat hsv, mask;
+  cv::cvtColor(bgr_roi, hsv, cv::COLOR_BGR2HSV);
+  cv::inRange(hsv, cv::Scalar(0, 40, 30), cv::Scalar(180, 255, 255), mask);
+  const int ch[] = {0};
+  const float hr[] = {0, 180};
+  const float* ranges[] = {hr};
+  cv::calcBackProject(&hsv, 1, ch, hist, bp, ranges);
+  bp &= mask;
+}
+
+}  // namespace
+
+FaceUnit::FaceUnit(FaceParams p, Intrinsics k) : p_(std::move(p)), k_(k) { cascade_.load(p_.cascade); }
+
+std::vector<cv::Rect> FaceUnit::detect(const cv::Mat& grey, cv::Rect roi, int min_size) {
+  std::vector<cv::Rect> out;
+  roi &= cv::Rect(0, 0, grey.cols, grey.rows);
+  if (roi.width < min_size || roi.height < min_size) return out;
+  ++stats_.cascade_runs;
+  stats_.cascade_pixels += roi.area();
+  cascade_.detectMultiScale(grey(roi), out, p_.scale_factor, p_.min_neighbors, 0, cv::Size(min_size, min_size));
+  for (auto& r : out) r += roi.tl();
+  return out;
+}
+
+void FaceUnit::reinit(Track& tr, const cv::Mat& bgr, const cv::Mat& grey, const cv::Rect& box) {
+  tr.box = box;
+  const cv::Rect b = clip(box, grey.size());
+  if (p_.tracker == TrackerKind::CamShift) {
+    // Hue histogram of the inner part of the box (less background at the corners).
+    const cv::Rect inner = clip(grow(cv::Rect2d(b), -0.15), grey.size());
+    cv::Mat hsv, mask;
+    cv::cvtColor(bgr(inner), hsv, cv::COLOR_BGR2HSV);
+    cv::inRange(hsv, cv::Scalar(0, 40, 30), cv::Scalar(180, 255, 255), mask);
+    const int ch[] = {0};
+    const int bins[] = {16};
+    const float hr[] = {0, 180};
+    const float* ranges[] = {hr};
+    cv::calcHist(&hsv, 1, ch, mask, tr.hist, 1, bins, ranges);
+    cv::normalize(tr.hist, tr.hist, 0, 255, cv::NORM_MINMAX);
+    cv::Mat bp;
+    hue_backprojection(bgr(b), tr.hist, bp);
+    tr.ref_mass = cv::mean(bp)[0];
+  } else {
+    tr.templ = grey(b).clone();
+  }
+}
+
+void FaceUnit::start(const cv::Mat& bgr, const cv::Mat& grey, const cv::Rect& box, long frame, TimeSpan t) {
+  Track tr;
+  tr.id = next_id_++;
+  tr.prev = box;
+  tr.detected = true;
+  tr.last_check = frame;
+  tr.t = t;
+  reinit(tr, bgr, grey, box);
+  tracks_.push_back(std::move(tr));
+}
+
+bool FaceUnit::step_camshift(Track& tr, const cv::Mat& bgr) {
+  const cv::Rect search = clip(grow(tr.box, 0.75), bgr.size());
+  if (search.width < 8 || search.height < 8) return false;
+  cv::Mat bp;
+  hue_backprojection(bgr(search), tr.hist, bp);
+  cv::Rect win = clip(cv::Rect2d(tr.box.x - search.x, tr.box.y - search.y, tr.box.width, tr.box.height), bp.size());
+  if (win.area() <= 0) return false;
+  const cv::RotatedRect rr = cv::CamShift(bp, win, cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 10, 1));
+  if (win.area() <= 0) return false;
+  // Centre from CamShift; size follows its adaptation slowly (the face box keeps its shape).
+  const double cx = rr.center.x + search.x, cy = rr.center.y + search.y;
+  const double ratio = std::sqrt(std::max(1.0, static_cast<double>(win.area())) / tr.box.area());
+  const double s = std::clamp(ratio, 0.9, 1.1);
+  const double w = tr.box.width * s, h = tr.box.height * s;
+  tr.box = {cx - 0.5 * w, cy - 0.5 * h, w, h};
+  const cv::Rect now = clip(tr.box, bgr.size());
+  if (now.area() <= 0) return false;
+  cv::Mat bpn = bp((now - search.tl()) & cv::Rect(0, 0, bp.cols, bp.rows));
+  const double mass = bpn.empty() ? 0.0 : cv::mean(bpn)[0];
+  return mass >= 0.3 * tr.ref_mass;
+}
+
+bool FaceUnit::step_ncc(Track& tr, const cv::Mat& grey) {
+  const cv::Rect search = clip(grow(tr.box, 0.35), grey.size());
+  if (search.width <= tr.templ.cols || search.height <= tr.templ.rows) return false;
+  const int ds = tr.templ.cols > 60 ? 2 : 1;
+  cv::Mat s = grey(search), t = tr.templ;
+  if (ds > 1) {
+    cv::resize(s, s, cv::Size(s.cols / ds, s.rows / ds), 0, 0, cv::INTER_AREA);
+    cv::resize(t, t, cv::Size(t.cols / ds, t.rows / ds), 0, 0, cv::INTER_AREA);
+  }
+  cv::Mat r;
+  cv::matchTemplate(s, t, r, cv::TM_CCOEFF_NORMED);
+  double best;
+  cv::Point at;
+  cv::minMaxLoc(r, nullptr, &best, nullptr, &at);
+  tr.box.x = search.x + at.x * ds;
+  tr.box.y = search.y + at.y * ds;
+  return best >= 0.5;
+}
+
+void FaceUnit::track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSpan t) {
+  full_mode_ = false;
+  std::vector<Track> kept;
+  for (Track& tr : tracks_) {
+    tr.prev = tr.box;
+    tr.detected = false;
+    tr.t = t;
+    const bool ok = p_.tracker == TrackerKind::CamShift ? step_camshift(tr, bgr) : step_ncc(tr, grey);
+    bool keep = ok;
+    if (frame - tr.last_check >= p_.verify_every || !ok) {
+      // Check the track with the cascade in its own neighbourhood (cheap: one small ROI).
+      tr.last_check = frame;
+      const int ms = std::max(p_.min_size, static_cast<int>(0.6 * std::min(tr.box.width, tr.box.height)));
+      const auto found = detect(grey, clip(grow(tr.box, 0.4), grey.size()), ms);
+      int best = -1;
+      double bi = 0.2;
+      for (int i = 0; i < static_cast<int>(found.size()); ++i) {
+        const double v = iou(found[static_cast<std::size_t>(i)], tr.box);
+        if (v > bi) { bi = v; best = i; }
+      }
+      if (best >= 0) {
+        reinit(tr, bgr, grey, found[static_cast<std::size_t>(best)]);
+        tr.detected = true;
+        tr.misses = 0;
+        keep = true;
+      } else {
+        ++tr.misses;
+        keep = ok && tr.misses < p_.max_misses;
+      }
+    }
+    if (keep) kept.push_back(std::move(tr));
+    else {
+      released_.push_back(tr.prev);
+      ++stats_.released;
+      // A released region is no longer known: lift the search hold over it.
+      std::erase_if(searched_, [&](const Searched& s) { return (s.box & tr.prev).area() > 0; });
+    }
+  }
+  tracks_ = std::move(kept);
+}
+
+void FaceUnit::detect_in(const cv::Mat& bgr, const cv::Mat& grey, const std::vector<AttentionRegion>& regions,
+                         long frame, TimeSpan t) {
+  // Search areas: the non-inhibited regions grown by the margin (and to at least 2 faces of
+  // the smallest size), overlapping areas merged so no pixel is searched twice.
+  std::vector<cv::Rect> rois;
+  for (const AttentionRegion& r : regions) {
+    if (r.inhibited > p_.max_inhibited) continue;
+    cv::Rect2d g = grow(cv::Rect2d(r.box), p_.roi_margin);
+    const double need = 2.0 * p_.min_size;
+    if (g.width < need) { g.x -= 0.5 * (need - g.width); g.width = need; }
+    if (g.height < need) { g.y -= 0.5 * (need - g.height); g.height = need; }
+    rois.push_back(clip(g, grey.size()));
+  }
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    for (std::size_t a = 0; a < rois.size() && !merged; ++a)
+      for (std::size_t b = a + 1; b < rois.size() && !merged; ++b)
+        if ((rois[a] & rois[b]).area() > 0) {
+          rois[a] |= rois[b];
+          rois.erase(rois.begin() + static_cast<std::ptrdiff_t>(b));
+          merged = true;
+        }
+  }
+  const TimeNs hold = static_cast<TimeNs>(p_.search_hold_s * 1e9);
+  std::erase_if(searched_, [&](const Searched& s) { return s.hold.end < t.begin; });
+  for (const cv::Rect& roi : rois) {
+    searched_.push_back(Searched{cv::Rect2d(roi), TimeSpan{t.end, t.end + hold}});
+    for (const cv::Rect& f : detect(grey, roi, p_.min_size)) {
+      bool known = false;
+      for (Track& tr : tracks_)
+        if (iou(tr.box, f) > 0.2 || tr.box.contains(cv::Point2d(f.x + 0.5 * f.width, f.y + 0.5 * f.height))) {
+          known = true;
+          if (!tr.detected) {
+            reinit(tr, bgr, grey, f);
+            tr.detected = true;
+            tr.misses = 0;
+            tr.last_check = frame;
+          }
+        }
+      if (!known) start(bgr, grey, f, frame, t);
+    }
+  }
+}
+
+void FaceUnit::detect_full(const cv::Mat& grey, TimeSpan t) {
+  full_mode_ = true;
+  full_.clear();
+  for (const cv::Rect& f : detect(grey, cv::Rect(0, 0, grey.cols, grey.rows), p_.min_size)) {
+    Face face;
+    face.id = 0;
+    face.box = f;
+    face.detected = true;
+    face.feature.p = face_pose(f, k_, p_.face_width_m);
+    face.feature.t = t;
+    full_.push_back(face);
+  }
+}
+
+std::vector<AttentionInput> FaceUnit::feedback(TimeSpan t) const {
+  std::vector<AttentionInput> out;
+  for (const Track& tr : tracks_) {
+    AttentionInput in;
+    in.kind = Influence::InhibitionOfReturn;
+    in.strength = p_.ior_strength;
+    in.extent = grow(tr.box, p_.track_ior_grow);
+    // The track's feedback: identity activation on the track's box (thesis 4.2.4).
+    in.feature = perception::translation_feature(tr.box.x + 0.5 * tr.box.width, tr.box.y + 0.5 * tr.box.height, 0, 0, t);
+    out.push_back(in);
+  }
+  for (const Searched& s : searched_) {
+    if (s.hold.end < t.begin) continue;
+    AttentionInput in;
+    in.kind = Influence::InhibitionOfReturn;
+    in.strength = p_.search_hold_strength;
+    in.extent = s.box;
+    in.feature = perception::translation_feature(s.box.x + 0.5 * s.box.width, s.box.y + 0.5 * s.box.height, 0, 0, s.hold);
+    out.push_back(in);
+  }
+  for (const cv::Rect2d& r : released_) {
+    AttentionInput in;
+    in.kind = Influence::Volitional;
+    in.strength = p_.release_excitation;
+    in.extent = r;
+    in.feature = perception::translation_feature(r.x + 0.5 * r.width, r.y + 0.5 * r.height, 0, 0, t);
+    out.push_back(in);
+  }
+  return out;
+}
+
+std::vector<Face> FaceUnit::faces() const {
+  if (full_mode_) return full_;
+  std::vector<Face> out;
+  for (const Track& tr : tracks_) {
+    Face f;
+    f.id = tr.id;
+    f.box = cv::Rect(static_cast<int>(std::lround(tr.box.x)), static_cast<int>(std::lround(tr.box.y)),
+                     static_cast<int>(std::lround(tr.box.width)), static_cast<int>(std::lround(tr.box.height)));
+    f.detected = tr.detected;
+    const SE3<double> now = face_pose(tr.box, k_, p_.face_width_m);
+    const SE3<double> before = face_pose(tr.prev, k_, p_.face_width_m);
+    f.feature.p = before;
+    // The spatial increment that takes the previous pose to this one: exp(s) p = p'.
+    f.feature.s = (now * before.inverse()).log();
+    f.feature.t = tr.t;
+    out.push_back(f);
+  }
+  return out;
+}
+
+}  // namespace lieact::attention

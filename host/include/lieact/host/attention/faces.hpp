@@ -1,0 +1,116 @@
+#pragma once
+/// Interaction partners (thesis 4.2.4): a cascade face detector that runs only in regions of
+/// attention no tracked face inhibits, a tracker per face whose box feeds inhibition of return
+/// back to the attention map, release of a lost track (its region is excited again), and the
+/// face as an activation feature in the camera frame. Host only (OpenCV).
+#include <lieact/host/attention/attention_map.hpp>
+
+#include <opencv2/core.hpp>
+#include <opencv2/objdetect.hpp>
+
+#include <string>
+#include <vector>
+
+namespace lieact::attention {
+
+/// Pinhole intrinsics (px). from_fov: principal point at the centre, square pixels.
+struct Intrinsics {
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  static Intrinsics from_fov(cv::Size image, double horizontal_fov_rad);
+};
+
+/// camera_T_face of a face box: depth Z = fx W / w (W the assumed face width in m, w the box
+/// width in px), X = (u - cx) Z / fx, Y = (v - cy) Z / fy at the box centre (u, v). The face's
+/// orientation is not estimated: the rotation is the identity (camera axes).
+SE3<double> face_pose(const cv::Rect2d& box, const Intrinsics& k, double face_width_m);
+
+enum class TrackerKind { CamShift, Ncc };
+
+struct FaceParams {
+  std::string cascade;          ///< path of an OpenCV cascade (Haar or LBP)
+  double scale_factor = 1.1;
+  int min_neighbors = 3;
+  int min_size = 40;            ///< px, smallest face searched
+  double face_width_m = 0.16;   ///< assumed face width
+  TrackerKind tracker = TrackerKind::Ncc;  ///< NCC wins on Megamind.avi (docs/perception.md)
+  int verify_every = 8;         ///< frames between cascade checks of a track (in its box)
+  int max_misses = 2;           ///< consecutive failed checks that release a track
+  double roi_margin = 0.25;     ///< a region of attention is grown by this fraction per side
+  double max_inhibited = 0.5;   ///< regions more inhibited than this are not searched
+  double ior_strength = 50.0;   ///< IOR fed back per patch under a track
+  double release_excitation = 10.0;  ///< VE put on the box of a released track
+  double track_ior_grow = 0.5;  ///< IOR extent of a track: its box grown by this per side
+                                ///< (the head and neck move with the face)
+  /// A searched area where nothing new was found is fed back as IOR for this long (the
+  /// detector "already knows" it; thesis 4.2.3, 4.2.5), then attention may return.
+  double search_hold_s = 0.3;
+  double search_hold_strength = 4.0;  ///< per frame: strong dynamics still break through
+};
+
+struct Face {
+  int id = 0;
+  cv::Rect box;             ///< px
+  bool detected = false;    ///< this frame's box comes from the cascade (else the tracker)
+  FeatureSE3<double> feature;  ///< p = camera_T_face (m), s = increment over t
+};
+
+struct FaceStats {
+  int cascade_runs = 0;      ///< detectMultiScale calls this frame
+  long cascade_pixels = 0;   ///< pixels they covered
+  int released = 0;
+};
+
+class FaceUnit {
+ public:
+  FaceUnit(FaceParams p, Intrinsics k);
+  bool loaded() const { return !cascade_.empty(); }
+
+  /// The cascade on roi of a grey frame (boxes in frame coordinates).
+  std::vector<cv::Rect> detect(const cv::Mat& grey, cv::Rect roi, int min_size);
+  /// Advances every track to this frame (bgr, grey) and checks due tracks with the cascade.
+  void track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSpan t);
+  /// Searches the non-inhibited regions of attention; new faces start tracks.
+  void detect_in(const cv::Mat& bgr, const cv::Mat& grey, const std::vector<AttentionRegion>& regions, long frame,
+                 TimeSpan t);
+  /// Baseline: the cascade on the whole frame, no tracking (faces() = this frame's detections).
+  void detect_full(const cv::Mat& grey, TimeSpan t);
+  /// Feedback for the next attention update: IOR on every track, VE where tracks were released.
+  std::vector<AttentionInput> feedback(TimeSpan t) const;
+
+  std::vector<Face> faces() const;
+  const FaceStats& stats() const noexcept { return stats_; }
+  void begin_frame() { stats_ = {}; released_.clear(); }
+
+ private:
+  struct Track {
+    int id = 0;
+    cv::Rect2d box;
+    cv::Rect2d prev;
+    bool detected = false;
+    long last_check = 0;
+    int misses = 0;
+    cv::Mat hist;       ///< CamShift hue histogram
+    cv::Mat templ;      ///< NCC template (grey)
+    double ref_mass = 0;
+    TimeSpan t{};
+  };
+  void start(const cv::Mat& bgr, const cv::Mat& grey, const cv::Rect& box, long frame, TimeSpan t);
+  void reinit(Track& tr, const cv::Mat& bgr, const cv::Mat& grey, const cv::Rect& box);
+  bool step_camshift(Track& tr, const cv::Mat& bgr);
+  bool step_ncc(Track& tr, const cv::Mat& grey);
+  FaceParams p_;
+  Intrinsics k_;
+  cv::CascadeClassifier cascade_;
+  std::vector<Track> tracks_;
+  std::vector<cv::Rect2d> released_;
+  struct Searched { cv::Rect2d box; TimeSpan hold; };
+  std::vector<Searched> searched_;
+  std::vector<Face> full_;  ///< baseline detections of this frame
+  bool full_mode_ = false;
+  int next_id_ = 1;
+  FaceStats stats_;
+};
+
+double iou(const cv::Rect2d& a, const cv::Rect2d& b);
+
+}  // namespace lieact::attention

@@ -1,0 +1,215 @@
+// lieact_attention: perception and attention on a video file or a camera (thesis 4.2.2-4.2.4).
+//
+//   lieact_attention --video <file> | --camera <index> --out <dir> [--full-frame]
+//                    [--frames N] [--tracker camshift|ncc] [--cascade <xml>] [--no-video] [--quiet]
+//
+// Writes <dir>/faces.csv (frame,x,y,w,h,source; source detect|track), regions.csv,
+// features.csv (every emitted feature, its values and its wire frame in hex), timing.csv
+// (frame,total_ms,<stage>_ms...,io_ms; total_ms is the sum of the stage columns; io_ms, the
+// decoding and the outputs, is not part of it) and annotated.avi; a progress line on stderr.
+// Exit status: 0 done, 1 bad input (file, codec, frames, camera), 2 bad usage.
+#include <lieact/host/attention/pipeline.hpp>
+#include <lieact/wire/codec.hpp>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#ifndef LIEACT_DEFAULT_CASCADE
+#define LIEACT_DEFAULT_CASCADE "/usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml"
+#endif
+
+namespace {
+
+using namespace lieact;
+using namespace lieact::attention;
+
+int usage(const char* msg) {
+  std::fprintf(stderr,
+               "lieact_attention: %s\nusage: lieact_attention --video <file> | --camera <index> --out <dir> "
+               "[--full-frame] [--frames N] [--tracker camshift|ncc] [--cascade <xml>] [--no-video] [--quiet]\n",
+               msg);
+  return 2;
+}
+
+int fail(const std::string& msg) {
+  std::fprintf(stderr, "lieact_attention: error: %s\n", msg.c_str());
+  return 1;
+}
+
+const char* source_name(FeatureSource s) {
+  switch (s) {
+    case FeatureSource::Flow: return "flow";
+    case FeatureSource::EgoMotion: return "ego";
+    case FeatureSource::Region: return "region";
+    case FeatureSource::Attention: return "attention";
+    case FeatureSource::Inhibition: return "inhibition";
+    case FeatureSource::Face: return "face";
+    case FeatureSource::Object: return "object";
+  }
+  return "?";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string video, out_dir, cascade = LIEACT_DEFAULT_CASCADE, tracker = "ncc";
+  int camera = -1;
+  long max_frames = -1;
+  bool full = false, write_video = true, quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* what) -> const char* {
+      if (i + 1 >= argc) return nullptr;
+      (void)what;
+      return argv[++i];
+    };
+    if (a == "--video") { const char* v = value("file"); if (!v) return usage("--video needs a file"); video = v; }
+    else if (a == "--camera") {
+      const char* v = value("index");
+      if (!v) return usage("--camera needs an index");
+      char* end = nullptr;
+      const long n = std::strtol(v, &end, 10);
+      if (*v == '\0' || *end != '\0' || n < 0 || n > 1000) return usage("--camera needs a non-negative integer index");
+      camera = static_cast<int>(n);
+    } else if (a == "--out") { const char* v = value("dir"); if (!v) return usage("--out needs a directory"); out_dir = v; }
+    else if (a == "--full-frame") full = true;
+    else if (a == "--frames") {
+      const char* v = value("n");
+      if (!v) return usage("--frames needs a count");
+      max_frames = std::strtol(v, nullptr, 10);
+      if (max_frames <= 0) return usage("--frames needs a positive count");
+    } else if (a == "--tracker") {
+      const char* v = value("kind");
+      if (!v) return usage("--tracker needs camshift or ncc");
+      tracker = v;
+      if (tracker != "camshift" && tracker != "ncc") return usage("--tracker is camshift or ncc");
+    } else if (a == "--cascade") { const char* v = value("xml"); if (!v) return usage("--cascade needs a file"); cascade = v; }
+    else if (a == "--no-video") write_video = false;
+    else if (a == "--quiet") quiet = true;
+    else return usage(("unknown argument '" + a + "'").c_str());
+  }
+  if (video.empty() == (camera < 0)) return usage("give exactly one of --video <file> and --camera <index>");
+  if (out_dir.empty()) return usage("--out <dir> is required");
+
+  cv::VideoCapture cap;
+  std::string name;
+  if (!video.empty()) {
+    name = video;
+    std::error_code ec;
+    if (!std::filesystem::exists(video, ec)) return fail("cannot open video '" + video + "': no such file");
+    if (!std::filesystem::is_regular_file(video, ec)) return fail("cannot open video '" + video + "': not a regular file");
+    if (!cap.open(video, cv::CAP_FFMPEG) && !cap.open(video))
+      return fail("cannot open video '" + video + "': no decoder understands it (unreadable container or codec)");
+  } else {
+    name = "camera " + std::to_string(camera);
+    if (!std::filesystem::exists("/dev/video" + std::to_string(camera)))
+      return fail("no camera at index " + std::to_string(camera) + " (/dev/video" + std::to_string(camera) + " does not exist)");
+    if (!cap.open(camera, cv::CAP_V4L2)) return fail("no camera at index " + std::to_string(camera) + " (cannot open it)");
+  }
+  cv::Mat frame;
+  if (!cap.read(frame) || frame.empty())
+    return fail("'" + name + "' gives no decodable frame (unreadable codec or empty stream)");
+  if (frame.cols <= 0 || frame.rows <= 0) return fail("'" + name + "' gives zero-size frames");
+  if (frame.channels() == 1) cv::cvtColor(frame, frame, cv::COLOR_GRAY2BGR);
+  if (frame.type() != CV_8UC3) return fail("'" + name + "' gives frames of an unsupported pixel type");
+
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) return fail("cannot create '" + out_dir + "': " + ec.message());
+
+  PipelineParams pp;
+  pp.full_frame = full;
+  pp.faces.cascade = cascade;
+  pp.faces.tracker = tracker == "ncc" ? TrackerKind::Ncc : TrackerKind::CamShift;
+  Pipeline pipe(frame.size(), pp);
+  if (!pipe.ready()) return fail("cannot load the cascade '" + cascade + "' (install opencv-data)");
+
+  double fps = cap.get(cv::CAP_PROP_FPS);
+  if (!(fps > 1.0 && fps < 1000.0)) fps = 25.0;
+  const std::int64_t dt_ns = static_cast<std::int64_t>(1e9 / fps);
+  const long total = video.empty() ? -1 : static_cast<long>(cap.get(cv::CAP_PROP_FRAME_COUNT));
+
+  std::ofstream faces(out_dir + "/faces.csv"), regions(out_dir + "/regions.csv"), features(out_dir + "/features.csv"),
+      timing(out_dir + "/timing.csv");
+  if (!faces || !regions || !features || !timing) return fail("cannot write into '" + out_dir + "'");
+  faces << "frame,x,y,w,h,source\n";
+  regions << "frame,kind,x,y,w,h,level,inhibited,vx,vy,points\n";
+  features << "frame,source,wx,wy,wz,vx,vy,vz,qw,qx,qy,qz,px,py,pz,t_begin,t_end,wire\n";
+  timing << "frame,total_ms,convert_ms,flow_ms,regions_ms,attention_ms,detect_ms,track_ms,cascade_runs,cascade_pixels,io_ms\n";
+  cv::VideoWriter writer;
+  if (write_video) {
+    writer.open(out_dir + "/annotated.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, frame.size());
+    if (!writer.isOpened()) return fail("cannot write '" + out_dir + "/annotated.avi'");
+  }
+
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  long k = 0;
+  std::uint32_t seq = 0;
+  double io_ms = 0;
+  for (;;) {
+    TimeSpan t = perception::frame_span(k, dt_ns);
+    if (!video.empty()) {
+    } else {
+      const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count();
+      t = TimeSpan{k > 0 ? now - dt_ns : 0, now};
+    }
+    const FrameResult r = pipe.process(frame, k, t);
+    const auto io0 = Clock::now();
+    for (const Face& f : r.faces)
+      faces << k << ',' << f.box.x << ',' << f.box.y << ',' << f.box.width << ',' << f.box.height << ','
+            << (f.detected ? "detect" : "track") << '\n';
+    for (const auto& m : r.regions)
+      regions << k << ",motion," << m.box.x << ',' << m.box.y << ',' << m.box.width << ',' << m.box.height << ",0,0,"
+              << m.motion.x << ',' << m.motion.y << ',' << m.points << '\n';
+    for (const auto& a : r.attention)
+      regions << k << ",attention," << a.box.x << ',' << a.box.y << ',' << a.box.width << ',' << a.box.height << ','
+              << a.level << ',' << a.inhibited << ',' << a.feature.s(3) << ',' << a.feature.s(4) << ',' << a.patches << '\n';
+    char hex[2 * wire::kMaxFrameSize + 1];
+    std::uint8_t buf[wire::kMaxFrameSize];
+    for (const auto& [src, f] : r.features) {
+      wire::FeatureMessage<double> m;
+      m.source = static_cast<std::uint16_t>(src);
+      m.feature = f;
+      const wire::Encoded e = wire::encode_feature(m, seq++, buf, sizeof buf);
+      if (e.error != wire::WireError::None) return fail("a feature does not encode (" + std::to_string(static_cast<int>(e.error)) + ")");
+      for (std::size_t i = 0; i < e.size; ++i) std::snprintf(hex + 2 * i, 3, "%02x", buf[i]);
+      const Quaternion<double> q = Quaternion<double>::from_rotation_matrix(f.p.rotation().matrix());
+      features << k << ',' << source_name(src);
+      for (int i = 0; i < 6; ++i) features << ',' << f.s(i);
+      features << ',' << q.w() << ',' << q.x() << ',' << q.y() << ',' << q.z();
+      for (int i = 0; i < 3; ++i) features << ',' << f.p.translation()(i);
+      features << ',' << f.t.begin << ',' << f.t.end << ',' << hex << '\n';
+    }
+    if (writer.isOpened()) writer.write(annotate(frame, r, pipe.map()));
+    io_ms += std::chrono::duration<double, std::milli>(Clock::now() - io0).count();
+    timing << k << ',' << r.ms.total() << ',' << r.ms.convert << ',' << r.ms.flow << ',' << r.ms.regions << ','
+           << r.ms.attention << ',' << r.ms.detect << ',' << r.ms.track << ',' << r.face_stats.cascade_runs << ','
+           << r.face_stats.cascade_pixels << ',';
+    ++k;
+    if (!quiet && (k % 10 == 0)) {
+      const double el = std::chrono::duration<double>(Clock::now() - start).count();
+      if (total > 0) std::fprintf(stderr, "\rlieact_attention: frame %ld/%ld  %.1f fps  faces %zu   ", k, total, k / el, r.faces.size());
+      else std::fprintf(stderr, "\rlieact_attention: frame %ld  %.1f fps  faces %zu   ", k, k / el, r.faces.size());
+    }
+    if (max_frames > 0 && k >= max_frames) { timing << io_ms << '\n'; break; }
+    const auto d0 = Clock::now();
+    const bool more = cap.read(frame);
+    io_ms += std::chrono::duration<double, std::milli>(Clock::now() - d0).count();
+    timing << io_ms << '\n';
+    io_ms = 0;
+    if (!more || frame.empty()) break;
+    if (frame.channels() == 1) cv::cvtColor(frame, frame, cv::COLOR_GRAY2BGR);
+    if (frame.size() != pipe.map().level().size() && frame.cols * frame.rows == 0) return fail("zero-size frame in '" + name + "'");
+  }
+  if (!quiet) std::fprintf(stderr, "\rlieact_attention: %ld frames of '%s' done -> %s\n", k, name.c_str(), out_dir.c_str());
+  return 0;
+}

@@ -1,0 +1,272 @@
+// Attention (host/attention) and the lieact_attention tool: eq. 4.50 accumulation with its
+// stated decay, IOR and volitional excitation through spatio-temporal correspondence, the face
+// pose from intrinsics, faces found and tracked on Megamind.avi only where attention is, and the
+// tool's outputs and errors (features.csv decodes with the wire codec).
+#include <lieact_test/test.hpp>
+
+#include <lieact/host/attention/pipeline.hpp>
+#include <lieact/wire/codec.hpp>
+
+#include <opencv2/videoio.hpp>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace lieact;
+using namespace lieact::attention;
+using namespace lieact::test;
+
+namespace {
+
+const std::string kData = LIEACT_OPENCV_DATA;
+const std::string kTool = LIEACT_ATTENTION_TOOL;
+constexpr TimeNs kDt = 40'000'000;  // 25 fps
+
+AttentionInput input(Influence kind, cv::Rect2d box, double strength, TimeSpan t) {
+  AttentionInput in;
+  in.kind = kind;
+  in.extent = box;
+  in.strength = strength;
+  in.feature = perception::translation_feature(box.x + 0.5 * box.width, box.y + 0.5 * box.height, 0, 0, t);
+  return in;
+}
+
+/// Runs the tool; returns its exit status, stderr in err.
+int run_tool(const std::string& args, std::string& err) {
+  const std::string log = std::filesystem::temp_directory_path() / ("lieact_attention_test_" + std::to_string(::getpid()) + ".log");
+  const int rc = std::system((kTool + " " + args + " 2>" + log).c_str());
+  std::ifstream f(log);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  err = ss.str();
+  std::filesystem::remove(log);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string temp_dir(const char* name) {
+  const auto d = std::filesystem::temp_directory_path() / (std::string("lieact_att_") + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d.string();
+}
+
+std::vector<std::vector<std::string>> read_csv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream f(path);
+  std::string line;
+  while (std::getline(f, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+}  // namespace
+
+LIEACT_TEST(attention_decays_with_the_stated_time_constant) {
+  AttentionParams p;
+  AttentionMap map(cv::Size(160, 128), p);
+  map.add(input(Influence::Volitional, cv::Rect2d(40, 40, 8, 8), 20.0, perception::frame_span(0, kDt)));
+  map.update(perception::frame_span(0, kDt));
+  const cv::Point g(40 / p.patch, 40 / p.patch);
+  LIEACT_CHECK_NEAR(map.level().at<double>(g), 20.0, 1e-12);
+  for (int k = 1; k <= 10; ++k) {
+    map.update(perception::frame_span(k, kDt));
+    // A_k = exp(-k dt / tau) A_0 (eq. 4.50 with no inputs).
+    LIEACT_CHECK_NEAR(map.level().at<double>(g), 20.0 * std::exp(-k * 0.04 / p.tau_s), 1e-9);
+  }
+  // Far patches never received anything.
+  LIEACT_CHECK_NEAR(map.level().at<double>(7, 9), 0.0, 0.0);
+}
+
+LIEACT_TEST(inhibition_of_return_cancels_dynamics_and_marks_the_region) {
+  AttentionParams p;
+  AttentionMap map(cv::Size(320, 240), p);
+  const cv::Rect2d box(96, 64, 48, 48);
+  // Scene dynamics: a moving feature of |s| = 5 px per interval at each patch of the box.
+  const TimeSpan t1 = perception::frame_span(1, kDt);
+  for (int y = 64; y < 112; y += 16)
+    for (int x = 96; x < 144; x += 16)
+      map.add(AttentionInput{perception::translation_feature(x + 8, y + 8, 3, 4, t1), {}, Influence::SceneDynamics, 0});
+  map.update(t1);
+  auto regions = map.regions();
+  LIEACT_CHECK(regions.size() == 1);
+  LIEACT_CHECK(regions[0].box == cv::Rect(96, 64, 48, 48));
+  LIEACT_CHECK_NEAR(regions[0].level, 5.0, 1e-9);
+  LIEACT_CHECK_NEAR(regions[0].inhibited, 0.0, 0.0);
+  // The accumulated motion (eq. 4.49) is the sum of the s_i: 9 patches x (3, 4).
+  LIEACT_CHECK_NEAR(regions[0].feature.s(3), 27.0, 1e-9);
+  // A track on the same box feeds IOR back: the level goes to 0 and the patches are inhibited.
+  const TimeSpan t2 = perception::frame_span(2, kDt);
+  map.add(input(Influence::InhibitionOfReturn, box, 50.0, t2));
+  map.update(t2);
+  LIEACT_CHECK(map.regions().empty());
+  LIEACT_CHECK_NEAR(map.inhibition().at<double>(5, 7), 50.0, 1e-12);
+  // Volitional excitation elsewhere makes a region of attention there.
+  const TimeSpan t3 = perception::frame_span(3, kDt);
+  map.add(input(Influence::Volitional, cv::Rect2d(224, 160, 32, 32), 8.0, t3));
+  map.update(t3);
+  regions = map.regions();
+  LIEACT_CHECK(regions.size() == 1);
+  LIEACT_CHECK(regions[0].box.contains(cv::Point(240, 176)));
+}
+
+LIEACT_TEST(stale_feedback_does_not_correspond) {
+  AttentionParams p;
+  AttentionMap map(cv::Size(160, 128), p);
+  const TimeSpan now = perception::frame_span(20, kDt);
+  // IOR that ended 200 ms before this interval (tolerance 50 ms): no effect.
+  const TimeSpan old{now.begin - 200'000'000, now.begin - 200'000'000};
+  map.add(input(Influence::Volitional, cv::Rect2d(16, 16, 32, 32), 10.0, now));
+  map.add(input(Influence::InhibitionOfReturn, cv::Rect2d(16, 16, 32, 32), 50.0, old));
+  map.update(now);
+  LIEACT_CHECK_NEAR(map.level().at<double>(1, 1), 10.0, 1e-12);
+  // Feedback held over a span that covers now (a searched area, faces.hpp) does apply.
+  map.add(input(Influence::InhibitionOfReturn, cv::Rect2d(16, 16, 32, 32), 4.0, TimeSpan{now.begin - kDt, now.end + kDt}));
+  map.update(now);  // one more interval: decay, then -4
+  LIEACT_CHECK_NEAR(map.level().at<double>(1, 1), 10.0 * std::exp(-0.04 / p.tau_s) - 4.0, 1e-12);
+}
+
+LIEACT_TEST(face_pose_follows_the_pinhole_model) {
+  const Intrinsics k = Intrinsics::from_fov(cv::Size(720, 528), M_PI / 3);
+  LIEACT_CHECK_NEAR(k.fx, 360.0 / std::tan(M_PI / 6), 1e-9);
+  // A 0.16 m face 100 px wide centred on the principal point is fx 0.16 / 100 m away.
+  const SE3<double> c = face_pose(cv::Rect2d(310, 214, 100, 100), k, 0.16);
+  LIEACT_CHECK_NEAR(c.translation()(2), k.fx * 0.16 / 100, 1e-12);
+  LIEACT_CHECK_NEAR(c.translation()(0), 0.0, 1e-12);
+  // Off centre by 200 px to the right and 50 px down: X = 200 Z / fx, Y = 50 Z / fy.
+  const SE3<double> o = face_pose(cv::Rect2d(510, 264, 100, 100), k, 0.16);
+  LIEACT_CHECK_NEAR(o.translation()(0), 200 * o.translation()(2) / k.fx, 1e-12);
+  LIEACT_CHECK_NEAR(o.translation()(1), 50 * o.translation()(2) / k.fy, 1e-12);
+  // Half the width: twice the depth.
+  LIEACT_CHECK_NEAR(face_pose(cv::Rect2d(335, 239, 50, 50), k, 0.16).translation()(2), 2 * c.translation()(2), 1e-12);
+}
+
+LIEACT_TEST(faces_are_found_in_attention_and_tracked_on_megamind) {
+  cv::VideoCapture cap(kData + "/Megamind.avi");
+  LIEACT_CHECK(cap.isOpened());
+  cv::Mat frame;
+  LIEACT_CHECK(cap.read(frame));
+  PipelineParams pp;
+  pp.faces.cascade = std::string(LIEACT_OPENCV_CASCADES) + "/haarcascades/haarcascade_frontalface_default.xml";
+  Pipeline pipe(frame.size(), pp);
+  int detects = 0, tracks = 0, inhibited_frames = 0;
+  long pixels = 0;
+  const long frames = 40;
+  for (long k = 0; k < frames && !frame.empty(); ++k) {
+    const FrameResult r = pipe.process(frame, k, perception::frame_span(k, kDt));
+    pixels += r.face_stats.cascade_pixels;
+    for (const Face& f : r.faces) {
+      (f.detected ? detects : tracks) += 1;
+      // Every face is an activation feature in the camera frame, in front of the camera.
+      LIEACT_CHECK(f.feature.p.translation()(2) > 0.1);
+      LIEACT_CHECK(f.feature.t == r.t);
+      // Tracked faces feed IOR back: the patch under the face centre is inhibited.
+      const int gx = (f.box.x + f.box.width / 2) / pipe.map().params().patch;
+      const int gy = (f.box.y + f.box.height / 2) / pipe.map().params().patch;
+      if (!f.detected && gx < pipe.map().grid().width && gy < pipe.map().grid().height &&
+          pipe.map().inhibition().at<double>(gy, gx) > 0)
+        ++inhibited_frames;
+    }
+    cap.read(frame);
+  }
+  print_u64("detections", static_cast<std::uint64_t>(detects));
+  print_u64("tracked", static_cast<std::uint64_t>(tracks));
+  print_value("cascade pixels per frame / frame area", static_cast<double>(pixels) / frames / frame.total());
+  LIEACT_CHECK(detects >= 1);
+  LIEACT_CHECK(tracks >= 10);
+  LIEACT_CHECK(inhibited_frames >= tracks / 2);
+  // The cascade covered well under a third of what the full-frame baseline would.
+  LIEACT_CHECK_LE(static_cast<double>(pixels), 0.33 * frames * static_cast<double>(frame.total()));
+}
+
+LIEACT_TEST(tool_writes_outputs_whose_features_decode) {
+  const std::string out = temp_dir("out");
+  std::string err;
+  LIEACT_CHECK(run_tool("--video " + kData + "/Megamind.avi --out " + out + " --frames 12", err) == 0);
+  LIEACT_CHECK(err.find("12 frames") != std::string::npos);  // the progress / final line
+  for (const char* f : {"faces.csv", "regions.csv", "features.csv", "timing.csv", "annotated.avi"})
+    LIEACT_CHECK(std::filesystem::exists(out + "/" + f));
+  const auto faces = read_csv(out + "/faces.csv");
+  LIEACT_CHECK(!faces.empty() && faces[0].size() == 6 && faces[0][5] == "source");
+  for (std::size_t i = 1; i < faces.size(); ++i) LIEACT_CHECK(faces[i][5] == "detect" || faces[i][5] == "track");
+  const auto timing = read_csv(out + "/timing.csv");
+  LIEACT_CHECK(timing.size() == 13 && timing[0][1] == "total_ms");
+  for (std::size_t i = 1; i < timing.size(); ++i) {
+    LIEACT_CHECK(std::stol(timing[i][0]) == static_cast<long>(i - 1));  // frames from 0
+    double sum = 0;
+    for (int c = 2; c <= 7; ++c) sum += std::stod(timing[i][static_cast<std::size_t>(c)]);
+    LIEACT_CHECK_NEAR(std::stod(timing[i][1]), sum, 1e-3 * (1 + sum));
+  }
+  // Every emitted feature: its wire frame decodes to the values in the row.
+  const auto feats = read_csv(out + "/features.csv");
+  LIEACT_CHECK(feats.size() > 50 && feats[0].size() == 18);
+  for (std::size_t i = 1; i < feats.size(); ++i) {
+    const auto& r = feats[i];
+    LIEACT_CHECK(r.size() == 18);
+    std::vector<std::uint8_t> bytes;
+    for (std::size_t j = 0; j + 1 < r[17].size(); j += 2) bytes.push_back(static_cast<std::uint8_t>(std::stoul(r[17].substr(j, 2), nullptr, 16)));
+    const auto d = wire::decode_feature<double>(bytes.data(), bytes.size());
+    LIEACT_CHECK(d.ok());
+    for (int c = 0; c < 6; ++c) {
+      const double v = std::stod(r[static_cast<std::size_t>(2 + c)]);
+      LIEACT_CHECK_NEAR(d.value.feature.s(c), v, 1e-4 * (1 + std::abs(v)));
+    }
+    for (int c = 0; c < 3; ++c) {
+      const double v = std::stod(r[static_cast<std::size_t>(12 + c)]);
+      LIEACT_CHECK_NEAR(d.value.feature.p.translation()(c), v, 1e-4 * (1 + std::abs(v)));
+    }
+    LIEACT_CHECK(d.value.feature.t.begin == std::stoll(r[15]) && d.value.feature.t.end == std::stoll(r[16]));
+  }
+  std::filesystem::remove_all(out);
+}
+
+LIEACT_TEST(tool_refuses_bad_input_clearly) {
+  const std::string out = temp_dir("bad");
+  std::string err;
+  // Missing file.
+  LIEACT_CHECK(run_tool("--video /nonexistent/x.avi --out " + out, err) == 1);
+  LIEACT_CHECK(err.find("no such file") != std::string::npos);
+  // Not a video (seeded random bytes): no decoder understands it.
+  {
+    Rng rng = rng_for(1919);
+    std::ofstream f(out + "/garbage.avi", std::ios::binary);
+    for (int i = 0; i < 65536; ++i) f.put(static_cast<char>(rng.below(256)));
+  }
+  LIEACT_CHECK(run_tool("--video " + out + "/garbage.avi --out " + out + "/o1", err) == 1);
+  LIEACT_CHECK(err.find("error:") != std::string::npos);
+  // A truncated real video: the header survives, the frames do not.
+  {
+    std::ifstream in(kData + "/Megamind.avi", std::ios::binary);
+    std::vector<char> head(4096);
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    std::ofstream f(out + "/truncated.avi", std::ios::binary);
+    f.write(head.data(), static_cast<std::streamsize>(head.size()));
+  }
+  LIEACT_CHECK(run_tool("--video " + out + "/truncated.avi --out " + out + "/o2", err) == 1);
+  // An empty file.
+  { std::ofstream f(out + "/empty.avi"); }
+  LIEACT_CHECK(run_tool("--video " + out + "/empty.avi --out " + out + "/o3", err) == 1);
+  // A directory instead of a file.
+  LIEACT_CHECK(run_tool("--video " + out + " --out " + out + "/o4", err) == 1);
+  // No camera at that index.
+  LIEACT_CHECK(run_tool("--camera 97 --out " + out + "/o5", err) == 1);
+  LIEACT_CHECK(err.find("no camera at index 97") != std::string::npos);
+  // Usage errors exit 2.
+  LIEACT_CHECK(run_tool("--out " + out, err) == 2);
+  LIEACT_CHECK(run_tool("--video a --camera 0 --out " + out, err) == 2);
+  LIEACT_CHECK(run_tool("--camera x --out " + out, err) == 2);
+  LIEACT_CHECK(run_tool("--video " + kData + "/Megamind.avi", err) == 2);
+  std::filesystem::remove_all(out);
+}
