@@ -12,7 +12,7 @@ if(NOT OpenCV_FOUND)
 endif()
 add_library(lieact_host_vision STATIC
   perception/flow.cpp perception/regions.cpp
-  attention/attention_map.cpp attention/faces.cpp attention/pipeline.cpp)
+  attention/attention_map.cpp attention/faces.cpp attention/pipeline.cpp attention/workspace.cpp)
 add_library(lieact::host_vision ALIAS lieact_host_vision)
 target_include_directories(lieact_host_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(lieact_host_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
