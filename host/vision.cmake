@@ -5,6 +5,12 @@ option(LIEACT_VISION "Build the OpenCV perception and attention tools (host)" ON
 if(NOT LIEACT_VISION)
   return()
 endif()
+if(LIEACT_SANITIZE)
+  # The suites are NO_SANITIZE (video decoding in uninstrumented FFmpeg is several times
+  # slower under ASan); building the library there would only cost CI time.
+  message(STATUS "lieact host: perception and attention not built in sanitizer builds")
+  return()
+endif()
 find_package(OpenCV 4 QUIET COMPONENTS core imgproc imgcodecs video videoio objdetect features2d calib3d)
 if(NOT OpenCV_FOUND)
   message(STATUS "lieact host: OpenCV not found (host/tools/install-deps.sh); perception and attention skipped")
@@ -25,3 +31,6 @@ add_executable(lieact_attention tools/lieact_attention.cpp)
 target_compile_definitions(lieact_attention PRIVATE
   LIEACT_DEFAULT_CASCADE="${LIEACT_OPENCV_CASCADES}/haarcascades/haarcascade_frontalface_default.xml")
 target_link_libraries(lieact_attention PRIVATE lieact_host_vision lieact_test_warnings)
+# The workspace unit's benchmark (tests/bench/run-perception-bench.sh).
+add_executable(lieact_workspace_bench tools/lieact_workspace_bench.cpp)
+target_link_libraries(lieact_workspace_bench PRIVATE lieact_host_vision lieact_test_warnings)

@@ -6,7 +6,9 @@
 #   - the attention pipeline with the NCC tracker (default) and with CamShift,
 # and per frame p50/p99/max ms of both, the cost ratio, the recall of the pipeline's faces
 # against the baseline's detections (IoU >= 0.5, a track counts), and the bottom-up motion
-# activation alone (grey conversion + LK flow with ego-motion + clustering).
+# activation alone (grey conversion + LK flow with ego-motion + clustering); then the workspace
+# unit on the generated scenes (WORKSPACE_FRAMES frames, default 12): with and without
+# attention, 1 and 2 worker threads.
 # Writes build/reports/perception-bench.md and prints it. The machine's load matters: the
 # numbers are wall-clock per frame on one core (OpenCV's own threads limited to 1).
 set -euo pipefail
@@ -19,7 +21,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 cmake --preset host >/dev/null
-cmake --build --preset host -j2 --target lieact_attention >/dev/null
+cmake --build --preset host -j2 --target lieact_attention lieact_workspace_bench >/dev/null
 tool=build/host/host/lieact_attention
 data=$(dpkg -L opencv-doc | grep '/examples/data/Megamind.avi$' | xargs dirname)
 work=build/reports/perception-runs
@@ -38,5 +40,8 @@ export OPENCV_FOR_THREADS_NUM=1
       grep -E '^###|attention pipeline \(total\)|^recall|^cost'
     echo
   done
+  echo "### Workspace unit (generated scenes, tests/unit/workspace.cpp's scenario)"
+  echo
+  build/host/host/lieact_workspace_bench "$data" "${WORKSPACE_FRAMES:-12}"
 } | tee "$out"
 echo "written: $out" >&2
