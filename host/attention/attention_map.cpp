@@ -61,7 +61,7 @@ void AttentionMap::update(TimeSpan t) {
         const Correspondence<double> co = correspondence(patch, in.feature, th);
         if (!co.corresponds) continue;
         add.at<double>(gy, gx) += sign * a;
-        if (in.kind == Influence::InhibitionOfReturn) i_.at<double>(gy, gx) += a;
+        if (in.kind == Influence::InhibitionOfReturn && in.known) i_.at<double>(gy, gx) += a;
         if (in.kind == Influence::SceneDynamics) {
           mx_.at<double>(gy, gx) += in.feature.s(3);
           my_.at<double>(gy, gx) += in.feature.s(4);

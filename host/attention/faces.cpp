@@ -66,8 +66,18 @@ std::vector<cv::Rect> FaceUnit::detect(const cv::Mat& grey, cv::Rect roi, int mi
   return out;
 }
 
+void FaceUnit::add_extra(Track& tr, const cv::Rect& f) {
+  if (iou(tr.box, f) >= 0.5) return;
+  const cv::Rect2d rel((f.x - tr.box.x) / tr.box.width, (f.y - tr.box.y) / tr.box.height, f.width / tr.box.width,
+                       f.height / tr.box.height);
+  for (const auto& e : tr.extra)
+    if (iou(e, rel) >= 0.5) return;
+  tr.extra.push_back(rel);
+}
+
 void FaceUnit::reinit(Track& tr, const cv::Mat& bgr, const cv::Mat& grey, const cv::Rect& box) {
   tr.box = box;
+  tr.extra.clear();
   const cv::Rect b = clip(box, grey.size());
   if (p_.tracker == TrackerKind::CamShift) {
     // Hue histogram of the inner part of the box (less background at the corners).
@@ -141,7 +151,7 @@ bool FaceUnit::step_ncc(Track& tr, const cv::Mat& grey) {
   return best >= 0.5;
 }
 
-void FaceUnit::track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSpan t) {
+void FaceUnit::track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSpan t, bool check_all) {
   full_mode_ = false;
   std::vector<Track> kept;
   for (Track& tr : tracks_) {
@@ -150,10 +160,10 @@ void FaceUnit::track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSp
     tr.t = t;
     const bool ok = p_.tracker == TrackerKind::CamShift ? step_camshift(tr, bgr) : step_ncc(tr, grey);
     bool keep = ok;
-    if (frame - tr.last_check >= p_.verify_every || !ok) {
+    if (frame - tr.last_check >= p_.verify_every || !ok || check_all) {
       // Check the track with the cascade in its own neighbourhood (cheap: one small ROI).
       tr.last_check = frame;
-      const int ms = std::max(p_.min_size, static_cast<int>(0.6 * std::min(tr.box.width, tr.box.height)));
+      const int ms = std::max(p_.min_size, static_cast<int>(p_.verify_min * std::min(tr.box.width, tr.box.height)));
       const auto found = detect(grey, clip(grow(tr.box, 0.4), grey.size()), ms);
       int best = -1;
       double bi = 0.2;
@@ -163,6 +173,7 @@ void FaceUnit::track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSp
       }
       if (best >= 0) {
         reinit(tr, bgr, grey, found[static_cast<std::size_t>(best)]);
+        for (const auto& f : found) add_extra(tr, f);
         tr.detected = true;
         tr.misses = 0;
         keep = true;
@@ -183,7 +194,7 @@ void FaceUnit::track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSp
 }
 
 void FaceUnit::detect_in(const cv::Mat& bgr, const cv::Mat& grey, const std::vector<AttentionRegion>& regions,
-                         long frame, TimeSpan t) {
+                         long frame, TimeSpan t, bool new_view) {
   // Search areas: the non-inhibited regions grown by the margin (and to at least 2 faces of
   // the smallest size), overlapping areas merged so no pixel is searched twice.
   std::vector<cv::Rect> rois;
@@ -209,7 +220,7 @@ void FaceUnit::detect_in(const cv::Mat& bgr, const cv::Mat& grey, const std::vec
   const TimeNs hold = static_cast<TimeNs>(p_.search_hold_s * 1e9);
   std::erase_if(searched_, [&](const Searched& s) { return s.hold.end < t.begin; });
   for (const cv::Rect& roi : rois) {
-    searched_.push_back(Searched{cv::Rect2d(roi), TimeSpan{t.end, t.end + hold}});
+    searched_.push_back(Searched{cv::Rect2d(roi), TimeSpan{t.end, t.end + hold}, !new_view});
     for (const cv::Rect& f : detect(grey, roi, p_.min_size)) {
       bool known = false;
       for (Track& tr : tracks_)
@@ -220,6 +231,8 @@ void FaceUnit::detect_in(const cv::Mat& bgr, const cv::Mat& grey, const std::vec
             tr.detected = true;
             tr.misses = 0;
             tr.last_check = frame;
+          } else {
+            add_extra(tr, f);
           }
         }
       if (!known) start(bgr, grey, f, frame, t);
@@ -257,6 +270,7 @@ std::vector<AttentionInput> FaceUnit::feedback(TimeSpan t) const {
     AttentionInput in;
     in.kind = Influence::InhibitionOfReturn;
     in.strength = p_.search_hold_strength;
+    in.known = s.known;
     in.extent = s.box;
     in.feature = perception::translation_feature(s.box.x + 0.5 * s.box.width, s.box.y + 0.5 * s.box.height, 0, 0, s.hold);
     out.push_back(in);
@@ -288,6 +302,16 @@ std::vector<Face> FaceUnit::faces() const {
     f.feature.s = (now * before.inverse()).log();
     f.feature.t = tr.t;
     out.push_back(f);
+    for (const auto& e : tr.extra) {
+      Face g = f;
+      const cv::Rect2d b(tr.box.x + e.x * tr.box.width, tr.box.y + e.y * tr.box.height, e.width * tr.box.width,
+                         e.height * tr.box.height);
+      g.box = cv::Rect(static_cast<int>(std::lround(b.x)), static_cast<int>(std::lround(b.y)),
+                       static_cast<int>(std::lround(b.width)), static_cast<int>(std::lround(b.height)));
+      g.feature.p = face_pose(b, k_, p_.face_width_m);
+      g.feature.s = Twist<double>::Zero();
+      out.push_back(g);
+    }
   }
   return out;
 }

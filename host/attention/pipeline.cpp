@@ -54,13 +54,19 @@ FrameResult Pipeline::process(const cv::Mat& bgr, long k, TimeSpan t) {
     r.regions = perception::cluster_regions(r.flow.points, size_, t, p_.regions);
     // New view: the first frame or a cut (most tracked corners lost at once).
     const std::size_t survived = r.flow.points.size();
-    r.new_view = k == 0 || (tracked_before_ >= 40 &&
-                            static_cast<double>(survived) < p_.new_view_survival * static_cast<double>(tracked_before_));
-    tracked_before_ = survived + static_cast<std::size_t>(r.flow.seeded);
+    cv::Mat thumb;
+    cv::resize(grey, thumb, cv::Size(std::max(1, grey.cols / 8), std::max(1, grey.rows / 8)), 0, 0, cv::INTER_AREA);
+    const double mad = thumb_.empty() ? 0.0 : cv::norm(thumb, thumb_, cv::NORM_L1) / static_cast<double>(thumb.total());
+    thumb_ = thumb;
+    const std::size_t now = survived + static_cast<std::size_t>(r.flow.seeded);
+    r.new_view = k == 0 || mad > p_.new_view_difference || (tracked_before_ < 40 && now >= 40) ||
+                 (tracked_before_ >= 40 &&
+                  static_cast<double>(survived) < p_.new_view_survival * static_cast<double>(tracked_before_));
+    tracked_before_ = now;
     if (r.new_view) excite(cv::Rect(0, 0, size_.width, size_.height), p_.new_view_excitation);
     r.ms.regions = ms_since(t0);
     t0 = Clock::now();
-    faces_.track(bgr, grey, k, t);
+    faces_.track(bgr, grey, k, t, r.new_view);
     r.ms.track = ms_since(t0);
     t0 = Clock::now();
     for (const ImageFeature& f : perception::flow_features(r.flow, t)) map_.add(AttentionInput{f, {}, Influence::SceneDynamics, 0});
@@ -75,7 +81,7 @@ FrameResult Pipeline::process(const cv::Mat& bgr, long k, TimeSpan t) {
     r.attention = map_.regions();
     r.ms.attention = ms_since(t0);
     t0 = Clock::now();
-    faces_.detect_in(bgr, grey, r.attention, k, t);
+    faces_.detect_in(bgr, grey, r.attention, k, t, r.new_view);
     r.ms.detect = ms_since(t0);
   }
   r.faces = faces_.faces();

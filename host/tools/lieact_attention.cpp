@@ -1,7 +1,8 @@
 // lieact_attention: perception and attention on a video file or a camera (thesis 4.2.2-4.2.4).
 //
 //   lieact_attention --video <file> | --camera <index> --out <dir> [--full-frame]
-//                    [--frames N] [--tracker camshift|ncc] [--cascade <xml>] [--no-video] [--quiet]
+//                    [--frames N] [--tracker ncc|camshift] [--verify-every N] [--cascade <xml>]
+//                    [--no-video] [--quiet]
 //
 // Writes <dir>/faces.csv (frame,x,y,w,h,source; source detect|track), regions.csv,
 // features.csv (every emitted feature, its values and its wire frame in hex), timing.csv
@@ -34,7 +35,7 @@ using namespace lieact::attention;
 int usage(const char* msg) {
   std::fprintf(stderr,
                "lieact_attention: %s\nusage: lieact_attention --video <file> | --camera <index> --out <dir> "
-               "[--full-frame] [--frames N] [--tracker camshift|ncc] [--cascade <xml>] [--no-video] [--quiet]\n",
+               "[--full-frame] [--frames N] [--tracker ncc|camshift] [--verify-every N] [--cascade <xml>] [--no-video] [--quiet]\n",
                msg);
   return 2;
 }
@@ -63,6 +64,7 @@ int main(int argc, char** argv) {
   std::string video, out_dir, cascade = LIEACT_DEFAULT_CASCADE, tracker = "ncc";
   int camera = -1;
   long max_frames = -1;
+  int verify_every = 0;
   bool full = false, write_video = true, quiet = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -91,6 +93,10 @@ int main(int argc, char** argv) {
       if (!v) return usage("--tracker needs camshift or ncc");
       tracker = v;
       if (tracker != "camshift" && tracker != "ncc") return usage("--tracker is camshift or ncc");
+    } else if (a == "--verify-every") {
+      const char* v = value("n");
+      if (!v || std::strtol(v, nullptr, 10) <= 0) return usage("--verify-every needs a positive count");
+      verify_every = static_cast<int>(std::strtol(v, nullptr, 10));
     } else if (a == "--cascade") { const char* v = value("xml"); if (!v) return usage("--cascade needs a file"); cascade = v; }
     else if (a == "--no-video") write_video = false;
     else if (a == "--quiet") quiet = true;
@@ -129,6 +135,7 @@ int main(int argc, char** argv) {
   pp.full_frame = full;
   pp.faces.cascade = cascade;
   pp.faces.tracker = tracker == "ncc" ? TrackerKind::Ncc : TrackerKind::CamShift;
+  if (verify_every > 0) pp.faces.verify_every = verify_every;
   Pipeline pipe(frame.size(), pp);
   if (!pipe.ready()) return fail("cannot load the cascade '" + cascade + "' (install opencv-data)");
 

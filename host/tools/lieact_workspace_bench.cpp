@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
   full2.print("full frame, 2 threads");
   att1.print("attention (incl. flow + map), 1 thread");
   att2.print("attention (incl. flow + map), 2 threads");
-  early.ms.push_back(0);
-  early.print("- of which flow + attention map");
+  std::sort(early.ms.begin(), early.ms.end());
+  std::printf("| - of which flow + attention map | %.2f | %.2f | %.2f | - |\n", early.ms[early.ms.size() / 2],
+              early.ms[static_cast<std::size_t>(std::round(0.99 * (early.ms.size() - 1)))], early.ms.back());
   return 0;
 }

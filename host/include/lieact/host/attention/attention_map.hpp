@@ -32,6 +32,9 @@ struct AttentionInput {
   cv::Rect2d extent;      ///< the area it covers (px); empty = the point p
   Influence kind = Influence::SceneDynamics;
   double strength = 0.0;  ///< used for Volitional and InhibitionOfReturn; SD uses |s|
+  /// IOR only: true when it comes from a known object (a track, the arm), which marks the
+  /// patches inhibited; false for a detector's "already searched" hold, which only lowers A.
+  bool known = true;
 };
 
 struct AttentionParams {

@@ -33,6 +33,7 @@ struct FaceParams {
   int min_size = 40;            ///< px, smallest face searched
   double face_width_m = 0.16;   ///< assumed face width
   TrackerKind tracker = TrackerKind::Ncc;  ///< NCC wins on Megamind.avi (docs/perception.md)
+  double verify_min = 0.45;     ///< a check searches faces from this fraction of the box
   int verify_every = 8;         ///< frames between cascade checks of a track (in its box)
   int max_misses = 2;           ///< consecutive failed checks that release a track
   double roi_margin = 0.25;     ///< a region of attention is grown by this fraction per side
@@ -67,11 +68,14 @@ class FaceUnit {
 
   /// The cascade on roi of a grey frame (boxes in frame coordinates).
   std::vector<cv::Rect> detect(const cv::Mat& grey, cv::Rect roi, int min_size);
-  /// Advances every track to this frame (bgr, grey) and checks due tracks with the cascade.
-  void track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSpan t);
+  /// Advances every track to this frame (bgr, grey) and checks due tracks with the cascade
+  /// (all of them when check_all, e.g. on a new view).
+  void track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSpan t, bool check_all = false);
   /// Searches the non-inhibited regions of attention; new faces start tracks.
+  /// Searched areas are held (IOR) for search_hold_s; after a new view's search the hold only
+  /// lowers the level, otherwise it also marks the area inhibited (known: nothing new there).
   void detect_in(const cv::Mat& bgr, const cv::Mat& grey, const std::vector<AttentionRegion>& regions, long frame,
-                 TimeSpan t);
+                 TimeSpan t, bool new_view = false);
   /// Baseline: the cascade on the whole frame, no tracking (faces() = this frame's detections).
   void detect_full(const cv::Mat& grey, TimeSpan t);
   /// Feedback for the next attention update: IOR on every track, VE where tracks were released.
@@ -89,6 +93,10 @@ class FaceUnit {
     bool detected = false;
     long last_check = 0;
     int misses = 0;
+    /// Further cascade boxes of the last check around this face (the detector reports a face
+    /// at several scales), relative to box (x, y in box sizes from its corner; w, h in box
+    /// sizes): carried with the track so its output reproduces the detector's.
+    std::vector<cv::Rect2d> extra;
     cv::Mat hist;       ///< CamShift hue histogram
     cv::Mat templ;      ///< NCC template (grey)
     double ref_mass = 0;
@@ -96,6 +104,7 @@ class FaceUnit {
   };
   void start(const cv::Mat& bgr, const cv::Mat& grey, const cv::Rect& box, long frame, TimeSpan t);
   void reinit(Track& tr, const cv::Mat& bgr, const cv::Mat& grey, const cv::Rect& box);
+  static void add_extra(Track& tr, const cv::Rect& found);
   bool step_camshift(Track& tr, const cv::Mat& bgr);
   bool step_ncc(Track& tr, const cv::Mat& grey);
   FaceParams p_;
@@ -103,7 +112,7 @@ class FaceUnit {
   cv::CascadeClassifier cascade_;
   std::vector<Track> tracks_;
   std::vector<cv::Rect2d> released_;
-  struct Searched { cv::Rect2d box; TimeSpan hold; };
+  struct Searched { cv::Rect2d box; TimeSpan hold; bool known; };
   std::vector<Searched> searched_;
   std::vector<Face> full_;  ///< baseline detections of this frame
   bool full_mode_ = false;

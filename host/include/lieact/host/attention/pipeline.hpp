@@ -28,6 +28,9 @@ struct PipelineParams {
   /// survive into the frame) gets volitional excitation over the whole frame, so that what
   /// does not move (a face sitting still) is searched once; strength new_view_excitation.
   double new_view_survival = 0.35;
+  /// ... or the mean absolute grey difference to the previous frame (at 1/8 size) exceeds
+  /// this (a cut the flow does not notice), or the previous frame had almost no corners.
+  double new_view_difference = 25.0;
   double new_view_excitation = 10.0;
 };
 
@@ -73,6 +76,7 @@ class Pipeline {
   FaceUnit faces_;
   std::vector<AttentionInput> pending_;
   std::size_t tracked_before_ = 0;
+  cv::Mat thumb_;  ///< previous frame at 1/8 size (cut detection)
 };
 
 /// Draws a frame's result on a copy of bgr: inhibited patches (red tint), attention levels
