@@ -135,7 +135,8 @@ bool FaceUnit::step_camshift(Track& tr, const cv::Mat& bgr) {
 bool FaceUnit::step_ncc(Track& tr, const cv::Mat& grey) {
   const cv::Rect search = clip(grow(tr.box, 0.35), grey.size());
   if (search.width <= tr.templ.cols || search.height <= tr.templ.rows) return false;
-  const int ds = tr.templ.cols > 60 ? 2 : 1;
+  // Matched at about 40 px template width (cost ~ independent of the face size).
+  const int ds = std::max(1, static_cast<int>(std::lround(tr.templ.cols / 40.0)));
   cv::Mat s = grey(search), t = tr.templ;
   if (ds > 1) {
     cv::resize(s, s, cv::Size(s.cols / ds, s.rows / ds), 0, 0, cv::INTER_AREA);
@@ -164,7 +165,18 @@ void FaceUnit::track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSp
       // Check the track with the cascade in its own neighbourhood (cheap: one small ROI).
       tr.last_check = frame;
       const int ms = std::max(p_.min_size, static_cast<int>(p_.verify_min * std::min(tr.box.width, tr.box.height)));
-      const auto found = detect(grey, clip(grow(tr.box, 0.4), grey.size()), ms);
+      // Large faces are checked at half resolution (same cascade, half the minimum size): a
+      // quarter of the pixels; the boxes are scaled back.
+      const cv::Rect roi = clip(grow(tr.box, 0.4), grey.size());
+      std::vector<cv::Rect> found;
+      if (p_.check_downscale && ms >= 2 * p_.min_size) {
+        cv::Mat half;
+        cv::resize(grey(roi), half, cv::Size(roi.width / 2, roi.height / 2), 0, 0, cv::INTER_AREA);
+        found = detect(half, cv::Rect(0, 0, half.cols, half.rows), ms / 2);
+        for (auto& f : found) f = cv::Rect(roi.x + 2 * f.x, roi.y + 2 * f.y, 2 * f.width, 2 * f.height);
+      } else {
+        found = detect(grey, roi, ms);
+      }
       int best = -1;
       double bi = 0.2;
       for (int i = 0; i < static_cast<int>(found.size()); ++i) {

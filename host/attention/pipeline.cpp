@@ -59,9 +59,14 @@ FrameResult Pipeline::process(const cv::Mat& bgr, long k, TimeSpan t) {
     const double mad = thumb_.empty() ? 0.0 : cv::norm(thumb, thumb_, cv::NORM_L1) / static_cast<double>(thumb.total());
     thumb_ = thumb;
     const std::size_t now = survived + static_cast<std::size_t>(r.flow.seeded);
-    r.new_view = k == 0 || mad > p_.new_view_difference || (tracked_before_ < 40 && now >= 40) ||
-                 (tracked_before_ >= 40 &&
-                  static_cast<double>(survived) < p_.new_view_survival * static_cast<double>(tracked_before_));
+    // A cut (frame difference, lost corners) counts once: not again within 3 frames of the
+    // last new view (fades and cuts span several frames).
+    const bool cut = k - last_new_view_ > 3 &&
+                     (mad > p_.new_view_difference ||
+                      (tracked_before_ >= 40 &&
+                       static_cast<double>(survived) < p_.new_view_survival * static_cast<double>(tracked_before_)));
+    r.new_view = k == 0 || cut || (tracked_before_ < 40 && now >= 40);
+    if (r.new_view) last_new_view_ = k;
     tracked_before_ = now;
     if (r.new_view) excite(cv::Rect(0, 0, size_.width, size_.height), p_.new_view_excitation);
     r.ms.regions = ms_since(t0);

@@ -33,6 +33,7 @@ struct FaceParams {
   int min_size = 40;            ///< px, smallest face searched
   double face_width_m = 0.16;   ///< assumed face width
   TrackerKind tracker = TrackerKind::Ncc;  ///< NCC wins on Megamind.avi (docs/perception.md)
+  bool check_downscale = true;  ///< checks of large tracks at half resolution
   double verify_min = 0.45;     ///< a check searches faces from this fraction of the box
   int verify_every = 8;         ///< frames between cascade checks of a track (in its box)
   int max_misses = 2;           ///< consecutive failed checks that release a track

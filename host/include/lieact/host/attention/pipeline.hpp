@@ -31,7 +31,7 @@ struct PipelineParams {
   /// ... or the mean absolute grey difference to the previous frame (at 1/8 size) exceeds
   /// this (a cut the flow does not notice), or the previous frame had almost no corners.
   double new_view_difference = 25.0;
-  double new_view_excitation = 10.0;
+  double new_view_excitation = 6.0;  ///< above threshold once; decayed and held, below it next frame
 };
 
 /// Milliseconds per stage; total() is their sum (the cost of the perception per frame).
@@ -77,6 +77,7 @@ class Pipeline {
   std::vector<AttentionInput> pending_;
   std::size_t tracked_before_ = 0;
   cv::Mat thumb_;  ///< previous frame at 1/8 size (cut detection)
+  long last_new_view_ = -1000;
 };
 
 /// Draws a frame's result on a copy of bgr: inhibited patches (red tint), attention levels
