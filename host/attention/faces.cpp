@@ -167,7 +167,7 @@ void FaceUnit::track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSp
       const int ms = std::max(p_.min_size, static_cast<int>(p_.verify_min * std::min(tr.box.width, tr.box.height)));
       // Large faces are checked at half resolution (same cascade, half the minimum size): a
       // quarter of the pixels; the boxes are scaled back.
-      const cv::Rect roi = clip(grow(tr.box, 0.4), grey.size());
+      const cv::Rect roi = clip(grow(tr.box, p_.check_grow), grey.size());
       std::vector<cv::Rect> found;
       if (p_.check_downscale && ms >= 2 * p_.min_size) {
         cv::Mat half;

@@ -34,6 +34,7 @@ struct FaceParams {
   double face_width_m = 0.16;   ///< assumed face width
   TrackerKind tracker = TrackerKind::Ncc;  ///< NCC wins on Megamind.avi (docs/perception.md)
   bool check_downscale = true;  ///< checks of large tracks at half resolution
+  double check_grow = 0.4;      ///< a check searches the box grown by this per side
   double verify_min = 0.45;     ///< a check searches faces from this fraction of the box
   int verify_every = 8;         ///< frames between cascade checks of a track (in its box)
   int max_misses = 2;           ///< consecutive failed checks that release a track
