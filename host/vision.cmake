@@ -27,6 +27,7 @@ target_link_libraries(lieact_host_vision PUBLIC lieact::core ${OpenCV_LIBS} Thre
 # Tools and tests use the vision data from the Debian packages' installed paths.
 set(LIEACT_OPENCV_DATA "/usr/share/doc/opencv-doc/examples/data" CACHE PATH "opencv-doc example data (videos, stills)")
 set(LIEACT_OPENCV_CASCADES "/usr/share/opencv4" CACHE PATH "opencv-data cascades")
+set(LIEACT_VISP_IMAGES "/usr/share/visp-images-data/ViSP-images" CACHE PATH "visp-images-data stills")
 add_executable(lieact_attention tools/lieact_attention.cpp)
 target_compile_definitions(lieact_attention PRIVATE
   LIEACT_DEFAULT_CASCADE="${LIEACT_OPENCV_CASCADES}/haarcascades/haarcascade_frontalface_default.xml")

@@ -7,7 +7,10 @@
 #include <lieact/host/attention/pipeline.hpp>
 #include <lieact/wire/codec.hpp>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+
+#include <algorithm>
 
 #include <sys/wait.h>
 
@@ -269,4 +272,54 @@ LIEACT_TEST(tool_refuses_bad_input_clearly) {
   LIEACT_CHECK(run_tool("--camera x --out " + out, err) == 2);
   LIEACT_CHECK(run_tool("--video " + kData + "/Megamind.avi", err) == 2);
   std::filesystem::remove_all(out);
+}
+
+LIEACT_TEST(still_scene_is_searched_once_then_only_tracked) {
+  // visp-images-data: a still with 1927's Solvay conference and ground-truth face boxes (four
+  // corners each, row col). Frame 0 is a new view (whole frame searched); the same still again
+  // has no motion, so no region is searched again: faces are only tracked and checked.
+  const std::string dir = LIEACT_VISP_IMAGES "/faces";
+  cv::Mat img = cv::imread(dir + "/1280px-Solvay_conference_1927.png", cv::IMREAD_COLOR);
+  LIEACT_CHECK(!img.empty());
+  std::vector<cv::Rect> truth;
+  {
+    std::ifstream f(dir + "/ground_truth_detection.txt");
+    std::string name;
+    while (f >> name) {
+      int r[4], c[4];
+      for (int i = 0; i < 4; ++i) f >> r[i] >> c[i];
+      const int x0 = std::min({c[0], c[1], c[2], c[3]}), x1 = std::max({c[0], c[1], c[2], c[3]});
+      const int y0 = std::min({r[0], r[1], r[2], r[3]}), y1 = std::max({r[0], r[1], r[2], r[3]});
+      truth.emplace_back(x0, y0, x1 - x0, y1 - y0);
+    }
+  }
+  LIEACT_CHECK(truth.size() >= 10);
+  PipelineParams pp;
+  pp.faces.cascade = std::string(LIEACT_OPENCV_CASCADES) + "/haarcascades/haarcascade_frontalface_default.xml";
+  Pipeline pipe(img.size(), pp);
+  long later_pixels = 0, first_pixels = 0;
+  std::size_t found = 0, tracked_last = 0;
+  for (long k = 0; k < 6; ++k) {
+    const FrameResult r = pipe.process(img, k, perception::frame_span(k, kDt));
+    if (k == 0) {
+      first_pixels = r.face_stats.cascade_pixels;
+      for (const cv::Rect& t : truth)
+        for (const Face& f : r.faces)
+          if (iou(t, f.box) >= 0.4) {
+            ++found;
+            break;
+          }
+    } else {
+      later_pixels += r.face_stats.cascade_pixels;
+      tracked_last = r.faces.size();
+    }
+  }
+  print_u64("ground-truth faces", truth.size());
+  print_u64("found on the new view (IoU >= 0.4)", found);
+  print_value("cascade pixels per later frame / first frame", static_cast<double>(later_pixels) / 5.0 / static_cast<double>(first_pixels));
+  LIEACT_CHECK(first_pixels == static_cast<long>(img.total()));
+  LIEACT_CHECK(found * 10 >= truth.size() * 7);  // the cascade's own recall on this still
+  LIEACT_CHECK(tracked_last >= found);
+  // Nothing moves: later frames only run the tracks' checks (every 8 frames: none in 1..5).
+  LIEACT_CHECK_LE(static_cast<double>(later_pixels), 0.05 * static_cast<double>(first_pixels));
 }

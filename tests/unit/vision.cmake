@@ -6,6 +6,7 @@ if(TARGET lieact_host_vision AND TARGET lieact_attention)
   set(_vision_defs
     LIEACT_OPENCV_DATA="${LIEACT_OPENCV_DATA}"
     LIEACT_OPENCV_CASCADES="${LIEACT_OPENCV_CASCADES}"
+    LIEACT_VISP_IMAGES="${LIEACT_VISP_IMAGES}"
     LIEACT_ATTENTION_TOOL="$<TARGET_FILE:lieact_attention>")
   lieact_add_suite(test_perception HOST_ONLY NO_SANITIZE SOURCES perception.cpp LIBS lieact::host_vision TIMEOUT 120)
   lieact_add_suite(test_attention HOST_ONLY NO_SANITIZE SOURCES attention.cpp LIBS lieact::host_vision TIMEOUT 120)
