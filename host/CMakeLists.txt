@@ -26,6 +26,7 @@ if(TARGET lieact::mbedcrypto)
   target_link_libraries(lieact_host_secure_link PUBLIC lieact_host_session lieact_host_stream lieact::mbedcrypto
                         PRIVATE lieact_test_warnings)
 endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/vision.cmake)
 
 find_package(nlohmann_json 3 QUIET)
 if(NOT nlohmann_json_FOUND)
