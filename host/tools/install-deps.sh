@@ -7,7 +7,7 @@ packages=(
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
   g++-aarch64-linux-gnu qemu-user-static
   libeigen3-dev libcmocka-dev libbenchmark-dev liborocos-kdl-dev nlohmann-json3-dev
-  clang-14 libclang-rt-14-dev rt-tests python3
+  clang-14 libclang-rt-14-dev rt-tests python3 ccache
   libmbedtls-dev
   libopencv-dev opencv-data opencv-doc visp-images-data
 )
