@@ -315,6 +315,28 @@ LIEACT_TEST(host_stream_session_against_a_fake_controller) {
   lieact::test::print(os.str().c_str());
 }
 
+// A controller that exits with frames of ours still unread resets the connection (the kernel
+// turns close with a non-empty receive queue into ECONNRESET for the peer). That is the end of
+// the link like an orderly close, not an error: poll() returns false and does not throw
+// (found by CI: hil_linux failed with "recv: Connection reset by peer" after a complete run).
+LIEACT_TEST(host_stream_peer_reset_is_a_close) {
+  int sv[2];
+  LIEACT_CHECK(socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) == 0);
+  ls::Link link(sv[0], false, "socketpair");
+  const std::uint8_t bytes[64] = {1, 2, 3};
+  link.send_raw(bytes, sizeof bytes);  // left unread by the peer
+  ::close(sv[1]);
+  bool threw = false;
+  bool open = true;
+  try {
+    open = link.poll(100'000'000, [](const std::uint8_t*, std::size_t) {}, [](lieact::wire::CobsError) {});
+  } catch (const std::exception&) {
+    threw = true;
+  }
+  LIEACT_CHECK(!threw);
+  LIEACT_CHECK(!open);
+}
+
 LIEACT_TEST(host_stream_over_a_pty) {
   const int master = posix_openpt(O_RDWR | O_NOCTTY);
   LIEACT_CHECK(master >= 0);

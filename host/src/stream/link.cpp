@@ -142,6 +142,10 @@ bool Link::poll(std::int64_t timeout_ns, const Deframer::FrameFn& on_frame, cons
     if (n < 0) {
       if (errno == EAGAIN || errno == EINTR) return true;
       if (errno == ECONNREFUSED) return true;  // UDP: peer port closed
+      // Stream peer gone: a controller that exits with our frames still unread in its socket
+      // resets the connection instead of closing it. The same as an orderly close (n == 0):
+      // the caller decides whether it came early (StreamSession::closed_early).
+      if (errno == ECONNRESET && !datagram_) return false;
       fail("recv " + desc_);
     }
     if (n == 0 && !datagram_) return false;
