@@ -26,7 +26,6 @@
 #include "motion_support.hpp"
 
 #include <cmath>
-#include <cstdio>
 
 using namespace lieact;
 using namespace lieact::motion_test;
@@ -131,8 +130,12 @@ double floor_ang(const Walk& w) { return kFloorJerk * w.lim.j_ang * w.T * w.T * 
 struct Worst {
   double walk_ratio = 0, drift_ratio = 0, fd = 0, state = 0;
   void print(const char* what) const {
-    std::printf("motion %s: worst error / reference %.3f, worst second / first half %.3f, fd %.6f, state %.6f\n",
-                what, walk_ratio, drift_ratio, fd, state);
+    lieact::test::print(what);
+    lieact::test::print("\n");
+    lieact::test::print_value("  worst error / reference", walk_ratio);
+    lieact::test::print_value("  worst second / first half", drift_ratio);
+    lieact::test::print_value("  finite-difference limit ratio (double)", fd);
+    lieact::test::print_value("  own-state limit ratio (float)", state);
   }
 };
 
@@ -149,9 +152,13 @@ void check_walk(const Walk& w, std::uint64_t seed, Worst& worst) {
     // No drift: the second half is bounded like the first (or by the reference's own second half).
     const double drift_bound = std::fmax(kDriftSlack * e.first, kWalkFactor * refs[part]->second) + floors[part];
     if (!(e.max() <= bound) || !(e.second <= drift_bound)) {
-      std::printf("walk seed %llu dims %d kind %d step %.3g T %.3g part %d: max %.4g (ref %.4g), halves %.4g %.4g\n",
-                  static_cast<unsigned long long>(seed), w.dims, w.kind, w.step, w.T, part, e.max(),
-                  refs[part]->max(), e.first, e.second);
+      lieact::test::print_u64("walk out of bound: seed", seed);
+      lieact::test::print_value("  dims", w.dims);
+      lieact::test::print_value("  kind", w.kind);
+      lieact::test::print_value("  step", w.step);
+      lieact::test::print_value("  T", w.T);
+      lieact::test::print_value("  part", part);
+      lieact::test::print_value("  reference max", refs[part]->max());
     }
     LIEACT_CHECK_LE(e.max(), bound);
     LIEACT_CHECK_LE(e.second, drift_bound);
@@ -205,7 +212,11 @@ void check_jitter(Rng& rng, bool fixed_limits, int cycles, double& worst_margin)
   const double fl = floor_lin(w) + (std::is_same_v<S, float> ? 1e-6 : 0.0);
   const double fa = floor_ang(w) + (std::is_same_v<S, float> ? 1e-6 : 0.0);
   if (!(far_lin <= bound_lin + fl) || !(far_ang <= bound_ang + fa)) {
-    std::printf("jitter T %.3g r %.3g far %.4g, r_ang %.3g far %.4g lim %g %g %g %g %g %g\n", w.T, rad, far_lin, rad_ang, far_ang, w.lim.v_lin, w.lim.a_lin, w.lim.j_lin, w.lim.v_ang, w.lim.a_ang, w.lim.j_ang);
+    lieact::test::print_value("jitter out of bound: T", w.T);
+    lieact::test::print_value("  radius", rad);
+    lieact::test::print_value("  radius (rotation)", rad_ang);
+    lieact::test::print_value("  j_lin", w.lim.j_lin);
+    lieact::test::print_value("  j_ang", w.lim.j_ang);
   }
   LIEACT_CHECK_LE(far_lin, bound_lin + fl);
   LIEACT_CHECK_LE(far_ang, bound_ang + fa);
@@ -226,7 +237,7 @@ LIEACT_TEST(motion_jitter_walks_issue_limits) {
     const Walk w = random_walk(rng, true, walk_cycles());
     check_walk<double>(w, rng.next_u64(), worst);
   }
-  worst.print("walks (issue limits, double)");
+  worst.print("motion walks (issue limits, double):");
 }
 
 LIEACT_TEST(motion_jitter_walks_random_limits) {
@@ -237,7 +248,7 @@ LIEACT_TEST(motion_jitter_walks_random_limits) {
     const Walk w = random_walk(rng, false, walk_cycles());
     check_walk<double>(w, rng.next_u64(), worst);
   }
-  worst.print("walks (random limits, double)");
+  worst.print("motion walks (random limits, double):");
 }
 
 LIEACT_TEST(motion_jitter_walks_float) {
@@ -249,7 +260,7 @@ LIEACT_TEST(motion_jitter_walks_float) {
     w.step = std::fmax(w.step, 1e-5);  // float: the walk well above the format's rounding of poses
     check_walk<float>(w, rng.next_u64(), worst);
   }
-  worst.print("walks (float)");
+  worst.print("motion walks (float):");
 }
 
 LIEACT_TEST(motion_jitter_white_noise) {
@@ -258,5 +269,6 @@ LIEACT_TEST(motion_jitter_white_noise) {
   const int n = cases(12, 2);
   for (int c = 0; c < n; ++c) check_jitter<double>(rng, c % 2 == 0, walk_cycles() / 2, worst_d);
   for (int c = 0; c < n / 2 + 1; ++c) check_jitter<float>(rng, c % 2 == 0, walk_cycles() / 2, worst_f);
-  std::printf("motion jitter: worst excursion / its bound (without the floor): double %.3f, float %.3f\n", worst_d, worst_f);
+  lieact::test::print_value("motion jitter: worst excursion / its bound (without the floor), double", worst_d);
+  lieact::test::print_value("motion jitter: worst excursion / its bound (without the floor), float", worst_f);
 }

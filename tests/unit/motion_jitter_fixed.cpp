@@ -18,7 +18,6 @@
 #include <lieact/scalar/wide_fixed.hpp>
 
 #include <cmath>
-#include <cstdio>
 
 using namespace lieact;
 using namespace lieact::motion_test;
@@ -120,9 +119,13 @@ LIEACT_TEST(motion_jitter_fixed_walks) {
         const double bound = 3.0 * rf[part]->max() + fl[part];
         const double drift = std::fmax(1.5 * e->first, 3.0 * rf[part]->second) + fl[part];
         if (!(e->max() <= bound) || !(e->second <= drift)) {
-          std::printf("case %d dims %d kind %d step %.3g part %d %s: max %.4g (ref %.4g) halves %.4g %.4g\n", c, dims,
-                      kind, step, part, e == eq[part] ? "fixed" : "double", e->max(), rf[part]->max(), e->first,
-                      e->second);
+          lieact::test::print_value("fixed jitter walk out of bound: case", c);
+          lieact::test::print_value("  dims", dims);
+          lieact::test::print_value("  kind", kind);
+          lieact::test::print_value("  step", step);
+          lieact::test::print_value("  part", part);
+          lieact::test::print(e == eq[part] ? "  fixed\n" : "  double\n");
+          lieact::test::print_value("  reference max", rf[part]->max());
         }
         LIEACT_CHECK_LE(e->max(), bound);
         LIEACT_CHECK_LE(e->second, drift);
@@ -133,6 +136,8 @@ LIEACT_TEST(motion_jitter_fixed_walks) {
     }
   }
   LIEACT_CHECK_LE(worst_state, 1.0 + 1e-6);
-  std::printf("motion jitter fixed: worst error / reference: fixed %.3f, double %.3f; |fixed - double| / reference %.3f; own-state limit ratio %.6f\n",
-              worst_ratio_q, worst_ratio_d, worst_gap, worst_state);
+  lieact::test::print_value("motion jitter fixed: worst error / reference, fixed", worst_ratio_q);
+  lieact::test::print_value("motion jitter fixed: worst error / reference, double", worst_ratio_d);
+  lieact::test::print_value("motion jitter fixed: |fixed - double| / reference", worst_gap);
+  lieact::test::print_value("motion jitter fixed: own-state limit ratio", worst_state);
 }
