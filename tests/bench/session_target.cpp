@@ -159,7 +159,7 @@ int main() {
       g_sink = g_sink + static_cast<std::uint32_t>(s.size);
     });
   }
-  report("seal status (124 B v1, 152 B v2)", calls);
+  report("seal status (144 B v1, 172 B v2)", calls);
 
   // Handshake on the controller: a Hello, then the Accept (one fresh session state).
   std::uint8_t nh[kNonceSize] = {}, nc[kNonceSize] = {}, hello[kMaxSessionFrameSize];
