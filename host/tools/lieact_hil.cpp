@@ -79,27 +79,15 @@ void remove_tmp() {
 }
 
 double number_arg(const std::string& opt, const std::string& v) {
-  std::size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (v.empty() || used != v.size() || !std::isfinite(x)) die("bad value '" + v + "' for " + opt + " (a number)");
-  return x;
+  const std::optional<double> x = lieact::host::stream::parse_number(v);
+  if (!x) die("bad value '" + v + "' for " + opt + " (a number)");
+  return *x;
 }
 
 std::uint64_t unsigned_arg(const std::string& opt, const std::string& v) {
-  std::size_t used = 0;
-  std::uint64_t x = 0;
-  try {
-    x = std::stoull(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (v.empty() || used != v.size() || v[0] == '-') die("bad value '" + v + "' for " + opt + " (an unsigned integer)");
-  return x;
+  const std::optional<std::uint64_t> x = lieact::host::stream::parse_unsigned(v);
+  if (!x) die("bad value '" + v + "' for " + opt + " (an unsigned integer)");
+  return *x;
 }
 
 Options parse(int argc, char** argv) {

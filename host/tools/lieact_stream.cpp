@@ -36,30 +36,17 @@ int usage(const char* msg) {
 
 /// A whole-token number of an option, or an error naming the option and the value.
 double number_arg(const std::string& opt, const std::string& v, double lo, double hi) {
-  std::size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (v.empty() || used != v.size() || !std::isfinite(x) || x < lo || x > hi)
+  const std::optional<double> x = lieact::host::stream::parse_number(v);
+  if (!x || *x < lo || *x > hi)
     throw std::runtime_error("bad value '" + v + "' for " + opt + " (a number in [" + std::to_string(lo) + ", " +
                              std::to_string(hi) + "])");
-  return x;
+  return *x;
 }
 
 std::uint64_t unsigned_arg(const std::string& opt, const std::string& v) {
-  std::size_t used = 0;
-  std::uint64_t x = 0;
-  try {
-    x = std::stoull(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (v.empty() || used != v.size() || v[0] == '-')
-    throw std::runtime_error("bad value '" + v + "' for " + opt + " (an unsigned integer)");
-  return x;
+  const std::optional<std::uint64_t> x = lieact::host::stream::parse_unsigned(v);
+  if (!x) throw std::runtime_error("bad value '" + v + "' for " + opt + " (an unsigned integer)");
+  return *x;
 }
 
 }  // namespace

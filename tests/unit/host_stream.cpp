@@ -319,6 +319,21 @@ LIEACT_TEST(host_stream_session_against_a_fake_controller) {
 // turns close with a non-empty receive queue into ECONNRESET for the peer). That is the end of
 // the link like an orderly close, not an error: poll() returns false and does not throw
 // (found by CI: hil_linux failed with "recv: Connection reset by peer" after a complete run).
+// The one number reader of scenario files and tool options: whole tokens only.
+LIEACT_TEST(host_stream_number_tokens) {
+  LIEACT_CHECK(ls::parse_number("2.5") == 2.5);
+  LIEACT_CHECK(ls::parse_number("-1e-3") == -1e-3);
+  LIEACT_CHECK(ls::parse_number("1e300") == 1e300);
+  for (const char* bad : {"", "abc", "1.5x", " 1", "nan", "inf", "-inf", "1e999"}) {
+    LIEACT_CHECK(!ls::parse_number(bad).has_value());
+  }
+  LIEACT_CHECK(ls::parse_unsigned("42") == 42u);
+  LIEACT_CHECK(ls::parse_unsigned("18446744073709551615") == 18446744073709551615ull);
+  for (const char* bad : {"", "-1", "+1", "12abc", "18446744073709551616", "1.5", "abc"}) {
+    LIEACT_CHECK(!ls::parse_unsigned(bad).has_value());
+  }
+}
+
 LIEACT_TEST(host_stream_peer_reset_is_a_close) {
   int sv[2];
   LIEACT_CHECK(socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) == 0);

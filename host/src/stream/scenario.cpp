@@ -2,6 +2,7 @@
 #include <lieact/host/stream/scenario.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -30,16 +31,9 @@ TimeNs ms_to_ns(double ms) { return static_cast<TimeNs>(std::llround(ms * 1e6));
 
 /// A number token of a scenario line, or an error naming the file and the line.
 double number(const std::string& tok, const std::string& where, const char* what) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(tok, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != tok.size() || tok.empty() || !std::isfinite(v))
-    throw std::runtime_error(where + ": bad number '" + tok + "' (" + what + ")");
-  return v;
+  const std::optional<double> v = parse_number(tok);
+  if (!v) throw std::runtime_error(where + ": bad number '" + tok + "' (" + what + ")");
+  return *v;
 }
 
 /// A time in ms of a scenario line as ns: |t| at most kScenarioMaxMs (about 1.2 days; far
@@ -258,6 +252,33 @@ Scenario builtin_scenario(const std::string& name, double rate_hz) {
     throw std::runtime_error("unknown built-in scenario '" + name + "' (move, workspace, stale, malformed, all)");
   }
   return sc;
+}
+
+std::optional<double> parse_number(const std::string& tok) noexcept {
+  // (std::stod would skip leading white space: a token has none)
+  if (tok.empty() || std::isspace(static_cast<unsigned char>(tok[0])) != 0) return std::nullopt;
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(tok, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used != tok.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+std::optional<std::uint64_t> parse_unsigned(const std::string& tok) noexcept {
+  if (tok.empty() || tok[0] < '0' || tok[0] > '9') return std::nullopt;  // no sign, no white space
+  std::size_t used = 0;
+  std::uint64_t v = 0;
+  try {
+    v = std::stoull(tok, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used != tok.size()) return std::nullopt;
+  return v;
 }
 
 }  // namespace lieact::host::stream

@@ -21,6 +21,7 @@
 /// sequence, with stop and reset at the end).
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,14 @@ struct Scenario {
 };
 
 /// Parses the text format; throws std::runtime_error naming the line on bad input.
+/// The whole token as a finite number, or nothing (empty, leading white space, trailing
+/// characters, NaN or infinite, out of double's range): the one number reader of the scenario files and of the
+/// tools' options, so every one of them refuses the same inputs.
+std::optional<double> parse_number(const std::string& tok) noexcept;
+/// The whole token as an unsigned 64-bit integer, or nothing (empty, a sign, white space,
+/// trailing characters, out of range).
+std::optional<std::uint64_t> parse_unsigned(const std::string& tok) noexcept;
+
 Scenario parse_scenario(const std::string& text, const std::string& name = "file");
 Scenario load_scenario_file(const std::string& path);
 
