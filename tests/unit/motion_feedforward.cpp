@@ -130,8 +130,13 @@ LIEACT_TEST(motion_feedforward_reversal_and_jump) {
     const Vec3<double> w2 = unit3(rng) * kLim.v_ang * rng.uniform(0.1, 0.9);
     g.set_target(jump, twist_of(w2, pdot2, jump.translation()));
     // A jump of up to 50 m while the target keeps moving: give it the time of the distance.
+    // The velocity change (up to 1.8 V relative) first carries the frame past the target;
+    // it comes back at the speed the goal leaves its axis: a part off its line runs the
+    // per-axis law, whose share c_i V on an axis with goal speed u_i exceeds |u_i| by as
+    // little as 3.4 % of V at |u| = 0.9 V (docs/motion.md). Measured over seeds 1-40: at
+    // most 13 s; the ball law of the along/cross-track decomposition needed 6 s.
     const double d = lin_err(g.pose(), jump);
-    const int kmax = 6000 + static_cast<int>(3.0 * d / (kLim.v_lin * 0.1) / kT);
+    const int kmax = 20000 + static_cast<int>(3.0 * d / (kLim.v_lin * 0.1) / kT);
     int k = 0;
     for (; k < kmax; ++k) {
       fd.add(g.step().pose);

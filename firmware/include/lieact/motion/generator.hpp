@@ -560,7 +560,8 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
       p_ = p_ + dp;
       if (moving_) target_p_ = target_p_ + T * u_lin_;
       e_lin_ = target_p_ - p_;
-      SO3<P> r = SO3<P>::exp(phi) * pose_.rotation();
+      // (A rotation at rest, phi = 0 exactly, keeps R: no exp.)
+      SO3<P> r = motion::all_zero(phi) ? pose_.rotation() : SO3<P>(SO3<P>::exp(phi) * pose_.rotation());
       if ((++cycles_ & 63u) == 0u) r = r.reorthonormalized();
       pose_ = Pose(r, p_);
       if (moving_) {
@@ -580,7 +581,7 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
       p_ = Vec(target_p_ - e_lin_) + Vec(e_carry_ - tp_carry_);
       // E' = exp(phi_t) E exp(-phi), R_t' = exp(phi_t) R_t; the emitted rotation
       // E'^-1 R_t' = exp(phi) R, the matrix of a unit quaternion.
-      Quaternion<S> q = q_err_ * Quaternion<S>::exp(-phi);
+      Quaternion<S> q = motion::all_zero(phi) ? q_err_ : Quaternion<S>(q_err_ * Quaternion<S>::exp(-phi));
       if (moving_) {
         const Quaternion<S> qt = Quaternion<S>::exp(Vec(T * u_ang_));
         q = qt * q;
@@ -603,7 +604,7 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
     const Vec phi_s = phi + phi_carry_;
     const Vec3<P> phi_p = phi_s.template cast<P>();
     phi_carry_ = phi_s - phi_p.template cast<S>();
-    SO3<P> r = SO3<P>::exp(phi_p) * pose_.rotation();
+    SO3<P> r = motion::all_zero(phi_p) ? pose_.rotation() : SO3<P>(SO3<P>::exp(phi_p) * pose_.rotation());
     if ((++cycles_ & 63u) == 0u) r = r.reorthonormalized();
     pose_ = Pose(r, p_.template cast<P>());
     if (moving_) {

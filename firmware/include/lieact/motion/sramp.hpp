@@ -28,7 +28,8 @@
 ///     with D the distance of the time-optimal stop under (A, J) (ERRATA 4.29: it accounts for
 ///     the acceleration already built up), is increasing in j. Take j = hi if P(hi) <= g,
 ///     j = lo if P(lo) >= g, else the root of P(j) = g by a fixed number of Illinois steps.
-/// Cost: a fixed maximum of evaluations (kRootIterations + 3), no data-dependent loops.
+/// Cost: a fixed maximum of evaluations (the root steps, kRootIterations by default, + 3),
+/// no data-dependent loops.
 
 namespace lieact::motion {
 
@@ -275,12 +276,12 @@ bool deadbeat_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
                            hi, j_out);
 }
 
-/// Root of the increasing function f on [lo, hi] with f(lo) < 0 < f(hi): Illinois steps,
-/// a fixed count; returns the lower bracket end (f <= 0) if `low_side`, else the upper one.
+/// Root of the increasing function f on [lo, hi] with f(lo) < 0 < f(hi): `iterations`
+/// Illinois steps, then the secant estimate inside the final bracket.
 template <typename S, class F>
-S illinois_root(F&& f, S lo, S hi, S flo, S fhi, bool low_side) noexcept {
+S illinois_root(F&& f, S lo, S hi, S flo, S fhi, int iterations) noexcept {
   int side = 0;
-  for (int it = 0; it < kRootIterations; ++it) {
+  for (int it = 0; it < iterations; ++it) {
     const S den = fhi - flo;
     S m = den > lit<S>(0.0) ? (lo * fhi - hi * flo) / den : lit<S>(0.5) * (lo + hi);
     if (!(m > lo && m < hi)) m = lit<S>(0.5) * (lo + hi);
@@ -298,7 +299,6 @@ S illinois_root(F&& f, S lo, S hi, S flo, S fhi, bool low_side) noexcept {
       side = 1;
     }
   }
-  (void)low_side;
   // Final secant estimate inside the bracket (closer than either end).
   const S den = fhi - flo;
   const S m = den > lit<S>(0.0) ? (lo * fhi - hi * flo) / den : lit<S>(0.5) * (lo + hi);
@@ -319,7 +319,8 @@ S illinois_root(F&& f, S lo, S hi, S flo, S fhi, bool low_side) noexcept {
 /// velocity to zero (u = 0 for a protective stop).
 template <typename S>
 S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
-              AxisMode mode = AxisMode::Track, S u = lit<S>(0.0)) noexcept {
+              AxisMode mode = AxisMode::Track, S u = lit<S>(0.0),
+              int iterations = kRootIterations) noexcept {
   const S uu = clamp_to(u, -lim.v, lim.v);
   const AxisState<S> xr{x.p - goal, x.v - uu, x.a};
   const S vhi = lim.v - uu;
@@ -373,7 +374,7 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
       f_hi = fk;
     }
   }
-  return illinois_root(f, lo, hi, f_lo, f_hi, xr.p <= lit<S>(0.0));
+  return illinois_root(f, lo, hi, f_lo, f_hi, iterations);
 }
 
 }  // namespace lieact::motion

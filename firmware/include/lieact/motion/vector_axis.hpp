@@ -26,6 +26,19 @@
 namespace lieact::motion {
 
 inline constexpr int kNetIterations = 8;
+/// Root steps of the 1-D laws of the per-axis law (per_axis_jerk): two Illinois steps and
+/// the final secant estimate. The jerk's residual error is corrected by the next cycle's
+/// re-plan; the tracking of walks, jitter, circles and jumps is the same to three digits as
+/// with kRootIterations (bench_motion_tracking), and rest-to-rest motions, whose optimality
+/// depends on the root, stay on the line law with the full count.
+inline constexpr int kAxisRootIterations = 2;
+
+/// Every component exactly zero.
+template <typename T>
+bool all_zero(const Vec3<T>& x) noexcept {
+  const T z(0);
+  return x(0) == z && x(1) == z && x(2) == z;
+}
 
 /// |x|. Bounded (fixed-point) scalars: ScalarTraits::hypot3, exact sum of squares and one
 /// rounding, since |x|^2 of a small vector vanishes in the format (|x| = 1e-5 has |x|^2 = 0.4
@@ -109,6 +122,8 @@ template <typename S>
 Vec3<S> safe_jerk(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j_des,
                   const AxisLimits<S>& h, S T) noexcept {
   using ST = ScalarTraits<S>;
+  // At rest with nothing asked (a part at its goal): rest is inside E.
+  if (all_zero(j_des) && all_zero(a) && all_zero(v)) return j_des;
   const S na = norm_of(a);
   const S slack = lit<S>(64.0) * ST::epsilon();
   if (na > h.a * (lit<S>(1.0) + slack)) return a * (-h.j / na);
@@ -255,7 +270,8 @@ Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, cons
   Vec3<S> j;
   for (int i = 0; i < 3; ++i) {
     const AxisLimits<S> li{w.v * c(i), w.a * c(i), w.j * c(i)};
-    j(i) = choose_jerk(AxisState<S>{lit<S>(0.0), v(i), a(i)}, e(i), li, T, AxisMode::Track, u(i));
+    j(i) = choose_jerk(AxisState<S>{lit<S>(0.0), v(i), a(i)}, e(i), li, T, AxisMode::Track, u(i),
+                       kAxisRootIterations);
   }
   return j;
 }
