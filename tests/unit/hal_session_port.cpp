@@ -11,6 +11,7 @@
 #include <lieact/wire/clock_sync.hpp>
 #include <lieact/wire/hmac_sha256.hpp>
 #include <lieact_test/test.hpp>
+#include <lieact_test/frames.hpp>
 
 #include <cstring>
 
@@ -72,15 +73,7 @@ struct Rig {
     link.transfer();
   }
   /// Writes frame f COBS-encoded between delimiters on the host end.
-  void send_raw(const std::uint8_t* f, std::size_t n) {
-    std::uint8_t enc[400];
-    enc[0] = 0;
-    const auto r = wire::cobs_encode(f, n, enc + 1, sizeof enc - 2);
-    LIEACT_CHECK(r.ok());
-    enc[r.size + 1] = 0;
-    std::size_t w = 0;
-    LIEACT_CHECK(link.b().write(enc, r.size + 2, w) == HalStatus::Ok && w == r.size + 2);
-  }
+  void send_raw(const std::uint8_t* f, std::size_t n) { test::write_frame_whole(link.b(), f, n); }
   std::size_t seal(const std::uint8_t* inner, std::size_t n, std::uint8_t* out) {
     const wire::Sealed s = host.seal(inner, n, out, wire::kMaxSessionFrameSize);
     LIEACT_CHECK(s.ok());
@@ -256,14 +249,8 @@ LIEACT_TEST(session_port_stop_behind_noise_in_one_poll) {
   WireLink<float, Sink> wl(port, clock, sink);
   LIEACT_CHECK(link.a().start(115200) == HalStatus::Ok && link.b().start(115200) == HalStatus::Ok);
   LIEACT_CHECK(ctrl.set_key(kKeyId, kKey, sizeof kKey) && host.set_key(kKeyId, kKey, sizeof kKey));
-  std::uint8_t nh[wire::kNonceSize] = {1, 2, 3}, f[wire::kMaxSessionFrameSize + 8], enc[400];
-  auto send = [&](const std::uint8_t* p, std::size_t n) {
-    enc[0] = 0;
-    const auto r = wire::cobs_encode(p, n, enc + 1, sizeof enc - 2);
-    enc[r.size + 1] = 0;
-    std::size_t w = 0;
-    LIEACT_CHECK(link.b().write(enc, r.size + 2, w) == HalStatus::Ok);
-  };
+  std::uint8_t nh[wire::kNonceSize] = {1, 2, 3}, f[wire::kMaxSessionFrameSize + 8];
+  auto send = [&](const std::uint8_t* p, std::size_t n) { test::write_frame_whole(link.b(), p, n); };
   wire::Sealed s = host.hello(nh, f, sizeof f);
   send(f, s.size);
   link.transfer();

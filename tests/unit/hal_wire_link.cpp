@@ -9,6 +9,7 @@
 #include <lieact/hal/wire_link.hpp>
 #include <lieact/kinematics/models/ur5.hpp>
 #include <lieact_test/test.hpp>
+#include <lieact_test/frames.hpp>
 
 #include <cstring>
 
@@ -41,13 +42,7 @@ using Link = SimSerialLink<512, 512>;
 /// Writes frame bytes COBS-encoded with delimiters from the peer end.
 template <class End>
 void send_frame(End& end, const std::uint8_t* f, std::size_t n) {
-  std::uint8_t enc[400];
-  enc[0] = 0;
-  const auto r = wire::cobs_encode(f, n, enc + 1, sizeof enc - 2);
-  LIEACT_CHECK(r.ok());
-  enc[r.size + 1] = 0;
-  std::size_t w = 0;
-  LIEACT_CHECK(end.write(enc, r.size + 2, w) == HalStatus::Ok && w == r.size + 2);
+  test::write_frame_whole(end, f, n);
 }
 
 std::size_t feature_frame(std::uint8_t* out, std::size_t cap, float x) {

@@ -9,6 +9,7 @@
 #include <lieact/host/secure_link.hpp>
 #include <lieact/wire/clock_sync.hpp>
 #include <lieact_test/test.hpp>
+#include <lieact_test/frames.hpp>
 
 #include <sys/socket.h>
 #include <unistd.h>
@@ -112,12 +113,7 @@ LIEACT_TEST(secure_link_against_session_port) {
   // A raw v1 "stopped" written on the controller's line is refused by the host.
   st.state = wire::WireState::Stopped;
   const wire::Encoded es = wire::encode_status(st, 9, inner, sizeof inner);
-  std::uint8_t enc[200];
-  enc[0] = 0;
-  const wire::CobsResult cr = wire::cobs_encode(inner, es.size, enc + 1, sizeof enc - 2);
-  enc[cr.size + 1] = 0;
-  std::size_t w = 0;
-  LIEACT_CHECK(raw.write(enc, cr.size + 2, w) == hal::HalStatus::Ok);
+  test::write_frame_whole(raw, inner, es.size);
   exchange();
   LIEACT_CHECK(got.size() == 2);
   LIEACT_CHECK(refused.size() == 1 && !refused.empty() && refused[0] == wire::SessionError::WrongVersion);

@@ -209,3 +209,31 @@ LIEACT_TEST(cobs_stream_decoder) {
   LIEACT_CHECK(last == CobsStreamDecoder<16>::Event::Frame && s.frame_size() == 1 &&
                s.frame()[0] == 0x42);
 }
+
+// A whole frame on a byte stream: delimiter, the COBS bytes, delimiter. After line noise
+// that ends without a delimiter the leading one cuts the noise off: the frame itself still
+// arrives (the noise is reported as one bad frame).
+LIEACT_TEST(cobs_frame_delimited_and_survives_noise) {
+  const std::uint8_t src[] = {0x11, 0x22, 0x00, 0x33};
+  std::uint8_t out[16];
+  const CobsResult f = cobs_frame(src, 4, out, sizeof out);
+  const std::uint8_t want[] = {0x00, 0x03, 0x11, 0x22, 0x02, 0x33, 0x00};
+  LIEACT_CHECK(f.ok() && equal(out, f.size, want, sizeof want));
+  LIEACT_CHECK(cobs_frame(src, 4, out, 6).error == CobsError::Overflow);  // needs 7
+  LIEACT_CHECK(cobs_frame(src, 4, out, 2).error == CobsError::Overflow);
+  LIEACT_CHECK(cobs_frame(src, 4, out, 7).ok());
+  CobsStreamDecoder<16> s;
+  const std::uint8_t noise[] = {0x07, 0x55, 0x66};  // a cut-off block, no delimiter
+  for (std::uint8_t b : noise) LIEACT_CHECK(s.feed(b) == CobsStreamDecoder<16>::Event::None);
+  int frames = 0;
+  int errors = 0;
+  for (std::size_t i = 0; i < f.size; ++i) {
+    const auto ev = s.feed(out[i]);
+    if (ev == CobsStreamDecoder<16>::Event::Error) ++errors;
+    if (ev == CobsStreamDecoder<16>::Event::Frame) {
+      ++frames;
+      LIEACT_CHECK(equal(s.frame(), s.frame_size(), src, 4));
+    }
+  }
+  LIEACT_CHECK(frames == 1 && errors == 1);
+}

@@ -50,11 +50,9 @@ std::vector<std::uint8_t> cobs_frame(const std::uint8_t* frame, std::size_t n) {
   // A leading delimiter too (as the controller's own sender): whatever noise or fragment came
   // before ends there, so the frame is never merged into it.
   std::vector<std::uint8_t> out(wire::cobs_max_encoded_size(n) + 2);
-  out[0] = 0;
-  const wire::CobsResult r = wire::cobs_encode(frame, n, out.data() + 1, out.size() - 2);
+  const wire::CobsResult r = wire::cobs_frame(frame, n, out.data(), out.size());
   if (!r.ok()) throw LinkError(std::string("cobs encode: ") + wire::to_string(r.error));
-  out[r.size + 1] = 0;
-  out.resize(r.size + 2);
+  out.resize(r.size);
   return out;
 }
 

@@ -73,6 +73,20 @@ constexpr CobsResult cobs_encode(const std::uint8_t* src, std::size_t n, std::ui
   return {o, CobsError::None};
 }
 
+/// A whole frame on a byte stream: delimiter, COBS encoding of the n bytes, delimiter, into
+/// out (capacity cap; cobs_max_encoded_size(n) + 2 always suffices); size is the total. The
+/// leading delimiter ends whatever the peer received before (line noise, a fragment), so the
+/// frame is never merged into it.
+constexpr CobsResult cobs_frame(const std::uint8_t* src, std::size_t n, std::uint8_t* out,
+                                std::size_t cap) noexcept {
+  if (cap < 3) return {0, CobsError::Overflow};
+  out[0] = 0;
+  const CobsResult r = cobs_encode(src, n, out + 1, cap - 2);
+  if (!r.ok()) return r;
+  out[1 + r.size] = 0;
+  return {r.size + 2, CobsError::None};
+}
+
 /// Decodes n encoded bytes (without the delimiter) into out (capacity cap; n - 1 always
 /// suffices). out may equal src (in-place decoding: the write position never passes the read
 /// position); any other overlap is not allowed.

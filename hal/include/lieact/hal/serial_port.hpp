@@ -36,4 +36,19 @@ class SerialPort {
   ~SerialPort() = default;
 };
 
+/// Writes one delimited frame (wire::cobs_frame) whole, or reports it cut short: a frame cut
+/// short by a full transmit buffer is ended with a delimiter so the peer drops the fragment
+/// instead of merging it into the next frame. True if all of it was written.
+inline bool write_frame(SerialPort& port, const std::uint8_t* frame, std::size_t n) noexcept {
+  std::size_t written = 0;
+  const HalStatus s = port.write(frame, n, written);
+  if (s == HalStatus::Ok && written == n) return true;
+  if (written > 0 && written < n) {
+    const std::uint8_t zero = 0;
+    std::size_t w2 = 0;
+    static_cast<void>(port.write(&zero, 1, w2));
+  }
+  return false;
+}
+
 }  // namespace lieact::hal

@@ -175,11 +175,9 @@ class SessionPort final : public SerialPort {
       ++c_.up_full;
       return;
     }
-    up_[up_size_] = 0;
-    const wire::CobsResult e = wire::cobs_encode(inner, n, up_ + up_size_ + 1, kInnerCapacity - 2);
+    const wire::CobsResult e = wire::cobs_frame(inner, n, up_ + up_size_, kInnerCapacity);
     if (!e.ok()) return;
-    up_[up_size_ + 1 + e.size] = 0;
-    up_size_ += e.size + 2;
+    up_size_ += e.size;
     ++c_.delivered;
   }
 
@@ -199,24 +197,13 @@ class SessionPort final : public SerialPort {
     return true;
   }
 
-  /// COBS-encodes and writes a frame between delimiters; a frame cut short by a full transmit
-  /// buffer is ended with a delimiter so the peer drops the fragment.
+  /// COBS-encodes and writes a frame between delimiters (write_frame).
   bool send_raw(const std::uint8_t* frame, std::size_t n) noexcept {
     std::uint8_t enc[kRawCapacity];
-    enc[0] = 0;
-    const wire::CobsResult r = wire::cobs_encode(frame, n, enc + 1, sizeof enc - 2);
+    const wire::CobsResult r = wire::cobs_frame(frame, n, enc, sizeof enc);
     if (!r.ok()) return false;
-    enc[1 + r.size] = 0;
-    const std::size_t total = r.size + 2;
-    std::size_t written = 0;
-    const HalStatus s = raw_.write(enc, total, written);
-    if (s == HalStatus::Ok && written == total) return true;
+    if (write_frame(raw_, enc, r.size)) return true;
     ++c_.tx_short;
-    if (written > 0 && written < total) {
-      const std::uint8_t zero = 0;
-      std::size_t w2 = 0;
-      static_cast<void>(raw_.write(&zero, 1, w2));
-    }
     return false;
   }
 

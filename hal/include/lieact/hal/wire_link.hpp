@@ -178,20 +178,10 @@ class WireLink {
   /// the fragment and resynchronises.
   bool send(const std::uint8_t* frame, std::size_t n) noexcept {
     std::uint8_t enc[kFrameCapacity];
-    enc[0] = 0;
-    const wire::CobsResult r = wire::cobs_encode(frame, n, enc + 1, sizeof enc - 2);
+    const wire::CobsResult r = wire::cobs_frame(frame, n, enc, sizeof enc);
     if (!r.ok()) return false;
-    enc[1 + r.size] = 0;
-    const std::size_t total = r.size + 2;
-    std::size_t written = 0;
-    const HalStatus s = port_.write(enc, total, written);
-    if (s == HalStatus::Ok && written == total) return true;
+    if (write_frame(port_, enc, r.size)) return true;
     ++c_.tx_short;
-    if (written > 0 && written < total) {
-      const std::uint8_t zero = 0;
-      std::size_t w2 = 0;
-      static_cast<void>(port_.write(&zero, 1, w2));
-    }
     return false;
   }
 
