@@ -32,6 +32,9 @@ set_property(CACHE LIEACT_BOARD PROPERTY STRINGS host qemu-mps2-an385 qemu-mps2-
 option(LIEACT_SANITIZE "Build with address and undefined-behaviour sanitizers (host)" OFF)
 option(LIEACT_BUILD_TESTS "Build the test suites" ON)
 option(LIEACT_BUILD_BENCH "Build the benchmarks (host and boards)" ON)
+# Warnings as errors: the project's presets and CI turn it on; a user's own build (another
+# compiler version, -march=native, other flags) gets the warnings without failing on them.
+option(LIEACT_WERROR "Treat warnings as errors (on in the project's presets)" OFF)
 set(LIEACT_TEST_SET "full" CACHE STRING
     "Suites to build: full (every suite), smoke (the suites marked SMOKE: boards that share an ISA with a fully tested one) or fixed (SMOKE + FIXED: the FPU-less board)")
 set_property(CACHE LIEACT_TEST_SET PROPERTY STRINGS full smoke fixed)
@@ -55,12 +58,13 @@ if(NOT TARGET Eigen3::Eigen)
 endif()
 
 # Warning policy: firmware and board code is warning-clean under the strict set.
+set(LIEACT_WERROR_FLAG $<$<BOOL:${LIEACT_WERROR}>:-Werror>)
 add_library(lieact_strict_warnings INTERFACE)
 target_compile_options(lieact_strict_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wdouble-promotion -Wcast-align
-  -Wnon-virtual-dtor -Wold-style-cast -Werror)
+  -Wnon-virtual-dtor -Wold-style-cast ${LIEACT_WERROR_FLAG})
 add_library(lieact_test_warnings INTERFACE)
-target_compile_options(lieact_test_warnings INTERFACE -Wall -Wextra -Wshadow -Wdouble-promotion -Werror)
+target_compile_options(lieact_test_warnings INTERFACE -Wall -Wextra -Wshadow -Wdouble-promotion ${LIEACT_WERROR_FLAG})
 
 if(LIEACT_SANITIZE)
   # -O1 keeps sanitizer builds of the Eigen-heavy suites affordable in CI; the bugs they look

@@ -75,6 +75,6 @@ else()
   target_include_directories(lieact_mbedcrypto SYSTEM PUBLIC
     ${LIEACT_MBEDTLS_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(lieact_mbedcrypto PUBLIC MBEDTLS_CONFIG_FILE="lieact_mbedtls_config.h")
-  target_compile_options(lieact_mbedcrypto PRIVATE -Wall -Wextra -Werror)
+  target_compile_options(lieact_mbedcrypto PRIVATE -Wall -Wextra ${LIEACT_WERROR_FLAG})
 endif()
 add_library(lieact::mbedcrypto ALIAS lieact_mbedcrypto)
