@@ -28,6 +28,14 @@ if(TARGET lieact::mbedcrypto)
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/vision.cmake)
 
+# The association layer (docs/association.md) and its replay tool lieact_assoc.
+add_library(lieact_host_association STATIC association/association.cpp)
+add_library(lieact::host_association ALIAS lieact_host_association)
+target_include_directories(lieact_host_association PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(lieact_host_association PUBLIC lieact::core PRIVATE lieact_host_stream lieact_test_warnings)
+add_executable(lieact_assoc tools/lieact_assoc.cpp)
+target_link_libraries(lieact_assoc PRIVATE lieact_host_association lieact_test_warnings)
+
 find_package(nlohmann_json 3 QUIET)
 if(NOT nlohmann_json_FOUND)
   message(STATUS "lieact host: nlohmann-json not found (host/tools/install-deps.sh); robot model loader skipped")

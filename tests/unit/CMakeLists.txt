@@ -7,6 +7,6 @@ if(TARGET test_lie_accuracy)
   target_link_libraries(test_lie_accuracy PRIVATE quadmath)
 endif()
 
-foreach(_module kinematics motion wire fixed hal control host host_stream vision)
+foreach(_module kinematics motion wire fixed hal control host host_stream vision association)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${_module}.cmake OPTIONAL)
 endforeach()
