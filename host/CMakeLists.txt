@@ -36,6 +36,32 @@ target_link_libraries(lieact_host_association PUBLIC lieact::core PRIVATE lieact
 add_executable(lieact_assoc tools/lieact_assoc.cpp)
 target_link_libraries(lieact_assoc PRIVATE lieact_host_association lieact_test_warnings)
 
+# Transport over Cyclone DDS (docs/transport.md): IDL types, the participant / QoS library, the
+# bridge to a board's wire link, and lieact_assoc's DDS mode.
+find_package(CycloneDDS QUIET)
+if(CycloneDDS_FOUND)
+  idlc_generate(TARGET lieact_dds_idl FILES transport/idl/lieact.idl transport/idl/ros2.idl)
+  # The DDS Security plugins (Debian: a private folder of libddsc0debian).
+  find_path(LIEACT_DDS_SECURITY_DIR libdds_security_auth.so
+            PATHS /usr/lib/x86_64-linux-gnu/libddsc0debian /usr/lib/aarch64-linux-gnu/libddsc0debian /usr/lib)
+  add_library(lieact_host_transport STATIC transport/dds.cpp)
+  add_library(lieact::host_transport ALIAS lieact_host_transport)
+  target_include_directories(lieact_host_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(lieact_host_transport PUBLIC lieact::core lieact_dds_idl CycloneDDS::ddsc PRIVATE lieact_test_warnings)
+  if(LIEACT_DDS_SECURITY_DIR)
+    target_compile_definitions(lieact_host_transport PUBLIC LIEACT_DDS_SECURITY_DIR="${LIEACT_DDS_SECURITY_DIR}")
+  endif()
+  add_executable(lieact_bridge tools/lieact_bridge.cpp)
+  target_link_libraries(lieact_bridge PRIVATE lieact_host_transport lieact_host_stream lieact_test_warnings)
+  target_sources(lieact_assoc PRIVATE tools/lieact_assoc_dds.cpp)
+  target_compile_definitions(lieact_assoc PRIVATE LIEACT_ASSOC_DDS=1)
+  target_link_libraries(lieact_assoc PRIVATE lieact_host_transport)
+  add_executable(lieact_dds_bench tools/lieact_dds_bench.cpp)
+  target_link_libraries(lieact_dds_bench PRIVATE lieact_host_transport lieact_test_warnings)
+else()
+  message(STATUS "lieact host: Cyclone DDS not found (host/tools/install-deps.sh); transport skipped")
+endif()
+
 find_package(nlohmann_json 3 QUIET)
 if(NOT nlohmann_json_FOUND)
   message(STATUS "lieact host: nlohmann-json not found (host/tools/install-deps.sh); robot model loader skipped")

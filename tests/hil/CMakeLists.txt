@@ -18,3 +18,17 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
             --report ${CMAKE_BINARY_DIR}/reports/hil-m4f)
   set_tests_properties(hil_m4f PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
 endif()
+
+# End to end without a camera over Cyclone DDS (docs/transport.md): recorded features ->
+# lieact_assoc --dds -> DDS (loopback-only domain 42) -> lieact_bridge -> lieact_controller ->
+# simulated arm; the flange must follow the closed form within 1 mm. About 8 s.
+if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_bridge AND TARGET lieact_controller)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_FOUND)
+    add_test(NAME hil_assoc_dds
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/assoc_dds_e2e.py $<TARGET_FILE:lieact_assoc>
+              $<TARGET_FILE:lieact_bridge> $<TARGET_FILE:lieact_controller>
+              ${PROJECT_SOURCE_DIR}/tests/unit/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds 42)
+    set_tests_properties(hil_assoc_dds PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+  endif()
+endif()

@@ -59,6 +59,11 @@ class StreamSession {
   void run(const Scenario& sc);
   /// Sends one step now.
   void send_step(const Step& st);
+  /// Sends a feature / command stamped in host time (CLOCK_MONOTONIC, host_now()): its times
+  /// are mapped to controller time with the current offset estimate (the bridge from DDS).
+  /// False (nothing sent, counted in unsynced_stamps) before any offset sample.
+  bool send_feature_host_time(const wire::FeatureMessage<double>& m);
+  bool send_command_host_time(const wire::Command<double>& c);
   /// Receives for `duration` ns (at least one poll). False when the peer closed the link.
   bool pump(TimeNs duration);
 

@@ -1,0 +1,154 @@
+// lieact_dds_bench: one-way latency and sustained rate of activation features over DDS
+// (tests/bench/run-dds-bench.sh runs it beside ddsperf). Two processes:
+//   lieact_dds_bench sub --domain <d> --count <n> [--best-effort] [--secure <dir> <who>]
+//   lieact_dds_bench pub --domain <d> --count <n> --rate <per s> [--best-effort] [--secure <dir> <who>]
+// The subscriber takes every sample as it arrives (a waitset, the controller side's inbox) and
+// reports received, lost (sequence gaps and the tail), reordered, the one-way latency
+// (receive - sent, both CLOCK_MONOTONIC of this host) p50 / p99 / max, and the CPU time per
+// feature (its own process). Exit 1 when a reliable run lost a sample.
+#include <lieact/host/transport/dds.hpp>
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace tr = lieact::transport;
+
+namespace {
+
+double cpu_s() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+int run_sub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uint64_t count, double timeout_s) {
+  const dds_entity_t r = pp.reader(&lieact_msg_dds__Feature__desc, topic, kind);
+  if (r < 0) {
+    std::fprintf(stderr, "bench sub: reader refused: %s\n", dds_strretcode(r));
+    return 3;
+  }
+  std::printf("bench sub: ready\n");
+  std::fflush(stdout);
+  std::vector<std::int64_t> lat;
+  lat.reserve(count);
+  std::uint64_t received = 0, reordered = 0, gaps = 0;
+  std::uint32_t last = 0;
+  const dds_entity_t ws = dds_create_waitset(pp.handle());
+  const dds_entity_t rc = dds_create_readcondition(r, DDS_ANY_STATE);
+  dds_waitset_attach(ws, rc, 0);
+  const double c0 = cpu_s();
+  std::int64_t idle_since = tr::monotonic_ns();
+  while (received < count) {
+    if (dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(200)) <= 0) {
+      if (tr::monotonic_ns() - idle_since > static_cast<std::int64_t>(timeout_s * 1e9)) break;
+      continue;
+    }
+    idle_since = tr::monotonic_ns();
+    void* p[256] = {nullptr};
+    dds_sample_info_t in[256];
+    const dds_return_t n = dds_take(r, p, in, 256, 256);
+    const std::int64_t now = tr::monotonic_ns();
+    for (dds_return_t k = 0; k < n; ++k) {
+      if (!in[k].valid_data) continue;
+      const auto* m = static_cast<const lieact_msg_dds__Feature_*>(p[k]);
+      lat.push_back(now - m->sent);
+      if (received > 0 && m->seq <= last) ++reordered;
+      else if (received > 0 && m->seq != last + 1) gaps += m->seq - last - 1;
+      if (m->seq > last) last = m->seq;
+      ++received;
+    }
+    if (n > 0) dds_return_loan(r, p, n);
+  }
+  const double cpu = cpu_s() - c0;
+  dds_delete(rc);
+  dds_delete(ws);
+  std::sort(lat.begin(), lat.end());
+  auto q = [&](double f) { return lat.empty() ? 0.0 : 1e-3 * static_cast<double>(lat[static_cast<std::size_t>(f * static_cast<double>(lat.size() - 1))]); };
+  const std::uint64_t lost = count - received;
+  std::printf("bench sub: received %llu of %llu, lost %llu (gaps %llu), reordered %llu\n",
+              static_cast<unsigned long long>(received), static_cast<unsigned long long>(count),
+              static_cast<unsigned long long>(lost), static_cast<unsigned long long>(gaps),
+              static_cast<unsigned long long>(reordered));
+  std::printf("bench sub: one-way latency us p50 %.1f p99 %.1f max %.1f\n", q(0.5), q(0.99), q(1.0));
+  std::printf("bench sub: cpu per feature us %.2f\n", received ? 1e6 * cpu / static_cast<double>(received) : 0.0);
+  return kind == tr::TopicKind::Activation && lost != 0 ? 1 : 0;
+}
+
+int run_pub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uint64_t count, double rate) {
+  const dds_entity_t w = pp.writer(&lieact_msg_dds__Feature__desc, topic, kind);
+  if (w < 0) {
+    std::fprintf(stderr, "bench pub: writer refused: %s\n", dds_strretcode(w));
+    return 3;
+  }
+  if (!tr::wait_matched_writer(w, 1, 10'000'000'000)) {
+    std::fprintf(stderr, "bench pub: no subscriber\n");
+    return 4;
+  }
+  dds_sleepfor(DDS_MSECS(200));  // let the reader's side match the writer too
+  lieact::FeatureSE3<double> f;
+  f.s << 0.001, 0, 0, 0.0005, 0, 0;
+  const double c0 = cpu_s();
+  const std::int64_t start = tr::monotonic_ns();
+  const double period = 1e9 / rate;
+  std::uint64_t failed = 0;
+  for (std::uint64_t i = 0; i < count; ++i) {
+    const std::int64_t due = start + static_cast<std::int64_t>(static_cast<double>(i) * period);
+    while (tr::monotonic_ns() < due) {
+    }
+    f.t = lieact::TimeSpan::at(due);
+    const lieact_msg_dds__Feature_ m = tr::to_msg(f, 1, static_cast<std::uint32_t>(i + 1));
+    if (dds_write(w, &m) != DDS_RETCODE_OK) ++failed;
+  }
+  const double secs = 1e-9 * static_cast<double>(tr::monotonic_ns() - start);
+  std::printf("bench pub: wrote %llu in %.3f s (%.0f/s), write failures %llu, cpu per feature us %.2f\n",
+              static_cast<unsigned long long>(count), secs, static_cast<double>(count) / secs,
+              static_cast<unsigned long long>(failed), 1e6 * (cpu_s() - c0) / static_cast<double>(count));
+  dds_sleepfor(DDS_MSECS(500));  // reliable: let the last samples be acknowledged
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: lieact_dds_bench sub|pub --domain d --count n [--rate r] [--best-effort] [--secure dir who]\n");
+    return 64;
+  }
+  const std::string mode = argv[1];
+  dds_domainid_t domain = 0;
+  std::uint64_t count = 1000;
+  double rate = 1000, timeout = 5;
+  bool best_effort = false;
+  std::optional<tr::Security> sec;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--domain" && i + 1 < argc) domain = static_cast<dds_domainid_t>(std::stoul(argv[++i]));
+    else if (a == "--count" && i + 1 < argc) count = std::stoull(argv[++i]);
+    else if (a == "--rate" && i + 1 < argc) rate = std::stod(argv[++i]);
+    else if (a == "--timeout" && i + 1 < argc) timeout = std::stod(argv[++i]);
+    else if (a == "--best-effort") best_effort = true;
+    else if (a == "--secure" && i + 2 < argc) {
+      const std::string d = argv[++i];
+      sec = tr::security_from_dir(d, argv[++i]);
+    } else {
+      std::fprintf(stderr, "lieact_dds_bench: unknown argument %s\n", a.c_str());
+      return 64;
+    }
+  }
+  try {
+    tr::Participant pp(domain, sec);
+    const tr::TopicKind kind = best_effort ? tr::TopicKind::ActivationBestEffort : tr::TopicKind::Activation;
+    const char* topic = best_effort ? tr::kActivationBestEffortTopic : tr::kActivationTopic;
+    if (mode == "sub") return run_sub(pp, kind, topic, count, timeout);
+    if (mode == "pub") return run_pub(pp, kind, topic, count, rate);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lieact_dds_bench: %s\n", e.what());
+    return 2;
+  }
+  return 64;
+}
