@@ -2,6 +2,7 @@
 // (tests/bench/run-dds-bench.sh runs it beside ddsperf). Two processes:
 //   lieact_dds_bench sub --domain <d> --count <n> [--best-effort] [--secure <dir> <who>]
 //   lieact_dds_bench pub --domain <d> --count <n> --rate <per s> [--best-effort] [--secure <dir> <who>]
+//   lieact_dds_bench status-pub | status-sub --domain <d> --count <n> [--timeout <s>] [--secure <dir> <who>]
 // The subscriber takes every sample as it arrives (a waitset, the controller side's inbox) and
 // reports received, lost (sequence gaps and the tail), reordered, the one-way latency
 // (receive - sent, both CLOCK_MONOTONIC of this host) p50 / p99 / max, and the CPU time per
@@ -79,13 +80,13 @@ int run_sub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uin
   return kind == tr::TopicKind::Activation && lost != 0 ? 1 : 0;
 }
 
-int run_pub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uint64_t count, double rate) {
+int run_pub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uint64_t count, double rate, double timeout_s) {
   const dds_entity_t w = pp.writer(&lieact_msg_dds__Feature__desc, topic, kind);
   if (w < 0) {
     std::fprintf(stderr, "bench pub: writer refused: %s\n", dds_strretcode(w));
     return 3;
   }
-  if (!tr::wait_matched_writer(w, 1, 10'000'000'000)) {
+  if (!tr::wait_matched_writer(w, 1, static_cast<std::int64_t>(timeout_s * 1e9))) {
     std::fprintf(stderr, "bench pub: no subscriber\n");
     return 4;
   }
@@ -98,8 +99,8 @@ int run_pub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uin
   std::uint64_t failed = 0;
   for (std::uint64_t i = 0; i < count; ++i) {
     const std::int64_t due = start + static_cast<std::int64_t>(static_cast<double>(i) * period);
-    while (tr::monotonic_ns() < due) {
-    }
+    for (std::int64_t left = due - tr::monotonic_ns(); left > 0; left = due - tr::monotonic_ns())
+      if (left > 300'000) dds_sleepfor(left - 200'000);  // sleep most of a long gap, spin the rest
     f.t = lieact::TimeSpan::at(due);
     const lieact_msg_dds__Feature_ m = tr::to_msg(f, 1, static_cast<std::uint32_t>(i + 1));
     if (dds_write(w, &m) != DDS_RETCODE_OK) ++failed;
@@ -110,6 +111,55 @@ int run_pub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uin
               static_cast<unsigned long long>(failed), 1e6 * (cpu_s() - c0) / static_cast<double>(count));
   dds_sleepfor(DDS_MSECS(500));  // reliable: let the last samples be acknowledged
   return failed == 0 ? 0 : 1;
+}
+
+/// Status topic (the security test: who may publish and who may read the controller status).
+int run_status(tr::Participant& pp, bool publish, std::uint64_t count, double timeout_s) {
+  if (publish) {
+    const dds_entity_t w = pp.writer(&lieact_msg_dds__ControllerStatus__desc, tr::kStatusTopic, tr::TopicKind::Status);
+    if (w < 0) {
+      std::fprintf(stderr, "bench status-pub: writer refused: %s\n", dds_strretcode(w));
+      return 3;
+    }
+    if (!tr::wait_matched_writer(w, 1, static_cast<std::int64_t>(timeout_s * 1e9))) {
+      std::fprintf(stderr, "bench status-pub: no subscriber\n");
+      return 4;
+    }
+    dds_sleepfor(DDS_MSECS(200));
+    lieact::wire::Status<double> st;
+    st.joint_count = 6;
+    tr::StatusMessages m;
+    for (std::uint64_t i = 0; i < count; ++i) {
+      st.time = static_cast<lieact::TimeNs>(i);
+      tr::to_msgs(st, tr::monotonic_ns(), 0, m);
+      dds_write(w, &m.status);
+      dds_sleepfor(DDS_MSECS(5));
+    }
+    std::printf("bench status-pub: wrote %llu\n", static_cast<unsigned long long>(count));
+    dds_sleepfor(DDS_MSECS(300));
+    return 0;
+  }
+  const dds_entity_t r = pp.reader(&lieact_msg_dds__ControllerStatus__desc, tr::kStatusTopic, tr::TopicKind::Status);
+  if (r < 0) {
+    std::fprintf(stderr, "bench status-sub: reader refused: %s\n", dds_strretcode(r));
+    return 3;
+  }
+  std::printf("bench sub: ready\n");
+  std::fflush(stdout);
+  std::uint64_t received = 0;
+  const std::int64_t end = tr::monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+  while (received < count && tr::monotonic_ns() < end) {
+    if (!tr::wait_data(r, DDS_MSECS(100))) continue;
+    void* p[64] = {nullptr};
+    dds_sample_info_t in[64];
+    const dds_return_t n = dds_take(r, p, in, 64, 64);
+    for (dds_return_t k = 0; k < n; ++k)
+      if (in[k].valid_data) ++received;
+    if (n > 0) dds_return_loan(r, p, n);
+  }
+  std::printf("bench status-sub: received %llu of %llu\n", static_cast<unsigned long long>(received),
+              static_cast<unsigned long long>(count));
+  return 0;
 }
 
 }  // namespace
@@ -145,7 +195,8 @@ int main(int argc, char** argv) {
     const tr::TopicKind kind = best_effort ? tr::TopicKind::ActivationBestEffort : tr::TopicKind::Activation;
     const char* topic = best_effort ? tr::kActivationBestEffortTopic : tr::kActivationTopic;
     if (mode == "sub") return run_sub(pp, kind, topic, count, timeout);
-    if (mode == "pub") return run_pub(pp, kind, topic, count, rate);
+    if (mode == "status-pub" || mode == "status-sub") return run_status(pp, mode == "status-pub", count, timeout);
+    if (mode == "pub") return run_pub(pp, kind, topic, count, rate, timeout);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lieact_dds_bench: %s\n", e.what());
     return 2;

@@ -6,7 +6,8 @@ status -> bridge -> DDS rt/lieact/tool_pose -> lieact_assoc. The flange must end
 form puts the visual target's motion (gain * Z * pixel displacement / f, summed), within 1 mm,
 and the controller must report no rejected item and its limits respected.
 usage: assoc_dds_e2e.py <lieact_assoc> <lieact_bridge> <lieact_controller> <config> <workdir> <domain>
-       [--secure <dir>]   (the association's and the bridge's identities from make-security.sh)"""
+       [--secure <make-security.sh>]   (DDS Security: the association's and the bridge's
+       identities, made in <workdir>/security at test time)"""
 import os, re, signal, subprocess, sys, time
 
 here = os.path.dirname(os.path.abspath(__file__))
@@ -14,8 +15,11 @@ sys.path.insert(0, os.path.join(here, "..", "unit"))
 import assoc_record  # noqa: E402
 
 assoc, bridge, controller, cfg, work, domain = sys.argv[1:7]
-secure = sys.argv[sys.argv.index("--secure") + 1] if "--secure" in sys.argv else None
 os.makedirs(work, exist_ok=True)
+secure = None
+if "--secure" in sys.argv:
+    secure = os.path.join(work, "security")
+    subprocess.run([sys.argv[sys.argv.index("--secure") + 1], secure, domain, domain], check=True)
 rec = os.path.join(work, "e2e.features")
 expect = assoc_record.visual_target(rec)
 total = [sum(e[i] for e in expect) for i in range(3)]
