@@ -3,6 +3,7 @@
 # instructions per call under QEMU -icount. tests/bench/run-bench.sh produces the tables.
 # The timing report's smoke test runs in every host build (the tool is a host tool).
 include(${CMAKE_CURRENT_SOURCE_DIR}/timing.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/dds.cmake)
 if(NOT LIEACT_BUILD_BENCH)
   return()
 endif()
