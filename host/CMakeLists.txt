@@ -40,14 +40,19 @@ target_link_libraries(lieact_assoc PRIVATE lieact_host_association lieact_test_w
 # bridge to a board's wire link, and lieact_assoc's DDS mode.
 find_package(CycloneDDS QUIET)
 if(CycloneDDS_FOUND)
+  # idlc_generate gives an INTERFACE library whose sources would be compiled into every
+  # consumer: compile them once, in lieact_dds_types.
   idlc_generate(TARGET lieact_dds_idl FILES transport/idl/lieact.idl transport/idl/ros2.idl)
+  add_library(lieact_dds_types STATIC)
+  target_link_libraries(lieact_dds_types PRIVATE lieact_dds_idl PUBLIC CycloneDDS::ddsc)
+  target_include_directories(lieact_dds_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
   # The DDS Security plugins (Debian: a private folder of libddsc0debian).
   find_path(LIEACT_DDS_SECURITY_DIR libdds_security_auth.so
             PATHS /usr/lib/x86_64-linux-gnu/libddsc0debian /usr/lib/aarch64-linux-gnu/libddsc0debian /usr/lib)
-  add_library(lieact_host_transport STATIC transport/dds.cpp)
+  add_library(lieact_host_transport STATIC transport/dds.cpp transport/bridge.cpp)
   add_library(lieact::host_transport ALIAS lieact_host_transport)
   target_include_directories(lieact_host_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(lieact_host_transport PUBLIC lieact::core lieact_dds_idl CycloneDDS::ddsc PRIVATE lieact_test_warnings)
+  target_link_libraries(lieact_host_transport PUBLIC lieact::core lieact_host_stream lieact_dds_types PRIVATE lieact_test_warnings)
   if(LIEACT_DDS_SECURITY_DIR)
     target_compile_definitions(lieact_host_transport PUBLIC LIEACT_DDS_SECURITY_DIR="${LIEACT_DDS_SECURITY_DIR}")
   endif()
@@ -56,6 +61,12 @@ if(CycloneDDS_FOUND)
   target_sources(lieact_assoc PRIVATE tools/lieact_assoc_dds.cpp)
   target_compile_definitions(lieact_assoc PRIVATE LIEACT_ASSOC_DDS=1)
   target_link_libraries(lieact_assoc PRIVATE lieact_host_transport)
+  # lieact_controller --dds: the Linux controller (boards/, built before host/) subscribes itself.
+  if(TARGET lieact_controller)
+    target_sources(lieact_controller PRIVATE ${PROJECT_SOURCE_DIR}/boards/apps/controller_dds.cpp)
+    target_compile_definitions(lieact_controller PRIVATE LIEACT_CONTROLLER_DDS=1)
+    target_link_libraries(lieact_controller PRIVATE lieact_host_transport)
+  endif()
   add_executable(lieact_dds_bench tools/lieact_dds_bench.cpp)
   target_link_libraries(lieact_dds_bench PRIVATE lieact_host_transport lieact_test_warnings)
 else()

@@ -2,7 +2,9 @@
 // deadlines, SCHED_FIFO and locked memory where permitted, the wire stream on a unix socket
 // (the host tool listens; this process connects) or a pseudo-terminal. The simulated arm and
 // gripper run in the process, as on the boards.
-//   lieact_controller --link unix:<path> | --pty   [cycles=<n>] [period_us=<p>] [deadman_ms=<t>]
+//   lieact_controller --link unix:<path> | --pty | --dds <domain> [--secure <dir> <identity>]
+//                     [cycles=<n>] [period_us=<p>] [deadman_ms=<t>]
+// --dds (host builds with Cyclone DDS): controller_dds.cpp, docs/transport.md.
 #include "controller_node.hpp"
 
 #include <lieact/hal/posix/posix_clock.hpp>
@@ -22,6 +24,12 @@
 #include <memory>
 
 extern "C" void lieact_board_set_args(int argc, char** argv);
+#ifdef LIEACT_CONTROLLER_DDS
+namespace lieact::app {
+void start_dds_input(int fd, unsigned domain, const char* sec_dir, const char* sec_who);
+void stop_dds_input();
+}  // namespace lieact::app
+#endif
 
 namespace {
 
@@ -68,9 +76,16 @@ int main(int argc, char** argv) {
   ::signal(SIGPIPE, SIG_IGN);
   const char* link = nullptr;
   bool pty = false;
+  const char* dds = nullptr;
+  const char* sec[2] = {nullptr, nullptr};
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--link") == 0 && i + 1 < argc) link = argv[++i];
     if (std::strcmp(argv[i], "--pty") == 0) pty = true;
+    if (std::strcmp(argv[i], "--dds") == 0 && i + 1 < argc) dds = argv[++i];
+    if (std::strcmp(argv[i], "--secure") == 0 && i + 2 < argc) {
+      sec[0] = argv[++i];
+      sec[1] = argv[++i];
+    }
   }
   lieact::app::NodeOptions opt;
   opt.period_ns = static_cast<lieact::TimeNs>(arg(argc, argv, "period_us=", 7110u)) * 1000;
@@ -95,8 +110,18 @@ int main(int argc, char** argv) {
     }
     std::printf("controller: pty %s\n", p->slave_name());
     port = std::move(p);
+#ifdef LIEACT_CONTROLLER_DDS
+  } else if (dds != nullptr) {
+    int sv[2];
+    if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) {
+      std::fprintf(stderr, "controller: socketpair: %s\n", std::strerror(errno));
+      return 2;
+    }
+    port = std::make_unique<lieact::hal::FdSerialPort>(sv[0], true);
+    lieact::app::start_dds_input(sv[1], static_cast<unsigned>(std::strtoul(dds, nullptr, 10)), sec[0], sec[1]);
+#endif
   } else {
-    std::fprintf(stderr, "usage: %s --link unix:<path> | --pty [cycles=<n>] [period_us=<p>]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s --link unix:<path> | --pty | --dds <domain> [cycles=<n>] [period_us=<p>]\n", argv[0]);
     return 64;
   }
   if (port->run_state() != lieact::hal::RunState::Started && port->start(115200) != lieact::hal::HalStatus::Ok) {
@@ -116,5 +141,8 @@ int main(int argc, char** argv) {
     node.cycle();
     static_cast<void>(node.wait_next());
   }
+#ifdef LIEACT_CONTROLLER_DDS
+  if (dds != nullptr) lieact::app::stop_dds_input();
+#endif
   return node.report() == 0 ? 0 : 1;
 }

@@ -34,8 +34,9 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_bridge AND TARGET lieact_contr
 endif()
 
 # DDS Security (identities, governance and permissions made by host/transport/make-security.sh
-# at test time): the same end-to-end run with the association's and the bridge's identities
-# (about 10 s), and who may publish or read what, an intruder, an untrusted CA and an
+# at test time): the same end-to-end run with the association's and the controller side's
+# identities, the controller subscribing to DDS itself (lieact_controller --dds, no bridge
+# process; about 10 s), and who may publish or read what, an intruder, an untrusted CA and an
 # unsecured participant refused (about 9 s).
 if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_bridge AND TARGET lieact_controller AND Python3_FOUND)
   find_program(LIEACT_OPENSSL openssl)
@@ -44,7 +45,7 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_bridge AND TARGET lieact_contr
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/assoc_dds_e2e.py $<TARGET_FILE:lieact_assoc>
               $<TARGET_FILE:lieact_bridge> $<TARGET_FILE:lieact_controller>
               ${PROJECT_SOURCE_DIR}/tests/unit/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds_secure 43
-              --secure ${PROJECT_SOURCE_DIR}/host/transport/make-security.sh)
+              --secure ${PROJECT_SOURCE_DIR}/host/transport/make-security.sh --direct)
     set_tests_properties(hil_assoc_dds_secure PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
     add_test(NAME dds_security
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dds_security.py $<TARGET_FILE:lieact_dds_bench>

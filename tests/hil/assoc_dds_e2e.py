@@ -7,7 +7,9 @@ form puts the visual target's motion (gain * Z * pixel displacement / f, summed)
 and the controller must report no rejected item and its limits respected.
 usage: assoc_dds_e2e.py <lieact_assoc> <lieact_bridge> <lieact_controller> <config> <workdir> <domain>
        [--secure <make-security.sh>]   (DDS Security: the association's and the bridge's
-       identities, made in <workdir>/security at test time)"""
+       identities, made in <workdir>/security at test time)
+       [--direct]   no lieact_bridge: lieact_controller --dds subscribes itself (with the
+       bridge's identity when secured)"""
 import os, re, signal, subprocess, sys, time
 
 here = os.path.dirname(os.path.abspath(__file__))
@@ -28,16 +30,22 @@ if os.path.exists(sock):
     os.unlink(sock)
 sec_b = ["--secure", secure, "bridge"] if secure else []
 sec_a = ["--secure", secure, "association"] if secure else []
+direct = "--direct" in sys.argv
 blog = open(os.path.join(work, "bridge.log"), "w")
-b = subprocess.Popen([bridge, "--link", "unix-listen:" + sock, "--domain", domain, "--seconds", "25",
-                      "--status-csv", os.path.join(work, "status.csv")] + sec_b, stdout=blog, stderr=subprocess.STDOUT)
-for _ in range(500):
-    if os.path.exists(sock):
-        break
-    time.sleep(0.01)
+if direct:
+    b = subprocess.Popen(["true"])
+    link = ["--dds", domain] + sec_b[:1] + sec_b[1:]
+else:
+    b = subprocess.Popen([bridge, "--link", "unix-listen:" + sock, "--domain", domain, "--seconds", "25",
+                          "--status-csv", os.path.join(work, "status.csv")] + sec_b, stdout=blog,
+                         stderr=subprocess.STDOUT)
+    for _ in range(500):
+        if os.path.exists(sock):
+            break
+        time.sleep(0.01)
+    link = ["--link", "unix:" + sock]
 clog = open(os.path.join(work, "controller.log"), "w")
-c = subprocess.Popen([controller, "--link", "unix:" + sock, "cycles=1300", "period_us=7110"], stdout=clog,
-                     stderr=subprocess.STDOUT)
+c = subprocess.Popen([controller] + link + ["cycles=1300", "period_us=7110"], stdout=clog, stderr=subprocess.STDOUT)
 try:
     a = subprocess.run([assoc, "--config", cfg, "--features", rec, "--dds", domain, "--linger", "3",
                         "--out", os.path.join(work, "assoc.csv")] + sec_a, capture_output=True, text=True, timeout=60)

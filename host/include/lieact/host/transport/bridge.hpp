@@ -1,0 +1,33 @@
+#pragma once
+/// DDS <-> a controller's wire link (docs/transport.md "The bridge"): the loop of lieact_bridge
+/// and of lieact_controller --dds (which runs it on a thread over an in-process socket pair).
+#include <lieact/host/stream/link.hpp>
+#include <lieact/host/transport/dds.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace lieact::transport {
+
+struct BridgeOptions {
+  dds_domainid_t domain = 0;
+  std::optional<Security> security;
+  std::string status_csv;       ///< every status frame as CSV ("" = none)
+  double seconds = 0;           ///< stop after this long (0 = until the link closes or stop)
+  std::int64_t heartbeat_ns = 100'000'000;
+  const std::atomic<bool>* stop = nullptr;  ///< set by another thread to end the loop
+};
+
+struct BridgeCounts {
+  std::uint64_t forwarded = 0, commands = 0, unsynced = 0, statuses = 0;
+  int clock_samples = 0;
+};
+
+/// Creates the DDS entities, runs the clock-offset exchange on `link`, then forwards until the
+/// link closes, `seconds` pass or *stop. Throws std::runtime_error when DDS refuses an entity
+/// (e.g. an identity without the permissions) or the link fails.
+BridgeCounts run_bridge(host::stream::Link& link, const BridgeOptions& opt);
+
+}  // namespace lieact::transport
