@@ -27,7 +27,7 @@ double cpu_s() {
   return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-int run_sub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uint64_t count, double timeout_s) {
+int run_sub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uint64_t count, double timeout_s, bool poll) {
   const dds_entity_t r = pp.reader(&lieact_msg_dds__Feature__desc, topic, kind);
   if (r < 0) {
     std::fprintf(stderr, "bench sub: reader refused: %s\n", dds_strretcode(r));
@@ -45,7 +45,7 @@ int run_sub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uin
   const double c0 = cpu_s();
   std::int64_t idle_since = tr::monotonic_ns();
   while (received < count) {
-    if (dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(200)) <= 0) {
+    if (!poll && dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(200)) <= 0) {
       if (tr::monotonic_ns() - idle_since > static_cast<std::int64_t>(timeout_s * 1e9)) break;
       continue;
     }
@@ -54,6 +54,10 @@ int run_sub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uin
     dds_sample_info_t in[256];
     const dds_return_t n = dds_take(r, p, in, 256, 256);
     const std::int64_t now = tr::monotonic_ns();
+    if (poll && n <= 0) {
+      if (now - idle_since > static_cast<std::int64_t>(timeout_s * 1e9)) break;
+      continue;
+    }
     for (dds_return_t k = 0; k < n; ++k) {
       if (!in[k].valid_data) continue;
       const auto* m = static_cast<const lieact_msg_dds__Feature_*>(p[k]);
@@ -174,6 +178,7 @@ int main(int argc, char** argv) {
   std::uint64_t count = 1000;
   double rate = 1000, timeout = 5;
   bool best_effort = false;
+  bool poll = false;
   std::optional<tr::Security> sec;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -182,6 +187,7 @@ int main(int argc, char** argv) {
     else if (a == "--rate" && i + 1 < argc) rate = std::stod(argv[++i]);
     else if (a == "--timeout" && i + 1 < argc) timeout = std::stod(argv[++i]);
     else if (a == "--best-effort") best_effort = true;
+    else if (a == "--poll") poll = true;
     else if (a == "--secure" && i + 2 < argc) {
       const std::string d = argv[++i];
       sec = tr::security_from_dir(d, argv[++i]);
@@ -194,7 +200,7 @@ int main(int argc, char** argv) {
     tr::Participant pp(domain, sec);
     const tr::TopicKind kind = best_effort ? tr::TopicKind::ActivationBestEffort : tr::TopicKind::Activation;
     const char* topic = best_effort ? tr::kActivationBestEffortTopic : tr::kActivationTopic;
-    if (mode == "sub") return run_sub(pp, kind, topic, count, timeout);
+    if (mode == "sub") return run_sub(pp, kind, topic, count, timeout, poll);
     if (mode == "status-pub" || mode == "status-sub") return run_status(pp, mode == "status-pub", count, timeout);
     if (mode == "pub") return run_pub(pp, kind, topic, count, rate, timeout);
   } catch (const std::exception& e) {

@@ -14,7 +14,8 @@ BridgeCounts run_bridge(host::stream::Link& link, const BridgeOptions& opt) {
   const dds_entity_t st_w = pp.writer(&lieact_msg_dds__ControllerStatus__desc, kStatusTopic, TopicKind::Status);
   const dds_entity_t js_w = pp.writer(&sensor_msgs_msg_dds__JointState__desc, kJointStateTopic, TopicKind::Telemetry);
   const dds_entity_t ps_w = pp.writer(&geometry_msgs_msg_dds__PoseStamped__desc, kToolPoseTopic, TopicKind::Telemetry);
-  for (const dds_entity_t e : {feat_r, cmd_r, st_w, js_w, ps_w})
+  const dds_entity_t tw_w = pp.writer(&geometry_msgs_msg_dds__TwistStamped__desc, kToolTwistTopic, TopicKind::Telemetry);
+  for (const dds_entity_t e : {feat_r, cmd_r, st_w, js_w, ps_w, tw_w})
     if (e < 0) throw std::runtime_error(std::string("bridge: DDS entity refused: ") + dds_strretcode(e));
   host::stream::SessionOptions so;
   so.status_csv = opt.status_csv;
@@ -24,11 +25,14 @@ BridgeCounts run_bridge(host::stream::Link& link, const BridgeOptions& opt) {
   BridgeCounts c;
   c.clock_samples = session.sync_clock(8, 200'000'000);
   StatusMessages msgs;
+  std::optional<wire::Status<double>> prev;
   session.on_status = [&](const wire::Status<double>& s, TimeNs host) {
-    to_msgs(s, host, c.forwarded, msgs);
+    const bool twist = to_msgs(s, host, c.forwarded, msgs, prev ? &*prev : nullptr);
     dds_write(st_w, &msgs.status);
     dds_write(js_w, &msgs.joints);
     dds_write(ps_w, &msgs.pose);
+    if (twist) dds_write(tw_w, &msgs.twist);
+    prev = s;
     ++c.statuses;
   };
   const std::int64_t start = monotonic_ns();

@@ -251,8 +251,8 @@ wire::Command<double> from_msg(const lieact_msg_dds__Command_& m) {
   return c;
 }
 
-void to_msgs(const wire::Status<double>& s, std::int64_t host_stamp, std::uint64_t features_received,
-             StatusMessages& out) {
+bool to_msgs(const wire::Status<double>& s, std::int64_t host_stamp, std::uint64_t features_received,
+             StatusMessages& out, const wire::Status<double>* previous) {
   const std::uint32_t n = s.joint_count <= 8 ? s.joint_count : 8u;
   for (std::uint32_t i = 0; i < n; ++i) {
     out.q[i] = s.q[i];
@@ -288,6 +288,15 @@ void to_msgs(const wire::Status<double>& s, std::int64_t host_stamp, std::uint64
   double xyzw[4];
   quat_out(s.pose, xyzw);
   out.pose.pose.orientation = {xyzw[0], xyzw[1], xyzw[2], xyzw[3]};
+  if (previous == nullptr || !(s.time > previous->time)) return false;
+  const double dt = 1e-9 * static_cast<double>(s.time - previous->time);
+  const Twist<double> xi = (s.pose * previous->pose.inverse()).log() / dt;
+  const Vec3<double> w = xi.head<3>();
+  const Vec3<double> v = xi.tail<3>() + w.cross(s.pose.translation());
+  out.twist.header = out.pose.header;
+  out.twist.twist.angular = {w(0), w(1), w(2)};
+  out.twist.twist.linear = {v(0), v(1), v(2)};
+  return true;
 }
 
 }  // namespace lieact::transport

@@ -40,7 +40,7 @@ for who in association bridge monitor intruder; do identity "$who" identity_ca "
 (cd foreign && ca identity_ca "some other CA" && identity stranger identity_ca stranger)
 cp foreign/stranger_cert.pem foreign/stranger_key.pem .
 
-status_topics="rt/lieact/status rt/lieact/joint_states rt/lieact/tool_pose"
+status_topics="rt/lieact/status rt/lieact/joint_states rt/lieact/tool_pose rt/lieact/tool_twist"
 control_topics="rt/lieact/activation rt/lieact/activation_be rt/lieact/command"
 domains="<domains><id_range><min>$dmin</min><max>$dmax</max></id_range></domains>"
 rule() {  # rule <expression> <read control> <write control>

@@ -13,3 +13,7 @@ if(TARGET lieact_assoc AND LIEACT_HOST_NATIVE)
     set_tests_properties(host_assoc_replay PROPERTIES TIMEOUT 60)
   endif()
 endif()
+# Transport conversions, QoS and a loopback write/take (host/transport); about 0.3 s.
+if(TARGET lieact_host_transport)
+  lieact_add_suite(test_host_transport HOST_ONLY SOURCES host_transport.cpp LIBS lieact::host_transport TIMEOUT 60)
+endif()

@@ -7,6 +7,7 @@
 ///   rt/lieact/status         lieact::msg::dds_::ControllerStatus_   controller -> monitors
 ///   rt/lieact/joint_states   sensor_msgs::msg::dds_::JointState_    controller -> anyone
 ///   rt/lieact/tool_pose      geometry_msgs::msg::dds_::PoseStamped_ controller -> anyone
+///   rt/lieact/tool_twist     geometry_msgs::msg::dds_::TwistStamped_ controller -> anyone
 ///   rt/lieact/activation_be  lieact::msg::dds_::Feature_ best effort (benchmarks, loss counted)
 /// QoS per topic: qos_for() below; the table is in docs/transport.md.
 /// Every participant is created in a domain this library configures itself (dds_create_domain
@@ -33,6 +34,7 @@ inline constexpr const char* kCommandTopic = "rt/lieact/command";
 inline constexpr const char* kStatusTopic = "rt/lieact/status";
 inline constexpr const char* kJointStateTopic = "rt/lieact/joint_states";
 inline constexpr const char* kToolPoseTopic = "rt/lieact/tool_pose";
+inline constexpr const char* kToolTwistTopic = "rt/lieact/tool_twist";
 
 /// DDS Security files of one participant (PEM certificates and key, S/MIME-signed XML).
 struct Security {
@@ -99,12 +101,17 @@ struct StatusMessages {
   lieact_msg_dds__ControllerStatus_ status{};
   sensor_msgs_msg_dds__JointState_ joints{};
   geometry_msgs_msg_dds__PoseStamped_ pose{};
+  geometry_msgs_msg_dds__TwistStamped_ twist{};  ///< valid when to_msgs had a previous status
   double q[8] = {}, qd[8] = {}, effort[8] = {};
   char names[8][8] = {};
   char* name_ptrs[8] = {};
   char frame_base[8] = "base";
 };
-void to_msgs(const wire::Status<double>& s, std::int64_t host_stamp, std::uint64_t features_received,
-             StatusMessages& out);
+/// `previous` (optional): the status before, for the flange twist by finite difference,
+/// xi = log(T_k T_{k-1}^-1) / dt (spatial, (w, v)), given at the ROS boundary as
+/// angular = w and linear = the flange origin's velocity v + w x p_k, both in the base frame.
+/// Returns true when the twist was filled (a previous status with an earlier time).
+bool to_msgs(const wire::Status<double>& s, std::int64_t host_stamp, std::uint64_t features_received,
+             StatusMessages& out, const wire::Status<double>* previous = nullptr);
 
 }  // namespace lieact::transport

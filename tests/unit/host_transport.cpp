@@ -1,0 +1,154 @@
+/// Transport conversions (host/transport, docs/transport.md): Feature_ / Command_ round trips
+/// (twist order (w, v), quaternion (x, y, z, w)), the exact ROS 2 type names, the status
+/// messages and the flange twist against a closed form, the QoS of each topic kind, and one
+/// write/take through a loopback-only domain.
+#include <lieact/host/transport/dds.hpp>
+#include <lieact_test/test.hpp>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <cstring>
+
+using namespace lieact;
+namespace tr = lieact::transport;
+
+namespace {
+
+SE3<double> some_pose(double a) {
+  return SE3<double>(SO3<double>::exp(Vec3<double>(0.3 * a, -0.2, 0.5 * a)), Vec3<double>(0.4, -0.1 * a, 0.6));
+}
+
+}  // namespace
+
+LIEACT_TEST(transport_feature_and_command_round_trip) {
+  FeatureSE3<double> f;
+  f.s << 0.01, -0.02, 0.03, 0.004, 0.005, -0.006;
+  f.p = some_pose(1.0);
+  f.t = TimeSpan{123456789, 123556789};
+  const lieact_msg_dds__Feature_ m = tr::to_msg(f, 0x0601, 77);
+  LIEACT_CHECK(m.seq == 77u && m.source == 0x0601);
+  LIEACT_CHECK_NEAR(m.w[2], 0.03, 0);  // rotation first
+  LIEACT_CHECK_NEAR(m.v[0], 0.004, 0);
+  // geometry_msgs order, w last; reference from the matrix (trace form, w > 0 here).
+  const Mat3<double> R = f.p.rotation_matrix();
+  const double qw = 0.5 * std::sqrt(1.0 + R(0, 0) + R(1, 1) + R(2, 2));
+  const double sign = m.orientation[3] < 0 ? -1.0 : 1.0;
+  LIEACT_CHECK_NEAR(sign * m.orientation[3], qw, 1e-15);
+  LIEACT_CHECK_NEAR(sign * m.orientation[0], (R(2, 1) - R(1, 2)) / (4 * qw), 1e-15);
+  LIEACT_CHECK_NEAR(sign * m.orientation[2], (R(1, 0) - R(0, 1)) / (4 * qw), 1e-15);
+  const wire::FeatureMessage<double> back = tr::from_msg(m);
+  LIEACT_CHECK_NEAR((back.feature.s - f.s).norm(), 0.0, 0.0);
+  LIEACT_CHECK_NEAR((back.feature.p.matrix() - f.p.matrix()).norm(), 0.0, 1e-14);
+  LIEACT_CHECK(back.feature.t == f.t && back.source == 0x0601);
+  wire::Command<double> c;
+  c.kind = wire::CommandKind::RelativeTarget;
+  c.stamp = 42;
+  c.increment << 0.1, 0, 0, 0, 0.02, 0;
+  c.frame = wire::IncrementFrame::Tool;
+  const wire::Command<double> cb = tr::from_msg(tr::to_msg(c, 5));
+  LIEACT_CHECK(cb.kind == c.kind && cb.stamp == 42 && cb.frame == wire::IncrementFrame::Tool);
+  LIEACT_CHECK_NEAR((cb.increment - c.increment).norm(), 0.0, 0.0);
+}
+
+LIEACT_TEST(transport_ros2_type_names) {
+  LIEACT_CHECK(std::strcmp(lieact_msg_dds__Feature__desc.m_typename, "lieact::msg::dds_::Feature_") == 0);
+  LIEACT_CHECK(std::strcmp(sensor_msgs_msg_dds__JointState__desc.m_typename, "sensor_msgs::msg::dds_::JointState_") == 0);
+  LIEACT_CHECK(std::strcmp(geometry_msgs_msg_dds__PoseStamped__desc.m_typename, "geometry_msgs::msg::dds_::PoseStamped_") == 0);
+  LIEACT_CHECK(std::strcmp(geometry_msgs_msg_dds__TwistStamped__desc.m_typename, "geometry_msgs::msg::dds_::TwistStamped_") == 0);
+  LIEACT_CHECK(std::strncmp(tr::kActivationTopic, "rt/lieact/", 10) == 0);
+}
+
+LIEACT_TEST(transport_status_messages_and_flange_twist) {
+  // The flange turns at w about an axis through c and translates at u: over dt the pose goes
+  // T1 = exp(xi dt) T0 with the spatial twist xi = (w, u - w x c); ROS sees angular w and the
+  // origin's velocity v + w x p1.
+  const Vec3<double> w(0.1, -0.2, 0.3), cpt(0.2, 0.1, 0.5), u(0.01, 0.02, -0.03);
+  Twist<double> xi;
+  xi << w, u - w.cross(cpt);
+  const double dt = 0.00711;
+  wire::Status<double> s0, s1;
+  s0.time = 1'000'000'000;
+  s1.time = s0.time + 7'110'000;
+  s0.pose = some_pose(0.5);
+  s1.pose = SE3<double>::exp(Twist<double>(xi * dt)) * s0.pose;
+  s1.joint_count = 6;
+  for (int i = 0; i < 6; ++i) s1.q[static_cast<std::size_t>(i)] = 0.1 * i;
+  s1.rejected = 3;
+  tr::StatusMessages m;
+  LIEACT_CHECK(!tr::to_msgs(s0, 5, 0, m));  // no previous: no twist
+  LIEACT_CHECK(tr::to_msgs(s1, 2'500'000'123, 9, m, &s0));
+  LIEACT_CHECK(m.joints.position._length == 6u && m.joints.name._length == 6u);
+  LIEACT_CHECK_NEAR(m.joints.position._buffer[5], 0.5, 1e-15);
+  LIEACT_CHECK(std::strcmp(m.joints.name._buffer[0], "joint1") == 0);
+  LIEACT_CHECK(m.joints.header.stamp.sec == 2 && m.joints.header.stamp.nanosec == 500'000'123u);
+  LIEACT_CHECK(m.status.rejected == 3u && m.status.features_received == 9u && m.status.q._length == 6u);
+  LIEACT_CHECK_NEAR(m.pose.pose.position.z, s1.pose.translation()(2), 0);
+  const Vec3<double> v = xi.tail<3>() + w.cross(s1.pose.translation());
+  LIEACT_CHECK_NEAR(m.twist.twist.angular.x, w(0), 1e-12);
+  LIEACT_CHECK_NEAR(m.twist.twist.angular.z, w(2), 1e-12);
+  LIEACT_CHECK_NEAR(m.twist.twist.linear.x, v(0), 1e-12);
+  LIEACT_CHECK_NEAR(m.twist.twist.linear.y, v(1), 1e-12);
+  LIEACT_CHECK_NEAR(m.twist.twist.linear.z, v(2), 1e-12);
+}
+
+LIEACT_TEST(transport_qos_per_topic) {
+  struct Want {
+    tr::TopicKind k;
+    dds_reliability_kind_t rel;
+    dds_history_kind_t hist;
+    bool deadline;
+  };
+  const Want wants[] = {{tr::TopicKind::Activation, DDS_RELIABILITY_RELIABLE, DDS_HISTORY_KEEP_ALL, false},
+                        {tr::TopicKind::Command, DDS_RELIABILITY_RELIABLE, DDS_HISTORY_KEEP_ALL, false},
+                        {tr::TopicKind::Status, DDS_RELIABILITY_BEST_EFFORT, DDS_HISTORY_KEEP_LAST, true},
+                        {tr::TopicKind::Telemetry, DDS_RELIABILITY_BEST_EFFORT, DDS_HISTORY_KEEP_LAST, true}};
+  for (const Want& w : wants) {
+    dds_qos_t* q = tr::qos_for(w.k);
+    dds_reliability_kind_t rel{};
+    dds_duration_t block = 0, lease = 0, deadline = DDS_INFINITY;
+    dds_history_kind_t hist{};
+    int32_t depth = 0;
+    dds_liveliness_kind_t live{};
+    LIEACT_CHECK(dds_qget_reliability(q, &rel, &block) && rel == w.rel);
+    LIEACT_CHECK(dds_qget_history(q, &hist, &depth) && hist == w.hist);
+    LIEACT_CHECK(dds_qget_liveliness(q, &live, &lease) && live == DDS_LIVELINESS_AUTOMATIC && lease == DDS_MSECS(500));
+    const bool has_deadline = dds_qget_deadline(q, &deadline) && deadline != DDS_INFINITY;
+    LIEACT_CHECK(has_deadline == w.deadline);
+    dds_delete_qos(q);
+  }
+}
+
+LIEACT_TEST(transport_loopback_write_take) {
+  // One participant (writer and reader in the same process: local delivery) in a
+  // loopback-only domain; the domain XML names 127.0.0.1 and no multicast.
+  const std::string xml = tr::domain_xml(std::nullopt);
+  LIEACT_CHECK(xml.find("127.0.0.1") != std::string::npos && xml.find("<AllowMulticast>false") != std::string::npos);
+  tr::Participant pp(49);
+  const dds_entity_t r = pp.reader(&lieact_msg_dds__Feature__desc, tr::kActivationTopic, tr::TopicKind::Activation);
+  const dds_entity_t w = pp.writer(&lieact_msg_dds__Feature__desc, tr::kActivationTopic, tr::TopicKind::Activation);
+  LIEACT_CHECK(r > 0 && w > 0);
+  LIEACT_CHECK(tr::wait_matched_writer(w, 1, 5'000'000'000));
+  FeatureSE3<double> f;
+  for (std::uint32_t i = 1; i <= 50; ++i) {
+    f.s(0) = 0.001 * i;
+    const lieact_msg_dds__Feature_ m = tr::to_msg(f, 1, i);
+    LIEACT_CHECK(dds_write(w, &m) == DDS_RETCODE_OK);
+  }
+  std::uint32_t got = 0, in_order = 0;
+  const std::int64_t end = tr::monotonic_ns() + 5'000'000'000;
+  while (got < 50 && tr::monotonic_ns() < end) {
+    if (!tr::wait_data(r, DDS_MSECS(100))) continue;
+    void* p[64] = {nullptr};
+    dds_sample_info_t in[64];
+    const dds_return_t n = dds_take(r, p, in, 64, 64);
+    for (dds_return_t k = 0; k < n; ++k) {
+      if (!in[k].valid_data) continue;
+      const auto* m = static_cast<const lieact_msg_dds__Feature_*>(p[k]);
+      ++got;
+      if (m->seq == got && std::fabs(m->w[0] - 0.001 * got) < 1e-15) ++in_order;
+    }
+    if (n > 0) dds_return_loan(r, p, n);
+  }
+  LIEACT_CHECK(got == 50u && in_order == 50u);
+}
