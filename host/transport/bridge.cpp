@@ -35,6 +35,12 @@ BridgeCounts run_bridge(host::stream::Link& link, const BridgeOptions& opt) {
     prev = s;
     ++c.statuses;
   };
+  using Send = host::stream::StreamSession::HostSend;
+  auto count = [&c](Send r, std::uint64_t& sent) {
+    if (r == Send::Sent) ++sent;
+    else if (r == Send::Unsynced) ++c.unsynced;
+    else ++c.invalid;
+  };
   const std::int64_t start = monotonic_ns();
   const auto limit = static_cast<std::int64_t>(opt.seconds * 1e9);
   std::int64_t next_sync = start + 1'000'000'000;
@@ -46,15 +52,13 @@ BridgeCounts run_bridge(host::stream::Link& link, const BridgeOptions& opt) {
     dds_return_t n = dds_take(feat_r, ptr, info, 64, 64);
     for (dds_return_t k = 0; k < n; ++k) {
       if (!info[k].valid_data) continue;
-      if (session.send_feature_host_time(from_msg(*static_cast<lieact_msg_dds__Feature_*>(ptr[k])))) ++c.forwarded;
-      else ++c.unsynced;
+      count(session.send_feature_host_time(from_msg(*static_cast<lieact_msg_dds__Feature_*>(ptr[k]))), c.forwarded);
     }
     if (n > 0) dds_return_loan(feat_r, ptr, n);
     n = dds_take(cmd_r, ptr, info, 64, 64);
     for (dds_return_t k = 0; k < n; ++k) {
       if (!info[k].valid_data) continue;
-      if (session.send_command_host_time(from_msg(*static_cast<lieact_msg_dds__Command_*>(ptr[k])))) ++c.commands;
-      else ++c.unsynced;
+      count(session.send_command_host_time(from_msg(*static_cast<lieact_msg_dds__Command_*>(ptr[k]))), c.commands);
     }
     if (n > 0) dds_return_loan(cmd_r, ptr, n);
     if (monotonic_ns() >= next_sync) {

@@ -17,6 +17,16 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
             --board m4f --qemu-run ${LIEACT_QEMU_RUN} --image $<TARGET_FILE:lieact_controller>
             --report ${CMAKE_BINARY_DIR}/reports/hil-m4f)
   set_tests_properties(hil_m4f PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
+  # The end-to-end DDS run with the M4F image as the controller (bridge to its UART); about 12 s.
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_FOUND)
+    add_test(NAME hil_assoc_dds_m4f
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-hil.sh ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/assoc_dds_e2e.py
+              ${LIEACT_HOST_TOOLS_DIR}/lieact_assoc ${LIEACT_HOST_TOOLS_DIR}/lieact_bridge $<TARGET_FILE:lieact_controller>
+              ${PROJECT_SOURCE_DIR}/tests/unit/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds_m4f 47
+              --m4f ${LIEACT_QEMU_RUN})
+    set_tests_properties(hil_assoc_dds_m4f PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+  endif()
 endif()
 
 # End to end without a camera over Cyclone DDS (docs/transport.md): recorded features ->

@@ -9,7 +9,9 @@ usage: assoc_dds_e2e.py <lieact_assoc> <lieact_bridge> <lieact_controller> <conf
        [--secure <make-security.sh>]   (DDS Security: the association's and the bridge's
        identities, made in <workdir>/security at test time)
        [--direct]   no lieact_bridge: lieact_controller --dds subscribes itself (with the
-       bridge's identity when secured)"""
+       bridge's identity when secured)
+       [--m4f <qemu-run.sh>]   <lieact_controller> is the Cortex-M4F image, run under QEMU
+       (mps2-an386) with its UART on the bridge's unix socket"""
 import os, re, signal, subprocess, sys, time
 
 here = os.path.dirname(os.path.abspath(__file__))
@@ -45,7 +47,14 @@ else:
         time.sleep(0.01)
     link = ["--link", "unix:" + sock]
 clog = open(os.path.join(work, "controller.log"), "w")
-c = subprocess.Popen([controller] + link + ["cycles=1300", "period_us=7110"], stdout=clog, stderr=subprocess.STDOUT)
+if "--m4f" in sys.argv:
+    qemu_run = sys.argv[sys.argv.index("--m4f") + 1]
+    env = dict(os.environ, LIEACT_QEMU_UART="unix:" + sock, LIEACT_QEMU_TIMEOUT="120")
+    c = subprocess.Popen([qemu_run, "mps2-an386", controller, "cycles=1300"], stdout=clog, stderr=subprocess.STDOUT,
+                         env=env)
+else:
+    c = subprocess.Popen([controller] + link + ["cycles=1300", "period_us=7110"], stdout=clog,
+                         stderr=subprocess.STDOUT)
 try:
     a = subprocess.run([assoc, "--config", cfg, "--features", rec, "--dds", domain, "--linger", "3",
                         "--out", os.path.join(work, "assoc.csv")] + sec_a, capture_output=True, text=True, timeout=60)

@@ -315,6 +315,52 @@ LIEACT_TEST(host_stream_session_against_a_fake_controller) {
   lieact::test::print(os.str().c_str());
 }
 
+// Items stamped in host time (the DDS bridge): nothing leaves before the clock is synced;
+// afterwards the span arrives shifted by the estimated offset (5 s here, within the exchange's
+// error bound); non-finite values and inverted spans, which come from the network, are
+// refused and counted, never thrown, and take no sequence number.
+LIEACT_TEST(host_stream_host_time_items) {
+  int sv[2];
+  LIEACT_CHECK(socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) == 0);
+  FakeController ctrl(sv[1]);
+  ls::Link link(sv[0], false, "socketpair");
+  ls::StreamSession session(link, quick_options());
+  using Send = ls::StreamSession::HostSend;
+  wire::FeatureMessage<double> m;
+  m.feature.s(0) = 0.01;
+  const TimeNs now = ls::host_now();
+  m.feature.t = lieact::TimeSpan{now - 2'000'000, now};
+  LIEACT_CHECK(session.send_feature_host_time(m) == Send::Unsynced);
+  LIEACT_CHECK(session.sync_clock(8, 2'000'000'000) == 8);
+  LIEACT_CHECK(session.send_feature_host_time(m) == Send::Sent);
+  wire::FeatureMessage<double> nan = m;
+  nan.feature.s(4) = std::nan("");
+  LIEACT_CHECK(session.send_feature_host_time(nan) == Send::Invalid);
+  wire::FeatureMessage<double> inverted = m;
+  inverted.feature.t = lieact::TimeSpan{now, now - 1};
+  LIEACT_CHECK(session.send_feature_host_time(inverted) == Send::Invalid);
+  wire::Command<double> c;
+  c.kind = wire::CommandKind::Heartbeat;
+  c.stamp = now;
+  LIEACT_CHECK(session.send_command_host_time(c) == Send::Sent);
+  LIEACT_CHECK(session.send_feature_host_time(m) == Send::Sent);
+  session.pump(50'000'000);
+  ctrl.finish();
+  std::lock_guard<std::mutex> g(ctrl.mu);
+  LIEACT_CHECK(ctrl.features.size() == 2);
+  LIEACT_CHECK(ctrl.commands[static_cast<int>(wire::CommandKind::Heartbeat)] == 1);
+  LIEACT_CHECK(session.counts().unsynced_stamps == 1 && session.counts().invalid_items == 2);
+  int rejected = 0;
+  for (const auto& [k, v] : ctrl.rejected) rejected += v;
+  LIEACT_CHECK(rejected == 0);
+  const TimeNs bound = session.clock().best().delay / 2 + 1;
+  for (const auto& f : ctrl.features) {
+    const TimeNs d = f.msg.feature.t.end - (now + kTrueOffset);
+    LIEACT_CHECK((d < 0 ? -d : d) <= bound);
+    LIEACT_CHECK(f.msg.feature.t.end - f.msg.feature.t.begin == 2'000'000);
+  }
+}
+
 // A controller that exits with frames of ours still unread resets the connection (the kernel
 // turns close with a non-empty receive queue into ECONNRESET for the peer). That is the end of
 // the link like an orderly close, not an error: poll() returns false and does not throw

@@ -76,35 +76,43 @@ void StreamSession::send_heartbeat_if_due() {
   send_step(hb);
 }
 
-bool StreamSession::send_feature_host_time(const wire::FeatureMessage<double>& m) {
+StreamSession::HostSend StreamSession::send_feature_host_time(const wire::FeatureMessage<double>& m) {
   const auto b = clock_.to_controller(m.feature.t.begin);
   const auto e = clock_.to_controller(m.feature.t.end);
   if (!b.ok() || !e.ok()) {
     ++counts_.unsynced_stamps;
-    return false;
+    return HostSend::Unsynced;
   }
   wire::FeatureMessage<double> c = m;
   c.feature.t = TimeSpan{b.value, e.value};
   std::uint8_t buf[wire::kMaxFrameSize + 8];
-  const auto r = wire::encode_feature(c, next_seq(), buf, sizeof buf);
-  if (!r.ok()) throw std::runtime_error(std::string("encode feature: ") + wire::to_string(r.error));
+  const auto r = wire::encode_feature(c, seq_, buf, sizeof buf);
+  if (!r.ok() || !c.feature.t.valid()) {
+    ++counts_.invalid_items;
+    return HostSend::Invalid;
+  }
+  next_seq();
   send_frame(buf, r.size, "feature");
-  return true;
+  return HostSend::Sent;
 }
 
-bool StreamSession::send_command_host_time(const wire::Command<double>& cmd) {
+StreamSession::HostSend StreamSession::send_command_host_time(const wire::Command<double>& cmd) {
   const auto s = clock_.to_controller(cmd.stamp);
   if (!s.ok()) {
     ++counts_.unsynced_stamps;
-    return false;
+    return HostSend::Unsynced;
   }
   wire::Command<double> c = cmd;
   c.stamp = s.value;
   std::uint8_t buf[wire::kMaxFrameSize + 8];
-  const auto r = wire::encode_command(c, next_seq(), buf, sizeof buf);
-  if (!r.ok()) throw std::runtime_error(std::string("encode command: ") + wire::to_string(r.error));
+  const auto r = wire::encode_command(c, seq_, buf, sizeof buf);
+  if (!r.ok()) {
+    ++counts_.invalid_items;
+    return HostSend::Invalid;
+  }
+  next_seq();
   send_frame(buf, r.size, "command");
-  return true;
+  return HostSend::Sent;
 }
 
 int StreamSession::sync_clock(int rounds, TimeNs timeout_each) {

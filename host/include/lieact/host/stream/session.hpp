@@ -44,6 +44,7 @@ struct SessionCounts {
   std::uint64_t other_frames = 0;    ///< valid frames of other types
   std::uint64_t cobs_errors = 0;
   std::uint64_t unsynced_stamps = 0;  ///< features stamped without an offset estimate
+  std::uint64_t invalid_items = 0;    ///< host-time items the wire encoder refused
   std::map<std::string, std::uint64_t> rejected;  ///< received frames refused, by WireError
 };
 
@@ -61,9 +62,12 @@ class StreamSession {
   void send_step(const Step& st);
   /// Sends a feature / command stamped in host time (CLOCK_MONOTONIC, host_now()): its times
   /// are mapped to controller time with the current offset estimate (the bridge from DDS).
-  /// False (nothing sent, counted in unsynced_stamps) before any offset sample.
-  bool send_feature_host_time(const wire::FeatureMessage<double>& m);
-  bool send_command_host_time(const wire::Command<double>& c);
+  /// Unsynced: before any offset sample (counted in unsynced_stamps); Invalid: the wire encoder
+  /// refuses it (non-finite values, a span with begin > end, a time outside [0, 2^62]; counted
+  /// in invalid_items). Nothing is sent then, nothing thrown: the input comes from the network.
+  enum class HostSend : std::uint8_t { Sent, Unsynced, Invalid };
+  HostSend send_feature_host_time(const wire::FeatureMessage<double>& m);
+  HostSend send_command_host_time(const wire::Command<double>& c);
   /// Receives for `duration` ns (at least one poll). False when the peer closed the link.
   bool pump(TimeNs duration);
 

@@ -22,6 +22,7 @@ struct BridgeOptions {
 
 struct BridgeCounts {
   std::uint64_t forwarded = 0, commands = 0, unsynced = 0, statuses = 0;
+  std::uint64_t invalid = 0;  ///< DDS samples the wire encoder refused (non-finite, bad span)
   int clock_samples = 0;
 };
 
