@@ -442,3 +442,44 @@ LIEACT_TEST(assoc_config_and_records_parse) {
   LIEACT_CHECK(!parse_records("pixel,1,1000,2000,1,2,nan,4,1\n", err).has_value());
   LIEACT_CHECK(!parse_records("anti,1,1.5\n", err).has_value());
 }
+
+LIEACT_TEST(assoc_flood_and_reordered_input) {
+  // A flood of 2000 seeded features between two outputs leaves as one (the rate limit), their
+  // mean; translations commute, so the exact mean is the plain average. Then an input whose
+  // span ends before the last output (reordered, or replayed) is refused Older, as the
+  // controller would, and the target in force stays.
+  Config c = test_config();
+  c.min_period_ns = 10 * kMs;
+  c.camera.base_T_camera = Pose(SO3<double>::exp(Vec3<double>(M_PI, 0, 0)), Vec3<double>(0.45, 0.0, 1.2));
+  Layer layer(c);
+  const TimeNs t0 = 8000 * kMs;
+  layer.joints({t0, ready()});
+  lieact::test::Rng rng = lieact::test::rng_for(0xF100D);
+  Tw sum = Tw::Zero();
+  for (int i = 0; i < 2000; ++i) {
+    PixelFeature f;
+    f.id = static_cast<std::uint32_t>(i);
+    f.t = TimeSpan{t0 + 10 * kMs, t0 + 12 * kMs};
+    f.u = rng.uniform(0, 640);
+    f.v = rng.uniform(0, 480);
+    f.du = rng.uniform(-3, 3);
+    f.dv = rng.uniform(-3, 3);
+    f.depth = rng.uniform(0.5, 1.5);
+    sum += lift_pixel(c.camera.k, f, c.camera.base_T_camera);
+    layer.pixel(f);
+  }
+  const std::optional<Output> o = layer.tick(t0 + 13 * kMs);
+  LIEACT_CHECK(o.has_value() && o->sent && o->inputs == 2000u);
+  if (!o) return;
+  LIEACT_CHECK_NEAR(twist_error(o->feature.s, sum / 2000.0), 0.0, 1e-12);
+  LIEACT_CHECK(!layer.tick(t0 + 14 * kMs).has_value());  // nothing pending
+  const Pose before = *layer.target();
+  PixelFeature late;
+  late.id = 1;
+  late.t = TimeSpan{t0 + 5 * kMs, t0 + 8 * kMs};  // ends before the output's t0 + 12 ms
+  late.du = 5;
+  layer.pixel(late);
+  const std::optional<Output> o2 = layer.tick(t0 + 30 * kMs);
+  LIEACT_CHECK(o2.has_value() && !o2->sent && o2->refused == control::Reject::Older);
+  LIEACT_CHECK_NEAR((layer.target()->translation() - before.translation()).norm(), 0.0, 0.0);
+}
