@@ -59,7 +59,8 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_bridge AND TARGET lieact_contr
     set_tests_properties(hil_assoc_dds_secure PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
     add_test(NAME dds_security
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dds_security.py $<TARGET_FILE:lieact_dds_bench>
-              ${PROJECT_SOURCE_DIR}/host/transport/make-security.sh ${CMAKE_CURRENT_BINARY_DIR}/dds_security 44)
+              ${PROJECT_SOURCE_DIR}/host/transport/make-security.sh ${CMAKE_CURRENT_BINARY_DIR}/dds_security 44
+              $<TARGET_FILE:lieact_controller>)
     set_tests_properties(dds_security PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
   else()
     message(STATUS "lieact tests: openssl or the DDS Security plugins missing; DDS Security tests skipped")

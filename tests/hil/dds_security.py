@@ -7,8 +7,12 @@ loopback-only domain, the files made by host/transport/make-security.sh at test 
   3. stranger (certificate from an untrusted CA): no participant; the bridge counts nothing;
   4. an unsecured participant in the same domain: never matched, the bridge counts nothing;
   5. bridge -> monitor on rt/lieact/status: readable; the monitor's own status writer is refused;
-  6. intruder reading the activation topic: its reader is refused.
-usage: dds_security.py <lieact_dds_bench> <make-security.sh> <workdir> <domain>"""
+  6. intruder reading the activation topic: its reader is refused;
+  7. the real controller (lieact_controller --dds with the controller side's identity): while
+     the intruder, the stranger and an unsecured participant try to publish, it counts nothing;
+     then the association's 50 features reach it (counted, accepted or rejected by the task:
+     the benchmark's features carry an identity pose, outside the workspace).
+usage: dds_security.py <lieact_dds_bench> <make-security.sh> <workdir> <domain> [<lieact_controller>]"""
 import os, subprocess, sys, time
 
 bench, make, work, domain = sys.argv[1:5]
@@ -76,6 +80,24 @@ expect(p6.returncode == 3, "monitor: status writer refused", p6.stderr)
 # 6. the intruder may not even read the activation
 p7 = run(["sub", "--count", "1", "--timeout", "1"] + secure("intruder"))
 expect(p7.returncode == 3 and "Not Allowed By Security" in p7.stderr, "intruder: activation reader refused", p7.stderr)
+# 7. the controller itself
+if len(sys.argv) > 5:
+    import re
+    ctl = subprocess.Popen([sys.argv[5], "--dds", domain, "--secure", sec, "bridge", "cycles=700"],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    time.sleep(1.0)
+    for who in (["--secure", sec, "intruder"], ["--secure", sec, "stranger"], []):
+        run(["pub", "--count", "20", "--rate", "1000", "--timeout", "1"] + who)
+    p8 = run(["pub", "--count", "50", "--rate", "200", "--timeout", "3"] + secure("association"))
+    out = ctl.communicate(timeout=30)[0]
+    m = re.search(r"features (\d+), commands", out)
+    forwarded = int(m.group(1)) if m else -1
+    acc = re.search(r"features_accepted: (\d+)", out)
+    rej = sum(int(x) for x in re.findall(r"rejected_task\[[^\]]*\]: (\d+)", out))
+    counted = (int(acc.group(1)) if acc else 0) + rej
+    expect(p8.returncode == 0 and forwarded == 50 and counted == 50,
+           "controller: counted exactly the association's 50 features, none of the refused senders'",
+           "forwarded %d, counted %d\n%s" % (forwarded, counted, out))
 if failures:
     sys.exit("dds security: %d failure(s): %s" % (len(failures), "; ".join(failures)))
 print("dds security: all checks passed")
