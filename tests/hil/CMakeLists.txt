@@ -47,7 +47,7 @@ endif()
 # at test time): the same end-to-end run with the association's and the controller side's
 # identities, the controller subscribing to DDS itself (lieact_controller --dds, no bridge
 # process; about 10 s), and who may publish or read what, an intruder, an untrusted CA and an
-# unsecured participant refused (about 9 s).
+# unsecured participant refused, the controller counting none of theirs (about 15 s).
 if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_bridge AND TARGET lieact_controller AND Python3_FOUND)
   find_program(LIEACT_OPENSSL openssl)
   if(LIEACT_OPENSSL AND LIEACT_DDS_SECURITY_DIR)
