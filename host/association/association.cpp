@@ -61,6 +61,20 @@ std::optional<std::vector<double>> numbers(const std::vector<std::string>& tok, 
   return v;
 }
 
+/// A number of ns (x * scale) as a time: nothing unless it lies in [lo, kTimeMax] (so the cast
+/// is defined; a double beyond int64 would be undefined behaviour).
+std::optional<TimeNs> as_time(double x, double scale = 1.0, double lo = 0.0) {
+  const double v = std::round(x * scale);
+  if (!(v >= lo && v <= static_cast<double>(kTimeMax))) return std::nullopt;
+  return static_cast<TimeNs>(v);
+}
+
+/// A feature id: an integer in [0, 2^32).
+std::optional<std::uint32_t> as_id(double x) {
+  if (!(x >= 0 && x < 4294967296.0) || x != std::floor(x)) return std::nullopt;
+  return static_cast<std::uint32_t>(x);
+}
+
 /// x y z rx ry rz (m, rotation vector in rad) -> pose.
 Pose pose_of(const std::vector<double>& v, std::size_t at = 0) {
   return Pose(SO3<double>::exp(Vec3<double>(v[at + 3], v[at + 4], v[at + 5])), Vec3<double>(v[at], v[at + 1], v[at + 2]));
@@ -164,12 +178,14 @@ std::optional<Config> parse_config(const std::string& text, std::string& error) 
       (key == "margin" ? c.margin : key == "length_scale" ? c.length_scale : c.first_order_tolerance) = (*n)[0];
     } else if (key == "min_period_ms") {
       const auto n = nums(1);
-      if (!n || (*n)[0] < 0) return fail("min_period_ms: >= 0");
-      c.min_period_ns = static_cast<TimeNs>(std::llround((*n)[0] * 1e6));
+      const auto t = n ? as_time((*n)[0], 1e6) : std::nullopt;
+      if (!t) return fail("min_period_ms: >= 0");
+      c.min_period_ns = *t;
     } else if (key == "clock_offset_ns") {
       const auto n = nums(1);
-      if (!n) return fail("clock_offset_ns: a number");
-      c.clock_offset_ns = static_cast<TimeNs>(std::llround((*n)[0]));
+      const auto t = n ? as_time((*n)[0], 1.0, -static_cast<double>(kTimeMax)) : std::nullopt;
+      if (!t) return fail("clock_offset_ns: a number within +-2^62");
+      c.clock_offset_ns = *t;
     } else if (key == "ego_inhibition") {
       const int i = one_of({"on", "off"});
       if (i < 0) return fail("ego_inhibition: on or off");
@@ -184,8 +200,10 @@ std::optional<Config> parse_config(const std::string& text, std::string& error) 
       c.context = i == 0 ? Context::Target : Context::Measured;
     } else if (key == "freshness_ms") {
       const auto n = nums(2);
-      if (!n || (*n)[0] < 0 || (*n)[1] < 0) return fail("freshness_ms: max_age max_lead (>= 0)");
-      bounds.freshness = FreshnessWindow{static_cast<TimeNs>((*n)[0] * 1e6), static_cast<TimeNs>((*n)[1] * 1e6)};
+      const auto age = n ? as_time((*n)[0], 1e6) : std::nullopt;
+      const auto lead = n ? as_time((*n)[1], 1e6) : std::nullopt;
+      if (!age || !lead) return fail("freshness_ms: max_age max_lead (>= 0)");
+      bounds.freshness = FreshnessWindow{*age, *lead};
     } else if (key == "max_feature") {
       const auto n = nums(2);
       if (!n || !((*n)[0] > 0) || !((*n)[1] > 0)) return fail("max_feature: rad m (> 0)");
@@ -193,8 +211,9 @@ std::optional<Config> parse_config(const std::string& text, std::string& error) 
       bounds.translation = static_cast<CtrlScalar>((*n)[1]);
     } else if (key == "max_span_ms") {
       const auto n = nums(1);
-      if (!n || !((*n)[0] > 0)) return fail("max_span_ms: > 0");
-      bounds.max_span_ns = static_cast<TimeNs>((*n)[0] * 1e6);
+      const auto t = n ? as_time((*n)[0], 1e6, 1.0) : std::nullopt;
+      if (!t) return fail("max_span_ms: > 0");
+      bounds.max_span_ns = *t;
     } else {
       return fail("unknown key '" + key + "'");
     }
@@ -426,8 +445,15 @@ std::optional<std::vector<Record>> parse_records(const std::string& text, std::s
     return std::nullopt;
   };
   auto span_of = [](const std::vector<double>& v, TimeSpan& t) {
-    t = TimeSpan{static_cast<TimeNs>(v[0]), static_cast<TimeNs>(v[1])};
+    const auto b = as_time(v[0]), e = as_time(v[1]);
+    if (!b || !e) return false;
+    t = TimeSpan{*b, *e};
     return t.valid();
+  };
+  auto id_of = [](double x, std::uint32_t& id) {
+    const auto i = as_id(x);
+    if (i) id = *i;
+    return i.has_value();
   };
   while (std::getline(in, line)) {
     ++no;
@@ -439,13 +465,15 @@ std::optional<std::vector<Record>> parse_records(const std::string& text, std::s
       const auto n = numbers(tok, 1, 1 + kJoints);
       if (!n || tok.size() != 2 + kJoints) return fail("joints,t_ns,q1..q6");
       r.kind = Record::Kind::Joints;
-      r.joints.t = static_cast<TimeNs>((*n)[0]);
+      const auto t = as_time((*n)[0]);
+      if (!t) return fail("joints: time in [0, 2^62] ns");
+      r.joints.t = *t;
       for (int i = 0; i < kJoints; ++i) r.joints.q(i) = (*n)[static_cast<std::size_t>(1 + i)];
     } else if (kind == "pixel") {
       const auto n = numbers(tok, 1, 8);
       if (!n || tok.size() != 9) return fail("pixel,id,t_begin,t_end,u,v,du,dv,depth");
       r.kind = Record::Kind::Pixel;
-      r.pixel.id = static_cast<std::uint32_t>((*n)[0]);
+      if (!id_of((*n)[0], r.pixel.id)) return fail("id: an integer in [0, 2^32)");
       if (!span_of({(*n)[1], (*n)[2]}, r.pixel.t)) return fail("bad time span");
       r.pixel.u = (*n)[3];
       r.pixel.v = (*n)[4];
@@ -457,7 +485,7 @@ std::optional<std::vector<Record>> parse_records(const std::string& text, std::s
       const auto n = numbers(tok, 1, 15);
       if (!n || tok.size() != 16) return fail("pose,id,t_begin,t_end,x0,y0,z0,rx0,ry0,rz0,x1,y1,z1,rx1,ry1,rz1");
       r.kind = Record::Kind::TrackedPose;
-      r.pose.id = static_cast<std::uint32_t>((*n)[0]);
+      if (!id_of((*n)[0], r.pose.id)) return fail("id: an integer in [0, 2^32)");
       if (!span_of({(*n)[1], (*n)[2]}, r.pose.t)) return fail("bad time span");
       r.pose.camera_T_target0 = pose_of(*n, 3);
       r.pose.camera_T_target1 = pose_of(*n, 9);
@@ -468,7 +496,7 @@ std::optional<std::vector<Record>> parse_records(const std::string& text, std::s
       const auto s = numbers(tok, 5, 6);
       if (!n || !s) return fail("intention: not a number");
       r.kind = Record::Kind::Intention;
-      r.intention.id = static_cast<std::uint32_t>((*n)[0]);
+      if (!id_of((*n)[0], r.intention.id)) return fail("id: an integer in [0, 2^32)");
       if (!span_of({(*n)[1], (*n)[2]}, r.intention.t)) return fail("bad time span");
       r.intention.frame = tok[4] == "base" ? Frame::Base : Frame::Tool;
       for (int i = 0; i < 6; ++i) r.intention.s(i) = (*s)[static_cast<std::size_t>(i)];
@@ -476,13 +504,15 @@ std::optional<std::vector<Record>> parse_records(const std::string& text, std::s
       const auto n = numbers(tok, 1, 2);
       if (!n || tok.size() != 3 || (*n)[1] < 0 || (*n)[1] > 1) return fail("anti,target_id,strength (0..1)");
       r.kind = Record::Kind::Anti;
-      r.anti.target_id = static_cast<std::uint32_t>((*n)[0]);
+      if (!id_of((*n)[0], r.anti.target_id)) return fail("id: an integer in [0, 2^32)");
       r.anti.strength = (*n)[1];
     } else if (kind == "tick") {
       const auto n = numbers(tok, 1, 1);
-      if (!n || tok.size() != 2 || (*n)[0] < 0) return fail("tick,t_ns");
+      if (!n || tok.size() != 2) return fail("tick,t_ns");
       r.kind = Record::Kind::Tick;
-      r.t = static_cast<TimeNs>((*n)[0]);
+      const auto t = as_time((*n)[0]);
+      if (!t) return fail("tick: time in [0, 2^62] ns");
+      r.t = *t;
     } else {
       return fail("unknown record '" + kind + "'");
     }

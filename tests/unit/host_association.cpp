@@ -441,6 +441,15 @@ LIEACT_TEST(assoc_config_and_records_parse) {
   LIEACT_CHECK(!parse_records("joints,1,2,3\n", err).has_value());
   LIEACT_CHECK(!parse_records("pixel,1,1000,2000,1,2,nan,4,1\n", err).has_value());
   LIEACT_CHECK(!parse_records("anti,1,1.5\n", err).has_value());
+  // Numbers beyond int64 / uint32 (their cast would be undefined) and fractional ids.
+  LIEACT_CHECK(!parse_records("tick,1e30\n", err).has_value());
+  LIEACT_CHECK(!parse_records("joints,-5,0,0,0,0,0,0\n", err).has_value());
+  LIEACT_CHECK(!parse_records("pixel,1e12,1000,2000,1,2,3,4,0.8\n", err).has_value());
+  LIEACT_CHECK(!parse_records("pixel,1.5,1000,2000,1,2,3,4,0.8\n", err).has_value());
+  LIEACT_CHECK(!parse_records("pixel,1,1000,1e300,1,2,3,4,0.8\n", err).has_value());
+  LIEACT_CHECK(!parse_config("min_period_ms = 1e300\n", err).has_value());
+  LIEACT_CHECK(!parse_config("freshness_ms = 1e300 1\n", err).has_value());
+  LIEACT_CHECK(!parse_config("clock_offset_ns = -1e300\n", err).has_value());
 }
 
 LIEACT_TEST(assoc_flood_and_reordered_input) {
