@@ -3,7 +3,9 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include <cstring>
 #include <ctime>
@@ -23,10 +25,15 @@ void quat_out(const SE3<double>& p, double* xyzw) {
   xyzw[3] = q.w();
 }
 
+/// A pose from the network. A quaternion whose norm is off 1 by more than 1e-3 (zero, NaN,
+/// garbage) gives a non-finite pose, which every later check refuses (the wire encoder: Invalid);
+/// a nearly unit one is normalised.
 SE3<double> pose_in(const double* t, const double* xyzw) {
   Eigen::Quaterniond q(xyzw[3], xyzw[0], xyzw[1], xyzw[2]);
   const double n = q.norm();
-  if (n > 0) q.coeffs() /= n;  // a non-unit quaternion is normalised; zero or NaN stays bad
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!(std::fabs(n - 1.0) <= 1e-3)) return SE3<double>(SO3<double>(), Vec3<double>(nan, nan, nan));
+  q.coeffs() /= n;
   return SE3<double>(SO3<double>::from_matrix(q.toRotationMatrix()), Vec3<double>(t[0], t[1], t[2]));
 }
 

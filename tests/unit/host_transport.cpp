@@ -41,6 +41,16 @@ LIEACT_TEST(transport_feature_and_command_round_trip) {
   LIEACT_CHECK_NEAR((back.feature.s - f.s).norm(), 0.0, 0.0);
   LIEACT_CHECK_NEAR((back.feature.p.matrix() - f.p.matrix()).norm(), 0.0, 1e-14);
   LIEACT_CHECK(back.feature.t == f.t && back.source == 0x0601);
+  // From the network: a zero or garbage quaternion must not become the identity rotation.
+  lieact_msg_dds__Feature_ bad = m;
+  for (double& x : bad.orientation) x = 0.0;
+  LIEACT_CHECK(!tr::from_msg(bad).feature.p.translation().allFinite());
+  bad = m;
+  bad.orientation[3] *= 1.5;
+  LIEACT_CHECK(!tr::from_msg(bad).feature.p.translation().allFinite());
+  bad = m;
+  bad.orientation[0] += 1e-5;  // nearly unit: normalised
+  LIEACT_CHECK(tr::from_msg(bad).feature.p.translation().allFinite());
   wire::Command<double> c;
   c.kind = wire::CommandKind::RelativeTarget;
   c.stamp = 42;
