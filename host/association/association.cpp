@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
 
 namespace lieact::association {
 
@@ -280,7 +281,13 @@ Combined combine(const std::vector<Tw>& s, Combine how, Mode mode, double tolera
   return c;
 }
 
-Layer::Layer(const Config& c) : cfg_(c), model_(*model_named<double>(c.model)) {}
+static RobotModel<double, kJoints> model_or_throw(const std::string& name) {
+  const auto m = model_named<double>(name);
+  if (!m) throw std::invalid_argument("association: unknown model '" + name + "' (rv6s, rv6sl, ur5)");
+  return *m;
+}
+
+Layer::Layer(const Config& c) : cfg_(c), model_(model_or_throw(c.model)) {}
 
 std::optional<Pose> Layer::tool_at(TimeNs t, bool* extrapolated) const {
   if (extrapolated) *extrapolated = false;

@@ -10,6 +10,7 @@
 #include <lieact/lie/mean.hpp>
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -450,6 +451,15 @@ LIEACT_TEST(assoc_config_and_records_parse) {
   LIEACT_CHECK(!parse_config("min_period_ms = 1e300\n", err).has_value());
   LIEACT_CHECK(!parse_config("freshness_ms = 1e300 1\n", err).has_value());
   LIEACT_CHECK(!parse_config("clock_offset_ns = -1e300\n", err).has_value());
+  Config unknown = default_config("rv6s");
+  unknown.model = "no such arm";
+  bool threw = false;
+  try {
+    Layer l(unknown);
+  } catch (const std::invalid_argument&) {
+    threw = true;
+  }
+  LIEACT_CHECK(threw);
 }
 
 LIEACT_TEST(assoc_flood_and_reordered_input) {

@@ -165,6 +165,7 @@ Combined combine(const std::vector<Tw>& s, Combine how, Mode mode, double tolera
 
 class Layer {
  public:
+  /// Throws std::invalid_argument for a model name default_config / parse_config do not know.
   explicit Layer(const Config& c);
 
   void joints(const JointSample& j);
