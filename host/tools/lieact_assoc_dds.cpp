@@ -63,6 +63,13 @@ int run_dds(Layer& layer, const std::vector<Record>& records, dds_domainid_t dom
     std::fprintf(stderr, "lieact_assoc: nobody reads %s\n", tr::kActivationTopic);
     return 4;
   }
+  // Matching is not symmetric: the writer sees the reader before the reader has matched the
+  // writer, and a volatile reader drops what arrives from a writer it does not know yet (found
+  // by hil_assoc_dds under load: the first feature lost). Give discovery time to complete.
+  for (int i = 0; i < 150; ++i) {
+    drain();
+    dds_sleepfor(DDS_MSECS(2));
+  }
   std::optional<TimeNs> r0;
   for (const Record& r : records) {
     const TimeNs rt = r.kind == Record::Kind::Tick ? r.t

@@ -8,7 +8,7 @@ if(TARGET lieact_dds_bench AND LIEACT_DDS_SECURITY_DIR)
   if(LIEACT_DDSPERF AND LIEACT_OPENSSL_BENCH)
     add_test(NAME bench_dds_short
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-dds-bench.sh $<TARGET_FILE:lieact_dds_bench>
-              ${PROJECT_SOURCE_DIR}/host/transport/make-security.sh ${CMAKE_CURRENT_BINARY_DIR}/dds 46 --short)
+              ${PROJECT_SOURCE_DIR}/host/transport/make-security.sh ${CMAKE_CURRENT_BINARY_DIR}/dds ${LIEACT_DDS_DOMAIN_3} --short)
     set_tests_properties(bench_dds_short PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "dds bench: PASS")
   endif()
 endif()

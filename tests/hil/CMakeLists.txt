@@ -23,14 +23,14 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
     add_test(NAME hil_assoc_dds_m4f
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-hil.sh ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/assoc_dds_e2e.py
               ${LIEACT_HOST_TOOLS_DIR}/lieact_assoc ${LIEACT_HOST_TOOLS_DIR}/lieact_bridge $<TARGET_FILE:lieact_controller>
-              ${PROJECT_SOURCE_DIR}/tests/unit/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds_m4f 47
+              ${PROJECT_SOURCE_DIR}/tests/unit/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds_m4f ${LIEACT_DDS_DOMAIN_4}
               --m4f ${LIEACT_QEMU_RUN})
     set_tests_properties(hil_assoc_dds_m4f PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
   endif()
 endif()
 
 # End to end without a camera over Cyclone DDS (docs/transport.md): recorded features ->
-# lieact_assoc --dds -> DDS (loopback-only domain 42) -> lieact_bridge -> lieact_controller ->
+# lieact_assoc --dds -> DDS (a loopback-only domain of this build) -> lieact_bridge -> lieact_controller ->
 # simulated arm; the flange must follow the closed form within 1 mm. About 8 s.
 if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_bridge AND TARGET lieact_controller)
   find_package(Python3 COMPONENTS Interpreter)
@@ -38,7 +38,7 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_bridge AND TARGET lieact_contr
     add_test(NAME hil_assoc_dds
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/assoc_dds_e2e.py $<TARGET_FILE:lieact_assoc>
               $<TARGET_FILE:lieact_bridge> $<TARGET_FILE:lieact_controller>
-              ${PROJECT_SOURCE_DIR}/tests/unit/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds 42)
+              ${PROJECT_SOURCE_DIR}/tests/unit/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds ${LIEACT_DDS_DOMAIN_0})
     set_tests_properties(hil_assoc_dds PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
   endif()
 endif()
@@ -54,12 +54,12 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_bridge AND TARGET lieact_contr
     add_test(NAME hil_assoc_dds_secure
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/assoc_dds_e2e.py $<TARGET_FILE:lieact_assoc>
               $<TARGET_FILE:lieact_bridge> $<TARGET_FILE:lieact_controller>
-              ${PROJECT_SOURCE_DIR}/tests/unit/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds_secure 43
+              ${PROJECT_SOURCE_DIR}/tests/unit/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds_secure ${LIEACT_DDS_DOMAIN_1}
               --secure ${PROJECT_SOURCE_DIR}/host/transport/make-security.sh --direct)
     set_tests_properties(hil_assoc_dds_secure PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
     add_test(NAME dds_security
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dds_security.py $<TARGET_FILE:lieact_dds_bench>
-              ${PROJECT_SOURCE_DIR}/host/transport/make-security.sh ${CMAKE_CURRENT_BINARY_DIR}/dds_security 44
+              ${PROJECT_SOURCE_DIR}/host/transport/make-security.sh ${CMAKE_CURRENT_BINARY_DIR}/dds_security ${LIEACT_DDS_DOMAIN_2}
               $<TARGET_FILE:lieact_controller>)
     set_tests_properties(dds_security PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
   else()

@@ -16,4 +16,5 @@ endif()
 # Transport conversions, QoS and a loopback write/take (host/transport); about 0.3 s.
 if(TARGET lieact_host_transport)
   lieact_add_suite(test_host_transport HOST_ONLY SOURCES host_transport.cpp LIBS lieact::host_transport TIMEOUT 60)
+  set_tests_properties(test_host_transport PROPERTIES ENVIRONMENT LIEACT_DDS_DOMAIN=${LIEACT_DDS_DOMAIN_5})
 endif()

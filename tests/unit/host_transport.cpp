@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 
 using namespace lieact;
@@ -134,7 +135,10 @@ LIEACT_TEST(transport_loopback_write_take) {
   // loopback-only domain; the domain XML names 127.0.0.1 and no multicast.
   const std::string xml = tr::domain_xml(std::nullopt);
   LIEACT_CHECK(xml.find("127.0.0.1") != std::string::npos && xml.find("<AllowMulticast>false") != std::string::npos);
-  tr::Participant pp(49);
+  const char* env = std::getenv("LIEACT_DDS_DOMAIN");  // CTest: a domain of this build only
+  const auto domain = static_cast<dds_domainid_t>(env != nullptr ? std::strtoul(env, nullptr, 10) : 49u);
+  lieact::test::print_u64("transport test DDS domain", domain);
+  tr::Participant pp(domain);
   const dds_entity_t r = pp.reader(&lieact_msg_dds__Feature__desc, tr::kActivationTopic, tr::TopicKind::Activation);
   const dds_entity_t w = pp.writer(&lieact_msg_dds__Feature__desc, tr::kActivationTopic, tr::TopicKind::Activation);
   LIEACT_CHECK(r > 0 && w > 0);
