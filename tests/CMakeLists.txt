@@ -5,11 +5,11 @@ target_include_directories(lieact_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_
 
 # DDS domain ids of the transport tests (docs/transport.md): a base derived from the build
 # directory, so that two builds testing at the same time on one machine (several worktrees)
-# never share a domain; the tests use base + 0 .. base + 5 (valid ids: 0 .. 232).
+# never share a domain; the tests use base + 0 .. base + 6 (valid ids: 0 .. 232).
 string(MD5 _lieact_dir_hash "${CMAKE_BINARY_DIR}")
 string(SUBSTRING "${_lieact_dir_hash}" 0 4 _lieact_dir_hash)
 math(EXPR LIEACT_DDS_DOMAIN_BASE "0x${_lieact_dir_hash} % 220")
-foreach(_i RANGE 5)
+foreach(_i RANGE 6)
   math(EXPR LIEACT_DDS_DOMAIN_${_i} "${LIEACT_DDS_DOMAIN_BASE} + ${_i}")
 endforeach()
 

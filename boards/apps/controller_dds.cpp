@@ -25,10 +25,11 @@ void start_dds_input(int fd, unsigned domain, const char* sec_dir, const char* s
     try {
       host::stream::Link link(fd, false, "dds input");
       const transport::BridgeCounts c = transport::run_bridge(link, o);
-      std::fprintf(stderr, "controller: dds input: clock samples %d, features %llu, commands %llu, invalid %llu, status %llu\n",
+      std::fprintf(stderr, "controller: dds input: clock samples %d, features %llu, commands %llu, invalid %llu, publishers lost %llu, "
+                   "status %llu\n",
                    c.clock_samples, static_cast<unsigned long long>(c.forwarded),
                    static_cast<unsigned long long>(c.commands), static_cast<unsigned long long>(c.invalid),
-                   static_cast<unsigned long long>(c.statuses));
+                   static_cast<unsigned long long>(c.publishers_lost), static_cast<unsigned long long>(c.statuses));
     } catch (const std::exception& e) {
       std::fprintf(stderr, "controller: dds input: %s\n", e.what());
     }

@@ -50,10 +50,11 @@ int main(int argc, char** argv) {
     const lieact::transport::BridgeCounts c = lieact::transport::run_bridge(*link, opt);
     std::fprintf(stderr,
                  "lieact_bridge: clock samples %d, features forwarded %llu, commands %llu, unsynced %llu, "
-                 "invalid %llu, status published %llu\n",
+                 "invalid %llu, publishers lost %llu, stops sent %llu, status published %llu\n",
                  c.clock_samples, static_cast<unsigned long long>(c.forwarded),
                  static_cast<unsigned long long>(c.commands), static_cast<unsigned long long>(c.unsynced),
                  static_cast<unsigned long long>(c.invalid),
+                 static_cast<unsigned long long>(c.publishers_lost), static_cast<unsigned long long>(c.stops_sent),
                  static_cast<unsigned long long>(c.statuses));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lieact_bridge: %s\n", e.what());

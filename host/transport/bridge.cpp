@@ -41,6 +41,25 @@ BridgeCounts run_bridge(host::stream::Link& link, const BridgeOptions& opt) {
     else if (r == Send::Unsynced) ++c.unsynced;
     else ++c.invalid;
   };
+  // Liveliness: once a writer of activation or commands was alive, losing all of them (lease
+  // of 500 ms expired, or the writer left) sends a Stop: the arm must not go on towards
+  // targets nobody stands behind any more (the bridge's own heartbeats would otherwise keep
+  // the controller's deadman quiet).
+  bool had_writer[2] = {false, false};
+  auto watch = [&](int i, dds_entity_t r) {
+    dds_liveliness_changed_status_t lv{};
+    if (dds_get_liveliness_changed_status(r, &lv) != DDS_RETCODE_OK) return;
+    if (lv.alive_count > 0) {
+      had_writer[i] = true;
+    } else if (had_writer[i]) {
+      had_writer[i] = false;
+      wire::Command<double> stop;
+      stop.kind = wire::CommandKind::Stop;
+      stop.stamp = monotonic_ns();
+      ++c.publishers_lost;
+      if (session.send_command_host_time(stop) == host::stream::StreamSession::HostSend::Sent) ++c.stops_sent;
+    }
+  };
   const std::int64_t start = monotonic_ns();
   const auto limit = static_cast<std::int64_t>(opt.seconds * 1e9);
   std::int64_t next_sync = start + 1'000'000'000;
@@ -61,6 +80,8 @@ BridgeCounts run_bridge(host::stream::Link& link, const BridgeOptions& opt) {
       count(session.send_command_host_time(from_msg(*static_cast<lieact_msg_dds__Command_*>(ptr[k]))), c.commands);
     }
     if (n > 0) dds_return_loan(cmd_r, ptr, n);
+    watch(0, feat_r);
+    watch(1, cmd_r);
     if (monotonic_ns() >= next_sync) {
       host::stream::Step st;
       st.kind = host::stream::StepKind::ClockSync;

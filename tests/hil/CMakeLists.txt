@@ -66,3 +66,12 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_bridge AND TARGET lieact_contr
     message(STATUS "lieact tests: openssl or the DDS Security plugins missing; DDS Security tests skipped")
   endif()
 endif()
+
+# A lost publisher is noticed: the controller's DDS input sends a Stop when the activation
+# writer's liveliness lapses (SIGKILL, no goodbye). About 5 s.
+if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_dds_bench AND TARGET lieact_controller AND Python3_FOUND)
+  add_test(NAME dds_liveliness
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dds_liveliness.py $<TARGET_FILE:lieact_controller>
+            $<TARGET_FILE:lieact_dds_bench> ${LIEACT_DDS_DOMAIN_6})
+  set_tests_properties(dds_liveliness PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "dds liveliness: PASS")
+endif()

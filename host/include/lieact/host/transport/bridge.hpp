@@ -23,6 +23,8 @@ struct BridgeOptions {
 struct BridgeCounts {
   std::uint64_t forwarded = 0, commands = 0, unsynced = 0, statuses = 0;
   std::uint64_t invalid = 0;  ///< DDS samples the wire encoder refused (non-finite, bad span)
+  std::uint64_t publishers_lost = 0;  ///< all writers of activation / commands gone (liveliness)
+  std::uint64_t stops_sent = 0;       ///< Stop commands sent for that
   int clock_samples = 0;
 };
 
