@@ -26,6 +26,15 @@ line=$(grep " 50% " ddsperf-ping.txt | tail -1 || true)
 rtt50=$(sed -E 's/.* 50% ([0-9.]+)us.*/\1/' <<< "$line")
 rtt99=$(sed -E 's/.* 99% ([0-9.]+)us.*/\1/' <<< "$line")
 echo "ddsperf round trip us: p50 $rtt50 p99 $rtt99 (half: $(awk "BEGIN{print $rtt50/2}"))"
+# The same at lieact's 1 kHz (idle threads wake for every sample, as in lieact's run).
+timeout 30 ddsperf -i "$domain" -D $((dur + 1)) pong > ddsperf-pong-1k.txt 2>&1 &
+pong=$!
+timeout 30 ddsperf -i "$domain" -D "$dur" ping 1000Hz waitset > ddsperf-ping-1k.txt 2>&1 || true
+wait $pong || true
+line=$(grep " 50% " ddsperf-ping-1k.txt | tail -1 || true)
+rtt50k=$(sed -E 's/.* 50% ([0-9.]+)us.*/\1/' <<< "$line")
+rtt99k=$(sed -E 's/.* 99% ([0-9.]+)us.*/\1/' <<< "$line")
+echo "ddsperf round trip at 1 kHz us: p50 $rtt50k p99 $rtt99k (half: $(awk "BEGIN{print $rtt50k/2}"))"
 "$make" security "$domain" "$domain" > /dev/null
 
 pair() {  # pair <label> <sub args...> -- <pub args...>
@@ -52,6 +61,8 @@ n=$((10000 * rate_s))
 pair rate-reliable --count $n -- --count $n --rate 10000 || fail=1
 pair rate-best-effort --count $n --best-effort -- --count $n --rate 10000 --best-effort || true
 p50=$(sed -nE 's/.*p50 ([0-9.]+) .*/\1/p' sub-latency.txt)
-awk -v a="$p50" -v r="$rtt50" 'BEGIN{g=(a <= 1.5 * r / 2) ? "met" : "NOT met"; printf "goal median <= 1.5 x ddsperf half round trip: %.1f us vs %.1f us: %s\n", a, 1.5 * r / 2, g}'
+for ref in "continuous:$rtt50" "1 kHz:$rtt50k"; do
+  awk -v a="$p50" -v r="${ref#*:}" -v n="${ref%%:*}" 'BEGIN{g=(a <= 1.5 * r / 2) ? "met" : "NOT met"; printf "goal median <= 1.5 x ddsperf half round trip (%s): %.1f us vs %.1f us: %s\n", n, a, 1.5 * r / 2, g}'
+done
 if [ $fail -ne 0 ]; then echo "dds bench: FAIL (loss on a reliable topic or a tool error)"; exit 1; fi
 echo "dds bench: PASS"
