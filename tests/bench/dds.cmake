@@ -1,4 +1,4 @@
-# DDS transport benchmark, short (about 13 s): ddsperf's round trip beside lieact's one-way
+# DDS transport benchmark, short (about 16 s): ddsperf's round trip beside lieact's one-way
 # feature latency (plain and secured) and 10 000 features/s for 1 s. Asserts only zero loss on
 # the reliable topic; the latency figures and the goal (median <= 1.5 x ddsperf's half round
 # trip) are reported. The long run: tests/bench/run-dds-bench.sh without --short.
