@@ -81,6 +81,13 @@ int run_dds(Layer& layer, const std::vector<Record>& records, dds_domainid_t dom
   }
   if (!r0) return 0;
   const TimeNs shift = tr::monotonic_ns() + 50'000'000 - *r0;
+  auto wait_until = [&](TimeNs t) {  // receiving feedback meanwhile
+    while (tr::monotonic_ns() < t) {
+      drain();
+      dds_sleepfor(DDS_USECS(500));
+    }
+    drain();
+  };
   auto moved = [shift](TimeSpan t) { return TimeSpan{t.begin + shift, t.end + shift}; };
   std::uint32_t seq = 0;
   for (const Record& r : records) {
@@ -89,32 +96,27 @@ int run_dds(Layer& layer, const std::vector<Record>& records, dds_domainid_t dom
       case Record::Kind::Pixel: {
         PixelFeature f = r.pixel;
         f.t = moved(f.t);
-        while (tr::monotonic_ns() < f.t.end) {
-          drain();
-          dds_sleepfor(DDS_USECS(500));
-        }
-        drain();
+        wait_until(f.t.end);
         layer.pixel(f);
         break;
       }
       case Record::Kind::TrackedPose: {
         PoseFeature f = r.pose;
         f.t = moved(f.t);
-        while (tr::monotonic_ns() < f.t.end) drain(), dds_sleepfor(DDS_USECS(500));
+        wait_until(f.t.end);
         layer.pose(f);
         break;
       }
       case Record::Kind::Intention: {
         IntentionFeature f = r.intention;
         f.t = moved(f.t);
-        while (tr::monotonic_ns() < f.t.end) drain(), dds_sleepfor(DDS_USECS(500));
+        wait_until(f.t.end);
         layer.intention(f);
         break;
       }
       case Record::Kind::Anti: layer.anti(r.anti); break;
       case Record::Kind::Tick: {
-        const TimeNs at = r.t + shift;
-        while (tr::monotonic_ns() < at) drain(), dds_sleepfor(DDS_USECS(500));
+        wait_until(r.t + shift);
         if (auto o = layer.tick(tr::monotonic_ns())) {
           outs.push_back(*o);
           if (o->sent) {
