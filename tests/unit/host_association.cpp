@@ -4,6 +4,7 @@
 /// form or the task itself.
 #include "control_support.hpp"
 
+#include <lieact/control/fixed_config.hpp>
 #include <lieact/host/association/association.hpp>
 #include <lieact/kinematics/models/rv6s.hpp>
 #include <lieact/lie/bch.hpp>
@@ -501,4 +502,24 @@ LIEACT_TEST(assoc_flood_and_reordered_input) {
   const std::optional<Output> o2 = layer.tick(t0 + 30 * kMs);
   LIEACT_CHECK(o2.has_value() && !o2->sent && o2->refused == control::Reject::Older);
   LIEACT_CHECK_NEAR((layer.target()->translation() - before.translation()).norm(), 0.0, 0.0);
+}
+
+LIEACT_TEST(assoc_admission_on_fixed_point) {
+  // admit_feature is firmware code: it must also build and decide for the fixed-point task
+  // (LieFixed poses, PlanFixed planning), as the M3 board would run it.
+  using control::FixedControlConfig;
+  const FixedControlConfig<6> cfg = control::fixed_config<6>(models::ur5_table, 4000000);
+  FeatureSE3<LieFixed> f;
+  f.p = cfg.model.chain.forward_tool(cfg.model.ready);
+  const TimeNs now = 2'000'000'000;
+  f.t = TimeSpan::at(now);
+  const auto ok = control::admit_feature(cfg, f, now, nullptr);
+  LIEACT_CHECK(ok.accepted);
+  f.t = TimeSpan::at(now - 10 * cfg.freshness.max_age - 1);
+  const auto stale = control::admit_feature(cfg, f, now, nullptr);
+  LIEACT_CHECK(!stale.accepted && stale.reason == control::Reject::Stale);
+  f.t = TimeSpan::at(now);
+  f.s(4) = LieFixed(1);  // 1 m: far above the translation bound
+  const auto big = control::admit_feature(cfg, f, now, nullptr);
+  LIEACT_CHECK(!big.accepted && big.reason == control::Reject::TooLarge);
 }
