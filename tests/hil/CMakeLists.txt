@@ -17,4 +17,61 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
             --board m4f --qemu-run ${LIEACT_QEMU_RUN} --image $<TARGET_FILE:lieact_controller>
             --report ${CMAKE_BINARY_DIR}/reports/hil-m4f)
   set_tests_properties(hil_m4f PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
+  # The end-to-end DDS run with the M4F image as the controller (bridge to its UART); about 12 s.
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_FOUND)
+    add_test(NAME hil_assoc_dds_m4f
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-hil.sh ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/assoc_dds_e2e.py
+              ${LIEACT_HOST_TOOLS_DIR}/lieact_assoc ${LIEACT_HOST_TOOLS_DIR}/lieact_bridge $<TARGET_FILE:lieact_controller>
+              ${PROJECT_SOURCE_DIR}/tests/unit/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds_m4f ${LIEACT_DDS_DOMAIN_4}
+              --m4f ${LIEACT_QEMU_RUN})
+    set_tests_properties(hil_assoc_dds_m4f PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+  endif()
+endif()
+
+# End to end without a camera over Cyclone DDS (docs/transport.md): recorded features ->
+# lieact_assoc --dds -> DDS (a loopback-only domain of this build) -> lieact_bridge -> lieact_controller ->
+# simulated arm; the flange must follow the closed form within 1 mm. About 8 s.
+if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_bridge AND TARGET lieact_controller)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_FOUND)
+    add_test(NAME hil_assoc_dds
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/assoc_dds_e2e.py $<TARGET_FILE:lieact_assoc>
+              $<TARGET_FILE:lieact_bridge> $<TARGET_FILE:lieact_controller>
+              ${PROJECT_SOURCE_DIR}/tests/unit/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds ${LIEACT_DDS_DOMAIN_0})
+    set_tests_properties(hil_assoc_dds PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+  endif()
+endif()
+
+# DDS Security (identities, governance and permissions made by host/transport/make-security.sh
+# at test time): the same end-to-end run with the association's and the controller side's
+# identities, the controller subscribing to DDS itself (lieact_controller --dds, no bridge
+# process; about 10 s), and who may publish or read what, an intruder, an untrusted CA and an
+# unsecured participant refused, the controller counting none of theirs (about 15 s).
+if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_bridge AND TARGET lieact_controller AND Python3_FOUND)
+  find_program(LIEACT_OPENSSL openssl)
+  if(LIEACT_OPENSSL AND LIEACT_DDS_SECURITY_DIR)
+    add_test(NAME hil_assoc_dds_secure
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/assoc_dds_e2e.py $<TARGET_FILE:lieact_assoc>
+              $<TARGET_FILE:lieact_bridge> $<TARGET_FILE:lieact_controller>
+              ${PROJECT_SOURCE_DIR}/tests/unit/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds_secure ${LIEACT_DDS_DOMAIN_1}
+              --secure ${PROJECT_SOURCE_DIR}/host/transport/make-security.sh --direct)
+    set_tests_properties(hil_assoc_dds_secure PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+    add_test(NAME dds_security
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dds_security.py $<TARGET_FILE:lieact_dds_bench>
+              ${PROJECT_SOURCE_DIR}/host/transport/make-security.sh ${CMAKE_CURRENT_BINARY_DIR}/dds_security ${LIEACT_DDS_DOMAIN_2}
+              $<TARGET_FILE:lieact_controller>)
+    set_tests_properties(dds_security PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+  else()
+    message(STATUS "lieact tests: openssl or the DDS Security plugins missing; DDS Security tests skipped")
+  endif()
+endif()
+
+# A lost publisher is noticed: the controller's DDS input sends a Stop when the activation
+# writer's liveliness lapses (SIGKILL, no goodbye). About 5 s.
+if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_dds_bench AND TARGET lieact_controller AND Python3_FOUND)
+  add_test(NAME dds_liveliness
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dds_liveliness.py $<TARGET_FILE:lieact_controller>
+            $<TARGET_FILE:lieact_dds_bench> ${LIEACT_DDS_DOMAIN_6})
+  set_tests_properties(dds_liveliness PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "dds liveliness: PASS")
 endif()
