@@ -3,7 +3,7 @@
 # on the host — plus the simulators' own closed-form checks and the cmocka mocks (host).
 set(_hal_contract_sources hal_contract_clock.cpp hal_contract_serial.cpp hal_contract_can.cpp
     hal_contract_datagram.cpp hal_contract_arm.cpp hal_contract_gripper.cpp)
-set(_hal_libs lieact::hal_sim)
+set(_hal_libs lieact::hal_sim lieact::hal_canopen)
 if(TARGET lieact_hal_posix)
   list(APPEND _hal_libs lieact::hal_posix)
 endif()
