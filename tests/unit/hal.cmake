@@ -16,3 +16,6 @@ if(TARGET lieact_hal_mock)
   lieact_add_suite(test_hal_mock HOST_ONLY SOURCES hal_mock.cpp LIBS lieact::hal_mock TIMEOUT 60)
 endif()
 lieact_add_suite(test_hal_wire_link SOURCES hal_wire_link.cpp LIBS lieact::hal_sim TIMEOUT 120)
+# CANopen: frame layout, SDO client/server, master + gripper node scenarios (in-memory bus).
+lieact_add_suite(test_hal_canopen SOURCES canopen_frames.cpp canopen_sdo.cpp canopen_gripper.cpp
+  LIBS lieact::hal_sim lieact::hal_canopen TIMEOUT 120)

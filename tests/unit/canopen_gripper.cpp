@@ -1,0 +1,2 @@
+/// placeholder (scenarios follow)
+#include <lieact_test/test.hpp>
