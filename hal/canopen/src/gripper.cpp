@@ -445,7 +445,10 @@ HalStatus CanOpenGripper::reset() noexcept {
     return HalStatus::Ok;
   }
   // The link or the node's configuration is in doubt: restart it from NMT reset node.
-  if (master_.bus().state() == BusState::BusOff) master_.bus().stop();
+  if (master_.bus().state() == BusState::BusOff) {  // stop + start: the controller leaves bus-off
+    master_.bus().stop();
+    (void)master_.bus().start(cfg_.master.bitrate);
+  }
   master_.stop();
   fault_ = Fault{};
   boot_pending_ = true;

@@ -536,6 +536,7 @@ void GripperNodeSim::go_fault(std::uint16_t code) noexcept {
 void GripperNodeSim::inject_fault(std::uint16_t code) noexcept { go_fault(code == 0 ? 0xFF01 : code); }
 
 void GripperNodeSim::controlword(std::uint16_t cw) noexcept {
+  if (refuse_commands_) return;
   const std::uint16_t prev = cw_;
   cw_ = cw;
   if (state_ == State::Fault) {

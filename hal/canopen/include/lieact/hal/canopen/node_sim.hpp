@@ -71,6 +71,8 @@ class GripperNodeSim {
     babble_ = per_step;
     rng_ = seed | 1;
   }
+  /// The drive ignores every controlword (a refused command: no transition, no set-point ack).
+  void refuse_commands(bool on) noexcept { refuse_commands_ = on; }
   /// No SDO answers at all (the server hangs).
   void mute_sdo(bool mute) noexcept { sdo_mute_ = mute; }
 
@@ -148,6 +150,7 @@ class GripperNodeSim {
   std::size_t sdo_offset_ = 0;
   std::uint32_t forced_abort_ = 0;
   bool sdo_mute_ = false;
+  bool refuse_commands_ = false;
 
   // CiA 402.
   cia402::State state_ = cia402::State::SwitchOnDisabled;
