@@ -19,3 +19,7 @@ lieact_add_suite(test_hal_wire_link SOURCES hal_wire_link.cpp LIBS lieact::hal_s
 # CANopen: frame layout, SDO client/server, master + gripper node scenarios (in-memory bus).
 lieact_add_suite(test_hal_canopen SOURCES canopen_frames.cpp canopen_sdo.cpp canopen_gripper.cpp
   LIBS lieact::hal_sim lieact::hal_canopen TIMEOUT 120)
+if(LIEACT_HOST_NATIVE)
+  lieact_add_suite(test_control_gripper_canopen HOST_ONLY SOURCES control_gripper_canopen.cpp
+    LIBS lieact::hal_sim lieact::hal_canopen TIMEOUT 120)
+endif()

@@ -260,13 +260,14 @@ class ControlTask {
     e.time = now_;
     emit(e);
   }
-  void set_gripper_phase(GripperPhase p) noexcept {
+  void set_gripper_phase(GripperPhase p, std::uint32_t fault_code = 0) noexcept {
     if (p == gphase_) return;
     Event e;
     e.kind = EventKind::GripperTransition;
     e.from = e.to = state_;
     e.gripper_from = gphase_;
     e.gripper_to = p;
+    e.gripper_fault = fault_code;
     e.time = now_;
     emit(e);
     gphase_ = p;
@@ -1100,7 +1101,7 @@ void ControlTask<S, N, C, P>::step_gripper(const GripperFeedback& g) noexcept {
     const GripperDeviceState d = g.state;
     if (d == GripperDeviceState::Fault) {
       if (gphase_ != GripperPhase::Fault) faults_ |= wire::fault::kGripper;
-      set_gripper_phase(GripperPhase::Fault);
+      set_gripper_phase(GripperPhase::Fault, g.fault_code);
     } else if (gphase_ == GripperPhase::Fault) {
       // latched until Reset
     } else if (gphase_ == GripperPhase::Requested) {

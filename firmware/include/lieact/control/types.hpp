@@ -155,6 +155,10 @@ struct Event {
   Reject reject = Reject::Stale;
   GripperPhase gripper_from = GripperPhase::Unknown;
   GripperPhase gripper_to = GripperPhase::Unknown;
+  /// GripperTransition into Fault: the device's fault code (GripperFeedback::fault_code; the
+  /// CANopen gripper encodes its fault kind << 24 | detail, docs/gripper.md); 0 = a timeout
+  /// of the task itself.
+  std::uint32_t gripper_fault = 0;
   TimeNs time = 0;
 };
 
