@@ -65,3 +65,9 @@ if(TARGET lieact_board_linux_rt AND TARGET lieact_hal_posix AND TARGET lieact_ha
   # timed cycle; GCC then misreads the inlined pairs as mismatched.
   target_compile_options(lieact_timing PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
 endif()
+
+# The CiA 402 gripper node simulator on a SocketCAN interface (the HIL peer of the CANopen master).
+if(TARGET lieact_hal_socketcan AND TARGET lieact_hal_canopen)
+  add_executable(lieact_gripper_sim tools/lieact_gripper_sim.cpp)
+  target_link_libraries(lieact_gripper_sim PRIVATE lieact::hal_canopen lieact::hal_socketcan lieact_test_warnings)
+endif()

@@ -23,3 +23,6 @@ if(LIEACT_HOST_NATIVE)
   lieact_add_suite(test_control_gripper_canopen HOST_ONLY SOURCES control_gripper_canopen.cpp
     LIBS lieact::hal_sim lieact::hal_canopen TIMEOUT 120)
 endif()
+if(TARGET lieact_hal_socketcan)
+  lieact_add_suite(test_hal_socketcan HOST_ONLY SOURCES hal_socketcan.cpp LIBS lieact::hal_socketcan TIMEOUT 60)
+endif()

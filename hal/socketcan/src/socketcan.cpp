@@ -1,0 +1,199 @@
+#include <lieact/hal/socketcan/socketcan.hpp>
+
+#include <errno.h>
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cstring>
+
+namespace lieact::hal {
+
+namespace {
+
+TimeNs monotonic_now() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<TimeNs>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+}  // namespace
+
+SocketCanBus::SocketCanBus(const char* ifname) noexcept {
+  for (std::size_t k = 0; ifname != nullptr && ifname[k] != '\0' && k + 1 < ifname_.size(); ++k) ifname_[k] = ifname[k];
+}
+
+SocketCanBus::~SocketCanBus() { stop(); }
+
+HalStatus SocketCanBus::set_filter(std::uint32_t want, std::uint32_t mask, bool extended) noexcept {
+  if (fd_ >= 0) return HalStatus::AlreadyStarted;
+  if (filter_count_ == kMaxFilters) return HalStatus::BadArgument;
+  const std::uint32_t flag = extended ? CAN_EFF_FLAG : 0;
+  filters_[filter_count_++] = Filter{(want & (extended ? CAN_EFF_MASK : CAN_SFF_MASK)) | flag,
+                                     (mask & (extended ? CAN_EFF_MASK : CAN_SFF_MASK)) | CAN_EFF_FLAG};
+  return HalStatus::Ok;
+}
+
+HalStatus SocketCanBus::start(std::uint32_t bitrate) noexcept {
+  if (fd_ >= 0) return HalStatus::AlreadyStarted;
+  if (bitrate == 0) return HalStatus::BadArgument;
+  const int fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
+  if (fd < 0) {
+    errno_ = errno;
+    return HalStatus::IoError;
+  }
+  ifreq ifr{};
+  std::memcpy(ifr.ifr_name, ifname_.data(), ifname_.size() < IFNAMSIZ ? ifname_.size() : IFNAMSIZ);
+  if (ioctl(fd, SIOCGIFINDEX, &ifr) < 0) {
+    errno_ = errno;
+    close(fd);
+    return HalStatus::IoError;
+  }
+  const can_err_mask_t errs = CAN_ERR_BUSOFF | CAN_ERR_CRTL | CAN_ERR_RESTARTED;
+  (void)setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &errs, sizeof errs);
+  const int on = 1;
+  (void)setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on);
+  if (filter_count_ > 0) {
+    can_filter f[kMaxFilters];
+    for (std::size_t k = 0; k < filter_count_; ++k) {
+      f[k].can_id = filters_[k].id;
+      f[k].can_mask = filters_[k].mask;
+    }
+    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, f, static_cast<socklen_t>(filter_count_ * sizeof(can_filter))) < 0) {
+      errno_ = errno;
+      close(fd);
+      return HalStatus::IoError;
+    }
+  }
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  addr.can_ifindex = ifr.ifr_ifindex;
+  if (bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) < 0) {
+    errno_ = errno;
+    close(fd);
+    return HalStatus::IoError;
+  }
+  fd_ = fd;
+  state_ = BusState::Active;
+  tx_head_ = tx_size_ = 0;
+  overflow_pending_ = false;
+  return HalStatus::Ok;
+}
+
+void SocketCanBus::stop() noexcept {
+  if (fd_ >= 0) close(fd_);
+  fd_ = -1;
+  state_ = BusState::Stopped;
+  tx_head_ = tx_size_ = 0;
+  overflow_pending_ = false;
+}
+
+bool SocketCanBus::write_now(const CanFrame& f) noexcept {
+  can_frame c{};
+  c.can_id = f.id | (f.extended ? CAN_EFF_FLAG : 0) | (f.remote ? CAN_RTR_FLAG : 0);
+  c.len = f.dlc;
+  if (!f.remote) std::memcpy(c.data, f.data.data(), f.dlc);
+  const ssize_t n = write(fd_, &c, sizeof c);
+  if (n == static_cast<ssize_t>(sizeof c)) {
+    ++counters_.sent;
+    return true;
+  }
+  errno_ = n < 0 ? errno : EIO;
+  return false;
+}
+
+void SocketCanBus::flush() noexcept {
+  while (tx_size_ > 0 && state_ != BusState::BusOff) {
+    if (!write_now(tx_[tx_head_])) return;
+    tx_head_ = (tx_head_ + 1) % kTxQueue;
+    --tx_size_;
+  }
+}
+
+HalStatus SocketCanBus::send(const CanFrame& frame) noexcept {
+  if (fd_ < 0) return HalStatus::NotStarted;
+  if (!frame.valid()) return HalStatus::BadArgument;
+  if (state_ == BusState::BusOff) return HalStatus::LinkDown;
+  flush();
+  if (tx_size_ == 0 && write_now(frame)) return HalStatus::Ok;
+  if (errno_ != EAGAIN && errno_ != EWOULDBLOCK && errno_ != ENOBUFS) return HalStatus::IoError;
+  if (tx_size_ == kTxQueue) {
+    ++counters_.tx_refused;
+    return HalStatus::WouldBlock;
+  }
+  tx_[(tx_head_ + tx_size_) % kTxQueue] = frame;
+  ++tx_size_;
+  return HalStatus::Ok;
+}
+
+void SocketCanBus::on_error_frame(std::uint32_t can_id, const std::uint8_t* data) noexcept {
+  if ((can_id & CAN_ERR_BUSOFF) != 0) {
+    state_ = BusState::BusOff;
+    tx_head_ = tx_size_ = 0;
+    return;
+  }
+  if ((can_id & CAN_ERR_RESTARTED) != 0) state_ = BusState::Active;
+  if ((can_id & CAN_ERR_CRTL) != 0) {
+    if ((data[1] & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) != 0) state_ = BusState::Passive;
+#ifdef CAN_ERR_CRTL_ACTIVE
+    if ((data[1] & CAN_ERR_CRTL_ACTIVE) != 0) state_ = BusState::Active;
+#endif
+  }
+}
+
+HalStatus SocketCanBus::poll(CanFrame& out) noexcept {
+  if (fd_ < 0) return HalStatus::NotStarted;
+  flush();
+  for (;;) {
+    if (overflow_pending_) {
+      overflow_pending_ = false;
+      return HalStatus::Overflow;
+    }
+    can_frame c{};
+    iovec iov{&c, sizeof c};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(std::uint32_t))];
+    msghdr msg{};
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof control;
+    const ssize_t n = recvmsg(fd_, &msg, 0);
+    if (n < 0) {
+      if (errno == EAGAIN || errno == EWOULDBLOCK) return HalStatus::WouldBlock;
+      errno_ = errno;
+      return HalStatus::IoError;
+    }
+    for (cmsghdr* h = CMSG_FIRSTHDR(&msg); h != nullptr; h = CMSG_NXTHDR(&msg, h)) {
+      if (h->cmsg_level == SOL_SOCKET && h->cmsg_type == SO_RXQ_OVFL) {
+        std::uint32_t drops = 0;
+        std::memcpy(&drops, CMSG_DATA(h), sizeof drops);
+        if (drops != kernel_drops_) {
+          counters_.rx_overflow += drops - kernel_drops_;
+          kernel_drops_ = drops;
+          overflow_pending_ = true;
+        }
+      }
+    }
+    if (n != static_cast<ssize_t>(sizeof c)) continue;  // CAN FD frames on an FD socket: not enabled
+    if ((c.can_id & CAN_ERR_FLAG) != 0) {
+      on_error_frame(c.can_id, c.data);
+      continue;
+    }
+    out = CanFrame{};
+    out.extended = (c.can_id & CAN_EFF_FLAG) != 0;
+    out.remote = (c.can_id & CAN_RTR_FLAG) != 0;
+    out.id = c.can_id & (out.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
+    out.dlc = c.len > 8 ? 8 : c.len;
+    if (!out.remote) std::memcpy(out.data.data(), c.data, out.dlc);
+    out.time = monotonic_now();
+    ++counters_.received;
+    return HalStatus::Ok;  // a loss seen with this frame is reported by the next poll
+  }
+}
+
+}  // namespace lieact::hal
