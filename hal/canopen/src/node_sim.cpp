@@ -498,7 +498,8 @@ void GripperNodeSim::on_sdo(const CanFrame& f) noexcept {
       const std::size_t n = left < 7 ? left : 7;
       const bool last = sdo_offset_ + n == sdo_size_;
       CanFrame r = make_frame(tx, 8);
-      r.data[0] = static_cast<std::uint8_t>((sdo_toggle_ << 4) | ((7 - n) << 1) | (last ? 1 : 0));
+      r.data[0] = static_cast<std::uint8_t>((static_cast<unsigned>(sdo_toggle_) << 4) | ((7u - static_cast<unsigned>(n)) << 1) |
+                                            (last ? 1u : 0u));
       for (std::size_t k = 0; k < n; ++k) r.data[1 + k] = sdo_buf_[sdo_offset_ + k];
       sdo_offset_ += n;
       sdo_toggle_ ^= 1;

@@ -91,7 +91,8 @@ HalStatus SdoClient::send_segment(TimeNs now) noexcept {
   seg_len_ = left < 7 ? left : 7;
   last_sent_ = offset_ + seg_len_ == total_;
   CanFrame f = make_frame(cob_sdo_rx(node_), 8);
-  f.data[0] = static_cast<std::uint8_t>((toggle_ << 4) | ((7 - seg_len_) << 1) | (last_sent_ ? 1 : 0));
+  f.data[0] = static_cast<std::uint8_t>((static_cast<unsigned>(toggle_) << 4) | ((7u - static_cast<unsigned>(seg_len_)) << 1) |
+                                        (last_sent_ ? 1u : 0u));
   for (std::size_t k = 0; k < seg_len_; ++k) f.data[1 + k] = tx_[offset_ + k];
   return send(f, now);
 }
