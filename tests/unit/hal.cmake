@@ -26,3 +26,5 @@ endif()
 if(TARGET lieact_hal_socketcan)
   lieact_add_suite(test_hal_socketcan HOST_ONLY SOURCES hal_socketcan.cpp LIBS lieact::hal_socketcan TIMEOUT 60)
 endif()
+# bxCAN driver against the RM0090 register model (host; the driver itself also builds for the boards).
+lieact_add_suite(test_hal_bxcan HOST_ONLY SOURCES hal_bxcan.cpp LIBS lieact::hal_sim lieact::hal_bxcan TIMEOUT 60)
