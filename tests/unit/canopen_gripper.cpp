@@ -303,3 +303,30 @@ LIEACT_TEST(canopen_gripper_babbling_bus) {
   LIEACT_CHECK(r.by_reason[static_cast<std::size_t>(FrameError::Remote)] > 0);
   LIEACT_CHECK(b.gripper.master().overflows() == 0);
 }
+
+LIEACT_TEST(canopen_gripper_fault_foreign_nmt) {
+  // Another master on the bus (endpoint 2) sends NMT commands to our node.
+  {
+    Bench b;
+    start_ready(b);
+    LIEACT_CHECK(b.net.endpoint(2).send(encode_nmt(NmtCommand::PreOperational, 1)) == HalStatus::Ok);
+    GripperStatus st = b.until(is_fault, 40);  // the next heartbeat (50 ms) shows 0x7F
+    LIEACT_CHECK(kind_of(st) == FaultKind::NodeState && (st.fault_code & 0xFF) == 0x7F);
+    LIEACT_CHECK(b.node.nmt_state() == NmtState::PreOperational);
+    LIEACT_CHECK(b.gripper.open() == HalStatus::LinkDown);
+    LIEACT_CHECK(b.gripper.reset() == HalStatus::Ok);
+    LIEACT_CHECK(b.ready_within(200));
+  }
+  {
+    Bench b;
+    start_ready(b);
+    // Reset communication: the node reboots with its default PDO mapping.
+    LIEACT_CHECK(b.net.endpoint(2).send(encode_nmt(NmtCommand::ResetCommunication, 0)) == HalStatus::Ok);
+    GripperStatus st = b.until(is_fault, 5);
+    LIEACT_CHECK(kind_of(st) == FaultKind::NodeRestarted);
+    LIEACT_CHECK(b.node.find(0x1A00, 0)->value == 1u);  // defaults back
+    LIEACT_CHECK(b.gripper.reset() == HalStatus::Ok);
+    LIEACT_CHECK(b.ready_within(200));
+    LIEACT_CHECK(b.node.find(0x1A00, 0)->value == 3u);  // remapped by the new start-up
+  }
+}
