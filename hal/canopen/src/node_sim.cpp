@@ -74,6 +74,7 @@ void GripperNodeSim::reset_od(bool communication_only) noexcept {
       {0x1A01, 3, 4, kRw, false, 0},
       {0x1A01, 4, 4, kRw, false, 0},
       {0x2000, 0, 0, kRw, false, 0},
+      {0x2100, 0, 4, kRw, false, 0},  // test hook: fault injection by SDO (GripperNodeSim::kInject*)
       {kErrorCode, 0, 2, kRo, true, 0},
       {kControlword, 0, 2, kRw, true, 0},
       {kStatusword, 0, 2, kRo, true, 0},
@@ -396,6 +397,7 @@ std::uint32_t GripperNodeSim::write(std::uint16_t index, std::uint8_t sub, const
   if (index == kHomingMethod && v != static_cast<std::uint8_t>(kHomingOpenEndStop) && v != 37) return sdo::kAbortRange;
   if (index == kMaxTorque && v > 1000) return sdo::kAbortRange;
   e->value = v;
+  if (index == 0x2100) inject(v);
   if (index == kHeartbeatTime) next_heartbeat_ = last_ + static_cast<TimeNs>(v) * 1'000'000;
   if (index == kModes) set(kModesDisplay, 0, v);
   if (index == kControlword) controlword(static_cast<std::uint16_t>(v));
@@ -535,6 +537,23 @@ void GripperNodeSim::go_fault(std::uint16_t code) noexcept {
 }
 
 void GripperNodeSim::inject_fault(std::uint16_t code) noexcept { go_fault(code == 0 ? 0xFF01 : code); }
+
+void GripperNodeSim::inject(std::uint32_t what) noexcept {
+  switch (what) {
+    case kInjectClear:
+      heartbeat_on_ = true;
+      babble_ = 0;
+      refuse_commands_ = false;
+      break;
+    case kInjectHeartbeatStop: heartbeat_on_ = false; break;
+    case kInjectDriveFault: inject_fault(0x2310); break;
+    case kInjectSdoAbort: forced_abort_ = sdo::kAbortDeviceState; break;
+    case kInjectFollowingError: following_forced_ = true; break;
+    case kInjectBabble: babble(2, rng_ | 0x9E37); break;
+    case kInjectRefuse: refuse_commands_ = true; break;
+    default: break;
+  }
+}
 
 void GripperNodeSim::controlword(std::uint16_t cw) noexcept {
   if (refuse_commands_) return;

@@ -71,6 +71,12 @@ class GripperNodeSim {
     babble_ = per_step;
     rng_ = seed | 1;
   }
+  /// Object 0x2100 (u32, test hook): writing one of these by SDO injects the fault, so a
+  /// master in another process can script faults over the bus.
+  static constexpr std::uint32_t kInjectClear = 0, kInjectHeartbeatStop = 1, kInjectDriveFault = 2,
+                                 kInjectSdoAbort = 3, kInjectFollowingError = 4, kInjectBabble = 5,
+                                 kInjectRefuse = 6;
+  void inject(std::uint32_t what) noexcept;
   /// The drive ignores every controlword (a refused command: no transition, no set-point ack).
   void refuse_commands(bool on) noexcept { refuse_commands_ = on; }
   /// No SDO answers at all (the server hangs).
@@ -123,7 +129,7 @@ class GripperNodeSim {
 
   CanBus& bus_;
   GripperNodeConfig cfg_;
-  std::array<Entry, 72> od_{};
+  std::array<Entry, 72> od_{};  // 66 used
   std::size_t od_size_ = 0;
   std::array<std::uint8_t, kDomainSize> domain_{};
   std::size_t domain_size_ = 0;

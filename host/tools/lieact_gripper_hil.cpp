@@ -1,0 +1,238 @@
+// lieact_gripper_hil: the CANopen master side of the gripper HIL (tests/hil/can_vm): drives
+// lieact_gripper_sim over a SocketCAN interface through a scenario and its faults, and checks a
+// candump log against the CiA 301 layout.
+//
+//   lieact_gripper_hil --if <interface> [--node <n>]   scenario; the node must hold a 30 mm object
+//                                                        (lieact_gripper_sim --object 30000@0)
+//   lieact_gripper_hil --check <candump -L log> [--node <n>]
+//
+// Scenario (4 ms cycles; each step has a stated limit, printed with the time it took): ready
+// (start-up + homing) 10 s; open 3 s; move to 40 mm at 100 mm/s 3 s; grasp at 10 mm with 50 N
+// -> Holding at 30 mm 3 s; release (open) 3 s; then faults injected through the node's test
+// object 0x2100 by SDO: heartbeat stop -> HeartbeatLost (consumer timeout + 0.5 s), SDO abort
+// at the restart -> SdoAbort 2 s, drive fault -> Emcy 1 s, following error -> FollowingError
+// 1 s, refused set-point -> CommandRefused 1.5 s; each reset() back to ready 10 s. Exit 0 when
+// every step passed, 1 otherwise, 2 on bad usage.
+#include <lieact/hal/canopen/gripper.hpp>
+#include <lieact/hal/canopen/node_sim.hpp>
+#include <lieact/hal/canopen/sdo_client.hpp>
+#include <lieact/hal/socketcan/socketcan.hpp>
+
+#include <time.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+using namespace lieact;
+using namespace lieact::hal;
+using namespace lieact::hal::canopen;
+
+namespace {
+
+constexpr TimeNs kCycle = 4'000'000;
+
+TimeNs now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<TimeNs>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+struct Hil {
+  SocketCanBus& bus;
+  CanOpenGripper gripper;
+  SocketCanBus tap;  ///< a second socket, filtered to the node's SDO answers, for inject()
+  SdoClient sdo;
+  GripperStatus st{};
+  int failures = 0;
+  timespec next{};
+
+  Hil(SocketCanBus& b, const CanOpenGripperConfig& c, const char* ifname) : bus(b), gripper(b, c), tap(ifname) {
+    (void)tap.set_filter(cob_sdo_tx(c.master.node), 0x7FF, false);
+    (void)tap.start(c.master.bitrate);
+    sdo.attach(&tap, c.master.node, 200'000'000);
+    clock_gettime(CLOCK_MONOTONIC, &next);
+  }
+  void cycle() {
+    next.tv_nsec += kCycle;
+    if (next.tv_nsec >= 1'000'000'000) {
+      next.tv_nsec -= 1'000'000'000;
+      ++next.tv_sec;
+    }
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    (void)gripper.poll(now_ns(), st);
+  }
+  /// Cycles until done() or limit_ms; prints the step and the time it took.
+  bool step(const char* name, int limit_ms, const std::function<bool()>& done) {
+    const TimeNs t0 = now_ns();
+    bool ok = false;
+    while (now_ns() - t0 < static_cast<TimeNs>(limit_ms) * 1'000'000) {
+      cycle();
+      if (done()) {
+        ok = true;
+        break;
+      }
+    }
+    const long ms = static_cast<long>((now_ns() - t0) / 1'000'000);
+    std::printf("%-40s %s in %5ld ms (limit %d) state %d width %d force %d fault 0x%08x\n", name, ok ? "ok  " : "FAIL", ms,
+                limit_ms, static_cast<int>(st.state), st.width, st.force, st.fault_code);
+    if (!ok) ++failures;
+    return ok;
+  }
+  /// Writes the node's test object 0x2100 (fault injection) with a second SDO client.
+  bool inject(std::uint32_t what) {
+    sdo.clear();
+    CanFrame old{};
+    while (tap.poll(old) != HalStatus::WouldBlock) {
+    }
+    if (sdo.download_value(0x2100, 0, what, 4, now_ns()) != HalStatus::Ok) return false;
+    for (int k = 0; k < 200 && sdo.busy(); ++k) {
+      cycle();
+      CanFrame f{};
+      while (tap.poll(f) != HalStatus::WouldBlock) (void)sdo.on_frame(f, now_ns());
+      sdo.tick(now_ns());
+    }
+    return sdo.state() == SdoState::Done;
+  }
+  bool ready() const { return gripper.phase() == CanOpenGripper::Phase::Ready && st.state != GripperState::Fault; }
+  bool fault(FaultKind k) const { return st.state == GripperState::Fault && static_cast<FaultKind>(st.fault_code >> 24) == k; }
+};
+
+/// Checks a `candump -L` log: every frame of the master or node `node` has the DLC its CiA 301
+/// object fixes. Prints the counts.
+int check_log(const std::string& path, std::uint8_t node) {
+  std::ifstream in(path);
+  if (!in) {
+    std::cerr << "lieact_gripper_hil: cannot read " << path << "\n";
+    return 1;
+  }
+  std::string line;
+  long total = 0, bad = 0, nmt = 0, sync = 0, rpdo = 0, tpdo = 0, sdo_rx = 0, sdo_tx = 0, hb = 0, emcy = 0;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string ts, iface, frame;
+    if (!(ls >> ts >> iface >> frame)) continue;
+    const std::size_t hash = frame.find('#');
+    if (hash == std::string::npos) continue;
+    const std::string id_s = frame.substr(0, hash), data = frame.substr(hash + 1);
+    if (id_s.size() != 3) continue;  // extended: not CANopen
+    const auto id = static_cast<std::uint32_t>(std::strtoul(id_s.c_str(), nullptr, 16));
+    const bool remote = !data.empty() && data[0] == 'R';
+    const std::size_t dlc = remote ? 0 : data.size() / 2;
+    ++total;
+    const CobId c = classify(id);
+    bool ok = true;
+    if (id == kCobNmt) {
+      ++nmt;
+      ok = dlc == 2;
+    } else if (id == kCobSync) {
+      ++sync;
+      ok = dlc == 0;
+    } else if (c.node == node) {
+      switch (c.function) {
+        case Function::Rpdo1:
+        case Function::Rpdo2: ++rpdo; ok = dlc == 6; break;
+        case Function::Tpdo1: ++tpdo; ok = dlc == 8; break;
+        case Function::SdoRx: ++sdo_rx; ok = dlc == 8; break;
+        case Function::SdoTx: ++sdo_tx; ok = dlc == 8; break;
+        case Function::Heartbeat: ++hb; ok = dlc == 1; break;
+        case Function::Emcy: ++emcy; ok = dlc == 8; break;
+        default: break;
+      }
+    }
+    if (!ok) {
+      ++bad;
+      std::printf("layout violation: %s\n", line.c_str());
+    }
+  }
+  std::printf("candump %s: %ld frames, NMT %ld SYNC %ld RPDO %ld TPDO %ld SDO %ld/%ld heartbeat %ld EMCY %ld, %ld bad\n",
+              path.c_str(), total, nmt, sync, rpdo, tpdo, sdo_rx, sdo_tx, hb, emcy, bad);
+  return bad == 0 && nmt > 0 && sync > 0 && rpdo > 0 && tpdo > 0 && sdo_rx > 0 && sdo_tx > 0 && hb > 0 && emcy > 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string ifname, check;
+  int node = 1;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--if") ifname = v;
+    else if (a == "--check") check = v;
+    else if (a == "--node") node = std::atoi(v.c_str());
+    else {
+      std::cerr << "usage: lieact_gripper_hil --if <interface> [--node <n>] | --check <candump log> [--node <n>]\n";
+      return 2;
+    }
+  }
+  if (node < 1 || node > 127) return 2;
+  if (!check.empty()) return check_log(check, static_cast<std::uint8_t>(node));
+  if (ifname.empty()) return 2;
+
+  SocketCanBus bus(ifname.c_str());
+  CanOpenGripperConfig cfg;
+  cfg.master.node = static_cast<std::uint8_t>(node);
+  Hil h(bus, cfg, ifname.c_str());
+  if (h.gripper.start() != HalStatus::Ok) {
+    std::cerr << "lieact_gripper_hil: cannot open " << ifname << ": " << std::strerror(bus.last_errno()) << "\n";
+    return 1;
+  }
+  auto idle_at = [&](Micrometres w) { return [&h, w] { return h.st.state == GripperState::Idle && h.st.width == w; }; };
+  if (!h.step("ready (start-up, homing)", 10'000, [&] { return h.ready(); })) return 1;
+  std::printf("device %s, heartbeat consumer timeout %lld ms\n", h.gripper.device_name(),
+              static_cast<long long>(h.gripper.master().heartbeat_timeout() / 1'000'000));
+  (void)h.gripper.open();
+  h.step("open", 3'000, idle_at(85'000));
+  (void)h.gripper.move_to(40'000, 100'000);
+  h.step("move to 40 mm", 3'000, idle_at(40'000));
+  (void)h.gripper.grip(10'000, 50'000);
+  h.step("grasp the 30 mm object with 50 N", 3'000, [&] {
+    return h.st.state == GripperState::Holding && h.st.width == 30'000 && std::abs(h.st.force - 50'000) <= 140;
+  });
+  (void)h.gripper.open();
+  h.step("release", 3'000, idle_at(85'000));
+
+  const long hb_ms = static_cast<long>(h.gripper.master().heartbeat_timeout() / 1'000'000);
+  struct FaultCase {
+    const char* name;
+    std::uint32_t inject;
+    FaultKind kind;
+    int limit_ms;
+    bool move;
+  };
+  const FaultCase cases[] = {
+      {"fault: heartbeat stop -> heartbeat lost", GripperNodeSim::kInjectHeartbeatStop, FaultKind::HeartbeatLost,
+       static_cast<int>(hb_ms) + 500, false},
+      {"fault: drive fault -> EMCY", GripperNodeSim::kInjectDriveFault, FaultKind::Emcy, 1'000, false},
+      {"fault: following error", GripperNodeSim::kInjectFollowingError, FaultKind::FollowingError, 1'000, true},
+      {"fault: refused set-point", GripperNodeSim::kInjectRefuse, FaultKind::CommandRefused, 1'500, true},
+  };
+  for (const FaultCase& c : cases) {
+    if (!h.inject(c.inject)) {
+      std::printf("%-40s FAIL (injection by SDO)\n", c.name);
+      ++h.failures;
+      continue;
+    }
+    if (c.move) (void)h.gripper.move_to(20'000, 100'000);
+    h.step(c.name, c.limit_ms, [&] { return h.fault(c.kind); });
+    if (c.kind == FaultKind::HeartbeatLost) {
+      // The restart after this link fault begins with SDO: abort its first request.
+      (void)h.inject(GripperNodeSim::kInjectClear);
+      (void)h.inject(GripperNodeSim::kInjectSdoAbort);
+      (void)h.gripper.reset();
+      h.step("fault: SDO abort at the restart", 2'000, [&] { return h.fault(FaultKind::SdoAbort); });
+    }
+    (void)h.inject(GripperNodeSim::kInjectClear);
+    (void)h.gripper.reset();
+    h.step("reset -> ready", 10'000, [&] { return h.ready(); });
+  }
+  h.gripper.stop();
+  std::printf("refused frames %u, master EMCYs %u: %s\n", h.gripper.master().refused().total, h.gripper.master().emcy_count(),
+              h.failures == 0 ? "PASS" : "FAIL");
+  return h.failures == 0 ? 0 : 1;
+}
