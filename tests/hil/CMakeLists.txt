@@ -18,3 +18,14 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
             --report ${CMAKE_BINARY_DIR}/reports/hil-m4f)
   set_tests_properties(hil_m4f PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
 endif()
+
+# CAN HIL: the CANopen master (lieact_gripper_hil) and lieact_gripper_sim in an x86-64 Linux VM
+# under QEMU, on vcan0 and on two emulated SJA1000 controllers on one bus, candump logging
+# every frame (tests/hil/can_vm/run.sh, docs/gripper.md). About 15 s wall time; the Debian
+# kernel / can-utils / busybox-static packages are fetched once into the build tree.
+if(LIEACT_HOST_NATIVE AND TARGET lieact_gripper_sim AND TARGET lieact_gripper_hil)
+  add_test(NAME hil_can_vm
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_vm/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/can-vm-cache)
+  set_tests_properties(hil_can_vm PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "CAN HIL result 0" LABELS hil)
+endif()

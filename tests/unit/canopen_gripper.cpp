@@ -242,6 +242,8 @@ LIEACT_TEST(canopen_gripper_fault_following_error) {
   LIEACT_CHECK(b.node.width() == w);
   LIEACT_CHECK(b.gripper.reset() == HalStatus::Ok);
   LIEACT_CHECK(b.ready_within(50));
+  for (int k = 0; k < 30; ++k) (void)b.cycle();
+  LIEACT_CHECK(b.node.width() == w);  // the re-enabled drive stays where it stopped
 }
 
 LIEACT_TEST(canopen_gripper_fault_command_refused) {
@@ -253,9 +255,13 @@ LIEACT_TEST(canopen_gripper_fault_command_refused) {
   GripperStatus st = b.until(is_fault, 100, &used);
   LIEACT_CHECK(kind_of(st) == FaultKind::CommandRefused);
   LIEACT_CHECK(used * 4 >= 200 && used * 4 <= 220);  // set-point acknowledge timeout 200 ms
-  b.node.refuse_commands(false);
+  LIEACT_CHECK((b.gripper.controlword() & cia402::kCwNewSetPoint) == 0);  // the set-point request is withdrawn
+  const Micrometres w0 = b.node.width();
+  b.node.refuse_commands(false);  // the drive listens again: it must not start the old move
   LIEACT_CHECK(b.gripper.reset() == HalStatus::Ok);
   LIEACT_CHECK(b.ready_within(50));
+  for (int k = 0; k < 30; ++k) (void)b.cycle();
+  LIEACT_CHECK(b.node.width() == w0);
   // Refused at start-up (the drive never leaves switch on disabled): CommandRefused too.
   Bench c;
   c.node.refuse_commands(true);

@@ -340,7 +340,10 @@ void CanOpenGripper::latch(FaultKind k, std::uint32_t detail, TimeNs now) noexce
   active_ = Command{};
   has_pending_ = false;
   sp_ = SetPoint::None;
-  if (k == FaultKind::FollowingError) cw_ = cia402::kCwEnableOperation | cia402::kCwHalt;
+  // No set-point may stay requested: a drive that starts listening again (after a refused
+  // command, a fault reset) must not start an old move. Halt holds the fingers where they are.
+  cw_ = static_cast<std::uint16_t>((cw_ & ~cia402::kCwNewSetPoint) | cia402::kCwHalt);
+  target_ = position_;
 }
 
 bool CanOpenGripper::link_fault() const noexcept { return link_kind(fault_.kind); }

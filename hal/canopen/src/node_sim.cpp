@@ -544,6 +544,7 @@ void GripperNodeSim::inject(std::uint32_t what) noexcept {
       heartbeat_on_ = true;
       babble_ = 0;
       refuse_commands_ = false;
+      following_forced_ = false;
       break;
     case kInjectHeartbeatStop: heartbeat_on_ = false; break;
     case kInjectDriveFault: inject_fault(0x2310); break;
