@@ -130,7 +130,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     node.step(now);
     LIEACT_FUZZ_REQUIRE(st.width >= g.limits().min_width && st.width <= g.limits().max_width);
     LIEACT_FUZZ_REQUIRE(static_cast<int>(st.state) <= static_cast<int>(GripperState::Fault));
-    LIEACT_FUZZ_REQUIRE((st.fault_code >> 24) <= static_cast<std::uint32_t>(FaultKind::TxFailed));
+    LIEACT_FUZZ_REQUIRE((st.fault_code >> 24) <= static_cast<std::uint32_t>(FaultKind::NoFeedback));
     LIEACT_FUZZ_REQUIRE((st.state == GripperState::Fault) == (st.fault_code != 0));
     // Commands and resets interleaved with the stream, chosen by the stream itself.
     switch ((op++ + f.data[0]) % 16) {

@@ -336,3 +336,18 @@ LIEACT_TEST(canopen_gripper_fault_foreign_nmt) {
     LIEACT_CHECK(b.node.find(0x1A00, 0)->value == 3u);  // remapped by the new start-up
   }
 }
+
+LIEACT_TEST(canopen_gripper_fault_no_feedback) {
+  // Another master invalidates TPDO1 (the node keeps its heartbeat): the SYNCs go unanswered.
+  Bench b;
+  start_ready(b);
+  CanFrame inv = sdo::frame(cob_sdo_rx(1), 0x23, 0x1800, 1, kPdoInvalid | 0x181);
+  LIEACT_CHECK(b.net.endpoint(2).send(inv) == HalStatus::Ok);
+  int used = 0;
+  GripperStatus st = b.until(is_fault, 60, &used);
+  LIEACT_CHECK(kind_of(st) == FaultKind::NoFeedback);
+  LIEACT_CHECK(used * 4 >= 100 && used * 4 <= 112);  // feedback timeout 100 ms
+  LIEACT_CHECK(b.gripper.open() == HalStatus::LinkDown);
+  LIEACT_CHECK(b.gripper.reset() == HalStatus::Ok);  // full restart remaps TPDO1
+  LIEACT_CHECK(b.ready_within(200));
+}

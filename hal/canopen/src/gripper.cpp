@@ -20,7 +20,8 @@ constexpr T clamp(T v, T lo, T hi) noexcept {
 /// Faults of the link or the node as a whole: reset() restarts the node from NMT reset.
 constexpr bool link_kind(FaultKind k) noexcept {
   return k == FaultKind::HeartbeatLost || k == FaultKind::BusOff || k == FaultKind::NoBootUp ||
-         k == FaultKind::NodeRestarted || k == FaultKind::NodeState || k == FaultKind::TxFailed;
+         k == FaultKind::NodeRestarted || k == FaultKind::NodeState || k == FaultKind::TxFailed ||
+         k == FaultKind::NoFeedback;
 }
 
 }  // namespace
@@ -487,6 +488,9 @@ HalStatus CanOpenGripper::poll(TimeNs now, GripperStatus& out) noexcept {
     position_ = static_cast<std::int32_t>(get_u32(&p.data[2]));
     torque_ = static_cast<std::int16_t>(get_u16(&p.data[6]));
     feedback_ = true;
+    feedback_time_ = now;
+  } else if (operational_ && feedback_ && fault_.kind == FaultKind::None && now - feedback_time_ > cfg_.feedback_timeout) {
+    latch(FaultKind::NoFeedback, static_cast<std::uint32_t>((now - feedback_time_) / 1'000'000), now);
   }
   if (fault_.kind == FaultKind::None) {
     if (phase_ == Phase::Booting && master_.booted()) phase_ = Phase::Configuring;

@@ -35,6 +35,8 @@ struct CanOpenGripperConfig {
   std::uint16_t heartbeat_ms = 50;         ///< written to 0x1017 only when the node reports 0
   TimeNs transition_timeout = 200'000'000; ///< CiA 402 state change / set-point acknowledge
   TimeNs homing_timeout = 5'000'000'000;
+  /// Operational: a TPDO1 must answer the SYNCs at least this often (else NoFeedback).
+  TimeNs feedback_timeout = 100'000'000;
   /// Width error (um) above which a finished move counts as not reached (following error).
   Micrometres reach_tolerance = 500;
 
@@ -42,7 +44,7 @@ struct CanOpenGripperConfig {
     return master.valid() && limits.min_width >= 0 && limits.min_width < limits.max_width &&
            limits.max_speed > 0 && limits.max_force > 0 && count_at_min != count_at_max && rated_force > 0 &&
            limits.max_force <= rated_force && acceleration > 0 && homing_speed > 0 && homing_force > 0 &&
-           homing_force <= rated_force && transition_timeout > 0 && homing_timeout > 0 && reach_tolerance >= 0;
+           homing_force <= rated_force && transition_timeout > 0 && homing_timeout > 0 && feedback_timeout > 0 && reach_tolerance >= 0;
   }
 };
 
@@ -138,6 +140,7 @@ class CanOpenGripper final : public Gripper {
   std::int32_t position_ = 0;
   std::int16_t torque_ = 0;
   bool feedback_ = false;
+  TimeNs feedback_time_ = 0;  ///< when the last TPDO1 arrived (operational, after the first)
   bool homed_ = false;
   std::uint16_t cw_ = 0;
   std::int32_t target_ = 0;

@@ -31,6 +31,7 @@ enum class FaultKind : std::uint8_t {
   HomingError = 12,    ///< homing reported an error (statusword bit 13 in mode 6)
   BadConfig = 13,      ///< the backend's configuration is invalid
   TxFailed = 14,       ///< a frame could not be queued (transmit queue full)
+  NoFeedback = 15,     ///< operational, but no TPDO1 answered the SYNCs for the feedback timeout
 };
 
 constexpr const char* to_string(FaultKind k) noexcept {
@@ -50,6 +51,7 @@ constexpr const char* to_string(FaultKind k) noexcept {
     case FaultKind::HomingError: return "homing error";
     case FaultKind::BadConfig: return "bad configuration";
     case FaultKind::TxFailed: return "transmit refused";
+    case FaultKind::NoFeedback: return "no PDO feedback";
   }
   return "?";
 }
