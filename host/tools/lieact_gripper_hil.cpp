@@ -4,7 +4,14 @@
 //
 //   lieact_gripper_hil --if <interface> [--node <n>]   scenario; the node must hold a 30 mm object
 //                                                        (lieact_gripper_sim --object 30000@0)
+//   lieact_gripper_hil --if <interface> --control       the same through the control task
 //   lieact_gripper_hil --check <candump -L log> [--node <n>]
+//
+// --control: ControlLoop + ControlTask (UR5 model, simulated arm) with CanOpenGripper as its
+// gripper; gripper commands go into the task's inbox as wire commands; checks the task's
+// gripper phase (open, move to 40 mm, grasp -> Holding, release) and that an EMCY reaches the
+// task as a GripperTransition into Fault carrying kind Emcy while the arm keeps its state, then
+// a Reset command brings the gripper back to Idle.
 //
 // Scenario (4 ms cycles; each step has a stated limit, printed with the time it took): ready
 // (start-up + homing) 10 s; open 3 s; move to 40 mm at 100 mm/s 3 s; grasp at 10 mm with 50 N
@@ -13,7 +20,12 @@
 // at the restart -> SdoAbort 2 s, drive fault -> Emcy 1 s, following error -> FollowingError
 // 1 s, refused set-point -> CommandRefused 1.5 s; each reset() back to ready 10 s. Exit 0 when
 // every step passed, 1 otherwise, 2 on bad usage.
+#include <lieact/control/control.hpp>
 #include <lieact/hal/canopen/gripper.hpp>
+#include <lieact/hal/control_loop.hpp>
+#include <lieact/hal/posix/posix_clock.hpp>
+#include <lieact/hal/sim/sim_arm.hpp>
+#include <lieact/kinematics/models/ur5.hpp>
 #include <lieact/hal/canopen/node_sim.hpp>
 #include <lieact/hal/canopen/sdo_client.hpp>
 #include <lieact/hal/socketcan/socketcan.hpp>
@@ -26,6 +38,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <new>
 #include <sstream>
 #include <string>
 
@@ -155,13 +168,132 @@ int check_log(const std::string& path, std::uint8_t node) {
   return bad == 0 && nmt > 0 && sync > 0 && rpdo > 0 && tpdo > 0 && sdo_rx > 0 && sdo_tx > 0 && hb > 0 && emcy > 0 ? 0 : 1;
 }
 
+
+/// The scenario through the control task (see the header).
+int run_control(const std::string& ifname, std::uint8_t node) {
+  using Task = control::ControlTask<double, 6>;
+  control::ControlConfig<double, 6> tc = control::default_config<double, 6>(models::ur5<double>(), kCycle);
+  tc.gripper.max_force_mN = 140'000;
+  tc.gripper.timeout_ns = 2'000'000'000;
+  // The VM runs under TCG on a shared machine: a cycle may start tens of ms late there. This
+  // run is about the gripper path, so the arm's overrun stop gets a wide tolerance.
+  tc.late_tolerance_ns = 50'000'000;
+  tc.cycle_budget_ns = 50'000'000;
+  alignas(Task) static unsigned char storage[sizeof(Task)];
+  Task& task = *::new (static_cast<void*>(storage)) Task(tc);
+  SimArmConfig<double, 6> ac = SimArmConfig<double, 6>::from_model(models::ur5<double>(), kCycle);
+  ac.feedback_timeout_ns = 4 * kCycle;
+  PosixClock clock;
+  ac.start_time = clock.now();
+  SimArm<double, 6> arm(ac);
+  SocketCanBus bus(ifname.c_str());
+  CanOpenGripperConfig gc;
+  gc.master.node = node;
+  CanOpenGripper gripper(bus, gc);
+  ControlLoop<double, 6> loop(clock, arm, gripper, task);
+  if (loop.start() != HalStatus::Ok || gripper.run_state() != RunState::Started) {
+    std::cerr << "lieact_gripper_hil: cannot start on " << ifname << "\n";
+    return 1;
+  }
+  // The tap and SDO client for fault injection.
+  SocketCanBus tap(ifname.c_str());
+  (void)tap.set_filter(cob_sdo_tx(node), 0x7FF, false);
+  (void)tap.start(gc.master.bitrate);
+  SdoClient sdo;
+  sdo.attach(&tap, node, 200'000'000);
+  int failures = 0;
+  std::uint32_t fault_event = 0;
+  double width_m = 0;  ///< the gripper width in the task's published status
+  control::Reason reason = control::Reason::None;
+  auto cycle = [&] {
+    (void)arm.run_until(clock.now());  // the simulated arm steps in real time
+    const control::CycleOutput<double, 6>& out = loop.run_cycle();
+    width_m = out.status.gripper_width;
+    reason = out.reason;
+    for (std::uint32_t k = 0; k < out.event_count; ++k)
+      if (out.events[k].kind == control::EventKind::GripperTransition && out.events[k].gripper_to == control::GripperPhase::Fault)
+        fault_event = out.events[k].gripper_fault;
+    CanFrame f{};
+    while (tap.poll(f) != HalStatus::WouldBlock) (void)sdo.on_frame(f, clock.now());
+    sdo.tick(clock.now());
+    (void)loop.wait_next();
+  };
+  auto step = [&](const char* name, int limit_ms, const std::function<bool()>& done) {
+    const TimeNs t0 = clock.now();
+    bool ok = false;
+    while (clock.now() - t0 < static_cast<TimeNs>(limit_ms) * 1'000'000) {
+      cycle();
+      if (done()) {
+        ok = true;
+        break;
+      }
+    }
+    std::printf("control: %-36s %s in %5ld ms (limit %d) gripper phase %d width %.6f m, task %s (%s)\n", name,
+                ok ? "ok  " : "FAIL", static_cast<long>((clock.now() - t0) / 1'000'000), limit_ms,
+                static_cast<int>(task.gripper_phase()), width_m, control::to_string(task.state()), control::to_string(reason));
+    if (!ok) ++failures;
+  };
+  auto command = [&](double w_m, double speed_m_s, double force_n) {
+    wire::Command<double> c;
+    c.kind = wire::CommandKind::Gripper;
+    c.stamp = clock.now();
+    c.gripper_width = w_m;
+    c.gripper_speed = speed_m_s;
+    c.gripper_force = force_n;
+    if (!task.push_command(c)) ++failures;
+  };
+  using control::GripperPhase;
+  auto phase_is = [&](GripperPhase p) { return [&task, p] { return task.gripper_phase() == p; }; };
+  step("gripper ready (start-up, homing)", 10'000, [&] {
+    return gripper.phase() == CanOpenGripper::Phase::Ready && task.gripper_phase() == GripperPhase::Idle;
+  });
+  command(0.085, 0, 0);
+  for (int k = 0; k < 3; ++k) cycle();
+  step("open", 3'000, [&] { return task.gripper_phase() == GripperPhase::Idle && std::abs(width_m - 0.085) < 1e-6; });
+  command(0.040, 0.1, 0);
+  for (int k = 0; k < 3; ++k) cycle();
+  step("move to 40 mm", 3'000, [&] { return task.gripper_phase() == GripperPhase::Idle && std::abs(width_m - 0.040) < 1e-6; });
+  command(0.010, 0, 50.0);
+  step("grasp -> holding at 30 mm", 3'000,
+       [&] { return task.gripper_phase() == GripperPhase::Holding && std::abs(width_m - 0.030) < 1e-6; });
+  command(0.085, 0, 0);
+  for (int k = 0; k < 3; ++k) cycle();
+  step("release", 3'000, phase_is(GripperPhase::Idle));
+  const control::State before = task.state();
+  sdo.clear();
+  (void)sdo.download_value(0x2100, 0, GripperNodeSim::kInjectDriveFault, 4, clock.now());
+  step("EMCY reaches the task", 1'000, [&] {
+    return task.gripper_phase() == GripperPhase::Fault && static_cast<FaultKind>(fault_event >> 24) == FaultKind::Emcy;
+  });
+  if (task.state() != before) {
+    std::printf("control: the arm changed state on a gripper fault: FAIL\n");
+    ++failures;
+  }
+  wire::Command<double> r;
+  r.kind = wire::CommandKind::Reset;
+  r.stamp = clock.now();
+  if (!task.push_command(r)) ++failures;
+  step("reset -> gripper idle", 3'000, phase_is(GripperPhase::Idle));
+  loop.stop();
+  std::printf("control: %s\n", failures == 0 ? "PASS" : "FAIL");
+  return failures == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string ifname, check;
   int node = 1;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
+  bool control_mode = false;
+  for (int i = 1; i < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--control") {
+      control_mode = true;
+      --i;
+      continue;
+    }
+    if (i + 1 >= argc) return 2;
+    const std::string v = argv[i + 1];
     if (a == "--if") ifname = v;
     else if (a == "--check") check = v;
     else if (a == "--node") node = std::atoi(v.c_str());
@@ -173,6 +305,7 @@ int main(int argc, char** argv) {
   if (node < 1 || node > 127) return 2;
   if (!check.empty()) return check_log(check, static_cast<std::uint8_t>(node));
   if (ifname.empty()) return 2;
+  if (control_mode) return run_control(ifname, static_cast<std::uint8_t>(node));
 
   SocketCanBus bus(ifname.c_str());
   CanOpenGripperConfig cfg;

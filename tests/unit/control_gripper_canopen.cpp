@@ -27,6 +27,14 @@ struct Rig {
     arm.gripper.force_mN = st.force;
     arm.gripper.fault_code = st.fault_code;
     const CycleOutput<double, 6>& out = arm.cycle();
+    switch (out.gripper.action) {  // as ControlLoop::send_gripper does
+      case GripperAction::Open: (void)can.gripper.open(); break;
+      case GripperAction::Close: (void)can.gripper.close(); break;
+      case GripperAction::Move: (void)can.gripper.move_to(out.gripper.width_um, out.gripper.speed_um_s); break;
+      case GripperAction::Grip: (void)can.gripper.grip(out.gripper.width_um, out.gripper.force_mN); break;
+      case GripperAction::Reset: (void)can.gripper.reset(); break;
+      case GripperAction::None: break;
+    }
     for (std::uint32_t i = 0; i < out.event_count; ++i) {
       const Event& e = out.events[i];
       if (e.kind == EventKind::GripperTransition && e.gripper_to == GripperPhase::Fault) {
@@ -75,4 +83,20 @@ LIEACT_TEST(control_gripper_canopen_faults_reach_task) {
     b.node.refuse_commands(true);
     (void)b.gripper.move_to(20'000, 100'000);
   });
+}
+
+LIEACT_TEST(control_gripper_canopen_reset_command_clears_the_fault) {
+  // The Reset command reaches the gripper in the cycle its status still says Fault: the task
+  // must not latch that stale Fault again (found by the CAN VM HIL).
+  Rig r;
+  LIEACT_CHECK(r.can.gripper.start() == hal::HalStatus::Ok);
+  for (int k = 0; k < 120; ++k) r.cycle();
+  r.can.node.inject_fault(0x2310);
+  LIEACT_CHECK(r.run_until_fault(20));
+  LIEACT_CHECK(r.task.push_command(simple<double>(wire::CommandKind::Reset, r.arm.now)));
+  for (int k = 0; k < 40; ++k) r.cycle();
+  LIEACT_CHECK(r.task.gripper_phase() == GripperPhase::Idle);
+  LIEACT_CHECK(r.can.gripper.phase() == hal::canopen::CanOpenGripper::Phase::Ready);
+  LIEACT_CHECK(r.fault_events == 1);
+  LIEACT_CHECK((r.arm.out->status.faults & wire::fault::kGripper) == 0u);
 }

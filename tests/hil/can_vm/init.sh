@@ -22,7 +22,17 @@ run_pair() {
   cat "/tmp/sim_$2.log"
   lieact_gripper_hil --check "/tmp/$1.log" || result=1
 }
-/usr/bin/ip link add dev vcan0 type vcan && /usr/bin/ip link set vcan0 up && run_pair vcan0 vcan0 || result=1
+# run_control: the control task (ControlLoop + ControlTask) with the CANopen gripper on vcan0
+run_control() {
+  lieact_gripper_sim --if vcan0 --seconds 120 --object 30000@0 > /tmp/sim_control.log 2>&1 &
+  sim=$!
+  sleep 0.2
+  echo "=== control task, gripper on vcan0"
+  lieact_gripper_hil --if vcan0 --control || result=1
+  kill "$sim"; sleep 0.3
+  cat /tmp/sim_control.log
+}
+/usr/bin/ip link add dev vcan0 type vcan && /usr/bin/ip link set vcan0 up && run_pair vcan0 vcan0 && run_control || result=1
 /usr/bin/ip link set can0 type can bitrate 500000 && /usr/bin/ip link set can0 up && \
   /usr/bin/ip link set can1 type can bitrate 500000 && /usr/bin/ip link set can1 up && run_pair can0 can1 || result=1
 echo "CAN HIL result $result"

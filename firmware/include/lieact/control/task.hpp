@@ -1099,9 +1099,13 @@ template <typename S, int N, std::size_t C, typename P>
 void ControlTask<S, N, C, P>::step_gripper(const GripperFeedback& g) noexcept {
   if (g.valid) {
     const GripperDeviceState d = g.state;
-    if (d == GripperDeviceState::Fault) {
+    // The device still reports the fault it is reset from in the cycle the Reset goes out.
+    const bool resetting = greq_.action == GripperAction::Reset && greq_time_ == now_;
+    if (d == GripperDeviceState::Fault && !resetting) {
       if (gphase_ != GripperPhase::Fault) faults_ |= wire::fault::kGripper;
       set_gripper_phase(GripperPhase::Fault, g.fault_code);
+    } else if (d == GripperDeviceState::Fault) {
+      // reset requested this cycle: judged on the next status
     } else if (gphase_ == GripperPhase::Fault) {
       // latched until Reset
     } else if (gphase_ == GripperPhase::Requested) {
