@@ -22,26 +22,34 @@ fetch() {  # package name pattern
 }
 kpkg=$(apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-/{print $2; exit}')
 [ -n "$kpkg" ] || { echo "skip: no linux-image-amd64 in apt"; exit 77; }
-fetch "$kpkg" "$kpkg" && fetch can-utils can-utils && fetch busybox-static busybox-static \
-  || { echo "skip: cannot fetch $kpkg / can-utils / busybox-static"; exit 77; }
-if [ ! -d "$cache/k" ]; then
-  mkdir -p "$cache/k" "$cache/cu" "$cache/bb"
-  dpkg-deb -x "$cache"/"$kpkg"_*.deb "$cache/k"
+kver=${kpkg#linux-image-}
+modules="net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko
+         drivers/net/can/sja1000/sja1000.ko drivers/net/can/sja1000/kvaser_pci.ko"
+kdir="$cache/kernel-$kver"
+if [ ! -f "$kdir/vmlinuz" ]; then  # keep only the kernel and the six CAN modules (not 400 MB)
+  fetch "$kpkg" "$kpkg" || { echo "skip: cannot fetch $kpkg"; exit 77; }
+  tmpk=$(mktemp -d)
+  dpkg-deb -x "$cache"/"$kpkg"_*.deb "$tmpk"
+  mkdir -p "$kdir"
+  cp "$tmpk/boot/vmlinuz-$kver" "$kdir/vmlinuz"
+  for m in $modules; do cp "$tmpk/lib/modules/$kver/kernel/$m" "$kdir/"; done
+  rm -rf "$tmpk" "$cache"/"$kpkg"_*.deb
+fi
+if [ ! -x "$cache/cu/usr/bin/candump" ] || [ ! -x "$cache/bb/bin/busybox" ]; then
+  fetch can-utils can-utils && fetch busybox-static busybox-static \
+    || { echo "skip: cannot fetch can-utils / busybox-static"; exit 77; }
+  mkdir -p "$cache/cu" "$cache/bb"
   dpkg-deb -x "$cache"/can-utils_*.deb "$cache/cu"
   dpkg-deb -x "$cache"/busybox-static_*.deb "$cache/bb"
 fi
-kver=${kpkg#linux-image-}
-vmlinuz="$cache/k/boot/vmlinuz-$kver"
+vmlinuz="$kdir/vmlinuz"
 
 # ---- initramfs ----
 root=$(mktemp -d)
 trap 'rm -rf "$root"' EXIT
 mkdir -p "$root"/{bin,usr/bin,lib,lib64,proc,sys,dev,tmp,modules}
 cp "$cache/bb/bin/busybox" "$root/bin/busybox"
-for m in net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko \
-         drivers/net/can/sja1000/sja1000.ko drivers/net/can/sja1000/kvaser_pci.ko; do
-  cp "$cache/k/lib/modules/$kver/kernel/$m" "$root/modules/"
-done
+for m in $modules; do cp "$kdir/$(basename "$m")" "$root/modules/"; done
 copy_bin() {  # binary: copy it and the shared libraries it needs
   cp "$1" "$root/usr/bin/"  # before busybox's /bin in PATH (its own ip cannot set a bitrate)
   ldd "$1" | awk '/=>/ {print $3} /ld-linux/ {print $1}' | while read -r lib; do
