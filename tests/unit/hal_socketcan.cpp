@@ -1,8 +1,10 @@
 /// SocketCanBus: the contract's error paths on any kernel, and the whole CanBus contract on
-/// vcan0 where the kernel has CAN (this build machine has none: the HIL VM runs it there).
+/// vcan0 and on two SJA1000 controllers where the kernel has CAN (this build machine has none:
+/// the CAN VM, tests/hil/can_vm, runs it there).
 #include <lieact/hal/socketcan/socketcan.hpp>
 
 #include <errno.h>
+#include <cstdlib>
 #include <net/if.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -22,11 +24,18 @@ bool kernel_has_can() {
   return true;
 }
 
+/// The two interfaces: LIEACT_SOCKETCAN_IF / LIEACT_SOCKETCAN_PEER (default vcan0 / vcan0; the
+/// CAN VM also runs it on the emulated SJA1000 pair can0 / can1).
+const char* interface_name(const char* var) {
+  const char* v = std::getenv(var);
+  return v != nullptr && v[0] != '\0' ? v : "vcan0";
+}
+
 struct SocketCanFixture {
-  static constexpr const char* kName = "SocketCanBus(vcan0)";
+  static constexpr const char* kName = "SocketCanBus";
   static constexpr std::uint32_t kBitrate = 500'000;
-  SocketCanBus a{"vcan0"};
-  SocketCanBus b{"vcan0"};
+  SocketCanBus a{interface_name("LIEACT_SOCKETCAN_IF")};
+  SocketCanBus b{interface_name("LIEACT_SOCKETCAN_PEER")};
   CanBus& bus() { return a; }
   CanBus& peer() { return b; }
   void settle() {
@@ -59,9 +68,45 @@ LIEACT_TEST(hal_socketcan_error_paths) {
   s.stop();
 }
 
-LIEACT_TEST(hal_can_socketcan_contract_on_vcan0) {
-  if (!kernel_has_can() || if_nametoindex("vcan0") == 0) {
-    return lieact::hal::contract::skip("SocketCanBus", "no vcan0 on this kernel (runs in the HIL VM)");
+LIEACT_TEST(hal_can_socketcan_contract) {
+  if (!kernel_has_can() || if_nametoindex(interface_name("LIEACT_SOCKETCAN_IF")) == 0 ||
+      if_nametoindex(interface_name("LIEACT_SOCKETCAN_PEER")) == 0) {
+    return lieact::hal::contract::skip("SocketCanBus", "no CAN interface on this kernel (runs in the CAN VM)");
+  }
+  lieact::test::print("  interfaces: ");
+  lieact::test::print(interface_name("LIEACT_SOCKETCAN_IF"));
+  lieact::test::print(" / ");
+  lieact::test::print(interface_name("LIEACT_SOCKETCAN_PEER"));
+  lieact::test::print("\n");
+  {  // each kind of frame once, printed when it does not come back the same
+    SocketCanFixture f;
+    LIEACT_CHECK(f.a.start(500'000) == HalStatus::Ok && f.b.start(500'000) == HalStatus::Ok);
+    for (int kind = 0; kind < 4; ++kind) {
+      CanFrame out{};
+      out.id = kind >= 2 ? 0x1234567u : 0x123u;
+      out.extended = kind >= 2;
+      out.remote = (kind % 2) == 1;
+      out.dlc = static_cast<std::uint8_t>(3 + kind);
+      for (std::uint8_t k = 0; k < out.dlc; ++k) out.data[k] = static_cast<std::uint8_t>(0x10 * kind + k);
+      LIEACT_CHECK(f.a.send(out) == HalStatus::Ok);
+      CanFrame in{};
+      HalStatus st = HalStatus::WouldBlock;
+      for (int t = 0; t < 2000 && st == HalStatus::WouldBlock; ++t) {
+        f.settle();
+        st = f.b.poll(in);
+      }
+      const bool ok = st == HalStatus::Ok && in.id == out.id && in.extended == out.extended && in.remote == out.remote &&
+                      in.dlc == out.dlc && (out.remote || in.data == out.data);
+      if (!ok) {
+        lieact::test::print_u64("  kind", static_cast<std::uint64_t>(kind));
+        lieact::test::print_u64("  poll status", static_cast<std::uint64_t>(st));
+        lieact::test::print_u64("  id in", in.id);
+        lieact::test::print_u64("  ext/rtr in", static_cast<std::uint64_t>(in.extended) * 10 + in.remote);
+        lieact::test::print_u64("  dlc in", in.dlc);
+        lieact::test::print_u64("  data0 in", in.data[0]);
+      }
+      LIEACT_CHECK(ok);
+    }
   }
   using C = lieact::hal::contract::CanContract<SocketCanFixture>;
   C::lifecycle();

@@ -32,9 +32,18 @@ run_control() {
   kill "$sim"; sleep 0.3
   cat /tmp/sim_control.log
 }
-/usr/bin/ip link add dev vcan0 type vcan && /usr/bin/ip link set vcan0 up && run_pair vcan0 vcan0 && run_control || result=1
+/usr/bin/ip link add dev vcan0 type vcan && /usr/bin/ip link set vcan0 up || result=1
+if [ -x /usr/bin/test_hal_socketcan ]; then  # the CanBus contract on SocketCanBus over vcan0
+  echo "=== CanBus contract on vcan0"
+  test_hal_socketcan || result=1
+fi
+run_pair vcan0 vcan0 && run_control || result=1
 /usr/bin/ip link set can0 type can bitrate 500000 && /usr/bin/ip link set can0 up && \
-  /usr/bin/ip link set can1 type can bitrate 500000 && /usr/bin/ip link set can1 up && run_pair can0 can1 || result=1
+  /usr/bin/ip link set can1 type can bitrate 500000 && /usr/bin/ip link set can1 up || result=1
+# The CanBus contract is not run on the SJA1000 pair: QEMU 7.2's emulated SJA1000 delivered an
+# extended (29-bit) data frame as identifier 0, DLC 0 (docs/gripper.md); CANopen uses 11-bit
+# identifiers only, which cross the pair intact (the gripper pass below checks every frame).
+run_pair can0 can1 || result=1
 echo "CAN HIL result $result"
 if [ "$result" = 0 ]; then printf '\000' | dd of=/dev/port bs=1 seek=244 count=1 2>/dev/null
 else printf '\001' | dd of=/dev/port bs=1 seek=244 count=1 2>/dev/null; fi

@@ -59,6 +59,7 @@ copy_bin() {  # binary: copy it and the shared libraries it needs
 copy_bin "$build/host/lieact_gripper_sim"
 copy_bin "$build/host/lieact_gripper_hil"
 copy_bin "$cache/cu/usr/bin/candump"
+[ -x "$build/tests/unit/test_hal_socketcan" ] && copy_bin "$build/tests/unit/test_hal_socketcan"
 copy_bin /usr/sbin/ip
 cp /lib64/ld-linux-x86-64.so.2 "$root/lib64/"
 cp "$here/init.sh" "$root/init"
