@@ -3,7 +3,7 @@
 # on the host — plus the simulators' own closed-form checks and the cmocka mocks (host).
 set(_hal_contract_sources hal_contract_clock.cpp hal_contract_serial.cpp hal_contract_can.cpp
     hal_contract_datagram.cpp hal_contract_arm.cpp hal_contract_gripper.cpp)
-set(_hal_libs lieact::hal_sim)
+set(_hal_libs lieact::hal_sim lieact::hal_canopen)
 if(TARGET lieact_hal_posix)
   list(APPEND _hal_libs lieact::hal_posix)
 endif()
@@ -16,3 +16,15 @@ if(TARGET lieact_hal_mock)
   lieact_add_suite(test_hal_mock HOST_ONLY SOURCES hal_mock.cpp LIBS lieact::hal_mock TIMEOUT 60)
 endif()
 lieact_add_suite(test_hal_wire_link SOURCES hal_wire_link.cpp LIBS lieact::hal_sim TIMEOUT 120)
+# CANopen: frame layout, SDO client/server, master + gripper node scenarios (in-memory bus).
+lieact_add_suite(test_hal_canopen SOURCES canopen_frames.cpp canopen_sdo.cpp canopen_gripper.cpp
+  LIBS lieact::hal_sim lieact::hal_canopen TIMEOUT 120)
+if(LIEACT_HOST_NATIVE)
+  lieact_add_suite(test_control_gripper_canopen HOST_ONLY SOURCES control_gripper_canopen.cpp
+    LIBS lieact::hal_sim lieact::hal_canopen TIMEOUT 120)
+endif()
+if(TARGET lieact_hal_socketcan)
+  lieact_add_suite(test_hal_socketcan HOST_ONLY SOURCES hal_socketcan.cpp LIBS lieact::hal_socketcan TIMEOUT 60)
+endif()
+# bxCAN driver against the RM0090 register model (host; the driver itself also builds for the boards).
+lieact_add_suite(test_hal_bxcan HOST_ONLY SOURCES hal_bxcan.cpp LIBS lieact::hal_sim lieact::hal_bxcan TIMEOUT 60)

@@ -1,0 +1,119 @@
+/// SocketCanBus: the contract's error paths on any kernel, and the whole CanBus contract on
+/// vcan0 and on two SJA1000 controllers where the kernel has CAN (this build machine has none:
+/// the CAN VM, tests/hil/can_vm, runs it there).
+#include <lieact/hal/socketcan/socketcan.hpp>
+
+#include <errno.h>
+#include <cstdlib>
+#include <net/if.h>
+#include <sys/socket.h>
+#include <unistd.h>
+#include <linux/can.h>
+#include <time.h>
+
+#include "hal_contract/can.hpp"
+
+using namespace lieact::hal;
+
+namespace {
+
+bool kernel_has_can() {
+  const int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+  if (fd < 0) return false;
+  close(fd);
+  return true;
+}
+
+/// The two interfaces: LIEACT_SOCKETCAN_IF / LIEACT_SOCKETCAN_PEER (default vcan0 / vcan0; the
+/// CAN VM also runs it on the emulated SJA1000 pair can0 / can1).
+const char* interface_name(const char* var) {
+  const char* v = std::getenv(var);
+  return v != nullptr && v[0] != '\0' ? v : "vcan0";
+}
+
+struct SocketCanFixture {
+  static constexpr const char* kName = "SocketCanBus";
+  static constexpr std::uint32_t kBitrate = 500'000;
+  SocketCanBus a{interface_name("LIEACT_SOCKETCAN_IF")};
+  SocketCanBus b{interface_name("LIEACT_SOCKETCAN_PEER")};
+  CanBus& bus() { return a; }
+  CanBus& peer() { return b; }
+  void settle() {
+    timespec ts{0, 1'000'000};
+    nanosleep(&ts, nullptr);
+  }
+  bool inject_bus_off() { return false; }  // vcan has no controller
+};
+
+}  // namespace
+
+LIEACT_TEST(hal_socketcan_error_paths) {
+  SocketCanBus s("vcan0");
+  CanFrame f{};
+  f.id = 0x123;
+  f.dlc = 1;
+  LIEACT_CHECK(s.state() == BusState::Stopped);
+  LIEACT_CHECK(s.send(f) == HalStatus::NotStarted && s.poll(f) == HalStatus::NotStarted);
+  LIEACT_CHECK(s.start(0) == HalStatus::BadArgument);
+  for (std::size_t k = 0; k < SocketCanBus::kMaxFilters; ++k) LIEACT_CHECK(s.set_filter(0x580, 0x780, false) == HalStatus::Ok);
+  LIEACT_CHECK(s.set_filter(0x700, 0x780, false) == HalStatus::BadArgument);
+  SocketCanBus missing("nosuchcan9");
+  LIEACT_CHECK(missing.start(500'000) == HalStatus::IoError);
+  LIEACT_CHECK(missing.last_errno() != 0);
+  if (!kernel_has_can()) {
+    LIEACT_CHECK(missing.last_errno() == EAFNOSUPPORT);
+    lieact::test::print("  kernel without CAN (EAFNOSUPPORT): start() reports IoError\n");
+  }
+  s.stop();
+  s.stop();
+}
+
+LIEACT_TEST(hal_can_socketcan_contract) {
+  if (!kernel_has_can() || if_nametoindex(interface_name("LIEACT_SOCKETCAN_IF")) == 0 ||
+      if_nametoindex(interface_name("LIEACT_SOCKETCAN_PEER")) == 0) {
+    return lieact::hal::contract::skip("SocketCanBus", "no CAN interface on this kernel (runs in the CAN VM)");
+  }
+  lieact::test::print("  interfaces: ");
+  lieact::test::print(interface_name("LIEACT_SOCKETCAN_IF"));
+  lieact::test::print(" / ");
+  lieact::test::print(interface_name("LIEACT_SOCKETCAN_PEER"));
+  lieact::test::print("\n");
+  {  // each kind of frame once, printed when it does not come back the same
+    SocketCanFixture f;
+    LIEACT_CHECK(f.a.start(500'000) == HalStatus::Ok && f.b.start(500'000) == HalStatus::Ok);
+    for (int kind = 0; kind < 4; ++kind) {
+      CanFrame out{};
+      out.id = kind >= 2 ? 0x1234567u : 0x123u;
+      out.extended = kind >= 2;
+      out.remote = (kind % 2) == 1;
+      out.dlc = static_cast<std::uint8_t>(3 + kind);
+      for (std::uint8_t k = 0; k < out.dlc; ++k) out.data[k] = static_cast<std::uint8_t>(0x10 * kind + k);
+      LIEACT_CHECK(f.a.send(out) == HalStatus::Ok);
+      CanFrame in{};
+      HalStatus st = HalStatus::WouldBlock;
+      for (int t = 0; t < 2000 && st == HalStatus::WouldBlock; ++t) {
+        f.settle();
+        st = f.b.poll(in);
+      }
+      const bool ok = st == HalStatus::Ok && in.id == out.id && in.extended == out.extended && in.remote == out.remote &&
+                      in.dlc == out.dlc && (out.remote || in.data == out.data);
+      if (!ok) {
+        lieact::test::print_u64("  kind", static_cast<std::uint64_t>(kind));
+        lieact::test::print_u64("  poll status", static_cast<std::uint64_t>(st));
+        lieact::test::print_u64("  id in", in.id);
+        lieact::test::print_u64("  ext/rtr in", static_cast<std::uint64_t>(in.extended) * 10 + in.remote);
+        lieact::test::print_u64("  dlc in", in.dlc);
+        lieact::test::print_u64("  data0 in", in.data[0]);
+      }
+      LIEACT_CHECK(ok);
+    }
+  }
+  using C = lieact::hal::contract::CanContract<SocketCanFixture>;
+  C::lifecycle();
+  C::bad_frames();
+  C::round_trip();
+  C::transmit_full();
+  C::receive_overflow();
+  C::bus_off();
+  C::stop_discards();
+}
