@@ -3,7 +3,7 @@
 # on the host — plus the simulators' own closed-form checks and the cmocka mocks (host).
 set(_hal_contract_sources hal_contract_clock.cpp hal_contract_serial.cpp hal_contract_can.cpp
     hal_contract_datagram.cpp hal_contract_arm.cpp hal_contract_gripper.cpp)
-set(_hal_libs lieact::hal_sim)
+set(_hal_libs lieact::hal_sim lieact::hal_mxt)
 if(TARGET lieact_hal_posix)
   list(APPEND _hal_libs lieact::hal_posix)
 endif()
@@ -16,3 +16,6 @@ if(TARGET lieact_hal_mock)
   lieact_add_suite(test_hal_mock HOST_ONLY SOURCES hal_mock.cpp LIBS lieact::hal_mock TIMEOUT 60)
 endif()
 lieact_add_suite(test_hal_wire_link SOURCES hal_wire_link.cpp LIBS lieact::hal_sim TIMEOUT 120)
+# MXT protocol and backend (hal/mxt): codec against hand-built datagrams, the backend against
+# the controller model under seeded faults. Host and boards.
+lieact_add_suite(test_hal_mxt SOURCES hal_mxt.cpp LIBS lieact::hal_sim lieact::hal_mxt TIMEOUT 120)

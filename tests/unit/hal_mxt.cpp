@@ -1,0 +1,516 @@
+/// MXT protocol (hal/mxt/protocol.hpp) against datagrams built by hand from the public layout
+/// (offsets and IEEE-754 bit patterns written out here, independently of the codec), and the
+/// MxtArm backend against the controller model over the in-memory datagram network.
+#include <lieact/hal/mxt/mxt_arm.hpp>
+#include <lieact/hal/mxt/sim_peer.hpp>
+#include <lieact/hal/sim/sim_clock.hpp>
+#include <lieact/hal/sim/sim_datagram.hpp>
+#include <lieact/kinematics/models/rv6s.hpp>
+#include <lieact_test/test.hpp>
+
+#include <array>
+#include <cstdint>
+
+namespace {
+
+using namespace lieact::hal;
+using namespace lieact::hal::mxt;
+using Bytes = std::array<std::uint8_t, 196>;
+
+// Hand-built datagrams: little-endian fields at the public offsets.
+void set16(Bytes& b, std::size_t off, std::uint16_t v) {
+  b[off] = static_cast<std::uint8_t>(v & 0xFF);
+  b[off + 1] = static_cast<std::uint8_t>(v >> 8);
+}
+void set32(Bytes& b, std::size_t off, std::uint32_t v) {
+  b[off] = static_cast<std::uint8_t>(v & 0xFF);
+  b[off + 1] = static_cast<std::uint8_t>((v >> 8) & 0xFF);
+  b[off + 2] = static_cast<std::uint8_t>((v >> 16) & 0xFF);
+  b[off + 3] = static_cast<std::uint8_t>(v >> 24);
+}
+// binary32 bit patterns of the values used below.
+constexpr std::uint32_t kOne = 0x3F800000u, kMinus2_5 = 0xC0200000u, kHalf = 0x3F000000u, kQuarter = 0x3E800000u,
+                        kNaN = 0x7FC00000u, kInf = 0x7F800000u, kMinusInf = 0xFF800000u, k300 = 0x43960000u;
+
+/// A joint move: joints (1, -2.5, 0.5, 0.25, 0...), output I/O at 900 mask 0x00FF data 0x12,
+/// TCount 7, CCount 0x01020304, monitors: joint, filtered joint, encoder joint, pulse.
+Bytes joint_move_bytes() {
+  Bytes b{};
+  set16(b, 0, 1);
+  set16(b, 2, 2);
+  set16(b, 4, 2);
+  set32(b, 8, kOne);
+  set32(b, 12, kMinus2_5);
+  set32(b, 16, kHalf);
+  set32(b, 20, kQuarter);
+  set16(b, 48, 1);
+  set16(b, 50, 1);
+  set16(b, 52, 900);
+  set16(b, 54, 0x00FF);
+  set16(b, 56, 0x0012);
+  set16(b, 58, 7);
+  set32(b, 60, 0x01020304u);
+  set16(b, 64, 5);
+  set16(b, 108, 8);
+  set16(b, 152, 3);
+  return b;
+}
+
+LIEACT_TEST(mxt_decodes_hand_built_joint_move) {
+  const Bytes b = joint_move_bytes();
+  LIEACT_CHECK(b[52] == 0x84 && b[53] == 0x03);  // 900 little-endian
+  LIEACT_CHECK(b[60] == 0x04 && b[63] == 0x01);
+  const Decoded d = decode(b.data(), b.size(), false);
+  LIEACT_CHECK(d.ok());
+  const Datagram& v = d.value;
+  LIEACT_CHECK(v.command == 1 && v.send_type == 2 && v.reply_type == 2 && v.reserved == 0);
+  LIEACT_CHECK(v.payload.real(0) == 1.0f && v.payload.real(1) == -2.5f && v.payload.real(2) == 0.5f &&
+               v.payload.real(3) == 0.25f && v.payload.real(4) == 0.0f && v.payload.real(7) == 0.0f);
+  LIEACT_CHECK(v.send_io_type == 1 && v.reply_io_type == 1 && v.bit_top == 900 && v.bit_mask == 0x00FF &&
+               v.io_data == 0x12 && v.tcount == 7 && v.ccount == 0x01020304u);
+  LIEACT_CHECK(v.monitor_type(0) == 2 && v.monitor_type(1) == 5 && v.monitor_type(2) == 8 && v.monitor_type(3) == 3);
+  // Re-encoding gives the same bytes.
+  Bytes out{};
+  LIEACT_CHECK(encode(v, out.data(), out.size()) == 196);
+  LIEACT_CHECK(out == b);
+}
+
+LIEACT_TEST(mxt_encodes_at_public_offsets) {
+  const float q[6] = {1.0f, -2.5f, 0.5f, 0.25f, 0.0f, 0.0f};
+  Datagram d = joint_command(Command::Move, q, 6, 0x01020304u,
+                             {DataType::Joint, DataType::FilteredJoint, DataType::EncoderJoint, DataType::Pulse});
+  d.send_io_type = 1;
+  d.reply_io_type = 1;
+  d.bit_top = 900;
+  d.bit_mask = 0x00FF;
+  d.io_data = 0x12;
+  d.tcount = 7;
+  Bytes out{};
+  LIEACT_CHECK(encode(d, out.data(), out.size()) == 196);
+  LIEACT_CHECK(out == joint_move_bytes());
+  LIEACT_CHECK(encode(d, out.data(), 195) == 0);  // too small: nothing written
+}
+
+LIEACT_TEST(mxt_pose_and_pulse_payloads) {
+  Bytes b{};
+  set16(b, 0, 1);
+  set16(b, 2, 1);  // XYZ
+  set32(b, 8, k300);  // x = 300 mm
+  set32(b, 12, kMinus2_5);
+  set32(b, 16, kHalf);
+  set32(b, 20, kQuarter);  // a (rad)
+  set32(b, 40, 7);         // structure flag 1 at payload offset 32
+  set32(b, 44, 0x00100000u);
+  set16(b, 64, 3);  // slot 1: pulses
+  set32(b, 68, 0xFFFFFFFFu);  // -1
+  set32(b, 72, 0x80000000u);  // INT32_MIN
+  set32(b, 68 + 28, 123456);
+  const Decoded d = decode(b.data(), b.size(), false);
+  LIEACT_CHECK(d.ok());
+  const Pose p = pose_of(d.value.payload);
+  LIEACT_CHECK(p.x == 300.0f && p.y == -2.5f && p.z == 0.5f && p.a == 0.25f && p.b == 0.0f);
+  LIEACT_CHECK(p.flags1 == 7u && p.flags2 == 0x00100000u);
+  LIEACT_CHECK(d.value.slot1.data.integer(0) == -1 && d.value.slot1.data.integer(1) == INT32_MIN &&
+               d.value.slot1.data.integer(7) == 123456);
+  // make_pose writes the same payload words.
+  LIEACT_CHECK(make_pose(p) == d.value.payload);
+  // Pulses are integers: an all-ones exponent there is not a NaN.
+  set16(b, 108, 9);
+  set32(b, 112, kNaN);
+  LIEACT_CHECK(decode(b.data(), b.size(), true).ok());
+}
+
+LIEACT_TEST(mxt_refuses_with_a_reason) {
+  const Bytes good = joint_move_bytes();
+  LIEACT_CHECK(decode(good.data(), 195, false).error == DecodeError::WrongSize);
+  LIEACT_CHECK(decode(good.data(), 0, false).error == DecodeError::WrongSize);
+  LIEACT_CHECK(decode(nullptr, 196, false).error == DecodeError::WrongSize);
+  std::uint8_t big[197] = {};
+  LIEACT_CHECK(decode(big, sizeof big, false).error == DecodeError::WrongSize);
+
+  auto with = [&](auto edit) {
+    Bytes b = good;
+    edit(b);
+    return b;
+  };
+  auto err = [](const Bytes& b, bool reply = false, CounterRule r = {}) { return decode(b.data(), b.size(), reply, r).error; };
+  LIEACT_CHECK(err(with([](Bytes& b) { set16(b, 0, 2); })) == DecodeError::UnknownCommand);
+  LIEACT_CHECK(err(with([](Bytes& b) { set16(b, 0, 254); })) == DecodeError::UnknownCommand);
+  LIEACT_CHECK(err(with([](Bytes& b) { set16(b, 2, 12); })) == DecodeError::UnknownType);
+  LIEACT_CHECK(err(with([](Bytes& b) { set16(b, 2, 0); })) == DecodeError::UnknownType);   // a move of nothing
+  LIEACT_CHECK(err(with([](Bytes& b) { set16(b, 2, 5); })) == DecodeError::UnknownType);   // filtered is not commandable
+  LIEACT_CHECK(err(with([](Bytes& b) { set16(b, 4, 12); })) == DecodeError::UnknownType);
+  LIEACT_CHECK(err(with([](Bytes& b) { set16(b, 108, 99); })) == DecodeError::UnknownType);
+  LIEACT_CHECK(err(with([](Bytes& b) { set16(b, 152, 0xFFFF); })) == DecodeError::UnknownType);
+  LIEACT_CHECK(err(with([](Bytes& b) { set16(b, 48, 3); })) == DecodeError::UnknownIoType);
+  LIEACT_CHECK(err(with([](Bytes& b) { set16(b, 50, 7); })) == DecodeError::UnknownIoType);
+  LIEACT_CHECK(err(with([](Bytes& b) { set32(b, 12, kNaN); })) == DecodeError::NonFinite);
+  LIEACT_CHECK(err(with([](Bytes& b) { set32(b, 36, kMinusInf); })) == DecodeError::NonFinite);  // axis 8
+  // Slot 1 is a filtered joint: an infinity there is refused in commands and replies.
+  LIEACT_CHECK(err(with([](Bytes& b) { set32(b, 68, kInf); })) == DecodeError::NonFinite);
+  LIEACT_CHECK(err(with([](Bytes& b) { set32(b, 68, kInf); }), true) == DecodeError::NonFinite);
+  // Slot 3 is pulses: any bits are an integer.
+  LIEACT_CHECK(err(with([](Bytes& b) { set32(b, 156, kNaN); })) == DecodeError::None);
+  // The payload of a null command is not read; in a reply payload 0 is read as slot 0 (joint).
+  const Bytes null_nan = with([](Bytes& b) {
+    set16(b, 0, 0);
+    set16(b, 2, 0);
+    set32(b, 8, kNaN);
+  });
+  LIEACT_CHECK(err(null_nan) == DecodeError::None);
+  LIEACT_CHECK(err(null_nan, true) == DecodeError::NonFinite);
+  // Counter: after 0x01020304, the same is a duplicate, an older one goes backwards; the
+  // counter may wrap.
+  LIEACT_CHECK(err(good, false, CounterRule{true, 0x01020304u}) == DecodeError::CounterRepeated);
+  LIEACT_CHECK(err(good, false, CounterRule{true, 0x01020305u}) == DecodeError::CounterBackwards);
+  LIEACT_CHECK(err(good, false, CounterRule{true, 0x01020303u}) == DecodeError::None);
+  const Bytes wrapped = with([](Bytes& b) { set32(b, 60, 2); });
+  LIEACT_CHECK(err(wrapped, false, CounterRule{true, 0xFFFFFFFEu}) == DecodeError::None);
+  LIEACT_CHECK(err(good, false, CounterRule{true, 2}) == DecodeError::None);
+  for (std::size_t e = 0; e < kDecodeErrorCount; ++e) LIEACT_CHECK(to_string(static_cast<DecodeError>(e))[0] != '?');
+}
+
+LIEACT_TEST(mxt_random_datagrams_round_trip) {
+  auto rng = lieact::test::rng_for(0x3a7);
+  for (int k = 0; k < 2000; ++k) {
+    Datagram d;
+    const std::uint16_t cmds[3] = {0, 1, 255};
+    d.command = cmds[rng.below(3)];
+    d.send_type = static_cast<std::uint16_t>(1 + rng.below(3));
+    for (int s = 0; s < kMonitors; ++s) d.set_monitor_type(s, static_cast<DataType>(rng.below(12)));
+    d.send_io_type = static_cast<std::uint16_t>(rng.below(3));
+    d.reply_io_type = static_cast<std::uint16_t>(rng.below(3));
+    d.bit_top = static_cast<std::uint16_t>(rng.next_u64());
+    d.bit_mask = static_cast<std::uint16_t>(rng.next_u64());
+    d.io_data = static_cast<std::uint16_t>(rng.next_u64());
+    d.tcount = static_cast<std::uint16_t>(rng.next_u64());
+    d.ccount = static_cast<std::uint32_t>(rng.next_u64());
+    for (int s = 0; s < kMonitors; ++s)
+      for (int i = 0; i < kAxes; ++i) d.monitor(s).set_real(i, static_cast<float>(rng.uniform(-1e4, 1e4)));
+    d.slot2.data.flags1 = static_cast<std::uint32_t>(rng.next_u64());
+    Bytes b{};
+    LIEACT_CHECK(encode(d, b.data(), b.size()) == 196);
+    const Decoded r = decode(b.data(), b.size(), false);
+    LIEACT_CHECK(r.ok());
+    LIEACT_CHECK(r.value == d);
+    // The ccount field sits at 60 whatever the host's byte order.
+    LIEACT_CHECK(b[60] == static_cast<std::uint8_t>(d.ccount & 0xFF) && b[63] == static_cast<std::uint8_t>(d.ccount >> 24));
+  }
+}
+
+// ------------------------------------------------------------------------------------------
+// The backend against the model
+
+constexpr lieact::TimeNs kPeriod = 7'110'000;
+using Arm = MxtArm<float, 6>;
+
+struct Rig {
+  SimDatagramNetwork<2, 8> net;
+  SimClock clock{1'000'000'000};
+  SimPeer<> peer;
+  Arm arm;
+  explicit Rig(Arm::Config c = config(), std::uint64_t seed = 1)
+      : peer(net.socket(1), controller(), seed), arm(net.socket(0), clock, c) {
+    LIEACT_CHECK(peer.open() == HalStatus::Ok);
+  }
+  static ControllerConfig controller() {
+    const auto m = lieact::models::rv6s<float>();
+    return controller_config(m.limits, m.ready, kPeriod);
+  }
+  static Arm::Config config() {
+    Arm::Config c;
+    c.period_ns = kPeriod;
+    return c;
+  }
+  /// One controller cycle: the peer answers what arrived, time moves one period.
+  void cycle() {
+    peer.pump(clock.now());
+    (void)clock.advance(kPeriod);
+  }
+  /// cycle + read + command hold q (what the control loop does each period).
+  HalStatus loop(const Arm::Vector& q, JointFeedback<float, 6>& fb) {
+    cycle();
+    const HalStatus s = arm.read_feedback(fb);
+    (void)arm.command(q, clock.now());
+    return s;
+  }
+};
+
+LIEACT_TEST(mxt_arm_handshake_seeds_the_command) {
+  Rig r;
+  const auto ready = lieact::models::rv6s<float>().ready;
+  LIEACT_CHECK(r.arm.start() == HalStatus::Ok);
+  LIEACT_CHECK(r.arm.state() == LinkState::Up);
+  LIEACT_CHECK(!r.arm.handshaken());
+  // Only nulls go out: a command before the first reply repeats the null (never a move).
+  LIEACT_CHECK(r.arm.command(Arm::Vector::Zero(), r.clock.now()) == HalStatus::Ok);
+  r.peer.pump(r.clock.now());
+  LIEACT_CHECK(r.peer.counters().received == 2u);
+  LIEACT_CHECK(r.peer.model().counters().nulls == 2u && r.peer.model().counters().moves == 0u);
+  (void)r.clock.advance(kPeriod);
+  JointFeedback<float, 6> fb;
+  LIEACT_CHECK(r.arm.read_feedback(fb) == HalStatus::Ok);
+  LIEACT_CHECK(r.arm.handshaken());
+  for (int i = 0; i < 6; ++i) {
+    LIEACT_CHECK(r.arm.setpoint()(i) == ready(i));
+    LIEACT_CHECK(fb.q(i) == ready(i));
+  }
+  // A cycle without a command: after 1.5 periods of silence the next read sends the held
+  // set-point, a move of the seeded joints.
+  (void)r.clock.advance(kPeriod);
+  LIEACT_CHECK(r.arm.read_feedback(fb) == HalStatus::WouldBlock);
+  r.peer.pump(r.clock.now());
+  const Datagram& m = r.peer.last_command();
+  LIEACT_CHECK(m.command == 1 && m.send_type == 2);
+  for (int i = 0; i < 6; ++i) LIEACT_CHECK(m.payload.real(i) == ready(i));
+  LIEACT_CHECK(r.peer.model().error() == ControllerError::None);
+}
+
+LIEACT_TEST(mxt_arm_one_move_per_cycle_and_end_on_stop) {
+  Rig r;
+  LIEACT_CHECK(r.arm.start() == HalStatus::Ok);
+  JointFeedback<float, 6> fb;
+  Arm::Vector q = lieact::models::rv6s<float>().ready;
+  std::uint64_t before = 0;
+  std::uint32_t last_cc = 0;
+  int samples = 0;
+  for (int k = 0; k < 200; ++k) {
+    q(0) += 0.005f;  // 0.7 rad/s: inside the per-cycle limit
+    if (r.loop(q, fb) == HalStatus::Ok) ++samples;
+    if (k > 0) {
+      LIEACT_CHECK(r.peer.counters().received - before == 1u);  // one datagram per cycle
+      LIEACT_CHECK(r.peer.last_command().ccount == last_cc + 1u);
+    }
+    before = r.peer.counters().received;
+    last_cc = r.peer.last_command().ccount;
+  }
+  LIEACT_CHECK(samples == 200);
+  // Feedback is the encoder (one cycle behind the commanded joint in the model, no filter).
+  LIEACT_CHECK_NEAR(r.arm.last_reply().commanded(0) - r.arm.last_reply().encoder(0), 0.005, 1e-5);
+  LIEACT_CHECK_NEAR(fb.qd(0), 0.005 / 7.11e-3, 1e-2);
+  LIEACT_CHECK(r.arm.counters().misses == 0u && r.arm.counters().late == 0u);
+  r.arm.stop();
+  r.peer.pump(r.clock.now());
+  LIEACT_CHECK(r.peer.last_command().command == 255);
+  LIEACT_CHECK(r.peer.model().session() == Session::Ended);
+  LIEACT_CHECK(r.arm.state() == LinkState::Down);
+  // start again: a new session from where the arm stands.
+  LIEACT_CHECK(r.arm.start() == HalStatus::Ok);
+  r.cycle();
+  LIEACT_CHECK(r.arm.read_feedback(fb) == HalStatus::Ok);
+  LIEACT_CHECK(r.peer.model().session() == Session::Active);
+  LIEACT_CHECK_NEAR(fb.q(0), q(0), 1e-6);
+}
+
+/// Silence: a datagram is a miss once it waited more than 2 cycles; 3 misses in a row make
+/// the link Lost. Replies sent in cycle k are read at cycle k+1: the first unanswered
+/// datagram (sent at the end of cycle s) is missed at the read of cycle s+3, so Lost comes
+/// at the read of cycle s+5; an answer brings the link back Up in the next cycle.
+LIEACT_TEST(mxt_arm_lost_after_consecutive_misses) {
+  Arm::Config c = Rig::config();
+  c.lost_latches_fault = false;
+  Rig r(c);
+  LIEACT_CHECK(r.arm.start() == HalStatus::Ok);
+  JointFeedback<float, 6> fb;
+  const Arm::Vector q = lieact::models::rv6s<float>().ready;
+  for (int k = 0; k < 10; ++k) LIEACT_CHECK(r.loop(q, fb) != HalStatus::LinkDown);
+  r.peer.faults.silent = true;  // the datagram of cycle 9 is the first unanswered
+  int lost_at = -1;
+  for (int k = 10; k < 30 && lost_at < 0; ++k)
+    if (r.loop(q, fb) == HalStatus::LinkDown) lost_at = k;
+  LIEACT_CHECK(lost_at == 9 + 2 + 3);
+  LIEACT_CHECK(r.arm.state() == LinkState::Lost);
+  LIEACT_CHECK(r.arm.counters().lost_events == 1u);
+  LIEACT_CHECK(r.arm.command(q, r.clock.now()) == HalStatus::LinkDown);
+  // While Lost the backend still sends one datagram per cycle (held set-point).
+  r.loop(q, fb);
+  const std::uint64_t rx = r.peer.counters().received;
+  r.loop(q, fb);
+  LIEACT_CHECK(r.peer.counters().received == rx + 1u);
+  r.peer.faults.silent = false;
+  HalStatus s = HalStatus::LinkDown;
+  for (int k = 0; k < 3 && s != HalStatus::Ok; ++k) s = r.loop(q, fb);
+  LIEACT_CHECK(s == HalStatus::Ok);
+  LIEACT_CHECK(r.arm.state() == LinkState::Up);
+}
+
+/// A burst of N - 1 = 2 lost replies is survived; a burst of N = 3 (and N + 1) loses the link.
+LIEACT_TEST(mxt_arm_drop_bursts) {
+  const Arm::Vector q = lieact::models::rv6s<float>().ready;
+  for (std::uint32_t burst = 2; burst <= 4; ++burst) {
+    Rig r;
+    LIEACT_CHECK(r.arm.start() == HalStatus::Ok);
+    JointFeedback<float, 6> fb;
+    for (int k = 0; k < 10; ++k) (void)r.loop(q, fb);
+    r.peer.faults.burst_drop = burst;
+    int lost = 0;
+    for (int k = 0; k < 30; ++k)
+      if (r.loop(q, fb) == HalStatus::LinkDown) ++lost;
+    LIEACT_CHECK(r.arm.counters().misses == burst);
+    LIEACT_CHECK(r.arm.counters().lost_events == (burst >= 3 ? 1u : 0u));
+    if (burst >= 3) {
+      // Latched (the default): the replies that come back carry the fault.
+      LIEACT_CHECK(r.arm.state() == LinkState::Fault);
+      LIEACT_CHECK(fb.fault_code == kFaultLinkLost);
+    } else {
+      LIEACT_CHECK(lost == 0);
+      LIEACT_CHECK(r.arm.state() == LinkState::Up);
+    }
+  }
+}
+
+LIEACT_TEST(mxt_arm_delay_one_cycle_continues_three_is_lost) {
+  const Arm::Vector q = lieact::models::rv6s<float>().ready;
+  {
+    Rig r;
+    r.peer.faults.delay_ns = kPeriod;
+    LIEACT_CHECK(r.arm.start() == HalStatus::Ok);
+    JointFeedback<float, 6> fb;
+    int ok = 0;
+    for (int k = 0; k < 300; ++k) {
+      const HalStatus s = r.loop(q, fb);
+      LIEACT_CHECK(s != HalStatus::LinkDown);
+      if (s == HalStatus::Ok) ++ok;
+    }
+    LIEACT_CHECK(ok >= 298);
+    LIEACT_CHECK(r.arm.counters().misses == 0u);
+  }
+  {
+    Rig r;
+    r.peer.faults.delay_ns = 3 * kPeriod;
+    LIEACT_CHECK(r.arm.start() == HalStatus::Ok);
+    JointFeedback<float, 6> fb;
+    int lost_at = -1;
+    for (int k = 0; k < 40 && lost_at < 0; ++k)
+      if (r.loop(q, fb) == HalStatus::LinkDown) lost_at = k;
+    // Every reply late: the handshake (cycle 0 start) is missed at cycle 2, lost at cycle 4.
+    LIEACT_CHECK(lost_at >= 0 && lost_at <= 6);
+    LIEACT_CHECK(r.arm.counters().late > 0u);
+  }
+}
+
+LIEACT_TEST(mxt_arm_duplicates_reorder_and_corruption_resync) {
+  const Arm::Vector q0 = lieact::models::rv6s<float>().ready;
+  struct Case {
+    double dup, reorder, corrupt, drop;
+  };
+  const Case cases[] = {{0.3, 0, 0, 0}, {0, 0.3, 0, 0}, {0, 0, 0.3, 0}, {0, 0, 0, 0.01}, {0.1, 0.1, 0.1, 0.01}};
+  const auto m = lieact::models::rv6s<float>();
+  for (const Case& c : cases) {
+    // The plausibility checks on (range and rate): corrupted values are dropped.
+    Arm::Config cfg = Rig::config();
+    cfg.check_limits = cfg.limit_step = true;
+    cfg.q_min = m.limits.lower;
+    cfg.q_max = m.limits.upper;
+    cfg.qd_max = m.limits.velocity;
+    Rig r(cfg, 0x5eed);
+    r.peer.faults.duplicate = c.dup;
+    r.peer.faults.reorder = c.reorder;
+    r.peer.faults.corrupt = c.corrupt;
+    r.peer.faults.drop = c.drop;
+    LIEACT_CHECK(r.arm.start() == HalStatus::Ok);
+    JointFeedback<float, 6> fb;
+    Arm::Vector q = q0;
+    std::uint32_t seq = 0;
+    bool monotonic = true;
+    int lost = 0, faults = 0;
+    for (int k = 0; k < 1000; ++k) {
+      q(1) = q0(1) + 0.2f * static_cast<float>(k % 200) / 200.0f;  // a saw: steps of 1 mrad
+      const HalStatus s = r.loop(q, fb);
+      if (s == HalStatus::LinkDown) ++lost;
+      if (s == HalStatus::Fault) ++faults;
+      if (s == HalStatus::Ok) {
+        monotonic = monotonic && fb.sequence == seq + 1u;
+        seq = fb.sequence;
+        // What reaches the task is within a corruption of a low mantissa byte of the truth.
+        for (int i = 0; i < 6; ++i) LIEACT_CHECK_NEAR(fb.q(i), r.arm.setpoint()(i), 0.05);
+      }
+    }
+    LIEACT_CHECK(monotonic);
+    LIEACT_CHECK(lost == 0);
+    LIEACT_CHECK(faults == 0);
+    LIEACT_CHECK(r.peer.model().error() == ControllerError::None);
+    const MxtArmCounters& n = r.arm.counters();
+    // Each injected duplicate / reordered reply is recognised as such (the peer's count;
+    // with corruption a copy may be refused for another reason first).
+    if (c.corrupt == 0) {
+      LIEACT_CHECK(n.duplicates == r.peer.counters().duplicated);
+      LIEACT_CHECK(n.reordered == r.peer.counters().reordered);
+    }
+    if (c.dup > 0) LIEACT_CHECK(n.duplicates > 30u);
+    if (c.reorder > 0) LIEACT_CHECK(n.reordered > 30u);
+    if (c.corrupt > 0) {
+      std::uint64_t bad = 0;
+      for (std::uint64_t e : n.decode_errors) bad += e;
+      // A flipped byte in an unchecked word (payload of a null slot, flags) is not an error.
+      LIEACT_CHECK(bad + n.implausible + n.unsolicited + n.reordered > 10u);
+    }
+    if (c.drop > 0) LIEACT_CHECK(n.misses > 0u);
+  }
+}
+
+LIEACT_TEST(mxt_arm_controller_refusal_is_a_fault) {
+  Rig r;
+  LIEACT_CHECK(r.arm.start() == HalStatus::Ok);
+  JointFeedback<float, 6> fb;
+  Arm::Vector q = lieact::models::rv6s<float>().ready;
+  for (int k = 0; k < 5; ++k) (void)r.loop(q, fb);
+  const Arm::Vector held = q;
+  q(2) += 0.5f;  // 70 rad/s for one cycle: the controller refuses
+  HalStatus s = r.loop(q, fb);
+  for (int k = 0; k < 3 && s != HalStatus::Fault; ++k) s = r.loop(q, fb);
+  LIEACT_CHECK(s == HalStatus::Fault);
+  LIEACT_CHECK(r.peer.model().error() == ControllerError::StepTooLarge);
+  LIEACT_CHECK(fb.fault_code == (kFaultControllerError | 1u));
+  LIEACT_CHECK(r.arm.state() == LinkState::Fault);
+  LIEACT_CHECK(r.arm.command(held, r.clock.now()) == HalStatus::Fault);
+  for (int i = 0; i < 6; ++i) LIEACT_CHECK(r.peer.model().commanded()[static_cast<std::size_t>(i)] == held(i));
+  r.arm.stop();
+  LIEACT_CHECK(r.arm.start() == HalStatus::Ok);
+  r.cycle();
+  LIEACT_CHECK(r.arm.read_feedback(fb) == HalStatus::Ok);
+  LIEACT_CHECK(fb.fault_code == 0u);
+}
+
+LIEACT_TEST(mxt_arm_local_limits_never_send_beyond) {
+  Arm::Config c = Rig::config();
+  const auto m = lieact::models::rv6s<float>();
+  c.check_limits = true;
+  c.q_min = m.limits.lower;
+  c.q_max = m.limits.upper;
+  Rig r(c);
+  LIEACT_CHECK(r.arm.start() == HalStatus::Ok);
+  JointFeedback<float, 6> fb;
+  for (int k = 0; k < 3; ++k) (void)r.loop(m.ready, fb);
+  Arm::Vector q = m.ready;
+  q(4) = m.limits.upper(4) + 0.001f;
+  LIEACT_CHECK(r.arm.command(q, r.clock.now()) == HalStatus::Fault);
+  LIEACT_CHECK(r.arm.fault_code() == (kFaultRefusedSetpoint | 4u));
+  for (int k = 0; k < 5; ++k) {
+    r.cycle();
+    (void)r.arm.read_feedback(fb);
+    LIEACT_CHECK(r.peer.last_command().payload.real(4) <= m.limits.upper(4));
+  }
+  LIEACT_CHECK(r.arm.counters().refused_setpoints == 1u);
+  LIEACT_CHECK(r.peer.model().error() == ControllerError::None);
+}
+
+LIEACT_TEST(mxt_arm_counts_tcount_and_drives_the_hand) {
+  Arm::Config c = Rig::config();
+  c.hand = true;
+  Rig r(c);
+  LIEACT_CHECK(r.arm.start() == HalStatus::Ok);
+  JointFeedback<float, 6> fb;
+  const Arm::Vector q = lieact::models::rv6s<float>().ready;
+  r.arm.set_hand(0x1234);
+  for (int k = 0; k < 5; ++k) (void)r.loop(q, fb);
+  LIEACT_CHECK(r.peer.model().outputs() == 0x0034 && r.peer.model().output_top() == 900);
+  LIEACT_CHECK(r.arm.last_reply().io_data == 0x0034);
+  // The client is late: 3 periods without a datagram are 2 failed cycles for the controller.
+  (void)r.clock.advance(2 * kPeriod);
+  for (int k = 0; k < 3; ++k) (void)r.loop(q, fb);
+  LIEACT_CHECK(r.peer.model().tcount() == 2u);
+  LIEACT_CHECK(r.arm.counters().tcount_changes == 2u);
+}
+
+}  // namespace
