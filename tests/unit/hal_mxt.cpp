@@ -242,8 +242,9 @@ LIEACT_TEST(mxt_arm_handshake_seeds_the_command) {
   LIEACT_CHECK(r.arm.start() == HalStatus::Ok);
   LIEACT_CHECK(r.arm.state() == LinkState::Up);
   LIEACT_CHECK(!r.arm.handshaken());
-  // Only nulls go out: a command before the first reply repeats the null (never a move).
-  LIEACT_CHECK(r.arm.command(Arm::Vector::Zero(), r.clock.now()) == HalStatus::Ok);
+  // Only nulls go out: a command before the first reply repeats the null (never a move);
+  // its set-point becomes the target once the reply seeded the position.
+  LIEACT_CHECK(r.arm.command(ready, r.clock.now()) == HalStatus::Ok);
   r.peer.pump(r.clock.now());
   LIEACT_CHECK(r.peer.counters().received == 2u);
   LIEACT_CHECK(r.peer.model().counters().nulls == 2u && r.peer.model().counters().moves == 0u);

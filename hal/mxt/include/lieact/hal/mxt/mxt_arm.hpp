@@ -143,6 +143,7 @@ class MxtArm final : public RobotArm<S, N> {
     acked_ = missed_upto_ = sent_;
     have_tcount_ = false;
     lost_run_ = false;
+    pending_ = false;
     prev_ended_ = false;
     prev_error_ = 0;
     const HalStatus s = send(Command::Null);
@@ -187,10 +188,6 @@ class MxtArm final : public RobotArm<S, N> {
     // Every call sends exactly one datagram (the controller hears from us each cycle): the
     // move, or while the handshake is pending the null again, or in Lost/Fault the held
     // set-point.
-    if (!handshaken_) {
-      static_cast<void>(send(Command::Null));
-      return state_ == LinkState::Lost ? HalStatus::LinkDown : HalStatus::Ok;
-    }
     HalStatus r = HalStatus::Ok;
     if (state_ == LinkState::Lost) {
       r = HalStatus::LinkDown;
@@ -205,8 +202,11 @@ class MxtArm final : public RobotArm<S, N> {
         }
       }
     }
-    if (r == HalStatus::Ok) target_ = q;
-    const HalStatus s = send(Command::Move);
+    if (r == HalStatus::Ok) {
+      target_ = q;
+      pending_ = !handshaken_;  // taken as the target once the handshake seeded the set-point
+    }
+    const HalStatus s = send(handshaken_ ? Command::Move : Command::Null);
     if (r == HalStatus::Ok && s == HalStatus::IoError) r = HalStatus::LinkDown;
     return r;
   }
@@ -363,7 +363,8 @@ class MxtArm final : public RobotArm<S, N> {
     if (!handshaken_) {
       handshaken_ = true;
       setpoint_ = have[0] ? reply_.commanded : q;
-      target_ = setpoint_;
+      if (!pending_) target_ = setpoint_;
+      pending_ = false;
     }
     if (d.reserved != 0) ++counters_.error_replies;
     if (d.reserved != 0 && d.reserved == prev_error_) latch(kFaultControllerError | d.reserved);
@@ -463,6 +464,7 @@ class MxtArm final : public RobotArm<S, N> {
   bool unread_ = false;
   bool have_prev_q_ = false;
   bool have_tcount_ = false;
+  bool pending_ = false;   ///< a command arrived before the handshake reply
   bool lost_run_ = false;  ///< the current run of misses already made a Lost event
   bool prev_ended_ = false;
   std::uint16_t prev_error_ = 0;
