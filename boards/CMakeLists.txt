@@ -81,7 +81,7 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_hal_posix AND TARGET lieact_ha
   add_executable(lieact_controller apps/controller_linux.cpp linux/board.cpp)
   target_compile_definitions(lieact_controller PRIVATE NDEBUG)
   target_link_libraries(lieact_controller PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_posix
-    lieact_board_api lieact_strict_warnings)
+    lieact::hal_mxt lieact_board_api lieact_strict_warnings)
 endif()
 
 # Linux board runtime (periodic real-time runner): for the Linux board and the host, where its

@@ -28,6 +28,12 @@ if(TARGET lieact::mbedcrypto)
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/vision.cmake)
 
+# The robot controller simulator (MXT over UDP, docs/mxt.md): the HIL and fault runs.
+if(TARGET lieact_hal_posix AND TARGET lieact_hal_mxt)
+  add_executable(lieact_mxt_sim tools/lieact_mxt_sim.cpp)
+  target_link_libraries(lieact_mxt_sim PRIVATE lieact::core lieact::hal_mxt lieact::hal_posix lieact_test_warnings)
+endif()
+
 find_package(nlohmann_json 3 QUIET)
 if(NOT nlohmann_json_FOUND)
   message(STATUS "lieact host: nlohmann-json not found (host/tools/install-deps.sh); robot model loader skipped")

@@ -1,12 +1,21 @@
 // The controller on the Linux board (native x86-64 or aarch64): CLOCK_MONOTONIC with absolute
 // deadlines, SCHED_FIFO and locked memory where permitted, the wire stream on a unix socket
 // (the host tool listens; this process connects) or a pseudo-terminal. The simulated arm and
-// gripper run in the process, as on the boards.
-//   lieact_controller --link unix:<path> | --pty   [cycles=<n>] [period_us=<p>] [deadman_ms=<t>]
+// gripper run in the process, as on the boards, unless --robot names a robot controller:
+// `mxt:<ip>:<port>` drives a Mitsubishi CR controller (or lieact_mxt_sim) over the MXT
+// protocol at the period (7.11 ms by default). `--link none` runs without a host: the node
+// feeds itself a circle (self_feed), for the MXT fault runs.
+//   lieact_controller --link unix:<path> | --pty | --link none  [--robot mxt:<ip>:<port>]
+//                     [cycles=<n>] [period_us=<p>] [deadman_ms=<t>] [mxt_lost_after=<n>]
+//                     [mxt_deadline_cycles=<n>]
 #include "controller_node.hpp"
 
+#include <lieact/hal/mxt/mxt_arm.hpp>
 #include <lieact/hal/posix/posix_clock.hpp>
 #include <lieact/hal/posix/serial.hpp>
+#include <lieact/hal/posix/udp_socket.hpp>
+
+#include <arpa/inet.h>
 
 #include <sched.h>
 #include <signal.h>
@@ -51,6 +60,74 @@ int connect_unix(const char* path) {
   return -1;
 }
 
+/// A stream that carries nothing (`--link none`).
+class NullPort final : public lieact::hal::SerialPort {
+ public:
+  lieact::hal::HalStatus start(std::uint32_t) noexcept override {
+    started_ = true;
+    return lieact::hal::HalStatus::Ok;
+  }
+  void stop() noexcept override { started_ = false; }
+  lieact::hal::RunState run_state() const noexcept override {
+    return started_ ? lieact::hal::RunState::Started : lieact::hal::RunState::Stopped;
+  }
+  lieact::hal::HalStatus write(const std::uint8_t*, std::size_t n, std::size_t& written) noexcept override {
+    written = n;
+    return lieact::hal::HalStatus::Ok;
+  }
+  lieact::hal::HalStatus read(std::uint8_t*, std::size_t, std::size_t& got) noexcept override {
+    got = 0;
+    return lieact::hal::HalStatus::WouldBlock;
+  }
+  lieact::hal::SerialCounters counters() const noexcept override { return {}; }
+
+ private:
+  bool started_ = false;
+};
+
+/// `mxt:<ip>:<port>` -> endpoint; false when malformed.
+bool parse_mxt(const char* spec, lieact::hal::Endpoint& out) {
+  if (std::strncmp(spec, "mxt:", 4) != 0) return false;
+  const char* ip = spec + 4;
+  const char* colon = std::strrchr(ip, ':');
+  if (colon == nullptr || colon == ip) return false;
+  char host[64];
+  const std::size_t n = static_cast<std::size_t>(colon - ip);
+  if (n >= sizeof host) return false;
+  std::memcpy(host, ip, n);
+  host[n] = '\0';
+  in_addr a{};
+  if (::inet_pton(AF_INET, host, &a) != 1) return false;
+  char* end = nullptr;
+  const unsigned long port = std::strtoul(colon + 1, &end, 10);
+  if (end == colon + 1 || *end != '\0' || port == 0 || port > 65535) return false;
+  out = lieact::hal::Endpoint{ntohl(a.s_addr), static_cast<std::uint16_t>(port)};
+  return true;
+}
+
+void print_mxt(const lieact::hal::mxt::MxtArm<lieact::app::Scalar, lieact::app::kJoints>& a) {
+  const auto& c = a.counters();
+  std::printf("mxt_sent: %llu\nmxt_replies: %llu\nmxt_misses: %llu\nmxt_late: %llu\nmxt_duplicates: %llu\n"
+              "mxt_reordered: %llu\nmxt_unsolicited: %llu\nmxt_implausible: %llu\nmxt_lost_events: %llu\n"
+              "mxt_tcount_changes: %llu\nmxt_error_replies: %llu\nmxt_refused_setpoints: %llu\nmxt_rate_limited: %llu\n",
+              static_cast<unsigned long long>(c.sent), static_cast<unsigned long long>(c.replies),
+              static_cast<unsigned long long>(c.misses), static_cast<unsigned long long>(c.late),
+              static_cast<unsigned long long>(c.duplicates), static_cast<unsigned long long>(c.reordered),
+              static_cast<unsigned long long>(c.unsolicited), static_cast<unsigned long long>(c.implausible),
+              static_cast<unsigned long long>(c.lost_events), static_cast<unsigned long long>(c.tcount_changes),
+              static_cast<unsigned long long>(c.error_replies), static_cast<unsigned long long>(c.refused_setpoints),
+              static_cast<unsigned long long>(c.rate_limited));
+  std::uint64_t bad = 0;
+  for (std::size_t e = 0; e < lieact::hal::mxt::kDecodeErrorCount; ++e) {
+    if (c.decode_errors[e] == 0) continue;
+    bad += c.decode_errors[e];
+    std::printf("mxt_decode_errors[%s]: %llu\n", lieact::hal::mxt::to_string(static_cast<lieact::hal::mxt::DecodeError>(e)),
+                static_cast<unsigned long long>(c.decode_errors[e]));
+  }
+  std::printf("mxt_decode_errors: %llu\nmxt_fault_code: 0x%08x\n", static_cast<unsigned long long>(bad), a.fault_code());
+  std::fflush(stdout);
+}
+
 void try_realtime() {
   sched_param sp{};
   sp.sched_priority = 80;
@@ -67,10 +144,12 @@ int main(int argc, char** argv) {
   // A peer that closes the stream must not end the controller: writes then fail (counted).
   ::signal(SIGPIPE, SIG_IGN);
   const char* link = nullptr;
+  const char* robot = nullptr;
   bool pty = false;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--link") == 0 && i + 1 < argc) link = argv[++i];
-    if (std::strcmp(argv[i], "--pty") == 0) pty = true;
+    else if (std::strcmp(argv[i], "--robot") == 0 && i + 1 < argc) robot = argv[++i];
+    else if (std::strcmp(argv[i], "--pty") == 0) pty = true;
   }
   lieact::app::NodeOptions opt;
   opt.period_ns = static_cast<lieact::TimeNs>(arg(argc, argv, "period_us=", 7110u)) * 1000;
@@ -79,14 +158,20 @@ int main(int argc, char** argv) {
   opt.link_bytes_per_cycle = 256u * 1024u;
   opt.command_timeout_ns = static_cast<lieact::TimeNs>(arg(argc, argv, "deadman_ms=", 500u)) * 1'000'000;
 
-  std::unique_ptr<lieact::hal::FdSerialPort> port;
-  if (link != nullptr && std::strncmp(link, "unix:", 5) == 0) {
+  std::unique_ptr<lieact::hal::FdSerialPort> fd_port;
+  static NullPort null_port;
+  lieact::hal::SerialPort* port = nullptr;
+  if (link != nullptr && std::strcmp(link, "none") == 0) {
+    port = &null_port;
+    opt.self_feed = true;
+  } else if (link != nullptr && std::strncmp(link, "unix:", 5) == 0) {
     const int fd = connect_unix(link + 5);
     if (fd < 0) {
       std::fprintf(stderr, "controller: cannot connect to %s: %s\n", link + 5, std::strerror(errno));
       return 2;
     }
-    port = std::make_unique<lieact::hal::FdSerialPort>(fd, true);
+    fd_port = std::make_unique<lieact::hal::FdSerialPort>(fd, true);
+    port = fd_port.get();
   } else if (pty) {
     auto p = std::make_unique<lieact::hal::PtySerialPort>();
     if (p->start(115200) != lieact::hal::HalStatus::Ok) {
@@ -94,19 +179,51 @@ int main(int argc, char** argv) {
       return 2;
     }
     std::printf("controller: pty %s\n", p->slave_name());
-    port = std::move(p);
+    fd_port = std::move(p);
+    port = fd_port.get();
   } else {
-    std::fprintf(stderr, "usage: %s --link unix:<path> | --pty [cycles=<n>] [period_us=<p>]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s --link unix:<path> | --pty | --link none [--robot mxt:<ip>:<port>] [cycles=<n>] [period_us=<p>]\n", argv[0]);
     return 64;
   }
+  // The robot: MXT over UDP when named (the loopback guard is lifted only for a robot address
+  // given explicitly outside 127.0.0.0/8), else the simulated arm in process.
+  lieact::hal::Endpoint robot_ep{};
+  if (robot != nullptr && !parse_mxt(robot, robot_ep)) {
+    std::fprintf(stderr, "controller: --robot is mxt:<ipv4>:<port>, not '%s'\n", robot);
+    return 64;
+  }
+  using MxtArm = lieact::hal::mxt::MxtArm<lieact::app::Scalar, lieact::app::kJoints>;
+  const bool remote = robot != nullptr && !lieact::hal::UdpSocket::is_loopback(robot_ep.address);
+  static lieact::hal::UdpSocket robot_sock(remote);
+  std::unique_ptr<MxtArm> mxt;
   if (port->run_state() != lieact::hal::RunState::Started && port->start(115200) != lieact::hal::HalStatus::Ok) {
     std::fprintf(stderr, "controller: stream did not start\n");
     return 2;
   }
   try_realtime();
   static lieact::hal::PosixClock clock;
+  if (robot != nullptr) {
+    const auto model = lieact::models::rv6s<lieact::app::Scalar>();
+    MxtArm::Config c;
+    c.robot = robot_ep;
+    c.local = remote ? lieact::hal::Endpoint{0, 0} : lieact::hal::Endpoint::loopback(0);
+    c.period_ns = opt.period_ns;
+    c.lost_after_misses = static_cast<int>(arg(argc, argv, "mxt_lost_after=", 3u));
+    c.reply_deadline_cycles = static_cast<int>(arg(argc, argv, "mxt_deadline_cycles=", 2u));
+    // Nothing beyond the model's range ever leaves the controller; the step guard stays above
+    // the task's own velocity limit (it only acts on a jump).
+    c.check_limits = true;
+    c.q_min = model.limits.lower;
+    c.q_max = model.limits.upper;
+    c.limit_step = true;
+    c.qd_max = model.limits.velocity;
+    mxt = std::make_unique<MxtArm>(robot_sock, clock, c);
+    std::printf("controller: robot %s (MXT, deadline %d cycles, lost after %d misses)\n", robot, c.reply_deadline_cycles,
+                c.lost_after_misses);
+    std::fflush(stdout);
+  }
   // Constructed before the loop: the cycle itself never allocates (tests/unit/control_noalloc).
-  static lieact::app::ControllerNode node(clock, *port, opt);
+  static lieact::app::ControllerNode node(clock, *port, opt, mxt.get());
   if (!node.start()) {
     static_cast<void>(node.report());
     return 3;
@@ -116,5 +233,8 @@ int main(int argc, char** argv) {
     node.cycle();
     static_cast<void>(node.wait_next());
   }
-  return node.report() == 0 ? 0 : 1;
+  node.stop();
+  const int bad = node.report();
+  if (mxt) print_mxt(*mxt);
+  return bad == 0 ? 0 : 1;
 }

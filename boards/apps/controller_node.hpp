@@ -136,13 +136,16 @@ inline hal::SimArmConfig<Scalar, kJoints> arm_config(const NodeOptions& o) noexc
 
 class ControllerNode {
  public:
-  ControllerNode(hal::Clock& clock, hal::SerialPort& port, const NodeOptions& o) noexcept
+  /// `robot`: the arm to drive (e.g. the MXT backend); null = the simulated arm in process.
+  ControllerNode(hal::Clock& clock, hal::SerialPort& port, const NodeOptions& o,
+                 hal::RobotArm<Scalar, kJoints>* robot = nullptr) noexcept
       : clock_(clock),
         opt_(o),
         made_(Task::create(controller_config(o))),
         arm_(arm_config(o)),
         gripper_(),
-        loop_(clock, arm_, gripper_, made_.task),
+        external_(robot),
+        loop_(clock, robot != nullptr ? *robot : static_cast<hal::RobotArm<Scalar, kJoints>&>(arm_), gripper_, made_.task),
         link_(port, clock, made_.task, o.link_bytes_per_cycle),
         monitor_(made_.task.config().model.limits, o.period_ns) {}
 
@@ -158,7 +161,7 @@ class ControllerNode {
   /// One control period: the simulated arm catches up with the clock, the link is drained
   /// into the inbox, the task runs, the status goes out.
   void cycle() noexcept {
-    static_cast<void>(arm_.run_until(clock_.now()));
+    if (external_ == nullptr) static_cast<void>(arm_.run_until(clock_.now()));
     link_.poll();
     if (opt_.self_feed) self_feed();
     const control::CycleOutput<Scalar, kJoints>& out = loop_.run_cycle();
@@ -174,6 +177,8 @@ class ControllerNode {
   }
 
   hal::HalStatus wait_next() noexcept { return loop_.wait_next(); }
+  /// Stops the arm (the MXT backend sends its end command) and the gripper.
+  void stop() noexcept { loop_.stop(); }
 
   void self_feed() noexcept {
     Task& t = made_.task;
@@ -355,6 +360,7 @@ class ControllerNode {
   control::Created<Task> made_;
   hal::SimArm<Scalar, kJoints> arm_;
   hal::SimGripper gripper_;
+  hal::RobotArm<Scalar, kJoints>* external_ = nullptr;
   hal::ControlLoop<Scalar, kJoints> loop_;
   hal::WireLink<Scalar, Task> link_;
   LimitMonitor monitor_;

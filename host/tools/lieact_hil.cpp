@@ -12,6 +12,7 @@
 //   lieact_hil --board m4f --qemu-run <qemu-run.sh> --image <lieact_controller.elf> [opts]
 //   lieact_hil --board linux --controller <lieact_controller> [opts]
 //   opts: --report <dir>  --seed <n>  --speed <m/s, default 0.05>
+//         --controller-arg <a> (repeatable: passed on to the Linux controller, e.g. --robot)
 #include <lieact/host/child_process.hpp>
 #include <lieact/host/report.hpp>
 #include <lieact/host/stream/link.hpp>
@@ -57,6 +58,7 @@ constexpr TimeNs kS = 1'000'000'000;
 struct Options {
   std::string board = "linux";
   std::string qemu_run, image, controller, report_dir;
+  std::vector<std::string> controller_args;
   std::uint64_t seed = 20261213;
   double speed = 0.05;
 };
@@ -102,6 +104,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--qemu-run") o.qemu_run = next();
     else if (a == "--image") o.image = next();
     else if (a == "--controller") o.controller = next();
+    else if (a == "--controller-arg") o.controller_args.push_back(next());
     else if (a == "--report") o.report_dir = next();
     else if (a == "--seed") o.seed = unsigned_arg(a, next());
     else if (a == "--speed") o.speed = number_arg(a, next());
@@ -188,6 +191,7 @@ int run(int argc, char** argv) {
     env = {"LIEACT_QEMU_UART=unix:" + sock_path, "LIEACT_QEMU_TIMEOUT=120"};
   } else {
     args = {o.controller, "--link", "unix:" + sock_path, "cycles=" + std::to_string(cycles)};
+    args.insert(args.end(), o.controller_args.begin(), o.controller_args.end());
   }
   std::optional<lieact::host::ChildProcess> child;
   try {

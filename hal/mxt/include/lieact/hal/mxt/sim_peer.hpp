@@ -1,7 +1,8 @@
 #pragma once
 // SimPeer: the controller model behind a DatagramSocket, answering in process (unit tests,
-// the RobotArm contract suite), with the same seeded faults as lieact_mxt_sim: drop, delay by
-// whole cycles, duplicate, reorder (swap with the next reply), corrupt a byte, stop answering.
+// the RobotArm contract suite) and in the simulator tool lieact_mxt_sim, with seeded faults:
+// drop (at random or a burst), delay by a time, duplicate, reorder (swap with the next
+// reply), corrupt a byte, stop answering.
 // Allocation-free (fixed delay line).
 #include <array>
 #include <cstdint>
@@ -40,6 +41,25 @@ class PeerRng {
   std::uint64_t s_;
 };
 
+/// What became of one received datagram (the simulator's log).
+enum class Fate : std::uint8_t { Answered, Undecodable, Silent, Dropped, Corrupted, Duplicated, Held, Delayed };
+constexpr const char* to_string(Fate f) noexcept {
+  switch (f) {
+    case Fate::Answered: return "answered";
+    case Fate::Undecodable: return "undecodable";
+    case Fate::Silent: return "silent";
+    case Fate::Dropped: return "dropped";
+    case Fate::Corrupted: return "corrupted";
+    case Fate::Duplicated: return "duplicated";
+    case Fate::Held: return "reordered";
+    case Fate::Delayed: return "delayed";
+  }
+  return "?";
+}
+
+/// Called for every datagram received (after the model answered it), e.g. to log it.
+using PeerObserver = void (*)(void* ctx, TimeNs now, const Datagram& command, std::size_t size, Fate fate);
+
 struct PeerCounters {
   std::uint64_t received = 0, answered = 0, sent = 0, dropped = 0, duplicated = 0, reordered = 0,
                 corrupted = 0, delayed = 0, unanswered = 0;
@@ -67,54 +87,19 @@ class SimPeer {
       ++counters_.received;
       last_from_ = from;
       if (n == kDatagramSize) last_command_ = parse(in);
-      Entry e;
-      e.to = from;
-      if (!model_.answer(in, n, now, e.data.data())) {
-        ++counters_.unanswered;
-        continue;
-      }
-      ++counters_.answered;
-      if (faults.silent_after != 0 && counters_.received >= faults.silent_after) faults.silent = true;
-      if (faults.silent) continue;
-      if (faults.burst_drop > 0) {
-        --faults.burst_drop;
-        ++counters_.dropped;
-        continue;
-      }
-      if (rng_.chance(faults.drop)) {
-        ++counters_.dropped;
-        continue;
-      }
-      if (rng_.chance(faults.corrupt)) {
-        ++counters_.corrupted;
-        const auto at = static_cast<std::size_t>(rng_.next() % kDatagramSize);
-        e.data[at] = static_cast<std::uint8_t>(e.data[at] ^ (1u + rng_.next() % 255u));
-      }
-      e.due = now + (faults.delay_ns > 0 ? faults.delay_ns : 0);
-      if (faults.delay_ns > 0) ++counters_.delayed;
-      const bool dup = rng_.chance(faults.duplicate);
-      if (rng_.chance(faults.reorder) && !held_) {
-        held_ = true;  // goes out after the next reply
-        held_entry_ = e;
-        ++counters_.reordered;
-        continue;
-      }
-      queue(e);
-      if (dup) {
-        ++counters_.duplicated;
-        queue(e);
-      }
-      if (held_) {
-        held_ = false;
-        held_entry_.due = e.due;
-        queue(held_entry_);
-      }
+      const Fate f = handle(in, n, from, now);
+      if (observer_ != nullptr) observer_(observer_ctx_, now, last_command_, n, f);
     }
     release(now);
   }
 
   /// The time the next delayed reply is due (kTimeMax when none waits).
   TimeNs next_due() const noexcept { return count_ > 0 ? line_[head_].due : kTimeMax; }
+
+  void set_observer(PeerObserver o, void* ctx) noexcept {
+    observer_ = o;
+    observer_ctx_ = ctx;
+  }
 
   ControllerModel& model() noexcept { return model_; }
   const ControllerModel& model() const noexcept { return model_; }
@@ -128,6 +113,58 @@ class SimPeer {
     Endpoint to{};
     TimeNs due = 0;
   };
+  Fate handle(const std::uint8_t* in, std::size_t n, const Endpoint& from, TimeNs now) noexcept {
+    Entry e;
+    e.to = from;
+    if (!model_.answer(in, n, now, e.data.data())) {
+      ++counters_.unanswered;
+      return Fate::Undecodable;
+    }
+    ++counters_.answered;
+    if (faults.silent_after != 0 && counters_.received >= faults.silent_after) faults.silent = true;
+    if (faults.silent) return Fate::Silent;
+    if (faults.burst_drop > 0) {
+      --faults.burst_drop;
+      ++counters_.dropped;
+      return Fate::Dropped;
+    }
+    if (rng_.chance(faults.drop)) {
+      ++counters_.dropped;
+      return Fate::Dropped;
+    }
+    Fate fate = Fate::Answered;
+    if (rng_.chance(faults.corrupt)) {
+      ++counters_.corrupted;
+      const auto at = static_cast<std::size_t>(rng_.next() % kDatagramSize);
+      e.data[at] = static_cast<std::uint8_t>(e.data[at] ^ (1u + rng_.next() % 255u));
+      fate = Fate::Corrupted;
+    }
+    e.due = now + (faults.delay_ns > 0 ? faults.delay_ns : 0);
+    if (faults.delay_ns > 0) {
+      ++counters_.delayed;
+      if (fate == Fate::Answered) fate = Fate::Delayed;
+    }
+    const bool dup = rng_.chance(faults.duplicate);
+    if (rng_.chance(faults.reorder) && !held_) {
+      held_ = true;  // goes out after the next reply
+      held_entry_ = e;
+      ++counters_.reordered;
+      return Fate::Held;
+    }
+    queue(e);
+    if (dup) {
+      ++counters_.duplicated;
+      queue(e);
+      if (fate == Fate::Answered) fate = Fate::Duplicated;
+    }
+    if (held_) {
+      held_ = false;
+      held_entry_.due = e.due;
+      queue(held_entry_);
+    }
+    return fate;
+  }
+
   void queue(const Entry& e) noexcept {
     if (count_ == line_.size()) {
       ++counters_.dropped;  // delay line full: lost like a congested network
@@ -154,6 +191,8 @@ class SimPeer {
   bool held_ = false;
   Entry held_entry_{};
   Endpoint last_from_{};
+  PeerObserver observer_ = nullptr;
+  void* observer_ctx_ = nullptr;
   Datagram last_command_{};
 };
 

@@ -1,0 +1,292 @@
+// lieact_mxt_sim: plays a Mitsubishi CR controller running `Mxt 1,1,<filter>` for an external
+// controller (docs/mxt.md): binds UDP, answers every datagram with the monitor data it asks
+// for (commanded, after the filter, encoder; joints or pulses), keeps the RV-6S joint range
+// and per-cycle speed (a move beyond them is refused: error state, the arm holds), counts
+// failed cycles (TCount) when the client is late, ends the session on command 255.
+// Faults are seeded and reproducible. Every datagram is a line of the CSV log.
+//
+//   lieact_mxt_sim [--bind 127.0.0.1] [--port 10000] [--robot rv6s|rv6sl] [--filter-ms F]
+//                  [--period-us 7110] [--seed N] [--log file.csv]
+//                  [--drop P] [--drop-burst N@K] [--delay-cycles C] [--late-us U]
+//                  [--duplicate P] [--reorder P] [--corrupt P] [--silent-after N]
+//                  [--exit-after N] [--sessions N] [--allow-non-loopback] [--quiet]
+//   P: probability per reply in [0, 1]; N@K: N replies dropped from the K-th datagram on;
+//   --silent-after N: stops answering after N datagrams (keeps receiving and logging);
+//   --exit-after N: the process exits (as if killed) after N datagrams;
+//   --sessions N: exit 0 after the N-th end command (default 1; 0 = run until a signal).
+// Prints a summary on exit; exit status 0, or 1 when a move was refused (the log says why).
+#include <lieact/hal/mxt/sim_peer.hpp>
+#include <lieact/hal/posix/udp_socket.hpp>
+#include <lieact/kinematics/models/rv6s.hpp>
+#include <lieact/kinematics/models/rv6sl.hpp>
+
+#include <arpa/inet.h>
+#include <poll.h>
+#include <signal.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace {
+
+using lieact::TimeNs;
+namespace mxt = lieact::hal::mxt;
+
+volatile sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+TimeNs now_ns() {
+  timespec t{};
+  ::clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<TimeNs>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+}
+
+[[noreturn]] void usage(const std::string& why) {
+  std::fprintf(stderr, "lieact_mxt_sim: %s (see the file comment of host/tools/lieact_mxt_sim.cpp)\n", why.c_str());
+  std::exit(64);
+}
+
+double probability(const std::string& opt, const char* v) {
+  char* end = nullptr;
+  const double p = std::strtod(v, &end);
+  if (end == v || *end != '\0' || !(p >= 0.0 && p <= 1.0)) usage("bad probability for " + opt);
+  return p;
+}
+std::uint64_t count(const std::string& opt, const char* v) {
+  char* end = nullptr;
+  if (*v == '-' || *v == '\0') usage("bad count for " + opt);
+  const unsigned long long x = std::strtoull(v, &end, 10);
+  if (*end != '\0') usage("bad count for " + opt);
+  return x;
+}
+
+struct Options {
+  std::string bind = "127.0.0.1";
+  std::uint16_t port = mxt::kDefaultPort;
+  std::string robot = "rv6s";
+  float filter_ms = 0.0f;
+  TimeNs period_ns = 7'110'000;
+  std::uint64_t seed = 1;
+  std::string log;
+  mxt::PeerFaults faults;
+  std::uint64_t burst_n = 0, burst_at = 0;
+  std::uint64_t exit_after = 0;
+  std::uint64_t sessions = 1;
+  bool allow_any = false;
+  bool quiet = false;
+};
+
+Options parse(int argc, char** argv) {
+  Options o;
+  std::uint64_t delay_cycles = 0, late_us = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> const char* {
+      if (i + 1 >= argc) usage("missing value after " + a);
+      return argv[++i];
+    };
+    if (a == "--bind") o.bind = next();
+    else if (a == "--port") {
+      const std::uint64_t p = count(a, next());
+      if (p == 0 || p > 65535) usage("bad port");
+      o.port = static_cast<std::uint16_t>(p);
+    } else if (a == "--robot") o.robot = next();
+    else if (a == "--filter-ms") o.filter_ms = static_cast<float>(count(a, next()));
+    else if (a == "--period-us") o.period_ns = static_cast<TimeNs>(count(a, next())) * 1000;
+    else if (a == "--seed") o.seed = count(a, next());
+    else if (a == "--log") o.log = next();
+    else if (a == "--drop") o.faults.drop = probability(a, next());
+    else if (a == "--duplicate") o.faults.duplicate = probability(a, next());
+    else if (a == "--reorder") o.faults.reorder = probability(a, next());
+    else if (a == "--corrupt") o.faults.corrupt = probability(a, next());
+    else if (a == "--delay-cycles") delay_cycles = count(a, next());
+    else if (a == "--late-us") late_us = count(a, next());
+    else if (a == "--silent-after") o.faults.silent_after = count(a, next());
+    else if (a == "--exit-after") o.exit_after = count(a, next());
+    else if (a == "--sessions") o.sessions = count(a, next());
+    else if (a == "--drop-burst") {
+      const std::string v = next();
+      const auto at = v.find('@');
+      if (at == std::string::npos) usage("--drop-burst is N@K");
+      o.burst_n = count(a, v.substr(0, at).c_str());
+      o.burst_at = count(a, v.substr(at + 1).c_str());
+    } else if (a == "--allow-non-loopback") o.allow_any = true;
+    else if (a == "--quiet") o.quiet = true;
+    else usage("unknown argument " + a);
+  }
+  if (o.period_ns <= 0) usage("--period-us must be > 0");
+  o.faults.delay_ns = static_cast<TimeNs>(delay_cycles) * o.period_ns + static_cast<TimeNs>(late_us) * 1000;
+  return o;
+}
+
+/// Order statistics of a sample (p50, p99, max), for the summary.
+struct Stats {
+  std::vector<double> v;
+  void add(double x) { v.push_back(x); }
+  double q(double p) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
+  }
+};
+
+struct Logger {
+  std::FILE* csv = nullptr;
+  const mxt::SimPeer<>* peer = nullptr;
+  const Options* opt = nullptr;
+  int axes = 6;
+  TimeNs t0 = -1, last_rx = -1;
+  Stats interval_err_us;     ///< arrival interval minus the period, move datagrams of a session
+  double max_step_ratio = 0; ///< accepted |step| / (qd_max period), worst joint
+  double min_margin = 1e9;   ///< closest accepted command to a joint limit (rad)
+  double max_follow = 0;     ///< max |commanded - encoder| (rad)
+  std::uint16_t last_error = 0;
+  std::array<float, mxt::kAxes> prev_cmd{};
+  bool have_prev = false;
+  std::uint64_t ends = 0;
+
+  static void seen(void* ctx, TimeNs now, const mxt::Datagram& d, std::size_t n, mxt::Fate f) {
+    static_cast<Logger*>(ctx)->line(now, d, n, f);
+  }
+
+  void line(TimeNs now, const mxt::Datagram& d, std::size_t n, mxt::Fate fate) {
+    const mxt::ControllerModel& m = peer->model();
+    const mxt::ControllerConfig& c = m.config();
+    if (t0 < 0) t0 = now;
+    const TimeNs interval = last_rx >= 0 ? now - last_rx : 0;
+    last_rx = now;
+    const bool move = n == mxt::kDatagramSize && d.command == 1;
+    if (move && have_prev && m.session() == mxt::Session::Active)
+      interval_err_us.add(std::fabs(static_cast<double>(interval - opt->period_ns)) * 1e-3);
+    if (move && m.error() == mxt::ControllerError::None) {
+      for (int i = 0; i < axes; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        const double q = static_cast<double>(m.commanded()[k]);
+        if (have_prev) {
+          const double step = std::fabs(q - static_cast<double>(prev_cmd[k])) / (static_cast<double>(c.qd_max[k]) * static_cast<double>(opt->period_ns) * 1e-9);
+          max_step_ratio = std::max(max_step_ratio, step);
+        }
+        min_margin = std::min({min_margin, q - static_cast<double>(c.q_min[k]), static_cast<double>(c.q_max[k]) - q});
+        max_follow = std::max(max_follow, std::fabs(q - static_cast<double>(m.encoder()[k])));
+      }
+      prev_cmd = m.commanded();
+      have_prev = true;
+    }
+    if (n == mxt::kDatagramSize && d.command == 255) {
+      ++ends;
+      have_prev = false;
+    }
+    if (m.error() != mxt::ControllerError::None && last_error == 0 && !opt->quiet)
+      std::fprintf(stderr, "lieact_mxt_sim: move refused (%s) at datagram %llu, ccount %u\n", mxt::to_string(m.error()),
+                   static_cast<unsigned long long>(peer->counters().received), d.ccount);
+    last_error = static_cast<std::uint16_t>(m.error());
+    if (csv == nullptr) return;
+    std::fprintf(csv, "%.6f,%llu,%u,%u,%u,%s,%s,%u,%.1f", static_cast<double>(now - t0) * 1e-9,
+                 static_cast<unsigned long long>(peer->counters().received), d.ccount, d.command, static_cast<unsigned>(n),
+                 mxt::to_string(fate), mxt::to_string(m.error()), m.tcount(), static_cast<double>(interval) * 1e-3);
+    for (int i = 0; i < axes; ++i) std::fprintf(csv, ",%.7f", static_cast<double>(n == mxt::kDatagramSize ? d.payload.real(i) : 0.0f));
+    for (int i = 0; i < axes; ++i) std::fprintf(csv, ",%.7f", static_cast<double>(m.commanded()[static_cast<std::size_t>(i)]));
+    for (int i = 0; i < axes; ++i) std::fprintf(csv, ",%.7f", static_cast<double>(m.encoder()[static_cast<std::size_t>(i)]));
+    std::fprintf(csv, "\n");
+  }
+
+  void header() {
+    if (csv == nullptr) return;
+    std::fprintf(csv, "t_s,datagram,ccount,command,size,fate,error,tcount,interval_us");
+    for (const char* g : {"sent", "cmd", "enc"})
+      for (int i = 1; i <= axes; ++i) std::fprintf(csv, ",%s_j%d", g, i);
+    std::fprintf(csv, "\n");
+  }
+};
+
+template <typename Model>
+mxt::ControllerConfig config_for(const Model& m, const Options& o) {
+  return mxt::controller_config(m.limits, m.ready, o.period_ns, o.filter_ms);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  mxt::ControllerConfig cfg;
+  if (o.robot == "rv6s") cfg = config_for(lieact::models::rv6s<float>(), o);
+  else if (o.robot == "rv6sl") cfg = config_for(lieact::models::rv6sl<float>(), o);
+  else usage("--robot is rv6s or rv6sl");
+
+  in_addr addr{};
+  if (::inet_pton(AF_INET, o.bind.c_str(), &addr) != 1) usage("bad --bind address");
+  lieact::hal::UdpSocket sock(o.allow_any);
+  static mxt::SimPeer<> peer(sock, cfg, o.seed);
+  peer.faults = o.faults;
+  const lieact::hal::Endpoint local{ntohl(addr.s_addr), o.port};
+  if (sock.open(local) != lieact::hal::HalStatus::Ok) {
+    std::fprintf(stderr, "lieact_mxt_sim: cannot bind %s:%u (%s)%s\n", o.bind.c_str(), o.port, std::strerror(sock.last_errno()),
+                 lieact::hal::UdpSocket::is_loopback(local.address) || o.allow_any ? "" : ": not loopback (--allow-non-loopback)");
+    return 2;
+  }
+  Logger log;
+  log.peer = &peer;
+  log.opt = &o;
+  log.axes = cfg.axes;
+  if (!o.log.empty()) {
+    log.csv = std::fopen(o.log.c_str(), "w");
+    if (log.csv == nullptr) {
+      std::fprintf(stderr, "lieact_mxt_sim: cannot write %s\n", o.log.c_str());
+      return 2;
+    }
+    log.header();
+  }
+  peer.set_observer(&Logger::seen, &log);
+  ::signal(SIGINT, on_signal);
+  ::signal(SIGTERM, on_signal);
+  std::printf("lieact_mxt_sim: %s on %s:%u, period %.3f ms, filter %.0f ms, seed %llu\n", o.robot.c_str(), o.bind.c_str(),
+              o.port, static_cast<double>(o.period_ns) * 1e-6, static_cast<double>(o.filter_ms),
+              static_cast<unsigned long long>(o.seed));
+  std::fflush(stdout);
+
+  bool killed = false;
+  bool burst_done = o.burst_n == 0;
+  while (g_stop == 0) {
+    const TimeNs due = peer.next_due();
+    const TimeNs now = now_ns();
+    int timeout_ms = 100;
+    if (due != lieact::kTimeMax) timeout_ms = due <= now ? 0 : static_cast<int>(std::min<TimeNs>((due - now) / 1'000'000 + 1, 100));
+    pollfd pf{sock.fd(), POLLIN, 0};
+    static_cast<void>(::poll(&pf, 1, timeout_ms));
+    if (!burst_done && peer.counters().received + 1 >= o.burst_at) {
+      peer.faults.burst_drop = static_cast<std::uint32_t>(o.burst_n);
+      burst_done = true;
+    }
+    peer.pump(now_ns());
+    if (o.exit_after != 0 && peer.counters().received >= o.exit_after) {
+      killed = true;
+      break;
+    }
+    if (o.sessions != 0 && log.ends >= o.sessions) break;
+  }
+  if (log.csv != nullptr) std::fclose(log.csv);
+  const auto& pc = peer.counters();
+  const auto& mc = peer.model().counters();
+  std::printf("lieact_mxt_sim: %s\n", killed ? "exiting as if killed (--exit-after)" : "session over");
+  std::printf("datagrams: %llu (null %llu, move %llu, end %llu, undecodable %llu)\n", static_cast<unsigned long long>(pc.received),
+              static_cast<unsigned long long>(mc.nulls), static_cast<unsigned long long>(mc.moves),
+              static_cast<unsigned long long>(mc.ends), static_cast<unsigned long long>(mc.bad));
+  std::printf("replies: sent %llu, dropped %llu, duplicated %llu, reordered %llu, corrupted %llu, delayed %llu\n",
+              static_cast<unsigned long long>(pc.sent), static_cast<unsigned long long>(pc.dropped),
+              static_cast<unsigned long long>(pc.duplicated), static_cast<unsigned long long>(pc.reordered),
+              static_cast<unsigned long long>(pc.corrupted), static_cast<unsigned long long>(pc.delayed));
+  std::printf("refused: %llu (error %s)\n", static_cast<unsigned long long>(mc.refused), mxt::to_string(peer.model().error()));
+  std::printf("tcount: %u\n", peer.model().tcount());
+  std::printf("max_step_ratio: %.4f\n", log.max_step_ratio);
+  std::printf("min_margin_rad: %.4f\n", log.have_prev || log.min_margin < 1e9 ? log.min_margin : 0.0);
+  std::printf("max_follow_rad: %.5f\n", log.max_follow);
+  std::printf("period_abs_error_us: n %zu p50 %.1f p99 %.1f max %.1f\n", log.interval_err_us.v.size(), log.interval_err_us.q(0.5),
+              log.interval_err_us.q(0.99), log.interval_err_us.q(1.0));
+  return killed ? 3 : (mc.refused != 0 ? 1 : 0);
+}
