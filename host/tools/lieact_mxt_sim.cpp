@@ -9,11 +9,13 @@
 //                  [--period-us 7110] [--seed N] [--log file.csv]
 //                  [--drop P] [--drop-burst N@K] [--delay-cycles C] [--late-us U]
 //                  [--duplicate P] [--reorder P] [--corrupt P] [--silent-after N]
-//                  [--exit-after N] [--sessions N] [--allow-non-loopback] [--quiet]
+//                  [--exit-after N] [--sessions N] [--speed-scale X] [--allow-non-loopback] [--quiet]
 //   P: probability per reply in [0, 1]; N@K: N replies dropped from the K-th datagram on;
 //   --silent-after N: stops answering after N datagrams (keeps receiving and logging);
 //   --exit-after N: the process exits (as if killed) after N datagrams;
-//   --sessions N: exit 0 after the N-th end command (default 1; 0 = run until a signal).
+//   --sessions N: exit 0 after the N-th end command (default 1; 0 = run until a signal);
+//   --speed-scale X: the controller's per-cycle limit is X times the model's (a slower arm:
+//   makes it refuse moves a normal RV-6S accepts, for the refusal run).
 // Prints a summary on exit; exit status 0, or 1 when a move was refused (the log says why).
 #include <lieact/hal/mxt/sim_peer.hpp>
 #include <lieact/hal/posix/udp_socket.hpp>
@@ -78,6 +80,7 @@ struct Options {
   std::uint64_t burst_n = 0, burst_at = 0;
   std::uint64_t exit_after = 0;
   std::uint64_t sessions = 1;
+  double speed_scale = 1.0;
   bool allow_any = false;
   bool quiet = false;
 };
@@ -116,6 +119,11 @@ Options parse(int argc, char** argv) {
       if (at == std::string::npos) usage("--drop-burst is N@K");
       o.burst_n = count(a, v.substr(0, at).c_str());
       o.burst_at = count(a, v.substr(at + 1).c_str());
+    } else if (a == "--speed-scale") {
+      const char* v = next();
+      char* end = nullptr;
+      o.speed_scale = std::strtod(v, &end);
+      if (end == v || *end != '\0' || !(o.speed_scale > 0.0 && o.speed_scale <= 1.0)) usage("--speed-scale is in (0, 1]");
     } else if (a == "--allow-non-loopback") o.allow_any = true;
     else if (a == "--quiet") o.quiet = true;
     else usage("unknown argument " + a);
@@ -144,7 +152,7 @@ struct Logger {
   TimeNs t0 = -1, last_rx = -1;
   Stats interval_err_us;     ///< arrival interval minus the period, move datagrams of a session
   double max_step_ratio = 0; ///< accepted |step| / (qd_max period), worst joint
-  double min_margin = 1e9;   ///< closest accepted command to a joint limit (rad)
+  double min_margin = 1e9;   ///< closest move sent to a joint limit (rad; < 0: beyond)
   double max_follow = 0;     ///< max |commanded - encoder| (rad)
   std::uint16_t last_error = 0;
   std::array<float, mxt::kAxes> prev_cmd{};
@@ -164,6 +172,13 @@ struct Logger {
     const bool move = n == mxt::kDatagramSize && d.command == 1;
     if (move && have_prev && m.session() == mxt::Session::Active)
       interval_err_us.add(std::fabs(static_cast<double>(interval - opt->period_ns)) * 1e-3);
+    if (move) {  // every move sent, refused or not: how close to a joint limit
+      for (int i = 0; i < axes; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        const double q = static_cast<double>(d.payload.real(i));
+        min_margin = std::min({min_margin, q - static_cast<double>(c.q_min[k]), static_cast<double>(c.q_max[k]) - q});
+      }
+    }
     if (move && m.error() == mxt::ControllerError::None) {
       for (int i = 0; i < axes; ++i) {
         const auto k = static_cast<std::size_t>(i);
@@ -172,7 +187,6 @@ struct Logger {
           const double step = std::fabs(q - static_cast<double>(prev_cmd[k])) / (static_cast<double>(c.qd_max[k]) * static_cast<double>(opt->period_ns) * 1e-9);
           max_step_ratio = std::max(max_step_ratio, step);
         }
-        min_margin = std::min({min_margin, q - static_cast<double>(c.q_min[k]), static_cast<double>(c.q_max[k]) - q});
         max_follow = std::max(max_follow, std::fabs(q - static_cast<double>(m.encoder()[k])));
       }
       prev_cmd = m.commanded();
@@ -218,6 +232,7 @@ int main(int argc, char** argv) {
   if (o.robot == "rv6s") cfg = config_for(lieact::models::rv6s<float>(), o);
   else if (o.robot == "rv6sl") cfg = config_for(lieact::models::rv6sl<float>(), o);
   else usage("--robot is rv6s or rv6sl");
+  for (auto& v : cfg.qd_max) v = static_cast<float>(static_cast<double>(v) * o.speed_scale);
 
   in_addr addr{};
   if (::inet_pton(AF_INET, o.bind.c_str(), &addr) != 1) usage("bad --bind address");

@@ -9,6 +9,42 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_hil AND TARGET lieact_controll
   set_tests_properties(hil_linux PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
 endif()
 
+# MXT: the Linux controller drives lieact_mxt_sim over loopback (tests/hil/run-mxt.sh,
+# docs/hil.md "MXT runs"): the HIL scenario, then one fault run each (about 3.5 s of 420
+# controller cycles at 7.11 ms): name, expected end, simulator fault options.
+if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_hil AND TARGET lieact_controller AND TARGET lieact_mxt_sim)
+  set(_mxt_run ${CMAKE_CURRENT_SOURCE_DIR}/run-mxt.sh)
+  add_test(NAME hil_linux_mxt
+    COMMAND ${_mxt_run} hil $<TARGET_FILE:lieact_mxt_sim> $<TARGET_FILE:lieact_hil> $<TARGET_FILE:lieact_controller>
+            ${CMAKE_BINARY_DIR}/reports/hil-linux-mxt)
+  set_tests_properties(hil_linux_mxt PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "run-mxt: PASS")
+  set(_mxt_faults
+    "drop_1pct|continue|--drop,0.01"
+    "drop_10pct|drops|--drop,0.10"
+    "drop_burst_2|continue|--drop-burst,2@200"
+    "drop_burst_4|lost|--drop-burst,4@200"
+    "delay_1_cycle|continue|--delay-cycles,1"
+    "delay_3_cycles|lost|--delay-cycles,3"
+    "late_20ms|lost|--late-us,20000"
+    "duplicate|continue|--duplicate,0.2"
+    "reorder|continue|--reorder,0.1"
+    "corrupt|continue|--corrupt,0.05"
+    "killed|killed|--exit-after,200"
+    "silent|lost|--silent-after,200"
+    "refused|refused|--speed-scale,0.02")
+  foreach(_f ${_mxt_faults})
+    string(REPLACE "|" ";" _parts "${_f}")
+    list(GET _parts 0 _name)
+    list(GET _parts 1 _expect)
+    list(GET _parts 2 _opts)
+    string(REPLACE "," ";" _opts "${_opts}")
+    add_test(NAME hil_mxt_${_name}
+      COMMAND ${_mxt_run} fault $<TARGET_FILE:lieact_mxt_sim> $<TARGET_FILE:lieact_controller>
+              ${CMAKE_BINARY_DIR}/reports/mxt-faults ${_name} 420 ${_expect} ${_opts})
+    set_tests_properties(hil_mxt_${_name} PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE LABELS mxt PASS_REGULAR_EXPRESSION "run-mxt: PASS")
+  endforeach()
+endif()
+
 if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
   set(LIEACT_HOST_TOOLS_DIR "${PROJECT_SOURCE_DIR}/build/host/host" CACHE PATH
       "Directory of the host preset's tools (lieact_hil drives the board image)")
