@@ -1,7 +1,10 @@
 /// MXT protocol (hal/mxt/protocol.hpp) against datagrams built by hand from the public layout
 /// (offsets and IEEE-754 bit patterns written out here, independently of the codec), and the
 /// MxtArm backend against the controller model over the in-memory datagram network.
+#include <lieact/control/task.hpp>
+#include <lieact/hal/control_loop.hpp>
 #include <lieact/hal/mxt/mxt_arm.hpp>
+#include <lieact/hal/sim/sim_gripper.hpp>
 #include <lieact/hal/mxt/sim_peer.hpp>
 #include <lieact/hal/sim/sim_clock.hpp>
 #include <lieact/hal/sim/sim_datagram.hpp>
@@ -512,6 +515,88 @@ LIEACT_TEST(mxt_arm_counts_tcount_and_drives_the_hand) {
   for (int k = 0; k < 3; ++k) (void)r.loop(q, fb);
   LIEACT_CHECK(r.peer.model().tcount() == 2u);
   LIEACT_CHECK(r.arm.counters().tcount_changes == 2u);
+}
+
+// ------------------------------------------------------------------------------------------
+// The control task over the backend: each failure ends in the task's fault with its reason
+
+using Task = lieact::control::ControlTask<float, 6>;
+
+/// The control loop (task + MxtArm + simulated gripper) on the rig's clock; pump() between
+/// cycles stands for the network and the controller.
+struct TaskRig {
+  Rig r;
+  lieact::control::Created<Task> made;
+  SimGripper gripper;
+  ControlLoop<float, 6> loop;
+  explicit TaskRig(Arm::Config c = Rig::config())
+      : r(c), made(Task::create(lieact::control::default_config(lieact::models::rv6s<float>(), kPeriod))),
+        loop(r.clock, r.arm, gripper, made.task) {
+    LIEACT_CHECK(made.ok());
+    LIEACT_CHECK(loop.start() == HalStatus::Ok);
+  }
+  void cycle() {
+    r.cycle();
+    (void)loop.run_cycle();
+  }
+  /// Cycles until the task is in state s (at most n); the number of cycles, or -1.
+  int until(lieact::control::State s, int n) {
+    for (int k = 1; k <= n; ++k) {
+      cycle();
+      if (made.task.state() == s) return k;
+    }
+    return -1;
+  }
+};
+
+LIEACT_TEST(mxt_task_syncs_and_faults_with_the_reason) {
+  using lieact::control::Reason;
+  using lieact::control::State;
+  {
+    // A burst of N + 1 = 4 lost replies: Lost is declared, the returning replies carry
+    // kFaultLinkLost, and the task faults with LostFeedback within 6 cycles of the burst.
+    TaskRig t;
+    LIEACT_CHECK(t.until(State::Idle, 5) > 0);
+    LIEACT_CHECK(t.made.task.synced());
+    for (int k = 0; k < 20; ++k) t.cycle();
+    t.r.peer.faults.burst_drop = 4;
+    const int n = t.until(State::Fault, 20);
+    LIEACT_CHECK(n > 0 && n <= 6);
+    LIEACT_CHECK(t.made.task.reason() == Reason::LostFeedback);
+    LIEACT_CHECK(t.r.arm.fault_code() == kFaultLinkLost);
+  }
+  {
+    // A burst of N - 1 = 2: the task goes on.
+    TaskRig t;
+    LIEACT_CHECK(t.until(State::Idle, 5) > 0);
+    for (int k = 0; k < 20; ++k) t.cycle();
+    t.r.peer.faults.burst_drop = 2;
+    LIEACT_CHECK(t.until(State::Fault, 200) < 0);
+    LIEACT_CHECK(t.r.arm.counters().misses == 2u);
+  }
+  {
+    // The controller refuses (its per-cycle limit set far below the task's motion): drive
+    // fault with the controller's error in the code.
+    TaskRig t;
+    t.r.peer.model() = ControllerModel([] {
+      ControllerConfig c = Rig::controller();
+      for (auto& v : c.qd_max) v = 1e-6f;
+      return c;
+    }());
+    LIEACT_CHECK(t.until(State::Idle, 5) > 0);
+    // A joint jog at 0.2 rad/s: the first step is beyond the controller's limit.
+    lieact::wire::Command<float> m;
+    m.kind = lieact::wire::CommandKind::JointJog;
+    m.stamp = t.r.clock.now();
+    m.joint_count = 6;
+    m.joint_velocity[0] = 0.2f;
+    m.jog_duration = 500'000'000;
+    LIEACT_CHECK(t.made.task.push_command(m, 1));
+    const int n = t.until(State::Fault, 50);
+    LIEACT_CHECK(n > 0);
+    LIEACT_CHECK(t.made.task.reason() == Reason::DriveFault);
+    LIEACT_CHECK(t.r.arm.fault_code() == (kFaultControllerError | static_cast<std::uint32_t>(ControllerError::StepTooLarge)));
+  }
 }
 
 }  // namespace

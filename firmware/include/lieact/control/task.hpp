@@ -507,7 +507,9 @@ void ControlTask<S, N, C, P>::check_feedback(const Input& in) noexcept {
       return;
     }
     if (fb.fault_code != 0u) {
-      enter_fault(Reason::DriveFault, wire::fault::kDrive);
+      // A backend that declared its link lost (then heard again) reports it as a fault code.
+      if ((fb.fault_code & kArmFaultClassMask) == kArmFaultLinkLost) enter_fault(Reason::LostFeedback, wire::fault::kLinkLost);
+      else enter_fault(Reason::DriveFault, wire::fault::kDrive);
       return;
     }
     if (!synced_ && state_ == State::Idle) {

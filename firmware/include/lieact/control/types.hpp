@@ -89,6 +89,13 @@ constexpr const char* to_string(Reason r) noexcept {
   return "?";
 }
 
+/// Arm fault codes (CycleInput arm.fault_code) are backend-specific, except one class: a code
+/// whose high 16 bits are kArmFaultLinkLost says the backend declared its link lost (e.g. the
+/// MXT backend after N replies missed in a row); the task faults with LostFeedback for it,
+/// DriveFault for every other nonzero code.
+inline constexpr std::uint32_t kArmFaultClassMask = 0xFFFF0000u;
+inline constexpr std::uint32_t kArmFaultLinkLost = 0x00050000u;
+
 /// Why an inbox item was refused (each counted in Counters::rejected).
 enum class Reject : std::uint8_t {
   Stale = 0,        ///< time span ended more than freshness.max_age before now

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <lieact/control/types.hpp>
 #include <lieact/hal/clock.hpp>
 #include <lieact/hal/datagram_socket.hpp>
 #include <lieact/hal/mxt/protocol.hpp>
@@ -19,6 +20,8 @@ inline constexpr std::uint32_t kFaultRefusedSetpoint = 0x00030000u;  ///< | join
 inline constexpr std::uint32_t kFaultSessionEnded = 0x00040000u;     ///< the controller ended the session
 inline constexpr std::uint32_t kFaultLinkLost = 0x00050000u;         ///< lost_after_misses in a row (latched)
 inline constexpr std::uint32_t kFaultClassMask = 0xFFFF0000u;
+static_assert(kFaultLinkLost == control::kArmFaultLinkLost && kFaultClassMask == control::kArmFaultClassMask,
+              "the task reads kFaultLinkLost as a lost link");
 
 /// Parameters. Preconditions (valid()): 1 <= N <= 8; period_ns > 0; reply_deadline_cycles >= 1;
 /// lost_after_misses >= 1; q_min < q_max per joint when check_limits.
