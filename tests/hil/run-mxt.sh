@@ -74,6 +74,12 @@ fault)
     echo "run-mxt: longest run of dropped replies: $run"
     if [ "$run" -ge 3 ]; then expect=lost; else expect=continue; fi
   fi
+  # Nothing lost from the logs: every datagram the controller sent is a line of the
+  # simulator's log (not when the simulator was killed before the end).
+  sent=$(val "$c" mxt_sent); logged=$(( $(wc -l < "$dir/$name-sim.csv") - 1 ))
+  if [ "$expect" != killed ]; then
+    [ "$sent" = "$logged" ] || fail "$name: the controller sent $sent datagrams, the simulator logged $logged"
+  fi
   case "$expect" in
   continue)
     [[ "$state" == "state: following"* || "$state" == "state: holding"* ]] || fail "$name: expected to continue, $state"

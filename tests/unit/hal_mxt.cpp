@@ -592,8 +592,13 @@ LIEACT_TEST(mxt_task_syncs_and_faults_with_the_reason) {
     m.joint_velocity[0] = 0.2f;
     m.jog_duration = 500'000'000;
     LIEACT_CHECK(t.made.task.push_command(m, 1));
+    const int moving = t.until(State::Following, 5);
+    LIEACT_CHECK(moving > 0);
+    // The first step is refused; its reply and the next carry the error word (read one cycle
+    // later each): the task faults within 3 cycles of the refused move.
     const int n = t.until(State::Fault, 50);
-    LIEACT_CHECK(n > 0);
+    lieact::test::print_u64("  cycles from the first jog step to the fault", static_cast<std::uint64_t>(n));
+    LIEACT_CHECK(n > 0 && n <= 3);
     LIEACT_CHECK(t.made.task.reason() == Reason::DriveFault);
     LIEACT_CHECK(t.r.arm.fault_code() == (kFaultControllerError | static_cast<std::uint32_t>(ControllerError::StepTooLarge)));
   }
