@@ -29,7 +29,7 @@ if(LIEACT_CORTEX_M)
   # defines, which replace the board's weak ones) only when it uses it.
   set(_drivers cortex-m/systick_clock.cpp)
   if(LIEACT_BOARD MATCHES "^qemu-mps2-an38[56]$")
-    list(APPEND _drivers cortex-m/cmsdk_uart.cpp)
+    list(APPEND _drivers cortex-m/cmsdk_uart.cpp cortex-m/lan9118.cpp)
     set(_cpu_hz 25000000)   # MPS2 SYSCLK (QEMU hw/arm/mps2.c)
   else()
     set(_cpu_hz 168000000)  # STM32F405 SYSCLK as QEMU's netduinoplus2 models it

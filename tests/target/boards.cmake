@@ -13,6 +13,11 @@ if(LIEACT_BOARD MATCHES "^qemu-mps2-an38[56]$")
   endif()
 endif()
 
+# The LAN9118 Ethernet driver (mps2 boards) in PHY loopback: no network needed.
+if(LIEACT_BOARD MATCHES "^qemu-mps2-an38[56]$")
+  lieact_add_suite(test_lan9118 SMOKE FIXED TARGET_ONLY SOURCES lan9118_loopback.cpp LIBS lieact_board_drivers TIMEOUT 120)
+endif()
+
 if(LIEACT_CORTEX_M)
   lieact_add_suite(test_systick_clock FIXED TARGET_ONLY SOURCES systick_clock_tests.cpp LIBS lieact::hal TIMEOUT 300)
   if(TARGET test_systick_clock)

@@ -27,6 +27,9 @@ inline constexpr unsigned kUartOverflowIrq = 12u;
 /// CMSDK APB timers (32-bit down counters at the APB clock; IRQ 8 and 9).
 inline constexpr std::uintptr_t kTimer0Base = 0x40000000u;
 inline constexpr std::uintptr_t kTimer1Base = 0x40001000u;
+/// SMSC LAN9118 Ethernet controller (lan9118.hpp).
+inline constexpr std::uintptr_t kEthBase = 0x40200000u;
+inline constexpr unsigned kEthIrq = 13u;
 inline constexpr unsigned kDeviceIrqs = 32u;
 
 }  // namespace lieact::board::mps2
