@@ -9,7 +9,9 @@
 # LIEACT_QEMU_UART=<spec> attaches the first UART (UART0 on mps2) to a QEMU character device
 # instead of none; <spec> is any `-serial` argument, e.g. unix:/tmp/x.sock (QEMU connects to
 # a listening unix socket), unix:/tmp/x.sock,server=on,wait=off, tcp:127.0.0.1:5555, pty,
-# chardev:<id>. The semihosting console stays on stdio either way.
+# chardev:<id>. The semihosting console stays on stdio either way. LIEACT_QEMU_NIC=<spec>
+# gives the board a network interface (`-nic <spec>`, e.g.
+# tap,ifname=tap0,script=no,downscript=no,model=lan9118 inside a network namespace).
 set -u
 machine=$1
 image=$2
@@ -21,8 +23,10 @@ if [ -n "${LIEACT_QEMU_ICOUNT:-}" ]; then icount=(-icount "shift=${LIEACT_QEMU_I
 args="$*"
 serial=(-serial none)
 if [ -n "${LIEACT_QEMU_UART:-}" ]; then serial=(-serial "${LIEACT_QEMU_UART}"); fi
+nic=()
+if [ -n "${LIEACT_QEMU_NIC:-}" ]; then nic=(-nic "${LIEACT_QEMU_NIC}"); fi
 timeout --foreground "${LIEACT_QEMU_TIMEOUT:-300}" qemu-system-arm -M "$machine" -nographic -monitor none \
-  "${serial[@]}" "${icount[@]}" -chardev stdio,id=semihosting,signal=off \
+  "${serial[@]}" "${nic[@]}" "${icount[@]}" -chardev stdio,id=semihosting,signal=off \
   -semihosting-config "enable=on,target=native,chardev=semihosting,arg=${image##*/}${args:+,arg=${args// /,arg=}}" \
   -d guest_errors -D "$log" -kernel "$image"
 rc=$?

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fetches the Debian source packages a board build compiles from (mbedtls today), without
+# Fetches the Debian source packages a board build compiles from (mbedtls, lwip), without
 # touching the system's apt configuration, and unpacks them under build/_sources/ (never
 # committed). Idempotent: nothing is fetched when the unpacked tree is there.
 # Usage: fetch-sources.sh [repo-root]     (no root needed)
@@ -7,7 +7,7 @@ set -euo pipefail
 root=${1:-$(cd "$(dirname "$0")/../.." && pwd)}
 dest=$root/build/_sources
 mkdir -p "$dest"
-want=(mbedtls)
+want=(mbedtls lwip)
 missing=()
 for p in "${want[@]}"; do
   [ -f "$dest/$p.stamp" ] || missing+=("$p")

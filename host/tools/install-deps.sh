@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libcmocka-dev libbenchmark-dev liborocos-kdl-dev nlohmann-json3-dev
   clang-14 libclang-rt-14-dev rt-tests python3 ccache
   libmbedtls-dev
+  iproute2 iputils-ping
   libopencv-dev opencv-data opencv-doc visp-images-data
 )
 missing=()

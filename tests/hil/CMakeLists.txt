@@ -54,3 +54,16 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
             --report ${CMAKE_BINARY_DIR}/reports/hil-m4f)
   set_tests_properties(hil_m4f PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
 endif()
+
+# The M4F image driving the simulator over its emulated LAN9118 + lwIP, in a network namespace
+# the test creates (tests/hil/run-mxt-m4f.sh; skipped, with the reason printed, where network
+# namespaces cannot be created). The simulator comes from the host preset's build.
+if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller_mxt)
+  set(LIEACT_HOST_TOOLS_DIR "${PROJECT_SOURCE_DIR}/build/host/host" CACHE PATH
+      "Directory of the host preset's tools (lieact_hil drives the board image)")
+  add_test(NAME hil_m4f_mxt
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-mxt-m4f.sh ${LIEACT_HOST_TOOLS_DIR}/lieact_mxt_sim ${LIEACT_QEMU_RUN}
+            $<TARGET_FILE:lieact_controller_mxt> ${CMAKE_BINARY_DIR}/reports/hil-m4f-mxt 700)
+  set_tests_properties(hil_m4f_mxt PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+                       PASS_REGULAR_EXPRESSION "run-mxt-m4f: PASS")
+endif()
