@@ -107,6 +107,22 @@ void kv(const char* k, std::uint64_t v) {
 
 using MxtArm = lieact::hal::mxt::MxtArm<lieact::app::Scalar, lieact::app::kJoints>;
 
+// Stack high-water mark: the unused stack below main's frame is painted at the start; the
+// lowest word no longer holding the paint at the end bounds the deepest use.
+extern "C" std::uint32_t __stack_limit[];
+extern "C" std::uint32_t __stack_top[];
+constexpr std::uint32_t kPaint = 0x57ACC0DEu;
+void paint_stack() {
+  std::uint32_t* sp = nullptr;
+  asm volatile("mov %0, sp" : "=r"(sp));
+  for (volatile std::uint32_t* w = __stack_limit; w < sp - 64; ++w) *w = kPaint;
+}
+std::uint32_t stack_used_bytes() {
+  const volatile std::uint32_t* w = __stack_limit;
+  while (w < __stack_top && *w == kPaint) ++w;
+  return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(__stack_top) - reinterpret_cast<std::uintptr_t>(w));
+}
+
 board::ApbTimerClock g_clock(board::mps2::kTimer0Base, board::mps2::kSysClkHz);
 board::SysTickClock g_wakeup(LIEACT_BOARD_CPU_HZ, 1000u);
 board::Lan9118 g_nic;
@@ -120,6 +136,7 @@ alignas(lieact::app::ControllerNode) unsigned char g_node_storage[sizeof(lieact:
 }  // namespace
 
 int main() {
+  paint_stack();
   char cmd[160];
   if (lieact_board_cmdline(cmd, sizeof cmd) < 0) cmd[0] = '\0';
   lieact::app::NodeOptions opt;
@@ -186,5 +203,8 @@ int main() {
   const auto nc = g_nic.counters();
   kv("lan9118_rx_irqs", nc.rx_irqs);
   kv("lan9118_rx_dropped", nc.rx_dropped);
+  kv("stack_high_water_bytes", stack_used_bytes());
+  kv("stack_size_bytes", static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(__stack_top) -
+                                                    reinterpret_cast<std::uintptr_t>(__stack_limit)));
   lieact_board_exit(bad == 0 ? 0 : 1);
 }
