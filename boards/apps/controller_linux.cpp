@@ -63,30 +63,6 @@ int connect_unix(const char* path) {
   return -1;
 }
 
-/// A stream that carries nothing (`--link none`).
-class NullPort final : public lieact::hal::SerialPort {
- public:
-  lieact::hal::HalStatus start(std::uint32_t) noexcept override {
-    started_ = true;
-    return lieact::hal::HalStatus::Ok;
-  }
-  void stop() noexcept override { started_ = false; }
-  lieact::hal::RunState run_state() const noexcept override {
-    return started_ ? lieact::hal::RunState::Started : lieact::hal::RunState::Stopped;
-  }
-  lieact::hal::HalStatus write(const std::uint8_t*, std::size_t n, std::size_t& written) noexcept override {
-    written = n;
-    return lieact::hal::HalStatus::Ok;
-  }
-  lieact::hal::HalStatus read(std::uint8_t*, std::size_t, std::size_t& got) noexcept override {
-    got = 0;
-    return lieact::hal::HalStatus::WouldBlock;
-  }
-  lieact::hal::SerialCounters counters() const noexcept override { return {}; }
-
- private:
-  bool started_ = false;
-};
 
 /// The MXT socket with arrival stamps: between two cycles the loop's wait (StampingClock)
 /// collects replies as they arrive, so the round-trip time is measured to the reply's arrival,
@@ -265,7 +241,7 @@ int main(int argc, char** argv) {
   opt.command_timeout_ns = static_cast<lieact::TimeNs>(arg(argc, argv, "deadman_ms=", 500u)) * 1'000'000;
 
   std::unique_ptr<lieact::hal::FdSerialPort> fd_port;
-  static NullPort null_port;
+  static lieact::app::NullPort null_port;
   lieact::hal::SerialPort* port = nullptr;
   if (link != nullptr && std::strcmp(link, "none") == 0) {
     port = &null_port;

@@ -71,30 +71,6 @@ class Lan9118Device final : public lieact::hal::lwip::FrameDevice {
   board::Lan9118& n_;
 };
 
-/// A stream that carries nothing (no host link in this image).
-class NullPort final : public lieact::hal::SerialPort {
- public:
-  HalStatus start(std::uint32_t) noexcept override {
-    on_ = true;
-    return HalStatus::Ok;
-  }
-  void stop() noexcept override { on_ = false; }
-  lieact::hal::RunState run_state() const noexcept override {
-    return on_ ? lieact::hal::RunState::Started : lieact::hal::RunState::Stopped;
-  }
-  HalStatus write(const std::uint8_t*, std::size_t n, std::size_t& w) noexcept override {
-    w = n;
-    return HalStatus::Ok;
-  }
-  HalStatus read(std::uint8_t*, std::size_t, std::size_t& got) noexcept override {
-    got = 0;
-    return HalStatus::WouldBlock;
-  }
-  lieact::hal::SerialCounters counters() const noexcept override { return {}; }
-
- private:
-  bool on_ = false;
-};
 
 void kv(const char* k, std::uint64_t v) {
   char b[24];
@@ -129,7 +105,7 @@ board::Lan9118 g_nic;
 Lan9118Device g_dev(g_nic);
 lieact::hal::lwip::Stack g_stack;
 lieact::hal::lwip::UdpSocket g_sock(g_stack);
-NullPort g_port;
+lieact::app::NullPort g_port;
 alignas(MxtArm) unsigned char g_arm_storage[sizeof(MxtArm)];
 alignas(lieact::app::ControllerNode) unsigned char g_node_storage[sizeof(lieact::app::ControllerNode)];
 

@@ -97,6 +97,29 @@ class LimitMonitor {
   double v_ = 0, a_ = 0, j_ = 0, min_margin_ = 1e9;
 };
 
+/// A stream that carries nothing: a node without a host link (its task feeds itself).
+class NullPort final : public hal::SerialPort {
+ public:
+  hal::HalStatus start(std::uint32_t) noexcept override {
+    on_ = true;
+    return hal::HalStatus::Ok;
+  }
+  void stop() noexcept override { on_ = false; }
+  hal::RunState run_state() const noexcept override { return on_ ? hal::RunState::Started : hal::RunState::Stopped; }
+  hal::HalStatus write(const std::uint8_t*, std::size_t n, std::size_t& written) noexcept override {
+    written = n;
+    return hal::HalStatus::Ok;
+  }
+  hal::HalStatus read(std::uint8_t*, std::size_t, std::size_t& got) noexcept override {
+    got = 0;
+    return hal::HalStatus::WouldBlock;
+  }
+  hal::SerialCounters counters() const noexcept override { return {}; }
+
+ private:
+  bool on_ = false;
+};
+
 inline control::ControlConfig<Scalar, kJoints> controller_config(const NodeOptions& o) noexcept {
   control::ControlConfig<Scalar, kJoints> c = control::default_config(models::rv6s<Scalar>(), o.period_ns);
   // Features may be stamped up to 150 ms before they arrive (host pipeline + link); later
