@@ -3,7 +3,8 @@
 // pinged first) and the MXT backend, with the control task feeding itself a circle (no host
 // link). Arguments on the semihosting command line: ip=<a.b.c.d> (default 10.0.0.2),
 // mask=<a.b.c.d> (255.255.255.0), robot=<a.b.c.d>:<port> (10.0.0.1:10000), cycles=<n>
-// (default 1400), period_us=<p> (7110). Run it with QEMU's -nic tap,...,model=lan9118
+// (default 1400), period_us=<p> (7110), overrun_stop=<n> (consecutive overruns before the
+// late-cycle stop, default 3). Run it with QEMU's -nic tap,...,model=lan9118
 // (LIEACT_QEMU_NIC, boards/cortex-m/qemu-run.sh). Prints the controller's report and the MXT
 // and network counters; exit 0 when the limits were respected.
 #include "controller_node.hpp"
@@ -119,6 +120,7 @@ int main() {
   opt.period_ns = static_cast<lieact::TimeNs>(arg(cmd, "period_us=", 7110u)) * 1000;
   const std::uint32_t cycles = arg(cmd, "cycles=", 1400u);
   opt.self_feed = true;
+  opt.overrun_stop_count = arg(cmd, "overrun_stop=", 3u);
   lieact::hal::lwip::NetConfig net;
   net.address = ipv4_arg(cmd, "ip=", 0x0A000002u);
   net.netmask = ipv4_arg(cmd, "mask=", 0xFFFFFF00u);

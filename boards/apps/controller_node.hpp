@@ -40,6 +40,10 @@ struct NodeOptions {
   /// emulated UART carries about 25-30 kB/s in both directions together, which 148-byte
   /// status frames at 140 Hz (21 kB/s) plus a 100 Hz feature stream (9 kB/s) exceed.
   std::uint32_t status_every = 1;
+  /// Consecutive overruns (cycles longer than half the period) before the task stops with
+  /// LateCycle. Under QEMU the cycle's wall time follows the emulator's host: the MXT image's
+  /// HIL raises it there (the overruns are still counted and reported).
+  std::uint32_t overrun_stop_count = 3;
 };
 
 /// Ratio of the commanded joint rates to the model's limits (finite differences of the
@@ -133,6 +137,7 @@ inline control::ControlConfig<Scalar, kJoints> controller_config(const NodeOptio
   // The board's own cycle budget: a cycle longer than half the period counts as an overrun.
   c.cycle_budget_ns = o.period_ns / 2;
   c.late_tolerance_ns = o.period_ns / 2;
+  c.overrun_stop_count = o.overrun_stop_count;
   // The arm's joint acceleration and jerk limits are hard limits of the drive: keep them in
   // the joint rescaling too (the Cartesian limits of the model alone do not bound them near
   // the edges of the workspace).

@@ -66,4 +66,17 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller_mxt)
             $<TARGET_FILE:lieact_controller_mxt> ${CMAKE_BINARY_DIR}/reports/hil-m4f-mxt 700)
   set_tests_properties(hil_m4f_mxt PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
                        PASS_REGULAR_EXPRESSION "run-mxt-m4f: PASS")
+  # Two fault runs of the board: a burst of N + 1 lost replies, and a move the controller refuses.
+  foreach(_f "drop_burst_4|lost|--drop-burst,4@300" "refused|refused|--speed-scale,0.02")
+    string(REPLACE "|" ";" _parts "${_f}")
+    list(GET _parts 0 _name)
+    list(GET _parts 1 _expect)
+    list(GET _parts 2 _opts)
+    string(REPLACE "," ";" _opts "${_opts}")
+    add_test(NAME hil_m4f_mxt_${_name}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-mxt-m4f.sh ${LIEACT_HOST_TOOLS_DIR}/lieact_mxt_sim ${LIEACT_QEMU_RUN}
+              $<TARGET_FILE:lieact_controller_mxt> ${CMAKE_BINARY_DIR}/reports/hil-m4f-mxt-${_name} 500 ${_expect} ${_opts})
+    set_tests_properties(hil_m4f_mxt_${_name} PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+                         PASS_REGULAR_EXPRESSION "run-mxt-m4f: PASS")
+  endforeach()
 endif()
