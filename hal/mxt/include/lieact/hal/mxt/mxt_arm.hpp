@@ -97,17 +97,20 @@ struct MxtSample {
 
 /// Cycle (docs/mxt.md):
 /// - start(): opens the socket if closed, sends the null handshake (command 0); state Up.
-///   Until its reply arrives the null is repeated once per cycle (from read_feedback); the
-///   reply's commanded joints seed the set-point (the arm holds where it stands).
-/// - command(q): one move datagram with the next counter value, joint mode. A cycle in which
-///   the task sends no command still sends one datagram (the held set-point) from the next
-///   read_feedback, so the controller hears from us every cycle.
+///   Until its reply arrives every command() repeats the null (a set-point given meanwhile
+///   becomes the target); the reply's commanded joints seed the set-point (the arm holds
+///   where it stands).
+/// - command(q): exactly one datagram per call: a joint move with the next counter value (in
+///   Lost or Fault the held set-point). A task that sends nothing for 1.5 periods gets a held
+///   move (or a repeated null) from read_feedback, so the controller hears from us each cycle.
 /// - read_feedback(): drains the socket; accepts replies whose counter is newer than the last
 ///   accepted and not newer than the last sent (duplicates, reordered and stray replies are
 ///   dropped and counted: the backend resynchronises on the next good one); then datagrams
 ///   without a reply for more than reply_deadline_cycles periods count as misses, and
-///   lost_after_misses consecutive misses make the link Lost (LinkDown). A late reply is used
-///   as data but does not end a run of misses; an on-time reply does (Lost -> Up).
+///   lost_after_misses consecutive misses make the link Lost (LinkDown); a datagram skipped by
+///   a newer reply is a miss too. A late reply is used as data but does not end a run of
+///   misses; an on-time reply does (Lost -> Up, or Fault with kFaultLinkLost when
+///   Config::lost_latches_fault).
 /// - Joint feedback: encoder joints when requested, else after the filter, else commanded;
 ///   velocity by difference over the controller cycles between the two replies.
 /// - Plausibility (MXT has no checksum; UDP's may be off): with check_limits a reply whose
