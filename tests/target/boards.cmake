@@ -17,6 +17,14 @@ endif()
 if(LIEACT_BOARD MATCHES "^qemu-mps2-an38[56]$")
   lieact_add_suite(test_lan9118 SMOKE FIXED TARGET_ONLY SOURCES lan9118_loopback.cpp LIBS lieact_board_drivers TIMEOUT 120)
 endif()
+# The DatagramSocket contract on lwIP over the LAN9118 (PHY loopback), the M4F (hal/lwip).
+if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_lwip)
+  lieact_add_suite(test_lwip_udp TARGET_ONLY SOURCES lwip_udp_contract.cpp
+                   LIBS lieact_board_drivers lieact::lwip lieact::hal_sim TIMEOUT 120)
+  if(TARGET test_lwip_udp)
+    target_include_directories(test_lwip_udp PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
+  endif()
+endif()
 
 if(LIEACT_CORTEX_M)
   lieact_add_suite(test_systick_clock FIXED TARGET_ONLY SOURCES systick_clock_tests.cpp LIBS lieact::hal TIMEOUT 300)

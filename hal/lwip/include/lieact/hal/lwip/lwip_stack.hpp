@@ -74,7 +74,7 @@ class Stack {
 class UdpSocket final : public DatagramSocket {
  public:
   static constexpr std::size_t kDepth = 4;
-  static constexpr std::size_t kSlotBytes = 256;
+  static constexpr std::size_t kSlotBytes = kMaxDatagram;
   explicit UdpSocket(Stack& s) noexcept : stack_(s) {}
   UdpSocket(const UdpSocket&) = delete;
   UdpSocket& operator=(const UdpSocket&) = delete;
