@@ -73,6 +73,12 @@ else()
   message(STATUS "lieact host: Cyclone DDS not found (host/tools/install-deps.sh); transport skipped")
 endif()
 
+# The robot controller simulator (MXT over UDP, docs/mxt.md): the HIL and fault runs.
+if(TARGET lieact_hal_posix AND TARGET lieact_hal_mxt)
+  add_executable(lieact_mxt_sim tools/lieact_mxt_sim.cpp)
+  target_link_libraries(lieact_mxt_sim PRIVATE lieact::core lieact::hal_mxt lieact::hal_posix lieact_test_warnings)
+endif()
+
 find_package(nlohmann_json 3 QUIET)
 if(NOT nlohmann_json_FOUND)
   message(STATUS "lieact host: nlohmann-json not found (host/tools/install-deps.sh); robot model loader skipped")

@@ -1,14 +1,25 @@
 // The controller on the Linux board (native x86-64 or aarch64): CLOCK_MONOTONIC with absolute
 // deadlines, SCHED_FIFO and locked memory where permitted, the wire stream on a unix socket
 // (the host tool listens; this process connects) or a pseudo-terminal. The simulated arm and
-// gripper run in the process, as on the boards.
-//   lieact_controller --link unix:<path> | --pty | --dds <domain> [--secure <dir> <identity>]
-//                     [cycles=<n>] [period_us=<p>] [deadman_ms=<t>]
-// --dds (host builds with Cyclone DDS): controller_dds.cpp, docs/transport.md.
+// gripper run in the process, as on the boards, unless --robot names a robot controller:
+// `mxt:<ip>:<port>` drives a Mitsubishi CR controller (or lieact_mxt_sim) over the MXT
+// protocol at the period (7.11 ms by default). `--link none` runs without a host: the node
+// feeds itself a circle (self_feed), for the MXT fault runs. --dds (host builds with Cyclone
+// DDS) takes the features from DDS instead: controller_dds.cpp, docs/transport.md.
+//   lieact_controller --link unix:<path> | --pty | --link none | --dds <domain> [--secure <dir> <identity>]
+//                     [--robot mxt:<ip>:<port>] [cycles=<n>] [period_us=<p>] [deadman_ms=<t>]
+//                     [mxt_lost_after=<n>] [mxt_deadline_cycles=<n>]
 #include "controller_node.hpp"
 
+#include <lieact/hal/mxt/mxt_arm.hpp>
 #include <lieact/hal/posix/posix_clock.hpp>
 #include <lieact/hal/posix/serial.hpp>
+#include <lieact/hal/posix/udp_socket.hpp>
+
+#include <lieact/control/timing.hpp>
+
+#include <arpa/inet.h>
+#include <poll.h>
 
 #include <sched.h>
 #include <signal.h>
@@ -59,6 +70,153 @@ int connect_unix(const char* path) {
   return -1;
 }
 
+
+/// The MXT socket with arrival stamps: between two cycles the loop's wait (StampingClock)
+/// collects replies as they arrive, so the round-trip time is measured to the reply's arrival,
+/// not to the next cycle's read. The backend reads them from here in order.
+class StampedSocket final : public lieact::hal::DatagramSocket {
+ public:
+  explicit StampedSocket(lieact::hal::UdpSocket& s, const lieact::hal::Clock& c) noexcept : s_(s), clock_(c) {}
+  lieact::hal::HalStatus open(const lieact::hal::Endpoint& e) noexcept override { return s_.open(e); }
+  void close() noexcept override {
+    s_.close();
+    n_ = head_ = 0;
+  }
+  lieact::hal::RunState run_state() const noexcept override { return s_.run_state(); }
+  lieact::hal::Endpoint local_endpoint() const noexcept override { return s_.local_endpoint(); }
+  lieact::hal::HalStatus send_to(const lieact::hal::Endpoint& p, const std::uint8_t* d, std::size_t n) noexcept override {
+    if (n == lieact::hal::mxt::kDatagramSize) {
+      const std::uint32_t cc = ccount(d);
+      sent_[cc % kRing] = Sent{cc, clock_.now()};
+    }
+    return s_.send_to(p, d, n);
+  }
+  lieact::hal::HalStatus receive(std::uint8_t* buf, std::size_t cap, std::size_t& n_out,
+                                 lieact::hal::Endpoint& from) noexcept override {
+    collect();
+    n_out = 0;
+    if (n_ == 0) return s_.run_state() == lieact::hal::RunState::Started ? lieact::hal::HalStatus::WouldBlock
+                                                                         : lieact::hal::HalStatus::NotStarted;
+    Slot& q = q_[head_];
+    head_ = (head_ + 1) % kRing;
+    --n_;
+    from = q.from;
+    if (q.n > cap) return lieact::hal::HalStatus::Overflow;
+    std::memcpy(buf, q.data, q.n);
+    n_out = q.n;
+    return lieact::hal::HalStatus::Ok;
+  }
+  /// Takes every datagram waiting in the OS into the queue, stamped now.
+  void collect() noexcept {
+    while (n_ < kRing) {
+      Slot& q = q_[(head_ + n_) % kRing];
+      std::size_t n = 0;
+      if (s_.receive(q.data, sizeof q.data, n, q.from) != lieact::hal::HalStatus::Ok) return;
+      q.n = n;
+      ++n_;
+      if (n != lieact::hal::mxt::kDatagramSize) continue;
+      const std::uint32_t cc = ccount(q.data);
+      const Sent& s = sent_[cc % kRing];
+      if (s.ccount == cc && s.time > 0 && cc != last_timed_) {
+        rtt_.add(clock_.now() - s.time);
+        last_timed_ = cc;
+      }
+    }
+  }
+  int fd() const noexcept { return s_.fd(); }
+  const lieact::control::TimingStats<>& rtt() const noexcept { return rtt_; }
+
+ private:
+  static constexpr std::size_t kRing = 16;
+  static std::uint32_t ccount(const std::uint8_t* d) noexcept {
+    return static_cast<std::uint32_t>(d[60]) | (static_cast<std::uint32_t>(d[61]) << 8) |
+           (static_cast<std::uint32_t>(d[62]) << 16) | (static_cast<std::uint32_t>(d[63]) << 24);
+  }
+  struct Slot {
+    std::uint8_t data[lieact::hal::mxt::kDatagramSize + 1];
+    std::size_t n = 0;
+    lieact::hal::Endpoint from{};
+  };
+  struct Sent {
+    std::uint32_t ccount = 0;
+    lieact::TimeNs time = 0;
+  };
+  lieact::hal::UdpSocket& s_;
+  const lieact::hal::Clock& clock_;
+  Slot q_[kRing];
+  std::size_t head_ = 0, n_ = 0;
+  Sent sent_[kRing];
+  std::uint32_t last_timed_ = 0;
+  lieact::control::TimingStats<> rtt_;
+};
+
+/// PosixClock whose wait polls the MXT socket until shortly before the deadline (collecting
+/// replies as they arrive), then sleeps to the absolute deadline as PosixClock does.
+class StampingClock final : public lieact::hal::Clock {
+ public:
+  explicit StampingClock(lieact::hal::PosixClock& c) noexcept : c_(c) {}
+  void watch(StampedSocket* s) noexcept { s_ = s; }
+  lieact::TimeNs now() const noexcept override { return c_.now(); }
+  lieact::hal::HalStatus wait_until(lieact::TimeNs deadline) noexcept override {
+    constexpr lieact::TimeNs kMargin = 300'000;  // the last 0.3 ms: clock_nanosleep only
+    while (s_ != nullptr && s_->fd() >= 0) {
+      const lieact::TimeNs left = deadline - kMargin - c_.now();
+      if (left <= 0) break;
+      pollfd pf{s_->fd(), POLLIN, 0};
+      const timespec ts{static_cast<time_t>(left / 1'000'000'000), static_cast<long>(left % 1'000'000'000)};
+      if (::ppoll(&pf, 1, &ts, nullptr) > 0) s_->collect();
+    }
+    return c_.wait_until(deadline);
+  }
+
+ private:
+  lieact::hal::PosixClock& c_;
+  StampedSocket* s_ = nullptr;
+};
+
+/// `mxt:<ip>:<port>` -> endpoint; false when malformed.
+bool parse_mxt(const char* spec, lieact::hal::Endpoint& out) {
+  if (std::strncmp(spec, "mxt:", 4) != 0) return false;
+  const char* ip = spec + 4;
+  const char* colon = std::strrchr(ip, ':');
+  if (colon == nullptr || colon == ip) return false;
+  char host[64];
+  const std::size_t n = static_cast<std::size_t>(colon - ip);
+  if (n >= sizeof host) return false;
+  std::memcpy(host, ip, n);
+  host[n] = '\0';
+  in_addr a{};
+  if (::inet_pton(AF_INET, host, &a) != 1) return false;
+  char* end = nullptr;
+  const unsigned long port = std::strtoul(colon + 1, &end, 10);
+  if (end == colon + 1 || *end != '\0' || port == 0 || port > 65535) return false;
+  out = lieact::hal::Endpoint{ntohl(a.s_addr), static_cast<std::uint16_t>(port)};
+  return true;
+}
+
+void print_mxt(const lieact::hal::mxt::MxtArm<lieact::app::Scalar, lieact::app::kJoints>& a) {
+  const auto& c = a.counters();
+  std::printf("mxt_sent: %llu\nmxt_replies: %llu\nmxt_misses: %llu\nmxt_late: %llu\nmxt_duplicates: %llu\n"
+              "mxt_reordered: %llu\nmxt_unsolicited: %llu\nmxt_implausible: %llu\nmxt_lost_events: %llu\n"
+              "mxt_tcount_changes: %llu\nmxt_error_replies: %llu\nmxt_refused_setpoints: %llu\nmxt_rate_limited: %llu\n",
+              static_cast<unsigned long long>(c.sent), static_cast<unsigned long long>(c.replies),
+              static_cast<unsigned long long>(c.misses), static_cast<unsigned long long>(c.late),
+              static_cast<unsigned long long>(c.duplicates), static_cast<unsigned long long>(c.reordered),
+              static_cast<unsigned long long>(c.unsolicited), static_cast<unsigned long long>(c.implausible),
+              static_cast<unsigned long long>(c.lost_events), static_cast<unsigned long long>(c.tcount_changes),
+              static_cast<unsigned long long>(c.error_replies), static_cast<unsigned long long>(c.refused_setpoints),
+              static_cast<unsigned long long>(c.rate_limited));
+  std::uint64_t bad = 0;
+  for (std::size_t e = 0; e < lieact::hal::mxt::kDecodeErrorCount; ++e) {
+    if (c.decode_errors[e] == 0) continue;
+    bad += c.decode_errors[e];
+    std::printf("mxt_decode_errors[%s]: %llu\n", lieact::hal::mxt::to_string(static_cast<lieact::hal::mxt::DecodeError>(e)),
+                static_cast<unsigned long long>(c.decode_errors[e]));
+  }
+  std::printf("mxt_decode_errors: %llu\nmxt_fault_code: 0x%08x\n", static_cast<unsigned long long>(bad), a.fault_code());
+  std::fflush(stdout);
+}
+
 void try_realtime() {
   sched_param sp{};
   sp.sched_priority = 80;
@@ -75,18 +233,24 @@ int main(int argc, char** argv) {
   // A peer that closes the stream must not end the controller: writes then fail (counted).
   ::signal(SIGPIPE, SIG_IGN);
   const char* link = nullptr;
+  const char* robot = nullptr;
   bool pty = false;
   const char* dds = nullptr;
   const char* sec[2] = {nullptr, nullptr};
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--link") == 0 && i + 1 < argc) link = argv[++i];
-    if (std::strcmp(argv[i], "--pty") == 0) pty = true;
-    if (std::strcmp(argv[i], "--dds") == 0 && i + 1 < argc) dds = argv[++i];
-    if (std::strcmp(argv[i], "--secure") == 0 && i + 2 < argc) {
+    else if (std::strcmp(argv[i], "--robot") == 0 && i + 1 < argc) robot = argv[++i];
+    else if (std::strcmp(argv[i], "--pty") == 0) pty = true;
+    else if (std::strcmp(argv[i], "--dds") == 0 && i + 1 < argc) dds = argv[++i];
+    else if (std::strcmp(argv[i], "--secure") == 0 && i + 2 < argc) {
       sec[0] = argv[++i];
       sec[1] = argv[++i];
     }
   }
+#ifndef LIEACT_CONTROLLER_DDS
+  static_cast<void>(dds);  // (a build without Cyclone DDS refuses --dds below: usage)
+  static_cast<void>(sec);
+#endif
   lieact::app::NodeOptions opt;
   opt.period_ns = static_cast<lieact::TimeNs>(arg(argc, argv, "period_us=", 7110u)) * 1000;
   const std::uint32_t cycles = arg(argc, argv, "cycles=", 1400u);
@@ -94,14 +258,20 @@ int main(int argc, char** argv) {
   opt.link_bytes_per_cycle = 256u * 1024u;
   opt.command_timeout_ns = static_cast<lieact::TimeNs>(arg(argc, argv, "deadman_ms=", 500u)) * 1'000'000;
 
-  std::unique_ptr<lieact::hal::FdSerialPort> port;
-  if (link != nullptr && std::strncmp(link, "unix:", 5) == 0) {
+  std::unique_ptr<lieact::hal::FdSerialPort> fd_port;
+  static lieact::app::NullPort null_port;
+  lieact::hal::SerialPort* port = nullptr;
+  if (link != nullptr && std::strcmp(link, "none") == 0) {
+    port = &null_port;
+    opt.self_feed = true;
+  } else if (link != nullptr && std::strncmp(link, "unix:", 5) == 0) {
     const int fd = connect_unix(link + 5);
     if (fd < 0) {
       std::fprintf(stderr, "controller: cannot connect to %s: %s\n", link + 5, std::strerror(errno));
       return 2;
     }
-    port = std::make_unique<lieact::hal::FdSerialPort>(fd, true);
+    fd_port = std::make_unique<lieact::hal::FdSerialPort>(fd, true);
+    port = fd_port.get();
   } else if (pty) {
     auto p = std::make_unique<lieact::hal::PtySerialPort>();
     if (p->start(115200) != lieact::hal::HalStatus::Ok) {
@@ -109,7 +279,8 @@ int main(int argc, char** argv) {
       return 2;
     }
     std::printf("controller: pty %s\n", p->slave_name());
-    port = std::move(p);
+    fd_port = std::move(p);
+    port = fd_port.get();
 #ifdef LIEACT_CONTROLLER_DDS
   } else if (dds != nullptr) {
     int sv[2];
@@ -117,21 +288,56 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "controller: socketpair: %s\n", std::strerror(errno));
       return 2;
     }
-    port = std::make_unique<lieact::hal::FdSerialPort>(sv[0], true);
+    fd_port = std::make_unique<lieact::hal::FdSerialPort>(sv[0], true);
+    port = fd_port.get();
     lieact::app::start_dds_input(sv[1], static_cast<unsigned>(std::strtoul(dds, nullptr, 10)), sec[0], sec[1]);
 #endif
   } else {
-    std::fprintf(stderr, "usage: %s --link unix:<path> | --pty | --dds <domain> [cycles=<n>] [period_us=<p>]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s --link unix:<path> | --pty | --link none | --dds <domain> [--robot mxt:<ip>:<port>] [cycles=<n>] [period_us=<p>]\n", argv[0]);
     return 64;
   }
+  // The robot: MXT over UDP when named (the loopback guard is lifted only for a robot address
+  // given explicitly outside 127.0.0.0/8), else the simulated arm in process.
+  lieact::hal::Endpoint robot_ep{};
+  if (robot != nullptr && !parse_mxt(robot, robot_ep)) {
+    std::fprintf(stderr, "controller: --robot is mxt:<ipv4>:<port>, not '%s'\n", robot);
+    return 64;
+  }
+  using MxtArm = lieact::hal::mxt::MxtArm<lieact::app::Scalar, lieact::app::kJoints>;
+  const bool remote = robot != nullptr && !lieact::hal::UdpSocket::is_loopback(robot_ep.address);
+  static lieact::hal::UdpSocket robot_udp(remote);
+  std::unique_ptr<MxtArm> mxt;
   if (port->run_state() != lieact::hal::RunState::Started && port->start(115200) != lieact::hal::HalStatus::Ok) {
     std::fprintf(stderr, "controller: stream did not start\n");
     return 2;
   }
   try_realtime();
-  static lieact::hal::PosixClock clock;
+  static lieact::hal::PosixClock posix_clock;
+  static StampingClock clock(posix_clock);
+  static StampedSocket robot_sock(robot_udp, posix_clock);
+  if (robot != nullptr) {
+    clock.watch(&robot_sock);
+    const auto model = lieact::models::rv6s<lieact::app::Scalar>();
+    MxtArm::Config c;
+    c.robot = robot_ep;
+    c.local = remote ? lieact::hal::Endpoint{0, 0} : lieact::hal::Endpoint::loopback(0);
+    c.period_ns = opt.period_ns;
+    c.lost_after_misses = static_cast<int>(arg(argc, argv, "mxt_lost_after=", 3u));
+    c.reply_deadline_cycles = static_cast<int>(arg(argc, argv, "mxt_deadline_cycles=", 2u));
+    // Nothing beyond the model's range ever leaves the controller; the step guard stays above
+    // the task's own velocity limit (it only acts on a jump).
+    c.check_limits = true;
+    c.q_min = model.limits.lower;
+    c.q_max = model.limits.upper;
+    c.limit_step = true;
+    c.qd_max = model.limits.velocity;
+    mxt = std::make_unique<MxtArm>(robot_sock, clock, c);
+    std::printf("controller: robot %s (MXT, deadline %d cycles, lost after %d misses)\n", robot, c.reply_deadline_cycles,
+                c.lost_after_misses);
+    std::fflush(stdout);
+  }
   // Constructed before the loop: the cycle itself never allocates (tests/unit/control_noalloc).
-  static lieact::app::ControllerNode node(clock, *port, opt);
+  static lieact::app::ControllerNode node(clock, *port, opt, mxt.get());
   if (!node.start()) {
     static_cast<void>(node.report());
     return 3;
@@ -141,8 +347,16 @@ int main(int argc, char** argv) {
     node.cycle();
     static_cast<void>(node.wait_next());
   }
+  node.stop();
+  const int bad = node.report();
+  if (mxt) {
+    print_mxt(*mxt);
+    const auto& r = robot_sock.rtt();
+    std::printf("mxt_rtt_us: n %llu p50 %.1f p99 %.1f max %.1f\n", static_cast<unsigned long long>(r.count()),
+                static_cast<double>(r.p50()) * 1e-3, static_cast<double>(r.p99()) * 1e-3, static_cast<double>(r.max()) * 1e-3);
+  }
 #ifdef LIEACT_CONTROLLER_DDS
   if (dds != nullptr) lieact::app::stop_dds_input();
 #endif
-  return node.report() == 0 ? 0 : 1;
+  return bad == 0 ? 0 : 1;
 }

@@ -40,6 +40,10 @@ struct NodeOptions {
   /// emulated UART carries about 25-30 kB/s in both directions together, which 148-byte
   /// status frames at 140 Hz (21 kB/s) plus a 100 Hz feature stream (9 kB/s) exceed.
   std::uint32_t status_every = 1;
+  /// Consecutive overruns (cycles longer than half the period) before the task stops with
+  /// LateCycle. Under QEMU the cycle's wall time follows the emulator's host: the MXT image's
+  /// HIL raises it there (the overruns are still counted and reported).
+  std::uint32_t overrun_stop_count = 3;
 };
 
 /// Ratio of the commanded joint rates to the model's limits (finite differences of the
@@ -97,6 +101,29 @@ class LimitMonitor {
   double v_ = 0, a_ = 0, j_ = 0, min_margin_ = 1e9;
 };
 
+/// A stream that carries nothing: a node without a host link (its task feeds itself).
+class NullPort final : public hal::SerialPort {
+ public:
+  hal::HalStatus start(std::uint32_t) noexcept override {
+    on_ = true;
+    return hal::HalStatus::Ok;
+  }
+  void stop() noexcept override { on_ = false; }
+  hal::RunState run_state() const noexcept override { return on_ ? hal::RunState::Started : hal::RunState::Stopped; }
+  hal::HalStatus write(const std::uint8_t*, std::size_t n, std::size_t& written) noexcept override {
+    written = n;
+    return hal::HalStatus::Ok;
+  }
+  hal::HalStatus read(std::uint8_t*, std::size_t, std::size_t& got) noexcept override {
+    got = 0;
+    return hal::HalStatus::WouldBlock;
+  }
+  hal::SerialCounters counters() const noexcept override { return {}; }
+
+ private:
+  bool on_ = false;
+};
+
 inline control::ControlConfig<Scalar, kJoints> controller_config(const NodeOptions& o) noexcept {
   control::ControlConfig<Scalar, kJoints> c = control::default_config(models::rv6s<Scalar>(), o.period_ns);
   // Features may be stamped up to 150 ms before they arrive (host pipeline + link); later
@@ -110,6 +137,7 @@ inline control::ControlConfig<Scalar, kJoints> controller_config(const NodeOptio
   // The board's own cycle budget: a cycle longer than half the period counts as an overrun.
   c.cycle_budget_ns = o.period_ns / 2;
   c.late_tolerance_ns = o.period_ns / 2;
+  c.overrun_stop_count = o.overrun_stop_count;
   // The arm's joint acceleration and jerk limits are hard limits of the drive: keep them in
   // the joint rescaling too (the Cartesian limits of the model alone do not bound them near
   // the edges of the workspace).
@@ -136,13 +164,16 @@ inline hal::SimArmConfig<Scalar, kJoints> arm_config(const NodeOptions& o) noexc
 
 class ControllerNode {
  public:
-  ControllerNode(hal::Clock& clock, hal::SerialPort& port, const NodeOptions& o) noexcept
+  /// `robot`: the arm to drive (e.g. the MXT backend); null = the simulated arm in process.
+  ControllerNode(hal::Clock& clock, hal::SerialPort& port, const NodeOptions& o,
+                 hal::RobotArm<Scalar, kJoints>* robot = nullptr) noexcept
       : clock_(clock),
         opt_(o),
         made_(Task::create(controller_config(o))),
         arm_(arm_config(o)),
         gripper_(),
-        loop_(clock, arm_, gripper_, made_.task),
+        external_(robot),
+        loop_(clock, robot != nullptr ? *robot : static_cast<hal::RobotArm<Scalar, kJoints>&>(arm_), gripper_, made_.task),
         link_(port, clock, made_.task, o.link_bytes_per_cycle),
         monitor_(made_.task.config().model.limits, o.period_ns) {}
 
@@ -158,7 +189,7 @@ class ControllerNode {
   /// One control period: the simulated arm catches up with the clock, the link is drained
   /// into the inbox, the task runs, the status goes out.
   void cycle() noexcept {
-    static_cast<void>(arm_.run_until(clock_.now()));
+    if (external_ == nullptr) static_cast<void>(arm_.run_until(clock_.now()));
     link_.poll();
     if (opt_.self_feed) self_feed();
     const control::CycleOutput<Scalar, kJoints>& out = loop_.run_cycle();
@@ -174,6 +205,8 @@ class ControllerNode {
   }
 
   hal::HalStatus wait_next() noexcept { return loop_.wait_next(); }
+  /// Stops the arm (the MXT backend sends its end command) and the gripper.
+  void stop() noexcept { loop_.stop(); }
 
   void self_feed() noexcept {
     Task& t = made_.task;
@@ -355,6 +388,7 @@ class ControllerNode {
   control::Created<Task> made_;
   hal::SimArm<Scalar, kJoints> arm_;
   hal::SimGripper gripper_;
+  hal::RobotArm<Scalar, kJoints>* external_ = nullptr;
   hal::ControlLoop<Scalar, kJoints> loop_;
   hal::WireLink<Scalar, Task> link_;
   LimitMonitor monitor_;

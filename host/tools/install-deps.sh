@@ -10,6 +10,7 @@ packages=(
   clang-14 libclang-rt-14-dev rt-tests python3 ccache
   libmbedtls-dev
   cyclonedds-dev cyclonedds-tools openssl
+  iproute2 iputils-ping
   libopencv-dev opencv-data opencv-doc visp-images-data
 )
 missing=()
