@@ -5,6 +5,7 @@
 namespace lieact::control {
 
 template class ControlTask<double, 6>;
+template class CartesianServo<double, 6>;
 template class TimingStats<>;
 
 }  // namespace lieact::control

@@ -10,6 +10,7 @@
 namespace lieact::control {
 
 template class ControlTask<LieFixed, 6, 16, PlanFixed>;
+template class CartesianServo<LieFixed, 6, PlanFixed>;
 template FixedControlConfig<6> fixed_config<6>(const RobotModelTable<6>&, TimeNs) noexcept;
 
 }  // namespace lieact::control

@@ -5,5 +5,6 @@
 namespace lieact::control {
 
 template class ControlTask<float, 6>;
+template class CartesianServo<float, 6>;
 
 }  // namespace lieact::control

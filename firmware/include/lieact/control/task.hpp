@@ -9,6 +9,8 @@
 #include <lieact/activation/feature.hpp>
 #include <lieact/activation/spsc_queue.hpp>
 #include <lieact/activation/time.hpp>
+#include <lieact/control/gripper.hpp>
+#include <lieact/control/servo.hpp>
 #include <lieact/control/types.hpp>
 #include <lieact/kinematics/inverse.hpp>
 #include <lieact/kinematics/limits.hpp>
@@ -72,12 +74,10 @@ class ControlTask {
   explicit ControlTask(const Config& cfg) noexcept
       : cfg_(cfg),
         error_(validate(cfg)),
-        period_(scalar_from_decimal<S>(cfg.period_ns, 9)),
-        period_p_(plan_period(cfg, period_)),
-        gen_(cfg.motion, period_p_, Pose()),
-        jog_(joint_limits(cfg), period_p_, cfg.model.ready.template cast<P>()),
-        scale_limits_(rescale_limits(cfg)),
-        cycle_limits_(cycle_limits(cfg, period_p_)) {}
+        servo_(servo_config(cfg)),
+        period_(servo_.period_s()),
+        period_p_(servo_.plan_period_s()),
+        jog_(joint_limits(cfg), period_p_, cfg.model.ready.template cast<P>()) {}
 
   ControlTask(const ControlTask&) = delete;
   ControlTask& operator=(const ControlTask&) = delete;
@@ -156,9 +156,10 @@ class ControlTask {
   const Counters& counters() const noexcept { return counters_; }
   const Output& output() const noexcept { return out_; }
   const Pose& target() const noexcept { return target_; }
-  const JointState<S, N>& commanded() const noexcept { return js_; }
-  const MotionGenerator<P, S>& generator() const noexcept { return gen_; }
-  GripperPhase gripper_phase() const noexcept { return gphase_; }
+  const JointState<S, N>& commanded() const noexcept { return servo_.joint_state(); }
+  const MotionGenerator<P, S>& generator() const noexcept { return servo_.generator(); }
+  const CartesianServo<S, N, P>& servo() const noexcept { return servo_; }
+  GripperPhase gripper_phase() const noexcept { return gripper_.phase(); }
   S period_s() const noexcept { return period_; }
   /// The period in the planning scalar (= period_s() when P = S; 9e-13 s LSB for PlanFixed).
   P plan_period_s() const noexcept { return period_p_; }
@@ -169,10 +170,6 @@ class ControlTask {
   static constexpr bool kCycleUnits = !std::is_same_v<S, P>;  ///< rescale with CycleLimits
   static P to_p(S x) noexcept { return static_cast<P>(x); }
   static S to_s(P x) noexcept { return static_cast<S>(x); }
-  static P plan_period(const Config& c, S period) noexcept {
-    if constexpr (std::is_same_v<S, P>) return period;
-    else return scalar_from_decimal<P>(c.period_ns, 9);
-  }
   static JointArray<motion::AxisLimits<P>, N> joint_limits(const Config& c) noexcept {
     JointArray<motion::AxisLimits<P>, N> l;
     for (int i = 0; i < N; ++i) {
@@ -181,58 +178,18 @@ class ControlTask {
     }
     return l;
   }
-  /// Per-cycle limits of the fixed-point rescaling (v dt, a dt^2, j dt^3 computed in P and
-  /// rounded to S); the rates that are off become max() (no increment of one cycle reaches it).
-  static CycleLimits<S, N> cycle_limits(const Config& c, P dt) noexcept {
-    CycleLimits<S, N> l;
-    if constexpr (kCycleUnits) {
-      for (int i = 0; i < N; ++i) {
-        l.lower(i) = c.model.limits.lower(i);
-        l.upper(i) = c.model.limits.upper(i);
-        l.step(i) = to_s(joint_velocity_limit(c, i) * dt);
-        l.step_change(i) = c.limit_joint_acceleration ? to_s(joint_acceleration_limit(c, i) * dt * dt) : S::max();
-        l.step_change2(i) = c.limit_joint_acceleration && c.limit_joint_jerk
-                                ? to_s(joint_jerk_limit(c, i) * dt * dt * dt)
-                                : S::max();
-      }
-    } else {
-      (void)c;
-      (void)dt;
-      l.lower.setZero();
-      l.upper.setZero();
-      l.step.setZero();
-      l.step_change.setZero();
-      l.step_change2.setZero();
-    }
-    return l;
-  }
-  static JointLimits<S, N> rescale_limits(const Config& c) noexcept {
-    JointLimits<S, N> l = c.model.limits;
-    if constexpr (!kCycleUnits) {  // (P != S: unused, cycle_limits)
-      // Off = a bound no increment of one period can reach.
-      const S huge = motion::lit<S>(1e30);
-      if (!c.limit_joint_acceleration) l.acceleration.setConstant(huge);
-      if (!c.limit_joint_acceleration || !c.limit_joint_jerk) l.jerk.setConstant(huge);
-    }
-    return l;
+  /// The servo part of the configuration.
+  static ServoConfig<S, N, P> servo_config(const Config& c) noexcept {
+    return ServoConfig<S, N, P>{c.model,        c.motion,         c.inverse,
+                                c.period_ns,    c.joint_margin,   c.override_recovery_per_s,
+                                c.limit_joint_acceleration, c.limit_joint_jerk, c.rates};
   }
   static S norm3(const Vec3<S>& v) noexcept { return ScalarTraits<S>::sqrt(v.squaredNorm()); }
-  static P norm3p(const Vec3<P>& v) noexcept { return ScalarTraits<P>::sqrt(v.squaredNorm()); }
   static bool finite_pose(const Pose& p) noexcept {
     return p.rotation_matrix().allFinite() && p.translation().allFinite();
   }
   Pose tool_pose(const Vec& q) const noexcept { return cfg_.model.chain.forward_tool(q); }
-  /// Time the generator needs to stop from its current speed (v/A + A/J, the larger of the
-  /// linear and the angular part; an upper bound of the jerk-limited stop from zero acceleration).
-  /// In P (angular_velocity() is the angular part of twist(), kept in P).
-  P stop_time() const noexcept {
-    const MotionLimits<P>& l = cfg_.motion;
-    const P vl = norm3p(gen_.origin_velocity());
-    const P va = norm3p(gen_.angular_velocity());
-    const P tl = vl / l.a_lin + l.a_lin / l.j_lin;
-    const P ta = va / l.a_ang + l.a_ang / l.j_ang;
-    return tl > ta ? tl : ta;
-  }
+  const JointState<S, N>& js() const noexcept { return servo_.joint_state(); }
   bool stopped_state() const noexcept { return state_ == State::ProtectiveStop || state_ == State::Fault; }
 
   void emit(const Event& e) noexcept {
@@ -260,29 +217,30 @@ class ControlTask {
     e.time = now_;
     emit(e);
   }
-  void set_gripper_phase(GripperPhase p) noexcept {
-    if (p == gphase_) return;
-    Event e;
-    e.kind = EventKind::GripperTransition;
-    e.from = e.to = state_;
-    e.gripper_from = gphase_;
-    e.gripper_to = p;
-    e.time = now_;
-    emit(e);
-    gphase_ = p;
+  /// The gripper machine's sink: a GripperTransition event per phase change.
+  auto gripper_events() noexcept {
+    return [this](GripperPhase from, GripperPhase to) {
+      Event e;
+      e.kind = EventKind::GripperTransition;
+      e.from = e.to = state_;
+      e.gripper_from = from;
+      e.gripper_to = to;
+      e.time = now_;
+      emit(e);
+    };
   }
 
   void enter_stop(Reason r, std::uint32_t bits) noexcept {
     faults_ |= bits;
     if (stopped_state()) return;
-    gen_.protective_stop();
+    servo_.protective_stop();
     jog_.protective_stop();
     transition(State::ProtectiveStop, r);
   }
   void enter_fault(Reason r, std::uint32_t bits) noexcept {
     faults_ |= bits;
     if (state_ == State::Fault) return;
-    gen_.protective_stop();
+    servo_.protective_stop();
     jog_.protective_stop();
     transition(State::Fault, r);
   }
@@ -305,19 +263,16 @@ class ControlTask {
   void stop_command() noexcept;
   void step_motion() noexcept;
   void step_jog() noexcept;
-  void apply_increment(const Vec& dq, S& scale_out) noexcept;
   void step_gripper(const GripperFeedback& g) noexcept;
   void fill_status(const Input& in) noexcept;
 
   Config cfg_;
   ConfigError error_;
+  CartesianServo<S, N, P> servo_;   ///< generator, inverse, joint limits (servo.hpp)
   S period_;
   P period_p_;
-  MotionGenerator<P, S> gen_;
   JointMotionGenerator<P, N> jog_;
-  JointLimits<S, N> scale_limits_;  ///< limits the increment is rescaled to (SI, P = S)
-  CycleLimits<S, N> cycle_limits_;  ///< the same per cycle (P != S)
-  CycleState<S, N> cs_{};           ///< rate state of cycle_limits_ (P != S)
+  ServoOutput<S, N> sout_{};
   Inbox inbox_{};
   std::atomic<std::uint32_t> dropped_{0};
   SpscQueue<TimeNs, 4> resets_{};                 ///< latched Reset stamps
@@ -343,7 +298,6 @@ class ControlTask {
   Reason reason_ = Reason::None;
   bool synced_ = false;
   bool jog_mode_ = false;
-  bool rescaling_ = false;
   bool rejected_this_cycle_ = false;
   bool have_prev_now_ = false;
   bool have_fresh_ = false;
@@ -353,18 +307,10 @@ class ControlTask {
   TimeNs last_fresh_ = 0;
   std::uint32_t consecutive_overruns_ = 0;
   std::uint32_t faults_ = 0;
-  P override_ = P(1);
-  P ratio_prev_[4] = {P(0), P(0), P(0), P(0)};
-  bool have_ratio_ = false;
-
-  JointState<S, N> js_{};        ///< commanded q and the rates of the applied increments
   Pose target_{};                ///< global target (tool frame, base coordinates)
-  Pose cmd_pose_{};              ///< tool pose of the applied set-point (linearised)
   ArmFeedback<S, N> last_fb_{};
 
-  GripperPhase gphase_ = GripperPhase::Unknown;
-  GripperRequest greq_{};
-  TimeNs greq_time_ = 0;
+  GripperMachine gripper_{};
 
   Counters counters_{};
   Output out_{};
@@ -385,7 +331,7 @@ wire::WireState ControlTask<S, N, C, P>::wire_state() const noexcept {
     case State::Holding: return wire::WireState::Idle;
     case State::Following: return wire::WireState::Moving;
     case State::ProtectiveStop: {
-      const bool rest = jog_mode_ ? js_.qd.squaredNorm() == S(0) : gen_.at_rest();
+      const bool rest = jog_mode_ ? js().qd.squaredNorm() == S(0) : servo_.at_rest();
       return rest ? wire::WireState::Stopped : wire::WireState::Stopping;
     }
     case State::Fault: return wire::WireState::Fault;
@@ -437,10 +383,10 @@ const typename ControlTask<S, N, C, P>::Output& ControlTask<S, N, C, P>::cycle(c
   step_gripper(in.gripper);
 
   out_.send_command = synced_;
-  out_.q_command = js_.q;
+  out_.q_command = js().q;
   out_.state = state_;
   out_.reason = reason_;
-  out_.speed_override = to_s(override_);
+  out_.speed_override = to_s(servo_.speed_override());
   fill_status(in);
   return out_;
 }
@@ -514,10 +460,10 @@ void ControlTask<S, N, C, P>::check_feedback(const Input& in) noexcept {
       sync_from(fb.q);
       transition(State::Idle, Reason::FeedbackSynced);
     } else if (synced_ && state_ != State::Fault && cfg_.following_error > S(0)) {
-      // Measured against the set-point sent last cycle (js_ before this cycle's step).
+      // Measured against the set-point sent last cycle (before this cycle's step).
       const S bound = cfg_.following_error;
       for (int i = 0; i < N; ++i) {
-        const S e = fb.q(i) - js_.q(i);
+        const S e = fb.q(i) - js().q(i);
         if (e > bound || e < -bound) {
           enter_fault(Reason::FollowingError, wire::fault::kFollowingError);
           break;
@@ -536,29 +482,16 @@ void ControlTask<S, N, C, P>::check_feedback(const Input& in) noexcept {
 
 template <typename S, int N, std::size_t C, typename P>
 void ControlTask<S, N, C, P>::sync_from(const Vec& q) noexcept {
-  js_ = JointState<S, N>{};
-  js_.q = q;
-  cs_ = CycleState<S, N>{};
-  cs_.q = q;
-  restart_cartesian_at_command();
+  servo_.reset(q);
+  target_ = servo_.command_pose();
   jog_mode_ = false;
   synced_ = true;
 }
 
 template <typename S, int N, std::size_t C, typename P>
 void ControlTask<S, N, C, P>::restart_cartesian_at_command() noexcept {
-  const Pose p = tool_pose(js_.q);
-  gen_ = MotionGenerator<P, S>(cfg_.motion, period_p_, p);
-  override_ = P(1);
-  target_ = p;
-  cmd_pose_ = p;
-  js_.qd.setZero();
-  js_.qdd.setZero();
-  cs_.q = js_.q;
-  cs_.dq_prev.setZero();
-  cs_.ddq_prev.setZero();
-  have_ratio_ = false;
-  rescaling_ = false;
+  servo_.restart();
+  target_ = servo_.command_pose();
 }
 
 // ---- latched requests, order, deadman ----
@@ -655,7 +588,7 @@ bool ControlTask<S, N, C, P>::check_pose_target(const Pose& t) noexcept {
 template <typename S, int N, std::size_t C, typename P>
 void ControlTask<S, N, C, P>::set_global_target(const Pose& t) noexcept {
   target_ = t;
-  gen_.set_target(t);
+  servo_.set_target(t);
   if (state_ == State::Idle || state_ == State::Holding) transition(State::Following, Reason::NewTarget);
 }
 
@@ -773,18 +706,18 @@ void ControlTask<S, N, C, P>::handle_command(const wire::Command<S>& c) noexcept
         if (r > ratio) ratio = r;
       }
       const S d = scalar_from_decimal<S>(c.jog_duration, 9);
-      Vec qt = js_.q + d * v;
+      Vec qt = js().q + d * v;
       for (int i = 0; i < N; ++i) {
         const S lo = cfg_.model.limits.lower(i) + cfg_.joint_margin;
         const S hi = cfg_.model.limits.upper(i) - cfg_.joint_margin;
         // Never push a joint further out than it already is.
-        const S lo_i = js_.q(i) < lo ? js_.q(i) : lo;
-        const S hi_i = js_.q(i) > hi ? js_.q(i) : hi;
+        const S lo_i = js().q(i) < lo ? js().q(i) : lo;
+        const S hi_i = js().q(i) > hi ? js().q(i) : hi;
         if (qt(i) < lo_i) qt(i) = lo_i;
         if (qt(i) > hi_i) qt(i) = hi_i;
       }
       ++counters_.commands_accepted;
-      jog_.inject_state(js_.q.template cast<P>(), PVec::Zero(), PVec::Zero());
+      jog_.inject_state(js().q.template cast<P>(), PVec::Zero(), PVec::Zero());
       jog_.resume();
       jog_.set_speed_override(ratio > P(0) ? ratio : P(1));
       jog_.set_target(qt.template cast<P>());
@@ -802,88 +735,18 @@ void ControlTask<S, N, C, P>::handle_command(const wire::Command<S>& c) noexcept
 
 template <typename S, int N, std::size_t C, typename P>
 void ControlTask<S, N, C, P>::gripper_command(const wire::Command<S>& c) noexcept {
-  using T = ScalarTraits<S>;
-  if (!T::isfinite(c.gripper_width) || !T::isfinite(c.gripper_speed) || !T::isfinite(c.gripper_force)) {
-    reject(Reject::NonFinite);
+  const GripperDecision d = decide_gripper_request(c, cfg_.gripper);
+  if (!d.ok) {
+    reject(d.reject);
     return;
   }
-  const GripperConfig& g = cfg_.gripper;
-  // Width and speed in um (um/s), force in mN, rounded half up; range checks before the
-  // integer conversion (no overflow for huge values).
-  bool in_range = false;
-  std::int32_t w_um = 0, v_um = 0, f_mN = 0;
-  bool v_pos = false, f_pos = false;
-  if constexpr (ScalarTraits<S>::bounded) {
-    // Exact: x = raw 10^k 2^-F in units of 2^-F (|raw| < 2^31, so below 2^51); the double
-    // path computes the same products exactly.
-    constexpr int F = S::kFracBits;
-    const std::int64_t W = static_cast<std::int64_t>(c.gripper_width.raw()) * 1000000;
-    const std::int64_t V = static_cast<std::int64_t>(c.gripper_speed.raw()) * 1000000;
-    const std::int64_t Fo = static_cast<std::int64_t>(c.gripper_force.raw()) * 1000;
-    // x >= b - 0.5  <=>  2 x 2^F >= (2 b - 1) 2^F
-    auto ge = [](std::int64_t x, std::int32_t b) { return 2 * x >= (2 * static_cast<std::int64_t>(b) - 1) * (std::int64_t{1} << F); };
-    auto le = [](std::int64_t x, std::int32_t b) { return 2 * x <= (2 * static_cast<std::int64_t>(b) + 1) * (std::int64_t{1} << F); };
-    in_range = ge(W, g.min_width_um) && le(W, g.max_width_um) && V >= 0 && le(V, g.max_speed_um_s) && Fo >= 0 &&
-               le(Fo, g.max_force_mN);
-    auto round = [](std::int64_t x) {  // x >= -2^(F-1) here
-      return static_cast<std::int32_t>((x + (std::int64_t{1} << (F - 1))) >> F);
-    };
-    if (in_range) {
-      w_um = round(W);
-      v_um = round(V);
-      f_mN = round(Fo);
-      v_pos = V > 0;
-      f_pos = Fo > 0;
-    }
-  } else {
-    const double w = T::to_double(c.gripper_width) * 1e6;
-    const double v = T::to_double(c.gripper_speed) * 1e6;
-    const double f = T::to_double(c.gripper_force) * 1e3;
-    in_range = w >= static_cast<double>(g.min_width_um) - 0.5 && w <= static_cast<double>(g.max_width_um) + 0.5 &&
-               v >= 0.0 && v <= static_cast<double>(g.max_speed_um_s) + 0.5 && f >= 0.0 &&
-               f <= static_cast<double>(g.max_force_mN) + 0.5;
-    auto round = [](double x) { return static_cast<std::int32_t>(x + 0.5); };
-    if (in_range) {
-      w_um = round(w);
-      v_um = round(v);
-      f_mN = round(f);
-      v_pos = v > 0.0;
-      f_pos = f > 0.0;
-    }
-  }
-  if (!in_range) {
-    reject(Reject::OutOfRange);
-    return;
-  }
-  if (stopped_state() || gphase_ == GripperPhase::Fault) {
+  if (stopped_state() || gripper_.phase() == GripperPhase::Fault) {
     reject(Reject::BadState);
     return;
   }
-  GripperRequest r;
-  r.width_um = w_um;
-  if (r.width_um < g.min_width_um) r.width_um = g.min_width_um;
-  if (r.width_um > g.max_width_um) r.width_um = g.max_width_um;
-  if (f_pos) {
-    r.action = GripperAction::Grip;
-    r.force_mN = f_mN > 0 ? f_mN : 1;
-  } else if (v_pos) {
-    r.action = GripperAction::Move;
-    r.speed_um_s = v_um > 0 ? v_um : 1;
-  } else if (r.width_um >= g.max_width_um) {
-    r.action = GripperAction::Open;
-  } else if (r.width_um <= g.min_width_um) {
-    r.action = GripperAction::Close;
-  } else {
-    r.action = GripperAction::Move;
-    r.speed_um_s = g.max_speed_um_s;
-  }
-  if (r.action == GripperAction::Open) r.width_um = g.max_width_um;
-  if (r.action == GripperAction::Close) r.width_um = g.min_width_um;
   ++counters_.commands_accepted;
-  out_.gripper = r;
-  greq_ = r;
-  greq_time_ = now_;
-  set_gripper_phase(GripperPhase::Requested);
+  out_.gripper = d.request;
+  gripper_.requested(d.request, now_, gripper_events());
 }
 
 template <typename S, int N, std::size_t C, typename P>
@@ -893,7 +756,7 @@ void ControlTask<S, N, C, P>::reset_command() noexcept {
     return;
   }
   if (state_ == State::ProtectiveStop) {
-    const bool rest = jog_mode_ ? js_.qd.squaredNorm() == S(0) : gen_.at_rest();
+    const bool rest = jog_mode_ ? js().qd.squaredNorm() == S(0) : servo_.at_rest();
     if (!rest) {  // a stop runs to its end before it can be acknowledged
       reject(Reject::BadState);
       return;
@@ -913,50 +776,16 @@ void ControlTask<S, N, C, P>::reset_command() noexcept {
   ++counters_.commands_accepted;
   faults_ = 0;
   consecutive_overruns_ = 0;
-  if (gphase_ == GripperPhase::Fault) {
-    GripperRequest r;
-    r.action = GripperAction::Reset;
-    out_.gripper = r;
-    greq_ = r;
-    greq_time_ = now_;
-    set_gripper_phase(GripperPhase::Idle);
-  }
+  if (gripper_.phase() == GripperPhase::Fault) out_.gripper = gripper_.reset(now_, gripper_events());
   if (state_ == State::ProtectiveStop || state_ == State::Fault) transition(State::Idle, Reason::ResetCommand);
 }
 
 // ---- motion ----
 
 template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::apply_increment(const Vec& dq, S& scale_out) noexcept {
-  if constexpr (kCycleUnits) {
-    const LimitScale<S> ls = limit_scale_cycle(cycle_limits_, cs_, dq);
-    S s = ls.error == KinError::None ? ls.scale : S(0);
-    if (s > S(1)) s = S(1);
-    if (!(s >= S(0))) s = S(0);
-    const Vec applied = s * dq;
-    cs_.advance(applied);
-    // The SI view (status, commanded()): qd = dq / dt fits (|dq| <= v dt); qdd saturates
-    // beyond the Q28 range (it is reported only).
-    const Vec qd_new = applied / period_;
-    js_.qdd = (qd_new - js_.qd) / period_;
-    js_.qd = qd_new;
-    js_.q = cs_.q;
-    scale_out = s;
-  } else {
-    const LimitScale<S> ls = limit_scale(scale_limits_, js_, dq, period_);
-    S s = ls.error == KinError::None ? ls.scale : S(0);
-    if (s > S(1)) s = S(1);
-    if (!(s >= S(0))) s = S(0);
-    js_.advance(s * dq, period_);
-    scale_out = s;
-  }
-}
-
-template <typename S, int N, std::size_t C, typename P>
 void ControlTask<S, N, C, P>::step_jog() noexcept {
   const JointSample<P, N> smp = jog_.step();
-  S s = S(1);
-  apply_increment(Vec(smp.q.template cast<S>() - js_.q), s);
+  const S s = servo_.apply_joint_increment(Vec(smp.q.template cast<S>() - js().q));
   out_.limit_scale = s;
   if (s < motion::lit<S>(1.0) - S(64) * ScalarTraits<S>::epsilon()) {
     ++counters_.rescaled_cycles;
@@ -965,7 +794,7 @@ void ControlTask<S, N, C, P>::step_jog() noexcept {
       qd(i) = to_p(s) * jog_.joint_state(i).v;
       qdd(i) = to_p(s) * jog_.joint_state(i).a;
     }
-    jog_.inject_state(js_.q.template cast<P>(), qd, qdd);
+    jog_.inject_state(js().q.template cast<P>(), qd, qdd);
   }
   if (smp.reached && state_ == State::Following) {
     jog_mode_ = false;
@@ -974,120 +803,27 @@ void ControlTask<S, N, C, P>::step_jog() noexcept {
   }
 }
 
+/// The servo steps; its result becomes the task's transitions (servo.hpp has the law).
 template <typename S, int N, std::size_t C, typename P>
 void ControlTask<S, N, C, P>::step_motion() noexcept {
-  using T = ScalarTraits<S>;
-  const MotionSample<S> smp = gen_.step();
-  if (smp.reached && state_ == State::Following) transition(State::Holding, Reason::TargetReached);
-
-  Pose base_T_flange;
-  Jacobian<S, N> j;
-  cfg_.model.chain.forward_and_jacobian(js_.q, base_T_flange, j);
-  const Pose now_pose = base_T_flange * cfg_.model.chain.flange_T_tool();
-  const SpatialIncrement<S> x = spatial_increment(now_pose, smp.pose);
-  const InverseResult<S, N> r = solve_increment(j, x, cfg_.inverse);
-  if (!r.ok()) {
+  const ServoResult r = servo_.step(state_ == State::Following, sout_);
+  out_.limit_scale = sout_.limit_scale;
+  if (sout_.reached && state_ == State::Following) transition(State::Holding, Reason::TargetReached);
+  if (r == ServoResult::SolverFailure) {
     enter_stop(Reason::SolverFailure, 0u);
-    S s0 = S(0);
-    apply_increment(Vec::Zero(), s0);
-    out_.limit_scale = s0;
     return;
   }
-
-  // Singularity ahead: a measure (sigma_min, wrist, elbow, shoulder; each divided by its
-  // margin) that is getting smaller and, extrapolated over the time the generator needs to
-  // stop, would fall below its margin. Moving away is always allowed, so the arm can leave the
-  // zone after a reset.
-  const SingularityReport<S>& rep = r.singularity;
-  const SingularityMargins<S>& m = cfg_.inverse.margins;
-  if (rep.any()) ++counters_.solver_singular;
-  const P ratio[4] = {to_p(rep.sigma_min) / to_p(m.sigma), to_p(rep.wrist) / to_p(m.wrist),
-                      to_p(rep.elbow) / to_p(m.elbow), to_p(rep.shoulder) / to_p(m.shoulder)};
-  const bool classified[4] = {true, rep.wrist >= S(0), rep.elbow >= S(0), rep.shoulder >= S(0)};
-  const P t_stop = stop_time();
-  bool ahead = false;
-  for (int k = 0; k < 4; ++k) {
-    const std::size_t u = static_cast<std::size_t>(k);
-    if (!classified[u]) continue;
-    if (have_ratio_ && ratio[u] < ratio_prev_[u]) {
-      const P rate = (ratio_prev_[u] - ratio[u]) / period_p_;  // > 0: approaching
-      if (ratio[u] - rate * t_stop < P(1)) ahead = true;
-    }
-    ratio_prev_[u] = ratio[u];
-  }
-  have_ratio_ = true;
-  if (state_ == State::Following && ahead) enter_stop(Reason::SingularityAhead, wire::fault::kSingularity);
-
-  // Joint limit ahead: the joint would pass its limit minus the margin while the generator
-  // stops. Braking distance bound |v| t_stop (twice the distance of the jerk-limited stop at
-  // constant mapping), at least v^2 / (2 a_max) of the joint itself.
-  if (state_ == State::Following) {
-    for (int i = 0; i < N; ++i) {
-      const P v = to_p(r.dq(i)) / period_p_;
-      const P b_joint = v * v / (P(2) * joint_acceleration_limit(cfg_, i));
-      const P b_cart = ScalarTraits<P>::abs(v) * t_stop;
-      const P brake = b_joint > b_cart ? b_joint : b_cart;
-      const P qn = to_p(js_.q(i) + r.dq(i));
-      if ((v > P(0) && qn + brake > to_p(cfg_.model.limits.upper(i) - cfg_.joint_margin)) ||
-          (v < P(0) && qn - brake < to_p(cfg_.model.limits.lower(i) + cfg_.joint_margin))) {
-        enter_stop(Reason::JointLimit, wire::fault::kJointLimit);
-        break;
-      }
-    }
-  }
-
-  S s = S(1);
-  apply_increment(r.dq, s);
-  out_.limit_scale = s;
-
-  // The pose the set-point reaches, to first order exp(s x) T(q): the generator's own pose when
-  // s = 1. When the limits slowed the arm, the generator continues from that pose with its own
-  // velocity and acceleration scaled by s (so the injection adds no discontinuity beyond the
-  // rescale itself) and a working speed the arm achieved.
-  const Pose prev = cmd_pose_;
-  cmd_pose_ = s < S(1) ? Pose(Pose::exp(Twist<S>(s * x.twist)) * now_pose) : smp.pose;
-  const P inv_t = P(1) / period_p_;  // in P: 1 / dt is beyond the Q28 range
-  const Vec3<P> v_new = Vec3<S>(cmd_pose_.translation() - prev.translation()).template cast<P>() * inv_t;
-  const Vec3<P> w_new = Vec3<S>((cmd_pose_.rotation() * prev.rotation().inverse()).log()).template cast<P>() * inv_t;
-
-  const S rescale_tol = motion::lit<S>(1.0) - S(64) * T::epsilon();
-  if (s < rescale_tol) {
+  if (sout_.singular) ++counters_.solver_singular;
+  if (r == ServoResult::SingularityAhead) enter_stop(Reason::SingularityAhead, wire::fault::kSingularity);
+  else if (r == ServoResult::JointLimitAhead) enter_stop(Reason::JointLimit, wire::fault::kJointLimit);
+  if (sout_.rescaled) {
     ++counters_.rescaled_cycles;
-    if (!rescaling_) {
+    if (sout_.rescale_began) {
       Event e;
       e.kind = EventKind::LimitRescaled;
       e.from = e.to = state_;
       e.time = now_;
       emit(e);
-    }
-    rescaling_ = true;
-    // In P (angular_velocity() = the angular part of twist()); the twist and acceleration
-    // are rounded to S for inject_state (Q28: accelerations above 8 m/s^2, rad/s^2 saturate).
-    const P sp = to_p(s);
-    const Vec3<P> w = sp * gen_.angular_velocity();
-    const Vec3<P> v = sp * gen_.origin_velocity();
-    Twist<P> tw;
-    tw.template head<3>() = w;
-    tw.template tail<3>() = v - cross(w, Vec3<P>(cmd_pose_.translation().template cast<P>()));
-    Twist<P> acc;
-    acc.template head<3>() = sp * gen_.angular_acceleration();
-    acc.template tail<3>() = sp * gen_.origin_acceleration();
-    gen_.inject_state(cmd_pose_, tw.template cast<S>(), acc.template cast<S>());
-    if (!stopped_state()) {
-      const P ratio_lin = norm3p(v_new) / cfg_.motion.v_lin;
-      const P ratio_ang = norm3p(w_new) / cfg_.motion.v_ang;
-      P k = (ratio_lin > ratio_ang ? ratio_lin : ratio_ang) * motion::lit<P>(0.95);
-      if (k > override_) k = override_;
-      if (k < motion::lit<P>(0.02)) k = motion::lit<P>(0.02);
-      override_ = k;
-      gen_.set_speed_override(override_);
-    }
-  } else {
-    rescaling_ = false;
-    if (override_ < P(1) && !stopped_state()) {
-      override_ += to_p(cfg_.override_recovery_per_s) * period_p_;
-      if (override_ > P(1)) override_ = P(1);
-      gen_.set_speed_override(override_);
     }
   }
 }
@@ -1096,38 +832,7 @@ void ControlTask<S, N, C, P>::step_motion() noexcept {
 
 template <typename S, int N, std::size_t C, typename P>
 void ControlTask<S, N, C, P>::step_gripper(const GripperFeedback& g) noexcept {
-  if (g.valid) {
-    const GripperDeviceState d = g.state;
-    if (d == GripperDeviceState::Fault) {
-      if (gphase_ != GripperPhase::Fault) faults_ |= wire::fault::kGripper;
-      set_gripper_phase(GripperPhase::Fault);
-    } else if (gphase_ == GripperPhase::Fault) {
-      // latched until Reset
-    } else if (gphase_ == GripperPhase::Requested) {
-      if (d == GripperDeviceState::Moving) set_gripper_phase(GripperPhase::Moving);
-      else if (d == GripperDeviceState::Holding) set_gripper_phase(GripperPhase::Holding);
-      else if (d == GripperDeviceState::Lost) set_gripper_phase(GripperPhase::Lost);
-      else if (d == GripperDeviceState::Idle && greq_.action != GripperAction::Grip &&
-               greq_.action != GripperAction::Reset) {
-        const std::int32_t e = g.width_um - greq_.width_um;
-        if (e <= 1000 && e >= -1000) set_gripper_phase(GripperPhase::Idle);  // done within a cycle
-      } else if (d == GripperDeviceState::Idle && greq_.action == GripperAction::Reset) {
-        set_gripper_phase(GripperPhase::Idle);
-      }
-    } else {
-      switch (d) {
-        case GripperDeviceState::Idle: set_gripper_phase(GripperPhase::Idle); break;
-        case GripperDeviceState::Moving: set_gripper_phase(GripperPhase::Moving); break;
-        case GripperDeviceState::Holding: set_gripper_phase(GripperPhase::Holding); break;
-        case GripperDeviceState::Lost: set_gripper_phase(GripperPhase::Lost); break;
-        default: break;
-      }
-    }
-  }
-  if (gphase_ == GripperPhase::Requested && now_ - greq_time_ > cfg_.gripper.timeout_ns) {
-    faults_ |= wire::fault::kGripper;
-    set_gripper_phase(GripperPhase::Fault);
-  }
+  if (gripper_.step(g, now_, cfg_.gripper, gripper_events())) faults_ |= wire::fault::kGripper;
 }
 
 // ---- status ----
@@ -1144,14 +849,14 @@ void ControlTask<S, N, C, P>::fill_status(const Input& in) noexcept {
   dropped_seen_ = dropped;
   st.faults = (faults_ | (rejected_this_cycle_ ? wire::fault::kBadInput : 0u) |
                (dropped_now ? wire::fault::kInputDropped : 0u) |
-               (gphase_ == GripperPhase::Fault ? wire::fault::kGripper : 0u)) &
+               (gripper_.phase() == GripperPhase::Fault ? wire::fault::kGripper : 0u)) &
               wire::fault::kMask;
   st.inbox_dropped = dropped;
   st.rejected = counters_.rejected_total();
   st.last_sequence = last_seq_;
   const bool have = last_fb_.valid && last_fb_.q.allFinite() && last_fb_.qd.allFinite();
-  const Vec q = have ? last_fb_.q : js_.q;
-  const Vec qd = have ? last_fb_.qd : js_.qd;
+  const Vec q = have ? last_fb_.q : js().q;
+  const Vec qd = have ? last_fb_.qd : js().qd;
   for (int i = 0; i < N; ++i) {
     st.q[static_cast<std::size_t>(i)] = q(i);
     st.qd[static_cast<std::size_t>(i)] = qd(i);

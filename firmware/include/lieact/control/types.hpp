@@ -363,13 +363,18 @@ constexpr const char* to_string(ConfigError e) noexcept {
   return "?";
 }
 
+/// The Cartesian limits of a model as generator limits (the same six fields).
+template <typename S>
+MotionLimits<S> motion_limits(const CartesianLimits<S>& c) noexcept {
+  return MotionLimits<S>{c.v_lin, c.a_lin, c.j_lin, c.v_ang, c.a_ang, c.j_ang};
+}
+
 /// A configuration for `model` with the defaults above, its Cartesian limits as the motion
 /// limits and its singularity geometry in the inverse.
 template <typename S, int N>
 ControlConfig<S, N> default_config(const RobotModel<S, N>& model, TimeNs period_ns = 4000000) noexcept {
   ControlConfig<S, N> c{model, MotionLimits<S>{}, InverseConfig<S, N>{}};
-  c.motion = MotionLimits<S>{model.cartesian.v_lin, model.cartesian.a_lin, model.cartesian.j_lin,
-                             model.cartesian.v_ang, model.cartesian.a_ang, model.cartesian.j_ang};
+  c.motion = motion_limits(model.cartesian);
   c.inverse.geometry = model.geometry;
   c.period_ns = period_ns;
   c.cycle_budget_ns = period_ns;
@@ -377,23 +382,44 @@ ControlConfig<S, N> default_config(const RobotModel<S, N>& model, TimeNs period_
   return c;
 }
 
+/// The checks shared by the servo and the task configurations, in this order:
+/// joint limits (and the P rates), Cartesian limits, inverse, period (and at most 1 rad per
+/// period at the angular velocity limit).
 template <typename S, int N, typename P>
-ConfigError validate(const ControlConfig<S, N, P>& c) noexcept {
-  using T = ScalarTraits<S>;
-  if (c.model.limits.validate() != KinError::None) return ConfigError::BadJointLimits;
+ConfigError validate_motion_core(const JointLimits<S, N>& limits, const PlanJointRates<S, P, N>& rates,
+                                 const MotionLimits<P>& motion, const InverseConfig<S, N>& inverse,
+                                 TimeNs period_ns) noexcept {
+  if (limits.validate() != KinError::None) return ConfigError::BadJointLimits;
   if constexpr (!std::is_same_v<S, P>) {
     for (int i = 0; i < N; ++i) {
-      const P r[3] = {c.rates.velocity(i), c.rates.acceleration(i), c.rates.jerk(i)};
+      const P r[3] = {rates.velocity(i), rates.acceleration(i), rates.jerk(i)};
       for (const P x : r)
         if (!ScalarTraits<P>::isfinite(x) || !(x > P(0))) return ConfigError::BadJointLimits;
     }
+  } else {
+    (void)rates;
   }
-  if (validate_limits(c.motion, P(1)) != MotionError::None) return ConfigError::BadMotionLimits;
-  if (c.inverse.validate() != KinError::None) return ConfigError::BadInverse;
-  if (!(c.period_ns > 0 && c.period_ns <= 1000000000)) return ConfigError::BadPeriod;
-  // At most 1 rad per period at the angular velocity limit (MotionGenerator::create's bound:
-  // beyond it consecutive set-points no longer tell a turn's direction).
-  if (c.motion.v_ang * scalar_from_decimal<P>(c.period_ns, 9) > P(1)) return ConfigError::BadMotionLimits;
+  if (validate_limits(motion, P(1)) != MotionError::None) return ConfigError::BadMotionLimits;
+  if (inverse.validate() != KinError::None) return ConfigError::BadInverse;
+  if (!(period_ns > 0 && period_ns <= 1000000000)) return ConfigError::BadPeriod;
+  if (motion.v_ang * scalar_from_decimal<P>(period_ns, 9) > P(1)) return ConfigError::BadMotionLimits;
+  return ConfigError::None;
+}
+
+/// Joint margin finite, >= 0 and below half of every joint's range.
+template <typename S, int N>
+bool valid_joint_margin(const JointLimits<S, N>& l, S margin) noexcept {
+  if (!(ScalarTraits<S>::isfinite(margin) && margin >= S(0))) return false;
+  for (int i = 0; i < N; ++i)
+    if (!(S(2) * margin < l.upper(i) - l.lower(i))) return false;
+  return true;
+}
+
+template <typename S, int N, typename P>
+ConfigError validate(const ControlConfig<S, N, P>& c) noexcept {
+  using T = ScalarTraits<S>;
+  const ConfigError core = validate_motion_core(c.model.limits, c.rates, c.motion, c.inverse, c.period_ns);
+  if (core != ConfigError::None) return core;
   if (!(c.freshness.max_age >= 0 && c.freshness.max_age <= kTimeMax && c.freshness.max_lead >= 0 &&
         c.freshness.max_lead <= kTimeMax))
     return ConfigError::BadWindow;
@@ -404,10 +430,7 @@ ConfigError validate(const ControlConfig<S, N, P>& c) noexcept {
   if (!(T::isfinite(c.max_feature_rotation) && T::isfinite(c.max_feature_translation) &&
         c.max_feature_rotation > S(0) && c.max_feature_translation > S(0)))
     return ConfigError::BadMagnitude;
-  if (!(T::isfinite(c.joint_margin) && c.joint_margin >= S(0))) return ConfigError::BadMargin;
-  for (int i = 0; i < N; ++i)
-    if (!(S(2) * c.joint_margin < c.model.limits.upper(i) - c.model.limits.lower(i)))
-      return ConfigError::BadMargin;
+  if (!valid_joint_margin(c.model.limits, c.joint_margin)) return ConfigError::BadMargin;
   if (!(c.max_jog_ns > 0 && c.max_jog_ns <= kTimeMax)) return ConfigError::BadPeriod;
   if (c.max_items_per_cycle < 1) return ConfigError::BadDrain;
   if (!(T::isfinite(c.override_recovery_per_s) && c.override_recovery_per_s > S(0)))

@@ -1,0 +1,186 @@
+#pragma once
+#include <lieact/config.hpp>
+
+#include <cstdint>
+
+#include <lieact/activation/time.hpp>
+#include <lieact/control/types.hpp>
+#include <lieact/wire/codec.hpp>
+
+/// The control task's gripper state machine (docs/control.md, "Gripper"): a wire Gripper
+/// command becomes one typed request (integer um, um/s, mN of lieact/hal/gripper.hpp), the
+/// device's status moves the phase (Requested -> Moving / Holding / Lost / Idle), a device
+/// fault or no reaction within GripperConfig::timeout_ns latches Fault until a reset.
+/// Every phase change is reported to the caller's sink (from, to), which the task turns into
+/// GripperTransition events.
+
+namespace lieact::control {
+
+/// A Gripper command checked and converted: `ok`, or the reason it was refused.
+struct GripperDecision {
+  bool ok = false;
+  Reject reject = Reject::OutOfRange;
+  GripperRequest request{};
+};
+
+/// Width, speed and force of a Gripper command in um, um/s and mN, rounded half up; refused
+/// when not finite (NonFinite) or outside the configured ranges (OutOfRange). The range checks
+/// come before the integer conversion (no overflow for huge values).
+template <typename S>
+GripperDecision decide_gripper_request(const wire::Command<S>& c, const GripperConfig& g) noexcept {
+  using T = ScalarTraits<S>;
+  GripperDecision d;
+  if (!T::isfinite(c.gripper_width) || !T::isfinite(c.gripper_speed) || !T::isfinite(c.gripper_force)) {
+    d.reject = Reject::NonFinite;
+    return d;
+  }
+  bool in_range = false;
+  std::int32_t w_um = 0, v_um = 0, f_mN = 0;
+  bool v_pos = false, f_pos = false;
+  if constexpr (ScalarTraits<S>::bounded) {
+    // Exact: x = raw 10^k 2^-F in units of 2^-F (|raw| < 2^31, so below 2^51); the double
+    // path computes the same products exactly.
+    constexpr int F = S::kFracBits;
+    const std::int64_t W = static_cast<std::int64_t>(c.gripper_width.raw()) * 1000000;
+    const std::int64_t V = static_cast<std::int64_t>(c.gripper_speed.raw()) * 1000000;
+    const std::int64_t Fo = static_cast<std::int64_t>(c.gripper_force.raw()) * 1000;
+    // x >= b - 0.5  <=>  2 x 2^F >= (2 b - 1) 2^F
+    auto ge = [](std::int64_t x, std::int32_t b) { return 2 * x >= (2 * static_cast<std::int64_t>(b) - 1) * (std::int64_t{1} << F); };
+    auto le = [](std::int64_t x, std::int32_t b) { return 2 * x <= (2 * static_cast<std::int64_t>(b) + 1) * (std::int64_t{1} << F); };
+    in_range = ge(W, g.min_width_um) && le(W, g.max_width_um) && V >= 0 && le(V, g.max_speed_um_s) && Fo >= 0 &&
+               le(Fo, g.max_force_mN);
+    auto round = [](std::int64_t x) {  // x >= -2^(F-1) here
+      return static_cast<std::int32_t>((x + (std::int64_t{1} << (F - 1))) >> F);
+    };
+    if (in_range) {
+      w_um = round(W);
+      v_um = round(V);
+      f_mN = round(Fo);
+      v_pos = V > 0;
+      f_pos = Fo > 0;
+    }
+  } else {
+    const double w = T::to_double(c.gripper_width) * 1e6;
+    const double v = T::to_double(c.gripper_speed) * 1e6;
+    const double f = T::to_double(c.gripper_force) * 1e3;
+    in_range = w >= static_cast<double>(g.min_width_um) - 0.5 && w <= static_cast<double>(g.max_width_um) + 0.5 &&
+               v >= 0.0 && v <= static_cast<double>(g.max_speed_um_s) + 0.5 && f >= 0.0 &&
+               f <= static_cast<double>(g.max_force_mN) + 0.5;
+    auto round = [](double x) { return static_cast<std::int32_t>(x + 0.5); };
+    if (in_range) {
+      w_um = round(w);
+      v_um = round(v);
+      f_mN = round(f);
+      v_pos = v > 0.0;
+      f_pos = f > 0.0;
+    }
+  }
+  if (!in_range) {
+    d.reject = Reject::OutOfRange;
+    return d;
+  }
+  GripperRequest& r = d.request;
+  r.width_um = w_um;
+  if (r.width_um < g.min_width_um) r.width_um = g.min_width_um;
+  if (r.width_um > g.max_width_um) r.width_um = g.max_width_um;
+  if (f_pos) {
+    r.action = GripperAction::Grip;
+    r.force_mN = f_mN > 0 ? f_mN : 1;
+  } else if (v_pos) {
+    r.action = GripperAction::Move;
+    r.speed_um_s = v_um > 0 ? v_um : 1;
+  } else if (r.width_um >= g.max_width_um) {
+    r.action = GripperAction::Open;
+  } else if (r.width_um <= g.min_width_um) {
+    r.action = GripperAction::Close;
+  } else {
+    r.action = GripperAction::Move;
+    r.speed_um_s = g.max_speed_um_s;
+  }
+  if (r.action == GripperAction::Open) r.width_um = g.max_width_um;
+  if (r.action == GripperAction::Close) r.width_um = g.min_width_um;
+  d.ok = true;
+  return d;
+}
+
+/// The phase of the gripper as the task sees it, and the request in force.
+class GripperMachine {
+ public:
+  GripperPhase phase() const noexcept { return phase_; }
+  const GripperRequest& request() const noexcept { return req_; }
+
+  /// A request was sent at `now`: phase Requested until the device reacts.
+  template <class Sink>
+  void requested(const GripperRequest& r, TimeNs now, Sink&& on_phase) noexcept {
+    req_ = r;
+    req_time_ = now;
+    set(GripperPhase::Requested, on_phase);
+  }
+
+  /// After a Fault: the Reset request to send (phase Idle). Action None when not in Fault.
+  template <class Sink>
+  GripperRequest reset(TimeNs now, Sink&& on_phase) noexcept {
+    GripperRequest r;
+    if (phase_ != GripperPhase::Fault) return r;
+    r.action = GripperAction::Reset;
+    req_ = r;
+    req_time_ = now;
+    set(GripperPhase::Idle, on_phase);
+    return r;
+  }
+
+  /// One cycle with the device status `g`; true when a gripper fault was raised this cycle
+  /// (device fault out of a non-fault phase, or a request without reaction for timeout_ns).
+  template <class Sink>
+  bool step(const GripperFeedback& g, TimeNs now, const GripperConfig& cfg, Sink&& on_phase) noexcept {
+    bool raised = false;
+    if (g.valid) {
+      const GripperDeviceState d = g.state;
+      if (d == GripperDeviceState::Fault) {
+        if (phase_ != GripperPhase::Fault) raised = true;
+        set(GripperPhase::Fault, on_phase);
+      } else if (phase_ == GripperPhase::Fault) {
+        // latched until reset()
+      } else if (phase_ == GripperPhase::Requested) {
+        if (d == GripperDeviceState::Moving) set(GripperPhase::Moving, on_phase);
+        else if (d == GripperDeviceState::Holding) set(GripperPhase::Holding, on_phase);
+        else if (d == GripperDeviceState::Lost) set(GripperPhase::Lost, on_phase);
+        else if (d == GripperDeviceState::Idle && req_.action != GripperAction::Grip &&
+                 req_.action != GripperAction::Reset) {
+          const std::int32_t e = g.width_um - req_.width_um;
+          if (e <= 1000 && e >= -1000) set(GripperPhase::Idle, on_phase);  // done within a cycle
+        } else if (d == GripperDeviceState::Idle && req_.action == GripperAction::Reset) {
+          set(GripperPhase::Idle, on_phase);
+        }
+      } else {
+        switch (d) {
+          case GripperDeviceState::Idle: set(GripperPhase::Idle, on_phase); break;
+          case GripperDeviceState::Moving: set(GripperPhase::Moving, on_phase); break;
+          case GripperDeviceState::Holding: set(GripperPhase::Holding, on_phase); break;
+          case GripperDeviceState::Lost: set(GripperPhase::Lost, on_phase); break;
+          default: break;
+        }
+      }
+    }
+    if (phase_ == GripperPhase::Requested && now - req_time_ > cfg.timeout_ns) {
+      raised = true;
+      set(GripperPhase::Fault, on_phase);
+    }
+    return raised;
+  }
+
+ private:
+  template <class Sink>
+  void set(GripperPhase p, Sink& on_phase) noexcept {
+    if (p == phase_) return;
+    const GripperPhase from = phase_;
+    phase_ = p;
+    on_phase(from, p);
+  }
+
+  GripperPhase phase_ = GripperPhase::Unknown;
+  GripperRequest req_{};
+  TimeNs req_time_ = 0;
+};
+
+}  // namespace lieact::control

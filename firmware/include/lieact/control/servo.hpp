@@ -1,0 +1,496 @@
+#pragma once
+#include <lieact/config.hpp>
+
+#include <cstdint>
+#include <type_traits>
+
+#include <lieact/activation/time.hpp>
+#include <lieact/control/types.hpp>
+#include <lieact/kinematics/inverse.hpp>
+#include <lieact/kinematics/limits.hpp>
+#include <lieact/kinematics/models.hpp>
+#include <lieact/lie/se3.hpp>
+#include <lieact/motion/generator.hpp>
+#include <lieact/scalar/fixed_traits.hpp>
+#include <lieact/scalar/wide_fixed.hpp>
+
+/// The Cartesian servo (docs/control.md, "The Cartesian servo"): the tool frame of a robot
+/// model follows a freely moving Cartesian target, one call per control period.
+///
+/// One update() does, in this order:
+///   1. the motion generator steps the tool frame toward the target (jerk-limited, the target
+///      may move and jump; thesis 4.1.1-4.1.2);
+///   2. dq = DLS(J(q_cmd), log(T_next T(q_cmd)^-1)): the spatial increment from the pose of
+///      the *commanded* joints (ERRATA 4.5), so linearisation errors do not accumulate;
+///   3. look-ahead while moving toward the target: a singularity measure that falls and,
+///      extrapolated over the generator's stop time, would pass its margin, or a joint whose
+///      next position plus its braking distance would pass its limit minus the margin, starts
+///      a jerk-limited protective stop (result SingularityAhead / JointLimitAhead);
+///   4. s = limit_scale(...) in [0, 1] keeps the joint position and velocity limits (and the
+///      joint acceleration / jerk limits when enabled); when s < 1 the generator continues from
+///      the pose the arm reaches with its state scaled by s (state injection) and a speed
+///      override of 0.95 x the speed achieved, regained at override_recovery_per_s.
+/// No heap, no exceptions, fixed work per call.
+///
+/// S: poses and joints; P: the planning scalar of the generator (P = S for float and double;
+/// LieFixed poses plan in PlanFixed, docs/fixed_point.md).
+
+namespace lieact::control {
+
+/// What one update() did.
+enum class ServoResult : std::uint8_t {
+  Working = 0,       ///< moving toward the target
+  Reached,           ///< at rest at a static target (within the generator's tolerance)
+  SingularityAhead,  ///< a protective stop started this cycle: singularity ahead
+  JointLimitAhead,   ///< a protective stop started this cycle: a joint would pass its limit
+  Stopping,          ///< a protective stop runs (until at rest)
+  Stopped,           ///< at rest after a protective stop; restart() to move again
+  SolverFailure,     ///< the inverse refused the increment (non-finite state); stop started
+  InvalidTarget,     ///< update() got a non-finite or non-rigid target: ignored, the servo went on
+  InvalidConfig,     ///< the configuration was refused (config_error()); nothing commanded
+};
+
+constexpr const char* to_string(ServoResult r) noexcept {
+  switch (r) {
+    case ServoResult::Working: return "working";
+    case ServoResult::Reached: return "reached";
+    case ServoResult::SingularityAhead: return "singularity ahead";
+    case ServoResult::JointLimitAhead: return "joint limit ahead";
+    case ServoResult::Stopping: return "stopping";
+    case ServoResult::Stopped: return "stopped";
+    case ServoResult::SolverFailure: return "solver failure";
+    case ServoResult::InvalidTarget: return "invalid target";
+    case ServoResult::InvalidConfig: return "invalid config";
+  }
+  return "?";
+}
+
+/// Configuration of a servo: the model (chain with its tool frame, joint limits), the
+/// Cartesian limits of the tool frame, the inverse and the period. for_model() fills every
+/// field from the model, including the singularity geometry of the inverse.
+template <typename S, int N, typename P = S>
+struct ServoConfig {
+  RobotModel<S, N> model;
+  MotionLimits<P> motion;       ///< Cartesian limits of the tool frame
+  InverseConfig<S, N> inverse;  ///< DLS settings, singularity margins and geometry
+  TimeNs period_ns = 4000000;
+  S joint_margin = ::lieact::detail::lit<S>(0.02);  ///< rad kept free before a position limit
+  S override_recovery_per_s = S(2);
+  bool limit_joint_acceleration = false;  ///< add joint acceleration to the rescaling
+  bool limit_joint_jerk = false;          ///< add joint jerk (with acceleration)
+  [[no_unique_address]] PlanJointRates<S, P, N> rates{};  ///< joint rates in P (P != S)
+
+  /// The model's own Cartesian limits, joint limits and singularity geometry (P = S).
+  static ServoConfig for_model(const RobotModel<S, N>& m, TimeNs period_ns = 4000000) noexcept
+    requires std::is_same_v<S, P>
+  {
+    ServoConfig c{m, motion_limits(m.cartesian), InverseConfig<S, N>{}};
+    c.inverse.geometry = m.geometry;
+    c.period_ns = period_ns;
+    return c;
+  }
+
+  P velocity_limit(int i) const noexcept {
+    if constexpr (std::is_same_v<S, P>) return model.limits.velocity(i);
+    else return rates.velocity(i);
+  }
+  P acceleration_limit(int i) const noexcept {
+    if constexpr (std::is_same_v<S, P>) return model.limits.acceleration(i);
+    else return rates.acceleration(i);
+  }
+  P jerk_limit(int i) const noexcept {
+    if constexpr (std::is_same_v<S, P>) return model.limits.jerk(i);
+    else return rates.jerk(i);
+  }
+};
+
+template <typename S, int N, typename P>
+ConfigError validate(const ServoConfig<S, N, P>& c) noexcept {
+  const ConfigError e = validate_motion_core(c.model.limits, c.rates, c.motion, c.inverse, c.period_ns);
+  if (e != ConfigError::None) return e;
+  if (!valid_joint_margin(c.model.limits, c.joint_margin)) return ConfigError::BadMargin;
+  if (!(ScalarTraits<S>::isfinite(c.override_recovery_per_s) && c.override_recovery_per_s > S(0)))
+    return ConfigError::BadRecovery;
+  if (c.model.limits.check_position(c.model.ready) != KinError::None) return ConfigError::BadReady;
+  return ConfigError::None;
+}
+
+/// The target of one update(): the tool pose in the base frame and, for a moving target, its
+/// spatial twist (w, v_origin; zero = static). `guard` = false switches the look-ahead stops
+/// off for this cycle (the joint limits still hold).
+template <typename S>
+struct ServoInput {
+  SE3<S> target{};
+  Twist<S> target_twist = Twist<S>::Zero();
+  bool guard = true;
+};
+
+template <typename S, int N>
+struct ServoOutput {
+  JointVector<S, N> q = JointVector<S, N>::Zero();    ///< joint command (rad)
+  JointVector<S, N> qd = JointVector<S, N>::Zero();   ///< its velocity (finite difference)
+  JointVector<S, N> qdd = JointVector<S, N>::Zero();  ///< its acceleration (finite difference)
+  SE3<S> pose{};             ///< tool pose the command reaches (first order)
+  S limit_scale = S(1);      ///< joint-limit scale of this cycle (1 = not slowed)
+  S speed_override = S(1);   ///< generator override after this cycle
+  ServoResult result = ServoResult::Working;
+  bool reached = false;        ///< the generator reports the (static) target reached
+  bool singular = false;       ///< the singularity report flagged a measure this cycle
+  bool rescaled = false;       ///< the joint limits slowed the arm this cycle
+  bool rescale_began = false;  ///< ... and not in the cycle before
+};
+
+template <typename S, int N, typename P = S>
+class CartesianServo {
+ public:
+  using Config = ServoConfig<S, N, P>;
+  using Vec = JointVector<S, N>;
+  using Pose = SE3<S>;
+  using Input = ServoInput<S>;
+  using Output = ServoOutput<S, N>;
+
+  /// At rest at the model's ready configuration (reset() starts it elsewhere). A configuration
+  /// refused by validate() gives an inert servo: update() returns InvalidConfig.
+  explicit CartesianServo(const Config& cfg) noexcept
+      : cfg_(cfg),
+        error_(validate(cfg)),
+        period_(scalar_from_decimal<S>(cfg.period_ns, 9)),
+        period_p_(plan_period(cfg, period_)),
+        gen_(cfg.motion, period_p_, Pose()),
+        scale_limits_(rescale_limits(cfg)),
+        cycle_limits_(cycle_limits(cfg, period_p_)) {
+    if (error_ == ConfigError::None) reset(cfg.model.ready);
+  }
+
+  ConfigError config_error() const noexcept { return error_; }
+  const Config& config() const noexcept { return cfg_; }
+
+  /// The commanded joints become q (at rest), the target their tool pose.
+  void reset(const Vec& q) noexcept {
+    js_ = JointState<S, N>{};
+    js_.q = q;
+    cs_ = CycleState<S, N>{};
+    cs_.q = q;
+    restart();
+  }
+  /// After a stop: a new generator at rest at the tool pose of the commanded joints (their
+  /// rates are zeroed), the speed override back to 1.
+  void restart() noexcept {
+    const Pose p = cfg_.model.chain.forward_tool(js_.q);
+    gen_ = MotionGenerator<P, S>(cfg_.motion, period_p_, p);
+    override_ = P(1);
+    cmd_pose_ = p;
+    js_.qd.setZero();
+    js_.qdd.setZero();
+    cs_.q = js_.q;
+    cs_.dq_prev.setZero();
+    cs_.ddq_prev.setZero();
+    have_ratio_ = false;
+    rescaling_ = false;
+    have_last_ = false;
+  }
+  void set_target(const Pose& t) noexcept { gen_.set_target(t); }
+  void set_target(const Pose& t, const Twist<S>& twist) noexcept { gen_.set_target(t, twist); }
+  /// Jerk-limited stop, latched until restart().
+  void protective_stop() noexcept { gen_.protective_stop(); }
+
+  /// One period toward in.target (set when it differs from the last one given).
+  ServoResult update(const Input& in, Output& out) noexcept {
+    if (error_ != ConfigError::None) {
+      out.result = ServoResult::InvalidConfig;
+      return out.result;
+    }
+    bool bad = false;
+    if (!have_last_ || !(in.target.translation() == last_.translation()) ||
+        !(in.target.rotation_matrix() == last_.rotation_matrix()) || !(in.target_twist == last_twist_)) {
+      const KinError k = cfg_.model.check_target(in.target, ::lieact::detail::lit<S>(1e-4));
+      bad = k == KinError::NonFinite || k == KinError::NotRigid || !in.target_twist.allFinite();
+      if (!bad) {
+        last_ = in.target;
+        last_twist_ = in.target_twist;
+        have_last_ = true;
+        if (in.target_twist.squaredNorm() == S(0)) set_target(in.target);
+        else set_target(in.target, in.target_twist);
+      }
+    }
+    const ServoResult r = step(in.guard, out);
+    if (bad && (r == ServoResult::Working || r == ServoResult::Reached)) out.result = ServoResult::InvalidTarget;
+    return out.result;
+  }
+
+  /// One period toward the target set last (the control task's entry point); `guard` as in
+  /// ServoInput.
+  ServoResult step(bool guard, Output& out) noexcept;
+
+  /// Applies the joint increment dq rescaled to the joint limits (a joint-space path, e.g. a
+  /// jog, sharing the rate state); returns the scale s in [0, 1].
+  S apply_joint_increment(const Vec& dq) noexcept {
+    S s = S(1);
+    apply_increment(dq, s);
+    return s;
+  }
+
+  const JointState<S, N>& joint_state() const noexcept { return js_; }
+  const MotionGenerator<P, S>& generator() const noexcept { return gen_; }
+  const Pose& command_pose() const noexcept { return cmd_pose_; }
+  P speed_override() const noexcept { return override_; }
+  bool stopping() const noexcept { return gen_.stopping(); }
+  bool at_rest() const noexcept { return gen_.at_rest(); }
+  S period_s() const noexcept { return period_; }
+  P plan_period_s() const noexcept { return period_p_; }
+
+  /// The planning period of a configuration (= the S period when P = S).
+  static P plan_period(const Config& c, S period) noexcept {
+    if constexpr (std::is_same_v<S, P>) {
+      (void)c;
+      return period;
+    } else {
+      return scalar_from_decimal<P>(c.period_ns, 9);
+    }
+  }
+
+ private:
+  static constexpr bool kCycleUnits = !std::is_same_v<S, P>;  ///< rescale with CycleLimits
+  static P to_p(S x) noexcept { return static_cast<P>(x); }
+  static S to_s(P x) noexcept { return static_cast<S>(x); }
+  static P norm3p(const Vec3<P>& v) noexcept { return ScalarTraits<P>::sqrt(v.squaredNorm()); }
+
+  /// Per-cycle limits of the fixed-point rescaling (v dt, a dt^2, j dt^3 computed in P and
+  /// rounded to S); the rates that are off become max() (no increment of one cycle reaches it).
+  static CycleLimits<S, N> cycle_limits(const Config& c, P dt) noexcept {
+    CycleLimits<S, N> l;
+    if constexpr (kCycleUnits) {
+      for (int i = 0; i < N; ++i) {
+        l.lower(i) = c.model.limits.lower(i);
+        l.upper(i) = c.model.limits.upper(i);
+        l.step(i) = to_s(c.velocity_limit(i) * dt);
+        l.step_change(i) = c.limit_joint_acceleration ? to_s(c.acceleration_limit(i) * dt * dt) : S::max();
+        l.step_change2(i) =
+            c.limit_joint_acceleration && c.limit_joint_jerk ? to_s(c.jerk_limit(i) * dt * dt * dt) : S::max();
+      }
+    } else {
+      (void)c;
+      (void)dt;
+      l.lower.setZero();
+      l.upper.setZero();
+      l.step.setZero();
+      l.step_change.setZero();
+      l.step_change2.setZero();
+    }
+    return l;
+  }
+  static JointLimits<S, N> rescale_limits(const Config& c) noexcept {
+    JointLimits<S, N> l = c.model.limits;
+    if constexpr (!kCycleUnits) {  // (P != S: unused, cycle_limits)
+      // Off = a bound no increment of one period can reach.
+      const S huge = motion::lit<S>(1e30);
+      if (!c.limit_joint_acceleration) l.acceleration.setConstant(huge);
+      if (!c.limit_joint_acceleration || !c.limit_joint_jerk) l.jerk.setConstant(huge);
+    }
+    return l;
+  }
+  /// Time the generator needs to stop from its current speed (v/A + A/J, the larger of the
+  /// linear and the angular part; an upper bound of the jerk-limited stop from zero
+  /// acceleration). In P.
+  P stop_time() const noexcept {
+    const MotionLimits<P>& l = cfg_.motion;
+    const P vl = norm3p(gen_.origin_velocity());
+    const P va = norm3p(gen_.angular_velocity());
+    const P tl = vl / l.a_lin + l.a_lin / l.j_lin;
+    const P ta = va / l.a_ang + l.a_ang / l.j_ang;
+    return tl > ta ? tl : ta;
+  }
+  void apply_increment(const Vec& dq, S& scale_out) noexcept;
+  ServoResult finish(Output& out, ServoResult r, S s) noexcept;
+
+  Config cfg_;
+  ConfigError error_;
+  S period_;
+  P period_p_;
+  MotionGenerator<P, S> gen_;
+  JointLimits<S, N> scale_limits_;  ///< limits the increment is rescaled to (SI, P = S)
+  CycleLimits<S, N> cycle_limits_;  ///< the same per cycle (P != S)
+  CycleState<S, N> cs_{};           ///< rate state of cycle_limits_ (P != S)
+  JointState<S, N> js_{};           ///< commanded q and the rates of the applied increments
+  Pose cmd_pose_{};                 ///< tool pose of the applied set-point (linearised)
+  P override_ = P(1);
+  P ratio_prev_[4] = {P(0), P(0), P(0), P(0)};
+  bool have_ratio_ = false;
+  bool rescaling_ = false;
+  bool have_last_ = false;  ///< update(): last_ holds the target set last
+  Pose last_{};
+  Twist<S> last_twist_ = Twist<S>::Zero();
+};
+
+// ------------------------------------------------------------------------------------------
+
+template <typename S, int N, typename P>
+void CartesianServo<S, N, P>::apply_increment(const Vec& dq, S& scale_out) noexcept {
+  if constexpr (kCycleUnits) {
+    const LimitScale<S> ls = limit_scale_cycle(cycle_limits_, cs_, dq);
+    S s = ls.error == KinError::None ? ls.scale : S(0);
+    if (s > S(1)) s = S(1);
+    if (!(s >= S(0))) s = S(0);
+    const Vec applied = s * dq;
+    cs_.advance(applied);
+    // The SI view (commanded rates): qd = dq / dt fits (|dq| <= v dt); qdd saturates beyond
+    // the Q28 range (it is reported only).
+    const Vec qd_new = applied / period_;
+    js_.qdd = (qd_new - js_.qd) / period_;
+    js_.qd = qd_new;
+    js_.q = cs_.q;
+    scale_out = s;
+  } else {
+    const LimitScale<S> ls = limit_scale(scale_limits_, js_, dq, period_);
+    S s = ls.error == KinError::None ? ls.scale : S(0);
+    if (s > S(1)) s = S(1);
+    if (!(s >= S(0))) s = S(0);
+    js_.advance(s * dq, period_);
+    scale_out = s;
+  }
+}
+
+template <typename S, int N, typename P>
+ServoResult CartesianServo<S, N, P>::finish(Output& out, ServoResult r, S s) noexcept {
+  out.q = js_.q;
+  out.qd = js_.qd;
+  out.qdd = js_.qdd;
+  out.pose = cmd_pose_;
+  out.limit_scale = s;
+  out.speed_override = to_s(override_);
+  if (r == ServoResult::Working || r == ServoResult::Reached) {
+    if (gen_.stopping()) r = gen_.at_rest() ? ServoResult::Stopped : ServoResult::Stopping;
+  }
+  out.result = r;
+  return r;
+}
+
+template <typename S, int N, typename P>
+ServoResult CartesianServo<S, N, P>::step(bool guard, Output& out) noexcept {
+  using T = ScalarTraits<S>;
+  out.singular = false;
+  out.rescaled = false;
+  out.rescale_began = false;
+  const MotionSample<S> smp = gen_.step();
+  out.reached = smp.reached;
+  // The look-ahead watches the way toward the target (not a held or reached one).
+  const bool watch = guard && !smp.reached && !gen_.stopping();
+  ServoResult res = smp.reached ? ServoResult::Reached : ServoResult::Working;
+
+  Pose base_T_flange;
+  Jacobian<S, N> j;
+  cfg_.model.chain.forward_and_jacobian(js_.q, base_T_flange, j);
+  const Pose now_pose = base_T_flange * cfg_.model.chain.flange_T_tool();
+  const SpatialIncrement<S> x = spatial_increment(now_pose, smp.pose);
+  const InverseResult<S, N> r = solve_increment(j, x, cfg_.inverse);
+  if (!r.ok()) {
+    gen_.protective_stop();
+    S s0 = S(0);
+    apply_increment(Vec::Zero(), s0);
+    return finish(out, ServoResult::SolverFailure, s0);
+  }
+
+  // Singularity ahead: a measure (sigma_min, wrist, elbow, shoulder; each divided by its
+  // margin) that is getting smaller and, extrapolated over the time the generator needs to
+  // stop, would fall below its margin. Moving away is always allowed, so the arm can leave the
+  // zone after a restart.
+  const SingularityReport<S>& rep = r.singularity;
+  const SingularityMargins<S>& m = cfg_.inverse.margins;
+  out.singular = rep.any();
+  const P ratio[4] = {to_p(rep.sigma_min) / to_p(m.sigma), to_p(rep.wrist) / to_p(m.wrist),
+                      to_p(rep.elbow) / to_p(m.elbow), to_p(rep.shoulder) / to_p(m.shoulder)};
+  const bool classified[4] = {true, rep.wrist >= S(0), rep.elbow >= S(0), rep.shoulder >= S(0)};
+  const P t_stop = stop_time();
+  bool ahead = false;
+  for (int k = 0; k < 4; ++k) {
+    const std::size_t u = static_cast<std::size_t>(k);
+    if (!classified[u]) continue;
+    if (have_ratio_ && ratio[u] < ratio_prev_[u]) {
+      const P rate = (ratio_prev_[u] - ratio[u]) / period_p_;  // > 0: approaching
+      if (ratio[u] - rate * t_stop < P(1)) ahead = true;
+    }
+    ratio_prev_[u] = ratio[u];
+  }
+  have_ratio_ = true;
+  if (watch && ahead) {
+    gen_.protective_stop();
+    res = ServoResult::SingularityAhead;
+  }
+
+  // Joint limit ahead: the joint would pass its limit minus the margin while the generator
+  // stops. Braking distance bound |v| t_stop (twice the distance of the jerk-limited stop at
+  // constant mapping), at least v^2 / (2 a_max) of the joint itself.
+  if (watch && res != ServoResult::SingularityAhead) {
+    for (int i = 0; i < N; ++i) {
+      const P v = to_p(r.dq(i)) / period_p_;
+      const P b_joint = v * v / (P(2) * cfg_.acceleration_limit(i));
+      const P b_cart = ScalarTraits<P>::abs(v) * t_stop;
+      const P brake = b_joint > b_cart ? b_joint : b_cart;
+      const P qn = to_p(js_.q(i) + r.dq(i));
+      if ((v > P(0) && qn + brake > to_p(cfg_.model.limits.upper(i) - cfg_.joint_margin)) ||
+          (v < P(0) && qn - brake < to_p(cfg_.model.limits.lower(i) + cfg_.joint_margin))) {
+        gen_.protective_stop();
+        res = ServoResult::JointLimitAhead;
+        break;
+      }
+    }
+  }
+
+  S s = S(1);
+  apply_increment(r.dq, s);
+
+  // The pose the set-point reaches, to first order exp(s x) T(q): the generator's own pose when
+  // s = 1. When the limits slowed the arm, the generator continues from that pose with its own
+  // velocity and acceleration scaled by s (so the injection adds no discontinuity beyond the
+  // rescale itself) and a working speed the arm achieved.
+  const Pose prev = cmd_pose_;
+  cmd_pose_ = s < S(1) ? Pose(Pose::exp(Twist<S>(s * x.twist)) * now_pose) : smp.pose;
+
+  const S rescale_tol = motion::lit<S>(1.0) - S(64) * T::epsilon();
+  if (s < rescale_tol) {
+    const P inv_t = P(1) / period_p_;  // in P: 1 / dt is beyond the Q28 range
+    const Vec3<P> v_new = Vec3<S>(cmd_pose_.translation() - prev.translation()).template cast<P>() * inv_t;
+    const Vec3<P> w_new =
+        Vec3<S>((cmd_pose_.rotation() * prev.rotation().inverse()).log()).template cast<P>() * inv_t;
+    out.rescaled = true;
+    out.rescale_began = !rescaling_;
+    rescaling_ = true;
+    // In P (angular_velocity() = the angular part of twist()); the twist and acceleration
+    // are rounded to S for inject_state (Q28: accelerations above 8 m/s^2, rad/s^2 saturate).
+    const P sp = to_p(s);
+    const Vec3<P> w = sp * gen_.angular_velocity();
+    const Vec3<P> v = sp * gen_.origin_velocity();
+    Twist<P> tw;
+    tw.template head<3>() = w;
+    tw.template tail<3>() = v - cross(w, Vec3<P>(cmd_pose_.translation().template cast<P>()));
+    Twist<P> acc;
+    acc.template head<3>() = sp * gen_.angular_acceleration();
+    acc.template tail<3>() = sp * gen_.origin_acceleration();
+    gen_.inject_state(cmd_pose_, tw.template cast<S>(), acc.template cast<S>());
+    if (!gen_.stopping()) {
+      const P ratio_lin = norm3p(v_new) / cfg_.motion.v_lin;
+      const P ratio_ang = norm3p(w_new) / cfg_.motion.v_ang;
+      P k = (ratio_lin > ratio_ang ? ratio_lin : ratio_ang) * motion::lit<P>(0.95);
+      if (k > override_) k = override_;
+      if (k < motion::lit<P>(0.02)) k = motion::lit<P>(0.02);
+      override_ = k;
+      gen_.set_speed_override(override_);
+    }
+  } else {
+    rescaling_ = false;
+    if (override_ < P(1) && !gen_.stopping()) {
+      override_ += to_p(cfg_.override_recovery_per_s) * period_p_;
+      if (override_ > P(1)) override_ = P(1);
+      gen_.set_speed_override(override_);
+    }
+  }
+  return finish(out, res, s);
+}
+
+#ifndef LIEACT_NO_EXTERN_TEMPLATES
+extern template class CartesianServo<double, 6>;
+extern template class CartesianServo<float, 6>;
+extern template class CartesianServo<LieFixed, 6, PlanFixed>;
+#endif
+
+}  // namespace lieact::control
