@@ -13,3 +13,6 @@ endif()
 # on the same wire inputs, and the integer binary32 / ns / um conversions; host and the boards
 # (cortex-m3: shorter scenarios).
 lieact_add_suite(test_control_fixed FIXED SOURCES control_fixed.cpp TIMEOUT 900)
+# The Cartesian servo: results, and the joint-limit fuzz over the four models (count argument
+# scale=N; CI about 2 s, docs/control.md "Joint limits that always hold").
+lieact_add_suite(test_control_servo HOST_ONLY SOURCES control_servo.cpp TIMEOUT 300)

@@ -11,6 +11,8 @@
 #include <lieact/kinematics/models.hpp>
 #include <lieact/lie/se3.hpp>
 #include <lieact/motion/generator.hpp>
+#include <lieact/motion/joint.hpp>
+#include <lieact/motion/sramp.hpp>
 #include <lieact/scalar/fixed_traits.hpp>
 #include <lieact/scalar/wide_fixed.hpp>
 
@@ -79,6 +81,11 @@ struct ServoConfig {
   bool limit_joint_acceleration = false;  ///< add joint acceleration to the rescaling
   bool limit_joint_jerk = false;          ///< add joint jerk (with acceleration)
   [[no_unique_address]] PlanJointRates<S, P, N> rates{};  ///< joint rates in P (P != S)
+  /// The joint rate filter (docs/control.md, "Joint limits that always hold"): every joint
+  /// command then keeps the joint's velocity, acceleration and jerk limits and stays inside
+  /// its position limits, whatever the target and the Cartesian limits do (P = S only; the
+  /// fixed-point servo ignores it).
+  bool joint_filter = true;
 
   /// The model's own Cartesian limits, joint limits and singularity geometry (P = S).
   static ServoConfig for_model(const RobotModel<S, N>& m, TimeNs period_ns = 4000000) noexcept
@@ -171,10 +178,14 @@ class CartesianServo {
     js_.q = q;
     cs_ = CycleState<S, N>{};
     cs_.q = q;
+    for (int i = 0; i < N; ++i) fx_[static_cast<std::size_t>(i)] = motion::AxisState<S>{q(i), S(0), S(0)};
+    jc_ = js_;
     restart();
   }
-  /// After a stop: a new generator at rest at the tool pose of the commanded joints (their
-  /// rates are zeroed), the speed override back to 1.
+  /// After a stop: a new generator at rest at the tool pose of the joints (the reference
+  /// joints with the joint filter), the speed override back to 1, the rates of the reference
+  /// zeroed. The joint filter keeps its state (a restart while the joints still move stays
+  /// within their limits).
   void restart() noexcept {
     const Pose p = cfg_.model.chain.forward_tool(js_.q);
     gen_ = MotionGenerator<P, S>(cfg_.motion, period_p_, p);
@@ -230,7 +241,11 @@ class CartesianServo {
     return s;
   }
 
-  const JointState<S, N>& joint_state() const noexcept { return js_; }
+  /// The commanded joints and the rates of their samples (the filter's output with the joint
+  /// filter, else the rescaled inverse).
+  const JointState<S, N>& joint_state() const noexcept { return filtering() ? jc_ : js_; }
+  /// The joints the inverse follows the generator with (= joint_state() without the filter).
+  const JointState<S, N>& reference() const noexcept { return js_; }
   const MotionGenerator<P, S>& generator() const noexcept { return gen_; }
   const Pose& command_pose() const noexcept { return cmd_pose_; }
   P speed_override() const noexcept { return override_; }
@@ -251,6 +266,17 @@ class CartesianServo {
 
  private:
   static constexpr bool kCycleUnits = !std::is_same_v<S, P>;  ///< rescale with CycleLimits
+  bool filtering() const noexcept { return !kCycleUnits && cfg_.joint_filter; }
+  S filter_joint(int i, S goal, S u) noexcept;
+  /// The filter has caught up with the reference and rests (within 1e-9 rad, 1e-9 rad/s).
+  bool filter_settled() const noexcept {
+    const S tol = ::lieact::detail::lit<S>(1e-9);
+    for (int i = 0; i < N; ++i) {
+      const motion::AxisState<S>& x = fx_[static_cast<std::size_t>(i)];
+      if (ScalarTraits<S>::abs(x.p - js_.q(i)) > tol || ScalarTraits<S>::abs(x.v) > tol) return false;
+    }
+    return true;
+  }
   static P to_p(S x) noexcept { return static_cast<P>(x); }
   static S to_s(P x) noexcept { return static_cast<S>(x); }
   static P norm3p(const Vec3<P>& v) noexcept { return ScalarTraits<P>::sqrt(v.squaredNorm()); }
@@ -320,6 +346,8 @@ class CartesianServo {
   bool have_last_ = false;  ///< update(): last_ holds the target set last
   Pose last_{};
   Twist<S> last_twist_ = Twist<S>::Zero();
+  JointArray<motion::AxisState<S>, N> fx_{};  ///< joint filter state (p = jc_.q)
+  JointState<S, N> jc_{};                     ///< commanded joints with the joint filter
 };
 
 // ------------------------------------------------------------------------------------------
@@ -345,16 +373,81 @@ void CartesianServo<S, N, P>::apply_increment(const Vec& dq, S& scale_out) noexc
     S s = ls.error == KinError::None ? ls.scale : S(0);
     if (s > S(1)) s = S(1);
     if (!(s >= S(0))) s = S(0);
-    js_.advance(s * dq, period_);
     scale_out = s;
+    if (!filtering()) {
+      js_.advance(s * dq, period_);
+      return;
+    }
+    // The filter tracks the reference: at q_ref now, moving at s dq / dt this period.
+    const S inv_t = S(1) / period_;
+    Vec applied;
+    for (int i = 0; i < N; ++i) applied(i) = filter_joint(i, js_.q(i), s * dq(i) * inv_t) - jc_.q(i);
+    js_.advance(s * dq, period_);
+    jc_.advance(applied, period_);
+    for (int i = 0; i < N; ++i) jc_.q(i) = fx_[static_cast<std::size_t>(i)].p;
   }
+}
+
+/// One joint of the joint filter: the jerk-limited law of sramp.hpp (choose_jerk) tracks the
+/// reference joint (at `goal` now, moving at u over this period: a time-optimal rendezvous
+/// with the moving goal, no overshoot of a goal that stops), then
+/// the jerk is lowered / raised so that the rest position of the time-optimal stop from the
+/// next state (stop_displacement, with the acceleration reserve of choose_jerk) stays inside
+/// [lower, upper]. The state is integrated exactly at constant jerk, so the continuous
+/// velocity, acceleration and jerk stay within the limits, and with them their finite
+/// differences over the samples (means of the continuous ones over 1, 2 and 3 periods).
+template <typename S, int N, typename P>
+S CartesianServo<S, N, P>::filter_joint(int i, S goal, S u) noexcept {
+  const std::size_t k = static_cast<std::size_t>(i);
+  // The filter plans 1e-6 below each rate limit: the rounding of the samples (a few ulp of q)
+  // moves their finite differences by up to 8 eps |q| / dt^3 (jerk), 1e-8 of a jerk limit at
+  // 1 ms; the reserve keeps the samples' own rates below the limits, not only the plan's.
+  const S keep = motion::lit<S>(1.0 - 1e-6);
+  const motion::AxisLimits<S> lim{keep * cfg_.model.limits.velocity(i), keep * cfg_.model.limits.acceleration(i),
+                                  keep * cfg_.model.limits.jerk(i)};
+  const S dt = period_;
+  motion::AxisState<S>& x = fx_[k];
+  S j = motion::choose_jerk(x, goal, lim, dt, motion::AxisMode::Track, u);
+  const S a_plan = lim.a - motion::min_of(lim.j * dt * motion::lit<S>(0.125), lim.a * motion::lit<S>(0.25));
+  // The stop is continuous, the law's jerk constant per period: J dt^3 of room absorbs the
+  // difference (3e-5 rad at 4 ms and 500 rad/s^3).
+  const S room = lim.j * dt * dt * dt;
+  const S lo = cfg_.model.limits.lower(i) + room;
+  const S hi = cfg_.model.limits.upper(i) - room;
+  auto rest = [&](S jj) {
+    const motion::AxisState<S> y = motion::advance(x, jj, dt);
+    return y.p + motion::stop_displacement(y.v, y.a, a_plan, lim.j);
+  };
+  const S r = rest(j);
+  if (r > hi || r < lo) {
+    // rest() increases with the jerk: bisect toward the side that keeps the limit, within
+    // the jerks the velocity / acceleration envelope allows.
+    const motion::JerkInterval<S> iv = motion::feasible_jerks(x, lim, dt);
+    const bool upper = r > hi;
+    S ok_end = upper ? iv.lo : iv.hi;  // the hardest braking the envelope allows
+    const S bound = upper ? hi : lo;
+    const S f_ok = rest(ok_end) - bound;
+    if ((upper && f_ok < S(0)) || (!upper && f_ok > S(0))) {
+      S bad_end = j;
+      for (int it = 0; it < 24; ++it) {
+        const S m = motion::lit<S>(0.5) * (ok_end + bad_end);
+        const S f = rest(m) - bound;
+        if ((upper && f <= S(0)) || (!upper && f >= S(0))) ok_end = m;
+        else bad_end = m;
+      }
+    }
+    j = ok_end;
+  }
+  x = motion::advance(x, j, dt);
+  return x.p;
 }
 
 template <typename S, int N, typename P>
 ServoResult CartesianServo<S, N, P>::finish(Output& out, ServoResult r, S s) noexcept {
-  out.q = js_.q;
-  out.qd = js_.qd;
-  out.qdd = js_.qdd;
+  const JointState<S, N>& c = joint_state();
+  out.q = c.q;
+  out.qd = c.qd;
+  out.qdd = c.qdd;
   out.pose = cmd_pose_;
   out.limit_scale = s;
   out.speed_override = to_s(override_);
@@ -372,10 +465,10 @@ ServoResult CartesianServo<S, N, P>::step(bool guard, Output& out) noexcept {
   out.rescaled = false;
   out.rescale_began = false;
   const MotionSample<S> smp = gen_.step();
-  out.reached = smp.reached;
+  out.reached = smp.reached && (!filtering() || filter_settled());
   // The look-ahead watches the way toward the target (not a held or reached one).
   const bool watch = guard && !smp.reached && !gen_.stopping();
-  ServoResult res = smp.reached ? ServoResult::Reached : ServoResult::Working;
+  ServoResult res = out.reached ? ServoResult::Reached : ServoResult::Working;
 
   Pose base_T_flange;
   Jacobian<S, N> j;

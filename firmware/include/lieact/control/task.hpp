@@ -180,9 +180,16 @@ class ControlTask {
   }
   /// The servo part of the configuration.
   static ServoConfig<S, N, P> servo_config(const Config& c) noexcept {
-    return ServoConfig<S, N, P>{c.model,        c.motion,         c.inverse,
-                                c.period_ns,    c.joint_margin,   c.override_recovery_per_s,
-                                c.limit_joint_acceleration, c.limit_joint_jerk, c.rates};
+    return ServoConfig<S, N, P>{c.model,
+                                c.motion,
+                                c.inverse,
+                                c.period_ns,
+                                c.joint_margin,
+                                c.override_recovery_per_s,
+                                c.limit_joint_acceleration,
+                                c.limit_joint_jerk,
+                                c.rates,
+                                c.joint_filter};
   }
   static S norm3(const Vec3<S>& v) noexcept { return ScalarTraits<S>::sqrt(v.squaredNorm()); }
   static bool finite_pose(const Pose& p) noexcept {

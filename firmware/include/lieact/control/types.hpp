@@ -298,6 +298,10 @@ struct ControlConfig {
   /// Cartesian limits that are consistent with the joint rates they are best left off.
   bool limit_joint_acceleration = false;
   bool limit_joint_jerk = false;
+  /// The servo's joint rate filter (ServoConfig::joint_filter, docs/control.md "Joint limits
+  /// that always hold"): joint velocity, acceleration, jerk and position limits hold for every
+  /// set-point. Off by default in the task for now (float / double only).
+  bool joint_filter = false;
   GripperConfig gripper{};
   /// Joint rate limits in P when P != S (see PlanJointRates); nothing when P == S.
   [[no_unique_address]] PlanJointRates<S, P, N> rates{};
