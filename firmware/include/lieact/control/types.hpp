@@ -300,7 +300,9 @@ struct ControlConfig {
   bool limit_joint_jerk = false;
   /// The servo's joint rate filter (ServoConfig::joint_filter, docs/control.md "Joint limits
   /// that always hold"): joint velocity, acceleration, jerk and position limits hold for every
-  /// set-point. Off by default in the task for now (float / double only).
+  /// set-point. Off by default in the task for now (float / double only): with it on, the
+  /// task's stops leave the Cartesian jerk bound the control suites assert, and the fixed-point
+  /// task (no filter) no longer matches the double one step for step.
   bool joint_filter = false;
   GripperConfig gripper{};
   /// Joint rate limits in P when P != S (see PlanJointRates); nothing when P == S.

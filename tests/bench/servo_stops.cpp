@@ -1,0 +1,170 @@
+/// Servo stop bench (docs/control.md, "Joint limits that always hold"): what the joint filter
+/// costs in path and time. Per model, random cases: the servo follows a target that moves at a
+/// random speed (0.05..0.5 of the linear velocity limit; user Cartesian limits = the model's
+/// own x 1 and x 2), then a protective stop
+/// at a random cycle. Two servos see the same inputs: the Cartesian-only plan (joint_filter
+/// off: the generator's stop, joints not limited in acceleration / jerk) and the filtered one.
+/// Reported: the path deviation of the filtered stop (distance of each tool position, from the
+/// stop to rest, to the Cartesian-only stop's polyline) p50 / p99 / max, the slowdown (stop
+/// duration filtered / Cartesian-only) p50 / p99 / max, and how often the Cartesian-only plan
+/// broke a joint acceleration or jerk limit. Reports; never asserts.
+///   bench_servo_stops [cases per model = 200]
+///   bench_servo_stops count <cycles> <0|1>   (callgrind: updates without / with the filter)
+#include <lieact/control/servo.hpp>
+#include <lieact/kinematics/models/panda.hpp>
+#include <lieact/kinematics/models/rv6s.hpp>
+#include <lieact/kinematics/models/rv6sl.hpp>
+#include <lieact/kinematics/models/ur5.hpp>
+#include <lieact_test/test.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+namespace {
+
+using namespace lieact;
+using namespace lieact::control;
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t i = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+  return v[std::min(i, v.size() - 1)];
+}
+
+double to_polyline(const Vec3<double>& p, const std::vector<Vec3<double>>& line) {
+  double best = 1e300;
+  for (std::size_t k = 0; k + 1 < line.size(); ++k) {
+    const Vec3<double> d = line[k + 1] - line[k];
+    const double l2 = d.squaredNorm();
+    double t = l2 > 0.0 ? (p - line[k]).dot(d) / l2 : 0.0;
+    t = std::clamp(t, 0.0, 1.0);
+    best = std::min(best, (line[k] + t * d - p).norm());
+  }
+  if (line.size() == 1) best = (p - line[0]).norm();
+  return best;
+}
+
+template <int N>
+struct Joints {  // finite-difference rate check of one sample stream
+  JointVector<double, N> q[4];
+  void restart(const JointVector<double, N>& x) {
+    for (auto& h : q) h = x;
+  }
+  double push(const JointVector<double, N>& x, const JointLimits<double, N>& l, double dt) {
+    q[3] = q[2];
+    q[2] = q[1];
+    q[1] = q[0];
+    q[0] = x;
+    double r = 0.0;
+    for (int i = 0; i < N; ++i) {
+      const double a = (q[0](i) - 2.0 * q[1](i) + q[2](i)) / (dt * dt);
+      const double j = (q[0](i) - 3.0 * q[1](i) + 3.0 * q[2](i) - q[3](i)) / (dt * dt * dt);
+      r = std::max({r, std::fabs(a) / l.acceleration(i), std::fabs(j) / l.jerk(i)});
+    }
+    return r;
+  }
+};
+
+template <int N>
+void bench_model(const RobotModel<double, N>& m, int cases, std::uint64_t salt, double user_scale) {
+  using Servo = CartesianServo<double, N>;
+  lieact::test::Rng rng(0x5e7f0ull ^ salt);
+  std::vector<double> dev, slow, cart_ratio;
+  int broke = 0;
+  static Servo a(Servo::Config::for_model(m));
+  static Servo b(Servo::Config::for_model(m));
+  for (int c = 0; c < cases; ++c) {
+    typename Servo::Config cfg = Servo::Config::for_model(m, 4000000);
+    const double k = user_scale;
+    cfg.motion.v_lin *= k;
+    cfg.motion.a_lin *= k;
+    cfg.motion.j_lin *= k;
+    cfg.motion.v_ang *= k;
+    cfg.motion.a_ang *= k;
+    cfg.motion.j_ang *= k;
+    typename Servo::Config cart = cfg;
+    cart.joint_filter = false;
+    a = Servo(cart);
+    b = Servo(cfg);
+    const double dt = 0.004;
+    const SE3d start = a.command_pose();
+    Vec3<double> dir(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-0.5, 0.5));
+    dir /= dir.norm();
+    const double speed = rng.uniform(0.05, 0.5) * cfg.motion.v_lin;
+    ServoInput<double> in;
+    in.guard = false;  // the stop under test is the commanded one
+    in.target_twist.setZero();
+    in.target_twist.tail<3>() = speed * dir;
+    ServoOutput<double, N> oa, ob;
+    const int stop_at = 50 + static_cast<int>(rng.below(150));
+    Joints<N> ja;
+    ja.restart(m.ready);
+    double worst_cart = 0.0;
+    std::vector<Vec3<double>> path_a;
+    std::vector<Vec3<double>> path_b;
+    int rest_a = -1, rest_b = -1;
+    for (int t = 0; t < 3000 && (rest_a < 0 || rest_b < 0); ++t) {
+      in.target = SE3d(start.rotation(), Vec3<double>(start.translation() + (speed * dt * t) * dir));
+      if (t == stop_at) {
+        a.protective_stop();
+        b.protective_stop();
+      }
+      a.update(in, oa);
+      b.update(in, ob);
+      worst_cart = std::max(worst_cart, ja.push(oa.q, m.limits, dt));
+      if (t >= stop_at) {
+        path_a.push_back(m.chain.forward_tool(oa.q).translation());
+        path_b.push_back(m.chain.forward_tool(ob.q).translation());
+        if (rest_a < 0 && oa.result == ServoResult::Stopped && oa.qd.norm() < 1e-9) rest_a = t - stop_at;
+        if (rest_b < 0 && ob.result == ServoResult::Stopped && ob.qd.norm() < 1e-9) rest_b = t - stop_at;
+      }
+    }
+    double d = 0.0;
+    for (const auto& p : path_b) d = std::max(d, to_polyline(p, path_a));
+    dev.push_back(d);
+    if (rest_a > 0 && rest_b > 0) slow.push_back(static_cast<double>(rest_b) / static_cast<double>(rest_a));
+    cart_ratio.push_back(worst_cart);
+    if (worst_cart > 1.0 + 1e-9) ++broke;
+  }
+  std::printf("| %s | %.0f x | %d | %.2e / %.2e / %.2e | %.3f / %.3f / %.3f | %d (%.2f x max) |\n", m.name, user_scale, cases,
+              quantile(dev, 0.5), quantile(dev, 0.99), quantile(dev, 1.0), quantile(slow, 0.5), quantile(slow, 0.99),
+              quantile(slow, 1.0), broke, quantile(cart_ratio, 1.0));
+}
+
+int count(int cycles, bool filter) {
+  using Servo = CartesianServo<double, 6>;
+  typename Servo::Config cfg = Servo::Config::for_model(models::ur5<double>());
+  cfg.joint_filter = filter;
+  static Servo s(cfg);
+  const SE3d start = s.command_pose();
+  ServoInput<double> in;
+  ServoOutput<double, 6> out;
+  for (int k = 0; k < cycles; ++k) {
+    const double t = 0.004 * k;
+    in.target = SE3d(start.rotation(), Vec3<double>(start.translation() + Vec3<double>(0.1 * std::sin(t), 0.1 - 0.1 * std::cos(t), 0.0)));
+    in.target_twist << 0.0, 0.0, 0.0, 0.1 * std::cos(t), 0.1 * std::sin(t), 0.0;
+    s.update(in, out);
+  }
+  return out.q.allFinite() ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc >= 4 && std::strcmp(argv[1], "count") == 0) return count(std::atoi(argv[2]), std::atoi(argv[3]) != 0);
+  const int cases = argc >= 2 ? std::atoi(argv[1]) : 200;
+  std::printf("| model | user Cartesian limits | cases | stop path deviation (m) p50 / p99 / max | stop slowdown p50 / p99 / max | Cartesian-only stops over a joint acc/jerk limit |\n");
+  std::printf("|---|---|---|---|---|---|\n");
+  for (const double k : {1.0, 2.0}) {
+    bench_model(models::ur5<double>(), cases, 1, k);
+    bench_model(models::rv6s<double>(), cases, 2, k);
+    bench_model(models::rv6sl<double>(), cases, 3, k);
+    bench_model(models::panda<double>(), cases, 4, k);
+  }
+  return 0;
+}
