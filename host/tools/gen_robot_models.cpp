@@ -2,6 +2,7 @@
 // <data dir>/<id>.lieact.json overlay (and the model file it names). The committed headers in
 // firmware/include/lieact/kinematics/models/ are its output; a host test regenerates them into
 // the build tree and compares.
+#include <lieact/host/tool_main.hpp>
 #include <lieact/host/robot_model.hpp>
 
 #include <nlohmann/json.hpp>
@@ -11,7 +12,7 @@
 #include <fstream>
 #include <set>
 
-int main(int argc, char** argv) {
+static int tool_main(int argc, char** argv) {
   if (argc != 3) {
     std::fprintf(stderr, "usage: %s <data dir> <output dir>\n", argv[0]);
     return 2;
@@ -49,4 +50,8 @@ int main(int argc, char** argv) {
     std::printf("wrote %s\n", target.string().c_str());
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return lieact::host::guarded_main("gen_robot_models", [&] { return tool_main(argc, argv); });
 }

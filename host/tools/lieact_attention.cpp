@@ -9,6 +9,7 @@
 // (frame,total_ms,<stage>_ms...,io_ms; total_ms is the sum of the stage columns; io_ms, the
 // decoding and the outputs, is not part of it) and annotated.avi; a progress line on stderr.
 // Exit status: 0 done, 1 bad input (file, codec, frames, camera), 2 bad usage.
+#include <lieact/host/tool_main.hpp>
 #include <lieact/host/attention/pipeline.hpp>
 #include <lieact/wire/codec.hpp>
 
@@ -60,7 +61,7 @@ const char* source_name(FeatureSource s) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int tool_main(int argc, char** argv) {
   std::string video, out_dir, cascade = LIEACT_DEFAULT_CASCADE, tracker = "ncc";
   int camera = -1;
   long max_frames = -1;
@@ -219,4 +220,8 @@ int main(int argc, char** argv) {
   }
   if (!quiet) std::fprintf(stderr, "\rlieact_attention: %ld frames of '%s' done -> %s\n", k, name.c_str(), out_dir.c_str());
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return lieact::host::guarded_main("lieact_attention", [&] { return tool_main(argc, argv); });
 }

@@ -12,8 +12,15 @@
 //   lieact_hil --board m4f --qemu-run <qemu-run.sh> --image <lieact_controller.elf> [opts]
 //   lieact_hil --board linux --controller <lieact_controller> [opts]
 //   opts: --report <dir>  --seed <n>  --speed <m/s, default 0.05>
+//         --pace controller|host  (default controller: the scenario advances with the
+//         controller's own time, read from the status stream's stamps, so a loaded host that
+//         delays the stream delays the scenario with it; host: real time, the old run)
+// Exit status: 0 every check passed; 1 a check failed; 2 bad arguments or setup (no
+// controller, no connection, no sync); 3 the link was lost or the controller reset during
+// the scenario (one line says so; the checks and the report cover what was received).
 #include <lieact/host/child_process.hpp>
 #include <lieact/host/report.hpp>
+#include <lieact/host/tool_main.hpp>
 #include <lieact/host/stream/link.hpp>
 #include <lieact/host/stream/scenario.hpp>
 #include <lieact/host/stream/session.hpp>
@@ -59,6 +66,7 @@ struct Options {
   std::string qemu_run, image, controller, report_dir;
   std::uint64_t seed = 20261213;
   double speed = 0.05;
+  bool pace_host = false;  ///< --pace host: the scenario in host real time
 };
 
 /// The temporary directory of the UART socket: removed on every exit path (die() included).
@@ -105,6 +113,11 @@ Options parse(int argc, char** argv) {
     else if (a == "--report") o.report_dir = next();
     else if (a == "--seed") o.seed = unsigned_arg(a, next());
     else if (a == "--speed") o.speed = number_arg(a, next());
+    else if (a == "--pace") {
+      const std::string v = next();
+      if (v != "controller" && v != "host") die("--pace is controller or host");
+      o.pace_host = v == "host";
+    }
     else die("unknown argument " + a + " (see the file comment of host/tools/lieact_hil.cpp)");
   }
   if (o.board == "m4f" && (o.qemu_run.empty() || o.image.empty())) die("--board m4f needs --qemu-run and --image");
@@ -163,8 +176,8 @@ std::string phase_at(double t) {
 
 int run(int argc, char** argv) {
   const Options o = parse(argc, argv);
-  std::printf("lieact_hil: board %s, seed %llu, target speed %.3f m/s\n", o.board.c_str(),
-              static_cast<unsigned long long>(o.seed), o.speed);
+  std::printf("lieact_hil: board %s, seed %llu, target speed %.3f m/s, paced by %s time\n", o.board.c_str(),
+              static_cast<unsigned long long>(o.seed), o.speed, o.pace_host ? "host" : "controller");
   ::signal(SIGPIPE, SIG_IGN);
 
   char dir_tmpl[] = "/tmp/lieact-hil-XXXXXX";
@@ -244,10 +257,23 @@ int run(int argc, char** argv) {
   const Eigen::Quaterniond q0(rows.back().rot);
   std::printf("lieact_hil: start pose tool origin (%.4f, %.4f, %.4f) m\n", p0.x(), p0.y(), p0.z());
 
-  // ---- the scenario, played in host time, features stamped in controller time ----
+  // ---- the scenario, played in controller time (or host time, --pace host), features
+  // stamped in controller time ----
   std::vector<SentTarget> sent;
-  const TimeNs t_start = st::host_now();
   auto ctrl_now = [&]() { return session.controller_now().value_or(0); };
+  // The controller's progress as its status stream shows it: the newest status stamp plus the
+  // host time since it arrived, at most two status intervals (so the clock stops with the
+  // stream when the controller or its link falls behind, and the scenario waits for it).
+  const TimeNs status_gap = (o.board == "m4f" ? 2 : 1) * static_cast<TimeNs>(0.00711 * 1e9);
+  auto pace_now = [&]() -> TimeNs {
+    if (o.pace_host || rows.empty()) return st::host_now();
+    const StatusRow& r = rows.back();
+    const TimeNs since = st::host_now() - r.host;
+    return r.s.time + std::min(since, 2 * status_gap);
+  };
+  const TimeNs t_start = pace_now();
+  const TimeNs c_start = o.pace_host ? 0 : t_start;  // controller time of the scenario's start
+  std::string link_lost;  ///< what ended the link during the scenario (empty: it held)
   auto feature = [&](const Eigen::Vector3d& p, TimeNs age, const std::string& label) {
     st::Step s;
     s.kind = st::StepKind::Feature;
@@ -272,10 +298,25 @@ int run(int argc, char** argv) {
   int malformed_sent = 0, stop_phase_features = 0;
   bool rejections_sent = false, stop_sent = false, reset_sent = false;
   const TimeNs tick = 10 * kMs;  // 100 Hz features
+  struct Flood {
+    std::string name;
+    TimeNs stop_ctrl = 0;   ///< controller time when the write of the stop had returned
+    TimeNs start_ctrl = 0;  ///< controller time when the burst began
+    std::uint32_t marker_seq = 0;  ///< heartbeat sent just before the stop (its arrival is seen in last_sequence)
+    std::size_t bytes = 0;
+    double reaction_ms = 1e9;
+  };
+  std::vector<Flood> floods;
+  std::optional<lieact::wire::Status<double>> before_floods;
+  auto wait_until = [&](TimeNs due) {
+    for (TimeNs now = pace_now(); now < due; now = pace_now())
+      if (!session.pump(std::min<TimeNs>(due - now, 5 * kMs)))
+        throw st::LinkError(child->exited() ? "the controller exited during the scenario"
+                                            : "the controller closed the link during the scenario");
+  };
+  try {
   for (TimeNs k = 0;; ++k) {
-    const TimeNs due = t_start + k * tick;
-    while (st::host_now() < due)
-      if (!session.pump(due - st::host_now())) break;
+    wait_until(t_start + k * tick);
     const double t = static_cast<double>(k * tick) * 1e-9;
     if (t >= 11.5) break;
     if (t < 0.5) target = p0;
@@ -338,16 +379,7 @@ int run(int argc, char** argv) {
   // ---- floods (issue 13: a stop always wins): each while the arm moves toward a target 3 cm
   // away, one burst of input and a stop behind it; the reaction is measured from the moment the
   // host's write of the stop returned. A reset and a pause follow each one.
-  const std::optional<lieact::wire::Status<double>> before_floods = session.last_status();
-  struct Flood {
-    std::string name;
-    TimeNs stop_ctrl = 0;   ///< controller time when the write of the stop had returned
-    TimeNs start_ctrl = 0;  ///< controller time when the burst began
-    std::uint32_t marker_seq = 0;  ///< heartbeat sent just before the stop (its arrival is seen in last_sequence)
-    std::size_t bytes = 0;
-    double reaction_ms = 1e9;
-  };
-  std::vector<Flood> floods;
+  before_floods = session.last_status();
   std::uint64_t rng = o.seed ^ 0x9E3779B97F4A7C15ull;
   auto next_rand = [&rng]() {
     rng ^= rng << 13;
@@ -355,11 +387,7 @@ int run(int argc, char** argv) {
     rng ^= rng << 17;
     return rng;
   };
-  auto pump_for = [&](TimeNs d) {
-    const TimeNs until = st::host_now() + d;
-    while (st::host_now() < until)
-      if (!session.pump(until - st::host_now())) break;
-  };
+  auto pump_for = [&](TimeNs d) { wait_until(pace_now() + d); };
   for (int f = 0; f < 3; ++f) {
     Flood fl;
     // The Linux controller reads its socket at memory speed: the issue's flood sizes. The M4F
@@ -404,9 +432,19 @@ int run(int argc, char** argv) {
     pump_for(200 * kMs);
     floods.push_back(fl);
   }
+  } catch (const std::exception& e) {
+    link_lost = e.what();
+    std::fflush(stdout);
+    std::fprintf(stderr, "lieact_hil: link lost during the scenario: %s (checks and report cover what was received)\n",
+                 link_lost.c_str());
+  }
   // Let the controller finish its cycles and print its report.
-  while (!child->exited()) {
-    if (!session.pump(50 * kMs)) break;
+  try {
+    while (link_lost.empty() && !child->exited()) {
+      if (!session.pump(50 * kMs)) break;
+    }
+  } catch (const std::exception& e) {
+    link_lost = e.what();
   }
   const int code = child->wait(60 * kS);
   const std::string out = child->output();
@@ -433,8 +471,12 @@ int run(int argc, char** argv) {
   bool have_rest = false;
   Eigen::Vector3d stopped_at = Eigen::Vector3d::Zero();
   std::vector<double> ts, ex, ey, ez, ax, ay, az, err;
+  // Scenario time of a status: controller time since the start (host time with --pace host).
+  auto t_of = [&](const StatusRow& r) {
+    return static_cast<double>(o.pace_host ? r.host - t_start : r.s.time - c_start) * 1e-9;
+  };
   for (const auto& r : rows) {
-    const double th = static_cast<double>(r.host - t_start) * 1e-9;
+    const double th = t_of(r);
     for (int i = 0; i < 6; ++i) {
       const double q = r.s.q[static_cast<std::size_t>(i)], qd = r.s.qd[static_cast<std::size_t>(i)];
       q_margin = std::min({q_margin, q - model.limits.lower(i), model.limits.upper(i) - q});
@@ -483,7 +525,7 @@ int run(int argc, char** argv) {
     std::map<std::string, int> bad_input;
     for (const auto& r : rows)
       if ((r.s.faults & lieact::wire::fault::kBadInput) != 0u)
-        ++bad_input[phase_at(static_cast<double>(r.host - t_start) * 1e-9)];
+        ++bad_input[phase_at(t_of(r))];
     if (rows.size() > 10) {
       const auto& f = rows[5];
       const auto& l = rows.back();
@@ -501,11 +543,13 @@ int run(int argc, char** argv) {
     for (const auto& r : rows)
       if (static_cast<double>(r.s.time) >= worst_t) {
         std::printf("lieact_hil: largest commanded-rate ratio at t = %.3f s (%s)\n",
-                    static_cast<double>(r.host - t_start) * 1e-9, phase_at(static_cast<double>(r.host - t_start) * 1e-9).c_str());
+                    t_of(r), phase_at(t_of(r)).c_str());
         break;
       }
   }
   const double lag_tol = 0.25 * o.speed + 0.005;  // 0.25 s of travel plus 5 mm
+  add("link held to the end of the scenario", link_lost.empty() ? 0 : 1, 0, "", link_lost.empty(),
+      link_lost.empty() ? "" : "lost: " + link_lost);
   add("controller exit status", code, 0, "", code == 0, "0 = its own limit monitor saw no excess");
   add("status frames received", static_cast<double>(rows.size()), 1000, "", rows.size() >= 1000);
   add("tracking lag while moving", lag_max * 1e3, lag_tol * 1e3, "mm", lag_max <= lag_tol,
@@ -635,20 +679,19 @@ int run(int argc, char** argv) {
   }
   std::printf(failed == 0 ? "lieact_hil: PASS (%d checks)\n" : "lieact_hil: FAIL (%d checks failed)\n",
               failed == 0 ? static_cast<int>(checks.size()) : failed);
+  if (!link_lost.empty()) return 3;
   return failed == 0 ? 0 : 1;
 }
 
 int main(int argc, char** argv) {
-  // A link that fails (the controller exited or reset the connection) is reported, not an
-  // uncaught exception (exit 2, temporary directory removed).
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fflush(stdout);
-    if (g_child != nullptr) {
-      static_cast<void>(g_child->wait(5 * kS));
-      std::cerr << g_child->output();
-    }
-    die(std::string("link failed: ") + e.what());
+  // A link that fails outside the scenario (the controller exited or reset the connection
+  // during the clock sync or the final drain) is one line and exit 3, not an uncaught
+  // exception; the controller's output is shown and the temporary directory removed.
+  const int rc = lieact::host::guarded_main("lieact_hil", [&] { return run(argc, argv); });
+  if (rc == lieact::host::kExitError && g_child != nullptr) {
+    static_cast<void>(g_child->wait(5 * kS));
+    std::cerr << g_child->output();
   }
+  remove_tmp();
+  return rc;
 }

@@ -1,12 +1,13 @@
 // lieact_keygen: writes a new wire v2 pre-shared key file (docs/wire.md, "Key provisioning").
 // Usage: lieact_keygen <file> <key_id> [bytes=32]
+#include <lieact/host/tool_main.hpp>
 #include <lieact/host/session_key.hpp>
 
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
-int main(int argc, char** argv) {
+static int tool_main(int argc, char** argv) {
   if (argc < 3 || argc > 4) {
     std::fprintf(stderr, "usage: lieact_keygen <file> <key_id> [bytes=32]\n");
     return 2;
@@ -32,4 +33,8 @@ int main(int argc, char** argv) {
   }
   std::printf("lieact_keygen: wrote %s (key_id 0x%08lx, %lu bytes, mode 0600)\n", argv[1], id, bytes);
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return lieact::host::guarded_main("lieact_keygen", [&] { return tool_main(argc, argv); });
 }

@@ -12,6 +12,7 @@
 // when the link worked, the whole scenario was sent and the controller answered at least one
 // clock request (or --sync 0); 1 otherwise (also when the controller closed the link before
 // the scenario's end, or the link failed), 2 on bad usage.
+#include <lieact/host/tool_main.hpp>
 #include <lieact/host/stream/link.hpp>
 #include <lieact/host/stream/scenario.hpp>
 #include <lieact/host/stream/session.hpp>
@@ -51,7 +52,7 @@ std::uint64_t unsigned_arg(const std::string& opt, const std::string& v) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int tool_main(int argc, char** argv) {
   namespace ls = lieact::host::stream;
   std::string link_spec;
   std::string scenario = "all";
@@ -115,4 +116,8 @@ int main(int argc, char** argv) {
     std::cerr << "lieact_stream: " << e.what() << "\n";
     return 1;
   }
+}
+
+int main(int argc, char** argv) {
+  return lieact::host::guarded_main("lieact_stream", [&] { return tool_main(argc, argv); });
 }

@@ -17,6 +17,7 @@
 //   lieact_timing [--period-us <us>]... [--cycles <n>] [--out <dir>] [--priority <1..99>]
 //                 [--cpu <n>] [--no-cyclictest] [--cyclictest <path>]
 //                 [--m4f-image <elf> --qemu-run <qemu-run.sh> [--m4f-cycles <n>]]
+#include <lieact/host/tool_main.hpp>
 #include "../../boards/apps/controller_node.hpp"
 
 #include <lieact/board/periodic_runner.hpp>
@@ -488,7 +489,7 @@ std::string ratio(double a, double b) { return b > 0 ? fmt("%.2f", a / b) : std:
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int tool_main(int argc, char** argv) {
   lieact_board_set_args(argc, argv);
   ::signal(SIGPIPE, SIG_IGN);
   const Options o = parse(argc, argv);
@@ -632,4 +633,8 @@ int main(int argc, char** argv) {
   if (!rep::write_text_file(dir + "/timing.md", md.str())) die("cannot write " + dir + "/timing.md");
   std::printf("lieact_timing: report %s/timing.md\n", dir.c_str());
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return lieact::host::guarded_main("lieact_timing", [&] { return tool_main(argc, argv); });
 }

@@ -3,6 +3,7 @@
 // detection rate of each (objects found within 2 px at the right rotation / objects present).
 //   lieact_workspace_bench <opencv-doc data dir> [frames]
 // Prints a markdown table (tests/bench/run-perception-bench.sh puts it in its report).
+#include <lieact/host/tool_main.hpp>
 #include <lieact/host/attention/workspace_scenario.hpp>
 
 #include <algorithm>
@@ -41,7 +42,7 @@ struct Series {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int tool_main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr, "usage: lieact_workspace_bench <opencv-doc data dir> [frames]\n");
     return 2;
@@ -101,4 +102,8 @@ int main(int argc, char** argv) {
   std::printf("| - of which flow + attention map | %.2f | %.2f | %.2f | - |\n", early.ms[early.ms.size() / 2],
               early.ms[static_cast<std::size_t>(std::round(0.99 * (early.ms.size() - 1)))], early.ms.back());
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return lieact::host::guarded_main("lieact_workspace_bench", [&] { return tool_main(argc, argv); });
 }
