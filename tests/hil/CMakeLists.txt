@@ -7,6 +7,11 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_hil AND TARGET lieact_controll
     COMMAND lieact_hil --board linux --controller $<TARGET_FILE:lieact_controller>
             --report ${CMAKE_BINARY_DIR}/reports/hil-linux)
   set_tests_properties(hil_linux PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
+  # The same beside two CPU hogs, 2 runs (docs/hil.md, "Under load"; 10 by hand).
+  add_test(NAME hil_linux_loaded
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-loaded.sh 2 $<TARGET_FILE:lieact_hil> --board linux
+            --controller $<TARGET_FILE:lieact_controller>)
+  set_tests_properties(hil_linux_loaded PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS under load")
 endif()
 
 if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
@@ -17,4 +22,8 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
             --board m4f --qemu-run ${LIEACT_QEMU_RUN} --image $<TARGET_FILE:lieact_controller>
             --report ${CMAKE_BINARY_DIR}/reports/hil-m4f)
   set_tests_properties(hil_m4f PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
+  add_test(NAME hil_m4f_loaded
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-loaded.sh 2 ${LIEACT_HOST_TOOLS_DIR}/lieact_hil
+            --board m4f --qemu-run ${LIEACT_QEMU_RUN} --image $<TARGET_FILE:lieact_controller>)
+  set_tests_properties(hil_m4f_loaded PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS under load")
 endif()

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The HIL under host load (docs/hil.md, "Under load"): starts two CPU hogs beside the run
+# (busy loops, bounded in time by `timeout` and stopped by their PIDs at the end), then runs the
+# HIL command <runs> times in a row; prints one line per run and exits 0 only if all passed.
+#   run-loaded.sh <runs> <hil command> [args ...]
+# CI runs 2 runs (hil_*_loaded); the check is 10: run-loaded.sh 10 <same command>.
+set -u
+runs=$1; shift
+if ! [[ "$runs" =~ ^[1-9][0-9]*$ ]]; then echo "run-loaded: <runs> must be a positive integer" >&2; exit 2; fi
+if [ ! -x "$1" ]; then echo "run-loaded: $1 not found or not executable" >&2; exit 2; fi
+bound=$((runs * 300))
+hogs=()
+for _ in 1 2; do
+  timeout "$bound" sh -c 'while :; do :; done' &
+  hogs+=($!)
+done
+stop_hogs() { for p in "${hogs[@]}"; do kill "$p" 2>/dev/null; done; wait "${hogs[@]}" 2>/dev/null; }
+trap stop_hogs EXIT
+passed=0
+for i in $(seq 1 "$runs"); do
+  log=$(mktemp "${TMPDIR:-/tmp}/lieact-hil-loaded.XXXXXX")
+  "$@" >"$log" 2>&1
+  rc=$?
+  if [ "$rc" -eq 0 ] && grep -q "lieact_hil: PASS" "$log"; then
+    passed=$((passed + 1))
+    echo "run-loaded: run $i/$runs PASS"
+  else
+    echo "run-loaded: run $i/$runs FAIL (exit $rc)"
+    grep -E "FAIL|lieact_hil: (link|error)" "$log" | head -n 20
+  fi
+  rm -f "$log"
+done
+echo "run-loaded: $passed of $runs runs passed beside two CPU hogs"
+[ "$passed" -eq "$runs" ] && echo "lieact_hil: PASS under load" 
+[ "$passed" -eq "$runs" ]
