@@ -110,19 +110,11 @@ inline control::ControlConfig<Scalar, kJoints> controller_config(const NodeOptio
   // The board's own cycle budget: a cycle longer than half the period counts as an overrun.
   c.cycle_budget_ns = o.period_ns / 2;
   c.late_tolerance_ns = o.period_ns / 2;
-  // The arm's joint acceleration and jerk limits are hard limits of the drive: keep them in
-  // the joint rescaling too (the Cartesian limits of the model alone do not bound them near
-  // the edges of the workspace).
-  c.limit_joint_acceleration = false;
-  c.limit_joint_jerk = false;
-  // Cartesian limits consistent with the joint rates over the working region (lever arms up to
-  // about 0.7 m from each joint axis): the model's own Cartesian limits (2 m/s^2, 20 m/s^3)
-  // would ask the first joints for more than their 2.2 rad/s^2 and 44 rad/s^3.
-  c.motion.a_lin = Scalar(0.6);
-  c.motion.j_lin = Scalar(6);
-  c.motion.v_ang = Scalar(1.0);
-  c.motion.a_ang = Scalar(1.0);
-  c.motion.j_ang = Scalar(10);
+  // The arm's joint limits (the RV-6S model's own) hold for every set-point through the
+  // servo's joint filter, whatever the Cartesian limits ask (docs/control.md, "Joint limits
+  // that always hold"); the Cartesian limits are the model's own (1 m/s, 2 m/s^2, 20 m/s^3;
+  // 1.5 rad/s, 3 rad/s^2, 30 rad/s^3): what a user of the arm would set (docs/hil.md).
+  c.joint_filter = true;
   return c;
 }
 

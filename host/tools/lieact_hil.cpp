@@ -194,7 +194,7 @@ int run(int argc, char** argv) {
 
   // Scenario length: ~16.5 s after the sync (11.5 s tracking, stop, reset; then three floods); the controller runs a little longer and then exits.
   const double period_s = 0.00711;
-  const int cycles = static_cast<int>(19.5 / period_s);
+  const int cycles = static_cast<int>(21.0 / period_s);
   std::vector<std::string> args, env;
   if (o.board == "m4f") {
     args = {o.qemu_run, "mps2-an386", o.image, "cycles=" + std::to_string(cycles)};
@@ -376,7 +376,7 @@ int run(int argc, char** argv) {
     }
     feature(target, 0, "target " + phase_at(t));
   }
-  // ---- floods (issue 13: a stop always wins): each while the arm moves toward a target 3 cm
+  // ---- floods (issue 13: a stop always wins): each while the arm moves toward a target 10 cm
   // away, one burst of input and a stop behind it; the reaction is measured from the moment the
   // host's write of the stop returned. A reset and a pause follow each one.
   before_floods = session.last_status();
@@ -401,7 +401,9 @@ int run(int argc, char** argv) {
     fl.name = f == 0   ? "features (" + std::to_string(n_features) + " frames)"
               : f == 1 ? "line noise (" + std::to_string(n_noise) + " B)"
                        : "commands (30 resets, " + std::to_string(n_targets) + " targets)";
-    const Eigen::Vector3d goal = p0 + Eigen::Vector3d(f % 2 == 0 ? 0.03 : -0.03, 0, 0);
+    // 10 cm away: with the model's own Cartesian limits (2 m/s^2, 20 m/s^3) the arm is still
+    // accelerating when the burst goes in.
+    const Eigen::Vector3d goal = p0 + Eigen::Vector3d(f % 2 == 0 ? 0.10 : -0.10, 0, 0);
     for (int k = 0; k < 20; ++k) {  // 200 ms: accelerating toward the goal
       feature(goal, 0, "flood approach");
       pump_for(10 * kMs);
@@ -427,8 +429,16 @@ int run(int argc, char** argv) {
     simple(st::StepKind::Stop);
     fl.stop_ctrl = ctrl_now();
     fl.bytes = static_cast<std::size_t>(link.bytes_sent() - sent0);
-    pump_for(700 * kMs);  // the stop runs to rest
+    // The stop runs to rest (the joints within their own limits: up to a few hundred ms more
+    // than the Cartesian stop), then a reset and 200 ms: each waited for in controller time.
+    auto wait_state = [&](lieact::wire::WireState want, TimeNs most) {
+      const TimeNs until = pace_now() + most;
+      while (pace_now() < until && !(!rows.empty() && rows.back().s.state == want)) wait_until(pace_now() + 5 * kMs);
+    };
+    pump_for(300 * kMs);
+    wait_state(lieact::wire::WireState::Stopped, 3 * kS);
     simple(st::StepKind::Reset);
+    wait_state(lieact::wire::WireState::Idle, 1 * kS);
     pump_for(200 * kMs);
     floods.push_back(fl);
   }

@@ -5,9 +5,9 @@
 /// at a random cycle. Two servos see the same inputs: the Cartesian-only plan (joint_filter
 /// off: the generator's stop, joints not limited in acceleration / jerk) and the filtered one.
 /// Reported: the path deviation of the filtered stop (distance of each tool position, from the
-/// stop to rest, to the Cartesian-only stop's polyline) p50 / p99 / max, the slowdown (stop
-/// duration filtered / Cartesian-only) p50 / p99 / max, and how often the Cartesian-only plan
-/// broke a joint acceleration or jerk limit. Reports; never asserts.
+/// stop to rest, to the polyline of the Cartesian stop its own generator planned) p50 / p99 /
+/// max, the slowdown (time to rest filtered / Cartesian-only) p50 / p99 / max, and how often the
+/// Cartesian-only plan broke a joint acceleration or jerk limit. Reports; never asserts.
 ///   bench_servo_stops [cases per model = 200]
 ///   bench_servo_stops count <cycles> <0|1>   (callgrind: updates without / with the filter)
 #include <lieact/control/servo.hpp>
@@ -118,7 +118,7 @@ void bench_model(const RobotModel<double, N>& m, int cases, std::uint64_t salt, 
       b.update(in, ob);
       worst_cart = std::max(worst_cart, ja.push(oa.q, m.limits, dt));
       if (t >= stop_at) {
-        path_a.push_back(m.chain.forward_tool(oa.q).translation());
+        path_a.push_back(b.generator().pose().translation());  // the filtered servo's own Cartesian stop
         path_b.push_back(m.chain.forward_tool(ob.q).translation());
         if (rest_a < 0 && oa.result == ServoResult::Stopped && oa.qd.norm() < 1e-9) rest_a = t - stop_at;
         if (rest_b < 0 && ob.result == ServoResult::Stopped && ob.qd.norm() < 1e-9) rest_b = t - stop_at;

@@ -250,7 +250,8 @@ class CartesianServo {
   const Pose& command_pose() const noexcept { return cmd_pose_; }
   P speed_override() const noexcept { return override_; }
   bool stopping() const noexcept { return gen_.stopping(); }
-  bool at_rest() const noexcept { return gen_.at_rest(); }
+  /// The generator at rest and, with the joint filter, the joints too.
+  bool at_rest() const noexcept { return gen_.at_rest() && (!filtering() || filter_settled()); }
   S period_s() const noexcept { return period_; }
   P plan_period_s() const noexcept { return period_p_; }
 
@@ -267,13 +268,42 @@ class CartesianServo {
  private:
   static constexpr bool kCycleUnits = !std::is_same_v<S, P>;  ///< rescale with CycleLimits
   bool filtering() const noexcept { return !kCycleUnits && cfg_.joint_filter; }
+  /// The limits the joint filter plans with: below each rate limit by 1e-6 of it plus what the
+  /// rounding of the samples can add to their finite differences (an ulp of the largest joint
+  /// value |q|max per sample: 2, 4, 8 ulp / dt, dt^2, dt^3 for velocity, acceleration, jerk;
+  /// 1e-8 of a jerk limit for double at 1 ms, up to 18 % for float at 7 ms), at most half of
+  /// the limit. So the samples' own rates stay below the limits, not only the plan's.
+  static JointArray<motion::AxisLimits<S>, N> filter_limits(const Config& c, S dt) noexcept {
+    using T = ScalarTraits<S>;
+    JointArray<motion::AxisLimits<S>, N> l{};
+    if constexpr (!kCycleUnits) {
+      const S keep = motion::lit<S>(1.0 - 1e-6);
+      for (int i = 0; i < N; ++i) {
+        const S qmax = motion::max_of(T::abs(c.model.limits.lower(i)), T::abs(c.model.limits.upper(i)));
+        const S ulp = T::epsilon() * qmax;
+        auto reserve = [&](S lim, S noise) {
+          const S r = keep * lim - noise;
+          return r > motion::lit<S>(0.5) * lim ? r : motion::lit<S>(0.5) * lim;
+        };
+        l[static_cast<std::size_t>(i)] = {reserve(c.model.limits.velocity(i), S(2) * ulp / dt),
+                                          reserve(c.model.limits.acceleration(i), S(4) * ulp / (dt * dt)),
+                                          reserve(c.model.limits.jerk(i), S(8) * ulp / (dt * dt * dt))};
+      }
+    } else {
+      (void)c;
+      (void)dt;
+    }
+    return l;
+  }
   S filter_joint(int i, S goal, S u) noexcept;
-  /// The filter has caught up with the reference and rests (within 1e-9 rad, 1e-9 rad/s).
+  /// The filter has caught up with the reference and rests: within 1e-9 rad plus 64 ulp of
+  /// the joint value, and that per period in velocity.
   bool filter_settled() const noexcept {
-    const S tol = ::lieact::detail::lit<S>(1e-9);
+    using T = ScalarTraits<S>;
     for (int i = 0; i < N; ++i) {
       const motion::AxisState<S>& x = fx_[static_cast<std::size_t>(i)];
-      if (ScalarTraits<S>::abs(x.p - js_.q(i)) > tol || ScalarTraits<S>::abs(x.v) > tol) return false;
+      const S tol = ::lieact::detail::lit<S>(1e-9) + S(64) * T::epsilon() * (S(1) + T::abs(x.p));
+      if (T::abs(x.p - js_.q(i)) > tol || T::abs(x.v) * period_ > tol) return false;
     }
     return true;
   }
@@ -347,6 +377,7 @@ class CartesianServo {
   Pose last_{};
   Twist<S> last_twist_ = Twist<S>::Zero();
   JointArray<motion::AxisState<S>, N> fx_{};  ///< joint filter state (p = jc_.q)
+  JointArray<motion::AxisLimits<S>, N> flim_ = filter_limits(cfg_, period_);
   JointState<S, N> jc_{};                     ///< commanded joints with the joint filter
 };
 
@@ -369,6 +400,18 @@ void CartesianServo<S, N, P>::apply_increment(const Vec& dq, S& scale_out) noexc
     js_.q = cs_.q;
     scale_out = s;
   } else {
+    if (filtering()) {
+      // The reference may lead the filtered joints by at most 4 periods at the velocity limit:
+      // beyond that the rescale binds and the generator is slowed to what the joints do (the
+      // state injection below), so the lag, and with it the distance from the Cartesian path,
+      // stays bounded.
+      for (int i = 0; i < N; ++i) {
+        const S band = S(4) * cfg_.model.limits.velocity(i) * period_;
+        const S lo = jc_.q(i) - band, hi = jc_.q(i) + band;
+        scale_limits_.lower(i) = lo > cfg_.model.limits.lower(i) ? lo : cfg_.model.limits.lower(i);
+        scale_limits_.upper(i) = hi < cfg_.model.limits.upper(i) ? hi : cfg_.model.limits.upper(i);
+      }
+    }
     const LimitScale<S> ls = limit_scale(scale_limits_, js_, dq, period_);
     S s = ls.error == KinError::None ? ls.scale : S(0);
     if (s > S(1)) s = S(1);
@@ -399,12 +442,7 @@ void CartesianServo<S, N, P>::apply_increment(const Vec& dq, S& scale_out) noexc
 template <typename S, int N, typename P>
 S CartesianServo<S, N, P>::filter_joint(int i, S goal, S u) noexcept {
   const std::size_t k = static_cast<std::size_t>(i);
-  // The filter plans 1e-6 below each rate limit: the rounding of the samples (a few ulp of q)
-  // moves their finite differences by up to 8 eps |q| / dt^3 (jerk), 1e-8 of a jerk limit at
-  // 1 ms; the reserve keeps the samples' own rates below the limits, not only the plan's.
-  const S keep = motion::lit<S>(1.0 - 1e-6);
-  const motion::AxisLimits<S> lim{keep * cfg_.model.limits.velocity(i), keep * cfg_.model.limits.acceleration(i),
-                                  keep * cfg_.model.limits.jerk(i)};
+  const motion::AxisLimits<S>& lim = flim_[k];
   const S dt = period_;
   motion::AxisState<S>& x = fx_[k];
   S j = motion::choose_jerk(x, goal, lim, dt, motion::AxisMode::Track, u);
@@ -452,7 +490,7 @@ ServoResult CartesianServo<S, N, P>::finish(Output& out, ServoResult r, S s) noe
   out.limit_scale = s;
   out.speed_override = to_s(override_);
   if (r == ServoResult::Working || r == ServoResult::Reached) {
-    if (gen_.stopping()) r = gen_.at_rest() ? ServoResult::Stopped : ServoResult::Stopping;
+    if (gen_.stopping()) r = at_rest() ? ServoResult::Stopped : ServoResult::Stopping;
   }
   out.result = r;
   return r;
