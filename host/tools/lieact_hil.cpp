@@ -43,6 +43,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -192,13 +193,19 @@ int run(int argc, char** argv) {
   if (lfd < 0 || ::bind(lfd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(lfd, 1) != 0)
     die("cannot listen on " + sock_path);
 
-  // Scenario length: ~16.5 s after the sync (11.5 s tracking, stop, reset; then three floods); the controller runs a little longer and then exits.
+  // Scenario length: ~17 s of controller time after the sync (11.5 s tracking, stop, reset;
+  // then three floods, each waiting for Stopped / Idle); the controller runs a little longer
+  // (26 s of its own time) and then exits.
   const double period_s = 0.00711;
-  const int cycles = static_cast<int>(21.0 / period_s);
+  const int cycles = static_cast<int>(26.0 / period_s);
   std::vector<std::string> args, env;
   if (o.board == "m4f") {
     args = {o.qemu_run, "mps2-an386", o.image, "cycles=" + std::to_string(cycles)};
     env = {"LIEACT_QEMU_UART=unix:" + sock_path, "LIEACT_QEMU_TIMEOUT=120"};
+    // Paced by controller time, the emulated board keeps its own time: -icount (8 ns per
+    // instruction, sleeping when idle), so a starved emulator slows its clock instead of
+    // starting its cycles late. The real-time run (--pace host) keeps QEMU on the host clock.
+    if (!o.pace_host) env.push_back("LIEACT_QEMU_ICOUNT=3");
   } else {
     args = {o.controller, "--link", "unix:" + sock_path, "cycles=" + std::to_string(cycles)};
   }
@@ -224,6 +231,12 @@ int run(int argc, char** argv) {
   st::SessionOptions so;
   so.seed = o.seed;
   so.heartbeat = 100 * kMs;  // the controller's deadman is 500 ms
+  // Once the scenario runs paced by controller time, the stamps come from the same clock.
+  std::function<std::optional<TimeNs>()> status_clock;
+  so.controller_clock = [&status_clock]() -> std::optional<TimeNs> {
+    if (status_clock) return status_clock();
+    return std::nullopt;
+  };
   st::StreamSession session(link, so);
 
   const auto model = lieact::models::rv6s<double>();
@@ -272,6 +285,7 @@ int run(int argc, char** argv) {
     return r.s.time + std::min(since, 2 * status_gap);
   };
   const TimeNs t_start = pace_now();
+  if (!o.pace_host) status_clock = [&]() -> std::optional<TimeNs> { return pace_now(); };
   const TimeNs c_start = o.pace_host ? 0 : t_start;  // controller time of the scenario's start
   std::string link_lost;  ///< what ended the link during the scenario (empty: it held)
   auto feature = [&](const Eigen::Vector3d& p, TimeNs age, const std::string& label) {
@@ -307,6 +321,14 @@ int run(int argc, char** argv) {
     double reaction_ms = 1e9;
   };
   std::vector<Flood> floods;
+  // The end of a burst's write in controller time: the clock-offset estimate on Linux (the
+  // controller keeps host time; the status stream is behind the burst), the status clock on
+  // the M4F (its emulated time is its own; the reaction counts from the stop's arrival there).
+  auto burst_now = [&]() -> TimeNs {
+    if (o.board == "m4f") return ctrl_now();
+    const auto c = session.clock().to_controller(st::host_now());
+    return c.ok() ? c.value : ctrl_now();
+  };
   std::optional<lieact::wire::Status<double>> before_floods;
   auto wait_until = [&](TimeNs due) {
     for (TimeNs now = pace_now(); now < due; now = pace_now())
@@ -409,7 +431,7 @@ int run(int argc, char** argv) {
       pump_for(10 * kMs);
     }
     const std::uint64_t sent0 = link.bytes_sent();
-    fl.start_ctrl = ctrl_now();
+    fl.start_ctrl = burst_now();
     if (f == 0) {
       for (int k = 0; k < n_features; ++k) feature(goal, 0, "flood");
     } else if (f == 1) {
@@ -427,7 +449,7 @@ int run(int argc, char** argv) {
     simple(st::StepKind::Heartbeat);
     fl.marker_seq = session.last_sequence_sent();
     simple(st::StepKind::Stop);
-    fl.stop_ctrl = ctrl_now();
+    fl.stop_ctrl = burst_now();
     fl.bytes = static_cast<std::size_t>(link.bytes_sent() - sent0);
     // The stop runs to rest (the joints within their own limits: up to a few hundred ms more
     // than the Cartesian stop), then a reset and 200 ms: each waited for in controller time.

@@ -56,6 +56,10 @@ StreamSession::StreamSession(Link& link, SessionOptions opt) : link_(link), opt_
 }
 
 std::optional<TimeNs> StreamSession::controller_now() const {
+  if (opt_.controller_clock) {
+    const std::optional<TimeNs> t = opt_.controller_clock();
+    if (t) return t;
+  }
   const auto c = clock_.to_controller(host_now());
   if (!c.ok()) return std::nullopt;
   return c.value;
@@ -109,9 +113,9 @@ void StreamSession::send_step(const Step& st) {
   std::uint8_t buf[wire::kMaxFrameSize + 8];
   const TimeNs host = host_now();
   TimeNs ctrl = host;
-  const auto c = clock_.to_controller(host);
-  const bool synced = c.ok();
-  if (synced) ctrl = c.value;
+  const std::optional<TimeNs> c = controller_now();
+  const bool synced = c.has_value();
+  if (synced) ctrl = *c;
 
   auto make_feature = [&](std::uint8_t* out, std::size_t cap) -> std::size_t {
     if (!synced) ++counts_.unsynced_stamps;

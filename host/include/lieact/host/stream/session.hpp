@@ -33,6 +33,9 @@ struct SessionOptions {
   /// Send a Heartbeat command when nothing was sent for this long (ns; 0 = never): keeps the
   /// controller's command-link deadman alive between steps.
   TimeNs heartbeat = 0;
+  /// Controller time source for the stamps and controller_now() (e.g. derived from the status
+  /// stream); nullopt from it (or no function) = the clock-offset estimate.
+  std::function<std::optional<TimeNs>()> controller_clock;
 };
 
 struct SessionCounts {
