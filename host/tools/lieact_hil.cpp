@@ -288,7 +288,20 @@ int run(int argc, char** argv) {
   if (!o.pace_host) status_clock = [&]() -> std::optional<TimeNs> { return pace_now(); };
   const TimeNs c_start = o.pace_host ? 0 : t_start;  // controller time of the scenario's start
   std::string link_lost;  ///< what ended the link during the scenario (empty: it held)
+  // Flow control by the controller's progress (--pace controller): a target feature is not sent
+  // while more than 4 frames wait unread on the link (sent sequence minus the status's
+  // last_sequence); the next one is newer anyway. So a link slowed by a loaded host never
+  // builds a backlog of features that would arrive stale.
+  std::size_t skipped = 0;
+  auto link_backed_up = [&]() {
+    if (o.pace_host || rows.empty()) return false;
+    return static_cast<std::int32_t>(session.last_sequence_sent() - rows.back().s.last_sequence) > 4;
+  };
   auto feature = [&](const Eigen::Vector3d& p, TimeNs age, const std::string& label) {
+    if (age == 0 && label.rfind("target", 0) == 0 && link_backed_up()) {
+      ++skipped;
+      return;
+    }
     st::Step s;
     s.kind = st::StepKind::Feature;
     for (int i = 0; i < 3; ++i) s.p[i] = p(i);
@@ -310,6 +323,7 @@ int run(int argc, char** argv) {
   Eigen::Vector3d target = p0;
   TimeNs stop_sent_ctrl = 0, reset_sent_ctrl = 0, gripper_close_ctrl = 0, gripper_open_ctrl = 0;
   int malformed_sent = 0, stop_phase_features = 0;
+  std::uint32_t stop_marker = 0, reset_marker = 0;  ///< heartbeats sent just before the stop / reset
   bool rejections_sent = false, stop_sent = false, reset_sent = false;
   const TimeNs tick = 10 * kMs;  // 100 Hz features
   struct Flood {
@@ -372,12 +386,16 @@ int run(int argc, char** argv) {
     }
     if (t >= 8.0 && !stop_sent) {
       stop_sent = true;
+      simple(st::StepKind::Heartbeat);  // marker: its arrival shows in the status last_sequence
+      stop_marker = session.last_sequence_sent();
       stop_sent_ctrl = ctrl_now();
       simple(st::StepKind::Stop);
     }
     if (t >= 9.0 && t < 9.2 && !reset_sent) {
       // Reset once at rest (the controller refuses a reset while the stop runs).
       reset_sent = true;
+      simple(st::StepKind::Heartbeat);
+      reset_marker = session.last_sequence_sent();
       reset_sent_ctrl = ctrl_now();
       simple(st::StepKind::Reset);
     }
@@ -614,6 +632,17 @@ int run(int argc, char** argv) {
   }
   add("features refused during the stop", rejected("rejected_task[bad state]"), stop_phase_features, "",
       rejected("rejected_task[bad state]") >= 1, "and the floods' input behind their stops");
+  // M4F: the emulated UART's latency is the host's, not the controller's: the reactions count
+  // from the arrival of the heartbeat sent just before the command (the first status whose
+  // last_sequence shows it), i.e. in controller time from the command's arrival.
+  auto arrival = [&](std::uint32_t marker, TimeNs fallback) {
+    if (o.board != "m4f" || marker == 0) return fallback;
+    for (const auto& r : rows)
+      if (static_cast<std::int32_t>(r.s.last_sequence - marker) >= 0) return r.s.time;
+    return fallback;
+  };
+  stop_sent_ctrl = arrival(stop_marker, stop_sent_ctrl);
+  reset_sent_ctrl = arrival(reset_marker, reset_sent_ctrl);
   const double react_ms = first_stopping >= 0 ? static_cast<double>(first_stopping - stop_sent_ctrl) * 1e-6 : 1e9;
   add("stop: reaction (command stamp to first stopping status)", react_ms, 50.0, "ms", react_ms <= 50.0);
   const double rest_ms = first_stopped >= 0 ? static_cast<double>(first_stopped - stop_sent_ctrl) * 1e-6 : 1e9;
@@ -690,7 +719,8 @@ int run(int argc, char** argv) {
        << " | " << c.note << " |\n";
   }
   md << "\n## Controller report\n\n```\n" << out << "```\n";
-  std::printf("\nlieact_hil: %zu status frames, %zu target features\n", rows.size(), sent.size());
+  std::printf("\nlieact_hil: %zu status frames, %zu target features (%zu not sent: link backed up)\n", rows.size(),
+              sent.size(), skipped);
   for (const auto& c : checks)
     std::printf("  %-4s %-58s %10.4g  (limit %g %s)\n", c.pass ? "ok" : "FAIL", c.name.c_str(), c.value, c.limit,
                 c.unit.c_str());
