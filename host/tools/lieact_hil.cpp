@@ -231,7 +231,7 @@ int run(int argc, char** argv) {
   st::SessionOptions so;
   so.seed = o.seed;
   so.heartbeat = 100 * kMs;  // the controller's deadman is 500 ms
-  // Once the scenario runs paced by controller time, the stamps come from the same clock.
+  // Once the scenario runs paced by controller time, the M4F's stamps come from the same clock.
   std::function<std::optional<TimeNs>()> status_clock;
   so.controller_clock = [&status_clock]() -> std::optional<TimeNs> {
     if (status_clock) return status_clock();
@@ -285,7 +285,10 @@ int run(int argc, char** argv) {
     return r.s.time + std::min(since, 2 * status_gap);
   };
   const TimeNs t_start = pace_now();
-  if (!o.pace_host) status_clock = [&]() -> std::optional<TimeNs> { return pace_now(); };
+  // Stamps: the M4F under -icount keeps its own time, which only the status stream shows; the
+  // Linux controller keeps host time, where the offset estimate is exact (the status clock
+  // would stamp features old by the host's own receive delay when the host is loaded).
+  if (!o.pace_host && o.board == "m4f") status_clock = [&]() -> std::optional<TimeNs> { return pace_now(); };
   const TimeNs c_start = o.pace_host ? 0 : t_start;  // controller time of the scenario's start
   std::string link_lost;  ///< what ended the link during the scenario (empty: it held)
   // Flow control by the controller's progress (--pace controller): a target feature is not sent
