@@ -300,6 +300,7 @@ class CartesianServo {
   /// the joint value, and that per period in velocity.
   bool filter_settled() const noexcept {
     using T = ScalarTraits<S>;
+    if constexpr (kCycleUnits) return true;  // (no filter on fixed point)
     for (int i = 0; i < N; ++i) {
       const motion::AxisState<S>& x = fx_[static_cast<std::size_t>(i)];
       const S tol = ::lieact::detail::lit<S>(1e-9) + S(64) * T::epsilon() * (S(1) + T::abs(x.p));
@@ -441,6 +442,11 @@ void CartesianServo<S, N, P>::apply_increment(const Vec& dq, S& scale_out) noexc
 /// differences over the samples (means of the continuous ones over 1, 2 and 3 periods).
 template <typename S, int N, typename P>
 S CartesianServo<S, N, P>::filter_joint(int i, S goal, S u) noexcept {
+  if constexpr (kCycleUnits) {  // no filter on fixed point: nothing compiled for it
+    (void)i;
+    (void)u;
+    return goal;
+  } else {
   const std::size_t k = static_cast<std::size_t>(i);
   const motion::AxisLimits<S>& lim = flim_[k];
   const S dt = period_;
@@ -478,6 +484,7 @@ S CartesianServo<S, N, P>::filter_joint(int i, S goal, S u) noexcept {
   }
   x = motion::advance(x, j, dt);
   return x.p;
+  }
 }
 
 template <typename S, int N, typename P>
