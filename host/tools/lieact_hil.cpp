@@ -13,8 +13,15 @@
 //   lieact_hil --board linux --controller <lieact_controller> [opts]
 //   opts: --report <dir>  --seed <n>  --speed <m/s, default 0.05>
 //         --controller-arg <a> (repeatable: passed on to the Linux controller, e.g. --robot)
+//         --pace controller|host  (default controller: the scenario advances with the
+//         controller's own time, read from the status stream's stamps, so a loaded host that
+//         delays the stream delays the scenario with it; host: real time, the old run)
+// Exit status: 0 every check passed; 1 a check failed; 2 bad arguments or setup (no
+// controller, no connection, no sync); 3 the link was lost or the controller reset during
+// the scenario (one line says so; the checks and the report cover what was received).
 #include <lieact/host/child_process.hpp>
 #include <lieact/host/report.hpp>
+#include <lieact/host/tool_main.hpp>
 #include <lieact/host/stream/link.hpp>
 #include <lieact/host/stream/scenario.hpp>
 #include <lieact/host/stream/session.hpp>
@@ -37,6 +44,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -61,6 +69,7 @@ struct Options {
   std::vector<std::string> controller_args;
   std::uint64_t seed = 20261213;
   double speed = 0.05;
+  bool pace_host = false;  ///< --pace host: the scenario in host real time
 };
 
 /// The temporary directory of the UART socket: removed on every exit path (die() included).
@@ -108,6 +117,11 @@ Options parse(int argc, char** argv) {
     else if (a == "--report") o.report_dir = next();
     else if (a == "--seed") o.seed = unsigned_arg(a, next());
     else if (a == "--speed") o.speed = number_arg(a, next());
+    else if (a == "--pace") {
+      const std::string v = next();
+      if (v != "controller" && v != "host") die("--pace is controller or host");
+      o.pace_host = v == "host";
+    }
     else die("unknown argument " + a + " (see the file comment of host/tools/lieact_hil.cpp)");
   }
   if (o.board == "m4f" && (o.qemu_run.empty() || o.image.empty())) die("--board m4f needs --qemu-run and --image");
@@ -166,8 +180,8 @@ std::string phase_at(double t) {
 
 int run(int argc, char** argv) {
   const Options o = parse(argc, argv);
-  std::printf("lieact_hil: board %s, seed %llu, target speed %.3f m/s\n", o.board.c_str(),
-              static_cast<unsigned long long>(o.seed), o.speed);
+  std::printf("lieact_hil: board %s, seed %llu, target speed %.3f m/s, paced by %s time\n", o.board.c_str(),
+              static_cast<unsigned long long>(o.seed), o.speed, o.pace_host ? "host" : "controller");
   ::signal(SIGPIPE, SIG_IGN);
 
   char dir_tmpl[] = "/tmp/lieact-hil-XXXXXX";
@@ -182,13 +196,19 @@ int run(int argc, char** argv) {
   if (lfd < 0 || ::bind(lfd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(lfd, 1) != 0)
     die("cannot listen on " + sock_path);
 
-  // Scenario length: ~16.5 s after the sync (11.5 s tracking, stop, reset; then three floods); the controller runs a little longer and then exits.
+  // Scenario length: ~17 s of controller time after the sync (11.5 s tracking, stop, reset;
+  // then three floods, each waiting for Stopped / Idle); the controller runs a little longer
+  // (26 s of its own time) and then exits.
   const double period_s = 0.00711;
-  const int cycles = static_cast<int>(19.5 / period_s);
+  const int cycles = static_cast<int>(26.0 / period_s);
   std::vector<std::string> args, env;
   if (o.board == "m4f") {
     args = {o.qemu_run, "mps2-an386", o.image, "cycles=" + std::to_string(cycles)};
     env = {"LIEACT_QEMU_UART=unix:" + sock_path, "LIEACT_QEMU_TIMEOUT=120"};
+    // Paced by controller time, the emulated board keeps its own time: -icount (8 ns per
+    // instruction, sleeping when idle), so a starved emulator slows its clock instead of
+    // starting its cycles late. The real-time run (--pace host) keeps QEMU on the host clock.
+    if (!o.pace_host) env.push_back("LIEACT_QEMU_ICOUNT=3");
   } else {
     args = {o.controller, "--link", "unix:" + sock_path, "cycles=" + std::to_string(cycles)};
     args.insert(args.end(), o.controller_args.begin(), o.controller_args.end());
@@ -215,6 +235,12 @@ int run(int argc, char** argv) {
   st::SessionOptions so;
   so.seed = o.seed;
   so.heartbeat = 100 * kMs;  // the controller's deadman is 500 ms
+  // Once the scenario runs paced by controller time, the M4F's stamps come from the same clock.
+  std::function<std::optional<TimeNs>()> status_clock;
+  so.controller_clock = [&status_clock]() -> std::optional<TimeNs> {
+    if (status_clock) return status_clock();
+    return std::nullopt;
+  };
   st::StreamSession session(link, so);
 
   const auto model = lieact::models::rv6s<double>();
@@ -248,11 +274,41 @@ int run(int argc, char** argv) {
   const Eigen::Quaterniond q0(rows.back().rot);
   std::printf("lieact_hil: start pose tool origin (%.4f, %.4f, %.4f) m\n", p0.x(), p0.y(), p0.z());
 
-  // ---- the scenario, played in host time, features stamped in controller time ----
+  // ---- the scenario, played in controller time (or host time, --pace host), features
+  // stamped in controller time ----
   std::vector<SentTarget> sent;
-  const TimeNs t_start = st::host_now();
   auto ctrl_now = [&]() { return session.controller_now().value_or(0); };
+  // The controller's progress as its status stream shows it: the newest status stamp plus the
+  // host time since it arrived, at most two status intervals (so the clock stops with the
+  // stream when the controller or its link falls behind, and the scenario waits for it).
+  const TimeNs status_gap = (o.board == "m4f" ? 2 : 1) * static_cast<TimeNs>(0.00711 * 1e9);
+  auto pace_now = [&]() -> TimeNs {
+    if (o.pace_host || rows.empty()) return st::host_now();
+    const StatusRow& r = rows.back();
+    const TimeNs since = st::host_now() - r.host;
+    return r.s.time + std::min(since, 2 * status_gap);
+  };
+  const TimeNs t_start = pace_now();
+  // Stamps: the M4F under -icount keeps its own time, which only the status stream shows; the
+  // Linux controller keeps host time, where the offset estimate is exact (the status clock
+  // would stamp features old by the host's own receive delay when the host is loaded).
+  if (!o.pace_host && o.board == "m4f") status_clock = [&]() -> std::optional<TimeNs> { return pace_now(); };
+  const TimeNs c_start = o.pace_host ? 0 : t_start;  // controller time of the scenario's start
+  std::string link_lost;  ///< what ended the link during the scenario (empty: it held)
+  // Flow control by the controller's progress (--pace controller): a target feature is not sent
+  // while more than 4 frames wait unread on the link (sent sequence minus the status's
+  // last_sequence); the next one is newer anyway. So a link slowed by a loaded host never
+  // builds a backlog of features that would arrive stale.
+  std::size_t skipped = 0;
+  auto link_backed_up = [&]() {
+    if (o.pace_host || rows.empty()) return false;
+    return static_cast<std::int32_t>(session.last_sequence_sent() - rows.back().s.last_sequence) > 4;
+  };
   auto feature = [&](const Eigen::Vector3d& p, TimeNs age, const std::string& label) {
+    if (age == 0 && label.rfind("target", 0) == 0 && link_backed_up()) {
+      ++skipped;
+      return;
+    }
     st::Step s;
     s.kind = st::StepKind::Feature;
     for (int i = 0; i < 3; ++i) s.p[i] = p(i);
@@ -274,12 +330,36 @@ int run(int argc, char** argv) {
   Eigen::Vector3d target = p0;
   TimeNs stop_sent_ctrl = 0, reset_sent_ctrl = 0, gripper_close_ctrl = 0, gripper_open_ctrl = 0;
   int malformed_sent = 0, stop_phase_features = 0;
+  std::uint32_t stop_marker = 0, reset_marker = 0;  ///< heartbeats sent just before the stop / reset
   bool rejections_sent = false, stop_sent = false, reset_sent = false;
   const TimeNs tick = 10 * kMs;  // 100 Hz features
+  struct Flood {
+    std::string name;
+    TimeNs stop_ctrl = 0;   ///< controller time when the write of the stop had returned
+    TimeNs start_ctrl = 0;  ///< controller time when the burst began
+    std::uint32_t marker_seq = 0;  ///< heartbeat sent just before the stop (its arrival is seen in last_sequence)
+    std::size_t bytes = 0;
+    double reaction_ms = 1e9;
+  };
+  std::vector<Flood> floods;
+  // The end of a burst's write in controller time: the clock-offset estimate on Linux (the
+  // controller keeps host time; the status stream is behind the burst), the status clock on
+  // the M4F (its emulated time is its own; the reaction counts from the stop's arrival there).
+  auto burst_now = [&]() -> TimeNs {
+    if (o.board == "m4f") return ctrl_now();
+    const auto c = session.clock().to_controller(st::host_now());
+    return c.ok() ? c.value : ctrl_now();
+  };
+  std::optional<lieact::wire::Status<double>> before_floods;
+  auto wait_until = [&](TimeNs due) {
+    for (TimeNs now = pace_now(); now < due; now = pace_now())
+      if (!session.pump(std::min<TimeNs>(due - now, 5 * kMs)))
+        throw st::LinkError(child->exited() ? "the controller exited during the scenario"
+                                            : "the controller closed the link during the scenario");
+  };
+  try {
   for (TimeNs k = 0;; ++k) {
-    const TimeNs due = t_start + k * tick;
-    while (st::host_now() < due)
-      if (!session.pump(due - st::host_now())) break;
+    wait_until(t_start + k * tick);
     const double t = static_cast<double>(k * tick) * 1e-9;
     if (t >= 11.5) break;
     if (t < 0.5) target = p0;
@@ -313,12 +393,16 @@ int run(int argc, char** argv) {
     }
     if (t >= 8.0 && !stop_sent) {
       stop_sent = true;
+      simple(st::StepKind::Heartbeat);  // marker: its arrival shows in the status last_sequence
+      stop_marker = session.last_sequence_sent();
       stop_sent_ctrl = ctrl_now();
       simple(st::StepKind::Stop);
     }
     if (t >= 9.0 && t < 9.2 && !reset_sent) {
       // Reset once at rest (the controller refuses a reset while the stop runs).
       reset_sent = true;
+      simple(st::StepKind::Heartbeat);
+      reset_marker = session.last_sequence_sent();
       reset_sent_ctrl = ctrl_now();
       simple(st::StepKind::Reset);
     }
@@ -339,19 +423,10 @@ int run(int argc, char** argv) {
     }
     feature(target, 0, "target " + phase_at(t));
   }
-  // ---- floods (issue 13: a stop always wins): each while the arm moves toward a target 3 cm
+  // ---- floods (issue 13: a stop always wins): each while the arm moves toward a target 10 cm
   // away, one burst of input and a stop behind it; the reaction is measured from the moment the
   // host's write of the stop returned. A reset and a pause follow each one.
-  const std::optional<lieact::wire::Status<double>> before_floods = session.last_status();
-  struct Flood {
-    std::string name;
-    TimeNs stop_ctrl = 0;   ///< controller time when the write of the stop had returned
-    TimeNs start_ctrl = 0;  ///< controller time when the burst began
-    std::uint32_t marker_seq = 0;  ///< heartbeat sent just before the stop (its arrival is seen in last_sequence)
-    std::size_t bytes = 0;
-    double reaction_ms = 1e9;
-  };
-  std::vector<Flood> floods;
+  before_floods = session.last_status();
   std::uint64_t rng = o.seed ^ 0x9E3779B97F4A7C15ull;
   auto next_rand = [&rng]() {
     rng ^= rng << 13;
@@ -359,11 +434,7 @@ int run(int argc, char** argv) {
     rng ^= rng << 17;
     return rng;
   };
-  auto pump_for = [&](TimeNs d) {
-    const TimeNs until = st::host_now() + d;
-    while (st::host_now() < until)
-      if (!session.pump(until - st::host_now())) break;
-  };
+  auto pump_for = [&](TimeNs d) { wait_until(pace_now() + d); };
   for (int f = 0; f < 3; ++f) {
     Flood fl;
     // The Linux controller reads its socket at memory speed: the issue's flood sizes. The M4F
@@ -377,13 +448,15 @@ int run(int argc, char** argv) {
     fl.name = f == 0   ? "features (" + std::to_string(n_features) + " frames)"
               : f == 1 ? "line noise (" + std::to_string(n_noise) + " B)"
                        : "commands (30 resets, " + std::to_string(n_targets) + " targets)";
-    const Eigen::Vector3d goal = p0 + Eigen::Vector3d(f % 2 == 0 ? 0.03 : -0.03, 0, 0);
+    // 10 cm away: with the model's own Cartesian limits (2 m/s^2, 20 m/s^3) the arm is still
+    // accelerating when the burst goes in.
+    const Eigen::Vector3d goal = p0 + Eigen::Vector3d(f % 2 == 0 ? 0.10 : -0.10, 0, 0);
     for (int k = 0; k < 20; ++k) {  // 200 ms: accelerating toward the goal
       feature(goal, 0, "flood approach");
       pump_for(10 * kMs);
     }
     const std::uint64_t sent0 = link.bytes_sent();
-    fl.start_ctrl = ctrl_now();
+    fl.start_ctrl = burst_now();
     if (f == 0) {
       for (int k = 0; k < n_features; ++k) feature(goal, 0, "flood");
     } else if (f == 1) {
@@ -401,16 +474,34 @@ int run(int argc, char** argv) {
     simple(st::StepKind::Heartbeat);
     fl.marker_seq = session.last_sequence_sent();
     simple(st::StepKind::Stop);
-    fl.stop_ctrl = ctrl_now();
+    fl.stop_ctrl = burst_now();
     fl.bytes = static_cast<std::size_t>(link.bytes_sent() - sent0);
-    pump_for(700 * kMs);  // the stop runs to rest
+    // The stop runs to rest (the joints within their own limits: up to a few hundred ms more
+    // than the Cartesian stop), then a reset and 200 ms: each waited for in controller time.
+    auto wait_state = [&](lieact::wire::WireState want, TimeNs most) {
+      const TimeNs until = pace_now() + most;
+      while (pace_now() < until && !(!rows.empty() && rows.back().s.state == want)) wait_until(pace_now() + 5 * kMs);
+    };
+    pump_for(300 * kMs);
+    wait_state(lieact::wire::WireState::Stopped, 3 * kS);
     simple(st::StepKind::Reset);
+    wait_state(lieact::wire::WireState::Idle, 1 * kS);
     pump_for(200 * kMs);
     floods.push_back(fl);
   }
+  } catch (const std::exception& e) {
+    link_lost = e.what();
+    std::fflush(stdout);
+    std::fprintf(stderr, "lieact_hil: link lost during the scenario: %s (checks and report cover what was received)\n",
+                 link_lost.c_str());
+  }
   // Let the controller finish its cycles and print its report.
-  while (!child->exited()) {
-    if (!session.pump(50 * kMs)) break;
+  try {
+    while (link_lost.empty() && !child->exited()) {
+      if (!session.pump(50 * kMs)) break;
+    }
+  } catch (const std::exception& e) {
+    link_lost = e.what();
   }
   const int code = child->wait(60 * kS);
   const std::string out = child->output();
@@ -437,8 +528,12 @@ int run(int argc, char** argv) {
   bool have_rest = false;
   Eigen::Vector3d stopped_at = Eigen::Vector3d::Zero();
   std::vector<double> ts, ex, ey, ez, ax, ay, az, err;
+  // Scenario time of a status: controller time since the start (host time with --pace host).
+  auto t_of = [&](const StatusRow& r) {
+    return static_cast<double>(o.pace_host ? r.host - t_start : r.s.time - c_start) * 1e-9;
+  };
   for (const auto& r : rows) {
-    const double th = static_cast<double>(r.host - t_start) * 1e-9;
+    const double th = t_of(r);
     for (int i = 0; i < 6; ++i) {
       const double q = r.s.q[static_cast<std::size_t>(i)], qd = r.s.qd[static_cast<std::size_t>(i)];
       q_margin = std::min({q_margin, q - model.limits.lower(i), model.limits.upper(i) - q});
@@ -487,7 +582,7 @@ int run(int argc, char** argv) {
     std::map<std::string, int> bad_input;
     for (const auto& r : rows)
       if ((r.s.faults & lieact::wire::fault::kBadInput) != 0u)
-        ++bad_input[phase_at(static_cast<double>(r.host - t_start) * 1e-9)];
+        ++bad_input[phase_at(t_of(r))];
     if (rows.size() > 10) {
       const auto& f = rows[5];
       const auto& l = rows.back();
@@ -505,11 +600,13 @@ int run(int argc, char** argv) {
     for (const auto& r : rows)
       if (static_cast<double>(r.s.time) >= worst_t) {
         std::printf("lieact_hil: largest commanded-rate ratio at t = %.3f s (%s)\n",
-                    static_cast<double>(r.host - t_start) * 1e-9, phase_at(static_cast<double>(r.host - t_start) * 1e-9).c_str());
+                    t_of(r), phase_at(t_of(r)).c_str());
         break;
       }
   }
   const double lag_tol = 0.25 * o.speed + 0.005;  // 0.25 s of travel plus 5 mm
+  add("link held to the end of the scenario", link_lost.empty() ? 0 : 1, 0, "", link_lost.empty(),
+      link_lost.empty() ? "" : "lost: " + link_lost);
   add("controller exit status", code, 0, "", code == 0, "0 = its own limit monitor saw no excess");
   add("status frames received", static_cast<double>(rows.size()), 1000, "", rows.size() >= 1000);
   add("tracking lag while moving", lag_max * 1e3, lag_tol * 1e3, "mm", lag_max <= lag_tol,
@@ -542,6 +639,17 @@ int run(int argc, char** argv) {
   }
   add("features refused during the stop", rejected("rejected_task[bad state]"), stop_phase_features, "",
       rejected("rejected_task[bad state]") >= 1, "and the floods' input behind their stops");
+  // M4F: the emulated UART's latency is the host's, not the controller's: the reactions count
+  // from the arrival of the heartbeat sent just before the command (the first status whose
+  // last_sequence shows it), i.e. in controller time from the command's arrival.
+  auto arrival = [&](std::uint32_t marker, TimeNs fallback) {
+    if (o.board != "m4f" || marker == 0) return fallback;
+    for (const auto& r : rows)
+      if (static_cast<std::int32_t>(r.s.last_sequence - marker) >= 0) return r.s.time;
+    return fallback;
+  };
+  stop_sent_ctrl = arrival(stop_marker, stop_sent_ctrl);
+  reset_sent_ctrl = arrival(reset_marker, reset_sent_ctrl);
   const double react_ms = first_stopping >= 0 ? static_cast<double>(first_stopping - stop_sent_ctrl) * 1e-6 : 1e9;
   add("stop: reaction (command stamp to first stopping status)", react_ms, 50.0, "ms", react_ms <= 50.0);
   const double rest_ms = first_stopped >= 0 ? static_cast<double>(first_stopped - stop_sent_ctrl) * 1e-6 : 1e9;
@@ -618,7 +726,8 @@ int run(int argc, char** argv) {
        << " | " << c.note << " |\n";
   }
   md << "\n## Controller report\n\n```\n" << out << "```\n";
-  std::printf("\nlieact_hil: %zu status frames, %zu target features\n", rows.size(), sent.size());
+  std::printf("\nlieact_hil: %zu status frames, %zu target features (%zu not sent: link backed up)\n", rows.size(),
+              sent.size(), skipped);
   for (const auto& c : checks)
     std::printf("  %-4s %-58s %10.4g  (limit %g %s)\n", c.pass ? "ok" : "FAIL", c.name.c_str(), c.value, c.limit,
                 c.unit.c_str());
@@ -639,20 +748,19 @@ int run(int argc, char** argv) {
   }
   std::printf(failed == 0 ? "lieact_hil: PASS (%d checks)\n" : "lieact_hil: FAIL (%d checks failed)\n",
               failed == 0 ? static_cast<int>(checks.size()) : failed);
+  if (!link_lost.empty()) return 3;
   return failed == 0 ? 0 : 1;
 }
 
 int main(int argc, char** argv) {
-  // A link that fails (the controller exited or reset the connection) is reported, not an
-  // uncaught exception (exit 2, temporary directory removed).
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fflush(stdout);
-    if (g_child != nullptr) {
-      static_cast<void>(g_child->wait(5 * kS));
-      std::cerr << g_child->output();
-    }
-    die(std::string("link failed: ") + e.what());
+  // A link that fails outside the scenario (the controller exited or reset the connection
+  // during the clock sync or the final drain) is one line and exit 3, not an uncaught
+  // exception; the controller's output is shown and the temporary directory removed.
+  const int rc = lieact::host::guarded_main("lieact_hil", [&] { return run(argc, argv); });
+  if (rc == lieact::host::kExitError && g_child != nullptr) {
+    static_cast<void>(g_child->wait(5 * kS));
+    std::cerr << g_child->output();
   }
+  remove_tmp();
+  return rc;
 }

@@ -7,6 +7,11 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_hil AND TARGET lieact_controll
     COMMAND lieact_hil --board linux --controller $<TARGET_FILE:lieact_controller>
             --report ${CMAKE_BINARY_DIR}/reports/hil-linux)
   set_tests_properties(hil_linux PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
+  # The same beside two CPU hogs, 2 runs (docs/hil.md, "Under load"; 10 by hand).
+  add_test(NAME hil_linux_loaded
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-loaded.sh 2 $<TARGET_FILE:lieact_hil> --board linux
+            --controller $<TARGET_FILE:lieact_controller>)
+  set_tests_properties(hil_linux_loaded PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS under load")
 endif()
 
 # MXT: the Linux controller drives lieact_mxt_sim over loopback (tests/hil/run-mxt.sh,
@@ -53,6 +58,8 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
             --board m4f --qemu-run ${LIEACT_QEMU_RUN} --image $<TARGET_FILE:lieact_controller>
             --report ${CMAKE_BINARY_DIR}/reports/hil-m4f)
   set_tests_properties(hil_m4f PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
+  # Beside two CPU hogs the M4F run does not pass yet (docs/hil.md, "Under load"): no CTest;
+  # by hand: tests/hil/run-loaded.sh <runs> <the hil_m4f command>.
   # The end-to-end DDS run with the M4F image as the controller (bridge to its UART); about 12 s.
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_FOUND)
