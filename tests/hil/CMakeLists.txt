@@ -30,7 +30,7 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_hil AND TARGET lieact_controll
     "drop_burst_4|lost|--drop-burst,4@200"
     "delay_1_cycle|continue|--delay-cycles,1"
     "delay_3_cycles|lost|--delay-cycles,3"
-    "late_20ms|lost|--late-us,20000"
+    "late_25ms|lost|--late-us,25000"
     "duplicate|continue|--duplicate,0.2"
     "reorder|continue|--reorder,0.1"
     "corrupt|continue|--corrupt,0.05"
