@@ -9,6 +9,7 @@
 #include <lieact/activation/feature.hpp>
 #include <lieact/activation/spsc_queue.hpp>
 #include <lieact/activation/time.hpp>
+#include <lieact/control/admission.hpp>
 #include <lieact/control/gripper.hpp>
 #include <lieact/control/servo.hpp>
 #include <lieact/control/types.hpp>
@@ -604,42 +605,19 @@ void ControlTask<S, N, C, P>::set_global_target(const Pose& t) noexcept {
 
 template <typename S, int N, std::size_t C, typename P>
 void ControlTask<S, N, C, P>::handle_feature(const wire::FeatureMessage<S>& m) noexcept {
-  const FeatureSE3<S>& f = m.feature;
-  switch (check_time(f.t, now_, cfg_.freshness)) {
-    case TimeCheck::Ok: break;
-    case TimeCheck::Stale: reject(Reject::Stale); return;
-    case TimeCheck::Future: reject(Reject::Future); return;
-    case TimeCheck::Invalid: reject(Reject::InvalidTime); return;
-  }
-  if (f.t.end - f.t.begin > cfg_.max_span_ns) {
-    reject(Reject::LongSpan);
+  // The admission rules (admission.hpp), shared with the senders that must not send what the
+  // task refuses (the association layer); the state-dependent refusals are the task's.
+  const FeatureAdmission<S> a =
+      admit_feature(cfg_, m.feature, now_, have_feature_stamp_ ? &last_feature_stamp_ : nullptr);
+  if (!a.accepted) {
+    reject(a.reason);
     return;
   }
-  if (have_feature_stamp_ && f.t.end < last_feature_stamp_) {
-    reject(Reject::Older);
-    return;
-  }
-  if (!f.s.allFinite() || !finite_pose(f.p)) {
-    reject(Reject::NonFinite);
-    return;
-  }
-  if (norm3(f.s.template head<3>()) > cfg_.max_feature_rotation ||
-      norm3(f.s.template tail<3>()) > cfg_.max_feature_translation) {
-    reject(Reject::TooLarge);
-    return;
-  }
-  const KinError rigid = cfg_.model.check_target(f.p, motion::lit<S>(1e-4));
-  if (rigid == KinError::NotRigid) {
-    reject(Reject::NotRigid);
-    return;
-  }
-  const Pose t = apply(f);  // exp(s) p, thesis eq. 3.2
-  if (!check_pose_target(t)) return;
   if (!accepts_targets()) return;
   ++counters_.features_accepted;
   have_feature_stamp_ = true;
-  last_feature_stamp_ = f.t.end;
-  set_global_target(t);
+  last_feature_stamp_ = m.feature.t.end;
+  set_global_target(a.target);
 }
 
 template <typename S, int N, std::size_t C, typename P>
