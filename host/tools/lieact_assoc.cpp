@@ -4,6 +4,7 @@
 //                [--dds <domain> [--secure <dir> <identity>] [--linger <s>]]
 // --dds: live on DDS (lieact_assoc_dds.cpp) instead of the offline replay.
 // Exit status: 0 when every output was admitted, 1 when one was refused, 2 on bad input.
+#include <lieact/host/tool_main.hpp>
 #include <lieact/host/association/association.hpp>
 
 #include <cstdio>
@@ -34,7 +35,7 @@ bool slurp(const char* path, std::string& out) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int tool_main(int argc, char** argv) {
   const char* config = nullptr;
   const char* features = nullptr;
   const char* out_path = nullptr;
@@ -113,4 +114,8 @@ int main(int argc, char** argv) {
                static_cast<unsigned long long>(s.clamped), static_cast<unsigned long long>(s.deadband),
                static_cast<unsigned long long>(s.fell_back), s.worst_first_order_error);
   return s.refused == 0 ? 0 : 1;
+}
+
+int main(int argc, char** argv) {
+  return lieact::host::guarded_main("lieact_assoc", [&] { return tool_main(argc, argv); });
 }

@@ -3,6 +3,7 @@
 //                 [--seconds <s>] [--heartbeat-ms <ms>]
 // Link specs as lieact_stream (unix-listen:<path> for the Linux controller, unix:/pty:/udp:
 // for the boards). Ends when the link closes, after --seconds, or on SIGINT / SIGTERM.
+#include <lieact/host/tool_main.hpp>
 #include <lieact/host/transport/bridge.hpp>
 
 #include <csignal>
@@ -16,7 +17,7 @@ void on_signal(int) { g_stop.store(true); }
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int tool_main(int argc, char** argv) {
   std::string link_spec;
   lieact::transport::BridgeOptions opt;
   for (int i = 1; i < argc; ++i) {
@@ -61,4 +62,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return lieact::host::guarded_main("lieact_bridge", [&] { return tool_main(argc, argv); });
 }

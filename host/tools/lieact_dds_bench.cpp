@@ -7,6 +7,7 @@
 // reports received, lost (sequence gaps and the tail), reordered, the one-way latency
 // (receive - sent, both CLOCK_MONOTONIC of this host) p50 / p99 / max, and the CPU time per
 // feature (its own process). Exit 1 when a reliable run lost a sample.
+#include <lieact/host/tool_main.hpp>
 #include <lieact/host/transport/dds.hpp>
 
 #include <sys/resource.h>
@@ -168,7 +169,7 @@ int run_status(tr::Participant& pp, bool publish, std::uint64_t count, double ti
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int tool_main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr, "usage: lieact_dds_bench sub|pub --domain d --count n [--rate r] [--best-effort] [--secure dir who]\n");
     return 64;
@@ -208,4 +209,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   return 64;
+}
+
+int main(int argc, char** argv) {
+  return lieact::host::guarded_main("lieact_dds_bench", [&] { return tool_main(argc, argv); });
 }

@@ -20,6 +20,7 @@
 // at the restart -> SdoAbort 2 s, drive fault -> Emcy 1 s, following error -> FollowingError
 // 1 s, refused set-point -> CommandRefused 1.5 s; each reset() back to ready 10 s. Exit 0 when
 // every step passed, 1 otherwise, 2 on bad usage.
+#include <lieact/host/tool_main.hpp>
 #include <lieact/control/control.hpp>
 #include <lieact/hal/canopen/gripper.hpp>
 #include <lieact/hal/control_loop.hpp>
@@ -281,7 +282,7 @@ int run_control(const std::string& ifname, std::uint8_t node) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int tool_main(int argc, char** argv) {
   std::string ifname, check;
   int node = 1;
   bool control_mode = false;
@@ -368,4 +369,8 @@ int main(int argc, char** argv) {
   std::printf("refused frames %u, master EMCYs %u: %s\n", h.gripper.master().refused().total, h.gripper.master().emcy_count(),
               h.failures == 0 ? "PASS" : "FAIL");
   return h.failures == 0 ? 0 : 1;
+}
+
+int main(int argc, char** argv) {
+  return lieact::host::guarded_main("lieact_gripper_hil", [&] { return tool_main(argc, argv); });
 }

@@ -10,6 +10,7 @@
 // elapsed (0: until SIGINT/SIGTERM), then prints one summary line. Exit status: 0 after a
 // normal run, 1 when the interface cannot be opened (e.g. a kernel without CAN: EAFNOSUPPORT),
 // 2 on bad usage.
+#include <lieact/host/tool_main.hpp>
 #include <lieact/hal/canopen/node_sim.hpp>
 #include <lieact/hal/socketcan/socketcan.hpp>
 
@@ -68,7 +69,7 @@ lieact::TimeNs now_ns() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int tool_main(int argc, char** argv) {
   using namespace lieact::hal;
   using namespace lieact::hal::canopen;
   std::string ifname;
@@ -158,4 +159,8 @@ int main(int argc, char** argv) {
             << " sent " << c.sent << " received " << c.received << " rx_overflow " << c.rx_overflow << " sdo_requests "
             << node.sdo_requests() << " refused " << node.refused() << "\n";
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return lieact::host::guarded_main("lieact_gripper_sim", [&] { return tool_main(argc, argv); });
 }

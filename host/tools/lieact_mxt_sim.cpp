@@ -17,6 +17,7 @@
 //   --speed-scale X: the controller's per-cycle limit is X times the model's (a slower arm:
 //   makes it refuse moves a normal RV-6S accepts, for the refusal run).
 // Prints a summary on exit; exit status 0, or 1 when a move was refused (the log says why).
+#include <lieact/host/tool_main.hpp>
 #include <lieact/hal/mxt/sim_peer.hpp>
 #include <lieact/hal/posix/udp_socket.hpp>
 #include <lieact/kinematics/models/rv6s.hpp>
@@ -226,7 +227,7 @@ mxt::ControllerConfig config_for(const Model& m, const Options& o) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int tool_main(int argc, char** argv) {
   const Options o = parse(argc, argv);
   mxt::ControllerConfig cfg;
   if (o.robot == "rv6s") cfg = config_for(lieact::models::rv6s<float>(), o);
@@ -304,4 +305,8 @@ int main(int argc, char** argv) {
   std::printf("period_abs_error_us: n %zu p50 %.1f p99 %.1f max %.1f\n", log.interval_err_us.v.size(), log.interval_err_us.q(0.5),
               log.interval_err_us.q(0.99), log.interval_err_us.q(1.0));
   return killed ? 3 : (mc.refused != 0 ? 1 : 0);
+}
+
+int main(int argc, char** argv) {
+  return lieact::host::guarded_main("lieact_mxt_sim", [&] { return tool_main(argc, argv); });
 }
