@@ -232,7 +232,14 @@ struct Pair {
   }
 };
 
-ControlConfig<double, 6> double_config() noexcept { return default_config<double, 6>(models::ur5<double>(), 4000000); }
+/// The double reference runs the algorithm the fixed task runs: the fixed-point servo has no
+/// joint filter (docs/control.md "Joint limits that always hold"), so the double task's default
+/// filter is off here; the filter itself is checked in test_control_unit / test_control_servo.
+ControlConfig<double, 6> double_config() noexcept {
+  ControlConfig<double, 6> c = default_config<double, 6>(models::ur5<double>(), 4000000);
+  c.joint_filter = false;
+  return c;
+}
 
 Pair& fresh_pair() noexcept {
   TD& a = fresh<TD>(double_config());

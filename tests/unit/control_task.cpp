@@ -18,23 +18,31 @@ int cycles(int host, int target) {
   return (lieact::test::on_target() ? target : host) * static_cast<int>(lieact::test::scale());
 }
 
-/// Commanded joint position / velocity within the limits, checked from finite differences.
+/// Commanded joint position / velocity / acceleration / jerk within the limits, checked from
+/// the finite differences of the commanded q (1st, 2nd, 3rd backward differences over T).
 struct JointLimitCheck {
-  Vec q_prev;
-  bool have = false;
+  Vec q_hist[4];  ///< q_hist[3] is the newest sample
+  int have = 0;
   double worst_v = 0.0;  ///< max |dq_i| / (v_max_i T)
+  double worst_a = 0.0;  ///< max |d2q_i| / (a_max_i T^2)
+  double worst_j = 0.0;  ///< max |d3q_i| / (j_max_i T^3)
   bool inside = true;
   void add(const Vec& q, const JointLimits<double, 6>& l, double T) {
     for (int i = 0; i < 6; ++i)
       if (q(i) < l.lower(i) || q(i) > l.upper(i)) inside = false;
-    if (have) {
-      for (int i = 0; i < 6; ++i) {
-        const double r = std::fabs(q(i) - q_prev(i)) / (l.velocity(i) * T);
-        if (r > worst_v) worst_v = r;
-      }
+    for (int k = 0; k < 3; ++k) q_hist[k] = q_hist[k + 1];
+    q_hist[3] = q;
+    if (have < 4) ++have;
+    const Vec* h = q_hist;
+    for (int i = 0; i < 6; ++i) {
+      if (have >= 2) worst(worst_v, (h[3](i) - h[2](i)) / (l.velocity(i) * T));
+      if (have >= 3) worst(worst_a, (h[3](i) - 2.0 * h[2](i) + h[1](i)) / (l.acceleration(i) * T * T));
+      if (have >= 4)
+        worst(worst_j, (h[3](i) - 3.0 * h[2](i) + 3.0 * h[1](i) - h[0](i)) / (l.jerk(i) * T * T * T));
     }
-    q_prev = q;
-    have = true;
+  }
+  static void worst(double& w, double r) {
+    if (std::fabs(r) > w) w = std::fabs(r);
   }
 };
 
@@ -336,41 +344,94 @@ LIEACT_TEST(control_follows_moving_target_float) {
   LIEACT_CHECK_LE(err, 2e-4);
 }
 
-LIEACT_TEST(control_protective_stop_is_jerk_limited_and_latched) {
-  ControlConfig<double, 6> cfg = ur5_config<double>();
-  Task<double>& t = fresh_task(cfg);
-  Bench<double> b(t);
+namespace {
+
+/// A stop while accelerating toward a static target (UR5, 4 ms): joint rates by finite
+/// differences, the tool's distance from the straight line home -> target (the Cartesian
+/// plan's path toward a static target from rest) and the tool origin's Cartesian jerk.
+struct StopRun {
+  JointLimitCheck chk;
+  double worst_cart_jerk = 0.0;
+  double worst_dev = 0.0;
+  int cycles = 0;
+  bool stopped = false;
+};
+
+StopRun stop_while_moving(Task<double>& t, Bench<double>& b, const ControlConfig<double, 6>& cfg,
+                          SE3<double>& home) {
+  StopRun run;
   b.cycle();
-  const SE3<double> home = b.tool();
-  LIEACT_CHECK(t.push_command(absolute(shifted(home, 0.2, 0.1, -0.1), b.now)));
-  b.run(60);  // accelerating
+  home = b.tool();
+  const SE3<double> goal = shifted(home, 0.2, 0.1, -0.1);
+  LIEACT_CHECK(t.push_command(absolute(goal, b.now)));
+  const double T = t.period_s();
+  for (int k = 0; k < 60; ++k) {  // accelerating
+    b.cycle();
+    run.chk.add(b.out->q_command, cfg.model.limits, T);
+  }
   LIEACT_CHECK(t.state() == State::Following);
   LIEACT_CHECK(t.push_command(simple<double>(CommandKind::Stop, b.now)));
-  const double T = t.period_s();
-  // Third differences of the commanded tool origin (from the joints, through FK).
+  const Vec3<double> p0 = home.translation();
+  const Vec3<double> dir = (goal.translation() - p0).normalized();
   Vec3<double> p[4];
   int have = 0;
-  double worst_j = 0.0;
-  double worst_a = 0.0;
-  int k = 0;
-  for (; k < 1000; ++k) {
+  for (; run.cycles < 1000; ++run.cycles) {
     b.cycle();
+    run.chk.add(b.out->q_command, cfg.model.limits, T);
     for (int i = 0; i < 3; ++i) p[i] = p[i + 1];
     p[3] = b.tool().translation();
+    const Vec3<double> r = p[3] - p0;
+    const double dev = (r - r.dot(dir) * dir).norm();
+    if (dev > run.worst_dev) run.worst_dev = dev;
     if (++have >= 4) {
       const Vec3<double> j3 = (p[3] - 3.0 * p[2] + 3.0 * p[1] - p[0]) / (T * T * T);
-      const Vec3<double> a2 = (p[3] - 2.0 * p[2] + p[1]) / (T * T);
-      if (j3.norm() > worst_j) worst_j = j3.norm();
-      if (a2.norm() > worst_a) worst_a = a2.norm();
+      if (j3.norm() > run.worst_cart_jerk) run.worst_cart_jerk = j3.norm();
     }
     if (b.out->status.state == wire::WireState::Stopped) break;
   }
-  lieact::test::print_value("stop: worst |jerk| of the tool origin (m/s^3)", worst_j);
-  lieact::test::print_value("stop: worst |acceleration| (m/s^2)", worst_a);
-  lieact::test::print_u64("stop: cycles to rest", static_cast<std::uint64_t>(k));
-  LIEACT_CHECK(b.out->status.state == wire::WireState::Stopped);
-  LIEACT_CHECK_LE(worst_j, cfg.motion.j_lin * 1.05);
-  LIEACT_CHECK_LE(worst_a, cfg.motion.a_lin * 1.01);
+  run.stopped = b.out->status.state == wire::WireState::Stopped;
+  return run;
+}
+
+}  // namespace
+
+LIEACT_TEST(control_protective_stop_is_jerk_limited_and_latched) {
+  // The Cartesian-only plan (joint_filter off) as the reference: its stop stays on the line
+  // (which makes the line the plan's path) with its tool jerk within the Cartesian limit.
+  {
+    ControlConfig<double, 6> c0 = ur5_config<double>();
+    c0.joint_filter = false;
+    Task<double>& t0 = fresh_task(c0);
+    Bench<double> b0(t0);
+    SE3<double> h0;
+    const StopRun plan = stop_while_moving(t0, b0, c0, h0);
+    lieact::test::print_value("stop, no filter: distance from the line (m)", plan.worst_dev);
+    lieact::test::print_value("stop, no filter: worst |d3q|/(j_max T^3)", plan.chk.worst_j);
+    lieact::test::print_u64("stop, no filter: cycles to rest", static_cast<std::uint64_t>(plan.cycles));
+    LIEACT_CHECK(plan.stopped);
+    LIEACT_CHECK_LE(plan.worst_dev, 1e-3);
+    LIEACT_CHECK_LE(plan.worst_cart_jerk, c0.motion.j_lin * 1.05);
+  }
+  // The default (joint filter on): every joint's velocity, acceleration and jerk within its
+  // limit by finite differences of the commanded q; the tool leaves the line for the joints'
+  // sake, by a measured, bounded distance (3.3 cm here; docs/control.md).
+  ControlConfig<double, 6> cfg = ur5_config<double>();
+  LIEACT_CHECK(cfg.joint_filter);  // the default for double
+  Task<double>& t = fresh_task(cfg);
+  Bench<double> b(t);
+  SE3<double> home;
+  const StopRun run = stop_while_moving(t, b, cfg, home);
+  lieact::test::print_value("stop: worst |jerk| of the tool origin (m/s^3, not bounded)", run.worst_cart_jerk);
+  lieact::test::print_value("stop: worst joint |d2q|/(a_max T^2)", run.chk.worst_a);
+  lieact::test::print_value("stop: worst joint |d3q|/(j_max T^3)", run.chk.worst_j);
+  lieact::test::print_value("stop: worst distance from the Cartesian line (m)", run.worst_dev);
+  lieact::test::print_u64("stop: cycles to rest", static_cast<std::uint64_t>(run.cycles));
+  LIEACT_CHECK(run.stopped);
+  LIEACT_CHECK(run.chk.inside);
+  LIEACT_CHECK_LE(run.chk.worst_v, 1.0 + 1e-9);
+  LIEACT_CHECK_LE(run.chk.worst_a, 1.0 + 1e-9);
+  LIEACT_CHECK_LE(run.chk.worst_j, 1.0 + 1e-9);
+  LIEACT_CHECK_LE(run.worst_dev, 0.05);
   // Latched: the arm stays where it stopped, new targets are refused until Reset.
   const Vec q_stop = b.q_arm;
   LIEACT_CHECK(t.push_command(absolute(home, b.now)));
@@ -522,10 +583,21 @@ LIEACT_TEST(control_joint_limit_ahead_stops_before_the_limit) {
     if (b.q_arm(0) > q0_max) q0_max = b.q_arm(0);
     if (b.out->status.state == wire::WireState::Stopped) break;
   }
+  // With the joint filter (the default) the reference joints stop before the margin; the
+  // joint itself brakes at its own acceleration / jerk limits, may pass the reference's rest
+  // position and comes back to it (measured: 7.5e-3 rad past it, peak 5.5e-3 rad inside the
+  // limit). The hard limit always holds; the rest position keeps half the margin; the
+  // overshoot of the peak over the rest position stays below the margin.
+  const double q_rest = b.q_arm(0);
   lieact::test::print_value("joint limit: max q1 - upper", q0_max - cfg.model.limits.upper(0));
+  lieact::test::print_value("joint limit: rest q1 - upper", q_rest - cfg.model.limits.upper(0));
+  lieact::test::print_value("joint limit: peak past the rest position (rad)", q0_max - q_rest);
+  LIEACT_CHECK(b.out->status.state == wire::WireState::Stopped);
   LIEACT_CHECK(b.saw(State::ProtectiveStop, Reason::JointLimit));
   LIEACT_CHECK((t.faults() & wire::fault::kJointLimit) != 0u);
-  LIEACT_CHECK(q0_max < cfg.model.limits.upper(0) - 0.5 * cfg.joint_margin);
+  LIEACT_CHECK(q0_max < cfg.model.limits.upper(0));
+  LIEACT_CHECK(q_rest < cfg.model.limits.upper(0) - 0.5 * cfg.joint_margin);
+  LIEACT_CHECK(q0_max - q_rest < cfg.joint_margin);
 }
 
 LIEACT_TEST(control_joint_jog) {

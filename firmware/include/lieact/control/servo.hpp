@@ -250,6 +250,8 @@ class CartesianServo {
   const Pose& command_pose() const noexcept { return cmd_pose_; }
   P speed_override() const noexcept { return override_; }
   bool stopping() const noexcept { return gen_.stopping(); }
+  /// The filtered joints have caught up with the reference and rest (true without the filter).
+  bool joints_settled() const noexcept { return !filtering() || filter_settled(); }
   /// The generator at rest and, with the joint filter, the joints too.
   bool at_rest() const noexcept { return gen_.at_rest() && (!filtering() || filter_settled()); }
   S period_s() const noexcept { return period_; }

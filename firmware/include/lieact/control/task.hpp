@@ -198,6 +198,11 @@ class ControlTask {
   }
   Pose tool_pose(const Vec& q) const noexcept { return cfg_.model.chain.forward_tool(q); }
   const JointState<S, N>& js() const noexcept { return servo_.joint_state(); }
+  /// The joints a jog plans with: the servo's reference (= js() without the joint filter; with
+  /// it, the filter follows the reference like it follows the Cartesian path).
+  const JointState<S, N>& ref() const noexcept { return servo_.reference(); }
+  /// A jog at rest: its reference does not move and the filtered joints have caught up.
+  bool jog_at_rest() const noexcept { return ref().qd.squaredNorm() == S(0) && servo_.joints_settled(); }
   bool stopped_state() const noexcept { return state_ == State::ProtectiveStop || state_ == State::Fault; }
 
   void emit(const Event& e) noexcept {
@@ -340,7 +345,7 @@ wire::WireState ControlTask<S, N, C, P>::wire_state() const noexcept {
     case State::Holding: return wire::WireState::Idle;
     case State::Following: return wire::WireState::Moving;
     case State::ProtectiveStop: {
-      const bool rest = jog_mode_ ? js().qd.squaredNorm() == S(0) : servo_.at_rest();
+      const bool rest = jog_mode_ ? jog_at_rest() : servo_.at_rest();
       return rest ? wire::WireState::Stopped : wire::WireState::Stopping;
     }
     case State::Fault: return wire::WireState::Fault;
@@ -694,18 +699,18 @@ void ControlTask<S, N, C, P>::handle_command(const wire::Command<S>& c) noexcept
         if (r > ratio) ratio = r;
       }
       const S d = scalar_from_decimal<S>(c.jog_duration, 9);
-      Vec qt = js().q + d * v;
+      Vec qt = ref().q + d * v;
       for (int i = 0; i < N; ++i) {
         const S lo = cfg_.model.limits.lower(i) + cfg_.joint_margin;
         const S hi = cfg_.model.limits.upper(i) - cfg_.joint_margin;
         // Never push a joint further out than it already is.
-        const S lo_i = js().q(i) < lo ? js().q(i) : lo;
-        const S hi_i = js().q(i) > hi ? js().q(i) : hi;
+        const S lo_i = ref().q(i) < lo ? ref().q(i) : lo;
+        const S hi_i = ref().q(i) > hi ? ref().q(i) : hi;
         if (qt(i) < lo_i) qt(i) = lo_i;
         if (qt(i) > hi_i) qt(i) = hi_i;
       }
       ++counters_.commands_accepted;
-      jog_.inject_state(js().q.template cast<P>(), PVec::Zero(), PVec::Zero());
+      jog_.inject_state(ref().q.template cast<P>(), PVec::Zero(), PVec::Zero());
       jog_.resume();
       jog_.set_speed_override(ratio > P(0) ? ratio : P(1));
       jog_.set_target(qt.template cast<P>());
@@ -744,7 +749,7 @@ void ControlTask<S, N, C, P>::reset_command() noexcept {
     return;
   }
   if (state_ == State::ProtectiveStop) {
-    const bool rest = jog_mode_ ? js().qd.squaredNorm() == S(0) : servo_.at_rest();
+    const bool rest = jog_mode_ ? jog_at_rest() : servo_.at_rest();
     if (!rest) {  // a stop runs to its end before it can be acknowledged
       reject(Reject::BadState);
       return;
@@ -773,7 +778,7 @@ void ControlTask<S, N, C, P>::reset_command() noexcept {
 template <typename S, int N, std::size_t C, typename P>
 void ControlTask<S, N, C, P>::step_jog() noexcept {
   const JointSample<P, N> smp = jog_.step();
-  const S s = servo_.apply_joint_increment(Vec(smp.q.template cast<S>() - js().q));
+  const S s = servo_.apply_joint_increment(Vec(smp.q.template cast<S>() - ref().q));
   out_.limit_scale = s;
   if (s < motion::lit<S>(1.0) - S(64) * ScalarTraits<S>::epsilon()) {
     ++counters_.rescaled_cycles;
@@ -782,9 +787,11 @@ void ControlTask<S, N, C, P>::step_jog() noexcept {
       qd(i) = to_p(s) * jog_.joint_state(i).v;
       qdd(i) = to_p(s) * jog_.joint_state(i).a;
     }
-    jog_.inject_state(js().q.template cast<P>(), qd, qdd);
+    jog_.inject_state(ref().q.template cast<P>(), qd, qdd);
   }
-  if (smp.reached && state_ == State::Following) {
+  // The jog ends when the filtered joints are there too (a filter that still moves would
+  // otherwise be restarted toward the Cartesian pose of a joint set not yet reached).
+  if (smp.reached && servo_.joints_settled() && state_ == State::Following) {
     jog_mode_ = false;
     restart_cartesian_at_command();
     transition(State::Holding, Reason::JogFinished);

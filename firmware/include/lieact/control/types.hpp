@@ -311,10 +311,10 @@ struct ControlConfig {
   bool limit_joint_jerk = false;
   /// The servo's joint rate filter (ServoConfig::joint_filter, docs/control.md "Joint limits
   /// that always hold"): joint velocity, acceleration, jerk and position limits hold for every
-  /// set-point. Off by default in the task for now (float / double only): with it on, the
-  /// task's stops leave the Cartesian jerk bound the control suites assert, and the fixed-point
-  /// task (no filter) no longer matches the double one step for step.
-  bool joint_filter = false;
+  /// set-point. On by default for float / double (P == S); a stop may then leave the Cartesian
+  /// path by a bounded amount (measured in docs/control.md). Off (and ignored) on fixed point
+  /// (P != S): the filter is not compiled for it, the rescale keeps position and velocity only.
+  bool joint_filter = std::is_same_v<S, P>;
   GripperConfig gripper{};
   /// Joint rate limits in P when P != S (see PlanJointRates); nothing when P == S.
   [[no_unique_address]] PlanJointRates<S, P, N> rates{};
