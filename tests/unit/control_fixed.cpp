@@ -510,6 +510,12 @@ LIEACT_TEST(control_fixed_config_validation_same_reasons) {
   LIEACT_CHECK(validate(fb) == ConfigError::None);
   const FixedConfigResult<6> conv = to_fixed_config(c);
   LIEACT_CHECK(conv.ok());
+  // The joint filter: the default of the float / double task, off on fixed point (not compiled
+  // for it, docs/control.md "The task with the filter").
+  LIEACT_CHECK((default_config<double, 6>(models::ur5<double>(), 4000000).joint_filter));
+  LIEACT_CHECK((default_config<float, 6>(models::ur5<float>(), 4000000).joint_filter));
+  LIEACT_CHECK(!fb.joint_filter);
+  LIEACT_CHECK(!conv.config.joint_filter);
   // The host conversion and the integer builder agree to the last bit on what both convert
   // from the same doubles (the chain is rebuilt from axes by Chain::cast: within a few LSB).
   for (int i = 0; i < 6; ++i) {
