@@ -9,9 +9,12 @@
 //
 // --control: ControlLoop + ControlTask (UR5 model, simulated arm) with CanOpenGripper as its
 // gripper; gripper commands go into the task's inbox as wire commands; checks the task's
-// gripper phase (open, move to 40 mm, grasp -> Holding, release) and that an EMCY reaches the
-// task as a GripperTransition into Fault carrying kind Emcy while the arm keeps its state, then
-// a Reset command brings the gripper back to Idle.
+// gripper phase (open, move to 40 mm, grasp -> Holding at 30 mm, release) and then the faults,
+// each reaching the task as a GripperTransition into Fault with its kind while the arm keeps
+// its state, and a Reset command bringing the gripper back to Idle: heartbeat stop ->
+// HeartbeatLost (consumer timeout + 0.5 s), SDO abort at the restart -> SdoAbort 2 s, drive
+// fault -> Emcy 1 s, bus-off (an error frame CAN_ERR_BUSOFF written on the interface) ->
+// BusOff 0.5 s; reset -> Idle 10 s (3 s after the EMCY).
 //
 // Scenario (4 ms cycles; each step has a stated limit, printed with the time it took): ready
 // (start-up + homing) 10 s; open 3 s; move to 40 mm at 100 mm/s 3 s; grasp at 10 mm with 50 N
@@ -31,7 +34,13 @@
 #include <lieact/hal/canopen/sdo_client.hpp>
 #include <lieact/hal/socketcan/socketcan.hpp>
 
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <net/if.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -170,6 +179,26 @@ int check_log(const std::string& path, std::uint8_t node) {
 }
 
 
+/// Writes an error frame (CAN_ERR_FLAG | err) on ifname from a raw socket of its own: every
+/// socket on the interface with that error class in its CAN_RAW_ERR_FILTER receives it.
+bool send_error_frame(const std::string& ifname, canid_t err) {
+  const int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+  if (fd < 0) return false;
+  ifreq ifr{};
+  std::strncpy(ifr.ifr_name, ifname.c_str(), IFNAMSIZ - 1);
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  bool ok = ioctl(fd, SIOCGIFINDEX, &ifr) == 0;
+  addr.can_ifindex = ifr.ifr_ifindex;
+  ok = ok && bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+  can_frame f{};
+  f.can_id = CAN_ERR_FLAG | err;
+  f.len = CAN_ERR_DLC;
+  ok = ok && write(fd, &f, sizeof f) == static_cast<ssize_t>(sizeof f);
+  close(fd);
+  return ok;
+}
+
 /// The scenario through the control task (see the header).
 int run_control(const std::string& ifname, std::uint8_t node) {
   using Task = control::ControlTask<double, 6>;
@@ -260,21 +289,59 @@ int run_control(const std::string& ifname, std::uint8_t node) {
   command(0.085, 0, 0);
   for (int k = 0; k < 3; ++k) cycle();
   step("release", 3'000, phase_is(GripperPhase::Idle));
+  // Faults, each through the task: the gripper phase goes to Fault with the kind in the
+  // GripperTransition event, the arm's state is unchanged, a Reset command brings it back.
   const control::State before = task.state();
-  sdo.clear();
-  (void)sdo.download_value(0x2100, 0, GripperNodeSim::kInjectDriveFault, 4, clock.now());
-  step("EMCY reaches the task", 1'000, [&] {
-    return task.gripper_phase() == GripperPhase::Fault && static_cast<FaultKind>(fault_event >> 24) == FaultKind::Emcy;
-  });
-  if (task.state() != before) {
-    std::printf("control: the arm changed state on a gripper fault: FAIL\n");
+  auto inject = [&](std::uint32_t what) {  // the node's test object 0x2100 by SDO, synchronously
+    sdo.clear();
+    if (sdo.download_value(0x2100, 0, what, 4, clock.now()) != HalStatus::Ok) return false;
+    for (int k = 0; k < 200 && sdo.busy(); ++k) cycle();
+    return sdo.state() == SdoState::Done;
+  };
+  auto faulted = [&](FaultKind k) {
+    return [&, k] { return task.gripper_phase() == GripperPhase::Fault && static_cast<FaultKind>(fault_event >> 24) == k; };
+  };
+  auto arm_kept = [&](const char* name) {
+    if (task.state() == before) return;
+    std::printf("control: %s: the arm changed state on a gripper fault (%s): FAIL\n", name, control::to_string(task.state()));
     ++failures;
-  }
-  wire::Command<double> r;
-  r.kind = wire::CommandKind::Reset;
-  r.stamp = clock.now();
-  if (!task.push_command(r)) ++failures;
-  step("reset -> gripper idle", 3'000, phase_is(GripperPhase::Idle));
+  };
+  auto reset = [&] {
+    fault_event = 0;
+    wire::Command<double> r;
+    r.kind = wire::CommandKind::Reset;
+    r.stamp = clock.now();
+    if (!task.push_command(r)) ++failures;
+  };
+  auto back_to_idle = [&](int limit_ms) {
+    reset();
+    step("reset -> gripper idle", limit_ms, [&] {
+      return gripper.phase() == CanOpenGripper::Phase::Ready && task.gripper_phase() == GripperPhase::Idle;
+    });
+  };
+  const int hb_ms = static_cast<int>(gripper.master().heartbeat_timeout() / 1'000'000);
+  if (!inject(GripperNodeSim::kInjectHeartbeatStop)) ++failures;
+  step("heartbeat lost reaches the task", hb_ms + 500, faulted(FaultKind::HeartbeatLost));
+  arm_kept("heartbeat lost");
+  // The restart after the link fault begins with SDO: the node aborts its first request.
+  if (!inject(GripperNodeSim::kInjectClear) || !inject(GripperNodeSim::kInjectSdoAbort)) ++failures;
+  reset();
+  step("SDO abort at the restart reaches the task", 2'000, faulted(FaultKind::SdoAbort));
+  arm_kept("SDO abort");
+  if (!inject(GripperNodeSim::kInjectClear)) ++failures;
+  back_to_idle(10'000);
+  if (!inject(GripperNodeSim::kInjectDriveFault)) ++failures;
+  step("EMCY reaches the task", 1'000, faulted(FaultKind::Emcy));
+  arm_kept("EMCY");
+  if (!inject(GripperNodeSim::kInjectClear)) ++failures;
+  back_to_idle(3'000);
+  // Bus-off: an error frame (CAN_ERR_BUSOFF) written on the interface reaches the master's
+  // socket through the kernel's error-frame path (the only way on vcan: a virtual interface
+  // has no error counters; see docs/gripper.md for the SJA1000 pair).
+  if (!send_error_frame(ifname, CAN_ERR_BUSOFF)) ++failures;
+  step("bus-off reaches the task", 500, faulted(FaultKind::BusOff));
+  arm_kept("bus-off");
+  back_to_idle(10'000);
   loop.stop();
   std::printf("control: %s\n", failures == 0 ? "PASS" : "FAIL");
   return failures == 0 ? 0 : 1;

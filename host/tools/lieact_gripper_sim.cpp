@@ -7,7 +7,9 @@
 //
 // <fault>: heartbeat-stop | emcy | sdo-abort | fault | following-error | refuse | babble
 // (times in ms after start). The node steps every millisecond; it runs until --seconds
-// elapsed (0: until SIGINT/SIGTERM), then prints one summary line. Exit status: 0 after a
+// elapsed (0: until SIGINT/SIGTERM), then prints one summary line. A bus-off of its socket
+// (an error frame with CAN_ERR_BUSOFF) is recovered at once by reopening it, the node's state
+// kept (counted in the summary). Exit status: 0 after a
 // normal run, 1 when the interface cannot be opened (e.g. a kernel without CAN: EAFNOSUPPORT),
 // 2 on bad usage.
 #include <lieact/host/tool_main.hpp>
@@ -129,6 +131,7 @@ static int tool_main(int argc, char** argv) {
   signal(SIGTERM, on_signal);
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);
+  long bus_off_recoveries = 0;
   while (g_stop == 0) {
     const lieact::TimeNs t = now_ns() - t0;
     if (seconds > 0 && t >= seconds * 1'000'000'000) break;
@@ -146,6 +149,10 @@ static int tool_main(int argc, char** argv) {
       std::cerr << "lieact_gripper_sim: " << e.what << " at " << t / 1'000'000 << " ms\n";
     }
     node.step(t);
+    if (bus.state() == BusState::BusOff) {  // automatic recovery (like restart-ms): reopen the socket
+      bus.stop();
+      if (bus.start(cfg.bitrate) == HalStatus::Ok) ++bus_off_recoveries;
+    }
     next.tv_nsec += 1'000'000;
     if (next.tv_nsec >= 1'000'000'000) {
       next.tv_nsec -= 1'000'000'000;
@@ -157,7 +164,8 @@ static int tool_main(int argc, char** argv) {
   std::cout << "lieact_gripper_sim: node " << int(cfg.node) << " nmt " << to_string(node.nmt_state()) << " drive "
             << cia402::to_string(node.drive_state()) << " width_um " << node.width() << " homed " << node.homed()
             << " sent " << c.sent << " received " << c.received << " rx_overflow " << c.rx_overflow << " sdo_requests "
-            << node.sdo_requests() << " refused " << node.refused() << "\n";
+            << node.sdo_requests() << " refused " << node.refused()
+            << " bus_off_recoveries " << bus_off_recoveries << "\n";
   return 0;
 }
 

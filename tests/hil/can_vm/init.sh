@@ -22,15 +22,19 @@ run_pair() {
   cat "/tmp/sim_$2.log"
   lieact_gripper_hil --check "/tmp/$1.log" || result=1
 }
-# run_control: the control task (ControlLoop + ControlTask) with the CANopen gripper on vcan0
+# run_control: the control task (ControlLoop + ControlTask) with the CANopen gripper on vcan0:
+# the scenario and the faults heartbeat lost, SDO abort, EMCY, bus-off; candump checks every frame
 run_control() {
+  candump -L vcan0 > /tmp/control.log &
+  dump=$!
   lieact_gripper_sim --if vcan0 --seconds 120 --object 30000@0 > /tmp/sim_control.log 2>&1 &
   sim=$!
   sleep 0.2
   echo "=== control task, gripper on vcan0"
   lieact_gripper_hil --if vcan0 --control || result=1
-  kill "$sim"; sleep 0.3
+  kill "$sim"; sleep 0.3; kill "$dump"; sleep 0.2
   cat /tmp/sim_control.log
+  lieact_gripper_hil --check /tmp/control.log || result=1
 }
 /usr/bin/ip link add dev vcan0 type vcan && /usr/bin/ip link set vcan0 up || result=1
 if [ -x /usr/bin/test_hal_socketcan ]; then  # the CanBus contract on SocketCanBus over vcan0
