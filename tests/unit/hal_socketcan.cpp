@@ -108,6 +108,7 @@ LIEACT_TEST(hal_socketcan_error_paths) {
     LIEACT_CHECK(missing.last_errno() == EAFNOSUPPORT);
     lieact::test::print("  kernel without CAN (EAFNOSUPPORT): start() reports IoError\n");
   }
+  LIEACT_CHECK(missing.restart() == HalStatus::IoError && missing.set_restart_ms(100) == HalStatus::IoError);
   s.stop();
   s.stop();
 }
@@ -196,4 +197,55 @@ LIEACT_TEST(hal_socketcan_error_frames) {
   LIEACT_CHECK(s.poll(in) == HalStatus::WouldBlock);  // own frames are not looped back; error frames not returned
   LIEACT_CHECK(s.counters().received == 0);
   s.stop();
+}
+
+namespace {
+bool set_up(const char* ifname, bool up) {
+  const int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+  if (fd < 0) return false;
+  ifreq ifr{};
+  std::strncpy(ifr.ifr_name, ifname, IFNAMSIZ - 1);
+  bool ok = ioctl(fd, SIOCGIFFLAGS, &ifr) == 0;
+  if (up) ifr.ifr_flags = static_cast<short>(ifr.ifr_flags | IFF_UP);
+  else ifr.ifr_flags = static_cast<short>(ifr.ifr_flags & ~IFF_UP);
+  ok = ok && ioctl(fd, SIOCSIFFLAGS, &ifr) == 0;
+  close(fd);
+  return ok;
+}
+bool refused_with(SocketCanBus& s, HalStatus st, int err) {
+  if (st == HalStatus::IoError && s.last_errno() == err) return true;
+  lieact::test::print_u64("  status", static_cast<std::uint64_t>(st));
+  lieact::test::print_u64("  errno", static_cast<std::uint64_t>(s.last_errno()));
+  return false;
+}
+}  // namespace
+
+/// restart() / set_restart_ms() over rtnetlink, against the kernel's can-dev rules (the same
+/// the `ip` tool meets): restart-ms only while the interface is down (EBUSY when up); a manual
+/// restart is EINVAL while restart-ms is set and EBUSY when the controller is not bus-off; vcan
+/// is not a can-dev controller (EOPNOTSUPP). The EINVAL / EBUSY pair shows restart-ms 100 and
+/// then 0 really reached the controller. LIEACT_SOCKETCAN_CONTROLLER names a controller that
+/// is up with a bitrate set (the CAN VM: can0); it is left up with restart-ms 0.
+LIEACT_TEST(hal_socketcan_restart_netlink) {
+  const char* vcan = interface_name("LIEACT_SOCKETCAN_IF");
+  if (kernel_has_can() && if_nametoindex(vcan) != 0 && std::strncmp(vcan, "vcan", 4) == 0) {
+    SocketCanBus v(vcan);
+    LIEACT_CHECK(refused_with(v, v.restart(), EOPNOTSUPP));
+  }
+  const char* ctl = std::getenv("LIEACT_SOCKETCAN_CONTROLLER");
+  if (ctl == nullptr || !kernel_has_can() || if_nametoindex(ctl) == 0) {
+    return lieact::hal::contract::skip("SocketCanBus", "netlink restart (LIEACT_SOCKETCAN_CONTROLLER; runs in the CAN VM)");
+  }
+  SocketCanBus c(ctl);
+  LIEACT_CHECK(set_up(ctl, false));
+  LIEACT_CHECK(c.set_restart_ms(100) == HalStatus::Ok);
+  LIEACT_CHECK(set_up(ctl, true));
+  LIEACT_CHECK(refused_with(c, c.set_restart_ms(50), EBUSY));
+  LIEACT_CHECK(refused_with(c, c.restart(), EINVAL));  // automatic restart is on
+  LIEACT_CHECK(set_up(ctl, false));
+  LIEACT_CHECK(c.set_restart_ms(0) == HalStatus::Ok);
+  LIEACT_CHECK(set_up(ctl, true));
+  LIEACT_CHECK(refused_with(c, c.restart(), EBUSY));  // not bus-off
+  LIEACT_CHECK(c.start(500'000) == HalStatus::Ok && c.state() == BusState::Active);
+  c.stop();
 }

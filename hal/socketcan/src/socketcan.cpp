@@ -3,7 +3,10 @@
 #include <errno.h>
 #include <linux/can.h>
 #include <linux/can/error.h>
+#include <linux/can/netlink.h>
 #include <linux/can/raw.h>
+#include <linux/netlink.h>
+#include <linux/rtnetlink.h>
 #include <net/if.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
@@ -194,6 +197,76 @@ HalStatus SocketCanBus::poll(CanFrame& out) noexcept {
     ++counters_.received;
     return HalStatus::Ok;  // a loss seen with this frame is reported by the next poll
   }
+}
+
+HalStatus SocketCanBus::restart() noexcept { return can_link_attribute(IFLA_CAN_RESTART, 1); }
+
+HalStatus SocketCanBus::set_restart_ms(std::uint32_t ms) noexcept { return can_link_attribute(IFLA_CAN_RESTART_MS, ms); }
+
+// One RTM_NEWLINK request: ifinfomsg, IFLA_LINKINFO { IFLA_INFO_KIND "can", IFLA_INFO_DATA
+// { type: u32 } }, then the kernel's NLMSG_ERROR answer (error 0 = acknowledged).
+HalStatus SocketCanBus::can_link_attribute(unsigned short type, std::uint32_t value) noexcept {
+  const unsigned index = if_nametoindex(ifname_.data());
+  if (index == 0) {
+    errno_ = errno;
+    return HalStatus::IoError;
+  }
+  struct Request {
+    nlmsghdr h;
+    ifinfomsg i;
+    alignas(4) unsigned char attrs[64];
+  } req{};
+  std::size_t len = 0;
+  auto put = [&](unsigned short t, const void* data, std::size_t n) -> rtattr* {
+    auto* a = reinterpret_cast<rtattr*>(req.attrs + len);
+    a->rta_type = t;
+    a->rta_len = static_cast<unsigned short>(RTA_LENGTH(n));
+    if (n > 0) std::memcpy(req.attrs + len + RTA_LENGTH(0), data, n);
+    len += RTA_ALIGN(a->rta_len);
+    return a;
+  };
+  rtattr* info = put(IFLA_LINKINFO, nullptr, 0);
+  const std::size_t info_start = len - RTA_ALIGN(info->rta_len);
+  put(IFLA_INFO_KIND, "can", 4);
+  rtattr* data = put(IFLA_INFO_DATA, nullptr, 0);
+  const std::size_t data_start = len - RTA_ALIGN(data->rta_len);
+  put(type, &value, sizeof value);
+  data->rta_len = static_cast<unsigned short>(len - data_start);
+  info->rta_len = static_cast<unsigned short>(len - info_start);
+  req.h.nlmsg_len = static_cast<std::uint32_t>(NLMSG_LENGTH(sizeof(ifinfomsg)) + len);
+  req.h.nlmsg_type = RTM_NEWLINK;
+  req.h.nlmsg_flags = NLM_F_REQUEST | NLM_F_ACK;
+  req.h.nlmsg_seq = 1;
+  req.i.ifi_family = AF_UNSPEC;
+  req.i.ifi_index = static_cast<int>(index);
+  const int fd = socket(AF_NETLINK, SOCK_RAW | SOCK_CLOEXEC, NETLINK_ROUTE);
+  if (fd < 0) {
+    errno_ = errno;
+    return HalStatus::IoError;
+  }
+  sockaddr_nl kernel{};
+  kernel.nl_family = AF_NETLINK;
+  int err = 0;
+  if (sendto(fd, &req, req.h.nlmsg_len, 0, reinterpret_cast<sockaddr*>(&kernel), sizeof kernel) < 0) {
+    err = errno;
+  } else {
+    alignas(nlmsghdr) unsigned char answer[512];
+    const ssize_t n = recv(fd, answer, sizeof answer, 0);
+    const auto* h = reinterpret_cast<const nlmsghdr*>(answer);
+    if (n < 0) err = errno;
+    else if (n < static_cast<ssize_t>(NLMSG_LENGTH(sizeof(nlmsgerr))) || h->nlmsg_type != NLMSG_ERROR) err = EPROTO;
+    else {
+      nlmsgerr e{};
+      std::memcpy(&e, answer + NLMSG_HDRLEN, sizeof e);
+      err = -e.error;
+    }
+  }
+  close(fd);
+  if (err != 0) {
+    errno_ = err;
+    return HalStatus::IoError;
+  }
+  return HalStatus::Ok;
 }
 
 }  // namespace lieact::hal

@@ -47,6 +47,9 @@ run_pair vcan0 vcan0 && run_control || result=1
 # The CanBus contract is not run on the SJA1000 pair: QEMU 7.2's emulated SJA1000 delivered an
 # extended (29-bit) data frame as identifier 0, DLC 0 (docs/gripper.md); CANopen uses 11-bit
 # identifiers only, which cross the pair intact (the gripper pass below checks every frame).
+echo "=== SocketCanBus netlink restart on can0"
+LIEACT_SOCKETCAN_CONTROLLER=can0 test_hal_socketcan || result=1
+/usr/bin/ip -details link show can0 | grep -o "restart-ms [0-9]*"
 run_pair can0 can1 || result=1
 echo "CAN HIL result $result"
 if [ "$result" = 0 ]; then printf '\000' | dd of=/dev/port bs=1 seek=244 count=1 2>/dev/null

@@ -45,9 +45,20 @@ class SocketCanBus final : public CanBus {
   int last_errno() const noexcept { return errno_; }
   std::size_t tx_queued() const noexcept { return tx_size_; }
 
+  /// Controller restart and automatic restart over rtnetlink (what `ip link set <if> type can
+  /// restart` / `restart-ms <ms>` send: RTM_NEWLINK, IFLA_LINKINFO kind "can", IFLA_CAN_RESTART
+  /// / IFLA_CAN_RESTART_MS). Needs CAP_NET_ADMIN and a can-dev controller (not vcan: the
+  /// kernel answers EOPNOTSUPP). The kernel refuses restart() unless the controller is bus-off
+  /// and set_restart_ms() while the interface is up (EBUSY). IoError with last_errno() set on
+  /// a refusal; Ok when the kernel acknowledged. A successful restart is reported to the socket
+  /// as a "restarted" error frame, which poll() turns into Active. Usable before start().
+  HalStatus restart() noexcept;
+  HalStatus set_restart_ms(std::uint32_t ms) noexcept;
+
  private:
   bool write_now(const CanFrame& f) noexcept;  ///< false: the socket refused (try again later)
   void flush() noexcept;
+  HalStatus can_link_attribute(unsigned short type, std::uint32_t value) noexcept;
   void on_error_frame(std::uint32_t can_id, const std::uint8_t* data) noexcept;
 
   std::array<char, 16> ifname_{};
