@@ -249,3 +249,103 @@ LIEACT_TEST(hal_socketcan_restart_netlink) {
   LIEACT_CHECK(c.start(500'000) == HalStatus::Ok && c.state() == BusState::Active);
   c.stop();
 }
+
+/// CAN FD on vcan (MTU 72): every FD length (0-8, 12, 16, 20, 24, 32, 48, 64), standard and
+/// extended identifiers, with and without bit-rate switch, crosses byte for byte; a classic
+/// frame sent through send_fd arrives as classic on both poll_fd and poll; poll() skips FD
+/// frames; a socket without FD gets only the classic frames and send_fd is Unsupported there;
+/// invalid FD frames are refused. On an interface with MTU 16 (vcan1 in the CAN VM) FD stays
+/// off. Data from a fixed seed (printed).
+LIEACT_TEST(hal_socketcan_fd_vcan) {
+  const char* ifname = interface_name("LIEACT_SOCKETCAN_IF");
+  if (!kernel_has_can() || if_nametoindex(ifname) == 0 || std::strncmp(ifname, "vcan", 4) != 0) {
+    return lieact::hal::contract::skip("SocketCanBus", "CAN FD (needs vcan; runs in the CAN VM)");
+  }
+  SocketCanBus a(ifname), b(ifname), classic(ifname);
+  a.request_fd();
+  b.request_fd();
+  LIEACT_CHECK(a.start(500'000) == HalStatus::Ok && b.start(500'000) == HalStatus::Ok && classic.start(500'000) == HalStatus::Ok);
+  LIEACT_CHECK(a.fd_active() && b.fd_active() && !classic.fd_active());
+  if (!a.fd_active() || !b.fd_active()) return;
+  std::uint32_t seed = 0x5eed18u;
+  lieact::test::print_u64("  seed", seed);
+  auto next = [&seed] {
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<std::uint8_t>(seed >> 24);
+  };
+  auto receive = [](SocketCanBus& s, CanFdFrame& in) {
+    HalStatus st = HalStatus::WouldBlock;
+    for (int t = 0; t < 2000 && st == HalStatus::WouldBlock; ++t) {
+      st = s.poll_fd(in);
+      if (st == HalStatus::WouldBlock) {
+        timespec ts{0, 1'000'000};
+        nanosleep(&ts, nullptr);
+      }
+    }
+    return st;
+  };
+  const std::uint8_t lens[] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32, 48, 64};
+  int crossed = 0;
+  for (int k = 0; k < 32; ++k) {
+    CanFdFrame out{};
+    out.extended = (k & 1) != 0;
+    out.brs = (k & 2) != 0;
+    out.id = out.extended ? 0x1ABCDE00u + static_cast<std::uint32_t>(k) : 0x600u + static_cast<std::uint32_t>(k);
+    out.len = lens[k % 16];
+    for (std::uint8_t i = 0; i < out.len; ++i) out.data[i] = next();
+    LIEACT_CHECK(a.send_fd(out) == HalStatus::Ok);
+    CanFdFrame in{};
+    const bool ok = receive(b, in) == HalStatus::Ok && in.fd && in.id == out.id && in.extended == out.extended &&
+                    in.brs == out.brs && in.len == out.len && in.data == out.data;
+    if (!ok) lieact::test::print_u64("  FD frame differs, len", out.len);
+    crossed += ok ? 1 : 0;
+  }
+  LIEACT_CHECK(crossed == 32);
+  // classic through send_fd; poll() skips the FD frame before it; the classic socket sees only it
+  CanFdFrame fdf{};
+  fdf.id = 0x181;
+  fdf.len = 12;
+  CanFdFrame cl{};
+  cl.fd = false;
+  cl.id = 0x182;
+  cl.len = 3;
+  cl.data[0] = 0xA1;
+  cl.data[2] = 0xA3;
+  LIEACT_CHECK(a.send_fd(fdf) == HalStatus::Ok && a.send_fd(cl) == HalStatus::Ok);
+  CanFrame c{};
+  HalStatus st = HalStatus::WouldBlock;
+  for (int t = 0; t < 2000 && st == HalStatus::WouldBlock; ++t) {
+    st = b.poll(c);
+    if (st == HalStatus::WouldBlock) {
+      timespec ts{0, 1'000'000};
+      nanosleep(&ts, nullptr);
+    }
+  }
+  LIEACT_CHECK(st == HalStatus::Ok && c.id == 0x182 && c.dlc == 3 && c.data[0] == 0xA1 && c.data[2] == 0xA3);
+  CanFdFrame in{};
+  LIEACT_CHECK(receive(classic, in) == HalStatus::Ok && !in.fd && in.id == 0x182 && in.len == 3);
+  // the 32 FD frames and fdf never reached the classic socket
+  LIEACT_CHECK(classic.poll_fd(in) == HalStatus::WouldBlock);
+  LIEACT_CHECK(classic.send_fd(fdf) == HalStatus::Unsupported);
+  CanFdFrame bad = fdf;
+  bad.len = 13;
+  LIEACT_CHECK(a.send_fd(bad) == HalStatus::BadArgument);
+  bad.len = 65;
+  LIEACT_CHECK(a.send_fd(bad) == HalStatus::BadArgument);
+  bad = cl;
+  bad.len = 12;  // classic: at most 8
+  LIEACT_CHECK(a.send_fd(bad) == HalStatus::BadArgument);
+  bad = cl;
+  bad.brs = true;  // bit-rate switch needs FD
+  LIEACT_CHECK(a.send_fd(bad) == HalStatus::BadArgument);
+  bad = fdf;
+  bad.id = 0x800;
+  LIEACT_CHECK(a.send_fd(bad) == HalStatus::BadArgument);
+  if (if_nametoindex("vcan1") != 0) {  // MTU 16: an interface without FD
+    SocketCanBus n("vcan1");
+    n.request_fd();
+    LIEACT_CHECK(n.start(500'000) == HalStatus::Ok && !n.fd_active());
+    LIEACT_CHECK(n.send_fd(fdf) == HalStatus::Unsupported);
+    lieact::test::print("  vcan1 (MTU 16): FD off\n");
+  }
+}

@@ -61,6 +61,10 @@ HalStatus SocketCanBus::start(std::uint32_t bitrate) noexcept {
   (void)setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &errs, sizeof errs);
   const int on = 1;
   (void)setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on);
+  fd_active_ = false;
+  ifreq mtu = ifr;  // SIOCGIFMTU overwrites the union that holds the index
+  if (fd_requested_ && ioctl(fd, SIOCGIFMTU, &mtu) == 0 && mtu.ifr_mtu == static_cast<int>(CANFD_MTU))
+    fd_active_ = setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) == 0;
   if (filter_count_ > 0) {
     can_filter f[kMaxFilters];
     for (std::size_t k = 0; k < filter_count_; ++k) {
@@ -149,24 +153,21 @@ void SocketCanBus::on_error_frame(std::uint32_t can_id, const std::uint8_t* data
   }
 }
 
-HalStatus SocketCanBus::poll(CanFrame& out) noexcept {
-  if (fd_ < 0) return HalStatus::NotStarted;
-  flush();
+HalStatus SocketCanBus::read_frame(void* c, std::size_t& n) noexcept {
   for (;;) {
     if (overflow_pending_) {
       overflow_pending_ = false;
       return HalStatus::Overflow;
     }
-    can_frame c{};
-    iovec iov{&c, sizeof c};
+    iovec iov{c, fd_active_ ? sizeof(canfd_frame) : sizeof(can_frame)};
     alignas(cmsghdr) char control[CMSG_SPACE(sizeof(std::uint32_t))];
     msghdr msg{};
     msg.msg_iov = &iov;
     msg.msg_iovlen = 1;
     msg.msg_control = control;
     msg.msg_controllen = sizeof control;
-    const ssize_t n = recvmsg(fd_, &msg, 0);
-    if (n < 0) {
+    const ssize_t got = recvmsg(fd_, &msg, 0);
+    if (got < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK) return HalStatus::WouldBlock;
       errno_ = errno;
       return HalStatus::IoError;
@@ -182,11 +183,26 @@ HalStatus SocketCanBus::poll(CanFrame& out) noexcept {
         }
       }
     }
-    if (n != static_cast<ssize_t>(sizeof c)) continue;  // CAN FD frames on an FD socket: not enabled
-    if ((c.can_id & CAN_ERR_FLAG) != 0) {
-      on_error_frame(c.can_id, c.data);
+    if (got != static_cast<ssize_t>(CAN_MTU) && got != static_cast<ssize_t>(CANFD_MTU)) continue;
+    const auto* head = static_cast<const can_frame*>(c);
+    if ((head->can_id & CAN_ERR_FLAG) != 0) {
+      on_error_frame(head->can_id, head->data);
       continue;
     }
+    n = static_cast<std::size_t>(got);
+    return HalStatus::Ok;
+  }
+}
+
+HalStatus SocketCanBus::poll(CanFrame& out) noexcept {
+  if (fd_ < 0) return HalStatus::NotStarted;
+  flush();
+  for (;;) {
+    canfd_frame c{};
+    std::size_t n = 0;
+    const HalStatus r = read_frame(&c, n);
+    if (r != HalStatus::Ok) return r;
+    if (n != CAN_MTU) continue;  // an FD frame: for poll_fd()
     out = CanFrame{};
     out.extended = (c.can_id & CAN_EFF_FLAG) != 0;
     out.remote = (c.can_id & CAN_RTR_FLAG) != 0;
@@ -197,6 +213,50 @@ HalStatus SocketCanBus::poll(CanFrame& out) noexcept {
     ++counters_.received;
     return HalStatus::Ok;  // a loss seen with this frame is reported by the next poll
   }
+}
+
+HalStatus SocketCanBus::poll_fd(CanFdFrame& out) noexcept {
+  if (fd_ < 0) return HalStatus::NotStarted;
+  flush();
+  canfd_frame c{};
+  std::size_t n = 0;
+  const HalStatus r = read_frame(&c, n);
+  if (r != HalStatus::Ok) return r;
+  out = CanFdFrame{};
+  out.fd = n == CANFD_MTU;
+  out.extended = (c.can_id & CAN_EFF_FLAG) != 0;
+  out.id = c.can_id & (out.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
+  out.brs = out.fd && (c.flags & CANFD_BRS) != 0;
+  const bool remote = !out.fd && (c.can_id & CAN_RTR_FLAG) != 0;
+  const std::uint8_t max_len = out.fd ? 64 : 8;
+  out.len = remote ? 0 : (c.len > max_len ? max_len : c.len);
+  std::memcpy(out.data.data(), c.data, out.len);
+  ++counters_.received;
+  return HalStatus::Ok;
+}
+
+HalStatus SocketCanBus::send_fd(const CanFdFrame& frame) noexcept {
+  if (fd_ < 0) return HalStatus::NotStarted;
+  if (!fd_active_) return HalStatus::Unsupported;
+  if (!frame.valid()) return HalStatus::BadArgument;
+  if (state_ == BusState::BusOff) return HalStatus::LinkDown;
+  canfd_frame c{};
+  c.can_id = frame.id | (frame.extended ? CAN_EFF_FLAG : 0);
+  c.len = frame.len;
+  c.flags = static_cast<std::uint8_t>((frame.brs ? CANFD_BRS : 0) | (frame.fd ? CANFD_FDF : 0));
+  std::memcpy(c.data, frame.data.data(), frame.len);
+  const std::size_t size = frame.fd ? CANFD_MTU : CAN_MTU;
+  const ssize_t n = write(fd_, &c, size);
+  if (n == static_cast<ssize_t>(size)) {
+    ++counters_.sent;
+    return HalStatus::Ok;
+  }
+  errno_ = n < 0 ? errno : EIO;
+  if (errno_ == EAGAIN || errno_ == EWOULDBLOCK || errno_ == ENOBUFS) {
+    ++counters_.tx_refused;
+    return HalStatus::WouldBlock;
+  }
+  return HalStatus::IoError;
 }
 
 HalStatus SocketCanBus::restart() noexcept { return can_link_attribute(IFLA_CAN_RESTART, 1); }

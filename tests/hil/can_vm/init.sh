@@ -36,7 +36,9 @@ run_control() {
   cat /tmp/sim_control.log
   lieact_gripper_hil --check /tmp/control.log || result=1
 }
-/usr/bin/ip link add dev vcan0 type vcan && /usr/bin/ip link set vcan0 up || result=1
+# vcan0 with MTU 72 (CAN FD), vcan1 with MTU 16 (classic only) for the FD cases
+/usr/bin/ip link add dev vcan0 type vcan && /usr/bin/ip link set vcan0 mtu 72 up && \
+  /usr/bin/ip link add dev vcan1 type vcan && /usr/bin/ip link set vcan1 mtu 16 up || result=1
 if [ -x /usr/bin/test_hal_socketcan ]; then  # the CanBus contract on SocketCanBus over vcan0
   echo "=== CanBus contract on vcan0"
   test_hal_socketcan || result=1

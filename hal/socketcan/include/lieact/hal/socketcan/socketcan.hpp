@@ -8,6 +8,22 @@
 
 namespace lieact::hal {
 
+/// A CAN FD frame (SocketCAN only; the CanBus HAL is classic CAN). len: 0-8, 12, 16, 20, 24,
+/// 32, 48 or 64 bytes; brs: bit-rate switch for the data phase; fd false: a classic frame
+/// (len <= 8) received on an FD socket.
+struct CanFdFrame {
+  std::uint32_t id = 0;
+  bool extended = false;
+  bool fd = true;
+  bool brs = false;
+  std::uint8_t len = 0;
+  std::array<std::uint8_t, 64> data{};
+  bool valid() const noexcept {
+    const bool len_ok = len <= 8 || len == 12 || len == 16 || len == 20 || len == 24 || len == 32 || len == 48 || len == 64;
+    return len_ok && (fd || len <= 8) && (fd || !brs) && id <= (extended ? 0x1FFFFFFFu : 0x7FFu);
+  }
+};
+
 /// Contract additions to CanBus (lieact/hal/can_bus.hpp):
 /// - start(bitrate): bitrate 0 is BadArgument; any other value is accepted and NOT applied: a
 ///   raw socket cannot set it (that is `ip link set <if> type can bitrate <b>`, netlink).
@@ -53,12 +69,27 @@ class SocketCanBus final : public CanBus {
   /// a refusal; Ok when the kernel acknowledged. A successful restart is reported to the socket
   /// as a "restarted" error frame, which poll() turns into Active. Usable before start().
   HalStatus restart() noexcept;
+
+  /// CAN FD where the interface offers it: call before start(); start() then enables
+  /// CAN_RAW_FD_FRAMES when the interface's MTU is CANFD_MTU (72: vcan, FD controllers) and
+  /// fd_active() says so (false on a classic-only interface: start() still succeeds). With FD
+  /// active, poll() returns classic frames and skips FD frames; poll_fd() returns both (fd
+  /// false for classic). send_fd(): NotStarted, Unsupported when FD is not active,
+  /// BadArgument for an invalid frame, LinkDown in bus-off, WouldBlock when the socket refuses
+  /// (no queue for FD frames), IoError otherwise.
+  void request_fd() noexcept { fd_requested_ = true; }
+  bool fd_active() const noexcept { return fd_active_; }
+  HalStatus send_fd(const CanFdFrame& frame) noexcept;
+  HalStatus poll_fd(CanFdFrame& out) noexcept;
   HalStatus set_restart_ms(std::uint32_t ms) noexcept;
 
  private:
   bool write_now(const CanFrame& f) noexcept;  ///< false: the socket refused (try again later)
   void flush() noexcept;
   HalStatus can_link_attribute(unsigned short type, std::uint32_t value) noexcept;
+  /// One frame from the socket into c (its length in bytes: CAN_MTU or CANFD_MTU); error
+  /// frames and kernel drop reports are handled here. Ok, WouldBlock, Overflow or IoError.
+  HalStatus read_frame(void* c, std::size_t& n) noexcept;
   void on_error_frame(std::uint32_t can_id, const std::uint8_t* data) noexcept;
 
   std::array<char, 16> ifname_{};
@@ -75,6 +106,8 @@ class SocketCanBus final : public CanBus {
   };
   std::array<Filter, kMaxFilters> filters_{};
   std::size_t filter_count_ = 0;
+  bool fd_requested_ = false;
+  bool fd_active_ = false;
   int errno_ = 0;
 };
 
