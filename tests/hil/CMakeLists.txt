@@ -122,7 +122,7 @@ endif()
 # CAN HIL: the CANopen master (lieact_gripper_hil) and lieact_gripper_sim in an x86-64 Linux VM
 # under QEMU, on vcan0 and on two emulated SJA1000 controllers on one bus, candump logging
 # every frame, and the control task driving the gripper (tests/hil/can_vm/run.sh,
-# docs/gripper.md). About 25 s wall time; the Debian
+# docs/gripper.md). About 20 s wall time; the Debian
 # kernel / can-utils / busybox-static packages are fetched once into the build tree.
 if(LIEACT_HOST_NATIVE AND TARGET lieact_gripper_sim AND TARGET lieact_gripper_hil)
   add_test(NAME hil_can_vm
