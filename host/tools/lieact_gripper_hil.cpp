@@ -13,8 +13,9 @@
 // each reaching the task as a GripperTransition into Fault with its kind while the arm keeps
 // its state, and a Reset command bringing the gripper back to Idle: heartbeat stop ->
 // HeartbeatLost (consumer timeout + 0.5 s), SDO abort at the restart -> SdoAbort 2 s, drive
-// fault -> Emcy 1 s, bus-off (an error frame CAN_ERR_BUSOFF written on the interface) ->
-// BusOff 0.5 s; reset -> Idle 10 s (3 s after the EMCY).
+// fault -> Emcy 1 s, following error during a move to 20 mm -> FollowingError 1 s, refused
+// set-point -> CommandRefused 1.5 s, bus-off (an error frame CAN_ERR_BUSOFF written on the
+// interface) -> BusOff 0.5 s; reset -> Idle 10 s (3 s after the device faults).
 //
 // Scenario (4 ms cycles; each step has a stated limit, printed with the time it took): ready
 // (start-up + homing) 10 s; open 3 s; move to 40 mm at 100 mm/s 3 s; grasp at 10 mm with 50 N
@@ -335,6 +336,25 @@ int run_control(const std::string& ifname, std::uint8_t node) {
   arm_kept("EMCY");
   if (!inject(GripperNodeSim::kInjectClear)) ++failures;
   back_to_idle(3'000);
+  // Device faults during a move: the node reports a following error / refuses the set-point.
+  struct MoveFault {
+    const char* name;
+    std::uint32_t inject;
+    FaultKind kind;
+    int limit_ms;
+  };
+  const MoveFault move_faults[] = {
+      {"following error reaches the task", GripperNodeSim::kInjectFollowingError, FaultKind::FollowingError, 1'000},
+      {"refused set-point reaches the task", GripperNodeSim::kInjectRefuse, FaultKind::CommandRefused, 1'500},
+  };
+  for (const MoveFault& m : move_faults) {
+    if (!inject(m.inject)) ++failures;
+    command(0.020, 0.1, 0);
+    step(m.name, m.limit_ms, faulted(m.kind));
+    arm_kept(m.name);
+    if (!inject(GripperNodeSim::kInjectClear)) ++failures;
+    back_to_idle(3'000);
+  }
   // Bus-off: an error frame (CAN_ERR_BUSOFF) written on the interface reaches the master's
   // socket through the kernel's error-frame path (the only way on vcan: a virtual interface
   // has no error counters; see docs/gripper.md for the SJA1000 pair).

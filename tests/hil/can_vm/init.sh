@@ -23,7 +23,8 @@ run_pair() {
   lieact_gripper_hil --check "/tmp/$1.log" || result=1
 }
 # run_control: the control task (ControlLoop + ControlTask) with the CANopen gripper on vcan0:
-# the scenario and the faults heartbeat lost, SDO abort, EMCY, bus-off; candump checks every frame
+# the scenario and the faults heartbeat lost, SDO abort, EMCY, following error, refused set-point,
+# bus-off; candump checks every frame
 run_control() {
   candump -L vcan0 > /tmp/control.log &
   dump=$!
