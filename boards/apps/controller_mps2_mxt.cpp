@@ -25,16 +25,7 @@ namespace board = lieact::board;
 using lieact::hal::HalStatus;
 
 std::uint32_t arg(const char* cmd, const char* word, std::uint32_t fallback) {
-  const char* p = std::strstr(cmd, word);
-  if (p == nullptr) return fallback;
-  p += std::strlen(word);
-  std::uint32_t v = 0;
-  bool any = false;
-  for (; *p >= '0' && *p <= '9'; ++p) {
-    v = v * 10u + static_cast<std::uint32_t>(*p - '0');
-    any = true;
-  }
-  return any ? v : fallback;
+  return board::cmdline_u32(cmd, word, fallback);
 }
 
 /// "a.b.c.d" after `word` (host byte order), optionally ":port"; fallback when absent or bad.

@@ -46,12 +46,7 @@ void check(bool ok, const char* what) {
 }
 
 std::uint32_t arg(const char* cmd, const char* word, std::uint32_t fallback) {
-  const char* p = std::strstr(cmd, word);
-  if (p == nullptr) return fallback;
-  p += std::strlen(word);
-  std::uint32_t v = 0;
-  for (; *p >= '0' && *p <= '9'; ++p) v = v * 10u + static_cast<std::uint32_t>(*p - '0');
-  return v;
+  return board::cmdline_u32(cmd, word, fallback);
 }
 
 /// Writes all n bytes, retrying on WouldBlock; counts the retries.

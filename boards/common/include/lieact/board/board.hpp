@@ -5,6 +5,8 @@
 /// `lieact_board_exit` also from fault and assert handlers. None allocates.
 
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 
 extern "C" {
 /// Board name, e.g. "qemu-mps2-an386".
@@ -23,6 +25,21 @@ inline void write(const char* text) {
   std::size_t n = 0;
   while (text[n] != '\0') ++n;
   lieact_board_write(text, n);
+}
+
+/// The decimal number right after `word` in a command line (`cycles=2000` for word
+/// "cycles="), or `fallback` when the word is absent or no digit follows it.
+inline std::uint32_t cmdline_u32(const char* cmd, const char* word, std::uint32_t fallback) {
+  const char* p = std::strstr(cmd, word);
+  if (p == nullptr) return fallback;
+  p += std::strlen(word);
+  std::uint32_t v = 0;
+  bool any = false;
+  for (; *p >= '0' && *p <= '9'; ++p) {
+    v = v * 10u + static_cast<std::uint32_t>(*p - '0');
+    any = true;
+  }
+  return any ? v : fallback;
 }
 
 /// Exit code of a run that ended in a fault or a failed assert.
