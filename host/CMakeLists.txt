@@ -25,6 +25,13 @@ if(TARGET lieact::mbedcrypto)
   add_library(lieact::host_secure_link ALIAS lieact_host_secure_link)
   target_link_libraries(lieact_host_secure_link PUBLIC lieact_host_session lieact_host_stream lieact::mbedcrypto
                         PRIVATE lieact_test_warnings)
+  target_link_libraries(lieact_stream PRIVATE lieact_host_secure_link)
+  target_compile_definitions(lieact_stream PRIVATE LIEACT_HOST_V2=1)
+  # lieact_controller --key (boards/apps/wire_v2_linux.hpp): the key file parser and the MAC.
+  if(TARGET lieact_controller)
+    target_link_libraries(lieact_controller PRIVATE lieact_host_session lieact::mbedcrypto)
+    target_compile_definitions(lieact_controller PRIVATE LIEACT_CONTROLLER_V2=1)
+  endif()
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/vision.cmake)
 
@@ -105,6 +112,10 @@ target_link_libraries(gen_robot_models PRIVATE lieact_host lieact_test_warnings)
 # The hardware-in-the-loop driver (tests/hil, the README main job).
 add_executable(lieact_hil tools/lieact_hil.cpp)
 target_link_libraries(lieact_hil PRIVATE lieact_host_stream lieact_host_report lieact_test_warnings)
+if(TARGET lieact_host_secure_link)
+  target_link_libraries(lieact_hil PRIVATE lieact_host_secure_link)
+  target_compile_definitions(lieact_hil PRIVATE LIEACT_HOST_V2=1)
+endif()
 
 # The timing and jitter report (docs/timing.md): the controller node on the Linux board
 # runtime, the cyclictest baseline, instructions per cycle of the M4F image under QEMU.

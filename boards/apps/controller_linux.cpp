@@ -9,7 +9,9 @@
 //   lieact_controller --link unix:<path> | --pty | --link none | --dds <domain> [--secure <dir> <identity>]
 //                     [--robot mxt:<ip>:<port>] [cycles=<n>] [period_us=<p>] [deadman_ms=<t>]
 //                     [mxt_lost_after=<n>] [mxt_deadline_cycles=<n>]
+//                     [--key <file> | --insecure-v1]   (wire v2 / v1 on the host link: wire_v2.hpp)
 #include "controller_node.hpp"
+#include "wire_v2_linux.hpp"
 
 #include <lieact/hal/mxt/mxt_arm.hpp>
 #include <lieact/hal/posix/posix_clock.hpp>
@@ -336,8 +338,13 @@ int main(int argc, char** argv) {
                 c.lost_after_misses);
     std::fflush(stdout);
   }
+  // Wire v2 (--key) or the explicit insecure v1 (--insecure-v1) on a host link.
+  static lieact::app::WireV2Linux v2;
+  const int v2_rc = v2.setup(argc, argv, port, port == &null_port || dds != nullptr);
+  if (v2_rc != 0) return v2_rc;
   // Constructed before the loop: the cycle itself never allocates (tests/unit/control_noalloc).
   static lieact::app::ControllerNode node(clock, *port, opt, mxt.get());
+  v2.on_new_session([] { node.restart_sequence(); });
   if (!node.start()) {
     static_cast<void>(node.report());
     return 3;
@@ -349,6 +356,7 @@ int main(int argc, char** argv) {
   }
   node.stop();
   const int bad = node.report();
+  v2.report();
   if (mxt) {
     print_mxt(*mxt);
     const auto& r = robot_sock.rtt();

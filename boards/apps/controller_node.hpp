@@ -220,6 +220,8 @@ class ControllerNode {
   }
 
   const Task& task() const noexcept { return made_.task; }
+  /// A new authenticated peer on the link (wire v2 session): its sequence numbers restart.
+  void restart_sequence() noexcept { made_.task.restart_sequence(); }
   const hal::ControlLoop<Scalar, kJoints>& loop() const noexcept { return loop_; }
   const hal::WireLinkCounters& link() const noexcept { return link_.counters(); }
   const LimitMonitor& monitor() const noexcept { return monitor_; }

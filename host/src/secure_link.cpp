@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstring>
 #include <string>
+#include <utility>
 
 namespace lieact::host {
 
@@ -62,6 +63,24 @@ bool SecureLink::poll(std::int64_t timeout_ns, const FrameFn& on_frame, const Re
       [&](wire::CobsError) {
         if (on_refused) on_refused(wire::SessionError::Truncated);
       });
+}
+
+void SecureLink::attach(stream::StreamSession& s) {
+  stream::StreamSession::Channel c;
+  c.send = [this](const std::uint8_t* f, std::size_t n) { send_frame(f, n); };
+  c.poll = [this](std::int64_t timeout, const stream::Deframer::FrameFn& on_frame, const stream::Deframer::ErrorFn&) {
+    return poll(timeout, on_frame);
+  };
+  s.set_channel(std::move(c));
+}
+
+void SecureLink::print_counters(std::ostream& os) const {
+  const wire::SessionCounters& c = session_.counters();
+  os << "v2_sessions: " << c.sessions << "\nv2_opened: " << c.opened << "\nv2_sealed: " << c.sealed
+     << "\nv2_refused: " << c.refused_total() << "\n";
+  for (std::size_t r = 0; r < wire::kSessionErrorCount; ++r)
+    if (c.refused[r] != 0)
+      os << "v2_refused[" << wire::to_string(static_cast<wire::SessionError>(r)) << "]: " << c.refused[r] << "\n";
 }
 
 }  // namespace lieact::host

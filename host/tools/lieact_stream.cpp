@@ -2,6 +2,7 @@
 //
 //   lieact_stream --link <spec> [--scenario <name|file>] [--rate <Hz>] [--csv <file>] [--print]
 //                 [--sync <rounds>] [--linger-ms <ms>] [--seed <n>] [--heartbeat-ms <ms>]
+//                 --key <file> | --insecure-v1
 //   lieact_stream --list
 //
 // <spec>: unix:<path> | unix-listen:<path> | tcp:<port> | tcp-listen:<port> | udp:<port> |
@@ -11,11 +12,17 @@
 // 0 = off), so the controller's command-link deadman stays quiet between steps. Exit status: 0
 // when the link worked, the whole scenario was sent and the controller answered at least one
 // clock request (or --sync 0); 1 otherwise (also when the controller closed the link before
-// the scenario's end, or the link failed), 2 on bad usage.
+// the scenario's end, or the link failed, or --key and the controller did not accept the
+// handshake within 2 s), 2 on bad usage (also neither --key nor --insecure-v1).
+// --key <file>: wire v2 (docs/wire.md): a handshake under the key of the file, then every frame
+// sealed and every status authenticated; --insecure-v1: the old unauthenticated v1 stream.
 #include <lieact/host/tool_main.hpp>
 #include <lieact/host/stream/link.hpp>
 #include <lieact/host/stream/scenario.hpp>
 #include <lieact/host/stream/session.hpp>
+#ifdef LIEACT_HOST_V2
+#include <lieact/host/secure_link.hpp>
+#endif
 
 #include <signal.h>
 
@@ -23,6 +30,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <optional>
 #include <string>
 
 namespace {
@@ -31,6 +39,7 @@ int usage(const char* msg) {
   if (msg != nullptr) std::cerr << "lieact_stream: " << msg << "\n";
   std::cerr << "usage: lieact_stream --link <spec> [--scenario <name|file>] [--rate <Hz>] [--csv <file>] [--print]\n"
                "                     [--sync <rounds>] [--linger-ms <ms>] [--seed <n>] [--heartbeat-ms <ms>]\n"
+               "                     --key <file> | --insecure-v1\n"
                "       lieact_stream --list\n";
   return 2;
 }
@@ -55,6 +64,8 @@ std::uint64_t unsigned_arg(const std::string& opt, const std::string& v) {
 static int tool_main(int argc, char** argv) {
   namespace ls = lieact::host::stream;
   std::string link_spec;
+  std::string key_file;
+  bool insecure = false;
   std::string scenario = "all";
   double rate = 100.0;
   ls::SessionOptions opt;
@@ -78,6 +89,8 @@ static int tool_main(int argc, char** argv) {
       else if (a == "--linger-ms") opt.linger = static_cast<lieact::TimeNs>(number_arg(a, value(), 0, 1e7) * 1e6);
       else if (a == "--heartbeat-ms") opt.heartbeat = static_cast<lieact::TimeNs>(number_arg(a, value(), 0, 1e6) * 1e6);
       else if (a == "--seed") opt.seed = unsigned_arg(a, value());
+      else if (a == "--key") key_file = value();
+      else if (a == "--insecure-v1") insecure = true;
       else if (a == "--list") {
         for (const auto& n : ls::builtin_scenario_names()) std::cout << n << "\n";
         return 0;
@@ -91,6 +104,11 @@ static int tool_main(int argc, char** argv) {
     }
   }
   if (link_spec.empty()) return usage("--link is required");
+  if (key_file.empty() == !insecure)
+    return usage("give --key <file> (wire v2) or --insecure-v1 (unauthenticated v1), one of them");
+#ifndef LIEACT_HOST_V2
+  if (!key_file.empty()) return usage("--key: this build has no wire v2 (mbedTLS not found)");
+#endif
 
   try {
     bool builtin = false;
@@ -100,6 +118,25 @@ static int tool_main(int argc, char** argv) {
               << static_cast<double>(sc.duration()) * 1e-6 << " ms), seed " << opt.seed << "\n";
     auto link = ls::open_link(link_spec);
     ls::StreamSession session(*link, opt);
+#ifdef LIEACT_HOST_V2
+    std::optional<lieact::host::SecureLink> secure;
+    if (!key_file.empty()) {
+      lieact::host::SessionKey key;
+      std::string error;
+      if (!lieact::host::load_session_key(key_file, key, error)) {
+        std::cerr << "lieact_stream: --key " << key_file << ": " << error << "\n";
+        return 2;
+      }
+      secure.emplace(*link, key);
+      if (!secure->handshake(2'000'000'000)) {
+        std::cerr << "lieact_stream: wire v2: the controller did not accept the handshake (wrong key, or a v1 controller)\n";
+        secure->print_counters(std::cerr);
+        return 1;
+      }
+      std::cout << "lieact_stream: wire v2 session, key id " << key.key_id << "\n";
+      secure->attach(session);
+    }
+#endif
     int samples = 0;
     if (opt.sync_rounds > 0) {
       samples = session.sync_clock(opt.sync_rounds, opt.sync_timeout);
@@ -107,6 +144,9 @@ static int tool_main(int argc, char** argv) {
     }
     session.run(sc);
     session.print_summary(std::cout);
+#ifdef LIEACT_HOST_V2
+    if (secure) secure->print_counters(std::cout);
+#endif
     if (session.closed_early()) {
       std::cerr << "lieact_stream: the controller closed the link before the scenario's end\n";
       return 1;

@@ -66,7 +66,8 @@ std::optional<TimeNs> StreamSession::controller_now() const {
 }
 
 void StreamSession::send_frame(const std::uint8_t* f, std::size_t n, const char* kind) {
-  link_.send_frame(f, n);
+  if (channel_.send) channel_.send(f, n);
+  else link_.send_frame(f, n);
   last_sent_ = host_now();
   ++counts_.frames_sent;
   ++counts_.sent[kind];
@@ -298,9 +299,9 @@ bool StreamSession::pump(TimeNs duration) {
     send_heartbeat_if_due();
     TimeNs wait = left > 0 ? left : 0;
     if (opt_.heartbeat > 0 && wait > opt_.heartbeat / 2) wait = opt_.heartbeat / 2;
-    const bool open = link_.poll(
-        wait, [this](const std::uint8_t* f, std::size_t n) { on_frame(f, n); },
-        [this](wire::CobsError) { ++counts_.cobs_errors; });
+    const Deframer::FrameFn frame = [this](const std::uint8_t* f, std::size_t n) { on_frame(f, n); };
+    const Deframer::ErrorFn error = [this](wire::CobsError) { ++counts_.cobs_errors; };
+    const bool open = channel_.poll ? channel_.poll(wait, frame, error) : link_.poll(wait, frame, error);
     if (!open) return false;
     if (left <= 0) return true;
   }

@@ -10,9 +10,11 @@
 /// status: send a frame (e.g. a clock-offset request) right after the handshake.
 #include <cstdint>
 #include <functional>
+#include <ostream>
 
 #include <lieact/host/session_key.hpp>
 #include <lieact/host/stream/link.hpp>
+#include <lieact/host/stream/session.hpp>
 #include <lieact/wire/hmac_sha256.hpp>
 #include <lieact/wire/session.hpp>
 
@@ -35,6 +37,12 @@ class SecureLink {
   /// As stream::Link::poll; on_frame gets the authenticated inner v1 frames, on_refused the
   /// reason of every refused frame. False once the peer closed the link.
   bool poll(std::int64_t timeout_ns, const FrameFn& on_frame, const RefusedFn& on_refused = {});
+
+  /// Routes the session's frames through this link (sealed out, opened in); refusals are
+  /// counted in counters() and cobs_errors(). The SecureLink must outlive the session's use.
+  void attach(stream::StreamSession& s);
+  /// Prints the session's counters and refusals (one "v2_..." line each) for the tools.
+  void print_counters(std::ostream& os) const;
 
   bool established() const { return session_.established(); }
   const wire::SessionCounters& counters() const { return session_.counters(); }

@@ -85,6 +85,14 @@ class StreamSession {
   bool closed_early() const { return closed_early_; }
   void print_summary(std::ostream& os) const;
 
+  /// Wire v2: whole frames go through these instead of the link as they are
+  /// (host::SecureLink::attach seals and opens them); raw bytes (noise) still go to the link.
+  struct Channel {
+    std::function<void(const std::uint8_t*, std::size_t)> send;
+    std::function<bool(std::int64_t, const Deframer::FrameFn&, const Deframer::ErrorFn&)> poll;
+  };
+  void set_channel(Channel c) { channel_ = std::move(c); }
+
   /// Called for every decoded status (after counting and logging), with the host receive time.
   std::function<void(const wire::Status<double>&, TimeNs)> on_status;
 
@@ -95,6 +103,7 @@ class StreamSession {
   std::uint32_t next_seq() { return seq_++; }
 
   Link& link_;
+  Channel channel_;
   SessionOptions opt_;
   wire::ClockOffsetEstimator<16> clock_;
   SessionCounts counts_;

@@ -1,0 +1,165 @@
+#pragma once
+// Wire v2 on the Linux controller's host link (docs/wire.md, "Wire v2: authenticated session"):
+//   --key <file>    the link is v2 only: the port is wrapped in hal::SessionPort under the key
+//                   of the file (lieact_keygen; mode 0600), nonces from getrandom(2);
+//   --insecure-v1   the old unauthenticated v1 stream, asked for by name;
+//   neither         the controller refuses to start (exit 64) on a host link. Links that carry
+//                   no host (--link none) or are internal (--dds, its own security) need neither.
+// A new session (a host's first authenticated frame after its handshake) restarts the task's
+// sequence numbers before that frame is decoded. Setup allocates nothing after start; the
+// cycle path (read/write) is SessionPort's, allocation-free.
+#include <lieact/hal/serial_port.hpp>
+
+#include <cstdio>
+#include <cstring>
+
+#ifdef LIEACT_CONTROLLER_V2
+#include <lieact/hal/session_port.hpp>
+#include <lieact/host/session_key.hpp>
+#include <lieact/wire/hmac_sha256.hpp>
+
+#include <sys/random.h>
+
+#include <cerrno>
+#include <optional>
+#include <string>
+#endif
+
+namespace lieact::app {
+
+#ifdef LIEACT_CONTROLLER_V2
+/// Controller nonces from the kernel's random source (getrandom(2), blocking only before the
+/// pool is initialised at boot). false when the call fails: the Hello then goes unanswered.
+class GetrandomNonces final : public hal::NonceSource {
+ public:
+  bool fill(std::uint8_t* out, std::size_t n) noexcept override {
+    std::size_t got = 0;
+    while (got < n) {
+      const ssize_t r = ::getrandom(out + got, n - got, 0);
+      if (r < 0 && errno == EINTR) continue;
+      if (r <= 0) return false;
+      got += static_cast<std::size_t>(r);
+    }
+    return true;
+  }
+};
+
+/// SessionPort that calls a hook when the session changes, before the bytes of the new
+/// session's first frame reach the layer above.
+class SessionWatchPort final : public hal::SerialPort {
+ public:
+  using Port = hal::SessionPort<wire::HmacSha256>;
+  SessionWatchPort(hal::SerialPort& raw, wire::Session<wire::HmacSha256>& s, hal::NonceSource& n, std::size_t max_raw)
+      : session_(s), port_(raw, s, n, Port::Policy::V2Only, max_raw) {}
+  void on_new_session(void (*fn)()) noexcept { hook_ = fn; }
+  const Port& port() const noexcept { return port_; }
+
+  hal::HalStatus start(std::uint32_t baud) noexcept override { return port_.start(baud); }
+  void stop() noexcept override { port_.stop(); }
+  hal::RunState run_state() const noexcept override { return port_.run_state(); }
+  hal::SerialCounters counters() const noexcept override { return port_.counters(); }
+  hal::HalStatus write(const std::uint8_t* d, std::size_t n, std::size_t& w) noexcept override {
+    return port_.write(d, n, w);
+  }
+  hal::HalStatus read(std::uint8_t* buf, std::size_t cap, std::size_t& got) noexcept override {
+    const hal::HalStatus s = port_.read(buf, cap, got);
+    const std::uint64_t now = session_.counters().sessions;
+    if (now != seen_) {
+      seen_ = now;
+      if (hook_ != nullptr) hook_();
+    }
+    return s;
+  }
+
+ private:
+  wire::Session<wire::HmacSha256>& session_;
+  Port port_;
+  void (*hook_)() = nullptr;
+  std::uint64_t seen_ = 0;
+};
+#endif
+
+class WireV2Linux {
+ public:
+  /// Reads --key / --insecure-v1; on --key replaces `port` by the authenticated one. Returns 0
+  /// to go on, else the exit code (64: usage or refused start, 2: the key file).
+  int setup(int argc, char** argv, hal::SerialPort*& port, bool no_host_link) {
+    const char* key = nullptr;
+    for (int i = 1; i < argc; ++i) {
+      if (std::strcmp(argv[i], "--key") == 0 && i + 1 < argc) key = argv[++i];
+      else if (std::strcmp(argv[i], "--insecure-v1") == 0) insecure_ = true;
+    }
+    if (key != nullptr && insecure_) {
+      std::fprintf(stderr, "controller: --key and --insecure-v1 exclude each other\n");
+      return 64;
+    }
+    if (key == nullptr) {
+      if (insecure_ || no_host_link) return 0;
+      std::fprintf(stderr, "controller: refusing to start: no --key <file> for wire v2 (anyone on the link could command "
+                           "the arm); --insecure-v1 runs the unauthenticated v1 link\n");
+      return 64;
+    }
+#ifdef LIEACT_CONTROLLER_V2
+    host::SessionKey k;
+    std::string error;
+    if (!host::load_session_key(key, k, error)) {
+      std::fprintf(stderr, "controller: --key %s: %s\n", key, error.c_str());
+      return 2;
+    }
+    if (!session_.set_key(k.key_id, k.bytes, k.size)) {
+      std::fprintf(stderr, "controller: --key %s: key refused\n", key);
+      return 2;
+    }
+    std::memset(k.bytes, 0, sizeof k.bytes);
+    // A v2 frame is at most 172 bytes: the bound covers the socket buffer's worth per cycle,
+    // as the v1 link does (a stop behind a flood is opened in the same poll).
+    watch_.emplace(*port, session_, nonces_, 256u * 1024u);
+    port = &*watch_;
+    std::printf("controller: wire v2, key id 0x%08x\n", static_cast<unsigned>(k.key_id));
+    std::fflush(stdout);
+    return 0;
+#else
+    static_cast<void>(port);
+    std::fprintf(stderr, "controller: --key: this build has no wire v2 (mbedTLS not found)\n");
+    return 64;
+#endif
+  }
+
+  void on_new_session(void (*fn)()) noexcept {
+#ifdef LIEACT_CONTROLLER_V2
+    if (watch_) watch_->on_new_session(fn);
+#else
+    static_cast<void>(fn);
+#endif
+  }
+
+  /// The session's counters at the end of the run (nothing on a v1 link).
+  void report() const {
+    if (insecure_) std::printf("wire: v1 (insecure)\n");
+#ifdef LIEACT_CONTROLLER_V2
+    if (!watch_) return;
+    const wire::SessionCounters& s = session_.counters();
+    const hal::SessionPortCounters& p = watch_->port().session_counters();
+    std::printf("wire: v2\nv2_sessions: %llu\nv2_opened: %llu\nv2_sealed: %llu\nv2_accepts_sent: %u\nv2_v1_refused: %u\n"
+                "v2_refused: %u\nv2_cobs_errors: %u\nv2_no_nonce: %u\nv2_tx_no_session: %u\n",
+                static_cast<unsigned long long>(s.sessions), static_cast<unsigned long long>(s.opened),
+                static_cast<unsigned long long>(s.sealed), p.accepts_sent, p.v1_refused, p.refused, p.cobs_errors,
+                p.no_nonce, p.tx_no_session);
+    for (std::size_t r = 0; r < wire::kSessionErrorCount; ++r) {
+      if (s.refused[r] == 0) continue;
+      std::printf("v2_refused[%s]: %u\n", wire::to_string(static_cast<wire::SessionError>(r)), s.refused[r]);
+    }
+    std::fflush(stdout);
+#endif
+  }
+
+ private:
+  bool insecure_ = false;
+#ifdef LIEACT_CONTROLLER_V2
+  wire::Session<wire::HmacSha256> session_{wire::Role::Controller};
+  GetrandomNonces nonces_;
+  std::optional<SessionWatchPort> watch_;
+#endif
+};
+
+}  // namespace lieact::app
