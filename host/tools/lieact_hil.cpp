@@ -16,6 +16,9 @@
 //         --pace controller|host  (default controller: the scenario advances with the
 //         controller's own time, read from the status stream's stamps, so a loaded host that
 //         delays the stream delays the scenario with it; host: real time, the old run)
+//   link: --key <file> (wire v2, docs/wire.md: the Linux controller gets the same --key, the
+//         host end is a SecureLink) or --insecure-v1 (the unauthenticated v1 stream; the M4F
+//         image speaks v1 only); one of them is required.
 // Exit status: 0 every check passed; 1 a check failed; 2 bad arguments or setup (no
 // controller, no connection, no sync); 3 the link was lost or the controller reset during
 // the scenario (one line says so; the checks and the report cover what was received).
@@ -31,6 +34,9 @@
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#ifdef LIEACT_HOST_V2
+#include <lieact/host/secure_link.hpp>
+#endif
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -70,6 +76,8 @@ struct Options {
   std::uint64_t seed = 20261213;
   double speed = 0.05;
   bool pace_host = false;  ///< --pace host: the scenario in host real time
+  std::string key_file;    ///< --key: wire v2
+  bool insecure = false;   ///< --insecure-v1
 };
 
 /// The temporary directory of the UART socket: removed on every exit path (die() included).
@@ -122,11 +130,18 @@ Options parse(int argc, char** argv) {
       if (v != "controller" && v != "host") die("--pace is controller or host");
       o.pace_host = v == "host";
     }
+    else if (a == "--key") o.key_file = next();
+    else if (a == "--insecure-v1") o.insecure = true;
     else die("unknown argument " + a + " (see the file comment of host/tools/lieact_hil.cpp)");
   }
   if (o.board == "m4f" && (o.qemu_run.empty() || o.image.empty())) die("--board m4f needs --qemu-run and --image");
   if (o.board == "linux" && o.controller.empty()) die("--board linux needs --controller");
   if (o.board != "m4f" && o.board != "linux") die("--board is m4f or linux");
+  if (o.key_file.empty() == !o.insecure) die("give --key <file> (wire v2) or --insecure-v1 (unauthenticated v1), one of them");
+  if (o.board == "m4f" && !o.key_file.empty()) die("--key: the M4F image speaks v1 only (docs/wire.md); use --insecure-v1");
+#ifndef LIEACT_HOST_V2
+  if (!o.key_file.empty()) die("--key: this build has no wire v2 (mbedTLS not found)");
+#endif
   if (!(o.speed > 0.0 && o.speed <= 0.3)) die("--speed must be in (0, 0.3] m/s");
   return o;
 }
@@ -212,6 +227,8 @@ int run(int argc, char** argv) {
   } else {
     args = {o.controller, "--link", "unix:" + sock_path, "cycles=" + std::to_string(cycles)};
     args.insert(args.end(), o.controller_args.begin(), o.controller_args.end());
+    if (o.insecure) args.push_back("--insecure-v1");
+    else args.insert(args.end(), {"--key", o.key_file});
   }
   std::optional<lieact::host::ChildProcess> child;
   try {
@@ -242,6 +259,22 @@ int run(int argc, char** argv) {
     return std::nullopt;
   };
   st::StreamSession session(link, so);
+  const bool v2 = !o.key_file.empty();
+#ifdef LIEACT_HOST_V2
+  std::optional<lieact::host::SecureLink> secure;
+  if (v2) {
+    lieact::host::SessionKey key;
+    std::string error;
+    if (!lieact::host::load_session_key(o.key_file, key, error)) die("--key " + o.key_file + ": " + error);
+    secure.emplace(link, key);
+    if (!secure->handshake(5 * kS)) {
+      secure->print_counters(std::cerr);
+      die("wire v2: the controller did not accept the handshake (wrong key, or a v1 controller)");
+    }
+    std::printf("lieact_hil: wire v2 session, key id %u\n", static_cast<unsigned>(key.key_id));
+    secure->attach(session);
+  }
+#endif
 
   const auto model = lieact::models::rv6s<double>();
   std::vector<StatusRow> rows;
@@ -625,8 +658,20 @@ int run(int argc, char** argv) {
     add(std::string(k), rejected(k), 3, "", rejected(k) >= 3, "3 sent (more from the noise flood)");
   // Before the floods, from the status frames' own counter.
   const double wire_total = before_floods ? static_cast<double>(before_floods->link_errors) : -1.0;
-  add("malformed frames accounted (status link_errors before the floods)", wire_total, malformed_sent, "",
-      wire_total == malformed_sent, "garbage frames end as wrong version or COBS errors");
+  // Wire v2: the broken-COBS bytes go to the link raw; the controller's session layer refuses
+  // them (v2_cobs_errors in its report) before the v1 link could count them.
+  const auto bad_cobs = session.counts().sent.find("bad_cobs");
+  const int raw_sent = v2 && bad_cobs != session.counts().sent.end() ? static_cast<int>(bad_cobs->second) : 0;
+  add("malformed frames accounted (status link_errors before the floods)", wire_total, malformed_sent - raw_sent, "",
+      wire_total == malformed_sent - raw_sent,
+      v2 ? "wire v2: sealed malformed v1 frames; the raw broken COBS is refused by the session layer"
+         : "garbage frames end as wrong version or COBS errors");
+  if (v2) {
+    const double sessions = report_value(out, "v2_sessions"), cobs = report_value(out, "v2_cobs_errors");
+    add("wire v2: one authenticated session (controller v2_sessions)", sessions, 1, "", sessions == 1);
+    add("wire v2: raw broken COBS and noise refused by the session layer (controller v2_cobs_errors)", cobs, raw_sent,
+        "", cobs >= raw_sent + 1, "the 3 broken frames and the noise flood");
+  }
   for (const char* k : {"rejected_task[out of workspace]", "rejected_task[stale]", "rejected_task[future]",
                         "rejected_task[too large]"}) {
     // On the M4F the flood bursts trickle through the emulated UART for longer than the
@@ -704,7 +749,8 @@ int run(int argc, char** argv) {
     if (o.board != "m4f")
       add("floods: inbox overflow visible in the status (inbox_dropped)", dropped, 1, "", dropped >= 1,
           "features and targets beyond the 16-slot inbox");
-    add("floods: link errors visible in the status (link_errors during the noise)", errs, 1, "", errs >= 1);
+    // Wire v2: noise never reaches the v1 link (the session layer refuses it; checked above).
+    if (!v2) add("floods: link errors visible in the status (link_errors during the noise)", errs, 1, "", errs >= 1);
     bool flagged = false;
     for (const auto& r : rows) flagged = flagged || (r.s.faults & lieact::wire::fault::kInputDropped) != 0u;
     if (o.board != "m4f") add("floods: input-dropped flag seen in a status", flagged ? 1 : 0, 1, "", flagged);
