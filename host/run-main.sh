@@ -22,7 +22,7 @@ mkdir -p "$out"
 echo "=== run: controller on QEMU mps2-an386, host streaming over UART0"
 status=0
 build/host/host/lieact_hil --board m4f --qemu-run boards/cortex-m/qemu-run.sh \
-  --image build/cortex-m4f/boards/apps/lieact_controller.elf --report "$out" || status=$?
+  --image build/cortex-m4f/boards/apps/lieact_controller.elf --insecure-v1 --report "$out" || status=$?
 echo "=== timing: the control cycle on this Linux machine at 1 ms and 7.11 ms next to cyclictest,"
 echo "    and instructions per cycle of the M4F image under QEMU -icount"
 build/host/host/lieact_timing --period-us 1000 --period-us 7110 --cycles 1000 --out "$out/timing" \

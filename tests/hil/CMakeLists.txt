@@ -2,16 +2,37 @@
 # host tool lieact_hil over its byte stream: the Linux controller process natively (host
 # preset), and the Cortex-M4F image under QEMU with UART0 on a unix socket (cortex-m4f preset,
 # using the lieact_hil the host preset built). RUN_SERIAL: both run in real time.
+# The Linux runs are wire v2 (docs/wire.md) under a key lieact_keygen makes at test time
+# (hil_key, a fixture; the key lives in the build tree only, mode 0600).
+set(_hil_link --insecure-v1)
+if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_keygen AND TARGET lieact_host_secure_link)
+  set(_hil_key ${CMAKE_BINARY_DIR}/tests/hil/hil.key)
+  set(_hil_key_b ${CMAKE_BINARY_DIR}/tests/hil/other.key)
+  add_test(NAME hil_key
+    COMMAND sh -c "rm -f '${_hil_key}' '${_hil_key_b}' && '$<TARGET_FILE:lieact_keygen>' '${_hil_key}' 0x4c410001 && '$<TARGET_FILE:lieact_keygen>' '${_hil_key_b}' 0x4c410002")
+  set_tests_properties(hil_key PROPERTIES FIXTURES_SETUP hil_key)
+  set(_hil_link --key ${_hil_key})
+endif()
 if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_hil AND TARGET lieact_controller)
   add_test(NAME hil_linux
-    COMMAND lieact_hil --board linux --controller $<TARGET_FILE:lieact_controller>
+    COMMAND lieact_hil --board linux --controller $<TARGET_FILE:lieact_controller> ${_hil_link}
             --report ${CMAKE_BINARY_DIR}/reports/hil-linux)
   set_tests_properties(hil_linux PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
   # The same beside two CPU hogs, 2 runs (docs/hil.md, "Under load"; 10 by hand).
   add_test(NAME hil_linux_loaded
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-loaded.sh 2 $<TARGET_FILE:lieact_hil> --board linux
-            --controller $<TARGET_FILE:lieact_controller>)
+            --controller $<TARGET_FILE:lieact_controller> ${_hil_link})
   set_tests_properties(hil_linux_loaded PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS under load")
+  if(_hil_key)
+    set_tests_properties(hil_linux hil_linux_loaded PROPERTIES FIXTURES_REQUIRED hil_key)
+    # Wire v2 refuses the wrong peers: a v1 host and a host with another key against the
+    # v2 controller; the arm never moves, the controller's counters name the refusals.
+    add_test(NAME hil_linux_v2_refused
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-v2-refused.sh $<TARGET_FILE:lieact_stream>
+              $<TARGET_FILE:lieact_controller> ${_hil_key} ${_hil_key_b})
+    set_tests_properties(hil_linux_v2_refused PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE FIXTURES_REQUIRED hil_key
+                         PASS_REGULAR_EXPRESSION "run-v2-refused: PASS")
+  endif()
 endif()
 
 # MXT: the Linux controller drives lieact_mxt_sim over loopback (tests/hil/run-mxt.sh,
@@ -22,7 +43,11 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_hil AND TARGET lieact_controll
   add_test(NAME hil_linux_mxt
     COMMAND ${_mxt_run} hil $<TARGET_FILE:lieact_mxt_sim> $<TARGET_FILE:lieact_hil> $<TARGET_FILE:lieact_controller>
             ${CMAKE_BINARY_DIR}/reports/hil-linux-mxt)
-  set_tests_properties(hil_linux_mxt PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "run-mxt: PASS")
+  set_tests_properties(hil_linux_mxt PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "run-mxt: PASS"
+                       ENVIRONMENT "LIEACT_HIL_LINK=${_hil_link}")
+  if(_hil_key)
+    set_tests_properties(hil_linux_mxt PROPERTIES FIXTURES_REQUIRED hil_key)
+  endif()
   set(_mxt_faults
     "drop_1pct|continue|--drop,0.01"
     "drop_10pct|drops|--drop,0.10"
@@ -55,7 +80,7 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
       "Directory of the host preset's tools (lieact_hil drives the board image)")
   add_test(NAME hil_m4f
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-hil.sh ${LIEACT_HOST_TOOLS_DIR}/lieact_hil
-            --board m4f --qemu-run ${LIEACT_QEMU_RUN} --image $<TARGET_FILE:lieact_controller>
+            --board m4f --qemu-run ${LIEACT_QEMU_RUN} --image $<TARGET_FILE:lieact_controller> --insecure-v1
             --report ${CMAKE_BINARY_DIR}/reports/hil-m4f)
   set_tests_properties(hil_m4f PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
   # Beside two CPU hogs the M4F run does not pass yet (docs/hil.md, "Under load"): no CTest;

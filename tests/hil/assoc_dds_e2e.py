@@ -45,7 +45,7 @@ else:
         if os.path.exists(sock):
             break
         time.sleep(0.01)
-    link = ["--link", "unix:" + sock]
+    link = ["--link", "unix:" + sock, "--insecure-v1"]  # lieact_bridge speaks wire v1
 clog = open(os.path.join(work, "controller.log"), "w")
 if "--m4f" in sys.argv:
     qemu_run = sys.argv[sys.argv.index("--m4f") + 1]

@@ -40,7 +40,9 @@ hil)
   sim=$1 hil=$2 ctl=$3 dir=$4
   mkdir -p "$dir"
   start_sim "$dir/mxt-sim.csv" "$dir/mxt-sim.txt"
-  "$hil" --board linux --controller "$ctl" --controller-arg --robot --controller-arg "mxt:127.0.0.1:$port" --report "$dir"
+  # LIEACT_HIL_LINK: "--key <file>" (wire v2, CTest) or "--insecure-v1" (the default).
+  # shellcheck disable=SC2086
+  "$hil" --board linux --controller "$ctl" ${LIEACT_HIL_LINK:---insecure-v1} --controller-arg --robot --controller-arg "mxt:127.0.0.1:$port" --report "$dir"
   rc=$?
   for i in $(seq 50); do kill -0 "$sim_pid" 2>/dev/null || break; sleep 0.1; done
   kill "$sim_pid" 2>/dev/null; wait "$sim_pid" 2>/dev/null
