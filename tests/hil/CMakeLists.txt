@@ -40,11 +40,12 @@ endif()
 # controller cycles at 7.11 ms): name, expected end, simulator fault options.
 if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_hil AND TARGET lieact_controller AND TARGET lieact_mxt_sim)
   set(_mxt_run ${CMAKE_CURRENT_SOURCE_DIR}/run-mxt.sh)
+  string(REPLACE ";" " " _hil_link_env "${_hil_link}")  # one variable for the script
   add_test(NAME hil_linux_mxt
     COMMAND ${_mxt_run} hil $<TARGET_FILE:lieact_mxt_sim> $<TARGET_FILE:lieact_hil> $<TARGET_FILE:lieact_controller>
             ${CMAKE_BINARY_DIR}/reports/hil-linux-mxt)
   set_tests_properties(hil_linux_mxt PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "run-mxt: PASS"
-                       ENVIRONMENT "LIEACT_HIL_LINK=${_hil_link}")
+                       ENVIRONMENT "LIEACT_HIL_LINK=${_hil_link_env}")
   if(_hil_key)
     set_tests_properties(hil_linux_mxt PROPERTIES FIXTURES_REQUIRED hil_key)
   endif()
