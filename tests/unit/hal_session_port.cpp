@@ -273,9 +273,11 @@ LIEACT_TEST(session_port_stop_behind_noise_in_one_poll) {
   std::uint8_t inner[wire::kMaxFrameSize];
   const std::size_t n = command_frame(inner, wire::CommandKind::Stop, 1);
   s = host.seal(inner, n, f, sizeof f);
-  f[s.size - 1] ^= 1u;  // a forged copy first
+  LIEACT_CHECK(s.ok() && s.size > 0 && s.size <= sizeof f);
+  const std::size_t last = s.size > 0 && s.size <= sizeof f ? s.size - 1 : 0;
+  f[last] ^= 1u;  // a forged copy first
   send(f, s.size);
-  f[s.size - 1] ^= 1u;
+  f[last] ^= 1u;
   send(f, s.size);
   link.transfer();
   wl.poll();
