@@ -180,25 +180,6 @@ int check_log(const std::string& path, std::uint8_t node) {
 }
 
 
-/// Writes an error frame (CAN_ERR_FLAG | err) on ifname from a raw socket of its own: every
-/// socket on the interface with that error class in its CAN_RAW_ERR_FILTER receives it.
-bool send_error_frame(const std::string& ifname, canid_t err) {
-  const int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
-  if (fd < 0) return false;
-  ifreq ifr{};
-  std::strncpy(ifr.ifr_name, ifname.c_str(), IFNAMSIZ - 1);
-  sockaddr_can addr{};
-  addr.can_family = AF_CAN;
-  bool ok = ioctl(fd, SIOCGIFINDEX, &ifr) == 0;
-  addr.can_ifindex = ifr.ifr_ifindex;
-  ok = ok && bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
-  can_frame f{};
-  f.can_id = CAN_ERR_FLAG | err;
-  f.len = CAN_ERR_DLC;
-  ok = ok && write(fd, &f, sizeof f) == static_cast<ssize_t>(sizeof f);
-  close(fd);
-  return ok;
-}
 
 /// The scenario through the control task (see the header).
 int run_control(const std::string& ifname, std::uint8_t node) {
@@ -358,7 +339,7 @@ int run_control(const std::string& ifname, std::uint8_t node) {
   // Bus-off: an error frame (CAN_ERR_BUSOFF) written on the interface reaches the master's
   // socket through the kernel's error-frame path (the only way on vcan: a virtual interface
   // has no error counters; see docs/gripper.md for the SJA1000 pair).
-  if (!send_error_frame(ifname, CAN_ERR_BUSOFF)) ++failures;
+  if (!lieact::hal::write_error_frame(ifname.c_str(), CAN_ERR_BUSOFF)) ++failures;
   step("bus-off reaches the task", 500, faulted(FaultKind::BusOff));
   arm_kept("bus-off");
   back_to_idle(10'000);

@@ -171,24 +171,31 @@ dds_entity_t Participant::reader(const dds_topic_descriptor_t* desc, const char*
   return r;
 }
 
-bool wait_matched_writer(dds_entity_t writer, std::uint32_t n, std::int64_t timeout_ns) {
+namespace {
+/// Polls `matched() >= n` every 5 ms until it holds or timeout_ns has passed.
+template <class Count>
+bool wait_count(Count&& matched, std::uint32_t n, std::int64_t timeout_ns) {
   const std::int64_t end = monotonic_ns() + timeout_ns;
   do {
-    dds_publication_matched_status_t st{};
-    if (dds_get_publication_matched_status(writer, &st) == DDS_RETCODE_OK && st.current_count >= n) return true;
+    if (matched() >= n) return true;
     dds_sleepfor(DDS_MSECS(5));
   } while (monotonic_ns() < end);
   return false;
 }
+}  // namespace
+
+bool wait_matched_writer(dds_entity_t writer, std::uint32_t n, std::int64_t timeout_ns) {
+  return wait_count([writer] {
+    dds_publication_matched_status_t st{};
+    return dds_get_publication_matched_status(writer, &st) == DDS_RETCODE_OK ? st.current_count : 0u;
+  }, n, timeout_ns);
+}
 
 bool wait_matched_reader(dds_entity_t reader, std::uint32_t n, std::int64_t timeout_ns) {
-  const std::int64_t end = monotonic_ns() + timeout_ns;
-  do {
+  return wait_count([reader] {
     dds_subscription_matched_status_t st{};
-    if (dds_get_subscription_matched_status(reader, &st) == DDS_RETCODE_OK && st.current_count >= n) return true;
-    dds_sleepfor(DDS_MSECS(5));
-  } while (monotonic_ns() < end);
-  return false;
+    return dds_get_subscription_matched_status(reader, &st) == DDS_RETCODE_OK ? st.current_count : 0u;
+  }, n, timeout_ns);
 }
 
 bool wait_data(dds_entity_t reader, std::int64_t timeout_ns) {

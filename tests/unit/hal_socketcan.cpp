@@ -34,28 +34,6 @@ const char* interface_name(const char* var) {
   return v != nullptr && v[0] != '\0' ? v : "vcan0";
 }
 
-/// Writes an error frame CAN_ERR_FLAG | err (data byte 1 = crtl) on ifname from a raw socket of
-/// its own: the kernel hands it to every socket on the interface whose CAN_RAW_ERR_FILTER has
-/// that class, the path a controller's bus-off / error-passive report takes (vcan has no
-/// controller to raise one).
-bool write_error_frame(const char* ifname, canid_t err, std::uint8_t crtl) {
-  const int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
-  if (fd < 0) return false;
-  ifreq ifr{};
-  std::strncpy(ifr.ifr_name, ifname, IFNAMSIZ - 1);
-  sockaddr_can addr{};
-  addr.can_family = AF_CAN;
-  bool ok = ioctl(fd, SIOCGIFINDEX, &ifr) == 0;
-  addr.can_ifindex = ifr.ifr_ifindex;
-  ok = ok && bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
-  can_frame f{};
-  f.can_id = CAN_ERR_FLAG | err;
-  f.len = CAN_ERR_DLC;
-  f.data[1] = crtl;
-  ok = ok && write(fd, &f, sizeof f) == static_cast<ssize_t>(sizeof f);
-  close(fd);
-  return ok;
-}
 
 /// Polls s (frames dropped) until its state is want, at most 2 s.
 bool poll_until_state(SocketCanBus& s, BusState want) {
@@ -84,7 +62,7 @@ struct SocketCanFixture {
   /// An error frame CAN_ERR_BUSOFF on a's interface (vcan has no controller to go bus-off).
   bool inject_bus_off() {
     const char* ifname = interface_name("LIEACT_SOCKETCAN_IF");
-    return std::strncmp(ifname, "vcan", 4) == 0 && write_error_frame(ifname, CAN_ERR_BUSOFF, 0) &&
+    return std::strncmp(ifname, "vcan", 4) == 0 && lieact::hal::write_error_frame(ifname, CAN_ERR_BUSOFF, 0) &&
            poll_until_state(a, BusState::BusOff);
   }
 };
@@ -175,22 +153,22 @@ LIEACT_TEST(hal_socketcan_error_frames) {
   SocketCanBus s(ifname);
   LIEACT_CHECK(s.start(500'000) == HalStatus::Ok);
   LIEACT_CHECK(s.state() == BusState::Active);
-  LIEACT_CHECK(write_error_frame(ifname, CAN_ERR_CRTL, CAN_ERR_CRTL_TX_PASSIVE));
+  LIEACT_CHECK(lieact::hal::write_error_frame(ifname, CAN_ERR_CRTL, CAN_ERR_CRTL_TX_PASSIVE));
   LIEACT_CHECK(poll_until_state(s, BusState::Passive));
-  LIEACT_CHECK(write_error_frame(ifname, CAN_ERR_CRTL, CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_RX_WARNING));
+  LIEACT_CHECK(lieact::hal::write_error_frame(ifname, CAN_ERR_CRTL, CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_RX_WARNING));
   LIEACT_CHECK(poll_until_state(s, BusState::Passive));
 #ifdef CAN_ERR_CRTL_ACTIVE
-  LIEACT_CHECK(write_error_frame(ifname, CAN_ERR_CRTL, CAN_ERR_CRTL_ACTIVE));
+  LIEACT_CHECK(lieact::hal::write_error_frame(ifname, CAN_ERR_CRTL, CAN_ERR_CRTL_ACTIVE));
   LIEACT_CHECK(poll_until_state(s, BusState::Active));
 #endif
   CanFrame f{};
   f.id = 0x321;
   f.dlc = 2;
-  LIEACT_CHECK(write_error_frame(ifname, CAN_ERR_BUSOFF, 0));
+  LIEACT_CHECK(lieact::hal::write_error_frame(ifname, CAN_ERR_BUSOFF, 0));
   LIEACT_CHECK(poll_until_state(s, BusState::BusOff));
   LIEACT_CHECK(s.send(f) == HalStatus::LinkDown);
   LIEACT_CHECK(s.tx_queued() == 0);
-  LIEACT_CHECK(write_error_frame(ifname, CAN_ERR_RESTARTED, 0));
+  LIEACT_CHECK(lieact::hal::write_error_frame(ifname, CAN_ERR_RESTARTED, 0));
   LIEACT_CHECK(poll_until_state(s, BusState::Active));
   LIEACT_CHECK(s.send(f) == HalStatus::Ok);
   CanFrame in{};

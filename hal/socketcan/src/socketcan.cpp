@@ -329,4 +329,23 @@ HalStatus SocketCanBus::can_link_attribute(unsigned short type, std::uint32_t va
   return HalStatus::Ok;
 }
 
+bool write_error_frame(const char* ifname, std::uint32_t err_class, std::uint8_t controller) noexcept {
+  const int fd = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
+  if (fd < 0) return false;
+  ifreq ifr{};
+  std::strncpy(ifr.ifr_name, ifname, IFNAMSIZ - 1);
+  bool ok = ::ioctl(fd, SIOCGIFINDEX, &ifr) == 0;
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  addr.can_ifindex = ifr.ifr_ifindex;
+  ok = ok && ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+  can_frame f{};
+  f.can_id = CAN_ERR_FLAG | (err_class & CAN_ERR_MASK);
+  f.len = CAN_ERR_DLC;
+  f.data[1] = controller;
+  ok = ok && ::write(fd, &f, sizeof f) == static_cast<ssize_t>(sizeof f);
+  ::close(fd);
+  return ok;
+}
+
 }  // namespace lieact::hal

@@ -111,4 +111,11 @@ class SocketCanBus final : public CanBus {
   int errno_ = 0;
 };
 
+/// Writes one error frame (CAN_ERR_FLAG | err_class, data byte 1 = `controller`, the
+/// CAN_ERR_CRTL_* bits) on `ifname` from a raw socket of its own: the kernel hands it to every
+/// socket on the interface whose error filter has that class, the path a controller's bus-off
+/// or error-passive report takes. For tests and HIL runs on vcan, which has no controller to
+/// raise one. True if the whole frame was written.
+bool write_error_frame(const char* ifname, std::uint32_t err_class, std::uint8_t controller = 0) noexcept;
+
 }  // namespace lieact::hal
