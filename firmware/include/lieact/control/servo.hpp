@@ -438,7 +438,7 @@ void CartesianServo<S, N, P>::apply_increment(const Vec& dq, S& scale_out) noexc
 /// reference joint (at `goal` now, moving at u over this period: a time-optimal rendezvous
 /// with the moving goal, no overshoot of a goal that stops), then
 /// the jerk is lowered / raised so that the rest position of the time-optimal stop from the
-/// next state (stop_displacement, with the acceleration reserve of choose_jerk) stays inside
+/// next state (motion::rest_after, the stop surface of choose_jerk) stays inside
 /// [lower, upper]. The state is integrated exactly at constant jerk, so the continuous
 /// velocity, acceleration and jerk stay within the limits, and with them their finite
 /// differences over the samples (means of the continuous ones over 1, 2 and 3 periods).
@@ -454,16 +454,13 @@ S CartesianServo<S, N, P>::filter_joint(int i, S goal, S u) noexcept {
   const S dt = period_;
   motion::AxisState<S>& x = fx_[k];
   S j = motion::choose_jerk(x, goal, lim, dt, motion::AxisMode::Track, u);
-  const S a_plan = lim.a - motion::min_of(lim.j * dt * motion::lit<S>(0.125), lim.a * motion::lit<S>(0.25));
   // The stop is continuous, the law's jerk constant per period: J dt^3 of room absorbs the
   // difference (3e-5 rad at 4 ms and 500 rad/s^3).
   const S room = lim.j * dt * dt * dt;
   const S lo = cfg_.model.limits.lower(i) + room;
   const S hi = cfg_.model.limits.upper(i) - room;
-  auto rest = [&](S jj) {
-    const motion::AxisState<S> y = motion::advance(x, jj, dt);
-    return y.p + motion::stop_displacement(y.v, y.a, a_plan, lim.j);
-  };
+  const S a_plan = motion::stop_plan_acceleration(lim, dt);
+  auto rest = [&](S jj) { return motion::rest_after(x, jj, a_plan, lim.j, dt); };
   const S r = rest(j);
   if (r > hi || r < lo) {
     // rest() increases with the jerk: bisect toward the side that keeps the limit, within

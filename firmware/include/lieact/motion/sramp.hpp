@@ -305,6 +305,23 @@ S illinois_root(F&& f, S lo, S hi, S flo, S fhi, int iterations) noexcept {
   return clamp_to(m, lo, hi);
 }
 
+/// The acceleration bound a stop is planned with: A lowered by min(J T/8, A/4). The ramp into
+/// the braking plateau generally ends inside a period, where a constant jerk lags the
+/// continuous plan by up to J T^2/8 in velocity; the reserve lets the next periods catch up,
+/// so the state stays on the stop surface instead of overshooting.
+template <typename S>
+S stop_plan_acceleration(const AxisLimits<S>& lim, S T) noexcept {
+  return lim.a - min_of(lim.j * T * lit<S>(0.125), lim.a * lit<S>(0.25));
+}
+
+/// Where the time-optimal stop (acceleration bound a_plan, jerk bound J) from the state after
+/// one period at jerk j comes to rest.
+template <typename S>
+S rest_after(const AxisState<S>& x, S j, S a_plan, S J, S T) noexcept {
+  const AxisState<S> y = advance(x, j, T);
+  return y.p + stop_displacement(y.v, y.a, a_plan, J);
+}
+
 /// Jerk toward the goal under `lim` (the law of the file comment). Precondition: lim > 0,
 /// T > 0, finite state.
 ///
@@ -342,15 +359,8 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
   if (mode == AxisMode::Stop) return clamp_to(j0, iv.lo, iv.hi);
   S jd;
   if (deadbeat_jerk_rel(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd)) return jd;
-  // The stop is planned with the acceleration bound lowered by min(J T/8, A/4): the ramp
-  // into the braking plateau generally ends inside a period, where a constant jerk lags the
-  // continuous plan by up to J T^2/8 in velocity; the reserve lets the next periods catch up,
-  // so the state stays on the stop surface instead of overshooting.
-  const S a_plan = lim.a - min_of(lim.j * T * lit<S>(0.125), lim.a * lit<S>(0.25));
-  auto f = [&](S j) {
-    const AxisState<S> y = advance(xr, j, T);
-    return y.p + stop_displacement(y.v, y.a, a_plan, lim.j);
-  };
+  const S a_plan = stop_plan_acceleration(lim, T);
+  auto f = [&](S j) { return rest_after(xr, j, a_plan, lim.j, T); };
   const S fhi = f(iv.hi);
   if (fhi <= lit<S>(0.0)) return iv.hi;
   const S flo = f(iv.lo);
