@@ -386,8 +386,14 @@ std::optional<Output> Layer::tick(TimeNs now) {
     ++stats_.no_feedback;
     return std::nullopt;
   }
-  std::vector<Tw> s;
+  // One source's features since the last output are consecutive increments of that source:
+  // they compose (the newest acts last), whatever `combine` says; `combine` joins the sources.
+  // (Averaging them instead would lose motion whenever a late tick finds two frames of one
+  // camera pending: found by hil_assoc_dds_m4f on a loaded machine, 3 mm short after 60 frames.)
+  std::vector<std::uint32_t> ids;        // sources in order of first arrival
+  std::map<std::uint32_t, std::vector<Tw>> per_id;  // newest first, as combine(Compose) takes them
   TimeSpan span{kTimeMax, 0};
+  std::size_t inputs = 0;
   for (const Pending& p : pending_) {
     Tw x = p.s;
     const auto h = anti_.find(p.id);
@@ -396,18 +402,34 @@ std::optional<Output> Layer::tick(TimeNs now) {
       x = bch(Tw(-h->second * x), x);  // exp(-k s) exp(s) = exp((1 - k) s), eq. 4.60
       if (h->second >= 1.0 && cfg_.drop_inhibited) continue;
     }
-    s.push_back(x);
+    std::vector<Tw>& v = per_id[p.id];
+    if (v.empty()) ids.push_back(p.id);
+    v.insert(v.begin(), x);
+    ++inputs;
     span = hull(span, p.t);
   }
   pending_.clear();
   anti_.clear();
-  if (s.empty()) return std::nullopt;
+  if (ids.empty()) return std::nullopt;
   last_out_ = now;
   Output o;
-  o.inputs = s.size();
+  o.inputs = inputs;
+  o.sources = ids.size();
+  std::vector<Tw> s;
+  for (const std::uint32_t id : ids) {
+    const std::vector<Tw>& v = per_id[id];
+    if (v.size() == 1) {
+      s.push_back(v.front());
+      continue;
+    }
+    const Combined c = combine(v, Combine::Compose, cfg_.mode, cfg_.first_order_tolerance, cfg_.length_scale);
+    o.first_order_error = std::max(o.first_order_error, c.first_order_error);
+    o.fell_back = o.fell_back || c.fell_back;
+    s.push_back(c.s);
+  }
   const Combined c = combine(s, cfg_.combine, cfg_.mode, cfg_.first_order_tolerance, cfg_.length_scale);
-  o.first_order_error = c.first_order_error;
-  o.fell_back = c.fell_back;
+  o.first_order_error = std::max(o.first_order_error, c.first_order_error);
+  o.fell_back = o.fell_back || c.fell_back;
   const double mw = cfg_.margin * static_cast<double>(cfg_.control.max_feature_rotation);
   const double mv = cfg_.margin * static_cast<double>(cfg_.control.max_feature_translation);
   o.feature.s = clamp_twist(c.s, mw, mv, o.clamped);

@@ -86,14 +86,19 @@ first, final = vec("first_pose"), vec("final_pose")
 moved = [final[i] - first[i] for i in range(3)]
 err = max(abs(moved[i] - total[i]) for i in range(3))
 accepted = re.search(r"features_accepted: (\d+)", ctl)
+written = re.search(r"features written (\d+)", a.stdout)
+sent = int(written.group(1)) if written else -1
 print("e2e: expected flange motion %s m, measured %s m, error %.3e m" % (
     " ".join("%.5f" % x for x in total), " ".join("%.5f" % x for x in moved), err))
-print("e2e: controller features_accepted %s, outputs sent %d" % (accepted.group(1) if accepted else "?", len(expect)))
+# A late tick on a loaded host combines two frames into one output (composed, same motion):
+# the number sent may fall below the recording's frames, never what arrives at the controller.
+print("e2e: controller features_accepted %s, outputs sent %d (frames above the deadband %d)" % (
+    accepted.group(1) if accepted else "?", sent, len(expect)))
 bad = []
 if err > 1e-3:
     bad.append("flange off the closed form by %.3e m (> 1 mm)" % err)
-if not accepted or int(accepted.group(1)) != len(expect):
-    bad.append("controller accepted %s features, %d sent" % (accepted.group(1) if accepted else "?", len(expect)))
+if not accepted or int(accepted.group(1)) != sent or not 0 < sent <= len(expect):
+    bad.append("controller accepted %s features, %d sent" % (accepted.group(1) if accepted else "?", sent))
 if "rejected_task[" in ctl:
     bad.append("the controller rejected items: " + ", ".join(re.findall(r"rejected_task\[[^\]]*\]: \d+", ctl)))
 if "limits respected" not in ctl:

@@ -504,6 +504,70 @@ LIEACT_TEST(assoc_flood_and_reordered_input) {
   LIEACT_CHECK_NEAR((layer.target()->translation() - before.translation()).norm(), 0.0, 0.0);
 }
 
+LIEACT_TEST(assoc_late_tick_composes_one_source) {
+  // A late tick (a loaded host) finds three frames of source 1 and one of source 2 pending.
+  // Source 1's frames are consecutive increments: they compose, exactly log(exp(s3) exp(s2)
+  // exp(s1)); only then are the sources averaged. Per-frame ticks and one late tick must leave
+  // the target in force at the same pose (source 1 alone, exact mode: up to rounding).
+  Config c = test_config();
+  c.mode = Mode::Exact;
+  c.deadband_lin = c.deadband_rot = 0;
+  const TimeNs t0 = 9000 * kMs;
+  lieact::test::Rng rng = lieact::test::rng_for(0x1A7E);
+  std::vector<IntentionFeature> one;
+  for (int i = 0; i < 3; ++i) {
+    IntentionFeature f;
+    f.id = 1;
+    f.t = TimeSpan{t0 + i * 10 * kMs, t0 + (i + 1) * 10 * kMs};
+    for (int j = 0; j < 3; ++j) f.s(j) = rng.uniform(-0.05, 0.05);
+    for (int j = 3; j < 6; ++j) f.s(j) = rng.uniform(-0.01, 0.01);
+    one.push_back(f);
+  }
+  IntentionFeature other;
+  other.id = 2;
+  other.t = one[2].t;
+  other.s << 0.0, 0.0, 0.0, 0.004, -0.002, 0.001;
+  // Per-frame ticks, source 1 only: the target walks exp(s_i) p three times.
+  Layer a(c);
+  a.joints({t0, ready()});
+  for (const IntentionFeature& f : one) {
+    a.intention(f);
+    const std::optional<Output> o = a.tick(f.t.end + kMs);
+    LIEACT_CHECK(o.has_value() && o->sent && o->inputs == 1u && o->sources == 1u);
+  }
+  // One late tick, source 1 only: one output, the composition, the same target.
+  Layer b(c);
+  b.joints({t0, ready()});
+  for (const IntentionFeature& f : one) b.intention(f);
+  const std::optional<Output> ob = b.tick(one[2].t.end + kMs);
+  LIEACT_CHECK(ob.has_value() && ob->sent && ob->inputs == 3u && ob->sources == 1u);
+  if (!ob) return;
+  const Tw composed = bch(one[2].s, bch(one[1].s, one[0].s));
+  LIEACT_CHECK_NEAR(twist_error(ob->feature.s, composed), 0.0, 1e-12);
+  LIEACT_CHECK_NEAR(lieact::distance(*a.target(), *b.target(), 1.0), 0.0, 1e-12);
+  // The sum is not the mean: the old averaging would have moved a third as far.
+  LIEACT_CHECK(twist_error(ob->feature.s, (one[0].s + one[1].s + one[2].s) / 3.0) > 1e-3);
+  // With a second source: the exact mean of source 1's composition and source 2's frame.
+  Layer m(c);
+  m.joints({t0, ready()});
+  for (const IntentionFeature& f : one) m.intention(f);
+  m.intention(other);
+  const std::optional<Output> om = m.tick(one[2].t.end + kMs);
+  LIEACT_CHECK(om.has_value() && om->inputs == 4u && om->sources == 2u);
+  if (!om) return;
+  const Pose g[2] = {Pose::exp(composed), Pose::exp(other.s)};
+  LIEACT_CHECK_NEAR(twist_error(om->feature.s, lieact::mean(g, 2, 50).log()), 0.0, 1e-12);
+  // First order: the per-source composition is a plain sum, its error measured and bounded.
+  c.mode = Mode::FirstOrder;
+  c.first_order_tolerance = 1e-9;
+  Layer f(c);
+  f.joints({t0, ready()});
+  for (const IntentionFeature& x : one) f.intention(x);
+  const std::optional<Output> of = f.tick(one[2].t.end + kMs);
+  LIEACT_CHECK(of.has_value() && of->fell_back && of->first_order_error > 1e-9);
+  if (of) LIEACT_CHECK_NEAR(twist_error(of->feature.s, composed), 0.0, 1e-12);
+}
+
 LIEACT_TEST(assoc_admission_on_fixed_point) {
   // admit_feature is firmware code: it must also build and decide for the fixed-point task
   // (LieFixed poses, PlanFixed planning), as the M3 board would run it.

@@ -130,6 +130,7 @@ struct AntiFeature {
 struct Output {
   FeatureSE3<double> feature{};   ///< in controller time
   std::size_t inputs = 0;         ///< features combined
+  std::size_t sources = 0;        ///< distinct feature ids among them (each one's features composed)
   double first_order_error = 0;   ///< measured (0 in exact mode)
   bool fell_back = false;         ///< first-order error above the tolerance: exact sent
   bool clamped = false;           ///< magnitude cut to the bounds
