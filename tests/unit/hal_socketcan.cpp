@@ -308,6 +308,38 @@ LIEACT_TEST(hal_socketcan_fd_vcan) {
   CanFdFrame bad = fdf;
   bad.len = 13;
   LIEACT_CHECK(a.send_fd(bad) == HalStatus::BadArgument);
+  bad = fdf;
+  bad.remote = true;  // FD has no remote frames
+  LIEACT_CHECK(a.send_fd(bad) == HalStatus::BadArgument);
+  // A classic remote request (e.g. a CANopen node guard, id 0x700 + node) keeps its flag and
+  // requested length both ways: send() -> poll_fd(), send_fd() -> poll().
+  CanFrame rtr{};
+  rtr.id = 0x705;
+  rtr.remote = true;
+  rtr.dlc = 1;
+  LIEACT_CHECK(a.send(rtr) == HalStatus::Ok);
+  LIEACT_CHECK(receive(b, in) == HalStatus::Ok && !in.fd && in.remote && in.id == 0x705 && in.len == 1);
+  CanFdFrame rtr_fd{};
+  rtr_fd.fd = false;
+  rtr_fd.remote = true;
+  rtr_fd.id = 0x706;
+  rtr_fd.len = 2;
+  LIEACT_CHECK(a.send_fd(rtr_fd) == HalStatus::Ok);
+  LIEACT_CHECK(receive(b, in) == HalStatus::Ok && in.remote && in.id == 0x706 && in.len == 2);
+  // the classic socket: both requests, in order, through poll()
+  int seen = 0;
+  for (int t = 0; t < 2000 && seen < 2; ++t) {
+    c = CanFrame{};
+    if (classic.poll(c) == HalStatus::Ok) {
+      LIEACT_CHECK(c.remote && c.id == (seen == 0 ? 0x705u : 0x706u) && c.dlc == (seen == 0 ? 1 : 2));
+      ++seen;
+    } else {
+      timespec ts{0, 1'000'000};
+      nanosleep(&ts, nullptr);
+    }
+  }
+  LIEACT_CHECK(seen == 2);
+  bad = fdf;
   bad.len = 65;
   LIEACT_CHECK(a.send_fd(bad) == HalStatus::BadArgument);
   bad = cl;

@@ -227,10 +227,10 @@ HalStatus SocketCanBus::poll_fd(CanFdFrame& out) noexcept {
   out.extended = (c.can_id & CAN_EFF_FLAG) != 0;
   out.id = c.can_id & (out.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
   out.brs = out.fd && (c.flags & CANFD_BRS) != 0;
-  const bool remote = !out.fd && (c.can_id & CAN_RTR_FLAG) != 0;
+  out.remote = !out.fd && (c.can_id & CAN_RTR_FLAG) != 0;
   const std::uint8_t max_len = out.fd ? 64 : 8;
-  out.len = remote ? 0 : (c.len > max_len ? max_len : c.len);
-  std::memcpy(out.data.data(), c.data, out.len);
+  out.len = c.len > max_len ? max_len : c.len;  // a remote request's len is the length asked for
+  if (!out.remote) std::memcpy(out.data.data(), c.data, out.len);
   ++counters_.received;
   return HalStatus::Ok;
 }
@@ -241,10 +241,10 @@ HalStatus SocketCanBus::send_fd(const CanFdFrame& frame) noexcept {
   if (!frame.valid()) return HalStatus::BadArgument;
   if (state_ == BusState::BusOff) return HalStatus::LinkDown;
   canfd_frame c{};
-  c.can_id = frame.id | (frame.extended ? CAN_EFF_FLAG : 0);
+  c.can_id = frame.id | (frame.extended ? CAN_EFF_FLAG : 0) | (frame.remote ? CAN_RTR_FLAG : 0);
   c.len = frame.len;
   c.flags = static_cast<std::uint8_t>((frame.brs ? CANFD_BRS : 0) | (frame.fd ? CANFD_FDF : 0));
-  std::memcpy(c.data, frame.data.data(), frame.len);
+  if (!frame.remote) std::memcpy(c.data, frame.data.data(), frame.len);
   const std::size_t size = frame.fd ? CANFD_MTU : CAN_MTU;
   const ssize_t n = write(fd_, &c, size);
   if (n == static_cast<ssize_t>(size)) {

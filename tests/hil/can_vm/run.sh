@@ -68,7 +68,7 @@ chmod +x "$root/init"
 
 # ---- boot ----
 set +e
-timeout 240 qemu-system-x86_64 -M pc -accel tcg -cpu max -m 256 -nographic -nodefaults -serial stdio -no-reboot \
+timeout 240 qemu-system-x86_64 -M pc -accel tcg -icount shift=1,sleep=off -cpu max -m 256 -nographic -nodefaults -serial stdio -no-reboot \
   -device isa-debug-exit,iobase=0xf4,iosize=0x04 \
   -object can-bus,id=canbus0 -device kvaser_pci,canbus=canbus0 -device kvaser_pci,canbus=canbus0 \
   -kernel "$vmlinuz" -initrd "$cache/initramfs.cpio.gz" -append "console=ttyS0 panic=-1 loglevel=4"

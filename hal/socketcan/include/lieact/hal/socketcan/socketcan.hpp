@@ -16,11 +16,12 @@ struct CanFdFrame {
   bool extended = false;
   bool fd = true;
   bool brs = false;
+  bool remote = false;  ///< classic remote request (RTR): len is the requested length, no data
   std::uint8_t len = 0;
   std::array<std::uint8_t, 64> data{};
   bool valid() const noexcept {
     const bool len_ok = len <= 8 || len == 12 || len == 16 || len == 20 || len == 24 || len == 32 || len == 48 || len == 64;
-    return len_ok && (fd || len <= 8) && (fd || !brs) && id <= (extended ? 0x1FFFFFFFu : 0x7FFu);
+    return len_ok && (fd || len <= 8) && (fd || !brs) && !(fd && remote) && id <= (extended ? 0x1FFFFFFFu : 0x7FFu);
   }
 };
 
