@@ -21,17 +21,28 @@ void SdoClient::client_abort(std::uint32_t code, HalStatus s, TimeNs now) noexce
   finish(s, code, false);
 }
 
-HalStatus SdoClient::download(std::uint16_t index, std::uint8_t sub, const std::uint8_t* data, std::size_t n,
-                              TimeNs now, bool segmented) noexcept {
-  if (busy() || data == nullptr || n == 0) return HalStatus::BadArgument;
+HalStatus SdoClient::initiate(std::uint16_t index, std::uint8_t sub, Phase p, const CanFrame& f,
+                              TimeNs now) noexcept {
   out_ = SdoOutcome{};
   out_.index = index;
   out_.sub = sub;
-  tx_ = data;
-  total_ = n;
   offset_ = 0;
   toggle_ = 0;
-  phase_ = Phase::InitDownload;
+  phase_ = p;
+  const HalStatus s = send(f, now);
+  if (s != HalStatus::Ok) {
+    finish(s, 0, false);
+    return s;
+  }
+  state_ = SdoState::Busy;
+  return s;
+}
+
+HalStatus SdoClient::download(std::uint16_t index, std::uint8_t sub, const std::uint8_t* data, std::size_t n,
+                              TimeNs now, bool segmented) noexcept {
+  if (busy() || data == nullptr || n == 0) return HalStatus::BadArgument;
+  tx_ = data;
+  total_ = n;
   expedited_ = n <= 4 && !segmented;
   CanFrame f{};
   if (expedited_) {
@@ -41,13 +52,7 @@ HalStatus SdoClient::download(std::uint16_t index, std::uint8_t sub, const std::
   } else {
     f = sdo::frame(cob_sdo_rx(node_), 0x21, index, sub, static_cast<std::uint32_t>(n));  // size indicated
   }
-  const HalStatus s = send(f, now);
-  if (s != HalStatus::Ok) {
-    finish(s, 0, false);
-    return s;
-  }
-  state_ = SdoState::Busy;
-  return s;
+  return initiate(index, sub, Phase::InitDownload, f, now);
 }
 
 HalStatus SdoClient::download_value(std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::size_t n,
@@ -60,23 +65,11 @@ HalStatus SdoClient::download_value(std::uint16_t index, std::uint8_t sub, std::
 HalStatus SdoClient::upload(std::uint16_t index, std::uint8_t sub, std::uint8_t* buf, std::size_t cap,
                             TimeNs now) noexcept {
   if (busy() || buf == nullptr || cap == 0) return HalStatus::BadArgument;
-  out_ = SdoOutcome{};
-  out_.index = index;
-  out_.sub = sub;
   rx_ = buf;
   cap_ = cap;
-  offset_ = 0;
   total_ = 0;
   size_known_ = false;
-  toggle_ = 0;
-  phase_ = Phase::InitUpload;
-  const HalStatus s = send(sdo::frame(cob_sdo_rx(node_), 0x40, index, sub, 0), now);
-  if (s != HalStatus::Ok) {
-    finish(s, 0, false);
-    return s;
-  }
-  state_ = SdoState::Busy;
-  return s;
+  return initiate(index, sub, Phase::InitUpload, sdo::frame(cob_sdo_rx(node_), 0x40, index, sub, 0), now);
 }
 
 std::uint32_t SdoClient::value() const noexcept {

@@ -67,6 +67,9 @@ class SdoClient {
  private:
   enum class Phase : std::uint8_t { InitDownload, DownloadSegment, InitUpload, UploadSegment };
   HalStatus send(const CanFrame& f, TimeNs now) noexcept;
+  /// Starts a transfer of (index, sub) in phase p with its initiate request f: on a send
+  /// failure the transfer ends at once (Failed, that status), else it is Busy.
+  HalStatus initiate(std::uint16_t index, std::uint8_t sub, Phase p, const CanFrame& f, TimeNs now) noexcept;
   HalStatus send_segment(TimeNs now) noexcept;
   void finish(HalStatus s, std::uint32_t code, bool server) noexcept;
   void client_abort(std::uint32_t code, HalStatus s, TimeNs now) noexcept;
