@@ -29,9 +29,17 @@ Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
 SRC
 opts=(-o Dir::Etc::SourceList=/dev/null -o "Dir::Etc::SourceParts=$apt_dir/parts"
       -o "Dir::State::Lists=$apt_dir/lists" -o Debug::NoLocking=1)
-apt-get "${opts[@]}" update -qq
+mkdir -p "$root/build/logs"
+log=$root/build/logs/fetch-sources.log
+echo "fetch-sources: fetching ${missing[*]} (apt-get's output in $log)"
+fail() {
+  tail -n 30 "$log" >&2
+  echo "fetch-sources: apt-get failed (whole output: $log)" >&2
+  exit 1
+}
+apt-get "${opts[@]}" update -qq >"$log" 2>&1 || fail
 for p in "${missing[@]}"; do
-  (cd "$dest" && apt-get "${opts[@]}" source --download-only "$p")
+  (cd "$dest" && apt-get "${opts[@]}" source --download-only "$p") >>"$log" 2>&1 || fail
   orig=$(ls "$dest"/"${p}"_*.orig.tar.* | head -n1)
   rm -rf "$dest/$p"
   mkdir -p "$dest/$p"

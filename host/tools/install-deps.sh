@@ -13,6 +13,9 @@ packages=(
   iproute2 iputils-ping
   libopencv-dev opencv-data opencv-doc visp-images-data
 )
+root=$(cd "$(dirname "$0")/../.." && pwd)
+mkdir -p "$root/build/logs"
+log=$root/build/logs/install-deps.log
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -20,11 +23,19 @@ done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
 else
-  echo "install-deps: installing ${missing[*]}"
+  # The package manager's own output goes to a log file; the terminal gets one line (and the
+  # log's end when apt-get fails).
   sudo_cmd=()
   [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
-  "${sudo_cmd[@]}" apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  echo "install-deps: installing ${#missing[@]} packages (${missing[*]}); apt-get's output in $log"
+  if ! { "${sudo_cmd[@]}" apt-get update -qq &&
+         DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"; } \
+       >"$log" 2>&1; then
+    tail -n 30 "$log" >&2
+    echo "install-deps: apt-get failed (whole output: $log)" >&2
+    exit 1
+  fi
+  echo "install-deps: installed ${#missing[@]} packages"
 fi
 # Sources the board builds compile (Debian source packages, cached under build/_sources).
 "$(dirname "$0")/fetch-sources.sh"
