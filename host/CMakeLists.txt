@@ -104,6 +104,9 @@ add_library(lieact_host_report STATIC src/report.cpp)
 add_library(lieact::host_report ALIAS lieact_host_report)
 target_include_directories(lieact_host_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(lieact_host_report PUBLIC nlohmann_json::nlohmann_json PRIVATE lieact_test_warnings)
+# The figure renderer the reports call (draw_plots); $LIEACT_PLOT_SCRIPT overrides it.
+target_compile_definitions(lieact_host_report PRIVATE
+  LIEACT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/tools/lieact_plot.py")
 target_compile_features(lieact_host_report PUBLIC cxx_std_20)
 
 add_executable(gen_robot_models tools/gen_robot_models.cpp)

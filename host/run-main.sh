@@ -27,5 +27,5 @@ echo "=== timing: the control cycle on this Linux machine at 1 ms and 7.11 ms ne
 echo "    and instructions per cycle of the M4F image under QEMU -icount"
 build/host/host/lieact_timing --period-us 1000 --period-us 7110 --cycles 1000 --out "$out/timing" \
   --m4f-image build/cortex-m4f/boards/apps/lieact_controller.elf --qemu-run boards/cortex-m/qemu-run.sh || status=$?
-echo "=== reports: $out/hil.md, $out/timing/timing.md (plots: *.svg beside them)"
+echo "=== reports: $out/hil.md, $out/timing/timing.md (figures: *.svg, their data *.csv beside them)"
 exit $status

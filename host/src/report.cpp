@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <unistd.h>
 
 namespace lieact::host {
 
@@ -71,21 +73,7 @@ std::size_t bin_of(double x, double lo, double hi, std::size_t bins) {
   return std::min(b, bins - 1);
 }
 
-std::string escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '\'': o += "&apos;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
-
-std::string num(double x, int decimals = 3) {
+std::string num(double x, int decimals) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
   return buf;
@@ -120,93 +108,93 @@ Histogram histogram(const std::map<double, std::uint64_t>& weighted, double lo, 
   return h;
 }
 
-std::string svg_histogram(const std::string& title, const Histogram& h, const std::string& unit,
-                          const Percentiles& p) {
-  const int W = 720, H = 300, L = 60, R = 20, T = 40, B = 50;
-  const double pw = W - L - R, ph = H - T - B;
-  std::uint64_t cmax = 1;
-  for (auto c : h.counts) cmax = std::max(cmax, c);
-  const double lmax = std::log10(static_cast<double>(cmax) + 1.0);
-  std::ostringstream o;
-  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
-    << "' font-family='sans-serif' font-size='12'>\n";
-  o << "<rect width='100%' height='100%' fill='white'/>\n";
-  o << "<text x='" << L << "' y='20' font-size='14'>" << escape(title) << "</text>\n";
-  const double bw = pw / static_cast<double>(h.counts.size());
-  for (std::size_t i = 0; i < h.counts.size(); ++i) {
-    if (h.counts[i] == 0) continue;
-    const double hh = ph * std::log10(static_cast<double>(h.counts[i]) + 1.0) / lmax;
-    o << "<rect class='bar' x='" << num(L + bw * static_cast<double>(i), 2) << "' y='"
-      << num(T + ph - hh, 2) << "' width='" << num(std::max(bw - 0.5, 0.5), 2) << "' height='"
-      << num(hh, 2) << "' fill='#4477aa'><title>" << h.counts[i] << "</title></rect>\n";
-  }
-  auto xpos = [&](double x) { return L + pw * std::clamp((x - h.lo) / (h.hi - h.lo), 0.0, 1.0); };
-  const struct { const char* name; double v; const char* color; } marks[] = {
-      {"p50", p.p50, "#228833"}, {"p99", p.p99, "#ccbb44"}, {"p99.9", p.p999, "#ee6677"},
-      {"max", p.max, "#aa3377"}};
-  int k = 0;
-  for (const auto& m : marks) {
-    const double x = xpos(m.v);
-    o << "<line x1='" << num(x, 2) << "' x2='" << num(x, 2) << "' y1='" << T << "' y2='" << T + ph
-      << "' stroke='" << m.color << "' stroke-dasharray='4 3'/>\n";
-    o << "<text x='" << num(x + 3, 2) << "' y='" << T + 12 + 14 * k << "' fill='" << m.color << "'>"
-      << m.name << " " << num(m.v, 3) << "</text>\n";
-    ++k;
-  }
-  o << "<line x1='" << L << "' x2='" << L + pw << "' y1='" << T + ph << "' y2='" << T + ph
-    << "' stroke='black'/>\n";
-  for (int i = 0; i <= 4; ++i) {
-    const double v = h.lo + (h.hi - h.lo) * i / 4.0;
-    o << "<text x='" << num(L + pw * i / 4.0 - 10, 2) << "' y='" << T + ph + 16 << "'>" << num(v, 3)
-      << "</text>\n";
-  }
-  o << "<text x='" << L << "' y='" << H - 10 << "'>" << escape(unit) << " (n = " << p.n
-    << ", count axis logarithmic, max bin " << cmax << ")</text>\n";
-  o << "</svg>\n";
-  return o.str();
+namespace {
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
 }
 
-std::string svg_lines(const std::string& title, const std::vector<double>& x,
-                      const std::vector<Series>& series, const std::string& x_unit,
-                      const std::string& y_unit) {
-  const int W = 720, H = 320, L = 70, R = 20, T = 40, B = 50;
-  const double pw = W - L - R, ph = H - T - B;
-  double x0 = x.empty() ? 0 : x.front(), x1 = x.empty() ? 1 : x.back();
-  if (!(x1 > x0)) x1 = x0 + 1;
-  double y0 = 0, y1 = 0;
-  bool any = false;
-  for (const auto& s : series)
-    for (double v : s.y) {
-      if (!std::isfinite(v)) continue;
-      if (!any) { y0 = y1 = v; any = true; }
-      y0 = std::min(y0, v);
-      y1 = std::max(y1, v);
-    }
-  if (!(y1 > y0)) { y0 -= 1; y1 += 1; }
-  const char* colors[] = {"#4477aa", "#ee6677", "#228833", "#ccbb44", "#66ccee", "#aa3377", "#bbbbbb"};
-  std::ostringstream o;
-  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
-    << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
-  o << "<text x='" << L << "' y='20' font-size='14'>" << escape(title) << "</text>\n";
-  for (std::size_t k = 0; k < series.size(); ++k) {
-    const auto& s = series[k];
-    o << "<polyline class='series' fill='none' stroke='" << colors[k % 7] << "' stroke-width='1.3' points='";
-    const std::size_t n = std::min(s.y.size(), x.size());
-    const std::size_t step = std::max<std::size_t>(1, n / 1500);
-    for (std::size_t i = 0; i < n; i += step) {
-      if (!std::isfinite(s.y[i])) continue;
-      o << num(L + pw * (x[i] - x0) / (x1 - x0), 1) << ',' << num(T + ph - ph * (s.y[i] - y0) / (y1 - y0), 1) << ' ';
-    }
-    o << "'/>\n<text x='" << L + 10 + 130 * static_cast<int>(k % 5) << "' y='" << T - 6 + 0 * k
-      << "' fill='" << colors[k % 7] << "'>" << escape(s.name) << "</text>\n";
+std::string csv_number(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+bool write_spec(const std::string& dir, const std::string& name, const nlohmann::json& spec) {
+  return write_text_file(dir + "/" + name + ".plot.json", spec.dump(1) + "\n");
+}
+
+}  // namespace
+
+bool write_plot(const std::string& dir, const std::string& name, const LinePlot& p) {
+  if (p.panel_labels.empty()) return false;
+  for (const PlotSeries& s : p.series)
+    if (s.y.size() != p.x.size() || s.panel >= p.panel_labels.size()) return false;
+  for (const PlotLimit& l : p.limits)
+    if (l.panel >= p.panel_labels.size()) return false;
+  std::ostringstream csv;
+  csv << csv_field(p.x_label);
+  for (const PlotSeries& s : p.series) csv << ',' << csv_field(s.name);
+  csv << '\n';
+  for (std::size_t i = 0; i < p.x.size(); ++i) {
+    csv << csv_number(p.x[i]);
+    for (const PlotSeries& s : p.series) csv << ',' << csv_number(s.y[i]);
+    csv << '\n';
   }
-  o << "<rect x='" << L << "' y='" << T << "' width='" << pw << "' height='" << ph
-    << "' fill='none' stroke='black'/>\n";
-  o << "<text x='4' y='" << T + 10 << "'>" << num(y1, 4) << "</text><text x='4' y='" << T + ph
-    << "'>" << num(y0, 4) << "</text>\n";
-  o << "<text x='" << L << "' y='" << H - 10 << "'>" << escape(x_unit) << " " << num(x0, 3) << " .. "
-    << num(x1, 3) << "; y: " << escape(y_unit) << "</text>\n</svg>\n";
-  return o.str();
+  nlohmann::json panels = nlohmann::json::array();
+  for (std::size_t k = 0; k < p.panel_labels.size(); ++k) {
+    nlohmann::json series = nlohmann::json::array(), limits = nlohmann::json::array();
+    for (std::size_t j = 0; j < p.series.size(); ++j)
+      if (p.series[j].panel == k) series.push_back({{"column", j + 1}, {"label", p.series[j].name}, {"dashed", p.series[j].dashed}});
+    for (const PlotLimit& l : p.limits)
+      if (l.panel == k) limits.push_back({{"y", l.y}, {"label", l.name}});
+    panels.push_back({{"ylabel", p.panel_labels[k]}, {"series", series}, {"limits", limits}});
+  }
+  const nlohmann::json spec = {{"kind", "lines"}, {"title", p.title}, {"csv", name + ".csv"},
+                               {"xlabel", p.x_label}, {"panels", panels}};
+  return write_text_file(dir + "/" + name + ".csv", csv.str()) && write_spec(dir, name, spec);
+}
+
+bool write_plot(const std::string& dir, const std::string& name, const HistogramPlot& p) {
+  if (p.bins == 0) return false;
+  std::ostringstream csv;
+  csv << csv_field(p.x_label) << '\n';
+  for (double v : p.samples) csv << csv_number(v) << '\n';
+  const nlohmann::json marks = {{{"label", "p50"}, {"x", p.p.p50}}, {{"label", "p99"}, {"x", p.p.p99}},
+                                {{"label", "p99.9"}, {"x", p.p.p999}}, {{"label", "max"}, {"x", p.p.max}}};
+  const nlohmann::json spec = {{"kind", "histogram"}, {"title", p.title}, {"csv", name + ".csv"},
+                               {"xlabel", p.x_label}, {"bins", p.bins}, {"log_counts", p.log_counts},
+                               {"n", p.p.n}, {"marks", marks}};
+  return write_text_file(dir + "/" + name + ".csv", csv.str()) && write_spec(dir, name, spec);
+}
+
+int draw_plots(const std::string& dir, std::string& error) {
+  const char* env = std::getenv("LIEACT_PLOT_SCRIPT");
+  const std::string script = env != nullptr && *env != '\0' ? env : LIEACT_PLOT_SCRIPT;
+  const std::string python = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
+  const std::string log = dir + "/plots.log";
+  auto quoted = [](const std::string& s) {
+    std::string o = "'";
+    for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return o + "'";
+  };
+  const std::string cmd = python + " " + quoted(script) + " " + quoted(dir) + " >" + quoted(log) + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string out = text.str();
+  if (rc != 0) {
+    error = "lieact_plot.py failed (" + (out.empty() ? std::string("no output") : out.substr(0, out.find('\n'))) +
+            "); the figures' data is in " + dir + "/*.csv";
+    return -1;
+  }
+  const auto at = out.rfind("drew ");
+  return at == std::string::npos ? 0 : std::atoi(out.c_str() + at + 5);
 }
 
 std::optional<CyclictestResult> parse_cyclictest_json(const std::string& text, std::string& error) {

@@ -10,7 +10,7 @@ packages=(
   clang-14 libclang-rt-14-dev rt-tests python3 ccache
   libmbedtls-dev
   cyclonedds-dev cyclonedds-tools openssl
-  iproute2 iputils-ping
+  iproute2 iputils-ping python3-matplotlib
   libopencv-dev opencv-data opencv-doc visp-images-data
 )
 root=$(cd "$(dirname "$0")/../.." && pwd)

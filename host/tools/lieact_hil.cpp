@@ -7,7 +7,7 @@
 //   - every malformed frame and every rejected feature is counted with its reason;
 //   - a stop command stops the arm (reaction time, time to rest, no motion until reset) and a
 //     reset resumes.
-// Writes a Markdown report with SVG plots when --report is given. Exit 0 when every check passed.
+// Writes a Markdown report with figures (CSV + matplotlib SVG) when --report is given. Exit 0 when every check passed.
 //
 //   lieact_hil --board m4f --qemu-run <qemu-run.sh> --image <lieact_controller.elf> [opts]
 //   lieact_hil --board linux --controller <lieact_controller> [opts]
@@ -561,6 +561,7 @@ int run(int argc, char** argv) {
   bool have_rest = false;
   Eigen::Vector3d stopped_at = Eigen::Vector3d::Zero();
   std::vector<double> ts, ex, ey, ez, ax, ay, az, err;
+  std::vector<double> qd_of[6];  // measured joint rate / the model's limit, per status (at wt)
   // Scenario time of a status: controller time since the start (host time with --pace host).
   auto t_of = [&](const StatusRow& r) {
     return static_cast<double>(o.pace_host ? r.host - t_start : r.s.time - c_start) * 1e-9;
@@ -576,6 +577,8 @@ int run(int argc, char** argv) {
     if (th < 0) continue;
     wt.push_back(th);
     ww.push_back(r.s.gripper_width * 1e3);
+    for (int i = 0; i < 6; ++i)
+      qd_of[i].push_back(r.s.qd[static_cast<std::size_t>(i)] / model.limits.velocity(i));
     if (gripper_close_ctrl > 0 && width_closed < 0 && r.s.time >= gripper_close_ctrl + kS) width_closed = r.s.gripper_width;
     if (gripper_open_ctrl > 0 && width_open < 0 && r.s.time >= gripper_open_ctrl + kS) width_open = r.s.gripper_width;
     if (tg != nullptr) {
@@ -779,16 +782,31 @@ int run(int argc, char** argv) {
                 c.unit.c_str());
   if (!o.report_dir.empty()) {
     std::filesystem::create_directories(o.report_dir);
-    md << "\n## Plots\n\n![tool origin](hil_position.svg)\n\n![tracking error](hil_error.svg)\n\n![gripper](hil_gripper.svg)\n";
-    rep::write_text_file(o.report_dir + "/hil_position.svg",
-                         rep::svg_lines("Tool origin: target (features) and arm (measured joints, FK)", ts,
-                                        {{"target x", ex}, {"arm x", ax}, {"target y", ey}, {"arm y", ay},
-                                         {"target z", ez}, {"arm z", az}},
-                                        "host time s", "m"));
-    rep::write_text_file(o.report_dir + "/hil_gripper.svg",
-                         rep::svg_lines("Gripper width (status)", wt, {{"width", ww}}, "host time s", "mm"));
-    rep::write_text_file(o.report_dir + "/hil_error.svg",
-                         rep::svg_lines("Distance arm - target in force", ts, {{"error", err}}, "host time s", "mm"));
+    md << "\n## Figures\n\n![tool origin: target and arm](hil_position.svg)\n\n![tracking error](hil_error.svg)\n\n"
+          "![joint rates against their limits](hil_joint_rates.svg)\n\n![gripper](hil_gripper.svg)\n\n"
+          "(data: the `.csv` files beside each figure)\n";
+    rep::LinePlot pos{"Tool origin: target (features, dashed) and arm (measured joints, FK)", "scenario time (s)",
+                      {"x (m)", "y (m)", "z (m)"}, ts, {}, {}};
+    const std::vector<double>* target_axes[3] = {&ex, &ey, &ez};
+    const std::vector<double>* arm_axes[3] = {&ax, &ay, &az};
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::string axis(1, static_cast<char>('x' + k));
+      pos.series.push_back({"target " + axis, *target_axes[k], k, true});
+      pos.series.push_back({"arm " + axis, *arm_axes[k], k, false});
+    }
+    rep::LinePlot error{"Distance arm - target in force", "scenario time (s)", {"distance (mm)"}, ts,
+                        {{"distance", err, 0, false}}, {}};
+    rep::LinePlot rates{"Measured joint rates against the model's velocity limits", "scenario time (s)",
+                        {"joint rate / limit"}, wt, {}, {{0, 1.0, "+limit"}, {0, -1.0, "-limit"}}};
+    for (std::size_t i = 0; i < 6; ++i) rates.series.push_back({"joint " + std::to_string(i + 1), qd_of[i], 0, false});
+    rep::LinePlot grip{"Gripper width (status)", "scenario time (s)", {"width (mm)"}, wt, {{"width", ww, 0, false}}, {}};
+    const bool data_ok = rep::write_plot(o.report_dir, "hil_position", pos) &&
+                         rep::write_plot(o.report_dir, "hil_error", error) &&
+                         rep::write_plot(o.report_dir, "hil_joint_rates", rates) &&
+                         rep::write_plot(o.report_dir, "hil_gripper", grip);
+    std::string perr;
+    if (!data_ok) std::fprintf(stderr, "lieact_hil: cannot write the figures' data in %s\n", o.report_dir.c_str());
+    else if (rep::draw_plots(o.report_dir, perr) < 0) std::fprintf(stderr, "lieact_hil: %s\n", perr.c_str());
     rep::write_text_file(o.report_dir + "/hil.md", md.str());
     std::printf("lieact_hil: report %s/hil.md\n", o.report_dir.c_str());
   }

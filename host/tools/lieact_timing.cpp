@@ -479,10 +479,13 @@ QemuRun run_qemu(const Options& o) {
 // ------------------------------------------------------------------------------------------
 // Report
 
-std::string svg_of(const std::string& title, const std::vector<double>& v, const rep::Percentiles& p) {
-  double lo = p.min, hi = p.max;
-  if (!(hi > lo)) hi = lo + 1.0;
-  return rep::svg_histogram(title, rep::histogram(v, lo, hi, 80), "us", p);
+rep::HistogramPlot histogram_of(const std::string& title, const std::vector<double>& v, const rep::Percentiles& p) {
+  rep::HistogramPlot h;
+  h.title = title;
+  h.x_label = "microseconds";
+  h.samples = v;
+  h.p = p;
+  return h;
 }
 
 std::string ratio(double a, double b) { return b > 0 ? fmt("%.2f", a / b) : std::string("n/a"); }
@@ -616,20 +619,22 @@ static int tool_main(int argc, char** argv) {
   } else {
     md << q.note << ".\n";
   }
-  md << "\n## Histograms\n\n(log-scaled counts)\n\n";
+  md << "\n## Histograms\n\n(log-scaled counts; data: the `.csv` files beside each figure)\n\n";
   for (const auto& r : runs) {
-    const std::string pe_svg = "period_error_" + std::to_string(r.period_us) + "us.svg";
-    const std::string ex_svg = "exec_" + std::to_string(r.period_us) + "us.svg";
-    bool ok = rep::write_text_file(dir + "/" + pe_svg,
-                                   svg_of("Period error at " + std::to_string(r.period_us) + " us (start - deadline)",
-                                          r.period_error_us, r.pe));
-    ok = rep::write_text_file(dir + "/" + ex_svg,
-                              svg_of("Execution time of node.cycle() at " + std::to_string(r.period_us) + " us",
-                                     r.exec_us, r.ex)) && ok;
-    if (!ok) die("cannot write the SVG files in " + dir);
-    md << "![period error " << r.period_us << " us](" << pe_svg << ")\n\n![execution time " << r.period_us << " us]("
-       << ex_svg << ")\n\n";
+    const std::string pe = "period_error_" + std::to_string(r.period_us) + "us";
+    const std::string ex = "exec_" + std::to_string(r.period_us) + "us";
+    bool ok = rep::write_plot(dir, pe,
+                              histogram_of("Period error at " + std::to_string(r.period_us) + " us (start - deadline)",
+                                           r.period_error_us, r.pe));
+    ok = rep::write_plot(dir, ex,
+                         histogram_of("Execution time of node.cycle() at " + std::to_string(r.period_us) + " us",
+                                      r.exec_us, r.ex)) && ok;
+    if (!ok) die("cannot write the figures' data in " + dir);
+    md << "![period error " << r.period_us << " us](" << pe << ".svg)\n\n![execution time " << r.period_us << " us]("
+       << ex << ".svg)\n\n";
   }
+  std::string perr;
+  if (rep::draw_plots(dir, perr) < 0) std::fprintf(stderr, "lieact_timing: %s\n", perr.c_str());
   if (!rep::write_text_file(dir + "/timing.md", md.str())) die("cannot write " + dir + "/timing.md");
   std::printf("lieact_timing: report %s/timing.md\n", dir.c_str());
   return 0;

@@ -1,4 +1,4 @@
-# Motion benchmarks (issue 5): time optimality and moving-target tables, SVG plots, per-cycle
+# Motion benchmarks (issue 5): time optimality and moving-target tables, figures, per-cycle
 # cost (host callgrind/ns, boards QEMU -icount). tests/bench/run-motion-bench.sh runs them.
 if(LIEACT_HOST_NATIVE)
   foreach(t bench_motion_optimality bench_motion_count bench_motion_plots bench_motion_time bench_motion_tracking)
@@ -8,6 +8,7 @@ if(LIEACT_HOST_NATIVE)
     target_compile_definitions(${t} PRIVATE NDEBUG LIEACT_NO_EXTERN_TEMPLATES)
     target_link_libraries(${t} PRIVATE lieact::core lieact_test_support lieact_test_warnings)
   endforeach()
+  target_link_libraries(bench_motion_plots PRIVATE lieact_host_report)  # figures: CSV + matplotlib
   add_test(NAME bench_motion_count_smoke COMMAND bench_motion_count double 1 10)
   add_test(NAME bench_motion_optimality_smoke COMMAND bench_motion_optimality 40)
   add_test(NAME bench_motion_time_smoke COMMAND bench_motion_time 2)

@@ -6,7 +6,7 @@
 # - host: instructions per cycle under callgrind (difference of two cycle counts), -O3 baseline
 #   x86-64, double, float and fixed point (MotionGenerator<PlanFixed, LieFixed>)
 # - boards: instructions per cycle on cortex-m4f and cortex-m3 under QEMU -icount shift=0
-# - SVG plots (static target, jump, reversal, moving target) into build/reports/motion-plots/
+# - figures (CSV + matplotlib SVG; static target, jump, reversal, moving target) into build/reports/motion-plots/
 # Writes build/reports/motion-bench.md and prints it.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -86,6 +86,6 @@ per_cycle() {
     echo
     LIEACT_QEMU_ICOUNT=0 boards/cortex-m/qemu-run.sh "$machine" "build/$p/tests/bench/bench_motion_target.elf" "cycles=400" | sed '1,2d'
   done
-  echo "Plots: build/reports/motion-plots/motion_{static,jump,reversal,moving}.svg"
+  echo "Plots: build/reports/motion-plots/motion_{static,jump,reversal,moving}.{svg,csv}"
 } > "$out"
 cat "$out"

@@ -1,10 +1,16 @@
 /// Report helpers against closed forms: nearest-rank quantiles of 1..n, weighted and unweighted
-/// agreeing, histogram bin counts, SVG structure, and the cyclictest JSON layout of rt-tests 2.x
+/// agreeing, histogram bin counts, figure data (CSV and drawing spec) and their drawing, and the cyclictest JSON layout of rt-tests 2.x
 /// (field names as printed by `cyclictest --json`), including refusal of other JSON.
 
 #include <lieact/host/report.hpp>
 #include <lieact_test/test.hpp>
 
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -12,10 +18,11 @@ using namespace lieact::host;
 
 namespace {
 
-std::size_t count_of(const std::string& s, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) ++n;
-  return n;
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 }  // namespace
@@ -64,17 +71,60 @@ LIEACT_TEST(report_histogram_bins) {
   LIEACT_CHECK(total == v.size());
 }
 
-LIEACT_TEST(report_svg_structure) {
+LIEACT_TEST(report_figures_data_spec_and_drawing) {
+  char tmpl[] = "/tmp/lieact-plots.XXXXXX";
+  const char* made = mkdtemp(tmpl);
+  LIEACT_CHECK(made != nullptr);
+  if (made == nullptr) return;
+  const std::string dir = made;
+  LinePlot lp{"pos, \"quoted\"", "time (s)", {"x (m)", "rate / limit"}, {0.0, 0.5, 1.0},
+              {{"target x", {0.1, 0.2, 0.3}, 0, true}, {"arm, x", {0.0, std::nan(""), 0.25}, 0, false},
+               {"joint 1", {0.0, 0.5, -0.25}, 1, false}},
+              {{1, 1.0, "+limit"}}};
+  LIEACT_CHECK(write_plot(dir, "lines", lp));
+  // The CSV: a header naming x and every series (fields with commas quoted), a gap for NaN.
+  LIEACT_CHECK(read_file(dir + "/lines.csv") ==
+               "time (s),target x,\"arm, x\",joint 1\n0,0.1,0,0\n0.5,0.2,,0.5\n1,0.3,0.25,-0.25\n");
+  const auto spec = nlohmann::json::parse(read_file(dir + "/lines.plot.json"));
+  LIEACT_CHECK(spec["kind"] == "lines" && spec["csv"] == "lines.csv" && spec["title"] == "pos, \"quoted\"");
+  LIEACT_CHECK(spec["panels"].size() == 2u && spec["panels"][0]["series"].size() == 2u);
+  LIEACT_CHECK(spec["panels"][0]["series"][1]["column"] == 2 && spec["panels"][0]["series"][0]["dashed"] == true);
+  LIEACT_CHECK(spec["panels"][1]["ylabel"] == "rate / limit" && spec["panels"][1]["limits"][0]["y"] == 1.0);
+  // Malformed figures are refused, nothing half-written is drawn from them.
+  LinePlot bad = lp;
+  bad.series[0].y.pop_back();
+  LIEACT_CHECK(!write_plot(dir, "bad", bad));
+  bad = lp;
+  bad.series[2].panel = 2;
+  LIEACT_CHECK(!write_plot(dir, "bad", bad));
+  bad = lp;
+  bad.panel_labels.clear();
+  bad.series.clear();
+  bad.limits.clear();
+  LIEACT_CHECK(!write_plot(dir, "bad", bad));
   std::vector<double> v;
   for (int i = 0; i < 100; ++i) v.push_back(i % 10);
-  const Histogram h = histogram(v, 0.0, 10.0, 10);
-  const std::string s = svg_histogram("t <&> q", h, "us", percentiles(v));
-  LIEACT_CHECK(s.rfind("<svg", 0) == 0);
-  LIEACT_CHECK(s.find("</svg>") != std::string::npos);
-  LIEACT_CHECK(count_of(s, "class='bar'") == 10);
-  LIEACT_CHECK(s.find("t &lt;&amp;&gt; q") != std::string::npos);
-  const std::string l = svg_lines("x", {0, 1, 2}, {{"a", {0, 1, 0}}, {"b", {1, 1, 1}}}, "s", "m");
-  LIEACT_CHECK(count_of(l, "class='series'") == 2);
+  HistogramPlot hp{"exec", "microseconds", v, percentiles(v), 10, true};
+  LIEACT_CHECK(write_plot(dir, "hist", hp));
+  LIEACT_CHECK(read_file(dir + "/hist.csv").rfind("microseconds\n0\n1\n2\n", 0) == 0);
+  const auto hs = nlohmann::json::parse(read_file(dir + "/hist.plot.json"));
+  LIEACT_CHECK(hs["kind"] == "histogram" && hs["bins"] == 10 && hs["n"] == 100 && hs["marks"].size() == 4u);
+  LIEACT_CHECK(hs["marks"][0]["label"] == "p50" && hs["marks"][0]["x"] == 4.0);
+  // Drawing: matplotlib turns each spec into an SVG carrying its title and legend labels.
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") != 0) {
+    lieact::test::print("  skip: drawing (no matplotlib for /usr/bin/python3: Debian python3-matplotlib)\n");
+  } else {
+    std::string err;
+    LIEACT_CHECK(draw_plots(dir, err) == 2);
+    const std::string svg = read_file(dir + "/lines.svg");
+    LIEACT_CHECK(svg.find("<svg") != std::string::npos);
+    LIEACT_CHECK(svg.find("target x") != std::string::npos && svg.find("+limit") != std::string::npos);
+    LIEACT_CHECK(read_file(dir + "/hist.svg").find("p99.9") != std::string::npos);
+    // A broken spec fails the drawing with a message, and the data stays.
+    LIEACT_CHECK(write_text_file(dir + "/broken.plot.json", "{\"kind\": \"pie\"}\n"));
+    LIEACT_CHECK(draw_plots(dir, err) == -1 && err.find("lieact_plot.py failed") != std::string::npos);
+  }
+  std::filesystem::remove_all(dir);
 }
 
 LIEACT_TEST(report_cyclictest_json) {

@@ -1,6 +1,6 @@
 #pragma once
-// Host-side reporting: order statistics of timing samples, SVG histograms and time-series
-// plots, and the cyclictest (rt-tests) JSON result as the machine's own latency baseline.
+// Host-side reporting: order statistics of timing samples, histograms, figures (CSV data and a
+// drawing spec, drawn by matplotlib), and the cyclictest (rt-tests) JSON result as the machine's own latency baseline.
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -31,19 +31,46 @@ Histogram histogram(const std::vector<double>& samples, double lo, double hi, st
 Histogram histogram(const std::map<double, std::uint64_t>& weighted, double lo, double hi,
                     std::size_t bins);
 
-/// An SVG histogram (log-scaled count axis, so rare long tails stay visible); markers for the
-/// given percentiles; `unit` labels the x axis.
-std::string svg_histogram(const std::string& title, const Histogram& h, const std::string& unit,
-                          const Percentiles& p);
-
-/// An SVG plot of one or more series against a common x axis.
-struct Series {
-  std::string name;
-  std::vector<double> y;
+/// Figures: the data is written as CSV (`<name>.csv`) beside a drawing spec
+/// (`<name>.plot.json`); `draw_plots(dir)` draws every spec in a folder to `<name>.svg` with
+/// host/tools/lieact_plot.py (matplotlib, Debian `python3-matplotlib`). One figure answers one
+/// question; every axis carries its quantity and unit; legends sit beside the axes, never on
+/// the data. The CSV stays for whoever wants to draw it otherwise.
+struct PlotSeries {
+  std::string name;       ///< legend label and CSV column
+  std::vector<double> y;  ///< one value per x (non-finite: a gap)
+  std::size_t panel = 0;  ///< which stacked axes it is drawn in
+  bool dashed = false;    ///< drawn dashed (e.g. the target beside the measured value)
 };
-std::string svg_lines(const std::string& title, const std::vector<double>& x,
-                      const std::vector<Series>& series, const std::string& x_unit,
-                      const std::string& y_unit);
+struct PlotLimit {
+  std::size_t panel = 0;
+  double y = 0;  ///< a horizontal line (a limit, a bound)
+  std::string name;
+};
+struct LinePlot {
+  std::string title;
+  std::string x_label;                    ///< quantity and unit, e.g. "host time (s)"
+  std::vector<std::string> panel_labels;  ///< y label per panel (quantity and unit); one panel at least
+  std::vector<double> x;
+  std::vector<PlotSeries> series;
+  std::vector<PlotLimit> limits;
+};
+struct HistogramPlot {
+  std::string title;
+  std::string x_label;           ///< quantity and unit
+  std::vector<double> samples;
+  Percentiles p;                 ///< marked: p50, p99, p99.9, max
+  std::size_t bins = 80;
+  bool log_counts = true;        ///< so that rare long tails stay visible
+};
+/// Writes `<dir>/<name>.csv` and `<dir>/<name>.plot.json`; false when a file cannot be written
+/// or the plot is malformed (no panel, a series longer or shorter than x, a panel out of range).
+bool write_plot(const std::string& dir, const std::string& name, const LinePlot& p);
+bool write_plot(const std::string& dir, const std::string& name, const HistogramPlot& p);
+/// Draws every `*.plot.json` in dir to SVG (lieact_plot.py: $LIEACT_PLOT_SCRIPT, else the
+/// source tree's copy; Debian's /usr/bin/python3 when present). Returns the number of figures
+/// drawn, or -1 with `error` (e.g. matplotlib missing: the CSV files are there regardless).
+int draw_plots(const std::string& dir, std::string& error);
 
 /// The result of `cyclictest --json=<file>` (rt-tests 2.x), thread 0 (or all threads merged).
 struct CyclictestResult {
