@@ -14,9 +14,12 @@ jobs=${LIEACT_JOBS:-$(nproc)}
 echo "=== build: host tools (host preset) and the controller image (cortex-m4f preset)"
 mkdir -p build
 cmake --preset host >build/main-host.configure.log 2>&1 || { cat build/main-host.configure.log; exit 1; }
-cmake --build --preset host -j "$jobs" --target lieact_hil lieact_timing >/dev/null
+host/tools/build-progress.sh "host tools" build/logs/main-host.build.log \
+  cmake --build --preset host -j "$jobs" --target lieact_hil lieact_timing
 cmake --preset cortex-m4f >build/main-m4f.configure.log 2>&1 || { cat build/main-m4f.configure.log; exit 1; }
-cmake --build --preset cortex-m4f -j "$jobs" --target lieact_controller | grep -E "FLASH|RAM" || true
+host/tools/build-progress.sh "controller image" build/logs/main-m4f.build.log \
+  cmake --build --preset cortex-m4f -j "$jobs" --target lieact_controller
+grep -E "^ *(FLASH|RAM):" build/logs/main-m4f.build.log || true
 out=build/reports/main
 mkdir -p "$out"
 echo "=== run: controller on QEMU mps2-an386, host streaming over UART0"
