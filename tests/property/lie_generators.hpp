@@ -1,7 +1,7 @@
 #pragma once
 /// Random inputs and reference formulas shared by the Lie-group property tests.
 ///
-/// Angle zones follow STYLE.md item 8 and the accuracy targets: exact zero, tiny (1e-9 .. 1e-3,
+/// Angle zones (the accuracy targets of docs/lie.md): exact zero, tiny (1e-9 .. 1e-3,
 /// log-uniform), small (1e-3 .. 1e-1), anywhere in [0, pi], near pi (pi - 1e-6 .. pi) and pi.
 
 #include <lieact/lie/lie.hpp>

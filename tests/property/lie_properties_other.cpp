@@ -110,7 +110,7 @@ void check_quaternion(std::uint64_t salt, double tol) {
       LIEACT_CHECK_LE(max_abs((q * b).rotation_matrix() - q.rotation_matrix() * b.rotation_matrix()),
                       tol);
       LIEACT_CHECK_LE(max_abs((q * q.inverse()).coeffs() - Vec4<S>(S(1), S(0), S(0), S(0))), tol);
-      // pow (ERRATA 4.20): q^0 = 1, q^1 = q, (q^(1/2))^2 = q, angle(q^t) = t angle(q).
+      // pow (eq. 4.20, corrected): q^0 = 1, q^1 = q, (q^(1/2))^2 = q, angle(q^t) = t angle(q).
       LIEACT_CHECK_LE(max_abs(q.pow(S(0)).coeffs() - Vec4<S>(S(1), S(0), S(0), S(0))), S(0));
       LIEACT_CHECK_LE(max_abs(q.pow(S(1)).rotation_matrix() - q.rotation_matrix()), tol);
       const Quaternion<S> h = q.pow(S(0.5));

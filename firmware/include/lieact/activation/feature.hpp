@@ -17,7 +17,7 @@
 ///   Twist<S> = se(3) in (w, v) order, context SE3<S>;
 ///   Vec3<S>  = so(3) rotation vector,  context SO3<S>.
 /// The activation acts on its context from the left (eq. 3.2): T_p' = exp(s) T_p, so s is a
-/// spatial increment expressed in the common frame (ERRATA 4.5).
+/// spatial increment expressed in the common frame (eq. 4.5, corrected).
 
 namespace lieact {
 
@@ -33,7 +33,7 @@ struct AlgebraTraits<S, Twist<S>> {
   static Twist<S> zero() noexcept { return Twist<S>::Zero(); }
   static Twist<S> combine(const Twist<S>& x, const Twist<S>& y) noexcept { return bch(x, y); }
   /// |log(exp(y) exp(x)^-1)| = |BCH(y, -x)| with the translation part divided by
-  /// length_scale (metres per radian; ERRATA 3.19-3.23). Precondition: length_scale > 0.
+  /// length_scale (metres per radian; eq. 3.19-3.23, corrected). Precondition: length_scale > 0.
   static S distance(const Twist<S>& x, const Twist<S>& y, S length_scale) noexcept {
     return lieact::distance(SE3<S>::exp(x), SE3<S>::exp(y), length_scale);
   }

@@ -1,7 +1,7 @@
 #pragma once
 #include <cstdint>
 
-/// Time of the activation layer: int64 nanoseconds of the controller's clock (ARCHITECTURE.md).
+/// Time of the activation layer: int64 nanoseconds of the controller's clock.
 ///
 /// Every time value inside lieact is controller time; host tools convert their own clock with
 /// the offset from the clock-offset exchange (wire/clock_sync.hpp) before stamping a feature.

@@ -4,9 +4,9 @@
 #include <lieact/lie/so3.hpp>
 #include <lieact/lie/types.hpp>
 
-/// Baker-Campbell-Hausdorff combination of activation (thesis eq. 3.13-3.15; ERRATA 4.53):
+/// Baker-Campbell-Hausdorff combination of activation (thesis eq. 3.13-3.15; eq. 4.53, corrected):
 /// the exact form through the closed exp / log, and the truncated series for analysis.
-/// The bracket in (w, v) order is declared in types.hpp (ERRATA 3.9/3.10).
+/// The bracket in (w, v) order is declared in types.hpp (eq. 3.9/3.10, corrected).
 
 namespace lieact {
 

@@ -4,7 +4,7 @@
 #include <lieact/lie/so3.hpp>
 #include <lieact/lie/types.hpp>
 
-/// Distances between poses (thesis eq. 3.18-3.23, ERRATA 3.19-3.23).
+/// Distances between poses (thesis eq. 3.18-3.23; 3.19-3.23 corrected: docs/thesis-corrections.md).
 ///
 /// The relative transform is dT = a_T_c a_T_b^-1 (eq. 3.18) with twist (w, v) = log(dT).
 /// Radians and metres are never mixed silently: the combined distance divides the metric part

@@ -14,7 +14,7 @@
 /// Averages and geodesic interpolation on any lieact group G (SO2, SE2, SO3, SE3,
 /// DualQuaternion: anything with exp, log, inverse, operator* and a Tangent type).
 ///
-/// ERRATA 4.53-4.59: the plain average of algebra elements (thesis eq. 4.53) is only a
+/// eq. 4.53-4.59, corrected: the plain average of algebra elements (thesis eq. 4.53) is only a
 /// first-order approximation of the combination; `mean` iterates on the group instead
 /// (Karcher / Frechet mean in the left-invariant sense): mu <- mu exp(sum_i w_i log(mu^-1 x_i)),
 /// which is exact for identical inputs and converges quadratically near the solution when the

@@ -8,7 +8,7 @@
 ///
 /// Invariant: |q| = 1 (the unchecked constructor trusts the caller; the checked one verifies).
 /// q and -q are the same rotation; log / angle / pow use the hemisphere w >= 0, with
-/// theta = 2 atan2(|q_vec|, w) (ERRATA 4.17) so that small angles keep full precision.
+/// theta = 2 atan2(|q_vec|, w) (eq. 4.17, corrected) so that small angles keep full precision.
 
 namespace lieact {
 
@@ -73,7 +73,7 @@ class Quaternion {
   /// Re-projects onto the unit sphere (drift after many products).
   Quaternion normalized() const noexcept;
 
-  /// q^t (ERRATA 4.20): cos(t theta/2) + sin(t theta/2) unit(q_vec), theta from the w >= 0
+  /// q^t (eq. 4.20, corrected): cos(t theta/2) + sin(t theta/2) unit(q_vec), theta from the w >= 0
   /// hemisphere; q_vec = 0 gives the identity. Equal to exp(t log q).
   Quaternion pow(S t) const noexcept { return exp(t * log()); }
 

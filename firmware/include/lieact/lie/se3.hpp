@@ -48,7 +48,7 @@ class SE3 {
   }
 
   /// Twist (w, v) with |w| in [0, pi] (eq. 3.31-3.33): v = V^-1 t,
-  /// V^-1 = I - W/2 + (1 - (t/2) cot(t/2))/t^2 W^2 (ERRATA 3.32).
+  /// V^-1 = I - W/2 + (1 - (t/2) cot(t/2))/t^2 W^2 (eq. 3.32, corrected).
   Twist<S> log() const noexcept;
   /// Fixed point: log() and what saturated (Q28: |t| > 5 m can, |t| <= 5 m cannot).
   Twist<S> log(FixedStatus& st) const noexcept

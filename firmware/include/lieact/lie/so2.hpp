@@ -4,7 +4,7 @@
 #include <lieact/lie/types.hpp>
 
 /// SO(2), stored as the unit complex number (cos theta, sin theta). Counter-clockwise
-/// convention R = [[cos, -sin], [sin, cos]] (ERRATA 2.22/3.26, appendix A.14/A.39).
+/// convention R = [[cos, -sin], [sin, cos]] (eq. 2.22/3.26, corrected, appendix A.14/A.39).
 
 namespace lieact {
 

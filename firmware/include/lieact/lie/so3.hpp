@@ -18,7 +18,7 @@ namespace lieact {
 namespace detail {
 
 /// log of a rotation matrix and the by-products SE3::log reuses.
-/// theta = atan2(|vee(R - R^T)|/2, (tr R - 1)/2) in [0, pi] (ERRATA 3.27 / 3.30);
+/// theta = atan2(|vee(R - R^T)|/2, (tr R - 1)/2) in [0, pi] (eq. 3.27/3.30, corrected: docs/thesis-corrections.md);
 /// s = sin theta, c = cos theta as read from R; half_cot = (theta/2) cot(theta/2), which
 /// SE3::log needs for V^-1 (see half_cot_half; from the theta / s this function forms anyway
 /// when c > 0). Callers that ignore a field lose its cost: the function is always inlined.

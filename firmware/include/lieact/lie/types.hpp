@@ -47,7 +47,7 @@ S det3(const Mat3<S>& m) noexcept {
          m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
 }
 
-/// hat(w) = [[0,-w3,w2],[w3,0,-w1],[-w2,w1,0]] (ERRATA eq. 3.28, A.47); hat(w) p = w x p.
+/// hat(w) = [[0,-w3,w2],[w3,0,-w1],[-w2,w1,0]] (eq. 3.28, corrected, A.47); hat(w) p = w x p.
 template <typename S>
 Mat3<S> hat(const Vec3<S>& w) noexcept {
   Mat3<S> m;
@@ -82,7 +82,7 @@ Twist<S> vee(const Mat4<S>& m) noexcept {
   return x;
 }
 
-/// so(2) hat (counter-clockwise convention, ERRATA 2.22/3.26): [[0, -w], [w, 0]].
+/// so(2) hat (counter-clockwise convention, eq. 2.22/3.26, corrected): [[0, -w], [w, 0]].
 template <typename S>
 Mat2<S> hat2(S w) noexcept {
   Mat2<S> m;
@@ -116,7 +116,7 @@ Vec3<S> bracket(const Vec3<S>& a, const Vec3<S>& b) noexcept {
   return cross(a, b);
 }
 
-/// Lie bracket of se(3) in (w, v) order (ERRATA: replaces eq. 3.9/3.10):
+/// Lie bracket of se(3) in (w, v) order (replaces eq. 3.9/3.10: docs/thesis-corrections.md):
 /// [(w1, v1), (w2, v2)] = (w1 x w2, w1 x v2 - w2 x v1) = vee(X Y - Y X).
 template <typename S>
 Twist<S> bracket(const Twist<S>& a, const Twist<S>& b) noexcept {

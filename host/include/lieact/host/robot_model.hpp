@@ -1,6 +1,6 @@
 #pragma once
-/// Host-side loading of robot model files (host/data/robots/*.json, the shared format of
-/// ../shared/data/robots) into lieact's kinematics types. Host only: uses the heap, strings
+/// Host-side loading of robot model files (host/data/robots/*.json, format in
+/// docs/kinematics.md) into lieact's kinematics types. Host only: uses the heap, strings
 /// and nlohmann-json; errors come back as messages naming the file and the field.
 #include <lieact/kinematics/chain.hpp>
 #include <lieact/kinematics/dh.hpp>

@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 
 /// Scalar coefficient functions of the closed-form exp / log (thesis eq. 3.32, 3.37, 3.39),
-/// evaluated in cancellation-free forms (ERRATA 3.27, 3.32, 3.39). Below
+/// evaluated in cancellation-free forms (eq. 3.27, 3.32, 3.39, corrected). Below
 /// ScalarTraits<S>::series_threshold() each uses its Taylor series up to t^4, whose truncation
 /// error is below epsilon there.
 
@@ -151,7 +151,7 @@ S half_cot_half(S theta, S s, S c) noexcept {
   return detail::lit<S>(0.5) * theta * s / (S(1) - c);
 }
 
-/// Coefficient of W^2 in V^-1 = I - W/2 + d W^2 (ERRATA eq. 3.32):
+/// Coefficient of W^2 in V^-1 = I - W/2 + d W^2 (eq. 3.32, corrected):
 ///   d = (1 - t sin t / (2 (1 - cos t))) / t^2 = (1 - (t/2) cot(t/2)) / t^2,
 /// series 1/12 + t^2/720 + t^4/30240 near 0; finite (1/pi^2) at t = pi.
 /// The same from h = (t/2) cot(t/2) already at hand (e.g. So3Log::half_cot).

@@ -4,7 +4,7 @@
 /// Sensor, actuator and intention activation meet in se(3) in the robot's base frame (the
 /// common space of eq. 4.52) and leave as one actuator activation feature {s, p, t} that the
 /// control task applies as target = exp(s) p (eq. 3.2). Frames are named a_T_b (the pose of b
-/// in a); every increment is a spatial twist in the base frame, (w, v) order (ERRATA 4.5).
+/// in a); every increment is a spatial twist in the base frame, (w, v) order (eq. 4.5, corrected).
 ///
 /// Per input:
 ///   image-plane point  (u, v) -> (u + du, v + dv) at depth Z over [t0, t1]: lifted through the
@@ -23,7 +23,7 @@
 /// Anti-feature (4.60): s_i <- BCH(-k s_i, s_i) = (1 - k) s_i (exact: the two commute); a
 /// feature inhibited with k = 1 leaves the combination (or, inhibited = keep, stays as zero,
 /// the thesis's 1/n normalisation).
-/// Combination (4.53, 4.57, 4.59, ERRATA): mean = the iterated mean on SE(3) (exact) or the
+/// Combination (4.53, 4.57, 4.59, corrected: docs/thesis-corrections.md): mean = the iterated mean on SE(3) (exact) or the
 /// algebra average (first order); compose = log(exp(s_1) ... exp(s_n)) (exact) or the plain
 /// sum (first order). The first-order error (distance to the exact result, metres scaled by
 /// length_scale) is measured at every output and bounded: above first_order_tolerance the
