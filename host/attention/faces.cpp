@@ -55,7 +55,13 @@ void hue_backprojection(const cv::Mat& bgr_roi, const cv::Mat& hist, cv::Mat& bp
 
 FaceUnit::FaceUnit(FaceParams p, Intrinsics k) : p_(std::move(p)), k_(k) { cascade_.load(p_.cascade); }
 
-std::vector<cv::Rect> FaceUnit::detect(const cv::Mat& grey, cv::Rect roi, int min_size) {
+void FaceUnit::warm_up(const cv::Mat& grey) {
+  if (cascade_.empty()) return;
+  std::vector<cv::Rect> unused;
+  cascade_.detectMultiScale(grey, unused, p_.scale_factor, p_.min_neighbors, 0, cv::Size(p_.min_size, p_.min_size));
+}
+
+std::vector<cv::Rect> FaceUnit::detect_crop(const cv::Mat& grey, cv::Rect roi, int min_size) {
   std::vector<cv::Rect> out;
   roi &= cv::Rect(0, 0, grey.cols, grey.rows);
   if (roi.width < min_size || roi.height < min_size) return out;
@@ -64,6 +70,71 @@ std::vector<cv::Rect> FaceUnit::detect(const cv::Mat& grey, cv::Rect roi, int mi
   cascade_.detectMultiScale(grey(roi), out, p_.scale_factor, p_.min_neighbors, 0, cv::Size(min_size, min_size));
   for (auto& r : out) r += roi.tl();
   return out;
+}
+
+std::vector<cv::Rect> FaceUnit::detect(const cv::Mat& grey, cv::Rect roi, int min_size, int max_size) {
+  std::vector<cv::Rect> out;
+  const cv::Rect frame(0, 0, grey.cols, grey.rows);
+  roi &= frame;
+  min_size = std::max(min_size, p_.min_size);
+  if (roi.width < min_size || roi.height < min_size) return out;
+  ++stats_.cascade_runs;
+  stats_.cascade_pixels += roi.area();
+  if (roi == frame && max_size >= std::max(grey.cols, grey.rows)) {
+    cascade_.detectMultiScale(grey, out, p_.scale_factor, p_.min_neighbors, 0, cv::Size(min_size, min_size));
+    return out;
+  }
+  // detectMultiScale on grey(roi) scales the crop (other sample positions, another window grid)
+  // and reports other boxes than the full-frame call: on Megamind.avi, the cascade run every
+  // frame on the pipeline's face boxes grown 40 % gave back 0.90 of the baseline's boxes there,
+  // this way 0.975 (the rest: groups cut by the border). Instead each of the
+  // full-frame call's scales is taken as it takes it (the whole frame resized to
+  // round(size / s), INTER_LINEAR_EXACT), the part over roi is cut out on the window grid
+  // (every 2nd position below s = 2, every position from 2 on) and the cascade runs on that
+  // part at its base window only; the raw hits are mapped back as the full-frame call maps
+  // them and grouped the same way.
+  const cv::Size win0 = cascade_.getOriginalWindowSize();
+  std::vector<cv::Rect> raw, hits;
+  int step_index = 0;
+  for (double factor = 1.0;; factor *= p_.scale_factor, ++step_index) {
+    const int ww = cvRound(win0.width * factor), wh = cvRound(win0.height * factor);
+    if (ww > grey.cols || wh > grey.rows) break;
+    if (ww < min_size || wh < min_size) continue;
+    if (ww > max_size || wh > max_size || ww > roi.width || wh > roi.height) break;
+    const float s = static_cast<float>(factor);
+    if (pyramid_.size() <= static_cast<std::size_t>(step_index)) pyramid_.resize(static_cast<std::size_t>(step_index) + 1);
+    cv::Mat& scaled = pyramid_[static_cast<std::size_t>(step_index)];
+    if (scaled.empty())
+      cv::resize(grey, scaled, cv::Size(cvRound(static_cast<float>(grey.cols) / s), cvRound(static_cast<float>(grey.rows) / s)),
+                 1.0 / static_cast<double>(s), 1.0 / static_cast<double>(s), cv::INTER_LINEAR_EXACT);
+    const int step = s >= 2.0f ? 1 : 2;
+    int x0 = static_cast<int>(std::floor(static_cast<float>(roi.x) / s)) / step * step;
+    int y0 = static_cast<int>(std::floor(static_cast<float>(roi.y) / s)) / step * step;
+    const int x1 = std::min(scaled.cols, static_cast<int>(std::ceil(static_cast<float>(roi.x + roi.width) / s)));
+    const int y1 = std::min(scaled.rows, static_cast<int>(std::ceil(static_cast<float>(roi.y + roi.height) / s)));
+    x0 = std::max(0, x0);
+    y0 = std::max(0, y0);
+    if (x1 - x0 < win0.width || y1 - y0 < win0.height) continue;
+    const cv::Mat part = scaled(cv::Rect(x0, y0, x1 - x0, y1 - y0));
+    hits.clear();
+    int div = 1;
+    if (step == 2) {
+      // Scale 1 of the part: the cascade's own step there is 2, as the full frame's at s < 2.
+      cascade_.detectMultiScale(part, hits, 1.1, 0, 0, win0, win0);
+    } else {
+      // Step 1 is the cascade's step from scale 2 on: the part doubled by pixel replication
+      // and searched at scale 2 only is resized back to exactly the part (2x2 means of equal
+      // pixels) and walked at step 1; its boxes are in doubled coordinates.
+      cv::Mat doubled;
+      cv::resize(part, doubled, cv::Size(2 * part.cols, 2 * part.rows), 0, 0, cv::INTER_NEAREST);
+      cascade_.detectMultiScale(doubled, hits, 2.0, 0, 0, win0 * 2, win0 * 2);
+      div = 2;
+    }
+    for (const cv::Rect& h : hits)
+      raw.emplace_back(cvRound(static_cast<float>(x0 + h.x / div) * s), cvRound(static_cast<float>(y0 + h.y / div) * s), ww, wh);
+  }
+  cv::groupRectangles(raw, p_.min_neighbors, 0.2);
+  return raw;
 }
 
 void FaceUnit::add_extra(Track& tr, const cv::Rect& f) {
@@ -165,17 +236,17 @@ void FaceUnit::track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSp
       // Check the track with the cascade in its own neighbourhood (cheap: one small ROI).
       tr.last_check = frame;
       const int ms = std::max(p_.min_size, static_cast<int>(p_.verify_min * std::min(tr.box.width, tr.box.height)));
-      // Large faces are checked at half resolution (same cascade, half the minimum size): a
-      // quarter of the pixels; the boxes are scaled back.
       const cv::Rect roi = clip(grow(tr.box, p_.check_grow), grey.size());
       std::vector<cv::Rect> found;
       if (p_.check_downscale && ms >= 2 * p_.min_size) {
+        // Large faces are checked at half resolution (same cascade, half the minimum size): a
+        // quarter of the pixels; the boxes are scaled back.
         cv::Mat half;
         cv::resize(grey(roi), half, cv::Size(roi.width / 2, roi.height / 2), 0, 0, cv::INTER_AREA);
-        found = detect(half, cv::Rect(0, 0, half.cols, half.rows), ms / 2);
+        found = detect_crop(half, cv::Rect(0, 0, half.cols, half.rows), ms / 2);
         for (auto& f : found) f = cv::Rect(roi.x + 2 * f.x, roi.y + 2 * f.y, 2 * f.width, 2 * f.height);
       } else {
-        found = detect(grey, roi, ms);
+        found = detect_crop(grey, roi, ms);
       }
       int best = -1;
       double bi = 0.2;
@@ -233,7 +304,7 @@ void FaceUnit::detect_in(const cv::Mat& bgr, const cv::Mat& grey, const std::vec
   std::erase_if(searched_, [&](const Searched& s) { return s.hold.end < t.begin; });
   for (const cv::Rect& roi : rois) {
     searched_.push_back(Searched{cv::Rect2d(roi), TimeSpan{t.end, t.end + hold}, !new_view});
-    for (const cv::Rect& f : detect(grey, roi, p_.min_size)) {
+    for (const cv::Rect& f : p_.exact_regions ? detect(grey, roi, p_.min_size) : detect_crop(grey, roi, p_.min_size)) {
       bool known = false;
       for (Track& tr : tracks_)
         if (iou(tr.box, f) > 0.2 || tr.box.contains(cv::Point2d(f.x + 0.5 * f.width, f.y + 0.5 * f.height))) {

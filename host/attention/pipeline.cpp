@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 
 namespace lieact::attention {
 
@@ -14,6 +15,13 @@ double ms_since(Clock::time_point a) {
   return std::chrono::duration<double, std::milli>(Clock::now() - a).count();
 }
 
+/// This thread's CPU time in ms (CLOCK_THREAD_CPUTIME_ID).
+double thread_cpu_ms() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
 }  // namespace
 
 Pipeline::Pipeline(cv::Size frame, PipelineParams p)
@@ -22,7 +30,22 @@ Pipeline::Pipeline(cv::Size frame, PipelineParams p)
       k_(Intrinsics::from_fov(frame, p_.horizontal_fov_rad)),
       flow_(p_.flow),
       map_(frame, p_.attention),
-      faces_(p_.faces, k_) {}
+      faces_(p_.faces, k_) {
+  // Warm-up at construction: OpenCV allocates and initialises on the first use of each call
+  // (colour conversion, resizing, pyramids, FAST, LK, the cascade's buffers); done once here on a textured dummy frame,
+  // so that the first frames of the stream cost what every frame costs. The flow starts over.
+  if (frame.width >= 32 && frame.height >= 32) {
+    cv::Mat dummy(frame, CV_8UC3);
+    cv::randu(dummy, cv::Scalar::all(0), cv::Scalar::all(255));
+    cv::Mat grey;
+    for (int i = 0; i < 2; ++i) {
+      cv::cvtColor(dummy, grey, cv::COLOR_BGR2GRAY);
+      (void)flow_.process(grey);
+    }
+    flow_.reset();
+    faces_.warm_up(grey);
+  }
+}
 
 void Pipeline::excite(const cv::Rect& box, double strength) {
   AttentionInput in;
@@ -38,6 +61,7 @@ FrameResult Pipeline::process(const cv::Mat& bgr, long k, TimeSpan t) {
   r.frame = k;
   r.t = t;
   faces_.begin_frame();
+  const double cpu0 = thread_cpu_ms();
   auto t0 = Clock::now();
   cv::Mat grey;
   cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
@@ -65,11 +89,14 @@ FrameResult Pipeline::process(const cv::Mat& bgr, long k, TimeSpan t) {
                      (mad > p_.new_view_difference ||
                       (tracked_before_ >= 40 &&
                        static_cast<double>(survived) < p_.new_view_survival * static_cast<double>(tracked_before_)));
-    r.new_view = k == 0 || cut || (tracked_before_ < 40 && now >= 40);
+    // The first frame is a new view only when it has texture (a dark opening frame is not
+    // searched; the first textured frame after it is the new view).
+    r.new_view = (k == 0 && now >= 40) || cut || (k > 0 && tracked_before_ < 40 && now >= 40);
     if (r.new_view) last_new_view_ = k;
     tracked_before_ = now;
     if (r.new_view) excite(cv::Rect(0, 0, size_.width, size_.height), p_.new_view_excitation);
     r.ms.regions = ms_since(t0);
+    r.ms.cpu_motion = thread_cpu_ms() - cpu0;
     t0 = Clock::now();
     faces_.track(bgr, grey, k, t, r.new_view);
     r.ms.track = ms_since(t0);
@@ -89,6 +116,7 @@ FrameResult Pipeline::process(const cv::Mat& bgr, long k, TimeSpan t) {
     faces_.detect_in(bgr, grey, r.attention, k, t, r.new_view);
     r.ms.detect = ms_since(t0);
   }
+  r.ms.cpu_total = thread_cpu_ms() - cpu0;
   r.faces = faces_.faces();
   r.face_stats = faces_.stats();
   // Features out: flow, ego-motion, regions, regions of attention, faces.

@@ -2,12 +2,13 @@
 //
 //   lieact_attention --video <file> | --camera <index> --out <dir> [--full-frame]
 //                    [--frames N] [--tracker ncc|camshift] [--verify-every N] [--cascade <xml>]
-//                    [--no-video] [--quiet]
+//                    [--exact-regions] [--no-video] [--quiet]
 //
 // Writes <dir>/faces.csv (frame,x,y,w,h,source; source detect|track), regions.csv,
 // features.csv (every emitted feature, its values and its wire frame in hex), timing.csv
-// (frame,total_ms,<stage>_ms...,io_ms; total_ms is the sum of the stage columns; io_ms, the
-// decoding and the outputs, is not part of it) and annotated.avi; a progress line on stderr.
+// (frame,total_ms,<stage>_ms...,io_ms,cpu_total_ms,cpu_motion_ms; total_ms is the sum of the
+// stage columns, wall clock; io_ms, the decoding and the outputs, is not part of it; cpu_* are
+// the thread's CPU time of the whole frame and of the bottom-up motion stages) and annotated.avi; a progress line on stderr.
 // Exit status: 0 done, 1 bad input (file, codec, frames, camera), 2 bad usage.
 #include <lieact/host/tool_main.hpp>
 #include <lieact/host/attention/pipeline.hpp>
@@ -36,7 +37,7 @@ using namespace lieact::attention;
 int usage(const char* msg) {
   std::fprintf(stderr,
                "lieact_attention: %s\nusage: lieact_attention --video <file> | --camera <index> --out <dir> "
-               "[--full-frame] [--frames N] [--tracker ncc|camshift] [--verify-every N] [--cascade <xml>] [--no-video] [--quiet]\n",
+               "[--full-frame] [--frames N] [--tracker ncc|camshift] [--verify-every N] [--cascade <xml>] [--exact-regions] [--no-video] [--quiet]\n",
                msg);
   return 2;
 }
@@ -66,7 +67,7 @@ static int tool_main(int argc, char** argv) {
   int camera = -1;
   long max_frames = -1;
   int verify_every = 0;
-  bool full = false, write_video = true, quiet = false;
+  bool full = false, write_video = true, quiet = false, exact_regions = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* what) -> const char* {
@@ -100,6 +101,7 @@ static int tool_main(int argc, char** argv) {
       verify_every = static_cast<int>(std::strtol(v, nullptr, 10));
     } else if (a == "--cascade") { const char* v = value("xml"); if (!v) return usage("--cascade needs a file"); cascade = v; }
     else if (a == "--no-video") write_video = false;
+    else if (a == "--exact-regions") exact_regions = true;
     else if (a == "--quiet") quiet = true;
     else return usage(("unknown argument '" + a + "'").c_str());
   }
@@ -137,6 +139,7 @@ static int tool_main(int argc, char** argv) {
   pp.faces.cascade = cascade;
   pp.faces.tracker = tracker == "ncc" ? TrackerKind::Ncc : TrackerKind::CamShift;
   if (verify_every > 0) pp.faces.verify_every = verify_every;
+  pp.faces.exact_regions = exact_regions;
   Pipeline pipe(frame.size(), pp);
   if (!pipe.ready()) return fail("cannot load the cascade '" + cascade + "' (install opencv-data)");
 
@@ -151,7 +154,7 @@ static int tool_main(int argc, char** argv) {
   faces << "frame,x,y,w,h,source\n";
   regions << "frame,kind,x,y,w,h,level,inhibited,vx,vy,points\n";
   features << "frame,source,wx,wy,wz,vx,vy,vz,qw,qx,qy,qz,px,py,pz,t_begin,t_end,wire\n";
-  timing << "frame,total_ms,convert_ms,flow_ms,regions_ms,attention_ms,detect_ms,track_ms,cascade_runs,cascade_pixels,io_ms\n";
+  timing << "frame,total_ms,convert_ms,flow_ms,regions_ms,attention_ms,detect_ms,track_ms,cascade_runs,cascade_pixels,io_ms,cpu_total_ms,cpu_motion_ms\n";
   cv::VideoWriter writer;
   if (write_video) {
     writer.open(out_dir + "/annotated.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, frame.size());
@@ -208,11 +211,12 @@ static int tool_main(int argc, char** argv) {
       if (total > 0) std::fprintf(stderr, "\rlieact_attention: frame %ld/%ld  %.1f fps  faces %zu   ", k, total, k / el, r.faces.size());
       else std::fprintf(stderr, "\rlieact_attention: frame %ld  %.1f fps  faces %zu   ", k, k / el, r.faces.size());
     }
-    if (max_frames > 0 && k >= max_frames) { timing << io_ms << '\n'; break; }
+    const auto cpu_columns = [&] { return "," + std::to_string(r.ms.cpu_total) + "," + std::to_string(r.ms.cpu_motion) + "\n"; };
+    if (max_frames > 0 && k >= max_frames) { timing << io_ms << cpu_columns(); break; }
     const auto d0 = Clock::now();
     const bool more = cap.read(frame);
     io_ms += std::chrono::duration<double, std::milli>(Clock::now() - d0).count();
-    timing << io_ms << '\n';
+    timing << io_ms << cpu_columns();
     io_ms = 0;
     if (!more || frame.empty()) break;
     if (frame.channels() == 1) cv::cvtColor(frame, frame, cv::COLOR_GRAY2BGR);

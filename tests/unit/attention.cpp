@@ -8,6 +8,8 @@
 #include <lieact/wire/codec.hpp>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/objdetect.hpp>
 #include <opencv2/videoio.hpp>
 
 #include <algorithm>
@@ -156,6 +158,50 @@ LIEACT_TEST(face_pose_follows_the_pinhole_model) {
   LIEACT_CHECK_NEAR(face_pose(cv::Rect2d(335, 239, 50, 50), k, 0.16).translation()(2), 2 * c.translation()(2), 1e-12);
 }
 
+LIEACT_TEST(region_cascade_reports_what_the_full_frame_cascade_reports_there) {
+  // Reference: OpenCV's detectMultiScale on the whole frame (the baseline's call). FaceUnit::
+  // detect on a region must give exactly the baseline's boxes whose neighbourhood (grown 30 %)
+  // lies inside the region; the cascade on the crop (detect_crop) is printed beside it.
+  cv::VideoCapture cap(kData + "/Megamind.avi");
+  LIEACT_CHECK(cap.isOpened());
+  FaceParams fp;
+  fp.cascade = std::string(LIEACT_OPENCV_CASCADES) + "/haarcascades/haarcascade_frontalface_default.xml";
+  FaceUnit unit(fp, Intrinsics{});
+  cv::CascadeClassifier reference(fp.cascade);
+  LIEACT_CHECK(unit.loaded() && !reference.empty());
+  cv::Mat frame, grey;
+  std::size_t expected = 0, exact = 0, crop = 0;
+  for (int k = 0; k < 60 && cap.read(frame); ++k) {
+    if (k % 20 != 10) continue;  // frames 10, 30, 50
+    cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+    std::vector<cv::Rect> full;
+    reference.detectMultiScale(grey, full, fp.scale_factor, fp.min_neighbors, 0, cv::Size(fp.min_size, fp.min_size));
+    // Two regions: the frame less a 24 px border (everything but the margin), and the left half.
+    for (const cv::Rect region : {cv::Rect(24, 24, grey.cols - 48, grey.rows - 48), cv::Rect(0, 0, grey.cols / 2, grey.rows)}) {
+      unit.begin_frame();
+      const std::vector<cv::Rect> got = unit.detect(grey, region, fp.min_size);
+      const std::vector<cv::Rect> cropped = unit.detect_crop(grey, region, fp.min_size);
+      for (const cv::Rect& b : full) {
+        const cv::Rect around(b.x - b.width * 3 / 10, b.y - b.height * 3 / 10, b.width * 16 / 10, b.height * 16 / 10);
+        if ((around & region) != around) continue;
+        ++expected;
+        exact += static_cast<std::size_t>(std::count(got.begin(), got.end(), b));
+        crop += static_cast<std::size_t>(std::count(cropped.begin(), cropped.end(), b));
+      }
+      // Nothing that the full frame does not report inside the region.
+      for (const cv::Rect& g : got) {
+        const cv::Rect around(g.x - g.width * 3 / 10, g.y - g.height * 3 / 10, g.width * 16 / 10, g.height * 16 / 10);
+        if ((around & region) == around) LIEACT_CHECK(std::count(full.begin(), full.end(), g) == 1);
+      }
+    }
+  }
+  print_u64("baseline boxes inside the regions", expected);
+  print_u64("same box from detect (exact sampling)", exact);
+  print_u64("same box from the cascade on the crop", crop);
+  LIEACT_CHECK(expected >= 6);
+  LIEACT_CHECK(exact == expected);
+}
+
 LIEACT_TEST(faces_are_found_in_attention_and_tracked_on_megamind) {
   cv::VideoCapture cap(kData + "/Megamind.avi");
   LIEACT_CHECK(cap.isOpened());
@@ -205,12 +251,16 @@ LIEACT_TEST(tool_writes_outputs_whose_features_decode) {
   LIEACT_CHECK(!faces.empty() && faces[0].size() == 6 && faces[0][5] == "source");
   for (std::size_t i = 1; i < faces.size(); ++i) LIEACT_CHECK(faces[i][5] == "detect" || faces[i][5] == "track");
   const auto timing = read_csv(out + "/timing.csv");
-  LIEACT_CHECK(timing.size() == 13 && timing[0][1] == "total_ms");
+  LIEACT_CHECK(timing.size() == 13 && timing[0][1] == "total_ms" && timing[0].size() == 13 && timing[0][11] == "cpu_total_ms");
   for (std::size_t i = 1; i < timing.size(); ++i) {
     LIEACT_CHECK(std::stol(timing[i][0]) == static_cast<long>(i - 1));  // frames from 0
     double sum = 0;
     for (int c = 2; c <= 7; ++c) sum += std::stod(timing[i][static_cast<std::size_t>(c)]);
     LIEACT_CHECK_NEAR(std::stod(timing[i][1]), sum, 1e-3 * (1 + sum));
+    // CPU time of the frame: positive, the motion stages part of it.
+    LIEACT_CHECK(timing[i].size() == 13);
+    const double cpu = std::stod(timing[i][11]), motion = std::stod(timing[i][12]);
+    LIEACT_CHECK(cpu > 0 && motion > 0 && motion <= cpu + 1e-3);
   }
   // Every emitted feature: its wire frame decodes to the values in the row.
   const auto feats = read_csv(out + "/features.csv");

@@ -37,6 +37,10 @@ struct FaceParams {
   double check_grow = 0.4;      ///< a check searches the box grown by this per side
   double verify_min = 0.45;     ///< a check searches faces from this fraction of the box
   int verify_every = 8;         ///< frames between cascade checks of a track (in its box)
+  /// Region searches sampled exactly as the full-frame call (detect()) instead of running the
+  /// cascade on the crop (detect_crop()): they then report the baseline's boxes there, at about
+  /// a quarter more cascade CPU time per frame on Megamind.avi (docs/perception.md).
+  bool exact_regions = false;
   int max_misses = 2;           ///< consecutive failed checks that release a track
   double roi_margin = 0.25;     ///< a region of attention is grown by this fraction per side
   double max_inhibited = 0.5;   ///< regions more inhibited than this are not searched
@@ -67,9 +71,18 @@ class FaceUnit {
  public:
   FaceUnit(FaceParams p, Intrinsics k);
   bool loaded() const { return !cascade_.empty(); }
+  /// One cascade run over a frame of the stream's size (its buffers are allocated then, not in
+  /// the first frame); no state is kept.
+  void warm_up(const cv::Mat& grey);
 
-  /// The cascade on roi of a grey frame (boxes in frame coordinates).
-  std::vector<cv::Rect> detect(const cv::Mat& grey, cv::Rect roi, int min_size);
+  /// The cascade on roi of a grey frame (boxes in frame coordinates), windows from min_size to
+  /// max_size px. Sampled exactly as the full-frame call samples these pixels (same scales,
+  /// same scaled images, same window grid), so inside roi it reports what the baseline reports
+  /// there (up to groups cut by the roi's border). The scaled frames are computed once per
+  /// frame and shared by all regions and checks (begin_frame() drops them).
+  std::vector<cv::Rect> detect(const cv::Mat& grey, cv::Rect roi, int min_size, int max_size = 1 << 20);
+  /// The cascade on the crop grey(roi) as it is (its own scaling of the crop).
+  std::vector<cv::Rect> detect_crop(const cv::Mat& grey, cv::Rect roi, int min_size);
   /// Advances every track to this frame (bgr, grey) and checks due tracks with the cascade
   /// (all of them when check_all, e.g. on a new view).
   void track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSpan t, bool check_all = false);
@@ -85,7 +98,7 @@ class FaceUnit {
 
   std::vector<Face> faces() const;
   const FaceStats& stats() const noexcept { return stats_; }
-  void begin_frame() { stats_ = {}; released_.clear(); }
+  void begin_frame() { stats_ = {}; released_.clear(); pyramid_.clear(); }
 
  private:
   struct Track {
@@ -116,6 +129,7 @@ class FaceUnit {
   std::vector<cv::Rect2d> released_;
   struct Searched { cv::Rect2d box; TimeSpan hold; bool known; };
   std::vector<Searched> searched_;
+  std::vector<cv::Mat> pyramid_;  ///< this frame scaled per cascade scale (index = scale step)
   std::vector<Face> full_;  ///< baseline detections of this frame
   bool full_mode_ = false;
   int next_id_ = 1;

@@ -34,9 +34,12 @@ struct PipelineParams {
   double new_view_excitation = 6.0;  ///< above threshold once; decayed and held, below it next frame
 };
 
-/// Milliseconds per stage; total() is their sum (the cost of the perception per frame).
+/// Milliseconds per stage (wall clock); total() is their sum (the cost of the perception per
+/// frame). cpu_* are the same in the thread's CPU time: on a shared machine the wall clock
+/// also counts the time other processes held the core, the CPU time only this work.
 struct StageTimes {
   double convert = 0, flow = 0, regions = 0, attention = 0, detect = 0, track = 0;
+  double cpu_motion = 0, cpu_total = 0;
   double total() const noexcept { return convert + flow + regions + attention + detect + track; }
   /// Bottom-up motion activation alone: grey conversion, flow with ego-motion, clustering.
   double motion() const noexcept { return convert + flow + regions; }
