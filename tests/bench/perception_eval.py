@@ -2,10 +2,16 @@
 """Compares a lieact_attention run against the full-frame baseline run of the same video.
 
 usage: perception_eval.py <baseline_dir> <attention_dir> [label]
-Prints per-frame cost (p50/p99/max of total_ms and per stage), the recall of the attention
-pipeline's faces against the baseline's detections (IoU >= 0.5; a tracked face counts), the
-cost ratio baseline/attention (of the p50 and of the mean) and the bottom-up motion cost
-(convert + flow + regions). Output is one markdown block (docs/perception.md takes it as is).
+Prints per-frame cost (p50/p99/max of total_ms and per stage, wall clock; and of the thread's
+CPU time, cpu_total_ms / cpu_motion_ms, which on a shared machine leaves out the time other
+processes held the core), the recall of the attention pipeline's faces against the baseline's
+detections (IoU >= 0.5; a tracked face counts), the cost ratio baseline/attention (of the p50
+and of the mean) and the bottom-up motion cost (convert + flow + regions). Then where the
+recall is lost: each missed baseline box classified by what the pipeline had there, and the
+baseline's own frame-to-frame stability (how many of its boxes have an IoU >= 0.5 partner in
+its previous frame: what even a perfect tracker one frame late could report), and the recall
+on the boxes the baseline keeps for 3 frames in a row. Output is one markdown block
+(docs/perception.md takes it as is).
 """
 import csv
 import sys
@@ -38,6 +44,19 @@ def pct(v, q):
         return float("nan")
     k = min(len(v) - 1, max(0, int(round(q * (len(v) - 1)))))
     return v[k]
+
+
+def load_regions(d):
+    regs = {}
+    for r in csv.DictReader(open(f"{d}/regions.csv")):
+        if r["kind"] == "attention":
+            regs.setdefault(int(r["frame"]), []).append(
+                (int(r["x"]), int(r["y"]), int(r["w"]), int(r["h"]), float(r["inhibited"])))
+    return regs
+
+
+def hit_any(b, boxes):
+    return any(iou(b, a) >= 0.5 for a in boxes)
 
 
 def stats(v):
@@ -76,12 +95,62 @@ def main():
         print(f"| - {c[:-3]} | {p50:.2f} | {p99:.2f} | {mx:.2f} | {mean:.2f} |")
     print(f"| bottom-up motion (convert+flow+regions) | {mp50:.2f} | {mp99:.2f} | {mmax:.2f} | {mmean:.2f} |")
     print()
+    cpu = "cpu_total_ms" in at[0] and "cpu_total_ms" in bt[0]
+    if cpu:
+        b_cpu = [float(r["cpu_total_ms"]) for r in bt]
+        a_cpu = [float(r["cpu_total_ms"]) for r in at]
+        m_cpu = [float(r["cpu_motion_ms"]) for r in at]
+        print("| per frame, thread CPU time (ms) | p50 | p99 | max | mean |")
+        print("|---|---|---|---|---|")
+        for name, v in [("full-frame cascade (baseline), CPU", b_cpu), ("attention pipeline (total), CPU", a_cpu),
+                        ("bottom-up motion (convert+flow+regions), CPU", m_cpu)]:
+            p50, p99, mx, mean = stats(v)
+            print(f"| {name} | {p50:.2f} | {p99:.2f} | {mx:.2f} | {mean:.2f} |")
+        print()
     px = [int(r["cascade_pixels"]) for r in at]
     bpx = [int(r["cascade_pixels"]) for r in bt]
     print(f"cost ratio baseline/attention: p50 {bp50 / ap50:.1f}x, mean {bmean / amean:.1f}x; "
           f"cascade pixels per frame: baseline {sum(bpx) / max(1, len(bpx)):.0f}, attention {sum(px) / max(1, len(px)):.0f}\n")
+    if cpu:
+        cb50, _, _, cbmean = stats(b_cpu)
+        ca50, _, _, camean = stats(a_cpu)
+        print(f"cost ratio in CPU time: p50 {cb50 / ca50:.1f}x, mean {cbmean / camean:.1f}x\n")
     print(f"recall vs baseline detections (IoU >= 0.5, tracks count): {hit}/{total} = {recall:.3f}; "
           f"pipeline faces reported {n_att} ({n_det} detect, {n_att - n_det} track)\n")
+    # Where the recall is lost.
+    regs = load_regions(att)
+    why = {}
+    for k, boxes in bf.items():
+        for b in boxes:
+            if hit_any(b, af.get(k, [])):
+                continue
+            best = max([iou(b, a) for a in af.get(k, [])], default=0.0)
+            cx, cy = b[0] + b[2] / 2, b[1] + b[3] / 2
+            inreg = [r for r in regs.get(k, []) if r[0] <= cx < r[0] + r[2] and r[1] <= cy < r[1] + r[3]]
+            if best >= 0.2:
+                c = "a pipeline face overlaps it, IoU 0.2-0.5 (other scale or place)"
+            elif best > 0:
+                c = "a pipeline face overlaps it, IoU < 0.2"
+            elif inreg:
+                c = "in a region of attention, not found there" + (" (inhibited)" if inreg[0][4] > 0.5 else "")
+            else:
+                c = "no region of attention, no track there"
+            why[c] = why.get(c, 0) + 1
+    print("missed baseline boxes by cause:")
+    for c, n in sorted(why.items(), key=lambda x: -x[1]):
+        print(f"- {c}: {n}")
+    print()
+    # The reference's own stability: a box with an IoU >= 0.5 partner in the previous frame's
+    # baseline boxes could be reported by a perfect tracker one frame late; the others are
+    # born in this frame (the detector's frame-to-frame flicker).
+    prev = sum(1 for k, boxes in bf.items() for b in boxes if hit_any(b, bf.get(k - 1, [])))
+    print(f"baseline boxes with a partner in the baseline's previous frame (IoU >= 0.5): {prev}/{total} = "
+          f"{prev / total if total else float('nan'):.3f} (the recall of its own detections one frame late)\n")
+    kept = [(k, b) for k, boxes in bf.items() for b in boxes
+            if hit_any(b, bf.get(k - 1, [])) and hit_any(b, bf.get(k - 2, []))]
+    kh = sum(1 for k, b in kept if hit_any(b, af.get(k, [])))
+    print(f"recall on the baseline boxes present 3 frames in a row: {kh}/{len(kept)} = "
+          f"{kh / len(kept) if kept else float('nan'):.3f}\n")
 
 
 if __name__ == "__main__":
