@@ -39,7 +39,10 @@
 extern "C" void lieact_board_set_args(int argc, char** argv);
 #ifdef LIEACT_CONTROLLER_DDS
 namespace lieact::app {
-void start_dds_input(int fd, unsigned domain, const char* sec_dir, const char* sec_who);
+/// Starts the DDS input thread (controller_dds.cpp): `fd` is the bridge's end of the socket
+/// pair (clock exchange, status); features and commands go straight into `task`'s inbox.
+void start_dds_input(int fd, Task& task, const hal::Clock& clock, unsigned domain, const char* sec_dir,
+                     const char* sec_who);
 void stop_dds_input();
 }  // namespace lieact::app
 #endif
@@ -238,6 +241,7 @@ int main(int argc, char** argv) {
   const char* robot = nullptr;
   bool pty = false;
   const char* dds = nullptr;
+  int dds_fd = -1;
   const char* sec[2] = {nullptr, nullptr};
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--link") == 0 && i + 1 < argc) link = argv[++i];
@@ -251,6 +255,7 @@ int main(int argc, char** argv) {
   }
 #ifndef LIEACT_CONTROLLER_DDS
   static_cast<void>(dds);  // (a build without Cyclone DDS refuses --dds below: usage)
+  static_cast<void>(dds_fd);
   static_cast<void>(sec);
 #endif
   lieact::app::NodeOptions opt;
@@ -292,7 +297,7 @@ int main(int argc, char** argv) {
     }
     fd_port = std::make_unique<lieact::hal::FdSerialPort>(sv[0], true);
     port = fd_port.get();
-    lieact::app::start_dds_input(sv[1], static_cast<unsigned>(std::strtoul(dds, nullptr, 10)), sec[0], sec[1]);
+    dds_fd = sv[1];  // the DDS input starts once the node (its inbox) exists, below
 #endif
   } else {
     std::fprintf(stderr, "usage: %s --link unix:<path> | --pty | --link none | --dds <domain> [--robot mxt:<ip>:<port>] [cycles=<n>] [period_us=<p>]\n", argv[0]);
@@ -349,6 +354,11 @@ int main(int argc, char** argv) {
     static_cast<void>(node.report());
     return 3;
   }
+#ifdef LIEACT_CONTROLLER_DDS
+  if (dds_fd >= 0)
+    lieact::app::start_dds_input(dds_fd, node.inbox_producer(), clock, static_cast<unsigned>(std::strtoul(dds, nullptr, 10)),
+                                 sec[0], sec[1]);
+#endif
   lieact::board::write("controller: ready\n");
   for (std::uint32_t i = 0; i < cycles; ++i) {
     node.cycle();

@@ -220,6 +220,10 @@ class ControllerNode {
   }
 
   const Task& task() const noexcept { return made_.task; }
+  /// The task's producer side, for an input that pushes into the inbox itself from its own
+  /// thread (the Linux controller's DDS input, controller_dds.cpp); the link must then carry
+  /// nothing that the wire link would push (the inbox has one producer).
+  Task& inbox_producer() noexcept { return made_.task; }
   /// A new authenticated peer on the link (wire v2 session): its sequence numbers restart.
   void restart_sequence() noexcept { made_.task.restart_sequence(); }
   const hal::ControlLoop<Scalar, kJoints>& loop() const noexcept { return loop_; }

@@ -3,9 +3,108 @@
 
 #include <lieact/host/stream/session.hpp>
 
+#include <poll.h>
+
+#include <mutex>
 #include <stdexcept>
+#include <string>
 
 namespace lieact::transport {
+
+namespace {
+
+using Send = host::stream::StreamSession::HostSend;
+
+/// What the bridge loop and the readers' listeners (Cyclone's receive threads) share: one mutex
+/// serializes every use of the session, the direct inbox and the counts.
+struct Shared {
+  std::mutex lock;
+  host::stream::StreamSession* session = nullptr;
+  DirectInbox* inbox = nullptr;
+  BridgeCounts c;
+  std::int64_t last_item = 0;  ///< direct inbox: host time of the last item handed over
+  std::string error;           ///< the first link failure inside a listener (the loop throws it)
+
+  void count(Send r, std::uint64_t& sent) {
+    if (r == Send::Sent) ++sent;
+    else if (r == Send::Unsynced) ++c.unsynced;
+    else ++c.invalid;
+  }
+  void count(DirectInbox::Result r, std::uint64_t& pushed) {
+    last_item = monotonic_ns();
+    if (r == DirectInbox::Result::Pushed) ++pushed;
+    else if (r == DirectInbox::Result::Full) ++c.inbox_full;
+    else ++c.invalid;
+  }
+  void feature(const lieact_msg_dds__Feature_& m) {
+    if (inbox != nullptr) count(inbox->feature(from_msg(m), m.sent), c.forwarded);
+    else count(session->send_feature_host_time(from_msg(m)), c.forwarded);
+  }
+  void command(const wire::Command<double>& cmd) {
+    if (inbox != nullptr) count(inbox->command(cmd), c.commands);
+    else count(session->send_command_host_time(cmd), c.commands);
+  }
+};
+
+/// Takes every sample of `r` (lock held) and hands the valid ones to fn; a link failure is
+/// kept for the loop, the loans are always returned.
+template <class Msg, class Fn>
+void take_all(dds_entity_t r, Shared& s, Fn&& fn) {
+  for (;;) {
+    void* ptr[64] = {nullptr};
+    dds_sample_info_t info[64];
+    const dds_return_t n = dds_take(r, ptr, info, 64, 64);
+    if (n <= 0) return;
+    for (dds_return_t k = 0; k < n; ++k) {
+      if (!info[k].valid_data) continue;
+      try {
+        fn(*static_cast<const Msg*>(ptr[k]));
+      } catch (const std::exception& e) {
+        if (s.error.empty()) s.error = e.what();
+      }
+    }
+    dds_return_loan(r, ptr, n);
+    if (n < 64) return;
+  }
+}
+
+void take_features(dds_entity_t r, Shared& s) {
+  take_all<lieact_msg_dds__Feature_>(r, s, [&s](const lieact_msg_dds__Feature_& m) { s.feature(m); });
+}
+void take_commands(dds_entity_t r, Shared& s) {
+  take_all<lieact_msg_dds__Command_>(r, s, [&s](const lieact_msg_dds__Command_& m) { s.command(from_msg(m)); });
+}
+
+void on_features(dds_entity_t r, void* arg) {
+  auto& s = *static_cast<Shared*>(arg);
+  const std::lock_guard<std::mutex> g(s.lock);
+  take_features(r, s);
+}
+void on_commands(dds_entity_t r, void* arg) {
+  auto& s = *static_cast<Shared*>(arg);
+  const std::lock_guard<std::mutex> g(s.lock);
+  take_commands(r, s);
+}
+
+/// Detaches the listeners before what they use goes away (dds_set_listener waits for a
+/// callback in progress).
+struct ListenerGuard {
+  dds_entity_t a, b;
+  ~ListenerGuard() {
+    dds_set_listener(a, nullptr);
+    dds_set_listener(b, nullptr);
+  }
+};
+
+void listen(dds_entity_t r, dds_on_data_available_fn fn, Shared& s) {
+  dds_listener_t* l = dds_create_listener(&s);
+  dds_lset_data_available(l, fn);
+  const dds_return_t rc = dds_set_listener(r, l);
+  dds_delete_listener(l);
+  if (rc != DDS_RETCODE_OK) throw std::runtime_error(std::string("bridge: listener refused: ") + dds_strretcode(rc));
+}
+
+}  // namespace
 
 BridgeCounts run_bridge(host::stream::Link& link, const BridgeOptions& opt) {
   Participant pp(opt.domain, opt.security);
@@ -19,11 +118,19 @@ BridgeCounts run_bridge(host::stream::Link& link, const BridgeOptions& opt) {
     if (e < 0) throw std::runtime_error(std::string("bridge: DDS entity refused: ") + dds_strretcode(e));
   host::stream::SessionOptions so;
   so.status_csv = opt.status_csv;
-  so.heartbeat = opt.heartbeat_ns;
+  // A direct inbox gets its heartbeats from the loop below: the link then carries nothing the
+  // controller's wire link would push into the inbox (its single producer is this bridge).
+  so.heartbeat = opt.inbox != nullptr ? 0 : opt.heartbeat_ns;
   so.source_id = 0x0501;
   host::stream::StreamSession session(link, so);
-  BridgeCounts c;
-  c.clock_samples = session.sync_clock(8, 200'000'000);
+  Shared sh;
+  sh.session = &session;
+  sh.inbox = opt.inbox;
+  BridgeCounts& c = sh.c;
+  {
+    const std::lock_guard<std::mutex> g(sh.lock);
+    c.clock_samples = session.sync_clock(8, 200'000'000);
+  }
   StatusMessages msgs;
   std::optional<wire::Status<double>> prev;
   session.on_status = [&](const wire::Status<double>& s, TimeNs host) {
@@ -35,12 +142,17 @@ BridgeCounts run_bridge(host::stream::Link& link, const BridgeOptions& opt) {
     prev = s;
     ++c.statuses;
   };
-  using Send = host::stream::StreamSession::HostSend;
-  auto count = [&c](Send r, std::uint64_t& sent) {
-    if (r == Send::Sent) ++sent;
-    else if (r == Send::Unsynced) ++c.unsynced;
-    else ++c.invalid;
-  };
+  // From here on features and commands are delivered in Cyclone's receive thread as they
+  // arrive. What came during the clock exchange waits in the readers (keep all): taken once now.
+  const ListenerGuard guard{feat_r, cmd_r};
+  listen(feat_r, on_features, sh);
+  listen(cmd_r, on_commands, sh);
+  {
+    const std::lock_guard<std::mutex> g(sh.lock);
+    take_features(feat_r, sh);
+    take_commands(cmd_r, sh);
+    sh.last_item = monotonic_ns();
+  }
   // Liveliness: once a writer of activation or commands was alive, losing all of them (lease
   // of 500 ms expired, or the writer left) sends a Stop: the arm must not go on towards
   // targets nobody stands behind any more (the bridge's own heartbeats would otherwise keep
@@ -57,7 +169,9 @@ BridgeCounts run_bridge(host::stream::Link& link, const BridgeOptions& opt) {
       stop.kind = wire::CommandKind::Stop;
       stop.stamp = monotonic_ns();
       ++c.publishers_lost;
-      if (session.send_command_host_time(stop) == host::stream::StreamSession::HostSend::Sent) ++c.stops_sent;
+      const bool sent = opt.inbox != nullptr ? opt.inbox->command(stop) == DirectInbox::Result::Pushed
+                                             : session.send_command_host_time(stop) == Send::Sent;
+      if (sent) ++c.stops_sent;
     }
   };
   const std::int64_t start = monotonic_ns();
@@ -66,30 +180,33 @@ BridgeCounts run_bridge(host::stream::Link& link, const BridgeOptions& opt) {
   bool open = true;
   while (open && !(opt.stop != nullptr && opt.stop->load(std::memory_order_relaxed)) &&
          (limit <= 0 || monotonic_ns() - start < limit)) {
-    void* ptr[64] = {nullptr};
-    dds_sample_info_t info[64];
-    dds_return_t n = dds_take(feat_r, ptr, info, 64, 64);
-    for (dds_return_t k = 0; k < n; ++k) {
-      if (!info[k].valid_data) continue;
-      count(session.send_feature_host_time(from_msg(*static_cast<lieact_msg_dds__Feature_*>(ptr[k]))), c.forwarded);
-    }
-    if (n > 0) dds_return_loan(feat_r, ptr, n);
-    n = dds_take(cmd_r, ptr, info, 64, 64);
-    for (dds_return_t k = 0; k < n; ++k) {
-      if (!info[k].valid_data) continue;
-      count(session.send_command_host_time(from_msg(*static_cast<lieact_msg_dds__Command_*>(ptr[k]))), c.commands);
-    }
-    if (n > 0) dds_return_loan(cmd_r, ptr, n);
+    // Wait for the controller's frames without the lock (the listeners never wait on the
+    // loop), then handle them and the loop's own duties under it.
+    pollfd pf{link.fd(), POLLIN, 0};
+    static_cast<void>(::poll(&pf, 1, 10));
+    const std::lock_guard<std::mutex> g(sh.lock);
+    if (!sh.error.empty()) throw std::runtime_error("bridge: " + sh.error);
     watch(0, feat_r);
     watch(1, cmd_r);
-    if (monotonic_ns() >= next_sync) {
+    const std::int64_t now = monotonic_ns();
+    if (now >= next_sync) {
       host::stream::Step st;
       st.kind = host::stream::StepKind::ClockSync;
       session.send_step(st);
       next_sync += 1'000'000'000;
     }
-    open = session.pump(300'000);
+    if (opt.inbox != nullptr && opt.heartbeat_ns > 0 && now - sh.last_item >= opt.heartbeat_ns) {
+      wire::Command<double> hb;
+      hb.kind = wire::CommandKind::Heartbeat;
+      hb.stamp = now;
+      sh.last_item = now;
+      static_cast<void>(opt.inbox->command(hb));
+    }
+    open = session.pump(0);
   }
+  dds_set_listener(feat_r, nullptr);
+  dds_set_listener(cmd_r, nullptr);
+  const std::lock_guard<std::mutex> g(sh.lock);
   return c;
 }
 
