@@ -1,18 +1,22 @@
 // lieact_dds_bench: one-way latency and sustained rate of activation features over DDS
 // (tests/bench/run-dds-bench.sh runs it beside ddsperf). Two processes:
-//   lieact_dds_bench sub --domain <d> --count <n> [--best-effort] [--secure <dir> <who>]
-//   lieact_dds_bench pub --domain <d> --count <n> --rate <per s> [--best-effort] [--secure <dir> <who>]
+//   lieact_dds_bench sub --domain <d> --count <n> [--waitset | --poll] [--best-effort] [--secure <dir> <who>]
+//   lieact_dds_bench pub --domain <d> --count <n> --rate <per s> [--spin] [--best-effort] [--secure <dir> <who>]
 //   lieact_dds_bench status-pub | status-sub --domain <d> --count <n> [--timeout <s>] [--secure <dir> <who>]
-// The subscriber takes every sample as it arrives (a waitset, the controller side's inbox) and
-// reports received, lost (sequence gaps and the tail), reordered, the one-way latency
-// (receive - sent, both CLOCK_MONOTONIC of this host) p50 / p99 / max, and the CPU time per
-// feature (its own process). Exit 1 when a reliable run lost a sample.
+// The subscriber takes every sample as it arrives: by default in Cyclone's receive thread (a
+// data_available listener, as the bridge and lieact_controller --dds do), with --waitset in its
+// own thread woken by a waitset, with --poll by polling. It reports received, lost (sequence
+// gaps and the tail), reordered, the one-way latency (take - sent, both CLOCK_MONOTONIC of this
+// host) p50 / p99 / max, and the CPU time per feature (its own process). Exit 1 when a reliable
+// run lost a sample. The publisher writes at --rate on absolute deadlines, sleeping most of
+// each gap and spinning its last 0.2 ms; --spin spins the whole gap (its CPU never idles).
 #include <lieact/host/tool_main.hpp>
 #include <lieact/host/transport/dds.hpp>
 
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <mutex>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -28,64 +32,109 @@ double cpu_s() {
   return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-int run_sub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uint64_t count, double timeout_s, bool poll) {
-  const dds_entity_t r = pp.reader(&lieact_msg_dds__Feature__desc, topic, kind);
+/// What the subscriber counts, fed from Cyclone's receive thread (listener) or its own
+/// thread (waitset, polling).
+struct SubState {
+  std::mutex lock;
+  std::vector<std::int64_t> lat;
+  std::uint64_t received = 0, reordered = 0, gaps = 0;
+  std::uint32_t last = 0;
+
+  /// Takes every sample now in `r`, stamped at the take.
+  void take(dds_entity_t r) {
+    const std::lock_guard<std::mutex> g(lock);
+    for (;;) {
+      void* p[256] = {nullptr};
+      dds_sample_info_t in[256];
+      const dds_return_t n = dds_take(r, p, in, 256, 256);
+      if (n <= 0) return;
+      const std::int64_t now = tr::monotonic_ns();
+      for (dds_return_t k = 0; k < n; ++k) {
+        if (!in[k].valid_data) continue;
+        const auto* m = static_cast<const lieact_msg_dds__Feature_*>(p[k]);
+        lat.push_back(now - m->sent);
+        if (received > 0 && m->seq <= last) ++reordered;
+        else if (received > 0 && m->seq != last + 1) gaps += m->seq - last - 1;
+        if (m->seq > last) last = m->seq;
+        ++received;
+      }
+      dds_return_loan(r, p, n);
+      if (n < 256) return;
+    }
+  }
+  std::uint64_t count() {
+    const std::lock_guard<std::mutex> g(lock);
+    return received;
+  }
+};
+
+void on_data(dds_entity_t r, void* arg) { static_cast<SubState*>(arg)->take(r); }
+
+enum class Delivery : std::uint8_t { Listener, Waitset, Poll };
+
+int run_sub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uint64_t count, double timeout_s, Delivery how) {
+  SubState st;
+  st.lat.reserve(count);
+  const dds_entity_t t = pp.topic(&lieact_msg_dds__Feature__desc, topic, kind);
+  dds_qos_t* q = tr::qos_for(kind);
+  dds_listener_t* l = nullptr;
+  if (how == Delivery::Listener) {
+    l = dds_create_listener(&st);
+    dds_lset_data_available(l, on_data);
+  }
+  const dds_entity_t r = t < 0 ? t : dds_create_reader(pp.handle(), t, q, l);
+  dds_delete_qos(q);
+  if (l != nullptr) dds_delete_listener(l);
   if (r < 0) {
     std::fprintf(stderr, "bench sub: reader refused: %s\n", dds_strretcode(r));
     return 3;
   }
   std::printf("bench sub: ready\n");
   std::fflush(stdout);
-  std::vector<std::int64_t> lat;
-  lat.reserve(count);
-  std::uint64_t received = 0, reordered = 0, gaps = 0;
-  std::uint32_t last = 0;
   const dds_entity_t ws = dds_create_waitset(pp.handle());
   const dds_entity_t rc = dds_create_readcondition(r, DDS_ANY_STATE);
   dds_waitset_attach(ws, rc, 0);
   const double c0 = cpu_s();
   std::int64_t idle_since = tr::monotonic_ns();
-  while (received < count) {
-    if (!poll && dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(200)) <= 0) {
-      if (tr::monotonic_ns() - idle_since > static_cast<std::int64_t>(timeout_s * 1e9)) break;
-      continue;
+  std::uint64_t seen = 0;
+  const auto timeout = static_cast<std::int64_t>(timeout_s * 1e9);
+  for (;;) {
+    if (how == Delivery::Listener) dds_sleepfor(DDS_MSECS(20));
+    else if (how == Delivery::Waitset) {
+      if (dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(200)) > 0) st.take(r);
+    } else {
+      st.take(r);
     }
-    idle_since = tr::monotonic_ns();
-    void* p[256] = {nullptr};
-    dds_sample_info_t in[256];
-    const dds_return_t n = dds_take(r, p, in, 256, 256);
-    const std::int64_t now = tr::monotonic_ns();
-    if (poll && n <= 0) {
-      if (now - idle_since > static_cast<std::int64_t>(timeout_s * 1e9)) break;
-      continue;
+    const std::uint64_t n = st.count();
+    if (n >= count) break;
+    if (n != seen) {
+      seen = n;
+      idle_since = tr::monotonic_ns();
+    } else if (tr::monotonic_ns() - idle_since > timeout) {
+      break;
     }
-    for (dds_return_t k = 0; k < n; ++k) {
-      if (!in[k].valid_data) continue;
-      const auto* m = static_cast<const lieact_msg_dds__Feature_*>(p[k]);
-      lat.push_back(now - m->sent);
-      if (received > 0 && m->seq <= last) ++reordered;
-      else if (received > 0 && m->seq != last + 1) gaps += m->seq - last - 1;
-      if (m->seq > last) last = m->seq;
-      ++received;
-    }
-    if (n > 0) dds_return_loan(r, p, n);
   }
   const double cpu = cpu_s() - c0;
+  dds_set_listener(r, nullptr);
   dds_delete(rc);
   dds_delete(ws);
+  const std::lock_guard<std::mutex> g(st.lock);
+  std::vector<std::int64_t>& lat = st.lat;
   std::sort(lat.begin(), lat.end());
-  auto q = [&](double f) { return lat.empty() ? 0.0 : 1e-3 * static_cast<double>(lat[static_cast<std::size_t>(f * static_cast<double>(lat.size() - 1))]); };
-  const std::uint64_t lost = count - received;
+  auto quant = [&](double f) { return lat.empty() ? 0.0 : 1e-3 * static_cast<double>(lat[static_cast<std::size_t>(f * static_cast<double>(lat.size() - 1))]); };
+  const std::uint64_t received = st.received;
+  const std::uint64_t lost = count > received ? count - received : 0;
   std::printf("bench sub: received %llu of %llu, lost %llu (gaps %llu), reordered %llu\n",
               static_cast<unsigned long long>(received), static_cast<unsigned long long>(count),
-              static_cast<unsigned long long>(lost), static_cast<unsigned long long>(gaps),
-              static_cast<unsigned long long>(reordered));
-  std::printf("bench sub: one-way latency us p50 %.1f p99 %.1f max %.1f\n", q(0.5), q(0.99), q(1.0));
+              static_cast<unsigned long long>(lost), static_cast<unsigned long long>(st.gaps),
+              static_cast<unsigned long long>(st.reordered));
+  std::printf("bench sub: one-way latency us p50 %.1f p99 %.1f max %.1f\n", quant(0.5), quant(0.99), quant(1.0));
   std::printf("bench sub: cpu per feature us %.2f\n", received ? 1e6 * cpu / static_cast<double>(received) : 0.0);
   return kind == tr::TopicKind::Activation && lost != 0 ? 1 : 0;
 }
 
-int run_pub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uint64_t count, double rate, double timeout_s) {
+int run_pub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uint64_t count, double rate, double timeout_s,
+            bool spin) {
   const dds_entity_t w = pp.writer(&lieact_msg_dds__Feature__desc, topic, kind);
   if (w < 0) {
     std::fprintf(stderr, "bench pub: writer refused: %s\n", dds_strretcode(w));
@@ -105,7 +154,7 @@ int run_pub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uin
   for (std::uint64_t i = 0; i < count; ++i) {
     const std::int64_t due = start + static_cast<std::int64_t>(static_cast<double>(i) * period);
     for (std::int64_t left = due - tr::monotonic_ns(); left > 0; left = due - tr::monotonic_ns())
-      if (left > 300'000) dds_sleepfor(left - 200'000);  // sleep most of a long gap, spin the rest
+      if (left > 300'000 && !spin) dds_sleepfor(left - 200'000);  // sleep most of a long gap, spin the rest
     f.t = lieact::TimeSpan::at(due);
     const lieact_msg_dds__Feature_ m = tr::to_msg(f, 1, static_cast<std::uint32_t>(i + 1));
     if (dds_write(w, &m) != DDS_RETCODE_OK) ++failed;
@@ -179,7 +228,8 @@ static int tool_main(int argc, char** argv) {
   std::uint64_t count = 1000;
   double rate = 1000, timeout = 5;
   bool best_effort = false;
-  bool poll = false;
+  Delivery how = Delivery::Listener;
+  bool spin = false;
   std::optional<tr::Security> sec;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -188,7 +238,9 @@ static int tool_main(int argc, char** argv) {
     else if (a == "--rate" && i + 1 < argc) rate = std::stod(argv[++i]);
     else if (a == "--timeout" && i + 1 < argc) timeout = std::stod(argv[++i]);
     else if (a == "--best-effort") best_effort = true;
-    else if (a == "--poll") poll = true;
+    else if (a == "--poll") how = Delivery::Poll;
+    else if (a == "--waitset") how = Delivery::Waitset;
+    else if (a == "--spin") spin = true;
     else if (a == "--secure" && i + 2 < argc) {
       const std::string d = argv[++i];
       sec = tr::security_from_dir(d, argv[++i]);
@@ -201,9 +253,9 @@ static int tool_main(int argc, char** argv) {
     tr::Participant pp(domain, sec);
     const tr::TopicKind kind = best_effort ? tr::TopicKind::ActivationBestEffort : tr::TopicKind::Activation;
     const char* topic = best_effort ? tr::kActivationBestEffortTopic : tr::kActivationTopic;
-    if (mode == "sub") return run_sub(pp, kind, topic, count, timeout, poll);
+    if (mode == "sub") return run_sub(pp, kind, topic, count, timeout, how);
     if (mode == "status-pub" || mode == "status-sub") return run_status(pp, mode == "status-pub", count, timeout);
-    if (mode == "pub") return run_pub(pp, kind, topic, count, rate, timeout);
+    if (mode == "pub") return run_pub(pp, kind, topic, count, rate, timeout, spin);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lieact_dds_bench: %s\n", e.what());
     return 2;

@@ -108,13 +108,11 @@ void listen(dds_entity_t r, dds_on_data_available_fn fn, Shared& s) {
 
 BridgeCounts run_bridge(host::stream::Link& link, const BridgeOptions& opt) {
   Participant pp(opt.domain, opt.security);
-  const dds_entity_t feat_r = pp.reader(&lieact_msg_dds__Feature__desc, kActivationTopic, TopicKind::Activation);
-  const dds_entity_t cmd_r = pp.reader(&lieact_msg_dds__Command__desc, kCommandTopic, TopicKind::Command);
   const dds_entity_t st_w = pp.writer(&lieact_msg_dds__ControllerStatus__desc, kStatusTopic, TopicKind::Status);
   const dds_entity_t js_w = pp.writer(&sensor_msgs_msg_dds__JointState__desc, kJointStateTopic, TopicKind::Telemetry);
   const dds_entity_t ps_w = pp.writer(&geometry_msgs_msg_dds__PoseStamped__desc, kToolPoseTopic, TopicKind::Telemetry);
   const dds_entity_t tw_w = pp.writer(&geometry_msgs_msg_dds__TwistStamped__desc, kToolTwistTopic, TopicKind::Telemetry);
-  for (const dds_entity_t e : {feat_r, cmd_r, st_w, js_w, ps_w, tw_w})
+  for (const dds_entity_t e : {st_w, js_w, ps_w, tw_w})
     if (e < 0) throw std::runtime_error(std::string("bridge: DDS entity refused: ") + dds_strretcode(e));
   host::stream::SessionOptions so;
   so.status_csv = opt.status_csv;
@@ -142,8 +140,14 @@ BridgeCounts run_bridge(host::stream::Link& link, const BridgeOptions& opt) {
     prev = s;
     ++c.statuses;
   };
-  // From here on features and commands are delivered in Cyclone's receive thread as they
-  // arrive. What came during the clock exchange waits in the readers (keep all): taken once now.
+  // The readers only now, with the controller's clock known: a writer that waits for its
+  // match (lieact_assoc, the benchmark) starts when the bridge can forward. From here on
+  // features and commands are delivered in Cyclone's receive thread as they arrive; what came
+  // before the listeners were set waits in the readers (keep all) and is taken once now.
+  const dds_entity_t feat_r = pp.reader(&lieact_msg_dds__Feature__desc, kActivationTopic, TopicKind::Activation);
+  const dds_entity_t cmd_r = pp.reader(&lieact_msg_dds__Command__desc, kCommandTopic, TopicKind::Command);
+  for (const dds_entity_t e : {feat_r, cmd_r})
+    if (e < 0) throw std::runtime_error(std::string("bridge: DDS entity refused: ") + dds_strretcode(e));
   const ListenerGuard guard{feat_r, cmd_r};
   listen(feat_r, on_features, sh);
   listen(cmd_r, on_commands, sh);

@@ -1,16 +1,21 @@
 #!/usr/bin/env bash
 # DDS transport benchmark (docs/transport.md "Benchmarks"), loopback-only domain, separate
 # processes, in one script so the figures come from the same machine state:
-#   ddsperf ping/pong round trip (its median / 2 = the reference one-way time);
-#   lieact one-way feature latency publisher -> subscriber inbox (the take after the waitset
-#   wakes), p50 / p99 / max, plain and with DDS Security (goal: median <= 1.5 x ddsperf's half
-#   round trip; reported, not asserted: the machine is shared);
+#   ddsperf ping/pong round trip, continuous and at 1 kHz (its median / 2 = the reference
+#   one-way time);
+#   lieact one-way feature latency publisher (1 kHz) -> the Linux controller's inbox
+#   (lieact_controller --dds stamps each feature as it is pushed into the control task's
+#   inbox), p50 / p99 / max, plain and with DDS Security (goal: median <= 1.5 x ddsperf's half
+#   round trip; reported, not asserted: the machine is shared); every feature must reach the
+#   inbox (asserted);
+#   the same to a bare DDS reader (lieact_dds_bench sub: delivery in Cyclone's receive thread;
+#   the long run adds a waitset reader in its own thread, the delivery lieact used before);
 #   sustained 10 000 features/s on the reliable activation topic (zero loss asserted) and on
 #   the best-effort one (loss counted); CPU per feature on both sides.
-# usage: run-dds-bench.sh <lieact_dds_bench> <make-security.sh> <workdir> <domain> [--short]
+# usage: run-dds-bench.sh <lieact_dds_bench> <make-security.sh> <workdir> <domain> <lieact_controller> [--short]
 set -euo pipefail
-bench=$1 make=$2 work=$3 domain=$4
-short=${5:-}
+bench=$1 make=$2 work=$3 domain=$4 controller=$5
+short=${6:-}
 mkdir -p "$work"
 cd "$work"
 lat_n=3000 rate_s=2 dur=3
@@ -54,15 +59,50 @@ pair() {  # pair <label> <sub args...> -- <pub args...>
   grep -h "bench" "pub-$label.txt" "sub-$label.txt" | grep -v ready
   return $rc
 }
+# ctl <label> <cycles> <controller args...> -- <pub args...>: the publisher against
+# lieact_controller --dds; prints the controller's DDS input counts and inbox latency.
+ctl() {
+  local label=$1 cycles=$2
+  shift 2
+  local cargs=() pub=()
+  while [ "$1" != "--" ]; do cargs+=("$1"); shift; done
+  shift
+  pub=("$@")
+  "$controller" --dds "$domain" "${cargs[@]}" cycles="$cycles" > "ctl-$label.txt" 2>&1 &
+  local c=$!
+  sleep 0.3
+  "$bench" pub --domain "$domain" "${pub[@]}" > "pub-$label.txt" 2>&1 || true
+  wait $c || true
+  echo "== $label"
+  grep -h "bench" "pub-$label.txt"
+  grep -h "dds input" "ctl-$label.txt"
+}
+# checks that the controller's inbox got all n features: "features <n>, ... inbox full 0"
+all_in() { grep -q "features $2, commands [0-9]*, invalid 0, inbox full 0" "ctl-$1.txt"; }
 fail=0
+# Controller cycles (7.11 ms): DDS start, clock exchange and matching (the secured one with
+# its handshakes), the features at 1 kHz, the publisher's linger.
+cyc=$(( (lat_n + 4000) * 1000 / 7110 ))
+cyc_s=$(( (lat_n + 5000) * 1000 / 7110 ))
+ctl inbox $cyc -- --count $lat_n --rate 1000
+all_in inbox $lat_n || { echo "controller inbox: features missing"; fail=1; }
+ctl inbox-secure $cyc_s --secure security bridge -- --count $lat_n --rate 1000 --secure security association
+all_in inbox-secure $lat_n || { echo "controller inbox (secured): features missing"; fail=1; }
 pair latency --count $lat_n -- --count $lat_n --rate 1000 || fail=1
+if [ "$short" != "--short" ]; then
+  pair latency-waitset --count $lat_n --waitset -- --count $lat_n --rate 1000 || fail=1
+  pair latency-spin --count $lat_n -- --count $lat_n --rate 1000 --spin || fail=1
+fi
 pair latency-secure --count $lat_n --secure security bridge -- --count $lat_n --rate 1000 --secure security association || fail=1
 n=$((10000 * rate_s))
 pair rate-reliable --count $n -- --count $n --rate 10000 || fail=1
 pair rate-best-effort --count $n --best-effort -- --count $n --rate 10000 --best-effort || true
-p50=$(sed -nE 's/.*p50 ([0-9.]+) .*/\1/p' sub-latency.txt)
+p50=$(sed -nE 's/.*inbox latency us n [0-9]+ p50 ([0-9.]+) .*/\1/p' ctl-inbox.txt)
+p50s=$(sed -nE 's/.*inbox latency us n [0-9]+ p50 ([0-9.]+) .*/\1/p' ctl-inbox-secure.txt)
 for ref in "continuous:$rtt50" "1 kHz:$rtt50k"; do
-  awk -v a="$p50" -v r="${ref#*:}" -v n="${ref%%:*}" 'BEGIN{g=(a <= 1.5 * r / 2) ? "met" : "NOT met"; printf "goal median <= 1.5 x ddsperf half round trip (%s): %.1f us vs %.1f us: %s\n", n, a, 1.5 * r / 2, g}'
+  for ours in "plain:$p50" "secured:$p50s"; do
+    awk -v a="${ours#*:}" -v o="${ours%%:*}" -v r="${ref#*:}" -v n="${ref%%:*}" 'BEGIN{g=(a <= 1.5 * r / 2) ? "met" : "NOT met"; printf "goal inbox median (%s) <= 1.5 x ddsperf half round trip (%s): %.1f us vs %.1f us: %s\n", o, n, a, 1.5 * r / 2, g}'
+  done
 done
 if [ $fail -ne 0 ]; then echo "dds bench: FAIL (loss on a reliable topic or a tool error)"; exit 1; fi
 echo "dds bench: PASS"
