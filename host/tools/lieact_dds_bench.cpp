@@ -2,6 +2,7 @@
 // (tests/bench/run-dds-bench.sh runs it beside ddsperf). Two processes:
 //   lieact_dds_bench sub --domain <d> --count <n> [--waitset | --poll] [--best-effort] [--secure <dir> <who>]
 //   lieact_dds_bench pub --domain <d> --count <n> --rate <per s> [--spin] [--best-effort] [--secure <dir> <who>]
+//   lieact_dds_bench xml [--secure <dir> <who>]   (the Cyclone XML of lieact's domain, for ddsperf)
 //   lieact_dds_bench status-pub | status-sub --domain <d> --count <n> [--timeout <s>] [--secure <dir> <who>]
 // The subscriber takes every sample as it arrives: by default in Cyclone's receive thread (a
 // data_available listener, as the bridge and lieact_controller --dds do), with --waitset in its
@@ -248,6 +249,10 @@ static int tool_main(int argc, char** argv) {
       std::fprintf(stderr, "lieact_dds_bench: unknown argument %s\n", a.c_str());
       return 64;
     }
+  }
+  if (mode == "xml") {
+    std::printf("%s\n", tr::domain_xml(sec).c_str());
+    return 0;
   }
   try {
     tr::Participant pp(domain, sec);

@@ -8,11 +8,13 @@
 #   monitor      reads the status topics only
 #   intruder     a valid identity whose permissions allow nothing but reading the status
 #   stranger     an identity signed by a CA the domain does not trust (created in <dir>/foreign)
+#   perf         ddsperf's topics (DDSPerf*) only: the benchmark's secured reference
 # Governance: no unauthenticated participants, join access control, read and write access
 # control on every lieact topic except reading the status topics (any authenticated
 # participant may monitor), payloads encrypted.
 # usage: make-security.sh <dir> [domain_min domain_max]     (files are rewritten every time)
 set -euo pipefail
+set -f  # topic expressions (DDSPerf*) are words, never file globs
 dir=$1
 dmin=${2:-0}
 dmax=${3:-230}
@@ -35,7 +37,7 @@ sign() {  # sign <xml> <p7s>
 }
 ca identity_ca "lieact identity CA"
 ca permissions_ca "lieact permissions CA"
-for who in association bridge monitor intruder; do identity "$who" identity_ca "$who"; done
+for who in association bridge monitor intruder perf; do identity "$who" identity_ca "$who"; done
 # A stranger: its own CA, which the domain does not trust.
 (cd foreign && ca identity_ca "some other CA" && identity stranger identity_ca stranger)
 cp foreign/stranger_cert.pem foreign/stranger_key.pem .
@@ -83,10 +85,11 @@ G
 sign governance.xml governance.p7s
 
 topics() { for t in "$@"; do printf '<topic>%s</topic>' "$t"; done; }
-grant() {  # grant <who> <publish topics> <subscribe topics>
-  local pub="" sub=""
-  [ -n "$2" ] && pub="<publish><topics>$(topics $2)</topics></publish>"
-  [ -n "$3" ] && sub="<subscribe><topics>$(topics $3)</topics></subscribe>"
+grant() {  # grant <who> <publish topics> <subscribe topics> [partition expression]
+  local pub="" sub="" part=""
+  [ -n "${4:-}" ] && part="<partitions><partition>$4</partition></partitions>"
+  [ -n "$2" ] && pub="<publish><topics>$(topics $2)</topics>$part</publish>"
+  [ -n "$3" ] && sub="<subscribe><topics>$(topics $3)</topics>$part</subscribe>"
   cat > "$1_permissions.xml" <<P
 <?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -112,4 +115,5 @@ grant bridge "$status_topics" "$control_topics"
 grant monitor "" "$status_topics"
 grant intruder "" "$status_topics"
 grant stranger "$control_topics" "$status_topics"
-echo "make-security: identities association bridge monitor intruder stranger in $dir (domains $dmin..$dmax)"
+grant perf "DDSPerf*" "DDSPerf*" "*"  # ddsperf uses its own partition
+echo "make-security: identities association bridge monitor intruder perf stranger in $dir (domains $dmin..$dmax)"

@@ -1,15 +1,24 @@
 /// Transport conversions (host/transport, docs/transport.md): Feature_ / Command_ round trips
 /// (twist order (w, v), quaternion (x, y, z, w)), the exact ROS 2 type names, the status
-/// messages and the flange twist against a closed form, the QoS of each topic kind, and one
-/// write/take through a loopback-only domain.
+/// messages and the flange twist against a closed form, the QoS of each topic kind, one
+/// write/take through a loopback-only domain, and the bridge's direct inbox (features and
+/// commands delivered in Cyclone's receive thread, serialized, nothing on the link).
+#include <lieact/host/transport/bridge.hpp>
 #include <lieact/host/transport/dds.hpp>
+#include <lieact/wire/clock_sync.hpp>
 #include <lieact_test/test.hpp>
 
 #include <Eigen/Geometry>
 
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include <sys/socket.h>
 
 using namespace lieact;
 namespace tr = lieact::transport;
@@ -19,6 +28,61 @@ namespace {
 SE3<double> some_pose(double a) {
   return SE3<double>(SO3<double>::exp(Vec3<double>(0.3 * a, -0.2, 0.5 * a)), Vec3<double>(0.4, -0.1 * a, 0.6));
 }
+
+dds_domainid_t test_domain() {
+  const char* env = std::getenv("LIEACT_DDS_DOMAIN");  // CTest: a domain of this build only
+  return static_cast<dds_domainid_t>(env != nullptr ? std::strtoul(env, nullptr, 10) : 49u);
+}
+
+/// A DirectInbox that records what it is handed, by which thread, and whether two calls ever
+/// overlapped.
+class Recorder final : public tr::DirectInbox {
+ public:
+  struct Got {
+    wire::FeatureMessage<double> f;
+    std::int64_t sent = 0;
+    std::thread::id thread;
+  };
+  Result feature(const wire::FeatureMessage<double>& m, std::int64_t sent_ns) override {
+    enter();
+    {
+      const std::lock_guard<std::mutex> g(lock_);
+      features_.push_back(Got{m, sent_ns, std::this_thread::get_id()});
+    }
+    leave();
+    return Result::Pushed;
+  }
+  Result command(const wire::Command<double>& c) override {
+    enter();
+    {
+      const std::lock_guard<std::mutex> g(lock_);
+      commands_.push_back({c, std::this_thread::get_id()});
+    }
+    leave();
+    return Result::Pushed;
+  }
+  std::vector<Got> features() {
+    const std::lock_guard<std::mutex> g(lock_);
+    return features_;
+  }
+  std::vector<std::pair<wire::Command<double>, std::thread::id>> commands() {
+    const std::lock_guard<std::mutex> g(lock_);
+    return commands_;
+  }
+  int overlaps() const { return overlaps_.load(); }
+
+ private:
+  void enter() {
+    if (busy_.exchange(true)) overlaps_.fetch_add(1);
+    std::this_thread::sleep_for(std::chrono::microseconds(50));  // widen the window for a racing call
+  }
+  void leave() { busy_.store(false); }
+  std::mutex lock_;
+  std::vector<Got> features_;
+  std::vector<std::pair<wire::Command<double>, std::thread::id>> commands_;
+  std::atomic<bool> busy_{false};
+  std::atomic<int> overlaps_{0};
+};
 
 }  // namespace
 
@@ -135,8 +199,7 @@ LIEACT_TEST(transport_loopback_write_take) {
   // loopback-only domain; the domain XML names 127.0.0.1 and no multicast.
   const std::string xml = tr::domain_xml(std::nullopt);
   LIEACT_CHECK(xml.find("127.0.0.1") != std::string::npos && xml.find("<AllowMulticast>false") != std::string::npos);
-  const char* env = std::getenv("LIEACT_DDS_DOMAIN");  // CTest: a domain of this build only
-  const auto domain = static_cast<dds_domainid_t>(env != nullptr ? std::strtoul(env, nullptr, 10) : 49u);
+  const dds_domainid_t domain = test_domain();
   lieact::test::print_u64("transport test DDS domain", domain);
   tr::Participant pp(domain);
   const dds_entity_t r = pp.reader(&lieact_msg_dds__Feature__desc, tr::kActivationTopic, tr::TopicKind::Activation);
@@ -165,4 +228,104 @@ LIEACT_TEST(transport_loopback_write_take) {
     if (n > 0) dds_return_loan(r, p, n);
   }
   LIEACT_CHECK(got == 50u && in_order == 50u);
+}
+
+LIEACT_TEST(transport_bridge_direct_inbox) {
+  // run_bridge with a DirectInbox (lieact_controller --dds): the controller end of the socket
+  // pair answers the clock exchange (as a controller's wire link does) and counts any feature
+  // or command frame, of which there must be none: everything goes to the inbox, from
+  // Cyclone's receive thread (not the bridge loop's), one call at a time, in order, with the
+  // publisher's send stamp; the loop adds heartbeats.
+  int sv[2];
+  LIEACT_CHECK(::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) == 0);
+  std::atomic<bool> stop{false};
+  std::atomic<int> link_items{0}, clock_answers{0};
+  std::thread controller([&] {
+    host::stream::Link link(sv[0], false, "test controller");
+    std::uint32_t seq = 1;
+    const host::stream::Deframer::FrameFn frame = [&](const std::uint8_t* f, std::size_t n) {
+      const wire::FrameView v = wire::check_frame(f, n);
+      if (!v.ok()) return;
+      if (v.header.type == wire::FrameType::Feature || v.header.type == wire::FrameType::Command) link_items.fetch_add(1);
+      if (v.header.type != wire::FrameType::ClockSyncRequest) return;
+      const auto req = wire::decode_clock_request(f, n);
+      const TimeNs now = tr::monotonic_ns();
+      std::uint8_t out[wire::kMaxFrameSize];
+      const wire::Encoded e = wire::encode_clock_response(wire::answer(req.value, now, now), seq++, out, sizeof out);
+      if (req.ok() && e.ok()) {
+        link.send_frame(out, e.size);
+        clock_answers.fetch_add(1);
+      }
+    };
+    while (!stop.load() && link.poll(5'000'000, frame, [](wire::CobsError) {})) {
+    }
+  });
+  Recorder inbox;
+  tr::BridgeOptions o;
+  o.domain = test_domain();
+  o.inbox = &inbox;
+  o.stop = &stop;
+  o.heartbeat_ns = 20'000'000;
+  tr::BridgeCounts counts;
+  std::thread::id loop_thread;
+  std::thread bridge([&] {
+    loop_thread = std::this_thread::get_id();
+    host::stream::Link link(sv[1], false, "test bridge");
+    counts = tr::run_bridge(link, o);
+  });
+  tr::Participant pp(o.domain);
+  const dds_entity_t w = pp.writer(&lieact_msg_dds__Feature__desc, tr::kActivationTopic, tr::TopicKind::Activation);
+  const dds_entity_t wc = pp.writer(&lieact_msg_dds__Command__desc, tr::kCommandTopic, tr::TopicKind::Command);
+  LIEACT_CHECK(tr::wait_matched_writer(w, 1, 10'000'000'000) && tr::wait_matched_writer(wc, 1, 10'000'000'000));
+  dds_sleepfor(DDS_MSECS(300));  // the reader's side matches the writers too (docs/transport.md)
+  FeatureSE3<double> f;
+  f.p = some_pose(0.5);
+  std::vector<std::int64_t> sent;
+  for (std::uint32_t i = 1; i <= 50; ++i) {
+    f.s(0) = 0.001 * i;
+    f.t = TimeSpan{1'000'000 * i, 1'000'000 * i + 500};
+    const lieact_msg_dds__Feature_ m = tr::to_msg(f, 3, i);
+    sent.push_back(m.sent);
+    LIEACT_CHECK(dds_write(w, &m) == DDS_RETCODE_OK);
+    if (i == 25) {
+      wire::Command<double> c;
+      c.kind = wire::CommandKind::AbsoluteTarget;
+      c.stamp = 4242;
+      c.target = some_pose(0.2);
+      const lieact_msg_dds__Command_ cm = tr::to_msg(c, 1);
+      LIEACT_CHECK(dds_write(wc, &cm) == DDS_RETCODE_OK);
+    }
+  }
+  const std::int64_t end = tr::monotonic_ns() + 5'000'000'000;
+  while (inbox.features().size() < 50 && tr::monotonic_ns() < end) dds_sleepfor(DDS_MSECS(10));
+  dds_sleepfor(DDS_MSECS(100));  // at least one heartbeat period without traffic
+  stop.store(true);
+  bridge.join();
+  controller.join();
+  const auto got = inbox.features();
+  LIEACT_CHECK(got.size() == 50u);
+  std::uint32_t in_order = 0, stamped = 0, off_loop = 0;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    const double want = 0.001 * static_cast<double>(i + 1);
+    if (std::fabs(got[i].f.feature.s(0) - want) < 1e-15 && got[i].f.source == 3 &&
+        got[i].f.feature.t == TimeSpan{static_cast<TimeNs>(1'000'000 * (i + 1)), static_cast<TimeNs>(1'000'000 * (i + 1) + 500)} &&
+        (got[i].f.feature.p.matrix() - f.p.matrix()).norm() < 1e-12)
+      ++in_order;
+    if (got[i].sent == sent[i]) ++stamped;
+    if (got[i].thread != loop_thread) ++off_loop;
+  }
+  LIEACT_CHECK(in_order == 50u && stamped == 50u);
+  LIEACT_CHECK(off_loop == 50u);  // delivered by Cyclone's thread, not by the loop's poll
+  int targets = 0, heartbeats = 0, heartbeats_from_loop = 0;
+  for (const auto& c : inbox.commands()) {
+    if (c.first.kind == wire::CommandKind::AbsoluteTarget && c.first.stamp == 4242) ++targets;
+    if (c.first.kind == wire::CommandKind::Heartbeat) {
+      ++heartbeats;
+      if (c.second == loop_thread) ++heartbeats_from_loop;
+    }
+  }
+  LIEACT_CHECK(targets == 1 && heartbeats >= 1 && heartbeats_from_loop == heartbeats);
+  LIEACT_CHECK(inbox.overlaps() == 0);
+  LIEACT_CHECK(link_items.load() == 0 && clock_answers.load() >= 8);
+  LIEACT_CHECK(counts.forwarded == 50u && counts.commands == 1u && counts.invalid == 0u && counts.clock_samples == 8);
 }
