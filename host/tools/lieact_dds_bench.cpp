@@ -2,6 +2,7 @@
 // (tests/bench/run-dds-bench.sh runs it beside ddsperf). Two processes:
 //   lieact_dds_bench sub --domain <d> --count <n> [--waitset | --poll] [--best-effort] [--secure <dir> <who>]
 //   lieact_dds_bench pub --domain <d> --count <n> --rate <per s> [--spin] [--best-effort] [--secure <dir> <who>]
+//   lieact_dds_bench pong | ping --domain <d> --count <n> [--rate <per s>]   (round trip and its hops)
 //   lieact_dds_bench xml [--secure <dir> <who>]   (the Cyclone XML of lieact's domain, for ddsperf)
 //   lieact_dds_bench status-pub | status-sub --domain <d> --count <n> [--timeout <s>] [--secure <dir> <who>]
 // The subscriber takes every sample as it arrives: by default in Cyclone's receive thread (a
@@ -17,6 +18,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <atomic>
 #include <mutex>
 #include <cstdio>
 #include <cstring>
@@ -31,6 +33,16 @@ double cpu_s() {
   rusage u{};
   ::getrusage(RUSAGE_SELF, &u);
   return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+/// Until CLOCK_MONOTONIC `due`: sleeps most of a long gap and spins the rest (all of it: spin).
+void wait_until(std::int64_t due, bool spin) {
+  for (std::int64_t left = due - tr::monotonic_ns(); left > 0; left = due - tr::monotonic_ns())
+    if (left > 300'000 && !spin) dds_sleepfor(left - 200'000);
+}
+
+double quantile_us(const std::vector<std::int64_t>& sorted, double f) {
+  return sorted.empty() ? 0.0 : 1e-3 * static_cast<double>(sorted[static_cast<std::size_t>(f * static_cast<double>(sorted.size() - 1))]);
 }
 
 /// What the subscriber counts, fed from Cyclone's receive thread (listener) or its own
@@ -122,7 +134,7 @@ int run_sub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uin
   const std::lock_guard<std::mutex> g(st.lock);
   std::vector<std::int64_t>& lat = st.lat;
   std::sort(lat.begin(), lat.end());
-  auto quant = [&](double f) { return lat.empty() ? 0.0 : 1e-3 * static_cast<double>(lat[static_cast<std::size_t>(f * static_cast<double>(lat.size() - 1))]); };
+  auto quant = [&](double f) { return quantile_us(lat, f); };
   const std::uint64_t received = st.received;
   const std::uint64_t lost = count > received ? count - received : 0;
   std::printf("bench sub: received %llu of %llu, lost %llu (gaps %llu), reordered %llu\n",
@@ -132,6 +144,113 @@ int run_sub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uin
   std::printf("bench sub: one-way latency us p50 %.1f p99 %.1f max %.1f\n", quant(0.5), quant(0.99), quant(1.0));
   std::printf("bench sub: cpu per feature us %.2f\n", received ? 1e6 * cpu / static_cast<double>(received) : 0.0);
   return kind == tr::TopicKind::Activation && lost != 0 ? 1 : 0;
+}
+
+constexpr const char* kEchoTopic = "rt/lieact/bench_echo";
+
+/// pong: every feature on the activation topic goes back on the echo topic from the listener
+/// (Cyclone's receive thread), its t_begin replaced by the pong's receive time.
+struct Pong {
+  dds_entity_t echo = 0;
+  std::atomic<std::uint64_t> echoed{0};
+};
+void on_ping(dds_entity_t r, void* arg) {
+  auto* pong = static_cast<Pong*>(arg);
+  void* p[16] = {nullptr};
+  dds_sample_info_t in[16];
+  const dds_return_t n = dds_take(r, p, in, 16, 16);
+  const std::int64_t now = tr::monotonic_ns();
+  for (dds_return_t k = 0; k < n; ++k) {
+    if (!in[k].valid_data) continue;
+    lieact_msg_dds__Feature_ m = *static_cast<const lieact_msg_dds__Feature_*>(p[k]);
+    m.t_begin = now;
+    dds_write(pong->echo, &m);
+    pong->echoed.fetch_add(1);
+  }
+  if (n > 0) dds_return_loan(r, p, n);
+}
+
+int run_pong(tr::Participant& pp, std::uint64_t count, double timeout_s) {
+  Pong pong;
+  pong.echo = pp.writer(&lieact_msg_dds__Feature__desc, kEchoTopic, tr::TopicKind::Activation);
+  const dds_entity_t t = pp.topic(&lieact_msg_dds__Feature__desc, tr::kActivationTopic, tr::TopicKind::Activation);
+  dds_listener_t* l = dds_create_listener(&pong);
+  dds_lset_data_available(l, on_ping);
+  dds_qos_t* q = tr::qos_for(tr::TopicKind::Activation);
+  const dds_entity_t r = pong.echo < 0 || t < 0 ? -1 : dds_create_reader(pp.handle(), t, q, l);
+  dds_delete_qos(q);
+  dds_delete_listener(l);
+  if (r < 0) {
+    std::fprintf(stderr, "bench pong: entities refused\n");
+    return 3;
+  }
+  std::printf("bench sub: ready\n");
+  std::fflush(stdout);
+  std::uint64_t seen = 0;
+  std::int64_t idle_since = tr::monotonic_ns();
+  while (pong.echoed.load() < count) {
+    dds_sleepfor(DDS_MSECS(20));
+    if (pong.echoed.load() != seen) {
+      seen = pong.echoed.load();
+      idle_since = tr::monotonic_ns();
+    } else if (tr::monotonic_ns() - idle_since > static_cast<std::int64_t>(timeout_s * 1e9)) {
+      break;
+    }
+  }
+  dds_sleepfor(DDS_MSECS(300));  // the last echoes acknowledged
+  dds_set_listener(r, nullptr);
+  std::printf("bench pong: echoed %llu\n", static_cast<unsigned long long>(pong.echoed.load()));
+  return 0;
+}
+
+/// ping: a feature at `rate`, then waits for its echo on a waitset (as ddsperf's "ping
+/// waitset"); reports the round trip and its two hops (ping -> pong, pong -> ping: the pong's
+/// receive stamp in the echo's t_begin), all CLOCK_MONOTONIC of this host.
+int run_ping(tr::Participant& pp, std::uint64_t count, double rate, double timeout_s) {
+  const dds_entity_t w = pp.writer(&lieact_msg_dds__Feature__desc, tr::kActivationTopic, tr::TopicKind::Activation);
+  const dds_entity_t r = pp.reader(&lieact_msg_dds__Feature__desc, kEchoTopic, tr::TopicKind::Activation);
+  const auto wait = static_cast<std::int64_t>(timeout_s * 1e9);
+  if (w < 0 || r < 0 || !tr::wait_matched_writer(w, 1, wait) || !tr::wait_matched_reader(r, 1, wait)) {
+    std::fprintf(stderr, "bench ping: no pong\n");
+    return 4;
+  }
+  dds_sleepfor(DDS_MSECS(200));
+  const dds_entity_t ws = dds_create_waitset(pp.handle());
+  const dds_entity_t rc = dds_create_readcondition(r, DDS_ANY_STATE);
+  dds_waitset_attach(ws, rc, 0);
+  std::vector<std::int64_t> rtt, hop1, hop2;
+  lieact::FeatureSE3<double> f;
+  const std::int64_t start = tr::monotonic_ns();
+  const double period = 1e9 / rate;
+  for (std::uint64_t i = 0; i < count; ++i) {
+    wait_until(start + static_cast<std::int64_t>(static_cast<double>(i) * period), false);
+    const lieact_msg_dds__Feature_ m = tr::to_msg(f, 1, static_cast<std::uint32_t>(i + 1));
+    if (dds_write(w, &m) != DDS_RETCODE_OK) continue;
+    for (bool got = false; !got;) {
+      if (dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(100)) <= 0) break;
+      void* p[16] = {nullptr};
+      dds_sample_info_t in[16];
+      const dds_return_t n = dds_take(r, p, in, 16, 16);
+      const std::int64_t now = tr::monotonic_ns();
+      for (dds_return_t k = 0; k < n; ++k) {
+        const auto* e = static_cast<const lieact_msg_dds__Feature_*>(p[k]);
+        if (!in[k].valid_data || e->seq != m.seq) continue;
+        got = true;
+        rtt.push_back(now - e->sent);
+        hop1.push_back(e->t_begin - e->sent);
+        hop2.push_back(now - e->t_begin);
+      }
+      if (n > 0) dds_return_loan(r, p, n);
+    }
+  }
+  dds_delete(rc);
+  dds_delete(ws);
+  for (auto* v : {&rtt, &hop1, &hop2}) std::sort(v->begin(), v->end());
+  std::printf("bench ping: %zu of %llu echoed; round trip us p50 %.1f p99 %.1f max %.1f (half %.1f); "
+              "ping -> pong p50 %.1f, pong -> ping p50 %.1f\n",
+              rtt.size(), static_cast<unsigned long long>(count), quantile_us(rtt, 0.5), quantile_us(rtt, 0.99),
+              quantile_us(rtt, 1.0), 0.5 * quantile_us(rtt, 0.5), quantile_us(hop1, 0.5), quantile_us(hop2, 0.5));
+  return rtt.size() == count ? 0 : 1;
 }
 
 int run_pub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uint64_t count, double rate, double timeout_s,
@@ -154,8 +273,7 @@ int run_pub(tr::Participant& pp, tr::TopicKind kind, const char* topic, std::uin
   std::uint64_t failed = 0;
   for (std::uint64_t i = 0; i < count; ++i) {
     const std::int64_t due = start + static_cast<std::int64_t>(static_cast<double>(i) * period);
-    for (std::int64_t left = due - tr::monotonic_ns(); left > 0; left = due - tr::monotonic_ns())
-      if (left > 300'000 && !spin) dds_sleepfor(left - 200'000);  // sleep most of a long gap, spin the rest
+    wait_until(due, spin);
     f.t = lieact::TimeSpan::at(due);
     const lieact_msg_dds__Feature_ m = tr::to_msg(f, 1, static_cast<std::uint32_t>(i + 1));
     if (dds_write(w, &m) != DDS_RETCODE_OK) ++failed;
@@ -261,6 +379,8 @@ static int tool_main(int argc, char** argv) {
     if (mode == "sub") return run_sub(pp, kind, topic, count, timeout, how);
     if (mode == "status-pub" || mode == "status-sub") return run_status(pp, mode == "status-pub", count, timeout);
     if (mode == "pub") return run_pub(pp, kind, topic, count, rate, timeout, spin);
+    if (mode == "ping") return run_ping(pp, count, rate, timeout);
+    if (mode == "pong") return run_pong(pp, count, timeout);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lieact_dds_bench: %s\n", e.what());
     return 2;

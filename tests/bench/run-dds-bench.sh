@@ -8,9 +8,11 @@
 #   inbox), p50 / p99 / max, plain and with DDS Security (goal: median <= 1.5 x ddsperf's half
 #   round trip; reported, not asserted: the machine is shared); every feature must reach the
 #   inbox (asserted);
-#   the same to a bare DDS reader (lieact_dds_bench sub: delivery in Cyclone's receive thread;
-#   the long run adds a waitset reader in its own thread (the delivery lieact used before), a
-#   publisher that never lets its CPU idle (--spin) and the secured bare reader);
+#   lieact's own ping/pong round trip at the same rate (its half = the same measure as
+#   ddsperf's, with lieact's type and QoS) and the one-way time of each of its two hops;
+#   the long run only: the one-way latency to a bare DDS reader (lieact_dds_bench sub, delivery
+#   in Cyclone's receive thread), to a waitset reader in its own thread (the delivery lieact
+#   used before), with a publisher that never lets its CPU idle (--spin), and secured;
 #   sustained 10 000 features/s on the reliable activation topic (zero loss asserted) and on
 #   the best-effort one (loss counted); CPU per feature on both sides.
 # usage: run-dds-bench.sh <lieact_dds_bench> <make-security.sh> <workdir> <domain> <lieact_controller> [--short]
@@ -50,7 +52,17 @@ rtt50c=$rtt50
 # At the rate of lieact's runs: every sample wakes idle threads, as in lieact's runs.
 perf "$hz Hz" ${hz}Hz waitset
 rtt50k=$rtt50
+unset CYCLONEDDS_URI
+# lieact's own ping/pong, the same pattern as ddsperf's (ping waits on a waitset; pong echoes
+# from its listener): the round trip of lieact's type and QoS, and its two hops one way each.
+"$bench" pong --domain "$domain" --count "$lat_n" > pong-lieact.txt 2>&1 &
+pongp=$!
+sleep 0.3
+"$bench" ping --domain "$domain" --count "$lat_n" --rate "$hz" > ping-lieact.txt 2>&1 || true
+wait $pongp || true
+echo "lieact $(grep -h 'bench ping' ping-lieact.txt || echo 'bench ping: no result')"
 CYCLONEDDS_URI=$("$bench" xml --secure "$PWD/security" perf)
+export CYCLONEDDS_URI
 perf "$hz Hz, secured" ${hz}Hz waitset
 rtt50ks=$rtt50
 unset CYCLONEDDS_URI
@@ -109,8 +121,8 @@ ctl inbox $cyc -- --count $lat_n --rate $hz
 all_in inbox $lat_n || { echo "controller inbox: features missing"; fail=1; }
 ctl inbox-secure $cyc_s --secure security bridge -- --count $lat_n --rate $hz --secure security association
 all_in inbox-secure $lat_n || { echo "controller inbox (secured): features missing"; fail=1; }
-pair latency --count $lat_n -- --count $lat_n --rate $hz || fail=1
 if [ "$short" != "--short" ]; then
+  pair latency --count $lat_n -- --count $lat_n --rate $hz || fail=1
   pair latency-waitset --count $lat_n --waitset -- --count $lat_n --rate $hz || fail=1
   pair latency-spin --count $lat_n -- --count $lat_n --rate $hz --spin || fail=1
   pair latency-secure --count $lat_n --secure security bridge -- --count $lat_n --rate $hz --secure security association || fail=1
