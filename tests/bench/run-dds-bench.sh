@@ -31,7 +31,10 @@ if [ "$short" = "--short" ]; then lat_n=600 rate_s=1 dur=2; fi
 # secured with the identity "perf" (make-security.sh: ddsperf's topics only, the same
 # governance, payloads encrypted as on lieact's topics).
 "$make" security "$domain" "$domain" > /dev/null
-# perf <label> <ping args...>: ddsperf ping/pong; sets rtt50 / rtt99 (us) of the last second.
+# median of the numbers on stdin (one a line)
+median() { sort -g | awk '{v[NR] = $1} END {if (NR == 0) print "nan"; else print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
+# perf <label> <ping args...>: ddsperf ping/pong; sets rtt50 / rtt99 (us): the medians of its
+# per-second p50 and p99 (one starved second on this shared machine does not decide).
 perf() {
   local label=$1
   shift
@@ -39,10 +42,8 @@ perf() {
   local pong=$!
   timeout 30 ddsperf -i "$domain" -D "$dur" ping "$@" > "ddsperf-ping-$label.txt" 2>&1 || true
   wait $pong || true
-  local line
-  line=$(grep " 50% " "ddsperf-ping-$label.txt" | tail -1 || true)
-  rtt50=$(sed -E 's/.* 50% ([0-9.]+)us.*/\1/' <<< "$line")
-  rtt99=$(sed -E 's/.* 99% ([0-9.]+)us.*/\1/' <<< "$line")
+  rtt50=$(sed -nE 's/.* 50% ([0-9.]+)us.*/\1/p' "ddsperf-ping-$label.txt" | median)
+  rtt99=$(sed -nE 's/.* 99% ([0-9.]+)us.*/\1/p' "ddsperf-ping-$label.txt" | median)
   echo "ddsperf round trip ($label) us: p50 $rtt50 p99 $rtt99 (half: $(awk "BEGIN{print $rtt50/2}"))"
 }
 CYCLONEDDS_URI=$("$bench" xml)
@@ -126,6 +127,16 @@ if [ "$short" != "--short" ]; then
   pair latency-waitset --count $lat_n --waitset -- --count $lat_n --rate $hz || fail=1
   pair latency-spin --count $lat_n -- --count $lat_n --rate $hz --spin || fail=1
   pair latency-secure --count $lat_n --secure security bridge -- --count $lat_n --rate $hz --secure security association || fail=1
+fi
+if [ "$short" != "--short" ]; then
+  # Interleaved rounds (the load of this shared machine drifts within a minute): ddsperf at
+  # the rate, then the controller inbox, three times; the ratio of each round.
+  for k in 1 2 3; do
+    CYCLONEDDS_URI=$("$bench" xml) perf "$hz Hz, round $k" ${hz}Hz waitset > /dev/null
+    ctl "inbox-round-$k" $(( (1000 * 1000 / hz + 3000) * 1000 / 7110 )) -- --count 1000 --rate $hz > /dev/null
+    r=$(sed -nE 's/.*inbox latency us n [0-9]+ p50 ([0-9.]+) .*/\1/p' "ctl-inbox-round-$k.txt")
+    awk -v k="$k" -v d="$rtt50" -v r="$r" 'BEGIN{printf "round %d: ddsperf half round trip %.1f us, inbox median %.1f us, ratio %.2f\n", k, d / 2, r, r / (d / 2)}'
+  done
 fi
 n=$((10000 * rate_s))
 pair rate-reliable --count $n -- --count $n --rate 10000 || fail=1
