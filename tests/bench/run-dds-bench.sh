@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # DDS transport benchmark (docs/transport.md "Benchmarks"), loopback-only domain, separate
 # processes, in one script so the figures come from the same machine state:
-#   ddsperf ping/pong round trip, continuous, at 500 Hz and at 500 Hz secured (its median / 2 =
-#   the reference one-way time);
+#   ddsperf ping/pong, continuous, at 500 Hz and at 500 Hz secured. ddsperf's ping already
+#   reports half the round trip (its process_pong records (now - source timestamp) / 2; lieact's
+#   own ping/pong below measures the full round trip and lands at 2 x ddsperf's figure), so
+#   ddsperf's median is the one-way reference as printed;
 #   lieact one-way feature latency publisher (500 Hz) -> the Linux controller's inbox
 #   (lieact_controller --dds stamps each feature as it is pushed into the control task's
 #   inbox), p50 / p99 / max, plain and with DDS Security (goal: median <= 1.5 x ddsperf's half
@@ -33,8 +35,9 @@ if [ "$short" = "--short" ]; then lat_n=600 rate_s=1 dur=2; fi
 "$make" security "$domain" "$domain" > /dev/null
 # median of the numbers on stdin (one a line)
 median() { sort -g | awk '{v[NR] = $1} END {if (NR == 0) print "nan"; else print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
-# perf <label> <ping args...>: ddsperf ping/pong; sets rtt50 / rtt99 (us): the medians of its
-# per-second p50 and p99 (one starved second on this shared machine does not decide).
+# perf <label> <ping args...>: ddsperf ping/pong; sets half50 / half99 (us, half the round
+# trip as ddsperf prints it): the medians of its per-second p50 and p99 (one starved second on
+# this shared machine does not decide).
 perf() {
   local label=$1
   shift
@@ -42,17 +45,17 @@ perf() {
   local pong=$!
   timeout 30 ddsperf -i "$domain" -D "$dur" ping "$@" > "ddsperf-ping-$label.txt" 2>&1 || true
   wait $pong || true
-  rtt50=$(sed -nE 's/.* 50% ([0-9.]+)us.*/\1/p' "ddsperf-ping-$label.txt" | median)
-  rtt99=$(sed -nE 's/.* 99% ([0-9.]+)us.*/\1/p' "ddsperf-ping-$label.txt" | median)
-  echo "ddsperf round trip ($label) us: p50 $rtt50 p99 $rtt99 (half: $(awk "BEGIN{print $rtt50/2}"))"
+  half50=$(sed -nE 's/.* 50% ([0-9.]+)us.*/\1/p' "ddsperf-ping-$label.txt" | median)
+  half99=$(sed -nE 's/.* 99% ([0-9.]+)us.*/\1/p' "ddsperf-ping-$label.txt" | median)
+  echo "ddsperf half round trip ($label) us: p50 $half50 p99 $half99"
 }
 CYCLONEDDS_URI=$("$bench" xml)
 export CYCLONEDDS_URI
 perf continuous waitset
-rtt50c=$rtt50
+half_c=$half50
 # At the rate of lieact's runs: every sample wakes idle threads, as in lieact's runs.
 perf "$hz Hz" ${hz}Hz waitset
-rtt50k=$rtt50
+half_k=$half50
 unset CYCLONEDDS_URI
 # lieact's own ping/pong, the same pattern as ddsperf's (ping waits on a waitset; pong echoes
 # from its listener): the round trip of lieact's type and QoS, and its two hops one way each.
@@ -65,7 +68,7 @@ echo "lieact $(grep -h 'bench ping' ping-lieact.txt || echo 'bench ping: no resu
 CYCLONEDDS_URI=$("$bench" xml --secure "$PWD/security" perf)
 export CYCLONEDDS_URI
 perf "$hz Hz, secured" ${hz}Hz waitset
-rtt50ks=$rtt50
+half_ks=$half50
 unset CYCLONEDDS_URI
 
 pair() {  # pair <label> <sub args...> -- <pub args...>
@@ -135,7 +138,7 @@ if [ "$short" != "--short" ]; then
     CYCLONEDDS_URI=$("$bench" xml) perf "$hz Hz, round $k" ${hz}Hz waitset > /dev/null
     ctl "inbox-round-$k" $(( (1000 * 1000 / hz + 3000) * 1000 / 7110 )) -- --count 1000 --rate $hz > /dev/null
     r=$(sed -nE 's/.*inbox latency us n [0-9]+ p50 ([0-9.]+) .*/\1/p' "ctl-inbox-round-$k.txt")
-    awk -v k="$k" -v d="$rtt50" -v r="$r" 'BEGIN{printf "round %d: ddsperf half round trip %.1f us, inbox median %.1f us, ratio %.2f\n", k, d / 2, r, r / (d / 2)}'
+    awk -v k="$k" -v d="$half50" -v r="$r" 'BEGIN{printf "round %d: ddsperf half round trip %.1f us, inbox median %.1f us, ratio %.2f\n", k, d, r, r / d}'
   done
 fi
 n=$((10000 * rate_s))
@@ -143,11 +146,11 @@ pair rate-reliable --count $n -- --count $n --rate 10000 || fail=1
 pair rate-best-effort --count $n --best-effort -- --count $n --rate 10000 --best-effort || true
 p50=$(sed -nE 's/.*inbox latency us n [0-9]+ p50 ([0-9.]+) .*/\1/p' ctl-inbox.txt)
 p50s=$(sed -nE 's/.*inbox latency us n [0-9]+ p50 ([0-9.]+) .*/\1/p' ctl-inbox-secure.txt)
-goal() {  # goal <ours label> <our median> <reference label> <ddsperf round trip median>
-  awk -v o="$1" -v a="$2" -v n="$3" -v r="$4" 'BEGIN{g=(a <= 1.5 * r / 2) ? "met" : "NOT met"; printf "goal inbox median (%s) <= 1.5 x ddsperf half round trip (%s): %.1f us vs %.1f us: %s\n", o, n, a, 1.5 * r / 2, g}'
+goal() {  # goal <ours label> <our median> <reference label> <ddsperf half round trip median>
+  awk -v o="$1" -v a="$2" -v n="$3" -v r="$4" 'BEGIN{g=(a <= 1.5 * r) ? "met" : "NOT met"; printf "goal inbox median (%s) <= 1.5 x ddsperf half round trip (%s): %.1f us vs %.1f us: %s\n", o, n, a, 1.5 * r, g}'
 }
-goal plain "$p50" "$hz Hz" "$rtt50k"
-goal secured "$p50s" "$hz Hz, secured" "$rtt50ks"
-goal plain "$p50" continuous "$rtt50c"
+goal plain "$p50" "$hz Hz" "$half_k"
+goal secured "$p50s" "$hz Hz, secured" "$half_ks"
+goal plain "$p50" continuous "$half_c"
 if [ $fail -ne 0 ]; then echo "dds bench: FAIL (loss on a reliable topic or a tool error)"; exit 1; fi
 echo "dds bench: PASS"
