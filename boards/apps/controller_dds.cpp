@@ -68,24 +68,22 @@ class TaskInbox final : public transport::DirectInbox {
 
 std::atomic<bool> g_dds_stop{false};
 std::thread g_dds_thread;
-TaskInbox* g_inbox = nullptr;
 
 }  // namespace
 
 void start_dds_input(int fd, Task& task, const hal::Clock& clock, unsigned domain, const char* sec_dir,
                      const char* sec_who) {
   static TaskInbox inbox(task, clock);
-  g_inbox = &inbox;
   transport::BridgeOptions o;
   o.domain = static_cast<dds_domainid_t>(domain);
   if (sec_dir != nullptr && sec_who != nullptr) o.security = transport::security_from_dir(sec_dir, sec_who);
   o.stop = &g_dds_stop;
   o.inbox = &inbox;
-  g_dds_thread = std::thread([fd, o]() {
+  g_dds_thread = std::thread([fd, o, in = &inbox]() {
     try {
       host::stream::Link link(fd, false, "dds input");
       const transport::BridgeCounts c = transport::run_bridge(link, o);
-      const auto& l = g_inbox->latency();
+      const auto& l = in->latency();
       std::fprintf(stderr, "controller: dds input: clock samples %d, features %llu, commands %llu, invalid %llu, inbox full %llu, "
                    "publishers lost %llu, status %llu\n",
                    c.clock_samples, static_cast<unsigned long long>(c.forwarded),
