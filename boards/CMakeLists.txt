@@ -48,8 +48,10 @@ elseif(LIEACT_BOARD STREQUAL "linux")
   target_link_libraries(lieact_board PUBLIC lieact_board_api PRIVATE lieact::core lieact_strict_warnings)
 endif()
 
-# lieact_board_image(<target>): link <target> as an image for the configured board.
+# lieact_board_image(<target> [MEMORY <file>]): link <target> as an image for the configured
+# board; MEMORY: this image's own memory definitions instead of the board's (e.g. a budget).
 function(lieact_board_image target)
+  cmake_parse_arguments(PARSE_ARGV 1 _img "" "MEMORY" "")
   if(NOT TARGET lieact_board)
     return()
   endif()
@@ -63,12 +65,17 @@ function(lieact_board_image target)
     set_property(GLOBAL APPEND PROPERTY LIEACT_APP_IMAGES ${target})
   endif()
   if(LIEACT_CORTEX_M)
+    set(_memdir ${LIEACT_LINKER_DIR})
+    if(_img_MEMORY)
+      set(_memdir ${LIEACT_LINKER_DIR}/${target})
+      configure_file(${_img_MEMORY} ${_memdir}/lieact_board_memory.ld COPYONLY)
+    endif()
     target_link_options(${target} PRIVATE
       -T${PROJECT_SOURCE_DIR}/linker/cortex-m.ld
-      -L${LIEACT_LINKER_DIR} -L${PROJECT_SOURCE_DIR}/linker
+      -L${_memdir} -L${PROJECT_SOURCE_DIR}/linker
       -Wl,--print-memory-usage -Wl,-Map=$<TARGET_FILE:${target}>.map)
     set_target_properties(${target} PROPERTIES SUFFIX ".elf"
-      LINK_DEPENDS "${PROJECT_SOURCE_DIR}/linker/cortex-m.ld;${PROJECT_SOURCE_DIR}/linker/no_heap.ld;${LIEACT_LINKER_DIR}/lieact_board_memory.ld")
+      LINK_DEPENDS "${PROJECT_SOURCE_DIR}/linker/cortex-m.ld;${PROJECT_SOURCE_DIR}/linker/no_heap.ld;${_memdir}/lieact_board_memory.ld")
     add_custom_command(TARGET ${target} POST_BUILD
       COMMAND ${CMAKE_SIZE} --format=berkeley $<TARGET_FILE:${target}>
       COMMENT "size of ${target} (${LIEACT_BOARD})" VERBATIM)

@@ -37,12 +37,29 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim)
   target_link_libraries(lieact_controller PRIVATE lieact::core lieact::hal lieact::hal_sim lieact_strict_warnings)
   lieact_board_image(lieact_controller)
   # The same control task driving a robot controller over Ethernet (LAN9118 + lwIP + MXT).
+  # lieact_controller_mxt: the production image (no simulator, no test scenario; features on
+  # UART0), built for size with its own template instantiations, linked into its budget
+  # (linker/memory/mps2-an386-mxt.ld) and checked sim-free after the link, which prints its
+  # flash and RAM against the budget (docs/mxt.md, "Production image"). Only the task's
+  # configuration comes from controller_node.hpp, whose includes name the simulator's headers.
+  # lieact_controller_mxt_test: the HIL image (self-fed circle, limit monitor).
   if(TARGET lieact_lwip)
     add_executable(lieact_controller_mxt controller_mps2_mxt.cpp)
-    target_compile_definitions(lieact_controller_mxt PRIVATE NDEBUG)
-    target_link_libraries(lieact_controller_mxt PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_mxt
+    target_compile_definitions(lieact_controller_mxt PRIVATE NDEBUG LIEACT_NO_EXTERN_TEMPLATES)
+    target_compile_options(lieact_controller_mxt PRIVATE -Os)
+    target_include_directories(lieact_controller_mxt PRIVATE $<TARGET_PROPERTY:lieact_hal_sim,INTERFACE_INCLUDE_DIRECTORIES>)
+    target_link_libraries(lieact_controller_mxt PRIVATE lieact::core lieact::hal lieact::hal_mxt lieact::lwip_mxt
+      lieact_strict_warnings)
+    lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an386-mxt.ld)
+    add_custom_command(TARGET lieact_controller_mxt POST_BUILD
+      COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE} -DIMAGE=$<TARGET_FILE:lieact_controller_mxt>
+              -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=4592 -DSTACK_MEASURED_BY=hil_m4f_mxt_production -P ${CMAKE_CURRENT_SOURCE_DIR}/check_production_image.cmake
+      VERBATIM)
+    add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
+    target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)
+    target_link_libraries(lieact_controller_mxt_test PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_mxt
       lieact::lwip lieact_strict_warnings)
-    lieact_board_image(lieact_controller_mxt)
+    lieact_board_image(lieact_controller_mxt_test)
   endif()
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
   add_executable(lieact_controller controller_linux.cpp)

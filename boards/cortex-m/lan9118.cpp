@@ -26,20 +26,20 @@ constexpr std::uint32_t kRxErr = 1u << 15;
 constexpr int kSpin = 100000;  ///< bounded waits (the device answers within a few accesses)
 constexpr std::uint8_t kIrqPriority = 0x60;
 
-Lan9118* g_instance = nullptr;
+Lan9118Driver* g_instance = nullptr;
 }  // namespace
 
-std::uint32_t Lan9118::reg(std::uint32_t off) const noexcept { return cortex_m::reg32(base_ + off); }
-void Lan9118::set(std::uint32_t off, std::uint32_t v) noexcept { cortex_m::reg32(base_ + off) = v; }
+std::uint32_t Lan9118Driver::reg(std::uint32_t off) const noexcept { return cortex_m::reg32(base_ + off); }
+void Lan9118Driver::set(std::uint32_t off, std::uint32_t v) noexcept { cortex_m::reg32(base_ + off) = v; }
 
-bool Lan9118::mac_write(std::uint32_t index, std::uint32_t v) noexcept {
+bool Lan9118Driver::mac_write(std::uint32_t index, std::uint32_t v) noexcept {
   set(kMacCsrData, v);
   set(kMacCsrCmd, kCsrBusy | index);
   for (int k = 0; k < kSpin; ++k)
     if ((reg(kMacCsrCmd) & kCsrBusy) == 0) return true;
   return false;
 }
-bool Lan9118::mac_read(std::uint32_t index, std::uint32_t& v) noexcept {
+bool Lan9118Driver::mac_read(std::uint32_t index, std::uint32_t& v) noexcept {
   set(kMacCsrCmd, kCsrBusy | kCsrRead | index);
   for (int k = 0; k < kSpin; ++k) {
     if ((reg(kMacCsrCmd) & kCsrBusy) == 0) {
@@ -49,7 +49,7 @@ bool Lan9118::mac_read(std::uint32_t index, std::uint32_t& v) noexcept {
   }
   return false;
 }
-bool Lan9118::phy_write(std::uint32_t index, std::uint16_t v) noexcept {
+bool Lan9118Driver::phy_write(std::uint32_t index, std::uint16_t v) noexcept {
   if (!mac_write(kMiiData, v)) return false;
   if (!mac_write(kMiiAcc, (kPhyAddr << 11) | (index << 6) | kMiiWrite | kMiiBusy)) return false;
   for (int k = 0; k < kSpin; ++k) {
@@ -60,9 +60,9 @@ bool Lan9118::phy_write(std::uint32_t index, std::uint16_t v) noexcept {
   return false;
 }
 
-std::uint32_t Lan9118::id_rev() const noexcept { return reg(kIdRev); }
+std::uint32_t Lan9118Driver::id_rev() const noexcept { return reg(kIdRev); }
 
-hal::HalStatus Lan9118::start(const Mac& mac, bool phy_loopback, bool promiscuous) noexcept {
+hal::HalStatus Lan9118Driver::start(const Mac& mac, bool phy_loopback, bool promiscuous) noexcept {
   if (started_) return hal::HalStatus::AlreadyStarted;
   if (reg(kByteTest) != 0x87654321u) return hal::HalStatus::IoError;
   set(kHwCfg, kHwCfgSrst);
@@ -92,7 +92,7 @@ hal::HalStatus Lan9118::start(const Mac& mac, bool phy_loopback, bool promiscuou
   return hal::HalStatus::Ok;
 }
 
-void Lan9118::stop() noexcept {
+void Lan9118Driver::stop() noexcept {
   if (!started_) return;
   cortex_m::nvic_disable(irq_);
   set(kIntEn, 0);
@@ -103,13 +103,13 @@ void Lan9118::stop() noexcept {
   g_instance = nullptr;
 }
 
-void Lan9118::collect_tx_status() noexcept {
+void Lan9118Driver::collect_tx_status() noexcept {
   while (((reg(kTxFifoInf) >> 16) & 0xFFu) != 0) {
     if ((reg(kTxStatus) & kRxErr) != 0) ++tx_errors_;  // bit 15: error summary in both FIFOs
   }
 }
 
-hal::HalStatus Lan9118::send(const std::uint8_t* frame, std::size_t n) noexcept {
+hal::HalStatus Lan9118Driver::send(const std::uint8_t* frame, std::size_t n) noexcept {
   if (!started_) return hal::HalStatus::NotStarted;
   if (frame == nullptr || n < 14 || n > kMaxFrame) return hal::HalStatus::BadArgument;
   collect_tx_status();
@@ -133,7 +133,7 @@ hal::HalStatus Lan9118::send(const std::uint8_t* frame, std::size_t n) noexcept 
   return hal::HalStatus::Ok;
 }
 
-void Lan9118::drain_rx() noexcept {
+void Lan9118Driver::drain_rx() noexcept {
   while (((reg(kRxFifoInf) >> 16) & 0xFFu) != 0) {
     const std::uint32_t status = reg(kRxStatus);
     const std::uint32_t len = (status >> 16) & 0x3FFFu;  // includes the 4-byte FCS
@@ -141,52 +141,55 @@ void Lan9118::drain_rx() noexcept {
     const std::uint32_t tail = rx_tail_.load(std::memory_order_relaxed);
     const std::uint32_t head = rx_head_.load(std::memory_order_acquire);
     const bool bad = (status & kRxErr) != 0 || len < 4 || len - 4 > kMaxFrame;
-    const bool full = tail - head >= kRxSlots;
-    if (bad || full) {
+    const bool oversize = !bad && len - 4 > rx_frame_bytes_;
+    const bool full = tail - head >= rx_slots_;
+    if (bad || oversize || full) {
       for (std::uint32_t w = 0; w < words; ++w) static_cast<void>(reg(kRxData));
       rx_errors_.fetch_add(bad ? 1u : 0u, std::memory_order_relaxed);
-      rx_dropped_.fetch_add(full && !bad ? 1u : 0u, std::memory_order_relaxed);
+      rx_oversize_.fetch_add(oversize ? 1u : 0u, std::memory_order_relaxed);
+      rx_dropped_.fetch_add(full && !bad && !oversize ? 1u : 0u, std::memory_order_relaxed);
       continue;
     }
-    Slot& s = rx_[tail % kRxSlots];
+    std::uint8_t* const data = rx_data_ + (tail % rx_slots_) * rx_frame_bytes_;
     const std::size_t n = len - 4;
     for (std::uint32_t w = 0; w < words; ++w) {
       const std::uint32_t v = reg(kRxData);
       for (std::uint32_t b = 0; b < 4; ++b) {
         const std::size_t at = 4 * w + b;
-        if (at < n) s.data[at] = static_cast<std::uint8_t>(v >> (8 * b));
+        if (at < n) data[at] = static_cast<std::uint8_t>(v >> (8 * b));
       }
     }
-    s.n = n;
+    rx_len_[tail % rx_slots_] = n;
     rx_tail_.store(tail + 1, std::memory_order_release);
     rx_frames_.fetch_add(1, std::memory_order_relaxed);
   }
 }
 
-void Lan9118::on_interrupt() noexcept {
+void Lan9118Driver::on_interrupt() noexcept {
   rx_irqs_.fetch_add(1, std::memory_order_relaxed);
   drain_rx();
   set(kIntSts, kIntRsfl);
 }
 
-hal::HalStatus Lan9118::receive(std::uint8_t* buf, std::size_t cap, std::size_t& n_out) noexcept {
+hal::HalStatus Lan9118Driver::receive(std::uint8_t* buf, std::size_t cap, std::size_t& n_out) noexcept {
   n_out = 0;
   if (!started_) return hal::HalStatus::NotStarted;
   const std::uint32_t head = rx_head_.load(std::memory_order_relaxed);
   if (rx_tail_.load(std::memory_order_acquire) == head) return hal::HalStatus::WouldBlock;
-  const Slot& s = rx_[head % kRxSlots];
+  const std::uint8_t* const data = rx_data_ + (head % rx_slots_) * rx_frame_bytes_;
+  const std::size_t n = rx_len_[head % rx_slots_];
   hal::HalStatus r = hal::HalStatus::Ok;
-  if (s.n > cap || buf == nullptr) {
+  if (n > cap || buf == nullptr) {
     r = hal::HalStatus::Overflow;
   } else {
-    for (std::size_t k = 0; k < s.n; ++k) buf[k] = s.data[k];
-    n_out = s.n;
+    for (std::size_t k = 0; k < n; ++k) buf[k] = data[k];
+    n_out = n;
   }
   rx_head_.store(head + 1, std::memory_order_release);
   return r;
 }
 
-Lan9118Counters Lan9118::counters() const noexcept {
+Lan9118Counters Lan9118Driver::counters() const noexcept {
   Lan9118Counters c;
   c.tx_frames = tx_frames_;
   c.tx_errors = tx_errors_;
@@ -195,6 +198,7 @@ Lan9118Counters Lan9118::counters() const noexcept {
   c.rx_errors = rx_errors_.load(std::memory_order_relaxed);
   c.rx_dropped = rx_dropped_.load(std::memory_order_relaxed);
   c.rx_irqs = rx_irqs_.load(std::memory_order_relaxed);
+  c.rx_oversize = rx_oversize_.load(std::memory_order_relaxed);
   return c;
 }
 

@@ -16,20 +16,23 @@ if(NOT EXISTS ${LIEACT_LWIP_SOURCE_DIR}/src/core/udp.c)
   return()
 endif()
 set(_l ${LIEACT_LWIP_SOURCE_DIR}/src)
-add_library(lieact_lwip STATIC EXCLUDE_FROM_ALL
+set(_lwip_c
   ${_l}/core/init.c ${_l}/core/def.c ${_l}/core/inet_chksum.c ${_l}/core/ip.c ${_l}/core/mem.c
   ${_l}/core/memp.c ${_l}/core/netif.c ${_l}/core/pbuf.c ${_l}/core/udp.c ${_l}/core/timeouts.c
   ${_l}/core/ipv4/etharp.c ${_l}/core/ipv4/icmp.c ${_l}/core/ipv4/ip4.c ${_l}/core/ipv4/ip4_addr.c
-  ${_l}/netif/ethernet.c
-  src/lwip_stack.cpp)
-add_library(lieact::lwip ALIAS lieact_lwip)
-target_include_directories(lieact_lwip SYSTEM PUBLIC ${_l}/include ${CMAKE_CURRENT_SOURCE_DIR}/port)
-target_include_directories(lieact_lwip PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(lieact_lwip PUBLIC lieact::hal)
+  ${_l}/netif/ethernet.c)
 # Third-party C: its own warning level; lieact's glue (C++) with the strict set.
-set_source_files_properties(${_l}/core/init.c ${_l}/core/def.c ${_l}/core/inet_chksum.c ${_l}/core/ip.c ${_l}/core/mem.c
-  ${_l}/core/memp.c ${_l}/core/netif.c ${_l}/core/pbuf.c ${_l}/core/udp.c ${_l}/core/timeouts.c
-  ${_l}/core/ipv4/etharp.c ${_l}/core/ipv4/icmp.c ${_l}/core/ipv4/ip4.c ${_l}/core/ipv4/ip4_addr.c
-  ${_l}/netif/ethernet.c PROPERTIES COMPILE_OPTIONS "-Wall;-Wno-address;-Werror")
+set_source_files_properties(${_lwip_c} PROPERTIES COMPILE_OPTIONS "-Wall;-Wno-address;-Werror")
 set_source_files_properties(src/lwip_stack.cpp PROPERTIES COMPILE_OPTIONS
   "-Wall;-Wextra;-Wshadow;-Wconversion;-Wsign-conversion;-Wdouble-promotion;-Werror")
+# lieact::lwip: the general pool sizes (port/lwipopts.h); lieact::lwip_mxt: the production MXT
+# image's, sized from its traffic and built for size (-Os).
+foreach(_v lwip lwip_mxt)
+  add_library(lieact_${_v} STATIC EXCLUDE_FROM_ALL ${_lwip_c} src/lwip_stack.cpp)
+  add_library(lieact::${_v} ALIAS lieact_${_v})
+  target_include_directories(lieact_${_v} SYSTEM PUBLIC ${_l}/include ${CMAKE_CURRENT_SOURCE_DIR}/port)
+  target_include_directories(lieact_${_v} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(lieact_${_v} PUBLIC lieact::hal)
+endforeach()
+target_compile_definitions(lieact_lwip_mxt PUBLIC LIEACT_LWIP_PROFILE_MXT)
+target_compile_options(lieact_lwip_mxt PRIVATE -Os)

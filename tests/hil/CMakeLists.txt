@@ -157,28 +157,53 @@ if(LIEACT_HOST_NATIVE AND TARGET lieact_gripper_sim AND TARGET lieact_gripper_hi
     PASS_REGULAR_EXPRESSION "CAN HIL result 0" LABELS hil)
 endif()
 
-# The M4F image driving the simulator over its emulated LAN9118 + lwIP, in a network namespace
-# the test creates (tests/hil/run-mxt-m4f.sh; skipped, with the reason printed, where network
-# namespaces cannot be created). The simulator comes from the host preset's build.
-if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller_mxt)
+# The M4F images driving the simulator over their emulated LAN9118 + lwIP, in a network
+# namespace the test creates (tests/hil/run-mxt-m4f.sh; skipped, with the reason printed, where
+# network namespaces cannot be created). The simulator and lieact_stream come from the host
+# preset's build. QEMU runs on the host clock here (the simulator keeps real time, so -icount
+# cannot be used), and the late-cycle stop is raised (overrun_stop=1000000): on the shared CI
+# host a descheduled QEMU makes cycles late (docs/hil.md, "MXT runs on the M4F").
+if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller_mxt_test)
   set(LIEACT_HOST_TOOLS_DIR "${PROJECT_SOURCE_DIR}/build/host/host" CACHE PATH
       "Directory of the host preset's tools (lieact_hil drives the board image)")
+  set(_m4f_mxt ${CMAKE_CURRENT_SOURCE_DIR}/run-mxt-m4f.sh ${LIEACT_HOST_TOOLS_DIR}/lieact_mxt_sim ${LIEACT_QEMU_RUN})
+  set(_m4f_env "LIEACT_MXT_M4F_ARGS=overrun_stop=1000000")
+  # The production image (no simulator inside): lieact_stream's scenario on UART0, about 12 s.
+  add_test(NAME hil_m4f_mxt_production
+    COMMAND ${_m4f_mxt} $<TARGET_FILE:lieact_controller_mxt> ${CMAKE_BINARY_DIR}/reports/hil-m4f-mxt-production 1100 stream)
+  set_tests_properties(hil_m4f_mxt_production PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+                       PASS_REGULAR_EXPRESSION "run-mxt-m4f: PASS"
+                       ENVIRONMENT "${_m4f_env};LIEACT_MXT_STREAM=${LIEACT_HOST_TOOLS_DIR}/lieact_stream")
+  # The HIL image (self-fed circle, limit monitor): the run, then the fault runs of the Linux
+  # controller (tests/hil/CMakeLists.txt above), 500 cycles (3.6 s) each, about 7 s of wall
+  # time per run with QEMU's start and the ping: name, expected end, simulator fault options.
   add_test(NAME hil_m4f_mxt
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-mxt-m4f.sh ${LIEACT_HOST_TOOLS_DIR}/lieact_mxt_sim ${LIEACT_QEMU_RUN}
-            $<TARGET_FILE:lieact_controller_mxt> ${CMAKE_BINARY_DIR}/reports/hil-m4f-mxt 700)
+    COMMAND ${_m4f_mxt} $<TARGET_FILE:lieact_controller_mxt_test> ${CMAKE_BINARY_DIR}/reports/hil-m4f-mxt 700)
   set_tests_properties(hil_m4f_mxt PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
-                       PASS_REGULAR_EXPRESSION "run-mxt-m4f: PASS")
-  # Two fault runs of the board: a burst of N + 1 lost replies, and a move the controller refuses.
-  foreach(_f "drop_burst_4|lost|--drop-burst,4@300" "refused|refused|--speed-scale,0.02")
+                       PASS_REGULAR_EXPRESSION "run-mxt-m4f: PASS" ENVIRONMENT "${_m4f_env}")
+  set(_m4f_faults
+    "drop_1pct|continue|--drop,0.01"
+    "drop_10pct|drops|--drop,0.10"
+    "drop_burst_2|continue|--drop-burst,2@300"
+    "drop_burst_4|lost|--drop-burst,4@300"
+    "delay_1_cycle|continue|--delay-cycles,1"
+    "delay_3_cycles|lost|--delay-cycles,3"
+    "late_25ms|lost|--late-us,25000"
+    "duplicate|continue|--duplicate,0.2"
+    "reorder|continue|--reorder,0.1"
+    "corrupt|continue|--corrupt,0.05"
+    "killed|killed|--exit-after,300"
+    "silent|lost|--silent-after,300"
+    "refused|refused|--speed-scale,0.02")
+  foreach(_f ${_m4f_faults})
     string(REPLACE "|" ";" _parts "${_f}")
     list(GET _parts 0 _name)
     list(GET _parts 1 _expect)
     list(GET _parts 2 _opts)
     string(REPLACE "," ";" _opts "${_opts}")
     add_test(NAME hil_m4f_mxt_${_name}
-      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-mxt-m4f.sh ${LIEACT_HOST_TOOLS_DIR}/lieact_mxt_sim ${LIEACT_QEMU_RUN}
-              $<TARGET_FILE:lieact_controller_mxt> ${CMAKE_BINARY_DIR}/reports/hil-m4f-mxt-${_name} 500 ${_expect} ${_opts})
-    set_tests_properties(hil_m4f_mxt_${_name} PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
-                         PASS_REGULAR_EXPRESSION "run-mxt-m4f: PASS")
+      COMMAND ${_m4f_mxt} $<TARGET_FILE:lieact_controller_mxt_test> ${CMAKE_BINARY_DIR}/reports/hil-m4f-mxt-${_name} 500 ${_expect} ${_opts})
+    set_tests_properties(hil_m4f_mxt_${_name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE SKIP_RETURN_CODE 77 LABELS mxt
+                         PASS_REGULAR_EXPRESSION "run-mxt-m4f: PASS" ENVIRONMENT "${_m4f_env}")
   endforeach()
 endif()

@@ -9,13 +9,42 @@
 # Checks: the board answers ping (ARP + ICMP echo through lwIP); every datagram the board sent
 # is in the simulator's log; the controller's limit monitor passed; then by <expect>:
 # "continue" (default: no lost link, no fault, no refused move, the end command), "lost" (the
-# task in fault, the link declared lost), "refused" (drive fault with the controller's error
-# code 0x0002xxxx). Exit 77 (CTest skip) with the reason printed when network namespaces
-# cannot be created here.
+# task in fault, the link declared lost), "drops" (continue or lost, whichever the longest run
+# of replies the simulator's log shows dropped calls for: 3 or more in a row must be declared
+# lost, shorter runs must not), "killed" (the simulator exits mid-motion: the task in fault,
+# the link declared lost; its log ends early, so neither the end command nor every datagram
+# is in it), "refused" (drive fault with the controller's error code 0x0002xxxx), "stream" (the production image lieact_controller_mxt: LIEACT_MXT_STREAM
+# names lieact_stream, which plays tests/hil/data/mxt-m4f-production.scn (moving, jumping and
+# reversing targets, rejected input, stop, reset) into the board's UART0 over a unix socket:
+# the stream completes, the task accepted the commands, rejected the bad input and ends
+# without a fault, no lost link; the simulator saw the arm move, refused no move and logged
+# no step beyond the per-cycle limit nor a command outside the joint range: its checks stand
+# in for the limit monitor the production image does not carry).
+# Exit 77 (CTest skip) with the reason printed when network namespaces cannot be created here.
+# QEMU keeps the host's time: when the shared host deschedules it, replies miss their deadline
+# and the link can be lost without a fault injected. A failed run in which the simulator saw a
+# datagram more than 3 periods off its period, or the board started a cycle more than a whole
+# period late (jitter max; the image's cycle takes 0.3-1 ms, so only a stopped emulator does
+# that), says so and is run again, at most 3 times in all.
 set -uo pipefail
+if [ -z "${LIEACT_MXT_M4F_ATTEMPT:-}" ]; then
+  for attempt in 1 2 3; do
+    out=$(LIEACT_MXT_M4F_ATTEMPT=$attempt "$0" "$@" 2>&1); rc=$?
+    echo "$out"
+    [ $rc -ne 0 ] && echo "$out" | grep -q "run-mxt-m4f: host stall" && [ $attempt -lt 3 ] && { echo "run-mxt-m4f: attempt $attempt inconclusive, again"; continue; }
+    exit $rc
+  done
+fi
 sim=$1 run=$2 image=$3 dir=$4 cycles=${5:-700} expect=${6:-continue}
 shift $(( $# < 6 ? $# : 6 ))
-fail() { echo "run-mxt-m4f: FAIL: $*"; exit 1; }
+fail() {
+  echo "run-mxt-m4f: FAIL: $*"
+  gap=$(awk '/^period_abs_error_us:/ { print int($NF) }' "$dir/m4f-sim.txt" 2>/dev/null)
+  late=$(awk '/^jitter_ns: / { print $(NF-2) } /^jitter_ns_max: / { print $2 }' "$dir/m4f-controller.txt" 2>/dev/null | head -n1)
+  if [ -n "$gap" ] && [ "$gap" -gt 21330 ]; then echo "run-mxt-m4f: host stall: the simulator saw a datagram ${gap} us off its period"
+  elif [ -n "$late" ] && [ "$late" -gt 7110000 ]; then echo "run-mxt-m4f: host stall: the board started a cycle ${late} ns late"; fi
+  exit 1
+}
 mkdir -p "$dir"
 ns=lieact-mxt-$$
 if ! ip netns add "$ns" 2> "$dir/netns.err"; then
@@ -33,8 +62,17 @@ in_ns "$sim" --bind 10.0.0.1 --port 10000 --allow-non-loopback --log "$dir/m4f-s
 sim_pid=$!
 sleep 0.2
 kill -0 "$sim_pid" 2>/dev/null || { cat "$dir/m4f-sim.txt"; fail "the simulator did not start"; }
-LIEACT_QEMU_NIC="tap,ifname=tap0,script=no,downscript=no,model=lan9118" LIEACT_QEMU_TIMEOUT=120 \
-  in_ns "$run" mps2-an386 "$image" "cycles=$cycles" ip=10.0.0.2 robot=10.0.0.1:10000 overrun_stop=1000000 \
+uart=()
+if [ "$expect" = stream ]; then
+  rm -f "$dir/uart.sock"
+  "${LIEACT_MXT_STREAM:?LIEACT_MXT_STREAM: the lieact_stream binary}" --link "unix-listen:$dir/uart.sock" --insecure-v1 \
+    --scenario "$(dirname "$0")/data/mxt-m4f-production.scn" --sync 4 > "$dir/m4f-stream.txt" 2>&1 &
+  stream_pid=$!
+  for i in $(seq 50); do [ -S "$dir/uart.sock" ] && break; sleep 0.05; done
+  uart=(LIEACT_QEMU_UART="unix:$dir/uart.sock")
+fi
+env "${uart[@]}" LIEACT_QEMU_NIC="tap,ifname=tap0,script=no,downscript=no,model=lan9118" LIEACT_QEMU_TIMEOUT=120 \
+  ip netns exec "$ns" "$run" mps2-an386 "$image" "cycles=$cycles" ip=10.0.0.2 robot=10.0.0.1:10000 ${LIEACT_MXT_M4F_ARGS:-} \
   > "$dir/m4f-controller.txt" 2>&1 &
 qemu_pid=$!
 sleep 1.0
@@ -43,12 +81,19 @@ ping_rc=$?
 wait "$qemu_pid"; crc=$?
 for i in $(seq 30); do kill -0 "$sim_pid" 2>/dev/null || break; sleep 0.1; done
 kill "$sim_pid" 2>/dev/null; wait "$sim_pid" 2>/dev/null
+stream_rc=0
+if [ "$expect" = stream ]; then wait "$stream_pid"; stream_rc=$?; cat "$dir/m4f-stream.txt"; fi
 cat "$dir/ping.txt" "$dir/m4f-controller.txt" "$dir/m4f-sim.txt"
 [ $ping_rc -eq 0 ] || fail "the board did not answer ping"
 [ $crc -eq 0 ] || fail "the controller image exited $crc"
 c="$dir/m4f-controller.txt"
-grep -q "controller: limits respected" "$c" || fail "the controller's limit monitor"
-grep -q "^datagrams: .* end 1," "$dir/m4f-sim.txt" || fail "no end command"
+if [ "$expect" != stream ]; then grep -q "controller: limits respected" "$c" || fail "the controller's limit monitor"; fi
+if [ "$expect" = drops ]; then
+  run=$(awk -F, 'NR > 1 { if ($6 == "dropped") { r++; if (r > m) m = r } else r = 0 } END { print m + 0 }' "$dir/m4f-sim.csv")
+  echo "run-mxt-m4f: longest run of dropped replies: $run"
+  if [ "$run" -ge 3 ]; then expect=lost; else expect=continue; fi
+fi
+if [ "$expect" != killed ]; then grep -q "^datagrams: .* end 1," "$dir/m4f-sim.txt" || fail "no end command"; fi
 lost=$(grep -m1 '^mxt_lost_events: ' "$c" | awk '{print $2}')
 code=$(grep -m1 '^mxt_fault_code: ' "$c" | awk '{print $2}')
 state=$(grep -m1 '^state: ' "$c")
@@ -64,6 +109,26 @@ lost)
   [ "$lost" -ge 1 ] || fail "the link was never declared lost"
   grep -q "^refused: 0 " "$dir/m4f-sim.txt" || fail "the simulator refused a move"
   ;;
+killed)
+  [[ "$state" == "state: fault (lost feedback)"* ]] || fail "expected a lost-feedback fault, $state"
+  [ "$lost" -ge 1 ] || fail "the link was never declared lost"
+  ;;
+stream)
+  [ $stream_rc -eq 0 ] || fail "lieact_stream exited $stream_rc"
+  state=$(grep -m1 '^controller: state ' "$c")
+  # The defined end: the command-link deadman's stop (500 ms after the stream's last frame at
+  # 6.5 s; the run lasts about 7.8 s of controller time).
+  [[ "$state" == "controller: state protective stop (link lost)" ]] || fail "expected the deadman's stop after the stream, $state"
+  num() { grep -m1 "^$1: " "$2" | awk '{print $2}'; }
+  [ "$(num commands_accepted "$c")" -ge 6 ] || fail "expected the 6 relative targets and the reset accepted"
+  [ "$(num stop_requests "$c")" -ge 1 ] && [ "$(num reset_requests "$c")" -ge 1 ] || fail "stop or reset not seen"
+  [ "$(num rejected_task "$c")" -ge 1 ] || fail "the feature outside the workspace was not rejected"
+  awk '/^max_step_ratio:/ { if ($2 <= 0.05 || $2 > 1.0) exit 1 }' "$dir/m4f-sim.txt" || fail "the arm did not move, or stepped beyond the per-cycle limit"
+  awk '/^min_margin_rad:/ { if ($2 <= 0) exit 1 }' "$dir/m4f-sim.txt" || fail "a command outside the joint range"
+  [ "$lost" = 0 ] || fail "the link was declared lost"
+  [ "$code" = 0 ] || fail "a fault: code $code"
+  grep -q "^refused: 0 " "$dir/m4f-sim.txt" || fail "the simulator refused a move"
+  ;;
 refused)
   [[ "$state" == "state: fault (drive fault)"* ]] || fail "expected a drive fault, $state"
   [ $(( code >> 16 )) = 2 ] || fail "expected a controller error reply code, $code"
@@ -72,5 +137,7 @@ refused)
 esac
 sent=$(grep -m1 '^mxt_sent: ' "$c" | awk '{print $2}')
 logged=$(( $(wc -l < "$dir/m4f-sim.csv") - 1 ))
-[ "$sent" = "$logged" ] || fail "the board sent $sent datagrams, the simulator logged $logged"
+if [ "$expect" != killed ]; then
+  [ "$sent" = "$logged" ] || fail "the board sent $sent datagrams, the simulator logged $logged"
+fi
 echo "run-mxt-m4f: PASS ($expect)"

@@ -26,17 +26,42 @@
 #define IP_REASSEMBLY 0
 #define IP_FRAG 0
 #define ARP_QUEUEING 1
-#define ARP_TABLE_SIZE 4
 
 #define MEM_LIBC_MALLOC 0
 #define MEMP_MEM_MALLOC 0
 #define MEM_ALIGNMENT 4
+
+#if defined(LIEACT_LWIP_PROFILE_MXT)
+/* The production MXT image (lieact::lwip_mxt, docs/mxt.md "Production image"): sized from its
+   traffic. Every frame is one of: an MXT datagram, 196 B + UDP 8 + IPv4 20 + Ethernet 14 =
+   238 B, one per cycle each way; ARP (42 B); ICMP echo (a default ping: 98 B). The NIC ring
+   already drops frames above 256 B.
+   - Received frames enter lwIP one at a time in Stack::poll() and are done with before the
+     next: UDP copies into the socket's ring and frees, an echo request is turned into its
+     reply in place and freed after sending. 3 pool buffers of 256 B: one in use, two spare.
+   - The heap holds outgoing packets: a datagram (238 B + pbuf header, about 260 B) lives from
+     udp_sendto() until the NIC took it, unless its peer's address is being resolved: then
+     ARP queues it (at most MEMP_NUM_ARP_QUEUE = 3, one per cycle until the reply, which on a
+     LAN comes within the cycle). 3 queued + 1 in flight + an ARP reply < 1200 B: 1536 B.
+   - Two ARP entries: the robot controller and the station that pings the board.
+   - One UDP pcb (the MXT socket); REF/ROM pbufs only for ARP-queued packets. */
+#define ARP_TABLE_SIZE 2
+#define MEM_SIZE 1536
+#define MEMP_NUM_PBUF 3
+#define MEMP_NUM_UDP_PCB 1
+#define MEMP_NUM_ARP_QUEUE 3
+#define PBUF_POOL_SIZE 3
+#define PBUF_POOL_BUFSIZE 256
+#else
+/* The general profile (lieact::lwip: the board tests with full-size frames, the HIL image). */
+#define ARP_TABLE_SIZE 4
 #define MEM_SIZE 6144
 #define MEMP_NUM_PBUF 8
 #define MEMP_NUM_UDP_PCB 2
 #define MEMP_NUM_ARP_QUEUE 4
 #define PBUF_POOL_SIZE 8
 #define PBUF_POOL_BUFSIZE 1536
+#endif
 
 #define LWIP_STATS 0
 #define LWIP_NETIF_STATUS_CALLBACK 0

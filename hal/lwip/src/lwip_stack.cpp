@@ -30,12 +30,12 @@ extern "C" u32_t sys_now(void) {
 
 namespace lieact::hal::lwip {
 
-signed char Stack::netif_init(struct netif* n) noexcept {
-  auto* self = static_cast<Stack*>(n->state);
+signed char StackBase::netif_init(struct netif* n) noexcept {
+  auto* self = static_cast<StackBase*>(n->state);
   n->name[0] = 'e';
   n->name[1] = 'n';
   n->output = etharp_output;
-  n->linkoutput = &Stack::link_output;
+  n->linkoutput = &StackBase::link_output;
   n->mtu = 1500;
   n->hwaddr_len = 6;
   for (std::size_t k = 0; k < 6; ++k) n->hwaddr[k] = self->cfg_.mac[k];
@@ -43,11 +43,11 @@ signed char Stack::netif_init(struct netif* n) noexcept {
   return ERR_OK;
 }
 
-signed char Stack::link_output(struct netif* n, struct pbuf* p) noexcept {
-  auto* self = static_cast<Stack*>(n->state);
-  if (p->tot_len > self->frame_.size()) return ERR_BUF;
-  const u16_t len = pbuf_copy_partial(p, self->frame_.data(), p->tot_len, 0);
-  if (self->dev_->send_frame(self->frame_.data(), len) != HalStatus::Ok) {
+signed char StackBase::link_output(struct netif* n, struct pbuf* p) noexcept {
+  auto* self = static_cast<StackBase*>(n->state);
+  if (p->tot_len > self->frame_bytes_) return ERR_BUF;
+  const u16_t len = pbuf_copy_partial(p, self->frame_, p->tot_len, 0);
+  if (self->dev_->send_frame(self->frame_, len) != HalStatus::Ok) {
     ++self->counters_.out_busy;
     return ERR_IF;
   }
@@ -55,7 +55,7 @@ signed char Stack::link_output(struct netif* n, struct pbuf* p) noexcept {
   return ERR_OK;
 }
 
-HalStatus Stack::start(const NetConfig& c, FrameDevice& dev, const Clock& clock) noexcept {
+HalStatus StackBase::start(const NetConfig& c, FrameDevice& dev, const Clock& clock) noexcept {
   if (started_) return HalStatus::AlreadyStarted;
   if (c.address == 0) return HalStatus::BadArgument;
   cfg_ = c;
@@ -63,7 +63,7 @@ HalStatus Stack::start(const NetConfig& c, FrameDevice& dev, const Clock& clock)
   g_clock = &clock;
   lwip_init();
   const ip4_addr_t ip = to_ip(c.address), mask = to_ip(c.netmask), gw = to_ip(c.gateway);
-  if (netif_add(&g_netif, &ip, &mask, &gw, this, &Stack::netif_init, ethernet_input) == nullptr) return HalStatus::IoError;
+  if (netif_add(&g_netif, &ip, &mask, &gw, this, &StackBase::netif_init, ethernet_input) == nullptr) return HalStatus::IoError;
   netif_set_default(&g_netif);
   netif_set_up(&g_netif);
   netif_set_link_up(&g_netif);
@@ -71,17 +71,17 @@ HalStatus Stack::start(const NetConfig& c, FrameDevice& dev, const Clock& clock)
   return HalStatus::Ok;
 }
 
-void Stack::poll() noexcept {
+void StackBase::poll() noexcept {
   if (!started_) return;
   for (int k = 0; k < kFramesPerPoll; ++k) {
     std::size_t n = 0;
-    if (dev_->receive_frame(frame_.data(), frame_.size(), n) != HalStatus::Ok) break;
+    if (dev_->receive_frame(frame_, frame_bytes_, n) != HalStatus::Ok) break;
     struct pbuf* p = pbuf_alloc(PBUF_RAW, static_cast<u16_t>(n), PBUF_POOL);
     if (p == nullptr) {
       ++counters_.in_no_pbuf;
       continue;
     }
-    static_cast<void>(pbuf_take(p, frame_.data(), static_cast<u16_t>(n)));
+    static_cast<void>(pbuf_take(p, frame_, static_cast<u16_t>(n)));
     ++counters_.frames_in;
     if (g_netif.input(p, &g_netif) != ERR_OK) pbuf_free(p);
   }
@@ -90,27 +90,28 @@ void Stack::poll() noexcept {
 
 namespace {
 void on_udp(void* arg, struct udp_pcb*, struct pbuf* p, const ip_addr_t* addr, u16_t port) {
-  static_cast<UdpSocket*>(arg)->deliver(p, lwip_ntohl(ip_2_ip4(addr)->addr), port);
+  static_cast<UdpSocketBase*>(arg)->deliver(p, lwip_ntohl(ip_2_ip4(addr)->addr), port);
 }
 }  // namespace
 
-void UdpSocket::deliver(struct pbuf* p, std::uint32_t from_addr, std::uint16_t from_port) noexcept {
-  if (size_ == kDepth) {
+void UdpSocketBase::deliver(struct pbuf* p, std::uint32_t from_addr, std::uint16_t from_port) noexcept {
+  if (size_ == depth_) {
     ++rx_dropped_;
   } else {
-    Slot& s = q_[(head_ + size_) % kDepth];
+    const std::size_t k = (head_ + size_) % depth_;
+    SlotInfo& s = info_[k];
     s.from = Endpoint{from_addr, from_port};
-    if (p->tot_len > kSlotBytes) {
-      s.n = kSlotBytes + 1;
+    if (p->tot_len > slot_bytes_) {
+      s.n = slot_bytes_ + 1;
     } else {
-      s.n = pbuf_copy_partial(p, s.data.data(), p->tot_len, 0);
+      s.n = pbuf_copy_partial(p, data_ + k * slot_bytes_, p->tot_len, 0);
     }
     ++size_;
   }
   pbuf_free(p);
 }
 
-HalStatus UdpSocket::open(const Endpoint& local) noexcept {
+HalStatus UdpSocketBase::open(const Endpoint& local) noexcept {
   if (pcb_ != nullptr) return HalStatus::AlreadyStarted;
   if (!stack_.started()) return HalStatus::IoError;
   pcb_ = udp_new();
@@ -127,14 +128,14 @@ HalStatus UdpSocket::open(const Endpoint& local) noexcept {
   return HalStatus::Ok;
 }
 
-void UdpSocket::close() noexcept {
+void UdpSocketBase::close() noexcept {
   if (pcb_ != nullptr) udp_remove(pcb_);
   pcb_ = nullptr;
   local_ = Endpoint{};
   head_ = size_ = 0;
 }
 
-HalStatus UdpSocket::send_to(const Endpoint& peer, const std::uint8_t* data, std::size_t n) noexcept {
+HalStatus UdpSocketBase::send_to(const Endpoint& peer, const std::uint8_t* data, std::size_t n) noexcept {
   if (pcb_ == nullptr) return HalStatus::NotStarted;
   if (n == 0 || n > kMaxDatagram || data == nullptr || peer.port == 0) return HalStatus::BadArgument;
   struct pbuf* p = pbuf_alloc(PBUF_TRANSPORT, static_cast<u16_t>(n), PBUF_RAM);
@@ -148,17 +149,18 @@ HalStatus UdpSocket::send_to(const Endpoint& peer, const std::uint8_t* data, std
   return e == ERR_MEM ? HalStatus::WouldBlock : HalStatus::IoError;
 }
 
-HalStatus UdpSocket::receive(std::uint8_t* buf, std::size_t cap, std::size_t& n_out, Endpoint& from_out) noexcept {
+HalStatus UdpSocketBase::receive(std::uint8_t* buf, std::size_t cap, std::size_t& n_out, Endpoint& from_out) noexcept {
   n_out = 0;
   if (pcb_ == nullptr) return HalStatus::NotStarted;
   if (size_ == 0) stack_.poll();
   if (size_ == 0) return HalStatus::WouldBlock;
-  const Slot& s = q_[head_];
-  head_ = (head_ + 1) % kDepth;
+  const SlotInfo& s = info_[head_];
+  const std::uint8_t* const d = data_ + head_ * slot_bytes_;
+  head_ = (head_ + 1) % depth_;
   --size_;
   from_out = s.from;
-  if (s.n > kSlotBytes || s.n > cap) return HalStatus::Overflow;
-  for (std::size_t k = 0; k < s.n; ++k) buf[k] = s.data[k];
+  if (s.n > slot_bytes_ || s.n > cap) return HalStatus::Overflow;
+  for (std::size_t k = 0; k < s.n; ++k) buf[k] = d[k];
   n_out = s.n;
   return HalStatus::Ok;
 }

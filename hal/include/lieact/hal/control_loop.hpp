@@ -31,7 +31,8 @@ struct ControlLoopErrors {
 /// deadline; run_cycle() does one cycle at once; wait_next() waits for the next period boundary
 /// (absolute deadlines, so there is no drift; a cycle later than one whole period skips the
 /// missed boundaries and counts them). The task's inbox is fed from another context.
-template <typename S, int N, std::size_t C = 16>
+/// Stats: the histogram of the two timing measures (a smaller one on a small image).
+template <typename S, int N, std::size_t C = 16, class Stats = control::TimingStats<>>
 class ControlLoop {
  public:
   using Task = control::ControlTask<S, N, C>;
@@ -125,9 +126,9 @@ class ControlLoop {
   }
 
   /// Execution time of run_cycle() (overrun threshold = the task's cycle budget).
-  const control::TimingStats<>& execution() const noexcept { return exec_; }
+  const Stats& execution() const noexcept { return exec_; }
   /// Start time minus the deadline (overrun threshold = the task's late tolerance).
-  const control::TimingStats<>& jitter() const noexcept { return jitter_; }
+  const Stats& jitter() const noexcept { return jitter_; }
   const ControlLoopErrors& errors() const noexcept { return errors_; }
   std::uint64_t cycles() const noexcept { return cycles_; }
   TimeNs deadline() const noexcept { return deadline_; }
@@ -149,8 +150,8 @@ class ControlLoop {
   RobotArm<S, N>& arm_;
   Gripper& gripper_;
   Task& task_;
-  control::TimingStats<> exec_;
-  control::TimingStats<> jitter_;
+  Stats exec_;
+  Stats jitter_;
   ControlLoopErrors errors_{};
   JointFeedback<S, N> last_{};
   bool have_sample_ = false;

@@ -13,7 +13,10 @@
 /// - Receive is interrupt driven: the RX-status-level interrupt (INT_STS.RSFL) moves every
 ///   complete frame from the device FIFOs into a ring of RxSlots frames (the ISR is the only
 ///   producer, receive() in the task the only consumer). A frame that finds the ring full, a
-///   frame with the error bit, or one longer than kMaxFrame, is read out and dropped (counted).
+///   frame with the error bit, or one longer than kMaxFrame, is read out and dropped (counted);
+///   so is one longer than the ring's slots (rx_oversize). The ring is the image's choice:
+///   BasicLan9118<Slots, FrameBytes> (Lan9118 = 8 full-size frames, 12 KiB; the production MXT
+///   image keeps 4 slots of 256 bytes, its traffic being 238-byte MXT frames, ARP and pings).
 ///   The 4-byte FCS the device stores after each frame is not returned.
 /// - Transmit is direct: send() writes the TX commands and the frame into the TX data FIFO when
 ///   it has room (else WouldBlock) and collects the TX status words of earlier frames.
@@ -34,20 +37,20 @@ namespace lieact::board {
 struct Lan9118Counters {
   std::uint32_t tx_frames = 0, tx_errors = 0, tx_full = 0;
   std::uint32_t rx_frames = 0, rx_errors = 0, rx_dropped = 0, rx_irqs = 0;
+  std::uint32_t rx_oversize = 0;  ///< longer than the ring's slots (dropped)
 };
 
 inline constexpr std::uintptr_t kLan9118Base = 0x40200000u;
 inline constexpr unsigned kLan9118Irq = 13u;
 
-class Lan9118 {
+/// The driver over a receive ring it does not own (see BasicLan9118).
+class Lan9118Driver {
  public:
   static constexpr std::size_t kMaxFrame = 1514;  ///< without FCS
-  static constexpr std::size_t kRxSlots = 8;
   using Mac = std::array<std::uint8_t, 6>;
 
-  explicit Lan9118(std::uintptr_t base = kLan9118Base, unsigned irq = kLan9118Irq) noexcept : base_(base), irq_(irq) {}
-  Lan9118(const Lan9118&) = delete;
-  Lan9118& operator=(const Lan9118&) = delete;
+  Lan9118Driver(const Lan9118Driver&) = delete;
+  Lan9118Driver& operator=(const Lan9118Driver&) = delete;
 
   /// Ok; AlreadyStarted; IoError when the device does not answer (BYTE_TEST, reset timeout).
   hal::HalStatus start(const Mac& mac, bool phy_loopback = false, bool promiscuous = false) noexcept;
@@ -76,19 +79,50 @@ class Lan9118 {
   void drain_rx() noexcept;
   void collect_tx_status() noexcept;
 
-  struct Slot {
-    std::array<std::uint8_t, kMaxFrame> data{};
-    std::size_t n = 0;
-  };
   std::uintptr_t base_;
   unsigned irq_;
   bool started_ = false;
   Mac mac_{};
-  std::array<Slot, kRxSlots> rx_{};
+  std::uint8_t* rx_data_;   ///< rx_slots_ frames of rx_frame_bytes_ each
+  std::size_t* rx_len_;     ///< their lengths
+  std::uint32_t rx_slots_;
+  std::size_t rx_frame_bytes_;
   std::atomic<std::uint32_t> rx_head_{0};  ///< consumer index (task)
   std::atomic<std::uint32_t> rx_tail_{0};  ///< producer index (ISR)
-  std::atomic<std::uint32_t> rx_frames_{0}, rx_errors_{0}, rx_dropped_{0}, rx_irqs_{0};
+  std::atomic<std::uint32_t> rx_frames_{0}, rx_errors_{0}, rx_dropped_{0}, rx_irqs_{0}, rx_oversize_{0};
   std::uint32_t tx_frames_ = 0, tx_errors_ = 0, tx_full_ = 0, tx_tag_ = 0;
+
+ protected:
+  Lan9118Driver(std::uint8_t* rx_data, std::size_t* rx_len, std::uint32_t rx_slots, std::size_t rx_frame_bytes,
+                std::uintptr_t base, unsigned irq) noexcept
+      : base_(base), irq_(irq), rx_data_(rx_data), rx_len_(rx_len), rx_slots_(rx_slots), rx_frame_bytes_(rx_frame_bytes) {}
+  ~Lan9118Driver() = default;
 };
+
+namespace detail {
+template <std::size_t Slots, std::size_t FrameBytes>
+struct Lan9118Ring {
+  std::array<std::array<std::uint8_t, FrameBytes>, Slots> data{};
+  std::array<std::size_t, Slots> len{};
+};
+}  // namespace detail
+
+/// The driver with its receive ring: RxSlots frames of up to RxFrameBytes (<= kMaxFrame). The
+/// ring is the first base, so it exists before the driver takes its address.
+template <std::size_t RxSlots, std::size_t RxFrameBytes>
+class BasicLan9118 final : private detail::Lan9118Ring<RxSlots, RxFrameBytes>, public Lan9118Driver {
+  static_assert(RxSlots >= 1 && RxFrameBytes >= 60 && RxFrameBytes <= kMaxFrame, "ring of at least one minimum frame");
+  using Ring = detail::Lan9118Ring<RxSlots, RxFrameBytes>;
+
+ public:
+  static constexpr std::size_t kRxSlots = RxSlots;
+  static constexpr std::size_t kRxFrameBytes = RxFrameBytes;
+  explicit BasicLan9118(std::uintptr_t base = kLan9118Base, unsigned irq = kLan9118Irq) noexcept
+      : Ring(), Lan9118Driver(Ring::data[0].data(), Ring::len.data(), static_cast<std::uint32_t>(RxSlots), RxFrameBytes,
+                              base, irq) {}
+};
+
+/// Eight full-size frames (the board tests, the HIL image).
+using Lan9118 = BasicLan9118<8, Lan9118Driver::kMaxFrame>;
 
 }  // namespace lieact::board

@@ -43,9 +43,14 @@ struct StackCounters {
   std::uint32_t frames_in = 0, frames_out = 0, out_busy = 0, in_no_pbuf = 0;
 };
 
-class Stack {
+/// The stack over a frame buffer it does not own (BasicStack<FrameBytes> owns one): received
+/// frames pass through it into lwIP's pool, sent ones out of lwIP's buffers to the device; a
+/// frame larger than the buffer is not received (the device says Overflow) nor sent (ERR_BUF).
+class StackBase {
  public:
   static constexpr int kFramesPerPoll = 16;
+  StackBase(const StackBase&) = delete;
+  StackBase& operator=(const StackBase&) = delete;
   /// One stack per image (lwIP keeps global state). start(): Ok; AlreadyStarted; BadArgument.
   HalStatus start(const NetConfig& c, FrameDevice& dev, const Clock& clock) noexcept;
   /// Takes up to kFramesPerPoll received frames into lwIP (ARP, ICMP echo, UDP delivery) and
@@ -59,25 +64,48 @@ class Stack {
   static signed char link_output(struct netif* n, struct pbuf* p) noexcept;
   static signed char netif_init(struct netif* n) noexcept;
 
+ protected:
+  StackBase(std::uint8_t* frame, std::size_t frame_bytes) noexcept : frame_(frame), frame_bytes_(frame_bytes) {}
+  ~StackBase() = default;
+
  private:
   bool started_ = false;
   NetConfig cfg_{};
   FrameDevice* dev_ = nullptr;
   StackCounters counters_{};
-  std::array<std::uint8_t, 1514> frame_{};
+  std::uint8_t* frame_;
+  std::size_t frame_bytes_;
 };
 
-/// DatagramSocket over a udp_pcb of a started Stack. Received datagrams wait in a ring of
-/// Depth slots of up to SlotBytes bytes (larger ones: Overflow, counted); send_to copies into
-/// an lwIP buffer and sends at once (the first datagram to a new peer waits for its ARP reply
-/// inside lwIP).
-class UdpSocket final : public DatagramSocket {
+namespace detail {
+template <std::size_t Bytes>
+struct FrameBuffer {
+  std::array<std::uint8_t, Bytes> frame{};
+};
+}  // namespace detail
+
+/// The stack with its frame buffer of FrameBytes (the buffer is the first base, so it exists
+/// before the stack takes its address).
+template <std::size_t FrameBytes>
+class BasicStack final : private detail::FrameBuffer<FrameBytes>, public StackBase {
+  static_assert(FrameBytes >= 60 && FrameBytes <= 1514, "an Ethernet frame without FCS");
+
  public:
-  static constexpr std::size_t kDepth = 4;
-  static constexpr std::size_t kSlotBytes = kMaxDatagram;
-  explicit UdpSocket(Stack& s) noexcept : stack_(s) {}
-  UdpSocket(const UdpSocket&) = delete;
-  UdpSocket& operator=(const UdpSocket&) = delete;
+  static constexpr std::size_t kFrameBytes = FrameBytes;
+  BasicStack() noexcept : detail::FrameBuffer<FrameBytes>(), StackBase(detail::FrameBuffer<FrameBytes>::frame.data(), FrameBytes) {}
+};
+
+/// Full-size frames (the board tests, the HIL image).
+using Stack = BasicStack<1514>;
+
+/// DatagramSocket over a udp_pcb of a started Stack. Received datagrams wait in a ring of
+/// slots it does not own (BasicUdpSocket<Depth, SlotBytes> owns one; larger datagrams:
+/// Overflow, counted); send_to copies into an lwIP buffer and sends at once (the first
+/// datagram to a new peer waits for its ARP reply inside lwIP).
+class UdpSocketBase : public DatagramSocket {
+ public:
+  UdpSocketBase(const UdpSocketBase&) = delete;
+  UdpSocketBase& operator=(const UdpSocketBase&) = delete;
 
   HalStatus open(const Endpoint& local) noexcept override;
   void close() noexcept override;
@@ -92,18 +120,51 @@ class UdpSocket final : public DatagramSocket {
   // lwIP receive callback (internal).
   void deliver(struct pbuf* p, std::uint32_t from_addr, std::uint16_t from_port) noexcept;
 
- private:
-  struct Slot {
-    std::array<std::uint8_t, kSlotBytes> data{};
-    std::size_t n = 0;  ///< kSlotBytes + 1: the datagram was larger (Overflow)
+ public:
+  struct SlotInfo {  ///< one received datagram's length and sender
+    std::size_t n = 0;  ///< slot_bytes + 1: the datagram was larger (Overflow)
     Endpoint from{};
   };
-  Stack& stack_;
+
+ protected:
+  UdpSocketBase(StackBase& s, std::uint8_t* data, SlotInfo* info, std::size_t depth, std::size_t slot_bytes) noexcept
+      : stack_(s), data_(data), info_(info), depth_(depth), slot_bytes_(slot_bytes) {}
+  ~UdpSocketBase() = default;
+
+ private:
+  StackBase& stack_;
+  std::uint8_t* data_;  ///< depth_ slots of slot_bytes_
+  SlotInfo* info_;
+  std::size_t depth_, slot_bytes_;
   struct udp_pcb* pcb_ = nullptr;
   Endpoint local_{};
-  std::array<Slot, kDepth> q_{};
   std::size_t head_ = 0, size_ = 0;
   std::uint32_t rx_dropped_ = 0, tx_errors_ = 0;
 };
+
+namespace detail {
+template <std::size_t Depth, std::size_t SlotBytes, class Info>
+struct UdpRing {
+  std::array<std::array<std::uint8_t, SlotBytes>, Depth> data{};
+  std::array<Info, Depth> info{};
+};
+}  // namespace detail
+
+/// The socket with its receive ring: Depth datagrams of up to SlotBytes. The ring is the first
+/// base, so it exists before the socket takes its address.
+template <std::size_t Depth, std::size_t SlotBytes>
+class BasicUdpSocket final : private detail::UdpRing<Depth, SlotBytes, UdpSocketBase::SlotInfo>, public UdpSocketBase {
+  static_assert(Depth >= 1 && SlotBytes >= 1 && SlotBytes <= DatagramSocket::kMaxDatagram, "a ring of datagrams");
+  using Ring = detail::UdpRing<Depth, SlotBytes, UdpSocketBase::SlotInfo>;
+
+ public:
+  static constexpr std::size_t kDepth = Depth;
+  static constexpr std::size_t kSlotBytes = SlotBytes;
+  explicit BasicUdpSocket(StackBase& s) noexcept
+      : Ring(), UdpSocketBase(s, Ring::data[0].data(), Ring::info.data(), Depth, SlotBytes) {}
+};
+
+/// Four datagrams of any size (the board tests, the HIL image).
+using UdpSocket = BasicUdpSocket<4, DatagramSocket::kMaxDatagram>;
 
 }  // namespace lieact::hal::lwip

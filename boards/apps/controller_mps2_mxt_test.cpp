@@ -1,0 +1,81 @@
+// The HIL image of the MPS2 AN386 board driving a robot controller over Ethernet: the LAN9118
+// driver, lwIP (NO_SYS, static pools; answers ARP and ICMP echo, so the board can be pinged
+// first) and the MXT backend, with the control task feeding itself a circle (no host link) and
+// watching its own set-points against the model's limits (ControllerNode of controller_node.hpp:
+// test code, hence a separate image; the production image is controller_mps2_mxt.cpp).
+// Arguments on the semihosting command line: ip=, mask=, robot= (mxt_board.hpp), cycles=<n>
+// (default 1400), period_us=<p> (7110), overrun_stop=<n> (consecutive overruns before the
+// late-cycle stop, default 3). Run it with QEMU's -nic tap,...,model=lan9118
+// (LIEACT_QEMU_NIC, boards/cortex-m/qemu-run.sh). Prints the controller's report and the MXT
+// and network counters; exit 0 when the limits were respected.
+#include "controller_node.hpp"
+#include "mxt_board.hpp"
+
+#include <lieact/board/apb_timer_clock.hpp>
+#include <lieact/board/mps2.hpp>
+#include <lieact/board/systick_clock.hpp>
+
+#include <new>
+
+namespace {
+
+namespace board = lieact::board;
+namespace mb = lieact::app::mxt_board;
+using lieact::hal::HalStatus;
+using MxtArm = lieact::hal::mxt::MxtArm<lieact::app::Scalar, lieact::app::kJoints>;
+
+board::ApbTimerClock g_clock(board::mps2::kTimer0Base, board::mps2::kSysClkHz);
+board::SysTickClock g_wakeup(LIEACT_BOARD_CPU_HZ, 1000u);
+board::Lan9118 g_nic;
+mb::Lan9118Device<board::Lan9118> g_dev(g_nic);
+lieact::hal::lwip::Stack g_stack;
+lieact::hal::lwip::UdpSocket g_sock(g_stack);
+lieact::app::NullPort g_port;
+alignas(MxtArm) unsigned char g_arm_storage[sizeof(MxtArm)];
+alignas(lieact::app::ControllerNode) unsigned char g_node_storage[sizeof(lieact::app::ControllerNode)];
+
+}  // namespace
+
+int main() {
+  mb::paint_stack();
+  char cmd[160];
+  if (lieact_board_cmdline(cmd, sizeof cmd) < 0) cmd[0] = '\0';
+  lieact::app::NodeOptions opt;
+  opt.period_ns = static_cast<lieact::TimeNs>(board::cmdline_u32(cmd, "period_us=", 7110u)) * 1000;
+  const std::uint32_t cycles = board::cmdline_u32(cmd, "cycles=", 1400u);
+  opt.self_feed = true;
+  opt.overrun_stop_count = board::cmdline_u32(cmd, "overrun_stop=", 3u);
+  const mb::NetSettings net = mb::net_settings(cmd);
+  if (g_wakeup.start() != HalStatus::Ok || g_clock.start() != HalStatus::Ok) {
+    board::write("controller: clock did not start\n");
+    lieact_board_exit(2);
+  }
+  if (g_nic.start(net.net.mac) != HalStatus::Ok || g_stack.start(net.net, g_dev, g_clock) != HalStatus::Ok) {
+    board::write("controller: Ethernet (LAN9118) did not start\n");
+    lieact_board_exit(2);
+  }
+  auto* arm = new (g_arm_storage)
+      MxtArm(g_sock, g_clock, mb::arm_config<lieact::app::Scalar, lieact::app::kJoints>(net.robot, opt.period_ns));
+  auto* node = new (g_node_storage) lieact::app::ControllerNode(g_clock, g_port, opt, arm);
+  // Answer ARP and ping for a moment before the robot session starts.
+  const lieact::TimeNs warm = g_clock.now() + 300'000'000;
+  while (g_clock.now() < warm) {
+    g_stack.poll();
+    static_cast<void>(g_wakeup.wait_until(g_clock.now() + 1'000'000));
+  }
+  if (!node->start()) {
+    static_cast<void>(node->report());
+    lieact_board_exit(3);
+  }
+  board::write("controller: ready (MXT over Ethernet)\n");
+  for (std::uint32_t i = 0; i < cycles; ++i) {
+    node->cycle();
+    g_stack.poll();  // ARP and ping between the cycles too
+    static_cast<void>(node->wait_next());
+  }
+  node->stop();
+  for (int k = 0; k < 5; ++k) g_stack.poll();  // the end command goes out
+  const int bad = node->report();
+  mb::print_counters(*arm, g_stack, g_nic);
+  lieact_board_exit(bad == 0 ? 0 : 1);
+}
