@@ -11,12 +11,19 @@
 // 3. QEMU (optional): instructions per control cycle of the Cortex-M4F controller image under
 //    -icount shift=0 (1 instruction = 1 ns of guest time), its UART on a unix socket, fed with
 //    a moving target; read from the image's "exec_ns:" report line.
+// 4. The MXT cycle (optional, --mxt-sim and --mxt-controller): the Linux controller
+//    (lieact_controller --link none --robot mxt:127.0.0.1:<port>, self-fed) drives
+//    lieact_mxt_sim over loopback for --mxt-cycles cycles; the period error of the datagrams as
+//    the simulator received them (its CSV log's interval_us column minus the period) and the
+//    round-trip time as the controller measured it (datagram sent -> its reply received, the
+//    controller's mxt_rtt_us line).
 // Writes timing.md and SVG histograms with --out. Reports numbers only: no pass/fail on wall
 // clock; the exit status is non-zero only on tool errors.
 //
 //   lieact_timing [--period-us <us>]... [--cycles <n>] [--out <dir>] [--priority <1..99>]
 //                 [--cpu <n>] [--no-cyclictest] [--cyclictest <path>]
 //                 [--m4f-image <elf> --qemu-run <qemu-run.sh> [--m4f-cycles <n>]]
+//                 [--mxt-sim <lieact_mxt_sim> --mxt-controller <lieact_controller> [--mxt-cycles <n>]]
 #include <lieact/host/tool_main.hpp>
 #include "../../boards/apps/controller_node.hpp"
 
@@ -43,6 +50,7 @@
 #include <unistd.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -100,6 +108,8 @@ struct Options {
   std::string cyclictest_path = "cyclictest";
   std::string m4f_image, qemu_run;
   std::uint32_t m4f_cycles = 700;
+  std::string mxt_sim, mxt_controller;
+  std::uint32_t mxt_cycles = 1400;
   double radius_m = 0.03;   ///< target circle radius
   double rev_s = 4.0;       ///< seconds per revolution
 };
@@ -128,6 +138,9 @@ Options parse(int argc, char** argv) {
       else if (a == "--m4f-image") o.m4f_image = next();
       else if (a == "--qemu-run") o.qemu_run = next();
       else if (a == "--m4f-cycles") o.m4f_cycles = static_cast<std::uint32_t>(std::stoul(next()));
+      else if (a == "--mxt-sim") o.mxt_sim = next();
+      else if (a == "--mxt-controller") o.mxt_controller = next();
+      else if (a == "--mxt-cycles") o.mxt_cycles = static_cast<std::uint32_t>(std::stoul(next()));
       else if (a == "--help" || a == "-h") {
         std::printf("see the file comment of host/tools/lieact_timing.cpp and docs/timing.md\n");
         std::exit(0);
@@ -143,6 +156,8 @@ Options parse(int argc, char** argv) {
   if (o.priority < 1 || o.priority > 99) die("--priority must be in 1..99");
   if (!o.m4f_image.empty() && o.qemu_run.empty()) die("--m4f-image needs --qemu-run");
   if (o.m4f_cycles < 50) die("--m4f-cycles must be >= 50");
+  if (o.mxt_sim.empty() != o.mxt_controller.empty()) die("--mxt-sim and --mxt-controller go together");
+  if (o.mxt_cycles < 20) die("--mxt-cycles must be >= 20");
   return o;
 }
 
@@ -477,6 +492,119 @@ QemuRun run_qemu(const Options& o) {
 }
 
 // ------------------------------------------------------------------------------------------
+// 4. The MXT cycle: the Linux controller against lieact_mxt_sim over loopback
+
+struct MxtRun {
+  bool ran = false;
+  std::string note;
+  rep::Percentiles period_err;  ///< |interval - period| of the datagrams at the simulator, us
+  double signed_mean_us = 0;    ///< mean of interval - period (a drift shows here)
+  double rtt_n = 0, rtt_p50 = 0, rtt_p99 = 0, rtt_max = 0;  ///< us, the controller's mxt_rtt_us
+  std::string rtt_line, sim_line, state_line;
+  std::uint64_t datagrams = 0;
+};
+
+/// The values after " n ", " p50 ", " p99 ", " max " of a "key: ..." line; false when missing.
+bool parse_rtt_line(const std::string& out, const std::string& key, double v[4], std::string& line) {
+  const auto at = out.find(key + ": n ");
+  if (at == std::string::npos) return false;
+  line = out.substr(at, out.find('\n', at) - at);
+  const char* names[4] = {" n ", " p50 ", " p99 ", " max "};
+  for (int i = 0; i < 4; ++i) {
+    const auto k = line.find(names[i]);
+    if (k == std::string::npos) return false;
+    v[i] = std::strtod(line.c_str() + k + std::strlen(names[i]), nullptr);
+  }
+  return true;
+}
+
+/// interval_us between consecutive move datagrams (command 1), from the simulator's CSV log:
+/// the null handshake and the end command are not on the period.
+std::vector<double> mxt_intervals_us(const std::string& csv) {
+  std::ifstream f(csv);
+  std::string line;
+  std::vector<double> v;
+  if (!std::getline(f, line)) return v;
+  int col = -1, cmd = -1, k = 0;
+  std::stringstream hs(line);
+  for (std::string h; std::getline(hs, h, ','); ++k) {
+    if (h == "interval_us") col = k;
+    if (h == "command") cmd = k;
+  }
+  if (col < 0 || cmd < 0) return v;
+  bool prev_move = false;
+  while (std::getline(f, line)) {
+    std::stringstream ls(line);
+    std::vector<std::string> cells;
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    if (static_cast<int>(cells.size()) <= std::max(col, cmd)) continue;
+    const bool move = cells[static_cast<std::size_t>(cmd)] == "1";
+    if (move && prev_move) v.push_back(std::strtod(cells[static_cast<std::size_t>(col)].c_str(), nullptr));
+    prev_move = move;
+  }
+  return v;
+}
+
+MxtRun run_mxt(const Options& o, const std::string& work) {
+  MxtRun r;
+  if (o.mxt_sim.empty()) {
+    r.note = "skipped: no --mxt-sim / --mxt-controller given";
+    return r;
+  }
+  const std::string csv = work + "/mxt-sim.csv";
+  const double period_us = 7110.0;
+  for (int attempt = 0; attempt < 5 && !r.ran; ++attempt) {
+    const int port = 20000 + static_cast<int>((::getpid() * 7 + attempt * 131) % 30000);
+    std::optional<lieact::host::ChildProcess> sim, ctl;
+    try {
+      sim.emplace(std::vector<std::string>{o.mxt_sim, "--port", std::to_string(port), "--log", csv, "--seed", "20261223"},
+                  std::vector<std::string>{});
+      ::usleep(200000);
+      if (sim->exited()) continue;  // the port was taken: another one
+      ctl.emplace(std::vector<std::string>{o.mxt_controller, "--link", "none", "--robot",
+                                           "mxt:127.0.0.1:" + std::to_string(port), "cycles=" + std::to_string(o.mxt_cycles)},
+                  std::vector<std::string>{});
+    } catch (const std::exception& e) {
+      die(e.what());
+    }
+    const int crc = ctl->wait(static_cast<TimeNs>(o.mxt_cycles) * 7'110'000 * 4 + 20 * kS);
+    const int src = sim->wait(5 * kS);  // the session ends with the controller's end command
+    const std::string out = ctl->output(), sout = sim->output();
+    double v[4];
+    if (!parse_rtt_line(out, "mxt_rtt_us", v, r.rtt_line)) {
+      r.note = "the controller printed no mxt_rtt_us line (exit " + std::to_string(crc) + ", simulator " +
+               std::to_string(src) + ")";
+      std::cerr << out << sout;
+      return r;
+    }
+    r.rtt_n = v[0];
+    r.rtt_p50 = v[1];
+    r.rtt_p99 = v[2];
+    r.rtt_max = v[3];
+    parse_rtt_line(sout, "period_abs_error_us", v, r.sim_line);
+    const auto st = out.find("\nstate: ");
+    if (st != std::string::npos) r.state_line = out.substr(st + 1, out.find('\n', st + 1) - st - 1);
+    const std::vector<double> iv = mxt_intervals_us(csv);
+    r.datagrams = iv.size();
+    std::vector<double> err;
+    double sum = 0;
+    for (double x : iv) {
+      err.push_back(std::fabs(x - period_us));
+      sum += x - period_us;
+    }
+    if (err.empty()) {
+      r.note = "the simulator's log " + csv + " has no intervals";
+      return r;
+    }
+    r.period_err = rep::percentiles(err);
+    r.signed_mean_us = sum / static_cast<double>(err.size());
+    r.ran = true;
+  }
+  if (!r.ran && r.note.empty()) r.note = "the simulator did not start on any of 5 ports";
+  return r;
+}
+
+// ------------------------------------------------------------------------------------------
 // Report
 
 std::string svg_of(const std::string& title, const std::vector<double>& v, const rep::Percentiles& p) {
@@ -535,6 +663,17 @@ static int tool_main(int argc, char** argv) {
                 q.p50, q.p99, q.p999, q.max, q.n, q.features_accepted);
   else
     std::printf("  QEMU: %s\n", q.note.c_str());
+
+  if (!o.mxt_sim.empty()) std::printf("lieact_timing: the MXT cycle, %u cycles against lieact_mxt_sim ...\n", o.mxt_cycles);
+  std::fflush(stdout);
+  const MxtRun mx = run_mxt(o, work);
+  if (mx.ran)
+    std::printf("  mxt: period error n %zu p50 %.1f p99 %.1f max %.1f us (simulator's log) | round trip n %.0f p50 %.1f "
+                "p99 %.1f max %.1f us (controller)\n",
+                mx.period_err.n, mx.period_err.p50, mx.period_err.p99, mx.period_err.max, mx.rtt_n, mx.rtt_p50, mx.rtt_p99,
+                mx.rtt_max);
+  else
+    std::printf("  mxt: %s\n", mx.note.c_str());
 
   if (dir.empty()) return 0;
 
@@ -615,6 +754,25 @@ static int tool_main(int argc, char** argv) {
        << q.output << "```\n\n</details>\n";
   } else {
     md << q.note << ".\n";
+  }
+  md << "\n## The MXT cycle (Linux controller and lieact_mxt_sim over loopback)\n\n";
+  if (mx.ran) {
+    md << "`" << o.mxt_controller << " --link none --robot mxt:127.0.0.1:<port> cycles=" << o.mxt_cycles
+       << "` (self-fed circle) against `lieact_mxt_sim` (no faults), " << mx.datagrams
+       << " intervals between consecutive moves. Period error: |interval between two move datagrams at the "
+          "simulator - 7110 us|, from the "
+          "simulator's CSV log (its receive stamps; the mean of the signed error is "
+       << fmt("%.2f", mx.signed_mean_us)
+       << " us). Round trip: from the controller handing a datagram to its socket to the reply's arrival in its "
+          "socket, measured by the controller (`mxt_rtt_us`).\n\n"
+       << "| quantity | n | p50 | p99 | max |\n|---|---:|---:|---:|---:|\n"
+       << "| datagram period error, us | " << mx.period_err.n << " | " << fmt("%.1f", mx.period_err.p50) << " | "
+       << fmt("%.1f", mx.period_err.p99) << " | " << fmt("%.1f", mx.period_err.max) << " |\n"
+       << "| round-trip time, us | " << fmt("%.0f", mx.rtt_n) << " | " << fmt("%.1f", mx.rtt_p50) << " | "
+       << fmt("%.1f", mx.rtt_p99) << " | " << fmt("%.1f", mx.rtt_max) << " |\n\n"
+       << "Controller: `" << mx.state_line << "`, `" << mx.rtt_line << "`; simulator: `" << mx.sim_line << "`.\n";
+  } else {
+    md << mx.note << ".\n";
   }
   md << "\n## Histograms\n\n(log-scaled counts)\n\n";
   for (const auto& r : runs) {

@@ -2,7 +2,8 @@
 # The timing and jitter report (docs/timing.md): builds lieact_timing (host preset) and the
 # Cortex-M4F controller image (cortex-m4f preset), runs the control cycle at 1 ms and 7.11 ms
 # (the MXT cycle) for [cycles] cycles each (default 5000) with the cyclictest baseline, and the
-# image under QEMU -icount shift=0 for instructions per cycle. Writes build/reports/timing/.
+# image under QEMU -icount shift=0 for instructions per cycle, and the MXT cycle (the Linux
+# controller against lieact_mxt_sim over loopback, 1400 cycles). Writes build/reports/timing/.
 # Numbers are reported, never asserted: exit non-zero only when a build or the tool fails.
 #   tests/bench/run-timing.sh [cycles]
 set -euo pipefail
@@ -12,7 +13,7 @@ out=build/reports/timing
 jobs=${LIEACT_JOBS:-2}
 
 cmake --preset host >/dev/null
-cmake --build build/host --target lieact_timing -j"$jobs"
+cmake --build build/host --target lieact_timing lieact_controller lieact_mxt_sim -j"$jobs"
 m4f=()
 if command -v arm-none-eabi-gcc >/dev/null 2>&1 && command -v qemu-system-arm >/dev/null 2>&1; then
   cmake --preset cortex-m4f >/dev/null
@@ -23,4 +24,5 @@ else
 fi
 rm -rf "$out"
 mkdir -p "$out"
-build/host/host/lieact_timing --period-us 1000 --period-us 7110 --cycles "$cycles" --out "$out" "${m4f[@]}"
+build/host/host/lieact_timing --period-us 1000 --period-us 7110 --cycles "$cycles" --out "$out" "${m4f[@]}" \
+  --mxt-sim build/host/host/lieact_mxt_sim --mxt-controller build/host/boards/lieact_controller
