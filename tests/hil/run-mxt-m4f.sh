@@ -4,8 +4,9 @@
 # -nic tap on it, the board at 10.0.0.2, the simulator bound to 10.0.0.1:10000.
 #   run-mxt-m4f.sh <sim> <qemu-run.sh> <lieact_controller_mxt.elf> <report dir> [cycles
 #                  [expect [simulator fault options...]]]
-# QEMU's timing follows its (shared, loaded) host, so the image runs with the late-cycle stop
-# raised (overrun_stop=): overruns are counted and printed, not acted on.
+# LIEACT_MXT_M4F_ARGS: more words for the image's command line; the CTests pass
+# overrun_stop=1000000 there: QEMU's timing follows its (shared, loaded) host, so the late-cycle
+# stop is raised (overruns are counted and printed, not acted on; docs/hil.md).
 # Checks: the board answers ping (ARP + ICMP echo through lwIP); every datagram the board sent
 # is in the simulator's log; the controller's limit monitor passed; then by <expect>:
 # "continue" (default: no lost link, no fault, no refused move, the end command), "lost" (the
@@ -13,11 +14,11 @@
 # of replies the simulator's log shows dropped calls for: 3 or more in a row must be declared
 # lost, shorter runs must not), "killed" (the simulator exits mid-motion: the task in fault,
 # the link declared lost; its log ends early, so neither the end command nor every datagram
-# is in it), "refused" (drive fault with the controller's error code 0x0002xxxx), "stream" (the production image lieact_controller_mxt: LIEACT_MXT_STREAM
-# names lieact_stream, which plays tests/hil/data/mxt-m4f-production.scn (moving, jumping and
+# is in it), "refused" (drive fault with the controller's error code 0x0002xxxx), "stream"
+# (the production image lieact_controller_mxt: LIEACT_MXT_STREAM names lieact_stream, which plays tests/hil/data/mxt-m4f-production.scn (moving, jumping and
 # reversing targets, rejected input, stop, reset) into the board's UART0 over a unix socket:
-# the stream completes, the task accepted the commands, rejected the bad input and ends
-# without a fault, no lost link; the simulator saw the arm move, refused no move and logged
+# the stream completes, the task accepted the commands, rejected the bad input and ends in the
+# deadman's protective stop once the stream is over, no lost link; the simulator saw the arm move, refused no move and logged
 # no step beyond the per-cycle limit nor a command outside the joint range: its checks stand
 # in for the limit monitor the production image does not carry).
 # Exit 77 (CTest skip) with the reason printed when network namespaces cannot be created here.
