@@ -40,7 +40,7 @@ elseif(LIEACT_CORTEX_M)
   set_tests_properties(bench_lie_target_smoke PROPERTIES PASS_REGULAR_EXPRESSION "SE3 exp")
 endif()
 
-foreach(_module kinematics motion servo)
+foreach(_module kinematics motion servo control)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${_module}.cmake OPTIONAL)
 endforeach()
 include(${CMAKE_CURRENT_SOURCE_DIR}/session.cmake)
