@@ -44,6 +44,13 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim)
       lieact::lwip lieact_strict_warnings)
     lieact_board_image(lieact_controller_mxt)
   endif()
+elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim)
+  # The Cortex-M3 (no FPU): the same application on the fixed-point task, arm and monitor
+  # (controller_node_fixed.hpp); no_float_in_app_images checks the image.
+  add_executable(lieact_controller controller_mps2.cpp)
+  target_compile_definitions(lieact_controller PRIVATE NDEBUG LIEACT_CONTROLLER_FIXED)
+  target_link_libraries(lieact_controller PRIVATE lieact::core lieact::hal lieact::hal_sim lieact_strict_warnings)
+  lieact_board_image(lieact_controller)
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
   add_executable(lieact_controller controller_linux.cpp)
   target_compile_definitions(lieact_controller PRIVATE NDEBUG)

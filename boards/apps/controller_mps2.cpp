@@ -5,7 +5,15 @@
 // target on a circle, for instruction counts under -icount), deadman_ms=<t> (command-link deadman,
 // default 500; 0 = off). Prints "controller: ready" once the stream may
 // start, and the report at the end; exit 0 when the limits were respected.
+// With LIEACT_CONTROLLER_FIXED (the MPS2 AN385 image, Cortex-M3 without FPU) the node is the
+// fixed-point one (controller_node_fixed.hpp): the same options, stream and report.
+#ifdef LIEACT_CONTROLLER_FIXED
+#include "controller_node_fixed.hpp"
+using Node = lieact::app::FixedControllerNode;
+#else
 #include "controller_node.hpp"
+using Node = lieact::app::ControllerNode;
+#endif
 
 #include <lieact/board/apb_timer_clock.hpp>
 #include <lieact/board/cmsdk_uart.hpp>
@@ -29,7 +37,7 @@ board::ApbTimerClock g_clock(board::mps2::kTimer0Base, board::mps2::kSysClkHz);
 board::SysTickClock g_wakeup(LIEACT_BOARD_CPU_HZ, 1000u);
 board::CmsdkUart<2048, 4096> g_uart({board::mps2::kUart[0].base, board::mps2::kUart[0].rx_irq,
                                      board::mps2::kUart[0].tx_irq, 0, board::mps2::kSysClkHz});
-alignas(lieact::app::ControllerNode) unsigned char g_node_storage[sizeof(lieact::app::ControllerNode)];
+alignas(Node) unsigned char g_node_storage[sizeof(Node)];
 
 }  // namespace
 
@@ -48,7 +56,7 @@ int main() {
     board::write("controller: clock or UART did not start\n");
     lieact_board_exit(2);
   }
-  auto* node = new (g_node_storage) lieact::app::ControllerNode(g_clock, g_uart, opt);
+  auto* node = new (g_node_storage) Node(g_clock, g_uart, opt);
   if (!node->start()) {
     static_cast<void>(node->report());
     lieact_board_exit(3);

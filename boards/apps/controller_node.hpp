@@ -7,6 +7,7 @@
 // end. Allocation-free; the board supplies the clock, the stream and the loop.
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <lieact/board/board.hpp>
 #include <lieact/control/control.hpp>
 #include <lieact/hal/control_loop.hpp>
@@ -124,8 +125,10 @@ class NullPort final : public hal::SerialPort {
   bool on_ = false;
 };
 
-inline control::ControlConfig<Scalar, kJoints> controller_config(const NodeOptions& o) noexcept {
-  control::ControlConfig<Scalar, kJoints> c = control::default_config(models::rv6s<Scalar>(), o.period_ns);
+/// The node's settings on a task configuration of any scalar (the float node below, the
+/// fixed-point node of controller_node_fixed.hpp).
+template <class Config>
+void apply_node_options(Config& c, const NodeOptions& o) noexcept {
   // Features may be stamped up to 150 ms before they arrive (host pipeline + link); later
   // ones are stale. The watchdog allows for the servo latency plus a few cycles.
   c.freshness = FreshnessWindow{150'000'000, 20'000'000};
@@ -133,7 +136,7 @@ inline control::ControlConfig<Scalar, kJoints> controller_config(const NodeOptio
   c.command_timeout_ns = o.command_timeout_ns;
   // Servo lag (one cycle latency plus tau 4 ms) at the joint velocity limits stays below
   // 0.1 rad; 0.2 rad apart is a following error.
-  c.following_error = Scalar(0.2);
+  c.following_error = lieact::detail::lit<std::remove_cvref_t<decltype(c.following_error)>>(0.2);
   // The board's own cycle budget: a cycle longer than half the period counts as an overrun.
   c.cycle_budget_ns = o.period_ns / 2;
   c.late_tolerance_ns = o.period_ns / 2;
@@ -142,7 +145,13 @@ inline control::ControlConfig<Scalar, kJoints> controller_config(const NodeOptio
   // servo's joint filter, whatever the Cartesian limits ask (docs/control.md, "Joint limits
   // that always hold"); the Cartesian limits are the model's own (1 m/s, 2 m/s^2, 20 m/s^3;
   // 1.5 rad/s, 3 rad/s^2, 30 rad/s^3): what a user of the arm would set (docs/hil.md).
+  // (The fixed task has no joint filter: its per-cycle rescale keeps the same limits.)
   c.joint_filter = true;
+}
+
+inline control::ControlConfig<Scalar, kJoints> controller_config(const NodeOptions& o) noexcept {
+  control::ControlConfig<Scalar, kJoints> c = control::default_config(models::rv6s<Scalar>(), o.period_ns);
+  apply_node_options(c, o);
   return c;
 }
 

@@ -160,6 +160,53 @@ LIEACT_TEST(hal_sim_arm_models_random_jumps) {
   }
 }
 
+/// The fixed-point arm (LieFixed positions, the law in Q40, alpha by integer code; its qdd_max
+/// is Q28, which saturates the RV-6S wrist's 11.5
+/// rad/s^2 at 8): alpha within 1e-9 of 1 - exp(-dt / tau) for lags from 0 to 20 periods,
+/// random_jumps' invariants with the acceleration limits, and without them (lag, latency,
+/// velocity clamp) positions within 2e-7 rad of double on the same random jumps.
+LIEACT_TEST(hal_sim_arm_fixed_matches_double) {
+  using Q = LieFixed;
+  for (const TimeNs tau : {TimeNs{0}, TimeNs{100'000}, TimeNs{1'000'000}, TimeNs{4'000'000}, TimeNs{20'000'000}, TimeNs{142'200'000}}) {
+    const double want = tau == 0 ? 1.0 : 1.0 - std::exp(-7.11e-3 / (static_cast<double>(tau) * 1e-9));
+    const double got = static_cast<double>(SimArm<Q, 6>::lag_alpha(7'110'000, tau));
+    LIEACT_CHECK_NEAR(got, want, 1e-9);
+  }
+  const TimeNs dt = 7'110'000;
+  auto cq = SimArmConfig<Q, 6>::from_model(models::rv6s<Q>(), dt);
+  cq.tau_ns = 4'000'000;
+  cq.latency_cycles = 1;
+  auto cd = SimArmConfig<double, 6>::from_model(models::rv6s<double>(), dt);
+  cd.tau_s = 0.004;
+  cd.latency_cycles = 1;
+  random_jumps<Q, 6>(cq, 4, cases(20000, 2000));
+  // Against double: without acceleration limits (the braking law and the acceleration clamp
+  // are bang-bang: a decision taken one cycle apart moves a joint by up to a dt^2 until the
+  // lag closes it; random_jumps above checks the limits of that law).
+  cq.qdd_max.setZero();
+  cd.qdd_max.setZero();
+  SimArm<Q, 6> aq(cq);
+  SimArm<double, 6> ad(cd);
+  LIEACT_CHECK(aq.start() == HalStatus::Ok);
+  LIEACT_CHECK(ad.start() == HalStatus::Ok);
+  auto rng = test::rng_for(5);
+  Eigen::Matrix<double, 6, 1> r = cd.q_start;
+  double worst = 0;
+  for (int k = 0; k < cases(5000, 500); ++k) {
+    if (rng.below(25) == 0)
+      for (int i = 0; i < 6; ++i) r(i) = Q(rng.uniform(cd.q_min(i), cd.q_max(i))).to_double();
+    JointVector<Q, 6> rq;
+    for (int i = 0; i < 6; ++i) rq(i) = Q(r(i));
+    LIEACT_CHECK(aq.command(rq, aq.now()) == HalStatus::Ok);
+    LIEACT_CHECK(ad.command(r, ad.now()) == HalStatus::Ok);
+    aq.step();
+    ad.step();
+    for (int i = 0; i < 6; ++i) worst = std::fmax(worst, std::fabs(aq.position()(i).to_double() - ad.position()(i)));
+  }
+  test::print_value("fixed arm vs double (lag and velocity clamp), max |q| difference (rad)", worst);
+  LIEACT_CHECK_LE(worst, 2e-7);
+}
+
 /// Dropped feedback: WouldBlock while the silence is within the timeout, LinkDown (state
 /// Lost) once it exceeds it, commands refused; the next sample brings the link back Up.
 LIEACT_TEST(hal_sim_arm_feedback_loss) {

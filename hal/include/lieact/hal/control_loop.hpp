@@ -31,10 +31,11 @@ struct ControlLoopErrors {
 /// deadline; run_cycle() does one cycle at once; wait_next() waits for the next period boundary
 /// (absolute deadlines, so there is no drift; a cycle later than one whole period skips the
 /// missed boundaries and counts them). The task's inbox is fed from another context.
-template <typename S, int N, std::size_t C = 16>
+/// P: the task's planning scalar (PlanFixed for control::FixedControlTask, else S).
+template <typename S, int N, std::size_t C = 16, typename P = S>
 class ControlLoop {
  public:
-  using Task = control::ControlTask<S, N, C>;
+  using Task = control::ControlTask<S, N, C, P>;
 
   ControlLoop(Clock& clock, RobotArm<S, N>& arm, Gripper& gripper, Task& task) noexcept
       : clock_(clock), arm_(arm), gripper_(gripper), task_(task),

@@ -6,8 +6,12 @@
 #include <cstdint>
 #include <lieact/activation/time.hpp>
 #include <lieact/hal/robot_arm.hpp>
+#include <lieact/control/types.hpp>
 #include <lieact/kinematics/limits.hpp>
+#include <lieact/lie/detail/literal.hpp>
 #include <lieact/scalar/traits.hpp>
+#include <lieact/scalar/wide_fixed.hpp>
+#include <type_traits>
 
 namespace lieact::hal {
 
@@ -16,7 +20,8 @@ inline constexpr std::uint32_t kSimArmFaultPositionLimit = 0x0100u;
 
 /// Parameters of a SimArm. q_min < q_max, qd_max > 0 and qdd_max >= 0 per joint (0 = that
 /// joint has no acceleration limit); period_ns > 0; tau_s >= 0 (0 = no servo lag);
-/// 0 <= latency_cycles <= MaxLatency of the arm; feedback_timeout_ns > 0.
+/// 0 <= latency_cycles <= MaxLatency of the arm; feedback_timeout_ns > 0. On fixed point
+/// (bounded S) the lag is tau_ns (integer, >= 0) and tau_s is not read: no floating point.
 template <typename S, int N>
 struct SimArmConfig {
   using Vector = Eigen::Matrix<S, N, 1>;
@@ -27,6 +32,7 @@ struct SimArmConfig {
   Vector q_start = Vector::Zero();   ///< initial position (clamped into the limits)
   TimeNs period_ns = 4'000'000;      ///< servo period
   double tau_s = 0.0;                ///< first-order lag time constant of the joint servos
+  TimeNs tau_ns = 0;                 ///< the same for fixed-point S (tau_s for float / double)
   int latency_cycles = 0;            ///< cycles between a command and its first effect
   TimeNs feedback_timeout_ns = 20'000'000;  ///< silence after which the link is Lost
   TimeNs start_time = 0;             ///< the arm's clock at construction
@@ -65,7 +71,10 @@ struct SimArmConfig {
         return false;
       if (!(q_min(i) < q_max(i)) || !(qd_max(i) > S(0)) || !(qdd_max(i) >= S(0))) return false;
     }
-    return period_ns > 0 && period_ns <= 1'000'000'000 && tau_s >= 0.0 && tau_s < 1e6 &&
+    bool tau_ok = false;
+    if constexpr (T::bounded) tau_ok = tau_ns >= 0;
+    else tau_ok = tau_s >= 0.0 && tau_s < 1e6;
+    return period_ns > 0 && period_ns <= 1'000'000'000 && tau_ok &&
            latency_cycles >= 0 && latency_cycles <= max_latency && feedback_timeout_ns > 0 &&
            time_valid(start_time);
   }
@@ -88,7 +97,9 @@ struct SimArmConfig {
 /// Each step() of a started arm produces one feedback sample stamped with the arm's time after
 /// the step, unless feedback is being dropped: then, once more than feedback_timeout_ns passed
 /// since the last sample, state() is Lost, and it is Up again with the next sample.
-/// S: float or double.
+/// S: float, double or Fixed (LieFixed positions; the law then runs in PlanFixed, Q40, whose
+/// range holds e / dt and the braking distances in units of a dt^2; alpha from tau_ns by
+/// integer code, see lag_alpha).
 template <typename S, int N, int MaxLatency = 16>
 class SimArm final : public RobotArm<S, N> {
  public:
@@ -99,9 +110,14 @@ class SimArm final : public RobotArm<S, N> {
   /// Precondition: c.valid(MaxLatency); otherwise start() returns IoError.
   explicit SimArm(const Config& c) noexcept : cfg_(c), config_ok_(c.valid(MaxLatency)) {
     now_ = time_valid(c.start_time) ? c.start_time : 0;
-    dt_ = static_cast<S>(static_cast<double>(c.period_ns) * 1e-9);
-    alpha_ = c.tau_s > 0.0 ? static_cast<S>(1.0 - __builtin_exp(-static_cast<double>(c.period_ns) * 1e-9 / c.tau_s))
-                           : S(1);
+    if constexpr (ScalarTraits<S>::bounded) {
+      dt_ = control::scalar_from_decimal<C>(c.period_ns, 9);
+      alpha_ = lag_alpha(c.period_ns, c.tau_ns);
+    } else {
+      dt_ = static_cast<S>(static_cast<double>(c.period_ns) * 1e-9);
+      alpha_ = c.tau_s > 0.0 ? static_cast<S>(1.0 - __builtin_exp(-static_cast<double>(c.period_ns) * 1e-9 / c.tau_s))
+                             : S(1);
+    }
     q_ = config_ok_ ? clamp_vec(c.q_start) : Vector::Zero();
     qd_.setZero();
     qdd_.setZero();
@@ -237,7 +253,7 @@ class SimArm final : public RobotArm<S, N> {
   const Vector& target() const noexcept { return target_; }      ///< acting this period
   std::uint32_t fault_code() const noexcept { return fault_code_; }
   TimeNs last_command_time() const noexcept { return last_command_time_; }
-  S alpha() const noexcept { return alpha_; }
+  S alpha() const noexcept { return static_cast<S>(alpha_); }
 
   // Records since construction or reset_stats().
   const Vector& peak_velocity() const noexcept { return peak_qd_; }      ///< max |qd| per joint
@@ -275,62 +291,109 @@ class SimArm final : public RobotArm<S, N> {
     head_ = 0;
   }
 
+  /// The scalar of the law: S, or Q40 on fixed point.
+  using C = std::conditional_t<ScalarTraits<S>::bounded, PlanFixed, S>;
+  using TC = ScalarTraits<C>;
+  static C to_c(S x) noexcept { return static_cast<C>(x); }
+  static S to_s(C x) noexcept { return static_cast<S>(x); }
+  /// floor(x) for x >= 0.
+  static C floor_nonneg(C x) noexcept {
+    if constexpr (ScalarTraits<S>::bounded) {
+      constexpr int F = C::kFracBits;
+      return C::from_raw((x.raw() >> F) << F);
+    } else {
+      return static_cast<C>(static_cast<std::int32_t>(x));
+    }
+  }
+
+ public:
+  /// alpha = 1 - exp(-dt / tau) in Q40 by integer code (bounded S): x = dt / tau, exp(-x) =
+  /// exp(-x / 64)^64 with the Taylor series to the 6th power of y = x / 64 <= 1/4 (truncation
+  /// < 2e-8 relative before the squarings; < 1e-9 absolute on alpha, tested); a simulation
+  /// constant. tau = 0 or dt >= 16 tau: 1 (exp(-16) < 1.2e-7).
+  static C lag_alpha(TimeNs period_ns, TimeNs tau_ns) noexcept {
+    if constexpr (ScalarTraits<S>::bounded) {
+      if (tau_ns <= 0 || period_ns <= 0 || period_ns >= 16 * tau_ns) return C(1);
+      // y = dt / (64 tau) in Q40: raw = dt 2^34 / tau, as two exact integer divisions
+      // (dt < 2^30, so dt 2^26 < 2^56; the remainder < tau < 2^34 here).
+      const std::int64_t q = (static_cast<std::int64_t>(period_ns) << 26) / tau_ns;
+      const std::int64_t rem = (static_cast<std::int64_t>(period_ns) << 26) % tau_ns;
+      const C y = C::from_raw((q << 8) + (rem << 8) / tau_ns);
+      C term = C(1), e = C(1);
+      for (int k = 1; k <= 6; ++k) {
+        term = term * y / C(k);
+        e = (k % 2 == 1) ? e - term : e + term;
+      }
+      for (int k = 0; k < 6; ++k) e = e * e;
+      return C(1) - e;
+    } else {
+      (void)period_ns;
+      (void)tau_ns;
+      return C(1);
+    }
+  }
+
+ private:
   void integrate() noexcept {
-    const S dt = dt_;
+    const C dt = dt_;
+    // The braking law below needs 1 + 8 ed in range: ed < 1e6 on Q40, 1e9 on float / double.
+    constexpr double kBrakeRange = ScalarTraits<S>::bounded ? 1e6 : 1e9;
     for (int i = 0; i < N; ++i) {
-      const S e = target_(i) - q_(i);
-      S v = alpha_ * e / dt;
-      const S a = cfg_.qdd_max(i);
-      if (a > S(0)) {
-        const S ed = T::abs(e) / (a * dt * dt);  // distance to go in units of a dt^2
-        if (ed < S(1e9)) {
+      const C e = to_c(target_(i)) - to_c(q_(i));
+      C v = alpha_ * e / dt;
+      const C a = to_c(cfg_.qdd_max(i));
+      if (a > C(0)) {
+        const C ed = TC::abs(e) / (a * dt * dt);  // distance to go in units of a dt^2
+        if (ed < lieact::detail::lit<C>(kBrakeRange)) {
           // Braking from v = a dt m at a per cycle travels a dt^2 (n + 1)(m - n / 2),
           // n = floor(m); invert it: n from n (n + 1) / 2 <= ed, then m.
-          const S n = static_cast<S>(static_cast<std::int32_t>((T::sqrt(S(1) + S(8) * ed) - S(1)) / S(2)));
-          const S m = ed / (n + S(1)) + n / S(2);
-          const S vb = a * dt * m;
-          if (T::abs(v) > vb) v = e >= S(0) ? vb : -vb;
+          const C n = floor_nonneg((TC::sqrt(C(1) + C(8) * ed) - C(1)) / C(2));
+          const C m = ed / (n + C(1)) + n / C(2);
+          const C vb = a * dt * m;
+          if (TC::abs(v) > vb) v = e >= C(0) ? vb : -vb;
         }
       }
-      const S vmax = cfg_.qd_max(i);
+      const C vmax = to_c(cfg_.qd_max(i));
       if (v > vmax) v = vmax;
       if (v < -vmax) v = -vmax;
-      if (a > S(0)) {
-        const S lo = qd_(i) - a * dt;
-        const S hi = qd_(i) + a * dt;
+      const C qd = to_c(qd_(i));
+      if (a > C(0)) {
+        const C lo = qd - a * dt;
+        const C hi = qd + a * dt;
         if (v < lo) v = lo;
         if (v > hi) v = hi;
       }
-      S qn = q_(i) + v * dt;
+      const C q = to_c(q_(i)), q_max = to_c(cfg_.q_max(i)), q_min = to_c(cfg_.q_min(i));
+      C qn = q + v * dt;
       // Rounding may step a few ulps past a limit the arm was braking towards: clamp those
       // silently; count only real overshoots.
-      const S ulps = S(16) * T::epsilon() * (T::abs(cfg_.q_max(i)) + T::abs(cfg_.q_min(i)) + S(1));
+      const C ulps = C(16) * to_c(T::epsilon()) * (TC::abs(q_max) + TC::abs(q_min) + C(1));
       // (v is kept then, so the reported acceleration stays within its limit.)
-      if (qn > cfg_.q_max(i)) {
-        if (qn - cfg_.q_max(i) > ulps) {
+      if (qn > q_max) {
+        if (qn - q_max > ulps) {
           ++position_clamps_;
-          v = (cfg_.q_max(i) - q_(i)) / dt;
+          v = (q_max - q) / dt;
         }
-        qn = cfg_.q_max(i);
-      } else if (qn < cfg_.q_min(i)) {
-        if (cfg_.q_min(i) - qn > ulps) {
+        qn = q_max;
+      } else if (qn < q_min) {
+        if (q_min - qn > ulps) {
           ++position_clamps_;
-          v = (cfg_.q_min(i) - q_(i)) / dt;
+          v = (q_min - q) / dt;
         }
-        qn = cfg_.q_min(i);
+        qn = q_min;
       }
-      qdd_(i) = (v - qd_(i)) / dt;
-      qd_(i) = v;
-      q_(i) = qn;
-      if (T::abs(v) > peak_qd_(i)) peak_qd_(i) = T::abs(v);
+      qdd_(i) = to_s((v - qd) / dt);
+      qd_(i) = to_s(v);
+      q_(i) = to_s(qn);
+      if (T::abs(qd_(i)) > peak_qd_(i)) peak_qd_(i) = T::abs(qd_(i));
       if (T::abs(qdd_(i)) > peak_qdd_(i)) peak_qdd_(i) = T::abs(qdd_(i));
     }
   }
 
   Config cfg_;
   bool config_ok_;
-  S dt_ = S(0);
-  S alpha_ = S(1);
+  C dt_ = C(0);
+  C alpha_ = C(1);
   TimeNs now_ = 0;
   Vector q_, qd_, qdd_, setpoint_, target_;
   std::array<Vector, kLine> line_{};
