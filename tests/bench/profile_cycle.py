@@ -185,22 +185,29 @@ def main():
     phase_res = [(n, re.compile(r)) for n, r in PHASES]
     detail = os.environ.get("LIEACT_PROFILE_DETAIL", "") != ""
     child_count = collections.defaultdict(collections.Counter)
+    memo = {}
     for pc, st in zip(pcs, stacks):
-        chain = []
-        for site in st:
-            chain.extend(chains.get(site, ["??"]))
         here = chains.get(pc, ["??"])
-        chain.extend(here)
         self_count[here[-1] if here else "??"] += 1
-        # Frames below ControlTask::cycle (the window starts inside the call).
-        phase = next((n for n, r in phase_res if any(r.search(fr) for fr in chain)), "rest of cycle()")
-        phase_count[phase] += 1
+        key = (st, pc)
+        hit = memo.get(key)
+        if hit is None:
+            chain = []
+            for site in st:
+                chain.extend(chains.get(site, ["??"]))
+            chain.extend(here)
+            phase = next((n for n, r in phase_res if any(r.search(fr) for fr in chain)), "rest of cycle()")
+            child = None
+            if detail:
+                # The frame just below the (innermost) one that named the phase.
+                rx = dict(phase_res).get(phase)
+                at = max((k for k, fr in enumerate(chain) if rx is not None and rx.search(fr)), default=-1)
+                child = short(chain[at + 1], 70) if 0 <= at < len(chain) - 1 else "(itself)"
+            hit = (phase, child)
+            memo[key] = hit
+        phase_count[hit[0]] += 1
         if detail:
-            # The frame just below the (innermost) one that named the phase.
-            rx = dict(phase_res).get(phase)
-            at = max((k for k, fr in enumerate(chain) if rx is not None and rx.search(fr)), default=-1)
-            child = chain[at + 1] if 0 <= at < len(chain) - 1 else "(itself)"
-            child_count[phase][short(child, 70)] += 1
+            child_count[hit[0]][hit[1]] += 1
     print("one control cycle: %d instructions (%s %s)\n" % (total, os.path.basename(elf), " ".join(words)))
     print("| phase of the cycle | instructions | share |\n|---|---:|---:|")
     for n, c in sorted(phase_count.items(), key=lambda x: -x[1]):
