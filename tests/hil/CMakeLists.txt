@@ -98,6 +98,22 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
   endif()
 endif()
 
+# The Cortex-M3 image (fixed point, controller_node_fixed.hpp): the M4F scenario on mps2-an385
+# through qemu-run-an385.sh. DISABLED: it does not pass yet (docs/fixed_point.md, "The
+# Cortex-M3 controller image"): the fixed task has no joint filter, its commanded joint
+# accelerations and jerks exceed the limits in the stops and jumps; run by hand with
+# ctest -R hil_m3 -C ... after removing DISABLED, or the command below.
+if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
+  set(LIEACT_HOST_TOOLS_DIR "${PROJECT_SOURCE_DIR}/build/host/host" CACHE PATH
+      "Directory of the host preset's tools (lieact_hil drives the board image)")
+  add_test(NAME hil_m3
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-hil.sh ${LIEACT_HOST_TOOLS_DIR}/lieact_hil
+            --board m4f --qemu-run ${CMAKE_CURRENT_SOURCE_DIR}/qemu-run-an385.sh --image $<TARGET_FILE:lieact_controller>
+            --insecure-v1 --report ${CMAKE_BINARY_DIR}/reports/hil-m3)
+  set_tests_properties(hil_m3 PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS"
+                       DISABLED TRUE)
+endif()
+
 # End to end without a camera over Cyclone DDS (docs/transport.md): recorded features ->
 # lieact_assoc --dds -> DDS (a loopback-only domain of this build) -> lieact_bridge -> lieact_controller ->
 # simulated arm; the flange must follow the closed form within 1 mm. About 8 s.

@@ -165,7 +165,8 @@ class CartesianServo {
         period_p_(plan_period(cfg, period_)),
         gen_(cfg.motion, period_p_, Pose()),
         scale_limits_(rescale_limits(cfg)),
-        cycle_limits_(cycle_limits(cfg, period_p_)) {
+        cycle_limits_(cycle_limits(cfg, period_p_)),
+        inv_(reciprocals(cfg, period_p_)) {
     if (error_ == ConfigError::None) reset(cfg.model.ready);
   }
 
@@ -270,6 +271,51 @@ class CartesianServo {
  private:
   static constexpr bool kCycleUnits = !std::is_same_v<S, P>;  ///< rescale with CycleLimits
   bool filtering() const noexcept { return !kCycleUnits && cfg_.joint_filter; }
+  /// Reciprocals of the configuration's divisors in the look-ahead (fixed point: a Q40
+  /// division is a 64-step long division, about 10 multiplications; P = S divides as before,
+  /// so float and double results are unchanged). x * (1 / d) differs from x / d by the
+  /// rounding of 1 / d (1 LSB of Q40 on |1 / d| <= 1e4: a relative 1e-16 .. 1e-12).
+  struct Reciprocals {
+    P period = P(1);
+    P margin[4] = {P(1), P(1), P(1), P(1)};  ///< sigma, wrist, elbow, shoulder
+    P a_lin = P(1), a_ang = P(1);
+    P ramp_lin = P(0), ramp_ang = P(0);      ///< a / j (a quotient, not a reciprocal)
+    JointArray<P, N> two_a{};                ///< 1 / (2 a_i)
+    /// An upper bound of stop_time(): 9/8 (v / a + a / j) at the Cartesian limits (the
+    /// generator's speeds stay within them up to rounding; 1/8 of room).
+    P stop_bound = P(0);
+  };
+  static Reciprocals reciprocals(const Config& c, P dt) noexcept {
+    Reciprocals r;
+    if constexpr (kCycleUnits) {
+      const SingularityMargins<S>& m = c.inverse.margins;
+      const S ms[4] = {m.sigma, m.wrist, m.elbow, m.shoulder};
+      if (dt > P(0)) r.period = P(1) / dt;
+      for (int k = 0; k < 4; ++k) r.margin[k] = P(1) / to_p(ms[k]);
+      r.a_lin = P(1) / c.motion.a_lin;
+      r.a_ang = P(1) / c.motion.a_ang;
+      r.ramp_lin = c.motion.a_lin / c.motion.j_lin;
+      r.ramp_ang = c.motion.a_ang / c.motion.j_ang;
+      for (int i = 0; i < N; ++i) r.two_a[static_cast<std::size_t>(i)] = P(1) / (P(2) * c.acceleration_limit(i));
+      const P tl = c.motion.v_lin * r.a_lin + r.ramp_lin;
+      const P ta = c.motion.v_ang * r.a_ang + r.ramp_ang;
+      r.stop_bound = (tl > ta ? tl : ta) * motion::lit<P>(1.125);
+    } else {
+      (void)c;
+      (void)dt;
+    }
+    return r;
+  }
+  /// x / d, or x times the reciprocal inv = 1 / d on fixed point.
+  static P over(P x, P d, P inv) noexcept {
+    if constexpr (kCycleUnits) {
+      (void)d;
+      return x * inv;
+    } else {
+      (void)inv;
+      return x / d;
+    }
+  }
   /// The limits the joint filter plans with: below each rate limit by 1e-6 of it plus what the
   /// rounding of the samples can add to their finite differences (an ulp of the largest joint
   /// value |q|max per sample: 2, 4, 8 ulp / dt, dt^2, dt^3 for velocity, acceleration, jerk;
@@ -355,8 +401,14 @@ class CartesianServo {
     const MotionLimits<P>& l = cfg_.motion;
     const P vl = norm3p(gen_.origin_velocity());
     const P va = norm3p(gen_.angular_velocity());
-    const P tl = vl / l.a_lin + l.a_lin / l.j_lin;
-    const P ta = va / l.a_ang + l.a_ang / l.j_ang;
+    P tl, ta;
+    if constexpr (kCycleUnits) {
+      tl = vl * inv_.a_lin + inv_.ramp_lin;
+      ta = va * inv_.a_ang + inv_.ramp_ang;
+    } else {
+      tl = vl / l.a_lin + l.a_lin / l.j_lin;
+      ta = va / l.a_ang + l.a_ang / l.j_ang;
+    }
     return tl > ta ? tl : ta;
   }
   void apply_increment(const Vec& dq, S& scale_out) noexcept;
@@ -369,6 +421,7 @@ class CartesianServo {
   MotionGenerator<P, S> gen_;
   JointLimits<S, N> scale_limits_;  ///< limits the increment is rescaled to (SI, P = S)
   CycleLimits<S, N> cycle_limits_;  ///< the same per cycle (P != S)
+  Reciprocals inv_;                 ///< divisors of the look-ahead (P != S)
   CycleState<S, N> cs_{};           ///< rate state of cycle_limits_ (P != S)
   JointState<S, N> js_{};           ///< commanded q and the rates of the applied increments
   Pose cmd_pose_{};                 ///< tool pose of the applied set-point (linearised)
@@ -534,17 +587,32 @@ ServoResult CartesianServo<S, N, P>::step(bool guard, Output& out) noexcept {
   const SingularityReport<S>& rep = r.singularity;
   const SingularityMargins<S>& m = cfg_.inverse.margins;
   out.singular = rep.any();
-  const P ratio[4] = {to_p(rep.sigma_min) / to_p(m.sigma), to_p(rep.wrist) / to_p(m.wrist),
-                      to_p(rep.elbow) / to_p(m.elbow), to_p(rep.shoulder) / to_p(m.shoulder)};
+  const P ratio[4] = {over(to_p(rep.sigma_min), to_p(m.sigma), inv_.margin[0]),
+                      over(to_p(rep.wrist), to_p(m.wrist), inv_.margin[1]),
+                      over(to_p(rep.elbow), to_p(m.elbow), inv_.margin[2]),
+                      over(to_p(rep.shoulder), to_p(m.shoulder), inv_.margin[3])};
   const bool classified[4] = {true, rep.wrist >= S(0), rep.elbow >= S(0), rep.shoulder >= S(0)};
-  const P t_stop = stop_time();
+  // The stop time (two norms of the generator's velocities, square roots in P) only when a
+  // check uses it; on fixed point each check is first tried with an upper bound of it,
+  // t_bound >= stop_time() (Reciprocals::stop_bound), which decides every case far from
+  // stopping: the decisions are the same as with the exact stop time.
+  P t_stop_v = P(0);
+  bool have_t_stop = false;
+  auto t_stop = [&]() noexcept {
+    if (!have_t_stop) {
+      t_stop_v = stop_time();
+      have_t_stop = true;
+    }
+    return t_stop_v;
+  };
   bool ahead = false;
   for (int k = 0; k < 4; ++k) {
     const std::size_t u = static_cast<std::size_t>(k);
     if (!classified[u]) continue;
     if (have_ratio_ && ratio[u] < ratio_prev_[u]) {
-      const P rate = (ratio_prev_[u] - ratio[u]) / period_p_;  // > 0: approaching
-      if (ratio[u] - rate * t_stop < P(1)) ahead = true;
+      const P rate = over(ratio_prev_[u] - ratio[u], period_p_, inv_.period);  // > 0: approaching
+      const bool maybe = !kCycleUnits || ratio[u] - rate * inv_.stop_bound < P(1);  // t_stop <= the bound
+      if (maybe && ratio[u] - rate * t_stop() < P(1)) ahead = true;
     }
     ratio_prev_[u] = ratio[u];
   }
@@ -559,13 +627,19 @@ ServoResult CartesianServo<S, N, P>::step(bool guard, Output& out) noexcept {
   // constant mapping), at least v^2 / (2 a_max) of the joint itself.
   if (watch && res != ServoResult::SingularityAhead) {
     for (int i = 0; i < N; ++i) {
-      const P v = to_p(r.dq(i)) / period_p_;
-      const P b_joint = v * v / (P(2) * cfg_.acceleration_limit(i));
-      const P b_cart = ScalarTraits<P>::abs(v) * t_stop;
-      const P brake = b_joint > b_cart ? b_joint : b_cart;
+      const P v = over(to_p(r.dq(i)), period_p_, inv_.period);
+      const P b_joint = over(v * v, P(2) * cfg_.acceleration_limit(i), inv_.two_a[static_cast<std::size_t>(i)]);
       const P qn = to_p(js_.q(i) + r.dq(i));
-      if ((v > P(0) && qn + brake > to_p(cfg_.model.limits.upper(i) - cfg_.joint_margin)) ||
-          (v < P(0) && qn - brake < to_p(cfg_.model.limits.lower(i) + cfg_.joint_margin))) {
+      const P hi = to_p(cfg_.model.limits.upper(i) - cfg_.joint_margin);
+      const P lo = to_p(cfg_.model.limits.lower(i) + cfg_.joint_margin);
+      if constexpr (kCycleUnits) {  // far from both limits even at the bound: not ahead
+        const P b_max = ScalarTraits<P>::abs(v) * inv_.stop_bound;
+        const P far = b_joint > b_max ? b_joint : b_max;
+        if (qn + far <= hi && qn - far >= lo) continue;
+      }
+      const P b_cart = ScalarTraits<P>::abs(v) * t_stop();
+      const P brake = b_joint > b_cart ? b_joint : b_cart;
+      if ((v > P(0) && qn + brake > hi) || (v < P(0) && qn - brake < lo)) {
         gen_.protective_stop();
         res = ServoResult::JointLimitAhead;
         break;
@@ -585,7 +659,7 @@ ServoResult CartesianServo<S, N, P>::step(bool guard, Output& out) noexcept {
 
   const S rescale_tol = motion::lit<S>(1.0) - S(64) * T::epsilon();
   if (s < rescale_tol) {
-    const P inv_t = P(1) / period_p_;  // in P: 1 / dt is beyond the Q28 range
+    const P inv_t = kCycleUnits ? inv_.period : P(1) / period_p_;  // in P: 1 / dt is beyond the Q28 range
     const Vec3<P> v_new = Vec3<S>(cmd_pose_.translation() - prev.translation()).template cast<P>() * inv_t;
     const Vec3<P> w_new =
         Vec3<S>((cmd_pose_.rotation() * prev.rotation().inverse()).log()).template cast<P>() * inv_t;
