@@ -449,7 +449,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
   bool usable = false;  // factored and lambda_min resolved: the undamped factors may be used
   if (factored) {
     S manip = S(1);  // sqrt(det A) = prod sqrt(d_k) / c
-    for (int k = 0; k < 6; ++k) manip *= T::sqrt(f.d(k)) / c;
+    for (int k = 0; k < 6; ++k) manip *= T::sqrt(f.d(k)) * S(2);  // / c, c = 1/2 (the same value)
     rep.manipulability = manip;
     // Inverse iteration on unit vectors y with the right-hand side s y scaled so the solution
     // z = A'^-1 s y stays ~1 (the substitutions have room up to 8): s = smallest pivot / 64
@@ -478,8 +478,11 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
         break;
       }
       lambda_est = scale / yz;
-      y = z / m;
-      y /= T::sqrt(y.squaredNorm());
+      // Normalised by reciprocals where they fit (m >= 1/4: 1 / m <= 4; 1 / |y| <= 1 since
+      // |y|_inf = 1): 2 divisions instead of 12, entries within ~1 LSB of z / m / |z / m|.
+      if (m >= kconst<S>(0.25)) y = z * (S(1) / m);
+      else y = z / m;
+      y *= S(1) / T::sqrt(y.squaredNorm());
       const S next = scale / m;
       scale = next < S(1) ? next : S(1);
     }
@@ -490,7 +493,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     const S rq = y.dot(Twist<S>(a * y));
     sigma2s = S(0);
     if (iteration_ok) sigma2s = rq > S(0) && rq < lambda_est ? rq : lambda_est;
-    sigma = T::sqrt(sigma2s) / c;
+    sigma = T::sqrt(sigma2s) * S(2);  // / c (the same value)
     usable = iteration_ok;
   } else {
     const S delta = S(64) * T::epsilon() * (trace > S(1) ? trace : S(1));
