@@ -62,7 +62,7 @@ struct Controller {
   lieact::control::Created<Task> made;
   MxtArm arm;
   NoGripper gripper;
-  lieact::hal::ControlLoop<Scalar, kJoints, 8, Stats> loop;
+  lieact::hal::ControlLoop<Scalar, kJoints, 8, Scalar, Stats> loop;
   lieact::hal::WireLink<Scalar, Task> link;
 };
 

@@ -31,11 +31,12 @@ struct ControlLoopErrors {
 /// deadline; run_cycle() does one cycle at once; wait_next() waits for the next period boundary
 /// (absolute deadlines, so there is no drift; a cycle later than one whole period skips the
 /// missed boundaries and counts them). The task's inbox is fed from another context.
+/// P: the task's planning scalar (PlanFixed for control::FixedControlTask, else S).
 /// Stats: the histogram of the two timing measures (a smaller one on a small image).
-template <typename S, int N, std::size_t C = 16, class Stats = control::TimingStats<>>
+template <typename S, int N, std::size_t C = 16, typename P = S, class Stats = control::TimingStats<>>
 class ControlLoop {
  public:
-  using Task = control::ControlTask<S, N, C>;
+  using Task = control::ControlTask<S, N, C, P>;
 
   ControlLoop(Clock& clock, RobotArm<S, N>& arm, Gripper& gripper, Task& task) noexcept
       : clock_(clock), arm_(arm), gripper_(gripper), task_(task),
