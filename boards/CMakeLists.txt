@@ -27,7 +27,7 @@ if(LIEACT_CORTEX_M)
 
   # Drivers: a static library, so an image links a driver (and the interrupt entries it
   # defines, which replace the board's weak ones) only when it uses it.
-  set(_drivers cortex-m/systick_clock.cpp)
+  set(_drivers cortex-m/systick_clock.cpp cortex-m/semihosting_file.cpp)
   if(LIEACT_BOARD MATCHES "^qemu-mps2-an38[56]$")
     list(APPEND _drivers cortex-m/cmsdk_uart.cpp cortex-m/lan9118.cpp)
     set(_cpu_hz 25000000)   # MPS2 SYSCLK (QEMU hw/arm/mps2.c)

@@ -31,10 +31,16 @@ endif()
 
 # The controller: control task + simulated arm and gripper + wire stream. On the MPS2 boards
 # (UART0), and on the Linux board (unix socket or pty). A release image like the Lie demo.
-if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim)
+if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET lieact_mbedcrypto)
   add_executable(lieact_controller controller_mps2.cpp)
   target_compile_definitions(lieact_controller PRIVATE NDEBUG)
-  target_link_libraries(lieact_controller PRIVATE lieact::core lieact::hal lieact::hal_sim lieact_strict_warnings)
+  target_link_libraries(lieact_controller PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::mbedcrypto
+    lieact_strict_warnings)
+  # Wire v2 key at build time (optional; else key=<file> over semihosting at boot): docs/wire.md.
+  set(LIEACT_WIRE_KEY_FILE "" CACHE FILEPATH "Wire v2 key file embedded into the MPS2 controller image (keep it outside the sources)")
+  if(LIEACT_WIRE_KEY_FILE)
+    lieact_wire_key(lieact_controller ${LIEACT_WIRE_KEY_FILE})
+  endif()
   lieact_board_image(lieact_controller)
   # The same control task driving a robot controller over Ethernet (LAN9118 + lwIP + MXT).
   if(TARGET lieact_lwip)

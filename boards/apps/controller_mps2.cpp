@@ -3,9 +3,12 @@
 // arm and gripper inside the firmware. Arguments: cycles=<n> (default 1400, about 10 s at the
 // MXT period), period_us=<p> (default 7110), selffeed=1 (no host: the node moves its own
 // target on a circle, for instruction counts under -icount), deadman_ms=<t> (command-link deadman,
-// default 500; 0 = off). Prints "controller: ready" once the stream may
-// start, and the report at the end; exit 0 when the limits were respected.
+// default 500; 0 = off). The link: wire v2 with key=<file> boot=<file> (or a build-time key),
+// or the unauthenticated v1 with insecure-v1 (wire_v2_mps2.hpp; neither: exit 64). Prints
+// "controller: ready" once the stream may start, and the report at the end; exit 0 when the
+// limits were respected.
 #include "controller_node.hpp"
+#include "wire_v2_mps2.hpp"
 
 #include <lieact/board/apb_timer_clock.hpp>
 #include <lieact/board/cmsdk_uart.hpp>
@@ -30,11 +33,12 @@ board::SysTickClock g_wakeup(LIEACT_BOARD_CPU_HZ, 1000u);
 board::CmsdkUart<2048, 4096> g_uart({board::mps2::kUart[0].base, board::mps2::kUart[0].rx_irq,
                                      board::mps2::kUart[0].tx_irq, 0, board::mps2::kSysClkHz});
 alignas(lieact::app::ControllerNode) unsigned char g_node_storage[sizeof(lieact::app::ControllerNode)];
+lieact::app::WireV2Mps2 g_v2;
 
 }  // namespace
 
 int main() {
-  char cmd[128];
+  char cmd[512];
   if (lieact_board_cmdline(cmd, sizeof cmd) < 0) cmd[0] = '\0';
   lieact::app::NodeOptions opt;
   opt.period_ns = static_cast<lieact::TimeNs>(arg(cmd, "period_us=", 7110u)) * 1000;
@@ -48,7 +52,12 @@ int main() {
     board::write("controller: clock or UART did not start\n");
     lieact_board_exit(2);
   }
-  auto* node = new (g_node_storage) lieact::app::ControllerNode(g_clock, g_uart, opt);
+  lieact::hal::SerialPort* port = &g_uart;
+  // A v2 read consumes the whole ring's worth of raw bytes per poll, as the v1 link does.
+  const int v2_rc = g_v2.setup(cmd, port, opt.link_bytes_per_cycle);
+  if (v2_rc != 0) lieact_board_exit(v2_rc);
+  auto* node = new (g_node_storage) lieact::app::ControllerNode(g_clock, *port, opt);
+  g_v2.on_new_session([](void* n) { static_cast<lieact::app::ControllerNode*>(n)->restart_sequence(); }, node);
   if (!node->start()) {
     static_cast<void>(node->report());
     lieact_board_exit(3);
@@ -59,5 +68,6 @@ int main() {
     static_cast<void>(node->wait_next());
   }
   const int bad = node->report();
+  g_v2.report();
   lieact_board_exit(bad == 0 ? 0 : 1);
 }

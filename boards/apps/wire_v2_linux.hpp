@@ -15,6 +15,7 @@
 
 #ifdef LIEACT_CONTROLLER_V2
 #include <lieact/hal/session_port.hpp>
+#include "wire_v2_report.hpp"
 #include <lieact/host/session_key.hpp>
 #include <lieact/wire/hmac_sha256.hpp>
 
@@ -44,39 +45,6 @@ class GetrandomNonces final : public hal::NonceSource {
   }
 };
 
-/// SessionPort that calls a hook when the session changes, before the bytes of the new
-/// session's first frame reach the layer above.
-class SessionWatchPort final : public hal::SerialPort {
- public:
-  using Port = hal::SessionPort<wire::HmacSha256>;
-  SessionWatchPort(hal::SerialPort& raw, wire::Session<wire::HmacSha256>& s, hal::NonceSource& n, std::size_t max_raw)
-      : session_(s), port_(raw, s, n, Port::Policy::V2Only, max_raw) {}
-  void on_new_session(void (*fn)()) noexcept { hook_ = fn; }
-  const Port& port() const noexcept { return port_; }
-
-  hal::HalStatus start(std::uint32_t baud) noexcept override { return port_.start(baud); }
-  void stop() noexcept override { port_.stop(); }
-  hal::RunState run_state() const noexcept override { return port_.run_state(); }
-  hal::SerialCounters counters() const noexcept override { return port_.counters(); }
-  hal::HalStatus write(const std::uint8_t* d, std::size_t n, std::size_t& w) noexcept override {
-    return port_.write(d, n, w);
-  }
-  hal::HalStatus read(std::uint8_t* buf, std::size_t cap, std::size_t& got) noexcept override {
-    const hal::HalStatus s = port_.read(buf, cap, got);
-    const std::uint64_t now = session_.counters().sessions;
-    if (now != seen_) {
-      seen_ = now;
-      if (hook_ != nullptr) hook_();
-    }
-    return s;
-  }
-
- private:
-  wire::Session<wire::HmacSha256>& session_;
-  Port port_;
-  void (*hook_)() = nullptr;
-  std::uint64_t seen_ = 0;
-};
 #endif
 
 class WireV2Linux {
@@ -113,7 +81,7 @@ class WireV2Linux {
     std::memset(k.bytes, 0, sizeof k.bytes);
     // A v2 frame is at most 172 bytes: the bound covers the socket buffer's worth per cycle,
     // as the v1 link does (a stop behind a flood is opened in the same poll).
-    watch_.emplace(*port, session_, nonces_, 256u * 1024u);
+    watch_.emplace(*port, session_, nonces_, Port::Policy::V2Only, 256u * 1024u);
     port = &*watch_;
     std::printf("controller: wire v2, key id 0x%08x\n", static_cast<unsigned>(k.key_id));
     std::fflush(stdout);
@@ -127,7 +95,8 @@ class WireV2Linux {
 
   void on_new_session(void (*fn)()) noexcept {
 #ifdef LIEACT_CONTROLLER_V2
-    if (watch_) watch_->on_new_session(fn);
+    hook_ = fn;
+    if (watch_) watch_->on_new_session([](void* self) { static_cast<WireV2Linux*>(self)->hook_(); }, this);
 #else
     static_cast<void>(fn);
 #endif
@@ -138,17 +107,8 @@ class WireV2Linux {
     if (insecure_) std::printf("wire: v1 (insecure)\n");
 #ifdef LIEACT_CONTROLLER_V2
     if (!watch_) return;
-    const wire::SessionCounters& s = session_.counters();
-    const hal::SessionPortCounters& p = watch_->port().session_counters();
-    std::printf("wire: v2\nv2_sessions: %llu\nv2_opened: %llu\nv2_sealed: %llu\nv2_accepts_sent: %u\nv2_v1_refused: %u\n"
-                "v2_refused: %u\nv2_cobs_errors: %u\nv2_no_nonce: %u\nv2_tx_no_session: %u\n",
-                static_cast<unsigned long long>(s.sessions), static_cast<unsigned long long>(s.opened),
-                static_cast<unsigned long long>(s.sealed), p.accepts_sent, p.v1_refused, p.refused, p.cobs_errors,
-                p.no_nonce, p.tx_no_session);
-    for (std::size_t r = 0; r < wire::kSessionErrorCount; ++r) {
-      if (s.refused[r] == 0) continue;
-      std::printf("v2_refused[%s]: %u\n", wire::to_string(static_cast<wire::SessionError>(r)), s.refused[r]);
-    }
+    std::fflush(stdout);
+    report_wire_v2(session_.counters(), watch_->session_counters());
     std::fflush(stdout);
 #endif
   }
@@ -157,8 +117,10 @@ class WireV2Linux {
   bool insecure_ = false;
 #ifdef LIEACT_CONTROLLER_V2
   wire::Session<wire::HmacSha256> session_{wire::Role::Controller};
+  using Port = hal::SessionPort<wire::HmacSha256>;
   GetrandomNonces nonces_;
-  std::optional<SessionWatchPort> watch_;
+  std::optional<Port> watch_;
+  void (*hook_)() = nullptr;
 #endif
 };
 

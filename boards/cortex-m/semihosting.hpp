@@ -7,7 +7,11 @@
 namespace lieact::board::semihosting {
 
 enum Op : std::uint32_t {
+  kOpen = 0x01,
+  kClose = 0x02,
   kWrite0 = 0x04,
+  kWrite = 0x05,
+  kRead = 0x06,
   kGetCmdline = 0x15,
   kExitExtended = 0x20,
 };

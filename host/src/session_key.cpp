@@ -1,4 +1,5 @@
 #include <lieact/host/session_key.hpp>
+#include <lieact/wire/key_text.hpp>
 
 #include <fcntl.h>
 #include <sys/random.h>
@@ -12,88 +13,17 @@
 #include <sstream>
 
 namespace lieact::host {
-namespace {
-
-int hex_digit(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
-}
-
-bool parse_u32(const std::string& s, std::uint32_t& v) {
-  if (s.empty()) return false;
-  std::uint64_t acc = 0;
-  std::size_t i = 0;
-  int base = 10;
-  if (s.size() > 2 && s[0] == '0' && (s[1] == 'x' || s[1] == 'X')) {
-    base = 16;
-    i = 2;
-  }
-  for (; i < s.size(); ++i) {
-    const int d = hex_digit(s[i]);
-    if (d < 0 || d >= base) return false;
-    acc = acc * static_cast<std::uint64_t>(base) + static_cast<std::uint64_t>(d);
-    if (acc > 0xFFFFFFFFull) return false;
-  }
-  v = static_cast<std::uint32_t>(acc);
-  return true;
-}
-
-}  // namespace
-
 bool parse_session_key(const std::string& text, SessionKey& out, std::string& error) {
-  std::istringstream in(text);
-  std::string line;
-  int number = 0;
-  bool have_id = false;
-  bool have_key = false;
-  SessionKey k;
-  while (std::getline(in, line)) {
-    ++number;
-    const std::size_t hash = line.find('#');
-    if (hash != std::string::npos) line.erase(hash);
-    std::istringstream words(line);
-    std::string name, value, extra;
-    if (!(words >> name)) continue;
-    const std::string where = "line " + std::to_string(number) + ": ";
-    if (!(words >> value) || (words >> extra)) {
-      error = where + "expected '<name> <value>'";
-      return false;
-    }
-    if (name == "key_id") {
-      if (have_id || !parse_u32(value, k.key_id)) {
-        error = where + (have_id ? "key_id given twice" : "key_id is not a 32-bit number");
-        return false;
-      }
-      have_id = true;
-    } else if (name == "key") {
-      if (have_key || value.size() % 2 != 0 || value.size() < 2 * wire::kMinKeySize ||
-          value.size() > 2 * wire::kMaxKeySize) {
-        error = where + (have_key ? "key given twice" : "key must be 32..128 hex digits (16..64 bytes)");
-        return false;
-      }
-      for (std::size_t i = 0; i < value.size(); i += 2) {
-        const int hi = hex_digit(value[i]);
-        const int lo = hex_digit(value[i + 1]);
-        if (hi < 0 || lo < 0) {
-          error = where + "key is not hexadecimal";
-          return false;
-        }
-        k.bytes[i / 2] = static_cast<std::uint8_t>(hi * 16 + lo);
-      }
-      k.size = value.size() / 2;
-      have_key = true;
-    } else {
-      error = where + "unknown name '" + name + "'";
-      return false;
-    }
-  }
-  if (!have_id || !have_key) {
-    error = have_id ? "no key line" : "no key_id line";
+  wire::KeyText k;
+  const wire::KeyTextResult r = wire::parse_key_text(text.data(), text.size(), k);
+  if (!r.ok()) {
+    error = r.line > 0 ? "line " + std::to_string(r.line) + ": " + r.error : std::string(r.error);
     return false;
   }
-  out = k;
+  out.key_id = k.key_id;
+  std::memcpy(out.bytes, k.bytes, sizeof out.bytes);
+  out.size = k.size;
+  std::memset(k.bytes, 0, sizeof k.bytes);
   return true;
 }
 

@@ -17,8 +17,9 @@
 //         controller's own time, read from the status stream's stamps, so a loaded host that
 //         delays the stream delays the scenario with it; host: real time, the old run)
 //   link: --key <file> (wire v2, docs/wire.md: the Linux controller gets the same --key, the
-//         host end is a SecureLink) or --insecure-v1 (the unauthenticated v1 stream; the M4F
-//         image speaks v1 only); one of them is required.
+//         host end is a SecureLink; the M4F image gets key=<file> and boot=<file>.boot, its
+//         persistent boot counter beside the key) or --insecure-v1 (the unauthenticated v1
+//         stream); one of them is required.
 // Exit status: 0 every check passed; 1 a check failed; 2 bad arguments or setup (no
 // controller, no connection, no sync); 3 the link was lost or the controller reset during
 // the scenario (one line says so; the checks and the report cover what was received).
@@ -138,7 +139,6 @@ Options parse(int argc, char** argv) {
   if (o.board == "linux" && o.controller.empty()) die("--board linux needs --controller");
   if (o.board != "m4f" && o.board != "linux") die("--board is m4f or linux");
   if (o.key_file.empty() == !o.insecure) die("give --key <file> (wire v2) or --insecure-v1 (unauthenticated v1), one of them");
-  if (o.board == "m4f" && !o.key_file.empty()) die("--key: the M4F image speaks v1 only (docs/wire.md); use --insecure-v1");
 #ifndef LIEACT_HOST_V2
   if (!o.key_file.empty()) die("--key: this build has no wire v2 (mbedTLS not found)");
 #endif
@@ -219,6 +219,12 @@ int run(int argc, char** argv) {
   std::vector<std::string> args, env;
   if (o.board == "m4f") {
     args = {o.qemu_run, "mps2-an386", o.image, "cycles=" + std::to_string(cycles)};
+    // Wire v2: the image reads the key file and its boot counter (beside the key) over
+    // semihosting at boot (docs/wire.md, "Wire v2 on the M4F image").
+    if (o.insecure) args.push_back("insecure-v1");
+    else
+      args.insert(args.end(), {"key=" + std::filesystem::absolute(o.key_file).string(),
+                               "boot=" + std::filesystem::absolute(o.key_file).string() + ".boot"});
     env = {"LIEACT_QEMU_UART=unix:" + sock_path, "LIEACT_QEMU_TIMEOUT=120"};
     // Paced by controller time, the emulated board keeps its own time: -icount (8 ns per
     // instruction, sleeping when idle), so a starved emulator slows its clock instead of
@@ -656,15 +662,15 @@ int run(int argc, char** argv) {
   auto rejected = [&](const std::string& what) { return report_value(out, what, 0); };
   for (const char* k : {"rejected_wire[bad crc]", "rejected_wire[truncated]", "rejected_wire[bad length]"})
     add(std::string(k), rejected(k), 3, "", rejected(k) >= 3, "3 sent (more from the noise flood)");
-  // Before the floods, from the status frames' own counter.
+  // Before the floods, from the status frames' own counter. Wire v2: the broken-COBS bytes go
+  // to the link raw; the controller's session layer refuses them (v2_cobs_errors in its
+  // report) and its refusals count in every status frame's link_errors too.
   const double wire_total = before_floods ? static_cast<double>(before_floods->link_errors) : -1.0;
-  // Wire v2: the broken-COBS bytes go to the link raw; the controller's session layer refuses
-  // them (v2_cobs_errors in its report) before the v1 link could count them.
   const auto bad_cobs = session.counts().sent.find("bad_cobs");
   const int raw_sent = v2 && bad_cobs != session.counts().sent.end() ? static_cast<int>(bad_cobs->second) : 0;
-  add("malformed frames accounted (status link_errors before the floods)", wire_total, malformed_sent - raw_sent, "",
-      wire_total == malformed_sent - raw_sent,
-      v2 ? "wire v2: sealed malformed v1 frames; the raw broken COBS is refused by the session layer"
+  add("malformed frames accounted (status link_errors before the floods)", wire_total, malformed_sent, "",
+      wire_total == malformed_sent,
+      v2 ? "wire v2: sealed malformed v1 frames plus the raw broken COBS the session layer refused"
          : "garbage frames end as wrong version or COBS errors");
   if (v2) {
     const double sessions = report_value(out, "v2_sessions"), cobs = report_value(out, "v2_cobs_errors");
@@ -718,6 +724,11 @@ int run(int argc, char** argv) {
     bool arrived = !m4f;
     bool moving = false;
     int first_state = -1;
+    if (std::getenv("LIEACT_HIL_DEBUG")) {
+      std::fprintf(stderr, "flood %s marker %u start %lld stop %lld\n", fl.name.c_str(), fl.marker_seq, (long long)fl.start_ctrl, (long long)fl.stop_ctrl);
+      for (const auto& r : rows) if (r.s.time >= fl.start_ctrl - 20000000 && r.s.time < fl.start_ctrl + 1500000000)
+        std::fprintf(stderr, "  t %lld st %d seq %u rej %u f %x\n", (long long)r.s.time, (int)r.s.state, r.s.last_sequence, r.s.rejected, r.s.faults);
+    }
     for (const auto& r : rows) {
       if (r.s.time < fl.start_ctrl) {  // the state the burst found: the last status before it
         moving = r.s.state == lieact::wire::WireState::Moving;
@@ -749,8 +760,8 @@ int run(int argc, char** argv) {
     if (o.board != "m4f")
       add("floods: inbox overflow visible in the status (inbox_dropped)", dropped, 1, "", dropped >= 1,
           "features and targets beyond the 16-slot inbox");
-    // Wire v2: noise never reaches the v1 link (the session layer refuses it; checked above).
-    if (!v2) add("floods: link errors visible in the status (link_errors during the noise)", errs, 1, "", errs >= 1);
+    // Wire v2: the session layer refuses the noise; its refusals are in link_errors as well.
+    add("floods: link errors visible in the status (link_errors during the noise)", errs, 1, "", errs >= 1);
     bool flagged = false;
     for (const auto& r : rows) flagged = flagged || (r.s.faults & lieact::wire::fault::kInputDropped) != 0u;
     if (o.board != "m4f") add("floods: input-dropped flag seen in a status", flagged ? 1 : 0, 1, "", flagged);

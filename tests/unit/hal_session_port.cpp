@@ -3,8 +3,11 @@
 /// and clock-sync requests reach the controller only sealed; raw v1, forged, tampered and
 /// replayed frames never reach the sink and are counted; status and clock-sync answers leave
 /// sealed and authenticate on the host; nothing is sent before a session; a flood of sealed
-/// commands in one write loses none; the insecure policy passes v1 through by name only.
+/// commands in one write loses none; the insecure policy passes v1 through by name only; the
+/// refusals show in every status frame; CounterNonces (boards without entropy) against
+/// reference values.
 
+#include <lieact/hal/counter_nonces.hpp>
 #include <lieact/hal/session_port.hpp>
 #include <lieact/hal/sim/sim.hpp>
 #include <lieact/hal/wire_link.hpp>
@@ -282,4 +285,119 @@ LIEACT_TEST(session_port_stop_behind_noise_in_one_poll) {
   link.transfer();
   wl.poll();
   LIEACT_CHECK(sink.commands == 1 && sink.last_command.kind == wire::CommandKind::Stop);
+}
+
+LIEACT_TEST(session_port_refusals_in_every_status_and_new_session_hook) {
+  // Issue 13: forged, replayed and raw v1 frames refused by the session layer are counted in
+  // the status frames' link_errors (with the link-error flag) while it happens, not only in
+  // the end-of-run report; a new session calls the hook before its first frame goes up.
+  Rig r;
+  int hooked = 0;
+  int commands_at_hook = -1;
+  struct Ctx {
+    int* hooked;
+    int* at;
+    Sink* sink;
+  } ctx{&hooked, &commands_at_hook, &r.sink};
+  r.port.on_new_session(
+      [](void* p) {
+        auto* c = static_cast<Ctx*>(p);
+        ++*c->hooked;
+        *c->at = c->sink->commands;
+      },
+      &ctx);
+  LIEACT_CHECK(r.handshake(0x50));
+  LIEACT_CHECK(hooked == 0);  // the switch happens with the first Data frame
+  std::uint8_t inner[wire::kMaxFrameSize], f[wire::kMaxSessionFrameSize];
+  std::size_t n = command_frame(inner, wire::CommandKind::Reset, 1);
+  const std::size_t fn = r.seal(inner, n, f);
+  r.send_raw(f, fn);
+  r.cycle();
+  LIEACT_CHECK(hooked == 1 && commands_at_hook == 0 && r.sink.commands == 1);
+  auto status_errors = [&](std::uint32_t& faults) {
+    wire::Status<float> st;
+    LIEACT_CHECK(r.wl.publish(st));
+    r.link.transfer();
+    std::size_t in_n = 0;
+    LIEACT_CHECK(r.drain(inner, &in_n) == 1);
+    const auto ds = wire::decode_status<float>(inner, in_n);
+    LIEACT_CHECK(ds.ok());
+    faults = ds.value.faults;
+    return ds.value.link_errors;
+  };
+  std::uint32_t faults = 0;
+  const std::uint32_t e0 = status_errors(faults);
+  LIEACT_CHECK(e0 == 0);
+  // A replay, a forged copy (last tag byte flipped) and a raw v1 frame: three refusals.
+  r.send_raw(f, fn);
+  f[fn - 1] ^= 0x80u;
+  r.send_raw(f, fn);
+  r.send_raw(inner, command_frame(inner, wire::CommandKind::Stop, 2));
+  r.cycle();
+  LIEACT_CHECK(r.sink.commands == 1);
+  const std::uint32_t e1 = status_errors(faults);
+  LIEACT_CHECK(e1 == 3);
+  LIEACT_CHECK((faults & wire::fault::kLinkError) != 0u);
+  LIEACT_CHECK(r.port.counters().rx_refused == 3);
+  // Nothing new: the counter stays, the flag clears.
+  LIEACT_CHECK(status_errors(faults) == 3 && (faults & wire::fault::kLinkError) == 0u);
+  LIEACT_CHECK(hooked == 1);
+}
+
+LIEACT_TEST(counter_nonces_are_the_keyed_prf_of_boot_and_count) {
+  // Reference values: HMAC-SHA256 of "lieactnc" || boot (u64 LE) || n (u64 LE) under kKey,
+  // first 16 bytes, computed independently with Python's hmac module.
+  constexpr std::uint8_t k7n0[16] = {0x5e, 0xcf, 0x12, 0x8b, 0x41, 0x88, 0x05, 0xa2,
+                                     0xcb, 0x4d, 0xa7, 0x3b, 0x9e, 0x9b, 0x60, 0xd5};
+  constexpr std::uint8_t k7n1[16] = {0x4b, 0x9a, 0x0c, 0x60, 0x5b, 0x90, 0xa0, 0xd8,
+                                     0xf4, 0x0e, 0x8b, 0x11, 0x56, 0x7c, 0x53, 0xee};
+  constexpr std::uint8_t k8n0[16] = {0x4f, 0x6f, 0xfa, 0x5d, 0xed, 0xfc, 0x0b, 0xca,
+                                     0x0c, 0xa9, 0x66, 0x96, 0xae, 0xaf, 0xf0, 0xd7};
+  CounterNonces<wire::HmacSha256> a;
+  std::uint8_t out[16];
+  LIEACT_CHECK(!a.fill(out, sizeof out));  // not keyed
+  LIEACT_CHECK(a.start(kKey, sizeof kKey, 7));
+  LIEACT_CHECK(a.fill(out, sizeof out) && std::memcmp(out, k7n0, 16) == 0);
+  LIEACT_CHECK(a.fill(out, sizeof out) && std::memcmp(out, k7n1, 16) == 0);
+  LIEACT_CHECK(a.drawn() == 2);
+  // The next boot starts a new sequence; a restart with the same counter repeats it (why the
+  // counter must persist and only grow).
+  CounterNonces<wire::HmacSha256> b;
+  LIEACT_CHECK(b.start(kKey, sizeof kKey, 8) && b.fill(out, sizeof out) && std::memcmp(out, k8n0, 16) == 0);
+  LIEACT_CHECK(b.start(kKey, sizeof kKey, 7) && b.fill(out, sizeof out) && std::memcmp(out, k7n0, 16) == 0);
+  LIEACT_CHECK(!b.fill(out, 33));  // longer than the MAC
+  // A controller behind SessionPort answers two Hellos with the two nonces of its boot.
+  Link link;
+  SimClock clock{1000};
+  Sink sink;
+  Sess ctrl{wire::Role::Controller};
+  CounterNonces<wire::HmacSha256> nonces;
+  LIEACT_CHECK(nonces.start(kKey, sizeof kKey, 7));
+  Port port(link.a(), ctrl, nonces);
+  WireLink<float, Sink> wl(port, clock, sink);
+  LIEACT_CHECK(link.a().start(115200) == HalStatus::Ok && link.b().start(115200) == HalStatus::Ok);
+  LIEACT_CHECK(ctrl.set_key(kKeyId, kKey, sizeof kKey));
+  for (int h = 0; h < 2; ++h) {
+    Sess host{wire::Role::Host};
+    LIEACT_CHECK(host.set_key(kKeyId, kKey, sizeof kKey));
+    std::uint8_t nh[wire::kNonceSize] = {static_cast<std::uint8_t>(h + 1)}, f[wire::kMaxSessionFrameSize];
+    const wire::Sealed s = host.hello(nh, f, sizeof f);
+    test::write_frame_whole(link.b(), f, s.size);
+    link.transfer();
+    wl.poll();
+    link.transfer();
+    wire::CobsStreamDecoder<300> d;
+    std::uint8_t buf[64];
+    std::size_t got = 0;
+    bool accept_seen = false;
+    while (link.b().read(buf, sizeof buf, got) == HalStatus::Ok)
+      for (std::size_t i = 0; i < got; ++i)
+        if (d.feed(buf[i]) == decltype(d)::Event::Frame) {
+          // Accept body: Nh (16) then Nc (16), after the 12-byte header.
+          LIEACT_CHECK(d.frame_size() == wire::kAcceptFrameSize);
+          LIEACT_CHECK(std::memcmp(d.frame() + 12 + 16, h == 0 ? k7n0 : k7n1, 16) == 0);
+          accept_seen = host.receive(d.frame(), d.frame_size()).ok();
+        }
+    LIEACT_CHECK(accept_seen && host.established());
+  }
 }

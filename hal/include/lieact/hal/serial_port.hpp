@@ -10,6 +10,9 @@ struct SerialCounters {
   std::uint32_t rx_bytes = 0;
   std::uint32_t tx_bytes = 0;
   std::uint32_t rx_overflow = 0;  ///< bytes dropped because the receive buffer was full
+  /// Frames a layer inside the port refused before they reached the caller (the wire v2
+  /// SessionPort: raw v1, forged, replayed, reordered, broken framing); 0 for a plain port.
+  std::uint32_t rx_refused = 0;
 };
 
 /// Contract

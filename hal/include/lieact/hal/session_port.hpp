@@ -79,7 +79,20 @@ class SessionPort final : public SerialPort {
   HalStatus start(std::uint32_t baud) noexcept override { return raw_.start(baud); }
   void stop() noexcept override { raw_.stop(); }
   RunState run_state() const noexcept override { return raw_.run_state(); }
-  SerialCounters counters() const noexcept override { return raw_.counters(); }
+  /// The raw port's counters; rx_refused adds every frame this layer refused (v1_refused,
+  /// refused, cobs_errors), so the WireLink above reports them in every status frame.
+  SerialCounters counters() const noexcept override {
+    SerialCounters s = raw_.counters();
+    s.rx_refused += c_.v1_refused + c_.refused + c_.cobs_errors;
+    return s;
+  }
+  /// Called when the session changes (the first authenticated frame of a new session), before
+  /// that frame's bytes are handed up: the layer above restarts what belongs to a peer (the
+  /// control task's sequence numbers). Null: none.
+  void on_new_session(void (*fn)(void*), void* ctx) noexcept {
+    hook_ = fn;
+    hook_ctx_ = ctx;
+  }
   const SessionPortCounters& session_counters() const noexcept { return c_; }
   Policy policy() const noexcept { return policy_; }
 
@@ -155,7 +168,12 @@ class SessionPort final : public SerialPort {
       answer_hello();
       return;
     }
-    if (r.kind == wire::SessionKind::Data) deliver(r.inner, r.inner_size);
+    if (r.kind != wire::SessionKind::Data) return;
+    if (session_.counters().sessions != sessions_seen_) {
+      sessions_seen_ = session_.counters().sessions;
+      if (hook_ != nullptr) hook_(hook_ctx_);
+    }
+    deliver(r.inner, r.inner_size);
   }
 
   void answer_hello() noexcept {
@@ -217,6 +235,9 @@ class SessionPort final : public SerialPort {
   std::uint8_t up_[kUpCapacity] = {};
   std::size_t up_size_ = 0;
   SessionPortCounters c_{};
+  void (*hook_)(void*) = nullptr;
+  void* hook_ctx_ = nullptr;
+  std::uint64_t sessions_seen_ = 0;
 };
 
 }  // namespace lieact::hal

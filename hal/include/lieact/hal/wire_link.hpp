@@ -12,7 +12,8 @@
 // drains its whole socket buffer, the M4F its whole UART ring). Stop and reset reach a
 // ControlTask sink through its latch, so a full inbox does not drop them. No allocation.
 //
-// Every status frame carries the link's counters (link errors, input lost) and the flags
+// Every status frame carries the link's counters (link errors, including the frames the port
+// itself refused: SerialCounters::rx_refused; input lost) and the flags
 // fault::kLinkError (a frame refused since the previous status) and fault::kInputDropped (the
 // port lost bytes since the previous status).
 #include <cstddef>
@@ -86,7 +87,10 @@ class WireLink {
   /// it did not fit (counted).
   bool publish(const wire::Status<S>& status) noexcept {
     wire::Status<S> st = status;
-    const std::uint64_t errors = static_cast<std::uint64_t>(c_.rejected_total()) + c_.cobs_errors;
+    // Frames refused inside the port (wire v2 session: forged, replayed, unauthenticated) count
+    // as link errors too: a host sees an attack while it happens.
+    const std::uint64_t errors = static_cast<std::uint64_t>(c_.rejected_total()) + c_.cobs_errors +
+                                 port_.counters().rx_refused;
     st.link_errors = static_cast<std::uint32_t>(errors);
     st.input_lost = static_cast<std::uint32_t>(c_.serial_overflow);
     if (errors != errors_seen_) st.faults |= wire::fault::kLinkError;
