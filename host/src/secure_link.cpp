@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <sstream>
 #include <string>
 #include <utility>
 
@@ -81,6 +82,31 @@ void SecureLink::print_counters(std::ostream& os) const {
   for (std::size_t r = 0; r < wire::kSessionErrorCount; ++r)
     if (c.refused[r] != 0)
       os << "v2_refused[" << wire::to_string(static_cast<wire::SessionError>(r)) << "]: " << c.refused[r] << "\n";
+}
+
+SecureStart start_secure_link(stream::Link& link, stream::StreamSession& session, const std::string& key_file,
+                              std::int64_t timeout_ns) {
+  SecureStart r;
+  SessionKey key;
+  if (!load_session_key(key_file, key, r.error)) {
+    r.error = "--key " + key_file + ": " + r.error;
+    r.failure = 2;
+    return r;
+  }
+  auto secure = std::make_unique<SecureLink>(link, key);
+  std::memset(key.bytes, 0, sizeof key.bytes);
+  if (!secure->handshake(timeout_ns)) {
+    std::ostringstream os;
+    os << "wire v2: the controller did not accept the handshake (wrong key, or a v1 controller)\n";
+    secure->print_counters(os);
+    r.error = os.str();
+    r.failure = 1;
+    return r;
+  }
+  secure->attach(session);
+  r.key_id = key.key_id;
+  r.link = std::move(secure);
+  return r;
 }
 
 }  // namespace lieact::host

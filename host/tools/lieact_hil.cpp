@@ -267,18 +267,15 @@ int run(int argc, char** argv) {
   st::StreamSession session(link, so);
   const bool v2 = !o.key_file.empty();
 #ifdef LIEACT_HOST_V2
-  std::optional<lieact::host::SecureLink> secure;
+  lieact::host::SecureStart secure;
   if (v2) {
-    lieact::host::SessionKey key;
-    std::string error;
-    if (!lieact::host::load_session_key(o.key_file, key, error)) die("--key " + o.key_file + ": " + error);
-    secure.emplace(link, key);
-    if (!secure->handshake(5 * kS)) {
-      secure->print_counters(std::cerr);
-      die("wire v2: the controller did not accept the handshake (wrong key, or a v1 controller)");
+    secure = lieact::host::start_secure_link(link, session, o.key_file, 5 * kS);
+    if (secure.failure == 2) die(secure.error);
+    if (secure.failure != 0) {
+      std::cerr << secure.error;
+      die("wire v2: the controller did not accept the handshake");
     }
-    std::printf("lieact_hil: wire v2 session, key id %u\n", static_cast<unsigned>(key.key_id));
-    secure->attach(session);
+    std::printf("lieact_hil: wire v2 session, key id %u\n", static_cast<unsigned>(secure.key_id));
   }
 #endif
 

@@ -119,22 +119,14 @@ static int tool_main(int argc, char** argv) {
     auto link = ls::open_link(link_spec);
     ls::StreamSession session(*link, opt);
 #ifdef LIEACT_HOST_V2
-    std::optional<lieact::host::SecureLink> secure;
+    lieact::host::SecureStart secure;
     if (!key_file.empty()) {
-      lieact::host::SessionKey key;
-      std::string error;
-      if (!lieact::host::load_session_key(key_file, key, error)) {
-        std::cerr << "lieact_stream: --key " << key_file << ": " << error << "\n";
-        return 2;
+      secure = lieact::host::start_secure_link(*link, session, key_file, 2'000'000'000);
+      if (secure.failure != 0) {
+        std::cerr << "lieact_stream: " << secure.error << (secure.error.back() == '\n' ? "" : "\n");
+        return secure.failure;
       }
-      secure.emplace(*link, key);
-      if (!secure->handshake(2'000'000'000)) {
-        std::cerr << "lieact_stream: wire v2: the controller did not accept the handshake (wrong key, or a v1 controller)\n";
-        secure->print_counters(std::cerr);
-        return 1;
-      }
-      std::cout << "lieact_stream: wire v2 session, key id " << key.key_id << "\n";
-      secure->attach(session);
+      std::cout << "lieact_stream: wire v2 session, key id " << secure.key_id << "\n";
     }
 #endif
     int samples = 0;
@@ -145,7 +137,7 @@ static int tool_main(int argc, char** argv) {
     session.run(sc);
     session.print_summary(std::cout);
 #ifdef LIEACT_HOST_V2
-    if (secure) secure->print_counters(std::cout);
+    if (secure.link) secure.link->print_counters(std::cout);
 #endif
     if (session.closed_early()) {
       std::cerr << "lieact_stream: the controller closed the link before the scenario's end\n";

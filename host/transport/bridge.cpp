@@ -22,6 +22,7 @@ BridgeCounts run_bridge(host::stream::Link& link, const BridgeOptions& opt) {
   so.heartbeat = opt.heartbeat_ns;
   so.source_id = 0x0501;
   host::stream::StreamSession session(link, so);
+  if (opt.on_session) opt.on_session(session);
   BridgeCounts c;
   c.clock_samples = session.sync_clock(8, 200'000'000);
   StatusMessages msgs;

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """End to end without a camera (docs/association.md, docs/transport.md): recorded features
 (tests/unit/assoc_record.py) -> lieact_assoc --dds -> Cyclone DDS (loopback-only domain) ->
-lieact_bridge -> unix stream, wire v1 -> lieact_controller (control task, simulated RV-6S) ->
+lieact_bridge -> unix stream, wire v2 (a key lieact_keygen makes in <workdir> at test time) ->
+lieact_controller (control task, simulated RV-6S) ->
 status -> bridge -> DDS rt/lieact/tool_pose -> lieact_assoc. The flange must end where the closed
 form puts the visual target's motion (gain * Z * pixel displacement / f, summed), within 1 mm,
 and the controller must report no rejected item and its limits respected.
@@ -38,20 +39,28 @@ if direct:
     b = subprocess.Popen(["true"])
     link = ["--dds", domain] + sec_b[:1] + sec_b[1:]
 else:
+    # Wire v2 between the bridge and the controller: a fresh key (and the M4F image's boot
+    # counter beside it) for this run, in the work directory only.
+    key = os.path.join(work, "wire.key")
+    for f in (key, key + ".boot"):
+        if os.path.exists(f):
+            os.unlink(f)
+    subprocess.run([os.path.join(os.path.dirname(bridge), "lieact_keygen"), key, "0x4c41e2e0"], check=True,
+                   stdout=subprocess.DEVNULL)
     b = subprocess.Popen([bridge, "--link", "unix-listen:" + sock, "--domain", domain, "--seconds", "25",
-                          "--status-csv", os.path.join(work, "status.csv")] + sec_b, stdout=blog,
+                          "--status-csv", os.path.join(work, "status.csv"), "--key", key] + sec_b, stdout=blog,
                          stderr=subprocess.STDOUT)
     for _ in range(500):
         if os.path.exists(sock):
             break
         time.sleep(0.01)
-    link = ["--link", "unix:" + sock, "--insecure-v1"]  # lieact_bridge speaks wire v1
+    link = ["--link", "unix:" + sock, "--key", key]
 clog = open(os.path.join(work, "controller.log"), "w")
 if "--m4f" in sys.argv:
     qemu_run = sys.argv[sys.argv.index("--m4f") + 1]
     env = dict(os.environ, LIEACT_QEMU_UART="unix:" + sock, LIEACT_QEMU_TIMEOUT="120")
-    c = subprocess.Popen([qemu_run, "mps2-an386", controller, "cycles=1300"], stdout=clog, stderr=subprocess.STDOUT,
-                         env=env)
+    c = subprocess.Popen([qemu_run, "mps2-an386", controller, "cycles=1300", "key=" + key, "boot=" + key + ".boot"],
+                         stdout=clog, stderr=subprocess.STDOUT, env=env)
 else:
     c = subprocess.Popen([controller] + link + ["cycles=1300", "period_us=7110"], stdout=clog,
                          stderr=subprocess.STDOUT)
@@ -101,6 +110,8 @@ if not accepted or int(accepted.group(1)) != sent or not 0 < sent <= len(expect)
     bad.append("controller accepted %s features, %d sent" % (accepted.group(1) if accepted else "?", sent))
 if "rejected_task[" in ctl:
     bad.append("the controller rejected items: " + ", ".join(re.findall(r"rejected_task\[[^\]]*\]: \d+", ctl)))
+if not direct and not ("wire: v2" in ctl and re.search(r"^v2_sessions: 1$", ctl, re.M) and "wire v2 session" in brl):
+    bad.append("the bridge and the controller did not run one wire v2 session")
 if "limits respected" not in ctl:
     bad.append("controller limits not respected")
 if bad:

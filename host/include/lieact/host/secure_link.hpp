@@ -10,6 +10,8 @@
 /// status: send a frame (e.g. a clock-offset request) right after the handshake.
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <string>
 #include <ostream>
 
 #include <lieact/host/session_key.hpp>
@@ -51,5 +53,18 @@ class SecureLink {
   stream::Link& link_;
   wire::Session<wire::HmacSha256> session_{wire::Role::Host};
 };
+
+/// A host tool's v2 start in one call: loads key_file, handshakes within timeout_ns and
+/// attaches `session`. `failure`: 0 ok (`link` set), 2 the key file (unreadable, mode,
+/// format), 1 the controller did not accept the handshake; `error` says why (with the
+/// session's counters on a refused handshake).
+struct SecureStart {
+  std::unique_ptr<SecureLink> link;
+  std::uint32_t key_id = 0;
+  int failure = 0;
+  std::string error;
+};
+SecureStart start_secure_link(stream::Link& link, stream::StreamSession& session, const std::string& key_file,
+                              std::int64_t timeout_ns);
 
 }  // namespace lieact::host

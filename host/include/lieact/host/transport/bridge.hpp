@@ -2,10 +2,12 @@
 /// DDS <-> a controller's wire link (docs/transport.md "The bridge"): the loop of lieact_bridge
 /// and of lieact_controller --dds (which runs it on a thread over an in-process socket pair).
 #include <lieact/host/stream/link.hpp>
+#include <lieact/host/stream/session.hpp>
 #include <lieact/host/transport/dds.hpp>
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -18,6 +20,9 @@ struct BridgeOptions {
   double seconds = 0;           ///< stop after this long (0 = until the link closes or stop)
   std::int64_t heartbeat_ns = 100'000'000;
   const std::atomic<bool>* stop = nullptr;  ///< set by another thread to end the loop
+  /// Called with the link's session before the first frame (lieact_bridge: the wire v2
+  /// handshake, then SecureLink::attach); may throw to refuse the link. Empty: v1.
+  std::function<void(host::stream::StreamSession&)> on_session;
 };
 
 struct BridgeCounts {
