@@ -47,7 +47,22 @@ void SecureLink::send_frame(const std::uint8_t* frame, std::size_t n) {
   std::uint8_t f[wire::kMaxSessionFrameSize];
   const wire::Sealed s = session_.seal(frame, n, f, sizeof f);
   if (!s.ok()) throw stream::LinkError(std::string("wire v2 seal: ") + wire::to_string(s.error));
+  const Tamper t = tamper_;
+  tamper_ = Tamper::None;
+  switch (t) {
+    case Tamper::Forge: f[s.size - 1] ^= 0x01u; break;
+    case Tamper::Reorder:
+      std::memcpy(held_, f, s.size);
+      held_size_ = s.size;
+      return;
+    default: break;
+  }
   link_.send_frame(f, s.size);
+  if (t == Tamper::Replay) link_.send_frame(f, s.size);
+  if (held_size_ > 0) {
+    link_.send_frame(held_, held_size_);
+    held_size_ = 0;
+  }
 }
 
 bool SecureLink::poll(std::int64_t timeout_ns, const FrameFn& on_frame, const RefusedFn& on_refused) {

@@ -2,7 +2,7 @@
 //
 //   lieact_stream --link <spec> [--scenario <name|file>] [--rate <Hz>] [--csv <file>] [--print]
 //                 [--sync <rounds>] [--linger-ms <ms>] [--seed <n>] [--heartbeat-ms <ms>]
-//                 --key <file> | --insecure-v1
+//                 --key <file> [--attack] | --insecure-v1
 //   lieact_stream --list
 //
 // <spec>: unix:<path> | unix-listen:<path> | tcp:<port> | tcp-listen:<port> | udp:<port> |
@@ -16,6 +16,8 @@
 // handshake within 2 s), 2 on bad usage (also neither --key nor --insecure-v1).
 // --key <file>: wire v2 (docs/wire.md): a handshake under the key of the file, then every frame
 // sealed and every status authenticated; --insecure-v1: the old unauthenticated v1 stream.
+// --attack (with --key): before the scenario, a forged stop (tag bit flipped), a replayed
+// heartbeat and a reordered pair of heartbeats, for the refusal tests (run-v2-refused.sh).
 #include <lieact/host/tool_main.hpp>
 #include <lieact/host/stream/link.hpp>
 #include <lieact/host/stream/scenario.hpp>
@@ -39,7 +41,7 @@ int usage(const char* msg) {
   if (msg != nullptr) std::cerr << "lieact_stream: " << msg << "\n";
   std::cerr << "usage: lieact_stream --link <spec> [--scenario <name|file>] [--rate <Hz>] [--csv <file>] [--print]\n"
                "                     [--sync <rounds>] [--linger-ms <ms>] [--seed <n>] [--heartbeat-ms <ms>]\n"
-               "                     --key <file> | --insecure-v1\n"
+               "                     --key <file> [--attack] | --insecure-v1\n"
                "       lieact_stream --list\n";
   return 2;
 }
@@ -66,6 +68,7 @@ static int tool_main(int argc, char** argv) {
   std::string link_spec;
   std::string key_file;
   bool insecure = false;
+  bool attack = false;
   std::string scenario = "all";
   double rate = 100.0;
   ls::SessionOptions opt;
@@ -91,6 +94,7 @@ static int tool_main(int argc, char** argv) {
       else if (a == "--seed") opt.seed = unsigned_arg(a, value());
       else if (a == "--key") key_file = value();
       else if (a == "--insecure-v1") insecure = true;
+      else if (a == "--attack") attack = true;
       else if (a == "--list") {
         for (const auto& n : ls::builtin_scenario_names()) std::cout << n << "\n";
         return 0;
@@ -109,6 +113,7 @@ static int tool_main(int argc, char** argv) {
 #ifndef LIEACT_HOST_V2
   if (!key_file.empty()) return usage("--key: this build has no wire v2 (mbedTLS not found)");
 #endif
+  if (attack && key_file.empty()) return usage("--attack needs --key (it tampers with sealed frames)");
 
   try {
     bool builtin = false;
@@ -134,6 +139,24 @@ static int tool_main(int argc, char** argv) {
       samples = session.sync_clock(opt.sync_rounds, opt.sync_timeout);
       std::cout << "lieact_stream: clock sync " << samples << "/" << opt.sync_rounds << " answered\n";
     }
+#ifdef LIEACT_HOST_V2
+    if (attack && secure.link) {
+      // Before the scenario: a forged stop, a replayed heartbeat and a reordered pair; the
+      // controller must refuse the forged, the second copy and the held-back frame.
+      using T = lieact::host::SecureLink::Tamper;
+      auto send = [&](T t, ls::StepKind k) {
+        secure.link->tamper_next(t);
+        ls::Step st;
+        st.kind = k;
+        session.send_step(st);
+      };
+      send(T::Forge, ls::StepKind::Stop);
+      send(T::Replay, ls::StepKind::Heartbeat);
+      send(T::Reorder, ls::StepKind::Heartbeat);
+      send(T::None, ls::StepKind::Heartbeat);
+      std::cout << "lieact_stream: attacks sent: forged 1, replayed 1, reordered 1\n";
+    }
+#endif
     session.run(sc);
     session.print_summary(std::cout);
 #ifdef LIEACT_HOST_V2

@@ -25,11 +25,12 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_hil AND TARGET lieact_controll
   set_tests_properties(hil_linux_loaded PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS under load")
   if(_hil_key)
     set_tests_properties(hil_linux hil_linux_loaded PROPERTIES FIXTURES_REQUIRED hil_key)
-    # Wire v2 refuses the wrong peers: a v1 host and a host with another key against the
-    # v2 controller; the arm never moves, the controller's counters name the refusals.
+    # Wire v2 refuses the wrong peers and frames: a v1 host and a host with another key
+    # against the v2 controller (the arm never moves), then forged, replayed and reordered
+    # frames of the right host; the controller's counters and status frames name the refusals.
     add_test(NAME hil_linux_v2_refused
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-v2-refused.sh $<TARGET_FILE:lieact_stream>
-              $<TARGET_FILE:lieact_controller> ${_hil_key} ${_hil_key_b})
+              ${_hil_key} ${_hil_key_b} linux $<TARGET_FILE:lieact_controller>)
     set_tests_properties(hil_linux_v2_refused PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE FIXTURES_REQUIRED hil_key
                          PASS_REGULAR_EXPRESSION "run-v2-refused: PASS")
   endif()
@@ -79,11 +80,27 @@ endif()
 if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
   set(LIEACT_HOST_TOOLS_DIR "${PROJECT_SOURCE_DIR}/build/host/host" CACHE PATH
       "Directory of the host preset's tools (lieact_hil drives the board image)")
+  # Wire v2 (docs/wire.md, "Wire v2 on the M4F image"): a key the host preset's lieact_keygen
+  # makes at test time in this build tree (mode 0600), with the image's boot counter beside it.
+  set(_m4f_key ${CMAKE_BINARY_DIR}/tests/hil/m4f.key)
+  set(_m4f_key_b ${CMAKE_BINARY_DIR}/tests/hil/m4f-other.key)
+  add_test(NAME hil_key_m4f
+    COMMAND sh -c "rm -f '${_m4f_key}' '${_m4f_key}.boot' '${_m4f_key_b}' && '${LIEACT_HOST_TOOLS_DIR}/lieact_keygen' '${_m4f_key}' 0x4c410004 && '${LIEACT_HOST_TOOLS_DIR}/lieact_keygen' '${_m4f_key_b}' 0x4c410005")
+  set_tests_properties(hil_key_m4f PROPERTIES FIXTURES_SETUP hil_key_m4f)
   add_test(NAME hil_m4f
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-hil.sh ${LIEACT_HOST_TOOLS_DIR}/lieact_hil
-            --board m4f --qemu-run ${LIEACT_QEMU_RUN} --image $<TARGET_FILE:lieact_controller> --insecure-v1
+            --board m4f --qemu-run ${LIEACT_QEMU_RUN} --image $<TARGET_FILE:lieact_controller> --key ${_m4f_key}
             --report ${CMAKE_BINARY_DIR}/reports/hil-m4f)
-  set_tests_properties(hil_m4f PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
+  set_tests_properties(hil_m4f PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS"
+                       FIXTURES_REQUIRED hil_key_m4f)
+  # The refusals on the M4F over UART0: a v1 host, a wrong key, forged / replayed / reordered
+  # frames (about 20 s).
+  add_test(NAME hil_m4f_v2_refused
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-hil.sh ${CMAKE_CURRENT_SOURCE_DIR}/run-v2-refused.sh
+            ${LIEACT_HOST_TOOLS_DIR}/lieact_stream ${_m4f_key} ${_m4f_key_b} m4f ${LIEACT_QEMU_RUN}
+            $<TARGET_FILE:lieact_controller>)
+  set_tests_properties(hil_m4f_v2_refused PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE FIXTURES_REQUIRED hil_key_m4f
+                       PASS_REGULAR_EXPRESSION "run-v2-refused: PASS")
   # Beside two CPU hogs the M4F run does not pass yet (docs/hil.md, "Under load"): no CTest;
   # by hand: tests/hil/run-loaded.sh <runs> <the hil_m4f command>.
   # The end-to-end DDS run with the M4F image as the controller (bridge to its UART); about 12 s.

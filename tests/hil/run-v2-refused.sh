@@ -1,48 +1,87 @@
 #!/bin/sh
-# Wire v2 refuses the wrong peers (docs/wire.md, "Wire v2: wired in the tools"): the Linux
-# controller runs under key A while a host streams the whole builtin scenario (features, jogs,
-# targets, stops) (1) as unauthenticated v1 (--insecure-v1) and (2) under another key B.
-# Passes when, both times, the controller accepted no feature and no command (the arm never
-# moves: it stays idle, no set-point beyond the synced pose), no session was established, the
-# refusals are counted with their reason (v1 frames; the Hello's wrong key id), and the host
-# received no status (a wrong peer is shown nothing).
-#   run-v2-refused.sh <lieact_stream> <lieact_controller> <key A> <key B>
+# Wire v2 refuses the wrong peers and the wrong frames (docs/wire.md, "Wired in the tools"): the
+# controller (the Linux process, or the M4F image under QEMU with UART0 on the host's unix
+# socket) runs under key A while a host streams the whole builtin scenario (features, jogs,
+# targets, stops)
+#   (1) as unauthenticated v1 (--insecure-v1) and (2) under another key B: both times the
+#       controller accepts no feature and no command (the arm never moves: it stays idle), no
+#       session is established, the refusals are counted with their reason (v1 frames; the
+#       Hello's wrong key id), and the host receives no status (a wrong peer is shown nothing);
+#   (3) under key A with --attack: a forged stop, a replayed and a reordered frame before the
+#       scenario: each refused and counted by reason (bad tag, replayed, reordered), the forged
+#       stop never honoured (one stop: the scenario's own), and the refusals visible in the
+#       status frames the host received (link_errors >= 3 long before the run's end).
+#   run-v2-refused.sh <lieact_stream> <key A> <key B> linux <lieact_controller>
+#   run-v2-refused.sh <lieact_stream> <key A> <key B> m4f <qemu-run.sh> <lieact_controller.elf>
 set -u
-stream=$1 ctl=$2 key_a=$3 key_b=$4
+stream=$1 key_a=$2 key_b=$3 board=$4 ctl=$5 image=${6:-}
 dir=$(mktemp -d "${TMPDIR:-/tmp}/lieact-v2-refused.XXXXXX")
 trap 'rm -rf "$dir"' EXIT
 fail() { echo "run-v2-refused: FAIL: $*"; exit 1; }
 value() { awk -v k="$1: " 'index($0, k) == 1 { print substr($0, length(k) + 1); found = 1 } END { if (!found) print -1 }' "$2"; }
 
-run() {  # <name> <host link option ...>
-  name=$1; shift
+controller() {  # <cycles>: the controller under key A on $dir/s, its output on stdout
+  if [ "$board" = m4f ]; then
+    LIEACT_QEMU_UART="unix:$dir/s" LIEACT_QEMU_TIMEOUT=60 "$ctl" mps2-an386 "$image" "cycles=$1" "key=$key_a" \
+      "boot=$key_a.boot"
+  else
+    timeout 30 "$ctl" --link "unix:$dir/s" --key "$key_a" "cycles=$1"
+  fi
+}
+
+run() {  # <name> <cycles> <host link option ...>
+  name=$1 cycles=$2
+  shift 2
   rm -f "$dir/s"
-  "$stream" --link "unix-listen:$dir/s" "$@" --scenario all --sync 2 > "$dir/$name-host.txt" 2>&1 &
+  "$stream" --link "unix-listen:$dir/s" "$@" --scenario all --sync 2 --csv "$dir/$name-status.csv" \
+    > "$dir/$name-host.txt" 2>&1 &
   host=$!
   for i in $(seq 50); do [ -S "$dir/s" ] && break; sleep 0.05; done
-  timeout 30 "$ctl" --link "unix:$dir/s" --key "$key_a" cycles=420 > "$dir/$name-ctl.txt" 2>&1
+  controller "$cycles" > "$dir/$name-ctl.txt" 2>&1
   rc=$?
   wait "$host"
   hrc=$?
   echo "--- $name: controller exit $rc, host exit $hrc"
   grep -E "^(state|features_accepted|commands_accepted|stop_requests|v2_|wire)" "$dir/$name-ctl.txt"
-  [ "$rc" -eq 0 ] || fail "$name: controller exit $rc"
-  [ "$hrc" -ne 0 ] || fail "$name: the host reported success"
-  [ "$(value features_accepted "$dir/$name-ctl.txt")" = 0 ] || fail "$name: a feature was accepted"
-  [ "$(value commands_accepted "$dir/$name-ctl.txt")" = 0 ] || fail "$name: a command was accepted"
-  [ "$(value stop_requests "$dir/$name-ctl.txt")" = 0 ] || fail "$name: a stop was accepted"
-  grep -q "^state: idle" "$dir/$name-ctl.txt" || fail "$name: the task left idle"
-  [ "$(value v2_sessions "$dir/$name-ctl.txt")" = 0 ] || fail "$name: a session was established"
-  [ "$(value v2_sealed "$dir/$name-ctl.txt")" = 0 ] || fail "$name: status went out"
+  [ "$rc" -eq 0 ] || { cat "$dir/$name-ctl.txt" "$dir/$name-host.txt"; fail "$name: controller exit $rc"; }
 }
 
-run v1 --insecure-v1
+refused() {  # <name>: nothing of the host was accepted, nothing shown to it
+  f="$dir/$1-ctl.txt"
+  [ "$hrc" -ne 0 ] || fail "$1: the host reported success"
+  [ "$(value features_accepted "$f")" = 0 ] || fail "$1: a feature was accepted"
+  [ "$(value commands_accepted "$f")" = 0 ] || fail "$1: a command was accepted"
+  [ "$(value stop_requests "$f")" = 0 ] || fail "$1: a stop was accepted"
+  grep -q "^state: idle" "$f" || fail "$1: the task left idle"
+  [ "$(value v2_sessions "$f")" = 0 ] || fail "$1: a session was established"
+  [ "$(value v2_sealed "$f")" = 0 ] || fail "$1: status went out"
+}
+
+run v1 420 --insecure-v1
+refused v1
 n=$(value v2_v1_refused "$dir/v1-ctl.txt")
 [ "$n" -ge 100 ] || fail "v1: only $n v1 frames counted as refused"
 grep -q "0 B received" "$dir/v1-host.txt" || fail "v1: the host received bytes"
 
-run wrong_key --key "$key_b"
+run wrong_key 420 --key "$key_b"
+refused wrong_key
 n=$(value "v2_refused[wrong key id]" "$dir/wrong_key-ctl.txt")
 [ "$n" -ge 1 ] || fail "wrong key: the Hello was not refused for its key id"
 grep -q "did not accept the handshake" "$dir/wrong_key-host.txt" || fail "wrong key: the host did not report the refusal"
+
+run attack 700 --key "$key_a" --attack
+f="$dir/attack-ctl.txt"
+grep -q "attacks sent: forged 1, replayed 1, reordered 1" "$dir/attack-host.txt" || fail "attack: the host sent no attacks"
+[ "$(value v2_sessions "$f")" = 1 ] || fail "attack: not exactly one session"
+for r in "bad tag" replayed reordered; do
+  [ "$(value "v2_refused[$r]" "$f")" -ge 1 ] || fail "attack: no '$r' refusal counted"
+done
+[ "$(value stop_requests "$f")" = 1 ] || fail "attack: stop requests $(value stop_requests "$f") (the scenario sends 1; the forged one must not count)"
+[ "$(value features_accepted "$f")" -ge 20 ] || fail "attack: the genuine scenario was not accepted"
+# The refusals in the status stream: link_errors (column 32 of the host's CSV) reaches 3 in the
+# first quarter of the run's status frames, long before the end-of-run report.
+rows=$(($(wc -l < "$dir/attack-status.csv") - 1))
+first=$(awk -F, 'NR > 1 && $32 >= 3 { print NR - 1; exit }' "$dir/attack-status.csv")
+echo "attack: $rows status frames; link_errors >= 3 from status $first on"
+[ -n "$first" ] && [ "$first" -le $((rows / 4)) ] || fail "attack: the refusals did not show in the status frames early"
 echo "run-v2-refused: PASS"

@@ -46,12 +46,21 @@ class SecureLink {
   /// Prints the session's counters and refusals (one "v2_..." line each) for the tools.
   void print_counters(std::ostream& os) const;
 
+  /// Attack modes for the refusal tests (tests/hil/run-v2-refused.sh): the next sealed frame is
+  /// sent forged (its last tag bit flipped), twice (a replay), or held back and sent after
+  /// the frame that follows it (reordered: its counter is then below the accepted one).
+  enum class Tamper { None, Forge, Replay, Reorder };
+  void tamper_next(Tamper t) { tamper_ = t; }
+
   bool established() const { return session_.established(); }
   const wire::SessionCounters& counters() const { return session_.counters(); }
 
  private:
   stream::Link& link_;
   wire::Session<wire::HmacSha256> session_{wire::Role::Host};
+  Tamper tamper_ = Tamper::None;
+  std::uint8_t held_[wire::kMaxSessionFrameSize] = {};
+  std::size_t held_size_ = 0;
 };
 
 /// A host tool's v2 start in one call: loads key_file, handshakes within timeout_ns and
