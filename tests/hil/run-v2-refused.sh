@@ -7,10 +7,11 @@
 #       controller accepts no feature and no command (the arm never moves: it stays idle), no
 #       session is established, the refusals are counted with their reason (v1 frames; the
 #       Hello's wrong key id), and the host receives no status (a wrong peer is shown nothing);
-#   (3) under key A with --attack: a forged stop, a replayed and a reordered frame before the
-#       scenario: each refused and counted by reason (bad tag, replayed, reordered), the forged
-#       stop never honoured (one stop: the scenario's own), and the refusals visible in the
-#       status frames the host received (link_errors >= 3 long before the run's end).
+#   (3) under key A with --attack: a forged stop, a replayed and a reordered heartbeat before
+#       the short scenario "stale" (no stop, no malformed frame): each refused and counted by
+#       reason (bad tag, replayed, reordered), the forged stop never honoured (no stop
+#       request), the genuine frames accepted, and the refusals visible in the status frames
+#       the host received (link_errors >= 3 in the first quarter of them).
 #   run-v2-refused.sh <lieact_stream> <key A> <key B> linux <lieact_controller>
 #   run-v2-refused.sh <lieact_stream> <key A> <key B> m4f <qemu-run.sh> <lieact_controller.elf>
 set -u
@@ -29,11 +30,11 @@ controller() {  # <cycles>: the controller under key A on $dir/s, its output on 
   fi
 }
 
-run() {  # <name> <cycles> <host link option ...>
-  name=$1 cycles=$2
-  shift 2
+run() {  # <name> <cycles> <scenario> <host link option ...>
+  name=$1 cycles=$2 scenario=$3
+  shift 3
   rm -f "$dir/s"
-  "$stream" --link "unix-listen:$dir/s" "$@" --scenario all --sync 2 --csv "$dir/$name-status.csv" \
+  "$stream" --link "unix-listen:$dir/s" "$@" --scenario "$scenario" --sync 2 --csv "$dir/$name-status.csv" \
     > "$dir/$name-host.txt" 2>&1 &
   host=$!
   for i in $(seq 50); do [ -S "$dir/s" ] && break; sleep 0.05; done
@@ -57,27 +58,28 @@ refused() {  # <name>: nothing of the host was accepted, nothing shown to it
   [ "$(value v2_sealed "$f")" = 0 ] || fail "$1: status went out"
 }
 
-run v1 420 --insecure-v1
+run v1 420 all --insecure-v1
 refused v1
 n=$(value v2_v1_refused "$dir/v1-ctl.txt")
 [ "$n" -ge 100 ] || fail "v1: only $n v1 frames counted as refused"
 grep -q "0 B received" "$dir/v1-host.txt" || fail "v1: the host received bytes"
 
-run wrong_key 420 --key "$key_b"
+run wrong_key 420 all --key "$key_b"
 refused wrong_key
 n=$(value "v2_refused[wrong key id]" "$dir/wrong_key-ctl.txt")
 [ "$n" -ge 1 ] || fail "wrong key: the Hello was not refused for its key id"
 grep -q "did not accept the handshake" "$dir/wrong_key-host.txt" || fail "wrong key: the host did not report the refusal"
 
-run attack 700 --key "$key_a" --attack
+run attack 420 stale --key "$key_a" --attack --linger-ms 2000
 f="$dir/attack-ctl.txt"
 grep -q "attacks sent: forged 1, replayed 1, reordered 1" "$dir/attack-host.txt" || fail "attack: the host sent no attacks"
 [ "$(value v2_sessions "$f")" = 1 ] || fail "attack: not exactly one session"
 for r in "bad tag" replayed reordered; do
   [ "$(value "v2_refused[$r]" "$f")" -ge 1 ] || fail "attack: no '$r' refusal counted"
 done
-[ "$(value stop_requests "$f")" = 1 ] || fail "attack: stop requests $(value stop_requests "$f") (the scenario sends 1; the forged one must not count)"
-[ "$(value features_accepted "$f")" -ge 20 ] || fail "attack: the genuine scenario was not accepted"
+[ "$(value stop_requests "$f")" = 0 ] || fail "attack: the forged stop was honoured"
+[ "$(value heartbeats "$f")" -ge 2 ] || fail "attack: the genuine heartbeats were not accepted"
+[ "$(value features_accepted "$f")" -ge 1 ] || fail "attack: the genuine scenario was not accepted"
 # The refusals in the status stream: link_errors (column 32 of the host's CSV) reaches 3 in the
 # first quarter of the run's status frames, long before the end-of-run report.
 rows=$(($(wc -l < "$dir/attack-status.csv") - 1))
