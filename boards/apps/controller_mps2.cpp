@@ -54,7 +54,7 @@ int main() {
   }
   lieact::hal::SerialPort* port = &g_uart;
   // A v2 read consumes the whole ring's worth of raw bytes per poll, as the v1 link does.
-  const int v2_rc = g_v2.setup(cmd, port, opt.link_bytes_per_cycle);
+  const int v2_rc = g_v2.setup(cmd, port, opt.link_bytes_per_cycle, opt.self_feed);
   if (v2_rc != 0) lieact_board_exit(v2_rc);
   auto* node = new (g_node_storage) lieact::app::ControllerNode(g_clock, *port, opt);
   g_v2.on_new_session([](void* n) { static_cast<lieact::app::ControllerNode*>(n)->restart_sequence(); }, node);

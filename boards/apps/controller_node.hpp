@@ -182,7 +182,9 @@ class ControllerNode {
   /// into the inbox, the task runs, the status goes out.
   void cycle() noexcept {
     if (external_ == nullptr) static_cast<void>(arm_.run_until(clock_.now()));
+    const TimeNs l0 = clock_.now();
     link_.poll();
+    TimeNs link_ns = clock_.now() - l0;
     if (opt_.self_feed) self_feed();
     const control::CycleOutput<Scalar, kJoints>& out = loop_.run_cycle();
     if (out.send_command) {
@@ -192,8 +194,11 @@ class ControllerNode {
     }
     if (++status_phase_ >= opt_.status_every) {
       status_phase_ = 0;
+      const TimeNs p0 = clock_.now();
       static_cast<void>(link_.publish(out.status));
+      link_ns += clock_.now() - p0;
     }
+    link_time_.add(link_ns);
   }
 
   hal::HalStatus wait_next() noexcept { return loop_.wait_next(); }
@@ -291,6 +296,7 @@ class ControllerNode {
     kv("missed_deadlines", loop_.errors().missed_deadlines);
     timing("exec_ns", loop_.execution());
     timing("jitter_ns", loop_.jitter());
+    timing("link_ns", link_time_);  // the link's share of a cycle: poll (and open) + publish (and seal)
     ratio("limit_ratio_velocity", monitor_.velocity_ratio(), bad);
     ratio("limit_ratio_acceleration", monitor_.acceleration_ratio(), bad);
     ratio("limit_ratio_jerk", monitor_.jerk_ratio(), bad);
@@ -386,6 +392,7 @@ class ControllerNode {
   hal::ControlLoop<Scalar, kJoints> loop_;
   hal::WireLink<Scalar, Task> link_;
   LimitMonitor monitor_;
+  control::TimingStats<> link_time_;
   SE3<Scalar> center_{};
   bool have_center_ = false;
   std::uint32_t status_phase_ = 0;

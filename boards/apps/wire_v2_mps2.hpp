@@ -7,7 +7,8 @@
 //   boot=<file>   the persistent boot counter (one decimal number), read, incremented and
 //                 written back before the link starts: the nonces' freshness across resets
 //   insecure-v1   the unauthenticated v1 link, asked for by name
-// Neither a key nor insecure-v1: the image refuses to start (exit 64); a key without boot=
+// Neither a key nor insecure-v1: the image refuses to start (exit 64; with selffeed=1, no host
+// link, it runs without either); a key without boot=
 // too (a nonce could repeat after a reset). The board has no entropy source: the controller's
 // nonces are CounterNonces (a keyed PRF of the boot counter and a per-boot counter).
 // Setup runs once before the loop; the cycle path is SessionPort's. No allocation.
@@ -64,7 +65,9 @@ class WireV2Mps2 {
 
   /// Reads the words; on a key replaces `port` by the authenticated one. 0 to go on, else the
   /// exit code (64 usage or refused start, 2 key or boot counter unusable).
-  int setup(const char* cmd, hal::SerialPort*& port, std::size_t max_raw) noexcept {
+  /// no_host_link: the node feeds itself (selffeed=1): without a key the link stays
+  /// unauthenticated but nothing is attached to it, as the Linux controller's --link none.
+  int setup(const char* cmd, hal::SerialPort*& port, std::size_t max_raw, bool no_host_link = false) noexcept {
     char path[160];
     insecure_ = cmdline_flag(cmd, "insecure-v1");
     const bool key_word = cmdline_text(cmd, "key=", path, sizeof path);
@@ -84,6 +87,10 @@ class WireV2Mps2 {
     if (have_key && insecure_) return refuse("controller: a key and insecure-v1 exclude each other\n", 64);
     if (insecure_) {
       board::write("controller: wire v1 (insecure)\n");
+      return 0;
+    }
+    if (!have_key && no_host_link) {
+      board::write("controller: no host link (selffeed)\n");
       return 0;
     }
     if (!have_key)

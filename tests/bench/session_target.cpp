@@ -5,6 +5,7 @@
 // over the calls. Run through
 // `LIEACT_QEMU_ICOUNT=0 boards/cortex-m/qemu-run.sh mps2-an386 bench_session_target.elf [calls=N]`.
 #include <lieact/board/board.hpp>
+#include <lieact/hal/counter_nonces.hpp>
 #include <lieact/util/format.hpp>
 #include <lieact/wire/clock_sync.hpp>
 #include <lieact/wire/codec.hpp>
@@ -183,6 +184,16 @@ int main() {
     });
   }
   report("send Accept (new pending session)", calls);
+  // The M4F image's controller nonce (hal::CounterNonces: a keyed PRF of the boot counter).
+  lieact::hal::CounterNonces<HmacSha256> nonces;
+  static_cast<void>(nonces.start(kKey, sizeof kKey, 1));
+  for (int i = 0; i < calls; ++i) {
+    g_samples[i] = measure([&] {
+      const bool ok = nonces.fill(nc, sizeof nc);
+      g_sink = g_sink + static_cast<std::uint32_t>(ok);
+    });
+  }
+  report("draw a nonce (CounterNonces, no entropy source)", calls);
   put("\n");
   return 0;
 }
