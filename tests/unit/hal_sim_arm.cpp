@@ -250,3 +250,42 @@ LIEACT_TEST(hal_sim_arm_limit_fault_and_bad_config) {
   SimArm<double, 6> b3(bad);
   LIEACT_CHECK(b3.start() == HalStatus::IoError);
 }
+
+/// A set-point moving within the arm's limits (RV-6S joint 5: 3.93 rad/s, 7.85 rad/s^2;
+/// ramped up at 5 rad/s^2 to 2.7 rad/s, then constant) is tracked with the lag of the latency
+/// only: |r_sent - q| <= u dt (latency + 1) (issue 13: without the set-point's velocity fed
+/// forward, braking toward the set-point as toward a point made the lag u^2 / (2 a) = 0.46
+/// rad, which tripped the controller's 0.2 rad following-error bound with every command within
+/// its limits).
+LIEACT_TEST(hal_sim_arm_tracks_a_moving_setpoint_with_latency_lag) {
+  const double dt = 0.00711, vmax = 3.93, amax = 7.85, v_end = 2.7, a_ramp = 5.0;
+  Eigen::Matrix<double, 1, 1> lo, hi, v;
+  lo << -20.0;
+  hi << 20.0;
+  v << vmax;
+  auto c = SimArmConfig<double, 1>::from_arrays(lo, hi, v, 7'110'000);
+  c.qdd_max << amax;
+  c.q_start << -15.0;
+  c.tau_s = 0.004;
+  c.latency_cycles = 1;
+  SimArm<double, 1> arm(c);
+  LIEACT_CHECK(arm.start() == HalStatus::Ok);
+  double r = -15.0, u = 0.0, worst = 0.0, worst_steady = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    u = u + a_ramp * dt < v_end ? u + a_ramp * dt : v_end;
+    r += u * dt;
+    Eigen::Matrix<double, 1, 1> rv;
+    rv << r;
+    LIEACT_CHECK(arm.command(rv, arm.now()) == HalStatus::Ok);
+    arm.step();
+    const double lag = std::fabs(r - arm.position()(0));
+    worst = lag > worst ? lag : worst;
+    if (k > 200) worst_steady = lag > worst_steady ? lag : worst_steady;
+  }
+  test::print_value("worst lag (rad)", worst);
+  test::print_value("steady lag (rad)", worst_steady);
+  LIEACT_CHECK_LE(worst_steady, v_end * dt * 2 * 1.01);
+  LIEACT_CHECK_LE(worst, 0.1);
+  LIEACT_CHECK(arm.position_clamps() == 0u);
+  LIEACT_CHECK_LE(static_cast<double>(arm.peak_acceleration()(0)), amax * (1 + 1e-3));
+}

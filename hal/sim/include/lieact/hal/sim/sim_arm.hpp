@@ -73,12 +73,15 @@ struct SimArmConfig {
 
 /// A simulated arm: per joint, each servo period dt,
 ///   target  r_k = the set-point accepted `latency_cycles` periods earlier (zero-order hold),
-///   lag     v = alpha (r_k - q_k) / dt with alpha = 1 - exp(-dt / tau) (alpha = 1 for tau = 0),
-///           the exact discretisation of tau q' = r - q: for a constant r and no saturation
-///           q_k = r + (q_0 - r) exp(-k dt / tau),
-///   braking |v| <= a dt m, the largest speed from which whole-cycle decelerations by a dt stop
-///           exactly at the target: (n + 1)(m - n / 2) = |r - q| / (a dt^2), n = floor(m)
-///           (only where qdd_max > 0),
+///   lag     v = alpha (r_k - q_k) / dt + (1 - alpha) u with alpha = 1 - exp(-dt / tau) (alpha = 1 for
+///           tau = 0) and u = (r_k - r_{k-1}) / dt the set-point's velocity (feed-forward, as a
+///           position-controlled drive; u = 0 unless |u| <= qd_max and |u - u_prev| <=
+///           qdd_max dt: a jump is approached, not fed forward): for a constant r and no
+///           saturation the exact discretisation of tau q' = r - q,
+///           q_k = r + (q_0 - r) exp(-k dt / tau); a ramp at u is followed u dt behind r_k,
+///   braking |v - u| <= a dt m, the largest speed relative to the set-point from which
+///           whole-cycle decelerations by a dt stop exactly at it: (n + 1)(m - n / 2) =
+///           |r - q| / (a dt^2), n = floor(m) (only where qdd_max > 0),
 ///   limits  |v| <= qd_max, |v - v_prev| <= qdd_max dt, then q_{k+1} = q_k + v dt, kept in
 ///           [q_min, q_max] (a last-resort clamp; overshoots beyond rounding are counted:
 ///           position_clamps(), zero unless the limits above cannot be met together).
@@ -171,11 +174,14 @@ class SimArm final : public RobotArm<S, N> {
     if (driving) {
       line_[head_] = setpoint_;
       const int k = cfg_.latency_cycles;
+      prev_target_ = target_;
       target_ = line_[static_cast<std::size_t>((head_ + kLine - static_cast<std::size_t>(k)) % kLine)];
       head_ = (head_ + 1) % kLine;
       integrate();
     } else {
       target_ = q_;
+      prev_target_ = q_;
+      ff_.setZero();
       qd_.setZero();
       qdd_.setZero();
     }
@@ -272,6 +278,8 @@ class SimArm final : public RobotArm<S, N> {
   void fill_line(const Vector& q) noexcept {
     for (auto& e : line_) e = q;
     target_ = q;
+    prev_target_ = q;
+    ff_.setZero();
     head_ = 0;
   }
 
@@ -279,7 +287,20 @@ class SimArm final : public RobotArm<S, N> {
     const S dt = dt_;
     for (int i = 0; i < N; ++i) {
       const S e = target_(i) - q_(i);
-      S v = alpha_ * e / dt;
+      // Velocity feed-forward of the set-point (its change over the last period), as a
+      // position-controlled drive has: a set-point moving at u is tracked with the lag of the
+      // first-order servo, not with the V^2 / (2 a) a pure position loop braking toward a
+      // point would need (issue 13: 0.2 rad of lag at 1.8 rad/s on joint 5 tripped the
+      // following-error bound with the commands within every limit). u = 0 for a constant
+      // set-point: the step response below is unchanged.
+      // Only a set-point that moves within the arm's own velocity and acceleration limits is
+      // fed forward (a trajectory the drive accepts); a jump is approached as before.
+      S u = (target_(i) - prev_target_(i)) / dt;
+      const bool smooth = T::abs(u) <= cfg_.qd_max(i) &&
+                          (cfg_.qdd_max(i) <= S(0) || T::abs(u - ff_(i)) <= cfg_.qdd_max(i) * dt * S(1.001));
+      ff_(i) = u;
+      if (!smooth) u = S(0);
+      S v = alpha_ * e / dt + (S(1) - alpha_) * u;
       const S a = cfg_.qdd_max(i);
       if (a > S(0)) {
         const S ed = T::abs(e) / (a * dt * dt);  // distance to go in units of a dt^2
@@ -289,7 +310,7 @@ class SimArm final : public RobotArm<S, N> {
           const S n = static_cast<S>(static_cast<std::int32_t>((T::sqrt(S(1) + S(8) * ed) - S(1)) / S(2)));
           const S m = ed / (n + S(1)) + n / S(2);
           const S vb = a * dt * m;
-          if (T::abs(v) > vb) v = e >= S(0) ? vb : -vb;
+          if (T::abs(v - u) > vb) v = u + (e >= S(0) ? vb : -vb);
         }
       }
       const S vmax = cfg_.qd_max(i);
@@ -332,7 +353,8 @@ class SimArm final : public RobotArm<S, N> {
   S dt_ = S(0);
   S alpha_ = S(1);
   TimeNs now_ = 0;
-  Vector q_, qd_, qdd_, setpoint_, target_;
+  Vector q_, qd_, qdd_, setpoint_, target_, prev_target_;
+  Vector ff_ = Vector::Zero();  ///< the set-point's velocity of the previous period
   std::array<Vector, kLine> line_{};
   std::size_t head_ = 0;
 
