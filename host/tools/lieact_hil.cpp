@@ -374,6 +374,7 @@ int run(int argc, char** argv) {
     TimeNs stop_ctrl = 0;   ///< controller time when the write of the stop had returned
     TimeNs start_ctrl = 0;  ///< controller time when the burst began
     std::uint32_t marker_seq = 0;  ///< heartbeat sent just before the stop (its arrival is seen in last_sequence)
+    bool overtook = false;         ///< the stop acted before the marker left the inbox
     std::size_t bytes = 0;
     double reaction_ms = 1e9;
   };
@@ -721,15 +722,12 @@ int run(int argc, char** argv) {
     bool arrived = !m4f;
     bool moving = false;
     int first_state = -1;
-    if (std::getenv("LIEACT_HIL_DEBUG")) {
-      std::fprintf(stderr, "flood %s marker %u start %lld stop %lld\n", fl.name.c_str(), fl.marker_seq, (long long)fl.start_ctrl, (long long)fl.stop_ctrl);
-      for (const auto& r : rows) if (r.s.time >= fl.start_ctrl - 20000000 && r.s.time < fl.start_ctrl + 1500000000)
-        std::fprintf(stderr, "  t %lld st %d seq %u rej %u f %x\n", (long long)r.s.time, (int)r.s.state, r.s.last_sequence, r.s.rejected, r.s.faults);
-    }
+    TimeNs prev_time = -1;
     for (const auto& r : rows) {
       if (r.s.time < fl.start_ctrl) {  // the state the burst found: the last status before it
         moving = r.s.state == lieact::wire::WireState::Moving;
         first_state = static_cast<int>(r.s.state);
+        prev_time = r.s.time;
         continue;
       }
       if (m4f && !arrived && static_cast<std::int32_t>(r.s.last_sequence - fl.marker_seq) >= 0) {
@@ -738,8 +736,16 @@ int run(int argc, char** argv) {
       }
       if (r.s.state == lieact::wire::WireState::Stopping || r.s.state == lieact::wire::WireState::Stopped) {
         if (arrived || !m4f) fl.reaction_ms = std::max(0.0, static_cast<double>(r.s.time - from) * 1e-6);
+        // The latched stop overtook the marker still queued in the inbox (stop priority): it
+        // arrived after the previous status was made, so that status's time bounds the
+        // reaction from above.
+        else if (prev_time >= 0) {
+          fl.reaction_ms = std::max(0.0, static_cast<double>(r.s.time - prev_time) * 1e-6);
+          fl.overtook = true;
+        }
         break;
       }
+      prev_time = r.s.time;
     }
     // One cycle plus the stop frame's own transfer, and the status that reports it: two
     // periods; three on the M4F (a status every second cycle).
@@ -747,7 +753,9 @@ int run(int argc, char** argv) {
     add("stop behind a flood of " + fl.name + ": reaction", fl.reaction_ms, bound, "ms",
         moving && fl.reaction_ms <= bound,
         std::to_string(fl.bytes) + " B written before the stop" + (moving ? "" : "; NOT moving at the burst (state " + std::to_string(first_state) + ")") +
-            (m4f ? "; from the stop frame's arrival" : "; from the end of the write"));
+            (m4f ? (fl.overtook ? "; the stop overtook the queued marker: from the status before it"
+                                : "; from the stop frame's arrival")
+                 : "; from the end of the write"));
   }
   {
     const auto& last = rows.empty() ? lieact::wire::Status<double>{} : rows.back().s;
