@@ -2,8 +2,9 @@
 # host tool lieact_hil over its byte stream: the Linux controller process natively (host
 # preset), and the Cortex-M4F image under QEMU with UART0 on a unix socket (cortex-m4f preset,
 # using the lieact_hil the host preset built). RUN_SERIAL: both run in real time.
-# The Linux runs are wire v2 (docs/wire.md) under a key lieact_keygen makes at test time
-# (hil_key, a fixture; the key lives in the build tree only, mode 0600).
+# Both boards run wire v2 (docs/wire.md) under a key lieact_keygen makes at test time (hil_key
+# on the host preset, hil_key_m4f on cortex-m4f: fixtures; the keys live in the build tree
+# only, mode 0600; the M4F image's boot counter beside its key).
 set(_hil_link --insecure-v1)
 if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_keygen AND TARGET lieact_host_secure_link)
   set(_hil_key ${CMAKE_BINARY_DIR}/tests/hil/hil.key)
