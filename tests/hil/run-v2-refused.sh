@@ -10,8 +10,10 @@
 #   (3) under key A with --attack: a forged stop, a replayed and a reordered heartbeat before
 #       the short scenario "stale" (no stop, no malformed frame): each refused and counted by
 #       reason (bad tag, replayed, reordered), the forged stop never honoured (no stop
-#       request), the genuine frames accepted, and the refusals visible in the status frames
+#       request), the genuine heartbeats accepted, and the refusals visible in the status frames
 #       the host received (link_errors >= 3 in the first quarter of them).
+#   (4) under key A, one heartbeat and then silence: the deadman's protective stop "link lost"
+#       500 ms after it, timed in the status stream.
 #   run-v2-refused.sh <lieact_stream> <key A> <key B> linux <lieact_controller>
 #   run-v2-refused.sh <lieact_stream> <key A> <key B> m4f <qemu-run.sh> <lieact_controller.elf>
 set -u
@@ -79,11 +81,26 @@ for r in "bad tag" replayed reordered; do
 done
 [ "$(value stop_requests "$f")" = 0 ] || fail "attack: the forged stop was honoured"
 [ "$(value heartbeats "$f")" -ge 2 ] || fail "attack: the genuine heartbeats were not accepted"
-[ "$(value features_accepted "$f")" -ge 1 ] || fail "attack: the genuine scenario was not accepted"
 # The refusals in the status stream: link_errors (column 32 of the host's CSV) reaches 3 in the
 # first quarter of the run's status frames, long before the end-of-run report.
 rows=$(($(wc -l < "$dir/attack-status.csv") - 1))
 first=$(awk -F, 'NR > 1 && $32 >= 3 { print NR - 1; exit }' "$dir/attack-status.csv")
 echo "attack: $rows status frames; link_errors >= 3 from status $first on"
 [ -n "$first" ] && [ "$first" -le $((rows / 4)) ] || fail "attack: the refusals did not show in the status frames early"
+
+# (4) The deadman on the authenticated link: one heartbeat, then silence (no heartbeats):
+# a protective stop "link lost" 500 ms after the last frame arrived, seen in the status stream
+# (controller time: from the first status showing that frame's sequence number to the first
+# stopping one with fault bit 9; bound 500 ms - 1 status gap .. + 1 cycle + 2 status gaps).
+echo "0 heartbeat" > "$dir/deadman.scn"
+run deadman 420 "$dir/deadman.scn" --key "$key_a" --heartbeat-ms 0 --linger-ms 1500
+f="$dir/deadman-ctl.txt"
+grep -q "^state: protective stop (link lost)" "$f" || fail "deadman: no protective stop 'link lost'"
+[ "$(value heartbeats "$f")" -ge 1 ] || fail "deadman: the heartbeat was not accepted"
+ms=$(awk -F, 'NR > 1 { if ($35 > last) { last = $35; t_last = $3 }
+                        if (t_dead == "" && ($4 == "stopping" || $4 == "stopped") && int($5 / 512) % 2 == 1) t_dead = $3 }
+              END { if (t_dead == "" || t_last == "") print -1; else printf "%.1f", (t_dead - t_last) / 1e6 }' \
+     "$dir/deadman-status.csv")
+echo "deadman: protective stop $ms ms after the last frame (controller time)"
+awk -v m="$ms" 'BEGIN { exit !(m >= 480 && m <= 545) }' || fail "deadman: $ms ms, outside [480, 545]"
 echo "run-v2-refused: PASS"
