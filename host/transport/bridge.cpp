@@ -121,6 +121,7 @@ BridgeCounts run_bridge(host::stream::Link& link, const BridgeOptions& opt) {
   so.heartbeat = opt.inbox != nullptr ? 0 : opt.heartbeat_ns;
   so.source_id = 0x0501;
   host::stream::StreamSession session(link, so);
+  if (opt.on_session) opt.on_session(session);
   Shared sh;
   sh.session = &session;
   sh.inbox = opt.inbox;

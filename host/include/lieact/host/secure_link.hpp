@@ -10,6 +10,8 @@
 /// status: send a frame (e.g. a clock-offset request) right after the handshake.
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <string>
 #include <ostream>
 
 #include <lieact/host/session_key.hpp>
@@ -44,12 +46,34 @@ class SecureLink {
   /// Prints the session's counters and refusals (one "v2_..." line each) for the tools.
   void print_counters(std::ostream& os) const;
 
+  /// Attack modes for the refusal tests (tests/hil/run-v2-refused.sh): the next sealed frame is
+  /// sent forged (its last tag bit flipped), twice (a replay), or held back and sent after
+  /// the frame that follows it (reordered: its counter is then below the accepted one).
+  enum class Tamper { None, Forge, Replay, Reorder };
+  void tamper_next(Tamper t) { tamper_ = t; }
+
   bool established() const { return session_.established(); }
   const wire::SessionCounters& counters() const { return session_.counters(); }
 
  private:
   stream::Link& link_;
   wire::Session<wire::HmacSha256> session_{wire::Role::Host};
+  Tamper tamper_ = Tamper::None;
+  std::uint8_t held_[wire::kMaxSessionFrameSize] = {};
+  std::size_t held_size_ = 0;
 };
+
+/// A host tool's v2 start in one call: loads key_file, handshakes within timeout_ns and
+/// attaches `session`. `failure`: 0 ok (`link` set), 2 the key file (unreadable, mode,
+/// format), 1 the controller did not accept the handshake; `error` says why (with the
+/// session's counters on a refused handshake).
+struct SecureStart {
+  std::unique_ptr<SecureLink> link;
+  std::uint32_t key_id = 0;
+  int failure = 0;
+  std::string error;
+};
+SecureStart start_secure_link(stream::Link& link, stream::StreamSession& session, const std::string& key_file,
+                              std::int64_t timeout_ns);
 
 }  // namespace lieact::host

@@ -82,12 +82,15 @@ struct SimArmConfig {
 
 /// A simulated arm: per joint, each servo period dt,
 ///   target  r_k = the set-point accepted `latency_cycles` periods earlier (zero-order hold),
-///   lag     v = alpha (r_k - q_k) / dt with alpha = 1 - exp(-dt / tau) (alpha = 1 for tau = 0),
-///           the exact discretisation of tau q' = r - q: for a constant r and no saturation
-///           q_k = r + (q_0 - r) exp(-k dt / tau),
-///   braking |v| <= a dt m, the largest speed from which whole-cycle decelerations by a dt stop
-///           exactly at the target: (n + 1)(m - n / 2) = |r - q| / (a dt^2), n = floor(m)
-///           (only where qdd_max > 0),
+///   lag     v = alpha (r_k - q_k) / dt + (1 - alpha) u with alpha = 1 - exp(-dt / tau) (alpha = 1 for
+///           tau = 0) and u = (r_k - r_{k-1}) / dt the set-point's velocity (feed-forward, as a
+///           position-controlled drive; u = 0 unless |u| <= qd_max and |u - u_prev| <=
+///           qdd_max dt: a jump is approached, not fed forward): for a constant r and no
+///           saturation the exact discretisation of tau q' = r - q,
+///           q_k = r + (q_0 - r) exp(-k dt / tau); a ramp at u is followed u dt behind r_k,
+///   braking |v - u| <= a dt m, the largest speed relative to the set-point from which
+///           whole-cycle decelerations by a dt stop exactly at it: (n + 1)(m - n / 2) =
+///           |r - q| / (a dt^2), n = floor(m) (only where qdd_max > 0),
 ///   limits  |v| <= qd_max, |v - v_prev| <= qdd_max dt, then q_{k+1} = q_k + v dt, kept in
 ///           [q_min, q_max] (a last-resort clamp; overshoots beyond rounding are counted:
 ///           position_clamps(), zero unless the limits above cannot be met together).
@@ -187,11 +190,14 @@ class SimArm final : public RobotArm<S, N> {
     if (driving) {
       line_[head_] = setpoint_;
       const int k = cfg_.latency_cycles;
+      prev_target_ = target_;
       target_ = line_[static_cast<std::size_t>((head_ + kLine - static_cast<std::size_t>(k)) % kLine)];
       head_ = (head_ + 1) % kLine;
       integrate();
     } else {
       target_ = q_;
+      prev_target_ = q_;
+      ff_.setZero();
       qd_.setZero();
       qdd_.setZero();
     }
@@ -288,6 +294,8 @@ class SimArm final : public RobotArm<S, N> {
   void fill_line(const Vector& q) noexcept {
     for (auto& e : line_) e = q;
     target_ = q;
+    prev_target_ = q;
+    ff_.setZero();
     head_ = 0;
   }
 
@@ -340,8 +348,21 @@ class SimArm final : public RobotArm<S, N> {
     constexpr double kBrakeRange = ScalarTraits<S>::bounded ? 1e6 : 1e9;
     for (int i = 0; i < N; ++i) {
       const C e = to_c(target_(i)) - to_c(q_(i));
-      C v = alpha_ * e / dt;
       const C a = to_c(cfg_.qdd_max(i));
+      // Velocity feed-forward of the set-point (its change over the last period), as a
+      // position-controlled drive has: a set-point moving at u is tracked with the lag of the
+      // first-order servo, not with the V^2 / (2 a) a pure position loop braking toward a
+      // point would need (issue 13: 0.2 rad of lag at 1.8 rad/s on joint 5 tripped the
+      // following-error bound with the commands within every limit). u = 0 for a constant
+      // set-point: the step response below is unchanged.
+      // Only a set-point that moves within the arm's own velocity and acceleration limits is
+      // fed forward (a trajectory the drive accepts); a jump is approached as before.
+      C u = (to_c(target_(i)) - to_c(prev_target_(i))) / dt;
+      const bool smooth = TC::abs(u) <= to_c(cfg_.qd_max(i)) &&
+                          (a <= C(0) || TC::abs(u - to_c(ff_(i))) <= a * dt * lieact::detail::lit<C>(1.001));
+      ff_(i) = to_s(u);
+      if (!smooth) u = C(0);
+      C v = alpha_ * e / dt + (C(1) - alpha_) * u;
       if (a > C(0)) {
         const C ed = TC::abs(e) / (a * dt * dt);  // distance to go in units of a dt^2
         if (ed < lieact::detail::lit<C>(kBrakeRange)) {
@@ -350,7 +371,7 @@ class SimArm final : public RobotArm<S, N> {
           const C n = floor_nonneg((TC::sqrt(C(1) + C(8) * ed) - C(1)) / C(2));
           const C m = ed / (n + C(1)) + n / C(2);
           const C vb = a * dt * m;
-          if (TC::abs(v) > vb) v = e >= C(0) ? vb : -vb;
+          if (TC::abs(v - u) > vb) v = u + (e >= C(0) ? vb : -vb);
         }
       }
       const C vmax = to_c(cfg_.qd_max(i));
@@ -395,7 +416,8 @@ class SimArm final : public RobotArm<S, N> {
   C dt_ = C(0);
   C alpha_ = C(1);
   TimeNs now_ = 0;
-  Vector q_, qd_, qdd_, setpoint_, target_;
+  Vector q_, qd_, qdd_, setpoint_, target_, prev_target_;
+  Vector ff_ = Vector::Zero();  ///< the set-point's velocity of the previous period
   std::array<Vector, kLine> line_{};
   std::size_t head_ = 0;
 
