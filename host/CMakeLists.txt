@@ -3,6 +3,16 @@ if(NOT LIEACT_BOARD STREQUAL "host")
   return()
 endif()
 
+# Command-line parsing of the host tools (host/include/lieact/host/cli.hpp on CLI11, header-only).
+find_package(CLI11 CONFIG QUIET)
+if(NOT CLI11_FOUND)
+  message(FATAL_ERROR "lieact host: CLI11 not found (Debian libcli11-dev; host/tools/install-deps.sh)")
+endif()
+add_library(lieact_host_cli INTERFACE)
+add_library(lieact::host_cli ALIAS lieact_host_cli)
+target_include_directories(lieact_host_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(lieact_host_cli INTERFACE CLI11::CLI11)
+
 # Streaming library (links, COBS framing, scenarios, sessions) and the lieact_stream tool:
 # reused by the hardware-in-the-loop tests.
 add_library(lieact_host_stream STATIC src/stream/link.cpp src/stream/scenario.cpp src/stream/session.cpp)
@@ -18,7 +28,7 @@ add_library(lieact::host_session ALIAS lieact_host_session)
 target_include_directories(lieact_host_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(lieact_host_session PUBLIC lieact::core PRIVATE lieact_test_warnings)
 add_executable(lieact_keygen tools/lieact_keygen.cpp)
-target_link_libraries(lieact_keygen PRIVATE lieact_host_session lieact_test_warnings)
+target_link_libraries(lieact_keygen PRIVATE lieact_host_session lieact_host_cli lieact_test_warnings)
 # The host end of an authenticated link (stream::Link + wire v2 session).
 if(TARGET lieact::mbedcrypto)
   add_library(lieact_host_secure_link STATIC src/secure_link.cpp)
@@ -41,7 +51,7 @@ add_library(lieact::host_association ALIAS lieact_host_association)
 target_include_directories(lieact_host_association PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(lieact_host_association PUBLIC lieact::core PRIVATE lieact_host_stream lieact_test_warnings)
 add_executable(lieact_assoc tools/lieact_assoc.cpp)
-target_link_libraries(lieact_assoc PRIVATE lieact_host_association lieact_test_warnings)
+target_link_libraries(lieact_assoc PRIVATE lieact_host_association lieact_host_cli lieact_test_warnings)
 
 # Transport over Cyclone DDS (docs/transport.md): IDL types, the participant / QoS library, the
 # bridge to a board's wire link, and lieact_assoc's DDS mode.
@@ -110,7 +120,7 @@ target_compile_definitions(lieact_host_report PRIVATE
 target_compile_features(lieact_host_report PUBLIC cxx_std_20)
 
 add_executable(gen_robot_models tools/gen_robot_models.cpp)
-target_link_libraries(gen_robot_models PRIVATE lieact_host lieact_test_warnings)
+target_link_libraries(gen_robot_models PRIVATE lieact_host lieact_host_cli lieact_test_warnings)
 
 # The hardware-in-the-loop driver (tests/hil, the README main job).
 add_executable(lieact_hil tools/lieact_hil.cpp)
@@ -135,9 +145,9 @@ endif()
 # The CiA 402 gripper node simulator on a SocketCAN interface (the HIL peer of the CANopen master).
 if(TARGET lieact_hal_socketcan AND TARGET lieact_hal_canopen)
   add_executable(lieact_gripper_sim tools/lieact_gripper_sim.cpp)
-  target_link_libraries(lieact_gripper_sim PRIVATE lieact::hal_canopen lieact::hal_socketcan lieact_test_warnings)
+  target_link_libraries(lieact_gripper_sim PRIVATE lieact::hal_canopen lieact::hal_socketcan lieact_host_cli lieact_test_warnings)
   add_executable(lieact_gripper_hil tools/lieact_gripper_hil.cpp)
-  target_link_libraries(lieact_gripper_hil PRIVATE lieact::core lieact::hal_sim lieact::hal_posix lieact::hal_canopen lieact::hal_socketcan lieact_test_warnings)
+  target_link_libraries(lieact_gripper_hil PRIVATE lieact::core lieact::hal_sim lieact::hal_posix lieact::hal_canopen lieact::hal_socketcan lieact_host_cli lieact_test_warnings)
   target_include_directories(lieact_gripper_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_include_directories(lieact_gripper_hil PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 endif()

@@ -31,7 +31,7 @@ set(LIEACT_VISP_IMAGES "/usr/share/visp-images-data/ViSP-images" CACHE PATH "vis
 add_executable(lieact_attention tools/lieact_attention.cpp)
 target_compile_definitions(lieact_attention PRIVATE
   LIEACT_DEFAULT_CASCADE="${LIEACT_OPENCV_CASCADES}/haarcascades/haarcascade_frontalface_default.xml")
-target_link_libraries(lieact_attention PRIVATE lieact_host_vision lieact_test_warnings)
+target_link_libraries(lieact_attention PRIVATE lieact_host_vision lieact_host_cli lieact_test_warnings)
 # The workspace unit's benchmark (tests/bench/run-perception-bench.sh).
 add_executable(lieact_workspace_bench tools/lieact_workspace_bench.cpp)
-target_link_libraries(lieact_workspace_bench PRIVATE lieact_host_vision lieact_test_warnings)
+target_link_libraries(lieact_workspace_bench PRIVATE lieact_host_vision lieact_host_cli lieact_test_warnings)

@@ -2,7 +2,7 @@
 // <data dir>/<id>.lieact.json overlay (and the model file it names). The committed headers in
 // firmware/include/lieact/kinematics/models/ are its output; a host test regenerates them into
 // the build tree and compares.
-#include <lieact/host/tool_main.hpp>
+#include <lieact/host/cli.hpp>
 #include <lieact/host/robot_model.hpp>
 
 #include <nlohmann/json.hpp>
@@ -11,15 +11,18 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <string>
 
 static int tool_main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: %s <data dir> <output dir>\n", argv[0]);
-    return 2;
-  }
   namespace fs = std::filesystem;
-  const fs::path data(argv[1]);
-  const fs::path out(argv[2]);
+  std::string data_dir, out_dir;
+  lieact::host::cli::App app("gen_robot_models", "Writes <output dir>/<id>.hpp for every <data dir>/<id>.lieact.json robot overlay.",
+                             {{0, "every header was written"}, {1, "an overlay or the model it names is malformed"}});
+  app.add_option("data_dir", data_dir, "folder of the <id>.lieact.json overlays and their model files")->required();
+  app.add_option("output_dir", out_dir, "folder the headers are written into (created)")->required();
+  if (const auto rc = app.parse_args(argc, argv)) return *rc;
+  const fs::path data(data_dir);
+  const fs::path out(out_dir);
   std::set<fs::path> overlays;  // sorted: deterministic order
   for (const auto& e : fs::directory_iterator(data)) {
     const std::string name = e.path().filename().string();

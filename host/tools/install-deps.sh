@@ -8,7 +8,7 @@ packages=(
   g++-aarch64-linux-gnu qemu-user-static
   libeigen3-dev libcmocka-dev libbenchmark-dev liborocos-kdl-dev nlohmann-json3-dev
   clang-14 libclang-rt-14-dev rt-tests python3 ccache
-  libmbedtls-dev
+  libmbedtls-dev libcli11-dev
   cyclonedds-dev cyclonedds-tools openssl
   iproute2 iputils-ping python3-matplotlib
   libopencv-dev opencv-data opencv-doc visp-images-data

@@ -3,8 +3,9 @@
 //   lieact_assoc --config <file> --features <file> [--out <file>]
 //                [--dds <domain> [--secure <dir> <identity>] [--linger <s>]]
 // --dds: live on DDS (lieact_assoc_dds.cpp) instead of the offline replay.
-// Exit status: 0 when every output was admitted, 1 when one was refused, 2 on bad input.
-#include <lieact/host/tool_main.hpp>
+// Exit status: 0 when every output was admitted, 1 when one was refused, 2 on bad usage or
+// input, 3 a DDS error, 4 no joint states on DDS (lieact_assoc --help).
+#include <lieact/host/cli.hpp>
 #include <lieact/host/association/association.hpp>
 
 #include <cstdio>
@@ -13,6 +14,8 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #ifdef LIEACT_ASSOC_DDS
 #include <lieact/host/transport/dds.hpp>
@@ -36,32 +39,37 @@ bool slurp(const char* path, std::string& out) {
 }  // namespace
 
 static int tool_main(int argc, char** argv) {
-  const char* config = nullptr;
-  const char* features = nullptr;
-  const char* out_path = nullptr;
-  long dds_domain = -1;
+  namespace cli = lieact::host::cli;
+  std::string config_s, features_s, out_s;
+  long long dds_domain = -1;
   double linger = 2.0;
-  const char* sec_dir = nullptr;
-  const char* sec_who = nullptr;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--config") == 0 && i + 1 < argc) config = argv[++i];
-    else if (std::strcmp(argv[i], "--features") == 0 && i + 1 < argc) features = argv[++i];
-    else if (std::strcmp(argv[i], "--out") == 0 && i + 1 < argc) out_path = argv[++i];
-    else if (std::strcmp(argv[i], "--dds") == 0 && i + 1 < argc) dds_domain = std::strtol(argv[++i], nullptr, 10);
-    else if (std::strcmp(argv[i], "--linger") == 0 && i + 1 < argc) linger = std::strtod(argv[++i], nullptr);
-    else if (std::strcmp(argv[i], "--secure") == 0 && i + 2 < argc) {
-      sec_dir = argv[++i];
-      sec_who = argv[++i];
-    }
-    else {
-      std::fprintf(stderr, "usage: lieact_assoc --config <file> --features <file> [--out <file>]\n");
-      return 2;
-    }
-  }
-  if (config == nullptr || features == nullptr) {
-    std::fprintf(stderr, "usage: lieact_assoc --config <file> --features <file> [--out <file>]\n");
-    return 2;
-  }
+  std::vector<std::string> secure;
+  cli::App app("lieact_assoc",
+               "The association layer (docs/association.md) from a configuration file over a recorded feature\n"
+               "file; one CSV line per output (sent or refused, with the reason).",
+               {{0, "every output was admitted"},
+                {1, "an output was refused"},
+                {2, "usage error (unknown option, missing value, bad number), or a configuration or feature file that "
+                    "cannot be read or parsed"},
+                {3, "a DDS error (--dds)"},
+                {4, "no joint states on DDS (--dds)"}});
+  app.add_option("--config", config_s, "the association configuration file")->required();
+  app.add_option("--features", features_s, "the recorded feature file")->required();
+  app.add_option("--out", out_s, "the output CSV file (default: standard output)");
+  CLI::Option* dds = app.add_option("--dds", dds_domain, "run live on this DDS domain instead of the offline replay")->check(cli::dds_domain());
+  app.add_option("--secure", secure, "DDS Security: the folder of the governance, permissions and certificates, and the identity")
+      ->expected(2)
+      ->type_name("<dir> <identity>")
+      ->needs(dds);
+  app.add_option("--linger", linger, "seconds the tool pose is watched after the recording (--dds)")
+      ->capture_default_str()
+      ->check(cli::real(0, 3600));
+  if (const auto rc = app.parse_args(argc, argv)) return *rc;
+  const char* config = config_s.c_str();
+  const char* features = features_s.c_str();
+  const char* out_path = out_s.empty() ? nullptr : out_s.c_str();
+  const char* sec_dir = secure.empty() ? nullptr : secure[0].c_str();
+  const char* sec_who = secure.empty() ? nullptr : secure[1].c_str();
   std::string ctext, ftext, err;
   if (!slurp(config, ctext) || !slurp(features, ftext)) {
     std::fprintf(stderr, "lieact_assoc: cannot read %s\n", !slurp(config, ctext) ? config : features);

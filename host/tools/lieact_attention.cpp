@@ -8,8 +8,8 @@
 // features.csv (every emitted feature, its values and its wire frame in hex), timing.csv
 // (frame,total_ms,<stage>_ms...,io_ms; total_ms is the sum of the stage columns; io_ms, the
 // decoding and the outputs, is not part of it) and annotated.avi; a progress line on stderr.
-// Exit status: 0 done, 1 bad input (file, codec, frames, camera), 2 bad usage.
-#include <lieact/host/tool_main.hpp>
+// Exit status: 0 done, 1 bad input (file, codec, frames, camera), 2 bad usage (lieact_attention --help).
+#include <lieact/host/cli.hpp>
 #include <lieact/host/attention/pipeline.hpp>
 #include <lieact/wire/codec.hpp>
 
@@ -18,7 +18,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -32,14 +31,6 @@ namespace {
 
 using namespace lieact;
 using namespace lieact::attention;
-
-int usage(const char* msg) {
-  std::fprintf(stderr,
-               "lieact_attention: %s\nusage: lieact_attention --video <file> | --camera <index> --out <dir> "
-               "[--full-frame] [--frames N] [--tracker ncc|camshift] [--verify-every N] [--cascade <xml>] [--no-video] [--quiet]\n",
-               msg);
-  return 2;
-}
 
 int fail(const std::string& msg) {
   std::fprintf(stderr, "lieact_attention: error: %s\n", msg.c_str());
@@ -62,49 +53,32 @@ const char* source_name(FeatureSource s) {
 }  // namespace
 
 static int tool_main(int argc, char** argv) {
+  namespace cli = lieact::host::cli;
   std::string video, out_dir, cascade = LIEACT_DEFAULT_CASCADE, tracker = "ncc";
   int camera = -1;
   long max_frames = -1;
   int verify_every = 0;
-  bool full = false, write_video = true, quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* what) -> const char* {
-      if (i + 1 >= argc) return nullptr;
-      (void)what;
-      return argv[++i];
-    };
-    if (a == "--video") { const char* v = value("file"); if (!v) return usage("--video needs a file"); video = v; }
-    else if (a == "--camera") {
-      const char* v = value("index");
-      if (!v) return usage("--camera needs an index");
-      char* end = nullptr;
-      const long n = std::strtol(v, &end, 10);
-      if (*v == '\0' || *end != '\0' || n < 0 || n > 1000) return usage("--camera needs a non-negative integer index");
-      camera = static_cast<int>(n);
-    } else if (a == "--out") { const char* v = value("dir"); if (!v) return usage("--out needs a directory"); out_dir = v; }
-    else if (a == "--full-frame") full = true;
-    else if (a == "--frames") {
-      const char* v = value("n");
-      if (!v) return usage("--frames needs a count");
-      max_frames = std::strtol(v, nullptr, 10);
-      if (max_frames <= 0) return usage("--frames needs a positive count");
-    } else if (a == "--tracker") {
-      const char* v = value("kind");
-      if (!v) return usage("--tracker needs camshift or ncc");
-      tracker = v;
-      if (tracker != "camshift" && tracker != "ncc") return usage("--tracker is camshift or ncc");
-    } else if (a == "--verify-every") {
-      const char* v = value("n");
-      if (!v || std::strtol(v, nullptr, 10) <= 0) return usage("--verify-every needs a positive count");
-      verify_every = static_cast<int>(std::strtol(v, nullptr, 10));
-    } else if (a == "--cascade") { const char* v = value("xml"); if (!v) return usage("--cascade needs a file"); cascade = v; }
-    else if (a == "--no-video") write_video = false;
-    else if (a == "--quiet") quiet = true;
-    else return usage(("unknown argument '" + a + "'").c_str());
-  }
-  if (video.empty() == (camera < 0)) return usage("give exactly one of --video <file> and --camera <index>");
-  if (out_dir.empty()) return usage("--out <dir> is required");
+  bool full = false, no_video = false, quiet = false;
+  cli::App app("lieact_attention",
+               "Perception and attention (thesis 4.2.2-4.2.4) on a video file or a camera: writes faces.csv,\n"
+               "regions.csv, features.csv, timing.csv and annotated.avi into the output folder.",
+               {{0, "done"}, {1, "bad input (the file, its codec, its frames, the camera, the cascade, the output folder)"}});
+  CLI::Option* video_opt = app.add_option("--video", video, "the video file to read");
+  CLI::Option* camera_opt =
+      app.add_option("--camera", camera, "the V4L2 camera index to read (/dev/video<index>)")->check(cli::whole(0, 1000))->excludes(video_opt);
+  app.add_option("--out", out_dir, "the output folder (created)")->required();
+  app.add_flag("--full-frame", full, "no attention: detect faces on every whole frame (the baseline)");
+  app.add_option("--frames", max_frames, "stop after this many frames (default: the whole video)")->check(cli::count());
+  app.add_option("--tracker", tracker, "the face tracker")->capture_default_str()->check(cli::one_of({"ncc", "camshift"}));
+  app.add_option("--verify-every", verify_every, "frames between cascade checks of a tracked face (default: the pipeline's)")
+      ->check(cli::whole(1, 1'000'000));
+  app.add_option("--cascade", cascade, "the Haar cascade XML of the face detector")->capture_default_str();
+  app.add_flag("--no-video", no_video, "do not write annotated.avi");
+  app.add_flag("--quiet", quiet, "no progress line on stderr");
+  if (const auto rc = app.parse_args(argc, argv)) return *rc;
+  if (video_opt->count() == 0 && camera_opt->count() == 0) return app.usage_error("give one of --video <file> and --camera <index>");
+  if (video_opt->count() > 0 && video.empty()) return app.usage_error("--video needs a file");
+  const bool write_video = !no_video;
 
   cv::VideoCapture cap;
   std::string name;

@@ -23,8 +23,8 @@
 // object 0x2100 by SDO: heartbeat stop -> HeartbeatLost (consumer timeout + 0.5 s), SDO abort
 // at the restart -> SdoAbort 2 s, drive fault -> Emcy 1 s, following error -> FollowingError
 // 1 s, refused set-point -> CommandRefused 1.5 s; each reset() back to ready 10 s. Exit 0 when
-// every step passed, 1 otherwise, 2 on bad usage.
-#include <lieact/host/tool_main.hpp>
+// every step passed, 1 otherwise, 2 on bad usage (lieact_gripper_hil --help).
+#include <lieact/host/cli.hpp>
 #include <lieact/control/control.hpp>
 #include <lieact/hal/canopen/gripper.hpp>
 #include <lieact/hal/control_loop.hpp>
@@ -351,29 +351,24 @@ int run_control(const std::string& ifname, std::uint8_t node) {
 }  // namespace
 
 static int tool_main(int argc, char** argv) {
+  namespace cli = lieact::host::cli;
   std::string ifname, check;
   int node = 1;
   bool control_mode = false;
-  for (int i = 1; i < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--control") {
-      control_mode = true;
-      --i;
-      continue;
-    }
-    if (i + 1 >= argc) return 2;
-    const std::string v = argv[i + 1];
-    if (a == "--if") ifname = v;
-    else if (a == "--check") check = v;
-    else if (a == "--node") node = std::atoi(v.c_str());
-    else {
-      std::cerr << "usage: lieact_gripper_hil --if <interface> [--node <n>] | --check <candump log> [--node <n>]\n";
-      return 2;
-    }
-  }
-  if (node < 1 || node > 127) return 2;
-  if (!check.empty()) return check_log(check, static_cast<std::uint8_t>(node));
-  if (ifname.empty()) return 2;
+  cli::App app("lieact_gripper_hil",
+               "The CANopen master side of the gripper HIL: drives lieact_gripper_sim (holding a 30 mm object:\n"
+               "--object 30000@0) through a scenario and its faults, directly or (--control) through the\n"
+               "control task; or checks a candump -L log against the CiA 301 layout (--check).",
+               {{0, "every step passed (--check: every frame has its object's DLC, every kind seen)"},
+                {1, "a step failed, the interface cannot be opened, or the log breaks the layout"}});
+  CLI::Option* if_opt = app.add_option("--if", ifname, "the SocketCAN interface of the master")->check(cli::interface_name());
+  app.add_option("--node", node, "the gripper's node id")->capture_default_str()->check(cli::can_node());
+  app.add_flag("--control", control_mode, "run the scenario through ControlLoop + ControlTask (UR5 model, simulated arm)")
+      ->needs(if_opt);
+  CLI::Option* check_opt = app.add_option("--check", check, "check this candump -L log instead of running the scenario");
+  if (const auto rc = app.parse_args(argc, argv)) return *rc;
+  if (check_opt->count() > 0) return check_log(check, static_cast<std::uint8_t>(node));
+  if (ifname.empty()) return app.usage_error("give --if <interface> (the scenario) or --check <candump log>");
   if (control_mode) return run_control(ifname, static_cast<std::uint8_t>(node));
 
   SocketCanBus bus(ifname.c_str());

@@ -11,8 +11,8 @@
 // (an error frame with CAN_ERR_BUSOFF) is recovered at once by reopening it, the node's state
 // kept (counted in the summary). Exit status: 0 after a
 // normal run, 1 when the interface cannot be opened (e.g. a kernel without CAN: EAFNOSUPPORT),
-// 2 on bad usage.
-#include <lieact/host/tool_main.hpp>
+// 2 on bad usage (lieact_gripper_sim --help).
+#include <lieact/host/cli.hpp>
 #include <lieact/hal/canopen/node_sim.hpp>
 #include <lieact/hal/socketcan/socketcan.hpp>
 
@@ -31,23 +31,7 @@ namespace {
 volatile sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
-int usage(const std::string& msg) {
-  if (!msg.empty()) std::cerr << "lieact_gripper_sim: " << msg << "\n";
-  std::cerr << "usage: lieact_gripper_sim --if <interface> [--node <1..127>] [--bitrate <b>] [--heartbeat-ms <ms>]\n"
-               "                          [--seconds <s>] [--seed <n>] [--object <um>@<ms>] [--inject <fault>@<ms>]...\n"
-               "  <fault>: heartbeat-stop | emcy | sdo-abort | fault | following-error | refuse | babble\n";
-  return 2;
-}
-
-bool whole_number(const std::string& s, long long lo, long long hi, long long& out) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const long long v = std::strtoll(s.c_str(), &end, 10);
-  if (errno != 0 || end == nullptr || *end != '\0' || v < lo || v > hi) return false;
-  out = v;
-  return true;
-}
+constexpr const char* kFaults[] = {"heartbeat-stop", "emcy", "sdo-abort", "fault", "following-error", "refuse", "babble"};
 
 struct Event {
   std::string what;
@@ -56,11 +40,32 @@ struct Event {
   bool done = false;
 };
 
+/// `<what>@<ms>`: the event's word (or number) and its time in ms after start (0..86400000).
 bool split_at(const std::string& arg, std::string& what, long long& at) {
   const std::size_t p = arg.rfind('@');
   if (p == std::string::npos) return false;
   what = arg.substr(0, p);
-  return whole_number(arg.substr(p + 1), 0, 86'400'000, at);
+  const std::string ms = arg.substr(p + 1);
+  return lieact::host::cli::read_whole(ms, 10, at) && at >= 0 && at <= 86'400'000;
+}
+
+/// `--object <um>@<ms>`: the object's width, 1..85000 um.
+std::string check_object(std::string& arg) {
+  std::string w;
+  long long at = 0, um = 0;
+  if (!split_at(arg, w, at) || !lieact::host::cli::read_whole(w, 10, um) || um < 1 || um > 85'000)
+    return "'" + arg + "' is not <um>@<ms> (width 1..85000 um, time 0..86400000 ms)";
+  return {};
+}
+
+/// `--inject <fault>@<ms>`: one of kFaults.
+std::string check_inject(std::string& arg) {
+  std::string w;
+  long long at = 0;
+  if (!split_at(arg, w, at)) return "'" + arg + "' is not <fault>@<ms> (time 0..86400000 ms)";
+  for (const char* f : kFaults)
+    if (w == f) return {};
+  return "unknown fault '" + w + "' in '" + arg + "'";
 }
 
 lieact::TimeNs now_ns() {
@@ -74,50 +79,55 @@ lieact::TimeNs now_ns() {
 static int tool_main(int argc, char** argv) {
   using namespace lieact::hal;
   using namespace lieact::hal::canopen;
+  namespace cli = lieact::host::cli;
   std::string ifname;
   GripperNodeConfig cfg;
   long long seconds = 0, seed = 1;
+  int node_id = cfg.node;
+  long long bitrate = cfg.bitrate;
+  int heartbeat_ms = cfg.heartbeat_ms;
+  std::vector<std::string> objects, injects;
+  cli::App app("lieact_gripper_sim",
+               "The CiA 402 CANopen gripper node simulator on a SocketCAN interface; steps every millisecond\n"
+               "and prints one summary line at the end. A bus-off of its socket is recovered by reopening it.\n"
+               "<fault>: heartbeat-stop | emcy | sdo-abort | fault | following-error | refuse | babble.",
+               {{0, "a normal run"}, {1, "the interface cannot be opened (e.g. a kernel without CAN)"}});
+  app.add_option("--if", ifname, "the SocketCAN interface (vcan0, can0, ...)")->required()->check(cli::interface_name());
+  app.add_option("--node", node_id, "the node id")->capture_default_str()->check(cli::can_node());
+  app.add_option("--bitrate", bitrate, "the bit rate, bit/s")->capture_default_str()->check(cli::whole(1, 1'000'000));
+  app.add_option("--heartbeat-ms", heartbeat_ms, "the heartbeat producer period, ms (0: none)")
+      ->capture_default_str()
+      ->check(cli::whole(0, 65'535));
+  app.add_option("--seconds", seconds, "run time, s (0: until SIGINT/SIGTERM)")->capture_default_str()->check(cli::whole(0, 86'400));
+  app.add_option("--seed", seed, "seed of the babble fault's frames")->capture_default_str()->check(cli::whole(0, 1ll << 62));
+  app.add_option("--object", objects, "place an object of <um> micrometres at <ms> ms after start (repeatable)")
+      ->type_name("<um>@<ms>")
+      ->allow_extra_args(false)
+      ->check(CLI::Validator(check_object, "", "object"));
+  app.add_option("--inject", injects, "inject <fault> at <ms> ms after start (repeatable)")
+      ->type_name("<fault>@<ms>")
+      ->allow_extra_args(false)
+      ->check(CLI::Validator(check_inject, "", "inject"));
+  if (const auto rc = app.parse_args(argc, argv)) return *rc;
+  cfg.node = static_cast<std::uint8_t>(node_id);
+  cfg.bitrate = static_cast<std::uint32_t>(bitrate);
+  cfg.heartbeat_ms = static_cast<std::uint16_t>(heartbeat_ms);
+  // The events (objects, then faults; each fires at its time, so the order matters only
+  // between events of the same millisecond).
   std::vector<Event> events;
-  static const char* kFaults[] = {"heartbeat-stop", "emcy", "sdo-abort", "fault", "following-error", "refuse", "babble"};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) return usage("missing value after " + a);
-    const std::string v = argv[++i];
-    long long n = 0;
-    if (a == "--if") {
-      if (v.empty() || v.size() > 15) return usage("bad interface name");
-      ifname = v;
-    } else if (a == "--node") {
-      if (!whole_number(v, 1, 127, n)) return usage("--node: 1..127");
-      cfg.node = static_cast<std::uint8_t>(n);
-    } else if (a == "--bitrate") {
-      if (!whole_number(v, 1, 1'000'000, n)) return usage("--bitrate: 1..1000000");
-      cfg.bitrate = static_cast<std::uint32_t>(n);
-    } else if (a == "--heartbeat-ms") {
-      if (!whole_number(v, 0, 65'535, n)) return usage("--heartbeat-ms: 0..65535");
-      cfg.heartbeat_ms = static_cast<std::uint16_t>(n);
-    } else if (a == "--seconds") {
-      if (!whole_number(v, 0, 86'400, seconds)) return usage("--seconds: 0..86400");
-    } else if (a == "--seed") {
-      if (!whole_number(v, 0, (1ll << 62), seed)) return usage("--seed: a whole number");
-    } else if (a == "--object") {
-      Event e;
-      std::string w;
-      if (!split_at(v, w, e.at_ms) || !whole_number(w, 1, 85'000, e.value)) return usage("--object <um>@<ms>");
-      e.what = "object";
-      events.push_back(e);
-    } else if (a == "--inject") {
-      Event e;
-      if (!split_at(v, e.what, e.at_ms)) return usage("--inject <fault>@<ms>");
-      bool known = false;
-      for (const char* f : kFaults) known = known || e.what == f;
-      if (!known) return usage("unknown fault '" + e.what + "'");
-      events.push_back(e);
-    } else {
-      return usage("unknown option " + a);
-    }
+  for (const std::string& o : objects) {
+    Event e;
+    std::string w;
+    (void)split_at(o, w, e.at_ms);
+    (void)cli::read_whole(w, 10, e.value);
+    e.what = "object";
+    events.push_back(e);
   }
-  if (ifname.empty()) return usage("--if is required");
+  for (const std::string& f : injects) {
+    Event e;
+    (void)split_at(f, e.what, e.at_ms);
+    events.push_back(e);
+  }
 
   SocketCanBus bus(ifname.c_str());
   GripperNodeSim node(bus, cfg);

@@ -1,37 +1,26 @@
 // lieact_keygen: writes a new wire v2 pre-shared key file (docs/wire.md, "Key provisioning").
-// Usage: lieact_keygen <file> <key_id> [bytes=32]
-#include <lieact/host/tool_main.hpp>
+// Usage: lieact_keygen <file> <key_id> [bytes=32]   (lieact_keygen --help)
+#include <lieact/host/cli.hpp>
 #include <lieact/host/session_key.hpp>
 
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 
 static int tool_main(int argc, char** argv) {
-  if (argc < 3 || argc > 4) {
-    std::fprintf(stderr, "usage: lieact_keygen <file> <key_id> [bytes=32]\n");
-    return 2;
-  }
-  char* end = nullptr;
-  const unsigned long id = std::strtoul(argv[2], &end, 0);
-  if (end == argv[2] || *end != '\0' || id > 0xFFFFFFFFul) {
-    std::fprintf(stderr, "lieact_keygen: key_id '%s' is not a 32-bit number\n", argv[2]);
-    return 2;
-  }
-  unsigned long bytes = 32;
-  if (argc == 4) {
-    bytes = std::strtoul(argv[3], &end, 10);
-    if (end == argv[3] || *end != '\0') {
-      std::fprintf(stderr, "lieact_keygen: bytes '%s' is not a number\n", argv[3]);
-      return 2;
-    }
-  }
+  std::string path;
+  long long id = 0, bytes = 32;
+  lieact::host::cli::App app("lieact_keygen", "Writes a new wire v2 pre-shared key file (mode 0600; docs/wire.md).",
+                             {{0, "the key file was written"}, {1, "the key file cannot be written (or bytes is refused)"}});
+  app.add_option("file", path, "the key file to write (must not exist)")->required();
+  app.add_option("key_id", id, "the key's 32-bit id, decimal or 0x...")->required()->check(lieact::host::cli::any_base(0, 0xFFFFFFFFll));
+  app.add_option("bytes", bytes, "key length in bytes")->capture_default_str()->check(lieact::host::cli::whole(0));
+  if (const auto rc = app.parse_args(argc, argv)) return *rc;
   std::string error;
-  if (!lieact::host::write_new_session_key(argv[1], static_cast<std::uint32_t>(id), bytes, error)) {
+  if (!lieact::host::write_new_session_key(path, static_cast<std::uint32_t>(id), static_cast<std::size_t>(bytes), error)) {
     std::fprintf(stderr, "lieact_keygen: %s\n", error.c_str());
     return 1;
   }
-  std::printf("lieact_keygen: wrote %s (key_id 0x%08lx, %lu bytes, mode 0600)\n", argv[1], id, bytes);
+  std::printf("lieact_keygen: wrote %s (key_id 0x%08llx, %lld bytes, mode 0600)\n", path.c_str(), id, bytes);
   return 0;
 }
 

@@ -1,15 +1,16 @@
 // lieact_workspace_bench: cost of the workspace unit (thesis 4.2.5) on the generated scenario
 // (workspace_scenario.hpp), with and without attention, on 1 and 2 worker threads, and the
 // detection rate of each (objects found within 2 px at the right rotation / objects present).
-//   lieact_workspace_bench <opencv-doc data dir> [frames]
+//   lieact_workspace_bench <opencv-doc data dir> [frames]   (lieact_workspace_bench --help)
 // Prints a markdown table (tests/bench/run-perception-bench.sh puts it in its report).
-#include <lieact/host/tool_main.hpp>
+#include <lieact/host/cli.hpp>
 #include <lieact/host/attention/workspace_scenario.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 using namespace lieact;
 using namespace lieact::attention;
@@ -43,14 +44,18 @@ struct Series {
 }  // namespace
 
 static int tool_main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: lieact_workspace_bench <opencv-doc data dir> [frames]\n");
-    return 2;
-  }
-  const int frames = argc > 2 ? std::atoi(argv[2]) : 40;
-  WorkspaceScenario sc(argv[1]);
+  std::string data_dir;
+  int frames = 40;
+  host::cli::App app("lieact_workspace_bench",
+                     "Cost and detection rate of the workspace unit (thesis 4.2.5) on the generated scenario, with and\n"
+                     "without attention, on 1 and 2 worker threads; prints a markdown table.",
+                     {{0, "the table was printed"}, {1, "fruits.jpg / baboon.jpg cannot be read under the data folder"}});
+  app.add_option("data_dir", data_dir, "the opencv-doc data folder (fruits.jpg, baboon.jpg)")->required();
+  app.add_option("frames", frames, "scenario frames to run (the first 2 are not measured)")->capture_default_str()->check(host::cli::whole(3, 1'000'000));
+  if (const auto rc = app.parse_args(argc, argv)) return *rc;
+  WorkspaceScenario sc(data_dir);
   if (!sc.ok) {
-    std::fprintf(stderr, "lieact_workspace_bench: cannot read fruits.jpg / baboon.jpg under %s\n", argv[1]);
+    std::fprintf(stderr, "lieact_workspace_bench: cannot read fruits.jpg / baboon.jpg under %s\n", data_dir.c_str());
     return 1;
   }
   WorkspaceUnit one(sc.templates, WorkspaceParams{12, 0.8, 1});
