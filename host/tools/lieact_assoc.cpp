@@ -56,7 +56,7 @@ static int tool_main(int argc, char** argv) {
   app.add_option("--config", config_s, "the association configuration file")->required();
   app.add_option("--features", features_s, "the recorded feature file")->required();
   app.add_option("--out", out_s, "the output CSV file (default: standard output)");
-  CLI::Option* dds = app.add_option("--dds", dds_domain, "run live on this DDS domain instead of the offline replay")->check(cli::dds_domain());
+  CLI::Option* dds = app.add_option("--dds", dds_domain, "run live on this DDS domain instead of the offline replay")->transform(cli::dds_domain());
   app.add_option("--secure", secure, "DDS Security: the folder of the governance, permissions and certificates, and the identity")
       ->expected(2)
       ->type_name("<dir> <identity>")

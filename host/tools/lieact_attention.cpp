@@ -65,13 +65,13 @@ static int tool_main(int argc, char** argv) {
                {{0, "done"}, {1, "bad input (the file, its codec, its frames, the camera, the cascade, the output folder)"}});
   CLI::Option* video_opt = app.add_option("--video", video, "the video file to read");
   CLI::Option* camera_opt =
-      app.add_option("--camera", camera, "the V4L2 camera index to read (/dev/video<index>)")->check(cli::whole(0, 1000))->excludes(video_opt);
+      app.add_option("--camera", camera, "the V4L2 camera index to read (/dev/video<index>)")->transform(cli::whole(0, 1000))->excludes(video_opt);
   app.add_option("--out", out_dir, "the output folder (created)")->required();
   app.add_flag("--full-frame", full, "no attention: detect faces on every whole frame (the baseline)");
-  app.add_option("--frames", max_frames, "stop after this many frames (default: the whole video)")->check(cli::count());
+  app.add_option("--frames", max_frames, "stop after this many frames (default: the whole video)")->transform(cli::count());
   app.add_option("--tracker", tracker, "the face tracker")->capture_default_str()->check(cli::one_of({"ncc", "camshift"}));
   app.add_option("--verify-every", verify_every, "frames between cascade checks of a tracked face (default: the pipeline's)")
-      ->check(cli::whole(1, 1'000'000));
+      ->transform(cli::whole(1, 1'000'000));
   app.add_option("--cascade", cascade, "the Haar cascade XML of the face detector")->capture_default_str();
   app.add_flag("--no-video", no_video, "do not write annotated.avi");
   app.add_flag("--quiet", quiet, "no progress line on stderr");

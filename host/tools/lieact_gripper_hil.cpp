@@ -362,7 +362,7 @@ static int tool_main(int argc, char** argv) {
                {{0, "every step passed (--check: every frame has its object's DLC, every kind seen)"},
                 {1, "a step failed, the interface cannot be opened, or the log breaks the layout"}});
   CLI::Option* if_opt = app.add_option("--if", ifname, "the SocketCAN interface of the master")->check(cli::interface_name());
-  app.add_option("--node", node, "the gripper's node id")->capture_default_str()->check(cli::can_node());
+  app.add_option("--node", node, "the gripper's node id")->capture_default_str()->transform(cli::can_node());
   app.add_flag("--control", control_mode, "run the scenario through ControlLoop + ControlTask (UR5 model, simulated arm)")
       ->needs(if_opt);
   CLI::Option* check_opt = app.add_option("--check", check, "check this candump -L log instead of running the scenario");

@@ -93,20 +93,22 @@ static int tool_main(int argc, char** argv) {
                "<fault>: heartbeat-stop | emcy | sdo-abort | fault | following-error | refuse | babble.",
                {{0, "a normal run"}, {1, "the interface cannot be opened (e.g. a kernel without CAN)"}});
   app.add_option("--if", ifname, "the SocketCAN interface (vcan0, can0, ...)")->required()->check(cli::interface_name());
-  app.add_option("--node", node_id, "the node id")->capture_default_str()->check(cli::can_node());
-  app.add_option("--bitrate", bitrate, "the bit rate, bit/s")->capture_default_str()->check(cli::whole(1, 1'000'000));
+  app.add_option("--node", node_id, "the node id")->capture_default_str()->transform(cli::can_node());
+  app.add_option("--bitrate", bitrate, "the bit rate, bit/s")->capture_default_str()->transform(cli::whole(1, 1'000'000));
   app.add_option("--heartbeat-ms", heartbeat_ms, "the heartbeat producer period, ms (0: none)")
       ->capture_default_str()
-      ->check(cli::whole(0, 65'535));
-  app.add_option("--seconds", seconds, "run time, s (0: until SIGINT/SIGTERM)")->capture_default_str()->check(cli::whole(0, 86'400));
-  app.add_option("--seed", seed, "seed of the babble fault's frames")->capture_default_str()->check(cli::whole(0, 1ll << 62));
+      ->transform(cli::whole(0, 65'535));
+  app.add_option("--seconds", seconds, "run time, s (0: until SIGINT/SIGTERM)")->capture_default_str()->transform(cli::whole(0, 86'400));
+  app.add_option("--seed", seed, "seed of the babble fault's frames")->capture_default_str()->transform(cli::whole(0, 1ll << 62));
   app.add_option("--object", objects, "place an object of <um> micrometres at <ms> ms after start (repeatable)")
       ->type_name("<um>@<ms>")
       ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->check(CLI::Validator(check_object, "", "object"));
   app.add_option("--inject", injects, "inject <fault> at <ms> ms after start (repeatable)")
       ->type_name("<fault>@<ms>")
       ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->check(CLI::Validator(check_inject, "", "inject"));
   if (const auto rc = app.parse_args(argc, argv)) return *rc;
   cfg.node = static_cast<std::uint8_t>(node_id);

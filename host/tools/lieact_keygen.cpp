@@ -12,8 +12,8 @@ static int tool_main(int argc, char** argv) {
   lieact::host::cli::App app("lieact_keygen", "Writes a new wire v2 pre-shared key file (mode 0600; docs/wire.md).",
                              {{0, "the key file was written"}, {1, "the key file cannot be written (or bytes is refused)"}});
   app.add_option("file", path, "the key file to write (must not exist)")->required();
-  app.add_option("key_id", id, "the key's 32-bit id, decimal or 0x...")->required()->check(lieact::host::cli::any_base(0, 0xFFFFFFFFll));
-  app.add_option("bytes", bytes, "key length in bytes")->capture_default_str()->check(lieact::host::cli::whole(0));
+  app.add_option("key_id", id, "the key's 32-bit id, decimal or 0x...")->required()->transform(lieact::host::cli::any_base(0, 0xFFFFFFFFll));
+  app.add_option("bytes", bytes, "key length in bytes")->capture_default_str()->transform(lieact::host::cli::whole(0));
   if (const auto rc = app.parse_args(argc, argv)) return *rc;
   std::string error;
   if (!lieact::host::write_new_session_key(path, static_cast<std::uint32_t>(id), static_cast<std::size_t>(bytes), error)) {

@@ -51,7 +51,7 @@ static int tool_main(int argc, char** argv) {
                      "without attention, on 1 and 2 worker threads; prints a markdown table.",
                      {{0, "the table was printed"}, {1, "fruits.jpg / baboon.jpg cannot be read under the data folder"}});
   app.add_option("data_dir", data_dir, "the opencv-doc data folder (fruits.jpg, baboon.jpg)")->required();
-  app.add_option("frames", frames, "scenario frames to run (the first 2 are not measured)")->capture_default_str()->check(host::cli::whole(3, 1'000'000));
+  app.add_option("frames", frames, "scenario frames to run (the first 2 are not measured)")->capture_default_str()->transform(host::cli::whole(3, 1'000'000));
   if (const auto rc = app.parse_args(argc, argv)) return *rc;
   WorkspaceScenario sc(data_dir);
   if (!sc.ok) {

@@ -2,3 +2,21 @@
 if(TARGET lieact_host_report)
   lieact_add_suite(test_host_report HOST_ONLY SOURCES host_report.cpp LIBS lieact_host_report TIMEOUT 60)
 endif()
+# The command lines of the host tools on CLI11 (host/include/lieact/host/cli.hpp): --help, unknown
+# options, missing values and bad numbers of each converted tool; about 1 s (some 90 runs).
+if(LIEACT_HOST_NATIVE AND TARGET lieact_keygen)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_FOUND)
+    set(_cli_tools)
+    foreach(_t lieact_keygen gen_robot_models lieact_assoc lieact_attention lieact_workspace_bench lieact_gripper_sim
+               lieact_gripper_hil)
+      if(TARGET ${_t})
+        list(APPEND _cli_tools "${_t}=$<TARGET_FILE:${_t}>")
+      endif()
+    endforeach()
+    add_test(NAME host_tools_cli
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/host_tools_cli.py ${CMAKE_CURRENT_BINARY_DIR}/host_tools_cli
+                     ${_cli_tools})
+    set_tests_properties(host_tools_cli PROPERTIES TIMEOUT 120)
+  endif()
+endif()

@@ -8,9 +8,11 @@
 /// error, 3 an error reported in one line (tool_main.hpp, kExitError). A tool documents any
 /// further status it has (lieact_assoc: 4) in its App, so that --help shows it.
 ///
-/// Numbers: the validators read decimal only (key ids and the like that take 0x... say so with
-/// `any_base`) and hand CLI11 the number rewritten in plain decimal, so that a leading zero is
-/// not read as octal by CLI11's own conversion (it converts with strtoll base 0).
+/// Whole numbers: `whole`, `count`, `can_node`, `dds_domain` read decimal only (key ids and the
+/// like that take 0x... say so with `any_base`) and hand CLI11 the number rewritten in plain
+/// decimal, so that a leading zero is not read as octal by CLI11's own conversion (strtoll base
+/// 0). Attach them with `->transform(...)`, not `->check(...)`: CLI11 2.1.2's check() marks
+/// every validator non-modifying, so the rewrite would be lost.
 #include <lieact/host/tool_main.hpp>
 
 #include <CLI/CLI.hpp>
@@ -58,6 +60,9 @@ class App : public CLI::App {
     for (const ExitStatus& s : statuses) f += "\n  " + std::to_string(s.code) + "  " + s.meaning;
     footer(f);
     get_formatter()->column_width(40);
+    // A repeated option keeps its last value, as the hand-written parsers did (CLI11 refuses it
+    // by default). Repeatable options (lists) say ->multi_option_policy(TakeAll) themselves.
+    option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   }
 
   /// Parses the command line. Empty: go on. Otherwise the status to end the tool with: 0 after

@@ -1,0 +1,177 @@
+"""The command lines of the host tools (host/include/lieact/host/cli.hpp on CLI11), checked from
+outside against the interface each tool documents (the option names below are the ones the
+scripts in tests/ and the docs use, written here independently of the tools' --help):
+
+- --help exits 0, prints nothing on stderr, names every option, shows each default stated here
+  on the option's line, and ends with the exit statuses (0, 1, 2, 3 and any the tool adds);
+- an unknown option exits 2 with one line on stderr naming it and pointing at --help;
+- an option without its value exits 2 with one line naming the option;
+- a bad number (not a number, out of range) exits 2 with one line naming the option and the text;
+- a command line that parses reaches the tool's body (its own exit status, not 2).
+
+usage: host_tools_cli.py <workdir> <tool>=<path>...   (tools not built are left out by CMake)"""
+import concurrent.futures
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+# name -> options (positional names too), defaults shown in --help, the extra exit statuses,
+# the minimal valid arguments, value options (each checked without its value), bad values
+# (arguments, option named, text named) and a command line that parses (arguments, status).
+SPEC = {
+    "lieact_keygen": dict(
+        options=["file", "key_id", "bytes"], defaults={"bytes": "32"}, statuses=[],
+        base=["{w}/k0", "1"], values=[],
+        bad=[(["{w}/k0", "zz"], "key_id", "zz"), (["{w}/k0", "0x1ffffffff"], "key_id", "0x1ffffffff"),
+             (["{w}/k0", "1", "3x"], "bytes", "3x"), (["{w}/k0", "-1"], "key_id", "-1")],
+        # 0x accepted for the key id; a leading zero in bytes is decimal (032 = 32, not octal 26)
+        ok=[(["{w}/key", "0x4c410001", "032"], 0, "key_id 0x4c410001, 32 bytes")]),
+    "gen_robot_models": dict(
+        options=["data_dir", "output_dir"], defaults={}, statuses=[],
+        base=["{w}/none", "{w}/out"], values=[], bad=[],
+        ok=[(["{w}/none", "{w}/out"], 3, "")]),  # a data folder that does not exist: one error line
+    "lieact_workspace_bench": dict(
+        options=["data_dir", "frames"], defaults={"frames": "40"}, statuses=[],
+        base=["{w}/none"], values=[],
+        bad=[(["{w}/none", "ten"], "frames", "ten"), (["{w}/none", "2"], "frames", "2")],
+        ok=[(["{w}/none", "5"], 1, "cannot read")]),
+    "lieact_assoc": dict(
+        options=["--config", "--features", "--out", "--dds", "--secure", "--linger"], defaults={"--linger": "2"},
+        statuses=[4], base=["--config", "{w}/none.cfg", "--features", "{w}/none.csv"],
+        values=["--config", "--features", "--out", "--dds", "--secure", "--linger"],
+        bad=[(["--dds", "x7"], "--dds", "x7"), (["--dds", "400"], "--dds", "400"),
+             (["--dds", "1", "--linger", "soon"], "--linger", "soon")],
+        ok=[([], 2, "cannot read")]),
+    "lieact_attention": dict(
+        options=["--video", "--camera", "--out", "--full-frame", "--frames", "--tracker", "--verify-every", "--cascade",
+                 "--no-video", "--quiet"],
+        defaults={"--tracker": "ncc"}, statuses=[], base=["--out", "{w}/att"],
+        values=["--video", "--camera", "--out", "--frames", "--tracker", "--verify-every", "--cascade"],
+        bad=[(["--camera", "zero"], "--camera", "zero"), (["--frames", "0"], "--frames", "0"),
+             (["--frames", "1e3"], "--frames", "1e3"), (["--verify-every", "-2"], "--verify-every", "-2"),
+             (["--tracker", "kcf"], "--tracker", "kcf")],
+        ok=[(["--video", "{w}/none.avi"], 1, "no such file")]),
+    "lieact_gripper_sim": dict(
+        options=["--if", "--node", "--bitrate", "--heartbeat-ms", "--seconds", "--seed", "--object", "--inject"],
+        defaults={"--node": "1", "--bitrate": "500000", "--heartbeat-ms": "0", "--seconds": "0", "--seed": "1"},
+        statuses=[], base=["--if", "lieactnone0"],
+        values=["--if", "--node", "--bitrate", "--heartbeat-ms", "--seconds", "--seed", "--object", "--inject"],
+        bad=[(["--node", "128"], "--node", "128"), (["--node", "1.5"], "--node", "1.5"),
+             (["--bitrate", "fast"], "--bitrate", "fast"), (["--heartbeat-ms", "70000"], "--heartbeat-ms", "70000"),
+             (["--seconds", "-1"], "--seconds", "-1"), (["--object", "30000@x"], "--object", "30000@x"),
+             (["--object", "wide@0"], "--object", "wide@0"), (["--inject", "melt@10"], "--inject", "melt"),
+             (["--if", "a/b"], "--if", "a/b")],
+        # an interface that does not exist: the socket cannot be bound (1), whatever the kernel
+        ok=[(["--seconds", "1", "--object", "30000@0", "--inject", "emcy@5", "--inject", "babble@6"], 1, "cannot open")]),
+    "lieact_gripper_hil": dict(
+        options=["--if", "--node", "--control", "--check"], defaults={"--node": "1"}, statuses=[],
+        base=["--node", "1"], values=["--if", "--node", "--check"],
+        bad=[(["--node", "0"], "--node", "0"), (["--node", "n1"], "--node", "n1")],
+        ok=[(["--check", "{w}/none.log"], 1, "cannot read"), (["--node", "127", "--check", "{w}/none.log"], 1, "cannot read"),
+            (["--if", "lieactnone0"], 1, "cannot open"), (["--if", "lieactnone0", "--control"], 1, "cannot start")]),
+}
+
+def one_line(err):
+    return len(err.splitlines()) == 1
+
+
+def cases_of(name, path, work):
+    """(tool, arguments, check(status, stdout, stderr) -> problem or None) for one tool."""
+    s = SPEC[name]
+    sub = lambda args: [a.replace("{w}", work) for a in args]
+    base = sub(s["base"])
+    out = []
+
+    def help_check(rc, so, se):
+        if rc != 0 or se != "":
+            return "status %d, stderr %r" % (rc, se)
+        lines = so.splitlines()
+        for o in s["options"]:
+            pat = re.compile(r"(^|[\s,])" + re.escape(o) + r"(\s|$)")
+            hit = [l for l in lines if pat.search(l)]
+            if not hit:
+                return "does not name " + o
+            if o in s["defaults"] and "=" + s["defaults"][o] not in hit[0]:
+                return "%s does not show its default %s: %r" % (o, s["defaults"][o], hit[0])
+        if "Exit status:" not in so:
+            return "no exit statuses"
+        for code in [0, 1, 2, 3] + s["statuses"]:
+            if not re.search(r"^\s+%d\s+\S" % code, so, re.M):
+                return "does not say what status %d means" % code
+        return None
+
+    def usage(*named):
+        def f(rc, so, se):
+            if rc == 2 and one_line(se) and all(n in se for n in named) and "--help" in se:
+                return None
+            return "status %d, stderr %r (wanted status 2 and one line naming %s)" % (rc, se, ", ".join(named))
+        return f
+
+    out.append((["--help"], help_check))
+    # unknown option, before and after the valid arguments
+    out.append((["--no-such-option"] + base, usage("--no-such-option")))
+    out.append((base + ["--no-such-option", "7"], usage("--no-such-option")))
+    # missing values (the option last, its value dropped from the base)
+    for o in s["values"]:
+        args = list(base)
+        if o in args:
+            i = args.index(o)
+            del args[i:i + 2]
+        out.append((args + [o], usage(o)))
+    if not s["values"]:  # positional tools: a missing required argument
+        out.append(([], usage(s["options"][0])))
+    # bad numbers and words
+    for args, opt, text in s["bad"]:
+        a = sub(args)
+        out.append((a if not a[0].startswith("-") else base + a, usage(opt, text)))
+    # command lines that parse reach the tool's body
+    for args, status, said in s["ok"]:
+        a = sub(args)
+        full = a if a and not a[0].startswith("-") else base + a
+
+        def body(rc, so, se, status=status, said=said):
+            if rc == status and said in so + se:
+                return None
+            return "status %d (wanted %d), output %r (wanted %r)" % (rc, status, so + se, said)
+        out.append((full, body))
+    return [(name, path, args, f) for args, f in out]
+
+
+def run(case):
+    name, path, args, f = case
+    r = subprocess.run([path] + args, capture_output=True, text=True, timeout=30)
+    return f(r.returncode, r.stdout, r.stderr)
+
+
+def main():
+    if len(sys.argv) < 3:
+        sys.exit(__doc__)
+    work = sys.argv[1]
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    tools = dict(a.split("=", 1) for a in sys.argv[2:])
+    cases = [c for name, path in sorted(tools.items()) for c in cases_of(name, path, work)]
+    # The OpenCV tools take ~0.2 s each to load: run the command lines 4 at a time.
+    with concurrent.futures.ThreadPoolExecutor(max_workers=4) as pool:
+        problems = list(pool.map(run, cases))
+    failures = 0
+    for (name, path, args, f), p in zip(cases, problems):
+        if p is not None:
+            failures += 1
+            print("FAIL: %s %s: %s" % (name, " ".join(args), p))
+    for name in sorted(tools):
+        print("%s: %d command lines" % (name, sum(1 for c in cases if c[0] == name)))
+    key = os.path.join(work, "key")
+    if "lieact_keygen" in tools and not (os.path.exists(key) and (os.stat(key).st_mode & 0o777) == 0o600):
+        failures += 1
+        print("FAIL: lieact_keygen: %s not written with mode 0600" % key)
+    missing = sorted(set(SPEC) - set(tools))
+    if missing:
+        print("not built here: " + ", ".join(missing))
+    print("host_tools_cli: %d tools, %d command lines, %s" % (len(tools), len(cases), "PASS" if failures == 0 else "%d FAILED" % failures))
+    sys.exit(1 if failures else 0)
+
+
+main()
