@@ -91,8 +91,12 @@ constexpr AxisState<S> advance(const AxisState<S>& x, S j, S t) noexcept {
 /// needed, then releases with +J; a1^2 = J v + a^2/2 without a plateau. Mirrored when the
 /// release velocity v + a|a|/(2J) is negative.
 template <typename S>
+S stop_displacement_closed(S v, S a, S A, S J, S iJ) noexcept;
+
+template <typename S>
 S stop_displacement(S v, S a, S A, S J) noexcept {
   using ST = ScalarTraits<S>;
+  if constexpr (!ST::bounded) return stop_displacement_closed(v, a, A, J, lit<S>(1.0) / J);
   const S h = lit<S>(0.5);
   S sgn = lit<S>(1.0);
   if (v + a * ST::abs(a) / (lit<S>(2.0) * J) < lit<S>(0.0)) {
@@ -120,6 +124,36 @@ S stop_displacement(S v, S a, S A, S J) noexcept {
   x = advance(x, lit<S>(0.0), t2);
   x = advance(x, J, A / J);
   return sgn * x.p;
+}
+
+/// Float and double: stop_displacement with its phases in closed form (iJ = 1/J): without a
+/// plateau, a -> a1 = -s at -J for t1 = (a + s)/J, then the release from -s, s^3/(6 J^2)
+/// (the velocity at a1 is s^2/(2J)); with one, a -> -A, the plateau until v = A^2/(2J),
+/// the release A^3/(6 J^2). The same displacement as the stepwise form (fixed point keeps
+/// that one: its intermediates stay in range) to a few eps, at half the instructions.
+template <typename S>
+S stop_displacement_closed(S v, S a, S A, S J, S iJ) noexcept {
+  using ST = ScalarTraits<S>;
+  const S h = lit<S>(0.5);
+  const S sixth = lit<S>(1.0 / 6.0);
+  S sgn = lit<S>(1.0);
+  if (v + a * ST::abs(a) * (h * iJ) < lit<S>(0.0)) {
+    v = -v;
+    a = -a;
+    sgn = lit<S>(-1.0);
+  }
+  const S s = ST::sqrt(max_of(J * v + h * a * a, lit<S>(0.0)));
+  if (s <= A) {
+    const S t1 = max_of((a + s) * iJ, lit<S>(0.0));
+    return sgn * (t1 * (v + t1 * (h * a - sixth * J * t1)) + sixth * s * s * s * iJ * iJ);
+  }
+  const S jj = a > -A ? -J : J;
+  const S t1 = ST::abs(a + A) * iJ;
+  const S p1 = t1 * (v + t1 * (h * a + sixth * jj * t1));
+  const S v1 = v + t1 * (a + h * jj * t1);
+  const S t3 = A * iJ;
+  const S t2 = max_of((v1 - h * A * t3) / A, lit<S>(0.0));
+  return sgn * (p1 + t2 * (v1 - h * A * t2) + t3 * (v1 - A * t2 - lit<S>(1.0 / 3.0) * A * t3));
 }
 
 /// Largest jerk j with W(v', a') <= vmax for the next state (W as in the file comment);
@@ -198,6 +232,18 @@ JerkInterval<S> feasible_jerks_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo
   if (hi < lo) {  // |a| > A on entry: reduce |a| at full jerk
     const S r = x.a > lit<S>(0.0) ? -J : J;
     return {r, r, false};
+  }
+  if constexpr (!ScalarTraits<S>::bounded) {
+    // Float, double: the velocity bounds below cannot bind when the largest |W(v', a')| and
+    // |mean velocity| any |j| <= J can reach, U = |v'|max + a'max^2/(2J) + a'max T/2 with
+    // |v'| <= |v| + |a| T + J T^2/2, |a'| <= |a| + J T, is inside both bounds: the common
+    // case away from the velocity limit, two square roots saved.
+    using ST = ScalarTraits<S>;
+    const S h = lit<S>(0.5);
+    const S na = ST::abs(x.a);
+    const S am = na + J * T;
+    const S u = ST::abs(x.v) + T * (na + h * J * T) + am * (h * am / J + h * T);
+    if (u <= min_of(vhi, vlo)) return {lo, hi, true};
   }
   const S mean_base = x.v + lit<S>(0.5) * x.a * T;
   hi = min_of(hi, jerk_bound_velocity(x.v, x.a, vhi, J, T));
@@ -322,6 +368,37 @@ S rest_after(const AxisState<S>& x, S j, S a_plan, S J, S T) noexcept {
   return y.p + stop_displacement(y.v, y.a, a_plan, J);
 }
 
+/// Step 3 of the law on the stop surface f(j) = rest position after one period at j (relative
+/// to the goal; increasing in j) over the feasible interval iv of the relative state xr.
+template <typename S, class F>
+S stop_surface_jerk(F&& f, const AxisState<S>& xr, const JerkInterval<S>& iv, S J, S T,
+                    int iterations) noexcept {
+  const S fhi = f(iv.hi);
+  if (fhi <= lit<S>(0.0)) return iv.hi;
+  const S flo = f(iv.lo);
+  if (flo >= lit<S>(0.0)) return iv.lo;
+  // D has a kink where the release velocity of the next state is zero (the stop is then
+  // the bare release ramp, exactly the last phase of a time-optimal stop, so roots sit on it):
+  // split the bracket there and search the smooth piece.
+  S lo = iv.lo;
+  S hi = iv.hi;
+  S f_lo = flo;
+  S f_hi = fhi;
+  const S jk = jerk_zero_release(xr.v, xr.a, J, T);
+  if (jk > lo && jk < hi) {
+    const S fk = f(jk);
+    if (fk == lit<S>(0.0)) return jk;
+    if (fk < lit<S>(0.0)) {
+      lo = jk;
+      f_lo = fk;
+    } else {
+      hi = jk;
+      f_hi = fk;
+    }
+  }
+  return illinois_root(f, lo, hi, f_lo, f_hi, iterations);
+}
+
 /// Jerk toward the goal under `lim` (the law of the file comment). Precondition: lim > 0,
 /// T > 0, finite state.
 ///
@@ -360,31 +437,22 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
   S jd;
   if (deadbeat_jerk_rel(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd)) return jd;
   const S a_plan = stop_plan_acceleration(lim, T);
-  auto f = [&](S j) { return rest_after(xr, j, a_plan, lim.j, T); };
-  const S fhi = f(iv.hi);
-  if (fhi <= lit<S>(0.0)) return iv.hi;
-  const S flo = f(iv.lo);
-  if (flo >= lit<S>(0.0)) return iv.lo;
-  // D has a kink where the release velocity of the next state is zero (the stop is then
-  // the bare release ramp, exactly the last phase of a time-optimal stop, so roots sit on it):
-  // split the bracket there and search the smooth piece.
-  S lo = iv.lo;
-  S hi = iv.hi;
-  S f_lo = flo;
-  S f_hi = fhi;
-  const S jk = jerk_zero_release(xr.v, xr.a, lim.j, T);
-  if (jk > lo && jk < hi) {
-    const S fk = f(jk);
-    if (fk == lit<S>(0.0)) return jk;
-    if (fk < lit<S>(0.0)) {
-      lo = jk;
-      f_lo = fk;
-    } else {
-      hi = jk;
-      f_hi = fk;
-    }
+  if constexpr (ScalarTraits<S>::bounded) {
+    return stop_surface_jerk([&](S j) { return rest_after(xr, j, a_plan, lim.j, T); }, xr, iv, lim.j,
+                             T, iterations);
+  } else {  // rest_after with the j-free parts of the step and 1/J computed once
+    const S h = lit<S>(0.5);
+    const S p0 = xr.p + T * (xr.v + T * (h * xr.a));
+    const S v0 = xr.v + T * xr.a;
+    const S cp = lit<S>(1.0 / 6.0) * T * T * T;
+    const S cv = h * T * T;
+    const S iJ = lit<S>(1.0) / lim.j;
+    return stop_surface_jerk(
+        [&](S j) {
+          return p0 + cp * j + stop_displacement_closed(v0 + cv * j, xr.a + T * j, a_plan, lim.j, iJ);
+        },
+        xr, iv, lim.j, T, iterations);
   }
-  return illinois_root(f, lo, hi, f_lo, f_hi, iterations);
 }
 
 }  // namespace lieact::motion

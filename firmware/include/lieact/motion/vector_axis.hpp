@@ -254,6 +254,16 @@ Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, cons
                       const AxisLimits<S>& w, S T) noexcept {
   using ST = ScalarTraits<S>;
   const S one = lit<S>(1.0);
+  if (all_zero(u)) {  // a static goal: equal shares 1/sqrt(3) (as below with m = 0), one set of limits
+    const S c = ST::sqrt(lit<S>(1.0 / 3.0));
+    const AxisLimits<S> li{w.v * c, w.a * c, w.j * c};
+    const S z = lit<S>(0.0);
+    Vec3<S> j;
+    for (int i = 0; i < 3; ++i) {
+      j(i) = choose_jerk(AxisState<S>{z, v(i), a(i)}, e(i), li, T, AxisMode::Track, z, kAxisRootIterations);
+    }
+    return j;
+  }
   Vec3<S> m;
   for (int i = 0; i < 3; ++i) {
     m(i) = min_of(ST::abs(u(i)) / w.v, one);
@@ -302,13 +312,13 @@ Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const
   if (!found) {  // at the goal with the goal's velocity: release a
     return clip_norm(Vec3<S>(-a / T), w.j);
   }
+  if (!line) return per_axis_jerk(e, v, a, u, w, T);
   const S d = e.dot(t);
   const S vp = vr.dot(t);
   const S ap = a.dot(t);
   const S up = u.dot(t);
   AxisLimits<S> wp = w;
   const Vec3<S> u_perp = u - up * t;
-  if (!line) return per_axis_jerk(e, v, a, u, w, T);
   if constexpr (ST::bounded) {  // V sqrt((1 - r)(1 + r)), r = |u_perp| / V: no squares
     const S r = min_of(norm_of(u_perp) / w.v, lit<S>(1.0));
     if (r > lit<S>(0.0)) wp.v = w.v * ST::sqrt((lit<S>(1.0) - r) * (lit<S>(1.0) + r));
