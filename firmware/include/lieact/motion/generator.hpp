@@ -349,6 +349,8 @@ class MotionGenerator {
   Vec a_{Vec::Zero()};      ///< p_ddot
   Vec w_{Vec::Zero()};      ///< angular velocity (base frame)
   Vec alpha_{Vec::Zero()};  ///< angular acceleration (base frame)
+  Vec j_lin_{Vec::Zero()};  ///< last period's jerks (only order the per-axis law's evaluations)
+  Vec j_ang_{Vec::Zero()};
   S override_{S(1)};
   S s_lin_{S(1)};
   S s_ang_{S(1)};
@@ -537,10 +539,12 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
   // state is on its error's line, per axis otherwise; with hysteresis (line_lin_, line_ang_).
   line_lin_ = motion::on_line(e_lin, v_, a_, u_lin, hard_lin, noise_lin(), line_lin_);
   line_ang_ = motion::on_line(e_ang, w_, alpha_, u_ang, hard_ang, noise_ang(), line_ang_);
-  const Vec jd_lin = desired_jerk(e_lin, v_, a_, u_lin, wl, T, mode_lin, line_lin_);
-  const Vec jd_ang = desired_jerk(e_ang, w_, alpha_, u_ang, wa, T, mode_ang, line_ang_);
+  const Vec jd_lin = desired_jerk(e_lin, v_, a_, u_lin, wl, T, mode_lin, line_lin_, &j_lin_);
+  const Vec jd_ang = desired_jerk(e_ang, w_, alpha_, u_ang, wa, T, mode_ang, line_ang_, &j_ang_);
   const Vec j_lin = safe_jerk(v_, a_, jd_lin, hard_lin, T);
   const Vec j_ang = safe_jerk(w_, alpha_, jd_ang, hard_ang, T);
+  j_lin_ = j_lin;
+  j_ang_ = j_ang;
 
   const S h = lit<S>(0.5);
   const S sixth = lit<S>(1.0 / 6.0);

@@ -368,15 +368,49 @@ S rest_after(const AxisState<S>& x, S j, S a_plan, S J, S T) noexcept {
   return y.p + stop_displacement(y.v, y.a, a_plan, J);
 }
 
+/// The constants of the law that depend only on the limits and the period, computed once
+/// for axes that share them (the three axes of the per-axis law for a static goal).
+template <typename S>
+struct LawConstants {
+  S a_plan;  ///< stop_plan_acceleration(lim, T)
+  S iJ;      ///< 1/J (float, double: the closed-form stop surface)
+  S cp;      ///< T^3/6 (float, double)
+  S cv;      ///< T^2/2 (float, double)
+};
+
+template <typename S>
+LawConstants<S> law_constants(const AxisLimits<S>& lim, S T) noexcept {
+  LawConstants<S> k{stop_plan_acceleration(lim, T), lit<S>(0.0), lit<S>(0.0), lit<S>(0.0)};
+  if constexpr (!ScalarTraits<S>::bounded) {
+    k.iJ = lit<S>(1.0) / lim.j;
+    k.cp = lit<S>(1.0 / 6.0) * T * T * T;
+    k.cv = lit<S>(0.5) * T * T;
+  }
+  return k;
+}
+
 /// Step 3 of the law on the stop surface f(j) = rest position after one period at j (relative
 /// to the goal; increasing in j) over the feasible interval iv of the relative state xr.
+/// lo_first only orders the evaluations of the ends (lo first for an axis whose last jerk was
+/// in the lower half: one evaluation instead of two when it stays at lo); f increasing, the
+/// result is the same.
 template <typename S, class F>
-S stop_surface_jerk(F&& f, const AxisState<S>& xr, const JerkInterval<S>& iv, S J, S T,
-                    int iterations) noexcept {
-  const S fhi = f(iv.hi);
-  if (fhi <= lit<S>(0.0)) return iv.hi;
-  const S flo = f(iv.lo);
-  if (flo >= lit<S>(0.0)) return iv.lo;
+[[gnu::always_inline]] inline S stop_surface_jerk(F&& f, const AxisState<S>& xr, const JerkInterval<S>& iv, S J, S T,
+                    int iterations, bool lo_first) noexcept {
+  S fhi;
+  S flo;
+  if (lo_first) {
+    flo = f(iv.lo);
+    if (flo > lit<S>(0.0)) return iv.lo;
+    fhi = f(iv.hi);
+    if (fhi <= lit<S>(0.0)) return iv.hi;
+    if (flo >= lit<S>(0.0)) return iv.lo;
+  } else {
+    fhi = f(iv.hi);
+    if (fhi <= lit<S>(0.0)) return iv.hi;
+    flo = f(iv.lo);
+    if (flo >= lit<S>(0.0)) return iv.lo;
+  }
   // D has a kink where the release velocity of the next state is zero (the stop is then
   // the bare release ramp, exactly the last phase of a time-optimal stop, so roots sit on it):
   // split the bracket there and search the smooth piece.
@@ -412,9 +446,8 @@ S stop_surface_jerk(F&& f, const AxisState<S>& xr, const JerkInterval<S>& iv, S 
 /// constant u is tracked with zero steady-state error. Stop mode brings the *relative*
 /// velocity to zero (u = 0 for a protective stop).
 template <typename S>
-S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
-              AxisMode mode = AxisMode::Track, S u = lit<S>(0.0),
-              int iterations = kRootIterations) noexcept {
+S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, AxisMode mode,
+              S u, int iterations, const LawConstants<S>& k, const S* j_prev) noexcept {
   const S uu = clamp_to(u, -lim.v, lim.v);
   const AxisState<S> xr{x.p - goal, x.v - uu, x.a};
   const S vhi = lim.v - uu;
@@ -436,23 +469,29 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
   if (mode == AxisMode::Stop) return clamp_to(j0, iv.lo, iv.hi);
   S jd;
   if (deadbeat_jerk_rel(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd)) return jd;
-  const S a_plan = stop_plan_acceleration(lim, T);
+  const bool lo_first = j_prev != nullptr && *j_prev < lit<S>(0.5) * (iv.lo + iv.hi);
   if constexpr (ScalarTraits<S>::bounded) {
-    return stop_surface_jerk([&](S j) { return rest_after(xr, j, a_plan, lim.j, T); }, xr, iv, lim.j,
-                             T, iterations);
-  } else {  // rest_after with the j-free parts of the step and 1/J computed once
-    const S h = lit<S>(0.5);
-    const S p0 = xr.p + T * (xr.v + T * (h * xr.a));
+    return stop_surface_jerk([&](S j) { return rest_after(xr, j, k.a_plan, lim.j, T); }, xr, iv,
+                             lim.j, T, iterations, lo_first);
+  } else {  // rest_after with the j-free parts of the step computed once
+    const S p0 = xr.p + T * (xr.v + T * (lit<S>(0.5) * xr.a));
     const S v0 = xr.v + T * xr.a;
-    const S cp = lit<S>(1.0 / 6.0) * T * T * T;
-    const S cv = h * T * T;
-    const S iJ = lit<S>(1.0) / lim.j;
     return stop_surface_jerk(
         [&](S j) {
-          return p0 + cp * j + stop_displacement_closed(v0 + cv * j, xr.a + T * j, a_plan, lim.j, iJ);
+          return p0 + k.cp * j +
+                 stop_displacement_closed(v0 + k.cv * j, xr.a + T * j, k.a_plan, lim.j, k.iJ);
         },
-        xr, iv, lim.j, T, iterations);
+        xr, iv, lim.j, T, iterations, lo_first);
   }
+}
+
+/// The law with its constants computed here; j_prev (optional) is the axis' jerk of the
+/// last period, which only orders the stop-surface evaluations (stop_surface_jerk).
+template <typename S>
+S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
+              AxisMode mode = AxisMode::Track, S u = lit<S>(0.0),
+              int iterations = kRootIterations, const S* j_prev = nullptr) noexcept {
+  return choose_jerk(x, goal, lim, T, mode, u, iterations, law_constants(lim, T), j_prev);
 }
 
 }  // namespace lieact::motion

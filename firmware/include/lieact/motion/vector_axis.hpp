@@ -133,6 +133,13 @@ Vec3<S> safe_jerk(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j_des,
   if (na1 > h.a) {
     a1 = a1 * (h.a / na1);
     j1 = clip_norm(Vec3<S>((a1 - a) / T), h.j);
+  } else if constexpr (!ST::bounded) {
+    // Float, double, well inside the velocity ball: |v'|, |mean velocity| and |W(v', a')| are
+    // all <= |v| + T (|a| + J T/2) + |a'| (|a'|/(2J) + T/2) <= V, so j1 keeps the state in E
+    // and next_in_envelope need not run.
+    const S hf = lit<S>(0.5);
+    const S bound = norm_of(v) + T * (na + hf * h.j * T) + na1 * (hf * na1 / h.j + hf * T);
+    if (bound <= h.v) return j1;
   }
   if (next_in_envelope(v, a, j1, h, T)) return j1;
   if (!in_envelope(v, a, h, T, slack)) {
@@ -249,18 +256,22 @@ bool on_line(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>
 /// follow the state feed it back into the limits and oscillate): a target that jitters every
 /// cycle changes only the goals e_i, each axis keeps a consistent 1-D problem, and the 1-D
 /// law's behaviour under a jittering goal is what every axis inherits.
+/// j_prev (optional): the axes' jerks of the last period (only orders the law's evaluations).
 template <typename S>
 Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
-                      const AxisLimits<S>& w, S T) noexcept {
+                      const AxisLimits<S>& w, S T, const Vec3<S>* j_prev = nullptr) noexcept {
   using ST = ScalarTraits<S>;
   const S one = lit<S>(1.0);
+  const auto prev = [&](int i) { return j_prev != nullptr ? &(*j_prev)(i) : nullptr; };
   if (all_zero(u)) {  // a static goal: equal shares 1/sqrt(3) (as below with m = 0), one set of limits
     const S c = ST::sqrt(lit<S>(1.0 / 3.0));
     const AxisLimits<S> li{w.v * c, w.a * c, w.j * c};
+    const LawConstants<S> k = law_constants(li, T);
     const S z = lit<S>(0.0);
     Vec3<S> j;
     for (int i = 0; i < 3; ++i) {
-      j(i) = choose_jerk(AxisState<S>{z, v(i), a(i)}, e(i), li, T, AxisMode::Track, z, kAxisRootIterations);
+      j(i) = choose_jerk(AxisState<S>{z, v(i), a(i)}, e(i), li, T, AxisMode::Track, z, kAxisRootIterations, k,
+                         prev(i));
     }
     return j;
   }
@@ -281,7 +292,7 @@ Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, cons
   for (int i = 0; i < 3; ++i) {
     const AxisLimits<S> li{w.v * c(i), w.a * c(i), w.j * c(i)};
     j(i) = choose_jerk(AxisState<S>{lit<S>(0.0), v(i), a(i)}, e(i), li, T, AxisMode::Track, u(i),
-                       kAxisRootIterations);
+                       kAxisRootIterations, prev(i));
   }
   return j;
 }
@@ -295,7 +306,8 @@ Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, cons
 /// brought to rest (pass u = 0 for a protective stop).
 template <typename S>
 Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
-                     const AxisLimits<S>& w, S T, AxisMode mode, bool line = true) noexcept {
+                     const AxisLimits<S>& w, S T, AxisMode mode, bool line = true,
+                     const Vec3<S>* j_prev = nullptr) noexcept {
   using ST = ScalarTraits<S>;
   bool found = false;
   const Vec3<S> vr = v - u;
@@ -312,7 +324,7 @@ Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const
   if (!found) {  // at the goal with the goal's velocity: release a
     return clip_norm(Vec3<S>(-a / T), w.j);
   }
-  if (!line) return per_axis_jerk(e, v, a, u, w, T);
+  if (!line) return per_axis_jerk(e, v, a, u, w, T, j_prev);
   const S d = e.dot(t);
   const S vp = vr.dot(t);
   const S ap = a.dot(t);
