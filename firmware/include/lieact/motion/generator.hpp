@@ -282,6 +282,7 @@ class MotionGenerator {
   void rebase_error() noexcept {
     e_lin_ = target_p_ - p_;
     err_cached_ = false;
+    lines_next_ = false;
     if constexpr (kErrorState) {
       err_state_ = false;
       fresh_ = true;
@@ -303,6 +304,7 @@ class MotionGenerator {
       q_err_ = q_t_ * q_p_.conjugate();
       err_state_ = true;
       err_cached_ = false;
+      lines_next_ = false;
     }
   }
   /// sum += x with the compensation carry (sum - carry is the exact sum to about eps^2).
@@ -372,6 +374,9 @@ class MotionGenerator {
   bool moving_{false};
   bool line_lin_{true};     ///< translation on its error's line at the last step (on_line)
   bool line_ang_{true};     ///< rotation likewise
+  bool lines_next_lin_{false};  ///< on_line of the next step, found by set_sync_for_target
+  bool lines_next_ang_{false};
+  bool lines_next_{false};      ///< lines_next_* valid (static target, state and target unchanged)
   bool err_cached_{false};
   bool stopping_{false};
   bool held_{true};
@@ -382,6 +387,7 @@ void MotionGenerator<S, P>::set_sync_for_target() noexcept {
   using motion::SRampProfile;
   if (moving_) {  // rendezvous with a moving target: each part as fast as it can
     err_cached_ = false;
+    lines_next_ = false;
     set_sync(S(1), S(1));
     return;
   }
@@ -403,6 +409,10 @@ void MotionGenerator<S, P>::set_sync_for_target() noexcept {
   const Vec zero = Vec::Zero();
   const bool line_lin = both && motion::on_line(e_lin, v_, a_, zero, hard_lin_, noise_lin(), line_lin_);
   const bool line_ang = both && motion::on_line(e_ang, w_, alpha_, zero, hard_ang_, noise_ang(), line_ang_);
+  // The next step() asks the same (static target: u = 0; same errors, state and verdicts).
+  lines_next_ = both;
+  lines_next_lin_ = line_lin;
+  lines_next_ang_ = line_ang;
   if (!(v_lin > S(0)) || !(v_ang > S(0)) || (!line_lin && !line_ang)) {
     set_sync(S(1), S(1));
     return;
@@ -537,8 +547,14 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
   const Vec& u_ang = still ? zero : u_ang_;
   // Which law each part runs (vector_axis.hpp, on_line): along/cross-track while the part's
   // state is on its error's line, per axis otherwise; with hysteresis (line_lin_, line_ang_).
-  line_lin_ = motion::on_line(e_lin, v_, a_, u_lin, hard_lin, noise_lin(), line_lin_);
-  line_ang_ = motion::on_line(e_ang, w_, alpha_, u_ang, hard_ang, noise_ang(), line_ang_);
+  if (lines_next_) {
+    line_lin_ = lines_next_lin_;
+    line_ang_ = lines_next_ang_;
+    lines_next_ = false;
+  } else {
+    line_lin_ = motion::on_line(e_lin, v_, a_, u_lin, hard_lin, noise_lin(), line_lin_);
+    line_ang_ = motion::on_line(e_ang, w_, alpha_, u_ang, hard_ang, noise_ang(), line_ang_);
+  }
   const Vec jd_lin = desired_jerk(e_lin, v_, a_, u_lin, wl, T, mode_lin, line_lin_, &j_lin_);
   const Vec jd_ang = desired_jerk(e_ang, w_, alpha_, u_ang, wa, T, mode_ang, line_ang_, &j_ang_);
   const Vec j_lin = safe_jerk(v_, a_, jd_lin, hard_lin, T);

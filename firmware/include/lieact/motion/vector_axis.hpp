@@ -320,11 +320,14 @@ Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const
                              mode, ud);
     return jp * d - clip_norm(Vec3<S>((a - ap * d) / T), w.j);
   }
+  if (!line) {  // (the test of direction_or below, without the division)
+    if (norm_of(e) > lit<S>(0.0) || norm_of(vr) > lit<S>(0.0)) return per_axis_jerk(e, v, a, u, w, T, j_prev);
+    return clip_norm(Vec3<S>(-a / T), w.j);
+  }
   const Vec3<S> t = direction_or(e, vr, found);
   if (!found) {  // at the goal with the goal's velocity: release a
     return clip_norm(Vec3<S>(-a / T), w.j);
   }
-  if (!line) return per_axis_jerk(e, v, a, u, w, T, j_prev);
   const S d = e.dot(t);
   const S vp = vr.dot(t);
   const S ap = a.dot(t);
