@@ -118,8 +118,10 @@ bool in_envelope(const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& h, S T
 /// Projection of a desired jerk onto the jerks that keep the state in E (file comment).
 /// Outside E (injected state), |a| > A is reduced at full jerk, otherwise the acceleration is
 /// driven toward -A v/|v| at full jerk, so jerk and acceleration stay bounded and |v| falls.
+/// (Always inlined, as per_axis_jerk and desired_jerk: called once or twice per step, and
+/// the calls with their vector copies were a tenth of a cycle of two per-axis parts.)
 template <typename S>
-Vec3<S> safe_jerk(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j_des,
+[[gnu::always_inline]] inline Vec3<S> safe_jerk(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j_des,
                   const AxisLimits<S>& h, S T) noexcept {
   using ST = ScalarTraits<S>;
   // At rest with nothing asked (a part at its goal): rest is inside E.
@@ -258,7 +260,7 @@ bool on_line(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>
 /// law's behaviour under a jittering goal is what every axis inherits.
 /// j_prev (optional): the axes' jerks of the last period (only orders the law's evaluations).
 template <typename S>
-Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
+[[gnu::always_inline]] inline Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
                       const AxisLimits<S>& w, S T, const Vec3<S>* j_prev = nullptr) noexcept {
   using ST = ScalarTraits<S>;
   const S one = lit<S>(1.0);
@@ -305,7 +307,7 @@ Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, cons
 /// across it the relative velocity is stopped. In Stop mode the velocity relative to u is
 /// brought to rest (pass u = 0 for a protective stop).
 template <typename S>
-Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
+[[gnu::always_inline]] inline Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
                      const AxisLimits<S>& w, S T, AxisMode mode, bool line = true,
                      const Vec3<S>* j_prev = nullptr) noexcept {
   using ST = ScalarTraits<S>;
