@@ -447,7 +447,7 @@ template <typename S, class F>
 /// velocity to zero (u = 0 for a protective stop).
 template <typename S>
 S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, AxisMode mode,
-              S u, int iterations, const LawConstants<S>& k, const S* j_prev) noexcept {
+              S u, int iterations, const LawConstants<S>* kp, const S* j_prev) noexcept {
   const S uu = clamp_to(u, -lim.v, lim.v);
   const AxisState<S> xr{x.p - goal, x.v - uu, x.a};
   const S vhi = lim.v - uu;
@@ -469,6 +469,7 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, Axis
   if (mode == AxisMode::Stop) return clamp_to(j0, iv.lo, iv.hi);
   S jd;
   if (deadbeat_jerk_rel(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd)) return jd;
+  const LawConstants<S> k = kp != nullptr ? *kp : law_constants(lim, T);  // (only on this path)
   const bool lo_first = j_prev != nullptr && *j_prev < lit<S>(0.5) * (iv.lo + iv.hi);
   if constexpr (ScalarTraits<S>::bounded) {
     return stop_surface_jerk([&](S j) { return rest_after(xr, j, k.a_plan, lim.j, T); }, xr, iv,
@@ -485,13 +486,14 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, Axis
   }
 }
 
-/// The law with its constants computed here; j_prev (optional) is the axis' jerk of the
-/// last period, which only orders the stop-surface evaluations (stop_surface_jerk).
+/// The law (its constants computed where the Track path needs them); j_prev (optional) is the
+/// axis' jerk of the last period, which only orders the stop-surface evaluations (stop_surface_jerk).
 template <typename S>
 S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
               AxisMode mode = AxisMode::Track, S u = lit<S>(0.0),
               int iterations = kRootIterations, const S* j_prev = nullptr) noexcept {
-  return choose_jerk(x, goal, lim, T, mode, u, iterations, law_constants(lim, T), j_prev);
+  return choose_jerk(x, goal, lim, T, mode, u, iterations, static_cast<const LawConstants<S>*>(nullptr),
+                     j_prev);
 }
 
 }  // namespace lieact::motion

@@ -272,7 +272,7 @@ template <typename S>
     const S z = lit<S>(0.0);
     Vec3<S> j;
     for (int i = 0; i < 3; ++i) {
-      j(i) = choose_jerk(AxisState<S>{z, v(i), a(i)}, e(i), li, T, AxisMode::Track, z, kAxisRootIterations, k,
+      j(i) = choose_jerk(AxisState<S>{z, v(i), a(i)}, e(i), li, T, AxisMode::Track, z, kAxisRootIterations, &k,
                          prev(i));
     }
     return j;
