@@ -118,8 +118,10 @@ bool in_envelope(const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& h, S T
 /// Projection of a desired jerk onto the jerks that keep the state in E (file comment).
 /// Outside E (injected state), |a| > A is reduced at full jerk, otherwise the acceleration is
 /// driven toward -A v/|v| at full jerk, so jerk and acceleration stay bounded and |v| falls.
+/// (Always inlined, as per_axis_jerk and desired_jerk: called once or twice per step, and
+/// the calls with their vector copies were a tenth of a cycle of two per-axis parts.)
 template <typename S>
-Vec3<S> safe_jerk(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j_des,
+[[gnu::always_inline]] inline Vec3<S> safe_jerk(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j_des,
                   const AxisLimits<S>& h, S T) noexcept {
   using ST = ScalarTraits<S>;
   // At rest with nothing asked (a part at its goal): rest is inside E.
@@ -133,6 +135,13 @@ Vec3<S> safe_jerk(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j_des,
   if (na1 > h.a) {
     a1 = a1 * (h.a / na1);
     j1 = clip_norm(Vec3<S>((a1 - a) / T), h.j);
+  } else if constexpr (!ST::bounded) {
+    // Float, double, well inside the velocity ball: |v'|, |mean velocity| and |W(v', a')| are
+    // all <= |v| + T (|a| + J T/2) + |a'| (|a'|/(2J) + T/2) <= V, so j1 keeps the state in E
+    // and next_in_envelope need not run.
+    const S hf = lit<S>(0.5);
+    const S bound = norm_of(v) + T * (na + hf * h.j * T) + na1 * (hf * na1 / h.j + hf * T);
+    if (bound <= h.v) return j1;
   }
   if (next_in_envelope(v, a, j1, h, T)) return j1;
   if (!in_envelope(v, a, h, T, slack)) {
@@ -249,11 +258,25 @@ bool on_line(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>
 /// follow the state feed it back into the limits and oscillate): a target that jitters every
 /// cycle changes only the goals e_i, each axis keeps a consistent 1-D problem, and the 1-D
 /// law's behaviour under a jittering goal is what every axis inherits.
+/// j_prev (optional): the axes' jerks of the last period (only orders the law's evaluations).
 template <typename S>
-Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
-                      const AxisLimits<S>& w, S T) noexcept {
+[[gnu::always_inline]] inline Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
+                      const AxisLimits<S>& w, S T, const Vec3<S>* j_prev = nullptr) noexcept {
   using ST = ScalarTraits<S>;
   const S one = lit<S>(1.0);
+  const auto prev = [&](int i) { return j_prev != nullptr ? &(*j_prev)(i) : nullptr; };
+  if (all_zero(u)) {  // a static goal: equal shares 1/sqrt(3) (as below with m = 0), one set of limits
+    const S c = ST::sqrt(lit<S>(1.0 / 3.0));
+    const AxisLimits<S> li{w.v * c, w.a * c, w.j * c};
+    const LawConstants<S> k = law_constants(li, T);
+    const S z = lit<S>(0.0);
+    Vec3<S> j;
+    for (int i = 0; i < 3; ++i) {
+      j(i) = choose_jerk(AxisState<S>{z, v(i), a(i)}, e(i), li, T, AxisMode::Track, z, kAxisRootIterations, &k,
+                         prev(i));
+    }
+    return j;
+  }
   Vec3<S> m;
   for (int i = 0; i < 3; ++i) {
     m(i) = min_of(ST::abs(u(i)) / w.v, one);
@@ -271,7 +294,7 @@ Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, cons
   for (int i = 0; i < 3; ++i) {
     const AxisLimits<S> li{w.v * c(i), w.a * c(i), w.j * c(i)};
     j(i) = choose_jerk(AxisState<S>{lit<S>(0.0), v(i), a(i)}, e(i), li, T, AxisMode::Track, u(i),
-                       kAxisRootIterations);
+                       kAxisRootIterations, prev(i));
   }
   return j;
 }
@@ -284,8 +307,9 @@ Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, cons
 /// across it the relative velocity is stopped. In Stop mode the velocity relative to u is
 /// brought to rest (pass u = 0 for a protective stop).
 template <typename S>
-Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
-                     const AxisLimits<S>& w, S T, AxisMode mode, bool line = true) noexcept {
+[[gnu::always_inline]] inline Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
+                     const AxisLimits<S>& w, S T, AxisMode mode, bool line = true,
+                     const Vec3<S>* j_prev = nullptr) noexcept {
   using ST = ScalarTraits<S>;
   bool found = false;
   const Vec3<S> vr = v - u;
@@ -298,6 +322,10 @@ Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const
                              mode, ud);
     return jp * d - clip_norm(Vec3<S>((a - ap * d) / T), w.j);
   }
+  if (!line) {  // (the test of direction_or below, without the division)
+    if (norm_of(e) > lit<S>(0.0) || norm_of(vr) > lit<S>(0.0)) return per_axis_jerk(e, v, a, u, w, T, j_prev);
+    return clip_norm(Vec3<S>(-a / T), w.j);
+  }
   const Vec3<S> t = direction_or(e, vr, found);
   if (!found) {  // at the goal with the goal's velocity: release a
     return clip_norm(Vec3<S>(-a / T), w.j);
@@ -308,7 +336,6 @@ Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const
   const S up = u.dot(t);
   AxisLimits<S> wp = w;
   const Vec3<S> u_perp = u - up * t;
-  if (!line) return per_axis_jerk(e, v, a, u, w, T);
   if constexpr (ST::bounded) {  // V sqrt((1 - r)(1 + r)), r = |u_perp| / V: no squares
     const S r = min_of(norm_of(u_perp) / w.v, lit<S>(1.0));
     if (r > lit<S>(0.0)) wp.v = w.v * ST::sqrt((lit<S>(1.0) - r) * (lit<S>(1.0) + r));
