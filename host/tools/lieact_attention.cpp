@@ -130,7 +130,7 @@ static int tool_main(int argc, char** argv) {
   faces << "frame,x,y,w,h,source\n";
   regions << "frame,kind,x,y,w,h,level,inhibited,vx,vy,points\n";
   features << "frame,source,wx,wy,wz,vx,vy,vz,qw,qx,qy,qz,px,py,pz,t_begin,t_end,wire\n";
-  timing << "frame,total_ms,convert_ms,flow_ms,regions_ms,attention_ms,detect_ms,track_ms,cascade_runs,cascade_pixels,io_ms\n";
+  timing << "frame,total_ms,convert_ms,flow_ms,regions_ms,attention_ms,detect_ms,track_ms,cascade_runs,cascade_pixels,io_ms,cpu_total_ms,cpu_motion_ms\n";
   cv::VideoWriter writer;
   if (write_video) {
     writer.open(out_dir + "/annotated.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, frame.size());
@@ -187,11 +187,12 @@ static int tool_main(int argc, char** argv) {
       if (total > 0) std::fprintf(stderr, "\rlieact_attention: frame %ld/%ld  %.1f fps  faces %zu   ", k, total, k / el, r.faces.size());
       else std::fprintf(stderr, "\rlieact_attention: frame %ld  %.1f fps  faces %zu   ", k, k / el, r.faces.size());
     }
-    if (max_frames > 0 && k >= max_frames) { timing << io_ms << '\n'; break; }
+    const auto cpu_columns = [&] { return "," + std::to_string(r.ms.cpu_total) + "," + std::to_string(r.ms.cpu_motion) + "\n"; };
+    if (max_frames > 0 && k >= max_frames) { timing << io_ms << cpu_columns(); break; }
     const auto d0 = Clock::now();
     const bool more = cap.read(frame);
     io_ms += std::chrono::duration<double, std::milli>(Clock::now() - d0).count();
-    timing << io_ms << '\n';
+    timing << io_ms << cpu_columns();
     io_ms = 0;
     if (!more || frame.empty()) break;
     if (frame.channels() == 1) cv::cvtColor(frame, frame, cv::COLOR_GRAY2BGR);
