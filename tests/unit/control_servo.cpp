@@ -2,7 +2,7 @@
 /// always hold"): its result values, and a seeded fuzz over the four shipped models checking
 /// that every joint command keeps the model's own joint limits.
 ///
-/// Fuzz (STYLE.md item 9): per case a random model, period (1, 2, 4 ms), user Cartesian limits
+/// Fuzz (seeded, every limit checked by finite differences): per case a random model, period (1, 2, 4 ms), user Cartesian limits
 /// (each of the six scaled by 0.3..3 from the model's own, so also far beyond what the joints
 /// can follow), a random start inside the joint limits; then 400 cycles of random segments:
 /// static targets, moving targets (with their twist), a target that jumps every cycle, random

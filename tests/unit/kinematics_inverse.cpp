@@ -304,7 +304,7 @@ LIEACT_TEST(inverse_redundant_null_space) {
 }
 
 /// Frames of increments: a body increment converted with to_spatial, and the decoupled
-/// increment of ERRATA 4.21, both give the same next pose as their definitions.
+/// increment of eq. 4.21 (corrected), both give the same next pose as their definitions.
 LIEACT_TEST(inverse_increment_frames) {
   Rng rng = lieact::test::rng_for(4320);
   for (int k = 0; k < cases(100, 10); ++k) {

@@ -1,4 +1,4 @@
-/// Trajectory fuzzing (STYLE.md item 9): seeded random target sequences against the SE(3)
+/// Trajectory fuzzing: seeded random target sequences against the SE(3)
 /// generator, in double (limits checked by finite differences of the emitted poses) and in
 /// float (limits checked on the generator's own state; emitted poses compared with the double
 /// run on the same inputs). Every run inside the envelope reaches and holds its final static

@@ -1,5 +1,5 @@
 /// The SE(3) and joint-space generators: checked construction, synchronised arrival, the
-/// spatial twist convention (ERRATA 4.21), tool-frame targets, state injection, speed
+/// spatial twist convention (eq. 4.21, corrected), tool-frame targets, state injection, speed
 /// override, protective stop, determinism. Limits are always checked by finite differences of
 /// the emitted poses (FdChecker), never by the generator's own state.
 
@@ -101,8 +101,8 @@ LIEACT_TEST(motion_static_target_reached_synchronised_and_held) {
 }
 
 LIEACT_TEST(motion_twist_is_spatial) {
-  // v = p_dot - w x p (ERRATA 4.21): the velocity of the point at the base origin. Compared
-  // with the finite-difference spatial twist log(T_k+1 T_k^-1)/T (ERRATA 4.5) at mid-step.
+  // v = p_dot - w x p (eq. 4.21, corrected): the velocity of the point at the base origin. Compared
+  // with the finite-difference spatial twist log(T_k+1 T_k^-1)/T (eq. 4.5, corrected) at mid-step.
   const SE3<double> start(SO3<double>::exp(Vec3<double>(0.3, -0.2, 0.1)), Vec3<double>(0.5, 0.4, 0.3));
   const SE3<double> goal(SO3<double>::exp(Vec3<double>(-0.5, 0.6, 0.9)), Vec3<double>(-0.2, 0.7, 0.1));
   MotionGenerator<double> g(kLim, kT, start);

@@ -1,6 +1,6 @@
 #pragma once
 /// Shared helpers of the motion suites: case counts, random limits / poses / targets, and the
-/// independent limit checker that differentiates emitted poses (STYLE.md item 9).
+/// independent limit checker that differentiates emitted poses.
 ///
 /// The checker never looks at the generator's state: linear velocity is (p_k - p_{k-1})/T,
 /// angular velocity log(R_k R_{k-1}^T)/T (base frame), then acceleration and jerk are further

@@ -23,7 +23,7 @@
 ///   1. the motion generator steps the tool frame toward the target (jerk-limited, the target
 ///      may move and jump; thesis 4.1.1-4.1.2);
 ///   2. dq = DLS(J(q_cmd), log(T_next T(q_cmd)^-1)): the spatial increment from the pose of
-///      the *commanded* joints (ERRATA 4.5), so linearisation errors do not accumulate;
+///      the *commanded* joints (eq. 4.5, corrected), so linearisation errors do not accumulate;
 ///   3. look-ahead while moving toward the target: a singularity measure that falls and,
 ///      extrapolated over the generator's stop time, would pass its margin, or a joint whose
 ///      next position plus its braking distance would pass its limit minus the margin, starts

@@ -33,7 +33,7 @@
 ///      apply it to the global target (feature: target = exp(s) p, thesis eq. 3.2);
 ///   4. step the motion generator (jerk-limited, freely moving target) or the joint jog;
 ///   5. solve the joint increment: dq = DLS(J(q_cmd), log(T_next T(q_cmd)^-1)) (spatial
-///      increment, ERRATA 4.5), then s = limit_scale(...) in [0, 1]; when s < 1 the generator
+///      increment, eq. 4.5, corrected), then s = limit_scale(...) in [0, 1]; when s < 1 the generator
 ///      gets the state the arm really has (state injection) and a lower speed override, which
 ///      is regained at override_recovery_per_s once the limits no longer bind;
 ///   6. singularity ahead / joint limit ahead -> jerk-limited protective stop with its reason;

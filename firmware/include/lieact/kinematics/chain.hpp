@@ -22,7 +22,7 @@
 /// B_i = A_1 Rz(q_1) ... A_i, gives its current spatial screw (eq. 2.65):
 ///   w_i(q) = B_i e_z,  xi_i(q) = (w_i(q), o_i(q) x w_i(q)),  o_i(q) = origin of B_i.
 ///
-/// Jacobians (all 6 x N, rows in (w, v) order, ERRATA 2.76-2.77):
+/// Jacobians (all 6 x N, rows in (w, v) order, eq. 2.76-2.77, corrected):
 /// - spatial: columns xi_i(q); (w, v) with v the velocity of the point at the base origin.
 /// - body (of the flange or the tool): Ad(base_T_frame^-1) J_spatial, in that frame.
 /// - point: angular velocity and the linear velocity of a frame's origin p, both in base
@@ -147,7 +147,7 @@ class Chain {
     }
   }
 
-  /// Columns = current spatial joint screws xi_i(q) (eq. 2.76, ERRATA 2.76-2.77). The same
+  /// Columns = current spatial joint screws xi_i(q) (eq. 2.76-2.77, corrected). The same
   /// for flange and tool: a spatial twist does not depend on the frame that moves.
   Jac spatial_jacobian(const JointVec& q) const noexcept {
     Jac j;

@@ -10,7 +10,7 @@
 /// transpose, the pseudo-inverse or damped least squares, with manipulability, the smallest
 /// singular value and the classification of approaching singularities.
 ///
-/// Frames (ERRATA 4.5, 4.21). The solvers take a SpatialIncrement: the spatial twist x with
+/// Frames (eq. 4.5, 4.21, corrected). The solvers take a SpatialIncrement: the spatial twist x with
 /// exp(x) base_T_next = ... i.e. base_T_next = exp(x) base_T_now, x = log(T_next T_now^-1),
 /// matching the spatial Jacobian (x = J dq to first order). A body-frame increment
 /// log(T_now^-1 T_next) (thesis eq. 4.5 as printed) must be converted with to_spatial; a
@@ -77,7 +77,7 @@ SpatialIncrement<S> to_spatial(const BodyIncrement<S>& b, const SE3<S>& base_T_f
   return {base_T_frame.adjoint_times(b.twist)};
 }
 
-/// ERRATA 4.21: rotate by w_dt about the point p and move p by p_dt (both base frame):
+/// eq. 4.21, corrected: rotate by w_dt about the point p and move p by p_dt (both base frame):
 /// the spatial twist is (w_dt, p_dt - w_dt x p).
 template <typename S>
 SpatialIncrement<S> spatial_from_decoupled(const Vec3<S>& p, const Vec3<S>& w_dt, const Vec3<S>& p_dt) noexcept {

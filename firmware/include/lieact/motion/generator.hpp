@@ -10,13 +10,13 @@
 #include <type_traits>
 
 /// The SE(3) motion generator for freely moving Cartesian targets (thesis 4.1.1-4.1.2 with
-/// ERRATA 4.17, 4.20, 4.21, 4.29, 4.5).
+/// eq. 4.17, 4.20, 4.21, 4.29, 4.5 corrected: docs/thesis-corrections.md).
 ///
-/// Decoupled representation (ERRATA 4.21): the controlled frame's origin p moves on a straight
+/// Decoupled representation (eq. 4.21, corrected): the controlled frame's origin p moves on a straight
 /// line toward the target origin, its rotation along the geodesic toward the target rotation,
 /// each as a 3-D jerk-limited axis (vector_axis.hpp). Rotation is a triple integrator on the
 /// accumulated spatial rotation vector: each cycle the increment phi = w T + alpha T^2/2 +
-/// j T^3/6 is applied as R' = exp(phi) R (a spatial increment, ERRATA 4.5), so the angular
+/// j T^3/6 is applied as R' = exp(phi) R (a spatial increment, eq. 4.5, corrected), so the angular
 /// velocity from consecutive poses, log(R' R^T)/T, is exactly the mean of the model's w over
 /// the period and the limits hold for the emitted poses. The rotation error is the spatial
 /// vector log(R_target R^T) (geodesic, accurate near pi; replaces eq. 4.17/4.20).
@@ -38,7 +38,7 @@
 /// the working limits are.
 ///
 /// Twist: (w, v) with v = p_dot - w x p, the velocity of the point at the base origin
-/// (ERRATA 4.21), so J^-1 twist gives joint velocities for a spatial Jacobian.
+/// (eq. 4.21, corrected), so J^-1 twist gives joint velocities for a spatial Jacobian.
 ///
 /// Two scalars: S plans (limits, state, errors), P holds the poses (SE3<P> at the API). For
 /// float and double both are the same type. On fixed point S = PlanFixed (WideFixed<40>, SI

@@ -2,7 +2,7 @@
 #include <lieact/config.hpp>
 #include <lieact/scalar/traits.hpp>
 
-/// Online jerk-limited 1-D law (the S-ramp of thesis 4.1.1/4.1.2 with the ERRATA 4.29 fix).
+/// Online jerk-limited 1-D law (the S-ramp of thesis 4.1.1/4.1.2 with eq. 4.29 corrected: docs/thesis-corrections.md).
 ///
 /// Model. A 1-D axis is a triple integrator sampled at period T whose jerk is constant within
 /// each period and chosen anew every cycle from the current state (p, v, a) and the goal g:
@@ -25,7 +25,7 @@
 ///     (this is what makes the axis stop exactly on the goal in discrete time).
 ///     With a moving goal the same steps run in the frame moving with the goal (choose_jerk).
 ///  3. Otherwise the stop surface: the stop position P(j) = p' + D(v', a') of the next state,
-///     with D the distance of the time-optimal stop under (A, J) (ERRATA 4.29: it accounts for
+///     with D the distance of the time-optimal stop under (A, J) (eq. 4.29, corrected: it accounts for
 ///     the acceleration already built up), is increasing in j. Take j = hi if P(hi) <= g,
 ///     j = lo if P(lo) >= g, else the root of P(j) = g by a fixed number of Illinois steps.
 /// Cost: a fixed maximum of evaluations (the root steps, kRootIterations by default, + 3),

@@ -56,7 +56,7 @@ enum class CommandKind : std::uint8_t {
   Heartbeat = 7,       ///< no action: keeps the command link's deadman alive
 };
 
-/// The frame an increment is expressed in (ERRATA 4.5: keep the frame of every increment
+/// The frame an increment is expressed in (eq. 4.5, corrected: keep the frame of every increment
 /// explicit). Base: spatial increment, target' = exp(x) target. Tool: body increment,
 /// target' = target exp(x).
 enum class IncrementFrame : std::uint8_t { Base = 0, Tool = 1 };

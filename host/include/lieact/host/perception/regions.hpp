@@ -1,5 +1,5 @@
 #pragma once
-/// Uniform-motion regions (thesis 4.2.2, eq. 4.48 as corrected in ERRATA.md). Host only.
+/// Uniform-motion regions (thesis 4.2.2, eq. 4.48 as corrected: docs/thesis-corrections.md). Host only.
 ///
 /// Two moving points i, j (ego-motion removed) belong to the same region when they are
 /// neighbours, |p_i - p_j| <= radius, and their motions s_i, s_j in t(2) agree:
