@@ -16,7 +16,17 @@
 #include <lieact/kinematics/models/rv6s.hpp>
 #include <lieact/util/format.hpp>
 
+#include "node_report.hpp"
+
 namespace lieact::app {
+
+// The end-of-run report's formatting (node_report.hpp), for both nodes.
+using report::counter;
+using report::kv;
+using report::num_i;
+using report::num_u;
+using report::say;
+using report::timing;
 
 using Scalar = float;
 inline constexpr int kJoints = 6;
@@ -263,52 +273,7 @@ class ControllerNode {
       say("\n");
       return 1;
     }
-    const control::Counters& c = t.counters();
-    kv("cycles", c.cycles);
-    say("state: ");
-    say(control::to_string(t.state()));
-    say(" (");
-    say(control::to_string(t.reason()));
-    say("), faults ");
-    char hex[12];
-    fmt::put_hex32(hex, sizeof hex, t.faults());
-    say(hex);
-    say("\n");
-    kv("features_accepted", c.features_accepted);
-    kv("commands_accepted", c.commands_accepted);
-    kv("stop_requests", c.stop_requests);
-    kv("reset_requests", c.reset_requests);
-    kv("heartbeats", c.heartbeats);
-    kv("frozen_feedback", c.frozen_feedback);
-    for (std::size_t r = 0; r < control::kRejectCount; ++r) {
-      if (c.rejected[r] == 0) continue;
-      say("rejected_task[");
-      say(control::to_string(static_cast<control::Reject>(r)));
-      say("]: ");
-      num_u(c.rejected[r]);
-      say("\n");
-    }
-    const hal::WireLinkCounters& l = link_.counters();
-    for (std::size_t r = 0; r < hal::kWireErrorCount; ++r) {
-      if (l.rejected[r] == 0) continue;
-      say("rejected_wire[");
-      say(wire::to_string(static_cast<wire::WireError>(r)));
-      say("]: ");
-      num_u(l.rejected[r]);
-      say("\n");
-    }
-    kv("cobs_errors", l.cobs_errors);
-    kv("inbox_full", l.sink_full);
-    kv("serial_overflow", l.serial_overflow);
-    kv("status_sent", l.status_sent);
-    kv("status_short", l.tx_short);
-    kv("clock_requests", l.clock_requests);
-    kv("overruns", c.overruns);
-    kv("rescaled_cycles", c.rescaled_cycles);
-    kv("missed_feedback", c.missed_feedback);
-    kv("missed_deadlines", loop_.errors().missed_deadlines);
-    timing("exec_ns", loop_.execution());
-    timing("jitter_ns", loop_.jitter());
+    report::task_link_loop(t, link_.counters(), loop_);
     timing("link_ns", link_time_);  // the link's share of a cycle: poll (and open) + publish (and seal)
     ratio("limit_ratio_velocity", monitor_.velocity_ratio(), bad);
     ratio("limit_ratio_acceleration", monitor_.acceleration_ratio(), bad);
@@ -326,17 +291,6 @@ class ControllerNode {
   }
 
  private:
-  static void say(const char* s) noexcept { board::write(s); }
-  static void num_u(std::uint64_t v) noexcept {
-    char b[24];
-    fmt::put_u64(b, sizeof b, v);
-    say(b);
-  }
-  static void num_i(std::int64_t v) noexcept {
-    char b[24];
-    fmt::put_i64(b, sizeof b, v);
-    say(b);
-  }
   /// Fixed-point decimal without floating-point formatting support.
   static void num_fixed(double v, int decimals) noexcept {
     if (v < 0) {
@@ -360,29 +314,6 @@ class ControllerNode {
     while (b[n] != '\0') ++n;
     for (int i = static_cast<int>(n); i < decimals; ++i) say("0");
     say(b);
-  }
-  static void kv(const char* k, std::uint64_t v) noexcept {
-    say(k);
-    say(": ");
-    num_u(v);
-    say("\n");
-  }
-  template <class Stats>
-  static void timing(const char* k, const Stats& s) noexcept {
-    say(k);
-    say(": n ");
-    num_u(s.count());
-    say(" p50 ");
-    num_i(s.p50());
-    say(" p99 ");
-    num_i(s.p99());
-    say(" p99.9 ");
-    num_i(s.p999());
-    say(" max ");
-    num_i(s.max());
-    say(" overruns ");
-    num_u(s.overruns());
-    say("\n");
   }
   static void ratio(const char* k, double r, int& bad) noexcept {
     say(k);

@@ -179,40 +179,7 @@ class FixedControllerNode {
       say("\n");
       return 1;
     }
-    const control::Counters& c = t.counters();
-    kv("cycles", c.cycles);
-    say("state: ");
-    say(control::to_string(t.state()));
-    say(" (");
-    say(control::to_string(t.reason()));
-    say("), faults ");
-    char hex[12];
-    fmt::put_hex32(hex, sizeof hex, t.faults());
-    say(hex);
-    say("\n");
-    kv("features_accepted", c.features_accepted);
-    kv("commands_accepted", c.commands_accepted);
-    kv("stop_requests", c.stop_requests);
-    kv("reset_requests", c.reset_requests);
-    kv("heartbeats", c.heartbeats);
-    kv("frozen_feedback", c.frozen_feedback);
-    for (std::size_t r = 0; r < control::kRejectCount; ++r)
-      if (c.rejected[r] != 0) counter("rejected_task[", control::to_string(static_cast<control::Reject>(r)), c.rejected[r]);
-    const hal::WireLinkCounters& l = link_.counters();
-    for (std::size_t r = 0; r < hal::kWireErrorCount; ++r)
-      if (l.rejected[r] != 0) counter("rejected_wire[", wire::to_string(static_cast<wire::WireError>(r)), l.rejected[r]);
-    kv("cobs_errors", l.cobs_errors);
-    kv("inbox_full", l.sink_full);
-    kv("serial_overflow", l.serial_overflow);
-    kv("status_sent", l.status_sent);
-    kv("status_short", l.tx_short);
-    kv("clock_requests", l.clock_requests);
-    kv("overruns", c.overruns);
-    kv("rescaled_cycles", c.rescaled_cycles);
-    kv("missed_feedback", c.missed_feedback);
-    kv("missed_deadlines", loop_.errors().missed_deadlines);
-    timing("exec_ns", loop_.execution());
-    timing("jitter_ns", loop_.jitter());
+    report::task_link_loop(t, link_.counters(), loop_);
     const char* names[3] = {"limit_ratio_velocity", "limit_ratio_acceleration", "limit_ratio_jerk"};
     for (int k = 0; k < 3; ++k) {
       say(names[k]);
@@ -241,12 +208,6 @@ class FixedControllerNode {
   }
 
  private:
-  static void say(const char* s) noexcept { board::write(s); }
-  static void num_u(std::uint64_t v) noexcept {
-    char b[24];
-    fmt::put_u64(b, sizeof b, v);
-    say(b);
-  }
   /// v 10^-scale printed with `decimals` decimals (decimals <= scale), integers only.
   static void decimal(std::int64_t v, int scale, int decimals) noexcept {
     if (v < 0) {
@@ -264,36 +225,6 @@ class FixedControllerNode {
     for (std::int64_t p = u / 10; p > 1 && frac < p; p /= 10) say("0");
     num_u(static_cast<std::uint64_t>(frac));
   }
-  static void kv(const char* k, std::uint64_t v) noexcept {
-    say(k);
-    say(": ");
-    num_u(v);
-    say("\n");
-  }
-  static void counter(const char* k, const char* what, std::uint64_t v) noexcept {
-    say(k);
-    say(what);
-    say("]: ");
-    num_u(v);
-    say("\n");
-  }
-  template <class Stats>
-  static void timing(const char* k, const Stats& s) noexcept {
-    say(k);
-    say(": n ");
-    num_u(s.count());
-    const char* labels[4] = {" p50 ", " p99 ", " p99.9 ", " max "};
-    const std::int64_t v[4] = {s.p50(), s.p99(), s.p999(), s.max()};
-    for (int i = 0; i < 4; ++i) {
-      say(labels[i]);
-      if (v[i] < 0) say("-");
-      num_u(static_cast<std::uint64_t>(v[i] < 0 ? -v[i] : v[i]));
-    }
-    say(" overruns ");
-    num_u(s.overruns());
-    say("\n");
-  }
-
   hal::Clock& clock_;
   NodeOptions opt_;
   control::Created<FixedTask> made_;

@@ -13,6 +13,8 @@
 #include <lieact/kinematics/models/rv6s.hpp>
 #include <lieact/util/format.hpp>
 
+#include "node_report.hpp"
+
 namespace lieact::app::mxt_board {
 
 namespace board = lieact::board;
@@ -110,14 +112,7 @@ inline std::uint32_t stack_size_bytes() noexcept {
                                     reinterpret_cast<std::uintptr_t>(__stack_limit));
 }
 
-inline void kv(const char* k, std::uint64_t v) noexcept {
-  char b[24];
-  fmt::put_u64(b, sizeof b, v);
-  board::write(k);
-  board::write(": ");
-  board::write(b);
-  board::write("\n");
-}
+using report::kv;  // "key: value" lines, as the controller nodes print them
 
 /// The backend's, the stack's and the NIC's counters and the stack high-water mark, one
 /// "key: value" line each (tests/hil/run-mxt-m4f.sh reads them).

@@ -7,17 +7,12 @@
 #include <lieact/util/format.hpp>
 #include <lieact/wire/session.hpp>
 
+#include "node_report.hpp"
+
 namespace lieact::app {
 
 inline void report_wire_v2(const wire::SessionCounters& s, const hal::SessionPortCounters& p) noexcept {
-  auto kv = [](const char* k, std::uint64_t v) {
-    char b[24];
-    fmt::put_u64(b, sizeof b, v);
-    board::write(k);
-    board::write(": ");
-    board::write(b);
-    board::write("\n");
-  };
+  using report::kv;
   board::write("wire: v2\n");
   kv("v2_sessions", s.sessions);
   kv("v2_opened", s.opened);
@@ -29,11 +24,7 @@ inline void report_wire_v2(const wire::SessionCounters& s, const hal::SessionPor
   kv("v2_no_nonce", p.no_nonce);
   kv("v2_tx_no_session", p.tx_no_session);
   for (std::size_t r = 0; r < wire::kSessionErrorCount; ++r) {
-    if (s.refused[r] == 0) continue;
-    board::write("v2_refused[");
-    board::write(wire::to_string(static_cast<wire::SessionError>(r)));
-    board::write("]");
-    kv("", s.refused[r]);
+    if (s.refused[r] != 0) report::counter("v2_refused[", wire::to_string(static_cast<wire::SessionError>(r)), s.refused[r]);
   }
 }
 
