@@ -8,7 +8,7 @@
 // DDS) takes the features from DDS instead: controller_dds.cpp, docs/transport.md.
 //   lieact_controller --link unix:<path> | --pty | --link none | --dds <domain> [--secure <dir> <identity>]
 //                     [--robot mxt:<ip>:<port>] [cycles=<n>] [period_us=<p>] [deadman_ms=<t>]
-//                     [mxt_lost_after=<n>] [mxt_deadline_cycles=<n>]
+//                     [mxt_lost_after=<n>] [mxt_deadline_cycles=<n>] [watchdog_cycles=<n>]
 //                     [--key <file> | --insecure-v1]   (wire v2 / v1 on the host link: wire_v2.hpp)
 #include "controller_node.hpp"
 #include "wire_v2_linux.hpp"
@@ -264,6 +264,7 @@ int main(int argc, char** argv) {
   // The whole socket receive buffer (about 208 KiB by default) in one cycle, if need be.
   opt.link_bytes_per_cycle = 256u * 1024u;
   opt.command_timeout_ns = static_cast<lieact::TimeNs>(arg(argc, argv, "deadman_ms=", 500u)) * 1'000'000;
+  opt.watchdog_cycles = arg(argc, argv, "watchdog_cycles=", 8u);
 
   std::unique_ptr<lieact::hal::FdSerialPort> fd_port;
   static lieact::app::NullPort null_port;
@@ -339,8 +340,8 @@ int main(int argc, char** argv) {
     c.limit_step = true;
     c.qd_max = model.limits.velocity;
     mxt = std::make_unique<MxtArm>(robot_sock, clock, c);
-    std::printf("controller: robot %s (MXT, deadline %d cycles, lost after %d misses)\n", robot, c.reply_deadline_cycles,
-                c.lost_after_misses);
+    std::printf("controller: robot %s (MXT, deadline %d cycles, lost after %d misses, task watchdog %u cycles)\n", robot,
+                c.reply_deadline_cycles, c.lost_after_misses, static_cast<unsigned>(opt.watchdog_cycles));
     std::fflush(stdout);
   }
   // Wire v2 (--key) or the explicit insecure v1 (--insecure-v1) on a host link.

@@ -55,6 +55,9 @@ struct NodeOptions {
   /// LateCycle. Under QEMU the cycle's wall time follows the emulator's host: the MXT image's
   /// HIL raises it there (the overruns are still counted and reported).
   std::uint32_t overrun_stop_count = 3;
+  /// No fresh feedback for this many periods: Fault(LostFeedback). The HIL of a robot behind a
+  /// simulator in another process on a shared host raises it (tests/hil/run-mxt.sh).
+  std::uint32_t watchdog_cycles = 8;
 };
 
 /// Ratio of the commanded joint rates to the model's limits (finite differences of the
@@ -142,7 +145,7 @@ void apply_node_options(Config& c, const NodeOptions& o) noexcept {
   // Features may be stamped up to 150 ms before they arrive (host pipeline + link); later
   // ones are stale. The watchdog allows for the servo latency plus a few cycles.
   c.freshness = FreshnessWindow{150'000'000, 20'000'000};
-  c.watchdog_ns = 8 * o.period_ns;
+  c.watchdog_ns = static_cast<TimeNs>(o.watchdog_cycles) * o.period_ns;
   c.command_timeout_ns = o.command_timeout_ns;
   // Servo lag (one cycle latency plus tau 4 ms) at the joint velocity limits stays below
   // 0.1 rad; 0.2 rad apart is a following error.

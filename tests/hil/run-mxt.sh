@@ -40,9 +40,15 @@ hil)
   sim=$1 hil=$2 ctl=$3 dir=$4
   mkdir -p "$dir"
   start_sim "$dir/mxt-sim.csv" "$dir/mxt-sim.txt"
+  # The scenario checks the command path and the tracking through the MXT backend, not the
+  # link budget: the simulator is a process on a shared host that can be descheduled for
+  # tens of milliseconds, which a real robot controller never is. So the link is declared
+  # lost after 30 unanswered cycles (213 ms) and the task's watchdog waits as long; the
+  # production budget (3 misses, an 8-cycle watchdog) is what the fault runs below check.
   # LIEACT_HIL_LINK: "--key <file>" (wire v2, CTest) or "--insecure-v1" (the default).
   # shellcheck disable=SC2086
-  "$hil" --board linux --controller "$ctl" ${LIEACT_HIL_LINK:---insecure-v1} --controller-arg --robot --controller-arg "mxt:127.0.0.1:$port" --report "$dir"
+  "$hil" --board linux --controller "$ctl" ${LIEACT_HIL_LINK:---insecure-v1} --controller-arg --robot --controller-arg "mxt:127.0.0.1:$port" \
+    --controller-arg mxt_lost_after=30 --controller-arg watchdog_cycles=30 --report "$dir"
   rc=$?
   for i in $(seq 50); do kill -0 "$sim_pid" 2>/dev/null || break; sleep 0.1; done
   kill "$sim_pid" 2>/dev/null; wait "$sim_pid" 2>/dev/null
@@ -57,6 +63,26 @@ hil)
 fault)
   sim=$1 ctl=$2 dir=$3 name=$4 cycles=$5 expect=$6; shift 6
   mkdir -p "$dir"
+  # A run that must continue fails on a host stall too: the simulator (or the controller)
+  # descheduled for more than the link budget (3 cycles) looks like 3 lost replies. Such a
+  # run is repeated, at most 3 times, when the simulator's log shows the stall: a datagram
+  # received more than 3 periods (21.33 ms) after the one before. Runs that must end in a
+  # fault are never repeated (a stall cannot undo a fault).
+  if [ -z "${RUN_MXT_ATTEMPT:-}" ]; then
+    for attempt in 1 2 3; do
+      out=$(RUN_MXT_ATTEMPT=$attempt "$0" fault "$sim" "$ctl" "$dir" "$name" "$cycles" "$expect" "$@")
+      rc=$?
+      echo "$out"
+      [ $rc -eq 0 ] && exit 0
+      case "$expect" in continue|drops) ;; *) exit 1 ;; esac
+      gap=$(awk -F, 'NR > 2 && $9 + 0 > m { m = $9 + 0 } END { printf "%d", m }' "$dir/$name-sim.csv")
+      if [ "$gap" -gt 21330 ] && [ $attempt -lt 3 ]; then
+        echo "run-mxt: host stall: the simulator received a datagram ${gap} us after the one before; attempt $attempt inconclusive, again"
+        continue
+      fi
+      exit 1
+    done
+  fi
   start_sim "$dir/$name-sim.csv" "$dir/$name-sim.txt" --seed 20261223 "$@"
   timeout 60 "$ctl" --link none --robot "mxt:127.0.0.1:$port" "cycles=$cycles" > "$dir/$name-controller.txt" 2>&1
   crc=$?
