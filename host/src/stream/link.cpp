@@ -12,6 +12,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <ctime>
 
 namespace lieact::host::stream {
 namespace {
@@ -117,8 +118,10 @@ void Link::send_raw(const std::uint8_t* data, std::size_t n) {
 
 bool Link::poll(std::int64_t timeout_ns, const Deframer::FrameFn& on_frame, const Deframer::ErrorFn& on_error) {
   pollfd pf{fd_, POLLIN, 0};
-  const int ms = timeout_ns <= 0 ? 0 : static_cast<int>((timeout_ns + 999'999) / 1'000'000);
-  const int r = ::poll(&pf, 1, ms);
+  // ppoll: the caller's wait to the nanosecond (poll's milliseconds turned a 100 us wait into 1 ms).
+  const std::int64_t wait = timeout_ns <= 0 ? 0 : timeout_ns;
+  const timespec ts{static_cast<time_t>(wait / 1'000'000'000), static_cast<long>(wait % 1'000'000'000)};
+  const int r = ::ppoll(&pf, 1, &ts, nullptr);
   if (r < 0) {
     if (errno == EINTR) return true;
     fail("poll " + desc_);
