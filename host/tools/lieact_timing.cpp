@@ -18,13 +18,14 @@
 //    round-trip time as the controller measured it (datagram sent -> its reply received, the
 //    controller's mxt_rtt_us line).
 // Writes timing.md and SVG histograms with --out. Reports numbers only: no pass/fail on wall
-// clock; the exit status is non-zero only on tool errors.
+// clock; the exit status is non-zero only on usage errors (2) and tool errors (3, one line);
+// lieact_timing --help lists the options with units and defaults.
 //
 //   lieact_timing [--period-us <us>]... [--cycles <n>] [--out <dir>] [--priority <1..99>]
 //                 [--cpu <n>] [--no-cyclictest] [--cyclictest <path>]
 //                 [--m4f-image <elf> --qemu-run <qemu-run.sh> [--m4f-cycles <n>]]
 //                 [--mxt-sim <lieact_mxt_sim> --mxt-controller <lieact_controller> [--mxt-cycles <n>]]
-#include <lieact/host/tool_main.hpp>
+#include <lieact/host/cli.hpp>
 #include "../../boards/apps/controller_node.hpp"
 
 #include <lieact/board/periodic_runner.hpp>
@@ -64,6 +65,7 @@
 #include <new>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -114,51 +116,48 @@ struct Options {
   double rev_s = 4.0;       ///< seconds per revolution
 };
 
-[[noreturn]] void die(const std::string& m) {
-  std::cerr << "lieact_timing: " << m << "\n";
-  std::exit(2);
-}
+/// A tool error (not a usage error): one line and exit status 3 through guarded_main.
+[[noreturn]] void die(const std::string& m) { throw std::runtime_error(m); }
 
-Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) die("missing value after " + a);
-      return argv[++i];
-    };
-    try {
-      if (a == "--period-us") o.periods_us.push_back(static_cast<std::uint32_t>(std::stoul(next())));
-      else if (a == "--cycles") o.cycles = std::stoull(next());
-      else if (a == "--out") o.out_dir = next();
-      else if (a == "--priority") o.priority = std::stoi(next());
-      else if (a == "--cpu") o.cpu = std::stoi(next());
-      else if (a == "--no-cyclictest") o.cyclictest = false;
-      else if (a == "--cyclictest") o.cyclictest_path = next();
-      else if (a == "--m4f-image") o.m4f_image = next();
-      else if (a == "--qemu-run") o.qemu_run = next();
-      else if (a == "--m4f-cycles") o.m4f_cycles = static_cast<std::uint32_t>(std::stoul(next()));
-      else if (a == "--mxt-sim") o.mxt_sim = next();
-      else if (a == "--mxt-controller") o.mxt_controller = next();
-      else if (a == "--mxt-cycles") o.mxt_cycles = static_cast<std::uint32_t>(std::stoul(next()));
-      else if (a == "--help" || a == "-h") {
-        std::printf("see the file comment of host/tools/lieact_timing.cpp and docs/timing.md\n");
-        std::exit(0);
-      } else die("unknown argument " + a + " (see docs/timing.md)");
-    } catch (const std::logic_error&) {
-      die("bad number after " + a);
-    }
-  }
+/// Reads the command line into `o`. Empty: go on; otherwise the exit status (0 after --help,
+/// 2 after a usage error).
+std::optional<int> parse(int argc, char** argv, Options& o) {
+  namespace cli = lieact::host::cli;
+  cli::App app("lieact_timing",
+               "The timing and jitter report (docs/timing.md): the control cycle of the controller application on\n"
+               "the Linux board runtime, the cyclictest baseline, optionally the M4F image's instructions per cycle\n"
+               "under QEMU and the MXT cycle against lieact_mxt_sim. Writes timing.md and the figures with --out.\n"
+               "Reports numbers only: no pass/fail on wall clock.",
+               {{0, "the runs were done (and the report written with --out)"},
+                {1, "not used (the report has no pass/fail on wall clock)"},
+                {3, "an error reported in one line (the node or the runner did not start, a file cannot be written, ...)"}});
+  app.add_option("--period-us", o.periods_us, "a control period to measure, us (repeatable; default 1000 and 7110)")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args(false)
+      ->transform(cli::whole(50, 1'000'000));
+  app.add_option("--cycles", o.cycles, "control cycles per period")->capture_default_str()->transform(cli::whole(10, 10'000'000));
+  app.add_option("--out", o.out_dir, "the report's folder (timing.md, figures, CSV); none: print only");
+  app.add_option("--priority", o.priority, "SCHED_FIFO priority of the control thread")->capture_default_str()->transform(cli::whole(1, 99));
+  app.add_option("--cpu", o.cpu, "pin the control thread to this CPU (-1: no affinity)")->capture_default_str()->transform(cli::whole(-1, 1023));
+  bool no_cyclictest = false;
+  app.add_flag("--no-cyclictest", no_cyclictest, "do not run the cyclictest baseline");
+  app.add_option("--cyclictest", o.cyclictest_path, "the cyclictest program")->capture_default_str();
+  CLI::Option* image = app.add_option("--m4f-image", o.m4f_image, "the Cortex-M4F controller image to count instructions of");
+  image->needs(app.add_option("--qemu-run", o.qemu_run, "boards/cortex-m/qemu-run.sh (with --m4f-image)"));
+  app.add_option("--m4f-cycles", o.m4f_cycles, "control cycles of the M4F image under QEMU")
+      ->capture_default_str()
+      ->transform(cli::whole(50, 10'000'000));
+  CLI::Option* sim = app.add_option("--mxt-sim", o.mxt_sim, "the lieact_mxt_sim program (with --mxt-controller)");
+  CLI::Option* ctl = app.add_option("--mxt-controller", o.mxt_controller, "the Linux lieact_controller program (with --mxt-sim)");
+  sim->needs(ctl);
+  ctl->needs(sim);
+  app.add_option("--mxt-cycles", o.mxt_cycles, "MXT cycles of the controller against the simulator")
+      ->capture_default_str()
+      ->transform(cli::whole(20, 10'000'000));
+  if (const auto rc = app.parse_args(argc, argv)) return rc;
+  o.cyclictest = !no_cyclictest;
   if (o.periods_us.empty()) o.periods_us = {1000, 7110};
-  for (auto p : o.periods_us)
-    if (p < 50 || p > 1'000'000) die("--period-us must be in [50, 1000000]");
-  if (o.cycles < 10 || o.cycles > 10'000'000) die("--cycles must be in [10, 1e7]");
-  if (o.priority < 1 || o.priority > 99) die("--priority must be in 1..99");
-  if (!o.m4f_image.empty() && o.qemu_run.empty()) die("--m4f-image needs --qemu-run");
-  if (o.m4f_cycles < 50) die("--m4f-cycles must be >= 50");
-  if (o.mxt_sim.empty() != o.mxt_controller.empty()) die("--mxt-sim and --mxt-controller go together");
-  if (o.mxt_cycles < 20) die("--mxt-cycles must be >= 20");
-  return o;
+  return std::nullopt;
 }
 
 std::string fmt(const char* f, double v) {
@@ -623,7 +622,8 @@ std::string ratio(double a, double b) { return b > 0 ? fmt("%.2f", a / b) : std:
 static int tool_main(int argc, char** argv) {
   lieact_board_set_args(argc, argv);
   ::signal(SIGPIPE, SIG_IGN);
-  const Options o = parse(argc, argv);
+  Options o;
+  if (const auto rc = parse(argc, argv, o)) return *rc;
   const std::string dir = o.out_dir.empty() ? std::string() : o.out_dir;
   std::string work = dir;
   if (!dir.empty()) {

@@ -71,6 +71,24 @@ SPEC = {
         bad=[(["--node", "0"], "--node", "0"), (["--node", "n1"], "--node", "n1")],
         ok=[(["--check", "{w}/none.log"], 1, "cannot read"), (["--node", "127", "--check", "{w}/none.log"], 1, "cannot read"),
             (["--if", "lieactnone0"], 1, "cannot open"), (["--if", "lieactnone0", "--control"], 1, "cannot start")]),
+    "lieact_timing": dict(
+        options=["--period-us", "--cycles", "--out", "--priority", "--cpu", "--no-cyclictest", "--cyclictest",
+                 "--m4f-image", "--qemu-run", "--m4f-cycles", "--mxt-sim", "--mxt-controller", "--mxt-cycles"],
+        defaults={"--cycles": "5000", "--priority": "80", "--cpu": "-1", "--cyclictest": "cyclictest",
+                  "--m4f-cycles": "700", "--mxt-cycles": "1400"},
+        statuses=[], base=[],
+        values=["--period-us", "--cycles", "--out", "--priority", "--cpu", "--cyclictest", "--m4f-image", "--qemu-run",
+                "--m4f-cycles", "--mxt-sim", "--mxt-controller", "--mxt-cycles"],
+        bad=[(["--period-us", "49"], "--period-us", "49"), (["--period-us", "1000", "--period-us", "1ms"], "--period-us", "1ms"),
+             (["--cycles", "9"], "--cycles", "9"), (["--cycles", "1e3"], "--cycles", "1e3"),
+             (["--priority", "0"], "--priority", "0"), (["--cpu", "-2"], "--cpu", "-2"),
+             (["--m4f-cycles", "49"], "--m4f-cycles", "49"), (["--mxt-cycles", "ten"], "--mxt-cycles", "ten"),
+             (["--m4f-image", "{w}/m4f.elf"], "--m4f-image", "--qemu-run"),
+             (["--mxt-sim", "{w}/sim"], "--mxt-sim", "--mxt-controller"),
+             (["--mxt-controller", "{w}/ctl"], "--mxt-controller", "--mxt-sim")],
+        # a report folder that cannot be made: one error line before any run
+        ok=[(["--period-us", "1000", "--cycles", "010", "--cpu", "-1", "--no-cyclictest", "--out", "/proc/lieact-none/out"],
+             3, "cannot create /proc/lieact-none/out")]),
 }
 
 def one_line(err):
