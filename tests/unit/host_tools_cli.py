@@ -42,7 +42,10 @@ SPEC = {
         statuses=[4], base=["--config", "{w}/none.cfg", "--features", "{w}/none.csv"],
         values=["--config", "--features", "--out", "--dds", "--secure", "--linger"],
         bad=[(["--dds", "x7"], "--dds", "x7"), (["--dds", "400"], "--dds", "400"),
-             (["--dds", "1", "--linger", "soon"], "--linger", "soon")],
+             (["--dds", "1", "--linger", "soon"], "--linger", "soon"),
+             # --secure takes two words: one alone is a usage error, also before another option
+             (["--dds", "1", "--secure", "{w}/sec"], "--secure", "2 values"),
+             (["--dds", "1", "--secure", "{w}/sec", "--linger", "1"], "--secure", "2 values")],
         ok=[([], 2, "cannot read")]),
     "lieact_attention": dict(
         options=["--video", "--camera", "--out", "--full-frame", "--frames", "--tracker", "--verify-every", "--cascade",

@@ -86,6 +86,13 @@ class App : public CLI::App {
       if (dynamic_cast<const CLI::ArgumentMismatch*>(&e) != nullptr) return usage_error(missing_value(e.what()));
       return usage_error(e.what());
     }
+    // Under TakeLast (above) CLI11 2.1.2 does not check the least count of an option of several
+    // values (`--secure <dir> <identity>` given one word): each use must bring all of them.
+    for (const CLI::Option* o : get_options()) {
+      const int n = o->get_expected_min();
+      if (n > 1 && o->count() % static_cast<std::size_t>(n) != 0)
+        return usage_error(o->get_name() + " needs " + std::to_string(n) + " values");
+    }
     return std::nullopt;
   }
 
