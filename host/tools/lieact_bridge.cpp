@@ -3,11 +3,11 @@
 //                 [--seconds <s>] [--heartbeat-ms <ms>]  --key <file> | --insecure-v1
 // --key <file>: the board link is wire v2 (docs/wire.md): a handshake under the key of the
 // file, every frame sealed, every status authenticated; --insecure-v1: the old v1 link, by
-// name; one of them is required (exit 64). Exit 1 when the controller refuses the handshake,
-// 2 for an unusable key file or link.
+// name; exactly one of them (else a usage error, exit 2). Exit 1 when the controller refuses
+// the handshake, 3 for an unusable key file or link (lieact_bridge --help).
 // Link specs as lieact_stream (unix-listen:<path> for the Linux controller, unix:/pty:/udp:
 // for the boards). Ends when the link closes, after --seconds, or on SIGINT / SIGTERM.
-#include <lieact/host/tool_main.hpp>
+#include <lieact/host/cli.hpp>
 #include <lieact/host/transport/bridge.hpp>
 #ifdef LIEACT_HOST_V2
 #include <lieact/host/secure_link.hpp>
@@ -18,6 +18,7 @@
 #include <iostream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -27,39 +28,48 @@ void on_signal(int) { g_stop.store(true); }
 }  // namespace
 
 static int tool_main(int argc, char** argv) {
-  std::string link_spec, key_file;
+  namespace cli = lieact::host::cli;
+  std::string link_spec, key_file, status_csv;
   bool insecure = false;
+  long long domain = 0, heartbeat_ms = 100;
+  double seconds = 0;
+  std::vector<std::string> secure_args;
   lieact::transport::BridgeOptions opt;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--link" && i + 1 < argc) link_spec = argv[++i];
-    else if (a == "--domain" && i + 1 < argc) opt.domain = static_cast<dds_domainid_t>(std::stoul(argv[++i]));
-    else if (a == "--secure" && i + 2 < argc) {
-      const std::string dir = argv[++i];
-      opt.security = lieact::transport::security_from_dir(dir, argv[++i]);
-    } else if (a == "--status-csv" && i + 1 < argc) opt.status_csv = argv[++i];
-    else if (a == "--seconds" && i + 1 < argc) opt.seconds = std::stod(argv[++i]);
-    else if (a == "--heartbeat-ms" && i + 1 < argc) opt.heartbeat_ns = std::stoll(argv[++i]) * 1'000'000;
-    else if (a == "--key" && i + 1 < argc) key_file = argv[++i];
-    else if (a == "--insecure-v1") insecure = true;
-    else {
-      link_spec.clear();
-      break;
-    }
-  }
-  if (link_spec.empty() || key_file.empty() == !insecure) {
-    std::fprintf(stderr, "usage: lieact_bridge --link <spec> [--domain <id>] [--secure <dir> <identity>] "
-                         "[--status-csv <file>] [--seconds <s>] [--heartbeat-ms <ms>] --key <file> | --insecure-v1\n");
-    return 64;
-  }
+  cli::App app("lieact_bridge",
+               "DDS <-> a board's wire link (docs/transport.md, \"The bridge\"): the clock-offset exchange, then every\n"
+               "feature and command from DDS forwarded as a wire frame and every status frame published on DDS.\n"
+               "Ends when the link closes, after --seconds, or on SIGINT / SIGTERM. The board link is wire v2 with\n"
+               "--key, v1 only with --insecure-v1: exactly one of them.",
+               {{0, "the link closed or the time was up"},
+                {1, "the controller refused the wire v2 handshake (wrong key or key id, a v1 controller)"},
+                {3, "an error reported in one line (a key file or link that cannot be used, DDS refused an entity)"}});
+  app.add_option("--link", link_spec, "the board link, as lieact_stream: unix-listen:<path>, unix:<path>, pty:<path>, udp:...")
+      ->required();
+  app.add_option("--domain", domain, "the DDS domain")->capture_default_str()->transform(cli::dds_domain());
+  app.add_option("--secure", secure_args, "DDS Security: the folder of the governance, permissions and certificates, and the identity")
+      ->expected(2)
+      ->type_name("<dir> <identity>");
+  app.add_option("--status-csv", status_csv, "write every status frame to this CSV file");
+  app.add_option("--seconds", seconds, "stop after this long, s (0: until the link closes)")
+      ->capture_default_str()
+      ->check(cli::real(0, 1e7));
+  app.add_option("--heartbeat-ms", heartbeat_ms, "a heartbeat after this long without traffic, ms (the controller's deadman)")
+      ->capture_default_str()
+      ->transform(cli::whole(1, 60'000));
+  CLI::Option* key = app.add_option("--key", key_file, "the wire v2 key file (lieact_keygen)");
+  app.add_flag("--insecure-v1", insecure, "the old v1 board link, by name")->excludes(key);
+  if (const auto rc = app.parse_args(argc, argv)) return *rc;
+  if (key_file.empty() && !insecure) return app.usage_error("one of --key <file> and --insecure-v1 is required");
+  opt.domain = static_cast<dds_domainid_t>(domain);
+  opt.status_csv = status_csv;
+  opt.seconds = seconds;
+  opt.heartbeat_ns = heartbeat_ms * 1'000'000;
+  if (!secure_args.empty()) opt.security = lieact::transport::security_from_dir(secure_args[0], secure_args[1]);
 #ifdef LIEACT_HOST_V2
   lieact::host::SecureStart secure;
   int secure_failure = 0;
 #else
-  if (!key_file.empty()) {
-    std::fprintf(stderr, "lieact_bridge: --key: this build has no wire v2 (mbedTLS not found)\n");
-    return 64;
-  }
+  if (!key_file.empty()) return app.usage_error("--key: this build has no wire v2 (mbedTLS not found)");
 #endif
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -91,9 +101,9 @@ static int tool_main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lieact_bridge: %s\n", e.what());
 #ifdef LIEACT_HOST_V2
-    if (secure_failure == 1) return 1;
+    if (secure_failure == 1) return cli::kExitFail;
 #endif
-    return 2;
+    return lieact::host::kExitError;
   }
 #ifdef LIEACT_HOST_V2
   if (secure.link) secure.link->print_counters(std::cerr);

@@ -92,6 +92,20 @@ SPEC = {
         # a report folder that cannot be made: one error line before any run
         ok=[(["--period-us", "1000", "--cycles", "010", "--cpu", "-1", "--no-cyclictest", "--out", "/proc/lieact-none/out"],
              3, "cannot create /proc/lieact-none/out")]),
+    "lieact_bridge": dict(
+        options=["--link", "--domain", "--secure", "--status-csv", "--seconds", "--heartbeat-ms", "--key", "--insecure-v1"],
+        defaults={"--domain": "0", "--seconds": "0", "--heartbeat-ms": "100"}, statuses=[],
+        base=["--link", "unix:{w}/none.sock"],
+        values=["--link", "--domain", "--secure", "--status-csv", "--seconds", "--heartbeat-ms", "--key"],
+        bad=[(["--insecure-v1", "--domain", "233"], "--domain", "233"), (["--insecure-v1", "--domain", "d1"], "--domain", "d1"),
+             (["--insecure-v1", "--seconds", "soon"], "--seconds", "soon"),
+             (["--insecure-v1", "--heartbeat-ms", "0"], "--heartbeat-ms", "0"),
+             (["--insecure-v1", "--secure", "{w}/sec"], "--secure", "2 values"),
+             # the board link's wire version: exactly one of --key and --insecure-v1
+             (["--domain", "1"], "--key", "--insecure-v1"),
+             (["--insecure-v1", "--key", "{w}/k"], "--key", "--insecure-v1")],
+        # a unix socket nobody listens on: one error line
+        ok=[(["--insecure-v1", "--seconds", "1", "--secure", "{w}/sec", "bridge"], 3, "connect unix:")]),
 }
 
 def one_line(err):
