@@ -13,12 +13,13 @@
 // when the link worked, the whole scenario was sent and the controller answered at least one
 // clock request (or --sync 0); 1 otherwise (also when the controller closed the link before
 // the scenario's end, or the link failed, or --key and the controller did not accept the
-// handshake within 2 s), 2 on bad usage (also neither --key nor --insecure-v1).
+// handshake within 2 s), 2 on bad usage (also neither or both of --key and --insecure-v1), 3
+// when the scenario file or the key file cannot be used (lieact_stream --help).
 // --key <file>: wire v2 (docs/wire.md): a handshake under the key of the file, then every frame
 // sealed and every status authenticated; --insecure-v1: the old unauthenticated v1 stream.
 // --attack (with --key): before the scenario, a forged stop (tag bit flipped), a replayed
 // heartbeat and a reordered pair of heartbeats, for the refusal tests (run-v2-refused.sh).
-#include <lieact/host/tool_main.hpp>
+#include <lieact/host/cli.hpp>
 #include <lieact/host/stream/link.hpp>
 #include <lieact/host/stream/scenario.hpp>
 #include <lieact/host/stream/session.hpp>
@@ -35,34 +36,6 @@
 #include <optional>
 #include <string>
 
-namespace {
-
-int usage(const char* msg) {
-  if (msg != nullptr) std::cerr << "lieact_stream: " << msg << "\n";
-  std::cerr << "usage: lieact_stream --link <spec> [--scenario <name|file>] [--rate <Hz>] [--csv <file>] [--print]\n"
-               "                     [--sync <rounds>] [--linger-ms <ms>] [--seed <n>] [--heartbeat-ms <ms>]\n"
-               "                     --key <file> [--attack] | --insecure-v1\n"
-               "       lieact_stream --list\n";
-  return 2;
-}
-
-/// A whole-token number of an option, or an error naming the option and the value.
-double number_arg(const std::string& opt, const std::string& v, double lo, double hi) {
-  const std::optional<double> x = lieact::host::stream::parse_number(v);
-  if (!x || *x < lo || *x > hi)
-    throw std::runtime_error("bad value '" + v + "' for " + opt + " (a number in [" + std::to_string(lo) + ", " +
-                             std::to_string(hi) + "])");
-  return *x;
-}
-
-std::uint64_t unsigned_arg(const std::string& opt, const std::string& v) {
-  const std::optional<std::uint64_t> x = lieact::host::stream::parse_unsigned(v);
-  if (!x) throw std::runtime_error("bad value '" + v + "' for " + opt + " (an unsigned integer)");
-  return *x;
-}
-
-}  // namespace
-
 static int tool_main(int argc, char** argv) {
   namespace ls = lieact::host::stream;
   std::string link_spec;
@@ -76,49 +49,58 @@ static int tool_main(int argc, char** argv) {
   // A controller that exits closes the stream: writes then fail with EPIPE (reported), instead
   // of killing this process silently.
   ::signal(SIGPIPE, SIG_IGN);
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
-      return argv[++i];
-    };
-    try {
-      if (a == "--link") link_spec = value();
-      else if (a == "--scenario") scenario = value();
-      else if (a == "--rate") rate = number_arg(a, value(), 1e-3, 10000.0);
-      else if (a == "--csv") opt.status_csv = value();
-      else if (a == "--print") opt.print_status = true;
-      else if (a == "--sync") opt.sync_rounds = static_cast<int>(number_arg(a, value(), 0, 1000));
-      else if (a == "--linger-ms") opt.linger = static_cast<lieact::TimeNs>(number_arg(a, value(), 0, 1e7) * 1e6);
-      else if (a == "--heartbeat-ms") opt.heartbeat = static_cast<lieact::TimeNs>(number_arg(a, value(), 0, 1e6) * 1e6);
-      else if (a == "--seed") opt.seed = unsigned_arg(a, value());
-      else if (a == "--key") key_file = value();
-      else if (a == "--insecure-v1") insecure = true;
-      else if (a == "--attack") attack = true;
-      else if (a == "--list") {
-        for (const auto& n : ls::builtin_scenario_names()) std::cout << n << "\n";
-        return 0;
-      } else if (a == "--help" || a == "-h") {
-        return usage(nullptr);
-      } else {
-        return usage(("unknown argument " + a).c_str());
-      }
-    } catch (const std::exception& e) {
-      return usage(e.what());
-    }
+  namespace cli = lieact::host::cli;
+  double linger_ms = 300, heartbeat_ms = 100;
+  bool list = false;
+  cli::App app("lieact_stream",
+               "Streams a scenario of wire frames to a controller and logs its status. The clock-offset exchange runs\n"
+               "first (--sync rounds) so features carry controller time; a heartbeat goes out whenever nothing was sent\n"
+               "for --heartbeat-ms. The link is wire v2 with --key (docs/wire.md: a handshake within 2 s, every frame\n"
+               "sealed, every status authenticated), the old unauthenticated v1 only with --insecure-v1: exactly one.\n"
+               "<spec>: unix:<path> | unix-listen:<path> | tcp:<port> | tcp-listen:<port> | udp:<port> | pty:<path> |\n"
+               "/dev/<tty> (loopback only).",
+               {{0, "the link worked, the whole scenario was sent and the controller answered a clock request (or --sync 0)"},
+                {1, "otherwise: the link failed, the controller closed it before the scenario's end, did not answer the clock,\n"
+                    "     or did not accept the wire v2 handshake"},
+                {3, "an error reported in one line before the link (a scenario file or a key file that cannot be used)"}});
+  app.add_option("--link", link_spec, "the link to the controller, <spec> below");
+  app.add_option("--scenario", scenario, "a builtin scenario (--list) or a scenario file")->capture_default_str();
+  app.add_option("--rate", rate, "the feature rate of the builtin scenarios, Hz")->capture_default_str()->check(cli::real(1e-3, 10000));
+  app.add_option("--csv", opt.status_csv, "write every status frame to this CSV file");
+  app.add_flag("--print", opt.print_status, "print each status line on stdout");
+  app.add_option("--sync", opt.sync_rounds, "clock-offset requests before the scenario (0: none)")
+      ->capture_default_str()
+      ->transform(cli::whole(0, 1000));
+  app.add_option("--linger-ms", linger_ms, "keep receiving this long after the last step, ms")
+      ->capture_default_str()
+      ->check(cli::real(0, 1e7));
+  app.add_option("--seed", opt.seed, "seed of the garbage bytes of malformed steps")->capture_default_str()->transform(cli::whole(0));
+  app.add_option("--heartbeat-ms", heartbeat_ms, "a heartbeat after this long without a frame sent, ms (0: none)")
+      ->capture_default_str()
+      ->check(cli::real(0, 1e6));
+  CLI::Option* key = app.add_option("--key", key_file, "the wire v2 key file (lieact_keygen)");
+  app.add_flag("--insecure-v1", insecure, "the old unauthenticated v1 stream, by name")->excludes(key);
+  app.add_flag("--attack", attack, "before the scenario: a forged stop, a replayed and a reordered heartbeat (refusal tests)")
+      ->needs(key);
+  app.add_flag("--list", list, "print the builtin scenarios' names and exit");
+  if (const auto rc = app.parse_args(argc, argv)) return *rc;
+  if (list) {
+    for (const auto& n : ls::builtin_scenario_names()) std::cout << n << "\n";
+    return 0;
   }
-  if (link_spec.empty()) return usage("--link is required");
-  if (key_file.empty() == !insecure)
-    return usage("give --key <file> (wire v2) or --insecure-v1 (unauthenticated v1), one of them");
+  if (link_spec.empty()) return app.usage_error("--link is required");
+  if (key_file.empty() && !insecure) return app.usage_error("one of --key <file> (wire v2) and --insecure-v1 (v1) is required");
 #ifndef LIEACT_HOST_V2
-  if (!key_file.empty()) return usage("--key: this build has no wire v2 (mbedTLS not found)");
+  if (!key_file.empty()) return app.usage_error("--key: this build has no wire v2 (mbedTLS not found)");
 #endif
-  if (attack && key_file.empty()) return usage("--attack needs --key (it tampers with sealed frames)");
+  opt.linger = static_cast<lieact::TimeNs>(linger_ms * 1e6);
+  opt.heartbeat = static_cast<lieact::TimeNs>(heartbeat_ms * 1e6);
 
+  // Before the link: a scenario that cannot be read is an error of its own (3).
+  bool builtin = false;
+  for (const auto& n : ls::builtin_scenario_names()) builtin = builtin || n == scenario;
+  const ls::Scenario sc = builtin ? ls::builtin_scenario(scenario, rate) : ls::load_scenario_file(scenario);
   try {
-    bool builtin = false;
-    for (const auto& n : ls::builtin_scenario_names()) builtin = builtin || n == scenario;
-    const ls::Scenario sc = builtin ? ls::builtin_scenario(scenario, rate) : ls::load_scenario_file(scenario);
     std::cout << "lieact_stream: scenario " << sc.name << " (" << sc.steps.size() << " steps, "
               << static_cast<double>(sc.duration()) * 1e-6 << " ms), seed " << opt.seed << "\n";
     auto link = ls::open_link(link_spec);
@@ -129,7 +111,7 @@ static int tool_main(int argc, char** argv) {
       secure = lieact::host::start_secure_link(*link, session, key_file, 2'000'000'000);
       if (secure.failure != 0) {
         std::cerr << "lieact_stream: " << secure.error << (secure.error.back() == '\n' ? "" : "\n");
-        return secure.failure;
+        return secure.failure == 2 ? lieact::host::kExitError : cli::kExitFail;
       }
       std::cout << "lieact_stream: wire v2 session, key id " << secure.key_id << "\n";
     }

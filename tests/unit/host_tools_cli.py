@@ -106,6 +106,22 @@ SPEC = {
              (["--insecure-v1", "--key", "{w}/k"], "--key", "--insecure-v1")],
         # a unix socket nobody listens on: one error line
         ok=[(["--insecure-v1", "--seconds", "1", "--secure", "{w}/sec", "bridge"], 3, "connect unix:")]),
+    "lieact_stream": dict(
+        options=["--link", "--scenario", "--rate", "--csv", "--print", "--sync", "--linger-ms", "--seed", "--heartbeat-ms",
+                 "--key", "--insecure-v1", "--attack", "--list"],
+        defaults={"--scenario": "all", "--rate": "100", "--sync": "8", "--linger-ms": "300", "--seed": "20261213",
+                  "--heartbeat-ms": "100"},
+        statuses=[], base=["--link", "unix:{w}/none.sock"],
+        values=["--link", "--scenario", "--rate", "--csv", "--sync", "--linger-ms", "--seed", "--heartbeat-ms", "--key"],
+        bad=[(["--insecure-v1", "--rate", "0"], "--rate", "0"), (["--insecure-v1", "--rate", "fast"], "--rate", "fast"),
+             (["--insecure-v1", "--sync", "2.5"], "--sync", "2.5"), (["--insecure-v1", "--sync", "1001"], "--sync", "1001"),
+             (["--insecure-v1", "--linger-ms", "-1"], "--linger-ms", "-1"), (["--insecure-v1", "--seed", "-3"], "--seed", "-3"),
+             (["--insecure-v1", "--heartbeat-ms", "1e7"], "--heartbeat-ms", "1e7"),
+             # the link's wire version: exactly one of --key and --insecure-v1; --attack only on v2
+             (["--sync", "1"], "--key", "--insecure-v1"), (["--insecure-v1", "--key", "{w}/k"], "--key", "--insecure-v1"),
+             (["--insecure-v1", "--attack"], "--attack", "--key")],
+        ok=[(["--list"], 0, "workspace"), (["--insecure-v1", "--sync", "0", "--seed", "07"], 1, "connect unix:"),
+            (["--insecure-v1", "--scenario", "{w}/none.scn"], 3, "cannot open scenario file")]),
 }
 
 def one_line(err):
