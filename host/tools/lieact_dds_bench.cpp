@@ -12,16 +12,19 @@
 // host) p50 / p99 / max, and the CPU time per feature (its own process). Exit 1 when a reliable
 // run lost a sample. The publisher writes at --rate on absolute deadlines, sleeping most of
 // each gap and spinning its last 0.2 ms; --spin spins the whole gap (its CPU never idles).
-#include <lieact/host/tool_main.hpp>
+// Exit status: 0 done, 1 a reliable run lost a sample, 2 usage error, 3 DDS refused the
+// participant or an entity, 4 no peer matched (lieact_dds_bench --help).
+#include <lieact/host/cli.hpp>
 #include <lieact/host/transport/dds.hpp>
 
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <atomic>
-#include <mutex>
 #include <cstdio>
 #include <cstring>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -338,54 +341,58 @@ int run_status(tr::Participant& pp, bool publish, std::uint64_t count, double ti
 }  // namespace
 
 static int tool_main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: lieact_dds_bench sub|pub --domain d --count n [--rate r] [--best-effort] [--secure dir who]\n");
-    return 64;
-  }
-  const std::string mode = argv[1];
-  dds_domainid_t domain = 0;
+  namespace cli = lieact::host::cli;
+  std::string mode;
+  long long domain = 0;
   std::uint64_t count = 1000;
   double rate = 1000, timeout = 5;
-  bool best_effort = false;
-  Delivery how = Delivery::Listener;
-  bool spin = false;
+  bool best_effort = false, poll = false, waitset = false, spin = false;
+  std::vector<std::string> secure;
+  cli::App app("lieact_dds_bench",
+               "One-way latency and sustained rate of activation features over DDS (tests/bench/run-dds-bench.sh).\n"
+               "sub: takes every sample as it arrives (a data_available listener; --waitset, --poll) and reports received,\n"
+               "lost, reordered, the one-way latency p50/p99/max and the CPU time per feature. pub: writes at a rate (--rate)\n"
+               "on absolute deadlines. ping/pong: the round trip and its hops. xml: the Cyclone XML of lieact's domain (for\n"
+               "ddsperf). status-pub/status-sub: the controller status topic (the DDS Security test).",
+               {{0, "the run was done"},
+                {1, "a reliable run lost a sample (sub), or writes failed (pub)"},
+                {3, "DDS refused the participant, a reader or a writer (DDS Security), in one line"},
+                {4, "no peer matched within --timeout (no subscriber, no pong)"}});
+  app.add_option("mode", mode, "what to run")->required()->check(cli::one_of({"sub", "pub", "ping", "pong", "xml", "status-pub", "status-sub"}));
+  app.add_option("--domain", domain, "the DDS domain")->capture_default_str()->transform(cli::dds_domain());
+  app.add_option("--count", count, "features (or status samples) to send or wait for")->capture_default_str()->transform(cli::count());
+  app.add_option("--rate", rate, "features per second (pub, ping)")->capture_default_str()->check(cli::real(1e-3, 1e6));
+  app.add_option("--timeout", timeout, "waiting for a match, and the idle time that ends a reader, s")
+      ->capture_default_str()
+      ->check(cli::real(0, 3600));
+  app.add_flag("--best-effort", best_effort, "the best-effort activation topic (loss allowed)");
+  CLI::Option* w = app.add_flag("--waitset", waitset, "sub: take in its own thread woken by a waitset (default: the listener)");
+  app.add_flag("--poll", poll, "sub: take by polling")->excludes(w);
+  app.add_flag("--spin", spin, "pub: spin the whole gap between writes (its CPU never idles)");
+  app.add_option("--secure", secure, "DDS Security: the folder of the governance, permissions and certificates, and the identity")
+      ->expected(2)
+      ->type_name("<dir> <identity>");
+  if (const auto rc = app.parse_args(argc, argv)) return *rc;
+  const Delivery how = poll ? Delivery::Poll : waitset ? Delivery::Waitset : Delivery::Listener;
   std::optional<tr::Security> sec;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--domain" && i + 1 < argc) domain = static_cast<dds_domainid_t>(std::stoul(argv[++i]));
-    else if (a == "--count" && i + 1 < argc) count = std::stoull(argv[++i]);
-    else if (a == "--rate" && i + 1 < argc) rate = std::stod(argv[++i]);
-    else if (a == "--timeout" && i + 1 < argc) timeout = std::stod(argv[++i]);
-    else if (a == "--best-effort") best_effort = true;
-    else if (a == "--poll") how = Delivery::Poll;
-    else if (a == "--waitset") how = Delivery::Waitset;
-    else if (a == "--spin") spin = true;
-    else if (a == "--secure" && i + 2 < argc) {
-      const std::string d = argv[++i];
-      sec = tr::security_from_dir(d, argv[++i]);
-    } else {
-      std::fprintf(stderr, "lieact_dds_bench: unknown argument %s\n", a.c_str());
-      return 64;
-    }
-  }
+  if (!secure.empty()) sec = tr::security_from_dir(secure[0], secure[1]);
   if (mode == "xml") {
     std::printf("%s\n", tr::domain_xml(sec).c_str());
     return 0;
   }
   try {
-    tr::Participant pp(domain, sec);
+    tr::Participant pp(static_cast<dds_domainid_t>(domain), sec);
     const tr::TopicKind kind = best_effort ? tr::TopicKind::ActivationBestEffort : tr::TopicKind::Activation;
     const char* topic = best_effort ? tr::kActivationBestEffortTopic : tr::kActivationTopic;
     if (mode == "sub") return run_sub(pp, kind, topic, count, timeout, how);
     if (mode == "status-pub" || mode == "status-sub") return run_status(pp, mode == "status-pub", count, timeout);
     if (mode == "pub") return run_pub(pp, kind, topic, count, rate, timeout, spin);
     if (mode == "ping") return run_ping(pp, count, rate, timeout);
-    if (mode == "pong") return run_pong(pp, count, timeout);
+    return run_pong(pp, count, timeout);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lieact_dds_bench: %s\n", e.what());
-    return 2;
+    return lieact::host::kExitError;
   }
-  return 64;
 }
 
 int main(int argc, char** argv) {

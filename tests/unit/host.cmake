@@ -9,7 +9,8 @@ if(LIEACT_HOST_NATIVE AND TARGET lieact_keygen)
   if(Python3_FOUND)
     set(_cli_tools)
     foreach(_t lieact_keygen gen_robot_models lieact_assoc lieact_attention lieact_workspace_bench lieact_gripper_sim
-               lieact_gripper_hil lieact_timing lieact_bridge lieact_stream)
+               lieact_gripper_hil lieact_timing lieact_bridge lieact_stream
+               lieact_dds_bench)
       if(TARGET ${_t})
         list(APPEND _cli_tools "${_t}=$<TARGET_FILE:${_t}>")
       endif()

@@ -122,6 +122,19 @@ SPEC = {
              (["--insecure-v1", "--attack"], "--attack", "--key")],
         ok=[(["--list"], 0, "workspace"), (["--insecure-v1", "--sync", "0", "--seed", "07"], 1, "connect unix:"),
             (["--insecure-v1", "--scenario", "{w}/none.scn"], 3, "cannot open scenario file")]),
+    "lieact_dds_bench": dict(
+        options=["mode", "--domain", "--count", "--rate", "--timeout", "--best-effort", "--waitset", "--poll", "--spin",
+                 "--secure"],
+        defaults={"--domain": "0", "--count": "1000", "--rate": "1000", "--timeout": "5"}, statuses=[4],
+        base=["sub"], values=["--domain", "--count", "--rate", "--timeout", "--secure"],
+        bare=[([], "mode"), (["--domain", "1"], "mode")],  # the mode is required
+        bad=[(["ping-pong"], "mode", "ping-pong"), (["--domain", "233"], "--domain", "233"),
+             (["--count", "0"], "--count", "0"), (["--count", "1k"], "--count", "1k"), (["--rate", "0"], "--rate", "0"),
+             (["--timeout", "never"], "--timeout", "never"), (["--poll", "--waitset"], "--poll", "--waitset"),
+             (["--secure", "{w}/sec"], "--secure", "2 values")],
+        # the XML needs no DDS; a reader alone in domain 232 (no test's domain) loses its one sample
+        ok=[(["xml", "--secure", "{w}/sec", "bench"], 0, "<CycloneDDS>"),
+            (["sub", "--domain", "232", "--count", "1", "--timeout", "0.2"], 1, "received 0 of 1")]),
 }
 
 def one_line(err):
@@ -173,6 +186,8 @@ def cases_of(name, path, work):
         out.append((args + [o], usage(o)))
     if not s["values"]:  # positional tools: a missing required argument
         out.append(([], usage(s["options"][0])))
+    for args in s.get("bare", []):  # command lines run as they are (without the base)
+        out.append((sub(args[0]), usage(*args[1:])))
     # bad numbers and words
     for args, opt, text in s["bad"]:
         a = sub(args)
