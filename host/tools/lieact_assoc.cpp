@@ -65,11 +65,12 @@ static int tool_main(int argc, char** argv) {
       ->capture_default_str()
       ->check(cli::real(0, 3600));
   if (const auto rc = app.parse_args(argc, argv)) return *rc;
+#ifndef LIEACT_ASSOC_DDS
+  if (dds_domain >= 0) return app.usage_error("--dds: this build has no Cyclone DDS");
+#endif
   const char* config = config_s.c_str();
   const char* features = features_s.c_str();
   const char* out_path = out_s.empty() ? nullptr : out_s.c_str();
-  const char* sec_dir = secure.empty() ? nullptr : secure[0].c_str();
-  const char* sec_who = secure.empty() ? nullptr : secure[1].c_str();
   std::string ctext, ftext, err;
   if (!slurp(config, ctext) || !slurp(features, ftext)) {
     std::fprintf(stderr, "lieact_assoc: cannot read %s\n", !slurp(config, ctext) ? config : features);
@@ -90,9 +91,7 @@ static int tool_main(int argc, char** argv) {
   if (dds_domain >= 0) {
 #ifdef LIEACT_ASSOC_DDS
     std::optional<lieact::transport::Security> sec;
-    if (sec_dir != nullptr) {
-      sec = lieact::transport::security_from_dir(sec_dir, sec_who);
-    }
+    if (!secure.empty()) sec = lieact::transport::security_from_dir(secure[0], secure[1]);
     try {
       const int rc = lieact::association::run_dds(layer, *rec, static_cast<dds_domainid_t>(dds_domain), sec, linger, outs);
       if (rc != 0) return rc;
@@ -100,9 +99,6 @@ static int tool_main(int argc, char** argv) {
       std::fprintf(stderr, "lieact_assoc: %s\n", e.what());
       return 3;
     }
-#else
-    std::fprintf(stderr, "lieact_assoc: built without Cyclone DDS\n");
-    return 2;
 #endif
   } else {
     outs = lieact::association::replay(layer, *rec);
