@@ -29,8 +29,8 @@ void on_signal(int) { g_stop.store(true); }
 
 static int tool_main(int argc, char** argv) {
   namespace cli = lieact::host::cli;
-  std::string link_spec, key_file, status_csv;
-  bool insecure = false;
+  std::string link_spec, status_csv;
+  cli::WireVersion wire;
   long long domain = 0, heartbeat_ms = 100;
   double seconds = 0;
   std::vector<std::string> secure_args;
@@ -56,10 +56,13 @@ static int tool_main(int argc, char** argv) {
   app.add_option("--heartbeat-ms", heartbeat_ms, "a heartbeat after this long without traffic, ms (the controller's deadman)")
       ->capture_default_str()
       ->transform(cli::whole(1, 60'000));
-  CLI::Option* key = app.add_option("--key", key_file, "the wire v2 key file (lieact_keygen)");
-  app.add_flag("--insecure-v1", insecure, "the old v1 board link, by name")->excludes(key);
+  wire.add_to(app, "the old v1 board link");
   if (const auto rc = app.parse_args(argc, argv)) return *rc;
-  if (key_file.empty() && !insecure) return app.usage_error("one of --key <file> and --insecure-v1 is required");
+#ifdef LIEACT_HOST_V2
+  if (const auto rc = wire.check(app, true)) return *rc;
+#else
+  if (const auto rc = wire.check(app, false)) return *rc;
+#endif
   opt.domain = static_cast<dds_domainid_t>(domain);
   opt.status_csv = status_csv;
   opt.seconds = seconds;
@@ -68,8 +71,6 @@ static int tool_main(int argc, char** argv) {
 #ifdef LIEACT_HOST_V2
   lieact::host::SecureStart secure;
   int secure_failure = 0;
-#else
-  if (!key_file.empty()) return app.usage_error("--key: this build has no wire v2 (mbedTLS not found)");
 #endif
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -80,9 +81,9 @@ static int tool_main(int argc, char** argv) {
                  static_cast<unsigned>(opt.domain));
     std::unique_ptr<lieact::host::stream::Link> link = lieact::host::stream::open_link(link_spec);
 #ifdef LIEACT_HOST_V2
-    if (!key_file.empty()) {
+    if (!wire.key_file.empty()) {
       opt.on_session = [&](lieact::host::stream::StreamSession& session) {
-        secure = lieact::host::start_secure_link(*link, session, key_file, 5'000'000'000);
+        secure = lieact::host::start_secure_link(*link, session, wire.key_file, 5'000'000'000);
         secure_failure = secure.failure;
         if (secure.failure != 0) throw std::runtime_error(secure.error);
         std::fprintf(stderr, "lieact_bridge: wire v2 session, key id 0x%08x\n", static_cast<unsigned>(secure.key_id));

@@ -38,9 +38,9 @@
 
 static int tool_main(int argc, char** argv) {
   namespace ls = lieact::host::stream;
+  namespace cli = lieact::host::cli;
   std::string link_spec;
-  std::string key_file;
-  bool insecure = false;
+  cli::WireVersion wire;
   bool attack = false;
   std::string scenario = "all";
   double rate = 100.0;
@@ -49,7 +49,6 @@ static int tool_main(int argc, char** argv) {
   // A controller that exits closes the stream: writes then fail with EPIPE (reported), instead
   // of killing this process silently.
   ::signal(SIGPIPE, SIG_IGN);
-  namespace cli = lieact::host::cli;
   double linger_ms = 300, heartbeat_ms = 100;
   bool list = false;
   cli::App app("lieact_stream",
@@ -78,10 +77,9 @@ static int tool_main(int argc, char** argv) {
   app.add_option("--heartbeat-ms", heartbeat_ms, "a heartbeat after this long without a frame sent, ms (0: none)")
       ->capture_default_str()
       ->check(cli::real(0, 1e6));
-  CLI::Option* key = app.add_option("--key", key_file, "the wire v2 key file (lieact_keygen)");
-  app.add_flag("--insecure-v1", insecure, "the old unauthenticated v1 stream, by name")->excludes(key);
+  wire.add_to(app, "the old unauthenticated v1 stream");
   app.add_flag("--attack", attack, "before the scenario: a forged stop, a replayed and a reordered heartbeat (refusal tests)")
-      ->needs(key);
+      ->needs(wire.key);
   app.add_flag("--list", list, "print the builtin scenarios' names and exit");
   if (const auto rc = app.parse_args(argc, argv)) return *rc;
   if (list) {
@@ -89,9 +87,10 @@ static int tool_main(int argc, char** argv) {
     return 0;
   }
   if (link_spec.empty()) return app.usage_error("--link is required");
-  if (key_file.empty() && !insecure) return app.usage_error("one of --key <file> (wire v2) and --insecure-v1 (v1) is required");
-#ifndef LIEACT_HOST_V2
-  if (!key_file.empty()) return app.usage_error("--key: this build has no wire v2 (mbedTLS not found)");
+#ifdef LIEACT_HOST_V2
+  if (const auto rc = wire.check(app, true)) return *rc;
+#else
+  if (const auto rc = wire.check(app, false)) return *rc;
 #endif
   opt.linger = static_cast<lieact::TimeNs>(linger_ms * 1e6);
   opt.heartbeat = static_cast<lieact::TimeNs>(heartbeat_ms * 1e6);
@@ -107,8 +106,8 @@ static int tool_main(int argc, char** argv) {
     ls::StreamSession session(*link, opt);
 #ifdef LIEACT_HOST_V2
     lieact::host::SecureStart secure;
-    if (!key_file.empty()) {
-      secure = lieact::host::start_secure_link(*link, session, key_file, 2'000'000'000);
+    if (!wire.key_file.empty()) {
+      secure = lieact::host::start_secure_link(*link, session, wire.key_file, 2'000'000'000);
       if (secure.failure != 0) {
         std::cerr << "lieact_stream: " << secure.error << (secure.error.back() == '\n' ? "" : "\n");
         return secure.failure == 2 ? lieact::host::kExitError : cli::kExitFail;

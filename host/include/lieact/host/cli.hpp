@@ -212,4 +212,26 @@ inline CLI::Validator one_of(std::initializer_list<const char*> words) {
       list, "one_of");
 }
 
+/// The wire version of a link to a controller (docs/wire.md): `--key <file>` for wire v2 or
+/// `--insecure-v1` for the old v1 stream, named so; exactly one of them. Add it with `add_to`
+/// before parsing, `check` it after.
+struct WireVersion {
+  std::string key_file;      ///< --key (empty: v1)
+  bool insecure_v1 = false;  ///< --insecure-v1
+  CLI::Option* key = nullptr;
+
+  void add_to(App& app, const std::string& v1_what) {
+    key = app.add_option("--key", key_file, "the wire v2 key file (lieact_keygen)");
+    app.add_flag("--insecure-v1", insecure_v1, v1_what + ", by name")->excludes(key);
+  }
+
+  /// Empty, or the usage error's status: neither option given, or --key in a build without
+  /// wire v2 (`v2_built` false: mbedTLS not found). Both given CLI11 refuses at parse time.
+  [[nodiscard]] std::optional<int> check(const App& app, bool v2_built) const {
+    if (key_file.empty() && !insecure_v1) return app.usage_error("one of --key <file> (wire v2) and --insecure-v1 (v1) is required");
+    if (!key_file.empty() && !v2_built) return app.usage_error("--key: this build has no wire v2 (mbedTLS not found)");
+    return std::nullopt;
+  }
+};
+
 }  // namespace lieact::host::cli
