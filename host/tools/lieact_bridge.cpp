@@ -53,9 +53,9 @@ static int tool_main(int argc, char** argv) {
   app.add_option("--seconds", seconds, "stop after this long, s (0: until the link closes)")
       ->capture_default_str()
       ->check(cli::real(0, 1e7));
-  app.add_option("--heartbeat-ms", heartbeat_ms, "a heartbeat after this long without traffic, ms (the controller's deadman)")
+  app.add_option("--heartbeat-ms", heartbeat_ms, "a heartbeat after this long without traffic, ms (the controller's deadman; 0: none)")
       ->capture_default_str()
-      ->transform(cli::whole(1, 60'000));
+      ->transform(cli::whole(0, 60'000));
   wire.add_to(app, "the old v1 board link");
   if (const auto rc = app.parse_args(argc, argv)) return *rc;
 #ifdef LIEACT_HOST_V2

@@ -99,13 +99,15 @@ SPEC = {
         values=["--link", "--domain", "--secure", "--status-csv", "--seconds", "--heartbeat-ms", "--key"],
         bad=[(["--insecure-v1", "--domain", "233"], "--domain", "233"), (["--insecure-v1", "--domain", "d1"], "--domain", "d1"),
              (["--insecure-v1", "--seconds", "soon"], "--seconds", "soon"),
-             (["--insecure-v1", "--heartbeat-ms", "0"], "--heartbeat-ms", "0"),
+             (["--insecure-v1", "--heartbeat-ms", "-1"], "--heartbeat-ms", "-1"),
+             (["--insecure-v1", "--heartbeat-ms", "60001"], "--heartbeat-ms", "60001"),
              (["--insecure-v1", "--secure", "{w}/sec"], "--secure", "2 values"),
              # the board link's wire version: exactly one of --key and --insecure-v1
              (["--domain", "1"], "--key", "--insecure-v1"),
              (["--insecure-v1", "--key", "{w}/k"], "--key", "--insecure-v1")],
         # a unix socket nobody listens on: one error line
-        ok=[(["--insecure-v1", "--seconds", "1", "--secure", "{w}/sec", "bridge"], 3, "connect unix:")]),
+        ok=[(["--insecure-v1", "--seconds", "1", "--secure", "{w}/sec", "bridge"], 3, "connect unix:"),
+            (["--insecure-v1", "--heartbeat-ms", "0"], 3, "connect unix:")]),  # 0: no heartbeats
     "lieact_stream": dict(
         options=["--link", "--scenario", "--rate", "--csv", "--print", "--sync", "--linger-ms", "--seed", "--heartbeat-ms",
                  "--key", "--insecure-v1", "--attack", "--list"],
