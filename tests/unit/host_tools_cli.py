@@ -42,7 +42,10 @@ SPEC = {
         statuses=[4], base=["--config", "{w}/none.cfg", "--features", "{w}/none.csv"],
         values=["--config", "--features", "--out", "--dds", "--secure", "--linger"],
         bad=[(["--dds", "x7"], "--dds", "x7"), (["--dds", "400"], "--dds", "400"),
-             (["--dds", "1", "--linger", "soon"], "--linger", "soon")],
+             (["--dds", "1", "--linger", "soon"], "--linger", "soon"),
+             # --secure takes two words: one alone is a usage error, also before another option
+             (["--dds", "1", "--secure", "{w}/sec"], "--secure", "2 values"),
+             (["--dds", "1", "--secure", "{w}/sec", "--linger", "1"], "--secure", "2 values")],
         ok=[([], 2, "cannot read")]),
     "lieact_attention": dict(
         options=["--video", "--camera", "--out", "--full-frame", "--frames", "--tracker", "--verify-every", "--cascade",
@@ -71,6 +74,69 @@ SPEC = {
         bad=[(["--node", "0"], "--node", "0"), (["--node", "n1"], "--node", "n1")],
         ok=[(["--check", "{w}/none.log"], 1, "cannot read"), (["--node", "127", "--check", "{w}/none.log"], 1, "cannot read"),
             (["--if", "lieactnone0"], 1, "cannot open"), (["--if", "lieactnone0", "--control"], 1, "cannot start")]),
+    "lieact_timing": dict(
+        options=["--period-us", "--cycles", "--out", "--priority", "--cpu", "--no-cyclictest", "--cyclictest",
+                 "--m4f-image", "--qemu-run", "--m4f-cycles", "--mxt-sim", "--mxt-controller", "--mxt-cycles"],
+        defaults={"--cycles": "5000", "--priority": "80", "--cpu": "-1", "--cyclictest": "cyclictest",
+                  "--m4f-cycles": "700", "--mxt-cycles": "1400"},
+        statuses=[], base=[],
+        values=["--period-us", "--cycles", "--out", "--priority", "--cpu", "--cyclictest", "--m4f-image", "--qemu-run",
+                "--m4f-cycles", "--mxt-sim", "--mxt-controller", "--mxt-cycles"],
+        bad=[(["--period-us", "49"], "--period-us", "49"), (["--period-us", "1000", "--period-us", "1ms"], "--period-us", "1ms"),
+             (["--cycles", "9"], "--cycles", "9"), (["--cycles", "1e3"], "--cycles", "1e3"),
+             (["--priority", "0"], "--priority", "0"), (["--cpu", "-2"], "--cpu", "-2"),
+             (["--m4f-cycles", "49"], "--m4f-cycles", "49"), (["--mxt-cycles", "ten"], "--mxt-cycles", "ten"),
+             (["--m4f-image", "{w}/m4f.elf"], "--m4f-image", "--qemu-run"),
+             (["--mxt-sim", "{w}/sim"], "--mxt-sim", "--mxt-controller"),
+             (["--mxt-controller", "{w}/ctl"], "--mxt-controller", "--mxt-sim")],
+        # a report folder that cannot be made: one error line before any run
+        ok=[(["--period-us", "1000", "--cycles", "010", "--cpu", "-1", "--no-cyclictest", "--out", "/proc/lieact-none/out"],
+             3, "cannot create /proc/lieact-none/out")]),
+    "lieact_bridge": dict(
+        options=["--link", "--domain", "--secure", "--status-csv", "--seconds", "--heartbeat-ms", "--key", "--insecure-v1"],
+        defaults={"--domain": "0", "--seconds": "0", "--heartbeat-ms": "100"}, statuses=[],
+        base=["--link", "unix:{w}/none.sock"],
+        values=["--link", "--domain", "--secure", "--status-csv", "--seconds", "--heartbeat-ms", "--key"],
+        bad=[(["--insecure-v1", "--domain", "233"], "--domain", "233"), (["--insecure-v1", "--domain", "d1"], "--domain", "d1"),
+             (["--insecure-v1", "--seconds", "soon"], "--seconds", "soon"),
+             (["--insecure-v1", "--heartbeat-ms", "-1"], "--heartbeat-ms", "-1"),
+             (["--insecure-v1", "--heartbeat-ms", "60001"], "--heartbeat-ms", "60001"),
+             (["--insecure-v1", "--secure", "{w}/sec"], "--secure", "2 values"),
+             # the board link's wire version: exactly one of --key and --insecure-v1
+             (["--domain", "1"], "--key", "--insecure-v1"),
+             (["--insecure-v1", "--key", "{w}/k"], "--key", "--insecure-v1")],
+        # a unix socket nobody listens on: one error line
+        ok=[(["--insecure-v1", "--seconds", "1", "--secure", "{w}/sec", "bridge"], 3, "connect unix:"),
+            (["--insecure-v1", "--heartbeat-ms", "0"], 3, "connect unix:")]),  # 0: no heartbeats
+    "lieact_stream": dict(
+        options=["--link", "--scenario", "--rate", "--csv", "--print", "--sync", "--linger-ms", "--seed", "--heartbeat-ms",
+                 "--key", "--insecure-v1", "--attack", "--list"],
+        defaults={"--scenario": "all", "--rate": "100", "--sync": "8", "--linger-ms": "300", "--seed": "20261213",
+                  "--heartbeat-ms": "100"},
+        statuses=[], base=["--link", "unix:{w}/none.sock"],
+        values=["--link", "--scenario", "--rate", "--csv", "--sync", "--linger-ms", "--seed", "--heartbeat-ms", "--key"],
+        bad=[(["--insecure-v1", "--rate", "0"], "--rate", "0"), (["--insecure-v1", "--rate", "fast"], "--rate", "fast"),
+             (["--insecure-v1", "--sync", "2.5"], "--sync", "2.5"), (["--insecure-v1", "--sync", "1001"], "--sync", "1001"),
+             (["--insecure-v1", "--linger-ms", "-1"], "--linger-ms", "-1"), (["--insecure-v1", "--seed", "-3"], "--seed", "-3"),
+             (["--insecure-v1", "--heartbeat-ms", "1e7"], "--heartbeat-ms", "1e7"),
+             # the link's wire version: exactly one of --key and --insecure-v1; --attack only on v2
+             (["--sync", "1"], "--key", "--insecure-v1"), (["--insecure-v1", "--key", "{w}/k"], "--key", "--insecure-v1"),
+             (["--insecure-v1", "--attack"], "--attack", "--key")],
+        ok=[(["--list"], 0, "workspace"), (["--insecure-v1", "--sync", "0", "--seed", "07"], 1, "connect unix:"),
+            (["--insecure-v1", "--scenario", "{w}/none.scn"], 3, "cannot open scenario file")]),
+    "lieact_dds_bench": dict(
+        options=["mode", "--domain", "--count", "--rate", "--timeout", "--best-effort", "--waitset", "--poll", "--spin",
+                 "--secure"],
+        defaults={"--domain": "0", "--count": "1000", "--rate": "1000", "--timeout": "5"}, statuses=[4],
+        base=["sub"], values=["--domain", "--count", "--rate", "--timeout", "--secure"],
+        bare=[([], "mode"), (["--domain", "1"], "mode")],  # the mode is required
+        bad=[(["ping-pong"], "mode", "ping-pong"), (["--domain", "233"], "--domain", "233"),
+             (["--count", "0"], "--count", "0"), (["--count", "1k"], "--count", "1k"), (["--rate", "0"], "--rate", "0"),
+             (["--timeout", "never"], "--timeout", "never"), (["--poll", "--waitset"], "--poll", "--waitset"),
+             (["--secure", "{w}/sec"], "--secure", "2 values")],
+        # the XML needs no DDS; a reader alone in domain 232 (no test's domain) loses its one sample
+        ok=[(["xml", "--secure", "{w}/sec", "bench"], 0, "<CycloneDDS>"),
+            (["sub", "--domain", "232", "--count", "1", "--timeout", "0.2"], 1, "received 0 of 1")]),
 }
 
 def one_line(err):
@@ -122,6 +188,8 @@ def cases_of(name, path, work):
         out.append((args + [o], usage(o)))
     if not s["values"]:  # positional tools: a missing required argument
         out.append(([], usage(s["options"][0])))
+    for args in s.get("bare", []):  # command lines run as they are (without the base)
+        out.append((sub(args[0]), usage(*args[1:])))
     # bad numbers and words
     for args, opt, text in s["bad"]:
         a = sub(args)
