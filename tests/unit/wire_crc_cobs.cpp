@@ -68,6 +68,33 @@ LIEACT_TEST(crc32c_rfc3720_vectors) {
   LIEACT_CHECK(crc32c(b, 32) == 0x113FDB5Cu);
 }
 
+// The 64-byte table of a size-bound image (LIEACT_WIRE_CRC32C_NIBBLE): the catalogue's check
+// value and residue, an RFC 3720 vector, and the byte table's register on seeded random
+// buffers of 0-300 bytes fed in random chunks.
+LIEACT_TEST(crc32c_nibble_table_agrees) {
+  const std::uint8_t check[9] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+  LIEACT_CHECK(crc32c_finish(crc32c_update_nibble(kCrc32cInit, check, 9)) == 0xE3069283u);
+  std::uint8_t with_crc[13];
+  std::memcpy(with_crc, check, 9);
+  const std::uint32_t c = crc32c(check, 9);
+  for (int i = 0; i < 4; ++i) with_crc[9 + i] = static_cast<std::uint8_t>(c >> (8 * i));
+  LIEACT_CHECK(crc32c_update_nibble(kCrc32cInit, with_crc, 13) == 0xB798B438u);
+  std::uint8_t b[300];
+  std::memset(b, 0xFF, 32);
+  LIEACT_CHECK(crc32c_finish(crc32c_update_nibble(kCrc32cInit, b, 32)) == 0x62A8AB43u);
+  Rng rng = rng_for(302);
+  bool ok = true;
+  for (int k = 0; k < cases(500, 50); ++k) {
+    const std::size_t n = rng.below(301);
+    for (std::size_t i = 0; i < n; ++i) b[i] = static_cast<std::uint8_t>(rng.below(256));
+    const std::size_t cut = n == 0 ? 0 : rng.below(static_cast<std::uint32_t>(n));
+    const std::uint32_t reg0 = static_cast<std::uint32_t>(rng.next_u64());
+    const std::uint32_t nib = crc32c_update_nibble(crc32c_update_nibble(reg0, b, cut), b + cut, n - cut);
+    ok = ok && nib == crc32c_update(reg0, b, n);
+  }
+  LIEACT_CHECK(ok);
+}
+
 LIEACT_TEST(cobs_known_vectors_short) {
   const std::uint8_t e0[] = {0x01};
   LIEACT_CHECK(cobs_vector(nullptr, 0, e0, 1));
