@@ -49,17 +49,24 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
   # flash and RAM against the budget (docs/mxt.md, "Production image"). Only the task's
   # configuration comes from controller_node.hpp, whose includes name the simulator's headers.
   # lieact_controller_mxt_test: the HIL image (self-fed circle, limit monitor).
-  if(TARGET lieact_lwip)
+  if(TARGET lieact_lwip AND TARGET lieact_mbedcrypto_small)
     add_executable(lieact_controller_mxt controller_mps2_mxt.cpp)
-    target_compile_definitions(lieact_controller_mxt PRIVATE NDEBUG LIEACT_NO_EXTERN_TEMPLATES)
-    target_compile_options(lieact_controller_mxt PRIVATE -Os)
+    target_compile_definitions(lieact_controller_mxt PRIVATE NDEBUG LIEACT_NO_EXTERN_TEMPLATES LIEACT_WIRE_CRC32C_NIBBLE)
+    # For size: -Os, link-time optimisation over the image and lwIP (one copy of each inlined
+    # helper, unused paths dropped across files), no errno from the maths (sqrtf is the FPU's
+    # instruction), newlib-nano (small string functions and reentrancy block).
+    target_compile_options(lieact_controller_mxt PRIVATE -Os -flto -fno-math-errno)
+    target_link_options(lieact_controller_mxt PRIVATE -Os -flto -fno-math-errno --specs=nano.specs)
     target_include_directories(lieact_controller_mxt PRIVATE $<TARGET_PROPERTY:lieact_hal_sim,INTERFACE_INCLUDE_DIRECTORIES>)
     target_link_libraries(lieact_controller_mxt PRIVATE lieact::core lieact::hal lieact::hal_mxt lieact::lwip_mxt
-      lieact_strict_warnings)
+      lieact::mbedcrypto_small lieact_strict_warnings)
+    if(LIEACT_WIRE_KEY_FILE)
+      lieact_wire_key(lieact_controller_mxt ${LIEACT_WIRE_KEY_FILE})
+    endif()
     lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an386-mxt.ld)
     add_custom_command(TARGET lieact_controller_mxt POST_BUILD
       COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE} -DIMAGE=$<TARGET_FILE:lieact_controller_mxt>
-              -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=4592 -DSTACK_MEASURED_BY=hil_m4f_mxt_production -P ${CMAKE_CURRENT_SOURCE_DIR}/check_production_image.cmake
+              -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=4204 -DSTACK_MEASURED_BY=hil_m4f_mxt_production -P ${CMAKE_CURRENT_SOURCE_DIR}/check_production_image.cmake
       VERBATIM)
     add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
     target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)

@@ -1,16 +1,20 @@
 // The production controller of the MPS2 AN386 board (Cortex-M4F): the control task driving a
 // robot controller over Ethernet (LAN9118 + lwIP + the MXT backend), fed with features and
-// commands by wire frames on UART0 (a host's lieact_stream or lieact_bridge), publishing its
-// status there every second cycle. No simulator and no test scenario inside: the build checks
+// commands by wire v2 frames on UART0 (authenticated, replay-proof: a host's lieact_stream or
+// lieact_bridge with the same key), publishing its status there every second cycle. No simulator and no test scenario inside: the build checks
 // that no hal::Sim* symbol is linked, and links it into the memory budget of
 // linker/memory/mps2-an386-mxt.ld (64 KiB flash, 16 KiB RAM with the stack; docs/mxt.md,
 // "Production image"). Arguments on the semihosting command line: ip=, mask=, robot=
 // (mxt_board.hpp), cycles=<n> (0 = run until reset, the default), period_us=<p> (7110),
 // deadman_ms=<t> (command-link deadman, default 500), overrun_stop=<n> (consecutive overruns
-// before the late-cycle stop, default 3; the HIL under QEMU raises it, docs/hil.md). Prints the task's state and the MXT,
-// network and stack counters at the end; exit 0 unless the task ended in a fault.
+// before the late-cycle stop, default 3; the HIL under QEMU raises it, docs/hil.md); the wire
+// v2 words of the M4F controller image (wire_v2_mps2.hpp): key=<file> boot=<file> (or a
+// build-time key, -DLIEACT_WIRE_KEY_FILE), insecure-v1 for the unauthenticated v1 link asked for
+// by name; neither: exit 64. Prints the task's state and the MXT, network, wire and stack
+// counters at the end; exit 0 unless the task ended in a fault.
 #include "controller_node.hpp"  // controller_config(): the same task configuration as the HIL images
 #include "mxt_board.hpp"
+#include "wire_v2_mps2.hpp"
 
 #include <lieact/board/apb_timer_clock.hpp>
 #include <lieact/board/cmsdk_uart.hpp>
@@ -83,13 +87,15 @@ Nic g_nic;
 mb::Lan9118Device<Nic> g_dev(g_nic);
 lieact::hal::lwip::BasicStack<256> g_stack;
 Socket g_sock(g_stack);
+lieact::app::WireV2Mps2 g_v2;
 alignas(Controller) unsigned char g_storage[sizeof(Controller)];
 
 /// Builds the controller in its storage. Out of line: the configuration's temporaries (the
 /// task's configuration, the robot model, about 2 KiB) live in this frame only, not in main's
 /// for the whole run under the deepest cycle.
-[[gnu::noinline]] Controller* make_controller(const lieact::app::NodeOptions& opt, const lieact::hal::Endpoint& robot) noexcept {
-  return new (g_storage) Controller(g_clock, g_sock, g_uart, opt, robot);
+[[gnu::noinline]] Controller* make_controller(const lieact::app::NodeOptions& opt, const lieact::hal::Endpoint& robot,
+                                              lieact::hal::SerialPort& port) noexcept {
+  return new (g_storage) Controller(g_clock, g_sock, port, opt, robot);
 }
 
 [[gnu::noinline]] void report(const Controller& c) noexcept {
@@ -117,21 +123,34 @@ alignas(Controller) unsigned char g_storage[sizeof(Controller)];
   mb::kv("exec_ns_max", static_cast<std::uint64_t>(c.loop.execution().max()));
   mb::kv("jitter_ns_max", static_cast<std::uint64_t>(c.loop.jitter().max()));
   mb::print_counters(c.arm, g_stack, g_nic);
+  g_v2.report();
 }
 
-}  // namespace
-
-int main() {
-  mb::paint_stack();
-  char cmd[160];
-  if (lieact_board_cmdline(cmd, sizeof cmd) < 0) cmd[0] = '\0';
+/// What main needs after the start: the options, the robot's address, the link's port (the
+/// UART or the wire v2 session over it), the cycle count.
+struct Booted {
   lieact::app::NodeOptions opt;
-  opt.period_ns = static_cast<lieact::TimeNs>(board::cmdline_u32(cmd, "period_us=", 7110u)) * 1000;
-  const std::uint32_t cycles = board::cmdline_u32(cmd, "cycles=", 0u);
-  opt.link_bytes_per_cycle = 2 * Uart::rx_capacity();  // the whole ring
-  opt.command_timeout_ns = static_cast<lieact::TimeNs>(board::cmdline_u32(cmd, "deadman_ms=", 500u)) * 1'000'000;
-  opt.overrun_stop_count = board::cmdline_u32(cmd, "overrun_stop=", 3u);
+  lieact::hal::Endpoint robot;
+  lieact::hal::SerialPort* port;
+  std::uint32_t cycles;
+};
+
+/// Reads the command line, starts the clock, UART, Ethernet and the wire link. Out of line, as
+/// make_controller and run: the command line and the key's text live in this frame (and the
+/// link setup's) only, the construction's temporaries in make_controller's, so the stack's
+/// deepest use is the deepest of the three paths, not their sum (LTO would inline them into
+/// main's frame).
+[[gnu::noinline]] Booted boot() noexcept {
+  char cmd[320];  // the words below and two key / boot counter paths
+  if (lieact_board_cmdline(cmd, sizeof cmd) < 0) cmd[0] = '\0';
+  Booted b{};
+  b.opt.period_ns = static_cast<lieact::TimeNs>(board::cmdline_u32(cmd, "period_us=", 7110u)) * 1000;
+  b.cycles = board::cmdline_u32(cmd, "cycles=", 0u);
+  b.opt.link_bytes_per_cycle = 2 * Uart::rx_capacity();  // the whole ring
+  b.opt.command_timeout_ns = static_cast<lieact::TimeNs>(board::cmdline_u32(cmd, "deadman_ms=", 500u)) * 1'000'000;
+  b.opt.overrun_stop_count = board::cmdline_u32(cmd, "overrun_stop=", 3u);
   const mb::NetSettings net = mb::net_settings(cmd);
+  b.robot = net.robot;
   if (g_wakeup.start() != HalStatus::Ok || g_clock.start() != HalStatus::Ok || g_uart.start(921600) != HalStatus::Ok) {
     board::write("controller: clock or UART did not start\n");
     lieact_board_exit(2);
@@ -140,31 +159,50 @@ int main() {
     board::write("controller: Ethernet (LAN9118) did not start\n");
     lieact_board_exit(2);
   }
-  Controller* const c = make_controller(opt, net.robot);
+  b.port = &g_uart;
+  // A v2 read consumes the whole ring's worth of raw bytes per poll, as the v1 link does.
+  const int v2_rc = g_v2.setup(cmd, b.port, b.opt.link_bytes_per_cycle);
+  if (v2_rc != 0) lieact_board_exit(v2_rc);
+  return b;
+}
+
+/// The run: ARP and ping for a moment, the robot session, the cycles, the end and the report.
+[[gnu::noinline, noreturn]] void run(Controller& c, std::uint32_t cycles) noexcept {
   // Answer ARP and ping for a moment before the robot session starts.
   const lieact::TimeNs warm = g_clock.now() + 300'000'000;
   while (g_clock.now() < warm) {
     g_stack.poll();
     static_cast<void>(g_wakeup.wait_until(g_clock.now() + 1'000'000));
   }
-  if (!c->made.ok() || c->loop.start() != HalStatus::Ok) {
+  if (!c.made.ok() || c.loop.start() != HalStatus::Ok) {
     board::write("controller: configuration refused or robot controller not reachable\n");
     lieact_board_exit(3);
   }
   board::write("controller: ready (MXT over Ethernet)\n");
   std::uint32_t phase = 0;
   for (std::uint32_t i = 0; cycles == 0 || i < cycles; ++i) {
-    c->link.poll();
-    const lieact::control::CycleOutput<Scalar, kJoints>& out = c->loop.run_cycle();
+    c.link.poll();
+    const lieact::control::CycleOutput<Scalar, kJoints>& out = c.loop.run_cycle();
     if (++phase >= 2) {  // the emulated UART's throughput (controller_node.hpp, status_every)
       phase = 0;
-      static_cast<void>(c->link.publish(out.status));
+      static_cast<void>(c.link.publish(out.status));
     }
     g_stack.poll();  // ARP and ping between the cycles too
-    static_cast<void>(c->loop.wait_next());
+    static_cast<void>(c.loop.wait_next());
   }
-  c->loop.stop();
+  c.loop.stop();
   for (int k = 0; k < 5; ++k) g_stack.poll();  // the end command goes out
-  report(*c);
-  lieact_board_exit(c->made.task.state() == lieact::control::State::Fault ? 1 : 0);
+  report(c);
+  lieact_board_exit(c.made.task.state() == lieact::control::State::Fault ? 1 : 0);
+}
+
+}  // namespace
+
+int main() {
+  mb::paint_stack();
+  const Booted b = boot();
+  Controller* const c = make_controller(b.opt, b.robot, *b.port);
+  // A new v2 session restarts the task's sequence check (the host's counter starts again).
+  g_v2.on_new_session([](void* t) { static_cast<Task*>(t)->restart_sequence(); }, &c->made.task);
+  run(*c, b.cycles);
 }

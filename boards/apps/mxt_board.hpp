@@ -21,7 +21,7 @@ namespace board = lieact::board;
 
 /// "a.b.c.d" after `word` (host byte order), optionally ":port"; fallback when absent or bad.
 inline std::uint32_t ipv4_arg(const char* cmd, const char* word, std::uint32_t fallback, std::uint16_t* port = nullptr) {
-  const char* p = std::strstr(cmd, word);
+  const char* p = board::find_text(cmd, word);
   if (p == nullptr) return fallback;
   p += std::strlen(word);
   std::uint32_t a = 0;

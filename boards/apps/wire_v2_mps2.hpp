@@ -37,7 +37,7 @@ namespace lieact::app {
 /// false when the word is absent, empty or does not fit.
 inline bool cmdline_text(const char* cmd, const char* word, char* out, std::size_t cap) noexcept {
   const std::size_t wn = std::strlen(word);
-  for (const char* p = cmd; (p = std::strstr(p, word)) != nullptr; p += wn) {
+  for (const char* p = cmd; (p = board::find_text(p, word)) != nullptr; p += wn) {
     if (p != cmd && p[-1] != ' ') continue;
     p += wn;
     std::size_t n = 0;
@@ -53,7 +53,7 @@ inline bool cmdline_text(const char* cmd, const char* word, char* out, std::size
 /// True when `word` stands alone in the command line.
 inline bool cmdline_flag(const char* cmd, const char* word) noexcept {
   const std::size_t wn = std::strlen(word);
-  for (const char* p = cmd; (p = std::strstr(p, word)) != nullptr; p += wn)
+  for (const char* p = cmd; (p = board::find_text(p, word)) != nullptr; p += wn)
     if ((p == cmd || p[-1] == ' ') && (p[wn] == '\0' || p[wn] == ' ')) return true;
   return false;
 }

@@ -68,13 +68,20 @@ else()
     message(STATUS "lieact: mbedtls sources not in ${LIEACT_MBEDTLS_SOURCE_DIR} (host/tools/fetch-sources.sh); wire v2 session skipped")
     return()
   endif()
-  add_library(lieact_mbedcrypto STATIC EXCLUDE_FROM_ALL
-    ${LIEACT_MBEDTLS_SOURCE_DIR}/library/sha256.c
-    ${LIEACT_MBEDTLS_SOURCE_DIR}/library/platform.c
-    ${LIEACT_MBEDTLS_SOURCE_DIR}/library/platform_util.c)
-  target_include_directories(lieact_mbedcrypto SYSTEM PUBLIC
-    ${LIEACT_MBEDTLS_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(lieact_mbedcrypto PUBLIC MBEDTLS_CONFIG_FILE="lieact_mbedtls_config.h")
-  target_compile_options(lieact_mbedcrypto PRIVATE -Wall -Wextra ${LIEACT_WERROR_FLAG})
+  # lieact::mbedcrypto_small: the same modules for the size-bound production MXT image: the
+  # rolled SHA-256 loop, -Os, link-time optimised with the image.
+  foreach(_v mbedcrypto mbedcrypto_small)
+    add_library(lieact_${_v} STATIC EXCLUDE_FROM_ALL
+      ${LIEACT_MBEDTLS_SOURCE_DIR}/library/sha256.c
+      ${LIEACT_MBEDTLS_SOURCE_DIR}/library/platform.c
+      ${LIEACT_MBEDTLS_SOURCE_DIR}/library/platform_util.c)
+    target_include_directories(lieact_${_v} SYSTEM PUBLIC
+      ${LIEACT_MBEDTLS_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(lieact_${_v} PUBLIC MBEDTLS_CONFIG_FILE="lieact_mbedtls_config.h")
+    target_compile_options(lieact_${_v} PRIVATE -Wall -Wextra ${LIEACT_WERROR_FLAG})
+  endforeach()
+  target_compile_definitions(lieact_mbedcrypto_small PRIVATE LIEACT_MBEDTLS_SHA256_SMALLER)
+  target_compile_options(lieact_mbedcrypto_small PRIVATE -Os -flto -ffat-lto-objects)
+  add_library(lieact::mbedcrypto_small ALIAS lieact_mbedcrypto_small)
 endif()
 add_library(lieact::mbedcrypto ALIAS lieact_mbedcrypto)

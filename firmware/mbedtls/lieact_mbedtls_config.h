@@ -7,8 +7,12 @@
 #define LIEACT_MBEDTLS_CONFIG_H
 
 #define MBEDTLS_SHA256_C
-/* MBEDTLS_SHA256_SMALLER (rolled loop) would save 1.5 KB of flash (1.6 KB instead of 3.1 KB)
- * for about 25 % more instructions per frame (docs/wire.md): not set. */
+/* MBEDTLS_SHA256_SMALLER (rolled loop) saves 1.5 KB of flash (1.6 KB instead of 3.1 KB) for
+ * about 25 % more instructions per frame (docs/wire.md): set only in lieact::mbedcrypto_small,
+ * the size-bound production MXT image's build (docs/mxt.md, "Production image"). */
+#if defined(LIEACT_MBEDTLS_SHA256_SMALLER)
+#define MBEDTLS_SHA256_SMALLER
+#endif
 
 #define MBEDTLS_PLATFORM_C
 #define MBEDTLS_PLATFORM_MEMORY

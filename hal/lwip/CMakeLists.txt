@@ -35,4 +35,5 @@ foreach(_v lwip lwip_mxt)
   target_link_libraries(lieact_${_v} PUBLIC lieact::hal)
 endforeach()
 target_compile_definitions(lieact_lwip_mxt PUBLIC LIEACT_LWIP_PROFILE_MXT)
-target_compile_options(lieact_lwip_mxt PRIVATE -Os)
+# Link-time optimised with the image (fat objects: the archive's index stays the plain one).
+target_compile_options(lieact_lwip_mxt PRIVATE -Os -flto -ffat-lto-objects)

@@ -202,12 +202,13 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller_mxt_test
       "Directory of the host preset's tools (lieact_hil drives the board image)")
   set(_m4f_mxt ${CMAKE_CURRENT_SOURCE_DIR}/run-mxt-m4f.sh ${LIEACT_HOST_TOOLS_DIR}/lieact_mxt_sim ${LIEACT_QEMU_RUN})
   set(_m4f_env "LIEACT_MXT_M4F_ARGS=overrun_stop=1000000")
-  # The production image (no simulator inside): lieact_stream's scenario on UART0, about 12 s.
+  # The production image (no simulator inside): lieact_stream's scenario on UART0 over wire v2
+  # under hil_key_m4f's key (the image's own boot counter beside it), about 12 s.
   add_test(NAME hil_m4f_mxt_production
     COMMAND ${_m4f_mxt} $<TARGET_FILE:lieact_controller_mxt> ${CMAKE_BINARY_DIR}/reports/hil-m4f-mxt-production 1100 stream)
   set_tests_properties(hil_m4f_mxt_production PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
-                       PASS_REGULAR_EXPRESSION "run-mxt-m4f: PASS"
-                       ENVIRONMENT "${_m4f_env};LIEACT_MXT_STREAM=${LIEACT_HOST_TOOLS_DIR}/lieact_stream")
+                       PASS_REGULAR_EXPRESSION "run-mxt-m4f: PASS" FIXTURES_REQUIRED hil_key_m4f
+                       ENVIRONMENT "${_m4f_env};LIEACT_MXT_STREAM=${LIEACT_HOST_TOOLS_DIR}/lieact_stream;LIEACT_MXT_KEY=${_m4f_key}")
   # The HIL image (self-fed circle, limit monitor): the run, then the fault runs of the Linux
   # controller (tests/hil/CMakeLists.txt above), 500 cycles (3.6 s) each, about 7 s of wall
   # time per run with QEMU's start and the ping: name, expected end, simulator fault options.

@@ -16,7 +16,10 @@
 # the link declared lost; its log ends early, so neither the end command nor every datagram
 # is in it), "refused" (drive fault with the controller's error code 0x0002xxxx), "stream"
 # (the production image lieact_controller_mxt: LIEACT_MXT_STREAM names lieact_stream, which plays tests/hil/data/mxt-m4f-production.scn (moving, jumping and
-# reversing targets, rejected input, stop, reset) into the board's UART0 over a unix socket:
+# reversing targets, rejected input, stop, reset) into the board's UART0 over a unix socket,
+# over wire v2 under the key file LIEACT_MXT_KEY (the image gets key= and boot=<key>.boot, the
+# boot counter the other M4F image under that key uses: one key, one counter, so no two boots
+# share a nonce; without LIEACT_MXT_KEY both sides run the unauthenticated v1, asked for by name):
 # the stream completes, the task accepted the commands, rejected the bad input and ends in the
 # deadman's protective stop once the stream is over, no lost link; the simulator saw the arm move, refused no move and logged
 # no step beyond the per-cycle limit nor a command outside the joint range: its checks stand
@@ -64,16 +67,22 @@ sim_pid=$!
 sleep 0.2
 kill -0 "$sim_pid" 2>/dev/null || { cat "$dir/m4f-sim.txt"; fail "the simulator did not start"; }
 uart=()
+link_args=()
 if [ "$expect" = stream ]; then
   rm -f "$dir/uart.sock"
-  "${LIEACT_MXT_STREAM:?LIEACT_MXT_STREAM: the lieact_stream binary}" --link "unix-listen:$dir/uart.sock" --insecure-v1 \
+  if [ -n "${LIEACT_MXT_KEY:-}" ]; then
+    link=(--key "$LIEACT_MXT_KEY"); link_args=("key=$LIEACT_MXT_KEY" "boot=$LIEACT_MXT_KEY.boot")
+  else
+    link=(--insecure-v1); link_args=(insecure-v1)
+  fi
+  "${LIEACT_MXT_STREAM:?LIEACT_MXT_STREAM: the lieact_stream binary}" --link "unix-listen:$dir/uart.sock" "${link[@]}" \
     --scenario "$(dirname "$0")/data/mxt-m4f-production.scn" --sync 4 > "$dir/m4f-stream.txt" 2>&1 &
   stream_pid=$!
   for i in $(seq 50); do [ -S "$dir/uart.sock" ] && break; sleep 0.05; done
   uart=(LIEACT_QEMU_UART="unix:$dir/uart.sock")
 fi
 env "${uart[@]}" LIEACT_QEMU_NIC="tap,ifname=tap0,script=no,downscript=no,model=lan9118" LIEACT_QEMU_TIMEOUT=120 \
-  ip netns exec "$ns" "$run" mps2-an386 "$image" "cycles=$cycles" ip=10.0.0.2 robot=10.0.0.1:10000 ${LIEACT_MXT_M4F_ARGS:-} \
+  ip netns exec "$ns" "$run" mps2-an386 "$image" "cycles=$cycles" ip=10.0.0.2 robot=10.0.0.1:10000 ${LIEACT_MXT_M4F_ARGS:-} "${link_args[@]}" \
   > "$dir/m4f-controller.txt" 2>&1 &
 qemu_pid=$!
 sleep 1.0
@@ -116,6 +125,10 @@ killed)
   ;;
 stream)
   [ $stream_rc -eq 0 ] || fail "lieact_stream exited $stream_rc"
+  if [ -n "${LIEACT_MXT_KEY:-}" ]; then
+    grep -q "^controller: wire v2, key id " "$c" || fail "the image did not run wire v2"
+    [ "$(grep -m1 '^v2_sessions: ' "$c" | awk '{print $2}')" -ge 1 ] || fail "no wire v2 session"
+  fi
   state=$(grep -m1 '^controller: state ' "$c")
   # The defined end: the command-link deadman's stop (500 ms after the stream's last frame at
   # 6.5 s; the run lasts about 7.8 s of controller time).

@@ -27,10 +27,21 @@ inline void write(const char* text) {
   lieact_board_write(text, n);
 }
 
+/// The first occurrence of `word` in `text`, or nullptr: std::strstr without newlib's two-way
+/// search (1 KiB of flash in a size-bound image; command lines are a few hundred bytes).
+inline const char* find_text(const char* text, const char* word) noexcept {
+  for (;; ++text) {
+    std::size_t i = 0;
+    while (word[i] != '\0' && text[i] == word[i]) ++i;
+    if (word[i] == '\0') return text;
+    if (*text == '\0') return nullptr;
+  }
+}
+
 /// The decimal number right after `word` in a command line (`cycles=2000` for word
 /// "cycles="), or `fallback` when the word is absent or no digit follows it.
 inline std::uint32_t cmdline_u32(const char* cmd, const char* word, std::uint32_t fallback) {
-  const char* p = std::strstr(cmd, word);
+  const char* p = find_text(cmd, word);
   if (p == nullptr) return fallback;
   p += std::strlen(word);
   std::uint32_t v = 0;
