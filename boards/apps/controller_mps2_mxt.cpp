@@ -141,7 +141,7 @@ struct Booted {
 /// deepest use is the deepest of the three paths, not their sum (LTO would inline them into
 /// main's frame).
 [[gnu::noinline]] Booted boot() noexcept {
-  char cmd[320];  // the words below and two key / boot counter paths
+  char cmd[512];  // the words below and two key / boot counter paths (as the M4F controller image)
   if (lieact_board_cmdline(cmd, sizeof cmd) < 0) cmd[0] = '\0';
   Booted b{};
   b.opt.period_ns = static_cast<lieact::TimeNs>(board::cmdline_u32(cmd, "period_us=", 7110u)) * 1000;

@@ -4,10 +4,11 @@
  * image"). The issue's goal is 64 KiB of flash and 16 KiB of RAM with the stack; the image with
  * wire v2 is 88.7 KB / 23.5 KB today (the control task's code and state: docs/mxt.md), so the
  * budget here is the goal not yet reached: 96 KiB and 24 KiB.
- * The stack: the deepest use measured on this image, 4 204 B (stack_high_water_bytes of the
- * HIL run hil_m4f_mxt_production, wire v2: the key read, the handshake and the whole scenario
- * with stop, reset and rejected input; measured with a 14 KiB stack so nothing was clipped),
- * plus 916 B (22 %) for what the run did not reach: an exception entry on the deepest call
+ * The stack: the deepest use measured on this image, 4 228 B (the largest
+ * stack_high_water_bytes of three HIL runs hil_m4f_mxt_production, 4 204 - 4 228 B, wire v2:
+ * the key read, the handshake and the whole scenario with stop, reset and rejected input; the
+ * first measured with a 14 KiB stack so nothing was clipped), plus 892 B (21 %) for what the
+ * runs did not reach: an exception entry on the deepest call
  * (26 words with the FPU context), the LAN9118 / UART / SysTick handlers' frames (under 200 B),
  * the fault report's path (under 512 B). Deepest frames (-fstack-usage at the LTO link): the
  * controller's construction 2 144 B + the robot model's 1 288 B, the run loop 2 072 B + the MXT
@@ -17,5 +18,5 @@ MEMORY
   FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 96K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 24K
 }
-LIEACT_STACK_SIZE = 5120;  /* 4 204 B measured + 916 B */
+LIEACT_STACK_SIZE = 5120;  /* 4 228 B measured + 892 B */
 LIEACT_MEMORY_DEFINED = 1;
