@@ -186,9 +186,18 @@ def main():
     detail = os.environ.get("LIEACT_PROFILE_DETAIL", "") != ""
     child_count = collections.defaultdict(collections.Counter)
     memo = {}
+    # LIEACT_PROFILE_SKIP=<regex>: charge "self" to the innermost frame (of the logical call
+    # stack) not matching it, e.g. 'detail::|operator|_raw|mul_portable|div_portable|__' shows
+    # which source functions spend the arithmetic kernels' instructions.
+    skip = os.environ.get("LIEACT_PROFILE_SKIP", "")
+    skip_re = re.compile(skip) if skip else None
     for pc, st in zip(pcs, stacks):
         here = chains.get(pc, ["??"])
-        self_count[here[-1] if here else "??"] += 1
+        if skip_re is None:
+            self_count[here[-1] if here else "??"] += 1
+        else:
+            full = [fr for site in st for fr in chains.get(site, ["??"])] + here
+            self_count[next((fr for fr in reversed(full) if not skip_re.search(fr)), "??")] += 1
         key = (st, pc)
         hit = memo.get(key)
         if hit is None:

@@ -281,3 +281,35 @@ LIEACT_TEST(wide_fixed_div_128_64_matches_bitwise) {
   lieact::test::print_u64("div_128_64 != bitwise reference", bad);
   LIEACT_CHECK(bad == 0);
 }
+
+LIEACT_TEST(wide_fixed_isqrt_128_matches_bitwise) {
+  // the Newton-step square root against the bitwise reference: radicands with random
+  // magnitudes below 2^126, perfect squares and their neighbours (where floor and the
+  // rounding change), and the normalisation edges (top word just above / below 2^64)
+  using namespace lieact::detail::wide;
+  auto rng = lieact::test::rng_for(507);
+  const std::uint32_t n = count(200000, 3000);
+  std::uint32_t bad = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    U128 x{(rng.next_u64() >> 2) >> rng.below(64), rng.next_u64() >> rng.below(64)};
+    const std::uint32_t kind = static_cast<std::uint32_t>(rng.below(4));
+    if (kind == 1) {  // r^2 + e, r^2 - e, (r + 1/2)^2 neighbours
+      const std::uint64_t r = (rng.next_u64() >> 1) >> rng.below(63);
+      const U128 sq = mul_u64(r, r);
+      const std::uint64_t e = rng.below(3);
+      x = (rng.next_u64() & 1u) != 0 ? add(sq, U128{0, e + (rng.below(2) != 0 ? r : 0)}) : sq;
+      if (!less(x, U128{std::uint64_t{1} << 62, 0})) x = shr(x, 2);
+    } else if (kind == 2) {  // top word 0, 1, or a single high bit
+      x.hi = rng.below(3);
+    }
+    if (isqrt_128_round(x) != isqrt_128_round_bitwise(x)) ++bad;
+  }
+  const U128 edges[] = {{0, 0}, {0, 1}, {0, ~std::uint64_t{0}}, {1, 0}, {1, ~std::uint64_t{0}},
+                        {(std::uint64_t{1} << 62) - 1, ~std::uint64_t{0}}, {std::uint64_t{1} << 60, 0},
+                        mul_u64((std::uint64_t{1} << 63) - 1, (std::uint64_t{1} << 63) - 1)};
+  for (const U128& e : edges) {
+    if (isqrt_128_round(e) != isqrt_128_round_bitwise(e)) ++bad;
+  }
+  lieact::test::print_u64("isqrt_128_round != bitwise reference", bad);
+  LIEACT_CHECK(bad == 0);
+}

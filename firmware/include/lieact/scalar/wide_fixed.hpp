@@ -1,6 +1,7 @@
 #pragma once
 #include <lieact/config.hpp>
 #include <lieact/scalar/fixed.hpp>
+#include <lieact/scalar/fixed_math.hpp>
 #include <lieact/scalar/traits.hpp>
 
 #include <Eigen/Core>
@@ -35,17 +36,19 @@ struct U128 {
   std::uint64_t lo;
 };
 
+/// a b as 128 bits from four 32x32->64 partial products, summed in the order that lets a
+/// 32-bit core keep every partial sum in 64 bits (each sum of a product and two 32-bit
+/// carries is < 2^64: UMULL / UMLAL on ARMv7-M, no carry flags across words).
 constexpr U128 mul_u64(std::uint64_t a, std::uint64_t b) noexcept {
-  const std::uint64_t a0 = a & 0xffffffffu;
-  const std::uint64_t a1 = a >> 32;
-  const std::uint64_t b0 = b & 0xffffffffu;
-  const std::uint64_t b1 = b >> 32;
-  const std::uint64_t p00 = a0 * b0;
-  const std::uint64_t p01 = a0 * b1;
-  const std::uint64_t p10 = a1 * b0;
-  const std::uint64_t p11 = a1 * b1;
-  const std::uint64_t mid = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
-  return {p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32), (mid << 32) | (p00 & 0xffffffffu)};
+  const auto a0 = static_cast<std::uint32_t>(a);
+  const auto a1 = static_cast<std::uint32_t>(a >> 32);
+  const auto b0 = static_cast<std::uint32_t>(b);
+  const auto b1 = static_cast<std::uint32_t>(b >> 32);
+  const std::uint64_t p00 = std::uint64_t{a0} * b0;
+  const std::uint64_t m1 = (p00 >> 32) + std::uint64_t{a0} * b1;                         // < 2^64
+  const std::uint64_t m2 = static_cast<std::uint32_t>(m1) + std::uint64_t{a1} * b0;      // < 2^64
+  const std::uint64_t hi = (m1 >> 32) + (m2 >> 32) + std::uint64_t{a1} * b1;            // < 2^64
+  return {hi, (m2 << 32) | static_cast<std::uint32_t>(p00)};
 }
 
 constexpr U128 add(U128 a, U128 b) noexcept {
@@ -90,37 +93,72 @@ constexpr U128 round_shift(U128 m, int s) noexcept {
   return q;
 }
 
+/// round(m / 2^S) to nearest, ties to even, then signed and saturated as saturate() does;
+/// S a constant, 0 < S < 64. The same value as saturate(neg, round_shift(m, S), fl) with
+/// 64-bit word operations only: the quotient's bits are the two words shifted by
+/// constants, the rounding reads the half bit and the bits below it (no 128-bit add,
+/// compare or variable shift).
+template <int S>
+constexpr std::int64_t round_shift_sat(bool neg, U128 m, std::uint8_t& fl) noexcept {
+  static_assert(S > 0 && S < 64);
+  if ((m.hi >> (S - 1)) != 0) [[unlikely]] return saturate(neg, round_shift(m, S), fl);  // q >= 2^63
+  const std::uint64_t q = (m.hi << (64 - S)) | (m.lo >> S);  // < 2^63
+  constexpr std::uint64_t kHalf = std::uint64_t{1} << (S - 1);
+  const bool up = (m.lo & kHalf) != 0 && ((m.lo & (kHalf - 1)) != 0 || (q & 1u) != 0);
+  const std::uint64_t r = q + (up ? 1u : 0u);  // <= 2^63
+  if (!neg && r > kMagMax) [[unlikely]] {
+    fl = static_cast<std::uint8_t>(fl | FixedStatus::kOverflow);
+    return static_cast<std::int64_t>(kMagMax);
+  }
+  return neg ? static_cast<std::int64_t>(0u - r) : static_cast<std::int64_t>(r);
+}
+
+/// One base-2^32 digit of Knuth's algorithm D for a normalised 2-digit divisor v = v1:v0
+/// (v1 >= 2^31): q = floor((top 2^32 + next) / v) for top < v, and the remainder
+/// top 2^32 + next - q v (< v). The estimate floor(top / v1) comes from the 64/32 division
+/// on the 32-bit divide (udivrem64_32; when top's high word equals v1 it is 2^32 - 1) and is
+/// corrected at most twice against the full divisor; with a 2-digit divisor that test is
+/// exact, so no add-back step is needed.
+constexpr std::uint64_t div_digit(std::uint64_t top, std::uint32_t next, std::uint64_t v, std::uint32_t& q) noexcept {
+  constexpr std::uint64_t kB = std::uint64_t{1} << 32;
+  const auto v1 = static_cast<std::uint32_t>(v >> 32);
+  const auto v0 = static_cast<std::uint32_t>(v);
+  std::uint64_t qh = 0;
+  std::uint64_t rh = 0;
+  if (static_cast<std::uint32_t>(top >> 32) >= v1) {  // = v1: the estimate saturates at 2^32 - 1
+    qh = kB - 1;
+    rh = top - qh * v1;  // = low word of top + v1 (may be >= 2^32)
+  } else {
+    std::uint32_t r32 = 0;
+    qh = detail::fixed::udivrem64_32(top, v1, r32);
+    rh = r32;
+  }
+  for (int k = 0; k < 2; ++k) {
+    if (rh < kB && qh * v0 > ((rh << 32) | next)) {
+      --qh;
+      rh += v1;
+    }
+  }
+  q = static_cast<std::uint32_t>(qh);
+  return ((top << 32) | next) - qh * v;  // mod 2^64: the exact remainder is < v < 2^64
+}
+
 /// n / d for d != 0 with n.hi < d (quotient < 2^64), remainder out: schoolbook division
 /// with 32-bit digits (Knuth D): the divisor is normalised, each of the two quotient digits
-/// is estimated by a 64/32 division and corrected at most twice (bounded cost; the 64/32
-/// division is the compiler's, __aeabi_uldivmod on ARMv7-M, integer only).
+/// comes from div_digit (a 64/32 estimate on the 32-bit divide, at most two corrections), so
+/// the cost is bounded and no 64-bit library division runs. Divisors below 2^32 take the
+/// same route after normalisation (v0 = 0).
 constexpr std::uint64_t div_128_64(U128 n, std::uint64_t d, std::uint64_t& rem) noexcept {
-  constexpr std::uint64_t kB = std::uint64_t{1} << 32;
   const int s = __builtin_clzll(d);
   const std::uint64_t v = d << s;
-  const std::uint64_t vn1 = v >> 32;
-  const std::uint64_t vn0 = v & 0xffffffffu;
-  const std::uint64_t un32 = s == 0 ? n.hi : (n.hi << s) | (n.lo >> (64 - s));
+  const std::uint64_t un32 = s == 0 ? n.hi : (n.hi << s) | (n.lo >> (64 - s));  // < v
   const std::uint64_t un10 = n.lo << s;
-  const std::uint64_t un1 = un10 >> 32;
-  const std::uint64_t un0 = un10 & 0xffffffffu;
-  std::uint64_t q1 = un32 / vn1;
-  std::uint64_t rhat = un32 - q1 * vn1;
-  for (int k = 0; k < 2 && (q1 >= kB || q1 * vn0 > kB * rhat + un1); ++k) {
-    --q1;
-    rhat += vn1;
-    if (rhat >= kB) break;
-  }
-  const std::uint64_t un21 = un32 * kB + un1 - q1 * v;  // mod 2^64, exact (< v)
-  std::uint64_t q0 = un21 / vn1;
-  rhat = un21 - q0 * vn1;
-  for (int k = 0; k < 2 && (q0 >= kB || q0 * vn0 > kB * rhat + un0); ++k) {
-    --q0;
-    rhat += vn1;
-    if (rhat >= kB) break;
-  }
-  rem = (un21 * kB + un0 - q0 * v) >> s;
-  return q1 * kB + q0;
+  std::uint32_t q1 = 0;
+  std::uint32_t q0 = 0;
+  const std::uint64_t r1 = div_digit(un32, static_cast<std::uint32_t>(un10 >> 32), v, q1);
+  const std::uint64_t r0 = div_digit(r1, static_cast<std::uint32_t>(un10), v, q0);
+  rem = r0 >> s;
+  return (std::uint64_t{q1} << 32) | q0;
 }
 
 /// Reference: 64 restoring steps (tests compare div_128_64 with it).
@@ -142,9 +180,9 @@ constexpr std::uint64_t div_128_64_bitwise(U128 n, std::uint64_t d, std::uint64_
   return q;
 }
 
-/// round(sqrt(n)) for n < 2^126 (result < 2^63): the bitwise method from the highest power
-/// of 4 <= n, at most 64 steps (bounded; one step per 2 significant bits of n).
-constexpr std::uint64_t isqrt_128_round(U128 n) noexcept {
+/// round(sqrt(n)) for n < 2^126 (result < 2^63) by the bitwise method from the highest
+/// power of 4 <= n, at most 64 steps: the reference isqrt_128_round is tested against.
+constexpr std::uint64_t isqrt_128_round_bitwise(U128 n) noexcept {
   if (n.hi == 0 && n.lo == 0) return 0;
   const int msb = n.hi != 0 ? 127 - __builtin_clzll(n.hi) : 63 - __builtin_clzll(n.lo);
   U128 rem = n;
@@ -161,6 +199,43 @@ constexpr std::uint64_t isqrt_128_round(U128 n) noexcept {
   }
   // res = floor(sqrt(n)), rem = n - res^2; round up when rem > res ((res + 1/2)^2 = res^2 + res + 1/4).
   return res.lo + (less(res, rem) ? 1u : 0u);
+}
+
+/// round(sqrt(n)) for n < 2^126 (result < 2^63), bounded straight-line code (about 250
+/// instructions on ARMv7-M against about 2000 for the bitwise loop). n < 2^64 is the 64-bit
+/// root (isqrt64). Otherwise n is shifted by an even 2k to m in [2^124, 2^126); y =
+/// floor(sqrt(m >> 64)) (isqrt64, in [2^30, 2^31)) gives the over-estimate x = (y + 1) 2^32
+/// of sqrt(m) with x - sqrt(m) <= 2^32, and one integer Newton step s = floor((x +
+/// floor(m / x)) / 2) lands in [floor(sqrt(m)), floor(sqrt(m)) + 2] (AM-GM below, (x -
+/// sqrt(m))^2 / (2x) <= 2 above); floor(m / x) = floor((m >> 32) / (y + 1)) is two 64/32
+/// divisions. At most two decrements make s exact, floor(sqrt(n)) = floor(s / 2^k), and the
+/// rounding compares n - r^2 (< 2^64, taken modulo 2^64) with r.
+constexpr std::uint64_t isqrt_128_round(U128 n) noexcept {
+  if (n.hi == 0) return detail::fixed::isqrt64_round(n.lo);
+  const int k = __builtin_clzll(n.hi) >> 1;  // m = n 4^k has its top word in [2^60, 2^62)
+  const int k2 = 2 * k - 2;
+  const U128 m = k2 > 0 ? shl(n, k2) : (k2 < 0 ? shr(n, 2) : n);
+  const int back = k - 1;  // floor(sqrt(n)) = floor(sqrt(m) / 2^back); back = -1: sqrt(m) 2
+  const std::uint64_t y = detail::fixed::isqrt64(m.hi);
+  const auto z = static_cast<std::uint32_t>(y + 1);  // <= 2^31
+  std::uint32_t r = 0;
+  const std::uint32_t qh = detail::fixed::udivrem64_32(m.hi, z, r);  // (m.hi >> 32) < 2^30 < z
+  const std::uint32_t ql =
+      detail::fixed::udivrem64_32((std::uint64_t{r} << 32) | static_cast<std::uint32_t>(m.lo >> 32), z, r);
+  std::uint64_t s = (std::uint64_t{z} << 31) + (((std::uint64_t{qh} << 32) | ql) >> 1);
+  for (int i = 0; i < 2; ++i) {
+    if (less(m, mul_u64(s, s))) --s;
+  }
+  std::uint64_t f = s;
+  if (back > 0) {
+    f = s >> back;
+  } else if (back < 0) {  // m = n / 4, sqrt(n) = 2 sqrt(m) in [2 s, 2 s + 2)
+    f = 2 * s;
+    const U128 g = mul_u64(f + 1, f + 1);
+    if (!less(n, g)) f += 1;
+  }
+  const std::uint64_t rem = n.lo - f * f;  // n - f^2 in [0, 2 f], exact modulo 2^64
+  return f + (rem > f ? 1u : 0u);
 }
 
 constexpr std::uint64_t mag(std::int64_t x) noexcept {
@@ -230,10 +305,10 @@ class WideFixed {
   constexpr Fixed<B> to_fixed(FixedStatus& st) const noexcept {
     static_assert(B <= FracBits, "to_fixed<B>: B <= F");
     const bool neg = raw_ < 0;
-    detail::wide::U128 m{0, detail::wide::mag(raw_)};
-    if constexpr (B < FracBits) m = detail::wide::round_shift(m, FracBits - B);
+    const detail::wide::U128 m{0, detail::wide::mag(raw_)};
     std::uint8_t fl = 0;
-    std::int64_t r = detail::wide::saturate(neg, m, fl);
+    std::int64_t r = raw_;
+    if constexpr (B < FracBits) r = detail::wide::round_shift_sat<FracBits - B>(neg, m, fl);
     if (r > detail::fixed::kRawMax || r < detail::fixed::kRawMin) {
       fl = static_cast<std::uint8_t>(fl | FixedStatus::kOverflow);
       r = r > 0 ? detail::fixed::kRawMax : detail::fixed::kRawMin;
@@ -272,8 +347,7 @@ class WideFixed {
   static constexpr WideFixed mul_portable(WideFixed a, WideFixed b, std::uint8_t& fl) noexcept {
     using namespace detail::wide;
     const bool neg = (a.raw_ < 0) != (b.raw_ < 0);
-    const U128 p = round_shift(mul_u64(mag(a.raw_), mag(b.raw_)), FracBits);
-    return from_raw(saturate(neg, p, fl));
+    return from_raw(round_shift_sat<FracBits>(neg, mul_u64(mag(a.raw_), mag(b.raw_)), fl));
   }
   /// Portable quotient: round((|a| 2^F) / |b|) by a 128/64 schoolbook division.
   static constexpr WideFixed div_portable(WideFixed a, WideFixed b, std::uint8_t& fl) noexcept {
