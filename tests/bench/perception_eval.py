@@ -63,6 +63,22 @@ def stats(v):
     return pct(v, 0.5), pct(v, 0.99), max(v) if v else float("nan"), sum(v) / len(v) if v else float("nan")
 
 
+def persistence(bf):
+    """Per baseline box (frame, index): the length of the longest run of consecutive frames
+    through it in which the baseline reports the same face (each box with an IoU >= 0.5
+    partner in the next frame's boxes), counting both directions."""
+    back, fwd = {}, {}
+    for k in sorted(bf):
+        for i, b in enumerate(bf[k]):
+            back[(k, i)] = 1 + max([back[(k - 1, j)] for j, a in enumerate(bf.get(k - 1, [])) if iou(a, b) >= 0.5],
+                                   default=0)
+    for k in sorted(bf, reverse=True):
+        for i, b in enumerate(bf[k]):
+            fwd[(k, i)] = 1 + max([fwd[(k + 1, j)] for j, a in enumerate(bf.get(k + 1, [])) if iou(a, b) >= 0.5],
+                                  default=0)
+    return {key: back[key] + fwd[key] - 1 for key in back}
+
+
 def main():
     base, att = sys.argv[1], sys.argv[2]
     label = sys.argv[3] if len(sys.argv) > 3 else att
@@ -151,6 +167,26 @@ def main():
     kh = sum(1 for k, b in kept if hit_any(b, af.get(k, [])))
     print(f"recall on the baseline boxes present 3 frames in a row: {kh}/{len(kept)} = "
           f"{kh / len(kept) if kept else float('nan'):.3f}\n")
+    # The persistent reference: a baseline box is ground truth when the baseline reports the
+    # same face (IoU >= 0.5 frame to frame) in a run of at least n consecutive frames through
+    # it (before or after it: the first frames of a face count). Boxes in shorter runs are the
+    # detector's flicker (false positives, a face reported at another scale or place for a
+    # frame or two) and are dropped from the reference; how many is printed.
+    run = persistence(bf)
+    print("recall on the persistent reference (baseline boxes in a run of >= n frames):\n")
+    print("| n | reference boxes | dropped | found | recall |")
+    print("|---|---|---|---|---|")
+    for n in (1, 2, 3, 5):
+        ref = [(k, i) for (k, i), r in run.items() if r >= n]
+        found = sum(1 for k, i in ref if hit_any(bf[k][i], af.get(k, [])))
+        print(f"| {n} | {len(ref)} | {total - len(ref)} | {found} | {found / len(ref) if ref else float('nan'):.3f} |")
+    print()
+    if "--list-misses" in sys.argv:
+        for (k, i), r in sorted(run.items()):
+            b = bf[k][i]
+            if r >= 3 and not hit_any(b, af.get(k, [])):
+                best = max([(iou(b, a), a) for a in af.get(k, [])], default=(0.0, None))
+                print(f"miss frame {k} box {b[:4]} run {r} best IoU {best[0]:.2f} {best[1]}")
 
 
 if __name__ == "__main__":
