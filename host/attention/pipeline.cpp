@@ -96,10 +96,14 @@ FrameResult Pipeline::process(const cv::Mat& bgr, long k, TimeSpan t) {
     tracked_before_ = now;
     if (r.new_view) excite(cv::Rect(0, 0, size_.width, size_.height), p_.new_view_excitation);
     r.ms.regions = ms_since(t0);
-    r.ms.cpu_motion = thread_cpu_ms() - cpu0;
+    double mark = thread_cpu_ms();
+    r.ms.cpu_motion = mark - cpu0;
     t0 = Clock::now();
     faces_.track(bgr, grey, k, t, r.new_view);
     r.ms.track = ms_since(t0);
+    double now_cpu = thread_cpu_ms();
+    r.ms.cpu_track = now_cpu - mark;
+    mark = now_cpu;
     t0 = Clock::now();
     for (const ImageFeature& f : perception::flow_features(r.flow, t)) map_.add(AttentionInput{f, {}, Influence::SceneDynamics, 0});
     for (const auto& m : r.regions) map_.add(AttentionInput{m.feature, cv::Rect2d(m.box), Influence::SceneDynamics, 0});
@@ -112,11 +116,17 @@ FrameResult Pipeline::process(const cv::Mat& bgr, long k, TimeSpan t) {
     map_.update(t);
     r.attention = map_.regions();
     r.ms.attention = ms_since(t0);
+    now_cpu = thread_cpu_ms();
+    r.ms.cpu_attention = now_cpu - mark;
+    mark = now_cpu;
     t0 = Clock::now();
     faces_.detect_in(bgr, grey, r.attention, k, t, r.new_view);
     r.ms.detect = ms_since(t0);
+    now_cpu = thread_cpu_ms();
+    r.ms.cpu_detect = now_cpu - mark;
+    r.ms.cpu_total = now_cpu - cpu0;
   }
-  r.ms.cpu_total = thread_cpu_ms() - cpu0;
+  if (p_.full_frame) r.ms.cpu_total = r.ms.cpu_detect = thread_cpu_ms() - cpu0;
   r.faces = faces_.faces();
   r.face_stats = faces_.stats();
   // Features out: flow, ego-motion, regions, regions of attention, faces.

@@ -251,17 +251,31 @@ LIEACT_TEST(tool_writes_outputs_whose_features_decode) {
   LIEACT_CHECK(!faces.empty() && faces[0].size() == 6 && faces[0][5] == "source");
   for (std::size_t i = 1; i < faces.size(); ++i) LIEACT_CHECK(faces[i][5] == "detect" || faces[i][5] == "track");
   const auto timing = read_csv(out + "/timing.csv");
-  LIEACT_CHECK(timing.size() == 13 && timing[0][1] == "total_ms" && timing[0].size() == 13 && timing[0][11] == "cpu_total_ms");
+  int new_views = 0;
+  LIEACT_CHECK(timing.size() == 13 && timing[0][1] == "total_ms" && timing[0].size() == 17 && timing[0][11] == "cpu_total_ms" &&
+               timing[0][16] == "new_view");
   for (std::size_t i = 1; i < timing.size(); ++i) {
     LIEACT_CHECK(std::stol(timing[i][0]) == static_cast<long>(i - 1));  // frames from 0
     double sum = 0;
     for (int c = 2; c <= 7; ++c) sum += std::stod(timing[i][static_cast<std::size_t>(c)]);
     LIEACT_CHECK_NEAR(std::stod(timing[i][1]), sum, 1e-3 * (1 + sum));
     // CPU time of the frame: positive, the motion stages part of it.
-    LIEACT_CHECK(timing[i].size() == 13);
+    LIEACT_CHECK(timing[i].size() == 17);
     const double cpu = std::stod(timing[i][11]), motion = std::stod(timing[i][12]);
     LIEACT_CHECK(cpu > 0 && motion > 0 && motion <= cpu + 1e-3);
+    // The stages' CPU times are consecutive intervals of the frame's: they sum to it (each
+    // printed with 6 decimals), none negative.
+    double parts = 0;
+    for (int c = 12; c <= 15; ++c) {
+      const double v = std::stod(timing[i][static_cast<std::size_t>(c)]);
+      LIEACT_CHECK(v >= 0);
+      parts += v;
+    }
+    LIEACT_CHECK_NEAR(parts, cpu, 1e-5);
+    LIEACT_CHECK(timing[i][16] == "0" || timing[i][16] == "1");
+    new_views += timing[i][16] == "1" ? 1 : 0;
   }
+  LIEACT_CHECK(new_views == 1);  // the first textured frame of Megamind.avi, no cut in 12 frames
   // Every emitted feature: its wire frame decodes to the values in the row.
   const auto feats = read_csv(out + "/features.csv");
   LIEACT_CHECK(feats.size() > 50 && feats[0].size() == 18);

@@ -37,9 +37,11 @@ struct PipelineParams {
 /// Milliseconds per stage (wall clock); total() is their sum (the cost of the perception per
 /// frame). cpu_* are the same in the thread's CPU time: on a shared machine the wall clock
 /// also counts the time other processes held the core, the CPU time only this work.
+/// cpu_motion + cpu_track + cpu_attention + cpu_detect = cpu_total (consecutive intervals of
+/// the frame; the baseline's frame is all cpu_detect).
 struct StageTimes {
   double convert = 0, flow = 0, regions = 0, attention = 0, detect = 0, track = 0;
-  double cpu_motion = 0, cpu_total = 0;
+  double cpu_motion = 0, cpu_track = 0, cpu_attention = 0, cpu_detect = 0, cpu_total = 0;
   double total() const noexcept { return convert + flow + regions + attention + detect + track; }
   /// Bottom-up motion activation alone: grey conversion, flow with ego-motion, clustering.
   double motion() const noexcept { return convert + flow + regions; }
