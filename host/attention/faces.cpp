@@ -167,6 +167,14 @@ void FaceUnit::reinit(Track& tr, const cv::Mat& bgr, const cv::Mat& grey, const 
     tr.ref_mass = cv::mean(bp)[0];
   } else {
     tr.templ = grey(b).clone();
+    // Matched at about 40 px template width (cost ~ independent of the face size): the
+    // template is scaled once here, the search area every frame.
+    tr.templ_ds = std::max(1, static_cast<int>(std::lround(tr.templ.cols / 40.0)));
+    if (tr.templ_ds > 1)
+      cv::resize(tr.templ, tr.templ_small, cv::Size(tr.templ.cols / tr.templ_ds, tr.templ.rows / tr.templ_ds), 0, 0,
+                 cv::INTER_AREA);
+    else
+      tr.templ_small = tr.templ;
   }
 }
 
@@ -206,13 +214,10 @@ bool FaceUnit::step_camshift(Track& tr, const cv::Mat& bgr) {
 bool FaceUnit::step_ncc(Track& tr, const cv::Mat& grey) {
   const cv::Rect search = clip(grow(tr.box, 0.35), grey.size());
   if (search.width <= tr.templ.cols || search.height <= tr.templ.rows) return false;
-  // Matched at about 40 px template width (cost ~ independent of the face size).
-  const int ds = std::max(1, static_cast<int>(std::lround(tr.templ.cols / 40.0)));
-  cv::Mat s = grey(search), t = tr.templ;
-  if (ds > 1) {
-    cv::resize(s, s, cv::Size(s.cols / ds, s.rows / ds), 0, 0, cv::INTER_AREA);
-    cv::resize(t, t, cv::Size(t.cols / ds, t.rows / ds), 0, 0, cv::INTER_AREA);
-  }
+  const int ds = tr.templ_ds;
+  cv::Mat s = grey(search);
+  const cv::Mat& t = tr.templ_small;
+  if (ds > 1) cv::resize(s, s, cv::Size(s.cols / ds, s.rows / ds), 0, 0, cv::INTER_AREA);
   cv::Mat r;
   cv::matchTemplate(s, t, r, cv::TM_CCOEFF_NORMED);
   double best;

@@ -123,6 +123,27 @@ def main():
             p50, p99, mx, mean = stats(v)
             print(f"| {name} | {p50:.2f} | {p99:.2f} | {mx:.2f} | {mean:.2f} |")
         print()
+    if "cpu_detect_ms" in at[0]:
+        # Where the pipeline's CPU time goes: each stage's sum over the run (the stages are
+        # consecutive intervals of the frame), the detect stage split into new-view frames
+        # (the whole frame searched) and the region searches of the other frames; and the
+        # budget a given ratio to the baseline's mean leaves.
+        n = len(at)
+        nv = [r for r in at if r["new_view"] == "1"]
+        tot = sum(float(r["cpu_total_ms"]) for r in at)
+        print(f"pipeline CPU time by stage, summed over {n} frames ({tot:.0f} ms; 20x the baseline's mean "
+              f"would be {n * sum(b_cpu) / len(b_cpu) / 20:.0f} ms):\n")
+        print("| stage | ms | share | per frame |")
+        print("|---|---|---|---|")
+        rows = [("bottom-up motion (convert, flow, ego-motion, regions, cut test)", "cpu_motion_ms", at),
+                ("tracks (NCC every frame, cascade checks)", "cpu_track_ms", at),
+                ("attention map", "cpu_attention_ms", at),
+                (f"detect, new views ({len(nv)} frames: whole frame)", "cpu_detect_ms", nv),
+                ("detect, region searches (other frames)", "cpu_detect_ms", [r for r in at if r["new_view"] != "1"])]
+        for name, col, rs in rows:
+            v = sum(float(r[col]) for r in rs)
+            print(f"| {name} | {v:.0f} | {v / tot:.2f} | {v / n:.2f} |")
+        print()
     px = [int(r["cascade_pixels"]) for r in at]
     bpx = [int(r["cascade_pixels"]) for r in bt]
     print(f"cost ratio baseline/attention: p50 {bp50 / ap50:.1f}x, mean {bmean / amean:.1f}x; "

@@ -114,6 +114,8 @@ class FaceUnit {
     std::vector<cv::Rect2d> extra;
     cv::Mat hist;       ///< CamShift hue histogram
     cv::Mat templ;      ///< NCC template (grey)
+    cv::Mat templ_small;  ///< templ scaled by 1 / templ_ds (about 40 px wide), as matched
+    int templ_ds = 1;
     double ref_mass = 0;
     TimeSpan t{};
   };
