@@ -1,6 +1,6 @@
 // lieact_attention: perception and attention on a video file or a camera (thesis 4.2.2-4.2.4).
 //
-//   lieact_attention --video <file> | --camera <index> --out <dir> [--full-frame]
+//   lieact_attention --video <file> | --camera <index> | --camera-device <path> --out <dir> [--full-frame]
 //                    [--frames N] [--tracker ncc|camshift] [--verify-every N] [--cascade <xml>]
 //                    [--exact-regions] [--no-video] [--quiet]
 //
@@ -70,6 +70,10 @@ static int tool_main(int argc, char** argv) {
   CLI::Option* video_opt = app.add_option("--video", video, "the video file to read");
   CLI::Option* camera_opt =
       app.add_option("--camera", camera, "the V4L2 camera index to read (/dev/video<index>)")->transform(cli::whole(0, 1000))->excludes(video_opt);
+  std::string device;
+  CLI::Option* device_opt = app.add_option("--camera-device", device, "the V4L2 camera device to read, by path (e.g. /dev/v4l/by-id/...)")
+                                ->excludes(video_opt)
+                                ->excludes(camera_opt);
   app.add_option("--out", out_dir, "the output folder (created)")->required();
   app.add_flag("--full-frame", full, "no attention: detect faces on every whole frame (the baseline)");
   app.add_option("--frames", max_frames, "stop after this many frames (default: the whole video)")->transform(cli::count());
@@ -82,7 +86,8 @@ static int tool_main(int argc, char** argv) {
   app.add_flag("--no-video", no_video, "do not write annotated.avi");
   app.add_flag("--quiet", quiet, "no progress line on stderr");
   if (const auto rc = app.parse_args(argc, argv)) return *rc;
-  if (video_opt->count() == 0 && camera_opt->count() == 0) return app.usage_error("give one of --video <file> and --camera <index>");
+  if (video_opt->count() == 0 && camera_opt->count() == 0 && device_opt->count() == 0)
+    return app.usage_error("give one of --video <file>, --camera <index> and --camera-device <path>");
   if (video_opt->count() > 0 && video.empty()) return app.usage_error("--video needs a file");
   const bool write_video = !no_video;
 
@@ -96,10 +101,18 @@ static int tool_main(int argc, char** argv) {
     if (!cap.open(video, cv::CAP_FFMPEG) && !cap.open(video))
       return fail("cannot open video '" + video + "': no decoder understands it (unreadable container or codec)");
   } else {
-    name = "camera " + std::to_string(camera);
-    if (!std::filesystem::exists("/dev/video" + std::to_string(camera)))
-      return fail("no camera at index " + std::to_string(camera) + " (/dev/video" + std::to_string(camera) + " does not exist)");
-    if (!cap.open(camera, cv::CAP_V4L2)) return fail("no camera at index " + std::to_string(camera) + " (cannot open it)");
+    // An index is the device /dev/video<index>; both open the same way, by path.
+    if (device.empty()) {
+      device = "/dev/video" + std::to_string(camera);
+      name = "camera at index " + std::to_string(camera);
+    } else {
+      name = "camera device " + device;
+    }
+    std::error_code ec;
+    const auto st = std::filesystem::status(device, ec);
+    if (!std::filesystem::exists(st)) return fail("no " + name + " (" + device + " does not exist)");
+    if (!std::filesystem::is_character_file(st)) return fail("no " + name + " (" + device + " is not a device)");
+    if (!cap.open(device, cv::CAP_V4L2)) return fail("no " + name + " (" + device + " cannot be opened as a V4L2 camera)");
   }
   cv::Mat frame;
   if (!cap.read(frame) || frame.empty())

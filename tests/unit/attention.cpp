@@ -330,10 +330,19 @@ LIEACT_TEST(tool_refuses_bad_input_clearly) {
   // No camera at that index.
   LIEACT_CHECK(run_tool("--camera 97 --out " + out + "/o5", err) == 1);
   LIEACT_CHECK(err.find("no camera at index 97") != std::string::npos);
+  // A camera by its device path, opened as an index is: a device that is not a V4L2 camera
+  // (/dev/null, a character device on every Linux host), a regular file, a missing path.
+  LIEACT_CHECK(run_tool("--camera-device /dev/null --out " + out + "/o6", err) == 1);
+  LIEACT_CHECK(err.find("/dev/null cannot be opened as a V4L2 camera") != std::string::npos);
+  LIEACT_CHECK(run_tool("--camera-device " + out + "/empty.avi --out " + out + "/o7", err) == 1);
+  LIEACT_CHECK(err.find("empty.avi is not a device") != std::string::npos);
+  LIEACT_CHECK(run_tool("--camera-device " + out + "/video0 --out " + out + "/o8", err) == 1);
+  LIEACT_CHECK(err.find("video0 does not exist") != std::string::npos);
   // Usage errors exit 2.
   LIEACT_CHECK(run_tool("--out " + out, err) == 2);
   LIEACT_CHECK(run_tool("--video a --camera 0 --out " + out, err) == 2);
   LIEACT_CHECK(run_tool("--camera x --out " + out, err) == 2);
+  LIEACT_CHECK(run_tool("--camera 0 --camera-device /dev/null --out " + out, err) == 2);
   LIEACT_CHECK(run_tool("--video " + kData + "/Megamind.avi", err) == 2);
   std::filesystem::remove_all(out);
 }
