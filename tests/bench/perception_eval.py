@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Compares a lieact_attention run against the full-frame baseline run of the same video.
 
-usage: perception_eval.py <baseline_dir> <attention_dir> [label]
+usage: perception_eval.py <baseline_dir> <attention_dir> [label] [--list-misses]
 Prints per-frame cost (p50/p99/max of total_ms and per stage, wall clock; and of the thread's
 CPU time, cpu_total_ms / cpu_motion_ms, which on a shared machine leaves out the time other
 processes held the core), the recall of the attention pipeline's faces against the baseline's
@@ -10,8 +10,12 @@ and of the mean) and the bottom-up motion cost (convert + flow + regions). Then 
 recall is lost: each missed baseline box classified by what the pipeline had there, and the
 baseline's own frame-to-frame stability (how many of its boxes have an IoU >= 0.5 partner in
 its previous frame: what even a perfect tracker one frame late could report), and the recall
-on the boxes the baseline keeps for 3 frames in a row. Output is one markdown block
-(docs/perception.md takes it as is).
+on the boxes the baseline keeps for 3 frames in a row; the recall on the persistent reference
+(a baseline box counts when the baseline reports the same face, IoU >= 0.5 frame to frame, in a
+run of >= n frames through it; n = 1 is every box) with the number of boxes each n drops; and
+where the CPU time of the pipeline goes, by stage. Output is one markdown block
+(docs/perception.md takes it as is). --list-misses (after the arguments) also lists the boxes
+of the n = 3 reference the pipeline misses.
 """
 import csv
 import sys
@@ -194,14 +198,18 @@ def main():
     # detector's flicker (false positives, a face reported at another scale or place for a
     # frame or two) and are dropped from the reference; how many is printed.
     run = persistence(bf)
-    print("recall on the persistent reference (baseline boxes in a run of >= n frames):\n")
+    print("persistent reference (baseline boxes in a run of >= n frames of the same face):\n")
     print("| n | reference boxes | dropped | found | recall |")
     print("|---|---|---|---|---|")
     for n in (1, 2, 3, 5):
         ref = [(k, i) for (k, i), r in run.items() if r >= n]
         found = sum(1 for k, i in ref if hit_any(bf[k][i], af.get(k, [])))
         print(f"| {n} | {len(ref)} | {total - len(ref)} | {found} | {found / len(ref) if ref else float('nan'):.3f} |")
+        if n == 3:
+            summary = (f"recall on the persistent reference (n = 3): {found}/{len(ref)} = "
+                       f"{found / len(ref) if ref else float('nan'):.3f} ({total - len(ref)} flickering boxes dropped)")
     print()
+    print(summary + "\n")
     if "--list-misses" in sys.argv:
         for (k, i), r in sorted(run.items()):
             b = bf[k][i]
