@@ -7,7 +7,8 @@
 #     Megamind.avi, with --exact-regions),
 # and per frame p50/p99/max ms of both (wall clock and the thread's CPU time), the cost ratio,
 # the recall of the pipeline's faces against the baseline's detections (IoU >= 0.5, a track
-# counts) with where it is lost, and the bottom-up motion activation alone (grey conversion +
+# counts; and on the persistent reference: the baseline's boxes of the same face over >= n frames)
+# with where it is lost, the CPU time by stage, and the bottom-up motion activation alone (grey conversion +
 # LK flow with ego-motion + clustering); then the workspace
 # unit on the generated scenes (WORKSPACE_FRAMES frames, default 12): with and without
 # attention, 1 and 2 worker threads.
