@@ -228,6 +228,38 @@ bool FaceUnit::step_ncc(Track& tr, const cv::Mat& grey) {
   return best >= 0.5;
 }
 
+// Two tracks on one face (the detector reports a face as nested boxes of several scales; a
+// box of one track is among the other's boxes): the older keeps the younger's boxes among
+// its further boxes and the younger goes, without the release's excitation (the face is
+// still tracked).
+void FaceUnit::merge_tracks() {
+  if (!p_.merge_tracks) return;
+  const auto boxes = [](const Track& a) {
+    std::vector<cv::Rect2d> out{a.box};
+    for (const auto& e : a.extra)
+      out.emplace_back(a.box.x + e.x * a.box.width, a.box.y + e.y * a.box.height, e.width * a.box.width, e.height * a.box.height);
+    return out;
+  };
+  const auto share = [&](const Track& a, const Track& b) {
+    const auto bb = boxes(b);
+    for (const auto& x : boxes(a))
+      for (const auto& y : bb)
+        if (iou(x, y) >= 0.5) return true;
+    return false;
+  };
+  std::vector<Track> merged;
+  for (Track& tr : tracks_) {
+    Track* older = nullptr;
+    for (Track& o : merged)
+      if (share(o, tr)) { older = &o; break; }
+    if (older == nullptr) { merged.push_back(std::move(tr)); continue; }
+    for (const auto& b : boxes(tr))
+      add_extra(*older, cv::Rect(static_cast<int>(std::lround(b.x)), static_cast<int>(std::lround(b.y)),
+                                 static_cast<int>(std::lround(b.width)), static_cast<int>(std::lround(b.height))));
+  }
+  tracks_ = std::move(merged);
+}
+
 void FaceUnit::track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSpan t, bool check_all) {
   full_mode_ = false;
   std::vector<Track> kept;
@@ -279,6 +311,7 @@ void FaceUnit::track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSp
     }
   }
   tracks_ = std::move(kept);
+  merge_tracks();
 }
 
 void FaceUnit::detect_in(const cv::Mat& bgr, const cv::Mat& grey, const std::vector<AttentionRegion>& regions,
@@ -311,21 +344,28 @@ void FaceUnit::detect_in(const cv::Mat& bgr, const cv::Mat& grey, const std::vec
     searched_.push_back(Searched{cv::Rect2d(roi), TimeSpan{t.end, t.end + hold}, !new_view});
     for (const cv::Rect& f : p_.exact_regions ? detect(grey, roi, p_.min_size) : detect_crop(grey, roi, p_.min_size)) {
       bool known = false;
+      // With merge_tracks a found box re-fits only the track it overlaps most (re-fitting every
+      // track near it made two tracks of one face).
+      const Track* best = nullptr;
+      double best_iou = -1;
+      for (const Track& tr : tracks_)
+        if (iou(tr.box, f) > best_iou) { best_iou = iou(tr.box, f); best = &tr; }
       for (Track& tr : tracks_)
         if (iou(tr.box, f) > 0.2 || tr.box.contains(cv::Point2d(f.x + 0.5 * f.width, f.y + 0.5 * f.height))) {
           known = true;
-          if (!tr.detected) {
+          if (!tr.detected && (!p_.merge_tracks || &tr == best)) {
             reinit(tr, bgr, grey, f);
             tr.detected = true;
             tr.misses = 0;
             tr.last_check = frame;
-          } else {
+          } else if (tr.detected) {
             add_extra(tr, f);
           }
         }
       if (!known) start(bgr, grey, f, frame, t);
     }
   }
+  merge_tracks();
 }
 
 void FaceUnit::detect_full(const cv::Mat& grey, TimeSpan t) {

@@ -33,6 +33,11 @@ struct FaceParams {
   int min_size = 40;            ///< px, smallest face searched
   double face_width_m = 0.16;   ///< assumed face width
   TrackerKind tracker = TrackerKind::Ncc;  ///< NCC wins on Megamind.avi (docs/perception.md)
+  /// One track per face: a track sharing a box (IoU >= 0.5) with an older track's boxes is
+  /// merged into it (its boxes become the older's further boxes), and a found box re-fits only
+  /// the track it overlaps most (docs/perception.md: two tracks of one face reported its boxes
+  /// twice on Megamind.avi). false: the behaviour before.
+  bool merge_tracks = true;
   bool check_downscale = true;  ///< checks of large tracks at half resolution
   double check_grow = 0.4;      ///< a check searches the box grown by this per side
   double verify_min = 0.45;     ///< a check searches faces from this fraction of the box
@@ -122,6 +127,7 @@ class FaceUnit {
   void start(const cv::Mat& bgr, const cv::Mat& grey, const cv::Rect& box, long frame, TimeSpan t);
   void reinit(Track& tr, const cv::Mat& bgr, const cv::Mat& grey, const cv::Rect& box);
   static void add_extra(Track& tr, const cv::Rect& found);
+  void merge_tracks();
   bool step_camshift(Track& tr, const cv::Mat& bgr);
   bool step_ncc(Track& tr, const cv::Mat& grey);
   FaceParams p_;
