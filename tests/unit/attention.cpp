@@ -240,6 +240,49 @@ LIEACT_TEST(faces_are_found_in_attention_and_tracked_on_megamind) {
   LIEACT_CHECK_LE(static_cast<double>(pixels), 0.33 * frames * static_cast<double>(frame.total()));
 }
 
+namespace {
+
+/// Frames 0..last of Megamind.avi through the pipeline; per frame of first..last, the number of
+/// pairs of reported faces with IoU >= 0.8 (one face reported twice) and of faces.
+std::pair<int, int> duplicate_faces(bool merge, long first, long last) {
+  cv::VideoCapture cap(kData + "/Megamind.avi");
+  cv::Mat frame;
+  if (!cap.read(frame)) return {-1, -1};
+  PipelineParams pp;
+  pp.faces.cascade = std::string(LIEACT_OPENCV_CASCADES) + "/haarcascades/haarcascade_frontalface_default.xml";
+  pp.faces.merge_tracks = merge;
+  Pipeline pipe(frame.size(), pp);
+  int pairs = 0, faces = 0;
+  for (long k = 0; k <= last && !frame.empty(); ++k) {
+    const FrameResult r = pipe.process(frame, k, perception::frame_span(k, kDt));
+    if (k >= first) {
+      faces += static_cast<int>(r.faces.size());
+      for (std::size_t i = 0; i < r.faces.size(); ++i)
+        for (std::size_t j = i + 1; j < r.faces.size(); ++j)
+          if (iou(cv::Rect2d(r.faces[i].box), cv::Rect2d(r.faces[j].box)) >= 0.8) ++pairs;
+    }
+    cap.read(frame);
+  }
+  return {pairs, faces};
+}
+
+}  // namespace
+
+// Megamind.avi, frames 83-97: the detector reports the woman's face as nested boxes of four
+// scales (about 75, 123, 203 and 248 px) and the new view of frame 83 starts a second track on
+// one of them; without merging, both tracks report the face's boxes (the case is there), with
+// it every face is reported once and the face is still reported in every frame.
+LIEACT_TEST(one_track_per_face_when_the_detector_reports_nested_boxes) {
+  const auto [pairs_off, faces_off] = duplicate_faces(false, 83, 97);
+  const auto [pairs_on, faces_on] = duplicate_faces(true, 83, 97);
+  print_u64("duplicate pairs without merging", static_cast<std::uint64_t>(pairs_off));
+  print_u64("duplicate pairs with merging", static_cast<std::uint64_t>(pairs_on));
+  print_u64("faces reported with merging (frames 83-97)", static_cast<std::uint64_t>(faces_on));
+  LIEACT_CHECK(pairs_off >= 15);
+  LIEACT_CHECK(pairs_on == 0);
+  LIEACT_CHECK(faces_on >= 2 * 15 && faces_on < faces_off);
+}
+
 LIEACT_TEST(tool_writes_outputs_whose_features_decode) {
   const std::string out = temp_dir("out");
   std::string err;
