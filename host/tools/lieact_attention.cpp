@@ -1,14 +1,16 @@
 // lieact_attention: perception and attention on a video file or a camera (thesis 4.2.2-4.2.4).
 //
-//   lieact_attention --video <file> | --camera <index> --out <dir> [--full-frame]
+//   lieact_attention --video <file> | --camera <index> | --camera-device <path> --out <dir> [--full-frame]
 //                    [--frames N] [--tracker ncc|camshift] [--verify-every N] [--cascade <xml>]
 //                    [--exact-regions] [--no-video] [--quiet]
 //
 // Writes <dir>/faces.csv (frame,x,y,w,h,source; source detect|track), regions.csv,
 // features.csv (every emitted feature, its values and its wire frame in hex), timing.csv
-// (frame,total_ms,<stage>_ms...,io_ms,cpu_total_ms,cpu_motion_ms; total_ms is the sum of the
-// stage columns, wall clock; io_ms, the decoding and the outputs, is not part of it; cpu_* are
-// the thread's CPU time of the whole frame and of the bottom-up motion stages) and
+// (frame,total_ms,<stage>_ms...,io_ms,cpu_total_ms,cpu_motion_ms,cpu_track_ms,cpu_attention_ms,
+// cpu_detect_ms,new_view; total_ms is the sum of the stage columns, wall clock; io_ms, the
+// decoding and the outputs, is not part of it; cpu_* are the thread's CPU time of the whole
+// frame and of its consecutive stages, which sum to cpu_total_ms; new_view 1 when the whole
+// frame was excited) and
 // annotated.avi; a progress line on stderr.
 // Exit status: 0 done, 1 bad input (file, codec, frames, camera), 2 bad usage (lieact_attention --help).
 #include <lieact/host/cli.hpp>
@@ -68,6 +70,10 @@ static int tool_main(int argc, char** argv) {
   CLI::Option* video_opt = app.add_option("--video", video, "the video file to read");
   CLI::Option* camera_opt =
       app.add_option("--camera", camera, "the V4L2 camera index to read (/dev/video<index>)")->transform(cli::whole(0, 1000))->excludes(video_opt);
+  std::string device;
+  CLI::Option* device_opt = app.add_option("--camera-device", device, "the V4L2 camera device to read, by path (e.g. /dev/v4l/by-id/...)")
+                                ->excludes(video_opt)
+                                ->excludes(camera_opt);
   app.add_option("--out", out_dir, "the output folder (created)")->required();
   app.add_flag("--full-frame", full, "no attention: detect faces on every whole frame (the baseline)");
   app.add_option("--frames", max_frames, "stop after this many frames (default: the whole video)")->transform(cli::count());
@@ -80,7 +86,8 @@ static int tool_main(int argc, char** argv) {
   app.add_flag("--no-video", no_video, "do not write annotated.avi");
   app.add_flag("--quiet", quiet, "no progress line on stderr");
   if (const auto rc = app.parse_args(argc, argv)) return *rc;
-  if (video_opt->count() == 0 && camera_opt->count() == 0) return app.usage_error("give one of --video <file> and --camera <index>");
+  if (video_opt->count() == 0 && camera_opt->count() == 0 && device_opt->count() == 0)
+    return app.usage_error("give one of --video <file>, --camera <index> and --camera-device <path>");
   if (video_opt->count() > 0 && video.empty()) return app.usage_error("--video needs a file");
   const bool write_video = !no_video;
 
@@ -94,10 +101,18 @@ static int tool_main(int argc, char** argv) {
     if (!cap.open(video, cv::CAP_FFMPEG) && !cap.open(video))
       return fail("cannot open video '" + video + "': no decoder understands it (unreadable container or codec)");
   } else {
-    name = "camera " + std::to_string(camera);
-    if (!std::filesystem::exists("/dev/video" + std::to_string(camera)))
-      return fail("no camera at index " + std::to_string(camera) + " (/dev/video" + std::to_string(camera) + " does not exist)");
-    if (!cap.open(camera, cv::CAP_V4L2)) return fail("no camera at index " + std::to_string(camera) + " (cannot open it)");
+    // An index is the device /dev/video<index>; both open the same way, by path.
+    if (device.empty()) {
+      device = "/dev/video" + std::to_string(camera);
+      name = "camera at index " + std::to_string(camera);
+    } else {
+      name = "camera device " + device;
+    }
+    std::error_code ec;
+    const auto st = std::filesystem::status(device, ec);
+    if (!std::filesystem::exists(st)) return fail("no " + name + " (" + device + " does not exist)");
+    if (!std::filesystem::is_character_file(st)) return fail("no " + name + " (" + device + " is not a device)");
+    if (!cap.open(device, cv::CAP_V4L2)) return fail("no " + name + " (" + device + " cannot be opened as a V4L2 camera)");
   }
   cv::Mat frame;
   if (!cap.read(frame) || frame.empty())
@@ -130,7 +145,8 @@ static int tool_main(int argc, char** argv) {
   faces << "frame,x,y,w,h,source\n";
   regions << "frame,kind,x,y,w,h,level,inhibited,vx,vy,points\n";
   features << "frame,source,wx,wy,wz,vx,vy,vz,qw,qx,qy,qz,px,py,pz,t_begin,t_end,wire\n";
-  timing << "frame,total_ms,convert_ms,flow_ms,regions_ms,attention_ms,detect_ms,track_ms,cascade_runs,cascade_pixels,io_ms,cpu_total_ms,cpu_motion_ms\n";
+  timing << "frame,total_ms,convert_ms,flow_ms,regions_ms,attention_ms,detect_ms,track_ms,cascade_runs,cascade_pixels,io_ms,cpu_total_ms,cpu_motion_ms,"
+            "cpu_track_ms,cpu_attention_ms,cpu_detect_ms,new_view\n";
   cv::VideoWriter writer;
   if (write_video) {
     writer.open(out_dir + "/annotated.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, frame.size());
@@ -187,7 +203,10 @@ static int tool_main(int argc, char** argv) {
       if (total > 0) std::fprintf(stderr, "\rlieact_attention: frame %ld/%ld  %.1f fps  faces %zu   ", k, total, k / el, r.faces.size());
       else std::fprintf(stderr, "\rlieact_attention: frame %ld  %.1f fps  faces %zu   ", k, k / el, r.faces.size());
     }
-    const auto cpu_columns = [&] { return "," + std::to_string(r.ms.cpu_total) + "," + std::to_string(r.ms.cpu_motion) + "\n"; };
+    const auto cpu_columns = [&] {
+      return "," + std::to_string(r.ms.cpu_total) + "," + std::to_string(r.ms.cpu_motion) + "," + std::to_string(r.ms.cpu_track) +
+             "," + std::to_string(r.ms.cpu_attention) + "," + std::to_string(r.ms.cpu_detect) + "," + (r.new_view ? "1" : "0") + "\n";
+    };
     if (max_frames > 0 && k >= max_frames) { timing << io_ms << cpu_columns(); break; }
     const auto d0 = Clock::now();
     const bool more = cap.read(frame);

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Compares a lieact_attention run against the full-frame baseline run of the same video.
 
-usage: perception_eval.py <baseline_dir> <attention_dir> [label]
+usage: perception_eval.py <baseline_dir> <attention_dir> [label] [--list-misses]
 Prints per-frame cost (p50/p99/max of total_ms and per stage, wall clock; and of the thread's
 CPU time, cpu_total_ms / cpu_motion_ms, which on a shared machine leaves out the time other
 processes held the core), the recall of the attention pipeline's faces against the baseline's
@@ -10,8 +10,12 @@ and of the mean) and the bottom-up motion cost (convert + flow + regions). Then 
 recall is lost: each missed baseline box classified by what the pipeline had there, and the
 baseline's own frame-to-frame stability (how many of its boxes have an IoU >= 0.5 partner in
 its previous frame: what even a perfect tracker one frame late could report), and the recall
-on the boxes the baseline keeps for 3 frames in a row. Output is one markdown block
-(docs/perception.md takes it as is).
+on the boxes the baseline keeps for 3 frames in a row; the recall on the persistent reference
+(a baseline box counts when the baseline reports the same face, IoU >= 0.5 frame to frame, in a
+run of >= n frames through it; n = 1 is every box) with the number of boxes each n drops; and
+where the CPU time of the pipeline goes, by stage. Output is one markdown block
+(docs/perception.md takes it as is). --list-misses (after the arguments) also lists the boxes
+of the n = 3 reference the pipeline misses.
 """
 import csv
 import sys
@@ -63,6 +67,22 @@ def stats(v):
     return pct(v, 0.5), pct(v, 0.99), max(v) if v else float("nan"), sum(v) / len(v) if v else float("nan")
 
 
+def persistence(bf):
+    """Per baseline box (frame, index): the length of the longest run of consecutive frames
+    through it in which the baseline reports the same face (each box with an IoU >= 0.5
+    partner in the next frame's boxes), counting both directions."""
+    back, fwd = {}, {}
+    for k in sorted(bf):
+        for i, b in enumerate(bf[k]):
+            back[(k, i)] = 1 + max([back[(k - 1, j)] for j, a in enumerate(bf.get(k - 1, [])) if iou(a, b) >= 0.5],
+                                   default=0)
+    for k in sorted(bf, reverse=True):
+        for i, b in enumerate(bf[k]):
+            fwd[(k, i)] = 1 + max([fwd[(k + 1, j)] for j, a in enumerate(bf.get(k + 1, [])) if iou(a, b) >= 0.5],
+                                  default=0)
+    return {key: back[key] + fwd[key] - 1 for key in back}
+
+
 def main():
     base, att = sys.argv[1], sys.argv[2]
     label = sys.argv[3] if len(sys.argv) > 3 else att
@@ -106,6 +126,27 @@ def main():
                         ("bottom-up motion (convert+flow+regions), CPU", m_cpu)]:
             p50, p99, mx, mean = stats(v)
             print(f"| {name} | {p50:.2f} | {p99:.2f} | {mx:.2f} | {mean:.2f} |")
+        print()
+    if "cpu_detect_ms" in at[0]:
+        # Where the pipeline's CPU time goes: each stage's sum over the run (the stages are
+        # consecutive intervals of the frame), the detect stage split into new-view frames
+        # (the whole frame searched) and the region searches of the other frames; and the
+        # budget a given ratio to the baseline's mean leaves.
+        n = len(at)
+        nv = [r for r in at if r["new_view"] == "1"]
+        tot = sum(float(r["cpu_total_ms"]) for r in at)
+        print(f"pipeline CPU time by stage, summed over {n} frames ({tot:.0f} ms; 20x the baseline's mean "
+              f"would be {n * sum(b_cpu) / len(b_cpu) / 20:.0f} ms):\n")
+        print("| stage | ms | share | per frame |")
+        print("|---|---|---|---|")
+        rows = [("bottom-up motion (convert, flow, ego-motion, regions, cut test)", "cpu_motion_ms", at),
+                ("tracks (NCC every frame, cascade checks)", "cpu_track_ms", at),
+                ("attention map", "cpu_attention_ms", at),
+                (f"detect, new views ({len(nv)} frames: whole frame)", "cpu_detect_ms", nv),
+                ("detect, region searches (other frames)", "cpu_detect_ms", [r for r in at if r["new_view"] != "1"])]
+        for name, col, rs in rows:
+            v = sum(float(r[col]) for r in rs)
+            print(f"| {name} | {v:.0f} | {v / tot:.2f} | {v / n:.2f} |")
         print()
     px = [int(r["cascade_pixels"]) for r in at]
     bpx = [int(r["cascade_pixels"]) for r in bt]
@@ -151,6 +192,30 @@ def main():
     kh = sum(1 for k, b in kept if hit_any(b, af.get(k, [])))
     print(f"recall on the baseline boxes present 3 frames in a row: {kh}/{len(kept)} = "
           f"{kh / len(kept) if kept else float('nan'):.3f}\n")
+    # The persistent reference: a baseline box is ground truth when the baseline reports the
+    # same face (IoU >= 0.5 frame to frame) in a run of at least n consecutive frames through
+    # it (before or after it: the first frames of a face count). Boxes in shorter runs are the
+    # detector's flicker (false positives, a face reported at another scale or place for a
+    # frame or two) and are dropped from the reference; how many is printed.
+    run = persistence(bf)
+    print("persistent reference (baseline boxes in a run of >= n frames of the same face):\n")
+    print("| n | reference boxes | dropped | found | recall |")
+    print("|---|---|---|---|---|")
+    for n in (1, 2, 3, 5):
+        ref = [(k, i) for (k, i), r in run.items() if r >= n]
+        found = sum(1 for k, i in ref if hit_any(bf[k][i], af.get(k, [])))
+        print(f"| {n} | {len(ref)} | {total - len(ref)} | {found} | {found / len(ref) if ref else float('nan'):.3f} |")
+        if n == 3:
+            summary = (f"recall on the persistent reference (n = 3): {found}/{len(ref)} = "
+                       f"{found / len(ref) if ref else float('nan'):.3f} ({total - len(ref)} flickering boxes dropped)")
+    print()
+    print(summary + "\n")
+    if "--list-misses" in sys.argv:
+        for (k, i), r in sorted(run.items()):
+            b = bf[k][i]
+            if r >= 3 and not hit_any(b, af.get(k, [])):
+                best = max([(iou(b, a), a) for a in af.get(k, [])], default=(0.0, None))
+                print(f"miss frame {k} box {b[:4]} run {r} best IoU {best[0]:.2f} {best[1]}")
 
 
 if __name__ == "__main__":

@@ -240,6 +240,49 @@ LIEACT_TEST(faces_are_found_in_attention_and_tracked_on_megamind) {
   LIEACT_CHECK_LE(static_cast<double>(pixels), 0.33 * frames * static_cast<double>(frame.total()));
 }
 
+namespace {
+
+/// Frames 0..last of Megamind.avi through the pipeline; per frame of first..last, the number of
+/// pairs of reported faces with IoU >= 0.8 (one face reported twice) and of faces.
+std::pair<int, int> duplicate_faces(bool merge, long first, long last) {
+  cv::VideoCapture cap(kData + "/Megamind.avi");
+  cv::Mat frame;
+  if (!cap.read(frame)) return {-1, -1};
+  PipelineParams pp;
+  pp.faces.cascade = std::string(LIEACT_OPENCV_CASCADES) + "/haarcascades/haarcascade_frontalface_default.xml";
+  pp.faces.merge_tracks = merge;
+  Pipeline pipe(frame.size(), pp);
+  int pairs = 0, faces = 0;
+  for (long k = 0; k <= last && !frame.empty(); ++k) {
+    const FrameResult r = pipe.process(frame, k, perception::frame_span(k, kDt));
+    if (k >= first) {
+      faces += static_cast<int>(r.faces.size());
+      for (std::size_t i = 0; i < r.faces.size(); ++i)
+        for (std::size_t j = i + 1; j < r.faces.size(); ++j)
+          if (iou(cv::Rect2d(r.faces[i].box), cv::Rect2d(r.faces[j].box)) >= 0.8) ++pairs;
+    }
+    cap.read(frame);
+  }
+  return {pairs, faces};
+}
+
+}  // namespace
+
+// Megamind.avi, frames 83-97: the detector reports the woman's face as nested boxes of four
+// scales (about 75, 123, 203 and 248 px) and the new view of frame 83 starts a second track on
+// one of them; without merging, both tracks report the face's boxes (the case is there), with
+// it every face is reported once and the face is still reported in every frame.
+LIEACT_TEST(one_track_per_face_when_the_detector_reports_nested_boxes) {
+  const auto [pairs_off, faces_off] = duplicate_faces(false, 83, 97);
+  const auto [pairs_on, faces_on] = duplicate_faces(true, 83, 97);
+  print_u64("duplicate pairs without merging", static_cast<std::uint64_t>(pairs_off));
+  print_u64("duplicate pairs with merging", static_cast<std::uint64_t>(pairs_on));
+  print_u64("faces reported with merging (frames 83-97)", static_cast<std::uint64_t>(faces_on));
+  LIEACT_CHECK(pairs_off >= 15);
+  LIEACT_CHECK(pairs_on == 0);
+  LIEACT_CHECK(faces_on >= 2 * 15 && faces_on < faces_off);
+}
+
 LIEACT_TEST(tool_writes_outputs_whose_features_decode) {
   const std::string out = temp_dir("out");
   std::string err;
@@ -251,17 +294,31 @@ LIEACT_TEST(tool_writes_outputs_whose_features_decode) {
   LIEACT_CHECK(!faces.empty() && faces[0].size() == 6 && faces[0][5] == "source");
   for (std::size_t i = 1; i < faces.size(); ++i) LIEACT_CHECK(faces[i][5] == "detect" || faces[i][5] == "track");
   const auto timing = read_csv(out + "/timing.csv");
-  LIEACT_CHECK(timing.size() == 13 && timing[0][1] == "total_ms" && timing[0].size() == 13 && timing[0][11] == "cpu_total_ms");
+  int new_views = 0;
+  LIEACT_CHECK(timing.size() == 13 && timing[0][1] == "total_ms" && timing[0].size() == 17 && timing[0][11] == "cpu_total_ms" &&
+               timing[0][16] == "new_view");
   for (std::size_t i = 1; i < timing.size(); ++i) {
     LIEACT_CHECK(std::stol(timing[i][0]) == static_cast<long>(i - 1));  // frames from 0
     double sum = 0;
     for (int c = 2; c <= 7; ++c) sum += std::stod(timing[i][static_cast<std::size_t>(c)]);
     LIEACT_CHECK_NEAR(std::stod(timing[i][1]), sum, 1e-3 * (1 + sum));
     // CPU time of the frame: positive, the motion stages part of it.
-    LIEACT_CHECK(timing[i].size() == 13);
+    LIEACT_CHECK(timing[i].size() == 17);
     const double cpu = std::stod(timing[i][11]), motion = std::stod(timing[i][12]);
     LIEACT_CHECK(cpu > 0 && motion > 0 && motion <= cpu + 1e-3);
+    // The stages' CPU times are consecutive intervals of the frame's: they sum to it (each
+    // printed with 6 decimals), none negative.
+    double parts = 0;
+    for (int c = 12; c <= 15; ++c) {
+      const double v = std::stod(timing[i][static_cast<std::size_t>(c)]);
+      LIEACT_CHECK(v >= 0);
+      parts += v;
+    }
+    LIEACT_CHECK_NEAR(parts, cpu, 1e-5);
+    LIEACT_CHECK(timing[i][16] == "0" || timing[i][16] == "1");
+    new_views += timing[i][16] == "1" ? 1 : 0;
   }
+  LIEACT_CHECK(new_views == 1);  // the first textured frame of Megamind.avi, no cut in 12 frames
   // Every emitted feature: its wire frame decodes to the values in the row.
   const auto feats = read_csv(out + "/features.csv");
   LIEACT_CHECK(feats.size() > 50 && feats[0].size() == 18);
@@ -316,10 +373,19 @@ LIEACT_TEST(tool_refuses_bad_input_clearly) {
   // No camera at that index.
   LIEACT_CHECK(run_tool("--camera 97 --out " + out + "/o5", err) == 1);
   LIEACT_CHECK(err.find("no camera at index 97") != std::string::npos);
+  // A camera by its device path, opened as an index is: a device that is not a V4L2 camera
+  // (/dev/null, a character device on every Linux host), a regular file, a missing path.
+  LIEACT_CHECK(run_tool("--camera-device /dev/null --out " + out + "/o6", err) == 1);
+  LIEACT_CHECK(err.find("/dev/null cannot be opened as a V4L2 camera") != std::string::npos);
+  LIEACT_CHECK(run_tool("--camera-device " + out + "/empty.avi --out " + out + "/o7", err) == 1);
+  LIEACT_CHECK(err.find("empty.avi is not a device") != std::string::npos);
+  LIEACT_CHECK(run_tool("--camera-device " + out + "/video0 --out " + out + "/o8", err) == 1);
+  LIEACT_CHECK(err.find("video0 does not exist") != std::string::npos);
   // Usage errors exit 2.
   LIEACT_CHECK(run_tool("--out " + out, err) == 2);
   LIEACT_CHECK(run_tool("--video a --camera 0 --out " + out, err) == 2);
   LIEACT_CHECK(run_tool("--camera x --out " + out, err) == 2);
+  LIEACT_CHECK(run_tool("--camera 0 --camera-device /dev/null --out " + out, err) == 2);
   LIEACT_CHECK(run_tool("--video " + kData + "/Megamind.avi", err) == 2);
   std::filesystem::remove_all(out);
 }
