@@ -14,6 +14,17 @@
 /// CI: 16 cases per model (about 2 s); long run 25 000 per model (10^5 cases):
 /// `build/host/tests/unit/test_control_servo scale=1563` (LIEACT_TEST_SCALE on the host);
 /// seed with LIEACT_SEED.
+///
+/// The same fuzz on the fixed-point servo (CartesianServo<LieFixed, N, PlanFixed>, the fixed
+/// control task's: Q28 commands, its joint filter planning in Q40), configured from the same
+/// random double configuration by to_fixed_config. The finite differences of the Q28 samples
+/// (exact, from the raw values) are checked against the larger of the limit and half the
+/// limit plus 2, 4, 8 LSB / dt, dt^2, dt^3 (the rounding reserve of the filter, servo.hpp
+/// filter_limits: the limit itself wherever the Q28 resolution is finer than half of it);
+/// ratio <= 1 + 1e-9, position inside the limits. UR5, RV-6S and Panda (the RV-6SL's joint
+/// 6 velocity is beyond Q28). CI: 4 cases per model (about 5 s); long run `scale=8334`
+/// (10^5 cases).
+#include <lieact/control/fixed_config.hpp>
 #include <lieact/control/servo.hpp>
 #include <lieact/kinematics/models/panda.hpp>
 #include <lieact/kinematics/models/rv6s.hpp>
@@ -53,9 +64,19 @@ struct History {
   bool at_rest() const noexcept { return q[0] == q[1] && q[1] == q[2] && q[2] == q[3]; }
 };
 
+/// The bound a finite difference of order k (1 velocity, 2 acceleration, 3 jerk) of the
+/// samples is checked against: the limit; on fixed point (lsb > 0) at least half of it plus
+/// 2^k LSB / dt^k (see the file comment).
+inline double allowed(double limit, int k, double lsb, double dt) noexcept {
+  if (lsb == 0.0) return limit;
+  return std::fmax(limit, 0.5 * limit + std::ldexp(lsb, k) / std::pow(dt, k));
+}
+
+/// lsb: the resolution of the commands (0: float / double). On fixed point the differences are
+/// exact: the samples are multiples of lsb below 8 (Q28), their sums of a few stay exact in double.
 template <int N>
 void check_sample(const RobotModel<double, N>& m, History<N>& h, const JointVector<double, N>& q, double dt,
-                  Tally& t) noexcept {
+                  Tally& t, double lsb = 0.0) noexcept {
   ++t.commands;
   if (!q.allFinite()) {
     ++t.nan;
@@ -66,10 +87,32 @@ void check_sample(const RobotModel<double, N>& m, History<N>& h, const JointVect
     const double v = (h.q[0](i) - h.q[1](i)) / dt;
     const double a = (h.q[0](i) - 2.0 * h.q[1](i) + h.q[2](i)) / (dt * dt);
     const double j = (h.q[0](i) - 3.0 * h.q[1](i) + 3.0 * h.q[2](i) - h.q[3](i)) / (dt * dt * dt);
-    t.v = std::fmax(t.v, std::fabs(v) / m.limits.velocity(i));
-    t.a = std::fmax(t.a, std::fabs(a) / m.limits.acceleration(i));
-    t.j = std::fmax(t.j, std::fabs(j) / m.limits.jerk(i));
+    t.v = std::fmax(t.v, std::fabs(v) / allowed(m.limits.velocity(i), 1, lsb, dt));
+    t.a = std::fmax(t.a, std::fabs(a) / allowed(m.limits.acceleration(i), 2, lsb, dt));
+    t.j = std::fmax(t.j, std::fabs(j) / allowed(m.limits.jerk(i), 3, lsb, dt));
     t.pos = std::fmax(t.pos, std::fmax(q(i) - m.limits.upper(i), m.limits.lower(i) - q(i)));
+  }
+}
+
+/// A servo configuration for the fuzz: the model's own, the six Cartesian limits scaled by
+/// 0.3..3; on fixed point converted from that double configuration (to_fixed_config), with
+/// the joint filter.
+template <typename S, int N, typename P>
+ServoConfig<S, N, P> fuzz_config(const RobotModel<double, N>& m, TimeNs period, Rng& rng) noexcept {
+  ServoConfig<double, N> d = ServoConfig<double, N>::for_model(m, period);
+  double* lims[6] = {&d.motion.v_lin, &d.motion.a_lin, &d.motion.j_lin,
+                     &d.motion.v_ang, &d.motion.a_ang, &d.motion.j_ang};
+  for (double* l : lims) *l *= rng.uniform(0.3, 3.0);
+  if constexpr (std::is_same_v<S, double>) {
+    return d;
+  } else {
+    ControlConfig<double, N> c = default_config(m, period);
+    c.motion = d.motion;
+    const FixedConfigResult<N> r = to_fixed_config(c);
+    LIEACT_CHECK(r.ok());
+    const FixedControlConfig<N>& f = r.config;
+    return ServoConfig<S, N, P>{f.model, f.motion, f.inverse, period, f.joint_margin, f.override_recovery_per_s,
+                                false, false, f.rates, true};
   }
 }
 
@@ -85,65 +128,69 @@ JointVector<double, N> random_inside(const RobotModel<double, N>& m, Rng& rng, c
   return q;
 }
 
-template <int N>
+template <typename S, int N, typename P = S>
 void fuzz_case(const RobotModel<double, N>& m, Rng& rng, Tally& t) noexcept {
-  using Servo = CartesianServo<double, N>;
+  using Servo = CartesianServo<S, N, P>;
+  using VecD = JointVector<double, N>;
   const TimeNs periods[3] = {1000000, 2000000, 4000000};
   const TimeNs period = periods[rng.below(3)];
-  typename Servo::Config cfg = Servo::Config::for_model(m, period);
-  double* lims[6] = {&cfg.motion.v_lin, &cfg.motion.a_lin, &cfg.motion.j_lin,
-                     &cfg.motion.v_ang, &cfg.motion.a_ang, &cfg.motion.j_ang};
-  for (double* l : lims) *l *= rng.uniform(0.3, 3.0);
-  static Servo servo(Servo::Config::for_model(m));  // one per model type (large: static storage)
+  const typename Servo::Config cfg = fuzz_config<S, N, P>(m, period, rng);
+  static Servo servo(cfg);  // one per servo type (large: static storage)
   servo = Servo(cfg);
   LIEACT_CHECK(servo.config_error() == ConfigError::None);
+  double lsb = 0.0;
+  if constexpr (!std::is_same_v<S, double>) lsb = ScalarTraits<S>::epsilon().to_double();
   const double dt = static_cast<double>(period) * 1e-9;
-  JointVector<double, N> q = random_inside(m, rng, m.ready, 1.0, 0.3);
-  servo.reset(q);
+  auto q_of = [](const ServoOutput<S, N>& o) { return VecD(o.q.template cast<double>()); };
+  VecD q = random_inside(m, rng, m.ready, 1.0, 0.3);
+  if constexpr (!std::is_same_v<S, double>) q = q.template cast<S>().template cast<double>();  // a Q28 start
+  servo.reset(q.template cast<S>());
   History<N> h;
   h.restart(q);
-  ServoInput<double> in;
-  ServoOutput<double, N> out;
-  in.target = m.chain.forward_tool(q);
+  ServoInput<S> in;
+  ServoOutput<S, N> out;
+  SE3<double> target = m.chain.forward_tool(q);
   int mode = 0, left = 0;
   Twist<double> tw = Twist<double>::Zero();
   for (int k = 0; k < 400; ++k) {
     if (left-- <= 0) {
       mode = static_cast<int>(rng.below(3));  // 0 static, 1 moving, 2 jumping
       left = 10 + static_cast<int>(rng.below(140));
-      in.target = m.chain.forward_tool(random_inside(m, rng, out.q.allFinite() && k > 0 ? out.q : q, 0.8, 0.05));
+      const VecD around = q_of(out).allFinite() && k > 0 ? q_of(out) : q;
+      target = m.chain.forward_tool(random_inside(m, rng, around, 0.8, 0.05));
       tw.setZero();
       if (mode == 1) {
         for (int c = 0; c < 3; ++c) tw(c) = rng.uniform(-0.5, 0.5);
         for (int c = 3; c < 6; ++c) tw(c) = rng.uniform(-0.3, 0.3);
-        tw.tail<3>() -= cross(Vec3<double>(tw.head<3>()), Vec3<double>(in.target.translation()));  // v of the base origin
+        tw.tail<3>() -= cross(Vec3<double>(tw.head<3>()), Vec3<double>(target.translation()));  // v of the base origin
       }
     }
-    if (mode == 1) in.target = SE3d::exp(Twist<double>(tw * dt)) * in.target;
-    if (mode == 2) in.target = m.chain.forward_tool(random_inside(m, rng, q, 1.0, 0.05));
-    in.target_twist = tw;
+    if (mode == 1) target = SE3d::exp(Twist<double>(tw * dt)) * target;
+    if (mode == 2) target = m.chain.forward_tool(random_inside(m, rng, q, 1.0, 0.05));
+    in.target = target.template cast<S>();
+    in.target_twist = tw.template cast<S>();
     const double e = rng.uniform();
     if (e < 0.004) servo.protective_stop();
     else if (e < 0.006) servo.restart();  // possibly while the joints move
     if (out.result == ServoResult::Stopped && h.at_rest() && rng.uniform() < 0.2) {
-      servo.reset(h.q[0]);  // the arm rests there: the history stays valid
+      servo.reset(h.q[0].template cast<S>());  // the arm rests there: the history stays valid
     } else if ((out.result == ServoResult::Stopped || out.result == ServoResult::SolverFailure) &&
                rng.uniform() < 0.1) {
       servo.restart();
     }
     servo.update(in, out);
-    check_sample(m, h, out.q, dt, t);
+    check_sample(m, h, q_of(out), dt, t, lsb);
   }
   // A near static target (joints within 0.2 rad of where the arm is): reached, unless the
   // look-ahead stopped the way to it.
   servo.restart();
-  const JointVector<double, N> goal = random_inside(m, rng, h.q[0], 0.2, 0.1);
-  in.target = m.chain.forward_tool(goal);
+  const VecD goal = random_inside(m, rng, h.q[0], 0.2, 0.1);
+  in.target = m.chain.forward_tool(goal).template cast<S>();
   in.target_twist.setZero();
   bool reached = false;
   for (int k = 0; k < 20000 && !reached; ++k) {
     servo.update(in, out);
-    check_sample(m, h, out.q, dt, t);
+    check_sample(m, h, q_of(out), dt, t, lsb);
     reached = out.result == ServoResult::Reached;
     if (out.result == ServoResult::SingularityAhead || out.result == ServoResult::JointLimitAhead) break;
   }
@@ -153,13 +200,15 @@ void fuzz_case(const RobotModel<double, N>& m, Rng& rng, Tally& t) noexcept {
   else ++t.unreached;
 }
 
-template <int N>
-void fuzz_model(const RobotModel<double, N>& m, std::uint64_t salt) noexcept {
+/// `per_scale` cases per unit of the test scale.
+template <typename S, int N, typename P = S>
+void fuzz_model(const RobotModel<double, N>& m, std::uint64_t salt, std::uint32_t per_scale = 16u) noexcept {
   Rng rng = rng_for(salt);
   Tally t;
-  const std::uint32_t cases = 16u * lieact::test::scale();
-  for (std::uint32_t c = 0; c < cases; ++c) fuzz_case(m, rng, t);
+  const std::uint32_t cases = per_scale * lieact::test::scale();
+  for (std::uint32_t c = 0; c < cases; ++c) fuzz_case<S, N, P>(m, rng, t);
   lieact::test::print(m.name);
+  lieact::test::print(std::is_same_v<S, double> ? "double" : "fixed point (Q28 commands, Q40 filter)");
   lieact::test::print_u64("cases", t.cases);
   lieact::test::print_u64("commands", t.commands);
   lieact::test::print_value("worst velocity ratio", t.v);
@@ -177,12 +226,26 @@ void fuzz_model(const RobotModel<double, N>& m, std::uint64_t salt) noexcept {
   LIEACT_CHECK(t.reached > t.cases / 2);
 }
 
+template <int N>
+void fuzz_model_fixed(const RobotModel<double, N>& m, std::uint64_t salt) noexcept {
+  fuzz_model<LieFixed, N, PlanFixed>(m, salt, 4u);
+}
+
 }  // namespace
 
-LIEACT_TEST(servo_fuzz_joint_limits_ur5) { fuzz_model(models::ur5<double>(), 9101); }
-LIEACT_TEST(servo_fuzz_joint_limits_rv6s) { fuzz_model(models::rv6s<double>(), 9102); }
-LIEACT_TEST(servo_fuzz_joint_limits_rv6sl) { fuzz_model(models::rv6sl<double>(), 9103); }
-LIEACT_TEST(servo_fuzz_joint_limits_panda) { fuzz_model(models::panda<double>(), 9104); }
+LIEACT_TEST(servo_fuzz_joint_limits_ur5) { fuzz_model<double>(models::ur5<double>(), 9101); }
+LIEACT_TEST(servo_fuzz_joint_limits_rv6s) { fuzz_model<double>(models::rv6s<double>(), 9102); }
+LIEACT_TEST(servo_fuzz_joint_limits_rv6sl) { fuzz_model<double>(models::rv6sl<double>(), 9103); }
+LIEACT_TEST(servo_fuzz_joint_limits_panda) { fuzz_model<double>(models::panda<double>(), 9104); }
+LIEACT_TEST(servo_fuzz_joint_limits_fixed_ur5) { fuzz_model_fixed(models::ur5<double>(), 9111); }
+LIEACT_TEST(servo_fuzz_joint_limits_fixed_rv6s) { fuzz_model_fixed(models::rv6s<double>(), 9112); }
+/// The RV-6SL is outside the fixed envelope (joint 6 at 11.5 rad/s, Q28 ends at 8): the
+/// conversion refuses it, so the fixed task never runs it.
+LIEACT_TEST(servo_fuzz_joint_limits_fixed_rv6sl_refused) {
+  const FixedConfigResult<6> r = to_fixed_config(default_config(models::rv6sl<double>(), 4000000));
+  LIEACT_CHECK(r.error == ConfigError::BadJointLimits);
+}
+LIEACT_TEST(servo_fuzz_joint_limits_fixed_panda) { fuzz_model_fixed(models::panda<double>(), 9114); }
 
 /// for_model takes the model's Cartesian limits and its singularity geometry (the inverse's
 /// default geometry is "not classified").

@@ -83,8 +83,10 @@ struct ServoConfig {
   [[no_unique_address]] PlanJointRates<S, P, N> rates{};  ///< joint rates in P (P != S)
   /// The joint rate filter (docs/control.md, "Joint limits that always hold"): every joint
   /// command then keeps the joint's velocity, acceleration and jerk limits and stays inside
-  /// its position limits, whatever the target and the Cartesian limits do (P = S only; the
-  /// fixed-point servo ignores it).
+  /// its position limits, whatever the target and the Cartesian limits do. On fixed point it
+  /// plans in P (PlanFixed, SI units, as the generator) and rounds the command to S: the
+  /// finite differences of the S samples keep the limits within the stated tolerance of that
+  /// rounding (docs/fixed_point.md, "The joint filter on fixed point").
   bool joint_filter = true;
 
   /// The model's own Cartesian limits, joint limits and singularity geometry (P = S).
@@ -179,7 +181,7 @@ class CartesianServo {
     js_.q = q;
     cs_ = CycleState<S, N>{};
     cs_.q = q;
-    for (int i = 0; i < N; ++i) fx_[static_cast<std::size_t>(i)] = motion::AxisState<S>{q(i), S(0), S(0)};
+    for (int i = 0; i < N; ++i) fx_[static_cast<std::size_t>(i)] = motion::AxisState<P>{to_p(q(i)), P(0), P(0)};
     jc_ = js_;
     restart();
   }
@@ -270,7 +272,7 @@ class CartesianServo {
 
  private:
   static constexpr bool kCycleUnits = !std::is_same_v<S, P>;  ///< rescale with CycleLimits
-  bool filtering() const noexcept { return !kCycleUnits && cfg_.joint_filter; }
+  bool filtering() const noexcept { return cfg_.joint_filter; }
   /// Reciprocals of the configuration's divisors in the look-ahead (fixed point: a Q40
   /// division is a 64-step long division, about 10 multiplications; P = S divides as before,
   /// so float and double results are unchanged). x * (1 / d) differs from x / d by the
@@ -316,43 +318,60 @@ class CartesianServo {
       return x / d;
     }
   }
-  /// The limits the joint filter plans with: below each rate limit by 1e-6 of it plus what the
-  /// rounding of the samples can add to their finite differences (an ulp of the largest joint
-  /// value |q|max per sample: 2, 4, 8 ulp / dt, dt^2, dt^3 for velocity, acceleration, jerk;
-  /// 1e-8 of a jerk limit for double at 1 ms, up to 18 % for float at 7 ms), at most half of
-  /// the limit. So the samples' own rates stay below the limits, not only the plan's.
-  static JointArray<motion::AxisLimits<S>, N> filter_limits(const Config& c, S dt) noexcept {
-    using T = ScalarTraits<S>;
-    JointArray<motion::AxisLimits<S>, N> l{};
-    if constexpr (!kCycleUnits) {
-      const S keep = motion::lit<S>(1.0 - 1e-6);
-      for (int i = 0; i < N; ++i) {
-        const S qmax = motion::max_of(T::abs(c.model.limits.lower(i)), T::abs(c.model.limits.upper(i)));
-        const S ulp = T::epsilon() * qmax;
-        auto reserve = [&](S lim, S noise) {
-          const S r = keep * lim - noise;
-          return r > motion::lit<S>(0.5) * lim ? r : motion::lit<S>(0.5) * lim;
-        };
-        l[static_cast<std::size_t>(i)] = {reserve(c.model.limits.velocity(i), S(2) * ulp / dt),
-                                          reserve(c.model.limits.acceleration(i), S(4) * ulp / (dt * dt)),
-                                          reserve(c.model.limits.jerk(i), S(8) * ulp / (dt * dt * dt))};
+  /// The limits the joint filter plans with (in P): below each rate limit by 1e-6 of it plus
+  /// what the rounding of the samples can add to their finite differences (an ulp of the
+  /// sample per sample: 2, 4, 8 ulp / dt, dt^2, dt^3 for velocity, acceleration, jerk), at
+  /// most half of the limit. The ulp is that of the largest joint value |q|max for float and
+  /// double (1e-8 of a jerk limit for double at 1 ms, up to 18 % for float at 7 ms) and one
+  /// LSB of S on fixed point (the Q40 plan rounded to Q28 to nearest: the rounding adds at most
+  /// 1, 2, 4 LSB, half the reserve; 8 LSB / dt^3 = 0.3 rad/s^3 at 7 ms, 30 at 1 ms).
+  /// So the samples' own rates stay below the limits, not only the plan's, while the reserve
+  /// is at most half of the limit (on fixed point: j dt^3 >= 16 LSB, a dt^2 >= 8, v dt >= 4);
+  /// beyond that the plan keeps half the limit and the samples stay within half the limit
+  /// plus the rounding (1, 2, 4 LSB).
+  static JointArray<motion::AxisLimits<P>, N> filter_limits(const Config& c, P dt) noexcept {
+    JointArray<motion::AxisLimits<P>, N> l{};
+    const P keep = motion::lit<P>(1.0 - 1e-6);
+    const P half = motion::lit<P>(0.5);
+    for (int i = 0; i < N; ++i) {
+      P ulp;
+      if constexpr (kCycleUnits) {
+        ulp = to_p(ScalarTraits<S>::epsilon());  // 1 LSB of S
+      } else {
+        using T = ScalarTraits<S>;
+        ulp = T::epsilon() * motion::max_of(T::abs(c.model.limits.lower(i)), T::abs(c.model.limits.upper(i)));
       }
-    } else {
-      (void)c;
-      (void)dt;
+      auto reserve = [&](P lim, P noise) {
+        const P r = keep * lim - noise;
+        return r > half * lim ? r : half * lim;
+      };
+      P u1 = ulp / dt, u2, u3;
+      if constexpr (kCycleUnits) {  // (ulp / dt) / dt / dt: no dt^3 alone (1100 LSB of Q40 at 1 ms)
+        u2 = u1 / dt;
+        u3 = u2 / dt;
+      } else {
+        u2 = ulp / (dt * dt);
+        u3 = ulp / (dt * dt * dt);
+      }
+      l[static_cast<std::size_t>(i)] = {reserve(c.velocity_limit(i), P(2) * u1),
+                                        reserve(c.acceleration_limit(i), P(4) * u2),
+                                        reserve(c.jerk_limit(i), P(8) * u3)};
     }
     return l;
   }
-  S filter_joint(int i, S goal, S u) noexcept;
+  P filter_joint(int i, P goal, P u) noexcept;
   /// The filter has caught up with the reference and rests: within 1e-9 rad plus 64 ulp of
-  /// the joint value, and that per period in velocity.
+  /// the joint value, and that per period in velocity. On fixed point within 256 LSB of S
+  /// (1e-6 rad): at rest the inverse of the Q28 pose still moves the reference by tens of LSB,
+  /// which the filter follows.
   bool filter_settled() const noexcept {
-    using T = ScalarTraits<S>;
-    if constexpr (kCycleUnits) return true;  // (no filter on fixed point)
+    using T = ScalarTraits<P>;
     for (int i = 0; i < N; ++i) {
-      const motion::AxisState<S>& x = fx_[static_cast<std::size_t>(i)];
-      const S tol = ::lieact::detail::lit<S>(1e-9) + S(64) * T::epsilon() * (S(1) + T::abs(x.p));
-      if (T::abs(x.p - js_.q(i)) > tol || T::abs(x.v) * period_ > tol) return false;
+      const motion::AxisState<P>& x = fx_[static_cast<std::size_t>(i)];
+      P tol;
+      if constexpr (kCycleUnits) tol = P(256) * to_p(ScalarTraits<S>::epsilon());
+      else tol = motion::lit<P>(1e-9) + P(64) * T::epsilon() * (P(1) + T::abs(x.p));
+      if (T::abs(x.p - to_p(js_.q(i))) > tol || T::abs(x.v) * period_p_ > tol) return false;
     }
     return true;
   }
@@ -432,8 +451,8 @@ class CartesianServo {
   bool have_last_ = false;  ///< update(): last_ holds the target set last
   Pose last_{};
   Twist<S> last_twist_ = Twist<S>::Zero();
-  JointArray<motion::AxisState<S>, N> fx_{};  ///< joint filter state (p = jc_.q)
-  JointArray<motion::AxisLimits<S>, N> flim_ = filter_limits(cfg_, period_);
+  JointArray<motion::AxisState<P>, N> fx_{};  ///< joint filter state (p = jc_.q, rounded to S)
+  JointArray<motion::AxisLimits<P>, N> flim_ = filter_limits(cfg_, period_p_);
   JointState<S, N> jc_{};                     ///< commanded joints with the joint filter
 };
 
@@ -441,50 +460,45 @@ class CartesianServo {
 
 template <typename S, int N, typename P>
 void CartesianServo<S, N, P>::apply_increment(const Vec& dq, S& scale_out) noexcept {
-  if constexpr (kCycleUnits) {
-    const LimitScale<S> ls = limit_scale_cycle(cycle_limits_, cs_, dq);
-    S s = ls.error == KinError::None ? ls.scale : S(0);
-    if (s > S(1)) s = S(1);
-    if (!(s >= S(0))) s = S(0);
-    const Vec applied = s * dq;
-    cs_.advance(applied);
-    // The SI view (commanded rates): qd = dq / dt fits (|dq| <= v dt); qdd saturates beyond
-    // the Q28 range (it is reported only).
-    const Vec qd_new = applied / period_;
-    js_.qdd = (qd_new - js_.qd) / period_;
-    js_.qd = qd_new;
-    js_.q = cs_.q;
-    scale_out = s;
-  } else {
-    if (filtering()) {
-      // The reference may lead the filtered joints by at most 4 periods at the velocity limit:
-      // beyond that the rescale binds and the generator is slowed to what the joints do (the
-      // state injection below), so the lag, and with it the distance from the Cartesian path,
-      // stays bounded.
-      for (int i = 0; i < N; ++i) {
-        const S band = S(4) * cfg_.model.limits.velocity(i) * period_;
-        const S lo = jc_.q(i) - band, hi = jc_.q(i) + band;
-        scale_limits_.lower(i) = lo > cfg_.model.limits.lower(i) ? lo : cfg_.model.limits.lower(i);
-        scale_limits_.upper(i) = hi < cfg_.model.limits.upper(i) ? hi : cfg_.model.limits.upper(i);
-      }
+  if (filtering()) {
+    // The reference may lead the filtered joints by at most 4 periods at the velocity limit:
+    // beyond that the rescale binds and the generator is slowed to what the joints do (the
+    // state injection in step()), so the lag, and with it the distance from the Cartesian
+    // path, stays bounded.
+    JointVector<S, N>& lower = kCycleUnits ? cycle_limits_.lower : scale_limits_.lower;
+    JointVector<S, N>& upper = kCycleUnits ? cycle_limits_.upper : scale_limits_.upper;
+    for (int i = 0; i < N; ++i) {
+      const S band = to_s(P(4) * cfg_.velocity_limit(i) * period_p_);
+      const S lo = jc_.q(i) - band, hi = jc_.q(i) + band;
+      lower(i) = lo > cfg_.model.limits.lower(i) ? lo : cfg_.model.limits.lower(i);
+      upper(i) = hi < cfg_.model.limits.upper(i) ? hi : cfg_.model.limits.upper(i);
     }
-    const LimitScale<S> ls = limit_scale(scale_limits_, js_, dq, period_);
-    S s = ls.error == KinError::None ? ls.scale : S(0);
-    if (s > S(1)) s = S(1);
-    if (!(s >= S(0))) s = S(0);
-    scale_out = s;
-    if (!filtering()) {
-      js_.advance(s * dq, period_);
-      return;
-    }
-    // The filter tracks the reference: at q_ref now, moving at s dq / dt this period.
-    const S inv_t = S(1) / period_;
-    Vec applied;
-    for (int i = 0; i < N; ++i) applied(i) = filter_joint(i, js_.q(i), s * dq(i) * inv_t) - jc_.q(i);
-    js_.advance(s * dq, period_);
-    jc_.advance(applied, period_);
-    for (int i = 0; i < N; ++i) jc_.q(i) = fx_[static_cast<std::size_t>(i)].p;
   }
+  LimitScale<S> ls;
+  if constexpr (kCycleUnits) ls = limit_scale_cycle(cycle_limits_, cs_, dq);
+  else ls = limit_scale(scale_limits_, js_, dq, period_);
+  S s = ls.error == KinError::None ? ls.scale : S(0);
+  if (s > S(1)) s = S(1);
+  if (!(s >= S(0))) s = S(0);
+  scale_out = s;
+  const Vec applied_ref = s * dq;
+  if (!filtering()) {
+    if constexpr (kCycleUnits) cs_.advance(applied_ref);
+    // (fixed point: qd = dq / dt fits, |dq| <= v dt; qdd saturates beyond the Q28 range, it
+    // is reported only)
+    js_.advance(applied_ref, period_);
+    return;
+  }
+  // The filter tracks the reference: at q_ref now, moving at s dq / dt this period (in P:
+  // 1 / dt is beyond the Q28 range).
+  const P inv_t = kCycleUnits ? inv_.period : P(1) / period_p_;
+  Vec applied;
+  for (int i = 0; i < N; ++i)
+    applied(i) = to_s(filter_joint(i, to_p(js_.q(i)), to_p(applied_ref(i)) * inv_t)) - jc_.q(i);
+  if constexpr (kCycleUnits) cs_.advance(applied_ref);
+  js_.advance(applied_ref, period_);
+  jc_.advance(applied, period_);
+  for (int i = 0; i < N; ++i) jc_.q(i) = to_s(fx_[static_cast<std::size_t>(i)].p);
 }
 
 /// One joint of the joint filter: the jerk-limited law of sramp.hpp (choose_jerk) tracks the
@@ -495,40 +509,36 @@ void CartesianServo<S, N, P>::apply_increment(const Vec& dq, S& scale_out) noexc
 /// [lower, upper]. The state is integrated exactly at constant jerk, so the continuous
 /// velocity, acceleration and jerk stay within the limits, and with them their finite
 /// differences over the samples (means of the continuous ones over 1, 2 and 3 periods).
+/// In P: the same law the generator runs on fixed point (PlanFixed, SI units).
 template <typename S, int N, typename P>
-S CartesianServo<S, N, P>::filter_joint(int i, S goal, S u) noexcept {
-  if constexpr (kCycleUnits) {  // no filter on fixed point: nothing compiled for it
-    (void)i;
-    (void)u;
-    return goal;
-  } else {
+P CartesianServo<S, N, P>::filter_joint(int i, P goal, P u) noexcept {
   const std::size_t k = static_cast<std::size_t>(i);
-  const motion::AxisLimits<S>& lim = flim_[k];
-  const S dt = period_;
-  motion::AxisState<S>& x = fx_[k];
-  S j = motion::choose_jerk(x, goal, lim, dt, motion::AxisMode::Track, u);
+  const motion::AxisLimits<P>& lim = flim_[k];
+  const P dt = period_p_;
+  motion::AxisState<P>& x = fx_[k];
+  P j = motion::choose_jerk(x, goal, lim, dt, motion::AxisMode::Track, u);
   // The stop is continuous, the law's jerk constant per period: J dt^3 of room absorbs the
   // difference (3e-5 rad at 4 ms and 500 rad/s^3).
-  const S room = lim.j * dt * dt * dt;
-  const S lo = cfg_.model.limits.lower(i) + room;
-  const S hi = cfg_.model.limits.upper(i) - room;
-  const S a_plan = motion::stop_plan_acceleration(lim, dt);
-  auto rest = [&](S jj) { return motion::rest_after(x, jj, a_plan, lim.j, dt); };
-  const S r = rest(j);
+  const P room = lim.j * dt * dt * dt;
+  const P lo = to_p(cfg_.model.limits.lower(i)) + room;
+  const P hi = to_p(cfg_.model.limits.upper(i)) - room;
+  const P a_plan = motion::stop_plan_acceleration(lim, dt);
+  auto rest = [&](P jj) { return motion::rest_after(x, jj, a_plan, lim.j, dt); };
+  const P r = rest(j);
   if (r > hi || r < lo) {
     // rest() increases with the jerk: bisect toward the side that keeps the limit, within
     // the jerks the velocity / acceleration envelope allows.
-    const motion::JerkInterval<S> iv = motion::feasible_jerks(x, lim, dt);
+    const motion::JerkInterval<P> iv = motion::feasible_jerks(x, lim, dt);
     const bool upper = r > hi;
-    S ok_end = upper ? iv.lo : iv.hi;  // the hardest braking the envelope allows
-    const S bound = upper ? hi : lo;
-    const S f_ok = rest(ok_end) - bound;
-    if ((upper && f_ok < S(0)) || (!upper && f_ok > S(0))) {
-      S bad_end = j;
+    P ok_end = upper ? iv.lo : iv.hi;  // the hardest braking the envelope allows
+    const P bound = upper ? hi : lo;
+    const P f_ok = rest(ok_end) - bound;
+    if ((upper && f_ok < P(0)) || (!upper && f_ok > P(0))) {
+      P bad_end = j;
       for (int it = 0; it < 24; ++it) {
-        const S m = motion::lit<S>(0.5) * (ok_end + bad_end);
-        const S f = rest(m) - bound;
-        if ((upper && f <= S(0)) || (!upper && f >= S(0))) ok_end = m;
+        const P m = motion::lit<P>(0.5) * (ok_end + bad_end);
+        const P f = rest(m) - bound;
+        if ((upper && f <= P(0)) || (!upper && f >= P(0))) ok_end = m;
         else bad_end = m;
       }
     }
@@ -536,7 +546,6 @@ S CartesianServo<S, N, P>::filter_joint(int i, S goal, S u) noexcept {
   }
   x = motion::advance(x, j, dt);
   return x.p;
-  }
 }
 
 template <typename S, int N, typename P>
