@@ -158,7 +158,8 @@ void apply_node_options(Config& c, const NodeOptions& o) noexcept {
   // servo's joint filter, whatever the Cartesian limits ask (docs/control.md, "Joint limits
   // that always hold"); the Cartesian limits are the model's own (1 m/s, 2 m/s^2, 20 m/s^3;
   // 1.5 rad/s, 3 rad/s^2, 30 rad/s^3): what a user of the arm would set (docs/hil.md).
-  // (The fixed task has no joint filter: its per-cycle rescale keeps the same limits.)
+  // The fixed task (the M3 image) runs the same filter in Q40 (docs/fixed_point.md, "The
+  // joint filter on fixed point"); fixed_config's default is off, so it is set here.
   c.joint_filter = true;
 }
 

@@ -49,6 +49,7 @@ using TaskD = control::ControlTask<double, 6>;
 using TaskQ = control::FixedControlTask;
 
 bool g_float_joint_filter = true;
+bool g_fixed_joint_filter = false;  ///< fixed_config's default: off
 
 template <class T>
 typename T::Config config_of();
@@ -58,15 +59,18 @@ TaskF::Config config_of<TaskF>() {
   c.joint_filter = g_float_joint_filter;
   return c;
 }
-/// Float without the joint filter: the same cycle as the fixed task, which has none (its
-/// joint increment is rescaled with per-cycle limits instead).
+/// Double and float with default_config's joint filter; the fixed task without it
+/// (fixed_config's default: its increment rescaled with per-cycle limits only) and with it
+/// (as the M3 controller image, apply_node_options).
 template <>
 TaskD::Config config_of<TaskD>() {
   return control::default_config(lieact::models::rv6s<double>(), kPeriod);
 }
 template <>
 TaskQ::Config config_of<TaskQ>() {
-  return control::fixed_config<6>(lieact::models::rv6s_table, kPeriod);
+  TaskQ::Config c = control::fixed_config<6>(lieact::models::rv6s_table, kPeriod);
+  c.joint_filter = g_fixed_joint_filter;
+  return c;
 }
 
 constexpr std::size_t kStorage = std::max({sizeof(TaskF), sizeof(TaskD), sizeof(TaskQ)});
@@ -180,6 +184,7 @@ int main() {
   if (cycles > kMaxSamples) cycles = kMaxSamples;
   if (profile != 0) {
     g_float_joint_filter = board_ticks::cmdline_count("filter=", 1) != 2;  // filter=2: off
+    g_fixed_joint_filter = board_ticks::cmdline_count("filter=", 1) == 3;  // filter=3: fixed with it
     if (profile == 1) static_cast<void>(run<TaskF>(warm, 1, false, 1.0, 0.0));
     else if (profile == 2) static_cast<void>(run<TaskD>(warm, 1, false, 1.0, 0.0));
     else static_cast<void>(run<TaskQ>(warm, 1, false, 1.0, 0.0));
@@ -209,6 +214,9 @@ int main() {
   g_float_joint_filter = true;
   row<TaskD>("double", warm, cycles, tpi, overhead);
   row<TaskQ>("fixed (Q28, Q40 plan)", warm, cycles, tpi, overhead);
+  g_fixed_joint_filter = true;
+  row<TaskQ>("fixed, joint filter (Q40, as the M3 image)", warm, cycles, tpi, overhead);
+  g_fixed_joint_filter = false;
   put("\ncontrol cycle cost: done\n");
   return 0;
 }

@@ -359,6 +359,17 @@ class CartesianServo {
     }
     return l;
   }
+  static JointArray<motion::LawConstants<P>, N> filter_constants(const JointArray<motion::AxisLimits<P>, N>& l,
+                                                                  P dt) noexcept {
+    JointArray<motion::LawConstants<P>, N> k{};
+    if constexpr (kCycleUnits) {
+      for (std::size_t i = 0; i < l.size(); ++i) k[i] = motion::law_constants_reciprocal(l[i], dt);
+    } else {
+      (void)l;
+      (void)dt;
+    }
+    return k;
+  }
   P filter_joint(int i, P goal, P u) noexcept;
   /// The filter has caught up with the reference and rests: within 1e-9 rad plus 64 ulp of
   /// the joint value, and that per period in velocity. On fixed point within 256 LSB of S
@@ -453,6 +464,8 @@ class CartesianServo {
   Twist<S> last_twist_ = Twist<S>::Zero();
   JointArray<motion::AxisState<P>, N> fx_{};  ///< joint filter state (p = jc_.q, rounded to S)
   JointArray<motion::AxisLimits<P>, N> flim_ = filter_limits(cfg_, period_p_);
+  /// The law's constants per joint (fixed point: with the reciprocals; unused for float).
+  JointArray<motion::LawConstants<P>, N> fk_ = filter_constants(flim_, period_p_);
   JointState<S, N> jc_{};                     ///< commanded joints with the joint filter
 };
 
@@ -516,14 +529,33 @@ P CartesianServo<S, N, P>::filter_joint(int i, P goal, P u) noexcept {
   const motion::AxisLimits<P>& lim = flim_[k];
   const P dt = period_p_;
   motion::AxisState<P>& x = fx_[k];
-  P j = motion::choose_jerk(x, goal, lim, dt, motion::AxisMode::Track, u);
+  // Fixed point: the law with the reciprocals of its divisors (motion::law_constants_reciprocal).
+  const motion::LawConstants<P>* kc = kCycleUnits ? &fk_[k] : nullptr;
+  P j = motion::choose_jerk(x, goal, lim, dt, motion::AxisMode::Track, u, motion::kRootIterations, kc,
+                            static_cast<const P*>(nullptr));
   // The stop is continuous, the law's jerk constant per period: J dt^3 of room absorbs the
   // difference (3e-5 rad at 4 ms and 500 rad/s^3).
   const P room = lim.j * dt * dt * dt;
   const P lo = to_p(cfg_.model.limits.lower(i)) + room;
   const P hi = to_p(cfg_.model.limits.upper(i)) - room;
   const P a_plan = motion::stop_plan_acceleration(lim, dt);
-  auto rest = [&](P jj) { return motion::rest_after(x, jj, a_plan, lim.j, dt); };
+  auto rest = [&](P jj) { return motion::rest_after(x, jj, a_plan, lim.j, dt, kc); };
+  if constexpr (kCycleUnits) {
+    // Far from both limits: an upper bound of the stop distance from the next state y, by
+    // products only (the exact rest() costs a square root and its divisions): the speed
+    // never exceeds vp = |v| + a^2 / J, the stop lasts at most 2|a| / J + vp / A + A / J
+    // (ramping |a| down, the plateau, the release; 2 sqrt(v / J) <= v / A + A / J without
+    // one), so it covers at most vp times that.
+    using T = ScalarTraits<P>;
+    const motion::AxisState<P> y = motion::advance(x, j, dt);
+    const P na = T::abs(y.a);
+    const P vp = T::abs(y.v) + na * na * kc->iJ;
+    const P far = vp * ((P(2) * na + a_plan) * kc->iJ + vp * kc->iA);
+    if (y.p + far <= hi && y.p - far >= lo) {
+      x = y;
+      return x.p;
+    }
+  }
   const P r = rest(j);
   if (r > hi || r < lo) {
     // rest() increases with the jerk: bisect toward the side that keeps the limit, within

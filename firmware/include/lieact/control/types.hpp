@@ -312,8 +312,9 @@ struct ControlConfig {
   /// The servo's joint rate filter (ServoConfig::joint_filter, docs/control.md "Joint limits
   /// that always hold"): joint velocity, acceleration, jerk and position limits hold for every
   /// set-point. On by default for float / double (P == S); a stop may then leave the Cartesian
-  /// path by a bounded amount (measured in docs/control.md). Off (and ignored) on fixed point
-  /// (P != S): the filter is not compiled for it, the rescale keeps position and velocity only.
+  /// path by a bounded amount (measured in docs/control.md). Off by default on fixed point
+  /// (P != S), where it plans in P and costs some 10^5 Cortex-M3 instructions per cycle
+  /// (docs/fixed_point.md, "The joint filter on fixed point"); the M3 controller image sets it.
   bool joint_filter = std::is_same_v<S, P>;
   GripperConfig gripper{};
   /// Joint rate limits in P when P != S (see PlanJointRates); nothing when P == S.

@@ -85,6 +85,30 @@ constexpr AxisState<S> advance(const AxisState<S>& x, S j, S t) noexcept {
   return {x.p + t * (x.v + t * (h * x.a + sixth * t * j)), x.v + t * (x.a + h * t * j), x.a + t * j};
 }
 
+/// The constants of the law that depend only on the limits and the period, computed once
+/// for axes that share them (the three axes of the per-axis law for a static goal).
+/// `reciprocal` (law_constants_reciprocal, bounded scalars): iT, iJ and iA hold 1/T, 1/J
+/// and 1/a_plan and the law multiplies by them instead of dividing (a Q40 division is a
+/// 64-step long division, some 3000 instructions on the Cortex-M3; x * (1/d) differs from
+/// x / d by the rounding of 1/d, a relative 1e-12 at most for |1/d| <= 1e4), and
+/// feasible_jerks_rel skips the velocity bounds where they cannot bind, as for float.
+template <typename S>
+struct LawConstants {
+  S a_plan;  ///< stop_plan_acceleration(lim, T)
+  S iJ;      ///< 1/J (float, double: the closed-form stop surface; reciprocal)
+  S cp;      ///< T^3/6 (float, double)
+  S cv;      ///< T^2/2 (float, double)
+  S iT = S(0);  ///< 1/T (reciprocal)
+  S iA = S(0);  ///< 1/a_plan (reciprocal)
+  bool reciprocal = false;
+};
+
+/// x / d, or x * inv with the reciprocal constants.
+template <typename S>
+constexpr S div_by(S x, S d, const LawConstants<S>* k, S LawConstants<S>::*inv) noexcept {
+  return k != nullptr && k->reciprocal ? x * (k->*inv) : x / d;
+}
+
 /// Displacement of the time-optimal stop (to v = 0, a = 0) from (v, a) under |a| <= A,
 /// |j| <= J (thesis 4.29 as corrected: the built-up acceleration is part of the braking).
 /// The stop first drives a to a1 (jerk -J, or +J when |a| > A on entry), holds a1 = -A if
@@ -93,13 +117,17 @@ constexpr AxisState<S> advance(const AxisState<S>& x, S j, S t) noexcept {
 template <typename S>
 S stop_displacement_closed(S v, S a, S A, S J, S iJ) noexcept;
 
+/// k (optional, reciprocal constants with A = k->a_plan): multiplications instead of the
+/// divisions by J and A.
 template <typename S>
-S stop_displacement(S v, S a, S A, S J) noexcept {
+S stop_displacement(S v, S a, S A, S J, const LawConstants<S>* k = nullptr) noexcept {
   using ST = ScalarTraits<S>;
   if constexpr (!ST::bounded) return stop_displacement_closed(v, a, A, J, lit<S>(1.0) / J);
   const S h = lit<S>(0.5);
+  auto over_j = [&](S x) { return div_by(x, J, k, &LawConstants<S>::iJ); };
   S sgn = lit<S>(1.0);
-  if (v + a * ST::abs(a) / (lit<S>(2.0) * J) < lit<S>(0.0)) {
+  const bool rc = k != nullptr && k->reciprocal;
+  if (v + (rc ? h * (a * ST::abs(a)) * k->iJ : a * ST::abs(a) / (lit<S>(2.0) * J)) < lit<S>(0.0)) {
     v = -v;
     a = -a;
     sgn = lit<S>(-1.0);
@@ -108,21 +136,21 @@ S stop_displacement(S v, S a, S A, S J) noexcept {
   const S a1 = -ST::sqrt(a1sq);
   AxisState<S> x{lit<S>(0.0), v, a};
   if (a1 >= -A) {
-    x = advance(x, -J, max_of((a - a1) / J, lit<S>(0.0)));
-    x = advance(x, J, max_of(-x.a / J, lit<S>(0.0)));
+    x = advance(x, -J, max_of(over_j(a - a1), lit<S>(0.0)));
+    x = advance(x, J, max_of(over_j(-x.a), lit<S>(0.0)));
     return sgn * x.p;
   }
   // Plateau at -A.
   if (a > -A) {
-    x = advance(x, -J, (a + A) / J);
+    x = advance(x, -J, over_j(a + A));
   } else {
-    x = advance(x, J, (-A - a) / J);
+    x = advance(x, J, over_j(-A - a));
   }
   x.a = -A;
-  const S v_release = A * A / (lit<S>(2.0) * J);
-  const S t2 = max_of((x.v - v_release) / A, lit<S>(0.0));
+  const S v_release = rc ? h * (A * A) * k->iJ : A * A / (lit<S>(2.0) * J);
+  const S t2 = max_of(div_by(x.v - v_release, A, k, &LawConstants<S>::iA), lit<S>(0.0));
   x = advance(x, lit<S>(0.0), t2);
-  x = advance(x, J, A / J);
+  x = advance(x, J, over_j(A));
   return sgn * x.p;
 }
 
@@ -224,14 +252,26 @@ struct JerkInterval {
 /// for |u| <= V). The W conditions are the 1-D envelope of the absolute velocity, unchanged
 /// by the shift because u is constant (a and j are the same in both frames).
 template <typename S>
-JerkInterval<S> feasible_jerks_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T) noexcept {
+JerkInterval<S> feasible_jerks_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T,
+                                   const LawConstants<S>* k = nullptr) noexcept {
   S lo = -J;
   S hi = J;
-  hi = min_of(hi, (A - x.a) / T);
-  lo = max_of(lo, (-A - x.a) / T);
+  const bool rc = k != nullptr && k->reciprocal;
+  hi = min_of(hi, rc ? (A - x.a) * k->iT : (A - x.a) / T);
+  lo = max_of(lo, rc ? (-A - x.a) * k->iT : (-A - x.a) / T);
   if (hi < lo) {  // |a| > A on entry: reduce |a| at full jerk
     const S r = x.a > lit<S>(0.0) ? -J : J;
     return {r, r, false};
+  }
+  if (rc) {
+    // Bounded with reciprocals: the test of the float branch below, with 1/J, less a margin
+    // of 2^-20 (1e-6 in the unit of v) for the rounding of its few products.
+    using ST = ScalarTraits<S>;
+    const S h = lit<S>(0.5);
+    const S na = ST::abs(x.a);
+    const S am = na + J * T;
+    const S u = ST::abs(x.v) + T * (na + h * J * T) + am * (h * am * k->iJ + h * T);
+    if (u <= min_of(vhi, vlo) - lit<S>(0.00000095367431640625)) return {lo, hi, true};
   }
   if constexpr (!ScalarTraits<S>::bounded) {
     // Float, double: the velocity bounds below cannot bind when the largest |W(v', a')| and
@@ -249,8 +289,13 @@ JerkInterval<S> feasible_jerks_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo
   hi = min_of(hi, jerk_bound_velocity(x.v, x.a, vhi, J, T));
   lo = max_of(lo, -jerk_bound_velocity(-x.v, -x.a, vlo, J, T));
   if constexpr (ScalarTraits<S>::bounded) {  // 6 dv / T^2 without forming T^2
-    hi = min_of(hi, (lit<S>(6.0) * (vhi - mean_base) / T) / T);
-    lo = max_of(lo, (lit<S>(6.0) * (-vlo - mean_base) / T) / T);
+    if (rc) {
+      hi = min_of(hi, (lit<S>(6.0) * (vhi - mean_base) * k->iT) * k->iT);
+      lo = max_of(lo, (lit<S>(6.0) * (-vlo - mean_base) * k->iT) * k->iT);
+    } else {
+      hi = min_of(hi, (lit<S>(6.0) * (vhi - mean_base) / T) / T);
+      lo = max_of(lo, (lit<S>(6.0) * (-vlo - mean_base) / T) / T);
+    }
   } else {
     const S six_over_t2 = lit<S>(6.0) / (T * T);
     hi = min_of(hi, (vhi - mean_base) * six_over_t2);
@@ -259,7 +304,7 @@ JerkInterval<S> feasible_jerks_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo
   if (hi < lo) {  // velocity outside the envelope: brake the side that is exceeded
     // Absolute velocity v = x.v + u > 0  <=>  x.v > (vhi - vlo) / 2.
     const S r = x.v > lit<S>(0.5) * (vhi - vlo) ? clamp_to(hi, -J, J) : clamp_to(lo, -J, J);
-    const S ra = clamp_to(r, (-A - x.a) / T, (A - x.a) / T);
+    const S ra = clamp_to(r, rc ? (-A - x.a) * k->iT : (-A - x.a) / T, rc ? (A - x.a) * k->iT : (A - x.a) / T);
     return {ra, ra, false};
   }
   return {lo, hi, true};
@@ -276,13 +321,19 @@ JerkInterval<S> feasible_jerks(const AxisState<S>& x, const AxisLimits<S>& lim, 
 /// false if any step leaves the envelope of the absolute limits.
 template <typename S>
 bool deadbeat_jerk_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo, S hi,
-                       S& j_out) noexcept {
+                       S& j_out, const LawConstants<S>* kr = nullptr) noexcept {
   using ST = ScalarTraits<S>;
   const S e = x.p;
   S j1;
   S j2;
   S j3;
-  if constexpr (ST::bounded) {
+  if (kr != nullptr && kr->reciprocal) {  // the Horner form below, times 1/T
+    const S iT = kr->iT;
+    j1 = -(((e * iT + lit<S>(2.0) * x.v) * iT + lit<S>(11.0 / 6.0) * x.a) * iT);
+    if (!(j1 >= lo && j1 <= hi)) return false;
+    j2 = ((lit<S>(2.0) * e * iT + lit<S>(3.0) * x.v) * iT + lit<S>(7.0 / 6.0) * x.a) * iT;
+    j3 = -(((e * iT + x.v) * iT + lit<S>(1.0 / 3.0) * x.a) * iT);
+  } else if constexpr (ST::bounded) {
     // j = u / T^3 in Horner form in 1/T: ((k0 e / T + k1 v) / T + k2 a) / T. Each stage is
     // rounded in its own unit (m/s, m/s^2, m/s^3) instead of T^3 = 1e-9 being 4 LSB of Q32;
     // only the last division can saturate, so a saturated jerk keeps its sign.
@@ -363,20 +414,10 @@ S stop_plan_acceleration(const AxisLimits<S>& lim, S T) noexcept {
 /// Where the time-optimal stop (acceleration bound a_plan, jerk bound J) from the state after
 /// one period at jerk j comes to rest.
 template <typename S>
-S rest_after(const AxisState<S>& x, S j, S a_plan, S J, S T) noexcept {
+S rest_after(const AxisState<S>& x, S j, S a_plan, S J, S T, const LawConstants<S>* k = nullptr) noexcept {
   const AxisState<S> y = advance(x, j, T);
-  return y.p + stop_displacement(y.v, y.a, a_plan, J);
+  return y.p + stop_displacement(y.v, y.a, a_plan, J, k);
 }
-
-/// The constants of the law that depend only on the limits and the period, computed once
-/// for axes that share them (the three axes of the per-axis law for a static goal).
-template <typename S>
-struct LawConstants {
-  S a_plan;  ///< stop_plan_acceleration(lim, T)
-  S iJ;      ///< 1/J (float, double: the closed-form stop surface)
-  S cp;      ///< T^3/6 (float, double)
-  S cv;      ///< T^2/2 (float, double)
-};
 
 template <typename S>
 LawConstants<S> law_constants(const AxisLimits<S>& lim, S T) noexcept {
@@ -385,6 +426,20 @@ LawConstants<S> law_constants(const AxisLimits<S>& lim, S T) noexcept {
     k.iJ = lit<S>(1.0) / lim.j;
     k.cp = lit<S>(1.0 / 6.0) * T * T * T;
     k.cv = lit<S>(0.5) * T * T;
+  }
+  return k;
+}
+
+/// law_constants with the reciprocals (bounded scalars: the law then divides by nothing in
+/// its common paths; float and double: law_constants).
+template <typename S>
+LawConstants<S> law_constants_reciprocal(const AxisLimits<S>& lim, S T) noexcept {
+  LawConstants<S> k = law_constants(lim, T);
+  if constexpr (ScalarTraits<S>::bounded) {
+    k.iJ = lit<S>(1.0) / lim.j;
+    k.iT = lit<S>(1.0) / T;
+    k.iA = lit<S>(1.0) / k.a_plan;
+    k.reciprocal = true;
   }
   return k;
 }
@@ -464,15 +519,17 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, Axis
     if (j0 >= -lim.j && j0 <= lim.j && a1 >= -lim.a && a1 <= lim.a && mean <= vhi && -mean <= vlo)
       return j0;
   }
-  const JerkInterval<S> iv = feasible_jerks_rel(xr, lim.a, lim.j, vhi, vlo, T);
+  // Reciprocal constants (law_constants_reciprocal) are used throughout; others only below.
+  const LawConstants<S>* rk = kp != nullptr && kp->reciprocal ? kp : nullptr;
+  const JerkInterval<S> iv = feasible_jerks_rel(xr, lim.a, lim.j, vhi, vlo, T, rk);
   if (!iv.ok) return iv.lo;
   if (mode == AxisMode::Stop) return clamp_to(j0, iv.lo, iv.hi);
   S jd;
-  if (deadbeat_jerk_rel(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd)) return jd;
+  if (deadbeat_jerk_rel(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd, rk)) return jd;
   const LawConstants<S> k = kp != nullptr ? *kp : law_constants(lim, T);  // (only on this path)
   const bool lo_first = j_prev != nullptr && *j_prev < lit<S>(0.5) * (iv.lo + iv.hi);
   if constexpr (ScalarTraits<S>::bounded) {
-    return stop_surface_jerk([&](S j) { return rest_after(xr, j, k.a_plan, lim.j, T); }, xr, iv,
+    return stop_surface_jerk([&](S j) { return rest_after(xr, j, k.a_plan, lim.j, T, rk); }, xr, iv,
                              lim.j, T, iterations, lo_first);
   } else {  // rest_after with the j-free parts of the step computed once
     const S p0 = xr.p + T * (xr.v + T * (lit<S>(0.5) * xr.a));
