@@ -529,10 +529,14 @@ P CartesianServo<S, N, P>::filter_joint(int i, P goal, P u) noexcept {
   const motion::AxisLimits<P>& lim = flim_[k];
   const P dt = period_p_;
   motion::AxisState<P>& x = fx_[k];
-  // Fixed point: the law with the reciprocals of its divisors (motion::law_constants_reciprocal).
+  // Fixed point: the law with the reciprocals of its divisors (motion::law_constants_reciprocal)
+  // and 2 root steps on the stop surface instead of 6 (a root step is a square root and a
+  // division there). Any jerk of the feasible interval keeps the rate limits (the root only
+  // makes the rendezvous time-optimal; the position limits are kept below), so fewer steps
+  // cost tracking accuracy, not the guarantee.
   const motion::LawConstants<P>* kc = kCycleUnits ? &fk_[k] : nullptr;
-  P j = motion::choose_jerk(x, goal, lim, dt, motion::AxisMode::Track, u, motion::kRootIterations, kc,
-                            static_cast<const P*>(nullptr));
+  const int steps = kCycleUnits ? 2 : motion::kRootIterations;
+  P j = motion::choose_jerk(x, goal, lim, dt, motion::AxisMode::Track, u, steps, kc, static_cast<const P*>(nullptr));
   // The stop is continuous, the law's jerk constant per period: J dt^3 of room absorbs the
   // difference (3e-5 rad at 4 ms and 500 rad/s^3).
   const P room = lim.j * dt * dt * dt;
