@@ -117,10 +117,11 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
 endif()
 
 # The Cortex-M3 image (fixed point, controller_node_fixed.hpp): the M4F scenario on mps2-an385
-# through qemu-run-an385.sh. DISABLED: it does not pass yet (docs/fixed_point.md, "The
-# Cortex-M3 controller image"): the fixed task has no joint filter, its commanded joint
-# accelerations and jerks exceed the limits in the stops and jumps; run by hand with
-# ctest -R hil_m3 -C ... after removing DISABLED, or the command below.
+# through qemu-run-an385.sh. DISABLED: it does not pass reliably yet (docs/fixed_point.md, "The
+# Cortex-M3 controller image"): the joint limits hold now (the fixed task's joint filter), but
+# on a loaded host late and long cycles (the filter's Q40 cost) still start LateCycle stops
+# that break the tracking, reset and flood checks in some runs (29 of 30 at best); run by hand
+# with ctest -R hil_m3 -C ... after removing DISABLED, or the command below.
 if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
   set(LIEACT_HOST_TOOLS_DIR "${PROJECT_SOURCE_DIR}/build/host/host" CACHE PATH
       "Directory of the host preset's tools (lieact_hil drives the board image)")
