@@ -313,7 +313,7 @@ struct ControlConfig {
   /// that always hold"): joint velocity, acceleration, jerk and position limits hold for every
   /// set-point. On by default for float / double (P == S); a stop may then leave the Cartesian
   /// path by a bounded amount (measured in docs/control.md). Off by default on fixed point
-  /// (P != S), where it plans in P and costs some 10^5 Cortex-M3 instructions per cycle
+  /// (P != S), where it plans in P and costs about 250 000 Cortex-M3 instructions per cycle
   /// (docs/fixed_point.md, "The joint filter on fixed point"); the M3 controller image sets it.
   bool joint_filter = std::is_same_v<S, P>;
   GripperConfig gripper{};
