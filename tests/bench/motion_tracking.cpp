@@ -3,7 +3,8 @@
 // time-optimal reference follower (box limits (V, A, J) per axis, a superset of the
 // generator's Euclidean limits) for random walks, white-noise jitter, circles with and without
 // the target twist and jumps; `bench_motion_tracking count <scenario> <cycles>` only runs the
-// generator, for callgrind (run-motion-bench.sh takes the difference of two cycle counts).
+// generator, for callgrind (run-motion-bench.sh takes the difference of two cycle counts); in
+// double, or in float (the targets rounded to float) by bench_motion_tracking_float.
 // Limits {1, 4, 40, 2, 8, 80} at 1 kHz; seed 0x5EED.
 #include <lieact/motion/generator.hpp>
 
@@ -151,6 +152,16 @@ void table(int cycles) {
   }
 }
 
+#ifdef LIEACT_BENCH_FLOAT
+using CountScalar = float;
+constexpr const char* kCountScalarName = "float";
+#else
+using CountScalar = double;
+constexpr const char* kCountScalarName = "double";
+#endif
+
+/// The generator on scenario s in scalar S (float: the double targets rounded to float).
+template <typename S>
 double count(int scenario, int cycles) {
   const Scenario& s = kScenarios[scenario];
   Lcg rng;
@@ -159,19 +170,27 @@ double count(int scenario, int cycles) {
   // generator's (set_target + step), not the scenario's.
   constexpr int kMaxCycles = 8000;
   if (cycles > kMaxCycles) cycles = kMaxCycles;
-  std::vector<Target> targets;
-  targets.reserve(kMaxCycles);
-  for (int k = 0; k < kMaxCycles; ++k) targets.push_back(target_at(s, k, rng, p, r));
-  MotionGenerator<double> g(kLim, kT, SE3<double>());
+  std::vector<SE3<S>> poses;
+  std::vector<Twist<S>> twists;
+  poses.reserve(kMaxCycles);
+  twists.reserve(kMaxCycles);
+  for (int k = 0; k < kMaxCycles; ++k) {
+    const Target t = target_at(s, k, rng, p, r);
+    poses.push_back(SE3<S>::from_rotation_translation_unchecked(t.pose.rotation_matrix().cast<S>(),
+                                                                t.pose.translation().cast<S>()));
+    twists.push_back(t.twist.cast<S>());
+  }
+  const MotionLimits<S> lim{S(kLim.v_lin), S(kLim.a_lin), S(kLim.j_lin), S(kLim.v_ang), S(kLim.a_ang), S(kLim.j_ang)};
+  MotionGenerator<S> g(lim, S(kT), SE3<S>());
   double sum = 0;
   for (int k = 0; k < cycles; ++k) {
-    const Target& t = targets[static_cast<std::size_t>(k)];
+    const auto i = static_cast<std::size_t>(k);
     if (s.kind == 3) {
-      g.set_target(t.pose, t.twist);
+      g.set_target(poses[i], twists[i]);
     } else {
-      g.set_target(t.pose);
+      g.set_target(poses[i]);
     }
-    sum += g.step().pose.translation()(0);
+    sum += static_cast<double>(g.step().pose.translation()(0));
   }
   return sum;
 }
@@ -183,14 +202,21 @@ int main(int argc, char** argv) {
     table(argc >= 3 ? std::atoi(argv[2]) : 10000);
     return 0;
   }
-  if (argc == 4 && std::strcmp(argv[1], "count") == 0) {
-    std::printf("%.17g\n", count(std::atoi(argv[2]), std::atoi(argv[3])));
+  if ((argc == 4 || argc == 5) && std::strcmp(argv[1], "count") == 0) {
+    // One scalar per executable: a second instantiation in this translation unit changes
+    // GCC's inlining of the first (its unit growth limit), and so the counted instructions.
+    if (argc == 5 && std::strcmp(argv[4], kCountScalarName) != 0) {
+      std::fprintf(stderr, "this build counts %s (bench_motion_tracking%s)\n", kCountScalarName,
+                   std::strcmp(kCountScalarName, "float") == 0 ? "_float" : "");
+      return 2;
+    }
+    std::printf("%.17g\n", count<CountScalar>(std::atoi(argv[2]), std::atoi(argv[3])));
     return 0;
   }
   if (argc == 2 && std::strcmp(argv[1], "names") == 0) {
     for (const Scenario& s : kScenarios) std::printf("%s\n", s.name);
     return 0;
   }
-  std::fprintf(stderr, "usage: %s table [cycles] | count <scenario 0-9> <cycles> | names\n", argv[0]);
+  std::fprintf(stderr, "usage: %s table [cycles] | count <scenario 0-9> <cycles> [double|float] | names\n", argv[0]);
   return 2;
 }
