@@ -353,6 +353,8 @@ class MotionGenerator {
   Vec alpha_{Vec::Zero()};  ///< angular acceleration (base frame)
   Vec j_lin_{Vec::Zero()};  ///< last period's jerks (only order the per-axis law's evaluations)
   Vec j_ang_{Vec::Zero()};
+  motion::LawCache<S> law_lin_;  ///< the per-axis law's constants (static goal) of each part
+  motion::LawCache<S> law_ang_;
   S override_{S(1)};
   S s_lin_{S(1)};
   S s_ang_{S(1)};
@@ -555,8 +557,8 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
     line_lin_ = motion::on_line(e_lin, v_, a_, u_lin, hard_lin, noise_lin(), line_lin_);
     line_ang_ = motion::on_line(e_ang, w_, alpha_, u_ang, hard_ang, noise_ang(), line_ang_);
   }
-  const Vec jd_lin = desired_jerk(e_lin, v_, a_, u_lin, wl, T, mode_lin, line_lin_, &j_lin_);
-  const Vec jd_ang = desired_jerk(e_ang, w_, alpha_, u_ang, wa, T, mode_ang, line_ang_, &j_ang_);
+  const Vec jd_lin = desired_jerk(e_lin, v_, a_, u_lin, wl, T, mode_lin, line_lin_, &j_lin_, &law_lin_);
+  const Vec jd_ang = desired_jerk(e_ang, w_, alpha_, u_ang, wa, T, mode_ang, line_ang_, &j_ang_, &law_ang_);
   const Vec j_lin = safe_jerk(v_, a_, jd_lin, hard_lin, T);
   const Vec j_ang = safe_jerk(w_, alpha_, jd_ang, hard_ang, T);
   j_lin_ = j_lin;

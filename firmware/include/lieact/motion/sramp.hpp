@@ -376,15 +376,35 @@ struct LawConstants {
   S iJ;      ///< 1/J (float, double: the closed-form stop surface)
   S cp;      ///< T^3/6 (float, double)
   S cv;      ///< T^2/2 (float, double)
+  S far;     ///< stop_distance_bound + T^3 J/6 (float, double: choose_jerk's far test, goal at rest)
 };
+
+/// Float and double: a bound on |D(v', a')|, the stop displacement (A_plan, J) of any next
+/// state the feasible interval allows for a goal at rest (|a'| <= A, |W(v', a')| <= V,
+/// |v'| <= vm = V + T (A + J T) since |a| <= A + J T whenever the interval is not empty),
+/// with the margin 17/16 for rounding. Along the stop (mirrored if its release velocity is
+/// negative) the speed stays within vm: it rises only while a > 0, to the release velocity
+/// W0 <= W <= V, then falls to 0. The ramp to -A_plan lasts at most (|a'| + A_plan)/J, the
+/// plateau covers at most vm^2/(2 A_plan) (it ends at the speed A_plan^2/(2J)), the release
+/// starts at that speed and lasts A_plan/J (no plateau: both smaller). So
+///   |D| <= vm (A + A_plan)/J + vm^2/(2 A_plan) + A_plan^3/(2 J^2).
+template <typename S>
+S stop_distance_bound(const AxisLimits<S>& lim, S a_plan, S iJ, S T) noexcept {
+  const S h = lit<S>(0.5);
+  const S vm = lim.v + T * (lim.a + lim.j * T);
+  const S ap_j = a_plan * iJ;
+  return lit<S>(17.0 / 16.0) * (vm * ((lim.a + a_plan) * iJ + vm * (h / a_plan)) + h * a_plan * ap_j * ap_j);
+}
 
 template <typename S>
 LawConstants<S> law_constants(const AxisLimits<S>& lim, S T) noexcept {
-  LawConstants<S> k{stop_plan_acceleration(lim, T), lit<S>(0.0), lit<S>(0.0), lit<S>(0.0)};
+  const S z = lit<S>(0.0);
+  LawConstants<S> k{stop_plan_acceleration(lim, T), z, z, z, z};
   if constexpr (!ScalarTraits<S>::bounded) {
     k.iJ = lit<S>(1.0) / lim.j;
     k.cp = lit<S>(1.0 / 6.0) * T * T * T;
     k.cv = lit<S>(0.5) * T * T;
+    k.far = stop_distance_bound(lim, k.a_plan, k.iJ, T) + k.cp * lim.j;
   }
   return k;
 }
@@ -470,13 +490,22 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, Axis
   S jd;
   if (deadbeat_jerk_rel(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd)) return jd;
   const LawConstants<S> k = kp != nullptr ? *kp : law_constants(lim, T);  // (only on this path)
-  const bool lo_first = j_prev != nullptr && *j_prev < lit<S>(0.5) * (iv.lo + iv.hi);
   if constexpr (ScalarTraits<S>::bounded) {
+    const bool lo_first = j_prev != nullptr && *j_prev < lit<S>(0.5) * (iv.lo + iv.hi);
     return stop_surface_jerk([&](S j) { return rest_after(xr, j, k.a_plan, lim.j, T); }, xr, iv,
                              lim.j, T, iterations, lo_first);
   } else {  // rest_after with the j-free parts of the step computed once
     const S p0 = xr.p + T * (xr.v + T * (lit<S>(0.5) * xr.a));
     const S v0 = xr.v + T * xr.a;
+    // A goal at rest far away: f(j) = p0 + T^3 j/6 + D with |D| <= b (stop_distance_bound)
+    // and |j| <= J, so f > 0 on the whole interval when p0 > b + T^3 J/6 (k.far) and f < 0
+    // when p0 < -k.far: the end the stop surface would choose (lo, hi), known without
+    // evaluating it. The same jerk as the search below, at none of its cost.
+    if (uu == lit<S>(0.0)) {
+      if (p0 > k.far) return iv.lo;
+      if (p0 < -k.far) return iv.hi;
+    }
+    const bool lo_first = j_prev != nullptr && *j_prev < lit<S>(0.5) * (iv.lo + iv.hi);
     return stop_surface_jerk(
         [&](S j) {
           return p0 + k.cp * j +

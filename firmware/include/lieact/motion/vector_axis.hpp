@@ -250,6 +250,22 @@ bool on_line(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>
   return on_line(e, t, vr, a, u, w, e_noise, lit<S>(kLineStay));
 }
 
+/// The law constants of the per-axis law's static goal (law_constants), kept while its
+/// limits stay the same: the generator holds one per part (its period never changes), so they
+/// are computed when the working limits change, not every cycle.
+template <typename S>
+struct LawCache {
+  AxisLimits<S> lim{lit<S>(0.0), lit<S>(0.0), lit<S>(0.0)};  ///< limits of k (zero: none yet)
+  LawConstants<S> k{};
+  const LawConstants<S>& get(const AxisLimits<S>& li, S T) noexcept {
+    if (!(li.v == lim.v && li.a == lim.a && li.j == lim.j)) {
+      lim = li;
+      k = law_constants(li, T);
+    }
+    return k;
+  }
+};
+
 /// Per-axis law (the fallback of desired_jerk for states that are not on one line with the
 /// error): the 1-D law on each base axis with the limits c_i (V, A, J), |c| = 1, so the
 /// Euclidean norms of the three axes' velocity, acceleration and jerk bounds are (V, A, J).
@@ -258,21 +274,29 @@ bool on_line(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>
 /// follow the state feed it back into the limits and oscillate): a target that jitters every
 /// cycle changes only the goals e_i, each axis keeps a consistent 1-D problem, and the 1-D
 /// law's behaviour under a jittering goal is what every axis inherits.
-/// j_prev (optional): the axes' jerks of the last period (only orders the law's evaluations).
+/// j_prev (optional): the axes' jerks of the last period (only orders the law's evaluations);
+/// cache (optional): the static goal's law constants across cycles.
 template <typename S>
 [[gnu::always_inline]] inline Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
-                      const AxisLimits<S>& w, S T, const Vec3<S>* j_prev = nullptr) noexcept {
+                      const AxisLimits<S>& w, S T, const Vec3<S>* j_prev = nullptr,
+                      LawCache<S>* cache = nullptr) noexcept {
   using ST = ScalarTraits<S>;
   const S one = lit<S>(1.0);
   const auto prev = [&](int i) { return j_prev != nullptr ? &(*j_prev)(i) : nullptr; };
   if (all_zero(u)) {  // a static goal: equal shares 1/sqrt(3) (as below with m = 0), one set of limits
     const S c = ST::sqrt(lit<S>(1.0 / 3.0));
     const AxisLimits<S> li{w.v * c, w.a * c, w.j * c};
-    const LawConstants<S> k = law_constants(li, T);
+    LawConstants<S> own{};
+    const LawConstants<S>* k = &own;
+    if (cache != nullptr) {
+      k = &cache->get(li, T);
+    } else {
+      own = law_constants(li, T);
+    }
     const S z = lit<S>(0.0);
     Vec3<S> j;
     for (int i = 0; i < 3; ++i) {
-      j(i) = choose_jerk(AxisState<S>{z, v(i), a(i)}, e(i), li, T, AxisMode::Track, z, kAxisRootIterations, &k,
+      j(i) = choose_jerk(AxisState<S>{z, v(i), a(i)}, e(i), li, T, AxisMode::Track, z, kAxisRootIterations, k,
                          prev(i));
     }
     return j;
@@ -309,7 +333,7 @@ template <typename S>
 template <typename S>
 [[gnu::always_inline]] inline Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
                      const AxisLimits<S>& w, S T, AxisMode mode, bool line = true,
-                     const Vec3<S>* j_prev = nullptr) noexcept {
+                     const Vec3<S>* j_prev = nullptr, LawCache<S>* cache = nullptr) noexcept {
   using ST = ScalarTraits<S>;
   bool found = false;
   const Vec3<S> vr = v - u;
@@ -323,7 +347,7 @@ template <typename S>
     return jp * d - clip_norm(Vec3<S>((a - ap * d) / T), w.j);
   }
   if (!line) {  // (the test of direction_or below, without the division)
-    if (norm_of(e) > lit<S>(0.0) || norm_of(vr) > lit<S>(0.0)) return per_axis_jerk(e, v, a, u, w, T, j_prev);
+    if (norm_of(e) > lit<S>(0.0) || norm_of(vr) > lit<S>(0.0)) return per_axis_jerk(e, v, a, u, w, T, j_prev, cache);
     return clip_norm(Vec3<S>(-a / T), w.j);
   }
   const Vec3<S> t = direction_or(e, vr, found);
