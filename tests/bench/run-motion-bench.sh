@@ -22,7 +22,7 @@ done
 for p in host cortex-m4f cortex-m3; do
   cmake --preset "$p" -DLIEACT_BUILD_BENCH=ON >/dev/null
   if [ "$p" = host ]; then
-    cmake --build --preset host -j2 --target bench_motion_optimality bench_motion_count bench_motion_plots bench_motion_time bench_motion_tracking >/dev/null
+    cmake --build --preset host -j2 --target bench_motion_optimality bench_motion_count bench_motion_plots bench_motion_time bench_motion_tracking bench_motion_tracking_float >/dev/null
   else
     cmake --build --preset "$p" -j2 --target bench_motion_target >/dev/null
   fi
@@ -53,7 +53,7 @@ per_cycle() {
   echo "| static target, reached and held | $(per_cycle float 0) | $(per_cycle double 0) | $(per_cycle fixed 0) |"
   echo "| target changes every cycle (incl. set_target) | $(per_cycle float 1) | $(per_cycle double 1) | $(per_cycle fixed 1) |"
   echo
-  echo "Goal: <= 3000 instructions per cycle in double with the target changing every cycle."
+  echo "Goal: <= 3000 instructions per cycle with the target changing every cycle."
   echo
   echo "## Tracking sensor-driven targets (double, 10 s at 1 kHz, limits {1, 4, 40, 2, 8, 80})"
   echo
@@ -62,15 +62,19 @@ per_cycle() {
   echo
   build/host/tests/bench/bench_motion_tracking table 10000
   echo
-  echo "## Host instructions per cycle by scenario (callgrind, double)"
+  echo "## Host instructions per cycle by scenario (callgrind)"
   echo
-  echo "| scenario | instructions per cycle |"
-  echo "|---|---:|"
+  echo "| scenario | double | float |"
+  echo "|---|---:|---:|"
+  track() {  # executable scenario scalar -> instructions per cycle
+    local a b
+    a=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null "$1" count "$2" 2000 "$3" 2>&1 | sed -n 's/.*Collected : \([0-9]*\).*/\1/p')
+    b=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null "$1" count "$2" 4000 "$3" 2>&1 | sed -n 's/.*Collected : \([0-9]*\).*/\1/p')
+    echo $(( (b - a) / 2000 ))
+  }
   i=0
   while IFS= read -r name; do
-    a=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null build/host/tests/bench/bench_motion_tracking count $i 2000 2>&1 | sed -n 's/.*Collected : \([0-9]*\).*/\1/p')
-    b=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null build/host/tests/bench/bench_motion_tracking count $i 4000 2>&1 | sed -n 's/.*Collected : \([0-9]*\).*/\1/p')
-    echo "| $name | $(( (b - a) / 2000 )) |"
+    echo "| $name | $(track build/host/tests/bench/bench_motion_tracking $i double) | $(track build/host/tests/bench/bench_motion_tracking_float $i float) |"
     i=$((i + 1))
   done < <(build/host/tests/bench/bench_motion_tracking names)
   echo

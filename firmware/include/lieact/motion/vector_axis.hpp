@@ -288,7 +288,7 @@ template <typename S>
     const AxisLimits<S> li{w.v * c, w.a * c, w.j * c};
     LawConstants<S> own{};
     const LawConstants<S>* k = &own;
-    if (cache != nullptr) {
+    if (!ST::bounded && cache != nullptr) {  // (fixed point: only A_plan, cheaper than the cache)
       k = &cache->get(li, T);
     } else {
       own = law_constants(li, T);
