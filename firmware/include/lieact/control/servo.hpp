@@ -257,6 +257,15 @@ class CartesianServo {
   bool at_rest() const noexcept { return gen_.at_rest() && (!filtering() || filter_settled()); }
   S period_s() const noexcept { return period_; }
   P plan_period_s() const noexcept { return period_p_; }
+  /// base_T_flange(q) as the last step() computed it, when that step's joints equal q entry
+  /// for entry (the same value forward(q) gives: one sweep, same inputs), else nullptr. Lets the
+  /// status skip a second forward kinematics when the feedback is the previous set-point.
+  const Pose* flange_pose_if(const Vec& q) const noexcept {
+    if (!have_fk_) return nullptr;
+    for (int i = 0; i < N; ++i)
+      if (!(q(i) == fk_q_(i))) return nullptr;
+    return &fk_pose_;
+  }
 
   /// The planning period of a configuration (= the S period when P = S).
   static P plan_period(const Config& c, S period) noexcept {
@@ -435,6 +444,9 @@ class CartesianServo {
   JointArray<motion::AxisState<S>, N> fx_{};  ///< joint filter state (p = jc_.q)
   JointArray<motion::AxisLimits<S>, N> flim_ = filter_limits(cfg_, period_);
   JointState<S, N> jc_{};                     ///< commanded joints with the joint filter
+  Vec fk_q_ = Vec::Zero();  ///< joints of the last step's forward kinematics
+  Pose fk_pose_{};          ///< base_T_flange(fk_q_)
+  bool have_fk_ = false;
 };
 
 // ------------------------------------------------------------------------------------------
@@ -570,6 +582,9 @@ ServoResult CartesianServo<S, N, P>::step(bool guard, Output& out) noexcept {
   Pose base_T_flange;
   Jacobian<S, N> j;
   cfg_.model.chain.forward_and_jacobian(js_.q, base_T_flange, j);
+  fk_q_ = js_.q;
+  fk_pose_ = base_T_flange;
+  have_fk_ = true;
   const Pose now_pose = base_T_flange * cfg_.model.chain.flange_T_tool();
   const SpatialIncrement<S> x = spatial_increment(now_pose, smp.pose);
   const InverseResult<S, N> r = solve_increment(j, x, cfg_.inverse);

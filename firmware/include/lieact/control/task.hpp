@@ -856,7 +856,12 @@ void ControlTask<S, N, C, P>::fill_status(const Input& in) noexcept {
     st.q[static_cast<std::size_t>(i)] = q(i);
     st.qd[static_cast<std::size_t>(i)] = qd(i);
   }
-  st.pose = (have || synced_) ? cfg_.model.chain.forward(q) : Pose();
+  if (have || synced_) {
+    const Pose* cached = servo_.flange_pose_if(q);  // this cycle's servo FK of the same joints
+    st.pose = cached != nullptr ? *cached : cfg_.model.chain.forward(q);
+  } else {
+    st.pose = Pose();
+  }
   const std::int32_t w = in.gripper.valid && in.gripper.width_um > 0 ? in.gripper.width_um : 0;
   st.gripper_width = scalar_from_decimal<S>(w, 6);
 }

@@ -58,14 +58,21 @@ Mat3<S> frame_with_z(const Vec3<S>& z) noexcept {
   return r;
 }
 
-/// r <- r Rz(t) given s = sin t, c = cos t: only the first two columns change.
+/// r <- r Rz(t) given s = sin t, c = cos t: only the first two columns change. Bounded
+/// scalars: each entry one fused sum (one rounding; |s|, |c| <= 1 so -s is exact).
 template <typename S>
 void rotate_z_right(Mat3<S>& r, S s, S c) noexcept {
+  using T = ScalarTraits<S>;
   for (int k = 0; k < 3; ++k) {
     const S x = r(k, 0);
     const S y = r(k, 1);
-    r(k, 0) = c * x + s * y;
-    r(k, 1) = c * y - s * x;
+    if constexpr (T::bounded) {
+      r(k, 0) = T::dot3(c, x, s, y, S(0), S(0));
+      r(k, 1) = T::dot3(c, y, -s, x, S(0), S(0));
+    } else {
+      r(k, 0) = c * x + s * y;
+      r(k, 1) = c * y - s * x;
+    }
   }
 }
 
@@ -271,8 +278,13 @@ void Chain<S, N>::sweep(const JointVec& q, SE3<S>* pose, Jac* j,
     T::sincos(detail::wrap_angle(q(i)), s, c);
     detail::rotate_z_right(r, s, c);
     const SE3<S>& a = link_[detail::ix(i + 1)];
-    t = r * a.translation() + t;
-    r = Mat3<S>(r * a.rotation_matrix());
+    if constexpr (T::bounded) {  // one rounding per entry (detail::fused_mat3_*)
+      t = detail::fused_mat3_vec_add(r, a.translation(), t);
+      r = detail::fused_mat3_mul(r, a.rotation_matrix());
+    } else {
+      t = r * a.translation() + t;
+      r = Mat3<S>(r * a.rotation_matrix());
+    }
   }
   if (pose != nullptr) *pose = SE3<S>::from_rotation_translation_unchecked(r, t);
 }

@@ -5,6 +5,9 @@
 #include <lieact/kinematics/models.hpp>
 #include <lieact/lie/se3.hpp>
 #include <lieact/lie/types.hpp>
+#include <lieact/scalar/fixed.hpp>
+
+#include <type_traits>
 
 /// The Jacobian inverse: joint increments from pose increments (thesis eq. 4.3, 4.7) by the
 /// transpose, the pseudo-inverse or damped least squares, with manipulability, the smallest
@@ -155,19 +158,88 @@ struct [[nodiscard]] InverseResult {
 
 namespace detail {
 
+/// Fixed<F> itself (the raw-value kernels below); not TracedFixed, which keeps its status.
+template <typename S>
+inline constexpr bool kRawFixed = false;
+template <int F>
+inline constexpr bool kRawFixed<Fixed<F>> = true;
+
+/// s = x0 +- a_1 b_1 +- ... (at most 7 products). Fixed<F>: the exact sum in a wide
+/// accumulator, rounded and saturated once (detail::fixed::ProductSum), so a dot product costs
+/// one rounding instead of one per product and no partial sum saturates; other scalars: the
+/// same operations in order (float and double unchanged bit for bit).
+template <typename S>
+class FusedSum {
+ public:
+  explicit FusedSum(S x0) noexcept {
+    if constexpr (kRawFixed<S>) acc_.template add_value<S::kFracBits>(x0.raw());
+    else v_ = x0;
+  }
+  void add(S a, S b) noexcept {
+    if constexpr (kRawFixed<S>) acc_.add(a.raw(), b.raw());
+    else v_ += a * b;
+  }
+  void sub(S a, S b) noexcept {
+    if constexpr (kRawFixed<S>) acc_.sub(a.raw(), b.raw());
+    else v_ -= a * b;
+  }
+  S value() const noexcept {
+    if constexpr (kRawFixed<S>) {
+      std::uint8_t fl = 0;
+      return S::from_raw(acc_.template result<S::kFracBits>(fl));
+    } else {
+      return v_;
+    }
+  }
+
+ private:
+  struct Empty {};
+  [[no_unique_address]] std::conditional_t<kRawFixed<S>, fixed::ProductSum, Empty> acc_{};
+  S v_{};
+};
+
 /// A = Js W^-1 Js^T (6 x 6, symmetric): the lower triangle summed term by term in joint
-/// order, then mirrored. Shared by the floating-point and the bounded solve.
+/// order, then mirrored. Shared by the floating-point and the bounded solve. Fixed: the
+/// rows of Js W^-1 formed once (exact for unit weights), each entry one fused dot product.
 template <typename S, int N>
 Mat6<S> weighted_gram(const Jacobian<S, N>& js, const JointVector<S, N>& w_inv) noexcept {
   Mat6<S> a;
-  for (int r = 0; r < 6; ++r)
-    for (int c = 0; c <= r; ++c) {
-      S v = S(0);
-      for (int i = 0; i < N; ++i) v += js(r, i) * w_inv(i) * js(c, i);
-      a(r, c) = v;
-      a(c, r) = v;
-    }
+  if constexpr (kRawFixed<S>) {
+    Jacobian<S, N> jw;
+    for (int i = 0; i < N; ++i)
+      for (int r = 0; r < 6; ++r) jw(r, i) = js(r, i) * w_inv(i);
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c <= r; ++c) {
+        FusedSum<S> v(S(0));
+        for (int i = 0; i < N; ++i) v.add(jw(r, i), js(c, i));
+        a(r, c) = v.value();
+        a(c, r) = a(r, c);
+      }
+  } else {
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c <= r; ++c) {
+        S v = S(0);
+        for (int i = 0; i < N; ++i) v += js(r, i) * w_inv(i) * js(c, i);
+        a(r, c) = v;
+        a(c, r) = v;
+      }
+  }
   return a;
+}
+
+/// a . b of two vectors of at most 7 entries as one FusedSum.
+template <typename S, typename A, typename B>
+S fused_dot(const A& a, const B& b) noexcept {
+  FusedSum<S> v(S(0));
+  for (int i = 0; i < a.size(); ++i) v.add(a(i), b(i));
+  return v.value();
+}
+/// m v for a 6 x 6 m, each entry one FusedSum.
+template <typename S>
+Twist<S> fused_mat6_vec(const Mat6<S>& m, const Twist<S>& v) noexcept {
+  Twist<S> r;
+  for (int i = 0; i < 6; ++i) r(i) = fused_dot<S>(m.row(i).transpose(), v);
+  return r;
 }
 
 /// LDL^T of a symmetric positive definite 6 x 6 matrix (lower triangle read).
@@ -245,8 +317,13 @@ struct Ldlt6Pivoted {
       if (!(dj > S(0))) return false;
       d(j) = dj;
       for (int i = j + 1; i < 6; ++i) l(i, j) = m(i, j) / dj;
+      // The Schur complement is symmetric: its lower triangle updated, then mirrored (half
+      // the products, and the complement stays exactly symmetric).
       for (int i = j + 1; i < 6; ++i)
-        for (int c = j + 1; c < 6; ++c) m(i, c) -= l(i, j) * m(j, c);
+        for (int c = j + 1; c <= i; ++c) {
+          m(i, c) -= l(i, j) * m(c, j);
+          m(c, i) = m(i, c);
+        }
     }
     return true;
   }
@@ -256,16 +333,16 @@ struct Ldlt6Pivoted {
   /// A^-1 b.
   Twist<S> solve(const Twist<S>& b) const noexcept {
     Twist<S> y;
-    for (int i = 0; i < 6; ++i) {
-      S v = b(perm[i]);
-      for (int k = 0; k < i; ++k) v -= l(i, k) * y(k);
-      y(i) = v;
+    for (int i = 0; i < 6; ++i) {  // each row one fused sum (one rounding)
+      FusedSum<S> v(b(perm[i]));
+      for (int k = 0; k < i; ++k) v.sub(l(i, k), y(k));
+      y(i) = v.value();
     }
     for (int i = 0; i < 6; ++i) y(i) /= d(i);
     for (int i = 5; i >= 0; --i) {
-      S v = y(i);
-      for (int k = i + 1; k < 6; ++k) v -= l(k, i) * y(k);
-      y(i) = v;
+      FusedSum<S> v(y(i));
+      for (int k = i + 1; k < 6; ++k) v.sub(l(k, i), y(k));
+      y(i) = v.value();
     }
     Twist<S> x;
     for (int i = 0; i < 6; ++i) x(perm[i]) = y(i);
@@ -460,7 +537,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     // does not reach it).
     Twist<S> y;
     y << S(1), kconst<S>(0.9), kconst<S>(0.8), kconst<S>(0.7), kconst<S>(0.6), kconst<S>(0.5);
-    y /= T::sqrt(y.squaredNorm());
+    y /= T::sqrt(fused_dot<S>(y, y));
     S scale = f.min_pivot() / S(64);
     bool iteration_ok = true;
     S lambda_est = S(0);
@@ -472,7 +549,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
         z = f.solve(Twist<S>(scale * y));
         m = max_abs_of<S, 6>(z);
       }
-      const S yz = y.dot(z);
+      const S yz = fused_dot<S>(y, z);
       if (!(m > S(0)) || !(m < S(2)) || !(yz > S(0))) {  // lambda_min below the resolution of A'
         iteration_ok = false;
         break;
@@ -482,7 +559,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
       // |y|_inf = 1): 2 divisions instead of 12, entries within ~1 LSB of z / m / |z / m|.
       if (m >= kconst<S>(0.25)) y = z * (S(1) / m);
       else y = z / m;
-      y *= S(1) / T::sqrt(y.squaredNorm());
+      y *= S(1) / T::sqrt(fused_dot<S>(y, y));
       const S next = scale / m;
       scale = next < S(1) ? next : S(1);
     }
@@ -490,7 +567,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     // upper bounds of lambda_min: the smaller is kept. Far from singularities the Rayleigh
     // quotient is the better one, near them (lambda_min of a few thousand LSB, where the
     // rounding of the iterates enters the Rayleigh quotient times lambda_max) the inverse.
-    const S rq = y.dot(Twist<S>(a * y));
+    const S rq = fused_dot<S>(y, fused_mat6_vec<S>(a, y));
     sigma2s = S(0);
     if (iteration_ok) sigma2s = rq > S(0) && rq < lambda_est ? rq : lambda_est;
     sigma = T::sqrt(sigma2s) * S(2);  // / c (the same value)
@@ -588,7 +665,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     }
     for (int i = 0; i < 6; ++i)
       if (!(T::abs(y(i)) < kconst<S>(7.5))) return false;
-    for (int i = 0; i < N; ++i) x(i) = w_inv(i) * js.col(i).dot(y);
+    for (int i = 0; i < N; ++i) x(i) = w_inv(i) * fused_dot<S>(js.col(i), y);
     for (int i = 0; i < N; ++i)
       if (!(T::abs(x(i)) < kconst<S>(7.5))) return false;
     x = scale_pow2(x, -k);

@@ -105,6 +105,39 @@ constexpr std::int32_t sum_products_sat(std::uint8_t& flags, P... p) noexcept {
   return saturate(round_shift(static_cast<std::int64_t>(sum), F), flags);
 }
 
+/// The run-time form of sum_products_sat: products p = a b of int32 raws added one by one
+/// (at most 8), then round(sum / 2^F) once (ties to even), saturated, recording kOverflow.
+/// The same exactness argument: the sum modulo 2^64 with H = sum of (high word >> 2).
+class ProductSum {
+ public:
+  constexpr void add(std::int32_t a, std::int32_t b) noexcept { add_product(std::int64_t{a} * b); }
+  constexpr void sub(std::int32_t a, std::int32_t b) noexcept { add_product(-(std::int64_t{a} * b)); }
+  /// + x 2^F (a value of the result's format entering the exact sum).
+  template <int F>
+  constexpr void add_value(std::int32_t x) noexcept {
+    add_product(std::int64_t{x} * (std::int64_t{1} << F));
+  }
+  template <int F>
+  constexpr std::int32_t result(std::uint8_t& flags) const noexcept {
+    static_assert(F <= 30);
+    if (h_ > (std::int32_t{1} << 27) || h_ < -(std::int32_t{1} << 27) - n_) [[unlikely]] {
+      flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
+      return static_cast<std::int32_t>(h_ < 0 ? kRawMin : kRawMax);
+    }
+    return saturate(round_shift(static_cast<std::int64_t>(sum_), F), flags);
+  }
+
+ private:
+  constexpr void add_product(std::int64_t p) noexcept {  // |p| <= 2^62
+    sum_ += static_cast<std::uint64_t>(p);
+    h_ += static_cast<std::int32_t>(p >> 32) >> 2;
+    ++n_;
+  }
+  std::uint64_t sum_ = 0;
+  std::int32_t h_ = 0;
+  std::int32_t n_ = 0;
+};
+
 /// floor(n / d) and n mod d for a quotient that fits 32 bits ((n >> 32) < d, so d != 0),
 /// from 32-bit divisions only (ARMv7-M has a 32 / 32 divide; a 64 / 64 one is a library call
 /// of 100+ instructions): long division by the normalised divisor in two base-2^16 digits,
