@@ -385,13 +385,15 @@ int pow2_exponent(const Eigen::Matrix<S, R, 1>& v, S target, int kmax) noexcept 
     if (a > m) m = a;
   }
   if (!(m > S(0))) return 0;
+  // Halving by scale_pow2 (a shift, rounded to nearest even: the value x / 2 gives).
+  const S half_target = scale_pow2(target, -1);
   int k = 0;
-  while (k < kmax && !(m > target / S(2)) && m < S(2)) {
+  while (k < kmax && !(m > half_target) && m < S(2)) {
     m += m;
     ++k;
   }
   while (k > -kmax && m > target) {
-    m /= S(2);
+    m = scale_pow2(m, -1);
     --k;
   }
   return k;
@@ -633,7 +635,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
   }
   if (!(mu > S(0))) mu = T::epsilon();
   out.lambda = T::sqrt(lambda2);
-  const S target = mu / S(4);
+  const S target = scale_pow2(mu, -2);
   // b is the right-hand side times 2^-pre (pre = 1: c e formed by the same shift, so a small
   // e keeps its bits).
   auto solve_scaled = [&](const Twist<S>& b, int pre, JointVector<S, N>& x) {
