@@ -585,3 +585,54 @@ LIEACT_TEST(kinfix_out_of_range_is_reported) {
   const InverseResult<Q, 6> rb = solve_increment<Q, 6>(j, SpatialIncrement<Q>{big}, c2);
   LIEACT_CHECK(rb.error == KinError::BadArgument);
 }
+
+// The fixed solve's kernels against independent forms: halving by scale_pow2 against the
+// Q28 division (the same value, ties to even), and detail::FusedSum against the exact
+// 3- / 4-product sums of Fixed (dot3 / dot4, tested in test_fixed) and the exact sum in
+// double of seven products of 26-bit raws and a 20-bit value (exact: |sum| < 2^53), rounded
+// once.
+LIEACT_TEST(kinfix_halving_and_fused_sums) {
+  Rng rng = lieact::test::rng_for(4470);
+  const std::int32_t edges[] = {0, 1, -1, 2, -2, 3, -3, 5, -5, 6, -6, INT32_MAX, INT32_MIN, INT32_MIN + 1};
+  const int n = 20000;
+  int halving_mismatches = 0, dot_mismatches = 0, exact_mismatches = 0;
+  for (int t = 0; t < n + 14; ++t) {
+    const std::int32_t r = t < 14 ? edges[t] : static_cast<std::int32_t>(static_cast<std::uint32_t>(rng.next_u64()));
+    const Q x = Q::from_raw(r);
+    if (detail::scale_pow2(x, -1).raw() != (x / Q(2)).raw()) ++halving_mismatches;
+    if (detail::scale_pow2(x, -2).raw() != (x / Q(4)).raw()) ++halving_mismatches;
+    Q a[4], b[4];
+    for (int k = 0; k < 4; ++k) {
+      a[k] = Q::from_raw(static_cast<std::int32_t>(static_cast<std::uint32_t>(rng.next_u64())));
+      b[k] = Q::from_raw(static_cast<std::int32_t>(static_cast<std::uint32_t>(rng.next_u64())));
+    }
+    detail::FusedSum<Q> s3(Q(0)), s4(Q(0));
+    for (int k = 0; k < 3; ++k) s3.add(a[k], b[k]);
+    for (int k = 0; k < 4; ++k) {
+      if (k % 2 == 0) s4.add(a[k], b[k]);
+      else s4.sub(a[k], b[k]);
+    }
+    if (s3.value().raw() != ScalarTraits<Q>::dot3(a[0], b[0], a[1], b[1], a[2], b[2]).raw()) ++dot_mismatches;
+    if (b[1].raw() != INT32_MIN && b[3].raw() != INT32_MIN &&
+        s4.value().raw() != ScalarTraits<Q>::dot4(a[0], b[0], a[1], -b[1], a[2], b[2], a[3], -b[3]).raw())
+      ++dot_mismatches;
+    const std::int32_t r7 = static_cast<std::int32_t>(rng.below(1u << 20)) - (1 << 19);
+    detail::FusedSum<Q> s7(Q::from_raw(r7));
+    double exact = static_cast<double>(r7) * 268435456.0;
+    for (int k = 0; k < 7; ++k) {
+      const std::int32_t p = static_cast<std::int32_t>(rng.below(1u << 26)) - (1 << 25);
+      const std::int32_t q = static_cast<std::int32_t>(rng.below(1u << 26)) - (1 << 25);
+      s7.add(Q::from_raw(p), Q::from_raw(q));
+      exact += static_cast<double>(p) * static_cast<double>(q);
+    }
+    const double v = std::nearbyint(exact / 268435456.0);  // round to nearest even
+    const double want = v > 2147483647.0 ? 2147483647.0 : (v < -2147483648.0 ? -2147483648.0 : v);
+    if (static_cast<double>(s7.value().raw()) != want) ++exact_mismatches;
+  }
+  lieact::test::print_value("halving mismatches", halving_mismatches);
+  lieact::test::print_value("fused vs dot3 / dot4 mismatches", dot_mismatches);
+  lieact::test::print_value("fused vs exact sum mismatches", exact_mismatches);
+  LIEACT_CHECK(halving_mismatches == 0);
+  LIEACT_CHECK(dot_mismatches == 0);
+  LIEACT_CHECK(exact_mismatches == 0);
+}
