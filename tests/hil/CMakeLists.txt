@@ -206,7 +206,7 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller_mxt_test
   # The production image (no simulator inside): lieact_stream's scenario on UART0 over wire v2
   # under hil_key_m4f's key (the image's own boot counter beside it), about 12 s.
   add_test(NAME hil_m4f_mxt_production
-    COMMAND ${_m4f_mxt} $<TARGET_FILE:lieact_controller_mxt> ${CMAKE_BINARY_DIR}/reports/hil-m4f-mxt-production 1100 stream)
+    COMMAND ${_m4f_mxt} $<TARGET_FILE:lieact_controller_mxt> ${CMAKE_BINARY_DIR}/reports/hil-m4f-mxt-production 1400 stream)
   set_tests_properties(hil_m4f_mxt_production PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
                        PASS_REGULAR_EXPRESSION "run-mxt-m4f: PASS" FIXTURES_REQUIRED hil_key_m4f
                        ENVIRONMENT "${_m4f_env};LIEACT_MXT_STREAM=${LIEACT_HOST_TOOLS_DIR}/lieact_stream;LIEACT_MXT_KEY=${_m4f_key}")

@@ -131,7 +131,8 @@ stream)
   fi
   state=$(grep -m1 '^controller: state ' "$c")
   # The defined end: the command-link deadman's stop (500 ms after the stream's last frame at
-  # 6.5 s; the run lasts about 7.8 s of controller time).
+  # 6.5 s, which with the v2 handshake and the clock sync ends about 7.4 s after the board starts;
+  # the run lasts 1400 cycles, about 10 s of controller time).
   [[ "$state" == "controller: state protective stop (link lost)" ]] || fail "expected the deadman's stop after the stream, $state"
   num() { grep -m1 "^$1: " "$2" | awk '{print $2}'; }
   [ "$(num commands_accepted "$c")" -ge 6 ] || fail "expected the 6 relative targets and the reset accepted"
