@@ -23,30 +23,21 @@ inline constexpr std::uint32_t kCrc32cCheck = 0xE3069283u;
 
 namespace detail {
 
-constexpr std::array<std::uint32_t, 256> make_crc32c_table() noexcept {
-  std::array<std::uint32_t, 256> t{};
-  for (std::uint32_t i = 0; i < 256u; ++i) {
+/// The register's change for each value of its low `Bits` bits: `Bits` reflected steps
+/// (8: the byte table; 4: the 16-entry table of LIEACT_WIRE_CRC32C_NIBBLE).
+template <int Bits>
+constexpr std::array<std::uint32_t, (1u << Bits)> make_crc32c_table() noexcept {
+  std::array<std::uint32_t, (1u << Bits)> t{};
+  for (std::uint32_t i = 0; i < (1u << Bits); ++i) {
     std::uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1u) != 0u ? (c >> 1) ^ kCrc32cPolyReflected : c >> 1;
+    for (int k = 0; k < Bits; ++k) c = (c & 1u) != 0u ? (c >> 1) ^ kCrc32cPolyReflected : c >> 1;
     t[i] = c;
   }
   return t;
 }
 
-inline constexpr std::array<std::uint32_t, 256> kCrc32cTable = make_crc32c_table();
-
-/// The register's change for each value of its low 4 bits: four reflected steps.
-constexpr std::array<std::uint32_t, 16> make_crc32c_nibble_table() noexcept {
-  std::array<std::uint32_t, 16> t{};
-  for (std::uint32_t i = 0; i < 16u; ++i) {
-    std::uint32_t c = i;
-    for (int k = 0; k < 4; ++k) c = (c & 1u) != 0u ? (c >> 1) ^ kCrc32cPolyReflected : c >> 1;
-    t[i] = c;
-  }
-  return t;
-}
-
-inline constexpr std::array<std::uint32_t, 16> kCrc32cNibbleTable = make_crc32c_nibble_table();
+inline constexpr std::array<std::uint32_t, 256> kCrc32cTable = make_crc32c_table<8>();
+inline constexpr std::array<std::uint32_t, 16> kCrc32cNibbleTable = make_crc32c_table<4>();
 
 }  // namespace detail
 
