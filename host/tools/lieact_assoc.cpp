@@ -3,8 +3,9 @@
 //   lieact_assoc --config <file> --features <file> [--out <file>]
 //                [--dds <domain> [--secure <dir> <identity>] [--linger <s>]]
 // --dds: live on DDS (lieact_assoc_dds.cpp) instead of the offline replay.
-// Exit status: 0 when every output was admitted, 1 when one was refused, 2 on bad usage or
-// input, 3 a DDS error, 4 no joint states on DDS (lieact_assoc --help).
+// Exit status: 0 when every output was admitted, 1 when one was refused, 2 on bad usage, 3 an
+// input file that cannot be read or parsed or a DDS error, 4 no joint states on DDS
+// (lieact_assoc --help).
 #include <lieact/host/cli.hpp>
 #include <lieact/host/association/association.hpp>
 
@@ -15,6 +16,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #ifdef LIEACT_ASSOC_DDS
@@ -49,9 +51,8 @@ static int tool_main(int argc, char** argv) {
                "file; one CSV line per output (sent or refused, with the reason).",
                {{0, "every output was admitted"},
                 {1, "an output was refused"},
-                {2, "usage error (unknown option, missing value, bad number), or a configuration or feature file that "
-                    "cannot be read or parsed"},
-                {3, "a DDS error (--dds)"},
+                {2, "usage error (unknown option, missing value, bad number)"},
+                {3, "a configuration or feature file that cannot be read or parsed, or a DDS error (--dds)"},
                 {4, "no joint states on DDS (--dds)"}});
   app.add_option("--config", config_s, "the association configuration file")->required();
   app.add_option("--features", features_s, "the recorded feature file")->required();
@@ -72,19 +73,21 @@ static int tool_main(int argc, char** argv) {
   const char* features = features_s.c_str();
   const char* out_path = out_s.empty() ? nullptr : out_s.c_str();
   std::string ctext, ftext, err;
-  if (!slurp(config, ctext) || !slurp(features, ftext)) {
-    std::fprintf(stderr, "lieact_assoc: cannot read %s\n", !slurp(config, ctext) ? config : features);
-    return 2;
+  for (const auto& [path, text] : {std::pair<const char*, std::string*>{config, &ctext}, {features, &ftext}}) {
+    if (!slurp(path, *text)) {
+      std::fprintf(stderr, "lieact_assoc: cannot read %s\n", path);
+      return 3;
+    }
   }
   const auto cfg = lieact::association::parse_config(ctext, err);
   if (!cfg) {
     std::fprintf(stderr, "lieact_assoc: %s: %s\n", config, err.c_str());
-    return 2;
+    return 3;
   }
   const auto rec = lieact::association::parse_records(ftext, err);
   if (!rec) {
     std::fprintf(stderr, "lieact_assoc: %s: %s\n", features, err.c_str());
-    return 2;
+    return 3;
   }
   lieact::association::Layer layer(*cfg);
   std::vector<lieact::association::Output> outs;

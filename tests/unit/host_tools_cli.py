@@ -46,7 +46,7 @@ SPEC = {
              # --secure takes two words: one alone is a usage error, also before another option
              (["--dds", "1", "--secure", "{w}/sec"], "--secure", "2 values"),
              (["--dds", "1", "--secure", "{w}/sec", "--linger", "1"], "--secure", "2 values")],
-        ok=[([], 2, "cannot read")]),
+        ok=[([], 3, "cannot read")]),
     "lieact_attention": dict(
         options=["--video", "--camera", "--out", "--full-frame", "--frames", "--tracker", "--verify-every", "--cascade",
                  "--exact-regions", "--no-video", "--quiet"],
