@@ -108,6 +108,7 @@ Target target_at(const Scenario& s, int k, Lcg& rng, Vec3<double>& p, Vec3<doubl
   return t;
 }
 
+#ifndef LIEACT_BENCH_FLOAT  // (the float build only counts: no double generator beside the float one)
 struct Pct {
   double p50, p99, max;
 };
@@ -151,6 +152,7 @@ void table(int cycles) {
     }
   }
 }
+#endif
 
 #ifdef LIEACT_BENCH_FLOAT
 using CountScalar = float;
@@ -198,10 +200,12 @@ double count(int scenario, int cycles) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifndef LIEACT_BENCH_FLOAT
   if (argc >= 2 && std::strcmp(argv[1], "table") == 0) {
     table(argc >= 3 ? std::atoi(argv[2]) : 10000);
     return 0;
   }
+#endif
   if ((argc == 4 || argc == 5) && std::strcmp(argv[1], "count") == 0) {
     // One scalar per executable: a second instantiation in this translation unit changes
     // GCC's inlining of the first (its unit growth limit), and so the counted instructions.

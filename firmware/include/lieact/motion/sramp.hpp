@@ -104,10 +104,22 @@ struct LawConstants {
   bool reciprocal = false;
 };
 
+/// k holds reciprocal constants (law_constants_reciprocal). Only bounded scalars have them:
+/// for float and double this is false at compile time, so their law keeps no run-time test.
+template <typename S>
+constexpr bool has_reciprocals(const LawConstants<S>* k) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    return k != nullptr && k->reciprocal;
+  } else {
+    (void)k;
+    return false;
+  }
+}
+
 /// x / d, or x * inv with the reciprocal constants.
 template <typename S>
 constexpr S div_by(S x, S d, const LawConstants<S>* k, S LawConstants<S>::*inv) noexcept {
-  return k != nullptr && k->reciprocal ? x * (k->*inv) : x / d;
+  return has_reciprocals(k) ? x * (k->*inv) : x / d;
 }
 
 /// Displacement of the time-optimal stop (to v = 0, a = 0) from (v, a) under |a| <= A,
@@ -127,7 +139,7 @@ S stop_displacement(S v, S a, S A, S J, const LawConstants<S>* k = nullptr) noex
   const S h = lit<S>(0.5);
   auto over_j = [&](S x) { return div_by(x, J, k, &LawConstants<S>::iJ); };
   S sgn = lit<S>(1.0);
-  const bool rc = k != nullptr && k->reciprocal;
+  const bool rc = has_reciprocals(k);
   if (v + (rc ? h * (a * ST::abs(a)) * k->iJ : a * ST::abs(a) / (lit<S>(2.0) * J)) < lit<S>(0.0)) {
     v = -v;
     a = -a;
@@ -257,7 +269,7 @@ JerkInterval<S> feasible_jerks_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo
                                    const LawConstants<S>* k = nullptr) noexcept {
   S lo = -J;
   S hi = J;
-  const bool rc = k != nullptr && k->reciprocal;
+  const bool rc = has_reciprocals(k);
   hi = min_of(hi, rc ? (A - x.a) * k->iT : (A - x.a) / T);
   lo = max_of(lo, rc ? (-A - x.a) * k->iT : (-A - x.a) / T);
   if (hi < lo) {  // |a| > A on entry: reduce |a| at full jerk
@@ -328,7 +340,7 @@ bool deadbeat_jerk_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo,
   S j1;
   S j2;
   S j3;
-  if (kr != nullptr && kr->reciprocal) {  // the Horner form below, times 1/T
+  if (has_reciprocals(kr)) {  // the Horner form below, times 1/T
     const S iT = kr->iT;
     j1 = -(((e * iT + lit<S>(2.0) * x.v) * iT + lit<S>(11.0 / 6.0) * x.a) * iT);
     if (!(j1 >= lo && j1 <= hi)) return false;
@@ -540,7 +552,7 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, Axis
       return j0;
   }
   // Reciprocal constants (law_constants_reciprocal) are used throughout; others only below.
-  const LawConstants<S>* rk = kp != nullptr && kp->reciprocal ? kp : nullptr;
+  const LawConstants<S>* rk = has_reciprocals(kp) ? kp : nullptr;
   const JerkInterval<S> iv = feasible_jerks_rel(xr, lim.a, lim.j, vhi, vlo, T, rk);
   if (!iv.ok) return iv.lo;
   if (mode == AxisMode::Stop) return clamp_to(j0, iv.lo, iv.hi);
