@@ -128,7 +128,7 @@ constexpr S div_by(S x, S d, const LawConstants<S>* k, S LawConstants<S>::*inv) 
 /// needed, then releases with +J; a1^2 = J v + a^2/2 without a plateau. Mirrored when the
 /// release velocity v + a|a|/(2J) is negative.
 template <typename S>
-S stop_displacement_closed(S v, S a, S A, S J, S iJ) noexcept;
+inline S stop_displacement_closed(S v, S a, S A, S J, S iJ) noexcept;
 
 /// k (optional, reciprocal constants with A = k->a_plan): multiplications instead of the
 /// divisions by J and A.
@@ -173,7 +173,7 @@ S stop_displacement(S v, S a, S A, S J, const LawConstants<S>* k = nullptr) noex
 /// the release A^3/(6 J^2). The same displacement as the stepwise form (fixed point keeps
 /// that one: its intermediates stay in range) to a few eps, at half the instructions.
 template <typename S>
-S stop_displacement_closed(S v, S a, S A, S J, S iJ) noexcept {
+[[gnu::always_inline]] inline S stop_displacement_closed(S v, S a, S A, S J, S iJ) noexcept {
   using ST = ScalarTraits<S>;
   const S h = lit<S>(0.5);
   const S sixth = lit<S>(1.0 / 6.0);
@@ -265,7 +265,7 @@ struct JerkInterval {
 /// for |u| <= V). The W conditions are the 1-D envelope of the absolute velocity, unchanged
 /// by the shift because u is constant (a and j are the same in both frames).
 template <typename S>
-JerkInterval<S> feasible_jerks_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T,
+[[gnu::always_inline]] inline JerkInterval<S> feasible_jerks_rel_inline(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T,
                                    const LawConstants<S>* k = nullptr) noexcept {
   S lo = -J;
   S hi = J;
@@ -323,6 +323,15 @@ JerkInterval<S> feasible_jerks_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo
   return {lo, hi, true};
 }
 
+/// (The _inline forms are the bodies; float and double inline them into the law, where GCC's
+/// size heuristics otherwise kept one or the other out of line in float; the other scalars and
+/// callers take these calls.)
+template <typename S>
+JerkInterval<S> feasible_jerks_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T,
+                                   const LawConstants<S>* k = nullptr) noexcept {
+  return feasible_jerks_rel_inline(x, A, J, vhi, vlo, T, k);
+}
+
 template <typename S>
 JerkInterval<S> feasible_jerks(const AxisState<S>& x, const AxisLimits<S>& lim, S T) noexcept {
   return feasible_jerks_rel(x, lim.a, lim.j, lim.v, lim.v, T);
@@ -333,7 +342,7 @@ JerkInterval<S> feasible_jerks(const AxisState<S>& x, const AxisLimits<S>& lim, 
 /// 3-step reachability matrix times Phi^3). x is relative (see feasible_jerks_rel); returns
 /// false if any step leaves the envelope of the absolute limits.
 template <typename S>
-bool deadbeat_jerk_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo, S hi,
+[[gnu::always_inline]] inline bool deadbeat_jerk_rel_inline(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo, S hi,
                        S& j_out, const LawConstants<S>* kr = nullptr) noexcept {
   using ST = ScalarTraits<S>;
   const S e = x.p;
@@ -376,6 +385,12 @@ bool deadbeat_jerk_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo,
   }
   j_out = j1;
   return true;
+}
+
+template <typename S>
+bool deadbeat_jerk_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo, S hi, S& j_out,
+                       const LawConstants<S>* kr = nullptr) noexcept {
+  return deadbeat_jerk_rel_inline(x, A, J, vhi, vlo, T, lo, hi, j_out, kr);
 }
 
 /// Absolute-frame form (goal g at rest), kept for callers of the static law.
@@ -532,9 +547,12 @@ template <typename S, class F>
 /// (the goal moves by u T per period), the law's relative state is exact and a goal at
 /// constant u is tracked with zero steady-state error. Stop mode brings the *relative*
 /// velocity to zero (u = 0 for a protective stop).
+/// (choose_jerk_inline: the body, inlined into choose_jerk and into the per-axis law's loop
+/// over three axes, choose_jerk_axes in vector_axis.hpp.)
 template <typename S>
-S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, AxisMode mode,
-              S u, int iterations, const LawConstants<S>* kp, const S* j_prev) noexcept {
+[[gnu::always_inline]] inline S choose_jerk_inline(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
+                                                   AxisMode mode, S u, int iterations,
+                                                   const LawConstants<S>* kp, const S* j_prev) noexcept {
   const S uu = clamp_to(u, -lim.v, lim.v);
   const AxisState<S> xr{x.p - goal, x.v - uu, x.a};
   const S vhi = lim.v - uu;
@@ -553,11 +571,15 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, Axis
   }
   // Reciprocal constants (law_constants_reciprocal) are used throughout; others only below.
   const LawConstants<S>* rk = has_reciprocals(kp) ? kp : nullptr;
-  const JerkInterval<S> iv = feasible_jerks_rel(xr, lim.a, lim.j, vhi, vlo, T, rk);
+  constexpr bool kInline = !ScalarTraits<S>::bounded;
+  const JerkInterval<S> iv = kInline ? feasible_jerks_rel_inline(xr, lim.a, lim.j, vhi, vlo, T, rk)
+                                     : feasible_jerks_rel(xr, lim.a, lim.j, vhi, vlo, T, rk);
   if (!iv.ok) return iv.lo;
   if (mode == AxisMode::Stop) return clamp_to(j0, iv.lo, iv.hi);
   S jd;
-  if (deadbeat_jerk_rel(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd, rk)) return jd;
+  if (kInline ? deadbeat_jerk_rel_inline(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd, rk)
+              : deadbeat_jerk_rel(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd, rk))
+    return jd;
   const LawConstants<S> k = kp != nullptr ? *kp : law_constants(lim, T);  // (only on this path)
   if constexpr (ScalarTraits<S>::bounded) {
     const bool lo_first = j_prev != nullptr && *j_prev < lit<S>(0.5) * (iv.lo + iv.hi);
@@ -582,6 +604,12 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, Axis
         },
         xr, iv, lim.j, T, iterations, lo_first);
   }
+}
+
+template <typename S>
+S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, AxisMode mode,
+              S u, int iterations, const LawConstants<S>* kp, const S* j_prev) noexcept {
+  return choose_jerk_inline(x, goal, lim, T, mode, u, iterations, kp, j_prev);
 }
 
 /// The law (its constants computed where the Track path needs them); j_prev (optional) is the

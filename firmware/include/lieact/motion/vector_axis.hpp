@@ -266,6 +266,22 @@ struct LawCache {
   }
 };
 
+/// Float and double: the static-goal law on the three axes of the per-axis law with the same
+/// limits and constants, one call with the law inlined in its loop (the jerks of three
+/// choose_jerk calls, without two calls' argument passing, prologues and epilogues).
+template <typename S>
+[[gnu::noinline]] Vec3<S> choose_jerk_axes(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a,
+                                           const AxisLimits<S>& li, S T, const LawConstants<S>* k,
+                                           const Vec3<S>* j_prev) noexcept {
+  const S z = lit<S>(0.0);
+  Vec3<S> j;
+  for (int i = 0; i < 3; ++i) {
+    j(i) = choose_jerk_inline(AxisState<S>{z, v(i), a(i)}, e(i), li, T, AxisMode::Track, z, kAxisRootIterations,
+                              k, j_prev != nullptr ? &(*j_prev)(i) : nullptr);
+  }
+  return j;
+}
+
 /// Per-axis law (the fallback of desired_jerk for states that are not on one line with the
 /// error): the 1-D law on each base axis with the limits c_i (V, A, J), |c| = 1, so the
 /// Euclidean norms of the three axes' velocity, acceleration and jerk bounds are (V, A, J).
@@ -286,20 +302,21 @@ template <typename S>
   if (all_zero(u)) {  // a static goal: equal shares 1/sqrt(3) (as below with m = 0), one set of limits
     const S c = ST::sqrt(lit<S>(1.0 / 3.0));
     const AxisLimits<S> li{w.v * c, w.a * c, w.j * c};
-    LawConstants<S> own{};
-    const LawConstants<S>* k = &own;
-    if (!ST::bounded && cache != nullptr) {  // (fixed point: only A_plan, cheaper than the cache)
-      k = &cache->get(li, T);
-    } else {
-      own = law_constants(li, T);
+    const auto axes = [&](const LawConstants<S>* k) {
+      const S z = lit<S>(0.0);
+      Vec3<S> j;
+      for (int i = 0; i < 3; ++i) {
+        j(i) = choose_jerk(AxisState<S>{z, v(i), a(i)}, e(i), li, T, AxisMode::Track, z, kAxisRootIterations, k,
+                           prev(i));
+      }
+      return j;
+    };
+    // (Fixed point: only A_plan, cheaper than the cache. With the cache no local constants.)
+    if (!ST::bounded && cache != nullptr) {
+      return choose_jerk_axes(e, v, a, li, T, &cache->get(li, T), j_prev);
     }
-    const S z = lit<S>(0.0);
-    Vec3<S> j;
-    for (int i = 0; i < 3; ++i) {
-      j(i) = choose_jerk(AxisState<S>{z, v(i), a(i)}, e(i), li, T, AxisMode::Track, z, kAxisRootIterations, k,
-                         prev(i));
-    }
-    return j;
+    const LawConstants<S> own = law_constants(li, T);
+    return axes(&own);
   }
   Vec3<S> m;
   for (int i = 0; i < 3; ++i) {
