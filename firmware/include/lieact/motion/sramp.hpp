@@ -104,10 +104,22 @@ struct LawConstants {
   bool reciprocal = false;
 };
 
+/// k holds reciprocal constants (law_constants_reciprocal). Only bounded scalars have them:
+/// for float and double this is false at compile time, so their law keeps no run-time test.
+template <typename S>
+constexpr bool has_reciprocals(const LawConstants<S>* k) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    return k != nullptr && k->reciprocal;
+  } else {
+    (void)k;
+    return false;
+  }
+}
+
 /// x / d, or x * inv with the reciprocal constants.
 template <typename S>
 constexpr S div_by(S x, S d, const LawConstants<S>* k, S LawConstants<S>::*inv) noexcept {
-  return k != nullptr && k->reciprocal ? x * (k->*inv) : x / d;
+  return has_reciprocals(k) ? x * (k->*inv) : x / d;
 }
 
 /// Displacement of the time-optimal stop (to v = 0, a = 0) from (v, a) under |a| <= A,
@@ -116,7 +128,7 @@ constexpr S div_by(S x, S d, const LawConstants<S>* k, S LawConstants<S>::*inv) 
 /// needed, then releases with +J; a1^2 = J v + a^2/2 without a plateau. Mirrored when the
 /// release velocity v + a|a|/(2J) is negative.
 template <typename S>
-S stop_displacement_closed(S v, S a, S A, S J, S iJ) noexcept;
+inline S stop_displacement_closed(S v, S a, S A, S J, S iJ) noexcept;
 
 /// k (optional, reciprocal constants with A = k->a_plan): multiplications instead of the
 /// divisions by J and A.
@@ -127,7 +139,7 @@ S stop_displacement(S v, S a, S A, S J, const LawConstants<S>* k = nullptr) noex
   const S h = lit<S>(0.5);
   auto over_j = [&](S x) { return div_by(x, J, k, &LawConstants<S>::iJ); };
   S sgn = lit<S>(1.0);
-  const bool rc = k != nullptr && k->reciprocal;
+  const bool rc = has_reciprocals(k);
   if (v + (rc ? h * (a * ST::abs(a)) * k->iJ : a * ST::abs(a) / (lit<S>(2.0) * J)) < lit<S>(0.0)) {
     v = -v;
     a = -a;
@@ -161,7 +173,7 @@ S stop_displacement(S v, S a, S A, S J, const LawConstants<S>* k = nullptr) noex
 /// the release A^3/(6 J^2). The same displacement as the stepwise form (fixed point keeps
 /// that one: its intermediates stay in range) to a few eps, at half the instructions.
 template <typename S>
-S stop_displacement_closed(S v, S a, S A, S J, S iJ) noexcept {
+[[gnu::always_inline]] inline S stop_displacement_closed(S v, S a, S A, S J, S iJ) noexcept {
   using ST = ScalarTraits<S>;
   const S h = lit<S>(0.5);
   const S sixth = lit<S>(1.0 / 6.0);
@@ -253,11 +265,11 @@ struct JerkInterval {
 /// for |u| <= V). The W conditions are the 1-D envelope of the absolute velocity, unchanged
 /// by the shift because u is constant (a and j are the same in both frames).
 template <typename S>
-JerkInterval<S> feasible_jerks_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T,
+[[gnu::always_inline]] inline JerkInterval<S> feasible_jerks_rel_inline(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T,
                                    const LawConstants<S>* k = nullptr) noexcept {
   S lo = -J;
   S hi = J;
-  const bool rc = k != nullptr && k->reciprocal;
+  const bool rc = has_reciprocals(k);
   hi = min_of(hi, rc ? (A - x.a) * k->iT : (A - x.a) / T);
   lo = max_of(lo, rc ? (-A - x.a) * k->iT : (-A - x.a) / T);
   if (hi < lo) {  // |a| > A on entry: reduce |a| at full jerk
@@ -311,6 +323,15 @@ JerkInterval<S> feasible_jerks_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo
   return {lo, hi, true};
 }
 
+/// (The _inline forms are the bodies; float and double inline them into the law, where GCC's
+/// size heuristics otherwise kept one or the other out of line in float; the other scalars and
+/// callers take these calls.)
+template <typename S>
+JerkInterval<S> feasible_jerks_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T,
+                                   const LawConstants<S>* k = nullptr) noexcept {
+  return feasible_jerks_rel_inline(x, A, J, vhi, vlo, T, k);
+}
+
 template <typename S>
 JerkInterval<S> feasible_jerks(const AxisState<S>& x, const AxisLimits<S>& lim, S T) noexcept {
   return feasible_jerks_rel(x, lim.a, lim.j, lim.v, lim.v, T);
@@ -321,14 +342,14 @@ JerkInterval<S> feasible_jerks(const AxisState<S>& x, const AxisLimits<S>& lim, 
 /// 3-step reachability matrix times Phi^3). x is relative (see feasible_jerks_rel); returns
 /// false if any step leaves the envelope of the absolute limits.
 template <typename S>
-bool deadbeat_jerk_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo, S hi,
+[[gnu::always_inline]] inline bool deadbeat_jerk_rel_inline(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo, S hi,
                        S& j_out, const LawConstants<S>* kr = nullptr) noexcept {
   using ST = ScalarTraits<S>;
   const S e = x.p;
   S j1;
   S j2;
   S j3;
-  if (kr != nullptr && kr->reciprocal) {  // the Horner form below, times 1/T
+  if (has_reciprocals(kr)) {  // the Horner form below, times 1/T
     const S iT = kr->iT;
     j1 = -(((e * iT + lit<S>(2.0) * x.v) * iT + lit<S>(11.0 / 6.0) * x.a) * iT);
     if (!(j1 >= lo && j1 <= hi)) return false;
@@ -364,6 +385,12 @@ bool deadbeat_jerk_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo,
   }
   j_out = j1;
   return true;
+}
+
+template <typename S>
+bool deadbeat_jerk_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo, S hi, S& j_out,
+                       const LawConstants<S>* kr = nullptr) noexcept {
+  return deadbeat_jerk_rel_inline(x, A, J, vhi, vlo, T, lo, hi, j_out, kr);
 }
 
 /// Absolute-frame form (goal g at rest), kept for callers of the static law.
@@ -520,9 +547,12 @@ template <typename S, class F>
 /// (the goal moves by u T per period), the law's relative state is exact and a goal at
 /// constant u is tracked with zero steady-state error. Stop mode brings the *relative*
 /// velocity to zero (u = 0 for a protective stop).
+/// (choose_jerk_inline: the body, inlined into choose_jerk and into the per-axis law's loop
+/// over three axes, choose_jerk_axes in vector_axis.hpp.)
 template <typename S>
-S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, AxisMode mode,
-              S u, int iterations, const LawConstants<S>* kp, const S* j_prev) noexcept {
+[[gnu::always_inline]] inline S choose_jerk_inline(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
+                                                   AxisMode mode, S u, int iterations,
+                                                   const LawConstants<S>* kp, const S* j_prev) noexcept {
   const S uu = clamp_to(u, -lim.v, lim.v);
   const AxisState<S> xr{x.p - goal, x.v - uu, x.a};
   const S vhi = lim.v - uu;
@@ -540,12 +570,16 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, Axis
       return j0;
   }
   // Reciprocal constants (law_constants_reciprocal) are used throughout; others only below.
-  const LawConstants<S>* rk = kp != nullptr && kp->reciprocal ? kp : nullptr;
-  const JerkInterval<S> iv = feasible_jerks_rel(xr, lim.a, lim.j, vhi, vlo, T, rk);
+  const LawConstants<S>* rk = has_reciprocals(kp) ? kp : nullptr;
+  constexpr bool kInline = !ScalarTraits<S>::bounded;
+  const JerkInterval<S> iv = kInline ? feasible_jerks_rel_inline(xr, lim.a, lim.j, vhi, vlo, T, rk)
+                                     : feasible_jerks_rel(xr, lim.a, lim.j, vhi, vlo, T, rk);
   if (!iv.ok) return iv.lo;
   if (mode == AxisMode::Stop) return clamp_to(j0, iv.lo, iv.hi);
   S jd;
-  if (deadbeat_jerk_rel(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd, rk)) return jd;
+  if (kInline ? deadbeat_jerk_rel_inline(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd, rk)
+              : deadbeat_jerk_rel(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd, rk))
+    return jd;
   const LawConstants<S> k = kp != nullptr ? *kp : law_constants(lim, T);  // (only on this path)
   if constexpr (ScalarTraits<S>::bounded) {
     const bool lo_first = j_prev != nullptr && *j_prev < lit<S>(0.5) * (iv.lo + iv.hi);
@@ -570,6 +604,12 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, Axis
         },
         xr, iv, lim.j, T, iterations, lo_first);
   }
+}
+
+template <typename S>
+S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, AxisMode mode,
+              S u, int iterations, const LawConstants<S>* kp, const S* j_prev) noexcept {
+  return choose_jerk_inline(x, goal, lim, T, mode, u, iterations, kp, j_prev);
 }
 
 /// The law (its constants computed where the Track path needs them); j_prev (optional) is the
