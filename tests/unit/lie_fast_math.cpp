@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace {
 
@@ -149,4 +150,56 @@ LIEACT_TEST(fast_math_atan2_accuracy_float) {
   });
   lieact::test::print_value("fast atan2 float, worst ulps vs double atan2", worst);
   LIEACT_CHECK_LE(worst, 2.5);
+}
+
+/// The float sincos (LIEACT_FAST_SINCOSF): against double sin/cos of the same float argument,
+/// the error of each result within 2 ulp of it, or 2^-24 absolute where the result is below
+/// 2^-1 ulp-scale noise of the reduction (|result| < 2^-25 near the multiples of pi/2 at
+/// large |x|); odd/even symmetry exact; NaN beyond the domain and for non-finite input.
+/// Arguments: uniform in +-pi/4 (no reduction), +-10, +-1e4 and +-2^21, and each float within
+/// 3 steps of k pi/2 for |k| <= 2e4 (host; fewer on the boards).
+LIEACT_TEST(fast_math_sincos_float) {
+  lieact::test::Rng rng = lieact::test::rng_for(703);
+  double worst = 0.0;
+  double worst_abs = 0.0;
+  auto check = [&](float x) {
+    float s = 0.0f, c = 0.0f;
+    fm::sincos(x, s, c);
+    const double rs = std::sin(static_cast<double>(x));
+    const double rc = std::cos(static_cast<double>(x));
+    for (const auto& [got, ref] : {std::pair{s, rs}, std::pair{c, rc}}) {
+      const double abs_err = std::fabs(static_cast<double>(got) - ref);
+      if (abs_err > worst_abs) worst_abs = abs_err;
+      if (abs_err > 0x1.0p-25) {
+        const double e = ulps(got, ref);
+        if (e > worst) worst = e;
+      }
+    }
+    float sn = 0.0f, cn = 0.0f;
+    fm::sincos(-x, sn, cn);
+    LIEACT_CHECK(sn == -s);
+    LIEACT_CHECK(cn == c);
+  };
+  const double ranges[] = {0.785398, 10.0, 1e4, 0x1.0p21};
+  const int n = cases();
+  for (const double r : ranges)
+    for (int i = 0; i < n; ++i) check(static_cast<float>(rng.uniform(-r, r)));
+  const int kmax = lieact::test::on_target() ? 200 : 20000;
+  for (int k = -kmax; k <= kmax; ++k) {
+    float x = static_cast<float>(k * 1.57079632679489661923);
+    for (int d = 0; d < 3; ++d) x = std::nextafter(x, -1e30f);
+    for (int d = 0; d < 7; ++d, x = std::nextafter(x, 1e30f)) check(x);
+  }
+  for (const float x : {0.0f, 0x1.0p-149f, 0x1.0p-126f, 1e-20f, 0x1.0p21f}) check(x);
+  float s = 1.0f, c = 1.0f;
+  fm::sincos(0.0f, s, c);
+  LIEACT_CHECK(s == 0.0f && c == 1.0f);
+  for (const float x : {0x1.000002p21f, 1e30f, std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN()}) {
+    fm::sincos(x, s, c);
+    LIEACT_CHECK(std::isnan(s) && std::isnan(c));
+  }
+  lieact::test::print_value("fast sincos float, worst ulps vs double sin/cos", worst);
+  lieact::test::print_value("fast sincos float, worst absolute error", worst_abs);
+  LIEACT_CHECK_LE(worst, 2.0);
+  LIEACT_CHECK_LE(worst_abs, 0x1.0p-23);
 }

@@ -25,7 +25,6 @@
 #define LWIP_DNS 0
 #define IP_REASSEMBLY 0
 #define IP_FRAG 0
-#define ARP_QUEUEING 1
 
 #define MEM_LIBC_MALLOC 0
 #define MEMP_MEM_MALLOC 0
@@ -40,16 +39,19 @@
      next: UDP copies into the socket's ring and frees, an echo request is turned into its
      reply in place and freed after sending. 3 pool buffers of 256 B: one in use, two spare.
    - The heap holds outgoing packets: a datagram (238 B + pbuf header, about 260 B) lives from
-     udp_sendto() until the NIC took it, unless its peer's address is being resolved: then
-     ARP queues it (at most MEMP_NUM_ARP_QUEUE = 3, one per cycle until the reply, which on a
-     LAN comes within the cycle). 3 queued + 1 in flight + an ARP reply < 1200 B: 1536 B.
+     udp_sendto() until the NIC took it, unless its peer's address is being resolved: then it
+     waits in the ARP entry. No ARP queue (ARP_QUEUEING 0): lwIP keeps the newest packet per
+     entry only, which is the one the controller wants (each move datagram supersedes the
+     one before; the reply to the ARP request comes within the cycle on a LAN). At most 2
+     waiting (one per entry) + 1 in flight + an ARP reply: under 900 B with lwIP's block
+     headers: 1152 B.
    - Two ARP entries: the robot controller and the station that pings the board.
-   - One UDP pcb (the MXT socket); REF/ROM pbufs only for ARP-queued packets. */
+   - One UDP pcb (the MXT socket); REF/ROM pbufs only for packets waiting for ARP. */
+#define ARP_QUEUEING 0
 #define ARP_TABLE_SIZE 2
-#define MEM_SIZE 1536
+#define MEM_SIZE 1152
 #define MEMP_NUM_PBUF 3
 #define MEMP_NUM_UDP_PCB 1
-#define MEMP_NUM_ARP_QUEUE 3
 #define PBUF_POOL_SIZE 3
 #define PBUF_POOL_BUFSIZE 256
 #else
@@ -59,6 +61,7 @@
 #define MEMP_NUM_PBUF 8
 #define MEMP_NUM_UDP_PCB 2
 #define MEMP_NUM_ARP_QUEUE 4
+#define ARP_QUEUEING 1
 #define PBUF_POOL_SIZE 8
 #define PBUF_POOL_BUFSIZE 1536
 #endif

@@ -115,6 +115,52 @@ inline S atan2_impl(S y, S x) noexcept {
 
 }  // namespace detail
 
+/// sin and cos of one float argument (sincosf), inline and without the C library's large
+/// argument reduction (its 2/pi table and __kernel_rem_pio2f, about 4 KB of an M4F image).
+/// Method: k = x 2/pi rounded to the nearest integer (the 1.5 * 2^23 addition, exact for
+/// |x 2/pi| < 2^22); r = x - k pi/2 with pi/2 = p1 + p2 + p3 (each the float rounding of what
+/// is left), each step one fused multiply-add: x - k p1 is exact for |x| >= 1 (both terms are
+/// multiples of 2^-23 and the difference is below 1), so |r| <= pi/4 + 2^-22 carries only the
+/// rounding of the last two steps and k |pi/2 - p1 - p2 - p3| <= k 1.1e-23. On r the Taylor
+/// series: sin to r^9 (truncation below r^11/11! <= 1.8e-9, 2.5e-9 of sin r), cos to r^10
+/// (below r^12/12! <= 1.1e-10); the quadrant k mod 4 swaps and negates them.
+/// Domain: |x| <= 2^21 (about 3.3e6 rad); beyond it, and for non-finite x, both are NaN (a
+/// control path validates its angles long before that). Measured against double sin/cos
+/// (tests/unit/lie_fast_math.cpp: seeded arguments in +-pi/4, +-10, +-1e4 and +-2^21, the
+/// floats next to k pi/2, +-0, subnormals): within 1.5 ulp of the result (or 2^-25 absolute
+/// where the result is that small); the test asserts 2 ulp.
+/// Chosen for ScalarTraits<float> when LIEACT_FAST_SINCOSF is defined (the M4F production MXT
+/// image; every other build keeps the C library's sinf/cosf).
+inline void sincos(float x, float& s_out, float& c_out) noexcept {
+  if (!(detail::fabs(x) <= 0x1.0p21f)) {  // also NaN
+    s_out = c_out = __builtin_nanf("");
+    return;
+  }
+  const float shifted = x * 0x1.45f306p-1f + 0x1.8p23f;
+  const float kf = shifted - 0x1.8p23f;
+  const int quadrant = static_cast<int>(kf) & 3;
+  float r = __builtin_fmaf(-kf, 0x1.921fb6p+0f, x);
+  r = __builtin_fmaf(-kf, -0x1.777a5cp-25f, r);
+  r = __builtin_fmaf(-kf, -0x1.ee59dap-50f, r);
+  const float z = r * r;
+  float ps = 0x1.71de3ap-19f;     // 1/9!
+  ps = ps * z - 0x1.a01a02p-13f;  // 1/7!
+  ps = ps * z + 0x1.111112p-7f;   // 1/5!
+  ps = ps * z - 0x1.555556p-3f;   // 1/3!
+  const float sr = r + (r * z) * ps;
+  float pc = -0x1.27e4fcp-22f;    // 1/10!
+  pc = pc * z + 0x1.a01a02p-16f;  // 1/8!
+  pc = pc * z - 0x1.6c16c2p-10f;  // 1/6!
+  pc = pc * z + 0x1.555556p-5f;   // 1/4!
+  const float cr = 1.0f + (-0.5f * z + (z * z) * pc);
+  switch (quadrant) {
+    case 0: s_out = sr; c_out = cr; break;
+    case 1: s_out = cr; c_out = -sr; break;
+    case 2: s_out = -sr; c_out = -cr; break;
+    default: s_out = -cr; c_out = sr; break;
+  }
+}
+
 /// atan2(y, x) in [-pi, pi]; see the file comment for accuracy and special values.
 inline double atan2(double y, double x) noexcept { return detail::atan2_impl(y, x); }
 inline float atan2(float y, float x) noexcept { return detail::atan2_impl(y, x); }

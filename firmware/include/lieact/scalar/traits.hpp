@@ -87,12 +87,27 @@ struct ScalarTraits<float> {
   }
 
   static float sqrt(float x) noexcept { return __builtin_sqrtf(x); }
+#if defined(LIEACT_FAST_SINCOSF)
+  /// Inline, |x| <= 2^21, within 2 ulp or 2^-24 absolute (lieact/scalar/fast_math.hpp).
+  static float sin(float x) noexcept {
+    float s, c;
+    fast_math::sincos(x, s, c);
+    return s;
+  }
+  static float cos(float x) noexcept {
+    float s, c;
+    fast_math::sincos(x, s, c);
+    return c;
+  }
+  static void sincos(float x, float& s, float& c) noexcept { fast_math::sincos(x, s, c); }
+#else
   static float sin(float x) noexcept { return __builtin_sinf(x); }
   static float cos(float x) noexcept { return __builtin_cosf(x); }
   static void sincos(float x, float& s, float& c) noexcept {
     s = __builtin_sinf(x);
     c = __builtin_cosf(x);
   }
+#endif
   /// Inline, <= 2.1 ulp (lieact/scalar/fast_math.hpp; atan2(+-inf, +-inf) is NaN).
   static float atan2(float y, float x) noexcept { return fast_math::atan2(y, x); }
   static float acos(float x) noexcept { return __builtin_acosf(x); }

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include <lieact/activation/feature.hpp>
 #include <lieact/activation/time.hpp>
@@ -254,11 +255,17 @@ SE3<S> get_pose(ByteReader& r, WireError& e) noexcept {
     if constexpr (kIsFixed<S>) {
       unit = near_unit_bits(c);
     } else {
-      // Norm in double: squares of large finite binary32 values overflow in float.
-      double n2 = 0.0;
-      for (float x : c) n2 += static_cast<double>(x) * static_cast<double>(x);
-      const double n = __builtin_sqrt(n2);
-      unit = n >= 1.0 - kUnitTolerance && n <= 1.0 + kUnitTolerance;
+      // Norm in the scalar's precision (float on a float build: no soft double on an FPU that
+      // has none). Squares of large finite binary32 values overflow to +inf in float and
+      // tiny ones underflow to 0: both fail the test as their exact norm would; the float
+      // rounding (a few 1e-8) only moves the +-1e-3 bounds by as much.
+      using Norm = std::conditional_t<std::is_same_v<S, float>, float, double>;
+      Norm n2 = 0;
+      for (float x : c) n2 += static_cast<Norm>(x) * static_cast<Norm>(x);
+      Norm n;
+      if constexpr (std::is_same_v<Norm, float>) n = __builtin_sqrtf(n2);
+      else n = __builtin_sqrt(n2);
+      unit = n >= Norm(1.0 - kUnitTolerance) && n <= Norm(1.0 + kUnitTolerance);
     }
     if (!unit) {
       note(e, WireError::NotUnit);

@@ -232,7 +232,10 @@ class MxtArm final : public RobotArm<S, N> {
 
  private:
   static constexpr std::size_t kRing = 16;
-  static constexpr double kRangeSlack = 0.05;  ///< rad beyond the range a reply may report
+  static constexpr S kRangeSlack = S(0.05);  ///< rad beyond the range a reply may report
+
+  /// The period in seconds, in the scalar's precision (float on the M4F: no soft double).
+  S period_s() const noexcept { return static_cast<S>(cfg_.period_ns) * S(1e-9); }
 
   /// The set-point of the next move: the target, or a step toward it (limit_step).
   void advance_setpoint() noexcept {
@@ -240,7 +243,7 @@ class MxtArm final : public RobotArm<S, N> {
       setpoint_ = target_;
       return;
     }
-    const S dt = static_cast<S>(static_cast<double>(cfg_.period_ns) * 1e-9);
+    const S dt = period_s();
     bool limited = false;
     for (int i = 0; i < N; ++i) {
       const S step = cfg_.qd_max(i) * dt;
@@ -379,8 +382,7 @@ class MxtArm final : public RobotArm<S, N> {
     prev_error_ = d.reserved;
     prev_ended_ = ended;
     if (have_prev_q_ && d.ccount != prev_ccount) {
-      const S dt = static_cast<S>(static_cast<double>(cfg_.period_ns) * 1e-9 *
-                                  static_cast<double>(static_cast<std::uint32_t>(d.ccount - prev_ccount)));
+      const S dt = period_s() * static_cast<S>(static_cast<std::uint32_t>(d.ccount - prev_ccount));
       sample_.qd = (q - sample_.q) / dt;
     } else {
       sample_.qd.setZero();
@@ -398,20 +400,19 @@ class MxtArm final : public RobotArm<S, N> {
   /// Joint values of the reply against the configured range and rate (see the class notes).
   bool plausible(const Datagram& d) const noexcept {
     if (!cfg_.check_limits && !cfg_.limit_step) return true;
-    const double cycles = have_prev_q_ ? static_cast<double>(static_cast<std::uint32_t>(d.ccount - reply_.ccount)) : 0.0;
-    const double dt = static_cast<double>(cfg_.period_ns) * 1e-9;
+    const S cycles = have_prev_q_ ? static_cast<S>(static_cast<std::uint32_t>(d.ccount - reply_.ccount)) : S(0);
+    const S dt = period_s();
     for (int k = 0; k < kMonitors; ++k) {
       const std::uint16_t t = d.monitor_type(k);
       if (layout_of(t) != Layout::Joint) continue;
       for (int i = 0; i < N; ++i) {
-        const double q = static_cast<double>(d.monitor(k).real(i));
-        if (cfg_.check_limits && (q < static_cast<double>(cfg_.q_min(i)) - kRangeSlack ||
-                                  q > static_cast<double>(cfg_.q_max(i)) + kRangeSlack))
+        const S q = static_cast<S>(d.monitor(k).real(i));
+        if (cfg_.check_limits && (q < cfg_.q_min(i) - kRangeSlack || q > cfg_.q_max(i) + kRangeSlack))
           return false;
         if (cfg_.limit_step && have_prev_q_ && (t == 5 || t == 8)) {
-          const double prev = static_cast<double>(t == 5 ? reply_.filtered(i) : reply_.encoder(i));
-          const double jump = q > prev ? q - prev : prev - q;
-          if (jump > 1.5 * static_cast<double>(cfg_.qd_max(i)) * dt * cycles + 1e-6) return false;
+          const S prev = static_cast<S>(t == 5 ? reply_.filtered(i) : reply_.encoder(i));
+          const S jump = q > prev ? q - prev : prev - q;
+          if (jump > S(1.5) * cfg_.qd_max(i) * dt * cycles + S(1e-6)) return false;
         }
       }
     }
