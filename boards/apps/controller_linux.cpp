@@ -11,6 +11,7 @@
 //                     [mxt_lost_after=<n>] [mxt_deadline_cycles=<n>] [watchdog_cycles=<n>]
 //                     [--key <file> | --insecure-v1]   (wire v2 / v1 on the host link: wire_v2.hpp)
 #include "controller_node.hpp"
+#include "mxt_stamped_socket.hpp"
 #include "wire_v2_linux.hpp"
 
 #include <lieact/hal/mxt/mxt_arm.hpp>
@@ -76,84 +77,7 @@ int connect_unix(const char* path) {
 }
 
 
-/// The MXT socket with arrival stamps: between two cycles the loop's wait (StampingClock)
-/// collects replies as they arrive, so the round-trip time is measured to the reply's arrival,
-/// not to the next cycle's read. The backend reads them from here in order.
-class StampedSocket final : public lieact::hal::DatagramSocket {
- public:
-  explicit StampedSocket(lieact::hal::UdpSocket& s, const lieact::hal::Clock& c) noexcept : s_(s), clock_(c) {}
-  lieact::hal::HalStatus open(const lieact::hal::Endpoint& e) noexcept override { return s_.open(e); }
-  void close() noexcept override {
-    s_.close();
-    n_ = head_ = 0;
-  }
-  lieact::hal::RunState run_state() const noexcept override { return s_.run_state(); }
-  lieact::hal::Endpoint local_endpoint() const noexcept override { return s_.local_endpoint(); }
-  lieact::hal::HalStatus send_to(const lieact::hal::Endpoint& p, const std::uint8_t* d, std::size_t n) noexcept override {
-    if (n == lieact::hal::mxt::kDatagramSize) {
-      const std::uint32_t cc = ccount(d);
-      sent_[cc % kRing] = Sent{cc, clock_.now()};
-    }
-    return s_.send_to(p, d, n);
-  }
-  lieact::hal::HalStatus receive(std::uint8_t* buf, std::size_t cap, std::size_t& n_out,
-                                 lieact::hal::Endpoint& from) noexcept override {
-    collect();
-    n_out = 0;
-    if (n_ == 0) return s_.run_state() == lieact::hal::RunState::Started ? lieact::hal::HalStatus::WouldBlock
-                                                                         : lieact::hal::HalStatus::NotStarted;
-    Slot& q = q_[head_];
-    head_ = (head_ + 1) % kRing;
-    --n_;
-    from = q.from;
-    if (q.n > cap) return lieact::hal::HalStatus::Overflow;
-    std::memcpy(buf, q.data, q.n);
-    n_out = q.n;
-    return lieact::hal::HalStatus::Ok;
-  }
-  /// Takes every datagram waiting in the OS into the queue, stamped now.
-  void collect() noexcept {
-    while (n_ < kRing) {
-      Slot& q = q_[(head_ + n_) % kRing];
-      std::size_t n = 0;
-      if (s_.receive(q.data, sizeof q.data, n, q.from) != lieact::hal::HalStatus::Ok) return;
-      q.n = n;
-      ++n_;
-      if (n != lieact::hal::mxt::kDatagramSize) continue;
-      const std::uint32_t cc = ccount(q.data);
-      const Sent& s = sent_[cc % kRing];
-      if (s.ccount == cc && s.time > 0 && cc != last_timed_) {
-        rtt_.add(clock_.now() - s.time);
-        last_timed_ = cc;
-      }
-    }
-  }
-  int fd() const noexcept { return s_.fd(); }
-  const lieact::control::TimingStats<>& rtt() const noexcept { return rtt_; }
-
- private:
-  static constexpr std::size_t kRing = 16;
-  static std::uint32_t ccount(const std::uint8_t* d) noexcept {
-    return static_cast<std::uint32_t>(d[60]) | (static_cast<std::uint32_t>(d[61]) << 8) |
-           (static_cast<std::uint32_t>(d[62]) << 16) | (static_cast<std::uint32_t>(d[63]) << 24);
-  }
-  struct Slot {
-    std::uint8_t data[lieact::hal::mxt::kDatagramSize + 1];
-    std::size_t n = 0;
-    lieact::hal::Endpoint from{};
-  };
-  struct Sent {
-    std::uint32_t ccount = 0;
-    lieact::TimeNs time = 0;
-  };
-  lieact::hal::UdpSocket& s_;
-  const lieact::hal::Clock& clock_;
-  Slot q_[kRing];
-  std::size_t head_ = 0, n_ = 0;
-  Sent sent_[kRing];
-  std::uint32_t last_timed_ = 0;
-  lieact::control::TimingStats<> rtt_;
-};
+using StampedSocket = lieact::app::MxtStampedSocket<lieact::hal::UdpSocket>;
 
 /// PosixClock whose wait polls the MXT socket until shortly before the deadline (collecting
 /// replies as they arrive), then sleeps to the absolute deadline as PosixClock does.
@@ -164,10 +88,10 @@ class StampingClock final : public lieact::hal::Clock {
   lieact::TimeNs now() const noexcept override { return c_.now(); }
   lieact::hal::HalStatus wait_until(lieact::TimeNs deadline) noexcept override {
     constexpr lieact::TimeNs kMargin = 300'000;  // the last 0.3 ms: clock_nanosleep only
-    while (s_ != nullptr && s_->fd() >= 0) {
+    while (s_ != nullptr && s_->inner().fd() >= 0) {
       const lieact::TimeNs left = deadline - kMargin - c_.now();
       if (left <= 0) break;
-      pollfd pf{s_->fd(), POLLIN, 0};
+      pollfd pf{s_->inner().fd(), POLLIN, 0};
       const timespec ts{static_cast<time_t>(left / 1'000'000'000), static_cast<long>(left % 1'000'000'000)};
       if (::ppoll(&pf, 1, &ts, nullptr) > 0) s_->collect();
     }

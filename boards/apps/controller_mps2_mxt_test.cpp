@@ -7,9 +7,12 @@
 // (default 1400), period_us=<p> (7110), overrun_stop=<n> (consecutive overruns before the
 // late-cycle stop, default 3). Run it with QEMU's -nic tap,...,model=lan9118
 // (LIEACT_QEMU_NIC, boards/cortex-m/qemu-run.sh). Prints the controller's report and the MXT
-// and network counters; exit 0 when the limits were respected.
+// and network counters and the MXT round-trip time (mxt_rtt_ns: from handing a datagram to
+// lwIP to the reply's arrival, collected while the loop waits); exit 0 when the limits were
+// respected.
 #include "controller_node.hpp"
 #include "mxt_board.hpp"
+#include "mxt_stamped_socket.hpp"
 
 #include <lieact/board/apb_timer_clock.hpp>
 #include <lieact/board/mps2.hpp>
@@ -29,7 +32,31 @@ board::SysTickClock g_wakeup(LIEACT_BOARD_CPU_HZ, 1000u);
 board::Lan9118 g_nic;
 mb::Lan9118Device<board::Lan9118> g_dev(g_nic);
 lieact::hal::lwip::Stack g_stack;
-lieact::hal::lwip::UdpSocket g_sock(g_stack);
+lieact::hal::lwip::UdpSocket g_udp(g_stack);
+using StampedSocket = lieact::app::MxtStampedSocket<lieact::hal::lwip::UdpSocket>;
+
+/// The APB timer clock whose wait takes the replies in as they arrive (the LAN9118's receive
+/// interrupt and the 1 kHz SysTick end each WFI), so the round trip is timed to the arrival.
+class CollectingClock final : public lieact::hal::Clock {
+ public:
+  CollectingClock(board::ApbTimerClock& c, StampedSocket& s) noexcept : c_(c), s_(s) {}
+  lieact::TimeNs now() const noexcept override { return c_.now(); }
+  HalStatus wait_until(lieact::TimeNs deadline) noexcept override {
+    if (deadline < 0) return HalStatus::BadArgument;
+    for (;;) {
+      s_.collect();
+      if (c_.now() >= deadline) return HalStatus::Ok;
+      lieact::board::cortex_m::wait_for_interrupt();
+    }
+  }
+
+ private:
+  board::ApbTimerClock& c_;
+  StampedSocket& s_;
+};
+
+StampedSocket g_sock(g_udp, g_clock);
+CollectingClock g_loop_clock(g_clock, g_sock);
 lieact::app::NullPort g_port;
 alignas(MxtArm) unsigned char g_arm_storage[sizeof(MxtArm)];
 alignas(lieact::app::ControllerNode) unsigned char g_node_storage[sizeof(lieact::app::ControllerNode)];
@@ -55,8 +82,8 @@ int main() {
     lieact_board_exit(2);
   }
   auto* arm = new (g_arm_storage)
-      MxtArm(g_sock, g_clock, mb::arm_config<lieact::app::Scalar, lieact::app::kJoints>(net.robot, opt.period_ns));
-  auto* node = new (g_node_storage) lieact::app::ControllerNode(g_clock, g_port, opt, arm);
+      MxtArm(g_sock, g_loop_clock, mb::arm_config<lieact::app::Scalar, lieact::app::kJoints>(net.robot, opt.period_ns));
+  auto* node = new (g_node_storage) lieact::app::ControllerNode(g_loop_clock, g_port, opt, arm);
   // Answer ARP and ping for a moment before the robot session starts.
   const lieact::TimeNs warm = g_clock.now() + 300'000'000;
   while (g_clock.now() < warm) {
@@ -77,5 +104,6 @@ int main() {
   for (int k = 0; k < 5; ++k) g_stack.poll();  // the end command goes out
   const int bad = node->report();
   mb::print_counters(*arm, g_stack, g_nic);
+  lieact::app::report::timing("mxt_rtt_ns", g_sock.rtt());
   lieact_board_exit(bad == 0 ? 0 : 1);
 }

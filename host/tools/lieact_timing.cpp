@@ -17,6 +17,11 @@
 //    the simulator received them (its CSV log's interval_us column minus the period) and the
 //    round-trip time as the controller measured it (datagram sent -> its reply received, the
 //    controller's mxt_rtt_us line).
+// 5. The M4F MXT cycle (optional, --mxt-m4f-image with --mxt-m4f-script, --qemu-run and
+//    --mxt-sim): the M4F HIL image lieact_controller_mxt_test (self-fed) against lieact_mxt_sim
+//    over its emulated LAN9118 in a network namespace (tests/hil/run-mxt-m4f.sh creates it; the
+//    report says so when it cannot); the same two figures, the round trip from the image's
+//    mxt_rtt_ns line (datagram handed to lwIP -> the reply taken in while the loop waits).
 // Writes timing.md and SVG histograms with --out. Reports numbers only: no pass/fail on wall
 // clock; the exit status is non-zero only on usage errors (2) and tool errors (3, one line);
 // lieact_timing --help lists the options with units and defaults.
@@ -25,6 +30,7 @@
 //                 [--cpu <n>] [--no-cyclictest] [--cyclictest <path>]
 //                 [--m4f-image <elf> --qemu-run <qemu-run.sh> [--m4f-cycles <n>]]
 //                 [--mxt-sim <lieact_mxt_sim> --mxt-controller <lieact_controller> [--mxt-cycles <n>]]
+//                 [--mxt-m4f-image <elf> --mxt-m4f-script <run-mxt-m4f.sh> [--mxt-m4f-cycles <n>]]
 #include <lieact/host/cli.hpp>
 #include "../../boards/apps/controller_node.hpp"
 
@@ -112,6 +118,8 @@ struct Options {
   std::uint32_t m4f_cycles = 700;
   std::string mxt_sim, mxt_controller;
   std::uint32_t mxt_cycles = 1400;
+  std::string mxt_m4f_image, mxt_m4f_script;
+  std::uint32_t mxt_m4f_cycles = 700;
   double radius_m = 0.03;   ///< target circle radius
   double rev_s = 4.0;       ///< seconds per revolution
 };
@@ -152,6 +160,15 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
   sim->needs(ctl);
   ctl->needs(sim);
   app.add_option("--mxt-cycles", o.mxt_cycles, "MXT cycles of the controller against the simulator")
+      ->capture_default_str()
+      ->transform(cli::whole(20, 10'000'000));
+  CLI::Option* m4f_mxt = app.add_option("--mxt-m4f-image", o.mxt_m4f_image,
+                                        "the M4F HIL image lieact_controller_mxt_test to time against lieact_mxt_sim "
+                                        "(with --mxt-m4f-script, --qemu-run and --mxt-sim; needs network namespaces)");
+  m4f_mxt->needs(app.add_option("--mxt-m4f-script", o.mxt_m4f_script, "tests/hil/run-mxt-m4f.sh (with --mxt-m4f-image)"));
+  m4f_mxt->needs(sim);
+  m4f_mxt->needs(app.get_option("--qemu-run"));
+  app.add_option("--mxt-m4f-cycles", o.mxt_m4f_cycles, "MXT cycles of the M4F image against the simulator")
       ->capture_default_str()
       ->transform(cli::whole(20, 10'000'000));
   if (const auto rc = app.parse_args(argc, argv)) return rc;
@@ -544,6 +561,91 @@ std::vector<double> mxt_intervals_us(const std::string& csv) {
   return v;
 }
 
+/// n, p50, p99, max of a round-trip line into r, the times scaled to us.
+void set_rtt(MxtRun& r, const double v[4], double to_us) {
+  r.rtt_n = v[0];
+  r.rtt_p50 = v[1] * to_us;
+  r.rtt_p99 = v[2] * to_us;
+  r.rtt_max = v[3] * to_us;
+}
+
+/// The period error and round-trip table of an MXT run.
+std::string mxt_table(const MxtRun& m) {
+  return "| quantity | n | p50 | p99 | max |\n|---|---:|---:|---:|---:|\n| datagram period error, us | " +
+         std::to_string(m.period_err.n) + " | " + fmt("%.1f", m.period_err.p50) + " | " + fmt("%.1f", m.period_err.p99) +
+         " | " + fmt("%.1f", m.period_err.max) + " |\n| round-trip time, us | " + fmt("%.0f", m.rtt_n) + " | " +
+         fmt("%.1f", m.rtt_p50) + " | " + fmt("%.1f", m.rtt_p99) + " | " + fmt("%.1f", m.rtt_max) + " |\n\n";
+}
+
+/// The period error of the move datagrams in the simulator's log `csv` into r; false (with
+/// r.note) when the log has no intervals.
+bool period_error_of(const std::string& csv, double period_us, MxtRun& r) {
+  const std::vector<double> iv = mxt_intervals_us(csv);
+  r.datagrams = iv.size();
+  std::vector<double> err;
+  double sum = 0;
+  for (double x : iv) {
+    err.push_back(std::fabs(x - period_us));
+    sum += x - period_us;
+  }
+  if (err.empty()) {
+    r.note = "the simulator's log " + csv + " has no intervals";
+    return false;
+  }
+  r.period_err = rep::percentiles(err);
+  r.signed_mean_us = sum / static_cast<double>(err.size());
+  return true;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+/// 5. The M4F image against the simulator in the network namespace run-mxt-m4f.sh creates
+/// (the script retries a run the shared host stalled, at most 3 times).
+MxtRun run_mxt_m4f(const Options& o, const std::string& work) {
+  MxtRun r;
+  if (o.mxt_m4f_image.empty()) {
+    r.note = "skipped: no --mxt-m4f-image given";
+    return r;
+  }
+  const std::string dir = work + "/mxt-m4f";
+  std::optional<lieact::host::ChildProcess> run;
+  try {
+    run.emplace(std::vector<std::string>{o.mxt_m4f_script, o.mxt_sim, o.qemu_run, o.mxt_m4f_image, dir,
+                                         std::to_string(o.mxt_m4f_cycles)},
+                std::vector<std::string>{"LIEACT_MXT_M4F_ARGS=overrun_stop=1000000"});
+  } catch (const std::exception& e) {
+    die(e.what());
+  }
+  const int rc = run->wait(3 * (static_cast<TimeNs>(o.mxt_m4f_cycles) * 7'110'000 * 4 + 60 * kS));
+  const std::string out = run->output();
+  if (rc == 77) {
+    const auto at = out.find("SKIP: ");
+    r.note = "skipped: " + (at == std::string::npos ? std::string("run-mxt-m4f.sh exit 77")
+                                                   : out.substr(at + 6, out.find('\n', at) - at - 6));
+    return r;
+  }
+  const std::string board = read_file(dir + "/m4f-controller.txt");
+  double v[4];
+  if (!parse_rtt_line(board, "mxt_rtt_ns", v, r.rtt_line)) {
+    r.note = "the M4F image printed no mxt_rtt_ns line (run-mxt-m4f.sh exit " + std::to_string(rc) + ")";
+    std::cerr << out;
+    return r;
+  }
+  set_rtt(r, v, 1e-3);
+  parse_rtt_line(read_file(dir + "/m4f-sim.txt"), "period_abs_error_us", v, r.sim_line);
+  const auto st = board.find("\nstate: ");
+  if (st != std::string::npos) r.state_line = board.substr(st + 1, board.find('\n', st + 1) - st - 1);
+  if (rc != 0) r.note = "run-mxt-m4f.sh exit " + std::to_string(rc) + " (figures of its last attempt)";
+  if (!period_error_of(dir + "/m4f-sim.csv", 7110.0, r)) return r;
+  r.ran = true;
+  return r;
+}
+
 MxtRun run_mxt(const Options& o, const std::string& work) {
   MxtRun r;
   if (o.mxt_sim.empty()) {
@@ -576,27 +678,11 @@ MxtRun run_mxt(const Options& o, const std::string& work) {
       std::cerr << out << sout;
       return r;
     }
-    r.rtt_n = v[0];
-    r.rtt_p50 = v[1];
-    r.rtt_p99 = v[2];
-    r.rtt_max = v[3];
+    set_rtt(r, v, 1.0);
     parse_rtt_line(sout, "period_abs_error_us", v, r.sim_line);
     const auto st = out.find("\nstate: ");
     if (st != std::string::npos) r.state_line = out.substr(st + 1, out.find('\n', st + 1) - st - 1);
-    const std::vector<double> iv = mxt_intervals_us(csv);
-    r.datagrams = iv.size();
-    std::vector<double> err;
-    double sum = 0;
-    for (double x : iv) {
-      err.push_back(std::fabs(x - period_us));
-      sum += x - period_us;
-    }
-    if (err.empty()) {
-      r.note = "the simulator's log " + csv + " has no intervals";
-      return r;
-    }
-    r.period_err = rep::percentiles(err);
-    r.signed_mean_us = sum / static_cast<double>(err.size());
+    if (!period_error_of(csv, period_us, r)) return r;
     r.ran = true;
   }
   if (!r.ran && r.note.empty()) r.note = "the simulator did not start on any of 5 ports";
@@ -677,6 +763,18 @@ static int tool_main(int argc, char** argv) {
                 mx.rtt_max);
   else
     std::printf("  mxt: %s\n", mx.note.c_str());
+  if (!o.mxt_m4f_image.empty())
+    std::printf("lieact_timing: the M4F MXT cycle, %u cycles against lieact_mxt_sim in a network namespace ...\n",
+                o.mxt_m4f_cycles);
+  std::fflush(stdout);
+  const MxtRun m4 = run_mxt_m4f(o, work);
+  if (m4.ran)
+    std::printf("  mxt m4f: period error n %zu p50 %.1f p99 %.1f max %.1f us (simulator's log) | round trip n %.0f p50 "
+                "%.1f p99 %.1f max %.1f us (board)%s%s\n",
+                m4.period_err.n, m4.period_err.p50, m4.period_err.p99, m4.period_err.max, m4.rtt_n, m4.rtt_p50, m4.rtt_p99,
+                m4.rtt_max, m4.note.empty() ? "" : "; ", m4.note.c_str());
+  else
+    std::printf("  mxt m4f: %s\n", m4.note.c_str());
 
   if (dir.empty()) return 0;
 
@@ -768,14 +866,28 @@ static int tool_main(int argc, char** argv) {
        << fmt("%.2f", mx.signed_mean_us)
        << " us). Round trip: from the controller handing a datagram to its socket to the reply's arrival in its "
           "socket, measured by the controller (`mxt_rtt_us`).\n\n"
-       << "| quantity | n | p50 | p99 | max |\n|---|---:|---:|---:|---:|\n"
-       << "| datagram period error, us | " << mx.period_err.n << " | " << fmt("%.1f", mx.period_err.p50) << " | "
-       << fmt("%.1f", mx.period_err.p99) << " | " << fmt("%.1f", mx.period_err.max) << " |\n"
-       << "| round-trip time, us | " << fmt("%.0f", mx.rtt_n) << " | " << fmt("%.1f", mx.rtt_p50) << " | "
-       << fmt("%.1f", mx.rtt_p99) << " | " << fmt("%.1f", mx.rtt_max) << " |\n\n"
+       << mxt_table(mx)
        << "Controller: `" << mx.state_line << "`, `" << mx.rtt_line << "`; simulator: `" << mx.sim_line << "`.\n";
   } else {
     md << mx.note << ".\n";
+  }
+  md << "\n## The MXT cycle on the Cortex-M4F (QEMU mps2-an386, LAN9118 in a network namespace)\n\n";
+  if (m4.ran) {
+    md << "`" << o.mxt_m4f_image << "` (the HIL image: self-fed circle, " << o.mxt_m4f_cycles
+       << " cycles) under QEMU with `-nic tap,model=lan9118` in the namespace `" << o.mxt_m4f_script
+       << "` creates, against `lieact_mxt_sim` on the namespace's tap0 (no faults), " << m4.datagrams
+       << " intervals between consecutive moves. Period error as above, from the simulator's log (the mean of the "
+          "signed error is "
+       << fmt("%.2f", m4.signed_mean_us)
+       << " us). Round trip: from the image handing a datagram to lwIP to the reply's arrival, taken in while the "
+          "loop waits (the LAN9118's receive interrupt ends the wait for interrupt), measured by the board's APB "
+          "timer (`mxt_rtt_ns`, a histogram of 6.25 % resolution; the maximum exact). QEMU runs on the host's clock: "
+          "a loaded host shows in both figures.\n\n"
+       << mxt_table(m4)
+       << "Board: `" << m4.state_line << "`, `" << m4.rtt_line << "`; simulator: `" << m4.sim_line << "`."
+       << (m4.note.empty() ? std::string() : " Note: " + m4.note + ".") << "\n";
+  } else {
+    md << m4.note << ".\n";
   }
   md << "\n## Histograms\n\n(log-scaled counts; data: the `.csv` files beside each figure)\n\n";
   for (const auto& r : runs) {
