@@ -1,6 +1,7 @@
 // lieact_mxt_sim: plays a Mitsubishi CR controller running `Mxt 1,1,<filter>` for an external
 // controller (docs/mxt.md): binds UDP, answers every datagram with the monitor data it asks
-// for (commanded, after the filter, encoder; joints or pulses), keeps the RV-6S joint range
+// for (commanded, after the filter, encoder; joints, pulses, or XYZ: the model's tool pose of
+// those joints, x y z in mm and A B C with R = Rz(C) Ry(B) Rx(A), docs/mxt.md), keeps the RV-6S joint range
 // and per-cycle speed (a move beyond them is refused: error state, the arm holds), counts
 // failed cycles (TCount) when the client is late, ends the session on command 255.
 // Faults are seeded and reproducible. Every datagram is a line of the CSV log.
@@ -220,9 +221,27 @@ struct Logger {
   }
 };
 
+/// The XYZ feedback of the reply types 1, 4, 7: the model's tool pose (forward kinematics
+/// in double) of the joint values, as x, y, z (mm) and A, B, C (mxt::xyz_abc_of).
+void tool_pose(const float* q, float* out, const void* ctx) {
+  const auto& m = *static_cast<const lieact::RobotModel<double, 6>*>(ctx);
+  Eigen::Matrix<double, 6, 1> qd;
+  for (int i = 0; i < 6; ++i) qd(i) = static_cast<double>(q[i]);
+  const lieact::SE3<double> t = m.chain.forward_tool(qd);
+  double r[9], p[3];
+  for (int i = 0; i < 3; ++i) {
+    p[i] = t.translation()(i);
+    for (int j = 0; j < 3; ++j) r[3 * i + j] = t.rotation_matrix()(i, j);
+  }
+  mxt::xyz_abc_of(r, p, out);
+}
+
 template <typename Model>
-mxt::ControllerConfig config_for(const Model& m, const Options& o) {
-  return mxt::controller_config(m.limits, m.ready, o.period_ns, o.filter_ms);
+mxt::ControllerConfig config_for(const Model& m, const Options& o, const lieact::RobotModel<double, 6>& kin) {
+  mxt::ControllerConfig c = mxt::controller_config(m.limits, m.ready, o.period_ns, o.filter_ms);
+  c.pose = tool_pose;
+  c.pose_ctx = &kin;
+  return c;
 }
 
 }  // namespace
@@ -230,8 +249,14 @@ mxt::ControllerConfig config_for(const Model& m, const Options& o) {
 static int tool_main(int argc, char** argv) {
   const Options o = parse(argc, argv);
   mxt::ControllerConfig cfg;
-  if (o.robot == "rv6s") cfg = config_for(lieact::models::rv6s<float>(), o);
-  else if (o.robot == "rv6sl") cfg = config_for(lieact::models::rv6sl<float>(), o);
+  static lieact::RobotModel<double, 6> kin;
+  if (o.robot == "rv6s") {
+    kin = lieact::models::rv6s<double>();
+    cfg = config_for(lieact::models::rv6s<float>(), o, kin);
+  } else if (o.robot == "rv6sl") {
+    kin = lieact::models::rv6sl<double>();
+    cfg = config_for(lieact::models::rv6sl<float>(), o, kin);
+  }
   else usage("--robot is rv6s or rv6sl");
   for (auto& v : cfg.qd_max) v = static_cast<float>(static_cast<double>(v) * o.speed_scale);
 

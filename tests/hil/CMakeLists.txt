@@ -37,6 +37,18 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_hil AND TARGET lieact_controll
   endif()
 endif()
 
+# The simulator's XYZ feedback against forward kinematics of the RV-6S DH table, from the
+# bytes of the public layout (tests/hil/mxt_sim_xyz.py; loopback, under 2 s).
+if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_mxt_sim)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME mxt_sim_xyz_feedback
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mxt_sim_xyz.py $<TARGET_FILE:lieact_mxt_sim>
+              ${PROJECT_SOURCE_DIR}/host/data/robots/mitsubishi_rv6s.json)
+    set_tests_properties(mxt_sim_xyz_feedback PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION "mxt_sim_xyz: PASS" LABELS mxt)
+  endif()
+endif()
+
 # MXT: the Linux controller drives lieact_mxt_sim over loopback (tests/hil/run-mxt.sh,
 # docs/hil.md "MXT runs"): the HIL scenario, then one fault run each (about 3.5 s of 420
 # controller cycles at 7.11 ms): name, expected end, simulator fault options.

@@ -11,7 +11,10 @@
 #include <lieact/kinematics/models/rv6s.hpp>
 #include <lieact_test/test.hpp>
 
+#include <algorithm>
 #include <array>
+#include <bit>
+#include <cmath>
 #include <cstdint>
 
 namespace {
@@ -202,6 +205,103 @@ LIEACT_TEST(mxt_random_datagrams_round_trip) {
 }
 
 // ------------------------------------------------------------------------------------------
+/// R = Rz(c) Ry(b) Rx(a) from the three elementary matrices, row-major (independent of
+/// xyz_abc_of's extraction).
+void rpy_matrix(double a, double b, double c, double R[9]) {
+  const double rx[9] = {1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a)};
+  const double ry[9] = {std::cos(b), 0, std::sin(b), 0, 1, 0, -std::sin(b), 0, std::cos(b)};
+  const double rz[9] = {std::cos(c), -std::sin(c), 0, std::sin(c), std::cos(c), 0, 0, 0, 1};
+  double zy[9];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      zy[3 * i + j] = 0;
+      for (int k = 0; k < 3; ++k) zy[3 * i + j] += rz[3 * i + k] * ry[3 * k + j];
+    }
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      R[3 * i + j] = 0;
+      for (int k = 0; k < 3; ++k) R[3 * i + j] += zy[3 * i + k] * rx[3 * k + j];
+    }
+}
+
+/// The XYZ feedback convention (docs/mxt.md): metres -> mm, R = Rz(C) Ry(B) Rx(A); angles
+/// recovered for random and edge poses (B near and at +-pi/2: the recomposed matrix matches).
+LIEACT_TEST(mxt_xyz_abc_convention) {
+  lieact::test::Rng rng = lieact::test::rng_for(1701);
+  const double pi = 3.14159265358979323846;
+  for (int n = 0; n < 2000; ++n) {
+    double a = rng.uniform(-pi, pi), b = rng.uniform(-pi / 2, pi / 2), c = rng.uniform(-pi, pi);
+    if (n == 0) a = b = c = 0;
+    if (n == 1) b = pi / 2;
+    if (n == 2) b = -pi / 2;
+    if (n == 3) b = pi / 2 - 1e-7;
+    double R[9];
+    rpy_matrix(a, b, c, R);
+    const double t[3] = {rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+    float out[6];
+    xyz_abc_of(R, t, out);
+    for (int i = 0; i < 3; ++i) LIEACT_CHECK(std::fabs(static_cast<double>(out[i]) - t[i] * 1e3) <= 1e-4);
+    double back[9];
+    rpy_matrix(out[3], out[4], out[5], back);
+    for (int i = 0; i < 9; ++i) LIEACT_CHECK(std::fabs(back[i] - R[i]) <= 2e-6);
+    if (std::fabs(std::fabs(b) - pi / 2) > 1e-3) {
+      LIEACT_CHECK(std::fabs(static_cast<double>(out[3]) - a) <= 2e-6);
+      LIEACT_CHECK(std::fabs(static_cast<double>(out[4]) - b) <= 2e-6);
+      LIEACT_CHECK(std::fabs(static_cast<double>(out[5]) - c) <= 2e-6);
+    }
+  }
+}
+
+/// The model answers the XYZ reply types with its pose callback of the command (1), the
+/// filter (4) and the encoders (7), read from the reply's bytes at the public offsets
+/// (payload 0 at 8, slot k's type at 64 + 44 (k - 1), its payload 4 bytes on); without a
+/// callback, zeros.
+LIEACT_TEST(mxt_model_answers_xyz_feedback) {
+  const auto m = lieact::models::rv6s<float>();
+  ControllerConfig c = controller_config(m.limits, m.ready, 7'110'000);
+  auto q_of = [](const std::uint8_t* b, std::size_t off) {
+    std::uint32_t w = 0;
+    for (int i = 3; i >= 0; --i) w = (w << 8) | b[off + static_cast<std::size_t>(i)];
+    return std::bit_cast<float>(w);
+  };
+  float q[6];  // one small step from the start (a move beyond the per-cycle limit is refused)
+  for (int i = 0; i < 6; ++i) q[i] = m.ready(i) + (i % 2 == 0 ? 0.001f : -0.001f);
+  for (int with = 0; with < 2; ++with) {
+    if (with != 0) {
+      c.pose = [](const float* j, float* out, const void* ctx) {
+        const float k = *static_cast<const float*>(ctx);
+        for (int i = 0; i < 6; ++i) out[i] = k * j[i] + static_cast<float>(i);
+      };
+      static const float kScale = 1000.0f;
+      c.pose_ctx = &kScale;
+    }
+    ControllerModel model(c);
+    Bytes in{}, out{};
+    Datagram null = joint_command(Command::Null, q, 6, 1, {DataType::Null, DataType::Null, DataType::Null, DataType::Null});
+    LIEACT_CHECK(encode(null, in.data(), in.size()) == 196);
+    LIEACT_CHECK(model.answer(in.data(), in.size(), 0, out.data()));
+    const Datagram d = joint_command(Command::Move, q, 6, 2, {DataType::Pose, DataType::FilteredPose, DataType::EncoderPose, DataType::Joint});
+    LIEACT_CHECK(encode(d, in.data(), in.size()) == 196);
+    LIEACT_CHECK(model.answer(in.data(), in.size(), 7'110'000, out.data()));
+    LIEACT_CHECK(out[2] == 1 && out[3] == 0);  // reply's payload type: XYZ
+    for (int i = 0; i < 6; ++i) {
+      const float want = with != 0 ? 1000.0f * q[i] + static_cast<float>(i) : 0.0f;
+      LIEACT_CHECK(std::fabs(q_of(out.data(), 8 + 4 * static_cast<std::size_t>(i)) - want) <= 1e-3f);  // the command's pose
+    }
+    for (std::size_t off = 40; off < 48; ++off) LIEACT_CHECK(out[off] == 0);  // structure flags
+    LIEACT_CHECK(out[64] == 4 && out[108] == 7);
+    for (int i = 0; i < 6; ++i) {
+      // The filter and the encoders lag behind the command but stay at or between start and q.
+      const float lo = with != 0 ? 1000.0f * std::min(q[i], m.ready(i)) + static_cast<float>(i) : 0.0f;
+      const float hi = with != 0 ? 1000.0f * std::max(q[i], m.ready(i)) + static_cast<float>(i) : 0.0f;
+      for (const std::size_t base : {std::size_t{68}, std::size_t{112}}) {
+        const float v = q_of(out.data(), base + 4 * static_cast<std::size_t>(i));
+        LIEACT_CHECK(v >= lo - 1e-3f && v <= hi + 1e-3f);
+      }
+    }
+  }
+}
+
 // The backend against the model
 
 constexpr lieact::TimeNs kPeriod = 7'110'000;

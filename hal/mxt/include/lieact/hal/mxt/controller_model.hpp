@@ -51,7 +51,34 @@ struct ControllerConfig {
   /// Allowance on the per-cycle limit for a client whose period differs slightly (jitter:
   /// the limit is qd_max * period * (1 + step_margin)).
   float step_margin = 0.05f;
+  /// Pose feedback (reply types 1 XYZ of the command, 4 of the filter, 7 of the encoders): the
+  /// tool pose of joint values q[0..axes) as x, y, z (mm) and A, B, C (rad, xyz_abc_of's
+  /// convention) into out[0..6). Null: the model has no kinematics and poses answer zeros.
+  /// The structure flags and the additional axes stay 0.
+  void (*pose)(const float* q, float* out, const void* ctx) = nullptr;
+  const void* pose_ctx = nullptr;
 };
+
+/// x, y, z (mm) and A, B, C (rad) of a pose given as a rotation matrix R (row-major 3 x 3)
+/// and a translation t (m): R = Rz(C) Ry(B) Rx(A) (rotations about the fixed base axes X,
+/// then Y, then Z: A roll, B pitch, C yaw). The public layout (protocols.md) names x, y, z in
+/// mm and a, b, c in rad but not the order of the rotations; this is the order chosen here
+/// (the roll-pitch-yaw of the base frame), stated in docs/mxt.md. B in [-pi/2, pi/2]; at
+/// |B| = pi/2 (gimbal lock) A = 0 and C takes the whole rotation about Z.
+inline void xyz_abc_of(const double R[9], const double t[3], float out[6]) noexcept {
+  const double cb = std::sqrt(R[0] * R[0] + R[3] * R[3]);
+  const double b = std::atan2(-R[6], cb);
+  double a, c;
+  if (cb > 1e-9) {
+    a = std::atan2(R[7], R[8]);
+    c = std::atan2(R[3], R[0]);
+  } else {
+    a = 0.0;
+    c = std::atan2(-R[1], R[4]);
+  }
+  const double v[6] = {t[0] * 1e3, t[1] * 1e3, t[2] * 1e3, a, b, c};
+  for (int i = 0; i < 6; ++i) out[i] = static_cast<float>(v[i]);
+}
 
 enum class Session : std::uint8_t { Idle, Active, Error, Ended };
 
@@ -184,12 +211,20 @@ class ControllerModel {
 
   void fill(Payload& d, std::uint16_t type) const noexcept {
     d = Payload{};
+    if (layout_of(type) == Layout::Pose) {
+      if (cfg_.pose == nullptr) return;
+      const std::array<float, kAxes>& q = type == 1 ? cmd_ : type == 4 ? filt_ : enc_;
+      float v[6] = {};
+      cfg_.pose(q.data(), v, cfg_.pose_ctx);
+      for (int i = 0; i < 6; ++i) d.set_real(i, v[i]);
+      return;
+    }
     const std::array<float, kAxes>* src = nullptr;
     switch (type) {
       case 2: case 3: src = &cmd_; break;
       case 5: case 6: src = &filt_; break;
       case 8: case 9: src = &enc_; break;
-      default: break;  // poses and currents: this model has no kinematics or drives (zeros)
+      default: break;  // currents: this model has no drives (zeros)
     }
     if (src == nullptr) return;
     const bool pulse = layout_of(type) == Layout::Integer;
