@@ -148,6 +148,7 @@ void FaceUnit::add_extra(Track& tr, const cv::Rect& f) {
 
 void FaceUnit::reinit(Track& tr, const cv::Mat& bgr, const cv::Mat& grey, const cv::Rect& box) {
   tr.box = box;
+  tr.zoom = 1.0;
   tr.extra.clear();
   const cv::Rect b = clip(box, grey.size());
   if (p_.tracker == TrackerKind::CamShift) {
@@ -217,14 +218,23 @@ bool FaceUnit::step_ncc(Track& tr, const cv::Mat& grey) {
   const int ds = tr.templ_ds;
   cv::Mat s = grey(search);
   const cv::Mat& t = tr.templ_small;
-  if (ds > 1) cv::resize(s, s, cv::Size(s.cols / ds, s.rows / ds), 0, 0, cv::INTER_AREA);
+  // After a zoom the face is tr.zoom times the template's size: the search area is scaled by
+  // 1 / (ds zoom) so that the face has the template's size there.
+  const double f = tr.zoom * ds;
+  if (tr.zoom != 1.0) {
+    const cv::Size to(static_cast<int>(std::lround(s.cols / f)), static_cast<int>(std::lround(s.rows / f)));
+    if (to.width <= t.cols || to.height <= t.rows) return false;
+    cv::resize(s, s, to, 0, 0, cv::INTER_AREA);
+  } else if (ds > 1) {
+    cv::resize(s, s, cv::Size(s.cols / ds, s.rows / ds), 0, 0, cv::INTER_AREA);
+  }
   cv::Mat r;
   cv::matchTemplate(s, t, r, cv::TM_CCOEFF_NORMED);
   double best;
   cv::Point at;
   cv::minMaxLoc(r, nullptr, &best, nullptr, &at);
-  tr.box.x = search.x + at.x * ds;
-  tr.box.y = search.y + at.y * ds;
+  tr.box.x = search.x + at.x * f;
+  tr.box.y = search.y + at.y * f;
   return best >= 0.5;
 }
 
@@ -260,13 +270,20 @@ void FaceUnit::merge_tracks() {
   tracks_ = std::move(merged);
 }
 
-void FaceUnit::track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSpan t, bool check_all) {
+void FaceUnit::track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSpan t, bool check_all, double zoom) {
   full_mode_ = false;
   std::vector<Track> kept;
   for (Track& tr : tracks_) {
     tr.prev = tr.box;
     tr.detected = false;
     tr.t = t;
+    if (zoom != 1.0) {
+      // The camera zoomed: the face grew (shrank) by the same factor about the box's centre.
+      const double cx = tr.box.x + 0.5 * tr.box.width, cy = tr.box.y + 0.5 * tr.box.height;
+      tr.box = {cx - 0.5 * zoom * tr.box.width, cy - 0.5 * zoom * tr.box.height, zoom * tr.box.width,
+                zoom * tr.box.height};
+      tr.zoom *= zoom;
+    }
     const bool ok = p_.tracker == TrackerKind::CamShift ? step_camshift(tr, bgr) : step_ncc(tr, grey);
     bool keep = ok;
     if (frame - tr.last_check >= p_.verify_every || !ok || check_all) {
@@ -440,6 +457,7 @@ std::vector<Face> FaceUnit::faces() const {
       g.feature.s = Twist<double>::Zero();
       out.push_back(g);
     }
+
   }
   return out;
 }

@@ -99,7 +99,7 @@ FrameResult Pipeline::process(const cv::Mat& bgr, long k, TimeSpan t) {
     double mark = thread_cpu_ms();
     r.ms.cpu_motion = mark - cpu0;
     t0 = Clock::now();
-    faces_.track(bgr, grey, k, t, r.new_view);
+    faces_.track(bgr, grey, k, t, r.new_view, r.flow.ego.valid ? r.flow.ego.scale : 1.0);
     r.ms.track = ms_since(t0);
     double now_cpu = thread_cpu_ms();
     r.ms.cpu_track = now_cpu - mark;

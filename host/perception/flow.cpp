@@ -115,8 +115,10 @@ EgoMotion estimate_ego_motion(const std::vector<cv::Point2f>& from, const std::v
   e.valid = true;
   e.theta = std::atan2(a.at<double>(1, 0), a.at<double>(0, 0));
   e.d = {a.at<double>(0, 2), a.at<double>(1, 2)};
+  const double zoom = std::hypot(a.at<double>(0, 0), a.at<double>(1, 0));
+  if (p.ego_zoom_min > 0 && std::abs(zoom - 1.0) >= p.ego_zoom_min) e.scale = zoom;
   // A still camera gives a near-identity model; keep it exact so still scenes add no noise.
-  if (std::abs(e.theta) < 1e-4 && std::hypot(e.d.x, e.d.y) < 0.25) {
+  if (e.scale == 1.0 && std::abs(e.theta) < 1e-4 && std::hypot(e.d.x, e.d.y) < 0.25) {
     e.theta = 0.0;
     e.d = {0.0, 0.0};
   }

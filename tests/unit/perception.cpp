@@ -80,6 +80,43 @@ LIEACT_TEST(flow_recovers_a_known_global_shift_as_ego_motion) {
   LIEACT_CHECK_NEAR(s(1), r.ego.d.x, 1e-2);
 }
 
+LIEACT_TEST(a_zoom_is_removed_from_the_points_motion) {
+  // The still zoomed by 1.04 about (230, 170) of the 400x300 window (a camera zoom): x' =
+  // 1.04 (x - c) + c. The ego-motion keeps the scale (closed form: 1.04, rotation 0,
+  // d = c (1 - 1.04)) and no point of the still scene moves on its own; with the scale dropped
+  // (the SE(2) model alone), the zoom's 0.04 |x - c| is left in almost every point's motion.
+  const cv::Mat src = still();
+  const double z = 1.04, cx = 230 + 60, cy = 170 + 60;  // in the uncropped still
+  cv::Mat a = (cv::Mat_<double>(2, 3) << z, 0, cx * (1 - z), 0, z, cy * (1 - z));
+  cv::Mat zoomed;
+  cv::warpAffine(src, zoomed, a, src.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+  const cv::Mat f0 = shifted(src, 0, 0), f1 = zoomed(cv::Rect(60, 60, 400, 300)).clone();
+  for (const double zoom_min : {0.01, 0.0}) {
+    FlowParams p;
+    p.ego_zoom_min = zoom_min;
+    SparseFlow flow(p);
+    (void)flow.process(f0);
+    const FlowResult r = flow.process(f1);
+    LIEACT_CHECK(r.points.size() >= 50);
+    LIEACT_CHECK(r.ego.valid);
+    int moving = 0;
+    for (const auto& q : r.points) moving += q.moving ? 1 : 0;
+    print_value("zoom_min", zoom_min);
+    print_value("moving", static_cast<double>(moving));
+    print_value("points", static_cast<double>(r.points.size()));
+    if (zoom_min > 0) {
+      LIEACT_CHECK_NEAR(r.ego.scale, z, 0.005);
+      LIEACT_CHECK_NEAR(r.ego.theta, 0.0, 2e-3);
+      LIEACT_CHECK_NEAR(r.ego.d.x, 230 * (1 - z), 1.0);
+      LIEACT_CHECK_NEAR(r.ego.d.y, 170 * (1 - z), 1.0);
+      LIEACT_CHECK_LE(moving, static_cast<int>(r.points.size()) / 20);
+    } else {
+      LIEACT_CHECK(r.ego.scale == 1.0);
+      LIEACT_CHECK_LE(static_cast<int>(r.points.size()) / 2, moving);
+    }
+  }
+}
+
 LIEACT_TEST(moving_patch_becomes_one_region_with_its_own_motion) {
   // Background moves by (2, 0) (camera pan); a textured patch of another real image moves by
   // (-3, 4) in the image, so its own motion after ego removal is (-5, 4).

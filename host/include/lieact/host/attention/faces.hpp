@@ -90,7 +90,11 @@ class FaceUnit {
   std::vector<cv::Rect> detect_crop(const cv::Mat& grey, cv::Rect roi, int min_size);
   /// Advances every track to this frame (bgr, grey) and checks due tracks with the cascade
   /// (all of them when check_all, e.g. on a new view).
-  void track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSpan t, bool check_all = false);
+  /// zoom: the camera's zoom since the previous frame (the ego-motion's scale, 1 = none):
+  /// every track's box is scaled by it about its centre before the tracker step, and the NCC
+  /// template is matched at the scaled size.
+  void track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSpan t, bool check_all = false,
+             double zoom = 1.0);
   /// Searches the non-inhibited regions of attention; new faces start tracks.
   /// Searched areas are held (IOR) for search_hold_s; after a new view's search the hold only
   /// lowers the level, otherwise it also marks the area inhibited (known: nothing new there).
@@ -121,6 +125,7 @@ class FaceUnit {
     cv::Mat templ;      ///< NCC template (grey)
     cv::Mat templ_small;  ///< templ scaled by 1 / templ_ds (about 40 px wide), as matched
     int templ_ds = 1;
+    double zoom = 1.0;  ///< the box's size over the template's (the camera zoomed since reinit)
     double ref_mass = 0;
     TimeSpan t{};
   };

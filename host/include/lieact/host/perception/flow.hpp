@@ -27,6 +27,10 @@ struct FlowParams {
   int ego_min_points = 20;
   double ego_min_inliers = 0.5;
   double ego_ransac_px = 1.5;  ///< RANSAC inlier threshold (full-res px)
+  /// A zoom: the fitted similarity's scale is kept in the ego-motion (and removed from the
+  /// points' motion) when it differs from 1 by at least this per frame; below, the scale is 1
+  /// (a rigid camera motion fits a scale of 1 +- noise). <= 0: never (the scale is dropped).
+  double ego_zoom_min = 0.01;
 };
 
 /// One tracked corner between the previous and the current frame.
@@ -42,9 +46,12 @@ struct EgoMotion {
   bool valid = false;  ///< estimated (else identity)
   double theta = 0.0;  ///< rad
   cv::Point2d d{0.0, 0.0};
+  /// Zoom factor of the frame (1: none; FlowParams::ego_zoom_min). Not part of twist(): the
+  /// ego-motion feature stays in se(2), the zoom only compensates the points' motion.
+  double scale = 1.0;
   double inlier_fraction = 0.0;
   cv::Point2f apply(cv::Point2f p) const noexcept {
-    const double c = std::cos(theta), s = std::sin(theta);
+    const double c = scale * std::cos(theta), s = scale * std::sin(theta);
     const double x = p.x, y = p.y;
     return {static_cast<float>(c * x - s * y + d.x), static_cast<float>(s * x + c * y + d.y)};
   }
