@@ -214,7 +214,7 @@ bool FaceUnit::step_camshift(Track& tr, const cv::Mat& bgr) {
 
 bool FaceUnit::step_ncc(Track& tr, const cv::Mat& grey) {
   const cv::Rect search = clip(grow(tr.box, 0.35), grey.size());
-  if (search.width <= tr.templ.cols || search.height <= tr.templ.rows) return false;
+  if (search.width <= tr.zoom * tr.templ.cols || search.height <= tr.zoom * tr.templ.rows) return false;
   const int ds = tr.templ_ds;
   cv::Mat s = grey(search);
   const cv::Mat& t = tr.templ_small;

@@ -441,66 +441,69 @@ LIEACT_TEST(still_scene_is_searched_once_then_only_tracked) {
 }
 
 LIEACT_TEST(a_camera_zoom_is_followed_not_searched) {
-  // The Solvay still (as above), then zoomed by 2 % a frame about (600, 420) for 7 frames: a
-  // camera zoom. Its ego-motion keeps the scale (FlowParams::ego_zoom_min), so nothing moves on
-  // its own and no region is searched again, and every track's box is scaled with the image:
-  // after 7 frames the tracked faces of frame 0 lie at their boxes mapped through the zoom
-  // (x' = 1.02^7 (x - c) + c, the closed form), IoU >= 0.8 (boxes of frame 0's size would
-  // have at most 1 / 1.02^14 = 0.76). With the scale dropped from the
-  // ego-motion (ego_zoom_min = 0, the SE(2) model alone) the zoom is motion everywhere and
-  // regions are searched again.
+  // The Solvay still (as above), then zoomed in (and, second, out) by 2 % a frame about
+  // (600, 420) for 7 frames: a camera zoom. Its ego-motion keeps the scale
+  // (FlowParams::ego_zoom_min), so nothing moves on its own and no region is searched again,
+  // and every track's box is scaled with the image: after 7 frames the tracked faces of frame
+  // 0 lie at their boxes mapped through the zoom (x' = z^7 (x - c) + c, the closed form),
+  // IoU >= 0.8 (boxes of frame 0's size would have at most 1 / 1.02^14 = 0.76). With the
+  // scale dropped from the ego-motion (ego_zoom_min = 0, the SE(2) model alone) the zoom is
+  // motion everywhere and regions are searched again.
   const std::string dir = LIEACT_VISP_IMAGES "/faces";
   const cv::Mat img = cv::imread(dir + "/1280px-Solvay_conference_1927.png", cv::IMREAD_COLOR);
   LIEACT_CHECK(!img.empty());
-  const double z = 1.02, cx = 600, cy = 420;
-  const auto frame = [&](int k) {
-    const double s = std::pow(z, k);
-    cv::Mat a = (cv::Mat_<double>(2, 3) << s, 0, cx * (1 - s), 0, s, cy * (1 - s));
-    cv::Mat out;
-    cv::warpAffine(img, out, a, img.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
-    return out;
-  };
-  for (const double zoom_min : {0.01, 0.0}) {
-    PipelineParams pp;
-    pp.faces.cascade = std::string(LIEACT_OPENCV_CASCADES) + "/haarcascades/haarcascade_frontalface_default.xml";
-    pp.flow.ego_zoom_min = zoom_min;
-    Pipeline pipe(img.size(), pp);
-    std::vector<std::pair<int, cv::Rect>> first;  // track id, box in frame 0
-    long later_region_pixels = 0;
-    std::size_t followed = 0, still_tracked = 0;
-    for (int k = 0; k < 8; ++k) {
-      const FrameResult r = pipe.process(frame(k), k, perception::frame_span(k, kDt));
-      LIEACT_CHECK(k == 0 || !r.new_view);
-      std::vector<int> seen;
-      for (const Face& f : r.faces) {
-        if (std::find(seen.begin(), seen.end(), f.id) != seen.end()) continue;  // a track's further boxes
-        seen.push_back(f.id);
-        if (k == 0) first.emplace_back(f.id, f.box);
-        if (k != 7) continue;
-        for (const auto& [id, b] : first) {
-          if (id != f.id) continue;
-          ++still_tracked;
-          const double s = std::pow(z, 7);
-          const cv::Rect2d want(s * (b.x - cx) + cx, s * (b.y - cy) + cy, s * b.width, s * b.height);
-          if (iou(want, cv::Rect2d(f.box)) >= 0.8) ++followed;
+  const double cx = 600, cy = 420;
+  for (const double z : {1.02, 1 / 1.02}) {
+    const auto frame = [&](int k) {
+      const double s = std::pow(z, k);
+      cv::Mat a = (cv::Mat_<double>(2, 3) << s, 0, cx * (1 - s), 0, s, cy * (1 - s));
+      cv::Mat out;
+      cv::warpAffine(img, out, a, img.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+      return out;
+    };
+    for (const double zoom_min : {0.01, 0.0}) {
+      PipelineParams pp;
+      pp.faces.cascade = std::string(LIEACT_OPENCV_CASCADES) + "/haarcascades/haarcascade_frontalface_default.xml";
+      pp.flow.ego_zoom_min = zoom_min;
+      Pipeline pipe(img.size(), pp);
+      std::vector<std::pair<int, cv::Rect>> first;  // track id, box in frame 0
+      long later_region_pixels = 0;
+      std::size_t followed = 0, still_tracked = 0;
+      for (int k = 0; k < 8; ++k) {
+        const FrameResult r = pipe.process(frame(k), k, perception::frame_span(k, kDt));
+        LIEACT_CHECK(k == 0 || !r.new_view);
+        std::vector<int> seen;
+        for (const Face& f : r.faces) {
+          if (std::find(seen.begin(), seen.end(), f.id) != seen.end()) continue;  // a track's further boxes
+          seen.push_back(f.id);
+          if (k == 0) first.emplace_back(f.id, f.box);
+          if (k != 7) continue;
+          for (const auto& [id, b] : first) {
+            if (id != f.id) continue;
+            ++still_tracked;
+            const double s = std::pow(z, 7);
+            const cv::Rect2d want(s * (b.x - cx) + cx, s * (b.y - cy) + cy, s * b.width, s * b.height);
+            if (iou(want, cv::Rect2d(f.box)) >= 0.8) ++followed;
+          }
         }
+        if (k > 0) later_region_pixels += r.face_stats.cascade_pixels;
       }
-      if (k > 0) later_region_pixels += r.face_stats.cascade_pixels;
-    }
-    print_value("ego_zoom_min", zoom_min);
-    print_u64("tracks of frame 0", first.size());
-    print_u64("tracked in frame 7", still_tracked);
-    print_u64("at their zoomed box (IoU >= 0.8)", followed);
-    print_value("cascade pixels in frames 1-7 / frame area", static_cast<double>(later_region_pixels) / static_cast<double>(img.total()));
-    if (zoom_min > 0) {
-      LIEACT_CHECK(first.size() >= 20);
-      LIEACT_CHECK(still_tracked * 10 >= first.size() * 9);
-      LIEACT_CHECK(followed * 10 >= still_tracked * 9);
-      // Only the tracks' own checks (every 8 frames: none in 1..7, or one where NCC lost).
-      LIEACT_CHECK_LE(static_cast<double>(later_region_pixels), 0.1 * static_cast<double>(img.total()));
-    } else {
-      LIEACT_CHECK_LE(0.3 * static_cast<double>(img.total()), static_cast<double>(later_region_pixels));
-      LIEACT_CHECK(followed * 2 <= still_tracked);
+      print_value("zoom a frame", z);
+      print_value("ego_zoom_min", zoom_min);
+      print_u64("tracks of frame 0", first.size());
+      print_u64("tracked in frame 7", still_tracked);
+      print_u64("at their zoomed box (IoU >= 0.8)", followed);
+      print_value("cascade pixels in frames 1-7 / frame area", static_cast<double>(later_region_pixels) / static_cast<double>(img.total()));
+      if (zoom_min > 0) {
+        LIEACT_CHECK(first.size() >= 20);
+        LIEACT_CHECK(still_tracked * 10 >= first.size() * 9);
+        LIEACT_CHECK(followed * 10 >= still_tracked * 9);
+        // Only the tracks' own checks (every 8 frames: none in 1..7, or one where NCC lost).
+        LIEACT_CHECK_LE(static_cast<double>(later_region_pixels), 0.1 * static_cast<double>(img.total()));
+      } else {
+        LIEACT_CHECK_LE(0.3 * static_cast<double>(img.total()), static_cast<double>(later_region_pixels));
+        LIEACT_CHECK(followed * 2 <= still_tracked);
+      }
     }
   }
 }
