@@ -101,6 +101,8 @@ struct LawConstants {
   S far;     ///< stop_distance_bound + T^3 J/6 (float, double: choose_jerk's far test, goal at rest)
   S iT = S(0);  ///< 1/T (reciprocal)
   S iA = S(0);  ///< 1/a_plan (reciprocal)
+  S sJ = S(0);  ///< sqrt(J) (reciprocal)
+  S jT2 = S(0);  ///< J T T (reciprocal; the product in the order the law forms it)
   bool reciprocal = false;
 };
 
@@ -118,41 +120,54 @@ constexpr S div_by(S x, S d, const LawConstants<S>* k, S LawConstants<S>::*inv) 
 template <typename S>
 S stop_displacement_closed(S v, S a, S A, S J, S iJ) noexcept;
 
+/// Bounded scalars: stop_displacement_closed reordered so that every intermediate stays in
+/// range (no s^3 or J t1 formed: J t1 = a + s, s^3 / (6 J^2) = s (s / J)^2 / 6), iJ = 1/J and,
+/// with rc, iA = 1/A (the plateau's division otherwise).
+template <typename S>
+S stop_displacement_bounded(S v, S a, S A, S J, S iJ, S iA, bool rc) noexcept;
+
 /// k (optional, reciprocal constants with A = k->a_plan): multiplications instead of the
-/// divisions by J and A.
+/// divisions by J and A. Bounded scalars: the closed form of stop_displacement_bounded (one
+/// square root and about 10 products; the stepwise form of the stop, four constant-jerk
+/// steps, cost twice that).
 template <typename S>
 S stop_displacement(S v, S a, S A, S J, const LawConstants<S>* k = nullptr) noexcept {
   using ST = ScalarTraits<S>;
-  if constexpr (!ST::bounded) return stop_displacement_closed(v, a, A, J, lit<S>(1.0) / J);
+  if constexpr (!ST::bounded) {
+    return stop_displacement_closed(v, a, A, J, lit<S>(1.0) / J);
+  } else {
+    const bool rc = k != nullptr && k->reciprocal;
+    return stop_displacement_bounded(v, a, A, J, rc ? k->iJ : lit<S>(1.0) / J, rc ? k->iA : lit<S>(0.0), rc);
+  }
+}
+
+template <typename S>
+S stop_displacement_bounded(S v, S a, S A, S J, S iJ, S iA, bool rc) noexcept {
+  using ST = ScalarTraits<S>;
   const S h = lit<S>(0.5);
-  auto over_j = [&](S x) { return div_by(x, J, k, &LawConstants<S>::iJ); };
+  const S sixth = lit<S>(1.0 / 6.0);
   S sgn = lit<S>(1.0);
-  const bool rc = k != nullptr && k->reciprocal;
-  if (v + (rc ? h * (a * ST::abs(a)) * k->iJ : a * ST::abs(a) / (lit<S>(2.0) * J)) < lit<S>(0.0)) {
+  if (v + h * (a * ST::abs(a)) * iJ < lit<S>(0.0)) {
     v = -v;
     a = -a;
     sgn = lit<S>(-1.0);
   }
-  const S a1sq = max_of(J * v + h * a * a, lit<S>(0.0));
-  const S a1 = -ST::sqrt(a1sq);
-  AxisState<S> x{lit<S>(0.0), v, a};
-  if (a1 >= -A) {
-    x = advance(x, -J, max_of(over_j(a - a1), lit<S>(0.0)));
-    x = advance(x, J, max_of(over_j(-x.a), lit<S>(0.0)));
-    return sgn * x.p;
+  const S s = ST::sqrt(max_of(J * v + h * a * a, lit<S>(0.0)));
+  if (s <= A) {  // a -> -s at -J (J t1 = a + s >= 0 after the mirror), then the release from -s
+    const S d = max_of(a + s, lit<S>(0.0));
+    const S t1 = d * iJ;
+    const S r = s * iJ;
+    return sgn * (t1 * (v + t1 * (h * a - sixth * d)) + sixth * s * (r * r));
   }
-  // Plateau at -A.
-  if (a > -A) {
-    x = advance(x, -J, over_j(a + A));
-  } else {
-    x = advance(x, J, over_j(-A - a));
-  }
-  x.a = -A;
-  const S v_release = rc ? h * (A * A) * k->iJ : A * A / (lit<S>(2.0) * J);
-  const S t2 = max_of(div_by(x.v - v_release, A, k, &LawConstants<S>::iA), lit<S>(0.0));
-  x = advance(x, lit<S>(0.0), t2);
-  x = advance(x, J, over_j(A));
-  return sgn * x.p;
+  // Plateau at -A: a -> -A at -J (a > -A) or +J (a <= -A), jj t1 = -(a + A) both ways.
+  const S d = a + A;
+  const S t1 = ST::abs(d) * iJ;
+  const S p1 = t1 * (v + t1 * (h * a - sixth * d));
+  const S v1 = v + t1 * (a - h * d);
+  const S t3 = A * iJ;
+  const S dv = v1 - h * A * t3;  // the plateau ends at the release velocity A^2 / (2J)
+  const S t2 = max_of(rc ? dv * iA : dv / A, lit<S>(0.0));
+  return sgn * (p1 + t2 * (v1 - h * A * t2) + t3 * (v1 - A * t2 - lit<S>(1.0 / 3.0) * A * t3));
 }
 
 /// Float and double: stop_displacement with its phases in closed form (iJ = 1/J): without a
@@ -187,17 +202,21 @@ S stop_displacement_closed(S v, S a, S A, S J, S iJ) noexcept {
 
 /// Largest jerk j with W(v', a') <= vmax for the next state (W as in the file comment);
 /// W(next(j)) is increasing in j, solved in closed form in the unknown x = a'.
+/// k (optional, bounded scalars, reciprocal constants of these J and T): sqrt(J), J T^2 and
+/// 1/T from k instead of a square root and a division per call.
 template <typename S>
-S jerk_bound_velocity(S v, S a, S vmax, S J, S T) noexcept {
+S jerk_bound_velocity(S v, S a, S vmax, S J, S T, const LawConstants<S>* k = nullptr) noexcept {
   using ST = ScalarTraits<S>;
   const S c = v + lit<S>(0.5) * a * T - vmax;
   if constexpr (ST::bounded) {
     // Both branches as x = -2c sqrt(J) / (sqrt(J) T + sqrt(J T^2 + 2|c|)) (the roots above
     // multiplied out): no J^2 T^2 (out of range), no T^2 alone (few significant bits), no
     // difference of nearly equal roots; every intermediate is bounded by max(J T, |c|, 1e2).
-    const S sj = ST::sqrt(J);
-    const S x = -(lit<S>(2.0) * c * sj) / (sj * T + ST::sqrt(J * T * T + lit<S>(2.0) * ST::abs(c)));
-    return (x - a) / T;
+    const bool rc = k != nullptr && k->reciprocal;
+    const S sj = rc ? k->sJ : ST::sqrt(J);
+    const S jt2 = rc ? k->jT2 : J * T * T;
+    const S x = -(lit<S>(2.0) * c * sj) / (sj * T + ST::sqrt(jt2 + lit<S>(2.0) * ST::abs(c)));
+    return rc ? (x - a) * k->iT : (x - a) / T;
   }
   S x;
   if (c <= lit<S>(0.0)) {  // root with a' >= 0: x^2/(2J) + x T + c = 0
@@ -211,13 +230,15 @@ S jerk_bound_velocity(S v, S a, S vmax, S J, S T) noexcept {
 /// The jerk j for which the next state's release velocity v' + a'|a'|/(2J) is zero
 /// (closed form in x = a', as jerk_bound_velocity but without the envelope gap).
 template <typename S>
-S jerk_zero_release(S v, S a, S J, S T) noexcept {
+S jerk_zero_release(S v, S a, S J, S T, const LawConstants<S>* k = nullptr) noexcept {
   using ST = ScalarTraits<S>;
   const S c = v + lit<S>(0.5) * a * T;
   if constexpr (ST::bounded) {  // x = -4c sqrt(J) / (sqrt(J) T + sqrt(J T^2 + 8|c|)), as above
-    const S sj = ST::sqrt(J);
-    const S x = -(lit<S>(4.0) * c * sj) / (sj * T + ST::sqrt(J * T * T + lit<S>(8.0) * ST::abs(c)));
-    return (x - a) / T;
+    const bool rc = k != nullptr && k->reciprocal;
+    const S sj = rc ? k->sJ : ST::sqrt(J);
+    const S jt2 = rc ? k->jT2 : J * T * T;
+    const S x = -(lit<S>(4.0) * c * sj) / (sj * T + ST::sqrt(jt2 + lit<S>(8.0) * ST::abs(c)));
+    return rc ? (x - a) * k->iT : (x - a) / T;
   }
   S x;
   if (c <= lit<S>(0.0)) {
@@ -287,8 +308,8 @@ JerkInterval<S> feasible_jerks_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo
     if (u <= min_of(vhi, vlo)) return {lo, hi, true};
   }
   const S mean_base = x.v + lit<S>(0.5) * x.a * T;
-  hi = min_of(hi, jerk_bound_velocity(x.v, x.a, vhi, J, T));
-  lo = max_of(lo, -jerk_bound_velocity(-x.v, -x.a, vlo, J, T));
+  hi = min_of(hi, jerk_bound_velocity(x.v, x.a, vhi, J, T, k));
+  lo = max_of(lo, -jerk_bound_velocity(-x.v, -x.a, vlo, J, T, k));
   if constexpr (ScalarTraits<S>::bounded) {  // 6 dv / T^2 without forming T^2
     if (rc) {
       hi = min_of(hi, (lit<S>(6.0) * (vhi - mean_base) * k->iT) * k->iT);
@@ -459,6 +480,8 @@ LawConstants<S> law_constants_reciprocal(const AxisLimits<S>& lim, S T) noexcept
     k.iJ = lit<S>(1.0) / lim.j;
     k.iT = lit<S>(1.0) / T;
     k.iA = lit<S>(1.0) / k.a_plan;
+    k.sJ = ScalarTraits<S>::sqrt(lim.j);
+    k.jT2 = lim.j * T * T;
     k.reciprocal = true;
   }
   return k;
@@ -471,7 +494,7 @@ LawConstants<S> law_constants_reciprocal(const AxisLimits<S>& lim, S T) noexcept
 /// result is the same.
 template <typename S, class F>
 [[gnu::always_inline]] inline S stop_surface_jerk(F&& f, const AxisState<S>& xr, const JerkInterval<S>& iv, S J, S T,
-                    int iterations, bool lo_first) noexcept {
+                    int iterations, bool lo_first, const LawConstants<S>* k = nullptr) noexcept {
   S fhi;
   S flo;
   if (lo_first) {
@@ -493,7 +516,7 @@ template <typename S, class F>
   S hi = iv.hi;
   S f_lo = flo;
   S f_hi = fhi;
-  const S jk = jerk_zero_release(xr.v, xr.a, J, T);
+  const S jk = jerk_zero_release(xr.v, xr.a, J, T, k);
   if (jk > lo && jk < hi) {
     const S fk = f(jk);
     if (fk == lit<S>(0.0)) return jk;
@@ -533,7 +556,7 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, Axis
     // j, so j0 lies between the two W bounds of the interval (W(next) = -vlo <= 0 <= vhi):
     // if j0 also meets |j| <= J, |a'| <= A and the mean-velocity bounds it is the clipped
     // result itself, and the W bounds (two square roots) need not be computed.
-    j0 = jerk_bound_velocity(xr.v, xr.a, lit<S>(0.0), lim.j, T);
+    j0 = jerk_bound_velocity(xr.v, xr.a, lit<S>(0.0), lim.j, T, kp);
     const S mean = xr.v + T * (lit<S>(0.5) * xr.a + lit<S>(1.0 / 6.0) * T * j0);
     const S a1 = xr.a + T * j0;
     if (j0 >= -lim.j && j0 <= lim.j && a1 >= -lim.a && a1 <= lim.a && mean <= vhi && -mean <= vlo)
@@ -549,8 +572,19 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T, Axis
   const LawConstants<S> k = kp != nullptr ? *kp : law_constants(lim, T);  // (only on this path)
   if constexpr (ScalarTraits<S>::bounded) {
     const bool lo_first = j_prev != nullptr && *j_prev < lit<S>(0.5) * (iv.lo + iv.hi);
-    return stop_surface_jerk([&](S j) { return rest_after(xr, j, k.a_plan, lim.j, T, rk); }, xr, iv,
-                             lim.j, T, iterations, lo_first);
+    // rest_after with the j-free parts of the step formed once (6 products per evaluation
+    // instead of the 9 of advance; the nesting keeps T^3 j / 6 in its own unit, not T^3 / 6 =
+    // 183 LSB of Q40 times j)
+    const S h = lit<S>(0.5);
+    const S p0 = xr.p + T * (xr.v + T * (h * xr.a));
+    const S v0 = xr.v + T * xr.a;
+    return stop_surface_jerk(
+        [&](S j) {
+          const S tj = T * j;
+          return p0 + T * (T * (lit<S>(1.0 / 6.0) * tj)) +
+                 stop_displacement(v0 + T * (h * tj), xr.a + tj, k.a_plan, lim.j, rk);
+        },
+        xr, iv, lim.j, T, iterations, lo_first, rk);
   } else {  // rest_after with the j-free parts of the step computed once
     const S p0 = xr.p + T * (xr.v + T * (lit<S>(0.5) * xr.a));
     const S v0 = xr.v + T * xr.a;

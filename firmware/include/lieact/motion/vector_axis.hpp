@@ -250,9 +250,10 @@ bool on_line(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>
   return on_line(e, t, vr, a, u, w, e_noise, lit<S>(kLineStay));
 }
 
-/// The law constants of the per-axis law's static goal (law_constants), kept while its
-/// limits stay the same: the generator holds one per part (its period never changes), so they
-/// are computed when the working limits change, not every cycle.
+/// The law constants of the per-axis law's static goal (law_constants; bounded scalars: with
+/// the reciprocals, law_constants_reciprocal, so the three axes' law multiplies instead of
+/// dividing), kept while its limits stay the same: the generator holds one per part (its
+/// period never changes), so they are computed when the working limits change, not every cycle.
 template <typename S>
 struct LawCache {
   AxisLimits<S> lim{lit<S>(0.0), lit<S>(0.0), lit<S>(0.0)};  ///< limits of k (zero: none yet)
@@ -260,7 +261,7 @@ struct LawCache {
   const LawConstants<S>& get(const AxisLimits<S>& li, S T) noexcept {
     if (!(li.v == lim.v && li.a == lim.a && li.j == lim.j)) {
       lim = li;
-      k = law_constants(li, T);
+      k = law_constants_reciprocal(li, T);
     }
     return k;
   }
@@ -284,11 +285,12 @@ template <typename S>
   const S one = lit<S>(1.0);
   const auto prev = [&](int i) { return j_prev != nullptr ? &(*j_prev)(i) : nullptr; };
   if (all_zero(u)) {  // a static goal: equal shares 1/sqrt(3) (as below with m = 0), one set of limits
-    const S c = ST::sqrt(lit<S>(1.0 / 3.0));
+    // (bounded: 1/sqrt(3) as a constant, correctly rounded, instead of a square root per cycle)
+    const S c = ST::bounded ? lit<S>(0.57735026918962576451) : ST::sqrt(lit<S>(1.0 / 3.0));
     const AxisLimits<S> li{w.v * c, w.a * c, w.j * c};
     LawConstants<S> own{};
     const LawConstants<S>* k = &own;
-    if (!ST::bounded && cache != nullptr) {  // (fixed point: only A_plan, cheaper than the cache)
+    if (cache != nullptr) {
       k = &cache->get(li, T);
     } else {
       own = law_constants(li, T);
