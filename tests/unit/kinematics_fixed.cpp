@@ -399,6 +399,38 @@ LIEACT_TEST(kinfix_pinv_and_transpose) {
   LIEACT_CHECK_LE(tr.v, 1e-4);
 }
 
+LIEACT_TEST(kinfix_pinv_threshold_in_lsb) {
+  // The pseudo-inverse refuses below sigma'^2 = 4096 LSB trace(A') (inverse.hpp, kPinvShift;
+  // written S(4096) the constant saturated at 8 in Q28 and the threshold was ~8 LSB). J =
+  // diag(1, 1, 1, 1, 1, s): A' = J J^T / 4, sigma'^2 = s^2 / 4, trace(A') = (5 + s^2) / 4, so the
+  // edge is s_e = sqrt(4 * 4096 * 2^-28 * 5 / (4 - 4096 * 2^-28)) = 8.7e-3 (closed form).
+  const double t = 4096 * kLsb;
+  const double s_edge = std::sqrt(5 * t / (1 - t));
+  lieact::test::print_value("pinv edge sigma (closed form)", s_edge);
+  const SpatialIncrement<Q> dx{(Twist<Q>() << Q(0.001), Q(-0.002), Q(0.001), Q(0.0005), Q(0.002), Q(-0.001)).finished()};
+  for (const double f : {0.8, 0.95, 1.05, 1.25, 4.0}) {
+    const double s = f * s_edge;
+    Jacobian<Q, 6> j = Jacobian<Q, 6>::Identity();
+    j(5, 5) = Q(s);
+    InverseConfig<Q, 6> c;
+    c.method = InverseMethod::PseudoInverse;
+    const InverseResult<Q, 6> r = solve_increment<Q, 6>(j, dx, c);
+    lieact::test::print_value("  s / s_edge", f);
+    lieact::test::print_value("  sigma_min estimate / s", static_cast<double>(r.singularity.sigma_min) / static_cast<double>(Q(s)));
+    // the estimate is the exact singular value to a few LSB here (a diagonal A')
+    LIEACT_CHECK_NEAR(static_cast<double>(r.singularity.sigma_min), static_cast<double>(Q(s)), 1e-3 * s);
+    if (f < 1) {
+      LIEACT_CHECK(r.error == KinError::Singular);
+      LIEACT_CHECK(max_abs(r.dq) == 0.0);
+    } else {
+      LIEACT_CHECK(r.ok());
+      // dq = J^-1 dx: the last entry dx(5) / s, the others dx(i)
+      LIEACT_CHECK_NEAR(static_cast<double>(r.dq(5)), static_cast<double>(dx.twist(5)) / static_cast<double>(Q(s)), 1e-4);
+      for (int i = 0; i < 5; ++i) LIEACT_CHECK_NEAR(static_cast<double>(r.dq(i)), static_cast<double>(dx.twist(i)), 64 * kLsb);
+    }
+  }
+}
+
 LIEACT_TEST(kinfix_null_space_panda) {
   const RobotModel<double, 7> md = models::panda<double>();
   const RobotModel<Q, 7> mq = models::panda<Q>();

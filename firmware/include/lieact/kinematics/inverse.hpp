@@ -465,6 +465,19 @@ SingularityReport<S> singularity_geometry(const Jacobian<S, N>& j, const Singula
 
 namespace detail {
 
+/// Powers of two of solve_increment_bounded, applied as shifts of the raw value (scale_pow2):
+/// written as S(64) they saturated at 8 - 2^-28 in Q28 (issue 16), so the scale was divided
+/// by about 8 and the thresholds were about 8 LSB instead of the documented values. The two
+/// scales are tuned (tests/unit/kinematics_fixed.cpp): a first scale of pivot / 64 leaves the
+/// iterates of a regular configuration at ~1/64 and the estimate coarser (RV-6S sigma_min above
+/// double by 8.4e-5 against 1.5e-6 with / 8), retries by 2^-8 leave too few bits in the
+/// right-hand side near a singularity (UR5: 20.9 sigma_0 off the eigenvalue); / 8 for both,
+/// as the suites were measured with. The thresholds are the documented ones now.
+inline constexpr int kSigmaScaleShift = 3;   ///< inverse iteration's first scale: smallest pivot / 8 (see above)
+inline constexpr int kSigmaRetryShift = 3;   ///< a retry while z could saturate: 2^-3 smaller (see above)
+inline constexpr int kRegulariseShift = 6;   ///< no factorisation: 64 LSB trace(A') on the diagonal
+inline constexpr int kPinvShift = 12;        ///< pseudo-inverse refused below sigma'^2 = 4096 LSB trace(A')
+
 /// solve_increment for bounded (fixed-point) scalars, Q28 range +-8. The same mathematics as
 /// the float / double path, reordered so that no intermediate leaves the range:
 /// - Js' = c Js with c = 1/2 and A' = Js' W^-1 Js'^T = c^2 A: the diagonal of A is a sum of N
@@ -531,8 +544,8 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     for (int k = 0; k < 6; ++k) manip *= T::sqrt(f.d(k)) * S(2);  // / c, c = 1/2 (the same value)
     rep.manipulability = manip;
     // Inverse iteration on unit vectors y with the right-hand side s y scaled so the solution
-    // z = A'^-1 s y stays ~1 (the substitutions have room up to 8): s = smallest pivot / 64
-    // first (lambda_min <= every pivot), repeated 2^-8 smaller while z could have saturated,
+    // z = A'^-1 s y stays ~1 (the substitutions have room up to 8): s = smallest pivot / 8
+    // first (lambda_min <= every pivot), repeated 2^-3 smaller while z could have saturated,
     // then s / |z|_inf. The estimate is the inverse Rayleigh quotient lambda ~ s / <y, z>
     // (>= lambda_min like the Rayleigh quotient, but its error is weighted by lambda_min /
     // lambda_i instead of lambda_i / lambda_min: the Q28 rounding of the iterates, ~LSB / s,
@@ -540,14 +553,14 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     Twist<S> y;
     y << S(1), kconst<S>(0.9), kconst<S>(0.8), kconst<S>(0.7), kconst<S>(0.6), kconst<S>(0.5);
     y /= T::sqrt(fused_dot<S>(y, y));
-    S scale = f.min_pivot() / S(64);
+    S scale = scale_pow2(f.min_pivot(), -kSigmaScaleShift);
     bool iteration_ok = true;
     S lambda_est = S(0);
     for (int it = 0; it < cfg.sigma_iterations; ++it) {
       Twist<S> z = f.solve(Twist<S>(scale * y));
       S m = max_abs_of<S, 6>(z);
       for (int retry = 0; retry < 3 && !(m < S(2)); ++retry) {
-        scale /= S(256);
+        scale = scale_pow2(scale, -kSigmaRetryShift);
         z = f.solve(Twist<S>(scale * y));
         m = max_abs_of<S, 6>(z);
       }
@@ -575,7 +588,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     sigma = T::sqrt(sigma2s) * S(2);  // / c (the same value)
     usable = iteration_ok;
   } else {
-    const S delta = S(64) * T::epsilon() * (trace > S(1) ? trace : S(1));
+    const S delta = scale_pow2(T::epsilon(), kRegulariseShift) * (trace > S(1) ? trace : S(1));
     for (int k = 0; k < 6; ++k) ar(k, k) += delta;
   }
   rep.sigma_min = sigma;
@@ -618,7 +631,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     lambda2 = cfg.lambda_max * cfg.lambda_max * s1 * s1;
   }
   if (cfg.method == InverseMethod::PseudoInverse &&
-      (!usable || !(sigma2s > S(4096) * T::epsilon() * (trace > S(0) ? trace : S(0))))) {
+      (!usable || !(sigma2s > scale_pow2(T::epsilon(), kPinvShift) * (trace > S(0) ? trace : S(0))))) {
     out.error = KinError::Singular;
     return out;
   }
@@ -631,7 +644,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
       out.error = KinError::Singular;
       return out;
     }
-    if (!usable && !(lambda2s > S(0))) mu = f.min_pivot() / S(64);
+    if (!usable && !(lambda2s > S(0))) mu = scale_pow2(f.min_pivot(), -kSigmaScaleShift);
   }
   if (!(mu > S(0))) mu = T::epsilon();
   out.lambda = T::sqrt(lambda2);
