@@ -247,6 +247,146 @@ LIEACT_TEST(servo_fuzz_joint_limits_fixed_rv6sl_refused) {
 }
 LIEACT_TEST(servo_fuzz_joint_limits_fixed_panda) { fuzz_model_fixed(models::panda<double>(), 9114); }
 
+/// Joint limit ahead with the joint filter, driven fast (docs/control.md, "Joint limit
+/// ahead"): per model, joint and direction, that joint's limit is moved to 0.25 rad from the
+/// ready pose, the user Cartesian limits are twice the model's own, and the static target is
+/// the tool pose of the ready joints with that joint 0.9 rad further (beyond the limit). The
+/// look-ahead includes each filtered joint's own braking distance (its stop under its
+/// acceleration and jerk limits from its filter state), so the commanded joints never enter
+/// the margin before any limit, and a JointLimitAhead stop rests outside it. Reported: how many
+/// runs the look-ahead stopped for a joint limit, the deepest entry into a margin (rad; <= 0:
+/// never entered) over all commands, and the closest rest to a limit.
+template <typename S, int N, typename P>
+ServoConfig<S, N, P> near_limit_config(const RobotModelTable<N>& t, int joint, int dir, double room,
+                                       TimeNs period) noexcept {
+  RobotModel<double, N> md = make_model<double, N>(t);
+  if (dir > 0) md.limits.upper(joint) = md.ready(joint) + room;
+  else md.limits.lower(joint) = md.ready(joint) - room;
+  ControlConfig<double, N> c = default_config(md, period);
+  MotionLimits<double>& l = c.motion;
+  for (double* x : {&l.v_lin, &l.a_lin, &l.j_lin, &l.v_ang, &l.a_ang, &l.j_ang}) *x *= 2.0;
+  if constexpr (std::is_same_v<S, P>) {
+    RobotModel<S, N> m = make_model<S, N>(t);
+    m.limits.lower = md.limits.lower.template cast<S>();
+    m.limits.upper = md.limits.upper.template cast<S>();
+    ServoConfig<S, N> s = ServoConfig<S, N>::for_model(m, period);
+    MotionLimits<S>& u = s.motion;
+    for (S* x : {&u.v_lin, &u.a_lin, &u.j_lin, &u.v_ang, &u.a_ang, &u.j_ang}) *x *= S(2);
+    return s;
+  } else {
+    const FixedConfigResult<N> r = to_fixed_config(c);
+    LIEACT_CHECK(r.ok());
+    const FixedControlConfig<N>& f = r.config;
+    return ServoConfig<S, N, P>{f.model, f.motion, f.inverse, period, f.joint_margin, f.override_recovery_per_s,
+                                false, false, f.rates, true};
+  }
+}
+
+template <typename S, int N, typename P = S>
+void joint_limit_ahead_fast(const RobotModelTable<N>& t, const char* scalar) noexcept {
+  using Servo = CartesianServo<S, N, P>;
+  const RobotModel<double, N> md = make_model<double, N>(t);
+  const double margin = 0.02;
+  double deepest = -1e9, closest_rest = -1e9, worst_ratio = 0.0;
+  int runs = 0, ahead_runs = 0;
+  double lsb = 0.0;
+  if constexpr (!std::is_same_v<S, P>) lsb = ScalarTraits<S>::epsilon().to_double();
+  // float: 4 ms only (at 1 ms the rounding of float joint samples near 2 pi, 8 ulp / dt^3,
+  // is beyond a UR5 jerk limit: servo.hpp filter_limits)
+  const TimeNs periods[2] = {std::is_same_v<S, float> ? TimeNs(4000000) : TimeNs(1000000), TimeNs(4000000)};
+  for (int pk = std::is_same_v<S, float> ? 1 : 0; pk < 2; ++pk) {
+    const TimeNs period = periods[pk];
+    const double dt = static_cast<double>(period) * 1e-9;
+    for (int i = 0; i < N; ++i) {
+      for (const int dir : {1, -1}) {
+        const typename Servo::Config cfg = near_limit_config<S, N, P>(t, i, dir, 0.25, period);
+        static Servo servo(cfg);
+        servo = Servo(cfg);
+        LIEACT_CHECK(servo.config_error() == ConfigError::None);
+        JointLimits<double, N> lim = md.limits;
+        lim.lower = cfg.model.limits.lower.template cast<double>();
+        lim.upper = cfg.model.limits.upper.template cast<double>();
+        const JointVector<double, N> ready = cfg.model.ready.template cast<double>();
+        JointVector<double, N> goal = ready;
+        goal(i) += 0.9 * dir;
+        ServoInput<S> in;
+        in.target = md.chain.forward_tool(goal).template cast<S>();
+        ServoOutput<S, N> out;
+        History<N> h;
+        h.restart(ready);
+        Tally tally;
+        bool ahead = false;
+        double deep = -1e9;
+        for (int k = 0; k < 20000; ++k) {
+          servo.update(in, out);
+          if (out.result == ServoResult::JointLimitAhead) ahead = true;
+          const JointVector<double, N> q = out.q.template cast<double>();
+          check_sample(md, h, q, dt, tally, lsb);
+          for (int c = 0; c < N; ++c)
+            deep = std::fmax(deep, std::fmax(q(c) - (lim.upper(c) - margin), (lim.lower(c) + margin) - q(c)));
+          if (out.result == ServoResult::Stopped || out.result == ServoResult::Reached) break;
+        }
+        const bool ended = out.result == ServoResult::Stopped || out.result == ServoResult::Reached;
+        const double ratio = std::fmax(tally.v, std::fmax(tally.a, tally.j));
+        if (!ended || ratio > 1.0 + 1e-9 || deep > 0.0) {
+          lieact::test::print("case: ");
+          lieact::test::print_value("joint", i);
+          lieact::test::print_value("dir", dir);
+          lieact::test::print_value("dt", dt);
+          lieact::test::print(to_string(out.result));
+          lieact::test::print_value(" v", tally.v);
+          lieact::test::print_value(" a", tally.a);
+          lieact::test::print_value(" j", tally.j);
+          lieact::test::print_value(" deep", deep);
+          lieact::test::print_value(" ahead", ahead ? 1.0 : 0.0);
+        }
+        LIEACT_CHECK(ended);
+        LIEACT_CHECK(tally.nan == 0 && tally.pos <= 0.0);
+        worst_ratio = std::fmax(worst_ratio, std::fmax(tally.v, std::fmax(tally.a, tally.j)));
+        ++runs;
+        deepest = std::fmax(deepest, deep);
+        if (ahead) {
+          ++ahead_runs;
+          const JointVector<double, N> q = out.q.template cast<double>();
+          for (int c = 0; c < N; ++c)
+            closest_rest = std::fmax(closest_rest, std::fmax(q(c) - lim.upper(c), lim.lower(c) - q(c)));
+        }
+      }
+    }
+  }
+  lieact::test::print(md.name);
+  lieact::test::print(scalar);
+  lieact::test::print_u64("runs", static_cast<std::uint64_t>(runs));
+  lieact::test::print_u64("stopped for a joint limit ahead", static_cast<std::uint64_t>(ahead_runs));
+  lieact::test::print_value("deepest entry into a margin (rad)", deepest);
+  lieact::test::print_value("closest rest to a limit after JointLimitAhead (rad, -margin = at the margin)",
+                            closest_rest);
+  lieact::test::print_value("worst rate ratio", worst_ratio);
+  LIEACT_CHECK(worst_ratio <= 1.0 + 1e-9);
+  LIEACT_CHECK(2 * ahead_runs >= runs);
+  LIEACT_CHECK(deepest <= 0.0);
+  LIEACT_CHECK(closest_rest <= -margin);
+}
+
+LIEACT_TEST(servo_joint_limit_ahead_fast_double) {
+  joint_limit_ahead_fast<double>(models::ur5_table, "double");
+  joint_limit_ahead_fast<double>(models::rv6s_table, "double");
+  joint_limit_ahead_fast<double>(models::rv6sl_table, "double");
+  joint_limit_ahead_fast<double>(models::panda_table, "double");
+}
+LIEACT_TEST(servo_joint_limit_ahead_fast_float) {
+  joint_limit_ahead_fast<float>(models::ur5_table, "float");
+  joint_limit_ahead_fast<float>(models::rv6s_table, "float");
+  joint_limit_ahead_fast<float>(models::rv6sl_table, "float");
+  joint_limit_ahead_fast<float>(models::panda_table, "float");
+}
+/// (The RV-6SL is outside the fixed envelope: servo_fuzz_joint_limits_fixed_rv6sl_refused.)
+LIEACT_TEST(servo_joint_limit_ahead_fast_fixed) {
+  joint_limit_ahead_fast<LieFixed, 6, PlanFixed>(models::ur5_table, "fixed point");
+  joint_limit_ahead_fast<LieFixed, 6, PlanFixed>(models::rv6s_table, "fixed point");
+  joint_limit_ahead_fast<LieFixed, 7, PlanFixed>(models::panda_table, "fixed point");
+}
+
 /// for_model takes the model's Cartesian limits and its singularity geometry (the inverse's
 /// default geometry is "not classified").
 LIEACT_TEST(servo_for_model_classifies_singularities) {

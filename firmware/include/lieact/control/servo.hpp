@@ -27,7 +27,10 @@
 ///   3. look-ahead while moving toward the target: a singularity measure that falls and,
 ///      extrapolated over the generator's stop time, would pass its margin, or a joint whose
 ///      next position plus its braking distance would pass its limit minus the margin, starts
-///      a jerk-limited protective stop (result SingularityAhead / JointLimitAhead);
+///      a jerk-limited protective stop (result SingularityAhead / JointLimitAhead); with the
+///      joint filter the braking distance is also the filtered joint's own (its time-optimal
+///      stop under its acceleration / jerk limits), and during that stop the filter keeps each
+///      joint's rest position before the margin, so the joints stop outside it;
 ///   4. s = limit_scale(...) in [0, 1] keeps the joint position and velocity limits (and the
 ///      joint acceleration / jerk limits when enabled); when s < 1 the generator continues from
 ///      the pose the arm reaches with its state scaled by s (state injection) and a speed
@@ -202,6 +205,7 @@ class CartesianServo {
     have_ratio_ = false;
     rescaling_ = false;
     have_last_ = false;
+    limit_stop_ = false;
   }
   void set_target(const Pose& t) noexcept { gen_.set_target(t); }
   void set_target(const Pose& t, const Twist<S>& twist) noexcept { gen_.set_target(t, twist); }
@@ -295,6 +299,8 @@ class CartesianServo {
     /// An upper bound of stop_time(): 9/8 (v / a + a / j) at the Cartesian limits (the
     /// generator's speeds stay within them up to rounding; 1/8 of room).
     P stop_bound = P(0);
+    P stop_bound_ramped = P(0);  ///< >= stop_times().total: V / A + 2.5 A / J, x 1.125
+    P ramp_max = P(0);           ///< >= stop_times().ramp: the larger a / j
   };
   static Reciprocals reciprocals(const Config& c, P dt) noexcept {
     Reciprocals r;
@@ -311,6 +317,10 @@ class CartesianServo {
       const P tl = c.motion.v_lin * r.a_lin + r.ramp_lin;
       const P ta = c.motion.v_ang * r.a_ang + r.ramp_ang;
       r.stop_bound = (tl > ta ? tl : ta) * motion::lit<P>(1.125);
+      const P k = motion::lit<P>(1.5);  // + the ramp a / j and a^2 / (2 j A)
+      const P tl2 = tl + k * r.ramp_lin, ta2 = ta + k * r.ramp_ang;
+      r.stop_bound_ramped = (tl2 > ta2 ? tl2 : ta2) * motion::lit<P>(1.125);
+      r.ramp_max = r.ramp_lin > r.ramp_ang ? r.ramp_lin : r.ramp_ang;
     } else {
       (void)c;
       (void)dt;
@@ -380,6 +390,57 @@ class CartesianServo {
     return k;
   }
   P filter_joint(int i, P goal, P u) noexcept;
+  /// An upper bound of the stop distance of the joint filter from y, by products only (the
+  /// exact one costs a square root and its divisions; fixed point): the speed never exceeds
+  /// vp = |v| + a^2 / J, the stop lasts at most 2|a| / J + vp / A + A / J (ramping |a| down,
+  /// the plateau, the release; 2 sqrt(v / J) <= v / A + A / J without one), so it covers at
+  /// most vp times that.
+  static P stop_reach_bound(const motion::AxisState<P>& y, P a_plan, const motion::LawConstants<P>& kc) noexcept {
+    using T = ScalarTraits<P>;
+    const P na = T::abs(y.a);
+    const P vp = T::abs(y.v) + na * na * kc.iJ;
+    return vp * ((P(2) * na + a_plan) * kc.iJ + vp * kc.iA);
+  }
+  /// Some joint whose reference moves by dq this cycle toward a position limit would, braking
+  /// from its filter state at its own acceleration / jerk limits, come to rest inside the
+  /// margin before that limit.
+  /// The protective stop of a joint limit ahead; with the filter, its joints then keep their
+  /// rest positions before the margins (filter_joint), so the joints, not only the reference,
+  /// stop outside them (where the look-ahead found the stop feasible, filter_limit_ahead).
+  void begin_limit_stop() noexcept {
+    gen_.protective_stop();
+    if (!filtering()) return;
+    limit_stop_ = true;
+    for (int i = 0; i < N; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      const P p = fx_[k].p;
+      limit_lo_[k] = motion::min_of(to_p(cfg_.model.limits.lower(i) + cfg_.joint_margin), p);
+      limit_hi_[k] = motion::max_of(to_p(cfg_.model.limits.upper(i) - cfg_.joint_margin), p);
+    }
+  }
+  bool filter_limit_ahead(const Vec& dq) const noexcept {
+    for (int i = 0; i < N; ++i) {
+      if (dq(i) == S(0)) continue;
+      const std::size_t k = static_cast<std::size_t>(i);
+      const motion::AxisState<P>& y = fx_[k];
+      const motion::AxisLimits<P>& lim = flim_[k];
+      const P hi = to_p(cfg_.model.limits.upper(i) - cfg_.joint_margin);
+      const P lo = to_p(cfg_.model.limits.lower(i) + cfg_.joint_margin);
+      const motion::LawConstants<P>* kc = nullptr;
+      P a_plan;
+      if constexpr (kCycleUnits) {
+        kc = &fk_[k];
+        a_plan = kc->a_plan;
+        const P far = stop_reach_bound(y, a_plan, *kc);
+        if (y.p + far <= hi && y.p - far >= lo) continue;
+      } else {
+        a_plan = motion::stop_plan_acceleration(lim, period_p_);
+      }
+      const P rest = y.p + motion::stop_displacement(y.v, y.a, a_plan, lim.j, kc);
+      if ((dq(i) > S(0) && rest > hi) || (dq(i) < S(0) && rest < lo)) return true;
+    }
+    return false;
+  }
   /// The filter has caught up with the reference and rests: within 1e-9 rad plus 64 ulp of
   /// the joint value, and that per period in velocity. On fixed point within 256 LSB of S
   /// (1e-6 rad): at rest the inverse of the Q28 pose still moves the reference by tens of LSB,
@@ -450,6 +511,38 @@ class CartesianServo {
     }
     return tl > ta ? tl : ta;
   }
+  /// The stop time from the generator's current velocity and acceleration (the larger of the
+  /// linear and the angular part): the ramp of the acceleration a to zero (t_r = a / J, the
+  /// speed rising to v + a^2 / (2 J)), then the stop from that speed, (v + a^2 / (2 J)) / A +
+  /// A / J. In P.
+  struct StopTimes {
+    P total = P(0);
+    P ramp = P(0);  ///< the larger t_r
+  };
+  StopTimes stop_times() const noexcept {
+    const MotionLimits<P>& l = cfg_.motion;
+    const P h = motion::lit<P>(0.5);
+    // Only an acceleration along the velocity lengthens the stop (braking already, the stop
+    // takes at most v / A + A / J).
+    const P vl = norm3p(gen_.origin_velocity()), va = norm3p(gen_.angular_velocity());
+    const bool up_l = gen_.origin_velocity().dot(gen_.origin_acceleration()) > P(0);
+    const bool up_a = gen_.angular_velocity().dot(gen_.angular_acceleration()) > P(0);
+    const P al = up_l ? norm3p(gen_.origin_acceleration()) : P(0);
+    const P aa = up_a ? norm3p(gen_.angular_acceleration()) : P(0);
+    P rl, ra, tl, ta;
+    if constexpr (kCycleUnits) {
+      rl = al * inv_.ramp_lin * inv_.a_lin;  // a / J = a (A / J) / A
+      ra = aa * inv_.ramp_ang * inv_.a_ang;
+      tl = rl + (vl + h * al * rl) * inv_.a_lin + inv_.ramp_lin;
+      ta = ra + (va + h * aa * ra) * inv_.a_ang + inv_.ramp_ang;
+    } else {
+      rl = al / l.j_lin;
+      ra = aa / l.j_ang;
+      tl = rl + (vl + h * al * rl) / l.a_lin + l.a_lin / l.j_lin;
+      ta = ra + (va + h * aa * ra) / l.a_ang + l.a_ang / l.j_ang;
+    }
+    return StopTimes{tl > ta ? tl : ta, rl > ra ? rl : ra};
+  }
   void apply_increment(const Vec& dq, S& scale_out) noexcept;
   ServoResult finish(Output& out, ServoResult r, S s) noexcept;
 
@@ -476,6 +569,11 @@ class CartesianServo {
   /// The law's constants per joint (fixed point: with the reciprocals; unused for float).
   JointArray<motion::LawConstants<P>, N> fk_ = filter_constants(flim_, period_p_);
   JointState<S, N> jc_{};                     ///< commanded joints with the joint filter
+  /// A joint-limit-ahead stop runs (until restart()): the filter keeps each joint's rest
+  /// position inside [limit_lo_, limit_hi_] (the limits minus the margin, or where the joint
+  /// was when the stop began if it was inside the margin already), widened to the reference.
+  bool limit_stop_ = false;
+  JointArray<P, N> limit_lo_{}, limit_hi_{};
   Vec fk_q_ = Vec::Zero();  ///< joints of the last step's forward kinematics
   Pose fk_pose_{};          ///< base_T_flange(fk_q_)
   bool have_fk_ = false;
@@ -552,21 +650,19 @@ P CartesianServo<S, N, P>::filter_joint(int i, P goal, P u) noexcept {
   // The stop is continuous, the law's jerk constant per period: J dt^3 of room absorbs the
   // difference (3e-5 rad at 4 ms and 500 rad/s^3).
   const P room = lim.j * dt * dt * dt;
-  const P lo = to_p(cfg_.model.limits.lower(i)) + room;
-  const P hi = to_p(cfg_.model.limits.upper(i)) - room;
+  P lo = to_p(cfg_.model.limits.lower(i)) + room;
+  P hi = to_p(cfg_.model.limits.upper(i)) - room;
+  if (limit_stop_) {  // a joint-limit-ahead stop: before the margin, unless the reference is past it
+    const P wl = motion::min_of(limit_lo_[k] + room, goal), wh = motion::max_of(limit_hi_[k] - room, goal);
+    lo = motion::max_of(lo, wl);
+    hi = motion::min_of(hi, wh);
+  }
   const P a_plan = motion::stop_plan_acceleration(lim, dt);
   auto rest = [&](P jj) { return motion::rest_after(x, jj, a_plan, lim.j, dt, kc); };
   if constexpr (kCycleUnits) {
-    // Far from both limits: an upper bound of the stop distance from the next state y, by
-    // products only (the exact rest() costs a square root and its divisions): the speed
-    // never exceeds vp = |v| + a^2 / J, the stop lasts at most 2|a| / J + vp / A + A / J
-    // (ramping |a| down, the plateau, the release; 2 sqrt(v / J) <= v / A + A / J without
-    // one), so it covers at most vp times that.
-    using T = ScalarTraits<P>;
+    // Far from both limits (stop_reach_bound from the next state y): no bisection.
     const motion::AxisState<P> y = motion::advance(x, j, dt);
-    const P na = T::abs(y.a);
-    const P vp = T::abs(y.v) + na * na * kc->iJ;
-    const P far = vp * ((P(2) * na + a_plan) * kc->iJ + vp * kc->iA);
+    const P far = stop_reach_bound(y, a_plan, *kc);
     if (y.p + far <= hi && y.p - far >= lo) {
       x = y;
       return x.p;
@@ -683,24 +779,40 @@ ServoResult CartesianServo<S, N, P>::step(bool guard, Output& out) noexcept {
   }
 
   // Joint limit ahead: the joint would pass its limit minus the margin while the generator
-  // stops. Braking distance bound |v| t_stop (twice the distance of the jerk-limited stop at
-  // constant mapping), at least v^2 / (2 a_max) of the joint itself.
+  // stops. The stop first ramps the generator's acceleration down (t_r = a / J, the speed
+  // still rising by a t_r / 2), then brakes: at constant mapping the joint's speed stays below
+  // |v| + |a_j| t_r / 2 (a_j: the joint's acceleration, from its last two increments) for the
+  // whole stop time, so it covers at most that times the stop time (about twice the distance),
+  // and at least v^2 / (2 a_max) of the joint itself.
   if (watch && res != ServoResult::SingularityAhead) {
+    StopTimes ts{};
+    bool have_ts = false;
+    using TP = ScalarTraits<P>;
     for (int i = 0; i < N; ++i) {
       const P v = over(to_p(r.dq(i)), period_p_, inv_.period);
+      P v_prev;
+      if constexpr (kCycleUnits) v_prev = to_p(cs_.dq_prev(i)) * inv_.period;
+      else v_prev = to_p(js_.qd(i));
+      const P dv = v - v_prev;  // only an acceleration toward the limit raises the speed
+      const P a_j = (dv > P(0)) == (v > P(0)) ? over(dv, period_p_, inv_.period) : P(0);
       const P b_joint = over(v * v, P(2) * cfg_.acceleration_limit(i), inv_.two_a[static_cast<std::size_t>(i)]);
       const P qn = to_p(js_.q(i) + r.dq(i));
       const P hi = to_p(cfg_.model.limits.upper(i) - cfg_.joint_margin);
       const P lo = to_p(cfg_.model.limits.lower(i) + cfg_.joint_margin);
+      const P half = motion::lit<P>(0.5);
       if constexpr (kCycleUnits) {  // far from both limits even at the bound: not ahead
-        const P b_max = ScalarTraits<P>::abs(v) * inv_.stop_bound;
+        const P b_max = (TP::abs(v) + half * TP::abs(a_j) * inv_.ramp_max) * inv_.stop_bound_ramped;
         const P far = b_joint > b_max ? b_joint : b_max;
         if (qn + far <= hi && qn - far >= lo) continue;
       }
-      const P b_cart = ScalarTraits<P>::abs(v) * t_stop();
+      if (!have_ts) {
+        ts = stop_times();
+        have_ts = true;
+      }
+      const P b_cart = (TP::abs(v) + half * TP::abs(a_j) * ts.ramp) * ts.total;
       const P brake = b_joint > b_cart ? b_joint : b_cart;
       if ((v > P(0) && qn + brake > hi) || (v < P(0) && qn - brake < lo)) {
-        gen_.protective_stop();
+        begin_limit_stop();
         res = ServoResult::JointLimitAhead;
         break;
       }
@@ -709,6 +821,17 @@ ServoResult CartesianServo<S, N, P>::step(bool guard, Output& out) noexcept {
 
   S s = S(1);
   apply_increment(r.dq, s);
+
+  // Joint limit ahead, with the joint filter: the reference joints stop before the margin
+  // (above), but each commanded joint brakes at its own acceleration and jerk limits, so it
+  // may need more room than its reference (the Cartesian stop can brake a joint harder than
+  // the joint may). Where the filtered joint, from its state after this cycle, would come to
+  // rest braking at its limits (the time-optimal stop, the same one the filter keeps inside
+  // the position limits) must stay before the margin too, on the side the reference moves to.
+  if (filtering() && watch && !gen_.stopping() && filter_limit_ahead(r.dq)) {
+    begin_limit_stop();
+    res = ServoResult::JointLimitAhead;
+  }
 
   // The pose the set-point reaches, to first order exp(s x) T(q): the generator's own pose when
   // s = 1. When the limits slowed the arm, the generator continues from that pose with its own
