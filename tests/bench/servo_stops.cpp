@@ -6,8 +6,11 @@
 /// off: the generator's stop, joints not limited in acceleration / jerk) and the filtered one.
 /// Reported: the path deviation of the filtered stop (distance of each tool position, from the
 /// stop to rest, to the polyline of the Cartesian stop its own generator planned) p50 / p99 /
-/// max, the slowdown (time to rest filtered / Cartesian-only) p50 / p99 / max, and how often the
-/// Cartesian-only plan broke a joint acceleration or jerk limit. Reports; never asserts.
+/// max, split into the filter's lag (distance of the commanded tool from the tool of the
+/// reference joints, with its ratio to the bound sum_i (5 v_i dt + D_i) |dp/dq_i|: the lag band plus each joint's own stop distance) and the
+/// reference's own deviation (DLS damping, rescale), the slowdown (time to rest filtered /
+/// Cartesian-only) p50 / p99 / max, and how often the Cartesian-only plan broke a joint
+/// acceleration or jerk limit. Reports; never asserts.
 ///   bench_servo_stops [cases per model = 200]
 ///   bench_servo_stops count <cycles> <0|1>   (callgrind: updates without / with the filter)
 #include <lieact/control/servo.hpp>
@@ -18,6 +21,7 @@
 #include <lieact_test/test.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -74,7 +78,8 @@ template <int N>
 void bench_model(const RobotModel<double, N>& m, int cases, std::uint64_t salt, double user_scale) {
   using Servo = CartesianServo<double, N>;
   lieact::test::Rng rng(0x5e7f0ull ^ salt);
-  std::vector<double> dev, slow, cart_ratio;
+  std::vector<double> dev, slow, cart_ratio, lag, ref_dev;
+  double lag_over_bound = 0.0;
   int broke = 0;
   static Servo a(Servo::Config::for_model(m));
   static Servo b(Servo::Config::for_model(m));
@@ -107,6 +112,9 @@ void bench_model(const RobotModel<double, N>& m, int cases, std::uint64_t salt, 
     double worst_cart = 0.0;
     std::vector<Vec3<double>> path_a;
     std::vector<Vec3<double>> path_b;
+    std::vector<Vec3<double>> path_ref;  // the filtered servo's reference joints' tool positions
+    double lag_max = 0.0;
+    std::array<double, N> brake{};  // the largest stop distance of each filtered joint since the stop
     int rest_a = -1, rest_b = -1;
     for (int t = 0; t < 3000 && (rest_a < 0 || rest_b < 0); ++t) {
       in.target = SE3d(start.rotation(), Vec3<double>(start.translation() + (speed * dt * t) * dir));
@@ -120,6 +128,23 @@ void bench_model(const RobotModel<double, N>& m, int cases, std::uint64_t salt, 
       if (t >= stop_at) {
         path_a.push_back(b.generator().pose().translation());  // the filtered servo's own Cartesian stop
         path_b.push_back(m.chain.forward_tool(ob.q).translation());
+        path_ref.push_back(m.chain.forward_tool(b.reference().q).translation());
+        // The bound of the lag: the reference stays within (4 + 1) v_i dt of the filtered joint
+        // (the band about the joint before its step, plus that step); when the reference brakes
+        // harder than the joint may, the joint passes it by at most its own stop distance
+        // D_i (from its velocity and acceleration, its limits; the largest since the stop
+        // began). To first order the commanded tool stays within
+        // sum_i (5 v_i dt + D_i) |dp/dq_i| of the reference's tool.
+        const Jacobian<double, N> jp = m.chain.point_jacobian_tool(ob.q);
+        double bound = 0.0;
+        for (int i = 0; i < N; ++i) {
+          const double d_i = std::fabs(motion::stop_displacement(ob.qd(i), ob.qdd(i), m.limits.acceleration(i), m.limits.jerk(i)));
+          brake[static_cast<std::size_t>(i)] = std::max(brake[static_cast<std::size_t>(i)], d_i);
+          bound += (5.0 * m.limits.velocity(i) * dt + brake[static_cast<std::size_t>(i)]) * jp.col(i).template tail<3>().norm();
+        }
+        const double l = (path_b.back() - path_ref.back()).norm();
+        lag_max = std::max(lag_max, l);
+        if (bound > 0.0) lag_over_bound = std::max(lag_over_bound, l / bound);
         if (rest_a < 0 && oa.result == ServoResult::Stopped && oa.qd.norm() < 1e-9) rest_a = t - stop_at;
         if (rest_b < 0 && ob.result == ServoResult::Stopped && ob.qd.norm() < 1e-9) rest_b = t - stop_at;
       }
@@ -127,13 +152,18 @@ void bench_model(const RobotModel<double, N>& m, int cases, std::uint64_t salt, 
     double d = 0.0;
     for (const auto& p : path_b) d = std::max(d, to_polyline(p, path_a));
     dev.push_back(d);
+    double dr = 0.0;
+    for (const auto& p : path_ref) dr = std::max(dr, to_polyline(p, path_a));
+    ref_dev.push_back(dr);
+    lag.push_back(lag_max);
     if (rest_a > 0 && rest_b > 0) slow.push_back(static_cast<double>(rest_b) / static_cast<double>(rest_a));
     cart_ratio.push_back(worst_cart);
     if (worst_cart > 1.0 + 1e-9) ++broke;
   }
-  std::printf("| %s | %.0f x | %d | %.2e / %.2e / %.2e | %.3f / %.3f / %.3f | %d (%.2f x max) |\n", m.name, user_scale, cases,
-              quantile(dev, 0.5), quantile(dev, 0.99), quantile(dev, 1.0), quantile(slow, 0.5), quantile(slow, 0.99),
-              quantile(slow, 1.0), broke, quantile(cart_ratio, 1.0));
+  std::printf("| %s | %.0f x | %d | %.2e / %.2e / %.2e | %.2e / %.2e / %.2e | %.2e / %.2e / %.2e | %.2f | %.3f / %.3f / %.3f | %d (%.2f x max) |\n",
+              m.name, user_scale, cases, quantile(dev, 0.5), quantile(dev, 0.99), quantile(dev, 1.0), quantile(lag, 0.5),
+              quantile(lag, 0.99), quantile(lag, 1.0), quantile(ref_dev, 0.5), quantile(ref_dev, 0.99), quantile(ref_dev, 1.0),
+              lag_over_bound, quantile(slow, 0.5), quantile(slow, 0.99), quantile(slow, 1.0), broke, quantile(cart_ratio, 1.0));
 }
 
 int count(int cycles, bool filter) {
@@ -158,8 +188,8 @@ int count(int cycles, bool filter) {
 int main(int argc, char** argv) {
   if (argc >= 4 && std::strcmp(argv[1], "count") == 0) return count(std::atoi(argv[2]), std::atoi(argv[3]) != 0);
   const int cases = argc >= 2 ? std::atoi(argv[1]) : 200;
-  std::printf("| model | user Cartesian limits | cases | stop path deviation (m) p50 / p99 / max | stop slowdown p50 / p99 / max | Cartesian-only stops over a joint acc/jerk limit |\n");
-  std::printf("|---|---|---|---|---|---|\n");
+  std::printf("| model | user Cartesian limits | cases | stop path deviation (m) p50 / p99 / max | of it the filter lag: tool of q to tool of q_ref (m) p50 / p99 / max | the reference's own deviation (m) p50 / p99 / max | lag / lag-band bound, max | stop slowdown p50 / p99 / max | Cartesian-only stops over a joint acc/jerk limit |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const double k : {1.0, 2.0}) {
     bench_model(models::ur5<double>(), cases, 1, k);
     bench_model(models::rv6s<double>(), cases, 2, k);
