@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -111,6 +112,7 @@ class FakeController {
     st.joint_count = 6;
     st.q[0] = 0.25;
     st.pose = d.value.feature.p;
+    st.last_sequence = d.sequence;  // the frame just read (commands are read without a status)
     const auto e = wire::encode_status(st, seq_++, out, sizeof out);
     if (e.ok()) link_.send_frame(out, e.size);
   }
@@ -313,6 +315,62 @@ LIEACT_TEST(host_stream_session_against_a_fake_controller) {
   std::ostringstream os;
   session.print_summary(os);
   lieact::test::print(os.str().c_str());
+}
+
+// Heartbeats with a controller clock (lieact_hil on the M4F: the clock of the status stream):
+// the interval counts in that clock, not in host time, so a controller whose time runs slower
+// than the host's (an emulator on a loaded host) gets no backlog of heartbeats. Without a
+// controller clock the interval is host time (unchanged).
+LIEACT_TEST(host_stream_heartbeat_in_controller_time) {
+  int sv[2];
+  LIEACT_CHECK(socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) == 0);
+  FakeController ctrl(sv[1]);
+  ls::Link link(sv[0], false, "socketpair");
+  ls::SessionOptions o = quick_options();
+  o.heartbeat = 100'000'000;
+  std::atomic<TimeNs> ctrl_clock{0};
+  bool use_clock = false;
+  o.controller_clock = [&]() -> std::optional<TimeNs> {
+    if (!use_clock) return std::nullopt;
+    return ctrl_clock.load();
+  };
+  ls::StreamSession session(link, o);
+  LIEACT_CHECK(session.sync_clock(4, 2'000'000'000) == 4);
+  use_clock = true;
+  ctrl_clock = session.clock().to_controller(ls::host_now()).value;
+  auto heartbeats = [&]() {
+    const auto it = session.counts().sent.find("heartbeat");
+    return it == session.counts().sent.end() ? std::uint64_t{0} : it->second;
+  };
+  ls::Step f;
+  f.kind = ls::StepKind::Feature;
+  f.p[0] = 0.4;
+  f.p[2] = 0.45;
+  session.send_step(f);
+  // The controller clock stands still: 350 ms of host time bring no heartbeat (host time
+  // would have sent three); the feature's status (last_sequence) arrives meanwhile.
+  LIEACT_CHECK(session.pump(350'000'000));
+  LIEACT_CHECK(heartbeats() == 0);
+  LIEACT_CHECK(session.last_status().has_value() &&
+               session.last_status()->last_sequence == session.last_sequence_sent());
+  // 150 ms of controller time later, with every frame read: one heartbeat.
+  ctrl_clock = ctrl_clock.load() + 150'000'000;
+  LIEACT_CHECK(session.pump(50'000'000));
+  LIEACT_CHECK(heartbeats() == 1);
+  // The controller clock stands still again: 250 ms of host time, no second one.
+  LIEACT_CHECK(session.pump(250'000'000));
+  LIEACT_CHECK(heartbeats() == 1);
+  ctrl_clock = ctrl_clock.load() + 100'000'000;
+  LIEACT_CHECK(session.pump(20'000'000));
+  LIEACT_CHECK(heartbeats() == 2);
+  // Without a controller clock, host time: 250 ms bring heartbeats again.
+  use_clock = false;
+  LIEACT_CHECK(session.pump(250'000'000));
+  LIEACT_CHECK(heartbeats() >= 3);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the fake reads what was sent
+  ctrl.finish();
+  std::lock_guard<std::mutex> g(ctrl.mu);
+  LIEACT_CHECK(ctrl.commands[static_cast<int>(wire::CommandKind::Heartbeat)] == static_cast<int>(heartbeats()));
 }
 
 // Items stamped in host time (the DDS bridge): nothing leaves before the clock is synced;

@@ -69,13 +69,24 @@ void StreamSession::send_frame(const std::uint8_t* f, std::size_t n, const char*
   if (channel_.send) channel_.send(f, n);
   else link_.send_frame(f, n);
   last_sent_ = host_now();
+  last_sent_ctrl_ = opt_.controller_clock ? opt_.controller_clock() : std::nullopt;
   ++counts_.frames_sent;
   ++counts_.sent[kind];
 }
 
 void StreamSession::send_heartbeat_if_due() {
   // Only in controller time (a heartbeat is stamped like any command).
-  if (opt_.heartbeat <= 0 || !clock_.has_estimate() || host_now() - last_sent_ < opt_.heartbeat) return;
+  if (opt_.heartbeat <= 0 || !clock_.has_estimate()) return;
+  // With a controller clock (controller_clock gives a time) the interval counts in that clock:
+  // the deadman it feeds counts there too, and on a link slowed by a loaded host (the M4F's
+  // emulated UART, whose controller time then runs at a fraction of host time) heartbeats at a
+  // host-time interval were much of the backlog that made features arrive stale.
+  const std::optional<TimeNs> ctrl = opt_.controller_clock ? opt_.controller_clock() : std::nullopt;
+  if (ctrl && last_sent_ctrl_) {
+    if (*ctrl - *last_sent_ctrl_ < opt_.heartbeat) return;
+  } else if (host_now() - last_sent_ < opt_.heartbeat) {
+    return;
+  }
   Step hb;
   hb.kind = StepKind::Heartbeat;
   send_step(hb);

@@ -31,7 +31,8 @@ struct SessionOptions {
   TimeNs sync_timeout = 200'000'000;  ///< wait per request (ns)
   TimeNs linger = 300'000'000;  ///< keep receiving after the last step (ns)
   /// Send a Heartbeat command when nothing was sent for this long (ns; 0 = never): keeps the
-  /// controller's command-link deadman alive between steps.
+  /// controller's command-link deadman alive between steps. In controller time while
+  /// controller_clock gives a time, else in host time.
   TimeNs heartbeat = 0;
   /// Controller time source for the stamps and controller_now() (e.g. derived from the status
   /// stream); nullopt from it (or no function) = the clock-offset estimate.
@@ -111,6 +112,7 @@ class StreamSession {
   std::ofstream csv_;
   std::uint32_t seq_ = 1;
   TimeNs last_sent_ = 0;
+  std::optional<TimeNs> last_sent_ctrl_;  ///< controller_clock() at the last send, if it gave one
   bool closed_early_ = false;
   std::uint32_t pending_sync_seq_ = 0;
   bool sync_answered_ = false;
