@@ -3,7 +3,8 @@
 // arm and gripper inside the firmware. Arguments: cycles=<n> (default 1400, about 10 s at the
 // MXT period), period_us=<p> (default 7110), selffeed=1 (no host: the node moves its own
 // target on a circle, for instruction counts under -icount), deadman_ms=<t> (command-link deadman,
-// default 500; 0 = off). The link: wire v2 with key=<file> boot=<file> (or a build-time key),
+// default 500; 0 = off), idle_spin=<n> (idle in a delay loop of n iterations between clock
+// reads instead of WFI: the HIL under -icount sleep=off). The link: wire v2 with key=<file> boot=<file> (or a build-time key),
 // or the unauthenticated v1 with insecure-v1 (wire_v2_mps2.hpp; neither: exit 64). Prints
 // "controller: ready" once the stream may start, and the report at the end; exit 0 when the
 // limits were respected.
@@ -55,6 +56,7 @@ int main() {
   opt.link_bytes_per_cycle = 2 * decltype(g_uart)::rx_capacity();  // the whole ring
   opt.status_every = arg(cmd, "status_every=", 2u);  // the emulated UART's throughput (controller_node.hpp)
   opt.command_timeout_ns = static_cast<lieact::TimeNs>(arg(cmd, "deadman_ms=", 500u)) * 1'000'000;
+  g_clock.set_spin(arg(cmd, "idle_spin=", 0u));  // idle without WFI (the HIL under -icount sleep=off)
   if (g_wakeup.start() != lieact::hal::HalStatus::Ok || g_clock.start() != lieact::hal::HalStatus::Ok ||
       g_uart.start(921600) != lieact::hal::HalStatus::Ok) {
     board::write("controller: clock or UART did not start\n");

@@ -5,7 +5,9 @@
 # semihosting console goes to stdout, QEMU's own messages to stderr.
 # Exit status: the image's own (semihosting exit), 124 on timeout, 125 when QEMU logged guest
 # errors (-d guest_errors must stay clean). LIEACT_QEMU_TIMEOUT overrides the 300 s limit,
-# LIEACT_QEMU_ICOUNT=<shift> runs with -icount shift=<shift> for repeatable tick counts.
+# LIEACT_QEMU_ICOUNT=<shift>[,<suboptions>] runs with -icount shift=<shift>[,...] for repeatable
+# tick counts (e.g. 3,sleep=off: the idle guest's clock jumps to its next timer instead of
+# following host time; lieact_hil uses that with the image's idle_spin=, docs/hil.md).
 # LIEACT_QEMU_UART=<spec> attaches the first UART (UART0 on mps2) to a QEMU character device
 # instead of none; <spec> is any `-serial` argument, e.g. unix:/tmp/x.sock (QEMU connects to
 # a listening unix socket), unix:/tmp/x.sock,server=on,wait=off, tcp:127.0.0.1:5555, pty,

@@ -16,6 +16,9 @@
 //         --pace controller|host  (default controller: the scenario advances with the
 //         controller's own time, read from the status stream's stamps, so a loaded host that
 //         delays the stream delays the scenario with it; host: real time, the old run)
+//         --m4f-clock idle|instructions  (the emulated board's clock under controller pacing:
+//         idle, the default, -icount shift=3 with WFI; instructions, -icount shift=0,sleep=off
+//         with the image idling in a delay loop: docs/hil.md, "Under load")
 //   link: --key <file> (wire v2, docs/wire.md: the Linux controller gets the same --key, the
 //         host end is a SecureLink; the M4F image gets key=<file> and boot=<file>.boot, its
 //         persistent boot counter beside the key) or --insecure-v1 (the unauthenticated v1
@@ -45,6 +48,7 @@
 #include <unistd.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -77,6 +81,7 @@ struct Options {
   std::uint64_t seed = 20261213;
   double speed = 0.05;
   bool pace_host = false;  ///< --pace host: the scenario in host real time
+  bool clock_instructions = false;  ///< --m4f-clock instructions (docs/hil.md, "Under load")
   std::string key_file;    ///< --key: wire v2
   bool insecure = false;   ///< --insecure-v1
 };
@@ -131,6 +136,11 @@ Options parse(int argc, char** argv) {
       if (v != "controller" && v != "host") die("--pace is controller or host");
       o.pace_host = v == "host";
     }
+    else if (a == "--m4f-clock") {
+      const std::string v = next();
+      if (v != "idle" && v != "instructions") die("--m4f-clock is idle or instructions");
+      o.clock_instructions = v == "instructions";
+    }
     else if (a == "--key") o.key_file = next();
     else if (a == "--insecure-v1") o.insecure = true;
     else die("unknown argument " + a + " (see the file comment of host/tools/lieact_hil.cpp)");
@@ -159,6 +169,7 @@ struct SentTarget {
   TimeNs ctrl = 0;  ///< controller time stamp (end of the feature's span)
   Eigen::Vector3d p;
   std::string phase;
+  std::uint32_t seq = 0;  ///< its frame's sequence (its arrival shows in a status's last_sequence)
 };
 
 struct Check {
@@ -225,11 +236,21 @@ int run(int argc, char** argv) {
     else
       args.insert(args.end(), {"key=" + std::filesystem::absolute(o.key_file).string(),
                                "boot=" + std::filesystem::absolute(o.key_file).string() + ".boot"});
-    env = {"LIEACT_QEMU_UART=unix:" + sock_path, "LIEACT_QEMU_TIMEOUT=120"};
-    // Paced by controller time, the emulated board keeps its own time: -icount (8 ns per
-    // instruction, sleeping when idle), so a starved emulator slows its clock instead of
-    // starting its cycles late. The real-time run (--pace host) keeps QEMU on the host clock.
-    if (!o.pace_host) env.push_back("LIEACT_QEMU_ICOUNT=3");
+    env = {"LIEACT_QEMU_UART=unix:" + sock_path, "LIEACT_QEMU_TIMEOUT=1200"};
+    // Paced by controller time, the emulated board keeps its own time (docs/hil.md, "Under
+    // load"). --m4f-clock idle (default): -icount shift=3 (8 ns per instruction) and WFI; the
+    // idle guest's clock follows host time (QEMU warps it by the host time slept). --m4f-clock
+    // instructions: -icount shift=0,sleep=off and the image idles in a delay loop instead of
+    // WFI (idle_spin=), so its clock advances only by the instructions QEMU executes (1 ns
+    // each): a starved emulator slows the board's time instead of letting it run on while the
+    // main loop, which moves one UART byte per iteration, falls behind. The real-time run
+    // (--pace host) keeps QEMU on the host clock and WFI.
+    if (!o.pace_host && o.clock_instructions) {
+      env.push_back("LIEACT_QEMU_ICOUNT=0,sleep=off");
+      args.push_back("idle_spin=200");
+    } else if (!o.pace_host) {
+      env.push_back("LIEACT_QEMU_ICOUNT=3");
+    }
   } else {
     args = {o.controller, "--link", "unix:" + sock_path, "cycles=" + std::to_string(cycles)};
     args.insert(args.end(), o.controller_args.begin(), o.controller_args.end());
@@ -318,30 +339,57 @@ int run(int argc, char** argv) {
   // host time since it arrived, at most two status intervals (so the clock stops with the
   // stream when the controller or its link falls behind, and the scenario waits for it).
   const TimeNs status_gap = (o.board == "m4f" ? 2 : 1) * static_cast<TimeNs>(0.00711 * 1e9);
-  auto pace_now = [&]() -> TimeNs {
+  // The host time since that status counts at the rate controller time advanced against host
+  // time over the last 40 status frames: the M4F's instruction-driven clock (-icount
+  // sleep=off, below) runs at a fraction of host time on a loaded host, and a host-time
+  // extrapolation stamped features in the controller's future (max lead 5 ms).
+  auto status_extrapolated = [&](TimeNs most) -> TimeNs {
     if (o.pace_host || rows.empty()) return st::host_now();
     const StatusRow& r = rows.back();
     const TimeNs since = st::host_now() - r.host;
-    return r.s.time + std::min(since, 2 * status_gap);
+    double rate = 1.0;
+    if (rows.size() > 40) {
+      const StatusRow& older = rows[rows.size() - 41];
+      if (r.host > older.host)
+        rate = std::clamp(static_cast<double>(r.s.time - older.s.time) / static_cast<double>(r.host - older.host), 0.0, 4.0);
+    }
+    return r.s.time + std::min(static_cast<TimeNs>(static_cast<double>(since) * rate), most);
   };
+  auto pace_now = [&]() { return status_extrapolated(2 * status_gap); };
+  // Stamps (M4F): at most one control period past the newest status: a frame sent after that
+  // status is read in a later cycle, so its stamp never leads the controller's clock (max lead
+  // 5 ms); extrapolating by two status intervals made features "future" when the statuses
+  // reached the host in bursts.
+  const TimeNs period_ns = static_cast<TimeNs>(period_s * 1e9);
+  auto stamp_now = [&]() { return status_extrapolated(period_ns); };
   const TimeNs t_start = pace_now();
   // Stamps: the M4F under -icount keeps its own time, which only the status stream shows; the
   // Linux controller keeps host time, where the offset estimate is exact (the status clock
   // would stamp features old by the host's own receive delay when the host is loaded).
-  if (!o.pace_host && o.board == "m4f") status_clock = [&]() -> std::optional<TimeNs> { return pace_now(); };
+  if (!o.pace_host && o.board == "m4f") status_clock = [&]() -> std::optional<TimeNs> { return stamp_now(); };
   const TimeNs c_start = o.pace_host ? 0 : t_start;  // controller time of the scenario's start
   std::string link_lost;  ///< what ended the link during the scenario (empty: it held)
   // Flow control by the controller's progress (--pace controller): a target feature is not sent
-  // while more than 4 frames wait unread on the link (sent sequence minus the status's
-  // last_sequence); the next one is newer anyway. So a link slowed by a loaded host never
-  // builds a backlog of features that would arrive stale.
+  // while frames wait unread on the link (sent sequence minus the status's last_sequence): more
+  // than 4 on Linux, more than 1 on the M4F, whose emulated UART moves one byte per receive
+  // interrupt through QEMU's main loop, so a loaded host slows it in controller time too (a
+  // 117-byte v2 feature took 105 ms p50 of controller time behind 4 queued ones beside two CPU
+  // hogs). The next feature is newer anyway; a link slowed by a loaded host never builds a
+  // backlog of features that would arrive stale. Commands and the deliberate rejections wait
+  // (in controller time, bounded) for a clear link on the M4F, so they arrive fresh too.
   std::size_t skipped = 0;
+  auto unread = [&]() -> std::int32_t {
+    if (rows.empty()) return 0;
+    return static_cast<std::int32_t>(session.last_sequence_sent() - rows.back().s.last_sequence);
+  };
+  const bool m4f_flow = o.board == "m4f" && !o.pace_host;
   auto link_backed_up = [&]() {
-    if (o.pace_host || rows.empty()) return false;
-    return static_cast<std::int32_t>(session.last_sequence_sent() - rows.back().s.last_sequence) > 4;
+    if (o.pace_host) return false;
+    return unread() > (m4f_flow ? 1 : 4);
   };
   auto feature = [&](const Eigen::Vector3d& p, TimeNs age, const std::string& label) {
-    if (age == 0 && label.rfind("target", 0) == 0 && link_backed_up()) {
+    const bool target = label.rfind("target", 0) == 0 || label == "flood approach";
+    if (age == 0 && target && link_backed_up()) {
       ++skipped;
       return;
     }
@@ -355,7 +403,7 @@ int run(int argc, char** argv) {
     s.age = age;
     s.label = label;
     session.send_step(s);
-    if (age == 0 && label.rfind("target", 0) == 0) sent.push_back({ctrl_now(), p, label});
+    if (age == 0 && label.rfind("target", 0) == 0) sent.push_back({ctrl_now(), p, label, session.last_sequence_sent()});
   };
   auto simple = [&](st::StepKind k) {
     st::Step s;
@@ -394,6 +442,12 @@ int run(int argc, char** argv) {
         throw st::LinkError(child->exited() ? "the controller exited during the scenario"
                                             : "the controller closed the link during the scenario");
   };
+  // M4F: until every frame sent was read (status last_sequence), at most `most` of controller time.
+  auto wait_link_clear = [&](TimeNs most) {
+    if (!m4f_flow) return;
+    const TimeNs until = pace_now() + most;
+    while (unread() > 0 && pace_now() < until) wait_until(pace_now() + 2 * kMs);
+  };
   try {
   for (TimeNs k = 0;; ++k) {
     wait_until(t_start + k * tick);
@@ -410,9 +464,11 @@ int run(int argc, char** argv) {
     if (t >= 7.0 && t < 7.5) {
       if (!rejections_sent) {
         rejections_sent = true;
+        wait_link_clear(100 * kMs);
         feature(Eigen::Vector3d(5.0, 0.0, 0.45), 0, "outside_workspace");
         feature(target, 2 * kS, "stale");
         feature(target, -2 * kS, "future");
+        wait_link_clear(100 * kMs);  // the too-large one is stamped now: it must not arrive stale
         st::Step big;
         big.kind = st::StepKind::Feature;
         for (int i = 0; i < 3; ++i) big.p[i] = target(i);
@@ -430,6 +486,7 @@ int run(int argc, char** argv) {
     }
     if (t >= 8.0 && !stop_sent) {
       stop_sent = true;
+      wait_link_clear(100 * kMs);
       simple(st::StepKind::Heartbeat);  // marker: its arrival shows in the status last_sequence
       stop_marker = session.last_sequence_sent();
       stop_sent_ctrl = ctrl_now();
@@ -438,6 +495,7 @@ int run(int argc, char** argv) {
     if (t >= 9.0 && t < 9.2 && !reset_sent) {
       // Reset once at rest (the controller refuses a reset while the stop runs).
       reset_sent = true;
+      wait_link_clear(100 * kMs);
       simple(st::StepKind::Heartbeat);
       reset_marker = session.last_sequence_sent();
       reset_sent_ctrl = ctrl_now();
@@ -451,6 +509,7 @@ int run(int argc, char** argv) {
       continue;
     }
     if (k == 560 || k == 930) {  // t = 5.6 s: close to 40 mm; t = 9.3 s: open again
+      wait_link_clear(100 * kMs);
       st::Step g;
       g.kind = st::StepKind::Gripper;
       g.gripper[0] = k == 560 ? 0.040 : 0.085;
@@ -521,6 +580,7 @@ int run(int argc, char** argv) {
     };
     pump_for(300 * kMs);
     wait_state(lieact::wire::WireState::Stopped, 3 * kS);
+    wait_link_clear(100 * kMs);
     simple(st::StepKind::Reset);
     wait_state(lieact::wire::WireState::Idle, 1 * kS);
     pump_for(200 * kMs);
@@ -643,6 +703,25 @@ int run(int argc, char** argv) {
                     t_of(r), phase_at(t_of(r)).c_str());
         break;
       }
+  }
+  // Transit of the target features in controller time: from the stamp to the first status
+  // whose last_sequence shows the frame read (an upper bound by one status interval).
+  rep::Percentiles transit{};
+  std::size_t in_transit_at_end = 0;
+  {
+    std::vector<double> ms;
+    std::size_t ri = 0;
+    for (const auto& f : sent) {
+      while (ri < rows.size() && static_cast<std::int32_t>(rows[ri].s.last_sequence - f.seq) < 0) ++ri;
+      if (ri == rows.size()) {
+        ++in_transit_at_end;
+        continue;
+      }
+      ms.push_back(static_cast<double>(rows[ri].s.time - f.ctrl) * 1e-6);
+    }
+    if (!ms.empty()) transit = rep::percentiles(ms);
+    std::printf("lieact_hil: target feature transit in controller time (stamp to read): n %zu p50 %.1f p99 %.1f max %.1f ms"
+                " (max age 150 ms)\n", ms.size(), transit.p50, transit.p99, transit.max);
   }
   const double lag_tol = 0.25 * o.speed + 0.005;  // 0.25 s of travel plus 5 mm
   add("link held to the end of the scenario", link_lost.empty() ? 0 : 1, 0, "", link_lost.empty(),

@@ -51,15 +51,28 @@ class ApbTimerClock final : public hal::Clock {
   hal::HalStatus wait_until(TimeNs deadline) noexcept override {
     if (!time_valid(deadline)) return hal::HalStatus::BadArgument;
     if (!started_) return hal::HalStatus::Unsupported;
-    while (now() < deadline) cortex_m::wait_for_interrupt();
+    while (now() < deadline) {
+      if (spin_iterations_ == 0) {
+        cortex_m::wait_for_interrupt();
+      } else {
+        for (std::uint32_t i = 0; i < spin_iterations_; ++i) asm volatile("" ::: "memory");
+      }
+    }
     return hal::HalStatus::Ok;
   }
+
+  /// Idle by spinning instead of WFI: `iterations` of a register-free delay loop between two
+  /// reads of the counter (0 = WFI, the default). For QEMU's -icount with sleep=off: a guest
+  /// that never sleeps keeps an instruction-driven clock, so a starved emulator slows the
+  /// board's time instead of warping it by host time (docs/hil.md, "Under load").
+  void set_spin(std::uint32_t iterations) noexcept { spin_iterations_ = iterations; }
 
  private:
   static constexpr std::uintptr_t kCtrl = 0x0, kValue = 0x4, kReload = 0x8;
   std::uintptr_t base_;
   std::uint32_t hz_;
   bool started_ = false;
+  std::uint32_t spin_iterations_ = 0;
   mutable std::uint32_t last_ = 0xFFFFFFFFu;
   mutable std::uint64_t ticks_ = 0;
 };
