@@ -387,11 +387,13 @@ int run(int argc, char** argv) {
     if (o.pace_host) return false;
     return unread() > (m4f_flow ? 1 : 4);
   };
+  // Returns false when flow control held the feature back (the features during the stop too:
+  // a backlog of them made the reset behind them arrive stale).
   auto feature = [&](const Eigen::Vector3d& p, TimeNs age, const std::string& label) {
-    const bool target = label.rfind("target", 0) == 0 || label == "flood approach";
-    if (age == 0 && target && link_backed_up()) {
+    const bool flow = label.rfind("target", 0) == 0 || label == "flood approach" || label == "stopped_feature";
+    if (age == 0 && flow && link_backed_up()) {
       ++skipped;
-      return;
+      return false;
     }
     st::Step s;
     s.kind = st::StepKind::Feature;
@@ -404,6 +406,7 @@ int run(int argc, char** argv) {
     s.label = label;
     session.send_step(s);
     if (age == 0 && label.rfind("target", 0) == 0) sent.push_back({ctrl_now(), p, label, session.last_sequence_sent()});
+    return true;
   };
   auto simple = [&](st::StepKind k) {
     st::Step s;
@@ -503,8 +506,7 @@ int run(int argc, char** argv) {
     }
     if (t >= 8.0 && t < 9.2) {
       if (t < 9.0) {
-        feature(target, 0, "stopped_feature");
-        ++stop_phase_features;
+        if (feature(target, 0, "stopped_feature")) ++stop_phase_features;
       }
       continue;
     }
