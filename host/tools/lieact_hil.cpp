@@ -224,9 +224,9 @@ int run(int argc, char** argv) {
 
   // Scenario length: ~17 s of controller time after the sync (11.5 s tracking, stop, reset;
   // then three floods, each waiting for Stopped / Idle); the controller runs a little longer
-  // (26 s of its own time) and then exits.
+  // (32 s of its own time: the M4F flow control waits for a clear link) and then exits.
   const double period_s = 0.00711;
-  const int cycles = static_cast<int>(26.0 / period_s);
+  const int cycles = static_cast<int>(32.0 / period_s);
   std::vector<std::string> args, env;
   if (o.board == "m4f") {
     args = {o.qemu_run, "mps2-an386", o.image, "cycles=" + std::to_string(cycles)};
