@@ -618,7 +618,20 @@ int run(int argc, char** argv) {
       if (s.ctrl <= ctrl) best = &s;
     return best;
   };
-  double lag_max = 0, settle_err = 1e9, return_err = 1e9, q_margin = 1e9, qd_ratio = 0;
+  // The target the controller had received at each status: the newest target feature whose
+  // frame the status's last_sequence shows read. The tracking-lag check compares the arm with
+  // it, so it measures the lag the controller adds on top of its input's delay; the input's
+  // transit (the link's, which a loaded host stretches) is measured on its own below.
+  auto received_at = [&](std::uint32_t last_seq) -> const SentTarget* {
+    const SentTarget* best = nullptr;
+    for (const auto& s : sent) {
+      if (static_cast<std::int32_t>(last_seq - s.seq) < 0) break;
+      best = &s;
+    }
+    return best;
+  };
+  double lag_input_age = 0, input_age_max = 0;  // controller time since the received target's stamp (ms)
+  double lag_max = 0, lag_e2e_max = 0, settle_err = 1e9, return_err = 1e9, q_margin = 1e9, qd_ratio = 0;
   TimeNs first_stopping = -1, first_stopped = -1, first_idle_after_reset = -1;
   std::map<std::string, double> phase_err;
   double width_closed = -1, width_open = -1;  // gripper width 1 s after each command
@@ -653,8 +666,20 @@ int run(int argc, char** argv) {
       ex.push_back(tg->p.x()); ey.push_back(tg->p.y()); ez.push_back(tg->p.z());
       ax.push_back(r.tool.x()); ay.push_back(r.tool.y()); az.push_back(r.tool.z());
       err.push_back(e * 1e3);
-      // Lag while moving at constant speed: after a 1 s transient of each move phase.
-      if ((th > 1.5 && th < 2.5) || (th > 4.5 && th < 5.5)) lag_max = std::max(lag_max, e);
+      // Lag while moving at constant speed: after a 1 s transient of each move phase; against
+      // the target received (the check) and against the newest target sent (end to end).
+      if ((th > 1.5 && th < 2.5) || (th > 4.5 && th < 5.5)) {
+        lag_e2e_max = std::max(lag_e2e_max, e);
+        const SentTarget* rx = received_at(r.s.last_sequence);
+        if (rx != nullptr) {
+          const double e_rx = (r.tool - rx->p).norm();
+          if (e_rx > lag_max) {
+            lag_max = e_rx;
+            lag_input_age = static_cast<double>(r.s.time - rx->ctrl) * 1e-6;
+          }
+          input_age_max = std::max(input_age_max, static_cast<double>(r.s.time - rx->ctrl) * 1e-6);
+        }
+      }
       phase_err[phase_at(th)] = std::max(phase_err[phase_at(th)], e);
       if (th > 6.9 && th < 7.0) settle_err = std::min(settle_err, e);
       if (th > 11.3 && th < 11.5) return_err = std::min(return_err, e);
@@ -730,8 +755,11 @@ int run(int argc, char** argv) {
       link_lost.empty() ? "" : "lost: " + link_lost);
   add("controller exit status", code, 0, "", code == 0, "0 = its own limit monitor saw no excess");
   add("status frames received", static_cast<double>(rows.size()), 1000, "", rows.size() >= 1000);
-  add("tracking lag while moving", lag_max * 1e3, lag_tol * 1e3, "mm", lag_max <= lag_tol,
-      "target moving at the set speed, after 1 s of each phase");
+  std::printf("lieact_hil: tracking lag end to end (arm against the newest target sent, the input's transit in it): %.2f mm;"
+              " against the target received %.2f mm (its input %.1f ms old in controller time; oldest while moving %.1f ms)\n",
+              lag_e2e_max * 1e3, lag_max * 1e3, lag_input_age, input_age_max);
+  add("tracking lag while moving (against the target received)", lag_max * 1e3, lag_tol * 1e3, "mm", lag_max <= lag_tol,
+      "target moving at the set speed, after 1 s of each phase; the input's transit is not in it");
   add("error after settling (t = 7 s)", settle_err * 1e3, 1.0, "mm", settle_err <= 1e-3);
   add("error after reset and return (t = 11.5 s)", return_err * 1e3, 1.0, "mm", return_err <= 1e-3);
   add("closest approach to a joint position limit", q_margin, 0.0, "rad", q_margin > 0.0, "measured q");

@@ -4,6 +4,7 @@
 # HIL command <runs> times in a row; prints one line per run and exits 0 only if all passed.
 #   run-loaded.sh <runs> <hil command> [args ...]
 # CI runs 2 runs (hil_*_loaded); the check is 10: run-loaded.sh 10 <same command>.
+# LIEACT_HIL_LOG_DIR=<dir> keeps each run's full output there (run-<i>.log).
 set -u
 runs=$1; shift
 if ! [[ "$runs" =~ ^[1-9][0-9]*$ ]]; then echo "run-loaded: <runs> must be a positive integer" >&2; exit 2; fi
@@ -28,8 +29,11 @@ for i in $(seq 1 "$runs"); do
     echo "run-loaded: run $i/$runs FAIL (exit $rc)"
     grep -E "FAIL|lieact_hil: (link|error)" "$log" | head -n 20
   fi
+  # The figures the docs quote (lag, transit, stops), pass or fail.
+  grep -E "lieact_hil: (tracking lag end to end|target feature transit)|tracking lag while moving|reaction|controller clock drift" "$log" | sed 's/^/  /'
+  if [ -n "${LIEACT_HIL_LOG_DIR:-}" ]; then mkdir -p "$LIEACT_HIL_LOG_DIR" && cp "$log" "$LIEACT_HIL_LOG_DIR/run-$i.log"; fi
   rm -f "$log"
 done
-echo "run-loaded: $passed of $runs runs passed beside two CPU hogs"
+echo "run-loaded: $passed of $runs runs passed beside two CPU hogs (load average $(cut -d' ' -f1-3 /proc/loadavg))"
 [ "$passed" -eq "$runs" ] && echo "lieact_hil: PASS under load" 
 [ "$passed" -eq "$runs" ]
