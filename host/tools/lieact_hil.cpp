@@ -51,6 +51,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -153,6 +154,14 @@ Options parse(int argc, char** argv) {
   if (!o.key_file.empty()) die("--key: this build has no wire v2 (mbedTLS not found)");
 #endif
   if (!(o.speed > 0.0 && o.speed <= 0.3)) die("--speed must be in (0, 0.3] m/s");
+  // A missing file is one line here, not a controller that never answers the handshake.
+  auto need_file = [](const std::string& opt, const std::string& f) {
+    if (!f.empty() && ::access(f.c_str(), R_OK) != 0) die(opt + " " + f + ": " + std::strerror(errno));
+  };
+  need_file("--image", o.image);
+  need_file("--qemu-run", o.qemu_run);
+  need_file("--controller", o.controller);
+  need_file("--key", o.key_file);
   return o;
 }
 
@@ -294,6 +303,10 @@ int run(int argc, char** argv) {
     if (secure.failure == 2) die(secure.error);
     if (secure.failure != 0) {
       std::cerr << secure.error;
+      if (child->exited()) {
+        std::cerr << child->output();
+        die("wire v2: the controller exited before the handshake (status " + std::to_string(child->wait(0)) + ")");
+      }
       die("wire v2: the controller did not accept the handshake");
     }
     std::printf("lieact_hil: wire v2 session, key id %u\n", static_cast<unsigned>(secure.key_id));
