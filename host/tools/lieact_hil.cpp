@@ -562,9 +562,14 @@ int run(int argc, char** argv) {
     // 10 cm away: with the model's own Cartesian limits (2 m/s^2, 20 m/s^3) the arm is still
     // accelerating when the burst goes in.
     const Eigen::Vector3d goal = p0 + Eigen::Vector3d(f % 2 == 0 ? 0.10 : -0.10, 0, 0);
-    for (int k = 0; k < 20; ++k) {  // 200 ms: accelerating toward the goal
+    // 200 ms of approach, then until a status shows the arm Moving (at most 2 s of controller
+    // time): beside a loaded host the flow control holds approach features back, or the reset
+    // before them is still in transit, and a fixed 200 ms once let the command flood find the
+    // arm Idle (1 of 1 loaded runs).
+    for (int k = 0; k < 200; ++k) {
       feature(goal, 0, "flood approach");
       pump_for(10 * kMs);
+      if (k >= 19 && !rows.empty() && rows.back().s.state == lieact::wire::WireState::Moving) break;
     }
     const std::uint64_t sent0 = link.bytes_sent();
     fl.start_ctrl = burst_now();
@@ -915,9 +920,11 @@ int run(int argc, char** argv) {
   md << "\n## Controller report\n\n```\n" << out << "```\n";
   std::printf("\nlieact_hil: %zu status frames, %zu target features (%zu not sent: link backed up)\n", rows.size(),
               sent.size(), skipped);
-  for (const auto& c : checks)
+  for (const auto& c : checks) {
     std::printf("  %-4s %-58s %10.4g  (limit %g %s)\n", c.pass ? "ok" : "FAIL", c.name.c_str(), c.value, c.limit,
                 c.unit.c_str());
+    if (!c.pass && !c.note.empty()) std::printf("       (%s)\n", c.note.c_str());
+  }
   if (!o.report_dir.empty()) {
     std::filesystem::create_directories(o.report_dir);
     md << "\n## Figures\n\n![tool origin: target and arm](hil_position.svg)\n\n![tracking error](hil_error.svg)\n\n"
