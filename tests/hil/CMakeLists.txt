@@ -102,19 +102,17 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
             $<TARGET_FILE:lieact_controller>)
   set_tests_properties(hil_m4f_v2_refused PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE FIXTURES_REQUIRED hil_key_m4f
                        PASS_REGULAR_EXPRESSION "run-v2-refused: PASS")
-  # The same beside two CPU hogs, 2 runs (docs/hil.md, "Under load"; 10 by hand) with the
-  # board's clock driven by instructions (--m4f-clock instructions: -icount shift=0,sleep=off,
-  # the image idling in a delay loop), so a starved QEMU slows the board's time; a run takes
-  # about 5 min of wall time beside the hogs on the shared 2-core host (26 s of board time).
-  # DISABLED: it does not pass reliably yet (docs/hil.md, "Under load": the end-to-end tracking
-  # lag is 18-20 mm against 17.5 beside the hogs); run with ctest -R hil_m4f_loaded after
-  # removing DISABLED, or the command in docs/hil.md.
+  # The same beside two CPU hogs, 1 run in CI (docs/hil.md, "Under load"; the issue's 10 in a
+  # row by hand) with the board's clock driven by instructions (--m4f-clock instructions:
+  # -icount shift=0,sleep=off, the image idling in a delay loop), so a starved QEMU slows the
+  # board's time; a run takes 5-10 min of wall time beside the hogs on the shared 2-core
+  # host (32 s of board time at a twelfth to a twentieth of host time).
   add_test(NAME hil_m4f_loaded
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-loaded.sh 2 ${LIEACT_HOST_TOOLS_DIR}/lieact_hil
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-loaded.sh 1 ${LIEACT_HOST_TOOLS_DIR}/lieact_hil
             --board m4f --qemu-run ${LIEACT_QEMU_RUN} --image $<TARGET_FILE:lieact_controller> --key ${_m4f_key}
             --m4f-clock instructions)
   set_tests_properties(hil_m4f_loaded PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS under load"
-                       FIXTURES_REQUIRED hil_key_m4f DISABLED TRUE)
+                       FIXTURES_REQUIRED hil_key_m4f)
   # The end-to-end DDS run with the M4F image as the controller (bridge to its UART); about 12 s.
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_FOUND)

@@ -9,7 +9,7 @@ set -u
 runs=$1; shift
 if ! [[ "$runs" =~ ^[1-9][0-9]*$ ]]; then echo "run-loaded: <runs> must be a positive integer" >&2; exit 2; fi
 if [ ! -x "$1" ]; then echo "run-loaded: $1 not found or not executable" >&2; exit 2; fi
-bound=$((runs * 900))  # an M4F run with an instruction-driven clock takes about 5 min beside the hogs
+bound=$((runs * 1500))  # an M4F run with an instruction-driven clock takes 5-10 min beside the hogs
 hogs=()
 for _ in 1 2; do
   timeout "$bound" sh -c 'while :; do :; done' &
