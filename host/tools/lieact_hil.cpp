@@ -299,7 +299,7 @@ int run(int argc, char** argv) {
 #ifdef LIEACT_HOST_V2
   lieact::host::SecureStart secure;
   if (v2) {
-    secure = lieact::host::start_secure_link(link, session, o.key_file, 5 * kS);
+    secure = lieact::host::start_secure_link(link, session, o.key_file, (o.clock_instructions ? 50 : 5) * kS);
     if (secure.failure == 2) die(secure.error);
     if (secure.failure != 0) {
       std::cerr << secure.error;
@@ -327,10 +327,15 @@ int run(int argc, char** argv) {
     rows.push_back(r);
   };
 
-  const int answered = session.sync_clock(8, 300 * kMs);
+  // The setup's bounds are host time. With the instruction-driven M4F clock a loaded host runs
+  // the board at a twentieth of host time or less (three loaded runs and two hogs: a clock-sync
+  // ping then went unanswered within 300 ms, 2 of 8 answered), so they are 10 times longer
+  // there: they only bound a board that never answers.
+  const TimeNs setup_scale = o.clock_instructions ? 10 : 1;
+  const int answered = session.sync_clock(8, setup_scale * 300 * kMs);
   if (answered < 4) die("clock sync: only " + std::to_string(answered) + " of 8 answered");
   // Wait until the task synced to the arm (state Idle).
-  const TimeNs wait_end = st::host_now() + 5 * kS;
+  const TimeNs wait_end = st::host_now() + setup_scale * 5 * kS;
   while (st::host_now() < wait_end &&
          !(!rows.empty() && rows.back().s.state == lieact::wire::WireState::Idle))
     if (!session.pump(10 * kMs)) die("link closed before the controller was idle");
