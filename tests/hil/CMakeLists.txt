@@ -108,7 +108,7 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
   # board's time; a run takes 5-10 min of wall time beside the hogs on the shared 2-core
   # host (32 s of board time at a twelfth to a twentieth of host time).
   # DISABLED: not yet reliable (docs/hil.md, "Under load": the lag against the target received
-  # reached 24 mm against 17.5 in 1 of 3 runs with the final tool, the input sparse beside the
+  # reached 18-24 mm against 17.5 in 2 of 10 loaded runs, 6 in a row passed; the input sparse beside the
   # hogs); ctest -R hil_m4f_loaded after removing DISABLED, or the command in docs/hil.md.
   add_test(NAME hil_m4f_loaded
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-loaded.sh 1 ${LIEACT_HOST_TOOLS_DIR}/lieact_hil
