@@ -22,6 +22,7 @@ using Node = lieact::app::ControllerNode;
 #include <lieact/board/apb_timer_clock.hpp>
 #include <lieact/board/cmsdk_uart.hpp>
 #include <lieact/board/mps2.hpp>
+#include <lieact/board/stack_paint.hpp>
 #include <lieact/board/systick_clock.hpp>
 
 #include <cstring>
@@ -47,6 +48,7 @@ lieact::app::WireV2Mps2 g_v2;
 }  // namespace
 
 int main() {
+  board::paint_stack();  // the high-water mark in the report; the guard checked every cycle
   char cmd[512];
   if (lieact_board_cmdline(cmd, sizeof cmd) < 0) cmd[0] = '\0';
   lieact::app::NodeOptions opt;
@@ -75,9 +77,15 @@ int main() {
   board::write("controller: ready\n");
   for (std::uint32_t i = 0; i < cycles; ++i) {
     node->cycle();
+    if (!board::stack_guard_intact()) {  // a stack about to run into .bss: stop loudly, not corrupt it
+      board::write("\n*** FAULT: stack overflow (the lowest 256 bytes of the stack were used)\n");
+      lieact_board_exit(lieact::board::kFatalExitCode);
+    }
     static_cast<void>(node->wait_next());
   }
   const int bad = node->report();
   g_v2.report();
+  lieact::app::report::kv("stack_high_water_bytes", board::stack_used_bytes());
+  lieact::app::report::kv("stack_size_bytes", board::stack_size_bytes());
   lieact_board_exit(bad == 0 ? 0 : 1);
 }

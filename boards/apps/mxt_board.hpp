@@ -8,6 +8,7 @@
 #include <cstring>
 #include <lieact/board/board.hpp>
 #include <lieact/board/lan9118.hpp>
+#include <lieact/board/stack_paint.hpp>
 #include <lieact/hal/lwip/lwip_stack.hpp>
 #include <lieact/hal/mxt/mxt_arm.hpp>
 #include <lieact/kinematics/models/rv6s.hpp>
@@ -92,25 +93,10 @@ hal::mxt::MxtArmConfig<S, N> arm_config(const hal::Endpoint& robot, TimeNs perio
   return c;
 }
 
-// Stack high-water mark: the unused stack below main's frame is painted at the start; the
-// lowest word no longer holding the paint at the end bounds the deepest use.
-extern "C" std::uint32_t __stack_limit[];
-extern "C" std::uint32_t __stack_top[];
-inline constexpr std::uint32_t kPaint = 0x57ACC0DEu;
-inline void paint_stack() noexcept {
-  std::uint32_t* sp = nullptr;
-  asm volatile("mov %0, sp" : "=r"(sp));
-  for (volatile std::uint32_t* w = __stack_limit; w < sp - 64; ++w) *w = kPaint;
-}
-inline std::uint32_t stack_used_bytes() noexcept {
-  const volatile std::uint32_t* w = __stack_limit;
-  while (w < __stack_top && *w == kPaint) ++w;
-  return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(__stack_top) - reinterpret_cast<std::uintptr_t>(w));
-}
-inline std::uint32_t stack_size_bytes() noexcept {
-  return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(__stack_top) -
-                                    reinterpret_cast<std::uintptr_t>(__stack_limit));
-}
+// Stack high-water mark (lieact/board/stack_paint.hpp): painted at the start, measured at the end.
+using board::paint_stack;
+using board::stack_size_bytes;
+using board::stack_used_bytes;
 
 using report::kv;  // "key: value" lines, as the controller nodes print them
 
