@@ -19,6 +19,8 @@
 //         --m4f-clock idle|instructions  (the emulated board's clock under controller pacing:
 //         idle, the default, -icount shift=3 with WFI; instructions, -icount shift=0,sleep=off
 //         with the image idling in a delay loop: docs/hil.md, "Under load")
+//         --period-us <p>  (--board m4f: the image's control period, period_us=; default 7110,
+//         the MXT period; the run is 32 s of controller time at any period)
 //   link: --key <file> (wire v2, docs/wire.md: the Linux controller gets the same --key, the
 //         host end is a SecureLink; the M4F image gets key=<file> and boot=<file>.boot, its
 //         persistent boot counter beside the key) or --insecure-v1 (the unauthenticated v1
@@ -82,6 +84,7 @@ struct Options {
   double speed = 0.05;
   bool pace_host = false;  ///< --pace host: the scenario in host real time
   bool clock_instructions = false;  ///< --m4f-clock instructions (docs/hil.md, "Under load")
+  std::uint64_t period_us = 7110;  ///< --period-us (--board m4f): the image's control period
   std::string key_file;    ///< --key: wire v2
   bool insecure = false;   ///< --insecure-v1
 };
@@ -141,6 +144,7 @@ Options parse(int argc, char** argv) {
       if (v != "idle" && v != "instructions") die("--m4f-clock is idle or instructions");
       o.clock_instructions = v == "instructions";
     }
+    else if (a == "--period-us") o.period_us = unsigned_arg(a, next());
     else if (a == "--key") o.key_file = next();
     else if (a == "--insecure-v1") o.insecure = true;
     else die("unknown argument " + a + " (see the file comment of host/tools/lieact_hil.cpp)");
@@ -153,6 +157,8 @@ Options parse(int argc, char** argv) {
   if (!o.key_file.empty()) die("--key: this build has no wire v2 (mbedTLS not found)");
 #endif
   if (!(o.speed > 0.0 && o.speed <= 0.3)) die("--speed must be in (0, 0.3] m/s");
+  if (o.period_us < 500 || o.period_us > 20000) die("--period-us must be in [500, 20000]");
+  if (o.board != "m4f" && o.period_us != 7110) die("--period-us is for --board m4f");
   return o;
 }
 
@@ -225,11 +231,12 @@ int run(int argc, char** argv) {
   // Scenario length: ~17 s of controller time after the sync (11.5 s tracking, stop, reset;
   // then three floods, each waiting for Stopped / Idle); the controller runs a little longer
   // (32 s of its own time: the M4F flow control waits for a clear link) and then exits.
-  const double period_s = 0.00711;
+  const double period_s = static_cast<double>(o.period_us) * 1e-6;
   const int cycles = static_cast<int>(32.0 / period_s);
   std::vector<std::string> args, env;
   if (o.board == "m4f") {
     args = {o.qemu_run, "mps2-an386", o.image, "cycles=" + std::to_string(cycles)};
+    if (o.period_us != 7110) args.push_back("period_us=" + std::to_string(o.period_us));
     // Wire v2: the image reads the key file and its boot counter (beside the key) over
     // semihosting at boot (docs/wire.md, "Wire v2 on the M4F image").
     if (o.insecure) args.push_back("insecure-v1");
@@ -338,7 +345,7 @@ int run(int argc, char** argv) {
   // The controller's progress as its status stream shows it: the newest status stamp plus the
   // host time since it arrived, at most two status intervals (so the clock stops with the
   // stream when the controller or its link falls behind, and the scenario waits for it).
-  const TimeNs status_gap = (o.board == "m4f" ? 2 : 1) * static_cast<TimeNs>(0.00711 * 1e9);
+  const TimeNs status_gap = (o.board == "m4f" ? 2 : 1) * static_cast<TimeNs>(period_s * 1e9);
   // The host time since that status counts at the rate controller time advanced against host
   // time over the last 40 status frames: the M4F's instruction-driven clock (-icount
   // sleep=off, below) runs at a fraction of host time on a loaded host, and a host-time
