@@ -127,21 +127,23 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
   endif()
 endif()
 
-# The Cortex-M3 image (fixed point, controller_node_fixed.hpp): the M4F scenario on mps2-an385
-# through qemu-run-an385.sh. DISABLED: it does not pass reliably yet (docs/fixed_point.md, "The
-# Cortex-M3 controller image"): the joint limits hold now (the fixed task's joint filter), but
-# on a loaded host late and long cycles (the filter's Q40 cost) still start LateCycle stops
-# that break the tracking, reset and flood checks in some runs (29 of 30 at best); run by hand
-# with ctest -R hil_m3 -C ... after removing DISABLED, or the command below.
+# The Cortex-M3 image (fixed point, controller_node_fixed.hpp, wire v1): the M4F scenario on
+# mps2-an385 through qemu-run-an385.sh, paced by controller time, at the MXT period (7.11 ms)
+# and at 1 kHz, with the board's clock driven by instructions (--m4f-clock instructions:
+# -icount shift=0,sleep=off, 1 ns per instruction, the image idling in a delay loop): a
+# starved QEMU slows the board's time instead of making its cycles late (docs/fixed_point.md,
+# "The M3 HIL on the instruction clock"). CI cost about 4 min each at load 12-16 on the shared
+# 2-core host (32 s of controller time at about 0.14 of host time).
 if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
   set(LIEACT_HOST_TOOLS_DIR "${PROJECT_SOURCE_DIR}/build/host/host" CACHE PATH
       "Directory of the host preset's tools (lieact_hil drives the board image)")
-  add_test(NAME hil_m3
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-hil.sh ${LIEACT_HOST_TOOLS_DIR}/lieact_hil
-            --board m4f --qemu-run ${CMAKE_CURRENT_SOURCE_DIR}/qemu-run-an385.sh --image $<TARGET_FILE:lieact_controller>
-            --insecure-v1 --report ${CMAKE_BINARY_DIR}/reports/hil-m3)
-  set_tests_properties(hil_m3 PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS"
-                       DISABLED TRUE)
+  set(_m3_hil ${CMAKE_CURRENT_SOURCE_DIR}/run-hil.sh ${LIEACT_HOST_TOOLS_DIR}/lieact_hil
+      --board m4f --qemu-run ${CMAKE_CURRENT_SOURCE_DIR}/qemu-run-an385.sh --image $<TARGET_FILE:lieact_controller>
+      --insecure-v1 --m4f-clock instructions)
+  add_test(NAME hil_m3 COMMAND ${_m3_hil} --report ${CMAKE_BINARY_DIR}/reports/hil-m3)
+  set_tests_properties(hil_m3 PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
+  add_test(NAME hil_m3_1khz COMMAND ${_m3_hil} --period-us 1000 --report ${CMAKE_BINARY_DIR}/reports/hil-m3-1khz)
+  set_tests_properties(hil_m3_1khz PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
 endif()
 
 # End to end without a camera over Cyclone DDS (docs/transport.md): recorded features ->
