@@ -132,13 +132,13 @@ endif()
 # and at 1 kHz, with the board's clock driven by instructions (--m4f-clock instructions:
 # -icount shift=0,sleep=off, 1 ns per instruction, the image idling in a delay loop): a
 # starved QEMU slows the board's time instead of making its cycles late (docs/fixed_point.md,
-# "The M3 HIL on the instruction clock"). CI cost: 32 s of controller time at 0.07-0.14 of host
-# time, about 4 min at load 12 and 5-10 min at load 19-28 on the shared 2-core host, each.
-# DISABLED: the cycles keep time in every run (0 overruns), but at load 19-28 the emulated
-# UART link (one byte per QEMU main-loop iteration) falls behind in controller time: 3 of 5
-# runs passed at the MXT period, 1 of 3 at 1 kHz, the two series side by side (the tracking
-# lag, the floods' stops with the arm not moving, a 4 ms stop reaction at 1 kHz against 3
-# periods); run with ctest -R hil_m3 after removing DISABLED.
+# "The M3 HIL on the instruction clock"; 0 overruns in every run). 32 s of controller time at
+# 0.25-0.33 of host time: CI cost of hil_m3 about 2 min (100-133 s at load 15-17; 5 of 5 in a
+# row passed), more when another HIL's QEMU runs beside it (5-8 min, 3 of 5 passed).
+# hil_m3_1khz (--period-us 1000, 32 000 cycles; worst cycle 0.26 ms of its 0.75 ms budget):
+# DISABLED, not 5 in a row yet (1 of 3 passed beside the 7.11 ms series: the tracking lag
+# 22-25 mm, a 4 ms stop reaction against 3 periods), and 4-10 min of CI time; ctest -R
+# hil_m3_1khz after removing DISABLED.
 if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
   set(LIEACT_HOST_TOOLS_DIR "${PROJECT_SOURCE_DIR}/build/host/host" CACHE PATH
       "Directory of the host preset's tools (lieact_hil drives the board image)")
@@ -146,8 +146,7 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
       --board m4f --qemu-run ${CMAKE_CURRENT_SOURCE_DIR}/qemu-run-an385.sh --image $<TARGET_FILE:lieact_controller>
       --insecure-v1 --m4f-clock instructions)
   add_test(NAME hil_m3 COMMAND ${_m3_hil} --report ${CMAKE_BINARY_DIR}/reports/hil-m3)
-  set_tests_properties(hil_m3 PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS"
-                       DISABLED TRUE)
+  set_tests_properties(hil_m3 PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
   add_test(NAME hil_m3_1khz COMMAND ${_m3_hil} --period-us 1000 --report ${CMAKE_BINARY_DIR}/reports/hil-m3-1khz)
   set_tests_properties(hil_m3_1khz PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS"
                        DISABLED TRUE)
