@@ -136,9 +136,9 @@ endif()
 # 0.25-0.33 of host time: CI cost of hil_m3 about 2 min (100-133 s at load 15-17; 5 of 5 in a
 # row passed), more when another HIL's QEMU runs beside it (5-8 min, 3 of 5 passed).
 # hil_m3_1khz (--period-us 1000, 32 000 cycles; worst cycle 0.26 ms of its 0.75 ms budget):
-# DISABLED, not 5 in a row yet (1 of 3 passed beside the 7.11 ms series: the tracking lag
-# 22-25 mm, a 4 ms stop reaction against 3 periods), and 4-10 min of CI time; ctest -R
-# hil_m3_1khz after removing DISABLED.
+# DISABLED, not 5 in a row yet: 2 of 2 alone (159-184 s), 1 of 3 beside the 7.11 ms series
+# (the tracking lag 22-25 mm, a 4 ms stop reaction against 3 periods); about 3 min of CI time
+# alone. ctest -R hil_m3_1khz after removing DISABLED.
 if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
   set(LIEACT_HOST_TOOLS_DIR "${PROJECT_SOURCE_DIR}/build/host/host" CACHE PATH
       "Directory of the host preset's tools (lieact_hil drives the board image)")
