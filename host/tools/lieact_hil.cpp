@@ -53,6 +53,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -159,6 +160,14 @@ Options parse(int argc, char** argv) {
   if (!(o.speed > 0.0 && o.speed <= 0.3)) die("--speed must be in (0, 0.3] m/s");
   if (o.period_us < 500 || o.period_us > 20000) die("--period-us must be in [500, 20000]");
   if (o.board != "m4f" && o.period_us != 7110) die("--period-us is for --board m4f");
+  // A missing file is one line here, not a controller that never answers the handshake.
+  auto need_file = [](const std::string& opt, const std::string& f) {
+    if (!f.empty() && ::access(f.c_str(), R_OK) != 0) die(opt + " " + f + ": " + std::strerror(errno));
+  };
+  need_file("--image", o.image);
+  need_file("--qemu-run", o.qemu_run);
+  need_file("--controller", o.controller);
+  need_file("--key", o.key_file);
   return o;
 }
 
@@ -297,10 +306,14 @@ int run(int argc, char** argv) {
 #ifdef LIEACT_HOST_V2
   lieact::host::SecureStart secure;
   if (v2) {
-    secure = lieact::host::start_secure_link(link, session, o.key_file, 5 * kS);
+    secure = lieact::host::start_secure_link(link, session, o.key_file, (o.clock_instructions ? 50 : 5) * kS);
     if (secure.failure == 2) die(secure.error);
     if (secure.failure != 0) {
       std::cerr << secure.error;
+      if (child->exited()) {
+        std::cerr << child->output();
+        die("wire v2: the controller exited before the handshake (status " + std::to_string(child->wait(0)) + ")");
+      }
       die("wire v2: the controller did not accept the handshake");
     }
     std::printf("lieact_hil: wire v2 session, key id %u\n", static_cast<unsigned>(secure.key_id));
@@ -321,10 +334,15 @@ int run(int argc, char** argv) {
     rows.push_back(r);
   };
 
-  const int answered = session.sync_clock(8, 300 * kMs);
+  // The setup's bounds are host time. With the instruction-driven M4F clock a loaded host runs
+  // the board at a twentieth of host time or less (three loaded runs and two hogs: a clock-sync
+  // ping then went unanswered within 300 ms, 2 of 8 answered), so they are 10 times longer
+  // there: they only bound a board that never answers.
+  const TimeNs setup_scale = o.clock_instructions ? 10 : 1;
+  const int answered = session.sync_clock(8, setup_scale * 300 * kMs);
   if (answered < 4) die("clock sync: only " + std::to_string(answered) + " of 8 answered");
   // Wait until the task synced to the arm (state Idle).
-  const TimeNs wait_end = st::host_now() + 5 * kS;
+  const TimeNs wait_end = st::host_now() + setup_scale * 5 * kS;
   while (st::host_now() < wait_end &&
          !(!rows.empty() && rows.back().s.state == lieact::wire::WireState::Idle))
     if (!session.pump(10 * kMs)) die("link closed before the controller was idle");
@@ -556,9 +574,14 @@ int run(int argc, char** argv) {
     // 10 cm away: with the model's own Cartesian limits (2 m/s^2, 20 m/s^3) the arm is still
     // accelerating when the burst goes in.
     const Eigen::Vector3d goal = p0 + Eigen::Vector3d(f % 2 == 0 ? 0.10 : -0.10, 0, 0);
-    for (int k = 0; k < 20; ++k) {  // 200 ms: accelerating toward the goal
+    // 200 ms of approach, then until a status shows the arm Moving (at most 2 s of controller
+    // time): beside a loaded host the flow control holds approach features back, or the reset
+    // before them is still in transit, and a fixed 200 ms once let the command flood find the
+    // arm Idle (1 of 1 loaded runs).
+    for (int k = 0; k < 200; ++k) {
       feature(goal, 0, "flood approach");
       pump_for(10 * kMs);
+      if (k >= 19 && !rows.empty() && rows.back().s.state == lieact::wire::WireState::Moving) break;
     }
     const std::uint64_t sent0 = link.bytes_sent();
     fl.start_ctrl = burst_now();
@@ -625,7 +648,20 @@ int run(int argc, char** argv) {
       if (s.ctrl <= ctrl) best = &s;
     return best;
   };
-  double lag_max = 0, settle_err = 1e9, return_err = 1e9, q_margin = 1e9, qd_ratio = 0;
+  // The target the controller had received at each status: the newest target feature whose
+  // frame the status's last_sequence shows read. The tracking-lag check compares the arm with
+  // it, so it measures the lag the controller adds on top of its input's delay; the input's
+  // transit (the link's, which a loaded host stretches) is measured on its own below.
+  auto received_at = [&](std::uint32_t last_seq) -> const SentTarget* {
+    const SentTarget* best = nullptr;
+    for (const auto& s : sent) {
+      if (static_cast<std::int32_t>(last_seq - s.seq) < 0) break;
+      best = &s;
+    }
+    return best;
+  };
+  double lag_input_age = 0, input_age_max = 0;  // controller time since the received target's stamp (ms)
+  double lag_max = 0, lag_e2e_max = 0, settle_err = 1e9, return_err = 1e9, q_margin = 1e9, qd_ratio = 0;
   TimeNs first_stopping = -1, first_stopped = -1, first_idle_after_reset = -1;
   std::map<std::string, double> phase_err;
   double width_closed = -1, width_open = -1;  // gripper width 1 s after each command
@@ -660,8 +696,20 @@ int run(int argc, char** argv) {
       ex.push_back(tg->p.x()); ey.push_back(tg->p.y()); ez.push_back(tg->p.z());
       ax.push_back(r.tool.x()); ay.push_back(r.tool.y()); az.push_back(r.tool.z());
       err.push_back(e * 1e3);
-      // Lag while moving at constant speed: after a 1 s transient of each move phase.
-      if ((th > 1.5 && th < 2.5) || (th > 4.5 && th < 5.5)) lag_max = std::max(lag_max, e);
+      // Lag while moving at constant speed: after a 1 s transient of each move phase; against
+      // the target received (the check) and against the newest target sent (end to end).
+      if ((th > 1.5 && th < 2.5) || (th > 4.5 && th < 5.5)) {
+        lag_e2e_max = std::max(lag_e2e_max, e);
+        const SentTarget* rx = received_at(r.s.last_sequence);
+        if (rx != nullptr) {
+          const double e_rx = (r.tool - rx->p).norm();
+          if (e_rx > lag_max) {
+            lag_max = e_rx;
+            lag_input_age = static_cast<double>(r.s.time - rx->ctrl) * 1e-6;
+          }
+          input_age_max = std::max(input_age_max, static_cast<double>(r.s.time - rx->ctrl) * 1e-6);
+        }
+      }
       phase_err[phase_at(th)] = std::max(phase_err[phase_at(th)], e);
       if (th > 6.9 && th < 7.0) settle_err = std::min(settle_err, e);
       if (th > 11.3 && th < 11.5) return_err = std::min(return_err, e);
@@ -737,8 +785,11 @@ int run(int argc, char** argv) {
       link_lost.empty() ? "" : "lost: " + link_lost);
   add("controller exit status", code, 0, "", code == 0, "0 = its own limit monitor saw no excess");
   add("status frames received", static_cast<double>(rows.size()), 1000, "", rows.size() >= 1000);
-  add("tracking lag while moving", lag_max * 1e3, lag_tol * 1e3, "mm", lag_max <= lag_tol,
-      "target moving at the set speed, after 1 s of each phase");
+  std::printf("lieact_hil: tracking lag end to end (arm against the newest target sent, the input's transit in it): %.2f mm;"
+              " against the target received %.2f mm (its input %.1f ms old in controller time; oldest while moving %.1f ms)\n",
+              lag_e2e_max * 1e3, lag_max * 1e3, lag_input_age, input_age_max);
+  add("tracking lag while moving (against the target received)", lag_max * 1e3, lag_tol * 1e3, "mm", lag_max <= lag_tol,
+      "target moving at the set speed, after 1 s of each phase; the input's transit is not in it");
   add("error after settling (t = 7 s)", settle_err * 1e3, 1.0, "mm", settle_err <= 1e-3);
   add("error after reset and return (t = 11.5 s)", return_err * 1e3, 1.0, "mm", return_err <= 1e-3);
   add("closest approach to a joint position limit", q_margin, 0.0, "rad", q_margin > 0.0, "measured q");
@@ -881,9 +932,11 @@ int run(int argc, char** argv) {
   md << "\n## Controller report\n\n```\n" << out << "```\n";
   std::printf("\nlieact_hil: %zu status frames, %zu target features (%zu not sent: link backed up)\n", rows.size(),
               sent.size(), skipped);
-  for (const auto& c : checks)
+  for (const auto& c : checks) {
     std::printf("  %-4s %-58s %10.4g  (limit %g %s)\n", c.pass ? "ok" : "FAIL", c.name.c_str(), c.value, c.limit,
                 c.unit.c_str());
+    if (!c.pass && !c.note.empty()) std::printf("       (%s)\n", c.note.c_str());
+  }
   if (!o.report_dir.empty()) {
     std::filesystem::create_directories(o.report_dir);
     md << "\n## Figures\n\n![tool origin: target and arm](hil_position.svg)\n\n![tracking error](hil_error.svg)\n\n"
