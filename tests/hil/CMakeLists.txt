@@ -139,7 +139,7 @@ endif()
 # hil_m3 DISABLED again: on an idle host (load 0.6-1) it failed 3 of 3 (the board's clock at
 # 0.54 of host time, the spinning vCPU starving QEMU's main loop that moves the UART bytes:
 # the noise and command floods' stops never reached the controller within its 32 s, or
-# 'future' features); it passes at load 11-17. ctest -R hil_m3 after removing DISABLED.
+# 'future' features); it passes at load 11-20 (7 of 7 alone). ctest -R hil_m3 after removing DISABLED.
 # hil_m3_1khz (--period-us 1000, 32 000 cycles; worst cycle 0.26 ms of its 0.75 ms budget):
 # DISABLED, not 5 in a row yet: 2 of 2 alone (159-184 s), 1 of 3 beside the 7.11 ms series
 # (the tracking lag 22-25 mm, a 4 ms stop reaction against 3 periods); about 3 min of CI time
