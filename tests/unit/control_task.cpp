@@ -583,9 +583,10 @@ LIEACT_TEST(control_joint_limit_ahead_stops_before_the_limit) {
     if (b.q_arm(0) > q0_max) q0_max = b.q_arm(0);
     if (b.out->status.state == wire::WireState::Stopped) break;
   }
-  // With the joint filter (the default) the reference joints stop before the margin; the
-  // joint itself brakes at its own acceleration / jerk limits, may pass the reference's rest
-  // position and comes back to it (measured: 7.5e-3 rad past it, peak 5.5e-3 rad inside the
+  // With the joint filter (the default) the reference joints stop before the margin and the
+  // look-ahead counts the filtered joint's own braking distance (docs/control.md); the joint
+  // brakes at its own acceleration / jerk limits, may pass the reference's rest position a
+  // little and comes back to it (measured: 4.3e-3 rad past it, peak 0.078 rad inside the
   // limit). The hard limit always holds; the rest position keeps half the margin; the
   // overshoot of the peak over the rest position stays below the margin.
   const double q_rest = b.q_arm(0);
