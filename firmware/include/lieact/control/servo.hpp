@@ -381,12 +381,7 @@ class CartesianServo {
   static JointArray<motion::LawConstants<P>, N> filter_constants(const JointArray<motion::AxisLimits<P>, N>& l,
                                                                   P dt) noexcept {
     JointArray<motion::LawConstants<P>, N> k{};
-    if constexpr (kCycleUnits) {
-      for (std::size_t i = 0; i < l.size(); ++i) k[i] = motion::law_constants_reciprocal(l[i], dt);
-    } else {
-      (void)l;
-      (void)dt;
-    }
+    for (std::size_t i = 0; i < l.size(); ++i) k[i] = motion::law_constants_reciprocal(l[i], dt);
     return k;
   }
   P filter_joint(int i, P goal, P u) noexcept;
@@ -426,15 +421,11 @@ class CartesianServo {
       const motion::AxisLimits<P>& lim = flim_[k];
       const P hi = to_p(cfg_.model.limits.upper(i) - cfg_.joint_margin);
       const P lo = to_p(cfg_.model.limits.lower(i) + cfg_.joint_margin);
-      const motion::LawConstants<P>* kc = nullptr;
-      P a_plan;
+      const motion::LawConstants<P>* kc = kCycleUnits ? &fk_[k] : nullptr;
+      const P a_plan = fk_[k].a_plan;
       if constexpr (kCycleUnits) {
-        kc = &fk_[k];
-        a_plan = kc->a_plan;
         const P far = stop_reach_bound(y, a_plan, *kc);
         if (y.p + far <= hi && y.p - far >= lo) continue;
-      } else {
-        a_plan = motion::stop_plan_acceleration(lim, period_p_);
       }
       const P rest = y.p + motion::stop_displacement(y.v, y.a, a_plan, lim.j, kc);
       if ((dq(i) > S(0) && rest > hi) || (dq(i) < S(0) && rest < lo)) return true;
@@ -566,7 +557,8 @@ class CartesianServo {
   Twist<S> last_twist_ = Twist<S>::Zero();
   JointArray<motion::AxisState<P>, N> fx_{};  ///< joint filter state (p = jc_.q, rounded to S)
   JointArray<motion::AxisLimits<P>, N> flim_ = filter_limits(cfg_, period_p_);
-  /// The law's constants per joint (fixed point: with the reciprocals; unused for float).
+  /// The law's constants per joint (a_plan for every scalar; fixed point: with the reciprocals,
+  /// which the law then uses).
   JointArray<motion::LawConstants<P>, N> fk_ = filter_constants(flim_, period_p_);
   JointState<S, N> jc_{};                     ///< commanded joints with the joint filter
   /// A joint-limit-ahead stop runs (until restart()): the filter keeps each joint's rest
@@ -657,7 +649,7 @@ P CartesianServo<S, N, P>::filter_joint(int i, P goal, P u) noexcept {
     lo = motion::max_of(lo, wl);
     hi = motion::min_of(hi, wh);
   }
-  const P a_plan = motion::stop_plan_acceleration(lim, dt);
+  const P a_plan = fk_[k].a_plan;
   auto rest = [&](P jj) { return motion::rest_after(x, jj, a_plan, lim.j, dt, kc); };
   if constexpr (kCycleUnits) {
     // Far from both limits (stop_reach_bound from the next state y): no bisection.
