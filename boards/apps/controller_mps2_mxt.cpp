@@ -61,9 +61,9 @@ struct Controller {
              const lieact::app::NodeOptions& o, const lieact::hal::Endpoint& robot) noexcept
       : made(Task::create(lieact::app::controller_config(o))),
         arm(sock, clock, mb::arm_config<Scalar, kJoints>(robot, o.period_ns)),
-        loop(clock, arm, gripper, made.task),
-        link(port, clock, made.task, o.link_bytes_per_cycle) {}
-  lieact::control::Created<Task> made;
+        loop(clock, arm, gripper, made.value),
+        link(port, clock, made.value, o.link_bytes_per_cycle) {}
+  lieact::Result<Task, lieact::control::ConfigError> made;
   MxtArm arm;
   NoGripper gripper;
   lieact::hal::ControlLoop<Scalar, kJoints, 8, Scalar, Stats> loop;
@@ -99,7 +99,7 @@ alignas(Controller) unsigned char g_storage[sizeof(Controller)];
 }
 
 [[gnu::noinline]] void report(const Controller& c) noexcept {
-  const Task& t = c.made.task;
+  const Task& t = c.made.value;
   board::write("controller: state ");
   board::write(lieact::control::to_string(t.state()));
   board::write(" (");
@@ -193,7 +193,7 @@ struct Booted {
   c.loop.stop();
   for (int k = 0; k < 5; ++k) g_stack.poll();  // the end command goes out
   report(c);
-  lieact_board_exit(c.made.task.state() == lieact::control::State::Fault ? 1 : 0);
+  lieact_board_exit(c.made.value.state() == lieact::control::State::Fault ? 1 : 0);
 }
 
 }  // namespace
@@ -203,6 +203,6 @@ int main() {
   const Booted b = boot();
   Controller* const c = make_controller(b.opt, b.robot, *b.port);
   // A new v2 session restarts the task's sequence check (the host's counter starts again).
-  g_v2.on_new_session([](void* t) { static_cast<Task*>(t)->restart_sequence(); }, &c->made.task);
+  g_v2.on_new_session([](void* t) { static_cast<Task*>(t)->restart_sequence(); }, &c->made.value);
   run(*c, b.cycles);
 }

@@ -188,9 +188,9 @@ class ControllerNode {
         arm_(arm_config(o)),
         gripper_(),
         external_(robot),
-        loop_(clock, robot != nullptr ? *robot : static_cast<hal::RobotArm<Scalar, kJoints>&>(arm_), gripper_, made_.task),
-        link_(port, clock, made_.task, o.link_bytes_per_cycle),
-        monitor_(made_.task.config().model.limits, o.period_ns) {}
+        loop_(clock, robot != nullptr ? *robot : static_cast<hal::RobotArm<Scalar, kJoints>&>(arm_), gripper_, made_.value),
+        link_(port, clock, made_.value, o.link_bytes_per_cycle),
+        monitor_(made_.value.config().model.limits, o.period_ns) {}
 
   ControllerNode(const ControllerNode&) = delete;
   ControllerNode& operator=(const ControllerNode&) = delete;
@@ -229,7 +229,7 @@ class ControllerNode {
   void stop() noexcept { loop_.stop(); }
 
   void self_feed() noexcept {
-    Task& t = made_.task;
+    Task& t = made_.value;
     if (!t.synced()) return;
     if (!have_center_) {
       center_ = t.target();
@@ -247,13 +247,13 @@ class ControllerNode {
     static_cast<void>(t.push_feature(m));
   }
 
-  const Task& task() const noexcept { return made_.task; }
+  const Task& task() const noexcept { return made_.value; }
   /// The task's producer side, for an input that pushes into the inbox itself from its own
   /// thread (the Linux controller's DDS input, controller_dds.cpp); the link must then carry
   /// nothing that the wire link would push (the inbox has one producer).
-  Task& inbox_producer() noexcept { return made_.task; }
+  Task& inbox_producer() noexcept { return made_.value; }
   /// A new authenticated peer on the link (wire v2 session): its sequence numbers restart.
-  void restart_sequence() noexcept { made_.task.restart_sequence(); }
+  void restart_sequence() noexcept { made_.value.restart_sequence(); }
   const hal::ControlLoop<Scalar, kJoints>& loop() const noexcept { return loop_; }
   const hal::WireLinkCounters& link() const noexcept { return link_.counters(); }
   const LimitMonitor& monitor() const noexcept { return monitor_; }
@@ -263,7 +263,7 @@ class ControllerNode {
   /// run a failure (limit exceeded, arm clamped, configuration refused).
   int report() const noexcept {
     int bad = 0;
-    const Task& t = made_.task;
+    const Task& t = made_.value;
     say("controller: board ");
     say(lieact_board_name());
     say(", robot ");
@@ -333,7 +333,7 @@ class ControllerNode {
 
   hal::Clock& clock_;
   NodeOptions opt_;
-  control::Created<Task> made_;
+  Result<Task, control::ConfigError> made_;
   hal::SimArm<Scalar, kJoints> arm_;
   hal::SimGripper gripper_;
   hal::RobotArm<Scalar, kJoints>* external_ = nullptr;

@@ -115,9 +115,9 @@ class FixedControllerNode {
         opt_(o),
         made_(FixedTask::create(fixed_controller_config(o))),
         arm_(fixed_arm_config(o)),
-        loop_(clock, arm_, gripper_, made_.task),
-        link_(port, clock, made_.task, o.link_bytes_per_cycle),
-        monitor_(made_.task.config(), o.period_ns) {}
+        loop_(clock, arm_, gripper_, made_.value),
+        link_(port, clock, made_.value, o.link_bytes_per_cycle),
+        monitor_(made_.value.config(), o.period_ns) {}
 
   FixedControllerNode(const FixedControllerNode&) = delete;
   FixedControllerNode& operator=(const FixedControllerNode&) = delete;
@@ -147,7 +147,7 @@ class FixedControllerNode {
   /// The self-fed target: a 3 cm circle, 4 s per revolution (fixed sin / cos of the Q28 phase).
   void self_feed() noexcept {
     using T = ScalarTraits<LieFixed>;
-    FixedTask& t = made_.task;
+    FixedTask& t = made_.value;
     if (!t.synced()) return;
     if (!have_center_) {
       center_ = t.target();
@@ -165,13 +165,13 @@ class FixedControllerNode {
     static_cast<void>(t.push_feature(m));
   }
 
-  const FixedTask& task() const noexcept { return made_.task; }
-  void restart_sequence() noexcept { made_.task.restart_sequence(); }
+  const FixedTask& task() const noexcept { return made_.value; }
+  void restart_sequence() noexcept { made_.value.restart_sequence(); }
 
   /// The end-of-run report (the keys of ControllerNode::report). Returns the number of findings.
   int report() const noexcept {
     int bad = 0;
-    const FixedTask& t = made_.task;
+    const FixedTask& t = made_.value;
     say("controller: board ");
     say(lieact_board_name());
     say(", robot ");
@@ -233,7 +233,7 @@ class FixedControllerNode {
   }
   hal::Clock& clock_;
   NodeOptions opt_;
-  control::Created<FixedTask> made_;
+  Result<FixedTask, control::ConfigError> made_;
   hal::SimArm<LieFixed, kJoints> arm_;
   hal::SimGripper gripper_;
   hal::ControlLoop<LieFixed, kJoints, 16, PlanFixed> loop_;

@@ -68,6 +68,6 @@ template SO3<S> to_so3<S>(const SO2<S>&) noexcept;
 template SE3<S> to_se3<S>(const SE2<S>&) noexcept;
 template DualQuaternion<S> to_dual_quaternion<S>(const SE3<S>&) noexcept;
 template SE3<S> to_se3<S>(const DualQuaternion<S>&) noexcept;
-template Checked<SO3<S>> from_axis_angle_checked<S>(const Vec3<S>&, S, S) noexcept;
+template Result<SO3<S>, LieError> from_axis_angle_checked<S>(const Vec3<S>&, S, S) noexcept;
 
 }  // namespace lieact

@@ -100,7 +100,7 @@ void parse_model(const json& m, RobotDescription& d) {
       const std::vector<double> row = numbers(mm[r], 4, "model.poe.M[" + std::to_string(r) + "]");
       for (std::size_t c = 0; c < 4; ++c) home(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = row[c];
     }
-    const Checked<SE3<double>> h = SE3<double>::from_matrix_checked(home, 1e-9);
+    const Result<SE3<double>, LieError> h = SE3<double>::from_matrix_checked(home, 1e-9);
     if (!h) throw Bad("model.poe.M: not a rigid transform");
     d.poe_home = h.value;
     d.last_T_flange = dh_home.inverse() * h.value;

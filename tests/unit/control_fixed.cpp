@@ -508,24 +508,24 @@ LIEACT_TEST(control_fixed_config_validation_same_reasons) {
   const ControlConfig<double, 6> c = double_config();
   const FixedControlConfig<6> fb = fixed_config<6>(models::ur5_table, 4000000);
   LIEACT_CHECK(validate(fb) == ConfigError::None);
-  const FixedConfigResult<6> conv = to_fixed_config(c);
+  const Result<FixedControlConfig<6>, ConfigError> conv = to_fixed_config(c);
   LIEACT_CHECK(conv.ok());
   // The joint filter: the default of the float / double task, off on fixed point (not compiled
   // for it, docs/control.md "The task with the filter").
   LIEACT_CHECK((default_config<double, 6>(models::ur5<double>(), 4000000).joint_filter));
   LIEACT_CHECK((default_config<float, 6>(models::ur5<float>(), 4000000).joint_filter));
   LIEACT_CHECK(!fb.joint_filter);
-  LIEACT_CHECK(!conv.config.joint_filter);
+  LIEACT_CHECK(!conv.value.joint_filter);
   // The host conversion and the integer builder agree to the last bit on what both convert
   // from the same doubles (the chain is rebuilt from axes by Chain::cast: within a few LSB).
   for (int i = 0; i < 6; ++i) {
-    LIEACT_CHECK(conv.config.rates.jerk(i).raw() == fb.rates.jerk(i).raw());
-    LIEACT_CHECK(conv.config.model.limits.upper(i).raw() == fb.model.limits.upper(i).raw());
+    LIEACT_CHECK(conv.value.rates.jerk(i).raw() == fb.rates.jerk(i).raw());
+    LIEACT_CHECK(conv.value.model.limits.upper(i).raw() == fb.model.limits.upper(i).raw());
   }
-  LIEACT_CHECK(conv.config.motion.j_lin.raw() == fb.motion.j_lin.raw());
+  LIEACT_CHECK(conv.value.motion.j_lin.raw() == fb.motion.j_lin.raw());
   const JointVector<double, 6> q0 = c.model.ready;
   const JointVector<Q, 6> q0q = q0.cast<Q>();
-  const SE3<Q> ta = conv.config.model.chain.forward_tool(q0q);
+  const SE3<Q> ta = conv.value.model.chain.forward_tool(q0q);
   const SE3<Q> tb = fb.model.chain.forward_tool(q0q);
   LIEACT_CHECK_LE((ta.translation() - tb.translation()).template cast<double>().norm(), 64.0 * kLsb);
 
@@ -565,7 +565,7 @@ LIEACT_TEST(control_fixed_config_validation_same_reasons) {
     ControlConfig<double, 6> b = c;
     k.mutate(b);
     const ConfigError ed = validate(b);
-    const FixedConfigResult<6> r = to_fixed_config(b);
+    const Result<FixedControlConfig<6>, ConfigError> r = to_fixed_config(b);
     // Inside the fixed envelope the double task refuses with the same reason; beyond it
     // (20 m, 1e9 m/s^3, 9 rad, 100 m, 7 rad) double may accept: the conversion refuses.
     if (ed != ConfigError::None) LIEACT_CHECK(ed == k.want);

@@ -108,9 +108,9 @@ ServoConfig<S, N, P> fuzz_config(const RobotModel<double, N>& m, TimeNs period, 
   } else {
     ControlConfig<double, N> c = default_config(m, period);
     c.motion = d.motion;
-    const FixedConfigResult<N> r = to_fixed_config(c);
+    const Result<FixedControlConfig<N>, ConfigError> r = to_fixed_config(c);
     LIEACT_CHECK(r.ok());
-    const FixedControlConfig<N>& f = r.config;
+    const FixedControlConfig<N>& f = r.value;
     return ServoConfig<S, N, P>{f.model, f.motion, f.inverse, period, f.joint_margin, f.override_recovery_per_s,
                                 false, false, f.rates, true};
   }
@@ -242,7 +242,7 @@ LIEACT_TEST(servo_fuzz_joint_limits_fixed_rv6s) { fuzz_model_fixed(models::rv6s<
 /// The RV-6SL is outside the fixed envelope (joint 6 at 11.5 rad/s, Q28 ends at 8): the
 /// conversion refuses it, so the fixed task never runs it.
 LIEACT_TEST(servo_fuzz_joint_limits_fixed_rv6sl_refused) {
-  const FixedConfigResult<6> r = to_fixed_config(default_config(models::rv6sl<double>(), 4000000));
+  const Result<FixedControlConfig<6>, ConfigError> r = to_fixed_config(default_config(models::rv6sl<double>(), 4000000));
   LIEACT_CHECK(r.error == ConfigError::BadJointLimits);
 }
 LIEACT_TEST(servo_fuzz_joint_limits_fixed_panda) { fuzz_model_fixed(models::panda<double>(), 9114); }
@@ -274,9 +274,9 @@ ServoConfig<S, N, P> near_limit_config(const RobotModelTable<N>& t, int joint, i
     for (S* x : {&u.v_lin, &u.a_lin, &u.j_lin, &u.v_ang, &u.a_ang, &u.j_ang}) *x *= S(2);
     return s;
   } else {
-    const FixedConfigResult<N> r = to_fixed_config(c);
+    const Result<FixedControlConfig<N>, ConfigError> r = to_fixed_config(c);
     LIEACT_CHECK(r.ok());
-    const FixedControlConfig<N>& f = r.config;
+    const FixedControlConfig<N>& f = r.value;
     return ServoConfig<S, N, P>{f.model, f.motion, f.inverse, period, f.joint_margin, f.override_recovery_per_s,
                                 false, false, f.rates, true};
   }

@@ -626,12 +626,12 @@ using Task = lieact::control::ControlTask<float, 6>;
 /// cycles stands for the network and the controller.
 struct TaskRig {
   Rig r;
-  lieact::control::Created<Task> made;
+  lieact::Result<Task, lieact::control::ConfigError> made;
   SimGripper gripper;
   ControlLoop<float, 6> loop;
   explicit TaskRig(Arm::Config c = Rig::config())
       : r(c), made(Task::create(lieact::control::default_config(lieact::models::rv6s<float>(), kPeriod))),
-        loop(r.clock, r.arm, gripper, made.task) {
+        loop(r.clock, r.arm, gripper, made.value) {
     LIEACT_CHECK(made.ok());
     LIEACT_CHECK(loop.start() == HalStatus::Ok);
   }
@@ -643,7 +643,7 @@ struct TaskRig {
   int until(lieact::control::State s, int n) {
     for (int k = 1; k <= n; ++k) {
       cycle();
-      if (made.task.state() == s) return k;
+      if (made.value.state() == s) return k;
     }
     return -1;
   }
@@ -657,12 +657,12 @@ LIEACT_TEST(mxt_task_syncs_and_faults_with_the_reason) {
     // kFaultLinkLost, and the task faults with LostFeedback within 6 cycles of the burst.
     TaskRig t;
     LIEACT_CHECK(t.until(State::Idle, 5) > 0);
-    LIEACT_CHECK(t.made.task.synced());
+    LIEACT_CHECK(t.made.value.synced());
     for (int k = 0; k < 20; ++k) t.cycle();
     t.r.peer.faults.burst_drop = 4;
     const int n = t.until(State::Fault, 20);
     LIEACT_CHECK(n > 0 && n <= 6);
-    LIEACT_CHECK(t.made.task.reason() == Reason::LostFeedback);
+    LIEACT_CHECK(t.made.value.reason() == Reason::LostFeedback);
     LIEACT_CHECK(t.r.arm.fault_code() == kFaultLinkLost);
   }
   {
@@ -691,7 +691,7 @@ LIEACT_TEST(mxt_task_syncs_and_faults_with_the_reason) {
     m.joint_count = 6;
     m.joint_velocity[0] = 0.2f;
     m.jog_duration = 500'000'000;
-    LIEACT_CHECK(t.made.task.push_command(m, 1));
+    LIEACT_CHECK(t.made.value.push_command(m, 1));
     const int moving = t.until(State::Following, 5);
     LIEACT_CHECK(moving > 0);
     // The first step is refused; its reply and the next carry the error word (read one cycle
@@ -699,7 +699,7 @@ LIEACT_TEST(mxt_task_syncs_and_faults_with_the_reason) {
     const int n = t.until(State::Fault, 50);
     lieact::test::print_u64("  cycles from the first jog step to the fault", static_cast<std::uint64_t>(n));
     LIEACT_CHECK(n > 0 && n <= 3);
-    LIEACT_CHECK(t.made.task.reason() == Reason::DriveFault);
+    LIEACT_CHECK(t.made.value.reason() == Reason::DriveFault);
     LIEACT_CHECK(t.r.arm.fault_code() == (kFaultControllerError | static_cast<std::uint32_t>(ControllerError::StepTooLarge)));
   }
 }

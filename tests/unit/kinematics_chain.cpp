@@ -178,10 +178,10 @@ LIEACT_TEST(chain_checked_construction_reports_reasons) {
   // Non-finite joints: the checked FK names them and returns the identity, never NaN.
   const C c = C::from_axes_points(w, p, home);
   Eigen::Matrix<double, 2, 1> q(0.1, __builtin_nan(""));
-  const KinChecked<SE3<double>> r = c.forward_checked(q);
+  const Result<SE3<double>, KinError> r = c.forward_checked(q);
   LIEACT_CHECK(r.error == KinError::NonFinite);
   LIEACT_CHECK_LE(max_abs(r.value.matrix() - Mat4<double>::Identity()), 0.0);
   std::array<DhRow<double>, 2> rows{DhRow<double>{0.1, 0.0, 0.2, 0.0}, DhRow<double>{0.0, __builtin_nan(""), 0.0, 0.0}};
-  const KinChecked<Chain<double, 2>> dh = chain_from_dh_checked<double, 2>(rows, DhConvention::Standard, SE3<double>(), 1e-9);
+  const Result<Chain<double, 2>, KinError> dh = chain_from_dh_checked<double, 2>(rows, DhConvention::Standard, SE3<double>(), 1e-9);
   LIEACT_CHECK(dh.error == KinError::NonFinite);
 }

@@ -58,7 +58,7 @@ void check_fk_jacobians(const RobotModelTable<N>& table, std::uint64_t salt) {
     const JointVector<Q, N> qq = to_q<N>(random_q(md, rng));
     const JointVector<double, N> q = exact<N>(qq);
     const SE3<double> td = md.chain.forward(q);
-    const KinChecked<SE3<Q>> tq = mq.chain.forward_checked(qq);
+    const Result<SE3<Q>, KinError> tq = mq.chain.forward_checked(qq);
     if (!tq.ok()) checked_ok = false;
     rot.add(max_abs(tq.value.rotation_matrix().cast<double>() - td.rotation_matrix()));
     trans.add(max_abs(tq.value.translation().cast<double>() - td.translation()));
@@ -596,7 +596,7 @@ LIEACT_TEST(kinfix_out_of_range_is_reported) {
   SE3<Q> home = m.chain.home();
   home = SE3<Q>::from_rotation_translation_unchecked(home.rotation_matrix(), Vec3<Q>(home.translation() + Vec3<Q>(Q(6.5), Q(0), Q(0))));
   const Chain<Q, 6> far = Chain<Q, 6>::from_axes_points(w, p, home);
-  const KinChecked<SE3<Q>> f = far.forward_checked(m.ready);
+  const Result<SE3<Q>, KinError> f = far.forward_checked(m.ready);
   LIEACT_CHECK(f.error == KinError::OutOfRange);
   LIEACT_CHECK(m.chain.forward_checked(m.ready).ok());
   // Its Jacobian: A would leave the range, the solver refuses instead of returning garbage.

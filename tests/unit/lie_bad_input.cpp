@@ -31,7 +31,7 @@ void check_non_finite() {
       Twist<S> x = Twist<S>::Constant(S(0.1));
       x(i) = bad;
       LIEACT_CHECK(max_abs(SE3<S>::exp(x).matrix() - Mat4<S>::Identity()) == 0.0);
-      const Checked<SE3<S>> c = SE3<S>::exp_checked(x);
+      const Result<SE3<S>, LieError> c = SE3<S>::exp_checked(x);
       LIEACT_CHECK(!c);
       LIEACT_CHECK(c.error == LieError::NonFinite);
       LIEACT_CHECK(max_abs(c.value.matrix() - Mat4<S>::Identity()) == 0.0);
@@ -48,7 +48,7 @@ void check_non_finite() {
       for (int c = 0; c < 4; ++c) {
         Mat4<S> m = Mat4<S>::Identity();
         m(r, c) = bad;
-        const Checked<SE3<S>> ch = SE3<S>::from_matrix_checked(m, S(1e-3));
+        const Result<SE3<S>, LieError> ch = SE3<S>::from_matrix_checked(m, S(1e-3));
         LIEACT_CHECK(ch.error == LieError::NonFinite);
         LIEACT_CHECK(finite(ch.value.matrix()));
         const SE3<S> p = SE3<S>::from_matrix(m);
@@ -75,7 +75,7 @@ void check_matrices(double tol) {
     Vec3<S> w(S(rng.uniform(-2, 2)), S(rng.uniform(-2, 2)), S(rng.uniform(-2, 2)));
     const SO3<S> r = SO3<S>::exp(w);
     // A valid rotation passes the check and is reproduced.
-    const Checked<SO3<S>> ok = SO3<S>::from_matrix_checked(r.matrix(), ctol);
+    const Result<SO3<S>, LieError> ok = SO3<S>::from_matrix_checked(r.matrix(), ctol);
     LIEACT_CHECK(ok.ok());
     LIEACT_CHECK_LE(max_abs(ok.value.matrix() - r.matrix()), tol);
     // Polar decomposition: R (I + e E) with E symmetric projects back to R; so does 3 R.
@@ -86,7 +86,7 @@ void check_matrices(double tol) {
     LIEACT_CHECK_LE(max_abs(SO3<S>::from_matrix(m).matrix() - r.matrix()), 20.0 * tol);
     LIEACT_CHECK_LE(max_abs(SO3<S>::from_matrix(Mat3<S>(S(3) * r.matrix())).matrix() - r.matrix()),
                     20.0 * tol);
-    const Checked<SO3<S>> bad = SO3<S>::from_matrix_checked(m, ctol);
+    const Result<SO3<S>, LieError> bad = SO3<S>::from_matrix_checked(m, ctol);
     LIEACT_CHECK(bad.error == LieError::NotOrthonormal);
     LIEACT_CHECK_LE(max_abs(bad.value.matrix() - Mat3<S>::Identity()), 0.0);
     // A reflection (det -1) is refused by the checked form; from_matrix still returns a
@@ -138,7 +138,7 @@ void check_quaternion_and_pi(double tol) {
                LieError::Zero);
   LIEACT_CHECK(Quaternion<S>::from_coeffs_checked(S(2), S(0), S(0), S(0), S(1e-3)).error ==
                LieError::NotUnit);
-  const Checked<Quaternion<S>> q = Quaternion<S>::from_coeffs_checked(S(0.5), S(0.5), S(0.5),
+  const Result<Quaternion<S>, LieError> q = Quaternion<S>::from_coeffs_checked(S(0.5), S(0.5), S(0.5),
                                                                       S(0.5), S(1e-3));
   LIEACT_CHECK(q.ok());
   LIEACT_CHECK(max_abs(Quaternion<S>::from_coeffs_normalized(S(0), S(0), S(0), S(0)).coeffs() -

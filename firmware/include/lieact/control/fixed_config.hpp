@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/result.hpp>
 
 #include <bit>
 #include <cstdint>
@@ -88,21 +89,13 @@ FixedControlConfig<N> fixed_config(const RobotModelTable<N>& t, TimeNs period_ns
   return c;
 }
 
-/// Result of to_fixed_config: the converted configuration and why it is refused (None: ok).
-template <int N>
-struct [[nodiscard]] FixedConfigResult {
-  FixedControlConfig<N> config;
-  ConfigError error;
-  bool ok() const noexcept { return error == ConfigError::None; }
-};
-
 /// Host-side conversion of a double configuration (runs double arithmetic: not for the FPU-less
 /// board). The error is validate(c) when c is refused; otherwise the field group of the first
 /// value outside its fixed-point range (Q28 +-8 for lengths, angles, bounds and the inverse;
 /// Q40 +-8.4e6 for the Cartesian limits and joint rates); otherwise validate() of the result
 /// (e.g. a bound that rounds to 0).
 template <int N>
-FixedConfigResult<N> to_fixed_config(const ControlConfig<double, N>& d) noexcept {
+Result<FixedControlConfig<N>, ConfigError> to_fixed_config(const ControlConfig<double, N>& d) noexcept {
   using Q = LieFixed;
   using P = PlanFixed;
   ConfigError err = validate(d);

@@ -316,10 +316,10 @@ class CartesianServo {
       for (int i = 0; i < N; ++i) r.two_a[static_cast<std::size_t>(i)] = P(1) / (P(2) * c.acceleration_limit(i));
       const P tl = c.motion.v_lin * r.a_lin + r.ramp_lin;
       const P ta = c.motion.v_ang * r.a_ang + r.ramp_ang;
-      r.stop_bound = (tl > ta ? tl : ta) * motion::lit<P>(1.125);
-      const P k = motion::lit<P>(1.5);  // + the ramp a / j and a^2 / (2 j A)
+      r.stop_bound = (tl > ta ? tl : ta) * ::lieact::detail::lit<P>(1.125);
+      const P k = ::lieact::detail::lit<P>(1.5);  // + the ramp a / j and a^2 / (2 j A)
       const P tl2 = tl + k * r.ramp_lin, ta2 = ta + k * r.ramp_ang;
-      r.stop_bound_ramped = (tl2 > ta2 ? tl2 : ta2) * motion::lit<P>(1.125);
+      r.stop_bound_ramped = (tl2 > ta2 ? tl2 : ta2) * ::lieact::detail::lit<P>(1.125);
       r.ramp_max = r.ramp_lin > r.ramp_ang ? r.ramp_lin : r.ramp_ang;
     } else {
       (void)c;
@@ -350,8 +350,8 @@ class CartesianServo {
   /// plus the rounding (1, 2, 4 LSB).
   static JointArray<motion::AxisLimits<P>, N> filter_limits(const Config& c, P dt) noexcept {
     JointArray<motion::AxisLimits<P>, N> l{};
-    const P keep = motion::lit<P>(1.0 - 1e-6);
-    const P half = motion::lit<P>(0.5);
+    const P keep = ::lieact::detail::lit<P>(1.0 - 1e-6);
+    const P half = ::lieact::detail::lit<P>(0.5);
     for (int i = 0; i < N; ++i) {
       P ulp;
       if constexpr (kCycleUnits) {
@@ -442,7 +442,7 @@ class CartesianServo {
       const motion::AxisState<P>& x = fx_[static_cast<std::size_t>(i)];
       P tol;
       if constexpr (kCycleUnits) tol = P(256) * to_p(ScalarTraits<S>::epsilon());
-      else tol = motion::lit<P>(1e-9) + P(64) * T::epsilon() * (P(1) + T::abs(x.p));
+      else tol = ::lieact::detail::lit<P>(1e-9) + P(64) * T::epsilon() * (P(1) + T::abs(x.p));
       if (T::abs(x.p - to_p(js_.q(i))) > tol || T::abs(x.v) * period_p_ > tol) return false;
     }
     return true;
@@ -479,7 +479,7 @@ class CartesianServo {
     JointLimits<S, N> l = c.model.limits;
     if constexpr (!kCycleUnits) {  // (P != S: unused, cycle_limits)
       // Off = a bound no increment of one period can reach.
-      const S huge = motion::lit<S>(1e30);
+      const S huge = ::lieact::detail::lit<S>(1e30);
       if (!c.limit_joint_acceleration) l.acceleration.setConstant(huge);
       if (!c.limit_joint_acceleration || !c.limit_joint_jerk) l.jerk.setConstant(huge);
     }
@@ -512,7 +512,7 @@ class CartesianServo {
   };
   StopTimes stop_times() const noexcept {
     const MotionLimits<P>& l = cfg_.motion;
-    const P h = motion::lit<P>(0.5);
+    const P h = ::lieact::detail::lit<P>(0.5);
     // Only an acceleration along the velocity lengthens the stop (braking already, the stop
     // takes at most v / A + A / J).
     const P vl = norm3p(gen_.origin_velocity()), va = norm3p(gen_.angular_velocity());
@@ -672,7 +672,7 @@ P CartesianServo<S, N, P>::filter_joint(int i, P goal, P u) noexcept {
     if ((upper && f_ok < P(0)) || (!upper && f_ok > P(0))) {
       P bad_end = j;
       for (int it = 0; it < 24; ++it) {
-        const P m = motion::lit<P>(0.5) * (ok_end + bad_end);
+        const P m = ::lieact::detail::lit<P>(0.5) * (ok_end + bad_end);
         const P f = rest(m) - bound;
         if ((upper && f <= P(0)) || (!upper && f >= P(0))) ok_end = m;
         else bad_end = m;
@@ -791,7 +791,7 @@ ServoResult CartesianServo<S, N, P>::step(bool guard, Output& out) noexcept {
       const P qn = to_p(js_.q(i) + r.dq(i));
       const P hi = to_p(cfg_.model.limits.upper(i) - cfg_.joint_margin);
       const P lo = to_p(cfg_.model.limits.lower(i) + cfg_.joint_margin);
-      const P half = motion::lit<P>(0.5);
+      const P half = ::lieact::detail::lit<P>(0.5);
       if constexpr (kCycleUnits) {  // far from both limits even at the bound: not ahead
         const P b_max = (TP::abs(v) + half * TP::abs(a_j) * inv_.ramp_max) * inv_.stop_bound_ramped;
         const P far = b_joint > b_max ? b_joint : b_max;
@@ -832,7 +832,7 @@ ServoResult CartesianServo<S, N, P>::step(bool guard, Output& out) noexcept {
   const Pose prev = cmd_pose_;
   cmd_pose_ = s < S(1) ? Pose(Pose::exp(Twist<S>(s * x.twist)) * now_pose) : smp.pose;
 
-  const S rescale_tol = motion::lit<S>(1.0) - S(64) * T::epsilon();
+  const S rescale_tol = ::lieact::detail::lit<S>(1.0) - S(64) * T::epsilon();
   if (s < rescale_tol) {
     const P inv_t = kCycleUnits ? inv_.period : P(1) / period_p_;  // in P: 1 / dt is beyond the Q28 range
     const Vec3<P> v_new = Vec3<S>(cmd_pose_.translation() - prev.translation()).template cast<P>() * inv_t;
@@ -856,9 +856,9 @@ ServoResult CartesianServo<S, N, P>::step(bool guard, Output& out) noexcept {
     if (!gen_.stopping()) {
       const P ratio_lin = norm3p(v_new) / cfg_.motion.v_lin;
       const P ratio_ang = norm3p(w_new) / cfg_.motion.v_ang;
-      P k = (ratio_lin > ratio_ang ? ratio_lin : ratio_ang) * motion::lit<P>(0.95);
+      P k = (ratio_lin > ratio_ang ? ratio_lin : ratio_ang) * ::lieact::detail::lit<P>(0.95);
       if (k > override_) k = override_;
-      if (k < motion::lit<P>(0.02)) k = motion::lit<P>(0.02);
+      if (k < ::lieact::detail::lit<P>(0.02)) k = ::lieact::detail::lit<P>(0.02);
       override_ = k;
       gen_.set_speed_override(override_);
     }

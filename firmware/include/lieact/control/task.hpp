@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/result.hpp>
 
 #include <atomic>
 #include <cstddef>
@@ -45,14 +46,6 @@
 
 namespace lieact::control {
 
-/// Result of ControlTask::create: the task (inert on error) and the reason.
-template <class Task>
-struct [[nodiscard]] Created {
-  Task task;
-  ConfigError error;
-  bool ok() const noexcept { return error == ConfigError::None; }
-};
-
 /// S: poses, joint values and the inbox / status scalar; P: the planning scalar of the motion
 /// generators (P = S for float and double; ControlTask<LieFixed, 6, 16, PlanFixed> plans in
 /// WideFixed<40>: SI rates, stop times and the singularity / joint-limit extrapolations are
@@ -85,7 +78,7 @@ class ControlTask {
 
   /// Checked construction (the value is returned in place; the task is neither copied nor
   /// moved). On error the task is inert, see the constructor.
-  static Created<ControlTask> create(const Config& cfg) noexcept;
+  static Result<ControlTask, ConfigError> create(const Config& cfg) noexcept;
 
   // ---- producer side (one context) ----
 
@@ -333,8 +326,8 @@ class ControlTask {
 // ------------------------------------------------------------------------------------------
 
 template <typename S, int N, std::size_t C, typename P>
-Created<ControlTask<S, N, C, P>> ControlTask<S, N, C, P>::create(const Config& cfg) noexcept {
-  return Created<ControlTask>{ControlTask(cfg), validate(cfg)};
+Result<ControlTask<S, N, C, P>, ConfigError> ControlTask<S, N, C, P>::create(const Config& cfg) noexcept {
+  return Result<ControlTask, ConfigError>{ControlTask(cfg), validate(cfg)};
 }
 
 template <typename S, int N, std::size_t C, typename P>
@@ -592,7 +585,7 @@ bool ControlTask<S, N, C, P>::accepts_targets() noexcept {
 
 template <typename S, int N, std::size_t C, typename P>
 bool ControlTask<S, N, C, P>::check_pose_target(const Pose& t) noexcept {
-  const KinError e = cfg_.model.check_target(t, motion::lit<S>(1e-4));
+  const KinError e = cfg_.model.check_target(t, ::lieact::detail::lit<S>(1e-4));
   switch (e) {
     case KinError::None: return true;
     case KinError::NonFinite: reject(Reject::NonFinite); return false;
@@ -780,7 +773,7 @@ void ControlTask<S, N, C, P>::step_jog() noexcept {
   const JointSample<P, N> smp = jog_.step();
   const S s = servo_.apply_joint_increment(Vec(smp.q.template cast<S>() - ref().q));
   out_.limit_scale = s;
-  if (s < motion::lit<S>(1.0) - S(64) * ScalarTraits<S>::epsilon()) {
+  if (s < ::lieact::detail::lit<S>(1.0) - S(64) * ScalarTraits<S>::epsilon()) {
     ++counters_.rescaled_cycles;
     PVec qd, qdd;
     for (int i = 0; i < N; ++i) {

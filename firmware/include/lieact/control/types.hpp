@@ -9,7 +9,7 @@
 #include <lieact/activation/time.hpp>
 #include <lieact/kinematics/inverse.hpp>
 #include <lieact/kinematics/models.hpp>
-#include <lieact/lie/detail/literal.hpp>
+#include <lieact/scalar/literal.hpp>
 #include <lieact/motion/generator.hpp>
 #include <lieact/wire/codec.hpp>
 

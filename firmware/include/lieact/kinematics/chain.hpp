@@ -125,7 +125,7 @@ class Chain {
   /// ZeroAxis if |w_i| <= tol, NotUnitAxis if ||w_i| - 1| > tol, NonFinite, NotRigid if
   /// max |R^T R - I| > tol or det R <= 0 for home, BadArgument if tol is not in [0, 0.5).
   /// On error the value is an empty chain (all axes z through the origin, home identity).
-  static KinChecked<Chain> from_axes_points_checked(const Axes& w, const Axes& q,
+  static Result<Chain, KinError> from_axes_points_checked(const Axes& w, const Axes& q,
                                                     const SE3<S>& home, S tol) noexcept;
 
   /// base_T_flange(q) (eq. 2.57). Non-finite q propagate (forward_checked reports them).
@@ -139,7 +139,7 @@ class Chain {
   /// NonFinite (value: identity) if any q_i is NaN or infinite. Bounded scalars (Fixed):
   /// OutOfRange (value: identity) if a joint frame origin or the flange position reaches
   /// kTranslationEnvelope (the base frame too far from the robot: a translation would saturate).
-  KinChecked<SE3<S>> forward_checked(const JointVec& q) const noexcept {
+  Result<SE3<S>, KinError> forward_checked(const JointVec& q) const noexcept {
     if (!detail::all_finite(q)) return {SE3<S>(), KinError::NonFinite};
     if constexpr (ScalarTraits<S>::bounded) {
       std::array<SE3<S>, detail::ix(N)> frames;
@@ -237,7 +237,7 @@ Chain<S, N> Chain<S, N>::from_axes_points(const Axes& w, const Axes& q, const SE
 }
 
 template <typename S, int N>
-KinChecked<Chain<S, N>> Chain<S, N>::from_axes_points_checked(const Axes& w, const Axes& q,
+Result<Chain<S, N>, KinError> Chain<S, N>::from_axes_points_checked(const Axes& w, const Axes& q,
                                                               const SE3<S>& home, S tol) noexcept {
   using T = ScalarTraits<S>;
   if (!(tol >= S(0) && tol < S(0.5))) return {Chain(), KinError::BadArgument};

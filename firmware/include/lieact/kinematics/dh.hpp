@@ -95,7 +95,7 @@ Chain<S, N> chain_from_dh(const std::array<DhRow<S>, detail::ix(N)>& rows, DhCon
 /// NonFinite if a table entry or last_T_flange is NaN / infinite; NotRigid if last_T_flange's
 /// rotation is off by more than tol.
 template <typename S, int N>
-KinChecked<Chain<S, N>> chain_from_dh_checked(const std::array<DhRow<S>, detail::ix(N)>& rows, DhConvention conv,
+Result<Chain<S, N>, KinError> chain_from_dh_checked(const std::array<DhRow<S>, detail::ix(N)>& rows, DhConvention conv,
                                               const SE3<S>& last_T_flange, S tol) noexcept {
   for (const DhRow<S>& r : rows) {
     const Vec4<S> v(r.a, r.alpha, r.d, r.theta_offset);
@@ -107,7 +107,7 @@ KinChecked<Chain<S, N>> chain_from_dh_checked(const std::array<DhRow<S>, detail:
     w[detail::ix(i)] = c.screw(i).template head<3>();
     p[detail::ix(i)] = cross(Vec3<S>(c.screw(i).template head<3>()), Vec3<S>(c.screw(i).template tail<3>()));
   }
-  const KinChecked<Chain<S, N>> checked = Chain<S, N>::from_axes_points_checked(w, p, c.home(), tol);
+  const Result<Chain<S, N>, KinError> checked = Chain<S, N>::from_axes_points_checked(w, p, c.home(), tol);
   if (!checked) return checked;
   return {c, KinError::None};
 }

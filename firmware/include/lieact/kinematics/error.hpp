@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/result.hpp>
 
 #include <lieact/lie/types.hpp>
 
@@ -40,17 +41,6 @@ constexpr const char* to_string(KinError e) noexcept {
   }
   return "?";
 }
-
-/// A value together with the reason it may be unusable. On error `value` holds a defined
-/// fallback (documented per function), never NaN.
-template <class T>
-struct [[nodiscard]] KinChecked {
-  T value;
-  KinError error;
-
-  constexpr bool ok() const noexcept { return error == KinError::None; }
-  constexpr explicit operator bool() const noexcept { return ok(); }
-};
 
 template <typename S, int N> using JointVector = Eigen::Matrix<S, N, 1>;
 /// 6 x N Jacobian with rows in lieact's (w, v) order.

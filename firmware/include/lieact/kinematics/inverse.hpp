@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/scalar/literal.hpp>
 
 #include <lieact/kinematics/error.hpp>
 #include <lieact/kinematics/models.hpp>
@@ -40,15 +41,6 @@
 /// projection (I - J^+ J) z for lambda = 0 and its damped counterpart otherwise.
 
 namespace lieact {
-
-namespace detail {
-/// A literal as S, evaluated at compile time (a fixed-point constant never becomes run-time
-/// double arithmetic on the board).
-template <typename S>
-consteval S kconst(double x) noexcept {
-  return S(x);
-}
-}  // namespace detail
 
 /// A twist increment in the base (spatial) frame: base_T_next = exp(twist) base_T_now.
 template <typename S>
@@ -104,10 +96,10 @@ enum SingularityKind : std::uint8_t {
 /// Margins below which a measure is reported (so the report comes before the arm gets there).
 template <typename S>
 struct SingularityMargins {
-  S sigma = detail::kconst<S>(0.02);     ///< smallest singular value of the scaled, weighted Jacobian
-  S wrist = detail::kconst<S>(0.10);     ///< |det[w_a w_b w_c]| (unitless; = |sin q5| for the shipped 6R arms)
-  S elbow = detail::kconst<S>(0.10);     ///< |sin| of the elbow angle (unitless)
-  S shoulder = detail::kconst<S>(0.05);  ///< distance of the wrist point from the plane of axes 1, 2 (m)
+  S sigma = detail::lit<S>(0.02);     ///< smallest singular value of the scaled, weighted Jacobian
+  S wrist = detail::lit<S>(0.10);     ///< |det[w_a w_b w_c]| (unitless; = |sin q5| for the shipped 6R arms)
+  S elbow = detail::lit<S>(0.10);     ///< |sin| of the elbow angle (unitless)
+  S shoulder = detail::lit<S>(0.05);  ///< distance of the wrist point from the plane of axes 1, 2 (m)
 };
 
 template <typename S>
@@ -127,8 +119,8 @@ template <typename S, int N>
 struct InverseConfig {
   InverseMethod method = InverseMethod::DampedLeastSquares;
   S length_scale = S(1);     ///< L in metres (> 0)
-  S sigma_0 = detail::kconst<S>(0.04);       ///< damping starts below this sigma_min (> 0)
-  S lambda_max = detail::kconst<S>(0.04);    ///< damping at sigma_min = 0 (>= 0)
+  S sigma_0 = detail::lit<S>(0.04);       ///< damping starts below this sigma_min (> 0)
+  S lambda_max = detail::lit<S>(0.04);    ///< damping at sigma_min = 0 (>= 0)
   JointVector<S, N> weights = JointVector<S, N>::Ones();  ///< W diagonal (> 0)
   int sigma_iterations = 3;  ///< inverse iterations for sigma_min (1..8)
   SingularityMargins<S> margins{};
@@ -407,7 +399,7 @@ Vec3<S> closest_point(const Vec3<S>& pa, const Vec3<S>& wa, const Vec3<S>& pb, c
   const S denom = S(1) - c * c;
   // Bounded scalars: the quotient below must stay in range (|d| < 8 m): lines closer than
   // ~7 deg to parallel count as parallel (the shipped wrists have perpendicular axes).
-  const S min_denom = ScalarTraits<S>::bounded ? kconst<S>(1.0 / 64) : ScalarTraits<S>::sqrt_epsilon();
+  const S min_denom = ScalarTraits<S>::bounded ? lit<S>(1.0 / 64) : ScalarTraits<S>::sqrt_epsilon();
   if (!(denom > min_denom)) return pa;
   return pa + ((wa.dot(d) - c * wb.dot(d)) / denom) * wa;
 }
@@ -509,8 +501,8 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     out.error = bad;
     return out;
   }
-  constexpr S c = kconst<S>(0.5);
-  constexpr S a_limit = kconst<S>(6.0);
+  constexpr S c = lit<S>(0.5);
+  constexpr S a_limit = lit<S>(6.0);
   for (int i = 0; i < N; ++i)
     if (cfg.weights(i) < c) {
       out.error = KinError::BadArgument;
@@ -551,7 +543,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     // lambda_i instead of lambda_i / lambda_min: the Q28 rounding of the iterates, ~LSB / s,
     // does not reach it).
     Twist<S> y;
-    y << S(1), kconst<S>(0.9), kconst<S>(0.8), kconst<S>(0.7), kconst<S>(0.6), kconst<S>(0.5);
+    y << S(1), lit<S>(0.9), lit<S>(0.8), lit<S>(0.7), lit<S>(0.6), lit<S>(0.5);
     y /= T::sqrt(fused_dot<S>(y, y));
     S scale = scale_pow2(f.min_pivot(), -kSigmaScaleShift);
     bool iteration_ok = true;
@@ -572,7 +564,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
       lambda_est = scale / yz;
       // Normalised by reciprocals where they fit (m >= 1/4: 1 / m <= 4; 1 / |y| <= 1 since
       // |y|_inf = 1): 2 divisions instead of 12, entries within ~1 LSB of z / m / |z / m|.
-      if (m >= kconst<S>(0.25)) y = z * (S(1) / m);
+      if (m >= lit<S>(0.25)) y = z * (S(1) / m);
       else y = z / m;
       y *= S(1) / T::sqrt(fused_dot<S>(y, y));
       const S next = scale / m;
@@ -598,7 +590,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
   if (cfg.method == InverseMethod::Transpose) {
     // dq = alpha g; alpha' = <e', je'> / |je'|^2 is ~1 / (an eigenvalue of A'), up to 1 / mu:
     // it is formed as (num / (den 2^m)) 2^m so that the quotient stays below 4.
-    const int k = pow2_exponent<S, 6>(e, kconst<S>(0.125), 28);
+    const int k = pow2_exponent<S, 6>(e, lit<S>(0.125), 28);
     const Twist<S> en = scale_pow2(e, k);
     const JointVector<S, N> g = w_inv.cwiseProduct(Jacobian<S, N>(js).transpose() * en);
     Twist<S> je = js * g;
@@ -606,7 +598,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
       out.error = KinError::Singular;
       return out;
     }
-    const int p = pow2_exponent<S, 6>(je, kconst<S>(0.5), 28);  // |je 2^p| in (1/4, 1/2]
+    const int p = pow2_exponent<S, 6>(je, lit<S>(0.5), 28);  // |je 2^p| in (1/4, 1/2]
     je = scale_pow2(je, p);
     const S den = je.squaredNorm();
     const S num = en.dot(je);  // alpha = 2^p num / den
@@ -668,7 +660,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
       int up = 0;
       S yy = ym;
       S bb = max_abs_of<S, 6>(scale_pow2(b, k - pre));
-      while (up < 24 && yy < kconst<S>(0.25) && bb < kconst<S>(0.125)) {
+      while (up < 24 && yy < lit<S>(0.25) && bb < lit<S>(0.125)) {
         yy += yy;
         bb += bb;
         ++up;
@@ -679,10 +671,10 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
       }
     }
     for (int i = 0; i < 6; ++i)
-      if (!(T::abs(y(i)) < kconst<S>(7.5))) return false;
+      if (!(T::abs(y(i)) < lit<S>(7.5))) return false;
     for (int i = 0; i < N; ++i) x(i) = w_inv(i) * fused_dot<S>(js.col(i), y);
     for (int i = 0; i < N; ++i)
-      if (!(T::abs(x(i)) < kconst<S>(7.5))) return false;
+      if (!(T::abs(x(i)) < lit<S>(7.5))) return false;
     x = scale_pow2(x, -k);
     return true;
   };
@@ -750,8 +742,8 @@ InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, const SpatialIncrem
     for (int k = 0; k < 6; ++k) det *= f.d(k);
     rep.manipulability = T::sqrt(det);
     Twist<S> y;
-    y << S(1), detail::kconst<S>(0.9), detail::kconst<S>(0.8), detail::kconst<S>(0.7),
-        detail::kconst<S>(0.6), detail::kconst<S>(0.5);
+    y << S(1), detail::lit<S>(0.9), detail::lit<S>(0.8), detail::lit<S>(0.7),
+        detail::lit<S>(0.6), detail::lit<S>(0.5);
     for (int it = 0; it < cfg.sigma_iterations; ++it) {
       y = f.solve(y);
       y /= T::sqrt(y.squaredNorm());
@@ -818,7 +810,7 @@ JointVector<S, N> joint_limit_avoidance(const JointVector<S, N>& q, const JointL
   for (int i = 0; i < N; ++i) {
     if constexpr (ScalarTraits<S>::bounded) {
       // range = 4 pi does not fit Q28: with h = range / 2, z_i = -(k dt / 2) ((q - mid) / h) / h.
-      constexpr S half = detail::kconst<S>(0.5);
+      constexpr S half = detail::lit<S>(0.5);
       const S mid = half * lim.lower(i) + half * lim.upper(i);
       const S h = half * lim.upper(i) - half * lim.lower(i);
       z(i) = -(half * gain_dt) * ((q(i) - mid) / h) / h;

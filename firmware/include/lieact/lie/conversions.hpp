@@ -105,7 +105,7 @@ SO3<S> from_axis_angle_unchecked(const Vec3<S>& axis, S angle) noexcept {
 
 /// Zero for a zero axis, NonFinite, NotUnit if ||axis| - 1| > tol. The axis is normalised.
 template <typename S>
-Checked<SO3<S>> from_axis_angle_checked(const Vec3<S>& axis, S angle, S tol) noexcept {
+Result<SO3<S>, LieError> from_axis_angle_checked(const Vec3<S>& axis, S angle, S tol) noexcept {
   using T = ScalarTraits<S>;
   if (!detail::all_finite(axis) || !T::isfinite(angle)) return {SO3<S>(), LieError::NonFinite};
   if constexpr (T::bounded) {
@@ -129,7 +129,7 @@ extern template SO3<LieFixed> to_so3<LieFixed>(const SO2<LieFixed>&) noexcept;
 extern template SE3<LieFixed> to_se3<LieFixed>(const SE2<LieFixed>&) noexcept;
 extern template DualQuaternion<LieFixed> to_dual_quaternion<LieFixed>(const SE3<LieFixed>&) noexcept;
 extern template SE3<LieFixed> to_se3<LieFixed>(const DualQuaternion<LieFixed>&) noexcept;
-extern template Checked<SO3<LieFixed>> from_axis_angle_checked<LieFixed>(const Vec3<LieFixed>&, LieFixed,
+extern template Result<SO3<LieFixed>, LieError> from_axis_angle_checked<LieFixed>(const Vec3<LieFixed>&, LieFixed,
                                                                          LieFixed) noexcept;
 #endif
 

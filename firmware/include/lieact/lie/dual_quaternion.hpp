@@ -1,6 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
-#include <lieact/lie/detail/literal.hpp>
+#include <lieact/scalar/literal.hpp>
 #include <lieact/lie/quaternion.hpp>
 #include <lieact/lie/result.hpp>
 #include <lieact/lie/se3.hpp>
@@ -59,7 +59,7 @@ class DualQuaternion {
                           dual);
   }
   /// NonFinite, Zero (real part 0), NotUnit (||real| - 1| > tol or |real . dual| > tol).
-  static Checked<DualQuaternion> from_coeffs_checked(const Vec4<S>& real, const Vec4<S>& dual,
+  static Result<DualQuaternion, LieError> from_coeffs_checked(const Vec4<S>& real, const Vec4<S>& dual,
                                                      S tol) noexcept;
 
   /// exp of a twist (w, v): the dual quaternion of SE3::exp(x).
@@ -151,7 +151,7 @@ DualQuaternion<S> sclerp(const DualQuaternion<S>& a, const DualQuaternion<S>& b,
 }
 
 template <typename S>
-Checked<DualQuaternion<S>> DualQuaternion<S>::from_coeffs_checked(const Vec4<S>& real,
+Result<DualQuaternion<S>, LieError> DualQuaternion<S>::from_coeffs_checked(const Vec4<S>& real,
                                                                   const Vec4<S>& dual,
                                                                   S tol) noexcept {
   using T = ScalarTraits<S>;

@@ -1,6 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
-#include <lieact/lie/detail/literal.hpp>
+#include <lieact/scalar/literal.hpp>
 #include <lieact/lie/detail/coefficients.hpp>
 #include <lieact/lie/types.hpp>
 

@@ -30,7 +30,7 @@ class Quaternion {
   /// Divides by the norm; zero or non-finite input gives the identity.
   static Quaternion from_coeffs_normalized(S w, S x, S y, S z) noexcept;
   /// Reports NonFinite, Zero, or NotUnit when ||q| - 1| > tol; the value is normalised.
-  static Checked<Quaternion> from_coeffs_checked(S w, S x, S y, S z, S tol) noexcept;
+  static Result<Quaternion, LieError> from_coeffs_checked(S w, S x, S y, S z, S tol) noexcept;
 
   /// exp of a rotation vector (angle |r| about r/|r|): (cos(|r|/2), sin(|r|/2) r/|r|).
   /// Non-finite input gives the identity.
@@ -107,7 +107,7 @@ Quaternion<S> Quaternion<S>::from_coeffs_normalized(S w, S x, S y, S z) noexcept
 }
 
 template <typename S>
-Checked<Quaternion<S>> Quaternion<S>::from_coeffs_checked(S w, S x, S y, S z, S tol) noexcept {
+Result<Quaternion<S>, LieError> Quaternion<S>::from_coeffs_checked(S w, S x, S y, S z, S tol) noexcept {
   using T = ScalarTraits<S>;
   if (!(T::isfinite(w) && T::isfinite(x) && T::isfinite(y) && T::isfinite(z)))
     return {Quaternion(), LieError::NonFinite};

@@ -1,7 +1,9 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/result.hpp>
 
-/// Checked construction results for the Lie-group types (no exceptions in the core).
+/// Why a checked construction or call of the Lie-group types refused its input (the result
+/// type is lieact::Result, lieact/result.hpp).
 
 namespace lieact {
 
@@ -14,17 +16,6 @@ enum class LieError : std::uint8_t {
   NotUnit,         ///< a quaternion / complex number is not of unit norm within tolerance
   Zero,            ///< a direction or norm is zero where a unit value is required
   BadArgument,     ///< a scalar argument outside its documented range (tolerance, scale)
-};
-
-/// A value together with the reason it may be unusable. On error `value` holds a defined
-/// fallback (the identity for group elements), never NaN.
-template <class T>
-struct [[nodiscard]] Checked {
-  T value;
-  LieError error;
-
-  constexpr bool ok() const noexcept { return error == LieError::None; }
-  constexpr explicit operator bool() const noexcept { return ok(); }
 };
 
 }  // namespace lieact

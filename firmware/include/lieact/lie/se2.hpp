@@ -1,6 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
-#include <lieact/lie/detail/literal.hpp>
+#include <lieact/scalar/literal.hpp>
 #include <lieact/lie/detail/coefficients.hpp>
 #include <lieact/lie/result.hpp>
 #include <lieact/lie/so2.hpp>
@@ -40,7 +40,7 @@ class SE2 {
   static SE2 identity() noexcept { return SE2(); }
   /// Non-finite input gives the identity.
   static SE2 exp(const Twist2<S>& x) noexcept;
-  static Checked<SE2> exp_checked(const Twist2<S>& x) noexcept {
+  static Result<SE2, LieError> exp_checked(const Twist2<S>& x) noexcept {
     if (!detail::all_finite(x)) return {SE2(), LieError::NonFinite};
     return {exp(x), LieError::None};
   }
@@ -51,11 +51,11 @@ class SE2 {
     return SE2(SO2<S>::from_matrix(m.template topLeftCorner<2, 2>()),
                Vec2<S>(m(0, 2), m(1, 2)));
   }
-  static Checked<SE2> from_matrix_checked(const Mat3<S>& m, S tol) noexcept {
+  static Result<SE2, LieError> from_matrix_checked(const Mat3<S>& m, S tol) noexcept {
     using T = ScalarTraits<S>;
     if (!detail::all_finite(m)) return {SE2(), LieError::NonFinite};
     if (!(tol >= S(0))) return {SE2(), LieError::BadArgument};
-    const Checked<SO2<S>> r = SO2<S>::from_matrix_checked(m.template topLeftCorner<2, 2>(), tol);
+    const Result<SO2<S>, LieError> r = SO2<S>::from_matrix_checked(m.template topLeftCorner<2, 2>(), tol);
     if (!r) return {SE2(), r.error};
     if (T::abs(m(2, 0)) > tol || T::abs(m(2, 1)) > tol || T::abs(m(2, 2) - S(1)) > tol)
       return {SE2(), LieError::NotRigid};

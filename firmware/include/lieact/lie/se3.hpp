@@ -29,7 +29,7 @@ class SE3 {
   /// V = I + (1 - cos t)/t^2 W + (t - sin t)/t^3 W^2 in cancellation-free form.
   /// Non-finite input gives the identity (exp_checked reports it).
   static SE3 exp(const Twist<S>& x) noexcept;
-  static Checked<SE3> exp_checked(const Twist<S>& x) noexcept;
+  static Result<SE3, LieError> exp_checked(const Twist<S>& x) noexcept;
   /// Fixed point: the same value as exp(x); ORs into st whether an intermediate that reached
   /// the result saturated (kOverflow) — outside the envelope of docs/fixed_point.md, e.g.
   /// Q28 |w| >= 8 or |v| near 8. Runs the TracedFixed twin (about 2x the cost of exp).
@@ -41,7 +41,7 @@ class SE3 {
   static SE3 from_matrix(const Mat4<S>& m) noexcept;
   /// NonFinite, NotOrthonormal (see SO3::from_matrix_checked), NotRigid if the bottom row
   /// differs from (0, 0, 0, 1) by more than tol, BadArgument if tol < 0.
-  static Checked<SE3> from_matrix_checked(const Mat4<S>& m, S tol) noexcept;
+  static Result<SE3, LieError> from_matrix_checked(const Mat4<S>& m, S tol) noexcept;
   /// Trusts that r is a rotation matrix.
   static SE3 from_rotation_translation_unchecked(const Mat3<S>& r, const Vec3<S>& t) noexcept {
     return SE3(SO3<S>::from_matrix_unchecked(r), t);
@@ -188,7 +188,7 @@ Twist<S> SE3<S>::log(FixedStatus& st) const noexcept
 }
 
 template <typename S>
-Checked<SE3<S>> SE3<S>::exp_checked(const Twist<S>& x) noexcept {
+Result<SE3<S>, LieError> SE3<S>::exp_checked(const Twist<S>& x) noexcept {
   if (!detail::all_finite(x)) return {SE3(), LieError::NonFinite};
   return {exp(x), LieError::None};
 }
@@ -232,11 +232,11 @@ SE3<S> SE3<S>::from_matrix(const Mat4<S>& m) noexcept {
 }
 
 template <typename S>
-Checked<SE3<S>> SE3<S>::from_matrix_checked(const Mat4<S>& m, S tol) noexcept {
+Result<SE3<S>, LieError> SE3<S>::from_matrix_checked(const Mat4<S>& m, S tol) noexcept {
   using T = ScalarTraits<S>;
   if (!detail::all_finite(m)) return {SE3(), LieError::NonFinite};
   if (!(tol >= S(0))) return {SE3(), LieError::BadArgument};
-  const Checked<SO3<S>> r = SO3<S>::from_matrix_checked(m.template topLeftCorner<3, 3>(), tol);
+  const Result<SO3<S>, LieError> r = SO3<S>::from_matrix_checked(m.template topLeftCorner<3, 3>(), tol);
   if (!r) return {SE3(), r.error};
   if (T::abs(m(3, 0)) > tol || T::abs(m(3, 1)) > tol || T::abs(m(3, 2)) > tol ||
       T::abs(m(3, 3) - S(1)) > tol)

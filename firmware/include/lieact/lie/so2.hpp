@@ -29,7 +29,7 @@ class SO2 {
     return SO2(c, s);
   }
   static SO2 exp(const Tangent& x) noexcept { return exp(x(0)); }
-  static Checked<SO2> exp_checked(S theta) noexcept {
+  static Result<SO2, LieError> exp_checked(S theta) noexcept {
     if (!ScalarTraits<S>::isfinite(theta)) return {SO2(), LieError::NonFinite};
     return {exp(theta), LieError::None};
   }
@@ -39,7 +39,7 @@ class SO2 {
     return from_complex_normalized(m(0, 0) + m(1, 1), m(1, 0) - m(0, 1));
   }
   /// NonFinite; NotOrthonormal if max |M^T M - I| > tol or det M <= 0.
-  static Checked<SO2> from_matrix_checked(const Mat2<S>& m, S tol) noexcept {
+  static Result<SO2, LieError> from_matrix_checked(const Mat2<S>& m, S tol) noexcept {
     using T = ScalarTraits<S>;
     if (!detail::all_finite(m)) return {SO2(), LieError::NonFinite};
     if (!(tol >= S(0))) return {SO2(), LieError::BadArgument};

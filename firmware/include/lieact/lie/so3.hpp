@@ -99,7 +99,7 @@ class SO3 {
   /// exp(hat(w)) by Rodrigues (eq. 3.37); any |w| (the angle wraps). Non-finite w gives the
   /// identity (use exp_checked to learn why).
   static SO3 exp(const Vec3<S>& w) noexcept;
-  static Checked<SO3> exp_checked(const Vec3<S>& w) noexcept;
+  static Result<SO3, LieError> exp_checked(const Vec3<S>& w) noexcept;
   /// Fixed point: the same value as exp(w); ORs into st what saturated on the way (only
   /// |w| out of range can: Q28 |w| >= 8). Runs the TracedFixed twin (about 2x the cost).
   static SO3 exp(const Vec3<S>& w, FixedStatus& st) noexcept
@@ -110,7 +110,7 @@ class SO3 {
   static SO3 from_matrix(const Mat3<S>& m) noexcept;
   /// NonFinite; NotOrthonormal if max |M^T M - I| > tol or det M <= 0; BadArgument if
   /// tol < 0. On success the value is the projection of M (so exactly a rotation).
-  static Checked<SO3> from_matrix_checked(const Mat3<S>& m, S tol) noexcept;
+  static Result<SO3, LieError> from_matrix_checked(const Mat3<S>& m, S tol) noexcept;
   /// Trusts that m is a rotation matrix.
   static SO3 from_matrix_unchecked(const Mat3<S>& m) noexcept { return SO3(m); }
   /// Preconditions: q has unit norm.
@@ -209,7 +209,7 @@ Vec3<S> SO3<S>::log(FixedStatus& st) const noexcept
 }
 
 template <typename S>
-Checked<SO3<S>> SO3<S>::exp_checked(const Vec3<S>& w) noexcept {
+Result<SO3<S>, LieError> SO3<S>::exp_checked(const Vec3<S>& w) noexcept {
   if (!detail::all_finite(w)) return {SO3(), LieError::NonFinite};
   return {exp(w), LieError::None};
 }
@@ -222,7 +222,7 @@ SO3<S> SO3<S>::from_matrix(const Mat3<S>& m) noexcept {
 }
 
 template <typename S>
-Checked<SO3<S>> SO3<S>::from_matrix_checked(const Mat3<S>& m, S tol) noexcept {
+Result<SO3<S>, LieError> SO3<S>::from_matrix_checked(const Mat3<S>& m, S tol) noexcept {
   using T = ScalarTraits<S>;
   if (!detail::all_finite(m)) return {SO3(), LieError::NonFinite};
   if (!(tol >= S(0))) return {SO3(), LieError::BadArgument};

@@ -1,6 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
-#include <lieact/lie/detail/literal.hpp>
+#include <lieact/scalar/literal.hpp>
 #include <lieact/scalar/fixed_traced.hpp>
 #include <lieact/scalar/fixed_traits.hpp>
 #include <lieact/scalar/traits.hpp>

@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/result.hpp>
 #include <lieact/lie/quaternion.hpp>
 #include <lieact/lie/se3.hpp>
 #include <lieact/lie/so3.hpp>
@@ -77,14 +78,6 @@ enum class MotionError : std::uint8_t {
   BadArgument,        ///< e.g. a speed override outside [0, 1]
 };
 
-template <class T>
-struct [[nodiscard]] MotionChecked {
-  T value;
-  MotionError error;
-  constexpr bool ok() const noexcept { return error == MotionError::None; }
-  constexpr explicit operator bool() const noexcept { return ok(); }
-};
-
 /// Validation shared by the checked constructors.
 template <typename S>
 MotionError validate_limits(const MotionLimits<S>& l, S period_s) noexcept {
@@ -121,7 +114,7 @@ class MotionGenerator {
   /// one period (from 1 rad on, consecutive poses no longer tell the rotation's direction:
   /// at pi the twist from log(R' R^T) is ambiguous). On error the value is a valid generator
   /// with unit limits at the identity.
-  static MotionChecked<MotionGenerator> create(const MotionLimits<S>& limits, S period_s,
+  static Result<MotionGenerator, MotionError> create(const MotionLimits<S>& limits, S period_s,
                                                const Pose& start) noexcept {
     const MotionLimits<S> unit{S(1), S(1), S(1), S(1), S(1), S(1)};
     MotionError e = validate_limits(limits, period_s);

@@ -41,7 +41,7 @@ class JointMotionGenerator {
     }
   }
 
-  static MotionChecked<JointMotionGenerator> create(const JointArray<Limits1, N>& limits,
+  static Result<JointMotionGenerator, MotionError> create(const JointArray<Limits1, N>& limits,
                                                     S period_s, const VecN& q0) noexcept {
     using ST = ScalarTraits<S>;
     MotionError e = MotionError::None;

@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/scalar/literal.hpp>
 #include <lieact/scalar/traits.hpp>
 
 /// Online jerk-limited 1-D law (the S-ramp of thesis 4.1.1/4.1.2 with eq. 4.29 corrected: docs/thesis-corrections.md).
@@ -33,10 +34,8 @@
 
 namespace lieact::motion {
 
-template <typename S>
-constexpr S lit(double x) noexcept {
-  return ScalarTraits<S>::from_double(x);
-}
+/// Literals of the planning scalar, folded at compile time (lieact/scalar/literal.hpp).
+using lieact::detail::lit;
 
 template <typename S>
 constexpr S min_of(S a, S b) noexcept {

@@ -1,6 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
-#include <lieact/lie/detail/literal.hpp>
+#include <lieact/scalar/literal.hpp>
 #include <lieact/scalar/traits.hpp>
 
 #include <Eigen/Core>

@@ -8,7 +8,7 @@
 #include <lieact/hal/robot_arm.hpp>
 #include <lieact/control/types.hpp>
 #include <lieact/kinematics/limits.hpp>
-#include <lieact/lie/detail/literal.hpp>
+#include <lieact/scalar/literal.hpp>
 #include <lieact/scalar/traits.hpp>
 #include <lieact/scalar/wide_fixed.hpp>
 #include <type_traits>
