@@ -10,6 +10,7 @@
 # Writes build/reports/motion-bench.md and prints it.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+. tests/bench/progress.sh
 cases=10000
 cycles=2000
 while [ $# -gt 0 ]; do
@@ -22,8 +23,10 @@ done
 for p in host cortex-m4f cortex-m3; do
   cmake --preset "$p" -DLIEACT_BUILD_BENCH=ON >/dev/null
   if [ "$p" = host ]; then
+    bench_step "build: --preset host -j2 --target bench_motion_optimality bench_motion_count bench_motion_plots bench_motion_time bench_motion_tracking bench_motion_tracking_float"
     cmake --build --preset host -j2 --target bench_motion_optimality bench_motion_count bench_motion_plots bench_motion_time bench_motion_tracking bench_motion_tracking_float >/dev/null
   else
+    bench_step "build: --preset "$p" -j2 --target bench_motion_target"
     cmake --build --preset "$p" -j2 --target bench_motion_target >/dev/null
   fi
 done
@@ -46,6 +49,7 @@ per_cycle() {
   echo
   build/host/tests/bench/bench_motion_optimality "$cases"
   echo
+  bench_step "Host instructions per cycle (callgrind, -O3 -march=x86-64)"
   echo "## Host instructions per cycle (callgrind, -O3 -march=x86-64)"
   echo
   echo "| scenario | float | double | fixed |"
@@ -55,6 +59,7 @@ per_cycle() {
   echo
   echo "Goal: <= 3000 instructions per cycle with the target changing every cycle."
   echo
+  bench_step "Tracking sensor-driven targets (double, 10 s at 1 kHz, limits {1, 4, 40, 2, 8, 80})"
   echo "## Tracking sensor-driven targets (double, 10 s at 1 kHz, limits {1, 4, 40, 2, 8, 80})"
   echo
   echo "Error |target - pose| per cycle; reference: the per-axis time-optimal follower with box"
@@ -62,6 +67,7 @@ per_cycle() {
   echo
   build/host/tests/bench/bench_motion_tracking table 10000
   echo
+  bench_step "Host instructions per cycle by scenario (callgrind)"
   echo "## Host instructions per cycle by scenario (callgrind)"
   echo
   echo "| scenario | double | float |"
@@ -80,12 +86,14 @@ per_cycle() {
   echo
   echo "Goals: <= 3000 with the target changing every cycle, <= 300 at rest on a reached static target."
   echo
+  bench_step "Host ns per cycle (steady_clock, 200 runs of 1000 cycles; shared machine, indicative)"
   echo "## Host ns per cycle (steady_clock, 200 runs of 1000 cycles; shared machine, indicative)"
   echo
   build/host/tests/bench/bench_motion_time 200
   echo
   for p in cortex-m4f cortex-m3; do
     machine=$( [ $p = cortex-m4f ] && echo mps2-an386 || echo mps2-an385 )
+    bench_step "$p ($machine)"
     echo "## $p ($machine)"
     echo
     LIEACT_QEMU_ICOUNT=0 boards/cortex-m/qemu-run.sh "$machine" "build/$p/tests/bench/bench_motion_target.elf" "cycles=400" | sed '1,2d'

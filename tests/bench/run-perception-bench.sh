@@ -16,6 +16,7 @@
 # numbers are wall-clock per frame on one core (OpenCV's own threads limited to 1).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+. tests/bench/progress.sh
 frames=""
 eval_only=0
 while [ $# -gt 0 ]; do
@@ -26,6 +27,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 cmake --preset host >/dev/null
+bench_step "build: --preset host -j2 --target lieact_attention lieact_workspace_bench"
 cmake --build --preset host -j2 --target lieact_attention lieact_workspace_bench >/dev/null
 tool=build/host/host/lieact_attention
 data=$(dpkg -L opencv-doc | grep '/examples/data/Megamind.avi$' | xargs dirname)
@@ -34,6 +36,7 @@ out=build/reports/perception-bench.md
 mkdir -p "$work"
 export OPENCV_FOR_THREADS_NUM=1
 {
+  bench_step "Perception benchmark ($(date -u +%Y-%m-%d), $(nproc) cores, OpenCV $(dpkg-query -W -f='${Version}' libopencv-dev))"
   echo "## Perception benchmark ($(date -u +%Y-%m-%d), $(nproc) cores, OpenCV $(dpkg-query -W -f='${Version}' libopencv-dev))"
   echo
   for v in Megamind vtest; do
@@ -53,6 +56,7 @@ export OPENCV_FOR_THREADS_NUM=1
       echo
     fi
   done
+  bench_step "Workspace unit (generated scenes, tests/unit/workspace.cpp's scenario)"
   echo "### Workspace unit (generated scenes, tests/unit/workspace.cpp's scenario)"
   echo
   if [ $eval_only = 0 ]; then build/host/host/lieact_workspace_bench "$data" "${WORKSPACE_FRAMES:-12}" | tee "$work/workspace.md"

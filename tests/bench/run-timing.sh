@@ -8,15 +8,18 @@
 #   tests/bench/run-timing.sh [cycles]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+. tests/bench/progress.sh
 cycles=${1:-5000}
 out=build/reports/timing
 jobs=${LIEACT_JOBS:-2}
 
 cmake --preset host >/dev/null
+bench_step "build: build/host --target lieact_timing lieact_controller lieact_mxt_sim -j"$jobs""
 cmake --build build/host --target lieact_timing lieact_controller lieact_mxt_sim -j"$jobs"
 m4f=()
 if command -v arm-none-eabi-gcc >/dev/null 2>&1 && command -v qemu-system-arm >/dev/null 2>&1; then
   cmake --preset cortex-m4f >/dev/null
+  bench_step "build: build/cortex-m4f --target lieact_controller -j"$jobs""
   cmake --build build/cortex-m4f --target lieact_controller -j"$jobs"
   m4f=(--m4f-image build/cortex-m4f/boards/apps/lieact_controller.elf --qemu-run boards/cortex-m/qemu-run.sh)
 else

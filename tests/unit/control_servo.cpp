@@ -206,7 +206,10 @@ void fuzz_model(const RobotModel<double, N>& m, std::uint64_t salt, std::uint32_
   Rng rng = rng_for(salt);
   Tally t;
   const std::uint32_t cases = per_scale * lieact::test::scale();
-  for (std::uint32_t c = 0; c < cases; ++c) fuzz_case<S, N, P>(m, rng, t);
+  for (std::uint32_t c = 0; c < cases; ++c) {
+    fuzz_case<S, N, P>(m, rng, t);
+    lieact::test::progress(c + 1u, cases);
+  }
   lieact::test::print(m.name);
   lieact::test::print(std::is_same_v<S, double> ? "double" : "fixed point (Q28 commands, Q40 filter)");
   lieact::test::print_u64("cases", t.cases);

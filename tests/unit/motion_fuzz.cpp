@@ -261,7 +261,10 @@ LIEACT_TEST(motion_fuzz_random_target_sequences) {
   Rng rng = rng_for(701);
   const int n = cases(1000, 4);
   Stats st;
-  for (int i = 0; i < n; ++i) run_case(rng, st);
+  for (int i = 0; i < n; ++i) {
+    run_case(rng, st);
+    lieact::test::progress(static_cast<std::uint64_t>(i + 1), static_cast<std::uint64_t>(n));
+  }
   lieact::test::print_u64("motion fuzz: cases", static_cast<std::uint64_t>(st.cases));
   lieact::test::print_u64("motion fuzz: steps", st.steps);
   lieact::test::print_value("motion fuzz: max limit ratio (double, finite differences)", st.worst_fd);

@@ -7,6 +7,19 @@ Case* g_head = nullptr;
 Case* g_tail = nullptr;
 std::uint64_t g_seed = kDefaultSeed;
 std::uint32_t g_scale = 1;
+const Case* g_current = nullptr;
+
+/// Writes v in decimal at out (no terminator); returns the digit count.
+int put_decimal(std::uint64_t v, char* out) noexcept {
+  char rev[20];
+  int n = 0;
+  do {
+    rev[n++] = static_cast<char>('0' + v % 10u);
+    v /= 10u;
+  } while (v != 0u);
+  for (int i = 0; i < n; ++i) out[i] = rev[n - 1 - i];
+  return n;
+}
 }  // namespace
 
 void register_case(Case* c) noexcept {
@@ -24,6 +37,26 @@ std::uint64_t seed() noexcept { return g_seed; }
 std::uint32_t scale() noexcept { return g_scale; }
 void set_seed(std::uint64_t s) noexcept { g_seed = s; }
 void set_scale(std::uint32_t s) noexcept { g_scale = s == 0 ? 1 : s; }
+void set_current(const Case* c) noexcept { g_current = c; }
+
+void progress(std::uint64_t done, std::uint64_t total) noexcept {
+  if (g_scale <= 1u || total < 10u || done == 0u || done > total) return;
+  // A tenth boundary is crossed when floor(10 done / total) grows from done - 1 to done.
+  if ((10u * done) / total == (10u * (done - 1u)) / total) return;
+  char line[160];
+  int n = 0;
+  const char* head = "progress ";
+  for (const char* p = head; *p != '\0'; ++p) line[n++] = *p;
+  const char* name = g_current != nullptr ? g_current->name : "?";
+  for (const char* p = name; *p != '\0' && n < 100; ++p) line[n++] = *p;
+  line[n++] = ' ';
+  n += put_decimal(done, line + n);
+  line[n++] = '/';
+  n += put_decimal(total, line + n);
+  line[n++] = '\n';
+  line[n] = '\0';
+  print(line);
+}
 
 bool parse_u64(const char* s, std::uint64_t& out) noexcept {
   if (s == nullptr || *s == '\0') return false;

@@ -7,6 +7,8 @@ inline constexpr std::uint64_t kDefaultSeed = 0x11EAC7u;  // fixed; override wit
 Case* first_case() noexcept;
 void set_seed(std::uint64_t s) noexcept;
 void set_scale(std::uint32_t s) noexcept;
+/// The case being run (its name appears in progress lines); set by the runners.
+void set_current(const Case* c) noexcept;
 bool parse_u64(const char* s, std::uint64_t& out) noexcept;
 /// Reads "seed=N" and "scale=N" words.
 void apply_options(const char* cmdline) noexcept;

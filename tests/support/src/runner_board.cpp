@@ -117,6 +117,7 @@ int main() {
     put(c->name);
     put("\n");
     g_case_failures = 0;
+    set_current(c);
     c->fn();
     if (g_case_failures == 0) {
       ++passed;

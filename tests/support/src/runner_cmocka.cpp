@@ -47,6 +47,7 @@ void check_le_failed(const char* file, int line, const char* a, const char* b, d
 namespace {
 void run_case(void** state) {
   auto* c = static_cast<lieact::test::Case*>(*state);
+  lieact::test::set_current(c);
   c->fn();
 }
 int setup_case(void**) { return 0; }

@@ -73,6 +73,11 @@ inline Rng rng_for(std::uint64_t salt) noexcept { return Rng(seed() ^ (salt * 0x
 /// `scale=N` (boards). Board runners may use a smaller default for slow soft-float cores.
 std::uint32_t scale() noexcept;
 
+/// Progress of a long loop, for long runs only: with scale() > 1 it prints one line
+/// "progress <test> <done>/<total>" each time `done` crosses a tenth of `total`; in the default
+/// short runs (scale 1, CI) it prints nothing. Call it after each iteration with the count done.
+void progress(std::uint64_t done, std::uint64_t total) noexcept;
+
 /// True on the QEMU boards (slow emulation, soft float on M3): tests may use fewer cases.
 bool on_target() noexcept;
 
