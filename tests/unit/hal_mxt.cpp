@@ -3,6 +3,7 @@
 /// MxtArm backend against the controller model over the in-memory datagram network.
 #include <lieact/control/task.hpp>
 #include <lieact/hal/control_loop.hpp>
+#include <lieact/hal/mxt/chain_pose.hpp>
 #include <lieact/hal/mxt/mxt_arm.hpp>
 #include <lieact/hal/sim/sim_gripper.hpp>
 #include <lieact/hal/mxt/sim_peer.hpp>
@@ -574,6 +575,158 @@ LIEACT_TEST(mxt_arm_controller_refusal_is_a_fault) {
   r.cycle();
   LIEACT_CHECK(r.arm.read_feedback(fb) == HalStatus::Ok);
   LIEACT_CHECK(fb.fault_code == 0u);
+}
+
+/// The inverse of the XYZ convention: rotation_translation_of gives back the matrix of the
+/// three elementary rotations (rpy_matrix, independent of both) and the translation in m,
+/// for random angles and at B = +-pi/2.
+LIEACT_TEST(mxt_xyz_abc_inverse) {
+  lieact::test::Rng rng = lieact::test::rng_for(1702);
+  const double pi = 3.14159265358979323846;
+  for (int n = 0; n < 2000; ++n) {
+    float v[6] = {static_cast<float>(rng.uniform(-2000, 2000)), static_cast<float>(rng.uniform(-2000, 2000)),
+                  static_cast<float>(rng.uniform(-2000, 2000)), static_cast<float>(rng.uniform(-pi, pi)),
+                  static_cast<float>(rng.uniform(-pi / 2, pi / 2)), static_cast<float>(rng.uniform(-pi, pi))};
+    if (n == 1) v[4] = static_cast<float>(pi / 2);
+    if (n == 2) v[4] = static_cast<float>(-pi / 2);
+    double R[9], t[3], want[9];
+    rotation_translation_of(v, R, t);
+    rpy_matrix(v[3], v[4], v[5], want);
+    for (int i = 0; i < 9; ++i) LIEACT_CHECK(std::fabs(R[i] - want[i]) <= 1e-12);
+    for (int i = 0; i < 3; ++i) LIEACT_CHECK(std::fabs(t[i] - static_cast<double>(v[i]) * 1e-3) <= 1e-15);
+    float back[6];
+    xyz_abc_of(R, t, back);  // and back: the same pose (angles compared through their matrix)
+    double again[9];
+    rpy_matrix(back[3], back[4], back[5], again);
+    for (int i = 0; i < 9; ++i) LIEACT_CHECK(std::fabs(again[i] - R[i]) <= 2e-6);
+    for (int i = 0; i < 3; ++i) LIEACT_CHECK(std::fabs(static_cast<double>(back[i] - v[i])) <= 1e-3);
+  }
+}
+
+/// ChainPose<double>::joints, the controller side of an XYZ move: for random RV-6S joint
+/// values away from the wrist singularity and a seed one cycle's step (<= 0.02 rad per joint)
+/// away, the joints of their tool pose (x, y, z, A, B, C as float, what the wire carries) come
+/// back within 1e-4 rad and their forward kinematics hits the pose within 0.01 mm; a pose out
+/// of the arm's reach (5 m away) is refused.
+LIEACT_TEST(mxt_chain_pose_joints_of_a_pose) {
+  const auto m = lieact::models::rv6s<double>();
+  using CP = ChainPose<double, 6>;
+  lieact::test::Rng rng = lieact::test::rng_for(1703);
+  for (int n = 0; n < 500; ++n) {
+    Eigen::Matrix<double, 6, 1> q;
+    for (int i = 0; i < 6; ++i) q(i) = m.ready(i) + rng.uniform(-0.6, 0.6);
+    if (std::fabs(std::sin(q(4))) < 0.2) q(4) = 0.5;
+    float qf[6], seed[6], pose[6], sol[6];
+    for (int i = 0; i < 6; ++i) {
+      qf[i] = static_cast<float>(q(i));
+      seed[i] = static_cast<float>(q(i) + rng.uniform(-0.02, 0.02));
+    }
+    CP::pose(qf, pose, &m.chain);
+    LIEACT_CHECK(CP::joints(pose, seed, sol, &m.chain));
+    for (int i = 0; i < 6; ++i) LIEACT_CHECK(std::fabs(sol[i] - qf[i]) <= 1e-4f);
+    float again[6];
+    CP::pose(sol, again, &m.chain);
+    for (int i = 0; i < 3; ++i) LIEACT_CHECK(std::fabs(again[i] - pose[i]) <= 1e-2f);
+  }
+  const float seed[6] = {0, 0, 0, 0, 0.5f, 0};
+  const float far[6] = {5000.0f, 0, 0, 0, 0, 0};
+  float sol[6];
+  LIEACT_CHECK(!CP::joints(far, seed, sol, &m.chain));
+}
+
+/// XYZ command mode end to end in process: MxtArm<float> (the M4F's scalar) sends each move
+/// as send type 1 carrying the tool pose of its joint set-point (read back from the datagram's
+/// bytes at the public offsets 8..32 and compared with forward kinematics in double: 0.01 mm,
+/// 2e-6 through the recomposed matrix; measured 1.6e-4 mm, 2.6e-7); the model solves the joints (ChainPose<double>)
+/// and moves there: over 400 cycles of a target moving every joint, its commanded joints
+/// stay within 2e-5 rad of the set-point (measured 1.3e-6), nothing is refused, feedback flows. A step beyond
+/// the per-cycle limit is refused as in joint mode (a controller error fault); an unreachable
+/// pose is refused Unreachable; Pose mode without a pose callback is not a valid configuration.
+LIEACT_TEST(mxt_arm_xyz_mode_against_model) {
+  static const auto mf = lieact::models::rv6s<float>();
+  static const auto md = lieact::models::rv6s<double>();
+  Arm::Config bad = Rig::config();
+  bad.command_mode = CommandMode::Pose;
+  LIEACT_CHECK(!bad.valid());
+  Arm::Config c = bad;
+  c.pose = ChainPose<float, 6>::pose;
+  c.pose_ctx = &mf.chain;
+  LIEACT_CHECK(c.valid());
+  ControllerConfig cc = Rig::controller();
+  cc.joints = ChainPose<double, 6>::joints;
+  cc.joints_ctx = &md.chain;
+  SimDatagramNetwork<2, 8> net;
+  SimClock clock{1'000'000'000};
+  SimPeer<> peer(net.socket(1), cc, 1);
+  LIEACT_CHECK(peer.open() == HalStatus::Ok);
+  Arm arm(net.socket(0), clock, c);
+  LIEACT_CHECK(arm.start() == HalStatus::Ok);
+  JointFeedback<float, 6> fb;
+  Arm::Vector q = mf.ready;
+  double worst_joint = 0, worst_mm = 0, worst_rot = 0;
+  int feedback = 0;
+  Arm::Vector sent = q;  // the set-point of the datagram the peer receives next
+  for (int k = 0; k < 400; ++k) {
+    const float s = std::sin(0.01f * static_cast<float>(k));
+    for (int i = 0; i < 6; ++i) q(i) = mf.ready(i) + 0.3f * s * (i % 2 == 0 ? 1.0f : -1.0f);
+    peer.pump(clock.now());
+    (void)clock.advance(kPeriod);
+    if (arm.read_feedback(fb) == HalStatus::Ok) ++feedback;
+    const Datagram d = peer.last_command();
+    const Arm::Vector sp_f = sent;
+    LIEACT_CHECK(arm.command(q, clock.now()) == HalStatus::Ok);
+    sent = arm.setpoint();
+    if (k < 2 || d.command != 1) continue;  // the handshake
+    LIEACT_CHECK(d.send_type == 1);
+    Bytes b{};
+    LIEACT_CHECK(encode(d, b.data(), b.size()) == 196);
+    float v[6];
+    for (int i = 0; i < 6; ++i) {
+      std::uint32_t w = 0;
+      for (int j = 3; j >= 0; --j) w = (w << 8) | b[8 + 4 * static_cast<std::size_t>(i) + static_cast<std::size_t>(j)];
+      v[i] = std::bit_cast<float>(w);
+    }
+    Eigen::Matrix<double, 6, 1> sp;
+    for (int i = 0; i < 6; ++i) sp(i) = static_cast<double>(sp_f(i));
+    const lieact::SE3<double> t = md.chain.forward_tool(sp);
+    for (int i = 0; i < 3; ++i) worst_mm = std::max(worst_mm, std::fabs(static_cast<double>(v[i]) - 1e3 * t.translation()(i)));
+    double R[9];
+    rpy_matrix(v[3], v[4], v[5], R);
+    for (int i = 0; i < 9; ++i) worst_rot = std::max(worst_rot, std::fabs(R[i] - t.rotation_matrix()(i / 3, i % 3)));
+    for (int i = 0; i < 6; ++i)
+      worst_joint = std::max(worst_joint, std::fabs(static_cast<double>(peer.model().commanded()[static_cast<std::size_t>(i)]) - sp(i)));
+  }
+  peer.pump(clock.now());
+  lieact::test::print_value("xyz mode: worst |pose - fk(set-point)| (mm)", worst_mm);
+  lieact::test::print_value("xyz mode: worst rotation entry difference", worst_rot);
+  lieact::test::print_value("xyz mode: worst |model joints - set-point| (rad)", worst_joint);
+  LIEACT_CHECK(worst_mm <= 0.01 && worst_rot <= 2e-6 && worst_joint <= 2e-5);
+  LIEACT_CHECK(feedback >= 390);
+  LIEACT_CHECK(peer.model().counters().refused == 0u && peer.model().error() == ControllerError::None);
+  LIEACT_CHECK(arm.counters().misses == 0u);
+  // A jump of 0.5 rad in one cycle: the model's joint solution is refused, as in joint mode.
+  q(2) += 0.5f;
+  HalStatus st = HalStatus::Ok;
+  for (int k = 0; k < 4 && st != HalStatus::Fault; ++k) {
+    peer.pump(clock.now());
+    (void)clock.advance(kPeriod);
+    st = arm.read_feedback(fb);
+    (void)arm.command(q, clock.now());
+  }
+  LIEACT_CHECK(st == HalStatus::Fault);
+  LIEACT_CHECK(peer.model().error() == ControllerError::StepTooLarge);
+  // An XYZ move out of reach, built by hand, into a fresh session of the model.
+  ControllerModel model(cc);
+  float q0[6];
+  for (int i = 0; i < 6; ++i) q0[i] = mf.ready(i);
+  const std::array<DataType, kMonitors> mon = {DataType::Joint, DataType::Null, DataType::Null, DataType::Null};
+  (void)model.answer(joint_command(Command::Null, q0, 6, 1, mon), 0);
+  Datagram far = joint_command(Command::Move, q0, 6, 2, mon);
+  far.send_type = 1;
+  far.payload = make_pose(Pose{5000.0f, 0, 0, 0, 0, 0});
+  const Datagram r = model.answer(far, kPeriod);
+  LIEACT_CHECK(model.error() == ControllerError::Unreachable && r.reserved == 5u);
+  for (int i = 0; i < 6; ++i) LIEACT_CHECK(model.commanded()[static_cast<std::size_t>(i)] == q0[i]);
 }
 
 LIEACT_TEST(mxt_arm_local_limits_never_send_beyond) {

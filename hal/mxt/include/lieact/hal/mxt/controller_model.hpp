@@ -21,7 +21,8 @@ enum class ControllerError : std::uint16_t {
   StepTooLarge = 1,   ///< a move further than the per-cycle limit of a joint
   OutOfRange = 2,     ///< a move outside the joint range
   NoSession = 3,      ///< a move before the null handshake (or after the end)
-  NotJoint = 4,       ///< a send type the model does not move by (XYZ, pulse)
+  NotJoint = 4,       ///< a send type the model does not move by (pulse; XYZ without kinematics)
+  Unreachable = 5,    ///< an XYZ move with no joint solution next to the commanded joints
 };
 
 constexpr const char* to_string(ControllerError e) noexcept {
@@ -31,6 +32,7 @@ constexpr const char* to_string(ControllerError e) noexcept {
     case ControllerError::OutOfRange: return "out of range";
     case ControllerError::NoSession: return "no session";
     case ControllerError::NotJoint: return "not joint";
+    case ControllerError::Unreachable: return "unreachable";
   }
   return "?";
 }
@@ -57,6 +59,12 @@ struct ControllerConfig {
   /// The structure flags and the additional axes stay 0.
   void (*pose)(const float* q, float* out, const void* ctx) = nullptr;
   const void* pose_ctx = nullptr;
+  /// XYZ moves (send type 1): the joint values q[0..axes) whose tool pose is pose[0..6)
+  /// (x, y, z mm, A, B, C rad), found next to `seed` (the commanded joints); false when there
+  /// is none there (refused: Unreachable). Null: XYZ moves are refused (NotJoint). The joint
+  /// solution then passes the same range and per-cycle checks as a joint move.
+  bool (*joints)(const float* pose, const float* seed, float* q, const void* ctx) = nullptr;
+  const void* joints_ctx = nullptr;
 };
 
 /// x, y, z (mm) and A, B, C (rad) of a pose given as a rotation matrix R (row-major 3 x 3)
@@ -65,19 +73,38 @@ struct ControllerConfig {
 /// mm and a, b, c in rad but not the order of the rotations; this is the order chosen here
 /// (the roll-pitch-yaw of the base frame), stated in docs/mxt.md. B in [-pi/2, pi/2]; at
 /// |B| = pi/2 (gimbal lock) A = 0 and C takes the whole rotation about Z.
-inline void xyz_abc_of(const double R[9], const double t[3], float out[6]) noexcept {
-  const double cb = std::sqrt(R[0] * R[0] + R[3] * R[3]);
-  const double b = std::atan2(-R[6], cb);
-  double a, c;
-  if (cb > 1e-9) {
-    a = std::atan2(R[7], R[8]);
-    c = std::atan2(R[3], R[0]);
+template <typename R>
+void xyz_abc_of(const R Rm[9], const R t[3], float out[6]) noexcept {
+  using std::atan2;
+  using std::sqrt;
+  const R cb = sqrt(Rm[0] * Rm[0] + Rm[3] * Rm[3]);
+  const R b = atan2(-Rm[6], cb);
+  R a, c;
+  if (cb > R(1e-9)) {
+    a = atan2(Rm[7], Rm[8]);
+    c = atan2(Rm[3], Rm[0]);
   } else {
-    a = 0.0;
-    c = std::atan2(-R[1], R[4]);
+    a = R(0);
+    c = atan2(-Rm[1], Rm[4]);
   }
-  const double v[6] = {t[0] * 1e3, t[1] * 1e3, t[2] * 1e3, a, b, c};
+  const R v[6] = {t[0] * R(1e3), t[1] * R(1e3), t[2] * R(1e3), a, b, c};
   for (int i = 0; i < 6; ++i) out[i] = static_cast<float>(v[i]);
+}
+
+/// The inverse of xyz_abc_of: R = Rz(C) Ry(B) Rx(A) (row-major) and t (m) of x, y, z (mm)
+/// and A, B, C (rad) in v[0..6).
+template <typename R>
+void rotation_translation_of(const float v[6], R Rm[9], R t[3]) noexcept {
+  using std::cos;
+  using std::sin;
+  const R ca = cos(static_cast<R>(v[3])), sa = sin(static_cast<R>(v[3]));
+  const R cb = cos(static_cast<R>(v[4])), sb = sin(static_cast<R>(v[4]));
+  const R cc = cos(static_cast<R>(v[5])), sc = sin(static_cast<R>(v[5]));
+  const R m[9] = {cc * cb, cc * sb * sa - sc * ca, cc * sb * ca + sc * sa,
+                  sc * cb, sc * sb * sa + cc * ca, sc * sb * ca - cc * sa,
+                  -sb,     cb * sa,                cb * ca};
+  for (int i = 0; i < 9; ++i) Rm[i] = m[i];
+  for (int i = 0; i < 3; ++i) t[i] = static_cast<R>(v[i]) * R(1e-3);
 }
 
 enum class Session : std::uint8_t { Idle, Active, Error, Ended };
@@ -140,7 +167,7 @@ class ControllerModel {
   const std::array<float, kAxes>& commanded() const noexcept { return cmd_; }
   const std::array<float, kAxes>& filtered() const noexcept { return filt_; }
   const std::array<float, kAxes>& encoder() const noexcept { return enc_; }
-  /// The last move that was refused (the joint targets the client asked for).
+  /// The last move that was refused (the joint targets, or the XYZ pose, the client asked for).
   const std::array<float, kAxes>& refused_target() const noexcept { return refused_; }
   const ControllerCounters& counters() const noexcept { return counters_; }
   const ControllerConfig& config() const noexcept { return cfg_; }
@@ -166,25 +193,34 @@ class ControllerModel {
       refuse(c, ControllerError::NoSession);
       return;
     }
-    if (c.send_type != static_cast<std::uint16_t>(DataType::Joint)) {
+    std::array<float, kAxes> q{};
+    if (c.send_type == static_cast<std::uint16_t>(DataType::Joint)) {
+      for (int i = 0; i < cfg_.axes; ++i) q[static_cast<std::size_t>(i)] = c.payload.real(i);
+    } else if (c.send_type == static_cast<std::uint16_t>(DataType::Pose) && cfg_.joints != nullptr) {
+      float pose[6];
+      for (int i = 0; i < 6; ++i) pose[i] = c.payload.real(i);
+      if (!cfg_.joints(pose, cmd_.data(), q.data(), cfg_.joints_ctx)) {
+        refuse(c, ControllerError::Unreachable);
+        return;
+      }
+    } else {
       refuse(c, ControllerError::NotJoint);
       return;
     }
     for (int i = 0; i < cfg_.axes; ++i) {
-      const float q = c.payload.real(i);
       const auto k = static_cast<std::size_t>(i);
-      if (!(q >= cfg_.q_min[k] && q <= cfg_.q_max[k])) {
+      if (!(q[k] >= cfg_.q_min[k] && q[k] <= cfg_.q_max[k])) {
         refuse(c, ControllerError::OutOfRange);
         return;
       }
       const float step = cfg_.qd_max[k] * static_cast<float>(static_cast<double>(cfg_.period_ns) * 1e-9) *
                          (1.0f + cfg_.step_margin);
-      if (std::fabs(q - cmd_[k]) > step) {
+      if (std::fabs(q[k] - cmd_[k]) > step) {
         refuse(c, ControllerError::StepTooLarge);
         return;
       }
     }
-    for (int i = 0; i < cfg_.axes; ++i) cmd_[static_cast<std::size_t>(i)] = c.payload.real(i);
+    for (int i = 0; i < cfg_.axes; ++i) cmd_[static_cast<std::size_t>(i)] = q[static_cast<std::size_t>(i)];
     if (c.send_io_type == static_cast<std::uint16_t>(IoType::Output)) {
       output_top_ = c.bit_top;
       outputs_ = static_cast<std::uint16_t>((outputs_ & ~c.bit_mask) | (c.io_data & c.bit_mask));

@@ -23,8 +23,15 @@ inline constexpr std::uint32_t kFaultClassMask = 0xFFFF0000u;
 static_assert(kFaultLinkLost == control::kArmFaultLinkLost && kFaultClassMask == control::kArmFaultClassMask,
               "the task reads kFaultLinkLost as a lost link");
 
+/// How moves are sent: joint values (send type 2, the default) or the tool pose of the joint
+/// set-point as x, y, z (mm), A, B, C (rad) (send type 1, XYZ; structure flags 0), computed by
+/// MxtArmConfig::pose (e.g. ChainPose<S, N>::pose, chain_pose.hpp). The limit checks and the
+/// step limit act on the joint set-point in both modes; the feedback stays joint values.
+enum class CommandMode : std::uint8_t { Joint, Pose };
+
 /// Parameters. Preconditions (valid()): 1 <= N <= 8; period_ns > 0; reply_deadline_cycles >= 1;
-/// lost_after_misses >= 1; q_min < q_max per joint when check_limits.
+/// lost_after_misses >= 1; q_min < q_max per joint when check_limits; a pose callback for
+/// CommandMode::Pose.
 template <typename S, int N>
 struct MxtArmConfig {
   using Vector = Eigen::Matrix<S, N, 1>;
@@ -49,6 +56,11 @@ struct MxtArmConfig {
   /// Monitor slots requested in every datagram: commanded, after the filter, encoder.
   std::array<DataType, kMonitors> monitors = {DataType::Joint, DataType::FilteredJoint, DataType::EncoderJoint,
                                               DataType::Null};
+  CommandMode command_mode = CommandMode::Joint;
+  /// CommandMode::Pose: x, y, z (mm), A, B, C (rad) into out[0..6) of the tool pose at joint
+  /// values q[0..N) (ctx: pose_ctx).
+  void (*pose)(const float* q, float* out, const void* ctx) = nullptr;
+  const void* pose_ctx = nullptr;
   /// Hand on general outputs: every move writes hand bits under hand_mask at hand_bit_top.
   bool hand = false;
   std::uint16_t hand_bit_top = 900;
@@ -56,6 +68,7 @@ struct MxtArmConfig {
 
   bool valid() const noexcept {
     if (N < 1 || N > kAxes || period_ns <= 0 || reply_deadline_cycles < 1 || lost_after_misses < 1) return false;
+    if (command_mode == CommandMode::Pose && pose == nullptr) return false;
     for (int i = 0; i < N; ++i) {
       if (check_limits && !(q_min(i) < q_max(i))) return false;
       if (limit_step && !(qd_max(i) > S(0))) return false;
@@ -266,6 +279,12 @@ class MxtArm final : public RobotArm<S, N> {
     float q[kAxes] = {};
     for (int i = 0; i < N; ++i) q[i] = static_cast<float>(setpoint_(i));
     Datagram d = joint_command(cmd, q, N, sent_ + 1u, cfg_.monitors);
+    if (cmd == Command::Move && cfg_.command_mode == CommandMode::Pose) {
+      float v[6] = {};
+      cfg_.pose(q, v, cfg_.pose_ctx);
+      d.send_type = static_cast<std::uint16_t>(DataType::Pose);
+      d.payload = make_pose(Pose{v[0], v[1], v[2], v[3], v[4], v[5]});
+    }
     if (cfg_.hand && cmd == Command::Move) {
       d.send_io_type = static_cast<std::uint16_t>(IoType::Output);
       d.reply_io_type = static_cast<std::uint16_t>(IoType::Output);
