@@ -97,7 +97,7 @@ endif()
 # The robot controller simulator (MXT over UDP, docs/mxt.md): the HIL and fault runs.
 if(TARGET lieact_hal_posix AND TARGET lieact_hal_mxt)
   add_executable(lieact_mxt_sim tools/lieact_mxt_sim.cpp)
-  target_link_libraries(lieact_mxt_sim PRIVATE lieact::core lieact::hal_mxt lieact::hal_posix lieact_test_warnings)
+  target_link_libraries(lieact_mxt_sim PRIVATE lieact::core lieact::hal_mxt lieact::hal_posix lieact::host_cli lieact_test_warnings)
   target_include_directories(lieact_mxt_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 endif()
 

@@ -6,18 +6,12 @@
 // failed cycles (TCount) when the client is late, ends the session on command 255.
 // Faults are seeded and reproducible. Every datagram is a line of the CSV log.
 //
-//   lieact_mxt_sim [--bind 127.0.0.1] [--port 10000] [--robot rv6s|rv6sl] [--filter-ms F]
-//                  [--period-us 7110] [--seed N] [--log file.csv]
-//                  [--drop P] [--drop-burst N@K] [--delay-cycles C] [--late-us U]
-//                  [--duplicate P] [--reorder P] [--corrupt P] [--silent-after N]
-//                  [--exit-after N] [--sessions N] [--speed-scale X] [--allow-non-loopback] [--quiet]
-//   P: probability per reply in [0, 1]; N@K: N replies dropped from the K-th datagram on;
-//   --silent-after N: stops answering after N datagrams (keeps receiving and logging);
-//   --exit-after N: the process exits (as if killed) after N datagrams;
-//   --sessions N: exit 0 after the N-th end command (default 1; 0 = run until a signal);
-//   --speed-scale X: the controller's per-cycle limit is X times the model's (a slower arm:
-//   makes it refuse moves a normal RV-6S accepts, for the refusal run).
-// Prints a summary on exit; exit status 0, or 1 when a move was refused (the log says why).
+//   lieact_mxt_sim [--port 10000] [--log file.csv] [--drop P] [--drop-burst N@K] ... (--help)
+//   P: probability per reply in [0, 1]; --speed-scale X: the controller's per-cycle limit is X
+//   times the model's (a slower arm: it refuses moves a normal RV-6S accepts, the refusal run).
+// Prints a summary on exit. Options, units, defaults and exit statuses: lieact_mxt_sim --help
+// (0 pass, 1 a move was refused, 2 usage, 3 an error, 4 exited as if killed).
+#include <lieact/host/cli.hpp>
 #include <lieact/host/tool_main.hpp>
 #include <lieact/hal/mxt/sim_peer.hpp>
 #include <lieact/hal/posix/udp_socket.hpp>
@@ -34,6 +28,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,25 +44,6 @@ TimeNs now_ns() {
   timespec t{};
   ::clock_gettime(CLOCK_MONOTONIC, &t);
   return static_cast<TimeNs>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
-}
-
-[[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr, "lieact_mxt_sim: %s (see the file comment of host/tools/lieact_mxt_sim.cpp)\n", why.c_str());
-  std::exit(64);
-}
-
-double probability(const std::string& opt, const char* v) {
-  char* end = nullptr;
-  const double p = std::strtod(v, &end);
-  if (end == v || *end != '\0' || !(p >= 0.0 && p <= 1.0)) usage("bad probability for " + opt);
-  return p;
-}
-std::uint64_t count(const std::string& opt, const char* v) {
-  char* end = nullptr;
-  if (*v == '-' || *v == '\0') usage("bad count for " + opt);
-  const unsigned long long x = std::strtoull(v, &end, 10);
-  if (*end != '\0') usage("bad count for " + opt);
-  return x;
 }
 
 struct Options {
@@ -87,52 +63,94 @@ struct Options {
   bool quiet = false;
 };
 
-Options parse(int argc, char** argv) {
-  Options o;
-  std::uint64_t delay_cycles = 0, late_us = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> const char* {
-      if (i + 1 >= argc) usage("missing value after " + a);
-      return argv[++i];
-    };
-    if (a == "--bind") o.bind = next();
-    else if (a == "--port") {
-      const std::uint64_t p = count(a, next());
-      if (p == 0 || p > 65535) usage("bad port");
-      o.port = static_cast<std::uint16_t>(p);
-    } else if (a == "--robot") o.robot = next();
-    else if (a == "--filter-ms") o.filter_ms = static_cast<float>(count(a, next()));
-    else if (a == "--period-us") o.period_ns = static_cast<TimeNs>(count(a, next())) * 1000;
-    else if (a == "--seed") o.seed = count(a, next());
-    else if (a == "--log") o.log = next();
-    else if (a == "--drop") o.faults.drop = probability(a, next());
-    else if (a == "--duplicate") o.faults.duplicate = probability(a, next());
-    else if (a == "--reorder") o.faults.reorder = probability(a, next());
-    else if (a == "--corrupt") o.faults.corrupt = probability(a, next());
-    else if (a == "--delay-cycles") delay_cycles = count(a, next());
-    else if (a == "--late-us") late_us = count(a, next());
-    else if (a == "--silent-after") o.faults.silent_after = count(a, next());
-    else if (a == "--exit-after") o.exit_after = count(a, next());
-    else if (a == "--sessions") o.sessions = count(a, next());
-    else if (a == "--drop-burst") {
-      const std::string v = next();
-      const auto at = v.find('@');
-      if (at == std::string::npos) usage("--drop-burst is N@K");
-      o.burst_n = count(a, v.substr(0, at).c_str());
-      o.burst_at = count(a, v.substr(at + 1).c_str());
-    } else if (a == "--speed-scale") {
-      const char* v = next();
-      char* end = nullptr;
-      o.speed_scale = std::strtod(v, &end);
-      if (end == v || *end != '\0' || !(o.speed_scale > 0.0 && o.speed_scale <= 1.0)) usage("--speed-scale is in (0, 1]");
-    } else if (a == "--allow-non-loopback") o.allow_any = true;
-    else if (a == "--quiet") o.quiet = true;
-    else usage("unknown argument " + a);
+namespace cli = lieact::host::cli;
+
+/// `--drop-burst N@K`: N replies dropped from the K-th datagram on (N >= 1, K >= 1).
+bool read_burst(const std::string& v, long long& n, long long& at) {
+  const auto sep = v.find('@');
+  return sep != std::string::npos && cli::read_whole(v.substr(0, sep), 10, n) && cli::read_whole(v.substr(sep + 1), 10, at) &&
+         n >= 1 && n <= 1'000'000 && at >= 1;
+}
+
+/// The command line (cli.hpp on CLI11): empty to go on, else the exit status.
+std::optional<int> parse(int argc, char** argv, Options& o) {
+  long long port = o.port, filter_ms = 0, period_us = 7110, seed = 1, delay_cycles = 0, late_us = 0, silent_after = 0,
+            exit_after = 0, sessions = 1;
+  double drop = 0, duplicate = 0, reorder = 0, corrupt = 0;
+  std::string burst;
+  cli::App app("lieact_mxt_sim",
+               "Plays a Mitsubishi CR controller running `Mxt 1,1,<filter>` (docs/mxt.md) on UDP: answers every\n"
+               "datagram with the monitor data it asks for, keeps the robot's joint range and per-cycle speed\n"
+               "(a move beyond them is refused), counts late cycles (TCount) and ends the session on command\n"
+               "255. Faults are seeded and reproducible; every datagram is a line of the CSV log (--log).\n"
+               "Prints a summary at the exit.",
+               {{0, "the sessions ended (--sessions) or a signal stopped it, no move refused"},
+                {1, "a move was refused (the log says why)"},
+                {3, "an error reported in one line (the address cannot be bound, the log cannot be written)"},
+                {4, "exited as if killed (--exit-after)"}});
+  app.add_option("--bind", o.bind, "the IPv4 address to bind")->capture_default_str();
+  app.add_option("--port", port, "the UDP port")->capture_default_str()->transform(cli::whole(1, 65'535));
+  app.add_option("--robot", o.robot, "the robot model")->capture_default_str()->check(cli::one_of({"rv6s", "rv6sl"}));
+  app.add_option("--filter-ms", filter_ms, "the controller's filter time constant, ms (Mxt 1,1,<F>)")
+      ->capture_default_str()
+      ->transform(cli::whole(0, 10'000));
+  app.add_option("--period-us", period_us, "the communication period, us")->capture_default_str()->transform(cli::whole(1, 1'000'000));
+  app.add_option("--seed", seed, "seed of the faults")->capture_default_str()->transform(cli::whole(0));
+  app.add_option("--log", o.log, "the CSV log of every datagram (none by default)");
+  app.add_option("--drop", drop, "probability of dropping a reply")->capture_default_str()->check(cli::real(0, 1));
+  app.add_option("--drop-burst", burst, "drop N replies from the K-th datagram on")
+      ->type_name("<N>@<K>")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            long long n = 0, k = 0;
+            return read_burst(v, n, k) ? std::string() : "'" + v + "' is not <N>@<K> (whole numbers >= 1)";
+          },
+          "", "burst"));
+  app.add_option("--delay-cycles", delay_cycles, "every reply delayed by this many periods")
+      ->capture_default_str()
+      ->transform(cli::whole(0, 1000));
+  app.add_option("--late-us", late_us, "every reply delayed by this many microseconds more")
+      ->capture_default_str()
+      ->transform(cli::whole(0, 10'000'000));
+  app.add_option("--duplicate", duplicate, "probability of sending a reply twice")->capture_default_str()->check(cli::real(0, 1));
+  app.add_option("--reorder", reorder, "probability of swapping a reply with the next")->capture_default_str()->check(cli::real(0, 1));
+  app.add_option("--corrupt", corrupt, "probability of corrupting a reply")->capture_default_str()->check(cli::real(0, 1));
+  app.add_option("--silent-after", silent_after, "stop answering after this many datagrams (keeps logging; 0: never)")
+      ->capture_default_str()
+      ->transform(cli::whole(0));
+  app.add_option("--exit-after", exit_after, "exit as if killed after this many datagrams (0: never)")
+      ->capture_default_str()
+      ->transform(cli::whole(0));
+  app.add_option("--sessions", sessions, "exit after the N-th end command (0: run until a signal)")
+      ->capture_default_str()
+      ->transform(cli::whole(0));
+  app.add_option("--speed-scale", o.speed_scale, "the per-cycle speed limit as a fraction of the model's, in (0, 1]")
+      ->capture_default_str()
+      ->check(cli::real(1e-6, 1));
+  app.add_flag("--allow-non-loopback", o.allow_any, "bind an address outside 127.0.0.0/8");
+  app.add_flag("--quiet", o.quiet, "no line on stderr when a move is refused");
+  if (const auto rc = app.parse_args(argc, argv)) return rc;
+  in_addr addr{};
+  if (::inet_pton(AF_INET, o.bind.c_str(), &addr) != 1) return app.usage_error("--bind: '" + o.bind + "' is not an IPv4 address");
+  o.port = static_cast<std::uint16_t>(port);
+  o.filter_ms = static_cast<float>(filter_ms);
+  o.period_ns = static_cast<TimeNs>(period_us) * 1000;
+  o.seed = static_cast<std::uint64_t>(seed);
+  o.faults.drop = drop;
+  o.faults.duplicate = duplicate;
+  o.faults.reorder = reorder;
+  o.faults.corrupt = corrupt;
+  o.faults.silent_after = static_cast<std::uint64_t>(silent_after);
+  o.exit_after = static_cast<std::uint64_t>(exit_after);
+  o.sessions = static_cast<std::uint64_t>(sessions);
+  if (!burst.empty()) {
+    long long n = 0, k = 0;
+    (void)read_burst(burst, n, k);
+    o.burst_n = static_cast<std::uint64_t>(n);
+    o.burst_at = static_cast<std::uint64_t>(k);
   }
-  if (o.period_ns <= 0) usage("--period-us must be > 0");
   o.faults.delay_ns = static_cast<TimeNs>(delay_cycles) * o.period_ns + static_cast<TimeNs>(late_us) * 1000;
-  return o;
+  return std::nullopt;
 }
 
 /// Order statistics of a sample (p50, p99, max), for the summary.
@@ -247,21 +265,21 @@ mxt::ControllerConfig config_for(const Model& m, const Options& o, const lieact:
 }  // namespace
 
 static int tool_main(int argc, char** argv) {
-  const Options o = parse(argc, argv);
+  Options o;
+  if (const auto rc = parse(argc, argv, o)) return *rc;
   mxt::ControllerConfig cfg;
   static lieact::RobotModel<double, 6> kin;
   if (o.robot == "rv6s") {
     kin = lieact::models::rv6s<double>();
     cfg = config_for(lieact::models::rv6s<float>(), o, kin);
-  } else if (o.robot == "rv6sl") {
+  } else {  // rv6sl (the parser takes no other word)
     kin = lieact::models::rv6sl<double>();
     cfg = config_for(lieact::models::rv6sl<float>(), o, kin);
   }
-  else usage("--robot is rv6s or rv6sl");
   for (auto& v : cfg.qd_max) v = static_cast<float>(static_cast<double>(v) * o.speed_scale);
 
   in_addr addr{};
-  if (::inet_pton(AF_INET, o.bind.c_str(), &addr) != 1) usage("bad --bind address");
+  static_cast<void>(::inet_pton(AF_INET, o.bind.c_str(), &addr));  // checked by parse
   lieact::hal::UdpSocket sock(o.allow_any);
   static mxt::SimPeer<> peer(sock, cfg, o.seed);
   peer.faults = o.faults;
@@ -269,7 +287,7 @@ static int tool_main(int argc, char** argv) {
   if (sock.open(local) != lieact::hal::HalStatus::Ok) {
     std::fprintf(stderr, "lieact_mxt_sim: cannot bind %s:%u (%s)%s\n", o.bind.c_str(), o.port, std::strerror(sock.last_errno()),
                  lieact::hal::UdpSocket::is_loopback(local.address) || o.allow_any ? "" : ": not loopback (--allow-non-loopback)");
-    return 2;
+    return lieact::host::kExitError;
   }
   Logger log;
   log.peer = &peer;
@@ -279,7 +297,7 @@ static int tool_main(int argc, char** argv) {
     log.csv = std::fopen(o.log.c_str(), "w");
     if (log.csv == nullptr) {
       std::fprintf(stderr, "lieact_mxt_sim: cannot write %s\n", o.log.c_str());
-      return 2;
+      return lieact::host::kExitError;
     }
     log.header();
   }
@@ -329,7 +347,7 @@ static int tool_main(int argc, char** argv) {
   std::printf("max_follow_rad: %.5f\n", log.max_follow);
   std::printf("period_abs_error_us: n %zu p50 %.1f p99 %.1f max %.1f\n", log.interval_err_us.v.size(), log.interval_err_us.q(0.5),
               log.interval_err_us.q(0.99), log.interval_err_us.q(1.0));
-  return killed ? 3 : (mc.refused != 0 ? 1 : 0);
+  return killed ? 4 : (mc.refused != 0 ? 1 : 0);
 }
 
 int main(int argc, char** argv) {
