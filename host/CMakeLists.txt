@@ -128,7 +128,7 @@ target_link_libraries(gen_robot_models PRIVATE lieact_host lieact_host_cli lieac
 
 # The hardware-in-the-loop driver (tests/hil, the README main job).
 add_executable(lieact_hil tools/lieact_hil.cpp)
-target_link_libraries(lieact_hil PRIVATE lieact_host_stream lieact_host_report lieact_test_warnings)
+target_link_libraries(lieact_hil PRIVATE lieact_host_stream lieact_host_report lieact::host_cli lieact_test_warnings)
 if(TARGET lieact_host_secure_link)
   target_link_libraries(lieact_hil PRIVATE lieact_host_secure_link)
   target_compile_definitions(lieact_hil PRIVATE LIEACT_HOST_V2=1)

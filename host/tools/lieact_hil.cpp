@@ -11,24 +11,21 @@
 //
 //   lieact_hil --board m4f --qemu-run <qemu-run.sh> --image <lieact_controller.elf> [opts]
 //   lieact_hil --board linux --controller <lieact_controller> [opts]
-//   opts: --report <dir>  --seed <n>  --speed <m/s, default 0.05>
-//         --controller-arg <a> (repeatable: passed on to the Linux controller, e.g. --robot)
-//         --pace controller|host  (default controller: the scenario advances with the
-//         controller's own time, read from the status stream's stamps, so a loaded host that
-//         delays the stream delays the scenario with it; host: real time, the old run)
-//         --m4f-clock idle|instructions  (the emulated board's clock under controller pacing:
-//         idle, the default, -icount shift=3 with WFI; instructions, -icount shift=0,sleep=off
-//         with the image idling in a delay loop: docs/hil.md, "Under load")
-//         --period-us <p>  (--board m4f: the image's control period, period_us=; default 7110,
-//         the MXT period; the run is 32 s of controller time at any period)
+//   opts (every option with its unit and default: lieact_hil --help): --report <dir>, --seed,
+//   --speed, --controller-arg <word> (repeatable), --pace controller|host (controller: the
+//   scenario advances with the controller's own time, read from the status stream's stamps, so
+//   a loaded host that delays the stream delays the scenario with it), --m4f-clock
+//   idle|instructions (docs/hil.md, "Under load"), --period-us (--board m4f: the image's
+//   period_us=; the run is 32 s of controller time at any period).
 //   link: --key <file> (wire v2, docs/wire.md: the Linux controller gets the same --key, the
 //         host end is a SecureLink; the M4F image gets key=<file> and boot=<file>.boot, its
 //         persistent boot counter beside the key) or --insecure-v1 (the unauthenticated v1
 //         stream); one of them is required.
-// Exit status: 0 every check passed; 1 a check failed; 2 bad arguments or setup (no
-// controller, no connection, no sync); 3 the link was lost or the controller reset during
-// the scenario (one line says so; the checks and the report cover what was received).
+// Exit status: 0 every check passed; 1 a check failed; 2 usage error; 3 an error reported in
+// one line (no controller, no connection, no sync; the link lost or the controller reset during
+// the scenario: the checks and the report cover what was received).
 #include <lieact/host/child_process.hpp>
+#include <lieact/host/cli.hpp>
 #include <lieact/host/report.hpp>
 #include <lieact/host/tool_main.hpp>
 #include <lieact/host/stream/link.hpp>
@@ -101,74 +98,74 @@ void remove_tmp() {
   g_tmp_dir.clear();
 }
 
+/// An error after the command line (no controller, no connection, no sync): one line, status 3.
 [[noreturn]] void die(const std::string& m) {
   std::cerr << "lieact_hil: " << m << "\n";
   remove_tmp();
-  std::exit(2);
+  std::exit(lieact::host::kExitError);
 }
 
-double number_arg(const std::string& opt, const std::string& v) {
-  const std::optional<double> x = lieact::host::stream::parse_number(v);
-  if (!x) die("bad value '" + v + "' for " + opt + " (a number)");
-  return *x;
-}
+namespace cli = lieact::host::cli;
 
-std::uint64_t unsigned_arg(const std::string& opt, const std::string& v) {
-  const std::optional<std::uint64_t> x = lieact::host::stream::parse_unsigned(v);
-  if (!x) die("bad value '" + v + "' for " + opt + " (an unsigned integer)");
-  return *x;
-}
-
-Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) die("missing value after " + a);
-      return argv[++i];
-    };
-    if (a == "--board") o.board = next();
-    else if (a == "--qemu-run") o.qemu_run = next();
-    else if (a == "--image") o.image = next();
-    else if (a == "--controller") o.controller = next();
-    else if (a == "--controller-arg") o.controller_args.push_back(next());
-    else if (a == "--report") o.report_dir = next();
-    else if (a == "--seed") o.seed = unsigned_arg(a, next());
-    else if (a == "--speed") o.speed = number_arg(a, next());
-    else if (a == "--pace") {
-      const std::string v = next();
-      if (v != "controller" && v != "host") die("--pace is controller or host");
-      o.pace_host = v == "host";
-    }
-    else if (a == "--m4f-clock") {
-      const std::string v = next();
-      if (v != "idle" && v != "instructions") die("--m4f-clock is idle or instructions");
-      o.clock_instructions = v == "instructions";
-    }
-    else if (a == "--period-us") o.period_us = unsigned_arg(a, next());
-    else if (a == "--key") o.key_file = next();
-    else if (a == "--insecure-v1") o.insecure = true;
-    else die("unknown argument " + a + " (see the file comment of host/tools/lieact_hil.cpp)");
-  }
-  if (o.board == "m4f" && (o.qemu_run.empty() || o.image.empty())) die("--board m4f needs --qemu-run and --image");
-  if (o.board == "linux" && o.controller.empty()) die("--board linux needs --controller");
-  if (o.board != "m4f" && o.board != "linux") die("--board is m4f or linux");
-  if (o.key_file.empty() == !o.insecure) die("give --key <file> (wire v2) or --insecure-v1 (unauthenticated v1), one of them");
-#ifndef LIEACT_HOST_V2
-  if (!o.key_file.empty()) die("--key: this build has no wire v2 (mbedTLS not found)");
+/// The command line (cli.hpp on CLI11): empty to go on, else the exit status (2: usage).
+std::optional<int> parse(int argc, char** argv, Options& o) {
+  long long seed = static_cast<long long>(o.seed), period_us = static_cast<long long>(o.period_us);
+  std::string pace = "controller", clock = "idle";
+  cli::App app("lieact_hil",
+               "The hardware-in-the-loop run: starts the controller (the M4F image under QEMU with UART0 on a\n"
+               "unix socket, or the Linux controller process), streams the scripted activation scenario to it\n"
+               "in controller time, reads its status stream and checks tracking, limits, rejections, the stop\n"
+               "and the reset (docs/hil.md). Writes a Markdown report with figures with --report.",
+               {{0, "every check passed"},
+                {1, "a check failed"},
+                {3, "an error reported in one line: no controller, no connection or sync, the link lost or the "
+                    "controller reset during the scenario (the checks and the report cover what was received)"}});
+  app.add_option("--board", o.board, "the controller: m4f (QEMU) or linux (a process)")
+      ->capture_default_str()
+      ->check(cli::one_of({"m4f", "linux"}));
+  CLI::Option* qemu = app.add_option("--qemu-run", o.qemu_run, "the QEMU runner script (--board m4f)");
+  CLI::Option* image = app.add_option("--image", o.image, "the controller image (--board m4f)");
+  CLI::Option* ctl = app.add_option("--controller", o.controller, "the lieact_controller program (--board linux)");
+  app.add_option("--controller-arg", o.controller_args, "a word passed on to the Linux controller (repeatable)")
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--report", o.report_dir, "the report folder (hil.md, CSV, figures)");
+  app.add_option("--seed", seed, "seed of the scenario's noise")->capture_default_str()->transform(cli::whole(0));
+  app.add_option("--speed", o.speed, "the target's speed, m/s")->capture_default_str()->check(cli::real(1e-6, 0.3));
+  app.add_option("--pace", pace, "the scenario's clock: the controller's time or host real time")
+      ->capture_default_str()
+      ->check(cli::one_of({"controller", "host"}));
+  app.add_option("--m4f-clock", clock,
+                 "the emulated board's clock under controller pacing: -icount shift=3 with WFI, or shift=0,sleep=off "
+                 "with a delay-loop idle (docs/hil.md, \"Under load\")")
+      ->capture_default_str()
+      ->check(cli::one_of({"idle", "instructions"}));
+  CLI::Option* period = app.add_option("--period-us", period_us, "the image's control period, us (--board m4f)")
+                            ->capture_default_str()
+                            ->transform(cli::whole(500, 20'000));
+  cli::WireVersion wire;
+  wire.add_to(app, "the unauthenticated v1 stream");
+#ifdef LIEACT_HOST_V2
+  constexpr bool kV2 = true;
+#else
+  constexpr bool kV2 = false;
 #endif
-  if (!(o.speed > 0.0 && o.speed <= 0.3)) die("--speed must be in (0, 0.3] m/s");
-  if (o.period_us < 500 || o.period_us > 20000) die("--period-us must be in [500, 20000]");
-  if (o.board != "m4f" && o.period_us != 7110) die("--period-us is for --board m4f");
+  if (const auto rc = app.parse_args(argc, argv)) return rc;
+  if (const auto rc = wire.check(app, kV2)) return rc;
+  o.key_file = wire.key_file;
+  o.insecure = wire.insecure_v1;
+  o.seed = static_cast<std::uint64_t>(seed);
+  o.period_us = static_cast<std::uint64_t>(period_us);
+  o.pace_host = pace == "host";
+  o.clock_instructions = clock == "instructions";
+  if (o.board == "m4f" && (qemu->count() == 0 || image->count() == 0)) return app.usage_error("--board m4f needs --qemu-run and --image");
+  if (o.board == "linux" && ctl->count() == 0) return app.usage_error("--board linux needs --controller");
+  if (o.board != "m4f" && period->count() != 0) return app.usage_error("--period-us is for --board m4f");
   // A missing file is one line here, not a controller that never answers the handshake.
-  auto need_file = [](const std::string& opt, const std::string& f) {
-    if (!f.empty() && ::access(f.c_str(), R_OK) != 0) die(opt + " " + f + ": " + std::strerror(errno));
-  };
-  need_file("--image", o.image);
-  need_file("--qemu-run", o.qemu_run);
-  need_file("--controller", o.controller);
-  need_file("--key", o.key_file);
-  return o;
+  for (const auto& [opt, f] : {std::pair<const char*, const std::string*>{"--image", &o.image}, {"--qemu-run", &o.qemu_run},
+                               {"--controller", &o.controller}, {"--key", &o.key_file}})
+    if (!f->empty() && ::access(f->c_str(), R_OK) != 0) return app.usage_error(std::string(opt) + " " + *f + ": " + std::strerror(errno));
+  return std::nullopt;
 }
 
 /// The controller process: started with its stdout on a pipe that a thread collects.
@@ -220,7 +217,8 @@ std::string phase_at(double t) {
 }  // namespace
 
 int run(int argc, char** argv) {
-  const Options o = parse(argc, argv);
+  Options o;
+  if (const auto rc = parse(argc, argv, o)) return *rc;
   std::printf("lieact_hil: board %s, seed %llu, target speed %.3f m/s, paced by %s time\n", o.board.c_str(),
               static_cast<unsigned long long>(o.seed), o.speed, o.pace_host ? "host" : "controller");
   ::signal(SIGPIPE, SIG_IGN);
