@@ -93,6 +93,8 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_hal_posix AND TARGET lieact_ha
   target_compile_definitions(lieact_controller PRIVATE NDEBUG)
   target_link_libraries(lieact_controller PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_posix
     lieact::hal_mxt lieact_board_api lieact_strict_warnings)
+  # Its command line on CLI11 (host/include/lieact/host/board_words.hpp; lieact_host_cli: host/).
+  target_link_libraries(lieact_controller PRIVATE lieact_host_cli)
 endif()
 
 # Linux board runtime (periodic real-time runner): for the Linux board and the host, where its

@@ -7,10 +7,12 @@
 // feeds itself a circle (self_feed), for the MXT fault runs. --dds (host builds with Cyclone
 // DDS) takes the features from DDS instead: controller_dds.cpp, docs/transport.md.
 //   lieact_controller --link unix:<path> | --pty | --link none | --dds <domain> [--secure <dir> <identity>]
-//                     [--robot mxt:<ip>:<port>] [cycles=<n>] [period_us=<p>] [deadman_ms=<t>]
-//                     [mxt_lost_after=<n>] [mxt_deadline_cycles=<n>] [watchdog_cycles=<n>]
-//                     [--key <file> | --insecure-v1]   (wire v2 / v1 on the host link: wire_v2.hpp)
+//                     [--robot mxt:<ip>:<port>] [--key <file> | --insecure-v1] [cycles=<n>] [period_us=<p>] ...
+// The words (cycles=, period_us=, deadman_ms=, watchdog_cycles=, mxt_lost_after=,
+// mxt_deadline_cycles=) are controller_options.hpp's table, also written --cycles <n> and so on;
+// every option with its unit, range and default and the exit statuses: lieact_controller --help.
 #include "controller_node.hpp"
+#include "controller_options.hpp"
 #include "mxt_stamped_socket.hpp"
 #include "wire_v2_linux.hpp"
 
@@ -20,6 +22,7 @@
 #include <lieact/hal/posix/udp_socket.hpp>
 
 #include <lieact/control/timing.hpp>
+#include <lieact/host/board_words.hpp>
 
 #include <arpa/inet.h>
 #include <poll.h>
@@ -35,7 +38,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <iterator>
 #include <memory>
+#include <optional>
+#include <string>
+#include <vector>
 
 extern "C" void lieact_board_set_args(int argc, char** argv);
 #ifdef LIEACT_CONTROLLER_DDS
@@ -49,13 +56,6 @@ void stop_dds_input();
 #endif
 
 namespace {
-
-std::uint32_t arg(int argc, char** argv, const char* word, std::uint32_t fallback) {
-  const std::size_t n = std::strlen(word);
-  for (int i = 1; i < argc; ++i)
-    if (std::strncmp(argv[i], word, n) == 0) return static_cast<std::uint32_t>(std::strtoul(argv[i] + n, nullptr, 10));
-  return fallback;
-}
 
 int connect_unix(const char* path) {
   const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
@@ -155,40 +155,93 @@ void try_realtime() {
     std::fprintf(stderr, "controller: mlockall not permitted (%s)\n", std::strerror(errno));
 }
 
+
+/// The command line: the options on CLI11, the words of controller_options.hpp (kLinux) as
+/// `--<word>` options too (and `word=value` as the scripts write them).
+struct CommandLine {
+  std::string link, robot, dds, key;
+  bool pty = false, insecure = false;
+  std::vector<std::string> secure;  ///< --secure <dir> <identity>
+  int dds_domain = -1;
+};
+
+std::optional<int> parse(int argc, char** argv, CommandLine& c,
+                         lieact::host::cli::BoardWords<std::size(lieact::app::words::kLinux)>& words) {
+  namespace cli = lieact::host::cli;
+  cli::App app("lieact_controller",
+               "The controller on a Linux PC: the control task at its period (CLOCK_MONOTONIC, absolute deadlines,\n"
+               "SCHED_FIFO and locked memory where permitted), the wire stream on a unix socket or a pseudo-terminal,\n"
+               "the simulated arm and gripper in the process unless --robot names a robot controller (MXT over UDP,\n"
+               "docs/mxt.md). --link none: no host, the node feeds itself a circle. Prints its report at the end.",
+               {{0, "the run ended and the limits were respected"},
+                {1, "the controller's limit monitor saw a limit exceeded"},
+                {3, "an error reported in one line (no connection, no pseudo-terminal, the key file, the node did not start)"},
+                {64, "refusing to start: a host link without --key (wire v2) or --insecure-v1"}});
+  CLI::Option* link = app.add_option("--link", c.link, "the host link: unix:<path> (connects to it) or none (self-fed)")
+                          ->type_name("unix:<path>|none")
+                          ->check(CLI::Validator(
+                              [](std::string& v) -> std::string {
+                                return v == "none" || (v.rfind("unix:", 0) == 0 && v.size() > 5) ? std::string()
+                                                                                                : "'" + v + "' is not unix:<path> or none";
+                              },
+                              "", "link"));
+  CLI::Option* pty = app.add_flag("--pty", c.pty, "the host link on a new pseudo-terminal (its name is printed)");
+  CLI::Option* dds = app.add_option("--dds", c.dds_domain, "take the features from DDS in this domain")->transform(cli::dds_domain());
+  CLI::Option* sec = app.add_option("--secure", c.secure, "DDS Security: the security folder and the identity")
+                         ->type_name("<dir> <identity>")
+                         ->expected(2)
+                         ->needs(dds);
+  static_cast<void>(sec);
+  link->excludes(pty)->excludes(dds);
+  pty->excludes(dds);
+  app.add_option("--robot", c.robot, "drive a robot controller over MXT (or lieact_mxt_sim) instead of the simulated arm")
+      ->type_name("mxt:<ipv4>:<port>")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            lieact::hal::Endpoint ep{};
+            return parse_mxt(v.c_str(), ep) ? std::string() : "'" + v + "' is not mxt:<ipv4>:<port>";
+          },
+          "", "robot"));
+  cli::WireVersion wire;
+  wire.add_to(app, "the unauthenticated v1 host link");
+  words.add_to(app);
+  words.rewrite(argc, argv);
+  if (const auto rc = app.parse_args(words.argc(), words.argv())) return rc;
+  if (const auto rc = words.read(app)) return rc;
+#ifndef LIEACT_CONTROLLER_DDS
+  if (dds->count() != 0) return app.usage_error("--dds: this build has no Cyclone DDS");
+#endif
+  if (link->count() == 0 && !c.pty && dds->count() == 0) return app.usage_error("one of --link, --pty and --dds is required");
+  c.key = wire.key_file;
+  c.insecure = wire.insecure_v1;
+  return std::nullopt;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   lieact_board_set_args(argc, argv);
   // A peer that closes the stream must not end the controller: writes then fail (counted).
   ::signal(SIGPIPE, SIG_IGN);
-  const char* link = nullptr;
-  const char* robot = nullptr;
-  bool pty = false;
-  const char* dds = nullptr;
+  CommandLine cl;
+  lieact::host::cli::BoardWords<std::size(lieact::app::words::kLinux)> bw(lieact::app::words::kLinux);
+  if (const auto rc = parse(argc, argv, cl, bw)) return *rc;
+  const auto& w = bw.words();
+  const char* link = cl.link.empty() ? nullptr : cl.link.c_str();
+  const char* robot = cl.robot.empty() ? nullptr : cl.robot.c_str();
+  const bool pty = cl.pty;
+  const bool dds = cl.dds_domain >= 0;
   int dds_fd = -1;
-  const char* sec[2] = {nullptr, nullptr};
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--link") == 0 && i + 1 < argc) link = argv[++i];
-    else if (std::strcmp(argv[i], "--robot") == 0 && i + 1 < argc) robot = argv[++i];
-    else if (std::strcmp(argv[i], "--pty") == 0) pty = true;
-    else if (std::strcmp(argv[i], "--dds") == 0 && i + 1 < argc) dds = argv[++i];
-    else if (std::strcmp(argv[i], "--secure") == 0 && i + 2 < argc) {
-      sec[0] = argv[++i];
-      sec[1] = argv[++i];
-    }
-  }
 #ifndef LIEACT_CONTROLLER_DDS
-  static_cast<void>(dds);  // (a build without Cyclone DDS refuses --dds below: usage)
   static_cast<void>(dds_fd);
-  static_cast<void>(sec);
 #endif
   lieact::app::NodeOptions opt;
-  opt.period_ns = static_cast<lieact::TimeNs>(arg(argc, argv, "period_us=", 7110u)) * 1000;
-  const std::uint32_t cycles = arg(argc, argv, "cycles=", 1400u);
+  opt.period_ns = static_cast<lieact::TimeNs>(w.number("period_us")) * 1000;
+  const std::uint32_t cycles = w.number("cycles");
   // The whole socket receive buffer (about 208 KiB by default) in one cycle, if need be.
   opt.link_bytes_per_cycle = 256u * 1024u;
-  opt.command_timeout_ns = static_cast<lieact::TimeNs>(arg(argc, argv, "deadman_ms=", 500u)) * 1'000'000;
-  opt.watchdog_cycles = arg(argc, argv, "watchdog_cycles=", 8u);
+  opt.command_timeout_ns = static_cast<lieact::TimeNs>(w.number("deadman_ms")) * 1'000'000;
+  opt.watchdog_cycles = w.number("watchdog_cycles");
 
   std::unique_ptr<lieact::hal::FdSerialPort> fd_port;
   static lieact::app::NullPort null_port;
@@ -200,7 +253,7 @@ int main(int argc, char** argv) {
     const int fd = connect_unix(link + 5);
     if (fd < 0) {
       std::fprintf(stderr, "controller: cannot connect to %s: %s\n", link + 5, std::strerror(errno));
-      return 2;
+      return 3;
     }
     fd_port = std::make_unique<lieact::hal::FdSerialPort>(fd, true);
     port = fd_port.get();
@@ -208,40 +261,36 @@ int main(int argc, char** argv) {
     auto p = std::make_unique<lieact::hal::PtySerialPort>();
     if (p->start(115200) != lieact::hal::HalStatus::Ok) {
       std::fprintf(stderr, "controller: no pseudo-terminal\n");
-      return 2;
+      return 3;
     }
     std::printf("controller: pty %s\n", p->slave_name());
     fd_port = std::move(p);
     port = fd_port.get();
 #ifdef LIEACT_CONTROLLER_DDS
-  } else if (dds != nullptr) {
+  } else if (dds) {
     int sv[2];
     if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) {
       std::fprintf(stderr, "controller: socketpair: %s\n", std::strerror(errno));
-      return 2;
+      return 3;
     }
     fd_port = std::make_unique<lieact::hal::FdSerialPort>(sv[0], true);
     port = fd_port.get();
     dds_fd = sv[1];  // the DDS input starts once the node (its inbox) exists, below
 #endif
   } else {
-    std::fprintf(stderr, "usage: %s --link unix:<path> | --pty | --link none | --dds <domain> [--robot mxt:<ip>:<port>] [cycles=<n>] [period_us=<p>]\n", argv[0]);
-    return 64;
+    return 2;  // (the command line has one of the three)
   }
   // The robot: MXT over UDP when named (the loopback guard is lifted only for a robot address
   // given explicitly outside 127.0.0.0/8), else the simulated arm in process.
   lieact::hal::Endpoint robot_ep{};
-  if (robot != nullptr && !parse_mxt(robot, robot_ep)) {
-    std::fprintf(stderr, "controller: --robot is mxt:<ipv4>:<port>, not '%s'\n", robot);
-    return 64;
-  }
+  if (robot != nullptr) static_cast<void>(parse_mxt(robot, robot_ep));  // checked by parse
   using MxtArm = lieact::hal::mxt::MxtArm<lieact::app::Scalar, lieact::app::kJoints>;
   const bool remote = robot != nullptr && !lieact::hal::UdpSocket::is_loopback(robot_ep.address);
   static lieact::hal::UdpSocket robot_udp(remote);
   std::unique_ptr<MxtArm> mxt;
   if (port->run_state() != lieact::hal::RunState::Started && port->start(115200) != lieact::hal::HalStatus::Ok) {
     std::fprintf(stderr, "controller: stream did not start\n");
-    return 2;
+    return 3;
   }
   try_realtime();
   static lieact::hal::PosixClock posix_clock;
@@ -254,8 +303,8 @@ int main(int argc, char** argv) {
     c.robot = robot_ep;
     c.local = remote ? lieact::hal::Endpoint{0, 0} : lieact::hal::Endpoint::loopback(0);
     c.period_ns = opt.period_ns;
-    c.lost_after_misses = static_cast<int>(arg(argc, argv, "mxt_lost_after=", 3u));
-    c.reply_deadline_cycles = static_cast<int>(arg(argc, argv, "mxt_deadline_cycles=", 2u));
+    c.lost_after_misses = static_cast<int>(w.number("mxt_lost_after"));
+    c.reply_deadline_cycles = static_cast<int>(w.number("mxt_deadline_cycles"));
     // Nothing beyond the model's range ever leaves the controller; the step guard stays above
     // the task's own velocity limit (it only acts on a jump).
     c.check_limits = true;
@@ -270,7 +319,7 @@ int main(int argc, char** argv) {
   }
   // Wire v2 (--key) or the explicit insecure v1 (--insecure-v1) on a host link.
   static lieact::app::WireV2Linux v2;
-  const int v2_rc = v2.setup(argc, argv, port, port == &null_port || dds != nullptr);
+  const int v2_rc = v2.setup(cl.key.empty() ? nullptr : cl.key.c_str(), cl.insecure, port, port == &null_port || dds);
   if (v2_rc != 0) return v2_rc;
   // Constructed before the loop: the cycle itself never allocates (tests/unit/control_noalloc).
   static lieact::app::ControllerNode node(clock, *port, opt, mxt.get());
@@ -281,8 +330,9 @@ int main(int argc, char** argv) {
   }
 #ifdef LIEACT_CONTROLLER_DDS
   if (dds_fd >= 0)
-    lieact::app::start_dds_input(dds_fd, node.inbox_producer(), clock, static_cast<unsigned>(std::strtoul(dds, nullptr, 10)),
-                                 sec[0], sec[1]);
+    lieact::app::start_dds_input(dds_fd, node.inbox_producer(), clock, static_cast<unsigned>(cl.dds_domain),
+                                 cl.secure.size() == 2 ? cl.secure[0].c_str() : nullptr,
+                                 cl.secure.size() == 2 ? cl.secure[1].c_str() : nullptr);
 #endif
   lieact::board::write("controller: ready\n");
   for (std::uint32_t i = 0; i < cycles; ++i) {
@@ -299,7 +349,7 @@ int main(int argc, char** argv) {
                 static_cast<double>(r.p50()) * 1e-3, static_cast<double>(r.p99()) * 1e-3, static_cast<double>(r.max()) * 1e-3);
   }
 #ifdef LIEACT_CONTROLLER_DDS
-  if (dds != nullptr) lieact::app::stop_dds_input();
+  if (dds) lieact::app::stop_dds_input();
 #endif
   return bad == 0 ? 0 : 1;
 }

@@ -4,7 +4,8 @@
 // MXT period), period_us=<p> (default 7110), selffeed=1 (no host: the node moves its own
 // target on a circle, for instruction counts under -icount), deadman_ms=<t> (command-link deadman,
 // default 500; 0 = off), idle_spin=<n> (idle in a delay loop of n iterations between clock
-// reads instead of WFI: the HIL under -icount sleep=off). The link: wire v2 with key=<file> boot=<file> (or a build-time key),
+// reads instead of WFI: the HIL under -icount sleep=off); the words, their ranges and
+// defaults: controller_options.hpp (an unknown word, a bad number: one line, exit 64). The link: wire v2 with key=<file> boot=<file> (or a build-time key),
 // or the unauthenticated v1 with insecure-v1 (wire_v2_mps2.hpp; neither: exit 64). Prints
 // "controller: ready" once the stream may start, and the report at the end; exit 0 when the
 // limits were respected.
@@ -17,6 +18,7 @@ using Node = lieact::app::FixedControllerNode;
 #include "controller_node.hpp"
 using Node = lieact::app::ControllerNode;
 #endif
+#include "controller_options.hpp"
 #include "wire_v2_mps2.hpp"
 
 #include <lieact/board/apb_timer_clock.hpp>
@@ -26,15 +28,12 @@ using Node = lieact::app::ControllerNode;
 #include <lieact/board/systick_clock.hpp>
 
 #include <cstring>
+#include <iterator>
 #include <new>
 
 namespace {
 
 namespace board = lieact::board;
-
-std::uint32_t arg(const char* cmd, const char* word, std::uint32_t fallback) {
-  return board::cmdline_u32(cmd, word, fallback);
-}
 
 // Time from the free-running APB timer (no time lost when the emulator's host is busy);
 // SysTick at 1 kHz only wakes the WFI of wait_until.
@@ -50,15 +49,18 @@ lieact::app::WireV2Mps2 g_v2;
 int main() {
   board::paint_stack();  // the high-water mark in the report; the guard checked every cycle
   char cmd[512];
-  if (lieact_board_cmdline(cmd, sizeof cmd) < 0) cmd[0] = '\0';
+  if (const int rc = lieact::app::words::read_cmdline(cmd, sizeof cmd); rc != 0) lieact_board_exit(rc);
+  // Every word is one of the table's (controller_options.hpp), else the image ends (exit 64).
+  board::options::Words<std::size(lieact::app::words::kMps2)> w(lieact::app::words::kMps2);
+  if (const int rc = lieact::app::words::refuse_bad_words(w, cmd); rc != 0) lieact_board_exit(rc);
   lieact::app::NodeOptions opt;
-  opt.period_ns = static_cast<lieact::TimeNs>(arg(cmd, "period_us=", 7110u)) * 1000;
-  const std::uint32_t cycles = arg(cmd, "cycles=", 1400u);
-  opt.self_feed = arg(cmd, "selffeed=", 0u) != 0;
+  opt.period_ns = static_cast<lieact::TimeNs>(w.number("period_us")) * 1000;
+  const std::uint32_t cycles = w.number("cycles");
+  opt.self_feed = w.number("selffeed") != 0;
   opt.link_bytes_per_cycle = 2 * decltype(g_uart)::rx_capacity();  // the whole ring
-  opt.status_every = arg(cmd, "status_every=", 2u);  // the emulated UART's throughput (controller_node.hpp)
-  opt.command_timeout_ns = static_cast<lieact::TimeNs>(arg(cmd, "deadman_ms=", 500u)) * 1'000'000;
-  g_clock.set_spin(arg(cmd, "idle_spin=", 0u));  // idle without WFI (the HIL under -icount sleep=off)
+  opt.status_every = w.number("status_every");  // the emulated UART's throughput (controller_node.hpp)
+  opt.command_timeout_ns = static_cast<lieact::TimeNs>(w.number("deadman_ms")) * 1'000'000;
+  g_clock.set_spin(w.number("idle_spin"));  // idle without WFI (the HIL under -icount sleep=off)
   if (g_wakeup.start() != lieact::hal::HalStatus::Ok || g_clock.start() != lieact::hal::HalStatus::Ok ||
       g_uart.start(921600) != lieact::hal::HalStatus::Ok) {
     board::write("controller: clock or UART did not start\n");

@@ -10,9 +10,11 @@
 // before the late-cycle stop, default 3; the HIL under QEMU raises it, docs/hil.md); the wire
 // v2 words of the M4F controller image (wire_v2_mps2.hpp): key=<file> boot=<file> (or a
 // build-time key, -DLIEACT_WIRE_KEY_FILE), insecure-v1 for the unauthenticated v1 link asked for
-// by name; neither: exit 64. Prints the task's state and the MXT, network, wire and stack
+// by name; neither: exit 64. The words, ranges and defaults: controller_options.hpp (an
+// unknown word, a bad number: one line, exit 64). Prints the task's state and the MXT, network, wire and stack
 // counters at the end; exit 0 unless the task ended in a fault.
 #include "controller_node.hpp"  // controller_config(): the same task configuration as the HIL images
+#include "controller_options.hpp"
 #include "mxt_board.hpp"
 #include "wire_v2_mps2.hpp"
 
@@ -23,6 +25,7 @@
 #include <lieact/hal/control_loop.hpp>
 #include <lieact/hal/wire_link.hpp>
 
+#include <iterator>
 #include <new>
 
 namespace {
@@ -142,13 +145,16 @@ struct Booted {
 /// main's frame).
 [[gnu::noinline]] Booted boot() noexcept {
   char cmd[512];  // the words below and two key / boot counter paths (as the M4F controller image)
-  if (lieact_board_cmdline(cmd, sizeof cmd) < 0) cmd[0] = '\0';
+  if (const int rc = lieact::app::words::read_cmdline(cmd, sizeof cmd); rc != 0) lieact_board_exit(rc);
+  // Every word is one of the table's (controller_options.hpp), else the image ends (exit 64).
+  board::options::Words<std::size(lieact::app::words::kMps2Mxt)> w(lieact::app::words::kMps2Mxt);
+  if (const int rc = lieact::app::words::refuse_bad_words(w, cmd); rc != 0) lieact_board_exit(rc);
   Booted b{};
-  b.opt.period_ns = static_cast<lieact::TimeNs>(board::cmdline_u32(cmd, "period_us=", 7110u)) * 1000;
-  b.cycles = board::cmdline_u32(cmd, "cycles=", 0u);
+  b.opt.period_ns = static_cast<lieact::TimeNs>(w.number("period_us")) * 1000;
+  b.cycles = w.number("cycles");
   b.opt.link_bytes_per_cycle = 2 * Uart::rx_capacity();  // the whole ring
-  b.opt.command_timeout_ns = static_cast<lieact::TimeNs>(board::cmdline_u32(cmd, "deadman_ms=", 500u)) * 1'000'000;
-  b.opt.overrun_stop_count = board::cmdline_u32(cmd, "overrun_stop=", 3u);
+  b.opt.command_timeout_ns = static_cast<lieact::TimeNs>(w.number("deadman_ms")) * 1'000'000;
+  b.opt.overrun_stop_count = w.number("overrun_stop");
   const mb::NetSettings net = mb::net_settings(cmd);
   b.robot = net.robot;
   if (g_wakeup.start() != HalStatus::Ok || g_clock.start() != HalStatus::Ok || g_uart.start(921600) != HalStatus::Ok) {

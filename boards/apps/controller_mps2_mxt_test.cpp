@@ -5,12 +5,13 @@
 // test code, hence a separate image; the production image is controller_mps2_mxt.cpp).
 // Arguments on the semihosting command line: ip=, mask=, robot= (mxt_board.hpp), cycles=<n>
 // (default 1400), period_us=<p> (7110), overrun_stop=<n> (consecutive overruns before the
-// late-cycle stop, default 3). Run it with QEMU's -nic tap,...,model=lan9118
+// late-cycle stop, default 3); ranges: controller_options.hpp (a bad word: one line, exit 64). Run it with QEMU's -nic tap,...,model=lan9118
 // (LIEACT_QEMU_NIC, boards/cortex-m/qemu-run.sh). Prints the controller's report and the MXT
 // and network counters and the MXT round-trip time (mxt_rtt_ns: from handing a datagram to
 // lwIP to the reply's arrival, collected while the loop waits); exit 0 when the limits were
 // respected.
 #include "controller_node.hpp"
+#include "controller_options.hpp"
 #include "mxt_board.hpp"
 #include "mxt_stamped_socket.hpp"
 
@@ -66,12 +67,15 @@ alignas(lieact::app::ControllerNode) unsigned char g_node_storage[sizeof(lieact:
 int main() {
   mb::paint_stack();
   char cmd[160];
-  if (lieact_board_cmdline(cmd, sizeof cmd) < 0) cmd[0] = '\0';
+  if (const int rc = lieact::app::words::read_cmdline(cmd, sizeof cmd); rc != 0) lieact_board_exit(rc);
+  // Every word is one of the table's (controller_options.hpp), else the image ends (exit 64).
+  board::options::Words<std::size(lieact::app::words::kMps2MxtTest)> w(lieact::app::words::kMps2MxtTest);
+  if (const int rc = lieact::app::words::refuse_bad_words(w, cmd); rc != 0) lieact_board_exit(rc);
   lieact::app::NodeOptions opt;
-  opt.period_ns = static_cast<lieact::TimeNs>(board::cmdline_u32(cmd, "period_us=", 7110u)) * 1000;
-  const std::uint32_t cycles = board::cmdline_u32(cmd, "cycles=", 1400u);
+  opt.period_ns = static_cast<lieact::TimeNs>(w.number("period_us")) * 1000;
+  const std::uint32_t cycles = w.number("cycles");
   opt.self_feed = true;
-  opt.overrun_stop_count = board::cmdline_u32(cmd, "overrun_stop=", 3u);
+  opt.overrun_stop_count = w.number("overrun_stop");
   const mb::NetSettings net = mb::net_settings(cmd);
   if (g_wakeup.start() != HalStatus::Ok || g_clock.start() != HalStatus::Ok) {
     board::write("controller: clock did not start\n");

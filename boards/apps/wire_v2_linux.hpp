@@ -49,18 +49,11 @@ class GetrandomNonces final : public hal::NonceSource {
 
 class WireV2Linux {
  public:
-  /// Reads --key / --insecure-v1; on --key replaces `port` by the authenticated one. Returns 0
-  /// to go on, else the exit code (64: usage or refused start, 2: the key file).
-  int setup(int argc, char** argv, hal::SerialPort*& port, bool no_host_link) {
-    const char* key = nullptr;
-    for (int i = 1; i < argc; ++i) {
-      if (std::strcmp(argv[i], "--key") == 0 && i + 1 < argc) key = argv[++i];
-      else if (std::strcmp(argv[i], "--insecure-v1") == 0) insecure_ = true;
-    }
-    if (key != nullptr && insecure_) {
-      std::fprintf(stderr, "controller: --key and --insecure-v1 exclude each other\n");
-      return 64;
-    }
+  /// Sets the link up from --key (`key`, nullptr: none) / --insecure-v1 (`insecure`; the
+  /// command line refuses both at once); on a key replaces `port` by the authenticated one.
+  /// Returns 0 to go on, else the exit code (64: refused start, 3: the key file).
+  int setup(const char* key, bool insecure, hal::SerialPort*& port, bool no_host_link) {
+    insecure_ = insecure;
     if (key == nullptr) {
       if (insecure_ || no_host_link) return 0;
       std::fprintf(stderr, "controller: refusing to start: no --key <file> for wire v2 (anyone on the link could command "
@@ -72,11 +65,11 @@ class WireV2Linux {
     std::string error;
     if (!host::load_session_key(key, k, error)) {
       std::fprintf(stderr, "controller: --key %s: %s\n", key, error.c_str());
-      return 2;
+      return 3;
     }
     if (!session_.set_key(k.key_id, k.bytes, k.size)) {
       std::fprintf(stderr, "controller: --key %s: key refused\n", key);
-      return 2;
+      return 3;
     }
     std::memset(k.bytes, 0, sizeof k.bytes);
     // A v2 frame is at most 172 bytes: the bound covers the socket buffer's worth per cycle,
@@ -89,7 +82,7 @@ class WireV2Linux {
 #else
     static_cast<void>(port);
     std::fprintf(stderr, "controller: --key: this build has no wire v2 (mbedTLS not found)\n");
-    return 64;
+    return 2;  // usage, as cli::WireVersion says it
 #endif
   }
 

@@ -1,0 +1,72 @@
+#pragma once
+// The command-line words of the controller images (lieact/board/options.hpp): every word any
+// controller takes is defined once here, and each image's table lists the ones it reads.
+// The MPS2 images read them from the semihosting command line (`refuse_bad_words` ends the
+// image with exit 64, EX_USAGE, on a bad word); the Linux controller turns its table into
+// CLI11 options (controller_linux.cpp: `lieact_controller --help`).
+#include <lieact/board/board.hpp>
+#include <lieact/board/options.hpp>
+
+namespace lieact::app::words {
+
+using board::options::Kind;
+using board::options::Option;
+
+inline constexpr Option kCycles{"cycles", "cycles", 1400, 1, 1'000'000'000, "control cycles to run (1400: about 10 s at the MXT period)", Kind::Number};
+inline constexpr Option kPeriodUs{"period_us", "us", 7110, 250, 100'000, "the control period (7110: the MXT period)", Kind::Number};
+inline constexpr Option kDeadmanMs{"deadman_ms", "ms", 500, 0, 60'000, "the command link's deadman (0: off)", Kind::Number};
+inline constexpr Option kWatchdogCycles{"watchdog_cycles", "cycles", 8, 1, 100'000, "the task's feedback watchdog", Kind::Number};
+inline constexpr Option kMxtLostAfter{"mxt_lost_after", "cycles", 3, 1, 10'000, "MXT: the link is lost after this many missed replies in a row", Kind::Number};
+inline constexpr Option kMxtDeadlineCycles{"mxt_deadline_cycles", "cycles", 2, 1, 100, "MXT: a reply's deadline", Kind::Number};
+inline constexpr Option kSelfFeed{"selffeed", "", 0, 0, 1, "1: no host, the node moves its own target on a circle", Kind::Number};
+inline constexpr Option kStatusEvery{"status_every", "cycles", 2, 1, 1000, "a status frame every this many cycles", Kind::Number};
+inline constexpr Option kIdleSpin{"idle_spin", "iterations", 0, 0, 1'000'000, "idle in a delay loop of n iterations instead of WFI (0: WFI)", Kind::Number};
+inline constexpr Option kOverrunStop{"overrun_stop", "cycles", 3, 1, 1'000'000'000, "consecutive overruns before the late-cycle stop", Kind::Number};
+inline constexpr Option kKey{"key", "", 0, 0, 0, "wire v2: the key file (read over semihosting)", Kind::Text};
+inline constexpr Option kBoot{"boot", "", 0, 0, 0, "wire v2: the persistent boot counter file", Kind::Text};
+inline constexpr Option kInsecureV1{"insecure-v1", "", 0, 0, 1, "the unauthenticated v1 link, by name", Kind::Flag};
+inline constexpr Option kIp{"ip", "", 0, 0, 0, "the board's IPv4 address (10.0.0.2)", Kind::Text};
+inline constexpr Option kMask{"mask", "", 0, 0, 0, "the netmask (255.255.255.0)", Kind::Text};
+inline constexpr Option kRobot{"robot", "", 0, 0, 0, "the robot controller, <ip>:<port> (10.0.0.1:10000)", Kind::Text};
+
+/// The M4F / M3 controller image (controller_mps2.cpp).
+inline constexpr Option kMps2[] = {kCycles, kPeriodUs, kSelfFeed, kStatusEvery, kDeadmanMs, kIdleSpin, kKey, kBoot, kInsecureV1};
+/// The production MXT image (controller_mps2_mxt.cpp): runs until reset unless cycles= is given.
+inline constexpr Option kMps2Mxt[] = {Option{"cycles", "cycles", 0, 0, 1'000'000'000, "control cycles to run (0: until reset)", Kind::Number}, kPeriodUs, kDeadmanMs, kOverrunStop, kIp, kMask, kRobot,
+                                      kKey, kBoot, kInsecureV1};
+/// The MXT HIL image (controller_mps2_mxt_test.cpp).
+inline constexpr Option kMps2MxtTest[] = {kCycles, kPeriodUs, kOverrunStop, kIp, kMask, kRobot};
+/// The Linux controller's words (controller_linux.cpp; its --options are CLI11's own).
+inline constexpr Option kLinux[] = {kCycles, kPeriodUs, kDeadmanMs, kWatchdogCycles, kMxtLostAfter, kMxtDeadlineCycles};
+
+/// The semihosting command line into `cmd`; 0, or 64 after a line saying it does not fit (the
+/// debug host refuses a buffer too small: the words would otherwise all be lost silently).
+inline int read_cmdline(char* cmd, std::size_t cap) noexcept {
+  if (lieact_board_cmdline(cmd, cap) >= 0) return 0;
+  board::write("controller: the command line does not fit the image's buffer (or cannot be read)\n");
+  return 64;
+}
+
+/// Reads the image's words from `cmd` (the semihosting command line: the image's name first).
+/// On a bad word prints it and the words the image takes, and returns 64 (the image exits with
+/// it); 0 to go on.
+template <std::size_t N>
+int refuse_bad_words(board::options::Words<N>& w, const char* cmd) noexcept {
+  if (w.parse(cmd, true) == board::options::Error::None) return 0;
+  char line[160];
+  w.describe_error(line, sizeof line);
+  board::write("controller: ");
+  board::write(line);
+  board::write("\ncontroller: the words:");
+  for (std::size_t i = 0; i < N; ++i) {
+    const std::size_t n = board::options::Words<N>::describe_option(w.option(i), line, sizeof line, 0);
+    static_cast<void>(n);
+    board::write(" ");
+    board::write(line);
+    board::write(";");
+  }
+  board::write("\n");
+  return 64;
+}
+
+}  // namespace lieact::app::words
