@@ -116,10 +116,11 @@ class Words {
       const char* v = w + eq + 1;
       const std::size_t vn = n - eq - 1;
       if (o.kind == Kind::Number) {
-        std::uint64_t x = 0;
+        std::uint64_t x = 0;  // saturates above 2^32: any run of digits is a number, maybe out of range
         for (std::size_t k = 0; k < vn; ++k) {
-          if (v[k] < '0' || v[k] > '9' || vn > 10) return error_ = Error::BadNumber;
+          if (v[k] < '0' || v[k] > '9') return error_ = Error::BadNumber;
           x = x * 10u + static_cast<std::uint64_t>(v[k] - '0');
+          if (x > 0xFFFF'FFFFull) x = 0x1'0000'0000ull;
         }
         if (x < o.min || x > o.max) return error_ = Error::OutOfRange;
         value_[i] = static_cast<std::uint32_t>(x);
