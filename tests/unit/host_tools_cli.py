@@ -143,6 +143,70 @@ SPEC = {
         # the XML needs no DDS; a reader alone in domain 232 (no test's domain) loses its one sample
         ok=[(["xml", "--secure", "{w}/sec", "bench"], 0, "<CycloneDDS>"),
             (["sub", "--domain", "232", "--count", "1", "--timeout", "0.2"], 1, "received 0 of 1")]),
+    "lieact_mxt_sim": dict(
+        options=["--bind", "--port", "--robot", "--filter-ms", "--period-us", "--seed", "--log", "--drop", "--drop-burst",
+                 "--delay-cycles", "--late-us", "--duplicate", "--reorder", "--corrupt", "--silent-after", "--exit-after",
+                 "--sessions", "--speed-scale", "--allow-non-loopback", "--quiet"],
+        defaults={"--bind": "127.0.0.1", "--port": "10000", "--robot": "rv6s", "--filter-ms": "0", "--period-us": "7110",
+                  "--seed": "1", "--drop": "0", "--delay-cycles": "0", "--sessions": "1", "--speed-scale": "1"},
+        statuses=[4], base=["--quiet"],
+        values=["--bind", "--port", "--robot", "--filter-ms", "--period-us", "--seed", "--log", "--drop", "--drop-burst",
+                "--delay-cycles", "--late-us", "--duplicate", "--reorder", "--corrupt", "--silent-after", "--exit-after",
+                "--sessions", "--speed-scale"],
+        bad=[(["--port", "0"], "--port", "0"), (["--port", "65536"], "--port", "65536"), (["--port", "x1"], "--port", "x1"),
+             (["--drop", "1.5"], "--drop", "1.5"), (["--drop", "often"], "--drop", "often"),
+             (["--corrupt", "-0.1"], "--corrupt", "-0.1"), (["--drop-burst", "4"], "--drop-burst", "4"),
+             (["--drop-burst", "0@5"], "--drop-burst", "0@5"), (["--drop-burst", "2@x"], "--drop-burst", "2@x"),
+             (["--speed-scale", "0"], "--speed-scale", "0"), (["--speed-scale", "2"], "--speed-scale", "2"),
+             (["--robot", "rv7"], "--robot", "rv7"), (["--bind", "10.0.0"], "--bind", "10.0.0"),
+             (["--sessions", "-1"], "--sessions", "-1"), (["--delay-cycles", "1.5"], "--delay-cycles", "1.5"),
+             (["--period-us", "0"], "--period-us", "0"), (["--filter-ms", "3ms"], "--filter-ms", "3ms")],
+        # a log that cannot be written: one error line after the bind (or the bind itself refused)
+        ok=[(["--port", "1", "--drop-burst", "2@200", "--period-us", "007110", "--log", "{w}/nodir/sim.csv"], 3,
+             "lieact_mxt_sim: cannot")]),
+    "lieact_hil": dict(
+        options=["--board", "--qemu-run", "--image", "--controller", "--controller-arg", "--report", "--seed", "--speed",
+                 "--pace", "--m4f-clock", "--period-us", "--key", "--insecure-v1"],
+        defaults={"--board": "linux", "--seed": "20261213", "--speed": "0.05", "--pace": "controller",
+                  "--m4f-clock": "idle", "--period-us": "7110"},
+        statuses=[], base=["--insecure-v1", "--controller", "/bin/true"],
+        values=["--board", "--qemu-run", "--image", "--controller", "--controller-arg", "--report", "--seed", "--speed",
+                "--pace", "--m4f-clock", "--period-us", "--key"],
+        # the link's wire version is required; --board m4f needs the runner and the image
+        bare=[(["--controller", "/bin/true"], "--key", "--insecure-v1"),
+              (["--board", "m4f", "--insecure-v1", "--image", "/bin/true"], "--qemu-run", "--image")],
+        bad=[(["--speed", "0.5"], "--speed", "0.5"), (["--speed", "fast"], "--speed", "fast"), (["--seed", "-1"], "--seed", "-1"),
+             (["--board", "x86"], "--board", "x86"), (["--pace", "wall"], "--pace", "wall"),
+             (["--m4f-clock", "cycles"], "--m4f-clock", "cycles"), (["--period-us", "499"], "--period-us", "499"),
+             (["--period-us", "1000"], "--period-us", "--board m4f"),  # the period is the image's
+             (["--controller", "{w}/none"], "--controller", "{w}/none"),  # a file that is not there: before any start
+             (["--key", "{w}/k"], "--key", "--insecure-v1")],
+        ok=[]),
+    "lieact_controller": dict(
+        options=["--link", "--pty", "--dds", "--secure", "--robot", "--key", "--insecure-v1", "--cycles", "--period_us",
+                 "--deadman_ms", "--watchdog_cycles", "--mxt_lost_after", "--mxt_deadline_cycles"],
+        defaults={"--cycles": "1400", "--period_us": "7110", "--deadman_ms": "500", "--watchdog_cycles": "8",
+                  "--mxt_lost_after": "3", "--mxt_deadline_cycles": "2"},
+        statuses=[64], base=["--link", "none"],
+        values=["--link", "--dds", "--secure", "--robot", "--key", "--cycles", "--period_us", "--deadman_ms",
+                "--watchdog_cycles", "--mxt_lost_after", "--mxt_deadline_cycles"],
+        bare=[([], "--link", "--pty", "--dds")],  # one host link (or none) is required
+        # the words as the scripts write them (key=value) and as options; the table's ranges
+        bad=[(["--link", "none", "cycles=abc"], "--cycles", "abc"), (["--cycles", "1e3"], "--cycles", "1e3"),
+             (["--link", "none", "cycles=0"], "--cycles", "0"), (["--link", "none", "period_us=100"], "--period_us", "100"),
+             (["--link", "none", "period_us=100001"], "--period_us", "100001"),
+             (["--link", "none", "mxt_lost_after=-3"], "--mxt_lost_after", "-3"),
+             (["--link", "none", "deadman_ms="], "--deadman_ms", "needs a value"),
+             (["--link", "none", "cylces=5"], "cylces=5"),  # an unknown word: refused, not ignored
+             (["--link", "none", "cycles=3", "cycles=4"], "--cycles"),  # given twice
+             (["--link", "unix"], "--link", "unix"), (["--robot", "mxt:127.0.0.1"], "--robot", "mxt:127.0.0.1"),
+             (["--robot", "mxt:127.0.0.1:70000"], "--robot", "70000"), (["--dds", "233"], "--dds", "233"),
+             (["--pty"], "--link", "--pty"), (["--secure", "{w}/sec", "bridge"], "--secure", "--dds"),
+             (["--key", "{w}/k", "--insecure-v1"], "--key", "--insecure-v1")],
+        # a few cycles without a host; a host link nobody listens on (2 s of retries): one error line
+        ok=[(["--link", "none", "cycles=3", "period_us=1000", "deadman_ms=0"], 0, "cycles: 3"),
+            (["--cycles", "2", "--watchdog_cycles", "30", "mxt_lost_after=30"], 0, "controller: ready"),
+            (["--link", "unix:{w}/none.sock", "--insecure-v1", "cycles=2"], 3, "cannot connect")]),
 }
 
 def one_line(err):
@@ -197,9 +261,9 @@ def cases_of(name, path, work):
     for args in s.get("bare", []):  # command lines run as they are (without the base)
         out.append((sub(args[0]), usage(*args[1:])))
     # bad numbers and words
-    for args, opt, text in s["bad"]:
+    for args, *named in s["bad"]:
         a = sub(args)
-        out.append((a if not a[0].startswith("-") else base + a, usage(opt, text)))
+        out.append((a if not a[0].startswith("-") else base + a, usage(*sub(named))))
     # command lines that parse reach the tool's body
     for args, status, said in s["ok"]:
         a = sub(args)
