@@ -597,6 +597,34 @@ bool period_error_of(const std::string& csv, double period_us, MxtRun& r) {
   return true;
 }
 
+/// What one MXT run leaves: the controller's report (its round-trip line `rtt_key`, times in
+/// units of 1/`to_us` us), the simulator's summary and the simulator's datagram log.
+struct MxtReport {
+  std::string controller;
+  const char* rtt_key;
+  double to_us;
+  std::string simulator;
+  std::string csv;
+};
+
+/// The figures of an MXT run into r (round trip, the simulator's period line, the controller's
+/// state line, the period error of the 7110 us datagrams). false with r.note when the report
+/// has no round-trip line (`who` printed none; `status` says how the run ended, and `output`
+/// goes to stderr) or the log has no intervals.
+bool read_mxt_run(const MxtReport& m, const std::string& who, const std::string& status, const std::string& output, MxtRun& r) {
+  double v[4];
+  if (!parse_rtt_line(m.controller, m.rtt_key, v, r.rtt_line)) {
+    r.note = who + " printed no " + m.rtt_key + " line (" + status + ")";
+    std::cerr << output;
+    return false;
+  }
+  set_rtt(r, v, m.to_us);
+  parse_rtt_line(m.simulator, "period_abs_error_us", v, r.sim_line);
+  const auto st = m.controller.find("\nstate: ");
+  if (st != std::string::npos) r.state_line = m.controller.substr(st + 1, m.controller.find('\n', st + 1) - st - 1);
+  return period_error_of(m.csv, 7110.0, r);
+}
+
 std::string read_file(const std::string& path) {
   std::ifstream f(path);
   std::stringstream ss;
@@ -629,19 +657,10 @@ MxtRun run_mxt_m4f(const Options& o, const std::string& work) {
                                                    : out.substr(at + 6, out.find('\n', at) - at - 6));
     return r;
   }
-  const std::string board = read_file(dir + "/m4f-controller.txt");
-  double v[4];
-  if (!parse_rtt_line(board, "mxt_rtt_ns", v, r.rtt_line)) {
-    r.note = "the M4F image printed no mxt_rtt_ns line (run-mxt-m4f.sh exit " + std::to_string(rc) + ")";
-    std::cerr << out;
-    return r;
-  }
-  set_rtt(r, v, 1e-3);
-  parse_rtt_line(read_file(dir + "/m4f-sim.txt"), "period_abs_error_us", v, r.sim_line);
-  const auto st = board.find("\nstate: ");
-  if (st != std::string::npos) r.state_line = board.substr(st + 1, board.find('\n', st + 1) - st - 1);
+  const MxtReport rep{read_file(dir + "/m4f-controller.txt"), "mxt_rtt_ns", 1e-3, read_file(dir + "/m4f-sim.txt"),
+                      dir + "/m4f-sim.csv"};
+  if (!read_mxt_run(rep, "the M4F image", "run-mxt-m4f.sh exit " + std::to_string(rc), out, r)) return r;
   if (rc != 0) r.note = "run-mxt-m4f.sh exit " + std::to_string(rc) + " (figures of its last attempt)";
-  if (!period_error_of(dir + "/m4f-sim.csv", 7110.0, r)) return r;
   r.ran = true;
   return r;
 }
@@ -653,7 +672,6 @@ MxtRun run_mxt(const Options& o, const std::string& work) {
     return r;
   }
   const std::string csv = work + "/mxt-sim.csv";
-  const double period_us = 7110.0;
   for (int attempt = 0; attempt < 5 && !r.ran; ++attempt) {
     const int port = 20000 + static_cast<int>((::getpid() * 7 + attempt * 131) % 30000);
     std::optional<lieact::host::ChildProcess> sim, ctl;
@@ -670,19 +688,10 @@ MxtRun run_mxt(const Options& o, const std::string& work) {
     }
     const int crc = ctl->wait(static_cast<TimeNs>(o.mxt_cycles) * 7'110'000 * 4 + 20 * kS);
     const int src = sim->wait(5 * kS);  // the session ends with the controller's end command
-    const std::string out = ctl->output(), sout = sim->output();
-    double v[4];
-    if (!parse_rtt_line(out, "mxt_rtt_us", v, r.rtt_line)) {
-      r.note = "the controller printed no mxt_rtt_us line (exit " + std::to_string(crc) + ", simulator " +
-               std::to_string(src) + ")";
-      std::cerr << out << sout;
+    const MxtReport rep{ctl->output(), "mxt_rtt_us", 1.0, sim->output(), csv};
+    if (!read_mxt_run(rep, "the controller", "exit " + std::to_string(crc) + ", simulator " + std::to_string(src),
+                      rep.controller + rep.simulator, r))
       return r;
-    }
-    set_rtt(r, v, 1.0);
-    parse_rtt_line(sout, "period_abs_error_us", v, r.sim_line);
-    const auto st = out.find("\nstate: ");
-    if (st != std::string::npos) r.state_line = out.substr(st + 1, out.find('\n', st + 1) - st - 1);
-    if (!period_error_of(csv, period_us, r)) return r;
     r.ran = true;
   }
   if (!r.ran && r.note.empty()) r.note = "the simulator did not start on any of 5 ports";
