@@ -12,27 +12,38 @@ namespace lieact::app::words {
 using board::options::Kind;
 using board::options::Option;
 
-inline constexpr Option kCycles{"cycles", "cycles", 1400, 1, 1'000'000'000, "control cycles to run (1400: about 10 s at the MXT period)", Kind::Number};
-inline constexpr Option kPeriodUs{"period_us", "us", 7110, 250, 100'000, "the control period (7110: the MXT period)", Kind::Number};
-inline constexpr Option kDeadmanMs{"deadman_ms", "ms", 500, 0, 60'000, "the command link's deadman (0: off)", Kind::Number};
-inline constexpr Option kWatchdogCycles{"watchdog_cycles", "cycles", 8, 1, 100'000, "the task's feedback watchdog", Kind::Number};
-inline constexpr Option kMxtLostAfter{"mxt_lost_after", "cycles", 3, 1, 10'000, "MXT: the link is lost after this many missed replies in a row", Kind::Number};
-inline constexpr Option kMxtDeadlineCycles{"mxt_deadline_cycles", "cycles", 2, 1, 100, "MXT: a reply's deadline", Kind::Number};
-inline constexpr Option kSelfFeed{"selffeed", "", 0, 0, 1, "1: no host, the node moves its own target on a circle", Kind::Number};
-inline constexpr Option kStatusEvery{"status_every", "cycles", 2, 1, 1000, "a status frame every this many cycles", Kind::Number};
-inline constexpr Option kIdleSpin{"idle_spin", "iterations", 0, 0, 1'000'000, "idle in a delay loop of n iterations instead of WFI (0: WFI)", Kind::Number};
-inline constexpr Option kOverrunStop{"overrun_stop", "cycles", 3, 1, 1'000'000'000, "consecutive overruns before the late-cycle stop", Kind::Number};
-inline constexpr Option kKey{"key", "", 0, 0, 0, "wire v2: the key file (read over semihosting)", Kind::Text};
-inline constexpr Option kBoot{"boot", "", 0, 0, 0, "wire v2: the persistent boot counter file", Kind::Text};
-inline constexpr Option kInsecureV1{"insecure-v1", "", 0, 0, 1, "the unauthenticated v1 link, by name", Kind::Flag};
-inline constexpr Option kIp{"ip", "", 0, 0, 0, "the board's IPv4 address (10.0.0.2)", Kind::Text};
-inline constexpr Option kMask{"mask", "", 0, 0, 0, "the netmask (255.255.255.0)", Kind::Text};
-inline constexpr Option kRobot{"robot", "", 0, 0, 0, "the robot controller, <ip>:<port> (10.0.0.1:10000)", Kind::Text};
+/// A word's help text, for lieact_controller --help: the bare-metal images (LIEACT_BOARD_CPU_HZ)
+/// never print it and keep the flash (about 0.5 KiB in the production image).
+constexpr const char* help(const char* text) noexcept {
+#ifdef LIEACT_BOARD_CPU_HZ
+  static_cast<void>(text);
+  return "";
+#else
+  return text;
+#endif
+}
+
+inline constexpr Option kCycles{"cycles", "cycles", 1400, 1, 1'000'000'000, help("control cycles to run (1400: about 10 s at the MXT period)"), Kind::Number};
+inline constexpr Option kPeriodUs{"period_us", "us", 7110, 250, 100'000, help("the control period (7110: the MXT period)"), Kind::Number};
+inline constexpr Option kDeadmanMs{"deadman_ms", "ms", 500, 0, 60'000, help("the command link's deadman (0: off)"), Kind::Number};
+inline constexpr Option kWatchdogCycles{"watchdog_cycles", "cycles", 8, 1, 100'000, help("the task's feedback watchdog"), Kind::Number};
+inline constexpr Option kMxtLostAfter{"mxt_lost_after", "cycles", 3, 1, 10'000, help("MXT: the link is lost after this many missed replies in a row"), Kind::Number};
+inline constexpr Option kMxtDeadlineCycles{"mxt_deadline_cycles", "cycles", 2, 1, 100, help("MXT: a reply's deadline"), Kind::Number};
+inline constexpr Option kSelfFeed{"selffeed", "", 0, 0, 1, help("1: no host, the node moves its own target on a circle"), Kind::Number};
+inline constexpr Option kStatusEvery{"status_every", "cycles", 2, 1, 1000, help("a status frame every this many cycles"), Kind::Number};
+inline constexpr Option kIdleSpin{"idle_spin", "iterations", 0, 0, 1'000'000, help("idle in a delay loop of n iterations instead of WFI (0: WFI)"), Kind::Number};
+inline constexpr Option kOverrunStop{"overrun_stop", "cycles", 3, 1, 1'000'000'000, help("consecutive overruns before the late-cycle stop"), Kind::Number};
+inline constexpr Option kKey{"key", "", 0, 0, 0, help("wire v2: the key file (read over semihosting)"), Kind::Text};
+inline constexpr Option kBoot{"boot", "", 0, 0, 0, help("wire v2: the persistent boot counter file"), Kind::Text};
+inline constexpr Option kInsecureV1{"insecure-v1", "", 0, 0, 1, help("the unauthenticated v1 link, by name"), Kind::Flag};
+inline constexpr Option kIp{"ip", "", 0, 0, 0, help("the board's IPv4 address (10.0.0.2)"), Kind::Text};
+inline constexpr Option kMask{"mask", "", 0, 0, 0, help("the netmask (255.255.255.0)"), Kind::Text};
+inline constexpr Option kRobot{"robot", "", 0, 0, 0, help("the robot controller, <ip>:<port> (10.0.0.1:10000)"), Kind::Text};
 
 /// The M4F / M3 controller image (controller_mps2.cpp).
 inline constexpr Option kMps2[] = {kCycles, kPeriodUs, kSelfFeed, kStatusEvery, kDeadmanMs, kIdleSpin, kKey, kBoot, kInsecureV1};
 /// The production MXT image (controller_mps2_mxt.cpp): runs until reset unless cycles= is given.
-inline constexpr Option kMps2Mxt[] = {Option{"cycles", "cycles", 0, 0, 1'000'000'000, "control cycles to run (0: until reset)", Kind::Number}, kPeriodUs, kDeadmanMs, kOverrunStop, kIp, kMask, kRobot,
+inline constexpr Option kMps2Mxt[] = {Option{"cycles", "cycles", 0, 0, 1'000'000'000, help("control cycles to run (0: until reset)"), Kind::Number}, kPeriodUs, kDeadmanMs, kOverrunStop, kIp, kMask, kRobot,
                                       kKey, kBoot, kInsecureV1};
 /// The MXT HIL image (controller_mps2_mxt_test.cpp).
 inline constexpr Option kMps2MxtTest[] = {kCycles, kPeriodUs, kOverrunStop, kIp, kMask, kRobot};
