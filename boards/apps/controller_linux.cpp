@@ -155,11 +155,10 @@ void try_realtime() {
     std::fprintf(stderr, "controller: mlockall not permitted (%s)\n", std::strerror(errno));
 }
 
-
 /// The command line: the options on CLI11, the words of controller_options.hpp (kLinux) as
 /// `--<word>` options too (and `word=value` as the scripts write them).
 struct CommandLine {
-  std::string link, robot, dds, key;
+  std::string link, robot, key;
   bool pty = false, insecure = false;
   std::vector<std::string> secure;  ///< --secure <dir> <identity>
   int dds_domain = -1;
@@ -187,11 +186,10 @@ std::optional<int> parse(int argc, char** argv, CommandLine& c,
                               "", "link"));
   CLI::Option* pty = app.add_flag("--pty", c.pty, "the host link on a new pseudo-terminal (its name is printed)");
   CLI::Option* dds = app.add_option("--dds", c.dds_domain, "take the features from DDS in this domain")->transform(cli::dds_domain());
-  CLI::Option* sec = app.add_option("--secure", c.secure, "DDS Security: the security folder and the identity")
-                         ->type_name("<dir> <identity>")
-                         ->expected(2)
-                         ->needs(dds);
-  static_cast<void>(sec);
+  app.add_option("--secure", c.secure, "DDS Security: the security folder and the identity")
+      ->type_name("<dir> <identity>")
+      ->expected(2)
+      ->needs(dds);
   link->excludes(pty)->excludes(dds);
   pty->excludes(dds);
   app.add_option("--robot", c.robot, "drive a robot controller over MXT (or lieact_mxt_sim) instead of the simulated arm")
