@@ -70,8 +70,7 @@ int refuse_bad_words(board::options::Words<N>& w, const char* cmd) noexcept {
   board::write(line);
   board::write("\ncontroller: the words:");
   for (std::size_t i = 0; i < N; ++i) {
-    const std::size_t n = board::options::Words<N>::describe_option(w.option(i), line, sizeof line, 0);
-    static_cast<void>(n);
+    board::options::Words<N>::describe_option(w.option(i), line, sizeof line, 0);
     board::write(" ");
     board::write(line);
     board::write(";");
