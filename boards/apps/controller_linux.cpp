@@ -7,7 +7,7 @@
 // feeds itself a circle (self_feed), for the MXT fault runs. --dds (host builds with Cyclone
 // DDS) takes the features from DDS instead: controller_dds.cpp, docs/transport.md.
 //   lieact_controller --link unix:<path> | --pty | --link none | --dds <domain> [--secure <dir> <identity>]
-//                     [--robot mxt:<ip>:<port>] [--key <file> | --insecure-v1] [cycles=<n>] [period_us=<p>] ...
+//                     [--robot mxt:<ip>:<port>[:xyz]] [--key <file> | --insecure-v1] [cycles=<n>] [period_us=<p>] ...
 // The words (cycles=, period_us=, deadman_ms=, watchdog_cycles=, mxt_lost_after=,
 // mxt_deadline_cycles=) are controller_options.hpp's table, also written --cycles <n> and so on;
 // every option with its unit, range and default and the exit statuses: lieact_controller --help.
@@ -16,6 +16,7 @@
 #include "mxt_stamped_socket.hpp"
 #include "wire_v2_linux.hpp"
 
+#include <lieact/hal/mxt/chain_pose.hpp>
 #include <lieact/hal/mxt/mxt_arm.hpp>
 #include <lieact/hal/posix/posix_clock.hpp>
 #include <lieact/hal/posix/serial.hpp>
@@ -103,23 +104,33 @@ class StampingClock final : public lieact::hal::Clock {
   StampedSocket* s_ = nullptr;
 };
 
-/// `mxt:<ip>:<port>` -> endpoint; false when malformed.
-bool parse_mxt(const char* spec, lieact::hal::Endpoint& out) {
+/// `mxt:<ip>:<port>[:joint|:xyz]` -> endpoint and whether moves go as XYZ poses (send type 1)
+/// instead of joints (the default); false when malformed.
+bool parse_mxt(const char* spec, lieact::hal::Endpoint& out, bool* xyz = nullptr) {
   if (std::strncmp(spec, "mxt:", 4) != 0) return false;
-  const char* ip = spec + 4;
-  const char* colon = std::strrchr(ip, ':');
-  if (colon == nullptr || colon == ip) return false;
-  char host[64];
-  const std::size_t n = static_cast<std::size_t>(colon - ip);
-  if (n >= sizeof host) return false;
-  std::memcpy(host, ip, n);
-  host[n] = '\0';
+  char buf[96];
+  const std::size_t len = std::strlen(spec + 4);
+  if (len >= sizeof buf) return false;
+  std::memcpy(buf, spec + 4, len + 1);
+  bool pose = false;
+  for (const char* mode : {":xyz", ":joint"}) {
+    const std::size_t m = std::strlen(mode);
+    if (len > m && std::strcmp(buf + len - m, mode) == 0) {
+      pose = mode[1] == 'x';
+      buf[len - m] = '\0';
+      break;
+    }
+  }
+  char* colon = std::strrchr(buf, ':');
+  if (colon == nullptr || colon == buf) return false;
+  *colon = '\0';
   in_addr a{};
-  if (::inet_pton(AF_INET, host, &a) != 1) return false;
+  if (::inet_pton(AF_INET, buf, &a) != 1) return false;
   char* end = nullptr;
   const unsigned long port = std::strtoul(colon + 1, &end, 10);
   if (end == colon + 1 || *end != '\0' || port == 0 || port > 65535) return false;
   out = lieact::hal::Endpoint{ntohl(a.s_addr), static_cast<std::uint16_t>(port)};
+  if (xyz != nullptr) *xyz = pose;
   return true;
 }
 
@@ -193,11 +204,11 @@ std::optional<int> parse(int argc, char** argv, CommandLine& c,
   link->excludes(pty)->excludes(dds);
   pty->excludes(dds);
   app.add_option("--robot", c.robot, "drive a robot controller over MXT (or lieact_mxt_sim) instead of the simulated arm")
-      ->type_name("mxt:<ipv4>:<port>")
+      ->type_name("mxt:<ipv4>:<port>[:xyz]")
       ->check(CLI::Validator(
           [](std::string& v) -> std::string {
             lieact::hal::Endpoint ep{};
-            return parse_mxt(v.c_str(), ep) ? std::string() : "'" + v + "' is not mxt:<ipv4>:<port>";
+            return parse_mxt(v.c_str(), ep) ? std::string() : "'" + v + "' is not mxt:<ipv4>:<port>[:joint|:xyz]";
           },
           "", "robot"));
   cli::WireVersion wire;
@@ -281,7 +292,8 @@ int main(int argc, char** argv) {
   // The robot: MXT over UDP when named (the loopback guard is lifted only for a robot address
   // given explicitly outside 127.0.0.0/8), else the simulated arm in process.
   lieact::hal::Endpoint robot_ep{};
-  if (robot != nullptr) static_cast<void>(parse_mxt(robot, robot_ep));  // checked by parse
+  bool robot_xyz = false;
+  if (robot != nullptr) static_cast<void>(parse_mxt(robot, robot_ep, &robot_xyz));  // checked by parse
   using MxtArm = lieact::hal::mxt::MxtArm<lieact::app::Scalar, lieact::app::kJoints>;
   const bool remote = robot != nullptr && !lieact::hal::UdpSocket::is_loopback(robot_ep.address);
   static lieact::hal::UdpSocket robot_udp(remote);
@@ -296,7 +308,7 @@ int main(int argc, char** argv) {
   static StampedSocket robot_sock(robot_udp, posix_clock);
   if (robot != nullptr) {
     clock.watch(&robot_sock);
-    const auto model = lieact::models::rv6s<lieact::app::Scalar>();
+    static const auto model = lieact::models::rv6s<lieact::app::Scalar>();
     MxtArm::Config c;
     c.robot = robot_ep;
     c.local = remote ? lieact::hal::Endpoint{0, 0} : lieact::hal::Endpoint::loopback(0);
@@ -310,9 +322,14 @@ int main(int argc, char** argv) {
     c.q_max = model.limits.upper;
     c.limit_step = true;
     c.qd_max = model.limits.velocity;
+    if (robot_xyz) {
+      c.command_mode = lieact::hal::mxt::CommandMode::Pose;
+      c.pose = lieact::hal::mxt::ChainPose<lieact::app::Scalar, lieact::app::kJoints>::pose;
+      c.pose_ctx = &model.chain;
+    }
     mxt = std::make_unique<MxtArm>(robot_sock, clock, c);
-    std::printf("controller: robot %s (MXT, deadline %d cycles, lost after %d misses, task watchdog %u cycles)\n", robot,
-                c.reply_deadline_cycles, c.lost_after_misses, static_cast<unsigned>(opt.watchdog_cycles));
+    std::printf("controller: robot %s (MXT %s moves, deadline %d cycles, lost after %d misses, task watchdog %u cycles)\n",
+                robot, robot_xyz ? "XYZ" : "joint", c.reply_deadline_cycles, c.lost_after_misses, static_cast<unsigned>(opt.watchdog_cycles));
     std::fflush(stdout);
   }
   // Wire v2 (--key) or the explicit insecure v1 (--insecure-v1) on a host link.

@@ -13,6 +13,7 @@
 // (0 pass, 1 a move was refused, 2 usage, 3 an error, 4 exited as if killed).
 #include <lieact/host/cli.hpp>
 #include <lieact/host/tool_main.hpp>
+#include <lieact/hal/mxt/chain_pose.hpp>
 #include <lieact/hal/mxt/sim_peer.hpp>
 #include <lieact/hal/posix/udp_socket.hpp>
 #include <lieact/kinematics/models/rv6s.hpp>
@@ -178,6 +179,7 @@ struct Logger {
   std::array<float, mxt::kAxes> prev_cmd{};
   bool have_prev = false;
   std::uint64_t ends = 0;
+  std::uint64_t xyz_moves = 0;  ///< moves sent as XYZ poses (send type 1)
 
   static void seen(void* ctx, TimeNs now, const mxt::Datagram& d, std::size_t n, mxt::Fate f) {
     static_cast<Logger*>(ctx)->line(now, d, n, f);
@@ -192,10 +194,14 @@ struct Logger {
     const bool move = n == mxt::kDatagramSize && d.command == 1;
     if (move && have_prev && m.session() == mxt::Session::Active)
       interval_err_us.add(std::fabs(static_cast<double>(interval - opt->period_ns)) * 1e-3);
-    if (move) {  // every move sent, refused or not: how close to a joint limit
+    const bool xyz = move && d.send_type == static_cast<std::uint16_t>(mxt::DataType::Pose);
+    if (xyz) ++xyz_moves;
+    // Every joint move sent, refused or not, and every accepted XYZ move (its joints are the
+    // model's solution; a refused pose has none): how close to a joint limit.
+    if (move && (!xyz || m.error() == mxt::ControllerError::None)) {
       for (int i = 0; i < axes; ++i) {
         const auto k = static_cast<std::size_t>(i);
-        const double q = static_cast<double>(d.payload.real(i));
+        const double q = static_cast<double>(xyz ? m.commanded()[k] : d.payload.real(i));
         min_margin = std::min({min_margin, q - static_cast<double>(c.q_min[k]), static_cast<double>(c.q_max[k]) - q});
       }
     }
@@ -239,26 +245,16 @@ struct Logger {
   }
 };
 
-/// The XYZ feedback of the reply types 1, 4, 7: the model's tool pose (forward kinematics
-/// in double) of the joint values, as x, y, z (mm) and A, B, C (mxt::xyz_abc_of).
-void tool_pose(const float* q, float* out, const void* ctx) {
-  const auto& m = *static_cast<const lieact::RobotModel<double, 6>*>(ctx);
-  Eigen::Matrix<double, 6, 1> qd;
-  for (int i = 0; i < 6; ++i) qd(i) = static_cast<double>(q[i]);
-  const lieact::SE3<double> t = m.chain.forward_tool(qd);
-  double r[9], p[3];
-  for (int i = 0; i < 3; ++i) {
-    p[i] = t.translation()(i);
-    for (int j = 0; j < 3; ++j) r[3 * i + j] = t.rotation_matrix()(i, j);
-  }
-  mxt::xyz_abc_of(r, p, out);
-}
-
 template <typename Model>
 mxt::ControllerConfig config_for(const Model& m, const Options& o, const lieact::RobotModel<double, 6>& kin) {
   mxt::ControllerConfig c = mxt::controller_config(m.limits, m.ready, o.period_ns, o.filter_ms);
-  c.pose = tool_pose;
-  c.pose_ctx = &kin;
+  // XYZ feedback (reply types 1, 4, 7) and XYZ moves (send type 1): the model's tool pose in
+  // double, x, y, z (mm) and A, B, C (rad), and the joints of a commanded pose next to the
+  // commanded joints (docs/mxt.md).
+  c.pose = mxt::ChainPose<double, 6>::pose;
+  c.pose_ctx = &kin.chain;
+  c.joints = mxt::ChainPose<double, 6>::joints;
+  c.joints_ctx = &kin.chain;
   return c;
 }
 
@@ -342,6 +338,7 @@ static int tool_main(int argc, char** argv) {
               static_cast<unsigned long long>(pc.corrupted), static_cast<unsigned long long>(pc.delayed));
   std::printf("refused: %llu (error %s)\n", static_cast<unsigned long long>(mc.refused), mxt::to_string(peer.model().error()));
   std::printf("tcount: %u\n", peer.model().tcount());
+  std::printf("xyz_moves: %llu\n", static_cast<unsigned long long>(log.xyz_moves));
   std::printf("max_step_ratio: %.4f\n", log.max_step_ratio);
   std::printf("min_margin_rad: %.4f\n", log.have_prev || log.min_margin < 1e9 ? log.min_margin : 0.0);
   std::printf("max_follow_rad: %.5f\n", log.max_follow);

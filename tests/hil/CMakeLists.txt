@@ -88,6 +88,28 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_hil AND TARGET lieact_controll
               ${CMAKE_BINARY_DIR}/reports/mxt-faults ${_name} 420 ${_expect} ${_opts})
     set_tests_properties(hil_mxt_${_name} PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE LABELS mxt PASS_REGULAR_EXPRESSION "run-mxt: PASS")
   endforeach()
+  # XYZ moves (--robot mxt:<ip>:<port>:xyz, docs/mxt.md): the HIL scenario, one fault run that
+  # continues and the refusal, with every move the simulator logs an XYZ pose.
+  add_test(NAME hil_linux_mxt_xyz
+    COMMAND ${_mxt_run} hil $<TARGET_FILE:lieact_mxt_sim> $<TARGET_FILE:lieact_hil> $<TARGET_FILE:lieact_controller>
+            ${CMAKE_BINARY_DIR}/reports/hil-linux-mxt-xyz)
+  set_tests_properties(hil_linux_mxt_xyz PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "run-mxt: PASS"
+                       ENVIRONMENT "LIEACT_HIL_LINK=${_hil_link_env};LIEACT_MXT_MODE=xyz")
+  if(_hil_key)
+    set_tests_properties(hil_linux_mxt_xyz PROPERTIES FIXTURES_REQUIRED hil_key)
+  endif()
+  foreach(_f "drop_1pct|continue|--drop,0.01" "refused|refused|--speed-scale,0.02")
+    string(REPLACE "|" ";" _parts "${_f}")
+    list(GET _parts 0 _name)
+    list(GET _parts 1 _expect)
+    list(GET _parts 2 _opts)
+    string(REPLACE "," ";" _opts "${_opts}")
+    add_test(NAME hil_mxt_xyz_${_name}
+      COMMAND ${_mxt_run} fault $<TARGET_FILE:lieact_mxt_sim> $<TARGET_FILE:lieact_controller>
+              ${CMAKE_BINARY_DIR}/reports/mxt-faults-xyz ${_name} 420 ${_expect} ${_opts})
+    set_tests_properties(hil_mxt_xyz_${_name} PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE LABELS mxt PASS_REGULAR_EXPRESSION "run-mxt: PASS"
+                         ENVIRONMENT "LIEACT_MXT_MODE=xyz")
+  endforeach()
 endif()
 
 if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)

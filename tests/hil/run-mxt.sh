@@ -10,11 +10,23 @@
 #       "lost" (fault state, the link declared lost within the stated cycles), "refused"
 #       (fault: controller error reply), "killed" (the simulator gone: lost feedback), "drops"
 #       (continue or lost, whichever the simulator's log of dropped replies calls for).
+# LIEACT_MXT_MODE=xyz: the controller sends its moves as XYZ poses (--robot mxt:<ip>:<port>:xyz)
+# and every move the simulator logs must have been one.
 # Ports: one per run, from the process id, retried when taken. Nothing leaves 127.0.0.1.
 set -uo pipefail
 mode=$1; shift
 fail() { echo "run-mxt: FAIL: $*"; exit 1; }
 val() { grep -m1 "^$2: " "$1" | sed "s/^$2: //" | awk '{print $1}'; }
+mode_suffix=""
+[ "${LIEACT_MXT_MODE:-joint}" = xyz ] && mode_suffix=":xyz"
+check_mode() {  # XYZ runs: the simulator saw XYZ moves only
+  [ -z "$mode_suffix" ] && return 0
+  local moves xyz
+  moves=$(grep -m1 "^datagrams: " "$1" | sed -n 's/.* move \([0-9]*\).*/\1/p')
+  xyz=$(val "$1" xyz_moves)
+  [ -n "$xyz" ] && [ "$xyz" -gt 0 ] || fail "no XYZ move reached the simulator"
+  [ -z "$moves" ] || [ "$moves" = "$xyz" ] || fail "XYZ mode, but $xyz of $moves moves were XYZ"
+}
 
 start_sim() {  # start_sim <log> <out> [args...]: sets sim_pid and port
   local log=$1 out=$2; shift 2
@@ -47,7 +59,7 @@ hil)
   # production budget (3 misses, an 8-cycle watchdog) is what the fault runs below check.
   # LIEACT_HIL_LINK: "--key <file>" (wire v2, CTest) or "--insecure-v1" (the default).
   # shellcheck disable=SC2086
-  "$hil" --board linux --controller "$ctl" ${LIEACT_HIL_LINK:---insecure-v1} --controller-arg --robot --controller-arg "mxt:127.0.0.1:$port" \
+  "$hil" --board linux --controller "$ctl" ${LIEACT_HIL_LINK:---insecure-v1} --controller-arg --robot --controller-arg "mxt:127.0.0.1:$port$mode_suffix" \
     --controller-arg mxt_lost_after=30 --controller-arg watchdog_cycles=30 --report "$dir"
   rc=$?
   for i in $(seq 50); do kill -0 "$sim_pid" 2>/dev/null || break; sleep 0.1; done
@@ -55,6 +67,7 @@ hil)
   cat "$dir/mxt-sim.txt"
   [ $rc -eq 0 ] || fail "lieact_hil exit $rc"
   check_sim_log "$dir/mxt-sim.txt"
+  check_mode "$dir/mxt-sim.txt"
   # The encoders follow the commands within 20 mrad (one cycle at the joint speeds used).
   awk '/^max_follow_rad:/ { if ($2 > 0.02) exit 1 }' "$dir/mxt-sim.txt" || fail "encoders lag the commands by more than 0.02 rad"
   grep -q "^datagrams: .* end 1," "$dir/mxt-sim.txt" || fail "no end command at the controller's exit"
@@ -84,12 +97,12 @@ fault)
     done
   fi
   start_sim "$dir/$name-sim.csv" "$dir/$name-sim.txt" --seed 20261223 "$@"
-  timeout 60 "$ctl" --link none --robot "mxt:127.0.0.1:$port" "cycles=$cycles" > "$dir/$name-controller.txt" 2>&1
+  timeout 60 "$ctl" --link none --robot "mxt:127.0.0.1:$port$mode_suffix" "cycles=$cycles" > "$dir/$name-controller.txt" 2>&1
   crc=$?
   for i in $(seq 30); do kill -0 "$sim_pid" 2>/dev/null || break; sleep 0.1; done
   kill "$sim_pid" 2>/dev/null; wait "$sim_pid" 2>/dev/null
   c="$dir/$name-controller.txt"
-  cat "$c" "$dir/$name-sim.txt" | grep -E "^(state|mxt_|lieact_mxt_sim|datagrams|replies|refused|tcount|max_|min_|period|controller: (LIMITS|limits))"
+  cat "$c" "$dir/$name-sim.txt" | grep -E "^(state|mxt_|lieact_mxt_sim|datagrams|replies|refused|tcount|xyz_moves|max_|min_|period|controller: (LIMITS|limits))"
   state=$(grep -m1 '^state: ' "$c")
   lost=$(val "$c" mxt_lost_events); code=$(val "$c" mxt_fault_code)
   grep -q "controller: limits respected" "$c" || fail "$name: the controller's limit monitor"
@@ -130,6 +143,7 @@ fault)
     ;;
   *) fail "unknown expectation $expect" ;;
   esac
+  check_mode "$dir/$name-sim.txt"
   echo "run-mxt: PASS $name ($expect)"
   ;;
 *) fail "mode is hil or fault" ;;
