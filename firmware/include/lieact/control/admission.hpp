@@ -33,10 +33,10 @@ struct FeatureAdmission {
 
 /// Applies the admission rules to feature f at controller time now. `last_end`: the end of the
 /// span of the last accepted feature, or nullptr when none was accepted yet.
-template <typename S, int N, typename P>
-[[nodiscard]] FeatureAdmission<S> admit_feature(const ControlConfig<S, N, P>& cfg, const FeatureSE3<S>& f,
+template <typename Pose, int N, typename Plan>
+[[nodiscard]] FeatureAdmission<Pose> admit_feature(const ControlConfig<Pose, N, Plan>& cfg, const FeatureSE3<Pose>& f,
                                                 TimeNs now, const TimeNs* last_end) noexcept {
-  FeatureAdmission<S> a;
+  FeatureAdmission<Pose> a;
   switch (check_time(f.t, now, cfg.freshness)) {
     case TimeCheck::Ok: break;
     case TimeCheck::Stale: a.reason = Reject::Stale; return a;
@@ -55,19 +55,19 @@ template <typename S, int N, typename P>
     a.reason = Reject::NonFinite;
     return a;
   }
-  using T = ScalarTraits<S>;
-  const Vec3<S> w = f.s.template head<3>();
-  const Vec3<S> v = f.s.template tail<3>();
+  using T = ScalarTraits<Pose>;
+  const Vec3<Pose> w = f.s.template head<3>();
+  const Vec3<Pose> v = f.s.template tail<3>();
   if (T::sqrt(w.squaredNorm()) > cfg.max_feature_rotation || T::sqrt(v.squaredNorm()) > cfg.max_feature_translation) {
     a.reason = Reject::TooLarge;
     return a;
   }
-  const S tol = ::lieact::detail::lit<S>(1e-4);
+  const Pose tol = ::lieact::detail::lit<Pose>(1e-4);
   if (cfg.model.check_target(f.p, tol) == KinError::NotRigid) {
     a.reason = Reject::NotRigid;
     return a;
   }
-  const SE3<S> t = apply(f);
+  const SE3<Pose> t = apply(f);
   switch (cfg.model.check_target(t, tol)) {
     case KinError::None: break;
     case KinError::NonFinite: a.reason = Reject::NonFinite; return a;

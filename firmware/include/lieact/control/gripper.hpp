@@ -6,6 +6,7 @@
 #include <lieact/activation/time.hpp>
 #include <lieact/control/types.hpp>
 #include <lieact/wire/codec.hpp>
+#include <lieact/control/detail/gripper_bounded.hpp>
 
 /// The control task's gripper state machine (docs/control.md, "Gripper"): a wire Gripper
 /// command becomes one typed request (integer um, um/s, mN of lieact/hal/gripper.hpp), the
@@ -23,6 +24,24 @@ struct GripperDecision {
   GripperRequest request{};
 };
 
+/// The command's width, speed and force in integer units and the range check (the same
+/// decisions on every scalar: the double products here, the exact raw ones on fixed point).
+template <typename S>
+detail::GripperUnits gripper_units(const wire::Command<S>& c, const GripperConfig& g) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) return detail::gripper_units_bounded(c, g);
+  using T = ScalarTraits<S>;
+  detail::GripperUnits u;
+  const double w = T::to_double(c.gripper_width) * 1e6;
+  const double v = T::to_double(c.gripper_speed) * 1e6;
+  const double f = T::to_double(c.gripper_force) * 1e3;
+  u.in_range = w >= static_cast<double>(g.min_width_um) - 0.5 && w <= static_cast<double>(g.max_width_um) + 0.5 &&
+               v >= 0.0 && v <= static_cast<double>(g.max_speed_um_s) + 0.5 && f >= 0.0 &&
+               f <= static_cast<double>(g.max_force_mN) + 0.5;
+  auto round = [](double x) { return static_cast<std::int32_t>(x + 0.5); };
+  detail::set_units(u, w, v, f, round);
+  return u;
+}
+
 /// Width, speed and force of a Gripper command in um, um/s and mN, rounded half up; refused
 /// when not finite (NonFinite) or outside the configured ranges (OutOfRange). The range checks
 /// come before the integer conversion (no overflow for huge values).
@@ -34,47 +53,10 @@ GripperDecision decide_gripper_request(const wire::Command<S>& c, const GripperC
     d.reject = Reject::NonFinite;
     return d;
   }
-  bool in_range = false;
-  std::int32_t w_um = 0, v_um = 0, f_mN = 0;
-  bool v_pos = false, f_pos = false;
-  if constexpr (ScalarTraits<S>::bounded) {
-    // Exact: x = raw 10^k 2^-F in units of 2^-F (|raw| < 2^31, so below 2^51); the double
-    // path computes the same products exactly.
-    constexpr int F = S::kFracBits;
-    const std::int64_t W = static_cast<std::int64_t>(c.gripper_width.raw()) * 1000000;
-    const std::int64_t V = static_cast<std::int64_t>(c.gripper_speed.raw()) * 1000000;
-    const std::int64_t Fo = static_cast<std::int64_t>(c.gripper_force.raw()) * 1000;
-    // x >= b - 0.5  <=>  2 x 2^F >= (2 b - 1) 2^F
-    auto ge = [](std::int64_t x, std::int32_t b) { return 2 * x >= (2 * static_cast<std::int64_t>(b) - 1) * (std::int64_t{1} << F); };
-    auto le = [](std::int64_t x, std::int32_t b) { return 2 * x <= (2 * static_cast<std::int64_t>(b) + 1) * (std::int64_t{1} << F); };
-    in_range = ge(W, g.min_width_um) && le(W, g.max_width_um) && V >= 0 && le(V, g.max_speed_um_s) && Fo >= 0 &&
-               le(Fo, g.max_force_mN);
-    auto round = [](std::int64_t x) {  // x >= -2^(F-1) here
-      return static_cast<std::int32_t>((x + (std::int64_t{1} << (F - 1))) >> F);
-    };
-    if (in_range) {
-      w_um = round(W);
-      v_um = round(V);
-      f_mN = round(Fo);
-      v_pos = V > 0;
-      f_pos = Fo > 0;
-    }
-  } else {
-    const double w = T::to_double(c.gripper_width) * 1e6;
-    const double v = T::to_double(c.gripper_speed) * 1e6;
-    const double f = T::to_double(c.gripper_force) * 1e3;
-    in_range = w >= static_cast<double>(g.min_width_um) - 0.5 && w <= static_cast<double>(g.max_width_um) + 0.5 &&
-               v >= 0.0 && v <= static_cast<double>(g.max_speed_um_s) + 0.5 && f >= 0.0 &&
-               f <= static_cast<double>(g.max_force_mN) + 0.5;
-    auto round = [](double x) { return static_cast<std::int32_t>(x + 0.5); };
-    if (in_range) {
-      w_um = round(w);
-      v_um = round(v);
-      f_mN = round(f);
-      v_pos = v > 0.0;
-      f_pos = f > 0.0;
-    }
-  }
+  const detail::GripperUnits u = gripper_units(c, g);
+  const bool in_range = u.in_range;
+  const std::int32_t w_um = u.w_um, v_um = u.v_um, f_mN = u.f_mN;
+  const bool v_pos = u.v_pos, f_pos = u.f_pos;
   if (!in_range) {
     d.reject = Reject::OutOfRange;
     return d;

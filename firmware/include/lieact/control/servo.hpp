@@ -6,6 +6,7 @@
 
 #include <lieact/activation/time.hpp>
 #include <lieact/control/types.hpp>
+#include <lieact/control/detail/servo_bounded.hpp>
 #include <lieact/kinematics/inverse.hpp>
 #include <lieact/kinematics/limits.hpp>
 #include <lieact/kinematics/models.hpp>
@@ -37,7 +38,7 @@
 ///      override of 0.95 x the speed achieved, regained at override_recovery_per_s.
 /// No heap, no exceptions, fixed work per call.
 ///
-/// S: poses and joints; P: the planning scalar of the generator (P = S for float and double;
+/// Pose: poses and joints; Plan: the planning scalar of the generator (Plan = Pose for float and double;
 /// LieFixed poses plan in PlanFixed, docs/fixed_point.md).
 
 namespace lieact::control {
@@ -73,55 +74,55 @@ constexpr const char* to_string(ServoResult r) noexcept {
 /// Configuration of a servo: the model (chain with its tool frame, joint limits), the
 /// Cartesian limits of the tool frame, the inverse and the period. for_model() fills every
 /// field from the model, including the singularity geometry of the inverse.
-template <typename S, int N, typename P = S>
+template <typename Pose, int N, typename Plan = Pose>
 struct ServoConfig {
-  RobotModel<S, N> model;
-  MotionLimits<P> motion;       ///< Cartesian limits of the tool frame
-  InverseConfig<S, N> inverse;  ///< DLS settings, singularity margins and geometry
+  RobotModel<Pose, N> model;
+  MotionLimits<Plan> motion;       ///< Cartesian limits of the tool frame
+  InverseConfig<Pose, N> inverse;  ///< DLS settings, singularity margins and geometry
   TimeNs period_ns = 4000000;
-  S joint_margin = ::lieact::detail::lit<S>(0.02);  ///< rad kept free before a position limit
-  S override_recovery_per_s = S(2);
+  Pose joint_margin = ::lieact::detail::lit<Pose>(0.02);  ///< rad kept free before a position limit
+  Pose override_recovery_per_s = Pose(2);
   bool limit_joint_acceleration = false;  ///< add joint acceleration to the rescaling
   bool limit_joint_jerk = false;          ///< add joint jerk (with acceleration)
-  [[no_unique_address]] PlanJointRates<S, P, N> rates{};  ///< joint rates in P (P != S)
+  [[no_unique_address]] PlanJointRates<Pose, Plan, N> rates{};  ///< joint rates in Plan (Plan != Pose)
   /// The joint rate filter (docs/control.md, "Joint limits that always hold"): every joint
   /// command then keeps the joint's velocity, acceleration and jerk limits and stays inside
   /// its position limits, whatever the target and the Cartesian limits do. On fixed point it
-  /// plans in P (PlanFixed, SI units, as the generator) and rounds the command to S: the
-  /// finite differences of the S samples keep the limits within the stated tolerance of that
+  /// plans in Plan (PlanFixed, SI units, as the generator) and rounds the command to Pose: the
+  /// finite differences of the Pose samples keep the limits within the stated tolerance of that
   /// rounding (docs/fixed_point.md, "The joint filter on fixed point").
   bool joint_filter = true;
 
-  /// The model's own Cartesian limits, joint limits and singularity geometry (P = S).
-  static ServoConfig for_model(const RobotModel<S, N>& m, TimeNs period_ns = 4000000) noexcept
-    requires std::is_same_v<S, P>
+  /// The model's own Cartesian limits, joint limits and singularity geometry (Plan = Pose).
+  static ServoConfig for_model(const RobotModel<Pose, N>& m, TimeNs period_ns = 4000000) noexcept
+    requires std::is_same_v<Pose, Plan>
   {
-    ServoConfig c{m, motion_limits(m.cartesian), InverseConfig<S, N>{}};
+    ServoConfig c{m, motion_limits(m.cartesian), InverseConfig<Pose, N>{}};
     c.inverse.geometry = m.geometry;
     c.period_ns = period_ns;
     return c;
   }
 
-  P velocity_limit(int i) const noexcept {
-    if constexpr (std::is_same_v<S, P>) return model.limits.velocity(i);
+  Plan velocity_limit(int i) const noexcept {
+    if constexpr (std::is_same_v<Pose, Plan>) return model.limits.velocity(i);
     else return rates.velocity(i);
   }
-  P acceleration_limit(int i) const noexcept {
-    if constexpr (std::is_same_v<S, P>) return model.limits.acceleration(i);
+  Plan acceleration_limit(int i) const noexcept {
+    if constexpr (std::is_same_v<Pose, Plan>) return model.limits.acceleration(i);
     else return rates.acceleration(i);
   }
-  P jerk_limit(int i) const noexcept {
-    if constexpr (std::is_same_v<S, P>) return model.limits.jerk(i);
+  Plan jerk_limit(int i) const noexcept {
+    if constexpr (std::is_same_v<Pose, Plan>) return model.limits.jerk(i);
     else return rates.jerk(i);
   }
 };
 
-template <typename S, int N, typename P>
-ConfigError validate(const ServoConfig<S, N, P>& c) noexcept {
+template <typename Pose, int N, typename Plan>
+ConfigError validate(const ServoConfig<Pose, N, Plan>& c) noexcept {
   const ConfigError e = validate_motion_core(c.model.limits, c.rates, c.motion, c.inverse, c.period_ns);
   if (e != ConfigError::None) return e;
   if (!valid_joint_margin(c.model.limits, c.joint_margin)) return ConfigError::BadMargin;
-  if (!(ScalarTraits<S>::isfinite(c.override_recovery_per_s) && c.override_recovery_per_s > S(0)))
+  if (!(ScalarTraits<Pose>::isfinite(c.override_recovery_per_s) && c.override_recovery_per_s > Pose(0)))
     return ConfigError::BadRecovery;
   if (c.model.limits.check_position(c.model.ready) != KinError::None) return ConfigError::BadReady;
   return ConfigError::None;
@@ -130,21 +131,21 @@ ConfigError validate(const ServoConfig<S, N, P>& c) noexcept {
 /// The target of one update(): the tool pose in the base frame and, for a moving target, its
 /// spatial twist (w, v_origin; zero = static). `guard` = false switches the look-ahead stops
 /// off for this cycle (the joint limits still hold).
-template <typename S>
+template <typename Pose>
 struct ServoInput {
-  SE3<S> target{};
-  Twist<S> target_twist = Twist<S>::Zero();
+  SE3<Pose> target{};
+  Twist<Pose> target_twist = Twist<Pose>::Zero();
   bool guard = true;
 };
 
-template <typename S, int N>
+template <typename Pose, int N>
 struct ServoOutput {
-  JointVector<S, N> q = JointVector<S, N>::Zero();    ///< joint command (rad)
-  JointVector<S, N> qd = JointVector<S, N>::Zero();   ///< its velocity (finite difference)
-  JointVector<S, N> qdd = JointVector<S, N>::Zero();  ///< its acceleration (finite difference)
-  SE3<S> pose{};             ///< tool pose the command reaches (first order)
-  S limit_scale = S(1);      ///< joint-limit scale of this cycle (1 = not slowed)
-  S speed_override = S(1);   ///< generator override after this cycle
+  JointVector<Pose, N> q = JointVector<Pose, N>::Zero();    ///< joint command (rad)
+  JointVector<Pose, N> qd = JointVector<Pose, N>::Zero();   ///< its velocity (finite difference)
+  JointVector<Pose, N> qdd = JointVector<Pose, N>::Zero();  ///< its acceleration (finite difference)
+  SE3<Pose> pose{};             ///< tool pose the command reaches (first order)
+  Pose limit_scale = Pose(1);      ///< joint-limit scale of this cycle (1 = not slowed)
+  Pose speed_override = Pose(1);   ///< generator override after this cycle
   ServoResult result = ServoResult::Working;
   bool reached = false;        ///< the generator reports the (static) target reached
   bool singular = false;       ///< the singularity report flagged a measure this cycle
@@ -152,23 +153,23 @@ struct ServoOutput {
   bool rescale_began = false;  ///< ... and not in the cycle before
 };
 
-template <typename S, int N, typename P = S>
+template <typename Pose, int N, typename Plan = Pose>
 class CartesianServo {
  public:
-  using Config = ServoConfig<S, N, P>;
-  using Vec = JointVector<S, N>;
-  using Pose = SE3<S>;
-  using Input = ServoInput<S>;
-  using Output = ServoOutput<S, N>;
+  using Config = ServoConfig<Pose, N, Plan>;
+  using Vec = JointVector<Pose, N>;
+  using Transform = SE3<Pose>;
+  using Input = ServoInput<Pose>;
+  using Output = ServoOutput<Pose, N>;
 
   /// At rest at the model's ready configuration (reset() starts it elsewhere). A configuration
   /// refused by validate() gives an inert servo: update() returns InvalidConfig.
   explicit CartesianServo(const Config& cfg) noexcept
       : cfg_(cfg),
         error_(validate(cfg)),
-        period_(scalar_from_decimal<S>(cfg.period_ns, 9)),
+        period_(scalar_from_decimal<Pose>(cfg.period_ns, 9)),
         period_p_(plan_period(cfg, period_)),
-        gen_(cfg.motion, period_p_, Pose()),
+        gen_(cfg.motion, period_p_, Transform()),
         scale_limits_(rescale_limits(cfg)),
         cycle_limits_(cycle_limits(cfg, period_p_)),
         inv_(reciprocals(cfg, period_p_)) {
@@ -180,11 +181,11 @@ class CartesianServo {
 
   /// The commanded joints become q (at rest), the target their tool pose.
   void reset(const Vec& q) noexcept {
-    js_ = JointState<S, N>{};
+    js_ = JointState<Pose, N>{};
     js_.q = q;
-    cs_ = CycleState<S, N>{};
+    cs_ = CycleState<Pose, N>{};
     cs_.q = q;
-    for (int i = 0; i < N; ++i) fx_[static_cast<std::size_t>(i)] = motion::AxisState<P>{to_p(q(i)), P(0), P(0)};
+    for (int i = 0; i < N; ++i) fx_[static_cast<std::size_t>(i)] = motion::AxisState<Plan>{to_p(q(i)), Plan(0), Plan(0)};
     jc_ = js_;
     restart();
   }
@@ -193,9 +194,9 @@ class CartesianServo {
   /// zeroed. The joint filter keeps its state (a restart while the joints still move stays
   /// within their limits).
   void restart() noexcept {
-    const Pose p = cfg_.model.chain.forward_tool(js_.q);
-    gen_ = MotionGenerator<P, S>(cfg_.motion, period_p_, p);
-    override_ = P(1);
+    const Transform p = cfg_.model.chain.forward_tool(js_.q);
+    gen_ = MotionGenerator<Plan, Pose>(cfg_.motion, period_p_, p);
+    override_ = Plan(1);
     cmd_pose_ = p;
     js_.qd.setZero();
     js_.qdd.setZero();
@@ -207,8 +208,8 @@ class CartesianServo {
     have_last_ = false;
     limit_stop_ = false;
   }
-  void set_target(const Pose& t) noexcept { gen_.set_target(t); }
-  void set_target(const Pose& t, const Twist<S>& twist) noexcept { gen_.set_target(t, twist); }
+  void set_target(const Transform& t) noexcept { gen_.set_target(t); }
+  void set_target(const Transform& t, const Twist<Pose>& twist) noexcept { gen_.set_target(t, twist); }
   /// Jerk-limited stop, latched until restart().
   void protective_stop() noexcept { gen_.protective_stop(); }
 
@@ -221,13 +222,13 @@ class CartesianServo {
     bool bad = false;
     if (!have_last_ || !(in.target.translation() == last_.translation()) ||
         !(in.target.rotation_matrix() == last_.rotation_matrix()) || !(in.target_twist == last_twist_)) {
-      const KinError k = cfg_.model.check_target(in.target, ::lieact::detail::lit<S>(1e-4));
+      const KinError k = cfg_.model.check_target(in.target, ::lieact::detail::lit<Pose>(1e-4));
       bad = k == KinError::NonFinite || k == KinError::NotRigid || !in.target_twist.allFinite();
       if (!bad) {
         last_ = in.target;
         last_twist_ = in.target_twist;
         have_last_ = true;
-        if (in.target_twist.squaredNorm() == S(0)) set_target(in.target);
+        if (in.target_twist.squaredNorm() == Pose(0)) set_target(in.target);
         else set_target(in.target, in.target_twist);
       }
     }
@@ -242,160 +243,106 @@ class CartesianServo {
 
   /// Applies the joint increment dq rescaled to the joint limits (a joint-space path, e.g. a
   /// jog, sharing the rate state); returns the scale s in [0, 1].
-  S apply_joint_increment(const Vec& dq) noexcept {
-    S s = S(1);
+  Pose apply_joint_increment(const Vec& dq) noexcept {
+    Pose s = Pose(1);
     apply_increment(dq, s);
     return s;
   }
 
   /// The commanded joints and the rates of their samples (the filter's output with the joint
   /// filter, else the rescaled inverse).
-  const JointState<S, N>& joint_state() const noexcept { return filtering() ? jc_ : js_; }
+  const JointState<Pose, N>& joint_state() const noexcept { return filtering() ? jc_ : js_; }
   /// The joints the inverse follows the generator with (= joint_state() without the filter).
-  const JointState<S, N>& reference() const noexcept { return js_; }
-  const MotionGenerator<P, S>& generator() const noexcept { return gen_; }
-  const Pose& command_pose() const noexcept { return cmd_pose_; }
-  P speed_override() const noexcept { return override_; }
+  const JointState<Pose, N>& reference() const noexcept { return js_; }
+  const MotionGenerator<Plan, Pose>& generator() const noexcept { return gen_; }
+  const Transform& command_pose() const noexcept { return cmd_pose_; }
+  Plan speed_override() const noexcept { return override_; }
   bool stopping() const noexcept { return gen_.stopping(); }
   /// The filtered joints have caught up with the reference and rest (true without the filter).
   bool joints_settled() const noexcept { return !filtering() || filter_settled(); }
   /// The generator at rest and, with the joint filter, the joints too.
   bool at_rest() const noexcept { return gen_.at_rest() && (!filtering() || filter_settled()); }
-  S period_s() const noexcept { return period_; }
-  P plan_period_s() const noexcept { return period_p_; }
+  Pose period_s() const noexcept { return period_; }
+  Plan plan_period_s() const noexcept { return period_p_; }
   /// base_T_flange(q) as the last step() computed it, when that step's joints equal q entry
   /// for entry (the same value forward(q) gives: one sweep, same inputs), else nullptr. Lets the
   /// status skip a second forward kinematics when the feedback is the previous set-point.
-  const Pose* flange_pose_if(const Vec& q) const noexcept {
+  const Transform* flange_pose_if(const Vec& q) const noexcept {
     if (!have_fk_) return nullptr;
     for (int i = 0; i < N; ++i)
       if (!(q(i) == fk_q_(i))) return nullptr;
     return &fk_pose_;
   }
 
-  /// The planning period of a configuration (= the S period when P = S).
-  static P plan_period(const Config& c, S period) noexcept {
-    if constexpr (std::is_same_v<S, P>) {
+  /// The planning period of a configuration (= the Pose period when Plan = Pose).
+  static Plan plan_period(const Config& c, Pose period) noexcept {
+    if constexpr (std::is_same_v<Pose, Plan>) {
       (void)c;
       return period;
     } else {
-      return scalar_from_decimal<P>(c.period_ns, 9);
+      return scalar_from_decimal<Plan>(c.period_ns, 9);
     }
   }
 
  private:
-  static constexpr bool kCycleUnits = !std::is_same_v<S, P>;  ///< rescale with CycleLimits
+  static constexpr bool kCycleUnits = !std::is_same_v<Pose, Plan>;  ///< rescale with CycleLimits
   bool filtering() const noexcept { return cfg_.joint_filter; }
-  /// Reciprocals of the configuration's divisors in the look-ahead (fixed point: a Q40
-  /// division is a 64-step long division, about 10 multiplications; P = S divides as before,
-  /// so float and double results are unchanged). x * (1 / d) differs from x / d by the
-  /// rounding of 1 / d (1 LSB of Q40 on |1 / d| <= 1e4: a relative 1e-16 .. 1e-12).
-  struct Reciprocals {
-    P period = P(1);
-    P margin[4] = {P(1), P(1), P(1), P(1)};  ///< sigma, wrist, elbow, shoulder
-    P a_lin = P(1), a_ang = P(1);
-    P ramp_lin = P(0), ramp_ang = P(0);      ///< a / j (a quotient, not a reciprocal)
-    JointArray<P, N> two_a{};                ///< 1 / (2 a_i)
-    /// An upper bound of stop_time(): 9/8 (v / a + a / j) at the Cartesian limits (the
-    /// generator's speeds stay within them up to rounding; 1/8 of room).
-    P stop_bound = P(0);
-    P stop_bound_ramped = P(0);  ///< >= stop_times().total: V / A + 2.5 A / J, x 1.125
-    P ramp_max = P(0);           ///< >= stop_times().ramp: the larger a / j
-  };
-  static Reciprocals reciprocals(const Config& c, P dt) noexcept {
-    Reciprocals r;
-    if constexpr (kCycleUnits) {
-      const SingularityMargins<S>& m = c.inverse.margins;
-      const S ms[4] = {m.sigma, m.wrist, m.elbow, m.shoulder};
-      if (dt > P(0)) r.period = P(1) / dt;
-      for (int k = 0; k < 4; ++k) r.margin[k] = P(1) / to_p(ms[k]);
-      r.a_lin = P(1) / c.motion.a_lin;
-      r.a_ang = P(1) / c.motion.a_ang;
-      r.ramp_lin = c.motion.a_lin / c.motion.j_lin;
-      r.ramp_ang = c.motion.a_ang / c.motion.j_ang;
-      for (int i = 0; i < N; ++i) r.two_a[static_cast<std::size_t>(i)] = P(1) / (P(2) * c.acceleration_limit(i));
-      const P tl = c.motion.v_lin * r.a_lin + r.ramp_lin;
-      const P ta = c.motion.v_ang * r.a_ang + r.ramp_ang;
-      r.stop_bound = (tl > ta ? tl : ta) * ::lieact::detail::lit<P>(1.125);
-      const P k = ::lieact::detail::lit<P>(1.5);  // + the ramp a / j and a^2 / (2 j A)
-      const P tl2 = tl + k * r.ramp_lin, ta2 = ta + k * r.ramp_ang;
-      r.stop_bound_ramped = (tl2 > ta2 ? tl2 : ta2) * ::lieact::detail::lit<P>(1.125);
-      r.ramp_max = r.ramp_lin > r.ramp_ang ? r.ramp_lin : r.ramp_ang;
-    } else {
-      (void)c;
-      (void)dt;
-    }
-    return r;
+  /// Reciprocals of the configuration's divisors in the look-ahead (fixed point only,
+  /// detail/servo_bounded.hpp; float and double divide).
+  using Reciprocals = detail::ServoReciprocals<Plan, N>;
+  static Reciprocals reciprocals(const Config& c, Plan dt) noexcept {
+    if constexpr (kCycleUnits) return detail::servo_reciprocals_bounded<Plan, N>(c, dt);
+    (void)c;
+    (void)dt;
+    return Reciprocals{};
   }
   /// x / d, or x times the reciprocal inv = 1 / d on fixed point.
-  static P over(P x, P d, P inv) noexcept {
-    if constexpr (kCycleUnits) {
-      (void)d;
-      return x * inv;
-    } else {
-      (void)inv;
-      return x / d;
-    }
+  static Plan over(Plan x, Plan d, Plan inv) noexcept {
+    if constexpr (kCycleUnits) return x * inv;
+    (void)inv;
+    return x / d;
   }
-  /// The limits the joint filter plans with (in P): below each rate limit by 1e-6 of it plus
+  /// The limits the joint filter plans with (in Plan): below each rate limit by 1e-6 of it plus
   /// what the rounding of the samples can add to their finite differences (an ulp of the
   /// sample per sample: 2, 4, 8 ulp / dt, dt^2, dt^3 for velocity, acceleration, jerk), at
   /// most half of the limit. The ulp is that of the largest joint value |q|max for float and
   /// double (1e-8 of a jerk limit for double at 1 ms, up to 18 % for float at 7 ms) and one
-  /// LSB of S on fixed point (the Q40 plan rounded to Q28 to nearest: the rounding adds at most
+  /// LSB of Pose on fixed point (the Q40 plan rounded to Q28 to nearest: the rounding adds at most
   /// 1, 2, 4 LSB, half the reserve; 8 LSB / dt^3 = 0.3 rad/s^3 at 7 ms, 30 at 1 ms).
   /// So the samples' own rates stay below the limits, not only the plan's, while the reserve
   /// is at most half of the limit (on fixed point: j dt^3 >= 16 LSB, a dt^2 >= 8, v dt >= 4);
   /// beyond that the plan keeps half the limit and the samples stay within half the limit
   /// plus the rounding (1, 2, 4 LSB).
-  static JointArray<motion::AxisLimits<P>, N> filter_limits(const Config& c, P dt) noexcept {
-    JointArray<motion::AxisLimits<P>, N> l{};
-    const P keep = ::lieact::detail::lit<P>(1.0 - 1e-6);
-    const P half = ::lieact::detail::lit<P>(0.5);
+  static JointArray<motion::AxisLimits<Plan>, N> filter_limits(const Config& c, Plan dt) noexcept {
+    JointArray<motion::AxisLimits<Plan>, N> l{};
+    const Plan keep = ::lieact::detail::lit<Plan>(1.0 - 1e-6);
+    const Plan half = ::lieact::detail::lit<Plan>(0.5);
     for (int i = 0; i < N; ++i) {
-      P ulp;
-      if constexpr (kCycleUnits) {
-        ulp = to_p(ScalarTraits<S>::epsilon());  // 1 LSB of S
-      } else {
-        using T = ScalarTraits<S>;
-        ulp = T::epsilon() * motion::max_of(T::abs(c.model.limits.lower(i)), T::abs(c.model.limits.upper(i)));
-      }
-      auto reserve = [&](P lim, P noise) {
-        const P r = keep * lim - noise;
+      auto reserve = [&](Plan lim, Plan noise) {
+        const Plan r = keep * lim - noise;
         return r > half * lim ? r : half * lim;
       };
-      P u1 = ulp / dt, u2, u3;
-      if constexpr (kCycleUnits) {  // (ulp / dt) / dt / dt: no dt^3 alone (1100 LSB of Q40 at 1 ms)
-        u2 = u1 / dt;
-        u3 = u2 / dt;
-      } else {
-        u2 = ulp / (dt * dt);
-        u3 = ulp / (dt * dt * dt);
-      }
-      l[static_cast<std::size_t>(i)] = {reserve(c.velocity_limit(i), P(2) * u1),
-                                        reserve(c.acceleration_limit(i), P(4) * u2),
-                                        reserve(c.jerk_limit(i), P(8) * u3)};
+      const detail::SampleNoise<Plan> u = sample_noise(c, i, dt);
+      l[static_cast<std::size_t>(i)] = {reserve(c.velocity_limit(i), Plan(2) * u.u1),
+                                        reserve(c.acceleration_limit(i), Plan(4) * u.u2),
+                                        reserve(c.jerk_limit(i), Plan(8) * u.u3)};
     }
     return l;
   }
-  static JointArray<motion::LawConstants<P>, N> filter_constants(const JointArray<motion::AxisLimits<P>, N>& l,
-                                                                  P dt) noexcept {
-    JointArray<motion::LawConstants<P>, N> k{};
+  /// An ulp of joint i's largest value |q|max over dt, dt^2, dt^3 (one LSB of Pose on fixed point).
+  static detail::SampleNoise<Plan> sample_noise(const Config& c, int i, Plan dt) noexcept {
+    if constexpr (kCycleUnits) return detail::sample_noise_bounded<Pose>(dt);
+    using T = ScalarTraits<Pose>;
+    const Plan ulp = static_cast<Plan>(T::epsilon() * motion::max_of(T::abs(c.model.limits.lower(i)), T::abs(c.model.limits.upper(i))));
+    return detail::SampleNoise<Plan>{ulp / dt, ulp / (dt * dt), ulp / (dt * dt * dt)};
+  }
+  static JointArray<motion::LawConstants<Plan>, N> filter_constants(const JointArray<motion::AxisLimits<Plan>, N>& l,
+                                                                  Plan dt) noexcept {
+    JointArray<motion::LawConstants<Plan>, N> k{};
     for (std::size_t i = 0; i < l.size(); ++i) k[i] = motion::law_constants_reciprocal(l[i], dt);
     return k;
   }
-  P filter_joint(int i, P goal, P u) noexcept;
-  /// An upper bound of the stop distance of the joint filter from y, by products only (the
-  /// exact one costs a square root and its divisions; fixed point): the speed never exceeds
-  /// vp = |v| + a^2 / J, the stop lasts at most 2|a| / J + vp / A + A / J (ramping |a| down,
-  /// the plateau, the release; 2 sqrt(v / J) <= v / A + A / J without one), so it covers at
-  /// most vp times that.
-  static P stop_reach_bound(const motion::AxisState<P>& y, P a_plan, const motion::LawConstants<P>& kc) noexcept {
-    using T = ScalarTraits<P>;
-    const P na = T::abs(y.a);
-    const P vp = T::abs(y.v) + na * na * kc.iJ;
-    return vp * ((P(2) * na + a_plan) * kc.iJ + vp * kc.iA);
-  }
+  Plan filter_joint(int i, Plan goal, Plan u) noexcept;
   /// Some joint whose reference moves by dq this cycle toward a position limit would, braking
   /// from its filter state at its own acceleration / jerk limits, come to rest inside the
   /// margin before that limit.
@@ -408,193 +355,169 @@ class CartesianServo {
     limit_stop_ = true;
     for (int i = 0; i < N; ++i) {
       const std::size_t k = static_cast<std::size_t>(i);
-      const P p = fx_[k].p;
+      const Plan p = fx_[k].p;
       limit_lo_[k] = motion::min_of(to_p(cfg_.model.limits.lower(i) + cfg_.joint_margin), p);
       limit_hi_[k] = motion::max_of(to_p(cfg_.model.limits.upper(i) - cfg_.joint_margin), p);
     }
   }
   bool filter_limit_ahead(const Vec& dq) const noexcept {
     for (int i = 0; i < N; ++i) {
-      if (dq(i) == S(0)) continue;
+      if (dq(i) == Pose(0)) continue;
       const std::size_t k = static_cast<std::size_t>(i);
-      const motion::AxisState<P>& y = fx_[k];
-      const motion::AxisLimits<P>& lim = flim_[k];
-      const P hi = to_p(cfg_.model.limits.upper(i) - cfg_.joint_margin);
-      const P lo = to_p(cfg_.model.limits.lower(i) + cfg_.joint_margin);
-      const motion::LawConstants<P>* kc = kCycleUnits ? &fk_[k] : nullptr;
-      const P a_plan = fk_[k].a_plan;
-      if constexpr (kCycleUnits) {
-        const P far = stop_reach_bound(y, a_plan, *kc);
-        if (y.p + far <= hi && y.p - far >= lo) continue;
-      }
-      const P rest = y.p + motion::stop_displacement(y.v, y.a, a_plan, lim.j, kc);
-      if ((dq(i) > S(0) && rest > hi) || (dq(i) < S(0) && rest < lo)) return true;
+      const motion::AxisState<Plan>& y = fx_[k];
+      const motion::AxisLimits<Plan>& lim = flim_[k];
+      const Plan hi = to_p(cfg_.model.limits.upper(i) - cfg_.joint_margin);
+      const Plan lo = to_p(cfg_.model.limits.lower(i) + cfg_.joint_margin);
+      const motion::LawConstants<Plan>* kc = kCycleUnits ? &fk_[k] : nullptr;
+      const Plan a_plan = fk_[k].a_plan;
+      if constexpr (kCycleUnits)
+        if (detail::stops_far_inside(y, lo, hi, a_plan, *kc)) continue;
+      const Plan rest = y.p + motion::stop_displacement(y.v, y.a, a_plan, lim.j, kc);
+      if ((dq(i) > Pose(0) && rest > hi) || (dq(i) < Pose(0) && rest < lo)) return true;
     }
     return false;
   }
   /// The filter has caught up with the reference and rests: within 1e-9 rad plus 64 ulp of
-  /// the joint value, and that per period in velocity. On fixed point within 256 LSB of S
+  /// the joint value, and that per period in velocity. On fixed point within 256 LSB of Pose
   /// (1e-6 rad): at rest the inverse of the Q28 pose still moves the reference by tens of LSB,
   /// which the filter follows.
   bool filter_settled() const noexcept {
-    using T = ScalarTraits<P>;
+    using T = ScalarTraits<Plan>;
     for (int i = 0; i < N; ++i) {
-      const motion::AxisState<P>& x = fx_[static_cast<std::size_t>(i)];
-      P tol;
-      if constexpr (kCycleUnits) tol = P(256) * to_p(ScalarTraits<S>::epsilon());
-      else tol = ::lieact::detail::lit<P>(1e-9) + P(64) * T::epsilon() * (P(1) + T::abs(x.p));
+      const motion::AxisState<Plan>& x = fx_[static_cast<std::size_t>(i)];
+      const Plan tol = settle_tolerance(x.p);
       if (T::abs(x.p - to_p(js_.q(i))) > tol || T::abs(x.v) * period_p_ > tol) return false;
     }
     return true;
   }
-  static P to_p(S x) noexcept { return static_cast<P>(x); }
-  static S to_s(P x) noexcept { return static_cast<S>(x); }
-  static P norm3p(const Vec3<P>& v) noexcept { return ScalarTraits<P>::sqrt(v.squaredNorm()); }
+  /// filter_settled()'s tolerance at joint value p.
+  static Plan settle_tolerance(Plan p) noexcept {
+    if constexpr (kCycleUnits) return Plan(256) * to_p(ScalarTraits<Pose>::epsilon());
+    using T = ScalarTraits<Plan>;
+    return ::lieact::detail::lit<Plan>(1e-9) + Plan(64) * T::epsilon() * (Plan(1) + T::abs(p));
+  }
+  static Plan to_p(Pose x) noexcept { return static_cast<Plan>(x); }
+  static Pose to_s(Plan x) noexcept { return static_cast<Pose>(x); }
+  static Plan norm3p(const Vec3<Plan>& v) noexcept { return ScalarTraits<Plan>::sqrt(v.squaredNorm()); }
 
-  /// Per-cycle limits of the fixed-point rescaling (v dt, a dt^2, j dt^3 computed in P and
-  /// rounded to S); the rates that are off become max() (no increment of one cycle reaches it).
-  static CycleLimits<S, N> cycle_limits(const Config& c, P dt) noexcept {
-    CycleLimits<S, N> l;
-    if constexpr (kCycleUnits) {
-      for (int i = 0; i < N; ++i) {
-        l.lower(i) = c.model.limits.lower(i);
-        l.upper(i) = c.model.limits.upper(i);
-        l.step(i) = to_s(c.velocity_limit(i) * dt);
-        l.step_change(i) = c.limit_joint_acceleration ? to_s(c.acceleration_limit(i) * dt * dt) : S::max();
-        l.step_change2(i) =
-            c.limit_joint_acceleration && c.limit_joint_jerk ? to_s(c.jerk_limit(i) * dt * dt * dt) : S::max();
-      }
-    } else {
-      (void)c;
-      (void)dt;
-      l.lower.setZero();
-      l.upper.setZero();
-      l.step.setZero();
-      l.step_change.setZero();
-      l.step_change2.setZero();
-    }
+  /// Per-cycle limits of the fixed-point rescaling (detail/servo_bounded.hpp); unused (zero)
+  /// for float and double.
+  static CycleLimits<Pose, N> cycle_limits(const Config& c, Plan dt) noexcept {
+    if constexpr (kCycleUnits) return detail::servo_cycle_limits_bounded<Pose, N>(c, dt);
+    (void)c;
+    (void)dt;
+    CycleLimits<Pose, N> l;
+    l.lower.setZero();
+    l.upper.setZero();
+    l.step.setZero();
+    l.step_change.setZero();
+    l.step_change2.setZero();
     return l;
   }
-  static JointLimits<S, N> rescale_limits(const Config& c) noexcept {
-    JointLimits<S, N> l = c.model.limits;
-    if constexpr (!kCycleUnits) {  // (P != S: unused, cycle_limits)
-      // Off = a bound no increment of one period can reach.
-      const S huge = ::lieact::detail::lit<S>(1e30);
-      if (!c.limit_joint_acceleration) l.acceleration.setConstant(huge);
-      if (!c.limit_joint_acceleration || !c.limit_joint_jerk) l.jerk.setConstant(huge);
-    }
+  static JointLimits<Pose, N> rescale_limits(const Config& c) noexcept {
+    JointLimits<Pose, N> l = c.model.limits;
+    if constexpr (kCycleUnits) return l;  // (unused: cycle_limits)
+    // Off = a bound no increment of one period can reach.
+    const Pose huge = ::lieact::detail::lit<Pose>(1e30);
+    if (!c.limit_joint_acceleration) l.acceleration.setConstant(huge);
+    if (!c.limit_joint_acceleration || !c.limit_joint_jerk) l.jerk.setConstant(huge);
     return l;
   }
   /// Time the generator needs to stop from its current speed (v/A + A/J, the larger of the
   /// linear and the angular part; an upper bound of the jerk-limited stop from zero
-  /// acceleration). In P.
-  P stop_time() const noexcept {
-    const MotionLimits<P>& l = cfg_.motion;
-    const P vl = norm3p(gen_.origin_velocity());
-    const P va = norm3p(gen_.angular_velocity());
-    P tl, ta;
-    if constexpr (kCycleUnits) {
-      tl = vl * inv_.a_lin + inv_.ramp_lin;
-      ta = va * inv_.a_ang + inv_.ramp_ang;
-    } else {
-      tl = vl / l.a_lin + l.a_lin / l.j_lin;
-      ta = va / l.a_ang + l.a_ang / l.j_ang;
-    }
+  /// acceleration). In Plan.
+  Plan stop_time() const noexcept {
+    const MotionLimits<Plan>& l = cfg_.motion;
+    const Plan vl = norm3p(gen_.origin_velocity());
+    const Plan va = norm3p(gen_.angular_velocity());
+    if constexpr (kCycleUnits) return detail::stop_time_bounded(vl, va, inv_);
+    const Plan tl = vl / l.a_lin + l.a_lin / l.j_lin;
+    const Plan ta = va / l.a_ang + l.a_ang / l.j_ang;
     return tl > ta ? tl : ta;
   }
   /// The stop time from the generator's current velocity and acceleration (the larger of the
   /// linear and the angular part): the ramp of the acceleration a to zero (t_r = a / J, the
   /// speed rising to v + a^2 / (2 J)), then the stop from that speed, (v + a^2 / (2 J)) / A +
-  /// A / J. In P.
-  struct StopTimes {
-    P total = P(0);
-    P ramp = P(0);  ///< the larger t_r
-  };
+  /// A / J. In Plan.
+  using StopTimes = detail::ServoStopTimes<Plan>;
   StopTimes stop_times() const noexcept {
-    const MotionLimits<P>& l = cfg_.motion;
-    const P h = ::lieact::detail::lit<P>(0.5);
+    const MotionLimits<Plan>& l = cfg_.motion;
+    const Plan h = ::lieact::detail::lit<Plan>(0.5);
     // Only an acceleration along the velocity lengthens the stop (braking already, the stop
     // takes at most v / A + A / J).
-    const P vl = norm3p(gen_.origin_velocity()), va = norm3p(gen_.angular_velocity());
-    const bool up_l = gen_.origin_velocity().dot(gen_.origin_acceleration()) > P(0);
-    const bool up_a = gen_.angular_velocity().dot(gen_.angular_acceleration()) > P(0);
-    const P al = up_l ? norm3p(gen_.origin_acceleration()) : P(0);
-    const P aa = up_a ? norm3p(gen_.angular_acceleration()) : P(0);
-    P rl, ra, tl, ta;
-    if constexpr (kCycleUnits) {
-      rl = al * inv_.ramp_lin * inv_.a_lin;  // a / J = a (A / J) / A
-      ra = aa * inv_.ramp_ang * inv_.a_ang;
-      tl = rl + (vl + h * al * rl) * inv_.a_lin + inv_.ramp_lin;
-      ta = ra + (va + h * aa * ra) * inv_.a_ang + inv_.ramp_ang;
-    } else {
-      rl = al / l.j_lin;
-      ra = aa / l.j_ang;
-      tl = rl + (vl + h * al * rl) / l.a_lin + l.a_lin / l.j_lin;
-      ta = ra + (va + h * aa * ra) / l.a_ang + l.a_ang / l.j_ang;
-    }
+    const Plan vl = norm3p(gen_.origin_velocity()), va = norm3p(gen_.angular_velocity());
+    const bool up_l = gen_.origin_velocity().dot(gen_.origin_acceleration()) > Plan(0);
+    const bool up_a = gen_.angular_velocity().dot(gen_.angular_acceleration()) > Plan(0);
+    const Plan al = up_l ? norm3p(gen_.origin_acceleration()) : Plan(0);
+    const Plan aa = up_a ? norm3p(gen_.angular_acceleration()) : Plan(0);
+    if constexpr (kCycleUnits) return detail::stop_times_bounded(vl, va, al, aa, inv_);
+    const Plan rl = al / l.j_lin;
+    const Plan ra = aa / l.j_ang;
+    const Plan tl = rl + (vl + h * al * rl) / l.a_lin + l.a_lin / l.j_lin;
+    const Plan ta = ra + (va + h * aa * ra) / l.a_ang + l.a_ang / l.j_ang;
     return StopTimes{tl > ta ? tl : ta, rl > ra ? rl : ra};
   }
-  void apply_increment(const Vec& dq, S& scale_out) noexcept;
-  ServoResult finish(Output& out, ServoResult r, S s) noexcept;
+  void apply_increment(const Vec& dq, Pose& scale_out) noexcept;
+  ServoResult finish(Output& out, ServoResult r, Pose s) noexcept;
 
   Config cfg_;
   ConfigError error_;
-  S period_;
-  P period_p_;
-  MotionGenerator<P, S> gen_;
-  JointLimits<S, N> scale_limits_;  ///< limits the increment is rescaled to (SI, P = S)
-  CycleLimits<S, N> cycle_limits_;  ///< the same per cycle (P != S)
-  Reciprocals inv_;                 ///< divisors of the look-ahead (P != S)
-  CycleState<S, N> cs_{};           ///< rate state of cycle_limits_ (P != S)
-  JointState<S, N> js_{};           ///< commanded q and the rates of the applied increments
-  Pose cmd_pose_{};                 ///< tool pose of the applied set-point (linearised)
-  P override_ = P(1);
-  P ratio_prev_[4] = {P(0), P(0), P(0), P(0)};
+  Pose period_;
+  Plan period_p_;
+  MotionGenerator<Plan, Pose> gen_;
+  JointLimits<Pose, N> scale_limits_;  ///< limits the increment is rescaled to (SI, Plan = Pose)
+  CycleLimits<Pose, N> cycle_limits_;  ///< the same per cycle (Plan != Pose)
+  Reciprocals inv_;                 ///< divisors of the look-ahead (Plan != Pose)
+  CycleState<Pose, N> cs_{};           ///< rate state of cycle_limits_ (Plan != Pose)
+  JointState<Pose, N> js_{};           ///< commanded q and the rates of the applied increments
+  Transform cmd_pose_{};                 ///< tool pose of the applied set-point (linearised)
+  Plan override_ = Plan(1);
+  Plan ratio_prev_[4] = {Plan(0), Plan(0), Plan(0), Plan(0)};
   bool have_ratio_ = false;
   bool rescaling_ = false;
   bool have_last_ = false;  ///< update(): last_ holds the target set last
-  Pose last_{};
-  Twist<S> last_twist_ = Twist<S>::Zero();
-  JointArray<motion::AxisState<P>, N> fx_{};  ///< joint filter state (p = jc_.q, rounded to S)
-  JointArray<motion::AxisLimits<P>, N> flim_ = filter_limits(cfg_, period_p_);
+  Transform last_{};
+  Twist<Pose> last_twist_ = Twist<Pose>::Zero();
+  JointArray<motion::AxisState<Plan>, N> fx_{};  ///< joint filter state (p = jc_.q, rounded to Pose)
+  JointArray<motion::AxisLimits<Plan>, N> flim_ = filter_limits(cfg_, period_p_);
   /// The law's constants per joint (a_plan for every scalar; fixed point: with the reciprocals,
   /// which the law then uses).
-  JointArray<motion::LawConstants<P>, N> fk_ = filter_constants(flim_, period_p_);
-  JointState<S, N> jc_{};                     ///< commanded joints with the joint filter
+  JointArray<motion::LawConstants<Plan>, N> fk_ = filter_constants(flim_, period_p_);
+  JointState<Pose, N> jc_{};                     ///< commanded joints with the joint filter
   /// A joint-limit-ahead stop runs (until restart()): the filter keeps each joint's rest
   /// position inside [limit_lo_, limit_hi_] (the limits minus the margin, or where the joint
   /// was when the stop began if it was inside the margin already), widened to the reference.
   bool limit_stop_ = false;
-  JointArray<P, N> limit_lo_{}, limit_hi_{};
+  JointArray<Plan, N> limit_lo_{}, limit_hi_{};
   Vec fk_q_ = Vec::Zero();  ///< joints of the last step's forward kinematics
-  Pose fk_pose_{};          ///< base_T_flange(fk_q_)
+  Transform fk_pose_{};          ///< base_T_flange(fk_q_)
   bool have_fk_ = false;
 };
 
 // ------------------------------------------------------------------------------------------
 
-template <typename S, int N, typename P>
-void CartesianServo<S, N, P>::apply_increment(const Vec& dq, S& scale_out) noexcept {
+template <typename Pose, int N, typename Plan>
+void CartesianServo<Pose, N, Plan>::apply_increment(const Vec& dq, Pose& scale_out) noexcept {
   if (filtering()) {
     // The reference may lead the filtered joints by at most 4 periods at the velocity limit:
     // beyond that the rescale binds and the generator is slowed to what the joints do (the
     // state injection in step()), so the lag, and with it the distance from the Cartesian
     // path, stays bounded.
-    JointVector<S, N>& lower = kCycleUnits ? cycle_limits_.lower : scale_limits_.lower;
-    JointVector<S, N>& upper = kCycleUnits ? cycle_limits_.upper : scale_limits_.upper;
+    JointVector<Pose, N>& lower = kCycleUnits ? cycle_limits_.lower : scale_limits_.lower;
+    JointVector<Pose, N>& upper = kCycleUnits ? cycle_limits_.upper : scale_limits_.upper;
     for (int i = 0; i < N; ++i) {
-      const S band = to_s(P(4) * cfg_.velocity_limit(i) * period_p_);
-      const S lo = jc_.q(i) - band, hi = jc_.q(i) + band;
+      const Pose band = to_s(Plan(4) * cfg_.velocity_limit(i) * period_p_);
+      const Pose lo = jc_.q(i) - band, hi = jc_.q(i) + band;
       lower(i) = lo > cfg_.model.limits.lower(i) ? lo : cfg_.model.limits.lower(i);
       upper(i) = hi < cfg_.model.limits.upper(i) ? hi : cfg_.model.limits.upper(i);
     }
   }
-  LimitScale<S> ls;
+  LimitScale<Pose> ls;
   if constexpr (kCycleUnits) ls = limit_scale_cycle(cycle_limits_, cs_, dq);
   else ls = limit_scale(scale_limits_, js_, dq, period_);
-  S s = ls.error == KinError::None ? ls.scale : S(0);
-  if (s > S(1)) s = S(1);
-  if (!(s >= S(0))) s = S(0);
+  Pose s = ls.error == KinError::None ? ls.scale : Pose(0);
+  if (s > Pose(1)) s = Pose(1);
+  if (!(s >= Pose(0))) s = Pose(0);
   scale_out = s;
   const Vec applied_ref = s * dq;
   if (!filtering()) {
@@ -604,9 +527,9 @@ void CartesianServo<S, N, P>::apply_increment(const Vec& dq, S& scale_out) noexc
     js_.advance(applied_ref, period_);
     return;
   }
-  // The filter tracks the reference: at q_ref now, moving at s dq / dt this period (in P:
+  // The filter tracks the reference: at q_ref now, moving at s dq / dt this period (in Plan:
   // 1 / dt is beyond the Q28 range).
-  const P inv_t = kCycleUnits ? inv_.period : P(1) / period_p_;
+  const Plan inv_t = kCycleUnits ? inv_.period : Plan(1) / period_p_;
   Vec applied;
   for (int i = 0; i < N; ++i)
     applied(i) = to_s(filter_joint(i, to_p(js_.q(i)), to_p(applied_ref(i)) * inv_t)) - jc_.q(i);
@@ -624,57 +547,56 @@ void CartesianServo<S, N, P>::apply_increment(const Vec& dq, S& scale_out) noexc
 /// [lower, upper]. The state is integrated exactly at constant jerk, so the continuous
 /// velocity, acceleration and jerk stay within the limits, and with them their finite
 /// differences over the samples (means of the continuous ones over 1, 2 and 3 periods).
-/// In P: the same law the generator runs on fixed point (PlanFixed, SI units).
-template <typename S, int N, typename P>
-P CartesianServo<S, N, P>::filter_joint(int i, P goal, P u) noexcept {
+/// In Plan: the same law the generator runs on fixed point (PlanFixed, SI units).
+template <typename Pose, int N, typename Plan>
+Plan CartesianServo<Pose, N, Plan>::filter_joint(int i, Plan goal, Plan u) noexcept {
   const std::size_t k = static_cast<std::size_t>(i);
-  const motion::AxisLimits<P>& lim = flim_[k];
-  const P dt = period_p_;
-  motion::AxisState<P>& x = fx_[k];
+  const motion::AxisLimits<Plan>& lim = flim_[k];
+  const Plan dt = period_p_;
+  motion::AxisState<Plan>& x = fx_[k];
   // Fixed point: the law with the reciprocals of its divisors (motion::law_constants_reciprocal)
   // and 2 root steps on the stop surface instead of 6 (a root step is a square root and a
   // division there). Any jerk of the feasible interval keeps the rate limits (the root only
   // makes the rendezvous time-optimal; the position limits are kept below), so fewer steps
   // cost tracking accuracy, not the guarantee.
-  const motion::LawConstants<P>* kc = kCycleUnits ? &fk_[k] : nullptr;
+  const motion::LawConstants<Plan>* kc = kCycleUnits ? &fk_[k] : nullptr;
   const int steps = kCycleUnits ? 2 : motion::kRootIterations;
-  P j = motion::choose_jerk(x, goal, lim, dt, motion::AxisMode::Track, u, steps, kc, static_cast<const P*>(nullptr));
+  Plan j = motion::choose_jerk(x, goal, lim, dt, motion::AxisMode::Track, u, steps, kc, static_cast<const Plan*>(nullptr));
   // The stop is continuous, the law's jerk constant per period: J dt^3 of room absorbs the
   // difference (3e-5 rad at 4 ms and 500 rad/s^3).
-  const P room = lim.j * dt * dt * dt;
-  P lo = to_p(cfg_.model.limits.lower(i)) + room;
-  P hi = to_p(cfg_.model.limits.upper(i)) - room;
+  const Plan room = lim.j * dt * dt * dt;
+  Plan lo = to_p(cfg_.model.limits.lower(i)) + room;
+  Plan hi = to_p(cfg_.model.limits.upper(i)) - room;
   if (limit_stop_) {  // a joint-limit-ahead stop: before the margin, unless the reference is past it
-    const P wl = motion::min_of(limit_lo_[k] + room, goal), wh = motion::max_of(limit_hi_[k] - room, goal);
+    const Plan wl = motion::min_of(limit_lo_[k] + room, goal), wh = motion::max_of(limit_hi_[k] - room, goal);
     lo = motion::max_of(lo, wl);
     hi = motion::min_of(hi, wh);
   }
-  const P a_plan = fk_[k].a_plan;
-  auto rest = [&](P jj) { return motion::rest_after(x, jj, a_plan, lim.j, dt, kc); };
+  const Plan a_plan = fk_[k].a_plan;
+  auto rest = [&](Plan jj) { return motion::rest_after(x, jj, a_plan, lim.j, dt, kc); };
   if constexpr (kCycleUnits) {
-    // Far from both limits (stop_reach_bound from the next state y): no bisection.
-    const motion::AxisState<P> y = motion::advance(x, j, dt);
-    const P far = stop_reach_bound(y, a_plan, *kc);
-    if (y.p + far <= hi && y.p - far >= lo) {
+    // Far from both limits (detail::stop_reach_bound from the next state y): no bisection.
+    const motion::AxisState<Plan> y = motion::advance(x, j, dt);
+    if (detail::stops_far_inside(y, lo, hi, a_plan, *kc)) {
       x = y;
       return x.p;
     }
   }
-  const P r = rest(j);
+  const Plan r = rest(j);
   if (r > hi || r < lo) {
     // rest() increases with the jerk: bisect toward the side that keeps the limit, within
     // the jerks the velocity / acceleration envelope allows.
-    const motion::JerkInterval<P> iv = motion::feasible_jerks(x, lim, dt);
+    const motion::JerkInterval<Plan> iv = motion::feasible_jerks(x, lim, dt);
     const bool upper = r > hi;
-    P ok_end = upper ? iv.lo : iv.hi;  // the hardest braking the envelope allows
-    const P bound = upper ? hi : lo;
-    const P f_ok = rest(ok_end) - bound;
-    if ((upper && f_ok < P(0)) || (!upper && f_ok > P(0))) {
-      P bad_end = j;
+    Plan ok_end = upper ? iv.lo : iv.hi;  // the hardest braking the envelope allows
+    const Plan bound = upper ? hi : lo;
+    const Plan f_ok = rest(ok_end) - bound;
+    if ((upper && f_ok < Plan(0)) || (!upper && f_ok > Plan(0))) {
+      Plan bad_end = j;
       for (int it = 0; it < 24; ++it) {
-        const P m = ::lieact::detail::lit<P>(0.5) * (ok_end + bad_end);
-        const P f = rest(m) - bound;
-        if ((upper && f <= P(0)) || (!upper && f >= P(0))) ok_end = m;
+        const Plan m = ::lieact::detail::lit<Plan>(0.5) * (ok_end + bad_end);
+        const Plan f = rest(m) - bound;
+        if ((upper && f <= Plan(0)) || (!upper && f >= Plan(0))) ok_end = m;
         else bad_end = m;
       }
     }
@@ -684,9 +606,9 @@ P CartesianServo<S, N, P>::filter_joint(int i, P goal, P u) noexcept {
   return x.p;
 }
 
-template <typename S, int N, typename P>
-ServoResult CartesianServo<S, N, P>::finish(Output& out, ServoResult r, S s) noexcept {
-  const JointState<S, N>& c = joint_state();
+template <typename Pose, int N, typename Plan>
+ServoResult CartesianServo<Pose, N, Plan>::finish(Output& out, ServoResult r, Pose s) noexcept {
+  const JointState<Pose, N>& c = joint_state();
   out.q = c.q;
   out.qd = c.qd;
   out.qdd = c.qdd;
@@ -700,30 +622,30 @@ ServoResult CartesianServo<S, N, P>::finish(Output& out, ServoResult r, S s) noe
   return r;
 }
 
-template <typename S, int N, typename P>
-ServoResult CartesianServo<S, N, P>::step(bool guard, Output& out) noexcept {
-  using T = ScalarTraits<S>;
+template <typename Pose, int N, typename Plan>
+ServoResult CartesianServo<Pose, N, Plan>::step(bool guard, Output& out) noexcept {
+  using T = ScalarTraits<Pose>;
   out.singular = false;
   out.rescaled = false;
   out.rescale_began = false;
-  const MotionSample<S> smp = gen_.step();
+  const MotionSample<Pose> smp = gen_.step();
   out.reached = smp.reached && (!filtering() || filter_settled());
   // The look-ahead watches the way toward the target (not a held or reached one).
   const bool watch = guard && !smp.reached && !gen_.stopping();
   ServoResult res = out.reached ? ServoResult::Reached : ServoResult::Working;
 
-  Pose base_T_flange;
-  Jacobian<S, N> j;
+  Transform base_T_flange;
+  Jacobian<Pose, N> j;
   cfg_.model.chain.forward_and_jacobian(js_.q, base_T_flange, j);
   fk_q_ = js_.q;
   fk_pose_ = base_T_flange;
   have_fk_ = true;
-  const Pose now_pose = base_T_flange * cfg_.model.chain.flange_T_tool();
-  const SpatialIncrement<S> x = spatial_increment(now_pose, smp.pose);
-  const InverseResult<S, N> r = solve_increment(j, x, cfg_.inverse);
+  const Transform now_pose = base_T_flange * cfg_.model.chain.flange_T_tool();
+  const SpatialIncrement<Pose> x = spatial_increment(now_pose, smp.pose);
+  const InverseResult<Pose, N> r = solve_increment(j, x, cfg_.inverse);
   if (!r.ok()) {
     gen_.protective_stop();
-    S s0 = S(0);
+    Pose s0 = Pose(0);
     apply_increment(Vec::Zero(), s0);
     return finish(out, ServoResult::SolverFailure, s0);
   }
@@ -732,19 +654,19 @@ ServoResult CartesianServo<S, N, P>::step(bool guard, Output& out) noexcept {
   // margin) that is getting smaller and, extrapolated over the time the generator needs to
   // stop, would fall below its margin. Moving away is always allowed, so the arm can leave the
   // zone after a restart.
-  const SingularityReport<S>& rep = r.singularity;
-  const SingularityMargins<S>& m = cfg_.inverse.margins;
+  const SingularityReport<Pose>& rep = r.singularity;
+  const SingularityMargins<Pose>& m = cfg_.inverse.margins;
   out.singular = rep.any();
-  const P ratio[4] = {over(to_p(rep.sigma_min), to_p(m.sigma), inv_.margin[0]),
+  const Plan ratio[4] = {over(to_p(rep.sigma_min), to_p(m.sigma), inv_.margin[0]),
                       over(to_p(rep.wrist), to_p(m.wrist), inv_.margin[1]),
                       over(to_p(rep.elbow), to_p(m.elbow), inv_.margin[2]),
                       over(to_p(rep.shoulder), to_p(m.shoulder), inv_.margin[3])};
-  const bool classified[4] = {true, rep.wrist >= S(0), rep.elbow >= S(0), rep.shoulder >= S(0)};
-  // The stop time (two norms of the generator's velocities, square roots in P) only when a
+  const bool classified[4] = {true, rep.wrist >= Pose(0), rep.elbow >= Pose(0), rep.shoulder >= Pose(0)};
+  // The stop time (two norms of the generator's velocities, square roots in Plan) only when a
   // check uses it; on fixed point each check is first tried with an upper bound of it,
   // t_bound >= stop_time() (Reciprocals::stop_bound), which decides every case far from
   // stopping: the decisions are the same as with the exact stop time.
-  P t_stop_v = P(0);
+  Plan t_stop_v = Plan(0);
   bool have_t_stop = false;
   auto t_stop = [&]() noexcept {
     if (!have_t_stop) {
@@ -758,9 +680,9 @@ ServoResult CartesianServo<S, N, P>::step(bool guard, Output& out) noexcept {
     const std::size_t u = static_cast<std::size_t>(k);
     if (!classified[u]) continue;
     if (have_ratio_ && ratio[u] < ratio_prev_[u]) {
-      const P rate = over(ratio_prev_[u] - ratio[u], period_p_, inv_.period);  // > 0: approaching
-      const bool maybe = !kCycleUnits || ratio[u] - rate * inv_.stop_bound < P(1);  // t_stop <= the bound
-      if (maybe && ratio[u] - rate * t_stop() < P(1)) ahead = true;
+      const Plan rate = over(ratio_prev_[u] - ratio[u], period_p_, inv_.period);  // > 0: approaching
+      const bool maybe = !kCycleUnits || ratio[u] - rate * inv_.stop_bound < Plan(1);  // t_stop <= the bound
+      if (maybe && ratio[u] - rate * t_stop() < Plan(1)) ahead = true;
     }
     ratio_prev_[u] = ratio[u];
   }
@@ -779,31 +701,26 @@ ServoResult CartesianServo<S, N, P>::step(bool guard, Output& out) noexcept {
   if (watch && res != ServoResult::SingularityAhead) {
     StopTimes ts{};
     bool have_ts = false;
-    using TP = ScalarTraits<P>;
+    using TP = ScalarTraits<Plan>;
     for (int i = 0; i < N; ++i) {
-      const P v = over(to_p(r.dq(i)), period_p_, inv_.period);
-      P v_prev;
-      if constexpr (kCycleUnits) v_prev = to_p(cs_.dq_prev(i)) * inv_.period;
-      else v_prev = to_p(js_.qd(i));
-      const P dv = v - v_prev;  // only an acceleration toward the limit raises the speed
-      const P a_j = (dv > P(0)) == (v > P(0)) ? over(dv, period_p_, inv_.period) : P(0);
-      const P b_joint = over(v * v, P(2) * cfg_.acceleration_limit(i), inv_.two_a[static_cast<std::size_t>(i)]);
-      const P qn = to_p(js_.q(i) + r.dq(i));
-      const P hi = to_p(cfg_.model.limits.upper(i) - cfg_.joint_margin);
-      const P lo = to_p(cfg_.model.limits.lower(i) + cfg_.joint_margin);
-      const P half = ::lieact::detail::lit<P>(0.5);
-      if constexpr (kCycleUnits) {  // far from both limits even at the bound: not ahead
-        const P b_max = (TP::abs(v) + half * TP::abs(a_j) * inv_.ramp_max) * inv_.stop_bound_ramped;
-        const P far = b_joint > b_max ? b_joint : b_max;
-        if (qn + far <= hi && qn - far >= lo) continue;
-      }
+      const Plan v = over(to_p(r.dq(i)), period_p_, inv_.period);
+      const Plan v_prev = kCycleUnits ? to_p(cs_.dq_prev(i)) * inv_.period : to_p(js_.qd(i));
+      const Plan dv = v - v_prev;  // only an acceleration toward the limit raises the speed
+      const Plan a_j = (dv > Plan(0)) == (v > Plan(0)) ? over(dv, period_p_, inv_.period) : Plan(0);
+      const Plan b_joint = over(v * v, Plan(2) * cfg_.acceleration_limit(i), inv_.two_a[static_cast<std::size_t>(i)]);
+      const Plan qn = to_p(js_.q(i) + r.dq(i));
+      const Plan hi = to_p(cfg_.model.limits.upper(i) - cfg_.joint_margin);
+      const Plan lo = to_p(cfg_.model.limits.lower(i) + cfg_.joint_margin);
+      if constexpr (kCycleUnits)  // far from both limits even at the bound: not ahead
+        if (detail::joint_far_inside(qn, v, a_j, b_joint, lo, hi, inv_)) continue;
+      const Plan half = ::lieact::detail::lit<Plan>(0.5);
       if (!have_ts) {
         ts = stop_times();
         have_ts = true;
       }
-      const P b_cart = (TP::abs(v) + half * TP::abs(a_j) * ts.ramp) * ts.total;
-      const P brake = b_joint > b_cart ? b_joint : b_cart;
-      if ((v > P(0) && qn + brake > hi) || (v < P(0) && qn - brake < lo)) {
+      const Plan b_cart = (TP::abs(v) + half * TP::abs(a_j) * ts.ramp) * ts.total;
+      const Plan brake = b_joint > b_cart ? b_joint : b_cart;
+      if ((v > Plan(0) && qn + brake > hi) || (v < Plan(0) && qn - brake < lo)) {
         begin_limit_stop();
         res = ServoResult::JointLimitAhead;
         break;
@@ -811,7 +728,7 @@ ServoResult CartesianServo<S, N, P>::step(bool guard, Output& out) noexcept {
     }
   }
 
-  S s = S(1);
+  Pose s = Pose(1);
   apply_increment(r.dq, s);
 
   // Joint limit ahead, with the joint filter: the reference joints stop before the margin
@@ -829,44 +746,44 @@ ServoResult CartesianServo<S, N, P>::step(bool guard, Output& out) noexcept {
   // s = 1. When the limits slowed the arm, the generator continues from that pose with its own
   // velocity and acceleration scaled by s (so the injection adds no discontinuity beyond the
   // rescale itself) and a working speed the arm achieved.
-  const Pose prev = cmd_pose_;
-  cmd_pose_ = s < S(1) ? Pose(Pose::exp(Twist<S>(s * x.twist)) * now_pose) : smp.pose;
+  const Transform prev = cmd_pose_;
+  cmd_pose_ = s < Pose(1) ? Transform(Transform::exp(Twist<Pose>(s * x.twist)) * now_pose) : smp.pose;
 
-  const S rescale_tol = ::lieact::detail::lit<S>(1.0) - S(64) * T::epsilon();
+  const Pose rescale_tol = ::lieact::detail::lit<Pose>(1.0) - Pose(64) * T::epsilon();
   if (s < rescale_tol) {
-    const P inv_t = kCycleUnits ? inv_.period : P(1) / period_p_;  // in P: 1 / dt is beyond the Q28 range
-    const Vec3<P> v_new = Vec3<S>(cmd_pose_.translation() - prev.translation()).template cast<P>() * inv_t;
-    const Vec3<P> w_new =
-        Vec3<S>((cmd_pose_.rotation() * prev.rotation().inverse()).log()).template cast<P>() * inv_t;
+    const Plan inv_t = kCycleUnits ? inv_.period : Plan(1) / period_p_;  // in Plan: 1 / dt is beyond the Q28 range
+    const Vec3<Plan> v_new = Vec3<Pose>(cmd_pose_.translation() - prev.translation()).template cast<Plan>() * inv_t;
+    const Vec3<Plan> w_new =
+        Vec3<Pose>((cmd_pose_.rotation() * prev.rotation().inverse()).log()).template cast<Plan>() * inv_t;
     out.rescaled = true;
     out.rescale_began = !rescaling_;
     rescaling_ = true;
-    // In P (angular_velocity() = the angular part of twist()); the twist and acceleration
-    // are rounded to S for inject_state (Q28: accelerations above 8 m/s^2, rad/s^2 saturate).
-    const P sp = to_p(s);
-    const Vec3<P> w = sp * gen_.angular_velocity();
-    const Vec3<P> v = sp * gen_.origin_velocity();
-    Twist<P> tw;
+    // In Plan (angular_velocity() = the angular part of twist()); the twist and acceleration
+    // are rounded to Pose for inject_state (Q28: accelerations above 8 m/s^2, rad/s^2 saturate).
+    const Plan sp = to_p(s);
+    const Vec3<Plan> w = sp * gen_.angular_velocity();
+    const Vec3<Plan> v = sp * gen_.origin_velocity();
+    Twist<Plan> tw;
     tw.template head<3>() = w;
-    tw.template tail<3>() = v - cross(w, Vec3<P>(cmd_pose_.translation().template cast<P>()));
-    Twist<P> acc;
+    tw.template tail<3>() = v - cross(w, Vec3<Plan>(cmd_pose_.translation().template cast<Plan>()));
+    Twist<Plan> acc;
     acc.template head<3>() = sp * gen_.angular_acceleration();
     acc.template tail<3>() = sp * gen_.origin_acceleration();
-    gen_.inject_state(cmd_pose_, tw.template cast<S>(), acc.template cast<S>());
+    gen_.inject_state(cmd_pose_, tw.template cast<Pose>(), acc.template cast<Pose>());
     if (!gen_.stopping()) {
-      const P ratio_lin = norm3p(v_new) / cfg_.motion.v_lin;
-      const P ratio_ang = norm3p(w_new) / cfg_.motion.v_ang;
-      P k = (ratio_lin > ratio_ang ? ratio_lin : ratio_ang) * ::lieact::detail::lit<P>(0.95);
+      const Plan ratio_lin = norm3p(v_new) / cfg_.motion.v_lin;
+      const Plan ratio_ang = norm3p(w_new) / cfg_.motion.v_ang;
+      Plan k = (ratio_lin > ratio_ang ? ratio_lin : ratio_ang) * ::lieact::detail::lit<Plan>(0.95);
       if (k > override_) k = override_;
-      if (k < ::lieact::detail::lit<P>(0.02)) k = ::lieact::detail::lit<P>(0.02);
+      if (k < ::lieact::detail::lit<Plan>(0.02)) k = ::lieact::detail::lit<Plan>(0.02);
       override_ = k;
       gen_.set_speed_override(override_);
     }
   } else {
     rescaling_ = false;
-    if (override_ < P(1) && !gen_.stopping()) {
+    if (override_ < Plan(1) && !gen_.stopping()) {
       override_ += to_p(cfg_.override_recovery_per_s) * period_p_;
-      if (override_ > P(1)) override_ = P(1);
+      if (override_ > Plan(1)) override_ = Plan(1);
       gen_.set_speed_override(override_);
     }
   }

@@ -46,21 +46,21 @@
 
 namespace lieact::control {
 
-/// S: poses, joint values and the inbox / status scalar; P: the planning scalar of the motion
-/// generators (P = S for float and double; ControlTask<LieFixed, 6, 16, PlanFixed> plans in
+/// Pose: poses, joint values and the inbox / status scalar; Plan: the planning scalar of the motion
+/// generators (Plan = Pose for float and double; ControlTask<LieFixed, 6, 16, PlanFixed> plans in
 /// WideFixed<40>: SI rates, stop times and the singularity / joint-limit extrapolations are
-/// computed in P, the joint increment is rescaled with per-cycle limits, docs/fixed_point.md).
-template <typename S, int N, std::size_t InboxCapacity = 16, typename P = S>
+/// computed in Plan, the joint increment is rescaled with per-cycle limits, docs/fixed_point.md).
+template <typename Pose, int N, std::size_t InboxCapacity = 16, typename Plan = Pose>
 class ControlTask {
  public:
-  using Config = ControlConfig<S, N, P>;
-  using Input = CycleInput<S, N>;
-  using Output = CycleOutput<S, N>;
-  using Item = InboxItem<S>;
+  using Config = ControlConfig<Pose, N, Plan>;
+  using Input = CycleInput<Pose, N>;
+  using Output = CycleOutput<Pose, N>;
+  using Item = InboxItem<Pose>;
   using Inbox = SpscQueue<Item, InboxCapacity>;
-  using Vec = JointVector<S, N>;
-  using PVec = JointVector<P, N>;
-  using Pose = SE3<S>;
+  using Vec = JointVector<Pose, N>;
+  using PVec = JointVector<Plan, N>;
+  using Transform = SE3<Pose>;
 
   /// Builds the task. A configuration refused by validate() gives an inert task: config_error()
   /// says why, cycle() never commands and rejects every item (use create() to see the reason
@@ -71,7 +71,7 @@ class ControlTask {
         servo_(servo_config(cfg)),
         period_(servo_.period_s()),
         period_p_(servo_.plan_period_s()),
-        jog_(joint_limits(cfg), period_p_, cfg.model.ready.template cast<P>()) {}
+        jog_(joint_limits(cfg), period_p_, cfg.model.ready.template cast<Plan>()) {}
 
   ControlTask(const ControlTask&) = delete;
   ControlTask& operator=(const ControlTask&) = delete;
@@ -100,20 +100,20 @@ class ControlTask {
     dropped_.fetch_add(1u, std::memory_order_relaxed);
     return false;
   }
-  [[nodiscard]] bool push_feature(const wire::FeatureMessage<S>& m) noexcept {
+  [[nodiscard]] bool push_feature(const wire::FeatureMessage<Pose>& m) noexcept {
     Item it;
     it.kind = ItemKind::Feature;
     it.feature = m;
     return push(it);
   }
-  [[nodiscard]] bool push_command(const wire::Command<S>& c) noexcept {
+  [[nodiscard]] bool push_command(const wire::Command<Pose>& c) noexcept {
     Item it;
     it.kind = ItemKind::Command;
     it.command = c;
     return push(it);
   }
   /// The same with the frame's sequence number (the wire link): checked for order.
-  [[nodiscard]] bool push_feature(const wire::FeatureMessage<S>& m, std::uint32_t sequence) noexcept {
+  [[nodiscard]] bool push_feature(const wire::FeatureMessage<Pose>& m, std::uint32_t sequence) noexcept {
     Item it;
     it.kind = ItemKind::Feature;
     it.sequenced = true;
@@ -121,7 +121,7 @@ class ControlTask {
     it.feature = m;
     return push(it);
   }
-  [[nodiscard]] bool push_command(const wire::Command<S>& c, std::uint32_t sequence) noexcept {
+  [[nodiscard]] bool push_command(const wire::Command<Pose>& c, std::uint32_t sequence) noexcept {
     Item it;
     it.kind = ItemKind::Command;
     it.sequenced = true;
@@ -149,23 +149,23 @@ class ControlTask {
   std::uint32_t faults() const noexcept { return faults_; }
   const Counters& counters() const noexcept { return counters_; }
   const Output& output() const noexcept { return out_; }
-  const Pose& target() const noexcept { return target_; }
-  const JointState<S, N>& commanded() const noexcept { return servo_.joint_state(); }
-  const MotionGenerator<P, S>& generator() const noexcept { return servo_.generator(); }
-  const CartesianServo<S, N, P>& servo() const noexcept { return servo_; }
+  const Transform& target() const noexcept { return target_; }
+  const JointState<Pose, N>& commanded() const noexcept { return servo_.joint_state(); }
+  const MotionGenerator<Plan, Pose>& generator() const noexcept { return servo_.generator(); }
+  const CartesianServo<Pose, N, Plan>& servo() const noexcept { return servo_; }
   GripperPhase gripper_phase() const noexcept { return gripper_.phase(); }
-  S period_s() const noexcept { return period_; }
-  /// The period in the planning scalar (= period_s() when P = S; 9e-13 s LSB for PlanFixed).
-  P plan_period_s() const noexcept { return period_p_; }
+  Pose period_s() const noexcept { return period_; }
+  /// The period in the planning scalar (= period_s() when Plan = Pose; 9e-13 s LSB for PlanFixed).
+  Plan plan_period_s() const noexcept { return period_p_; }
   /// Wire state of the current task state (docs/control.md has the table).
   wire::WireState wire_state() const noexcept;
 
  private:
-  static constexpr bool kCycleUnits = !std::is_same_v<S, P>;  ///< rescale with CycleLimits
-  static P to_p(S x) noexcept { return static_cast<P>(x); }
-  static S to_s(P x) noexcept { return static_cast<S>(x); }
-  static JointArray<motion::AxisLimits<P>, N> joint_limits(const Config& c) noexcept {
-    JointArray<motion::AxisLimits<P>, N> l;
+  static constexpr bool kCycleUnits = !std::is_same_v<Pose, Plan>;  ///< rescale with CycleLimits
+  static Plan to_p(Pose x) noexcept { return static_cast<Plan>(x); }
+  static Pose to_s(Plan x) noexcept { return static_cast<Pose>(x); }
+  static JointArray<motion::AxisLimits<Plan>, N> joint_limits(const Config& c) noexcept {
+    JointArray<motion::AxisLimits<Plan>, N> l;
     for (int i = 0; i < N; ++i) {
       l[static_cast<std::size_t>(i)] = {joint_velocity_limit(c, i), joint_acceleration_limit(c, i),
                                         joint_jerk_limit(c, i)};
@@ -173,8 +173,8 @@ class ControlTask {
     return l;
   }
   /// The servo part of the configuration.
-  static ServoConfig<S, N, P> servo_config(const Config& c) noexcept {
-    return ServoConfig<S, N, P>{c.model,
+  static ServoConfig<Pose, N, Plan> servo_config(const Config& c) noexcept {
+    return ServoConfig<Pose, N, Plan>{c.model,
                                 c.motion,
                                 c.inverse,
                                 c.period_ns,
@@ -185,17 +185,17 @@ class ControlTask {
                                 c.rates,
                                 c.joint_filter};
   }
-  static S norm3(const Vec3<S>& v) noexcept { return ScalarTraits<S>::sqrt(v.squaredNorm()); }
-  static bool finite_pose(const Pose& p) noexcept {
+  static Pose norm3(const Vec3<Pose>& v) noexcept { return ScalarTraits<Pose>::sqrt(v.squaredNorm()); }
+  static bool finite_pose(const Transform& p) noexcept {
     return p.rotation_matrix().allFinite() && p.translation().allFinite();
   }
-  Pose tool_pose(const Vec& q) const noexcept { return cfg_.model.chain.forward_tool(q); }
-  const JointState<S, N>& js() const noexcept { return servo_.joint_state(); }
+  Transform tool_pose(const Vec& q) const noexcept { return cfg_.model.chain.forward_tool(q); }
+  const JointState<Pose, N>& js() const noexcept { return servo_.joint_state(); }
   /// The joints a jog plans with: the servo's reference (= js() without the joint filter; with
   /// it, the filter follows the reference like it follows the Cartesian path).
-  const JointState<S, N>& ref() const noexcept { return servo_.reference(); }
+  const JointState<Pose, N>& ref() const noexcept { return servo_.reference(); }
   /// A jog at rest: its reference does not move and the filtered joints have caught up.
-  bool jog_at_rest() const noexcept { return ref().qd.squaredNorm() == S(0) && servo_.joints_settled(); }
+  bool jog_at_rest() const noexcept { return ref().qd.squaredNorm() == Pose(0) && servo_.joints_settled(); }
   bool stopped_state() const noexcept { return state_ == State::ProtectiveStop || state_ == State::Fault; }
 
   void emit(const Event& e) noexcept {
@@ -260,12 +260,12 @@ class ControlTask {
   void check_link() noexcept;
   bool in_sequence(const Item& it) noexcept;
   void handle(const Item& it) noexcept;
-  void handle_feature(const wire::FeatureMessage<S>& m) noexcept;
-  void handle_command(const wire::Command<S>& c) noexcept;
+  void handle_feature(const wire::FeatureMessage<Pose>& m) noexcept;
+  void handle_command(const wire::Command<Pose>& c) noexcept;
   bool accepts_targets() noexcept;
-  void set_global_target(const Pose& t) noexcept;
-  bool check_pose_target(const Pose& t) noexcept;
-  void gripper_command(const wire::Command<S>& c) noexcept;
+  void set_global_target(const Transform& t) noexcept;
+  bool check_pose_target(const Transform& t) noexcept;
+  void gripper_command(const wire::Command<Pose>& c) noexcept;
   void reset_command() noexcept;
   void stop_command() noexcept;
   void step_motion() noexcept;
@@ -275,11 +275,11 @@ class ControlTask {
 
   Config cfg_;
   ConfigError error_;
-  CartesianServo<S, N, P> servo_;   ///< generator, inverse, joint limits (servo.hpp)
-  S period_;
-  P period_p_;
-  JointMotionGenerator<P, N> jog_;
-  ServoOutput<S, N> sout_{};
+  CartesianServo<Pose, N, Plan> servo_;   ///< generator, inverse, joint limits (servo.hpp)
+  Pose period_;
+  Plan period_p_;
+  JointMotionGenerator<Plan, N> jog_;
+  ServoOutput<Pose, N> sout_{};
   Inbox inbox_{};
   std::atomic<std::uint32_t> dropped_{0};
   SpscQueue<TimeNs, 4> resets_{};                 ///< latched Reset stamps
@@ -314,8 +314,8 @@ class ControlTask {
   TimeNs last_fresh_ = 0;
   std::uint32_t consecutive_overruns_ = 0;
   std::uint32_t faults_ = 0;
-  Pose target_{};                ///< global target (tool frame, base coordinates)
-  ArmFeedback<S, N> last_fb_{};
+  Transform target_{};                ///< global target (tool frame, base coordinates)
+  ArmFeedback<Pose, N> last_fb_{};
 
   GripperMachine gripper_{};
 
@@ -325,13 +325,13 @@ class ControlTask {
 
 // ------------------------------------------------------------------------------------------
 
-template <typename S, int N, std::size_t C, typename P>
-Result<ControlTask<S, N, C, P>, ConfigError> ControlTask<S, N, C, P>::create(const Config& cfg) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+Result<ControlTask<Pose, N, C, Plan>, ConfigError> ControlTask<Pose, N, C, Plan>::create(const Config& cfg) noexcept {
   return Result<ControlTask, ConfigError>{ControlTask(cfg), validate(cfg)};
 }
 
-template <typename S, int N, std::size_t C, typename P>
-wire::WireState ControlTask<S, N, C, P>::wire_state() const noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+wire::WireState ControlTask<Pose, N, C, Plan>::wire_state() const noexcept {
   if (error_ != ConfigError::None) return wire::WireState::Fault;
   switch (state_) {
     case State::Idle: return synced_ ? wire::WireState::Idle : wire::WireState::Init;
@@ -346,12 +346,12 @@ wire::WireState ControlTask<S, N, C, P>::wire_state() const noexcept {
   return wire::WireState::Fault;
 }
 
-template <typename S, int N, std::size_t C, typename P>
-const typename ControlTask<S, N, C, P>::Output& ControlTask<S, N, C, P>::cycle(const Input& in) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+const typename ControlTask<Pose, N, C, Plan>::Output& ControlTask<Pose, N, C, Plan>::cycle(const Input& in) noexcept {
   out_.event_count = 0;
   out_.events_dropped = 0;
   out_.gripper = GripperRequest{};
-  out_.limit_scale = S(1);
+  out_.limit_scale = Pose(1);
   rejected_this_cycle_ = false;
   now_ = in.now;
   ++counters_.cycles;
@@ -398,8 +398,8 @@ const typename ControlTask<S, N, C, P>::Output& ControlTask<S, N, C, P>::cycle(c
   return out_;
 }
 
-template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::check_overrun(const Input& in) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+void ControlTask<Pose, N, C, Plan>::check_overrun(const Input& in) noexcept {
   bool over = false;
   if (have_prev_now_ && now_ - prev_now_ > cfg_.period_ns + cfg_.late_tolerance_ns) {
     ++counters_.late_starts;
@@ -426,9 +426,9 @@ void ControlTask<S, N, C, P>::check_overrun(const Input& in) noexcept {
     enter_stop(Reason::LateCycle, wire::fault::kLateCycle);
 }
 
-template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::check_feedback(const Input& in) noexcept {
-  const ArmFeedback<S, N>& fb = in.arm;
+template <typename Pose, int N, std::size_t C, typename Plan>
+void ControlTask<Pose, N, C, Plan>::check_feedback(const Input& in) noexcept {
+  const ArmFeedback<Pose, N>& fb = in.arm;
   bool fresh = fb.fresh && fb.valid;
   if (fresh) {
     // A "new" sample with the previous sequence number or stamp is the old one again (a hung
@@ -468,11 +468,11 @@ void ControlTask<S, N, C, P>::check_feedback(const Input& in) noexcept {
     if (!synced_ && state_ == State::Idle) {
       sync_from(fb.q);
       transition(State::Idle, Reason::FeedbackSynced);
-    } else if (synced_ && state_ != State::Fault && cfg_.following_error > S(0)) {
+    } else if (synced_ && state_ != State::Fault && cfg_.following_error > Pose(0)) {
       // Measured against the set-point sent last cycle (before this cycle's step).
-      const S bound = cfg_.following_error;
+      const Pose bound = cfg_.following_error;
       for (int i = 0; i < N; ++i) {
-        const S e = fb.q(i) - js().q(i);
+        const Pose e = fb.q(i) - js().q(i);
         if (e > bound || e < -bound) {
           enter_fault(Reason::FollowingError, wire::fault::kFollowingError);
           break;
@@ -489,24 +489,24 @@ void ControlTask<S, N, C, P>::check_feedback(const Input& in) noexcept {
   }
 }
 
-template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::sync_from(const Vec& q) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+void ControlTask<Pose, N, C, Plan>::sync_from(const Vec& q) noexcept {
   servo_.reset(q);
   target_ = servo_.command_pose();
   jog_mode_ = false;
   synced_ = true;
 }
 
-template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::restart_cartesian_at_command() noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+void ControlTask<Pose, N, C, Plan>::restart_cartesian_at_command() noexcept {
   servo_.restart();
   target_ = servo_.command_pose();
 }
 
 // ---- latched requests, order, deadman ----
 
-template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::take_latched() noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+void ControlTask<Pose, N, C, Plan>::take_latched() noexcept {
   const std::uint32_t restart = seq_restart_.load(std::memory_order_acquire);
   if (restart != seq_restart_seen_) {
     seq_restart_seen_ = restart;
@@ -534,8 +534,8 @@ void ControlTask<S, N, C, P>::take_latched() noexcept {
   }
 }
 
-template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::stop_command() noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+void ControlTask<Pose, N, C, Plan>::stop_command() noexcept {
   // A stop is honoured whatever its stamp; before the first feedback there is nothing to stop
   // (the task does not command yet): refused, and counted only as refused.
   if (!synced_) {
@@ -546,8 +546,8 @@ void ControlTask<S, N, C, P>::stop_command() noexcept {
   enter_stop(Reason::StopCommand, 0u);
 }
 
-template <typename S, int N, std::size_t C, typename P>
-bool ControlTask<S, N, C, P>::in_sequence(const Item& it) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+bool ControlTask<Pose, N, C, Plan>::in_sequence(const Item& it) noexcept {
   if (!it.sequenced) return true;
   // Serial-number order: newer when 0 < seq - last < 2^31.
   if (have_seq_ && static_cast<std::int32_t>(it.sequence - last_seq_) <= 0) {
@@ -559,23 +559,23 @@ bool ControlTask<S, N, C, P>::in_sequence(const Item& it) noexcept {
   return true;
 }
 
-template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::check_link() noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+void ControlTask<Pose, N, C, Plan>::check_link() noexcept {
   if (cfg_.command_timeout_ns > 0 && input_seen_ && synced_ && now_ - last_input_ > cfg_.command_timeout_ns)
     enter_stop(Reason::LinkLost, wire::fault::kCommandLinkLost);
 }
 
 // ---- inbox ----
 
-template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::handle(const Item& it) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+void ControlTask<Pose, N, C, Plan>::handle(const Item& it) noexcept {
   if (it.kind == ItemKind::Feature) handle_feature(it.feature);
   else if (it.kind == ItemKind::Command) handle_command(it.command);
   else reject(Reject::UnknownKind);
 }
 
-template <typename S, int N, std::size_t C, typename P>
-bool ControlTask<S, N, C, P>::accepts_targets() noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+bool ControlTask<Pose, N, C, Plan>::accepts_targets() noexcept {
   if (!synced_ || stopped_state() || jog_mode_) {
     reject(Reject::BadState);
     return false;
@@ -583,9 +583,9 @@ bool ControlTask<S, N, C, P>::accepts_targets() noexcept {
   return true;
 }
 
-template <typename S, int N, std::size_t C, typename P>
-bool ControlTask<S, N, C, P>::check_pose_target(const Pose& t) noexcept {
-  const KinError e = cfg_.model.check_target(t, ::lieact::detail::lit<S>(1e-4));
+template <typename Pose, int N, std::size_t C, typename Plan>
+bool ControlTask<Pose, N, C, Plan>::check_pose_target(const Transform& t) noexcept {
+  const KinError e = cfg_.model.check_target(t, ::lieact::detail::lit<Pose>(1e-4));
   switch (e) {
     case KinError::None: return true;
     case KinError::NonFinite: reject(Reject::NonFinite); return false;
@@ -594,18 +594,18 @@ bool ControlTask<S, N, C, P>::check_pose_target(const Pose& t) noexcept {
   }
 }
 
-template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::set_global_target(const Pose& t) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+void ControlTask<Pose, N, C, Plan>::set_global_target(const Transform& t) noexcept {
   target_ = t;
   servo_.set_target(t);
   if (state_ == State::Idle || state_ == State::Holding) transition(State::Following, Reason::NewTarget);
 }
 
-template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::handle_feature(const wire::FeatureMessage<S>& m) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+void ControlTask<Pose, N, C, Plan>::handle_feature(const wire::FeatureMessage<Pose>& m) noexcept {
   // The admission rules (admission.hpp), shared with the senders that must not send what the
   // task refuses (the association layer); the state-dependent refusals are the task's.
-  const FeatureAdmission<S> a =
+  const FeatureAdmission<Pose> a =
       admit_feature(cfg_, m.feature, now_, have_feature_stamp_ ? &last_feature_stamp_ : nullptr);
   if (!a.accepted) {
     reject(a.reason);
@@ -618,8 +618,8 @@ void ControlTask<S, N, C, P>::handle_feature(const wire::FeatureMessage<S>& m) n
   set_global_target(a.target);
 }
 
-template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::handle_command(const wire::Command<S>& c) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+void ControlTask<Pose, N, C, Plan>::handle_command(const wire::Command<Pose>& c) noexcept {
   using wire::CommandKind;
   if (c.kind == CommandKind::Stop) {  // (latched by push(); kept for items built by hand)
     stop_command();
@@ -656,8 +656,8 @@ void ControlTask<S, N, C, P>::handle_command(const wire::Command<S>& c) noexcept
         reject(Reject::TooLarge);
         return;
       }
-      const Pose x = Pose::exp(c.increment);
-      const Pose t = c.frame == wire::IncrementFrame::Tool ? target_ * x : x * target_;
+      const Transform x = Transform::exp(c.increment);
+      const Transform t = c.frame == wire::IncrementFrame::Tool ? target_ * x : x * target_;
       if (!check_pose_target(t)) return;
       if (!accepts_targets()) return;
       ++counters_.commands_accepted;
@@ -682,31 +682,31 @@ void ControlTask<S, N, C, P>::handle_command(const wire::Command<S>& c) noexcept
         reject(Reject::NonFinite);
         return;
       }
-      P ratio = P(0);
+      Plan ratio = Plan(0);
       for (int i = 0; i < N; ++i) {
-        const P r = to_p(ScalarTraits<S>::abs(v(i))) / joint_velocity_limit(cfg_, i);
-        if (r > P(1)) {
+        const Plan r = to_p(ScalarTraits<Pose>::abs(v(i))) / joint_velocity_limit(cfg_, i);
+        if (r > Plan(1)) {
           reject(Reject::OutOfRange);
           return;
         }
         if (r > ratio) ratio = r;
       }
-      const S d = scalar_from_decimal<S>(c.jog_duration, 9);
+      const Pose d = scalar_from_decimal<Pose>(c.jog_duration, 9);
       Vec qt = ref().q + d * v;
       for (int i = 0; i < N; ++i) {
-        const S lo = cfg_.model.limits.lower(i) + cfg_.joint_margin;
-        const S hi = cfg_.model.limits.upper(i) - cfg_.joint_margin;
+        const Pose lo = cfg_.model.limits.lower(i) + cfg_.joint_margin;
+        const Pose hi = cfg_.model.limits.upper(i) - cfg_.joint_margin;
         // Never push a joint further out than it already is.
-        const S lo_i = ref().q(i) < lo ? ref().q(i) : lo;
-        const S hi_i = ref().q(i) > hi ? ref().q(i) : hi;
+        const Pose lo_i = ref().q(i) < lo ? ref().q(i) : lo;
+        const Pose hi_i = ref().q(i) > hi ? ref().q(i) : hi;
         if (qt(i) < lo_i) qt(i) = lo_i;
         if (qt(i) > hi_i) qt(i) = hi_i;
       }
       ++counters_.commands_accepted;
-      jog_.inject_state(ref().q.template cast<P>(), PVec::Zero(), PVec::Zero());
+      jog_.inject_state(ref().q.template cast<Plan>(), PVec::Zero(), PVec::Zero());
       jog_.resume();
-      jog_.set_speed_override(ratio > P(0) ? ratio : P(1));
-      jog_.set_target(qt.template cast<P>());
+      jog_.set_speed_override(ratio > Plan(0) ? ratio : Plan(1));
+      jog_.set_target(qt.template cast<Plan>());
       jog_mode_ = true;
       transition(State::Following, Reason::JointJog);
       return;
@@ -719,8 +719,8 @@ void ControlTask<S, N, C, P>::handle_command(const wire::Command<S>& c) noexcept
   reject(Reject::UnknownKind);
 }
 
-template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::gripper_command(const wire::Command<S>& c) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+void ControlTask<Pose, N, C, Plan>::gripper_command(const wire::Command<Pose>& c) noexcept {
   const GripperDecision d = decide_gripper_request(c, cfg_.gripper);
   if (!d.ok) {
     reject(d.reject);
@@ -735,8 +735,8 @@ void ControlTask<S, N, C, P>::gripper_command(const wire::Command<S>& c) noexcep
   gripper_.requested(d.request, now_, gripper_events());
 }
 
-template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::reset_command() noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+void ControlTask<Pose, N, C, Plan>::reset_command() noexcept {
   if (!synced_ && state_ != State::Fault) {
     reject(Reject::BadState);
     return;
@@ -768,19 +768,19 @@ void ControlTask<S, N, C, P>::reset_command() noexcept {
 
 // ---- motion ----
 
-template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::step_jog() noexcept {
-  const JointSample<P, N> smp = jog_.step();
-  const S s = servo_.apply_joint_increment(Vec(smp.q.template cast<S>() - ref().q));
+template <typename Pose, int N, std::size_t C, typename Plan>
+void ControlTask<Pose, N, C, Plan>::step_jog() noexcept {
+  const JointSample<Plan, N> smp = jog_.step();
+  const Pose s = servo_.apply_joint_increment(Vec(smp.q.template cast<Pose>() - ref().q));
   out_.limit_scale = s;
-  if (s < ::lieact::detail::lit<S>(1.0) - S(64) * ScalarTraits<S>::epsilon()) {
+  if (s < ::lieact::detail::lit<Pose>(1.0) - Pose(64) * ScalarTraits<Pose>::epsilon()) {
     ++counters_.rescaled_cycles;
     PVec qd, qdd;
     for (int i = 0; i < N; ++i) {
       qd(i) = to_p(s) * jog_.joint_state(i).v;
       qdd(i) = to_p(s) * jog_.joint_state(i).a;
     }
-    jog_.inject_state(ref().q.template cast<P>(), qd, qdd);
+    jog_.inject_state(ref().q.template cast<Plan>(), qd, qdd);
   }
   // The jog ends when the filtered joints are there too (a filter that still moves would
   // otherwise be restarted toward the Cartesian pose of a joint set not yet reached).
@@ -792,8 +792,8 @@ void ControlTask<S, N, C, P>::step_jog() noexcept {
 }
 
 /// The servo steps; its result becomes the task's transitions (servo.hpp has the law).
-template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::step_motion() noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+void ControlTask<Pose, N, C, Plan>::step_motion() noexcept {
   const ServoResult r = servo_.step(state_ == State::Following, sout_);
   out_.limit_scale = sout_.limit_scale;
   if (sout_.reached && state_ == State::Following) transition(State::Holding, Reason::TargetReached);
@@ -818,16 +818,16 @@ void ControlTask<S, N, C, P>::step_motion() noexcept {
 
 // ---- gripper ----
 
-template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::step_gripper(const GripperFeedback& g) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan>
+void ControlTask<Pose, N, C, Plan>::step_gripper(const GripperFeedback& g) noexcept {
   if (gripper_.step(g, now_, cfg_.gripper, gripper_events())) faults_ |= wire::fault::kGripper;
 }
 
 // ---- status ----
 
-template <typename S, int N, std::size_t C, typename P>
-void ControlTask<S, N, C, P>::fill_status(const Input& in) noexcept {
-  wire::Status<S>& st = out_.status;
+template <typename Pose, int N, std::size_t C, typename Plan>
+void ControlTask<Pose, N, C, Plan>::fill_status(const Input& in) noexcept {
+  wire::Status<Pose>& st = out_.status;
   st.time = time_valid(now_) ? now_ : 0;
   st.state = wire_state();
   static_assert(N <= static_cast<int>(wire::kWireMaxJoints), "status carries at most 8 joints");
@@ -850,13 +850,13 @@ void ControlTask<S, N, C, P>::fill_status(const Input& in) noexcept {
     st.qd[static_cast<std::size_t>(i)] = qd(i);
   }
   if (have || synced_) {
-    const Pose* cached = servo_.flange_pose_if(q);  // this cycle's servo FK of the same joints
+    const Transform* cached = servo_.flange_pose_if(q);  // this cycle's servo FK of the same joints
     st.pose = cached != nullptr ? *cached : cfg_.model.chain.forward(q);
   } else {
-    st.pose = Pose();
+    st.pose = Transform();
   }
   const std::int32_t w = in.gripper.valid && in.gripper.width_um > 0 ? in.gripper.width_um : 0;
-  st.gripper_width = scalar_from_decimal<S>(w, 6);
+  st.gripper_width = scalar_from_decimal<Pose>(w, 6);
 }
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES

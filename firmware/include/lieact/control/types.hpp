@@ -12,6 +12,7 @@
 #include <lieact/scalar/literal.hpp>
 #include <lieact/motion/generator.hpp>
 #include <lieact/wire/codec.hpp>
+#include <lieact/control/detail/decimal_bounded.hpp>
 
 /// Vocabulary of the control task (docs/control.md): configuration, inbox items, the inputs
 /// and outputs of one cycle, states, reasons and events. HAL-agnostic: the gripper units
@@ -227,60 +228,35 @@ struct GripperConfig {
 /// from_double(n * 10^-k) as before.
 template <typename S>
 S scalar_from_decimal(std::int64_t n, int k) noexcept {
-  if constexpr (ScalarTraits<S>::bounded) {
-    constexpr int F = S::kFracBits;
-    using Raw = decltype(S{}.raw());
-    constexpr std::uint64_t kMax = static_cast<std::uint64_t>(std::numeric_limits<Raw>::max());
-    static_assert(F >= 9 && F <= 40, "scalar_from_decimal: 9 <= F <= 40");
-    LIEACT_ASSERT(k >= 0 && k <= 9);
-    std::uint64_t unit = 1;
-    std::uint64_t five = 1;
-    for (int i = 0; i < k; ++i) {
-      unit *= 10u;
-      five *= 5u;
-    }
-    const bool neg = n < 0;
-    const std::uint64_t m = neg ? 0u - static_cast<std::uint64_t>(n) : static_cast<std::uint64_t>(n);
-    const std::uint64_t q = m / unit;
-    const std::uint64_t r = m % unit;  // < 2^30
-    const std::uint64_t frac = ((r << (F - k)) + five / 2u) / five;  // r 2^(F-k) < 2^61
-    std::uint64_t mag = kMax;
-    if (q <= (kMax >> F)) {
-      mag = (q << F) + frac;
-      if (mag > kMax) mag = kMax;
-    }
-    const std::int64_t v = neg ? -static_cast<std::int64_t>(mag) : static_cast<std::int64_t>(mag);
-    return S::from_raw(static_cast<Raw>(v));
-  } else {
-    double scale = 1.0;
-    if (k == 9) scale = 1e-9;
-    else if (k == 6) scale = 1e-6;
-    else
-      for (int i = 0; i < k; ++i) scale *= 0.1;
-    return ScalarTraits<S>::from_double(static_cast<double>(n) * scale);
-  }
+  if constexpr (ScalarTraits<S>::bounded) return detail::scalar_from_decimal_bounded<S>(n, k);
+  double scale = 1.0;
+  if (k == 9) scale = 1e-9;
+  else if (k == 6) scale = 1e-6;
+  else
+    for (int i = 0; i < k; ++i) scale *= 0.1;
+  return ScalarTraits<S>::from_double(static_cast<double>(n) * scale);
 }
 
-/// Joint rate limits in the planning scalar P (rad/s, rad/s^2, rad/s^3) of a fixed-point task
-/// (P != S): the SI accelerations and jerks of model.limits do not fit Q28 (they saturate
-/// there and the task does not use them). Empty when P == S: the task uses model.limits.
-template <typename S, typename P, int N>
+/// Joint rate limits in the planning scalar Plan (rad/s, rad/s^2, rad/s^3) of a fixed-point task
+/// (Plan != Pose): the SI accelerations and jerks of model.limits do not fit Q28 (they saturate
+/// there and the task does not use them). Empty when Plan == Pose: the task uses model.limits.
+template <typename Pose, typename Plan, int N>
 struct PlanJointRates {
-  JointVector<P, N> velocity = JointVector<P, N>::Zero();
-  JointVector<P, N> acceleration = JointVector<P, N>::Zero();
-  JointVector<P, N> jerk = JointVector<P, N>::Zero();
+  JointVector<Plan, N> velocity = JointVector<Plan, N>::Zero();
+  JointVector<Plan, N> acceleration = JointVector<Plan, N>::Zero();
+  JointVector<Plan, N> jerk = JointVector<Plan, N>::Zero();
 };
 template <typename S, int N>
 struct PlanJointRates<S, S, N> {};
 
-/// S: poses, joint values, feature / command values (the Lie and kinematics scalar); P: the
-/// planning scalar of the motion generators (P = S for float and double; PlanFixed for
+/// Pose: poses, joint values, feature / command values (the Lie and kinematics scalar); Plan: the
+/// planning scalar of the motion generators (Plan = Pose for float and double; PlanFixed for
 /// LieFixed, docs/fixed_point.md "The control task on fixed point").
-template <typename S, int N, typename P = S>
+template <typename Pose, int N, typename Plan = Pose>
 struct ControlConfig {
-  RobotModel<S, N> model;             ///< chain (with its tool frame), joint limits, workspace
-  MotionLimits<P> motion;             ///< Cartesian limits of the tool frame
-  InverseConfig<S, N> inverse;        ///< DLS settings and singularity margins
+  RobotModel<Pose, N> model;             ///< chain (with its tool frame), joint limits, workspace
+  MotionLimits<Plan> motion;             ///< Cartesian limits of the tool frame
+  InverseConfig<Pose, N> inverse;        ///< DLS settings and singularity margins
   TimeNs period_ns = 4000000;         ///< control period
   FreshnessWindow freshness{100000000, 5000000};  ///< features / commands (max_age, max_lead)
   TimeNs watchdog_ns = 20000000;      ///< no fresh feedback for longer -> Fault(LostFeedback)
@@ -293,16 +269,16 @@ struct ControlConfig {
   /// Following error: |q_measured - q_commanded| of a joint above this (rad) on a fresh
   /// sample -> Fault(FollowingError). 0 = off. The commanded value is the set-point sent the
   /// cycle before, so the bound must cover the servo's lag at the joint velocity limit.
-  S following_error = ::lieact::detail::lit<S>(0.2);
+  Pose following_error = ::lieact::detail::lit<Pose>(0.2);
   TimeNs late_tolerance_ns = 1000000; ///< start later than period + this -> overrun
   TimeNs cycle_budget_ns = 4000000;   ///< previous cycle's execution above this -> overrun
   std::uint32_t overrun_stop_count = 3;  ///< consecutive overruns -> ProtectiveStop(LateCycle)
-  S max_feature_rotation = ::lieact::detail::lit<S>(0.5);     ///< |s.w| bound of one feature / relative target (rad)
-  S max_feature_translation = ::lieact::detail::lit<S>(0.2);  ///< |s.v| bound (m)
-  S joint_margin = ::lieact::detail::lit<S>(0.02);            ///< rad kept free before a position limit
+  Pose max_feature_rotation = ::lieact::detail::lit<Pose>(0.5);     ///< |s.w| bound of one feature / relative target (rad)
+  Pose max_feature_translation = ::lieact::detail::lit<Pose>(0.2);  ///< |s.v| bound (m)
+  Pose joint_margin = ::lieact::detail::lit<Pose>(0.02);            ///< rad kept free before a position limit
   TimeNs max_jog_ns = 2000000000;      ///< longest joint jog
   std::uint32_t max_items_per_cycle = 8;  ///< inbox items drained per cycle (>= 1)
-  S override_recovery_per_s = S(2);    ///< speed override regained per second after rescaling
+  Pose override_recovery_per_s = Pose(2);    ///< speed override regained per second after rescaling
   /// The joint increment is always rescaled to the position and velocity limits (hard). The
   /// joint acceleration / jerk limits are added to the rescaling only when these are set: a
   /// one-cycle rescale is itself a Cartesian jerk far above the generator's limits, so with
@@ -311,30 +287,30 @@ struct ControlConfig {
   bool limit_joint_jerk = false;
   /// The servo's joint rate filter (ServoConfig::joint_filter, docs/control.md "Joint limits
   /// that always hold"): joint velocity, acceleration, jerk and position limits hold for every
-  /// set-point. On by default for float / double (P == S); a stop may then leave the Cartesian
+  /// set-point. On by default for float / double (Plan == Pose); a stop may then leave the Cartesian
   /// path by a bounded amount (measured in docs/control.md). Off by default on fixed point
-  /// (P != S), where it plans in P and costs about 250 000 Cortex-M3 instructions per cycle
+  /// (Plan != Pose), where it plans in Plan and costs about 250 000 Cortex-M3 instructions per cycle
   /// (docs/fixed_point.md, "The joint filter on fixed point"); the M3 controller image sets it.
-  bool joint_filter = std::is_same_v<S, P>;
+  bool joint_filter = std::is_same_v<Pose, Plan>;
   GripperConfig gripper{};
-  /// Joint rate limits in P when P != S (see PlanJointRates); nothing when P == S.
-  [[no_unique_address]] PlanJointRates<S, P, N> rates{};
+  /// Joint rate limits in Plan when Plan != Pose (see PlanJointRates); nothing when Plan == Pose.
+  [[no_unique_address]] PlanJointRates<Pose, Plan, N> rates{};
 };
 
-/// The joint rate limits the task plans with: model.limits (P == S) or cfg.rates (P != S).
-template <typename S, int N, typename P>
-P joint_velocity_limit(const ControlConfig<S, N, P>& c, int i) noexcept {
-  if constexpr (std::is_same_v<S, P>) return c.model.limits.velocity(i);
+/// The joint rate limits the task plans with: model.limits (Plan == Pose) or cfg.rates (Plan != Pose).
+template <typename Pose, int N, typename Plan>
+Plan joint_velocity_limit(const ControlConfig<Pose, N, Plan>& c, int i) noexcept {
+  if constexpr (std::is_same_v<Pose, Plan>) return c.model.limits.velocity(i);
   else return c.rates.velocity(i);
 }
-template <typename S, int N, typename P>
-P joint_acceleration_limit(const ControlConfig<S, N, P>& c, int i) noexcept {
-  if constexpr (std::is_same_v<S, P>) return c.model.limits.acceleration(i);
+template <typename Pose, int N, typename Plan>
+Plan joint_acceleration_limit(const ControlConfig<Pose, N, Plan>& c, int i) noexcept {
+  if constexpr (std::is_same_v<Pose, Plan>) return c.model.limits.acceleration(i);
   else return c.rates.acceleration(i);
 }
-template <typename S, int N, typename P>
-P joint_jerk_limit(const ControlConfig<S, N, P>& c, int i) noexcept {
-  if constexpr (std::is_same_v<S, P>) return c.model.limits.jerk(i);
+template <typename Pose, int N, typename Plan>
+Plan joint_jerk_limit(const ControlConfig<Pose, N, Plan>& c, int i) noexcept {
+  if constexpr (std::is_same_v<Pose, Plan>) return c.model.limits.jerk(i);
   else return c.rates.jerk(i);
 }
 
@@ -401,26 +377,26 @@ ControlConfig<S, N> default_config(const RobotModel<S, N>& model, TimeNs period_
 }
 
 /// The checks shared by the servo and the task configurations, in this order:
-/// joint limits (and the P rates), Cartesian limits, inverse, period (and at most 1 rad per
+/// joint limits (and the Plan rates), Cartesian limits, inverse, period (and at most 1 rad per
 /// period at the angular velocity limit).
-template <typename S, int N, typename P>
-ConfigError validate_motion_core(const JointLimits<S, N>& limits, const PlanJointRates<S, P, N>& rates,
-                                 const MotionLimits<P>& motion, const InverseConfig<S, N>& inverse,
+template <typename Pose, int N, typename Plan>
+ConfigError validate_motion_core(const JointLimits<Pose, N>& limits, const PlanJointRates<Pose, Plan, N>& rates,
+                                 const MotionLimits<Plan>& motion, const InverseConfig<Pose, N>& inverse,
                                  TimeNs period_ns) noexcept {
   if (limits.validate() != KinError::None) return ConfigError::BadJointLimits;
-  if constexpr (!std::is_same_v<S, P>) {
+  if constexpr (!std::is_same_v<Pose, Plan>) {
     for (int i = 0; i < N; ++i) {
-      const P r[3] = {rates.velocity(i), rates.acceleration(i), rates.jerk(i)};
-      for (const P x : r)
-        if (!ScalarTraits<P>::isfinite(x) || !(x > P(0))) return ConfigError::BadJointLimits;
+      const Plan r[3] = {rates.velocity(i), rates.acceleration(i), rates.jerk(i)};
+      for (const Plan x : r)
+        if (!ScalarTraits<Plan>::isfinite(x) || !(x > Plan(0))) return ConfigError::BadJointLimits;
     }
   } else {
     (void)rates;
   }
-  if (validate_limits(motion, P(1)) != MotionError::None) return ConfigError::BadMotionLimits;
+  if (validate_limits(motion, Plan(1)) != MotionError::None) return ConfigError::BadMotionLimits;
   if (inverse.validate() != KinError::None) return ConfigError::BadInverse;
   if (!(period_ns > 0 && period_ns <= 1000000000)) return ConfigError::BadPeriod;
-  if (motion.v_ang * scalar_from_decimal<P>(period_ns, 9) > P(1)) return ConfigError::BadMotionLimits;
+  if (motion.v_ang * scalar_from_decimal<Plan>(period_ns, 9) > Plan(1)) return ConfigError::BadMotionLimits;
   return ConfigError::None;
 }
 
@@ -433,9 +409,9 @@ bool valid_joint_margin(const JointLimits<S, N>& l, S margin) noexcept {
   return true;
 }
 
-template <typename S, int N, typename P>
-ConfigError validate(const ControlConfig<S, N, P>& c) noexcept {
-  using T = ScalarTraits<S>;
+template <typename Pose, int N, typename Plan>
+ConfigError validate(const ControlConfig<Pose, N, Plan>& c) noexcept {
+  using T = ScalarTraits<Pose>;
   const ConfigError core = validate_motion_core(c.model.limits, c.rates, c.motion, c.inverse, c.period_ns);
   if (core != ConfigError::None) return core;
   if (!(c.freshness.max_age >= 0 && c.freshness.max_age <= kTimeMax && c.freshness.max_lead >= 0 &&
@@ -446,12 +422,12 @@ ConfigError validate(const ControlConfig<S, N, P>& c) noexcept {
         c.cycle_budget_ns <= kTimeMax && c.overrun_stop_count >= 1))
     return ConfigError::BadOverrun;
   if (!(T::isfinite(c.max_feature_rotation) && T::isfinite(c.max_feature_translation) &&
-        c.max_feature_rotation > S(0) && c.max_feature_translation > S(0)))
+        c.max_feature_rotation > Pose(0) && c.max_feature_translation > Pose(0)))
     return ConfigError::BadMagnitude;
   if (!valid_joint_margin(c.model.limits, c.joint_margin)) return ConfigError::BadMargin;
   if (!(c.max_jog_ns > 0 && c.max_jog_ns <= kTimeMax)) return ConfigError::BadPeriod;
   if (c.max_items_per_cycle < 1) return ConfigError::BadDrain;
-  if (!(T::isfinite(c.override_recovery_per_s) && c.override_recovery_per_s > S(0)))
+  if (!(T::isfinite(c.override_recovery_per_s) && c.override_recovery_per_s > Pose(0)))
     return ConfigError::BadRecovery;
   const GripperConfig& g = c.gripper;
   if (!(g.min_width_um >= 0 && g.min_width_um < g.max_width_um && g.max_speed_um_s > 0 &&
@@ -459,12 +435,12 @@ ConfigError validate(const ControlConfig<S, N, P>& c) noexcept {
     return ConfigError::BadGripper;
   if (!(c.max_span_ns > 0 && c.max_span_ns <= kTimeMax && c.command_timeout_ns >= 0 &&
         c.command_timeout_ns <= kTimeMax && (c.command_timeout_ns == 0 || c.command_timeout_ns >= c.period_ns) &&
-        T::isfinite(c.following_error) && c.following_error >= S(0)))
+        T::isfinite(c.following_error) && c.following_error >= Pose(0)))
     return ConfigError::BadLink;
-  const Workspace<S>& w = c.model.workspace;
+  const Workspace<Pose>& w = c.model.workspace;
   if (!(T::isfinite(w.r_min) && T::isfinite(w.r_max) && T::isfinite(w.z_min) && T::isfinite(w.z_max) &&
-        T::isfinite(w.reach) && w.center.allFinite() && w.r_min >= S(0) && w.r_min < w.r_max &&
-        w.z_min < w.z_max && w.reach > S(0)))
+        T::isfinite(w.reach) && w.center.allFinite() && w.r_min >= Pose(0) && w.r_min < w.r_max &&
+        w.z_min < w.z_max && w.reach > Pose(0)))
     return ConfigError::BadWorkspace;
   if (c.model.limits.check_position(c.model.ready) != KinError::None) return ConfigError::BadReady;
   return ConfigError::None;

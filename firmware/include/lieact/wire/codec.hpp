@@ -14,6 +14,7 @@
 #include <lieact/wire/bytes.hpp>
 #include <lieact/wire/f32_fixed.hpp>
 #include <lieact/wire/frames.hpp>
+#include <lieact/wire/detail/fixed_fields.hpp>
 
 /// Codecs of the version-1 payloads: features, commands, status (docs/wire.md has every
 /// offset). Conventions on the wire:
@@ -175,20 +176,23 @@ void put_f32(ByteWriter& w, S x, WireError& e) noexcept {
   w.f32(f);
 }
 
+/// f is a value S can hold (every finite binary32 for float and double).
+template <typename S>
+bool f32_in_range(float f) noexcept {
+  if constexpr (kIsFixed<S>) return f32_in_fixed_range<S>(f);
+  (void)f;
+  return true;
+}
+
 template <typename S>
 S checked_f32(float f, WireError& e) noexcept {
   if (!f32_finite(f)) {
     note(e, WireError::NonFinite);
     return S(0);
   }
-  if constexpr (kIsFixed<S>) {
-    // |f| >= 2^(31-F) is outside Fixed<F>'s range: refused (OutOfRange) rather than saturated,
-    // so a 20 N grip or a 9 m target never silently becomes 8 in Q28.
-    constexpr std::uint32_t kLimit = static_cast<std::uint32_t>(127 + 31 - S::kFracBits) << 23;
-    if ((std::bit_cast<std::uint32_t>(f) & 0x7fffffffu) >= kLimit) {
-      note(e, WireError::OutOfRange);
-      return S(0);
-    }
+  if (!f32_in_range<S>(f)) {
+    note(e, WireError::OutOfRange);
+    return S(0);
   }
   return from_f32<S>(f);
 }
@@ -212,22 +216,21 @@ inline TimeNs get_time(ByteReader& r, WireError& e) noexcept {
   return t;
 }
 
-/// ||q| - 1| <= kUnitTolerance for four finite binary32 values, by integer code (the decoders
-/// of fixed-point scalars; no soft float on an FPU-less board): each |c| < 1.5 rounded to Q30,
-/// the squares summed in Q60 (< 9 2^60) and compared with (1 -+ tol)^2. Agrees with the double
-/// test except within ~2e-9 of the two edges (the Q30 rounding of the components).
-inline bool near_unit_bits(const float (&c)[4]) noexcept {
-  constexpr double kScale = 1152921504606846976.0;  // 2^60
-  constexpr std::uint64_t kLo = static_cast<std::uint64_t>((1.0 - kUnitTolerance) * (1.0 - kUnitTolerance) * kScale);
-  constexpr std::uint64_t kHi = static_cast<std::uint64_t>((1.0 + kUnitTolerance) * (1.0 + kUnitTolerance) * kScale);
-  std::uint64_t sum = 0;
-  for (float x : c) {
-    const std::uint32_t a = std::bit_cast<std::uint32_t>(x) & 0x7fffffffu;
-    if (a >= 0x3fc00000u) return false;  // |c| >= 1.5: |q| > 1 + tol
-    const std::uint64_t r = static_cast<std::uint64_t>(fixed_raw_from_f32_bits(a, 30));
-    sum += r * r;
-  }
-  return sum >= kLo && sum <= kHi;
+/// ||q| - 1| <= kUnitTolerance for four finite binary32 values. The norm in the scalar's
+/// precision (float on a float build: no soft double on an FPU that has none); squares of
+/// large finite binary32 values overflow to +inf in float and tiny ones underflow to 0: both
+/// fail the test as their exact norm would; the float rounding (a few 1e-8) only moves the
+/// +-1e-3 bounds by as much. Fixed point: by integer code (near_unit_bits).
+template <typename S>
+bool near_unit(const float (&c)[4]) noexcept {
+  if constexpr (kIsFixed<S>) return near_unit_bits<kUnitTolerance>(c);
+  using Norm = std::conditional_t<std::is_same_v<S, float>, float, double>;
+  Norm n2 = 0;
+  for (float x : c) n2 += static_cast<Norm>(x) * static_cast<Norm>(x);
+  Norm n;
+  if constexpr (std::is_same_v<Norm, float>) n = __builtin_sqrtf(n2);
+  else n = __builtin_sqrt(n2);
+  return n >= Norm(1.0 - kUnitTolerance) && n <= Norm(1.0 + kUnitTolerance);
 }
 
 /// Pose: quaternion (w, x, y, z) with w >= 0, then translation (x, y, z); 28 bytes.
@@ -251,22 +254,7 @@ SE3<S> get_pose(ByteReader& r, WireError& e) noexcept {
   if (!rotation_ok) {
     note(e, WireError::NonFinite);
   } else {
-    bool unit = false;
-    if constexpr (kIsFixed<S>) {
-      unit = near_unit_bits(c);
-    } else {
-      // Norm in the scalar's precision (float on a float build: no soft double on an FPU that
-      // has none). Squares of large finite binary32 values overflow to +inf in float and
-      // tiny ones underflow to 0: both fail the test as their exact norm would; the float
-      // rounding (a few 1e-8) only moves the +-1e-3 bounds by as much.
-      using Norm = std::conditional_t<std::is_same_v<S, float>, float, double>;
-      Norm n2 = 0;
-      for (float x : c) n2 += static_cast<Norm>(x) * static_cast<Norm>(x);
-      Norm n;
-      if constexpr (std::is_same_v<Norm, float>) n = __builtin_sqrtf(n2);
-      else n = __builtin_sqrt(n2);
-      unit = n >= Norm(1.0 - kUnitTolerance) && n <= Norm(1.0 + kUnitTolerance);
-    }
+    const bool unit = near_unit<S>(c);
     if (!unit) {
       note(e, WireError::NotUnit);
       rotation_ok = false;
