@@ -82,8 +82,8 @@ struct ServoConfig {
   TimeNs period_ns = 4000000;
   Pose joint_margin = ::lieact::detail::lit<Pose>(0.02);  ///< rad kept free before a position limit
   Pose override_recovery_per_s = Pose(2);
-  bool limit_joint_acceleration = false;  ///< add joint acceleration to the rescaling
-  bool limit_joint_jerk = false;          ///< add joint jerk (with acceleration)
+  bool limit_joint_acceleration = false;                        ///< add joint acceleration to the rescaling
+  bool limit_joint_jerk = false;                                ///< add joint jerk (with acceleration)
   [[no_unique_address]] PlanJointRates<Pose, Plan, N> rates{};  ///< joint rates in Plan (Plan != Pose)
   /// The joint rate filter (docs/control.md, "Joint limits that always hold"): every joint
   /// command then keeps the joint's velocity, acceleration and jerk limits and stays inside
@@ -143,9 +143,9 @@ struct ServoOutput {
   JointVector<Pose, N> q = JointVector<Pose, N>::Zero();    ///< joint command (rad)
   JointVector<Pose, N> qd = JointVector<Pose, N>::Zero();   ///< its velocity (finite difference)
   JointVector<Pose, N> qdd = JointVector<Pose, N>::Zero();  ///< its acceleration (finite difference)
-  SE3<Pose> pose{};             ///< tool pose the command reaches (first order)
-  Pose limit_scale = Pose(1);      ///< joint-limit scale of this cycle (1 = not slowed)
-  Pose speed_override = Pose(1);   ///< generator override after this cycle
+  SE3<Pose> pose{};                                         ///< tool pose the command reaches (first order)
+  Pose limit_scale = Pose(1);                               ///< joint-limit scale of this cycle (1 = not slowed)
+  Pose speed_override = Pose(1);                            ///< generator override after this cycle
   ServoResult result = ServoResult::Working;
   bool reached = false;        ///< the generator reports the (static) target reached
   bool singular = false;       ///< the singularity report flagged a measure this cycle
@@ -333,7 +333,8 @@ class CartesianServo {
   static detail::SampleNoise<Plan> sample_noise(const Config& c, int i, Plan dt) noexcept {
     if constexpr (kCycleUnits) return detail::sample_noise_bounded<Pose>(dt);
     using T = ScalarTraits<Pose>;
-    const Plan ulp = static_cast<Plan>(T::epsilon() * motion::max_of(T::abs(c.model.limits.lower(i)), T::abs(c.model.limits.upper(i))));
+    const Pose q_max = motion::max_of(T::abs(c.model.limits.lower(i)), T::abs(c.model.limits.upper(i)));
+    const Plan ulp = static_cast<Plan>(T::epsilon() * q_max);
     return detail::SampleNoise<Plan>{ulp / dt, ulp / (dt * dt), ulp / (dt * dt * dt)};
   }
   static JointArray<motion::LawConstants<Plan>, N> filter_constants(const JointArray<motion::AxisLimits<Plan>, N>& l,
@@ -467,10 +468,10 @@ class CartesianServo {
   MotionGenerator<Plan, Pose> gen_;
   JointLimits<Pose, N> scale_limits_;  ///< limits the increment is rescaled to (SI, Plan = Pose)
   CycleLimits<Pose, N> cycle_limits_;  ///< the same per cycle (Plan != Pose)
-  Reciprocals inv_;                 ///< divisors of the look-ahead (Plan != Pose)
+  Reciprocals inv_;                    ///< divisors of the look-ahead (Plan != Pose)
   CycleState<Pose, N> cs_{};           ///< rate state of cycle_limits_ (Plan != Pose)
   JointState<Pose, N> js_{};           ///< commanded q and the rates of the applied increments
-  Transform cmd_pose_{};                 ///< tool pose of the applied set-point (linearised)
+  Transform cmd_pose_{};               ///< tool pose of the applied set-point (linearised)
   Plan override_ = Plan(1);
   Plan ratio_prev_[4] = {Plan(0), Plan(0), Plan(0), Plan(0)};
   bool have_ratio_ = false;
@@ -490,7 +491,7 @@ class CartesianServo {
   bool limit_stop_ = false;
   JointArray<Plan, N> limit_lo_{}, limit_hi_{};
   Vec fk_q_ = Vec::Zero();  ///< joints of the last step's forward kinematics
-  Transform fk_pose_{};          ///< base_T_flange(fk_q_)
+  Transform fk_pose_{};     ///< base_T_flange(fk_q_)
   bool have_fk_ = false;
 };
 
@@ -574,14 +575,8 @@ Plan CartesianServo<Pose, N, Plan>::filter_joint(int i, Plan goal, Plan u) noexc
   }
   const Plan a_plan = fk_[k].a_plan;
   auto rest = [&](Plan jj) { return motion::rest_after(x, jj, a_plan, lim.j, dt, kc); };
-  if constexpr (kCycleUnits) {
-    // Far from both limits (detail::stop_reach_bound from the next state y): no bisection.
-    const motion::AxisState<Plan> y = motion::advance(x, j, dt);
-    if (detail::stops_far_inside(y, lo, hi, a_plan, *kc)) {
-      x = y;
-      return x.p;
-    }
-  }
+  if constexpr (kCycleUnits)  // far from both limits: no bisection
+    if (detail::advance_if_far(x, j, dt, lo, hi, a_plan, *kc)) return x.p;
   const Plan r = rest(j);
   if (r > hi || r < lo) {
     // rest() increases with the jerk: bisect toward the side that keeps the limit, within

@@ -254,12 +254,12 @@ struct PlanJointRates<S, S, N> {};
 /// LieFixed, docs/fixed_point.md "The control task on fixed point").
 template <typename Pose, int N, typename Plan = Pose>
 struct ControlConfig {
-  RobotModel<Pose, N> model;             ///< chain (with its tool frame), joint limits, workspace
-  MotionLimits<Plan> motion;             ///< Cartesian limits of the tool frame
-  InverseConfig<Pose, N> inverse;        ///< DLS settings and singularity margins
-  TimeNs period_ns = 4000000;         ///< control period
+  RobotModel<Pose, N> model;                      ///< chain (with its tool frame), joint limits, workspace
+  MotionLimits<Plan> motion;                      ///< Cartesian limits of the tool frame
+  InverseConfig<Pose, N> inverse;                 ///< DLS settings and singularity margins
+  TimeNs period_ns = 4000000;                     ///< control period
   FreshnessWindow freshness{100000000, 5000000};  ///< features / commands (max_age, max_lead)
-  TimeNs watchdog_ns = 20000000;      ///< no fresh feedback for longer -> Fault(LostFeedback)
+  TimeNs watchdog_ns = 20000000;                  ///< no fresh feedback for longer -> Fault(LostFeedback)
   /// Longest time span of a feature (end - begin): a longer one stays "fresh" for its whole
   /// length and could be replayed, so it is refused (Reject::LongSpan).
   TimeNs max_span_ns = 1000000000;
@@ -270,15 +270,15 @@ struct ControlConfig {
   /// sample -> Fault(FollowingError). 0 = off. The commanded value is the set-point sent the
   /// cycle before, so the bound must cover the servo's lag at the joint velocity limit.
   Pose following_error = ::lieact::detail::lit<Pose>(0.2);
-  TimeNs late_tolerance_ns = 1000000; ///< start later than period + this -> overrun
-  TimeNs cycle_budget_ns = 4000000;   ///< previous cycle's execution above this -> overrun
-  std::uint32_t overrun_stop_count = 3;  ///< consecutive overruns -> ProtectiveStop(LateCycle)
+  TimeNs late_tolerance_ns = 1000000;                               ///< start later than period + this -> overrun
+  TimeNs cycle_budget_ns = 4000000;                                 ///< previous cycle's execution above this -> overrun
+  std::uint32_t overrun_stop_count = 3;                             ///< consecutive overruns -> ProtectiveStop(LateCycle)
   Pose max_feature_rotation = ::lieact::detail::lit<Pose>(0.5);     ///< |s.w| bound of one feature / relative target (rad)
   Pose max_feature_translation = ::lieact::detail::lit<Pose>(0.2);  ///< |s.v| bound (m)
   Pose joint_margin = ::lieact::detail::lit<Pose>(0.02);            ///< rad kept free before a position limit
-  TimeNs max_jog_ns = 2000000000;      ///< longest joint jog
-  std::uint32_t max_items_per_cycle = 8;  ///< inbox items drained per cycle (>= 1)
-  Pose override_recovery_per_s = Pose(2);    ///< speed override regained per second after rescaling
+  TimeNs max_jog_ns = 2000000000;                                   ///< longest joint jog
+  std::uint32_t max_items_per_cycle = 8;                            ///< inbox items drained per cycle (>= 1)
+  Pose override_recovery_per_s = Pose(2);                           ///< speed override regained per second after rescaling
   /// The joint increment is always rescaled to the position and velocity limits (hard). The
   /// joint acceleration / jerk limits are added to the rescaling only when these are set: a
   /// one-cycle rescale is itself a Cartesian jerk far above the generator's limits, so with
@@ -452,13 +452,13 @@ ConfigError validate(const ControlConfig<Pose, N, Plan>& c) noexcept {
 /// Arm feedback as the HAL delivers it (hal::JointFeedback plus what read_feedback returned).
 template <typename S, int N>
 struct ArmFeedback {
-  TimeNs time = 0;             ///< when the arm took the sample (controller time)
-  std::uint32_t sequence = 0;  ///< the arm's sample counter
+  TimeNs time = 0;                                   ///< when the arm took the sample (controller time)
+  std::uint32_t sequence = 0;                        ///< the arm's sample counter
   JointVector<S, N> q = JointVector<S, N>::Zero();   ///< rad
   JointVector<S, N> qd = JointVector<S, N>::Zero();  ///< rad/s
-  std::uint32_t fault_code = 0;  ///< 0 = none
-  bool fresh = false;  ///< a new sample arrived this cycle (read_feedback returned Ok or Fault)
-  bool valid = false;  ///< q / qd hold a sample (the newest one, possibly old)
+  std::uint32_t fault_code = 0;                      ///< 0 = none
+  bool fresh = false;                                ///< a new sample arrived this cycle (read_feedback returned Ok or Fault)
+  bool valid = false;                                ///< q / qd hold a sample (the newest one, possibly old)
 };
 
 template <typename S, int N>
@@ -474,14 +474,14 @@ inline constexpr std::size_t kMaxEvents = 16;
 
 template <typename S, int N>
 struct CycleOutput {
-  bool send_command = false;  ///< false until the first valid feedback
+  bool send_command = false;                                ///< false until the first valid feedback
   JointVector<S, N> q_command = JointVector<S, N>::Zero();  ///< joint set-point (rad)
-  GripperRequest gripper{};   ///< at most one gripper request per cycle
-  wire::Status<S> status{};   ///< to publish
+  GripperRequest gripper{};                                 ///< at most one gripper request per cycle
+  wire::Status<S> status{};                                 ///< to publish
   State state = State::Idle;
   Reason reason = Reason::None;  ///< reason of the last transition into `state`
-  S limit_scale = S(1);       ///< joint-limit scale applied this cycle (1 = not slowed)
-  S speed_override = S(1);    ///< generator override after this cycle
+  S limit_scale = S(1);          ///< joint-limit scale applied this cycle (1 = not slowed)
+  S speed_override = S(1);       ///< generator override after this cycle
   std::array<Event, kMaxEvents> events{};
   std::uint32_t event_count = 0;
   std::uint32_t events_dropped = 0;  ///< events beyond kMaxEvents this cycle (counted only)

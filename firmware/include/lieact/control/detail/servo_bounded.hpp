@@ -120,6 +120,17 @@ bool stops_far_inside(const motion::AxisState<Plan>& y, Plan lo, Plan hi, Plan a
   return y.p + far <= hi && y.p - far >= lo;
 }
 
+/// The joint filter's step at jerk j when the next state stops far inside [lo, hi]
+/// (stop_reach_bound from it): x advances and no bisection is needed; else x stays.
+template <typename Plan>
+bool advance_if_far(motion::AxisState<Plan>& x, Plan j, Plan dt, Plan lo, Plan hi, Plan a_plan,
+                    const motion::LawConstants<Plan>& kc) noexcept {
+  const motion::AxisState<Plan> y = motion::advance(x, j, dt);
+  if (!stops_far_inside(y, lo, hi, a_plan, kc)) return false;
+  x = y;
+  return true;
+}
+
 /// The joint at qn moving at v (accelerating by a_j) stays inside [lo, hi] even at the upper
 /// bounds of the generator's stop (ServoReciprocals::stop_bound_ramped, ramp_max) and of its
 /// own braking distance b_joint: the joint-limit look-ahead has nothing to check.
