@@ -2,6 +2,7 @@
 #include <lieact/config.hpp>
 
 #include <cstdint>
+#include <limits>
 
 /// lieact::Fixed<FracBits>: signed fixed point, value = raw * 2^-FracBits, int32 storage,
 /// int64 intermediates. Range [-2^(31-F), 2^(31-F) - 2^-F], resolution 1 LSB = 2^-F
@@ -54,20 +55,23 @@ constexpr std::int32_t saturate(std::int64_t v, std::uint8_t& flags) noexcept {
   return lo;
 }
 
-/// a + b and a - b saturated, recording kOverflow (the 32-bit overflow flag, no widening).
-constexpr std::int32_t add_sat(std::int32_t a, std::int32_t b, std::uint8_t& flags) noexcept {
-  std::int32_t r = 0;
+/// a + b and a - b saturated, recording kOverflow (the raw type's overflow flag, no
+/// widening): int32 for Fixed, int64 for WideFixed.
+template <typename Raw>
+constexpr Raw add_sat(Raw a, Raw b, std::uint8_t& flags) noexcept {
+  Raw r = 0;
   if (__builtin_add_overflow(a, b, &r)) [[unlikely]] {
     flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
-    return static_cast<std::int32_t>(a < 0 ? kRawMin : kRawMax);
+    return a < 0 ? std::numeric_limits<Raw>::min() : std::numeric_limits<Raw>::max();
   }
   return r;
 }
-constexpr std::int32_t sub_sat(std::int32_t a, std::int32_t b, std::uint8_t& flags) noexcept {
-  std::int32_t r = 0;
+template <typename Raw>
+constexpr Raw sub_sat(Raw a, Raw b, std::uint8_t& flags) noexcept {
+  Raw r = 0;
   if (__builtin_sub_overflow(a, b, &r)) [[unlikely]] {
     flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
-    return static_cast<std::int32_t>(a < 0 ? kRawMin : kRawMax);
+    return a < 0 ? std::numeric_limits<Raw>::min() : std::numeric_limits<Raw>::max();
   }
   return r;
 }
@@ -213,39 +217,100 @@ constexpr std::int32_t raw_from_double(double x, int frac, std::uint8_t& flags) 
 
 }  // namespace detail::fixed
 
-template <int FracBits>
-class Fixed {
-  static_assert(FracBits >= 1 && FracBits <= 30, "Fixed<F>: 1 <= F <= 30");
+
+namespace detail {
+
+/// What BasicFixed<Raw, F> needs of its raw type: the format limits, the conversions into raw
+/// values and the product and quotient with their widening (saturated, rounded to nearest
+/// even, recording into fl). int32 here (int64 intermediates); int64 in wide_fixed.hpp
+/// (128-bit intermediates from the helper in scalar/detail/int128.hpp).
+template <typename Raw>
+struct FixedRawOps;
+
+template <>
+struct FixedRawOps<std::int32_t> {
+  using Raw = std::int32_t;
+  static constexpr int kMinFrac = 1;
+  static constexpr int kMaxFrac = 30;
+  static constexpr bool kUseInt128 = false;
+
+  template <int F>
+  static constexpr Raw from_double(double x, std::uint8_t& fl) noexcept {
+    return fixed::raw_from_double(x, F, fl);
+  }
+  /// Exact when in range, saturating otherwise.
+  template <int F>
+  static constexpr Raw from_int(int x) noexcept {
+    std::uint8_t fl = 0;
+    return fixed::saturate(std::int64_t{x} * (std::int64_t{1} << F), fl);
+  }
+  static constexpr Raw neg(Raw a, std::uint8_t& fl) noexcept { return fixed::saturate(-std::int64_t{a}, fl); }
+  template <int F>
+  static constexpr Raw mul(Raw a, Raw b, std::uint8_t& fl) noexcept {
+    const std::int64_t p = std::int64_t{a} * b;  // |p| <= 2^62
+    return fixed::saturate(fixed::round_shift(p, F), fl);
+  }
+  /// b != 0.
+  template <int F>
+  static constexpr Raw div(Raw a, Raw b, std::uint8_t& fl) noexcept {
+    const std::int64_t n = std::int64_t{a} * (std::int64_t{1} << F);  // < 2^61
+    return fixed::saturate(fixed::round_div(n, b), fl);
+  }
+};
+
+}  // namespace detail
+
+/// Signed fixed point over the raw integer type Raw (int32 or int64): value = raw * 2^-F.
+/// The arithmetic, comparisons and conversions are written once here; the widening of the
+/// product and quotient comes from detail::FixedRawOps<Raw>. The formats in use go by
+/// their aliases: Fixed<F> (int32 raw) and WideFixed<F> (int64 raw, wide_fixed.hpp).
+template <typename Raw, int FracBits>
+class BasicFixed {
+  using Ops = detail::FixedRawOps<Raw>;
+  static_assert(FracBits >= Ops::kMinFrac && FracBits <= Ops::kMaxFrac,
+                "BasicFixed<Raw, F>: F outside the raw type's formats (int32: 1..30, int64: 8..40)");
+  static constexpr bool kNarrow = sizeof(Raw) == 4;
 
  public:
+  using RawType = Raw;
   static constexpr int kFracBits = FracBits;
-  static constexpr int kIntBits = 31 - FracBits;  ///< magnitude bits (sign excluded)
-  static constexpr std::int32_t kOneRaw = std::int32_t{1} << FracBits;
+  static constexpr int kIntBits = static_cast<int>(8 * sizeof(Raw)) - 1 - FracBits;  ///< magnitude bits (sign excluded)
+  static constexpr Raw kOneRaw = Raw{1} << FracBits;
+  /// true: the int64-raw operators use __int128 where the compiler has it (host); false
+  /// everywhere else. Both give identical results (tested: `wide_fixed_portable_matches_int128`).
+  static constexpr bool kUseInt128 = Ops::kUseInt128;
 
-  constexpr Fixed() noexcept = default;
+  constexpr BasicFixed() noexcept = default;
   /// Round to nearest even, saturating; NaN -> 0.
-  explicit constexpr Fixed(double x) noexcept : raw_(from_double_raw(x)) {}
-  explicit constexpr Fixed(float x) noexcept : raw_(from_double_raw(static_cast<double>(x))) {}
+  explicit constexpr BasicFixed(double x) noexcept : raw_(from_double_raw(x)) {}
+  explicit constexpr BasicFixed(float x) noexcept : raw_(from_double_raw(static_cast<double>(x))) {}
   /// Exact when in range, saturating otherwise.
-  explicit constexpr Fixed(int x) noexcept : raw_(from_int_raw(x)) {}
+  explicit constexpr BasicFixed(int x) noexcept : raw_(Ops::template from_int<FracBits>(x)) {}
+  /// Exact widening of a Fixed<B> with B <= F (int64 raw only).
+  template <int B>
+    requires(!kNarrow)
+  explicit constexpr BasicFixed(BasicFixed<std::int32_t, B> x) noexcept
+      : raw_(static_cast<std::int64_t>(x.raw()) * (std::int64_t{1} << (FracBits - B))) {
+    static_assert(B <= FracBits, "WideFixed(Fixed<B>): B <= F");
+  }
 
-  static constexpr Fixed from_raw(std::int32_t r) noexcept {
-    Fixed f;
+  static constexpr BasicFixed from_raw(Raw r) noexcept {
+    BasicFixed f;
     f.raw_ = r;
     return f;
   }
-  static constexpr Fixed from_double(double x, FixedStatus& st) noexcept {
+  static constexpr BasicFixed from_double(double x, FixedStatus& st) noexcept {
     std::uint8_t fl = 0;
-    const Fixed f = from_raw(detail::fixed::raw_from_double(x, FracBits, fl));
+    const BasicFixed f = from_raw(Ops::template from_double<FracBits>(x, fl));
     st.set(fl);
     return f;
   }
-  static constexpr Fixed max() noexcept { return from_raw(INT32_MAX); }
-  static constexpr Fixed lowest() noexcept { return from_raw(INT32_MIN); }
-  static constexpr Fixed lsb() noexcept { return from_raw(1); }
-  static constexpr Fixed one() noexcept { return from_raw(kOneRaw); }
+  static constexpr BasicFixed max() noexcept { return from_raw(std::numeric_limits<Raw>::max()); }
+  static constexpr BasicFixed lowest() noexcept { return from_raw(std::numeric_limits<Raw>::min()); }
+  static constexpr BasicFixed lsb() noexcept { return from_raw(1); }
+  static constexpr BasicFixed one() noexcept { return from_raw(kOneRaw); }
 
-  constexpr std::int32_t raw() const noexcept { return raw_; }
+  constexpr Raw raw() const noexcept { return raw_; }
   constexpr double to_double() const noexcept {
     return static_cast<double>(raw_) / static_cast<double>(std::int64_t{1} << FracBits);
   }
@@ -254,10 +319,11 @@ class Fixed {
   explicit constexpr operator double() const noexcept { return to_double(); }
   explicit constexpr operator float() const noexcept { return to_float(); }
 
-  /// This value in format B: exact when B >= F and in range; otherwise rounded to nearest
-  /// even; saturated when out of B's range.
+  /// This value in format B of the same raw type (int32): exact when B >= F and in range;
+  /// otherwise rounded to nearest even; saturated when out of B's range.
   template <int B>
-  constexpr Fixed<B> convert(FixedStatus& st) const noexcept {
+    requires(kNarrow)
+  constexpr BasicFixed<Raw, B> convert(FixedStatus& st) const noexcept {
     std::uint8_t fl = 0;
     std::int64_t v = raw_;
     if constexpr (B > FracBits) {
@@ -267,109 +333,157 @@ class Fixed {
     }
     const std::int32_t r = detail::fixed::saturate(v, fl);
     st.set(fl);
-    return Fixed<B>::from_raw(r);
+    return BasicFixed<Raw, B>::from_raw(r);
   }
   template <int B>
-  constexpr Fixed<B> convert() const noexcept {
+    requires(kNarrow)
+  constexpr BasicFixed<Raw, B> convert() const noexcept {
     FixedStatus st;
     return convert<B>(st);
   }
+  /// This value as Fixed<B> (B <= F, int64 raw only): rounded to nearest even, saturated, reported.
+  template <int B>
+    requires(!kNarrow)
+  constexpr BasicFixed<std::int32_t, B> to_fixed(FixedStatus& st) const noexcept {
+    static_assert(B <= FracBits, "to_fixed<B>: B <= F");
+    return BasicFixed<std::int32_t, B>::from_raw(Ops::template to_fixed_raw<FracBits - B>(raw_, st));
+  }
+  template <int B>
+    requires(!kNarrow)
+  constexpr BasicFixed<std::int32_t, B> to_fixed() const noexcept {
+    FixedStatus st;
+    return to_fixed<B>(st);
+  }
+  /// static_cast / Eigen cast<Fixed<B>>(): to_fixed<B>() (rounded, saturated).
+  template <int B>
+    requires(!kNarrow)
+  explicit constexpr operator BasicFixed<std::int32_t, B>() const noexcept {
+    return to_fixed<B>();
+  }
 
   // Core operations on raw values, recording into fl.
-  static constexpr Fixed add_raw(Fixed a, Fixed b, std::uint8_t& fl) noexcept {
+  static constexpr BasicFixed add_raw(BasicFixed a, BasicFixed b, std::uint8_t& fl) noexcept {
     return from_raw(detail::fixed::add_sat(a.raw_, b.raw_, fl));
   }
-  static constexpr Fixed sub_raw(Fixed a, Fixed b, std::uint8_t& fl) noexcept {
+  static constexpr BasicFixed sub_raw(BasicFixed a, BasicFixed b, std::uint8_t& fl) noexcept {
     return from_raw(detail::fixed::sub_sat(a.raw_, b.raw_, fl));
   }
-  /// round((a0 b0 + a1 b1 + a2 b2) 2^-F): one rounding and one saturation for the sum.
-  static constexpr Fixed dot3_raw(Fixed a0, Fixed b0, Fixed a1, Fixed b1, Fixed a2, Fixed b2,
-                                  std::uint8_t& fl) noexcept {
+  static constexpr BasicFixed mul_raw(BasicFixed a, BasicFixed b, std::uint8_t& fl) noexcept {
+    return from_raw(Ops::template mul<FracBits>(a.raw_, b.raw_, fl));
+  }
+  /// x / 0 saturates with the sign of x and records kDivByZero (and kOverflow); 0 / 0 = 0.
+  static constexpr BasicFixed div_raw(BasicFixed a, BasicFixed b, std::uint8_t& fl) noexcept {
+    if (b.raw_ == 0) {
+      fl = static_cast<std::uint8_t>(fl | FixedStatus::kDivByZero);
+      if (a.raw_ == 0) return BasicFixed{};
+      fl = static_cast<std::uint8_t>(fl | FixedStatus::kOverflow);
+      return a.raw_ > 0 ? max() : lowest();
+    }
+    return from_raw(Ops::template div<FracBits>(a.raw_, b.raw_, fl));
+  }
+  /// round((a0 b0 + a1 b1 + a2 b2) 2^-F): one rounding and one saturation for the sum (int32 raw).
+  static constexpr BasicFixed dot3_raw(BasicFixed a0, BasicFixed b0, BasicFixed a1, BasicFixed b1, BasicFixed a2,
+                                       BasicFixed b2, std::uint8_t& fl) noexcept
+    requires(kNarrow)
+  {
     return from_raw(detail::fixed::sum_products_sat<FracBits>(
         fl, std::int64_t{a0.raw_} * b0.raw_, std::int64_t{a1.raw_} * b1.raw_, std::int64_t{a2.raw_} * b2.raw_));
   }
   /// The same for four products.
-  static constexpr Fixed dot4_raw(Fixed a0, Fixed b0, Fixed a1, Fixed b1, Fixed a2, Fixed b2, Fixed a3,
-                                  Fixed b3, std::uint8_t& fl) noexcept {
+  static constexpr BasicFixed dot4_raw(BasicFixed a0, BasicFixed b0, BasicFixed a1, BasicFixed b1, BasicFixed a2,
+                                       BasicFixed b2, BasicFixed a3, BasicFixed b3, std::uint8_t& fl) noexcept
+    requires(kNarrow)
+  {
     return from_raw(detail::fixed::sum_products_sat<FracBits>(
         fl, std::int64_t{a0.raw_} * b0.raw_, std::int64_t{a1.raw_} * b1.raw_, std::int64_t{a2.raw_} * b2.raw_,
         std::int64_t{a3.raw_} * b3.raw_));
   }
-  static constexpr Fixed mul_raw(Fixed a, Fixed b, std::uint8_t& fl) noexcept {
-    const std::int64_t p = std::int64_t{a.raw_} * b.raw_;  // |p| <= 2^62
-    return from_raw(detail::fixed::saturate(detail::fixed::round_shift(p, FracBits), fl));
+  /// Portable product and quotient (int64 raw): 64x64 -> 128 magnitudes from 32x32 partial
+  /// products, a 128/64 schoolbook division; the operators take them off the host.
+  static constexpr BasicFixed mul_portable(BasicFixed a, BasicFixed b, std::uint8_t& fl) noexcept
+    requires(!kNarrow)
+  {
+    return from_raw(Ops::template mul_portable<FracBits>(a.raw_, b.raw_, fl));
   }
-  static constexpr Fixed div_raw(Fixed a, Fixed b, std::uint8_t& fl) noexcept {
-    if (b.raw_ == 0) {
-      fl = static_cast<std::uint8_t>(fl | FixedStatus::kDivByZero);
-      if (a.raw_ == 0) return Fixed{};
-      fl = static_cast<std::uint8_t>(fl | FixedStatus::kOverflow);
-      return a.raw_ > 0 ? max() : lowest();
+  static constexpr BasicFixed div_portable(BasicFixed a, BasicFixed b, std::uint8_t& fl) noexcept
+    requires(!kNarrow)
+  {
+    if (b.raw_ == 0) return div_raw(a, b, fl);
+    return from_raw(Ops::template div_portable<FracBits>(a.raw_, b.raw_, fl));
+  }
+  /// Correctly rounded square root (int64 raw; Fixed's is lieact::sqrt in fixed_math.hpp);
+  /// x < 0 gives 0 and records kDomain.
+  static constexpr BasicFixed sqrt_raw(BasicFixed x, std::uint8_t& fl) noexcept
+    requires(!kNarrow)
+  {
+    if (x.raw_ <= 0) {
+      if (x.raw_ < 0) fl = static_cast<std::uint8_t>(fl | FixedStatus::kDomain);
+      return BasicFixed{};
     }
-    const std::int64_t n = std::int64_t{a.raw_} * (std::int64_t{1} << FracBits);  // < 2^61
-    return from_raw(detail::fixed::saturate(detail::fixed::round_div(n, b.raw_), fl));
+    return from_raw(Ops::template sqrt<FracBits>(x.raw_));
   }
 
-  friend constexpr Fixed operator+(Fixed a, Fixed b) noexcept {
+  friend constexpr BasicFixed operator+(BasicFixed a, BasicFixed b) noexcept {
     std::uint8_t fl = 0;
     return add_raw(a, b, fl);
   }
-  friend constexpr Fixed operator-(Fixed a, Fixed b) noexcept {
+  friend constexpr BasicFixed operator-(BasicFixed a, BasicFixed b) noexcept {
     std::uint8_t fl = 0;
     return sub_raw(a, b, fl);
   }
-  friend constexpr Fixed operator*(Fixed a, Fixed b) noexcept {
+  friend constexpr BasicFixed operator*(BasicFixed a, BasicFixed b) noexcept {
     std::uint8_t fl = 0;
     return mul_raw(a, b, fl);
   }
-  friend constexpr Fixed operator/(Fixed a, Fixed b) noexcept {
+  friend constexpr BasicFixed operator/(BasicFixed a, BasicFixed b) noexcept {
     std::uint8_t fl = 0;
     return div_raw(a, b, fl);
   }
   /// -lowest() saturates to max().
-  friend constexpr Fixed operator-(Fixed a) noexcept {
+  friend constexpr BasicFixed operator-(BasicFixed a) noexcept {
     std::uint8_t fl = 0;
-    return from_raw(detail::fixed::saturate(-std::int64_t{a.raw_}, fl));
+    return from_raw(Ops::neg(a.raw_, fl));
   }
-  friend constexpr Fixed operator+(Fixed a) noexcept { return a; }
-  constexpr Fixed& operator+=(Fixed b) noexcept { return *this = *this + b; }
-  constexpr Fixed& operator-=(Fixed b) noexcept { return *this = *this - b; }
-  constexpr Fixed& operator*=(Fixed b) noexcept { return *this = *this * b; }
-  constexpr Fixed& operator/=(Fixed b) noexcept { return *this = *this / b; }
+  friend constexpr BasicFixed operator+(BasicFixed a) noexcept { return a; }
+  constexpr BasicFixed& operator+=(BasicFixed b) noexcept { return *this = *this + b; }
+  constexpr BasicFixed& operator-=(BasicFixed b) noexcept { return *this = *this - b; }
+  constexpr BasicFixed& operator*=(BasicFixed b) noexcept { return *this = *this * b; }
+  constexpr BasicFixed& operator/=(BasicFixed b) noexcept { return *this = *this / b; }
 
-  friend constexpr bool operator==(Fixed a, Fixed b) noexcept { return a.raw_ == b.raw_; }
-  friend constexpr auto operator<=>(Fixed a, Fixed b) noexcept { return a.raw_ <=> b.raw_; }
+  friend constexpr bool operator==(BasicFixed a, BasicFixed b) noexcept { return a.raw_ == b.raw_; }
+  friend constexpr auto operator<=>(BasicFixed a, BasicFixed b) noexcept { return a.raw_ <=> b.raw_; }
 
  private:
-  static constexpr std::int32_t from_double_raw(double x) noexcept {
+  static constexpr Raw from_double_raw(double x) noexcept {
     std::uint8_t fl = 0;
-    return detail::fixed::raw_from_double(x, FracBits, fl);
-  }
-  static constexpr std::int32_t from_int_raw(int x) noexcept {
-    std::uint8_t fl = 0;
-    return detail::fixed::saturate(std::int64_t{x} * (std::int64_t{1} << FracBits), fl);
+    return Ops::template from_double<FracBits>(x, fl);
   }
 
-  std::int32_t raw_ = 0;
+  Raw raw_ = 0;
 };
 
-/// Status-reporting arithmetic: same value as the operator, what happened ORed into st.
+/// The fixed-point scalar of the Lie core and kinematics: int32 storage, int64 intermediates.
+/// Range [-2^(31-F), 2^(31-F) - 2^-F], resolution 1 LSB = 2^-F (Q28: +-8, 3.7e-9).
 template <int F>
-constexpr Fixed<F> add(Fixed<F> a, Fixed<F> b, FixedStatus& st) noexcept {
-  const Fixed<F> r = Fixed<F>::add_raw(a, b, st.flags);
-  return r;
+using Fixed = BasicFixed<std::int32_t, F>;
+
+/// Status-reporting arithmetic (both raw types): same value as the operator, what happened
+/// ORed into st.
+template <typename R, int F>
+constexpr BasicFixed<R, F> add(BasicFixed<R, F> a, BasicFixed<R, F> b, FixedStatus& st) noexcept {
+  return BasicFixed<R, F>::add_raw(a, b, st.flags);
 }
-template <int F>
-constexpr Fixed<F> sub(Fixed<F> a, Fixed<F> b, FixedStatus& st) noexcept {
-  return Fixed<F>::sub_raw(a, b, st.flags);
+template <typename R, int F>
+constexpr BasicFixed<R, F> sub(BasicFixed<R, F> a, BasicFixed<R, F> b, FixedStatus& st) noexcept {
+  return BasicFixed<R, F>::sub_raw(a, b, st.flags);
 }
-template <int F>
-constexpr Fixed<F> mul(Fixed<F> a, Fixed<F> b, FixedStatus& st) noexcept {
-  return Fixed<F>::mul_raw(a, b, st.flags);
+template <typename R, int F>
+constexpr BasicFixed<R, F> mul(BasicFixed<R, F> a, BasicFixed<R, F> b, FixedStatus& st) noexcept {
+  return BasicFixed<R, F>::mul_raw(a, b, st.flags);
 }
-template <int F>
-constexpr Fixed<F> div(Fixed<F> a, Fixed<F> b, FixedStatus& st) noexcept {
-  return Fixed<F>::div_raw(a, b, st.flags);
+template <typename R, int F>
+constexpr BasicFixed<R, F> div(BasicFixed<R, F> a, BasicFixed<R, F> b, FixedStatus& st) noexcept {
+  return BasicFixed<R, F>::div_raw(a, b, st.flags);
 }
 /// round((a0 b0 + a1 b1 + a2 b2) 2^-F) saturated: the exact sum rounded once (more accurate
 /// than a0 * b0 + a1 * b1 + a2 * b2, which rounds three times and saturates five times).
@@ -388,13 +502,13 @@ constexpr Fixed<F> dot4(Fixed<F> a0, Fixed<F> b0, Fixed<F> a1, Fixed<F> b1, Fixe
                         Fixed<F> a3, Fixed<F> b3, FixedStatus& st) noexcept {
   return Fixed<F>::dot4_raw(a0, b0, a1, b1, a2, b2, a3, b3, st.flags);
 }
-template <int F>
-constexpr Fixed<F> neg(Fixed<F> a, FixedStatus& st) noexcept {
-  return Fixed<F>::from_raw(detail::fixed::saturate(-std::int64_t{a.raw()}, st.flags));
+template <typename R, int F>
+constexpr BasicFixed<R, F> neg(BasicFixed<R, F> a, FixedStatus& st) noexcept {
+  return BasicFixed<R, F>::from_raw(detail::FixedRawOps<R>::neg(a.raw(), st.flags));
 }
 /// |a|; abs(lowest()) saturates to max().
-template <int F>
-constexpr Fixed<F> abs(Fixed<F> a) noexcept {
+template <typename R, int F>
+constexpr BasicFixed<R, F> abs(BasicFixed<R, F> a) noexcept {
   return a.raw() < 0 ? -a : a;
 }
 
