@@ -59,21 +59,37 @@ constexpr std::int32_t saturate(std::int64_t v, std::uint8_t& flags) noexcept {
 /// widening): int32 for Fixed, int64 for WideFixed.
 template <typename Raw>
 constexpr Raw add_sat(Raw a, Raw b, std::uint8_t& flags) noexcept {
+  constexpr std::int64_t kMin = std::numeric_limits<Raw>::min();
+  constexpr std::int64_t kMax = std::numeric_limits<Raw>::max();
   Raw r = 0;
   if (__builtin_add_overflow(a, b, &r)) [[unlikely]] {
     flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
-    return a < 0 ? std::numeric_limits<Raw>::min() : std::numeric_limits<Raw>::max();
+    return static_cast<Raw>(a < 0 ? kMin : kMax);
   }
   return r;
 }
 template <typename Raw>
 constexpr Raw sub_sat(Raw a, Raw b, std::uint8_t& flags) noexcept {
+  constexpr std::int64_t kMin = std::numeric_limits<Raw>::min();
+  constexpr std::int64_t kMax = std::numeric_limits<Raw>::max();
   Raw r = 0;
   if (__builtin_sub_overflow(a, b, &r)) [[unlikely]] {
     flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
-    return a < 0 ? std::numeric_limits<Raw>::min() : std::numeric_limits<Raw>::max();
+    return static_cast<Raw>(a < 0 ? kMin : kMax);
   }
   return r;
+}
+
+/// x / 0 for both raw types: records kDivByZero; 0 / 0 = 0, otherwise saturates with the sign
+/// of x and records kOverflow.
+template <typename Raw>
+constexpr Raw div_by_zero(Raw a, std::uint8_t& flags) noexcept {
+  flags = static_cast<std::uint8_t>(flags | FixedStatus::kDivByZero);
+  constexpr Raw kMin = std::numeric_limits<Raw>::min();
+  constexpr Raw kMax = std::numeric_limits<Raw>::max();
+  if (a == 0) return 0;
+  flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
+  return a > 0 ? kMax : kMin;
 }
 
 /// round(v / 2^sh), ties to even, 0 < sh < 63. Arithmetic >> (C++20) is floor division.
@@ -234,8 +250,10 @@ struct FixedRawOps<std::int32_t> {
   static constexpr int kMaxFrac = 30;
   static constexpr bool kUseInt128 = false;
 
+  // The operations BasicFixed's members used to hold inline are forced inline, so the
+  // compiler sees the same call structure it did (the same inlining, the same code).
   template <int F>
-  static constexpr Raw from_double(double x, std::uint8_t& fl) noexcept {
+  [[gnu::always_inline]] static constexpr Raw from_double(double x, std::uint8_t& fl) noexcept {
     return fixed::raw_from_double(x, F, fl);
   }
   /// Exact when in range, saturating otherwise.
@@ -244,15 +262,17 @@ struct FixedRawOps<std::int32_t> {
     std::uint8_t fl = 0;
     return fixed::saturate(std::int64_t{x} * (std::int64_t{1} << F), fl);
   }
-  static constexpr Raw neg(Raw a, std::uint8_t& fl) noexcept { return fixed::saturate(-std::int64_t{a}, fl); }
+  [[gnu::always_inline]] static constexpr Raw neg(Raw a, std::uint8_t& fl) noexcept {
+    return fixed::saturate(-std::int64_t{a}, fl);
+  }
   template <int F>
-  static constexpr Raw mul(Raw a, Raw b, std::uint8_t& fl) noexcept {
+  [[gnu::always_inline]] static constexpr Raw mul(Raw a, Raw b, std::uint8_t& fl) noexcept {
     const std::int64_t p = std::int64_t{a} * b;  // |p| <= 2^62
     return fixed::saturate(fixed::round_shift(p, F), fl);
   }
-  /// b != 0.
   template <int F>
-  static constexpr Raw div(Raw a, Raw b, std::uint8_t& fl) noexcept {
+  [[gnu::always_inline]] static constexpr Raw div(Raw a, Raw b, std::uint8_t& fl) noexcept {
+    if (b == 0) return fixed::div_by_zero(a, fl);
     const std::int64_t n = std::int64_t{a} * (std::int64_t{1} << F);  // < 2^61
     return fixed::saturate(fixed::round_div(n, b), fl);
   }
@@ -276,6 +296,8 @@ class BasicFixed {
   static constexpr int kFracBits = FracBits;
   static constexpr int kIntBits = static_cast<int>(8 * sizeof(Raw)) - 1 - FracBits;  ///< magnitude bits (sign excluded)
   static constexpr Raw kOneRaw = Raw{1} << FracBits;
+  static constexpr Raw kRawMax = std::numeric_limits<Raw>::max();
+  static constexpr Raw kRawMin = std::numeric_limits<Raw>::min();
   /// true: the int64-raw operators use __int128 where the compiler has it (host); false
   /// everywhere else. Both give identical results (tested: `wide_fixed_portable_matches_int128`).
   static constexpr bool kUseInt128 = Ops::kUseInt128;
@@ -305,8 +327,8 @@ class BasicFixed {
     st.set(fl);
     return f;
   }
-  static constexpr BasicFixed max() noexcept { return from_raw(std::numeric_limits<Raw>::max()); }
-  static constexpr BasicFixed lowest() noexcept { return from_raw(std::numeric_limits<Raw>::min()); }
+  static constexpr BasicFixed max() noexcept { return from_raw(kRawMax); }
+  static constexpr BasicFixed lowest() noexcept { return from_raw(kRawMin); }
   static constexpr BasicFixed lsb() noexcept { return from_raw(1); }
   static constexpr BasicFixed one() noexcept { return from_raw(kOneRaw); }
 
@@ -368,18 +390,28 @@ class BasicFixed {
   static constexpr BasicFixed sub_raw(BasicFixed a, BasicFixed b, std::uint8_t& fl) noexcept {
     return from_raw(detail::fixed::sub_sat(a.raw_, b.raw_, fl));
   }
+  /// int64 raw: on __int128 where the compiler has it (kUseInt128) outside constant
+  /// evaluation, otherwise the portable form (the same value).
   static constexpr BasicFixed mul_raw(BasicFixed a, BasicFixed b, std::uint8_t& fl) noexcept {
-    return from_raw(Ops::template mul<FracBits>(a.raw_, b.raw_, fl));
+    if constexpr (kNarrow) {
+      return from_raw(Ops::template mul<FracBits>(a.raw_, b.raw_, fl));
+    } else {
+      if constexpr (kUseInt128) {
+        if (!__builtin_is_constant_evaluated()) return from_raw(Ops::template mul_int128<FracBits>(a.raw_, b.raw_, fl));
+      }
+      return mul_portable(a, b, fl);
+    }
   }
   /// x / 0 saturates with the sign of x and records kDivByZero (and kOverflow); 0 / 0 = 0.
   static constexpr BasicFixed div_raw(BasicFixed a, BasicFixed b, std::uint8_t& fl) noexcept {
-    if (b.raw_ == 0) {
-      fl = static_cast<std::uint8_t>(fl | FixedStatus::kDivByZero);
-      if (a.raw_ == 0) return BasicFixed{};
-      fl = static_cast<std::uint8_t>(fl | FixedStatus::kOverflow);
-      return a.raw_ > 0 ? max() : lowest();
+    if constexpr (kNarrow) {
+      return from_raw(Ops::template div<FracBits>(a.raw_, b.raw_, fl));
+    } else {
+      if constexpr (kUseInt128) {
+        if (!__builtin_is_constant_evaluated()) return from_raw(Ops::template div_int128<FracBits>(a.raw_, b.raw_, fl));
+      }
+      return div_portable(a, b, fl);
     }
-    return from_raw(Ops::template div<FracBits>(a.raw_, b.raw_, fl));
   }
   /// round((a0 b0 + a1 b1 + a2 b2) 2^-F): one rounding and one saturation for the sum (int32 raw).
   static constexpr BasicFixed dot3_raw(BasicFixed a0, BasicFixed b0, BasicFixed a1, BasicFixed b1, BasicFixed a2,
@@ -408,7 +440,6 @@ class BasicFixed {
   static constexpr BasicFixed div_portable(BasicFixed a, BasicFixed b, std::uint8_t& fl) noexcept
     requires(!kNarrow)
   {
-    if (b.raw_ == 0) return div_raw(a, b, fl);
     return from_raw(Ops::template div_portable<FracBits>(a.raw_, b.raw_, fl));
   }
   /// Correctly rounded square root (int64 raw; Fixed's is lieact::sqrt in fixed_math.hpp);

@@ -42,7 +42,7 @@ struct FixedRawOps<std::int64_t> {
 
   /// round(x 2^F), ties to even, saturated; NaN -> 0 (kDomain). Constant-evaluable.
   template <int F>
-  static constexpr Raw from_double(double x, std::uint8_t& fl) noexcept {
+  [[gnu::always_inline]] static constexpr Raw from_double(double x, std::uint8_t& fl) noexcept {
     if (!(x == x)) {
       fl = static_cast<std::uint8_t>(fl | FixedStatus::kDomain);
       return 0;
@@ -71,7 +71,7 @@ struct FixedRawOps<std::int64_t> {
     }
     return r;
   }
-  static constexpr Raw neg(Raw a, std::uint8_t& fl) noexcept {
+  [[gnu::always_inline]] static constexpr Raw neg(Raw a, std::uint8_t& fl) noexcept {
     if (a == INT64_MIN) {
       fl = static_cast<std::uint8_t>(fl | FixedStatus::kOverflow);
       return INT64_MAX;
@@ -80,7 +80,7 @@ struct FixedRawOps<std::int64_t> {
   }
   /// round(raw 2^-Shift) as an int32 raw (Fixed<F - Shift>), saturated, reported.
   template <int Shift>
-  static constexpr std::int32_t to_fixed_raw(Raw raw, FixedStatus& st) noexcept {
+  [[gnu::always_inline]] static constexpr std::int32_t to_fixed_raw(Raw raw, FixedStatus& st) noexcept {
     const bool neg = raw < 0;
     const wide::U128 m{0, wide::mag(raw)};
     std::uint8_t fl = 0;
@@ -95,15 +95,16 @@ struct FixedRawOps<std::int64_t> {
   }
   /// Portable product: 64x64 -> 128 magnitudes from 32x32 partial products.
   template <int F>
-  static constexpr Raw mul_portable(Raw a, Raw b, std::uint8_t& fl) noexcept {
+  [[gnu::always_inline]] static constexpr Raw mul_portable(Raw a, Raw b, std::uint8_t& fl) noexcept {
     using namespace wide;
     const bool neg = (a < 0) != (b < 0);
     return round_shift_sat<F>(neg, mul_u64(mag(a), mag(b)), fl);
   }
-  /// Portable quotient, b != 0: round((|a| 2^F) / |b|) by a 128/64 schoolbook division.
+  /// Portable quotient: round((|a| 2^F) / |b|) by a 128/64 schoolbook division.
   template <int F>
-  static constexpr Raw div_portable(Raw a, Raw b, std::uint8_t& fl) noexcept {
+  [[gnu::always_inline]] static constexpr Raw div_portable(Raw a, Raw b, std::uint8_t& fl) noexcept {
     using namespace wide;
+    if (b == 0) return fixed::div_by_zero(a, fl);
     const bool neg = (a < 0) != (b < 0);
     const U128 n = shl(U128{0, mag(a)}, F);
     const std::uint64_t d = mag(b);
@@ -116,38 +117,32 @@ struct FixedRawOps<std::int64_t> {
     if (rem > other || (rem == other && (q & 1u) != 0)) qq = add(qq, U128{0, 1});
     return saturate(neg, qq, fl);
   }
-  template <int F>
-  static constexpr Raw mul(Raw a, Raw b, std::uint8_t& fl) noexcept {
 #if defined(__SIZEOF_INT128__)
-    if (!__builtin_is_constant_evaluated()) {
-      const wide::int128 p = static_cast<wide::int128>(a) * b;
-      const wide::int128 half = static_cast<wide::int128>(1) << (F - 1);
-      const wide::int128 q = (p + (half - 1) + ((p >> F) & 1)) >> F;
-      return sat128(q, fl);
-    }
-#endif
-    return mul_portable<F>(a, b, fl);
-  }
-  /// b != 0.
+  /// The host's forms on __int128 (BasicFixed::mul_raw / div_raw take them outside constant
+  /// evaluation; the tests check them against the portable ones).
   template <int F>
-  static constexpr Raw div(Raw a, Raw b, std::uint8_t& fl) noexcept {
-#if defined(__SIZEOF_INT128__)
-    if (!__builtin_is_constant_evaluated()) {
-      const wide::int128 n = static_cast<wide::int128>(a) * (std::int64_t{1} << F);
-      const wide::int128 d = b;
-      wide::int128 q = n / d;
-      const wide::int128 r = n % d;
-      const wide::int128 ar = r < 0 ? -r : r;
-      const wide::int128 ad = d < 0 ? -d : d;
-      if (2 * ar > ad || (2 * ar == ad && (q & 1) != 0)) q += ((n < 0) != (d < 0)) ? -1 : 1;
-      return sat128(q, fl);
-    }
-#endif
-    return div_portable<F>(a, b, fl);
+  [[gnu::always_inline]] static constexpr Raw mul_int128(Raw a, Raw b, std::uint8_t& fl) noexcept {
+    const wide::int128 p = static_cast<wide::int128>(a) * b;
+    const wide::int128 half = static_cast<wide::int128>(1) << (F - 1);
+    const wide::int128 q = (p + (half - 1) + ((p >> F) & 1)) >> F;
+    return sat128(q, fl);
   }
+  template <int F>
+  [[gnu::always_inline]] static constexpr Raw div_int128(Raw a, Raw b, std::uint8_t& fl) noexcept {
+    if (b == 0) return fixed::div_by_zero(a, fl);
+    const wide::int128 n = static_cast<wide::int128>(a) * (std::int64_t{1} << F);
+    const wide::int128 d = b;
+    wide::int128 q = n / d;
+    const wide::int128 r = n % d;
+    const wide::int128 ar = r < 0 ? -r : r;
+    const wide::int128 ad = d < 0 ? -d : d;
+    if (2 * ar > ad || (2 * ar == ad && (q & 1) != 0)) q += ((n < 0) != (d < 0)) ? -1 : 1;
+    return sat128(q, fl);
+  }
+#endif
   /// round(sqrt(x 2^-F)) 2^F = round(sqrt(x 2^F)) for x > 0: radicand < 2^(63+F) <= 2^103.
   template <int F>
-  static constexpr Raw sqrt(Raw x) noexcept {
+  [[gnu::always_inline]] static constexpr Raw sqrt(Raw x) noexcept {
     const wide::U128 n = wide::shl(wide::U128{0, static_cast<std::uint64_t>(x)}, F);
     return static_cast<std::int64_t>(wide::isqrt_128_round(n));
   }
