@@ -1,15 +1,3 @@
-/// Explicit instantiation of the activation layer for float, compiled under the strict warning
-/// set so every template of activation/ is checked on each preset.
-
-#include <lieact/activation/clock64.hpp>
-#include <lieact/activation/correspondence.hpp>
-#include <lieact/activation/feature.hpp>
-#include <lieact/activation/priority_queue.hpp>
-#include <lieact/activation/ring_buffer.hpp>
-#include <lieact/activation/spsc_queue.hpp>
-#include <lieact/activation/time.hpp>
-
-namespace lieact {
-using S = float;
+/// The activation module's explicit instantiations for float (activation_instances.inc).
+#define LIEACT_INSTANCE_SCALAR float
 #include "activation_instances.inc"
-}  // namespace lieact

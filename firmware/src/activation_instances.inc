@@ -1,5 +1,19 @@
-// Explicit instantiations of the activation module for one scalar. Included by activation_<scalar>.cpp
-// after `using S = <scalar>;` inside namespace lieact (headers declare these extern).
+// Explicit instantiations of the activation module for one scalar, compiled under the strict
+// warning set so every template of activation/ is checked on each preset (headers declare these
+// extern). Included by the three-line activation_<scalar>.cpp after
+// `#define LIEACT_INSTANCE_SCALAR <scalar>`.
+#include <lieact/activation/clock64.hpp>
+#include <lieact/activation/correspondence.hpp>
+#include <lieact/activation/feature.hpp>
+#include <lieact/activation/priority_queue.hpp>
+#include <lieact/activation/ring_buffer.hpp>
+#include <lieact/activation/spsc_queue.hpp>
+#include <lieact/activation/time.hpp>
+
+namespace lieact {
+
+using S = LIEACT_INSTANCE_SCALAR;
+
 template struct Feature<S, Twist<S>>;
 template struct Feature<S, Vec3<S>>;
 template Feature<S, Twist<S>> combine(const Feature<S, Twist<S>>&,
@@ -24,3 +38,5 @@ template Correspondence<S> correspondence(const Feature<S, Vec3<S>>&,
 template class RingBuffer<Feature<S, Twist<S>>, 8>;
 template class PriorityQueue<S, 8>;
 template class SpscQueue<Feature<S, Twist<S>>, 8>;
+
+}  // namespace lieact

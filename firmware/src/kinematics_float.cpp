@@ -1,8 +1,3 @@
-/// Explicit instantiation of the kinematics room for float and the shipped sizes (6 and 7
-/// joints); chain.hpp declares these extern.
-#include <lieact/kinematics/chain.hpp>
-
-namespace lieact {
-using S = float;
+/// The kinematics module's explicit instantiations for float (kinematics_instances.inc).
+#define LIEACT_INSTANCE_SCALAR float
 #include "kinematics_instances.inc"
-}  // namespace lieact

@@ -1,9 +1,3 @@
-/// Explicit instantiation of the Lie-group core for float; headers declare these extern so
-/// other translation units link against this one instead of re-instantiating.
-
-#include <lieact/lie/lie.hpp>
-
-namespace lieact {
-using S = float;
+/// The lie module's explicit instantiations for float (lie_instances.inc).
+#define LIEACT_INSTANCE_SCALAR float
 #include "lie_instances.inc"
-}  // namespace lieact

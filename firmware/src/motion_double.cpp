@@ -1,16 +1,3 @@
-/// Explicit instantiation of the motion module for double; generator.hpp declares these extern.
-
-#include <lieact/motion/motion.hpp>
-
-namespace lieact {
-
-template class MotionGenerator<double>;
-template class JointMotionGenerator<double, 6>;
-
-// The closed-form rest-to-rest profiles (profiles.hpp).
-template struct motion::ConstantVelocityProfile<double>;
-template struct motion::TrapezoidalProfile<double>;
-template struct motion::MinimumJerkProfile<double>;
-template struct motion::SRampProfile<double>;
-
-}  // namespace lieact
+/// The motion module's explicit instantiations for double (motion_instances.inc).
+#define LIEACT_INSTANCE_SCALAR double
+#include "motion_instances.inc"
