@@ -390,28 +390,12 @@ class BasicFixed {
   static constexpr BasicFixed sub_raw(BasicFixed a, BasicFixed b, std::uint8_t& fl) noexcept {
     return from_raw(detail::fixed::sub_sat(a.raw_, b.raw_, fl));
   }
-  /// int64 raw: on __int128 where the compiler has it (kUseInt128) outside constant
-  /// evaluation, otherwise the portable form (the same value).
   static constexpr BasicFixed mul_raw(BasicFixed a, BasicFixed b, std::uint8_t& fl) noexcept {
-    if constexpr (kNarrow) {
-      return from_raw(Ops::template mul<FracBits>(a.raw_, b.raw_, fl));
-    } else {
-      if constexpr (kUseInt128) {
-        if (!__builtin_is_constant_evaluated()) return from_raw(Ops::template mul_int128<FracBits>(a.raw_, b.raw_, fl));
-      }
-      return mul_portable(a, b, fl);
-    }
+    return from_raw(Ops::template mul<FracBits>(a.raw_, b.raw_, fl));
   }
   /// x / 0 saturates with the sign of x and records kDivByZero (and kOverflow); 0 / 0 = 0.
   static constexpr BasicFixed div_raw(BasicFixed a, BasicFixed b, std::uint8_t& fl) noexcept {
-    if constexpr (kNarrow) {
-      return from_raw(Ops::template div<FracBits>(a.raw_, b.raw_, fl));
-    } else {
-      if constexpr (kUseInt128) {
-        if (!__builtin_is_constant_evaluated()) return from_raw(Ops::template div_int128<FracBits>(a.raw_, b.raw_, fl));
-      }
-      return div_portable(a, b, fl);
-    }
+    return from_raw(Ops::template div<FracBits>(a.raw_, b.raw_, fl));
   }
   /// round((a0 b0 + a1 b1 + a2 b2) 2^-F): one rounding and one saturation for the sum (int32 raw).
   static constexpr BasicFixed dot3_raw(BasicFixed a0, BasicFixed b0, BasicFixed a1, BasicFixed b1, BasicFixed a2,

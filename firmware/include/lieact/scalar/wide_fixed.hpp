@@ -95,14 +95,14 @@ struct FixedRawOps<std::int64_t> {
   }
   /// Portable product: 64x64 -> 128 magnitudes from 32x32 partial products.
   template <int F>
-  [[gnu::always_inline]] static constexpr Raw mul_portable(Raw a, Raw b, std::uint8_t& fl) noexcept {
+  static constexpr Raw mul_portable(Raw a, Raw b, std::uint8_t& fl) noexcept {
     using namespace wide;
     const bool neg = (a < 0) != (b < 0);
     return round_shift_sat<F>(neg, mul_u64(mag(a), mag(b)), fl);
   }
   /// Portable quotient: round((|a| 2^F) / |b|) by a 128/64 schoolbook division.
   template <int F>
-  [[gnu::always_inline]] static constexpr Raw div_portable(Raw a, Raw b, std::uint8_t& fl) noexcept {
+  static constexpr Raw div_portable(Raw a, Raw b, std::uint8_t& fl) noexcept {
     using namespace wide;
     if (b == 0) return fixed::div_by_zero(a, fl);
     const bool neg = (a < 0) != (b < 0);
@@ -117,29 +117,37 @@ struct FixedRawOps<std::int64_t> {
     if (rem > other || (rem == other && (q & 1u) != 0)) qq = add(qq, U128{0, 1});
     return saturate(neg, qq, fl);
   }
+  /// The product and quotient the operators use: on __int128 where the compiler has it
+  /// (kUseInt128) outside constant evaluation, otherwise the portable forms (the same value).
+  template <int F>
+  static constexpr Raw mul(Raw a, Raw b, std::uint8_t& fl) noexcept {
 #if defined(__SIZEOF_INT128__)
-  /// The host's forms on __int128 (BasicFixed::mul_raw / div_raw take them outside constant
-  /// evaluation; the tests check them against the portable ones).
-  template <int F>
-  [[gnu::always_inline]] static constexpr Raw mul_int128(Raw a, Raw b, std::uint8_t& fl) noexcept {
-    const wide::int128 p = static_cast<wide::int128>(a) * b;
-    const wide::int128 half = static_cast<wide::int128>(1) << (F - 1);
-    const wide::int128 q = (p + (half - 1) + ((p >> F) & 1)) >> F;
-    return sat128(q, fl);
-  }
-  template <int F>
-  [[gnu::always_inline]] static constexpr Raw div_int128(Raw a, Raw b, std::uint8_t& fl) noexcept {
-    if (b == 0) return fixed::div_by_zero(a, fl);
-    const wide::int128 n = static_cast<wide::int128>(a) * (std::int64_t{1} << F);
-    const wide::int128 d = b;
-    wide::int128 q = n / d;
-    const wide::int128 r = n % d;
-    const wide::int128 ar = r < 0 ? -r : r;
-    const wide::int128 ad = d < 0 ? -d : d;
-    if (2 * ar > ad || (2 * ar == ad && (q & 1) != 0)) q += ((n < 0) != (d < 0)) ? -1 : 1;
-    return sat128(q, fl);
-  }
+    if (!__builtin_is_constant_evaluated()) {
+      const wide::int128 p = static_cast<wide::int128>(a) * b;
+      const wide::int128 half = static_cast<wide::int128>(1) << (F - 1);
+      const wide::int128 q = (p + (half - 1) + ((p >> F) & 1)) >> F;
+      return sat128(q, fl);
+    }
 #endif
+    return mul_portable<F>(a, b, fl);
+  }
+  template <int F>
+  static constexpr Raw div(Raw a, Raw b, std::uint8_t& fl) noexcept {
+    if (b == 0) return fixed::div_by_zero(a, fl);
+#if defined(__SIZEOF_INT128__)
+    if (!__builtin_is_constant_evaluated()) {
+      const wide::int128 n = static_cast<wide::int128>(a) * (std::int64_t{1} << F);
+      const wide::int128 d = b;
+      wide::int128 q = n / d;
+      const wide::int128 r = n % d;
+      const wide::int128 ar = r < 0 ? -r : r;
+      const wide::int128 ad = d < 0 ? -d : d;
+      if (2 * ar > ad || (2 * ar == ad && (q & 1) != 0)) q += ((n < 0) != (d < 0)) ? -1 : 1;
+      return sat128(q, fl);
+    }
+#endif
+    return div_portable<F>(a, b, fl);
+  }
   /// round(sqrt(x 2^-F)) 2^F = round(sqrt(x 2^F)) for x > 0: radicand < 2^(63+F) <= 2^103.
   template <int F>
   [[gnu::always_inline]] static constexpr Raw sqrt(Raw x) noexcept {
