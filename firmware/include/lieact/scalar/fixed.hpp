@@ -4,11 +4,12 @@
 #include <cstdint>
 #include <limits>
 
-/// lieact::Fixed<FracBits>: signed fixed point, value = raw * 2^-FracBits, int32 storage,
-/// int64 intermediates. Range [-2^(31-F), 2^(31-F) - 2^-F], resolution 1 LSB = 2^-F
-/// (Q28: +-8, 3.7e-9).
+/// lieact::BasicFixed<Raw, F>: signed fixed point, value = raw * 2^-F, one template for both
+/// raw types. Fixed<F> = BasicFixed<int32_t, F>: int32 storage, int64 intermediates, range
+/// [-2^(31-F), 2^(31-F) - 2^-F], resolution 1 LSB = 2^-F (Q28: +-8, 3.7e-9). WideFixed<F> =
+/// BasicFixed<int64_t, F> (wide_fixed.hpp): int64 storage, 128-bit intermediates.
 ///
-/// Arithmetic rules (every operation, operators and status functions alike):
+/// Arithmetic rules (every operation, operators and status functions alike, both raw types):
 ///  - results are rounded to nearest, ties to even (unbiased) in *, /, conversions from
 ///    double/float and between formats; + and - are exact unless they saturate;
 ///  - a result outside the range saturates to max() or lowest();
