@@ -1,0 +1,314 @@
+#pragma once
+#include <lieact/kinematics/inverse.hpp>
+#include <lieact/kinematics/detail/ldlt.hpp>
+#include <lieact/scalar/fixed.hpp>
+
+/// The bounded (fixed-point, Q28) forms of lieact/kinematics/inverse.hpp: solve_increment and
+/// joint_limit_avoidance reach these through one dispatch at their top.
+
+namespace lieact::detail {
+
+/// x 2^k for a Fixed<F> scalar, on the raw value (|k| <= 30): exact for k >= 0 unless it
+/// saturates, rounded to nearest even for k < 0.
+template <typename S>
+S scale_pow2(S x, int k) noexcept {
+  const std::int64_t r = x.raw();
+  const std::int64_t v = k >= 0 ? r * (std::int64_t{1} << k) : (k == 0 ? r : fixed::round_shift(r, -k));
+  if (v > fixed::kRawMax) return S::max();
+  if (v < fixed::kRawMin) return S::lowest();
+  return S::from_raw(static_cast<std::int32_t>(v));
+}
+template <typename S, int R, int C>
+Eigen::Matrix<S, R, C> scale_pow2(const Eigen::Matrix<S, R, C>& m, int k) noexcept {
+  Eigen::Matrix<S, R, C> out;
+  for (int c = 0; c < C; ++c)
+    for (int r = 0; r < R; ++r) out(r, c) = scale_pow2(m(r, c), k);
+  return out;
+}
+
+template <typename S, int R>
+S max_abs_of(const Eigen::Matrix<S, R, 1>& v) noexcept {
+  S m = S(0);
+  for (int i = 0; i < R; ++i)
+    if (ScalarTraits<S>::abs(v(i)) > m) m = ScalarTraits<S>::abs(v(i));
+  return m;
+}
+
+/// The k with |v|_inf 2^k in (target / 2, target] (k in [-kmax, kmax]); 0 for v = 0.
+template <typename S, int R>
+int pow2_exponent(const Eigen::Matrix<S, R, 1>& v, S target, int kmax) noexcept {
+  S m = S(0);
+  for (int i = 0; i < R; ++i) {
+    const S a = ScalarTraits<S>::abs(v(i));
+    if (a > m) m = a;
+  }
+  if (!(m > S(0))) return 0;
+  // Halving by scale_pow2 (a shift, rounded to nearest even: the value x / 2 gives).
+  const S half_target = scale_pow2(target, -1);
+  int k = 0;
+  while (k < kmax && !(m > half_target) && m < S(2)) {
+    m += m;
+    ++k;
+  }
+  while (k > -kmax && m > target) {
+    m = scale_pow2(m, -1);
+    --k;
+  }
+  return k;
+}
+/// Powers of two of solve_increment_bounded, applied as shifts of the raw value (scale_pow2):
+/// written as S(64) they saturated at 8 - 2^-28 in Q28 (issue 16), so the scale was divided
+/// by about 8 and the thresholds were about 8 LSB instead of the documented values. The two
+/// scales are tuned (tests/unit/kinematics_fixed.cpp): a first scale of pivot / 64 leaves the
+/// iterates of a regular configuration at ~1/64 and the estimate coarser (RV-6S sigma_min above
+/// double by 8.4e-5 against 1.5e-6 with / 8), retries by 2^-8 leave too few bits in the
+/// right-hand side near a singularity (UR5: 20.9 sigma_0 off the eigenvalue); / 8 for both,
+/// as the suites were measured with. The thresholds are the documented ones now.
+inline constexpr int kSigmaScaleShift = 3;   ///< inverse iteration's first scale: smallest pivot / 8 (see above)
+inline constexpr int kSigmaRetryShift = 3;   ///< a retry while z could saturate: 2^-3 smaller (see above)
+inline constexpr int kRegulariseShift = 6;   ///< no factorisation: 64 LSB trace(A') on the diagonal
+inline constexpr int kPinvShift = 12;        ///< pseudo-inverse refused below sigma'^2 = 4096 LSB trace(A')
+
+/// solve_increment for bounded (fixed-point) scalars, Q28 range +-8. The same mathematics as
+/// the float / double path, reordered so that no intermediate leaves the range:
+/// - Js' = c Js with c = 1/2 and A' = Js' W^-1 Js'^T = c^2 A: the diagonal of A is a sum of N
+///   terms w_i^-1 |row entry|^2 (<= N w^-1 for the rotation rows, <= N w^-1 |o_i / L|^2 for the
+///   translation rows, o_i the joint screw points), up to ~10 for N = 7 with unit weights and
+///   L = 1 m; c^2 = 1/4 brings that bound to <= 2.5 (measured over 1e5 random configurations
+///   within limits of each shipped robot: max diagonal of A' = 0.75 RV-6S/RV-6SL, 1.0 UR5 and
+///   Panda, so <= 2.0 with the smallest accepted weights 1/2).
+///   Every entry and every Schur complement of A' is bounded by its largest diagonal, which
+///   is checked: >= 6 gives OutOfRange (choose a larger L, weights >= 1/2, keep the base frame
+///   near the robot). Weights below 1/2 are refused (BadArgument).
+/// - the LDL^T is pivoted (Ldlt6Pivoted) and divides by the pivots instead of multiplying by
+///   their reciprocals, so |l_ij| <= 1.
+/// - right-hand sides are scaled by a power of two 2^k so |b|_inf ~ mu / 4, mu = the estimate
+///   of lambda_min(A' + lambda'^2 I): then |(A' + lambda'^2 I)^-1 b| stays ~<= 1, however small
+///   or large the requested increment; the solution is scaled back by 2^-k at the end.
+/// - inverse iteration multiplies by the smallest pivot before each solve (lambda_min <= every
+///   pivot) and normalises by the largest entry before the 2-norm.
+/// - the pseudo-inverse refusal threshold is in LSBs: sigma'^2 > 4096 LSB trace(A').
+/// Results are the same as the double path up to rounding (tests/unit/kinematics_fixed.cpp).
+template <typename S, int N>
+InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const SpatialIncrement<S>& dx,
+                                            const InverseConfig<S, N>& cfg,
+                                            const JointVector<S, N>* null_space) noexcept {
+  using T = ScalarTraits<S>;
+  InverseResult<S, N> out{JointVector<S, N>::Zero(), S(0), SingularityReport<S>{}, KinError::None};
+  const KinError bad = cfg.validate();
+  if (bad != KinError::None) {
+    out.error = bad;
+    return out;
+  }
+  constexpr S c = lit<S>(0.5);
+  constexpr S a_limit = lit<S>(6.0);
+  for (int i = 0; i < N; ++i)
+    if (cfg.weights(i) < c) {
+      out.error = KinError::BadArgument;
+      return out;
+    }
+  const S inv_l = S(1) / cfg.length_scale;
+  Jacobian<S, N> js = j;
+  js.template bottomRows<3>() *= inv_l;
+  js *= c;
+  JointVector<S, N> w_inv;
+  for (int i = 0; i < N; ++i) w_inv(i) = S(1) / cfg.weights(i);
+  const Mat6<S> a = weighted_gram<S, N>(js, w_inv);
+  for (int r = 0; r < 6; ++r)
+    if (!(a(r, r) < a_limit)) {
+      out.error = KinError::OutOfRange;
+      return out;
+    }
+  // e' = c e (dq = W^-1 Js'^T (A' + lambda'^2 I)^-1 c e equals the unscaled formula).
+  Twist<S> e = dx.twist;
+  e.template tail<3>() *= inv_l;
+  const S trace = a.trace();
+  SingularityReport<S> rep = singularity_geometry<S, N>(j, cfg.geometry, cfg.margins);
+  Ldlt6Pivoted<S> f;
+  S sigma = S(0);  // of Js (unscaled): 2 sigma'
+  S sigma2s = S(0);  // sigma'^2 (scaled)
+  Mat6<S> ar = a;
+  const bool factored = f.factor(a);
+  bool usable = false;  // factored and lambda_min resolved: the undamped factors may be used
+  if (factored) {
+    S manip = S(1);  // sqrt(det A) = prod sqrt(d_k) / c
+    for (int k = 0; k < 6; ++k) manip *= T::sqrt(f.d(k)) * S(2);  // / c, c = 1/2 (the same value)
+    rep.manipulability = manip;
+    // Inverse iteration on unit vectors y with the right-hand side s y scaled so the solution
+    // z = A'^-1 s y stays ~1 (the substitutions have room up to 8): s = smallest pivot / 8
+    // first (lambda_min <= every pivot), repeated 2^-3 smaller while z could have saturated,
+    // then s / |z|_inf. The estimate is the inverse Rayleigh quotient lambda ~ s / <y, z>
+    // (>= lambda_min like the Rayleigh quotient, but its error is weighted by lambda_min /
+    // lambda_i instead of lambda_i / lambda_min: the Q28 rounding of the iterates, ~LSB / s,
+    // does not reach it).
+    Twist<S> y;
+    y << S(1), lit<S>(0.9), lit<S>(0.8), lit<S>(0.7), lit<S>(0.6), lit<S>(0.5);
+    y /= T::sqrt(fused_dot<S>(y, y));
+    S scale = scale_pow2(f.min_pivot(), -kSigmaScaleShift);
+    bool iteration_ok = true;
+    S lambda_est = S(0);
+    for (int it = 0; it < cfg.sigma_iterations; ++it) {
+      Twist<S> z = f.solve(Twist<S>(scale * y));
+      S m = max_abs_of<S, 6>(z);
+      for (int retry = 0; retry < 3 && !(m < S(2)); ++retry) {
+        scale = scale_pow2(scale, -kSigmaRetryShift);
+        z = f.solve(Twist<S>(scale * y));
+        m = max_abs_of<S, 6>(z);
+      }
+      const S yz = fused_dot<S>(y, z);
+      if (!(m > S(0)) || !(m < S(2)) || !(yz > S(0))) {  // lambda_min below the resolution of A'
+        iteration_ok = false;
+        break;
+      }
+      lambda_est = scale / yz;
+      // Normalised by reciprocals where they fit (m >= 1/4: 1 / m <= 4; 1 / |y| <= 1 since
+      // |y|_inf = 1): 2 divisions instead of 12, entries within ~1 LSB of z / m / |z / m|.
+      if (m >= lit<S>(0.25)) y = z * (S(1) / m);
+      else y = z / m;
+      y *= S(1) / T::sqrt(fused_dot<S>(y, y));
+      const S next = scale / m;
+      scale = next < S(1) ? next : S(1);
+    }
+    // Both the Rayleigh quotient of A' (as the float / double path) and the inverse one are
+    // upper bounds of lambda_min: the smaller is kept. Far from singularities the Rayleigh
+    // quotient is the better one, near them (lambda_min of a few thousand LSB, where the
+    // rounding of the iterates enters the Rayleigh quotient times lambda_max) the inverse.
+    const S rq = fused_dot<S>(y, fused_mat6_vec<S>(a, y));
+    sigma2s = S(0);
+    if (iteration_ok) sigma2s = rq > S(0) && rq < lambda_est ? rq : lambda_est;
+    sigma = T::sqrt(sigma2s) * S(2);  // / c (the same value)
+    usable = iteration_ok;
+  } else {
+    const S delta = scale_pow2(T::epsilon(), kRegulariseShift) * (trace > S(1) ? trace : S(1));
+    for (int k = 0; k < 6; ++k) ar(k, k) += delta;
+  }
+  rep.sigma_min = sigma;
+  if (sigma < cfg.margins.sigma && !rep.any()) rep.kinds |= kSingularityRankLoss;
+  out.singularity = rep;
+
+  if (cfg.method == InverseMethod::Transpose) {
+    // dq = alpha g; alpha' = <e', je'> / |je'|^2 is ~1 / (an eigenvalue of A'), up to 1 / mu:
+    // it is formed as (num / (den 2^m)) 2^m so that the quotient stays below 4.
+    const int k = pow2_exponent<S, 6>(e, lit<S>(0.125), 28);
+    const Twist<S> en = scale_pow2(e, k);
+    const JointVector<S, N> g = w_inv.cwiseProduct(Jacobian<S, N>(js).transpose() * en);
+    Twist<S> je = js * g;
+    if (!(max_abs_of<S, 6>(je) > S(0))) {
+      out.error = KinError::Singular;
+      return out;
+    }
+    const int p = pow2_exponent<S, 6>(je, lit<S>(0.5), 28);  // |je 2^p| in (1/4, 1/2]
+    je = scale_pow2(je, p);
+    const S den = je.squaredNorm();
+    const S num = en.dot(je);  // alpha = 2^p num / den
+    int m = 0;
+    S d2 = den;
+    while (m < 24 && !(T::abs(num) < S(4) * d2) && d2 < S(2)) {
+      d2 += d2;
+      ++m;
+    }
+    if (!(T::abs(num) < S(4) * d2)) {
+      out.error = KinError::OutOfRange;
+      return out;
+    }
+    const S alpha = num / d2;
+    out.dq = scale_pow2(JointVector<S, N>(alpha * g), p + m - k - 1);  // 2^(p+m) c 2^-k, c = 1/2
+    return out;
+  }
+  S lambda2 = S(0);  // unscaled lambda^2
+  if (cfg.method == InverseMethod::DampedLeastSquares && sigma < cfg.sigma_0) {
+    const S r = sigma / cfg.sigma_0;
+    const S s1 = S(1) - r * r;
+    lambda2 = cfg.lambda_max * cfg.lambda_max * s1 * s1;
+  }
+  if (cfg.method == InverseMethod::PseudoInverse &&
+      (!usable || !(sigma2s > scale_pow2(T::epsilon(), kPinvShift) * (trace > S(0) ? trace : S(0))))) {
+    out.error = KinError::Singular;
+    return out;
+  }
+  const S lambda2s = c * c * lambda2;
+  S mu = sigma2s + lambda2s;  // ~ lambda_min(A' + lambda'^2 I)
+  if (lambda2 > S(0) || !usable) {
+    Mat6<S> ad = ar;
+    for (int k = 0; k < 6; ++k) ad(k, k) += lambda2s;
+    if (!f.factor(ad)) {
+      out.error = KinError::Singular;
+      return out;
+    }
+    if (!usable && !(lambda2s > S(0))) mu = scale_pow2(f.min_pivot(), -kSigmaScaleShift);
+  }
+  if (!(mu > S(0))) mu = T::epsilon();
+  out.lambda = T::sqrt(lambda2);
+  const S target = scale_pow2(mu, -2);
+  // b is the right-hand side times 2^-pre (pre = 1: c e formed by the same shift, so a small
+  // e keeps its bits).
+  auto solve_scaled = [&](const Twist<S>& b, int pre, JointVector<S, N>& x) {
+    // First pass: |rhs| ~ mu / 4, safe for the worst direction; second pass: the rhs scaled up
+    // (|y| ~ 1/2, |rhs| <= 1/4) so a solution that is not along the weakest direction keeps
+    // its bits too (the first pass would lose up to a factor cond(A')).
+    int k = pow2_exponent<S, 6>(b, target + target, 28);  // (b 2^-pre) 2^k ~ target
+    Twist<S> y = f.solve(scale_pow2(b, k - pre));
+    S ym = max_abs_of<S, 6>(y);
+    for (int retry = 0; retry < 2 && !(ym < S(4)); ++retry) {  // mu overestimated: 2^-8 smaller
+      k -= 8;
+      y = f.solve(scale_pow2(b, k - pre));
+      ym = max_abs_of<S, 6>(y);
+    }
+    if (!(ym < S(4))) return false;
+    if (ym > S(0)) {
+      int up = 0;
+      S yy = ym;
+      S bb = max_abs_of<S, 6>(scale_pow2(b, k - pre));
+      while (up < 24 && yy < lit<S>(0.25) && bb < lit<S>(0.125)) {
+        yy += yy;
+        bb += bb;
+        ++up;
+      }
+      if (up > 0) {
+        k += up;
+        y = f.solve(scale_pow2(b, k - pre));
+      }
+    }
+    for (int i = 0; i < 6; ++i)
+      if (!(T::abs(y(i)) < lit<S>(7.5))) return false;
+    for (int i = 0; i < N; ++i) x(i) = w_inv(i) * fused_dot<S>(js.col(i), y);
+    for (int i = 0; i < N; ++i)
+      if (!(T::abs(x(i)) < lit<S>(7.5))) return false;
+    x = scale_pow2(x, -k);
+    return true;
+  };
+  JointVector<S, N> dq;
+  if (!solve_scaled(e, 1, dq)) {
+    out.error = KinError::OutOfRange;
+    return out;
+  }
+  if (null_space != nullptr) {
+    const Twist<S> jz = js * *null_space;
+    JointVector<S, N> pz;
+    if (!solve_scaled(jz, 0, pz)) {
+      out.error = KinError::OutOfRange;
+      return out;
+    }
+    dq += *null_space - pz;
+  }
+  out.dq = dq;
+  return out;
+}
+
+
+/// joint_limit_avoidance for bounded scalars: range = 4 pi does not fit Q28, so with
+/// h = range / 2, z_i = -(k dt / 2) ((q - mid) / h) / h.
+template <typename S, int N>
+JointVector<S, N> joint_limit_avoidance_bounded(const JointVector<S, N>& q, const JointLimits<S, N>& lim,
+                                                S gain_dt) noexcept {
+  JointVector<S, N> z;
+  for (int i = 0; i < N; ++i) {
+    constexpr S half = detail::lit<S>(0.5);
+    const S mid = half * lim.lower(i) + half * lim.upper(i);
+    const S h = half * lim.upper(i) - half * lim.lower(i);
+    z(i) = -(half * gain_dt) * ((q(i) - mid) / h) / h;
+  }
+  return z;
+}
+
+}  // namespace lieact::detail
