@@ -1,11 +1,7 @@
 #pragma once
 /// Shared helpers of the kinematics suites: the four shipped models, random configurations
 /// within limits, max-abs errors.
-#include <lieact/kinematics/models.hpp>
-#include <lieact/kinematics/models/panda.hpp>
-#include <lieact/kinematics/models/rv6s.hpp>
-#include <lieact/kinematics/models/rv6sl.hpp>
-#include <lieact/kinematics/models/ur5.hpp>
+#include <lieact/kinematics/kinematics.hpp>
 #include <lieact_test/test.hpp>
 
 namespace lieact::kin_test {
