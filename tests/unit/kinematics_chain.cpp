@@ -18,9 +18,11 @@ void check_fd(const RobotModel<double, N>& m, std::uint64_t salt) {
   Rng rng = lieact::test::rng_for(salt);
   const double h = 1e-5;
   double es = 0, eb = 0, ep = 0, et = 0;
+  double ets = 0, etf = 0, etp = 0, etpf = 0;  // forward_and_jacobian_tool: J, J float, pose, pose float
   Chain<double, N> chain = m.chain;
   const SE3<double> flange_T_tool = SE3<double>::exp((Twist<double>() << -0.2, 0.1, 0.3, 0.02, -0.01, 0.12).finished());
   chain.set_flange_T_tool(flange_T_tool);
+  const Chain<float, N> chain_f = chain.template cast<float>();
   const int n = cases(200, 10);
   for (int k = 0; k < n; ++k) {
     const JointVector<double, N> q = random_q(m, rng);
@@ -30,6 +32,14 @@ void check_fd(const RobotModel<double, N>& m, std::uint64_t salt) {
     const Jacobian<double, N> jb = chain.body_jacobian(q);
     const Jacobian<double, N> jp = chain.point_jacobian_tool(q);
     const Jacobian<double, N> jbt = chain.body_jacobian_tool(q);
+    SE3<double> tt_j;
+    Jacobian<double, N> jt;
+    chain.forward_and_jacobian_tool(q, tt_j, jt);
+    SE3<float> tt_jf;
+    Jacobian<float, N> jtf;
+    chain_f.forward_and_jacobian_tool(q.template cast<float>(), tt_jf, jtf);
+    etp = std::max(etp, max_abs(tt_j.matrix() - tt.matrix()));
+    etpf = std::max(etpf, max_abs(tt_jf.matrix().template cast<double>() - tt.matrix()));
     for (int i = 0; i < N; ++i) {
       JointVector<double, N> qp = q, qm = q;
       qp(i) += h;
@@ -42,6 +52,10 @@ void check_fd(const RobotModel<double, N>& m, std::uint64_t salt) {
       fp.head<3>() = fs.head<3>();
       fp.tail<3>() = (ttp.translation() - ttm.translation()) / (2 * h);
       const Twist<double> fbt = ((tt.inverse() * ttp).log() - (tt.inverse() * ttm).log()) / (2 * h);
+      // Spatial twist of the tool frame: log(T_tool(q + h e_i) T_tool(q)^-1) / h, centred.
+      const Twist<double> fst = ((ttp * tt.inverse()).log() - (ttm * tt.inverse()).log()) / (2 * h);
+      ets = std::max(ets, max_abs(Twist<double>(jt.col(i)) - fst));
+      etf = std::max(etf, max_abs(Twist<double>(jtf.col(i).template cast<double>()) - fst));
       es = std::max(es, max_abs(Twist<double>(js.col(i)) - fs));
       eb = std::max(eb, max_abs(Twist<double>(jb.col(i)) - fb));
       ep = std::max(ep, max_abs(Twist<double>(jp.col(i)) - fp));
@@ -53,11 +67,20 @@ void check_fd(const RobotModel<double, N>& m, std::uint64_t salt) {
   lieact::test::print_value("  max |J_body - FD|", eb);
   lieact::test::print_value("  max |J_point(tool) - FD|", ep);
   lieact::test::print_value("  max |J_body(tool) - FD|", et);
+  lieact::test::print_value("  forward_and_jacobian_tool: max |J - FD(forward_tool)|", ets);
+  lieact::test::print_value("  forward_and_jacobian_tool: max |J float - FD(forward_tool)|", etf);
+  lieact::test::print_value("  forward_and_jacobian_tool: max |pose - forward_tool|", etp);
+  lieact::test::print_value("  forward_and_jacobian_tool: max |pose float - forward_tool|", etpf);
   // FD error: O(h^2 |d3T|) ~ 1e-10 plus rounding eps / h ~ 2e-11.
   LIEACT_CHECK_LE(es, 1e-8);
   LIEACT_CHECK_LE(eb, 1e-8);
   LIEACT_CHECK_LE(ep, 1e-8);
   LIEACT_CHECK_LE(et, 1e-8);
+  LIEACT_CHECK_LE(ets, 1e-8);
+  LIEACT_CHECK_LE(etp, 0.0);  // the same products as forward_tool
+  // float: rounding of ~20 chained products and of q (as the float comparisons below).
+  LIEACT_CHECK_LE(etf, 2e-5);
+  LIEACT_CHECK_LE(etpf, 2e-5);
 }
 
 /// FK against the plain DH product (closed form per row) and float against double.

@@ -6,10 +6,7 @@
 /// measured maxima are printed. Host: 1000 configurations per robot; boards: 50 (scale=N).
 #include "kinematics_support.hpp"
 
-#include <lieact/kinematics/chain.hpp>
-#include <lieact/kinematics/incremental.hpp>
-#include <lieact/kinematics/inverse.hpp>
-#include <lieact/kinematics/limits.hpp>
+#include <lieact/kinematics/kinematics.hpp>
 
 #include <Eigen/Eigenvalues>
 
@@ -28,7 +25,7 @@ JointVector<double, N> exact(const JointVector<Q, N>& q) {
   return q.template cast<double>();
 }
 template <int N>
-JointVector<Q, N> to_q(const JointVector<double, N>& q) {
+JointVector<Q, N> to_fx(const JointVector<double, N>& q) {
   return q.template cast<Q>();
 }
 Mat4<double> mat(const SE3<Q>& t) { return t.matrix().cast<double>(); }
@@ -47,15 +44,15 @@ void check_fk_jacobians(const RobotModelTable<N>& table, std::uint64_t salt) {
   RobotModel<double, N> md = make_model<double, N>(table);
   RobotModel<Q, N> mq = make_model<Q, N>(table);
   const SE3<double> tool = SE3<double>::exp((Twist<double>() << 0.3, -0.2, 0.5, 0.01, 0.02, 0.15).finished());
-  const SE3<Q> tool_q = SE3<Q>::from_rotation_translation_unchecked(tool.rotation_matrix().cast<Q>(), tool.translation().cast<Q>());
-  md.chain.set_flange_T_tool(SE3<double>::from_rotation_translation_unchecked(tool_q.rotation_matrix().cast<double>(),
-                                                                                tool_q.translation().cast<double>()));
-  mq.chain.set_flange_T_tool(tool_q);
-  Worst rot, trans, tool_e, js, jb, jbt, jp, jpt;
+  const SE3<Q> tool_fx = SE3<Q>::from_rotation_translation_unchecked(tool.rotation_matrix().cast<Q>(), tool.translation().cast<Q>());
+  md.chain.set_flange_T_tool(SE3<double>::from_rotation_translation_unchecked(tool_fx.rotation_matrix().cast<double>(),
+                                                                                tool_fx.translation().cast<double>()));
+  mq.chain.set_flange_T_tool(tool_fx);
+  Worst rot, trans, tool_e, js, jb, jbt, jp, jpt, fjt_pose, fjt_j;
   bool checked_ok = true;
   const int n = cases(1000, 50);
   for (int k = 0; k < n; ++k) {
-    const JointVector<Q, N> qq = to_q<N>(random_q(md, rng));
+    const JointVector<Q, N> qq = to_fx<N>(random_q(md, rng));
     const JointVector<double, N> q = exact<N>(qq);
     const SE3<double> td = md.chain.forward(q);
     const Result<SE3<Q>, KinError> tq = mq.chain.forward_checked(qq);
@@ -68,6 +65,13 @@ void check_fk_jacobians(const RobotModelTable<N>& table, std::uint64_t salt) {
     jbt.add(max_abs(mq.chain.body_jacobian_tool(qq).template cast<double>() - md.chain.body_jacobian_tool(q)));
     jp.add(max_abs(mq.chain.point_jacobian(qq).template cast<double>() - md.chain.point_jacobian(q)));
     jpt.add(max_abs(mq.chain.point_jacobian_tool(qq).template cast<double>() - md.chain.point_jacobian_tool(q)));
+    // forward_and_jacobian_tool: against forward_tool and the spatial Jacobian of double
+    // (the double one is checked against finite differences of forward_tool and KDL).
+    SE3<Q> t_tool;
+    Jacobian<Q, N> j_tool;
+    mq.chain.forward_and_jacobian_tool(qq, t_tool, j_tool);
+    fjt_pose.add(max_abs(mat(t_tool) - md.chain.forward_tool(q).matrix()));
+    fjt_j.add(max_abs(j_tool.template cast<double>() - md.chain.spatial_jacobian(q)));
   }
   lieact::test::print(table.name);
   lieact::test::print_value("  configurations", n);
@@ -77,6 +81,7 @@ void check_fk_jacobians(const RobotModelTable<N>& table, std::uint64_t salt) {
   lieact::test::print_value("  spatial Jacobian, LSB", js.v / kLsb);
   lieact::test::print_value("  body Jacobian (flange / tool), LSB", std::fmax(jb.v, jbt.v) / kLsb);
   lieact::test::print_value("  point Jacobian (flange / tool), LSB", std::fmax(jp.v, jpt.v) / kLsb);
+  lieact::test::print_value("  forward_and_jacobian_tool pose / Jacobian, LSB", std::fmax(fjt_pose.v, fjt_j.v) / kLsb);
   LIEACT_CHECK(checked_ok);
   LIEACT_CHECK_LE(rot.v, 16 * kLsb);
   LIEACT_CHECK_LE(trans.v, 16 * kLsb);
@@ -86,10 +91,12 @@ void check_fk_jacobians(const RobotModelTable<N>& table, std::uint64_t salt) {
   LIEACT_CHECK_LE(jbt.v, 48 * kLsb);
   LIEACT_CHECK_LE(jp.v, 16 * kLsb);
   LIEACT_CHECK_LE(jpt.v, 32 * kLsb);
+  LIEACT_CHECK_LE(fjt_pose.v, 32 * kLsb);  // as forward_tool
+  LIEACT_CHECK_LE(fjt_j.v, 16 * kLsb);     // as spatial_jacobian
 }
 
 template <int N>
-InverseConfig<Q, N> config_q(const RobotModel<Q, N>& m) {
+InverseConfig<Q, N> config_fx(const RobotModel<Q, N>& m) {
   InverseConfig<Q, N> c;
   c.geometry = m.geometry;
   return c;
@@ -109,7 +116,7 @@ void check_dls(const RobotModelTable<N>& table, std::uint64_t salt) {
   const RobotModel<double, N> md = make_model<double, N>(table);
   const RobotModel<Q, N> mq = make_model<Q, N>(table);
   const InverseConfig<double, N> cd = config_d(md);
-  const InverseConfig<Q, N> cq = config_q(mq);
+  const InverseConfig<Q, N> cq = config_fx(mq);
   Worst rel_dq, sigma_e, manip_e, final_err;
   double worst_ratio = 0;  // (pose error after one fixed step - after one double step) / before
   int tried = 0;
@@ -118,7 +125,7 @@ void check_dls(const RobotModelTable<N>& table, std::uint64_t salt) {
     const JointVector<double, N> q_target = random_q(md, rng, 0.2);
     JointVector<double, N> q0 = q_target;
     for (int i = 0; i < N; ++i) q0(i) += rng.uniform(-0.02, 0.02);
-    JointVector<Q, N> qq = to_q<N>(q0);
+    JointVector<Q, N> qq = to_fx<N>(q0);
     const SE3<double> target_d = md.chain.forward(q_target);
     const SE3<Q> target = SE3<Q>::from_rotation_translation_unchecked(target_d.rotation_matrix().cast<Q>(),
                                                                       target_d.translation().cast<Q>());
@@ -210,7 +217,7 @@ LIEACT_TEST(kinfix_incremental_fk) {
   Rng rng = lieact::test::rng_for(4420);
   const RobotModel<double, 6> md = models::ur5<double>();
   const RobotModel<Q, 6> mq = models::ur5<Q>();
-  const JointVector<Q, 6> q0 = to_q<6>(random_q(md, rng, 0.5));
+  const JointVector<Q, 6> q0 = to_fx<6>(random_q(md, rng, 0.5));
   IncrementalFk<Q, 6> inc(mq.chain, q0, 64, 0);
   IncrementalFk<Q, 6> inc_r(mq.chain, q0, 64, 1000);  // re-derived from absolute FK every 1000
   JointVector<double, 6> amp, freq;
@@ -223,8 +230,8 @@ LIEACT_TEST(kinfix_incremental_fk) {
   for (int c = 0; c < cycles; ++c) {
     JointVector<double, 6> dq;
     for (int i = 0; i < 6; ++i) dq(i) = amp(i) * std::cos(freq(i) * c * 1e-3 + i);
-    inc.step(to_q<6>(dq));
-    inc_r.step(to_q<6>(dq));
+    inc.step(to_fx<6>(dq));
+    inc_r.step(to_fx<6>(dq));
     if (c % 50 == 49 || c == cycles - 1) {
       const JointVector<double, 6> q = exact<6>(inc.q());
       const SE3<double> ref = md.chain.forward(q);
@@ -263,7 +270,7 @@ void check_singularity_reports(const RobotModelTable<6>& table, int elbow_joint,
   const RobotModel<double, 6> md = make_model<double, 6>(table);
   const RobotModel<Q, 6> mq = make_model<Q, 6>(table);
   const InverseConfig<double, 6> cd = config_d(md);
-  const InverseConfig<Q, 6> cq = config_q(mq);
+  const InverseConfig<Q, 6> cq = config_fx(mq);
   Worst wrist, elbow, shoulder, sigma, sigma_dbl;
   int kind_mismatch = 0, reports = 0, under = 0;
   const int n = cases(600, 30);
@@ -271,7 +278,7 @@ void check_singularity_reports(const RobotModelTable<6>& table, int elbow_joint,
     JointVector<double, 6> q = random_q(md, rng, 0.05);
     if (k % 3 == 0) q(4) = rng.uniform(-0.15, 0.15);                               // wrist
     if (k % 3 == 1) q(elbow_joint) = elbow_singular + rng.uniform(-0.15, 0.15);  // elbow
-    const JointVector<Q, 6> qq = to_q<6>(q);
+    const JointVector<Q, 6> qq = to_fx<6>(q);
     const Jacobian<Q, 6> jq = mq.chain.spatial_jacobian(qq);
     const SpatialIncrement<Q> dx{Twist<Q>::Constant(Q(0.001))};
     const InverseResult<Q, 6> rq = solve_increment<Q, 6>(jq, dx, cq);
@@ -331,7 +338,7 @@ void check_singularity_reports(const RobotModelTable<6>& table, int elbow_joint,
     JointVector<double, 6> q = md.ready;
     if (w == 0) q(4) = 0.0;
     else q(elbow_joint) = elbow_singular;
-    const Jacobian<Q, 6> j = mq.chain.spatial_jacobian(to_q<6>(q));
+    const Jacobian<Q, 6> j = mq.chain.spatial_jacobian(to_fx<6>(q));
     const SpatialIncrement<Q> dx{(Twist<Q>() << Q(0.001), Q(-0.002), Q(0.001), Q(0.001), Q(0.002), Q(-0.001)).finished()};
     InverseConfig<Q, 6> c = cq;
     const InverseResult<Q, 6> d = solve_increment<Q, 6>(j, dx, c);
@@ -376,13 +383,13 @@ LIEACT_TEST(kinfix_pinv_and_transpose) {
   const RobotModel<Q, 6> mq = models::rv6sl<Q>();
   Worst pinv, tr;
   for (int k = 0; k < cases(300, 20); ++k) {
-    const JointVector<Q, 6> qq = to_q<6>(random_q(md, rng, 0.1));
+    const JointVector<Q, 6> qq = to_fx<6>(random_q(md, rng, 0.1));
     Twist<double> x;
     for (int i = 0; i < 6; ++i) x(i) = rng.uniform(-0.002, 0.002);
     const Twist<Q> xq = x.cast<Q>();
     const Jacobian<Q, 6> j = mq.chain.spatial_jacobian(qq);
     for (int m = 0; m < 2; ++m) {
-      InverseConfig<Q, 6> cq = config_q(mq);
+      InverseConfig<Q, 6> cq = config_fx(mq);
       InverseConfig<double, 6> cd = config_d(md);
       cq.method = cd.method = m == 0 ? InverseMethod::PseudoInverse : InverseMethod::Transpose;
       const InverseResult<double, 6> rd = solve_increment<double, 6>(j.cast<double>(), SpatialIncrement<double>{xq.cast<double>()}, cd);
@@ -434,9 +441,9 @@ LIEACT_TEST(kinfix_pinv_threshold_in_lsb) {
 LIEACT_TEST(kinfix_null_space_panda) {
   const RobotModel<double, 7> md = models::panda<double>();
   const RobotModel<Q, 7> mq = models::panda<Q>();
-  const InverseConfig<Q, 7> cq = config_q(mq);
+  const InverseConfig<Q, 7> cq = config_fx(mq);
   Rng rng = lieact::test::rng_for(4460);
-  JointVector<Q, 7> q = to_q<7>(random_q(md, rng, 0.3));
+  JointVector<Q, 7> q = to_fx<7>(random_q(md, rng, 0.3));
   const SE3<Q> target = mq.chain.forward(q);
   const SE3<double> target_d = md.chain.forward(exact<7>(q));
   auto h = [&](const JointVector<Q, 7>& xq) {
@@ -509,7 +516,7 @@ LIEACT_TEST(kinfix_limit_rescaling) {
     const CycleLimits<double, 6> cle = CycleLimits<double, 6>::from_si(md.limits, dt);
     for (int k = 0; k < cases(1000, 50); ++k) {
       CycleState<Q, 6> sq;
-      sq.q = to_q<6>(random_q(md, rng));
+      sq.q = to_fx<6>(random_q(md, rng));
       JointVector<double, 6> dq;
       for (int i = 0; i < 6; ++i) {
         const double v = md.limits.velocity(i) * dt;
@@ -523,7 +530,7 @@ LIEACT_TEST(kinfix_limit_rescaling) {
         }
       }
       if (k % 4 == 0) sq.q(1) = Q(md.limits.upper(1) - 0.001);  // near a position limit
-      const JointVector<Q, 6> dqq = to_q<6>(dq);
+      const JointVector<Q, 6> dqq = to_fx<6>(dq);
       JointState<double, 6> sd;
       sd.q = exact<6>(sq.q);
       sd.qd = exact<6>(sq.dq_prev) / dt;
@@ -585,7 +592,7 @@ LIEACT_TEST(kinfix_limit_rescaling) {
 
 LIEACT_TEST(kinfix_out_of_range_is_reported) {
   const RobotModel<Q, 6> m = models::ur5<Q>();
-  const InverseConfig<Q, 6> cfg = config_q(m);
+  const InverseConfig<Q, 6> cfg = config_fx(m);
   // A base frame 6.5 m away: FK would saturate, forward_checked says so.
   Chain<Q, 6>::Axes w, p;
   for (int i = 0; i < 6; ++i) {

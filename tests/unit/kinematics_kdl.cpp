@@ -55,7 +55,7 @@ Mat4<double> kdl_matrix(const KDL::Frame& f) {
 }
 
 struct Errors {
-  double fk_d = 0, jac_d = 0, fk_f = 0, jac_f = 0, fk_q = 0, jac_q = 0;
+  double fk_d = 0, jac_d = 0, fk_f = 0, jac_f = 0, fk_fx = 0, jac_fx = 0;
 };
 
 template <int N>
@@ -94,8 +94,8 @@ Errors compare(const RobotModelTable<N>& table, std::uint64_t salt) {
     const double ejf = max_abs(mf.chain.point_jacobian(qf).template cast<double>() - ref);
     const double efkq = max_abs(mq.chain.forward(qq).matrix().template cast<double>() - kt);
     const double ejq = max_abs(mq.chain.point_jacobian(qq).template cast<double>() - ref);
-    if (!(efkq <= e.fk_q)) e.fk_q = efkq;
-    if (!(ejq <= e.jac_q)) e.jac_q = ejq;
+    if (!(efkq <= e.fk_fx)) e.fk_fx = efkq;
+    if (!(ejq <= e.jac_fx)) e.jac_fx = ejq;
     if (!(efk <= e.fk_d)) e.fk_d = efk;
     if (!(ej <= e.jac_d)) e.jac_d = ej;
     if (!(efkf <= e.fk_f)) e.fk_f = efkf;
@@ -106,10 +106,10 @@ Errors compare(const RobotModelTable<N>& table, std::uint64_t salt) {
   lieact::test::print_value("  max |J_point - KDL| double", e.jac_d);
   lieact::test::print_value("  max |FK - KDL| float", e.fk_f);
   lieact::test::print_value("  max |J_point - KDL| float", e.jac_f);
-  lieact::test::print_value("  max |FK - KDL| fixed Q28", e.fk_q);
-  lieact::test::print_value("  max |J_point - KDL| fixed Q28", e.jac_q);
-  LIEACT_CHECK_LE(e.fk_q, 5e-8);
-  LIEACT_CHECK_LE(e.jac_q, 5e-8);
+  lieact::test::print_value("  max |FK - KDL| fixed Q28", e.fk_fx);
+  lieact::test::print_value("  max |J_point - KDL| fixed Q28", e.jac_fx);
+  LIEACT_CHECK_LE(e.fk_fx, 5e-8);
+  LIEACT_CHECK_LE(e.jac_fx, 5e-8);
   LIEACT_CHECK_LE(e.fk_d, 1e-12);
   LIEACT_CHECK_LE(e.jac_d, 1e-12);
   LIEACT_CHECK_LE(e.fk_f, 5e-6);
@@ -164,4 +164,109 @@ LIEACT_TEST(kdl_tool_frame_ur5) {
   lieact::test::print_value("ur5 tool: max |J_point - KDL|", ej);
   LIEACT_CHECK_LE(efk, 1e-12);
   LIEACT_CHECK_LE(ej, 1e-12);
+}
+
+namespace {
+
+/// forward_and_jacobian_tool of the shipped arms against KDL with the tool as an extra fixed
+/// segment: the pose against KDL's FK, the spatial Jacobian turned into the tool point's
+/// (columns (w, v + w x p_tool), p_tool from the returned pose) against ChainJntToJacSolver.
+/// The tool and the joint values are rounded to Q28 first, so the three scalars and KDL see the
+/// same numbers. Tolerances as the flange comparison above (double 1e-12, float 5e-6, Q28 5e-8).
+/// v = max(v, x), NaN propagating as the maximum.
+void worst(double& v, double x) {
+  if (!(x <= v)) v = x;
+}
+
+template <typename S, int N>
+Jacobian<double, N> tool_point_jacobian(const RobotModel<S, N>& m, const JointVector<S, N>& q, Mat4<double>& pose) {
+  SE3<S> t;
+  Jacobian<S, N> j;
+  m.chain.forward_and_jacobian_tool(q, t, j);
+  pose = t.matrix().template cast<double>();
+  const Vec3<double> p = pose.template block<3, 1>(0, 3);
+  Jacobian<double, N> jp = j.template cast<double>();
+  for (int i = 0; i < N; ++i) {
+    const Vec3<double> w = jp.template block<3, 1>(0, i);
+    jp.template block<3, 1>(3, i) += cross(w, p);
+  }
+  return jp;
+}
+
+template <int N>
+void compare_tool(const RobotModelTable<N>& table, std::uint64_t salt) {
+  Rng rng = lieact::test::rng_for(salt);
+  RobotModel<double, N> md = make_model<double, N>(table);
+  RobotModel<float, N> mf = make_model<float, N>(table);
+  RobotModel<LieFixed, N> mq = make_model<LieFixed, N>(table);
+  const SE3<double> tool0 = SE3<double>::exp((Twist<double>() << 0.3, -0.2, 0.5, 0.01, 0.02, 0.15).finished());
+  const SE3<LieFixed> tool_fx = SE3<LieFixed>::from_rotation_translation_unchecked(tool0.rotation_matrix().cast<LieFixed>(),
+                                                                                 tool0.translation().cast<LieFixed>());
+  const SE3<double> tool = SE3<double>::from_rotation_translation_unchecked(tool_fx.rotation_matrix().cast<double>(),
+                                                                            tool_fx.translation().cast<double>());
+  md.chain.set_flange_T_tool(tool);
+  mf.chain.set_flange_T_tool(SE3<float>::from_rotation_translation_unchecked(tool.rotation_matrix().cast<float>(),
+                                                                             tool.translation().cast<float>()));
+  mq.chain.set_flange_T_tool(tool_fx);
+  KDL::Chain kc = kdl_chain(table);
+  KDL::Frame kt;
+  const Mat4<double> tm = tool.matrix();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) kt.M(r, c) = tm(r, c);
+    kt.p(r) = tm(r, 3);
+  }
+  kc.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), kt));
+  KDL::ChainFkSolverPos_recursive fk(kc);
+  KDL::ChainJntToJacSolver js(kc);
+  KDL::JntArray kq(N);
+  KDL::Frame kf;
+  KDL::Jacobian kj(N);
+  Errors e;
+  const int n = cases(300, 0);
+  for (int k = 0; k < n; ++k) {
+    const JointVector<LieFixed, N> qq = random_q(md, rng).template cast<LieFixed>();
+    const JointVector<double, N> q = qq.template cast<double>();
+    for (int i = 0; i < N; ++i) kq(i) = q(i);
+    LIEACT_CHECK(fk.JntToCart(kq, kf) >= 0);
+    LIEACT_CHECK(js.JntToJac(kq, kj) >= 0);
+    Jacobian<double, N> ref;  // KDL (v, w) -> lieact (w, v)
+    for (int c = 0; c < N; ++c)
+      for (int r = 0; r < 3; ++r) {
+        ref(r, c) = kj(r + 3, c);
+        ref(r + 3, c) = kj(r, c);
+      }
+    const Mat4<double> kp = kdl_matrix(kf);
+    Mat4<double> pd, pf, pq;
+    const Jacobian<double, N> jd = tool_point_jacobian(md, q, pd);
+    const Jacobian<double, N> jf = tool_point_jacobian(mf, JointVector<float, N>(q.template cast<float>()), pf);
+    const Jacobian<double, N> jq = tool_point_jacobian(mq, qq, pq);
+    worst(e.fk_d, max_abs(pd - kp));
+    worst(e.jac_d, max_abs(jd - ref));
+    worst(e.fk_f, max_abs(pf - kp));
+    worst(e.jac_f, max_abs(jf - ref));
+    worst(e.fk_fx, max_abs(pq - kp));
+    worst(e.jac_fx, max_abs(jq - ref));
+  }
+  lieact::test::print(table.name);
+  lieact::test::print_value("  forward_and_jacobian_tool: max |FK - KDL| double", e.fk_d);
+  lieact::test::print_value("  forward_and_jacobian_tool: max |J_point - KDL| double", e.jac_d);
+  lieact::test::print_value("  forward_and_jacobian_tool: max |FK - KDL| float", e.fk_f);
+  lieact::test::print_value("  forward_and_jacobian_tool: max |J_point - KDL| float", e.jac_f);
+  lieact::test::print_value("  forward_and_jacobian_tool: max |FK - KDL| fixed Q28", e.fk_fx);
+  lieact::test::print_value("  forward_and_jacobian_tool: max |J_point - KDL| fixed Q28", e.jac_fx);
+  LIEACT_CHECK_LE(e.fk_d, 1e-12);
+  LIEACT_CHECK_LE(e.jac_d, 1e-12);
+  LIEACT_CHECK_LE(e.fk_f, 5e-6);
+  LIEACT_CHECK_LE(e.jac_f, 5e-6);
+  LIEACT_CHECK_LE(e.fk_fx, 5e-8);
+  LIEACT_CHECK_LE(e.jac_fx, 5e-8);
+}
+
+}  // namespace
+
+LIEACT_TEST(kdl_forward_and_jacobian_tool) {
+  compare_tool(models::rv6s_table, 4106);
+  compare_tool(models::rv6sl_table, 4107);
+  compare_tool(models::ur5_table, 4108);
+  compare_tool(models::panda_table, 4109);
 }

@@ -165,6 +165,17 @@ class Chain {
   void forward_and_jacobian(const JointVec& q, SE3<S>& base_T_flange, Jac& j_spatial) const noexcept {
     sweep(q, &base_T_flange, &j_spatial, nullptr);
   }
+  /// base_T_tool(q) = base_T_flange(q) flange_T_tool and the spatial Jacobian from one pass:
+  /// the tool-frame counterpart of forward_and_jacobian, with the same conventions (rows in
+  /// (w, v) order, base coordinates, v the velocity of the point at the base origin). The
+  /// Jacobian is the flange one: a spatial twist does not depend on the frame that moves
+  /// (x = J dq gives base_T_tool' = exp(x) base_T_tool as well as base_T_flange' = exp(x)
+  /// base_T_flange). The tool point's velocity is v + w x p_tool (point_jacobian_tool).
+  void forward_and_jacobian_tool(const JointVec& q, SE3<S>& base_T_tool, Jac& j_spatial) const noexcept {
+    SE3<S> base_T_flange;
+    sweep(q, &base_T_flange, &j_spatial, nullptr);
+    base_T_tool = base_T_flange * flange_T_tool_;
+  }
 
   /// Body Jacobian of the flange: Ad(base_T_flange^-1) J_spatial (twists in flange frame).
   Jac body_jacobian(const JointVec& q) const noexcept { return body_of(q, SE3<S>()); }
