@@ -1,6 +1,7 @@
 #pragma once
 #include <lieact/config.hpp>
 
+#include <lieact/kinematics/detail/bounded_chain.hpp>
 #include <lieact/kinematics/error.hpp>
 #include <lieact/lie/se3.hpp>
 #include <lieact/lie/types.hpp>
@@ -36,8 +37,6 @@ namespace lieact {
 
 namespace detail {
 
-constexpr std::size_t ix(int i) noexcept { return static_cast<std::size_t>(i); }
-
 /// A rotation whose third column is the unit vector z (x chosen from the basis axis least
 /// aligned with z, so the construction is deterministic and well conditioned).
 template <typename S>
@@ -58,51 +57,20 @@ Mat3<S> frame_with_z(const Vec3<S>& z) noexcept {
   return r;
 }
 
-/// r <- r Rz(t) given s = sin t, c = cos t: only the first two columns change. Bounded
-/// scalars: each entry one fused sum (one rounding; |s|, |c| <= 1 so -s is exact).
+/// r <- r Rz(t) given s = sin t, c = cos t: only the first two columns change (bounded
+/// scalars: detail/bounded_chain.hpp).
 template <typename S>
 void rotate_z_right(Mat3<S>& r, S s, S c) noexcept {
-  using T = ScalarTraits<S>;
-  for (int k = 0; k < 3; ++k) {
-    const S x = r(k, 0);
-    const S y = r(k, 1);
-    if constexpr (T::bounded) {
-      r(k, 0) = T::dot3(c, x, s, y, S(0), S(0));
-      r(k, 1) = T::dot3(c, y, -s, x, S(0), S(0));
-    } else {
+  if constexpr (ScalarTraits<S>::bounded) {
+    rotate_z_right_bounded(r, s, c);
+  } else {
+    for (int k = 0; k < 3; ++k) {
+      const S x = r(k, 0);
+      const S y = r(k, 1);
       r(k, 0) = c * x + s * y;
       r(k, 1) = c * y - s * x;
     }
   }
-}
-
-/// Bounded scalars (Fixed<28>, range +-8): positions of joint frames and of the flange must
-/// stay below this many metres per coordinate (|v| = |o x w| <= |o| of a joint screw, and
-/// a Jacobian's linear rows, then stay below it too). 6 m leaves room for the arm's own reach
-/// (<= 1.3 m for the shipped models) on top of a base frame "within a few metres".
-template <typename S>
-constexpr S kTranslationEnvelope = S(6);
-
-template <typename S>
-bool within_envelope(const Vec3<S>& p) noexcept {
-  for (int k = 0; k < 3; ++k)
-    if (!(ScalarTraits<S>::abs(p(k)) < kTranslationEnvelope<S>)) return false;
-  return true;
-}
-
-/// Wraps an angle into (-pi, pi] for bounded scalars (so that products like |q| |v| of a joint
-/// twist x_i q_i stay in range); the identity for float / double. Inputs |q| < 8 (Q28).
-template <typename S>
-S wrap_angle(S q) noexcept {
-  if constexpr (ScalarTraits<S>::bounded) {
-    using T = ScalarTraits<S>;
-    const S two_pi = T::pi() + T::pi();
-    if (q > T::pi()) q -= two_pi;
-    if (q > T::pi()) q -= two_pi;
-    if (!(q > -T::pi())) q += two_pi;
-    if (!(q > -T::pi())) q += two_pi;
-  }
-  return q;
 }
 
 }  // namespace detail
@@ -141,17 +109,8 @@ class Chain {
   /// kTranslationEnvelope (the base frame too far from the robot: a translation would saturate).
   Result<SE3<S>, KinError> forward_checked(const JointVec& q) const noexcept {
     if (!detail::all_finite(q)) return {SE3<S>(), KinError::NonFinite};
-    if constexpr (ScalarTraits<S>::bounded) {
-      std::array<SE3<S>, detail::ix(N)> frames;
-      sweep(q, nullptr, nullptr, &frames);
-      for (int i = 0; i < N; ++i)
-        if (!detail::within_envelope(frames[detail::ix(i)].translation())) return {SE3<S>(), KinError::OutOfRange};
-      const SE3<S> t = forward(q);
-      if (!detail::within_envelope(t.translation())) return {SE3<S>(), KinError::OutOfRange};
-      return {t, KinError::None};
-    } else {
-      return {forward(q), KinError::None};
-    }
+    if constexpr (ScalarTraits<S>::bounded) return detail::forward_checked_bounded(*this, q);
+    else return {forward(q), KinError::None};
   }
 
   /// Columns = current spatial joint screws xi_i(q) (eq. 2.76-2.77, corrected). The same
@@ -289,9 +248,8 @@ void Chain<S, N>::sweep(const JointVec& q, SE3<S>* pose, Jac* j,
     T::sincos(detail::wrap_angle(q(i)), s, c);
     detail::rotate_z_right(r, s, c);
     const SE3<S>& a = link_[detail::ix(i + 1)];
-    if constexpr (T::bounded) {  // one rounding per entry (detail::fused_mat3_*)
-      t = detail::fused_mat3_vec_add(r, a.translation(), t);
-      r = detail::fused_mat3_mul(r, a.rotation_matrix());
+    if constexpr (T::bounded) {
+      detail::compose_link_bounded(r, t, a);
     } else {
       t = r * a.translation() + t;
       r = Mat3<S>(r * a.rotation_matrix());

@@ -134,32 +134,11 @@ void intersect(Interval<S>& iv, S a, S lo, S hi, int joint, LimitKind kind) noex
   }
 }
 
-/// The s in [lo, hi] minimising f(s) = max_i (|a_i s - b_i| - c_i) / c_i, a convex piecewise
-/// linear function, by ternary search (48 steps shrink the interval by 3e-9 relative);
-/// `joint` receives the joint that is worst there.
-template <typename S, int N>
-S least_violation(const JointVector<S, N>& a, const JointVector<S, N>& b, const JointVector<S, N>& c,
-                  S lo, S hi, int& joint) noexcept {
-  // Bounded scalars: the normalised violation can exceed the range (|a s - b| >> c); it is
-  // multiplied by c_min (a positive constant: the same order, the same minimiser) as
-  // (|a s - b| - c) (c_min / c), which stays below |a s - b|.
-  S c_min = c(0);
-  for (int i = 1; i < N; ++i)
-    if (c(i) < c_min) c_min = c(i);
-  auto worst = [&](S s, int& arg) {
-    S w = S(-1);
-    if constexpr (ScalarTraits<S>::bounded) w = -c_min;
-    for (int i = 0; i < N; ++i) {
-      S v;
-      if constexpr (ScalarTraits<S>::bounded) v = (ScalarTraits<S>::abs(a(i) * s - b(i)) - c(i)) * (c_min / c(i));
-      else v = (ScalarTraits<S>::abs(a(i) * s - b(i)) - c(i)) / c(i);
-      if (v > w) {
-        w = v;
-        arg = i;
-      }
-    }
-    return w;
-  };
+/// Ternary search for the s in [lo, hi] minimising a convex piecewise linear f (48 steps
+/// shrink the interval by 3e-9 relative); f(s, arg) also names the joint that is worst at s,
+/// and `joint` receives it at the returned s.
+template <typename S, typename F>
+S ternary_minimum(S lo, S hi, const F& worst, int& joint) noexcept {
   int arg = -1;
   for (int it = 0; it < 48; ++it) {
     const S m1 = lo + (hi - lo) / S(3);
@@ -170,6 +149,34 @@ S least_violation(const JointVector<S, N>& a, const JointVector<S, N>& b, const 
   const S s = S(0.5) * (lo + hi);
   worst(s, joint);
   return s;
+}
+
+/// least_violation for bounded scalars (detail/bounded_limits.hpp).
+template <typename S, int N>
+S least_violation_bounded(const JointVector<S, N>& a, const JointVector<S, N>& b, const JointVector<S, N>& c,
+                          S lo, S hi, int& joint) noexcept;
+
+/// The s in [lo, hi] minimising f(s) = max_i (|a_i s - b_i| - c_i) / c_i, a convex piecewise
+/// linear function, by ternary search; `joint` receives the joint that is worst there.
+template <typename S, int N>
+S least_violation(const JointVector<S, N>& a, const JointVector<S, N>& b, const JointVector<S, N>& c,
+                  S lo, S hi, int& joint) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    return least_violation_bounded<S, N>(a, b, c, lo, hi, joint);
+  } else {
+    auto worst = [&](S s, int& arg) {
+      S w = S(-1);
+      for (int i = 0; i < N; ++i) {
+        const S v = (ScalarTraits<S>::abs(a(i) * s - b(i)) - c(i)) / c(i);
+        if (v > w) {
+          w = v;
+          arg = i;
+        }
+      }
+      return w;
+    };
+    return ternary_minimum(lo, hi, worst, joint);
+  }
 }
 
 /// Acceleration then jerk within the hard interval (shared by limit_scale and
@@ -302,3 +309,6 @@ LimitScale<S> limit_scale_cycle(const CycleLimits<S, N>& lim, const CycleState<S
 }
 
 }  // namespace lieact
+
+// The bounded (fixed-point) form declared above.
+#include <lieact/kinematics/detail/bounded_limits.hpp>

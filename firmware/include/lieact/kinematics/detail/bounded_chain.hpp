@@ -1,0 +1,83 @@
+#pragma once
+#include <lieact/config.hpp>
+
+#include <lieact/kinematics/error.hpp>
+#include <lieact/lie/se3.hpp>
+#include <lieact/lie/types.hpp>
+
+#include <array>
+#include <cstddef>
+
+/// The bounded (fixed-point, Q28) steps of lieact/kinematics/chain.hpp: the fused rotation
+/// about z and link product of the sweep, the angle wrap, and the range check of
+/// Chain::forward_checked. chain.hpp reaches each through one dispatch.
+
+namespace lieact::detail {
+
+constexpr std::size_t ix(int i) noexcept { return static_cast<std::size_t>(i); }
+
+/// rotate_z_right for bounded scalars: each entry one fused sum (one rounding; |s|, |c| <= 1
+/// so -s is exact).
+template <typename S>
+void rotate_z_right_bounded(Mat3<S>& r, S s, S c) noexcept {
+  using T = ScalarTraits<S>;
+  for (int k = 0; k < 3; ++k) {
+    const S x = r(k, 0);
+    const S y = r(k, 1);
+    r(k, 0) = T::dot3(c, x, s, y, S(0), S(0));
+    r(k, 1) = T::dot3(c, y, -s, x, S(0), S(0));
+  }
+}
+
+/// (r, t) <- (r, t) a for bounded scalars: one rounding per entry (detail::fused_mat3_*).
+template <typename S>
+void compose_link_bounded(Mat3<S>& r, Vec3<S>& t, const SE3<S>& a) noexcept {
+  t = fused_mat3_vec_add(r, a.translation(), t);
+  r = fused_mat3_mul(r, a.rotation_matrix());
+}
+
+/// Bounded scalars (Fixed<28>, range +-8): positions of joint frames and of the flange must
+/// stay below this many metres per coordinate (|v| = |o x w| <= |o| of a joint screw, and
+/// a Jacobian's linear rows, then stay below it too). 6 m leaves room for the arm's own reach
+/// (<= 1.3 m for the shipped models) on top of a base frame "within a few metres".
+template <typename S>
+constexpr S kTranslationEnvelope = S(6);
+
+template <typename S>
+bool within_envelope(const Vec3<S>& p) noexcept {
+  for (int k = 0; k < 3; ++k)
+    if (!(ScalarTraits<S>::abs(p(k)) < kTranslationEnvelope<S>)) return false;
+  return true;
+}
+
+/// Wraps an angle into (-pi, pi] for bounded scalars (so that products like |q| |v| of a joint
+/// twist x_i q_i stay in range); the identity for float / double. Inputs |q| < 8 (Q28).
+template <typename S>
+S wrap_angle(S q) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    using T = ScalarTraits<S>;
+    const S two_pi = T::pi() + T::pi();
+    if (q > T::pi()) q -= two_pi;
+    if (q > T::pi()) q -= two_pi;
+    if (!(q > -T::pi())) q += two_pi;
+    if (!(q > -T::pi())) q += two_pi;
+  }
+  return q;
+}
+
+/// Chain::forward_checked for bounded scalars (q already checked finite): OutOfRange (value:
+/// identity) if a joint frame origin or the flange position reaches kTranslationEnvelope.
+template <typename C>
+Result<SE3<typename C::Scalar>, KinError> forward_checked_bounded(const C& chain,
+                                                                 const typename C::JointVec& q) noexcept {
+  using S = typename C::Scalar;
+  std::array<SE3<S>, ix(C::Joints)> frames;
+  chain.joint_frames(q, frames);
+  for (int i = 0; i < C::Joints; ++i)
+    if (!within_envelope(frames[ix(i)].translation())) return {SE3<S>(), KinError::OutOfRange};
+  const SE3<S> t = chain.forward(q);
+  if (!within_envelope(t.translation())) return {SE3<S>(), KinError::OutOfRange};
+  return {t, KinError::None};
+}
+
+}  // namespace lieact::detail
