@@ -30,7 +30,7 @@ double instructions_per_call(lieact::bench::KinOp op, const lieact::bench::KinIn
 
 lieact::bench::KinInputs<float>* g_in_f = nullptr;
 lieact::bench::KinInputs<double>* g_in_d = nullptr;
-lieact::bench::KinInputs<lieact::LieFixed>* g_in_q = nullptr;
+lieact::bench::KinInputs<lieact::LieFixed>* g_in_fx = nullptr;
 
 }  // namespace
 
@@ -41,10 +41,10 @@ int main() {
 
   static lieact::bench::KinInputs<float> in_f(0x4B1Eu);
   static lieact::bench::KinInputs<double> in_d(0x4B1Eu);
-  static lieact::bench::KinInputs<lieact::LieFixed> in_q(0x4B1Eu);
+  static lieact::bench::KinInputs<lieact::LieFixed> in_fx(0x4B1Eu);
   g_in_f = &in_f;
   g_in_d = &in_d;
-  g_in_q = &in_q;
+  g_in_fx = &in_fx;
   put("lieact kinematics cost on ");
   put(lieact_board_name());
   put(" (instructions per call, QEMU -icount, baseline loop subtracted)\n");
@@ -59,12 +59,12 @@ int main() {
   using lieact::bench::KinOp;
   const double base_f = instructions_per_call(KinOp::baseline, *g_in_f, calls, ticks_per_instruction);
   const double base_d = instructions_per_call(KinOp::baseline, *g_in_d, calls, ticks_per_instruction);
-  const double base_q = instructions_per_call(KinOp::baseline, *g_in_q, calls, ticks_per_instruction);
+  const double base_fx = instructions_per_call(KinOp::baseline, *g_in_fx, calls, ticks_per_instruction);
   for (int k = 1; k < static_cast<int>(KinOp::count); ++k) {
     const auto op = static_cast<KinOp>(k);
     const double f = instructions_per_call(op, *g_in_f, calls, ticks_per_instruction) - base_f;
     const double d = instructions_per_call(op, *g_in_d, calls, ticks_per_instruction) - base_d;
-    const double fq = instructions_per_call(op, *g_in_q, calls, ticks_per_instruction) - base_q;
+    const double fq = instructions_per_call(op, *g_in_fx, calls, ticks_per_instruction) - base_fx;
     put("| ");
     put(lieact::bench::kin_op_name(op));
     put(" | ");

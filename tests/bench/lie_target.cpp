@@ -30,7 +30,7 @@ double instructions_per_call(lieact::bench::Op op, const lieact::bench::LieInput
 
 lieact::bench::LieInputs<float> g_in_f(0x11EAC7u);
 lieact::bench::LieInputs<double> g_in_d(0x11EAC7u);
-lieact::bench::LieInputs<lieact::LieFixed> g_in_q(0x11EAC7u);
+lieact::bench::LieInputs<lieact::LieFixed> g_in_fx(0x11EAC7u);
 
 }  // namespace
 
@@ -53,12 +53,12 @@ int main() {
   using lieact::bench::Op;
   const double base_f = instructions_per_call(Op::baseline, g_in_f, calls, ticks_per_instruction);
   const double base_d = instructions_per_call(Op::baseline, g_in_d, calls, ticks_per_instruction);
-  const double base_q = instructions_per_call(Op::baseline, g_in_q, calls, ticks_per_instruction);
+  const double base_fx = instructions_per_call(Op::baseline, g_in_fx, calls, ticks_per_instruction);
   for (int k = 1; k < static_cast<int>(Op::count); ++k) {
     const auto op = static_cast<Op>(k);
     const double f = instructions_per_call(op, g_in_f, calls, ticks_per_instruction) - base_f;
     const double d = instructions_per_call(op, g_in_d, calls, ticks_per_instruction) - base_d;
-    const double q = instructions_per_call(op, g_in_q, calls, ticks_per_instruction) - base_q;
+    const double q = instructions_per_call(op, g_in_fx, calls, ticks_per_instruction) - base_fx;
     put("| ");
     put(lieact::bench::op_name(op));
     put(" | ");

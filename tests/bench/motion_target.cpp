@@ -26,7 +26,7 @@ void put_u(std::uint64_t v) {
 
 volatile float g_sink_f = 0;
 volatile double g_sink_d = 0;
-volatile std::int64_t g_sink_q = 0;
+volatile std::int64_t g_sink_fx = 0;
 
 template <typename S>
 double per_cycle(const lieact::bench::MotionInputs<S>& in, int scenario, int cycles, double tpi) {
@@ -46,12 +46,12 @@ double per_cycle_fixed(const lieact::bench::MotionInputsFixed& in, int scenario,
   const std::uint64_t t1 = ticks();
   const std::int64_t b = lieact::bench::run_motion(in, scenario, 2 * cycles);
   const std::uint64_t t2 = ticks();
-  g_sink_q = a + b;
+  g_sink_fx = a + b;
   return (static_cast<double>(t2 - t1) - static_cast<double>(t1 - t0)) / tpi / cycles;
 }
 
 lieact::bench::MotionInputs<float> g_in_f(0x5EEDu);
-lieact::bench::MotionInputsFixed g_in_q(0x5EEDu);
+lieact::bench::MotionInputsFixed g_in_fx(0x5EEDu);
 lieact::bench::MotionInputs<double> g_in_d(0x5EEDu);
 
 }  // namespace
@@ -72,7 +72,7 @@ int main() {
     put(" | ");
     put_u(static_cast<std::uint64_t>(per_cycle(g_in_d, s, cycles, tpi)));
     put(" | ");
-    put_u(static_cast<std::uint64_t>(per_cycle_fixed(g_in_q, s, cycles, tpi)));
+    put_u(static_cast<std::uint64_t>(per_cycle_fixed(g_in_fx, s, cycles, tpi)));
     put(" |\n");
   }
   put("\n");

@@ -34,10 +34,10 @@ int main(int argc, char** argv) {
   }
   static const lieact::bench::MotionInputs<double> in_d(0x5EEDu);
   static const lieact::bench::MotionInputs<float> in_f(0x5EEDu);
-  static const lieact::bench::MotionInputsFixed in_q(0x5EEDu);
+  static const lieact::bench::MotionInputsFixed in_fx(0x5EEDu);
   std::printf("| scalar | scenario | p50 ns/cycle | p99 ns/cycle | max ns/cycle |\n|---|---|---:|---:|---:|\n");
   row("double", in_d, runs);
   row("float", in_f, runs);
-  row("fixed (Q40 plan, Q28 poses)", in_q, runs);
+  row("fixed (Q40 plan, Q28 poses)", in_fx, runs);
   return 0;
 }

@@ -64,9 +64,9 @@ mkdir -p build/reports
     echo $(( (b - a) / calls ))
   }
   names=("baseline" "SE3 exp" "SE3 log" "SE3 compose+log" "bch (exact)" "SO3 exp" "SO3 log")
-  base_f=$(per_call float 0); base_d=$(per_call double 0); base_q=$(per_call fixed 0)
+  base_f=$(per_call float 0); base_d=$(per_call double 0); base_fx=$(per_call fixed 0)
   for i in 1 2 3 4 5 6; do
-    echo "| ${names[$i]} | $(( $(per_call float $i) - base_f )) | $(( $(per_call double $i) - base_d )) | $(( $(per_call fixed $i) - base_q )) |"
+    echo "| ${names[$i]} | $(( $(per_call float $i) - base_f )) | $(( $(per_call double $i) - base_d )) | $(( $(per_call fixed $i) - base_fx )) |"
   done
   echo
   echo "Goals: SE3 exp <= 400 and SE3 log <= 190 instructions in double."

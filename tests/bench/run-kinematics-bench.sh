@@ -34,9 +34,9 @@ mkdir -p build/reports
     echo $(( (b - a) / calls ))
   }
   names=("baseline" "FK" "FK + Jacobian" "FK + Jacobian + DLS solve" "cycle + limit rescaling")
-  base_f=$(per_call float 0); base_d=$(per_call double 0); base_q=$(per_call fixed 0)
+  base_f=$(per_call float 0); base_d=$(per_call double 0); base_fx=$(per_call fixed 0)
   for i in 1 2 3 4; do
-    echo "| ${names[$i]} | $(( $(per_call float $i) - base_f )) | $(( $(per_call double $i) - base_d )) | $(( $(per_call fixed $i) - base_q )) |"
+    echo "| ${names[$i]} | $(( $(per_call float $i) - base_f )) | $(( $(per_call double $i) - base_d )) | $(( $(per_call fixed $i) - base_fx )) |"
   done
   echo
   echo "Goal: FK + Jacobian + DLS solve <= 6000 instructions in double (KDL FK + Jacobian + WDLS: about 58000)."

@@ -118,7 +118,7 @@ struct Pair {
   Arm<TQ, Q> q;
   static constexpr int kLog = 32;
   Transition log_d[kLog];
-  Transition log_q[kLog];
+  Transition log_fx[kLog];
   int nd = 0;
   int nq = 0;
   int cycles = 0;
@@ -139,7 +139,7 @@ struct Pair {
         log_d[nd++] = {od.events[i].to, od.events[i].reason, cycles};
     for (std::uint32_t i = 0; i < oq.event_count; ++i)
       if (oq.events[i].kind == EventKind::Transition && nq < kLog)
-        log_q[nq++] = {oq.events[i].to, oq.events[i].reason, cycles};
+        log_fx[nq++] = {oq.events[i].to, oq.events[i].reason, cycles};
     for (int i = 0; i < 6; ++i) {
       const double e = std::fabs(oq.q_command(i).to_double() - od.q_command(i));
       if (e > max_dq) max_dq = e;
@@ -205,9 +205,9 @@ struct Pair {
     int slack = 0;
     const int n = nd < nq ? nd : nq;
     for (int i = 0; i < n; ++i) {
-      LIEACT_CHECK(log_d[i].to == log_q[i].to);
-      LIEACT_CHECK(log_d[i].reason == log_q[i].reason);
-      const int dc = log_d[i].cycle > log_q[i].cycle ? log_d[i].cycle - log_q[i].cycle : log_q[i].cycle - log_d[i].cycle;
+      LIEACT_CHECK(log_d[i].to == log_fx[i].to);
+      LIEACT_CHECK(log_d[i].reason == log_fx[i].reason);
+      const int dc = log_d[i].cycle > log_fx[i].cycle ? log_d[i].cycle - log_fx[i].cycle : log_fx[i].cycle - log_d[i].cycle;
       if (dc > slack) slack = dc;
     }
     if (nd != nq || slack > kCycleSlack) {
@@ -216,8 +216,8 @@ struct Pair {
         lieact::test::print_u64("  double cycle", static_cast<std::uint64_t>(log_d[i].cycle));
       }
       for (int i = 0; i < nq; ++i) {
-        lieact::test::print(to_string(log_q[i].reason));
-        lieact::test::print_u64("  fixed cycle", static_cast<std::uint64_t>(log_q[i].cycle));
+        lieact::test::print(to_string(log_fx[i].reason));
+        lieact::test::print_u64("  fixed cycle", static_cast<std::uint64_t>(log_fx[i].cycle));
       }
     }
     lieact::test::print_u64("  max transition cycle offset", static_cast<std::uint64_t>(slack));
@@ -719,7 +719,7 @@ LIEACT_TEST(control_fixed_slow_joints_rescale) {
   LIEACT_CHECK_LE(p.max_dq, kJointTol);
   LIEACT_CHECK(p.tq.state() == State::Holding && p.tq.reason() == Reason::TargetReached);
   LIEACT_CHECK(p.nd == p.nq);
-  for (int i = 0; i < p.nd && i < p.nq; ++i) LIEACT_CHECK(p.log_d[i].reason == p.log_q[i].reason);
+  for (int i = 0; i < p.nd && i < p.nq; ++i) LIEACT_CHECK(p.log_d[i].reason == p.log_fx[i].reason);
   const SE3<Q> tool = p.tq.config().model.chain.forward_tool(p.q.q_arm);
   const double e = (tool.translation() - p.tq.target().translation()).template cast<double>().norm();
   lieact::test::print_value("slow joints fixed: tool - target (m)", e);

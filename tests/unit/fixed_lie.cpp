@@ -23,7 +23,7 @@ using lieact::fixed_lie_test::count;
 using lieact::fixed_lie_test::kLsb;
 using lieact::fixed_lie_test::kPi;
 using lieact::fixed_lie_test::to_d;
-using lieact::fixed_lie_test::to_q;
+using lieact::fixed_lie_test::to_fx;
 using lieact::fixed_lie_test::unit;
 using lieact::FixedStatus;
 using lieact::SE3d;
@@ -99,7 +99,7 @@ LIEACT_TEST(se3q_log_matches_double_over_full_angle_range) {
   Err tw;
   for (std::uint32_t i = 0; i < n; ++i) {
     const double angle = angle_at(i % 64, rng);
-    const SE3q tq = to_q(random_pose(angle, rng));
+    const SE3q tq = to_fx(random_pose(angle, rng));
     const SE3d td = to_d(tq);  // the exact pose the fixed-point code sees
     FixedStatus st;
     const Tq xq = tq.log(st);
@@ -128,8 +128,8 @@ LIEACT_TEST(se3q_round_trip_inverse_compose_in_lsb) {
   for (std::uint32_t i = 0; i < n; ++i) {
     const SE3d ad = random_pose(angle_at(i % 64, rng), rng);
     const SE3d bd = random_pose(rng.uniform(0.0, kPi), rng);
-    const SE3q a = to_q(ad);
-    const SE3q b = to_q(bd);
+    const SE3q a = to_fx(ad);
+    const SE3q b = to_fx(bd);
     rt.add(to_d(SE3q::exp(a.log())), to_d(a));
     inv.add(to_d(a * a.inverse()), SE3d());
     comp.add(to_d(a * b), to_d(a) * to_d(b));
@@ -160,7 +160,7 @@ LIEACT_TEST(se3q_act_and_adjoint_match_double) {
   double adj = 0;
   double adj_mat = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
-    const SE3q a = to_q(random_pose(angle_at(i % 64, rng), rng));
+    const SE3q a = to_fx(random_pose(angle_at(i % 64, rng), rng));
     const SE3d ad = to_d(a);
     const V3q p = (unit(rng) * rng.uniform(0.0, 2.0)).cast<Q>();
     Td x;

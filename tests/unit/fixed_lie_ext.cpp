@@ -31,7 +31,7 @@ using lieact::fixed_lie_test::count;
 using lieact::fixed_lie_test::kLsb;
 using lieact::fixed_lie_test::kPi;
 using lieact::fixed_lie_test::to_d;
-using lieact::fixed_lie_test::to_q;
+using lieact::fixed_lie_test::to_fx;
 using lieact::fixed_lie_test::unit;
 using lieact::FixedStatus;
 using Q = lieact::LieFixed;
@@ -84,7 +84,7 @@ SE2d to_d(const SE2q& a) {
   return SE2d::from_rotation_translation_unchecked(a.rotation().cos().to_double(), a.rotation().sin().to_double(),
                                                    a.translation().cast<double>());
 }
-SE2q to_q(const SE2d& a) {
+SE2q to_fx(const SE2d& a) {
   return SE2q::from_rotation_translation_unchecked(Q(a.rotation().cos()), Q(a.rotation().sin()),
                                                    a.translation().cast<Q>());
 }
@@ -145,13 +145,13 @@ LIEACT_TEST(so2q_se2q_match_double_over_full_angle_range) {
     exp_e.add(to_d(eq), SE2d::exp(xq.cast<double>()));
     LIEACT_CHECK(eq.translation() == SE2q::exp(xq).translation());
     // log on the group, and the twist itself away from the branch cut at pi.
-    const SE2q aq = to_q(pd);
+    const SE2q aq = to_fx(pd);
     const SE2d ad = to_d(aq);
     const T2q lq = aq.log(st);
     log_e.add(SE2d::exp(lq.cast<double>()), ad);
     if (angle < kPi - 1e-3) tw_err = std::fmax(tw_err, max_abs(lq.cast<double>() - ad.log()));
     // compose, inverse, act.
-    const SE2q bq = to_q(random_pose2(rng.uniform(0.0, kPi), rng));
+    const SE2q bq = to_fx(random_pose2(rng.uniform(0.0, kPi), rng));
     comp_e.add(to_d(aq.compose(bq, st)), ad * to_d(bq));
     const V2q p = (V2d(rng.uniform(-1.4, 1.4), rng.uniform(-1.4, 1.4))).cast<Q>();
     inv_e.add(to_d(aq * aq.inverse(st)), SE2d());
@@ -257,8 +257,8 @@ LIEACT_TEST(dual_quaternionq_matches_double) {
   Err sclerp_e;
   bool status_ok = true;
   for (std::uint32_t i = 0; i < n; ++i) {
-    const SE3q aq = to_q(random_pose(angle_at(i % 48, rng), 2.0, rng));
-    const SE3q bq = to_q(random_pose(rng.uniform(0.0, kPi), 2.0, rng));
+    const SE3q aq = to_fx(random_pose(angle_at(i % 48, rng), 2.0, rng));
+    const SE3q bq = to_fx(random_pose(rng.uniform(0.0, kPi), 2.0, rng));
     const SE3d ad = to_d(aq);
     const SE3d bd = to_d(bq);
     const DualQuaternionq qa = DualQuaternionq::from_se3(aq);
@@ -528,8 +528,8 @@ LIEACT_TEST(distance_q_matches_double) {
     // pairs within 1 m (the envelope: |w|^2 + (|v| / L)^2 < 64).
     const double l = kScales[i % 3];
     const double max_t = l < 1.0 ? 0.5 : 2.0;
-    const SE3q a = to_q(random_pose(rng.uniform(0.0, kPi), max_t, rng));
-    const SE3q b = to_q(random_pose(angle_at(i % 48, rng), max_t, rng));
+    const SE3q a = to_fx(random_pose(rng.uniform(0.0, kPi), max_t, rng));
+    const SE3q b = to_fx(random_pose(angle_at(i % 48, rng), max_t, rng));
     const SE3d ad = to_d(a);
     const SE3d bd = to_d(b);
     FixedStatus st;
@@ -584,7 +584,7 @@ LIEACT_TEST(mean_and_interpolate_q_match_double) {
       Td dx;
       dx.head<3>() = unit(rng) * rng.uniform(0.0, 0.6);
       dx.tail<3>() = unit(rng) * rng.uniform(0.0, 0.6);
-      xs[j] = to_q(centre * SE3d::exp(dx));
+      xs[j] = to_fx(centre * SE3d::exp(dx));
       xd[j] = to_d(xs[j]);
       ws[j] = Q(rng.uniform(0.05, 1.0) / static_cast<double>(k));
       wd[j] = ws[j].to_double();
@@ -593,7 +593,7 @@ LIEACT_TEST(mean_and_interpolate_q_match_double) {
       os[j] = xs[j].rotation();
       od[j] = xd[j].rotation();
       const T2d d2(rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6));
-      ps[j] = to_q(centre2 * SE2d::exp(d2));
+      ps[j] = to_fx(centre2 * SE2d::exp(d2));
       pd[j] = to_d(ps[j]);
       rs[j] = ps[j].rotation();
       rd[j] = pd[j].rotation();

@@ -27,7 +27,7 @@ inline SE3d to_d(const SE3q& a) {
   return SE3d::from_rotation_translation_unchecked(a.rotation_matrix().cast<double>(),
                                                    a.translation().cast<double>());
 }
-inline SE3q to_q(const SE3d& a) {
+inline SE3q to_fx(const SE3d& a) {
   return SE3q::from_rotation_translation_unchecked(a.rotation_matrix().cast<LieFixed>(),
                                                    a.translation().cast<LieFixed>());
 }

@@ -309,7 +309,7 @@ using Gd = MotionGenerator<double>;
 SE3d to_d(const SE3q& a) {
   return SE3d::from_rotation_translation_unchecked(a.rotation_matrix().cast<double>(), a.translation().cast<double>());
 }
-SE3q to_q(const SE3d& a) {
+SE3q to_fx(const SE3d& a) {
   return SE3q::from_rotation_translation_unchecked(a.rotation_matrix().cast<Q>(), a.translation().cast<Q>());
 }
 
@@ -349,7 +349,7 @@ Se3Run run_se3_case(Rng& rng, int scenario, int settle) {
   auto clampd = [](const SE3d& x) {  // keep |t|_inf <= 3 m (SE3q envelope +-5 m)
     return SE3d(x.rotation(), Vec3<double>(x.translation().cwiseMax(-3.0).cwiseMin(3.0)));
   };
-  const SE3q start = to_q(clampd(random_pose(rng, SE3d())));
+  const SE3q start = to_fx(clampd(random_pose(rng, SE3d())));
   Gq gq(lq, Tw, start);
   Gd gd(ld, T, to_d(start));
   Se3Run r;
@@ -389,7 +389,7 @@ Se3Run run_se3_case(Rng& rng, int scenario, int settle) {
   const int n = 100 + static_cast<int>(rng.below(500));
   const int m = 1 + static_cast<int>(rng.below(150));
   SE3q a_pose = start;
-  SE3q b_pose = to_q(clampd(random_pose(rng, to_d(start))));
+  SE3q b_pose = to_fx(clampd(random_pose(rng, to_d(start))));
   if (scenario == 0) {
     set_both(b_pose);
     r.rest_angle = rot_dist(to_d(b_pose), to_d(start));
@@ -406,13 +406,13 @@ Se3Run run_se3_case(Rng& rng, int scenario, int settle) {
   }
   for (int c = 0; c < n; ++c) {
     if (scenario == 1) {
-      set_both(to_q(clampd(random_pose(rng, to_d(gq.pose())))));
+      set_both(to_fx(clampd(random_pose(rng, to_d(gq.pose())))));
     } else if (scenario == 2 && c % m == 0) {
       set_both(c / m % 2 == 0 ? b_pose : a_pose);
     } else if (scenario == 5 && c % m == 0) {
       const std::uint32_t k = rng.below(4);
       if (k == 0) {
-        set_both(to_q(clampd(random_pose(rng, to_d(gq.pose())))));
+        set_both(to_fx(clampd(random_pose(rng, to_d(gq.pose())))));
       } else if (k == 1) {
         const W o = w(rng.uniform(0.0, 1.0));
         gq.set_speed_override(o);
@@ -434,7 +434,7 @@ Se3Run run_se3_case(Rng& rng, int scenario, int settle) {
   // Final static target near the current pose (reached within seconds even at the small
   // limits; far targets were exercised above).
   const SE3d here = to_d(gq.pose());
-  const SE3q fin = to_q(clampd(SE3d(SO3d::exp(Vec3<double>(unit3(rng) * rng.uniform(0.0, 0.5))) * here.rotation(),
+  const SE3q fin = to_fx(clampd(SE3d(SO3d::exp(Vec3<double>(unit3(rng) * rng.uniform(0.0, 0.5))) * here.rotation(),
                                     Vec3<double>(here.translation() + unit3(rng) * rng.uniform(0.0, 0.05)))));
   set_both(fin);
   r.reached = false;

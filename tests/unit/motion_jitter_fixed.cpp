@@ -36,7 +36,7 @@ double d(W x) { return x.to_double(); }
 SE3d to_d(const SE3q& a) {
   return SE3d::from_rotation_translation_unchecked(a.rotation_matrix().cast<double>(), a.translation().cast<double>());
 }
-SE3q to_q(const SE3d& a) {
+SE3q to_fx(const SE3d& a) {
   return SE3q::from_rotation_translation_unchecked(a.rotation_matrix().cast<Q>(), a.translation().cast<Q>());
 }
 
@@ -58,7 +58,7 @@ LIEACT_TEST(motion_jitter_fixed_walks) {
   const double lsb = std::ldexp(1.0, -28);
   const double floor_lin = 64.0 * l0.j_lin * T * T * T + 64 * lsb;
   const double floor_ang = 64.0 * l0.j_ang * T * T * T + 64 * lsb;
-  double worst_ratio_q = 0, worst_ratio_d = 0, worst_state = 0, worst_gap = 0;
+  double worst_ratio_fx = 0, worst_ratio_d = 0, worst_state = 0, worst_gap = 0;
   for (int c = 0; c < n; ++c) {
     const int dims = 1 + static_cast<int>(rng.below(3));
     const int kind = static_cast<int>(rng.below(3));  // 0 translation, 1 rotation, 2 both
@@ -75,7 +75,7 @@ LIEACT_TEST(motion_jitter_fixed_walks) {
       if (kind != 1) p += dv;
       if (kind != 0) r += Vec3<double>(dv.reverse());
       // The target as Q28 represents it; the double generator gets the same values.
-      const SE3q tq = to_q(SE3d(SO3<double>::exp(r), p));
+      const SE3q tq = to_fx(SE3d(SO3<double>::exp(r), p));
       const SE3d td = to_d(tq);
       gq.set_target(tq);
       gd.set_target(td);
@@ -130,13 +130,13 @@ LIEACT_TEST(motion_jitter_fixed_walks) {
         LIEACT_CHECK_LE(e->max(), bound);
         LIEACT_CHECK_LE(e->second, drift);
       }
-      worst_ratio_q = std::fmax(worst_ratio_q, eq[part]->max() / rf[part]->max());
+      worst_ratio_fx = std::fmax(worst_ratio_fx, eq[part]->max() / rf[part]->max());
       worst_ratio_d = std::fmax(worst_ratio_d, ed[part]->max() / rf[part]->max());
       worst_gap = std::fmax(worst_gap, std::fabs(eq[part]->max() - ed[part]->max()) / rf[part]->max());
     }
   }
   LIEACT_CHECK_LE(worst_state, 1.0 + 1e-6);
-  lieact::test::print_value("motion jitter fixed: worst error / reference, fixed", worst_ratio_q);
+  lieact::test::print_value("motion jitter fixed: worst error / reference, fixed", worst_ratio_fx);
   lieact::test::print_value("motion jitter fixed: worst error / reference, double", worst_ratio_d);
   lieact::test::print_value("motion jitter fixed: |fixed - double| / reference", worst_gap);
   lieact::test::print_value("motion jitter fixed: own-state limit ratio", worst_state);

@@ -343,11 +343,11 @@ LIEACT_TEST(motion_profiles_fixed_min_jerk_inference) {
       worst = std::fmax(worst, std::fabs(ti - t) / tol);
       worst_dt = std::fmax(worst_dt, std::fabs(ti - t) / D);
       const double u = 1e-3;
-      const double inc_q = d_of(fw.next_increment(x.v, dw - x.p, w_of(u)));
+      const double inc_fx = d_of(fw.next_increment(x.v, dw - x.p, w_of(u)));
       const double inc_d = fd.next_increment(d_of(x.v), c.d - d_of(x.p), u);
       // the inferred times differ by up to tol: v(t_i + u) by |a(t + u)| tol, plus one evaluation
       const double tol_inc = (std::fabs(fd.sample(t + u).a) * tol + kEvalLsb * kLsb * (1 + c.l.v)) * u + kEvalLsb * kLsb;
-      worst_inc = std::fmax(worst_inc, std::fabs(inc_q - inc_d) / tol_inc);
+      worst_inc = std::fmax(worst_inc, std::fabs(inc_fx - inc_d) / tol_inc);
     }
   }
   test::print_value("min-jerk infer_time round trip: max |t_i - t| / tolerance", worst);
