@@ -54,54 +54,61 @@ Mat4<double> kdl_matrix(const KDL::Frame& f) {
   return m;
 }
 
+/// KDL's FK and Jacobian of a chain at q, the Jacobian (reference point at the tip, base
+/// coordinates) in lieact's (w, v) row order (KDL stacks (v, w)).
+template <int N>
+class KdlArm {
+ public:
+  explicit KdlArm(const KDL::Chain& c) : chain_(c), fk_(chain_), js_(chain_), kq_(N), kj_(N) {}
+  KdlArm(const KdlArm&) = delete;  // the solvers keep a reference to chain_
+  KdlArm& operator=(const KdlArm&) = delete;
+
+  unsigned joints() const { return chain_.getNrOfJoints(); }
+
+  /// False if a KDL solver reports an error.
+  bool at(const JointVector<double, N>& q, Mat4<double>& pose, Jacobian<double, N>& jac) {
+    for (int i = 0; i < N; ++i) kq_(i) = q(i);
+    KDL::Frame kf;
+    if (fk_.JntToCart(kq_, kf) < 0 || js_.JntToJac(kq_, kj_) < 0) return false;
+    pose = kdl_matrix(kf);
+    for (int c = 0; c < N; ++c)
+      for (int r = 0; r < 3; ++r) {
+        jac(r, c) = kj_(r + 3, c);
+        jac(r + 3, c) = kj_(r, c);
+      }
+    return true;
+  }
+
+ private:
+  KDL::Chain chain_;
+  KDL::ChainFkSolverPos_recursive fk_;
+  KDL::ChainJntToJacSolver js_;
+  KDL::JntArray kq_;
+  KDL::Jacobian kj_;
+};
+
+/// A KDL frame from a lieact pose.
+KDL::Frame kdl_frame(const SE3<double>& t) {
+  KDL::Frame f;
+  const Mat4<double> m = t.matrix();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) f.M(r, c) = m(r, c);
+    f.p(r) = m(r, 3);
+  }
+  return f;
+}
+
 struct Errors {
   double fk_d = 0, jac_d = 0, fk_f = 0, jac_f = 0, fk_fx = 0, jac_fx = 0;
 };
 
-template <int N>
-Errors compare(const RobotModelTable<N>& table, std::uint64_t salt) {
-  Rng rng = lieact::test::rng_for(salt);
-  const RobotModel<double, N> md = make_model<double, N>(table);
-  const RobotModel<float, N> mf = make_model<float, N>(table);
-  const RobotModel<LieFixed, N> mq = make_model<LieFixed, N>(table);
-  const KDL::Chain kc = kdl_chain(table);
-  LIEACT_CHECK(kc.getNrOfJoints() == static_cast<unsigned>(N));
-  KDL::ChainFkSolverPos_recursive fk(kc);
-  KDL::ChainJntToJacSolver js(kc);
-  KDL::JntArray kq(N);
-  KDL::Frame kf;
-  KDL::Jacobian kj(N);
-  Errors e;
-  const int n = cases(1000, 0);
-  for (int k = 0; k < n; ++k) {
-    // Rounded to Q28 first, so the fixed-point chain and KDL see the same joint values.
-    const JointVector<LieFixed, N> qq = random_q(md, rng).template cast<LieFixed>();
-    const JointVector<double, N> q = qq.template cast<double>();
-    for (int i = 0; i < N; ++i) kq(i) = q(i);
-    LIEACT_CHECK(fk.JntToCart(kq, kf) >= 0);
-    LIEACT_CHECK(js.JntToJac(kq, kj) >= 0);
-    Jacobian<double, N> ref;  // KDL (v, w) -> lieact (w, v)
-    for (int c = 0; c < N; ++c)
-      for (int r = 0; r < 3; ++r) {
-        ref(r, c) = kj(r + 3, c);
-        ref(r + 3, c) = kj(r, c);
-      }
-    const Mat4<double> kt = kdl_matrix(kf);
-    const double efk = max_abs(md.chain.forward(q).matrix() - kt);
-    const double ej = max_abs(md.chain.point_jacobian(q) - ref);
-    const JointVector<float, N> qf = q.template cast<float>();
-    const double efkf = max_abs(mf.chain.forward(qf).matrix().template cast<double>() - kt);
-    const double ejf = max_abs(mf.chain.point_jacobian(qf).template cast<double>() - ref);
-    const double efkq = max_abs(mq.chain.forward(qq).matrix().template cast<double>() - kt);
-    const double ejq = max_abs(mq.chain.point_jacobian(qq).template cast<double>() - ref);
-    if (!(efkq <= e.fk_fx)) e.fk_fx = efkq;
-    if (!(ejq <= e.jac_fx)) e.jac_fx = ejq;
-    if (!(efk <= e.fk_d)) e.fk_d = efk;
-    if (!(ej <= e.jac_d)) e.jac_d = ej;
-    if (!(efkf <= e.fk_f)) e.fk_f = efkf;
-    if (!(ejf <= e.jac_f)) e.jac_f = ejf;
-  }
-  lieact::test::print(table.name);
+/// v = max(v, x), NaN propagating as the maximum.
+void worst(double& v, double x) {
+  if (!(x <= v)) v = x;
+}
+
+/// Prints the worst errors and checks them against the tolerances of the file comment.
+void report(const Errors& e) {
   lieact::test::print_value("  max |FK - KDL| double", e.fk_d);
   lieact::test::print_value("  max |J_point - KDL| double", e.jac_d);
   lieact::test::print_value("  max |FK - KDL| float", e.fk_f);
@@ -114,6 +121,52 @@ Errors compare(const RobotModelTable<N>& table, std::uint64_t salt) {
   LIEACT_CHECK_LE(e.jac_d, 1e-12);
   LIEACT_CHECK_LE(e.fk_f, 5e-6);
   LIEACT_CHECK_LE(e.jac_f, 5e-6);
+}
+
+/// n seeded random configurations within the limits of md, rounded to Q28 first so the
+/// fixed-point chain and KDL see the same joint values; measure(qq, q, kdl_pose, kdl_jacobian, e)
+/// adds the errors at each.
+template <int N, typename Measure>
+Errors against_kdl(const RobotModel<double, N>& md, KdlArm<N>& kdl, Rng& rng, int n, const Measure& measure) {
+  Errors e;
+  for (int k = 0; k < n; ++k) {
+    const JointVector<LieFixed, N> qq = random_q(md, rng).template cast<LieFixed>();
+    const JointVector<double, N> q = qq.template cast<double>();
+    Mat4<double> kt;
+    Jacobian<double, N> ref;
+    LIEACT_CHECK(kdl.at(q, kt, ref));
+    measure(qq, q, kt, ref, e);
+  }
+  return e;
+}
+
+template <int N>
+Errors compare(const RobotModelTable<N>& table, std::uint64_t salt) {
+  Rng rng = lieact::test::rng_for(salt);
+  const RobotModel<double, N> md = make_model<double, N>(table);
+  const RobotModel<float, N> mf = make_model<float, N>(table);
+  const RobotModel<LieFixed, N> mq = make_model<LieFixed, N>(table);
+  KdlArm<N> kdl(kdl_chain(table));
+  LIEACT_CHECK(kdl.joints() == static_cast<unsigned>(N));
+  const Errors e = against_kdl(md, kdl, rng, cases(1000, 0), [&](const JointVector<LieFixed, N>& qq,
+                                                                const JointVector<double, N>& q, const Mat4<double>& kt,
+                                                                const Jacobian<double, N>& ref, Errors& w) {
+    const double efk = max_abs(md.chain.forward(q).matrix() - kt);
+    const double ej = max_abs(md.chain.point_jacobian(q) - ref);
+    const JointVector<float, N> qf = q.template cast<float>();
+    const double efkf = max_abs(mf.chain.forward(qf).matrix().template cast<double>() - kt);
+    const double ejf = max_abs(mf.chain.point_jacobian(qf).template cast<double>() - ref);
+    const double efkq = max_abs(mq.chain.forward(qq).matrix().template cast<double>() - kt);
+    const double ejq = max_abs(mq.chain.point_jacobian(qq).template cast<double>() - ref);
+    worst(w.fk_fx, efkq);
+    worst(w.jac_fx, ejq);
+    worst(w.fk_d, efk);
+    worst(w.jac_d, ej);
+    worst(w.fk_f, efkf);
+    worst(w.jac_f, ejf);
+  });
+  lieact::test::print(table.name);
+  report(e);
   return e;
 }
 
@@ -131,31 +184,15 @@ LIEACT_TEST(kdl_tool_frame_ur5) {
   const SE3<double> flange_T_tool = SE3<double>::exp((Twist<double>() << 0.3, -0.2, 0.5, 0.01, 0.02, 0.15).finished());
   m.chain.set_flange_T_tool(flange_T_tool);
   KDL::Chain kc = kdl_chain(models::ur5_table);
-  KDL::Frame tool;
-  const Mat4<double> tm = flange_T_tool.matrix();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) tool.M(r, c) = tm(r, c);
-    tool.p(r) = tm(r, 3);
-  }
-  kc.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), tool));
-  KDL::ChainFkSolverPos_recursive fk(kc);
-  KDL::ChainJntToJacSolver js(kc);
-  KDL::JntArray kq(6);
-  KDL::Frame kf;
-  KDL::Jacobian kj(6);
+  kc.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), kdl_frame(flange_T_tool)));
+  KdlArm<6> kdl(kc);
   double efk = 0, ej = 0;
   for (int k = 0; k < 200; ++k) {
     const JointVector<double, 6> q = random_q(m, rng);
-    for (int i = 0; i < 6; ++i) kq(i) = q(i);
-    (void)fk.JntToCart(kq, kf);
-    (void)js.JntToJac(kq, kj);
+    Mat4<double> kt;
     Jacobian<double, 6> ref;
-    for (int c = 0; c < 6; ++c)
-      for (int r = 0; r < 3; ++r) {
-        ref(r, c) = kj(r + 3, c);
-        ref(r + 3, c) = kj(r, c);
-      }
-    const double a = max_abs(m.chain.forward_tool(q).matrix() - kdl_matrix(kf));
+    (void)kdl.at(q, kt, ref);
+    const double a = max_abs(m.chain.forward_tool(q).matrix() - kt);
     const double b = max_abs(m.chain.point_jacobian_tool(q) - ref);
     if (a > efk) efk = a;
     if (b > ej) ej = b;
@@ -173,11 +210,6 @@ namespace {
 /// (columns (w, v + w x p_tool), p_tool from the returned pose) against ChainJntToJacSolver.
 /// The tool and the joint values are rounded to Q28 first, so the three scalars and KDL see the
 /// same numbers. Tolerances as the flange comparison above (double 1e-12, float 5e-6, Q28 5e-8).
-/// v = max(v, x), NaN propagating as the maximum.
-void worst(double& v, double x) {
-  if (!(x <= v)) v = x;
-}
-
 template <typename S, int N>
 Jacobian<double, N> tool_point_jacobian(const RobotModel<S, N>& m, const JointVector<S, N>& q, Mat4<double>& pose) {
   SE3<S> t;
@@ -209,57 +241,25 @@ void compare_tool(const RobotModelTable<N>& table, std::uint64_t salt) {
                                                                              tool.translation().cast<float>()));
   mq.chain.set_flange_T_tool(tool_fx);
   KDL::Chain kc = kdl_chain(table);
-  KDL::Frame kt;
-  const Mat4<double> tm = tool.matrix();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) kt.M(r, c) = tm(r, c);
-    kt.p(r) = tm(r, 3);
-  }
-  kc.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), kt));
-  KDL::ChainFkSolverPos_recursive fk(kc);
-  KDL::ChainJntToJacSolver js(kc);
-  KDL::JntArray kq(N);
-  KDL::Frame kf;
-  KDL::Jacobian kj(N);
-  Errors e;
-  const int n = cases(300, 0);
-  for (int k = 0; k < n; ++k) {
-    const JointVector<LieFixed, N> qq = random_q(md, rng).template cast<LieFixed>();
-    const JointVector<double, N> q = qq.template cast<double>();
-    for (int i = 0; i < N; ++i) kq(i) = q(i);
-    LIEACT_CHECK(fk.JntToCart(kq, kf) >= 0);
-    LIEACT_CHECK(js.JntToJac(kq, kj) >= 0);
-    Jacobian<double, N> ref;  // KDL (v, w) -> lieact (w, v)
-    for (int c = 0; c < N; ++c)
-      for (int r = 0; r < 3; ++r) {
-        ref(r, c) = kj(r + 3, c);
-        ref(r + 3, c) = kj(r, c);
-      }
-    const Mat4<double> kp = kdl_matrix(kf);
+  kc.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), kdl_frame(tool)));
+  KdlArm<N> kdl(kc);
+  const Errors e = against_kdl(md, kdl, rng, cases(300, 0), [&](const JointVector<LieFixed, N>& qq,
+                                                               const JointVector<double, N>& q, const Mat4<double>& kp,
+                                                               const Jacobian<double, N>& ref, Errors& w) {
     Mat4<double> pd, pf, pq;
     const Jacobian<double, N> jd = tool_point_jacobian(md, q, pd);
     const Jacobian<double, N> jf = tool_point_jacobian(mf, JointVector<float, N>(q.template cast<float>()), pf);
     const Jacobian<double, N> jq = tool_point_jacobian(mq, qq, pq);
-    worst(e.fk_d, max_abs(pd - kp));
-    worst(e.jac_d, max_abs(jd - ref));
-    worst(e.fk_f, max_abs(pf - kp));
-    worst(e.jac_f, max_abs(jf - ref));
-    worst(e.fk_fx, max_abs(pq - kp));
-    worst(e.jac_fx, max_abs(jq - ref));
-  }
+    worst(w.fk_d, max_abs(pd - kp));
+    worst(w.jac_d, max_abs(jd - ref));
+    worst(w.fk_f, max_abs(pf - kp));
+    worst(w.jac_f, max_abs(jf - ref));
+    worst(w.fk_fx, max_abs(pq - kp));
+    worst(w.jac_fx, max_abs(jq - ref));
+  });
   lieact::test::print(table.name);
-  lieact::test::print_value("  forward_and_jacobian_tool: max |FK - KDL| double", e.fk_d);
-  lieact::test::print_value("  forward_and_jacobian_tool: max |J_point - KDL| double", e.jac_d);
-  lieact::test::print_value("  forward_and_jacobian_tool: max |FK - KDL| float", e.fk_f);
-  lieact::test::print_value("  forward_and_jacobian_tool: max |J_point - KDL| float", e.jac_f);
-  lieact::test::print_value("  forward_and_jacobian_tool: max |FK - KDL| fixed Q28", e.fk_fx);
-  lieact::test::print_value("  forward_and_jacobian_tool: max |J_point - KDL| fixed Q28", e.jac_fx);
-  LIEACT_CHECK_LE(e.fk_d, 1e-12);
-  LIEACT_CHECK_LE(e.jac_d, 1e-12);
-  LIEACT_CHECK_LE(e.fk_f, 5e-6);
-  LIEACT_CHECK_LE(e.jac_f, 5e-6);
-  LIEACT_CHECK_LE(e.fk_fx, 5e-8);
-  LIEACT_CHECK_LE(e.jac_fx, 5e-8);
+  lieact::test::print("  forward_and_jacobian_tool, tool point:");
+  report(e);
 }
 
 }  // namespace
