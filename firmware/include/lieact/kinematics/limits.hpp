@@ -138,7 +138,7 @@ void intersect(Interval<S>& iv, S a, S lo, S hi, int joint, LimitKind kind) noex
 /// shrink the interval by 3e-9 relative); f(s, arg) also names the joint that is worst at s,
 /// and `joint` receives it at the returned s.
 template <typename S, typename F>
-S ternary_minimum(S lo, S hi, const F& worst, int& joint) noexcept {
+[[gnu::always_inline]] inline S ternary_minimum(S lo, S hi, const F& worst, int& joint) noexcept {
   int arg = -1;
   for (int it = 0; it < 48; ++it) {
     const S m1 = lo + (hi - lo) / S(3);

@@ -31,7 +31,7 @@ void rotate_z_right_bounded(Mat3<S>& r, S s, S c) noexcept {
 
 /// (r, t) <- (r, t) a for bounded scalars: one rounding per entry (detail::fused_mat3_*).
 template <typename S>
-void compose_link_bounded(Mat3<S>& r, Vec3<S>& t, const SE3<S>& a) noexcept {
+[[gnu::always_inline]] inline void compose_link_bounded(Mat3<S>& r, Vec3<S>& t, const SE3<S>& a) noexcept {
   t = fused_mat3_vec_add(r, a.translation(), t);
   r = fused_mat3_mul(r, a.rotation_matrix());
 }
@@ -68,7 +68,7 @@ S wrap_angle(S q) noexcept {
 /// Chain::forward_checked for bounded scalars (q already checked finite): OutOfRange (value:
 /// identity) if a joint frame origin or the flange position reaches kTranslationEnvelope.
 template <typename C>
-Result<SE3<typename C::Scalar>, KinError> forward_checked_bounded(const C& chain,
+[[gnu::always_inline]] inline Result<SE3<typename C::Scalar>, KinError> forward_checked_bounded(const C& chain,
                                                                  const typename C::JointVec& q) noexcept {
   using S = typename C::Scalar;
   std::array<SE3<S>, ix(C::Joints)> frames;
