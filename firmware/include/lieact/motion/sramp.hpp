@@ -109,19 +109,50 @@ struct LawConstants {
 /// for float and double this is false at compile time, so their law keeps no run-time test.
 template <typename S>
 constexpr bool has_reciprocals(const LawConstants<S>* k) noexcept {
-  if constexpr (ScalarTraits<S>::bounded) {
-    return k != nullptr && k->reciprocal;
-  } else {
-    (void)k;
-    return false;
-  }
+  return ScalarTraits<S>::bounded && k != nullptr && k->reciprocal;
 }
 
-/// x / d, or x * inv with the reciprocal constants.
+/// Number of root-finding steps of the stop-surface law (fixed: bounded cost per cycle).
+inline constexpr int kRootIterations = 6;
+
+/// What the law is asked to do.
+enum class AxisMode : std::uint8_t {
+  Track,  ///< reach the goal position and rest there
+  Stop,   ///< come to rest as fast as the limits allow (protective stop)
+};
+
+/// The feasible jerk interval of step 1 (see file comment). `ok` is false when the state is
+/// outside the envelope (after state injection or a lowered limit); the interval is then the
+/// one-point set of the recovery jerk that returns to the envelope fastest.
 template <typename S>
-constexpr S div_by(S x, S d, const LawConstants<S>* k, S LawConstants<S>::*inv) noexcept {
-  return has_reciprocals(k) ? x * (k->*inv) : x / d;
-}
+struct JerkInterval {
+  S lo;
+  S hi;
+  bool ok;
+};
+
+/// The bounded-scalar (fixed-point) forms of the steps below, in detail/bounded_sramp.hpp
+/// (included at the end of this header): each step dispatches to its form once, at its top.
+namespace detail {
+template <typename S>
+S stop_displacement_bounded(S v, S a, S A, S J, const LawConstants<S>* k) noexcept;
+template <typename S>
+S jerk_bound_velocity_bounded(S v, S a, S vmax, S J, S T, const LawConstants<S>* k) noexcept;
+template <typename S>
+S jerk_zero_release_bounded(S v, S a, S J, S T, const LawConstants<S>* k) noexcept;
+template <typename S>
+JerkInterval<S> feasible_jerks_rel_bounded(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T,
+                                           const LawConstants<S>* k) noexcept;
+template <typename S>
+bool deadbeat_jerk_rel_bounded(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo, S hi, S& j_out,
+                               const LawConstants<S>* kr) noexcept;
+template <typename S>
+void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept;
+template <typename S>
+[[gnu::always_inline]] inline S track_on_stop_surface_bounded(const AxisState<S>& xr, const JerkInterval<S>& iv, const AxisLimits<S>& lim, S T,
+                                int iterations, const LawConstants<S>& k, const LawConstants<S>* rk,
+                                const S* j_prev) noexcept;
+}  // namespace detail
 
 /// Displacement of the time-optimal stop (to v = 0, a = 0) from (v, a) under |a| <= A,
 /// |j| <= J (thesis 4.29 as corrected: the built-up acceleration is part of the braking).
@@ -131,61 +162,23 @@ constexpr S div_by(S x, S d, const LawConstants<S>* k, S LawConstants<S>::*inv) 
 template <typename S>
 inline S stop_displacement_closed(S v, S a, S A, S J, S iJ) noexcept;
 
-/// Bounded scalars: stop_displacement_closed reordered so that every intermediate stays in
-/// range (no s^3 or J t1 formed: J t1 = a + s, s^3 / (6 J^2) = s (s / J)^2 / 6), iJ = 1/J and,
-/// with rc, iA = 1/A (the plateau's division otherwise).
-template <typename S>
-S stop_displacement_bounded(S v, S a, S A, S J, S iJ, S iA, bool rc) noexcept;
-
 /// k (optional, reciprocal constants with A = k->a_plan): multiplications instead of the
-/// divisions by J and A. Bounded scalars: the closed form of stop_displacement_bounded (one
-/// square root and about 10 products; the stepwise form of the stop, four constant-jerk
-/// steps, cost twice that).
+/// divisions by J and A (bounded scalars only: detail::stop_displacement_bounded).
 template <typename S>
 S stop_displacement(S v, S a, S A, S J, const LawConstants<S>* k = nullptr) noexcept {
-  using ST = ScalarTraits<S>;
-  if constexpr (!ST::bounded) {
-    return stop_displacement_closed(v, a, A, J, lit<S>(1.0) / J);
+  if constexpr (ScalarTraits<S>::bounded) {
+    return detail::stop_displacement_bounded(v, a, A, J, k);
   } else {
-    const bool rc = k != nullptr && k->reciprocal;
-    return stop_displacement_bounded(v, a, A, J, rc ? k->iJ : lit<S>(1.0) / J, rc ? k->iA : lit<S>(0.0), rc);
+    return stop_displacement_closed(v, a, A, J, lit<S>(1.0) / J);
   }
-}
-
-template <typename S>
-S stop_displacement_bounded(S v, S a, S A, S J, S iJ, S iA, bool rc) noexcept {
-  using ST = ScalarTraits<S>;
-  const S h = lit<S>(0.5);
-  const S sixth = lit<S>(1.0 / 6.0);
-  S sgn = lit<S>(1.0);
-  if (v + h * (a * ST::abs(a)) * iJ < lit<S>(0.0)) {
-    v = -v;
-    a = -a;
-    sgn = lit<S>(-1.0);
-  }
-  const S s = ST::sqrt(max_of(J * v + h * a * a, lit<S>(0.0)));
-  if (s <= A) {  // a -> -s at -J (J t1 = a + s >= 0 after the mirror), then the release from -s
-    const S d = max_of(a + s, lit<S>(0.0));
-    const S t1 = d * iJ;
-    const S r = s * iJ;
-    return sgn * (t1 * (v + t1 * (h * a - sixth * d)) + sixth * s * (r * r));
-  }
-  // Plateau at -A: a -> -A at -J (a > -A) or +J (a <= -A), jj t1 = -(a + A) both ways.
-  const S d = a + A;
-  const S t1 = ST::abs(d) * iJ;
-  const S p1 = t1 * (v + t1 * (h * a - sixth * d));
-  const S v1 = v + t1 * (a - h * d);
-  const S t3 = A * iJ;
-  const S dv = v1 - h * A * t3;  // the plateau ends at the release velocity A^2 / (2J)
-  const S t2 = max_of(rc ? dv * iA : dv / A, lit<S>(0.0));
-  return sgn * (p1 + t2 * (v1 - h * A * t2) + t3 * (v1 - A * t2 - lit<S>(1.0 / 3.0) * A * t3));
 }
 
 /// Float and double: stop_displacement with its phases in closed form (iJ = 1/J): without a
 /// plateau, a -> a1 = -s at -J for t1 = (a + s)/J, then the release from -s, s^3/(6 J^2)
 /// (the velocity at a1 is s^2/(2J)); with one, a -> -A, the plateau until v = A^2/(2J),
 /// the release A^3/(6 J^2). The same displacement as the stepwise form (fixed point keeps
-/// that one: its intermediates stay in range) to a few eps, at half the instructions.
+/// that one, detail::stop_displacement_bounded: its intermediates stay in range) to a few
+/// eps, at half the instructions.
 template <typename S>
 [[gnu::always_inline]] inline S stop_displacement_closed(S v, S a, S A, S J, S iJ) noexcept {
   using ST = ScalarTraits<S>;
@@ -218,24 +211,18 @@ template <typename S>
 template <typename S>
 S jerk_bound_velocity(S v, S a, S vmax, S J, S T, const LawConstants<S>* k = nullptr) noexcept {
   using ST = ScalarTraits<S>;
-  const S c = v + lit<S>(0.5) * a * T - vmax;
   if constexpr (ST::bounded) {
-    // Both branches as x = -2c sqrt(J) / (sqrt(J) T + sqrt(J T^2 + 2|c|)) (the roots above
-    // multiplied out): no J^2 T^2 (out of range), no T^2 alone (few significant bits), no
-    // difference of nearly equal roots; every intermediate is bounded by max(J T, |c|, 1e2).
-    const bool rc = k != nullptr && k->reciprocal;
-    const S sj = rc ? k->sJ : ST::sqrt(J);
-    const S jt2 = rc ? k->jT2 : J * T * T;
-    const S x = -(lit<S>(2.0) * c * sj) / (sj * T + ST::sqrt(jt2 + lit<S>(2.0) * ST::abs(c)));
-    return rc ? (x - a) * k->iT : (x - a) / T;
+    return detail::jerk_bound_velocity_bounded(v, a, vmax, J, T, k);
+  } else {
+    const S c = v + lit<S>(0.5) * a * T - vmax;
+    S x;
+    if (c <= lit<S>(0.0)) {  // root with a' >= 0: x^2/(2J) + x T + c = 0
+      x = J * (-T + ST::sqrt(T * T - lit<S>(2.0) * c / J));
+    } else {  // root with a' < 0: -x^2/(2J) + x T + c = 0
+      x = J * T - ST::sqrt(J * J * T * T + lit<S>(2.0) * J * c);
+    }
+    return (x - a) / T;
   }
-  S x;
-  if (c <= lit<S>(0.0)) {  // root with a' >= 0: x^2/(2J) + x T + c = 0
-    x = J * (-T + ST::sqrt(T * T - lit<S>(2.0) * c / J));
-  } else {  // root with a' < 0: -x^2/(2J) + x T + c = 0
-    x = J * T - ST::sqrt(J * J * T * T + lit<S>(2.0) * J * c);
-  }
-  return (x - a) / T;
 }
 
 /// The jerk j for which the next state's release velocity v' + a'|a'|/(2J) is zero
@@ -243,41 +230,19 @@ S jerk_bound_velocity(S v, S a, S vmax, S J, S T, const LawConstants<S>* k = nul
 template <typename S>
 S jerk_zero_release(S v, S a, S J, S T, const LawConstants<S>* k = nullptr) noexcept {
   using ST = ScalarTraits<S>;
-  const S c = v + lit<S>(0.5) * a * T;
-  if constexpr (ST::bounded) {  // x = -4c sqrt(J) / (sqrt(J) T + sqrt(J T^2 + 8|c|)), as above
-    const bool rc = k != nullptr && k->reciprocal;
-    const S sj = rc ? k->sJ : ST::sqrt(J);
-    const S jt2 = rc ? k->jT2 : J * T * T;
-    const S x = -(lit<S>(4.0) * c * sj) / (sj * T + ST::sqrt(jt2 + lit<S>(8.0) * ST::abs(c)));
-    return rc ? (x - a) * k->iT : (x - a) / T;
-  }
-  S x;
-  if (c <= lit<S>(0.0)) {
-    x = J * (lit<S>(-0.5) * T + ST::sqrt(lit<S>(0.25) * T * T - lit<S>(2.0) * c / J));
+  if constexpr (ST::bounded) {
+    return detail::jerk_zero_release_bounded(v, a, J, T, k);
   } else {
-    x = lit<S>(0.5) * (J * T - ST::sqrt(J * J * T * T + lit<S>(8.0) * J * c));
+    const S c = v + lit<S>(0.5) * a * T;
+    S x;
+    if (c <= lit<S>(0.0)) {
+      x = J * (lit<S>(-0.5) * T + ST::sqrt(lit<S>(0.25) * T * T - lit<S>(2.0) * c / J));
+    } else {
+      x = lit<S>(0.5) * (J * T - ST::sqrt(J * J * T * T + lit<S>(8.0) * J * c));
+    }
+    return (x - a) / T;
   }
-  return (x - a) / T;
 }
-
-/// Number of root-finding steps of the stop-surface law (fixed: bounded cost per cycle).
-inline constexpr int kRootIterations = 6;
-
-/// What the law is asked to do.
-enum class AxisMode : std::uint8_t {
-  Track,  ///< reach the goal position and rest there
-  Stop,   ///< come to rest as fast as the limits allow (protective stop)
-};
-
-/// The feasible jerk interval of step 1 (see file comment). `ok` is false when the state is
-/// outside the envelope (after state injection or a lowered limit); the interval is then the
-/// one-point set of the recovery jerk that returns to the envelope fastest.
-template <typename S>
-struct JerkInterval {
-  S lo;
-  S hi;
-  bool ok;
-};
 
 /// The interval of step 1 in the frame moving with the target velocity u (see choose_jerk):
 /// x is the relative state (p - g, v - u, a) and the absolute bound |v| <= V becomes the
@@ -287,65 +252,46 @@ struct JerkInterval {
 template <typename S>
 [[gnu::always_inline]] inline JerkInterval<S> feasible_jerks_rel_inline(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T,
                                    const LawConstants<S>* k = nullptr) noexcept {
-  S lo = -J;
-  S hi = J;
-  const bool rc = has_reciprocals(k);
-  hi = min_of(hi, rc ? (A - x.a) * k->iT : (A - x.a) / T);
-  lo = max_of(lo, rc ? (-A - x.a) * k->iT : (-A - x.a) / T);
-  if (hi < lo) {  // |a| > A on entry: reduce |a| at full jerk
-    const S r = x.a > lit<S>(0.0) ? -J : J;
-    return {r, r, false};
-  }
-  if (rc) {
-    // Bounded with reciprocals: the test of the float branch below, with 1/J, less a margin
-    // of 2^-20 (1e-6 in the unit of v) for the rounding of its few products.
-    using ST = ScalarTraits<S>;
-    const S h = lit<S>(0.5);
-    const S na = ST::abs(x.a);
-    const S am = na + J * T;
-    const S u = ST::abs(x.v) + T * (na + h * J * T) + am * (h * am * k->iJ + h * T);
-    if (u <= min_of(vhi, vlo) - lit<S>(0.00000095367431640625)) return {lo, hi, true};
-  }
-  if constexpr (!ScalarTraits<S>::bounded) {
-    // Float, double: the velocity bounds below cannot bind when the largest |W(v', a')| and
-    // |mean velocity| any |j| <= J can reach, U = |v'|max + a'max^2/(2J) + a'max T/2 with
-    // |v'| <= |v| + |a| T + J T^2/2, |a'| <= |a| + J T, is inside both bounds: the common
-    // case away from the velocity limit, two square roots saved.
-    using ST = ScalarTraits<S>;
+  using ST = ScalarTraits<S>;
+  if constexpr (ST::bounded) {
+    return detail::feasible_jerks_rel_bounded(x, A, J, vhi, vlo, T, k);
+  } else {
+    S lo = -J;
+    S hi = J;
+    hi = min_of(hi, (A - x.a) / T);
+    lo = max_of(lo, (-A - x.a) / T);
+    if (hi < lo) {  // |a| > A on entry: reduce |a| at full jerk
+      const S r = x.a > lit<S>(0.0) ? -J : J;
+      return {r, r, false};
+    }
+    // The velocity bounds below cannot bind when the largest |W(v', a')| and |mean velocity|
+    // any |j| <= J can reach, U = |v'|max + a'max^2/(2J) + a'max T/2 with
+    // |v'| <= |v| + |a| T + J T^2/2, |a'| <= |a| + J T, is inside both bounds: the common case
+    // away from the velocity limit, two square roots saved.
     const S h = lit<S>(0.5);
     const S na = ST::abs(x.a);
     const S am = na + J * T;
     const S u = ST::abs(x.v) + T * (na + h * J * T) + am * (h * am / J + h * T);
     if (u <= min_of(vhi, vlo)) return {lo, hi, true};
-  }
-  const S mean_base = x.v + lit<S>(0.5) * x.a * T;
-  hi = min_of(hi, jerk_bound_velocity(x.v, x.a, vhi, J, T, k));
-  lo = max_of(lo, -jerk_bound_velocity(-x.v, -x.a, vlo, J, T, k));
-  if constexpr (ScalarTraits<S>::bounded) {  // 6 dv / T^2 without forming T^2
-    if (rc) {
-      hi = min_of(hi, (lit<S>(6.0) * (vhi - mean_base) * k->iT) * k->iT);
-      lo = max_of(lo, (lit<S>(6.0) * (-vlo - mean_base) * k->iT) * k->iT);
-    } else {
-      hi = min_of(hi, (lit<S>(6.0) * (vhi - mean_base) / T) / T);
-      lo = max_of(lo, (lit<S>(6.0) * (-vlo - mean_base) / T) / T);
-    }
-  } else {
+    const S mean_base = x.v + lit<S>(0.5) * x.a * T;
+    hi = min_of(hi, jerk_bound_velocity(x.v, x.a, vhi, J, T));
+    lo = max_of(lo, -jerk_bound_velocity(-x.v, -x.a, vlo, J, T));
     const S six_over_t2 = lit<S>(6.0) / (T * T);
     hi = min_of(hi, (vhi - mean_base) * six_over_t2);
     lo = max_of(lo, (-vlo - mean_base) * six_over_t2);
+    if (hi < lo) {  // velocity outside the envelope: brake the side that is exceeded
+      // Absolute velocity v = x.v + u > 0  <=>  x.v > (vhi - vlo) / 2.
+      const S r = x.v > lit<S>(0.5) * (vhi - vlo) ? clamp_to(hi, -J, J) : clamp_to(lo, -J, J);
+      const S ra = clamp_to(r, (-A - x.a) / T, (A - x.a) / T);
+      return {ra, ra, false};
+    }
+    return {lo, hi, true};
   }
-  if (hi < lo) {  // velocity outside the envelope: brake the side that is exceeded
-    // Absolute velocity v = x.v + u > 0  <=>  x.v > (vhi - vlo) / 2.
-    const S r = x.v > lit<S>(0.5) * (vhi - vlo) ? clamp_to(hi, -J, J) : clamp_to(lo, -J, J);
-    const S ra = clamp_to(r, rc ? (-A - x.a) * k->iT : (-A - x.a) / T, rc ? (A - x.a) * k->iT : (A - x.a) / T);
-    return {ra, ra, false};
-  }
-  return {lo, hi, true};
 }
 
-/// (The _inline forms are the bodies; float and double inline them into the law, where GCC's
-/// size heuristics otherwise kept one or the other out of line in float; the other scalars and
-/// callers take these calls.)
+/// (The _inline forms are the bodies; the law inlines them, where GCC's size heuristics
+/// otherwise kept one or the other out of line in float; their bounded forms stay calls, and
+/// other callers take these calls.)
 template <typename S>
 JerkInterval<S> feasible_jerks_rel(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T,
                                    const LawConstants<S>* k = nullptr) noexcept {
@@ -357,44 +303,12 @@ JerkInterval<S> feasible_jerks(const AxisState<S>& x, const AxisLimits<S>& lim, 
   return feasible_jerks_rel(x, lim.a, lim.j, lim.v, lim.v, T);
 }
 
-/// 3-step dead-beat jerks to the relative rest (0, 0, 0): with x~ = (p_rel, v_rel T, a T^2)
-/// and u = j T^3, u = -K x~, K = [[1, 2, 11/6], [-2, -3, -7/6], [1, 1, 1/3]] (inverse of the
-/// 3-step reachability matrix times Phi^3). x is relative (see feasible_jerks_rel); returns
-/// false if any step leaves the envelope of the absolute limits.
+/// The dead-beat jerks j1, j2, j3 from the relative state x meet |j| <= J and keep every
+/// step's state and mean velocity inside the envelope of the absolute limits (step 2 of the law).
 template <typename S>
-[[gnu::always_inline]] inline bool deadbeat_jerk_rel_inline(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo, S hi,
-                       S& j_out, const LawConstants<S>* kr = nullptr) noexcept {
+[[gnu::always_inline]] inline bool deadbeat_steps_inside(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S j1, S j2,
+                                                         S j3) noexcept {
   using ST = ScalarTraits<S>;
-  const S e = x.p;
-  S j1;
-  S j2;
-  S j3;
-  if (has_reciprocals(kr)) {  // the Horner form below, times 1/T
-    const S iT = kr->iT;
-    j1 = -(((e * iT + lit<S>(2.0) * x.v) * iT + lit<S>(11.0 / 6.0) * x.a) * iT);
-    if (!(j1 >= lo && j1 <= hi)) return false;
-    j2 = ((lit<S>(2.0) * e * iT + lit<S>(3.0) * x.v) * iT + lit<S>(7.0 / 6.0) * x.a) * iT;
-    j3 = -(((e * iT + x.v) * iT + lit<S>(1.0 / 3.0) * x.a) * iT);
-  } else if constexpr (ST::bounded) {
-    // j = u / T^3 in Horner form in 1/T: ((k0 e / T + k1 v) / T + k2 a) / T. Each stage is
-    // rounded in its own unit (m/s, m/s^2, m/s^3) instead of T^3 = 1e-9 being 4 LSB of Q32;
-    // only the last division can saturate, so a saturated jerk keeps its sign.
-    j1 = -(((e / T + lit<S>(2.0) * x.v) / T + lit<S>(11.0 / 6.0) * x.a) / T);
-    if (!(j1 >= lo && j1 <= hi)) return false;
-    j2 = ((lit<S>(2.0) * e / T + lit<S>(3.0) * x.v) / T + lit<S>(7.0 / 6.0) * x.a) / T;
-    j3 = -(((e / T + x.v) / T + lit<S>(1.0 / 3.0) * x.a) / T);
-  } else {
-    const S vt = x.v * T;
-    const S at = x.a * T * T;
-    const S t3 = T * T * T;
-    const S u1 = -(e + lit<S>(2.0) * vt + lit<S>(11.0 / 6.0) * at);
-    j1 = u1 / t3;
-    if (!(j1 >= lo && j1 <= hi)) return false;
-    const S u2 = -(lit<S>(-2.0) * e - lit<S>(3.0) * vt - lit<S>(7.0 / 6.0) * at);
-    const S u3 = -(e + vt + lit<S>(1.0 / 3.0) * at);
-    j2 = u2 / t3;
-    j3 = u3 / t3;
-  }
   if (!(ST::abs(j2) <= J && ST::abs(j3) <= J)) return false;
   AxisState<S> y = advance(x, j1, T);
   const S js[2] = {j2, j3};
@@ -403,8 +317,34 @@ template <typename S>
     y = advance(y, js[k], T);
     if (!(ST::abs(y.a) <= A && y.v <= vhi && -y.v <= vlo && mean <= vhi && -mean <= vlo)) return false;
   }
-  j_out = j1;
   return true;
+}
+
+/// 3-step dead-beat jerks to the relative rest (0, 0, 0): with x~ = (p_rel, v_rel T, a T^2)
+/// and u = j T^3, u = -K x~, K = [[1, 2, 11/6], [-2, -3, -7/6], [1, 1, 1/3]] (inverse of the
+/// 3-step reachability matrix times Phi^3). x is relative (see feasible_jerks_rel); returns
+/// false if any step leaves the envelope of the absolute limits.
+template <typename S>
+[[gnu::always_inline]] inline bool deadbeat_jerk_rel_inline(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo, S hi,
+                       S& j_out, const LawConstants<S>* kr = nullptr) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    return detail::deadbeat_jerk_rel_bounded(x, A, J, vhi, vlo, T, lo, hi, j_out, kr);
+  } else {
+    const S e = x.p;
+    const S vt = x.v * T;
+    const S at = x.a * T * T;
+    const S t3 = T * T * T;
+    const S u1 = -(e + lit<S>(2.0) * vt + lit<S>(11.0 / 6.0) * at);
+    const S j1 = u1 / t3;
+    if (!(j1 >= lo && j1 <= hi)) return false;
+    const S u2 = -(lit<S>(-2.0) * e - lit<S>(3.0) * vt - lit<S>(7.0 / 6.0) * at);
+    const S u3 = -(e + vt + lit<S>(1.0 / 3.0) * at);
+    const S j2 = u2 / t3;
+    const S j3 = u3 / t3;
+    if (!deadbeat_steps_inside(x, A, J, vhi, vlo, T, j1, j2, j3)) return false;
+    j_out = j1;
+    return true;
+  }
 }
 
 template <typename S>
@@ -502,14 +442,7 @@ LawConstants<S> law_constants(const AxisLimits<S>& lim, S T) noexcept {
 template <typename S>
 LawConstants<S> law_constants_reciprocal(const AxisLimits<S>& lim, S T) noexcept {
   LawConstants<S> k = law_constants(lim, T);
-  if constexpr (ScalarTraits<S>::bounded) {
-    k.iJ = lit<S>(1.0) / lim.j;
-    k.iT = lit<S>(1.0) / T;
-    k.iA = lit<S>(1.0) / k.a_plan;
-    k.sJ = ScalarTraits<S>::sqrt(lim.j);
-    k.jT2 = lim.j * T * T;
-    k.reciprocal = true;
-  }
+  if constexpr (ScalarTraits<S>::bounded) detail::add_reciprocals(k, lim, T);
   return k;
 }
 
@@ -557,6 +490,38 @@ template <typename S, class F>
   return illinois_root(f, lo, hi, f_lo, f_hi, iterations);
 }
 
+/// Step 3 of the law (file comment) for the relative state xr with the feasible interval iv,
+/// goal velocity uu and the law constants k: rest_after with the j-free parts of the step
+/// computed once, searched on the stop surface (stop_surface_jerk).
+template <typename S>
+[[gnu::always_inline]] inline S track_on_stop_surface(const AxisState<S>& xr, const JerkInterval<S>& iv,
+                                                      const AxisLimits<S>& lim, S T, int iterations, S uu,
+                                                      const LawConstants<S>& k, const LawConstants<S>* rk,
+                                                      const S* j_prev) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    return detail::track_on_stop_surface_bounded(xr, iv, lim, T, iterations, k, rk, j_prev);
+  } else {
+    (void)rk;
+    const S p0 = xr.p + T * (xr.v + T * (lit<S>(0.5) * xr.a));
+    const S v0 = xr.v + T * xr.a;
+    // A goal at rest far away: f(j) = p0 + T^3 j/6 + D with |D| <= b (stop_distance_bound)
+    // and |j| <= J, so f > 0 on the whole interval when p0 > b + T^3 J/6 (k.far) and f < 0
+    // when p0 < -k.far: the end the stop surface would choose (lo, hi), known without
+    // evaluating it. The same jerk as the search below, at none of its cost.
+    if (uu == lit<S>(0.0)) {
+      if (p0 > k.far) return iv.lo;
+      if (p0 < -k.far) return iv.hi;
+    }
+    const bool lo_first = j_prev != nullptr && *j_prev < lit<S>(0.5) * (iv.lo + iv.hi);
+    return stop_surface_jerk(
+        [&](S j) {
+          return p0 + k.cp * j +
+                 stop_displacement_closed(v0 + k.cv * j, xr.a + T * j, k.a_plan, lim.j, k.iJ);
+        },
+        xr, iv, lim.j, T, iterations, lo_first);
+  }
+}
+
 /// Jerk toward the goal under `lim` (the law of the file comment). Precondition: lim > 0,
 /// T > 0, finite state.
 ///
@@ -591,52 +556,16 @@ template <typename S>
     if (j0 >= -lim.j && j0 <= lim.j && a1 >= -lim.a && a1 <= lim.a && mean <= vhi && -mean <= vlo)
       return j0;
   }
-  // Reciprocal constants (law_constants_reciprocal) are used throughout; others only below.
+  // Reciprocal constants (law_constants_reciprocal, bounded scalars) are used throughout;
+  // others only in step 3.
   const LawConstants<S>* rk = has_reciprocals(kp) ? kp : nullptr;
-  constexpr bool kInline = !ScalarTraits<S>::bounded;
-  const JerkInterval<S> iv = kInline ? feasible_jerks_rel_inline(xr, lim.a, lim.j, vhi, vlo, T, rk)
-                                     : feasible_jerks_rel(xr, lim.a, lim.j, vhi, vlo, T, rk);
+  const JerkInterval<S> iv = feasible_jerks_rel_inline(xr, lim.a, lim.j, vhi, vlo, T, rk);
   if (!iv.ok) return iv.lo;
   if (mode == AxisMode::Stop) return clamp_to(j0, iv.lo, iv.hi);
   S jd;
-  if (kInline ? deadbeat_jerk_rel_inline(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd, rk)
-              : deadbeat_jerk_rel(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd, rk))
-    return jd;
+  if (deadbeat_jerk_rel_inline(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd, rk)) return jd;
   const LawConstants<S> k = kp != nullptr ? *kp : law_constants(lim, T);  // (only on this path)
-  if constexpr (ScalarTraits<S>::bounded) {
-    const bool lo_first = j_prev != nullptr && *j_prev < lit<S>(0.5) * (iv.lo + iv.hi);
-    // rest_after with the j-free parts of the step formed once (6 products per evaluation
-    // instead of the 9 of advance; the nesting keeps T^3 j / 6 in its own unit, not T^3 / 6 =
-    // 183 LSB of Q40 times j)
-    const S h = lit<S>(0.5);
-    const S p0 = xr.p + T * (xr.v + T * (h * xr.a));
-    const S v0 = xr.v + T * xr.a;
-    return stop_surface_jerk(
-        [&](S j) {
-          const S tj = T * j;
-          return p0 + T * (T * (lit<S>(1.0 / 6.0) * tj)) +
-                 stop_displacement(v0 + T * (h * tj), xr.a + tj, k.a_plan, lim.j, rk);
-        },
-        xr, iv, lim.j, T, iterations, lo_first, rk);
-  } else {  // rest_after with the j-free parts of the step computed once
-    const S p0 = xr.p + T * (xr.v + T * (lit<S>(0.5) * xr.a));
-    const S v0 = xr.v + T * xr.a;
-    // A goal at rest far away: f(j) = p0 + T^3 j/6 + D with |D| <= b (stop_distance_bound)
-    // and |j| <= J, so f > 0 on the whole interval when p0 > b + T^3 J/6 (k.far) and f < 0
-    // when p0 < -k.far: the end the stop surface would choose (lo, hi), known without
-    // evaluating it. The same jerk as the search below, at none of its cost.
-    if (uu == lit<S>(0.0)) {
-      if (p0 > k.far) return iv.lo;
-      if (p0 < -k.far) return iv.hi;
-    }
-    const bool lo_first = j_prev != nullptr && *j_prev < lit<S>(0.5) * (iv.lo + iv.hi);
-    return stop_surface_jerk(
-        [&](S j) {
-          return p0 + k.cp * j +
-                 stop_displacement_closed(v0 + k.cv * j, xr.a + T * j, k.a_plan, lim.j, k.iJ);
-        },
-        xr, iv, lim.j, T, iterations, lo_first);
-  }
+  return track_on_stop_surface(xr, iv, lim, T, iterations, uu, k, rk, j_prev);
 }
 
 template <typename S>
@@ -656,3 +585,5 @@ S choose_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
 }
 
 }  // namespace lieact::motion
+
+#include <lieact/motion/detail/bounded_sramp.hpp>

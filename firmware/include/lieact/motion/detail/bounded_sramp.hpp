@@ -1,0 +1,186 @@
+#pragma once
+// (included by lieact/motion/sramp.hpp at its end: the declarations, types and float forms
+// come from there)
+
+/// The bounded-scalar (fixed-point, PlanFixed) forms of the steps of the 1-D law of
+/// sramp.hpp. Each public step dispatches here once, at its top, for ScalarTraits<S>::bounded;
+/// the float/double form stays in sramp.hpp. The differences, shared by all of them: no
+/// product is formed whose intermediate leaves the range of the format (J^2 T^2, s^3, T^3 /
+/// 6 = 183 LSB of Q40 times j), and with the reciprocal constants of
+/// law_constants_reciprocal (k->reciprocal) the divisions by T, J and a_plan become
+/// multiplications (a Q40 division is a 64-step long division, some 3000 instructions on the
+/// Cortex-M3).
+
+namespace lieact::motion::detail {
+
+/// stop_displacement_closed reordered so that every intermediate stays in range (no s^3 or
+/// J t1 formed: J t1 = a + s, s^3 / (6 J^2) = s (s / J)^2 / 6), iJ = 1/J and, with rc,
+/// iA = 1/A (the plateau's division otherwise).
+template <typename S>
+S stop_displacement_bounded(S v, S a, S A, S J, S iJ, S iA, bool rc) noexcept {
+  using ST = ScalarTraits<S>;
+  const S h = lit<S>(0.5);
+  const S sixth = lit<S>(1.0 / 6.0);
+  S sgn = lit<S>(1.0);
+  if (v + h * (a * ST::abs(a)) * iJ < lit<S>(0.0)) {
+    v = -v;
+    a = -a;
+    sgn = lit<S>(-1.0);
+  }
+  const S s = ST::sqrt(max_of(J * v + h * a * a, lit<S>(0.0)));
+  if (s <= A) {  // a -> -s at -J (J t1 = a + s >= 0 after the mirror), then the release from -s
+    const S d = max_of(a + s, lit<S>(0.0));
+    const S t1 = d * iJ;
+    const S r = s * iJ;
+    return sgn * (t1 * (v + t1 * (h * a - sixth * d)) + sixth * s * (r * r));
+  }
+  // Plateau at -A: a -> -A at -J (a > -A) or +J (a <= -A), jj t1 = -(a + A) both ways.
+  const S d = a + A;
+  const S t1 = ST::abs(d) * iJ;
+  const S p1 = t1 * (v + t1 * (h * a - sixth * d));
+  const S v1 = v + t1 * (a - h * d);
+  const S t3 = A * iJ;
+  const S dv = v1 - h * A * t3;  // the plateau ends at the release velocity A^2 / (2J)
+  const S t2 = max_of(rc ? dv * iA : dv / A, lit<S>(0.0));
+  return sgn * (p1 + t2 * (v1 - h * A * t2) + t3 * (v1 - A * t2 - lit<S>(1.0 / 3.0) * A * t3));
+}
+
+/// stop_displacement: the closed form above (one square root and about 10 products; the
+/// stepwise form of the stop, four constant-jerk steps, cost twice that), 1/J and 1/A from k
+/// when it holds the reciprocals.
+template <typename S>
+S stop_displacement_bounded(S v, S a, S A, S J, const LawConstants<S>* k) noexcept {
+  const bool rc = k != nullptr && k->reciprocal;
+  return stop_displacement_bounded(v, a, A, J, rc ? k->iJ : lit<S>(1.0) / J, rc ? k->iA : lit<S>(0.0), rc);
+}
+
+/// jerk_bound_velocity: both branches as x = -2c sqrt(J) / (sqrt(J) T + sqrt(J T^2 + 2|c|))
+/// (the roots multiplied out): no J^2 T^2 (out of range), no T^2 alone (few significant
+/// bits), no difference of nearly equal roots; every intermediate is bounded by
+/// max(J T, |c|, 1e2). sqrt(J), J T^2 and 1/T from k with the reciprocals.
+template <typename S>
+S jerk_bound_velocity_bounded(S v, S a, S vmax, S J, S T, const LawConstants<S>* k) noexcept {
+  using ST = ScalarTraits<S>;
+  const S c = v + lit<S>(0.5) * a * T - vmax;
+  const bool rc = k != nullptr && k->reciprocal;
+  const S sj = rc ? k->sJ : ST::sqrt(J);
+  const S jt2 = rc ? k->jT2 : J * T * T;
+  const S x = -(lit<S>(2.0) * c * sj) / (sj * T + ST::sqrt(jt2 + lit<S>(2.0) * ST::abs(c)));
+  return rc ? (x - a) * k->iT : (x - a) / T;
+}
+
+/// jerk_zero_release: x = -4c sqrt(J) / (sqrt(J) T + sqrt(J T^2 + 8|c|)), as above.
+template <typename S>
+S jerk_zero_release_bounded(S v, S a, S J, S T, const LawConstants<S>* k) noexcept {
+  using ST = ScalarTraits<S>;
+  const S c = v + lit<S>(0.5) * a * T;
+  const bool rc = k != nullptr && k->reciprocal;
+  const S sj = rc ? k->sJ : ST::sqrt(J);
+  const S jt2 = rc ? k->jT2 : J * T * T;
+  const S x = -(lit<S>(4.0) * c * sj) / (sj * T + ST::sqrt(jt2 + lit<S>(8.0) * ST::abs(c)));
+  return rc ? (x - a) * k->iT : (x - a) / T;
+}
+
+/// feasible_jerks_rel: the same interval, 6 dv / T^2 without forming T^2, and with the
+/// reciprocals the test that the velocity bounds cannot bind (the float form's, with 1/J,
+/// less a margin of 2^-20, 1e-6 in the unit of v, for the rounding of its few products).
+template <typename S>
+JerkInterval<S> feasible_jerks_rel_bounded(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T,
+                                           const LawConstants<S>* k) noexcept {
+  S lo = -J;
+  S hi = J;
+  const bool rc = has_reciprocals(k);
+  hi = min_of(hi, rc ? (A - x.a) * k->iT : (A - x.a) / T);
+  lo = max_of(lo, rc ? (-A - x.a) * k->iT : (-A - x.a) / T);
+  if (hi < lo) {  // |a| > A on entry: reduce |a| at full jerk
+    const S r = x.a > lit<S>(0.0) ? -J : J;
+    return {r, r, false};
+  }
+  if (rc) {
+    using ST = ScalarTraits<S>;
+    const S h = lit<S>(0.5);
+    const S na = ST::abs(x.a);
+    const S am = na + J * T;
+    const S u = ST::abs(x.v) + T * (na + h * J * T) + am * (h * am * k->iJ + h * T);
+    if (u <= min_of(vhi, vlo) - lit<S>(0.00000095367431640625)) return {lo, hi, true};
+  }
+  const S mean_base = x.v + lit<S>(0.5) * x.a * T;
+  hi = min_of(hi, jerk_bound_velocity_bounded(x.v, x.a, vhi, J, T, k));
+  lo = max_of(lo, -jerk_bound_velocity_bounded(-x.v, -x.a, vlo, J, T, k));
+  if (rc) {
+    hi = min_of(hi, (lit<S>(6.0) * (vhi - mean_base) * k->iT) * k->iT);
+    lo = max_of(lo, (lit<S>(6.0) * (-vlo - mean_base) * k->iT) * k->iT);
+  } else {
+    hi = min_of(hi, (lit<S>(6.0) * (vhi - mean_base) / T) / T);
+    lo = max_of(lo, (lit<S>(6.0) * (-vlo - mean_base) / T) / T);
+  }
+  if (hi < lo) {  // velocity outside the envelope: brake the side that is exceeded
+    const S r = x.v > lit<S>(0.5) * (vhi - vlo) ? clamp_to(hi, -J, J) : clamp_to(lo, -J, J);
+    const S ra = clamp_to(r, rc ? (-A - x.a) * k->iT : (-A - x.a) / T, rc ? (A - x.a) * k->iT : (A - x.a) / T);
+    return {ra, ra, false};
+  }
+  return {lo, hi, true};
+}
+
+/// deadbeat_jerk_rel: j = u / T^3 in Horner form in 1/T, ((k0 e / T + k1 v) / T + k2 a) / T.
+/// Each stage is rounded in its own unit (m/s, m/s^2, m/s^3) instead of T^3 = 1e-9 being 4
+/// LSB of Q32; only the last division can saturate, so a saturated jerk keeps its sign. With
+/// the reciprocals, times 1/T.
+template <typename S>
+bool deadbeat_jerk_rel_bounded(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo, S hi, S& j_out,
+                               const LawConstants<S>* kr) noexcept {
+  const S e = x.p;
+  S j1;
+  S j2;
+  S j3;
+  if (has_reciprocals(kr)) {
+    const S iT = kr->iT;
+    j1 = -(((e * iT + lit<S>(2.0) * x.v) * iT + lit<S>(11.0 / 6.0) * x.a) * iT);
+    if (!(j1 >= lo && j1 <= hi)) return false;
+    j2 = ((lit<S>(2.0) * e * iT + lit<S>(3.0) * x.v) * iT + lit<S>(7.0 / 6.0) * x.a) * iT;
+    j3 = -(((e * iT + x.v) * iT + lit<S>(1.0 / 3.0) * x.a) * iT);
+  } else {
+    j1 = -(((e / T + lit<S>(2.0) * x.v) / T + lit<S>(11.0 / 6.0) * x.a) / T);
+    if (!(j1 >= lo && j1 <= hi)) return false;
+    j2 = ((lit<S>(2.0) * e / T + lit<S>(3.0) * x.v) / T + lit<S>(7.0 / 6.0) * x.a) / T;
+    j3 = -(((e / T + x.v) / T + lit<S>(1.0 / 3.0) * x.a) / T);
+  }
+  if (!deadbeat_steps_inside(x, A, J, vhi, vlo, T, j1, j2, j3)) return false;
+  j_out = j1;
+  return true;
+}
+
+/// law_constants_reciprocal: the reciprocals of the limits and the period (LawConstants).
+template <typename S>
+void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept {
+  k.iJ = lit<S>(1.0) / lim.j;
+  k.iT = lit<S>(1.0) / T;
+  k.iA = lit<S>(1.0) / k.a_plan;
+  k.sJ = ScalarTraits<S>::sqrt(lim.j);
+  k.jT2 = lim.j * T * T;
+  k.reciprocal = true;
+}
+
+/// Step 3 of choose_jerk (track_on_stop_surface): rest_after with the j-free parts of the
+/// step formed once (6 products per evaluation instead of the 9 of advance; the nesting keeps
+/// T^3 j / 6 in its own unit, not T^3 / 6 = 183 LSB of Q40 times j), no far-goal shortcut
+/// (its bound is not formed for bounded scalars).
+template <typename S>
+[[gnu::always_inline]] inline S track_on_stop_surface_bounded(const AxisState<S>& xr, const JerkInterval<S>& iv,
+                                                              const AxisLimits<S>& lim, S T, int iterations,
+                                                              const LawConstants<S>& k, const LawConstants<S>* rk,
+                                                              const S* j_prev) noexcept {
+  const bool lo_first = j_prev != nullptr && *j_prev < lit<S>(0.5) * (iv.lo + iv.hi);
+  const S h = lit<S>(0.5);
+  const S p0 = xr.p + T * (xr.v + T * (h * xr.a));
+  const S v0 = xr.v + T * xr.a;
+  return stop_surface_jerk(
+      [&](S j) {
+        const S tj = T * j;
+        return p0 + T * (T * (lit<S>(1.0 / 6.0) * tj)) +
+               stop_displacement(v0 + T * (h * tj), xr.a + tj, k.a_plan, lim.j, rk);
+      },
+      xr, iv, lim.j, T, iterations, lo_first, rk);
+}
+
+}  // namespace lieact::motion::detail
