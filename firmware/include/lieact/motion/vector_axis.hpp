@@ -40,43 +40,67 @@ bool all_zero(const Vec3<T>& x) noexcept {
   return x(0) == z && x(1) == z && x(2) == z;
 }
 
-/// |x|. Bounded (fixed-point) scalars: ScalarTraits::hypot3, exact sum of squares and one
-/// rounding, since |x|^2 of a small vector vanishes in the format (|x| = 1e-5 has |x|^2 = 0.4
-/// LSB of Q32); float and double: sqrt(squaredNorm), unchanged.
+/// The bounded-scalar (fixed-point) forms of the norms and of the steps below, in
+/// detail/bounded_vector_axis.hpp (included at the end of this header): each dispatches to
+/// its form once, at its top.
+template <typename S>
+struct LawCache;
+namespace detail {
+template <typename S>
+S norm_of_bounded(const Vec3<S>& x) noexcept;
+template <typename S>
+bool norm_le_bounded(const Vec3<S>& x, S r) noexcept;
+template <typename S>
+Vec3<S> clip_norm_bounded(const Vec3<S>& x, S r) noexcept;
+template <typename S>
+[[gnu::always_inline]] inline S bound_left_bounded(S w, const Vec3<S>& x) noexcept;
+template <typename S>
+[[gnu::always_inline]] inline Vec3<S> static_goal_jerk_bounded(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& w, S T,
+                                 const Vec3<S>* j_prev, LawCache<S>* cache) noexcept;
+}  // namespace detail
+
+/// |x| (float and double: sqrt(squaredNorm); bounded scalars: an exact sum of squares and one
+/// rounding, detail::norm_of_bounded).
 template <typename S>
 S norm_of(const Vec3<S>& x) noexcept {
-  using ST = ScalarTraits<S>;
-  if constexpr (ST::bounded) {
-    return ST::hypot3(x(0), x(1), x(2));
+  if constexpr (ScalarTraits<S>::bounded) {
+    return detail::norm_of_bounded(x);
   } else {
-    return ST::sqrt(x.squaredNorm());
+    return ScalarTraits<S>::sqrt(x.squaredNorm());
   }
 }
 
-/// |x| <= r (r >= 0): compared on norms for bounded scalars, on squares otherwise.
+/// |x| <= r (r >= 0), compared on squares (bounded scalars: on norms).
 template <typename S>
 bool norm_le(const Vec3<S>& x, S r) noexcept {
-  using ST = ScalarTraits<S>;
-  if constexpr (requires { ST::hypot3_le(x(0), x(1), x(2), r); }) {
-    return ST::hypot3_le(x(0), x(1), x(2), r);  // exact, no square root (WideFixed)
-  } else if constexpr (ST::bounded) {
-    return norm_of(x) <= r;
+  if constexpr (ScalarTraits<S>::bounded) {
+    return detail::norm_le_bounded(x, r);
   } else {
     return x.squaredNorm() <= r * r;
   }
 }
 
+/// x scaled down to the norm r if it is longer.
 template <typename S>
 Vec3<S> clip_norm(const Vec3<S>& x, S r) noexcept {
-  using ST = ScalarTraits<S>;
-  if constexpr (ST::bounded) {
-    const S n = norm_of(x);
-    if (n <= r) return x;
-    return x * (r / n);
+  if constexpr (ScalarTraits<S>::bounded) {
+    return detail::clip_norm_bounded(x, r);
   } else {
     const S n2 = x.squaredNorm();
     if (n2 <= r * r) return x;
-    return x * (r / ST::sqrt(n2));
+    return x * (r / ScalarTraits<S>::sqrt(n2));
+  }
+}
+
+/// sqrt(w^2 - |x|^2), or 0 when |x| >= w: the part of the bound w (> 0) that x leaves to
+/// the orthogonal direction (bounded scalars: w sqrt((1 - r)(1 + r)), r = |x| / w, no squares).
+/// (Always inlined: part of desired_jerk.)
+template <typename S>
+[[gnu::always_inline]] inline S bound_left(S w, const Vec3<S>& x) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    return detail::bound_left_bounded(w, x);
+  } else {
+    return ScalarTraits<S>::sqrt(max_of(w * w - x.squaredNorm(), lit<S>(0.0)));
   }
 }
 
@@ -92,12 +116,7 @@ bool next_in_envelope(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j,
   const Vec3<S> v1 = v + T * (a + half * T * j);
   const Vec3<S> mean = v + T * (half * a + lit<S>(1.0 / 6.0) * T * j);
   const Vec3<S> rel = v1 + a1 * (na1 / (lit<S>(2.0) * h.j) + half * T);
-  if constexpr (ScalarTraits<S>::bounded) {
-    return norm_le(v1, h.v) && norm_le(mean, h.v) && norm_le(rel, h.v);
-  } else {
-    const S v2 = h.v * h.v;
-    return v1.squaredNorm() <= v2 && mean.squaredNorm() <= v2 && rel.squaredNorm() <= v2;
-  }
+  return norm_le(v1, h.v) && norm_le(mean, h.v) && norm_le(rel, h.v);
 }
 
 /// The state itself inside E, with a relative slack for rounding.
@@ -107,12 +126,7 @@ bool in_envelope(const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& h, S T
   const S na = norm_of(a);
   const S vr = h.v * (lit<S>(1.0) + slack);
   const Vec3<S> rel = v + a * (na / (lit<S>(2.0) * h.j) + lit<S>(0.5) * T);
-  if constexpr (ScalarTraits<S>::bounded) {
-    return na <= h.a * (lit<S>(1.0) + slack) && norm_le(v, vr) && norm_le(rel, vr);
-  } else {
-    return na <= h.a * (lit<S>(1.0) + slack) && v.squaredNorm() <= vr * vr &&
-           rel.squaredNorm() <= vr * vr;
-  }
+  return na <= h.a * (lit<S>(1.0) + slack) && norm_le(v, vr) && norm_le(rel, vr);
 }
 
 /// Projection of a desired jerk onto the jerks that keep the state in E (file comment).
@@ -283,6 +297,25 @@ template <typename S>
   return j;
 }
 
+/// per_axis_jerk for a static goal: equal shares 1/sqrt(3) (c_i of per_axis_jerk with u = 0),
+/// one set of limits for the three axes, the three laws in one call (choose_jerk_axes), with
+/// the cached constants when a cache is given (bounded scalars: with their reciprocals, and
+/// 1/sqrt(3) a correctly rounded constant).
+template <typename S>
+[[gnu::always_inline]] inline Vec3<S> static_goal_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a,
+                                                       const AxisLimits<S>& w, S T, const Vec3<S>* j_prev,
+                                                       LawCache<S>* cache) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    return detail::static_goal_jerk_bounded(e, v, a, w, T, j_prev, cache);
+  } else {
+    const S c = ScalarTraits<S>::sqrt(lit<S>(1.0 / 3.0));
+    const AxisLimits<S> li{w.v * c, w.a * c, w.j * c};
+    if (cache != nullptr) return choose_jerk_axes(e, v, a, li, T, &cache->get(li, T), j_prev);
+    const LawConstants<S> own = law_constants(li, T);
+    return choose_jerk_axes(e, v, a, li, T, &own, j_prev);
+  }
+}
+
 /// Per-axis law (the fallback of desired_jerk for states that are not on one line with the
 /// error): the 1-D law on each base axis with the limits c_i (V, A, J), |c| = 1, so the
 /// Euclidean norms of the three axes' velocity, acceleration and jerk bounds are (V, A, J).
@@ -299,32 +332,8 @@ template <typename S>
                       LawCache<S>* cache = nullptr) noexcept {
   using ST = ScalarTraits<S>;
   const S one = lit<S>(1.0);
+  if (all_zero(u)) return static_goal_jerk(e, v, a, w, T, j_prev, cache);
   const auto prev = [&](int i) { return j_prev != nullptr ? &(*j_prev)(i) : nullptr; };
-  if (all_zero(u)) {  // a static goal: equal shares 1/sqrt(3) (as below with m = 0), one set of limits
-    // (bounded: 1/sqrt(3) as a constant, correctly rounded, instead of a square root per cycle)
-    const S c = ST::bounded ? lit<S>(0.57735026918962576451) : ST::sqrt(lit<S>(1.0 / 3.0));
-    const AxisLimits<S> li{w.v * c, w.a * c, w.j * c};
-    const auto axes = [&](const LawConstants<S>* k) {
-      const S z = lit<S>(0.0);
-      Vec3<S> j;
-      for (int i = 0; i < 3; ++i) {
-        j(i) = choose_jerk(AxisState<S>{z, v(i), a(i)}, e(i), li, T, AxisMode::Track, z, kAxisRootIterations, k,
-                           prev(i));
-      }
-      return j;
-    };
-    if (cache != nullptr) {
-      // Float and double: the three laws in one call; fixed point: the cached constants with
-      // their reciprocals (no Q40 division per law).
-      if constexpr (!ST::bounded) {
-        return choose_jerk_axes(e, v, a, li, T, &cache->get(li, T), j_prev);
-      } else {
-        return axes(&cache->get(li, T));
-      }
-    }
-    const LawConstants<S> own = law_constants(li, T);
-    return axes(&own);
-  }
   Vec3<S> m;
   for (int i = 0; i < 3; ++i) {
     m(i) = min_of(ST::abs(u(i)) / w.v, one);
@@ -358,7 +367,6 @@ template <typename S>
 [[gnu::always_inline]] inline Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
                      const AxisLimits<S>& w, S T, AxisMode mode, bool line = true,
                      const Vec3<S>* j_prev = nullptr, LawCache<S>* cache = nullptr) noexcept {
-  using ST = ScalarTraits<S>;
   bool found = false;
   const Vec3<S> vr = v - u;
   if (mode == AxisMode::Stop) {
@@ -384,24 +392,12 @@ template <typename S>
   const S up = u.dot(t);
   AxisLimits<S> wp = w;
   const Vec3<S> u_perp = u - up * t;
-  if constexpr (ST::bounded) {  // V sqrt((1 - r)(1 + r)), r = |u_perp| / V: no squares
-    const S r = min_of(norm_of(u_perp) / w.v, lit<S>(1.0));
-    if (r > lit<S>(0.0)) wp.v = w.v * ST::sqrt((lit<S>(1.0) - r) * (lit<S>(1.0) + r));
-  } else {
-    const S up2 = u_perp.squaredNorm();
-    if (up2 > lit<S>(0.0)) wp.v = ST::sqrt(max_of(w.v * w.v - up2, lit<S>(0.0)));
-  }
+  if (!all_zero(u_perp)) wp.v = bound_left(w.v, u_perp);
   const S jp = choose_jerk(AxisState<S>{lit<S>(0.0), vp + up, ap}, d, wp, T, AxisMode::Track, up);
   // The cross-track part has priority on the jerk budget: otherwise the along-track pull can
   // balance it and hold the frame on an orbit around a target it never reaches.
   const Vec3<S> jc = cross_stop_jerk(Vec3<S>(vr - vp * t), Vec3<S>(a - ap * t), u, w, T);
-  S budget;
-  if constexpr (ST::bounded) {  // J sqrt((1 - r)(1 + r)), r = |jc| / J (J^2 = 1e8 is out of range)
-    const S r = min_of(norm_of(jc) / w.j, lit<S>(1.0));
-    budget = w.j * ST::sqrt((lit<S>(1.0) - r) * (lit<S>(1.0) + r));
-  } else {
-    budget = ST::sqrt(max_of(w.j * w.j - jc.squaredNorm(), lit<S>(0.0)));
-  }
+  const S budget = bound_left(w.j, jc);
   return clamp_to(jp, -budget, budget) * t + jc;
 }
 
@@ -413,3 +409,5 @@ Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a,
 }
 
 }  // namespace lieact::motion
+
+#include <lieact/motion/detail/bounded_vector_axis.hpp>

@@ -1,0 +1,65 @@
+#pragma once
+// (included by lieact/motion/vector_axis.hpp at its end: the declarations, types and float
+// forms come from there)
+
+/// The bounded-scalar (fixed-point) forms of the norms and steps of the 3-D axis of
+/// vector_axis.hpp. |x|^2 of a small vector vanishes in the format (|x| = 1e-5 has |x|^2 =
+/// 0.4 LSB of Q32) and the square of a limit leaves it (J^2 = 1e8), so these forms compare
+/// and combine norms (ScalarTraits::hypot3: an exact sum of squares and one rounding), never
+/// squares.
+
+namespace lieact::motion::detail {
+
+template <typename S>
+S norm_of_bounded(const Vec3<S>& x) noexcept {
+  return ScalarTraits<S>::hypot3(x(0), x(1), x(2));
+}
+
+/// Exact, without a square root, where the scalar offers hypot3_le (WideFixed).
+template <typename S>
+bool norm_le_bounded(const Vec3<S>& x, S r) noexcept {
+  using ST = ScalarTraits<S>;
+  if constexpr (requires { ST::hypot3_le(x(0), x(1), x(2), r); }) {
+    return ST::hypot3_le(x(0), x(1), x(2), r);
+  } else {
+    return norm_of_bounded(x) <= r;
+  }
+}
+
+template <typename S>
+Vec3<S> clip_norm_bounded(const Vec3<S>& x, S r) noexcept {
+  const S n = norm_of_bounded(x);
+  if (n <= r) return x;
+  return x * (r / n);
+}
+
+/// bound_left: w sqrt((1 - r)(1 + r)), r = min(|x| / w, 1).
+template <typename S>
+[[gnu::always_inline]] inline S bound_left_bounded(S w, const Vec3<S>& x) noexcept {
+  const S r = min_of(norm_of_bounded(x) / w, lit<S>(1.0));
+  return w * ScalarTraits<S>::sqrt((lit<S>(1.0) - r) * (lit<S>(1.0) + r));
+}
+
+/// static_goal_jerk: 1/sqrt(3) as a constant, correctly rounded, instead of a square root per
+/// cycle, and the three laws as three calls of the law, with the cached constants and their
+/// reciprocals when a cache is given (no Q40 division per law).
+template <typename S>
+[[gnu::always_inline]] inline Vec3<S> static_goal_jerk_bounded(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& w, S T,
+                                 const Vec3<S>* j_prev, LawCache<S>* cache) noexcept {
+  const S c = lit<S>(0.57735026918962576451);
+  const AxisLimits<S> li{w.v * c, w.a * c, w.j * c};
+  const auto axes = [&](const LawConstants<S>* k) {
+    const S z = lit<S>(0.0);
+    Vec3<S> j;
+    for (int i = 0; i < 3; ++i) {
+      j(i) = choose_jerk(AxisState<S>{z, v(i), a(i)}, e(i), li, T, AxisMode::Track, z, kAxisRootIterations, k,
+                         j_prev != nullptr ? &(*j_prev)(i) : nullptr);
+    }
+    return j;
+  };
+  if (cache != nullptr) return axes(&cache->get(li, T));
+  const LawConstants<S> own = law_constants(li, T);
+  return axes(&own);
+}
+
+}  // namespace lieact::motion::detail
