@@ -418,10 +418,9 @@ void MotionGenerator<S, P>::set_sync_for_target() noexcept {
   S s_ang = S(1);
   if (t_lin > S(0) && t_ang > t_lin) s_lin = t_ang / t_lin;
   if (t_ang > S(0) && t_lin > t_ang) s_ang = t_lin / t_ang;
-  if constexpr (ScalarTraits<S>::bounded) {  // working jerks keep their resolution (profiles.hpp)
-    s_lin = motion::min_of(s_lin, motion::max_sync_scale(lim_.j_lin, period_));
-    s_ang = motion::min_of(s_ang, motion::max_sync_scale(lim_.j_ang, period_));
-  }
+  // (fixed point: the working jerks keep their resolution, profiles.hpp)
+  s_lin = motion::limit_sync_scale(s_lin, lim_.j_lin, period_);
+  s_ang = motion::limit_sync_scale(s_ang, lim_.j_ang, period_);
   // Slowing a part down is only safe if its current state fits the slowed limits: inside
   // their envelope and able to stop within the remaining distance. Otherwise (a target
   // changed while moving fast) that part keeps its own limits and the arrival is not

@@ -182,9 +182,9 @@ class JointMotionGenerator {
     }
     for (std::size_t k = 0; k < static_cast<std::size_t>(N); ++k) {
       S s = t[k] > S(0) ? t_max / t[k] : S(1);
-      // Fixed point: the working jerk keeps its resolution (profiles.hpp, max_sync_scale); a
+      // Fixed point: the working jerk keeps its resolution (profiles.hpp, limit_sync_scale); a
       // joint that would need a larger scale arrives early instead.
-      if constexpr (ScalarTraits<S>::bounded) s = motion::min_of(s, motion::max_sync_scale(lim_[k].j, period_));
+      s = motion::limit_sync_scale(s, lim_[k].j, period_);
       // Only slow a joint whose state fits the slowed limits (see MotionGenerator).
       const motion::AxisState<S>& x = x_[k];
       const Limits1 l{lim_[k].v * override_ / s, lim_[k].a / (s * s), lim_[k].j / (s * s * s)};

@@ -10,25 +10,42 @@
 
 namespace lieact::motion {
 
-namespace profile_detail {
-
-/// Bounded scalars (PlanFixed): x^(1/3) for 1 <= x (or x < 1 after the caller's scaling ran
-/// out), by Newton from the power of two above the root, in the form r - (r - x/r^2)/3
-/// (r^3 is never formed: it saturates for x > 4e4 in Q40). From r <= 2 x^(1/3) Newton
-/// converges monotonically from above; 7 steps reach 2^-40, the bound is 32.
 template <typename S>
-S cube_root_normalised(S x) noexcept {
-  S r = lit<S>(1.0);
-  for (int k = 0; k < 8 && r * r * r < x; ++k) r = r * lit<S>(2.0);  // r^3 saturates upward: stops
-  for (int it = 0; it < 32; ++it) {
-    const S next = r - (r - x / (r * r)) * lit<S>(1.0 / 3.0);
-    if (!(next < r)) break;
-    r = next;
-  }
-  return r;
-}
+struct ProfileSample {
+  S p;
+  S v;
+  S a;
+  S j;
+};
 
-}  // namespace profile_detail
+template <typename S>
+struct TrapezoidalProfile;
+template <typename S>
+struct MinimumJerkProfile;
+template <typename S>
+struct SRampProfile;
+
+/// The bounded-scalar (fixed-point) forms of the roots and plans below, in
+/// detail/bounded_profiles.hpp (included at the end of this header): each dispatches to its
+/// form once, at its top.
+namespace detail {
+template <typename S>
+S cube_root_bounded(S x) noexcept;
+template <typename S>
+S cube_root_ratio_bounded(S n, S m) noexcept;
+template <typename S>
+S sqrt_ratio_bounded(S n, S m) noexcept;
+template <typename S>
+S max_sync_scale(S J, S T) noexcept;
+template <typename S>
+TrapezoidalProfile<S> trapezoidal_plan_bounded(S d, S vmax, S amax) noexcept;
+template <typename S>
+MinimumJerkProfile<S> minimum_jerk_plan_bounded(S d, const AxisLimits<S>& lim) noexcept;
+template <typename S>
+ProfileSample<S> minimum_jerk_sample_bounded(const MinimumJerkProfile<S>& m, S t) noexcept;
+template <typename S>
+SRampProfile<S> sramp_plan_bounded(S d, const AxisLimits<S>& lim) noexcept;
+}  // namespace detail
 
 /// x^(1/3) for x >= 0 by a fixed number of Newton steps (no cbrt in ScalarTraits; motion-local
 /// helper). float/double: starts above the root (x^(1/4) for x < 1, x^(1/2) otherwise), where
@@ -38,15 +55,10 @@ S cube_root_normalised(S x) noexcept {
 template <typename S>
 S cube_root(S x) noexcept {
   using ST = ScalarTraits<S>;
-  if (!(x > lit<S>(0.0))) return lit<S>(0.0);
   if constexpr (ST::bounded) {
-    S post = lit<S>(1.0);
-    for (int k = 0; k < 16 && x < lit<S>(1.0); ++k) {  // 8^16 = 2^48 > 2^40: 1 LSB reaches 1
-      x = x * lit<S>(8.0);
-      post = post * lit<S>(0.5);
-    }
-    return profile_detail::cube_root_normalised(x) * post;
+    return detail::cube_root_bounded(x);
   } else {
+    if (!(x > lit<S>(0.0))) return lit<S>(0.0);
     S r = x < lit<S>(1.0) ? ST::sqrt(ST::sqrt(x)) : ST::sqrt(x);
     for (int it = 0; it < 64; ++it) {
       const S next = r - (r * r * r - x) / (lit<S>(3.0) * r * r);
@@ -64,13 +76,7 @@ S cube_root(S x) noexcept {
 template <typename S>
 S cube_root_ratio(S n, S m) noexcept {
   if constexpr (ScalarTraits<S>::bounded) {
-    if (!(n > lit<S>(0.0)) || !(m > lit<S>(0.0))) return lit<S>(0.0);
-    S post = lit<S>(1.0);
-    for (int k = 0; k < 22 && n < m; ++k) {  // 1 LSB / 2^23 needs 8^21
-      n = n * lit<S>(8.0);
-      post = post * lit<S>(0.5);
-    }
-    return profile_detail::cube_root_normalised(n / m) * post;
+    return detail::cube_root_ratio_bounded(n, m);
   } else {
     return cube_root(n / m);
   }
@@ -83,36 +89,25 @@ template <typename S>
 S sqrt_ratio(S n, S m) noexcept {
   using ST = ScalarTraits<S>;
   if constexpr (ST::bounded) {
-    if (!(n > lit<S>(0.0)) || !(m > lit<S>(0.0))) return lit<S>(0.0);
-    S post = lit<S>(1.0);
-    for (int k = 0; k < 32 && n < m; ++k) {  // 1 LSB / 2^23 needs 4^32
-      n = n * lit<S>(4.0);
-      post = post * lit<S>(0.5);
-    }
-    return ST::sqrt(n / m) * post;
+    return detail::sqrt_ratio_bounded(n, m);
   } else {
     return ST::sqrt(n / m);
   }
 }
 
-/// Largest synchronisation time scale s for bounded (fixed-point) scalars: the working jerk
-/// J / s^3 must keep J T^3 / s^3 >= 2^8 LSB, else the law near the goal works with a jerk
-/// step of a few LSB of position per period and creeps (seen in the fixed-point fuzz at
-/// 4 LSB); also s <= 64. 1 when J T^3 itself is below 2^8 LSB (then no synchronisation).
-/// docs/motion.md, "Fixed point". Not used for float/double (their scale is unbounded).
+/// The synchronisation time scale s (>= 1) of a part with jerk limit J at period T, as far
+/// as the scalar allows: float and double, s itself (their scale is unbounded); bounded
+/// scalars, at most detail::max_sync_scale(J, T) (the working jerk keeps its resolution).
 template <typename S>
-S max_sync_scale(S J, S T) noexcept {
-  const S r = ((J * T) * T) * T / (lit<S>(256.0) * ScalarTraits<S>::epsilon());
-  return clamp_to(cube_root(r), lit<S>(1.0), lit<S>(64.0));
+S limit_sync_scale(S s, S J, S T) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    return min_of(s, detail::max_sync_scale(J, T));
+  } else {
+    (void)J;
+    (void)T;
+    return s;
+  }
 }
-
-template <typename S>
-struct ProfileSample {
-  S p;
-  S v;
-  S a;
-  S j;
-};
 
 /// Constant velocity V over d (eq. 4.9-4.21): infinite acceleration at both ends.
 template <typename S>
@@ -144,11 +139,8 @@ struct TrapezoidalProfile {
   S vp;  ///< cruise (peak) velocity
   static TrapezoidalProfile plan(S d, S vmax, S amax) noexcept {
     using ST = ScalarTraits<S>;
-    if constexpr (ST::bounded) {  // tv = d/V - V/A (no V^2), ta of a wedge by sqrt_ratio
-      const S ta = vmax / amax;
-      if (d >= vmax * ta) return {d, ta, max_of(d / vmax - ta, lit<S>(0.0)), amax, vmax};
-      const S tw = sqrt_ratio(d, amax);
-      return {d, tw, lit<S>(0.0), amax, amax * tw};
+    if constexpr (ST::bounded) {
+      return detail::trapezoidal_plan_bounded(d, vmax, amax);
     } else {
       if (d >= vmax * vmax / amax) {
         const S ta = vmax / amax;
@@ -184,11 +176,8 @@ struct MinimumJerkProfile {
   /// The shortest duration whose peaks respect (V, A, J).
   static MinimumJerkProfile plan(S d, const AxisLimits<S>& lim) noexcept {
     using ST = ScalarTraits<S>;
-    if constexpr (ST::bounded) {  // 1.875 d rounds by 1/2 LSB, which / V would amplify
-      const S tv = lit<S>(1.875) * (d / lim.v);
-      const S ta = sqrt_ratio(d, lim.a) * lit<S>(2.4028114141347543);  // sqrt(10 / sqrt(3))
-      const S tj = cube_root_ratio(d, lim.j) * lit<S>(3.9148676411688634);  // 60^(1/3)
-      return {d, max_of(tv, max_of(ta, tj))};
+    if constexpr (ST::bounded) {
+      return detail::minimum_jerk_plan_bounded(d, lim);
     } else {
       const S tv = lit<S>(1.875) * d / lim.v;
       const S ta = ST::sqrt(lit<S>(5.773502691896258) * d / lim.a);
@@ -198,37 +187,14 @@ struct MinimumJerkProfile {
   }
   S duration() const noexcept { return dur; }
   ProfileSample<S> sample(S t) const noexcept {
-    if (!(dur > lit<S>(0.0))) return {d, lit<S>(0.0), lit<S>(0.0), lit<S>(0.0)};  // d = 0
     if constexpr (ScalarTraits<S>::bounded) {
-      if (!(t < dur)) return {d, lit<S>(0.0), lit<S>(0.0), lit<S>(0.0)};
-    }
-    const S s = clamp_to(t / dur, lit<S>(0.0), lit<S>(1.0));
-    const S s2 = s * s;
-    const S p = d * s2 * s * (lit<S>(10.0) - lit<S>(15.0) * s + lit<S>(6.0) * s2);
-    const S v = lit<S>(30.0) * d / dur * s2 * (lit<S>(1.0) - s) * (lit<S>(1.0) - s);
-    if constexpr (ScalarTraits<S>::bounded) {
-      // 60 d / D^2 and the peak jerk 60 d / D^3 without D^2, D^3 (D reaches 2e6 s). D < 1: D is
-      // scaled by 2^k into [1, 2) and 60 d by 8^k (exact; 60 d 8^k = jp (2^k D)^3 < 8 jp stays
-      // in range), so the quotient chain never passes through a value of a few LSB (60 d / D
-      // of a 1e-9 m move is 1e4 LSB); D >= 1: the chain 60 d / D / D loses nothing.
-      S a2 = lit<S>(60.0) * d;
-      S jp = a2;
-      if (dur < lit<S>(1.0)) {
-        S dn = dur;
-        for (int k = 0; k < 40 && dn < lit<S>(1.0); ++k) {
-          dn = dn * lit<S>(2.0);
-          jp = jp * lit<S>(8.0);
-        }
-        jp = jp / dn / dn / dn;
-        a2 = jp * dur;
-      } else {
-        a2 = a2 / dur / dur;
-        jp = a2 / dur;
-      }
-      const S a = a2 * s * (lit<S>(1.0) - lit<S>(3.0) * s + lit<S>(2.0) * s2);
-      const S j = jp * (lit<S>(1.0) - lit<S>(6.0) * s + lit<S>(6.0) * s2);
-      return {p, v, a, j};
+      return detail::minimum_jerk_sample_bounded(*this, t);
     } else {
+      if (!(dur > lit<S>(0.0))) return {d, lit<S>(0.0), lit<S>(0.0), lit<S>(0.0)};  // d = 0
+      const S s = clamp_to(t / dur, lit<S>(0.0), lit<S>(1.0));
+      const S s2 = s * s;
+      const S p = d * s2 * s * (lit<S>(10.0) - lit<S>(15.0) * s + lit<S>(6.0) * s2);
+      const S v = lit<S>(30.0) * d / dur * s2 * (lit<S>(1.0) - s) * (lit<S>(1.0) - s);
       const S a = lit<S>(60.0) * d / (dur * dur) * s * (lit<S>(1.0) - lit<S>(3.0) * s + lit<S>(2.0) * s2);
       const S j = lit<S>(60.0) * d / (dur * dur * dur) * (lit<S>(1.0) - lit<S>(6.0) * s + lit<S>(6.0) * s2);
       return {p, v, a, j};
@@ -258,7 +224,7 @@ struct MinimumJerkProfile {
 /// neither (pure jerk). tj, ta, tv are the jerk, constant-acceleration and cruise durations,
 /// jmax the jerk of the jerk phases.
 ///
-/// Bounded scalars (plan_bounded): the phase durations are those of float/double rounded to
+/// Bounded scalars (detail::sramp_plan_bounded): the phase durations are those of float/double rounded to
 /// the LSB, and the rounding is absorbed by the jerk instead of the velocity: tj is rounded
 /// up with jmax = A / tj <= J (plateau A), and with a cruise ta is rounded up with
 /// jmax = V / (tj + ta) / tj (plateau V / (tj + ta) <= A, cruise velocity V up to a few LSB).
@@ -277,7 +243,7 @@ struct SRampProfile {
   static SRampProfile plan(S d, const AxisLimits<S>& lim) noexcept {
     using ST = ScalarTraits<S>;
     if constexpr (ST::bounded) {
-      return plan_bounded(d, lim);
+      return detail::sramp_plan_bounded(d, lim);
     } else {
       const S V = lim.v;
       const S A = lim.a;
@@ -319,49 +285,6 @@ struct SRampProfile {
     }
     return {d, lit<S>(0.0), lit<S>(0.0), lit<S>(0.0)};
   }
-
- private:
-  /// The bounded-scalar plan (struct comment). Same cases and branch tests as float/double,
-  /// with V J >= A^2 as V / A >= A / J and 2 A^3 / J^2 as 2 r (r A), r = A / J.
-  /// A member template, so that the explicit float/double instantiations do not instantiate it.
-  template <typename T = S>
-  static SRampProfile plan_bounded(T d, const AxisLimits<T>& lim) noexcept {
-    using ST = ScalarTraits<T>;
-    const S V = lim.v;
-    const S A = lim.a;
-    const S J = lim.j;
-    const S zero = lit<S>(0.0);
-    const S lsb = ST::epsilon();
-    if (!(d > zero)) return {zero, zero, zero, zero, J};
-    if (V / A >= A / J) {
-      S r = A / J;
-      if (J * r < A) r += lsb;  // round up: jmax = A / r <= J
-      if (d >= V * (V / A + r)) {
-        S ta = max_of(V / A - r, zero);
-        if (V / (r + ta) > A) ta += lsb;  // round up: plateau V / (r + ta) <= A
-        return with_cruise(d, V, r, ta, V / (r + ta) / r);
-      }
-      if (d >= lit<S>(2.0) * r * (r * A)) {
-        // ta = (sqrt(r^2 + 4 d / A) - 3 r) / 2 (float/double: vp / A - r); the root as an exact
-        // hypot of r and 2 sqrt(d / A), no r^2 (1 LSB at r = 1e-6).
-        const S hyp = ST::hypot3(r, lit<S>(2.0) * sqrt_ratio(d, A), zero);
-        return {d, r, max_of(lit<S>(0.5) * (hyp - lit<S>(3.0) * r), zero), zero, A / r};
-      }
-    } else {
-      S t = sqrt_ratio(V, J);
-      if (J * t * t < V) t += lsb;  // round up: jmax = V / t^2 <= J
-      if (d >= lit<S>(2.0) * V * t) return with_cruise(d, V, t, zero, V / t / t);
-    }
-    return {d, cube_root_ratio(d, lit<S>(2.0) * J), zero, zero, J};
-  }
-  /// Cruise from the sampled acceleration phases: v_c (tv + 2 tj + ta) = d, so the end of the
-  /// sampled profile is d up to the rounding of the phases, not off by (v_c - V) tv.
-  static SRampProfile with_cruise(S d, S V, S tj, S ta, S jmax) noexcept {
-    AxisState<S> x{lit<S>(0.0), lit<S>(0.0), lit<S>(0.0)};
-    x = advance(advance(advance(x, jmax, tj), lit<S>(0.0), ta), -jmax, tj);
-    const S vc = x.v > lit<S>(0.0) ? x.v : V;
-    return {d, tj, ta, max_of(d / vc - (lit<S>(2.0) * tj + ta), lit<S>(0.0)), jmax};
-  }
 };
 
 extern template struct ConstantVelocityProfile<double>;
@@ -374,3 +297,5 @@ extern template struct SRampProfile<double>;
 extern template struct SRampProfile<float>;
 
 }  // namespace lieact::motion
+
+#include <lieact/motion/detail/bounded_profiles.hpp>
