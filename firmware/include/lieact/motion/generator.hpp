@@ -41,12 +41,13 @@
 /// Twist: (w, v) with v = p_dot - w x p, the velocity of the point at the base origin
 /// (eq. 4.21, corrected), so J^-1 twist gives joint velocities for a spatial Jacobian.
 ///
-/// Two scalars: S plans (limits, state, errors), P holds the poses (SE3<P> at the API). For
-/// float and double both are the same type. On fixed point S = PlanFixed (WideFixed<40>, SI
-/// limits fit) and P = LieFixed (Q28, the Lie core): the origin is integrated in S and
-/// rounded to P only when emitted, the rotation increment phi is computed in S and applied as
-/// exp(phi) R in P (its rounding carried to the next cycle), the error log(R_t R^T) is taken
-/// in P and widened to S (docs/motion.md, "Fixed point").
+/// Two scalars: `Plan` plans (limits, state, errors), `Pose` holds the poses (SE3<Pose> at the
+/// API). For float and double both are the same type. On fixed point Plan = PlanFixed
+/// (WideFixed<40>, SI limits fit) and Pose = LieFixed (Q28, the Lie core): the origin is
+/// integrated in Plan and rounded to Pose only when emitted, the rotation increment phi is
+/// computed in Plan and applied as exp(phi) R in Pose (its rounding carried to the next
+/// cycle), the error log(R_t R^T) is taken in Pose and widened to Plan (docs/motion.md,
+/// "Fixed point").
 
 namespace lieact {
 
@@ -93,20 +94,18 @@ MotionError validate_limits(const MotionLimits<S>& l, S period_s) noexcept {
   return MotionError::None;
 }
 
-template <typename S, typename P = S>
+template <typename Plan, typename Pose = Plan>
 class MotionGenerator {
  public:
-  using Vec = Vec3<S>;
-  using Limits1 = motion::AxisLimits<S>;
-  using Pose = SE3<P>;
-  using PTwist = Twist<P>;
+  using Vec = Vec3<Plan>;
+  using Limits1 = motion::AxisLimits<Plan>;
 
   /// Starts at rest at `start`, its target = start. Preconditions (unchecked): limits finite
   /// and > 0, period_s > 0, start finite; see create() for the checked form.
-  MotionGenerator(const MotionLimits<S>& limits, S period_s, const Pose& start) noexcept
+  MotionGenerator(const MotionLimits<Plan>& limits, Plan period_s, const SE3<Pose>& start) noexcept
       : lim_(limits), period_(period_s), pose_(start), target_(start),
-        p_(start.translation().template cast<S>()), target_p_(p_) {
-    set_sync(S(1), S(1));
+        p_(start.translation().template cast<Plan>()), target_p_(p_) {
+    set_sync(Plan(1), Plan(1));
   }
 
   /// Checked construction: refuses non-finite or non-positive limits and period, non-finite
@@ -114,20 +113,20 @@ class MotionGenerator {
   /// one period (from 1 rad on, consecutive poses no longer tell the rotation's direction:
   /// at pi the twist from log(R' R^T) is ambiguous). On error the value is a valid generator
   /// with unit limits at the identity.
-  static Result<MotionGenerator, MotionError> create(const MotionLimits<S>& limits, S period_s,
-                                               const Pose& start) noexcept {
-    const MotionLimits<S> unit{S(1), S(1), S(1), S(1), S(1), S(1)};
+  static Result<MotionGenerator, MotionError> create(const MotionLimits<Plan>& limits, Plan period_s,
+                                               const SE3<Pose>& start) noexcept {
+    const MotionLimits<Plan> unit{Plan(1), Plan(1), Plan(1), Plan(1), Plan(1), Plan(1)};
     MotionError e = validate_limits(limits, period_s);
-    if (e == MotionError::None && limits.v_ang * period_s > S(1)) e = MotionError::BadArgument;
+    if (e == MotionError::None && limits.v_ang * period_s > Plan(1)) e = MotionError::BadArgument;
     if (e == MotionError::None && !finite_pose(start)) e = MotionError::NonFinite;
-    if (e != MotionError::None) return {MotionGenerator(unit, motion::lit<S>(0.001), Pose()), e};
+    if (e != MotionError::None) return {MotionGenerator(unit, motion::lit<Plan>(0.001), SE3<Pose>()), e};
     return {MotionGenerator(limits, period_s, start), MotionError::None};
   }
 
   /// New global target (may change at every cycle). Re-plans from the current state, so
   /// velocity and acceleration stay continuous. A static target: equivalent to
   /// set_target(base_T_target, zero twist).
-  void set_target(const Pose& base_T_target) noexcept;
+  void set_target(const SE3<Pose>& base_T_target) noexcept;
   /// Moving target with feed-forward: the target is at `base_T_target` now and moves with the
   /// constant spatial twist `target_twist` (w, v), v = velocity of the point at the base origin
   /// (the convention of MotionSample::twist); its origin moves at p_dot = v + w x p and its
@@ -138,39 +137,39 @@ class MotionGenerator {
   /// tracked with zero steady-state error. Faster targets are followed at the velocity limit.
   /// No synchronisation of translation and rotation for moving targets; `reached` is false
   /// while the twist is non-zero. A zero twist is a static target.
-  void set_target(const Pose& base_T_target, const PTwist& target_twist) noexcept;
-  MotionError set_target_checked(const Pose& base_T_target, const PTwist& target_twist) noexcept {
+  void set_target(const SE3<Pose>& base_T_target, const Twist<Pose>& target_twist) noexcept;
+  MotionError set_target_checked(const SE3<Pose>& base_T_target, const Twist<Pose>& target_twist) noexcept {
     if (!finite_pose(base_T_target) || !target_twist.allFinite()) return MotionError::NonFinite;
     set_target(base_T_target, target_twist);
     return MotionError::None;
   }
   /// Checked form: refuses non-finite poses and keeps the previous target.
-  MotionError set_target_checked(const Pose& base_T_target) noexcept {
+  MotionError set_target_checked(const SE3<Pose>& base_T_target) noexcept {
     if (!finite_pose(base_T_target)) return MotionError::NonFinite;
     set_target(base_T_target);
     return MotionError::None;
   }
 
   /// One control period: the next pose, its spatial twist and whether the target is reached.
-  MotionSample<P> step() noexcept;
+  MotionSample<Pose> step() noexcept;
 
   /// Speed override k in [0, 1] (clamped): the working velocity limits become k V. The
   /// state is not touched, so velocity and acceleration stay continuous; a lowered limit is
   /// approached at the hard acceleration and jerk limits. k = 0 brings the frame to rest.
-  void set_speed_override(S k) noexcept;
-  MotionError set_speed_override_checked(S k) noexcept {
-    if (!ScalarTraits<S>::isfinite(k)) return MotionError::NonFinite;
-    if (k < S(0) || k > S(1)) return MotionError::BadArgument;
+  void set_speed_override(Plan k) noexcept;
+  MotionError set_speed_override_checked(Plan k) noexcept {
+    if (!ScalarTraits<Plan>::isfinite(k)) return MotionError::NonFinite;
+    if (k < Plan(0) || k > Plan(1)) return MotionError::BadArgument;
     set_speed_override(k);
     return MotionError::None;
   }
-  S speed_override() const noexcept { return override_; }
+  Plan speed_override() const noexcept { return override_; }
 
   /// State injection: the pose, spatial twist (w, v_origin) and acceleration (alpha, p_ddot:
   /// angular acceleration and acceleration of the frame origin, base frame) the arm actually
   /// has. The next step continues from exactly this state. A state outside the limits is
   /// brought back at the hard jerk limit (jerk and acceleration bounds keep holding).
-  void inject_state(const Pose& pose, const PTwist& twist, const PTwist& accel) noexcept;
+  void inject_state(const SE3<Pose>& pose, const Twist<Pose>& twist, const Twist<Pose>& accel) noexcept;
 
   /// Protective stop: from any state, come to rest as fast as the limits allow, jerk-limited.
   /// Latched until resume(); targets set meanwhile are kept for resume(). A moving target's
@@ -190,72 +189,72 @@ class MotionGenerator {
   /// At rest (v = a = 0 exactly, held).
   bool at_rest() const noexcept { return held_; }
 
-  const Pose& pose() const noexcept { return pose_; }
-  const Pose& target() const noexcept { return target_; }
-  /// Origin of the controlled frame and of the target in the planning scalar (S; pose()
-  /// and target() round them to P).
+  const SE3<Pose>& pose() const noexcept { return pose_; }
+  const SE3<Pose>& target() const noexcept { return target_; }
+  /// Origin of the controlled frame and of the target in the planning scalar (Plan; pose()
+  /// and target() round them to Pose).
   const Vec& origin() const noexcept { return p_; }
   const Vec& target_origin() const noexcept { return target_p_; }
   /// Spatial twist of the (moving) target, zero for a static target.
-  PTwist target_twist() const noexcept {
-    PTwist t;
-    t.template head<3>() = u_ang_.template cast<P>();
-    t.template tail<3>() = Vec(u_lin_ - cross(u_ang_, target_p_)).template cast<P>();
+  Twist<Pose> target_twist() const noexcept {
+    Twist<Pose> t;
+    t.template head<3>() = u_ang_.template cast<Pose>();
+    t.template tail<3>() = Vec(u_lin_ - cross(u_ang_, target_p_)).template cast<Pose>();
     return t;
   }
   /// True while the target moves (non-zero target twist).
   bool target_moving() const noexcept { return moving_; }
   /// Spatial twist (w, p_dot - w x p) of the current state.
-  PTwist twist() const noexcept {
-    PTwist t;
-    t.template head<3>() = w_.template cast<P>();
-    t.template tail<3>() = Vec(v_ - cross(w_, p_)).template cast<P>();
+  Twist<Pose> twist() const noexcept {
+    Twist<Pose> t;
+    t.template head<3>() = w_.template cast<Pose>();
+    t.template tail<3>() = Vec(v_ - cross(w_, p_)).template cast<Pose>();
     return t;
   }
   /// (alpha, p_ddot) of the current state.
-  PTwist acceleration() const noexcept {
-    PTwist t;
-    t.template head<3>() = alpha_.template cast<P>();
-    t.template tail<3>() = a_.template cast<P>();
+  Twist<Pose> acceleration() const noexcept {
+    Twist<Pose> t;
+    t.template head<3>() = alpha_.template cast<Pose>();
+    t.template tail<3>() = a_.template cast<Pose>();
     return t;
   }
-  /// The same in the planning scalar (w, p_dot, alpha, p_ddot; no rounding to P).
+  /// The same in the planning scalar (w, p_dot, alpha, p_ddot; no rounding to Pose).
   const Vec& angular_velocity() const noexcept { return w_; }
   const Vec& origin_acceleration() const noexcept { return a_; }
   const Vec& angular_acceleration() const noexcept { return alpha_; }
   /// Velocity of the frame origin p_dot.
   const Vec& origin_velocity() const noexcept { return v_; }
-  const MotionLimits<S>& limits() const noexcept { return lim_; }
-  S period() const noexcept { return period_; }
+  const MotionLimits<Plan>& limits() const noexcept { return lim_; }
+  Plan period() const noexcept { return period_; }
 
   /// Reach tolerances: position 64 eps (1 + |p_target|_inf) metres, rotation 64 eps rad,
-  /// at rest (see step()). eps of S for the position (integrated in S), of P for the
-  /// rotation (held and compared in P).
-  S reach_tolerance_lin() const noexcept {
-    return motion::lit<S>(64.0) * ScalarTraits<S>::epsilon() *
-           (S(1) + target_p_.cwiseAbs().maxCoeff());
+  /// at rest (see step()). eps of Plan for the position (integrated in Plan), of Pose for the
+  /// rotation (held and compared in Pose).
+  Plan reach_tolerance_lin() const noexcept {
+    return motion::lit<Plan>(64.0) * ScalarTraits<Plan>::epsilon() *
+           (Plan(1) + target_p_.cwiseAbs().maxCoeff());
   }
-  S reach_tolerance_ang() const noexcept {
-    return motion::lit<S>(64.0) * static_cast<S>(ScalarTraits<P>::epsilon());
+  Plan reach_tolerance_ang() const noexcept {
+    return motion::lit<Plan>(64.0) * static_cast<Plan>(ScalarTraits<Pose>::epsilon());
   }
 
   /// Rounding of the error vectors: below it an error's direction is not known
-  /// (motion::on_line). Position 4 eps of the position scale (integrated in S), rotation 4
-  /// eps of P.
-  S noise_lin() const noexcept {
-    return motion::lit<S>(4.0) * ScalarTraits<S>::epsilon() * (S(1) + target_p_.cwiseAbs().maxCoeff());
+  /// (motion::on_line). Position 4 eps of the position scale (integrated in Plan), rotation 4
+  /// eps of Pose.
+  Plan noise_lin() const noexcept {
+    return motion::lit<Plan>(4.0) * ScalarTraits<Plan>::epsilon() * (Plan(1) + target_p_.cwiseAbs().maxCoeff());
   }
-  S noise_ang() const noexcept { return motion::lit<S>(4.0) * static_cast<S>(ScalarTraits<P>::epsilon()); }
+  Plan noise_ang() const noexcept { return motion::lit<Plan>(4.0) * static_cast<Plan>(ScalarTraits<Pose>::epsilon()); }
 
   /// Working (time-scaled, overridden) limits of translation and rotation this cycle.
   Limits1 working_lin() const noexcept { return {lim_.v_lin * override_ / s_lin_, a_lin_w_, j_lin_w_}; }
   Limits1 working_ang() const noexcept { return {lim_.v_ang * override_ / s_ang_, a_ang_w_, j_ang_w_}; }
 
  private:
-  static bool finite_pose(const Pose& x) noexcept {
+  static bool finite_pose(const SE3<Pose>& x) noexcept {
     return x.rotation_matrix().allFinite() && x.translation().allFinite();
   }
-  void set_sync(S s_lin, S s_ang) noexcept {
+  void set_sync(Plan s_lin, Plan s_ang) noexcept {
     s_lin_ = s_lin;
     s_ang_ = s_ang;
     a_lin_w_ = lim_.a_lin / (s_lin * s_lin);
@@ -264,13 +263,13 @@ class MotionGenerator {
     j_ang_w_ = lim_.j_ang / (s_ang * s_ang * s_ang);
   }
   void set_sync_for_target() noexcept;
-  /// Float and double (S = P): the error state described in the file comment, entered at
+  /// Float and double (Plan = Pose): the error state described in the file comment, entered at
   /// the first step after the target or the state was set from outside; the step right
   /// after such a change integrates the poses (the errors are re-derived from them anyway
   /// if the target changes again, so a target set every cycle costs no conversions).
   /// Fixed point: the origin error is integrated exactly, the rotation error comes from
   /// the poses.
-  static constexpr bool kErrorState = std::is_same_v<S, P>;
+  static constexpr bool kErrorState = std::is_same_v<Plan, Pose>;
   /// The target or the state was set from outside: errors from the poses.
   void rebase_error() noexcept {
     e_lin_ = target_p_ - p_;
@@ -309,9 +308,9 @@ class MotionGenerator {
   }
   /// q (3 - |q|^2) / 2: first-order renormalisation (no square root; |q| within a few eps of
   /// 1 stays there).
-  static Quaternion<S> renormalized(const Quaternion<S>& q) noexcept {
-    const S k = motion::lit<S>(0.5) * (motion::lit<S>(3.0) - q.squared_norm());
-    return Quaternion<S>::from_coeffs_unchecked(k * q.w(), k * q.x(), k * q.y(), k * q.z());
+  static Quaternion<Plan> renormalized(const Quaternion<Plan>& q) noexcept {
+    const Plan k = motion::lit<Plan>(0.5) * (motion::lit<Plan>(3.0) - q.squared_norm());
+    return Quaternion<Plan>::from_coeffs_unchecked(k * q.w(), k * q.x(), k * q.y(), k * q.z());
   }
   /// e_ang_ valid for this state (the quaternion's log, or the log of R_t R^T).
   void refresh_error() noexcept {
@@ -319,7 +318,7 @@ class MotionGenerator {
     if constexpr (kErrorState) {
       e_ang_ = err_state_ ? q_err_.log() : (target_.rotation() * pose_.rotation().inverse()).log();
     } else {
-      e_ang_ = (target_.rotation() * pose_.rotation().inverse()).log().template cast<S>();
+      e_ang_ = (target_.rotation() * pose_.rotation().inverse()).log().template cast<Plan>();
     }
     err_cached_ = true;
   }
@@ -328,40 +327,40 @@ class MotionGenerator {
     u_ang_.setZero();
     moving_ = false;
   }
-  bool sync_fits(const Vec& v, const Vec& a, const Vec& e, S d, const Limits1& l) const noexcept;
+  bool sync_fits(const Vec& v, const Vec& a, const Vec& e, Plan d, const Limits1& l) const noexcept;
 
-  MotionLimits<S> lim_;
+  MotionLimits<Plan> lim_;
   Limits1 hard_lin_{lim_.v_lin, lim_.a_lin, lim_.j_lin};  ///< (after lim_: initialised from it)
   Limits1 hard_ang_{lim_.v_ang, lim_.a_ang, lim_.j_ang};
-  S period_;
-  Pose pose_;
-  Pose target_;
-  Vec p_;         ///< origin (S; pose_.translation() is its rounding to P)
-  Vec target_p_;  ///< target origin (S)
-  Vec phi_carry_{Vec::Zero()};  ///< rounding of the last rotation increment to P (P != S)
-  std::uint32_t cycles_{0};     ///< re-orthonormalisation counter (bounded P)
+  Plan period_;
+  SE3<Pose> pose_;
+  SE3<Pose> target_;
+  Vec p_;         ///< origin (Plan; pose_.translation() is its rounding to Pose)
+  Vec target_p_;  ///< target origin (Plan)
+  Vec phi_carry_{Vec::Zero()};  ///< rounding of the last rotation increment to Pose (Pose != Plan)
+  std::uint32_t cycles_{0};     ///< re-orthonormalisation counter (bounded Pose)
   Vec v_{Vec::Zero()};      ///< p_dot
   Vec a_{Vec::Zero()};      ///< p_ddot
   Vec w_{Vec::Zero()};      ///< angular velocity (base frame)
   Vec alpha_{Vec::Zero()};  ///< angular acceleration (base frame)
   Vec j_lin_{Vec::Zero()};  ///< last period's jerks (only order the per-axis law's evaluations)
   Vec j_ang_{Vec::Zero()};
-  motion::LawCache<S> law_lin_;  ///< the per-axis law's constants (static goal) of each part
-  motion::LawCache<S> law_ang_;
-  S override_{S(1)};
-  S s_lin_{S(1)};
-  S s_ang_{S(1)};
-  S a_lin_w_{S(1)};
-  S j_lin_w_{S(1)};
-  S a_ang_w_{S(1)};
-  S j_ang_w_{S(1)};
+  motion::LawCache<Plan> law_lin_;  ///< the per-axis law's constants (static goal) of each part
+  motion::LawCache<Plan> law_ang_;
+  Plan override_{Plan(1)};
+  Plan s_lin_{Plan(1)};
+  Plan s_ang_{Plan(1)};
+  Plan a_lin_w_{Plan(1)};
+  Plan j_lin_w_{Plan(1)};
+  Plan a_ang_w_{Plan(1)};
+  Plan j_ang_w_{Plan(1)};
   Vec e_lin_{Vec::Zero()};  ///< target origin - origin (integrated state)
   Vec e_carry_{Vec::Zero()};  ///< compensation of e_lin_'s sum (floating point)
   Vec tp_carry_{Vec::Zero()};  ///< compensation of a moving target's origin (floating point)
   Vec e_ang_{Vec::Zero()};  ///< log(R_target R^T) (valid while err_cached_)
-  Quaternion<S> q_err_{};   ///< unit quaternion of R_target R^T (error state)
-  Quaternion<S> q_p_{};     ///< unit quaternion of the pose's rotation (error state)
-  Quaternion<S> q_t_{};     ///< unit quaternion of the target's rotation (error state)
+  Quaternion<Plan> q_err_{};   ///< unit quaternion of R_target R^T (error state)
+  Quaternion<Plan> q_p_{};     ///< unit quaternion of the pose's rotation (error state)
+  Quaternion<Plan> q_t_{};     ///< unit quaternion of the target's rotation (error state)
   bool err_state_{false};   ///< float/double: the errors are the integrated state
   bool fresh_{true};        ///< float/double: target or state set since the last step
   Vec u_lin_{Vec::Zero()};  ///< target origin velocity (feed-forward)
@@ -377,13 +376,13 @@ class MotionGenerator {
   bool held_{true};
 };
 
-template <typename S, typename P>
-void MotionGenerator<S, P>::set_sync_for_target() noexcept {
+template <typename Plan, typename Pose>
+void MotionGenerator<Plan, Pose>::set_sync_for_target() noexcept {
   using motion::SRampProfile;
   if (moving_) {  // rendezvous with a moving target: each part as fast as it can
     err_cached_ = false;
     lines_next_ = false;
-    set_sync(S(1), S(1));
+    set_sync(Plan(1), Plan(1));
     return;
   }
   // The error vectors are kept for the next step() (same pose and target): one rotation
@@ -391,16 +390,16 @@ void MotionGenerator<S, P>::set_sync_for_target() noexcept {
   refresh_error();
   const Vec& e_lin = e_lin_;
   const Vec& e_ang = e_ang_;
-  const S d_lin = motion::norm_of(e_lin);
-  const S d_ang = motion::norm_of(e_ang);
-  const S v_lin = lim_.v_lin * override_;
-  const S v_ang = lim_.v_ang * override_;
+  const Plan d_lin = motion::norm_of(e_lin);
+  const Plan d_ang = motion::norm_of(e_ang);
+  const Plan v_lin = lim_.v_lin * override_;
+  const Plan v_ang = lim_.v_ang * override_;
   // Only a part on one line with its error (rest, a straight approach) is slowed: a target
   // that jitters every cycle would otherwise re-scale the limits of a part that is following
   // the jitter with its per-axis law (vector_axis.hpp) every cycle. Neither on its line: no
   // synchronisation, and no rest-to-rest plans to compute.
   // (A part with no distance to go has duration 0 and slows nothing.)
-  const bool both = d_lin > S(0) && d_ang > S(0);
+  const bool both = d_lin > Plan(0) && d_ang > Plan(0);
   const Vec zero = Vec::Zero();
   const bool line_lin = both && motion::on_line(e_lin, v_, a_, zero, hard_lin_, noise_lin(), line_lin_);
   const bool line_ang = both && motion::on_line(e_ang, w_, alpha_, zero, hard_ang_, noise_ang(), line_ang_);
@@ -408,16 +407,16 @@ void MotionGenerator<S, P>::set_sync_for_target() noexcept {
   lines_next_ = both;
   lines_next_lin_ = line_lin;
   lines_next_ang_ = line_ang;
-  if (!(v_lin > S(0)) || !(v_ang > S(0)) || (!line_lin && !line_ang)) {
-    set_sync(S(1), S(1));
+  if (!(v_lin > Plan(0)) || !(v_ang > Plan(0)) || (!line_lin && !line_ang)) {
+    set_sync(Plan(1), Plan(1));
     return;
   }
-  const S t_lin = SRampProfile<S>::plan(d_lin, Limits1{v_lin, lim_.a_lin, lim_.j_lin}).duration();
-  const S t_ang = SRampProfile<S>::plan(d_ang, Limits1{v_ang, lim_.a_ang, lim_.j_ang}).duration();
-  S s_lin = S(1);
-  S s_ang = S(1);
-  if (t_lin > S(0) && t_ang > t_lin) s_lin = t_ang / t_lin;
-  if (t_ang > S(0) && t_lin > t_ang) s_ang = t_lin / t_ang;
+  const Plan t_lin = SRampProfile<Plan>::plan(d_lin, Limits1{v_lin, lim_.a_lin, lim_.j_lin}).duration();
+  const Plan t_ang = SRampProfile<Plan>::plan(d_ang, Limits1{v_ang, lim_.a_ang, lim_.j_ang}).duration();
+  Plan s_lin = Plan(1);
+  Plan s_ang = Plan(1);
+  if (t_lin > Plan(0) && t_ang > t_lin) s_lin = t_ang / t_lin;
+  if (t_ang > Plan(0) && t_lin > t_ang) s_ang = t_lin / t_ang;
   // (fixed point: the working jerks keep their resolution, profiles.hpp)
   s_lin = motion::limit_sync_scale(s_lin, lim_.j_lin, period_);
   s_ang = motion::limit_sync_scale(s_ang, lim_.j_ang, period_);
@@ -425,36 +424,36 @@ void MotionGenerator<S, P>::set_sync_for_target() noexcept {
   // their envelope and able to stop within the remaining distance. Otherwise (a target
   // changed while moving fast) that part keeps its own limits and the arrival is not
   // synchronised for this target.
-  if (!line_lin) s_lin = S(1);
-  if (!line_ang) s_ang = S(1);
-  if (s_lin > S(1) && !sync_fits(v_, a_, e_lin, d_lin, Limits1{v_lin / s_lin, lim_.a_lin / (s_lin * s_lin),
+  if (!line_lin) s_lin = Plan(1);
+  if (!line_ang) s_ang = Plan(1);
+  if (s_lin > Plan(1) && !sync_fits(v_, a_, e_lin, d_lin, Limits1{v_lin / s_lin, lim_.a_lin / (s_lin * s_lin),
                                                          lim_.j_lin / (s_lin * s_lin * s_lin)})) {
-    s_lin = S(1);
+    s_lin = Plan(1);
   }
-  if (s_ang > S(1) && !sync_fits(w_, alpha_, e_ang, d_ang, Limits1{v_ang / s_ang, lim_.a_ang / (s_ang * s_ang),
+  if (s_ang > Plan(1) && !sync_fits(w_, alpha_, e_ang, d_ang, Limits1{v_ang / s_ang, lim_.a_ang / (s_ang * s_ang),
                                                              lim_.j_ang / (s_ang * s_ang * s_ang)})) {
-    s_ang = S(1);
+    s_ang = Plan(1);
   }
   set_sync(s_lin, s_ang);
 }
 
-template <typename S, typename P>
-bool MotionGenerator<S, P>::sync_fits(const Vec& v, const Vec& a, const Vec& e, S d, const Limits1& l) const noexcept {
-  if (!motion::in_envelope(v, a, l, period_, S(0))) return false;
+template <typename Plan, typename Pose>
+bool MotionGenerator<Plan, Pose>::sync_fits(const Vec& v, const Vec& a, const Vec& e, Plan d, const Limits1& l) const noexcept {
+  if (!motion::in_envelope(v, a, l, period_, Plan(0))) return false;
   // Conservative: the stop distance as if all of |a| pushed along v, and v toward the goal.
-  const S nv = motion::norm_of(v);
-  const S na = motion::norm_of(a);
+  const Plan nv = motion::norm_of(v);
+  const Plan na = motion::norm_of(a);
   if (!(motion::stop_displacement(nv, na, l.a, l.j) <= d)) return false;
-  return !(nv > S(0)) || e.dot(v) >= S(0);
+  return !(nv > Plan(0)) || e.dot(v) >= Plan(0);
 }
 
-template <typename S, typename P>
-void MotionGenerator<S, P>::set_target(const Pose& base_T_target) noexcept {
+template <typename Plan, typename Pose>
+void MotionGenerator<Plan, Pose>::set_target(const SE3<Pose>& base_T_target) noexcept {
   const bool same = !moving_ && base_T_target.translation() == target_.translation() &&
                     base_T_target.rotation_matrix() == target_.rotation_matrix();
   target_ = base_T_target;
-  if (same) return;  // target_p_ keeps its S value (e.g. a frozen moving target)
-  target_p_ = base_T_target.translation().template cast<S>();
+  if (same) return;  // target_p_ keeps its Plan value (e.g. a frozen moving target)
+  target_p_ = base_T_target.translation().template cast<Plan>();
   tp_carry_.setZero();
   clear_target_velocity();
   held_ = false;
@@ -462,51 +461,51 @@ void MotionGenerator<S, P>::set_target(const Pose& base_T_target) noexcept {
   set_sync_for_target();
 }
 
-template <typename S, typename P>
-void MotionGenerator<S, P>::set_target(const Pose& base_T_target, const PTwist& target_twist) noexcept {
-  if (stopping_ || target_twist.isZero(P(0))) {
+template <typename Plan, typename Pose>
+void MotionGenerator<Plan, Pose>::set_target(const SE3<Pose>& base_T_target, const Twist<Pose>& target_twist) noexcept {
+  if (stopping_ || target_twist.isZero(Pose(0))) {
     set_target(base_T_target);
     return;
   }
   target_ = base_T_target;
-  target_p_ = base_T_target.translation().template cast<S>();
+  target_p_ = base_T_target.translation().template cast<Plan>();
   tp_carry_.setZero();
-  u_ang_ = target_twist.template head<3>().template cast<S>();
-  u_lin_ = Vec(target_twist.template tail<3>().template cast<S>()) + cross(u_ang_, target_p_);
+  u_ang_ = target_twist.template head<3>().template cast<Plan>();
+  u_lin_ = Vec(target_twist.template tail<3>().template cast<Plan>()) + cross(u_ang_, target_p_);
   moving_ = true;
   held_ = false;
   rebase_error();
-  set_sync(S(1), S(1));
+  set_sync(Plan(1), Plan(1));
 }
 
-template <typename S, typename P>
-void MotionGenerator<S, P>::set_speed_override(S k) noexcept {
-  const S kk = motion::clamp_to(k, S(0), S(1));
+template <typename Plan, typename Pose>
+void MotionGenerator<Plan, Pose>::set_speed_override(Plan k) noexcept {
+  const Plan kk = motion::clamp_to(k, Plan(0), Plan(1));
   if (kk == override_) return;
   override_ = kk;
   held_ = false;
   set_sync_for_target();
 }
 
-template <typename S, typename P>
-void MotionGenerator<S, P>::inject_state(const Pose& pose, const PTwist& twist,
-                                         const PTwist& accel) noexcept {
+template <typename Plan, typename Pose>
+void MotionGenerator<Plan, Pose>::inject_state(const SE3<Pose>& pose, const Twist<Pose>& twist,
+                                         const Twist<Pose>& accel) noexcept {
   pose_ = pose;
-  p_ = pose.translation().template cast<S>();
+  p_ = pose.translation().template cast<Plan>();
   phi_carry_.setZero();
-  w_ = twist.template head<3>().template cast<S>();
-  v_ = Vec(twist.template tail<3>().template cast<S>()) + cross(w_, p_);
-  alpha_ = accel.template head<3>().template cast<S>();
-  a_ = accel.template tail<3>().template cast<S>();
+  w_ = twist.template head<3>().template cast<Plan>();
+  v_ = Vec(twist.template tail<3>().template cast<Plan>()) + cross(w_, p_);
+  alpha_ = accel.template head<3>().template cast<Plan>();
+  a_ = accel.template tail<3>().template cast<Plan>();
   held_ = false;
   rebase_error();
   set_sync_for_target();
 }
 
-template <typename S, typename P>
-MotionSample<P> MotionGenerator<S, P>::step() noexcept {
+template <typename Plan, typename Pose>
+MotionSample<Pose> MotionGenerator<Plan, Pose>::step() noexcept {
   using namespace motion;
-  const S T = period_;
+  const Plan T = period_;
   const Limits1& hard_lin = hard_lin_;
   const Limits1& hard_ang = hard_ang_;
   const AxisMode mode = stopping_ ? AxisMode::Stop : AxisMode::Track;
@@ -525,10 +524,10 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
 
   // Within the reach tolerance an axis settles with the stop law (no position feedback, so
   // rounding of absolute poses cannot make it dither); override 0 brings both to rest.
-  const S xs = S(1) + target_p_.cwiseAbs().maxCoeff();  // (static target: the same below)
-  const S tol_p = lit<S>(64.0) * ScalarTraits<S>::epsilon() * xs;
-  const S tol_r = reach_tolerance_ang();
-  const bool still = stopping_ || !(override_ > S(0));
+  const Plan xs = Plan(1) + target_p_.cwiseAbs().maxCoeff();  // (static target: the same below)
+  const Plan tol_p = lit<Plan>(64.0) * ScalarTraits<Plan>::epsilon() * xs;
+  const Plan tol_r = reach_tolerance_ang();
+  const bool still = stopping_ || !(override_ > Plan(0));
   const AxisMode mode_lin = (still || norm_le(e_lin, tol_p)) ? AxisMode::Stop : mode;
   const AxisMode mode_ang = (still || norm_le(e_ang, tol_r)) ? AxisMode::Stop : mode;
   // A stop (protective, or override 0) uses the hard limits: as fast as they allow.
@@ -556,8 +555,8 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
   j_lin_ = j_lin;
   j_ang_ = j_ang;
 
-  const S h = lit<S>(0.5);
-  const S sixth = lit<S>(1.0 / 6.0);
+  const Plan h = lit<Plan>(0.5);
+  const Plan sixth = lit<Plan>(1.0 / 6.0);
   const Vec dp = T * (v_ + T * (h * a_ + sixth * T * j_lin));
   const Vec phi = T * (w_ + T * (h * alpha_ + sixth * T * j_ang));
   v_ = v_ + T * (a_ + h * T * j_lin);
@@ -575,11 +574,11 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
       if (moving_) target_p_ = target_p_ + T * u_lin_;
       e_lin_ = target_p_ - p_;
       // (A rotation at rest, phi = 0 exactly, keeps R: no exp.)
-      SO3<P> r = motion::all_zero(phi) ? pose_.rotation() : SO3<P>(SO3<P>::exp(phi) * pose_.rotation());
+      SO3<Pose> r = motion::all_zero(phi) ? pose_.rotation() : SO3<Pose>(SO3<Pose>::exp(phi) * pose_.rotation());
       if ((++cycles_ & 63u) == 0u) r = r.reorthonormalized();
-      pose_ = Pose(r, p_);
+      pose_ = SE3<Pose>(r, p_);
       if (moving_) {
-        target_ = Pose(SO3<P>::exp(Vec(T * u_ang_)) * target_.rotation(), target_p_);
+        target_ = SE3<Pose>(SO3<Pose>::exp(Vec(T * u_ang_)) * target_.rotation(), target_p_);
         return {pose_, twist(), false};
       }
     } else {
@@ -595,16 +594,16 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
       p_ = Vec(target_p_ - e_lin_) + Vec(e_carry_ - tp_carry_);
       // E' = exp(phi_t) E exp(-phi), R_t' = exp(phi_t) R_t; the emitted rotation
       // E'^-1 R_t' = exp(phi) R, the matrix of a unit quaternion.
-      Quaternion<S> q = motion::all_zero(phi) ? q_err_ : Quaternion<S>(q_err_ * Quaternion<S>::exp(-phi));
+      Quaternion<Plan> q = motion::all_zero(phi) ? q_err_ : Quaternion<Plan>(q_err_ * Quaternion<Plan>::exp(-phi));
       if (moving_) {
-        const Quaternion<S> qt = Quaternion<S>::exp(Vec(T * u_ang_));
+        const Quaternion<Plan> qt = Quaternion<Plan>::exp(Vec(T * u_ang_));
         q = qt * q;
         q_t_ = renormalized(qt * q_t_);
-        target_ = Pose(SO3<P>::from_quaternion(q_t_), target_p_);
+        target_ = SE3<Pose>(SO3<Pose>::from_quaternion(q_t_), target_p_);
       }
       q_err_ = renormalized(q);
       q_p_ = q_err_.conjugate() * q_t_;
-      pose_ = Pose(SO3<P>::from_quaternion(q_p_), p_);
+      pose_ = SE3<Pose>(SO3<Pose>::from_quaternion(q_p_), p_);
       if (moving_) return {pose_, twist(), false};
     }
   } else {
@@ -612,18 +611,18 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
     if (moving_) target_p_ = target_p_ + T * u_lin_;
     e_lin_ = e_lin_ + (moving_ ? Vec(T * u_lin_ - dp) : Vec(-dp));
     p_ = target_p_ - e_lin_;
-    // phi rounded to P with the rounding carried to the next cycle (the integral of the
-    // applied increments stays within 1/2 LSB of P of the model's); periodic Newton-Schulz
-    // re-orthonormalisation against the drift of the composed rotation in P.
+    // phi rounded to Pose with the rounding carried to the next cycle (the integral of the
+    // applied increments stays within 1/2 LSB of Pose of the model's); periodic Newton-Schulz
+    // re-orthonormalisation against the drift of the composed rotation in Pose.
     const Vec phi_s = phi + phi_carry_;
-    const Vec3<P> phi_p = phi_s.template cast<P>();
-    phi_carry_ = phi_s - phi_p.template cast<S>();
-    SO3<P> r = motion::all_zero(phi_p) ? pose_.rotation() : SO3<P>(SO3<P>::exp(phi_p) * pose_.rotation());
+    const Vec3<Pose> phi_p = phi_s.template cast<Pose>();
+    phi_carry_ = phi_s - phi_p.template cast<Plan>();
+    SO3<Pose> r = motion::all_zero(phi_p) ? pose_.rotation() : SO3<Pose>(SO3<Pose>::exp(phi_p) * pose_.rotation());
     if ((++cycles_ & 63u) == 0u) r = r.reorthonormalized();
-    pose_ = Pose(r, p_.template cast<P>());
+    pose_ = SE3<Pose>(r, p_.template cast<Pose>());
     if (moving_) {
       const Vec phi_t = T * u_ang_;
-      target_ = Pose(SO3<P>::exp(phi_t.template cast<P>()) * target_.rotation(), target_p_.template cast<P>());
+      target_ = SE3<Pose>(SO3<Pose>::exp(phi_t.template cast<Pose>()) * target_.rotation(), target_p_.template cast<Pose>());
       return {pose_, twist(), false};
     }
   }
@@ -631,17 +630,17 @@ MotionSample<P> MotionGenerator<S, P>::step() noexcept {
   // Rest: |v| <= 8 eps X / T, |a| <= 8 eps X / T^2 (X = 1 + |p_target|_inf for translation,
   // 4 for rotation): holding (v = a = 0) then changes the finite differences of the emitted
   // poses by no more than the rounding of those differences themselves.
-  const S k = lit<S>(8.0) * ScalarTraits<S>::epsilon();
-  const S tv = k * xs / T;
-  const S ta = tv / T;
-  const S tw = lit<S>(4.0) * k / T;
-  const S tal = tw / T;
+  const Plan k = lit<Plan>(8.0) * ScalarTraits<Plan>::epsilon();
+  const Plan tv = k * xs / T;
+  const Plan ta = tv / T;
+  const Plan tw = lit<Plan>(4.0) * k / T;
+  const Plan tal = tw / T;
   const bool rest = norm_le(v_, tv) && norm_le(a_, ta) && norm_le(w_, tw) && norm_le(alpha_, tal);
   bool reached = false;
   if (rest) {
     if (stopping_) {
       held_ = true;
-    } else if (override_ > S(0)) {
+    } else if (override_ > Plan(0)) {
       refresh_error();
       reached = norm_le(e_lin_, tol_p) && norm_le(e_ang_, tol_r);
       held_ = reached;
