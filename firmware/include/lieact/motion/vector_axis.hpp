@@ -80,9 +80,10 @@ bool norm_le(const Vec3<S>& x, S r) noexcept {
   }
 }
 
-/// x scaled down to the norm r if it is longer.
+/// x scaled down to the norm r if it is longer. (Always inlined: GCC's size heuristics
+/// otherwise kept it out of line in safe_jerk, float.)
 template <typename S>
-Vec3<S> clip_norm(const Vec3<S>& x, S r) noexcept {
+[[gnu::always_inline]] inline Vec3<S> clip_norm(const Vec3<S>& x, S r) noexcept {
   if constexpr (ScalarTraits<S>::bounded) {
     return detail::clip_norm_bounded(x, r);
   } else {
