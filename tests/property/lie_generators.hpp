@@ -5,6 +5,7 @@
 /// log-uniform), small (1e-3 .. 1e-1), anywhere in [0, pi], near pi (pi - 1e-6 .. pi) and pi.
 
 #include <lieact/lie/lie.hpp>
+#include <lieact_test/helpers.hpp>
 #include <lieact_test/test.hpp>
 
 #include <cmath>
@@ -30,11 +31,7 @@ inline const char* zone_name(Zone z) noexcept {
 
 constexpr double kPi = 3.141592653589793238462643383279502884;
 
-/// Number of random cases: `host` on the host, `target` on the boards, times scale().
-inline int cases(int host, int target) noexcept {
-  const int n = lieact::test::on_target() ? target : host;
-  return n * static_cast<int>(lieact::test::scale());
-}
+using lieact::test::cases;
 
 inline double angle_in(Zone z, Rng& rng) noexcept {
   switch (z) {

@@ -8,6 +8,7 @@
 #include <lieact/activation/priority_queue.hpp>
 #include <lieact/activation/ring_buffer.hpp>
 #include <lieact/activation/spsc_queue.hpp>
+#include <lieact_test/helpers.hpp>
 #include <lieact_test/test.hpp>
 
 #include <cstdint>
@@ -18,9 +19,7 @@ using lieact::test::rng_for;
 
 namespace {
 
-int cases(int host, int board) {
-  return static_cast<int>(lieact::test::scale()) * (lieact::test::on_target() ? board : host);
-}
+using lieact::test::cases;
 
 /// Reference deque: a plain array shifted on pop.
 template <std::size_t N>

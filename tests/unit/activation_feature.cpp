@@ -6,6 +6,8 @@
 #include <lieact/activation/feature.hpp>
 #include <lieact/activation/time.hpp>
 #include <lieact/lie/lie.hpp>
+#include <lieact_test/helpers.hpp>
+#include <lieact_test/random_lie.hpp>
 #include <lieact_test/test.hpp>
 
 using namespace lieact;
@@ -14,15 +16,9 @@ using lieact::test::rng_for;
 
 namespace {
 
-int cases(int host, int board) { return static_cast<int>(lieact::test::scale()) * (lieact::test::on_target() ? board : host); }
+using lieact::test::cases;
 
-template <typename S>
-Twist<S> random_twist(Rng& rng, double wmax, double vmax) {
-  Twist<S> x;
-  for (int i = 0; i < 3; ++i) x(i) = static_cast<S>(rng.uniform(-wmax, wmax));
-  for (int i = 3; i < 6; ++i) x(i) = static_cast<S>(rng.uniform(-vmax, vmax));
-  return x;
-}
+using lieact::test::random_twist;
 
 template <typename S>
 double max_abs_diff(const Mat4<S>& a, const Mat4<S>& b) {

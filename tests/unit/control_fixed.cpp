@@ -18,6 +18,7 @@
 #include <lieact/wire/codec.hpp>
 #include <lieact/wire/crc.hpp>
 #include <lieact/wire/f32_fixed.hpp>
+#include <lieact_test/helpers.hpp>
 
 #include <bit>
 #include <cmath>
@@ -55,9 +56,7 @@ constexpr double kRestTol = 256.0 * kLsb;
 /// Measured max 13 cycles (feature targets with rotation); bound 25.
 constexpr int kCycleSlack = 25;
 
-int cases(int host, int board) {
-  return (lieact::test::on_target() ? board : host) * static_cast<int>(lieact::test::scale());
-}
+using lieact::test::cases;
 
 template <class T>
 T& fresh(const typename T::Config& cfg) noexcept {

@@ -5,6 +5,7 @@
 #include <lieact/kinematics/models/panda.hpp>
 #include <lieact/kinematics/models/rv6s.hpp>
 #include <lieact/kinematics/models/ur5.hpp>
+#include <lieact_test/helpers.hpp>
 #include <lieact_test/test.hpp>
 
 #include <cmath>
@@ -128,9 +129,7 @@ void random_jumps(const SimArmConfig<S, N>& cfg, std::uint64_t salt, int n) {
   }
 }
 
-int cases(int host, int board) {
-  return static_cast<int>(test::scale()) * (test::on_target() ? board : host);
-}
+using lieact::test::cases;
 
 }  // namespace
 

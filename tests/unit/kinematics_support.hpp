@@ -6,6 +6,7 @@
 #include <lieact/kinematics/models/rv6s.hpp>
 #include <lieact/kinematics/models/rv6sl.hpp>
 #include <lieact/kinematics/models/ur5.hpp>
+#include <lieact_test/helpers.hpp>
 #include <lieact_test/test.hpp>
 
 namespace lieact::kin_test {
@@ -33,9 +34,6 @@ double max_abs(const Eigen::MatrixBase<Derived>& m) noexcept {
   return w;
 }
 
-inline int cases(int host, int target) noexcept {
-  const int n = lieact::test::on_target() ? target : host;
-  return n * static_cast<int>(lieact::test::scale());
-}
+using lieact::test::cases;
 
 }  // namespace lieact::kin_test

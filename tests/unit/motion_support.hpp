@@ -9,6 +9,7 @@
 /// 1e-9 relative.
 
 #include <lieact/motion/motion.hpp>
+#include <lieact_test/helpers.hpp>
 #include <lieact_test/test.hpp>
 
 #include <cmath>
@@ -17,10 +18,7 @@ namespace lieact::motion_test {
 
 using lieact::test::Rng;
 
-inline int cases(int host, int target) noexcept {
-  const int n = lieact::test::on_target() ? target : host;
-  return n * static_cast<int>(lieact::test::scale());
-}
+using lieact::test::cases;
 
 /// log-uniform in [lo, hi].
 inline double log_uniform(Rng& rng, double lo, double hi) noexcept {

@@ -5,6 +5,7 @@
 #include <lieact/activation/time.hpp>
 #include <lieact/wire/clock_sync.hpp>
 #include <lieact/wire/frames.hpp>
+#include <lieact_test/helpers.hpp>
 #include <lieact_test/test.hpp>
 
 #include <cstdint>
@@ -17,13 +18,8 @@ using lieact::test::rng_for;
 
 namespace {
 
-int cases(int host, int board) {
-  return static_cast<int>(lieact::test::scale()) * (lieact::test::on_target() ? board : host);
-}
-
-bool equal(const std::uint8_t* a, std::size_t na, const std::uint8_t* b, std::size_t nb) {
-  return na == nb && std::memcmp(a, b, na) == 0;
-}
+using lieact::test::cases;
+using lieact::test::bytes_equal;
 
 void refresh_crc(std::uint8_t* f, std::size_t n) {
   const std::uint32_t c = crc32c(f, n - 4);
@@ -51,12 +47,12 @@ const std::uint8_t kResponseGolden[] = {
 LIEACT_TEST(clock_sync_golden_frames) {
   std::uint8_t out[kMaxFrameSize];
   Encoded e = encode_clock_request(ClockSyncRequest{123456789}, 0x01020304u, out, sizeof out);
-  LIEACT_CHECK(e.ok() && equal(out, e.size, kRequestGolden, sizeof kRequestGolden));
+  LIEACT_CHECK(e.ok() && bytes_equal(out, e.size, kRequestGolden, sizeof kRequestGolden));
   const auto q = decode_clock_request(kRequestGolden, sizeof kRequestGolden);
   LIEACT_CHECK(q.ok() && q.value.t1 == 123456789 && q.sequence == 0x01020304u);
   const ClockSyncResponse p = answer(q.value, 5000000000ll, 5000001000ll);
   e = encode_clock_response(p, q.sequence, out, sizeof out);
-  LIEACT_CHECK(e.ok() && equal(out, e.size, kResponseGolden, sizeof kResponseGolden));
+  LIEACT_CHECK(e.ok() && bytes_equal(out, e.size, kResponseGolden, sizeof kResponseGolden));
   const auto r = decode_clock_response(kResponseGolden, sizeof kResponseGolden);
   LIEACT_CHECK(r.ok() && r.value.t1 == 123456789 && r.value.t2 == 5000000000ll &&
                r.value.t3 == 5000001000ll);

@@ -6,6 +6,7 @@
 #include <lieact/wire/cobs.hpp>
 #include <lieact/wire/crc.hpp>
 #include <lieact/wire/frames.hpp>
+#include <lieact_test/helpers.hpp>
 #include <lieact_test/test.hpp>
 
 #include <cstdint>
@@ -17,23 +18,18 @@ using lieact::test::rng_for;
 
 namespace {
 
-int cases(int host, int board) {
-  return static_cast<int>(lieact::test::scale()) * (lieact::test::on_target() ? board : host);
-}
-
-bool equal(const std::uint8_t* a, std::size_t na, const std::uint8_t* b, std::size_t nb) {
-  return na == nb && (na == 0 || std::memcmp(a, b, na) == 0);
-}
+using lieact::test::cases;
+using lieact::test::bytes_equal;
 
 /// Encodes src, compares with want, decodes want and compares with src.
 bool cobs_vector(const std::uint8_t* src, std::size_t n, const std::uint8_t* want, std::size_t nw) {
   std::uint8_t enc[600];
   std::uint8_t dec[600];
   const CobsResult e = cobs_encode(src, n, enc, sizeof enc);
-  if (!e.ok() || !equal(enc, e.size, want, nw)) return false;
+  if (!e.ok() || !bytes_equal(enc, e.size, want, nw)) return false;
   if (e.size > cobs_max_encoded_size(n)) return false;
   const CobsResult d = cobs_decode(want, nw, dec, sizeof dec);
-  return d.ok() && equal(dec, d.size, src, n);
+  return d.ok() && bytes_equal(dec, d.size, src, n);
 }
 
 }  // namespace
@@ -130,7 +126,7 @@ LIEACT_TEST(cobs_known_vectors_long_runs) {
   want[255] = 0x01;
   std::uint8_t dec[300];
   CobsResult d = cobs_decode(want, 256, dec, sizeof dec);
-  LIEACT_CHECK(d.ok() && equal(dec, d.size, src, 254));
+  LIEACT_CHECK(d.ok() && bytes_equal(dec, d.size, src, 254));
   // 00 01..FE (255 bytes) -> 01 FF 01..FE.
   src[0] = 0;
   for (int i = 0; i < 254; ++i) src[1 + i] = static_cast<std::uint8_t>(i + 1);
@@ -198,7 +194,7 @@ LIEACT_TEST(cobs_round_trips_in_place) {
     ok = ok && e.ok() && e.size <= cobs_max_encoded_size(len);
     for (std::size_t i = 0; i < e.size; ++i) ok = ok && buf[i] != 0;
     const CobsResult d = cobs_decode(buf, e.size, buf, sizeof buf);  // in place
-    ok = ok && d.ok() && equal(buf, d.size, src, len);
+    ok = ok && d.ok() && bytes_equal(buf, d.size, src, len);
   }
   LIEACT_CHECK(ok);
 }
@@ -216,10 +212,10 @@ LIEACT_TEST(cobs_stream_decoder) {
       ++frames;
       if (frames == 1) {
         const std::uint8_t want[] = {0x11, 0x22, 0x00, 0x33};
-        LIEACT_CHECK(equal(s.frame(), s.frame_size(), want, 4));
+        LIEACT_CHECK(bytes_equal(s.frame(), s.frame_size(), want, 4));
       } else {
         const std::uint8_t want[] = {0x00};
-        LIEACT_CHECK(equal(s.frame(), s.frame_size(), want, 1));
+        LIEACT_CHECK(bytes_equal(s.frame(), s.frame_size(), want, 1));
       }
     }
   }
@@ -245,7 +241,7 @@ LIEACT_TEST(cobs_frame_delimited_and_survives_noise) {
   std::uint8_t out[16];
   const CobsResult f = cobs_frame(src, 4, out, sizeof out);
   const std::uint8_t want[] = {0x00, 0x03, 0x11, 0x22, 0x02, 0x33, 0x00};
-  LIEACT_CHECK(f.ok() && equal(out, f.size, want, sizeof want));
+  LIEACT_CHECK(f.ok() && bytes_equal(out, f.size, want, sizeof want));
   LIEACT_CHECK(cobs_frame(src, 4, out, 6).error == CobsError::Overflow);  // needs 7
   LIEACT_CHECK(cobs_frame(src, 4, out, 2).error == CobsError::Overflow);
   LIEACT_CHECK(cobs_frame(src, 4, out, 7).ok());
@@ -259,7 +255,7 @@ LIEACT_TEST(cobs_frame_delimited_and_survives_noise) {
     if (ev == CobsStreamDecoder<16>::Event::Error) ++errors;
     if (ev == CobsStreamDecoder<16>::Event::Frame) {
       ++frames;
-      LIEACT_CHECK(equal(s.frame(), s.frame_size(), src, 4));
+      LIEACT_CHECK(bytes_equal(s.frame(), s.frame_size(), src, 4));
     }
   }
   LIEACT_CHECK(frames == 1 && errors == 1);

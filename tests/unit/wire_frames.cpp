@@ -7,6 +7,8 @@
 #include <lieact/wire/clock_sync.hpp>
 #include <lieact/wire/codec.hpp>
 #include <lieact/wire/frames.hpp>
+#include <lieact_test/helpers.hpp>
+#include <lieact_test/random_lie.hpp>
 #include <lieact_test/test.hpp>
 
 #include <cstdint>
@@ -19,13 +21,8 @@ using lieact::test::rng_for;
 
 namespace {
 
-int cases(int host, int board) {
-  return static_cast<int>(lieact::test::scale()) * (lieact::test::on_target() ? board : host);
-}
-
-bool equal(const std::uint8_t* a, std::size_t na, const std::uint8_t* b, std::size_t nb) {
-  return na == nb && std::memcmp(a, b, na) == 0;
-}
+using lieact::test::cases;
+using lieact::test::bytes_equal;
 
 /// Recomputes the trailing CRC after a test has edited a frame of n bytes.
 void refresh_crc(std::uint8_t* f, std::size_t n) {
@@ -80,13 +77,7 @@ Twist<S> golden_twist() {
   return x;
 }
 
-template <typename S>
-Twist<S> random_twist(Rng& rng, double wmax, double vmax) {
-  Twist<S> x;
-  for (int i = 0; i < 3; ++i) x(i) = static_cast<S>(rng.uniform(-wmax, wmax));
-  for (int i = 3; i < 6; ++i) x(i) = static_cast<S>(rng.uniform(-vmax, vmax));
-  return x;
-}
+using lieact::test::random_twist;
 
 template <typename S>
 double pose_error(const SE3<S>& a, const SE3<S>& b) {
@@ -112,7 +103,7 @@ LIEACT_TEST(wire_feature_golden_bytes) {
   std::uint8_t out[kMaxFrameSize];
   const Encoded e = encode_feature(m, 7, out, sizeof out);
   LIEACT_CHECK(e.ok());
-  LIEACT_CHECK(equal(out, e.size, kFeatureGolden, sizeof kFeatureGolden));
+  LIEACT_CHECK(bytes_equal(out, e.size, kFeatureGolden, sizeof kFeatureGolden));
   const auto d = decode_feature<float>(kFeatureGolden, sizeof kFeatureGolden);
   LIEACT_CHECK(d.ok() && d.sequence == 7 && d.value.source == 0x0102);
   LIEACT_CHECK(twist_error(d.value.feature.s, golden_twist<float>()) == 0.0);
@@ -126,14 +117,14 @@ LIEACT_TEST(wire_command_golden_bytes) {
   stop.stamp = 1000000000;
   std::uint8_t out[kMaxFrameSize];
   Encoded e = encode_command(stop, 0x12345678u, out, sizeof out);
-  LIEACT_CHECK(e.ok() && equal(out, e.size, kStopGolden, sizeof kStopGolden));
+  LIEACT_CHECK(e.ok() && bytes_equal(out, e.size, kStopGolden, sizeof kStopGolden));
   Command<double> rel;
   rel.kind = CommandKind::RelativeTarget;
   rel.frame = IncrementFrame::Tool;
   rel.stamp = 2000;
   rel.increment = golden_twist<double>();
   e = encode_command(rel, 9, out, sizeof out);
-  LIEACT_CHECK(e.ok() && equal(out, e.size, kRelativeGolden, sizeof kRelativeGolden));
+  LIEACT_CHECK(e.ok() && bytes_equal(out, e.size, kRelativeGolden, sizeof kRelativeGolden));
   const auto d = decode_command<double>(kRelativeGolden, sizeof kRelativeGolden);
   LIEACT_CHECK(d.ok() && d.value.kind == CommandKind::RelativeTarget);
   LIEACT_CHECK(d.value.frame == IncrementFrame::Tool && d.value.stamp == 2000);

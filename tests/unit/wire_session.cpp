@@ -10,6 +10,7 @@
 #include <lieact/wire/codec.hpp>
 #include <lieact/wire/hmac_sha256.hpp>
 #include <lieact/wire/session.hpp>
+#include <lieact_test/helpers.hpp>
 #include <lieact_test/test.hpp>
 
 #include <lieact/board/wire_key.hpp>  // generated from tests/unit/data/wire_test.key
@@ -28,9 +29,7 @@ using Sess = Session<HmacSha256>;
 
 namespace {
 
-int cases(int host, int board) {
-  return static_cast<int>(lieact::test::scale()) * (lieact::test::on_target() ? board : host);
-}
+using lieact::test::cases;
 
 std::size_t from_hex(const char* hex, std::uint8_t* out) {
   auto nib = [](char c) -> int {

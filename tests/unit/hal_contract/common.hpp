@@ -7,6 +7,7 @@
 /// A check that needs an operation the backend reports Unsupported is skipped, and says so.
 
 #include <lieact/hal/status.hpp>
+#include <lieact_test/helpers.hpp>
 #include <lieact_test/test.hpp>
 
 #include <cstddef>
@@ -25,9 +26,7 @@ inline void skip(const char* backend, const char* what) noexcept {
   lieact::test::print("\n");
 }
 
-inline int cases(int host, int board) noexcept {
-  return static_cast<int>(lieact::test::scale()) * (lieact::test::on_target() ? board : host);
-}
+using lieact::test::cases;
 
 /// Random bytes from a seeded generator.
 inline void fill_random(lieact::test::Rng& rng, std::uint8_t* d, std::size_t n) noexcept {
