@@ -2,6 +2,7 @@
 /// Shared helpers of the kinematics suites: the four shipped models, random configurations
 /// within limits, max-abs errors.
 #include <lieact/kinematics/kinematics.hpp>
+#include <lieact_test/helpers.hpp>
 #include <lieact_test/test.hpp>
 
 namespace lieact::kin_test {
@@ -29,9 +30,6 @@ double max_abs(const Eigen::MatrixBase<Derived>& m) noexcept {
   return w;
 }
 
-inline int cases(int host, int target) noexcept {
-  const int n = lieact::test::on_target() ? target : host;
-  return n * static_cast<int>(lieact::test::scale());
-}
+using lieact::test::cases;
 
 }  // namespace lieact::kin_test
