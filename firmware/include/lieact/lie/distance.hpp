@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/lie/detail/bounded_distance.hpp>
 #include <lieact/lie/se3.hpp>
 #include <lieact/lie/so3.hpp>
 #include <lieact/lie/types.hpp>
@@ -50,9 +51,7 @@ S distance(const SE3<S>& a_T_b, const SE3<S>& a_T_c, S length_scale) noexcept {
   LIEACT_ASSERT(length_scale > S(0));
   const Twist<S> x = (a_T_c * a_T_b.inverse()).log();
   if constexpr (ScalarTraits<S>::bounded) {
-    const S nw = detail::norm3(Vec3<S>(x.template head<3>()));
-    const S nv = detail::norm3(Vec3<S>(x.template tail<3>())) / length_scale;
-    return ScalarTraits<S>::hypot3(nw, nv, S(0));
+    return detail::twist_distance_bounded(x, length_scale);
   } else {
     const S inv = S(1) / length_scale;
     return ScalarTraits<S>::sqrt(x.template head<3>().squaredNorm() +

@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/lie/detail/bounded_mean.hpp>
 #include <lieact/lie/dual_quaternion.hpp>
 #include <lieact/lie/se2.hpp>
 #include <lieact/lie/se3.hpp>
@@ -29,36 +30,6 @@
 
 namespace lieact {
 
-namespace detail {
-
-/// 1 / n in S; bounded scalars round 2^F / n on the raw value.
-template <typename S>
-S reciprocal_of_count(std::size_t n) noexcept {
-  if constexpr (ScalarTraits<S>::bounded) {
-    const auto d = static_cast<std::int64_t>(n);
-    return S::from_raw(static_cast<std::int32_t>(((std::int64_t{1} << S::kFracBits) + d / 2) / d));
-  } else {
-    return S(1) / static_cast<S>(n);
-  }
-}
-
-/// The stopping test of the iterative means: the update is below the scalar's resolution.
-template <class V>
-bool update_is_negligible(const V& delta) noexcept {
-  using S = typename V::Scalar;
-  using T = ScalarTraits<S>;
-  if constexpr (T::bounded) {
-    const S tol = S::from_raw(8);
-    for (Eigen::Index i = 0; i < delta.size(); ++i)
-      if (T::abs(delta(i)) > tol) return false;
-    return true;
-  } else {
-    return !(delta.squaredNorm() > T::epsilon() * T::epsilon());
-  }
-}
-
-}  // namespace detail
-
 /// Geodesic interpolation a_T_b exp(t log(a_T_b^-1 a_T_c)): t = 0 gives a_T_b, t = 1 gives
 /// a_T_c; the path is the constant-velocity body-frame screw between them.
 template <class G>
@@ -74,9 +45,7 @@ G average_first_order(const G* x, std::size_t n) noexcept {
   LIEACT_ASSERT(n >= 1);
   typename G::Tangent sum = G::Tangent::Zero();
   if constexpr (ScalarTraits<S>::bounded) {
-    const S inv = detail::reciprocal_of_count<S>(n);
-    for (std::size_t i = 0; i < n; ++i) sum += inv * x[i].log();
-    return G::exp(sum);
+    return detail::average_first_order_bounded(x, n);
   } else {
     for (std::size_t i = 0; i < n; ++i) sum += x[i].log();
     return G::exp(typename G::Tangent(sum * (S(1) / static_cast<S>(n))));
@@ -100,12 +69,7 @@ G mean_weighted(const G* x, const typename G::Scalar* weights, std::size_t n,
     const G mu_inv = mu.inverse();
     typename G::Tangent delta = G::Tangent::Zero();
     for (std::size_t i = 0; i < n; ++i) {
-      // Bounded: w_i / sum (<= 1; 1 / sum overflows Q28 for sums below 1/8).
-      if constexpr (ScalarTraits<S>::bounded) {
-        delta += (weights[i] / wsum) * (mu_inv * x[i]).log();
-      } else {
-        delta += (weights[i] * inv) * (mu_inv * x[i]).log();
-      }
+      delta += detail::weight_fraction(weights[i], wsum, inv) * (mu_inv * x[i]).log();
     }
     mu = mu * G::exp(delta);
     if (detail::update_is_negligible(delta)) break;
@@ -124,7 +88,7 @@ G mean(const G* x, std::size_t n, int max_iterations = 10) noexcept {
     const G mu_inv = mu.inverse();
     typename G::Tangent delta = G::Tangent::Zero();
     if constexpr (ScalarTraits<S>::bounded) {
-      for (std::size_t i = 0; i < n; ++i) delta += inv * (mu_inv * x[i]).log();
+      detail::add_scaled_logs_bounded(delta, mu_inv, x, n, inv);
     } else {
       for (std::size_t i = 0; i < n; ++i) delta += (mu_inv * x[i]).log();
       delta *= inv;

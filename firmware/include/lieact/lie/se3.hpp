@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/lie/detail/bounded_se3.hpp>
 #include <lieact/lie/detail/coefficients.hpp>
 #include <lieact/lie/result.hpp>
 #include <lieact/lie/so3.hpp>
@@ -145,25 +146,9 @@ template <typename S>
 SE3<S> SE3<S>::exp(const Twist<S>& x) noexcept {
   const Vec3<S> w = x.template head<3>();
   const Vec3<S> v = x.template tail<3>();
+  // Bounded scalars: the translation as fused sums (detail/bounded_se3.hpp).
   if constexpr (ScalarTraits<S>::bounded) {
-    // V v = v + b w x v + c w x (w x v) = a v + c w (w . v) + b w x v  (1 - c t^2 = a).
-    // a v + c w (w . v) = a v_perp + v_par and b w x v are bounded by |v| each, and so are
-    // the terms a v and w (c w . v) (|c w| <= 0.32): nothing exceeds max(|v|, 2) (the
-    // rotation part) except the final sum, |t| <= |v|. Q28: valid for |v| < 8 - rounding.
-    // Each entry of t is one fused sum of four products (one rounding; no partial sum can
-    // saturate). -bw is exact (|b w| <= 0.73).
-    using T = ScalarTraits<S>;
-    const detail::ExpCoefficients<S> k = detail::exp_coefficients_of(w);
-    const Vec3<S> cw = k.c * w;
-    const Vec3<S> bw = k.b * w;
-    const S cwv = T::dot3(cw(0), v(0), cw(1), v(1), cw(2), v(2));
-    Vec3<S> t;
-    for (int i = 0; i < 3; ++i) {
-      const int j = (i + 1) % 3;
-      const int l = (i + 2) % 3;
-      t(i) = T::dot4(k.a, v(i), cwv, w(i), bw(j), v(l), -bw(l), v(j));
-    }
-    return SE3(SO3<S>::from_matrix_unchecked(detail::so3_exp_matrix(w, k)), t);
+    return detail::se3_exp_bounded(w, v);
   }
   const S theta_sq = w.squaredNorm();
   if (!ScalarTraits<S>::isfinite(theta_sq + v.sum())) return SE3();
@@ -197,24 +182,9 @@ template <typename S>
 Twist<S> SE3<S>::log() const noexcept {
   const detail::So3Log<S> l = detail::so3_log(r_.matrix());
   const S d = detail::log_v_inverse_coefficient_from_half_cot(l.theta, l.half_cot);
+  // Bounded scalars: one fused sum per entry (detail/bounded_se3.hpp).
   if constexpr (ScalarTraits<S>::bounded) {
-    // V^-1 t = t - w x t / 2 + d w x (w x t) = h t + d w (w . t) - (w/2) x t, h = 1 - d t^2
-    // = (t/2) cot(t/2). h t + d w (w . t) = h t_perp + t_par is bounded by |t|, its terms
-    // too (|d w| <= 1/pi), |(w/2) x t| <= (pi/2) |t|, and the result <= (pi/2) |t|:
-    // Q28 valid for |t| <= 5 m (w x t itself would overflow for |t| > 2.5 m).
-    // One fused sum of four products per entry; -(w/2) is exact (|w/2| <= pi/2).
-    using T = ScalarTraits<S>;
-    const Vec3<S> dw = d * l.w;
-    const Vec3<S> hw = detail::lit<S>(0.5) * l.w;
-    const S dwt = T::dot3(dw(0), t_(0), dw(1), t_(1), dw(2), t_(2));
-    Twist<S> x;
-    x.template head<3>() = l.w;
-    for (int i = 0; i < 3; ++i) {
-      const int j = (i + 1) % 3;
-      const int m = (i + 2) % 3;
-      x(3 + i) = T::dot4(l.half_cot, t_(i), dwt, l.w(i), -hw(j), t_(m), hw(m), t_(j));
-    }
-    return x;
+    return detail::se3_log_bounded(l, d, t_);
   }
   const Vec3<S> wt = cross(l.w, t_);
   Twist<S> x;
@@ -267,10 +237,7 @@ template <typename S>
 Twist<S> SE3<S>::adjoint_times(const Twist<S>& x) const noexcept {
   Twist<S> y;
   if constexpr (ScalarTraits<S>::bounded) {
-    const Vec3<S> rw = detail::fused_mat3_vec(r_.matrix(), Vec3<S>(x.template head<3>()));
-    y.template head<3>() = rw;
-    y.template tail<3>() = detail::fused_mat3_vec(r_.matrix(), Vec3<S>(x.template tail<3>())) + cross(t_, rw);
-    return y;
+    return detail::se3_adjoint_times_bounded(r_.matrix(), t_, x);
   }
   const Vec3<S> rw = r_.matrix() * x.template head<3>();
   y.template head<3>() = rw;

@@ -161,8 +161,7 @@ class SO3 {
   /// no branch. Call every N compositions (N = 100 keeps e at a few LSB in Q28).
   SO3 reorthonormalized() const noexcept {
     if constexpr (ScalarTraits<S>::bounded) {
-      const Mat3<S> e = Mat3<S>::Identity() - detail::fused_mat3_mul(detail::transpose3(r_), r_);
-      return SO3(Mat3<S>(r_ + detail::lit<S>(0.5) * detail::fused_mat3_mul(r_, e)));
+      return SO3(detail::reorthonormalized_bounded(r_));
     } else {
       const Mat3<S> e = Mat3<S>::Identity() - Mat3<S>(detail::transpose3(r_) * r_);
       return SO3(Mat3<S>(r_ + detail::lit<S>(0.5) * Mat3<S>(r_ * e)));

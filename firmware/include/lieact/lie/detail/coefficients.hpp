@@ -2,6 +2,7 @@
 #include <lieact/config.hpp>
 #include <lieact/scalar/literal.hpp>
 #include <lieact/scalar/traits.hpp>
+#include <lieact/lie/detail/fused_products.hpp>
 
 #include <Eigen/Core>
 
@@ -54,45 +55,6 @@ ExpCoefficients<S> exp_coefficients(S theta_sq) noexcept {
   return k;
 }
 
-/// Fused sums of products for bounded scalars: ScalarTraits<S>::dot3 / dot4 form the exact
-/// sum in a wide accumulator and round and saturate once (Fixed: int64), so every entry of a
-/// 3x3 product or a matrix-vector product costs one rounding instead of three roundings and
-/// five saturations, and no partial sum can saturate. Only the bounded branches use them
-/// (float and double keep Eigen's products, bit for bit).
-template <typename S>
-Eigen::Matrix<S, 3, 3> fused_mat3_mul(const Eigen::Matrix<S, 3, 3>& a, const Eigen::Matrix<S, 3, 3>& b) noexcept {
-  using T = ScalarTraits<S>;
-  Eigen::Matrix<S, 3, 3> m;
-  for (int j = 0; j < 3; ++j)
-    for (int i = 0; i < 3; ++i) m(i, j) = T::dot3(a(i, 0), b(0, j), a(i, 1), b(1, j), a(i, 2), b(2, j));
-  return m;
-}
-/// a v.
-template <typename S>
-Eigen::Matrix<S, 3, 1> fused_mat3_vec(const Eigen::Matrix<S, 3, 3>& a, const Eigen::Matrix<S, 3, 1>& v) noexcept {
-  using T = ScalarTraits<S>;
-  Eigen::Matrix<S, 3, 1> r;
-  for (int i = 0; i < 3; ++i) r(i) = T::dot3(a(i, 0), v(0), a(i, 1), v(1), a(i, 2), v(2));
-  return r;
-}
-/// a^T v.
-template <typename S>
-Eigen::Matrix<S, 3, 1> fused_mat3t_vec(const Eigen::Matrix<S, 3, 3>& a, const Eigen::Matrix<S, 3, 1>& v) noexcept {
-  using T = ScalarTraits<S>;
-  Eigen::Matrix<S, 3, 1> r;
-  for (int i = 0; i < 3; ++i) r(i) = T::dot3(a(0, i), v(0), a(1, i), v(1), a(2, i), v(2));
-  return r;
-}
-/// a v + t, t entering the same exact sum (t_i * 1 is exact).
-template <typename S>
-Eigen::Matrix<S, 3, 1> fused_mat3_vec_add(const Eigen::Matrix<S, 3, 3>& a, const Eigen::Matrix<S, 3, 1>& v,
-                                          const Eigen::Matrix<S, 3, 1>& t) noexcept {
-  using T = ScalarTraits<S>;
-  Eigen::Matrix<S, 3, 1> r;
-  for (int i = 0; i < 3; ++i) r(i) = T::dot4(a(i, 0), v(0), a(i, 1), v(1), a(i, 2), v(2), t(i), S(1));
-  return r;
-}
-
 /// sqrt(x^2 + y^2 + z^2): for bounded scalars (Fixed) ScalarTraits::hypot3, which neither
 /// overflows for |w| up to the range nor loses small vectors; otherwise sqrt(squaredNorm).
 template <typename S>
@@ -105,41 +67,47 @@ S norm3(const Eigen::Matrix<S, 3, 1>& v) noexcept {
   }
 }
 
-/// The exp coefficients of the rotation vector w (angle t = |w|).
-/// float/double: exp_coefficients(|w|^2). Bounded scalars never form t^2 or t^3 outside the
-/// series branch (Q28: t^2 > 8 for t > 2.83): t = norm3(w), c = ((t - sin t)/t)/t/t, so every
-/// intermediate is at most max(t, 2); valid for any t in range (Q28: |w| < 8).
+/// Bounded scalars (Fixed): the exp coefficients of the rotation vector w without t^2 or t^3
+/// outside the series branch (Q28: t^2 > 8 for t > 2.83): t = norm3(w), c = ((t - sin t)/t)/t/t,
+/// so every intermediate is at most max(t, 2); valid for any t in range (Q28: |w| < 8).
 /// Absolute errors (Q28, t >= series threshold): a, b, cos a few LSB; c up to ~4 LSB / t^2,
 /// which c multiplies by W^2 (size t^2) again, so V v keeps a few LSB of |v|.
 template <typename S>
-ExpCoefficients<S> exp_coefficients_of(const Eigen::Matrix<S, 3, 1>& w) noexcept {
+[[gnu::always_inline]] inline ExpCoefficients<S> exp_coefficients_bounded(const Eigen::Matrix<S, 3, 1>& w) noexcept {
   using T = ScalarTraits<S>;
-  if constexpr (!T::bounded) {
-    return exp_coefficients(w.squaredNorm());
-  } else {
-    constexpr S tau = T::series_threshold();
-    const S t = norm3(w);
-    ExpCoefficients<S> k;
-    k.theta = t;
-    if (t < tau) {
-      const S t2 = t * t;
-      k.a = S(1) - t2 * (detail::lit<S>(1.0 / 6.0) - t2 * detail::lit<S>(1.0 / 120.0));
-      k.b = detail::lit<S>(0.5) - t2 * (detail::lit<S>(1.0 / 24.0) - t2 * detail::lit<S>(1.0 / 720.0));
-      k.c = detail::lit<S>(1.0 / 6.0) - t2 * (detail::lit<S>(1.0 / 120.0) - t2 * detail::lit<S>(1.0 / 5040.0));
-      k.cos = S(1) - t2 * k.b;
-      return k;
-    }
-    const S half = detail::lit<S>(0.5) * t;
-    S sh;
-    S ch;
-    T::sincos(half, sh, ch);
-    const S sinc_half = sh / half;
-    const S sin_t = S(2) * sh * ch;
-    k.a = sinc_half * ch;
-    k.b = detail::lit<S>(0.5) * sinc_half * sinc_half;
-    k.c = ((t - sin_t) / t) / t / t;
-    k.cos = (ch - sh) * (ch + sh);
+  constexpr S tau = T::series_threshold();
+  const S t = norm3(w);
+  ExpCoefficients<S> k;
+  k.theta = t;
+  if (t < tau) {
+    const S t2 = t * t;
+    k.a = S(1) - t2 * (detail::lit<S>(1.0 / 6.0) - t2 * detail::lit<S>(1.0 / 120.0));
+    k.b = detail::lit<S>(0.5) - t2 * (detail::lit<S>(1.0 / 24.0) - t2 * detail::lit<S>(1.0 / 720.0));
+    k.c = detail::lit<S>(1.0 / 6.0) - t2 * (detail::lit<S>(1.0 / 120.0) - t2 * detail::lit<S>(1.0 / 5040.0));
+    k.cos = S(1) - t2 * k.b;
     return k;
+  }
+  const S half = detail::lit<S>(0.5) * t;
+  S sh;
+  S ch;
+  T::sincos(half, sh, ch);
+  const S sinc_half = sh / half;
+  const S sin_t = S(2) * sh * ch;
+  k.a = sinc_half * ch;
+  k.b = detail::lit<S>(0.5) * sinc_half * sinc_half;
+  k.c = ((t - sin_t) / t) / t / t;
+  k.cos = (ch - sh) * (ch + sh);
+  return k;
+}
+
+/// The exp coefficients of the rotation vector w (angle t = |w|): exp_coefficients(|w|^2) for
+/// float/double, exp_coefficients_bounded(w) for bounded scalars.
+template <typename S>
+ExpCoefficients<S> exp_coefficients_of(const Eigen::Matrix<S, 3, 1>& w) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    return exp_coefficients_bounded(w);
+  } else {
+    return exp_coefficients(w.squaredNorm());
   }
 }
 
