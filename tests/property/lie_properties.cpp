@@ -219,55 +219,8 @@ LIEACT_TEST(so3_se3_float_against_double) {
   }
 }
 
-namespace {
-
-template <typename S>
-void check_group_axioms(std::uint64_t salt, double tol) {
-  Rng rng = rng_for(salt);
-  const int n = cases(300, 30);
-  for (int i = 0; i < n; ++i) {
-    const SE3<S> a = random_pose(rng).template cast<S>();
-    const SE3<S> b = random_pose(rng).template cast<S>();
-    const Twist<S> x = random_twist(rng, 3.0, 2.0).template cast<S>();
-    // Inverse.
-    const SE3<S> e = a * a.inverse();
-    LIEACT_CHECK_LE(max_abs(e.matrix() - Mat4<S>::Identity()), tol);
-    LIEACT_CHECK_LE(max_abs((a.inverse() * a).matrix() - Mat4<S>::Identity()), tol);
-    LIEACT_CHECK_LE(max_abs(SE3<S>::exp(Twist<S>(-x)).matrix() - SE3<S>::exp(x).inverse().matrix()),
-                    tol);
-    // Composition agrees with the 4x4 product; action agrees with the homogeneous product.
-    LIEACT_CHECK_LE(max_abs((a * b).matrix() - a.matrix() * b.matrix()), tol);
-    const Vec3<S> p = ball(rng, 2.0).template cast<S>();
-    const Vec4<S> ph(p(0), p(1), p(2), S(1));
-    LIEACT_CHECK_LE(max_abs(a.act(p) - (a.matrix() * ph).template head<3>()), tol);
-    // hat / vee.
-    LIEACT_CHECK_LE(max_abs(vee(hat(x)) - x), S(0));
-    const Vec3<S> w = x.template head<3>();
-    LIEACT_CHECK_LE(max_abs(hat(w) * p - cross(w, p)), tol);
-    LIEACT_CHECK_LE(max_abs(hat(w) + hat(w).transpose()), S(0));
-    // Adjoint: Ad(T) x = vee(T hat(x) T^-1).
-    const Twist<S> ad = a.adjoint() * x;
-    const Twist<S> conj = vee(Mat4<S>(a.matrix() * hat(x) * a.inverse().matrix()));
-    LIEACT_CHECK_LE(max_abs(ad - conj), tol * 4.0);
-    LIEACT_CHECK_LE(max_abs(a.adjoint_times(x) - ad), tol);
-    // exp(Ad x) = T exp(x) T^-1.
-    LIEACT_CHECK_LE(max_abs(SE3<S>::exp(ad).matrix() - (a * SE3<S>::exp(x) * a.inverse()).matrix()),
-                    tol * 8.0);
-    // SO3 adjoint.
-    const SO3<S> r = a.rotation();
-    LIEACT_CHECK_LE(max_abs(hat(Vec3<S>(r.adjoint() * w)) -
-                            r.matrix() * hat(w) * r.matrix().transpose()),
-                    tol);
-    // Orthonormality is kept by exp and composition.
-    const Mat3<S> rr = (a * b).rotation_matrix();
-    LIEACT_CHECK_LE(max_abs(rr.transpose() * rr - Mat3<S>::Identity()), tol);
-  }
-}
-
-}  // namespace
-
-LIEACT_TEST(se3_group_axioms_double) { check_group_axioms<double>(106, 1e-13); }
-LIEACT_TEST(se3_group_axioms_float) { check_group_axioms<float>(107, 4e-6); }
+// The SE3 group axioms (inverse, composition and action against the 4x4 products, hat / vee,
+// adjoint, exp(Ad x)) for double, float and Q28: tests/unit/lie_se3_scalars.cpp.
 
 namespace {
 

@@ -119,69 +119,9 @@ LIEACT_TEST(se3q_log_matches_double_over_full_angle_range) {
   LIEACT_CHECK_LE(e.trans, 32 * kLsb);
 }
 
-LIEACT_TEST(se3q_round_trip_inverse_compose_in_lsb) {
-  auto rng = lieact::test::rng_for(303);
-  const std::uint32_t n = count(10000, 1000);
-  Err rt;
-  Err inv;
-  Err comp;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const SE3d ad = random_pose(angle_at(i % 64, rng), rng);
-    const SE3d bd = random_pose(rng.uniform(0.0, kPi), rng);
-    const SE3q a = to_q(ad);
-    const SE3q b = to_q(bd);
-    rt.add(to_d(SE3q::exp(a.log())), to_d(a));
-    inv.add(to_d(a * a.inverse()), SE3d());
-    comp.add(to_d(a * b), to_d(a) * to_d(b));
-    FixedStatus st;
-    const SE3q c = a.compose(b, st);
-    LIEACT_CHECK(st.ok());
-    LIEACT_CHECK(c.rotation_matrix() == (a * b).rotation_matrix());
-    LIEACT_CHECK(c.translation() == (a * b).translation());
-  }
-  report("exp(log(T)) vs T in Q28:", rt);
-  report("T T^-1 vs I in Q28:", inv);
-  report("A * B in Q28 vs double:", comp);
-  LIEACT_CHECK_LE(rt.rot, 24 * kLsb);
-  LIEACT_CHECK_LE(rt.trans, 32 * kLsb);
-  LIEACT_CHECK_LE(inv.rot, 4 * kLsb);
-  LIEACT_CHECK_LE(inv.trans, 8 * kLsb);
-  // Each entry of R R' and R t' + t is one fused sum (ScalarTraits::dot3 / dot4): correctly
-  // rounded from the Q28 operands, so within half an LSB of the double product (1e-15 for
-  // the rounding of double itself).
-  LIEACT_CHECK_LE(comp.rot, 0.5 * kLsb + 1e-15);
-  LIEACT_CHECK_LE(comp.trans, 0.5 * kLsb + 1e-15);
-}
-
-LIEACT_TEST(se3q_act_and_adjoint_match_double) {
-  auto rng = lieact::test::rng_for(304);
-  const std::uint32_t n = count(10000, 1000);
-  double act = 0;
-  double adj = 0;
-  double adj_mat = 0;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const SE3q a = to_q(random_pose(angle_at(i % 64, rng), rng));
-    const SE3d ad = to_d(a);
-    const V3q p = (unit(rng) * rng.uniform(0.0, 2.0)).cast<Q>();
-    Td x;
-    x.head<3>() = unit(rng) * rng.uniform(0.0, 1.0);
-    x.tail<3>() = unit(rng) * rng.uniform(0.0, 1.0);
-    const Tq xq = x.cast<Q>();
-    FixedStatus st;
-    act = std::fmax(act, (a.act(p, st).cast<double>() - ad.act(p.cast<double>())).cwiseAbs().maxCoeff());
-    const Tq y = a.adjoint_times(xq, st);
-    LIEACT_CHECK(st.ok());
-    adj = std::fmax(adj, (y.cast<double>() - ad.adjoint_times(xq.cast<double>())).cwiseAbs().maxCoeff());
-    const lieact::Mat6q m = a.adjoint();
-    adj_mat = std::fmax(adj_mat, (m.cast<double>() - ad.adjoint()).cwiseAbs().maxCoeff());
-  }
-  lieact::test::print_value("act(p) vs double, |p| <= 2 m", act);
-  lieact::test::print_value("adjoint_times(x) vs double", adj);
-  lieact::test::print_value("adjoint() entries vs double", adj_mat);
-  LIEACT_CHECK_LE(act, 0.5 * kLsb + 1e-15);  // R p + t: one fused sum, correctly rounded
-  LIEACT_CHECK_LE(adj, 8 * kLsb);
-  LIEACT_CHECK_LE(adj_mat, 4 * kLsb);
-}
+// Round trip, inverse, composition, action and adjoint of SE3q in LSB (and the checked
+// members compose / act / adjoint_times / inverse): the generic SE3 set,
+// tests/unit/lie_se3_scalars.cpp, run for double, float and Q28.
 
 LIEACT_TEST(so3q_conjugated_pi_rotations) {
   // R = Q Rx(pi) Q^T and its neighbours pi - 1e-6: log must give angle ~pi and an axis whose
