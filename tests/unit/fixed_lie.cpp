@@ -1,8 +1,9 @@
 /// The Lie core on the fixed-point scalar (SO3q, SE3q = SO3/SE3<Fixed<28>>): accuracy of
-/// exp / log / compose against double over the full angle range (0, 1e-8, series threshold,
-/// random, pi - 1e-6, pi, conjugated pi rotations), round trips, inverse, adjoint in LSBs,
-/// the saturation status of the checked members, and 10^4 composed increments against the
-/// same composition in double with periodic re-orthonormalisation.
+/// exp / log against double over the full angle range (0, 1e-8, series threshold, random,
+/// pi - 1e-6, pi, conjugated pi rotations), the saturation status of the checked members, and
+/// 10^4 composed increments against the same composition in double with periodic
+/// re-orthonormalisation. Round trips, inverse, composition, action and adjoint in LSBs: the
+/// generic SE3 set of lie_se3_scalars.cpp (same suite), run for double, float and Q28.
 /// Targets (issue 3): rotation entries within 2e-6, translation within 5 um for |t| <= 2 m,
 /// composition within 1e-5 / 10 um. The asserted bounds are in LSBs of Q28 (3.73e-9) and are
 /// far below the targets; the measured maxima are printed.
