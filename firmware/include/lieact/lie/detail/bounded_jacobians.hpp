@@ -109,32 +109,32 @@ Mat3<S> se3_q_scaled(const ScaledJacobianCoefficients<S>& k, const Vec3<S>& v) n
 }
 
 template <typename S>
-[[gnu::always_inline]] inline Mat3<S> so3_left_jacobian_bounded(const Vec3<S>& w) noexcept {
+Mat3<S> so3_left_jacobian_bounded(const Vec3<S>& w) noexcept {
   const ScaledJacobianCoefficients<S> k = scaled_jacobian_coefficients(w);
   return diag_skew_outer(k.x, k.a, k.kb, k.kc);
 }
 
 template <typename S>
-[[gnu::always_inline]] inline Mat3<S> so3_right_jacobian_bounded(const Vec3<S>& w) noexcept {
+Mat3<S> so3_right_jacobian_bounded(const Vec3<S>& w) noexcept {
   const ScaledJacobianCoefficients<S> k = scaled_jacobian_coefficients(w);
   return diag_skew_outer(k.x, k.a, S(-k.kb), k.kc);
 }
 
 template <typename S>
-[[gnu::always_inline]] inline Mat3<S> so3_left_jacobian_inverse_bounded(const Vec3<S>& w) noexcept {
+Mat3<S> so3_left_jacobian_inverse_bounded(const Vec3<S>& w) noexcept {
   const ScaledJacobianCoefficients<S> k = scaled_jacobian_coefficients(w);
   return diag_skew_outer(k.x, k.h, S(-k.half_s), k.kd);
 }
 
 template <typename S>
-[[gnu::always_inline]] inline Mat3<S> so3_right_jacobian_inverse_bounded(const Vec3<S>& w) noexcept {
+Mat3<S> so3_right_jacobian_inverse_bounded(const Vec3<S>& w) noexcept {
   const ScaledJacobianCoefficients<S> k = scaled_jacobian_coefficients(w);
   return diag_skew_outer(k.x, k.h, k.half_s, k.kd);
 }
 
 /// [[J, 0], [Q, J]] in (w, v) order.
 template <typename S>
-[[gnu::always_inline]] inline Mat6<S> se3_left_jacobian_bounded(const Vec3<S>& w, const Vec3<S>& v) noexcept {
+Mat6<S> se3_left_jacobian_bounded(const Vec3<S>& w, const Vec3<S>& v) noexcept {
   const ScaledJacobianCoefficients<S> k = scaled_jacobian_coefficients(w);
   const Mat3<S> j = diag_skew_outer(k.x, k.a, k.kb, k.kc);
   Mat6<S> out;
@@ -147,7 +147,7 @@ template <typename S>
 
 /// [[J^-1, 0], [-J^-1 Q J^-1, J^-1]] in (w, v) order.
 template <typename S>
-[[gnu::always_inline]] inline Mat6<S> se3_left_jacobian_inverse_bounded(const Vec3<S>& w, const Vec3<S>& v) noexcept {
+Mat6<S> se3_left_jacobian_inverse_bounded(const Vec3<S>& w, const Vec3<S>& v) noexcept {
   const ScaledJacobianCoefficients<S> k = scaled_jacobian_coefficients(w);
   const Mat3<S> ji = diag_skew_outer(k.x, k.h, S(-k.half_s), k.kd);
   const Mat3<S> jq = ji * se3_q_scaled(k, v);

@@ -41,7 +41,7 @@ bool update_is_negligible(const V& delta) noexcept {
 /// w_i / sum of the weights; bounded scalars divide (<= 1; 1 / sum overflows Q28 for sums
 /// below 1/8), float / double multiply by inv = 1 / sum.
 template <typename S>
-[[gnu::always_inline]] inline S weight_fraction(S w, [[maybe_unused]] S wsum, [[maybe_unused]] S inv) noexcept {
+S weight_fraction(S w, [[maybe_unused]] S wsum, [[maybe_unused]] S inv) noexcept {
   if constexpr (ScalarTraits<S>::bounded) {
     return w / wsum;
   } else {
@@ -52,7 +52,7 @@ template <typename S>
 /// Bounded scalars: exp((1/n) sum log x_i) with every term weighted before the sum (a sum of
 /// n logs would overflow).
 template <class G>
-[[gnu::always_inline]] inline G average_first_order_bounded(const G* x, std::size_t n) noexcept {
+G average_first_order_bounded(const G* x, std::size_t n) noexcept {
   using S = typename G::Scalar;
   typename G::Tangent sum = G::Tangent::Zero();
   const S inv = reciprocal_of_count<S>(n);
@@ -62,8 +62,8 @@ template <class G>
 
 /// Bounded scalars: delta += sum inv log(mu^-1 x_i), each term weighted before the sum.
 template <class G>
-[[gnu::always_inline]] inline void add_scaled_logs_bounded(typename G::Tangent& delta, const G& mu_inv, const G* x,
-                                                           std::size_t n, typename G::Scalar inv) noexcept {
+void add_scaled_logs_bounded(typename G::Tangent& delta, const G& mu_inv, const G* x, std::size_t n,
+                             typename G::Scalar inv) noexcept {
   for (std::size_t i = 0; i < n; ++i) delta += inv * (mu_inv * x[i]).log();
 }
 

@@ -23,7 +23,7 @@ namespace detail {
 /// Each entry of t is one fused sum of four products (one rounding; no partial sum can
 /// saturate). -bw is exact (|b w| <= 0.73).
 template <typename S>
-[[gnu::always_inline]] inline SE3<S> se3_exp_bounded(const Vec3<S>& w, const Vec3<S>& v) noexcept {
+SE3<S> se3_exp_bounded(const Vec3<S>& w, const Vec3<S>& v) noexcept {
   using T = ScalarTraits<S>;
   const ExpCoefficients<S> k = exp_coefficients_of(w);
   const Vec3<S> cw = k.c * w;
@@ -44,7 +44,7 @@ template <typename S>
 /// Q28 valid for |t| <= 5 m (w x t itself would overflow for |t| > 2.5 m).
 /// One fused sum of four products per entry; -(w/2) is exact (|w/2| <= pi/2).
 template <typename S>
-[[gnu::always_inline]] inline Twist<S> se3_log_bounded(const So3Log<S>& l, S d, const Vec3<S>& t) noexcept {
+Twist<S> se3_log_bounded(const So3Log<S>& l, S d, const Vec3<S>& t) noexcept {
   using T = ScalarTraits<S>;
   const Vec3<S> dw = d * l.w;
   const Vec3<S> hw = detail::lit<S>(0.5) * l.w;
@@ -61,8 +61,7 @@ template <typename S>
 
 /// Ad(T) x = (R w, R v + t x R w), the products fused.
 template <typename S>
-[[gnu::always_inline]] inline Twist<S> se3_adjoint_times_bounded(const Mat3<S>& r, const Vec3<S>& t,
-                                                                 const Twist<S>& x) noexcept {
+Twist<S> se3_adjoint_times_bounded(const Mat3<S>& r, const Vec3<S>& t, const Twist<S>& x) noexcept {
   Twist<S> y;
   const Vec3<S> rw = fused_mat3_vec(r, Vec3<S>(x.template head<3>()));
   y.template head<3>() = rw;

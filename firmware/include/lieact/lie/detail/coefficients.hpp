@@ -73,7 +73,7 @@ S norm3(const Eigen::Matrix<S, 3, 1>& v) noexcept {
 /// Absolute errors (Q28, t >= series threshold): a, b, cos a few LSB; c up to ~4 LSB / t^2,
 /// which c multiplies by W^2 (size t^2) again, so V v keeps a few LSB of |v|.
 template <typename S>
-[[gnu::always_inline]] inline ExpCoefficients<S> exp_coefficients_bounded(const Eigen::Matrix<S, 3, 1>& w) noexcept {
+ExpCoefficients<S> exp_coefficients_bounded(const Eigen::Matrix<S, 3, 1>& w) noexcept {
   using T = ScalarTraits<S>;
   constexpr S tau = T::series_threshold();
   const S t = norm3(w);

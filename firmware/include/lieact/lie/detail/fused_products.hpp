@@ -53,7 +53,7 @@ Eigen::Matrix<S, 3, 1> fused_mat3_vec_add(const Eigen::Matrix<S, 3, 3>& a, const
 /// SO3::reorthonormalized for bounded scalars: R' = R + R (I - R^T R) / 2, both products
 /// fused.
 template <typename S>
-[[gnu::always_inline]] inline Mat3<S> reorthonormalized_bounded(const Mat3<S>& r) noexcept {
+Mat3<S> reorthonormalized_bounded(const Mat3<S>& r) noexcept {
   const Mat3<S> e = Mat3<S>::Identity() - fused_mat3_mul(transpose3(r), r);
   return Mat3<S>(r + detail::lit<S>(0.5) * fused_mat3_mul(r, e));
 }
