@@ -336,7 +336,7 @@ int main(int argc, char** argv) {
   static lieact::app::WireV2Linux v2;
   const int v2_rc = v2.setup(cl.key.empty() ? nullptr : cl.key.c_str(), cl.insecure, port, port == &null_port || dds);
   if (v2_rc != 0) return v2_rc;
-  // Constructed before the loop: the cycle itself never allocates (tests/unit/control_noalloc).
+  // Constructed before the loop: the cycle itself never allocates (tests/unit/control/control_noalloc).
   static lieact::app::ControllerNode node(clock, *port, opt, mxt.get());
   v2.on_new_session([] { node.restart_sequence(); });
   if (!node.start()) {

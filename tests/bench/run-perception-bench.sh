@@ -56,8 +56,8 @@ export OPENCV_FOR_THREADS_NUM=1
       echo
     fi
   done
-  bench_step "Workspace unit (generated scenes, tests/unit/workspace.cpp's scenario)"
-  echo "### Workspace unit (generated scenes, tests/unit/workspace.cpp's scenario)"
+  bench_step "Workspace unit (generated scenes, tests/unit/vision/workspace.cpp's scenario)"
+  echo "### Workspace unit (generated scenes, tests/unit/vision/workspace.cpp's scenario)"
   echo
   if [ $eval_only = 0 ]; then build/host/host/lieact_workspace_bench "$data" "${WORKSPACE_FRAMES:-12}" | tee "$work/workspace.md"
   else cat "$work/workspace.md"; fi

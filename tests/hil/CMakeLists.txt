@@ -156,7 +156,7 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
     add_test(NAME hil_assoc_dds_m4f
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-hil.sh ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/assoc_dds_e2e.py
               ${LIEACT_HOST_TOOLS_DIR}/lieact_assoc ${LIEACT_HOST_TOOLS_DIR}/lieact_bridge $<TARGET_FILE:lieact_controller>
-              ${PROJECT_SOURCE_DIR}/tests/unit/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds_m4f ${LIEACT_DDS_DOMAIN_4}
+              ${PROJECT_SOURCE_DIR}/tests/unit/host/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds_m4f ${LIEACT_DDS_DOMAIN_4}
               --m4f ${LIEACT_QEMU_RUN})
     set_tests_properties(hil_assoc_dds_m4f PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
   endif()
@@ -201,7 +201,7 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_bridge AND TARGET lieact_contr
     add_test(NAME hil_assoc_dds
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/assoc_dds_e2e.py $<TARGET_FILE:lieact_assoc>
               $<TARGET_FILE:lieact_bridge> $<TARGET_FILE:lieact_controller>
-              ${PROJECT_SOURCE_DIR}/tests/unit/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds ${LIEACT_DDS_DOMAIN_0})
+              ${PROJECT_SOURCE_DIR}/tests/unit/host/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds ${LIEACT_DDS_DOMAIN_0})
     set_tests_properties(hil_assoc_dds PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
   endif()
 endif()
@@ -217,7 +217,7 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_bridge AND TARGET lieact_contr
     add_test(NAME hil_assoc_dds_secure
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/assoc_dds_e2e.py $<TARGET_FILE:lieact_assoc>
               $<TARGET_FILE:lieact_bridge> $<TARGET_FILE:lieact_controller>
-              ${PROJECT_SOURCE_DIR}/tests/unit/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds_secure ${LIEACT_DDS_DOMAIN_1}
+              ${PROJECT_SOURCE_DIR}/tests/unit/host/data/assoc/visual_target.cfg ${CMAKE_CURRENT_BINARY_DIR}/assoc_dds_secure ${LIEACT_DDS_DOMAIN_1}
               --secure ${PROJECT_SOURCE_DIR}/host/transport/make-security.sh --direct)
     set_tests_properties(hil_assoc_dds_secure PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
     add_test(NAME dds_security

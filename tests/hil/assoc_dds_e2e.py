@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """End to end without a camera (docs/association.md, docs/transport.md): recorded features
-(tests/unit/assoc_record.py) -> lieact_assoc --dds -> Cyclone DDS (loopback-only domain) ->
+(tests/unit/host/assoc_record.py) -> lieact_assoc --dds -> Cyclone DDS (loopback-only domain) ->
 lieact_bridge -> unix stream, wire v2 (a key lieact_keygen makes in <workdir> at test time) ->
 lieact_controller (control task, simulated RV-6S) ->
 status -> bridge -> DDS rt/lieact/tool_pose -> lieact_assoc. The flange must end where the closed

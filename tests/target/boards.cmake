@@ -22,7 +22,7 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_lwip)
   lieact_add_suite(test_lwip_udp TARGET_ONLY SOURCES lwip_udp_contract.cpp
                    LIBS lieact_board_drivers lieact::lwip lieact::hal_sim TIMEOUT 120)
   if(TARGET test_lwip_udp)
-    target_include_directories(test_lwip_udp PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
+    target_include_directories(test_lwip_udp PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/hal)
   endif()
 endif()
 

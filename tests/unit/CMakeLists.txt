@@ -1,12 +1,16 @@
-# Unit suites. lie_accuracy needs the extended-precision reference (x86-64 long double), so it
-# runs on the host only; the boards check the same zones against host-generated tables
-# (tests/target). Each further module adds its suites in <module>.cmake beside this file.
-lieact_add_suite(test_lie_unit NO_SANITIZE SOURCES lie_bad_input.cpp lie_fast_math.cpp TIMEOUT 600)
-lieact_add_suite(test_lie_accuracy NO_SANITIZE HOST_ONLY SOURCES lie_accuracy.cpp ${PROJECT_SOURCE_DIR}/tests/support/src/reference.cpp)
-if(TARGET test_lie_accuracy)
-  target_link_libraries(test_lie_accuracy PRIVATE quadmath)
-endif()
+# Unit suites, one folder per module: <module>/CMakeLists.txt registers that module's
+# suites (lieact_add_suite, tests/CMakeLists.txt). Suite binaries stay in this build folder
+# (build/<preset>/tests/unit/test_*) whatever folder their sources are in.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
-foreach(_module kinematics motion wire fixed hal control host host_stream vision association)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/${_module}.cmake OPTIONAL)
-endforeach()
+add_subdirectory(lie)
+add_subdirectory(kinematics)
+add_subdirectory(motion)
+add_subdirectory(scalar)
+add_subdirectory(wire)
+add_subdirectory(activation)
+add_subdirectory(hal)
+add_subdirectory(host)
+add_subdirectory(control)
+add_subdirectory(boards)
+add_subdirectory(vision)

@@ -126,7 +126,7 @@ inline S atan2_impl(S y, S x) noexcept {
 /// (below r^12/12! <= 1.1e-10); the quadrant k mod 4 swaps and negates them.
 /// Domain: |x| <= 2^21 (about 3.3e6 rad); beyond it, and for non-finite x, both are NaN (a
 /// control path validates its angles long before that). Measured against double sin/cos
-/// (tests/unit/lie_fast_math.cpp: seeded arguments in +-pi/4, +-10, +-1e4 and +-2^21, the
+/// (tests/unit/lie/lie_fast_math.cpp: seeded arguments in +-pi/4, +-10, +-1e4 and +-2^21, the
 /// floats next to k pi/2, +-0, subnormals): within 1.5 ulp of the result (or 2^-25 absolute
 /// where the result is that small); the test asserts 2 ulp.
 /// Chosen for ScalarTraits<float> when LIEACT_FAST_SINCOSF is defined (the M4F production MXT

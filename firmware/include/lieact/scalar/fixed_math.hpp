@@ -9,7 +9,7 @@
 /// Q31 in int64 (|v| < 1.5, products < 2^63), results are rounded once to Q(F).
 ///
 /// Maximum errors against the exact function of the (exact) fixed-point argument, in LSBs of
-/// Q(F); bound asserted by tests/unit/fixed_math.cpp for F = 16, 24, 28 (measured maxima in
+/// Q(F); bound asserted by tests/unit/scalar/fixed_math.cpp for F = 16, 24, 28 (measured maxima in
 /// brackets, 200k seeded cases each on the host: Q28 / Q24 / Q16). The Q31 internals add
 /// up to about 2^(F-31) * 1.5 LSB to the final rounding; the bound asserted is that plus
 /// 2^(F-28) / 4:

@@ -11,7 +11,7 @@
 /// HMAC-SHA256 (RFC 2104, FIPS 198-1) composed over mbedTLS's SHA-256 (FIPS 180-4): the
 /// wire v2 MAC backend on every build. mbedTLS's own HMAC (the md layer) allocates its
 /// contexts, so the boards use the primitive and this composition, which the host tests check
-/// against the RFC 4231 vectors and against mbedTLS's md HMAC (tests/unit/wire_session.cpp).
+/// against the RFC 4231 vectors and against mbedTLS's md HMAC (tests/unit/wire/wire_session.cpp).
 ///
 ///   HMAC(K, m) = H((K0 ^ opad) || H((K0 ^ ipad) || m)),  K0 = K padded with zeros to the
 ///   64-byte block (keys longer than a block are first hashed), ipad = 0x36.., opad = 0x5c..

@@ -469,7 +469,7 @@ M4<R> from_rows(const Mat& a, bool has_translation) {
 
 /// Accuracy harness: measures the core against the reference above, zone by zone.
 /// Declared here (core-free), implemented in tests/support/src/reference.cpp, which links
-/// against lieact::core. Shared by tests/unit/lie_accuracy.cpp and tests/bench/accuracy_table.cpp.
+/// against lieact::core. Shared by tests/unit/lie/lie_accuracy.cpp and tests/bench/accuracy_table.cpp.
 namespace lieact::test::accuracy {
 
 enum class Op : int { so3_exp, so3_log, se3_exp, se3_log, compose, bch, exp_log_round_trip, count };

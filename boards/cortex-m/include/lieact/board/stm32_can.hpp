@@ -2,7 +2,7 @@
 /// CAN1 of the STM32F405 (netduinoplus2 board): the bxCAN driver on MMIO at 0x40006400, its
 /// interrupt lines (CAN1_TX 19, CAN1_RX0 20, CAN1_RX1 21, CAN1_SCE 22) and the pins PB8 (RX) /
 /// PB9 (TX) in alternate function 9. QEMU 7.2 does not emulate bxCAN: the driver is tested
-/// against a register model on the host (tests/unit/hal_bxcan.cpp); on QEMU this is compiled,
+/// against a register model on the host (tests/unit/hal/hal_bxcan.cpp); on QEMU this is compiled,
 /// not run.
 #include <lieact/board/cortex_m.hpp>
 #include <lieact/hal/bxcan/bxcan.hpp>

@@ -59,7 +59,7 @@ int pow2_exponent(const Eigen::Matrix<S, R, 1>& v, S target, int kmax) noexcept 
 /// Powers of two of solve_increment_bounded, applied as shifts of the raw value (scale_pow2):
 /// written as S(64) they saturated at 8 - 2^-28 in Q28 (issue 16), so the scale was divided
 /// by about 8 and the thresholds were about 8 LSB instead of the documented values. The two
-/// scales are tuned (tests/unit/kinematics_fixed.cpp): a first scale of pivot / 64 leaves the
+/// scales are tuned (tests/unit/kinematics/kinematics_fixed.cpp): a first scale of pivot / 64 leaves the
 /// iterates of a regular configuration at ~1/64 and the estimate coarser (RV-6S sigma_min above
 /// double by 8.4e-5 against 1.5e-6 with / 8), retries by 2^-8 leave too few bits in the
 /// right-hand side near a singularity (UR5: 20.9 sigma_0 off the eigenvalue); / 8 for both,
@@ -88,7 +88,7 @@ inline constexpr int kPinvShift = 12;        ///< pseudo-inverse refused below s
 /// - inverse iteration multiplies by the smallest pivot before each solve (lambda_min <= every
 ///   pivot) and normalises by the largest entry before the 2-norm.
 /// - the pseudo-inverse refusal threshold is in LSBs: sigma'^2 > 4096 LSB trace(A').
-/// Results are the same as the double path up to rounding (tests/unit/kinematics_fixed.cpp).
+/// Results are the same as the double path up to rounding (tests/unit/kinematics/kinematics_fixed.cpp).
 template <typename S, int N>
 InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const SpatialIncrement<S>& dx,
                                             const InverseConfig<S, N>& cfg,

@@ -8,7 +8,7 @@
 // `void write(std::uint32_t offset, std::uint32_t value)`, `void lock()` / `void unlock()`
 // (mask the controller's interrupts around task-side queue access). On the board it is MMIO at
 // CAN1 0x40006400 (boards/netduinoplus2/bxcan_mmio.hpp); on the host it is the register model
-// tests/unit/bxcan_model.hpp, written from the RM0090 register description.
+// tests/unit/hal/bxcan_model.hpp, written from the RM0090 register description.
 //
 // Contract additions to CanBus:
 // - start(bitrate): bitrates whose bit time divides the APB1 clock into 8..25 time quanta

@@ -4,7 +4,7 @@ lieact_add_suite(test_fixed FIXED SOURCES fixed_arith.cpp fixed_math.cpp fixed_t
 # The Lie core on Fixed<28> (SO3q, SE3q): accuracy against double, LSB properties, saturation
 # status, composition drift. Host: 2e4 cases per zone; boards: ~200 (scale=N for more).
 # lie_se3_scalars.cpp: the one SE3 set over double, float and Fixed<28> (with the boards).
-lieact_add_suite(test_fixed_lie FIXED SOURCES fixed_lie.cpp lie_se3_scalars.cpp TIMEOUT 300)
+lieact_add_suite(test_fixed_lie FIXED SOURCES fixed_lie.cpp ${PROJECT_SOURCE_DIR}/tests/unit/lie/lie_se3_scalars.cpp TIMEOUT 300)
 # The rest of the Lie room on Fixed<28> (SO2q/SE2q, DualQuaternionq, Jacobians, distance,
 # mean): accuracy against double, saturation status. Host ~1e4 cases per check; boards ~200.
 lieact_add_suite(test_fixed_lie_ext FIXED SOURCES fixed_lie_ext.cpp TIMEOUT 300)
@@ -25,3 +25,6 @@ if(LIEACT_CORTEX_M AND LIEACT_TEST_SET STREQUAL "fixed" AND CMAKE_NM)
             -P ${PROJECT_SOURCE_DIR}/boards/check_no_float.cmake)
   set_tests_properties(fixed_objects_are_float_free PROPERTIES FAIL_REGULAR_EXPRESSION "no_float: .*links")
 endif()
+# The motion module on fixed point (docs/motion.md "Fixed point"): the planning scalar
+# PlanFixed = WideFixed<40> (int64 raw, 128-bit intermediates) and the generators instantiated with it.
+lieact_add_suite(test_wide_fixed FIXED SOURCES wide_fixed.cpp TIMEOUT 300)

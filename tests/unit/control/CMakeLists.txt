@@ -16,3 +16,7 @@ lieact_add_suite(test_control_fixed FIXED SOURCES control_fixed.cpp TIMEOUT 900)
 # The Cartesian servo: results, and the joint-limit fuzz over the four models (count argument
 # scale=N; CI about 2 s, docs/control.md "Joint limits that always hold").
 lieact_add_suite(test_control_servo HOST_ONLY SOURCES control_servo.cpp TIMEOUT 300)
+if(LIEACT_HOST_NATIVE)
+  lieact_add_suite(test_control_gripper_canopen HOST_ONLY SOURCES control_gripper_canopen.cpp
+    LIBS lieact::hal_sim lieact::hal_canopen TIMEOUT 120)
+endif()

@@ -1,4 +1,4 @@
-# HAL: one contract suite per interface (tests/unit/hal_contract/*.hpp), run against every
+# HAL: one contract suite per interface (tests/unit/hal/hal_contract/*.hpp), run against every
 # backend that implements it — the simulators everywhere (host and boards), the POSIX backends
 # on the host — plus the simulators' own closed-form checks and the cmocka mocks (host).
 set(_hal_contract_sources hal_contract_clock.cpp hal_contract_serial.cpp hal_contract_can.cpp
@@ -19,10 +19,6 @@ lieact_add_suite(test_hal_wire_link SOURCES hal_wire_link.cpp LIBS lieact::hal_s
 # CANopen: frame layout, SDO client/server, master + gripper node scenarios (in-memory bus).
 lieact_add_suite(test_hal_canopen SOURCES canopen_frames.cpp canopen_sdo.cpp canopen_gripper.cpp
   LIBS lieact::hal_sim lieact::hal_canopen TIMEOUT 120)
-if(LIEACT_HOST_NATIVE)
-  lieact_add_suite(test_control_gripper_canopen HOST_ONLY SOURCES control_gripper_canopen.cpp
-    LIBS lieact::hal_sim lieact::hal_canopen TIMEOUT 120)
-endif()
 if(TARGET lieact_hal_socketcan)
   lieact_add_suite(test_hal_socketcan HOST_ONLY SOURCES hal_socketcan.cpp LIBS lieact::hal_socketcan TIMEOUT 60)
 endif()
@@ -31,3 +27,9 @@ lieact_add_suite(test_hal_bxcan HOST_ONLY SOURCES hal_bxcan.cpp LIBS lieact::hal
 # MXT protocol and backend (hal/mxt): codec against hand-built datagrams, the backend against
 # the controller model under seeded faults. Host and boards.
 lieact_add_suite(test_hal_mxt SOURCES hal_mxt.cpp LIBS lieact::hal_sim lieact::hal_mxt TIMEOUT 120)
+# Wire v2 authenticated session: host and boards (the M4F full set); needs lieact::mbedcrypto
+# (Debian's libmbedcrypto on the host, the board library built from the fetched sources).
+if(TARGET lieact::mbedcrypto)
+  # The unchanged v1 WireLink on an authenticated link (hal/session_port.hpp).
+  lieact_add_suite(test_hal_session_port SOURCES hal_session_port.cpp LIBS lieact::hal_sim lieact::mbedcrypto TIMEOUT 120)
+endif()

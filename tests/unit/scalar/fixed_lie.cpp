@@ -122,7 +122,7 @@ LIEACT_TEST(se3q_log_matches_double_over_full_angle_range) {
 
 // Round trip, inverse, composition, action and adjoint of SE3q in LSB (and the checked
 // members compose / act / adjoint_times / inverse): the generic SE3 set,
-// tests/unit/lie_se3_scalars.cpp, run for double, float and Q28.
+// tests/unit/lie/lie_se3_scalars.cpp, run for double, float and Q28.
 
 LIEACT_TEST(so3q_conjugated_pi_rotations) {
   // R = Q Rx(pi) Q^T and its neighbours pi - 1e-6: log must give angle ~pi and an axis whose

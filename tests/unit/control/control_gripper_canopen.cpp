@@ -2,7 +2,7 @@
 /// each gripper fault reaches the task as a GripperTransition into Fault carrying the fault
 /// code with its reason (kind << 24 | detail); the arm keeps its state and the status reports
 /// the gripper fault bit (docs/gripper.md, fault table).
-#include "canopen_support.hpp"
+#include "../hal/canopen_support.hpp"
 #include "control_support.hpp"
 
 using namespace lieact;

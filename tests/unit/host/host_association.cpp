@@ -2,7 +2,7 @@
 /// reflexive propagation, anti-features, exact and first-order combination, output bounds and
 /// rate limit, and the admission rule shared with the control task, each against a closed
 /// form or the task itself.
-#include "control_support.hpp"
+#include "../control/control_support.hpp"
 
 #include <lieact/control/fixed_config.hpp>
 #include <lieact/host/association/association.hpp>

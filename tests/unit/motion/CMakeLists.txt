@@ -6,9 +6,6 @@ lieact_add_suite(test_motion_fuzz SOURCES motion_fuzz.cpp TIMEOUT 900)
 # against a per-axis time-optimal reference follower; the jitter fuzz.
 lieact_add_suite(test_motion_jitter SOURCES motion_jitter.cpp TIMEOUT 600)
 lieact_add_suite(test_motion_jitter_fixed FIXED SOURCES motion_jitter_fixed.cpp TIMEOUT 600)
-# The motion module on fixed point (docs/motion.md "Fixed point"): the planning scalar
-# PlanFixed = WideFixed<40> (int64 raw, 128-bit intermediates) and the generators instantiated with it.
-lieact_add_suite(test_wide_fixed FIXED SOURCES wide_fixed.cpp TIMEOUT 300)
 # NO_SANITIZE: 65 s under host-asan (ran clean there once, 2026-12-14); the integer arithmetic
 # underneath stays sanitized through test_wide_fixed.
 lieact_add_suite(test_motion_fixed FIXED NO_SANITIZE SOURCES motion_fixed.cpp TIMEOUT 600)
