@@ -16,7 +16,7 @@ usage: assoc_dds_e2e.py <lieact_assoc> <lieact_bridge> <lieact_controller> <conf
 import os, re, signal, subprocess, sys, time
 
 here = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(here, "..", "unit"))
+sys.path.insert(0, os.path.join(here, "..", "unit", "host"))
 import assoc_record  # noqa: E402
 
 assoc, bridge, controller, cfg, work, domain = sys.argv[1:7]
