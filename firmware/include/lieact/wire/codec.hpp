@@ -223,7 +223,8 @@ inline TimeNs get_time(ByteReader& r, WireError& e) noexcept {
 /// +-1e-3 bounds by as much. Fixed point: by integer code (near_unit_bits).
 template <typename S>
 bool near_unit(const float (&c)[4]) noexcept {
-  if constexpr (kIsFixed<S>) return near_unit_bits<kUnitTolerance>(c);
+  if constexpr (kIsFixed<S>)
+    return near_unit_bits<unit_square_bound_q60(kUnitTolerance, -1.0), unit_square_bound_q60(kUnitTolerance, 1.0)>(c);
   using Norm = std::conditional_t<std::is_same_v<S, float>, float, double>;
   Norm n2 = 0;
   for (float x : c) n2 += static_cast<Norm>(x) * static_cast<Norm>(x);

@@ -20,15 +20,18 @@ bool f32_in_fixed_range(float f) noexcept {
   return (std::bit_cast<std::uint32_t>(f) & 0x7fffffffu) < kLimit;
 }
 
-/// ||q| - 1| <= Tol (the codec's kUnitTolerance) for four finite binary32 values, by integer code (the decoders
+/// (1 + sign tol)^2 in Q60: the bounds of near_unit_bits (integer template arguments, since
+/// a floating-point one is not accepted by every compiler the project builds with, clang 14).
+consteval std::uint64_t unit_square_bound_q60(double tol, double sign) noexcept {
+  return static_cast<std::uint64_t>((1.0 + sign * tol) * (1.0 + sign * tol) * 1152921504606846976.0);
+}
+
+/// ||q| - 1| <= tol (the codec's kUnitTolerance; kLo, kHi = unit_square_bound_q60(tol, -+1)) for four finite binary32 values, by integer code (the decoders
 /// of fixed-point scalars; no soft float on an FPU-less board): each |c| < 1.5 rounded to Q30,
 /// the squares summed in Q60 (< 9 2^60) and compared with (1 -+ tol)^2. Agrees with the double
 /// test except within ~2e-9 of the two edges (the Q30 rounding of the components).
-template <double Tol>
+template <std::uint64_t kLo, std::uint64_t kHi>
 bool near_unit_bits(const float (&c)[4]) noexcept {
-  constexpr double kScale = 1152921504606846976.0;  // 2^60
-  constexpr std::uint64_t kLo = static_cast<std::uint64_t>((1.0 - Tol) * (1.0 - Tol) * kScale);
-  constexpr std::uint64_t kHi = static_cast<std::uint64_t>((1.0 + Tol) * (1.0 + Tol) * kScale);
   std::uint64_t sum = 0;
   for (float x : c) {
     const std::uint32_t a = std::bit_cast<std::uint32_t>(x) & 0x7fffffffu;
