@@ -45,6 +45,9 @@ using lieact::test::Rng;
 struct Tally {
   double v = 0, a = 0, j = 0;
   double pos = 0;  ///< worst excursion beyond a position limit (rad; 0 = never)
+  /// float: the largest excess of a finite difference over the limit, in ulp / dt^k of the
+  /// samples (< 0: below the limit), and the largest jerk / limit
+  double v_ulp = -1e30, a_ulp = -1e30, j_ulp = -1e30, j_raw = 0;
   std::uint64_t nan = 0, commands = 0, cases = 0, reached = 0, guarded = 0, unreached = 0;
 };
 
@@ -72,8 +75,26 @@ inline double allowed(double limit, int k, double lsb, double dt) noexcept {
   return std::fmax(limit, 0.5 * limit + std::ldexp(lsb, k) / std::pow(dt, k));
 }
 
-/// lsb: the resolution of the commands (0: float / double). On fixed point the differences are
-/// exact: the samples are multiples of lsb below 8 (Q28), their sums of a few stay exact in double.
+/// The ulp of a float sample stream at joint i: the spacing of float values at the largest
+/// |q| of the four samples (2^(e - 23) for |q| in [2^e, 2^(e+1))).
+template <int N>
+double float_ulp(const History<N>& h, int i) noexcept {
+  double x = 0.0;
+  for (const auto& q : h.q) x = std::fmax(x, std::fabs(q(i)));
+  return x < 0x1p-126 ? 0x1p-149 : std::ldexp(1.0, std::ilogb(x) - 23);
+}
+
+/// lsb: the resolution of the commands (0: double; < 0: float, the ulp of the samples, see
+/// float_ulp). On fixed point and float the differences are exact: the samples are multiples
+/// of lsb below 8 (Q28) or floats of one or two binades, their sums of a few stay exact in
+/// double.
+///
+/// Float: a float sample stream has no finite difference of order k between 0 and 1 ulp /
+/// dt^k (the samples lie on the float grid), so any motion has a third difference of at least
+/// one ulp: 477 rad/s^3 at 1 ms for |q| in [4, 8), 7.6 x a UR5 jerk limit. No float command
+/// stream can keep such a limit by finite differences; the filter's samples keep the limit
+/// where the rounding fits the filter's reserve, and half the limit plus 2^k ulp / dt^k
+/// (twice the rounding the filter adds, servo.hpp filter_limits) where it does not.
 template <int N>
 void check_sample(const RobotModel<double, N>& m, History<N>& h, const JointVector<double, N>& q, double dt,
                   Tally& t, double lsb = 0.0) noexcept {
@@ -87,9 +108,16 @@ void check_sample(const RobotModel<double, N>& m, History<N>& h, const JointVect
     const double v = (h.q[0](i) - h.q[1](i)) / dt;
     const double a = (h.q[0](i) - 2.0 * h.q[1](i) + h.q[2](i)) / (dt * dt);
     const double j = (h.q[0](i) - 3.0 * h.q[1](i) + 3.0 * h.q[2](i) - h.q[3](i)) / (dt * dt * dt);
-    t.v = std::fmax(t.v, std::fabs(v) / allowed(m.limits.velocity(i), 1, lsb, dt));
-    t.a = std::fmax(t.a, std::fabs(a) / allowed(m.limits.acceleration(i), 2, lsb, dt));
-    t.j = std::fmax(t.j, std::fabs(j) / allowed(m.limits.jerk(i), 3, lsb, dt));
+    const double u = lsb < 0.0 ? float_ulp(h, i) : lsb;
+    if (lsb < 0.0) {  // the excess over the limit in ulp / dt^k (reported)
+      t.v_ulp = std::fmax(t.v_ulp, (std::fabs(v) - m.limits.velocity(i)) * dt / u);
+      t.a_ulp = std::fmax(t.a_ulp, (std::fabs(a) - m.limits.acceleration(i)) * dt * dt / u);
+      t.j_ulp = std::fmax(t.j_ulp, (std::fabs(j) - m.limits.jerk(i)) * dt * dt * dt / u);
+      t.j_raw = std::fmax(t.j_raw, std::fabs(j) / m.limits.jerk(i));
+    }
+    t.v = std::fmax(t.v, std::fabs(v) / allowed(m.limits.velocity(i), 1, u, dt));
+    t.a = std::fmax(t.a, std::fabs(a) / allowed(m.limits.acceleration(i), 2, u, dt));
+    t.j = std::fmax(t.j, std::fabs(j) / allowed(m.limits.jerk(i), 3, u, dt));
     t.pos = std::fmax(t.pos, std::fmax(q(i) - m.limits.upper(i), m.limits.lower(i) - q(i)));
   }
 }
@@ -98,15 +126,21 @@ void check_sample(const RobotModel<double, N>& m, History<N>& h, const JointVect
 /// 0.3..3; on fixed point converted from that double configuration (to_fixed_config), with
 /// the joint filter.
 template <typename S, int N, typename P>
-ServoConfig<S, N, P> fuzz_config(const RobotModel<double, N>& m, TimeNs period, Rng& rng) noexcept {
-  ServoConfig<double, N> d = ServoConfig<double, N>::for_model(m, period);
+ServoConfig<S, N, P> fuzz_config(const RobotModelTable<N>& tab, TimeNs period, Rng& rng) noexcept {
+  ServoConfig<double, N> d = ServoConfig<double, N>::for_model(make_model<double, N>(tab), period);
   double* lims[6] = {&d.motion.v_lin, &d.motion.a_lin, &d.motion.j_lin,
                      &d.motion.v_ang, &d.motion.a_ang, &d.motion.j_ang};
   for (double* l : lims) *l *= rng.uniform(0.3, 3.0);
   if constexpr (std::is_same_v<S, double>) {
     return d;
+  } else if constexpr (std::is_same_v<S, float>) {
+    ServoConfig<float, N> f = ServoConfig<float, N>::for_model(make_model<float, N>(tab), period);
+    f.motion = MotionLimits<float>{static_cast<float>(d.motion.v_lin), static_cast<float>(d.motion.a_lin),
+                                   static_cast<float>(d.motion.j_lin), static_cast<float>(d.motion.v_ang),
+                                   static_cast<float>(d.motion.a_ang), static_cast<float>(d.motion.j_ang)};
+    return f;
   } else {
-    ControlConfig<double, N> c = default_config(m, period);
+    ControlConfig<double, N> c = default_config(d.model, period);
     c.motion = d.motion;
     const Result<FixedControlConfig<N>, ConfigError> r = to_fixed_config(c);
     LIEACT_CHECK(r.ok());
@@ -128,22 +162,38 @@ JointVector<double, N> random_inside(const RobotModel<double, N>& m, Rng& rng, c
   return q;
 }
 
+/// Where a fuzz case starts (float: the rounding of the samples grows with |q|).
+enum class Start { Ready, NearUpper, NearLower, NearZero };
+/// A fuzz case's period (0: random 1 / 2 / 4 ms) and start.
+struct FuzzOptions {
+  TimeNs period = 0;
+  Start start = Start::Ready;
+};
+
 template <typename S, int N, typename P = S>
-void fuzz_case(const RobotModel<double, N>& m, Rng& rng, Tally& t) noexcept {
+void fuzz_case(const RobotModelTable<N>& tab, Rng& rng, Tally& t, FuzzOptions opt = {}) noexcept {
   using Servo = CartesianServo<S, N, P>;
   using VecD = JointVector<double, N>;
+  const RobotModel<double, N> m = make_model<double, N>(tab);
   const TimeNs periods[3] = {1000000, 2000000, 4000000};
-  const TimeNs period = periods[rng.below(3)];
-  const typename Servo::Config cfg = fuzz_config<S, N, P>(m, period, rng);
+  const TimeNs period = opt.period != 0 ? opt.period : periods[rng.below(3)];
+  const typename Servo::Config cfg = fuzz_config<S, N, P>(tab, period, rng);
   static Servo servo(cfg);  // one per servo type (large: static storage)
   servo = Servo(cfg);
   LIEACT_CHECK(servo.config_error() == ConfigError::None);
   double lsb = 0.0;
-  if constexpr (!std::is_same_v<S, double>) lsb = ScalarTraits<S>::epsilon().to_double();
+  if constexpr (std::is_same_v<S, float>) lsb = -1.0;  // the samples' ulp (check_sample)
+  else if constexpr (!std::is_same_v<S, double>) lsb = ScalarTraits<S>::epsilon().to_double();
   const double dt = static_cast<double>(period) * 1e-9;
   auto q_of = [](const ServoOutput<S, N>& o) { return VecD(o.q.template cast<double>()); };
-  VecD q = random_inside(m, rng, m.ready, 1.0, 0.3);
-  if constexpr (!std::is_same_v<S, double>) q = q.template cast<S>().template cast<double>();  // a Q28 start
+  VecD start = m.ready;
+  for (int i = 0; i < N; ++i) {
+    if (opt.start == Start::NearUpper) start(i) = m.limits.upper(i) - 0.35;
+    if (opt.start == Start::NearLower) start(i) = m.limits.lower(i) + 0.35;
+    if (opt.start == Start::NearZero) start(i) = 0.0;
+  }
+  VecD q = random_inside(m, rng, start, opt.start == Start::Ready ? 1.0 : 0.05, 0.3);
+  if constexpr (!std::is_same_v<S, double>) q = q.template cast<S>().template cast<double>();  // a Q28 / float start
   servo.reset(q.template cast<S>());
   History<N> h;
   h.restart(q);
@@ -201,23 +251,36 @@ void fuzz_case(const RobotModel<double, N>& m, Rng& rng, Tally& t) noexcept {
 }
 
 /// `per_scale` cases per unit of the test scale.
-template <typename S, int N, typename P = S>
-void fuzz_model(const RobotModel<double, N>& m, std::uint64_t salt, std::uint32_t per_scale = 16u) noexcept {
-  Rng rng = rng_for(salt);
-  Tally t;
-  const std::uint32_t cases = per_scale * lieact::test::scale();
-  for (std::uint32_t c = 0; c < cases; ++c) {
-    fuzz_case<S, N, P>(m, rng, t);
-    lieact::test::progress(c + 1u, cases);
-  }
-  lieact::test::print(m.name);
-  lieact::test::print(std::is_same_v<S, double> ? "double" : "fixed point (Q28 commands, Q40 filter)");
+template <typename S>
+void print_tally(const char* name, const Tally& t) noexcept {
+  lieact::test::print(name);
+  lieact::test::print(std::is_same_v<S, double>  ? "double"
+                      : std::is_same_v<S, float> ? "float (checked against the limit or half of it + 2^k ulp / dt^k)"
+                                                 : "fixed point (Q28 commands, Q40 filter)");
   lieact::test::print_u64("cases", t.cases);
   lieact::test::print_u64("commands", t.commands);
   lieact::test::print_value("worst velocity ratio", t.v);
   lieact::test::print_value("worst acceleration ratio", t.a);
   lieact::test::print_value("worst jerk ratio", t.j);
   lieact::test::print_value("worst position excursion (rad)", t.pos);
+  if constexpr (std::is_same_v<S, float>) {
+    lieact::test::print_value("worst velocity excess over the limit (ulp / dt)", t.v_ulp);
+    lieact::test::print_value("worst acceleration excess over the limit (ulp / dt^2)", t.a_ulp);
+    lieact::test::print_value("worst jerk excess over the limit (ulp / dt^3)", t.j_ulp);
+    lieact::test::print_value("worst jerk / limit", t.j_raw);
+  }
+}
+
+template <typename S, int N, typename P = S>
+void fuzz_model(const RobotModelTable<N>& tab, std::uint64_t salt, std::uint32_t per_scale = 16u) noexcept {
+  Rng rng = rng_for(salt);
+  Tally t;
+  const std::uint32_t cases = per_scale * lieact::test::scale();
+  for (std::uint32_t c = 0; c < cases; ++c) {
+    fuzz_case<S, N, P>(tab, rng, t);
+    lieact::test::progress(c + 1u, cases);
+  }
+  print_tally<S>(tab.name, t);
   lieact::test::print_u64("reached", t.reached);
   lieact::test::print_u64("stopped by the look-ahead", t.guarded);
   LIEACT_CHECK(t.nan == 0);
@@ -230,25 +293,61 @@ void fuzz_model(const RobotModel<double, N>& m, std::uint64_t salt, std::uint32_
 }
 
 template <int N>
-void fuzz_model_fixed(const RobotModel<double, N>& m, std::uint64_t salt) noexcept {
-  fuzz_model<LieFixed, N, PlanFixed>(m, salt, 4u);
+void fuzz_model_fixed(const RobotModelTable<N>& tab, std::uint64_t salt) noexcept {
+  fuzz_model<LieFixed, N, PlanFixed>(tab, salt, 4u);
+}
+
+/// The float servo where the rounding of its samples is largest and smallest: per period (1
+/// and 4 ms) and start (every joint near its upper limit, near its lower limit, near 0; a UR5
+/// joint near +-2 pi), `per_scale` fuzz cases (random Cartesian limits, moving / jumping
+/// targets, stops, restarts, resets). Asserted as the fuzz (check_sample, float); reported:
+/// the excess over the limits in ulp / dt^k.
+template <int N>
+void float_rounding_model(const RobotModelTable<N>& tab, std::uint64_t salt, std::uint32_t per_scale) noexcept {
+  Rng rng = rng_for(salt);
+  for (const TimeNs period : {TimeNs(1000000), TimeNs(4000000)}) {
+    Tally t;
+    for (const Start st : {Start::NearUpper, Start::NearLower, Start::NearZero})
+      for (std::uint32_t c = 0; c < per_scale * lieact::test::scale(); ++c) fuzz_case<float, N>(tab, rng, t, {period, st});
+    lieact::test::print_value("period (s)", static_cast<double>(period) * 1e-9);
+    print_tally<float>(tab.name, t);
+    LIEACT_CHECK(t.nan == 0);
+    LIEACT_CHECK(t.v <= 1.0 + 1e-9);
+    LIEACT_CHECK(t.a <= 1.0 + 1e-9);
+    LIEACT_CHECK(t.j <= 1.0 + 1e-9);
+    LIEACT_CHECK(t.pos <= 0.0);
+    LIEACT_CHECK(t.unreached == 0);
+  }
 }
 
 }  // namespace
 
-LIEACT_TEST(servo_fuzz_joint_limits_ur5) { fuzz_model<double>(models::ur5<double>(), 9101); }
-LIEACT_TEST(servo_fuzz_joint_limits_rv6s) { fuzz_model<double>(models::rv6s<double>(), 9102); }
-LIEACT_TEST(servo_fuzz_joint_limits_rv6sl) { fuzz_model<double>(models::rv6sl<double>(), 9103); }
-LIEACT_TEST(servo_fuzz_joint_limits_panda) { fuzz_model<double>(models::panda<double>(), 9104); }
-LIEACT_TEST(servo_fuzz_joint_limits_fixed_ur5) { fuzz_model_fixed(models::ur5<double>(), 9111); }
-LIEACT_TEST(servo_fuzz_joint_limits_fixed_rv6s) { fuzz_model_fixed(models::rv6s<double>(), 9112); }
+LIEACT_TEST(servo_fuzz_joint_limits_ur5) { fuzz_model<double>(models::ur5_table, 9101); }
+LIEACT_TEST(servo_fuzz_joint_limits_rv6s) { fuzz_model<double>(models::rv6s_table, 9102); }
+LIEACT_TEST(servo_fuzz_joint_limits_rv6sl) { fuzz_model<double>(models::rv6sl_table, 9103); }
+LIEACT_TEST(servo_fuzz_joint_limits_panda) { fuzz_model<double>(models::panda_table, 9104); }
+/// Float (the M4F task's scalar): the samples' finite differences against the limits, or,
+/// where the float grid is coarser than the filter's reserve, half the limit plus 2^k ulp /
+/// dt^k (check_sample). 4 cases per model in CI.
+LIEACT_TEST(servo_fuzz_joint_limits_float_ur5) { fuzz_model<float>(models::ur5_table, 9121, 4u); }
+LIEACT_TEST(servo_fuzz_joint_limits_float_rv6s) { fuzz_model<float>(models::rv6s_table, 9122, 4u); }
+LIEACT_TEST(servo_fuzz_joint_limits_float_rv6sl) { fuzz_model<float>(models::rv6sl_table, 9123, 4u); }
+LIEACT_TEST(servo_fuzz_joint_limits_float_panda) { fuzz_model<float>(models::panda_table, 9124, 4u); }
+LIEACT_TEST(servo_float_rounding_near_large_and_zero_joints) {
+  float_rounding_model(models::ur5_table, 9131, 2u);
+  float_rounding_model(models::rv6s_table, 9132, 2u);
+  float_rounding_model(models::rv6sl_table, 9133, 2u);
+  float_rounding_model(models::panda_table, 9134, 2u);
+}
+LIEACT_TEST(servo_fuzz_joint_limits_fixed_ur5) { fuzz_model_fixed(models::ur5_table, 9111); }
+LIEACT_TEST(servo_fuzz_joint_limits_fixed_rv6s) { fuzz_model_fixed(models::rv6s_table, 9112); }
 /// The RV-6SL is outside the fixed envelope (joint 6 at 11.5 rad/s, Q28 ends at 8): the
 /// conversion refuses it, so the fixed task never runs it.
 LIEACT_TEST(servo_fuzz_joint_limits_fixed_rv6sl_refused) {
   const Result<FixedControlConfig<6>, ConfigError> r = to_fixed_config(default_config(models::rv6sl<double>(), 4000000));
   LIEACT_CHECK(r.error == ConfigError::BadJointLimits);
 }
-LIEACT_TEST(servo_fuzz_joint_limits_fixed_panda) { fuzz_model_fixed(models::panda<double>(), 9114); }
+LIEACT_TEST(servo_fuzz_joint_limits_fixed_panda) { fuzz_model_fixed(models::panda_table, 9114); }
 
 /// Joint limit ahead with the joint filter, driven fast (docs/control.md, "Joint limit
 /// ahead"): per model, joint and direction, that joint's limit is moved to 0.25 rad from the
@@ -293,11 +392,10 @@ void joint_limit_ahead_fast(const RobotModelTable<N>& t, const char* scalar) noe
   double deepest = -1e9, closest_rest = -1e9, worst_ratio = 0.0;
   int runs = 0, ahead_runs = 0;
   double lsb = 0.0;
-  if constexpr (!std::is_same_v<S, P>) lsb = ScalarTraits<S>::epsilon().to_double();
-  // float: 4 ms only (at 1 ms the rounding of float joint samples near 2 pi, 8 ulp / dt^3,
-  // is beyond a UR5 jerk limit: servo.hpp filter_limits)
-  const TimeNs periods[2] = {std::is_same_v<S, float> ? TimeNs(4000000) : TimeNs(1000000), TimeNs(4000000)};
-  for (int pk = std::is_same_v<S, float> ? 1 : 0; pk < 2; ++pk) {
+  if constexpr (std::is_same_v<S, float>) lsb = -1.0;  // float: the samples' ulp (check_sample)
+  else if constexpr (!std::is_same_v<S, P>) lsb = ScalarTraits<S>::epsilon().to_double();
+  const TimeNs periods[2] = {TimeNs(1000000), TimeNs(4000000)};
+  for (int pk = 0; pk < 2; ++pk) {
     const TimeNs period = periods[pk];
     const double dt = static_cast<double>(period) * 1e-9;
     for (int i = 0; i < N; ++i) {
