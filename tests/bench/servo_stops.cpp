@@ -10,7 +10,9 @@
 /// reference joints, with its ratio to the bound sum_i (5 v_i dt + D_i) |dp/dq_i|: the lag band plus each joint's own stop distance) and the
 /// reference's own deviation (DLS damping, rescale), the slowdown (time to rest filtered /
 /// Cartesian-only) p50 / p99 / max, and how often the Cartesian-only plan broke a joint
-/// acceleration or jerk limit. Reports; never asserts.
+/// acceleration or jerk limit (stops to a reachable rest pose apart from those to an unreachable
+/// one, where the DLS oscillates about the closest joints), the worst ratio of the following
+/// before the stop, and the cases that do not come to rest in 3000 cycles. Reports; never asserts.
 ///   bench_servo_stops [cases per model = 200]
 ///   bench_servo_stops count <cycles> <0|1>   (callgrind: updates without / with the filter)
 #include <lieact/control/servo.hpp>
@@ -78,9 +80,10 @@ template <int N>
 void bench_model(const RobotModel<double, N>& m, int cases, std::uint64_t salt, double user_scale) {
   using Servo = CartesianServo<double, N>;
   lieact::test::Rng rng(0x5e7f0ull ^ salt);
-  std::vector<double> dev, slow, cart_ratio, lag, ref_dev;
+  std::vector<double> dev, slow, cart_ratio, follow_ratio, lag, ref_dev;
   double lag_over_bound = 0.0;
-  int broke = 0;
+  int broke = 0, no_rest_a = 0, no_rest_b = 0, oscillating = 0, unreachable = 0;
+  double cart_ratio_unreachable = 0.0;
   static Servo a(Servo::Config::for_model(m));
   static Servo b(Servo::Config::for_model(m));
   for (int c = 0; c < cases; ++c) {
@@ -109,7 +112,9 @@ void bench_model(const RobotModel<double, N>& m, int cases, std::uint64_t salt, 
     const int stop_at = 50 + static_cast<int>(rng.below(150));
     Joints<N> ja;
     ja.restart(m.ready);
-    double worst_cart = 0.0;
+    double worst_cart = 0.0, worst_follow = 0.0;
+    bool osc_a = false;
+    JointVector<double, N> qd_prev = JointVector<double, N>::Zero();
     std::vector<Vec3<double>> path_a;
     std::vector<Vec3<double>> path_b;
     std::vector<Vec3<double>> path_ref;  // the filtered servo's reference joints' tool positions
@@ -124,7 +129,16 @@ void bench_model(const RobotModel<double, N>& m, int cases, std::uint64_t salt, 
       }
       a.update(in, oa);
       b.update(in, ob);
-      worst_cart = std::max(worst_cart, ja.push(oa.q, m.limits, dt));
+      // The stop's own samples (the third difference reaches 3 cycles back, into the
+      // following before it); the following before the stop is reported apart.
+      const double r_cart = ja.push(oa.q, m.limits, dt);
+      if (t >= stop_at && a.generator().at_rest()) {
+        for (int i = 0; i < N; ++i)
+          if (oa.qd(i) * qd_prev(i) < 0.0 && std::fabs(oa.qd(i)) > 0.1 * m.limits.velocity(i)) osc_a = true;
+      }
+      qd_prev = oa.qd;
+      if (t >= stop_at) worst_cart = std::max(worst_cart, r_cart);
+      else worst_follow = std::max(worst_follow, r_cart);
       if (t >= stop_at) {
         path_a.push_back(b.generator().pose().translation());  // the filtered servo's own Cartesian stop
         path_b.push_back(m.chain.forward_tool(ob.q).translation());
@@ -156,14 +170,32 @@ void bench_model(const RobotModel<double, N>& m, int cases, std::uint64_t salt, 
     for (const auto& p : path_ref) dr = std::max(dr, to_polyline(p, path_a));
     ref_dev.push_back(dr);
     lag.push_back(lag_max);
+    if (rest_a < 0) ++no_rest_a;
+    if (rest_b < 0) ++no_rest_b;
+    // The Cartesian-only servo at rest at a singular pose: its joints alternate the sign of
+    // their increment every cycle (the DLS step crosses the singularity, see docs/control.md)
+    if (osc_a) ++oscillating;
     if (rest_a > 0 && rest_b > 0) slow.push_back(static_cast<double>(rest_b) / static_cast<double>(rest_a));
-    cart_ratio.push_back(worst_cart);
-    if (worst_cart > 1.0 + 1e-9) ++broke;
+    // Where the Cartesian-only stop ended: its joints reach the generator's rest pose (the
+    // tool within 1 mm) or the pose is out of reach (the target, unguarded, ran out of the
+    // workspace or into a singularity; the DLS then oscillates about the closest joints).
+    const bool reachable = (m.chain.forward_tool(oa.q).translation() - a.generator().pose().translation()).norm() < 1e-3;
+    if (reachable) {
+      cart_ratio.push_back(worst_cart);
+      if (worst_cart > 1.0 + 1e-9) ++broke;
+    } else {
+      ++unreachable;
+      cart_ratio_unreachable = std::max(cart_ratio_unreachable, worst_cart);
+    }
+    follow_ratio.push_back(worst_follow);
   }
-  std::printf("| %s | %.0f x | %d | %.2e / %.2e / %.2e | %.2e / %.2e / %.2e | %.2e / %.2e / %.2e | %.2f | %.3f / %.3f / %.3f | %d (%.2f x max) |\n",
+  std::printf("| %s | %.0f x | %d | %.2e / %.2e / %.2e | %.2e / %.2e / %.2e | %.2e / %.2e / %.2e | %.2f | %.3f / %.3f / %.3f | %d of %d (%.2f / %.2f / %.2f x) | %d (%.0f x) | %.2f / %.2f / %.2f x | %d / %d / %d |\n",
               m.name, user_scale, cases, quantile(dev, 0.5), quantile(dev, 0.99), quantile(dev, 1.0), quantile(lag, 0.5),
               quantile(lag, 0.99), quantile(lag, 1.0), quantile(ref_dev, 0.5), quantile(ref_dev, 0.99), quantile(ref_dev, 1.0),
-              lag_over_bound, quantile(slow, 0.5), quantile(slow, 0.99), quantile(slow, 1.0), broke, quantile(cart_ratio, 1.0));
+              lag_over_bound, quantile(slow, 0.5), quantile(slow, 0.99), quantile(slow, 1.0), broke,
+              static_cast<int>(cart_ratio.size()), quantile(cart_ratio, 0.5), quantile(cart_ratio, 0.99), quantile(cart_ratio, 1.0),
+              unreachable, cart_ratio_unreachable, quantile(follow_ratio, 0.5), quantile(follow_ratio, 0.99),
+              quantile(follow_ratio, 1.0), oscillating, no_rest_a, no_rest_b);
 }
 
 int count(int cycles, bool filter) {
@@ -188,8 +220,8 @@ int count(int cycles, bool filter) {
 int main(int argc, char** argv) {
   if (argc >= 4 && std::strcmp(argv[1], "count") == 0) return count(std::atoi(argv[2]), std::atoi(argv[3]) != 0);
   const int cases = argc >= 2 ? std::atoi(argv[1]) : 200;
-  std::printf("| model | user Cartesian limits | cases | stop path deviation (m) p50 / p99 / max | of it the filter lag: tool of q to tool of q_ref (m) p50 / p99 / max | the reference's own deviation (m) p50 / p99 / max | lag / lag-band bound, max | stop slowdown p50 / p99 / max | Cartesian-only stops over a joint acc/jerk limit |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| model | user Cartesian limits | cases | stop path deviation (m) p50 / p99 / max | of it the filter lag: tool of q to tool of q_ref (m) p50 / p99 / max | the reference's own deviation (m) p50 / p99 / max | lag / lag-band bound, max | stop slowdown p50 / p99 / max | Cartesian-only stops to a reachable pose over a joint acc/jerk limit (worst ratio p50 / p99 / max) | Cartesian-only stops to an unreachable pose (worst ratio) | Cartesian-only following before the stop: worst ratio p50 / p99 / max | Cartesian-only oscillating at rest / not at rest in 3000 cycles; filtered not at rest |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const double k : {1.0, 2.0}) {
     bench_model(models::ur5<double>(), cases, 1, k);
     bench_model(models::rv6s<double>(), cases, 2, k);
