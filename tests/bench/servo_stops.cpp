@@ -81,9 +81,10 @@ void bench_model(const RobotModel<double, N>& m, int cases, std::uint64_t salt, 
   using Servo = CartesianServo<double, N>;
   lieact::test::Rng rng(0x5e7f0ull ^ salt);
   std::vector<double> dev, slow, cart_ratio, follow_ratio, lag, ref_dev;
-  double lag_over_bound = 0.0;
   int broke = 0, no_rest_a = 0, no_rest_b = 0, oscillating = 0, unreachable = 0;
   double cart_ratio_unreachable = 0.0;
+  double joint_gap_ratio = 0.0;  // the per-joint part of the bound: gap / (5 v_i dt + D_i), max
+  std::vector<double> lag_ratio;
   static Servo a(Servo::Config::for_model(m));
   static Servo b(Servo::Config::for_model(m));
   for (int c = 0; c < cases; ++c) {
@@ -119,7 +120,9 @@ void bench_model(const RobotModel<double, N>& m, int cases, std::uint64_t salt, 
     std::vector<Vec3<double>> path_b;
     std::vector<Vec3<double>> path_ref;  // the filtered servo's reference joints' tool positions
     double lag_max = 0.0;
-    std::array<double, N> brake{};  // the largest stop distance of each filtered joint since the stop
+    std::array<double, N> brake{};  // D_i (below)
+    double case_lag_ratio = 0.0;
+    std::array<double, N> gap_prev{};
     int rest_a = -1, rest_b = -1;
     for (int t = 0; t < 3000 && (rest_a < 0 || rest_b < 0); ++t) {
       in.target = SE3d(start.rotation(), Vec3<double>(start.translation() + (speed * dt * t) * dir));
@@ -139,26 +142,35 @@ void bench_model(const RobotModel<double, N>& m, int cases, std::uint64_t salt, 
       qd_prev = oa.qd;
       if (t >= stop_at) worst_cart = std::max(worst_cart, r_cart);
       else worst_follow = std::max(worst_follow, r_cart);
+      // D_i: the largest stop distance of each filtered joint (from its velocity and
+      // acceleration under its limits) since it last crossed its reference joint, over the
+      // whole run (a gap built while following carries into the stop).
+      for (int i = 0; i < N; ++i) {
+        const std::size_t u = static_cast<std::size_t>(i);
+        const double d_i = std::fabs(motion::stop_displacement(ob.qd(i), ob.qdd(i), m.limits.acceleration(i), m.limits.jerk(i)));
+        const double g = ob.q(i) - b.reference().q(i);
+        brake[u] = g * gap_prev[u] <= 0.0 ? d_i : std::max(brake[u], d_i);
+        gap_prev[u] = g;
+      }
       if (t >= stop_at) {
         path_a.push_back(b.generator().pose().translation());  // the filtered servo's own Cartesian stop
         path_b.push_back(m.chain.forward_tool(ob.q).translation());
         path_ref.push_back(m.chain.forward_tool(b.reference().q).translation());
-        // The bound of the lag: the reference stays within (4 + 1) v_i dt of the filtered joint
-        // (the band about the joint before its step, plus that step); when the reference brakes
-        // harder than the joint may, the joint passes it by at most its own stop distance
-        // D_i (from its velocity and acceleration, its limits; the largest since the stop
-        // began). To first order the commanded tool stays within
+        // The bound of the lag (docs/control.md, "The bound"): per joint the gap to the
+        // reference is at most 5 v_i dt (the band of 4 periods about the filtered joint before
+        // its step, plus that step) + D_i (the joint passes its reference by at most its stop
+        // distance when it crossed it); to first order the commanded tool stays within
         // sum_i (5 v_i dt + D_i) |dp/dq_i| of the reference's tool.
         const Jacobian<double, N> jp = m.chain.point_jacobian_tool(ob.q);
         double bound = 0.0;
         for (int i = 0; i < N; ++i) {
-          const double d_i = std::fabs(motion::stop_displacement(ob.qd(i), ob.qdd(i), m.limits.acceleration(i), m.limits.jerk(i)));
-          brake[static_cast<std::size_t>(i)] = std::max(brake[static_cast<std::size_t>(i)], d_i);
-          bound += (5.0 * m.limits.velocity(i) * dt + brake[static_cast<std::size_t>(i)]) * jp.col(i).template tail<3>().norm();
+          const double band_i = 5.0 * m.limits.velocity(i) * dt + brake[static_cast<std::size_t>(i)];
+          bound += band_i * jp.col(i).template tail<3>().norm();
+          joint_gap_ratio = std::max(joint_gap_ratio, std::fabs(ob.q(i) - b.reference().q(i)) / band_i);
         }
         const double l = (path_b.back() - path_ref.back()).norm();
         lag_max = std::max(lag_max, l);
-        if (bound > 0.0) lag_over_bound = std::max(lag_over_bound, l / bound);
+        if (bound > 0.0) case_lag_ratio = std::max(case_lag_ratio, l / bound);
         if (rest_a < 0 && oa.result == ServoResult::Stopped && oa.qd.norm() < 1e-9) rest_a = t - stop_at;
         if (rest_b < 0 && ob.result == ServoResult::Stopped && ob.qd.norm() < 1e-9) rest_b = t - stop_at;
       }
@@ -170,6 +182,7 @@ void bench_model(const RobotModel<double, N>& m, int cases, std::uint64_t salt, 
     for (const auto& p : path_ref) dr = std::max(dr, to_polyline(p, path_a));
     ref_dev.push_back(dr);
     lag.push_back(lag_max);
+    lag_ratio.push_back(case_lag_ratio);
     if (rest_a < 0) ++no_rest_a;
     if (rest_b < 0) ++no_rest_b;
     // The Cartesian-only servo at rest at a singular pose: its joints alternate the sign of
@@ -189,10 +202,10 @@ void bench_model(const RobotModel<double, N>& m, int cases, std::uint64_t salt, 
     }
     follow_ratio.push_back(worst_follow);
   }
-  std::printf("| %s | %.0f x | %d | %.2e / %.2e / %.2e | %.2e / %.2e / %.2e | %.2e / %.2e / %.2e | %.2f | %.3f / %.3f / %.3f | %d of %d (%.2f / %.2f / %.2f x) | %d (%.0f x) | %.2f / %.2f / %.2f x | %d / %d / %d |\n",
+  std::printf("| %s | %.0f x | %d | %.2e / %.2e / %.2e | %.2e / %.2e / %.2e | %.2e / %.2e / %.2e | %.2f / %.2f / %.2f (%.2f) | %.3f / %.3f / %.3f | %d of %d (%.2f / %.2f / %.2f x) | %d (%.0f x) | %.2f / %.2f / %.2f x | %d / %d / %d |\n",
               m.name, user_scale, cases, quantile(dev, 0.5), quantile(dev, 0.99), quantile(dev, 1.0), quantile(lag, 0.5),
               quantile(lag, 0.99), quantile(lag, 1.0), quantile(ref_dev, 0.5), quantile(ref_dev, 0.99), quantile(ref_dev, 1.0),
-              lag_over_bound, quantile(slow, 0.5), quantile(slow, 0.99), quantile(slow, 1.0), broke,
+              quantile(lag_ratio, 0.5), quantile(lag_ratio, 0.99), quantile(lag_ratio, 1.0), joint_gap_ratio, quantile(slow, 0.5), quantile(slow, 0.99), quantile(slow, 1.0), broke,
               static_cast<int>(cart_ratio.size()), quantile(cart_ratio, 0.5), quantile(cart_ratio, 0.99), quantile(cart_ratio, 1.0),
               unreachable, cart_ratio_unreachable, quantile(follow_ratio, 0.5), quantile(follow_ratio, 0.99),
               quantile(follow_ratio, 1.0), oscillating, no_rest_a, no_rest_b);
@@ -220,7 +233,7 @@ int count(int cycles, bool filter) {
 int main(int argc, char** argv) {
   if (argc >= 4 && std::strcmp(argv[1], "count") == 0) return count(std::atoi(argv[2]), std::atoi(argv[3]) != 0);
   const int cases = argc >= 2 ? std::atoi(argv[1]) : 200;
-  std::printf("| model | user Cartesian limits | cases | stop path deviation (m) p50 / p99 / max | of it the filter lag: tool of q to tool of q_ref (m) p50 / p99 / max | the reference's own deviation (m) p50 / p99 / max | lag / lag-band bound, max | stop slowdown p50 / p99 / max | Cartesian-only stops to a reachable pose over a joint acc/jerk limit (worst ratio p50 / p99 / max) | Cartesian-only stops to an unreachable pose (worst ratio) | Cartesian-only following before the stop: worst ratio p50 / p99 / max | Cartesian-only oscillating at rest / not at rest in 3000 cycles; filtered not at rest |\n");
+  std::printf("| model | user Cartesian limits | cases | stop path deviation (m) p50 / p99 / max | of it the filter lag: tool of q to tool of q_ref (m) p50 / p99 / max | the reference's own deviation (m) p50 / p99 / max | lag / bound p50 / p99 / max (per joint: gap / (5 v dt + D), max) | stop slowdown p50 / p99 / max | Cartesian-only stops to a reachable pose over a joint acc/jerk limit (worst ratio p50 / p99 / max) | Cartesian-only stops to an unreachable pose (worst ratio) | Cartesian-only following before the stop: worst ratio p50 / p99 / max | Cartesian-only oscillating at rest / not at rest in 3000 cycles; filtered not at rest |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const double k : {1.0, 2.0}) {
     bench_model(models::ur5<double>(), cases, 1, k);
