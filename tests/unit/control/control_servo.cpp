@@ -15,6 +15,13 @@
 /// `build/host/tests/unit/test_control_servo scale=1563` (LIEACT_TEST_SCALE on the host);
 /// seed with LIEACT_SEED.
 ///
+/// The same fuzz on the float servo (CartesianServo<float, N>, the M4F task's): the float
+/// samples' finite differences are whole ulp over dt^k, so where the grid is coarser than the
+/// filter's reserve (a UR5 joint near 2 pi at 1 ms) they are checked against half the limit
+/// plus 2^k ulp / dt^k (check_sample; docs/control.md, "Float samples and the jerk limit").
+/// CI: 4 cases per model, and 6 per model and period (1, 4 ms) started near the joints'
+/// limits and near 0.
+///
 /// The same fuzz on the fixed-point servo (CartesianServo<LieFixed, N, PlanFixed>, the fixed
 /// control task's: Q28 commands, its joint filter planning in Q40), configured from the same
 /// random double configuration by to_fixed_config. The finite differences of the Q28 samples
