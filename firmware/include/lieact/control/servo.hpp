@@ -499,30 +499,16 @@ class CartesianServo {
 
 template <typename Pose, int N, typename Plan>
 void CartesianServo<Pose, N, Plan>::apply_increment(const Vec& dq, Pose& scale_out) noexcept {
-  if (filtering()) {
-    // The reference may lead the filtered joints by at most 4 periods at the velocity limit:
-    // beyond that the rescale binds and the generator is slowed to what the joints do (the
-    // state injection in step()), so the lag, and with it the distance from the Cartesian
-    // path, stays bounded.
-    JointVector<Pose, N>& lower = kCycleUnits ? cycle_limits_.lower : scale_limits_.lower;
-    JointVector<Pose, N>& upper = kCycleUnits ? cycle_limits_.upper : scale_limits_.upper;
-    for (int i = 0; i < N; ++i) {
-      const Pose band = to_s(Plan(4) * cfg_.velocity_limit(i) * period_p_);
-      const Pose lo = jc_.q(i) - band, hi = jc_.q(i) + band;
-      lower(i) = lo > cfg_.model.limits.lower(i) ? lo : cfg_.model.limits.lower(i);
-      upper(i) = hi < cfg_.model.limits.upper(i) ? hi : cfg_.model.limits.upper(i);
-    }
-  }
-  LimitScale<Pose> ls;
-  if constexpr (kCycleUnits) ls = limit_scale_cycle(cycle_limits_, cs_, dq);
-  else ls = limit_scale(scale_limits_, js_, dq, period_);
-  Pose s = ls.error == KinError::None ? ls.scale : Pose(0);
-  if (s > Pose(1)) s = Pose(1);
-  if (!(s >= Pose(0))) s = Pose(0);
+  // The reference may lead the filtered joints by at most 4 periods at the velocity limit:
+  // beyond that the rescale binds and the generator is slowed to what the joints do (the
+  // state injection in step()), so the lag, and with it the distance from the Cartesian
+  // path, stays bounded.
+  auto band = [&](int i) noexcept { return to_s(Plan(4) * cfg_.velocity_limit(i) * period_p_); };
+  Vec applied_ref;
+  const Pose s = detail::servo_rescale<kCycleUnits>(cycle_limits_, scale_limits_, cs_, js_, cfg_.model.limits,
+                                                    filtering() ? &jc_.q : nullptr, band, dq, period_, applied_ref);
   scale_out = s;
-  const Vec applied_ref = s * dq;
   if (!filtering()) {
-    if constexpr (kCycleUnits) cs_.advance(applied_ref);
     // (fixed point: qd = dq / dt fits, |dq| <= v dt; qdd saturates beyond the Q28 range, it
     // is reported only)
     js_.advance(applied_ref, period_);
@@ -534,7 +520,6 @@ void CartesianServo<Pose, N, Plan>::apply_increment(const Vec& dq, Pose& scale_o
   Vec applied;
   for (int i = 0; i < N; ++i)
     applied(i) = to_s(filter_joint(i, to_p(js_.q(i)), to_p(applied_ref(i)) * inv_t)) - jc_.q(i);
-  if constexpr (kCycleUnits) cs_.advance(applied_ref);
   js_.advance(applied_ref, period_);
   jc_.advance(applied, period_);
   for (int i = 0; i < N; ++i) jc_.q(i) = to_s(fx_[static_cast<std::size_t>(i)].p);

@@ -83,6 +83,39 @@ CycleLimits<Pose, N> servo_cycle_limits_bounded(const Config& c, Plan dt) noexce
   return l;
 }
 
+/// The joint-limit rescale of CartesianServo::apply_increment, one dispatch for its two forms:
+/// per cycle (Cycle, fixed point: the CycleLimits `cl` and their rate state `cs`, which
+/// advances by the applied increment here) or in SI units (float / double: the JointLimits
+/// `sl` and the rates of `js`, which the servo advances). With the joint filter (`q_filter`,
+/// the filtered joints) the position limits first become [q_i - band(i), q_i + band(i)]
+/// within the model's `model`. Returns s in [0, 1] (0 when the limits report an error) and
+/// applied = s dq.
+template <bool Cycle, typename Pose, int N, typename Band>
+Pose servo_rescale(CycleLimits<Pose, N>& cl, JointLimits<Pose, N>& sl, CycleState<Pose, N>& cs,
+                   const JointState<Pose, N>& js, const JointLimits<Pose, N>& model,
+                   const JointVector<Pose, N>* q_filter, Band band, const JointVector<Pose, N>& dq, Pose dt,
+                   JointVector<Pose, N>& applied) noexcept {
+  if (q_filter != nullptr) {
+    JointVector<Pose, N>& lower = Cycle ? cl.lower : sl.lower;
+    JointVector<Pose, N>& upper = Cycle ? cl.upper : sl.upper;
+    for (int i = 0; i < N; ++i) {
+      const Pose b = band(i);
+      const Pose lo = (*q_filter)(i) - b, hi = (*q_filter)(i) + b;
+      lower(i) = lo > model.lower(i) ? lo : model.lower(i);
+      upper(i) = hi < model.upper(i) ? hi : model.upper(i);
+    }
+  }
+  LimitScale<Pose> ls;
+  if constexpr (Cycle) ls = limit_scale_cycle(cl, cs, dq);
+  else ls = limit_scale(sl, js, dq, dt);
+  Pose s = ls.error == KinError::None ? ls.scale : Pose(0);
+  if (s > Pose(1)) s = Pose(1);
+  if (!(s >= Pose(0))) s = Pose(0);
+  applied = s * dq;
+  if constexpr (Cycle) cs.advance(applied);
+  return s;
+}
+
 /// What the rounding of the joint filter's samples can add to their finite differences per
 /// unit of the reserve (filter_limits): on fixed point one LSB of Pose (the Q40 plan rounded to
 /// Q28 to nearest), divided by dt once, twice, three times ((ulp / dt) / dt / dt: no dt^3
