@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/lie/detail/bounded_conversions.hpp>
 #include <lieact/lie/dual_quaternion.hpp>
 #include <lieact/lie/quaternion.hpp>
 #include <lieact/lie/result.hpp>
@@ -108,19 +109,13 @@ template <typename S>
 Result<SO3<S>, LieError> from_axis_angle_checked(const Vec3<S>& axis, S angle, S tol) noexcept {
   using T = ScalarTraits<S>;
   if (!detail::all_finite(axis) || !T::isfinite(angle)) return {SO3<S>(), LieError::NonFinite};
-  if constexpr (T::bounded) {
-    // |axis| by hypot3: axis.squaredNorm() overflows Q28 for |axis| > 2.83.
-    const S n = detail::norm3(axis);
-    if (!(n > S(0))) return {SO3<S>(), LieError::Zero};
-    if (T::abs(n - S(1)) > tol) return {SO3<S>(), LieError::NotUnit};
-    return {SO3<S>::exp(Vec3<S>((angle / n) * axis)), LieError::None};
-  } else {
-    const S n2 = axis.squaredNorm();
-    if (!(n2 > S(0))) return {SO3<S>(), LieError::Zero};
-    const S n = T::sqrt(n2);
-    if (T::abs(n - S(1)) > tol) return {SO3<S>(), LieError::NotUnit};
-    return {SO3<S>::exp(Vec3<S>((angle / n) * axis)), LieError::None};
-  }
+  // Bounded scalars: |axis| by hypot3 (detail/bounded_conversions.hpp).
+  if constexpr (T::bounded) return detail::axis_angle_checked_bounded(axis, angle, tol);
+  const S n2 = axis.squaredNorm();
+  if (!(n2 > S(0))) return {SO3<S>(), LieError::Zero};
+  const S n = T::sqrt(n2);
+  if (T::abs(n - S(1)) > tol) return {SO3<S>(), LieError::NotUnit};
+  return {SO3<S>::exp(Vec3<S>((angle / n) * axis)), LieError::None};
 }
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES

@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/lie/detail/bounded_quaternion.hpp>
 #include <lieact/lie/detail/coefficients.hpp>
 #include <lieact/lie/result.hpp>
 #include <lieact/lie/types.hpp>
@@ -83,6 +84,7 @@ class Quaternion {
   }
 
  private:
+  friend Quaternion detail::quaternion_exp_bounded<S>(const Vec3<S>& r) noexcept;
   Quaternion(S w, const Vec3<S>& v) noexcept : w_(w), v_(v) {}
 
   S w_;
@@ -123,20 +125,8 @@ template <typename S>
 Quaternion<S> Quaternion<S>::exp(const Vec3<S>& r) noexcept {
   using T = ScalarTraits<S>;
   constexpr S tau = T::series_threshold();
-  if constexpr (T::bounded) {
-    // |r|^2 overflows Q28 for |r| > 2.83: the half angle from the exact norm instead.
-    const S x = detail::lit<S>(0.5) * detail::norm3(r);
-    if (x < tau) {
-      const S x2 = x * x;
-      const S w = S(1) - x2 * (detail::lit<S>(0.5) - x2 * (detail::lit<S>(1.0 / 24.0) - x2 * detail::lit<S>(1.0 / 720.0)));
-      const S sinc = S(1) - x2 * (detail::lit<S>(1.0 / 6.0) - x2 * detail::lit<S>(1.0 / 120.0));
-      return Quaternion(w, (detail::lit<S>(0.5) * sinc) * r);
-    }
-    S s;
-    S c;
-    T::sincos(x, s, c);
-    return Quaternion(c, (detail::lit<S>(0.5) * s / x) * r);
-  }
+  // Bounded scalars: the half angle from the exact norm (detail/bounded_quaternion.hpp).
+  if constexpr (T::bounded) return detail::quaternion_exp_bounded(r);
   const S theta_sq = r.squaredNorm();
   if (!T::isfinite(theta_sq)) return Quaternion();
   // Half-angle x = |r|/2: w = cos x, q_vec = (sin x / x) r / 2.

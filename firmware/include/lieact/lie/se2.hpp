@@ -1,6 +1,7 @@
 #pragma once
 #include <lieact/config.hpp>
 #include <lieact/scalar/literal.hpp>
+#include <lieact/lie/detail/bounded_se2.hpp>
 #include <lieact/lie/detail/coefficients.hpp>
 #include <lieact/lie/result.hpp>
 #include <lieact/lie/so2.hpp>
@@ -12,19 +13,6 @@
 /// log uses V^-1 = (t/2) cot(t/2) I - (t/2) J, finite on the whole range [-pi, pi].
 
 namespace lieact {
-
-namespace detail {
-/// Scalar untraced: the value, its flags ORed into st (other scalars are their own twin).
-template <int F>
-Fixed<F> untraced_scalar(TracedFixed<F> x, FixedStatus& st) noexcept {
-  st.set(x.flags());
-  return x.value();
-}
-template <typename S>
-S untraced_scalar(S x, FixedStatus&) noexcept {
-  return x;
-}
-}  // namespace detail
 
 template <typename S>
 class SE2 {
@@ -164,48 +152,23 @@ class SE2 {
 template <typename S>
 SE2<S> SE2<S>::exp(const Twist2<S>& x) noexcept {
   using T = ScalarTraits<S>;
+  // Bounded scalars: |theta| decides, series to t^10 below 1 (detail/bounded_se2.hpp).
+  if constexpr (T::bounded) return detail::se2_exp_bounded(x);
   const S theta = x(0);
   constexpr S tau = T::series_threshold();
   S c;
   S s;
   S a;  // sin t / t
   S b;  // (1 - cos t) / t
-  if constexpr (T::bounded) {
-    // theta^2 overflows Q28 for |theta| > 2.83: decide on |theta|. Below 1 the series to
-    // t^10 (truncation < 0.1 LSB at 1): sin t / t and (1 - cos t) / t from sincos just above
-    // the threshold 0.163 would turn 1 LSB of sin t into 6 LSB of a (30 LSB of t at |v| = 2).
-    if (T::abs(theta) < S(1)) {
-      const S t2 = theta * theta;
-      a = S(1) - t2 * (detail::lit<S>(1.0 / 6.0) -
-                       t2 * (detail::lit<S>(1.0 / 120.0) -
-                             t2 * (detail::lit<S>(1.0 / 5040.0) - t2 * (detail::lit<S>(1.0 / 362880.0) - t2 * detail::lit<S>(1.0 / 39916800.0)))));
-      b = theta *
-          (detail::lit<S>(0.5) - t2 * (detail::lit<S>(1.0 / 24.0) -
-                          t2 * (detail::lit<S>(1.0 / 720.0) -
-                                t2 * (detail::lit<S>(1.0 / 40320.0) - t2 * (detail::lit<S>(1.0 / 3628800.0) - t2 * detail::lit<S>(1.0 / 479001600.0))))));
-      c = S(1) - theta * b;
-      s = theta * a;
-      const Vec2<S> t(a * x(1) - b * x(2), b * x(1) + a * x(2));
-      return SE2(SO2<S>::from_complex_unchecked(c, s), t);
-    }
-  } else {
-    if (!T::isfinite(x(0) + x(1) + x(2))) return SE2();
-  }
-  if (!ScalarTraits<S>::bounded && theta * theta < tau * tau) {
+  if (!T::isfinite(x(0) + x(1) + x(2))) return SE2();
+  if (theta * theta < tau * tau) {
     const S t2 = theta * theta;
     a = S(1) - t2 * (detail::lit<S>(1.0 / 6.0) - t2 * detail::lit<S>(1.0 / 120.0));
     b = theta * (detail::lit<S>(0.5) - t2 * (detail::lit<S>(1.0 / 24.0) - t2 * detail::lit<S>(1.0 / 720.0)));
     c = S(1) - theta * b;
     s = theta * a;
   } else {
-    const S half = detail::lit<S>(0.5) * theta;
-    S sh;
-    S ch;
-    T::sincos(half, sh, ch);
-    s = S(2) * sh * ch;
-    c = (ch - sh) * (ch + sh);
-    a = s / theta;
-    b = S(2) * sh * sh / theta;
+    detail::se2_exp_half_angle(theta, c, s, a, b);
   }
   const Vec2<S> t(a * x(1) - b * x(2), b * x(1) + a * x(2));
   return SE2(SO2<S>::from_complex_unchecked(c, s), t);

@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/lie/detail/bounded_so2.hpp>
 #include <lieact/lie/result.hpp>
 #include <lieact/lie/types.hpp>
 
@@ -49,24 +50,11 @@ class SO2 {
     if (bad) return {SO2(), LieError::NotOrthonormal};
     return {from_matrix(m), LieError::None};
   }
-  /// Bounded scalars (Fixed): |(c, s)| from ScalarTraits::hypot3 (no c^2 + s^2, which
-  /// overflows Q28 for |(c, s)| > 2.83 and vanishes for tiny inputs), then c / n, s / n;
-  /// any representable (c, s) != 0.
+  /// Divides by |(c, s)|; a zero or non-finite (c, s) gives the identity. Bounded scalars
+  /// (Fixed): |(c, s)| by hypot3, any representable (c, s) != 0 (detail/bounded_so2.hpp).
   static SO2 from_complex_normalized(S c, S s) noexcept {
     using T = ScalarTraits<S>;
-    if constexpr (T::bounded) {
-      // Small inputs are first doubled (exactly) until max(|c|, |s|) >= 1, so that n and
-      // the quotients keep full relative precision (n is rounded to 1 LSB absolute).
-      S m = T::abs(c) > T::abs(s) ? T::abs(c) : T::abs(s);
-      if (!(m > S(0))) return SO2();
-      while (m < S(1)) {
-        c = c + c;
-        s = s + s;
-        m = m + m;
-      }
-      const S n = T::hypot3(c, s, S(0));
-      return SO2(c / n, s / n);
-    }
+    if constexpr (T::bounded) return detail::so2_normalized_bounded(c, s);
     const S n2 = c * c + s * s;
     if (!T::isfinite(n2) || !(n2 > S(0))) return SO2();
     const S inv = S(1) / T::sqrt(n2);

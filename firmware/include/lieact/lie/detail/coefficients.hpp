@@ -55,6 +55,21 @@ ExpCoefficients<S> exp_coefficients(S theta_sq) noexcept {
   return k;
 }
 
+/// SE(2) exp coefficients from one sincos of the half angle: s = sin t, c = cos t (from the
+/// half angle, no cancellation in 1 - cos t), a = sin t / t, b = (1 - cos t) / t; t != 0.
+template <typename S>
+[[gnu::always_inline]] inline void se2_exp_half_angle(S theta, S& c, S& s, S& a, S& b) noexcept {
+  using T = ScalarTraits<S>;
+  const S half = detail::lit<S>(0.5) * theta;
+  S sh;
+  S ch;
+  T::sincos(half, sh, ch);
+  s = S(2) * sh * ch;
+  c = (ch - sh) * (ch + sh);
+  a = s / theta;
+  b = S(2) * sh * sh / theta;
+}
+
 /// sqrt(x^2 + y^2 + z^2): for bounded scalars (Fixed) ScalarTraits::hypot3, which neither
 /// overflows for |w| up to the range nor loses small vectors; otherwise sqrt(squaredNorm).
 template <typename S>

@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/lie/detail/bounded_nearest_rotation.hpp>
 #include <lieact/lie/types.hpp>
 
 /// Nearest rotation to an arbitrary 3x3 matrix M (Frobenius norm), det +1.
@@ -12,6 +13,38 @@
 /// no library eigen solver); each sweep squares the off-diagonal residual.
 
 namespace lieact::detail {
+
+/// One Jacobi step's stopping test: the off-diagonal sum of squares against eps^2 |K|^2
+/// (scale_sq). Bounded scalars (Fixed): detail/bounded_nearest_rotation.hpp.
+template <typename S>
+[[gnu::always_inline]] inline bool jacobi_converged(const Mat4<S>& k, S scale_sq) noexcept {
+  using T = ScalarTraits<S>;
+  if constexpr (T::bounded) return jacobi_converged_bounded(k);
+  const S eps = T::epsilon();
+  S off = S(0);
+  for (int p = 0; p < 4; ++p)
+    for (int r = p + 1; r < 4; ++r) off += k(p, r) * k(p, r);
+  return !(off > eps * eps * scale_sq);
+}
+
+/// Rotation annihilating k(p, r) (apq != 0): tan of the angle is the smaller root of
+/// t^2 + 2 theta t - 1 = 0 with theta = (a_rr - a_pp) / (2 a_pr). Bounded scalars (Fixed):
+/// detail/bounded_nearest_rotation.hpp.
+template <typename S>
+[[gnu::always_inline]] inline S jacobi_tangent(const Mat4<S>& k, int p, int r, S apq) noexcept {
+  using T = ScalarTraits<S>;
+  if constexpr (T::bounded) return jacobi_tangent_bounded(k, p, r, apq);
+  S t;
+  const S theta = (k(r, r) - k(p, p)) / (S(2) * apq);
+  const S at = T::abs(theta);
+  if (at * T::sqrt_epsilon() > S(1)) {
+    t = detail::lit<S>(0.5) / theta;
+  } else {
+    t = S(1) / (at + T::sqrt(at * at + S(1)));
+    if (theta < S(0)) t = -t;
+  }
+  return t;
+}
 
 /// Returns (w, x, y, z) of the unit quaternion of the nearest rotation; w >= 0.
 template <typename S>
@@ -32,54 +65,16 @@ Vec4<S> nearest_rotation_quaternion(const Mat3<S>& m) noexcept {
 
   Mat4<S> v = Mat4<S>::Identity();
   constexpr int kMaxSweeps = 10;
-  const S eps = T::epsilon();
-  // Bounded scalars (Fixed): squares of small off-diagonals vanish and |K|^2 overflows, so
-  // the sweeps stop on the largest off-diagonal instead (2 LSB: eigenvector error ~LSB).
+  // Bounded scalars (Fixed): no |K|^2 (it overflows); see jacobi_converged_bounded.
   S scale_sq = S(0);
   if constexpr (!T::bounded) scale_sq = k.squaredNorm();
   for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
-    if constexpr (T::bounded) {
-      S worst = S(0);
-      for (int p = 0; p < 4; ++p)
-        for (int r = p + 1; r < 4; ++r)
-          if (T::abs(k(p, r)) > worst) worst = T::abs(k(p, r));
-      if (!(worst > S(2) * eps)) break;
-    } else {
-      S off = S(0);
-      for (int p = 0; p < 4; ++p)
-        for (int r = p + 1; r < 4; ++r) off += k(p, r) * k(p, r);
-      if (!(off > eps * eps * scale_sq)) break;
-    }
+    if (jacobi_converged(k, scale_sq)) break;
     for (int p = 0; p < 3; ++p) {
       for (int r = p + 1; r < 4; ++r) {
         const S apq = k(p, r);
         if (apq == S(0)) continue;
-        // Rotation annihilating k(p, r): tan of the angle is the smaller root of
-        // t^2 + 2 theta t - 1 = 0 with theta = (a_rr - a_pp) / (2 a_pr).
-        S t;
-        if constexpr (T::bounded) {
-          // The same t without |theta| > 1 (which saturates when apq is a few LSB):
-          // t = u / (1 + sqrt(1 + u^2)) with u = 1/theta when |theta| >= 1.
-          const S diff = k(r, r) - k(p, p);
-          const S two_apq = S(2) * apq;
-          if (T::abs(diff) >= T::abs(two_apq)) {
-            const S u = two_apq / diff;
-            t = u / (S(1) + T::sqrt(S(1) + u * u));
-          } else {
-            const S theta = diff / two_apq;
-            t = S(1) / (T::abs(theta) + T::sqrt(theta * theta + S(1)));
-            if (theta < S(0)) t = -t;
-          }
-        } else {
-          const S theta = (k(r, r) - k(p, p)) / (S(2) * apq);
-          const S at = T::abs(theta);
-          if (at * T::sqrt_epsilon() > S(1)) {
-            t = detail::lit<S>(0.5) / theta;
-          } else {
-            t = S(1) / (at + T::sqrt(at * at + S(1)));
-            if (theta < S(0)) t = -t;
-          }
-        }
+        const S t = jacobi_tangent(k, p, r, apq);
         const S c = S(1) / T::sqrt(t * t + S(1));
         const S s = t * c;
         for (int i = 0; i < 4; ++i) {
