@@ -1,4 +1,4 @@
-// The fixed-point Lie demo: the Lie core on SE3q (Fixed<28>: rotation entries, angles,
+// The fixed-point Lie demo: the Lie core on SE3fx (Fixed<28>: rotation entries, angles,
 // metres, one LSB = 2^-28 = 3.73e-9) with integer arithmetic only, for boards without an FPU
 // (the cortex-m3 image contains no floating-point code: checked by the build test
 // no_float_in_app_images). It prints round trips over the whole rotation range, a composed
@@ -16,9 +16,9 @@
 namespace {
 
 using lieact::FixedStatus;
-using lieact::SE3q;
+using lieact::SE3fx;
 using Q = lieact::LieFixed;
-using lieact::Twistq;
+using lieact::Twistfx;
 
 void put(const char* s) { lieact::board::write(s); }
 void put_int(std::int64_t v) {
@@ -49,7 +49,7 @@ std::int64_t diff_lsb(Q a, Q b) {
 }
 
 /// Largest entry difference of the rotation matrices and translations, in LSB.
-std::int64_t pose_error(const SE3q& a, const SE3q& b) {
+std::int64_t pose_error(const SE3fx& a, const SE3fx& b) {
   std::int64_t e = 0;
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) {
@@ -62,7 +62,7 @@ std::int64_t pose_error(const SE3q& a, const SE3q& b) {
   return e;
 }
 
-std::int64_t twist_error(const Twistq& a, const Twistq& b) {
+std::int64_t twist_error(const Twistfx& a, const Twistfx& b) {
   std::int64_t e = 0;
   for (int i = 0; i < 6; ++i) {
     const std::int64_t d = diff_lsb(a(i), b(i));
@@ -72,13 +72,13 @@ std::int64_t twist_error(const Twistq& a, const Twistq& b) {
 }
 
 /// Unit rotation axis (0.48, -0.6, 0.64) times `angle`, translation part (tx, -0.3 tx, 0.5).
-Twistq twist(Q angle, Q tx) {
+Twistfx twist(Q angle, Q tx) {
   constexpr Q ax(0.48);
   constexpr Q ay(-0.6);
   constexpr Q az(0.64);
   constexpr Q k03(-0.3);
   constexpr Q half(0.5);
-  Twistq x;
+  Twistfx x;
   x << ax * angle, ay * angle, az * angle, tx, k03 * tx, half;
   return x;
 }
@@ -86,7 +86,7 @@ Twistq twist(Q angle, Q tx) {
 }  // namespace
 
 int main() {
-  put("lieact fixed-point Lie demo (SE3q = SE3<Fixed<28>>, 1 LSB = 3.73e-9) on ");
+  put("lieact fixed-point Lie demo (SE3fx = SE3<Fixed<28>>, 1 LSB = 3.73e-9) on ");
   put(lieact_board_name());
   put("\n\n  exp/log round trip exp(log T) vs T, |t| ~ 1.2 m:\n");
   constexpr Q kAngles[] = {Q(0.0),  Q(1e-8), Q(1e-4), Q(0.5),
@@ -95,8 +95,8 @@ int main() {
   constexpr Q kOne(1.0);
   for (int i = 0; i < 8; ++i) {
     FixedStatus st;
-    const SE3q T = SE3q::exp(twist(kAngles[i], kOne), st);
-    const SE3q back = SE3q::exp(T.log(st), st);
+    const SE3fx T = SE3fx::exp(twist(kAngles[i], kOne), st);
+    const SE3fx back = SE3fx::exp(T.log(st), st);
     put("    angle ");
     put(labels[i]);
     put(": ");
@@ -113,29 +113,29 @@ int main() {
   // dx: 1 rad/s and ~0.5 m/s at 1 kHz; 1000 dx is formed exactly on the raw values.
   constexpr Q kMilli(1e-3);
   constexpr Q kTwoTenths(0.2);
-  const Twistq dx = twist(kOne, kTwoTenths) * kMilli;
-  Twistq total;
+  const Twistfx dx = twist(kOne, kTwoTenths) * kMilli;
+  Twistfx total;
   for (int i = 0; i < 6; ++i) total(i) = Q::from_raw(dx(i).raw() * 1000);
-  SE3q T;
+  SE3fx T;
   for (int k = 1; k <= 1000; ++k) {
-    T = T * SE3q::exp(dx);
+    T = T * SE3fx::exp(dx);
     if (k % 100 == 0) T = T.reorthonormalized();
   }
   put("  1000 composed increments vs exp(1000 dx): ");
-  verdict(pose_error(T, SE3q::exp(total)), 2700);  // 1e-5
+  verdict(pose_error(T, SE3fx::exp(total)), 2700);  // 1e-5
   put("\n");
 
   // Two increments (camera feature and arm motion): exact BCH against the order-3 series.
   constexpr Q kA[] = {Q(0.012), Q(-0.015), Q(0.016), Q(0.05), Q(-0.015), Q(0.25)};
   constexpr Q kB[] = {Q(-0.02), Q(0.03), Q(0.01), Q(0.04), Q(0.0), Q(-0.02)};
-  Twistq a;
-  Twistq b;
+  Twistfx a;
+  Twistfx b;
   for (int i = 0; i < 6; ++i) {
     a(i) = kA[i];
     b(i) = kB[i];
   }
   FixedStatus st;
-  const Twistq exact = lieact::bch(a, b, st);
+  const Twistfx exact = lieact::bch(a, b, st);
   put("  bch(a, b) vs its order-3 series (truncation ~|x|^4): ");
   verdict(twist_error(exact, lieact::bch_series(a, b, 3)), 2000);
   put(st.ok() ? "\n" : " (FAIL: saturated)\n");
@@ -145,15 +145,15 @@ int main() {
   put("  saturation status: exp of |w| = 12 (out of range): ");
   st.clear();
   constexpr Q kSeven(7.0);
-  Twistq big = Twistq::Zero();
+  Twistfx big = Twistfx::Zero();
   big(0) = big(1) = big(2) = kSeven;
-  (void)SE3q::exp(big, st);
+  (void)SE3fx::exp(big, st);
   put(st.overflow() ? "reported" : "NOT reported (FAIL)");
   if (!st.overflow()) ++g_failures;
   put("; log at |t| = 6 m, angle pi (|v| = 3 pi > 8): ");
   st.clear();
   constexpr Q kSix(6.0);
-  const SE3q far(lieact::SO3q::exp(lieact::Vec3q(Q(0), Q(0), kAngles[7])), lieact::Vec3q(kSix, Q(0), Q(0)));
+  const SE3fx far(lieact::SO3fx::exp(lieact::Vec3fx(Q(0), Q(0), kAngles[7])), lieact::Vec3fx(kSix, Q(0), Q(0)));
   (void)far.log(st);
   put(st.overflow() ? "reported" : "NOT reported (FAIL)");
   if (!st.overflow()) ++g_failures;

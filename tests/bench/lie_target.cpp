@@ -1,5 +1,5 @@
 // Board cost table: instructions per call of the Lie operations, float, double and the
-// fixed-point SE3q/SO3q (Fixed<28>, integer only), measured
+// fixed-point SE3fx/SO3fx (Fixed<28>, integer only), measured
 // with SysTick under QEMU -icount (ticks are proportional to executed instructions there; the
 // ratio is calibrated against a loop of known length). Run through
 // `LIEACT_QEMU_ICOUNT=0 boards/cortex-m/qemu-run.sh <machine> bench_lie_target.elf [calls=N]`.

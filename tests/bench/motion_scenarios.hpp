@@ -47,16 +47,16 @@ S run_motion(const MotionInputs<S>& in, int scenario, int cycles) noexcept {
 }
 
 /// The same inputs for the fixed-point generator MotionGenerator<PlanFixed, LieFixed>:
-/// targets built in double and converted to SE3q, limits in PlanFixed (Q40).
+/// targets built in double and converted to SE3fx, limits in PlanFixed (Q40).
 struct MotionInputsFixed {
   static constexpr int kTargets = MotionInputs<double>::kTargets;
-  std::array<SE3q, kTargets> targets;
+  std::array<SE3fx, kTargets> targets;
   MotionLimits<PlanFixed> limits{PlanFixed(1), PlanFixed(4), PlanFixed(40), PlanFixed(2), PlanFixed(8), PlanFixed(80)};
   explicit MotionInputsFixed(std::uint64_t seed) noexcept {
     const MotionInputs<double> d(seed);
     for (int k = 0; k < kTargets; ++k) {
       const SE3d& t = d.targets[static_cast<std::size_t>(k)];
-      targets[static_cast<std::size_t>(k)] = SE3q::from_rotation_translation_unchecked(
+      targets[static_cast<std::size_t>(k)] = SE3fx::from_rotation_translation_unchecked(
           t.rotation_matrix().cast<LieFixed>(), t.translation().cast<LieFixed>());
     }
   }
@@ -64,7 +64,7 @@ struct MotionInputsFixed {
 
 /// run_motion for the fixed-point generator; the checksum is the sum of raw x translations.
 inline std::int64_t run_motion(const MotionInputsFixed& in, int scenario, int cycles) noexcept {
-  MotionGenerator<PlanFixed, LieFixed> g(in.limits, PlanFixed(0.001), SE3q());
+  MotionGenerator<PlanFixed, LieFixed> g(in.limits, PlanFixed(0.001), SE3fx());
   g.set_target(in.targets[0]);
   std::int64_t sum = 0;
   for (int k = 0; k < cycles; ++k) {

@@ -5,7 +5,7 @@
 # - host: instructions per call under callgrind (difference of two call counts, baseline
 #   loop subtracted) and ns per call with Google Benchmark, -O3 baseline x86-64
 # - boards: instructions per call on cortex-m4f and cortex-m3 under QEMU -icount shift=0
-# - the fixed-point Lie core (SE3q, Fixed<28>) beside float and double on the host and boards
+# - the fixed-point Lie core (SE3fx, Fixed<28>) beside float and double on the host and boards
 # Writes build/reports/lie-bench.md and prints it.
 # --board-only P builds and runs only board preset P's table (build/reports/lie-bench-P.md):
 # the cortex-m3 fixed / soft-float comparison without the host and other board builds.

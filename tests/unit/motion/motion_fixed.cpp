@@ -297,7 +297,7 @@ LIEACT_TEST(motion_fixed_law_matches_double) {
 }
 
 // ---------------------------------------------------------------------------------------
-// SE(3): MotionGenerator<PlanFixed, LieFixed> (planning in Q40, poses SE3q) against
+// SE(3): MotionGenerator<PlanFixed, LieFixed> (planning in Q40, poses SE3fx) against
 // MotionGenerator<double> fed the same (exactly converted) inputs.
 
 namespace {
@@ -306,11 +306,11 @@ using Q = LieFixed;
 using Gq = MotionGenerator<W, Q>;
 using Gd = MotionGenerator<double>;
 
-SE3d to_d(const SE3q& a) {
+SE3d to_d(const SE3fx& a) {
   return SE3d::from_rotation_translation_unchecked(a.rotation_matrix().cast<double>(), a.translation().cast<double>());
 }
-SE3q to_fx(const SE3d& a) {
-  return SE3q::from_rotation_translation_unchecked(a.rotation_matrix().cast<Q>(), a.translation().cast<Q>());
+SE3fx to_fx(const SE3d& a) {
+  return SE3fx::from_rotation_translation_unchecked(a.rotation_matrix().cast<Q>(), a.translation().cast<Q>());
 }
 
 /// kind 0 random inside the envelope, 1 Franka Cartesian (1.7 m/s, 13 m/s^2, 6500 m/s^3;
@@ -346,16 +346,16 @@ Se3Run run_se3_case(Rng& rng, int scenario, int settle) {
   const MotionLimits<double> ld{d(lq.v_lin), d(lq.a_lin), d(lq.j_lin), d(lq.v_ang), d(lq.a_ang), d(lq.j_ang)};
   const W Tw = w(rng.below(2) == 0 ? 1e-3 : log_uniform(rng, 5e-4, 4e-3));
   const double T = d(Tw);
-  auto clampd = [](const SE3d& x) {  // keep |t|_inf <= 3 m (SE3q envelope +-5 m)
+  auto clampd = [](const SE3d& x) {  // keep |t|_inf <= 3 m (SE3fx envelope +-5 m)
     return SE3d(x.rotation(), Vec3<double>(x.translation().cwiseMax(-3.0).cwiseMin(3.0)));
   };
-  const SE3q start = to_fx(clampd(random_pose(rng, SE3d())));
+  const SE3fx start = to_fx(clampd(random_pose(rng, SE3d())));
   Gq gq(lq, Tw, start);
   Gd gd(ld, T, to_d(start));
   Se3Run r;
   Vec3<double> a_prev = Vec3<double>::Zero();
   Vec3<double> al_prev = Vec3<double>::Zero();
-  auto set_both = [&](const SE3q& t) {
+  auto set_both = [&](const SE3fx& t) {
     gq.set_target(t);
     gd.set_target(to_d(t));
   };
@@ -388,8 +388,8 @@ Se3Run run_se3_case(Rng& rng, int scenario, int settle) {
   };
   const int n = 100 + static_cast<int>(rng.below(500));
   const int m = 1 + static_cast<int>(rng.below(150));
-  SE3q a_pose = start;
-  SE3q b_pose = to_fx(clampd(random_pose(rng, to_d(start))));
+  SE3fx a_pose = start;
+  SE3fx b_pose = to_fx(clampd(random_pose(rng, to_d(start))));
   if (scenario == 0) {
     set_both(b_pose);
     r.rest_angle = rot_dist(to_d(b_pose), to_d(start));
@@ -434,7 +434,7 @@ Se3Run run_se3_case(Rng& rng, int scenario, int settle) {
   // Final static target near the current pose (reached within seconds even at the small
   // limits; far targets were exercised above).
   const SE3d here = to_d(gq.pose());
-  const SE3q fin = to_fx(clampd(SE3d(SO3d::exp(Vec3<double>(unit3(rng) * rng.uniform(0.0, 0.5))) * here.rotation(),
+  const SE3fx fin = to_fx(clampd(SE3d(SO3d::exp(Vec3<double>(unit3(rng) * rng.uniform(0.0, 0.5))) * here.rotation(),
                                     Vec3<double>(here.translation() + unit3(rng) * rng.uniform(0.0, 0.05)))));
   set_both(fin);
   r.reached = false;

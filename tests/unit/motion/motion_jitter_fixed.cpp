@@ -1,5 +1,5 @@
 /// Sensor-driven targets on fixed point (issue 12): the random walks of test_motion_jitter
-/// on MotionGenerator<PlanFixed, LieFixed> (Q40 planning, SE3q poses) and on double, fed the
+/// on MotionGenerator<PlanFixed, LieFixed> (Q40 planning, SE3fx poses) and on double, fed the
 /// same exactly converted targets. Both must meet the tracking bound of docs/motion.md
 /// ("Sensor-driven targets": max error <= 3 x the per-axis reference's + 64 J T^3, plus 64
 /// LSB of Q28 for the fixed poses) and no drift (second half <= max(1.5 x first, 3 x the
@@ -27,17 +27,17 @@ namespace {
 
 using W = PlanFixed;
 using Q = LieFixed;
-using SE3q = SE3<Q>;
+using SE3fx = SE3<Q>;
 using SE3d = SE3<double>;
 
 W w(double x) { return W(x); }
 double d(W x) { return x.to_double(); }
 
-SE3d to_d(const SE3q& a) {
+SE3d to_d(const SE3fx& a) {
   return SE3d::from_rotation_translation_unchecked(a.rotation_matrix().cast<double>(), a.translation().cast<double>());
 }
-SE3q to_fx(const SE3d& a) {
-  return SE3q::from_rotation_translation_unchecked(a.rotation_matrix().cast<Q>(), a.translation().cast<Q>());
+SE3fx to_fx(const SE3d& a) {
+  return SE3fx::from_rotation_translation_unchecked(a.rotation_matrix().cast<Q>(), a.translation().cast<Q>());
 }
 
 struct Half {
@@ -63,7 +63,7 @@ LIEACT_TEST(motion_jitter_fixed_walks) {
     const int dims = 1 + static_cast<int>(rng.below(3));
     const int kind = static_cast<int>(rng.below(3));  // 0 translation, 1 rotation, 2 both
     const double step = log_uniform(rng, 1e-6, 1e-3);
-    MotionGenerator<W, Q> gq(lq, w(T), SE3q());
+    MotionGenerator<W, Q> gq(lq, w(T), SE3fx());
     MotionGenerator<double> gd(l0, T, SE3d());
     AxisReference rl{{l0.v_lin, l0.a_lin, l0.j_lin}, T}, ra{{l0.v_ang, l0.a_ang, l0.j_ang}, T};
     Half eq_lin, eq_ang, ed_lin, ed_ang, ref_lin, ref_ang;
@@ -75,7 +75,7 @@ LIEACT_TEST(motion_jitter_fixed_walks) {
       if (kind != 1) p += dv;
       if (kind != 0) r += Vec3<double>(dv.reverse());
       // The target as Q28 represents it; the double generator gets the same values.
-      const SE3q tq = to_fx(SE3d(SO3<double>::exp(r), p));
+      const SE3fx tq = to_fx(SE3d(SO3<double>::exp(r), p));
       const SE3d td = to_d(tq);
       gq.set_target(tq);
       gd.set_target(td);

@@ -23,12 +23,12 @@ inline Vec3<double> unit(lieact::test::Rng& rng) {
   }
 }
 
-inline SE3d to_d(const SE3q& a) {
+inline SE3d to_d(const SE3fx& a) {
   return SE3d::from_rotation_translation_unchecked(a.rotation_matrix().cast<double>(),
                                                    a.translation().cast<double>());
 }
-inline SE3q to_fx(const SE3d& a) {
-  return SE3q::from_rotation_translation_unchecked(a.rotation_matrix().cast<LieFixed>(),
+inline SE3fx to_fx(const SE3d& a) {
+  return SE3fx::from_rotation_translation_unchecked(a.rotation_matrix().cast<LieFixed>(),
                                                    a.translation().cast<LieFixed>());
 }
 

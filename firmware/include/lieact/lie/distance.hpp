@@ -43,7 +43,7 @@ S translation_distance(const SE3<S>& a_T_b, const SE3<S>& a_T_c) noexcept {
 /// sqrt(|w|^2 + (|v| / length_scale)^2) of log(a_T_c a_T_b^-1) (eq. 3.19 with units).
 /// Precondition: length_scale > 0.
 /// Bounded scalars: hypot3(|w|, |v| / L, 0) with |w|, |v| from hypot3, no squares.
-/// Q28 envelope: the relative translation |t| <= 5 m (SE3q::log) and the result < 8
+/// Q28 envelope: the relative translation |t| <= 5 m (SE3fx::log) and the result < 8
 /// (|w|^2 + (|v|/L)^2 < 64, e.g. any pose pair within 4.5 m for L >= 1 m); outside it the
 /// value saturates and the overload taking a FixedStatus& reports kOverflow.
 template <typename S>

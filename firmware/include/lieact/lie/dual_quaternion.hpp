@@ -96,7 +96,7 @@ class DualQuaternion {
 
   /// Fixed point: the same values as exp / log / * / act, and OR into st whether an
   /// intermediate that reached the result saturated (DualQuaternion<TracedFixed> twin).
-  /// Q28 envelope: exp and log as SE3q (|v| < 8; log |t| <= 5 m); act while R p + t stays
+  /// Q28 envelope: exp and log as SE3fx (|v| < 8; log |t| <= 5 m); act while R p + t stays
   /// in range. The dual part holds t / 2, so a composition may carry translations up to 16 m
   /// without saturating; it is where t is formed (translation(), to_se3, act, log) that
   /// entries beyond 8 m saturate, and act(p, st) / log(st) report it.
@@ -180,7 +180,7 @@ DualQuaternion<S> DualQuaternion<S>::normalized() const noexcept {
 
 using DualQuaterniond = DualQuaternion<double>;
 using DualQuaternionf = DualQuaternion<float>;
-using DualQuaternionq = DualQuaternion<LieFixed>;
+using DualQuaternionfx = DualQuaternion<LieFixed>;
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class DualQuaternion<double>;

@@ -25,7 +25,7 @@
 /// n >= 8), the sums accumulate the already weighted terms (a sum of n logs would overflow),
 /// and the iteration stops once every entry of the update is <= 8 LSB (the rounding floor of
 /// log; a squared norm would vanish below 2^-14.5 and stop it early). Envelope: the logs of
-/// mu^-1 x_i within the group's log envelope (SE3q: relative translations <= 5 m); for
+/// mu^-1 x_i within the group's log envelope (SE3fx: relative translations <= 5 m); for
 /// mean_weighted the weights must sum to < 8 (pass normalised weights).
 
 namespace lieact {
@@ -113,23 +113,23 @@ G average_first_order(const std::array<G, N>& x) noexcept {
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 // LieFixed (Q28) instances (firmware/src/lie_fixed.cpp).
-extern template SO2q interpolate<SO2q>(const SO2q&, const SO2q&, LieFixed) noexcept;
-extern template SE2q interpolate<SE2q>(const SE2q&, const SE2q&, LieFixed) noexcept;
-extern template SO3q interpolate<SO3q>(const SO3q&, const SO3q&, LieFixed) noexcept;
-extern template SE3q interpolate<SE3q>(const SE3q&, const SE3q&, LieFixed) noexcept;
-extern template DualQuaternionq interpolate<DualQuaternionq>(const DualQuaternionq&, const DualQuaternionq&,
+extern template SO2fx interpolate<SO2fx>(const SO2fx&, const SO2fx&, LieFixed) noexcept;
+extern template SE2fx interpolate<SE2fx>(const SE2fx&, const SE2fx&, LieFixed) noexcept;
+extern template SO3fx interpolate<SO3fx>(const SO3fx&, const SO3fx&, LieFixed) noexcept;
+extern template SE3fx interpolate<SE3fx>(const SE3fx&, const SE3fx&, LieFixed) noexcept;
+extern template DualQuaternionfx interpolate<DualQuaternionfx>(const DualQuaternionfx&, const DualQuaternionfx&,
                                                              LieFixed) noexcept;
-extern template SO2q average_first_order<SO2q>(const SO2q*, std::size_t) noexcept;
-extern template SE2q average_first_order<SE2q>(const SE2q*, std::size_t) noexcept;
-extern template SO3q average_first_order<SO3q>(const SO3q*, std::size_t) noexcept;
-extern template SE3q average_first_order<SE3q>(const SE3q*, std::size_t) noexcept;
-extern template SO2q mean<SO2q>(const SO2q*, std::size_t, int) noexcept;
-extern template SE2q mean<SE2q>(const SE2q*, std::size_t, int) noexcept;
-extern template SO3q mean<SO3q>(const SO3q*, std::size_t, int) noexcept;
-extern template SE3q mean<SE3q>(const SE3q*, std::size_t, int) noexcept;
-extern template DualQuaternionq mean<DualQuaternionq>(const DualQuaternionq*, std::size_t, int) noexcept;
-extern template SO3q mean_weighted<SO3q>(const SO3q*, const LieFixed*, std::size_t, int) noexcept;
-extern template SE3q mean_weighted<SE3q>(const SE3q*, const LieFixed*, std::size_t, int) noexcept;
+extern template SO2fx average_first_order<SO2fx>(const SO2fx*, std::size_t) noexcept;
+extern template SE2fx average_first_order<SE2fx>(const SE2fx*, std::size_t) noexcept;
+extern template SO3fx average_first_order<SO3fx>(const SO3fx*, std::size_t) noexcept;
+extern template SE3fx average_first_order<SE3fx>(const SE3fx*, std::size_t) noexcept;
+extern template SO2fx mean<SO2fx>(const SO2fx*, std::size_t, int) noexcept;
+extern template SE2fx mean<SE2fx>(const SE2fx*, std::size_t, int) noexcept;
+extern template SO3fx mean<SO3fx>(const SO3fx*, std::size_t, int) noexcept;
+extern template SE3fx mean<SE3fx>(const SE3fx*, std::size_t, int) noexcept;
+extern template DualQuaternionfx mean<DualQuaternionfx>(const DualQuaternionfx*, std::size_t, int) noexcept;
+extern template SO3fx mean_weighted<SO3fx>(const SO3fx*, const LieFixed*, std::size_t, int) noexcept;
+extern template SE3fx mean_weighted<SE3fx>(const SE3fx*, const LieFixed*, std::size_t, int) noexcept;
 #endif
 
 }  // namespace lieact

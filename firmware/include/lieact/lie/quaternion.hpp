@@ -227,7 +227,7 @@ Quaternion<S> Quaternion<S>::normalized() const noexcept {
 
 using Quaterniond = Quaternion<double>;
 using Quaternionf = Quaternion<float>;
-using Quaternionq = Quaternion<LieFixed>;
+using Quaternionfx = Quaternion<LieFixed>;
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class Quaternion<double>;

@@ -247,7 +247,7 @@ Twist<S> SE3<S>::adjoint_times(const Twist<S>& x) const noexcept {
 
 using SE3d = SE3<double>;
 using SE3f = SE3<float>;
-using SE3q = SE3<LieFixed>;
+using SE3fx = SE3<LieFixed>;
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class SE3<double>;

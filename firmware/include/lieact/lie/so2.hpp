@@ -102,7 +102,7 @@ using SO2d = SO2<double>;
 using SO2f = SO2<float>;
 /// Fixed point (Q28): every member is range safe for a unit complex number; act(p) for
 /// |p| < 8 (docs/fixed_point.md, "The rest of the Lie room").
-using SO2q = SO2<LieFixed>;
+using SO2fx = SO2<LieFixed>;
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class SO2<double>;

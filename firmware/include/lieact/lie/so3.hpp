@@ -244,7 +244,7 @@ S SO3<S>::angle() const noexcept {
 
 using SO3d = SO3<double>;
 using SO3f = SO3<float>;
-using SO3q = SO3<LieFixed>;
+using SO3fx = SO3<LieFixed>;
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class SO3<double>;

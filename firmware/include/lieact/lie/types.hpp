@@ -10,7 +10,7 @@
 
 namespace lieact {
 
-/// The fixed-point scalar of the Lie core (the `q` aliases SO3q, SE3q, Twistq, ...): Q28,
+/// The fixed-point scalar of the Lie core (the `q` aliases SO3fx, SE3fx, Twistfx, ...): Q28,
 /// range +-8, 1 LSB = 3.7e-9, for rotation entries, angles (rad), translations (m) and twist
 /// components alike. Numeric envelope and justification: docs/fixed_point.md.
 using LieFixed = Fixed<28>;
@@ -28,10 +28,11 @@ template <typename S> using Twist = Eigen::Matrix<S, 6, 1>;
 /// Element of se(2) ordered (w, vx, vy).
 template <typename S> using Twist2 = Eigen::Matrix<S, 3, 1>;
 
-using Twistq = Twist<LieFixed>;
-using Vec3q = Vec3<LieFixed>;
-using Mat3q = Mat3<LieFixed>;
-using Mat6q = Mat6<LieFixed>;
+/// Fixed-point (LieFixed, Q28) aliases: suffix fx (SE3fx, SO3fx, ...; `q` is the joint vector).
+using Twistfx = Twist<LieFixed>;
+using Vec3fx = Vec3<LieFixed>;
+using Mat3fx = Mat3<LieFixed>;
+using Mat6fx = Mat6<LieFixed>;
 
 /// a x b (Eigen's cross lives in Eigen/Geometry, which the core does not include).
 template <typename S>

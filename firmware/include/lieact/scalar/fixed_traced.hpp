@@ -14,7 +14,7 @@
 /// saturation) and ORs the flags of its operands and of the operation itself into the result.
 ///
 /// Use: the generic Lie code instantiated with TracedFixed<F> is the status-threading form of
-/// the Fixed<F> code; the `..., FixedStatus&` members of SO3/SE3 (e.g. `SE3q::exp(x, st)`) run
+/// the Fixed<F> code; the `..., FixedStatus&` members of SO3/SE3 (e.g. `SE3fx::exp(x, st)`) run
 /// it and report whether any intermediate that reached the result saturated, divided by zero
 /// or left a function's domain. A saturated value that only chose a branch is not traced; the
 /// Lie formulas for bounded scalars do not branch on quantities that can saturate.

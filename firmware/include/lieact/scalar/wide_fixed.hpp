@@ -191,7 +191,7 @@ constexpr WideFixed<F> sqrt(WideFixed<F> x) noexcept {
 /// ScalarTraits for the planning scalar: what the motion module needs (sqrt, abs, epsilon,
 /// isfinite, from/to_double, hypot3); the common part is written once for both raw types
 /// (detail::FixedScalarTraits, fixed_traits.hpp). No trigonometry: the Lie core does not run
-/// on it (poses stay SE3q, Q28).
+/// on it (poses stay SE3fx, Q28).
 template <int F>
 struct ScalarTraits<WideFixed<F>> : detail::FixedScalarTraits<WideFixed<F>> {
   using Scalar = WideFixed<F>;
