@@ -49,34 +49,8 @@ double log_error(const SE3<double>& t, const Twist<double>& expected) noexcept {
 
 }  // namespace
 
-LIEACT_TEST(so3_exp_log_accuracy_double) {
-  Rng rng = rng_for(101);
-  const int n = cases(1000, 100);
-  for (Zone z : kZones) {
-    MaxError e_exp;
-    MaxError e_log;
-    MaxError e_rt;
-    for (int i = 0; i < n; ++i) {
-      const Vec3<double> axis = unit_vector(rng);
-      const double theta = angle_in(z, rng);
-      const Vec3<double> w = theta * axis;
-      const SO3d r = SO3d::exp(w);
-      const Mat3<double> ref = rodrigues(axis, theta);
-      e_exp.add(max_abs(r.matrix() - ref));
-      const Vec3<double> l = SO3d::from_matrix_unchecked(ref).log();
-      double el = max_abs(l - w);
-      if (z == Zone::Pi) el = std::fmin(el, max_abs(l + w));
-      e_log.add(el);
-      e_rt.add(max_abs(SO3d::exp(r.log()).matrix() - r.matrix()));
-    }
-    LIEACT_CHECK_LE(e_exp.value, kTolD);
-    LIEACT_CHECK_LE(e_log.value, kTolD);
-    LIEACT_CHECK_LE(e_rt.value, kTolD);
-    lieact::test::print(zone_name(z));
-    lieact::test::print_value("  so3d max |exp - rodrigues|", e_exp.value);
-    lieact::test::print_value("  so3d max |log(R) - w|", e_log.value);
-  }
-}
+// SO3 exp against Rodrigues, log against the rotation vector (at pi either sign) and
+// exp(log R) for double, float and Q28: tests/unit/lie/lie_so3_scalars.cpp.
 
 LIEACT_TEST(se3_exp_log_accuracy_double) {
   Rng rng = rng_for(102);
@@ -143,34 +117,8 @@ LIEACT_TEST(se3_composition_and_bch_coaxial_double) {
   }
 }
 
-LIEACT_TEST(so3_conjugated_pi_rotations) {
-  // R = Q R_pi(e_z) Q^T: angle pi about Q e_z; log must give a valid branch.
-  Rng rng = rng_for(104);
-  const int n = cases(500, 50);
-  MaxError e_angle;
-  MaxError e_axis;
-  MaxError e_rt;
-  for (int i = 0; i < n; ++i) {
-    const SO3d qr = random_rotation(rng);
-    const Mat3<double> rpi = Vec3<double>(-1.0, -1.0, 1.0).asDiagonal();
-    const Mat3<double> m = qr.matrix() * rpi * qr.matrix().transpose();
-    const SO3d r = SO3d::from_matrix_unchecked(m);
-    const Vec3<double> l = r.log();
-    const Vec3<double> axis = qr.matrix().col(2);
-    e_angle.add(std::fabs(l.norm() - kPi));
-    e_axis.add(std::fmin(max_abs(l - kPi * axis), max_abs(l + kPi * axis)));
-    e_rt.add(max_abs(SO3d::exp(l).matrix() - m));
-    const Twist<double> x = SE3d(r, Vec3<double>(0.3, -1.0, 0.5)).log();
-    const SE3d back = SE3d::exp(x);
-    e_rt.add(max_abs(back.rotation_matrix() - m));
-    e_rt.add(max_abs(back.translation() - Vec3<double>(0.3, -1.0, 0.5)));
-  }
-  LIEACT_CHECK_LE(e_angle.value, kTolD);
-  LIEACT_CHECK_LE(e_axis.value, kTolD);
-  LIEACT_CHECK_LE(e_rt.value, kTolD);
-  lieact::test::print_value("conjugated pi: max |angle - pi|", e_angle.value);
-  lieact::test::print_value("conjugated pi: max |exp(log) - R|", e_rt.value);
-}
+// Conjugated pi rotations (SO3 log angle, axis, exp(log R); SE3 exp(log T)) for double,
+// float and Q28: tests/unit/lie/lie_so3_scalars.cpp.
 
 LIEACT_TEST(so3_se3_float_against_double) {
   Rng rng = rng_for(105);

@@ -1,4 +1,4 @@
-/// Property tests of SO(2), SE(2), unit quaternions, unit dual quaternions and the
+/// Property tests of unit quaternions, unit dual quaternions and the
 /// conversions between representations (double and float), per angle zone.
 
 #include "lie_generators.hpp"
@@ -16,59 +16,8 @@ namespace {
 
 constexpr Zone kZones[] = {Zone::Zero, Zone::Tiny, Zone::Small, Zone::Any, Zone::NearPi, Zone::Pi};
 
-template <typename S>
-void check_se2(std::uint64_t salt, double tol) {
-  Rng rng = rng_for(salt);
-  const int n = cases(300, 30);
-  MaxError e_rt;
-  for (Zone z : kZones) {
-    for (int i = 0; i < n; ++i) {
-      const double sign = rng.uniform() < 0.5 ? -1.0 : 1.0;
-      const double theta = sign * angle_in(z, rng);
-      const Twist2<S> x = Twist2<double>(theta, rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5))
-                              .template cast<S>();
-      const SE2<S> t = SE2<S>::exp(x);
-      // Embedding: SE2 exp agrees with SE3 exp of the planar twist (independent formula).
-      const SE3<S> t3 = SE3<S>::exp(to_twist3(x));
-      const SE3<S> e3 = to_se3(t);
-      LIEACT_CHECK_LE(max_abs(t3.matrix() - e3.matrix()), tol);
-      // Round trip (away from the +-pi cut, where either sign is valid).
-      const SE2<S> back = SE2<S>::exp(t.log());
-      e_rt.add(max_abs(back.matrix() - t.matrix()));
-      if (z != Zone::Pi && z != Zone::NearPi) LIEACT_CHECK_LE(max_abs(t.log() - x), tol);
-      // Inverse, composition, action against the 3x3 matrices.
-      const SE2<S> u = SE2<S>::exp(
-          Twist2<double>(rng.uniform(-3.0, 3.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0))
-              .template cast<S>());
-      LIEACT_CHECK_LE(max_abs((t * t.inverse()).matrix() - Mat3<S>::Identity()), tol);
-      LIEACT_CHECK_LE(max_abs((t * u).matrix() - t.matrix() * u.matrix()), tol);
-      const Vec2<S> p = Vec2<double>(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)).template cast<S>();
-      LIEACT_CHECK_LE(max_abs(t.act(p) - (t.matrix() * Vec3<S>(p(0), p(1), S(1))).template head<2>()),
-                      tol);
-      // hat / vee and adjoint: Ad(T) x = vee(T hat(x) T^-1).
-      LIEACT_CHECK_LE(max_abs(vee2(hat2(x)) - x), S(0));
-      const Twist2<S> ad = u.adjoint() * x;
-      const Twist2<S> conj = vee2(Mat3<S>(u.matrix() * hat2(x) * u.inverse().matrix()));
-      LIEACT_CHECK_LE(max_abs(ad - conj), 4.0 * tol);
-      // SO2.
-      const SO2<S> r = SO2<S>::exp(x(0));
-      LIEACT_CHECK_LE(max_abs(r.matrix() - t.rotation().matrix()), tol);
-      LIEACT_CHECK_LE(max_abs(SO2<S>::exp(r.log()).matrix() - r.matrix()), tol);
-      LIEACT_CHECK_LE(max_abs((r * r.inverse()).matrix() - Mat2<S>::Identity()), tol);
-      LIEACT_CHECK_NEAR(vee2(hat2(x(0))), x(0), 0.0);
-      LIEACT_CHECK_LE(max_abs(to_so3(r).matrix() - SO3<S>::exp(Vec3<S>(S(0), S(0), x(0))).matrix()),
-                      tol);
-    }
-  }
-  LIEACT_CHECK_LE(e_rt.value, tol);
-}
-
-}  // namespace
-
-LIEACT_TEST(se2_so2_properties_double) { check_se2<double>(201, 1e-13); }
-LIEACT_TEST(se2_so2_properties_float) { check_se2<float>(202, 4e-6); }
-
-namespace {
+// SE(2) / SO(2) (embedding into SE(3), round trips, inverse, composition, action, hat / vee,
+// adjoint, SO2 exp / log / to_so3) for double, float and Q28: tests/unit/lie/lie_se2_scalars.cpp.
 
 template <typename S>
 void check_quaternion(std::uint64_t salt, double tol) {

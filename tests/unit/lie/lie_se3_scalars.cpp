@@ -17,74 +17,12 @@
 #include <lieact/scalar/traits.hpp>
 #include <lieact_test/test.hpp>
 
+#include "lie_scalars.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
 
-namespace lieact::test {
-
-/// Per-scalar bounds of the generic SE3 set (absolute, in the units of the compared entries).
-template <typename S>
-struct Tolerance;
-
-template <>
-struct Tolerance<double> {
-  static constexpr std::uint32_t host_cases = 2000;
-  static constexpr std::uint32_t target_cases = 100;
-  static constexpr double compose = 1e-14;      // a * b, a.act(p), inverse vs closed forms
-  static constexpr double identity_rot = 1e-14;    // T T^-1 - I, R^T R - I, exp(-x) exp(x)
-  static constexpr double identity_trans = 1e-14;
-  static constexpr double orthonormal = 1e-14;     // R^T R - I of a * b
-  static constexpr double exp_inverse = 1e-14;     // exp(-x) exp(x) - I
-  static constexpr double adjoint = 1e-14;         // adjoint_times vs vee(T hat(x) T^-1)
-  static constexpr double adjoint_matrix = 1e-14;  // adjoint() vs its blocks
-  static constexpr double exp_rot = 1e-14;      // exp vs Rodrigues / V series
-  static constexpr double exp_trans = 1e-14;
-  static constexpr double round_trip_rot = 1e-13;  // exp(log T) - T (pi: the log's branch)
-  static constexpr double round_trip_trans = 1e-13;
-  static constexpr double conjugation = 1e-13;  // exp(Ad x) - T exp(x) T^-1
-};
-
-template <>
-struct Tolerance<float> {
-  static constexpr std::uint32_t host_cases = 2000;
-  static constexpr std::uint32_t target_cases = 100;
-  static constexpr double compose = 4e-6;
-  static constexpr double identity_rot = 4e-6;
-  static constexpr double identity_trans = 4e-6;
-  static constexpr double orthonormal = 4e-6;
-  static constexpr double exp_inverse = 4e-6;
-  static constexpr double adjoint = 4e-6;
-  static constexpr double adjoint_matrix = 4e-6;
-  static constexpr double exp_rot = 4e-6;
-  static constexpr double exp_trans = 4e-6;
-  static constexpr double round_trip_rot = 4e-6;
-  static constexpr double round_trip_trans = 4e-6;
-  static constexpr double conjugation = 4e-6;
-};
-
-template <>
-struct Tolerance<LieFixed> {
-  static constexpr double lsb = 0x1.0p-28;
-  static constexpr std::uint32_t host_cases = 10000;
-  static constexpr std::uint32_t target_cases = 1000;
-  // R R', R t' + t, R p + t, R^T t: one fused sum per entry, correctly rounded from the Q28
-  // operands (1e-15 for the rounding of the double reference itself).
-  static constexpr double compose = 0.5 * lsb + 1e-15;
-  static constexpr double identity_rot = 4 * lsb;
-  static constexpr double identity_trans = 8 * lsb;
-  static constexpr double orthonormal = 8 * lsb;
-  static constexpr double exp_inverse = 48 * lsb;  // two exps, each within exp_rot / exp_trans
-  static constexpr double adjoint = 8 * lsb;
-  static constexpr double adjoint_matrix = 4 * lsb;
-  static constexpr double exp_rot = 16 * lsb;
-  static constexpr double exp_trans = 32 * lsb;
-  static constexpr double round_trip_rot = 24 * lsb;
-  static constexpr double round_trip_trans = 32 * lsb;
-  static constexpr double conjugation = 32 * lsb;
-};
-
-}  // namespace lieact::test
 
 namespace {
 
@@ -98,9 +36,12 @@ using lieact::Vec3;
 using lieact::Vec4;
 using lieact::test::Rng;
 using lieact::test::Tolerance;
+using lieact::test::lie_scalars::case_count;
+using lieact::test::lie_scalars::kPi;
+using lieact::test::lie_scalars::max_abs;
+using lieact::test::lie_scalars::unit;
+using lieact::test::lie_scalars::Worst;
 using SE3d = lieact::SE3<double>;
-
-constexpr double kPi = 3.14159265358979323846;
 
 /// Rotation angles over the whole range with the edge points first.
 double angle_at(std::uint32_t i, Rng& rng) {
@@ -110,33 +51,6 @@ double angle_at(std::uint32_t i, Rng& rng) {
   if (i < kN) return kEdges[i];
   return rng.uniform(0.0, kPi);
 }
-
-Vec3<double> unit(Rng& rng) {
-  for (;;) {
-    const Vec3<double> u(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-    const double n = u.norm();
-    if (n > 0.1 && n <= 1.0) return u / n;
-  }
-}
-
-template <typename Derived>
-double max_abs(const Eigen::MatrixBase<Derived>& m) {
-  return m.cwiseAbs().maxCoeff();
-}
-
-/// Largest error of one check, printed at the end and asserted against its bound.
-struct Worst {
-  const char* what;
-  double bound;
-  double value = 0;
-  void add(double e) {
-    if (!(e <= value)) value = e;  // NaN sticks
-  }
-  void report_and_check() const {
-    lieact::test::print_value(what, value);
-    LIEACT_CHECK_LE(value, bound);
-  }
-};
 
 /// Rotation and translation part of the difference of two poses (double).
 double rot_error(const SE3d& a, const SE3d& b) { return max_abs(a.rotation_matrix() - b.rotation_matrix()); }
@@ -185,12 +99,6 @@ Twist<S> random_twist(double max_angle, double max_v, Rng& rng) {
   x.head<3>() = unit(rng) * rng.uniform(0.0, max_angle);
   x.tail<3>() = unit(rng) * rng.uniform(0.0, max_v);
   return x.template cast<S>();
-}
-
-template <typename S>
-std::uint32_t case_count() {
-  return (lieact::test::on_target() ? Tolerance<S>::target_cases : Tolerance<S>::host_cases) *
-         lieact::test::scale();
 }
 
 /// Composition, inverse, action and adjoint against closed forms in double.
@@ -318,14 +226,11 @@ void check_se3_exp_log(std::uint64_t salt) {
 }
 
 template <typename S>
-void check_se3(const char* name, std::uint64_t salt) {
-  lieact::test::print(name);
+void check_se3(std::uint64_t salt) {
   check_se3_products<S>(salt);
   check_se3_exp_log<S>(salt + 100);
 }
 
 }  // namespace
 
-LIEACT_TEST(se3_generic_double) { check_se3<double>("SE3<double>:", 1501); }
-LIEACT_TEST(se3_generic_float) { check_se3<float>("SE3<float>:", 1502); }
-LIEACT_TEST(se3_generic_fixed) { check_se3<lieact::LieFixed>("SE3<LieFixed> (Q28):", 1503); }
+LIEACT_LIE_SCALAR_SET(se3_generic, "SE3", check_se3, 1501)

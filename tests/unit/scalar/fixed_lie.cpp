@@ -1,6 +1,6 @@
-/// The Lie core on the fixed-point scalar (SO3q, SE3q = SO3/SE3<Fixed<28>>): accuracy of
+/// The Lie core on the fixed-point scalar (SO3fx, SE3fx = SO3/SE3<Fixed<28>>): accuracy of
 /// exp / log against double over the full angle range (0, 1e-8, series threshold, random,
-/// pi - 1e-6, pi, conjugated pi rotations), the saturation status of the checked members, and
+/// pi - 1e-6, pi; conjugated pi rotations in lie_so3_scalars.cpp), the saturation status of the checked members, and
 /// 10^4 composed increments against the same composition in double with periodic
 /// re-orthonormalisation. Round trips, inverse, composition, action and adjoint in LSBs: the
 /// generic SE3 set of lie_se3_scalars.cpp (same suite), run for double, float and Q28.
@@ -28,14 +28,14 @@ using lieact::fixed_lie_test::to_fx;
 using lieact::fixed_lie_test::unit;
 using lieact::FixedStatus;
 using lieact::SE3d;
-using lieact::SE3q;
+using lieact::SE3fx;
 using lieact::SO3d;
-using lieact::SO3q;
+using lieact::SO3fx;
 using Q = lieact::LieFixed;
 using Td = lieact::Twist<double>;
-using Tq = lieact::Twistq;
+using Tq = lieact::Twistfx;
 using V3d = lieact::Vec3<double>;
-using V3q = lieact::Vec3q;
+using V3q = lieact::Vec3fx;
 using M3d = lieact::Mat3<double>;
 
 
@@ -81,11 +81,11 @@ LIEACT_TEST(se3q_exp_matches_double_over_full_angle_range) {
     const Td xd = random_pose(angle, rng).log();
     const Tq xq = xd.cast<Q>();
     FixedStatus st;
-    const SE3q tq = SE3q::exp(xq, st);
+    const SE3fx tq = SE3fx::exp(xq, st);
     if (!st.ok()) worst_status = 1;
     e.add(to_d(tq), SE3d::exp(xq.cast<double>()));
   }
-  report("SE3q::exp vs SE3d::exp of the same twist, |t| <= 2 m, angle in [0, pi]:", e);
+  report("SE3fx::exp vs SE3d::exp of the same twist, |t| <= 2 m, angle in [0, pi]:", e);
   LIEACT_CHECK(worst_status == 0);
   LIEACT_CHECK_LE(e.rot, 16 * kLsb);
   LIEACT_CHECK_LE(e.trans, 32 * kLsb);
@@ -100,7 +100,7 @@ LIEACT_TEST(se3q_log_matches_double_over_full_angle_range) {
   Err tw;
   for (std::uint32_t i = 0; i < n; ++i) {
     const double angle = angle_at(i % 64, rng);
-    const SE3q tq = to_fx(random_pose(angle, rng));
+    const SE3fx tq = to_fx(random_pose(angle, rng));
     const SE3d td = to_d(tq);  // the exact pose the fixed-point code sees
     FixedStatus st;
     const Tq xq = tq.log(st);
@@ -112,43 +112,20 @@ LIEACT_TEST(se3q_log_matches_double_over_full_angle_range) {
       tw.trans = std::fmax(tw.trans, d.tail<3>().cwiseAbs().maxCoeff());
     }
   }
-  report("SE3d::exp(SE3q::log(T)) vs T, |t| <= 2 m, angle in [0, pi]:", e);
-  report("SE3q::log(T) vs SE3d::log(T) (twist entries), angle < pi - 1e-3:", tw);
+  report("SE3d::exp(SE3fx::log(T)) vs T, |t| <= 2 m, angle in [0, pi]:", e);
+  report("SE3fx::log(T) vs SE3d::log(T) (twist entries), angle < pi - 1e-3:", tw);
   // Near pi the log's own conditioning (d theta / d R ~ 1 / sin theta) enters the twist, not
   // the group element: the on-group error is the target metric.
   LIEACT_CHECK_LE(e.rot, 16 * kLsb);
   LIEACT_CHECK_LE(e.trans, 32 * kLsb);
 }
 
-// Round trip, inverse, composition, action and adjoint of SE3q in LSB (and the checked
+// Round trip, inverse, composition, action and adjoint of SE3fx in LSB (and the checked
 // members compose / act / adjoint_times / inverse): the generic SE3 set,
 // tests/unit/lie/lie_se3_scalars.cpp, run for double, float and Q28.
 
-LIEACT_TEST(so3q_conjugated_pi_rotations) {
-  // R = Q Rx(pi) Q^T and its neighbours pi - 1e-6: log must give angle ~pi and an axis whose
-  // exp reproduces R.
-  auto rng = lieact::test::rng_for(305);
-  const std::uint32_t n = count(5000, 500);
-  double err = 0;
-  double angle_err = 0;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const SO3d qd = SO3d::exp(unit(rng) * rng.uniform(0.0, kPi));
-    const double angle = (i % 3 == 0) ? kPi : (i % 3 == 1) ? kPi - 1e-6 : kPi - 1e-4;
-    const SO3d rd = qd * SO3d::exp(V3d(angle, 0, 0)) * qd.inverse();
-    const SO3q rq = SO3q::from_matrix_unchecked(rd.matrix().cast<Q>());
-    const M3d exact = rq.matrix().cast<double>();
-    FixedStatus st;
-    const V3q w = rq.log(st);
-    LIEACT_CHECK(st.ok());
-    err = std::fmax(err, (SO3d::exp(w.cast<double>()).matrix() - exact).cwiseAbs().maxCoeff());
-    err = std::fmax(err, (SO3q::exp(w).matrix().cast<double>() - exact).cwiseAbs().maxCoeff());
-    angle_err = std::fmax(angle_err, std::fabs(w.cast<double>().norm() - angle));
-  }
-  lieact::test::print_value("conjugated pi rotations: exp(log R) vs R", err);
-  lieact::test::print_value("conjugated pi rotations: angle error", angle_err);
-  LIEACT_CHECK_LE(err, 24 * kLsb);
-  LIEACT_CHECK_LE(angle_err, 1e-6);
-}
+// Conjugated pi rotations (pi, pi - 1e-6, pi - 1e-4): the SO3 set over double, float and
+// Q28, tests/unit/lie/lie_so3_scalars.cpp (same suite).
 
 LIEACT_TEST(se3q_near_zero_twists) {
   // Twists of a few LSB up to the series threshold: no loss of the small components (the
@@ -163,21 +140,21 @@ LIEACT_TEST(se3q_near_zero_twists) {
     x.head<3>() = unit(rng) * angle;
     x.tail<3>() = unit(rng) * rng.uniform(0.0, 2.0);
     const Tq xq = x.cast<Q>();
-    const SE3q t = SE3q::exp(xq);
+    const SE3fx t = SE3fx::exp(xq);
     e.add(to_d(t), SE3d::exp(xq.cast<double>()));
     const Td back = t.log().cast<double>();
     rt.rot = std::fmax(rt.rot, (back.head<3>() - xq.head<3>().cast<double>()).cwiseAbs().maxCoeff());
     rt.trans = std::fmax(rt.trans, (back.tail<3>() - xq.tail<3>().cast<double>()).cwiseAbs().maxCoeff());
   }
-  report("near 0: SE3q::exp vs double:", e);
+  report("near 0: SE3fx::exp vs double:", e);
   report("near 0: log(exp(x)) - x (twist entries):", rt);
   LIEACT_CHECK_LE(e.rot, 6 * kLsb);
   LIEACT_CHECK_LE(e.trans, 16 * kLsb);
   LIEACT_CHECK_LE(rt.rot, 8 * kLsb);
   LIEACT_CHECK_LE(rt.trans, 16 * kLsb);
   // Identity and exact zero.
-  LIEACT_CHECK(SE3q::exp(Tq::Zero()).rotation_matrix() == lieact::Mat3q::Identity());
-  LIEACT_CHECK(SE3q().log() == Tq::Zero());
+  LIEACT_CHECK(SE3fx::exp(Tq::Zero()).rotation_matrix() == lieact::Mat3fx::Identity());
+  LIEACT_CHECK(SE3fx().log() == Tq::Zero());
 }
 
 LIEACT_TEST(fixed_lie_saturation_is_reported) {
@@ -185,28 +162,28 @@ LIEACT_TEST(fixed_lie_saturation_is_reported) {
   // Beyond the old theta^2 limit (|w| > 2.83) and at pi: in range, no saturation.
   Tq x;
   x << Q(0), Q(0), Q(3.1), Q(1.5), Q(-2.0), Q(0.5);
-  const SE3q a = SE3q::exp(x, st);
+  const SE3fx a = SE3fx::exp(x, st);
   LIEACT_CHECK(st.ok());
-  LIEACT_CHECK(a.rotation_matrix() == SE3q::exp(x).rotation_matrix());
-  LIEACT_CHECK(a.translation() == SE3q::exp(x).translation());
+  LIEACT_CHECK(a.rotation_matrix() == SE3fx::exp(x).rotation_matrix());
+  LIEACT_CHECK(a.translation() == SE3fx::exp(x).translation());
   // |w| = 12 is not representable as an angle: reported.
   x << Q(7), Q(7), Q(7), Q(0), Q(0), Q(0);
-  (void)SE3q::exp(x, st);
+  (void)SE3fx::exp(x, st);
   LIEACT_CHECK(st.overflow());
   // |t| = 6 m at angle pi: |v| = (pi/2) 6 > 8 saturates: reported by log.
   st.clear();
-  const SE3q far(SO3q::exp(V3q(Q(0), Q(3.14159), Q(0))), V3q(Q(6.0), Q(0), Q(0)));
+  const SE3fx far(SO3fx::exp(V3q(Q(0), Q(3.14159), Q(0))), V3q(Q(6.0), Q(0), Q(0)));
   (void)far.log(st);
   LIEACT_CHECK(st.overflow());
   // The same pose at |t| = 4.5 m is inside the envelope.
   st.clear();
-  const SE3q near(SO3q::exp(V3q(Q(0), Q(3.14159), Q(0))), V3q(Q(4.5), Q(0), Q(0)));
+  const SE3fx near(SO3fx::exp(V3q(Q(0), Q(3.14159), Q(0))), V3q(Q(4.5), Q(0), Q(0)));
   const Tq xl = near.log(st);
   LIEACT_CHECK(st.ok());
   LIEACT_CHECK_NEAR(xl.cast<double>().tail<3>().norm(), 4.5 * 3.14159 / 2, 1e-4);
   // Composition whose translation leaves the range.
   st.clear();
-  const SE3q big(SO3q(), V3q(Q(7.5), Q(0), Q(0)));
+  const SE3fx big(SO3fx(), V3q(Q(7.5), Q(0), Q(0)));
   (void)big.compose(big, st);
   LIEACT_CHECK(st.overflow());
   st.clear();
@@ -247,13 +224,13 @@ LIEACT_TEST(so3q_reorthonormalized_removes_drift) {
   M3d m = SO3d::exp(unit(rng) * 2.0).matrix();
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) m(r, c) += rng.uniform(-1e-4, 1e-4);
-  const SO3q a = SO3q::from_matrix_unchecked(m.cast<Q>());
-  const auto orth_err = [](const SO3q& r) {
+  const SO3fx a = SO3fx::from_matrix_unchecked(m.cast<Q>());
+  const auto orth_err = [](const SO3fx& r) {
     const M3d d = r.matrix().cast<double>();
     return (d.transpose() * d - M3d::Identity()).cwiseAbs().maxCoeff();
   };
-  const SO3q b = a.reorthonormalized();
-  const SO3q c = b.reorthonormalized();
+  const SO3fx b = a.reorthonormalized();
+  const SO3fx c = b.reorthonormalized();
   lieact::test::print_value("|R^T R - I| before", orth_err(a));
   lieact::test::print_value("after one step", orth_err(b));
   lieact::test::print_value("after two steps", orth_err(c));
@@ -274,7 +251,7 @@ Err compose_stream(std::uint64_t salt, bool varying, bool same_elements, std::ui
   Td base;
   base.head<3>() = unit(rng) * w_rate;  // 1 rad/s by default
   base.tail<3>() = unit(rng) * 2e-4;    // 0.2 m/s
-  SE3q tq;
+  SE3fx tq;
   SE3d td;
   Err worst;
   for (std::uint32_t k = 1; k <= steps; ++k) {
@@ -284,7 +261,7 @@ Err compose_stream(std::uint64_t salt, bool varying, bool same_elements, std::ui
       dx.tail<3>() += unit(rng) * 1e-4;
     }
     const Tq dq = dx.cast<Q>();
-    const SE3q inc = SE3q::exp(dq);
+    const SE3fx inc = SE3fx::exp(dq);
     tq = tq * inc;
     td = td * (same_elements ? to_d(inc) : SE3d::exp(dq.cast<double>()));
     if (k % 100 == 0) {

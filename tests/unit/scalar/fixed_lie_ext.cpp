@@ -1,5 +1,5 @@
-/// The rest of the Lie room on the fixed-point scalar (Fixed<28>): SO2q / SE2q,
-/// DualQuaternionq, the SO3 / SE3 Jacobians and their inverses, distance, mean and
+/// The rest of the Lie room on the fixed-point scalar (Fixed<28>): SO2fx / SE2fx edges,
+/// DualQuaternionfx, the SO3 / SE3 Jacobians and their inverses, distance, mean and
 /// interpolate. Each check compares against the double code of the exactly converted input
 /// (the fixed-point input converted to double, so only the fixed-point arithmetic is
 /// measured), over the full angle range with its edge points (0, 1e-8, the series
@@ -36,27 +36,27 @@ using lieact::fixed_lie_test::unit;
 using lieact::FixedStatus;
 using Q = lieact::LieFixed;
 using lieact::DualQuaterniond;
-using lieact::DualQuaternionq;
+using lieact::DualQuaternionfx;
 using lieact::SE2d;
-using lieact::SE2q;
+using lieact::SE2fx;
 using lieact::SE3d;
-using lieact::SE3q;
+using lieact::SE3fx;
 using lieact::SO2d;
-using lieact::SO2q;
+using lieact::SO2fx;
 using lieact::SO3d;
-using lieact::SO3q;
+using lieact::SO3fx;
 using Td = lieact::Twist<double>;
-using Tq = lieact::Twistq;
+using Tq = lieact::Twistfx;
 using T2d = lieact::Twist2<double>;
 using T2q = lieact::Twist2<Q>;
 using V2d = lieact::Vec2<double>;
 using V2q = lieact::Vec2<Q>;
 using V3d = lieact::Vec3<double>;
-using V3q = lieact::Vec3q;
+using V3q = lieact::Vec3fx;
 using M3d = lieact::Mat3<double>;
 using M6d = lieact::Mat6<double>;
-using M3q = lieact::Mat3q;
-using M6q = lieact::Mat6q;
+using M3q = lieact::Mat3fx;
+using M6q = lieact::Mat6fx;
 
 
 /// Angles in [0, pi] with the edge points first (both series thresholds: 0.163 of the exp
@@ -80,12 +80,12 @@ auto dbl(const M& m) {
   return m.template cast<double>().eval();
 }
 
-SE2d to_d(const SE2q& a) {
+SE2d to_d(const SE2fx& a) {
   return SE2d::from_rotation_translation_unchecked(a.rotation().cos().to_double(), a.rotation().sin().to_double(),
                                                    a.translation().cast<double>());
 }
-SE2q to_fx(const SE2d& a) {
-  return SE2q::from_rotation_translation_unchecked(Q(a.rotation().cos()), Q(a.rotation().sin()),
+SE2fx to_fx(const SE2d& a) {
+  return SE2fx::from_rotation_translation_unchecked(Q(a.rotation().cos()), Q(a.rotation().sin()),
                                                    a.translation().cast<Q>());
 }
 
@@ -120,79 +120,10 @@ SE2d random_pose2(double angle, lieact::test::Rng& rng) {
 }
 
 // ---------------------------------------------------------------------------------------
-// SO2q / SE2q
+// SO2fx / SE2fx
 
-LIEACT_TEST(so2q_se2q_match_double_over_full_angle_range) {
-  auto rng = lieact::test::rng_for(401);
-  const std::uint32_t n = count(10000, 200);
-  Err exp_e;
-  Err log_e;
-  Err comp_e;
-  Err inv_e;
-  double tw_err = 0;
-  double act_err = 0;
-  double so2_exp = 0;
-  double so2_angle = 0;
-  bool status_ok = true;
-  bool same = true;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const double angle = angle_at(i % 48, rng);
-    // exp of a twist with |v| <= 2 m, angle in [-pi, pi].
-    const SE2d pd = random_pose2(angle, rng);
-    const T2q xq = pd.log().cast<Q>();
-    FixedStatus st;
-    const SE2q eq = SE2q::exp(xq, st);
-    exp_e.add(to_d(eq), SE2d::exp(xq.cast<double>()));
-    LIEACT_CHECK(eq.translation() == SE2q::exp(xq).translation());
-    // log on the group, and the twist itself away from the branch cut at pi.
-    const SE2q aq = to_fx(pd);
-    const SE2d ad = to_d(aq);
-    const T2q lq = aq.log(st);
-    log_e.add(SE2d::exp(lq.cast<double>()), ad);
-    if (angle < kPi - 1e-3) tw_err = std::fmax(tw_err, max_abs(lq.cast<double>() - ad.log()));
-    // compose, inverse, act.
-    const SE2q bq = to_fx(random_pose2(rng.uniform(0.0, kPi), rng));
-    comp_e.add(to_d(aq.compose(bq, st)), ad * to_d(bq));
-    const V2q p = (V2d(rng.uniform(-1.4, 1.4), rng.uniform(-1.4, 1.4))).cast<Q>();
-    inv_e.add(to_d(aq * aq.inverse(st)), SE2d());
-    // The checked forms give the values of the plain ones (the traced twin, bit for bit).
-    same = same && aq.inverse(st).translation() == aq.inverse().translation() &&
-           aq.compose(bq, st).translation() == (aq * bq).translation() && aq.log(st) == aq.log() &&
-           aq.act(p, st) == aq.act(p);
-    act_err = std::fmax(act_err, max_abs(aq.act(p, st).cast<double>() - ad.act(p.cast<double>())));
-    if (!st.ok()) status_ok = false;
-    // SO2q exp / angle.
-    const Q th(rng.below(2) ? angle : -angle);
-    const SO2q r = SO2q::exp(th);
-    so2_exp = std::fmax(so2_exp, std::fabs(r.cos().to_double() - std::cos(th.to_double())));
-    so2_exp = std::fmax(so2_exp, std::fabs(r.sin().to_double() - std::sin(th.to_double())));
-    const SO2q rr = aq.rotation();
-    so2_angle = std::fmax(so2_angle, std::fabs(rr.angle().to_double() -
-                                               std::atan2(rr.sin().to_double(), rr.cos().to_double())));
-  }
-  report("SE2q::exp vs SE2d::exp, |v| <= 2 m:", exp_e);
-  report("SE2d::exp(SE2q::log T) vs T:", log_e);
-  lieact::test::print_value("SE2q::log vs SE2d::log twist entries, angle < pi - 1e-3", tw_err);
-  report("A * B in Q28 vs double:", comp_e);
-  report("T T^-1 vs I in Q28:", inv_e);
-  lieact::test::print_value("SE2q act(p) vs double, |p| <= 2 m", act_err);
-  lieact::test::print_value("SO2q::exp (cos, sin) vs libm", so2_exp);
-  lieact::test::print_value("SO2q::angle vs atan2", so2_angle);
-  LIEACT_CHECK(status_ok);
-  LIEACT_CHECK(same);
-  LIEACT_CHECK_LE(exp_e.rot, 4 * kLsb);
-  LIEACT_CHECK_LE(exp_e.trans, 12 * kLsb);
-  LIEACT_CHECK_LE(log_e.rot, 4 * kLsb);
-  LIEACT_CHECK_LE(log_e.trans, 32 * kLsb);  // max over 40 seeds: 19 LSB
-  LIEACT_CHECK_LE(tw_err, 24 * kLsb);
-  LIEACT_CHECK_LE(comp_e.rot, 4 * kLsb);
-  LIEACT_CHECK_LE(comp_e.trans, 4 * kLsb);
-  LIEACT_CHECK_LE(inv_e.rot, 4 * kLsb);
-  LIEACT_CHECK_LE(inv_e.trans, 8 * kLsb);
-  LIEACT_CHECK_LE(act_err, 4 * kLsb);
-  LIEACT_CHECK_LE(so2_exp, 2 * kLsb);
-  LIEACT_CHECK_LE(so2_angle, 2 * kLsb);
-}
+// SO2fx / SE2fx exp, log, compose, inverse, act and the checked members against double:
+// the SE2 / SO2 set over double, float and Q28 (tests/unit/lie/lie_se2_scalars.cpp).
 
 LIEACT_TEST(so2q_from_matrix_and_se2q_edges) {
   auto rng = lieact::test::rng_for(402);
@@ -205,42 +136,42 @@ LIEACT_TEST(so2q_from_matrix_and_se2q_edges) {
     const double k = rng.uniform(1e-3, 3.0);
     lieact::Mat2<double> m = k * SO2d::exp(a).matrix();
     m(0, 1) += rng.uniform(-1e-3, 1e-3) * k;
-    const SO2q r = SO2q::from_matrix(m.cast<Q>());
+    const SO2fx r = SO2fx::from_matrix(m.cast<Q>());
     const SO2d ref = SO2d::from_matrix(m.cast<Q>().cast<double>());
     err = std::fmax(err, max_abs(r.matrix().cast<double>() - ref.matrix()));
   }
-  lieact::test::print_value("SO2q::from_matrix of scaled matrices (|k| <= 3) vs double", err);
+  lieact::test::print_value("SO2fx::from_matrix of scaled matrices (|k| <= 3) vs double", err);
   LIEACT_CHECK_LE(err, 4 * kLsb);
-  LIEACT_CHECK(SO2q::from_matrix(lieact::Mat2<Q>::Zero()).cos() == Q(1));
+  LIEACT_CHECK(SO2fx::from_matrix(lieact::Mat2<Q>::Zero()).cos() == Q(1));
   // Exact zero and the identity; a tiny rotation keeps its angle (no squared norm).
-  LIEACT_CHECK(SE2q::exp(T2q::Zero()).translation() == V2q::Zero());
-  LIEACT_CHECK(SE2q().log() == T2q::Zero());
+  LIEACT_CHECK(SE2fx::exp(T2q::Zero()).translation() == V2q::Zero());
+  LIEACT_CHECK(SE2fx().log() == T2q::Zero());
   T2q x;
   x << Q::from_raw(3), Q(1.5), Q(-0.5);
-  const SE2q t = SE2q::exp(x);
+  const SE2fx t = SE2fx::exp(x);
   LIEACT_CHECK(t.log()(0) == Q::from_raw(3));
   LIEACT_CHECK_NEAR(t.log().cast<double>()(1), 1.5, 4 * kLsb);
   // pi and |theta| beyond 2.83 (theta^2 out of range): in range, exact to a few LSB.
   x << Q(kPi), Q(1.0), Q(2.0);
   const SE2d ref = SE2d::exp(x.cast<double>());
   FixedStatus st;
-  const SE2q tp = SE2q::exp(x, st);
+  const SE2fx tp = SE2fx::exp(x, st);
   LIEACT_CHECK(st.ok());
   LIEACT_CHECK_LE(max_abs(to_d(tp).translation() - ref.translation()), 8 * kLsb);
 }
 
 // ---------------------------------------------------------------------------------------
-// DualQuaternionq
+// DualQuaternionfx
 
 /// Dual quaternion coefficients compared up to the common sign (q and -q are one pose).
-double dq_err(const DualQuaternionq& a, const DualQuaterniond& b) {
+double dq_err(const DualQuaternionfx& a, const DualQuaterniond& b) {
   const lieact::Vec4<double> ar = a.real().coeffs().cast<double>();
   const lieact::Vec4<double> ad = a.dual().cast<double>();
   const double sg = ar.dot(b.real().coeffs()) < 0 ? -1.0 : 1.0;
   return std::fmax(max_abs(sg * ar - b.real().coeffs()), max_abs(sg * ad - b.dual()));
 }
 
-DualQuaterniond dq_to_d(const DualQuaternionq& a) {
+DualQuaterniond dq_to_d(const DualQuaternionfx& a) {
   return DualQuaterniond::from_coeffs_unchecked(a.real().coeffs().cast<double>(), a.dual().cast<double>());
 }
 
@@ -257,12 +188,12 @@ LIEACT_TEST(dual_quaternionq_matches_double) {
   Err sclerp_e;
   bool status_ok = true;
   for (std::uint32_t i = 0; i < n; ++i) {
-    const SE3q aq = to_fx(random_pose(angle_at(i % 48, rng), 2.0, rng));
-    const SE3q bq = to_fx(random_pose(rng.uniform(0.0, kPi), 2.0, rng));
+    const SE3fx aq = to_fx(random_pose(angle_at(i % 48, rng), 2.0, rng));
+    const SE3fx bq = to_fx(random_pose(rng.uniform(0.0, kPi), 2.0, rng));
     const SE3d ad = to_d(aq);
     const SE3d bd = to_d(bq);
-    const DualQuaternionq qa = DualQuaternionq::from_se3(aq);
-    const DualQuaternionq qb = lieact::to_dual_quaternion(bq);
+    const DualQuaternionfx qa = DualQuaternionfx::from_se3(aq);
+    const DualQuaternionfx qb = lieact::to_dual_quaternion(bq);
     from_e = std::fmax(from_e, dq_err(qa, DualQuaterniond::from_se3(ad)));
     to_e.add(to_d(qa.to_se3()), ad);
     FixedStatus st;
@@ -271,27 +202,27 @@ LIEACT_TEST(dual_quaternionq_matches_double) {
     const V3q p = (unit(rng) * rng.uniform(0.0, 2.0)).cast<Q>();
     act_e = std::fmax(act_e, max_abs(qa.act(p, st).cast<double>() - ad.act(p.cast<double>())));
     const Tq xq = ad.log().cast<Q>();
-    exp_e.add(to_d(DualQuaternionq::exp(xq, st).to_se3()), SE3d::exp(xq.cast<double>()));
+    exp_e.add(to_d(DualQuaternionfx::exp(xq, st).to_se3()), SE3d::exp(xq.cast<double>()));
     log_e.add(SE3d::exp(qa.log(st).cast<double>()), to_d(qa.to_se3()));
     if (!st.ok()) status_ok = false;
     if (!(qa.compose(qb, st).dual() == (qa * qb).dual()) || !(qa.act(p, st) == qa.act(p)) ||
-        !(qa.log(st) == qa.log()) || !(DualQuaternionq::exp(xq, st).dual() == DualQuaternionq::exp(xq).dual()))
+        !(qa.log(st) == qa.log()) || !(DualQuaternionfx::exp(xq, st).dual() == DualQuaternionfx::exp(xq).dual()))
       status_ok = false;
     // sclerp at a random parameter, against the double sclerp of the same elements.
     if (i % 4 == 0) {
       const Q s(rng.uniform(0.0, 1.0));
-      const DualQuaternionq m = lieact::sclerp(qa, qb, s);
+      const DualQuaternionfx m = lieact::sclerp(qa, qb, s);
       const DualQuaterniond md = lieact::sclerp(dq_to_d(qa), dq_to_d(qb), s.to_double());
       sclerp_e.add(to_d(m.to_se3()), md.to_se3());
     }
   }
-  lieact::test::print_value("DualQuaternionq::from_se3 coefficients vs double", from_e);
-  report("DualQuaternionq to_se3(from_se3 T) vs T:", to_e);
-  report("DualQuaternionq a * b vs SE3d product:", comp_e);
-  report("DualQuaternionq q q^-1 vs I:", inv_e);
-  lieact::test::print_value("DualQuaternionq act(p) vs double, |p| <= 2 m", act_e);
-  report("DualQuaternionq::exp vs SE3d::exp:", exp_e);
-  report("SE3d::exp(DualQuaternionq::log) vs the pose:", log_e);
+  lieact::test::print_value("DualQuaternionfx::from_se3 coefficients vs double", from_e);
+  report("DualQuaternionfx to_se3(from_se3 T) vs T:", to_e);
+  report("DualQuaternionfx a * b vs SE3d product:", comp_e);
+  report("DualQuaternionfx q q^-1 vs I:", inv_e);
+  lieact::test::print_value("DualQuaternionfx act(p) vs double, |p| <= 2 m", act_e);
+  report("DualQuaternionfx::exp vs SE3d::exp:", exp_e);
+  report("SE3d::exp(DualQuaternionfx::log) vs the pose:", log_e);
   report("sclerp vs double sclerp of the same elements:", sclerp_e);
   LIEACT_CHECK(status_ok);
   LIEACT_CHECK_LE(from_e, 8 * kLsb);
@@ -528,8 +459,8 @@ LIEACT_TEST(distance_q_matches_double) {
     // pairs within 1 m (the envelope: |w|^2 + (|v| / L)^2 < 64).
     const double l = kScales[i % 3];
     const double max_t = l < 1.0 ? 0.5 : 2.0;
-    const SE3q a = to_fx(random_pose(rng.uniform(0.0, kPi), max_t, rng));
-    const SE3q b = to_fx(random_pose(angle_at(i % 48, rng), max_t, rng));
+    const SE3fx a = to_fx(random_pose(rng.uniform(0.0, kPi), max_t, rng));
+    const SE3fx b = to_fx(random_pose(angle_at(i % 48, rng), max_t, rng));
     const SE3d ad = to_d(a);
     const SE3d bd = to_d(b);
     FixedStatus st;
@@ -567,17 +498,17 @@ LIEACT_TEST(mean_and_interpolate_q_match_double) {
     // random centre.
     const std::size_t k = (i % 2) ? 5 : 12;
     const SE3d centre = random_pose(rng.uniform(0.0, kPi), 2.0, rng);
-    SE3q xs[12];
+    SE3fx xs[12];
     SE3d xd[12];
     Q ws[12];
     double wd[12];
-    DualQuaternionq qs[12];
+    DualQuaternionfx qs[12];
     DualQuaterniond qd[12];
-    SE2q ps[12];
+    SE2fx ps[12];
     SE2d pd[12];
-    SO2q rs[12];
+    SO2fx rs[12];
     SO2d rd[12];
-    SO3q os[12];
+    SO3fx os[12];
     SO3d od[12];
     const SE2d centre2 = random_pose2(rng.uniform(0.0, kPi), rng);
     for (std::size_t j = 0; j < k; ++j) {
@@ -588,7 +519,7 @@ LIEACT_TEST(mean_and_interpolate_q_match_double) {
       xd[j] = to_d(xs[j]);
       ws[j] = Q(rng.uniform(0.05, 1.0) / static_cast<double>(k));
       wd[j] = ws[j].to_double();
-      qs[j] = DualQuaternionq::from_se3(xs[j]);
+      qs[j] = DualQuaternionfx::from_se3(xs[j]);
       qd[j] = dq_to_d(qs[j]);
       os[j] = xs[j].rotation();
       od[j] = xd[j].rotation();
@@ -608,14 +539,14 @@ LIEACT_TEST(mean_and_interpolate_q_match_double) {
     const Q s(rng.uniform(0.0, 1.0));
     se3_interp.add(to_d(lieact::interpolate(xs[0], xs[1], s)), lieact::interpolate(xd[0], xd[1], s.to_double()));
   }
-  report("SE3q mean (5 and 12 poses) vs double:", se3_mean);
-  report("SE3q mean_weighted vs double:", se3_wmean);
-  report("SE3q average_first_order vs double:", se3_avg);
-  report("DualQuaternionq mean vs double:", dq_mean);
-  report("SE2q mean vs double:", se2_mean);
-  lieact::test::print_value("SO3q mean vs double", so3_mean);
-  lieact::test::print_value("SO2q mean vs double", so2_mean);
-  report("SE3q interpolate vs double:", se3_interp);
+  report("SE3fx mean (5 and 12 poses) vs double:", se3_mean);
+  report("SE3fx mean_weighted vs double:", se3_wmean);
+  report("SE3fx average_first_order vs double:", se3_avg);
+  report("DualQuaternionfx mean vs double:", dq_mean);
+  report("SE2fx mean vs double:", se2_mean);
+  lieact::test::print_value("SO3fx mean vs double", so3_mean);
+  lieact::test::print_value("SO2fx mean vs double", so2_mean);
+  report("SE3fx interpolate vs double:", se3_interp);
   for (const Err& e : {se3_mean, se3_wmean, se3_avg, dq_mean, se2_mean, se3_interp}) {
     LIEACT_CHECK_LE(e.rot, 64 * kLsb);
     LIEACT_CHECK_LE(e.trans, 64 * kLsb);
@@ -630,16 +561,16 @@ LIEACT_TEST(mean_and_interpolate_q_match_double) {
 LIEACT_TEST(fixed_lie_ext_saturation_is_reported) {
   FixedStatus st;
   // SE2: log of |t| = 6 m at angle pi (|v| = (pi/2) 6 > 8); 4.5 m is inside.
-  const SE2q far2 = SE2q(SO2q::exp(Q(3.14159)), V2q(Q(6.0), Q(0)));
+  const SE2fx far2 = SE2fx(SO2fx::exp(Q(3.14159)), V2q(Q(6.0), Q(0)));
   (void)far2.log(st);
   LIEACT_CHECK(st.overflow());
   st.clear();
-  const SE2q near2 = SE2q(SO2q::exp(Q(3.14159)), V2q(Q(4.5), Q(0)));
+  const SE2fx near2 = SE2fx(SO2fx::exp(Q(3.14159)), V2q(Q(4.5), Q(0)));
   const T2q l2 = near2.log(st);
   LIEACT_CHECK(st.ok());
   LIEACT_CHECK_NEAR(l2.cast<double>().tail<2>().norm(), 4.5 * 3.14159 / 2, 1e-4);
   // SE2 compose / act leaving the range.
-  const SE2q big2(SO2q(), V2q(Q(7.5), Q(0)));
+  const SE2fx big2(SO2fx(), V2q(Q(7.5), Q(0)));
   (void)big2.compose(big2, st);
   LIEACT_CHECK(st.overflow());
   st.clear();
@@ -650,8 +581,8 @@ LIEACT_TEST(fixed_lie_ext_saturation_is_reported) {
   LIEACT_CHECK(st.ok());
   // Dual quaternion: the dual part holds t / 2, the translation of a composition beyond 8 m
   // saturates where it is formed (act / log / to_se3).
-  const DualQuaternionq dq = DualQuaternionq::from_se3(SE3q(SO3q(), V3q(Q(7.5), Q(0), Q(0))));
-  const DualQuaternionq dq2 = dq.compose(dq, st);
+  const DualQuaternionfx dq = DualQuaternionfx::from_se3(SE3fx(SO3fx(), V3q(Q(7.5), Q(0), Q(0))));
+  const DualQuaternionfx dq2 = dq.compose(dq, st);
   LIEACT_CHECK(st.ok());
   (void)dq2.act(V3q::Zero(), st);
   LIEACT_CHECK(st.overflow());
@@ -677,8 +608,8 @@ LIEACT_TEST(fixed_lie_ext_saturation_is_reported) {
   (void)lieact::se3_left_jacobian(x, st);
   LIEACT_CHECK(st.ok());
   // distance: L = 0.1 m for a pair 2 m apart ((|v| / L) = 20 > 8); L = 1 m is inside.
-  const SE3q a(SO3q(), V3q(Q(1.0), Q(0), Q(0)));
-  const SE3q b(SO3q::exp(V3q(Q(0), Q(0), Q(1.0))), V3q(Q(-1.0), Q(0), Q(0)));
+  const SE3fx a(SO3fx(), V3q(Q(1.0), Q(0), Q(0)));
+  const SE3fx b(SO3fx::exp(V3q(Q(0), Q(0), Q(1.0))), V3q(Q(-1.0), Q(0), Q(0)));
   (void)lieact::distance(a, b, Q(0.1), st);
   LIEACT_CHECK(st.overflow());
   st.clear();
@@ -686,8 +617,8 @@ LIEACT_TEST(fixed_lie_ext_saturation_is_reported) {
   LIEACT_CHECK(st.ok());
   LIEACT_CHECK_NEAR(d1.to_double(), lieact::distance(to_d(a), to_d(b), 1.0), 1e-7);
   // translation_distance of 6 m at angle pi: log saturates, reported.
-  const SE3q c(SO3q::exp(V3q(Q(0), Q(3.14159), Q(0))), V3q(Q(6.0), Q(0), Q(0)));
-  (void)lieact::translation_distance(SE3q(), c, st);
+  const SE3fx c(SO3fx::exp(V3q(Q(0), Q(3.14159), Q(0))), V3q(Q(6.0), Q(0), Q(0)));
+  (void)lieact::translation_distance(SE3fx(), c, st);
   LIEACT_CHECK(st.overflow());
   // from_axis_angle_checked with an axis of length 3 (|axis|^2 = 9 > 8): NotUnit, and a
   // length-1 axis scaled by 1 + 1e-7 is accepted and normalised.
@@ -699,8 +630,8 @@ LIEACT_TEST(fixed_lie_ext_saturation_is_reported) {
   // Conversions: SE2 -> SE3 embedding agrees with the SE3 exp of the embedded twist.
   T2q x2;
   x2 << Q(2.5), Q(1.0), Q(-0.5);
-  const SE3q e3 = lieact::to_se3(SE2q::exp(x2));
-  const SE3q r3 = SE3q::exp(lieact::to_twist3(x2));
+  const SE3fx e3 = lieact::to_se3(SE2fx::exp(x2));
+  const SE3fx r3 = SE3fx::exp(lieact::to_twist3(x2));
   LIEACT_CHECK_LE(max_abs(to_d(e3).translation() - to_d(r3).translation()), 16 * kLsb);
   LIEACT_CHECK_LE(max_abs(to_d(e3).rotation_matrix() - to_d(r3).rotation_matrix()), 8 * kLsb);
 }
