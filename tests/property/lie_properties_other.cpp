@@ -1,4 +1,4 @@
-/// Property tests of unit quaternions, unit dual quaternions and the
+/// Property tests of unit dual quaternions and the
 /// conversions between representations (double and float), per angle zone.
 
 #include "lie_generators.hpp"
@@ -19,75 +19,9 @@ constexpr Zone kZones[] = {Zone::Zero, Zone::Tiny, Zone::Small, Zone::Any, Zone:
 // SE(2) / SO(2) (embedding into SE(3), round trips, inverse, composition, action, hat / vee,
 // adjoint, SO2 exp / log / to_so3) for double, float and Q28: tests/unit/lie/lie_se2_scalars.cpp.
 
-template <typename S>
-void check_quaternion(std::uint64_t salt, double tol) {
-  Rng rng = rng_for(salt);
-  const int n = cases(300, 30);
-  for (Zone z : kZones) {
-    MaxError e_mat;
-    for (int i = 0; i < n; ++i) {
-      const double theta = angle_in(z, rng);
-      const Vec3<S> w = (theta * unit_vector(rng)).template cast<S>();
-      const Quaternion<S> q = Quaternion<S>::exp(w);
-      // Consistency with SO3 (two independent exp formulas).
-      e_mat.add(max_abs(q.rotation_matrix() - SO3<S>::exp(w).matrix()));
-      LIEACT_CHECK_NEAR(q.squared_norm(), 1.0, 4.0 * tol);
-      // log round trip; at pi either sign.
-      const Vec3<S> l = q.log();
-      double el = max_abs(l - w);
-      if (z == Zone::Pi || z == Zone::NearPi) el = std::fmin(el, max_abs(Vec3<S>(l + w)));
-      if (z == Zone::Pi || z == Zone::NearPi) {
-        LIEACT_CHECK_LE(max_abs(Quaternion<S>::exp(l).rotation_matrix() - q.rotation_matrix()), tol);
-      } else {
-        LIEACT_CHECK_LE(el, tol);
-      }
-      // -q is the same rotation: same log (hemisphere w >= 0), same matrix.
-      LIEACT_CHECK_LE(max_abs((-q).rotation_matrix() - q.rotation_matrix()), S(0));
-      if (z != Zone::Pi && z != Zone::NearPi) LIEACT_CHECK_LE(max_abs((-q).log() - l), tol);
-      LIEACT_CHECK_NEAR((-q).angle(), q.angle(), tol);
-      // Matrix round trip (Shepperd) and conversion helpers.
-      const Quaternion<S> qm = Quaternion<S>::from_rotation_matrix(q.rotation_matrix());
-      LIEACT_CHECK_LE(max_abs(qm.rotation_matrix() - q.rotation_matrix()), tol);
-      LIEACT_CHECK_LE(std::fabs(static_cast<double>(std::fabs(qm.dot(q)) - S(1))), 4.0 * tol);
-      LIEACT_CHECK_LE(max_abs(to_so3(to_quaternion(SO3<S>::exp(w))).matrix() - SO3<S>::exp(w).matrix()),
-                      tol);
-      // Action, product, inverse.
-      const Quaternion<S> b =
-          Quaternion<S>::exp((rng.uniform(0.0, kPi) * unit_vector(rng)).template cast<S>());
-      const Vec3<S> p = ball(rng, 2.0).template cast<S>();
-      LIEACT_CHECK_LE(max_abs(q.act(p) - q.rotation_matrix() * p), 2.0 * tol);
-      LIEACT_CHECK_LE(max_abs((q * b).rotation_matrix() - q.rotation_matrix() * b.rotation_matrix()),
-                      tol);
-      LIEACT_CHECK_LE(max_abs((q * q.inverse()).coeffs() - Vec4<S>(S(1), S(0), S(0), S(0))), tol);
-      // pow (eq. 4.20, corrected): q^0 = 1, q^1 = q, (q^(1/2))^2 = q, angle(q^t) = t angle(q).
-      LIEACT_CHECK_LE(max_abs(q.pow(S(0)).coeffs() - Vec4<S>(S(1), S(0), S(0), S(0))), S(0));
-      LIEACT_CHECK_LE(max_abs(q.pow(S(1)).rotation_matrix() - q.rotation_matrix()), tol);
-      const Quaternion<S> h = q.pow(S(0.5));
-      LIEACT_CHECK_LE(max_abs((h * h).rotation_matrix() - q.rotation_matrix()), tol);
-      LIEACT_CHECK_NEAR(q.pow(S(0.3)).angle(), 0.3 * static_cast<double>(q.angle()), 4.0 * tol);
-      // SLERP: endpoints, hemisphere handling, constant angular speed.
-      LIEACT_CHECK_LE(max_abs(slerp(q, b, S(0)).rotation_matrix() - q.rotation_matrix()), tol);
-      LIEACT_CHECK_LE(max_abs(slerp(q, b, S(1)).rotation_matrix() - b.rotation_matrix()), tol);
-      const S tt = S(rng.uniform());
-      LIEACT_CHECK_LE(max_abs(slerp(q, -b, tt).rotation_matrix() - slerp(q, b, tt).rotation_matrix()),
-                      tol);
-      const double total = static_cast<double>((q.conjugate() * b).angle());
-      const double part = static_cast<double>((q.conjugate() * slerp(q, b, tt)).angle());
-      LIEACT_CHECK_NEAR(part, static_cast<double>(tt) * total, 8.0 * tol);
-      LIEACT_CHECK_LE(total, kPi + 4.0 * tol);  // shorter arc
-    }
-    LIEACT_CHECK_LE(e_mat.value, tol);
-    lieact::test::print(zone_name(z));
-    lieact::test::print_value("  quaternion max |R(exp_q w) - exp_SO3 w|", e_mat.value);
-  }
-}
-
-}  // namespace
-
-LIEACT_TEST(quaternion_properties_double) { check_quaternion<double>(203, 1e-13); }
-LIEACT_TEST(quaternion_properties_float) { check_quaternion<float>(204, 4e-6); }
-
-namespace {
+// Unit quaternions (exp vs SO3, |q| = 1, log, the double cover, Shepperd, the SO3
+// conversions, act, product, inverse, pow, SLERP) for double, float and Q28:
+// tests/unit/lie/lie_quaternion_scalars.cpp.
 
 template <typename S>
 void check_dual_quaternion(std::uint64_t salt, double tol) {

@@ -15,7 +15,8 @@
 namespace lieact::test {
 
 /// Per-scalar bounds of the generic sets (absolute, in the units of the compared entries):
-/// SE3 (lie_se3_scalars.cpp), SE2 / SO2 (lie_se2_scalars.cpp), SO3 (lie_so3_scalars.cpp).
+/// SE3 (lie_se3_scalars.cpp), SE2 / SO2 (lie_se2_scalars.cpp), SO3 (lie_so3_scalars.cpp),
+/// Quaternion (lie_quaternion_scalars.cpp).
 template <typename S>
 struct Tolerance;
 
@@ -66,6 +67,18 @@ struct Tolerance<double> {
   static constexpr double so3_pi_angle = 1e-13;     // | |log R| - angle |
   static constexpr double so3_pi_axis = 1e-13;      // log R vs +-pi axis at pi
   static constexpr double so3_pi_se3 = 1e-13;       // SE3 exp(log (R, t)) vs (R, t)
+  // Quaternion (lie_quaternion_scalars.cpp).
+  static constexpr double quat_exp = 1e-13;          // R(exp w) vs Rodrigues
+  static constexpr double quat_so3 = 1e-13;          // R(exp w) vs SO3 exp(w)
+  static constexpr double quat_unit = 4e-13;         // | |q|^2 - 1 |, | |q' . q| - 1 |
+  static constexpr double quat_log = 1e-13;          // log(exp w) vs w; -q; near pi on the group
+  static constexpr double quat_matrix = 1e-13;       // Shepperd round trip, SO3 conversions
+  static constexpr double quat_act = 2e-13;          // act(p) vs R p
+  static constexpr double quat_product = 1e-13;      // R(q b) vs R(q) R(b), q q^-1
+  static constexpr double quat_pow = 1e-13;          // q^1, (q^(1/2))^2
+  static constexpr double quat_pow_angle = 4e-13;    // angle(q^t) vs t angle(q)
+  static constexpr double quat_slerp = 1e-13;        // end points, hemisphere
+  static constexpr double quat_slerp_speed = 8e-13;  // constant angular speed
 };
 
 template <>
@@ -113,6 +126,17 @@ struct Tolerance<float> {
   static constexpr double so3_pi_angle = 4e-6;
   static constexpr double so3_pi_axis = 4e-6;
   static constexpr double so3_pi_se3 = 4e-6;
+  static constexpr double quat_exp = 4e-6;
+  static constexpr double quat_so3 = 4e-6;
+  static constexpr double quat_unit = 1.6e-5;
+  static constexpr double quat_log = 4e-6;
+  static constexpr double quat_matrix = 4e-6;
+  static constexpr double quat_act = 8e-6;
+  static constexpr double quat_product = 4e-6;
+  static constexpr double quat_pow = 4e-6;
+  static constexpr double quat_pow_angle = 1.6e-5;
+  static constexpr double quat_slerp = 4e-6;
+  static constexpr double quat_slerp_speed = 3.2e-5;
 };
 
 template <>
@@ -165,6 +189,20 @@ struct Tolerance<LieFixed> {
   static constexpr double so3_pi_angle = 8 * lsb;
   static constexpr double so3_pi_axis = 8 * lsb;
   static constexpr double so3_pi_se3 = 24 * lsb;
+  // Quaternion.
+  static constexpr double quat_exp = 24 * lsb;
+  static constexpr double quat_so3 = 24 * lsb;
+  static constexpr double quat_unit = 16 * lsb;
+  static constexpr double quat_log = 32 * lsb;
+  static constexpr double quat_matrix = 32 * lsb;
+  static constexpr double quat_act = 8 * lsb;
+  static constexpr double quat_product = 32 * lsb;
+  static constexpr double quat_pow = 48 * lsb;
+  // Quaternion::angle() forms |v|^2: its rounding (1 LSB) is sqrt(LSB) = 6e-5 of |v|, so
+  // small angles read up to ~1.3e-4 rad off in Q28 (log() is not affected).
+  static constexpr double quat_pow_angle = 3e-4;
+  static constexpr double quat_slerp = 48 * lsb;
+  static constexpr double quat_slerp_speed = 3e-4;  // through angle(), as quat_pow_angle
 };
 
 }  // namespace lieact::test
@@ -188,6 +226,26 @@ inline double zone_angle(Rng& rng) {
   if (u < 0.25) return std::exp(rng.uniform(std::log(1e-9), std::log(0.1)));
   if (u < 0.25 + 1.0 / 6.0) return kPi - 1e-6 * rng.uniform();
   return rng.uniform(0.0, kPi);
+}
+
+/// Angles over [0, pi]: for i below their count the edge points (0, 1e-8, 1e-6, 1e-4, both
+/// sides of the series threshold 0.163, 1, 2.83 where t^2 leaves Q28, 2.9, pi - 1e-3,
+/// pi - 1e-6, pi - 1e-8, pi), then zone_angle.
+inline double edge_or_zone_angle(std::uint32_t i, Rng& rng) {
+  constexpr double kEdges[] = {0.0, 1e-8, 1e-6, 1e-4, 0.16, 0.17, 1.0, 2.83, 2.9, kPi - 1e-3, kPi - 1e-6,
+                               kPi - 1e-8, kPi};
+  constexpr std::uint32_t kN = sizeof kEdges / sizeof kEdges[0];
+  return i < kN ? kEdges[i] : zone_angle(rng);
+}
+
+/// Rodrigues in double: I + sin t W + (1 - cos t) W^2 for w = t n (independent of the
+/// library's coefficient code; 1 - cos t = 2 sin^2(t/2)).
+inline Mat3<double> rodrigues(const Vec3<double>& w) {
+  const double t = w.norm();
+  if (t == 0) return Mat3<double>::Identity();
+  const Mat3<double> k = hat(Vec3<double>(w / t));
+  const double sh = std::sin(0.5 * t);
+  return Mat3<double>::Identity() + std::sin(t) * k + (2 * sh * sh) * (k * k);
 }
 
 /// Fixed-size only (the board images have no heap).

@@ -36,25 +36,8 @@ using lieact::test::lie_scalars::kPi;
 using lieact::test::lie_scalars::max_abs;
 using lieact::test::lie_scalars::unit;
 using lieact::test::lie_scalars::Worst;
-using lieact::test::lie_scalars::zone_angle;
-
-/// Angles over [0, pi] with the edge points first, then the zones.
-double angle_at(std::uint32_t i, Rng& rng) {
-  constexpr double kEdges[] = {0.0, 1e-8, 1e-6, 1e-4, 0.16, 0.17, 1.0, 2.83, 2.9, kPi - 1e-3, kPi - 1e-6,
-                               kPi - 1e-8, kPi};
-  constexpr std::uint32_t kN = sizeof kEdges / sizeof kEdges[0];
-  return i < kN ? kEdges[i] : zone_angle(rng);
-}
-
-/// Rodrigues in double: I + sin t W + (1 - cos t) W^2 for w = t n (independent of the
-/// library's coefficient code; 1 - cos t = 2 sin^2(t/2)).
-Mat3<double> rodrigues(const Vec3<double>& w) {
-  const double t = w.norm();
-  if (t == 0) return Mat3<double>::Identity();
-  const Mat3<double> k = lieact::hat(Vec3<double>(w / t));
-  const double sh = std::sin(0.5 * t);
-  return Mat3<double>::Identity() + std::sin(t) * k + (2 * sh * sh) * (k * k);
-}
+using lieact::test::lie_scalars::edge_or_zone_angle;
+using lieact::test::lie_scalars::rodrigues;
 
 template <typename S>
 Mat3<double> mat_d(const SO3<S>& r) {
@@ -74,7 +57,7 @@ void check_so3_exp_log(std::uint64_t salt) {
   Worst ortho{"  R^T R - I of exp(w)", Tol::so3_orthonormal};
   const std::uint32_t n = case_count<S>();
   for (std::uint32_t i = 0; i < n; ++i) {
-    const double angle = angle_at(i % 64, rng);
+    const double angle = edge_or_zone_angle(i % 64, rng);
     const Vec3<S> w = (unit(rng) * angle).template cast<S>();
     const Vec3<double> w0 = w.template cast<double>();
     const SO3<S> e = SO3<S>::exp(w);

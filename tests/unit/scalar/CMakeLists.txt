@@ -3,11 +3,12 @@
 lieact_add_suite(test_fixed FIXED SOURCES fixed_arith.cpp fixed_math.cpp fixed_traits.cpp TIMEOUT 300)
 # The Lie core on Fixed<28> (SO3fx, SE3fx): accuracy against double, LSB properties, saturation
 # status, composition drift. Host: 2e4 cases per zone; boards: ~200 (scale=N for more).
-# lie_{se3,so3,se2}_scalars.cpp: the one SE3, SO3 and SE2 / SO2 sets over double, float and
-# Fixed<28> (with the boards).
+# lie_{se3,so3,se2,quaternion}_scalars.cpp: the one SE3, SO3, SE2 / SO2 and quaternion sets over
+# double, float and Fixed<28> (with the boards).
 lieact_add_suite(test_fixed_lie FIXED SOURCES fixed_lie.cpp ${PROJECT_SOURCE_DIR}/tests/unit/lie/lie_se3_scalars.cpp
                  ${PROJECT_SOURCE_DIR}/tests/unit/lie/lie_so3_scalars.cpp
-                 ${PROJECT_SOURCE_DIR}/tests/unit/lie/lie_se2_scalars.cpp TIMEOUT 300)
+                 ${PROJECT_SOURCE_DIR}/tests/unit/lie/lie_se2_scalars.cpp
+                 ${PROJECT_SOURCE_DIR}/tests/unit/lie/lie_quaternion_scalars.cpp TIMEOUT 300)
 # The rest of the Lie room on Fixed<28> (SO2fx/SE2fx, DualQuaternionfx, Jacobians, distance,
 # mean): accuracy against double, saturation status. Host ~1e4 cases per check; boards ~200.
 lieact_add_suite(test_fixed_lie_ext FIXED SOURCES fixed_lie_ext.cpp TIMEOUT 300)
