@@ -22,9 +22,14 @@
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
+#include <type_traits>
 
 
 namespace {
+
+// The vocabulary's fixed-point names (suffix q, ARCHITECTURE.md) stay the same types as fx.
+static_assert(std::is_same_v<lieact::SE3q, lieact::SE3fx> && std::is_same_v<lieact::SO3q, lieact::SO3fx> &&
+              std::is_same_v<lieact::Twistq, lieact::Twistfx> && std::is_same_v<lieact::Vec3q, lieact::Vec3fx>);
 
 using lieact::Mat3;
 using lieact::Mat4;

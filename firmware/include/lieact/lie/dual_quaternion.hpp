@@ -181,6 +181,7 @@ DualQuaternion<S> DualQuaternion<S>::normalized() const noexcept {
 using DualQuaterniond = DualQuaternion<double>;
 using DualQuaternionf = DualQuaternion<float>;
 using DualQuaternionfx = DualQuaternion<LieFixed>;
+using DualQuaternionq = DualQuaternionfx;  ///< the vocabulary's name (suffix q), kept for code written against it
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class DualQuaternion<double>;

@@ -228,6 +228,7 @@ Quaternion<S> Quaternion<S>::normalized() const noexcept {
 using Quaterniond = Quaternion<double>;
 using Quaternionf = Quaternion<float>;
 using Quaternionfx = Quaternion<LieFixed>;
+using Quaternionq = Quaternionfx;  ///< the vocabulary's name (suffix q), kept for code written against it
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class Quaternion<double>;

@@ -194,6 +194,7 @@ Twist2<S> SE2<S>::log() const noexcept {
 using SE2d = SE2<double>;
 using SE2f = SE2<float>;
 using SE2fx = SE2<LieFixed>;
+using SE2q = SE2fx;  ///< the vocabulary's name (suffix q), kept for code written against it
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class SE2<double>;

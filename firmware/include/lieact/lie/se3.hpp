@@ -248,6 +248,7 @@ Twist<S> SE3<S>::adjoint_times(const Twist<S>& x) const noexcept {
 using SE3d = SE3<double>;
 using SE3f = SE3<float>;
 using SE3fx = SE3<LieFixed>;
+using SE3q = SE3fx;  ///< the vocabulary's name (suffix q), kept for code written against it
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class SE3<double>;

@@ -103,6 +103,7 @@ using SO2f = SO2<float>;
 /// Fixed point (Q28): every member is range safe for a unit complex number; act(p) for
 /// |p| < 8 (docs/fixed_point.md, "The rest of the Lie room").
 using SO2fx = SO2<LieFixed>;
+using SO2q = SO2fx;  ///< the vocabulary's name (suffix q), kept for code written against it
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class SO2<double>;

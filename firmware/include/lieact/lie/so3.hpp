@@ -245,6 +245,7 @@ S SO3<S>::angle() const noexcept {
 using SO3d = SO3<double>;
 using SO3f = SO3<float>;
 using SO3fx = SO3<LieFixed>;
+using SO3q = SO3fx;  ///< the vocabulary's name (suffix q), kept for code written against it
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template class SO3<double>;

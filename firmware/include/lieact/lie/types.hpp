@@ -33,6 +33,12 @@ using Twistfx = Twist<LieFixed>;
 using Vec3fx = Vec3<LieFixed>;
 using Mat3fx = Mat3<LieFixed>;
 using Mat6fx = Mat6<LieFixed>;
+/// The vocabulary's names (suffix q, ARCHITECTURE.md), kept for code written against them;
+/// lieact's own code uses fx.
+using Twistq = Twistfx;
+using Vec3q = Vec3fx;
+using Mat3q = Mat3fx;
+using Mat6q = Mat6fx;
 
 /// a x b (Eigen's cross lives in Eigen/Geometry, which the core does not include).
 template <typename S>
