@@ -14,14 +14,6 @@ using lieact::test::rng_for;
 
 namespace {
 
-constexpr double kT = 1e-3;
-const MotionLimits<double> kLim{1.0, 4.0, 40.0, 2.0, 8.0, 80.0};
-
-double lin_err(const SE3<double>& a, const SE3<double>& b) { return (a.translation() - b.translation()).norm(); }
-double ang_err(const SE3<double>& a, const SE3<double>& b) {
-  return (a.rotation() * b.rotation().inverse()).log().norm();
-}
-
 /// A spatial twist whose target origin moves at `pdot` and rotates at `w` (base frame).
 Twist<double> twist_of(const Vec3<double>& w, const Vec3<double>& pdot, const Vec3<double>& p) {
   Twist<double> t;

@@ -13,14 +13,6 @@ using lieact::test::rng_for;
 
 namespace {
 
-constexpr double kT = 1e-3;
-const MotionLimits<double> kLim{1.0, 4.0, 40.0, 2.0, 8.0, 80.0};
-
-double lin_err(const SE3<double>& a, const SE3<double>& b) { return (a.translation() - b.translation()).norm(); }
-double ang_err(const SE3<double>& a, const SE3<double>& b) {
-  return (a.rotation() * b.rotation().inverse()).log().norm();
-}
-
 /// Runs to `reached` (or max_steps) with the FD checker; returns the step count.
 int run_to_reach(MotionGenerator<double>& g, FdChecker& fd, int max_steps) {
   for (int k = 1; k <= max_steps; ++k) {

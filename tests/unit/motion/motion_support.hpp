@@ -136,4 +136,14 @@ constexpr double state_tolerance() noexcept {
   return 1e3 * static_cast<double>(ScalarTraits<S>::epsilon());
 }
 
+/// The period and limits of the SE(3) generator suites (motion_generator, motion_feedforward).
+inline constexpr double kT = 1e-3;
+inline const MotionLimits<double> kLim{1.0, 4.0, 40.0, 2.0, 8.0, 80.0};
+
+/// Translation and rotation distance between two poses (m, rad).
+inline double lin_err(const SE3<double>& a, const SE3<double>& b) { return (a.translation() - b.translation()).norm(); }
+inline double ang_err(const SE3<double>& a, const SE3<double>& b) {
+  return (a.rotation() * b.rotation().inverse()).log().norm();
+}
+
 }  // namespace lieact::motion_test
