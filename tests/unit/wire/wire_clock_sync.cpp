@@ -8,6 +8,8 @@
 #include <lieact_test/helpers.hpp>
 #include <lieact_test/test.hpp>
 
+#include "wire_support.hpp"
+
 #include <cstdint>
 #include <cstring>
 
@@ -21,10 +23,7 @@ namespace {
 using lieact::test::cases;
 using lieact::test::bytes_equal;
 
-void refresh_crc(std::uint8_t* f, std::size_t n) {
-  const std::uint32_t c = crc32c(f, n - 4);
-  for (int k = 0; k < 4; ++k) f[n - 4 + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(c >> (8 * k));
-}
+using lieact::wire_test::refresh_crc;
 
 // Request, sequence 0x01020304, t1 = 123456789 ns.
 const std::uint8_t kRequestGolden[] = {

@@ -11,6 +11,8 @@
 #include <lieact_test/random_lie.hpp>
 #include <lieact_test/test.hpp>
 
+#include "wire_support.hpp"
+
 #include <cstdint>
 #include <cstring>
 
@@ -24,11 +26,7 @@ namespace {
 using lieact::test::cases;
 using lieact::test::bytes_equal;
 
-/// Recomputes the trailing CRC after a test has edited a frame of n bytes.
-void refresh_crc(std::uint8_t* f, std::size_t n) {
-  const std::uint32_t c = crc32c(f, n - 4);
-  for (int k = 0; k < 4; ++k) f[n - 4 + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(c >> (8 * k));
-}
+using lieact::wire_test::refresh_crc;
 
 void put_f32_at(std::uint8_t* f, std::size_t at, float v) {
   std::uint32_t u = 0;
