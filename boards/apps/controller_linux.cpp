@@ -199,7 +199,9 @@ std::optional<int> parse(int argc, char** argv, CommandLine& c,
   CLI::Option* dds = app.add_option("--dds", c.dds_domain, "take the features from DDS in this domain")->transform(cli::dds_domain());
   app.add_option("--secure", c.secure, "DDS Security: the security folder and the identity")
       ->type_name("<dir> <identity>")
-      ->expected(2)
+      ->type_size(2)  // one value of two words: none or one given is "--secure needs 2 values"
+      ->expected(1)
+      ->allow_extra_args(false)  // a third word is refused, not read as a second value
       ->needs(dds);
   link->excludes(pty)->excludes(dds);
   pty->excludes(dds);

@@ -202,6 +202,8 @@ SPEC = {
              (["--link", "unix"], "--link", "unix"), (["--robot", "mxt:127.0.0.1"], "--robot", "mxt:127.0.0.1"),
              (["--robot", "mxt:127.0.0.1:70000"], "--robot", "70000"), (["--dds", "233"], "--dds", "233"),
              (["--pty"], "--link", "--pty"), (["--secure", "{w}/sec", "bridge"], "--secure", "--dds"),
+             # --secure takes two words: none or one is a usage error that says so
+             (["--secure"], "--secure", "2 values"), (["--secure", "{w}/sec"], "--secure", "2 values"),
              (["--key", "{w}/k", "--insecure-v1"], "--key", "--insecure-v1")],
         # a few cycles without a host; a host link nobody listens on (2 s of retries): one error line
         ok=[(["--link", "none", "cycles=3", "period_us=1000", "deadman_ms=0"], 0, "cycles: 3"),
