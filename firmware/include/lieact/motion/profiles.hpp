@@ -19,6 +19,8 @@ struct ProfileSample {
 };
 
 template <typename S>
+struct ConstantVelocityProfile;
+template <typename S>
 struct TrapezoidalProfile;
 template <typename S>
 struct MinimumJerkProfile;
@@ -38,6 +40,8 @@ S sqrt_ratio_bounded(S n, S m) noexcept;
 template <typename S>
 S max_sync_scale(S J, S T) noexcept;
 template <typename S>
+ProfileSample<S> constant_velocity_sample_bounded(const ConstantVelocityProfile<S>& c, S t) noexcept;
+template <typename S>
 TrapezoidalProfile<S> trapezoidal_plan_bounded(S d, S vmax, S amax) noexcept;
 template <typename S>
 MinimumJerkProfile<S> minimum_jerk_plan_bounded(S d, const AxisLimits<S>& lim) noexcept;
@@ -45,6 +49,8 @@ template <typename S>
 ProfileSample<S> minimum_jerk_sample_bounded(const MinimumJerkProfile<S>& m, S t) noexcept;
 template <typename S>
 SRampProfile<S> sramp_plan_bounded(S d, const AxisLimits<S>& lim) noexcept;
+template <typename S>
+ProfileSample<S> sramp_sample_bounded(const SRampProfile<S>& p, S t) noexcept;
 }  // namespace detail
 
 /// x^(1/3) for x >= 0 by a fixed number of Newton steps (no cbrt in ScalarTraits; motion-local
@@ -109,19 +115,21 @@ S limit_sync_scale(S s, S J, S T) noexcept {
   }
 }
 
-/// Constant velocity V over d (eq. 4.9-4.21): infinite acceleration at both ends.
+/// Constant velocity V over d (eq. 4.9-4.21): infinite acceleration at both ends. Bounded
+/// scalars: sample(t >= duration) is exactly (d, 0, 0, 0) (detail::constant_velocity_sample_bounded).
 template <typename S>
 struct ConstantVelocityProfile {
   S d;
   S vmax;
   S duration() const noexcept { return d / vmax; }
   ProfileSample<S> sample(S t) const noexcept {
-    if constexpr (ScalarTraits<S>::bounded) {  // V (d / V) is d only up to V / 2 LSB
-      if (!(t < duration())) return {d, lit<S>(0.0), lit<S>(0.0), lit<S>(0.0)};
+    if constexpr (ScalarTraits<S>::bounded) {
+      return detail::constant_velocity_sample_bounded(*this, t);
+    } else {
+      const S tt = clamp_to(t, lit<S>(0.0), duration());
+      const bool moving = t >= lit<S>(0.0) && t < duration();
+      return {vmax * tt, moving ? vmax : lit<S>(0.0), lit<S>(0.0), lit<S>(0.0)};
     }
-    const S tt = clamp_to(t, lit<S>(0.0), duration());
-    const bool moving = t >= lit<S>(0.0) && t < duration();
-    return {vmax * tt, moving ? vmax : lit<S>(0.0), lit<S>(0.0), lit<S>(0.0)};
   }
 };
 
@@ -269,8 +277,14 @@ struct SRampProfile {
   S duration() const noexcept { return lit<S>(4.0) * tj + lit<S>(2.0) * ta + tv; }
   ProfileSample<S> sample(S t) const noexcept {
     if constexpr (ScalarTraits<S>::bounded) {
-      if (!(t < duration())) return {d, lit<S>(0.0), lit<S>(0.0), lit<S>(0.0)};
+      return detail::sramp_sample_bounded(*this, t);
+    } else {
+      return sample_phases(t);
     }
+  }
+  /// The seven phases walked from rest up to t (t < 0: rest; past the end: (d, 0, 0, 0)), the
+  /// sample of float and double.
+  ProfileSample<S> sample_phases(S t) const noexcept {
     const S dt[7] = {tj, ta, tj, tv, tj, ta, tj};
     const S js[7] = {jmax, lit<S>(0.0), -jmax, lit<S>(0.0), -jmax, lit<S>(0.0), jmax};
     AxisState<S> x{lit<S>(0.0), lit<S>(0.0), lit<S>(0.0)};

@@ -55,6 +55,9 @@ Vec3<S> clip_norm_bounded(const Vec3<S>& x, S r) noexcept;
 template <typename S>
 [[gnu::always_inline]] inline S bound_left_bounded(S w, const Vec3<S>& x) noexcept;
 template <typename S>
+[[gnu::always_inline]] inline bool inside_velocity_ball_bounded(const Vec3<S>& v, S na, S na1, const AxisLimits<S>& h,
+                                                                S T) noexcept;
+template <typename S>
 [[gnu::always_inline]] inline Vec3<S> static_goal_jerk_bounded(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& w, S T,
                                  const Vec3<S>* j_prev, LawCache<S>* cache) noexcept;
 }  // namespace detail
@@ -130,6 +133,22 @@ bool in_envelope(const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& h, S T
   return na <= h.a * (lit<S>(1.0) + slack) && norm_le(v, vr) && norm_le(rel, vr);
 }
 
+/// The next state of a jerk with |a| = na, |a'| = na1 well inside the velocity ball: |v'|,
+/// |mean velocity| and |W(v', a')| are all <= |v| + T (|a| + J T/2) + |a'| (|a'|/(2J) + T/2)
+/// <= V, so the jerk keeps the state in E and next_in_envelope need not run (safe_jerk's
+/// shortcut; bounded scalars: detail::inside_velocity_ball_bounded).
+template <typename S>
+[[gnu::always_inline]] inline bool inside_velocity_ball(const Vec3<S>& v, S na, S na1, const AxisLimits<S>& h,
+                                                        S T) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    return detail::inside_velocity_ball_bounded(v, na, na1, h, T);
+  } else {
+    const S hf = lit<S>(0.5);
+    const S bound = norm_of(v) + T * (na + hf * h.j * T) + na1 * (hf * na1 / h.j + hf * T);
+    return bound <= h.v;
+  }
+}
+
 /// Projection of a desired jerk onto the jerks that keep the state in E (file comment).
 /// Outside E (injected state), |a| > A is reduced at full jerk, otherwise the acceleration is
 /// driven toward -A v/|v| at full jerk, so jerk and acceleration stay bounded and |v| falls.
@@ -150,13 +169,8 @@ template <typename S>
   if (na1 > h.a) {
     a1 = a1 * (h.a / na1);
     j1 = clip_norm(Vec3<S>((a1 - a) / T), h.j);
-  } else if constexpr (!ST::bounded) {
-    // Float, double, well inside the velocity ball: |v'|, |mean velocity| and |W(v', a')| are
-    // all <= |v| + T (|a| + J T/2) + |a'| (|a'|/(2J) + T/2) <= V, so j1 keeps the state in E
-    // and next_in_envelope need not run.
-    const S hf = lit<S>(0.5);
-    const S bound = norm_of(v) + T * (na + hf * h.j * T) + na1 * (hf * na1 / h.j + hf * T);
-    if (bound <= h.v) return j1;
+  } else if (inside_velocity_ball(v, na, na1, h, T)) {
+    return j1;
   }
   if (next_in_envelope(v, a, j1, h, T)) return j1;
   if (!in_envelope(v, a, h, T, slack)) {

@@ -76,6 +76,16 @@ S max_sync_scale(S J, S T) noexcept {
 }
 
 /// TrapezoidalProfile::plan: tv = d/V - V/A (no V^2), ta of a wedge by sqrt_ratio.
+/// ConstantVelocityProfile::sample: t >= duration() samples (d, 0, 0, 0) exactly, as
+/// V (d / V) is d only up to V / 2 LSB; before, as float and double.
+template <typename S>
+ProfileSample<S> constant_velocity_sample_bounded(const ConstantVelocityProfile<S>& c, S t) noexcept {
+  if (!(t < c.duration())) return {c.d, lit<S>(0.0), lit<S>(0.0), lit<S>(0.0)};
+  const S tt = clamp_to(t, lit<S>(0.0), c.duration());
+  const bool moving = t >= lit<S>(0.0) && t < c.duration();
+  return {c.vmax * tt, moving ? c.vmax : lit<S>(0.0), lit<S>(0.0), lit<S>(0.0)};
+}
+
 template <typename S>
 TrapezoidalProfile<S> trapezoidal_plan_bounded(S d, S vmax, S amax) noexcept {
   const S ta = vmax / amax;
@@ -170,6 +180,14 @@ SRampProfile<S> sramp_plan_bounded(S d, const AxisLimits<S>& lim) noexcept {
     if (d >= lit<S>(2.0) * V * t) return sramp_with_cruise(d, V, t, zero, V / t / t);
   }
   return {d, cube_root_ratio(d, lit<S>(2.0) * J), zero, zero, J};
+}
+
+/// SRampProfile::sample: t >= duration() samples (d, 0, 0, 0) exactly, as the phases walked
+/// in the format end within a few LSB of d; before, the seven phases as float and double.
+template <typename S>
+ProfileSample<S> sramp_sample_bounded(const SRampProfile<S>& p, S t) noexcept {
+  if (!(t < p.duration())) return {p.d, lit<S>(0.0), lit<S>(0.0), lit<S>(0.0)};
+  return p.sample_phases(t);
 }
 
 }  // namespace lieact::motion::detail

@@ -40,6 +40,13 @@ template <typename S>
   return w * ScalarTraits<S>::sqrt((lit<S>(1.0) - r) * (lit<S>(1.0) + r));
 }
 
+/// inside_velocity_ball: never (safe_jerk's shortcut is a float/double speed-up; on bounded
+/// scalars next_in_envelope decides every jerk).
+template <typename S>
+[[gnu::always_inline]] inline bool inside_velocity_ball_bounded(const Vec3<S>&, S, S, const AxisLimits<S>&, S) noexcept {
+  return false;
+}
+
 /// static_goal_jerk: 1/sqrt(3) as a constant, correctly rounded, instead of a square root per
 /// cycle, and the three laws as three calls of the law, with the cached constants and their
 /// reciprocals when a cache is given (no Q40 division per law).
