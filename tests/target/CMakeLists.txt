@@ -1,5 +1,20 @@
 # Board-level checks: the runner itself, fault and assert reporting, the no_heap guard.
 lieact_add_suite(test_support SMOKE SOURCES format_tests.cpp TIMEOUT 120)
+if(LIEACT_CORTEX_M AND TARGET test_support)
+  # The board runner refuses a word it does not read (a typo, a bad seed, another suite's word)
+  # with one line and exit 64, and runs no case; test_systick_clock_icount runs its own word.
+  function(lieact_runner_refuses name word)
+    string(REPLACE ";" " " _words "${ARGN}")
+    add_test(NAME test_support_refuses_${name}
+      COMMAND ${CMAKE_COMMAND} -DRUN=${LIEACT_QEMU_RUN} -DMACHINE=${LIEACT_QEMU_MACHINE}
+              -DIMAGE=$<TARGET_FILE:test_support> "-DWORDS=${_words}" -DWORD=${word}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/refuses_word.cmake)
+    set_tests_properties(test_support_refuses_${name} PROPERTIES TIMEOUT 60)
+  endfunction()
+  lieact_runner_refuses(typo sedd=5 scale=1 sedd=5)  # the word, then the command line
+  lieact_runner_refuses(bad_seed seed=12x seed=12x)
+  lieact_runner_refuses(other_suite icount=1 icount=1)
+endif()
 
 if(LIEACT_CORTEX_M)
   # An image that faults or asserts on request; the report must name what happened.

@@ -42,6 +42,9 @@ bool cmdline_has(const char* word) {
 
 }  // namespace
 
+// test_systick_clock_icount runs the image with icount=1 (the runner refuses other words).
+LIEACT_TEST_WORDS("icount=1");
+
 LIEACT_TEST(systick_clock_start_and_arguments) {
   lieact::board::SysTickClock not_started(LIEACT_BOARD_CPU_HZ, 1000u);
   LIEACT_CHECK(not_started.now() == 0);

@@ -5,6 +5,8 @@ namespace lieact::test {
 namespace {
 Case* g_head = nullptr;
 Case* g_tail = nullptr;
+WordTable* g_words = nullptr;
+WordTable* g_words_tail = nullptr;
 std::uint64_t g_seed = kDefaultSeed;
 std::uint32_t g_scale = 1;
 const Case* g_current = nullptr;
@@ -20,19 +22,26 @@ int put_decimal(std::uint64_t v, char* out) noexcept {
   for (int i = 0; i < n; ++i) out[i] = rev[n - 1 - i];
   return n;
 }
-}  // namespace
 
-void register_case(Case* c) noexcept {
-  c->next = nullptr;
-  if (g_tail == nullptr) {
-    g_head = c;
+/// Appends x to the list head..tail (registration order).
+template <typename T>
+void append(T*& head, T*& tail, T* x) noexcept {
+  x->next = nullptr;
+  if (tail == nullptr) {
+    head = x;
   } else {
-    g_tail->next = c;
+    tail->next = x;
   }
-  g_tail = c;
+  tail = x;
 }
 
+}  // namespace
+
+void register_case(Case* c) noexcept { append(g_head, g_tail, c); }
+void register_words(WordTable* t) noexcept { append(g_words, g_words_tail, t); }
+
 Case* first_case() noexcept { return g_head; }
+const WordTable* first_word_table() noexcept { return g_words; }
 std::uint64_t seed() noexcept { return g_seed; }
 std::uint32_t scale() noexcept { return g_scale; }
 void set_seed(std::uint64_t s) noexcept { g_seed = s; }
@@ -94,6 +103,51 @@ void apply_options(const char* cmdline) noexcept {
     if (p[0] == 's' && p[1] == 'c' && p[2] == 'a' && p[3] == 'l' && p[4] == 'e' && p[5] == '=' && parse_u64(p + 6, v))
       set_scale(static_cast<std::uint32_t>(v));
   }
+}
+
+namespace {
+
+/// `w` (n characters) starts with `key` (NUL-terminated); its length in k.
+bool starts_with(const char* w, std::size_t n, const char* key, std::size_t& k) noexcept {
+  for (k = 0; key[k] != '\0'; ++k)
+    if (k >= n || w[k] != key[k]) return false;
+  return true;
+}
+
+/// The word (n characters at w) is one the runner or a registered table admits.
+bool admitted(const char* w, std::size_t n) noexcept {
+  std::uint64_t v = 0;
+  std::size_t k = 0;
+  if (starts_with(w, n, "seed=", k) || starts_with(w, n, "scale=", k)) return k < n && parse_u64(w + k, v);
+  for (const WordTable* t = g_words; t != nullptr; t = t->next) {
+    for (std::size_t i = 0; i < t->n; ++i) {
+      const char* key = t->words[i];
+      if (!starts_with(w, n, key, k)) continue;
+      if ((k > 0 && key[k - 1] == '=') ? k < n : k == n) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+const char* unknown_word(const char* cmdline, std::size_t& n) noexcept {
+  n = 0;
+  if (cmdline == nullptr) return nullptr;
+  const char* p = cmdline;
+  bool first = true;
+  while (*p != '\0') {
+    while (*p == ' ') ++p;
+    std::size_t len = 0;
+    while (p[len] != '\0' && p[len] != ' ') ++len;
+    if (len > 0 && !first && !admitted(p, len)) {
+      n = len;
+      return p;
+    }
+    first = false;
+    p += len;
+  }
+  return nullptr;
 }
 
 }  // namespace lieact::test

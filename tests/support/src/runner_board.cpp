@@ -1,6 +1,9 @@
 // Board runner (QEMU Cortex-M boards over semihosting, and the Linux board): runs every
 // registered case, reports each check failure with its values, prints a summary line
 // "N passed, N failed" and exits with min(failed cases, 255). No allocation, no printf.
+// A command-line word that neither the runner (seed=N, scale=N) nor the image's own tests
+// (LIEACT_TEST_WORDS) read is refused before any case runs: one line naming it and the words
+// the image reads, exit status 64.
 #include <lieact/board/board.hpp>
 #include <lieact/util/format.hpp>
 
@@ -20,6 +23,23 @@ void put_double(double v) noexcept {
   char buf[32];
   lieact::fmt::put_sci(buf, sizeof buf, v, 9);
   put(buf);
+}
+/// The line refusing the word (n characters at w), with the words this image reads.
+void refuse_word(const char* w, std::size_t n) noexcept {
+  char word[64];
+  std::size_t k = 0;
+  for (; k < n && k + 1 < sizeof word; ++k) word[k] = w[k];
+  word[k] = '\0';
+  put("lieact tests: unknown word '");
+  put(word);
+  put("' (this image reads seed=<n> scale=<n>");
+  for (const WordTable* t = first_word_table(); t != nullptr; t = t->next) {
+    for (std::size_t i = 0; i < t->n; ++i) {
+      put(" ");
+      put(t->words[i]);
+    }
+  }
+  put(")\n");
 }
 void where(const char* file, int line) noexcept {
   put("  ");
@@ -102,7 +122,14 @@ int main() {
 #endif
   using namespace lieact::test;
   char cmdline[256];
-  if (lieact_board_cmdline(cmdline, sizeof cmdline) >= 0) apply_options(cmdline);
+  if (lieact_board_cmdline(cmdline, sizeof cmdline) >= 0) {
+    std::size_t n = 0;
+    if (const char* w = unknown_word(cmdline, n)) {
+      refuse_word(w, n);
+      return 64;
+    }
+    apply_options(cmdline);
+  }
   put("lieact tests on ");
   put(lieact_board_name());
   put(": seed=");

@@ -28,6 +28,23 @@ struct Registrar {
   explicit Registrar(Case* c) noexcept { register_case(c); }
 };
 
+/// The words of the board command line a suite's own tests read, beyond the runner's seed=
+/// and scale=: "key=" admits key=<value>, any other text that word alone. Declared once per
+/// test file that reads words (LIEACT_TEST_WORDS); the board runner refuses every word that
+/// neither it nor a table of the image admits, so a typo cannot go unnoticed.
+struct WordTable {
+  const char* const* words;
+  std::size_t n;
+  WordTable* next;
+};
+
+/// Adds a table (called from static constructors).
+void register_words(WordTable* t) noexcept;
+
+struct WordsRegistrar {
+  explicit WordsRegistrar(WordTable* t) noexcept { register_words(t); }
+};
+
 /// Failure reporting (implemented per runner).
 void check_failed(const char* file, int line, const char* expr) noexcept;
 void check_near_failed(const char* file, int line, const char* expr_a, const char* expr_b,
@@ -92,6 +109,14 @@ bool on_target() noexcept;
   static ::lieact::test::Case LIEACT_TEST_CAT(name, _case){#name, &name, nullptr};     \
   static ::lieact::test::Registrar LIEACT_TEST_CAT(name, _reg){&LIEACT_TEST_CAT(name, _case)}; \
   static void name()
+
+/// The words this file's tests read from the board command line (see WordTable), e.g.
+/// `LIEACT_TEST_WORDS("icount=1");` at file scope, once per file.
+#define LIEACT_TEST_WORDS(...)                                                                        \
+  static const char* const lieact_test_words_[] = {__VA_ARGS__};                                    \
+  static ::lieact::test::WordTable lieact_test_word_table_{lieact_test_words_,                      \
+                                                           sizeof lieact_test_words_ / sizeof lieact_test_words_[0], nullptr}; \
+  static ::lieact::test::WordsRegistrar lieact_test_words_reg_ { &lieact_test_word_table_ }
 
 #define LIEACT_CHECK(cond)                                                  \
   do {                                                                      \
