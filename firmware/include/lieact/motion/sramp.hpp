@@ -147,6 +147,8 @@ template <typename S>
 bool deadbeat_jerk_rel_bounded(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo, S hi, S& j_out,
                                const LawConstants<S>* kr) noexcept;
 template <typename S>
+LawConstants<S> law_constants_bounded(const AxisLimits<S>& lim, S T) noexcept;
+template <typename S>
 void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept;
 template <typename S>
 [[gnu::always_inline]] inline S track_on_stop_surface_bounded(const AxisState<S>& xr, const JerkInterval<S>& iv, const AxisLimits<S>& lim, S T,
@@ -424,16 +426,19 @@ S stop_distance_bound(const AxisLimits<S>& lim, S a_plan, S iJ, S T) noexcept {
   return lit<S>(17.0 / 16.0) * (vm * ((lim.a + a_plan) * iJ + vm * (h / a_plan)) + h * a_plan * ap_j * ap_j);
 }
 
+/// The constants of the 1-D law for limits lim at period T (LawConstants; bounded scalars:
+/// detail::law_constants_bounded).
 template <typename S>
 LawConstants<S> law_constants(const AxisLimits<S>& lim, S T) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    return detail::law_constants_bounded(lim, T);
+  }
   const S z = lit<S>(0.0);
   LawConstants<S> k{stop_plan_acceleration(lim, T), z, z, z, z};
-  if constexpr (!ScalarTraits<S>::bounded) {
-    k.iJ = lit<S>(1.0) / lim.j;
-    k.cp = lit<S>(1.0 / 6.0) * T * T * T;
-    k.cv = lit<S>(0.5) * T * T;
-    k.far = stop_distance_bound(lim, k.a_plan, k.iJ, T) + k.cp * lim.j;
-  }
+  k.iJ = lit<S>(1.0) / lim.j;
+  k.cp = lit<S>(1.0 / 6.0) * T * T * T;
+  k.cv = lit<S>(0.5) * T * T;
+  k.far = stop_distance_bound(lim, k.a_plan, k.iJ, T) + k.cp * lim.j;
   return k;
 }
 

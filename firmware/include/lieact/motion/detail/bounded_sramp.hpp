@@ -150,6 +150,16 @@ bool deadbeat_jerk_rel_bounded(const AxisState<S>& x, S A, S J, S vhi, S vlo, S 
   return true;
 }
 
+/// law_constants: the stop's acceleration bound only; iJ, cp, cv and far stay 0 (iJ and the
+/// other reciprocals come from add_reciprocals, law_constants_reciprocal; cp, cv and far serve
+/// the float/double law only).
+template <typename S>
+LawConstants<S> law_constants_bounded(const AxisLimits<S>& lim, S T) noexcept {
+  const S z = lit<S>(0.0);
+  LawConstants<S> k{stop_plan_acceleration(lim, T), z, z, z, z};
+  return k;
+}
+
 /// law_constants_reciprocal: the reciprocals of the limits and the period (LawConstants).
 template <typename S>
 void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept {
