@@ -34,8 +34,9 @@ endif()
 if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET lieact_mbedcrypto)
   add_executable(lieact_controller controller_mps2.cpp)
   target_compile_definitions(lieact_controller PRIVATE NDEBUG)
+  # lwIP for link=udp (the wire stream over the LAN9118, datagram_serial.hpp; docs/hil.md).
   target_link_libraries(lieact_controller PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::mbedcrypto
-    lieact_strict_warnings)
+    lieact::lwip lieact_strict_warnings)
   # Wire v2 key at build time (optional; else key=<file> over semihosting at boot): docs/wire.md.
   set(LIEACT_WIRE_KEY_FILE "" CACHE FILEPATH "Wire v2 key file embedded into the MPS2 controller image (keep it outside the sources)")
   if(LIEACT_WIRE_KEY_FILE)
@@ -80,8 +81,9 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
   # (controller_node_fixed.hpp), the same wire v2 link; no_float_in_app_images checks the image.
   add_executable(lieact_controller controller_mps2.cpp)
   target_compile_definitions(lieact_controller PRIVATE NDEBUG LIEACT_CONTROLLER_FIXED)
+  # lwIP (integer code) for link=udp, as on the M4F image.
   target_link_libraries(lieact_controller PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::mbedcrypto
-    lieact_strict_warnings)
+    lieact::lwip lieact_strict_warnings)
   lieact_board_image(lieact_controller)
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
   add_executable(lieact_controller controller_linux.cpp)

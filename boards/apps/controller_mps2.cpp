@@ -9,6 +9,11 @@
 // or the unauthenticated v1 with insecure-v1 (wire_v2_mps2.hpp; neither: exit 64). Prints
 // "controller: ready" once the stream may start, and the report at the end; exit 0 when the
 // limits were respected.
+// link=udp carries the wire stream over UDP instead (LAN9118 + lwIP, datagram_serial.hpp): the
+// board at 10.0.2.15/24 (gateway 10.0.2.2: QEMU's user-mode network, LIEACT_QEMU_NIC with a
+// UDP host forward to udp_port=<p>, default 5700), status frames to the sender of the newest
+// datagram; one datagram per QEMU main-loop iteration instead of one UART byte (docs/hil.md,
+// "The UDP link"). Default link=uart.
 // With LIEACT_CONTROLLER_FIXED (the MPS2 AN385 image, Cortex-M3 without FPU) the node is the
 // fixed-point one (controller_node_fixed.hpp): the same options, link, stream and report.
 #ifdef LIEACT_CONTROLLER_FIXED
@@ -19,15 +24,20 @@ using Node = lieact::app::FixedControllerNode;
 using Node = lieact::app::ControllerNode;
 #endif
 #include "controller_options.hpp"
+#include "datagram_serial.hpp"
+#include "lan9118_device.hpp"
+#include "node_report.hpp"
 #include "wire_v2_mps2.hpp"
 
 #include <lieact/board/apb_timer_clock.hpp>
 #include <lieact/board/cmsdk_uart.hpp>
+#include <lieact/board/lan9118.hpp>
 #include <lieact/board/mps2.hpp>
 #include <lieact/board/stack_paint.hpp>
 #include <lieact/board/systick_clock.hpp>
 
 #include <cstring>
+#include <lieact/hal/lwip/lwip_stack.hpp>
 #include <iterator>
 #include <new>
 
@@ -43,6 +53,40 @@ board::CmsdkUart<2048, 4096> g_uart({board::mps2::kUart[0].base, board::mps2::kU
                                      board::mps2::kUart[0].tx_irq, 0, board::mps2::kSysClkHz});
 alignas(Node) unsigned char g_node_storage[sizeof(Node)];
 lieact::app::WireV2Mps2 g_v2;
+
+// link=udp: 128 received frames of up to 600 bytes (a datagram of 512 bytes with its headers;
+// the host sends one wire frame per datagram, at most 150 bytes, and its noise in 512-byte
+// pieces). The HIL's bursts arrive within a cycle: its command flood is 80 frames with its
+// stop (16 slots dropped 101 frames of the floods, 64 slots the command flood's last 16, the
+// stop among them). 16 datagrams wait in the socket, one datagram of 512 bytes read at a time.
+using Nic = board::BasicLan9118<128, 600>;
+Nic g_nic;
+lieact::app::Lan9118Device<Nic> g_dev(g_nic);
+lieact::hal::lwip::BasicStack<600> g_stack;
+lieact::hal::lwip::BasicUdpSocket<16, 512> g_sock(g_stack);
+using UdpSerial = lieact::app::DatagramSerial<512, 512>;
+alignas(UdpSerial) unsigned char g_udp_storage[sizeof(UdpSerial)];
+UdpSerial* g_udp = nullptr;
+
+/// Starts the Ethernet link: 0, or 2 after a line saying what did not start.
+int start_udp(std::uint16_t port, lieact::hal::SerialPort*& out) noexcept {
+  lieact::hal::lwip::NetConfig net;
+  net.address = 0x0A00020Fu;  // 10.0.2.15: QEMU user-mode networking's guest address
+  net.netmask = 0xFFFFFF00u;
+  net.gateway = 0x0A000202u;  // 10.0.2.2: its host
+  net.mac = {0x02, 0x00, 0x5E, 0x10, 0x00, 0x0F};
+  if (g_nic.start(net.mac) != lieact::hal::HalStatus::Ok || g_stack.start(net, g_dev, g_clock) != lieact::hal::HalStatus::Ok) {
+    board::write("controller: Ethernet (LAN9118) did not start\n");
+    return 2;
+  }
+  g_udp = new (g_udp_storage) UdpSerial(g_sock, port);
+  if (g_udp->start(921600) != lieact::hal::HalStatus::Ok) {
+    board::write("controller: the UDP socket did not open\n");
+    return 2;
+  }
+  out = g_udp;
+  return 0;
+}
 
 }  // namespace
 
@@ -67,6 +111,14 @@ int main() {
     lieact_board_exit(2);
   }
   lieact::hal::SerialPort* port = &g_uart;
+  char link[8] = "uart";
+  if (w.given("link") && !w.text("link", link, sizeof link)) link[0] = '\0';
+  if (std::strcmp(link, "udp") == 0) {
+    if (const int rc = start_udp(static_cast<std::uint16_t>(w.number("udp_port")), port); rc != 0) lieact_board_exit(rc);
+  } else if (std::strcmp(link, "uart") != 0) {
+    board::write("controller: link= is uart or udp\n");
+    lieact_board_exit(64);
+  }
   // A v2 read consumes the whole ring's worth of raw bytes per poll, as the v1 link does.
   const int v2_rc = g_v2.setup(cmd, port, opt.link_bytes_per_cycle, opt.self_feed);
   if (v2_rc != 0) lieact_board_exit(v2_rc);
@@ -87,6 +139,16 @@ int main() {
   }
   const int bad = node->report();
   g_v2.report();
+  if (g_udp != nullptr) {
+    const auto& d = g_udp->datagram_counters();
+    lieact::app::report::kv("udp_datagrams_in", d.datagrams_in);
+    lieact::app::report::kv("udp_datagrams_out", d.datagrams_out);
+    lieact::app::report::kv("udp_tx_no_peer_bytes", d.tx_no_peer);
+    lieact::app::report::kv("udp_tx_errors", d.tx_errors + g_sock.tx_errors());
+    lieact::app::report::kv("udp_rx_dropped", d.rx_oversize + g_sock.rx_dropped());
+    lieact::app::report::kv("lan9118_rx_dropped", g_nic.counters().rx_dropped);
+    lieact::app::report::kv("net_in_no_pbuf", g_stack.counters().in_no_pbuf);
+  }
   lieact::app::report::kv("stack_high_water_bytes", board::stack_used_bytes());
   lieact::app::report::kv("stack_size_bytes", board::stack_size_bytes());
   lieact_board_exit(bad == 0 ? 0 : 1);

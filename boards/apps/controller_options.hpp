@@ -38,10 +38,13 @@ inline constexpr Option kBoot{"boot", "", 0, 0, 0, help("wire v2: the persistent
 inline constexpr Option kInsecureV1{"insecure-v1", "", 0, 0, 1, help("the unauthenticated v1 link, by name"), Kind::Flag};
 inline constexpr Option kIp{"ip", "", 0, 0, 0, help("the board's IPv4 address (10.0.0.2)"), Kind::Text};
 inline constexpr Option kMask{"mask", "", 0, 0, 0, help("the netmask (255.255.255.0)"), Kind::Text};
+inline constexpr Option kLink{"link", "", 0, 0, 0, help("the wire stream's link: uart (UART0, the default) or udp (LAN9118 + lwIP, 10.0.2.15)"), Kind::Text};
+inline constexpr Option kUdpPort{"udp_port", "port", 5700, 1, 65535, help("link=udp: the board's UDP port"), Kind::Number};
 inline constexpr Option kRobot{"robot", "", 0, 0, 0, help("the robot controller, <ip>:<port> (10.0.0.1:10000)"), Kind::Text};
 
 /// The M4F / M3 controller image (controller_mps2.cpp).
-inline constexpr Option kMps2[] = {kCycles, kPeriodUs, kSelfFeed, kStatusEvery, kDeadmanMs, kIdleSpin, kKey, kBoot, kInsecureV1};
+inline constexpr Option kMps2[] = {kCycles, kPeriodUs, kSelfFeed, kStatusEvery, kDeadmanMs, kIdleSpin, kKey, kBoot, kInsecureV1,
+                                   kLink, kUdpPort};
 /// The production MXT image (controller_mps2_mxt.cpp): runs until reset unless cycles= is given.
 inline constexpr Option kMps2Mxt[] = {Option{"cycles", "cycles", 0, 0, 1'000'000'000, help("control cycles to run (0: until reset)"), Kind::Number}, kPeriodUs, kDeadmanMs, kOverrunStop, kIp, kMask, kRobot,
                                       kKey, kBoot, kInsecureV1};

@@ -14,6 +14,7 @@
 #include <lieact/kinematics/models/rv6s.hpp>
 #include <lieact/util/format.hpp>
 
+#include "lan9118_device.hpp"
 #include "node_report.hpp"
 
 namespace lieact::app::mxt_board {
@@ -63,18 +64,7 @@ inline NetSettings net_settings(const char* cmd) noexcept {
   return s;
 }
 
-template <class Nic>
-class Lan9118Device final : public hal::lwip::FrameDevice {
- public:
-  explicit Lan9118Device(Nic& n) noexcept : n_(n) {}
-  hal::HalStatus send_frame(const std::uint8_t* f, std::size_t n) noexcept override { return n_.send(f, n); }
-  hal::HalStatus receive_frame(std::uint8_t* b, std::size_t cap, std::size_t& n) noexcept override {
-    return n_.receive(b, cap, n);
-  }
-
- private:
-  Nic& n_;
-};
+using app::Lan9118Device;  // lan9118_device.hpp
 
 /// The MXT backend on the RV-6S model's joint range and velocities: nothing outside the range
 /// is sent, no step longer than the velocity limit allows (docs/mxt.md).

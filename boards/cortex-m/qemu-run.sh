@@ -13,7 +13,10 @@
 # a listening unix socket), unix:/tmp/x.sock,server=on,wait=off, tcp:127.0.0.1:5555, pty,
 # chardev:<id>. The semihosting console stays on stdio either way. LIEACT_QEMU_NIC=<spec>
 # gives the board a network interface (`-nic <spec>`, e.g.
-# tap,ifname=tap0,script=no,downscript=no,model=lan9118 inside a network namespace).
+# tap,ifname=tap0,script=no,downscript=no,model=lan9118 inside a network namespace, or QEMU's
+# user-mode network with a UDP port of loopback forwarded to the board,
+# user,model=lan9118,net=10.0.2.0/24,ipv6=off,hostfwd=udp:127.0.0.1:<port>-10.0.2.15:5700,
+# as lieact_hil --link udp gives it).
 set -u
 machine=$1
 image=$2

@@ -40,6 +40,8 @@
 #ifdef LIEACT_HOST_V2
 #include <lieact/host/secure_link.hpp>
 #endif
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -82,6 +84,9 @@ struct Options {
   double speed = 0.05;
   bool pace_host = false;  ///< --pace host: the scenario in host real time
   bool clock_instructions = false;  ///< --m4f-clock instructions (docs/hil.md, "Under load")
+  int icount_shift = 0;             ///< --icount-shift: the instruction clock's shift (2^shift ns per instruction)
+  std::uint32_t idle_spin = 200;    ///< --idle-spin: the image's delay-loop idle under the instruction clock
+  bool udp = false;                 ///< --link udp (--board m4f): the wire stream over the LAN9118 (docs/hil.md, "The UDP link")
   std::uint64_t period_us = 7110;  ///< --period-us (--board m4f): the image's control period
   std::string key_file;    ///< --key: wire v2
   bool insecure = false;   ///< --insecure-v1
@@ -107,10 +112,25 @@ void remove_tmp() {
 
 namespace cli = lieact::host::cli;
 
+/// A UDP port on 127.0.0.1 free a moment ago (QEMU binds it for the host forward).
+int free_udp_port() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t n = sizeof a;
+  if (fd < 0 || ::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n) != 0)
+    die("no free UDP port on 127.0.0.1");
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
+
 /// The command line (cli.hpp on CLI11): empty to go on, else the exit status (2: usage).
 std::optional<int> parse(int argc, char** argv, Options& o) {
   long long seed = static_cast<long long>(o.seed), period_us = static_cast<long long>(o.period_us);
-  std::string pace = "controller", clock = "idle";
+  std::string pace = "controller", clock = "idle", link = "uart";
+  long long icount_shift = 0, idle_spin = 200;
   cli::App app("lieact_hil",
                "The hardware-in-the-loop run: starts the controller (the M4F image under QEMU with UART0 on a\n"
                "unix socket, or the Linux controller process), streams the scripted activation scenario to it\n"
@@ -140,6 +160,18 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
                  "with a delay-loop idle (docs/hil.md, \"Under load\")")
       ->capture_default_str()
       ->check(cli::one_of({"idle", "instructions"}));
+  CLI::Option* shift = app.add_option("--icount-shift", icount_shift,
+                                      "--m4f-clock instructions: -icount shift=<n>,sleep=off (2^n ns of board time per instruction)")
+                           ->capture_default_str()
+                           ->transform(cli::whole(0, 10));
+  app.add_option("--idle-spin", idle_spin, "--m4f-clock instructions: the image's idle delay loop, iterations (idle_spin=)")
+      ->capture_default_str()
+      ->transform(cli::whole(1, 100'000));
+  CLI::Option* link_opt = app.add_option("--link", link,
+                                         "--board m4f: the wire stream over UART0, or over UDP through the emulated LAN9118 "
+                                         "(QEMU user-mode network, a host forward on 127.0.0.1; docs/hil.md, \"The UDP link\")")
+                              ->capture_default_str()
+                              ->check(cli::one_of({"uart", "udp"}));
   CLI::Option* period = app.add_option("--period-us", period_us, "the image's control period, us (--board m4f)")
                             ->capture_default_str()
                             ->transform(cli::whole(500, 20'000));
@@ -158,6 +190,11 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
   o.period_us = static_cast<std::uint64_t>(period_us);
   o.pace_host = pace == "host";
   o.clock_instructions = clock == "instructions";
+  o.icount_shift = static_cast<int>(icount_shift);
+  o.idle_spin = static_cast<std::uint32_t>(idle_spin);
+  o.udp = link == "udp";
+  if (o.board != "m4f" && link_opt->count() != 0) return app.usage_error("--link is for --board m4f");
+  if (!o.clock_instructions && shift->count() != 0) return app.usage_error("--icount-shift is for --m4f-clock instructions");
   if (o.board == "m4f" && (qemu->count() == 0 || image->count() == 0)) return app.usage_error("--board m4f needs --qemu-run and --image");
   if (o.board == "linux" && ctl->count() == 0) return app.usage_error("--board linux needs --controller");
   if (o.board != "m4f" && period->count() != 0) return app.usage_error("--period-us is for --board m4f");
@@ -241,6 +278,7 @@ int run(int argc, char** argv) {
   const double period_s = static_cast<double>(o.period_us) * 1e-6;
   const int cycles = static_cast<int>(32.0 / period_s);
   std::vector<std::string> args, env;
+  int udp_port = 0;
   if (o.board == "m4f") {
     args = {o.qemu_run, "mps2-an386", o.image, "cycles=" + std::to_string(cycles)};
     if (o.period_us != 7110) args.push_back("period_us=" + std::to_string(o.period_us));
@@ -250,7 +288,19 @@ int run(int argc, char** argv) {
     else
       args.insert(args.end(), {"key=" + std::filesystem::absolute(o.key_file).string(),
                                "boot=" + std::filesystem::absolute(o.key_file).string() + ".boot"});
-    env = {"LIEACT_QEMU_UART=unix:" + sock_path, "LIEACT_QEMU_TIMEOUT=1200"};
+    if (o.udp) {
+      // The board at 10.0.2.15 on QEMU's user-mode network (slirp), its UDP port forwarded
+      // from 127.0.0.1:<udp_port> only (nothing listens elsewhere). restrict=on would drop the
+      // board's replies to the forward's peer (10.0.2.2) too, so it stays off: the image only
+      // ever sends to the sender of the datagrams it received. UART0 stays unattached.
+      udp_port = free_udp_port();
+      args.push_back("link=udp");
+      env = {"LIEACT_QEMU_NIC=user,model=lan9118,net=10.0.2.0/24,ipv6=off,hostfwd=udp:127.0.0.1:" +
+                 std::to_string(udp_port) + "-10.0.2.15:5700",
+             "LIEACT_QEMU_TIMEOUT=1200"};
+    } else {
+      env = {"LIEACT_QEMU_UART=unix:" + sock_path, "LIEACT_QEMU_TIMEOUT=1200"};
+    }
     // Paced by controller time, the emulated board keeps its own time (docs/hil.md, "Under
     // load"). --m4f-clock idle (default): -icount shift=3 (8 ns per instruction) and WFI; the
     // idle guest's clock follows host time (QEMU warps it by the host time slept). --m4f-clock
@@ -260,8 +310,8 @@ int run(int argc, char** argv) {
     // main loop, which moves one UART byte per iteration, falls behind. The real-time run
     // (--pace host) keeps QEMU on the host clock and WFI.
     if (!o.pace_host && o.clock_instructions) {
-      env.push_back("LIEACT_QEMU_ICOUNT=0,sleep=off");
-      args.push_back("idle_spin=200");
+      env.push_back("LIEACT_QEMU_ICOUNT=" + std::to_string(o.icount_shift) + ",sleep=off");
+      args.push_back("idle_spin=" + std::to_string(o.idle_spin));
     } else if (!o.pace_host) {
       env.push_back("LIEACT_QEMU_ICOUNT=3");
     }
@@ -279,17 +329,41 @@ int run(int argc, char** argv) {
     die(e.what());
   }
 
-  pollfd pf{lfd, POLLIN, 0};
-  if (::poll(&pf, 1, 20000) != 1) {
-    std::cerr << child->output();
-    die("the controller did not connect to " + sock_path);
+  int cfd = -1;
+  if (o.udp) {
+    // No connection to wait for: the image says when its socket is open (its lwIP answers
+    // from then on); the board learns its peer from the first datagram.
+    ::close(lfd);
+    remove_tmp();
+    const TimeNs ready_by = st::host_now() + (o.clock_instructions ? 200 : 20) * kS;
+    while (child->output().find("controller: ready") == std::string::npos) {
+      if (child->exited() || st::host_now() > ready_by) {
+        std::cerr << child->output();
+        die("the controller image did not say ready (link=udp)");
+      }
+      ::usleep(20'000);
+    }
+    cfd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(static_cast<std::uint16_t>(udp_port));
+    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (cfd < 0 || ::connect(cfd, reinterpret_cast<const sockaddr*>(&to), sizeof to) != 0)
+      die("cannot reach 127.0.0.1:" + std::to_string(udp_port));
+    std::printf("lieact_hil: link udp 127.0.0.1:%d -> board 10.0.2.15:5700 (QEMU user-mode network)\n", udp_port);
+  } else {
+    pollfd pf{lfd, POLLIN, 0};
+    if (::poll(&pf, 1, 20000) != 1) {
+      std::cerr << child->output();
+      die("the controller did not connect to " + sock_path);
+    }
+    cfd = ::accept4(lfd, nullptr, nullptr, SOCK_CLOEXEC);
+    if (cfd < 0) die("accept");
+    ::close(lfd);
+    remove_tmp();
   }
-  const int cfd = ::accept4(lfd, nullptr, nullptr, SOCK_CLOEXEC);
-  if (cfd < 0) die("accept");
-  ::close(lfd);
-  remove_tmp();
 
-  st::Link link(cfd, false, "hil:" + o.board);
+  st::Link link(cfd, false, "hil:" + o.board + (o.udp ? ":udp" : ""), o.udp);
   st::SessionOptions so;
   so.seed = o.seed;
   so.heartbeat = 100 * kMs;  // the controller's deadman is 500 ms
@@ -318,6 +392,8 @@ int run(int argc, char** argv) {
   }
 #endif
 
+  // A UDP link never closes: the controller's exit ends it (as a closed stream does).
+  auto pump = [&](TimeNs timeout) { return session.pump(timeout) && !(o.udp && child->exited()); };
   const auto model = lieact::models::rv6s<double>();
   std::vector<StatusRow> rows;
   session.on_status = [&](const lieact::wire::Status<double>& s, TimeNs host) {
@@ -337,19 +413,24 @@ int run(int argc, char** argv) {
   // ping then went unanswered within 300 ms, 2 of 8 answered), so they are 10 times longer
   // there: they only bound a board that never answers.
   const TimeNs setup_scale = o.clock_instructions ? 10 : 1;
+  const TimeNs setup_t0 = st::host_now();
   const int answered = session.sync_clock(8, setup_scale * 300 * kMs);
+  const TimeNs setup_t1 = st::host_now();
   if (answered < 4) die("clock sync: only " + std::to_string(answered) + " of 8 answered");
   // Wait until the task synced to the arm (state Idle).
   const TimeNs wait_end = st::host_now() + setup_scale * 5 * kS;
   while (st::host_now() < wait_end &&
          !(!rows.empty() && rows.back().s.state == lieact::wire::WireState::Idle))
-    if (!session.pump(10 * kMs)) die("link closed before the controller was idle");
+    if (!pump(10 * kMs)) die("link closed before the controller was idle");
   if (rows.empty() || rows.back().s.state != lieact::wire::WireState::Idle) {
     std::cerr << child->output();
     session.print_summary(std::cerr);
     die("the controller never became idle (" + std::to_string(rows.size()) + " status frames, last state " +
         std::to_string(rows.empty() ? -1 : static_cast<int>(rows.back().s.state)) + ", faults " + std::to_string(rows.empty() ? 0u : rows.back().s.faults) + ")");
   }
+  std::printf("lieact_hil: setup: clock sync %.2f s, until idle %.2f s of host time; %zu status frames, controller time %.2f s since the first\n",
+              static_cast<double>(setup_t1 - setup_t0) * 1e-9, static_cast<double>(st::host_now() - setup_t1) * 1e-9,
+              rows.size(), static_cast<double>(rows.back().s.time - rows.front().s.time) * 1e-9);
   const Eigen::Vector3d p0 = rows.back().tool;
   const Eigen::Quaterniond q0(rows.back().rot);
   std::printf("lieact_hil: start pose tool origin (%.4f, %.4f, %.4f) m\n", p0.x(), p0.y(), p0.z());
@@ -408,7 +489,7 @@ int run(int argc, char** argv) {
   const bool m4f_flow = o.board == "m4f" && !o.pace_host;
   auto link_backed_up = [&]() {
     if (o.pace_host) return false;
-    return unread() > (m4f_flow ? 1 : 4);
+    return unread() > (m4f_flow && !o.udp ? 1 : 4);
   };
   // Returns false when flow control held the feature back (the features during the stop too:
   // a backlog of them made the reset behind them arrive stale).
@@ -464,7 +545,7 @@ int run(int argc, char** argv) {
   std::optional<lieact::wire::Status<double>> before_floods;
   auto wait_until = [&](TimeNs due) {
     for (TimeNs now = pace_now(); now < due; now = pace_now())
-      if (!session.pump(std::min<TimeNs>(due - now, 5 * kMs)))
+      if (!pump(std::min<TimeNs>(due - now, 5 * kMs)))
         throw st::LinkError(child->exited() ? "the controller exited during the scenario"
                                             : "the controller closed the link during the scenario");
   };
@@ -583,6 +664,9 @@ int run(int argc, char** argv) {
     }
     const std::uint64_t sent0 = link.bytes_sent();
     fl.start_ctrl = burst_now();
+    std::printf("lieact_hil: flood of %s at controller time %.2f s (scenario start %.2f s after the first status)\n",
+                fl.name.c_str(), static_cast<double>(ctrl_now() - c_start) * 1e-9,
+                static_cast<double>(c_start - rows.front().s.time) * 1e-9);
     if (f == 0) {
       for (int k = 0; k < n_features; ++k) feature(goal, 0, "flood");
     } else if (f == 1) {
@@ -916,7 +1000,7 @@ int run(int argc, char** argv) {
   std::ostringstream md;
   md << "# Hardware-in-the-loop run: " << (o.board == "m4f" ? "Cortex-M4F (QEMU mps2-an386)" : "Linux controller")
      << "\n\nRV-6S model, simulated arm (servo lag, one cycle latency) and gripper in the controller; "
-     << "features at 100 Hz over " << (o.board == "m4f" ? "UART0" : "a unix socket")
+     << "features at 100 Hz over " << (o.board == "m4f" ? (o.udp ? "UDP (LAN9118, QEMU user-mode network)" : "UART0") : "a unix socket")
      << ", stamped in controller time (clock offset exchange). Target speed " << o.speed
      << " m/s; seed " << o.seed << ".\n\n| check | measured | limit | unit | result | note |\n|---|---:|---:|---|---|---|\n";
   for (const auto& c : checks) {

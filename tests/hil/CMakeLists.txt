@@ -150,6 +150,21 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
             --m4f-clock instructions)
   set_tests_properties(hil_m4f_loaded PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS under load"
                        FIXTURES_REQUIRED hil_key_m4f DISABLED TRUE)
+  # The same scenario and checks over UDP (docs/hil.md, "The UDP link"): the image's link=udp
+  # through the emulated LAN9118 + lwIP, QEMU's user-mode network forwarding one UDP port of
+  # 127.0.0.1 to the board (10.0.2.15), one wire frame per datagram; the instruction clock
+  # (-icount shift=${LIEACT_HIL_UDP_SHIFT},sleep=off, idle delay loop). Idle, and beside two CPU hogs.
+  set(LIEACT_HIL_UDP_SHIFT 2 CACHE STRING "lieact_hil --icount-shift of the UDP HIL tests (docs/hil.md)")
+  set(_m4f_udp ${LIEACT_HOST_TOOLS_DIR}/lieact_hil --board m4f --qemu-run ${LIEACT_QEMU_RUN}
+      --image $<TARGET_FILE:lieact_controller> --key ${_m4f_key} --link udp --m4f-clock instructions
+      --icount-shift ${LIEACT_HIL_UDP_SHIFT})
+  add_test(NAME hil_m4f_udp
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-hil.sh ${_m4f_udp} --report ${CMAKE_BINARY_DIR}/reports/hil-m4f-udp)
+  set_tests_properties(hil_m4f_udp PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS"
+                       FIXTURES_REQUIRED hil_key_m4f)
+  add_test(NAME hil_m4f_udp_loaded COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-loaded.sh 1 ${_m4f_udp})
+  set_tests_properties(hil_m4f_udp_loaded PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE
+                       PASS_REGULAR_EXPRESSION "lieact_hil: PASS under load" FIXTURES_REQUIRED hil_key_m4f)
   # The end-to-end DDS run with the M4F image as the controller (bridge to its UART); about 12 s.
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_FOUND)
@@ -187,6 +202,15 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
   add_test(NAME hil_m3 COMMAND ${_m3_hil} --report ${CMAKE_BINARY_DIR}/reports/hil-m3)
   set_tests_properties(hil_m3 PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS"
                        DISABLED TRUE)
+  # The same over UDP (link=udp, as hil_m4f_udp; docs/hil.md, "The UDP link"), idle and loaded.
+  set(LIEACT_HIL_UDP_SHIFT 2 CACHE STRING "lieact_hil --icount-shift of the UDP HIL tests (docs/hil.md)")
+  set(_m3_udp ${LIEACT_HOST_TOOLS_DIR}/lieact_hil --board m4f --qemu-run ${CMAKE_CURRENT_SOURCE_DIR}/qemu-run-an385.sh
+      --image $<TARGET_FILE:lieact_controller> --insecure-v1 --link udp --m4f-clock instructions
+      --icount-shift ${LIEACT_HIL_UDP_SHIFT})
+  add_test(NAME hil_m3_udp COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-hil.sh ${_m3_udp} --report ${CMAKE_BINARY_DIR}/reports/hil-m3-udp)
+  set_tests_properties(hil_m3_udp PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
+  add_test(NAME hil_m3_udp_loaded COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-loaded.sh 1 ${_m3_udp})
+  set_tests_properties(hil_m3_udp_loaded PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS under load")
   add_test(NAME hil_m3_1khz COMMAND ${_m3_hil} --period-us 1000 --report ${CMAKE_BINARY_DIR}/reports/hil-m3-1khz)
   set_tests_properties(hil_m3_1khz PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS"
                        DISABLED TRUE)

@@ -10,6 +10,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <ctime>
@@ -67,7 +68,8 @@ void Deframer::feed(const std::uint8_t* data, std::size_t n, const FrameFn& on_f
   }
 }
 
-Link::Link(int fd, bool datagram, std::string description) : fd_(fd), datagram_(datagram), desc_(std::move(description)) {}
+Link::Link(int fd, bool datagram, std::string description, bool cobs_datagrams)
+    : fd_(fd), datagram_(datagram), cobs_datagrams_(cobs_datagrams && !datagram), desc_(std::move(description)) {}
 Link::~Link() {
   if (fd_ >= 0) ::close(fd_);
 }
@@ -96,14 +98,24 @@ void Link::send_frame(const std::uint8_t* frame, std::size_t n) {
     return;
   }
   const auto enc = cobs_frame(frame, n);
-  write_all(enc.data(), enc.size());
+  if (cobs_datagrams_) send_datagram(enc.data(), enc.size());
+  else write_all(enc.data(), enc.size());
 }
 
 void Link::send_raw(const std::uint8_t* data, std::size_t n) {
+  if (cobs_datagrams_) {  // one datagram per piece (a frame from send_frame is one piece)
+    for (std::size_t at = 0; at < n; at += kMaxRawDatagram) send_datagram(data + at, std::min(kMaxRawDatagram, n - at));
+    if (n == 0) send_datagram(data, 0);
+    return;
+  }
   if (!datagram_) {
     write_all(data, n);
     return;
   }
+  send_datagram(data, n);
+}
+
+void Link::send_datagram(const std::uint8_t* data, std::size_t n) {
   for (;;) {
     const ssize_t w = ::send(fd_, data, n, 0);
     if (w >= 0) {
@@ -146,14 +158,14 @@ bool Link::poll(std::int64_t timeout_ns, const Deframer::FrameFn& on_frame, cons
       // Stream peer gone: a controller that exits with our frames still unread in its socket
       // resets the connection instead of closing it. The same as an orderly close (n == 0):
       // the caller decides whether it came early (StreamSession::closed_early).
-      if (errno == ECONNRESET && !datagram_) return false;
+      if (errno == ECONNRESET && !datagram_ && !cobs_datagrams_) return false;
       fail("recv " + desc_);
     }
-    if (n == 0 && !datagram_) return false;
+    if (n == 0 && !datagram_ && !cobs_datagrams_) return false;
     received_ += static_cast<std::uint64_t>(n);
     if (datagram_) on_frame(buf, static_cast<std::size_t>(n));
     else deframer_.feed(buf, static_cast<std::size_t>(n), on_frame, on_error);
-    if (datagram_) continue;  // drain queued datagrams
+    if (datagram_ || cobs_datagrams_) continue;  // drain queued datagrams
     return true;
   }
 }
@@ -179,9 +191,10 @@ std::unique_ptr<Link> open_link(const std::string& spec) {
     if (::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0 || ::listen(fd, 1) != 0) fail("listen " + spec);
     return std::make_unique<Link>(accept_one(fd, spec), false, spec);
   }
-  if (kind == "tcp" || kind == "tcp-listen" || kind == "udp") {
+  if (kind == "tcp" || kind == "tcp-listen" || kind == "udp" || kind == "udp-cobs") {
+    const bool udp = kind == "udp" || kind == "udp-cobs";
     const sockaddr_in a = loopback(std::stoi(arg));
-    const int fd = ::socket(AF_INET, (kind == "udp" ? SOCK_DGRAM : SOCK_STREAM) | SOCK_CLOEXEC, 0);
+    const int fd = ::socket(AF_INET, (udp ? SOCK_DGRAM : SOCK_STREAM) | SOCK_CLOEXEC, 0);
     if (fd < 0) fail("socket");
     if (kind == "tcp-listen") {
       const int one = 1;
@@ -195,7 +208,7 @@ std::unique_ptr<Link> open_link(const std::string& spec) {
       errno = e;
       fail("connect " + spec);
     }
-    return std::make_unique<Link>(fd, kind == "udp", spec);
+    return std::make_unique<Link>(fd, kind == "udp", spec, kind == "udp-cobs");
   }
   if (kind == "pty" || spec.rfind("/dev/", 0) == 0) {
     const std::string path = kind == "pty" ? arg : spec;
@@ -208,7 +221,7 @@ std::unique_ptr<Link> open_link(const std::string& spec) {
     }
     return std::make_unique<Link>(fd, false, path);
   }
-  throw LinkError("unknown link spec '" + spec + "' (unix:, unix-listen:, tcp:, tcp-listen:, udp:, pty:)");
+  throw LinkError("unknown link spec '" + spec + "' (unix:, unix-listen:, tcp:, tcp-listen:, udp:, udp-cobs:, pty:)");
 }
 
 }  // namespace lieact::host::stream

@@ -137,7 +137,8 @@ int StreamSession::sync_clock(int rounds, TimeNs timeout_each) {
     std::uint8_t buf[wire::kMaxFrameSize];
     pending_sync_seq_ = next_seq();
     sync_answered_ = false;
-    const auto e = wire::encode_clock_request({host_now()}, pending_sync_seq_, buf, sizeof buf);
+    pending_sync_t1_ = host_now();
+    const auto e = wire::encode_clock_request({pending_sync_t1_}, pending_sync_seq_, buf, sizeof buf);
     if (!e.ok()) throw std::runtime_error("encode clock request failed");
     send_frame(buf, e.size, "sync");
     const TimeNs until = host_now() + timeout_each;
@@ -223,6 +224,7 @@ void StreamSession::send_step(const Step& st) {
     case StepKind::ClockSync: {
       pending_sync_seq_ = next_seq();
       sync_answered_ = false;
+      pending_sync_t1_ = host;
       const auto e = wire::encode_clock_request({host}, pending_sync_seq_, buf, sizeof buf);
       if (!e.ok()) throw std::runtime_error("encode clock request failed");
       send_frame(buf, e.size, "sync");
@@ -339,7 +341,9 @@ void StreamSession::on_frame(const std::uint8_t* f, std::size_t n) {
     } else {
       ++counts_.rejected[wire::to_string(s.error)];
     }
-    if (r.sequence == pending_sync_seq_) sync_answered_ = true;
+    // The answer to the pending request: its echo of the request's t1 (the controllers answer
+    // with their own transmit sequence, not the request's: docs/wire.md says the same number).
+    if (r.sequence == pending_sync_seq_ || r.value.t1 == pending_sync_t1_) sync_answered_ = true;
     return;
   }
   if (v.header.type != wire::FrameType::Status) {

@@ -10,6 +10,9 @@
 ///   tcp:<port>          connect to 127.0.0.1:<port>
 ///   tcp-listen:<port>   listen on 127.0.0.1:<port>, accept one peer
 ///   udp:<port>          datagrams to 127.0.0.1:<port> (from an ephemeral local port)
+///   udp-cobs:<port>     the byte stream's COBS frames over datagrams to 127.0.0.1:<port>, one
+///                       frame per datagram (the MPS2 controller images' link=udp through
+///                       QEMU's user-mode network, docs/hil.md "The UDP link")
 ///   pty:<path> or a path starting with /dev/   open a terminal in raw mode (8N1, no echo)
 /// Only loopback addresses are ever used.
 
@@ -49,8 +52,11 @@ class Deframer {
 
 class Link {
  public:
-  /// Takes ownership of fd. datagram: one frame per datagram, no COBS.
-  Link(int fd, bool datagram, std::string description);
+  /// Takes ownership of fd. datagram: one frame per datagram, no COBS. cobs_datagrams (on a
+  /// UDP socket, datagram false): the stream's COBS frames, each sent as one datagram, raw bytes
+  /// in datagrams of at most kMaxRawDatagram; received datagrams feed the deframer.
+  Link(int fd, bool datagram, std::string description, bool cobs_datagrams = false);
+  static constexpr std::size_t kMaxRawDatagram = 512;
   ~Link();
   Link(const Link&) = delete;
   Link& operator=(const Link&) = delete;
@@ -64,6 +70,7 @@ class Link {
   bool poll(std::int64_t timeout_ns, const Deframer::FrameFn& on_frame, const Deframer::ErrorFn& on_error);
 
   bool datagram() const { return datagram_; }
+  bool cobs_datagrams() const { return cobs_datagrams_; }
   int fd() const { return fd_; }
   const std::string& description() const { return desc_; }
   std::uint64_t bytes_sent() const { return sent_; }
@@ -71,8 +78,10 @@ class Link {
 
  private:
   void write_all(const std::uint8_t* p, std::size_t n);
+  void send_datagram(const std::uint8_t* p, std::size_t n);
   int fd_;
   bool datagram_;
+  bool cobs_datagrams_;
   std::string desc_;
   Deframer deframer_;
   std::uint64_t sent_ = 0;

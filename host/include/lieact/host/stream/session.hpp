@@ -115,6 +115,7 @@ class StreamSession {
   std::optional<TimeNs> last_sent_ctrl_;  ///< controller_clock() at the last send, if it gave one
   bool closed_early_ = false;
   std::uint32_t pending_sync_seq_ = 0;
+  TimeNs pending_sync_t1_ = -1;  ///< the pending request's host time (echoed in its answer)
   bool sync_answered_ = false;
   std::uint64_t rng_;
 };
