@@ -20,13 +20,15 @@ trap stop_hogs EXIT
 passed=0
 for i in $(seq 1 "$runs"); do
   log=$(mktemp "${TMPDIR:-/tmp}/lieact-hil-loaded.XXXXXX")
+  t0=$(date +%s)
   "$@" >"$log" 2>&1
   rc=$?
+  took="$(( $(date +%s) - t0 )) s, load average $(cut -d' ' -f1-3 /proc/loadavg)"
   if [ "$rc" -eq 0 ] && grep -q "lieact_hil: PASS" "$log"; then
     passed=$((passed + 1))
-    echo "run-loaded: run $i/$runs PASS"
+    echo "run-loaded: run $i/$runs PASS ($took)"
   else
-    echo "run-loaded: run $i/$runs FAIL (exit $rc)"
+    echo "run-loaded: run $i/$runs FAIL (exit $rc; $took)"
     grep -E "FAIL|lieact_hil: (link|error)" "$log" | head -n 20
   fi
   # The figures the docs quote (lag, transit, stops), pass or fail.
