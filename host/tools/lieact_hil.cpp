@@ -782,8 +782,12 @@ int run(int argc, char** argv) {
       // the target received (the check) and against the newest target sent (end to end).
       if ((th > 1.5 && th < 2.5) || (th > 4.5 && th < 5.5)) {
         lag_e2e_max = std::max(lag_e2e_max, e);
+        // Only an input of this move phase: a status stamped just before the jump (t = 2.5 s)
+        // can already show the jumped target read (features go out paced up to two status
+        // intervals ahead of the newest status); over UDP the 40 mm jump then counted as lag
+        // (1 of 20 loaded runs).
         const SentTarget* rx = received_at(r.s.last_sequence);
-        if (rx != nullptr) {
+        if (rx != nullptr && rx->phase == "target " + phase_at(th)) {
           const double e_rx = (r.tool - rx->p).norm();
           if (e_rx > lag_max) {
             lag_max = e_rx;

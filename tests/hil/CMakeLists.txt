@@ -153,7 +153,8 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
   # The same scenario and checks over UDP (docs/hil.md, "The UDP link"): the image's link=udp
   # through the emulated LAN9118 + lwIP, QEMU's user-mode network forwarding one UDP port of
   # 127.0.0.1 to the board (10.0.2.15), one wire frame per datagram; the instruction clock
-  # (-icount shift=${LIEACT_HIL_UDP_SHIFT},sleep=off, idle delay loop). Idle, and beside two CPU hogs.
+  # (-icount shift=2,sleep=off, idle delay loop). Idle (about 40 s), and beside two CPU hogs
+  # (1 run in CI; 90-250 s at a load average of 10-15; the issue's 10 in a row: docs/hil.md).
   set(LIEACT_HIL_UDP_SHIFT 2 CACHE STRING "lieact_hil --icount-shift of the UDP HIL tests (docs/hil.md)")
   set(_m4f_udp ${LIEACT_HOST_TOOLS_DIR}/lieact_hil --board m4f --qemu-run ${LIEACT_QEMU_RUN}
       --image $<TARGET_FILE:lieact_controller> --key ${_m4f_key} --link udp --m4f-clock instructions
@@ -202,7 +203,8 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
   add_test(NAME hil_m3 COMMAND ${_m3_hil} --report ${CMAKE_BINARY_DIR}/reports/hil-m3)
   set_tests_properties(hil_m3 PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS"
                        DISABLED TRUE)
-  # The same over UDP (link=udp, as hil_m4f_udp; docs/hil.md, "The UDP link"), idle and loaded.
+  # The same over UDP (link=udp, as hil_m4f_udp; docs/hil.md, "The UDP link"), idle (about
+  # 30 s) and beside two CPU hogs (1 run; 90-250 s at a load average of 10-15).
   set(LIEACT_HIL_UDP_SHIFT 2 CACHE STRING "lieact_hil --icount-shift of the UDP HIL tests (docs/hil.md)")
   set(_m3_udp ${LIEACT_HOST_TOOLS_DIR}/lieact_hil --board m4f --qemu-run ${CMAKE_CURRENT_SOURCE_DIR}/qemu-run-an385.sh
       --image $<TARGET_FILE:lieact_controller> --insecure-v1 --link udp --m4f-clock instructions
