@@ -153,8 +153,8 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
   # The same scenario and checks over UDP (docs/hil.md, "The UDP link"): the image's link=udp
   # through the emulated LAN9118 + lwIP, QEMU's user-mode network forwarding one UDP port of
   # 127.0.0.1 to the board (10.0.2.15), one wire frame per datagram; the instruction clock
-  # (-icount shift=2,sleep=off, idle delay loop). Idle (about 40 s), and beside two CPU hogs
-  # (1 run in CI; 90-250 s at a load average of 10-15; the issue's 10 in a row: docs/hil.md).
+  # (-icount shift=2,sleep=off, idle delay loop). Idle (20-40 s), and beside two CPU hogs
+  # (1 run in CI; 36 s alone, 82-250 s at a load average of 9-15; 15 of 15: docs/hil.md).
   set(LIEACT_HIL_UDP_SHIFT 2 CACHE STRING "lieact_hil --icount-shift of the UDP HIL tests (docs/hil.md)")
   set(_m4f_udp ${LIEACT_HOST_TOOLS_DIR}/lieact_hil --board m4f --qemu-run ${LIEACT_QEMU_RUN}
       --image $<TARGET_FILE:lieact_controller> --key ${_m4f_key} --link udp --m4f-clock instructions
@@ -205,8 +205,8 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
                        DISABLED TRUE)
   # The same over UDP (link=udp, as hil_m4f_udp; docs/hil.md, "The UDP link"), idle (about
   # 30 s) and beside two CPU hogs (1 run; 90-250 s at a load average of 10-15).
-  # hil_m3_udp_loaded DISABLED: 13 of 14 loaded runs passed (one counted the 40 mm jump as lag,
-  # a check fixed in lieact_hil after it; 4 of 4 since), not yet ten in a row with the fix.
+  # hil_m3_udp_loaded DISABLED: 18 of 19 loaded runs passed (one counted the 40 mm jump as lag,
+  # a check fixed in lieact_hil after it; 11 of 11 since, 23-130 s each).
   set(LIEACT_HIL_UDP_SHIFT 2 CACHE STRING "lieact_hil --icount-shift of the UDP HIL tests (docs/hil.md)")
   set(_m3_udp ${LIEACT_HOST_TOOLS_DIR}/lieact_hil --board m4f --qemu-run ${CMAKE_CURRENT_SOURCE_DIR}/qemu-run-an385.sh
       --image $<TARGET_FILE:lieact_controller> --insecure-v1 --link udp --m4f-clock instructions
