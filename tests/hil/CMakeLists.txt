@@ -205,7 +205,7 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
                        DISABLED TRUE)
   # The same over UDP (link=udp, as hil_m4f_udp; docs/hil.md, "The UDP link"), idle (about
   # 30 s) and beside two CPU hogs (1 run; 90-250 s at a load average of 10-15).
-  # hil_m3_udp_loaded DISABLED: 18 of 19 loaded runs passed (one counted the 40 mm jump as lag,
+  # hil_m3_udp_loaded DISABLED: 20 of 21 loaded runs passed (one counted the 40 mm jump as lag,
   # a check fixed in lieact_hil after it; 11 of 11 since, 23-130 s each).
   set(LIEACT_HIL_UDP_SHIFT 2 CACHE STRING "lieact_hil --icount-shift of the UDP HIL tests (docs/hil.md)")
   set(_m3_udp ${LIEACT_HOST_TOOLS_DIR}/lieact_hil --board m4f --qemu-run ${CMAKE_CURRENT_SOURCE_DIR}/qemu-run-an385.sh
