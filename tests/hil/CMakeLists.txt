@@ -205,8 +205,8 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
                        DISABLED TRUE)
   # The same over UDP (link=udp, as hil_m4f_udp; docs/hil.md, "The UDP link"), idle (about
   # 30 s) and beside two CPU hogs (1 run; 90-250 s at a load average of 10-15).
-  # hil_m3_udp_loaded DISABLED: 20 of 21 loaded runs passed (one counted the 40 mm jump as lag,
-  # a check fixed in lieact_hil after it; 11 of 11 since, 23-130 s each).
+  # hil_m3_udp_loaded: 20 of 21 loaded runs passed (one counted the 40 mm jump as lag, a check
+  # fixed in lieact_hil after it; 11 of 11 in a row since, 23-130 s each): enabled.
   set(LIEACT_HIL_UDP_SHIFT 2 CACHE STRING "lieact_hil --icount-shift of the UDP HIL tests (docs/hil.md)")
   set(_m3_udp ${LIEACT_HOST_TOOLS_DIR}/lieact_hil --board m4f --qemu-run ${CMAKE_CURRENT_SOURCE_DIR}/qemu-run-an385.sh
       --image $<TARGET_FILE:lieact_controller> --insecure-v1 --link udp --m4f-clock instructions
@@ -214,8 +214,7 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
   add_test(NAME hil_m3_udp COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-hil.sh ${_m3_udp} --report ${CMAKE_BINARY_DIR}/reports/hil-m3-udp)
   set_tests_properties(hil_m3_udp PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
   add_test(NAME hil_m3_udp_loaded COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-loaded.sh 1 ${_m3_udp})
-  set_tests_properties(hil_m3_udp_loaded PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS under load"
-                       DISABLED TRUE)
+  set_tests_properties(hil_m3_udp_loaded PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS under load")
   add_test(NAME hil_m3_1khz COMMAND ${_m3_hil} --period-us 1000 --report ${CMAKE_BINARY_DIR}/reports/hil-m3-1khz)
   set_tests_properties(hil_m3_1khz PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS"
                        DISABLED TRUE)
