@@ -24,8 +24,15 @@ if(LIEACT_BOARD STREQUAL "host" AND TARGET lieact_hil AND TARGET lieact_controll
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-loaded.sh 2 $<TARGET_FILE:lieact_hil> --board linux
             --controller $<TARGET_FILE:lieact_controller> ${_hil_link})
   set_tests_properties(hil_linux_loaded PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS under load")
+  # The controller killed 3 s into the scenario: lieact_hil ends with one line, exit 3, the
+  # checks and the report of what it received (run-killed.sh; about 10 s).
+  add_test(NAME hil_linux_controller_killed
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-killed.sh 3 $<TARGET_FILE:lieact_hil> --board linux
+            --controller $<TARGET_FILE:lieact_controller> ${_hil_link})
+  set_tests_properties(hil_linux_controller_killed PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE
+                       PASS_REGULAR_EXPRESSION "run-killed: PASS")
   if(_hil_key)
-    set_tests_properties(hil_linux hil_linux_loaded PROPERTIES FIXTURES_REQUIRED hil_key)
+    set_tests_properties(hil_linux hil_linux_loaded hil_linux_controller_killed PROPERTIES FIXTURES_REQUIRED hil_key)
     # Wire v2 refuses the wrong peers and frames: a v1 host and a host with another key
     # against the v2 controller (the arm never moves), then forged, replayed and reordered
     # frames of the right host; the controller's counters and status frames name the refusals.
@@ -163,6 +170,11 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-hil.sh ${_m4f_udp} --report ${CMAKE_BINARY_DIR}/reports/hil-m4f-udp)
   set_tests_properties(hil_m4f_udp PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS"
                        FIXTURES_REQUIRED hil_key_m4f)
+  # The board dies (its QEMU killed) 3 s into the scenario: one line, exit 3, checks and
+  # report (run-killed.sh; about 15 s).
+  add_test(NAME hil_m4f_udp_board_killed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-killed.sh 3 ${_m4f_udp})
+  set_tests_properties(hil_m4f_udp_board_killed PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
+                       PASS_REGULAR_EXPRESSION "run-killed: PASS" FIXTURES_REQUIRED hil_key_m4f)
   add_test(NAME hil_m4f_udp_loaded COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-loaded.sh 1 ${_m4f_udp})
   set_tests_properties(hil_m4f_udp_loaded PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE
                        PASS_REGULAR_EXPRESSION "lieact_hil: PASS under load" FIXTURES_REQUIRED hil_key_m4f)
