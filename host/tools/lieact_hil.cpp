@@ -1060,6 +1060,9 @@ int run(int argc, char** argv) {
 }
 
 int main(int argc, char** argv) {
+  // Line-buffered even into a file or a pipe: the progress lines (setup, floods, link lost)
+  // show as they happen in a log or behind tee (tests/hil/run-killed.sh waits for one).
+  std::setvbuf(stdout, nullptr, _IOLBF, BUFSIZ);
   // A link that fails outside the scenario (the controller exited or reset the connection
   // during the clock sync or the final drain) is one line and exit 3, not an uncaught
   // exception; the controller's output is shown and the temporary directory removed.

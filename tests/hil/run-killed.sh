@@ -18,7 +18,7 @@ report=$(mktemp -d "${TMPDIR:-/tmp}/lieact-hil-killed-report.XXXXXX")
 cleanup() { rm -rf "$log" "$report"; }
 trap cleanup EXIT
 fail() { echo "run-killed: FAIL: $*"; sed 's/^/  | /' "$log" | tail -n 40; exit 1; }
-stdbuf -oL -eL "$@" --report "$report" >"$log" 2>&1 &  # line-buffered: the start line shows as it happens
+"$@" --report "$report" >"$log" 2>&1 &  # lieact_hil line-buffers its stdout: the start line shows as it happens
 hil=$!
 for _ in $(seq 1 1200); do  # at most 120 s until the scenario starts
   grep -aq "lieact_hil: start pose" "$log" && break
