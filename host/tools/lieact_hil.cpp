@@ -54,6 +54,7 @@
 #include <cmath>
 #include <cerrno>
 #include <cstdio>
+#include <exception>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -94,7 +95,6 @@ struct Options {
 
 /// The temporary directory of the UART socket: removed on every exit path (die() included).
 std::string g_tmp_dir;
-lieact::host::ChildProcess* g_child = nullptr;  ///< the controller, for its output on a failure
 std::string g_sock_path;
 void remove_tmp() {
   if (!g_sock_path.empty()) ::unlink(g_sock_path.c_str());
@@ -322,9 +322,23 @@ int run(int argc, char** argv) {
     else args.insert(args.end(), {"--key", o.key_file});
   }
   std::optional<lieact::host::ChildProcess> child;
+  // A link that fails outside the scenario (the controller exited or reset the connection
+  // during the clock sync or the final drain) leaves run() by an exception: the controller's
+  // output is shown before the child goes (guarded_main then prints the one line, exit 3).
+  struct OutputOnError {
+    std::optional<lieact::host::ChildProcess>& c;
+    int uncaught = std::uncaught_exceptions();
+    ~OutputOnError() {
+      if (!c || std::uncaught_exceptions() <= uncaught) return;
+      try {
+        static_cast<void>(c->wait(5 * kS));
+        std::cerr << c->output();
+      } catch (...) {  // nothing more to show; the exception in flight says what ended the run
+      }
+    }
+  } output_on_error{child};
   try {
     child.emplace(args, env);
-    g_child = &*child;
   } catch (const std::exception& e) {
     die(e.what());
   }
@@ -1063,14 +1077,9 @@ int main(int argc, char** argv) {
   // Line-buffered even into a file or a pipe: the progress lines (setup, floods, link lost)
   // show as they happen in a log or behind tee (tests/hil/run-killed.sh waits for one).
   std::setvbuf(stdout, nullptr, _IOLBF, BUFSIZ);
-  // A link that fails outside the scenario (the controller exited or reset the connection
-  // during the clock sync or the final drain) is one line and exit 3, not an uncaught
-  // exception; the controller's output is shown and the temporary directory removed.
+  // An exception out of run() is one line and exit 3 (guarded_main), not an uncaught
+  // exception; the controller's output was shown on the way out (OutputOnError in run()).
   const int rc = lieact::host::guarded_main("lieact_hil", [&] { return run(argc, argv); });
-  if (rc == lieact::host::kExitError && g_child != nullptr) {
-    static_cast<void>(g_child->wait(5 * kS));
-    std::cerr << g_child->output();
-  }
   remove_tmp();
   return rc;
 }
