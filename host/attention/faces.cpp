@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace lieact::attention {
 
@@ -51,6 +52,21 @@ void hue_backprojection(const cv::Mat& bgr_roi, const cv::Mat& hist, cv::Mat& bp
   bp &= mask;
 }
 
+/// The cascade's boxes in one order whatever OpenCV's threads did: detectMultiScale collects its
+/// candidates from parallel stripes, so their order (and with it the order of the grouped boxes)
+/// depends on the host's scheduling; the tracks take the boxes in order. Largest first (a new
+/// track starts on the largest of nested boxes, as most runs before this ordering did), then
+/// top to bottom, left to right.
+std::vector<cv::Rect> in_scan_order(std::vector<cv::Rect> boxes) {
+  std::sort(boxes.begin(), boxes.end(), [](const cv::Rect& a, const cv::Rect& b) {
+    if (a.area() != b.area()) return a.area() > b.area();
+    if (a.y != b.y) return a.y < b.y;
+    if (a.x != b.x) return a.x < b.x;
+    return a.width < b.width;
+  });
+  return boxes;
+}
+
 }  // namespace
 
 FaceUnit::FaceUnit(FaceParams p, Intrinsics k) : p_(std::move(p)), k_(k) { cascade_.load(p_.cascade); }
@@ -69,7 +85,7 @@ std::vector<cv::Rect> FaceUnit::detect_crop(const cv::Mat& grey, cv::Rect roi, i
   stats_.cascade_pixels += roi.area();
   cascade_.detectMultiScale(grey(roi), out, p_.scale_factor, p_.min_neighbors, 0, cv::Size(min_size, min_size));
   for (auto& r : out) r += roi.tl();
-  return out;
+  return in_scan_order(std::move(out));
 }
 
 std::vector<cv::Rect> FaceUnit::detect(const cv::Mat& grey, cv::Rect roi, int min_size, int max_size) {
@@ -82,7 +98,7 @@ std::vector<cv::Rect> FaceUnit::detect(const cv::Mat& grey, cv::Rect roi, int mi
   stats_.cascade_pixels += roi.area();
   if (roi == frame && max_size >= std::max(grey.cols, grey.rows)) {
     cascade_.detectMultiScale(grey, out, p_.scale_factor, p_.min_neighbors, 0, cv::Size(min_size, min_size));
-    return out;
+    return in_scan_order(std::move(out));
   }
   // detectMultiScale on grey(roi) scales the crop (other sample positions, another window grid)
   // and reports other boxes than the full-frame call: on Megamind.avi, the cascade run every
@@ -134,7 +150,7 @@ std::vector<cv::Rect> FaceUnit::detect(const cv::Mat& grey, cv::Rect roi, int mi
       raw.emplace_back(cvRound(static_cast<float>(x0 + h.x / div) * s), cvRound(static_cast<float>(y0 + h.y / div) * s), ww, wh);
   }
   cv::groupRectangles(raw, p_.min_neighbors, 0.2);
-  return raw;
+  return in_scan_order(std::move(raw));
 }
 
 void FaceUnit::add_extra(Track& tr, const cv::Rect& f) {
