@@ -148,6 +148,12 @@ int main() {
     lieact::app::report::kv("udp_rx_dropped", d.rx_oversize + g_sock.rx_dropped());
     lieact::app::report::kv("lan9118_rx_dropped", g_nic.counters().rx_dropped);
     lieact::app::report::kv("net_in_no_pbuf", g_stack.counters().in_no_pbuf);
+  } else {
+    // The line held while the task had not read the ring (cmsdk_uart.hpp, RxFull::Hold), and
+    // bytes the holding register lost (silicon: a sender that did not wait).
+    const auto d = g_uart.diagnostics();
+    lieact::app::report::kv("uart_rx_holds", d.rx_holds);
+    lieact::app::report::kv("uart_hw_overruns", d.hw_overruns);
   }
   lieact::app::report::kv("stack_high_water_bytes", board::stack_used_bytes());
   lieact::app::report::kv("stack_size_bytes", board::stack_size_bytes());

@@ -52,6 +52,7 @@ hal::HalStatus CmsdkUartCore::start(std::uint32_t baud) noexcept {
   reg32(b + kIntStatus) = kIntAll;
   rx_.clear();
   tx_.clear();
+  rx_held_.store(false, std::memory_order_relaxed);
   gap_ack_.store(gap_seq_.load(std::memory_order_relaxed), std::memory_order_relaxed);
   started_.store(true, std::memory_order_release);
 
@@ -105,6 +106,12 @@ hal::HalStatus CmsdkUartCore::read(std::uint8_t* buf, std::size_t cap, std::size
   }
   const std::uint32_t max = cap > 0xFFFFFFFFu ? 0xFFFFFFFFu : static_cast<std::uint32_t>(cap);
   got = rx_.pop_until(buf, max, limit);
+  // Room again for a byte the ISR left in DATA: raise the RX interrupt, which moves it (the
+  // ISR outranks this code, so it either left the byte before this check or found room).
+  if (got > 0 && rx_held_.load(std::memory_order_acquire)) {
+    rx_held_.store(false, std::memory_order_relaxed);
+    cortex_m::nvic_set_pending(cfg_.rx_irq);
+  }
   if (report_gap) return hal::HalStatus::Overflow;
   return got > 0 ? hal::HalStatus::Ok : hal::HalStatus::WouldBlock;
 }
@@ -119,7 +126,7 @@ hal::SerialCounters CmsdkUartCore::counters() const noexcept {
 
 CmsdkUartDiagnostics CmsdkUartCore::diagnostics() const noexcept {
   return {hw_overruns_.load(std::memory_order_relaxed), rx_irqs_.load(std::memory_order_relaxed),
-          tx_irqs_.load(std::memory_order_relaxed)};
+          tx_irqs_.load(std::memory_order_relaxed), rx_holds_.load(std::memory_order_relaxed)};
 }
 
 void CmsdkUartCore::on_rx_interrupt() noexcept {
@@ -127,7 +134,13 @@ void CmsdkUartCore::on_rx_interrupt() noexcept {
   bump(rx_irqs_);
   // Clear first: a byte arriving after the last RXFULL check latches the interrupt again.
   reg32(b + kIntStatus) = kIntRx;
+  const bool hold = rx_full_.load(std::memory_order_relaxed) == RxFull::Hold;
   while ((reg32(b + kState) & kStateRxFull) != 0u) {
+    if (hold && rx_.free_space() == 0u) {  // leave the byte in DATA until read() makes room
+      bump(rx_holds_);
+      rx_held_.store(true, std::memory_order_release);
+      break;
+    }
     const auto byte = static_cast<std::uint8_t>(reg32(b + kData) & 0xFFu);
     const std::uint32_t head = rx_.head_acquire();
     if (rx_.push(byte)) {

@@ -91,13 +91,18 @@ def main():
             if link.read_line() != "PHASE3\n":
                 failures.append("no PHASE3")
             conn.sendall(bytes((7 * i) & 0xFF for i in range(100)))
+            if link.read_line() != "PHASE4\n":
+                failures.append("no PHASE4")
+            # Held line: sendall returns once the bytes are in the socket; QEMU takes them
+            # as the image frees its ring.
+            conn.sendall(bytes((11 * i + 3) & 0xFF for i in range(a.over)))
             burst = link.read_exact(a.burst)
             if burst != bytes((13 * i + 5) & 0xFF for i in range(a.burst)):
                 failures.append("transmit burst differs")
             done = link.read_line()
             if done != "DONE 0\n":
                 failures.append(f"image reported {done.strip()!r}")
-            print(f"uart_harness: echo {a.echo} B, overflow phase {a.over} B, burst {a.burst} B exchanged", flush=True)
+            print(f"uart_harness: echo {a.echo} B, overflow phase {a.over} B, held phase {a.over} B, burst {a.burst} B exchanged", flush=True)
         except (OSError, EOFError, StopIteration) as e:
             failures.append(f"link: {e}")
         try:

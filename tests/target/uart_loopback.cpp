@@ -3,12 +3,16 @@
 // semihosting console carries the report; UART0 carries only the exchange:
 //   1. image -> "LIEACT UART READY\n"
 //   2. host  -> echo=N bytes; image returns each byte + 1 as it arrives (no overflow allowed)
-//   3. image -> "PHASE2\n"; host -> over=K bytes (i & 0xFF) while the image does not read:
-//      the first RxCap are kept, K - RxCap are dropped and counted; read() returns the kept
-//      bytes with Ok, then Overflow once, then WouldBlock
+//      (RxFull::Hold, the default: the ring never overflows, the line waits)
+//   3. image -> "PHASE2\n" (RxFull::Drop now); host -> over=K bytes (i & 0xFF) while the image
+//      does not read: the first RxCap are kept, K - RxCap are dropped and counted; read()
+//      returns the kept bytes with Ok, then Overflow once, then WouldBlock
 //   4. image -> "PHASE3\n"; host -> 100 bytes (7 i & 0xFF): they follow the gap, read Ok
-//   5. image -> burst=T bytes (13 i + 5 & 0xFF) through write() with WouldBlock retries
-//   6. image -> "DONE <failures>\n"; exit status = number of failed checks
+//   5. image -> "PHASE4\n" (RxFull::Hold again); host -> over=K bytes (11 i + 3 & 0xFF) while
+//      the image does not read until the ring is full and a byte is held in DATA: then read()
+//      returns all K in order, none dropped, no Overflow
+//   6. image -> burst=T bytes (13 i + 5 & 0xFF) through write() with WouldBlock retries
+//   7. image -> "DONE <failures>\n"; exit status = number of failed checks
 #include <lieact/board/board.hpp>
 #include <lieact/board/cmsdk_uart.hpp>
 #include <lieact/board/cortex_m.hpp>
@@ -116,6 +120,7 @@ int main() {
   say_u("echoed bytes ", echoed);
 
   // 3: overflow with a gap.
+  g_uart.set_rx_full(board::RxFull::Drop);
   send_text("PHASE2\n");
   wait_tx_drained();
   wait_received(echo_n + over_k);
@@ -159,6 +164,31 @@ int main() {
   check(after == after_m && after_ok, "bytes after the gap intact");
   check(g_uart.counters().rx_overflow == dropped, "no further drops");
 
+  // 5: a burst beyond the ring with the line held: nothing lost.
+  g_uart.set_rx_full(board::RxFull::Hold);
+  const std::uint32_t holds0 = g_uart.diagnostics().rx_holds;
+  send_text("PHASE4\n");
+  while (g_uart.diagnostics().rx_holds == holds0) board::cortex_m::wait_for_interrupt();
+  const std::uint32_t in_ring = g_uart.counters().rx_bytes - (echo_n + (over_k - expect_drop) + after_m);
+  say_u("held with bytes in the ring ", in_ring);
+  check(over_k <= kRxCap || in_ring == kRxCap, "the ring full when a byte is held");
+  std::uint32_t held_read = 0;
+  bool held_ok = true;
+  while (held_read < over_k) {
+    s = g_uart.read(buf, sizeof buf, got);
+    if (s == HalStatus::WouldBlock) {
+      board::cortex_m::wait_for_interrupt();
+      continue;
+    }
+    check(s == HalStatus::Ok, "held burst: read Ok (no gap)");
+    for (std::size_t i = 0; i < got; ++i)
+      held_ok = held_ok && buf[i] == static_cast<std::uint8_t>(11u * (held_read + i) + 3u);
+    held_read += static_cast<std::uint32_t>(got);
+  }
+  check(held_read == over_k && held_ok, "held burst: every byte, in order");
+  check(g_uart.counters().rx_overflow == dropped, "held burst: nothing dropped");
+  say_u("receive holds ", g_uart.diagnostics().rx_holds - holds0);
+
   // 5: transmit burst larger than the TX ring.
   for (std::uint32_t i = 0; i < burst_t;) {
     std::uint8_t chunk[200];
@@ -174,7 +204,7 @@ int main() {
   const auto d = g_uart.diagnostics();
   say_u("rx irqs ", d.rx_irqs);
   say_u("tx irqs ", d.tx_irqs);
-  check(c.rx_bytes == echo_n + (over_k - expect_drop) + after_m, "rx byte count");
+  check(c.rx_bytes == echo_n + (over_k - expect_drop) + after_m + over_k, "rx byte count");
 
   char line[24] = "DONE ";
   lieact::fmt::put_u64(line + 5, sizeof line - 6, static_cast<std::uint64_t>(g_failures));

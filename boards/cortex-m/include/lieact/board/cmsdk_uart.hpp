@@ -14,12 +14,21 @@
 ///
 /// Design
 /// - Receive: the RX interrupt drains the holding register into a ring buffer (single
-///   producer: the ISR; single consumer: read() in the task). A byte that finds the ring full
-///   is dropped and counted (rx_overflow); the first dropped byte marks a gap, and read()
-///   returns the bytes before the gap with Ok and then reports Overflow once, so the caller
-///   knows exactly where the stream broke (drops before the task reaches that gap are merged
-///   into it). A hardware overrun (STATE.RXOVERRUN, a byte lost in the holding register) is
-///   counted the same way.
+///   producer: the ISR; single consumer: read() in the task). What a byte that finds the ring
+///   full meets is the RxFull policy (set_rx_full):
+///   - Hold (the default): the byte stays in the holding register, the interrupt returns
+///     (counted: rx_holds), and the next read() that makes room raises the RX interrupt again
+///     through the NVIC, which moves the held byte and what follows. The line waits on the
+///     receiver: QEMU's model takes its next byte only once DATA was read, so an emulated board
+///     loses nothing to a burst its task has not read yet (a flood from the host, a starved
+///     emulator delivering a backlog at once). On silicon the sender does not wait: the next
+///     byte overruns the holding register (STATE.RXOVERRUN), which is counted as a gap below,
+///     so the loss is the same as with Drop, never silent.
+///   - Drop: the byte is read and dropped (counted: rx_overflow).
+///   A lost byte marks a gap: read() returns the bytes before the gap with Ok and then reports
+///   Overflow once, so the caller knows exactly where the stream broke (losses before the task
+///   reaches that gap are merged into it). A hardware overrun (STATE.RXOVERRUN, a byte lost in
+///   the holding register) is counted the same way.
 /// - Transmit: write() appends to a ring buffer (producer: the task) and starts the drain;
 ///   the drain moves bytes into DATA while TXFULL is clear. It runs in the TX interrupt and in
 ///   write() under an interrupt lock, so there is one consumer at a time. Never blocks.
@@ -55,7 +64,11 @@ struct CmsdkUartDiagnostics {
   std::uint32_t hw_overruns = 0;  ///< bytes lost in the holding register (STATE.RXOVERRUN)
   std::uint32_t rx_irqs = 0;
   std::uint32_t tx_irqs = 0;
+  std::uint32_t rx_holds = 0;  ///< RX interrupts that left a byte in DATA, the ring full (RxFull::Hold)
 };
+
+/// What the receive interrupt does with a byte when the ring is full (see the design above).
+enum class RxFull : std::uint8_t { Hold, Drop };
 
 namespace detail {
 
@@ -129,6 +142,8 @@ class CmsdkUartCore {
   hal::HalStatus read(std::uint8_t* buf, std::size_t cap, std::size_t& got) noexcept;
   hal::SerialCounters counters() const noexcept;
   CmsdkUartDiagnostics diagnostics() const noexcept;
+  /// Before start() or while running (takes effect at the next receive interrupt).
+  void set_rx_full(RxFull policy) noexcept { rx_full_.store(policy, std::memory_order_relaxed); }
   /// Bytes queued for transmission and not yet handed to the UART.
   std::uint32_t tx_pending() const noexcept { return tx_.capacity() - tx_.free_space(); }
 
@@ -142,6 +157,9 @@ class CmsdkUartCore {
   detail::ByteRing rx_;
   detail::ByteRing tx_;
   std::atomic<bool> started_{false};
+  std::atomic<RxFull> rx_full_{RxFull::Hold};
+  std::atomic<bool> rx_held_{false};  ///< ISR sets (a byte left in DATA), read() clears and re-raises
+  std::atomic<std::uint32_t> rx_holds_{0};  ///< ISR
   // Written by the RX ISR only.
   std::atomic<std::uint32_t> rx_bytes_{0};
   std::atomic<std::uint32_t> rx_overflow_{0};
@@ -179,6 +197,7 @@ class CmsdkUart final : public hal::SerialPort {
   }
   hal::SerialCounters counters() const noexcept override { return core_.counters(); }
   CmsdkUartDiagnostics diagnostics() const noexcept { return core_.diagnostics(); }
+  void set_rx_full(RxFull policy) noexcept { core_.set_rx_full(policy); }
   std::uint32_t tx_pending() const noexcept { return core_.tx_pending(); }
   static constexpr std::size_t rx_capacity() noexcept { return RxCap; }
   static constexpr std::size_t tx_capacity() noexcept { return TxCap; }

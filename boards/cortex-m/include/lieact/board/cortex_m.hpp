@@ -16,6 +16,7 @@ inline volatile std::uint8_t& reg8(std::uintptr_t addr) noexcept {
 inline constexpr std::uintptr_t kNvicIser = 0xE000E100u;  ///< set-enable, one bit per IRQ
 inline constexpr std::uintptr_t kNvicIcer = 0xE000E180u;  ///< clear-enable
 inline constexpr std::uintptr_t kNvicIcpr = 0xE000E280u;  ///< clear-pending
+inline constexpr std::uintptr_t kNvicIspr = 0xE000E200u;  ///< set-pending
 inline constexpr std::uintptr_t kNvicIpr = 0xE000E400u;   ///< priority, one byte per IRQ
 inline constexpr std::uintptr_t kScbIcsr = 0xE000ED04u;
 inline constexpr std::uintptr_t kScbShpr3 = 0xE000ED20u;  ///< PendSV (byte 2), SysTick (byte 3)
@@ -27,6 +28,8 @@ inline void nvic_disable(unsigned irq) noexcept {
   asm volatile("dsb\n\tisb" ::: "memory");
 }
 inline void nvic_clear_pending(unsigned irq) noexcept { reg32(kNvicIcpr + 4u * (irq / 32u)) = 1u << (irq % 32u); }
+/// Makes the IRQ pending as if its device had raised it (it runs once enabled and unmasked).
+inline void nvic_set_pending(unsigned irq) noexcept { reg32(kNvicIspr + 4u * (irq / 32u)) = 1u << (irq % 32u); }
 /// Priority 0 is the most urgent; the core implements the upper bits only.
 inline void nvic_set_priority(unsigned irq, std::uint8_t prio) noexcept { reg8(kNvicIpr + irq) = prio; }
 inline void systick_set_priority(std::uint8_t prio) noexcept { reg8(kScbShpr3 + 3u) = prio; }
