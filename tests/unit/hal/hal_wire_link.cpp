@@ -95,7 +95,7 @@ LIEACT_TEST(wire_link_dispatches_every_kind) {
   LIEACT_CHECK(e.ok());
   send_frame(link.b(), f, e.size);
 
-  e = wire::encode_clock_request(wire::ClockSyncRequest{123}, 3, f, sizeof f);
+  e = wire::encode_clock_request(wire::ClockSyncRequest{123}, 0x8000'0003u, f, sizeof f);
   LIEACT_CHECK(e.ok());
   send_frame(link.b(), f, e.size);
 
@@ -119,6 +119,7 @@ LIEACT_TEST(wire_link_dispatches_every_kind) {
       const auto r = wire::decode_clock_response(d.frame(), d.frame_size());
       LIEACT_CHECK(r.ok());
       LIEACT_CHECK(r.value.t1 == 123 && r.value.t2 == 1'000'000 && r.value.t3 == 1'000'000);
+      LIEACT_CHECK(r.sequence == 0x8000'0003u);  // the request's number, not the status stream's
       answered = true;
     }
   LIEACT_CHECK(answered);

@@ -165,7 +165,9 @@ class WireLink {
         if (!accepted(d)) return;
         std::uint8_t out[wire::kMaxFrameSize];
         const TimeNs t3 = clock_.now();
-        const wire::Encoded e = wire::encode_clock_response(wire::answer(d.value, t2, t3), tx_seq_++, out, sizeof out);
+        // The request's sequence number, as the protocol says (wire/clock_sync.hpp): the host
+        // pairs the answer with its request by it. The status stream's own numbers go on.
+        const wire::Encoded e = wire::encode_clock_response(wire::answer(d.value, t2, t3), d.sequence, out, sizeof out);
         if (e.ok() && send(out, e.size)) ++c_.clock_requests;
         return;
       }
