@@ -85,7 +85,7 @@ struct Options {
   double speed = 0.05;
   bool pace_host = false;  ///< --pace host: the scenario in host real time
   bool clock_instructions = false;  ///< --m4f-clock instructions (docs/hil.md, "Under load")
-  int icount_shift = 0;             ///< --icount-shift: the instruction clock's shift (2^shift ns per instruction)
+  int icount_shift = 0;             ///< --icount-shift: 2^shift ns of board time per instruction (idle 3, instructions 0)
   std::uint32_t idle_spin = 200;    ///< --idle-spin: the image's delay-loop idle under the instruction clock
   bool udp = false;                 ///< --link udp (--board m4f): the wire stream over the LAN9118 (docs/hil.md, "The UDP link")
   std::uint64_t period_us = 7110;  ///< --period-us (--board m4f): the image's control period
@@ -161,8 +161,8 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
       ->capture_default_str()
       ->check(cli::one_of({"idle", "instructions"}));
   CLI::Option* shift = app.add_option("--icount-shift", icount_shift,
-                                      "--m4f-clock instructions: -icount shift=<n>,sleep=off (2^n ns of board time per instruction)")
-                           ->capture_default_str()
+                                      "-icount shift=<n> of the board (2^n ns of board time per instruction; default 3 with "
+                                      "--m4f-clock idle, 0 with instructions)")
                            ->transform(cli::whole(0, 10));
   app.add_option("--idle-spin", idle_spin, "--m4f-clock instructions: the image's idle delay loop, iterations (idle_spin=)")
       ->capture_default_str()
@@ -190,11 +190,11 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
   o.period_us = static_cast<std::uint64_t>(period_us);
   o.pace_host = pace == "host";
   o.clock_instructions = clock == "instructions";
-  o.icount_shift = static_cast<int>(icount_shift);
+  o.icount_shift = shift->count() != 0 ? static_cast<int>(icount_shift) : o.clock_instructions ? 0 : 3;
   o.idle_spin = static_cast<std::uint32_t>(idle_spin);
   o.udp = link == "udp";
   if (o.board != "m4f" && link_opt->count() != 0) return app.usage_error("--link is for --board m4f");
-  if (!o.clock_instructions && shift->count() != 0) return app.usage_error("--icount-shift is for --m4f-clock instructions");
+  if (o.pace_host && shift->count() != 0) return app.usage_error("--icount-shift is for --pace controller (the board on host time has none)");
   if (o.board == "m4f" && (qemu->count() == 0 || image->count() == 0)) return app.usage_error("--board m4f needs --qemu-run and --image");
   if (o.board == "linux" && ctl->count() == 0) return app.usage_error("--board linux needs --controller");
   if (o.board != "m4f" && period->count() != 0) return app.usage_error("--period-us is for --board m4f");
@@ -302,7 +302,7 @@ int run(int argc, char** argv) {
       env = {"LIEACT_QEMU_UART=unix:" + sock_path, "LIEACT_QEMU_TIMEOUT=1200"};
     }
     // Paced by controller time, the emulated board keeps its own time (docs/hil.md, "Under
-    // load"). --m4f-clock idle (default): -icount shift=3 (8 ns per instruction) and WFI; the
+    // load"). --m4f-clock idle (default): -icount shift=3 (8 ns per instruction; --icount-shift) and WFI; the
     // idle guest's clock follows host time (QEMU warps it by the host time slept). --m4f-clock
     // instructions: -icount shift=0,sleep=off and the image idles in a delay loop instead of
     // WFI (idle_spin=), so its clock advances only by the instructions QEMU executes (1 ns
@@ -313,7 +313,7 @@ int run(int argc, char** argv) {
       env.push_back("LIEACT_QEMU_ICOUNT=" + std::to_string(o.icount_shift) + ",sleep=off");
       args.push_back("idle_spin=" + std::to_string(o.idle_spin));
     } else if (!o.pace_host) {
-      env.push_back("LIEACT_QEMU_ICOUNT=3");
+      env.push_back("LIEACT_QEMU_ICOUNT=" + std::to_string(o.icount_shift));
     }
   } else {
     args = {o.controller, "--link", "unix:" + sock_path, "cycles=" + std::to_string(cycles)};

@@ -191,30 +191,28 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
 endif()
 
 # The Cortex-M3 image (fixed point, controller_node_fixed.hpp, wire v1): the M4F scenario on
-# mps2-an385 through qemu-run-an385.sh, paced by controller time, at the MXT period (7.11 ms)
-# and at 1 kHz, with the board's clock driven by instructions (--m4f-clock instructions:
-# -icount shift=0,sleep=off, 1 ns per instruction, the image idling in a delay loop): a
-# starved QEMU slows the board's time instead of making its cycles late (docs/fixed_point.md,
-# "The M3 HIL on the instruction clock"; 0 overruns in every run). 32 s of controller time at
-# 0.25-0.33 of host time: CI cost of hil_m3 about 2 min (100-133 s at load 15-17; 5 of 5 in a
-# row passed), more when another HIL's QEMU runs beside it (5-8 min, 3 of 5 passed).
-# hil_m3 DISABLED again: on an idle host (load 0.6-1) it failed 3 of 3 (the board's clock at
-# 0.54 of host time, the spinning vCPU starving QEMU's main loop that moves the UART bytes:
-# the noise and command floods' stops never reached the controller within its 32 s, or
-# 'future' features); it passes at load 11-20 (7 of 7 alone). ctest -R hil_m3 after removing DISABLED.
-# hil_m3_1khz (--period-us 1000, 32 000 cycles; worst cycle 0.26 ms of its 0.75 ms budget):
-# DISABLED, not 5 in a row yet: 2 of 2 alone (159-184 s), 1 of 3 beside the 7.11 ms series
-# (the tracking lag 22-25 mm, a 4 ms stop reaction against 3 periods); about 3 min of CI time
-# alone. ctest -R hil_m3_1khz after removing DISABLED.
+# mps2-an385 through qemu-run-an385.sh, paced by controller time, at the MXT period (7.11 ms).
+# hil_m3: over UART0 on the idle clock, as hil_m4f (-icount shift=3, 8 ns per instruction, WFI:
+# the idle board's time follows host time), about 35-50 s; beside two CPU hogs
+# (hil_m3_loaded, 1 run) 45-50 s; 1 + 3 of 3 loaded passed on 2026-12-24 (docs/fixed_point.md,
+# "The M3 HIL over UART"). On this clock a starved QEMU makes cycles late (overruns and a few
+# missed deadlines in the report, not checked here): the cycle's timing on the M3 is asserted
+# by instruction counts (tests/bench) and the UDP runs on the instruction clock below.
+# hil_m3_1khz (--period-us 1000, 32 000 cycles, instruction clock; worst cycle 0.26 ms of its
+# 0.75 ms budget): DISABLED, not 5 in a row yet over the UART: 2 of 2 alone (159-184 s), 1 of
+# 3 beside the 7.11 ms series (the tracking lag 22-25 mm, a 4 ms stop reaction against 3
+# periods). On the idle clock (--icount-shift 1) its checks pass but 14 570 of 32 000 cycles
+# overran: the host's scheduling, not the image. ctest -R hil_m3_1khz after removing DISABLED.
 if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
   set(LIEACT_HOST_TOOLS_DIR "${PROJECT_SOURCE_DIR}/build/host/host" CACHE PATH
       "Directory of the host preset's tools (lieact_hil drives the board image)")
-  set(_m3_hil ${CMAKE_CURRENT_SOURCE_DIR}/run-hil.sh ${LIEACT_HOST_TOOLS_DIR}/lieact_hil
-      --board m4f --qemu-run ${CMAKE_CURRENT_SOURCE_DIR}/qemu-run-an385.sh --image $<TARGET_FILE:lieact_controller>
-      --insecure-v1 --m4f-clock instructions)
-  add_test(NAME hil_m3 COMMAND ${_m3_hil} --report ${CMAKE_BINARY_DIR}/reports/hil-m3)
-  set_tests_properties(hil_m3 PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS"
-                       DISABLED TRUE)
+  set(_m3_uart ${LIEACT_HOST_TOOLS_DIR}/lieact_hil --board m4f --qemu-run ${CMAKE_CURRENT_SOURCE_DIR}/qemu-run-an385.sh
+      --image $<TARGET_FILE:lieact_controller> --insecure-v1)
+  set(_m3_hil ${CMAKE_CURRENT_SOURCE_DIR}/run-hil.sh ${_m3_uart} --m4f-clock instructions)
+  add_test(NAME hil_m3 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-hil.sh ${_m3_uart} --report ${CMAKE_BINARY_DIR}/reports/hil-m3)
+  set_tests_properties(hil_m3 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
+  add_test(NAME hil_m3_loaded COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-loaded.sh 1 ${_m3_uart})
+  set_tests_properties(hil_m3_loaded PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS under load")
   # The same over UDP (link=udp, as hil_m4f_udp; docs/hil.md, "The UDP link"), idle (about
   # 30 s) and beside two CPU hogs (1 run; 90-250 s at a load average of 10-15).
   # hil_m3_udp_loaded: 20 of 21 loaded runs passed (one counted the 40 mm jump as lag, a check
