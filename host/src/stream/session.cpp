@@ -44,7 +44,8 @@ TimeNs host_now() {
   return static_cast<TimeNs>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
-StreamSession::StreamSession(Link& link, SessionOptions opt) : link_(link), opt_(std::move(opt)), rng_(opt_.seed) {
+StreamSession::StreamSession(Link& link, SessionOptions opt)
+    : link_(link), opt_(std::move(opt)), seq_(opt_.first_sequence), rng_(opt_.seed) {
   if (!opt_.status_csv.empty()) {
     csv_.open(opt_.status_csv);
     if (!csv_) throw std::runtime_error("cannot write " + opt_.status_csv);
@@ -126,8 +127,9 @@ StreamSession::HostSend StreamSession::send_command_host_time(const wire::Comman
     ++counts_.invalid_items;
     return HostSend::Invalid;
   }
-  next_seq();
+  const std::uint32_t seq = next_seq();
   send_frame(buf, r.size, "command");
+  command_sent(c.kind, seq);
   return HostSend::Sent;
 }
 
@@ -216,9 +218,11 @@ void StreamSession::send_step(const Step& st) {
       } else {
         cmd.kind = st.kind == StepKind::Stop ? wire::CommandKind::Stop : wire::CommandKind::Reset;
       }
-      const auto e = wire::encode_command(cmd, next_seq(), buf, sizeof buf);
+      const std::uint32_t seq = next_seq();
+      const auto e = wire::encode_command(cmd, seq, buf, sizeof buf);
       if (!e.ok()) throw std::runtime_error(std::string("encode command: ") + wire::to_string(e.error));
       send_frame(buf, e.size, to_string(st.kind));
+      command_sent(cmd.kind, seq);
       return;
     }
     case StepKind::ClockSync: {
@@ -374,6 +378,61 @@ void StreamSession::on_frame(const std::uint8_t* f, std::size_t n) {
     if (opt_.print_status) std::cout << "status," << line.str();
   }
   if (on_status) on_status(s, t4);
+  check_pending_stop(s);  // after on_status: a Reset sent from there leaves nothing to repeat
+}
+
+void StreamSession::command_sent(wire::CommandKind kind, std::uint32_t sequence) {
+  if (kind == wire::CommandKind::Reset) {
+    stop_.reset();
+    return;
+  }
+  if (kind != wire::CommandKind::Stop) return;
+  PendingStop p;
+  p.sequence = sequence;
+  p.sent_host = host_now();
+  p.sent_controller = controller_now();
+  stop_ = p;
+}
+
+void StreamSession::check_pending_stop(const wire::Status<double>& s) {
+  if (!stop_) return;
+  switch (s.state) {
+    case wire::WireState::Stopping:
+    case wire::WireState::Stopped:
+    case wire::WireState::Fault:
+      // Sampled before the stop left: the controller's past (a Reset of ours may have been on
+      // its way), not its answer; a later status of the same state confirms.
+      if (stop_->sent_controller && s.time < *stop_->sent_controller) return;
+      ++counts_.stops_confirmed;
+      stop_.reset();
+      return;
+    case wire::WireState::Init:
+      return;  // a stop is refused before the first feedback (nothing commanded): wait
+    case wire::WireState::Idle:
+    case wire::WireState::Moving:
+      break;
+  }
+  if (opt_.stop_retry <= 0) return;
+  // The controller read a frame sent after the stop: in serial-number order at or past the
+  // stop and not past the newest frame sent (a controller that has read nothing shows 0).
+  const bool overtaken = static_cast<std::int32_t>(s.last_sequence - stop_->sequence) >= 0 &&
+                         static_cast<std::int32_t>(last_sequence_sent() - s.last_sequence) >= 0;
+  if (!overtaken) {
+    const std::optional<TimeNs> ctrl = stop_->sent_controller ? controller_now() : std::nullopt;
+    const TimeNs age = ctrl ? *ctrl - *stop_->sent_controller : host_now() - stop_->sent_host;
+    if (age < opt_.stop_retry) return;
+  }
+  if (stop_->repeats >= opt_.stop_retry_max) {
+    ++counts_.stops_given_up;
+    stop_.reset();
+    return;
+  }
+  const int repeats = stop_->repeats + 1;
+  Step stop;
+  stop.kind = StepKind::Stop;
+  send_step(stop);  // the new pending stop
+  stop_->repeats = repeats;
+  ++counts_.stop_repeats;
 }
 
 void StreamSession::print_summary(std::ostream& os) const {
@@ -392,6 +451,9 @@ void StreamSession::print_summary(std::ostream& os) const {
   } else {
     os << "clock offset: no estimate\n";
   }
+  if (counts_.stop_repeats + counts_.stops_confirmed + counts_.stops_given_up > 0 || stop_)
+    os << "stops: confirmed=" << counts_.stops_confirmed << " repeats=" << counts_.stop_repeats
+       << " given_up=" << counts_.stops_given_up << (stop_ ? " (one pending)" : "") << '\n';
   if (counts_.unsynced_stamps > 0) os << "features stamped without an offset: " << counts_.unsynced_stamps << '\n';
 }
 

@@ -3,6 +3,21 @@
 /// playback (features stamped in controller time), and reception of status frames, with
 /// counts and an optional CSV log. Single-threaded: sending and receiving interleave through
 /// Link::poll, so a HIL test can drive it step by step (send_step, pump) or all at once (run).
+///
+/// A stop is repeated until the controller shows it. Every Stop sent (send_step,
+/// send_command_host_time) becomes the pending stop: its sequence number and the time it left
+/// (controller time when controller_now() gives one, else host time). Each status frame then
+/// decides: state Stopping, Stopped or Fault (the task holds the arm in every one of them and
+/// only a Reset leaves them) confirms it, unless the status was sampled before the stop left
+/// (its time earlier than the stop's controller time: an old picture, e.g. from before a Reset
+/// of ours that was still on its way); Init holds it (the task refuses a stop before its first
+/// feedback, nothing is commanded yet; once the status leaves Init the due repeat goes); Idle or
+/// Moving with a last_sequence at or past the stop's (serial-number order, and not past the
+/// newest frame sent) says the controller read frames sent after the stop but not the stop:
+/// the stop is sent again at once; otherwise again once it is stop_retry old. A repeat is a
+/// new Stop frame (next sequence number, stamped now) through the normal send path (the v2
+/// Channel too) and restarts the interval; after stop_retry_max repeats the session gives up
+/// (stops_given_up). A Reset sent clears the pending stop, so no repeat ever follows a Reset.
 
 #include <cstdint>
 #include <fstream>
@@ -37,6 +52,13 @@ struct SessionOptions {
   /// Controller time source for the stamps and controller_now() (e.g. derived from the status
   /// stream); nullopt from it (or no function) = the clock-offset estimate.
   std::function<std::optional<TimeNs>()> controller_clock;
+  /// A stop the status stream does not show yet is sent again when it is this old (ns; 0 =
+  /// never repeat, only count confirmations), in controller time when it left in controller
+  /// time, else host time; at once when the controller read frames sent after it.
+  TimeNs stop_retry = 20'000'000;
+  int stop_retry_max = 50;  ///< repeats per stop at most, then the session gives up on it
+  /// Sequence number of the first frame (wraps at 2^32 like the controller's check).
+  std::uint32_t first_sequence = 1;
 };
 
 struct SessionCounts {
@@ -50,6 +72,9 @@ struct SessionCounts {
   std::uint64_t unsynced_stamps = 0;  ///< features stamped without an offset estimate
   std::uint64_t invalid_items = 0;    ///< host-time items the wire encoder refused
   std::map<std::string, std::uint64_t> rejected;  ///< received frames refused, by WireError
+  std::uint64_t stop_repeats = 0;     ///< Stop frames sent again (also in sent["stop"])
+  std::uint64_t stops_confirmed = 0;  ///< pending stops a status showed (Stopping, Stopped, Fault)
+  std::uint64_t stops_given_up = 0;   ///< pending stops still not shown after stop_retry_max repeats
 };
 
 class StreamSession {
@@ -80,8 +105,17 @@ class StreamSession {
   const wire::ClockOffsetEstimator<16>& clock() const { return clock_; }
   const SessionCounts& counts() const { return counts_; }
   const std::optional<wire::Status<double>>& last_status() const { return last_status_; }
-  /// Sequence number of the last frame sent (0 before any).
+  /// Sequence number of the last frame sent (first_sequence - 1 before any).
   std::uint32_t last_sequence_sent() const { return seq_ - 1; }
+  /// The stop not yet shown by a status (none: no stop sent, confirmed, given up, or a Reset
+  /// sent since).
+  struct PendingStop {
+    std::uint32_t sequence = 0;
+    TimeNs sent_host = 0;                   ///< host_now() when it left
+    std::optional<TimeNs> sent_controller;  ///< controller_now() then, if it gave one
+    int repeats = 0;                        ///< repeats before this frame
+  };
+  const std::optional<PendingStop>& pending_stop() const { return stop_; }
   /// True when run() ended because the peer closed the link before the scenario's end.
   bool closed_early() const { return closed_early_; }
   void print_summary(std::ostream& os) const;
@@ -101,6 +135,10 @@ class StreamSession {
   void on_frame(const std::uint8_t* f, std::size_t n);
   void send_frame(const std::uint8_t* f, std::size_t n, const char* kind);
   void send_heartbeat_if_due();
+  /// Pending-stop bookkeeping after a command frame left (Stop: pending; Reset: cleared).
+  void command_sent(wire::CommandKind kind, std::uint32_t sequence);
+  /// The status's verdict on the pending stop (confirm, hold, repeat or give up).
+  void check_pending_stop(const wire::Status<double>& s);
   std::uint32_t next_seq() { return seq_++; }
 
   Link& link_;
@@ -111,6 +149,7 @@ class StreamSession {
   std::optional<wire::Status<double>> last_status_;
   std::ofstream csv_;
   std::uint32_t seq_ = 1;
+  std::optional<PendingStop> stop_;
   TimeNs last_sent_ = 0;
   std::optional<TimeNs> last_sent_ctrl_;  ///< controller_clock() at the last send, if it gave one
   bool closed_early_ = false;
