@@ -132,6 +132,7 @@ static int tool_main(int argc, char** argv) {
         session.send_step(st);
       };
       send(T::Forge, ls::StepKind::Stop);
+      session.forget_pending_stop();  // its repeat would go sealed, and be honoured
       send(T::Replay, ls::StepKind::Heartbeat);
       send(T::Reorder, ls::StepKind::Heartbeat);
       send(T::None, ls::StepKind::Heartbeat);

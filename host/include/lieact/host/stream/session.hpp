@@ -116,6 +116,9 @@ class StreamSession {
     int repeats = 0;                        ///< repeats before this frame
   };
   const std::optional<PendingStop>& pending_stop() const { return stop_; }
+  /// Drops the pending stop without a Reset: for a stop sent to be refused (lieact_stream
+  /// --attack's forged one), whose repeat would be a genuine stop.
+  void forget_pending_stop() { stop_.reset(); }
   /// True when run() ended because the peer closed the link before the scenario's end.
   bool closed_early() const { return closed_early_; }
   void print_summary(std::ostream& os) const;
