@@ -888,6 +888,15 @@ int run(int argc, char** argv) {
   std::printf("lieact_hil: tracking lag end to end (arm against the newest target sent, the input's transit in it): %.2f mm;"
               " against the target received %.2f mm (its input %.1f ms old in controller time; oldest while moving %.1f ms)\n",
               lag_e2e_max * 1e3, lag_max * 1e3, lag_input_age, input_age_max);
+  {
+    const st::SessionCounts& sc = session.counts();
+    const auto stops = sc.sent.find("stop");
+    std::printf("lieact_hil: stops: %llu frames, %llu of them repeats (no status showed the stop in time),"
+                " %llu confirmed, %llu given up\n",
+                static_cast<unsigned long long>(stops == sc.sent.end() ? 0 : stops->second),
+                static_cast<unsigned long long>(sc.stop_repeats), static_cast<unsigned long long>(sc.stops_confirmed),
+                static_cast<unsigned long long>(sc.stops_given_up));
+  }
   add("tracking lag while moving (against the target received)", lag_max * 1e3, lag_tol * 1e3, "mm", lag_max <= lag_tol,
       "target moving at the set speed, after 1 s of each phase; the input's transit is not in it");
   add("error after settling (t = 7 s)", settle_err * 1e3, 1.0, "mm", settle_err <= 1e-3);
