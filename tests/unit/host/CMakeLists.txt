@@ -44,7 +44,8 @@ if(TARGET lieact_host_stream)
   find_package(Threads REQUIRED)
   lieact_add_suite(test_host_stream HOST_ONLY SOURCES host_stream.cpp LIBS lieact::host_stream Threads::Threads TIMEOUT 120)
   # A lost stop repeated until the status shows it (StreamSession's pending stop): a fake
-  # controller in the test's thread, stepped in its own clock; about 0.1 s.
+  # controller in the test's thread, and the firmware's ControlTask behind the link, stepped in
+  # their own clock; about 0.1 s.
   lieact_add_suite(test_host_stream_stop HOST_ONLY SOURCES host_stream_stop.cpp LIBS lieact::host_stream TIMEOUT 60)
 endif()
 # Association layer (host/association, docs/association.md). Host only; about 1 s.

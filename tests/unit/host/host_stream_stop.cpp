@@ -6,16 +6,22 @@
 // Fault stays Fault; a Reset leaves them), and answers each cycle with one status frame in a
 // controller clock the test advances. Every check is on the frames decoded from the wire
 // (sequence numbers, kinds, stamps), beside the session's counts. No wall clock: the session's
-// controller_clock is the test's clock, so the retry interval counts in it.
+// controller_clock is the test's clock, so the retry interval counts in it. The last test
+// puts the firmware's ControlTask itself behind the link (the states are its own, not the
+// fake's).
+#include "../control/control_support.hpp"
+
 #include <lieact/host/stream/link.hpp>
 #include <lieact/host/stream/scenario.hpp>
 #include <lieact/host/stream/session.hpp>
 #include <lieact_test/test.hpp>
 
+#include <Eigen/Geometry>
 #include <sys/socket.h>
 
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -41,38 +47,27 @@ struct Rx {
   bool lost = false;  ///< a stop the fake was told to lose
 };
 
-class FakeController {
+/// The far end of the link: reads frames with the wire decoder, logs them, loses the stops it
+/// is told to lose, answers clock requests (its clock = host clock + kHostOffset) and sends
+/// status frames; what it read goes to the callbacks.
+class FakeLinkEnd {
  public:
-  FakeController(int fd, bool datagram) : link_(fd, datagram, "fake controller") {}
+  explicit FakeLinkEnd(int fd, bool datagram = false) : link_(fd, datagram, "fake controller") {}
 
-  wire::WireState state = wire::WireState::Moving;
-  int lose_stops = 0;      ///< the next this many stops are lost on the way
-  int stopping_cycles = 3;  ///< Stopping for this many cycles, then Stopped
-  std::uint32_t last_seq = 0;
+  int lose_stops = 0;  ///< the next this many stops are lost on the way
   std::vector<Rx> rx;
 
-  /// Puts the fake in a state (Stopping: for stopping_cycles more cycles).
-  void set_state(wire::WireState s) {
-    state = s;
-    stopping_left_ = stopping_cycles;
-  }
-
-  /// Reads everything the session has sent and acts on it as the control task would.
-  void read() {
+  using CommandFn = std::function<void(const wire::Command<double>&, std::uint32_t)>;
+  using FeatureFn = std::function<void(const wire::FeatureMessage<double>&, std::uint32_t)>;
+  /// Reads everything the session has sent; lost stops reach no callback.
+  void read(const CommandFn& on_command, const FeatureFn& on_feature) {
     for (std::uint64_t before = ~0ull; before != link_.bytes_received();) {
       before = link_.bytes_received();
-      LIEACT_CHECK(link_.poll(0, [this](const std::uint8_t* f, std::size_t n) { on_frame(f, n); },
+      LIEACT_CHECK(link_.poll(0, [&](const std::uint8_t* f, std::size_t n) { on_frame(f, n, on_command, on_feature); },
                               [](wire::CobsError) { LIEACT_CHECK(false); }));
     }
   }
-  /// One cycle's status, sampled at `time` (controller clock).
-  void status(TimeNs time, std::optional<std::uint32_t> last_sequence = std::nullopt) {
-    if (state == wire::WireState::Stopping && --stopping_left_ <= 0) state = wire::WireState::Stopped;
-    wire::Status<double> st;
-    st.time = time;
-    st.state = state;
-    st.joint_count = 6;
-    st.last_sequence = last_sequence.value_or(last_seq);
+  void send_status(const wire::Status<double>& st) {
     std::uint8_t out[wire::kMaxFrameSize];
     const auto e = wire::encode_status(st, tx_seq_++, out, sizeof out);
     LIEACT_CHECK(e.ok());
@@ -87,10 +82,7 @@ class FakeController {
   }
 
  private:
-  bool stopped() const {
-    return state == wire::WireState::Stopping || state == wire::WireState::Stopped || state == wire::WireState::Fault;
-  }
-  void on_frame(const std::uint8_t* f, std::size_t n) {
+  void on_frame(const std::uint8_t* f, std::size_t n, const CommandFn& on_command, const FeatureFn& on_feature) {
     const wire::FrameView v = wire::check_frame(f, n);
     LIEACT_CHECK(v.ok());
     if (!v.ok()) return;
@@ -114,38 +106,82 @@ class FakeController {
       r.kind = c.value.kind;
       r.seq = c.sequence;
       r.stamp = c.value.stamp;
-      if (r.kind == wire::CommandKind::Stop) {
-        r.lost = lose_stops > 0;
-        if (r.lost) --lose_stops;
-        // The task: latched, ahead of the inbox; refused before the first feedback (Init);
-        // no change in a stopped state or a fault. Not a sequenced item.
-        else if (state == wire::WireState::Idle || state == wire::WireState::Moving) enter_stopping();
-      } else if (r.kind == wire::CommandKind::Reset) {
-        if (stopped()) state = wire::WireState::Idle;
-      } else {
-        last_seq = c.sequence;
+      if (r.kind == wire::CommandKind::Stop && lose_stops > 0) {
+        r.lost = true;
+        --lose_stops;
       }
       rx.push_back(r);
+      if (!r.lost) on_command(c.value, c.sequence);
       return;
     }
     if (v.header.type == wire::FrameType::Feature) {
       const auto d = wire::decode_feature<double>(f, n);
       LIEACT_CHECK(d.ok());
       r.seq = d.sequence;
-      last_seq = d.sequence;  // in order, then refused in a stopped state
-      if (state == wire::WireState::Idle) state = wire::WireState::Moving;
       rx.push_back(r);
+      on_feature(d.value, d.sequence);
       return;
     }
     LIEACT_CHECK(false);
   }
-  void enter_stopping() {
-    state = wire::WireState::Stopping;
-    stopping_left_ = stopping_cycles;
-  }
 
   ls::Link link_;
   std::uint32_t tx_seq_ = 1;
+};
+
+/// A controller stand-in on the far end, with the control task's states: a stop from Idle or
+/// Moving gives Stopping, then Stopped; Init refuses it; Fault stays Fault; a Reset leaves
+/// them; features and other commands are numbered in last_sequence (stops and resets are not).
+class FakeController : public FakeLinkEnd {
+ public:
+  using FakeLinkEnd::FakeLinkEnd;
+
+  wire::WireState state = wire::WireState::Moving;
+  int stopping_cycles = 3;  ///< Stopping for this many cycles, then Stopped
+  std::uint32_t last_seq = 0;
+
+  /// Puts the fake in a state (Stopping: for stopping_cycles more cycles).
+  void set_state(wire::WireState s) {
+    state = s;
+    stopping_left_ = stopping_cycles;
+  }
+  void read() {
+    FakeLinkEnd::read([this](const wire::Command<double>& c, std::uint32_t seq) { on_command(c, seq); },
+                      [this](const wire::FeatureMessage<double>&, std::uint32_t seq) {
+                        last_seq = seq;  // in order, then refused in a stopped state
+                        if (state == wire::WireState::Idle) state = wire::WireState::Moving;
+                      });
+  }
+  /// One cycle's status, sampled at `time` (controller clock).
+  void status(TimeNs time, std::optional<std::uint32_t> last_sequence = std::nullopt) {
+    if (state == wire::WireState::Stopping && --stopping_left_ <= 0) state = wire::WireState::Stopped;
+    wire::Status<double> st;
+    st.time = time;
+    st.state = state;
+    st.joint_count = 6;
+    st.last_sequence = last_sequence.value_or(last_seq);
+    send_status(st);
+  }
+
+ private:
+  bool stopped() const {
+    return state == wire::WireState::Stopping || state == wire::WireState::Stopped || state == wire::WireState::Fault;
+  }
+  void on_command(const wire::Command<double>& c, std::uint32_t seq) {
+    if (c.kind == wire::CommandKind::Stop) {
+      // The task: latched, ahead of the inbox; refused before the first feedback (Init); no
+      // change in a stopped state or a fault.
+      if (state == wire::WireState::Idle || state == wire::WireState::Moving) {
+        state = wire::WireState::Stopping;
+        stopping_left_ = stopping_cycles;
+      }
+    } else if (c.kind == wire::CommandKind::Reset) {
+      if (stopped()) state = wire::WireState::Idle;
+    } else {
+      last_seq = seq;
+    }
+  }
+
   int stopping_left_ = 0;
 };
 
@@ -560,5 +596,185 @@ LIEACT_TEST(host_stream_stop_random_loss) {
                   static_cast<unsigned long long>(c.stops_confirmed), static_cast<unsigned long long>(c.stops_given_up),
                   max_run, lost);
     lieact::test::print(line);
+  }
+}
+
+namespace {
+
+namespace ct = lieact::control_test;
+
+/// The firmware's control task (UR5, 4 ms period, the ideal arm of the control suites) behind
+/// the far end of a socketpair: frames decoded by the wire decoder and pushed with their
+/// sequence numbers, as the controllers' WireLink does; one status per cycle.
+struct TaskRig {
+  /// `watchdog`: the task's feedback watchdog (0: the default, 5 periods).
+  explicit TaskRig(TimeNs watchdog = 0) : TaskRig(pair(), config(watchdog)) {}
+
+  ct::Task<double>& task;
+  ct::Bench<double> bench;
+  FakeLinkEnd far;
+  ls::Link link;
+  ls::StreamSession session;
+  bool feedback = true;  ///< false: cycles without any arm sample (the task stays in Init)
+
+  void cycle() {
+    far.read([this](const wire::Command<double>& c, std::uint32_t seq) {
+      LIEACT_CHECK(task.push_command(c, seq));
+    }, [this](const wire::FeatureMessage<double>& m, std::uint32_t seq) {
+      static_cast<void>(task.push_feature(m, seq));
+    });
+    const wire::Status<double>* st = nullptr;
+    if (feedback) {
+      st = &bench.cycle().status;
+    } else {
+      lieact::control::CycleInput<double, 6> in;
+      in.now = bench.now;
+      st = &task.cycle(in).status;
+      bench.now += bench.period;
+    }
+    far.send_status(*st);
+    LIEACT_CHECK(session.pump(0));
+  }
+  void run(int n) {
+    for (int k = 0; k < n; ++k) cycle();
+  }
+  lieact::control::State state() const { return task.state(); }
+  void send(ls::StepKind k) {
+    ls::Step st;
+    st.kind = k;
+    session.send_step(st);
+  }
+  /// An absolute target `dx` m along the base x axis from the tool's pose now.
+  void target(double dx) {
+    const auto t = lieact::control_test::shifted(bench.tool(), dx, 0.0, 0.0);
+    const Eigen::Quaterniond q(t.rotation().matrix());
+    ls::Step st;
+    st.kind = ls::StepKind::AbsoluteTarget;
+    for (int i = 0; i < 3; ++i) st.p[i] = t.translation()(i);
+    st.q[0] = q.w();
+    st.q[1] = q.x();
+    st.q[2] = q.y();
+    st.q[3] = q.z();
+    session.send_step(st);
+  }
+
+ private:
+  struct Fds {
+    int host, ctrl;
+  };
+  static Fds pair() {
+    int sv[2] = {-1, -1};
+    LIEACT_CHECK(socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) == 0);
+    return {sv[0], sv[1]};
+  }
+  static lieact::control::ControlConfig<double, 6> config(TimeNs watchdog) {
+    auto c = ct::ur5_config<double>();
+    if (watchdog > 0) c.watchdog_ns = watchdog;
+    return c;
+  }
+  TaskRig(Fds fds, const lieact::control::ControlConfig<double, 6>& cfg)
+      : task(ct::fresh_task<double>(cfg)),
+        bench(task),
+        far(fds.ctrl),
+        link(fds.host, false, "socketpair"),
+        session(link, clocked(&bench.now)) {}
+  static ls::SessionOptions clocked(const TimeNs* now) {
+    ls::SessionOptions o;
+    o.controller_clock = [now]() -> std::optional<TimeNs> { return *now; };
+    return o;
+  }
+};
+
+}  // namespace
+
+// Against the control task itself. Moving toward a target, two stops lost: repeated, the
+// third reaches the task, which stops once (one stop request) to rest (Stopped); a Reset
+// after that and no stop follows. A stop lost with a heartbeat behind it: the task numbers
+// the heartbeat in last_sequence (stops are latched, not numbered), the status shows it while
+// Moving, the stop goes again one cycle later, not 20 ms. A drive fault: Fault confirms the
+// stop (the task stays in Fault, a stop changes nothing there). Before the first feedback
+// (Init) the task refuses a stop: the session holds it (the task's watchdog turns Init into
+// Fault after 20 ms without feedback, which confirms it) and repeats it when the task is Idle,
+// which stops at rest (Stopped).
+LIEACT_TEST(host_stream_stop_against_the_control_task) {
+  using lieact::control::State;
+  {
+    TaskRig rig;
+    rig.run(3);
+    LIEACT_CHECK(rig.session.last_status() && rig.session.last_status()->state == wire::WireState::Idle);
+    rig.target(0.10);
+    rig.run(10);
+    LIEACT_CHECK(rig.session.last_status()->state == wire::WireState::Moving);
+    rig.far.lose_stops = 2;
+    const TimeNs t0 = rig.bench.now;
+    rig.send(ls::StepKind::Stop);
+    for (int k = 0; k < 150 && rig.state() != State::ProtectiveStop; ++k) rig.cycle();
+    rig.run(150);  // to rest (a jerk-limited stop of about 300 ms)
+    const std::vector<Rx> stops = rig.far.stops();
+    LIEACT_CHECK(stops.size() == 3);
+    if (stops.size() == 3) {
+      LIEACT_CHECK(stops[0].lost && stops[1].lost && !stops[2].lost);
+      LIEACT_CHECK(stops[1].stamp - stops[0].stamp >= 20 * kMs && stops[2].stamp - stops[1].stamp >= 20 * kMs);
+      LIEACT_CHECK(stops[0].stamp == t0);
+    }
+    LIEACT_CHECK(rig.task.counters().stop_requests == 1u);
+    LIEACT_CHECK(rig.session.last_status()->state == wire::WireState::Stopped);
+    LIEACT_CHECK(rig.session.counts().stop_repeats == 2 && rig.session.counts().stops_confirmed == 1);
+    rig.send(ls::StepKind::Reset);
+    rig.run(20);
+    LIEACT_CHECK(rig.session.last_status()->state == wire::WireState::Idle);
+    LIEACT_CHECK(rig.far.stops().size() == 3);
+
+    rig.target(-0.10);
+    rig.run(10);
+    LIEACT_CHECK(rig.session.last_status()->state == wire::WireState::Moving);
+    rig.far.lose_stops = 1;
+    const TimeNs t1 = rig.bench.now;
+    rig.send(ls::StepKind::Stop);
+    rig.send(ls::StepKind::Heartbeat);
+    rig.cycle();  // the task takes the heartbeat in order: last_sequence past the stop, Moving
+    rig.cycle();  // the repeat arrives
+    const std::vector<Rx> again = rig.far.stops();
+    LIEACT_CHECK(again.size() == 5);
+    if (again.size() == 5) LIEACT_CHECK(again[4].stamp - t1 == rig.bench.period && !again[4].lost);
+    LIEACT_CHECK(rig.state() == State::ProtectiveStop && rig.task.counters().stop_requests == 2u);
+    rig.run(5);
+    LIEACT_CHECK(rig.session.counts().stops_confirmed == 2 && !rig.session.pending_stop());
+  }
+  {
+    TaskRig rig;
+    rig.run(3);
+    rig.bench.fault_code = 1;
+    rig.run(2);
+    LIEACT_CHECK(rig.state() == State::Fault);
+    rig.far.lose_stops = 1000;
+    rig.send(ls::StepKind::Stop);
+    rig.run(30);
+    LIEACT_CHECK(rig.far.stops().size() == 1 && rig.session.counts().stops_confirmed == 1);
+    LIEACT_CHECK(rig.session.last_status()->state == wire::WireState::Fault);
+  }
+  {
+    // Init ends in Fault when no feedback comes (the watchdog, 20 ms): that confirms the stop.
+    TaskRig rig;
+    rig.feedback = false;
+    rig.send(ls::StepKind::Stop);
+    rig.run(10);
+    LIEACT_CHECK(rig.session.last_status()->state == wire::WireState::Fault);
+    LIEACT_CHECK(rig.far.stops().size() == 1 && rig.session.counts().stops_confirmed == 1);
+  }
+  {
+    TaskRig rig(1'000'000'000);  // a watchdog of 1 s: Init lasts
+    rig.feedback = false;
+    rig.run(3);
+    LIEACT_CHECK(rig.session.last_status()->state == wire::WireState::Init);
+    rig.send(ls::StepKind::Stop);
+    rig.run(20);  // 80 ms: the task refuses the stop (bad state), the session waits
+    LIEACT_CHECK(rig.far.stops().size() == 1 && rig.session.pending_stop().has_value());
+    LIEACT_CHECK(rig.session.last_status()->state == wire::WireState::Init);
+    rig.feedback = true;
+    rig.run(5);
+    LIEACT_CHECK(rig.far.stops().size() == 2);
+    LIEACT_CHECK(rig.session.last_status()->state == wire::WireState::Stopped);
+    LIEACT_CHECK(rig.session.counts().stop_repeats == 1 && rig.session.counts().stops_confirmed == 1);
   }
 }
