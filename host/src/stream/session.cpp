@@ -345,9 +345,9 @@ void StreamSession::on_frame(const std::uint8_t* f, std::size_t n) {
     } else {
       ++counts_.rejected[wire::to_string(s.error)];
     }
-    // The answer to the pending request: its echo of the request's t1 (the controllers answer
-    // with their own transmit sequence, not the request's: docs/wire.md says the same number).
-    if (r.sequence == pending_sync_seq_ || r.value.t1 == pending_sync_t1_) sync_answered_ = true;
+    // The answer to the pending request: its sequence number and its echo of the request's t1
+    // (a late answer to an earlier request, timed out, is a sample but not this answer).
+    if (r.sequence == pending_sync_seq_ && r.value.t1 == pending_sync_t1_) sync_answered_ = true;
     return;
   }
   if (v.header.type != wire::FrameType::Status) {

@@ -242,7 +242,6 @@ LIEACT_TEST(transport_bridge_direct_inbox) {
   std::atomic<int> link_items{0}, clock_answers{0};
   std::thread controller([&] {
     host::stream::Link link(sv[0], false, "test controller");
-    std::uint32_t seq = 1;
     const host::stream::Deframer::FrameFn frame = [&](const std::uint8_t* f, std::size_t n) {
       const wire::FrameView v = wire::check_frame(f, n);
       if (!v.ok()) return;
@@ -251,7 +250,7 @@ LIEACT_TEST(transport_bridge_direct_inbox) {
       const auto req = wire::decode_clock_request(f, n);
       const TimeNs now = tr::monotonic_ns();
       std::uint8_t out[wire::kMaxFrameSize];
-      const wire::Encoded e = wire::encode_clock_response(wire::answer(req.value, now, now), seq++, out, sizeof out);
+      const wire::Encoded e = wire::encode_clock_response(wire::answer(req.value, now, now), req.sequence, out, sizeof out);
       if (req.ok() && e.ok()) {
         link.send_frame(out, e.size);
         clock_answers.fetch_add(1);
