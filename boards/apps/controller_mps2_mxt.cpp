@@ -4,8 +4,8 @@
 // lieact_bridge with the same key), publishing its status there every second cycle. No simulator and no test scenario inside: the build checks
 // that no hal::Sim* symbol is linked, and links it into the memory budget of
 // linker/memory/mps2-an386-mxt.ld (64 KiB flash, 16 KiB RAM with the stack; docs/mxt.md,
-// "Production image"). Arguments on the semihosting command line: ip=, mask=, robot=
-// (mxt_board.hpp), cycles=<n> (0 = run until reset, the default), period_us=<p> (7110),
+// "Production image"). Arguments on the semihosting command line: ip=, mask=,
+// robot=<ip>[:<port>][:joint|:xyz] (mxt_board.hpp; xyz: moves as XYZ poses), cycles=<n> (0 = run until reset, the default), period_us=<p> (7110),
 // deadman_ms=<t> (command-link deadman, default 500), overrun_stop=<n> (consecutive overruns
 // before the late-cycle stop, default 3; the HIL under QEMU raises it, docs/hil.md); the wire
 // v2 words of the M4F controller image (wire_v2_mps2.hpp): key=<file> boot=<file> (or a
@@ -61,9 +61,9 @@ class NoGripper final : public lieact::hal::Gripper {
 /// The production composition: task, HAL loop, wire link, MXT backend.
 struct Controller {
   Controller(lieact::hal::Clock& clock, lieact::hal::DatagramSocket& sock, lieact::hal::SerialPort& port,
-             const lieact::app::NodeOptions& o, const lieact::hal::Endpoint& robot) noexcept
+             const lieact::app::NodeOptions& o, const lieact::hal::Endpoint& robot, bool xyz) noexcept
       : made(Task::create(lieact::app::controller_config(o))),
-        arm(sock, clock, mb::arm_config<Scalar, kJoints>(robot, o.period_ns)),
+        arm(sock, clock, mb::arm_config<Scalar, kJoints>(robot, o.period_ns, xyz ? &made.value.config().model.chain : nullptr)),
         loop(clock, arm, gripper, made.value),
         link(port, clock, made.value, o.link_bytes_per_cycle) {}
   lieact::Result<Task, lieact::control::ConfigError> made;
@@ -96,9 +96,9 @@ alignas(Controller) unsigned char g_storage[sizeof(Controller)];
 /// Builds the controller in its storage. Out of line: the configuration's temporaries (the
 /// task's configuration, the robot model, about 2 KiB) live in this frame only, not in main's
 /// for the whole run under the deepest cycle.
-[[gnu::noinline]] Controller* make_controller(const lieact::app::NodeOptions& opt, const lieact::hal::Endpoint& robot,
+[[gnu::noinline]] Controller* make_controller(const lieact::app::NodeOptions& opt, const lieact::hal::Endpoint& robot, bool xyz,
                                               lieact::hal::SerialPort& port) noexcept {
-  return new (g_storage) Controller(g_clock, g_sock, port, opt, robot);
+  return new (g_storage) Controller(g_clock, g_sock, port, opt, robot, xyz);
 }
 
 [[gnu::noinline]] void report(const Controller& c) noexcept {
@@ -129,11 +129,12 @@ alignas(Controller) unsigned char g_storage[sizeof(Controller)];
   g_v2.report();
 }
 
-/// What main needs after the start: the options, the robot's address, the link's port (the
-/// UART or the wire v2 session over it), the cycle count.
+/// What main needs after the start: the options, the robot's address and move mode, the link's
+/// port (the UART or the wire v2 session over it), the cycle count.
 struct Booted {
   lieact::app::NodeOptions opt;
   lieact::hal::Endpoint robot;
+  bool xyz;
   lieact::hal::SerialPort* port;
   std::uint32_t cycles;
 };
@@ -155,8 +156,10 @@ struct Booted {
   b.opt.link_bytes_per_cycle = 2 * Uart::rx_capacity();  // the whole ring
   b.opt.command_timeout_ns = static_cast<lieact::TimeNs>(w.number("deadman_ms")) * 1'000'000;
   b.opt.overrun_stop_count = w.number("overrun_stop");
-  const mb::NetSettings net = mb::net_settings(cmd);
+  mb::NetSettings net;
+  if (!mb::net_settings(w, net)) lieact_board_exit(64);
   b.robot = net.robot;
+  b.xyz = net.xyz;
   if (g_wakeup.start() != HalStatus::Ok || g_clock.start() != HalStatus::Ok || g_uart.start(921600) != HalStatus::Ok) {
     board::write("controller: clock or UART did not start\n");
     lieact_board_exit(2);
@@ -207,7 +210,7 @@ struct Booted {
 int main() {
   mb::paint_stack();
   const Booted b = boot();
-  Controller* const c = make_controller(b.opt, b.robot, *b.port);
+  Controller* const c = make_controller(b.opt, b.robot, b.xyz, *b.port);
   // A new v2 session restarts the task's sequence check (the host's counter starts again).
   g_v2.on_new_session([](void* t) { static_cast<Task*>(t)->restart_sequence(); }, &c->made.value);
   run(*c, b.cycles);

@@ -3,7 +3,8 @@
 // first) and the MXT backend, with the control task feeding itself a circle (no host link) and
 // watching its own set-points against the model's limits (ControllerNode of controller_node.hpp:
 // test code, hence a separate image; the production image is controller_mps2_mxt.cpp).
-// Arguments on the semihosting command line: ip=, mask=, robot= (mxt_board.hpp), cycles=<n>
+// Arguments on the semihosting command line: ip=, mask=, robot=<ip>[:<port>][:joint|:xyz]
+// (mxt_board.hpp; xyz: moves as XYZ poses of the set-points), cycles=<n>
 // (default 1400), period_us=<p> (7110), overrun_stop=<n> (consecutive overruns before the
 // late-cycle stop, default 3); ranges: controller_options.hpp (a bad word: one line, exit 64). Run it with QEMU's -nic tap,...,model=lan9118
 // (LIEACT_QEMU_NIC, boards/cortex-m/qemu-run.sh). Prints the controller's report and the MXT
@@ -59,6 +60,8 @@ class CollectingClock final : public lieact::hal::Clock {
 StampedSocket g_sock(g_udp, g_clock);
 CollectingClock g_loop_clock(g_clock, g_sock);
 lieact::app::NullPort g_port;
+// The chain of the XYZ poses: the arm is built before the node whose task holds the same model.
+const auto g_model = lieact::models::rv6s<lieact::app::Scalar>();
 alignas(MxtArm) unsigned char g_arm_storage[sizeof(MxtArm)];
 alignas(lieact::app::ControllerNode) unsigned char g_node_storage[sizeof(lieact::app::ControllerNode)];
 
@@ -76,7 +79,8 @@ int main() {
   const std::uint32_t cycles = w.number("cycles");
   opt.self_feed = true;
   opt.overrun_stop_count = w.number("overrun_stop");
-  const mb::NetSettings net = mb::net_settings(cmd);
+  mb::NetSettings net;
+  if (!mb::net_settings(w, net)) lieact_board_exit(64);
   if (g_wakeup.start() != HalStatus::Ok || g_clock.start() != HalStatus::Ok) {
     board::write("controller: clock did not start\n");
     lieact_board_exit(2);
@@ -86,7 +90,7 @@ int main() {
     lieact_board_exit(2);
   }
   auto* arm = new (g_arm_storage)
-      MxtArm(g_sock, g_loop_clock, mb::arm_config<lieact::app::Scalar, lieact::app::kJoints>(net.robot, opt.period_ns));
+      MxtArm(g_sock, g_loop_clock, mb::arm_config<lieact::app::Scalar, lieact::app::kJoints>(net.robot, opt.period_ns, net.xyz ? &g_model.chain : nullptr));
   auto* node = new (g_node_storage) lieact::app::ControllerNode(g_loop_clock, g_port, opt, arm);
   // Answer ARP and ping for a moment before the robot session starts.
   const lieact::TimeNs warm = g_clock.now() + 300'000'000;

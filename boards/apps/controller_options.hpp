@@ -40,7 +40,7 @@ inline constexpr Option kIp{"ip", "", 0, 0, 0, help("the board's IPv4 address (1
 inline constexpr Option kMask{"mask", "", 0, 0, 0, help("the netmask (255.255.255.0)"), Kind::Text};
 inline constexpr Option kLink{"link", "", 0, 0, 0, help("the wire stream's link: uart (UART0, the default) or udp (LAN9118 + lwIP, 10.0.2.15)"), Kind::Text};
 inline constexpr Option kUdpPort{"udp_port", "port", 5700, 1, 65535, help("link=udp: the board's UDP port"), Kind::Number};
-inline constexpr Option kRobot{"robot", "", 0, 0, 0, help("the robot controller, <ip>:<port> (10.0.0.1:10000)"), Kind::Text};
+inline constexpr Option kRobot{"robot", "", 0, 0, 0, help("the robot controller, <ip>[:<port>][:joint|:xyz] (10.0.0.1:10000, joint moves)"), Kind::Text};
 
 /// The M4F / M3 controller image (controller_mps2.cpp).
 inline constexpr Option kMps2[] = {kCycles, kPeriodUs, kSelfFeed, kStatusEvery, kDeadmanMs, kIdleSpin, kKey, kBoot, kInsecureV1,
@@ -52,6 +52,62 @@ inline constexpr Option kMps2Mxt[] = {Option{"cycles", "cycles", 0, 0, 1'000'000
 inline constexpr Option kMps2MxtTest[] = {kCycles, kPeriodUs, kOverrunStop, kIp, kMask, kRobot};
 /// The Linux controller's words (controller_linux.cpp; its --options are CLI11's own).
 inline constexpr Option kLinux[] = {kCycles, kPeriodUs, kDeadmanMs, kWatchdogCycles, kMxtLostAfter, kMxtDeadlineCycles};
+
+/// The robot controller of robot= on the MXT images: its address, port and how moves are sent,
+/// spelt as the Linux controller's --robot mxt:<ip>:<port>[:joint|:xyz] after its "mxt:".
+struct RobotWord {
+  std::uint32_t ip = 0x0A000001u;  ///< 10.0.0.1, host byte order
+  std::uint16_t port = 10000;      ///< the MXT port (hal::mxt::kDefaultPort)
+  bool xyz = false;                ///< moves as XYZ poses (send type 1) instead of joints (2)
+};
+
+/// The whole of v[0..n) is an IPv4 address a.b.c.d (four decimal parts of 1-3 digits, 0..255
+/// each) followed, when `endpoint`, by [:<port>][:joint|:xyz] (port 1..65535, at most 5 digits;
+/// port and mode default to RobotWord's): into `out`; false, `out` unchanged, for anything else
+/// (a bad address or port, an unknown mode, anything after the address, port or mode).
+constexpr bool parse_address(const char* v, std::size_t n, RobotWord& out, bool endpoint) noexcept {
+  RobotWord r;
+  std::size_t k = 0;
+  // One decimal number of 1..`digits` digits at v[k..n), at most `max`; 0 for none.
+  const auto number = [&](std::size_t digits, std::uint32_t max) noexcept -> std::uint32_t {
+    std::uint32_t x = 0;
+    std::size_t d = 0;
+    for (; k < n && d < digits && v[k] >= '0' && v[k] <= '9'; ++k, ++d) x = x * 10u + static_cast<std::uint32_t>(v[k] - '0');
+    return d == 0 || x > max ? 0x1'0000u + max : x;  // above max: refused
+  };
+  r.ip = 0;
+  for (int part = 0; part < 4; ++part) {
+    if (part > 0 && (k == n || v[k++] != '.')) return false;
+    const std::uint32_t x = number(3, 255u);
+    if (x > 255u) return false;
+    r.ip = (r.ip << 8) | x;
+  }
+  if (endpoint && k + 1 < n && v[k] == ':' && v[k + 1] >= '0' && v[k + 1] <= '9') {
+    ++k;
+    const std::uint32_t port = number(5, 65535u);
+    if (port == 0 || port > 65535u) return false;
+    r.port = static_cast<std::uint16_t>(port);
+  }
+  if (k < n) {
+    if (!endpoint || v[k] != ':') return false;
+    const std::size_t m = n - k - 1;
+    r.xyz = board::options::detail::same(v + k + 1, m, "xyz");
+    if (!r.xyz && !board::options::detail::same(v + k + 1, m, "joint")) return false;
+  }
+  out = r;
+  return true;
+}
+
+/// robot=: <a.b.c.d>[:<port>][:joint|:xyz], the whole of v[0..n) (parse_address).
+constexpr bool parse_robot(const char* v, std::size_t n, RobotWord& out) noexcept { return parse_address(v, n, out, true); }
+
+/// ip=, mask=: the whole of v[0..n) is one address a.b.c.d, in host byte order into `out`.
+constexpr bool parse_ipv4(const char* v, std::size_t n, std::uint32_t& out) noexcept {
+  RobotWord r;
+  if (!parse_address(v, n, r, false)) return false;
+  out = r.ip;
+  return true;
+}
 
 /// The semihosting command line into `cmd`; 0, or 64 after a line saying it does not fit (the
 /// debug host refuses a buffer too small: the words would otherwise all be lost silently).

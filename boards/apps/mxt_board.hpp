@@ -5,71 +5,73 @@
 // MXT backend's configuration from the robot model, the stack high-water mark and the end-of-run
 // counters. Allocation-free.
 #include <cstdint>
-#include <cstring>
 #include <lieact/board/board.hpp>
 #include <lieact/board/lan9118.hpp>
 #include <lieact/board/stack_paint.hpp>
 #include <lieact/hal/lwip/lwip_stack.hpp>
+#include <lieact/hal/mxt/chain_pose.hpp>
 #include <lieact/hal/mxt/mxt_arm.hpp>
 #include <lieact/kinematics/models/rv6s.hpp>
 #include <lieact/util/format.hpp>
 
+#include "controller_options.hpp"
 #include "lan9118_device.hpp"
 #include "node_report.hpp"
 
 namespace lieact::app::mxt_board {
 
 namespace board = lieact::board;
-
-/// "a.b.c.d" after `word` (host byte order), optionally ":port"; fallback when absent or bad.
-inline std::uint32_t ipv4_arg(const char* cmd, const char* word, std::uint32_t fallback, std::uint16_t* port = nullptr) {
-  const char* p = board::find_text(cmd, word);
-  if (p == nullptr) return fallback;
-  p += std::strlen(word);
-  std::uint32_t a = 0;
-  for (int part = 0; part < 4; ++part) {
-    std::uint32_t v = 0;
-    int digits = 0;
-    for (; *p >= '0' && *p <= '9' && digits < 4; ++p, ++digits) v = v * 10u + static_cast<std::uint32_t>(*p - '0');
-    if (digits == 0 || v > 255u) return fallback;
-    a = (a << 8) | v;
-    if (part < 3) {
-      if (*p != '.') return fallback;
-      ++p;
-    }
-  }
-  if (port != nullptr && *p == ':') {
-    std::uint32_t v = 0;
-    for (++p; *p >= '0' && *p <= '9'; ++p) v = v * 10u + static_cast<std::uint32_t>(*p - '0');
-    if (v > 0 && v < 65536u) *port = static_cast<std::uint16_t>(v);
-  }
-  return a;
-}
+namespace words = lieact::app::words;
 
 /// The board's address and the robot controller's: ip=<a.b.c.d> (default 10.0.0.2),
-/// mask=<a.b.c.d> (255.255.255.0), robot=<a.b.c.d>:<port> (10.0.0.1:10000).
+/// mask=<a.b.c.d> (255.255.255.0), robot=<a.b.c.d>[:<port>][:joint|:xyz] (10.0.0.1:10000,
+/// joint moves; xyz: moves as XYZ poses).
 struct NetSettings {
   hal::lwip::NetConfig net{};
   hal::Endpoint robot{};
+  bool xyz = false;
 };
 
-inline NetSettings net_settings(const char* cmd) noexcept {
-  NetSettings s;
-  s.net.address = ipv4_arg(cmd, "ip=", 0x0A000002u);
-  s.net.netmask = ipv4_arg(cmd, "mask=", 0xFFFFFF00u);
+static_assert(words::RobotWord{}.port == hal::mxt::kDefaultPort);
+
+/// ip=, mask= and robot= of the words `w` (controller_options.hpp's table, already parsed)
+/// into `s`; false after one line naming a value that is not of its form as a whole (the image
+/// then exits 64, as on a bad word).
+template <std::size_t N>
+bool net_settings(const board::options::Words<N>& w, NetSettings& s) noexcept {
+  constexpr const char* kNames[3] = {"ip", "mask", "robot"};
+  words::RobotWord a[3];
+  a[0].ip = 0x0A000002u;
+  a[1].ip = 0xFFFFFF00u;
+  for (int i = 0; i < 3; ++i) {
+    const char* v = nullptr;
+    std::size_t n = 0;
+    if (!w.text_view(kNames[i], v, n) || words::parse_address(v, n, a[i], i == 2)) continue;
+    board::write("controller: ");
+    board::write(kNames[i]);
+    board::write("=");
+    lieact_board_write(v, n);
+    board::write(": not <a.b.c.d>");
+    if (i == 2) board::write("[:<port>][:joint|:xyz]");
+    board::write("\n");
+    return false;
+  }
+  s.net.address = a[0].ip;
+  s.net.netmask = a[1].ip;
   s.net.mac = {0x02, 0x00, 0x5E, 0x10, 0x00, 0x02};
-  std::uint16_t port = hal::mxt::kDefaultPort;
-  const std::uint32_t ip = ipv4_arg(cmd, "robot=", 0x0A000001u, &port);
-  s.robot = hal::Endpoint{ip, port};
-  return s;
+  s.robot = hal::Endpoint{a[2].ip, a[2].port};
+  s.xyz = a[2].xyz;
+  return true;
 }
 
 using app::Lan9118Device;  // lan9118_device.hpp
 
 /// The MXT backend on the RV-6S model's joint range and velocities: nothing outside the range
-/// is sent, no step longer than the velocity limit allows (docs/mxt.md).
+/// is sent, no step longer than the velocity limit allows (docs/mxt.md). `xyz_chain` non-null:
+/// moves go as the XYZ poses of the set-points on that chain (the task's model: it outlives
+/// the backend), else as joints.
 template <typename S, int N>
-hal::mxt::MxtArmConfig<S, N> arm_config(const hal::Endpoint& robot, TimeNs period_ns) noexcept {
+hal::mxt::MxtArmConfig<S, N> arm_config(const hal::Endpoint& robot, TimeNs period_ns, const Chain<S, N>* xyz_chain = nullptr) noexcept {
   const auto model = models::rv6s<S>();
   hal::mxt::MxtArmConfig<S, N> c;
   c.robot = robot;
@@ -80,6 +82,11 @@ hal::mxt::MxtArmConfig<S, N> arm_config(const hal::Endpoint& robot, TimeNs perio
   c.q_max = model.limits.upper;
   c.limit_step = true;
   c.qd_max = model.limits.velocity;
+  if (xyz_chain != nullptr) {
+    c.command_mode = hal::mxt::CommandMode::Pose;
+    c.pose = hal::mxt::ChainPose<S, N>::pose;
+    c.pose_ctx = xyz_chain;
+  }
   return c;
 }
 

@@ -339,4 +339,36 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller_mxt_test
     set_tests_properties(hil_m4f_mxt_${_name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE SKIP_RETURN_CODE 77 LABELS mxt
                          PASS_REGULAR_EXPRESSION "run-mxt-m4f: PASS" ENVIRONMENT "${_m4f_env}")
   endforeach()
+  # XYZ moves (robot=<ip>:<port>:xyz, docs/mxt.md), as the Linux controller's XYZ set: the HIL
+  # image's run (about 6 s) and one fault run that continues (about 5 s), the production image's
+  # stream (about 12 s); the simulator must have logged XYZ moves only, its joints of them inside
+  # the range, within the step limit and followed by the encoders.
+  add_test(NAME hil_m4f_mxt_xyz
+    COMMAND ${_m4f_mxt} $<TARGET_FILE:lieact_controller_mxt_test> ${CMAKE_BINARY_DIR}/reports/hil-m4f-mxt-xyz 700)
+  set_tests_properties(hil_m4f_mxt_xyz PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77 LABELS mxt
+                       PASS_REGULAR_EXPRESSION "run-mxt-m4f: XYZ moves: .*run-mxt-m4f: PASS" ENVIRONMENT "${_m4f_env};LIEACT_MXT_MODE=xyz")
+  add_test(NAME hil_m4f_mxt_xyz_drop_1pct
+    COMMAND ${_m4f_mxt} $<TARGET_FILE:lieact_controller_mxt_test> ${CMAKE_BINARY_DIR}/reports/hil-m4f-mxt-xyz-drop_1pct 500 continue --drop 0.01)
+  set_tests_properties(hil_m4f_mxt_xyz_drop_1pct PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE SKIP_RETURN_CODE 77 LABELS mxt
+                       PASS_REGULAR_EXPRESSION "run-mxt-m4f: XYZ moves: .*run-mxt-m4f: PASS" ENVIRONMENT "${_m4f_env};LIEACT_MXT_MODE=xyz")
+  add_test(NAME hil_m4f_mxt_production_xyz
+    COMMAND ${_m4f_mxt} $<TARGET_FILE:lieact_controller_mxt> ${CMAKE_BINARY_DIR}/reports/hil-m4f-mxt-production-xyz 1400 stream)
+  set_tests_properties(hil_m4f_mxt_production_xyz PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+                       PASS_REGULAR_EXPRESSION "run-mxt-m4f: XYZ moves: .*run-mxt-m4f: PASS" FIXTURES_REQUIRED hil_key_m4f
+                       ENVIRONMENT "${_m4f_env};LIEACT_MXT_MODE=xyz;LIEACT_MXT_STREAM=${LIEACT_HOST_TOOLS_DIR}/lieact_stream;LIEACT_MXT_KEY=${_m4f_key}")
+  # A robot= that is not <ip>[:<port>][:joint|:xyz] as a whole ends both images with exit 64 and
+  # one line naming it, before any device starts (no network needed; under a second each).
+  foreach(_img lieact_controller_mxt_test lieact_controller_mxt)
+    foreach(_case "mode_xy|10.0.0.1:10000:xy" "after_mode|10.0.0.1:10000:xyz:joint" "port_10000x|10.0.0.1:10000x"
+                  "address_256|10.0.0.256:10000")
+      string(REPLACE "|" ";" _parts "${_case}")
+      list(GET _parts 0 _id)
+      list(GET _parts 1 _bad)
+      add_test(NAME ${_img}_refuses_robot_${_id}
+        COMMAND ${CMAKE_COMMAND} -DRUN=${LIEACT_QEMU_RUN} -DMACHINE=${LIEACT_QEMU_MACHINE} -DIMAGE=$<TARGET_FILE:${_img}>
+                "-DWORDS=cycles=5 robot=${_bad}" -DWORD=robot=${_bad} "-DEXPECT=^controller: robot=${_bad}: not <a.b.c.d>" -DSTATUS=64
+                -P ${PROJECT_SOURCE_DIR}/tests/target/refuses_word.cmake)
+      set_tests_properties(${_img}_refuses_robot_${_id} PROPERTIES TIMEOUT 60 LABELS mxt)
+    endforeach()
+  endforeach()
 endif()

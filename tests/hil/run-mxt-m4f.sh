@@ -24,6 +24,11 @@
 # deadman's protective stop once the stream is over, no lost link; the simulator saw the arm move, refused no move and logged
 # no step beyond the per-cycle limit nor a command outside the joint range: its checks stand
 # in for the limit monitor the production image does not carry).
+# LIEACT_MXT_MODE=xyz: the image sends its moves as XYZ poses (robot=10.0.0.1:10000:xyz); then
+# every move the simulator logged must have been one, and the simulator's joints of those poses
+# (its own inverse kinematics, in double) must stay inside the joint range, within the per-cycle
+# step and, in a run that continues or streams, followed by its encoders within 20 mrad, as the Linux
+# controller's XYZ runs (run-mxt.sh).
 # Exit 77 (CTest skip) with the reason printed when network namespaces cannot be created here.
 # QEMU keeps the host's time: when the shared host deschedules it, replies miss their deadline
 # and the link can be lost without a fault injected. A failed run in which the simulator saw a
@@ -49,6 +54,8 @@ fail() {
   elif [ -n "$late" ] && [ "$late" -gt 7110000 ]; then echo "run-mxt-m4f: host stall: the board started a cycle ${late} ns late"; fi
   exit 1
 }
+mode_suffix=""
+[ "${LIEACT_MXT_MODE:-joint}" = xyz ] && mode_suffix=":xyz"
 mkdir -p "$dir"
 ns=lieact-mxt-$$
 if ! ip netns add "$ns" 2> "$dir/netns.err"; then
@@ -82,7 +89,7 @@ if [ "$expect" = stream ]; then
   uart=(LIEACT_QEMU_UART="unix:$dir/uart.sock")
 fi
 env "${uart[@]}" LIEACT_QEMU_NIC="tap,ifname=tap0,script=no,downscript=no,model=lan9118" LIEACT_QEMU_TIMEOUT=120 \
-  ip netns exec "$ns" "$run" mps2-an386 "$image" "cycles=$cycles" ip=10.0.0.2 robot=10.0.0.1:10000 ${LIEACT_MXT_M4F_ARGS:-} "${link_args[@]}" \
+  ip netns exec "$ns" "$run" mps2-an386 "$image" "cycles=$cycles" ip=10.0.0.2 robot=10.0.0.1:10000$mode_suffix ${LIEACT_MXT_M4F_ARGS:-} "${link_args[@]}" \
   > "$dir/m4f-controller.txt" 2>&1 &
 qemu_pid=$!
 sleep 1.0
@@ -150,6 +157,19 @@ refused)
   ;;
 *) fail "unknown expectation $expect" ;;
 esac
+if [ -n "$mode_suffix" ]; then
+  s="$dir/m4f-sim.txt"
+  moves=$(grep -m1 "^datagrams: " "$s" | sed -n 's/.* move \([0-9]*\).*/\1/p')
+  xyz=$(grep -m1 '^xyz_moves: ' "$s" | awk '{print $2}')
+  [ -n "$xyz" ] && [ "$xyz" -gt 0 ] || fail "no XYZ move reached the simulator"
+  [ "$moves" = "$xyz" ] || fail "XYZ mode, but $xyz of $moves moves were XYZ"
+  awk '/^min_margin_rad:/ { if ($2 <= 0) exit 1 }' "$s" || fail "an XYZ move whose joints are outside the joint range"
+  awk '/^max_step_ratio:/ { if ($2 <= 0.01 || $2 > 1.0) exit 1 }' "$s" || fail "the arm did not move, or stepped beyond the per-cycle limit: $(grep max_step "$s")"
+  if [ "$expect" = continue ] || [ "$expect" = stream ]; then
+    awk '/^max_follow_rad:/ { if ($2 > 0.02) exit 1 }' "$s" || fail "encoders lag the commands by more than 0.02 rad"
+  fi
+  echo "run-mxt-m4f: XYZ moves: $xyz of $moves"
+fi
 sent=$(grep -m1 '^mxt_sent: ' "$c" | awk '{print $2}')
 logged=$(( $(wc -l < "$dir/m4f-sim.csv") - 1 ))
 if [ "$expect" != killed ]; then

@@ -10,6 +10,7 @@
 #include <lieact/board/options.hpp>
 #include <lieact_test/test.hpp>
 
+#include <cstdint>
 #include <cstring>
 #include <iterator>
 
@@ -139,4 +140,54 @@ LIEACT_TEST(board_words_controller_tables) {
   for (const bo::Option& o : words::kMps2) LIEACT_CHECK(o.kind != bo::Kind::Number || (o.def >= o.min && o.def <= o.max));
   for (const bo::Option& o : words::kMps2Mxt) LIEACT_CHECK(o.kind != bo::Kind::Number || (o.def >= o.min && o.def <= o.max));
   for (const bo::Option& o : words::kLinux) LIEACT_CHECK(o.kind != bo::Kind::Number || (o.def >= o.min && o.def <= o.max));
+}
+
+namespace {
+
+/// parse_robot of the whole text `v`.
+bool robot(const char* v, words::RobotWord& r) { return words::parse_robot(v, std::strlen(v), r); }
+/// parse_ipv4 of the whole text `v`.
+bool ipv4(const char* v, std::uint32_t& a) { return words::parse_ipv4(v, std::strlen(v), a); }
+
+}  // namespace
+
+LIEACT_TEST(board_words_mxt_robot_and_addresses) {
+  // robot=<a.b.c.d>[:<port>][:joint|:xyz], as the Linux controller's --robot after "mxt:".
+  words::RobotWord r;
+  LIEACT_CHECK(robot("10.0.0.1:10000", r) && r.ip == 0x0A000001u && r.port == 10000 && !r.xyz);
+  LIEACT_CHECK(robot("192.168.0.20:10001:xyz", r) && r.ip == 0xC0A80014u && r.port == 10001 && r.xyz);
+  LIEACT_CHECK(robot("10.0.0.1:10000:joint", r) && r.port == 10000 && !r.xyz);
+  LIEACT_CHECK(robot("255.255.255.255:65535", r) && r.ip == 0xFFFFFFFFu && r.port == 65535);
+  LIEACT_CHECK(robot("0.0.0.0:1", r) && r.ip == 0u && r.port == 1);
+  // Port and mode keep their defaults when not given.
+  LIEACT_CHECK(robot("10.1.2.3", r) && r.ip == 0x0A010203u && r.port == 10000 && !r.xyz);
+  LIEACT_CHECK(robot("10.1.2.3:xyz", r) && r.port == 10000 && r.xyz);
+  // Refused, the result untouched: anything after the port that is not a mode, a mode with
+  // more after it, a bad port, a bad address.
+  const words::RobotWord before = r;
+  for (const char* bad : {"10.0.0.1:10000:xy", "10.0.0.1:10000:XYZ", "10.0.0.1:10000:xyzz", "10.0.0.1:10000:xyz:",
+                          "10.0.0.1:10000:xyz:joint", "10.0.0.1:10000:", "10.0.0.1:10000x", "10.0.0.1:10000 ",
+                          "10.0.0.1:10000:joints", "10.0.0.1::xyz", "10.0.0.1:", "10.0.0.1:0", "10.0.0.1:65536",
+                          "10.0.0.1:100000", "10.0.0.1:-1", "10.0.0.1:+10", "10.0.0.256:10000", "10.0.0:10000",
+                          "10.0.0.1.5:10000", "10..0.1:10000", "10.0.0.0001:10000", "a.b.c.d:10000", ":10000", ""}) {
+    LIEACT_CHECK(!robot(bad, r));
+    LIEACT_CHECK(r.ip == before.ip && r.port == before.port && r.xyz == before.xyz);
+  }
+  // ip= and mask=: the whole text is one address.
+  std::uint32_t a = 7;
+  LIEACT_CHECK(ipv4("10.0.0.2", a) && a == 0x0A000002u);
+  LIEACT_CHECK(ipv4("255.255.255.0", a) && a == 0xFFFFFF00u);
+  for (const char* bad : {"10.0.0.2:1", "10.0.0", "10.0.0.2.", "256.0.0.1", "1.2.3.4x", "", "."}) {
+    LIEACT_CHECK(!ipv4(bad, a));
+    LIEACT_CHECK(a == 0xFFFFFF00u);
+  }
+  // Only the given length is read: the text of a word, not the rest of the command line.
+  LIEACT_CHECK(words::parse_robot("10.0.0.1:10000:xyz mask=1.2.3.4", 18, r) && r.xyz);
+  // The words as the images read them: the value is the one on the command line.
+  bo::Words<std::size(words::kMps2MxtTest)> t(words::kMps2MxtTest);
+  LIEACT_CHECK(t.parse("x.elf cycles=500 robot=10.0.0.1:10000:xyz ip=10.0.0.2", true) == bo::Error::None);
+  const char* v = nullptr;
+  std::size_t n = 0;
+  LIEACT_CHECK(t.text_view("robot", v, n) && n == 18 && words::parse_robot(v, n, r) && r.xyz && r.port == 10000);
+  LIEACT_CHECK(!t.text_view("mask", v, n));  // not given
 }

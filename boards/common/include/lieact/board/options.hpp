@@ -148,10 +148,21 @@ class Words {
   }
   /// A text's value copied into `out` (NUL-terminated); false when not given or too long.
   bool text(const char* name, char* out, std::size_t cap) const noexcept {
+    const char* v = nullptr;
+    std::size_t n = 0;
+    if (!text_view(name, v, n) || n >= cap) return false;
+    for (std::size_t k = 0; k < n; ++k) out[k] = v[k];
+    out[n] = '\0';
+    return true;
+  }
+
+  /// A text's value as given: `n` characters at `v` (into the command line, no NUL); false
+  /// when not given.
+  bool text_view(const char* name, const char*& v, std::size_t& n) const noexcept {
     const std::size_t i = index(name);
-    if (i == N || !given_[i] || text_[i] == nullptr || text_n_[i] >= cap) return false;
-    for (std::size_t k = 0; k < text_n_[i]; ++k) out[k] = text_[i][k];
-    out[text_n_[i]] = '\0';
+    if (i == N || !given_[i] || text_[i] == nullptr) return false;
+    v = text_[i];
+    n = text_n_[i];
     return true;
   }
 

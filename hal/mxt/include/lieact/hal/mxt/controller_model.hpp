@@ -9,6 +9,7 @@
 #include <lieact/activation/time.hpp>
 #include <lieact/hal/mxt/protocol.hpp>
 #include <lieact/kinematics/limits.hpp>
+#include <lieact/scalar/traits.hpp>
 
 namespace lieact::hal::mxt {
 
@@ -72,12 +73,12 @@ struct ControllerConfig {
 /// then Y, then Z: A roll, B pitch, C yaw). The public layout (protocols.md) names x, y, z in
 /// mm and a, b, c in rad but not the order of the rotations; this is the order chosen here
 /// (the roll-pitch-yaw of the base frame), stated in docs/mxt.md. B in [-pi/2, pi/2]; at
-/// |B| = pi/2 (gimbal lock) A = 0 and C takes the whole rotation about Z.
+/// |B| = pi/2 (gimbal lock) A = 0 and C takes the whole rotation about Z. atan2 and sqrt are
+/// ScalarTraits' (the inline atan2 the core uses: no C library atan2f in the M4F images).
 template <typename R>
 void xyz_abc_of(const R Rm[9], const R t[3], float out[6]) noexcept {
-  using std::atan2;
-  using std::sqrt;
-  const R cb = sqrt(Rm[0] * Rm[0] + Rm[3] * Rm[3]);
+  const auto atan2 = [](R y, R x) noexcept { return ScalarTraits<R>::atan2(y, x); };
+  const R cb = ScalarTraits<R>::sqrt(Rm[0] * Rm[0] + Rm[3] * Rm[3]);
   const R b = atan2(-Rm[6], cb);
   R a, c;
   if (cb > R(1e-9)) {
