@@ -67,26 +67,23 @@ struct RobotWord {
 /// (a bad address or port, an unknown mode, anything after the address, port or mode).
 constexpr bool parse_address(const char* v, std::size_t n, RobotWord& out, bool endpoint) noexcept {
   RobotWord r;
-  std::size_t k = 0;
-  // One decimal number of 1..`digits` digits at v[k..n), at most `max`; 0 for none.
-  const auto number = [&](std::size_t digits, std::uint32_t max) noexcept -> std::uint32_t {
-    std::uint32_t x = 0;
-    std::size_t d = 0;
-    for (; k < n && d < digits && v[k] >= '0' && v[k] <= '9'; ++k, ++d) x = x * 10u + static_cast<std::uint32_t>(v[k] - '0');
-    return d == 0 || x > max ? 0x1'0000u + max : x;  // above max: refused
-  };
   r.ip = 0;
-  for (int part = 0; part < 4; ++part) {
-    if (part > 0 && (k == n || v[k++] != '.')) return false;
-    const std::uint32_t x = number(3, 255u);
-    if (x > 255u) return false;
-    r.ip = (r.ip << 8) | x;
-  }
-  if (endpoint && k + 1 < n && v[k] == ':' && v[k + 1] >= '0' && v[k + 1] <= '9') {
-    ++k;
-    const std::uint32_t port = number(5, 65535u);
-    if (port == 0 || port > 65535u) return false;
-    r.port = static_cast<std::uint16_t>(port);
+  std::size_t k = 0;
+  const auto digit = [&](std::size_t i) noexcept { return i < n && v[i] >= '0' && v[i] <= '9'; };
+  // Parts 0-3: the address, each after a '.' but the first; part 4: the port, after a ':'.
+  for (int part = 0; part < 5; ++part) {
+    if (part == 4 && !(endpoint && k < n && v[k] == ':' && digit(k + 1))) break;
+    if (part > 0 && (k == n || v[k++] != (part < 4 ? '.' : ':'))) return false;
+    std::uint32_t x = 0;
+    std::size_t digits = 0;
+    for (; digit(k) && digits < (part < 4 ? 3u : 5u); ++k, ++digits) x = x * 10u + static_cast<std::uint32_t>(v[k] - '0');
+    if (digits == 0 || x > (part < 4 ? 255u : 65535u)) return false;
+    if (part < 4) {
+      r.ip = (r.ip << 8) | x;
+    } else {
+      if (x == 0) return false;
+      r.port = static_cast<std::uint16_t>(x);
+    }
   }
   if (k < n) {
     if (!endpoint || v[k] != ':') return false;
