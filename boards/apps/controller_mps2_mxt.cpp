@@ -5,7 +5,8 @@
 // that no hal::Sim* symbol is linked, and links it into the memory budget of
 // linker/memory/mps2-an386-mxt.ld (64 KiB flash, 16 KiB RAM with the stack; docs/mxt.md,
 // "Production image"). Arguments on the semihosting command line: ip=, mask=,
-// robot=<ip>[:<port>][:joint|:xyz] (mxt_board.hpp; xyz: moves as XYZ poses), cycles=<n> (0 = run until reset, the default), period_us=<p> (7110),
+// robot=<ip>[:<port>][:joint|:xyz] (mxt_board.hpp; xyz: moves as XYZ poses; a bad value: one
+// line, exit 64), cycles=<n> (0 = run until reset, the default), period_us=<p> (7110),
 // deadman_ms=<t> (command-link deadman, default 500), overrun_stop=<n> (consecutive overruns
 // before the late-cycle stop, default 3; the HIL under QEMU raises it, docs/hil.md); the wire
 // v2 words of the M4F controller image (wire_v2_mps2.hpp): key=<file> boot=<file> (or a

@@ -90,7 +90,8 @@ int main() {
     lieact_board_exit(2);
   }
   auto* arm = new (g_arm_storage)
-      MxtArm(g_sock, g_loop_clock, mb::arm_config<lieact::app::Scalar, lieact::app::kJoints>(net.robot, opt.period_ns, net.xyz ? &g_model.chain : nullptr));
+      MxtArm(g_sock, g_loop_clock,
+             mb::arm_config<lieact::app::Scalar, lieact::app::kJoints>(net.robot, opt.period_ns, net.xyz ? &g_model.chain : nullptr));
   auto* node = new (g_node_storage) lieact::app::ControllerNode(g_loop_clock, g_port, opt, arm);
   // Answer ARP and ping for a moment before the robot session starts.
   const lieact::TimeNs warm = g_clock.now() + 300'000'000;
@@ -102,7 +103,7 @@ int main() {
     static_cast<void>(node->report());
     lieact_board_exit(3);
   }
-  board::write("controller: ready (MXT over Ethernet)\n");
+  board::write(net.xyz ? "controller: ready (MXT over Ethernet, XYZ moves)\n" : "controller: ready (MXT over Ethernet)\n");
   for (std::uint32_t i = 0; i < cycles; ++i) {
     node->cycle();
     g_stack.poll();  // ARP and ping between the cycles too
