@@ -155,9 +155,9 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
   app.add_option("--m4f-cycles", o.m4f_cycles, "control cycles of the M4F image under QEMU")
       ->capture_default_str()
       ->transform(cli::whole(50, 10'000'000));
-  CLI::Option* sim = app.add_option("--mxt-sim", o.mxt_sim, "the lieact_mxt_sim program (with --mxt-controller)");
+  CLI::Option* sim = app.add_option("--mxt-sim", o.mxt_sim,
+                                    "the lieact_mxt_sim program (with --mxt-controller, --mxt-m4f-image or both)");
   CLI::Option* ctl = app.add_option("--mxt-controller", o.mxt_controller, "the Linux lieact_controller program (with --mxt-sim)");
-  sim->needs(ctl);
   ctl->needs(sim);
   app.add_option("--mxt-cycles", o.mxt_cycles, "MXT cycles of the controller against the simulator")
       ->capture_default_str()
@@ -172,6 +172,8 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
       ->capture_default_str()
       ->transform(cli::whole(20, 10'000'000));
   if (const auto rc = app.parse_args(argc, argv)) return rc;
+  if (sim->count() != 0 && ctl->count() == 0 && m4f_mxt->count() == 0)
+    return app.usage_error("--mxt-sim is for --mxt-controller or --mxt-m4f-image (the part it times)");
   o.cyclictest = !no_cyclictest;
   if (o.periods_us.empty()) o.periods_us = {1000, 7110};
   return std::nullopt;
@@ -667,7 +669,7 @@ MxtRun run_mxt_m4f(const Options& o, const std::string& work) {
 
 MxtRun run_mxt(const Options& o, const std::string& work) {
   MxtRun r;
-  if (o.mxt_sim.empty()) {
+  if (o.mxt_sim.empty() || o.mxt_controller.empty()) {
     r.note = "skipped: no --mxt-sim / --mxt-controller given";
     return r;
   }
@@ -762,7 +764,7 @@ static int tool_main(int argc, char** argv) {
   else
     std::printf("  QEMU: %s\n", q.note.c_str());
 
-  if (!o.mxt_sim.empty()) std::printf("lieact_timing: the MXT cycle, %u cycles against lieact_mxt_sim ...\n", o.mxt_cycles);
+  if (!o.mxt_sim.empty() && !o.mxt_controller.empty()) std::printf("lieact_timing: the MXT cycle, %u cycles against lieact_mxt_sim ...\n", o.mxt_cycles);
   std::fflush(stdout);
   const MxtRun mx = run_mxt(o, work);
   if (mx.ran)

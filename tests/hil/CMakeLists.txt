@@ -339,6 +339,19 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller_mxt_test
     set_tests_properties(hil_m4f_mxt_${_name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE SKIP_RETURN_CODE 77 LABELS mxt
                          PASS_REGULAR_EXPRESSION "run-mxt-m4f: PASS" ENVIRONMENT "${_m4f_env}")
   endforeach()
+  # The timing report's M4F MXT cycle (docs/timing.md, part 5): lieact_timing runs the HIL image
+  # for 280 cycles (2 s) against lieact_mxt_sim in the namespace run-mxt-m4f.sh creates, beside a
+  # 10-cycle Linux control run (the report's part 1, which it always has). Checks that both
+  # figures come out: the simulator's log has an interval for nearly every pair of moves (at
+  # least 250) and the board timed round trips; the values are not checked (QEMU without
+  # -icount follows the shared host's clock). Skipped, with the tool's reason, where network
+  # namespaces cannot be made. About 6 s.
+  set(_timing_m4f ${CMAKE_BINARY_DIR}/reports/timing-mxt-m4f)
+  add_test(NAME timing_report_mxt_m4f
+    COMMAND sh -c "rm -rf '${_timing_m4f}' && '${LIEACT_HOST_TOOLS_DIR}/lieact_timing' --period-us 1000 --cycles 10 --no-cyclictest --qemu-run '${LIEACT_QEMU_RUN}' --mxt-sim '${LIEACT_HOST_TOOLS_DIR}/lieact_mxt_sim' --mxt-m4f-image '$<TARGET_FILE:lieact_controller_mxt_test>' --mxt-m4f-script '${CMAKE_CURRENT_SOURCE_DIR}/run-mxt-m4f.sh' --mxt-m4f-cycles 280 --out '${_timing_m4f}' && grep -q '^## The MXT cycle on the Cortex-M4F' '${_timing_m4f}/timing.md'")
+  set_tests_properties(timing_report_mxt_m4f PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE LABELS mxt
+                       PASS_REGULAR_EXPRESSION "mxt m4f: period error n (2[5-9][0-9]|[3-9][0-9][0-9]) .* round trip n [1-9]"
+                       SKIP_REGULAR_EXPRESSION "mxt m4f: skipped")
   # XYZ moves (robot=<ip>:<port>:xyz, docs/mxt.md), as the Linux controller's XYZ set: the HIL
   # image's run (about 6 s) and one fault run that continues (about 5 s), the production image's
   # stream (about 12 s); the simulator must have logged XYZ moves only, its joints of them inside
