@@ -15,6 +15,16 @@ if(LIEACT_CORTEX_M AND TARGET test_support)
   lieact_runner_refuses(bad_seed seed=12x seed=12x)
   lieact_runner_refuses(other_suite icount=1 icount=1)
 endif()
+if(NOT LIEACT_CORTEX_M AND TARGET test_support AND NOT CMAKE_CROSSCOMPILING)
+  # The host (cmocka) runner refuses the same way: exit 64, the word named, no case run.
+  foreach(_w sedd=5 seed=12x icount=1)
+    string(MAKE_C_IDENTIFIER "${_w}" _id)
+    add_test(NAME test_support_refuses_host_${_id}
+      COMMAND sh -c "'$<TARGET_FILE:test_support>' scale=1 ${_w}; rc=$?; [ $rc -eq 64 ] || { echo \"exit $rc, not 64\"; exit 1; }")
+    set_tests_properties(test_support_refuses_host_${_id} PROPERTIES TIMEOUT 30
+                         PASS_REGULAR_EXPRESSION "unknown word '${_w}'" FAIL_REGULAR_EXPRESSION "lieact tests: seed=|not 64")
+  endforeach()
+endif()
 
 if(LIEACT_CORTEX_M)
   # An image that faults or asserts on request; the report must name what happened.

@@ -1,5 +1,8 @@
 // Host runner: every registered case becomes a cmocka unit test. Seed and scale come from
-// LIEACT_SEED / LIEACT_TEST_SCALE or from "seed=N scale=N" arguments.
+// LIEACT_SEED / LIEACT_TEST_SCALE or from "seed=N scale=N" arguments. An argument that neither
+// the runner (seed=N, scale=N, --filter=<text>) nor the suite's own tests (LIEACT_TEST_WORDS)
+// read is refused before any case runs, as on the boards: one line naming it and the words the
+// suite reads, exit status 64 (a mistyped "sede=7" would otherwise run with the default seed).
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -59,12 +62,23 @@ int main(int argc, char** argv) {
   if (const char* s = std::getenv("LIEACT_SEED")) opts += std::string(" seed=") + s;
   if (const char* s = std::getenv("LIEACT_TEST_SCALE")) opts += std::string(" scale=") + s;
   const char* filter = nullptr;
+  std::string words = "suite";  // unknown_word skips the first word (a board's image name)
   for (int i = 1; i < argc; ++i) {
     if (std::strncmp(argv[i], "--filter=", 9) == 0) {
       filter = argv[i] + 9;
     } else {
       opts += std::string(" ") + argv[i];
+      words += std::string(" ") + argv[i];
     }
+  }
+  std::size_t n = 0;
+  if (const char* w = unknown_word(words.c_str(), n)) {
+    std::string reads = "seed=<n> scale=<n> --filter=<text>";
+    for (const WordTable* t = first_word_table(); t != nullptr; t = t->next)
+      for (std::size_t i = 0; i < t->n; ++i) reads += std::string(" ") + t->words[i];
+    std::fprintf(stderr, "lieact tests: unknown word '%.*s' (this suite reads %s)\n", static_cast<int>(n), w,
+                 reads.c_str());
+    return 64;
   }
   apply_options(opts.c_str());
   std::printf("lieact tests: seed=%llu (0x%llx) scale=%u\n", static_cast<unsigned long long>(seed()),
