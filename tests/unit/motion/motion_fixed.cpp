@@ -184,6 +184,48 @@ JointRun run_joint_case(Rng& rng, int scenario, int settle) {
 
 }  // namespace
 
+LIEACT_TEST(motion_fixed_norm_tests_without_roots_decide_as_the_norm) {
+  // clip_norm and norm_positive skip the Q40 square root where it only decides a comparison
+  // (hypot3_rounded_le, x != 0): the result must be the one of the norm formed and compared,
+  // bit for bit, on vectors around the clip radius (|x| / r from 1 - 1e-9 to 1 + 1e-9 and
+  // spread wide), tiny vectors (a few LSB), zero, and saturated entries.
+  auto rng = rng_for(611);
+  const int n = cases(20000, 300);
+  int bad = 0;
+  for (int i = 0; i < n; ++i) {
+    const double r = std::exp(rng.uniform(std::log(1e-9), std::log(1e4)));
+    const int kind = static_cast<int>(rng.below(4));
+    Vec3<W> x;
+    for (int k = 0; k < 3; ++k) {
+      if (kind == 0) x(k) = W::from_raw(static_cast<std::int64_t>(rng.below(7)) - 3);
+      else if (kind == 3 && k == 0) x(k) = rng.below(2) != 0 ? W::max() : W::lowest();
+      else x(k) = W(rng.uniform(-1.0, 1.0) * r);
+    }
+    if (kind == 1) {  // scale x to |x| = r (1 + few LSB-sized relative offsets)
+      const W nx = motion::norm_of(x);
+      if (nx > W(0)) x = x * (W(r * (1.0 + rng.uniform(-1e-9, 1e-9))) / nx);
+    }
+    const W rw(r);
+    const W nx = motion::norm_of(x);
+    const Vec3<W> ref = nx <= rw ? x : Vec3<W>(x * (rw / nx));
+    const Vec3<W> got = motion::clip_norm(x, rw);
+    for (int k = 0; k < 3; ++k) bad += got(k).raw() != ref(k).raw() ? 1 : 0;
+    // exactly on the rounded norm, and 1 LSB either side
+    for (int dr = -1; dr <= 1; ++dr) {
+      const W rr = W::from_raw(nx.raw() + (nx == W::max() && dr > 0 ? 0 : dr));
+      const Vec3<W> ref2 = nx <= rr ? x : Vec3<W>(x * (rr / nx));
+      const Vec3<W> got2 = motion::clip_norm(x, rr);
+      for (int k = 0; k < 3; ++k) bad += got2(k).raw() != ref2(k).raw() ? 1 : 0;
+    }
+    bad += motion::norm_positive(x) != (nx > W(0)) ? 1 : 0;
+  }
+  bad += motion::norm_positive(Vec3<W>(W(0), W(0), W(0))) ? 1 : 0;
+  bad += motion::norm_positive(Vec3<W>(W(0), W::from_raw(-1), W(0))) ? 0 : 1;
+  lieact::test::print_value("cases", n);
+  lieact::test::print_value("clip_norm / norm_positive differences from the norm formed", bad);
+  LIEACT_CHECK(bad == 0);
+}
+
 LIEACT_TEST(motion_fixed_joint_fuzz_against_double) {
   auto rng = rng_for(601);
   const int n = cases(240, 2);

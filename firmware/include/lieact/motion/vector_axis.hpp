@@ -192,6 +192,18 @@ template <typename S>
   return jr + lo * (j1 - jr);
 }
 
+/// |x| > 0 as norm_of decides it. Bounded scalars: x != 0, no square root (the same decision:
+/// hypot3 of a nonzero raw vector is at least 1 LSB); float and double: the norm (a tiny x
+/// underflows its square to 0).
+template <typename S>
+bool norm_positive(const Vec3<S>& x) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    return !all_zero(x);
+  } else {
+    return norm_of(x) > lit<S>(0.0);
+  }
+}
+
 /// A unit vector along x, else along y, else along z-fallback (exact zero tests only).
 template <typename S>
 Vec3<S> direction_or(const Vec3<S>& x, const Vec3<S>& y, bool& found) noexcept {
@@ -394,7 +406,7 @@ template <typename S>
     return jp * d - clip_norm(Vec3<S>((a - ap * d) / T), w.j);
   }
   if (!line) {  // (the test of direction_or below, without the division)
-    if (norm_of(e) > lit<S>(0.0) || norm_of(vr) > lit<S>(0.0)) return per_axis_jerk(e, v, a, u, w, T, j_prev, cache);
+    if (norm_positive(e) || norm_positive(vr)) return per_axis_jerk(e, v, a, u, w, T, j_prev, cache);
     return clip_norm(Vec3<S>(-a / T), w.j);
   }
   const Vec3<S> t = direction_or(e, vr, found);
