@@ -186,12 +186,14 @@ JointRun run_joint_case(Rng& rng, int scenario, int settle) {
 
 LIEACT_TEST(motion_fixed_norm_tests_without_roots_decide_as_the_norm) {
   // clip_norm and norm_positive skip the Q40 square root where it only decides a comparison
-  // (hypot3_rounded_le, x != 0): the result must be the one of the norm formed and compared,
-  // bit for bit, on vectors around the clip radius (|x| / r from 1 - 1e-9 to 1 + 1e-9 and
-  // spread wide), tiny vectors (a few LSB), zero, and saturated entries.
+  // (the exact |x| <= r of norm_le, x != 0): the result must be the one of the norm formed
+  // and compared, bit for bit, on vectors around the clip radius (|x| / r from 1 - 1e-9 to
+  // 1 + 1e-9 and spread wide, r = the rounded norm and 1 LSB either side, where the exact
+  // and the rounded comparison differ), tiny vectors (a few LSB), zero, saturated entries.
   auto rng = rng_for(611);
   const int n = cases(20000, 300);
   int bad = 0;
+  int boundary = 0;
   for (int i = 0; i < n; ++i) {
     const double r = std::exp(rng.uniform(std::log(1e-9), std::log(1e4)));
     const int kind = static_cast<int>(rng.below(4));
@@ -218,12 +220,16 @@ LIEACT_TEST(motion_fixed_norm_tests_without_roots_decide_as_the_norm) {
       for (int k = 0; k < 3; ++k) bad += got2(k).raw() != ref2(k).raw() ? 1 : 0;
     }
     bad += motion::norm_positive(x) != (nx > W(0)) ? 1 : 0;
+    // the cases where the exact test clips and the rounded one does not (|x| > n = r)
+    if (!ScalarTraits<W>::hypot3_le(x(0), x(1), x(2), nx)) ++boundary;
   }
   bad += motion::norm_positive(Vec3<W>(W(0), W(0), W(0))) ? 1 : 0;
   bad += motion::norm_positive(Vec3<W>(W(0), W::from_raw(-1), W(0))) ? 0 : 1;
   lieact::test::print_value("cases", n);
   lieact::test::print_value("clip_norm / norm_positive differences from the norm formed", bad);
+  lieact::test::print_value("cases with |x| > r = rounded |x| (exact and rounded test differ)", boundary);
   LIEACT_CHECK(bad == 0);
+  LIEACT_CHECK(boundary > 0);
 }
 
 LIEACT_TEST(motion_fixed_joint_fuzz_against_double) {

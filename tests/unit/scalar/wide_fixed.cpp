@@ -260,47 +260,6 @@ LIEACT_TEST(wide_fixed_hypot3_le_exact) {
   LIEACT_CHECK(bad == 0);
 }
 
-LIEACT_TEST(wide_fixed_hypot3_rounded_le_is_the_rounded_comparison) {
-  // hypot3_rounded_le(x, r) decides hypot3(x) <= r (clip_norm takes it instead of forming the
-  // norm): the same answer on every case, around the rounding point (r = h - 2 .. h + 2),
-  // on small and large entries (the pre-shift above 2^62 raw), on negative r and at
-  // saturation; plus sums of squares that sit exactly on r^2 + r and one above.
-  using ST = lieact::ScalarTraits<W>;
-  auto rng = lieact::test::rng_for(507);
-  const std::uint32_t n = count(100000, 1500);
-  std::uint32_t bad = 0;
-  std::uint32_t cases = 0;
-  const auto check = [&](const W (&v)[3], W r) {
-    ++cases;
-    if (ST::hypot3_rounded_le(v[0], v[1], v[2], r) != (ST::hypot3(v[0], v[1], v[2]) <= r)) ++bad;
-  };
-  for (std::uint32_t i = 0; i < n; ++i) {
-    W v[3];  // log-uniform magnitudes, 1 to 2^63 raw
-    for (W& x : v) x = W::from_raw(random_raw(rng));
-    const W h = ST::hypot3(v[0], v[1], v[2]);
-    for (int dr = -2; dr <= 2; ++dr) {
-      const std::int64_t rr = h.raw() + dr;
-      if (dr > 0 && rr < h.raw()) continue;  // (h = max: no r above)
-      check(v, W::from_raw(rr));
-    }
-    check(v, W::from_raw(random_raw(rng)));
-  }
-  // 12 = 2^2 + 2^2 + 2^2 = 3^2 + 3: sqrt 3.46 rounds to 3; 13 = 3^2 + 2^2: 3.61 rounds to 4.
-  check({W::from_raw(2), W::from_raw(2), W::from_raw(2)}, W::from_raw(3));
-  check({W::from_raw(3), W::from_raw(2), W(0)}, W::from_raw(3));
-  check({W::from_raw(3), W::from_raw(2), W(0)}, W::from_raw(4));
-  LIEACT_CHECK(ST::hypot3_rounded_le(W::from_raw(2), W::from_raw(2), W::from_raw(2), W::from_raw(3)));
-  LIEACT_CHECK(!ST::hypot3_rounded_le(W::from_raw(3), W::from_raw(2), W(0), W::from_raw(3)));
-  check({W(0), W(0), W(0)}, W(0));
-  check({W(0), W(0), W(0)}, W::from_raw(-1));
-  check({W::max(), W::max(), W(0)}, W::max());
-  check({W::lowest(), W(0), W(0)}, W::max());
-  check({W::from_raw(std::int64_t{1} << 62), W(0), W(0)}, W::from_raw(std::int64_t{1} << 62));
-  lieact::test::print_u64("hypot3_rounded_le cases", cases);
-  lieact::test::print_u64("hypot3_rounded_le disagreements with hypot3 <= r", bad);
-  LIEACT_CHECK(bad == 0);
-}
-
 LIEACT_TEST(wide_fixed_div_128_64_matches_bitwise) {
   // the digit-estimate division against the 64-step restoring reference, on numerators and
   // divisors with random magnitudes (n.hi < d), including divisors with few significant bits

@@ -224,19 +224,6 @@ struct ScalarTraits<WideFixed<F>> : detail::FixedScalarTraits<WideFixed<F>> {
     const std::uint64_t rr = static_cast<std::uint64_t>(r.raw());
     return !less(mul_u64(rr, rr), s);
   }
-  /// hypot3(x, y, z) <= r (the rounded norm, so the same decision as comparing hypot3's
-  /// value) without the square root: round(sqrt(s)) <= r exactly when s <= r^2 + r for the
-  /// integer sum of squares s (sqrt(s) = r + 1/2 is impossible). clip_norm's test: the norm
-  /// is then formed only when the vector is clipped.
-  static constexpr bool hypot3_rounded_le(Scalar x, Scalar y, Scalar z, Scalar r) noexcept {
-    using namespace detail::wide;
-    if (r.raw() < 0) return false;
-    const std::uint64_t m[3] = {mag(x.raw()), mag(y.raw()), mag(z.raw())};
-    if (((m[0] | m[1] | m[2]) >> 62) != 0) return hypot3(x, y, z) <= r;
-    const U128 s = add(add(mul_u64(m[0], m[0]), mul_u64(m[1], m[1])), mul_u64(m[2], m[2]));
-    const std::uint64_t rr = static_cast<std::uint64_t>(r.raw());
-    return !less(add(mul_u64(rr, rr), U128{0, rr}), s);
-  }
 };
 
 }  // namespace lieact

@@ -26,14 +26,12 @@ bool norm_le_bounded(const Vec3<S>& x, S r) noexcept {
   }
 }
 
-/// The test |x| <= r on the rounded norm without its square root where the scalar offers
-/// hypot3_rounded_le (WideFixed; the same decision): the root only for a clipped x.
+/// x unchanged when the exact |x| <= r (norm_le_bounded, no square root on WideFixed): the
+/// root only for a clipped x. The same result as testing the rounded norm n <= r: the two
+/// tests differ only when |x| > r rounds to n = r, where x (r / n) = x exactly.
 template <typename S>
 Vec3<S> clip_norm_bounded(const Vec3<S>& x, S r) noexcept {
-  using ST = ScalarTraits<S>;
-  if constexpr (requires { ST::hypot3_rounded_le(x(0), x(1), x(2), r); }) {
-    if (ST::hypot3_rounded_le(x(0), x(1), x(2), r)) return x;
-  }
+  if (norm_le_bounded(x, r)) return x;
   const S n = norm_of_bounded(x);
   if (n <= r) return x;
   return x * (r / n);
