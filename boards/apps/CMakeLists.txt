@@ -53,7 +53,7 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
   if(TARGET lieact_lwip AND TARGET lieact_mbedcrypto_small)
     add_executable(lieact_controller_mxt controller_mps2_mxt.cpp)
     target_compile_definitions(lieact_controller_mxt PRIVATE NDEBUG LIEACT_NO_EXTERN_TEMPLATES LIEACT_WIRE_CRC32C_NIBBLE EIGEN_UNROLLING_LIMIT=0
-      LIEACT_FAST_SINCOSF)
+      LIEACT_FAST_SINCOSF LIEACT_SIZE_OVER_SPEED)
     # For size: -Os, link-time optimisation over the image and lwIP (one copy of each inlined
     # helper, unused paths dropped across files), no errno from the maths (sqrtf is the FPU's
     # instruction), newlib-nano (small string functions and reentrancy block).

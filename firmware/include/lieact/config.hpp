@@ -8,6 +8,15 @@
 
 #include <cstdint>
 
+/// The motion law's hot-path helpers are always inlined (the cycle's instruction counts depend
+/// on it); an image built for size first (LIEACT_SIZE_OVER_SPEED: the production MXT image,
+/// -Os) leaves the choice to the compiler.
+#if defined(LIEACT_SIZE_OVER_SPEED)
+#define LIEACT_HOT_INLINE inline
+#else
+#define LIEACT_HOT_INLINE [[gnu::always_inline]] inline
+#endif
+
 extern "C" [[noreturn]] void lieact_assert_failed(const char* expr, const char* file, int line);
 
 #if defined(NDEBUG) && !defined(LIEACT_KEEP_ASSERTS)

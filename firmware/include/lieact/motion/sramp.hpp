@@ -151,7 +151,7 @@ LawConstants<S> law_constants_bounded(const AxisLimits<S>& lim, S T) noexcept;
 template <typename S>
 void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept;
 template <typename S>
-[[gnu::always_inline]] inline S track_on_stop_surface_bounded(const AxisState<S>& xr, const JerkInterval<S>& iv, const AxisLimits<S>& lim, S T,
+LIEACT_HOT_INLINE S track_on_stop_surface_bounded(const AxisState<S>& xr, const JerkInterval<S>& iv, const AxisLimits<S>& lim, S T,
                                 int iterations, const LawConstants<S>& k, const LawConstants<S>* rk,
                                 const S* j_prev) noexcept;
 }  // namespace detail
@@ -182,7 +182,7 @@ S stop_displacement(S v, S a, S A, S J, const LawConstants<S>* k = nullptr) noex
 /// that one, detail::stop_displacement_bounded: its intermediates stay in range) to a few
 /// eps, at half the instructions.
 template <typename S>
-[[gnu::always_inline]] inline S stop_displacement_closed(S v, S a, S A, S J, S iJ) noexcept {
+LIEACT_HOT_INLINE S stop_displacement_closed(S v, S a, S A, S J, S iJ) noexcept {
   using ST = ScalarTraits<S>;
   const S h = lit<S>(0.5);
   const S sixth = lit<S>(1.0 / 6.0);
@@ -252,7 +252,7 @@ S jerk_zero_release(S v, S a, S J, S T, const LawConstants<S>* k = nullptr) noex
 /// for |u| <= V). The W conditions are the 1-D envelope of the absolute velocity, unchanged
 /// by the shift because u is constant (a and j are the same in both frames).
 template <typename S>
-[[gnu::always_inline]] inline JerkInterval<S> feasible_jerks_rel_inline(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T,
+LIEACT_HOT_INLINE JerkInterval<S> feasible_jerks_rel_inline(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T,
                                    const LawConstants<S>* k = nullptr) noexcept {
   using ST = ScalarTraits<S>;
   if constexpr (ST::bounded) {
@@ -308,7 +308,7 @@ JerkInterval<S> feasible_jerks(const AxisState<S>& x, const AxisLimits<S>& lim, 
 /// The dead-beat jerks j1, j2, j3 from the relative state x meet |j| <= J and keep every
 /// step's state and mean velocity inside the envelope of the absolute limits (step 2 of the law).
 template <typename S>
-[[gnu::always_inline]] inline bool deadbeat_steps_inside(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S j1, S j2,
+LIEACT_HOT_INLINE bool deadbeat_steps_inside(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S j1, S j2,
                                                          S j3) noexcept {
   using ST = ScalarTraits<S>;
   if (!(ST::abs(j2) <= J && ST::abs(j3) <= J)) return false;
@@ -327,7 +327,7 @@ template <typename S>
 /// 3-step reachability matrix times Phi^3). x is relative (see feasible_jerks_rel); returns
 /// false if any step leaves the envelope of the absolute limits.
 template <typename S>
-[[gnu::always_inline]] inline bool deadbeat_jerk_rel_inline(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo, S hi,
+LIEACT_HOT_INLINE bool deadbeat_jerk_rel_inline(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T, S lo, S hi,
                        S& j_out, const LawConstants<S>* kr = nullptr) noexcept {
   if constexpr (ScalarTraits<S>::bounded) {
     return detail::deadbeat_jerk_rel_bounded(x, A, J, vhi, vlo, T, lo, hi, j_out, kr);
@@ -457,7 +457,7 @@ LawConstants<S> law_constants_reciprocal(const AxisLimits<S>& lim, S T) noexcept
 /// in the lower half: one evaluation instead of two when it stays at lo); f increasing, the
 /// result is the same.
 template <typename S, class F>
-[[gnu::always_inline]] inline S stop_surface_jerk(F&& f, const AxisState<S>& xr, const JerkInterval<S>& iv, S J, S T,
+LIEACT_HOT_INLINE S stop_surface_jerk(F&& f, const AxisState<S>& xr, const JerkInterval<S>& iv, S J, S T,
                     int iterations, bool lo_first, const LawConstants<S>* k = nullptr) noexcept {
   S fhi;
   S flo;
@@ -499,7 +499,7 @@ template <typename S, class F>
 /// goal velocity uu and the law constants k: rest_after with the j-free parts of the step
 /// computed once, searched on the stop surface (stop_surface_jerk).
 template <typename S>
-[[gnu::always_inline]] inline S track_on_stop_surface(const AxisState<S>& xr, const JerkInterval<S>& iv,
+LIEACT_HOT_INLINE S track_on_stop_surface(const AxisState<S>& xr, const JerkInterval<S>& iv,
                                                       const AxisLimits<S>& lim, S T, int iterations, S uu,
                                                       const LawConstants<S>& k, const LawConstants<S>* rk,
                                                       const S* j_prev) noexcept {
@@ -542,7 +542,7 @@ template <typename S>
 /// (choose_jerk_inline: the body, inlined into choose_jerk and into the per-axis law's loop
 /// over three axes, choose_jerk_axes in vector_axis.hpp.)
 template <typename S>
-[[gnu::always_inline]] inline S choose_jerk_inline(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
+LIEACT_HOT_INLINE S choose_jerk_inline(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
                                                    AxisMode mode, S u, int iterations,
                                                    const LawConstants<S>* kp, const S* j_prev) noexcept {
   const S uu = clamp_to(u, -lim.v, lim.v);

@@ -53,12 +53,12 @@ bool norm_le_bounded(const Vec3<S>& x, S r) noexcept;
 template <typename S>
 Vec3<S> clip_norm_bounded(const Vec3<S>& x, S r) noexcept;
 template <typename S>
-[[gnu::always_inline]] inline S bound_left_bounded(S w, const Vec3<S>& x) noexcept;
+LIEACT_HOT_INLINE S bound_left_bounded(S w, const Vec3<S>& x) noexcept;
 template <typename S>
-[[gnu::always_inline]] inline bool inside_velocity_ball_bounded(const Vec3<S>& v, S na, S na1, const AxisLimits<S>& h,
+LIEACT_HOT_INLINE bool inside_velocity_ball_bounded(const Vec3<S>& v, S na, S na1, const AxisLimits<S>& h,
                                                                 S T) noexcept;
 template <typename S>
-[[gnu::always_inline]] inline Vec3<S> static_goal_jerk_bounded(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& w, S T,
+LIEACT_HOT_INLINE Vec3<S> static_goal_jerk_bounded(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& w, S T,
                                  const Vec3<S>* j_prev, LawCache<S>* cache) noexcept;
 }  // namespace detail
 
@@ -86,7 +86,7 @@ bool norm_le(const Vec3<S>& x, S r) noexcept {
 /// x scaled down to the norm r if it is longer. (Always inlined: GCC's size heuristics
 /// otherwise kept it out of line in safe_jerk, float.)
 template <typename S>
-[[gnu::always_inline]] inline Vec3<S> clip_norm(const Vec3<S>& x, S r) noexcept {
+LIEACT_HOT_INLINE Vec3<S> clip_norm(const Vec3<S>& x, S r) noexcept {
   if constexpr (ScalarTraits<S>::bounded) {
     return detail::clip_norm_bounded(x, r);
   } else {
@@ -100,7 +100,7 @@ template <typename S>
 /// the orthogonal direction (bounded scalars: w sqrt((1 - r)(1 + r)), r = |x| / w, no squares).
 /// (Always inlined: part of desired_jerk.)
 template <typename S>
-[[gnu::always_inline]] inline S bound_left(S w, const Vec3<S>& x) noexcept {
+LIEACT_HOT_INLINE S bound_left(S w, const Vec3<S>& x) noexcept {
   if constexpr (ScalarTraits<S>::bounded) {
     return detail::bound_left_bounded(w, x);
   } else {
@@ -138,7 +138,7 @@ bool in_envelope(const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& h, S T
 /// <= V, so the jerk keeps the state in E and next_in_envelope need not run (safe_jerk's
 /// shortcut; bounded scalars: detail::inside_velocity_ball_bounded).
 template <typename S>
-[[gnu::always_inline]] inline bool inside_velocity_ball(const Vec3<S>& v, S na, S na1, const AxisLimits<S>& h,
+LIEACT_HOT_INLINE bool inside_velocity_ball(const Vec3<S>& v, S na, S na1, const AxisLimits<S>& h,
                                                         S T) noexcept {
   if constexpr (ScalarTraits<S>::bounded) {
     return detail::inside_velocity_ball_bounded(v, na, na1, h, T);
@@ -155,7 +155,7 @@ template <typename S>
 /// (Always inlined, as per_axis_jerk and desired_jerk: called once or twice per step, and
 /// the calls with their vector copies were a tenth of a cycle of two per-axis parts.)
 template <typename S>
-[[gnu::always_inline]] inline Vec3<S> safe_jerk(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j_des,
+LIEACT_HOT_INLINE Vec3<S> safe_jerk(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j_des,
                   const AxisLimits<S>& h, S T) noexcept {
   using ST = ScalarTraits<S>;
   // At rest with nothing asked (a part at its goal): rest is inside E.
@@ -329,7 +329,7 @@ template <typename S>
 /// the cached constants when a cache is given (bounded scalars: with their reciprocals, and
 /// 1/sqrt(3) a correctly rounded constant).
 template <typename S>
-[[gnu::always_inline]] inline Vec3<S> static_goal_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a,
+LIEACT_HOT_INLINE Vec3<S> static_goal_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a,
                                                        const AxisLimits<S>& w, S T, const Vec3<S>* j_prev,
                                                        LawCache<S>* cache) noexcept {
   if constexpr (ScalarTraits<S>::bounded) {
@@ -354,7 +354,7 @@ template <typename S>
 /// j_prev (optional): the axes' jerks of the last period (only orders the law's evaluations);
 /// cache (optional): the static goal's law constants across cycles.
 template <typename S>
-[[gnu::always_inline]] inline Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
+LIEACT_HOT_INLINE Vec3<S> per_axis_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
                       const AxisLimits<S>& w, S T, const Vec3<S>* j_prev = nullptr,
                       LawCache<S>* cache = nullptr) noexcept {
   using ST = ScalarTraits<S>;
@@ -391,7 +391,7 @@ template <typename S>
 /// across it the relative velocity is stopped. In Stop mode the velocity relative to u is
 /// brought to rest (pass u = 0 for a protective stop).
 template <typename S>
-[[gnu::always_inline]] inline Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
+LIEACT_HOT_INLINE Vec3<S> desired_jerk(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& u,
                      const AxisLimits<S>& w, S T, AxisMode mode, bool line = true,
                      const Vec3<S>* j_prev = nullptr, LawCache<S>* cache = nullptr) noexcept {
   bool found = false;

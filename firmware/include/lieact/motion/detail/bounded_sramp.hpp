@@ -176,7 +176,7 @@ void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept
 /// T^3 j / 6 in its own unit, not T^3 / 6 = 183 LSB of Q40 times j), no far-goal shortcut
 /// (its bound is not formed for bounded scalars).
 template <typename S>
-[[gnu::always_inline]] inline S track_on_stop_surface_bounded(const AxisState<S>& xr, const JerkInterval<S>& iv,
+LIEACT_HOT_INLINE S track_on_stop_surface_bounded(const AxisState<S>& xr, const JerkInterval<S>& iv,
                                                               const AxisLimits<S>& lim, S T, int iterations,
                                                               const LawConstants<S>& k, const LawConstants<S>* rk,
                                                               const S* j_prev) noexcept {

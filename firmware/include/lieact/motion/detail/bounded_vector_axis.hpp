@@ -39,7 +39,7 @@ Vec3<S> clip_norm_bounded(const Vec3<S>& x, S r) noexcept {
 
 /// bound_left: w sqrt((1 - r)(1 + r)), r = min(|x| / w, 1).
 template <typename S>
-[[gnu::always_inline]] inline S bound_left_bounded(S w, const Vec3<S>& x) noexcept {
+LIEACT_HOT_INLINE S bound_left_bounded(S w, const Vec3<S>& x) noexcept {
   const S r = min_of(norm_of_bounded(x) / w, lit<S>(1.0));
   return w * ScalarTraits<S>::sqrt((lit<S>(1.0) - r) * (lit<S>(1.0) + r));
 }
@@ -47,7 +47,7 @@ template <typename S>
 /// inside_velocity_ball: never (safe_jerk's shortcut is a float/double speed-up; on bounded
 /// scalars next_in_envelope decides every jerk).
 template <typename S>
-[[gnu::always_inline]] inline bool inside_velocity_ball_bounded(const Vec3<S>&, S, S, const AxisLimits<S>&, S) noexcept {
+LIEACT_HOT_INLINE bool inside_velocity_ball_bounded(const Vec3<S>&, S, S, const AxisLimits<S>&, S) noexcept {
   return false;
 }
 
@@ -55,7 +55,7 @@ template <typename S>
 /// cycle, and the three laws as three calls of the law, with the cached constants and their
 /// reciprocals when a cache is given (no Q40 division per law).
 template <typename S>
-[[gnu::always_inline]] inline Vec3<S> static_goal_jerk_bounded(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& w, S T,
+LIEACT_HOT_INLINE Vec3<S> static_goal_jerk_bounded(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& w, S T,
                                  const Vec3<S>* j_prev, LawCache<S>* cache) noexcept {
   const S c = lit<S>(0.57735026918962576451);
   const AxisLimits<S> li{w.v * c, w.a * c, w.j * c};
