@@ -68,7 +68,11 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an386-mxt.ld)
     add_custom_command(TARGET lieact_controller_mxt POST_BUILD
       COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE} -DIMAGE=$<TARGET_FILE:lieact_controller_mxt>
-              -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=4228 -DSTACK_MEASURED_BY=hil_m4f_mxt_production -P ${CMAKE_CURRENT_SOURCE_DIR}/check_production_image.cmake
+              -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=4228 -DSTACK_MEASURED_BY=hil_m4f_mxt_production
+              # The ratchet: today's sizes (81 792 B, 18 500 B; docs/mxt.md) + about 1 KiB. A change
+              # that grows the image past it fails the build: lower it when the image shrinks,
+              # raise it only with the reason in docs/mxt.md's size table.
+              -DFLASH_CEILING=82944 -DRAM_CEILING=19456 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_production_image.cmake
       VERBATIM)
     add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
     target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)
