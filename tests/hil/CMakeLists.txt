@@ -143,18 +143,15 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller)
             $<TARGET_FILE:lieact_controller>)
   set_tests_properties(hil_m4f_v2_refused PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE FIXTURES_REQUIRED hil_key_m4f
                        PASS_REGULAR_EXPRESSION "run-v2-refused: PASS")
-  # The same beside two CPU hogs, 1 run in CI (docs/hil.md, "Under load"; the issue's 10 in a
-  # row by hand) with the board's clock driven by instructions (--m4f-clock instructions:
-  # -icount shift=0,sleep=off, the image idling in a delay loop), so a starved QEMU slows the
-  # board's time; a run takes 5-10 min of wall time beside the hogs on the shared 2-core
-  # host (32 s of board time at a twelfth to a twentieth of host time).
-  # DISABLED: not yet reliable (docs/hil.md, "Under load": the lag against the target received
-  # reached 18-24 mm against 17.5 in 2 of 10 loaded runs, 6 in a row passed; the input sparse beside the
-  # hogs); ctest -R hil_m4f_loaded after removing DISABLED, or the command in docs/hil.md.
+  # The same beside two CPU hogs (run-loaded.sh, 1 run), on the idle clock as hil_m4f:
+  # 3 of 3 passed on 2026-12-24 (57-69 s each, every flood's stop 0-14.4 ms; docs/hil.md
+  # "Under load"). DISABLED for CI time only (the whole test command's 45 min; the M3's
+  # hil_m3_loaded is the loaded UART run in CI, hil_m4f_udp_loaded the M4F's loaded one);
+  # ctest -R hil_m4f_loaded after removing DISABLED. (Its earlier form, the instruction clock
+  # over UART, lagged: the UART moves one byte per QEMU main-loop iteration.)
   add_test(NAME hil_m4f_loaded
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-loaded.sh 1 ${LIEACT_HOST_TOOLS_DIR}/lieact_hil
-            --board m4f --qemu-run ${LIEACT_QEMU_RUN} --image $<TARGET_FILE:lieact_controller> --key ${_m4f_key}
-            --m4f-clock instructions)
+            --board m4f --qemu-run ${LIEACT_QEMU_RUN} --image $<TARGET_FILE:lieact_controller> --key ${_m4f_key})
   set_tests_properties(hil_m4f_loaded PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS under load"
                        FIXTURES_REQUIRED hil_key_m4f DISABLED TRUE)
   # The same scenario and checks over UDP (docs/hil.md, "The UDP link"): the image's link=udp
