@@ -569,6 +569,15 @@ int run(int argc, char** argv) {
     const TimeNs until = pace_now() + most;
     while (unread() > 0 && pace_now() < until) wait_until(pace_now() + 2 * kMs);
   };
+  // Everything sent so far read by the controller: a heartbeat (counted in the status's
+  // last_sequence, unlike stops and the session's repeats of them), then until a status shows
+  // it read, at most `most`. Before a reset that follows a stop: a repeat still on the link
+  // would meet the reset in one cycle, and there the stop wins (issue 13), the reset is lost.
+  auto drain_link = [&](TimeNs most) {
+    simple(st::StepKind::Heartbeat);
+    const TimeNs until = pace_now() + most;
+    while (unread() > 0 && pace_now() < until) wait_until(pace_now() + 2 * kMs);
+  };
   try {
   for (TimeNs k = 0;; ++k) {
     wait_until(t_start + k * tick);
@@ -616,6 +625,7 @@ int run(int argc, char** argv) {
     if (t >= 9.0 && t < 9.2 && !reset_sent) {
       // Reset once at rest (the controller refuses a reset while the stop runs).
       reset_sent = true;
+      if (session.counts().stop_repeats != 0) drain_link(500 * kMs);
       wait_link_clear(100 * kMs);
       simple(st::StepKind::Heartbeat);
       reset_marker = session.last_sequence_sent();
@@ -708,7 +718,7 @@ int run(int argc, char** argv) {
     };
     pump_for(300 * kMs);
     wait_state(lieact::wire::WireState::Stopped, 3 * kS);
-    wait_link_clear(100 * kMs);
+    drain_link(1 * kS);
     simple(st::StepKind::Reset);
     wait_state(lieact::wire::WireState::Idle, 1 * kS);
     pump_for(200 * kMs);
