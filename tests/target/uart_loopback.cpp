@@ -75,6 +75,26 @@ void wait_received(std::uint32_t total) {
   }
 }
 
+/// Reads n bytes as they arrive (waiting on WouldBlock), each read Ok (`what` otherwise);
+/// true when byte k was (mul k + add) & 0xFF for every k.
+bool read_pattern(std::uint32_t n, std::uint32_t mul, std::uint32_t add, const char* what) {
+  std::uint8_t buf[64];
+  std::uint32_t done = 0;
+  bool ok = true;
+  while (done < n) {
+    std::size_t got = 0;
+    const HalStatus s = g_uart.read(buf, sizeof buf, got);
+    if (s == HalStatus::WouldBlock) {
+      board::cortex_m::wait_for_interrupt();
+      continue;
+    }
+    check(s == HalStatus::Ok, what);
+    for (std::size_t i = 0; i < got; ++i) ok = ok && buf[i] == static_cast<std::uint8_t>(mul * (done + i) + add);
+    done += static_cast<std::uint32_t>(got);
+  }
+  return done == n && ok;
+}
+
 void wait_tx_drained() {
   while (g_uart.tx_pending() != 0) board::cortex_m::wait_for_interrupt();
 }
@@ -148,20 +168,7 @@ int main() {
 
   // 4: bytes after the gap.
   send_text("PHASE3\n");
-  std::uint32_t after = 0;
-  bool after_ok = true;
-  while (after < after_m) {
-    s = g_uart.read(buf, sizeof buf, got);
-    if (s == HalStatus::WouldBlock) {
-      board::cortex_m::wait_for_interrupt();
-      continue;
-    }
-    check(s == HalStatus::Ok, "after the gap: read Ok");
-    for (std::size_t i = 0; i < got; ++i)
-      after_ok = after_ok && buf[i] == static_cast<std::uint8_t>(7u * (after + i));
-    after += static_cast<std::uint32_t>(got);
-  }
-  check(after == after_m && after_ok, "bytes after the gap intact");
+  check(read_pattern(after_m, 7u, 0u, "after the gap: read Ok"), "bytes after the gap intact");
   check(g_uart.counters().rx_overflow == dropped, "no further drops");
 
   // 5: a burst beyond the ring with the line held: nothing lost.
@@ -172,20 +179,7 @@ int main() {
   const std::uint32_t in_ring = g_uart.counters().rx_bytes - (echo_n + (over_k - expect_drop) + after_m);
   say_u("held with bytes in the ring ", in_ring);
   check(over_k <= kRxCap || in_ring == kRxCap, "the ring full when a byte is held");
-  std::uint32_t held_read = 0;
-  bool held_ok = true;
-  while (held_read < over_k) {
-    s = g_uart.read(buf, sizeof buf, got);
-    if (s == HalStatus::WouldBlock) {
-      board::cortex_m::wait_for_interrupt();
-      continue;
-    }
-    check(s == HalStatus::Ok, "held burst: read Ok (no gap)");
-    for (std::size_t i = 0; i < got; ++i)
-      held_ok = held_ok && buf[i] == static_cast<std::uint8_t>(11u * (held_read + i) + 3u);
-    held_read += static_cast<std::uint32_t>(got);
-  }
-  check(held_read == over_k && held_ok, "held burst: every byte, in order");
+  check(read_pattern(over_k, 11u, 3u, "held burst: read Ok (no gap)"), "held burst: every byte, in order");
   check(g_uart.counters().rx_overflow == dropped, "held burst: nothing dropped");
   say_u("receive holds ", g_uart.diagnostics().rx_holds - holds0);
 
