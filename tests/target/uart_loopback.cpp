@@ -183,7 +183,7 @@ int main() {
   check(g_uart.counters().rx_overflow == dropped, "held burst: nothing dropped");
   say_u("receive holds ", g_uart.diagnostics().rx_holds - holds0);
 
-  // 5: transmit burst larger than the TX ring.
+  // 6: transmit burst larger than the TX ring.
   for (std::uint32_t i = 0; i < burst_t;) {
     std::uint8_t chunk[200];
     std::size_t n = 0;
