@@ -380,6 +380,11 @@ int run(int argc, char** argv) {
   st::Link link(cfd, false, "hil:" + o.board + (o.udp ? ":udp" : ""), o.udp);
   st::SessionOptions so;
   so.seed = o.seed;
+  if (!o.report_dir.empty()) {  // every status and every frame sent, for a failed run's story
+    std::filesystem::create_directories(o.report_dir);
+    so.status_csv = o.report_dir + "/hil_status.csv";
+    so.sent_csv = o.report_dir + "/hil_sent.csv";
+  }
   so.heartbeat = 100 * kMs;  // the controller's deadman is 500 ms
   // Once the scenario runs paced by controller time, the M4F's stamps come from the same clock.
   std::function<std::optional<TimeNs>()> status_clock;

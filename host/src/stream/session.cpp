@@ -54,6 +54,11 @@ StreamSession::StreamSession(Link& link, SessionOptions opt)
     for (int i = 0; i < 8; ++i) csv_ << ",qd" << i;
     csv_ << ",qw,qx,qy,qz,x,y,z,gripper_width,inbox_dropped,link_errors,input_lost,rejected,last_sequence\n";
   }
+  if (!opt_.sent_csv.empty()) {
+    sent_csv_.open(opt_.sent_csv);
+    if (!sent_csv_) throw std::runtime_error("cannot write " + opt_.sent_csv);
+    sent_csv_ << "host_ns,controller_ns,last_sequence_sent,kind,bytes\n";
+  }
 }
 
 std::optional<TimeNs> StreamSession::controller_now() const {
@@ -73,6 +78,12 @@ void StreamSession::send_frame(const std::uint8_t* f, std::size_t n, const char*
   last_sent_ctrl_ = opt_.controller_clock ? opt_.controller_clock() : std::nullopt;
   ++counts_.frames_sent;
   ++counts_.sent[kind];
+  if (sent_csv_.is_open()) {
+    sent_csv_ << last_sent_ << ',';
+    const std::optional<TimeNs> c = controller_now();
+    if (c) sent_csv_ << *c;
+    sent_csv_ << ',' << last_sequence_sent() << ',' << kind << ',' << n << '\n';
+  }
 }
 
 void StreamSession::send_heartbeat_if_due() {

@@ -39,6 +39,9 @@ TimeNs host_now();
 
 struct SessionOptions {
   std::string status_csv;       ///< write every decoded status here ("" = no file)
+  /// Write a line per frame sent here ("" = no file): host time, controller time (the
+  /// session's estimate, empty without one), the newest serial number, kind, size.
+  std::string sent_csv;
   bool print_status = false;    ///< also print each status line to stdout
   std::uint64_t seed = 20261213;  ///< garbage bytes of malformed steps (printed by the tool)
   std::uint16_t source_id = 7;  ///< feature source id on the wire
@@ -151,6 +154,7 @@ class StreamSession {
   SessionCounts counts_;
   std::optional<wire::Status<double>> last_status_;
   std::ofstream csv_;
+  std::ofstream sent_csv_;
   std::uint32_t seq_ = 1;
   std::optional<PendingStop> stop_;
   TimeNs last_sent_ = 0;
