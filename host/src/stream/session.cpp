@@ -82,7 +82,7 @@ void StreamSession::send_frame(const std::uint8_t* f, std::size_t n, const char*
     sent_csv_ << last_sent_ << ',';
     const std::optional<TimeNs> c = controller_now();
     if (c) sent_csv_ << *c;
-    sent_csv_ << ',' << last_sequence_sent() << ',' << kind << ',' << n << '\n';
+    sent_csv_ << ',' << last_sequence_sent() << ',' << kind << ',' << n << '\n' << std::flush;
   }
 }
 
@@ -385,7 +385,7 @@ void StreamSession::on_frame(const std::uint8_t* f, std::size_t n) {
     line << ',' << q.w() << ',' << q.x() << ',' << q.y() << ',' << q.z() << ',' << t.x() << ',' << t.y() << ','
          << t.z() << ',' << s.gripper_width << ',' << s.inbox_dropped << ',' << s.link_errors << ',' << s.input_lost
          << ',' << s.rejected << ',' << s.last_sequence << '\n';
-    if (csv_.is_open()) csv_ << line.str();
+    if (csv_.is_open()) csv_ << line.str() << std::flush;  // a tool may end by exit()
     if (opt_.print_status) std::cout << "status," << line.str();
   }
   if (on_status) on_status(s, t4);

@@ -15,6 +15,7 @@
 #include "control_support.hpp"
 
 #include <lieact/control/fixed_config.hpp>
+#include <lieact/kinematics/models/rv6s.hpp>
 #include <lieact/wire/codec.hpp>
 #include <lieact/wire/crc.hpp>
 #include <lieact/wire/f32_fixed.hpp>
@@ -755,6 +756,82 @@ LIEACT_TEST(control_fixed_stop_command_latched_until_reset) {
   LIEACT_CHECK(p.tq.state() == State::Idle && p.tq.reason() == Reason::ResetCommand);
   LIEACT_CHECK(!p.rescaled);
   p.check_same("stop command");
+}
+
+/// The M3 image's task (RV-6S at the MXT period, the joint filter on): a stop that showed
+/// Stopped stays Stopped until a reset, and a reset sent at the first Stopped status is taken.
+/// The Q40 filter's settle test can pass for one cycle and fail the next (the joints still
+/// approach their rest by a few LSB): in a HIL run the host's reset met such a Stopping cycle,
+/// was refused, and the arm stayed stopped (the status had already said Stopped).
+LIEACT_TEST(control_fixed_stopped_stays_stopped_with_the_joint_filter) {
+  auto rng = rng_for(761);
+  const int n = cases(24, 4);
+  FixedControlConfig<6> cfg = fixed_config<6>(models::rv6s_table, 7110000);
+  cfg.joint_filter = true;
+  std::uint32_t sequence = 0;
+  int worst_flips = 0, refused = 0;
+  for (int k = 0; k < n; ++k) {
+    TQ& t = fresh<TQ>(cfg);
+    Arm<TQ, Q> a(t);
+    auto push = [&](const wire::Command<double>& c) {
+      std::uint8_t buf[wire::kMaxFrameSize];
+      const wire::Encoded e = wire::encode_command(c, ++sequence, buf, sizeof buf);
+      LIEACT_CHECK(e.ok());
+      const wire::Decoded<wire::Command<Q>> d = wire::decode_command<Q>(buf, e.size);
+      LIEACT_CHECK(d.ok());
+      LIEACT_CHECK(t.push_command(d.value));
+    };
+    a.cycle();
+    LIEACT_CHECK(t.synced());
+    const SE3<double> home = models::rv6s<double>().chain.forward_tool(a.q_arm.template cast<double>());
+    const double dir = rng.uniform(0.0, 6.283185307179586);
+    const double dist = rng.uniform(0.03, 0.12);
+    push(absolute(shifted(home, dist * std::cos(dir), dist * std::sin(dir), rng.uniform(-0.05, 0.05)), a.now));
+    const int before_stop = static_cast<int>(rng.uniform(3.0, 80.0));
+    for (int c = 0; c < before_stop; ++c) a.cycle();
+    push(simple<double>(CommandKind::Stop, 0));
+    a.cycle();
+    LIEACT_CHECK(t.state() == State::ProtectiveStop);
+    // Every cycle until 200 after the first Stopped: count Stopped -> Stopping flips.
+    int flips = 0, first_stopped = -1;
+    wire::WireState prev = t.wire_state();
+    for (int c = 0; c < 3000 && (first_stopped < 0 || c < first_stopped + 200); ++c) {
+      a.cycle();
+      const wire::WireState w = t.wire_state();
+      if (prev == wire::WireState::Stopped && w != wire::WireState::Stopped) ++flips;
+      if (w == wire::WireState::Stopped && first_stopped < 0) first_stopped = c;
+      prev = w;
+    }
+    LIEACT_CHECK(first_stopped >= 0);
+    worst_flips = flips > worst_flips ? flips : worst_flips;
+    LIEACT_CHECK(flips == 0);
+    // The same stop again, the reset sent in the cycle the first Stopped status is read.
+    TQ& t2 = fresh<TQ>(cfg);
+    Arm<TQ, Q> b(t2);
+    b.cycle();
+    {
+      auto push2 = [&](const wire::Command<double>& c) {
+        std::uint8_t buf[wire::kMaxFrameSize];
+        const wire::Encoded e = wire::encode_command(c, ++sequence, buf, sizeof buf);
+        const wire::Decoded<wire::Command<Q>> d = wire::decode_command<Q>(buf, e.size);
+        LIEACT_CHECK(d.ok() && t2.push_command(d.value));
+      };
+      push2(absolute(shifted(home, dist * std::cos(dir), dist * std::sin(dir), 0.0), b.now));
+      for (int c = 0; c < before_stop; ++c) b.cycle();
+      push2(simple<double>(CommandKind::Stop, 0));
+      for (int c = 0; c < 3000 && t2.wire_state() != wire::WireState::Stopped; ++c) b.cycle();
+      LIEACT_CHECK(t2.wire_state() == wire::WireState::Stopped);
+      const std::uint32_t bad = t2.counters().count(Reject::BadState);
+      push2(simple<double>(CommandKind::Reset, b.now));
+      b.cycle();
+      if (t2.state() != State::Idle) ++refused;
+      LIEACT_CHECK(t2.state() == State::Idle && t2.reason() == Reason::ResetCommand);
+      LIEACT_CHECK(t2.counters().count(Reject::BadState) == bad);
+    }
+  }
+  lieact::test::print_u64("  stops (seed 761)", static_cast<std::uint64_t>(n));
+  lieact::test::print_u64("  most Stopped -> Stopping flips in one stop", static_cast<std::uint64_t>(worst_flips));
+  lieact::test::print_u64("  resets refused at the first Stopped", static_cast<std::uint64_t>(refused));
 }
 
 LIEACT_TEST(control_fixed_joint_jog) {

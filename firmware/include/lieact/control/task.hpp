@@ -242,6 +242,7 @@ class ControlTask {
     if (stopped_state()) return;
     servo_.protective_stop();
     jog_.protective_stop();
+    stop_at_rest_ = false;
     transition(State::ProtectiveStop, r);
   }
   void enter_fault(Reason r, std::uint32_t bits) noexcept {
@@ -305,6 +306,11 @@ class ControlTask {
   Reason reason_ = Reason::None;
   bool synced_ = false;
   bool jog_mode_ = false;
+  /// The protective stop came to rest once (latched until the stop ends): the status says
+  /// Stopped from then on and a Reset is taken. The joint filter's settle test can pass and
+  /// fail again while the joints close the last LSB to their rest; a host that read Stopped
+  /// must not have its reset refused by such a cycle.
+  bool stop_at_rest_ = false;
   bool rejected_this_cycle_ = false;
   bool have_prev_now_ = false;
   bool have_fresh_ = false;
@@ -337,10 +343,7 @@ wire::WireState ControlTask<Pose, N, C, Plan>::wire_state() const noexcept {
     case State::Idle: return synced_ ? wire::WireState::Idle : wire::WireState::Init;
     case State::Holding: return wire::WireState::Idle;
     case State::Following: return wire::WireState::Moving;
-    case State::ProtectiveStop: {
-      const bool rest = jog_mode_ ? jog_at_rest() : servo_.at_rest();
-      return rest ? wire::WireState::Stopped : wire::WireState::Stopping;
-    }
+    case State::ProtectiveStop: return stop_at_rest_ ? wire::WireState::Stopped : wire::WireState::Stopping;
     case State::Fault: return wire::WireState::Fault;
   }
   return wire::WireState::Fault;
@@ -388,6 +391,7 @@ const typename ControlTask<Pose, N, C, Plan>::Output& ControlTask<Pose, N, C, Pl
     else step_motion();
   }
   step_gripper(in.gripper);
+  if (state_ == State::ProtectiveStop && !stop_at_rest_) stop_at_rest_ = jog_mode_ ? jog_at_rest() : servo_.at_rest();
 
   out_.send_command = synced_;
   out_.q_command = js().q;
@@ -742,8 +746,7 @@ void ControlTask<Pose, N, C, Plan>::reset_command() noexcept {
     return;
   }
   if (state_ == State::ProtectiveStop) {
-    const bool rest = jog_mode_ ? jog_at_rest() : servo_.at_rest();
-    if (!rest) {  // a stop runs to its end before it can be acknowledged
+    if (!stop_at_rest_) {  // a stop runs to its end before it can be acknowledged
       reject(Reject::BadState);
       return;
     }
