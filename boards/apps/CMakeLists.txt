@@ -53,10 +53,11 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
   if(TARGET lieact_lwip AND TARGET lieact_mbedcrypto_small)
     add_executable(lieact_controller_mxt controller_mps2_mxt.cpp)
     target_compile_definitions(lieact_controller_mxt PRIVATE NDEBUG LIEACT_NO_EXTERN_TEMPLATES LIEACT_WIRE_CRC32C_NIBBLE EIGEN_UNROLLING_LIMIT=0
-      LIEACT_FAST_SINCOSF LIEACT_SIZE_OVER_SPEED)
+      LIEACT_FAST_SINCOSF LIEACT_SIZE_OVER_SPEED LIEACT_NO_SOFT_DOUBLE)
     # For size: -Os, link-time optimisation over the image and lwIP (one copy of each inlined
     # helper, unused paths dropped across files), no errno from the maths (sqrtf is the FPU's
-    # instruction), newlib-nano (small string functions and reentrancy block).
+    # instruction), newlib-nano (small string functions and reentrancy block); no soft double
+    # (LIEACT_NO_SOFT_DOUBLE: the unit conversions and the gripper limits in float).
     target_compile_options(lieact_controller_mxt PRIVATE -Os -flto -fno-math-errno)
     target_link_options(lieact_controller_mxt PRIVATE -Os -flto -fno-math-errno --specs=nano.specs)
     target_include_directories(lieact_controller_mxt PRIVATE $<TARGET_PROPERTY:lieact_hal_sim,INTERFACE_INCLUDE_DIRECTORIES>)
@@ -69,10 +70,10 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     add_custom_command(TARGET lieact_controller_mxt POST_BUILD
       COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE} -DIMAGE=$<TARGET_FILE:lieact_controller_mxt>
               -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=4228 -DSTACK_MEASURED_BY=hil_m4f_mxt_production
-              # The ratchet: today's sizes (81 792 B, 18 500 B; docs/mxt.md) + about 1 KiB. A change
+              # The ratchet: today's sizes (79 104 B, 15 996 B; docs/mxt.md) + about 1 KiB. A change
               # that grows the image past it fails the build: lower it when the image shrinks,
               # raise it only with the reason in docs/mxt.md's size table.
-              -DFLASH_CEILING=82944 -DRAM_CEILING=19456 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_production_image.cmake
+              -DFLASH_CEILING=80128 -DRAM_CEILING=17024 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_production_image.cmake
       VERBATIM)
     add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
     target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)

@@ -36,11 +36,16 @@ namespace mb = lieact::app::mxt_board;
 using lieact::hal::HalStatus;
 using lieact::app::Scalar;
 using lieact::app::kJoints;
-// The inbox holds 8 items (the node's 16 are for the UART HIL's floods; the stream sends about
-// one feature per cycle and the link hands over what arrived each cycle); the loop's timing
-// histograms resolve 12.5 % up to 16.8 ms (2.4 periods; beyond that the exact maximum is kept).
-using Task = lieact::control::ControlTask<Scalar, kJoints, 8>;
+// The inbox holds 4 items of 256 B (the node's 16 are for the UART HIL's floods; the stream
+// sends about one feature per cycle, the link hands over what arrived each cycle and the task
+// drains the inbox every cycle, so more than 4 pending means the host floods: the fifth is
+// dropped, counted and flagged in the status); the loop's execution-time histogram resolves
+// 12.5 % up to 16.8 ms (2.4 periods; beyond that the exact maximum is kept), the start
+// jitter's, of which the report gives the maximum only (kept exact), 50 % (196 B, not 708 B).
+constexpr std::size_t kInbox = 4;
+using Task = lieact::control::ControlTask<Scalar, kJoints, kInbox>;
 using Stats = lieact::control::TimingStats<3, 24>;
+using JitterStats = lieact::control::TimingStats<1, 24>;
 using MxtArm = lieact::hal::mxt::MxtArm<Scalar, kJoints>;
 
 /// No gripper on this image (the arm's hand on the controller's general outputs is an option
@@ -70,18 +75,20 @@ struct Controller {
   lieact::Result<Task, lieact::control::ConfigError> made;
   MxtArm arm;
   NoGripper gripper;
-  lieact::hal::ControlLoop<Scalar, kJoints, 8, Scalar, Stats> loop;
+  lieact::hal::ControlLoop<Scalar, kJoints, kInbox, Scalar, Stats, JitterStats> loop;
   lieact::hal::WireLink<Scalar, Task> link;
 };
 
 // Buffers sized for this image's traffic (docs/mxt.md, "Production image"): UART rings of 512
 // bytes (a feature frame is at most 144 bytes + COBS, the stream sends about one per cycle; a
-// status frame goes out every second cycle); 4 received frames of up to 256 bytes (an MXT reply
-// is a 238-byte frame, one per cycle; ARP and ping are smaller), the stack's frame buffer of
-// the same size; 4 MXT datagrams in the socket.
+// status frame goes out every second cycle); 3 received frames of up to 256 bytes (an MXT reply
+// is a 238-byte frame, one per cycle; ARP and ping are smaller; the ring is emptied into lwIP
+// between every two cycles, so 3 hold the reply, an ARP and a ping of one cycle), the stack's
+// frame buffer of the same size; 2 MXT datagrams in the socket (the backend drains it every
+// cycle: the reply of the cycle and a late one of the cycle before).
 using Uart = board::CmsdkUart<512, 512>;
-using Nic = board::BasicLan9118<4, 256>;
-using Socket = lieact::hal::lwip::BasicUdpSocket<4, lieact::hal::mxt::kDatagramSize>;
+using Nic = board::BasicLan9118<3, 256>;
+using Socket = lieact::hal::lwip::BasicUdpSocket<2, lieact::hal::mxt::kDatagramSize>;
 
 board::ApbTimerClock g_clock(board::mps2::kTimer0Base, board::mps2::kSysClkHz);
 board::SysTickClock g_wakeup(LIEACT_BOARD_CPU_HZ, 1000u);
@@ -91,7 +98,9 @@ Nic g_nic;
 mb::Lan9118Device<Nic> g_dev(g_nic);
 lieact::hal::lwip::BasicStack<256> g_stack;
 Socket g_sock(g_stack);
-lieact::app::WireV2Mps2 g_v2;
+// The session port holds 2 decoded frames for the link (not 4): the link reads it empty every
+// cycle, frame by frame.
+lieact::app::BasicWireV2Mps2<2> g_v2;
 alignas(Controller) unsigned char g_storage[sizeof(Controller)];
 
 /// Builds the controller in its storage. Out of line: the configuration's temporaries (the

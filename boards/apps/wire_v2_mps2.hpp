@@ -58,10 +58,13 @@ inline bool cmdline_flag(const char* cmd, const char* word) noexcept {
   return false;
 }
 
-class WireV2Mps2 {
+/// UpFrames: the session port's frames held for the link (hal::SessionPort; 2 on the
+/// production MXT image, docs/mxt.md).
+template <std::size_t UpFrames = 4>
+class BasicWireV2Mps2 {
  public:
   using Mac = wire::HmacSha256;
-  using Port = hal::SessionPort<Mac>;
+  using Port = hal::SessionPort<Mac, UpFrames>;
 
   /// Reads the words; on a key replaces `port` by the authenticated one. 0 to go on, else the
   /// exit code (64 usage or refused start, 2 key or boot counter unusable).
@@ -193,5 +196,7 @@ class WireV2Mps2 {
   alignas(Port) unsigned char port_storage_[sizeof(Port)] = {};
   Port* port_ = nullptr;
 };
+
+using WireV2Mps2 = BasicWireV2Mps2<>;
 
 }  // namespace lieact::app

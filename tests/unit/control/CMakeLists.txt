@@ -1,7 +1,8 @@
 # Control suites (docs/control.md): the task (state machine, validation, following, stops,
 # jog, gripper), the timing statistics and the HAL glue run on the host and on the boards; the
 # allocation count needs a host allocator hook.
-lieact_add_suite(test_control_unit SOURCES control_task.cpp control_timing.cpp control_command_path.cpp TIMEOUT 600)
+lieact_add_suite(test_control_unit SOURCES control_task.cpp control_timing.cpp control_command_path.cpp
+  control_single_precision.cpp TIMEOUT 600)
 lieact_add_suite(test_control_loop SOURCES control_loop.cpp LIBS lieact::hal TIMEOUT 300)
 lieact_add_suite(test_control_noalloc HOST_ONLY SOURCES control_noalloc.cpp TIMEOUT 120)
 if(TARGET test_control_noalloc)

@@ -25,10 +25,14 @@ struct GripperDecision {
 };
 
 /// The command's width, speed and force in integer units and the range check (the same
-/// decisions on every scalar: the double products here, the exact raw ones on fixed point).
+/// decisions on every scalar: the double products here, the exact raw ones on fixed point; float
+/// products with LIEACT_NO_SOFT_DOUBLE, detail::gripper_units_float).
 template <typename S>
 detail::GripperUnits gripper_units(const wire::Command<S>& c, const GripperConfig& g) noexcept {
   if constexpr (ScalarTraits<S>::bounded) return detail::gripper_units_bounded(c, g);
+#ifdef LIEACT_NO_SOFT_DOUBLE
+  if constexpr (std::is_same_v<S, float>) return detail::gripper_units_float(c, g);
+#endif
   using T = ScalarTraits<S>;
   detail::GripperUnits u;
   const double w = T::to_double(c.gripper_width) * 1e6;

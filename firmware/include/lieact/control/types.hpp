@@ -225,10 +225,13 @@ struct GripperConfig {
 /// n * 10^-k (n ns -> s with k = 9, um -> m with k = 6) as S. Fixed-point S (int32 or int64
 /// raw, kFracBits >= k): round(n 2^F / 10^k) to nearest by integer arithmetic (n = q 10^k + r,
 /// r 2^(F-k) / 5^k; 5^k is odd, so there are no ties), saturated; float / double:
-/// from_double(n * 10^-k) as before.
+/// from_double(n * 10^-k) as before (float with LIEACT_NO_SOFT_DOUBLE: detail::float_from_decimal).
 template <typename S>
 S scalar_from_decimal(std::int64_t n, int k) noexcept {
   if constexpr (ScalarTraits<S>::bounded) return detail::scalar_from_decimal_bounded<S>(n, k);
+#ifdef LIEACT_NO_SOFT_DOUBLE
+  if constexpr (std::is_same_v<S, float>) return detail::float_from_decimal(n, k);
+#endif
   double scale = 1.0;
   if (k == 9) scale = 1e-9;
   else if (k == 6) scale = 1e-6;

@@ -32,8 +32,10 @@ struct ControlLoopErrors {
 /// (absolute deadlines, so there is no drift; a cycle later than one whole period skips the
 /// missed boundaries and counts them). The task's inbox is fed from another context.
 /// P: the task's planning scalar (PlanFixed for control::FixedControlTask, else S).
-/// Stats: the histogram of the two timing measures (a smaller one on a small image).
-template <typename S, int N, std::size_t C = 16, typename P = S, class Stats = control::TimingStats<>>
+/// Stats: the histogram of the two timing measures (a smaller one on a small image);
+/// JitterStats: the start jitter's, when it differs (an image that reports only its maximum).
+template <typename S, int N, std::size_t C = 16, typename P = S, class Stats = control::TimingStats<>,
+          class JitterStats = Stats>
 class ControlLoop {
  public:
   using Task = control::ControlTask<S, N, C, P>;
@@ -129,7 +131,7 @@ class ControlLoop {
   /// Execution time of run_cycle() (overrun threshold = the task's cycle budget).
   const Stats& execution() const noexcept { return exec_; }
   /// Start time minus the deadline (overrun threshold = the task's late tolerance).
-  const Stats& jitter() const noexcept { return jitter_; }
+  const JitterStats& jitter() const noexcept { return jitter_; }
   const ControlLoopErrors& errors() const noexcept { return errors_; }
   std::uint64_t cycles() const noexcept { return cycles_; }
   TimeNs deadline() const noexcept { return deadline_; }
@@ -152,7 +154,7 @@ class ControlLoop {
   Gripper& gripper_;
   Task& task_;
   Stats exec_;
-  Stats jitter_;
+  JitterStats jitter_;
   ControlLoopErrors errors_{};
   JointFeedback<S, N> last_{};
   bool have_sample_ = false;

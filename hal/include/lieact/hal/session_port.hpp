@@ -60,8 +60,12 @@ struct SessionPortCounters {
   std::uint32_t tx_short = 0;        ///< sealed frames cut short by a full raw transmit buffer
 };
 
-template <wire::MacBackend Mac>
+/// UpFrames: the inner frames held for the layer above (4; at least 2, what one raw chunk can
+/// complete). With 2 (a small image) raw bytes are pulled only while nothing waits above, so
+/// each read() hands up the frames of one chunk and the caller reads again for the next.
+template <wire::MacBackend Mac, std::size_t UpFrames = 4>
 class SessionPort final : public SerialPort {
+  static_assert(UpFrames >= 2, "SessionPort: room for the 2 frames one raw chunk can complete");
  public:
   enum class Policy : std::uint8_t { V2Only, InsecureV1 };
   static constexpr std::size_t kMaxRawPerRead = 512;
@@ -69,7 +73,7 @@ class SessionPort final : public SerialPort {
   static constexpr std::size_t kInnerCapacity = wire::cobs_max_encoded_size(wire::kMaxFrameSize) + 2;
   /// Room for the frames one raw chunk can complete (at most 2: a v2 frame takes at least 41
   /// bytes on the wire) on top of what the caller has not read yet.
-  static constexpr std::size_t kUpCapacity = 4 * kInnerCapacity;
+  static constexpr std::size_t kUpCapacity = UpFrames * kInnerCapacity;
 
   SessionPort(SerialPort& raw, wire::Session<Mac>& session, NonceSource& nonces,
               Policy policy = Policy::V2Only, std::size_t max_raw_per_read = kMaxRawPerRead) noexcept

@@ -38,4 +38,31 @@ S scalar_from_decimal_bounded(std::int64_t n, int k) noexcept {
   return S::from_raw(static_cast<Raw>(v));
 }
 
+/// n as float by the FPU's 32-bit conversions only (no libgcc int64 -> float, which brings the
+/// soft float addition): exact below 2^24, correctly rounded below 2^31; above, the high and low
+/// words converted and added, within 2 float ulp.
+inline float float_of_int64(std::int64_t n) noexcept {
+  if (n >= std::numeric_limits<std::int32_t>::min() && n <= std::numeric_limits<std::int32_t>::max())
+    return static_cast<float>(static_cast<std::int32_t>(n));
+  const auto hi = static_cast<std::int32_t>(n >> 32);  // arithmetic shift: n = hi 2^32 + lo
+  const auto lo = static_cast<std::uint32_t>(n & 0xFFFFFFFF);
+  return static_cast<float>(hi) * 4294967296.0f + static_cast<float>(lo);
+}
+
+/// n * 10^-k in float arithmetic only (0 <= k <= 10; the production MXT image, whose FPU is
+/// single precision, with LIEACT_NO_SOFT_DOUBLE, docs/mxt.md): n converted to float
+/// (float_of_int64), divided by 10^k (exact in float for k <= 10), so the correctly rounded
+/// n / 10^k while |n| < 2^24 (periods below 16.7 ms, widths below 16.7 m) and within 1.5 float
+/// ulp of it below 2^31, 2.5 above (the conversion's rounding). The double path
+/// (float(double(n) 10^-k)) can differ from it by one ulp where n / 10^k lies within a double
+/// rounding of a float midpoint.
+inline float float_from_decimal(std::int64_t n, int k) noexcept {
+  float scale = 1.0f;
+  if (k == 9) scale = 1e9f;
+  else if (k == 6) scale = 1e6f;
+  else
+    for (int i = 0; i < k; ++i) scale *= 10.0f;
+  return float_of_int64(n) / scale;
+}
+
 }  // namespace lieact::control::detail

@@ -52,4 +52,21 @@ GripperUnits gripper_units_bounded(const wire::Command<S>& c, const GripperConfi
   return u;
 }
 
+/// The float form (the production MXT image with LIEACT_NO_SOFT_DOUBLE, docs/mxt.md): the same
+/// products and bounds in float. The configured bounds (integers below 2^24) are exact in
+/// float and the products carry one rounding (relative 6e-8: 0.006 um at a width of 0.1 m), so
+/// a decision can differ from the double one only for a value within that of a bound +- 0.5.
+inline GripperUnits gripper_units_float(const wire::Command<float>& c, const GripperConfig& g) noexcept {
+  GripperUnits u;
+  const float w = c.gripper_width * 1e6f;
+  const float v = c.gripper_speed * 1e6f;
+  const float f = c.gripper_force * 1e3f;
+  u.in_range = w >= static_cast<float>(g.min_width_um) - 0.5f && w <= static_cast<float>(g.max_width_um) + 0.5f &&
+               v >= 0.0f && v <= static_cast<float>(g.max_speed_um_s) + 0.5f && f >= 0.0f &&
+               f <= static_cast<float>(g.max_force_mN) + 0.5f;
+  auto round = [](float x) { return static_cast<std::int32_t>(x + 0.5f); };
+  set_units(u, w, v, f, round);
+  return u;
+}
+
 }  // namespace lieact::control::detail

@@ -247,8 +247,14 @@ class MxtArm final : public RobotArm<S, N> {
   static constexpr std::size_t kRing = 16;
   static constexpr S kRangeSlack = S(0.05);  ///< rad beyond the range a reply may report
 
-  /// The period in seconds, in the scalar's precision (float on the M4F: no soft double).
-  S period_s() const noexcept { return static_cast<S>(cfg_.period_ns) * S(1e-9); }
+  /// The period in seconds, in the scalar's precision (float on the M4F: no soft double; with
+  /// LIEACT_NO_SOFT_DOUBLE, the production image, float_from_decimal: no int64 conversion either).
+  S period_s() const noexcept {
+#ifdef LIEACT_NO_SOFT_DOUBLE
+    if constexpr (std::is_same_v<S, float>) return control::detail::float_from_decimal(cfg_.period_ns, 9);
+#endif
+    return static_cast<S>(cfg_.period_ns) * S(1e-9);
+  }
 
   /// The set-point of the next move: the target, or a step toward it (limit_step).
   void advance_setpoint() noexcept {
