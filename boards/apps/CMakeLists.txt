@@ -59,7 +59,9 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     # instruction), newlib-nano (small string functions and reentrancy block); no soft double
     # (LIEACT_NO_SOFT_DOUBLE: the unit conversions and the gripper limits in float).
     target_compile_options(lieact_controller_mxt PRIVATE -Os -flto -fno-math-errno)
-    target_link_options(lieact_controller_mxt PRIVATE -Os -flto -fno-math-errno --specs=nano.specs)
+    # One LTO partition: every function in one unit, so the helpers each partition kept its own
+    # copy of go once more (-640 B).
+    target_link_options(lieact_controller_mxt PRIVATE -Os -flto -flto-partition=one -fno-math-errno --specs=nano.specs)
     target_include_directories(lieact_controller_mxt PRIVATE $<TARGET_PROPERTY:lieact_hal_sim,INTERFACE_INCLUDE_DIRECTORIES>)
     target_link_libraries(lieact_controller_mxt PRIVATE lieact::core lieact::hal lieact::hal_mxt lieact::lwip_mxt
       lieact::mbedcrypto_small lieact_strict_warnings)
@@ -70,10 +72,10 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     add_custom_command(TARGET lieact_controller_mxt POST_BUILD
       COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE} -DIMAGE=$<TARGET_FILE:lieact_controller_mxt>
               -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=4228 -DSTACK_MEASURED_BY=hil_m4f_mxt_production
-              # The ratchet: today's sizes (79 104 B, 15 996 B; docs/mxt.md) + about 1 KiB. A change
+              # The ratchet: today's sizes (78 352 B, 15 748 B; docs/mxt.md) + about 1 KiB. A change
               # that grows the image past it fails the build: lower it when the image shrinks,
               # raise it only with the reason in docs/mxt.md's size table.
-              -DFLASH_CEILING=80128 -DRAM_CEILING=17024 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_production_image.cmake
+              -DFLASH_CEILING=79360 -DRAM_CEILING=16768 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_production_image.cmake
       VERBATIM)
     add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
     target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)

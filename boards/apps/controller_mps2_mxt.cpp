@@ -79,14 +79,16 @@ struct Controller {
   lieact::hal::WireLink<Scalar, Task> link;
 };
 
-// Buffers sized for this image's traffic (docs/mxt.md, "Production image"): UART rings of 512
-// bytes (a feature frame is at most 144 bytes + COBS, the stream sends about one per cycle; a
-// status frame goes out every second cycle); 3 received frames of up to 256 bytes (an MXT reply
+// Buffers sized for this image's traffic (docs/mxt.md, "Production image"): the UART's receive
+// ring of 512 bytes (a feature frame is at most 144 bytes + the session's 28 + COBS, the stream
+// sends about one per cycle), its transmit ring of 256 (a sealed status frame, at most 177
+// bytes on the wire, goes out every second cycle and the ring drains at the line's rate,
+// 921 600 baud: 2 ms of the 14.2 ms); 3 received frames of up to 256 bytes (an MXT reply
 // is a 238-byte frame, one per cycle; ARP and ping are smaller; the ring is emptied into lwIP
 // between every two cycles, so 3 hold the reply, an ARP and a ping of one cycle), the stack's
 // frame buffer of the same size; 2 MXT datagrams in the socket (the backend drains it every
 // cycle: the reply of the cycle and a late one of the cycle before).
-using Uart = board::CmsdkUart<512, 512>;
+using Uart = board::CmsdkUart<512, 256>;
 using Nic = board::BasicLan9118<3, 256>;
 using Socket = lieact::hal::lwip::BasicUdpSocket<2, lieact::hal::mxt::kDatagramSize>;
 
@@ -130,6 +132,7 @@ alignas(Controller) unsigned char g_storage[sizeof(Controller)];
   mb::kv("overruns", n.overruns);
   mb::kv("missed_feedback", n.missed_feedback);
   mb::kv("status_sent", c.link.counters().status_sent);
+  mb::kv("status_tx_short", c.link.counters().tx_short);  // cut short by a full UART transmit ring
   mb::kv("clock_requests", c.link.counters().clock_requests);
   mb::kv("exec_ns_p50", static_cast<std::uint64_t>(c.loop.execution().p50()));
   mb::kv("exec_ns_p99", static_cast<std::uint64_t>(c.loop.execution().p99()));
