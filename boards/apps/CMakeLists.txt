@@ -71,7 +71,7 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an386-mxt.ld)
     add_custom_command(TARGET lieact_controller_mxt POST_BUILD
       COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE} -DIMAGE=$<TARGET_FILE:lieact_controller_mxt>
-              -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=4228 -DSTACK_MEASURED_BY=hil_m4f_mxt_production
+              -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=3964 -DSTACK_MEASURED_BY=hil_m4f_mxt_production
               # The ratchet: today's sizes (78 352 B, 15 748 B; docs/mxt.md) + about 1 KiB. A change
               # that grows the image past it fails the build: lower it when the image shrinks,
               # raise it only with the reason in docs/mxt.md's size table.

@@ -163,8 +163,11 @@ void apply_node_options(Config& c, const NodeOptions& o) noexcept {
   c.joint_filter = true;
 }
 
+/// default_config(rv6s, period) with the node's options; the model is built in place (no
+/// model temporary: the production MXT image's deepest stack use is this construction).
 inline control::ControlConfig<Scalar, kJoints> controller_config(const NodeOptions& o) noexcept {
-  control::ControlConfig<Scalar, kJoints> c = control::default_config(models::rv6s<Scalar>(), o.period_ns);
+  control::ControlConfig<Scalar, kJoints> c{models::rv6s<Scalar>(), MotionLimits<Scalar>{}, InverseConfig<Scalar, kJoints>{}};
+  control::apply_model_defaults(c, o.period_ns);
   apply_node_options(c, o);
   return c;
 }

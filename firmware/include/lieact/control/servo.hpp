@@ -164,17 +164,15 @@ class CartesianServo {
 
   /// At rest at the model's ready configuration (reset() starts it elsewhere). A configuration
   /// refused by validate() gives an inert servo: update() returns InvalidConfig.
-  explicit CartesianServo(const Config& cfg) noexcept
-      : cfg_(cfg),
-        error_(validate(cfg)),
-        period_(scalar_from_decimal<Pose>(cfg.period_ns, 9)),
-        period_p_(plan_period(cfg, period_)),
-        gen_(cfg.motion, period_p_, Transform()),
-        scale_limits_(rescale_limits(cfg)),
-        cycle_limits_(cycle_limits(cfg, period_p_)),
-        inv_(reciprocals(cfg, period_p_)) {
-    if (error_ == ConfigError::None) reset(cfg.model.ready);
-  }
+  explicit CartesianServo(const Config& cfg) noexcept : CartesianServo(cfg, Copy{}) {}
+
+  /// The same from the servo's fields of a larger configuration (the control task's
+  /// ControlConfig, which has each of ServoConfig's fields under the same name): they are
+  /// copied straight into the servo, without a ServoConfig temporary (on the M4F 936 B of
+  /// stack at the task's construction, its deepest use).
+  struct FromFields {};
+  template <class Fields>
+  CartesianServo(const Fields& c, FromFields) noexcept : CartesianServo(c, Copy{}) {}
 
   ConfigError config_error() const noexcept { return error_; }
   const Config& config() const noexcept { return cfg_; }
@@ -460,6 +458,28 @@ class CartesianServo {
   }
   void apply_increment(const Vec& dq, Pose& scale_out) noexcept;
   ServoResult finish(Output& out, ServoResult r, Pose s) noexcept;
+
+  struct Copy {};
+  static const Config& config_of(const Config& c) noexcept { return c; }
+  template <class Fields>
+  static Config config_of(const Fields& c) noexcept {
+    return Config{c.model, c.motion, c.inverse, c.period_ns, c.joint_margin, c.override_recovery_per_s,
+                  c.limit_joint_acceleration, c.limit_joint_jerk, c.rates, c.joint_filter};
+  }
+  /// Both public constructors: cfg_ first (a copy of the Config, or built in place from the
+  /// fields), everything else from cfg_.
+  template <class C>
+  CartesianServo(const C& c, Copy) noexcept
+      : cfg_(config_of(c)),
+        error_(validate(cfg_)),
+        period_(scalar_from_decimal<Pose>(cfg_.period_ns, 9)),
+        period_p_(plan_period(cfg_, period_)),
+        gen_(cfg_.motion, period_p_, Transform()),
+        scale_limits_(rescale_limits(cfg_)),
+        cycle_limits_(cycle_limits(cfg_, period_p_)),
+        inv_(reciprocals(cfg_, period_p_)) {
+    if (error_ == ConfigError::None) reset(cfg_.model.ready);
+  }
 
   Config cfg_;
   ConfigError error_;

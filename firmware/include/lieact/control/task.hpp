@@ -68,7 +68,7 @@ class ControlTask {
   explicit ControlTask(const Config& cfg) noexcept
       : cfg_(cfg),
         error_(validate(cfg)),
-        servo_(servo_config(cfg)),
+        servo_(cfg, typename CartesianServo<Pose, N, Plan>::FromFields{}),
         period_(servo_.period_s()),
         period_p_(servo_.plan_period_s()),
         jog_(joint_limits(cfg), period_p_, cfg.model.ready.template cast<Plan>()) {}
@@ -171,19 +171,6 @@ class ControlTask {
                                         joint_jerk_limit(c, i)};
     }
     return l;
-  }
-  /// The servo part of the configuration.
-  static ServoConfig<Pose, N, Plan> servo_config(const Config& c) noexcept {
-    return ServoConfig<Pose, N, Plan>{c.model,
-                                c.motion,
-                                c.inverse,
-                                c.period_ns,
-                                c.joint_margin,
-                                c.override_recovery_per_s,
-                                c.limit_joint_acceleration,
-                                c.limit_joint_jerk,
-                                c.rates,
-                                c.joint_filter};
   }
   static Pose norm3(const Vec3<Pose>& v) noexcept { return ScalarTraits<Pose>::sqrt(v.squaredNorm()); }
   static bool finite_pose(const Transform& p) noexcept {

@@ -366,16 +366,24 @@ MotionLimits<S> motion_limits(const CartesianLimits<S>& c) noexcept {
   return MotionLimits<S>{c.v_lin, c.a_lin, c.j_lin, c.v_ang, c.a_ang, c.j_ang};
 }
 
+/// What default_config derives from the model and the period, on a configuration whose model
+/// is set (c.model built in place, e.g. ControlConfig<S, N> c{make_model(...)}: no model
+/// temporary on a small stack).
+template <typename S, int N>
+void apply_model_defaults(ControlConfig<S, N>& c, TimeNs period_ns) noexcept {
+  c.motion = motion_limits(c.model.cartesian);
+  c.inverse.geometry = c.model.geometry;
+  c.period_ns = period_ns;
+  c.cycle_budget_ns = period_ns;
+  c.watchdog_ns = 5 * period_ns;
+}
+
 /// A configuration for `model` with the defaults above, its Cartesian limits as the motion
 /// limits and its singularity geometry in the inverse.
 template <typename S, int N>
 ControlConfig<S, N> default_config(const RobotModel<S, N>& model, TimeNs period_ns = 4000000) noexcept {
   ControlConfig<S, N> c{model, MotionLimits<S>{}, InverseConfig<S, N>{}};
-  c.motion = motion_limits(model.cartesian);
-  c.inverse.geometry = model.geometry;
-  c.period_ns = period_ns;
-  c.cycle_budget_ns = period_ns;
-  c.watchdog_ns = 5 * period_ns;
+  apply_model_defaults(c, period_ns);
   return c;
 }
 
