@@ -225,10 +225,13 @@ struct GripperConfig {
 /// n * 10^-k (n ns -> s with k = 9, um -> m with k = 6) as S. Fixed-point S (int32 or int64
 /// raw, kFracBits >= k): round(n 2^F / 10^k) to nearest by integer arithmetic (n = q 10^k + r,
 /// r 2^(F-k) / 5^k; 5^k is odd, so there are no ties), saturated; float / double:
-/// from_double(n * 10^-k) as before.
+/// from_double(n * 10^-k) as before (float with LIEACT_NO_SOFT_DOUBLE: detail::float_from_decimal).
 template <typename S>
 S scalar_from_decimal(std::int64_t n, int k) noexcept {
   if constexpr (ScalarTraits<S>::bounded) return detail::scalar_from_decimal_bounded<S>(n, k);
+#ifdef LIEACT_NO_SOFT_DOUBLE
+  if constexpr (std::is_same_v<S, float>) return detail::float_from_decimal(n, k);
+#endif
   double scale = 1.0;
   if (k == 9) scale = 1e-9;
   else if (k == 6) scale = 1e-6;
@@ -363,16 +366,24 @@ MotionLimits<S> motion_limits(const CartesianLimits<S>& c) noexcept {
   return MotionLimits<S>{c.v_lin, c.a_lin, c.j_lin, c.v_ang, c.a_ang, c.j_ang};
 }
 
+/// What default_config derives from the model and the period, on a configuration whose model
+/// is set (c.model built in place, e.g. ControlConfig<S, N> c{make_model(...)}: no model
+/// temporary on a small stack).
+template <typename S, int N>
+void apply_model_defaults(ControlConfig<S, N>& c, TimeNs period_ns) noexcept {
+  c.motion = motion_limits(c.model.cartesian);
+  c.inverse.geometry = c.model.geometry;
+  c.period_ns = period_ns;
+  c.cycle_budget_ns = period_ns;
+  c.watchdog_ns = 5 * period_ns;
+}
+
 /// A configuration for `model` with the defaults above, its Cartesian limits as the motion
 /// limits and its singularity geometry in the inverse.
 template <typename S, int N>
 ControlConfig<S, N> default_config(const RobotModel<S, N>& model, TimeNs period_ns = 4000000) noexcept {
   ControlConfig<S, N> c{model, MotionLimits<S>{}, InverseConfig<S, N>{}};
-  c.motion = motion_limits(model.cartesian);
-  c.inverse.geometry = model.geometry;
-  c.period_ns = period_ns;
-  c.cycle_budget_ns = period_ns;
-  c.watchdog_ns = 5 * period_ns;
+  apply_model_defaults(c, period_ns);
   return c;
 }
 
