@@ -9,6 +9,7 @@
 #include <lieact/hal/clock.hpp>
 #include <lieact/hal/datagram_socket.hpp>
 #include <lieact/hal/mxt/protocol.hpp>
+#include <lieact/hal/mxt/wire_scalar.hpp>
 #include <lieact/hal/robot_arm.hpp>
 #include <lieact/scalar/traits.hpp>
 
@@ -69,6 +70,8 @@ struct MxtArmConfig {
   bool valid() const noexcept {
     if (N < 1 || N > kAxes || period_ns <= 0 || reply_deadline_cycles < 1 || lost_after_misses < 1) return false;
     if (command_mode == CommandMode::Pose && pose == nullptr) return false;
+    // The pose callback works on float joints: XYZ moves need a floating-point S.
+    if (command_mode == CommandMode::Pose && !WireScalar<S>::kFloat) return false;
     for (int i = 0; i < N; ++i) {
       if (check_limits && !(q_min(i) < q_max(i))) return false;
       if (limit_step && !(qd_max(i) > S(0))) return false;
@@ -246,9 +249,12 @@ class MxtArm final : public RobotArm<S, N> {
  private:
   static constexpr std::size_t kRing = 16;
   static constexpr S kRangeSlack = S(0.05);  ///< rad beyond the range a reply may report
+  static constexpr S kJumpFactor = S(1.5);   ///< x qd_max: the feedback step a reply may show
+  static constexpr S kJumpSlack = S(1e-6);   ///< rad
+  using Wire = WireScalar<S>;                ///< S <-> binary32 words (wire_scalar.hpp)
 
   /// The period in seconds, in the scalar's precision (float on the M4F: no soft double).
-  S period_s() const noexcept { return static_cast<S>(cfg_.period_ns) * S(1e-9); }
+  S period_s() const noexcept { return Wire::seconds(cfg_.period_ns); }
 
   /// The set-point of the next move: the target, or a step toward it (limit_step).
   void advance_setpoint() noexcept {
@@ -276,15 +282,19 @@ class MxtArm final : public RobotArm<S, N> {
 
   HalStatus send(Command cmd) noexcept {
     if (cmd == Command::Move) advance_setpoint();
-    float q[kAxes] = {};
-    for (int i = 0; i < N; ++i) q[i] = static_cast<float>(setpoint_(i));
-    Datagram d = joint_command(cmd, q, N, sent_ + 1u, cfg_.monitors);
-    if (cmd == Command::Move && cfg_.command_mode == CommandMode::Pose) {
-      float v[6] = {};
-      cfg_.pose(q, v, cfg_.pose_ctx);
-      d.send_type = static_cast<std::uint16_t>(DataType::Pose);
-      d.payload = make_pose(Pose{v[0], v[1], v[2], v[3], v[4], v[5]});
-    }
+    Datagram d = joint_command(cmd, nullptr, 0, sent_ + 1u, cfg_.monitors);
+    if (cmd == Command::Move)
+      for (int i = 0; i < N; ++i) d.payload.axis[static_cast<std::size_t>(i)] = Wire::word(setpoint_(i));
+    if constexpr (Wire::kFloat) {
+      if (cmd == Command::Move && cfg_.command_mode == CommandMode::Pose) {
+        float q[kAxes] = {};
+        for (int i = 0; i < N; ++i) q[i] = d.payload.real(i);
+        float v[6] = {};
+        cfg_.pose(q, v, cfg_.pose_ctx);
+        d.send_type = static_cast<std::uint16_t>(DataType::Pose);
+        d.payload = make_pose(Pose{v[0], v[1], v[2], v[3], v[4], v[5]});
+      }
+    }  // fixed point: no XYZ moves (Config::valid)
     if (cfg_.hand && cmd == Command::Move) {
       d.send_io_type = static_cast<std::uint16_t>(IoType::Output);
       d.reply_io_type = static_cast<std::uint16_t>(IoType::Output);
@@ -385,7 +395,7 @@ class MxtArm final : public RobotArm<S, N> {
       Vector* v = t == 2 ? &reply_.commanded : t == 5 ? &reply_.filtered : t == 8 ? &reply_.encoder : nullptr;
       if (v == nullptr) continue;
       have[t == 2 ? 0 : t == 5 ? 1 : 2] = true;
-      for (int i = 0; i < N; ++i) (*v)(i) = static_cast<S>(d.monitor(k).real(i));
+      for (int i = 0; i < N; ++i) (*v)(i) = Wire::value(d.monitor(k).axis[static_cast<std::size_t>(i)]);
     }
     const Vector& q = have[2] ? reply_.encoder : have[1] ? reply_.filtered : reply_.commanded;
     if (!handshaken_) {
@@ -401,7 +411,7 @@ class MxtArm final : public RobotArm<S, N> {
     prev_error_ = d.reserved;
     prev_ended_ = ended;
     if (have_prev_q_ && d.ccount != prev_ccount) {
-      const S dt = period_s() * static_cast<S>(static_cast<std::uint32_t>(d.ccount - prev_ccount));
+      const S dt = Wire::span(cfg_.period_ns, static_cast<std::uint32_t>(d.ccount - prev_ccount));
       sample_.qd = (q - sample_.q) / dt;
     } else {
       sample_.qd.setZero();
@@ -418,20 +428,22 @@ class MxtArm final : public RobotArm<S, N> {
 
   /// Joint values of the reply against the configured range and rate (see the class notes).
   bool plausible(const Datagram& d) const noexcept {
-    if (!cfg_.check_limits && !cfg_.limit_step) return true;
-    const S cycles = have_prev_q_ ? static_cast<S>(static_cast<std::uint32_t>(d.ccount - reply_.ccount)) : S(0);
-    const S dt = period_s();
+    // A joint value S cannot hold (beyond Q28's +-8 rad on fixed point) is refused always.
+    if (!cfg_.check_limits && !cfg_.limit_step && Wire::kFloat) return true;
+    const S span = have_prev_q_ ? Wire::span(cfg_.period_ns, static_cast<std::uint32_t>(d.ccount - reply_.ccount)) : S(0);
     for (int k = 0; k < kMonitors; ++k) {
       const std::uint16_t t = d.monitor_type(k);
       if (layout_of(t) != Layout::Joint) continue;
       for (int i = 0; i < N; ++i) {
-        const S q = static_cast<S>(d.monitor(k).real(i));
+        const std::uint32_t w = d.monitor(k).axis[static_cast<std::size_t>(i)];
+        if (!Wire::representable(w)) return false;
+        const S q = Wire::value(w);
         if (cfg_.check_limits && (q < cfg_.q_min(i) - kRangeSlack || q > cfg_.q_max(i) + kRangeSlack))
           return false;
         if (cfg_.limit_step && have_prev_q_ && (t == 5 || t == 8)) {
           const S prev = static_cast<S>(t == 5 ? reply_.filtered(i) : reply_.encoder(i));
           const S jump = q > prev ? q - prev : prev - q;
-          if (jump > S(1.5) * cfg_.qd_max(i) * dt * cycles + S(1e-6)) return false;
+          if (jump > kJumpFactor * cfg_.qd_max(i) * span + kJumpSlack) return false;
         }
       }
     }
