@@ -89,6 +89,25 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
   target_link_libraries(lieact_controller PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::mbedcrypto
     lieact::lwip lieact_strict_warnings)
   lieact_board_image(lieact_controller)
+  # lieact_controller_mxt: the production MXT image of this board (controller_mps2_mxt.cpp on the
+  # fixed-point task, no simulator, joint moves; docs/mxt.md, "The Cortex-M3 production image"):
+  # built for size as the M4F's, linked into its budget, checked sim-free and float-free.
+  if(TARGET lieact_lwip_mxt AND TARGET lieact_mbedcrypto_small)
+    add_executable(lieact_controller_mxt controller_mps2_mxt.cpp)
+    target_compile_definitions(lieact_controller_mxt PRIVATE NDEBUG LIEACT_CONTROLLER_FIXED LIEACT_NO_EXTERN_TEMPLATES
+      LIEACT_WIRE_CRC32C_NIBBLE EIGEN_UNROLLING_LIMIT=0 LIEACT_SIZE_OVER_SPEED)
+    target_compile_options(lieact_controller_mxt PRIVATE -Os -flto)
+    target_link_options(lieact_controller_mxt PRIVATE -Os -flto --specs=nano.specs)
+    target_include_directories(lieact_controller_mxt PRIVATE $<TARGET_PROPERTY:lieact_hal_sim,INTERFACE_INCLUDE_DIRECTORIES>)
+    target_link_libraries(lieact_controller_mxt PRIVATE lieact::core lieact::hal lieact::hal_mxt lieact::lwip_mxt
+      lieact::mbedcrypto_small lieact_strict_warnings)
+    lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an385-mxt.ld)
+    add_custom_command(TARGET lieact_controller_mxt POST_BUILD
+      COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE} -DIMAGE=$<TARGET_FILE:lieact_controller_mxt>
+              -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=0 -DSTACK_MEASURED_BY=hil_m3_mxt_production
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/check_production_image.cmake
+      VERBATIM)
+  endif()
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
   add_executable(lieact_controller controller_linux.cpp)
   target_compile_definitions(lieact_controller PRIVATE NDEBUG)

@@ -14,7 +14,15 @@
 // by name; neither: exit 64. The words, ranges and defaults: controller_options.hpp (an
 // unknown word, a bad number: one line, exit 64). Prints the task's state and the MXT, network, wire and stack
 // counters at the end; exit 0 unless the task ended in a fault.
+// With LIEACT_CONTROLLER_FIXED the same image for the MPS2 AN385 board (Cortex-M3, no FPU): the
+// fixed-point task (Q28 joints, Q40 plan, controller_node_fixed.hpp's configuration), the MXT
+// backend on fixed point (its binary32 words in integers, hal/mxt/wire_scalar.hpp), joint moves
+// only (robot=...:xyz: one line, exit 64); no floating-point code (no_float_in_app_images).
+#ifdef LIEACT_CONTROLLER_FIXED
+#include "controller_node_fixed.hpp"  // fixed_controller_config(): the M3 controller image's task
+#else
 #include "controller_node.hpp"  // controller_config(): the same task configuration as the HIL images
+#endif
 #include "controller_options.hpp"
 #include "mxt_board.hpp"
 #include "wire_v2_mps2.hpp"
@@ -34,12 +42,22 @@ namespace {
 namespace board = lieact::board;
 namespace mb = lieact::app::mxt_board;
 using lieact::hal::HalStatus;
-using lieact::app::Scalar;
 using lieact::app::kJoints;
+#ifdef LIEACT_CONTROLLER_FIXED
+using Scalar = lieact::LieFixed;
+using Plan = lieact::PlanFixed;
+inline constexpr bool kXyzMoves = false;  // the pose callback is float (MxtArmConfig::valid)
+auto task_config(const lieact::app::NodeOptions& o) noexcept { return lieact::app::fixed_controller_config(o); }
+#else
+using lieact::app::Scalar;
+using Plan = Scalar;
+inline constexpr bool kXyzMoves = true;
+auto task_config(const lieact::app::NodeOptions& o) noexcept { return lieact::app::controller_config(o); }
+#endif
 // The inbox holds 8 items (the node's 16 are for the UART HIL's floods; the stream sends about
 // one feature per cycle and the link hands over what arrived each cycle); the loop's timing
 // histograms resolve 12.5 % up to 16.8 ms (2.4 periods; beyond that the exact maximum is kept).
-using Task = lieact::control::ControlTask<Scalar, kJoints, 8>;
+using Task = lieact::control::ControlTask<Scalar, kJoints, 8, Plan>;
 using Stats = lieact::control::TimingStats<3, 24>;
 using MxtArm = lieact::hal::mxt::MxtArm<Scalar, kJoints>;
 
@@ -63,14 +81,14 @@ class NoGripper final : public lieact::hal::Gripper {
 struct Controller {
   Controller(lieact::hal::Clock& clock, lieact::hal::DatagramSocket& sock, lieact::hal::SerialPort& port,
              const lieact::app::NodeOptions& o, const lieact::hal::Endpoint& robot, bool xyz) noexcept
-      : made(Task::create(lieact::app::controller_config(o))),
+      : made(Task::create(task_config(o))),
         arm(sock, clock, mb::arm_config<Scalar, kJoints>(robot, o.period_ns, xyz ? &made.value.config().model.chain : nullptr)),
         loop(clock, arm, gripper, made.value),
         link(port, clock, made.value, o.link_bytes_per_cycle) {}
   lieact::Result<Task, lieact::control::ConfigError> made;
   MxtArm arm;
   NoGripper gripper;
-  lieact::hal::ControlLoop<Scalar, kJoints, 8, Scalar, Stats> loop;
+  lieact::hal::ControlLoop<Scalar, kJoints, 8, Plan, Stats> loop;
   lieact::hal::WireLink<Scalar, Task> link;
 };
 
@@ -161,6 +179,10 @@ struct Booted {
   if (!mb::net_settings(w, net)) lieact_board_exit(64);
   b.robot = net.robot;
   b.xyz = net.xyz;
+  if (!kXyzMoves && b.xyz) {
+    board::write("controller: robot=...:xyz: XYZ moves need the float task (mps2-an386); joint moves only here\n");
+    lieact_board_exit(64);
+  }
   if (g_wakeup.start() != HalStatus::Ok || g_clock.start() != HalStatus::Ok || g_uart.start(921600) != HalStatus::Ok) {
     board::write("controller: clock or UART did not start\n");
     lieact_board_exit(2);
