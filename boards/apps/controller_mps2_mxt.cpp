@@ -180,7 +180,12 @@ struct Booted {
   b.robot = net.robot;
   b.xyz = net.xyz;
   if (!kXyzMoves && b.xyz) {
-    board::write("controller: robot=...:xyz: XYZ moves need the float task (mps2-an386); joint moves only here\n");
+    const char* v = nullptr;
+    std::size_t n = 0;
+    static_cast<void>(w.text_view("robot", v, n));
+    board::write("controller: robot=");
+    lieact_board_write(v, n);
+    board::write(": XYZ moves need the float task (mps2-an386); joint moves only here\n");
     lieact_board_exit(64);
   }
   if (g_wakeup.start() != HalStatus::Ok || g_clock.start() != HalStatus::Ok || g_uart.start(921600) != HalStatus::Ok) {

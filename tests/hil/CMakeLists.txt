@@ -227,6 +227,32 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
                        DISABLED TRUE)
 endif()
 
+# The M3 production MXT image (lieact_controller_mxt: fixed-point task, MXT backend on fixed
+# point, no simulator; docs/mxt.md, "The Cortex-M3 production image") against lieact_mxt_sim in
+# the network namespace tests/hil/run-mxt-m4f.sh creates, QEMU mps2-an385 with its LAN9118
+# (qemu-run-an385.sh swaps the machine): the stream of hil_m4f_mxt_production over wire v2 under
+# hil_key_m3's key, the same checks (docs/hil.md). About 12 s; skipped, with the reason printed,
+# where network namespaces cannot be created.
+if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller_mxt)
+  set(_m3_key ${CMAKE_BINARY_DIR}/tests/hil/m3.key)
+  add_test(NAME hil_key_m3
+    COMMAND sh -c "rm -f '${_m3_key}' '${_m3_key}.boot' && '${LIEACT_HOST_TOOLS_DIR}/lieact_keygen' '${_m3_key}' 0x4c410006")
+  set_tests_properties(hil_key_m3 PROPERTIES FIXTURES_SETUP hil_key_m3)
+  add_test(NAME hil_m3_mxt_production
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-mxt-m4f.sh ${LIEACT_HOST_TOOLS_DIR}/lieact_mxt_sim ${CMAKE_CURRENT_SOURCE_DIR}/qemu-run-an385.sh
+            $<TARGET_FILE:lieact_controller_mxt> ${CMAKE_BINARY_DIR}/reports/hil-m3-mxt-production 1400 stream)
+  set_tests_properties(hil_m3_mxt_production PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+                       PASS_REGULAR_EXPRESSION "run-mxt-m4f: PASS" FIXTURES_REQUIRED hil_key_m3 LABELS mxt
+                       ENVIRONMENT "LIEACT_MXT_M4F_ARGS=overrun_stop=1000000;LIEACT_MXT_STREAM=${LIEACT_HOST_TOOLS_DIR}/lieact_stream;LIEACT_MXT_KEY=${_m3_key}")
+  # robot=...:xyz is refused on this image (XYZ moves need the float task): one line, exit 64.
+  add_test(NAME lieact_controller_mxt_refuses_robot_xyz_on_m3
+    COMMAND ${CMAKE_COMMAND} -DRUN=${LIEACT_QEMU_RUN} -DMACHINE=${LIEACT_QEMU_MACHINE} -DIMAGE=$<TARGET_FILE:lieact_controller_mxt>
+            "-DWORDS=cycles=5 robot=10.0.0.1:10000:xyz" -DWORD=robot=10.0.0.1:10000:xyz
+            "-DEXPECT=^controller: robot=10.0.0.1:10000:xyz: XYZ moves need the float task" -DSTATUS=64
+            -P ${PROJECT_SOURCE_DIR}/tests/target/refuses_word.cmake)
+  set_tests_properties(lieact_controller_mxt_refuses_robot_xyz_on_m3 PROPERTIES TIMEOUT 60 LABELS mxt)
+endif()
+
 # End to end without a camera over Cyclone DDS (docs/transport.md): recorded features ->
 # lieact_assoc --dds -> DDS (a loopback-only domain of this build) -> lieact_bridge -> lieact_controller ->
 # simulated arm; the flange must follow the closed form within 1 mm. About 8 s.

@@ -29,6 +29,9 @@
 # (its own inverse kinematics, in double) must stay inside the joint range, within the per-cycle
 # step and, in a run that continues or streams, followed by its encoders within 20 mrad, as the Linux
 # controller's XYZ runs (run-mxt.sh).
+# The Cortex-M3 production image (mps2-an385, hil_m3_mxt_production) runs through this script
+# too, with tests/hil/qemu-run-an385.sh as <qemu-run.sh> (it swaps the machine; the same
+# LAN9118 at the same address): the same network, stream and checks.
 # Exit 77 (CTest skip) with the reason printed when network namespaces cannot be created here.
 # QEMU keeps the host's time: when the shared host deschedules it, replies miss their deadline
 # and the link can be lost without a fault injected. A failed run in which the simulator saw a
@@ -147,6 +150,7 @@ stream)
   [ "$(num rejected_task "$c")" -ge 1 ] || fail "the feature outside the workspace was not rejected"
   awk '/^max_step_ratio:/ { if ($2 <= 0.05 || $2 > 1.0) exit 1 }' "$dir/m4f-sim.txt" || fail "the arm did not move, or stepped beyond the per-cycle limit"
   awk '/^min_margin_rad:/ { if ($2 <= 0) exit 1 }' "$dir/m4f-sim.txt" || fail "a command outside the joint range"
+  awk '/^max_follow_rad:/ { if ($2 > 0.02) exit 1 }' "$dir/m4f-sim.txt" || fail "encoders lag the commands by more than 0.02 rad"
   [ "$lost" = 0 ] || fail "the link was declared lost"
   [ "$code" = 0 ] || fail "a fault: code $code"
   grep -q "^refused: 0 " "$dir/m4f-sim.txt" || fail "the simulator refused a move"

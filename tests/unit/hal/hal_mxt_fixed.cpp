@@ -3,7 +3,10 @@
 /// value involved exactly, so one cast to float or one nearbyintl is the correctly rounded
 /// reference), over seeded random values and the edge cases written out by hand; then
 /// MxtArm<LieFixed, 6> against the controller model.
+#include <lieact/control/fixed_config.hpp>
+#include <lieact/hal/control_loop.hpp>
 #include <lieact/hal/mxt/binary32.hpp>
+#include <lieact/hal/sim/sim_gripper.hpp>
 #include <lieact/hal/mxt/mxt_arm.hpp>
 #include <lieact/hal/mxt/sim_peer.hpp>
 #include <lieact/hal/sim/sim_clock.hpp>
@@ -19,6 +22,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <string_view>
 
@@ -373,6 +377,50 @@ LIEACT_TEST(mxt_arm_fixed_point_refuses_unrepresentable_feedback) {
   LIEACT_CHECK(peer.send_to(from, out, sizeof out) == HalStatus::Ok);
   LIEACT_CHECK(arm.read_feedback(fb) == HalStatus::Ok);
   LIEACT_CHECK(arm.handshaken() && fb.q(2).raw() == (1 << 26));
+}
+
+/// The fixed-point task over the fixed backend against the model: it syncs on the
+/// handshake's joints and follows a relative target of 5 cm (the M3 production image's loop).
+LIEACT_TEST(mxt_fixed_task_follows_a_relative_target) {
+  using lieact::LieFixed;
+  using lieact::control::State;
+  FixedRig r(FixedRig::config());
+  auto cfg = lieact::control::fixed_config<6>(lieact::models::rv6s_table, kPeriod);
+  cfg.joint_filter = true;  // as the board image (controller_node.hpp, apply_node_options)
+  cfg.cycle_budget_ns = kPeriod / 4 * 3;
+  cfg.command_timeout_ns = 500'000'000;  // the deadman
+  cfg.freshness = lieact::FreshnessWindow{150'000'000, 20'000'000};
+  cfg.following_error = lieact::detail::lit<decltype(cfg.following_error)>(0.2);
+  cfg.late_tolerance_ns = kPeriod / 2;
+  auto made = lieact::control::FixedControlTask::create(cfg);
+  LIEACT_CHECK(made.ok());
+  SimGripper gripper;
+  ControlLoop<LieFixed, 6, 16, lieact::PlanFixed> loop(r.clock, r.arm, gripper, made.value);
+  LIEACT_CHECK(loop.start() == HalStatus::Ok);
+  int cyc = 0;
+  auto cycle = [&] {
+    if (!std::getenv("SKIP") || (++cyc % 3) != 0) r.peer.pump(r.clock.now());
+    (void)r.clock.advance(kPeriod);
+    (void)loop.run_cycle();
+  };
+  for (int k = 0; k < 10; ++k) cycle();
+  LIEACT_CHECK(made.value.synced());
+  if (std::getenv("DEADMAN")) {
+    for (int k = 0; k < 300; ++k) {
+      cycle();
+      if (k % 20 == 0) std::printf("%d state %s (%s)\n", k, lieact::control::to_string(made.value.state()), lieact::control::to_string(made.value.reason()));
+    }
+  }
+  std::printf("state %s (%s)\n", lieact::control::to_string(made.value.state()), lieact::control::to_string(made.value.reason()));
+  lieact::wire::Command<LieFixed> m;
+  m.kind = lieact::wire::CommandKind::RelativeTarget;
+  m.stamp = r.clock.now();
+  m.increment(3) = LieFixed::from_raw(static_cast<std::int32_t>(0.05 * 268435456.0));
+  LIEACT_CHECK(made.value.push_command(m, 1));
+  for (int k = 0; k < 300; ++k) cycle();
+  std::printf("state %s (%s)\n", lieact::control::to_string(made.value.state()), lieact::control::to_string(made.value.reason()));
+  LIEACT_CHECK(made.value.state() == State::Holding || made.value.state() == State::Following);
+  LIEACT_CHECK(r.peer.model().error() == ControllerError::None);
 }
 
 }  // namespace
