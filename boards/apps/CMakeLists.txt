@@ -96,9 +96,11 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     add_executable(lieact_controller_mxt controller_mps2_mxt.cpp)
     target_compile_definitions(lieact_controller_mxt PRIVATE NDEBUG LIEACT_CONTROLLER_FIXED LIEACT_NO_EXTERN_TEMPLATES
       LIEACT_WIRE_CRC32C_NIBBLE EIGEN_UNROLLING_LIMIT=0 LIEACT_SIZE_OVER_SPEED)
-    # -Os without -flto: with link-time optimisation this image ended every run in a protective
-    # stop (solver failure) right after the sync, with or without a stream (the same sources at
-    # -Os or -O2 without it: idle, synced; docs/mxt.md). Not understood yet.
+    # -Os without -flto: with link-time optimisation over its own -Os instantiations of the
+    # fixed-point core this image ends every run in a protective stop (solver failure) right
+    # after the sync, stream or not (also with -fwrapv, with -fno-strict-aliasing, without the
+    # size macros); without -flto at -Os or -O2, or with -flto on lieact_core's instantiations
+    # (140 KB), it idles synced. Not understood yet (docs/mxt.md).
     target_compile_options(lieact_controller_mxt PRIVATE -Os)
     target_link_options(lieact_controller_mxt PRIVATE -Os --specs=nano.specs)
     target_include_directories(lieact_controller_mxt PRIVATE $<TARGET_PROPERTY:lieact_hal_sim,INTERFACE_INCLUDE_DIRECTORIES>)
