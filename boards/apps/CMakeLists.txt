@@ -109,7 +109,7 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an385-mxt.ld)
     add_custom_command(TARGET lieact_controller_mxt POST_BUILD
       COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE} -DIMAGE=$<TARGET_FILE:lieact_controller_mxt>
-              -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=5356 -DSTACK_MEASURED_BY=hil_m3_mxt_production
+              -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=5428 -DSTACK_MEASURED_BY=hil_m3_mxt_production
               # The ratchet, as on the M4F: today's sizes (114 456 B, 19 992 B) + about 1 KiB.
               -DFLASH_CEILING=115456 -DRAM_CEILING=20992 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_production_image.cmake
       VERBATIM)

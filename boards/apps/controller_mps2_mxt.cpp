@@ -16,8 +16,9 @@
 // counters at the end; exit 0 unless the task ended in a fault.
 // With LIEACT_CONTROLLER_FIXED the same image for the MPS2 AN385 board (Cortex-M3, no FPU): the
 // fixed-point task (Q28 joints, Q40 plan, controller_node_fixed.hpp's configuration), the MXT
-// backend on fixed point (its binary32 words in integers, hal/mxt/wire_scalar.hpp), joint moves
-// only (robot=...:xyz: one line, exit 64); no floating-point code (no_float_in_app_images).
+// backend on fixed point (its binary32 words in integers, hal/mxt/wire_scalar.hpp; xyz: the
+// poses from the fixed-point chain, ChainPose::pose_words); no floating-point code
+// (no_float_in_app_images).
 #ifdef LIEACT_CONTROLLER_FIXED
 #include "controller_node_fixed.hpp"  // fixed_controller_config(): the M3 controller image's task
 #else
@@ -46,12 +47,10 @@ using lieact::app::kJoints;
 #ifdef LIEACT_CONTROLLER_FIXED
 using Scalar = lieact::LieFixed;
 using Plan = lieact::PlanFixed;
-inline constexpr bool kXyzMoves = false;  // the pose callback is float (MxtArmConfig::valid)
 auto task_config(const lieact::app::NodeOptions& o) noexcept { return lieact::app::fixed_controller_config(o); }
 #else
 using lieact::app::Scalar;
 using Plan = Scalar;
-inline constexpr bool kXyzMoves = true;
 auto task_config(const lieact::app::NodeOptions& o) noexcept { return lieact::app::controller_config(o); }
 #endif
 // The inbox holds 8 items (the node's 16 are for the UART HIL's floods; the stream sends about
@@ -179,15 +178,6 @@ struct Booted {
   if (!mb::net_settings(w, net)) lieact_board_exit(64);
   b.robot = net.robot;
   b.xyz = net.xyz;
-  if (!kXyzMoves && b.xyz) {
-    const char* v = nullptr;
-    std::size_t n = 0;
-    static_cast<void>(w.text_view("robot", v, n));
-    board::write("controller: robot=");
-    lieact_board_write(v, n);
-    board::write(": XYZ moves need the float task (mps2-an386); joint moves only here\n");
-    lieact_board_exit(64);
-  }
   if (g_wakeup.start() != HalStatus::Ok || g_clock.start() != HalStatus::Ok || g_uart.start(921600) != HalStatus::Ok) {
     board::write("controller: clock or UART did not start\n");
     lieact_board_exit(2);

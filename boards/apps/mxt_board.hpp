@@ -82,12 +82,12 @@ hal::mxt::MxtArmConfig<S, N> arm_config(const hal::Endpoint& robot, TimeNs perio
   c.q_max = model.limits.upper;
   c.limit_step = true;
   c.qd_max = model.limits.velocity;
-  if constexpr (hal::mxt::WireScalar<S>::kFloat) {  // fixed point: joint moves only
-    if (xyz_chain != nullptr) {
-      c.command_mode = hal::mxt::CommandMode::Pose;
-      c.pose = hal::mxt::ChainPose<S, N>::pose;
-      c.pose_ctx = xyz_chain;
-    }
+  if (xyz_chain != nullptr) {
+    c.command_mode = hal::mxt::CommandMode::Pose;
+    // Floats on the M4F; binary32 words from the fixed-point chain on the M3 (no float).
+    if constexpr (hal::mxt::WireScalar<S>::kFloat) c.pose = hal::mxt::ChainPose<S, N>::pose;
+    else c.pose = hal::mxt::ChainPose<S, N>::pose_words;
+    c.pose_ctx = xyz_chain;
   }
   return c;
 }

@@ -244,13 +244,15 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller_mxt)
   set_tests_properties(hil_m3_mxt_production PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
                        PASS_REGULAR_EXPRESSION "run-mxt-m4f: PASS" FIXTURES_REQUIRED hil_key_m3 LABELS mxt
                        ENVIRONMENT "LIEACT_MXT_M4F_ARGS=overrun_stop=1000000;LIEACT_MXT_STREAM=${LIEACT_HOST_TOOLS_DIR}/lieact_stream;LIEACT_MXT_KEY=${_m3_key}")
-  # robot=...:xyz is refused on this image (XYZ moves need the float task): one line, exit 64.
-  add_test(NAME lieact_controller_mxt_refuses_robot_xyz_on_m3
-    COMMAND ${CMAKE_COMMAND} -DRUN=${LIEACT_QEMU_RUN} -DMACHINE=${LIEACT_QEMU_MACHINE} -DIMAGE=$<TARGET_FILE:lieact_controller_mxt>
-            "-DWORDS=cycles=5 robot=10.0.0.1:10000:xyz" -DWORD=robot=10.0.0.1:10000:xyz
-            "-DEXPECT=^controller: robot=10.0.0.1:10000:xyz: XYZ moves need the float task" -DSTATUS=64
-            -P ${PROJECT_SOURCE_DIR}/tests/target/refuses_word.cmake)
-  set_tests_properties(lieact_controller_mxt_refuses_robot_xyz_on_m3 PROPERTIES TIMEOUT 60 LABELS mxt)
+  # XYZ moves (robot=...:xyz): the poses of the fixed-point chain as binary32 words; the checks
+  # of hil_m4f_mxt_production_xyz (every move XYZ, the simulator's joints of them inside the
+  # range and the step, the encoders within 20 mrad). About 12 s.
+  add_test(NAME hil_m3_mxt_production_xyz
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-mxt-m4f.sh ${LIEACT_HOST_TOOLS_DIR}/lieact_mxt_sim ${CMAKE_CURRENT_SOURCE_DIR}/qemu-run-an385.sh
+            $<TARGET_FILE:lieact_controller_mxt> ${CMAKE_BINARY_DIR}/reports/hil-m3-mxt-production-xyz 1400 stream)
+  set_tests_properties(hil_m3_mxt_production_xyz PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+                       PASS_REGULAR_EXPRESSION "run-mxt-m4f: XYZ moves: .*run-mxt-m4f: PASS" FIXTURES_REQUIRED hil_key_m3 LABELS mxt
+                       ENVIRONMENT "LIEACT_MXT_MODE=xyz;LIEACT_MXT_M4F_ARGS=overrun_stop=1000000;LIEACT_MXT_STREAM=${LIEACT_HOST_TOOLS_DIR}/lieact_stream;LIEACT_MXT_KEY=${_m3_key}")
 endif()
 
 # End to end without a camera over Cyclone DDS (docs/transport.md): recorded features ->

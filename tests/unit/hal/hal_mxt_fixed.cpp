@@ -6,6 +6,7 @@
 #include <lieact/control/fixed_config.hpp>
 #include <lieact/hal/control_loop.hpp>
 #include <lieact/hal/mxt/binary32.hpp>
+#include <lieact/hal/mxt/chain_pose.hpp>
 #include <lieact/hal/sim/sim_gripper.hpp>
 #include <lieact/hal/mxt/mxt_arm.hpp>
 #include <lieact/hal/mxt/sim_peer.hpp>
@@ -332,11 +333,6 @@ LIEACT_TEST(mxt_arm_fixed_point_against_model) {
   r.arm.stop();
   r.peer.pump(r.clock.now());
   LIEACT_CHECK(r.peer.last_command().command == 255);
-  // No XYZ moves on fixed point: the pose callback is in float.
-  FArm::Config x = FixedRig::config();
-  x.command_mode = CommandMode::Pose;
-  x.pose = [](const float*, float*, const void*) {};
-  LIEACT_CHECK(!x.valid());
 }
 
 /// A reply whose joint Q28 cannot hold (|q| >= 8 rad, finite) is dropped as implausible even
@@ -421,6 +417,88 @@ LIEACT_TEST(mxt_fixed_task_follows_a_relative_target) {
   for (int i = 0; i < 6; ++i) moved = std::max(moved, std::fabs(r.peer.model().commanded()[static_cast<std::size_t>(i)] - before[static_cast<std::size_t>(i)]));
   std::printf("largest joint move for the 5 cm target: %.4f rad\n", static_cast<double>(moved));
   LIEACT_CHECK(moved > 0.02f);
+}
+
+/// XYZ poses on fixed point: ChainPose<LieFixed>::pose_words (forward kinematics in Q28, the
+/// angles by the fixed atan2, x, y, z as binary32 of the exact Q28 metres x 1000) against the
+/// double chain's forward kinematics of the same joints.
+LIEACT_TEST(mxt_chain_pose_words_fixed_against_double) {
+  using lieact::LieFixed;
+  static const auto mx = lieact::models::rv6s<LieFixed>();
+  static const auto md = lieact::models::rv6s<double>();
+  auto rng = lieact::test::rng_for(0x9e);
+  double worst_mm = 0, worst_rot = 0;
+  for (int k = 0; k < 500; ++k) {
+    LieFixed q[6];
+    Eigen::Matrix<double, 6, 1> qd;
+    for (int i = 0; i < 6; ++i) {
+      const double v = md.ready(i) + rng.uniform(-0.8, 0.8);
+      q[i] = LieFixed::from_raw(static_cast<std::int32_t>(std::llround(v * 268435456.0)));
+      qd(i) = static_cast<double>(q[i].raw()) / 268435456.0;  // the same joints, exactly
+    }
+    std::uint32_t w[6];
+    ChainPose<LieFixed, 6>::pose_words(q, w, &mx.chain);
+    float v[6];
+    for (int i = 0; i < 6; ++i) v[i] = std::bit_cast<float>(w[i]);
+    const lieact::SE3<double> t = md.chain.forward_tool(qd);
+    for (int i = 0; i < 3; ++i) worst_mm = std::max(worst_mm, std::fabs(static_cast<double>(v[i]) - 1e3 * t.translation()(i)));
+    double rm[9], tm[3];
+    rotation_translation_of(v, rm, tm);
+    for (int i = 0; i < 9; ++i) worst_rot = std::max(worst_rot, std::fabs(rm[i] - t.rotation_matrix()(i / 3, i % 3)));
+  }
+  std::printf("fixed xyz poses: worst |x - fk| %.3g mm, worst rotation entry %.3g\n", worst_mm, worst_rot);
+  LIEACT_CHECK(worst_mm < 2e-4);
+  LIEACT_CHECK(worst_rot < 2e-6);
+}
+
+/// MxtArm<LieFixed> in CommandMode::Pose against the model solving each pose for its joints
+/// (in double): every move is XYZ, the model's joints follow the fixed set-points, no refusal.
+LIEACT_TEST(mxt_arm_fixed_point_xyz_mode_against_model) {
+  using lieact::LieFixed;
+  static const auto mx = lieact::models::rv6s<LieFixed>();
+  static const auto md = lieact::models::rv6s<double>();
+  FArm::Config c = FixedRig::config();
+  c.command_mode = CommandMode::Pose;
+  LIEACT_CHECK(!c.valid());
+  c.pose = ChainPose<LieFixed, 6>::pose_words;
+  c.pose_ctx = &mx.chain;
+  LIEACT_CHECK(c.valid());
+  ControllerConfig cc = FixedRig::controller();
+  cc.joints = ChainPose<double, 6>::joints;
+  cc.joints_ctx = &md.chain;
+  SimDatagramNetwork<2, 8> net;
+  SimClock clock{1'000'000'000};
+  SimPeer<> peer(net.socket(1), cc, 1);
+  LIEACT_CHECK(peer.open() == HalStatus::Ok);
+  FArm arm(net.socket(0), clock, c);
+  LIEACT_CHECK(arm.start() == HalStatus::Ok);
+  JointFeedback<LieFixed, 6> fb;
+  FVec q = mx.ready;
+  FVec sent = q;
+  double worst_joint = 0;
+  int moves = 0;
+  for (int k = 0; k < 300; ++k) {
+    const double s = std::sin(0.01 * k);
+    for (int i = 0; i < 6; ++i)
+      q(i) = LieFixed::from_raw(mx.ready(i).raw() + static_cast<std::int32_t>(0.3 * s * (i % 2 == 0 ? 1 : -1) * 268435456.0));
+    peer.pump(clock.now());
+    (void)clock.advance(kPeriod);
+    (void)arm.read_feedback(fb);
+    const Datagram d = peer.last_command();
+    const FVec sp = sent;
+    LIEACT_CHECK(arm.command(q, clock.now()) == HalStatus::Ok);
+    sent = arm.setpoint();
+    if (k < 2 || d.command != 1) continue;
+    LIEACT_CHECK(d.send_type == 1);
+    ++moves;
+    for (int i = 0; i < 6; ++i)
+      worst_joint = std::max(worst_joint, std::fabs(static_cast<double>(peer.model().commanded()[static_cast<std::size_t>(i)]) -
+                                                    static_cast<double>(sp(i).raw()) / 268435456.0));
+  }
+  std::printf("fixed xyz mode: %d moves, worst |model joint - set-point| %.3g rad\n", moves, worst_joint);
+  LIEACT_CHECK(moves >= 290);
+  LIEACT_CHECK(worst_joint < 1e-5);
+  LIEACT_CHECK(peer.model().error() == ControllerError::None && arm.counters().misses == 0u);
 }
 
 }  // namespace

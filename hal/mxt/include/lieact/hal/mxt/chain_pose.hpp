@@ -6,7 +6,10 @@
 // pose / joints and MxtArmConfig's pose.
 #include <Eigen/Core>
 #include <Eigen/Dense>
+#include <cstdint>
+#include <lieact/hal/mxt/binary32.hpp>
 #include <lieact/hal/mxt/controller_model.hpp>
+#include <lieact/hal/mxt/wire_scalar.hpp>
 #include <lieact/kinematics/chain.hpp>
 #include <lieact/lie/se3.hpp>
 
@@ -23,6 +26,24 @@ struct ChainPose {
     Vector v;
     for (int i = 0; i < N; ++i) v(i) = static_cast<S>(q[i]);
     xyz_abc(chain.forward_tool(v), out);
+  }
+
+  /// The same as binary32 words, in integers (fixed-point S, the Cortex-M3: MxtArmConfig's
+  /// pose there): x, y, z (mm) the nearest binary32 of the Q metres times 1000 (exact product),
+  /// A, B, C the nearest binary32 of the Q angles (abc_of in fixed point).
+  static void pose_words(const S* q, std::uint32_t* out, const void* ctx) noexcept {
+    const Chain<S, N>& chain = *static_cast<const Chain<S, N>*>(ctx);
+    Vector v;
+    for (int i = 0; i < N; ++i) v(i) = q[i];
+    const SE3<S> t = chain.forward_tool(v);
+    S r[9], abc[3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) r[3 * i + j] = t.rotation_matrix()(i, j);
+    abc_of(r, abc);
+    for (int i = 0; i < 3; ++i) {
+      out[i] = binary32::from_scaled(static_cast<std::int64_t>(t.translation()(i).raw()) * 1000, -S::kFracBits);
+      out[3 + i] = WireScalar<S>::word(abc[i]);
+    }
   }
 
   static void xyz_abc(const SE3<S>& t, float* out) noexcept {

@@ -68,27 +68,32 @@ struct ControllerConfig {
   const void* joints_ctx = nullptr;
 };
 
-/// x, y, z (mm) and A, B, C (rad) of a pose given as a rotation matrix R (row-major 3 x 3)
-/// and a translation t (m): R = Rz(C) Ry(B) Rx(A) (rotations about the fixed base axes X,
+/// A, B, C (rad, into abc[0..3)) of a rotation matrix R (row-major 3 x 3), the angles of
+/// the XYZ pose x, y, z (mm), A, B, C (xyz_abc_of below): R = Rz(C) Ry(B) Rx(A) (rotations about the fixed base axes X,
 /// then Y, then Z: A roll, B pitch, C yaw). The public layout (protocols.md) names x, y, z in
 /// mm and a, b, c in rad but not the order of the rotations; this is the order chosen here
 /// (the roll-pitch-yaw of the base frame), stated in docs/mxt.md. B in [-pi/2, pi/2]; at
 /// |B| = pi/2 (gimbal lock) A = 0 and C takes the whole rotation about Z. atan2 and sqrt are
 /// ScalarTraits' (the inline atan2 the core uses: no C library atan2f in the M4F images).
 template <typename R>
-void xyz_abc_of(const R Rm[9], const R t[3], float out[6]) noexcept {
+void abc_of(const R Rm[9], R abc[3]) noexcept {
   const auto atan2 = [](R y, R x) noexcept { return ScalarTraits<R>::atan2(y, x); };
   const R cb = ScalarTraits<R>::sqrt(Rm[0] * Rm[0] + Rm[3] * Rm[3]);
-  const R b = atan2(-Rm[6], cb);
-  R a, c;
-  if (cb > R(1e-9)) {
-    a = atan2(Rm[7], Rm[8]);
-    c = atan2(Rm[3], Rm[0]);
+  abc[1] = atan2(-Rm[6], cb);
+  if (cb > R(1e-9)) {  // fixed point (Q28): above 0, one step
+    abc[0] = atan2(Rm[7], Rm[8]);
+    abc[2] = atan2(Rm[3], Rm[0]);
   } else {
-    a = R(0);
-    c = atan2(-Rm[1], Rm[4]);
+    abc[0] = R(0);
+    abc[2] = atan2(-Rm[1], Rm[4]);
   }
-  const R v[6] = {t[0] * R(1e3), t[1] * R(1e3), t[2] * R(1e3), a, b, c};
+}
+/// x, y, z (mm) and A, B, C (abc_of) as floats.
+template <typename R>
+void xyz_abc_of(const R Rm[9], const R t[3], float out[6]) noexcept {
+  R abc[3];
+  abc_of(Rm, abc);
+  const R v[6] = {t[0] * R(1e3), t[1] * R(1e3), t[2] * R(1e3), abc[0], abc[1], abc[2]};
   for (int i = 0; i < 6; ++i) out[i] = static_cast<float>(v[i]);
 }
 

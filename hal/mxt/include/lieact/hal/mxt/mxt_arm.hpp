@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <type_traits>
 #include <lieact/control/types.hpp>
 #include <lieact/hal/clock.hpp>
 #include <lieact/hal/datagram_socket.hpp>
@@ -59,8 +60,11 @@ struct MxtArmConfig {
                                               DataType::Null};
   CommandMode command_mode = CommandMode::Joint;
   /// CommandMode::Pose: x, y, z (mm), A, B, C (rad) into out[0..6) of the tool pose at joint
-  /// values q[0..N) (ctx: pose_ctx).
-  void (*pose)(const float* q, float* out, const void* ctx) = nullptr;
+  /// values q[0..N) (ctx: pose_ctx): as floats (a floating-point S), or for a fixed-point S as
+  /// binary32 words from S joints (ChainPose<S, N>::pose_words: no float on the Cortex-M3).
+  using PoseFn = std::conditional_t<WireScalar<S>::kFloat, void (*)(const float* q, float* out, const void* ctx),
+                                    void (*)(const S* q, std::uint32_t* out, const void* ctx)>;
+  PoseFn pose = nullptr;
   const void* pose_ctx = nullptr;
   /// Hand on general outputs: every move writes hand bits under hand_mask at hand_bit_top.
   bool hand = false;
@@ -70,8 +74,6 @@ struct MxtArmConfig {
   bool valid() const noexcept {
     if (N < 1 || N > kAxes || period_ns <= 0 || reply_deadline_cycles < 1 || lost_after_misses < 1) return false;
     if (command_mode == CommandMode::Pose && pose == nullptr) return false;
-    // The pose callback works on float joints: XYZ moves need a floating-point S.
-    if (command_mode == CommandMode::Pose && !WireScalar<S>::kFloat) return false;
     for (int i = 0; i < N; ++i) {
       if (check_limits && !(q_min(i) < q_max(i))) return false;
       if (limit_step && !(qd_max(i) > S(0))) return false;
@@ -285,16 +287,20 @@ class MxtArm final : public RobotArm<S, N> {
     Datagram d = joint_command(cmd, nullptr, 0, sent_ + 1u, cfg_.monitors);
     if (cmd == Command::Move)
       for (int i = 0; i < N; ++i) d.payload.axis[static_cast<std::size_t>(i)] = Wire::word(setpoint_(i));
-    if constexpr (Wire::kFloat) {
-      if (cmd == Command::Move && cfg_.command_mode == CommandMode::Pose) {
+    if (cmd == Command::Move && cfg_.command_mode == CommandMode::Pose) {
+      if constexpr (Wire::kFloat) {
         float q[kAxes] = {};
         for (int i = 0; i < N; ++i) q[i] = d.payload.real(i);
         float v[6] = {};
         cfg_.pose(q, v, cfg_.pose_ctx);
-        d.send_type = static_cast<std::uint16_t>(DataType::Pose);
         d.payload = make_pose(Pose{v[0], v[1], v[2], v[3], v[4], v[5]});
+      } else {
+        Payload p;  // the additional axes and the structure flags 0
+        cfg_.pose(setpoint_.data(), p.axis.data(), cfg_.pose_ctx);
+        d.payload = p;
       }
-    }  // fixed point: no XYZ moves (Config::valid)
+      d.send_type = static_cast<std::uint16_t>(DataType::Pose);
+    }
     if (cfg_.hand && cmd == Command::Move) {
       d.send_io_type = static_cast<std::uint16_t>(IoType::Output);
       d.reply_io_type = static_cast<std::uint16_t>(IoType::Output);
