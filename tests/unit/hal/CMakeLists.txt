@@ -28,9 +28,10 @@ lieact_add_suite(test_hal_bxcan HOST_ONLY SOURCES hal_bxcan.cpp LIBS lieact::hal
 # the controller model under seeded faults. Host and boards.
 lieact_add_suite(test_hal_mxt SOURCES hal_mxt.cpp LIBS lieact::hal_sim lieact::hal_mxt TIMEOUT 120)
 # The backend on fixed point (the Cortex-M3 image): the integer binary32 conversions against the
-# host's (x86 long double reference; 400 000 seeded values and the edge cases), MxtArm<LieFixed>
-# against the controller model. Host only, about 0.1 s.
-lieact_add_suite(test_hal_mxt_fixed HOST_ONLY SOURCES hal_mxt_fixed.cpp LIBS lieact::hal_sim lieact::hal_mxt TIMEOUT 60)
+# platform's (host: x86 long double, 400 000 seeded values; boards: double and libgcc's soft
+# float, 40 000; FIXED: the M3 runs it) and the edge cases, MxtArm<LieFixed> against the model. Host about
+# 0.2 s; boards (QEMU) a few seconds.
+lieact_add_suite(test_hal_mxt_fixed FIXED SOURCES hal_mxt_fixed.cpp LIBS lieact::hal_sim lieact::hal_mxt TIMEOUT 120)
 # Wire v2 authenticated session: host and boards (the M4F full set); needs lieact::mbedcrypto
 # (Debian's libmbedcrypto on the host, the board library built from the fetched sources).
 if(TARGET lieact::mbedcrypto)

@@ -1,8 +1,10 @@
 /// The MXT backend on fixed point (the Cortex-M3 image): the integer binary32 conversions of
-/// hal/mxt/binary32.hpp against the host's own conversions (an x86 long double holds every
-/// value involved exactly, so one cast to float or one nearbyintl is the correctly rounded
-/// reference), over seeded random values and the edge cases written out by hand; then
-/// MxtArm<LieFixed, 6> against the controller model.
+/// hal/mxt/binary32.hpp against the platform's own floating-point conversions, over seeded
+/// random values and the edge cases written out by hand. On the host an x86 long double holds
+/// every value involved exactly, so one cast to float or one nearbyint is the correctly
+/// rounded reference; on the boards the reference is double through the C library and libgcc's
+/// soft-float conversions (an implementation independent of the integer code), with integers
+/// of at most 53 bits so that n 2^e stays exact. Then MxtArm<LieFixed, 6> against the model.
 #include <lieact/control/fixed_config.hpp>
 #include <lieact/hal/control_loop.hpp>
 #include <lieact/hal/mxt/binary32.hpp>
@@ -22,7 +24,6 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <limits>
 #include <string_view>
 
@@ -32,15 +33,28 @@ using namespace lieact::hal;
 using namespace lieact::hal::mxt;
 namespace b32 = lieact::hal::mxt::binary32;
 
-static_assert(LDBL_MANT_DIG >= 64, "the reference needs a long double of at least 64 significant bits");
+#if LDBL_MANT_DIG >= 64
+using Ref = long double;           // x86: 64 significant bits
+constexpr int kRefBits = 63;       // |n| < 2^63 is exact
+constexpr int kRandomCases = 200000;
+#else
+using Ref = double;                // the boards: 53 bits
+constexpr int kRefBits = 53;
+constexpr int kRandomCases = 20000;  // soft float under QEMU
+#endif
+bool ref_exact(std::int64_t n) {
+  const std::uint64_t m = n < 0 ? 0u - static_cast<std::uint64_t>(n) : static_cast<std::uint64_t>(n);
+  return std::bit_width(m) <= kRefBits || (m & (m - 1u)) == 0;  // powers of two are exact too
+}
 
 std::uint32_t bits(float f) { return std::bit_cast<std::uint32_t>(f); }
 
 /// The reference of from_scaled: n 2^e exactly in long double, one rounding to float.
-std::uint32_t ref_from_scaled(std::int64_t n, int e) { return bits(static_cast<float>(std::ldexp(static_cast<long double>(n), e))); }
+std::uint32_t ref_from_scaled(std::int64_t n, int e) { return bits(static_cast<float>(std::ldexp(static_cast<Ref>(n), e))); }
 
-/// The reference of to_scaled: v 2^frac / div in long double (exact for div = 1; for div = 1000
-/// a half-integer quotient stays one and no other lands on one), nearbyintl to even.
+/// The reference of to_scaled: v 2^frac / div in Ref (exact for div = 1; for div = 1000 the
+/// division is correctly rounded, so a half-integer quotient stays one, and no other lands on
+/// one: it lies at least 2^s / 1000 away, far above Ref's rounding), nearbyint to even.
 b32::Scaled ref_to_scaled(std::uint32_t w, int frac, std::uint32_t div, std::int32_t lo, std::int32_t hi) {
   b32::Scaled r;
   const float f = std::bit_cast<float>(w);
@@ -48,22 +62,24 @@ b32::Scaled ref_to_scaled(std::uint32_t w, int frac, std::uint32_t div, std::int
     r.reason = b32::Reason::NonFinite;
     return r;
   }
-  const long double x = std::nearbyintl(std::ldexp(static_cast<long double>(f), frac) / static_cast<long double>(div));
-  if (x < static_cast<long double>(lo) || x > static_cast<long double>(hi)) {
+  const Ref x = std::nearbyint(std::ldexp(static_cast<Ref>(f), frac) / static_cast<Ref>(div));
+  if (x < static_cast<Ref>(lo) || x > static_cast<Ref>(hi)) {
     r.reason = b32::Reason::OutOfRange;
-    r.value = x < static_cast<long double>(lo) ? lo : hi;
+    r.value = x < static_cast<Ref>(lo) ? lo : hi;
     return r;
   }
   r.value = static_cast<std::int32_t>(x);
   return r;
 }
 
-void hex(const char* what, std::uint64_t v) {
-  std::printf("%s 0x%llx\n", what, static_cast<unsigned long long>(v));
-}
+using lieact::test::print;
+using lieact::test::print_u64;
+using lieact::test::print_value;
 
 LIEACT_TEST(binary32_from_scaled_edge_cases) {
+#if LDBL_MANT_DIG >= 64
   LIEACT_CHECK(std::fegetround() == FE_TONEAREST);
+#endif
   struct Case {
     std::int64_t n;
     int e;
@@ -98,12 +114,12 @@ LIEACT_TEST(binary32_from_scaled_edge_cases) {
   };
   for (const Case& c : cases) {
     const std::uint32_t got = b32::from_scaled(c.n, c.e);
-    if (got != c.want || got != ref_from_scaled(c.n, c.e)) {
-      hex("n", static_cast<std::uint64_t>(c.n));
-      hex("got", got);
+    if (got != c.want) {
+      print_u64("from_scaled n (as u64)", static_cast<std::uint64_t>(c.n));
+      print_u64("  got bits", got);
     }
     LIEACT_CHECK(got == c.want);
-    LIEACT_CHECK(got == ref_from_scaled(c.n, c.e));
+    if (ref_exact(c.n)) LIEACT_CHECK(got == ref_from_scaled(c.n, c.e));
   }
   // constexpr: usable at compile time.
   static_assert(b32::from_scaled(1, 0) == 0x3F800000u && b32::from_scaled(-1, -150) == 0x80000000u);
@@ -111,11 +127,11 @@ LIEACT_TEST(binary32_from_scaled_edge_cases) {
 
 LIEACT_TEST(binary32_from_scaled_matches_the_host) {
   auto rng = lieact::test::rng_for(0xb32);
-  const int n_cases = 200000 * static_cast<int>(lieact::test::scale());
+  const int n_cases = kRandomCases * static_cast<int>(lieact::test::scale());
   int bad = 0, subnormal = 0, infinite = 0, ties = 0;
   for (int k = 0; k < n_cases; ++k) {
     // Magnitudes of 1 to 63 bits, both signs, exponents across the whole binary32 range.
-    const int len = 1 + static_cast<int>(rng.below(63));
+    const int len = 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(kRefBits)));
     std::uint64_t m = rng.next_u64() >> (64 - len);
     if (len > 25 && rng.below(4) == 0) {  // exact ties and near-ties at the 24-bit cut
       const int cut = len - 24;
@@ -129,12 +145,17 @@ LIEACT_TEST(binary32_from_scaled_matches_the_host) {
     if ((got & 0x7F800000u) == 0 && (got & 0x7FFFFFu) != 0) ++subnormal;
     if ((got & 0x7FFFFFFFu) == 0x7F800000u) ++infinite;
     if (got != want && bad++ < 5) {
-      hex("from_scaled n", static_cast<std::uint64_t>(n));
-      std::printf("  e %d got 0x%08x want 0x%08x\n", e, got, want);
+      print_u64("from_scaled n (as u64)", static_cast<std::uint64_t>(n));
+      print_value("  e", e);
+      print_u64("  got bits", got);
+      print_u64("  want bits", want);
     }
   }
-  std::printf("binary32 from_scaled: %d cases (%d subnormal, %d infinite, %d at the rounding cut), %d differ\n", n_cases,
-              subnormal, infinite, ties, bad);
+  print_u64("binary32 from_scaled: cases", static_cast<std::uint64_t>(n_cases));
+  print_u64("  subnormal results", static_cast<std::uint64_t>(subnormal));
+  print_u64("  infinite results", static_cast<std::uint64_t>(infinite));
+  print_u64("  at the rounding cut", static_cast<std::uint64_t>(ties));
+  print_u64("  differ from the reference", static_cast<std::uint64_t>(bad));
   LIEACT_CHECK(bad == 0);
   LIEACT_CHECK(subnormal > 100 && infinite > 100);
 }
@@ -176,7 +197,11 @@ LIEACT_TEST(binary32_to_scaled_edge_cases) {
   for (const Case& c : cases) {
     const b32::Scaled got = b32::to_scaled(c.w, 28, c.div, kLo, kHi);
     const b32::Scaled ref = ref_to_scaled(c.w, 28, c.div, kLo, kHi);
-    if (got.value != c.want || got.reason != c.reason) std::printf("to_scaled 0x%08x: %d %s\n", c.w, got.value, b32::to_string(got.reason));
+    if (got.value != c.want || got.reason != c.reason) {
+      print_u64("to_scaled word", c.w);
+      print_value("  got", got.value);
+      print(b32::to_string(got.reason));
+    }
     LIEACT_CHECK(got.value == c.want && got.reason == c.reason);
     LIEACT_CHECK(got.value == ref.value && got.reason == ref.reason);
   }
@@ -190,7 +215,7 @@ LIEACT_TEST(binary32_to_scaled_edge_cases) {
 
 LIEACT_TEST(binary32_to_scaled_matches_the_host) {
   auto rng = lieact::test::rng_for(0x2b32);
-  const int n_cases = 200000 * static_cast<int>(lieact::test::scale());
+  const int n_cases = kRandomCases * static_cast<int>(lieact::test::scale());
   int bad = 0;
   int reasons[3] = {0, 0, 0};
   const std::int32_t kNarrow = 3 << 28;
@@ -206,14 +231,20 @@ LIEACT_TEST(binary32_to_scaled_matches_the_host) {
     const b32::Scaled got = b32::to_scaled(w, 28, div, lo, hi);
     const b32::Scaled want = ref_to_scaled(w, 28, div, lo, hi);
     ++reasons[static_cast<int>(got.reason)];
-    if ((got.value != want.value || got.reason != want.reason) && bad++ < 5)
-      std::printf("to_scaled 0x%08x div %u: got %d (%s) want %d (%s)\n", w, div, got.value, b32::to_string(got.reason),
-                  want.value, b32::to_string(want.reason));
+    if ((got.value != want.value || got.reason != want.reason) && bad++ < 5) {
+      print_u64("to_scaled word", w);
+      print_u64("  div", div);
+      print_value("  got", got.value);
+      print_value("  want", want.value);
+    }
   }
-  std::printf("binary32 to_scaled: %d cases (%d ok, %d non-finite, %d out of range), %d differ\n", n_cases, reasons[0],
-              reasons[1], reasons[2], bad);
+  print_u64("binary32 to_scaled: cases", static_cast<std::uint64_t>(n_cases));
+  print_u64("  ok", static_cast<std::uint64_t>(reasons[0]));
+  print_u64("  non-finite", static_cast<std::uint64_t>(reasons[1]));
+  print_u64("  out of range", static_cast<std::uint64_t>(reasons[2]));
+  print_u64("  differ from the reference", static_cast<std::uint64_t>(bad));
   LIEACT_CHECK(bad == 0);
-  LIEACT_CHECK(reasons[0] > n_cases / 10 && reasons[1] > 100 && reasons[2] > n_cases / 10);
+  LIEACT_CHECK(reasons[0] > n_cases / 10 && reasons[1] > n_cases / 2000 && reasons[2] > n_cases / 10);
 }
 
 /// Every Q28 value that fits in 24 bits comes back exactly; the others come back as the Q28 of
@@ -223,7 +254,7 @@ LIEACT_TEST(binary32_q28_round_trip) {
   using W = WireScalar<LieFixed>;
   auto rng = lieact::test::rng_for(0x28);
   int bad = 0;
-  for (int k = 0; k < 100000; ++k) {
+  for (int k = 0; k < kRandomCases / 2; ++k) {
     const std::int32_t raw = static_cast<std::int32_t>(rng.next_u64());
     const LieFixed v = LieFixed::from_raw(raw);
     const std::uint32_t w = W::word(v);
@@ -403,19 +434,19 @@ LIEACT_TEST(mxt_fixed_task_follows_a_relative_target) {
   for (int k = 0; k < 280; ++k) cycle();
   LIEACT_CHECK(made.value.state() == State::Idle);
   const std::array<float, kAxes> before = r.peer.model().commanded();
-  std::printf("state %s (%s)\n", lieact::control::to_string(made.value.state()), lieact::control::to_string(made.value.reason()));
+  print(lieact::control::to_string(made.value.state()));
   lieact::wire::Command<LieFixed> m;
   m.kind = lieact::wire::CommandKind::RelativeTarget;
   m.stamp = r.clock.now();
   m.increment(3) = LieFixed::from_raw(static_cast<std::int32_t>(0.05 * 268435456.0));
   LIEACT_CHECK(made.value.push_command(m, 1));
   for (int k = 0; k < 300; ++k) cycle();
-  std::printf("state %s (%s)\n", lieact::control::to_string(made.value.state()), lieact::control::to_string(made.value.reason()));
+  print(lieact::control::to_string(made.value.state()));
   LIEACT_CHECK(made.value.state() == State::Holding || made.value.state() == State::Following);
   LIEACT_CHECK(r.peer.model().error() == ControllerError::None);
   float moved = 0;
   for (int i = 0; i < 6; ++i) moved = std::max(moved, std::fabs(r.peer.model().commanded()[static_cast<std::size_t>(i)] - before[static_cast<std::size_t>(i)]));
-  std::printf("largest joint move for the 5 cm target: %.4f rad\n", static_cast<double>(moved));
+  print_value("largest joint move for the 5 cm target (rad)", static_cast<double>(moved));
   LIEACT_CHECK(moved > 0.02f);
 }
 
@@ -446,7 +477,8 @@ LIEACT_TEST(mxt_chain_pose_words_fixed_against_double) {
     rotation_translation_of(v, rm, tm);
     for (int i = 0; i < 9; ++i) worst_rot = std::max(worst_rot, std::fabs(rm[i] - t.rotation_matrix()(i / 3, i % 3)));
   }
-  std::printf("fixed xyz poses: worst |x - fk| %.3g mm, worst rotation entry %.3g\n", worst_mm, worst_rot);
+  print_value("fixed xyz poses: worst |x - fk| (mm)", worst_mm);
+  print_value("  worst rotation entry", worst_rot);
   LIEACT_CHECK(worst_mm < 2e-4);
   LIEACT_CHECK(worst_rot < 2e-6);
 }
@@ -495,7 +527,8 @@ LIEACT_TEST(mxt_arm_fixed_point_xyz_mode_against_model) {
       worst_joint = std::max(worst_joint, std::fabs(static_cast<double>(peer.model().commanded()[static_cast<std::size_t>(i)]) -
                                                     static_cast<double>(sp(i).raw()) / 268435456.0));
   }
-  std::printf("fixed xyz mode: %d moves, worst |model joint - set-point| %.3g rad\n", moves, worst_joint);
+  print_u64("fixed xyz mode: moves", static_cast<std::uint64_t>(moves));
+  print_value("  worst |model joint - set-point| (rad)", worst_joint);
   LIEACT_CHECK(moves >= 290);
   LIEACT_CHECK(worst_joint < 1e-5);
   LIEACT_CHECK(peer.model().error() == ControllerError::None && arm.counters().misses == 0u);
