@@ -4,7 +4,7 @@
 #         -P check_production_image.cmake
 # (the stack's high-water mark is a run's figure, stated here as measured, with the run)
 # Fails when a simulator (lieact::hal::Sim*) or the test scenario code (lieact::app::ControllerNode,
-# LimitMonitor) is linked in. Flash = .vectors + .text + .ARM.exidx + .data (its load image);
+# LimitMonitor, and their fixed-point twins FixedControllerNode, FixedLimitMonitor) is linked in. Flash = .vectors + .text + .ARM.exidx + .data (its load image);
 # static RAM = .data + .bss; the stack is the linker's reserve (.stack). Fails too when the
 # flash or the static RAM is above its ceiling (the last measured size and a margin: growth
 # does not pass unnoticed on the way to the budget).
@@ -12,7 +12,7 @@ execute_process(COMMAND ${NM} -C ${IMAGE} OUTPUT_VARIABLE _syms RESULT_VARIABLE 
 if(NOT _rc EQUAL 0)
   message(FATAL_ERROR "production image: nm failed on ${IMAGE}")
 endif()
-string(REGEX MATCHALL "[^\n]*(lieact::hal::Sim|lieact::app::ControllerNode|lieact::app::LimitMonitor)[^\n]*" _bad "${_syms}")
+string(REGEX MATCHALL "[^\n]*(lieact::hal::Sim|lieact::app::(Fixed)?ControllerNode|lieact::app::(Fixed)?LimitMonitor)[^\n]*" _bad "${_syms}")
 if(_bad)
   list(GET _bad 0 _first)
   message(FATAL_ERROR "production image ${IMAGE}: simulator or test code linked in: ${_first}")
