@@ -96,22 +96,22 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     add_executable(lieact_controller_mxt controller_mps2_mxt.cpp)
     target_compile_definitions(lieact_controller_mxt PRIVATE NDEBUG LIEACT_CONTROLLER_FIXED LIEACT_NO_EXTERN_TEMPLATES
       LIEACT_WIRE_CRC32C_NIBBLE EIGEN_UNROLLING_LIMIT=0 LIEACT_SIZE_OVER_SPEED)
-    # -Os without -flto: with link-time optimisation over its own -Os instantiations of the
-    # fixed-point core this image ends every run in a protective stop (solver failure) right
-    # after the sync, stream or not (also with -fwrapv, with -fno-strict-aliasing, without the
-    # size macros); without -flto at -Os or -O2, or with -flto on lieact_core's instantiations
-    # (140 KB), it idles synced. Not understood yet (docs/mxt.md).
-    target_compile_options(lieact_controller_mxt PRIVATE -Os)
-    target_link_options(lieact_controller_mxt PRIVATE -Os --specs=nano.specs)
+    # -Os and link-time optimisation as on the M4F, but without GCC's interprocedural mod/ref
+    # analysis (-fno-ipa-modref): with it, this LTO build ends every run in a protective stop
+    # (solver failure) right after the sync, stream or not (also with -fwrapv or
+    # -fno-strict-aliasing); without LTO, or with LTO and -fno-ipa-modref, it runs (docs/mxt.md,
+    # "Link-time optimisation and -fno-ipa-modref").
+    target_compile_options(lieact_controller_mxt PRIVATE -Os -flto -fno-ipa-modref)
+    target_link_options(lieact_controller_mxt PRIVATE -Os -flto -fno-ipa-modref --specs=nano.specs)
     target_include_directories(lieact_controller_mxt PRIVATE $<TARGET_PROPERTY:lieact_hal_sim,INTERFACE_INCLUDE_DIRECTORIES>)
     target_link_libraries(lieact_controller_mxt PRIVATE lieact::core lieact::hal lieact::hal_mxt lieact::lwip_mxt
       lieact::mbedcrypto_small lieact_strict_warnings)
     lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an385-mxt.ld)
     add_custom_command(TARGET lieact_controller_mxt POST_BUILD
       COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE} -DIMAGE=$<TARGET_FILE:lieact_controller_mxt>
-              -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=5428 -DSTACK_MEASURED_BY=hil_m3_mxt_production
-              # The ratchet, as on the M4F: today's sizes (114 456 B, 19 992 B) + about 1 KiB.
-              -DFLASH_CEILING=115456 -DRAM_CEILING=20992 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_production_image.cmake
+              -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=5864 -DSTACK_MEASURED_BY=hil_m3_mxt_production
+              # The ratchet, as on the M4F: today's sizes (109 956 B, 20 008 B) + about 1 KiB.
+              -DFLASH_CEILING=110976 -DRAM_CEILING=21032 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_production_image.cmake
       VERBATIM)
   endif()
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)

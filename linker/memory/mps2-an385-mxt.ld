@@ -2,18 +2,20 @@
  * boards/apps/controller_mps2_mxt.cpp with LIEACT_CONTROLLER_FIXED): the board's memory map
  * (SSRAM1 at 0 the image, SSRAM2/3 at 0x20000000 the data) cut to the image's budget, so that an
  * image outgrowing it does not link (docs/mxt.md, "The Cortex-M3 production image"). The
- * issue's goal, 64 KiB of flash and 16 KiB of RAM with the stack, is not reached (114.8 KB /
- * 26.6 KB with the fixed-point task, wire v2, lwIP, without link-time optimisation): the budget
- * is the image of today and some room, 120 KiB and 28 KiB.
- * The stack: the deepest use measured, 5 428 B (stack_high_water_bytes of hil_m3_mxt_production
- * and its XYZ twin; 5 356 B with a 16 KiB stack before the XYZ moves; wire v2, the whole
- * scenario with stop, reset and rejected input), plus 1 228 B (23 %) for what the runs did not reach: an exception entry on the deepest call (8
- * words, no FPU context on the M3), the LAN9118 / UART / SysTick handlers' frames (under 200 B),
- * the fault report's path (under 512 B). */
+ * issue's goal, 64 KiB of flash and 16 KiB of RAM with the stack, is not reached (110.0 KB /
+ * 27.2 KB with the fixed-point task, wire v2, lwIP, XYZ moves): the budget is the image of
+ * today and some room, 120 KiB and 28 KiB.
+ * The stack: the deepest use measured, 5 864 B (the largest stack_high_water_bytes of four runs
+ * of hil_m3_mxt_production and its XYZ twin with link-time optimisation, 5 800 - 5 864 B; wire
+ * v2, the whole scenario with stop, reset and rejected input; 5 428 B without LTO, and the
+ * first measurement with a 16 KiB stack painted), plus 1 304 B (22 %) for what the runs did not
+ * reach: an exception entry on the deepest call (8 words, no FPU context on the M3), the
+ * LAN9118 / UART / SysTick handlers' frames (under 200 B), the fault report's path (under
+ * 512 B). */
 MEMORY
 {
   FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 120K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 28K
 }
-LIEACT_STACK_SIZE = 6656;  /* 5 428 B measured + 1 228 B */
+LIEACT_STACK_SIZE = 7168;  /* 5 864 B measured + 1 304 B */
 LIEACT_MEMORY_DEFINED = 1;
