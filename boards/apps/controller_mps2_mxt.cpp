@@ -14,7 +14,16 @@
 // by name; neither: exit 64. The words, ranges and defaults: controller_options.hpp (an
 // unknown word, a bad number: one line, exit 64). Prints the task's state and the MXT, network, wire and stack
 // counters at the end; exit 0 unless the task ended in a fault.
+// With LIEACT_CONTROLLER_FIXED the same image for the MPS2 AN385 board (Cortex-M3, no FPU): the
+// fixed-point task (Q28 joints, Q40 plan, controller_node_fixed.hpp's configuration), the MXT
+// backend on fixed point (its binary32 words in integers, hal/mxt/wire_scalar.hpp; xyz: the
+// poses from the fixed-point chain, ChainPose::pose_words); no floating-point code
+// (no_float_in_app_images).
+#ifdef LIEACT_CONTROLLER_FIXED
+#include "controller_node_fixed.hpp"  // fixed_controller_config(): the M3 controller image's task
+#else
 #include "controller_node.hpp"  // controller_config(): the same task configuration as the HIL images
+#endif
 #include "controller_options.hpp"
 #include "mxt_board.hpp"
 #include "wire_v2_mps2.hpp"
@@ -34,16 +43,27 @@ namespace {
 namespace board = lieact::board;
 namespace mb = lieact::app::mxt_board;
 using lieact::hal::HalStatus;
-using lieact::app::Scalar;
 using lieact::app::kJoints;
+#ifdef LIEACT_CONTROLLER_FIXED
+using Scalar = lieact::LieFixed;
+using Plan = lieact::PlanFixed;
+auto task_config(const lieact::app::NodeOptions& o) noexcept { return lieact::app::fixed_controller_config(o); }
+// The M3 image keeps 8 inbox items (its HIL runs were measured with them).
+constexpr std::size_t kInbox = 8;
+#else
+using lieact::app::Scalar;
+using Plan = Scalar;
+auto task_config(const lieact::app::NodeOptions& o) noexcept { return lieact::app::controller_config(o); }
 // The inbox holds 4 items of 256 B (the node's 16 are for the UART HIL's floods; the stream
 // sends about one feature per cycle, the link hands over what arrived each cycle and the task
 // drains the inbox every cycle, so more than 4 pending means the host floods: the fifth is
-// dropped, counted and flagged in the status); the loop's execution-time histogram resolves
-// 12.5 % up to 16.8 ms (2.4 periods; beyond that the exact maximum is kept), the start
-// jitter's, of which the report gives the maximum only (kept exact), 50 % (196 B, not 708 B).
+// dropped, counted and flagged in the status).
 constexpr std::size_t kInbox = 4;
-using Task = lieact::control::ControlTask<Scalar, kJoints, kInbox>;
+#endif
+// The loop's execution-time histogram resolves 12.5 % up to 16.8 ms (2.4 periods; beyond that
+// the exact maximum is kept), the start jitter's, of which the report gives the maximum only
+// (kept exact), 50 % (196 B, not 708 B).
+using Task = lieact::control::ControlTask<Scalar, kJoints, kInbox, Plan>;
 using Stats = lieact::control::TimingStats<3, 24>;
 using JitterStats = lieact::control::TimingStats<1, 24>;
 using MxtArm = lieact::hal::mxt::MxtArm<Scalar, kJoints>;
@@ -68,14 +88,14 @@ class NoGripper final : public lieact::hal::Gripper {
 struct Controller {
   Controller(lieact::hal::Clock& clock, lieact::hal::DatagramSocket& sock, lieact::hal::SerialPort& port,
              const lieact::app::NodeOptions& o, const lieact::hal::Endpoint& robot, bool xyz) noexcept
-      : made(Task::create(lieact::app::controller_config(o))),
+      : made(Task::create(task_config(o))),
         arm(sock, clock, mb::arm_config<Scalar, kJoints>(robot, o.period_ns, xyz ? &made.value.config().model.chain : nullptr)),
         loop(clock, arm, gripper, made.value),
         link(port, clock, made.value, o.link_bytes_per_cycle) {}
   lieact::Result<Task, lieact::control::ConfigError> made;
   MxtArm arm;
   NoGripper gripper;
-  lieact::hal::ControlLoop<Scalar, kJoints, kInbox, Scalar, Stats, JitterStats> loop;
+  lieact::hal::ControlLoop<Scalar, kJoints, kInbox, Plan, Stats, JitterStats> loop;
   lieact::hal::WireLink<Scalar, Task> link;
 };
 

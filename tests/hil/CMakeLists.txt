@@ -227,6 +227,34 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
                        DISABLED TRUE)
 endif()
 
+# The M3 production MXT image (lieact_controller_mxt: fixed-point task, MXT backend on fixed
+# point, no simulator; docs/mxt.md, "The Cortex-M3 production image") against lieact_mxt_sim in
+# the network namespace tests/hil/run-mxt-m4f.sh creates, QEMU mps2-an385 with its LAN9118
+# (qemu-run-an385.sh swaps the machine): the stream of hil_m4f_mxt_production over wire v2 under
+# hil_key_m3's key, the same checks (docs/hil.md). About 12 s; skipped, with the reason printed,
+# where network namespaces cannot be created.
+if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller_mxt)
+  set(_m3_key ${CMAKE_BINARY_DIR}/tests/hil/m3.key)
+  add_test(NAME hil_key_m3
+    COMMAND sh -c "rm -f '${_m3_key}' '${_m3_key}.boot' && '${LIEACT_HOST_TOOLS_DIR}/lieact_keygen' '${_m3_key}' 0x4c410006")
+  set_tests_properties(hil_key_m3 PROPERTIES FIXTURES_SETUP hil_key_m3)
+  add_test(NAME hil_m3_mxt_production
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-mxt-m4f.sh ${LIEACT_HOST_TOOLS_DIR}/lieact_mxt_sim ${CMAKE_CURRENT_SOURCE_DIR}/qemu-run-an385.sh
+            $<TARGET_FILE:lieact_controller_mxt> ${CMAKE_BINARY_DIR}/reports/hil-m3-mxt-production 1400 stream)
+  set_tests_properties(hil_m3_mxt_production PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+                       PASS_REGULAR_EXPRESSION "run-mxt-m4f: PASS" FIXTURES_REQUIRED hil_key_m3 LABELS mxt
+                       ENVIRONMENT "LIEACT_MXT_M4F_ARGS=overrun_stop=1000000;LIEACT_MXT_STREAM=${LIEACT_HOST_TOOLS_DIR}/lieact_stream;LIEACT_MXT_KEY=${_m3_key}")
+  # XYZ moves (robot=...:xyz): the poses of the fixed-point chain as binary32 words; the checks
+  # of hil_m4f_mxt_production_xyz (every move XYZ, the simulator's joints of them inside the
+  # range and the step, the encoders within 20 mrad). About 12 s.
+  add_test(NAME hil_m3_mxt_production_xyz
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-mxt-m4f.sh ${LIEACT_HOST_TOOLS_DIR}/lieact_mxt_sim ${CMAKE_CURRENT_SOURCE_DIR}/qemu-run-an385.sh
+            $<TARGET_FILE:lieact_controller_mxt> ${CMAKE_BINARY_DIR}/reports/hil-m3-mxt-production-xyz 1400 stream)
+  set_tests_properties(hil_m3_mxt_production_xyz PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+                       PASS_REGULAR_EXPRESSION "run-mxt-m4f: XYZ moves: .*run-mxt-m4f: PASS" FIXTURES_REQUIRED hil_key_m3 LABELS mxt
+                       ENVIRONMENT "LIEACT_MXT_MODE=xyz;LIEACT_MXT_M4F_ARGS=overrun_stop=1000000;LIEACT_MXT_STREAM=${LIEACT_HOST_TOOLS_DIR}/lieact_stream;LIEACT_MXT_KEY=${_m3_key}")
+endif()
+
 # End to end without a camera over Cyclone DDS (docs/transport.md): recorded features ->
 # lieact_assoc --dds -> DDS (a loopback-only domain of this build) -> lieact_bridge -> lieact_controller ->
 # simulated arm; the flange must follow the closed form within 1 mm. About 8 s.

@@ -5,10 +5,12 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <type_traits>
 #include <lieact/control/types.hpp>
 #include <lieact/hal/clock.hpp>
 #include <lieact/hal/datagram_socket.hpp>
 #include <lieact/hal/mxt/protocol.hpp>
+#include <lieact/hal/mxt/wire_scalar.hpp>
 #include <lieact/hal/robot_arm.hpp>
 #include <lieact/scalar/traits.hpp>
 
@@ -58,8 +60,11 @@ struct MxtArmConfig {
                                               DataType::Null};
   CommandMode command_mode = CommandMode::Joint;
   /// CommandMode::Pose: x, y, z (mm), A, B, C (rad) into out[0..6) of the tool pose at joint
-  /// values q[0..N) (ctx: pose_ctx).
-  void (*pose)(const float* q, float* out, const void* ctx) = nullptr;
+  /// values q[0..N) (ctx: pose_ctx): as floats (a floating-point S), or for a fixed-point S as
+  /// binary32 words from S joints (ChainPose<S, N>::pose_words: no float on the Cortex-M3).
+  using PoseFn = std::conditional_t<WireScalar<S>::kFloat, void (*)(const float* q, float* out, const void* ctx),
+                                    void (*)(const S* q, std::uint32_t* out, const void* ctx)>;
+  PoseFn pose = nullptr;
   const void* pose_ctx = nullptr;
   /// Hand on general outputs: every move writes hand bits under hand_mask at hand_bit_top.
   bool hand = false;
@@ -246,15 +251,12 @@ class MxtArm final : public RobotArm<S, N> {
  private:
   static constexpr std::size_t kRing = 16;
   static constexpr S kRangeSlack = S(0.05);  ///< rad beyond the range a reply may report
+  static constexpr S kJumpFactor = S(1.5);   ///< x qd_max: the feedback step a reply may show
+  static constexpr S kJumpSlack = S(1e-6);   ///< rad
+  using Wire = WireScalar<S>;                ///< S <-> binary32 words (wire_scalar.hpp)
 
-  /// The period in seconds, in the scalar's precision (float on the M4F: no soft double; with
-  /// LIEACT_NO_SOFT_DOUBLE, the production image, float_from_decimal: no int64 conversion either).
-  S period_s() const noexcept {
-#ifdef LIEACT_NO_SOFT_DOUBLE
-    if constexpr (std::is_same_v<S, float>) return control::detail::float_from_decimal(cfg_.period_ns, 9);
-#endif
-    return static_cast<S>(cfg_.period_ns) * S(1e-9);
-  }
+  /// The period in seconds, in the scalar's precision (float on the M4F: no soft double).
+  S period_s() const noexcept { return Wire::seconds(cfg_.period_ns); }
 
   /// The set-point of the next move: the target, or a step toward it (limit_step).
   void advance_setpoint() noexcept {
@@ -282,14 +284,22 @@ class MxtArm final : public RobotArm<S, N> {
 
   HalStatus send(Command cmd) noexcept {
     if (cmd == Command::Move) advance_setpoint();
-    float q[kAxes] = {};
-    for (int i = 0; i < N; ++i) q[i] = static_cast<float>(setpoint_(i));
-    Datagram d = joint_command(cmd, q, N, sent_ + 1u, cfg_.monitors);
+    Datagram d = joint_command(cmd, nullptr, 0, sent_ + 1u, cfg_.monitors);
+    if (cmd == Command::Move)
+      for (int i = 0; i < N; ++i) d.payload.axis[static_cast<std::size_t>(i)] = Wire::word(setpoint_(i));
     if (cmd == Command::Move && cfg_.command_mode == CommandMode::Pose) {
-      float v[6] = {};
-      cfg_.pose(q, v, cfg_.pose_ctx);
+      if constexpr (Wire::kFloat) {
+        float q[kAxes] = {};
+        for (int i = 0; i < N; ++i) q[i] = d.payload.real(i);
+        float v[6] = {};
+        cfg_.pose(q, v, cfg_.pose_ctx);
+        d.payload = make_pose(Pose{v[0], v[1], v[2], v[3], v[4], v[5]});
+      } else {
+        Payload p;  // the additional axes and the structure flags 0
+        cfg_.pose(setpoint_.data(), p.axis.data(), cfg_.pose_ctx);
+        d.payload = p;
+      }
       d.send_type = static_cast<std::uint16_t>(DataType::Pose);
-      d.payload = make_pose(Pose{v[0], v[1], v[2], v[3], v[4], v[5]});
     }
     if (cfg_.hand && cmd == Command::Move) {
       d.send_io_type = static_cast<std::uint16_t>(IoType::Output);
@@ -391,7 +401,7 @@ class MxtArm final : public RobotArm<S, N> {
       Vector* v = t == 2 ? &reply_.commanded : t == 5 ? &reply_.filtered : t == 8 ? &reply_.encoder : nullptr;
       if (v == nullptr) continue;
       have[t == 2 ? 0 : t == 5 ? 1 : 2] = true;
-      for (int i = 0; i < N; ++i) (*v)(i) = static_cast<S>(d.monitor(k).real(i));
+      for (int i = 0; i < N; ++i) (*v)(i) = Wire::value(d.monitor(k).axis[static_cast<std::size_t>(i)]);
     }
     const Vector& q = have[2] ? reply_.encoder : have[1] ? reply_.filtered : reply_.commanded;
     if (!handshaken_) {
@@ -407,7 +417,7 @@ class MxtArm final : public RobotArm<S, N> {
     prev_error_ = d.reserved;
     prev_ended_ = ended;
     if (have_prev_q_ && d.ccount != prev_ccount) {
-      const S dt = period_s() * static_cast<S>(static_cast<std::uint32_t>(d.ccount - prev_ccount));
+      const S dt = Wire::span(cfg_.period_ns, static_cast<std::uint32_t>(d.ccount - prev_ccount));
       sample_.qd = (q - sample_.q) / dt;
     } else {
       sample_.qd.setZero();
@@ -424,20 +434,22 @@ class MxtArm final : public RobotArm<S, N> {
 
   /// Joint values of the reply against the configured range and rate (see the class notes).
   bool plausible(const Datagram& d) const noexcept {
-    if (!cfg_.check_limits && !cfg_.limit_step) return true;
-    const S cycles = have_prev_q_ ? static_cast<S>(static_cast<std::uint32_t>(d.ccount - reply_.ccount)) : S(0);
-    const S dt = period_s();
+    // A joint value S cannot hold (beyond Q28's +-8 rad on fixed point) is refused always.
+    if (!cfg_.check_limits && !cfg_.limit_step && Wire::kFloat) return true;
+    const S span = have_prev_q_ ? Wire::span(cfg_.period_ns, static_cast<std::uint32_t>(d.ccount - reply_.ccount)) : S(0);
     for (int k = 0; k < kMonitors; ++k) {
       const std::uint16_t t = d.monitor_type(k);
       if (layout_of(t) != Layout::Joint) continue;
       for (int i = 0; i < N; ++i) {
-        const S q = static_cast<S>(d.monitor(k).real(i));
+        const std::uint32_t w = d.monitor(k).axis[static_cast<std::size_t>(i)];
+        if (!Wire::representable(w)) return false;
+        const S q = Wire::value(w);
         if (cfg_.check_limits && (q < cfg_.q_min(i) - kRangeSlack || q > cfg_.q_max(i) + kRangeSlack))
           return false;
         if (cfg_.limit_step && have_prev_q_ && (t == 5 || t == 8)) {
           const S prev = static_cast<S>(t == 5 ? reply_.filtered(i) : reply_.encoder(i));
           const S jump = q > prev ? q - prev : prev - q;
-          if (jump > S(1.5) * cfg_.qd_max(i) * dt * cycles + S(1e-6)) return false;
+          if (jump > kJumpFactor * cfg_.qd_max(i) * span + kJumpSlack) return false;
         }
       }
     }
