@@ -108,19 +108,26 @@ LIEACT_HOT_INLINE S bound_left(S w, const Vec3<S>& x) noexcept {
   }
 }
 
-/// True if the next state (after jerk j for one period) is inside the envelope E of the
-/// limits `h` and its mean velocity over the period is inside the velocity ball.
+/// next_in_envelope with the next acceleration a1 = a + T j and its norm na1 already formed
+/// (safe_jerk has them: one norm, a square root on fixed point, less per step).
 template <typename S>
-bool next_in_envelope(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j,
+bool next_in_envelope(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j, const Vec3<S>& a1, S na1,
                       const AxisLimits<S>& h, S T) noexcept {
   const S half = lit<S>(0.5);
-  const Vec3<S> a1 = a + T * j;
-  const S na1 = norm_of(a1);
   if (!(na1 <= h.a)) return false;
   const Vec3<S> v1 = v + T * (a + half * T * j);
   const Vec3<S> mean = v + T * (half * a + lit<S>(1.0 / 6.0) * T * j);
   const Vec3<S> rel = v1 + a1 * (na1 / (lit<S>(2.0) * h.j) + half * T);
   return norm_le(v1, h.v) && norm_le(mean, h.v) && norm_le(rel, h.v);
+}
+
+/// True if the next state (after jerk j for one period) is inside the envelope E of the
+/// limits `h` and its mean velocity over the period is inside the velocity ball.
+template <typename S>
+bool next_in_envelope(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j,
+                      const AxisLimits<S>& h, S T) noexcept {
+  const Vec3<S> a1 = a + T * j;
+  return next_in_envelope(v, a, j, a1, norm_of(a1), h, T);
 }
 
 /// The state itself inside E, with a relative slack for rounding.
@@ -169,10 +176,11 @@ LIEACT_HOT_INLINE Vec3<S> safe_jerk(const Vec3<S>& v, const Vec3<S>& a, const Ve
   if (na1 > h.a) {
     a1 = a1 * (h.a / na1);
     j1 = clip_norm(Vec3<S>((a1 - a) / T), h.j);
-  } else if (inside_velocity_ball(v, na, na1, h, T)) {
-    return j1;
+    if (next_in_envelope(v, a, j1, h, T)) return j1;  // (a + T j1 is not a1 to the bit: formed anew)
+  } else {
+    if (inside_velocity_ball(v, na, na1, h, T)) return j1;
+    if (next_in_envelope(v, a, j1, a1, na1, h, T)) return j1;
   }
-  if (next_in_envelope(v, a, j1, h, T)) return j1;
   if (!in_envelope(v, a, h, T, slack)) {
     const S nv = norm_of(v);
     const Vec3<S> a_goal = nv > lit<S>(0.0) ? Vec3<S>(v * (-h.a / nv)) : Vec3<S>::Zero();
