@@ -20,6 +20,7 @@
 #include <lieact/scalar/wide_fixed.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 
 using namespace lieact;
@@ -576,4 +577,145 @@ LIEACT_TEST(motion_fixed_se3_deterministic_bit_identical) {
     h[k] = lieact::test::on_target() ? run_se3_case(rng, 1, 0).hash : run_se3_case(rng, 5, 20000).hash;
   }
   LIEACT_CHECK(h[0] == h[1]);
+}
+
+// ---------------------------------------------------------------------------------------
+// The stop-surface search started from the last period's jerk (bounded scalars,
+// motion::detail::stop_surface_jerk_warm) against the cold search of the same law from the
+// same state, on goal sequences that jitter, walk, jump, reverse or move every cycle.
+
+namespace {
+
+/// Rest position relative to the goal after one period at j, in double from the exact values
+/// of the fixed state and constants (the law's stop surface, evaluated independently).
+double surface_d(const motion::AxisState<W>& xr, double j, const motion::LawConstants<W>& k, const motion::AxisLimits<W>& lim,
+                 W T) {
+  const motion::AxisState<double> x{d(xr.p), d(xr.v), d(xr.a)};
+  return motion::rest_after(x, j, d(k.a_plan), d(lim.j), d(T));
+}
+
+/// The root of surface_d on [lo, hi] by bisection (an end when the surface does not change sign).
+double surface_root_d(const motion::AxisState<W>& xr, double lo, double hi, const motion::LawConstants<W>& k,
+                      const motion::AxisLimits<W>& lim, W T) {
+  if (surface_d(xr, hi, k, lim, T) <= 0.0) return hi;
+  if (surface_d(xr, lo, k, lim, T) >= 0.0) return lo;
+  for (int it = 0; it < 200 && lo < hi; ++it) {
+    const double m = 0.5 * (lo + hi);
+    if (m <= lo || m >= hi) break;
+    (surface_d(xr, m, k, lim, T) < 0.0 ? lo : hi) = m;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+LIEACT_TEST(motion_fixed_warm_search_matches_cold_or_is_closer) {
+  // Per cycle the law runs twice from the same state: with the axis' last jerk (the warm
+  // start, two or three evaluations while the root moves little) and without (the cold
+  // search of the ends, the kink and two Illinois steps); the axis moves with the warm jerk,
+  // as the generator and the joint filter use it. Asserted at every cycle: the warm jerk is
+  // the cold one, or both lie in the feasible interval (the limits hold for any jerk in it)
+  // and the ends are decided alike (where the surface has one sign on the interval); against
+  // the root of the stop surface (double, bisection, from the same state), the warm jerk is
+  // never farther than the cold one plus one warm step (J / 32; both are approximations, the
+  // cold one of two Illinois steps on the whole interval), and on average closer. Goals:
+  // white-noise jitter of 1e-9..1e-2 around a point, random walks, jumps every few cycles,
+  // reversals (sinusoids), moving goals with their velocity, and last jerks replaced by
+  // random ones (a stale or corrupted start).
+  auto rng = rng_for(631);
+  const int n = cases(300, 6);
+  std::uint64_t cycles = 0, same = 0, search = 0, ends = 0, closer = 0;
+  std::uint64_t interior = 0, worse = 0;
+  int bad_interval = 0, bad_end = 0;
+  double worst_excess = 0, err_warm = 0, err_cold = 0, sum_warm = 0, sum_cold = 0;
+  for (int c = 0; c < n; ++c) {
+    const motion::AxisLimits<double> l0 = random_axis(rng, static_cast<int>(rng.below(4)) % 3);
+    const motion::AxisLimits<W> lim{w(l0.v), w(l0.a), w(l0.j)};
+    const W T = w(rng.below(2) == 0 ? 1e-3 : log_uniform(rng, 2.5e-4, 8e-3));
+    const motion::LawConstants<W> k = motion::law_constants_reciprocal(lim, T);
+    const int kind = static_cast<int>(rng.below(6));
+    const double amp = log_uniform(rng, 1e-9, 1e-2);
+    const double period = log_uniform(rng, 0.05, 2.0);
+    const int every = 1 + static_cast<int>(rng.below(40));
+    const int iterations = rng.below(3) == 0 ? motion::kRootIterations : motion::kAxisRootIterations;
+    motion::AxisState<W> x{w(rng.uniform(-1, 1)), w(rng.uniform(-0.5, 0.5) * l0.v), W(0)};
+    double g0 = d(x.p) + (rng.below(2) ? 1.0 : -1.0) * log_uniform(rng, 1e-6, 0.5);
+    double walk = g0;
+    W jp = W(0);
+    const int len = 200 + static_cast<int>(rng.below(1500));
+    for (int t = 0; t < len; ++t) {
+      const double time = t * d(T);
+      double g = g0;
+      double u = 0.0;
+      if (kind == 0) g = g0 + amp * rng.uniform(-1.0, 1.0);
+      else if (kind == 1) g = (walk += amp * rng.uniform(-1.0, 1.0));
+      else if (kind == 2) g = (t % every == 0) ? (g0 = d(x.p) + (rng.below(2) ? 1.0 : -1.0) * log_uniform(rng, 1e-9, 1.0)) : g0;
+      else if (kind == 3) g = g0 + 1e3 * amp * std::sin(6.283185307179586 * time / period);
+      else if (kind == 4) {  // moving goal with its velocity, jittering
+        u = 0.6 * l0.v * std::cos(6.283185307179586 * time / period);
+        g = g0 + 0.6 * l0.v * period / 6.283185307179586 * std::sin(6.283185307179586 * time / period) + amp * rng.uniform(-1.0, 1.0);
+      } else {  // jitter with a corrupted start every few cycles
+        g = g0 + amp * rng.uniform(-1.0, 1.0);
+        if (t % every == 0) jp = w(rng.uniform(-2.0, 2.0) * l0.j);
+      }
+      const W gw = w(g);
+      const W uw = w(u);
+      const W warm = motion::choose_jerk(x, gw, lim, T, motion::AxisMode::Track, uw, iterations, &k, &jp);
+      const W cold = motion::choose_jerk(x, gw, lim, T, motion::AxisMode::Track, uw, iterations, &k,
+                                         static_cast<const W*>(nullptr));
+      ++cycles;
+      // The interval of the law's relative state (where the two can differ: the stop surface).
+      const W uu = motion::clamp_to(uw, -lim.v, lim.v);
+      const motion::AxisState<W> xr{x.p - gw, x.v - uu, x.a};
+      const motion::JerkInterval<W> iv = motion::feasible_jerks_rel(xr, lim.a, lim.j, lim.v - uu, lim.v + uu, T, &k);
+      const double lo = d(iv.lo), hi = d(iv.hi);
+      // (the law's surface is rounded to some LSB of Q40: one sign by more than 16 LSB)
+      const double f_lo = surface_d(xr, lo, k, lim, T), f_hi = surface_d(xr, hi, k, lim, T);
+      const double tol_end = 16 * kLsb + 1e-9 * std::fmax(std::fabs(f_lo), std::fabs(f_hi));
+      const bool end_hi = f_hi < -tol_end, end_lo = f_lo > tol_end;  // one sign on the interval
+      if (iv.ok && (end_hi || end_lo) && cold == (end_hi ? iv.hi : iv.lo)) {
+        ++ends;
+        if (warm != cold) ++bad_end;
+      }
+      if (warm.raw() == cold.raw()) {
+        ++same;
+      } else {
+        ++search;
+        if (!iv.ok || warm < iv.lo || warm > iv.hi || cold < iv.lo || cold > iv.hi) ++bad_interval;
+        if (!end_hi && !end_lo) {
+          const double r = surface_root_d(xr, lo, hi, k, lim, T);
+          const double ew = std::fabs(d(warm) - r), ec = std::fabs(d(cold) - r);
+          err_warm = std::fmax(err_warm, ew / l0.j);
+          err_cold = std::fmax(err_cold, ec / l0.j);
+          if (ew <= ec) ++closer;
+          if (ew > ec + 0x1.0p-16 * l0.j) ++worse;
+          sum_warm += ew / l0.j;
+          sum_cold += ec / l0.j;
+          ++interior;
+          worst_excess = std::fmax(worst_excess, (ew - ec) / l0.j);
+        }
+      }
+      x = motion::advance(x, warm, T);
+      jp = warm;
+    }
+  }
+  test::print_u64("cases", static_cast<std::uint64_t>(n));
+  test::print_u64("cycles", cycles);
+  test::print_u64("warm jerk = cold jerk, bit for bit", same);
+  test::print_u64("different (stop-surface searches)", search);
+  test::print_u64("cycles with the cold jerk at an end the surface decides (warm: the same end)", ends);
+  test::print_u64("  of them with the warm jerk as close to the root or closer", closer);
+  test::print_u64("  of them with the warm jerk farther from the root by more than 2^-16 J", worse);
+  test::print_value("mean |warm - root| / J", sum_warm / static_cast<double>(interior > 0 ? interior : 1));
+  test::print_value("mean |cold - root| / J", sum_cold / static_cast<double>(interior > 0 ? interior : 1));
+  test::print_value("max |warm - root| / J", err_warm);
+  test::print_value("max |cold - root| / J", err_cold);
+  test::print_value("max (|warm - root| - |cold - root|) / J", worst_excess);
+  LIEACT_CHECK(bad_interval == 0);
+  LIEACT_CHECK(bad_end == 0);
+  LIEACT_CHECK_LE(worst_excess, 1.0 / 32.0);
+  LIEACT_CHECK_LE(err_warm, err_cold);
+  LIEACT_CHECK(sum_warm < 0.5 * sum_cold);
+  LIEACT_CHECK(interior > 0);
+  LIEACT_CHECK(ends > 0);
 }

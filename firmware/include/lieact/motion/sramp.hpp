@@ -451,6 +451,29 @@ LawConstants<S> law_constants_reciprocal(const AxisLimits<S>& lim, S T) noexcept
   return k;
 }
 
+/// The root of the stop surface f (increasing) on the bracket [lo, hi] with f(lo) < 0 < f(hi)
+/// (stop_surface_jerk, and the warm start's fallback in detail::stop_surface_jerk_warm).
+template <typename S, class F>
+LIEACT_HOT_INLINE S stop_surface_root(F&& f, const AxisState<S>& xr, S lo, S hi, S f_lo, S f_hi, S J, S T,
+                                      int iterations, const LawConstants<S>* k) noexcept {
+  // D has a kink where the release velocity of the next state is zero (the stop is then
+  // the bare release ramp, exactly the last phase of a time-optimal stop, so roots sit on it):
+  // split the bracket there and search the smooth piece.
+  const S jk = jerk_zero_release(xr.v, xr.a, J, T, k);
+  if (jk > lo && jk < hi) {
+    const S fk = f(jk);
+    if (fk == lit<S>(0.0)) return jk;
+    if (fk < lit<S>(0.0)) {
+      lo = jk;
+      f_lo = fk;
+    } else {
+      hi = jk;
+      f_hi = fk;
+    }
+  }
+  return illinois_root(f, lo, hi, f_lo, f_hi, iterations);
+}
+
 /// Step 3 of the law on the stop surface f(j) = rest position after one period at j (relative
 /// to the goal; increasing in j) over the feasible interval iv of the relative state xr.
 /// lo_first only orders the evaluations of the ends (lo first for an axis whose last jerk was
@@ -473,26 +496,7 @@ LIEACT_HOT_INLINE S stop_surface_jerk(F&& f, const AxisState<S>& xr, const JerkI
     flo = f(iv.lo);
     if (flo >= lit<S>(0.0)) return iv.lo;
   }
-  // D has a kink where the release velocity of the next state is zero (the stop is then
-  // the bare release ramp, exactly the last phase of a time-optimal stop, so roots sit on it):
-  // split the bracket there and search the smooth piece.
-  S lo = iv.lo;
-  S hi = iv.hi;
-  S f_lo = flo;
-  S f_hi = fhi;
-  const S jk = jerk_zero_release(xr.v, xr.a, J, T, k);
-  if (jk > lo && jk < hi) {
-    const S fk = f(jk);
-    if (fk == lit<S>(0.0)) return jk;
-    if (fk < lit<S>(0.0)) {
-      lo = jk;
-      f_lo = fk;
-    } else {
-      hi = jk;
-      f_hi = fk;
-    }
-  }
-  return illinois_root(f, lo, hi, f_lo, f_hi, iterations);
+  return stop_surface_root(f, xr, iv.lo, iv.hi, flo, fhi, J, T, iterations, k);
 }
 
 /// Step 3 of the law (file comment) for the relative state xr with the feasible interval iv,

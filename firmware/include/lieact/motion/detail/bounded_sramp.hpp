@@ -171,6 +171,79 @@ void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept
   k.reciprocal = true;
 }
 
+/// The warm start's first step (stop_surface_jerk_warm), a fraction of J.
+inline constexpr double kWarmStep = 1.0 / 32.0;
+
+/// What the warm start's probes above a point found (warm_bracket_up).
+enum class WarmProbe : std::uint8_t {
+  Root,     ///< m is the result: an exact zero, or the top with g(top) <= 0
+  Narrow,   ///< g(y0) < 0 < g(m), m - y0 <= step
+  Wide,     ///< g(y0) < 0 < g(m), found by the extrapolation
+  Beyond,   ///< g < 0 up to y0 (y0 < top): the root lies in (y0, top]
+};
+
+/// The warm start's bracketing of the root of an increasing g above y0 (g(y0) = g0 < 0,
+/// y0 < top): a step of `step`, then once the secant through the two points extrapolated by
+/// 5/4 and one more step. y0, g0 move up to the last point below the root; m, gm: the probe.
+template <typename S, class G>
+LIEACT_HOT_INLINE WarmProbe warm_bracket_up(G&& g, S& y0, S& g0, S top, S step, S& m, S& gm) noexcept {
+  const S z = lit<S>(0.0);
+  m = min_of(y0 + step, top);
+  for (int probe = 0; probe < 2; ++probe) {
+    gm = g(m);
+    if (gm > z) return probe == 0 ? WarmProbe::Narrow : WarmProbe::Wide;
+    if (gm == z || !(m < top)) return WarmProbe::Root;
+    const S ahead = gm > g0 ? (m - y0) * (-gm / (gm - g0)) : z;
+    y0 = m;
+    g0 = gm;
+    if (probe == 1 || !(ahead > z)) break;
+    // the secant's zero m + ahead, probed at m + 5/4 ahead + step
+    m = min_of(m + (ahead + lit<S>(0.25) * ahead) + step, top);
+  }
+  return WarmProbe::Beyond;
+}
+
+/// stop_surface_jerk started from jp, the axis' jerk of the last period (bounded scalars,
+/// with the reciprocal constants k). A tracking axis moves its root little from one period
+/// to the next (the control bench's circle: by 3e-4 J at the median, 1.4e-3 J at p90; a
+/// joint of the joint filter, whose goal velocity carries the reference's rounding, by about
+/// 0.1 J), so f at jp clamped to the interval and a step of kWarmStep J toward the root's side
+/// bracket it, or else one secant extrapolation does. In a bracket of one step: the kink test
+/// (stop_surface_root) and the secant, two evaluations (three with the kink inside) instead of
+/// the cold search's five (the ends, the kink, two Illinois steps), closer to the root; in the
+/// extrapolated bracket the cold search's kink and root steps. The ends are decided as the
+/// cold search decides them (f(hi) <= 0: hi, f(lo) >= 0: lo). A root beyond the probes (a
+/// target that jumps or reverses) falls back to the cold search on the rest of the interval,
+/// its end on the probes' side already known: never a jerk outside the interval.
+template <typename S, class F>
+LIEACT_HOT_INLINE S stop_surface_jerk_warm(F&& f, const AxisState<S>& xr, const JerkInterval<S>& iv, S J, S T,
+                                           int iterations, S jp, const LawConstants<S>* k) noexcept {
+  const S z = lit<S>(0.0);
+  const S m0 = clamp_to(jp, iv.lo, iv.hi);
+  const S f0 = f(m0);
+  if (f0 == z) return m0;
+  const bool up = f0 < z;  // the root is above m0; below: the same search on g(y) = -f(-y)
+  if (up ? !(m0 < iv.hi) : !(iv.lo < m0)) return up ? iv.hi : iv.lo;
+  const S sg = up ? lit<S>(1.0) : lit<S>(-1.0);
+  const auto g = [&](S y) { return sg * f(sg * y); };
+  S y0 = sg * m0;
+  S g0 = sg * f0;
+  S m;
+  S gm;
+  const WarmProbe w = warm_bracket_up(g, y0, g0, sg * (up ? iv.hi : iv.lo), J * lit<S>(kWarmStep), m, gm);
+  if (w == WarmProbe::Root) return sg * m;
+  if (w == WarmProbe::Beyond) {  // the interval's far end, then the cold search on the rest
+    const S fe = f(up ? iv.hi : iv.lo);
+    if (up ? fe <= z : fe >= z) return up ? iv.hi : iv.lo;
+    y0 = sg * y0;
+    return up ? stop_surface_root(f, xr, y0, iv.hi, g0, fe, J, T, iterations, k)
+              : stop_surface_root(f, xr, iv.lo, y0, fe, -g0, J, T, iterations, k);
+  }
+  const int steps = w == WarmProbe::Narrow ? 0 : iterations;
+  return up ? stop_surface_root(f, xr, y0, m, g0, gm, J, T, steps, k)
+            : stop_surface_root(f, xr, -m, -y0, -gm, -g0, J, T, steps, k);
+}
+
 /// Step 3 of choose_jerk (track_on_stop_surface): rest_after with the j-free parts of the
 /// step formed once (6 products per evaluation instead of the 9 of advance; the nesting keeps
 /// T^3 j / 6 in its own unit, not T^3 / 6 = 183 LSB of Q40 times j), no far-goal shortcut
@@ -180,17 +253,15 @@ LIEACT_HOT_INLINE S track_on_stop_surface_bounded(const AxisState<S>& xr, const 
                                                               const AxisLimits<S>& lim, S T, int iterations,
                                                               const LawConstants<S>& k, const LawConstants<S>* rk,
                                                               const S* j_prev) noexcept {
-  const bool lo_first = j_prev != nullptr && *j_prev < lit<S>(0.5) * (iv.lo + iv.hi);
   const S h = lit<S>(0.5);
   const S p0 = xr.p + T * (xr.v + T * (h * xr.a));
   const S v0 = xr.v + T * xr.a;
-  return stop_surface_jerk(
-      [&](S j) {
-        const S tj = T * j;
-        return p0 + T * (T * (lit<S>(1.0 / 6.0) * tj)) +
-               stop_displacement(v0 + T * (h * tj), xr.a + tj, k.a_plan, lim.j, rk);
-      },
-      xr, iv, lim.j, T, iterations, lo_first, rk);
+  const auto f = [&](S j) {
+    const S tj = T * j;
+    return p0 + T * (T * (lit<S>(1.0 / 6.0) * tj)) + stop_displacement(v0 + T * (h * tj), xr.a + tj, k.a_plan, lim.j, rk);
+  };
+  if (j_prev != nullptr && rk != nullptr) return stop_surface_jerk_warm(f, xr, iv, lim.j, T, iterations, *j_prev, rk);
+  return stop_surface_jerk(f, xr, iv, lim.j, T, iterations, false, rk);
 }
 
 }  // namespace lieact::motion::detail
