@@ -611,14 +611,15 @@ double surface_root_d(const motion::AxisState<W>& xr, double lo, double hi, cons
 
 LIEACT_TEST(motion_fixed_warm_search_matches_cold_or_is_closer) {
   // Per cycle the law runs twice from the same state: with the axis' last jerk (the warm
-  // start, two or three evaluations while the root moves little) and without (the cold
+  // start, two evaluations while the root moves little) and without (the cold
   // search of the ends, the kink and two Illinois steps); the axis moves with the warm jerk,
   // as the generator and the joint filter use it. Asserted at every cycle: the warm jerk is
   // the cold one, or both lie in the feasible interval (the limits hold for any jerk in it)
   // and the ends are decided alike (where the surface has one sign on the interval); against
   // the root of the stop surface (double, bisection, from the same state), the warm jerk is
-  // never farther than the cold one plus one warm step (J / 32; both are approximations, the
-  // cold one of two Illinois steps on the whole interval), and on average closer. Goals:
+  // never farther than the cold one plus one warm step (kWarmStep J: a secant inside a bracket
+  // of that width; both are approximations, the cold one of two Illinois steps on the whole
+  // interval), at most as far as the cold one's worst, and on average half as far or closer. Goals:
   // white-noise jitter of 1e-9..1e-2 around a point, random walks, jumps every few cycles,
   // reversals (sinusoids), moving goals with their velocity, and last jerks replaced by
   // random ones (a stale or corrupted start).
@@ -713,7 +714,7 @@ LIEACT_TEST(motion_fixed_warm_search_matches_cold_or_is_closer) {
   test::print_value("max (|warm - root| - |cold - root|) / J", worst_excess);
   LIEACT_CHECK(bad_interval == 0);
   LIEACT_CHECK(bad_end == 0);
-  LIEACT_CHECK_LE(worst_excess, 1.0 / 32.0);
+  LIEACT_CHECK_LE(worst_excess, motion::detail::kWarmStep);
   LIEACT_CHECK_LE(err_warm, err_cold);
   LIEACT_CHECK(sum_warm < 0.5 * sum_cold);
   LIEACT_CHECK(interior > 0);

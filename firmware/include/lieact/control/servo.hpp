@@ -185,10 +185,7 @@ class CartesianServo {
     js_.q = q;
     cs_ = CycleState<Pose, N>{};
     cs_.q = q;
-    for (int i = 0; i < N; ++i) {
-      fx_[static_cast<std::size_t>(i)] = motion::AxisState<Plan>{to_p(q(i)), Plan(0), Plan(0)};
-      fj_[static_cast<std::size_t>(i)] = Plan(0);
-    }
+    for (int i = 0; i < N; ++i) fx_[static_cast<std::size_t>(i)] = motion::AxisState<Plan>{to_p(q(i)), Plan(0), Plan(0)};
     jc_ = js_;
     restart();
   }
@@ -483,9 +480,6 @@ class CartesianServo {
   Transform last_{};
   Twist<Pose> last_twist_ = Twist<Pose>::Zero();
   JointArray<motion::AxisState<Plan>, N> fx_{};  ///< joint filter state (p = jc_.q, rounded to Pose)
-  /// The filter law's jerk of the last period per joint (fixed point: where its stop-surface
-  /// search starts, motion::detail::stop_surface_jerk_warm).
-  JointArray<Plan, N> fj_{};
   JointArray<motion::AxisLimits<Plan>, N> flim_ = filter_limits(cfg_, period_p_);
   /// The law's constants per joint (a_plan for every scalar; fixed point: with the reciprocals,
   /// which the law then uses).
@@ -546,16 +540,14 @@ Plan CartesianServo<Pose, N, Plan>::filter_joint(int i, Plan goal, Plan u) noexc
   const motion::AxisLimits<Plan>& lim = flim_[k];
   const Plan dt = period_p_;
   motion::AxisState<Plan>& x = fx_[k];
-  // Fixed point: the law with the reciprocals of its divisors (motion::law_constants_reciprocal),
-  // 2 root steps on the stop surface instead of 6 (a root step is a square root and a
-  // division there), and the search started from the joint's last jerk (fj_: two evaluations
-  // while the root moves little). Any jerk of the feasible interval keeps the rate limits (the
-  // root only makes the rendezvous time-optimal; the position limits are kept below), so fewer
-  // steps cost tracking accuracy, not the guarantee.
+  // Fixed point: the law with the reciprocals of its divisors (motion::law_constants_reciprocal)
+  // and 2 root steps on the stop surface instead of 6 (a root step is a square root and a
+  // division there). Any jerk of the feasible interval keeps the rate limits (the root only
+  // makes the rendezvous time-optimal; the position limits are kept below), so fewer steps
+  // cost tracking accuracy, not the guarantee.
   const motion::LawConstants<Plan>* kc = kCycleUnits ? &fk_[k] : nullptr;
   const int steps = kCycleUnits ? 2 : motion::kRootIterations;
-  Plan j = motion::choose_jerk(x, goal, lim, dt, motion::AxisMode::Track, u, steps, kc, kCycleUnits ? &fj_[k] : nullptr);
-  if constexpr (kCycleUnits) fj_[k] = j;
+  Plan j = motion::choose_jerk(x, goal, lim, dt, motion::AxisMode::Track, u, steps, kc, static_cast<const Plan*>(nullptr));
   // The stop is continuous, the law's jerk constant per period: J dt^3 of room absorbs the
   // difference (3e-5 rad at 4 ms and 500 rad/s^3).
   const Plan room = lim.j * dt * dt * dt;

@@ -171,8 +171,9 @@ void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept
   k.reciprocal = true;
 }
 
-/// The warm start's first step (stop_surface_jerk_warm), a fraction of J.
-inline constexpr double kWarmStep = 1.0 / 32.0;
+/// The warm start's first step (stop_surface_jerk_warm), a fraction of J (1/32 costs as much
+/// at the control bench's median, 7 % more at its p99: more extrapolations).
+inline constexpr double kWarmStep = 1.0 / 8.0;
 
 /// What the warm start's probes above a point found (warm_bracket_up).
 enum class WarmProbe : std::uint8_t {
@@ -204,17 +205,20 @@ LIEACT_HOT_INLINE WarmProbe warm_bracket_up(G&& g, S& y0, S& g0, S top, S step, 
 }
 
 /// stop_surface_jerk started from jp, the axis' jerk of the last period (bounded scalars,
-/// with the reciprocal constants k). A tracking axis moves its root little from one period
-/// to the next (the control bench's circle: by 3e-4 J at the median, 1.4e-3 J at p90; a
-/// joint of the joint filter, whose goal velocity carries the reference's rounding, by about
-/// 0.1 J), so f at jp clamped to the interval and a step of kWarmStep J toward the root's side
-/// bracket it, or else one secant extrapolation does. In a bracket of one step: the kink test
-/// (stop_surface_root) and the secant, two evaluations (three with the kink inside) instead of
-/// the cold search's five (the ends, the kink, two Illinois steps), closer to the root; in the
-/// extrapolated bracket the cold search's kink and root steps. The ends are decided as the
-/// cold search decides them (f(hi) <= 0: hi, f(lo) >= 0: lo). A root beyond the probes (a
-/// target that jumps or reverses) falls back to the cold search on the rest of the interval,
-/// its end on the probes' side already known: never a jerk outside the interval.
+/// with the reciprocal constants k; the generator's per-axis law). A tracking axis moves its
+/// root little from one period to the next (the control bench's circle: by 3e-4 J at the
+/// median, 1.4e-3 J at p90), so f at jp clamped to the interval and a step of kWarmStep J
+/// toward the root's side bracket it, or else one secant extrapolation does. In a bracket of
+/// one step: the secant, two evaluations instead of the cold search's five (the ends, the
+/// kink, two Illinois steps), and closer to the root than the cold search's two steps on the
+/// whole interval (up to 0.18 J from it); in the extrapolated bracket the cold search's kink
+/// and root steps. The ends are decided as the cold search decides them (f(hi) <= 0: hi,
+/// f(lo) >= 0: lo). A root beyond the probes (a target that jumps or reverses) falls back to
+/// the cold search on the rest of the interval, its end on the probes' side already known:
+/// never a jerk outside the interval. (The joint filter's law keeps the cold search: the
+/// rounding of its reference moves its roots by about 0.1 J every period, beyond the step
+/// more often than not, and measured on the control bench the warm start cost it more than
+/// it saved: 151 080 / 171 120 instructions p50 / p99 against 149 120 / 158 560.)
 template <typename S, class F>
 LIEACT_HOT_INLINE S stop_surface_jerk_warm(F&& f, const AxisState<S>& xr, const JerkInterval<S>& iv, S J, S T,
                                            int iterations, S jp, const LawConstants<S>* k) noexcept {
@@ -239,9 +243,9 @@ LIEACT_HOT_INLINE S stop_surface_jerk_warm(F&& f, const AxisState<S>& xr, const 
     return up ? stop_surface_root(f, xr, y0, iv.hi, g0, fe, J, T, iterations, k)
               : stop_surface_root(f, xr, iv.lo, y0, fe, -g0, J, T, iterations, k);
   }
-  const int steps = w == WarmProbe::Narrow ? 0 : iterations;
-  return up ? stop_surface_root(f, xr, y0, m, g0, gm, J, T, steps, k)
-            : stop_surface_root(f, xr, -m, -y0, -gm, -g0, J, T, steps, k);
+  if (w == WarmProbe::Narrow) return sg * illinois_root(g, y0, m, g0, gm, 0);
+  return up ? stop_surface_root(f, xr, y0, m, g0, gm, J, T, iterations, k)
+            : stop_surface_root(f, xr, -m, -y0, -gm, -g0, J, T, iterations, k);
 }
 
 /// Step 3 of choose_jerk (track_on_stop_surface): rest_after with the j-free parts of the
