@@ -343,7 +343,11 @@ class MotionGenerator {
   Vec a_{Vec::Zero()};      ///< p_ddot
   Vec w_{Vec::Zero()};      ///< angular velocity (base frame)
   Vec alpha_{Vec::Zero()};  ///< angular acceleration (base frame)
-  Vec j_lin_{Vec::Zero()};  ///< last period's jerks (only order the per-axis law's evaluations)
+  /// Last period's jerks: float and double the jerks applied (they only order the per-axis
+  /// law's evaluations); bounded scalars the law's own (desired) jerks, where its stop-surface
+  /// search starts (motion::detail::stop_surface_jerk_warm: a jerk at an end of its interval
+  /// starts the cold search, a projected one would not be at the end).
+  Vec j_lin_{Vec::Zero()};
   Vec j_ang_{Vec::Zero()};
   motion::LawCache<Plan> law_lin_;  ///< the per-axis law's constants (static goal) of each part
   motion::LawCache<Plan> law_ang_;
@@ -552,8 +556,13 @@ MotionSample<Pose> MotionGenerator<Plan, Pose>::step() noexcept {
   const Vec jd_ang = desired_jerk(e_ang, w_, alpha_, u_ang, wa, T, mode_ang, line_ang_, &j_ang_, &law_ang_);
   const Vec j_lin = safe_jerk(v_, a_, jd_lin, hard_lin, T);
   const Vec j_ang = safe_jerk(w_, alpha_, jd_ang, hard_ang, T);
-  j_lin_ = j_lin;
-  j_ang_ = j_ang;
+  if constexpr (ScalarTraits<Plan>::bounded) {  // where the law's search starts (its own jerks)
+    j_lin_ = jd_lin;
+    j_ang_ = jd_ang;
+  } else {
+    j_lin_ = j_lin;
+    j_ang_ = j_ang;
+  }
 
   const Plan h = lit<Plan>(0.5);
   const Plan sixth = lit<Plan>(1.0 / 6.0);

@@ -171,81 +171,65 @@ void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept
   k.reciprocal = true;
 }
 
-/// The warm start's first step (stop_surface_jerk_warm), a fraction of J (1/32 costs as much
-/// at the control bench's median, 7 % more at its p99: more extrapolations).
+/// The warm start's step (stop_surface_jerk_warm), a fraction of J (1/32 costs as much at the
+/// control bench's median and more at its p99).
 inline constexpr double kWarmStep = 1.0 / 8.0;
 
-/// What the warm start's probes above a point found (warm_bracket_up).
-enum class WarmProbe : std::uint8_t {
-  Root,     ///< m is the result: an exact zero, or the top with g(top) <= 0
-  Narrow,   ///< g(y0) < 0 < g(m), m - y0 <= step
-  Wide,     ///< g(y0) < 0 < g(m), found by the extrapolation
-  Beyond,   ///< g < 0 up to y0 (y0 < top): the root lies in (y0, top]
-};
-
-/// The warm start's bracketing of the root of an increasing g above y0 (g(y0) = g0 < 0,
-/// y0 < top): a step of `step`, then once the secant through the two points extrapolated by
-/// 5/4 and one more step. y0, g0 move up to the last point below the root; m, gm: the probe.
-template <typename S, class G>
-LIEACT_HOT_INLINE WarmProbe warm_bracket_up(G&& g, S& y0, S& g0, S top, S step, S& m, S& gm) noexcept {
-  const S z = lit<S>(0.0);
-  m = min_of(y0 + step, top);
-  for (int probe = 0; probe < 2; ++probe) {
-    gm = g(m);
-    if (gm > z) return probe == 0 ? WarmProbe::Narrow : WarmProbe::Wide;
-    if (gm == z || !(m < top)) return WarmProbe::Root;
-    const S ahead = gm > g0 ? (m - y0) * (-gm / (gm - g0)) : z;
-    y0 = m;
-    g0 = gm;
-    if (probe == 1 || !(ahead > z)) break;
-    // the secant's zero m + ahead, probed at m + 5/4 ahead + step
-    m = min_of(m + (ahead + lit<S>(0.25) * ahead) + step, top);
-  }
-  return WarmProbe::Beyond;
-}
-
 /// stop_surface_jerk started from jp, the axis' jerk of the last period (bounded scalars,
-/// with the reciprocal constants k; the generator's per-axis law). A tracking axis moves its
-/// root little from one period to the next (the control bench's circle: by 3e-4 J at the
-/// median, 1.4e-3 J at p90), so f at jp clamped to the interval and a step of kWarmStep J
-/// toward the root's side bracket it, or else one secant extrapolation does. In a bracket of
-/// one step: the secant, two evaluations instead of the cold search's five (the ends, the
-/// kink, two Illinois steps), and closer to the root than the cold search's two steps on the
-/// whole interval (up to 0.18 J from it); in the extrapolated bracket the cold search's kink
-/// and root steps. The ends are decided as the cold search decides them (f(hi) <= 0: hi,
-/// f(lo) >= 0: lo). A root beyond the probes (a target that jumps or reverses) falls back to
-/// the cold search on the rest of the interval, its end on the probes' side already known:
-/// never a jerk outside the interval. (The joint filter's law keeps the cold search: the
-/// rounding of its reference moves its roots by about 0.1 J every period, beyond the step
-/// more often than not, and measured on the control bench the warm start cost it more than
-/// it saved: 151 080 / 171 120 instructions p50 / p99 against 149 120 / 158 560.)
+/// with the reciprocal constants k; the generator's per-axis law, which passes the law's own
+/// last jerks). A tracking axis moves its root little from one period to the next (the
+/// control bench's circle: by 3e-4 J at the median, 1.4e-3 J at p90), so f at jp clamped to
+/// the interval and a step of kWarmStep J toward the root's side bracket it: the secant inside
+/// that bracket, two evaluations instead of the cold search's five (the ends, the kink, two
+/// Illinois steps), and closer to the root than the cold search's two steps on the whole
+/// interval (up to 0.18 J from it). A start at an end of the interval (the last jerk
+/// saturated, as for a far or jumping goal) is the cold search's own first evaluation: the
+/// cold search continues from it. The ends are decided as the cold search decides them
+/// (f(hi) <= 0: hi, f(lo) >= 0: lo). A root beyond the step (a target that jumps or reverses)
+/// falls back to the cold search on the rest of the interval, its end on the step's side
+/// already known (one evaluation more than cold): never a jerk outside the interval. (The
+/// joint filter's law keeps the cold search: the rounding of its reference moves its roots
+/// by about 0.1 J every period, beyond a step more often than not; measured on the control
+/// bench a warm start cost it more than it saved, 151 080 / 171 120 instructions p50 / p99
+/// against 149 120 / 158 560.)
 template <typename S, class F>
 LIEACT_HOT_INLINE S stop_surface_jerk_warm(F&& f, const AxisState<S>& xr, const JerkInterval<S>& iv, S J, S T,
                                            int iterations, S jp, const LawConstants<S>* k) noexcept {
   const S z = lit<S>(0.0);
   const S m0 = clamp_to(jp, iv.lo, iv.hi);
   const S f0 = f(m0);
-  if (f0 == z) return m0;
-  const bool up = f0 < z;  // the root is above m0; below: the same search on g(y) = -f(-y)
-  if (up ? !(m0 < iv.hi) : !(iv.lo < m0)) return up ? iv.hi : iv.lo;
-  const S sg = up ? lit<S>(1.0) : lit<S>(-1.0);
-  const auto g = [&](S y) { return sg * f(sg * y); };
-  S y0 = sg * m0;
-  S g0 = sg * f0;
-  S m;
-  S gm;
-  const WarmProbe w = warm_bracket_up(g, y0, g0, sg * (up ? iv.hi : iv.lo), J * lit<S>(kWarmStep), m, gm);
-  if (w == WarmProbe::Root) return sg * m;
-  if (w == WarmProbe::Beyond) {  // the interval's far end, then the cold search on the rest
-    const S fe = f(up ? iv.hi : iv.lo);
-    if (up ? fe <= z : fe >= z) return up ? iv.hi : iv.lo;
-    y0 = sg * y0;
-    return up ? stop_surface_root(f, xr, y0, iv.hi, g0, fe, J, T, iterations, k)
-              : stop_surface_root(f, xr, iv.lo, y0, fe, -g0, J, T, iterations, k);
+  // A start at an end of the interval (the last jerk saturated: a far or jumping goal) is the
+  // cold search's first evaluation: the cold search from there, the same jerk and count.
+  if (!(m0 < iv.hi)) {
+    if (f0 <= z) return iv.hi;
+    const S flo = f(iv.lo);
+    if (flo >= z) return iv.lo;
+    return stop_surface_root(f, xr, iv.lo, iv.hi, flo, f0, J, T, iterations, k);
   }
-  if (w == WarmProbe::Narrow) return sg * illinois_root(g, y0, m, g0, gm, 0);
-  return up ? stop_surface_root(f, xr, y0, m, g0, gm, J, T, iterations, k)
-            : stop_surface_root(f, xr, -m, -y0, -gm, -g0, J, T, iterations, k);
+  if (!(iv.lo < m0)) {
+    if (f0 >= z) return iv.lo;
+    const S fhi = f(iv.hi);
+    if (fhi <= z) return iv.hi;
+    return stop_surface_root(f, xr, iv.lo, iv.hi, f0, fhi, J, T, iterations, k);
+  }
+  if (f0 == z) return m0;
+  const S step = J * lit<S>(kWarmStep);
+  if (f0 < z) {  // the root is above m0
+    const S m1 = min_of(m0 + step, iv.hi);
+    const S f1 = f(m1);
+    if (f1 > z) return illinois_root(f, m0, m1, f0, f1, 0);
+    if (f1 == z || !(m1 < iv.hi)) return m1;
+    const S fhi = f(iv.hi);
+    if (fhi <= z) return iv.hi;
+    return stop_surface_root(f, xr, m1, iv.hi, f1, fhi, J, T, iterations, k);
+  }
+  const S m1 = max_of(m0 - step, iv.lo);  // the root is below m0
+  const S f1 = f(m1);
+  if (f1 < z) return illinois_root(f, m1, m0, f1, f0, 0);
+  if (f1 == z || !(iv.lo < m1)) return m1;
+  const S flo = f(iv.lo);
+  if (flo >= z) return iv.lo;
+  return stop_surface_root(f, xr, iv.lo, m1, flo, f1, J, T, iterations, k);
 }
 
 /// Step 3 of choose_jerk (track_on_stop_surface): rest_after with the j-free parts of the
