@@ -173,14 +173,19 @@ LIEACT_HOT_INLINE Vec3<S> safe_jerk(const Vec3<S>& v, const Vec3<S>& a, const Ve
   Vec3<S> j1 = clip_norm(j_des, h.j);
   Vec3<S> a1 = a + T * j1;
   const S na1 = norm_of(a1);
+  bool checked = false;  // next_in_envelope(j1) already false
   if (na1 > h.a) {
     a1 = a1 * (h.a / na1);
     j1 = clip_norm(Vec3<S>((a1 - a) / T), h.j);
-    if (next_in_envelope(v, a, j1, h, T)) return j1;  // (a + T j1 is not a1 to the bit: formed anew)
-  } else {
-    if (inside_velocity_ball(v, na, na1, h, T)) return j1;
+  } else if (inside_velocity_ball(v, na, na1, h, T)) {
+    return j1;
+  } else if constexpr (ST::bounded) {  // a1 and its norm handed over: one Q40 root less
     if (next_in_envelope(v, a, j1, a1, na1, h, T)) return j1;
+    checked = true;
   }
+  // (float and double: formed anew, as the code they were measured with; a + T j1 after the
+  // clip above is not a1 to the bit)
+  if (!checked && next_in_envelope(v, a, j1, h, T)) return j1;
   if (!in_envelope(v, a, h, T, slack)) {
     const S nv = norm_of(v);
     const Vec3<S> a_goal = nv > lit<S>(0.0) ? Vec3<S>(v * (-h.a / nv)) : Vec3<S>::Zero();
