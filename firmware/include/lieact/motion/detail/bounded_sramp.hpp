@@ -171,6 +171,67 @@ void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept
   k.reciprocal = true;
 }
 
+/// The warm start's step (stop_surface_jerk_warm), a fraction of J (1/32 costs as much at the
+/// control bench's median and more at its p99).
+inline constexpr double kWarmStep = 1.0 / 8.0;
+
+/// stop_surface_jerk started from jp, the axis' jerk of the last period (bounded scalars,
+/// with the reciprocal constants k; the generator's per-axis law, which passes the law's own
+/// last jerks). A tracking axis moves its root little from one period to the next (the
+/// control bench's circle: by 3e-4 J at the median, 1.4e-3 J at p90), so f at jp clamped to
+/// the interval and a step of kWarmStep J toward the root's side bracket it: the secant inside
+/// that bracket, two evaluations instead of the cold search's five (the ends, the kink, two
+/// Illinois steps), and closer to the root than the cold search's two steps on the whole
+/// interval (up to 0.18 J from it). A start at an end of the interval (the last jerk
+/// saturated, as for a far or jumping goal) is the cold search's own first evaluation: the
+/// cold search continues from it. The ends are decided as the cold search decides them
+/// (f(hi) <= 0: hi, f(lo) >= 0: lo). A root beyond the step (a target that jumps or reverses)
+/// falls back to the cold search on the rest of the interval, its end on the step's side
+/// already known (one evaluation more than cold): never a jerk outside the interval. (The
+/// joint filter's law keeps the cold search: the rounding of its reference moves its roots
+/// by about 0.1 J every period, beyond a step more often than not; measured on the control
+/// bench a warm start cost it more than it saved, 151 080 / 171 120 instructions p50 / p99
+/// against 149 120 / 158 560.)
+template <typename S, class F>
+LIEACT_HOT_INLINE S stop_surface_jerk_warm(F&& f, const AxisState<S>& xr, const JerkInterval<S>& iv, S J, S T,
+                                           int iterations, S jp, const LawConstants<S>* k) noexcept {
+  const S z = lit<S>(0.0);
+  const S m0 = clamp_to(jp, iv.lo, iv.hi);
+  const S f0 = f(m0);
+  // A start at an end of the interval (the last jerk saturated: a far or jumping goal) is the
+  // cold search's first evaluation: the cold search from there, the same jerk and count.
+  if (!(m0 < iv.hi)) {
+    if (f0 <= z) return iv.hi;
+    const S flo = f(iv.lo);
+    if (flo >= z) return iv.lo;
+    return stop_surface_root(f, xr, iv.lo, iv.hi, flo, f0, J, T, iterations, k);
+  }
+  if (!(iv.lo < m0)) {
+    if (f0 >= z) return iv.lo;
+    const S fhi = f(iv.hi);
+    if (fhi <= z) return iv.hi;
+    return stop_surface_root(f, xr, iv.lo, iv.hi, f0, fhi, J, T, iterations, k);
+  }
+  if (f0 == z) return m0;
+  const S step = J * lit<S>(kWarmStep);
+  if (f0 < z) {  // the root is above m0
+    const S m1 = min_of(m0 + step, iv.hi);
+    const S f1 = f(m1);
+    if (f1 > z) return illinois_root(f, m0, m1, f0, f1, 0);
+    if (f1 == z || !(m1 < iv.hi)) return m1;
+    const S fhi = f(iv.hi);
+    if (fhi <= z) return iv.hi;
+    return stop_surface_root(f, xr, m1, iv.hi, f1, fhi, J, T, iterations, k);
+  }
+  const S m1 = max_of(m0 - step, iv.lo);  // the root is below m0
+  const S f1 = f(m1);
+  if (f1 < z) return illinois_root(f, m1, m0, f1, f0, 0);
+  if (f1 == z || !(iv.lo < m1)) return m1;
+  const S flo = f(iv.lo);
+  if (flo >= z) return iv.lo;
+  return stop_surface_root(f, xr, iv.lo, m1, flo, f1, J, T, iterations, k);
+}
+
 /// Step 3 of choose_jerk (track_on_stop_surface): rest_after with the j-free parts of the
 /// step formed once (6 products per evaluation instead of the 9 of advance; the nesting keeps
 /// T^3 j / 6 in its own unit, not T^3 / 6 = 183 LSB of Q40 times j), no far-goal shortcut
@@ -180,17 +241,15 @@ LIEACT_HOT_INLINE S track_on_stop_surface_bounded(const AxisState<S>& xr, const 
                                                               const AxisLimits<S>& lim, S T, int iterations,
                                                               const LawConstants<S>& k, const LawConstants<S>* rk,
                                                               const S* j_prev) noexcept {
-  const bool lo_first = j_prev != nullptr && *j_prev < lit<S>(0.5) * (iv.lo + iv.hi);
   const S h = lit<S>(0.5);
   const S p0 = xr.p + T * (xr.v + T * (h * xr.a));
   const S v0 = xr.v + T * xr.a;
-  return stop_surface_jerk(
-      [&](S j) {
-        const S tj = T * j;
-        return p0 + T * (T * (lit<S>(1.0 / 6.0) * tj)) +
-               stop_displacement(v0 + T * (h * tj), xr.a + tj, k.a_plan, lim.j, rk);
-      },
-      xr, iv, lim.j, T, iterations, lo_first, rk);
+  const auto f = [&](S j) {
+    const S tj = T * j;
+    return p0 + T * (T * (lit<S>(1.0 / 6.0) * tj)) + stop_displacement(v0 + T * (h * tj), xr.a + tj, k.a_plan, lim.j, rk);
+  };
+  if (j_prev != nullptr && rk != nullptr) return stop_surface_jerk_warm(f, xr, iv, lim.j, T, iterations, *j_prev, rk);
+  return stop_surface_jerk(f, xr, iv, lim.j, T, iterations, false, rk);
 }
 
 }  // namespace lieact::motion::detail
