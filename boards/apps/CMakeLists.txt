@@ -112,7 +112,7 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an385-mxt.ld)
     add_custom_command(TARGET lieact_controller_mxt POST_BUILD
       COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE} -DIMAGE=$<TARGET_FILE:lieact_controller_mxt>
-              -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=5864 -DSTACK_MEASURED_BY=hil_m3_mxt_production
+              -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=5976 -DSTACK_MEASURED_BY=hil_m3_mxt_production
               # The ratchet, as on the M4F: today's sizes + about 1 KiB (flash 111 132 B with the
               # fixed motion law's warm-started search, +888 B on 109 956 B plus the M4F diet's
               # shared changes; static RAM 18 264 B after that diet's, from 20 008 B).

@@ -5,10 +5,11 @@
  * issue's goal, 64 KiB of flash and 16 KiB of RAM with the stack, is not reached (110.0 KB /
  * 27.2 KB with the fixed-point task, wire v2, lwIP, XYZ moves): the budget is the image of
  * today and some room, 120 KiB and 28 KiB.
- * The stack: the deepest use measured, 5 864 B (the largest stack_high_water_bytes of four runs
- * of hil_m3_mxt_production and its XYZ twin with link-time optimisation, 5 800 - 5 864 B; wire
+ * The stack: the deepest use measured, 5 976 B (hil_m3_mxt_production in CI after the fixed
+ * motion law's warm-started search, which inlines a little deeper; before it the largest
+ * stack_high_water_bytes of four runs of it and its XYZ twin, 5 800 - 5 864 B; wire
  * v2, the whole scenario with stop, reset and rejected input; 5 428 B without LTO, and the
- * first measurement with a 16 KiB stack painted), plus 1 304 B (22 %) for what the runs did not
+ * first measurement with a 16 KiB stack painted), plus 1 192 B (20 %) for what the runs did not
  * reach: an exception entry on the deepest call (8 words, no FPU context on the M3), the
  * LAN9118 / UART / SysTick handlers' frames (under 200 B), the fault report's path (under
  * 512 B). */
@@ -17,5 +18,5 @@ MEMORY
   FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 120K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 28K
 }
-LIEACT_STACK_SIZE = 7168;  /* 5 864 B measured + 1 304 B */
+LIEACT_STACK_SIZE = 7168;  /* 5 976 B measured + 1 192 B */
 LIEACT_MEMORY_DEFINED = 1;
