@@ -18,6 +18,20 @@ endforeach()
 
 # The demos run as tests on the boards; registered at the end of the top-level configure
 # (enable_testing() comes after the boards directory there).
+# A production image's size line and its check (check_production_image.cmake): the issue's
+# budget (64 KiB flash, 16 KiB RAM with the stack), the stack high-water a HIL run measured and
+# which one, and the ratchet: the build fails above FLASH / RAM (today's sizes + about 1 KiB;
+# lower them when the image shrinks, raise them only with the reason in docs/mxt.md).
+function(lieact_production_image_check target)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "STACK_MEASURED;MEASURED_BY;FLASH_CEILING;RAM_CEILING" "")
+  add_custom_command(TARGET ${target} POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE} -DIMAGE=$<TARGET_FILE:${target}>
+            -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=${arg_STACK_MEASURED}
+            -DSTACK_MEASURED_BY=${arg_MEASURED_BY} -DFLASH_CEILING=${arg_FLASH_CEILING}
+            -DRAM_CEILING=${arg_RAM_CEILING} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_production_image.cmake
+    VERBATIM)
+endfunction()
+
 function(lieact_add_demo_tests)
   foreach(_app lieact_lie_demo lieact_lie_demo_fixed)
     string(REPLACE "lieact_" "" _name ${_app})
@@ -69,14 +83,9 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
       lieact_wire_key(lieact_controller_mxt ${LIEACT_WIRE_KEY_FILE})
     endif()
     lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an386-mxt.ld)
-    add_custom_command(TARGET lieact_controller_mxt POST_BUILD
-      COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE} -DIMAGE=$<TARGET_FILE:lieact_controller_mxt>
-              -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=3964 -DSTACK_MEASURED_BY=hil_m4f_mxt_production
-              # The ratchet: today's sizes (78 352 B, 15 748 B; docs/mxt.md) + about 1 KiB. A change
-              # that grows the image past it fails the build: lower it when the image shrinks,
-              # raise it only with the reason in docs/mxt.md's size table.
-              -DFLASH_CEILING=79360 -DRAM_CEILING=16768 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_production_image.cmake
-      VERBATIM)
+    # The ratchet: today's sizes (78 352 B, 15 748 B; docs/mxt.md) + about 1 KiB.
+    lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 3964 MEASURED_BY hil_m4f_mxt_production
+      FLASH_CEILING 79360 RAM_CEILING 16768)
     add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
     target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)
     target_link_libraries(lieact_controller_mxt_test PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_mxt
@@ -110,14 +119,11 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     target_link_libraries(lieact_controller_mxt PRIVATE lieact::core lieact::hal lieact::hal_mxt lieact::lwip_mxt
       lieact::mbedcrypto_small lieact_strict_warnings)
     lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an385-mxt.ld)
-    add_custom_command(TARGET lieact_controller_mxt POST_BUILD
-      COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE} -DIMAGE=$<TARGET_FILE:lieact_controller_mxt>
-              -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=5976 -DSTACK_MEASURED_BY=hil_m3_mxt_production
-              # The ratchet, as on the M4F: today's sizes + about 1 KiB (flash 111 132 B with the
-              # fixed motion law's warm-started search, +888 B on 109 956 B plus the M4F diet's
-              # shared changes; static RAM 18 264 B after that diet's, from 20 008 B).
-              -DFLASH_CEILING=112128 -DRAM_CEILING=19288 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_production_image.cmake
-      VERBATIM)
+    # The ratchet, as on the M4F: today's sizes + about 1 KiB (flash 111 132 B with the fixed
+    # motion law's warm-started search, +888 B on 109 956 B plus the M4F diet's shared changes;
+    # static RAM 18 264 B after that diet's, from 20 008 B).
+    lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 5976 MEASURED_BY hil_m3_mxt_production
+      FLASH_CEILING 112128 RAM_CEILING 19288)
   endif()
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
   add_executable(lieact_controller controller_linux.cpp)
