@@ -275,6 +275,13 @@ struct FixedRawOps<std::int32_t> {
   [[gnu::always_inline]] static constexpr Raw div(Raw a, Raw b, std::uint8_t& fl) noexcept {
     if (b == 0) return fixed::div_by_zero(a, fl);
     const std::int64_t n = std::int64_t{a} * (std::int64_t{1} << F);  // < 2^61
+    // |n| >= |b| 2^32 means |n / b| >= 2^32: the result saturates whatever the rounding, so
+    // it is taken here instead of from round_div's 64-bit library division (issue 16: about
+    // 3 200 instructions a cycle on the M3 went there). Same value, same flag.
+    const std::uint64_t un = static_cast<std::uint64_t>(n < 0 ? -n : n);
+    const std::uint64_t ub = static_cast<std::uint64_t>(b < 0 ? -std::int64_t{b} : std::int64_t{b});
+    if ((un >> 32) >= ub) [[unlikely]]
+      return fixed::saturate((a < 0) != (b < 0) ? fixed::kRawMin - 1 : fixed::kRawMax + 1, fl);
     return fixed::saturate(fixed::round_div(n, b), fl);
   }
 };
