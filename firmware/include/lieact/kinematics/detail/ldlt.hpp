@@ -60,8 +60,11 @@ Mat6<S> weighted_gram(const Jacobian<S, N>& js, const JointVector<S, N>& w_inv) 
   Mat6<S> a;
   if constexpr (kRawFixed<S>) {
     Jacobian<S, N> jw;
-    for (int i = 0; i < N; ++i)
-      for (int r = 0; r < 6; ++r) jw(r, i) = js(r, i) * w_inv(i);
+    for (int i = 0; i < N; ++i) {
+      if (w_inv(i) == S(1)) jw.col(i) = js.col(i);  // x 1 is exact: the same values, no products
+      else
+        for (int r = 0; r < 6; ++r) jw(r, i) = js(r, i) * w_inv(i);
+    }
     for (int r = 0; r < 6; ++r)
       for (int c = 0; c <= r; ++c) {
         FusedSum<S> v(S(0));
@@ -137,15 +140,51 @@ struct Ldlt6 {
   }
 };
 
+/// x / d for Fixed<F> scalars as a product with a reciprocal formed once per divisor d > 0:
+/// 1/d leaves the format for d < 2^(F-31) (Q28: below 1/8), so it is kept as a normalised
+/// 31-bit mantissa r = floor((2^62 - 1) / (d 2^n)) in [2^30, 2^31) (n the leading zeros of
+/// d's raw value) and a shift: x / d = round(x r 2^-(F + 34 - n - 28)) (raw values), one
+/// signed 32 x 32 product and a rounded shift instead of a 64 / 32 division. The quotient is
+/// within 0.5 LSB + |x / d| 2^-30 of the exactly rounded one (at most 2.5 LSB, for quotients
+/// near the format's limit; 0.75 LSB for |x / d| <= 1), saturated like the division.
+template <typename S>
+struct PivotReciprocal {
+  std::int32_t mant = 0;
+  int shift = 0;
+
+  void set(S d) noexcept {
+    const auto ud = static_cast<std::uint32_t>(d.raw());  // > 0
+    const int n = __builtin_clz(ud);                       // >= 1
+    std::uint32_t rem = 0;
+    mant = static_cast<std::int32_t>(fixed::udivrem64_32(0x3FFFFFFFFFFFFFFFull, ud << n, rem));
+    shift = 34 - n;  // 1 / d raw = r 2^(n - 62); divide() adds the format's 2^F
+  }
+  S divide(S x) const noexcept {
+    std::uint8_t fl = 0;
+    const std::int64_t p = std::int64_t{x.raw()} * mant;  // |p| < 2^62
+    return S::from_raw(fixed::saturate(fixed::round_shift(p, shift + 28 - S::kFracBits), fl));
+  }
+};
+
 /// LDL^T with diagonal pivoting, P A P^T = L D L^T, for bounded (fixed-point) scalars: the
 /// largest remaining diagonal is the next pivot, so |l_ij| <= 1, every Schur complement entry
-/// stays below the largest diagonal of A, and the small pivots come last. No reciprocal of a
-/// pivot is formed (1/d leaves Q28 for d < 1/8); the solve divides.
+/// stays below the largest diagonal of A, and the small pivots come last. 1/d leaves Q28 for
+/// d < 1/8, so no reciprocal is formed in the format: Fixed<F> divides by a pivot through its
+/// normalised reciprocal (PivotReciprocal, formed once per pivot: 6 divisions a factorisation
+/// instead of 15, none in a solve instead of 6), other bounded scalars divide.
 template <typename S>
 struct Ldlt6Pivoted {
   Mat6<S> l;
   Twist<S> d;
   int perm[6] = {0, 1, 2, 3, 4, 5};
+  struct NoReciprocal {};
+  [[no_unique_address]] std::conditional_t<kRawFixed<S>, PivotReciprocal<S>[6], NoReciprocal> rd{};
+
+  /// x / d(k).
+  S div_pivot(S x, int k) const noexcept {
+    if constexpr (kRawFixed<S>) return rd[k].divide(x);
+    else return x / d(k);
+  }
 
   bool factor(const Mat6<S>& a) noexcept {
     Mat6<S> m = a;
@@ -170,7 +209,8 @@ struct Ldlt6Pivoted {
       const S dj = m(j, j);
       if (!(dj > S(0))) return false;
       d(j) = dj;
-      for (int i = j + 1; i < 6; ++i) l(i, j) = m(i, j) / dj;
+      if constexpr (kRawFixed<S>) rd[j].set(dj);
+      for (int i = j + 1; i < 6; ++i) l(i, j) = div_pivot(m(i, j), j);
       // The Schur complement is symmetric: its lower triangle updated, then mirrored (half
       // the products, and the complement stays exactly symmetric).
       for (int i = j + 1; i < 6; ++i)
@@ -192,7 +232,7 @@ struct Ldlt6Pivoted {
       for (int k = 0; k < i; ++k) v.sub(l(i, k), y(k));
       y(i) = v.value();
     }
-    for (int i = 0; i < 6; ++i) y(i) /= d(i);
+    for (int i = 0; i < 6; ++i) y(i) = div_pivot(y(i), i);
     for (int i = 5; i >= 0; --i) {
       FusedSum<S> v(y(i));
       for (int k = i + 1; k < 6; ++k) v.sub(l(k, i), y(k));
