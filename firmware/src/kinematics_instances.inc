@@ -27,9 +27,11 @@ template class IncrementalFk<S, 7>;
 template RobotModel<S, 6> make_model<S, 6>(const RobotModelTable<6>&) noexcept;
 template RobotModel<S, 7> make_model<S, 7>(const RobotModelTable<7>&) noexcept;
 template InverseResult<S, 6> solve_increment<S, 6>(const Jacobian<S, 6>&, const SpatialIncrement<S>&,
-                                                   const InverseConfig<S, 6>&, const JointVector<S, 6>*) noexcept;
+                                                   const InverseConfig<S, 6>&, const JointVector<S, 6>*,
+                                                   SigmaWarmStart<S>*) noexcept;
 template InverseResult<S, 7> solve_increment<S, 7>(const Jacobian<S, 7>&, const SpatialIncrement<S>&,
-                                                   const InverseConfig<S, 7>&, const JointVector<S, 7>*) noexcept;
+                                                   const InverseConfig<S, 7>&, const JointVector<S, 7>*,
+                                                   SigmaWarmStart<S>*) noexcept;
 template LimitScale<S> limit_scale_cycle<S, 6>(const CycleLimits<S, 6>&, const CycleState<S, 6>&,
                                                const JointVector<S, 6>&) noexcept;
 template LimitScale<S> limit_scale_cycle<S, 7>(const CycleLimits<S, 7>&, const CycleState<S, 7>&,

@@ -151,6 +151,7 @@ Result<FixedControlConfig<N>, ConfigError> to_fixed_config(const ControlConfig<d
   c.inverse.lambda_max = q_of(iv.lambda_max, bi);
   for (int i = 0; i < N; ++i) c.inverse.weights(i) = q_of(iv.weights(i), bi);
   c.inverse.sigma_iterations = iv.sigma_iterations;
+  c.inverse.sigma_warm_iterations = iv.sigma_warm_iterations;
   c.inverse.margins.sigma = q_of(iv.margins.sigma, bi);
   c.inverse.margins.wrist = q_of(iv.margins.wrist, bi);
   c.inverse.margins.elbow = q_of(iv.margins.elbow, bi);

@@ -202,6 +202,7 @@ class CartesianServo {
     cs_.dq_prev.setZero();
     cs_.ddq_prev.setZero();
     have_ratio_ = false;
+    if constexpr (ScalarTraits<Pose>::bounded) sigma_warm_.valid = false;
     rescaling_ = false;
     have_last_ = false;
     limit_stop_ = false;
@@ -495,6 +496,10 @@ class CartesianServo {
   Plan override_ = Plan(1);
   Plan ratio_prev_[4] = {Plan(0), Plan(0), Plan(0), Plan(0)};
   bool have_ratio_ = false;
+  /// The solve's sigma_min iteration vector from the last step (fixed point only: one warm
+  /// iteration a cycle instead of three cold ones; reset by restart()).
+  struct NoWarmStart {};
+  [[no_unique_address]] std::conditional_t<ScalarTraits<Pose>::bounded, SigmaWarmStart<Pose>, NoWarmStart> sigma_warm_{};
   bool rescaling_ = false;
   bool have_last_ = false;  ///< update(): last_ holds the target set last
   Transform last_{};
@@ -642,7 +647,9 @@ ServoResult CartesianServo<Pose, N, Plan>::step(bool guard, Output& out) noexcep
   have_fk_ = true;
   const Transform now_pose = base_T_flange * cfg_.model.chain.flange_T_tool();
   const SpatialIncrement<Pose> x = spatial_increment(now_pose, smp.pose);
-  const InverseResult<Pose, N> r = solve_increment(j, x, cfg_.inverse);
+  SigmaWarmStart<Pose>* warm = nullptr;
+  if constexpr (T::bounded) warm = &sigma_warm_;
+  const InverseResult<Pose, N> r = solve_increment(j, x, cfg_.inverse, static_cast<const JointVector<Pose, N>*>(nullptr), warm);
   if (!r.ok()) {
     gen_.protective_stop();
     Pose s0 = Pose(0);

@@ -124,6 +124,9 @@ struct InverseConfig {
   S lambda_max = detail::lit<S>(0.04);    ///< damping at sigma_min = 0 (>= 0)
   JointVector<S, N> weights = JointVector<S, N>::Ones();  ///< W diagonal (> 0)
   int sigma_iterations = 3;  ///< inverse iterations for sigma_min (1..8)
+  /// Inverse iterations when the call is given a valid SigmaWarmStart (1..8; bounded
+  /// scalars only, see SigmaWarmStart).
+  int sigma_warm_iterations = 1;
   SingularityMargins<S> margins{};
   SingularityGeometry geometry{};
 
@@ -133,10 +136,25 @@ struct InverseConfig {
       return KinError::NonFinite;
     if (!(length_scale > S(0)) || !(sigma_0 > S(0)) || !(lambda_max >= S(0))) return KinError::BadArgument;
     if (sigma_iterations < 1 || sigma_iterations > 8) return KinError::BadArgument;
+    if (sigma_warm_iterations < 1 || sigma_warm_iterations > 8) return KinError::BadArgument;
     for (int i = 0; i < N; ++i)
       if (!(weights(i) > S(0))) return KinError::BadArgument;
     return KinError::None;
   }
+};
+
+/// The inverse iteration's vector carried from one call to the next (a servo's cycles move
+/// the Jacobian a little per period, so last cycle's estimate of the weakest direction is a
+/// far better start than a fixed vector). Bounded (fixed-point) scalars: a call given a valid
+/// one starts there and runs InverseConfig::sigma_warm_iterations (1 by default) instead of
+/// sigma_iterations from the fixed start, and leaves its last iterate (valid = false when the
+/// matrix did not factor or the iteration failed: the next call starts cold). The estimate
+/// stays an upper bound of sigma_min either way (a Rayleigh quotient). The floating-point
+/// path ignores it and starts every call from the fixed vector, as it always did.
+template <typename S>
+struct SigmaWarmStart {
+  Twist<S> y = Twist<S>::Zero();  ///< unit 2-norm when valid
+  bool valid = false;
 };
 
 template <typename S, int N>
@@ -169,7 +187,8 @@ namespace detail {
 template <typename S, int N>
 InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const SpatialIncrement<S>& dx,
                                             const InverseConfig<S, N>& cfg,
-                                            const JointVector<S, N>* null_space) noexcept;
+                                            const JointVector<S, N>* null_space,
+                                            SigmaWarmStart<S>* warm) noexcept;
 /// joint_limit_avoidance for bounded (fixed-point) scalars (detail/bounded_solve.hpp).
 template <typename S, int N>
 JointVector<S, N> joint_limit_avoidance_bounded(const JointVector<S, N>& q, const JointLimits<S, N>& lim,
@@ -180,14 +199,17 @@ JointVector<S, N> joint_limit_avoidance_bounded(const JointVector<S, N>& q, cons
 /// j (see the file comment). `null_space` (N > 6 only, may be null) is a desired joint increment
 /// projected onto the null space. Errors: NonFinite (j, dx or null_space), BadArgument (cfg),
 /// Singular (pseudo-inverse or transpose with no usable direction); dq = 0 then, never NaN.
+/// `warm` (may be null): the sigma_min iteration's vector kept between calls (SigmaWarmStart).
 template <typename S, int N>
 InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, const SpatialIncrement<S>& dx,
                                     const InverseConfig<S, N>& cfg,
-                                    const JointVector<S, N>* null_space = nullptr) noexcept {
+                                    const JointVector<S, N>* null_space = nullptr,
+                                    SigmaWarmStart<S>* warm = nullptr) noexcept {
   static_assert(N >= 6, "solve_increment needs at least 6 joints");
   if constexpr (ScalarTraits<S>::bounded) {
-    return detail::solve_increment_bounded<S, N>(j, dx, cfg, null_space);
+    return detail::solve_increment_bounded<S, N>(j, dx, cfg, null_space, warm);
   } else {
+  (void)warm;
   using T = ScalarTraits<S>;
   InverseResult<S, N> out{JointVector<S, N>::Zero(), S(0), SingularityReport<S>{}, KinError::None};
   const KinError bad = cfg.validate();

@@ -92,7 +92,8 @@ inline constexpr int kPinvShift = 12;        ///< pseudo-inverse refused below s
 template <typename S, int N>
 InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const SpatialIncrement<S>& dx,
                                             const InverseConfig<S, N>& cfg,
-                                            const JointVector<S, N>* null_space) noexcept {
+                                            const JointVector<S, N>* null_space,
+                                            SigmaWarmStart<S>* warm) noexcept {
   using T = ScalarTraits<S>;
   InverseResult<S, N> out{JointVector<S, N>::Zero(), S(0), SingularityReport<S>{}, KinError::None};
   const KinError bad = cfg.validate();
@@ -107,12 +108,20 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
       out.error = KinError::BadArgument;
       return out;
     }
-  const S inv_l = S(1) / cfg.length_scale;
-  Jacobian<S, N> js = j;
-  js.template bottomRows<3>() *= inv_l;
-  js *= c;
+  // L = 1 and unit weights (the shipped configurations) skip their divisions and products:
+  // x 1 and 1 / 1 are exact, so the values are the same; c = 1/2 is a rounded shift, the
+  // value of the product by 0.5 (both round x / 2 to nearest even).
+  const bool unit_l = cfg.length_scale == S(1);
+  const S inv_l = unit_l ? S(1) : S(1) / cfg.length_scale;
+  Jacobian<S, N> js;
+  for (int i = 0; i < N; ++i)
+    for (int r = 0; r < 6; ++r) js(r, i) = scale_pow2(r < 3 || unit_l ? j(r, i) : S(j(r, i) * inv_l), -1);
   JointVector<S, N> w_inv;
-  for (int i = 0; i < N; ++i) w_inv(i) = S(1) / cfg.weights(i);
+  bool unit_w = true;
+  for (int i = 0; i < N; ++i) {
+    w_inv(i) = cfg.weights(i) == S(1) ? S(1) : S(1) / cfg.weights(i);
+    unit_w = unit_w && w_inv(i) == S(1);
+  }
   const Mat6<S> a = weighted_gram<S, N>(js, w_inv);
   for (int r = 0; r < 6; ++r)
     if (!(a(r, r) < a_limit)) {
@@ -121,7 +130,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     }
   // e' = c e (dq = W^-1 Js'^T (A' + lambda'^2 I)^-1 c e equals the unscaled formula).
   Twist<S> e = dx.twist;
-  e.template tail<3>() *= inv_l;
+  if (!unit_l) e.template tail<3>() *= inv_l;
   const S trace = a.trace();
   SingularityReport<S> rep = singularity_geometry<S, N>(j, cfg.geometry, cfg.margins);
   Ldlt6Pivoted<S> f;
@@ -141,13 +150,20 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     // (>= lambda_min like the Rayleigh quotient, but its error is weighted by lambda_min /
     // lambda_i instead of lambda_i / lambda_min: the Q28 rounding of the iterates, ~LSB / s,
     // does not reach it).
+    // Warm (SigmaWarmStart): last call's iterate, sigma_warm_iterations from there.
+    const bool warm_start = warm != nullptr && warm->valid;
     Twist<S> y;
-    y << S(1), lit<S>(0.9), lit<S>(0.8), lit<S>(0.7), lit<S>(0.6), lit<S>(0.5);
-    y /= T::sqrt(fused_dot<S>(y, y));
+    if (warm_start) {
+      y = warm->y;
+    } else {
+      y << S(1), lit<S>(0.9), lit<S>(0.8), lit<S>(0.7), lit<S>(0.6), lit<S>(0.5);
+      y /= T::sqrt(fused_dot<S>(y, y));
+    }
     S scale = scale_pow2(f.min_pivot(), -kSigmaScaleShift);
     bool iteration_ok = true;
     S lambda_est = S(0);
-    for (int it = 0; it < cfg.sigma_iterations; ++it) {
+    const int iterations = warm_start ? cfg.sigma_warm_iterations : cfg.sigma_iterations;
+    for (int it = 0; it < iterations; ++it) {
       Twist<S> z = f.solve(Twist<S>(scale * y));
       S m = max_abs_of<S, 6>(z);
       for (int retry = 0; retry < 3 && !(m < S(2)); ++retry) {
@@ -178,7 +194,12 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     if (iteration_ok) sigma2s = rq > S(0) && rq < lambda_est ? rq : lambda_est;
     sigma = T::sqrt(sigma2s) * S(2);  // / c (the same value)
     usable = iteration_ok;
+    if (warm != nullptr) {
+      warm->valid = iteration_ok;
+      if (iteration_ok) warm->y = y;
+    }
   } else {
+    if (warm != nullptr) warm->valid = false;
     const S delta = scale_pow2(T::epsilon(), kRegulariseShift) * (trace > S(1) ? trace : S(1));
     for (int k = 0; k < 6; ++k) ar(k, k) += delta;
   }
@@ -271,7 +292,10 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     }
     for (int i = 0; i < 6; ++i)
       if (!(T::abs(y(i)) < lit<S>(7.5))) return false;
-    for (int i = 0; i < N; ++i) x(i) = w_inv(i) * fused_dot<S>(js.col(i), y);
+    for (int i = 0; i < N; ++i) {
+      x(i) = fused_dot<S>(js.col(i), y);
+      if (!unit_w) x(i) *= w_inv(i);
+    }
     for (int i = 0; i < N; ++i)
       if (!(T::abs(x(i)) < lit<S>(7.5))) return false;
     x = scale_pow2(x, -k);
