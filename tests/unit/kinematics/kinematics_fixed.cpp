@@ -675,3 +675,102 @@ LIEACT_TEST(kinfix_halving_and_fused_sums) {
   LIEACT_CHECK(dot_mismatches == 0);
   LIEACT_CHECK(exact_mismatches == 0);
 }
+
+LIEACT_TEST(kinfix_pivot_reciprocal_within_its_bound) {
+  // The LDL^T's division by a pivot (PivotReciprocal: a 31-bit reciprocal mantissa and a
+  // shift) against the exactly rounded Q28 quotient (Fixed's own division): within
+  // 1 LSB + |q| 2^-30 (two roundings and the mantissa's truncation), saturating where the
+  // division saturates. Pivots log-uniform over the whole positive range, edges included.
+  Rng rng = lieact::test::rng_for(4480);
+  const std::int32_t d_edges[] = {1, 2, 3, 0x00010000, 0x0FFFFFFF, 0x10000000, 0x10000001, 0x40000000, INT32_MAX};
+  const std::int32_t x_edges[] = {0, 1, -1, INT32_MAX, INT32_MIN, INT32_MIN + 1, 0x10000000, -0x10000000};
+  const int n = cases(200000, 5000);
+  double worst = 0;  // (|error| - 1) / |q|, q in LSB
+  int over = 0, sat_mismatch = 0;
+  for (int t = 0; t < n; ++t) {
+    std::int32_t dr, xr;
+    if (t < 9 * 8) {
+      dr = d_edges[t / 8];
+      xr = x_edges[t % 8];
+    } else {
+      const int bits = 1 + static_cast<int>(rng.below(31));  // d in [2^(bits-1), 2^bits)
+      dr = static_cast<std::int32_t>((std::uint32_t{1} << (bits - 1)) | (static_cast<std::uint32_t>(rng.next_u64()) & ((std::uint32_t{1} << (bits - 1)) - 1)));
+      xr = static_cast<std::int32_t>(static_cast<std::uint32_t>(rng.next_u64()) >> rng.below(32));
+      if (rng.below(2) == 0) xr = xr == INT32_MIN ? xr : -xr;
+    }
+    detail::PivotReciprocal<Q> r;
+    r.set(Q::from_raw(dr));
+    const Q got = r.divide(Q::from_raw(xr));
+    const Q want = Q::from_raw(xr) / Q::from_raw(dr);
+    const double q = static_cast<double>(xr) * 268435456.0 / static_cast<double>(dr);  // LSB
+    // Far out of range both saturate alike; near the edge the bound below holds against the
+    // saturated quotient (saturating only shortens the distance).
+    if (std::fabs(q) >= 4294967296.0 && got.raw() != want.raw()) ++sat_mismatch;
+    const double err = std::fabs(static_cast<double>(got.raw()) - static_cast<double>(want.raw()));
+    if (err > 1.0 + std::fabs(q) * 0x1.0p-30) ++over;
+    if (err > 1.0) worst = std::fmax(worst, (err - 1.0) / std::fabs(q));
+  }
+  lieact::test::print_value("pivot reciprocal: cases", n);
+  lieact::test::print_value("  max (|error| - 1 LSB) / |q|", worst);
+  lieact::test::print_value("  above 1 LSB + |q| 2^-30", over);
+  lieact::test::print_value("  saturation mismatches", sat_mismatch);
+  LIEACT_CHECK(over == 0);
+  LIEACT_CHECK(sat_mismatch == 0);
+}
+
+LIEACT_TEST(kinfix_sigma_warm_start_tracks_the_weakest_direction) {
+  // A servo's view of sigma_min: the RV-6S moving 2 mrad a step on every joint with the wrist
+  // through its singularity (q5 0.6 -> -0.6 rad) and back. The warm-started estimate (one
+  // inverse iteration a step from the last one's vector, SigmaWarmStart) against the
+  // eigenvalues of J J^T (double, independent solver) and against the cold 3-step estimate
+  // of every step: as close where damping is active (sigma < sigma_0), never far below.
+  const RobotModel<double, 6> md = make_model<double, 6>(models::rv6s_table);
+  const RobotModel<Q, 6> mq = make_model<Q, 6>(models::rv6s_table);
+  const InverseConfig<Q, 6> cq = config_fx(mq);
+  InverseConfig<Q, 6> bad = cq;
+  bad.sigma_warm_iterations = 0;
+  LIEACT_CHECK(bad.validate() == KinError::BadArgument);
+  const int steps = cases(1200, 200);
+  SigmaWarmStart<Q> warm;
+  Worst warm_e, cold_e, warm_all, cold_all;
+  int under = 0, warm_used = 0;
+  JointVector<double, 6> q = md.ready;
+  const double q5_span = 1.2;
+  for (int k = 0; k < steps; ++k) {
+    const double u = static_cast<double>(k) / (steps / 2);  // 0..2: out and back
+    const double s = u <= 1 ? u : 2 - u;
+    q(4) = 0.6 - q5_span * s;
+    for (int i = 0; i < 4; ++i) q(i) = md.ready(i) + 0.3 * std::sin(0.002 * k * (i + 1));
+    q(5) = md.ready(5) + 0.002 * k;
+    const JointVector<Q, 6> qq = to_fx<6>(q);
+    const Jacobian<Q, 6> jq = mq.chain.spatial_jacobian(qq);
+    const SpatialIncrement<Q> dx{Twist<Q>::Constant(Q(0.001))};
+    if (warm.valid) ++warm_used;
+    const InverseResult<Q, 6> rw = solve_increment<Q, 6>(jq, dx, cq, nullptr, &warm);
+    const InverseResult<Q, 6> rc = solve_increment<Q, 6>(jq, dx, cq);
+    LIEACT_CHECK(rw.ok() && rc.ok());
+    const Jacobian<double, 6> jd = jq.cast<double>();
+    Eigen::SelfAdjointEigenSolver<Mat6<double>> es(Mat6<double>(jd * jd.transpose()));
+    const double s_ref = std::sqrt(std::fmax(0.0, es.eigenvalues()(0)));
+    const double sw = static_cast<double>(rw.singularity.sigma_min);
+    const double sc = static_cast<double>(rc.singularity.sigma_min);
+    warm_all.add(std::fabs(sw - s_ref));
+    cold_all.add(std::fabs(sc - s_ref));
+    if (s_ref < 0.04) {
+      warm_e.add(std::fabs(sw - s_ref) / 0.04);
+      cold_e.add(std::fabs(sc - s_ref) / 0.04);
+    }
+    if (sw < s_ref * (1 - 1e-4) - 0.02) ++under;
+  }
+  lieact::test::print_value("sigma warm start: steps", steps);
+  lieact::test::print_value("  steps that started warm", warm_used);
+  lieact::test::print_value("  |sigma warm - eigen| / sigma_0 where sigma < sigma_0", warm_e.v);
+  lieact::test::print_value("  the same, cold 3-step estimate", cold_e.v);
+  lieact::test::print_value("  max |sigma warm - eigen| on the whole path", warm_all.v);
+  lieact::test::print_value("  the same, cold", cold_all.v);
+  lieact::test::print_value("  warm below eigen - 0.02", under);
+  LIEACT_CHECK(warm_used >= steps * 9 / 10);
+  LIEACT_CHECK(under == 0);
+  LIEACT_CHECK_LE(warm_e.v, std::fmax(0.1, cold_e.v));
+  LIEACT_CHECK_LE(warm_all.v, cold_all.v);
+}
