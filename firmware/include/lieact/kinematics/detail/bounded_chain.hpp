@@ -2,6 +2,7 @@
 #include <lieact/config.hpp>
 
 #include <lieact/kinematics/error.hpp>
+#include <lieact/kinematics/detail/ldlt.hpp>
 #include <lieact/lie/se3.hpp>
 #include <lieact/lie/types.hpp>
 
@@ -30,10 +31,51 @@ void rotate_z_right_bounded(Mat3<S>& r, S s, S c) noexcept {
 }
 
 /// (r, t) <- (r, t) a for bounded scalars: one rounding per entry (detail::fused_mat3_*).
+/// Fixed<F>: the links of DH chains are sparse (the shipped arms' link rotations are signed
+/// permutations, their translations one or two non-zero entries: a twist of +-90 degrees is
+/// exactly 0 / +-1 in Q28), so the same exact sums are formed without their zero terms, and
+/// a column of a that is +-e_k takes +-column k of r, which is what its fused sum rounds to.
+/// The same values as the dense products (issue 16: the sweep's products were 40 % of the
+/// FK + Jacobian phase on the M3).
 template <typename S>
 [[gnu::always_inline]] inline void compose_link_bounded(Mat3<S>& r, Vec3<S>& t, const SE3<S>& a) noexcept {
-  t = fused_mat3_vec_add(r, a.translation(), t);
-  r = fused_mat3_mul(r, a.rotation_matrix());
+  if constexpr (kRawFixed<S>) {
+    constexpr std::int32_t one = std::int32_t{1} << S::kFracBits;
+    const Mat3<S>& b = a.rotation_matrix();
+    const Vec3<S>& v = a.translation();
+    std::uint8_t fl = 0;
+    for (int i = 0; i < 3; ++i) {
+      fixed::ProductSum acc;
+      acc.template add_value<S::kFracBits>(t(i).raw());
+      for (int k = 0; k < 3; ++k)
+        if (v(k).raw() != 0) acc.add(r(i, k).raw(), v(k).raw());
+      t(i) = S::from_raw(acc.template result<S::kFracBits>(fl));
+    }
+    Mat3<S> m;
+    for (int c = 0; c < 3; ++c) {
+      int nonzero = 0, at = 0;
+      for (int k = 0; k < 3; ++k)
+        if (b(k, c).raw() != 0) {
+          ++nonzero;
+          at = k;
+        }
+      const std::int32_t e = b(at, c).raw();
+      if (nonzero == 1 && (e == one || e == -one)) {
+        for (int i = 0; i < 3; ++i) m(i, c) = e == one ? r(i, at) : S::from_raw(fixed::saturate(-std::int64_t{r(i, at).raw()}, fl));
+      } else {
+        for (int i = 0; i < 3; ++i) {
+          fixed::ProductSum acc;
+          for (int k = 0; k < 3; ++k)
+            if (b(k, c).raw() != 0) acc.add(r(i, k).raw(), b(k, c).raw());
+          m(i, c) = S::from_raw(acc.template result<S::kFracBits>(fl));
+        }
+      }
+    }
+    r = m;
+  } else {
+    t = fused_mat3_vec_add(r, a.translation(), t);
+    r = fused_mat3_mul(r, a.rotation_matrix());
+  }
 }
 
 /// Bounded scalars (Fixed<28>, range +-8): positions of joint frames and of the flange must
