@@ -774,3 +774,42 @@ LIEACT_TEST(kinfix_sigma_warm_start_tracks_the_weakest_direction) {
   LIEACT_CHECK_LE(warm_e.v, std::fmax(0.1, cold_e.v));
   LIEACT_CHECK_LE(warm_all.v, cold_all.v);
 }
+
+LIEACT_TEST(kinfix_check_target_agrees_with_double) {
+  // RobotModel::check_target on Fixed (fused R^T R and det, issue 16) against double at the
+  // same (exactly converted) poses: rigid poses, rotations sheared or scaled past the
+  // tolerance (1e-4), reflections. Agreement unless an entry of R^T R - I is within 1e-6 of
+  // the tolerance.
+  Rng rng = lieact::test::rng_for(4490);
+  const RobotModel<double, 6> md = make_model<double, 6>(models::rv6s_table);
+  const RobotModel<Q, 6> mq = make_model<Q, 6>(models::rv6s_table);
+  const double tol = 1e-4;
+  const int n = cases(4000, 400);
+  int mismatch = 0, rejected = 0, ambiguous = 0;
+  for (int k = 0; k < n; ++k) {
+    const SE3<double> t0 = md.chain.forward(random_q(md, rng));
+    Mat3<double> r = t0.rotation_matrix();
+    const int kind = k % 4;  // rigid, sheared, scaled, reflected
+    if (kind == 1) r(rng.below(3), rng.below(3)) += rng.uniform(-4e-4, 4e-4);
+    if (kind == 2) r *= 1.0 + rng.uniform(-2e-4, 2e-4);
+    if (kind == 3) r.col(0) = -r.col(0);
+    const Mat3<Q> rq = r.cast<Q>();
+    const Mat3<double> re = rq.cast<double>();  // the pose both see
+    const Vec3<Q> pq = t0.translation().cast<Q>();
+    const Mat3<double> e = re.transpose() * re - Mat3<double>::Identity();
+    if ((e.cwiseAbs().array() - tol).abs().minCoeff() < 1e-6) {
+      ++ambiguous;
+      continue;
+    }
+    const KinError kd = md.check_target(SE3<double>::from_rotation_translation_unchecked(re, pq.cast<double>()), tol);
+    const KinError kq = mq.check_target(SE3<Q>::from_rotation_translation_unchecked(rq, pq), Q(tol));
+    if (kd != kq) ++mismatch;
+    if (kq == KinError::NotRigid) ++rejected;
+  }
+  lieact::test::print_value("check_target: poses", n);
+  lieact::test::print_value("  refused as not rigid", rejected);
+  lieact::test::print_value("  ambiguous (within 1e-6 of the tolerance)", ambiguous);
+  lieact::test::print_value("  fixed / double disagreements", mismatch);
+  LIEACT_CHECK(mismatch == 0);
+  LIEACT_CHECK(rejected >= n / 4);
+}

@@ -77,13 +77,30 @@ struct RobotModel {
   }
   /// NonFinite, NotRigid (rotation off by more than tol), OutsideWorkspace for the tool origin.
   [[nodiscard]] KinError check_target(const SE3<S>& base_T_tool, S tol) const noexcept {
+    using T = ScalarTraits<S>;
     const Mat3<S>& r = base_T_tool.rotation_matrix();
     if (!detail::all_finite(r) || !detail::all_finite(base_T_tool.translation())) return KinError::NonFinite;
-    const Mat3<S> e = detail::transpose3(r) * r - Mat3<S>::Identity();
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b)
-        if (ScalarTraits<S>::abs(e(a, b)) > tol) return KinError::NotRigid;
-    if (!(det3(r) > S(0))) return KinError::NotRigid;
+    if constexpr (T::bounded) {
+      // R^T R - I from its six distinct entries, each one fused dot product of two columns
+      // (one rounding), and det R as the fused triple product c0 . (c1 x c2): half the
+      // products of the dense forms and closer to the exact values (issue 16: twice a feature).
+      for (int a = 0; a < 3; ++a)
+        for (int b = a; b < 3; ++b) {
+          S e = T::dot3(r(0, a), r(0, b), r(1, a), r(1, b), r(2, a), r(2, b));
+          if (a == b) e -= S(1);
+          if (T::abs(e) > tol) return KinError::NotRigid;
+        }
+      const S x0 = T::dot3(r(1, 1), r(2, 2), -r(2, 1), r(1, 2), S(0), S(0));
+      const S x1 = T::dot3(r(2, 1), r(0, 2), -r(0, 1), r(2, 2), S(0), S(0));
+      const S x2 = T::dot3(r(0, 1), r(1, 2), -r(1, 1), r(0, 2), S(0), S(0));
+      if (!(T::dot3(r(0, 0), x0, r(1, 0), x1, r(2, 0), x2) > S(0))) return KinError::NotRigid;
+    } else {
+      const Mat3<S> e = detail::transpose3(r) * r - Mat3<S>::Identity();
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+          if (ScalarTraits<S>::abs(e(a, b)) > tol) return KinError::NotRigid;
+      if (!(det3(r) > S(0))) return KinError::NotRigid;
+    }
     if (!workspace.contains(base_T_tool.translation())) return KinError::OutsideWorkspace;
     return KinError::None;
   }
