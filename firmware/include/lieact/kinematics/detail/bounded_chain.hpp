@@ -25,8 +25,14 @@ void rotate_z_right_bounded(Mat3<S>& r, S s, S c) noexcept {
   for (int k = 0; k < 3; ++k) {
     const S x = r(k, 0);
     const S y = r(k, 1);
-    r(k, 0) = T::dot3(c, x, s, y, S(0), S(0));
-    r(k, 1) = T::dot3(c, y, -s, x, S(0), S(0));
+    if constexpr (kRawFixed<S>) {  // the same sums without dot3's zero third product
+      std::uint8_t fl = 0;
+      r(k, 0) = S::from_raw(fixed::sum_products_sat<S::kFracBits>(fl, std::int64_t{c.raw()} * x.raw(), std::int64_t{s.raw()} * y.raw()));
+      r(k, 1) = S::from_raw(fixed::sum_products_sat<S::kFracBits>(fl, std::int64_t{c.raw()} * y.raw(), -(std::int64_t{s.raw()} * x.raw())));
+    } else {
+      r(k, 0) = T::dot3(c, x, s, y, S(0), S(0));
+      r(k, 1) = T::dot3(c, y, -s, x, S(0), S(0));
+    }
   }
 }
 
