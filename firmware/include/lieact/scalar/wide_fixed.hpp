@@ -93,12 +93,35 @@ struct FixedRawOps<std::int64_t> {
     st.set(fl);
     return static_cast<std::int32_t>(r);
   }
-  /// Portable product: 64x64 -> 128 magnitudes from 32x32 partial products.
+  /// Portable product: 64x64 -> 128 magnitudes from 32x32 partial products, rounded to
+  /// nearest (ties to even), signed and saturated: the value and the flag of
+  /// round_shift_sat<F>(neg, mul_u64(|a|, |b|), fl), with the quotient >= 2^63 case decided
+  /// here on the two words (round_shift_sat hands it to round_shift, whose 128-bit argument
+  /// in memory made every product store its four words; issue 16).
   template <int F>
   static constexpr Raw mul_portable(Raw a, Raw b, std::uint8_t& fl) noexcept {
     using namespace wide;
+    static_assert(F > 0 && F < 64);
     const bool neg = (a < 0) != (b < 0);
-    return round_shift_sat<F>(neg, mul_u64(mag(a), mag(b)), fl);
+    const U128 m = mul_u64(mag(a), mag(b));
+    constexpr std::uint64_t kHalf = std::uint64_t{1} << (F - 1);
+    if ((m.hi >> (F - 1)) != 0) [[unlikely]] {  // floor(m 2^-F) >= 2^63: only -2^63 is in range
+      if (neg && (m.hi >> F) == 0) {
+        const std::uint64_t q = (m.hi << (64 - F)) | (m.lo >> F);
+        const bool up = (m.lo & kHalf) != 0 && ((m.lo & (kHalf - 1)) != 0 || (q & 1u) != 0);
+        if (q == kMagMin && !up) return INT64_MIN;
+      }
+      fl = static_cast<std::uint8_t>(fl | FixedStatus::kOverflow);
+      return neg ? INT64_MIN : INT64_MAX;
+    }
+    const std::uint64_t q = (m.hi << (64 - F)) | (m.lo >> F);  // < 2^63
+    const bool up = (m.lo & kHalf) != 0 && ((m.lo & (kHalf - 1)) != 0 || (q & 1u) != 0);
+    const std::uint64_t r = q + (up ? 1u : 0u);  // <= 2^63
+    if (!neg && r > kMagMax) [[unlikely]] {
+      fl = static_cast<std::uint8_t>(fl | FixedStatus::kOverflow);
+      return INT64_MAX;
+    }
+    return neg ? static_cast<std::int64_t>(0u - r) : static_cast<std::int64_t>(r);
   }
   /// Portable quotient: round((|a| 2^F) / |b|) by a 128/64 schoolbook division.
   template <int F>
