@@ -76,9 +76,46 @@ struct AxisState {
   S a;
 };
 
+namespace detail {
+/// round(x 2^-N), to nearest, ties to even: on a fixed-point scalar (raw() / from_raw) a shift
+/// of the raw value and the tie's correction, the value lit<S>(2^-N) * x rounds to (a Q40
+/// product, about 45 instructions on the Cortex-M3, for a halving); otherwise that product.
+/// Bounded scalars' forms only (float and double keep their products).
+template <int N, typename S>
+constexpr S scaled_pow2(S x) noexcept {
+  static_assert(N >= 1 && N < 31);
+  if constexpr (requires { S::from_raw(x.raw()); }) {
+    using R = decltype(x.raw());
+    const R r = x.raw();
+    R k = r >> N;  // floor(r 2^-N); r = k 2^N + rem, 0 <= rem < 2^N
+    const R rem = r & ((R{1} << N) - 1);
+    constexpr R kHalf = R{1} << (N - 1);
+    if (rem > kHalf || (rem == kHalf && (k & 1) != 0)) ++k;
+    return S::from_raw(k);
+  } else {
+    return lit<S>(1.0 / static_cast<double>(1 << N)) * x;
+  }
+}
+/// x / 2 as lit<S>(0.5) * x rounds it (scaled_pow2<1>).
+template <typename S>
+constexpr S half_of(S x) noexcept {
+  return scaled_pow2<1>(x);
+}
+/// 2 x as lit<S>(2.0) * x gives it: exact, or saturated with the sign of x (x + x).
+template <typename S>
+constexpr S twice_of(S x) noexcept {
+  return x + x;
+}
+}  // namespace detail
+
 /// Exact constant-jerk step of length t.
 template <typename S>
 constexpr AxisState<S> advance(const AxisState<S>& x, S j, S t) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {  // the same values, the halvings as shifts
+    const S st = lit<S>(1.0 / 6.0) * t;
+    return {x.p + t * (x.v + t * (detail::half_of(x.a) + st * j)), x.v + t * (x.a + detail::half_of(t) * j),
+            x.a + t * j};
+  }
   const S h = lit<S>(0.5);
   const S sixth = lit<S>(1.0 / 6.0);
   return {x.p + t * (x.v + t * (h * x.a + sixth * t * j)), x.v + t * (x.a + h * t * j), x.a + t * j};
@@ -312,6 +349,23 @@ LIEACT_HOT_INLINE bool deadbeat_steps_inside(const AxisState<S>& x, S A, S J, S 
                                                          S j3) noexcept {
   using ST = ScalarTraits<S>;
   if (!(ST::abs(j2) <= J && ST::abs(j3) <= J)) return false;
+  if constexpr (ST::bounded) {
+    // The same tests on the same values: the positions are not tested (not formed), the mean
+    // velocity is the inner sum of the next position (y.p + T mean, so one product serves
+    // both), T/6 and T/2 formed once, the halvings as shifts.
+    const S st = lit<S>(1.0 / 6.0) * T;
+    const S ht = detail::half_of(T);
+    S yv = x.v + T * (x.a + ht * j1);
+    S ya = x.a + T * j1;
+    const S js[2] = {j2, j3};
+    for (int k = 0; k < 2; ++k) {
+      const S mean = yv + T * (detail::half_of(ya) + st * js[k]);
+      yv = yv + T * (ya + ht * js[k]);
+      ya = ya + T * js[k];
+      if (!(ST::abs(ya) <= A && yv <= vhi && -yv <= vlo && mean <= vhi && -mean <= vlo)) return false;
+    }
+    return true;
+  }
   AxisState<S> y = advance(x, j1, T);
   const S js[2] = {j2, j3};
   for (int k = 0; k < 2; ++k) {

@@ -15,34 +15,37 @@ namespace lieact::motion::detail {
 
 /// stop_displacement_closed reordered so that every intermediate stays in range (no s^3 or
 /// J t1 formed: J t1 = a + s, s^3 / (6 J^2) = s (s / J)^2 / 6), iJ = 1/J and, with rc,
-/// iA = 1/A (the plateau's division otherwise).
+/// iA = 1/A (the plateau's division otherwise). The halvings are shifts (half_of) and the
+/// mirror's sign a negation, the values of the products by 1/2 and by -1 they replace.
 template <typename S>
 S stop_displacement_bounded(S v, S a, S A, S J, S iJ, S iA, bool rc) noexcept {
   using ST = ScalarTraits<S>;
-  const S h = lit<S>(0.5);
   const S sixth = lit<S>(1.0 / 6.0);
-  S sgn = lit<S>(1.0);
-  if (v + h * (a * ST::abs(a)) * iJ < lit<S>(0.0)) {
+  const bool mirror = v + half_of(a * ST::abs(a)) * iJ < lit<S>(0.0);
+  if (mirror) {
     v = -v;
     a = -a;
-    sgn = lit<S>(-1.0);
   }
-  const S s = ST::sqrt(max_of(J * v + h * a * a, lit<S>(0.0)));
+  const S ha = half_of(a);
+  const S s = ST::sqrt(max_of(J * v + ha * a, lit<S>(0.0)));
   if (s <= A) {  // a -> -s at -J (J t1 = a + s >= 0 after the mirror), then the release from -s
     const S d = max_of(a + s, lit<S>(0.0));
     const S t1 = d * iJ;
     const S r = s * iJ;
-    return sgn * (t1 * (v + t1 * (h * a - sixth * d)) + sixth * s * (r * r));
+    const S x = t1 * (v + t1 * (ha - sixth * d)) + sixth * s * (r * r);
+    return mirror ? -x : x;
   }
   // Plateau at -A: a -> -A at -J (a > -A) or +J (a <= -A), jj t1 = -(a + A) both ways.
   const S d = a + A;
   const S t1 = ST::abs(d) * iJ;
-  const S p1 = t1 * (v + t1 * (h * a - sixth * d));
-  const S v1 = v + t1 * (a - h * d);
+  const S p1 = t1 * (v + t1 * (ha - sixth * d));
+  const S v1 = v + t1 * (a - half_of(d));
   const S t3 = A * iJ;
-  const S dv = v1 - h * A * t3;  // the plateau ends at the release velocity A^2 / (2J)
+  const S hA = half_of(A);
+  const S dv = v1 - hA * t3;  // the plateau ends at the release velocity A^2 / (2J)
   const S t2 = max_of(rc ? dv * iA : dv / A, lit<S>(0.0));
-  return sgn * (p1 + t2 * (v1 - h * A * t2) + t3 * (v1 - A * t2 - lit<S>(1.0 / 3.0) * A * t3));
+  const S x = p1 + t2 * (v1 - hA * t2) + t3 * (v1 - A * t2 - lit<S>(1.0 / 3.0) * A * t3);
+  return mirror ? -x : x;
 }
 
 /// stop_displacement: the closed form above (one square root and about 10 products; the
@@ -61,11 +64,11 @@ S stop_displacement_bounded(S v, S a, S A, S J, const LawConstants<S>* k) noexce
 template <typename S>
 S jerk_bound_velocity_bounded(S v, S a, S vmax, S J, S T, const LawConstants<S>* k) noexcept {
   using ST = ScalarTraits<S>;
-  const S c = v + lit<S>(0.5) * a * T - vmax;
+  const S c = v + half_of(a) * T - vmax;
   const bool rc = k != nullptr && k->reciprocal;
   const S sj = rc ? k->sJ : ST::sqrt(J);
   const S jt2 = rc ? k->jT2 : J * T * T;
-  const S x = -(lit<S>(2.0) * c * sj) / (sj * T + ST::sqrt(jt2 + lit<S>(2.0) * ST::abs(c)));
+  const S x = -(twice_of(c) * sj) / (sj * T + ST::sqrt(jt2 + twice_of(ST::abs(c))));
   return rc ? (x - a) * k->iT : (x - a) / T;
 }
 
@@ -73,11 +76,11 @@ S jerk_bound_velocity_bounded(S v, S a, S vmax, S J, S T, const LawConstants<S>*
 template <typename S>
 S jerk_zero_release_bounded(S v, S a, S J, S T, const LawConstants<S>* k) noexcept {
   using ST = ScalarTraits<S>;
-  const S c = v + lit<S>(0.5) * a * T;
+  const S c = v + half_of(a) * T;
   const bool rc = k != nullptr && k->reciprocal;
   const S sj = rc ? k->sJ : ST::sqrt(J);
   const S jt2 = rc ? k->jT2 : J * T * T;
-  const S x = -(lit<S>(4.0) * c * sj) / (sj * T + ST::sqrt(jt2 + lit<S>(8.0) * ST::abs(c)));
+  const S x = -(twice_of(twice_of(c)) * sj) / (sj * T + ST::sqrt(jt2 + twice_of(twice_of(twice_of(ST::abs(c))))));
   return rc ? (x - a) * k->iT : (x - a) / T;
 }
 
@@ -98,13 +101,12 @@ JerkInterval<S> feasible_jerks_rel_bounded(const AxisState<S>& x, S A, S J, S vh
   }
   if (rc) {
     using ST = ScalarTraits<S>;
-    const S h = lit<S>(0.5);
     const S na = ST::abs(x.a);
     const S am = na + J * T;
-    const S u = ST::abs(x.v) + T * (na + h * J * T) + am * (h * am * k->iJ + h * T);
+    const S u = ST::abs(x.v) + T * (na + half_of(J) * T) + am * (half_of(am) * k->iJ + half_of(T));
     if (u <= min_of(vhi, vlo) - lit<S>(0.00000095367431640625)) return {lo, hi, true};
   }
-  const S mean_base = x.v + lit<S>(0.5) * x.a * T;
+  const S mean_base = x.v + half_of(x.a) * T;
   hi = min_of(hi, jerk_bound_velocity_bounded(x.v, x.a, vhi, J, T, k));
   lo = max_of(lo, -jerk_bound_velocity_bounded(-x.v, -x.a, vlo, J, T, k));
   if (rc) {
@@ -115,7 +117,7 @@ JerkInterval<S> feasible_jerks_rel_bounded(const AxisState<S>& x, S A, S J, S vh
     lo = max_of(lo, (lit<S>(6.0) * (-vlo - mean_base) / T) / T);
   }
   if (hi < lo) {  // velocity outside the envelope: brake the side that is exceeded
-    const S r = x.v > lit<S>(0.5) * (vhi - vlo) ? clamp_to(hi, -J, J) : clamp_to(lo, -J, J);
+    const S r = x.v > half_of(vhi - vlo) ? clamp_to(hi, -J, J) : clamp_to(lo, -J, J);
     const S ra = clamp_to(r, rc ? (-A - x.a) * k->iT : (-A - x.a) / T, rc ? (A - x.a) * k->iT : (A - x.a) / T);
     return {ra, ra, false};
   }
@@ -135,10 +137,11 @@ bool deadbeat_jerk_rel_bounded(const AxisState<S>& x, S A, S J, S vhi, S vlo, S 
   S j3;
   if (has_reciprocals(kr)) {
     const S iT = kr->iT;
-    j1 = -(((e * iT + lit<S>(2.0) * x.v) * iT + lit<S>(11.0 / 6.0) * x.a) * iT);
+    const S eT = e * iT;  // (j1 and j3 form the same product)
+    j1 = -(((eT + twice_of(x.v)) * iT + lit<S>(11.0 / 6.0) * x.a) * iT);
     if (!(j1 >= lo && j1 <= hi)) return false;
-    j2 = ((lit<S>(2.0) * e * iT + lit<S>(3.0) * x.v) * iT + lit<S>(7.0 / 6.0) * x.a) * iT;
-    j3 = -(((e * iT + x.v) * iT + lit<S>(1.0 / 3.0) * x.a) * iT);
+    j2 = ((twice_of(e) * iT + lit<S>(3.0) * x.v) * iT + lit<S>(7.0 / 6.0) * x.a) * iT;
+    j3 = -(((eT + x.v) * iT + lit<S>(1.0 / 3.0) * x.a) * iT);
   } else {
     j1 = -(((e / T + lit<S>(2.0) * x.v) / T + lit<S>(11.0 / 6.0) * x.a) / T);
     if (!(j1 >= lo && j1 <= hi)) return false;
@@ -173,7 +176,7 @@ void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept
 
 /// The warm start's step (stop_surface_jerk_warm), a fraction of J (1/32 costs as much at the
 /// control bench's median and more at its p99).
-inline constexpr double kWarmStep = 1.0 / 8.0;
+inline constexpr double kWarmStep = 1.0 / 8.0;  // (scaled_pow2<3> in stop_surface_jerk_warm)
 
 /// stop_surface_jerk started from jp, the axis' jerk of the last period (bounded scalars,
 /// with the reciprocal constants k; the generator's per-axis law, which passes the law's own
@@ -213,7 +216,7 @@ LIEACT_HOT_INLINE S stop_surface_jerk_warm(F&& f, const AxisState<S>& xr, const 
     return stop_surface_root(f, xr, iv.lo, iv.hi, f0, fhi, J, T, iterations, k);
   }
   if (f0 == z) return m0;
-  const S step = J * lit<S>(kWarmStep);
+  const S step = scaled_pow2<3>(J);  // J kWarmStep
   if (f0 < z) {  // the root is above m0
     const S m1 = min_of(m0 + step, iv.hi);
     const S f1 = f(m1);
@@ -241,12 +244,11 @@ LIEACT_HOT_INLINE S track_on_stop_surface_bounded(const AxisState<S>& xr, const 
                                                               const AxisLimits<S>& lim, S T, int iterations,
                                                               const LawConstants<S>& k, const LawConstants<S>* rk,
                                                               const S* j_prev) noexcept {
-  const S h = lit<S>(0.5);
-  const S p0 = xr.p + T * (xr.v + T * (h * xr.a));
+  const S p0 = xr.p + T * (xr.v + T * half_of(xr.a));
   const S v0 = xr.v + T * xr.a;
   const auto f = [&](S j) {
     const S tj = T * j;
-    return p0 + T * (T * (lit<S>(1.0 / 6.0) * tj)) + stop_displacement(v0 + T * (h * tj), xr.a + tj, k.a_plan, lim.j, rk);
+    return p0 + T * (T * (lit<S>(1.0 / 6.0) * tj)) + stop_displacement(v0 + T * half_of(tj), xr.a + tj, k.a_plan, lim.j, rk);
   };
   if (j_prev != nullptr && rk != nullptr) return stop_surface_jerk_warm(f, xr, iv, lim.j, T, iterations, *j_prev, rk);
   return stop_surface_jerk(f, xr, iv, lim.j, T, iterations, false, rk);
