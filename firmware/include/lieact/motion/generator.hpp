@@ -246,21 +246,42 @@ class MotionGenerator {
   }
   Plan noise_ang() const noexcept { return motion::lit<Plan>(4.0) * static_cast<Plan>(ScalarTraits<Pose>::epsilon()); }
 
-  /// Working (time-scaled, overridden) limits of translation and rotation this cycle.
-  Limits1 working_lin() const noexcept { return {lim_.v_lin * override_ / s_lin_, a_lin_w_, j_lin_w_}; }
-  Limits1 working_ang() const noexcept { return {lim_.v_ang * override_ / s_ang_, a_ang_w_, j_ang_w_}; }
+  /// Working (time-scaled, overridden) limits of translation and rotation this cycle
+  /// (bounded scalars: the velocity bounds kept from when the override or the scales changed,
+  /// the same quotients; a Q40 division each less per step).
+  Limits1 working_lin() const noexcept {
+    if constexpr (kKeepsWorking) return {v_lin_w_, a_lin_w_, j_lin_w_};
+    return {lim_.v_lin * override_ / s_lin_, a_lin_w_, j_lin_w_};
+  }
+  Limits1 working_ang() const noexcept {
+    if constexpr (kKeepsWorking) return {v_ang_w_, a_ang_w_, j_ang_w_};
+    return {lim_.v_ang * override_ / s_ang_, a_ang_w_, j_ang_w_};
+  }
 
  private:
   static bool finite_pose(const SE3<Pose>& x) noexcept {
     return x.rotation_matrix().allFinite() && x.translation().allFinite();
   }
+  /// Bounded scalars keep the working limits (quotients of lim_, override_ and the scales,
+  /// so the same values) while their inputs stay: a target set every cycle re-derives the
+  /// same scales, four Q40 divisions each time (and working_lin/ang one each per step).
+  static constexpr bool kKeepsWorking = ScalarTraits<Plan>::bounded;
   void set_sync(Plan s_lin, Plan s_ang) noexcept {
+    if constexpr (kKeepsWorking) {
+      if (sync_set_ && s_lin == s_lin_ && s_ang == s_ang_) return;
+      sync_set_ = true;
+    }
     s_lin_ = s_lin;
     s_ang_ = s_ang;
     a_lin_w_ = lim_.a_lin / (s_lin * s_lin);
     j_lin_w_ = lim_.j_lin / (s_lin * s_lin * s_lin);
     a_ang_w_ = lim_.a_ang / (s_ang * s_ang);
     j_ang_w_ = lim_.j_ang / (s_ang * s_ang * s_ang);
+    if constexpr (kKeepsWorking) set_working_velocity();
+  }
+  void set_working_velocity() noexcept {
+    v_lin_w_ = lim_.v_lin * override_ / s_lin_;
+    v_ang_w_ = lim_.v_ang * override_ / s_ang_;
   }
   void set_sync_for_target() noexcept;
   /// Float and double (Plan = Pose): the error state described in the file comment, entered at
@@ -358,6 +379,16 @@ class MotionGenerator {
   Plan j_lin_w_{Plan(1)};
   Plan a_ang_w_{Plan(1)};
   Plan j_ang_w_{Plan(1)};
+  Plan v_lin_w_{Plan(1)};  ///< bounded scalars: working velocity bounds (kKeepsWorking)
+  Plan v_ang_w_{Plan(1)};
+  bool sync_set_{false};   ///< bounded scalars: the working limits hold s_lin_, s_ang_
+  /// Bounded scalars: the rest thresholds of step() for the product rest_kx_ = 8 eps X they
+  /// were formed from (X changes with the target; the product takes a few values only).
+  Plan rest_kx_{Plan(-1)};
+  Plan rest_tv_{Plan(0)};
+  Plan rest_ta_{Plan(0)};
+  Plan rest_tw_{Plan(0)};
+  Plan rest_tal_{Plan(0)};
   Vec e_lin_{Vec::Zero()};  ///< target origin - origin (integrated state)
   Vec e_carry_{Vec::Zero()};  ///< compensation of e_lin_'s sum (floating point)
   Vec tp_carry_{Vec::Zero()};  ///< compensation of a moving target's origin (floating point)
@@ -487,6 +518,7 @@ void MotionGenerator<Plan, Pose>::set_speed_override(Plan k) noexcept {
   const Plan kk = motion::clamp_to(k, Plan(0), Plan(1));
   if (kk == override_) return;
   override_ = kk;
+  if constexpr (kKeepsWorking) set_working_velocity();
   held_ = false;
   set_sync_for_target();
 }
@@ -640,11 +672,24 @@ MotionSample<Pose> MotionGenerator<Plan, Pose>::step() noexcept {
   // 4 for rotation): holding (v = a = 0) then changes the finite differences of the emitted
   // poses by no more than the rounding of those differences themselves.
   const Plan k = lit<Plan>(8.0) * ScalarTraits<Plan>::epsilon();
-  const Plan tv = k * xs / T;
-  const Plan ta = tv / T;
-  const Plan tw = lit<Plan>(4.0) * k / T;
-  const Plan tal = tw / T;
-  const bool rest = norm_le(v_, tv) && norm_le(a_, ta) && norm_le(w_, tw) && norm_le(alpha_, tal);
+  bool rest = false;
+  if constexpr (ScalarTraits<Plan>::bounded) {  // the same thresholds, divided when k X changes
+    const Plan kx = k * xs;
+    if (!(kx == rest_kx_)) {
+      rest_kx_ = kx;
+      rest_tv_ = kx / T;
+      rest_ta_ = rest_tv_ / T;
+      rest_tw_ = lit<Plan>(4.0) * k / T;
+      rest_tal_ = rest_tw_ / T;
+    }
+    rest = norm_le(v_, rest_tv_) && norm_le(a_, rest_ta_) && norm_le(w_, rest_tw_) && norm_le(alpha_, rest_tal_);
+  } else {
+    const Plan tv = k * xs / T;
+    const Plan ta = tv / T;
+    const Plan tw = lit<Plan>(4.0) * k / T;
+    const Plan tal = tw / T;
+    rest = norm_le(v_, tv) && norm_le(a_, ta) && norm_le(w_, tw) && norm_le(alpha_, tal);
+  }
   bool reached = false;
   if (rest) {
     if (stopping_) {
