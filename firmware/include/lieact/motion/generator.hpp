@@ -596,14 +596,36 @@ MotionSample<Pose> MotionGenerator<Plan, Pose>::step() noexcept {
     j_ang_ = j_ang;
   }
 
-  const Plan h = lit<Plan>(0.5);
-  const Plan sixth = lit<Plan>(1.0 / 6.0);
-  const Vec dp = T * (v_ + T * (h * a_ + sixth * T * j_lin));
-  const Vec phi = T * (w_ + T * (h * alpha_ + sixth * T * j_ang));
-  v_ = v_ + T * (a_ + h * T * j_lin);
-  a_ = a_ + T * j_lin;
-  w_ = w_ + T * (alpha_ + h * T * j_ang);
-  alpha_ = alpha_ + T * j_ang;
+  Vec dp;
+  Vec phi;
+  if constexpr (ScalarTraits<Plan>::bounded) {
+    // The same values: T/6 once, the halvings as shifts, and a part at rest with no jerk
+    // (every product 0) not integrated.
+    const Plan st = lit<Plan>(1.0 / 6.0) * T;
+    const Plan ht = motion::detail::half_of(T);
+    const auto integrate = [&](Vec& x1, Vec& x2, const Vec& j, Vec& d) {
+      if (all_zero(x1) && all_zero(x2) && all_zero(j)) {
+        d.setZero();
+        return;
+      }
+      for (int i = 0; i < 3; ++i) {
+        d(i) = T * (x1(i) + T * (motion::detail::half_of(x2(i)) + st * j(i)));
+        x1(i) = x1(i) + T * (x2(i) + ht * j(i));
+        x2(i) = x2(i) + T * j(i);
+      }
+    };
+    integrate(v_, a_, j_lin, dp);
+    integrate(w_, alpha_, j_ang, phi);
+  } else {
+    const Plan h = lit<Plan>(0.5);
+    const Plan sixth = lit<Plan>(1.0 / 6.0);
+    dp = T * (v_ + T * (h * a_ + sixth * T * j_lin));
+    phi = T * (w_ + T * (h * alpha_ + sixth * T * j_ang));
+    v_ = v_ + T * (a_ + h * T * j_lin);
+    a_ = a_ + T * j_lin;
+    w_ = w_ + T * (alpha_ + h * T * j_ang);
+    alpha_ = alpha_ + T * j_ang;
+  }
   if constexpr (kErrorState) {
     if (!err_state_) {
       // The step after a new target or state: the poses integrated as the increments

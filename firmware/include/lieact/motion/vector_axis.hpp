@@ -60,6 +60,9 @@ LIEACT_HOT_INLINE bool inside_velocity_ball_bounded(const Vec3<S>& v, S na, S na
 template <typename S>
 LIEACT_HOT_INLINE Vec3<S> static_goal_jerk_bounded(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& w, S T,
                                  const Vec3<S>* j_prev, LawCache<S>* cache) noexcept;
+template <typename S>
+bool next_in_envelope_bounded(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j, const Vec3<S>& a1, S na1,
+                              const AxisLimits<S>& h, S T) noexcept;
 }  // namespace detail
 
 /// |x| (float and double: sqrt(squaredNorm); bounded scalars: an exact sum of squares and one
@@ -113,6 +116,7 @@ LIEACT_HOT_INLINE S bound_left(S w, const Vec3<S>& x) noexcept {
 template <typename S>
 bool next_in_envelope(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j, const Vec3<S>& a1, S na1,
                       const AxisLimits<S>& h, S T) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) return detail::next_in_envelope_bounded(v, a, j, a1, na1, h, T);
   const S half = lit<S>(0.5);
   if (!(na1 <= h.a)) return false;
   const Vec3<S> v1 = v + T * (a + half * T * j);
@@ -220,6 +224,13 @@ bool norm_positive(const Vec3<S>& x) noexcept {
 /// A unit vector along x, else along y, else along z-fallback (exact zero tests only).
 template <typename S>
 Vec3<S> direction_or(const Vec3<S>& x, const Vec3<S>& y, bool& found) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {  // |x| > 0 as norm_positive decides it: no norm of a zero vector
+    found = true;
+    if (!all_zero(x)) return x / norm_of(x);
+    if (!all_zero(y)) return y / norm_of(y);
+    found = false;
+    return Vec3<S>(lit<S>(1.0), lit<S>(0.0), lit<S>(0.0));
+  }
   const S nx = norm_of(x);
   found = true;
   if (nx > lit<S>(0.0)) return x / nx;
