@@ -208,6 +208,12 @@ class MotionGenerator {
   Twist<Pose> twist() const noexcept {
     Twist<Pose> t;
     t.template head<3>() = w_.template cast<Pose>();
+    if constexpr (ScalarTraits<Plan>::bounded) {  // w = 0: w x p = 0 exactly, no products
+      if (motion::all_zero(w_)) {
+        t.template tail<3>() = v_.template cast<Pose>();
+        return t;
+      }
+    }
     t.template tail<3>() = Vec(v_ - cross(w_, p_)).template cast<Pose>();
     return t;
   }
@@ -372,6 +378,8 @@ class MotionGenerator {
   Vec j_ang_{Vec::Zero()};
   motion::LawCache<Plan> law_lin_;  ///< the per-axis law's constants (static goal) of each part
   motion::LawCache<Plan> law_ang_;
+  motion::NormMemo<Plan> na_lin_;  ///< bounded scalars: safe_jerk's last |a + T j| of each part
+  motion::NormMemo<Plan> na_ang_;
   Plan override_{Plan(1)};
   Plan s_lin_{Plan(1)};
   Plan s_ang_{Plan(1)};
@@ -586,8 +594,8 @@ MotionSample<Pose> MotionGenerator<Plan, Pose>::step() noexcept {
   }
   const Vec jd_lin = desired_jerk(e_lin, v_, a_, u_lin, wl, T, mode_lin, line_lin_, &j_lin_, &law_lin_);
   const Vec jd_ang = desired_jerk(e_ang, w_, alpha_, u_ang, wa, T, mode_ang, line_ang_, &j_ang_, &law_ang_);
-  const Vec j_lin = safe_jerk(v_, a_, jd_lin, hard_lin, T);
-  const Vec j_ang = safe_jerk(w_, alpha_, jd_ang, hard_ang, T);
+  const Vec j_lin = safe_jerk(v_, a_, jd_lin, hard_lin, T, &na_lin_);
+  const Vec j_ang = safe_jerk(w_, alpha_, jd_ang, hard_ang, T, &na_ang_);
   if constexpr (ScalarTraits<Plan>::bounded) {  // where the law's search starts (its own jerks)
     j_lin_ = jd_lin;
     j_ang_ = jd_ang;

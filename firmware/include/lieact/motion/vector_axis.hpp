@@ -160,6 +160,24 @@ LIEACT_HOT_INLINE bool inside_velocity_ball(const Vec3<S>& v, S na, S na1, const
   }
 }
 
+/// A vector and its norm_of (bounded scalars: safe_jerk's |a'| of one period is the |a| of the
+/// next when the jerk it returned was the clipped desired one, a + T j formed the same way by
+/// the generator: one norm, a Q40 root, less per moving part and step). Any pair kept is
+/// exact, so norm() returns norm_of(x) bit for bit.
+template <typename S>
+struct NormMemo {
+  Vec3<S> x{Vec3<S>::Zero()};
+  S n{lit<S>(0.0)};  ///< norm_of(x) (norm_of(0) = 0)
+  S norm(const Vec3<S>& y) noexcept {
+    if (y(0) == x(0) && y(1) == x(1) && y(2) == x(2)) return n;
+    return norm_of(y);
+  }
+  void keep(const Vec3<S>& y, S ny) noexcept {
+    x = y;
+    n = ny;
+  }
+};
+
 /// Projection of a desired jerk onto the jerks that keep the state in E (file comment).
 /// Outside E (injected state), |a| > A is reduced at full jerk, otherwise the acceleration is
 /// driven toward -A v/|v| at full jerk, so jerk and acceleration stay bounded and |v| falls.
@@ -167,16 +185,25 @@ LIEACT_HOT_INLINE bool inside_velocity_ball(const Vec3<S>& v, S na, S na1, const
 /// the calls with their vector copies were a tenth of a cycle of two per-axis parts.)
 template <typename S>
 LIEACT_HOT_INLINE Vec3<S> safe_jerk(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j_des,
-                  const AxisLimits<S>& h, S T) noexcept {
+                  const AxisLimits<S>& h, S T, NormMemo<S>* memo = nullptr) noexcept {
   using ST = ScalarTraits<S>;
   // At rest with nothing asked (a part at its goal): rest is inside E.
   if (all_zero(j_des) && all_zero(a) && all_zero(v)) return j_des;
-  const S na = norm_of(a);
+  S na;
+  if constexpr (ST::bounded) {  // (memo: float and double do not take it)
+    na = memo != nullptr ? memo->norm(a) : norm_of(a);
+  } else {
+    (void)memo;
+    na = norm_of(a);
+  }
   const S slack = lit<S>(64.0) * ST::epsilon();
   if (na > h.a * (lit<S>(1.0) + slack)) return a * (-h.j / na);
   Vec3<S> j1 = clip_norm(j_des, h.j);
   Vec3<S> a1 = a + T * j1;
   const S na1 = norm_of(a1);
+  if constexpr (ST::bounded) {
+    if (memo != nullptr) memo->keep(a1, na1);
+  }
   bool checked = false;  // next_in_envelope(j1) already false
   if (na1 > h.a) {
     a1 = a1 * (h.a / na1);
