@@ -139,6 +139,8 @@ struct LawConstants {
   S iA = S(0);  ///< 1/a_plan (reciprocal)
   S sJ = S(0);  ///< sqrt(J) (reciprocal)
   S jT2 = S(0);  ///< J T T (reciprocal; the product in the order the law forms it)
+  S jT = S(0);   ///< J T (reciprocal)
+  S hjT = S(0);  ///< (J/2) T (reciprocal; J/2 rounded as the law rounds it)
   bool reciprocal = false;
 };
 
@@ -627,6 +629,9 @@ LIEACT_HOT_INLINE S choose_jerk_inline(const AxisState<S>& x, S goal, const Axis
   if (mode == AxisMode::Stop) return clamp_to(j0, iv.lo, iv.hi);
   S jd;
   if (deadbeat_jerk_rel_inline(xr, lim.a, lim.j, vhi, vlo, T, iv.lo, iv.hi, jd, rk)) return jd;
+  if constexpr (ScalarTraits<S>::bounded) {  // (bounded: the given constants by reference, no copy)
+    if (kp != nullptr) return track_on_stop_surface(xr, iv, lim, T, iterations, uu, *kp, rk, j_prev);
+  }
   const LawConstants<S> k = kp != nullptr ? *kp : law_constants(lim, T);  // (only on this path)
   return track_on_stop_surface(xr, iv, lim, T, iterations, uu, k, rk, j_prev);
 }

@@ -102,8 +102,8 @@ JerkInterval<S> feasible_jerks_rel_bounded(const AxisState<S>& x, S A, S J, S vh
   if (rc) {
     using ST = ScalarTraits<S>;
     const S na = ST::abs(x.a);
-    const S am = na + J * T;
-    const S u = ST::abs(x.v) + T * (na + half_of(J) * T) + am * (half_of(am) * k->iJ + half_of(T));
+    const S am = na + k->jT;  // (J T and (J/2) T of these limits, formed once: add_reciprocals)
+    const S u = ST::abs(x.v) + T * (na + k->hjT) + am * (half_of(am) * k->iJ + half_of(T));
     if (u <= min_of(vhi, vlo) - lit<S>(0.00000095367431640625)) return {lo, hi, true};
   }
   const S mean_base = x.v + half_of(x.a) * T;
@@ -140,7 +140,7 @@ bool deadbeat_jerk_rel_bounded(const AxisState<S>& x, S A, S J, S vhi, S vlo, S 
     const S eT = e * iT;  // (j1 and j3 form the same product)
     j1 = -(((eT + twice_of(x.v)) * iT + lit<S>(11.0 / 6.0) * x.a) * iT);
     if (!(j1 >= lo && j1 <= hi)) return false;
-    j2 = ((twice_of(e) * iT + lit<S>(3.0) * x.v) * iT + lit<S>(7.0 / 6.0) * x.a) * iT;
+    j2 = ((twice_of(e) * iT + (twice_of(x.v) + x.v)) * iT + lit<S>(7.0 / 6.0) * x.a) * iT;  // (3 v exact or saturated)
     j3 = -(((eT + x.v) * iT + lit<S>(1.0 / 3.0) * x.a) * iT);
   } else {
     j1 = -(((e / T + lit<S>(2.0) * x.v) / T + lit<S>(11.0 / 6.0) * x.a) / T);
@@ -171,6 +171,8 @@ void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept
   k.iA = lit<S>(1.0) / k.a_plan;
   k.sJ = ScalarTraits<S>::sqrt(lim.j);
   k.jT2 = lim.j * T * T;
+  k.jT = lim.j * T;
+  k.hjT = half_of(lim.j) * T;
   k.reciprocal = true;
 }
 
