@@ -256,11 +256,11 @@ class MotionGenerator {
   /// (bounded scalars: the velocity bounds kept from when the override or the scales changed,
   /// the same quotients; a Q40 division each less per step).
   Limits1 working_lin() const noexcept {
-    if constexpr (kKeepsWorking) return {v_lin_w_, a_lin_w_, j_lin_w_};
+    if constexpr (kKeepsWorking) return {kept_.v_lin_w, a_lin_w_, j_lin_w_};
     return {lim_.v_lin * override_ / s_lin_, a_lin_w_, j_lin_w_};
   }
   Limits1 working_ang() const noexcept {
-    if constexpr (kKeepsWorking) return {v_ang_w_, a_ang_w_, j_ang_w_};
+    if constexpr (kKeepsWorking) return {kept_.v_ang_w, a_ang_w_, j_ang_w_};
     return {lim_.v_ang * override_ / s_ang_, a_ang_w_, j_ang_w_};
   }
 
@@ -274,8 +274,8 @@ class MotionGenerator {
   static constexpr bool kKeepsWorking = ScalarTraits<Plan>::bounded;
   void set_sync(Plan s_lin, Plan s_ang) noexcept {
     if constexpr (kKeepsWorking) {
-      if (sync_set_ && s_lin == s_lin_ && s_ang == s_ang_) return;
-      sync_set_ = true;
+      if (kept_.sync_set && s_lin == s_lin_ && s_ang == s_ang_) return;
+      kept_.sync_set = true;
     }
     s_lin_ = s_lin;
     s_ang_ = s_ang;
@@ -286,9 +286,28 @@ class MotionGenerator {
     if constexpr (kKeepsWorking) set_working_velocity();
   }
   void set_working_velocity() noexcept {
-    v_lin_w_ = lim_.v_lin * override_ / s_lin_;
-    v_ang_w_ = lim_.v_ang * override_ / s_ang_;
+    if constexpr (kKeepsWorking) {
+      kept_.v_lin_w = lim_.v_lin * override_ / s_lin_;
+      kept_.v_ang_w = lim_.v_ang * override_ / s_ang_;
+    }
   }
+  /// What bounded scalars keep across cycles (kKeepsWorking; float and double: nothing, no
+  /// storage).
+  struct Kept {
+    Plan v_lin_w{Plan(1)};  ///< working velocity bounds
+    Plan v_ang_w{Plan(1)};
+    bool sync_set{false};  ///< the working limits hold s_lin_, s_ang_
+    /// The rest thresholds of step() for the product rest_kx = 8 eps X they were formed from
+    /// (X changes with the target; the product takes a few values only).
+    Plan rest_kx{Plan(-1)};
+    Plan rest_tv{Plan(0)};
+    Plan rest_ta{Plan(0)};
+    Plan rest_tw{Plan(0)};
+    Plan rest_tal{Plan(0)};
+    motion::NormMemo<Plan> na_lin;  ///< safe_jerk's last |a + T j| of each part
+    motion::NormMemo<Plan> na_ang;
+  };
+  struct NothingKept {};
   void set_sync_for_target() noexcept;
   /// Float and double (Plan = Pose): the error state described in the file comment, entered at
   /// the first step after the target or the state was set from outside; the step right
@@ -378,8 +397,6 @@ class MotionGenerator {
   Vec j_ang_{Vec::Zero()};
   motion::LawCache<Plan> law_lin_;  ///< the per-axis law's constants (static goal) of each part
   motion::LawCache<Plan> law_ang_;
-  motion::NormMemo<Plan> na_lin_;  ///< bounded scalars: safe_jerk's last |a + T j| of each part
-  motion::NormMemo<Plan> na_ang_;
   Plan override_{Plan(1)};
   Plan s_lin_{Plan(1)};
   Plan s_ang_{Plan(1)};
@@ -387,16 +404,7 @@ class MotionGenerator {
   Plan j_lin_w_{Plan(1)};
   Plan a_ang_w_{Plan(1)};
   Plan j_ang_w_{Plan(1)};
-  Plan v_lin_w_{Plan(1)};  ///< bounded scalars: working velocity bounds (kKeepsWorking)
-  Plan v_ang_w_{Plan(1)};
-  bool sync_set_{false};   ///< bounded scalars: the working limits hold s_lin_, s_ang_
-  /// Bounded scalars: the rest thresholds of step() for the product rest_kx_ = 8 eps X they
-  /// were formed from (X changes with the target; the product takes a few values only).
-  Plan rest_kx_{Plan(-1)};
-  Plan rest_tv_{Plan(0)};
-  Plan rest_ta_{Plan(0)};
-  Plan rest_tw_{Plan(0)};
-  Plan rest_tal_{Plan(0)};
+  [[no_unique_address]] std::conditional_t<kKeepsWorking, Kept, NothingKept> kept_{};
   Vec e_lin_{Vec::Zero()};  ///< target origin - origin (integrated state)
   Vec e_carry_{Vec::Zero()};  ///< compensation of e_lin_'s sum (floating point)
   Vec tp_carry_{Vec::Zero()};  ///< compensation of a moving target's origin (floating point)
@@ -594,8 +602,14 @@ MotionSample<Pose> MotionGenerator<Plan, Pose>::step() noexcept {
   }
   const Vec jd_lin = desired_jerk(e_lin, v_, a_, u_lin, wl, T, mode_lin, line_lin_, &j_lin_, &law_lin_);
   const Vec jd_ang = desired_jerk(e_ang, w_, alpha_, u_ang, wa, T, mode_ang, line_ang_, &j_ang_, &law_ang_);
-  const Vec j_lin = safe_jerk(v_, a_, jd_lin, hard_lin, T, &na_lin_);
-  const Vec j_ang = safe_jerk(w_, alpha_, jd_ang, hard_ang, T, &na_ang_);
+  motion::NormMemo<Plan>* memo_lin = nullptr;  // (bounded scalars: kept_'s norms)
+  motion::NormMemo<Plan>* memo_ang = nullptr;
+  if constexpr (kKeepsWorking) {
+    memo_lin = &kept_.na_lin;
+    memo_ang = &kept_.na_ang;
+  }
+  const Vec j_lin = safe_jerk(v_, a_, jd_lin, hard_lin, T, memo_lin);
+  const Vec j_ang = safe_jerk(w_, alpha_, jd_ang, hard_ang, T, memo_ang);
   if constexpr (ScalarTraits<Plan>::bounded) {  // where the law's search starts (its own jerks)
     j_lin_ = jd_lin;
     j_ang_ = jd_ang;
@@ -705,14 +719,15 @@ MotionSample<Pose> MotionGenerator<Plan, Pose>::step() noexcept {
   bool rest = false;
   if constexpr (ScalarTraits<Plan>::bounded) {  // the same thresholds, divided when k X changes
     const Plan kx = k * xs;
-    if (!(kx == rest_kx_)) {
-      rest_kx_ = kx;
-      rest_tv_ = kx / T;
-      rest_ta_ = rest_tv_ / T;
-      rest_tw_ = lit<Plan>(4.0) * k / T;
-      rest_tal_ = rest_tw_ / T;
+    Kept& c = kept_;
+    if (!(kx == c.rest_kx)) {
+      c.rest_kx = kx;
+      c.rest_tv = kx / T;
+      c.rest_ta = c.rest_tv / T;
+      c.rest_tw = lit<Plan>(4.0) * k / T;
+      c.rest_tal = c.rest_tw / T;
     }
-    rest = norm_le(v_, rest_tv_) && norm_le(a_, rest_ta_) && norm_le(w_, rest_tw_) && norm_le(alpha_, rest_tal_);
+    rest = norm_le(v_, c.rest_tv) && norm_le(a_, c.rest_ta) && norm_le(w_, c.rest_tw) && norm_le(alpha_, c.rest_tal);
   } else {
     const Plan tv = k * xs / T;
     const Plan ta = tv / T;

@@ -3,6 +3,8 @@
 #include <lieact/scalar/literal.hpp>
 #include <lieact/scalar/traits.hpp>
 
+#include <type_traits>
+
 /// Online jerk-limited 1-D law (the S-ramp of thesis 4.1.1/4.1.2 with eq. 4.29 corrected: docs/thesis-corrections.md).
 ///
 /// Model. A 1-D axis is a triple integrator sampled at period T whose jerk is constant within
@@ -139,9 +141,15 @@ struct LawConstants {
   S iA = S(0);  ///< 1/a_plan (reciprocal)
   S sJ = S(0);  ///< sqrt(J) (reciprocal)
   S jT2 = S(0);  ///< J T T (reciprocal; the product in the order the law forms it)
-  S jT = S(0);   ///< J T (reciprocal)
-  S hjT = S(0);  ///< (J/2) T (reciprocal; J/2 rounded as the law rounds it)
   bool reciprocal = false;
+  /// Bounded scalars' further products (reciprocal): J T and (J/2) T, J/2 rounded as the law
+  /// rounds it. Float and double: no storage.
+  struct Products {
+    S jT = S(0);
+    S hjT = S(0);
+  };
+  struct NoProducts {};
+  [[no_unique_address]] std::conditional_t<ScalarTraits<S>::bounded, Products, NoProducts> pr{};
 };
 
 /// k holds reciprocal constants (law_constants_reciprocal). Only bounded scalars have them:

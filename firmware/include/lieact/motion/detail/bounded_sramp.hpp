@@ -102,8 +102,8 @@ JerkInterval<S> feasible_jerks_rel_bounded(const AxisState<S>& x, S A, S J, S vh
   if (rc) {
     using ST = ScalarTraits<S>;
     const S na = ST::abs(x.a);
-    const S am = na + k->jT;  // (J T and (J/2) T of these limits, formed once: add_reciprocals)
-    const S u = ST::abs(x.v) + T * (na + k->hjT) + am * (half_of(am) * k->iJ + half_of(T));
+    const S am = na + k->pr.jT;  // (J T and (J/2) T of these limits, formed once: add_reciprocals)
+    const S u = ST::abs(x.v) + T * (na + k->pr.hjT) + am * (half_of(am) * k->iJ + half_of(T));
     if (u <= min_of(vhi, vlo) - lit<S>(0.00000095367431640625)) return {lo, hi, true};
   }
   const S mean_base = x.v + half_of(x.a) * T;
@@ -171,8 +171,8 @@ void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept
   k.iA = lit<S>(1.0) / k.a_plan;
   k.sJ = ScalarTraits<S>::sqrt(lim.j);
   k.jT2 = lim.j * T * T;
-  k.jT = lim.j * T;
-  k.hjT = half_of(lim.j) * T;
+  k.pr.jT = lim.j * T;
+  k.pr.hjT = half_of(lim.j) * T;
   k.reciprocal = true;
 }
 
