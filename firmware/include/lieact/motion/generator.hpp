@@ -208,6 +208,12 @@ class MotionGenerator {
   Twist<Pose> twist() const noexcept {
     Twist<Pose> t;
     t.template head<3>() = w_.template cast<Pose>();
+    if constexpr (ScalarTraits<Plan>::bounded) {  // w = 0: w x p = 0 exactly, no products
+      if (motion::all_zero(w_)) {
+        t.template tail<3>() = v_.template cast<Pose>();
+        return t;
+      }
+    }
     t.template tail<3>() = Vec(v_ - cross(w_, p_)).template cast<Pose>();
     return t;
   }
@@ -246,22 +252,62 @@ class MotionGenerator {
   }
   Plan noise_ang() const noexcept { return motion::lit<Plan>(4.0) * static_cast<Plan>(ScalarTraits<Pose>::epsilon()); }
 
-  /// Working (time-scaled, overridden) limits of translation and rotation this cycle.
-  Limits1 working_lin() const noexcept { return {lim_.v_lin * override_ / s_lin_, a_lin_w_, j_lin_w_}; }
-  Limits1 working_ang() const noexcept { return {lim_.v_ang * override_ / s_ang_, a_ang_w_, j_ang_w_}; }
+  /// Working (time-scaled, overridden) limits of translation and rotation this cycle
+  /// (bounded scalars: the velocity bounds kept from when the override or the scales changed,
+  /// the same quotients; a Q40 division each less per step).
+  Limits1 working_lin() const noexcept {
+    if constexpr (kKeepsWorking) return {kept_.v_lin_w, a_lin_w_, j_lin_w_};
+    return {lim_.v_lin * override_ / s_lin_, a_lin_w_, j_lin_w_};
+  }
+  Limits1 working_ang() const noexcept {
+    if constexpr (kKeepsWorking) return {kept_.v_ang_w, a_ang_w_, j_ang_w_};
+    return {lim_.v_ang * override_ / s_ang_, a_ang_w_, j_ang_w_};
+  }
 
  private:
   static bool finite_pose(const SE3<Pose>& x) noexcept {
     return x.rotation_matrix().allFinite() && x.translation().allFinite();
   }
+  /// Bounded scalars keep the working limits (quotients of lim_, override_ and the scales,
+  /// so the same values) while their inputs stay: a target set every cycle re-derives the
+  /// same scales, four Q40 divisions each time (and working_lin/ang one each per step).
+  static constexpr bool kKeepsWorking = ScalarTraits<Plan>::bounded;
   void set_sync(Plan s_lin, Plan s_ang) noexcept {
+    if constexpr (kKeepsWorking) {
+      if (kept_.sync_set && s_lin == s_lin_ && s_ang == s_ang_) return;
+      kept_.sync_set = true;
+    }
     s_lin_ = s_lin;
     s_ang_ = s_ang;
     a_lin_w_ = lim_.a_lin / (s_lin * s_lin);
     j_lin_w_ = lim_.j_lin / (s_lin * s_lin * s_lin);
     a_ang_w_ = lim_.a_ang / (s_ang * s_ang);
     j_ang_w_ = lim_.j_ang / (s_ang * s_ang * s_ang);
+    if constexpr (kKeepsWorking) set_working_velocity();
   }
+  void set_working_velocity() noexcept {
+    if constexpr (kKeepsWorking) {
+      kept_.v_lin_w = lim_.v_lin * override_ / s_lin_;
+      kept_.v_ang_w = lim_.v_ang * override_ / s_ang_;
+    }
+  }
+  /// What bounded scalars keep across cycles (kKeepsWorking; float and double: nothing, no
+  /// storage).
+  struct Kept {
+    Plan v_lin_w{Plan(1)};  ///< working velocity bounds
+    Plan v_ang_w{Plan(1)};
+    bool sync_set{false};  ///< the working limits hold s_lin_, s_ang_
+    /// The rest thresholds of step() for the product rest_kx = 8 eps X they were formed from
+    /// (X changes with the target; the product takes a few values only).
+    Plan rest_kx{Plan(-1)};
+    Plan rest_tv{Plan(0)};
+    Plan rest_ta{Plan(0)};
+    Plan rest_tw{Plan(0)};
+    Plan rest_tal{Plan(0)};
+    motion::NormMemo<Plan> na_lin;  ///< safe_jerk's last |a + T j| of each part
+    motion::NormMemo<Plan> na_ang;
+  };
+  struct NothingKept {};
   void set_sync_for_target() noexcept;
   /// Float and double (Plan = Pose): the error state described in the file comment, entered at
   /// the first step after the target or the state was set from outside; the step right
@@ -358,6 +404,7 @@ class MotionGenerator {
   Plan j_lin_w_{Plan(1)};
   Plan a_ang_w_{Plan(1)};
   Plan j_ang_w_{Plan(1)};
+  [[no_unique_address]] std::conditional_t<kKeepsWorking, Kept, NothingKept> kept_{};
   Vec e_lin_{Vec::Zero()};  ///< target origin - origin (integrated state)
   Vec e_carry_{Vec::Zero()};  ///< compensation of e_lin_'s sum (floating point)
   Vec tp_carry_{Vec::Zero()};  ///< compensation of a moving target's origin (floating point)
@@ -487,6 +534,7 @@ void MotionGenerator<Plan, Pose>::set_speed_override(Plan k) noexcept {
   const Plan kk = motion::clamp_to(k, Plan(0), Plan(1));
   if (kk == override_) return;
   override_ = kk;
+  if constexpr (kKeepsWorking) set_working_velocity();
   held_ = false;
   set_sync_for_target();
 }
@@ -554,8 +602,14 @@ MotionSample<Pose> MotionGenerator<Plan, Pose>::step() noexcept {
   }
   const Vec jd_lin = desired_jerk(e_lin, v_, a_, u_lin, wl, T, mode_lin, line_lin_, &j_lin_, &law_lin_);
   const Vec jd_ang = desired_jerk(e_ang, w_, alpha_, u_ang, wa, T, mode_ang, line_ang_, &j_ang_, &law_ang_);
-  const Vec j_lin = safe_jerk(v_, a_, jd_lin, hard_lin, T);
-  const Vec j_ang = safe_jerk(w_, alpha_, jd_ang, hard_ang, T);
+  motion::NormMemo<Plan>* memo_lin = nullptr;  // (bounded scalars: kept_'s norms)
+  motion::NormMemo<Plan>* memo_ang = nullptr;
+  if constexpr (kKeepsWorking) {
+    memo_lin = &kept_.na_lin;
+    memo_ang = &kept_.na_ang;
+  }
+  const Vec j_lin = safe_jerk(v_, a_, jd_lin, hard_lin, T, memo_lin);
+  const Vec j_ang = safe_jerk(w_, alpha_, jd_ang, hard_ang, T, memo_ang);
   if constexpr (ScalarTraits<Plan>::bounded) {  // where the law's search starts (its own jerks)
     j_lin_ = jd_lin;
     j_ang_ = jd_ang;
@@ -564,14 +618,36 @@ MotionSample<Pose> MotionGenerator<Plan, Pose>::step() noexcept {
     j_ang_ = j_ang;
   }
 
-  const Plan h = lit<Plan>(0.5);
-  const Plan sixth = lit<Plan>(1.0 / 6.0);
-  const Vec dp = T * (v_ + T * (h * a_ + sixth * T * j_lin));
-  const Vec phi = T * (w_ + T * (h * alpha_ + sixth * T * j_ang));
-  v_ = v_ + T * (a_ + h * T * j_lin);
-  a_ = a_ + T * j_lin;
-  w_ = w_ + T * (alpha_ + h * T * j_ang);
-  alpha_ = alpha_ + T * j_ang;
+  Vec dp;
+  Vec phi;
+  if constexpr (ScalarTraits<Plan>::bounded) {
+    // The same values: T/6 once, the halvings as shifts, and a part at rest with no jerk
+    // (every product 0) not integrated.
+    const Plan st = lit<Plan>(1.0 / 6.0) * T;
+    const Plan ht = motion::detail::half_of(T);
+    const auto integrate = [&](Vec& x1, Vec& x2, const Vec& j, Vec& d) {
+      if (all_zero(x1) && all_zero(x2) && all_zero(j)) {
+        d.setZero();
+        return;
+      }
+      for (int i = 0; i < 3; ++i) {
+        d(i) = T * (x1(i) + T * (motion::detail::half_of(x2(i)) + st * j(i)));
+        x1(i) = x1(i) + T * (x2(i) + ht * j(i));
+        x2(i) = x2(i) + T * j(i);
+      }
+    };
+    integrate(v_, a_, j_lin, dp);
+    integrate(w_, alpha_, j_ang, phi);
+  } else {
+    const Plan h = lit<Plan>(0.5);
+    const Plan sixth = lit<Plan>(1.0 / 6.0);
+    dp = T * (v_ + T * (h * a_ + sixth * T * j_lin));
+    phi = T * (w_ + T * (h * alpha_ + sixth * T * j_ang));
+    v_ = v_ + T * (a_ + h * T * j_lin);
+    a_ = a_ + T * j_lin;
+    w_ = w_ + T * (alpha_ + h * T * j_ang);
+    alpha_ = alpha_ + T * j_ang;
+  }
   if constexpr (kErrorState) {
     if (!err_state_) {
       // The step after a new target or state: the poses integrated as the increments
@@ -640,11 +716,25 @@ MotionSample<Pose> MotionGenerator<Plan, Pose>::step() noexcept {
   // 4 for rotation): holding (v = a = 0) then changes the finite differences of the emitted
   // poses by no more than the rounding of those differences themselves.
   const Plan k = lit<Plan>(8.0) * ScalarTraits<Plan>::epsilon();
-  const Plan tv = k * xs / T;
-  const Plan ta = tv / T;
-  const Plan tw = lit<Plan>(4.0) * k / T;
-  const Plan tal = tw / T;
-  const bool rest = norm_le(v_, tv) && norm_le(a_, ta) && norm_le(w_, tw) && norm_le(alpha_, tal);
+  bool rest = false;
+  if constexpr (ScalarTraits<Plan>::bounded) {  // the same thresholds, divided when k X changes
+    const Plan kx = k * xs;
+    Kept& c = kept_;
+    if (!(kx == c.rest_kx)) {
+      c.rest_kx = kx;
+      c.rest_tv = kx / T;
+      c.rest_ta = c.rest_tv / T;
+      c.rest_tw = lit<Plan>(4.0) * k / T;
+      c.rest_tal = c.rest_tw / T;
+    }
+    rest = norm_le(v_, c.rest_tv) && norm_le(a_, c.rest_ta) && norm_le(w_, c.rest_tw) && norm_le(alpha_, c.rest_tal);
+  } else {
+    const Plan tv = k * xs / T;
+    const Plan ta = tv / T;
+    const Plan tw = lit<Plan>(4.0) * k / T;
+    const Plan tal = tw / T;
+    rest = norm_le(v_, tv) && norm_le(a_, ta) && norm_le(w_, tw) && norm_le(alpha_, tal);
+  }
   bool reached = false;
   if (rest) {
     if (stopping_) {
