@@ -5,6 +5,7 @@
 
 #include <mbedtls/platform_util.h>
 #include <mbedtls/sha256.h>
+#include <mbedtls/version.h>
 
 #include <lieact/wire/mac.hpp>
 
@@ -16,30 +17,33 @@
 ///   HMAC(K, m) = H((K0 ^ opad) || H((K0 ^ ipad) || m)),  K0 = K padded with zeros to the
 ///   64-byte block (keys longer than a block are first hashed), ipad = 0x36.., opad = 0x5c..
 ///
-/// The keyed inner and outer states are kept after set_key, so a copy costs no key schedule
-/// and a message of n bytes costs ceil((n + 9) / 64) inner compressions plus one outer.
-/// Link with lieact::mbedcrypto. No allocation.
+/// The keyed inner state is kept after set_key, and of the outer state only its midstate (the
+/// eight chaining words after the one block K0 ^ opad; nothing is buffered there): a copy costs
+/// no key schedule, a message of n bytes costs ceil((n + 9) / 64) inner compressions plus one
+/// outer, and a keyed backend is 144 bytes instead of two contexts' 220. The outer context is
+/// rebuilt from its midstate in finish (mbedTLS 2.x's documented context fields `state` and
+/// `total`: a context after 64 bytes). Link with lieact::mbedcrypto. No allocation.
 namespace lieact::wire {
+
+#if MBEDTLS_VERSION_NUMBER >= 0x03000000
+#error "hmac_sha256.hpp restores the outer midstate through mbedTLS 2.x's public context fields"
+#endif
 
 class HmacSha256 {
  public:
   static constexpr std::size_t kOutputSize = 32;
   static constexpr std::size_t kBlockSize = 64;
 
-  HmacSha256() noexcept {
-    mbedtls_sha256_init(&inner_);
-    mbedtls_sha256_init(&outer_);
-  }
+  HmacSha256() noexcept { mbedtls_sha256_init(&inner_); }
   HmacSha256(const HmacSha256& o) noexcept : ok_(o.ok_) {
     mbedtls_sha256_init(&inner_);
-    mbedtls_sha256_init(&outer_);
     mbedtls_sha256_clone(&inner_, &o.inner_);
-    mbedtls_sha256_clone(&outer_, &o.outer_);
+    std::memcpy(outer_, o.outer_, sizeof outer_);
   }
   HmacSha256& operator=(const HmacSha256& o) noexcept {
     if (this != &o) {
       mbedtls_sha256_clone(&inner_, &o.inner_);
-      mbedtls_sha256_clone(&outer_, &o.outer_);
+      std::memcpy(outer_, o.outer_, sizeof outer_);
       ok_ = o.ok_;
     }
     return *this;
@@ -61,8 +65,13 @@ class HmacSha256 {
     bool good = mbedtls_sha256_starts_ret(&inner_, 0) == 0 &&
                 mbedtls_sha256_update_ret(&inner_, pad, sizeof pad) == 0;
     for (std::uint8_t& b : pad) b = static_cast<std::uint8_t>(b ^ (0x36u ^ 0x5Cu));
-    good = good && mbedtls_sha256_starts_ret(&outer_, 0) == 0 &&
-           mbedtls_sha256_update_ret(&outer_, pad, sizeof pad) == 0;
+    mbedtls_sha256_context outer;
+    mbedtls_sha256_init(&outer);
+    good = good && mbedtls_sha256_starts_ret(&outer, 0) == 0 &&
+           mbedtls_sha256_update_ret(&outer, pad, sizeof pad) == 0 && outer.total[0] == kBlockSize &&
+           outer.total[1] == 0;
+    if (good) std::memcpy(outer_, outer.state, sizeof outer_);
+    mbedtls_sha256_free(&outer);  // zeroizes the context
     mbedtls_platform_zeroize(pad, sizeof pad);
     ok_ = good;
     return ok_;
@@ -78,9 +87,16 @@ class HmacSha256 {
   bool finish(std::uint8_t* out) noexcept {
     if (!ok_) return false;
     std::uint8_t h[kOutputSize];
-    const bool good = mbedtls_sha256_finish_ret(&inner_, h) == 0 &&
-                      mbedtls_sha256_update_ret(&outer_, h, sizeof h) == 0 &&
-                      mbedtls_sha256_finish_ret(&outer_, out) == 0;
+    mbedtls_sha256_context outer;
+    mbedtls_sha256_init(&outer);
+    bool good = mbedtls_sha256_finish_ret(&inner_, h) == 0 && mbedtls_sha256_starts_ret(&outer, 0) == 0;
+    if (good) {
+      std::memcpy(outer.state, outer_, sizeof outer_);
+      outer.total[0] = kBlockSize;
+      outer.total[1] = 0;
+      good = mbedtls_sha256_update_ret(&outer, h, sizeof h) == 0 && mbedtls_sha256_finish_ret(&outer, out) == 0;
+    }
+    mbedtls_sha256_free(&outer);
     mbedtls_platform_zeroize(h, sizeof h);
     ok_ = false;
     return good;
@@ -88,13 +104,13 @@ class HmacSha256 {
 
   void wipe() noexcept {
     mbedtls_sha256_free(&inner_);  // zeroizes the context
-    mbedtls_sha256_free(&outer_);
+    mbedtls_platform_zeroize(outer_, sizeof outer_);
     ok_ = false;
   }
 
  private:
   mbedtls_sha256_context inner_;
-  mbedtls_sha256_context outer_;
+  std::uint32_t outer_[8] = {};  ///< SHA-256 chaining words after K0 ^ opad
   bool ok_ = false;
 };
 

@@ -7,7 +7,7 @@
 ///
 /// A backend is a keyed, incremental message authentication code with value semantics: a
 /// copy carries the keyed state and everything absorbed so far, so a session keys one backend
-/// per direction once, absorbs the per-session prefix once, and copies that state for each
+/// once and copies that state for each frame, which then absorbs the session's prefix and the
 /// frame. The project composes a standard construction over an audited primitive; it never
 /// implements a primitive itself (hmac_sha256.hpp: RFC 2104 HMAC over mbedTLS's SHA-256).
 ///

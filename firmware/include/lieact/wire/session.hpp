@@ -204,7 +204,7 @@ class Session {
     if (!tag_handshake(out, kSessionHeaderSize + kAcceptBody, Role::Controller,
                        out + kSessionHeaderSize + kAcceptBody))
       return fail(SessionError::BackendFailure);
-    if (!pending_.start(keyed_, hello_nonce_, nc)) return fail(SessionError::BackendFailure);
+    pending_.start(hello_nonce_, nc);
     hello_pending_ = false;
     return Sealed{kAcceptFrameSize, SessionError::None};
   }
@@ -221,8 +221,7 @@ class Session {
     write_header(out, SessionKind::Data, static_cast<std::uint16_t>(n), counter);
     std::memmove(out + kSessionHeaderSize, inner, n);
     std::uint8_t mac[Mac::kOutputSize];
-    const Mac& prefix = role_ == Role::Host ? current_.h2c : current_.c2h;
-    if (!tag_with(prefix, out, kSessionHeaderSize + n, mac)) return fail(SessionError::BackendFailure);
+    if (!tag_data(current_, role_, out, kSessionHeaderSize + n, mac)) return fail(SessionError::BackendFailure);
     std::memcpy(out + kSessionHeaderSize + n, mac, kTagSize);
     current_.tx_last = counter;
     if (counter == kLastCounter) current_.tx_exhausted = true;
@@ -260,34 +259,30 @@ class Session {
   }
 
  private:
-  /// The keyed MAC states of one session, one per direction, with the session prefix
-  /// ("lieactv2" || direction || Nh || Nc) already absorbed.
+  /// One session: its nonces and counters. A Data tag is computed from the keyed backend
+  /// (keyed_) with the session prefix ("lieactv2" || direction || Nh || Nc) absorbed per frame
+  /// (tag_data): the same bytes as a per-direction state with the prefix absorbed once and
+  /// copied per frame, at the same number of compressions (the 41-byte prefix stays in the
+  /// first message block), and a session holds its 32 nonce bytes instead of two keyed states.
   struct Keys {
-    Mac h2c{};
-    Mac c2h{};
+    std::uint8_t nh[kNonceSize] = {};
+    std::uint8_t nc[kNonceSize] = {};
     std::uint32_t tx_last = 0;
     std::uint32_t rx_last = 0;
     bool tx_exhausted = false;
     bool active = false;
 
-    bool start(const Mac& keyed, const std::uint8_t* nh, const std::uint8_t* nc) noexcept {
-      h2c = keyed;
-      c2h = keyed;
-      const std::uint8_t d0 = 0;
-      const std::uint8_t d1 = 1;
-      const bool good = h2c.update(kSessionLabel, sizeof kSessionLabel) && h2c.update(&d0, 1) &&
-                        h2c.update(nh, kNonceSize) && h2c.update(nc, kNonceSize) &&
-                        c2h.update(kSessionLabel, sizeof kSessionLabel) && c2h.update(&d1, 1) &&
-                        c2h.update(nh, kNonceSize) && c2h.update(nc, kNonceSize);
+    void start(const std::uint8_t* host_nonce, const std::uint8_t* controller_nonce) noexcept {
+      std::memcpy(nh, host_nonce, kNonceSize);
+      std::memcpy(nc, controller_nonce, kNonceSize);
       tx_last = 0;
       rx_last = 0;
       tx_exhausted = false;
-      active = good;
-      return good;
+      active = true;
     }
     void wipe() noexcept {
-      h2c.wipe();
-      c2h.wipe();
+      std::memset(nh, 0, sizeof nh);
+      std::memset(nc, 0, sizeof nc);
       tx_last = 0;
       rx_last = 0;
       tx_exhausted = false;
@@ -306,9 +301,13 @@ class Session {
     w.u32(counter);
   }
 
-  static bool tag_with(const Mac& prefix, const std::uint8_t* m, std::size_t n, std::uint8_t* mac) noexcept {
-    Mac t = prefix;
-    return t.update(m, n) && t.finish(mac);
+  /// Data tag of frame bytes m (n) sent by `sender` in session k, the whole MAC output into mac:
+  /// HMAC(K, "lieactv2" || direction || Nh || Nc || m).
+  bool tag_data(const Keys& k, Role sender, const std::uint8_t* m, std::size_t n, std::uint8_t* mac) const noexcept {
+    Mac t = keyed_;
+    const std::uint8_t dir = static_cast<std::uint8_t>(sender);
+    return t.update(kSessionLabel, sizeof kSessionLabel) && t.update(&dir, 1) && t.update(k.nh, kNonceSize) &&
+           t.update(k.nc, kNonceSize) && t.update(m, n) && t.finish(mac);
   }
 
   /// Handshake tag into out (kTagSize bytes): no session prefix, only label and direction.
@@ -380,7 +379,7 @@ class Session {
       std::uint8_t want[kTagSize];
       if (!tag_handshake(data, body_end, sender, want)) return refuse(SessionError::BackendFailure);
       if (!tag_matches(want, tag)) return refuse(SessionError::BadTag);
-      if (!current_.start(keyed_, body, body + kNonceSize)) return refuse(SessionError::BackendFailure);
+      current_.start(body, body + kNonceSize);
       hello_pending_ = false;
       r.session_changed = true;
       ++c_.sessions;
@@ -392,12 +391,11 @@ class Session {
     bool from_pending = false;
     bool matched = false;
     if (current_.active) {
-      if (!tag_with(role_ == Role::Host ? current_.c2h : current_.h2c, data, body_end, mac))
-        return refuse(SessionError::BackendFailure);
+      if (!tag_data(current_, sender, data, body_end, mac)) return refuse(SessionError::BackendFailure);
       matched = tag_matches(mac, tag);
     }
     if (!matched && pending_.active) {
-      if (!tag_with(pending_.h2c, data, body_end, mac)) return refuse(SessionError::BackendFailure);
+      if (!tag_data(pending_, Role::Host, data, body_end, mac)) return refuse(SessionError::BackendFailure);
       matched = tag_matches(mac, tag);
       from_pending = matched;
     }
