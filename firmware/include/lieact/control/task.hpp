@@ -88,45 +88,31 @@ class ControlTask {
   /// four before it). Both are acted on at the start of the next cycle, ahead of every queued
   /// item: pending resets first, then the stop, so a stop always wins.
   [[nodiscard]] bool push(const Item& item) noexcept {
-    if (item.kind == ItemKind::Command && item.command.kind == wire::CommandKind::Stop) {
+    if (item.kind() == ItemKind::Command && item.command().kind == wire::CommandKind::Stop) {
       stop_req_.fetch_add(1u, std::memory_order_release);
       return true;
     }
-    if (item.kind == ItemKind::Command && item.command.kind == wire::CommandKind::Reset) {
-      if (!resets_.try_push(item.command.stamp)) resets_merged_.fetch_add(1u, std::memory_order_relaxed);
+    if (item.kind() == ItemKind::Command && item.command().kind == wire::CommandKind::Reset) {
+      if (!resets_.try_push(item.command().stamp)) resets_merged_.fetch_add(1u, std::memory_order_relaxed);
       return true;
     }
     if (inbox_.try_push(item)) return true;
     dropped_.fetch_add(1u, std::memory_order_relaxed);
     return false;
   }
-  [[nodiscard]] bool push_feature(const wire::FeatureMessage<Pose>& m) noexcept {
-    Item it;
-    it.kind = ItemKind::Feature;
-    it.feature = m;
-    return push(it);
-  }
-  [[nodiscard]] bool push_command(const wire::Command<Pose>& c) noexcept {
-    Item it;
-    it.kind = ItemKind::Command;
-    it.command = c;
-    return push(it);
-  }
+  [[nodiscard]] bool push_feature(const wire::FeatureMessage<Pose>& m) noexcept { return push(Item(m)); }
+  [[nodiscard]] bool push_command(const wire::Command<Pose>& c) noexcept { return push(Item(c)); }
   /// The same with the frame's sequence number (the wire link): checked for order.
   [[nodiscard]] bool push_feature(const wire::FeatureMessage<Pose>& m, std::uint32_t sequence) noexcept {
-    Item it;
-    it.kind = ItemKind::Feature;
+    Item it(m);
     it.sequenced = true;
     it.sequence = sequence;
-    it.feature = m;
     return push(it);
   }
   [[nodiscard]] bool push_command(const wire::Command<Pose>& c, std::uint32_t sequence) noexcept {
-    Item it;
-    it.kind = ItemKind::Command;
+    Item it(c);
     it.sequenced = true;
     it.sequence = sequence;
-    it.command = c;
     return push(it);
   }
   /// A new peer on the command link (its sequence numbers start afresh): the next sequenced
@@ -560,9 +546,8 @@ void ControlTask<Pose, N, C, Plan>::check_link() noexcept {
 
 template <typename Pose, int N, std::size_t C, typename Plan>
 void ControlTask<Pose, N, C, Plan>::handle(const Item& it) noexcept {
-  if (it.kind == ItemKind::Feature) handle_feature(it.feature);
-  else if (it.kind == ItemKind::Command) handle_command(it.command);
-  else reject(Reject::UnknownKind);
+  if (it.kind() == ItemKind::Feature) handle_feature(it.feature());
+  else handle_command(it.command());
 }
 
 template <typename Pose, int N, std::size_t C, typename Plan>

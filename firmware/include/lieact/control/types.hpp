@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <new>
 #include <type_traits>
 
 #include <lieact/activation/time.hpp>
@@ -178,13 +179,69 @@ enum class ItemKind : std::uint8_t { Feature = 1, Command = 2 };
 /// One decoded wire message, as the communication side pushes it. `sequenced`: the frame
 /// header's sequence number is known (wire link); the task then refuses items whose sequence is
 /// not newer than the last one (serial-number order, a window of 2^31).
+///
+/// A tagged union: the feature or the command, the one kind() names, in the storage of the
+/// larger (an item is the command's size plus 8 bytes, not the sum of both). Only the member of
+/// kind() is alive; feature() / command() require that kind. Copies construct or assign the
+/// live member; both members are trivially destructible, so switching kinds reuses the storage
+/// without a destructor. A default item is a default command, as before. No allocation.
 template <typename S>
-struct InboxItem {
-  ItemKind kind = ItemKind::Command;
+class InboxItem {
+  ItemKind kind_;  ///< first, beside the two public fields: 8 bytes before the 8-aligned union
+
+ public:
+  using Feature = wire::FeatureMessage<S>;
+  using Command = wire::Command<S>;
+  static_assert(std::is_trivially_destructible_v<Feature> && std::is_trivially_destructible_v<Command>);
+
   bool sequenced = false;
   std::uint32_t sequence = 0;
-  wire::FeatureMessage<S> feature{};
-  wire::Command<S> command{};
+
+  InboxItem() noexcept : kind_(ItemKind::Command), command_{} {}
+  explicit InboxItem(const Feature& m) noexcept : kind_(ItemKind::Feature), feature_(m) {}
+  explicit InboxItem(const Command& c) noexcept : kind_(ItemKind::Command), command_(c) {}
+  InboxItem(const InboxItem& o) noexcept : kind_(o.kind_), sequenced(o.sequenced), sequence(o.sequence) {
+    if (kind_ == ItemKind::Feature) ::new (static_cast<void*>(&feature_)) Feature(o.feature_);
+    else ::new (static_cast<void*>(&command_)) Command(o.command_);
+  }
+  InboxItem& operator=(const InboxItem& o) noexcept {
+    if (this == &o) return *this;
+    sequenced = o.sequenced;
+    sequence = o.sequence;
+    if (o.kind_ == ItemKind::Feature) set(o.feature_);
+    else set(o.command_);
+    return *this;
+  }
+  ~InboxItem() = default;
+
+  ItemKind kind() const noexcept { return kind_; }
+  /// Precondition: kind() == ItemKind::Feature.
+  const Feature& feature() const noexcept { return feature_; }
+  /// Precondition: kind() == ItemKind::Command.
+  const Command& command() const noexcept { return command_; }
+
+  void set(const Feature& m) noexcept {
+    if (kind_ == ItemKind::Feature) {
+      feature_ = m;
+    } else {
+      ::new (static_cast<void*>(&feature_)) Feature(m);
+      kind_ = ItemKind::Feature;
+    }
+  }
+  void set(const Command& c) noexcept {
+    if (kind_ == ItemKind::Command) {
+      command_ = c;
+    } else {
+      ::new (static_cast<void*>(&command_)) Command(c);
+      kind_ = ItemKind::Command;
+    }
+  }
+
+ private:
+  union {
+    Feature feature_;
+    Command command_;
+  };
 };
 
 // ------------------------------------------------------------------------------------------
