@@ -265,24 +265,22 @@ class Session {
   /// copied per frame, at the same number of compressions (the 41-byte prefix stays in the
   /// first message block), and a session holds its 32 nonce bytes instead of two keyed states.
   struct Keys {
-    std::uint8_t nh[kNonceSize] = {};
-    std::uint8_t nc[kNonceSize] = {};
+    std::uint8_t nonces[2 * kNonceSize] = {};  ///< Nh || Nc
     std::uint32_t tx_last = 0;
     std::uint32_t rx_last = 0;
     bool tx_exhausted = false;
     bool active = false;
 
     void start(const std::uint8_t* host_nonce, const std::uint8_t* controller_nonce) noexcept {
-      std::memcpy(nh, host_nonce, kNonceSize);
-      std::memcpy(nc, controller_nonce, kNonceSize);
+      std::memcpy(nonces, host_nonce, kNonceSize);
+      std::memcpy(nonces + kNonceSize, controller_nonce, kNonceSize);
       tx_last = 0;
       rx_last = 0;
       tx_exhausted = false;
       active = true;
     }
     void wipe() noexcept {
-      std::memset(nh, 0, sizeof nh);
-      std::memset(nc, 0, sizeof nc);
+      std::memset(nonces, 0, sizeof nonces);
       tx_last = 0;
       rx_last = 0;
       tx_exhausted = false;
@@ -305,9 +303,10 @@ class Session {
   /// HMAC(K, "lieactv2" || direction || Nh || Nc || m).
   bool tag_data(const Keys& k, Role sender, const std::uint8_t* m, std::size_t n, std::uint8_t* mac) const noexcept {
     Mac t = keyed_;
-    const std::uint8_t dir = static_cast<std::uint8_t>(sender);
-    return t.update(kSessionLabel, sizeof kSessionLabel) && t.update(&dir, 1) && t.update(k.nh, kNonceSize) &&
-           t.update(k.nc, kNonceSize) && t.update(m, n) && t.finish(mac);
+    std::uint8_t head[sizeof kSessionLabel + 1];
+    std::memcpy(head, kSessionLabel, sizeof kSessionLabel);
+    head[sizeof kSessionLabel] = static_cast<std::uint8_t>(sender);
+    return t.update(head, sizeof head) && t.update(k.nonces, sizeof k.nonces) && t.update(m, n) && t.finish(mac);
   }
 
   /// Handshake tag into out (kTagSize bytes): no session prefix, only label and direction.
