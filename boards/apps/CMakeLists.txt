@@ -83,9 +83,9 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
       lieact_wire_key(lieact_controller_mxt ${LIEACT_WIRE_KEY_FILE})
     endif()
     lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an386-mxt.ld)
-    # The ratchet: today's sizes (78 352 B, 15 748 B; docs/mxt.md) + about 1 KiB.
-    lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 3964 MEASURED_BY hil_m4f_mxt_production
-      FLASH_CEILING 79360 RAM_CEILING 16768)
+    # The ratchet: today's sizes (78 236 B, 14 420 B; docs/mxt.md) + about 1 KiB.
+    lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 3932 MEASURED_BY hil_m4f_mxt_production
+      FLASH_CEILING 79232 RAM_CEILING 15488)
     add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
     target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)
     target_link_libraries(lieact_controller_mxt_test PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_mxt

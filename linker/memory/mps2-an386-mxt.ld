@@ -2,12 +2,14 @@
  * the board's memory map (SSRAM1 at 0 holds the image, SSRAM2/3 at 0x20000000 the data) cut to
  * the image's budget, so that an image outgrowing it does not link (docs/mxt.md, "Production
  * image"). The issue's goal is 64 KiB of flash and 16 KiB of RAM with the stack; the image with
- * wire v2 is 78.4 KB / 20.6 KB today (the control task's code and state: docs/mxt.md), so the
+ * wire v2 is 78.2 KB / 19.3 KB today (the control task's code and state: docs/mxt.md), so the
  * budget here is the goal not yet reached: 96 KiB and 24 KiB.
- * The stack: the deepest use measured on this image, 3 964 B (stack_high_water_bytes of four
- * HIL runs hil_m4f_mxt_production{,_xyz}, wire v2, 2026-12-24: the same figure in each; the run
- * loop is now the deepest path: 2 412 B after the boot, 3 220 B after the construction, both
- * read once with a probe), plus 900 B (23 %) for what the runs did not reach: an exception
+ * The stack: the deepest use measured on this image, 3 932 B (stack_high_water_bytes of ten
+ * HIL runs hil_m4f_mxt_production{,_xyz}, wire v2, 2026-12-24, after the session's one keyed
+ * MAC state of 144 B and the inbox item of 160 B: nine read 3 836 B, one 3 932 B, 96 B more,
+ * about an exception entry landing on the deepest path; 3 964 B before, in four runs; the run
+ * loop is the deepest path, where an item and a MAC state are copied), plus 900 B (23 %) for
+ * what the runs did not reach: an exception
  * entry on the deepest call (26 words with the FPU context), the LAN9118 / UART / SysTick
  * handlers' frames (under 200 B), the fault report's path (under 512 B). Deepest frames
  * (-fstack-usage at the LTO link): the run loop 2 040 B + the MXT receive path 888 B; the
@@ -18,5 +20,5 @@ MEMORY
   FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 96K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 24K
 }
-LIEACT_STACK_SIZE = 4864;  /* 3 964 B measured + 900 B */
+LIEACT_STACK_SIZE = 4832;  /* 3 932 B measured + 900 B */
 LIEACT_MEMORY_DEFINED = 1;
