@@ -120,10 +120,10 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
       lieact::mbedcrypto_small lieact_strict_warnings)
     lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an385-mxt.ld)
     # The ratchet, as on the M4F: today's sizes + about 1 KiB (flash 111 132 B with the fixed
-    # motion law's warm-started search, +888 B on 109 956 B plus the M4F diet's shared changes;
-    # static RAM 18 264 B after that diet's, from 20 008 B).
+    # motion law's warm-started search, +888 B on 109 956 B plus the M4F diet's shared changes,
+    # 111 684 B now; static RAM 16 568 B after the session and inbox round, from 18 296 B).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 5976 MEASURED_BY hil_m3_mxt_production
-      FLASH_CEILING 112128 RAM_CEILING 19288)
+      FLASH_CEILING 112128 RAM_CEILING 17592)
   endif()
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
   add_executable(lieact_controller controller_linux.cpp)
