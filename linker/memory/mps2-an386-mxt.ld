@@ -12,8 +12,9 @@
  * what the runs did not reach: an exception
  * entry on the deepest call (26 words with the FPU context), the LAN9118 / UART / SysTick
  * handlers' frames (under 200 B), the fault report's path (under 512 B). Deepest frames
- * (-fstack-usage at the LTO link): the run loop 2 040 B + the MXT receive path 888 B; the
- * construction 1 336 B + the robot model's 1 288 B (before 2026-12-24: 2 144 B, with a robot
+ * (-fstack-usage at the LTO link, after the session and inbox round): the run loop 1 936 B
+ * (2 040 B before) + the MXT receive path 888 B; the construction 1 328 B + the robot model's
+ * 1 288 B; boot 1 616 B (before 2026-12-24: the construction 2 144 B, with a robot
  * model and a servo configuration temporary, and 4 228 B measured; docs/mxt.md). */
 MEMORY
 {
