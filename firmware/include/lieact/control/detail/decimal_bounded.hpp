@@ -1,5 +1,6 @@
 #pragma once
 #include <lieact/config.hpp>
+#include <lieact/scalar/fixed.hpp>
 
 #include <cstdint>
 #include <limits>
@@ -24,11 +25,26 @@ S scalar_from_decimal_bounded(std::int64_t n, int k) noexcept {
     unit *= 10u;
     five *= 5u;
   }
+  if (n == 0) return S::from_raw(0);
   const bool neg = n < 0;
   const std::uint64_t m = neg ? 0u - static_cast<std::uint64_t>(n) : static_cast<std::uint64_t>(n);
-  const std::uint64_t q = m / unit;
-  const std::uint64_t r = m % unit;  // < 2^30
-  const std::uint64_t frac = ((r << (F - k)) + five / 2u) / five;  // r 2^(F-k) < 2^61
+  std::uint64_t q, r, frac;
+  if (F <= 32 && (m >> 32) == 0) {
+    // The same integers from 32-bit divisions (the M3 and M4F divide 32 by 32 in hardware;
+    // the 64-bit ones are libgcc calls of about 100 instructions): frac < 2^F fits 32 bits,
+    // so its 64 / 32 division is udivrem64_32's (issue 16: the status's gripper width, every
+    // cycle).
+    const auto m32 = static_cast<std::uint32_t>(m);
+    const auto unit32 = static_cast<std::uint32_t>(unit);
+    q = m32 / unit32;
+    r = m32 % unit32;
+    std::uint32_t rem = 0;
+    frac = ::lieact::detail::fixed::udivrem64_32((r << (F - k)) + five / 2u, static_cast<std::uint32_t>(five), rem);
+  } else {
+    q = m / unit;
+    r = m % unit;  // < 2^30
+    frac = ((r << (F - k)) + five / 2u) / five;  // r 2^(F-k) < 2^61
+  }
   std::uint64_t mag = kMax;
   if (q <= (kMax >> F)) {
     mag = (q << F) + frac;
