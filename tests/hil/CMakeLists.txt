@@ -200,6 +200,10 @@ endif()
 # 3 beside the 7.11 ms series (the tracking lag 22-25 mm, a 4 ms stop reaction against 3
 # periods). On the idle clock (--icount-shift 1) its checks pass but 14 570 of 32 000 cycles
 # overran: the host's scheduling, not the image. ctest -R hil_m3_1khz after removing DISABLED.
+# 2026-12-24, with the cycle at 55 920 instructions (docs/fixed_point.md, items (e), (f)): 5 of
+# 5 passed beside two helper builds (load average 2.2-4.3, 74-110 s each; stop reactions 0-2 ms
+# of 3, lag 3.9 mm of 17.5), 1 of 2 beside two CPU hogs as well (load 5.5-7: the failed run's
+# lag 20.2 mm, its input up to 170 ms old in controller time: the host starved). Still DISABLED.
 if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
   set(LIEACT_HOST_TOOLS_DIR "${PROJECT_SOURCE_DIR}/build/host/host" CACHE PATH
       "Directory of the host preset's tools (lieact_hil drives the board image)")
