@@ -16,15 +16,6 @@
 
 namespace lieact::control::detail {
 
-/// x / 2 of a fixed-point Plan as a rounded shift of its raw value (ties to even): the value
-/// of the product by 0.5, without the Q40 product (about 100 instructions on the M3). |x| is
-/// far below the raw type's maximum (values of the look-ahead).
-template <typename Plan>
-Plan halved(Plan x) noexcept {
-  const auto r = x.raw();
-  return Plan::from_raw((r + ((r >> 1) & 1)) >> 1);
-}
-
 /// Reciprocals of the configuration's divisors in the look-ahead (fixed point: a Q40
 /// division is a 64-step long division, about 10 multiplications; float and double divide,
 /// so their results are unchanged). x * (1 / d) differs from x / d by the rounding of 1 / d
@@ -180,7 +171,7 @@ template <typename Plan, int N>
 bool joint_far_inside(Plan qn, Plan v, Plan a_j, Plan b_joint, Plan lo, Plan hi,
                       const ServoReciprocals<Plan, N>& inv) noexcept {
   using T = ScalarTraits<Plan>;
-  const Plan b_max = (T::abs(v) + halved(T::abs(a_j)) * inv.ramp_max) * inv.stop_bound_ramped;
+  const Plan b_max = (T::abs(v) + ::lieact::motion::detail::half_of(T::abs(a_j)) * inv.ramp_max) * inv.stop_bound_ramped;
   const Plan far = b_joint > b_max ? b_joint : b_max;
   return qn + far <= hi && qn - far >= lo;
 }
@@ -199,10 +190,11 @@ Plan stop_time_bounded(Plan vl, Plan va, const ServoReciprocals<Plan, N>& inv) n
 template <typename Plan, int N>
 ServoStopTimes<Plan> stop_times_bounded(Plan vl, Plan va, Plan al, Plan aa,
                                         const ServoReciprocals<Plan, N>& inv) noexcept {
+  using ::lieact::motion::detail::half_of;  // x / 2 as a rounded shift: the product by 0.5's value
   const Plan rl = al * inv.ramp_lin * inv.a_lin;  // a / J = a (A / J) / A
   const Plan ra = aa * inv.ramp_ang * inv.a_ang;
-  const Plan tl = rl + (vl + halved(al) * rl) * inv.a_lin + inv.ramp_lin;
-  const Plan ta = ra + (va + halved(aa) * ra) * inv.a_ang + inv.ramp_ang;
+  const Plan tl = rl + (vl + half_of(al) * rl) * inv.a_lin + inv.ramp_lin;
+  const Plan ta = ra + (va + half_of(aa) * ra) * inv.a_ang + inv.ramp_ang;
   return ServoStopTimes<Plan>{tl > ta ? tl : ta, rl > ra ? rl : ra};
 }
 
