@@ -1022,6 +1022,34 @@ int run(int argc, char** argv) {
             (m4f ? (fl.overtook ? "; the stop overtook the queued marker: from the status before it"
                                 : "; from the stop frame's arrival")
                  : "; from the end of the write"));
+    // A failed flood check prints its story (CI keeps only a failed run's output): every status
+    // from the last one before the burst to the first stopping one, at most 40 at each end,
+    // times in ms of controller time from the end of the stop's write.
+    if (!(moving && fl.reaction_ms <= bound)) {
+      std::vector<const StatusRow*> story;
+      const StatusRow* before = nullptr;
+      for (const auto& r : rows) {
+        if (r.s.time < fl.start_ctrl) {
+          before = &r;
+          continue;
+        }
+        if (story.empty() && before != nullptr) story.push_back(before);
+        story.push_back(&r);
+        if (r.s.state == lieact::wire::WireState::Stopping || r.s.state == lieact::wire::WireState::Stopped) break;
+      }
+      std::printf("lieact_hil: flood of %s failed: marker seq %u, %zu statuses from the burst to the first stop "
+                  "(t ms from the stop's write, state, last_sequence, link_errors, inbox_dropped, input_lost, rejected):\n",
+                  fl.name.c_str(), fl.marker_seq, story.size());
+      for (std::size_t i = 0; i < story.size(); ++i) {
+        if (story.size() > 80 && i == 40) std::printf("lieact_hil:   ... %zu more ...\n", story.size() - 80);
+        if (story.size() > 80 && i >= 40 && i < story.size() - 40) continue;
+        const auto& s = story[i]->s;
+        std::printf("lieact_hil:   %9.2f %d %u %u %u %u %u\n", static_cast<double>(s.time - fl.stop_ctrl) * 1e-6,
+                    static_cast<int>(s.state), s.last_sequence, static_cast<unsigned>(s.link_errors),
+                    static_cast<unsigned>(s.inbox_dropped), static_cast<unsigned>(s.input_lost),
+                    static_cast<unsigned>(s.rejected));
+      }
+    }
   }
   {
     const auto& last = rows.empty() ? lieact::wire::Status<double>{} : rows.back().s;

@@ -30,6 +30,10 @@ for i in $(seq 1 "$runs"); do
   else
     echo "run-loaded: run $i/$runs FAIL (exit $rc; $took)"
     grep -E "FAIL|lieact_hil: (link|error)" "$log" | head -n 20
+    # The failed run's whole output (its flood story, the controller's report): CI keeps only
+    # a failed run's output, so this is the evidence for whoever reads it.
+    echo "run-loaded: run $i's output (at most 400 lines):"
+    head -n 400 "$log" | sed 's/^/  | /'
   fi
   # The figures the docs quote (lag, transit, stops), pass or fail.
   grep -E "lieact_hil: (tracking lag end to end|target feature transit)|tracking lag while moving|reaction|controller clock drift" "$log" | sed 's/^/  /'
