@@ -373,10 +373,29 @@ MotionLimits<double> se3_limits(Rng& rng, int kind) {
 
 double rot_dist(const SE3d& a, const SE3d& b) { return (a.rotation() * b.rotation().inverse()).log().norm(); }
 
+/// Whether the synchronisation of a rest-to-rest leg from `from` to `to` slows a part by more
+/// than the fixed generator's cap (profiles.hpp, max_sync_scale): then the fixed run takes
+/// that part faster than the double one by design, and the paths are not compared.
+bool sync_capped(const SE3d& from, const SE3d& to, const MotionLimits<double>& ld, const MotionLimits<W>& lq, W Tw) {
+  const double d_lin = (to.translation() - from.translation()).norm();
+  const double d_ang = rot_dist(to, from);
+  if (!(d_lin > 0.0) || !(d_ang > 0.0)) return false;
+  const double t_lin = motion::SRampProfile<double>::plan(d_lin, motion::AxisLimits<double>{ld.v_lin, ld.a_lin, ld.j_lin}).duration();
+  const double t_ang = motion::SRampProfile<double>::plan(d_ang, motion::AxisLimits<double>{ld.v_ang, ld.a_ang, ld.j_ang}).duration();
+  if (t_ang > t_lin && t_lin > 0.0) return t_ang / t_lin > d(motion::detail::max_sync_scale(lq.j_lin, Tw));
+  if (t_lin > t_ang && t_ang > 0.0) return t_lin / t_ang > d(motion::detail::max_sync_scale(lq.j_ang, Tw));
+  return false;
+}
+
 struct Se3Run {
   double worst_state = 0;  // max over v, a, j (lin, ang) of (|x| - allowance) / limit - 1
   double dev_lin = 0;      // max |p_q - p_d| (m)
   double dev_ang = 0;      // max rotation distance (rad)
+  // The same over the legs that started with both runs at rest (the static target of
+  // scenarios 0 and 3; the final target when both had reached the one before it).
+  double dev_lin_rest = 0, dev_ang_rest = 0;
+  bool final_leg_moving = false;  // the final target came while a run still moved
+  int capped_legs = 0;            // legs from rest whose sync scale the fixed cap limits
   bool reached = false;
   bool reached_d = false;
   double rest_angle = 0;   // scenario 0: rotation distance from the start to the target (rad)
@@ -402,6 +421,7 @@ Se3Run run_se3_case(Rng& rng, int scenario, int settle) {
   Gq gq(lq, Tw, start);
   Gd gd(ld, T, to_d(start));
   Se3Run r;
+  bool leg_from_rest = true;  // both start at rest
   Vec3<double> a_prev = Vec3<double>::Zero();
   Vec3<double> al_prev = Vec3<double>::Zero();
   auto set_both = [&](const SE3fx& t) {
@@ -414,6 +434,10 @@ Se3Run run_se3_case(Rng& rng, int scenario, int settle) {
     const SE3d pq = to_d(sq.pose);
     r.dev_lin = std::fmax(r.dev_lin, (pq.translation() - sd.pose.translation()).norm());
     r.dev_ang = std::fmax(r.dev_ang, rot_dist(pq, sd.pose));
+    if (leg_from_rest) {
+      r.dev_lin_rest = std::fmax(r.dev_lin_rest, (pq.translation() - sd.pose.translation()).norm());
+      r.dev_ang_rest = std::fmax(r.dev_ang_rest, rot_dist(pq, sd.pose));
+    }
     // own state in S
     const Vec3<double> v = gq.origin_velocity().cast<double>();
     const Vec3<double> a = gq.origin_acceleration().cast<double>();
@@ -441,6 +465,10 @@ Se3Run run_se3_case(Rng& rng, int scenario, int settle) {
   SE3fx b_pose = to_fx(clampd(random_pose(rng, to_d(start))));
   if (scenario == 0) {
     set_both(b_pose);
+    if (sync_capped(to_d(start), to_d(b_pose), ld, lq, Tw)) {
+      leg_from_rest = false;
+      ++r.capped_legs;
+    }
     r.rest_angle = rot_dist(to_d(b_pose), to_d(start));
   }
   if (scenario == 3) set_both(gq.pose());
@@ -485,6 +513,14 @@ Se3Run run_se3_case(Rng& rng, int scenario, int settle) {
   const SE3d here = to_d(gq.pose());
   const SE3fx fin = to_fx(clampd(SE3d(SO3d::exp(Vec3<double>(unit3(rng) * rng.uniform(0.0, 0.5))) * here.rotation(),
                                     Vec3<double>(here.translation() + unit3(rng) * rng.uniform(0.0, 0.05)))));
+  // A leg from rest only when both runs had reached the target before (scenarios 0 and 3
+  // give the first one n cycles, not always enough).
+  leg_from_rest = (scenario == 0 || scenario == 3) && r.reached && r.reached_d;
+  r.final_leg_moving = !leg_from_rest;
+  if (leg_from_rest && sync_capped(here, to_d(fin), ld, lq, Tw)) {
+    leg_from_rest = false;
+    ++r.capped_legs;
+  }
   set_both(fin);
   r.reached = false;
   r.reached_d = false;
@@ -511,6 +547,8 @@ LIEACT_TEST(motion_fixed_se3_fuzz_against_double) {
   double ws = 0, dl = 0, da = 0, dl_static = 0, da_static = 0, fl = 0, fa = 0;
   int unreached = 0;
   int near_pi = 0;
+  int final_moving = 0;  // static scenarios whose final target came while a run still moved
+  int capped = 0;        // legs from rest not compared: the fixed sync scale capped
   std::uint64_t steps = 0;
   for (int c = 0; c < n; ++c) {
     const int scenario = lieact::test::on_target() ? (c == 0 ? 0 : 5) : c % 6;
@@ -519,11 +557,13 @@ LIEACT_TEST(motion_fixed_se3_fuzz_against_double) {
     dl = std::fmax(dl, r.dev_lin);
     da = std::fmax(da, r.dev_ang);
     if (scenario == 0 || scenario == 3) {
-      dl_static = std::fmax(dl_static, r.dev_lin);
+      dl_static = std::fmax(dl_static, r.dev_lin_rest);
+      if (r.final_leg_moving) ++final_moving;
+      capped += r.capped_legs;
       // A rotation by (nearly) pi has two geodesics; which one each run takes is decided by
       // the rounding of log near pi, so such runs are not compared (both must still arrive).
       if (r.rest_angle > 3.141592653589793 - 1e-3) ++near_pi;
-      else da_static = std::fmax(da_static, r.dev_ang);
+      else da_static = std::fmax(da_static, r.dev_ang_rest);
     }
     if (!r.reached) {
       ++unreached;
@@ -552,6 +592,10 @@ LIEACT_TEST(motion_fixed_se3_fuzz_against_double) {
   test::print_value("max rotation distance rest-to-rest (rad), rotations below pi - 1e-3", da_static);
   test::print_u64("rest-to-rest rotations within 1e-3 of pi (geodesic ambiguous, not compared)",
                   static_cast<std::uint64_t>(near_pi));
+  test::print_u64("static runs whose final target came while moving (that leg compared under all scenarios)",
+                  static_cast<std::uint64_t>(final_moving));
+  test::print_u64("legs from rest whose synchronisation the fixed cap limits (not compared)",
+                  static_cast<std::uint64_t>(capped));
   test::print_value("max |p_q - p_d| all scenarios (m)", dl);
   test::print_value("max rotation distance all scenarios (rad)", da);
   test::print_value("held pose vs target: translation (m)", fl);
@@ -563,10 +607,18 @@ LIEACT_TEST(motion_fixed_se3_fuzz_against_double) {
   // within 64 LSB of Q28 (reach_tolerance_ang) plus the double evaluation.
   LIEACT_CHECK_LE(fl, 4 * 0x1.0p-28);
   LIEACT_CHECK_LE(fa, 80 * 0x1.0p-28);
-  // Rest to rest the runs agree up to discrete decisions taken differently on their boundary
-  // and the capped synchronisation scale (measured 2.1e-2 m, 1.0e-3 rad at 48 cases).
-  LIEACT_CHECK_LE(dl_static, 0.1);
-  LIEACT_CHECK_LE(da_static, 0.02);
+  // Rest to rest the runs agree up to the rounding of the fixed state: 1.9e-4 m and 1.7e-4 rad
+  // at most over seeds 1, 2, 3, 5, 7, 11, 99, 12345 at scale 8 (512 cases each), bounded with
+  // about 5x room. Compared are only the legs that start with both runs at rest and whose
+  // synchronisation the fixed cap leaves alone (sync_capped: that part then runs faster in
+  // fixed point by design, e.g. seed 1 scale 8, case 315: 0.021 rad apart on a 0.107 rad
+  // leg, as in the joint generator's comparison above). A final target that comes while a
+  // run still moves is not rest to rest: with the fixed run creeping toward the first target
+  // (its capped scale) and the double one barely moving, their synchronisation decisions
+  // (on_line within each one's noise) can differ, e.g. seed 12345 scale 8, case 438: 0.165 rad
+  // apart, both within their limits and arriving. Those legs count under all scenarios.
+  LIEACT_CHECK_LE(dl_static, 1e-3);
+  LIEACT_CHECK_LE(da_static, 2e-3);
 }
 
 LIEACT_TEST(motion_fixed_se3_deterministic_bit_identical) {
