@@ -59,6 +59,7 @@ void check_quaternion(std::uint64_t salt) {
   Worst log_e{"  log(exp w) vs w, angle < pi - 1e-3", Tol::quat_log};
   Worst log_pi{"  R(exp(log q)) vs R(q), within 1e-3 of pi", Tol::quat_log};
   Worst cover{"  -q: log, angle vs those of q (angle < pi - 1e-3)", Tol::quat_log};
+  Worst angle_e{"  angle(exp w) vs |w|, angle < pi - 1e-3", Tol::quat_log};
   Worst shepperd{"  R(from_rotation_matrix(R(q))); to_so3(to_quaternion(r)) vs r", Tol::quat_matrix};
   Worst act{"  act(p) vs R(q) p, |p| <= 2 m", Tol::quat_act};
   Worst prod{"  R(q b) vs R(q) R(b); q q^-1 vs 1", Tol::quat_product};
@@ -81,6 +82,7 @@ void check_quaternion(std::uint64_t salt) {
     const Vec3<S> l = q.log();
     if (angle < kPi - 1e-3) {
       log_e.add(max_abs(l.template cast<double>() - w0));
+      angle_e.add(std::fabs(angle_d(q) - w0.norm()));
       cover.add(max_abs((Quaternion<S>(-q).log() - l).template cast<double>()));
       cover.add(std::fabs(angle_d(Quaternion<S>(-q)) - angle_d(q)));
     } else {
@@ -117,6 +119,7 @@ void check_quaternion(std::uint64_t salt) {
   so3_e.report_and_check();
   unit_e.report_and_check();
   log_e.report_and_check();
+  angle_e.report_and_check();
   log_pi.report_and_check();
   cover.report_and_check();
   shepperd.report_and_check();

@@ -198,11 +198,12 @@ struct Tolerance<LieFixed> {
   static constexpr double quat_act = 8 * lsb;
   static constexpr double quat_product = 32 * lsb;
   static constexpr double quat_pow = 48 * lsb;
-  // Quaternion::angle() forms |v|^2: its rounding (1 LSB) is sqrt(LSB) = 6e-5 of |v|, so
-  // small angles read up to ~1.3e-4 rad off in Q28 (log() is not affected).
-  static constexpr double quat_pow_angle = 3e-4;
+  // Quaternion::angle() takes |v| by hypot3 (detail::norm3): measured 6 LSB for pow, 9.4 for
+  // slerp's speed (10^4 cases). It formed |v|^2 until 2026-12-24, whose rounding to 1 LSB read
+  // small angles up to ~1.3e-4 rad off, and these bounds were 3e-4.
+  static constexpr double quat_pow_angle = 16 * lsb;
   static constexpr double quat_slerp = 48 * lsb;
-  static constexpr double quat_slerp_speed = 3e-4;  // through angle(), as quat_pow_angle
+  static constexpr double quat_slerp_speed = 32 * lsb;  // through angle(), as quat_pow_angle
 };
 
 }  // namespace lieact::test

@@ -156,7 +156,9 @@ Vec3<S> Quaternion<S>::log() const noexcept {
 template <typename S>
 S Quaternion<S>::angle() const noexcept {
   using T = ScalarTraits<S>;
-  return S(2) * T::atan2(T::sqrt(v_.squaredNorm()), T::abs(w_));
+  // |v| by detail::norm3: on Fixed the hypot form, not sqrt(|v|^2), whose rounding of |v|^2
+  // to 1 LSB read small angles up to ~1e-4 rad off in Q28 (the same on float and double).
+  return S(2) * T::atan2(detail::norm3(v_), T::abs(w_));
 }
 
 template <typename S>
