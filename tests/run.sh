@@ -2,7 +2,8 @@
 # The test command: installs what it needs, then configures, builds and tests every preset.
 #   tests/run.sh [preset ...]     (default: all; LIEACT_JOBS overrides the parallelism)
 # host and cortex-m4f run every suite (smaller default case counts on the board; the HIL runs on
-# both); host-asan (at -O1) every suite except the NO_SANITIZE arithmetic ones; cortex-m3 the
+# both); host-asan (at -O1) every suite except the NO_SANITIZE arithmetic ones and hil_linux_loaded
+# (hil_linux beside two CPU hogs: the same code as hil_linux, which it runs; 65 s); cortex-m3 the
 # fixed-point and SMOKE suites and the float-free image check (LIEACT_TEST_SET=fixed);
 # stm32f405 (same core as cortex-m4f) and aarch64-linux the SMOKE suites (LIEACT_TEST_SET=smoke);
 # host-fuzz runs every decoder's libFuzzer target for a bounded count (LIEACT_FUZZ_RUNS).
