@@ -8,6 +8,7 @@
 #include <lieact_test/test.hpp>
 
 #include <cstdint>
+#include <type_traits>
 
 namespace {
 
@@ -154,6 +155,17 @@ void arith_against_integers(std::uint64_t salt) {
       }
     }
   }
+}
+
+// A default-constructed Fixed is uninitialised like an int (Eigen matrices of Fixed are not
+// zeroed on construction: docs/fixed_point.md); value-initialised it is 0.
+static_assert(std::is_trivially_default_constructible_v<lieact::Fixed<28>>);
+static_assert(std::is_trivially_copyable_v<lieact::Fixed<28>>);
+LIEACT_TEST(fixed_value_initialised_is_zero) {
+  const lieact::Fixed<28> a{};
+  LIEACT_CHECK(a.raw() == 0);
+  const lieact::Fixed<16> b = lieact::Fixed<16>();
+  LIEACT_CHECK(b.raw() == 0);
 }
 
 LIEACT_TEST(fixed_arith_q28) { arith_against_integers<28>(1); }

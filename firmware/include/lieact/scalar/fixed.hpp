@@ -310,6 +310,8 @@ class BasicFixed {
   /// everywhere else. Both give identical results (tested: `wide_fixed_portable_matches_int128`).
   static constexpr bool kUseInt128 = Ops::kUseInt128;
 
+  /// Uninitialised, as an int or a float (trivial: Eigen matrices of Fixed are not zeroed on
+  /// construction); BasicFixed{} and static storage are 0.
   constexpr BasicFixed() noexcept = default;
   /// Round to nearest even, saturating; NaN -> 0.
   explicit constexpr BasicFixed(double x) noexcept : raw_(from_double_raw(x)) {}
@@ -482,7 +484,7 @@ class BasicFixed {
     return Ops::template from_double<FracBits>(x, fl);
   }
 
-  Raw raw_ = 0;
+  Raw raw_;  // no default member initialiser: see the default constructor
 };
 
 /// The fixed-point scalar of the Lie core and kinematics: int32 storage, int64 intermediates.
