@@ -22,6 +22,7 @@ using Plan = S;
 
 template class ControlTask<S, 6, 16, Plan>;
 template class CartesianServo<S, 6, Plan>;
+template class CartesianServo<S, 6, Plan, ControlConfig<S, 6, Plan>>;  // the task's servo
 
 #if defined(LIEACT_INSTANCE_FIXED)
 template FixedControlConfig<6> fixed_config<6>(const RobotModelTable<6>&, TimeNs) noexcept;

@@ -40,6 +40,9 @@
 #include <lieact_test/test.hpp>
 
 #include <cmath>
+#include <cstring>
+#include <new>
+#include <type_traits>
 
 namespace {
 
@@ -564,4 +567,97 @@ LIEACT_TEST(servo_joint_limit_ahead) {
   }
   LIEACT_CHECK(ahead);
   LIEACT_CHECK(out.result == ServoResult::Stopped);
+}
+
+namespace {
+
+/// The task's servo keeps the whole ControlConfig by value (the task's one copy of its
+/// configuration): against a servo built from the same fields into its own ServoConfig (what
+/// the task kept before), the same joints bit for bit, cycle after cycle; a copy made while
+/// moving, whose original is destroyed and its bytes overwritten with 0xFF (NaN in every
+/// scalar field, so a servo still reading the original's configuration would go wrong),
+/// continues bit for bit too, through a protective stop and restart(); and so does a servo
+/// copy-assigned from it over one of another configuration (no field of the old one left).
+template <typename S, typename P>
+void task_servo_config_by_value(const ControlConfig<S, 6, P>& c, const ControlConfig<S, 6, P>& other) noexcept {
+  using Cfg = ControlConfig<S, 6, P>;
+  using TaskServo = CartesianServo<S, 6, P, Cfg>;
+  using Own = CartesianServo<S, 6, P>;
+  static_assert(std::is_same_v<typename ControlTask<S, 6, 16, P>::Servo, TaskServo>);
+  static_assert(std::is_copy_constructible_v<TaskServo> && std::is_copy_assignable_v<TaskServo>);
+  alignas(TaskServo) static unsigned char buf_a[sizeof(TaskServo)];
+  alignas(TaskServo) static unsigned char buf_b[sizeof(TaskServo)];
+  alignas(TaskServo) static unsigned char buf_d[sizeof(TaskServo)];
+  alignas(Own) static unsigned char buf_own[sizeof(Own)];
+  TaskServo* a = ::new (static_cast<void*>(buf_a)) TaskServo(c);
+  Own* own = ::new (static_cast<void*>(buf_own)) Own(c, typename Own::FromFields{});
+  LIEACT_CHECK(a->config_error() == ConfigError::None && own->config_error() == ConfigError::None);
+  LIEACT_CHECK(a->config().period_ns == c.period_ns && a->config().max_items_per_cycle == c.max_items_per_cycle);
+  ServoInput<S> in;
+  in.target = a->command_pose();
+  const Vec3<S> step(::lieact::detail::lit<S>(0.05), ::lieact::detail::lit<S>(-0.03), ::lieact::detail::lit<S>(0.02));
+  in.target = SE3<S>(in.target.rotation(), Vec3<S>(in.target.translation() + step));
+  ServoOutput<S, 6> oa, oo;
+  auto same = [](const ServoOutput<S, 6>& x, const ServoOutput<S, 6>& y) {
+    for (int i = 0; i < 6; ++i)
+      if (!(x.q(i) == y.q(i)) || !(x.qd(i) == y.qd(i))) return false;
+    return x.result == y.result;
+  };
+  bool all_same = true;
+  for (int k = 0; k < 60; ++k) {
+    (void)a->update(in, oa);
+    (void)own->update(in, oo);
+    all_same = all_same && same(oa, oo);
+  }
+  LIEACT_CHECK(all_same);
+  LIEACT_CHECK(oa.result == ServoResult::Working);  // still moving when copied
+  TaskServo* b = ::new (static_cast<void*>(buf_b)) TaskServo(*a);
+  LIEACT_CHECK(reinterpret_cast<const unsigned char*>(&b->config()) >= buf_b &&
+               reinterpret_cast<const unsigned char*>(&b->config()) < buf_b + sizeof buf_b);
+  a->~TaskServo();
+  std::memset(buf_a, 0xFF, sizeof buf_a);
+  TaskServo* d = ::new (static_cast<void*>(buf_d)) TaskServo(other);
+  *d = *b;
+  LIEACT_CHECK(d->config().period_ns == c.period_ns && d->period_s() == b->period_s());
+  bool stopped = false, restarted = false;
+  ServoOutput<S, 6> ob, od;
+  for (int k = 0; k < 2000; ++k) {
+    if (k == 40) {
+      b->protective_stop();
+      d->protective_stop();
+      own->protective_stop();
+    }
+    (void)b->update(in, ob);
+    (void)d->update(in, od);
+    (void)own->update(in, oo);
+    all_same = all_same && same(ob, oo) && same(od, oo);
+    if (!restarted && oo.result == ServoResult::Stopped) {
+      stopped = true;
+      restarted = true;
+      b->restart();
+      d->restart();
+      own->restart();
+    }
+    if (restarted && oo.result == ServoResult::Reached) break;
+  }
+  LIEACT_CHECK(all_same);
+  LIEACT_CHECK(stopped && oo.result == ServoResult::Reached);
+  b->~TaskServo();
+  d->~TaskServo();
+  own->~Own();
+}
+
+}  // namespace
+
+LIEACT_TEST(servo_task_config_by_value_copies_stand_alone) {
+  const ControlConfig<double, 6> c = default_config<double, 6>(models::ur5<double>(), 4000000);
+  const ControlConfig<double, 6> o = default_config<double, 6>(models::rv6s<double>(), 2000000);
+  task_servo_config_by_value<double, double>(c, o);
+  const ControlConfig<float, 6> cf = default_config<float, 6>(models::rv6s<float>(), 4000000);
+  const ControlConfig<float, 6> of = default_config<float, 6>(models::ur5<float>(), 2000000);
+  task_servo_config_by_value<float, float>(cf, of);
+  FixedControlConfig<6> cq = fixed_config<6>(models::rv6s_table, 4000000);
+  cq.joint_filter = true;  // as the M3 controller image
+  const FixedControlConfig<6> oq = fixed_config<6>(models::ur5_table, 2000000);
+  task_servo_config_by_value<LieFixed, PlanFixed>(cq, oq);
 }

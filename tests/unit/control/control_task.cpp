@@ -4,6 +4,7 @@
 #include "control_support.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 using namespace lieact;
 using namespace lieact::control;
@@ -47,6 +48,28 @@ struct JointLimitCheck {
 };
 
 }  // namespace
+
+/// The task keeps its configuration once, in its servo (servo().config() is config()); a task
+/// rebuilt with another configuration reads the new one everywhere (the servo's period, the
+/// drain bound). The task is neither copyable nor movable, so no copy can refer to another's.
+LIEACT_TEST(control_task_keeps_its_config_once) {
+  static_assert(!std::is_copy_constructible_v<Task<double>> && !std::is_move_constructible_v<Task<double>>);
+  static_assert(!std::is_copy_assignable_v<Task<float>> && !std::is_move_assignable_v<Task<float>>);
+  static_assert(std::is_same_v<Task<float>::Servo::Config, ControlConfig<float, 6>>);
+  ControlConfig<double, 6> c = default_config<double, 6>(models::ur5<double>(), 2000000);
+  c.max_items_per_cycle = 3;
+  Task<double>& t = fresh_task(c);
+  LIEACT_CHECK(&t.config() == &t.servo().config());
+  LIEACT_CHECK(t.config_error() == ConfigError::None);
+  LIEACT_CHECK(t.config().period_ns == 2000000 && t.config().max_items_per_cycle == 3u);
+  LIEACT_CHECK(t.period_s() == 0.002 && t.servo().period_s() == 0.002);
+  ControlConfig<double, 6> d = default_config<double, 6>(models::ur5<double>(), 4000000);
+  d.max_items_per_cycle = 5;
+  Task<double>& u = fresh_task(d);
+  LIEACT_CHECK(u.config().period_ns == 4000000 && u.config().max_items_per_cycle == 5u);
+  LIEACT_CHECK(u.period_s() == 0.004 && u.servo().period_s() == 0.004);
+  LIEACT_CHECK(&u.config() == &u.servo().config());
+}
 
 LIEACT_TEST(control_create_refuses_bad_config) {
   ControlConfig<double, 6> c = ur5_config<double>();

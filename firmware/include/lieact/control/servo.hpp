@@ -117,8 +117,12 @@ struct ServoConfig {
   }
 };
 
-template <typename Pose, int N, typename Plan>
-ConfigError validate(const ServoConfig<Pose, N, Plan>& c) noexcept {
+namespace detail {
+/// validate(ServoConfig) on the servo's fields of any configuration that has them under the
+/// same names (ServoConfig, the control task's ControlConfig): the same checks, in the same order.
+template <class Fields>
+ConfigError validate_servo_fields(const Fields& c) noexcept {
+  using Pose = std::remove_cvref_t<decltype(c.joint_margin)>;
   const ConfigError e = validate_motion_core(c.model.limits, c.rates, c.motion, c.inverse, c.period_ns);
   if (e != ConfigError::None) return e;
   if (!valid_joint_margin(c.model.limits, c.joint_margin)) return ConfigError::BadMargin;
@@ -126,6 +130,12 @@ ConfigError validate(const ServoConfig<Pose, N, Plan>& c) noexcept {
     return ConfigError::BadRecovery;
   if (c.model.limits.check_position(c.model.ready) != KinError::None) return ConfigError::BadReady;
   return ConfigError::None;
+}
+}  // namespace detail
+
+template <typename Pose, int N, typename Plan>
+ConfigError validate(const ServoConfig<Pose, N, Plan>& c) noexcept {
+  return detail::validate_servo_fields(c);
 }
 
 /// The target of one update(): the tool pose in the base frame and, for a moving target, its
@@ -153,10 +163,16 @@ struct ServoOutput {
   bool rescale_began = false;  ///< ... and not in the cycle before
 };
 
-template <typename Pose, int N, typename Plan = Pose>
+/// Cfg: the configuration the servo keeps (by value, the one copy it reads): its own
+/// ServoConfig, or a larger configuration with each of ServoConfig's fields and its
+/// velocity_limit / acceleration_limit / jerk_limit under the same names (the control task's
+/// ControlConfig: the task keeps its configuration inside its servo, one copy instead of two,
+/// and its config() returns the servo's). A copy or a move of the servo carries its own
+/// configuration, so nothing refers to another object's.
+template <typename Pose, int N, typename Plan = Pose, typename Cfg = ServoConfig<Pose, N, Plan>>
 class CartesianServo {
  public:
-  using Config = ServoConfig<Pose, N, Plan>;
+  using Config = Cfg;
   using Vec = JointVector<Pose, N>;
   using Transform = SE3<Pose>;
   using Input = ServoInput<Pose>;
@@ -166,10 +182,10 @@ class CartesianServo {
   /// refused by validate() gives an inert servo: update() returns InvalidConfig.
   explicit CartesianServo(const Config& cfg) noexcept : CartesianServo(cfg, Copy{}) {}
 
-  /// The same from the servo's fields of a larger configuration (the control task's
-  /// ControlConfig, which has each of ServoConfig's fields under the same name): they are
-  /// copied straight into the servo, without a ServoConfig temporary (on the M4F 936 B of
-  /// stack at the task's construction, its deepest use).
+  /// The same from the servo's fields of a larger configuration (a ControlConfig, which has
+  /// each of ServoConfig's fields under the same name): they are copied straight into the
+  /// servo, without a ServoConfig temporary (on the M4F 936 B of stack at the task's
+  /// construction, its deepest use).
   struct FromFields {};
   template <class Fields>
   CartesianServo(const Fields& c, FromFields) noexcept : CartesianServo(c, Copy{}) {}
@@ -472,7 +488,7 @@ class CartesianServo {
   template <class C>
   CartesianServo(const C& c, Copy) noexcept
       : cfg_(config_of(c)),
-        error_(validate(cfg_)),
+        error_(detail::validate_servo_fields(cfg_)),
         period_(scalar_from_decimal<Pose>(cfg_.period_ns, 9)),
         period_p_(plan_period(cfg_, period_)),
         gen_(cfg_.motion, period_p_, Transform()),
@@ -522,8 +538,8 @@ class CartesianServo {
 
 // ------------------------------------------------------------------------------------------
 
-template <typename Pose, int N, typename Plan>
-void CartesianServo<Pose, N, Plan>::apply_increment(const Vec& dq, Pose& scale_out) noexcept {
+template <typename Pose, int N, typename Plan, typename Cfg>
+void CartesianServo<Pose, N, Plan, Cfg>::apply_increment(const Vec& dq, Pose& scale_out) noexcept {
   // The reference may lead the filtered joints by at most 4 periods at the velocity limit:
   // beyond that the rescale binds and the generator is slowed to what the joints do (the
   // state injection in step()), so the lag, and with it the distance from the Cartesian
@@ -559,8 +575,8 @@ void CartesianServo<Pose, N, Plan>::apply_increment(const Vec& dq, Pose& scale_o
 /// velocity, acceleration and jerk stay within the limits, and with them their finite
 /// differences over the samples (means of the continuous ones over 1, 2 and 3 periods).
 /// In Plan: the same law the generator runs on fixed point (PlanFixed, SI units).
-template <typename Pose, int N, typename Plan>
-Plan CartesianServo<Pose, N, Plan>::filter_joint(int i, Plan goal, Plan u) noexcept {
+template <typename Pose, int N, typename Plan, typename Cfg>
+Plan CartesianServo<Pose, N, Plan, Cfg>::filter_joint(int i, Plan goal, Plan u) noexcept {
   const std::size_t k = static_cast<std::size_t>(i);
   const motion::AxisLimits<Plan>& lim = flim_[k];
   const Plan dt = period_p_;
@@ -611,8 +627,8 @@ Plan CartesianServo<Pose, N, Plan>::filter_joint(int i, Plan goal, Plan u) noexc
   return x.p;
 }
 
-template <typename Pose, int N, typename Plan>
-ServoResult CartesianServo<Pose, N, Plan>::finish(Output& out, ServoResult r, Pose s) noexcept {
+template <typename Pose, int N, typename Plan, typename Cfg>
+ServoResult CartesianServo<Pose, N, Plan, Cfg>::finish(Output& out, ServoResult r, Pose s) noexcept {
   const JointState<Pose, N>& c = joint_state();
   out.q = c.q;
   out.qd = c.qd;
@@ -627,8 +643,8 @@ ServoResult CartesianServo<Pose, N, Plan>::finish(Output& out, ServoResult r, Po
   return r;
 }
 
-template <typename Pose, int N, typename Plan>
-ServoResult CartesianServo<Pose, N, Plan>::step(bool guard, Output& out) noexcept {
+template <typename Pose, int N, typename Plan, typename Cfg>
+ServoResult CartesianServo<Pose, N, Plan, Cfg>::step(bool guard, Output& out) noexcept {
   using T = ScalarTraits<Pose>;
   out.singular = false;
   out.rescaled = false;
@@ -801,6 +817,8 @@ ServoResult CartesianServo<Pose, N, Plan>::step(bool guard, Output& out) noexcep
 extern template class CartesianServo<double, 6>;
 extern template class CartesianServo<float, 6>;
 extern template class CartesianServo<LieFixed, 6, PlanFixed>;
+// (the control task's servo, CartesianServo<S, 6, Plan, ControlConfig<S, 6, Plan>>, is
+// declared extern in task.hpp with the task)
 #endif
 
 }  // namespace lieact::control

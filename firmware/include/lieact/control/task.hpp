@@ -61,14 +61,15 @@ class ControlTask {
   using Vec = JointVector<Pose, N>;
   using PVec = JointVector<Plan, N>;
   using Transform = SE3<Pose>;
+  /// The task's servo keeps the task's configuration (one copy: config() is the servo's).
+  using Servo = CartesianServo<Pose, N, Plan, Config>;
 
   /// Builds the task. A configuration refused by validate() gives an inert task: config_error()
   /// says why, cycle() never commands and rejects every item (use create() to see the reason
   /// at construction).
   explicit ControlTask(const Config& cfg) noexcept
-      : cfg_(cfg),
-        error_(validate(cfg)),
-        servo_(cfg, typename CartesianServo<Pose, N, Plan>::FromFields{}),
+      : error_(validate(cfg)),
+        servo_(cfg),
         period_(servo_.period_s()),
         period_p_(servo_.plan_period_s()),
         jog_(joint_limits(cfg), period_p_, cfg.model.ready.template cast<Plan>()) {}
@@ -126,7 +127,8 @@ class ControlTask {
   const Output& cycle(const Input& in) noexcept;
 
   ConfigError config_error() const noexcept { return error_; }
-  const Config& config() const noexcept { return cfg_; }
+  /// The configuration the task was built with (kept once, in the servo: servo().config()).
+  const Config& config() const noexcept { return servo_.config(); }
   State state() const noexcept { return state_; }
   Reason reason() const noexcept { return reason_; }
   bool synced() const noexcept { return synced_; }
@@ -138,7 +140,7 @@ class ControlTask {
   const Transform& target() const noexcept { return target_; }
   const JointState<Pose, N>& commanded() const noexcept { return servo_.joint_state(); }
   const MotionGenerator<Plan, Pose>& generator() const noexcept { return servo_.generator(); }
-  const CartesianServo<Pose, N, Plan>& servo() const noexcept { return servo_; }
+  const Servo& servo() const noexcept { return servo_; }
   GripperPhase gripper_phase() const noexcept { return gripper_.phase(); }
   Pose period_s() const noexcept { return period_; }
   /// The period in the planning scalar (= period_s() when Plan = Pose; 9e-13 s LSB for PlanFixed).
@@ -162,7 +164,7 @@ class ControlTask {
   static bool finite_pose(const Transform& p) noexcept {
     return p.rotation_matrix().allFinite() && p.translation().allFinite();
   }
-  Transform tool_pose(const Vec& q) const noexcept { return cfg_.model.chain.forward_tool(q); }
+  Transform tool_pose(const Vec& q) const noexcept { return config().model.chain.forward_tool(q); }
   const JointState<Pose, N>& js() const noexcept { return servo_.joint_state(); }
   /// The joints a jog plans with: the servo's reference (= js() without the joint filter; with
   /// it, the filter follows the reference like it follows the Cartesian path).
@@ -247,9 +249,8 @@ class ControlTask {
   void step_gripper(const GripperFeedback& g) noexcept;
   void fill_status(const Input& in) noexcept;
 
-  Config cfg_;
   ConfigError error_;
-  CartesianServo<Pose, N, Plan> servo_;   ///< generator, inverse, joint limits (servo.hpp)
+  Servo servo_;  ///< the configuration, generator, inverse, joint limits (servo.hpp)
   Pose period_;
   Plan period_p_;
   JointMotionGenerator<Plan, N> jog_;
@@ -350,7 +351,7 @@ const typename ControlTask<Pose, N, C, Plan>::Output& ControlTask<Pose, N, C, Pl
 
   take_latched();
   Item it;
-  for (std::uint32_t k = 0; k < cfg_.max_items_per_cycle; ++k) {
+  for (std::uint32_t k = 0; k < config().max_items_per_cycle; ++k) {
     if (!inbox_.try_pop(it)) break;
     input_seen_ = true;
     last_input_ = now_;
@@ -378,11 +379,11 @@ const typename ControlTask<Pose, N, C, Plan>::Output& ControlTask<Pose, N, C, Pl
 template <typename Pose, int N, std::size_t C, typename Plan>
 void ControlTask<Pose, N, C, Plan>::check_overrun(const Input& in) noexcept {
   bool over = false;
-  if (have_prev_now_ && now_ - prev_now_ > cfg_.period_ns + cfg_.late_tolerance_ns) {
+  if (have_prev_now_ && now_ - prev_now_ > config().period_ns + config().late_tolerance_ns) {
     ++counters_.late_starts;
     over = true;
   }
-  if (in.last_cycle_ns > cfg_.cycle_budget_ns) {
+  if (in.last_cycle_ns > config().cycle_budget_ns) {
     ++counters_.long_cycles;
     over = true;
   }
@@ -399,7 +400,7 @@ void ControlTask<Pose, N, C, Plan>::check_overrun(const Input& in) noexcept {
   e.from = e.to = state_;
   e.time = now_;
   emit(e);
-  if (consecutive_overruns_ >= cfg_.overrun_stop_count && synced_)
+  if (consecutive_overruns_ >= config().overrun_stop_count && synced_)
     enter_stop(Reason::LateCycle, wire::fault::kLateCycle);
 }
 
@@ -428,8 +429,8 @@ void ControlTask<Pose, N, C, Plan>::check_feedback(const Input& in) noexcept {
     bool finite = fb.q.allFinite() && fb.qd.allFinite();
     bool inside = finite;
     for (int i = 0; finite && i < N; ++i) {
-      if (fb.q(i) < cfg_.model.limits.lower(i) - cfg_.joint_margin ||
-          fb.q(i) > cfg_.model.limits.upper(i) + cfg_.joint_margin)
+      if (fb.q(i) < config().model.limits.lower(i) - config().joint_margin ||
+          fb.q(i) > config().model.limits.upper(i) + config().joint_margin)
         inside = false;
     }
     if (!inside) {
@@ -445,9 +446,9 @@ void ControlTask<Pose, N, C, Plan>::check_feedback(const Input& in) noexcept {
     if (!synced_ && state_ == State::Idle) {
       sync_from(fb.q);
       transition(State::Idle, Reason::FeedbackSynced);
-    } else if (synced_ && state_ != State::Fault && cfg_.following_error > Pose(0)) {
+    } else if (synced_ && state_ != State::Fault && config().following_error > Pose(0)) {
       // Measured against the set-point sent last cycle (before this cycle's step).
-      const Pose bound = cfg_.following_error;
+      const Pose bound = config().following_error;
       for (int i = 0; i < N; ++i) {
         const Pose e = fb.q(i) - js().q(i);
         if (e > bound || e < -bound) {
@@ -460,7 +461,7 @@ void ControlTask<Pose, N, C, Plan>::check_feedback(const Input& in) noexcept {
     ++counters_.missed_feedback;
   }
   const TimeNs since = have_fresh_ ? now_ - last_fresh_ : now_ - first_now_;
-  if (since > cfg_.watchdog_ns) {
+  if (since > config().watchdog_ns) {
     if (frozen_) enter_fault(Reason::FrozenFeedback, wire::fault::kFrozenFeedback);
     else enter_fault(Reason::LostFeedback, wire::fault::kLinkLost);
   }
@@ -495,7 +496,7 @@ void ControlTask<Pose, N, C, Plan>::take_latched() noexcept {
     ++counters_.reset_requests;
     input_seen_ = true;
     last_input_ = now_;
-    switch (check_time(TimeSpan::at(stamp), now_, cfg_.freshness)) {
+    switch (check_time(TimeSpan::at(stamp), now_, config().freshness)) {
       case TimeCheck::Ok: reset_command(); break;
       case TimeCheck::Stale: reject(Reject::Stale); break;
       case TimeCheck::Future: reject(Reject::Future); break;
@@ -538,7 +539,7 @@ bool ControlTask<Pose, N, C, Plan>::in_sequence(const Item& it) noexcept {
 
 template <typename Pose, int N, std::size_t C, typename Plan>
 void ControlTask<Pose, N, C, Plan>::check_link() noexcept {
-  if (cfg_.command_timeout_ns > 0 && input_seen_ && synced_ && now_ - last_input_ > cfg_.command_timeout_ns)
+  if (config().command_timeout_ns > 0 && input_seen_ && synced_ && now_ - last_input_ > config().command_timeout_ns)
     enter_stop(Reason::LinkLost, wire::fault::kCommandLinkLost);
 }
 
@@ -561,7 +562,7 @@ bool ControlTask<Pose, N, C, Plan>::accepts_targets() noexcept {
 
 template <typename Pose, int N, std::size_t C, typename Plan>
 bool ControlTask<Pose, N, C, Plan>::check_pose_target(const Transform& t) noexcept {
-  const KinError e = cfg_.model.check_target(t, ::lieact::detail::lit<Pose>(1e-4));
+  const KinError e = config().model.check_target(t, ::lieact::detail::lit<Pose>(1e-4));
   switch (e) {
     case KinError::None: return true;
     case KinError::NonFinite: reject(Reject::NonFinite); return false;
@@ -582,7 +583,7 @@ void ControlTask<Pose, N, C, Plan>::handle_feature(const wire::FeatureMessage<Po
   // The admission rules (admission.hpp), shared with the senders that must not send what the
   // task refuses (the association layer); the state-dependent refusals are the task's.
   const FeatureAdmission<Pose> a =
-      admit_feature(cfg_, m.feature, now_, have_feature_stamp_ ? &last_feature_stamp_ : nullptr);
+      admit_feature(config(), m.feature, now_, have_feature_stamp_ ? &last_feature_stamp_ : nullptr);
   if (!a.accepted) {
     reject(a.reason);
     return;
@@ -601,7 +602,7 @@ void ControlTask<Pose, N, C, Plan>::handle_command(const wire::Command<Pose>& c)
     stop_command();
     return;
   }
-  switch (check_time(TimeSpan::at(c.stamp), now_, cfg_.freshness)) {
+  switch (check_time(TimeSpan::at(c.stamp), now_, config().freshness)) {
     case TimeCheck::Ok: break;
     case TimeCheck::Stale: reject(Reject::Stale); return;
     case TimeCheck::Future: reject(Reject::Future); return;
@@ -627,8 +628,8 @@ void ControlTask<Pose, N, C, Plan>::handle_command(const wire::Command<Pose>& c)
         reject(Reject::NonFinite);
         return;
       }
-      if (norm3(c.increment.template head<3>()) > cfg_.max_feature_rotation ||
-          norm3(c.increment.template tail<3>()) > cfg_.max_feature_translation) {
+      if (norm3(c.increment.template head<3>()) > config().max_feature_rotation ||
+          norm3(c.increment.template tail<3>()) > config().max_feature_translation) {
         reject(Reject::TooLarge);
         return;
       }
@@ -648,7 +649,7 @@ void ControlTask<Pose, N, C, Plan>::handle_command(const wire::Command<Pose>& c)
         return;
       }
       if (c.joint_count != static_cast<std::uint8_t>(N) || !(c.jog_duration > 0) ||
-          c.jog_duration > cfg_.max_jog_ns) {
+          c.jog_duration > config().max_jog_ns) {
         reject(Reject::OutOfRange);
         return;
       }
@@ -660,7 +661,7 @@ void ControlTask<Pose, N, C, Plan>::handle_command(const wire::Command<Pose>& c)
       }
       Plan ratio = Plan(0);
       for (int i = 0; i < N; ++i) {
-        const Plan r = to_p(ScalarTraits<Pose>::abs(v(i))) / joint_velocity_limit(cfg_, i);
+        const Plan r = to_p(ScalarTraits<Pose>::abs(v(i))) / joint_velocity_limit(config(), i);
         if (r > Plan(1)) {
           reject(Reject::OutOfRange);
           return;
@@ -670,8 +671,8 @@ void ControlTask<Pose, N, C, Plan>::handle_command(const wire::Command<Pose>& c)
       const Pose d = scalar_from_decimal<Pose>(c.jog_duration, 9);
       Vec qt = ref().q + d * v;
       for (int i = 0; i < N; ++i) {
-        const Pose lo = cfg_.model.limits.lower(i) + cfg_.joint_margin;
-        const Pose hi = cfg_.model.limits.upper(i) - cfg_.joint_margin;
+        const Pose lo = config().model.limits.lower(i) + config().joint_margin;
+        const Pose hi = config().model.limits.upper(i) - config().joint_margin;
         // Never push a joint further out than it already is.
         const Pose lo_i = ref().q(i) < lo ? ref().q(i) : lo;
         const Pose hi_i = ref().q(i) > hi ? ref().q(i) : hi;
@@ -697,7 +698,7 @@ void ControlTask<Pose, N, C, Plan>::handle_command(const wire::Command<Pose>& c)
 
 template <typename Pose, int N, std::size_t C, typename Plan>
 void ControlTask<Pose, N, C, Plan>::gripper_command(const wire::Command<Pose>& c) noexcept {
-  const GripperDecision d = decide_gripper_request(c, cfg_.gripper);
+  const GripperDecision d = decide_gripper_request(c, config().gripper);
   if (!d.ok) {
     reject(d.reject);
     return;
@@ -725,9 +726,9 @@ void ControlTask<Pose, N, C, Plan>::reset_command() noexcept {
     jog_mode_ = false;
     restart_cartesian_at_command();
   } else if (state_ == State::Fault) {
-    const bool cause_gone = have_fresh_ && now_ - last_fresh_ <= cfg_.watchdog_ns &&
+    const bool cause_gone = have_fresh_ && now_ - last_fresh_ <= config().watchdog_ns &&
                             last_fb_.fault_code == 0u && last_fb_.q.allFinite() &&
-                            cfg_.model.limits.check_position(last_fb_.q) == KinError::None;
+                            config().model.limits.check_position(last_fb_.q) == KinError::None;
     if (!cause_gone) {
       reject(Reject::BadState);
       return;
@@ -795,7 +796,7 @@ void ControlTask<Pose, N, C, Plan>::step_motion() noexcept {
 
 template <typename Pose, int N, std::size_t C, typename Plan>
 void ControlTask<Pose, N, C, Plan>::step_gripper(const GripperFeedback& g) noexcept {
-  if (gripper_.step(g, now_, cfg_.gripper, gripper_events())) faults_ |= wire::fault::kGripper;
+  if (gripper_.step(g, now_, config().gripper, gripper_events())) faults_ |= wire::fault::kGripper;
 }
 
 // ---- status ----
@@ -826,7 +827,7 @@ void ControlTask<Pose, N, C, Plan>::fill_status(const Input& in) noexcept {
   }
   if (have || synced_) {
     const Transform* cached = servo_.flange_pose_if(q);  // this cycle's servo FK of the same joints
-    st.pose = cached != nullptr ? *cached : cfg_.model.chain.forward(q);
+    st.pose = cached != nullptr ? *cached : config().model.chain.forward(q);
   } else {
     st.pose = Transform();
   }
@@ -835,6 +836,9 @@ void ControlTask<Pose, N, C, Plan>::fill_status(const Input& in) noexcept {
 }
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES
+extern template class CartesianServo<double, 6, double, ControlConfig<double, 6, double>>;
+extern template class CartesianServo<float, 6, float, ControlConfig<float, 6, float>>;
+extern template class CartesianServo<LieFixed, 6, PlanFixed, ControlConfig<LieFixed, 6, PlanFixed>>;
 extern template class ControlTask<double, 6>;
 extern template class ControlTask<float, 6>;
 extern template class ControlTask<LieFixed, 6, 16, PlanFixed>;

@@ -355,6 +355,22 @@ struct ControlConfig {
   GripperConfig gripper{};
   /// Joint rate limits in Plan when Plan != Pose (see PlanJointRates); nothing when Plan == Pose.
   [[no_unique_address]] PlanJointRates<Pose, Plan, N> rates{};
+
+  /// The joint rate limits the servo and the jog plan with, as ServoConfig's: model.limits
+  /// (Plan == Pose) or rates (Plan != Pose). The task's servo keeps this configuration
+  /// (CartesianServo<..., ControlConfig>) and reads its limits through these.
+  Plan velocity_limit(int i) const noexcept {
+    if constexpr (std::is_same_v<Pose, Plan>) return model.limits.velocity(i);
+    else return rates.velocity(i);
+  }
+  Plan acceleration_limit(int i) const noexcept {
+    if constexpr (std::is_same_v<Pose, Plan>) return model.limits.acceleration(i);
+    else return rates.acceleration(i);
+  }
+  Plan jerk_limit(int i) const noexcept {
+    if constexpr (std::is_same_v<Pose, Plan>) return model.limits.jerk(i);
+    else return rates.jerk(i);
+  }
 };
 
 /// The joint rate limits the task plans with: model.limits (Plan == Pose) or cfg.rates (Plan != Pose).
