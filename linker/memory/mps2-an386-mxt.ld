@@ -2,9 +2,16 @@
  * the board's memory map (SSRAM1 at 0 holds the image, SSRAM2/3 at 0x20000000 the data) cut to
  * the image's budget, so that an image outgrowing it does not link (docs/mxt.md, "Production
  * image"). The issue's goal is 64 KiB of flash and 16 KiB of RAM with the stack; the image with
- * wire v2 is 78.2 KB / 19.3 KB today (the control task's code and state: docs/mxt.md), so the
+ * wire v2 is 78.0 KB / 17.4 KB today (the control task's code and state: docs/mxt.md), so the
  * budget here is the goal not yet reached: 96 KiB and 24 KiB.
- * The stack: the deepest use measured on this image, 3 932 B (stack_high_water_bytes of ten
+ * The stack: the deepest use measured on this image, 3 036 B (stack_high_water_bytes of four
+ * HIL runs hil_m4f_mxt_production{,_xyz}, 3 000 - 3 036 B, 2026-12-24, after the servo's step
+ * and the inverse's solve got frames of their own (LIEACT_OWN_FRAME: the run loop's frame
+ * 1 936 -> 840 B, the servo's step 760 B, the solve 1 176 B, each only while it runs) and the
+ * robot model's chain was built in place (its construction frame 1 288 -> 696 B); static
+ * estimate from -fcallgraph-info at the LTO link: run 840 + servo step 760 + solve 1 288 with
+ * its callees + main 80 = 2 968 B), plus the same 900 B as before.
+ * Before that round: 3 932 B (stack_high_water_bytes of ten
  * HIL runs hil_m4f_mxt_production{,_xyz}, wire v2, 2026-12-24, after the session's one keyed
  * MAC state of 144 B and the inbox item of 160 B: nine read 3 836 B, one 3 932 B, 96 B more,
  * about an exception entry landing on the deepest path; 3 964 B before, in four runs; the run
@@ -21,5 +28,5 @@ MEMORY
   FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 96K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 24K
 }
-LIEACT_STACK_SIZE = 4832;  /* 3 932 B measured + 900 B */
+LIEACT_STACK_SIZE = 3936;  /* 3 036 B measured + 900 B */
 LIEACT_MEMORY_DEFINED = 1;

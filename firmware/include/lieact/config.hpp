@@ -16,6 +16,15 @@
 #else
 #define LIEACT_HOT_INLINE [[gnu::always_inline]] inline
 #endif
+/// A function with a large frame of its own that an image built for size keeps out of line, so
+/// its locals are on the stack only while it runs, not in its caller's frame for the whole
+/// caller (the production MXT image's run loop, into which link-time optimisation inlines the
+/// task's cycle). Other builds: no attribute, the compiler decides as before.
+#if defined(LIEACT_SIZE_OVER_SPEED)
+#define LIEACT_OWN_FRAME [[gnu::noinline]]
+#else
+#define LIEACT_OWN_FRAME
+#endif
 
 extern "C" [[noreturn]] void lieact_assert_failed(const char* expr, const char* file, int line);
 

@@ -254,7 +254,7 @@ class CartesianServo {
 
   /// One period toward the target set last (the control task's entry point); `guard` as in
   /// ServoInput.
-  ServoResult step(bool guard, Output& out) noexcept;
+  LIEACT_OWN_FRAME ServoResult step(bool guard, Output& out) noexcept;
 
   /// Applies the joint increment dq rescaled to the joint limits (a joint-space path, e.g. a
   /// jog, sharing the rate state); returns the scale s in [0, 1].

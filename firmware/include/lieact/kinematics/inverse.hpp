@@ -201,7 +201,7 @@ JointVector<S, N> joint_limit_avoidance_bounded(const JointVector<S, N>& q, cons
 /// Singular (pseudo-inverse or transpose with no usable direction); dq = 0 then, never NaN.
 /// `warm` (may be null): the sigma_min iteration's vector kept between calls (SigmaWarmStart).
 template <typename S, int N>
-InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, const SpatialIncrement<S>& dx,
+LIEACT_OWN_FRAME InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, const SpatialIncrement<S>& dx,
                                     const InverseConfig<S, N>& cfg,
                                     const JointVector<S, N>* null_space = nullptr,
                                     SigmaWarmStart<S>* warm = nullptr) noexcept {

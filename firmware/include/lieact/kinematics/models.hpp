@@ -224,18 +224,10 @@ RobotModel<S, N> make_model(const RobotModelTable<N>& t) noexcept {
     static constexpr S from_double(double x) noexcept { return detail::table_value<S>(x); }
   };
   std::array<DhRow<S>, detail::ix(N)> rows;
-  RobotModel<S, N> m;
-  m.name = t.name;
   for (int i = 0; i < N; ++i) {
     const double* r = t.dh[i];
     rows[detail::ix(i)] = DhRow<S>{T::from_double(r[0]), T::from_double(r[1]), T::from_double(r[2]),
                                    T::from_double(r[3])};
-    m.limits.lower(i) = T::from_double(t.lower[i]);
-    m.limits.upper(i) = T::from_double(t.upper[i]);
-    m.limits.velocity(i) = T::from_double(t.velocity[i]);
-    m.limits.acceleration(i) = T::from_double(t.acceleration[i]);
-    m.limits.jerk(i) = T::from_double(t.jerk[i]);
-    m.ready(i) = T::from_double(t.ready[i]);
   }
   Mat3<S> fr;
   Vec3<S> ft;
@@ -243,7 +235,17 @@ RobotModel<S, N> make_model(const RobotModelTable<N>& t) noexcept {
     for (int b = 0; b < 3; ++b) fr(a, b) = T::from_double(t.last_T_flange[a][b]);
     ft(a) = T::from_double(t.last_T_flange[a][3]);
   }
-  m.chain = chain_from_dh<S, N>(rows, t.convention, SE3<S>::from_rotation_translation_unchecked(fr, ft));
+  // The chain is built in the model (no Chain temporary copied in: 576 B of stack for float).
+  RobotModel<S, N> m{t.name, chain_from_dh<S, N>(rows, t.convention, SE3<S>::from_rotation_translation_unchecked(fr, ft)),
+                     {}, {}, {}, {}, {}};
+  for (int i = 0; i < N; ++i) {
+    m.limits.lower(i) = T::from_double(t.lower[i]);
+    m.limits.upper(i) = T::from_double(t.upper[i]);
+    m.limits.velocity(i) = T::from_double(t.velocity[i]);
+    m.limits.acceleration(i) = T::from_double(t.acceleration[i]);
+    m.limits.jerk(i) = T::from_double(t.jerk[i]);
+    m.ready(i) = T::from_double(t.ready[i]);
+  }
   m.cartesian = CartesianLimits<S>{T::from_double(t.cartesian[0]), T::from_double(t.cartesian[1]),
                                    T::from_double(t.cartesian[2]), T::from_double(t.cartesian[3]),
                                    T::from_double(t.cartesian[4]), T::from_double(t.cartesian[5])};
