@@ -10,7 +10,8 @@
 // Neither a key nor insecure-v1: the image refuses to start (exit 64; with selffeed=1, no host
 // link, it runs without either); a key without boot=
 // too (a nonce could repeat after a reset). The board has no entropy source: the controller's
-// nonces are CounterNonces (a keyed PRF of the boot counter and a per-boot counter).
+// nonces are CounterNonces (a keyed PRF of the boot counter and a per-boot counter), drawn
+// from the session's keyed state (hal::SessionNonces).
 // Setup runs once before the loop; the cycle path is SessionPort's. No allocation.
 #include <cstdint>
 #include <cstring>
@@ -104,7 +105,8 @@ class BasicWireV2Mps2 {
                     "handshake nonces fresh across resets)\n", 64);
     std::uint64_t boot = 0;
     if (!next_boot(path, boot)) return 2;
-    const bool keyed = session_.set_key(k.key_id, k.bytes, k.size) && nonces_.start(k.bytes, k.size, boot);
+    const bool keyed = session_.set_key(k.key_id, k.bytes, k.size);
+    nonces_.start(session_, boot);  // the session's keyed state (no second one)
     std::memset(k.bytes, 0, sizeof k.bytes);
     if (!keyed) return refuse("controller: key refused\n", 2);
     port_ = new (port_storage_) Port(*port, session_, nonces_, Port::Policy::V2Only, max_raw);
@@ -192,7 +194,7 @@ class BasicWireV2Mps2 {
 
   bool insecure_ = false;
   wire::Session<Mac> session_{wire::Role::Controller};
-  hal::CounterNonces<Mac> nonces_;
+  hal::SessionNonces<Mac> nonces_;  ///< CounterNonces from session_'s keyed state
   alignas(Port) unsigned char port_storage_[sizeof(Port)] = {};
   Port* port_ = nullptr;
 };

@@ -17,6 +17,7 @@
 #include <lieact_test/frames.hpp>
 
 #include <cstring>
+#include <type_traits>
 
 using namespace lieact;
 using namespace lieact::hal;
@@ -342,6 +343,39 @@ LIEACT_TEST(session_port_refusals_in_every_status_and_new_session_hook) {
   // Nothing new: the counter stays, the flag clears.
   LIEACT_CHECK(status_errors(faults) == 3 && (faults & wire::fault::kLinkError) == 0u);
   LIEACT_CHECK(hooked == 1);
+}
+
+/// SessionNonces (the board's nonces from the session's keyed state, no keyed state of its
+/// own): byte for byte CounterNonces of the session's key; nothing while the session has no
+/// key; after a new key the nonces are those of the new key (the session's current state, never
+/// a stale copy).
+LIEACT_TEST(session_nonces_are_counter_nonces_of_the_session_key) {
+  static_assert(!std::is_copy_constructible_v<SessionNonces<wire::HmacSha256>> &&
+                !std::is_copy_assignable_v<SessionNonces<wire::HmacSha256>>);
+  Sess s{wire::Role::Controller};
+  SessionNonces<wire::HmacSha256> a;
+  std::uint8_t out[16] = {}, ref[16] = {};
+  LIEACT_CHECK(!a.fill(out, sizeof out));  // not started
+  a.start(s, 7);
+  LIEACT_CHECK(!a.fill(out, sizeof out));  // the session has no key
+  LIEACT_CHECK(s.set_key(kKeyId, kKey, sizeof kKey));
+  CounterNonces<wire::HmacSha256> b;
+  LIEACT_CHECK(b.start(kKey, sizeof kKey, 7));
+  bool same = true;
+  for (int i = 0; i < 5; ++i) same = same && a.fill(out, sizeof out) && b.fill(ref, sizeof ref) && std::memcmp(out, ref, 16) == 0;
+  LIEACT_CHECK(same);
+  LIEACT_CHECK(a.drawn() == 5 && a.boot() == 7);
+  LIEACT_CHECK(!a.fill(out, 33));  // longer than the MAC
+  s.wipe();
+  LIEACT_CHECK(!a.fill(out, sizeof out));
+  std::uint8_t key2[32];
+  for (std::size_t i = 0; i < sizeof key2; ++i) key2[i] = static_cast<std::uint8_t>(0xA0u + i);
+  LIEACT_CHECK(s.set_key(kKeyId + 1, key2, sizeof key2));
+  CounterNonces<wire::HmacSha256> c;
+  LIEACT_CHECK(c.start(key2, sizeof key2, 7));
+  for (int i = 0; i < 5; ++i) LIEACT_CHECK(c.fill(ref, sizeof ref));  // to draw number 5, as a
+  LIEACT_CHECK(a.fill(out, sizeof out) && c.fill(ref, sizeof ref) && std::memcmp(out, ref, 16) == 0);
+  LIEACT_CHECK(b.fill(ref, sizeof ref) && std::memcmp(out, ref, 16) != 0);  // not the old key's
 }
 
 LIEACT_TEST(counter_nonces_are_the_keyed_prf_of_boot_and_count) {

@@ -164,6 +164,11 @@ class Session {
     return true;
   }
 
+  /// The keyed MAC state of the pre-shared key, nothing absorbed (for a PRF of the same key
+  /// under its own label: hal::SessionNonces, so a board keeps one keyed state, not two);
+  /// nullptr while no key is provisioned (before set_key, after a refused one or wipe()).
+  const Mac* key_state() const noexcept { return has_key_ ? &keyed_ : nullptr; }
+
   /// Erases the key and all session state (counters of refusals stay).
   void wipe() noexcept {
     keyed_.wipe();

@@ -17,6 +17,27 @@
 
 namespace lieact::hal {
 
+namespace detail {
+/// The first n bytes of HMAC(K, "lieactnc" || boot || drawn) from `keyed` (K's keyed state,
+/// nothing absorbed); false (out untouched) if the backend fails.
+template <wire::MacBackend Mac>
+bool counter_nonce(const Mac& keyed, const std::uint8_t (&label)[8], std::uint64_t boot, std::uint64_t drawn,
+                   std::uint8_t* out, std::size_t n) noexcept {
+  std::uint8_t msg[8 + 16];
+  std::memcpy(msg, label, 8);
+  for (int i = 0; i < 8; ++i) {
+    msg[8 + i] = static_cast<std::uint8_t>(boot >> (8 * i));
+    msg[16 + i] = static_cast<std::uint8_t>(drawn >> (8 * i));
+  }
+  Mac m = keyed;
+  std::uint8_t tag[Mac::kOutputSize];
+  if (!m.update(msg, sizeof msg) || !m.finish(tag)) return false;
+  std::memcpy(out, tag, n);
+  std::memset(tag, 0, sizeof tag);
+  return true;
+}
+}  // namespace detail
+
 template <wire::MacBackend Mac>
 class CounterNonces final : public NonceSource {
  public:
@@ -32,18 +53,8 @@ class CounterNonces final : public NonceSource {
 
   bool fill(std::uint8_t* out, std::size_t n) noexcept override {
     if (!ok_ || n > Mac::kOutputSize || drawn_ == ~std::uint64_t{0}) return false;
-    std::uint8_t msg[sizeof kLabel + 16];
-    std::memcpy(msg, kLabel, sizeof kLabel);
-    for (int i = 0; i < 8; ++i) {
-      msg[8 + i] = static_cast<std::uint8_t>(boot_ >> (8 * i));
-      msg[16 + i] = static_cast<std::uint8_t>(drawn_ >> (8 * i));
-    }
-    Mac m = keyed_;
-    std::uint8_t tag[Mac::kOutputSize];
-    if (!m.update(msg, sizeof msg) || !m.finish(tag)) return false;
+    if (!detail::counter_nonce(keyed_, kLabel, boot_, drawn_, out, n)) return false;
     ++drawn_;
-    std::memcpy(out, tag, n);
-    std::memset(tag, 0, sizeof tag);
     return true;
   }
 
@@ -54,6 +65,40 @@ class CounterNonces final : public NonceSource {
   Mac keyed_{};
   std::uint64_t boot_ = 0, drawn_ = 0;
   bool ok_ = false;
+};
+
+/// CounterNonces from the wire v2 session's own keyed state (wire::Session::key_state()), so a
+/// board holds one keyed MAC state of K, not two (144 B for HmacSha256): the same nonces, byte
+/// for byte. It refers to the session, which must outlive it (app::BasicWireV2Mps2 holds both
+/// and is neither copied nor moved); fill() fails while the session has no key. Not copyable:
+/// a copy would draw the same (boot, n) again.
+template <wire::MacBackend Mac>
+class SessionNonces final : public NonceSource {
+ public:
+  SessionNonces() = default;
+  SessionNonces(const SessionNonces&) = delete;
+  SessionNonces& operator=(const SessionNonces&) = delete;
+
+  void start(const wire::Session<Mac>& session, std::uint64_t boot) noexcept {
+    session_ = &session;
+    boot_ = boot;
+    drawn_ = 0;
+  }
+
+  bool fill(std::uint8_t* out, std::size_t n) noexcept override {
+    const Mac* keyed = session_ != nullptr ? session_->key_state() : nullptr;
+    if (keyed == nullptr || n > Mac::kOutputSize || drawn_ == ~std::uint64_t{0}) return false;
+    if (!detail::counter_nonce(*keyed, CounterNonces<Mac>::kLabel, boot_, drawn_, out, n)) return false;
+    ++drawn_;
+    return true;
+  }
+
+  std::uint64_t boot() const noexcept { return boot_; }
+  std::uint64_t drawn() const noexcept { return drawn_; }
+
+ private:
+  const wire::Session<Mac>* session_ = nullptr;
+  std::uint64_t boot_ = 0, drawn_ = 0;
 };
 
 }  // namespace lieact::hal
