@@ -2,15 +2,18 @@
  * the board's memory map (SSRAM1 at 0 holds the image, SSRAM2/3 at 0x20000000 the data) cut to
  * the image's budget, so that an image outgrowing it does not link (docs/mxt.md, "Production
  * image"). The issue's goal is 64 KiB of flash and 16 KiB of RAM with the stack; the image with
- * wire v2 is 78.0 KB / 17.4 KB today (the control task's code and state: docs/mxt.md), so the
+ * wire v2 is 77.9 KB / 17.1 KB today (the control task's code and state: docs/mxt.md), so the
  * budget here is the goal not yet reached: 96 KiB and 24 KiB.
- * The stack: the deepest use measured on this image, 3 036 B (stack_high_water_bytes of four
- * HIL runs hil_m4f_mxt_production{,_xyz}, 3 000 - 3 036 B, 2026-12-24, after the servo's step
- * and the inverse's solve got frames of their own (LIEACT_OWN_FRAME: the run loop's frame
- * 1 936 -> 840 B, the servo's step 760 B, the solve 1 176 B, each only while it runs) and the
- * robot model's chain was built in place (its construction frame 1 288 -> 696 B); static
- * estimate from -fcallgraph-info at the LTO link: run 840 + servo step 760 + solve 1 288 with
- * its callees + main 80 = 2 968 B), plus the same 900 B as before.
+ * The stack: the deepest use measured on this image, 2 896 B (stack_high_water_bytes of four
+ * HIL runs hil_m4f_mxt_production{,_xyz}, 2 788 - 2 896 B, 2026-12-24), plus the same 900 B as
+ * before. The deepest path is the run loop's: run 840 B + the servo's step 696 B + the solve
+ * 1 016 B with its callees 112 B + main 80 B = 2 744 B by -fcallgraph-info at the LTO link (the
+ * rest measured: an exception entry, the handlers). The servo's step, its slowed branch and the
+ * inverse's solve have frames of their own (LIEACT_OWN_FRAME: before, the run loop's frame was
+ * 1 936 B with all of them inlined), the solve no longer keeps a regularised copy of its Gram
+ * matrix (1 176 -> 1 016 B), the robot model's chain is built in place (the construction's
+ * make_model 1 288 -> 696 B; the construction path is now 2 612 B). 3 000 - 3 036 B measured
+ * with only the step and the solve out of line.
  * Before that round: 3 932 B (stack_high_water_bytes of ten
  * HIL runs hil_m4f_mxt_production{,_xyz}, wire v2, 2026-12-24, after the session's one keyed
  * MAC state of 144 B and the inbox item of 160 B: nine read 3 836 B, one 3 932 B, 96 B more,
@@ -28,5 +31,5 @@ MEMORY
   FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 96K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 24K
 }
-LIEACT_STACK_SIZE = 3936;  /* 3 036 B measured + 900 B */
+LIEACT_STACK_SIZE = 3796;  /* 2 896 B measured + 900 B */
 LIEACT_MEMORY_DEFINED = 1;

@@ -475,6 +475,7 @@ class CartesianServo {
   }
   void apply_increment(const Vec& dq, Pose& scale_out) noexcept;
   ServoResult finish(Output& out, ServoResult r, Pose s) noexcept;
+  LIEACT_OWN_FRAME void slowed(Output& out, const Transform& prev, Pose s) noexcept;
 
   struct Copy {};
   static const Config& config_of(const Config& c) noexcept { return c; }
@@ -643,6 +644,41 @@ ServoResult CartesianServo<Pose, N, Plan, Cfg>::finish(Output& out, ServoResult 
   return r;
 }
 
+/// step()'s rescaled branch (the limits slowed the arm: the generator continues from the
+/// pose reached, with its state scaled by s and a working speed the arm achieved). Its own
+/// frame in an image built for size (LIEACT_OWN_FRAME): its temporaries are not in step()'s.
+template <typename Pose, int N, typename Plan, typename Cfg>
+void CartesianServo<Pose, N, Plan, Cfg>::slowed(Output& out, const Transform& prev, Pose s) noexcept {
+  const Plan inv_t = kCycleUnits ? inv_.period : Plan(1) / period_p_;  // in Plan: 1 / dt is beyond the Q28 range
+  const Vec3<Plan> v_new = Vec3<Pose>(cmd_pose_.translation() - prev.translation()).template cast<Plan>() * inv_t;
+  const Vec3<Plan> w_new =
+      Vec3<Pose>((cmd_pose_.rotation() * prev.rotation().inverse()).log()).template cast<Plan>() * inv_t;
+  out.rescaled = true;
+  out.rescale_began = !rescaling_;
+  rescaling_ = true;
+  // In Plan (angular_velocity() = the angular part of twist()); the twist and acceleration
+  // are rounded to Pose for inject_state (Q28: accelerations above 8 m/s^2, rad/s^2 saturate).
+  const Plan sp = to_p(s);
+  const Vec3<Plan> w = sp * gen_.angular_velocity();
+  const Vec3<Plan> v = sp * gen_.origin_velocity();
+  Twist<Plan> tw;
+  tw.template head<3>() = w;
+  tw.template tail<3>() = v - cross(w, Vec3<Plan>(cmd_pose_.translation().template cast<Plan>()));
+  Twist<Plan> acc;
+  acc.template head<3>() = sp * gen_.angular_acceleration();
+  acc.template tail<3>() = sp * gen_.origin_acceleration();
+  gen_.inject_state(cmd_pose_, tw.template cast<Pose>(), acc.template cast<Pose>());
+  if (!gen_.stopping()) {
+    const Plan ratio_lin = norm3p(v_new) / cfg_.motion.v_lin;
+    const Plan ratio_ang = norm3p(w_new) / cfg_.motion.v_ang;
+    Plan k = (ratio_lin > ratio_ang ? ratio_lin : ratio_ang) * ::lieact::detail::lit<Plan>(0.95);
+    if (k > override_) k = override_;
+    if (k < ::lieact::detail::lit<Plan>(0.02)) k = ::lieact::detail::lit<Plan>(0.02);
+    override_ = k;
+    gen_.set_speed_override(override_);
+  }
+}
+
 template <typename Pose, int N, typename Plan, typename Cfg>
 ServoResult CartesianServo<Pose, N, Plan, Cfg>::step(bool guard, Output& out) noexcept {
   using T = ScalarTraits<Pose>;
@@ -774,34 +810,7 @@ ServoResult CartesianServo<Pose, N, Plan, Cfg>::step(bool guard, Output& out) no
 
   const Pose rescale_tol = ::lieact::detail::lit<Pose>(1.0) - Pose(64) * T::epsilon();
   if (s < rescale_tol) {
-    const Plan inv_t = kCycleUnits ? inv_.period : Plan(1) / period_p_;  // in Plan: 1 / dt is beyond the Q28 range
-    const Vec3<Plan> v_new = Vec3<Pose>(cmd_pose_.translation() - prev.translation()).template cast<Plan>() * inv_t;
-    const Vec3<Plan> w_new =
-        Vec3<Pose>((cmd_pose_.rotation() * prev.rotation().inverse()).log()).template cast<Plan>() * inv_t;
-    out.rescaled = true;
-    out.rescale_began = !rescaling_;
-    rescaling_ = true;
-    // In Plan (angular_velocity() = the angular part of twist()); the twist and acceleration
-    // are rounded to Pose for inject_state (Q28: accelerations above 8 m/s^2, rad/s^2 saturate).
-    const Plan sp = to_p(s);
-    const Vec3<Plan> w = sp * gen_.angular_velocity();
-    const Vec3<Plan> v = sp * gen_.origin_velocity();
-    Twist<Plan> tw;
-    tw.template head<3>() = w;
-    tw.template tail<3>() = v - cross(w, Vec3<Plan>(cmd_pose_.translation().template cast<Plan>()));
-    Twist<Plan> acc;
-    acc.template head<3>() = sp * gen_.angular_acceleration();
-    acc.template tail<3>() = sp * gen_.origin_acceleration();
-    gen_.inject_state(cmd_pose_, tw.template cast<Pose>(), acc.template cast<Pose>());
-    if (!gen_.stopping()) {
-      const Plan ratio_lin = norm3p(v_new) / cfg_.motion.v_lin;
-      const Plan ratio_ang = norm3p(w_new) / cfg_.motion.v_ang;
-      Plan k = (ratio_lin > ratio_ang ? ratio_lin : ratio_ang) * ::lieact::detail::lit<Plan>(0.95);
-      if (k > override_) k = override_;
-      if (k < ::lieact::detail::lit<Plan>(0.02)) k = ::lieact::detail::lit<Plan>(0.02);
-      override_ = k;
-      gen_.set_speed_override(override_);
-    }
+    slowed(out, prev, s);
   } else {
     rescaling_ = false;
     if (override_ < Plan(1) && !gen_.stopping()) {

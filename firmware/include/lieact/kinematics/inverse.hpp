@@ -234,8 +234,8 @@ LIEACT_OWN_FRAME InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, co
   SingularityReport<S> rep = singularity_geometry<S, N>(j, cfg.geometry, cfg.margins);
   S sigma = S(0);
   // A is factored as it is; only if that fails (rank lost to rounding) an eps-sized
-  // regularisation keeps the damped factorisation below defined.
-  Mat6<S> ar = a;
+  // regularisation (delta on the diagonal) keeps the damped factorisation below defined.
+  S delta = S(0);
   const bool factored = f.factor(a);
   if (factored) {
     S det = S(1);
@@ -251,8 +251,7 @@ LIEACT_OWN_FRAME InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, co
     const S rq = y.dot(Twist<S>(a * y));  // Rayleigh quotient of A, |y| = 1
     sigma = rq > S(0) ? T::sqrt(rq) : S(0);
   } else {
-    const S delta = S(16) * T::epsilon() * (trace > S(0) ? trace : S(1));
-    for (int k = 0; k < 6; ++k) ar(k, k) += delta;
+    delta = S(16) * T::epsilon() * (trace > S(0) ? trace : S(1));
   }
   rep.sigma_min = sigma;
   if (sigma < cfg.margins.sigma && !rep.any()) rep.kinds |= kSingularityRankLoss;
@@ -281,7 +280,9 @@ LIEACT_OWN_FRAME InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, co
     return out;
   }
   if (lambda2 > S(0) || !factored) {
-    Mat6<S> ad = ar;
+    Mat6<S> ad = a;  // (a + delta I) + lambda2 I, in that order
+    if (!factored)
+      for (int k = 0; k < 6; ++k) ad(k, k) += delta;
     for (int k = 0; k < 6; ++k) ad(k, k) += lambda2;
     if (!f.factor(ad)) {  // only when J is zero and lambda_max = 0
       out.error = KinError::Singular;
