@@ -4,7 +4,7 @@
  * image"). The issue's goal is 64 KiB of flash and 16 KiB of RAM with the stack; the image with
  * wire v2 is 77.9 KB / 17.1 KB today (the control task's code and state: docs/mxt.md), so the
  * budget here is the goal not yet reached: 96 KiB and 24 KiB.
- * The stack: the deepest use measured on this image, 2 896 B (stack_high_water_bytes of four
+ * The stack: the deepest use measured on this image, 2 896 B (stack_high_water_bytes of six
  * HIL runs hil_m4f_mxt_production{,_xyz}, 2 788 - 2 896 B, 2026-12-24), plus the same 900 B as
  * before. The deepest path is the run loop's: run 840 B + the servo's step 696 B + the solve
  * 1 016 B with its callees 112 B + main 80 B = 2 744 B by -fcallgraph-info at the LTO link (the

@@ -35,16 +35,21 @@
    traffic. Every frame is one of: an MXT datagram, 196 B + UDP 8 + IPv4 20 + Ethernet 14 =
    238 B, one per cycle each way; ARP (42 B); ICMP echo (a default ping: 98 B). The NIC ring
    already drops frames above 256 B.
-   - Received frames enter lwIP one at a time in Stack::poll() and are done with before the
-     next: UDP copies into the socket's ring and frees, an echo request is turned into its
-     reply in place and freed after sending. 3 pool buffers of 256 B: one in use, two spare.
+   - Received frames enter lwIP one at a time in Stack::poll(): UDP copies into the socket's
+     ring and frees, an echo request is turned into its reply in place and freed after
+     sending, unless the reply waits in an ARP entry for its station's address (referenced,
+     not copied). 3 pool buffers of 256 B: one per ARP entry that may hold a waiting reply,
+     one to receive.
    - The heap holds outgoing packets: a datagram (238 B + pbuf header, about 260 B) lives from
      udp_sendto() until the NIC took it, unless its peer's address is being resolved: then it
      waits in the ARP entry. No ARP queue (ARP_QUEUEING 0): lwIP keeps the newest packet per
      entry only, which is the one the controller wants (each move datagram supersedes the
-     one before; the reply to the ARP request comes within the cycle on a LAN). At most 2
-     waiting (one per entry) + 1 in flight + an ARP reply: under 900 B with lwIP's block
-     headers: 1152 B.
+     one before; the reply to the ARP request comes within the cycle on a LAN). The blocks
+     (with lwIP's 8-byte header): a datagram 264 B, an ICMP port unreachable 96 B, an ARP
+     request or reply 68 B (freed at once). The largest request: the next datagram while
+     the robot entry's datagram and the other entry's ICMP wait (360 B live, at most three
+     holes): 1152 B leaves 792 B of holes, so one holds 264 B whatever the order (3 x 263 <
+     792); at 768 B first fit can be left with no such hole (docs/mxt.md, "Production image").
    - Two ARP entries: the robot controller and the station that pings the board.
    - One UDP pcb (the MXT socket); REF/ROM pbufs only for packets waiting for ARP. */
 #define ARP_QUEUEING 0
