@@ -83,10 +83,11 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
       lieact_wire_key(lieact_controller_mxt ${LIEACT_WIRE_KEY_FILE})
     endif()
     lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an386-mxt.ld)
-    # The ratchet: today's sizes (77 908 B, 13 324 B after the configuration-once and stack
-    # round; 78 236 B, 14 420 B before; docs/mxt.md) + about 1 KiB.
+    # The ratchet: today's sizes + about 1 KiB (flash 77 988 B, kept at 77 908 + 1 KiB; static
+    # RAM 13 068 B, after the configuration-once and stack round; 78 236 B, 14 420 B before;
+    # docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 2896 MEASURED_BY hil_m4f_mxt_production
-      FLASH_CEILING 78932 RAM_CEILING 14348)
+      FLASH_CEILING 78932 RAM_CEILING 14092)
     add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
     target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)
     target_link_libraries(lieact_controller_mxt_test PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_mxt
@@ -123,10 +124,10 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     # The ratchet, as on the M4F: today's sizes + about 1 KiB (flash 111 132 B with the fixed
     # motion law's warm-started search, +888 B on 109 956 B plus the M4F diet's shared changes,
     # 111 684 B now; static RAM 16 568 B after the session and inbox round, from 18 296 B;
-    # after the configuration-once and stack round flash 111 596 B, under the ceiling kept,
-    # and static RAM 15 544 B + 1 KiB).
-    lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 4208 MEASURED_BY hil_m3_mxt_production
-      FLASH_CEILING 112128 RAM_CEILING 16568)
+    # after the configuration-once and stack round flash 111 700 B, under the ceiling kept,
+    # and static RAM 15 288 B + 1 KiB).
+    lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 4216 MEASURED_BY hil_m3_mxt_production
+      FLASH_CEILING 112128 RAM_CEILING 16312)
   endif()
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
   add_executable(lieact_controller controller_linux.cpp)

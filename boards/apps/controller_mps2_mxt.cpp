@@ -106,7 +106,8 @@ struct Controller {
 // 921 600 baud: 2 ms of the 14.2 ms); 3 received frames of up to 256 bytes (an MXT reply
 // is a 238-byte frame, one per cycle; ARP and ping are smaller; the ring is emptied into lwIP
 // between every two cycles, so 3 hold the reply, an ARP and a ping of one cycle), the stack's
-// frame buffer of the same size; 2 MXT datagrams in the socket (the backend drains it every
+// frames of the same size (received into lwIP's pool buffers directly, DirectStack); 2 MXT
+// datagrams in the socket (the backend drains it every
 // cycle: the reply of the cycle and a late one of the cycle before).
 using Uart = board::CmsdkUart<512, 256>;
 using Nic = board::BasicLan9118<3, 256>;
@@ -118,7 +119,8 @@ Uart g_uart({board::mps2::kUart[0].base, board::mps2::kUart[0].rx_irq, board::mp
              board::mps2::kSysClkHz});
 Nic g_nic;
 mb::Lan9118Device<Nic> g_dev(g_nic);
-lieact::hal::lwip::BasicStack<256> g_stack;
+// The stack receives into lwIP's pool buffers and sends from its pbufs (no frame buffer).
+lieact::hal::lwip::DirectStack<256> g_stack;
 Socket g_sock(g_stack);
 // The session port holds 2 decoded frames for the link (not 4): the link reads it empty every
 // cycle, frame by frame.

@@ -119,6 +119,7 @@ void print_counters(const Arm& arm, const hal::lwip::StackBase& stack, const Nic
   kv("net_frames_out", s.frames_out);
   kv("net_out_busy", s.out_busy);
   kv("net_in_no_pbuf", s.in_no_pbuf);
+  kv("net_out_chained", s.out_chained);
   const auto nc = nic.counters();
   kv("lan9118_rx_irqs", nc.rx_irqs);
   kv("lan9118_rx_dropped", nc.rx_dropped);
