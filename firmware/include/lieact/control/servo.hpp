@@ -117,8 +117,12 @@ struct ServoConfig {
   }
 };
 
-template <typename Pose, int N, typename Plan>
-ConfigError validate(const ServoConfig<Pose, N, Plan>& c) noexcept {
+namespace detail {
+/// validate(ServoConfig) on the servo's fields of any configuration that has them under the
+/// same names (ServoConfig, the control task's ControlConfig): the same checks, in the same order.
+template <class Fields>
+ConfigError validate_servo_fields(const Fields& c) noexcept {
+  using Pose = std::remove_cvref_t<decltype(c.joint_margin)>;
   const ConfigError e = validate_motion_core(c.model.limits, c.rates, c.motion, c.inverse, c.period_ns);
   if (e != ConfigError::None) return e;
   if (!valid_joint_margin(c.model.limits, c.joint_margin)) return ConfigError::BadMargin;
@@ -126,6 +130,12 @@ ConfigError validate(const ServoConfig<Pose, N, Plan>& c) noexcept {
     return ConfigError::BadRecovery;
   if (c.model.limits.check_position(c.model.ready) != KinError::None) return ConfigError::BadReady;
   return ConfigError::None;
+}
+}  // namespace detail
+
+template <typename Pose, int N, typename Plan>
+ConfigError validate(const ServoConfig<Pose, N, Plan>& c) noexcept {
+  return detail::validate_servo_fields(c);
 }
 
 /// The target of one update(): the tool pose in the base frame and, for a moving target, its
@@ -153,10 +163,16 @@ struct ServoOutput {
   bool rescale_began = false;  ///< ... and not in the cycle before
 };
 
-template <typename Pose, int N, typename Plan = Pose>
+/// Cfg: the configuration the servo keeps (by value, the one copy it reads): its own
+/// ServoConfig, or a larger configuration with each of ServoConfig's fields and its
+/// velocity_limit / acceleration_limit / jerk_limit under the same names (the control task's
+/// ControlConfig: the task keeps its configuration inside its servo, one copy instead of two,
+/// and its config() returns the servo's). A copy or a move of the servo carries its own
+/// configuration, so nothing refers to another object's.
+template <typename Pose, int N, typename Plan = Pose, typename Cfg = ServoConfig<Pose, N, Plan>>
 class CartesianServo {
  public:
-  using Config = ServoConfig<Pose, N, Plan>;
+  using Config = Cfg;
   using Vec = JointVector<Pose, N>;
   using Transform = SE3<Pose>;
   using Input = ServoInput<Pose>;
@@ -166,10 +182,10 @@ class CartesianServo {
   /// refused by validate() gives an inert servo: update() returns InvalidConfig.
   explicit CartesianServo(const Config& cfg) noexcept : CartesianServo(cfg, Copy{}) {}
 
-  /// The same from the servo's fields of a larger configuration (the control task's
-  /// ControlConfig, which has each of ServoConfig's fields under the same name): they are
-  /// copied straight into the servo, without a ServoConfig temporary (on the M4F 936 B of
-  /// stack at the task's construction, its deepest use).
+  /// The same from the servo's fields of a larger configuration (a ControlConfig, which has
+  /// each of ServoConfig's fields under the same name): they are copied straight into the
+  /// servo, without a ServoConfig temporary (on the M4F 936 B of stack at the task's
+  /// construction, its deepest use).
   struct FromFields {};
   template <class Fields>
   CartesianServo(const Fields& c, FromFields) noexcept : CartesianServo(c, Copy{}) {}
@@ -238,7 +254,7 @@ class CartesianServo {
 
   /// One period toward the target set last (the control task's entry point); `guard` as in
   /// ServoInput.
-  ServoResult step(bool guard, Output& out) noexcept;
+  LIEACT_OWN_FRAME ServoResult step(bool guard, Output& out) noexcept;
 
   /// Applies the joint increment dq rescaled to the joint limits (a joint-space path, e.g. a
   /// jog, sharing the rate state); returns the scale s in [0, 1].
@@ -459,6 +475,7 @@ class CartesianServo {
   }
   void apply_increment(const Vec& dq, Pose& scale_out) noexcept;
   ServoResult finish(Output& out, ServoResult r, Pose s) noexcept;
+  LIEACT_OWN_FRAME void slowed(Output& out, const Transform& prev, Pose s) noexcept;
 
   struct Copy {};
   static const Config& config_of(const Config& c) noexcept { return c; }
@@ -472,7 +489,7 @@ class CartesianServo {
   template <class C>
   CartesianServo(const C& c, Copy) noexcept
       : cfg_(config_of(c)),
-        error_(validate(cfg_)),
+        error_(detail::validate_servo_fields(cfg_)),
         period_(scalar_from_decimal<Pose>(cfg_.period_ns, 9)),
         period_p_(plan_period(cfg_, period_)),
         gen_(cfg_.motion, period_p_, Transform()),
@@ -522,8 +539,8 @@ class CartesianServo {
 
 // ------------------------------------------------------------------------------------------
 
-template <typename Pose, int N, typename Plan>
-void CartesianServo<Pose, N, Plan>::apply_increment(const Vec& dq, Pose& scale_out) noexcept {
+template <typename Pose, int N, typename Plan, typename Cfg>
+void CartesianServo<Pose, N, Plan, Cfg>::apply_increment(const Vec& dq, Pose& scale_out) noexcept {
   // The reference may lead the filtered joints by at most 4 periods at the velocity limit:
   // beyond that the rescale binds and the generator is slowed to what the joints do (the
   // state injection in step()), so the lag, and with it the distance from the Cartesian
@@ -559,8 +576,8 @@ void CartesianServo<Pose, N, Plan>::apply_increment(const Vec& dq, Pose& scale_o
 /// velocity, acceleration and jerk stay within the limits, and with them their finite
 /// differences over the samples (means of the continuous ones over 1, 2 and 3 periods).
 /// In Plan: the same law the generator runs on fixed point (PlanFixed, SI units).
-template <typename Pose, int N, typename Plan>
-Plan CartesianServo<Pose, N, Plan>::filter_joint(int i, Plan goal, Plan u) noexcept {
+template <typename Pose, int N, typename Plan, typename Cfg>
+Plan CartesianServo<Pose, N, Plan, Cfg>::filter_joint(int i, Plan goal, Plan u) noexcept {
   const std::size_t k = static_cast<std::size_t>(i);
   const motion::AxisLimits<Plan>& lim = flim_[k];
   const Plan dt = period_p_;
@@ -611,8 +628,8 @@ Plan CartesianServo<Pose, N, Plan>::filter_joint(int i, Plan goal, Plan u) noexc
   return x.p;
 }
 
-template <typename Pose, int N, typename Plan>
-ServoResult CartesianServo<Pose, N, Plan>::finish(Output& out, ServoResult r, Pose s) noexcept {
+template <typename Pose, int N, typename Plan, typename Cfg>
+ServoResult CartesianServo<Pose, N, Plan, Cfg>::finish(Output& out, ServoResult r, Pose s) noexcept {
   const JointState<Pose, N>& c = joint_state();
   out.q = c.q;
   out.qd = c.qd;
@@ -627,8 +644,43 @@ ServoResult CartesianServo<Pose, N, Plan>::finish(Output& out, ServoResult r, Po
   return r;
 }
 
-template <typename Pose, int N, typename Plan>
-ServoResult CartesianServo<Pose, N, Plan>::step(bool guard, Output& out) noexcept {
+/// step()'s rescaled branch (the limits slowed the arm: the generator continues from the
+/// pose reached, with its state scaled by s and a working speed the arm achieved). Its own
+/// frame in an image built for size (LIEACT_OWN_FRAME): its temporaries are not in step()'s.
+template <typename Pose, int N, typename Plan, typename Cfg>
+void CartesianServo<Pose, N, Plan, Cfg>::slowed(Output& out, const Transform& prev, Pose s) noexcept {
+  const Plan inv_t = kCycleUnits ? inv_.period : Plan(1) / period_p_;  // in Plan: 1 / dt is beyond the Q28 range
+  const Vec3<Plan> v_new = Vec3<Pose>(cmd_pose_.translation() - prev.translation()).template cast<Plan>() * inv_t;
+  const Vec3<Plan> w_new =
+      Vec3<Pose>((cmd_pose_.rotation() * prev.rotation().inverse()).log()).template cast<Plan>() * inv_t;
+  out.rescaled = true;
+  out.rescale_began = !rescaling_;
+  rescaling_ = true;
+  // In Plan (angular_velocity() = the angular part of twist()); the twist and acceleration
+  // are rounded to Pose for inject_state (Q28: accelerations above 8 m/s^2, rad/s^2 saturate).
+  const Plan sp = to_p(s);
+  const Vec3<Plan> w = sp * gen_.angular_velocity();
+  const Vec3<Plan> v = sp * gen_.origin_velocity();
+  Twist<Plan> tw;
+  tw.template head<3>() = w;
+  tw.template tail<3>() = v - cross(w, Vec3<Plan>(cmd_pose_.translation().template cast<Plan>()));
+  Twist<Plan> acc;
+  acc.template head<3>() = sp * gen_.angular_acceleration();
+  acc.template tail<3>() = sp * gen_.origin_acceleration();
+  gen_.inject_state(cmd_pose_, tw.template cast<Pose>(), acc.template cast<Pose>());
+  if (!gen_.stopping()) {
+    const Plan ratio_lin = norm3p(v_new) / cfg_.motion.v_lin;
+    const Plan ratio_ang = norm3p(w_new) / cfg_.motion.v_ang;
+    Plan k = (ratio_lin > ratio_ang ? ratio_lin : ratio_ang) * ::lieact::detail::lit<Plan>(0.95);
+    if (k > override_) k = override_;
+    if (k < ::lieact::detail::lit<Plan>(0.02)) k = ::lieact::detail::lit<Plan>(0.02);
+    override_ = k;
+    gen_.set_speed_override(override_);
+  }
+}
+
+template <typename Pose, int N, typename Plan, typename Cfg>
+ServoResult CartesianServo<Pose, N, Plan, Cfg>::step(bool guard, Output& out) noexcept {
   using T = ScalarTraits<Pose>;
   out.singular = false;
   out.rescaled = false;
@@ -758,34 +810,7 @@ ServoResult CartesianServo<Pose, N, Plan>::step(bool guard, Output& out) noexcep
 
   const Pose rescale_tol = ::lieact::detail::lit<Pose>(1.0) - Pose(64) * T::epsilon();
   if (s < rescale_tol) {
-    const Plan inv_t = kCycleUnits ? inv_.period : Plan(1) / period_p_;  // in Plan: 1 / dt is beyond the Q28 range
-    const Vec3<Plan> v_new = Vec3<Pose>(cmd_pose_.translation() - prev.translation()).template cast<Plan>() * inv_t;
-    const Vec3<Plan> w_new =
-        Vec3<Pose>((cmd_pose_.rotation() * prev.rotation().inverse()).log()).template cast<Plan>() * inv_t;
-    out.rescaled = true;
-    out.rescale_began = !rescaling_;
-    rescaling_ = true;
-    // In Plan (angular_velocity() = the angular part of twist()); the twist and acceleration
-    // are rounded to Pose for inject_state (Q28: accelerations above 8 m/s^2, rad/s^2 saturate).
-    const Plan sp = to_p(s);
-    const Vec3<Plan> w = sp * gen_.angular_velocity();
-    const Vec3<Plan> v = sp * gen_.origin_velocity();
-    Twist<Plan> tw;
-    tw.template head<3>() = w;
-    tw.template tail<3>() = v - cross(w, Vec3<Plan>(cmd_pose_.translation().template cast<Plan>()));
-    Twist<Plan> acc;
-    acc.template head<3>() = sp * gen_.angular_acceleration();
-    acc.template tail<3>() = sp * gen_.origin_acceleration();
-    gen_.inject_state(cmd_pose_, tw.template cast<Pose>(), acc.template cast<Pose>());
-    if (!gen_.stopping()) {
-      const Plan ratio_lin = norm3p(v_new) / cfg_.motion.v_lin;
-      const Plan ratio_ang = norm3p(w_new) / cfg_.motion.v_ang;
-      Plan k = (ratio_lin > ratio_ang ? ratio_lin : ratio_ang) * ::lieact::detail::lit<Plan>(0.95);
-      if (k > override_) k = override_;
-      if (k < ::lieact::detail::lit<Plan>(0.02)) k = ::lieact::detail::lit<Plan>(0.02);
-      override_ = k;
-      gen_.set_speed_override(override_);
-    }
+    slowed(out, prev, s);
   } else {
     rescaling_ = false;
     if (override_ < Plan(1) && !gen_.stopping()) {
@@ -801,6 +826,8 @@ ServoResult CartesianServo<Pose, N, Plan>::step(bool guard, Output& out) noexcep
 extern template class CartesianServo<double, 6>;
 extern template class CartesianServo<float, 6>;
 extern template class CartesianServo<LieFixed, 6, PlanFixed>;
+// (the control task's servo, CartesianServo<S, 6, Plan, ControlConfig<S, 6, Plan>>, is
+// declared extern in task.hpp with the task)
 #endif
 
 }  // namespace lieact::control
