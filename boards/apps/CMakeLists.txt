@@ -125,9 +125,10 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     # motion law's warm-started search, +888 B on 109 956 B plus the M4F diet's shared changes,
     # 111 684 B now; static RAM 16 568 B after the session and inbox round, from 18 296 B;
     # after the configuration-once and stack round flash 111 700 B, under the ceiling kept,
-    # and static RAM 15 288 B + 1 KiB).
-    lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 4216 MEASURED_BY hil_m3_mxt_production
-      FLASH_CEILING 112128 RAM_CEILING 16312)
+    # and static RAM 15 288 B + 1 KiB; flash 110 612 B + 1 KiB once a default Fixed was no
+    # longer zeroed (no memset per Eigen matrix of Fixed)).
+    lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 4240 MEASURED_BY hil_m3_mxt_production
+      FLASH_CEILING 111616 RAM_CEILING 16312)
   endif()
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
   add_executable(lieact_controller controller_linux.cpp)

@@ -5,8 +5,9 @@
  * issue's goal, 64 KiB of flash and 16 KiB of RAM with the stack, is not reached (110.0 KB /
  * 27.2 KB with the fixed-point task, wire v2, lwIP, XYZ moves): the budget is the image of
  * today and some room, 120 KiB and 28 KiB.
- * The stack: the deepest use measured, 4 216 B (hil_m3_mxt_production and its XYZ twin, four
- * runs, 4 208 - 4 216 B, 2026-12-24, after the servo's step, its slowed branch and the inverse's solve got
+ * The stack: the deepest use measured, 4 240 B (hil_m3_mxt_production and its XYZ twin: four
+ * runs 4 208 - 4 216 B, and 4 192 / 4 240 B once a default Fixed was no longer zeroed; 2026-12-24,
+ * after the servo's step, its slowed branch and the inverse's solve got
  * frames of their own, LIEACT_OWN_FRAME, and the robot model's chain was built in place; 4 344 B
  * with the step and the solve only, 5 688 B in the run just before), plus the same 1 192 B as
  * before.
@@ -23,5 +24,5 @@ MEMORY
   FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 120K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 28K
 }
-LIEACT_STACK_SIZE = 5408;  /* 4 216 B measured + 1 192 B */
+LIEACT_STACK_SIZE = 5432;  /* 4 240 B measured + 1 192 B */
 LIEACT_MEMORY_DEFINED = 1;
