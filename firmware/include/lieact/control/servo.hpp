@@ -103,18 +103,9 @@ struct ServoConfig {
     return c;
   }
 
-  Plan velocity_limit(int i) const noexcept {
-    if constexpr (std::is_same_v<Pose, Plan>) return model.limits.velocity(i);
-    else return rates.velocity(i);
-  }
-  Plan acceleration_limit(int i) const noexcept {
-    if constexpr (std::is_same_v<Pose, Plan>) return model.limits.acceleration(i);
-    else return rates.acceleration(i);
-  }
-  Plan jerk_limit(int i) const noexcept {
-    if constexpr (std::is_same_v<Pose, Plan>) return model.limits.jerk(i);
-    else return rates.jerk(i);
-  }
+  Plan velocity_limit(int i) const noexcept { return detail::plan_velocity_limit<Plan>(model.limits, rates, i); }
+  Plan acceleration_limit(int i) const noexcept { return detail::plan_acceleration_limit<Plan>(model.limits, rates, i); }
+  Plan jerk_limit(int i) const noexcept { return detail::plan_jerk_limit<Plan>(model.limits, rates, i); }
 };
 
 namespace detail {

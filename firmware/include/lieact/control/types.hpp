@@ -309,6 +309,27 @@ struct PlanJointRates {
 template <typename S, int N>
 struct PlanJointRates<S, S, N> {};
 
+namespace detail {
+/// The joint rate limits a configuration plans with (ServoConfig, ControlConfig: their
+/// velocity_limit, acceleration_limit, jerk_limit): model.limits (Plan == Pose) or the Plan
+/// copy in rates (Plan != Pose).
+template <typename Plan, typename Pose, int N>
+Plan plan_velocity_limit(const JointLimits<Pose, N>& lim, const PlanJointRates<Pose, Plan, N>& r, int i) noexcept {
+  if constexpr (std::is_same_v<Pose, Plan>) return lim.velocity(i);
+  else return r.velocity(i);
+}
+template <typename Plan, typename Pose, int N>
+Plan plan_acceleration_limit(const JointLimits<Pose, N>& lim, const PlanJointRates<Pose, Plan, N>& r, int i) noexcept {
+  if constexpr (std::is_same_v<Pose, Plan>) return lim.acceleration(i);
+  else return r.acceleration(i);
+}
+template <typename Plan, typename Pose, int N>
+Plan plan_jerk_limit(const JointLimits<Pose, N>& lim, const PlanJointRates<Pose, Plan, N>& r, int i) noexcept {
+  if constexpr (std::is_same_v<Pose, Plan>) return lim.jerk(i);
+  else return r.jerk(i);
+}
+}  // namespace detail
+
 /// Pose: poses, joint values, feature / command values (the Lie and kinematics scalar); Plan: the
 /// planning scalar of the motion generators (Plan = Pose for float and double; PlanFixed for
 /// LieFixed, docs/fixed_point.md "The control task on fixed point").
@@ -359,35 +380,23 @@ struct ControlConfig {
   /// The joint rate limits the servo and the jog plan with, as ServoConfig's: model.limits
   /// (Plan == Pose) or rates (Plan != Pose). The task's servo keeps this configuration
   /// (CartesianServo<..., ControlConfig>) and reads its limits through these.
-  Plan velocity_limit(int i) const noexcept {
-    if constexpr (std::is_same_v<Pose, Plan>) return model.limits.velocity(i);
-    else return rates.velocity(i);
-  }
-  Plan acceleration_limit(int i) const noexcept {
-    if constexpr (std::is_same_v<Pose, Plan>) return model.limits.acceleration(i);
-    else return rates.acceleration(i);
-  }
-  Plan jerk_limit(int i) const noexcept {
-    if constexpr (std::is_same_v<Pose, Plan>) return model.limits.jerk(i);
-    else return rates.jerk(i);
-  }
+  Plan velocity_limit(int i) const noexcept { return detail::plan_velocity_limit<Plan>(model.limits, rates, i); }
+  Plan acceleration_limit(int i) const noexcept { return detail::plan_acceleration_limit<Plan>(model.limits, rates, i); }
+  Plan jerk_limit(int i) const noexcept { return detail::plan_jerk_limit<Plan>(model.limits, rates, i); }
 };
 
 /// The joint rate limits the task plans with: model.limits (Plan == Pose) or cfg.rates (Plan != Pose).
 template <typename Pose, int N, typename Plan>
 Plan joint_velocity_limit(const ControlConfig<Pose, N, Plan>& c, int i) noexcept {
-  if constexpr (std::is_same_v<Pose, Plan>) return c.model.limits.velocity(i);
-  else return c.rates.velocity(i);
+  return c.velocity_limit(i);
 }
 template <typename Pose, int N, typename Plan>
 Plan joint_acceleration_limit(const ControlConfig<Pose, N, Plan>& c, int i) noexcept {
-  if constexpr (std::is_same_v<Pose, Plan>) return c.model.limits.acceleration(i);
-  else return c.rates.acceleration(i);
+  return c.acceleration_limit(i);
 }
 template <typename Pose, int N, typename Plan>
 Plan joint_jerk_limit(const ControlConfig<Pose, N, Plan>& c, int i) noexcept {
-  if constexpr (std::is_same_v<Pose, Plan>) return c.model.limits.jerk(i);
-  else return c.rates.jerk(i);
+  return c.jerk_limit(i);
 }
 
 /// Why create() refused a configuration.
