@@ -84,10 +84,11 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     endif()
     lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an386-mxt.ld)
     # The ratchet: today's sizes + about 1 KiB (flash 77 988 B, kept at 77 908 + 1 KiB; static
-    # RAM 13 068 B, after the configuration-once and stack round; 78 236 B, 14 420 B before;
-    # docs/mxt.md).
+    # RAM 12 556 B after the histograms' floor, lwIP's one REF pbuf and the task's servo
+    # without update()'s target; 13 068 B after the configuration-once and stack round;
+    # 78 236 B, 14 420 B before; docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 2896 MEASURED_BY hil_m4f_mxt_production
-      FLASH_CEILING 78932 RAM_CEILING 14092)
+      FLASH_CEILING 78932 RAM_CEILING 13580)
     add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
     target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)
     target_link_libraries(lieact_controller_mxt_test PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_mxt
@@ -126,9 +127,10 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     # 111 684 B now; static RAM 16 568 B after the session and inbox round, from 18 296 B;
     # after the configuration-once and stack round flash 111 700 B, under the ceiling kept,
     # and static RAM 15 288 B + 1 KiB; flash 110 612 B + 1 KiB once a default Fixed was no
-    # longer zeroed (no memset per Eigen matrix of Fixed)).
+    # longer zeroed (no memset per Eigen matrix of Fixed); static RAM 14 776 B + 1 KiB after
+    # the histograms' floor round, flash 110 452 B under the ceiling kept).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 4240 MEASURED_BY hil_m3_mxt_production
-      FLASH_CEILING 111616 RAM_CEILING 16312)
+      FLASH_CEILING 111616 RAM_CEILING 15800)
   endif()
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
   add_executable(lieact_controller controller_linux.cpp)

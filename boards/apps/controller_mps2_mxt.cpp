@@ -60,12 +60,14 @@ auto task_config(const lieact::app::NodeOptions& o) noexcept { return lieact::ap
 // dropped, counted and flagged in the status).
 constexpr std::size_t kInbox = 4;
 #endif
-// The loop's execution-time histogram resolves 12.5 % up to 16.8 ms (2.4 periods; beyond that
-// the exact maximum is kept), the start jitter's, of which the report gives the maximum only
-// (kept exact), 50 % (196 B, not 708 B).
+// The loop's execution-time histogram resolves 12.5 % from 8.2 us up to 16.8 ms (2.4 periods;
+// beyond that the exact maximum is kept; below 8.2 us, which a cycle never takes, 1.024 us
+// bins): 388 B instead of 708 B with bins for every nanosecond the cycle never takes. The
+// start jitter's, of which the report gives the maximum only (kept exact), 50 % from 2 us,
+// 1.024 us bins below (116 B).
 using Task = lieact::control::ControlTask<Scalar, kJoints, kInbox, Plan>;
-using Stats = lieact::control::TimingStats<3, 24>;
-using JitterStats = lieact::control::TimingStats<1, 24>;
+using Stats = lieact::control::TimingStats<3, 24, 10>;
+using JitterStats = lieact::control::TimingStats<1, 24, 10>;
 using MxtArm = lieact::hal::mxt::MxtArm<Scalar, kJoints>;
 
 /// No gripper on this image (the arm's hand on the controller's general outputs is an option

@@ -51,11 +51,14 @@
      holes): 1152 B leaves 792 B of holes, so one holds 264 B whatever the order (3 x 263 <
      792); at 768 B first fit can be left with no such hole (docs/mxt.md, "Production image").
    - Two ARP entries: the robot controller and the station that pings the board.
-   - One UDP pcb (the MXT socket); REF/ROM pbufs only for packets waiting for ARP. */
+   - One UDP pcb (the MXT socket). No path of this profile makes a REF/ROM pbuf (the MXT
+     socket sends from PBUF_RAM with room for the headers, an ARP entry references a RAM or
+     pool packet rather than copying it, no TCP, no fragmentation): the pool of their
+     headers keeps the one entry lwIP's declaration needs. */
 #define ARP_QUEUEING 0
 #define ARP_TABLE_SIZE 2
 #define MEM_SIZE 1152
-#define MEMP_NUM_PBUF 3
+#define MEMP_NUM_PBUF 1
 #define MEMP_NUM_UDP_PCB 1
 #define PBUF_POOL_SIZE 3
 #define PBUF_POOL_BUFSIZE 256

@@ -33,6 +33,7 @@
 /// (10^5 cases).
 #include <lieact/control/fixed_config.hpp>
 #include <lieact/control/servo.hpp>
+#include <lieact/control/task.hpp>
 #include <lieact/kinematics/models/panda.hpp>
 #include <lieact/kinematics/models/rv6s.hpp>
 #include <lieact/kinematics/models/rv6sl.hpp>
@@ -604,8 +605,11 @@ void task_servo_config_by_value(const ControlConfig<S, 6, P>& c, const ControlCo
     return x.result == y.result;
   };
   bool all_same = true;
+  // The task's servo has no update(): its target is set as update() sets it, once and again
+  // after each restart(); its copies carry the target in their generator.
+  a->set_target(in.target);
   for (int k = 0; k < 60; ++k) {
-    (void)a->update(in, oa);
+    (void)a->step(in.guard, oa);
     (void)own->update(in, oo);
     all_same = all_same && same(oa, oo);
   }
@@ -627,8 +631,8 @@ void task_servo_config_by_value(const ControlConfig<S, 6, P>& c, const ControlCo
       d->protective_stop();
       own->protective_stop();
     }
-    (void)b->update(in, ob);
-    (void)d->update(in, od);
+    (void)b->step(in.guard, ob);
+    (void)d->step(in.guard, od);
     (void)own->update(in, oo);
     all_same = all_same && same(ob, oo) && same(od, oo);
     if (!restarted && oo.result == ServoResult::Stopped) {
@@ -637,6 +641,8 @@ void task_servo_config_by_value(const ControlConfig<S, 6, P>& c, const ControlCo
       b->restart();
       d->restart();
       own->restart();
+      b->set_target(in.target);
+      d->set_target(in.target);
     }
     if (restarted && oo.result == ServoResult::Reached) break;
   }
@@ -660,4 +666,20 @@ LIEACT_TEST(servo_task_config_by_value_copies_stand_alone) {
   cq.joint_filter = true;  // as the M3 controller image
   const FixedControlConfig<6> oq = fixed_config<6>(models::ur5_table, 2000000);
   task_servo_config_by_value<LieFixed, PlanFixed>(cq, oq);
+}
+
+namespace {
+template <class S>
+concept HasUpdate = requires(S& s, const typename S::Input& in, typename S::Output& out) { s.update(in, out); };
+}  // namespace
+
+// The servo on its own is driven through update(), which keeps the target given last; the
+// task's servo (set_target() and step()) has no update() and keeps no copy of a target.
+LIEACT_TEST(servo_task_servo_has_no_update_target) {
+  static_assert(HasUpdate<CartesianServo<double, 6>> && HasUpdate<CartesianServo<float, 6>> &&
+                HasUpdate<CartesianServo<LieFixed, 6, PlanFixed>>);
+  static_assert(!HasUpdate<CartesianServo<double, 6, double, ControlConfig<double, 6>>> &&
+                !HasUpdate<CartesianServo<float, 6, float, ControlConfig<float, 6>>> &&
+                !HasUpdate<CartesianServo<LieFixed, 6, PlanFixed, FixedControlConfig<6>>>);
+  LIEACT_CHECK((CartesianServo<double, 6>::kHasUpdate && !ControlTask<double, 6>::Servo::kHasUpdate));
 }

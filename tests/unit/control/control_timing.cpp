@@ -53,3 +53,48 @@ LIEACT_TEST(control_timing_quantiles_and_overruns) {
   LIEACT_CHECK(s.overruns() == over);
   LIEACT_CHECK(s.count() == 4000u);
 }
+
+LIEACT_TEST(control_timing_floor_keeps_the_bins_above_it) {
+  // TimingStats<B, E, S>: units of 2^S ns; from 2^(B+S) up, the bins of TimingStats<B, E>.
+  using Fine = TimingStats<3, 24>;
+  using Floor = TimingStats<3, 24, 10>;
+  static_assert(Fine::kBins == 177 && Floor::kBins == 97);
+  static_assert(sizeof(Floor) + 4 * (Fine::kBins - Floor::kBins) == sizeof(Fine));
+  for (std::size_t i = 0; i + 2 < Floor::kBins; ++i) {
+    const std::uint64_t e = Floor::upper_edge(i);
+    LIEACT_CHECK(Floor::bin_of(e) == i);
+    LIEACT_CHECK(Floor::bin_of(e + 1) == i + 1);
+  }
+  LIEACT_CHECK(Floor::bin_of(std::uint64_t{1} << 24) == Floor::kBins - 1);
+  LIEACT_CHECK(Floor::bin_of((std::uint64_t{1} << 24) - 1) == Floor::kBins - 2);
+  // Below 2^13 ns: 8 bins of 1 024 ns; each value's bin ends at the next multiple - 1.
+  for (std::uint64_t v = 0; v < 8192; v += 7) {
+    LIEACT_CHECK(Floor::upper_edge(Floor::bin_of(v)) == ((v >> 10) + 1) * 1024 - 1);
+  }
+  // Above: the same upper edge as the fine histogram's, for every value up to 2^24.
+  lieact::test::Rng rng = lieact::test::rng_for(0xF100);
+  for (int k = 0; k < 20000; ++k) {
+    const std::uint64_t v = 8192 + static_cast<std::uint64_t>(rng.uniform() * double((1u << 24) - 8192));
+    LIEACT_CHECK(Floor::upper_edge(Floor::bin_of(v)) == Fine::upper_edge(Fine::bin_of(v)));
+  }
+  for (std::uint64_t v : {std::uint64_t{8192}, std::uint64_t{8193}, std::uint64_t{9215}, std::uint64_t{9216},
+                          (std::uint64_t{1} << 24) - 1, std::uint64_t{1} << 24, std::uint64_t{1} << 40}) {
+    LIEACT_CHECK(Floor::upper_edge(Floor::bin_of(v)) == Fine::upper_edge(Fine::bin_of(v)));
+  }
+  // So the quantiles of cycle-like samples (10 us - 10 ms, seeded) are the same, and below the
+  // floor they overestimate by less than 1 024 ns.
+  Fine fine(4000000);
+  Floor floor(4000000);
+  for (int k = 0; k < 4000; ++k) {
+    const auto x = static_cast<std::int64_t>(1e4 * __builtin_pow(1e3, rng.uniform()));
+    fine.add(x);
+    floor.add(x);
+  }
+  for (std::uint32_t q : {500000u, 900000u, 990000u, 999000u, 1000000u}) LIEACT_CHECK(fine.quantile_ppm(q) == floor.quantile_ppm(q));
+  LIEACT_CHECK(fine.max() == floor.max() && fine.min() == floor.min() && fine.overruns() == floor.overruns());
+  floor.reset();
+  for (int i = 1; i <= 10; ++i) floor.add(100 * i);  // 100 .. 1000 ns: all in the first bin
+  LIEACT_CHECK(floor.p50() == 1000);                 // the bin's edge 1023, clamped to the maximum
+  floor.add(1500);
+  LIEACT_CHECK(floor.p50() == 1023 && floor.p999() == 1500);  // 600 ns: edge 1023; 1500: max
+}

@@ -211,7 +211,7 @@ class CartesianServo {
     have_ratio_ = false;
     if constexpr (ScalarTraits<Pose>::bounded) sigma_warm_.valid = false;
     rescaling_ = false;
-    have_last_ = false;
+    if constexpr (kHasUpdate) last_.have = false;
     limit_stop_ = false;
   }
   void set_target(const Transform& t) noexcept { gen_.set_target(t); }
@@ -219,21 +219,29 @@ class CartesianServo {
   /// Jerk-limited stop, latched until restart().
   void protective_stop() noexcept { gen_.protective_stop(); }
 
+  /// update() keeps the target given last, so that it sets a new one only when it changes:
+  /// the entry point of the servo on its own (ServoConfig). A servo that keeps a larger
+  /// configuration (the control task's, which drives it through set_target() and step()) has
+  /// no update() and keeps no such copy (a pose and a twist: 76 B for float).
+  static constexpr bool kHasUpdate = std::is_same_v<Cfg, ServoConfig<Pose, N, Plan>>;
+
   /// One period toward in.target (set when it differs from the last one given).
-  ServoResult update(const Input& in, Output& out) noexcept {
+  ServoResult update(const Input& in, Output& out) noexcept
+    requires kHasUpdate
+  {
     if (error_ != ConfigError::None) {
       out.result = ServoResult::InvalidConfig;
       return out.result;
     }
     bool bad = false;
-    if (!have_last_ || !(in.target.translation() == last_.translation()) ||
-        !(in.target.rotation_matrix() == last_.rotation_matrix()) || !(in.target_twist == last_twist_)) {
+    if (!last_.have || !(in.target.translation() == last_.pose.translation()) ||
+        !(in.target.rotation_matrix() == last_.pose.rotation_matrix()) || !(in.target_twist == last_.twist)) {
       const KinError k = cfg_.model.check_target(in.target, ::lieact::detail::lit<Pose>(1e-4));
       bad = k == KinError::NonFinite || k == KinError::NotRigid || !in.target_twist.allFinite();
       if (!bad) {
-        last_ = in.target;
-        last_twist_ = in.target_twist;
-        have_last_ = true;
+        last_.pose = in.target;
+        last_.twist = in.target_twist;
+        last_.have = true;
         if (in.target_twist.squaredNorm() == Pose(0)) set_target(in.target);
         else set_target(in.target, in.target_twist);
       }
@@ -509,9 +517,14 @@ class CartesianServo {
   struct NoWarmStart {};
   [[no_unique_address]] std::conditional_t<ScalarTraits<Pose>::bounded, SigmaWarmStart<Pose>, NoWarmStart> sigma_warm_{};
   bool rescaling_ = false;
-  bool have_last_ = false;  ///< update(): last_ holds the target set last
-  Transform last_{};
-  Twist<Pose> last_twist_ = Twist<Pose>::Zero();
+  /// update(): the target set last (have: there is one).
+  struct LastTarget {
+    bool have = false;
+    Transform pose{};
+    Twist<Pose> twist = Twist<Pose>::Zero();
+  };
+  struct NoLastTarget {};
+  [[no_unique_address]] std::conditional_t<kHasUpdate, LastTarget, NoLastTarget> last_{};
   JointArray<motion::AxisState<Plan>, N> fx_{};  ///< joint filter state (p = jc_.q, rounded to Pose)
   JointArray<motion::AxisLimits<Plan>, N> flim_ = filter_limits(cfg_, period_p_);
   /// The law's constants per joint (a_plan for every scalar; fixed point: with the reciprocals,

@@ -263,18 +263,19 @@ class ControlTask {
   std::atomic<std::uint32_t> seq_restart_{0};
   std::uint32_t seq_restart_seen_ = 0;
   std::uint32_t dropped_seen_ = 0;
-  bool have_seq_ = false;
   std::uint32_t last_seq_ = 0;
-  bool have_feature_stamp_ = false;
-  bool have_command_stamp_ = false;
+  std::uint32_t prev_sample_seq_ = 0;
   TimeNs last_feature_stamp_ = 0;
   TimeNs last_command_stamp_ = 0;
-  bool input_seen_ = false;       ///< any item arrived since start (arms the deadman)
   TimeNs last_input_ = 0;
+  TimeNs prev_sample_time_ = 0;
+  // The flags together, so that no padding sits between them and the 8-byte stamps.
+  bool have_seq_ = false;
+  bool have_feature_stamp_ = false;
+  bool have_command_stamp_ = false;
+  bool input_seen_ = false;       ///< any item arrived since start (arms the deadman)
   bool have_prev_sample_ = false;
   bool frozen_ = false;
-  std::uint32_t prev_sample_seq_ = 0;
-  TimeNs prev_sample_time_ = 0;
 
   State state_ = State::Idle;
   Reason reason_ = Reason::None;

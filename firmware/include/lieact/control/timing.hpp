@@ -13,19 +13,27 @@
 /// lower edge wide. A quantile is reported as the upper edge of the bin holding the rank
 /// (clamped to the exact maximum), so it never underestimates and overestimates by less than
 /// 2^-B relative (6.25 % for the default B = 4). Values at or above 2^E land in the last bin
-/// (their exact maximum is still kept). Storage: (E - B + 1) 2^B + 1 counters of 32 bits
+/// (their exact maximum is still kept). Storage: (E - S - B + 1) 2^B + 1 counters of 32 bits
 /// (593 counters, 2.3 KiB for B = 4, E = 40, i.e. up to 18 minutes in ns).
+///
+/// S (default 0) is a resolution floor for samples that never get small (a cycle's execution
+/// time, a loop's start time): values are binned in units of 2^S ns, so below 2^(B+S) the bins
+/// are 2^S wide instead of 1, and the (S) octaves under it cost no counters. From 2^(B+S) up
+/// the bins, and so every quantile reported there, are exactly those of TimingStats<B, E>.
+/// TimingStats<3, 24, 10>: 97 counters (388 B) instead of 177, 1.024 us wide below 8.2 us.
 
 namespace lieact::control {
 
-template <int B = 4, int E = 40>
+template <int B = 4, int E = 40, int S = 0>
 class TimingStats {
   static_assert(B >= 1 && B <= 8, "TimingStats: 1 <= B <= 8 sub-bin bits");
   static_assert(E > B && E <= 62, "TimingStats: B < E <= 62");
+  static_assert(S >= 0 && E - S > B, "TimingStats: 0 <= S < E - B (a floor below the top octave)");
 
  public:
-  /// 2^B exact bins, (E - B) octaves of 2^B bins, one overflow bin for values >= 2^E.
-  static constexpr std::size_t kBins = (static_cast<std::size_t>(E - B + 1) << B) + 1;
+  /// 2^B linear bins (2^S wide), (E - S - B) octaves of 2^B bins, one overflow bin for
+  /// values >= 2^E.
+  static constexpr std::size_t kBins = (static_cast<std::size_t>(E - S - B + 1) << B) + 1;
 
   /// threshold_ns: samples strictly above it count as overruns (0 = every positive sample).
   explicit constexpr TimingStats(std::int64_t overrun_threshold_ns = 0) noexcept
@@ -87,22 +95,23 @@ class TimingStats {
   std::int64_t p999() const noexcept { return quantile_ppm(999000u); }
 
   /// Bin index of a value and the largest value of a bin (exposed for tests).
-  static constexpr std::size_t bin_of(std::uint64_t v) noexcept {
+  static constexpr std::size_t bin_of(std::uint64_t ns) noexcept {
     constexpr std::uint64_t sub = std::uint64_t{1} << B;
+    const std::uint64_t v = ns >> S;  // in units of 2^S ns
     if (v < sub) return static_cast<std::size_t>(v);
     const int e = 63 - __builtin_clzll(v);  // 2^e <= v < 2^(e+1), e >= B
-    if (e >= E) return kBins - 1;
+    if (e >= E - S) return kBins - 1;
     const int shift = e - B;
     const std::uint64_t mantissa = (v >> shift) & (sub - 1u);
     return static_cast<std::size_t>((static_cast<std::uint64_t>(e - B + 1) << B) + mantissa);
   }
   static constexpr std::uint64_t upper_edge(std::size_t i) noexcept {
     constexpr std::uint64_t sub = std::uint64_t{1} << B;
-    if (i < sub) return i;
     if (i == kBins - 1) return UINT64_MAX;
+    if (i < sub) return ((static_cast<std::uint64_t>(i) + 1u) << S) - 1u;
     const int octave = static_cast<int>(i >> B);  // >= 1
     const std::uint64_t mantissa = i & (sub - 1u);
-    const int shift = octave - 1;
+    const int shift = octave - 1 + S;
     return ((sub + mantissa + 1u) << shift) - 1u;
   }
 
