@@ -72,10 +72,15 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     # helper, unused paths dropped across files), no errno from the maths (sqrtf is the FPU's
     # instruction), newlib-nano (small string functions and reentrancy block); no soft double
     # (LIEACT_NO_SOFT_DOUBLE: the unit conversions and the gripper limits in float).
-    target_compile_options(lieact_controller_mxt PRIVATE -Os -flto -fno-math-errno)
+    # -fno-ipa-modref: GCC 12.2's mod/ref propagation at the LTO link can mark a reference
+    # parameter unread while the function reads through it and delete the stores that fill
+    # it (a compiler bug, reduced in docs/mxt.md, "Link-time optimisation and
+    # -fno-ipa-modref"; it miscompiles the M3 image's fixed point): off in every LTO image.
+    target_compile_options(lieact_controller_mxt PRIVATE -Os -flto -fno-ipa-modref -fno-math-errno)
     # One LTO partition: every function in one unit, so the helpers each partition kept its own
     # copy of go once more (-640 B).
-    target_link_options(lieact_controller_mxt PRIVATE -Os -flto -flto-partition=one -fno-math-errno --specs=nano.specs)
+    target_link_options(lieact_controller_mxt PRIVATE -Os -flto -flto-partition=one -fno-ipa-modref -fno-math-errno
+      --specs=nano.specs)
     target_include_directories(lieact_controller_mxt PRIVATE $<TARGET_PROPERTY:lieact_hal_sim,INTERFACE_INCLUDE_DIRECTORIES>)
     target_link_libraries(lieact_controller_mxt PRIVATE lieact::core lieact::hal lieact::hal_mxt lieact::lwip_mxt
       lieact::mbedcrypto_small lieact_strict_warnings)
@@ -86,9 +91,10 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     # The ratchet: today's sizes + about 1 KiB (flash 77 988 B, kept at 77 908 + 1 KiB; static
     # RAM 12 556 B after the histograms' floor, lwIP's one REF pbuf and the task's servo
     # without update()'s target; 13 068 B after the configuration-once and stack round;
-    # 78 236 B, 14 420 B before; docs/mxt.md).
+    # 78 236 B, 14 420 B before; flash 78 884 B + 1 KiB with -fno-ipa-modref, +896 B for
+    # not being miscompiled by GCC 12.2; docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 2896 MEASURED_BY hil_m4f_mxt_production
-      FLASH_CEILING 78932 RAM_CEILING 13580)
+      FLASH_CEILING 79908 RAM_CEILING 13580)
     add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
     target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)
     target_link_libraries(lieact_controller_mxt_test PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_mxt
@@ -111,11 +117,12 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     add_executable(lieact_controller_mxt controller_mps2_mxt.cpp)
     target_compile_definitions(lieact_controller_mxt PRIVATE NDEBUG LIEACT_CONTROLLER_FIXED LIEACT_NO_EXTERN_TEMPLATES
       LIEACT_WIRE_CRC32C_NIBBLE EIGEN_UNROLLING_LIMIT=0 LIEACT_SIZE_OVER_SPEED)
-    # -Os and link-time optimisation as on the M4F, but without GCC's interprocedural mod/ref
+    # -Os and link-time optimisation as on the M4F, without GCC's interprocedural mod/ref
     # analysis (-fno-ipa-modref): with it, this LTO build ends every run in a protective stop
-    # (solver failure) right after the sync, stream or not (also with -fwrapv or
-    # -fno-strict-aliasing); without LTO, or with LTO and -fno-ipa-modref, it runs (docs/mxt.md,
-    # "Link-time optimisation and -fno-ipa-modref").
+    # (solver failure) right after the sync, stream or not: GCC 12.2 deletes the stores into
+    # temporaries passed by reference to a function it wrongly marks as not reading them (a
+    # compiler bug, reduced to 13 lines in docs/mxt.md, "Link-time optimisation and
+    # -fno-ipa-modref").
     target_compile_options(lieact_controller_mxt PRIVATE -Os -flto -fno-ipa-modref)
     target_link_options(lieact_controller_mxt PRIVATE -Os -flto -fno-ipa-modref --specs=nano.specs)
     target_include_directories(lieact_controller_mxt PRIVATE $<TARGET_PROPERTY:lieact_hal_sim,INTERFACE_INCLUDE_DIRECTORIES>)

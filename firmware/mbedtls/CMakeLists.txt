@@ -81,7 +81,9 @@ else()
     target_compile_options(lieact_${_v} PRIVATE -Wall -Wextra ${LIEACT_WERROR_FLAG})
   endforeach()
   target_compile_definitions(lieact_mbedcrypto_small PRIVATE LIEACT_MBEDTLS_SHA256_SMALLER)
-  target_compile_options(lieact_mbedcrypto_small PRIVATE -Os -flto -ffat-lto-objects)
+  # -fno-ipa-modref: as the LTO images it is linked into (docs/mxt.md, "Link-time optimisation
+  # and -fno-ipa-modref": a GCC 12.2 bug).
+  target_compile_options(lieact_mbedcrypto_small PRIVATE -Os -flto -ffat-lto-objects -fno-ipa-modref)
   add_library(lieact::mbedcrypto_small ALIAS lieact_mbedcrypto_small)
 endif()
 add_library(lieact::mbedcrypto ALIAS lieact_mbedcrypto)

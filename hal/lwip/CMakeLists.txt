@@ -35,5 +35,7 @@ foreach(_v lwip lwip_mxt)
   target_link_libraries(lieact_${_v} PUBLIC lieact::hal)
 endforeach()
 target_compile_definitions(lieact_lwip_mxt PUBLIC LIEACT_LWIP_PROFILE_MXT)
-# Link-time optimised with the image (fat objects: the archive's index stays the plain one).
-target_compile_options(lieact_lwip_mxt PRIVATE -Os -flto -ffat-lto-objects)
+# Link-time optimised with the image (fat objects: the archive's index stays the plain one),
+# without the mod/ref analysis GCC 12.2 gets wrong at the link (docs/mxt.md, "Link-time
+# optimisation and -fno-ipa-modref"; the option is kept per function into the link).
+target_compile_options(lieact_lwip_mxt PRIVATE -Os -flto -ffat-lto-objects -fno-ipa-modref)
