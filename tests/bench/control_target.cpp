@@ -11,6 +11,8 @@
 // profile=<1|2|3> (float, double, fixed; filter=2: float without the joint filter) runs that task only, `warm=` cycles, then one cycle
 // between calls of lieact_profile_begin / lieact_profile_end, for the per-function profile of
 // tests/bench/profile_cycle.py (QEMU -d exec trace); SysTick stays off in that mode.
+// The "commands" column hashes every joint command of the run, so a change meant to keep a
+// task's results can be checked bit for bit.
 #include <lieact/board/board.hpp>
 #include <lieact/control/control.hpp>
 #include <lieact/control/fixed_config.hpp>
@@ -21,6 +23,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <new>
 
 #include "board_ticks.hpp"
@@ -80,6 +83,7 @@ std::array<std::uint32_t, kMaxSamples> g_samples;
 struct Figures {
   std::uint32_t p50 = 0, p99 = 0, max = 0;
   std::uint64_t accepted = 0, rejected = 0;
+  std::uint32_t hash = 2166136261u;  ///< FNV-1a of the bytes of every joint command (bit-exact A/B checks)
   bool ok = false;
 };
 
@@ -139,6 +143,9 @@ Figures run(int warm, int n, bool measure, double tpi, double overhead) {
       g_samples[static_cast<std::size_t>(k - warm)] = c > 0 ? static_cast<std::uint32_t>(c) : 0u;
     }
     if (out.send_command) {
+      unsigned char bytes[sizeof(S) * 6];
+      std::memcpy(bytes, out.q_command.data(), sizeof bytes);
+      for (unsigned char b : bytes) f.hash = (f.hash ^ b) * 16777619u;
       in.arm.qd = (out.q_command - in.arm.q) / S(1e-3);
       in.arm.q = out.q_command;
     }
@@ -172,6 +179,11 @@ void row(const char* name, int warm, int n, double tpi, double overhead) {
   put_u(f.accepted);
   put(" | ");
   put_u(f.rejected);
+  put(" | ");
+  char hex[9];
+  for (int k = 0; k < 8; ++k) hex[k] = "0123456789abcdef"[(f.hash >> (28 - 4 * k)) & 0xFu];
+  hex[8] = '\0';
+  put(hex);
   put(f.ok ? " | following |\n" : " | NOT FOLLOWING |\n");
 }
 
@@ -207,7 +219,7 @@ int main() {
   put_u(static_cast<std::uint64_t>(cycles));
   put(" cycles after ");
   put_u(static_cast<std::uint64_t>(warm));
-  put(")\n\n| task | p50 | p99 | max | features accepted | rejected | state |\n|---|---:|---:|---:|---:|---:|---|\n");
+  put(")\n\n| task | p50 | p99 | max | features accepted | rejected | commands (FNV-1a) | state |\n|---|---:|---:|---:|---:|---:|---|---|\n");
   row<TaskF>("float", warm, cycles, tpi, overhead);
   g_float_joint_filter = false;
   row<TaskF>("float, no joint filter (as fixed)", warm, cycles, tpi, overhead);
