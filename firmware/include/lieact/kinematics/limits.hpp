@@ -3,6 +3,7 @@
 
 #include <lieact/kinematics/error.hpp>
 #include <lieact/lie/types.hpp>
+#include <lieact/scalar/fixed.hpp>
 
 /// Joint limits (position, velocity, acceleration, jerk) and direction-keeping rescaling of a
 /// joint increment (thesis 4.1.1: "the increment has to be rescaled according to the
@@ -112,6 +113,38 @@ void intersect(Interval<S>& iv, S a, S lo, S hi, int joint, LimitKind kind) noex
       iv.hi = S(0);
       iv.hi_joint = joint;
       iv.hi_kind = kind;
+    }
+    return;
+  }
+  if constexpr (kRawFixed<S>) {
+    // The quotients only matter where they move a bound. The rounded quotient is a
+    // monotone function of the exact one and rounds a value of the format to itself, so an
+    // exact quotient on the far side of a bound (decided on the raw values in int64: |x 2^F|
+    // < 2^59, |a b| <= 2^62) leaves that bound as the division would: same bounds, same
+    // joints and kinds, without the division (issue 16: 40 Q28 divisions a cycle).
+    const std::int64_t ar = a.raw();
+    const auto scaled = [](S x) { return std::int64_t{x.raw()} * (std::int64_t{1} << S::kFracBits); };
+    // a > 0: lo / a <= iv.lo iff lo <= a iv.lo, hi / a >= iv.hi iff hi >= a iv.hi;
+    // a < 0: the lower end is hi / a <= iv.lo iff hi >= a iv.lo, the upper lo / a >= iv.hi iff lo <= a iv.hi.
+    const std::int64_t a_lo = ar * iv.lo.raw();
+    const std::int64_t a_hi = ar * iv.hi.raw();
+    const bool lo_stays = ar > 0 ? scaled(lo) <= a_lo : scaled(hi) >= a_lo;
+    const bool hi_stays = ar > 0 ? scaled(hi) >= a_hi : scaled(lo) <= a_hi;
+    if (!lo_stays) {
+      const S l = (ar > 0 ? lo : hi) / a;
+      if (l > iv.lo) {
+        iv.lo = l;
+        iv.lo_joint = joint;
+        iv.lo_kind = kind;
+      }
+    }
+    if (!hi_stays) {
+      const S h = (ar > 0 ? hi : lo) / a;
+      if (h < iv.hi) {
+        iv.hi = h;
+        iv.hi_joint = joint;
+        iv.hi_kind = kind;
+      }
     }
     return;
   }

@@ -492,6 +492,15 @@ class BasicFixed {
 template <int F>
 using Fixed = BasicFixed<std::int32_t, F>;
 
+namespace detail {
+/// Fixed<F> itself (the raw-value kernels of kinematics/ use it); not TracedFixed, which
+/// keeps its status, nor WideFixed.
+template <typename S>
+inline constexpr bool kRawFixed = false;
+template <int F>
+inline constexpr bool kRawFixed<Fixed<F>> = true;
+}  // namespace detail
+
 /// Status-reporting arithmetic (both raw types): same value as the operator, what happened
 /// ORed into st.
 template <typename R, int F>

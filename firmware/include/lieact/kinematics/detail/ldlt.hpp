@@ -12,12 +12,6 @@
 
 namespace lieact::detail {
 
-/// Fixed<F> itself (the raw-value kernels below); not TracedFixed, which keeps its status.
-template <typename S>
-inline constexpr bool kRawFixed = false;
-template <int F>
-inline constexpr bool kRawFixed<Fixed<F>> = true;
-
 /// s = x0 +- a_1 b_1 +- ... (at most 7 products). Fixed<F>: the exact sum in a wide
 /// accumulator, rounded and saturated once (detail::fixed::ProductSum), so a dot product costs
 /// one rounding instead of one per product and no partial sum saturates; other scalars: the
