@@ -159,6 +159,17 @@ class ProductSum {
   std::int32_t n_ = 0;
 };
 
+/// round(sum / 2^F) (ties to even), saturated, recording kOverflow, for an exact int64 sum of
+/// products of int32 raws that the caller has bounded by |sum| <= 2^63 - 2^28 (e.g. at most
+/// 7 products of |raw| <= 2^30 each, or 5 of 2^29 x 2^31 and one 2^31 x 2^F): the value
+/// ProductSum::result gives for the same products, without its running overflow bookkeeping,
+/// so the sum can be accumulated by multiply-accumulate instructions (SMLAL).
+template <int F>
+constexpr std::int32_t round_sum_sat(std::int64_t sum, std::uint8_t& flags) noexcept {
+  static_assert(F <= 30);
+  return saturate(round_shift(sum, F), flags);  // sum + bias < 2^63: no wrap
+}
+
 /// floor(n / d) and n mod d for a quotient that fits 32 bits ((n >> 32) < d, so d != 0),
 /// from 32-bit divisions only (ARMv7-M has a 32 / 32 divide; a 64 / 64 one is a library call
 /// of 100+ instructions): long division by the normalised divisor in two base-2^16 digits,

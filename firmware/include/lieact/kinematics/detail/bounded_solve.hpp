@@ -122,7 +122,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     w_inv(i) = cfg.weights(i) == S(1) ? S(1) : S(1) / cfg.weights(i);
     unit_w = unit_w && w_inv(i) == S(1);
   }
-  const Mat6<S> a = weighted_gram<S, N>(js, w_inv);
+  const Mat6<S> a = weighted_gram<S, N>(js, w_inv, /*js_below_4=*/true);  // js = J / 2: |raw| <= 2^30
   for (int r = 0; r < 6; ++r)
     if (!(a(r, r) < a_limit)) {
       out.error = KinError::OutOfRange;

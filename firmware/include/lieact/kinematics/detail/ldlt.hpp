@@ -49,10 +49,32 @@ class FusedSum {
 /// A = Js W^-1 Js^T (6 x 6, symmetric): the lower triangle summed term by term in joint
 /// order, then mirrored. Shared by the floating-point and the bounded solve. Fixed: the
 /// rows of Js W^-1 formed once (exact for unit weights), each entry one fused dot product.
+/// js_below_4 (Fixed<F> only, a promise of the caller: every |raw| of js <= 2^30, as the
+/// bounded solve's Js / 2) with unit weights: each entry's exact sum of N <= 7 products stays
+/// below 7 2^60, so it is accumulated by multiply-accumulate without ProductSum's overflow
+/// bookkeeping (round_sum_sat): the same values.
 template <typename S, int N>
-Mat6<S> weighted_gram(const Jacobian<S, N>& js, const JointVector<S, N>& w_inv) noexcept {
+Mat6<S> weighted_gram(const Jacobian<S, N>& js, const JointVector<S, N>& w_inv, bool js_below_4 = false) noexcept {
   Mat6<S> a;
   if constexpr (kRawFixed<S>) {
+    static_assert(N <= 7);
+    bool unit = true;
+    for (int i = 0; i < N; ++i) unit = unit && w_inv(i) == S(1);
+    if (unit && js_below_4) {
+      std::int32_t t[6][7];  // rows of js, contiguous (N <= 7)
+      for (int i = 0; i < N; ++i)
+        for (int r = 0; r < 6; ++r) t[r][i] = js(r, i).raw();
+      for (int r = 0; r < 6; ++r)
+        for (int c = 0; c <= r; ++c) {
+          std::int64_t sum = 0;
+#pragma GCC unroll 7
+          for (int i = 0; i < N; ++i) sum += std::int64_t{t[r][i]} * t[c][i];
+          std::uint8_t fl = 0;
+          a(r, c) = S::from_raw(fixed::round_sum_sat<S::kFracBits>(sum, fl));
+          a(c, r) = a(r, c);
+        }
+      return a;
+    }
     Jacobian<S, N> jw;
     for (int i = 0; i < N; ++i) {
       if (w_inv(i) == S(1)) jw.col(i) = js.col(i);  // x 1 is exact: the same values, no products
