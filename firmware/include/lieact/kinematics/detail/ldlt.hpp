@@ -193,6 +193,9 @@ struct Ldlt6Pivoted {
   Mat6<S> l;
   Twist<S> d;
   int perm[6] = {0, 1, 2, 3, 4, 5};
+  /// Fixed<F>: every |l_ij| <= 2 (|raw| <= 2^29; the pivoting keeps |l_ij| <= 1 up to the
+  /// rounding of the complements): solve() sums its rows by multiply-accumulate.
+  bool l_below_2 = false;
   struct NoReciprocal {};
   [[no_unique_address]] std::conditional_t<kRawFixed<S>, PivotReciprocal<S>[6], NoReciprocal> rd{};
 
@@ -235,6 +238,15 @@ struct Ldlt6Pivoted {
           m(c, i) = m(i, c);
         }
     }
+    if constexpr (kRawFixed<S>) {
+      std::uint32_t any = 0;  // the OR of |raw| over the strict lower triangle
+      for (int j = 0; j < 6; ++j)
+        for (int i = j + 1; i < 6; ++i) {
+          const std::int32_t r = l(i, j).raw();
+          any |= static_cast<std::uint32_t>(r < 0 ? -static_cast<std::int64_t>(r) : r);
+        }
+      l_below_2 = any <= (std::uint32_t{1} << S::kFracBits) * 2u && S::kFracBits <= 28;
+    }
     return true;
   }
 
@@ -242,6 +254,8 @@ struct Ldlt6Pivoted {
 
   /// A^-1 b.
   Twist<S> solve(const Twist<S>& b) const noexcept {
+    if constexpr (kRawFixed<S>)
+      if (l_below_2) return solve_raw(b);
     Twist<S> y;
     for (int i = 0; i < 6; ++i) {  // each row one fused sum (one rounding)
       FusedSum<S> v(b(perm[i]));
@@ -256,6 +270,36 @@ struct Ldlt6Pivoted {
     }
     Twist<S> x;
     for (int i = 0; i < 6; ++i) x(perm[i]) = y(i);
+    return x;
+  }
+
+ private:
+  /// solve() for Fixed<F> with every |l_ij| <= 2: each row's exact sum (one value times 2^F,
+  /// |raw| <= 2^31, and at most 5 products of |raw| <= 2^29 x 2^31) stays below 2^62.5, so it
+  /// is accumulated in int64 by multiply-accumulate and rounded once (round_sum_sat): the
+  /// values of the FusedSum rows above, without their overflow bookkeeping.
+  Twist<S> solve_raw(const Twist<S>& b) const noexcept {
+    constexpr int F = S::kFracBits;
+    std::uint8_t fl = 0;
+    std::int32_t y[6];
+#pragma GCC unroll 6
+    for (int i = 0; i < 6; ++i) {
+      std::int64_t sum = std::int64_t{b(perm[i]).raw()} * (std::int64_t{1} << F);
+#pragma GCC unroll 6
+      for (int k = 0; k < i; ++k) sum -= std::int64_t{l(i, k).raw()} * y[k];
+      y[i] = fixed::round_sum_sat<F>(sum, fl);
+    }
+#pragma GCC unroll 6
+    for (int i = 0; i < 6; ++i) y[i] = div_pivot(S::from_raw(y[i]), i).raw();
+    Twist<S> x;
+#pragma GCC unroll 6
+    for (int i = 5; i >= 0; --i) {
+      std::int64_t sum = std::int64_t{y[i]} * (std::int64_t{1} << F);
+#pragma GCC unroll 6
+      for (int k = i + 1; k < 6; ++k) sum -= std::int64_t{l(k, i).raw()} * y[k];
+      y[i] = fixed::round_sum_sat<F>(sum, fl);
+      x(perm[i]) = S::from_raw(y[i]);
+    }
     return x;
   }
 };
