@@ -26,6 +26,19 @@ Eigen::Matrix<S, R, C> scale_pow2(const Eigen::Matrix<S, R, C>& m, int k) noexce
   return out;
 }
 
+/// x / 2 rounded to nearest even: scale_pow2(x, -1). Fixed<F>: on the int32 raw value,
+/// floor(r / 2) plus 1 where r is odd and floor(r / 2) is odd (the tie rounds to even), no
+/// 64-bit shift and no range check (a halving cannot leave the format); the same value.
+template <typename S>
+S half_of_bounded(S x) noexcept {
+  if constexpr (kRawFixed<S>) {
+    const std::int32_t r = x.raw();
+    return S::from_raw((r >> 1) + ((r & (r >> 1)) & 1));
+  } else {
+    return scale_pow2(x, -1);
+  }
+}
+
 template <typename S, int R>
 S max_abs_of(const Eigen::Matrix<S, R, 1>& v) noexcept {
   S m = S(0);
@@ -115,7 +128,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
   const S inv_l = unit_l ? S(1) : S(1) / cfg.length_scale;
   Jacobian<S, N> js;
   for (int i = 0; i < N; ++i)
-    for (int r = 0; r < 6; ++r) js(r, i) = scale_pow2(r < 3 || unit_l ? j(r, i) : S(j(r, i) * inv_l), -1);
+    for (int r = 0; r < 6; ++r) js(r, i) = half_of_bounded(r < 3 || unit_l ? j(r, i) : S(j(r, i) * inv_l));
   JointVector<S, N> w_inv;
   bool unit_w = true;
   for (int i = 0; i < N; ++i) {
