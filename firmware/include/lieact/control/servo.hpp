@@ -670,6 +670,21 @@ void CartesianServo<Pose, N, Plan, Cfg>::slowed(Output& out, const Transform& pr
   }
 }
 
+namespace detail {
+/// Whether a Fixed<F> pose is the identity, on the raw values.
+template <typename S>
+bool is_identity_fixed(const SE3<S>& t) noexcept {
+  constexpr std::int32_t one = std::int32_t{1} << S::kFracBits;
+  const Mat3<S>& r = t.rotation_matrix();
+  for (int c = 0; c < 3; ++c) {
+    if (t.translation()(c).raw() != 0) return false;
+    for (int k = 0; k < 3; ++k)
+      if (r(k, c).raw() != (k == c ? one : 0)) return false;
+  }
+  return true;
+}
+}  // namespace detail
+
 template <typename Pose, int N, typename Plan, typename Cfg>
 ServoResult CartesianServo<Pose, N, Plan, Cfg>::step(bool guard, Output& out) noexcept {
   using T = ScalarTraits<Pose>;
@@ -688,7 +703,18 @@ ServoResult CartesianServo<Pose, N, Plan, Cfg>::step(bool guard, Output& out) no
   fk_q_ = js_.q;
   fk_pose_ = base_T_flange;
   have_fk_ = true;
-  const Transform now_pose = base_T_flange * cfg_.model.chain.flange_T_tool();
+  const Transform& tool = cfg_.model.chain.flange_T_tool();
+  Transform now_pose;
+  if constexpr (::lieact::detail::kRawFixed<Pose>) {
+    // Fixed point: T I is T exactly (each fused entry of R I is one exact term, R 0 + t = t),
+    // so an identity tool (the shipped models' default) costs no product (issue 16: about
+    // 1 000 instructions a cycle on the M3). Float and double keep the product (x 1 + y 0
+    // may turn -0 into +0).
+    if (detail::is_identity_fixed(tool)) now_pose = base_T_flange;
+    else now_pose = base_T_flange * tool;
+  } else {
+    now_pose = base_T_flange * tool;
+  }
   const SpatialIncrement<Pose> x = spatial_increment(now_pose, smp.pose);
   SigmaWarmStart<Pose>* warm = nullptr;
   if constexpr (T::bounded) warm = &sigma_warm_;
