@@ -157,6 +157,40 @@ void arith_against_integers(std::uint64_t salt) {
   }
 }
 
+/// FixedDivisor (one divisor, its reciprocal precomputed) gives operator/'s value bit for bit:
+/// random dividends and divisors of every magnitude, the edges, and the control periods.
+template <int F>
+void divisor_against_division(std::uint64_t salt) {
+  using Q = Fixed<F>;
+  auto rng = lieact::test::rng_for(salt);
+  const std::uint32_t divisors = count(2000, 60);
+  const std::uint32_t per = count(200, 50);
+  constexpr std::int32_t fixed_divisors[] = {1, -1, 2, 3, 268435, 268436, 1073742, 1 << F >> 1,
+                                             INT32_MAX, INT32_MIN, INT32_MIN + 1, 0};
+  constexpr std::uint32_t kFixed = sizeof(fixed_divisors) / sizeof(fixed_divisors[0]);
+  for (std::uint32_t k = 0; k < divisors + kFixed; ++k) {
+    const Q d = Q::from_raw(k < kFixed ? fixed_divisors[k] : random_raw(rng));
+    const lieact::FixedDivisor<F> by(d);
+    for (std::uint32_t i = 0; i < per; ++i) {
+      const Q a = Q::from_raw(random_raw(rng));
+      LIEACT_CHECK(by.divide(a).raw() == (a / d).raw());
+      // dividends next to multiples of d and of d / 2 (ties, exact quotients)
+      const std::int64_t m = static_cast<std::int64_t>(random_raw(rng)) >> (rng.below(31));
+      for (std::int64_t e = -1; e <= 1; ++e) {
+        const std::int64_t x = m * d.raw() / (std::int64_t{1} << F) + e;
+        if (x < kMin || x > kMax) continue;
+        const Q b = Q::from_raw(static_cast<std::int32_t>(x));
+        LIEACT_CHECK(by.divide(b).raw() == (b / d).raw());
+      }
+    }
+  }
+}
+LIEACT_TEST(fixed_divisor_matches_division) {
+  divisor_against_division<28>(11);
+  divisor_against_division<16>(12);
+  divisor_against_division<30>(13);
+}
+
 // A default-constructed Fixed is uninitialised like an int (Eigen matrices of Fixed are not
 // zeroed on construction: docs/fixed_point.md); value-initialised it is 0.
 static_assert(std::is_trivially_default_constructible_v<lieact::Fixed<28>>);

@@ -73,6 +73,15 @@ struct JointState {
 
   /// After applying dq over one period: q += dq, qd = dq / dt, qdd = (qd_new - qd_old) / dt.
   void advance(const JointVector<S, N>& dq, S period) noexcept {
+    if constexpr (detail::kRawFixed<S>) {  // the 12 divisions by one divisor (same values)
+      const FixedDivisor<S::kFracBits> by(period);
+      JointVector<S, N> qd_new;
+      for (int i = 0; i < N; ++i) qd_new(i) = by.divide(dq(i));
+      for (int i = 0; i < N; ++i) qdd(i) = by.divide(qd_new(i) - qd(i));
+      qd = qd_new;
+      q += dq;
+      return;
+    }
     const JointVector<S, N> qd_new = dq / period;
     qdd = (qd_new - qd) / period;
     qd = qd_new;

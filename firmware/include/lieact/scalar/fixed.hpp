@@ -512,6 +512,64 @@ template <int F>
 inline constexpr bool kRawFixed<Fixed<F>> = true;
 }  // namespace detail
 
+/// x / d for many x and one divisor d != 0 of Fixed<F>: the value of operator/ (rounded to
+/// nearest even, saturated) with the 64 / 32 division of its quotient by the normalised
+/// divisor's precomputed reciprocal v = floor((2^64 - 1) / d') - 2^32 (Moeller and Granlund,
+/// "Improved division by invariant integers", IEEE TC 2011, algorithm 4: one 32 x 32 -> 64
+/// product, a sum and at most two corrections) instead of udivrem64_32's two digits of
+/// 32-bit divisions. d = 0 divides as operator/ does. Tested against operator/ bit for bit
+/// (`fixed_divisor_matches_division`).
+template <int F>
+class FixedDivisor {
+ public:
+  explicit constexpr FixedDivisor(Fixed<F> d) noexcept : d_(d) {
+    const std::int64_t sd = d.raw();
+    ud_ = static_cast<std::uint32_t>(sd < 0 ? -sd : sd);
+    if (ud_ == 0) return;
+    s_ = __builtin_clz(ud_);
+    dn_ = ud_ << s_;
+    std::uint32_t rem = 0;
+    v_ = detail::fixed::udivrem64_32((std::uint64_t{~dn_} << 32) | 0xFFFFFFFFu, dn_, rem);
+  }
+  constexpr Fixed<F> divide(Fixed<F> a) const noexcept {
+    if (ud_ == 0) [[unlikely]] return a / d_;
+    std::uint8_t fl = 0;
+    const std::int64_t n = std::int64_t{a.raw()} * (std::int64_t{1} << F);
+    const bool negative = (a.raw() < 0) != (d_.raw() < 0);
+    const std::uint64_t un = static_cast<std::uint64_t>(n < 0 ? -n : n);
+    if ((un >> 32) >= ud_) [[unlikely]]  // |quotient| >= 2^32: saturates, as operator/
+      return Fixed<F>::from_raw(detail::fixed::saturate(negative ? detail::fixed::kRawMin - 1 : detail::fixed::kRawMax + 1, fl));
+    const std::uint64_t u = un << s_;  // < d' 2^32
+    const auto u1 = static_cast<std::uint32_t>(u >> 32);
+    const auto u0 = static_cast<std::uint32_t>(u);
+    const std::uint64_t qq = std::uint64_t{v_} * u1 + u;  // fits: u1 < d'
+    std::uint32_t q1 = static_cast<std::uint32_t>(qq >> 32) + 1u;
+    const auto q0 = static_cast<std::uint32_t>(qq);
+    std::uint32_t r = u0 - q1 * dn_;
+    if (r > q0) {
+      --q1;
+      r += dn_;
+    }
+    if (r >= dn_) [[unlikely]] {
+      ++q1;
+      r -= dn_;
+    }
+    r >>= s_;  // the remainder of un / |d|
+    std::uint64_t q = q1;
+    const std::uint32_t other = ud_ - r;  // > 0; r > |d|/2 iff r > |d| - r
+    if (r > other || (r == other && (q & 1u) != 0)) ++q;
+    const auto sq = static_cast<std::int64_t>(q);
+    return Fixed<F>::from_raw(detail::fixed::saturate(negative ? -sq : sq, fl));
+  }
+
+ private:
+  Fixed<F> d_;
+  std::uint32_t ud_ = 0;  ///< |d|
+  int s_ = 0;             ///< leading zeros of |d|
+  std::uint32_t dn_ = 0;  ///< |d| << s_
+  std::uint32_t v_ = 0;   ///< the reciprocal of dn_
+};
+
 /// Status-reporting arithmetic (both raw types): same value as the operator, what happened
 /// ORed into st.
 template <typename R, int F>
