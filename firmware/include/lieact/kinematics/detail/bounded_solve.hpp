@@ -39,6 +39,31 @@ S half_of_bounded(S x) noexcept {
   }
 }
 
+/// y^T (a y) with each entry of a y one fused sum. Fixed<F> with every |y_i| <= 2 (|raw| <=
+/// 2^29; y is a unit vector here): each entry's exact sum of 6 products of |raw| < 2^31 x
+/// 2^29 stays below 6 2^60, so it is accumulated by multiply-accumulate and rounded once
+/// (fixed::round_sum_sat): the values of fused_mat6_vec.
+template <typename S>
+S rayleigh_bounded(const Mat6<S>& a, const Twist<S>& y) noexcept {
+  if constexpr (kRawFixed<S>) {
+    constexpr std::int32_t lim = std::int32_t{1} << 29;
+    bool small = true;
+    for (int i = 0; i < 6; ++i) small = small && y(i).raw() <= lim && y(i).raw() >= -lim;
+    if (small) {
+      Twist<S> ay;
+      std::uint8_t fl = 0;
+      for (int r = 0; r < 6; ++r) {
+        std::int64_t sum = 0;
+#pragma GCC unroll 6
+        for (int c = 0; c < 6; ++c) sum += std::int64_t{a(r, c).raw()} * y(c).raw();
+        ay(r) = S::from_raw(fixed::round_sum_sat<S::kFracBits>(sum, fl));
+      }
+      return fused_dot<S>(y, ay);
+    }
+  }
+  return fused_dot<S>(y, fused_mat6_vec<S>(a, y));
+}
+
 template <typename S, int R>
 S max_abs_of(const Eigen::Matrix<S, R, 1>& v) noexcept {
   S m = S(0);
@@ -202,7 +227,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     // upper bounds of lambda_min: the smaller is kept. Far from singularities the Rayleigh
     // quotient is the better one, near them (lambda_min of a few thousand LSB, where the
     // rounding of the iterates enters the Rayleigh quotient times lambda_max) the inverse.
-    const S rq = fused_dot<S>(y, fused_mat6_vec<S>(a, y));
+    const S rq = rayleigh_bounded<S>(a, y);
     sigma2s = S(0);
     if (iteration_ok) sigma2s = rq > S(0) && rq < lambda_est ? rq : lambda_est;
     sigma = T::sqrt(sigma2s) * S(2);  // / c (the same value)
