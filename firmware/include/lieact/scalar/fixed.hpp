@@ -159,6 +159,17 @@ class ProductSum {
   std::int32_t n_ = 0;
 };
 
+/// round(sum / 2^F) (ties to even), saturated, recording kOverflow, for an exact int64 sum of
+/// products of int32 raws that the caller has bounded by |sum| <= 2^63 - 2^28 (e.g. at most
+/// 7 products of |raw| <= 2^30 each, or 5 of 2^29 x 2^31 and one 2^31 x 2^F): the value
+/// ProductSum::result gives for the same products, without its running overflow bookkeeping,
+/// so the sum can be accumulated by multiply-accumulate instructions (SMLAL).
+template <int F>
+constexpr std::int32_t round_sum_sat(std::int64_t sum, std::uint8_t& flags) noexcept {
+  static_assert(F <= 30);
+  return saturate(round_shift(sum, F), flags);  // sum + bias < 2^63: no wrap
+}
+
 /// floor(n / d) and n mod d for a quotient that fits 32 bits ((n >> 32) < d, so d != 0),
 /// from 32-bit divisions only (ARMv7-M has a 32 / 32 divide; a 64 / 64 one is a library call
 /// of 100+ instructions): long division by the normalised divisor in two base-2^16 digits,
@@ -491,6 +502,73 @@ class BasicFixed {
 /// Range [-2^(31-F), 2^(31-F) - 2^-F], resolution 1 LSB = 2^-F (Q28: +-8, 3.7e-9).
 template <int F>
 using Fixed = BasicFixed<std::int32_t, F>;
+
+namespace detail {
+/// Fixed<F> itself (the raw-value kernels of kinematics/ use it); not TracedFixed, which
+/// keeps its status, nor WideFixed.
+template <typename S>
+inline constexpr bool kRawFixed = false;
+template <int F>
+inline constexpr bool kRawFixed<Fixed<F>> = true;
+}  // namespace detail
+
+/// x / d for many x and one divisor d != 0 of Fixed<F>: the value of operator/ (rounded to
+/// nearest even, saturated) with the 64 / 32 division of its quotient by the normalised
+/// divisor's precomputed reciprocal v = floor((2^64 - 1) / d') - 2^32 (Moeller and Granlund,
+/// "Improved division by invariant integers", IEEE TC 2011, algorithm 4: one 32 x 32 -> 64
+/// product, a sum and at most two corrections) instead of udivrem64_32's two digits of
+/// 32-bit divisions. d = 0 divides as operator/ does. Tested against operator/ bit for bit
+/// (`fixed_divisor_matches_division`).
+template <int F>
+class FixedDivisor {
+ public:
+  explicit constexpr FixedDivisor(Fixed<F> d) noexcept : d_(d) {
+    const std::int64_t sd = d.raw();
+    ud_ = static_cast<std::uint32_t>(sd < 0 ? -sd : sd);
+    if (ud_ == 0) return;
+    s_ = __builtin_clz(ud_);
+    dn_ = ud_ << s_;
+    std::uint32_t rem = 0;
+    v_ = detail::fixed::udivrem64_32((std::uint64_t{~dn_} << 32) | 0xFFFFFFFFu, dn_, rem);
+  }
+  constexpr Fixed<F> divide(Fixed<F> a) const noexcept {
+    if (ud_ == 0) [[unlikely]] return a / d_;
+    std::uint8_t fl = 0;
+    const std::int64_t n = std::int64_t{a.raw()} * (std::int64_t{1} << F);
+    const bool negative = (a.raw() < 0) != (d_.raw() < 0);
+    const std::uint64_t un = static_cast<std::uint64_t>(n < 0 ? -n : n);
+    if ((un >> 32) >= ud_) [[unlikely]]  // |quotient| >= 2^32: saturates, as operator/
+      return Fixed<F>::from_raw(detail::fixed::saturate(negative ? detail::fixed::kRawMin - 1 : detail::fixed::kRawMax + 1, fl));
+    const std::uint64_t u = un << s_;  // < d' 2^32
+    const auto u1 = static_cast<std::uint32_t>(u >> 32);
+    const auto u0 = static_cast<std::uint32_t>(u);
+    const std::uint64_t qq = std::uint64_t{v_} * u1 + u;  // fits: u1 < d'
+    std::uint32_t q1 = static_cast<std::uint32_t>(qq >> 32) + 1u;
+    const auto q0 = static_cast<std::uint32_t>(qq);
+    std::uint32_t r = u0 - q1 * dn_;
+    if (r > q0) {
+      --q1;
+      r += dn_;
+    }
+    if (r >= dn_) [[unlikely]] {
+      ++q1;
+      r -= dn_;
+    }
+    r >>= s_;  // the remainder of un / |d|
+    std::uint64_t q = q1;
+    const std::uint32_t other = ud_ - r;  // > 0; r > |d|/2 iff r > |d| - r
+    if (r > other || (r == other && (q & 1u) != 0)) ++q;
+    const auto sq = static_cast<std::int64_t>(q);
+    return Fixed<F>::from_raw(detail::fixed::saturate(negative ? -sq : sq, fl));
+  }
+
+ private:
+  Fixed<F> d_;
+  std::uint32_t ud_ = 0;  ///< |d|
+  int s_ = 0;             ///< leading zeros of |d|
+  std::uint32_t dn_ = 0;  ///< |d| << s_
+  std::uint32_t v_ = 0;   ///< the reciprocal of dn_
+};
 
 /// Status-reporting arithmetic (both raw types): same value as the operator, what happened
 /// ORed into st.

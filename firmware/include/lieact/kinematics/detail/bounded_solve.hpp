@@ -26,6 +26,44 @@ Eigen::Matrix<S, R, C> scale_pow2(const Eigen::Matrix<S, R, C>& m, int k) noexce
   return out;
 }
 
+/// x / 2 rounded to nearest even: scale_pow2(x, -1). Fixed<F>: on the int32 raw value,
+/// floor(r / 2) plus 1 where r is odd and floor(r / 2) is odd (the tie rounds to even), no
+/// 64-bit shift and no range check (a halving cannot leave the format); the same value.
+template <typename S>
+S half_of_bounded(S x) noexcept {
+  if constexpr (kRawFixed<S>) {
+    const std::int32_t r = x.raw();
+    return S::from_raw((r >> 1) + ((r & (r >> 1)) & 1));
+  } else {
+    return scale_pow2(x, -1);
+  }
+}
+
+/// y^T (a y) with each entry of a y one fused sum. Fixed<F> with every |y_i| <= 2 (|raw| <=
+/// 2^29; y is a unit vector here): each entry's exact sum of 6 products of |raw| < 2^31 x
+/// 2^29 stays below 6 2^60, so it is accumulated by multiply-accumulate and rounded once
+/// (fixed::round_sum_sat): the values of fused_mat6_vec.
+template <typename S>
+S rayleigh_bounded(const Mat6<S>& a, const Twist<S>& y) noexcept {
+  if constexpr (kRawFixed<S>) {
+    constexpr std::int32_t lim = std::int32_t{1} << 29;
+    bool small = true;
+    for (int i = 0; i < 6; ++i) small = small && y(i).raw() <= lim && y(i).raw() >= -lim;
+    if (small) {
+      Twist<S> ay;
+      std::uint8_t fl = 0;
+      for (int r = 0; r < 6; ++r) {
+        std::int64_t sum = 0;
+#pragma GCC unroll 6
+        for (int c = 0; c < 6; ++c) sum += std::int64_t{a(r, c).raw()} * y(c).raw();
+        ay(r) = S::from_raw(fixed::round_sum_sat<S::kFracBits>(sum, fl));
+      }
+      return fused_dot<S>(y, ay);
+    }
+  }
+  return fused_dot<S>(y, fused_mat6_vec<S>(a, y));
+}
+
 template <typename S, int R>
 S max_abs_of(const Eigen::Matrix<S, R, 1>& v) noexcept {
   S m = S(0);
@@ -115,14 +153,14 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
   const S inv_l = unit_l ? S(1) : S(1) / cfg.length_scale;
   Jacobian<S, N> js;
   for (int i = 0; i < N; ++i)
-    for (int r = 0; r < 6; ++r) js(r, i) = scale_pow2(r < 3 || unit_l ? j(r, i) : S(j(r, i) * inv_l), -1);
+    for (int r = 0; r < 6; ++r) js(r, i) = half_of_bounded(r < 3 || unit_l ? j(r, i) : S(j(r, i) * inv_l));
   JointVector<S, N> w_inv;
   bool unit_w = true;
   for (int i = 0; i < N; ++i) {
     w_inv(i) = cfg.weights(i) == S(1) ? S(1) : S(1) / cfg.weights(i);
     unit_w = unit_w && w_inv(i) == S(1);
   }
-  const Mat6<S> a = weighted_gram<S, N>(js, w_inv);
+  const Mat6<S> a = weighted_gram<S, N>(js, w_inv, /*js_below_4=*/true);  // js = J / 2: |raw| <= 2^30
   for (int r = 0; r < 6; ++r)
     if (!(a(r, r) < a_limit)) {
       out.error = KinError::OutOfRange;
@@ -189,7 +227,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     // upper bounds of lambda_min: the smaller is kept. Far from singularities the Rayleigh
     // quotient is the better one, near them (lambda_min of a few thousand LSB, where the
     // rounding of the iterates enters the Rayleigh quotient times lambda_max) the inverse.
-    const S rq = fused_dot<S>(y, fused_mat6_vec<S>(a, y));
+    const S rq = rayleigh_bounded<S>(a, y);
     sigma2s = S(0);
     if (iteration_ok) sigma2s = rq > S(0) && rq < lambda_est ? rq : lambda_est;
     sigma = T::sqrt(sigma2s) * S(2);  // / c (the same value)

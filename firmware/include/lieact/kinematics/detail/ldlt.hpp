@@ -12,12 +12,6 @@
 
 namespace lieact::detail {
 
-/// Fixed<F> itself (the raw-value kernels below); not TracedFixed, which keeps its status.
-template <typename S>
-inline constexpr bool kRawFixed = false;
-template <int F>
-inline constexpr bool kRawFixed<Fixed<F>> = true;
-
 /// s = x0 +- a_1 b_1 +- ... (at most 7 products). Fixed<F>: the exact sum in a wide
 /// accumulator, rounded and saturated once (detail::fixed::ProductSum), so a dot product costs
 /// one rounding instead of one per product and no partial sum saturates; other scalars: the
@@ -55,10 +49,32 @@ class FusedSum {
 /// A = Js W^-1 Js^T (6 x 6, symmetric): the lower triangle summed term by term in joint
 /// order, then mirrored. Shared by the floating-point and the bounded solve. Fixed: the
 /// rows of Js W^-1 formed once (exact for unit weights), each entry one fused dot product.
+/// js_below_4 (Fixed<F> only, a promise of the caller: every |raw| of js <= 2^30, as the
+/// bounded solve's Js / 2) with unit weights: each entry's exact sum of N <= 7 products stays
+/// below 7 2^60, so it is accumulated by multiply-accumulate without ProductSum's overflow
+/// bookkeeping (round_sum_sat): the same values.
 template <typename S, int N>
-Mat6<S> weighted_gram(const Jacobian<S, N>& js, const JointVector<S, N>& w_inv) noexcept {
+Mat6<S> weighted_gram(const Jacobian<S, N>& js, const JointVector<S, N>& w_inv, bool js_below_4 = false) noexcept {
   Mat6<S> a;
   if constexpr (kRawFixed<S>) {
+    static_assert(N <= 7);
+    bool unit = true;
+    for (int i = 0; i < N; ++i) unit = unit && w_inv(i) == S(1);
+    if (unit && js_below_4) {
+      std::int32_t t[6][7];  // rows of js, contiguous (N <= 7)
+      for (int i = 0; i < N; ++i)
+        for (int r = 0; r < 6; ++r) t[r][i] = js(r, i).raw();
+      for (int r = 0; r < 6; ++r)
+        for (int c = 0; c <= r; ++c) {
+          std::int64_t sum = 0;
+#pragma GCC unroll 7
+          for (int i = 0; i < N; ++i) sum += std::int64_t{t[r][i]} * t[c][i];
+          std::uint8_t fl = 0;
+          a(r, c) = S::from_raw(fixed::round_sum_sat<S::kFracBits>(sum, fl));
+          a(c, r) = a(r, c);
+        }
+      return a;
+    }
     Jacobian<S, N> jw;
     for (int i = 0; i < N; ++i) {
       if (w_inv(i) == S(1)) jw.col(i) = js.col(i);  // x 1 is exact: the same values, no products
@@ -177,6 +193,9 @@ struct Ldlt6Pivoted {
   Mat6<S> l;
   Twist<S> d;
   int perm[6] = {0, 1, 2, 3, 4, 5};
+  /// Fixed<F>: every |l_ij| <= 2 (|raw| <= 2^29; the pivoting keeps |l_ij| <= 1 up to the
+  /// rounding of the complements): solve() sums its rows by multiply-accumulate.
+  bool l_below_2 = false;
   struct NoReciprocal {};
   [[no_unique_address]] std::conditional_t<kRawFixed<S>, PivotReciprocal<S>[6], NoReciprocal> rd{};
 
@@ -219,6 +238,15 @@ struct Ldlt6Pivoted {
           m(c, i) = m(i, c);
         }
     }
+    if constexpr (kRawFixed<S>) {
+      std::uint32_t any = 0;  // the OR of |raw| over the strict lower triangle
+      for (int j = 0; j < 6; ++j)
+        for (int i = j + 1; i < 6; ++i) {
+          const std::int32_t r = l(i, j).raw();
+          any |= static_cast<std::uint32_t>(r < 0 ? -static_cast<std::int64_t>(r) : r);
+        }
+      l_below_2 = any <= (std::uint32_t{1} << S::kFracBits) * 2u && S::kFracBits <= 28;
+    }
     return true;
   }
 
@@ -226,6 +254,8 @@ struct Ldlt6Pivoted {
 
   /// A^-1 b.
   Twist<S> solve(const Twist<S>& b) const noexcept {
+    if constexpr (kRawFixed<S>)
+      if (l_below_2) return solve_raw(b);
     Twist<S> y;
     for (int i = 0; i < 6; ++i) {  // each row one fused sum (one rounding)
       FusedSum<S> v(b(perm[i]));
@@ -240,6 +270,36 @@ struct Ldlt6Pivoted {
     }
     Twist<S> x;
     for (int i = 0; i < 6; ++i) x(perm[i]) = y(i);
+    return x;
+  }
+
+ private:
+  /// solve() for Fixed<F> with every |l_ij| <= 2: each row's exact sum (one value times 2^F,
+  /// |raw| <= 2^31, and at most 5 products of |raw| <= 2^29 x 2^31) stays below 2^62.5, so it
+  /// is accumulated in int64 by multiply-accumulate and rounded once (round_sum_sat): the
+  /// values of the FusedSum rows above, without their overflow bookkeeping.
+  Twist<S> solve_raw(const Twist<S>& b) const noexcept {
+    constexpr int F = S::kFracBits;
+    std::uint8_t fl = 0;
+    std::int32_t y[6];
+#pragma GCC unroll 6
+    for (int i = 0; i < 6; ++i) {
+      std::int64_t sum = std::int64_t{b(perm[i]).raw()} * (std::int64_t{1} << F);
+#pragma GCC unroll 6
+      for (int k = 0; k < i; ++k) sum -= std::int64_t{l(i, k).raw()} * y[k];
+      y[i] = fixed::round_sum_sat<F>(sum, fl);
+    }
+#pragma GCC unroll 6
+    for (int i = 0; i < 6; ++i) y[i] = div_pivot(S::from_raw(y[i]), i).raw();
+    Twist<S> x;
+#pragma GCC unroll 6
+    for (int i = 5; i >= 0; --i) {
+      std::int64_t sum = std::int64_t{y[i]} * (std::int64_t{1} << F);
+#pragma GCC unroll 6
+      for (int k = i + 1; k < 6; ++k) sum -= std::int64_t{l(k, i).raw()} * y[k];
+      y[i] = fixed::round_sum_sat<F>(sum, fl);
+      x(perm[i]) = S::from_raw(y[i]);
+    }
     return x;
   }
 };
