@@ -135,9 +135,11 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     # after the configuration-once and stack round flash 111 700 B, under the ceiling kept,
     # and static RAM 15 288 B + 1 KiB; flash 110 612 B + 1 KiB once a default Fixed was no
     # longer zeroed (no memset per Eigen matrix of Fixed); static RAM 14 776 B + 1 KiB after
-    # the histograms' floor round, flash 110 452 B under the ceiling kept).
+    # the histograms' floor round, flash 110 452 B under the ceiling kept; flash 112 276 B +
+    # 1 KiB after the fixed cycle's round (g) of issue 16, -8.9 % instructions a cycle for
+    # +1 760 B: the fast paths keep the general ones beside them; docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 4240 MEASURED_BY hil_m3_mxt_production
-      FLASH_CEILING 111616 RAM_CEILING 15800)
+      FLASH_CEILING 113300 RAM_CEILING 15800)
   endif()
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
   add_executable(lieact_controller controller_linux.cpp)
