@@ -225,10 +225,12 @@ class CartesianServo {
   /// no update() and keeps no such copy (a pose and a twist: 76 B for float).
   static constexpr bool kHasUpdate = std::is_same_v<Cfg, ServoConfig<Pose, N, Plan>>;
 
-  /// One period toward in.target (set when it differs from the last one given).
-  ServoResult update(const Input& in, Output& out) noexcept
-    requires kHasUpdate
-  {
+  /// One period toward in.target (set when it differs from the last one given). A member
+  /// template, so that the explicit instantiation of a servo without it (the task's) does not
+  /// instantiate it (clang 14 does for a constrained plain member function).
+  template <bool Has = kHasUpdate>
+    requires Has
+  ServoResult update(const Input& in, Output& out) noexcept {
     if (error_ != ConfigError::None) {
       out.result = ServoResult::InvalidConfig;
       return out.result;
