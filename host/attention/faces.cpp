@@ -3,6 +3,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -68,6 +70,12 @@ std::vector<cv::Rect> in_scan_order(std::vector<cv::Rect> boxes) {
 }
 
 }  // namespace
+
+double thread_cpu_ms() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
 
 FaceUnit::FaceUnit(FaceParams p, Intrinsics k) : p_(std::move(p)), k_(k) { cascade_.load(p_.cascade); }
 
@@ -300,7 +308,10 @@ void FaceUnit::track(const cv::Mat& bgr, const cv::Mat& grey, long frame, TimeSp
                 zoom * tr.box.height};
       tr.zoom *= zoom;
     }
+    const double cpu0 = thread_cpu_ms();
     const bool ok = p_.tracker == TrackerKind::CamShift ? step_camshift(tr, bgr) : step_ncc(tr, grey);
+    stats_.tracker_cpu_ms += thread_cpu_ms() - cpu0;
+    ++stats_.tracker_steps;
     bool keep = ok;
     if (frame - tr.last_check >= p_.verify_every || !ok || check_all) {
       // Check the track with the cascade in its own neighbourhood (cheap: one small ROI).

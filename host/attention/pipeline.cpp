@@ -15,13 +15,6 @@ double ms_since(Clock::time_point a) {
   return std::chrono::duration<double, std::milli>(Clock::now() - a).count();
 }
 
-/// This thread's CPU time in ms (CLOCK_THREAD_CPUTIME_ID).
-double thread_cpu_ms() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
-}
-
 }  // namespace
 
 Pipeline::Pipeline(cv::Size frame, PipelineParams p)

@@ -7,10 +7,11 @@
 // Writes <dir>/faces.csv (frame,x,y,w,h,source; source detect|track), regions.csv,
 // features.csv (every emitted feature, its values and its wire frame in hex), timing.csv
 // (frame,total_ms,<stage>_ms...,io_ms,cpu_total_ms,cpu_motion_ms,cpu_track_ms,cpu_attention_ms,
-// cpu_detect_ms,new_view; total_ms is the sum of the stage columns, wall clock; io_ms, the
+// cpu_detect_ms,new_view,tracker_steps,cpu_tracker_ms; total_ms is the sum of the stage columns, wall clock; io_ms, the
 // decoding and the outputs, is not part of it; cpu_* are the thread's CPU time of the whole
 // frame and of its consecutive stages, which sum to cpu_total_ms; new_view 1 when the whole
-// frame was excited) and
+// frame was excited; tracker_steps and cpu_tracker_ms the tracker's updates, one per track,
+// and their CPU time, a part of cpu_track_ms without the tracks' cascade checks) and
 // annotated.avi; a progress line on stderr.
 // Exit status: 0 done, 1 bad input (file, codec, frames, camera), 2 bad usage (lieact_attention --help).
 #include <lieact/host/cli.hpp>
@@ -146,7 +147,7 @@ static int tool_main(int argc, char** argv) {
   regions << "frame,kind,x,y,w,h,level,inhibited,vx,vy,points\n";
   features << "frame,source,wx,wy,wz,vx,vy,vz,qw,qx,qy,qz,px,py,pz,t_begin,t_end,wire\n";
   timing << "frame,total_ms,convert_ms,flow_ms,regions_ms,attention_ms,detect_ms,track_ms,cascade_runs,cascade_pixels,io_ms,cpu_total_ms,cpu_motion_ms,"
-            "cpu_track_ms,cpu_attention_ms,cpu_detect_ms,new_view\n";
+            "cpu_track_ms,cpu_attention_ms,cpu_detect_ms,new_view,tracker_steps,cpu_tracker_ms\n";
   cv::VideoWriter writer;
   if (write_video) {
     writer.open(out_dir + "/annotated.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, frame.size());
@@ -205,7 +206,8 @@ static int tool_main(int argc, char** argv) {
     }
     const auto cpu_columns = [&] {
       return "," + std::to_string(r.ms.cpu_total) + "," + std::to_string(r.ms.cpu_motion) + "," + std::to_string(r.ms.cpu_track) +
-             "," + std::to_string(r.ms.cpu_attention) + "," + std::to_string(r.ms.cpu_detect) + "," + (r.new_view ? "1" : "0") + "\n";
+             "," + std::to_string(r.ms.cpu_attention) + "," + std::to_string(r.ms.cpu_detect) + "," + (r.new_view ? "1" : "0") + "," +
+             std::to_string(r.face_stats.tracker_steps) + "," + std::to_string(r.face_stats.tracker_cpu_ms) + "\n";
     };
     if (max_frames > 0 && k >= max_frames) { timing << io_ms << cpu_columns(); break; }
     const auto d0 = Clock::now();

@@ -148,6 +148,18 @@ def main():
             v = sum(float(r[col]) for r in rs)
             print(f"| {name} | {v:.0f} | {v / tot:.2f} | {v / n:.2f} |")
         print()
+    if cpu and "cpu_tracker_ms" in at[0]:
+        # The thesis' detection-to-tracking cost ratio (5.2.2: about 12.7 with a Haar cascade):
+        # the full-frame cascade's CPU time per frame against one tracker update of one face
+        # (CamShift or NCC alone; and with the tracks' cascade checks shared out over the updates).
+        steps = sum(int(r["tracker_steps"]) for r in at)
+        if steps:
+            upd = sum(float(r["cpu_tracker_ms"]) for r in at) / steps
+            chk = sum(float(r["cpu_track_ms"]) for r in at) / steps
+            bm = sum(b_cpu) / len(b_cpu)
+            print(f"detection/tracking cost ratio (CPU): full-frame cascade {bm:.2f} ms per frame, tracker update "
+                  f"{upd:.3f} ms per face ({steps} updates): {bm / upd:.1f}; with the tracks' cascade checks "
+                  f"{chk:.3f} ms per update: {bm / chk:.1f}\n")
     px = [int(r["cascade_pixels"]) for r in at]
     bpx = [int(r["cascade_pixels"]) for r in bt]
     print(f"cost ratio baseline/attention: p50 {bp50 / ap50:.1f}x, mean {bmean / amean:.1f}x; "

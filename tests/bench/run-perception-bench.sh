@@ -47,7 +47,7 @@ export OPENCV_FOR_THREADS_NUM=1
     fi
     python3 tests/bench/perception_eval.py "$work/$v-full" "$work/$v-ncc" "$v.avi: attention pipeline, NCC tracker"
     python3 tests/bench/perception_eval.py "$work/$v-full" "$work/$v-camshift" "$v.avi: attention pipeline, CamShift tracker" |
-      grep -E '^###|attention pipeline \(total\)|^recall|^cost'
+      grep -E '^###|attention pipeline \(total\)|^recall|^cost|^detection'
     echo
     if [ "$v" = Megamind ]; then
       [ $eval_only = 1 ] || "$tool" --video "$data/$v.avi" --out "$work/$v-exact" --exact-regions --no-video --quiet $frames

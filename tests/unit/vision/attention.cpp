@@ -295,15 +295,16 @@ LIEACT_TEST(tool_writes_outputs_whose_features_decode) {
   for (std::size_t i = 1; i < faces.size(); ++i) LIEACT_CHECK(faces[i][5] == "detect" || faces[i][5] == "track");
   const auto timing = read_csv(out + "/timing.csv");
   int new_views = 0;
-  LIEACT_CHECK(timing.size() == 13 && timing[0][1] == "total_ms" && timing[0].size() == 17 && timing[0][11] == "cpu_total_ms" &&
-               timing[0][16] == "new_view");
+  LIEACT_CHECK(timing.size() == 13 && timing[0][1] == "total_ms" && timing[0].size() == 19 && timing[0][11] == "cpu_total_ms" &&
+               timing[0][16] == "new_view" && timing[0][17] == "tracker_steps" && timing[0][18] == "cpu_tracker_ms");
+  int tracker_steps = 0;
   for (std::size_t i = 1; i < timing.size(); ++i) {
     LIEACT_CHECK(std::stol(timing[i][0]) == static_cast<long>(i - 1));  // frames from 0
     double sum = 0;
     for (int c = 2; c <= 7; ++c) sum += std::stod(timing[i][static_cast<std::size_t>(c)]);
     LIEACT_CHECK_NEAR(std::stod(timing[i][1]), sum, 1e-3 * (1 + sum));
     // CPU time of the frame: positive, the motion stages part of it.
-    LIEACT_CHECK(timing[i].size() == 17);
+    LIEACT_CHECK(timing[i].size() == 19);
     const double cpu = std::stod(timing[i][11]), motion = std::stod(timing[i][12]);
     LIEACT_CHECK(cpu > 0 && motion > 0 && motion <= cpu + 1e-3);
     // The stages' CPU times are consecutive intervals of the frame's: they sum to it (each
@@ -317,7 +318,15 @@ LIEACT_TEST(tool_writes_outputs_whose_features_decode) {
     LIEACT_CHECK_NEAR(parts, cpu, 1e-5);
     LIEACT_CHECK(timing[i][16] == "0" || timing[i][16] == "1");
     new_views += timing[i][16] == "1" ? 1 : 0;
+    // The tracker's own updates: a part of the track stage's CPU time (its cascade checks the
+    // rest), none without a track to update.
+    const int steps = std::stoi(timing[i][17]);
+    const double tracker = std::stod(timing[i][18]);
+    LIEACT_CHECK(steps >= 0 && tracker >= 0 && tracker <= std::stod(timing[i][13]) + 1e-5);
+    LIEACT_CHECK(steps > 0 || tracker == 0);
+    tracker_steps += steps;
   }
+  LIEACT_CHECK(tracker_steps > 0);  // the face of Megamind.avi is tracked within 12 frames
   LIEACT_CHECK(new_views == 1);  // the first textured frame of Megamind.avi, no cut in 12 frames
   // Every emitted feature: its wire frame decodes to the values in the row.
   const auto feats = read_csv(out + "/features.csv");

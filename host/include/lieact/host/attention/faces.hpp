@@ -66,10 +66,19 @@ struct Face {
   FeatureSE3<double> feature;  ///< p = camera_T_face (m), s = increment over t
 };
 
+/// This thread's CPU time in ms (CLOCK_THREAD_CPUTIME_ID): the stages' and the tracker's costs
+/// on a shared machine.
+double thread_cpu_ms();
+
 struct FaceStats {
   int cascade_runs = 0;      ///< detectMultiScale calls this frame
   long cascade_pixels = 0;   ///< pixels they covered
   int released = 0;
+  /// The tracker's own updates this frame (CamShift or NCC, one per track; the cascade checks
+  /// of the tracks not included) and the thread CPU time they took: with the full-frame
+  /// cascade's time they give the detection-to-tracking cost ratio (thesis 5.2.2: 12.7).
+  int tracker_steps = 0;
+  double tracker_cpu_ms = 0;
 };
 
 class FaceUnit {
