@@ -224,7 +224,8 @@ bool FaceUnit::step_camshift(Track& tr, const cv::Mat& bgr) {
   const cv::RotatedRect rr = cv::CamShift(bp, win, cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 10, 1));
   if (win.area() <= 0) return false;
   // Centre from CamShift; size follows its adaptation slowly (the face box keeps its shape).
-  const double cx = rr.center.x + search.x, cy = rr.center.y + search.y;
+  const double cx = static_cast<double>(rr.center.x + static_cast<float>(search.x)),
+               cy = static_cast<double>(rr.center.y + static_cast<float>(search.y));
   const double ratio = std::sqrt(std::max(1.0, static_cast<double>(win.area())) / tr.box.area());
   const double s = std::clamp(ratio, 0.9, 1.1);
   const double w = tr.box.width * s, h = tr.box.height * s;

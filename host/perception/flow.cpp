@@ -128,7 +128,9 @@ EgoMotion estimate_ego_motion(const std::vector<cv::Point2f>& from, const std::v
 std::vector<ImageFeature> flow_features(const FlowResult& r, TimeSpan t) {
   std::vector<ImageFeature> out;
   for (const auto& fp : r.points)
-    if (fp.moving) out.push_back(translation_feature(fp.from.x, fp.from.y, fp.residual.x, fp.residual.y, t));
+    if (fp.moving)
+      out.push_back(translation_feature(static_cast<double>(fp.from.x), static_cast<double>(fp.from.y),
+                                        static_cast<double>(fp.residual.x), static_cast<double>(fp.residual.y), t));
   return out;
 }
 

@@ -52,7 +52,7 @@ struct EgoMotion {
   double inlier_fraction = 0.0;
   cv::Point2f apply(cv::Point2f p) const noexcept {
     const double c = scale * std::cos(theta), s = scale * std::sin(theta);
-    const double x = p.x, y = p.y;
+    const double x = static_cast<double>(p.x), y = static_cast<double>(p.y);
     return {static_cast<float>(c * x - s * y + d.x), static_cast<float>(s * x + c * y + d.y)};
   }
   /// As an se(2) twist (eq. 4.46 generalised to rotation): log of the group element.
