@@ -2,6 +2,7 @@
 // entry replaces the weak default only in images that use SysTickClock (static library).
 #include <lieact/board/cortex_m.hpp>
 #include <lieact/board/systick_clock.hpp>
+#include <lieact/util/divide.hpp>
 
 namespace lieact::board {
 namespace {
@@ -15,7 +16,6 @@ constexpr std::uint32_t kCsrTickInt = 1u << 1;
 constexpr std::uint32_t kCsrClkSource = 1u << 2;  // processor clock
 constexpr std::uint32_t kMaxReload = 0x00FFFFFFu;
 constexpr std::uint32_t kMinReload = 255u;
-constexpr std::uint64_t kNsPerS = 1'000'000'000u;
 
 std::atomic<SysTickClock*> g_clock{nullptr};
 
@@ -73,10 +73,7 @@ std::uint64_t SysTickClock::ticks() const noexcept {
 }
 
 TimeNs SysTickClock::to_ns(std::uint64_t t) const noexcept {
-  if (kNsPerS % cpu_hz_ == 0u) return static_cast<TimeNs>(t * (kNsPerS / cpu_hz_));
-  const std::uint64_t q = t / cpu_hz_;
-  const std::uint64_t rem = t % cpu_hz_;
-  return static_cast<TimeNs>(q * kNsPerS + rem * kNsPerS / cpu_hz_);
+  return static_cast<TimeNs>(util::ticks_to_ns(t, cpu_hz_));  // no 64-bit divide (util/divide.hpp)
 }
 
 TimeNs SysTickClock::now() const noexcept {

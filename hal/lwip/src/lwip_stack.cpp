@@ -1,4 +1,5 @@
 #include <lieact/hal/lwip/lwip_stack.hpp>
+#include <lieact/util/divide.hpp>
 
 #include "lwip/etharp.h"
 #include "lwip/init.h"
@@ -24,8 +25,11 @@ ip4_addr_t to_ip(std::uint32_t host_order) noexcept {
 extern "C" void lieact_lwip_assert(const char* msg, const char* file, int line) { lieact_assert_failed(msg, file, line); }
 
 /// lwIP's clock (NO_SYS): milliseconds of the board clock.
+/// ns / 10^6 = (ns / 64) / 15625, without the C runtime's 64-bit divide (util/divide.hpp).
 extern "C" u32_t sys_now(void) {
-  return g_clock != nullptr ? static_cast<u32_t>(static_cast<std::uint64_t>(g_clock->now()) / 1'000'000u) : 0u;
+  return g_clock != nullptr
+             ? static_cast<u32_t>(lieact::util::udiv64_small(static_cast<std::uint64_t>(g_clock->now()) >> 6, 15625u).quot)
+             : 0u;
 }
 
 namespace lieact::hal::lwip {

@@ -98,3 +98,98 @@ LIEACT_TEST(control_timing_floor_keeps_the_bins_above_it) {
   floor.add(1500);
   LIEACT_CHECK(floor.p50() == 1023 && floor.p999() == 1500);  // 600 ns: edge 1023; 1500: max
 }
+
+// util/divide.hpp: the 64-bit divisions of the clocks, the loop, the quantile and the number
+// printing without the C runtime's divide, against `/` and `%` (seeded, plus the edges).
+#include <lieact/util/divide.hpp>
+#include <lieact/util/format.hpp>
+
+#include <cstring>
+
+LIEACT_TEST(util_divide_matches_native_division) {
+  using lieact::util::udiv64;
+  using lieact::util::udiv64_small;
+  lieact::test::Rng rng = lieact::test::rng_for(0xD1F64);
+  const std::uint64_t edges[] = {0u, 1u, 2u, 9u, 10u, 15625u, 65535u, 65536u, 999999u, 1000000u,
+                                 0xFFFFFFFFu, 0x100000000u, (std::uint64_t{1} << 63) - 1u, std::uint64_t{1} << 63,
+                                 (std::uint64_t{1} << 63) + 1u, UINT64_MAX - 1u, UINT64_MAX};
+  auto check = [](std::uint64_t n, std::uint64_t d) {
+    const lieact::util::UDiv64 r = udiv64(n, d);
+    LIEACT_CHECK(r.quot == n / d && r.rem == n % d);
+    if (d < 65536u) {
+      const lieact::util::UDiv64 s = udiv64_small(n, static_cast<std::uint32_t>(d));
+      LIEACT_CHECK(s.quot == n / d && s.rem == n % d);
+    }
+  };
+  for (std::uint64_t n : edges)
+    for (std::uint64_t d : edges)
+      if (d != 0u) check(n, d);
+  for (int k = 0; k < 20000; ++k) {
+    const std::uint64_t n = rng.next_u64() >> rng.below(64);
+    std::uint64_t d = rng.next_u64() >> rng.below(64);
+    if (d == 0u) d = 1u;
+    check(n, d);
+    check(n, 1u + rng.below(65535u));
+    check(n, 10u);
+  }
+}
+
+LIEACT_TEST(util_ticks_to_ns_is_the_clocks_formula) {
+  lieact::test::Rng rng = lieact::test::rng_for(0x71C5);
+  const std::uint32_t rates[] = {1u, 25'000'000u, 168'000'000u, 32768u, 1'000'000'000u, 3'000'000'000u, 0xFFFFFFFFu};
+  for (std::uint32_t hz : rates) {
+    for (int k = 0; k < 4000; ++k) {
+      const std::uint64_t t = k < 3 ? (k == 0 ? 0u : k == 1 ? UINT64_MAX : hz - 1u) : rng.next_u64() >> rng.below(64);
+      const std::uint64_t h = hz;
+      const std::uint64_t want = (t / h) * 1'000'000'000u + (t % h) * 1'000'000'000u / h;
+      LIEACT_CHECK(lieact::util::ticks_to_ns(t, hz) == want);
+    }
+  }
+}
+
+LIEACT_TEST(util_put_u64_prints_every_digit) {
+  char buf[32];
+  const std::uint64_t v[] = {0u, 7u, 10u, 99u, 100u, 4294967295u, 4294967296u, 1000000000000000000u, UINT64_MAX};
+  const char* want[] = {"0", "7", "10", "99", "100", "4294967295", "4294967296", "1000000000000000000",
+                        "18446744073709551615"};
+  for (std::size_t i = 0; i < std::size(v); ++i) {
+    const std::size_t n = lieact::fmt::put_u64(buf, sizeof buf, v[i]);
+    LIEACT_CHECK(n == std::strlen(want[i]) && std::strcmp(buf, want[i]) == 0);
+  }
+  LIEACT_CHECK(lieact::fmt::put_i64(buf, sizeof buf, INT64_MIN) == 20u && std::strcmp(buf, "-9223372036854775808") == 0);
+}
+
+LIEACT_TEST(control_timing_quantile_rank_without_division) {
+  // The quantile against the rank formula it replaced, ceil(q count / 1e6) (at least 1), over
+  // counts and quantiles around the rounding steps: the same bin edge, clamped to the maximum.
+  using TS = TimingStats<3, 24, 10>;
+  lieact::test::Rng rng = lieact::test::rng_for(0x9A4C);
+  const std::uint32_t qs[] = {0u, 1u, 333333u, 500000u, 990000u, 999000u, 999999u, 1000000u, 2000000u};
+  static std::array<std::uint32_t, TS::kBins> bins;
+  for (int round = 0; round < 60; ++round) {
+    TS s;
+    bins.fill(0u);
+    std::uint64_t max = 0;
+    const int count = 1 + static_cast<int>(rng.below(round < 30 ? 40u : 3000u));
+    for (int i = 0; i < count; ++i) {
+      const std::uint64_t v = rng.below(20'000'000u);
+      s.add(static_cast<std::int64_t>(v));
+      ++bins[TS::bin_of(v)];
+      if (v > max) max = v;
+    }
+    for (std::uint32_t q0 : qs) {
+      const std::uint32_t q = q0 > 1000000u ? 1000000u : q0;
+      std::uint64_t rank = (static_cast<std::uint64_t>(q) * s.count() + 999999u) / 1000000u;
+      if (rank == 0) rank = 1;
+      std::uint64_t want = max, seen = 0;
+      for (std::size_t i = 0; i < TS::kBins; ++i) {
+        seen += bins[i];
+        if (seen >= rank) {
+          want = TS::upper_edge(i) < max ? TS::upper_edge(i) : max;
+          break;
+        }
+      }
+      LIEACT_CHECK(s.quantile_ppm(q0) == static_cast<std::int64_t>(want));
+    }
+  }
+}

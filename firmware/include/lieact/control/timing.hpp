@@ -77,13 +77,15 @@ class TimingStats {
   std::int64_t quantile_ppm(std::uint32_t q_ppm) const noexcept {
     if (count_ == 0) return 0;
     if (q_ppm > 1000000u) q_ppm = 1000000u;
-    // rank = ceil(q count / 1e6), at least 1 (computed without overflow for count < 2^44).
-    std::uint64_t rank = (static_cast<std::uint64_t>(q_ppm) * count_ + 999999u) / 1000000u;
-    if (rank == 0) rank = 1;
+    // rank = ceil(q count / 1e6), at least 1, and seen >= rank <=> 1e6 seen >= q count (or
+    // >= 1 when q count = 0): no division (a 64-bit one is a C runtime call on a 32-bit board);
+    // without overflow for count < 2^44.
+    std::uint64_t scaled_rank = static_cast<std::uint64_t>(q_ppm) * count_;
+    if (scaled_rank == 0) scaled_rank = 1;
     std::uint64_t seen = 0;
     for (std::size_t i = 0; i < kBins; ++i) {
       seen += bins_[i];
-      if (seen >= rank) {
+      if (seen * 1000000u >= scaled_rank) {
         const std::uint64_t edge = upper_edge(i);
         return static_cast<std::int64_t>(edge < max_ ? edge : max_);
       }

@@ -7,14 +7,17 @@
 #include <cstddef>
 #include <cstdint>
 
+#include <lieact/util/divide.hpp>
+
 namespace lieact::fmt {
 
 inline std::size_t put_u64(char* out, std::size_t cap, std::uint64_t v) noexcept {
   char tmp[21];
   std::size_t n = 0;
-  do {
-    tmp[n++] = static_cast<char>('0' + static_cast<int>(v % 10u));
-    v /= 10u;
+  do {  // v % 10 and v / 10 in 32-bit steps (no C runtime 64-bit divide, util/divide.hpp)
+    const util::UDiv64 d = util::udiv64_small(v, 10u);
+    tmp[n++] = static_cast<char>('0' + static_cast<int>(d.rem));
+    v = d.quot;
   } while (v != 0u && n < sizeof tmp);
   std::size_t k = 0;
   while (n > 0 && k + 1 < cap) out[k++] = tmp[--n];

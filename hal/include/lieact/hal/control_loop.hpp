@@ -9,6 +9,7 @@
 #include <lieact/hal/gripper.hpp>
 #include <lieact/hal/robot_arm.hpp>
 #include <lieact/hal/status.hpp>
+#include <lieact/util/divide.hpp>
 
 namespace lieact::hal {
 
@@ -113,7 +114,9 @@ class ControlLoop {
     deadline_ += period;
     const TimeNs now = clock_.now();
     if (now - deadline_ >= period) {
-      const TimeNs missed = (now - deadline_) / period;
+      // (now - deadline_) / period, both > 0, without the C runtime's 64-bit divide.
+      const TimeNs missed = static_cast<TimeNs>(
+          util::udiv64(static_cast<std::uint64_t>(now - deadline_), static_cast<std::uint64_t>(period)).quot);
       errors_.missed_deadlines += static_cast<std::uint64_t>(missed);
       deadline_ += missed * period;
     }

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <lieact/board/cortex_m.hpp>
 #include <lieact/hal/clock.hpp>
+#include <lieact/util/divide.hpp>
 
 namespace lieact::board {
 
@@ -44,8 +45,7 @@ class ApbTimerClock final : public hal::Clock {
       last_ = v;
       t = ticks_;
     }
-    const std::uint64_t hz = hz_;
-    return static_cast<TimeNs>((t / hz) * 1'000'000'000u + (t % hz) * 1'000'000'000u / hz);
+    return static_cast<TimeNs>(util::ticks_to_ns(t, hz_));  // t 40 at 25 MHz, no 64-bit divide
   }
 
   hal::HalStatus wait_until(TimeNs deadline) noexcept override {
