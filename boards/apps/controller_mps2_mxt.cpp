@@ -60,31 +60,18 @@ auto task_config(const lieact::app::NodeOptions& o) noexcept { return lieact::ap
 // dropped, counted and flagged in the status).
 constexpr std::size_t kInbox = 4;
 #endif
+// No gripper on this image (the arm's hand on the controller's general outputs is an option of
+// the MXT backend): the task and the loop without one (Gripper = false: a Gripper command is
+// refused as UnknownKind, nothing of the gripper machine is linked).
+using Task = lieact::control::ControlTask<Scalar, kJoints, kInbox, Plan, false>;
 // The loop's execution-time histogram resolves 12.5 % from 8.2 us up to 16.8 ms (2.4 periods;
 // beyond that the exact maximum is kept; below 8.2 us, which a cycle never takes, 1.024 us
 // bins): 388 B instead of 708 B with bins for every nanosecond the cycle never takes. The
 // start jitter's, of which the report gives the maximum only (kept exact), 50 % from 2 us,
 // 1.024 us bins below (116 B).
-using Task = lieact::control::ControlTask<Scalar, kJoints, kInbox, Plan>;
 using Stats = lieact::control::TimingStats<3, 24, 10>;
 using JitterStats = lieact::control::TimingStats<1, 24, 10>;
 using MxtArm = lieact::hal::mxt::MxtArm<Scalar, kJoints>;
-
-/// No gripper on this image (the arm's hand on the controller's general outputs is an option
-/// of the MXT backend): every call says NotStarted, the task sees no gripper.
-class NoGripper final : public lieact::hal::Gripper {
- public:
-  HalStatus start() noexcept override { return HalStatus::NotStarted; }
-  void stop() noexcept override {}
-  lieact::hal::RunState run_state() const noexcept override { return lieact::hal::RunState::Stopped; }
-  lieact::hal::GripperLimits limits() const noexcept override { return {}; }
-  HalStatus open() noexcept override { return HalStatus::NotStarted; }
-  HalStatus close() noexcept override { return HalStatus::NotStarted; }
-  HalStatus move_to(lieact::hal::Micrometres, lieact::hal::MicrometresPerS) noexcept override { return HalStatus::NotStarted; }
-  HalStatus grip(lieact::hal::Micrometres, lieact::hal::Millinewtons) noexcept override { return HalStatus::NotStarted; }
-  HalStatus reset() noexcept override { return HalStatus::NotStarted; }
-  HalStatus poll(lieact::TimeNs, lieact::hal::GripperStatus&) noexcept override { return HalStatus::NotStarted; }
-};
 
 /// The production composition: task, HAL loop, wire link, MXT backend.
 struct Controller {
@@ -92,12 +79,11 @@ struct Controller {
              const lieact::app::NodeOptions& o, const lieact::hal::Endpoint& robot, bool xyz) noexcept
       : made(Task::create(task_config(o))),
         arm(sock, clock, mb::arm_config<Scalar, kJoints>(robot, o.period_ns, xyz ? &made.value.config().model.chain : nullptr)),
-        loop(clock, arm, gripper, made.value),
+        loop(clock, arm, made.value),
         link(port, clock, made.value, o.link_bytes_per_cycle) {}
   lieact::Result<Task, lieact::control::ConfigError> made;
   MxtArm arm;
-  NoGripper gripper;
-  lieact::hal::ControlLoop<Scalar, kJoints, kInbox, Plan, Stats, JitterStats> loop;
+  lieact::hal::ControlLoop<Scalar, kJoints, kInbox, Plan, Stats, JitterStats, false> loop;
   lieact::hal::WireLink<Scalar, Task> link;
 };
 

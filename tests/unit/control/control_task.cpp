@@ -4,6 +4,7 @@
 #include "control_support.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <type_traits>
 
 using namespace lieact;
@@ -758,4 +759,64 @@ LIEACT_TEST(control_status_encodes_every_cycle) {
   LIEACT_CHECK(b.out->status.joint_count == 6u);
   const SE3<double> fk = t.config().model.chain.forward(b.q_arm);
   LIEACT_CHECK_NEAR((b.out->status.pose.translation() - fk.translation()).norm(), 0.0, 0.02);
+}
+
+namespace {
+// The task without a gripper (Gripper = false, the production MXT images) beside the task
+// with one that has no gripper feedback (the images' NoGripper before): the same set-points,
+// states and reasons bit for bit every cycle; a Gripper command refused as UnknownKind
+// (the task with a gripper takes it and faults the gripper after its timeout).
+template <bool G>
+using FloatTask = ControlTask<float, 6, 4, float, G>;
+
+template <bool G>
+FloatTask<G>& float_task(const ControlConfig<float, 6>& cfg) noexcept {
+  alignas(FloatTask<G>) static unsigned char storage[sizeof(FloatTask<G>)];
+  return *::new (static_cast<void*>(storage)) FloatTask<G>(cfg);
+}
+}  // namespace
+
+LIEACT_TEST(control_task_without_gripper_is_the_task_bit_for_bit) {
+  const ControlConfig<float, 6> cfg = ur5_config<float>();
+  FloatTask<true>& with = float_task<true>(cfg);
+  FloatTask<false>& without = float_task<false>(cfg);
+  static_assert(FloatTask<true>::kHasGripper && !FloatTask<false>::kHasGripper);
+  static_assert(sizeof(FloatTask<false>) < sizeof(FloatTask<true>));
+  JointVector<float, 6> q = cfg.model.ready;
+  TimeNs now = 1'000'000'000;
+  bool gripper_faulted = false;
+  for (int k = 0; k < 600; ++k) {
+    CycleInput<float, 6> in;
+    in.now = now;
+    in.arm.time = now;
+    in.arm.sequence = static_cast<std::uint32_t>(k + 1);
+    in.arm.q = q;
+    in.arm.qd.setZero();
+    in.arm.fresh = in.arm.valid = true;
+    if (k == 5) {
+      const SE3<float> goal = shifted(cfg.model.chain.forward_tool(q), 0.05f, -0.03f, 0.02f);
+      LIEACT_CHECK(with.push_command(absolute(goal, now)) && without.push_command(absolute(goal, now)));
+    }
+    if (k == 8) {
+      wire::Command<float> g = simple<float>(CommandKind::Gripper, now);
+      g.gripper_width = 0.03f;
+      g.gripper_force = 20.0f;
+      LIEACT_CHECK(with.push_command(g) && without.push_command(g));
+    }
+    const CycleOutput<float, 6>& a = with.cycle(in);
+    const CycleOutput<float, 6>& b = without.cycle(in);
+    LIEACT_CHECK(a.send_command == b.send_command && a.state == b.state && a.reason == b.reason);
+    LIEACT_CHECK(std::memcmp(a.q_command.data(), b.q_command.data(), sizeof(float) * 6) == 0);
+    LIEACT_CHECK(std::memcmp(&a.status.pose, &b.status.pose, sizeof a.status.pose) == 0);
+    LIEACT_CHECK(b.gripper.action == GripperAction::None && b.status.gripper_width == 0.0f);
+    LIEACT_CHECK((b.status.faults & wire::fault::kGripper) == 0u);
+    if ((a.status.faults & wire::fault::kGripper) != 0u) gripper_faulted = true;
+    if (a.send_command) q = a.q_command;
+    now += cfg.period_ns;
+  }
+  LIEACT_CHECK(with.state() == State::Holding && without.state() == State::Holding);
+  LIEACT_CHECK(gripper_faulted);  // no reaction of a gripper that is not there: its timeout
+  LIEACT_CHECK(without.counters().count(Reject::UnknownKind) == 1u);
+  LIEACT_CHECK(with.counters().commands_accepted == without.counters().commands_accepted + 1u);
+  LIEACT_CHECK(without.gripper_phase() == GripperPhase::Unknown);
 }

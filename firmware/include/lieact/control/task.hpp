@@ -50,9 +50,14 @@ namespace lieact::control {
 /// generators (Plan = Pose for float and double; ControlTask<LieFixed, 6, 16, PlanFixed> plans in
 /// WideFixed<40>: SI rates, stop times and the singularity / joint-limit extrapolations are
 /// computed in Plan, the joint increment is rescaled with per-cycle limits, docs/fixed_point.md).
-template <typename Pose, int N, std::size_t InboxCapacity = 16, typename Plan = Pose>
+/// Gripper = false: a task for an arm without a gripper (the production MXT images): no gripper
+/// machine, the gripper feedback is not read, every Gripper command is refused (UnknownKind,
+/// after its time check), the status shows no gripper fault and width 0, and no cycle ever
+/// requests a gripper action; the rest is the task with a gripper, bit for bit.
+template <typename Pose, int N, std::size_t InboxCapacity = 16, typename Plan = Pose, bool Gripper = true>
 class ControlTask {
  public:
+  static constexpr bool kHasGripper = Gripper;
   using Config = ControlConfig<Pose, N, Plan>;
   using Input = CycleInput<Pose, N>;
   using Output = CycleOutput<Pose, N>;
@@ -141,7 +146,10 @@ class ControlTask {
   const JointState<Pose, N>& commanded() const noexcept { return servo_.joint_state(); }
   const MotionGenerator<Plan, Pose>& generator() const noexcept { return servo_.generator(); }
   const Servo& servo() const noexcept { return servo_; }
-  GripperPhase gripper_phase() const noexcept { return gripper_.phase(); }
+  GripperPhase gripper_phase() const noexcept {
+    if constexpr (Gripper) return gripper_.phase();
+    else return GripperPhase::Unknown;
+  }
   Pose period_s() const noexcept { return period_; }
   /// The period in the planning scalar (= period_s() when Plan = Pose; 9e-13 s LSB for PlanFixed).
   Plan plan_period_s() const noexcept { return period_p_; }
@@ -298,7 +306,8 @@ class ControlTask {
   Transform target_{};                ///< global target (tool frame, base coordinates)
   ArmFeedback<Pose, N> last_fb_{};
 
-  GripperMachine gripper_{};
+  struct NoGripperMachine {};
+  [[no_unique_address]] std::conditional_t<Gripper, GripperMachine, NoGripperMachine> gripper_{};
 
   Counters counters_{};
   Output out_{};
@@ -306,13 +315,13 @@ class ControlTask {
 
 // ------------------------------------------------------------------------------------------
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-Result<ControlTask<Pose, N, C, Plan>, ConfigError> ControlTask<Pose, N, C, Plan>::create(const Config& cfg) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+Result<ControlTask<Pose, N, C, Plan, G>, ConfigError> ControlTask<Pose, N, C, Plan, G>::create(const Config& cfg) noexcept {
   return Result<ControlTask, ConfigError>{ControlTask(cfg), validate(cfg)};
 }
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-wire::WireState ControlTask<Pose, N, C, Plan>::wire_state() const noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+wire::WireState ControlTask<Pose, N, C, Plan, G>::wire_state() const noexcept {
   if (error_ != ConfigError::None) return wire::WireState::Fault;
   switch (state_) {
     case State::Idle: return synced_ ? wire::WireState::Idle : wire::WireState::Init;
@@ -324,8 +333,8 @@ wire::WireState ControlTask<Pose, N, C, Plan>::wire_state() const noexcept {
   return wire::WireState::Fault;
 }
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-const typename ControlTask<Pose, N, C, Plan>::Output& ControlTask<Pose, N, C, Plan>::cycle(const Input& in) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+const typename ControlTask<Pose, N, C, Plan, G>::Output& ControlTask<Pose, N, C, Plan, G>::cycle(const Input& in) noexcept {
   out_.event_count = 0;
   out_.events_dropped = 0;
   out_.gripper = GripperRequest{};
@@ -365,7 +374,7 @@ const typename ControlTask<Pose, N, C, Plan>::Output& ControlTask<Pose, N, C, Pl
     if (jog_mode_) step_jog();
     else step_motion();
   }
-  step_gripper(in.gripper);
+  if constexpr (G) step_gripper(in.gripper);
   if (state_ == State::ProtectiveStop && !stop_at_rest_) stop_at_rest_ = jog_mode_ ? jog_at_rest() : servo_.at_rest();
 
   out_.send_command = synced_;
@@ -377,8 +386,8 @@ const typename ControlTask<Pose, N, C, Plan>::Output& ControlTask<Pose, N, C, Pl
   return out_;
 }
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-void ControlTask<Pose, N, C, Plan>::check_overrun(const Input& in) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+void ControlTask<Pose, N, C, Plan, G>::check_overrun(const Input& in) noexcept {
   bool over = false;
   if (have_prev_now_ && now_ - prev_now_ > config().period_ns + config().late_tolerance_ns) {
     ++counters_.late_starts;
@@ -405,8 +414,8 @@ void ControlTask<Pose, N, C, Plan>::check_overrun(const Input& in) noexcept {
     enter_stop(Reason::LateCycle, wire::fault::kLateCycle);
 }
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-void ControlTask<Pose, N, C, Plan>::check_feedback(const Input& in) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+void ControlTask<Pose, N, C, Plan, G>::check_feedback(const Input& in) noexcept {
   const ArmFeedback<Pose, N>& fb = in.arm;
   bool fresh = fb.fresh && fb.valid;
   if (fresh) {
@@ -468,24 +477,24 @@ void ControlTask<Pose, N, C, Plan>::check_feedback(const Input& in) noexcept {
   }
 }
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-void ControlTask<Pose, N, C, Plan>::sync_from(const Vec& q) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+void ControlTask<Pose, N, C, Plan, G>::sync_from(const Vec& q) noexcept {
   servo_.reset(q);
   target_ = servo_.command_pose();
   jog_mode_ = false;
   synced_ = true;
 }
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-void ControlTask<Pose, N, C, Plan>::restart_cartesian_at_command() noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+void ControlTask<Pose, N, C, Plan, G>::restart_cartesian_at_command() noexcept {
   servo_.restart();
   target_ = servo_.command_pose();
 }
 
 // ---- latched requests, order, deadman ----
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-void ControlTask<Pose, N, C, Plan>::take_latched() noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+void ControlTask<Pose, N, C, Plan, G>::take_latched() noexcept {
   const std::uint32_t restart = seq_restart_.load(std::memory_order_acquire);
   if (restart != seq_restart_seen_) {
     seq_restart_seen_ = restart;
@@ -513,8 +522,8 @@ void ControlTask<Pose, N, C, Plan>::take_latched() noexcept {
   }
 }
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-void ControlTask<Pose, N, C, Plan>::stop_command() noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+void ControlTask<Pose, N, C, Plan, G>::stop_command() noexcept {
   // A stop is honoured whatever its stamp; before the first feedback there is nothing to stop
   // (the task does not command yet): refused, and counted only as refused.
   if (!synced_) {
@@ -525,8 +534,8 @@ void ControlTask<Pose, N, C, Plan>::stop_command() noexcept {
   enter_stop(Reason::StopCommand, 0u);
 }
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-bool ControlTask<Pose, N, C, Plan>::in_sequence(const Item& it) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+bool ControlTask<Pose, N, C, Plan, G>::in_sequence(const Item& it) noexcept {
   if (!it.sequenced) return true;
   // Serial-number order: newer when 0 < seq - last < 2^31.
   if (have_seq_ && static_cast<std::int32_t>(it.sequence - last_seq_) <= 0) {
@@ -538,22 +547,22 @@ bool ControlTask<Pose, N, C, Plan>::in_sequence(const Item& it) noexcept {
   return true;
 }
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-void ControlTask<Pose, N, C, Plan>::check_link() noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+void ControlTask<Pose, N, C, Plan, G>::check_link() noexcept {
   if (config().command_timeout_ns > 0 && input_seen_ && synced_ && now_ - last_input_ > config().command_timeout_ns)
     enter_stop(Reason::LinkLost, wire::fault::kCommandLinkLost);
 }
 
 // ---- inbox ----
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-void ControlTask<Pose, N, C, Plan>::handle(const Item& it) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+void ControlTask<Pose, N, C, Plan, G>::handle(const Item& it) noexcept {
   if (it.kind() == ItemKind::Feature) handle_feature(it.feature());
   else handle_command(it.command());
 }
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-bool ControlTask<Pose, N, C, Plan>::accepts_targets() noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+bool ControlTask<Pose, N, C, Plan, G>::accepts_targets() noexcept {
   if (!synced_ || stopped_state() || jog_mode_) {
     reject(Reject::BadState);
     return false;
@@ -561,8 +570,8 @@ bool ControlTask<Pose, N, C, Plan>::accepts_targets() noexcept {
   return true;
 }
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-bool ControlTask<Pose, N, C, Plan>::check_pose_target(const Transform& t) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+bool ControlTask<Pose, N, C, Plan, G>::check_pose_target(const Transform& t) noexcept {
   const KinError e = config().model.check_target(t, ::lieact::detail::lit<Pose>(1e-4));
   switch (e) {
     case KinError::None: return true;
@@ -572,15 +581,15 @@ bool ControlTask<Pose, N, C, Plan>::check_pose_target(const Transform& t) noexce
   }
 }
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-void ControlTask<Pose, N, C, Plan>::set_global_target(const Transform& t) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+void ControlTask<Pose, N, C, Plan, G>::set_global_target(const Transform& t) noexcept {
   target_ = t;
   servo_.set_target(t);
   if (state_ == State::Idle || state_ == State::Holding) transition(State::Following, Reason::NewTarget);
 }
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-void ControlTask<Pose, N, C, Plan>::handle_feature(const wire::FeatureMessage<Pose>& m) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+void ControlTask<Pose, N, C, Plan, G>::handle_feature(const wire::FeatureMessage<Pose>& m) noexcept {
   // The admission rules (admission.hpp), shared with the senders that must not send what the
   // task refuses (the association layer); the state-dependent refusals are the task's.
   const FeatureAdmission<Pose> a =
@@ -596,8 +605,8 @@ void ControlTask<Pose, N, C, Plan>::handle_feature(const wire::FeatureMessage<Po
   set_global_target(a.target);
 }
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-void ControlTask<Pose, N, C, Plan>::handle_command(const wire::Command<Pose>& c) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+void ControlTask<Pose, N, C, Plan, G>::handle_command(const wire::Command<Pose>& c) noexcept {
   using wire::CommandKind;
   if (c.kind == CommandKind::Stop) {  // (latched by push(); kept for items built by hand)
     stop_command();
@@ -697,24 +706,30 @@ void ControlTask<Pose, N, C, Plan>::handle_command(const wire::Command<Pose>& c)
   reject(Reject::UnknownKind);
 }
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-void ControlTask<Pose, N, C, Plan>::gripper_command(const wire::Command<Pose>& c) noexcept {
-  const GripperDecision d = decide_gripper_request(c, config().gripper);
-  if (!d.ok) {
-    reject(d.reject);
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+void ControlTask<Pose, N, C, Plan, G>::gripper_command(const wire::Command<Pose>& c) noexcept {
+  if constexpr (!G) {
+    static_cast<void>(c);
+    reject(Reject::UnknownKind);  // no gripper on this task
     return;
+  } else {
+    const GripperDecision d = decide_gripper_request(c, config().gripper);
+    if (!d.ok) {
+      reject(d.reject);
+      return;
+    }
+    if (stopped_state() || gripper_.phase() == GripperPhase::Fault) {
+      reject(Reject::BadState);
+      return;
+    }
+    ++counters_.commands_accepted;
+    out_.gripper = d.request;
+    gripper_.requested(d.request, now_, gripper_events());
   }
-  if (stopped_state() || gripper_.phase() == GripperPhase::Fault) {
-    reject(Reject::BadState);
-    return;
-  }
-  ++counters_.commands_accepted;
-  out_.gripper = d.request;
-  gripper_.requested(d.request, now_, gripper_events());
 }
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-void ControlTask<Pose, N, C, Plan>::reset_command() noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+void ControlTask<Pose, N, C, Plan, G>::reset_command() noexcept {
   if (!synced_ && state_ != State::Fault) {
     reject(Reject::BadState);
     return;
@@ -739,14 +754,16 @@ void ControlTask<Pose, N, C, Plan>::reset_command() noexcept {
   ++counters_.commands_accepted;
   faults_ = 0;
   consecutive_overruns_ = 0;
-  if (gripper_.phase() == GripperPhase::Fault) out_.gripper = gripper_.reset(now_, gripper_events());
+  if constexpr (G) {
+    if (gripper_.phase() == GripperPhase::Fault) out_.gripper = gripper_.reset(now_, gripper_events());
+  }
   if (state_ == State::ProtectiveStop || state_ == State::Fault) transition(State::Idle, Reason::ResetCommand);
 }
 
 // ---- motion ----
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-void ControlTask<Pose, N, C, Plan>::step_jog() noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+void ControlTask<Pose, N, C, Plan, G>::step_jog() noexcept {
   const JointSample<Plan, N> smp = jog_.step();
   const Pose s = servo_.apply_joint_increment(Vec(smp.q.template cast<Pose>() - ref().q));
   out_.limit_scale = s;
@@ -769,8 +786,8 @@ void ControlTask<Pose, N, C, Plan>::step_jog() noexcept {
 }
 
 /// The servo steps; its result becomes the task's transitions (servo.hpp has the law).
-template <typename Pose, int N, std::size_t C, typename Plan>
-void ControlTask<Pose, N, C, Plan>::step_motion() noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+void ControlTask<Pose, N, C, Plan, G>::step_motion() noexcept {
   const ServoResult r = servo_.step(state_ == State::Following, sout_);
   out_.limit_scale = sout_.limit_scale;
   if (sout_.reached && state_ == State::Following) transition(State::Holding, Reason::TargetReached);
@@ -795,15 +812,19 @@ void ControlTask<Pose, N, C, Plan>::step_motion() noexcept {
 
 // ---- gripper ----
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-void ControlTask<Pose, N, C, Plan>::step_gripper(const GripperFeedback& g) noexcept {
-  if (gripper_.step(g, now_, config().gripper, gripper_events())) faults_ |= wire::fault::kGripper;
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+void ControlTask<Pose, N, C, Plan, G>::step_gripper(const GripperFeedback& g) noexcept {
+  if constexpr (G) {
+    if (gripper_.step(g, now_, config().gripper, gripper_events())) faults_ |= wire::fault::kGripper;
+  } else {
+    static_cast<void>(g);
+  }
 }
 
 // ---- status ----
 
-template <typename Pose, int N, std::size_t C, typename Plan>
-void ControlTask<Pose, N, C, Plan>::fill_status(const Input& in) noexcept {
+template <typename Pose, int N, std::size_t C, typename Plan, bool G>
+void ControlTask<Pose, N, C, Plan, G>::fill_status(const Input& in) noexcept {
   wire::Status<Pose>& st = out_.status;
   st.time = time_valid(now_) ? now_ : 0;
   st.state = wire_state();
@@ -814,7 +835,7 @@ void ControlTask<Pose, N, C, Plan>::fill_status(const Input& in) noexcept {
   dropped_seen_ = dropped;
   st.faults = (faults_ | (rejected_this_cycle_ ? wire::fault::kBadInput : 0u) |
                (dropped_now ? wire::fault::kInputDropped : 0u) |
-               (gripper_.phase() == GripperPhase::Fault ? wire::fault::kGripper : 0u)) &
+               (gripper_phase() == GripperPhase::Fault ? wire::fault::kGripper : 0u)) &
               wire::fault::kMask;
   st.inbox_dropped = dropped;
   st.rejected = counters_.rejected_total();
@@ -832,8 +853,12 @@ void ControlTask<Pose, N, C, Plan>::fill_status(const Input& in) noexcept {
   } else {
     st.pose = Transform();
   }
-  const std::int32_t w = in.gripper.valid && in.gripper.width_um > 0 ? in.gripper.width_um : 0;
-  st.gripper_width = scalar_from_decimal<Pose>(w, 6);
+  if constexpr (G) {
+    const std::int32_t w = in.gripper.valid && in.gripper.width_um > 0 ? in.gripper.width_um : 0;
+    st.gripper_width = scalar_from_decimal<Pose>(w, 6);
+  } else {
+    st.gripper_width = Pose(0);  // (= scalar_from_decimal(0, 6), the width without a gripper)
+  }
 }
 
 #ifndef LIEACT_NO_EXTERN_TEMPLATES

@@ -35,14 +35,21 @@ struct ControlLoopErrors {
 /// P: the task's planning scalar (PlanFixed for control::FixedControlTask, else S).
 /// Stats: the histogram of the two timing measures (a smaller one on a small image);
 /// JitterStats: the start jitter's, when it differs (an image that reports only its maximum).
+/// G = false: the loop of a task without a gripper (ControlTask's Gripper = false), built
+/// without one: no gripper is started, polled or sent requests (the task never makes one).
 template <typename S, int N, std::size_t C = 16, typename P = S, class Stats = control::TimingStats<>,
-          class JitterStats = Stats>
+          class JitterStats = Stats, bool G = true>
 class ControlLoop {
  public:
-  using Task = control::ControlTask<S, N, C, P>;
+  using Task = control::ControlTask<S, N, C, P, G>;
 
   ControlLoop(Clock& clock, RobotArm<S, N>& arm, Gripper& gripper, Task& task) noexcept
-      : clock_(clock), arm_(arm), gripper_(gripper), task_(task),
+    requires G
+      : clock_(clock), arm_(arm), gripper_(&gripper), task_(task),
+        exec_(task.config().cycle_budget_ns), jitter_(task.config().late_tolerance_ns) {}
+  ControlLoop(Clock& clock, RobotArm<S, N>& arm, Task& task) noexcept
+    requires(!G)
+      : clock_(clock), arm_(arm), gripper_(nullptr), task_(task),
         exec_(task.config().cycle_budget_ns), jitter_(task.config().late_tolerance_ns) {}
 
   /// Starts the arm and the gripper (a gripper that cannot start is reported through its
@@ -50,14 +57,16 @@ class ControlLoop {
   HalStatus start() noexcept {
     const HalStatus a = arm_.start();
     if (a != HalStatus::Ok && a != HalStatus::AlreadyStarted) return a;
-    const HalStatus g = gripper_.start();
-    if (g != HalStatus::Ok && g != HalStatus::AlreadyStarted) ++errors_.gripper_request;
+    if constexpr (G) {
+      const HalStatus g = gripper_->start();
+      if (g != HalStatus::Ok && g != HalStatus::AlreadyStarted) ++errors_.gripper_request;
+    }
     deadline_ = clock_.now();
     return HalStatus::Ok;
   }
   void stop() noexcept {
     arm_.stop();
-    gripper_.stop();
+    if constexpr (G) gripper_->stop();
   }
 
   const control::CycleOutput<S, N>& run_cycle() noexcept {
@@ -85,21 +94,25 @@ class ControlLoop {
     in.arm.qd = last_.qd;
     in.arm.fault_code = in.arm.fresh ? last_.fault_code : 0u;
 
-    GripperStatus gs;
-    const HalStatus gp = gripper_.poll(t0, gs);
-    if (gp == HalStatus::Ok) {
-      in.gripper.valid = true;
-      in.gripper.state = static_cast<control::GripperDeviceState>(gs.state);
-      in.gripper.width_um = gs.width;
-      in.gripper.force_mN = gs.force;
-      in.gripper.fault_code = gs.fault_code;
-    } else {
-      ++errors_.gripper_poll;
+    if constexpr (G) {
+      GripperStatus gs;
+      const HalStatus gp = gripper_->poll(t0, gs);
+      if (gp == HalStatus::Ok) {
+        in.gripper.valid = true;
+        in.gripper.state = static_cast<control::GripperDeviceState>(gs.state);
+        in.gripper.width_um = gs.width;
+        in.gripper.force_mN = gs.force;
+        in.gripper.fault_code = gs.fault_code;
+      } else {
+        ++errors_.gripper_poll;
+      }
     }
 
     const control::CycleOutput<S, N>& out = task_.cycle(in);
     if (out.send_command && arm_.command(out.q_command, t0) != HalStatus::Ok) ++errors_.command;
-    if (send_gripper(out.gripper) != HalStatus::Ok) ++errors_.gripper_request;
+    if constexpr (G) {
+      if (send_gripper(out.gripper) != HalStatus::Ok) ++errors_.gripper_request;
+    }
 
     const TimeNs t1 = clock_.now();
     last_exec_ = t1 - t0;
@@ -143,18 +156,18 @@ class ControlLoop {
   HalStatus send_gripper(const control::GripperRequest& r) noexcept {
     switch (r.action) {
       case control::GripperAction::None: return HalStatus::Ok;
-      case control::GripperAction::Open: return gripper_.open();
-      case control::GripperAction::Close: return gripper_.close();
-      case control::GripperAction::Move: return gripper_.move_to(r.width_um, r.speed_um_s);
-      case control::GripperAction::Grip: return gripper_.grip(r.width_um, r.force_mN);
-      case control::GripperAction::Reset: return gripper_.reset();
+      case control::GripperAction::Open: return gripper_->open();
+      case control::GripperAction::Close: return gripper_->close();
+      case control::GripperAction::Move: return gripper_->move_to(r.width_um, r.speed_um_s);
+      case control::GripperAction::Grip: return gripper_->grip(r.width_um, r.force_mN);
+      case control::GripperAction::Reset: return gripper_->reset();
     }
     return HalStatus::BadArgument;
   }
 
   Clock& clock_;
   RobotArm<S, N>& arm_;
-  Gripper& gripper_;
+  Gripper* gripper_;  ///< nullptr without a gripper (G = false)
   Task& task_;
   Stats exec_;
   JitterStats jitter_;
