@@ -19,11 +19,17 @@ if(LIEACT_CORTEX_M)
   set(LIEACT_LINKER_DIR ${CMAKE_BINARY_DIR}/linker CACHE INTERNAL "")
   configure_file(${PROJECT_SOURCE_DIR}/linker/memory/${_mem}.ld ${LIEACT_LINKER_DIR}/lieact_board_memory.ld COPYONLY)
 
-  add_library(lieact_board OBJECT
-    cortex-m/startup.cpp cortex-m/console.cpp cortex-m/fault.cpp cortex-m/handlers.cpp
-    ${LIEACT_BOARD}/board.cpp)
-  target_include_directories(lieact_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cortex-m/include)
-  target_link_libraries(lieact_board PUBLIC lieact_board_api PRIVATE lieact::core lieact_strict_warnings)
+  # lieact_board / lieact_board_drivers, and their _small twins for the production images
+  # (lieact_board_image(... SMALL)): the same sources built for size (-Os).
+  foreach(_v lieact_board lieact_board_small)
+    add_library(${_v} OBJECT
+      cortex-m/startup.cpp cortex-m/console.cpp cortex-m/fault.cpp cortex-m/handlers.cpp
+      ${LIEACT_BOARD}/board.cpp)
+    target_include_directories(${_v} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cortex-m/include)
+    target_link_libraries(${_v} PUBLIC lieact_board_api PRIVATE lieact::core lieact_strict_warnings)
+  endforeach()
+  set_target_properties(lieact_board_small PROPERTIES EXCLUDE_FROM_ALL ON)
+  target_compile_options(lieact_board_small PRIVATE -Os -flto -ffat-lto-objects -fno-ipa-modref)
 
   # Drivers: a static library, so an image links a driver (and the interrupt entries it
   # defines, which replace the board's weak ones) only when it uses it.
@@ -35,29 +41,38 @@ if(LIEACT_CORTEX_M)
     set(_cpu_hz 168000000)  # STM32F405 SYSCLK as QEMU's netduinoplus2 models it
     list(APPEND _drivers cortex-m/stm32_can.cpp)
   endif()
-  add_library(lieact_board_drivers STATIC ${_drivers})
-  target_include_directories(lieact_board_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cortex-m/include)
-  target_link_libraries(lieact_board_drivers PUBLIC lieact_board_api lieact::hal PRIVATE lieact_strict_warnings)
-  if(TARGET lieact_hal_bxcan)
-    target_link_libraries(lieact_board_drivers PUBLIC lieact::hal_bxcan)
-  endif()
-  # Processor clock of the board (SysTick input), for SysTickClock users.
-  target_compile_definitions(lieact_board_drivers PUBLIC LIEACT_BOARD_CPU_HZ=${_cpu_hz}u)
+  foreach(_v lieact_board_drivers lieact_board_drivers_small)
+    add_library(${_v} STATIC ${_drivers})
+    target_include_directories(${_v} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cortex-m/include)
+    target_link_libraries(${_v} PUBLIC lieact_board_api lieact::hal PRIVATE lieact_strict_warnings)
+    if(TARGET lieact_hal_bxcan)
+      target_link_libraries(${_v} PUBLIC lieact::hal_bxcan)
+    endif()
+    # Processor clock of the board (SysTick input), for SysTickClock users.
+    target_compile_definitions(${_v} PUBLIC LIEACT_BOARD_CPU_HZ=${_cpu_hz}u)
+  endforeach()
+  set_target_properties(lieact_board_drivers_small PROPERTIES EXCLUDE_FROM_ALL ON)
+  target_compile_options(lieact_board_drivers_small PRIVATE -Os -flto -ffat-lto-objects -fno-ipa-modref)
 elseif(LIEACT_BOARD STREQUAL "linux")
   add_library(lieact_board OBJECT linux/board.cpp)
   target_link_libraries(lieact_board PUBLIC lieact_board_api PRIVATE lieact::core lieact_strict_warnings)
 endif()
 
-# lieact_board_image(<target> [MEMORY <file>]): link <target> as an image for the configured
-# board; MEMORY: this image's own memory definitions instead of the board's (e.g. a budget).
+# lieact_board_image(<target> [MEMORY <file>] [SMALL]): link <target> as an image for the
+# configured board; MEMORY: this image's own memory definitions instead of the board's (e.g. a
+# budget); SMALL: with the board's start-up, handlers and drivers built for size (-Os).
 function(lieact_board_image target)
-  cmake_parse_arguments(PARSE_ARGV 1 _img "" "MEMORY" "")
+  cmake_parse_arguments(PARSE_ARGV 1 _img "SMALL" "MEMORY" "")
   if(NOT TARGET lieact_board)
     return()
   endif()
-  target_link_libraries(${target} PRIVATE lieact_board)
+  set(_sfx "")
+  if(_img_SMALL AND TARGET lieact_board_small)
+    set(_sfx "_small")
+  endif()
+  target_link_libraries(${target} PRIVATE lieact_board${_sfx})
   if(TARGET lieact_board_drivers)
-    target_link_libraries(${target} PRIVATE lieact_board_drivers)
+    target_link_libraries(${target} PRIVATE lieact_board_drivers${_sfx})
   endif()
   # Application images (names without "test" or "bench") of a board without an FPU must
   # contain no floating-point code: collected for the no_float_in_app_images test.

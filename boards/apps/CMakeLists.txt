@@ -87,7 +87,7 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     if(LIEACT_WIRE_KEY_FILE)
       lieact_wire_key(lieact_controller_mxt ${LIEACT_WIRE_KEY_FILE})
     endif()
-    lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an386-mxt.ld)
+    lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an386-mxt.ld SMALL)
     # The ratchet: today's sizes + about 1 KiB (flash 77 988 B, kept at 77 908 + 1 KiB; static
     # RAM 12 556 B after the histograms' floor, lwIP's one REF pbuf and the task's servo
     # without update()'s target; 13 068 B after the configuration-once and stack round;
@@ -128,7 +128,7 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     target_include_directories(lieact_controller_mxt PRIVATE $<TARGET_PROPERTY:lieact_hal_sim,INTERFACE_INCLUDE_DIRECTORIES>)
     target_link_libraries(lieact_controller_mxt PRIVATE lieact::core lieact::hal lieact::hal_mxt lieact::lwip_mxt
       lieact::mbedcrypto_small lieact_strict_warnings)
-    lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an385-mxt.ld)
+    lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an385-mxt.ld SMALL)
     # The ratchet, as on the M4F: today's sizes + about 1 KiB (flash 111 132 B with the fixed
     # motion law's warm-started search, +888 B on 109 956 B plus the M4F diet's shared changes,
     # 111 684 B now; static RAM 16 568 B after the session and inbox round, from 18 296 B;
