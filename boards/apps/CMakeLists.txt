@@ -93,7 +93,7 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     # without update()'s target; 13 068 B after the configuration-once and stack round;
     # 78 236 B, 14 420 B before; flash 78 884 B + 1 KiB with -fno-ipa-modref, +896 B for
     # not being miscompiled by GCC 12.2; docs/mxt.md).
-    lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 2896 MEASURED_BY hil_m4f_mxt_production
+    lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 3048 MEASURED_BY hil_m4f_mxt_production
       FLASH_CEILING 79908 RAM_CEILING 13580)
     add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
     target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)

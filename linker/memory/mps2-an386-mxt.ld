@@ -4,7 +4,13 @@
  * image"). The issue's goal is 64 KiB of flash and 16 KiB of RAM with the stack; the image with
  * wire v2 is 78.0 KB / 16.9 KB today (the control task's code and state: docs/mxt.md), so the
  * budget here is the goal not yet reached: 96 KiB and 24 KiB.
- * The stack: the deepest use measured on this image, 2 896 B (stack_high_water_bytes of six
+ * The stack: the deepest use measured on this image, 3 048 B (stack_high_water_bytes of six
+ * HIL runs hil_m4f_mxt_production{,_xyz}, 2 920 - 3 048 B, 2026-12-25), plus the same 900 B.
+ * It grew from 2 896 B when the image stopped linking the core's -O2 instantiation of the
+ * Cartesian motion generator (motion_float.cpp.obj, pulled in by the profiles' extern
+ * templates): the image's own -Os one is inlined into the servo's step, whose frame is on the
+ * deepest path (static RAM -104 B with it, so the RAM with the stack does not grow).
+ * Before: the deepest use measured on this image, 2 896 B (stack_high_water_bytes of six
  * HIL runs hil_m4f_mxt_production{,_xyz}, 2 788 - 2 896 B, 2026-12-24), plus the same 900 B as
  * before. The deepest path is the run loop's: run 840 B + the servo's step 696 B + the solve
  * 1 016 B with its callees 112 B + main 80 B = 2 744 B by -fcallgraph-info at the LTO link (the
@@ -31,5 +37,5 @@ MEMORY
   FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 96K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 24K
 }
-LIEACT_STACK_SIZE = 3796;  /* 2 896 B measured + 900 B */
+LIEACT_STACK_SIZE = 3948;  /* 3 048 B measured + 900 B */
 LIEACT_MEMORY_DEFINED = 1;

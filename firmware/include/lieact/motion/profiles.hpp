@@ -301,6 +301,7 @@ struct SRampProfile {
   }
 };
 
+#ifndef LIEACT_NO_EXTERN_TEMPLATES
 extern template struct ConstantVelocityProfile<double>;
 extern template struct ConstantVelocityProfile<float>;
 extern template struct TrapezoidalProfile<double>;
@@ -309,6 +310,7 @@ extern template struct MinimumJerkProfile<double>;
 extern template struct MinimumJerkProfile<float>;
 extern template struct SRampProfile<double>;
 extern template struct SRampProfile<float>;
+#endif
 
 }  // namespace lieact::motion
 
