@@ -24,6 +24,29 @@
 
 namespace lieact::control {
 
+namespace detail {
+/// The totals of a TimingStats, whatever its bins: one add() for every histogram layout.
+struct TimingTotals {
+  std::uint64_t count = 0;
+  std::uint64_t sum = 0;
+  std::uint64_t max = 0;
+  std::uint64_t min = 0;
+  std::uint64_t overruns = 0;
+  std::int64_t threshold = 0;
+};
+
+/// One sample v = max(ns, 0) counted in its bin's counter and the totals. Out of line in an
+/// image built for size (LIEACT_OWN_FRAME): one copy for the loop's two histograms.
+LIEACT_OWN_FRAME inline void timing_add(TimingTotals& t, std::uint32_t& bin, std::uint64_t v, std::int64_t ns) noexcept {
+  if (bin != UINT32_MAX) ++bin;
+  ++t.count;
+  t.sum += v;
+  if (t.count == 1 || v > t.max) t.max = v;
+  if (t.count == 1 || v < t.min) t.min = v;
+  if (ns > t.threshold) ++t.overruns;
+}
+}  // namespace detail
+
 template <int B = 4, int E = 40, int S = 0>
 class TimingStats {
   static_assert(B >= 1 && B <= 8, "TimingStats: 1 <= B <= 8 sub-bin bits");
@@ -37,60 +60,54 @@ class TimingStats {
 
   /// threshold_ns: samples strictly above it count as overruns (0 = every positive sample).
   explicit constexpr TimingStats(std::int64_t overrun_threshold_ns = 0) noexcept
-      : threshold_(overrun_threshold_ns) {}
+      : t_{0, 0, 0, 0, 0, overrun_threshold_ns} {}
 
   /// Adds one sample (ns); negative values count as 0.
   void add(std::int64_t ns) noexcept {
     const std::uint64_t v = ns > 0 ? static_cast<std::uint64_t>(ns) : 0u;
-    std::uint32_t& c = bins_[bin_of(v)];
-    if (c != UINT32_MAX) ++c;
-    ++count_;
-    sum_ += v;
-    if (count_ == 1 || v > max_) max_ = v;
-    if (count_ == 1 || v < min_) min_ = v;
-    if (ns > threshold_) ++overruns_;
+    detail::timing_add(t_, bins_[bin_of(v)], v, ns);
   }
 
   void reset() noexcept {
     bins_.fill(0u);
-    count_ = 0;
-    sum_ = 0;
-    max_ = 0;
-    min_ = 0;
-    overruns_ = 0;
+    t_.count = 0;
+    t_.sum = 0;
+    t_.max = 0;
+    t_.min = 0;
+    t_.overruns = 0;
   }
 
-  void set_overrun_threshold(std::int64_t ns) noexcept { threshold_ = ns; }
-  std::int64_t overrun_threshold() const noexcept { return threshold_; }
+  void set_overrun_threshold(std::int64_t ns) noexcept { t_.threshold = ns; }
+  std::int64_t overrun_threshold() const noexcept { return t_.threshold; }
 
-  std::uint64_t count() const noexcept { return count_; }
-  std::uint64_t overruns() const noexcept { return overruns_; }
-  std::int64_t max() const noexcept { return static_cast<std::int64_t>(max_); }
-  std::int64_t min() const noexcept { return static_cast<std::int64_t>(min_); }
+  std::uint64_t count() const noexcept { return t_.count; }
+  std::uint64_t overruns() const noexcept { return t_.overruns; }
+  std::int64_t max() const noexcept { return static_cast<std::int64_t>(t_.max); }
+  std::int64_t min() const noexcept { return static_cast<std::int64_t>(t_.min); }
   /// Integer mean (sum / count), 0 when empty; for reports beside the quantiles only.
   std::int64_t mean() const noexcept {
-    return count_ == 0 ? 0 : static_cast<std::int64_t>(sum_ / count_);
+    return t_.count == 0 ? 0 : static_cast<std::int64_t>(t_.sum / t_.count);
   }
 
   /// The smallest bin edge x with at least ceil(q_ppm * count / 1e6) samples <= x, clamped to
   /// max(); q in parts per million (500000 = p50, 990000 = p99, 999000 = p99.9). 0 when empty.
   std::int64_t quantile_ppm(std::uint32_t q_ppm) const noexcept {
-    if (count_ == 0) return 0;
+    if (t_.count == 0) return 0;
     if (q_ppm > 1000000u) q_ppm = 1000000u;
     // rank = ceil(q count / 1e6), at least 1, and seen >= rank <=> 1e6 seen >= q count (or
     // >= 1 when q count = 0): no division (a 64-bit one is a C runtime call on a 32-bit board);
     // without overflow for count < 2^44.
-    std::uint64_t scaled_rank = static_cast<std::uint64_t>(q_ppm) * count_;
+    std::uint64_t scaled_rank = static_cast<std::uint64_t>(q_ppm) * t_.count;
     if (scaled_rank == 0) scaled_rank = 1;
     std::uint64_t seen = 0;
     for (std::size_t i = 0; i < kBins; ++i) {
       seen += bins_[i];
       if (seen * 1000000u >= scaled_rank) {
         const std::uint64_t edge = upper_edge(i);
-        return static_cast<std::int64_t>(edge < max_ ? edge : max_);
+        return static_cast<std::int64_t>(edge < t_.max ? edge : t_.max);
       }
     }
-    return static_cast<std::int64_t>(max_);
+    return static_cast<std::int64_t>(t_.max);
   }
   std::int64_t p50() const noexcept { return quantile_ppm(500000u); }
   std::int64_t p99() const noexcept { return quantile_ppm(990000u); }
@@ -119,12 +136,7 @@ class TimingStats {
 
  private:
   std::array<std::uint32_t, kBins> bins_{};
-  std::uint64_t count_ = 0;
-  std::uint64_t sum_ = 0;
-  std::uint64_t max_ = 0;
-  std::uint64_t min_ = 0;
-  std::uint64_t overruns_ = 0;
-  std::int64_t threshold_ = 0;
+  detail::TimingTotals t_{};
 };
 
 }  // namespace lieact::control
