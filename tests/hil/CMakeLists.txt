@@ -398,6 +398,15 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_controller_mxt_test
   set_tests_properties(hil_m4f_mxt_production_xyz PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
                        PASS_REGULAR_EXPRESSION "run-mxt-m4f: XYZ moves: .*run-mxt-m4f: PASS" FIXTURES_REQUIRED hil_key_m4f
                        ENVIRONMENT "${_m4f_env};LIEACT_MXT_MODE=xyz;LIEACT_MXT_STREAM=${LIEACT_HOST_TOOLS_DIR}/lieact_stream;LIEACT_MXT_KEY=${_m4f_key}")
+  # The production run under a ping flood (lwIP's MXT profile: 3 pool buffers, MEMP_NUM_PBUF 1,
+  # a 3-frame LAN9118 ring): 2000 echo requests at flood rate (ping -f, root in the test's
+  # namespace; at most 8 s) while the stream runs; every check of the production run holds and
+  # the board answers part of the flood (docs/mxt.md).
+  add_test(NAME hil_m4f_mxt_production_ping_flood
+    COMMAND ${_m4f_mxt} $<TARGET_FILE:lieact_controller_mxt> ${CMAKE_BINARY_DIR}/reports/hil-m4f-mxt-production-ping-flood 1400 stream)
+  set_tests_properties(hil_m4f_mxt_production_ping_flood PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+                       PASS_REGULAR_EXPRESSION "run-mxt-m4f: ping flood: .*run-mxt-m4f: PASS" FIXTURES_REQUIRED hil_key_m4f
+                       ENVIRONMENT "${_m4f_env};LIEACT_MXT_PING_FLOOD=-f -c 2000 -w 8;LIEACT_MXT_STREAM=${LIEACT_HOST_TOOLS_DIR}/lieact_stream;LIEACT_MXT_KEY=${_m4f_key}")
   # A robot= that is not <ip>[:<port>][:joint|:xyz] as a whole ends both images with exit 64 and
   # one line naming it, before any device starts (no network needed; under a second each).
   foreach(_img lieact_controller_mxt_test lieact_controller_mxt)

@@ -32,6 +32,11 @@
 # The Cortex-M3 production image (mps2-an385, hil_m3_mxt_production) runs through this script
 # too, with tests/hil/qemu-run-an385.sh as <qemu-run.sh> (it swaps the machine; the same
 # LAN9118 at the same address): the same network, stream and checks.
+# LIEACT_MXT_PING_FLOOD: ping options (e.g. "-f -c 2000 -w 8") for a flood of echo requests
+# into the board from the namespace, started after the first ping while the session runs (lwIP's
+# MXT profile has 3 pool buffers, one REF pbuf, a 1 152 B heap and a 3-frame LAN9118 ring): every
+# check of <expect> must hold all the same, and the board must have answered some of the flood
+# (its loss and the image's drop counters are printed, not bounded).
 # Exit 77 (CTest skip) with the reason printed when network namespaces cannot be created here.
 # QEMU keeps the host's time: when the shared host deschedules it, replies miss their deadline
 # and the link can be lost without a fault injected. A failed run in which the simulator saw a
@@ -98,13 +103,29 @@ qemu_pid=$!
 sleep 1.0
 in_ns ping -c 3 -i 0.2 -W 2 10.0.0.2 > "$dir/ping.txt" 2>&1
 ping_rc=$?
+flood_pid=""
+if [ -n "${LIEACT_MXT_PING_FLOOD:-}" ]; then
+  # shellcheck disable=SC2086  # the options are words
+  in_ns ping -q ${LIEACT_MXT_PING_FLOOD} 10.0.0.2 > "$dir/ping-flood.txt" 2>&1 &
+  flood_pid=$!
+fi
 wait "$qemu_pid"; crc=$?
+flood_rc=0
+if [ -n "$flood_pid" ]; then wait "$flood_pid"; flood_rc=$?; fi
 for i in $(seq 30); do kill -0 "$sim_pid" 2>/dev/null || break; sleep 0.1; done
 kill "$sim_pid" 2>/dev/null; wait "$sim_pid" 2>/dev/null
 stream_rc=0
 if [ "$expect" = stream ]; then wait "$stream_pid"; stream_rc=$?; cat "$dir/m4f-stream.txt"; fi
 cat "$dir/ping.txt" "$dir/m4f-controller.txt" "$dir/m4f-sim.txt"
 [ $ping_rc -eq 0 ] || fail "the board did not answer ping"
+if [ -n "$flood_pid" ]; then
+  cat "$dir/ping-flood.txt"
+  flood_rx=$(sed -n 's/.* \([0-9][0-9]*\) received.*/\1/p' "$dir/ping-flood.txt" | head -n1)
+  flood_tx=$(sed -n 's/^\([0-9][0-9]*\) packets transmitted.*/\1/p' "$dir/ping-flood.txt" | head -n1)
+  echo "run-mxt-m4f: ping flood: ${flood_tx:-?} sent, ${flood_rx:-?} answered (ping exit $flood_rc);" \
+    "$(grep -E '^(net_in_no_pbuf|lan9118_rx_dropped|lan9118_rx_oversize|mxt_misses): ' "$dir/m4f-controller.txt" | tr '\n' ' ')"
+  [ -n "$flood_rx" ] && [ "$flood_rx" -gt 0 ] || fail "the board answered none of the ping flood"
+fi
 [ $crc -eq 0 ] || fail "the controller image exited $crc"
 c="$dir/m4f-controller.txt"
 if [ "$expect" != stream ]; then grep -q "controller: limits respected" "$c" || fail "the controller's limit monitor"; fi
