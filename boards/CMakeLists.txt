@@ -30,6 +30,12 @@ if(LIEACT_CORTEX_M)
   endforeach()
   set_target_properties(lieact_board_small PROPERTIES EXCLUDE_FROM_ALL ON)
   target_compile_options(lieact_board_small PRIVATE -Os -flto -ffat-lto-objects -fno-ipa-modref)
+  # The small C library functions of the production images (cortex-m/small_libc.cpp: memcpy,
+  # memmove, memset, memcmp, strlen instead of newlib-nano's unrolled ones), out of LTO and
+  # without builtins (no loop turned into a call of the function itself).
+  target_sources(lieact_board_small PRIVATE cortex-m/small_libc.cpp)
+  set_source_files_properties(cortex-m/small_libc.cpp TARGET_DIRECTORY lieact_board_small PROPERTIES
+    COMPILE_OPTIONS "-fno-lto;-fno-builtin;-fno-tree-loop-distribute-patterns")
 
   # Drivers: a static library, so an image links a driver (and the interrupt entries it
   # defines, which replace the board's weak ones) only when it uses it.

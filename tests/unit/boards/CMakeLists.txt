@@ -4,3 +4,12 @@ lieact_add_suite(test_board_options SOURCES board_options.cpp LIBS lieact_board_
 if(TARGET test_board_options)
   target_include_directories(test_board_options PRIVATE ${PROJECT_SOURCE_DIR}/boards/apps)
 endif()
+# The production images' small C library functions (boards/cortex-m/small_libc.cpp) under other
+# names against the host's; host only (on a board they are the C library).
+lieact_add_suite(test_board_small_libc HOST_ONLY SOURCES board_small_libc.cpp
+  ${PROJECT_SOURCE_DIR}/boards/cortex-m/small_libc.cpp TIMEOUT 30)
+if(TARGET test_board_small_libc)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/boards/cortex-m/small_libc.cpp TARGET_DIRECTORY test_board_small_libc
+    PROPERTIES COMPILE_DEFINITIONS "memcpy=small_memcpy;memmove=small_memmove;memset=small_memset;memcmp=small_memcmp;strlen=small_strlen"
+    COMPILE_OPTIONS "-fno-builtin;-fno-tree-loop-distribute-patterns")
+endif()
