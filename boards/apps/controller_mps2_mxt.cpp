@@ -131,23 +131,21 @@ alignas(Controller) unsigned char g_storage[sizeof(Controller)];
   board::write(lieact::control::to_string(t.reason()));
   board::write(")\n");
   const lieact::control::Counters& n = t.counters();
-  mb::kv("cycles", n.cycles);
-  mb::kv("features_accepted", n.features_accepted);
-  mb::kv("commands_accepted", n.commands_accepted);
-  mb::kv("stop_requests", n.stop_requests);
-  mb::kv("reset_requests", n.reset_requests);
   std::uint64_t rejected = 0;
   for (std::size_t r = 0; r < lieact::control::kRejectCount; ++r) rejected += n.rejected[r];
-  mb::kv("rejected_task", rejected);
-  mb::kv("overruns", n.overruns);
-  mb::kv("missed_feedback", n.missed_feedback);
-  mb::kv("status_sent", c.link.counters().status_sent);
-  mb::kv("status_tx_short", c.link.counters().tx_short);  // cut short by a full UART transmit ring
-  mb::kv("clock_requests", c.link.counters().clock_requests);
-  mb::kv("exec_ns_p50", static_cast<std::uint64_t>(c.loop.execution().p50()));
-  mb::kv("exec_ns_p99", static_cast<std::uint64_t>(c.loop.execution().p99()));
-  mb::kv("exec_ns_max", static_cast<std::uint64_t>(c.loop.execution().max()));
-  mb::kv("jitter_ns_max", static_cast<std::uint64_t>(c.loop.jitter().max()));
+  const auto& l = c.link.counters();
+  // One table, the keys in the same order (report::kv_list); status_tx_short: frames cut short
+  // by a full UART transmit ring.
+  const std::uint64_t v[] = {n.cycles, n.features_accepted, n.commands_accepted, n.stop_requests, n.reset_requests,
+                             rejected, n.overruns, n.missed_feedback, l.status_sent, l.tx_short, l.clock_requests,
+                             static_cast<std::uint64_t>(c.loop.execution().p50()),
+                             static_cast<std::uint64_t>(c.loop.execution().p99()),
+                             static_cast<std::uint64_t>(c.loop.execution().max()),
+                             static_cast<std::uint64_t>(c.loop.jitter().max())};
+  lieact::app::report::kv_list("cycles\0features_accepted\0commands_accepted\0stop_requests\0reset_requests\0"
+                               "rejected_task\0overruns\0missed_feedback\0status_sent\0status_tx_short\0"
+                               "clock_requests\0exec_ns_p50\0exec_ns_p99\0exec_ns_max\0jitter_ns_max",
+                               v, std::size(v));
   mb::print_counters(c.arm, g_stack, g_nic);
   g_v2.report();
 }

@@ -5,6 +5,7 @@
 // MXT backend's configuration from the robot model, the stack high-water mark and the end-of-run
 // counters. Allocation-free.
 #include <cstdint>
+#include <iterator>
 #include <lieact/board/board.hpp>
 #include <lieact/board/lan9118.hpp>
 #include <lieact/board/stack_paint.hpp>
@@ -104,28 +105,18 @@ using report::kv;  // "key: value" lines, as the controller nodes print them
 template <class Arm, class Nic>
 void print_counters(const Arm& arm, const hal::lwip::StackBase& stack, const Nic& nic) noexcept {
   const auto& m = arm.counters();
-  kv("mxt_sent", m.sent);
-  kv("mxt_replies", m.replies);
-  kv("mxt_misses", m.misses);
-  kv("mxt_late", m.late);
-  kv("mxt_duplicates", m.duplicates);
-  kv("mxt_reordered", m.reordered);
-  kv("mxt_implausible", m.implausible);
-  kv("mxt_lost_events", m.lost_events);
-  kv("mxt_tcount_changes", m.tcount_changes);
-  kv("mxt_fault_code", arm.fault_code());
   const auto& s = stack.counters();
-  kv("net_frames_in", s.frames_in);
-  kv("net_frames_out", s.frames_out);
-  kv("net_out_busy", s.out_busy);
-  kv("net_in_no_pbuf", s.in_no_pbuf);
-  kv("net_out_chained", s.out_chained);
   const auto nc = nic.counters();
-  kv("lan9118_rx_irqs", nc.rx_irqs);
-  kv("lan9118_rx_dropped", nc.rx_dropped);
-  kv("lan9118_rx_oversize", nc.rx_oversize);
-  kv("stack_high_water_bytes", stack_used_bytes());
-  kv("stack_size_bytes", stack_size_bytes());
+  // One table, the keys in the same order (report::kv_list).
+  const std::uint64_t v[] = {m.sent, m.replies, m.misses, m.late, m.duplicates, m.reordered, m.implausible,
+                             m.lost_events, m.tcount_changes, arm.fault_code(), s.frames_in, s.frames_out,
+                             s.out_busy, s.in_no_pbuf, s.out_chained, nc.rx_irqs, nc.rx_dropped,
+                             nc.rx_oversize, stack_used_bytes(), stack_size_bytes()};
+  report::kv_list("mxt_sent\0mxt_replies\0mxt_misses\0mxt_late\0mxt_duplicates\0mxt_reordered\0"
+                  "mxt_implausible\0mxt_lost_events\0mxt_tcount_changes\0mxt_fault_code\0net_frames_in\0"
+                  "net_frames_out\0net_out_busy\0net_in_no_pbuf\0net_out_chained\0lan9118_rx_irqs\0"
+                  "lan9118_rx_dropped\0lan9118_rx_oversize\0stack_high_water_bytes\0stack_size_bytes",
+                  v, std::size(v));
 }
 
 }  // namespace lieact::app::mxt_board

@@ -32,6 +32,17 @@ inline void kv(const char* k, std::uint64_t v) noexcept {
   say("\n");
 }
 
+/// kv(k_i, v[i]) for i < n, the keys k_0, k_1, ... one after another in `keys`, each ended by
+/// its NUL (a string literal "a\0b\0c"): one call and one table instead of a call per line
+/// (the production images' reports).
+inline void kv_list(const char* keys, const std::uint64_t* v, std::size_t n) noexcept {
+  for (std::size_t i = 0; i < n; ++i) {
+    kv(keys, v[i]);
+    while (*keys != '\0') ++keys;
+    ++keys;
+  }
+}
+
 /// "k<what>]: v\n" (k ends in '[')
 inline void counter(const char* k, const char* what, std::uint64_t v) noexcept {
   say(k);

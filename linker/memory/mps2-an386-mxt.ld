@@ -2,7 +2,7 @@
  * the board's memory map (SSRAM1 at 0 holds the image, SSRAM2/3 at 0x20000000 the data) cut to
  * the image's budget, so that an image outgrowing it does not link (docs/mxt.md, "Production
  * image"). The issue's goal is 64 KiB of flash and 16 KiB of RAM with the stack; the image with
- * wire v2 is 73.6 KB / 16.4 KB with the stack (2026-12-25; docs/mxt.md), so the
+ * wire v2 is 73.4 KB / 16.4 KB with the stack (2026-12-25; docs/mxt.md), so the
  * budget here is the goal not yet reached: 96 KiB and 24 KiB.
  * The stack: the deepest use measured on this image, 3 048 B (stack_high_water_bytes of six
  * HIL runs hil_m4f_mxt_production{,_xyz}, 2 920 - 3 048 B, 2026-12-25), plus the same 900 B.
