@@ -92,12 +92,12 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     # RAM 12 556 B after the histograms' floor, lwIP's one REF pbuf and the task's servo
     # without update()'s target; 13 068 B after the configuration-once and stack round;
     # 78 236 B, 14 420 B before; flash 78 884 B + 1 KiB with -fno-ipa-modref, +896 B for
-    # not being miscompiled by GCC 12.2; flash 73 416 B + 1 KiB, static RAM 12 408 B + 1 KiB
+    # not being miscompiled by GCC 12.2; flash 73 360 B + 1 KiB, static RAM 12 408 B + 1 KiB
     # after the flash round of 2026-12-25: no libgcc 64-bit division, no gripper, the board's
     # code at -Os with LTO, the image's own motion generator, one TimingStats::add, the small
     # memcpy & co., the report's lines from one table; docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 3048 MEASURED_BY hil_m4f_mxt_production
-      FLASH_CEILING 74440 RAM_CEILING 13432)
+      FLASH_CEILING 74384 RAM_CEILING 13432)
     add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
     target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)
     target_link_libraries(lieact_controller_mxt_test PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_mxt
@@ -140,10 +140,10 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     # longer zeroed (no memset per Eigen matrix of Fixed); static RAM 14 776 B + 1 KiB after
     # the histograms' floor round, flash 110 452 B under the ceiling kept; flash 112 276 B +
     # 1 KiB after the fixed cycle's round (g) of issue 16, -8.9 % instructions a cycle for
-    # +1 760 B: the fast paths keep the general ones beside them; flash 108 820 B + 1 KiB,
+    # +1 760 B: the fast paths keep the general ones beside them; flash 108 708 B + 1 KiB,
     # static RAM 14 736 B + 1 KiB after the M4F's flash round of 2026-12-25; docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 4240 MEASURED_BY hil_m3_mxt_production
-      FLASH_CEILING 109844 RAM_CEILING 15760)
+      FLASH_CEILING 109732 RAM_CEILING 15760)
   endif()
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
   add_executable(lieact_controller controller_linux.cpp)

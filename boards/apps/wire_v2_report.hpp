@@ -9,20 +9,18 @@
 
 #include "node_report.hpp"
 
+#include <cstdint>
+#include <iterator>
+
 namespace lieact::app {
 
 inline void report_wire_v2(const wire::SessionCounters& s, const hal::SessionPortCounters& p) noexcept {
-  using report::kv;
   board::write("wire: v2\n");
-  kv("v2_sessions", s.sessions);
-  kv("v2_opened", s.opened);
-  kv("v2_sealed", s.sealed);
-  kv("v2_accepts_sent", p.accepts_sent);
-  kv("v2_v1_refused", p.v1_refused);
-  kv("v2_refused", p.refused);
-  kv("v2_cobs_errors", p.cobs_errors);
-  kv("v2_no_nonce", p.no_nonce);
-  kv("v2_tx_no_session", p.tx_no_session);
+  const std::uint64_t v[] = {s.sessions,   s.opened,      s.sealed,   p.accepts_sent, p.v1_refused,
+                             p.refused,    p.cobs_errors, p.no_nonce, p.tx_no_session};
+  report::kv_list("v2_sessions\0v2_opened\0v2_sealed\0v2_accepts_sent\0v2_v1_refused\0v2_refused\0"
+                  "v2_cobs_errors\0v2_no_nonce\0v2_tx_no_session",
+                  v, std::size(v));
   for (std::size_t r = 0; r < wire::kSessionErrorCount; ++r) {
     if (s.refused[r] != 0) report::counter("v2_refused[", wire::to_string(static_cast<wire::SessionError>(r)), s.refused[r]);
   }
