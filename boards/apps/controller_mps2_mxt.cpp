@@ -60,31 +60,18 @@ auto task_config(const lieact::app::NodeOptions& o) noexcept { return lieact::ap
 // dropped, counted and flagged in the status).
 constexpr std::size_t kInbox = 4;
 #endif
+// No gripper on this image (the arm's hand on the controller's general outputs is an option of
+// the MXT backend): the task and the loop without one (Gripper = false: a Gripper command is
+// refused as UnknownKind, nothing of the gripper machine is linked).
+using Task = lieact::control::ControlTask<Scalar, kJoints, kInbox, Plan, false>;
 // The loop's execution-time histogram resolves 12.5 % from 8.2 us up to 16.8 ms (2.4 periods;
 // beyond that the exact maximum is kept; below 8.2 us, which a cycle never takes, 1.024 us
 // bins): 388 B instead of 708 B with bins for every nanosecond the cycle never takes. The
 // start jitter's, of which the report gives the maximum only (kept exact), 50 % from 2 us,
 // 1.024 us bins below (116 B).
-using Task = lieact::control::ControlTask<Scalar, kJoints, kInbox, Plan>;
 using Stats = lieact::control::TimingStats<3, 24, 10>;
 using JitterStats = lieact::control::TimingStats<1, 24, 10>;
 using MxtArm = lieact::hal::mxt::MxtArm<Scalar, kJoints>;
-
-/// No gripper on this image (the arm's hand on the controller's general outputs is an option
-/// of the MXT backend): every call says NotStarted, the task sees no gripper.
-class NoGripper final : public lieact::hal::Gripper {
- public:
-  HalStatus start() noexcept override { return HalStatus::NotStarted; }
-  void stop() noexcept override {}
-  lieact::hal::RunState run_state() const noexcept override { return lieact::hal::RunState::Stopped; }
-  lieact::hal::GripperLimits limits() const noexcept override { return {}; }
-  HalStatus open() noexcept override { return HalStatus::NotStarted; }
-  HalStatus close() noexcept override { return HalStatus::NotStarted; }
-  HalStatus move_to(lieact::hal::Micrometres, lieact::hal::MicrometresPerS) noexcept override { return HalStatus::NotStarted; }
-  HalStatus grip(lieact::hal::Micrometres, lieact::hal::Millinewtons) noexcept override { return HalStatus::NotStarted; }
-  HalStatus reset() noexcept override { return HalStatus::NotStarted; }
-  HalStatus poll(lieact::TimeNs, lieact::hal::GripperStatus&) noexcept override { return HalStatus::NotStarted; }
-};
 
 /// The production composition: task, HAL loop, wire link, MXT backend.
 struct Controller {
@@ -92,12 +79,11 @@ struct Controller {
              const lieact::app::NodeOptions& o, const lieact::hal::Endpoint& robot, bool xyz) noexcept
       : made(Task::create(task_config(o))),
         arm(sock, clock, mb::arm_config<Scalar, kJoints>(robot, o.period_ns, xyz ? &made.value.config().model.chain : nullptr)),
-        loop(clock, arm, gripper, made.value),
+        loop(clock, arm, made.value),
         link(port, clock, made.value, o.link_bytes_per_cycle) {}
   lieact::Result<Task, lieact::control::ConfigError> made;
   MxtArm arm;
-  NoGripper gripper;
-  lieact::hal::ControlLoop<Scalar, kJoints, kInbox, Plan, Stats, JitterStats> loop;
+  lieact::hal::ControlLoop<Scalar, kJoints, kInbox, Plan, Stats, JitterStats, false> loop;
   lieact::hal::WireLink<Scalar, Task> link;
 };
 
@@ -145,23 +131,21 @@ alignas(Controller) unsigned char g_storage[sizeof(Controller)];
   board::write(lieact::control::to_string(t.reason()));
   board::write(")\n");
   const lieact::control::Counters& n = t.counters();
-  mb::kv("cycles", n.cycles);
-  mb::kv("features_accepted", n.features_accepted);
-  mb::kv("commands_accepted", n.commands_accepted);
-  mb::kv("stop_requests", n.stop_requests);
-  mb::kv("reset_requests", n.reset_requests);
   std::uint64_t rejected = 0;
   for (std::size_t r = 0; r < lieact::control::kRejectCount; ++r) rejected += n.rejected[r];
-  mb::kv("rejected_task", rejected);
-  mb::kv("overruns", n.overruns);
-  mb::kv("missed_feedback", n.missed_feedback);
-  mb::kv("status_sent", c.link.counters().status_sent);
-  mb::kv("status_tx_short", c.link.counters().tx_short);  // cut short by a full UART transmit ring
-  mb::kv("clock_requests", c.link.counters().clock_requests);
-  mb::kv("exec_ns_p50", static_cast<std::uint64_t>(c.loop.execution().p50()));
-  mb::kv("exec_ns_p99", static_cast<std::uint64_t>(c.loop.execution().p99()));
-  mb::kv("exec_ns_max", static_cast<std::uint64_t>(c.loop.execution().max()));
-  mb::kv("jitter_ns_max", static_cast<std::uint64_t>(c.loop.jitter().max()));
+  const auto& l = c.link.counters();
+  // One table, the keys in the same order (report::kv_list); status_tx_short: frames cut short
+  // by a full UART transmit ring.
+  const std::uint64_t v[] = {n.cycles, n.features_accepted, n.commands_accepted, n.stop_requests, n.reset_requests,
+                             rejected, n.overruns, n.missed_feedback, l.status_sent, l.tx_short, l.clock_requests,
+                             static_cast<std::uint64_t>(c.loop.execution().p50()),
+                             static_cast<std::uint64_t>(c.loop.execution().p99()),
+                             static_cast<std::uint64_t>(c.loop.execution().max()),
+                             static_cast<std::uint64_t>(c.loop.jitter().max())};
+  lieact::app::report::kv_list("cycles\0features_accepted\0commands_accepted\0stop_requests\0reset_requests\0"
+                               "rejected_task\0overruns\0missed_feedback\0status_sent\0status_tx_short\0"
+                               "clock_requests\0exec_ns_p50\0exec_ns_p99\0exec_ns_max\0jitter_ns_max",
+                               v, std::size(v));
   mb::print_counters(c.arm, g_stack, g_nic);
   g_v2.report();
 }
