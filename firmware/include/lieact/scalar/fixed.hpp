@@ -159,15 +159,25 @@ class ProductSum {
   std::int32_t n_ = 0;
 };
 
-/// round(sum / 2^F) (ties to even), saturated, recording kOverflow, for an exact int64 sum of
-/// products of int32 raws that the caller has bounded by |sum| <= 2^63 - 2^28 (e.g. at most
-/// 7 products of |raw| <= 2^30 each, or 5 of 2^29 x 2^31 and one 2^31 x 2^F): the value
-/// ProductSum::result gives for the same products, without its running overflow bookkeeping,
-/// so the sum can be accumulated by multiply-accumulate instructions (SMLAL).
-template <int F>
-constexpr std::int32_t round_sum_sat(std::int64_t sum, std::uint8_t& flags) noexcept {
-  static_assert(F <= 30);
-  return saturate(round_shift(sum, F), flags);  // sum + bias < 2^63: no wrap
+/// The range-promised dot kernel: round((x 2^F + Sign (a(0) b(0) + ... + a(n-1) b(n-1))) / 2^F)
+/// (ties to even), saturated, recording kOverflow, for int32 raws x, a(k), b(k) (a and b are
+/// accessors, n <= MaxN <= 8, Sign = +1 or -1). The caller promises
+/// |x| 2^F + |a(0) b(0)| + ... + |a(n-1) b(n-1)| <= 2^63 - 2^F (e.g. at most 7 products of
+/// |raw| <= 2^30 each, or one value of |raw| <= 2^31 and 5 products of 2^29 x 2^31): then no
+/// partial sum leaves int64, the sum is exact, and the value is ProductSum's (or FusedSum's)
+/// for the same terms, without their running overflow bookkeeping, so the products are
+/// accumulated by multiply-accumulate instructions (SMLAL) and the value enters once.
+/// The promise is the caller's; a broken one wraps silently (it is not checked here).
+template <int F, int MaxN, int Sign = 1, typename A, typename B>
+[[gnu::always_inline]] constexpr std::int32_t dot_promised(std::int32_t x, int n, A a, B b,
+                                                           std::uint8_t& flags) noexcept {
+  static_assert(F <= 30 && MaxN >= 1 && MaxN <= 8 && (Sign == 1 || Sign == -1));
+  std::int64_t dot = 0;
+#pragma GCC unroll 8
+  for (int k = 0; k < MaxN; ++k)
+    if (k < n) dot += std::int64_t{a(k)} * b(k);
+  const std::int64_t base = std::int64_t{x} * (std::int64_t{1} << F);
+  return saturate(round_shift(Sign > 0 ? base + dot : base - dot, F), flags);  // + bias < 2^63: no wrap
 }
 
 /// floor(n / d) and n mod d for a quotient that fits 32 bits ((n >> 32) < d, so d != 0),

@@ -41,8 +41,8 @@ S half_of_bounded(S x) noexcept {
 
 /// y^T (a y) with each entry of a y one fused sum. Fixed<F> with every |y_i| <= 2 (|raw| <=
 /// 2^29; y is a unit vector here): each entry's exact sum of 6 products of |raw| < 2^31 x
-/// 2^29 stays below 6 2^60, so it is accumulated by multiply-accumulate and rounded once
-/// (fixed::round_sum_sat): the values of fused_mat6_vec.
+/// 2^29 stays below 6 2^60, so it is the range-promised dot kernel (fixed::dot_promised,
+/// multiply-accumulate, rounded once): the values of fused_mat6_vec.
 template <typename S>
 S rayleigh_bounded(const Mat6<S>& a, const Twist<S>& y) noexcept {
   if constexpr (kRawFixed<S>) {
@@ -52,12 +52,9 @@ S rayleigh_bounded(const Mat6<S>& a, const Twist<S>& y) noexcept {
     if (small) {
       Twist<S> ay;
       std::uint8_t fl = 0;
-      for (int r = 0; r < 6; ++r) {
-        std::int64_t sum = 0;
-#pragma GCC unroll 6
-        for (int c = 0; c < 6; ++c) sum += std::int64_t{a(r, c).raw()} * y(c).raw();
-        ay(r) = S::from_raw(fixed::round_sum_sat<S::kFracBits>(sum, fl));
-      }
+      for (int r = 0; r < 6; ++r)
+        ay(r) = S::from_raw(fixed::dot_promised<S::kFracBits, 6>(
+            0, 6, [&](int c) { return a(r, c).raw(); }, [&](int c) { return y(c).raw(); }, fl));
       return fused_dot<S>(y, ay);
     }
   }

@@ -51,8 +51,8 @@ class FusedSum {
 /// rows of Js W^-1 formed once (exact for unit weights), each entry one fused dot product.
 /// js_below_4 (Fixed<F> only, a promise of the caller: every |raw| of js <= 2^30, as the
 /// bounded solve's Js / 2) with unit weights: each entry's exact sum of N <= 7 products stays
-/// below 7 2^60, so it is accumulated by multiply-accumulate without ProductSum's overflow
-/// bookkeeping (round_sum_sat): the same values.
+/// below 7 2^60, so it is the range-promised dot kernel (fixed::dot_promised: multiply-
+/// accumulate without ProductSum's overflow bookkeeping): the same values.
 template <typename S, int N>
 Mat6<S> weighted_gram(const Jacobian<S, N>& js, const JointVector<S, N>& w_inv, bool js_below_4 = false) noexcept {
   Mat6<S> a;
@@ -66,11 +66,9 @@ Mat6<S> weighted_gram(const Jacobian<S, N>& js, const JointVector<S, N>& w_inv, 
         for (int r = 0; r < 6; ++r) t[r][i] = js(r, i).raw();
       for (int r = 0; r < 6; ++r)
         for (int c = 0; c <= r; ++c) {
-          std::int64_t sum = 0;
-#pragma GCC unroll 7
-          for (int i = 0; i < N; ++i) sum += std::int64_t{t[r][i]} * t[c][i];
-          std::uint8_t fl = 0;
-          a(r, c) = S::from_raw(fixed::round_sum_sat<S::kFracBits>(sum, fl));
+          std::uint8_t fl = 0;  // (a saturated entry cannot occur: 7 2^60 < 2^63 - 2^F)
+          a(r, c) = S::from_raw(fixed::dot_promised<S::kFracBits, N>(
+              0, N, [&](int i) { return t[r][i]; }, [&](int i) { return t[c][i]; }, fl));
           a(c, r) = a(r, c);
         }
       return a;
@@ -276,28 +274,25 @@ struct Ldlt6Pivoted {
  private:
   /// solve() for Fixed<F> with every |l_ij| <= 2: each row's exact sum (one value times 2^F,
   /// |raw| <= 2^31, and at most 5 products of |raw| <= 2^29 x 2^31) stays below 2^62.5, so it
-  /// is accumulated in int64 by multiply-accumulate and rounded once (round_sum_sat): the
-  /// values of the FusedSum rows above, without their overflow bookkeeping.
+  /// is the range-promised dot kernel (fixed::dot_promised: multiply-accumulate in int64, one
+  /// rounding): the values of the FusedSum rows above, without their overflow bookkeeping.
+  /// Saturation flags are not kept: a saturated entry of y is beyond 4 or 7.5, which the
+  /// callers' range checks of the solution refuse (solve_increment_bounded).
   Twist<S> solve_raw(const Twist<S>& b) const noexcept {
     constexpr int F = S::kFracBits;
     std::uint8_t fl = 0;
     std::int32_t y[6];
 #pragma GCC unroll 6
-    for (int i = 0; i < 6; ++i) {
-      std::int64_t sum = std::int64_t{b(perm[i]).raw()} * (std::int64_t{1} << F);
-#pragma GCC unroll 6
-      for (int k = 0; k < i; ++k) sum -= std::int64_t{l(i, k).raw()} * y[k];
-      y[i] = fixed::round_sum_sat<F>(sum, fl);
-    }
+    for (int i = 0; i < 6; ++i)
+      y[i] = fixed::dot_promised<F, 5, -1>(
+          b(perm[i]).raw(), i, [&](int k) { return l(i, k).raw(); }, [&](int k) { return y[k]; }, fl);
 #pragma GCC unroll 6
     for (int i = 0; i < 6; ++i) y[i] = div_pivot(S::from_raw(y[i]), i).raw();
     Twist<S> x;
 #pragma GCC unroll 6
     for (int i = 5; i >= 0; --i) {
-      std::int64_t sum = std::int64_t{y[i]} * (std::int64_t{1} << F);
-#pragma GCC unroll 6
-      for (int k = i + 1; k < 6; ++k) sum -= std::int64_t{l(k, i).raw()} * y[k];
-      y[i] = fixed::round_sum_sat<F>(sum, fl);
+      y[i] = fixed::dot_promised<F, 5, -1>(
+          y[i], 5 - i, [&](int k) { return l(i + 1 + k, i).raw(); }, [&](int k) { return y[i + 1 + k]; }, fl);
       x(perm[i]) = S::from_raw(y[i]);
     }
     return x;
