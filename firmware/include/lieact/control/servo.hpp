@@ -541,6 +541,15 @@ class CartesianServo {
   Vec fk_q_ = Vec::Zero();  ///< joints of the last step's forward kinematics
   Transform fk_pose_{};     ///< base_T_flange(fk_q_)
   bool have_fk_ = false;
+  /// Fixed point: what the cycle needs of the configuration alone, formed once (the period's
+  /// divisor, whether the tool frame is the identity); nothing for float and double.
+  [[no_unique_address]] detail::ServoFixedConstants<Pose> fc_{period_, cfg_.model.chain.flange_T_tool()};
+
+  /// j.advance(dq, period_), with the period's divisor formed once on fixed point (the same values).
+  void advance_joints(JointState<Pose, N>& j, const Vec& dq) const noexcept {
+    if constexpr (::lieact::detail::kRawFixed<Pose>) j.advance(dq, fc_.period);
+    else j.advance(dq, period_);
+  }
 };
 
 // ------------------------------------------------------------------------------------------
@@ -559,7 +568,7 @@ void CartesianServo<Pose, N, Plan, Cfg>::apply_increment(const Vec& dq, Pose& sc
   if (!filtering()) {
     // (fixed point: qd = dq / dt fits, |dq| <= v dt; qdd saturates beyond the Q28 range, it
     // is reported only)
-    js_.advance(applied_ref, period_);
+    advance_joints(js_, applied_ref);
     return;
   }
   // The filter tracks the reference: at q_ref now, moving at s dq / dt this period (in Plan:
@@ -568,8 +577,8 @@ void CartesianServo<Pose, N, Plan, Cfg>::apply_increment(const Vec& dq, Pose& sc
   Vec applied;
   for (int i = 0; i < N; ++i)
     applied(i) = to_s(filter_joint(i, to_p(js_.q(i)), to_p(applied_ref(i)) * inv_t)) - jc_.q(i);
-  js_.advance(applied_ref, period_);
-  jc_.advance(applied, period_);
+  advance_joints(js_, applied_ref);
+  advance_joints(jc_, applied);
   for (int i = 0; i < N; ++i) jc_.q(i) = to_s(fx_[static_cast<std::size_t>(i)].p);
 }
 
@@ -685,21 +694,6 @@ void CartesianServo<Pose, N, Plan, Cfg>::slowed(Output& out, const Transform& pr
   }
 }
 
-namespace detail {
-/// Whether a Fixed<F> pose is the identity, on the raw values.
-template <typename S>
-bool is_identity_fixed(const SE3<S>& t) noexcept {
-  constexpr std::int32_t one = std::int32_t{1} << S::kFracBits;
-  const Mat3<S>& r = t.rotation_matrix();
-  for (int c = 0; c < 3; ++c) {
-    if (t.translation()(c).raw() != 0) return false;
-    for (int k = 0; k < 3; ++k)
-      if (r(k, c).raw() != (k == c ? one : 0)) return false;
-  }
-  return true;
-}
-}  // namespace detail
-
 template <typename Pose, int N, typename Plan, typename Cfg>
 ServoResult CartesianServo<Pose, N, Plan, Cfg>::step(bool guard, Output& out) noexcept {
   using T = ScalarTraits<Pose>;
@@ -722,10 +716,10 @@ ServoResult CartesianServo<Pose, N, Plan, Cfg>::step(bool guard, Output& out) no
   Transform now_pose;
   if constexpr (::lieact::detail::kRawFixed<Pose>) {
     // Fixed point: T I is T exactly (each fused entry of R I is one exact term, R 0 + t = t),
-    // so an identity tool (the shipped models' default) costs no product (issue 16: about
-    // 1 000 instructions a cycle on the M3). Float and double keep the product (x 1 + y 0
-    // may turn -0 into +0).
-    if (detail::is_identity_fixed(tool)) now_pose = base_T_flange;
+    // so an identity tool (the shipped models' default; decided once, at construction) costs
+    // no product (issue 16: about 1 000 instructions a cycle on the M3). Float and double
+    // keep the product (x 1 + y 0 may turn -0 into +0).
+    if (fc_.identity_tool) now_pose = base_T_flange;
     else now_pose = base_T_flange * tool;
   } else {
     now_pose = base_T_flange * tool;

@@ -5,6 +5,8 @@
 #include <lieact/lie/types.hpp>
 #include <lieact/scalar/fixed.hpp>
 
+#include <type_traits>
+
 /// Joint limits (position, velocity, acceleration, jerk) and direction-keeping rescaling of a
 /// joint increment (thesis 4.1.1: "the increment has to be rescaled according to the
 /// exaggerated speed").
@@ -74,16 +76,22 @@ struct JointState {
   /// After applying dq over one period: q += dq, qd = dq / dt, qdd = (qd_new - qd_old) / dt.
   void advance(const JointVector<S, N>& dq, S period) noexcept {
     if constexpr (detail::kRawFixed<S>) {  // the 12 divisions by one divisor (same values)
-      const FixedDivisor<S::kFracBits> by(period);
-      JointVector<S, N> qd_new;
-      for (int i = 0; i < N; ++i) qd_new(i) = by.divide(dq(i));
-      for (int i = 0; i < N; ++i) qdd(i) = by.divide(qd_new(i) - qd(i));
-      qd = qd_new;
-      q += dq;
+      advance(dq, FixedDivisor<S::kFracBits>(period));
       return;
     }
     const JointVector<S, N> qd_new = dq / period;
     qdd = (qd_new - qd) / period;
+    qd = qd_new;
+    q += dq;
+  }
+  /// The same for Fixed<F> with the period's divisor formed by the caller (once for many
+  /// periods of the same length: the servo's, built at its construction): the same values.
+  template <int F>
+  void advance(const JointVector<S, N>& dq, const FixedDivisor<F>& by) noexcept {
+    static_assert(std::is_same_v<S, Fixed<F>>);
+    JointVector<S, N> qd_new;
+    for (int i = 0; i < N; ++i) qd_new(i) = by.divide(dq(i));
+    for (int i = 0; i < N; ++i) qdd(i) = by.divide(qd_new(i) - qd(i));
     qd = qd_new;
     q += dq;
   }

@@ -66,6 +66,34 @@ ServoReciprocals<Plan, N> servo_reciprocals_bounded(const Config& c, Plan dt) no
   return r;
 }
 
+/// Whether a Fixed<F> pose is the identity, on the raw values.
+template <typename S>
+bool is_identity_fixed(const SE3<S>& t) noexcept {
+  constexpr std::int32_t one = std::int32_t{1} << S::kFracBits;
+  const Mat3<S>& r = t.rotation_matrix();
+  for (int c = 0; c < 3; ++c) {
+    if (t.translation()(c).raw() != 0) return false;
+    for (int k = 0; k < 3; ++k)
+      if (r(k, c).raw() != (k == c ? one : 0)) return false;
+  }
+  return true;
+}
+
+/// The fixed-point servo's constants of its configuration that the cycle would otherwise form
+/// each period: the period's divisor (JointState::advance's 12 divisions by dt) and whether
+/// the tool frame is the identity (issue 16). Float and double: empty.
+template <typename Pose, bool Raw = ::lieact::detail::kRawFixed<Pose>>
+struct ServoFixedConstants {
+  ServoFixedConstants(Pose, const SE3<Pose>&) noexcept {}
+};
+template <typename Pose>
+struct ServoFixedConstants<Pose, true> {
+  ServoFixedConstants(Pose dt, const SE3<Pose>& flange_T_tool) noexcept
+      : period(dt), identity_tool(is_identity_fixed(flange_T_tool)) {}
+  FixedDivisor<Pose::kFracBits> period;
+  bool identity_tool;
+};
+
 /// Per-cycle limits of the fixed-point rescaling (v dt, a dt^2, j dt^3 computed in Plan and
 /// rounded to Pose); the rates that are off become max() (no increment of one cycle reaches it).
 template <typename Pose, int N, typename Plan, typename Config>
