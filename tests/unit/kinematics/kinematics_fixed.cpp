@@ -625,8 +625,9 @@ LIEACT_TEST(kinfix_out_of_range_is_reported) {
   LIEACT_CHECK(rb.error == KinError::BadArgument);
 }
 
-// The fixed solve's kernels against independent forms: halving by scale_pow2 against the
-// Q28 division (the same value, ties to even), and detail::FusedSum against the exact
+// The fixed solve's kernels against independent forms: halving by scale_pow2 and
+// scaled_pow2<N> against the Q28 division (the same value, ties to even),
+// fixed::dot_promised against FusedSum within its promise, and detail::FusedSum against the exact
 // 3- / 4-product sums of Fixed (dot3 / dot4, tested in test_fixed) and the exact sum in
 // double of seven products of 26-bit raws and a 20-bit value (exact: |sum| < 2^53), rounded
 // once.
@@ -640,6 +641,9 @@ LIEACT_TEST(kinfix_halving_and_fused_sums) {
     const Q x = Q::from_raw(r);
     if (detail::scale_pow2(x, -1).raw() != (x / Q(2)).raw()) ++halving_mismatches;
     if (detail::scale_pow2(x, -2).raw() != (x / Q(4)).raw()) ++halving_mismatches;
+    if (detail::scaled_pow2<1>(x).raw() != (x / Q(2)).raw()) ++halving_mismatches;
+    if (detail::scaled_pow2<2>(x).raw() != (x / Q(4)).raw()) ++halving_mismatches;
+    if (detail::scaled_pow2<3>(x).raw() != detail::scale_pow2(x, -3).raw()) ++halving_mismatches;  // (Q(8) saturates)
     Q a[4], b[4];
     for (int k = 0; k < 4; ++k) {
       a[k] = Q::from_raw(static_cast<std::int32_t>(static_cast<std::uint32_t>(rng.next_u64())));
@@ -667,6 +671,14 @@ LIEACT_TEST(kinfix_halving_and_fused_sums) {
     const double v = std::nearbyint(exact / 268435456.0);  // round to nearest even
     const double want = v > 2147483647.0 ? 2147483647.0 : (v < -2147483648.0 ? -2147483648.0 : v);
     if (static_cast<double>(s7.value().raw()) != want) ++exact_mismatches;
+    {  // the range-promised dot kernel within its promise (|a| <= 2^29, 4 products): FusedSum's value
+      detail::FusedSum<Q> sp(Q::from_raw(r7));
+      for (int k = 0; k < 4; ++k) sp.sub(Q::from_raw(a[k].raw() >> 2), b[k]);
+      std::uint8_t fl = 0;
+      const std::int32_t v4 = detail::fixed::dot_promised<28, 4, -1>(
+          r7, 4, [&](int k) { return a[k].raw() >> 2; }, [&](int k) { return b[k].raw(); }, fl);
+      if (v4 != sp.value().raw()) ++dot_mismatches;
+    }
   }
   lieact::test::print_value("halving mismatches", halving_mismatches);
   lieact::test::print_value("fused vs dot3 / dot4 mismatches", dot_mismatches);

@@ -79,25 +79,7 @@ struct AxisState {
 };
 
 namespace detail {
-/// round(x 2^-N), to nearest, ties to even: on a fixed-point scalar (raw() / from_raw) a shift
-/// of the raw value and the tie's correction, the value lit<S>(2^-N) * x rounds to (a Q40
-/// product, about 45 instructions on the Cortex-M3, for a halving); otherwise that product.
-/// Bounded scalars' forms only (float and double keep their products).
-template <int N, typename S>
-constexpr S scaled_pow2(S x) noexcept {
-  static_assert(N >= 1 && N < 31);
-  if constexpr (requires { S::from_raw(x.raw()); }) {
-    using R = decltype(x.raw());
-    const R r = x.raw();
-    R k = r >> N;  // floor(r 2^-N); r = k 2^N + rem, 0 <= rem < 2^N
-    const R rem = r & ((R{1} << N) - 1);
-    constexpr R kHalf = R{1} << (N - 1);
-    if (rem > kHalf || (rem == kHalf && (k & 1) != 0)) ++k;
-    return S::from_raw(k);
-  } else {
-    return lit<S>(1.0 / static_cast<double>(1 << N)) * x;
-  }
-}
+using ::lieact::detail::scaled_pow2;  // (scalar/literal.hpp)
 /// x / 2 as lit<S>(0.5) * x rounds it (scaled_pow2<1>).
 template <typename S>
 constexpr S half_of(S x) noexcept {

@@ -9,7 +9,12 @@
 namespace lieact::detail {
 
 /// x 2^k for a Fixed<F> scalar, on the raw value (|k| <= 30): exact for k >= 0 unless it
-/// saturates, rounded to nearest even for k < 0.
+/// saturates, rounded to nearest even for k < 0 (a constant halving is scaled_pow2<N>,
+/// scalar/literal.hpp). Saturation is silent (no flag): solve_increment_bounded chooses its
+/// exponents by pow2_exponent so that the scaled right-hand sides stay below 1 and the
+/// scaled solutions below 7.5 before the last x 2^-k; only that last scale, for a request
+/// far above the damped system's smallest eigenvalue (k < 0), can saturate a joint increment
+/// (to +-8 rad, which the joint-limit rescale of the caller then bounds).
 template <typename S>
 S scale_pow2(S x, int k) noexcept {
   const std::int64_t r = x.raw();
@@ -24,19 +29,6 @@ Eigen::Matrix<S, R, C> scale_pow2(const Eigen::Matrix<S, R, C>& m, int k) noexce
   for (int c = 0; c < C; ++c)
     for (int r = 0; r < R; ++r) out(r, c) = scale_pow2(m(r, c), k);
   return out;
-}
-
-/// x / 2 rounded to nearest even: scale_pow2(x, -1). Fixed<F>: on the int32 raw value,
-/// floor(r / 2) plus 1 where r is odd and floor(r / 2) is odd (the tie rounds to even), no
-/// 64-bit shift and no range check (a halving cannot leave the format); the same value.
-template <typename S>
-S half_of_bounded(S x) noexcept {
-  if constexpr (kRawFixed<S>) {
-    const std::int32_t r = x.raw();
-    return S::from_raw((r >> 1) + ((r & (r >> 1)) & 1));
-  } else {
-    return scale_pow2(x, -1);
-  }
 }
 
 /// y^T (a y) with each entry of a y one fused sum. Fixed<F> with every |y_i| <= 2 (|raw| <=
@@ -150,7 +142,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
   const S inv_l = unit_l ? S(1) : S(1) / cfg.length_scale;
   Jacobian<S, N> js;
   for (int i = 0; i < N; ++i)
-    for (int r = 0; r < 6; ++r) js(r, i) = half_of_bounded(r < 3 || unit_l ? j(r, i) : S(j(r, i) * inv_l));
+    for (int r = 0; r < 6; ++r) js(r, i) = scaled_pow2<1>(r < 3 || unit_l ? j(r, i) : S(j(r, i) * inv_l));
   JointVector<S, N> w_inv;
   bool unit_w = true;
   for (int i = 0; i < N; ++i) {

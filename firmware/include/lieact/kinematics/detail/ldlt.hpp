@@ -9,6 +9,13 @@
 /// The 6 x 6 kernels of the Jacobian inverse (lieact/kinematics/inverse.hpp): the fused
 /// sums of the fixed-point path, the weighted Gram matrix A = Js W^-1 Js^T, and the LDL^T
 /// factorisations (plain for float / double, diagonally pivoted for bounded scalars).
+///
+/// Saturation (Fixed<F>): these kernels saturate as the operators do but keep no FixedStatus
+/// (FusedSum::value, fixed::dot_promised, PivotReciprocal::divide discard their flags). Where
+/// it matters the bounded solve checks the values instead: every entry of the Gram matrix is
+/// bounded by its diagonal, which must stay below 6 (OutOfRange otherwise; a saturated entry
+/// would be 8); a substitution that saturates leaves |y| >= 4 or 7.5, which solve_scaled
+/// refuses, and the inverse iteration retries while |z| >= 2.
 
 namespace lieact::detail {
 
