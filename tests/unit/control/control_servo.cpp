@@ -681,5 +681,6 @@ LIEACT_TEST(servo_task_servo_has_no_update_target) {
   static_assert(!HasUpdate<CartesianServo<double, 6, double, ControlConfig<double, 6>>> &&
                 !HasUpdate<CartesianServo<float, 6, float, ControlConfig<float, 6>>> &&
                 !HasUpdate<CartesianServo<LieFixed, 6, PlanFixed, FixedControlConfig<6>>>);
+  static_assert(kServoHasUpdate<ServoConfig<LieFixed, 6, PlanFixed>> && !kServoHasUpdate<FixedControlConfig<6>>);
   LIEACT_CHECK((CartesianServo<double, 6>::kHasUpdate && !ControlTask<double, 6>::Servo::kHasUpdate));
 }

@@ -108,6 +108,16 @@ struct ServoConfig {
   Plan jerk_limit(int i) const noexcept { return detail::plan_jerk_limit<Plan>(model.limits, rates, i); }
 };
 
+/// Whether a CartesianServo keeping configuration Cfg has update() (and the copy of the last
+/// target it compares against): exactly for its own ServoConfig, the servo on its own. A
+/// larger configuration with ServoConfig's fields (the control task's ControlConfig) drives
+/// its servo through set_target() and step() instead, and its servo keeps no such copy. A new
+/// configuration type that should have update() specialises this to true.
+template <typename Cfg>
+inline constexpr bool kServoHasUpdate = false;
+template <typename Pose, int N, typename Plan>
+inline constexpr bool kServoHasUpdate<ServoConfig<Pose, N, Plan>> = true;
+
 namespace detail {
 /// validate(ServoConfig) on the servo's fields of any configuration that has them under the
 /// same names (ServoConfig, the control task's ControlConfig): the same checks, in the same order.
@@ -220,14 +230,17 @@ class CartesianServo {
   void protective_stop() noexcept { gen_.protective_stop(); }
 
   /// update() keeps the target given last, so that it sets a new one only when it changes:
-  /// the entry point of the servo on its own (ServoConfig). A servo that keeps a larger
-  /// configuration (the control task's, which drives it through set_target() and step()) has
-  /// no update() and keeps no such copy (a pose and a twist: 76 B for float).
-  static constexpr bool kHasUpdate = std::is_same_v<Cfg, ServoConfig<Pose, N, Plan>>;
+  /// the entry point of the servo on its own (ServoConfig; kServoHasUpdate<Cfg>, declared at
+  /// the configuration types). A servo that keeps a larger configuration (the control task's,
+  /// which drives it through set_target() and step()) has no update() and keeps no such copy
+  /// (a pose and a twist: 76 B for float).
+  static constexpr bool kHasUpdate = kServoHasUpdate<Cfg>;
 
   /// One period toward in.target (set when it differs from the last one given). A member
-  /// template, so that the explicit instantiation of a servo without it (the task's) does not
-  /// instantiate it (clang 14 does for a constrained plain member function).
+  /// template constrained on its own defaulted parameter (not a plain member function with a
+  /// requires clause), so that the explicit instantiation of a servo without it (the task's)
+  /// does not instantiate it: clang 14 instantiates a constrained plain member function there
+  /// and fails (the host-fuzz build did).
   template <bool Has = kHasUpdate>
     requires Has
   ServoResult update(const Input& in, Output& out) noexcept {
