@@ -191,6 +191,42 @@ LIEACT_TEST(fixed_divisor_matches_division) {
   divisor_against_division<30>(13);
 }
 
+/// The fused rounding + saturation (fixed::round_shift_saturate<F>, the Q28 product's) gives
+/// saturate(round_shift(v, F)) bit for bit, with the same flag: random v over round_shift's
+/// domain at every magnitude, and v next to the ties and the saturation edges.
+template <int F>
+void round_shift_saturate_against_parts(std::uint64_t salt) {
+  namespace fx = lieact::detail::fixed;
+  auto rng = lieact::test::rng_for(salt);
+  const std::uint32_t n = count(200000, 3000);
+  auto check = [](std::int64_t v) {
+    std::uint8_t f1 = 0, f2 = 0;
+    const std::int32_t a = fx::round_shift_saturate<F>(v, f1);
+    const std::int32_t b = fx::saturate(fx::round_shift(v, F), f2);
+    LIEACT_CHECK(a == b && f1 == f2);
+  };
+  constexpr std::int64_t kLim = std::int64_t{1} << 62;
+  const std::int64_t edges[] = {0, 1, -1, kLim - 1, -kLim + 1, (kMax * (std::int64_t{1} << F)), (kMax * (std::int64_t{1} << F)) + (std::int64_t{1} << (F - 1)),
+                                (kMin * (std::int64_t{1} << F)), (kMin * (std::int64_t{1} << F)) - (std::int64_t{1} << (F - 1)), std::int64_t{1} << (F - 1),
+                                -(std::int64_t{1} << (F - 1)), 3 * (std::int64_t{1} << (F - 1))};
+  for (const std::int64_t e : edges)
+    for (std::int64_t d = -2; d <= 2; ++d)
+      if (e + d < kLim && e + d > -kLim) check(e + d);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const auto v = static_cast<std::int64_t>(rng.next_u64()) >> (2 + rng.below(60));  // |v| < 2^62
+    check(v);
+    const std::int64_t tie = (v >> F) * (std::int64_t{1} << F) + (std::int64_t{1} << (F - 1));
+    check(tie);
+    check(tie - 1);
+  }
+}
+LIEACT_TEST(fixed_round_shift_saturate_matches_parts) {
+  round_shift_saturate_against_parts<28>(14);
+  round_shift_saturate_against_parts<16>(15);
+  round_shift_saturate_against_parts<30>(16);
+  round_shift_saturate_against_parts<3>(17);
+}
+
 // A default-constructed Fixed is uninitialised like an int (Eigen matrices of Fixed are not
 // zeroed on construction: docs/fixed_point.md); value-initialised it is 0.
 static_assert(std::is_trivially_default_constructible_v<lieact::Fixed<28>>);

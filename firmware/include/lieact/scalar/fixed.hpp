@@ -107,6 +107,26 @@ constexpr std::int64_t round_shift(std::int64_t v, int sh) noexcept {
   return (v + (half - 1) + ((v >> sh) & 1)) >> sh;
 }
 
+/// saturate(round_shift(v, F), flags) for a constant 0 < F < 32, fused (the same value and
+/// flag; issue 16: two instructions fewer a Q28 product on the Cortex-M3): with
+/// s = v + bias (round_shift's), round(v / 2^F) = s >> F fits int32 exactly when the high
+/// word h of s is in [-2^(F-1), 2^(F-1)), one unsigned compare of h + 2^(F-1) with 2^F; the
+/// result is then (low word >> F) | (h << (32 - F)), and out of range it saturates with s's
+/// sign (the sign of round(v / 2^F)). v + bias must not wrap (round_shift's domain).
+template <int F>
+[[gnu::always_inline]] constexpr std::int32_t round_shift_saturate(std::int64_t v, std::uint8_t& flags) noexcept {
+  static_assert(F >= 1 && F <= 31);
+  const auto bias = static_cast<std::int32_t>(((std::int32_t{1} << (F - 1)) - 1) +
+                                              static_cast<std::int32_t>((static_cast<std::uint32_t>(v) >> F) & 1u));
+  const std::int64_t sum = v + bias;
+  const auto h = static_cast<std::int32_t>(sum >> 32);
+  if (static_cast<std::uint32_t>(h) + (std::uint32_t{1} << (F - 1)) >= (std::uint32_t{1} << F)) [[unlikely]] {
+    flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
+    return static_cast<std::int32_t>(h < 0 ? kRawMin : kRawMax);
+  }
+  return static_cast<std::int32_t>((static_cast<std::uint32_t>(sum) >> F) | (static_cast<std::uint32_t>(h) << (32 - F)));
+}
+
 /// round((p_1 + ... + p_N) / 2^F) for products p_k = a_k b_k of int32 raws, saturated,
 /// recording kOverflow: the exact sum rounded once (ties to even). The products (|p| <= 2^62) are summed
 /// modulo 2^64, which is the exact sum whenever that fits int64; whether it does comes from
@@ -123,7 +143,7 @@ constexpr std::int32_t sum_products_sat(std::uint8_t& flags, P... p) noexcept {
     flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
     return static_cast<std::int32_t>(h < 0 ? kRawMin : kRawMax);
   }
-  return saturate(round_shift(static_cast<std::int64_t>(sum), F), flags);
+  return round_shift_saturate<F>(static_cast<std::int64_t>(sum), flags);
 }
 
 /// The run-time form of sum_products_sat: products p = a b of int32 raws added one by one
@@ -145,7 +165,7 @@ class ProductSum {
       flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
       return static_cast<std::int32_t>(h_ < 0 ? kRawMin : kRawMax);
     }
-    return saturate(round_shift(static_cast<std::int64_t>(sum_), F), flags);
+    return round_shift_saturate<F>(static_cast<std::int64_t>(sum_), flags);
   }
 
  private:
@@ -177,7 +197,7 @@ template <int F, int MaxN, int Sign = 1, typename A, typename B>
   for (int k = 0; k < MaxN; ++k)
     if (k < n) dot += std::int64_t{a(k)} * b(k);
   const std::int64_t base = std::int64_t{x} * (std::int64_t{1} << F);
-  return saturate(round_shift(Sign > 0 ? base + dot : base - dot, F), flags);  // + bias < 2^63: no wrap
+  return round_shift_saturate<F>(Sign > 0 ? base + dot : base - dot, flags);  // + bias < 2^63: no wrap
 }
 
 /// floor(n / d) and n mod d for a quotient that fits 32 bits ((n >> 32) < d, so d != 0),
@@ -290,7 +310,7 @@ struct FixedRawOps<std::int32_t> {
   template <int F>
   [[gnu::always_inline]] static constexpr Raw mul(Raw a, Raw b, std::uint8_t& fl) noexcept {
     const std::int64_t p = std::int64_t{a} * b;  // |p| <= 2^62
-    return fixed::saturate(fixed::round_shift(p, F), fl);
+    return fixed::round_shift_saturate<F>(p, fl);
   }
   template <int F>
   [[gnu::always_inline]] static constexpr Raw div(Raw a, Raw b, std::uint8_t& fl) noexcept {

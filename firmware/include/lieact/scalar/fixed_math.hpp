@@ -177,7 +177,7 @@ constexpr std::int64_t atan2_31(std::int64_t y, std::int64_t x) noexcept {
 
 template <int F>
 constexpr Fixed<F> from_q31(std::int64_t v, std::uint8_t& fl) noexcept {
-  return Fixed<F>::from_raw(saturate(round_shift(v, 31 - F), fl));
+  return Fixed<F>::from_raw(round_shift_saturate<31 - F>(v, fl));
 }
 
 template <int F>
