@@ -18,7 +18,9 @@ namespace lieact::detail {
 template <typename S>
 S scale_pow2(S x, int k) noexcept {
   const std::int64_t r = x.raw();
-  const std::int64_t v = k >= 0 ? r * (std::int64_t{1} << k) : (k == 0 ? r : fixed::round_shift(r, -k));
+  // k < 0: a rounded halving cannot leave the format (no range check needed)
+  if (k < 0) return S::from_raw(static_cast<std::int32_t>(fixed::round_shift(r, -k)));
+  const std::int64_t v = r * (std::int64_t{1} << k);
   if (v > fixed::kRawMax) return S::max();
   if (v < fixed::kRawMin) return S::lowest();
   return S::from_raw(static_cast<std::int32_t>(v));
@@ -295,18 +297,20 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     // (|y| ~ 1/2, |rhs| <= 1/4) so a solution that is not along the weakest direction keeps
     // its bits too (the first pass would lose up to a factor cond(A')).
     int k = pow2_exponent<S, 6>(b, target + target, 28);  // (b 2^-pre) 2^k ~ target
-    Twist<S> y = f.solve(scale_pow2(b, k - pre));
+    Twist<S> bk = scale_pow2(b, k - pre);  // the right-hand side at k (formed once per k)
+    Twist<S> y = f.solve(bk);
     S ym = max_abs_of<S, 6>(y);
     for (int retry = 0; retry < 2 && !(ym < S(4)); ++retry) {  // mu overestimated: 2^-8 smaller
       k -= 8;
-      y = f.solve(scale_pow2(b, k - pre));
+      bk = scale_pow2(b, k - pre);
+      y = f.solve(bk);
       ym = max_abs_of<S, 6>(y);
     }
     if (!(ym < S(4))) return false;
     if (ym > S(0)) {
       int up = 0;
       S yy = ym;
-      S bb = max_abs_of<S, 6>(scale_pow2(b, k - pre));
+      S bb = max_abs_of<S, 6>(bk);
       while (up < 24 && yy < lit<S>(0.25) && bb < lit<S>(0.125)) {
         yy += yy;
         bb += bb;
