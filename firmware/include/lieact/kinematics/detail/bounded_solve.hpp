@@ -165,7 +165,8 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
   Ldlt6Pivoted<S> f;
   S sigma = S(0);  // of Js (unscaled): 2 sigma'
   S sigma2s = S(0);  // sigma'^2 (scaled)
-  Mat6<S> ar = a;
+  Mat6<S> ar;                // A' regularised (formed only when the factorisation fails)
+  const Mat6<S>* base = &a;  // A' or ar: what a damped factorisation adds lambda'^2 to
   const bool factored = f.factor(a);
   bool usable = false;  // factored and lambda_min resolved: the undamped factors may be used
   if (factored) {
@@ -230,7 +231,9 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
   } else {
     if (warm != nullptr) warm->valid = false;
     const S delta = scale_pow2(T::epsilon(), kRegulariseShift) * (trace > S(1) ? trace : S(1));
+    ar = a;
     for (int k = 0; k < 6; ++k) ar(k, k) += delta;
+    base = &ar;
   }
   rep.sigma_min = sigma;
   if (sigma < cfg.margins.sigma && !rep.any()) rep.kinds |= kSingularityRankLoss;
@@ -279,7 +282,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
   const S lambda2s = c * c * lambda2;
   S mu = sigma2s + lambda2s;  // ~ lambda_min(A' + lambda'^2 I)
   if (lambda2 > S(0) || !usable) {
-    Mat6<S> ad = ar;
+    Mat6<S> ad = *base;
     for (int k = 0; k < 6; ++k) ad(k, k) += lambda2s;
     if (!f.factor(ad)) {
       out.error = KinError::Singular;
