@@ -191,7 +191,8 @@ LIEACT_TEST(fixed_divisor_matches_division) {
   divisor_against_division<30>(13);
 }
 
-/// The fused rounding + saturation (fixed::round_shift_saturate<F>, the Q28 product's) gives
+/// The fused rounding + saturation (fixed::round_shift_saturate<F>, the Q28 product's, and its
+/// run-time-shift form, PivotReciprocal's) gives
 /// saturate(round_shift(v, F)) bit for bit, with the same flag: random v over round_shift's
 /// domain at every magnitude, and v next to the ties and the saturation edges.
 template <int F>
@@ -200,10 +201,11 @@ void round_shift_saturate_against_parts(std::uint64_t salt) {
   auto rng = lieact::test::rng_for(salt);
   const std::uint32_t n = count(200000, 3000);
   auto check = [](std::int64_t v) {
-    std::uint8_t f1 = 0, f2 = 0;
+    std::uint8_t f1 = 0, f2 = 0, f3 = 0;
     const std::int32_t a = fx::round_shift_saturate<F>(v, f1);
     const std::int32_t b = fx::saturate(fx::round_shift(v, F), f2);
-    LIEACT_CHECK(a == b && f1 == f2);
+    const std::int32_t c = fx::round_shift_saturate(v, F, f3);  // the run-time shift's form
+    LIEACT_CHECK(a == b && f1 == f2 && c == b && f3 == f2);
   };
   constexpr std::int64_t kLim = std::int64_t{1} << 62;
   const std::int64_t edges[] = {0, 1, -1, kLim - 1, -kLim + 1, (kMax * (std::int64_t{1} << F)), (kMax * (std::int64_t{1} << F)) + (std::int64_t{1} << (F - 1)),
@@ -225,6 +227,18 @@ LIEACT_TEST(fixed_round_shift_saturate_matches_parts) {
   round_shift_saturate_against_parts<16>(15);
   round_shift_saturate_against_parts<30>(16);
   round_shift_saturate_against_parts<3>(17);
+  round_shift_saturate_against_parts<31>(18);
+  // run-time shifts of 32 and 33 (PivotReciprocal's largest) take the general form
+  auto rng = lieact::test::rng_for(19);
+  for (int i = 0; i < 2000; ++i) {
+    const auto v = static_cast<std::int64_t>(rng.next_u64()) >> (2 + rng.below(60));
+    for (const int sh : {32, 33}) {
+      std::uint8_t f1 = 0, f2 = 0;
+      const std::int32_t a = lieact::detail::fixed::round_shift_saturate(v, sh, f1);
+      const std::int32_t b = lieact::detail::fixed::saturate(lieact::detail::fixed::round_shift(v, sh), f2);
+      LIEACT_CHECK(a == b && f1 == f2);
+    }
+  }
 }
 
 // A default-constructed Fixed is uninitialised like an int (Eigen matrices of Fixed are not

@@ -113,6 +113,20 @@ constexpr std::int64_t round_shift(std::int64_t v, int sh) noexcept {
 /// word h of s is in [-2^(F-1), 2^(F-1)), one unsigned compare of h + 2^(F-1) with 2^F; the
 /// result is then (low word >> F) | (h << (32 - F)), and out of range it saturates with s's
 /// sign (the sign of round(v / 2^F)). v + bias must not wrap (round_shift's domain).
+/// The same for a run-time shift: for 0 < sh < 32 the fused form, otherwise
+/// saturate(round_shift(v, sh)).
+[[gnu::always_inline]] constexpr std::int32_t round_shift_saturate(std::int64_t v, int sh, std::uint8_t& flags) noexcept {
+  if (sh >= 32) [[unlikely]] return saturate(round_shift(v, sh), flags);
+  const auto bias = static_cast<std::int32_t>(((std::int32_t{1} << (sh - 1)) - 1) +
+                                              static_cast<std::int32_t>((static_cast<std::uint32_t>(v) >> sh) & 1u));
+  const std::int64_t sum = v + bias;
+  const auto h = static_cast<std::int32_t>(sum >> 32);
+  if (static_cast<std::uint32_t>(h) + (std::uint32_t{1} << (sh - 1)) >= (std::uint32_t{1} << sh)) [[unlikely]] {
+    flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
+    return static_cast<std::int32_t>(h < 0 ? kRawMin : kRawMax);
+  }
+  return static_cast<std::int32_t>((static_cast<std::uint32_t>(sum) >> sh) | (static_cast<std::uint32_t>(h) << (32 - sh)));
+}
 template <int F>
 [[gnu::always_inline]] constexpr std::int32_t round_shift_saturate(std::int64_t v, std::uint8_t& flags) noexcept {
   static_assert(F >= 1 && F <= 31);

@@ -183,7 +183,7 @@ struct PivotReciprocal {
   S divide(S x) const noexcept {
     std::uint8_t fl = 0;
     const std::int64_t p = std::int64_t{x.raw()} * mant;  // |p| < 2^62
-    return S::from_raw(fixed::saturate(fixed::round_shift(p, shift + 28 - S::kFracBits), fl));
+    return S::from_raw(fixed::round_shift_saturate(p, shift + 28 - S::kFracBits, fl));
   }
 };
 
