@@ -22,6 +22,26 @@ constexpr std::size_t ix(int i) noexcept { return static_cast<std::size_t>(i); }
 template <typename S>
 void rotate_z_right_bounded(Mat3<S>& r, S s, S c) noexcept {
   using T = ScalarTraits<S>;
+  if constexpr (kRawFixed<S>) {
+    // |s|, |c| <= 4 (|raw| <= 2^30; sine and cosine are <= 1): each entry's exact sum of two
+    // products of 2^31 x 2^30 is below 2^62, the range-promised dot kernel's (the values of
+    // sum_products_sat below, without its overflow bookkeeping).
+    constexpr std::int32_t lim = std::int32_t{1} << 30;
+    if (s.raw() <= lim && s.raw() >= -lim && c.raw() <= lim && c.raw() >= -lim) {
+      std::uint8_t fl = 0;
+      const std::int32_t cs[2] = {c.raw(), s.raw()};
+      const std::int32_t nsc[2] = {c.raw(), -s.raw()};  // |s| <= 2^30: -s exact
+      for (int k = 0; k < 3; ++k) {
+        const std::int32_t xy[2] = {r(k, 0).raw(), r(k, 1).raw()};
+        const std::int32_t yx[2] = {xy[1], xy[0]};
+        r(k, 0) = S::from_raw(fixed::dot_promised<S::kFracBits, 2>(
+            0, 2, [&](int i) { return cs[i]; }, [&](int i) { return xy[i]; }, fl));
+        r(k, 1) = S::from_raw(fixed::dot_promised<S::kFracBits, 2>(
+            0, 2, [&](int i) { return nsc[i]; }, [&](int i) { return yx[i]; }, fl));
+      }
+      return;
+    }
+  }
   for (int k = 0; k < 3; ++k) {
     const S x = r(k, 0);
     const S y = r(k, 1);
