@@ -70,7 +70,23 @@ template <typename S>
     const Mat3<S>& b = a.rotation_matrix();
     const Vec3<S>& v = a.translation();
     std::uint8_t fl = 0;
+    // r is a product of rotations: |r_ik| <= 2 (|raw| <= 2^29) up to rounding, checked. Then
+    // every sum below (a value of 2^31 2^F and three products of 2^29 x 2^31) stays below
+    // 2^62: the range-promised dot kernel, all three terms by multiply-accumulate (a zero
+    // term adds nothing to the exact sum); ProductSum otherwise. The same values.
+    std::uint32_t any = 0;
+    for (int c = 0; c < 3; ++c)
+      for (int i = 0; i < 3; ++i) {
+        const std::int32_t x = r(i, c).raw();
+        any |= static_cast<std::uint32_t>(x ^ (x >> 31));  // |x| or |x| - 1
+      }
+    const bool r_below_2 = any < (std::uint32_t{1} << 29);
     for (int i = 0; i < 3; ++i) {
+      if (r_below_2) {
+        t(i) = S::from_raw(fixed::dot_promised<S::kFracBits, 3>(
+            t(i).raw(), 3, [&](int k) { return r(i, k).raw(); }, [&](int k) { return v(k).raw(); }, fl));
+        continue;
+      }
       fixed::ProductSum acc;
       acc.template add_value<S::kFracBits>(t(i).raw());
       for (int k = 0; k < 3; ++k)
@@ -90,6 +106,11 @@ template <typename S>
         for (int i = 0; i < 3; ++i) m(i, c) = e == one ? r(i, at) : S::from_raw(fixed::saturate(-std::int64_t{r(i, at).raw()}, fl));
       } else {
         for (int i = 0; i < 3; ++i) {
+          if (r_below_2) {
+            m(i, c) = S::from_raw(fixed::dot_promised<S::kFracBits, 3>(
+                0, 3, [&](int k) { return r(i, k).raw(); }, [&](int k) { return b(k, c).raw(); }, fl));
+            continue;
+          }
           fixed::ProductSum acc;
           for (int k = 0; k < 3; ++k)
             if (b(k, c).raw() != 0) acc.add(r(i, k).raw(), b(k, c).raw());
