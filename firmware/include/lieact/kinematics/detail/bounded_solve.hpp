@@ -9,11 +9,18 @@
 namespace lieact::detail {
 
 /// x 2^k for a Fixed<F> scalar, on the raw value (|k| <= 30): exact for k >= 0 unless it
-/// saturates, rounded to nearest even for k < 0.
+/// saturates, rounded to nearest even for k < 0 (a constant halving is scaled_pow2<N>,
+/// scalar/literal.hpp). Saturation is silent (no flag): solve_increment_bounded chooses its
+/// exponents by pow2_exponent so that the scaled right-hand sides stay below 1 and the
+/// scaled solutions below 7.5 before the last x 2^-k; only that last scale, for a request
+/// far above the damped system's smallest eigenvalue (k < 0), can saturate a joint increment
+/// (to +-8 rad, which the joint-limit rescale of the caller then bounds).
 template <typename S>
 S scale_pow2(S x, int k) noexcept {
   const std::int64_t r = x.raw();
-  const std::int64_t v = k >= 0 ? r * (std::int64_t{1} << k) : (k == 0 ? r : fixed::round_shift(r, -k));
+  // k < 0: a rounded halving cannot leave the format (no range check needed)
+  if (k < 0) return S::from_raw(static_cast<std::int32_t>(fixed::round_shift(r, -k)));
+  const std::int64_t v = r * (std::int64_t{1} << k);
   if (v > fixed::kRawMax) return S::max();
   if (v < fixed::kRawMin) return S::lowest();
   return S::from_raw(static_cast<std::int32_t>(v));
@@ -26,23 +33,10 @@ Eigen::Matrix<S, R, C> scale_pow2(const Eigen::Matrix<S, R, C>& m, int k) noexce
   return out;
 }
 
-/// x / 2 rounded to nearest even: scale_pow2(x, -1). Fixed<F>: on the int32 raw value,
-/// floor(r / 2) plus 1 where r is odd and floor(r / 2) is odd (the tie rounds to even), no
-/// 64-bit shift and no range check (a halving cannot leave the format); the same value.
-template <typename S>
-S half_of_bounded(S x) noexcept {
-  if constexpr (kRawFixed<S>) {
-    const std::int32_t r = x.raw();
-    return S::from_raw((r >> 1) + ((r & (r >> 1)) & 1));
-  } else {
-    return scale_pow2(x, -1);
-  }
-}
-
 /// y^T (a y) with each entry of a y one fused sum. Fixed<F> with every |y_i| <= 2 (|raw| <=
 /// 2^29; y is a unit vector here): each entry's exact sum of 6 products of |raw| < 2^31 x
-/// 2^29 stays below 6 2^60, so it is accumulated by multiply-accumulate and rounded once
-/// (fixed::round_sum_sat): the values of fused_mat6_vec.
+/// 2^29 stays below 6 2^60, so it is the range-promised dot kernel (fixed::dot_promised,
+/// multiply-accumulate, rounded once): the values of fused_mat6_vec.
 template <typename S>
 S rayleigh_bounded(const Mat6<S>& a, const Twist<S>& y) noexcept {
   if constexpr (kRawFixed<S>) {
@@ -52,12 +46,9 @@ S rayleigh_bounded(const Mat6<S>& a, const Twist<S>& y) noexcept {
     if (small) {
       Twist<S> ay;
       std::uint8_t fl = 0;
-      for (int r = 0; r < 6; ++r) {
-        std::int64_t sum = 0;
-#pragma GCC unroll 6
-        for (int c = 0; c < 6; ++c) sum += std::int64_t{a(r, c).raw()} * y(c).raw();
-        ay(r) = S::from_raw(fixed::round_sum_sat<S::kFracBits>(sum, fl));
-      }
+      for (int r = 0; r < 6; ++r)
+        ay(r) = S::from_raw(fixed::dot_promised<S::kFracBits, 6>(
+            0, 6, [&](int c) { return a(r, c).raw(); }, [&](int c) { return y(c).raw(); }, fl));
       return fused_dot<S>(y, ay);
     }
   }
@@ -153,7 +144,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
   const S inv_l = unit_l ? S(1) : S(1) / cfg.length_scale;
   Jacobian<S, N> js;
   for (int i = 0; i < N; ++i)
-    for (int r = 0; r < 6; ++r) js(r, i) = half_of_bounded(r < 3 || unit_l ? j(r, i) : S(j(r, i) * inv_l));
+    for (int r = 0; r < 6; ++r) js(r, i) = scaled_pow2<1>(r < 3 || unit_l ? j(r, i) : S(j(r, i) * inv_l));
   JointVector<S, N> w_inv;
   bool unit_w = true;
   for (int i = 0; i < N; ++i) {
@@ -174,7 +165,8 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
   Ldlt6Pivoted<S> f;
   S sigma = S(0);  // of Js (unscaled): 2 sigma'
   S sigma2s = S(0);  // sigma'^2 (scaled)
-  Mat6<S> ar = a;
+  Mat6<S> ar;                // A' regularised (formed only when the factorisation fails)
+  const Mat6<S>* base = &a;  // A' or ar: what a damped factorisation adds lambda'^2 to
   const bool factored = f.factor(a);
   bool usable = false;  // factored and lambda_min resolved: the undamped factors may be used
   if (factored) {
@@ -239,7 +231,9 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
   } else {
     if (warm != nullptr) warm->valid = false;
     const S delta = scale_pow2(T::epsilon(), kRegulariseShift) * (trace > S(1) ? trace : S(1));
+    ar = a;
     for (int k = 0; k < 6; ++k) ar(k, k) += delta;
+    base = &ar;
   }
   rep.sigma_min = sigma;
   if (sigma < cfg.margins.sigma && !rep.any()) rep.kinds |= kSingularityRankLoss;
@@ -288,7 +282,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
   const S lambda2s = c * c * lambda2;
   S mu = sigma2s + lambda2s;  // ~ lambda_min(A' + lambda'^2 I)
   if (lambda2 > S(0) || !usable) {
-    Mat6<S> ad = ar;
+    Mat6<S> ad = *base;
     for (int k = 0; k < 6; ++k) ad(k, k) += lambda2s;
     if (!f.factor(ad)) {
       out.error = KinError::Singular;
@@ -306,18 +300,20 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     // (|y| ~ 1/2, |rhs| <= 1/4) so a solution that is not along the weakest direction keeps
     // its bits too (the first pass would lose up to a factor cond(A')).
     int k = pow2_exponent<S, 6>(b, target + target, 28);  // (b 2^-pre) 2^k ~ target
-    Twist<S> y = f.solve(scale_pow2(b, k - pre));
+    Twist<S> bk = scale_pow2(b, k - pre);  // the right-hand side at k (formed once per k)
+    Twist<S> y = f.solve(bk);
     S ym = max_abs_of<S, 6>(y);
     for (int retry = 0; retry < 2 && !(ym < S(4)); ++retry) {  // mu overestimated: 2^-8 smaller
       k -= 8;
-      y = f.solve(scale_pow2(b, k - pre));
+      bk = scale_pow2(b, k - pre);
+      y = f.solve(bk);
       ym = max_abs_of<S, 6>(y);
     }
     if (!(ym < S(4))) return false;
     if (ym > S(0)) {
       int up = 0;
       S yy = ym;
-      S bb = max_abs_of<S, 6>(scale_pow2(b, k - pre));
+      S bb = max_abs_of<S, 6>(bk);
       while (up < 24 && yy < lit<S>(0.25) && bb < lit<S>(0.125)) {
         yy += yy;
         bb += bb;
