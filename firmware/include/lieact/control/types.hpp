@@ -185,6 +185,15 @@ enum class ItemKind : std::uint8_t { Feature = 1, Command = 2 };
 /// kind() is alive; feature() / command() require that kind. Copies construct or assign the
 /// live member; both members are trivially destructible, so switching kinds reuses the storage
 /// without a destructor. A default item is a default command, as before. No allocation.
+// GCC 12 at -O1 with the sanitizers (host-asan) does not carry a temporary item's kind into
+// the inlined copy assignment (push_feature(): push(Item(m))) and warns that the branch for
+// the other kind reads the command's fields uninitialised, which that branch never does for a
+// feature. Silenced for these member functions only (GCC checks the pragma along the inlining
+// stack); clang does not warn here and does not know the option.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 template <typename S>
 class InboxItem {
   ItemKind kind_;  ///< first, beside the two public fields: 8 bytes before the 8-aligned union
@@ -243,6 +252,9 @@ class InboxItem {
     Command command_;
   };
 };
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 // ------------------------------------------------------------------------------------------
 // Gripper (units of lieact/hal/gripper.hpp)
