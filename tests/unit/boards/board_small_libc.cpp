@@ -46,8 +46,8 @@ LIEACT_TEST(board_small_libc_matches_the_c_library) {
         break;
       }
       default: {
-        std::memcpy(a + d, a + s, n / 2);  // equal prefixes of any length
-        std::memcpy(b + d, b + s, n / 2);
+        std::memmove(a + d, a + s, n / 2);  // equal prefixes of any length (the ranges may overlap)
+        std::memmove(b + d, b + s, n / 2);
         const int x = small_memcmp(a + s, a + d, n), y = std::memcmp(b + s, b + d, n);
         if ((x > 0) != (y > 0) || (x < 0) != (y < 0)) ++bad;
       }
