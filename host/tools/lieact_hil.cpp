@@ -209,6 +209,7 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
 
 struct StatusRow {
   TimeNs host = 0;
+  std::uint32_t seq = 0;  ///< the status frame's sequence number (one per status_every cycles)
   lieact::wire::Status<double> s;
   Eigen::Vector3d tool;  ///< tool origin from the measured joints (host FK)
   Eigen::Matrix3d rot;
@@ -418,6 +419,7 @@ int run(int argc, char** argv) {
   session.on_status = [&](const lieact::wire::Status<double>& s, TimeNs host) {
     StatusRow r;
     r.host = host;
+    r.seq = session.last_status_sequence();
     r.s = s;
     Eigen::Matrix<double, 6, 1> q;
     for (int i = 0; i < 6; ++i) q(i) = s.q[static_cast<std::size_t>(i)];
@@ -551,6 +553,7 @@ int run(int argc, char** argv) {
     bool overtook = false;         ///< the stop acted before the marker left the inbox
     std::size_t bytes = 0;
     double reaction_ms = 1e9;
+    int reaction_cycles = -1;      ///< M4F: controller cycles, from the status frames' numbers
   };
   std::vector<Flood> floods;
   // The end of a burst's write in controller time: the clock-offset estimate on Linux (the
@@ -978,54 +981,85 @@ int run(int argc, char** argv) {
   add("reset: leaves the stop after", resume_ms, 50.0, "ms", resume_ms <= 50.0);
   // Floods: the first stopping status after the burst began; the reaction counts from the
   // moment the host's write of the stop had returned (the stop can be read earlier: 0).
+  // M4F: the controller's cycles between two statuses, from their frame numbers (one per
+  // status_every cycles, numbered whether sent or not). The cadence is measured: the median
+  // time between consecutive statuses in periods.
+  int status_cycles = 1;
+  if (o.board == "m4f") {
+    std::vector<double> gaps;
+    for (std::size_t i = 1; i < rows.size(); ++i)
+      if (rows[i].seq == rows[i - 1].seq + 1)
+        gaps.push_back(static_cast<double>(rows[i].s.time - rows[i - 1].s.time) * 1e-9 / period_s);
+    if (!gaps.empty()) {
+      std::nth_element(gaps.begin(), gaps.begin() + static_cast<std::ptrdiff_t>(gaps.size() / 2), gaps.end());
+      status_cycles = std::max(1, static_cast<int>(std::lround(gaps[gaps.size() / 2])));
+    }
+  }
   for (auto& fl : floods) {
-    // Linux: from the moment the host's write of the stop had returned (the stop can be read
-    // earlier: 0). M4F: the emulated UART delivers the burst over a few hundred ms, so from the
-    // first status showing that the heartbeat sent just before the stop was accepted
-    // (last_sequence), i.e. from the stop frame's arrival.
+    // Linux: in time, from the moment the host's write of the stop had returned (the stop can
+    // be read earlier: 0); bound two periods (one cycle plus the stop frame's own transfer, and
+    // the status that reports it).
+    // M4F: the emulated UART delivers the burst over a few hundred ms, so from the first status
+    // showing that the heartbeat sent just before the stop was accepted (last_sequence), i.e.
+    // from the stop frame's arrival; when the latched stop overtook that heartbeat still queued
+    // in the inbox (stop priority), from the status before the stopping one (the stop arrived
+    // after it was made). Counted in controller cycles, from the status frames' numbers: a
+    // loaded host can hand the emulated UART a whole burst at once, faster than its 921 600 baud
+    // line could, and decoding that in one poll overruns the cycle (the overrun is the board's
+    // deadline count, not the stop's reaction). Bound three cycles: the stop's cycle, and the
+    // status every status_every (2) cycles that reports it. The time is printed beside.
     const bool m4f = o.board == "m4f";
     TimeNs from = fl.stop_ctrl;
+    std::uint32_t from_seq = 0;
     bool arrived = !m4f;
     bool moving = false;
     int first_state = -1;
-    TimeNs prev_time = -1;
+    const StatusRow* prev = nullptr;
     for (const auto& r : rows) {
       if (r.s.time < fl.start_ctrl) {  // the state the burst found: the last status before it
         moving = r.s.state == lieact::wire::WireState::Moving;
         first_state = static_cast<int>(r.s.state);
-        prev_time = r.s.time;
+        prev = &r;
         continue;
       }
       if (m4f && !arrived && static_cast<std::int32_t>(r.s.last_sequence - fl.marker_seq) >= 0) {
         arrived = true;
         from = r.s.time;
+        from_seq = r.seq;
       }
       if (r.s.state == lieact::wire::WireState::Stopping || r.s.state == lieact::wire::WireState::Stopped) {
-        if (arrived || !m4f) fl.reaction_ms = std::max(0.0, static_cast<double>(r.s.time - from) * 1e-6);
-        // The latched stop overtook the marker still queued in the inbox (stop priority): it
-        // arrived after the previous status was made, so that status's time bounds the
-        // reaction from above.
-        else if (prev_time >= 0) {
-          fl.reaction_ms = std::max(0.0, static_cast<double>(r.s.time - prev_time) * 1e-6);
+        if (!m4f) {
+          fl.reaction_ms = std::max(0.0, static_cast<double>(r.s.time - from) * 1e-6);
+        } else if (arrived) {
+          fl.reaction_ms = std::max(0.0, static_cast<double>(r.s.time - from) * 1e-6);
+          fl.reaction_cycles = static_cast<int>(r.seq - from_seq) * status_cycles;
+        } else if (prev != nullptr) {
+          fl.reaction_ms = std::max(0.0, static_cast<double>(r.s.time - prev->s.time) * 1e-6);
+          fl.reaction_cycles = static_cast<int>(r.seq - prev->seq) * status_cycles;
           fl.overtook = true;
         }
         break;
       }
-      prev_time = r.s.time;
+      prev = &r;
     }
-    // One cycle plus the stop frame's own transfer, and the status that reports it: two
-    // periods; three on the M4F (a status every second cycle).
-    const double bound = (m4f ? 3.0 : 2.0) * period_s * 1e3;
-    add("stop behind a flood of " + fl.name + ": reaction", fl.reaction_ms, bound, "ms",
-        moving && fl.reaction_ms <= bound,
-        std::to_string(fl.bytes) + " B written before the stop" + (moving ? "" : "; NOT moving at the burst (state " + std::to_string(first_state) + ")") +
-            (m4f ? (fl.overtook ? "; the stop overtook the queued marker: from the status before it"
-                                : "; from the stop frame's arrival")
-                 : "; from the end of the write"));
+    const bool m4f_ok = fl.reaction_cycles >= 0 && fl.reaction_cycles <= 3;
+    const bool ok = moving && (m4f ? m4f_ok : fl.reaction_ms <= 2.0 * period_s * 1e3);
+    const std::string what = std::to_string(fl.bytes) + " B written before the stop" +
+                             (moving ? "" : "; NOT moving at the burst (state " + std::to_string(first_state) + ")");
+    if (m4f) {
+      char t[96];
+      std::snprintf(t, sizeof t, "; %.2f ms of controller time, a status every %d cycles", fl.reaction_ms, status_cycles);
+      add("stop behind a flood of " + fl.name + ": reaction", fl.reaction_cycles, 3, "cycles", ok,
+          what + (fl.overtook ? "; the stop overtook the queued marker: from the status before it"
+                              : "; from the stop frame's arrival") + t);
+    } else {
+      add("stop behind a flood of " + fl.name + ": reaction", fl.reaction_ms, 2.0 * period_s * 1e3, "ms", ok,
+          what + "; from the end of the write");
+    }
     // A failed flood check prints its story (CI keeps only a failed run's output): every status
     // from the last one before the burst to the first stopping one, at most 40 at each end,
     // times in ms of controller time from the end of the stop's write.
-    if (!(moving && fl.reaction_ms <= bound)) {
+    if (!ok) {
       std::vector<const StatusRow*> story;
       const StatusRow* before = nullptr;
       for (const auto& r : rows) {
@@ -1038,13 +1072,14 @@ int run(int argc, char** argv) {
         if (r.s.state == lieact::wire::WireState::Stopping || r.s.state == lieact::wire::WireState::Stopped) break;
       }
       std::printf("lieact_hil: flood of %s failed: marker seq %u, %zu statuses from the burst to the first stop "
-                  "(t ms from the stop's write, state, last_sequence, link_errors, inbox_dropped, input_lost, rejected):\n",
+                  "(status number, t ms from the stop's write, state, last_sequence, link_errors, inbox_dropped, input_lost, "
+                  "rejected):\n",
                   fl.name.c_str(), fl.marker_seq, story.size());
       for (std::size_t i = 0; i < story.size(); ++i) {
         if (story.size() > 80 && i == 40) std::printf("lieact_hil:   ... %zu more ...\n", story.size() - 80);
         if (story.size() > 80 && i >= 40 && i < story.size() - 40) continue;
         const auto& s = story[i]->s;
-        std::printf("lieact_hil:   %9.2f %d %u %u %u %u %u\n", static_cast<double>(s.time - fl.stop_ctrl) * 1e-6,
+        std::printf("lieact_hil:   %u %9.2f %d %u %u %u %u %u\n", story[i]->seq, static_cast<double>(s.time - fl.stop_ctrl) * 1e-6,
                     static_cast<int>(s.state), s.last_sequence, static_cast<unsigned>(s.link_errors),
                     static_cast<unsigned>(s.inbox_dropped), static_cast<unsigned>(s.input_lost),
                     static_cast<unsigned>(s.rejected));

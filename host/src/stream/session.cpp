@@ -373,6 +373,7 @@ void StreamSession::on_frame(const std::uint8_t* f, std::size_t n) {
   ++counts_.status_frames;
   const wire::Status<double>& s = st.value;
   last_status_ = s;
+  last_status_seq_ = st.sequence;
   if (csv_.is_open() || opt_.print_status) {
     std::ostringstream line;
     line.precision(9);

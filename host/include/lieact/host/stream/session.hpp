@@ -108,6 +108,11 @@ class StreamSession {
   const wire::ClockOffsetEstimator<16>& clock() const { return clock_; }
   const SessionCounts& counts() const { return counts_; }
   const std::optional<wire::Status<double>>& last_status() const { return last_status_; }
+  /// Frame sequence number of the last status decoded. The controller numbers every status it
+  /// encodes, sent or not, one per status_every cycles: a gap is a status that did not reach us,
+  /// and the difference of two counts the controller's cycles between them (times can not, when
+  /// a cycle overran).
+  std::uint32_t last_status_sequence() const { return last_status_seq_; }
   /// Sequence number of the last frame sent (first_sequence - 1 before any).
   std::uint32_t last_sequence_sent() const { return seq_ - 1; }
   /// The stop not yet shown by a status (none: no stop sent, confirmed, given up, or a Reset
@@ -153,6 +158,7 @@ class StreamSession {
   wire::ClockOffsetEstimator<16> clock_;
   SessionCounts counts_;
   std::optional<wire::Status<double>> last_status_;
+  std::uint32_t last_status_seq_ = 0;
   std::ofstream csv_;
   std::ofstream sent_csv_;
   std::uint32_t seq_ = 1;
