@@ -1,10 +1,10 @@
 /// The MXT backend on fixed point (the Cortex-M3 image): the integer binary32 conversions of
 /// hal/mxt/binary32.hpp against the platform's own floating-point conversions, over seeded
-/// random values and the edge cases written out by hand. On the host an x86 long double holds
-/// every value involved exactly, so one cast to float or one nearbyint is the correctly
-/// rounded reference; on the boards the reference is double through the C library and libgcc's
-/// soft-float conversions (an implementation independent of the integer code), with integers
-/// of at most 53 bits so that n 2^e stays exact. Then MxtArm<LieFixed, 6> against the model.
+/// random values and the edge cases written out by hand. The reference is double through the
+/// platform's conversions (the C library and, on the boards, libgcc's soft float: an
+/// implementation independent of the integer code), magnitudes above 53 bits rounded to odd
+/// first so that the one rounding to float stays correct. Then MxtArm<LieFixed, 6> against the
+/// model.
 #include <lieact/control/fixed_config.hpp>
 #include <lieact/hal/control_loop.hpp>
 #include <lieact/hal/mxt/binary32.hpp>
@@ -33,24 +33,29 @@ using namespace lieact::hal;
 using namespace lieact::hal::mxt;
 namespace b32 = lieact::hal::mxt::binary32;
 
+// The references are double on every platform (x87's long double is not one under valgrind,
+// which computes it in 64 bits). A magnitude of more than 53 bits is first rounded to odd at 53
+// bits (the bits below OR-ed into the last one): with at least two bits more than binary32's
+// 24, the one rounding of that double to float is then the correctly rounded n 2^e.
+using Ref = double;
 #if LDBL_MANT_DIG >= 64
-using Ref = long double;           // x86: 64 significant bits
-constexpr int kRefBits = 63;       // |n| < 2^63 is exact
 constexpr int kRandomCases = 200000;
 #else
-using Ref = double;                // the boards: 53 bits
-constexpr int kRefBits = 53;
 constexpr int kRandomCases = 20000;  // soft float under QEMU
 #endif
-bool ref_exact(std::int64_t n) {
-  const std::uint64_t m = n < 0 ? 0u - static_cast<std::uint64_t>(n) : static_cast<std::uint64_t>(n);
-  return std::bit_width(m) <= kRefBits || (m & (m - 1u)) == 0;  // powers of two are exact too
-}
+constexpr int kRefBits = 63;  // magnitudes of the random cases: 1 to 63 bits
 
 std::uint32_t bits(float f) { return std::bit_cast<std::uint32_t>(f); }
 
-/// The reference of from_scaled: n 2^e exactly in long double, one rounding to float.
-std::uint32_t ref_from_scaled(std::int64_t n, int e) { return bits(static_cast<float>(std::ldexp(static_cast<Ref>(n), e))); }
+/// The reference of from_scaled: n 2^e in double (exact, or rounded to odd at 53 bits), one
+/// rounding to float by the platform's conversion.
+std::uint32_t ref_from_scaled(std::int64_t n, int e) {
+  std::uint64_t m = n < 0 ? 0u - static_cast<std::uint64_t>(n) : static_cast<std::uint64_t>(n);
+  const int extra = std::bit_width(m) > 53 ? std::bit_width(m) - 53 : 0;
+  if (extra > 0) m = (m >> extra) | ((m & ((std::uint64_t{1} << extra) - 1u)) != 0 ? 1u : 0u);
+  const double x = std::ldexp(static_cast<double>(m), e + extra);  // exact: m < 2^53, |e| < 450
+  return bits(static_cast<float>(n < 0 ? -x : x));
+}
 
 /// The reference of to_scaled: v 2^frac / div in Ref (exact for div = 1; for div = 1000 the
 /// division is correctly rounded, so a half-integer quotient stays one, and no other lands on
@@ -119,7 +124,7 @@ LIEACT_TEST(binary32_from_scaled_edge_cases) {
       print_u64("  got bits", got);
     }
     LIEACT_CHECK(got == c.want);
-    if (ref_exact(c.n)) LIEACT_CHECK(got == ref_from_scaled(c.n, c.e));
+    LIEACT_CHECK(got == ref_from_scaled(c.n, c.e));
   }
   // constexpr: usable at compile time.
   static_assert(b32::from_scaled(1, 0) == 0x3F800000u && b32::from_scaled(-1, -150) == 0x80000000u);
