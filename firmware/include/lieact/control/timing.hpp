@@ -70,11 +70,7 @@ class TimingStats {
 
   void reset() noexcept {
     bins_.fill(0u);
-    t_.count = 0;
-    t_.sum = 0;
-    t_.max = 0;
-    t_.min = 0;
-    t_.overruns = 0;
+    t_ = detail::TimingTotals{0, 0, 0, 0, 0, t_.threshold};
   }
 
   void set_overrun_threshold(std::int64_t ns) noexcept { t_.threshold = ns; }

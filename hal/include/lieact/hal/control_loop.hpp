@@ -10,6 +10,7 @@
 #include <lieact/hal/robot_arm.hpp>
 #include <lieact/hal/status.hpp>
 #include <lieact/util/divide.hpp>
+#include <type_traits>
 
 namespace lieact::hal {
 
@@ -49,7 +50,7 @@ class ControlLoop {
         exec_(task.config().cycle_budget_ns), jitter_(task.config().late_tolerance_ns) {}
   ControlLoop(Clock& clock, RobotArm<S, N>& arm, Task& task) noexcept
     requires(!G)
-      : clock_(clock), arm_(arm), gripper_(nullptr), task_(task),
+      : clock_(clock), arm_(arm), gripper_(), task_(task),
         exec_(task.config().cycle_budget_ns), jitter_(task.config().late_tolerance_ns) {}
 
   /// Starts the arm and the gripper (a gripper that cannot start is reported through its
@@ -153,7 +154,9 @@ class ControlLoop {
   TimeNs deadline() const noexcept { return deadline_; }
 
  private:
-  HalStatus send_gripper(const control::GripperRequest& r) noexcept {
+  HalStatus send_gripper(const control::GripperRequest& r) noexcept
+    requires G
+  {
     switch (r.action) {
       case control::GripperAction::None: return HalStatus::Ok;
       case control::GripperAction::Open: return gripper_->open();
@@ -167,7 +170,8 @@ class ControlLoop {
 
   Clock& clock_;
   RobotArm<S, N>& arm_;
-  Gripper* gripper_;  ///< nullptr without a gripper (G = false)
+  struct NoGripper {};
+  [[no_unique_address]] std::conditional_t<G, Gripper*, NoGripper> gripper_;  ///< none without a gripper
   Task& task_;
   Stats exec_;
   JitterStats jitter_;
