@@ -84,7 +84,7 @@ class FixedLimitMonitor {
 };
 
 inline control::FixedControlConfig<kJoints> fixed_controller_config(const NodeOptions& o) noexcept {
-  control::FixedControlConfig<kJoints> c = control::fixed_config<kJoints>(models::rv6s_table, o.period_ns);
+  control::FixedControlConfig<kJoints> c = control::fixed_config<kJoints, models::rv6s_table>(o.period_ns);
   apply_node_options(c, o);
   // The joint filter in Q40 (on, apply_node_options) costs about 10^5 M3 instructions per
   // cycle; its worst cycles (stops, jumps) take up to 4.4 ms of the 7.11 ms period under the

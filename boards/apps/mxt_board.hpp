@@ -73,16 +73,21 @@ using app::Lan9118Device;  // lan9118_device.hpp
 /// the backend), else as joints.
 template <typename S, int N>
 hal::mxt::MxtArmConfig<S, N> arm_config(const hal::Endpoint& robot, TimeNs period_ns, const Chain<S, N>* xyz_chain = nullptr) noexcept {
-  const auto model = models::rv6s<S>();
+  // The model's table in S (compile time; models::rv6s<S>() has the same limits, bit for bit):
+  // no second model built, no chain.
+  static_assert(N == 6, "the RV-6S model");
+  const auto& model = scalar_table_of<S, 6, models::rv6s_table>;
   hal::mxt::MxtArmConfig<S, N> c;
   c.robot = robot;
   c.local = hal::Endpoint{0, 0};
   c.period_ns = period_ns;
   c.check_limits = true;
-  c.q_min = model.limits.lower;
-  c.q_max = model.limits.upper;
+  for (int i = 0; i < N; ++i) {
+    c.q_min(i) = model.lower[i];
+    c.q_max(i) = model.upper[i];
+    c.qd_max(i) = model.velocity[i];
+  }
   c.limit_step = true;
-  c.qd_max = model.limits.velocity;
   if (xyz_chain != nullptr) {
     c.command_mode = hal::mxt::CommandMode::Pose;
     // Floats on the M4F; binary32 words from the fixed-point chain on the M3 (no float).

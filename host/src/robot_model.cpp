@@ -283,10 +283,11 @@ std::string model_header(const RobotDescription& d) {
     << "    {" << d.geometry.shoulder << ", " << d.geometry.upper_arm << ", " << d.geometry.elbow << ", " << d.geometry.wrist[0]
     << ", " << d.geometry.wrist[1] << ", " << d.geometry.wrist[2] << "},\n"
     << "    " << list(d.ready) << "};\n\n"
-    << "/// The " << d.id << " model for scalar S (built from the table at run time, no heap).\n"
+    << "/// The " << d.id << " model for scalar S (its table converted to S at compile time, the chain built\n"
+    << "/// at run time, no heap).\n"
     << "template <typename S>\n"
     << "RobotModel<S, " << n << "> " << d.id << "() noexcept {\n"
-    << "  return make_model<S, " << n << ">(" << d.id << "_table);\n"
+    << "  return make_model<S, " << n << ", " << d.id << "_table>();\n"
     << "}\n\n"
     << "}  // namespace lieact::models\n";
   return o.str();

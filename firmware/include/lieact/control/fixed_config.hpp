@@ -67,6 +67,47 @@ constexpr PlanFixed plan_value(double x) noexcept {
 
 }  // namespace detail
 
+namespace detail {
+
+/// A table's Q40 values of the fixed configuration (the Cartesian limits, the joint rates).
+template <int N>
+struct FixedPlanTable {
+  PlanFixed cartesian[6];
+  PlanFixed velocity[lieact::detail::ix(N)];
+  PlanFixed acceleration[lieact::detail::ix(N)];
+  PlanFixed jerk[lieact::detail::ix(N)];
+};
+
+template <int N>
+constexpr FixedPlanTable<N> fixed_plan_table(const RobotModelTable<N>& t) noexcept {
+  FixedPlanTable<N> p{};
+  for (int k = 0; k < 6; ++k) p.cartesian[k] = plan_value(t.cartesian[k]);
+  for (int i = 0; i < N; ++i) {
+    p.velocity[i] = plan_value(t.velocity[i]);
+    p.acceleration[i] = plan_value(t.acceleration[i]);
+    p.jerk[i] = plan_value(t.jerk[i]);
+  }
+  return p;
+}
+
+/// fixed_config's fields after the model (built in place in c).
+template <int N>
+void fixed_config_rest(FixedControlConfig<N>& c, const FixedPlanTable<N>& p, TimeNs period_ns) noexcept {
+  c.motion = MotionLimits<PlanFixed>{p.cartesian[0], p.cartesian[1], p.cartesian[2],
+                                     p.cartesian[3], p.cartesian[4], p.cartesian[5]};
+  for (int i = 0; i < N; ++i) {
+    c.rates.velocity(i) = p.velocity[i];
+    c.rates.acceleration(i) = p.acceleration[i];
+    c.rates.jerk(i) = p.jerk[i];
+  }
+  c.inverse.geometry = c.model.geometry;
+  c.period_ns = period_ns;
+  c.cycle_budget_ns = period_ns;
+  c.watchdog_ns = 5 * period_ns;
+}
+
+}  // namespace detail
+
 /// The configuration default_config(make_model(t), period_ns) would give, for the fixed task:
 /// the model in Q28 (make_model's integer conversion; its SI accelerations and jerks saturate
 /// and are not used), the Cartesian limits and the joint rates of the table in Q40. No
@@ -74,18 +115,18 @@ constexpr PlanFixed plan_value(double x) noexcept {
 template <int N>
 FixedControlConfig<N> fixed_config(const RobotModelTable<N>& t, TimeNs period_ns = 4000000) noexcept {
   FixedControlConfig<N> c{make_model<LieFixed, N>(t), MotionLimits<PlanFixed>{}, InverseConfig<LieFixed, N>{}};
-  c.motion = MotionLimits<PlanFixed>{detail::plan_value(t.cartesian[0]), detail::plan_value(t.cartesian[1]),
-                                     detail::plan_value(t.cartesian[2]), detail::plan_value(t.cartesian[3]),
-                                     detail::plan_value(t.cartesian[4]), detail::plan_value(t.cartesian[5])};
-  for (int i = 0; i < N; ++i) {
-    c.rates.velocity(i) = detail::plan_value(t.velocity[i]);
-    c.rates.acceleration(i) = detail::plan_value(t.acceleration[i]);
-    c.rates.jerk(i) = detail::plan_value(t.jerk[i]);
-  }
-  c.inverse.geometry = c.model.geometry;
-  c.period_ns = period_ns;
-  c.cycle_budget_ns = period_ns;
-  c.watchdog_ns = 5 * period_ns;
+  detail::fixed_config_rest(c, detail::fixed_plan_table<N>(t), period_ns);
+  return c;
+}
+
+/// The same configuration of a generated table, its Q28 and Q40 values converted at compile
+/// time (the model from scalar_table_of, the rates from a constant FixedPlanTable): the same
+/// values bit for bit, no conversion code at run time.
+template <int N, const RobotModelTable<N>& Table>
+FixedControlConfig<N> fixed_config(TimeNs period_ns = 4000000) noexcept {
+  static constexpr detail::FixedPlanTable<N> kPlan = detail::fixed_plan_table<N>(Table);
+  FixedControlConfig<N> c{make_model<LieFixed, N, Table>(), MotionLimits<PlanFixed>{}, InverseConfig<LieFixed, N>{}};
+  detail::fixed_config_rest(c, kPlan, period_ns);
   return c;
 }
 

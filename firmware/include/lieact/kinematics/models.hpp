@@ -10,6 +10,7 @@
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <type_traits>
 
 /// Robot models: kinematic chain, joint limits, Cartesian limits and the workspace the control
 /// task accepts targets in. Board builds use the compile-time tables of
@@ -214,51 +215,131 @@ CycleLimits<S, N> make_cycle_limits(const CycleLimitTable<S, N>& t) noexcept {
   return c;
 }
 
+/// A model table with its values already in S (the same layout as RobotModelTable): made at
+/// compile time by scalar_model_table, so a board image stores the values in its own scalar
+/// (half the bytes of the double table for float and Q28) and converts nothing at start.
+template <typename S, int N>
+struct ScalarModelTable {
+  const char* name;
+  DhConvention convention;
+  S dh[detail::ix(N)][4];
+  S last_T_flange[3][4];
+  S lower[detail::ix(N)];
+  S upper[detail::ix(N)];
+  S velocity[detail::ix(N)];
+  S acceleration[detail::ix(N)];
+  S jerk[detail::ix(N)];
+  S cartesian[6];
+  S workspace[8];
+  int geometry[6];
+  S ready[detail::ix(N)];
+};
+
+/// Every value of `t` as S by detail::table_value, the conversion make_model makes: a model
+/// built from the result is bit for bit the model built from `t`.
+template <typename S, int N>
+constexpr ScalarModelTable<S, N> scalar_model_table(const RobotModelTable<N>& t) noexcept {
+  ScalarModelTable<S, N> s{t.name, t.convention, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  for (int i = 0; i < N; ++i) {
+    for (int k = 0; k < 4; ++k) s.dh[i][k] = detail::table_value<S>(t.dh[i][k]);
+    s.lower[i] = detail::table_value<S>(t.lower[i]);
+    s.upper[i] = detail::table_value<S>(t.upper[i]);
+    s.velocity[i] = detail::table_value<S>(t.velocity[i]);
+    s.acceleration[i] = detail::table_value<S>(t.acceleration[i]);
+    s.jerk[i] = detail::table_value<S>(t.jerk[i]);
+    s.ready[i] = detail::table_value<S>(t.ready[i]);
+  }
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 4; ++b) s.last_T_flange[a][b] = detail::table_value<S>(t.last_T_flange[a][b]);
+  for (int k = 0; k < 6; ++k) s.cartesian[k] = detail::table_value<S>(t.cartesian[k]);
+  for (int k = 0; k < 8; ++k) s.workspace[k] = detail::table_value<S>(t.workspace[k]);
+  for (int k = 0; k < 6; ++k) s.geometry[k] = t.geometry[k];
+  return s;
+}
+
+namespace detail {
+
+/// A table entry as S: converted from double (table_value), or taken as it is from a
+/// ScalarModelTable<S, N>.
+template <typename S, typename V>
+constexpr S model_value(V x) noexcept {
+  if constexpr (std::is_same_v<V, double>) {
+    return table_value<S>(x);
+  } else {
+    static_assert(std::is_same_v<V, S>, "a ScalarModelTable of another scalar");
+    return x;
+  }
+}
+
+/// make_model's body for a RobotModelTable<N> or a ScalarModelTable<S, N>.
+template <typename S, int N, typename Table>
+RobotModel<S, N> make_model_from(const Table& t) noexcept {
+  const auto v = [](const auto& x) constexpr noexcept -> S { return model_value<S>(std::remove_cvref_t<decltype(x)>(x)); };
+  std::array<DhRow<S>, ix(N)> rows;
+  for (int i = 0; i < N; ++i) {
+    const auto* r = t.dh[i];
+    rows[ix(i)] = DhRow<S>{v(r[0]), v(r[1]), v(r[2]),
+                           v(r[3])};
+  }
+  Mat3<S> fr;
+  Vec3<S> ft;
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) fr(a, b) = v(t.last_T_flange[a][b]);
+    ft(a) = v(t.last_T_flange[a][3]);
+  }
+  // The chain is built in the model (no Chain temporary copied in: 576 B of stack for float).
+  RobotModel<S, N> m{t.name, chain_from_dh<S, N>(rows, t.convention, SE3<S>::from_rotation_translation_unchecked(fr, ft)),
+                     {}, {}, {}, {}, {}};
+  for (int i = 0; i < N; ++i) {
+    m.limits.lower(i) = v(t.lower[i]);
+    m.limits.upper(i) = v(t.upper[i]);
+    m.limits.velocity(i) = v(t.velocity[i]);
+    m.limits.acceleration(i) = v(t.acceleration[i]);
+    m.limits.jerk(i) = v(t.jerk[i]);
+    m.ready(i) = v(t.ready[i]);
+  }
+  m.cartesian = CartesianLimits<S>{v(t.cartesian[0]), v(t.cartesian[1]),
+                                   v(t.cartesian[2]), v(t.cartesian[3]),
+                                   v(t.cartesian[4]), v(t.cartesian[5])};
+  m.workspace = Workspace<S>{v(t.workspace[0]), v(t.workspace[1]),
+                             v(t.workspace[2]), v(t.workspace[3]),
+                             v(t.workspace[4]),
+                             Vec3<S>(v(t.workspace[5]), v(t.workspace[6]),
+                                     v(t.workspace[7]))};
+  m.geometry.shoulder = t.geometry[0];
+  m.geometry.upper_arm = t.geometry[1];
+  m.geometry.elbow = t.geometry[2];
+  for (int k = 0; k < 3; ++k) m.geometry.wrist[k] = t.geometry[3 + k];
+  return m;
+}
+
+}  // namespace detail
+
 /// Builds the model for S. For bounded (fixed-point) S the table values are converted by
 /// integer code (detail::table_value), so no floating-point code runs on an FPU-less board;
 /// note that SI rate limits above the format's range saturate there (Q28: > 8 rad/s^2, e.g.
 /// every jerk limit): a fixed-point controller uses CycleLimits (cycle_limit_table) instead.
 template <typename S, int N>
 RobotModel<S, N> make_model(const RobotModelTable<N>& t) noexcept {
-  struct T {
-    static constexpr S from_double(double x) noexcept { return detail::table_value<S>(x); }
-  };
-  std::array<DhRow<S>, detail::ix(N)> rows;
-  for (int i = 0; i < N; ++i) {
-    const double* r = t.dh[i];
-    rows[detail::ix(i)] = DhRow<S>{T::from_double(r[0]), T::from_double(r[1]), T::from_double(r[2]),
-                                   T::from_double(r[3])};
-  }
-  Mat3<S> fr;
-  Vec3<S> ft;
-  for (int a = 0; a < 3; ++a) {
-    for (int b = 0; b < 3; ++b) fr(a, b) = T::from_double(t.last_T_flange[a][b]);
-    ft(a) = T::from_double(t.last_T_flange[a][3]);
-  }
-  // The chain is built in the model (no Chain temporary copied in: 576 B of stack for float).
-  RobotModel<S, N> m{t.name, chain_from_dh<S, N>(rows, t.convention, SE3<S>::from_rotation_translation_unchecked(fr, ft)),
-                     {}, {}, {}, {}, {}};
-  for (int i = 0; i < N; ++i) {
-    m.limits.lower(i) = T::from_double(t.lower[i]);
-    m.limits.upper(i) = T::from_double(t.upper[i]);
-    m.limits.velocity(i) = T::from_double(t.velocity[i]);
-    m.limits.acceleration(i) = T::from_double(t.acceleration[i]);
-    m.limits.jerk(i) = T::from_double(t.jerk[i]);
-    m.ready(i) = T::from_double(t.ready[i]);
-  }
-  m.cartesian = CartesianLimits<S>{T::from_double(t.cartesian[0]), T::from_double(t.cartesian[1]),
-                                   T::from_double(t.cartesian[2]), T::from_double(t.cartesian[3]),
-                                   T::from_double(t.cartesian[4]), T::from_double(t.cartesian[5])};
-  m.workspace = Workspace<S>{T::from_double(t.workspace[0]), T::from_double(t.workspace[1]),
-                             T::from_double(t.workspace[2]), T::from_double(t.workspace[3]),
-                             T::from_double(t.workspace[4]),
-                             Vec3<S>(T::from_double(t.workspace[5]), T::from_double(t.workspace[6]),
-                                     T::from_double(t.workspace[7]))};
-  m.geometry.shoulder = t.geometry[0];
-  m.geometry.upper_arm = t.geometry[1];
-  m.geometry.elbow = t.geometry[2];
-  for (int k = 0; k < 3; ++k) m.geometry.wrist[k] = t.geometry[3 + k];
-  return m;
+  return detail::make_model_from<S, N>(t);
+}
+
+/// The same model from a table already in S (scalar_model_table: the same values, so the
+/// same model bit for bit; nothing converted at run time).
+template <typename S, int N>
+RobotModel<S, N> make_model(const ScalarModelTable<S, N>& t) noexcept {
+  return detail::make_model_from<S, N>(t);
+}
+
+/// A generated table's values in S, made at compile time (stored in S by a board image).
+template <typename S, int N, const RobotModelTable<N>& Table>
+inline constexpr ScalarModelTable<S, N> scalar_table_of = scalar_model_table<S, N>(Table);
+
+/// The model of a generated table for S, from its compile-time ScalarModelTable (the
+/// generated models' `rv6s<S>()` etc.).
+template <typename S, int N, const RobotModelTable<N>& Table>
+RobotModel<S, N> make_model() noexcept {
+  return make_model<S, N>(scalar_table_of<S, N, Table>);
 }
 
 }  // namespace lieact

@@ -35,10 +35,11 @@ inline constexpr RobotModelTable<7> panda_table{
     {-1, -1, -1, 4, 5, 6},
     {0.0, -0.78539816339744828, 0.0, -2.3561944901923448, 0.0, 1.5707963267948966, 0.78539816339744828}};
 
-/// The panda model for scalar S (built from the table at run time, no heap).
+/// The panda model for scalar S (its table converted to S at compile time, the chain built
+/// at run time, no heap).
 template <typename S>
 RobotModel<S, 7> panda() noexcept {
-  return make_model<S, 7>(panda_table);
+  return make_model<S, 7, panda_table>();
 }
 
 }  // namespace lieact::models

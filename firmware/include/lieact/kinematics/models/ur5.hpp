@@ -34,10 +34,11 @@ inline constexpr RobotModelTable<6> ur5_table{
     {0, 1, 2, 3, 4, 5},
     {0.0, -1.5707963267948966, 1.5707963267948966, -1.5707963267948966, -1.5707963267948966, 0.0}};
 
-/// The ur5 model for scalar S (built from the table at run time, no heap).
+/// The ur5 model for scalar S (its table converted to S at compile time, the chain built
+/// at run time, no heap).
 template <typename S>
 RobotModel<S, 6> ur5() noexcept {
-  return make_model<S, 6>(ur5_table);
+  return make_model<S, 6, ur5_table>();
 }
 
 }  // namespace lieact::models
