@@ -274,12 +274,13 @@ constexpr S model_value(V x) noexcept {
 /// make_model's body for a RobotModelTable<N> or a ScalarModelTable<S, N>.
 template <typename S, int N, typename Table>
 RobotModel<S, N> make_model_from(const Table& t) noexcept {
-  const auto v = [](const auto& x) constexpr noexcept -> S { return model_value<S>(std::remove_cvref_t<decltype(x)>(x)); };
+  const auto v = [](const auto& x) constexpr noexcept -> S {
+    return model_value<S>(std::remove_cvref_t<decltype(x)>(x));
+  };
   std::array<DhRow<S>, ix(N)> rows;
   for (int i = 0; i < N; ++i) {
     const auto* r = t.dh[i];
-    rows[ix(i)] = DhRow<S>{v(r[0]), v(r[1]), v(r[2]),
-                           v(r[3])};
+    rows[ix(i)] = DhRow<S>{v(r[0]), v(r[1]), v(r[2]), v(r[3])};
   }
   Mat3<S> fr;
   Vec3<S> ft;
@@ -298,14 +299,10 @@ RobotModel<S, N> make_model_from(const Table& t) noexcept {
     m.limits.jerk(i) = v(t.jerk[i]);
     m.ready(i) = v(t.ready[i]);
   }
-  m.cartesian = CartesianLimits<S>{v(t.cartesian[0]), v(t.cartesian[1]),
-                                   v(t.cartesian[2]), v(t.cartesian[3]),
-                                   v(t.cartesian[4]), v(t.cartesian[5])};
-  m.workspace = Workspace<S>{v(t.workspace[0]), v(t.workspace[1]),
-                             v(t.workspace[2]), v(t.workspace[3]),
-                             v(t.workspace[4]),
-                             Vec3<S>(v(t.workspace[5]), v(t.workspace[6]),
-                                     v(t.workspace[7]))};
+  m.cartesian = CartesianLimits<S>{v(t.cartesian[0]), v(t.cartesian[1]), v(t.cartesian[2]),
+                                   v(t.cartesian[3]), v(t.cartesian[4]), v(t.cartesian[5])};
+  m.workspace = Workspace<S>{v(t.workspace[0]), v(t.workspace[1]), v(t.workspace[2]), v(t.workspace[3]),
+                             v(t.workspace[4]), Vec3<S>(v(t.workspace[5]), v(t.workspace[6]), v(t.workspace[7]))};
   m.geometry.shoulder = t.geometry[0];
   m.geometry.upper_arm = t.geometry[1];
   m.geometry.elbow = t.geometry[2];
