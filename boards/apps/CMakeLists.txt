@@ -96,9 +96,10 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     # after the flash round of 2026-12-25: no libgcc 64-bit division, no gripper, the board's
     # code at -Os with LTO, the image's own motion generator, one TimingStats::add, the small
     # memcpy & co., the report's lines from one table; flash 72 836 B + 1 KiB with the robot
-    # model's table in float at compile time; docs/mxt.md).
+    # model's table in float at compile time; 71 916 B + 1 KiB with only the timing fields
+    # validated at boot (FixedPartChecked); docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 3048 MEASURED_BY hil_m4f_mxt_production
-      FLASH_CEILING 73860 RAM_CEILING 13432)
+      FLASH_CEILING 72940 RAM_CEILING 13432)
     add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
     target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)
     target_link_libraries(lieact_controller_mxt_test PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_mxt
@@ -143,9 +144,10 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     # 1 KiB after the fixed cycle's round (g) of issue 16, -8.9 % instructions a cycle for
     # +1 760 B: the fast paths keep the general ones beside them; flash 108 708 B + 1 KiB,
     # static RAM 14 736 B + 1 KiB after the M4F's flash round of 2026-12-25; flash 108 588 B +
-    # 1 KiB with the model's table and the Q40 rates in fixed point at compile time; docs/mxt.md).
+    # 1 KiB with the model's table and the Q40 rates in fixed point at compile time; 107 772 B
+    # + 1 KiB with only the timing fields validated at boot (FixedPartChecked); docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 4240 MEASURED_BY hil_m3_mxt_production
-      FLASH_CEILING 109612 RAM_CEILING 15760)
+      FLASH_CEILING 108796 RAM_CEILING 15760)
   endif()
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
   add_executable(lieact_controller controller_linux.cpp)

@@ -73,11 +73,15 @@ using Stats = lieact::control::TimingStats<3, 24, 10>;
 using JitterStats = lieact::control::TimingStats<1, 24, 10>;
 using MxtArm = lieact::hal::mxt::MxtArm<Scalar, kJoints>;
 
-/// The production composition: task, HAL loop, wire link, MXT backend.
+/// The production composition: task, HAL loop, wire link, MXT backend. The task's
+/// configuration is compiled in but for its timing fields (period_us=, deadman_ms=,
+/// overrun_stop=): its constant part passes validate() (test_board_mxt_config, on the host, for
+/// both images' configurations), so the task checks only the timing fields at boot
+/// (FixedPartChecked: validate_timing, the same result; docs/mxt.md).
 struct Controller {
   Controller(lieact::hal::Clock& clock, lieact::hal::DatagramSocket& sock, lieact::hal::SerialPort& port,
              const lieact::app::NodeOptions& o, const lieact::hal::Endpoint& robot, bool xyz) noexcept
-      : made(Task::create(task_config(o))),
+      : made(Task::create(task_config(o), lieact::control::FixedPartChecked{})),
         arm(sock, clock, mb::arm_config<Scalar, kJoints>(robot, o.period_ns, xyz ? &made.value.config().model.chain : nullptr)),
         loop(clock, arm, made.value),
         link(port, clock, made.value, o.link_bytes_per_cycle) {}

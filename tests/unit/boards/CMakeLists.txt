@@ -13,3 +13,9 @@ if(TARGET test_board_small_libc)
     PROPERTIES COMPILE_DEFINITIONS "memcpy=small_memcpy;memmove=small_memmove;memset=small_memset;memcmp=small_memcmp;strlen=small_strlen"
     COMPILE_OPTIONS "-fno-builtin;-fno-tree-loop-distribute-patterns")
 endif()
+# The MXT production images' compiled-in task configurations: their constant part passes
+# validate(), so validate_timing (FixedPartChecked) gives validate()'s result; host only.
+lieact_add_suite(test_board_mxt_config HOST_ONLY SOURCES board_mxt_config.cpp LIBS lieact_board_api lieact::hal_sim TIMEOUT 60)
+if(TARGET test_board_mxt_config)
+  target_include_directories(test_board_mxt_config PRIVATE ${PROJECT_SOURCE_DIR}/boards/apps)
+endif()

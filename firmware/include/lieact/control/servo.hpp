@@ -132,6 +132,16 @@ ConfigError validate_servo_fields(const Fields& c) noexcept {
   if (c.model.limits.check_position(c.model.ready) != KinError::None) return ConfigError::BadReady;
   return ConfigError::None;
 }
+
+/// validate_servo_fields' checks that read the period, in its order (validate_timing's first
+/// two): the same result for fields whose others pass (FixedPartChecked).
+template <class Fields>
+ConfigError validate_servo_timing(const Fields& c) noexcept {
+  using Plan = std::remove_cvref_t<decltype(c.motion.v_ang)>;
+  if (!(c.period_ns > 0 && c.period_ns <= 1000000000)) return ConfigError::BadPeriod;
+  if (c.motion.v_ang * scalar_from_decimal<Plan>(c.period_ns, 9) > Plan(1)) return ConfigError::BadMotionLimits;
+  return ConfigError::None;
+}
 }  // namespace detail
 
 template <typename Pose, int N, typename Plan>
@@ -190,6 +200,10 @@ class CartesianServo {
   struct FromFields {};
   template <class Fields>
   CartesianServo(const Fields& c, FromFields) noexcept : CartesianServo(c, Copy{}) {}
+
+  /// The same with only the period's checks (detail::validate_servo_timing): for a
+  /// configuration whose other fields are known to pass (control::FixedPartChecked).
+  CartesianServo(const Config& cfg, FixedPartChecked) noexcept : CartesianServo(cfg, Copy{}, std::true_type{}) {}
 
   ConfigError config_error() const noexcept { return error_; }
   const Config& config() const noexcept { return cfg_; }
@@ -500,10 +514,15 @@ class CartesianServo {
   }
   /// Both public constructors: cfg_ first (a copy of the Config, or built in place from the
   /// fields), everything else from cfg_.
-  template <class C>
-  CartesianServo(const C& c, Copy) noexcept
+  template <bool TimingOnly>
+  static ConfigError check(const Config& c) noexcept {
+    if constexpr (TimingOnly) return detail::validate_servo_timing(c);
+    else return detail::validate_servo_fields(c);
+  }
+  template <class C, class TimingOnly = std::false_type>
+  CartesianServo(const C& c, Copy, TimingOnly = {}) noexcept
       : cfg_(config_of(c)),
-        error_(detail::validate_servo_fields(cfg_)),
+        error_(check<TimingOnly::value>(cfg_)),
         period_(scalar_from_decimal<Pose>(cfg_.period_ns, 9)),
         period_p_(plan_period(cfg_, period_)),
         gen_(cfg_.motion, period_p_, Transform()),

@@ -79,12 +79,26 @@ class ControlTask {
         period_p_(servo_.plan_period_s()),
         jog_(joint_limits(cfg), period_p_, cfg.model.ready.template cast<Plan>()) {}
 
+  /// The same task from a configuration whose fields other than the timing ones are known to
+  /// pass validate() (FixedPartChecked): only validate_timing(cfg) runs, here and in the servo;
+  /// the same task, state and config_error() as ControlTask(cfg) for such a configuration.
+  ControlTask(const Config& cfg, FixedPartChecked) noexcept
+      : error_(validate_timing(cfg)),
+        servo_(cfg, FixedPartChecked{}),
+        period_(servo_.period_s()),
+        period_p_(servo_.plan_period_s()),
+        jog_(joint_limits(cfg), period_p_, cfg.model.ready.template cast<Plan>()) {}
+
   ControlTask(const ControlTask&) = delete;
   ControlTask& operator=(const ControlTask&) = delete;
 
   /// Checked construction (the value is returned in place; the task is neither copied nor
   /// moved). On error the task is inert, see the constructor.
   static Result<ControlTask, ConfigError> create(const Config& cfg) noexcept;
+  /// The same with FixedPartChecked (validate_timing only).
+  static Result<ControlTask, ConfigError> create(const Config& cfg, FixedPartChecked) noexcept {
+    return Result<ControlTask, ConfigError>{ControlTask(cfg, FixedPartChecked{}), validate_timing(cfg)};
+  }
 
   // ---- producer side (one context) ----
 

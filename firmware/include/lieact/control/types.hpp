@@ -551,6 +551,35 @@ ConfigError validate(const ControlConfig<Pose, N, Plan>& c) noexcept {
   return ConfigError::None;
 }
 
+/// Tag: a configuration whose fields other than the timing ones (the period, the watchdog, the
+/// overrun settings, the command link's timeout: what validate_timing reads) are known to pass
+/// validate(), so only validate_timing needs to run (ControlTask's and CartesianServo's
+/// constructors with it). For a configuration compiled into an image, whose other fields are
+/// constants checked once on the host (test_board_mxt_config for the MXT production images);
+/// a configuration from outside goes through validate().
+struct FixedPartChecked {
+  explicit FixedPartChecked() = default;
+};
+
+/// validate(c)'s checks that read the period, the watchdog, the overrun settings or the
+/// command link's timeout, whole and in validate's order: for a configuration whose other
+/// fields pass validate's other checks, validate(c) == validate_timing(c).
+template <typename Pose, int N, typename Plan>
+ConfigError validate_timing(const ControlConfig<Pose, N, Plan>& c) noexcept {
+  using T = ScalarTraits<Pose>;
+  if (!(c.period_ns > 0 && c.period_ns <= 1000000000)) return ConfigError::BadPeriod;
+  if (c.motion.v_ang * scalar_from_decimal<Plan>(c.period_ns, 9) > Plan(1)) return ConfigError::BadMotionLimits;
+  if (!(c.watchdog_ns >= c.period_ns && c.watchdog_ns <= kTimeMax)) return ConfigError::BadWatchdog;
+  if (!(c.late_tolerance_ns >= 0 && c.late_tolerance_ns <= kTimeMax && c.cycle_budget_ns > 0 &&
+        c.cycle_budget_ns <= kTimeMax && c.overrun_stop_count >= 1))
+    return ConfigError::BadOverrun;
+  if (!(c.max_span_ns > 0 && c.max_span_ns <= kTimeMax && c.command_timeout_ns >= 0 &&
+        c.command_timeout_ns <= kTimeMax && (c.command_timeout_ns == 0 || c.command_timeout_ns >= c.period_ns) &&
+        T::isfinite(c.following_error) && c.following_error >= Pose(0)))
+    return ConfigError::BadLink;
+  return ConfigError::None;
+}
+
 // ------------------------------------------------------------------------------------------
 // One cycle
 
