@@ -97,9 +97,10 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     # code at -Os with LTO, the image's own motion generator, one TimingStats::add, the small
     # memcpy & co., the report's lines from one table; flash 72 836 B + 1 KiB with the robot
     # model's table in float at compile time; 71 916 B + 1 KiB with only the timing fields
-    # validated at boot (FixedPartChecked); docs/mxt.md).
+    # validated at boot (FixedPartChecked); flash 71 308 B, static RAM 12 400 B + 1 KiB with the
+    # task's configuration built in place (ConfigMaker); docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 3048 MEASURED_BY hil_m4f_mxt_production
-      FLASH_CEILING 72940 RAM_CEILING 13432)
+      FLASH_CEILING 72332 RAM_CEILING 13424)
     add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
     target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)
     target_link_libraries(lieact_controller_mxt_test PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_mxt
@@ -145,9 +146,11 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     # +1 760 B: the fast paths keep the general ones beside them; flash 108 708 B + 1 KiB,
     # static RAM 14 736 B + 1 KiB after the M4F's flash round of 2026-12-25; flash 108 588 B +
     # 1 KiB with the model's table and the Q40 rates in fixed point at compile time; 107 772 B
-    # + 1 KiB with only the timing fields validated at boot (FixedPartChecked); docs/mxt.md).
+    # + 1 KiB with only the timing fields validated at boot (FixedPartChecked); 107 172 B +
+    # 1 KiB with the task's configuration built in place (ConfigMaker; static RAM 14 752 B,
+    # under the RAM ceiling kept); docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 4240 MEASURED_BY hil_m3_mxt_production
-      FLASH_CEILING 108796 RAM_CEILING 15760)
+      FLASH_CEILING 108196 RAM_CEILING 15760)
   endif()
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
   add_executable(lieact_controller controller_linux.cpp)

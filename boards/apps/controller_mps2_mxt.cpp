@@ -81,11 +81,13 @@ using MxtArm = lieact::hal::mxt::MxtArm<Scalar, kJoints>;
 struct Controller {
   Controller(lieact::hal::Clock& clock, lieact::hal::DatagramSocket& sock, lieact::hal::SerialPort& port,
              const lieact::app::NodeOptions& o, const lieact::hal::Endpoint& robot, bool xyz) noexcept
-      : made(Task::create(task_config(o), lieact::control::FixedPartChecked{})),
-        arm(sock, clock, mb::arm_config<Scalar, kJoints>(robot, o.period_ns, xyz ? &made.value.config().model.chain : nullptr)),
-        loop(clock, arm, made.value),
-        link(port, clock, made.value, o.link_bytes_per_cycle) {}
-  lieact::Result<Task, lieact::control::ConfigError> made;
+      : task(lieact::control::ConfigMaker{[&o]() noexcept { return task_config(o); }}, lieact::control::FixedPartChecked{}),
+        arm(sock, clock, mb::arm_config<Scalar, kJoints>(robot, o.period_ns, xyz ? &task.config().model.chain : nullptr)),
+        loop(clock, arm, task),
+        link(port, clock, task, o.link_bytes_per_cycle) {}
+  /// The configuration built in place in the task's servo (ConfigMaker); refused: an inert task
+  /// (config_error(), what Task::create would report).
+  Task task;
   MxtArm arm;
   lieact::hal::ControlLoop<Scalar, kJoints, kInbox, Plan, Stats, JitterStats, false> loop;
   lieact::hal::WireLink<Scalar, Task> link;
@@ -119,16 +121,17 @@ Socket g_sock(g_stack);
 lieact::app::BasicWireV2Mps2<2> g_v2;
 alignas(Controller) unsigned char g_storage[sizeof(Controller)];
 
-/// Builds the controller in its storage. Out of line: the configuration's temporaries (the
-/// task's configuration, the robot model, about 2 KiB) live in this frame only, not in main's
-/// for the whole run under the deepest cycle.
+/// Builds the controller in its storage. Out of line: the construction's temporaries (the task's
+/// configuration is built in place in the task's servo, ConfigMaker; what building its model
+/// and the backend's configuration needs) live in this frame only, not in main's for the whole
+/// run under the deepest cycle.
 [[gnu::noinline]] Controller* make_controller(const lieact::app::NodeOptions& opt, const lieact::hal::Endpoint& robot, bool xyz,
                                               lieact::hal::SerialPort& port) noexcept {
   return new (g_storage) Controller(g_clock, g_sock, port, opt, robot, xyz);
 }
 
 [[gnu::noinline]] void report(const Controller& c) noexcept {
-  const Task& t = c.made.value;
+  const Task& t = c.task;
   board::write("controller: state ");
   board::write(lieact::control::to_string(t.state()));
   board::write(" (");
@@ -208,7 +211,7 @@ struct Booted {
     g_stack.poll();
     static_cast<void>(g_wakeup.wait_until(g_clock.now() + 1'000'000));
   }
-  if (!c.made.ok() || c.loop.start() != HalStatus::Ok) {
+  if (c.task.config_error() != lieact::control::ConfigError::None || c.loop.start() != HalStatus::Ok) {
     board::write("controller: configuration refused or robot controller not reachable\n");
     lieact_board_exit(3);
   }
@@ -227,7 +230,7 @@ struct Booted {
   c.loop.stop();
   for (int k = 0; k < 5; ++k) g_stack.poll();  // the end command goes out
   report(c);
-  lieact_board_exit(c.made.value.state() == lieact::control::State::Fault ? 1 : 0);
+  lieact_board_exit(c.task.state() == lieact::control::State::Fault ? 1 : 0);
 }
 
 }  // namespace
@@ -237,6 +240,6 @@ int main() {
   const Booted b = boot();
   Controller* const c = make_controller(b.opt, b.robot, b.xyz, *b.port);
   // A new v2 session restarts the task's sequence check (the host's counter starts again).
-  g_v2.on_new_session([](void* t) { static_cast<Task*>(t)->restart_sequence(); }, &c->made.value);
+  g_v2.on_new_session([](void* t) { static_cast<Task*>(t)->restart_sequence(); }, &c->task);
   run(*c, b.cycles);
 }

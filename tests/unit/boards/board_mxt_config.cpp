@@ -9,6 +9,7 @@
 #include <lieact_test/test.hpp>
 
 #include <cstdint>
+#include <cstring>
 #include <memory>
 
 using namespace lieact;
@@ -42,6 +43,18 @@ void check_task(const Config& c, int& bad, int (&seen)[32]) {
   LIEACT_CHECK(a->value.config_error() == b->value.config_error());
   LIEACT_CHECK(a->value.servo().config_error() == b->value.servo().config_error());
   LIEACT_CHECK(a->value.state() == b->value.state());
+  // Built in place (ConfigMaker, as the images build it): the same errors, state and configuration.
+  const std::unique_ptr<Task> m(new Task(control::ConfigMaker{[&c]() noexcept { return c; }}, control::FixedPartChecked{}));
+  LIEACT_CHECK(m->config_error() == full && m->servo().config_error() == a->value.servo().config_error());
+  LIEACT_CHECK(m->state() == a->value.state());
+  const auto& ca = a->value.config();
+  const auto& cm = m->config();
+  LIEACT_CHECK(cm.period_ns == ca.period_ns && cm.watchdog_ns == ca.watchdog_ns && cm.command_timeout_ns == ca.command_timeout_ns);
+  LIEACT_CHECK(cm.overrun_stop_count == ca.overrun_stop_count && cm.cycle_budget_ns == ca.cycle_budget_ns);
+  LIEACT_CHECK(std::memcmp(&cm.model.limits, &ca.model.limits, sizeof ca.model.limits) == 0);
+  LIEACT_CHECK(std::memcmp(&cm.motion, &ca.motion, sizeof ca.motion) == 0);
+  LIEACT_CHECK(std::memcmp(&cm.model.chain.home(), &ca.model.chain.home(), sizeof ca.model.chain.home()) == 0);
+  LIEACT_CHECK(std::memcmp(&cm.model.ready, &ca.model.ready, sizeof ca.model.ready) == 0);
   if (full != control::ConfigError::None) ++bad;
   ++seen[static_cast<int>(full) & 31];
 }
@@ -57,8 +70,8 @@ LIEACT_TEST(mxt_production_configs_pass_validate) {
 }
 
 // For 3 000 option sets (each timing check failing in some), validate_timing gives what
-// validate gives, and the task built with FixedPartChecked is in the same state with the same
-// errors as the one built with validate.
+// validate gives, and the task built with FixedPartChecked, copied or in place (ConfigMaker),
+// is in the same state with the same errors and configuration as the one built with validate.
 LIEACT_TEST(mxt_production_configs_timing_check_is_validate) {
   test::Rng rng = test::rng_for(1717);
   int bad = 0;

@@ -204,6 +204,9 @@ class CartesianServo {
   /// The same with only the period's checks (detail::validate_servo_timing): for a
   /// configuration whose other fields are known to pass (control::FixedPartChecked).
   CartesianServo(const Config& cfg, FixedPartChecked) noexcept : CartesianServo(cfg, Copy{}, std::true_type{}) {}
+  /// The same with the configuration built in place (ConfigMaker: cfg_ is make()'s result).
+  template <class Make>
+  CartesianServo(const ConfigMaker<Make>& m, FixedPartChecked) noexcept : CartesianServo(m, Copy{}, std::true_type{}) {}
 
   ConfigError config_error() const noexcept { return error_; }
   const Config& config() const noexcept { return cfg_; }
@@ -507,13 +510,17 @@ class CartesianServo {
 
   struct Copy {};
   static const Config& config_of(const Config& c) noexcept { return c; }
+  template <class Make>
+  static Config config_of(const ConfigMaker<Make>& m) noexcept {
+    return m.make();
+  }
   template <class Fields>
   static Config config_of(const Fields& c) noexcept {
     return Config{c.model, c.motion, c.inverse, c.period_ns, c.joint_margin, c.override_recovery_per_s,
                   c.limit_joint_acceleration, c.limit_joint_jerk, c.rates, c.joint_filter};
   }
-  /// Both public constructors: cfg_ first (a copy of the Config, or built in place from the
-  /// fields), everything else from cfg_.
+  /// The public constructors: cfg_ first (a copy of the Config, or built in place from the
+  /// fields or by a ConfigMaker), everything else from cfg_.
   template <bool TimingOnly>
   static ConfigError check(const Config& c) noexcept {
     if constexpr (TimingOnly) return detail::validate_servo_timing(c);

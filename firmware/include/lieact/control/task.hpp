@@ -89,6 +89,18 @@ class ControlTask {
         period_p_(servo_.plan_period_s()),
         jog_(joint_limits(cfg), period_p_, cfg.model.ready.template cast<Plan>()) {}
 
+  /// The same with the configuration built in place in the servo (ConfigMaker: no
+  /// configuration temporary copied in); the same task as ControlTask(m.make(), FixedPartChecked{}).
+  template <class Make>
+  ControlTask(const ConfigMaker<Make>& m, FixedPartChecked) noexcept
+      : error_(ConfigError::None),
+        servo_(m, FixedPartChecked{}),
+        period_(servo_.period_s()),
+        period_p_(servo_.plan_period_s()),
+        jog_(joint_limits(servo_.config()), period_p_, servo_.config().model.ready.template cast<Plan>()) {
+    error_ = validate_timing(servo_.config());
+  }
+
   ControlTask(const ControlTask&) = delete;
   ControlTask& operator=(const ControlTask&) = delete;
 

@@ -561,6 +561,15 @@ struct FixedPartChecked {
   explicit FixedPartChecked() = default;
 };
 
+/// A configuration built in place by the object that keeps it (ControlTask's and
+/// CartesianServo's constructors with it): make() returns it, straight into the servo's copy
+/// (no configuration temporary copied in; for a production image, its construction's code
+/// and stack).
+template <class Make>
+struct ConfigMaker {
+  Make make;
+};
+
 /// validate(c)'s checks that read the period, the watchdog, the overrun settings or the
 /// command link's timeout, whole and in validate's order: for a configuration whose other
 /// fields pass validate's other checks, validate(c) == validate_timing(c).
