@@ -98,9 +98,10 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     # memcpy & co., the report's lines from one table; flash 72 836 B + 1 KiB with the robot
     # model's table in float at compile time; 71 916 B + 1 KiB with only the timing fields
     # validated at boot (FixedPartChecked); flash 71 308 B, static RAM 12 400 B + 1 KiB with the
-    # task's configuration built in place (ConfigMaker); docs/mxt.md).
+    # task's configuration built in place (ConfigMaker); flash 71 092 B + 1 KiB with the model
+    # copied from its table whole; docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 3048 MEASURED_BY hil_m4f_mxt_production
-      FLASH_CEILING 72332 RAM_CEILING 13424)
+      FLASH_CEILING 72116 RAM_CEILING 13424)
     add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
     target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)
     target_link_libraries(lieact_controller_mxt_test PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_mxt
@@ -148,9 +149,10 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     # 1 KiB with the model's table and the Q40 rates in fixed point at compile time; 107 772 B
     # + 1 KiB with only the timing fields validated at boot (FixedPartChecked); 107 172 B +
     # 1 KiB with the task's configuration built in place (ConfigMaker; static RAM 14 752 B,
-    # under the RAM ceiling kept); docs/mxt.md).
+    # under the RAM ceiling kept); 107 004 B + 1 KiB with the model copied from its table
+    # whole; docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 4240 MEASURED_BY hil_m3_mxt_production
-      FLASH_CEILING 108196 RAM_CEILING 15760)
+      FLASH_CEILING 108028 RAM_CEILING 15760)
   endif()
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
   add_executable(lieact_controller controller_linux.cpp)

@@ -10,6 +10,7 @@
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 /// Robot models: kinematic chain, joint limits, Cartesian limits and the workspace the control
@@ -277,10 +278,19 @@ RobotModel<S, N> make_model_from(const Table& t) noexcept {
   const auto v = [](const auto& x) constexpr noexcept -> S {
     return model_value<S>(std::remove_cvref_t<decltype(x)>(x));
   };
+  // From a table in S whose groups have the model's layout: copied whole (the same bytes).
+  constexpr bool kCopy = std::is_same_v<Table, ScalarModelTable<S, N>> && std::is_trivially_copyable_v<S> &&
+                         sizeof(DhRow<S>) == 4 * sizeof(S) && sizeof(JointLimits<S, N>) == 5 * N * sizeof(S) &&
+                         sizeof(CartesianLimits<S>) == 6 * sizeof(S) && sizeof(Workspace<S>) == 8 * sizeof(S) &&
+                         sizeof(JointVector<S, N>) == N * sizeof(S);
   std::array<DhRow<S>, ix(N)> rows;
-  for (int i = 0; i < N; ++i) {
-    const auto* r = t.dh[i];
-    rows[ix(i)] = DhRow<S>{v(r[0]), v(r[1]), v(r[2]), v(r[3])};
+  if constexpr (kCopy) {
+    std::memcpy(static_cast<void*>(rows.data()), t.dh, sizeof rows);
+  } else {
+    for (int i = 0; i < N; ++i) {
+      const auto* r = t.dh[i];
+      rows[ix(i)] = DhRow<S>{v(r[0]), v(r[1]), v(r[2]), v(r[3])};
+    }
   }
   Mat3<S> fr;
   Vec3<S> ft;
@@ -291,18 +301,26 @@ RobotModel<S, N> make_model_from(const Table& t) noexcept {
   // The chain is built in the model (no Chain temporary copied in: 576 B of stack for float).
   RobotModel<S, N> m{t.name, chain_from_dh<S, N>(rows, t.convention, SE3<S>::from_rotation_translation_unchecked(fr, ft)),
                      {}, {}, {}, {}, {}};
-  for (int i = 0; i < N; ++i) {
-    m.limits.lower(i) = v(t.lower[i]);
-    m.limits.upper(i) = v(t.upper[i]);
-    m.limits.velocity(i) = v(t.velocity[i]);
-    m.limits.acceleration(i) = v(t.acceleration[i]);
-    m.limits.jerk(i) = v(t.jerk[i]);
-    m.ready(i) = v(t.ready[i]);
+  if constexpr (kCopy) {
+    // lower, upper, velocity, acceleration, jerk: five vectors in both, in this order.
+    std::memcpy(static_cast<void*>(&m.limits), t.lower, sizeof m.limits);
+    std::memcpy(static_cast<void*>(m.ready.data()), t.ready, sizeof t.ready);
+    std::memcpy(static_cast<void*>(&m.cartesian), t.cartesian, sizeof t.cartesian);
+    std::memcpy(static_cast<void*>(&m.workspace), t.workspace, sizeof t.workspace);
+  } else {
+    for (int i = 0; i < N; ++i) {
+      m.limits.lower(i) = v(t.lower[i]);
+      m.limits.upper(i) = v(t.upper[i]);
+      m.limits.velocity(i) = v(t.velocity[i]);
+      m.limits.acceleration(i) = v(t.acceleration[i]);
+      m.limits.jerk(i) = v(t.jerk[i]);
+      m.ready(i) = v(t.ready[i]);
+    }
+    m.cartesian = CartesianLimits<S>{v(t.cartesian[0]), v(t.cartesian[1]), v(t.cartesian[2]),
+                                     v(t.cartesian[3]), v(t.cartesian[4]), v(t.cartesian[5])};
+    m.workspace = Workspace<S>{v(t.workspace[0]), v(t.workspace[1]), v(t.workspace[2]), v(t.workspace[3]),
+                               v(t.workspace[4]), Vec3<S>(v(t.workspace[5]), v(t.workspace[6]), v(t.workspace[7]))};
   }
-  m.cartesian = CartesianLimits<S>{v(t.cartesian[0]), v(t.cartesian[1]), v(t.cartesian[2]),
-                                   v(t.cartesian[3]), v(t.cartesian[4]), v(t.cartesian[5])};
-  m.workspace = Workspace<S>{v(t.workspace[0]), v(t.workspace[1]), v(t.workspace[2]), v(t.workspace[3]),
-                             v(t.workspace[4]), Vec3<S>(v(t.workspace[5]), v(t.workspace[6]), v(t.workspace[7]))};
   m.geometry.shoulder = t.geometry[0];
   m.geometry.upper_arm = t.geometry[1];
   m.geometry.elbow = t.geometry[2];
