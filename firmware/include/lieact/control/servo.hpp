@@ -132,16 +132,6 @@ ConfigError validate_servo_fields(const Fields& c) noexcept {
   if (c.model.limits.check_position(c.model.ready) != KinError::None) return ConfigError::BadReady;
   return ConfigError::None;
 }
-
-/// validate_servo_fields' checks that read the period, in its order (validate_timing's first
-/// two): the same result for fields whose others pass (FixedPartChecked).
-template <class Fields>
-ConfigError validate_servo_timing(const Fields& c) noexcept {
-  using Plan = std::remove_cvref_t<decltype(c.motion.v_ang)>;
-  if (!(c.period_ns > 0 && c.period_ns <= 1000000000)) return ConfigError::BadPeriod;
-  if (c.motion.v_ang * scalar_from_decimal<Plan>(c.period_ns, 9) > Plan(1)) return ConfigError::BadMotionLimits;
-  return ConfigError::None;
-}
 }  // namespace detail
 
 template <typename Pose, int N, typename Plan>
@@ -201,7 +191,7 @@ class CartesianServo {
   template <class Fields>
   CartesianServo(const Fields& c, FromFields) noexcept : CartesianServo(c, Copy{}) {}
 
-  /// The same with only the period's checks (detail::validate_servo_timing): for a
+  /// The same with only the period's checks (validate_period): for a
   /// configuration whose other fields are known to pass (control::FixedPartChecked).
   CartesianServo(const Config& cfg, FixedPartChecked) noexcept : CartesianServo(cfg, Copy{}, std::true_type{}) {}
   /// The same with the configuration built in place (ConfigMaker: cfg_ is make()'s result).
@@ -523,7 +513,7 @@ class CartesianServo {
   /// fields or by a ConfigMaker), everything else from cfg_.
   template <bool TimingOnly>
   static ConfigError check(const Config& c) noexcept {
-    if constexpr (TimingOnly) return detail::validate_servo_timing(c);
+    if constexpr (TimingOnly) return validate_period(c.motion, c.period_ns);
     else return detail::validate_servo_fields(c);
   }
   template <class C, class TimingOnly = std::false_type>

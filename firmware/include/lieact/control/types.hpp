@@ -481,6 +481,15 @@ ControlConfig<S, N> default_config(const RobotModel<S, N>& model, TimeNs period_
   return c;
 }
 
+/// The period's checks (validate_motion_core's last ones, and all that the servo's fields have
+/// of timing): 0 < period <= 1 s, and at most 1 rad per period at the angular velocity limit.
+template <typename Plan>
+ConfigError validate_period(const MotionLimits<Plan>& motion, TimeNs period_ns) noexcept {
+  if (!(period_ns > 0 && period_ns <= 1000000000)) return ConfigError::BadPeriod;
+  if (motion.v_ang * scalar_from_decimal<Plan>(period_ns, 9) > Plan(1)) return ConfigError::BadMotionLimits;
+  return ConfigError::None;
+}
+
 /// The checks shared by the servo and the task configurations, in this order:
 /// joint limits (and the Plan rates), Cartesian limits, inverse, period (and at most 1 rad per
 /// period at the angular velocity limit).
@@ -500,10 +509,28 @@ ConfigError validate_motion_core(const JointLimits<Pose, N>& limits, const PlanJ
   }
   if (validate_limits(motion, Plan(1)) != MotionError::None) return ConfigError::BadMotionLimits;
   if (inverse.validate() != KinError::None) return ConfigError::BadInverse;
-  if (!(period_ns > 0 && period_ns <= 1000000000)) return ConfigError::BadPeriod;
-  if (motion.v_ang * scalar_from_decimal<Plan>(period_ns, 9) > Plan(1)) return ConfigError::BadMotionLimits;
-  return ConfigError::None;
+  return validate_period(motion, period_ns);
 }
+
+namespace detail {
+/// validate()'s timing checks other than the period's, one per error (validate_timing runs the
+/// same ones).
+template <typename Pose, int N, typename Plan>
+bool watchdog_ok(const ControlConfig<Pose, N, Plan>& c) noexcept {
+  return c.watchdog_ns >= c.period_ns && c.watchdog_ns <= kTimeMax;
+}
+template <typename Pose, int N, typename Plan>
+bool overrun_ok(const ControlConfig<Pose, N, Plan>& c) noexcept {
+  return c.late_tolerance_ns >= 0 && c.late_tolerance_ns <= kTimeMax && c.cycle_budget_ns > 0 &&
+         c.cycle_budget_ns <= kTimeMax && c.overrun_stop_count >= 1;
+}
+template <typename Pose, int N, typename Plan>
+bool link_ok(const ControlConfig<Pose, N, Plan>& c) noexcept {
+  return c.max_span_ns > 0 && c.max_span_ns <= kTimeMax && c.command_timeout_ns >= 0 &&
+         c.command_timeout_ns <= kTimeMax && (c.command_timeout_ns == 0 || c.command_timeout_ns >= c.period_ns) &&
+         ScalarTraits<Pose>::isfinite(c.following_error) && c.following_error >= Pose(0);
+}
+}  // namespace detail
 
 /// Joint margin finite, >= 0 and below half of every joint's range.
 template <typename S, int N>
@@ -522,10 +549,8 @@ ConfigError validate(const ControlConfig<Pose, N, Plan>& c) noexcept {
   if (!(c.freshness.max_age >= 0 && c.freshness.max_age <= kTimeMax && c.freshness.max_lead >= 0 &&
         c.freshness.max_lead <= kTimeMax))
     return ConfigError::BadWindow;
-  if (!(c.watchdog_ns >= c.period_ns && c.watchdog_ns <= kTimeMax)) return ConfigError::BadWatchdog;
-  if (!(c.late_tolerance_ns >= 0 && c.late_tolerance_ns <= kTimeMax && c.cycle_budget_ns > 0 &&
-        c.cycle_budget_ns <= kTimeMax && c.overrun_stop_count >= 1))
-    return ConfigError::BadOverrun;
+  if (!detail::watchdog_ok(c)) return ConfigError::BadWatchdog;
+  if (!detail::overrun_ok(c)) return ConfigError::BadOverrun;
   if (!(T::isfinite(c.max_feature_rotation) && T::isfinite(c.max_feature_translation) &&
         c.max_feature_rotation > Pose(0) && c.max_feature_translation > Pose(0)))
     return ConfigError::BadMagnitude;
@@ -538,10 +563,7 @@ ConfigError validate(const ControlConfig<Pose, N, Plan>& c) noexcept {
   if (!(g.min_width_um >= 0 && g.min_width_um < g.max_width_um && g.max_speed_um_s > 0 &&
         g.max_force_mN > 0 && g.timeout_ns > 0 && g.timeout_ns <= kTimeMax))
     return ConfigError::BadGripper;
-  if (!(c.max_span_ns > 0 && c.max_span_ns <= kTimeMax && c.command_timeout_ns >= 0 &&
-        c.command_timeout_ns <= kTimeMax && (c.command_timeout_ns == 0 || c.command_timeout_ns >= c.period_ns) &&
-        T::isfinite(c.following_error) && c.following_error >= Pose(0)))
-    return ConfigError::BadLink;
+  if (!detail::link_ok(c)) return ConfigError::BadLink;
   const Workspace<Pose>& w = c.model.workspace;
   if (!(T::isfinite(w.r_min) && T::isfinite(w.r_max) && T::isfinite(w.z_min) && T::isfinite(w.z_max) &&
         T::isfinite(w.reach) && w.center.allFinite() && w.r_min >= Pose(0) && w.r_min < w.r_max &&
@@ -575,17 +597,10 @@ struct ConfigMaker {
 /// fields pass validate's other checks, validate(c) == validate_timing(c).
 template <typename Pose, int N, typename Plan>
 ConfigError validate_timing(const ControlConfig<Pose, N, Plan>& c) noexcept {
-  using T = ScalarTraits<Pose>;
-  if (!(c.period_ns > 0 && c.period_ns <= 1000000000)) return ConfigError::BadPeriod;
-  if (c.motion.v_ang * scalar_from_decimal<Plan>(c.period_ns, 9) > Plan(1)) return ConfigError::BadMotionLimits;
-  if (!(c.watchdog_ns >= c.period_ns && c.watchdog_ns <= kTimeMax)) return ConfigError::BadWatchdog;
-  if (!(c.late_tolerance_ns >= 0 && c.late_tolerance_ns <= kTimeMax && c.cycle_budget_ns > 0 &&
-        c.cycle_budget_ns <= kTimeMax && c.overrun_stop_count >= 1))
-    return ConfigError::BadOverrun;
-  if (!(c.max_span_ns > 0 && c.max_span_ns <= kTimeMax && c.command_timeout_ns >= 0 &&
-        c.command_timeout_ns <= kTimeMax && (c.command_timeout_ns == 0 || c.command_timeout_ns >= c.period_ns) &&
-        T::isfinite(c.following_error) && c.following_error >= Pose(0)))
-    return ConfigError::BadLink;
+  if (const ConfigError e = validate_period(c.motion, c.period_ns); e != ConfigError::None) return e;
+  if (!detail::watchdog_ok(c)) return ConfigError::BadWatchdog;
+  if (!detail::overrun_ok(c)) return ConfigError::BadOverrun;
+  if (!detail::link_ok(c)) return ConfigError::BadLink;
   return ConfigError::None;
 }
 
