@@ -4,7 +4,7 @@ add_library(lieact::hal ALIAS lieact_hal)
 target_include_directories(lieact_hal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(lieact_hal INTERFACE lieact_core)
 
-foreach(backend mock sim posix canopen socketcan bxcan mxt lwip)
+foreach(backend mock sim posix canopen socketcan bxcan mxt lwip ipv4)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${backend}/CMakeLists.txt)
     add_subdirectory(${backend})
   endif()

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <lieact/hal/clock.hpp>
 #include <lieact/hal/datagram_socket.hpp>
+#include <lieact/hal/frame_device.hpp>
 
 struct netif;
 struct pbuf;
@@ -17,27 +18,10 @@ struct ip4_addr;
 
 namespace lieact::hal::lwip {
 
-/// Raw Ethernet frames (without FCS). send_frame: Ok or WouldBlock (the frame is dropped, as
-/// a busy wire would); receive_frame: Ok with one frame, WouldBlock when none.
-class FrameDevice {
- public:
-  virtual HalStatus send_frame(const std::uint8_t* frame, std::size_t n) noexcept = 0;
-  virtual HalStatus receive_frame(std::uint8_t* buf, std::size_t cap, std::size_t& n) noexcept = 0;
-
- protected:
-  FrameDevice() = default;
-  FrameDevice(const FrameDevice&) = default;
-  FrameDevice& operator=(const FrameDevice&) = default;
-  ~FrameDevice() = default;
-};
-
-/// IPv4 addresses in host byte order.
-struct NetConfig {
-  std::uint32_t address = 0;
-  std::uint32_t netmask = 0xFFFFFF00u;
-  std::uint32_t gateway = 0;
-  std::array<std::uint8_t, 6> mac{};
-};
+/// The frame device and the interface settings (lieact/hal/frame_device.hpp), shared with
+/// the image's own stack (hal/ipv4).
+using hal::FrameDevice;
+using hal::NetConfig;
 
 struct StackCounters {
   std::uint32_t frames_in = 0, frames_out = 0, out_busy = 0, in_no_pbuf = 0;
