@@ -63,8 +63,9 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
   # (linker/memory/mps2-an386-mxt.ld) and checked sim-free after the link, which prints its
   # flash and RAM against the budget (docs/mxt.md, "Production image"). Only the task's
   # configuration comes from controller_node.hpp, whose includes name the simulator's headers.
-  # lieact_controller_mxt_test: the HIL image (self-fed circle, limit monitor).
-  if(TARGET lieact_lwip AND TARGET lieact_mbedcrypto_small)
+  # lieact_controller_mxt_test: the HIL image (self-fed circle, limit monitor). Both on the
+  # image's own IPv4 stack (hal/ipv4; lwIP stays for link=udp above).
+  if(TARGET lieact_mbedcrypto_small)
     add_executable(lieact_controller_mxt controller_mps2_mxt.cpp)
     target_compile_definitions(lieact_controller_mxt PRIVATE NDEBUG LIEACT_NO_EXTERN_TEMPLATES LIEACT_WIRE_CRC32C_NIBBLE EIGEN_UNROLLING_LIMIT=0
       LIEACT_FAST_SINCOSF LIEACT_SIZE_OVER_SPEED LIEACT_NO_SOFT_DOUBLE)
@@ -82,7 +83,7 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     target_link_options(lieact_controller_mxt PRIVATE -Os -flto -flto-partition=one -fno-ipa-modref -fno-math-errno
       --specs=nano.specs)
     target_include_directories(lieact_controller_mxt PRIVATE $<TARGET_PROPERTY:lieact_hal_sim,INTERFACE_INCLUDE_DIRECTORIES>)
-    target_link_libraries(lieact_controller_mxt PRIVATE lieact::core lieact::hal lieact::hal_mxt lieact::lwip_mxt
+    target_link_libraries(lieact_controller_mxt PRIVATE lieact::core lieact::hal lieact::hal_mxt lieact::hal_ipv4
       lieact::mbedcrypto_small lieact_strict_warnings)
     if(LIEACT_WIRE_KEY_FILE)
       lieact_wire_key(lieact_controller_mxt ${LIEACT_WIRE_KEY_FILE})
@@ -99,13 +100,14 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     # model's table in float at compile time; 71 916 B + 1 KiB with only the timing fields
     # validated at boot (FixedPartChecked); flash 71 308 B, static RAM 12 400 B + 1 KiB with the
     # task's configuration built in place (ConfigMaker); flash 71 092 B + 1 KiB with the model
-    # copied from its table whole; docs/mxt.md).
+    # copied from its table whole; flash 66 420 B, static RAM 10 808 B + 1 KiB on the image's
+    # own IPv4 stack (hal/ipv4 instead of lwIP); docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 3048 MEASURED_BY hil_m4f_mxt_production
-      FLASH_CEILING 72116 RAM_CEILING 13424)
+      FLASH_CEILING 67444 RAM_CEILING 11832)
     add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
     target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)
     target_link_libraries(lieact_controller_mxt_test PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_mxt
-      lieact::lwip lieact_strict_warnings)
+      lieact::hal_ipv4 lieact_strict_warnings)
     lieact_board_image(lieact_controller_mxt_test)
   endif()
 elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TARGET lieact_mbedcrypto)
@@ -120,7 +122,7 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
   # lieact_controller_mxt: the production MXT image of this board (controller_mps2_mxt.cpp on the
   # fixed-point task, no simulator, joint moves; docs/mxt.md, "The Cortex-M3 production image"):
   # built for size as the M4F's, linked into its budget, checked sim-free and float-free.
-  if(TARGET lieact_lwip_mxt AND TARGET lieact_mbedcrypto_small)
+  if(TARGET lieact_mbedcrypto_small)
     add_executable(lieact_controller_mxt controller_mps2_mxt.cpp)
     target_compile_definitions(lieact_controller_mxt PRIVATE NDEBUG LIEACT_CONTROLLER_FIXED LIEACT_NO_EXTERN_TEMPLATES
       LIEACT_WIRE_CRC32C_NIBBLE EIGEN_UNROLLING_LIMIT=0 LIEACT_SIZE_OVER_SPEED)
@@ -133,7 +135,7 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     target_compile_options(lieact_controller_mxt PRIVATE -Os -flto -fno-ipa-modref)
     target_link_options(lieact_controller_mxt PRIVATE -Os -flto -fno-ipa-modref --specs=nano.specs)
     target_include_directories(lieact_controller_mxt PRIVATE $<TARGET_PROPERTY:lieact_hal_sim,INTERFACE_INCLUDE_DIRECTORIES>)
-    target_link_libraries(lieact_controller_mxt PRIVATE lieact::core lieact::hal lieact::hal_mxt lieact::lwip_mxt
+    target_link_libraries(lieact_controller_mxt PRIVATE lieact::core lieact::hal lieact::hal_mxt lieact::hal_ipv4
       lieact::mbedcrypto_small lieact_strict_warnings)
     lieact_board_image(lieact_controller_mxt MEMORY ${PROJECT_SOURCE_DIR}/linker/memory/mps2-an385-mxt.ld SMALL)
     # The ratchet, as on the M4F: today's sizes + about 1 KiB (flash 111 132 B with the fixed
@@ -150,9 +152,10 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     # + 1 KiB with only the timing fields validated at boot (FixedPartChecked); 107 172 B +
     # 1 KiB with the task's configuration built in place (ConfigMaker; static RAM 14 752 B,
     # under the RAM ceiling kept); 107 004 B + 1 KiB with the model copied from its table
-    # whole; docs/mxt.md).
+    # whole; flash 102 396 B, static RAM 13 160 B + 1 KiB on the image's own IPv4 stack
+    # (hal/ipv4 instead of lwIP); docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 4240 MEASURED_BY hil_m3_mxt_production
-      FLASH_CEILING 108028 RAM_CEILING 15760)
+      FLASH_CEILING 103420 RAM_CEILING 14184)
   endif()
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
   add_executable(lieact_controller controller_linux.cpp)

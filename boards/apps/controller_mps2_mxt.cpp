@@ -1,5 +1,5 @@
 // The production controller of the MPS2 AN386 board (Cortex-M4F): the control task driving a
-// robot controller over Ethernet (LAN9118 + lwIP + the MXT backend), fed with features and
+// robot controller over Ethernet (LAN9118 + the image's own IPv4 stack, hal/ipv4, + the MXT backend), fed with features and
 // commands by wire v2 frames on UART0 (authenticated, replay-proof: a host's lieact_stream or
 // lieact_bridge with the same key), publishing its status there every second cycle. No simulator and no test scenario inside: the build checks
 // that no hal::Sim* symbol is linked, and links it into the memory budget of
@@ -33,6 +33,7 @@
 #include <lieact/board/mps2.hpp>
 #include <lieact/board/systick_clock.hpp>
 #include <lieact/hal/control_loop.hpp>
+#include <lieact/hal/ipv4/stack.hpp>
 #include <lieact/hal/wire_link.hpp>
 
 #include <iterator>
@@ -105,7 +106,7 @@ struct Controller {
 // cycle: the reply of the cycle and a late one of the cycle before).
 using Uart = board::CmsdkUart<512, 256>;
 using Nic = board::BasicLan9118<3, 256>;
-using Socket = lieact::hal::lwip::BasicUdpSocket<2, lieact::hal::mxt::kDatagramSize>;
+using Socket = lieact::hal::ipv4::BasicUdpSocket<2, lieact::hal::mxt::kDatagramSize>;
 
 board::ApbTimerClock g_clock(board::mps2::kTimer0Base, board::mps2::kSysClkHz);
 board::SysTickClock g_wakeup(LIEACT_BOARD_CPU_HZ, 1000u);
@@ -113,8 +114,9 @@ Uart g_uart({board::mps2::kUart[0].base, board::mps2::kUart[0].rx_irq, board::mp
              board::mps2::kSysClkHz});
 Nic g_nic;
 mb::Lan9118Device<Nic> g_dev(g_nic);
-// The stack receives into lwIP's pool buffers and sends from its pbufs (no frame buffer).
-lieact::hal::lwip::DirectStack<256> g_stack;
+// The image's own IPv4 stack (hal/ipv4: ARP, ICMP echo, UDP; not lwIP, docs/mxt.md): frames of
+// up to 256 bytes, as the LAN9118's ring.
+lieact::hal::ipv4::BasicStack<256> g_stack;
 Socket g_sock(g_stack);
 // The session port holds 2 decoded frames for the link (not 4): the link reads it empty every
 // cycle, frame by frame.

@@ -1,6 +1,6 @@
 // The HIL image of the MPS2 AN386 board driving a robot controller over Ethernet: the LAN9118
-// driver, lwIP (NO_SYS, static pools; answers ARP and ICMP echo, so the board can be pinged
-// first) and the MXT backend, with the control task feeding itself a circle (no host link) and
+// driver, the production images' own IPv4 stack (hal/ipv4: answers ARP and ICMP echo, so the
+// board can be pinged first; full-size frames here) and the MXT backend, with the control task feeding itself a circle (no host link) and
 // watching its own set-points against the model's limits (ControllerNode of controller_node.hpp:
 // test code, hence a separate image; the production image is controller_mps2_mxt.cpp).
 // Arguments on the semihosting command line: ip=, mask=, robot=<ip>[:<port>][:joint|:xyz]
@@ -9,7 +9,7 @@
 // late-cycle stop, default 3); ranges: controller_options.hpp (a bad word: one line, exit 64). Run it with QEMU's -nic tap,...,model=lan9118
 // (LIEACT_QEMU_NIC, boards/cortex-m/qemu-run.sh). Prints the controller's report and the MXT
 // and network counters and the MXT round-trip time (mxt_rtt_ns: from handing a datagram to
-// lwIP to the reply's arrival, collected while the loop waits); exit 0 when the limits were
+// the stack to the reply's arrival, collected while the loop waits); exit 0 when the limits were
 // respected.
 #include "controller_node.hpp"
 #include "controller_options.hpp"
@@ -19,6 +19,7 @@
 #include <lieact/board/apb_timer_clock.hpp>
 #include <lieact/board/mps2.hpp>
 #include <lieact/board/systick_clock.hpp>
+#include <lieact/hal/ipv4/stack.hpp>
 
 #include <new>
 
@@ -33,9 +34,11 @@ board::ApbTimerClock g_clock(board::mps2::kTimer0Base, board::mps2::kSysClkHz);
 board::SysTickClock g_wakeup(LIEACT_BOARD_CPU_HZ, 1000u);
 board::Lan9118 g_nic;
 mb::Lan9118Device<board::Lan9118> g_dev(g_nic);
-lieact::hal::lwip::Stack g_stack;
-lieact::hal::lwip::UdpSocket g_udp(g_stack);
-using StampedSocket = lieact::app::MxtStampedSocket<lieact::hal::lwip::UdpSocket>;
+// The production images' stack (hal/ipv4), so that every MXT fault run goes through it too.
+lieact::hal::ipv4::BasicStack<1514> g_stack;
+using Udp = lieact::hal::ipv4::BasicUdpSocket<4, lieact::hal::DatagramSocket::kMaxDatagram>;
+Udp g_udp(g_stack);
+using StampedSocket = lieact::app::MxtStampedSocket<Udp>;
 
 /// The APB timer clock whose wait takes the replies in as they arrive (the LAN9118's receive
 /// interrupt and the 1 kHz SysTick end each WFI), so the round trip is timed to the arrival.

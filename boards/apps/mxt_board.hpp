@@ -9,7 +9,8 @@
 #include <lieact/board/board.hpp>
 #include <lieact/board/lan9118.hpp>
 #include <lieact/board/stack_paint.hpp>
-#include <lieact/hal/lwip/lwip_stack.hpp>
+#include <lieact/hal/frame_device.hpp>
+#include <lieact/hal/ipv4/stack.hpp>
 #include <lieact/hal/mxt/chain_pose.hpp>
 #include <lieact/hal/mxt/mxt_arm.hpp>
 #include <lieact/kinematics/models/rv6s.hpp>
@@ -28,7 +29,7 @@ namespace words = lieact::app::words;
 /// mask=<a.b.c.d> (255.255.255.0), robot=<a.b.c.d>[:<port>][:joint|:xyz] (10.0.0.1:10000,
 /// joint moves; xyz: moves as XYZ poses).
 struct NetSettings {
-  hal::lwip::NetConfig net{};
+  hal::NetConfig net{};
   hal::Endpoint robot{};
   bool xyz = false;
 };
@@ -105,22 +106,25 @@ using board::stack_used_bytes;
 
 using report::kv;  // "key: value" lines, as the controller nodes print them
 
-/// The backend's, the stack's and the NIC's counters and the stack high-water mark, one
+/// The backend's, the network stack's and the NIC's counters and the stack high-water mark, one
 /// "key: value" line each (tests/hil/run-mxt-m4f.sh reads them).
 template <class Arm, class Nic>
-void print_counters(const Arm& arm, const hal::lwip::StackBase& stack, const Nic& nic) noexcept {
+void print_counters(const Arm& arm, const hal::ipv4::StackBase& stack, const Nic& nic) noexcept {
   const auto& m = arm.counters();
   const auto& s = stack.counters();
   const auto nc = nic.counters();
   // One table, the keys in the same order (report::kv_list).
   const std::uint64_t v[] = {m.sent, m.replies, m.misses, m.late, m.duplicates, m.reordered, m.implausible,
-                             m.lost_events, m.tcount_changes, arm.fault_code(), s.frames_in, s.frames_out,
-                             s.out_busy, s.in_no_pbuf, s.out_chained, nc.rx_irqs, nc.rx_dropped,
-                             nc.rx_oversize, stack_used_bytes(), stack_size_bytes()};
+                             m.lost_events, m.tcount_changes, arm.fault_code(), nc.rx_irqs, nc.rx_dropped,
+                             nc.rx_oversize, stack_used_bytes(), stack_size_bytes(), s.frames_in, s.frames_out,
+                             s.out_busy, s.in_dropped, s.in_malformed, s.in_fragments, s.in_too_big, s.arp_replies,
+                             s.arp_requests, s.echo_replies, s.udp_no_socket, s.tx_unresolved};
   report::kv_list("mxt_sent\0mxt_replies\0mxt_misses\0mxt_late\0mxt_duplicates\0mxt_reordered\0"
-                  "mxt_implausible\0mxt_lost_events\0mxt_tcount_changes\0mxt_fault_code\0net_frames_in\0"
-                  "net_frames_out\0net_out_busy\0net_in_no_pbuf\0net_out_chained\0lan9118_rx_irqs\0"
-                  "lan9118_rx_dropped\0lan9118_rx_oversize\0stack_high_water_bytes\0stack_size_bytes",
+                  "mxt_implausible\0mxt_lost_events\0mxt_tcount_changes\0mxt_fault_code\0lan9118_rx_irqs\0"
+                  "lan9118_rx_dropped\0lan9118_rx_oversize\0stack_high_water_bytes\0stack_size_bytes\0"
+                  "net_frames_in\0net_frames_out\0net_out_busy\0net_in_dropped\0net_in_malformed\0"
+                  "net_in_fragments\0net_in_too_big\0net_arp_replies\0net_arp_requests\0net_echo_replies\0"
+                  "net_udp_no_socket\0net_tx_unresolved",
                   v, std::size(v));
 }
 

@@ -25,17 +25,10 @@ set(_lwip_c
 set_source_files_properties(${_lwip_c} PROPERTIES COMPILE_OPTIONS "-Wall;-Wno-address;-Werror")
 set_source_files_properties(src/lwip_stack.cpp PROPERTIES COMPILE_OPTIONS
   "-Wall;-Wextra;-Wshadow;-Wconversion;-Wsign-conversion;-Wdouble-promotion;-Werror")
-# lieact::lwip: the general pool sizes (port/lwipopts.h); lieact::lwip_mxt: the production MXT
-# image's, sized from its traffic and built for size (-Os).
-foreach(_v lwip lwip_mxt)
-  add_library(lieact_${_v} STATIC EXCLUDE_FROM_ALL ${_lwip_c} src/lwip_stack.cpp)
-  add_library(lieact::${_v} ALIAS lieact_${_v})
-  target_include_directories(lieact_${_v} SYSTEM PUBLIC ${_l}/include ${CMAKE_CURRENT_SOURCE_DIR}/port)
-  target_include_directories(lieact_${_v} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(lieact_${_v} PUBLIC lieact::hal)
-endforeach()
-target_compile_definitions(lieact_lwip_mxt PUBLIC LIEACT_LWIP_PROFILE_MXT)
-# Link-time optimised with the image (fat objects: the archive's index stays the plain one),
-# without the mod/ref analysis GCC 12.2 gets wrong at the link (docs/mxt.md, "Link-time
-# optimisation and -fno-ipa-modref"; the option is kept per function into the link).
-target_compile_options(lieact_lwip_mxt PRIVATE -Os -flto -ffat-lto-objects -fno-ipa-modref)
+# lieact::lwip: the board tests and the controller image's link=udp (full-size frames); the
+# production MXT images run the smaller hal/ipv4 stack instead (docs/mxt.md).
+add_library(lieact_lwip STATIC EXCLUDE_FROM_ALL ${_lwip_c} src/lwip_stack.cpp)
+add_library(lieact::lwip ALIAS lieact_lwip)
+target_include_directories(lieact_lwip SYSTEM PUBLIC ${_l}/include ${CMAKE_CURRENT_SOURCE_DIR}/port)
+target_include_directories(lieact_lwip PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(lieact_lwip PUBLIC lieact::hal)

@@ -50,19 +50,8 @@ signed char StackBase::netif_init(struct netif* n) noexcept {
 signed char StackBase::link_output(struct netif* n, struct pbuf* p) noexcept {
   auto* self = static_cast<StackBase*>(n->state);
   if (p->tot_len > self->frame_bytes_) return ERR_BUF;
-  const std::uint8_t* data = self->frame_;
-  u16_t len = 0;
-  if (data != nullptr) {
-    len = pbuf_copy_partial(p, self->frame_, p->tot_len, 0);
-  } else {  // DirectStack: the frame straight from its one pbuf
-    if (p->len != p->tot_len) {
-      ++self->counters_.out_chained;
-      return ERR_BUF;
-    }
-    data = static_cast<const std::uint8_t*>(p->payload);
-    len = p->len;
-  }
-  if (self->dev_->send_frame(data, len) != HalStatus::Ok) {
+  const u16_t len = pbuf_copy_partial(p, self->frame_, p->tot_len, 0);
+  if (self->dev_->send_frame(self->frame_, len) != HalStatus::Ok) {
     ++self->counters_.out_busy;
     return ERR_IF;
   }
@@ -73,7 +62,6 @@ signed char StackBase::link_output(struct netif* n, struct pbuf* p) noexcept {
 HalStatus StackBase::start(const NetConfig& c, FrameDevice& dev, const Clock& clock) noexcept {
   if (started_) return HalStatus::AlreadyStarted;
   if (c.address == 0) return HalStatus::BadArgument;
-  if (frame_ == nullptr && frame_bytes_ > PBUF_POOL_BUFSIZE) return HalStatus::BadArgument;  // DirectStack
   cfg_ = c;
   dev_ = &dev;
   g_clock = &clock;
@@ -91,26 +79,6 @@ void StackBase::poll() noexcept {
   if (!started_) return;
   for (int k = 0; k < kFramesPerPoll; ++k) {
     std::size_t n = 0;
-    if (frame_ == nullptr) {
-      // DirectStack: the frame straight into a pool buffer (one pbuf holds frame_bytes_,
-      // start() checked). No buffer free: the frame is taken and dropped as below (a
-      // receive with no room drops it: Overflow), counted.
-      struct pbuf* p = pbuf_alloc(PBUF_RAW, static_cast<u16_t>(frame_bytes_), PBUF_POOL);
-      if (p == nullptr) {
-        std::uint8_t none = 0;
-        if (dev_->receive_frame(&none, 0, n) == HalStatus::WouldBlock) break;
-        ++counters_.in_no_pbuf;
-        continue;
-      }
-      if (dev_->receive_frame(static_cast<std::uint8_t*>(p->payload), frame_bytes_, n) != HalStatus::Ok) {
-        pbuf_free(p);
-        break;
-      }
-      pbuf_realloc(p, static_cast<u16_t>(n));
-      ++counters_.frames_in;
-      if (g_netif.input(p, &g_netif) != ERR_OK) pbuf_free(p);
-      continue;
-    }
     if (dev_->receive_frame(frame_, frame_bytes_, n) != HalStatus::Ok) break;
     struct pbuf* p = pbuf_alloc(PBUF_RAW, static_cast<u16_t>(n), PBUF_POOL);
     if (p == nullptr) {

@@ -12,13 +12,7 @@ void lieact_lwip_assert(const char* msg, const char* file, int line) __attribute
 #endif
 
 #define LWIP_PLATFORM_DIAG(x) do { } while (0)
-#if defined(LIEACT_LWIP_PROFILE_MXT)
-/* The production MXT image keeps lwIP's checks but not their texts and file names (about
-   1.5 KiB of flash): the handler gets the line only (docs/mxt.md, "Production image"). */
-#define LWIP_PLATFORM_ASSERT(x) lieact_lwip_assert("lwIP assertion", "lwip", __LINE__)
-#else
 #define LWIP_PLATFORM_ASSERT(x) lieact_lwip_assert((x), __FILE__, __LINE__)
-#endif
 #define LWIP_NO_INTTYPES_H 0
 
 #endif

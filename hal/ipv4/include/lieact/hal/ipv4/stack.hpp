@@ -21,7 +21,8 @@
 //   request's options are not copied); UDP with a valid checksum (0: none) goes to the socket
 //   bound to its port, else an ICMP port unreachable goes back.
 // - Sent: UDP datagrams with a checksum, TTL 64, don't-fragment, to an address of the subnet
-//   (ARP for it) or through the gateway (gateway 0: no route, IoError), broadcast to
+//   (ARP for it) or through the gateway (gateway 0: no route, IoError; the stack's own address
+//   has no loopback: IoError too), broadcast to
 //   ff:ff:ff:ff:ff:ff. The first datagram to a next hop without an ARP entry waits in the
 //   stack's held frame (one; a newer datagram replaces it, counted in tx_replaced) while the
 //   request is repeated every kArpRetryNs; it is sent on the reply, or dropped after
@@ -57,7 +58,7 @@ struct StackCounters {
   std::uint32_t arp_requests = 0;  ///< ARP requests sent (for next hops)
   std::uint32_t echo_replies = 0;  ///< ICMP echo replies sent
   std::uint32_t udp_no_socket = 0;  ///< UDP to a port no socket is bound to (port unreachable sent)
-  std::uint32_t tx_no_route = 0;    ///< datagrams to an address outside the subnet without a gateway
+  std::uint32_t tx_no_route = 0;    ///< datagrams outside the subnet without a gateway, or to our own address
   std::uint32_t tx_replaced = 0;    ///< held datagrams replaced by a newer one before their ARP reply
   std::uint32_t tx_unresolved = 0;  ///< held datagrams dropped: no ARP reply within kArpGiveUpNs
 };
@@ -93,7 +94,8 @@ class StackBase {
   std::size_t max_payload() const noexcept { return frame_bytes_ - kUdpOffset - kUdpHeader; }
 
   /// One UDP datagram from `from_port` to `to` (UdpSocketBase::send_to). Ok when sent or held
-  /// for its ARP reply; WouldBlock when the device is busy; IoError without a route;
+  /// for its ARP reply; WouldBlock when the device is busy; IoError without a route (outside
+  /// the subnet without a gateway, or the stack's own address);
   /// BadArgument for n == 0 or n > max_payload(), port 0, address 0; NotStarted.
   HalStatus send_udp(std::uint16_t from_port, const Endpoint& to, const std::uint8_t* data, std::size_t n) noexcept;
 
@@ -146,10 +148,12 @@ class StackBase {
 };
 
 namespace detail {
+// Written before they are read: not value-initialised (a global's are zero in .bss anyway, and
+// its constructor does not clear them again).
 template <std::size_t Bytes>
 struct StackBuffers {
-  std::array<std::uint8_t, Bytes> frame{};
-  std::array<std::uint8_t, Bytes> held{};
+  std::array<std::uint8_t, Bytes> frame;
+  std::array<std::uint8_t, Bytes> held;
 };
 }  // namespace detail
 
@@ -161,8 +165,7 @@ class BasicStack final : private detail::StackBuffers<FrameBytes>, public StackB
  public:
   static constexpr std::size_t kFrameBytes = FrameBytes;
   BasicStack() noexcept
-      : detail::StackBuffers<FrameBytes>(),
-        StackBase(detail::StackBuffers<FrameBytes>::frame.data(), detail::StackBuffers<FrameBytes>::held.data(), FrameBytes) {}
+      : StackBase(detail::StackBuffers<FrameBytes>::frame.data(), detail::StackBuffers<FrameBytes>::held.data(), FrameBytes) {}
 };
 
 /// DatagramSocket over a started stack. Received datagrams wait in a ring of slots it does not
@@ -211,7 +214,7 @@ class UdpSocketBase : public DatagramSocket {
 namespace detail {
 template <std::size_t Depth, std::size_t SlotBytes, class Info>
 struct UdpRing {
-  std::array<std::array<std::uint8_t, SlotBytes>, Depth> data{};
+  std::array<std::array<std::uint8_t, SlotBytes>, Depth> data;  // written before it is read
   std::array<Info, Depth> info{};
 };
 }  // namespace detail
@@ -225,7 +228,7 @@ class BasicUdpSocket final : private detail::UdpRing<Depth, SlotBytes, UdpSocket
  public:
   static constexpr std::size_t kDepth = Depth;
   static constexpr std::size_t kSlotBytes = SlotBytes;
-  explicit BasicUdpSocket(StackBase& s) noexcept : Ring(), UdpSocketBase(s, Ring::data[0].data(), Ring::info.data(), Depth, SlotBytes) {}
+  explicit BasicUdpSocket(StackBase& s) noexcept : UdpSocketBase(s, Ring::data[0].data(), Ring::info.data(), Depth, SlotBytes) {}
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -523,7 +526,7 @@ inline HalStatus StackBase::send_udp(std::uint16_t from_port, const Endpoint& to
     return HalStatus::BadArgument;
   const bool all = is_broadcast(to.address);
   const std::uint32_t hop = all || on_subnet(to.address) ? to.address : cfg_.gateway;
-  if (hop == 0) {
+  if (hop == 0 || to.address == cfg_.address) {  // no gateway; or to ourselves (no loopback here)
     ++counters_.tx_no_route;
     return HalStatus::IoError;
   }

@@ -25,12 +25,12 @@ using hal::NetConfig;
 
 struct StackCounters {
   std::uint32_t frames_in = 0, frames_out = 0, out_busy = 0, in_no_pbuf = 0;
-  std::uint32_t out_chained = 0;  ///< DirectStack: a frame in more than one pbuf, not sent
 };
 
 /// The stack over a frame buffer it does not own (BasicStack<FrameBytes> owns one): received
 /// frames pass through it into lwIP's pool, sent ones out of lwIP's buffers to the device; a
 /// frame larger than the buffer is not received (the device says Overflow) nor sent (ERR_BUF).
+/// (The production MXT images run the smaller hal/ipv4 stack instead: docs/mxt.md.)
 class StackBase {
  public:
   static constexpr int kFramesPerPoll = 16;
@@ -82,22 +82,6 @@ class BasicStack final : private detail::FrameBuffer<FrameBytes>, public StackBa
 
 /// Full-size frames (the board tests, the HIL image).
 using Stack = BasicStack<1514>;
-
-/// The stack without a frame buffer of its own (the production MXT images: 256 B less):
-/// a received frame of up to FrameBytes goes from the device straight into one pool buffer
-/// (start() refuses, BadArgument, if lwIP's PBUF_POOL_BUFSIZE is smaller), a sent frame from
-/// its pbuf straight to the device. A frame in a chain of pbufs is not sent (ERR_BUF, counted
-/// in out_chained; lwIP's MXT profile makes none: every outgoing packet is one PBUF_RAM or
-/// the received pool buffer turned into the echo reply). With no pool buffer free, a received
-/// frame is dropped and counted (in_no_pbuf), as BasicStack does.
-template <std::size_t FrameBytes>
-class DirectStack final : public StackBase {
-  static_assert(FrameBytes >= 60 && FrameBytes <= 1514, "an Ethernet frame without FCS");
-
- public:
-  static constexpr std::size_t kFrameBytes = FrameBytes;
-  DirectStack() noexcept : StackBase(nullptr, FrameBytes) {}
-};
 
 /// DatagramSocket over a udp_pcb of a started Stack. Received datagrams wait in a ring of
 /// slots it does not own (BasicUdpSocket<Depth, SlotBytes> owns one; larger datagrams:
