@@ -99,9 +99,10 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     # model's table in float at compile time; 71 916 B + 1 KiB with only the timing fields
     # validated at boot (FixedPartChecked); flash 71 308 B, static RAM 12 400 B + 1 KiB with the
     # task's configuration built in place (ConfigMaker); flash 71 092 B + 1 KiB with the model
-    # copied from its table whole; docs/mxt.md).
+    # copied from its table whole; 70 868 B + 1 KiB with the zero default member initialisers
+    # through one out-of-line zero_of per type; docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 3048 MEASURED_BY hil_m4f_mxt_production
-      FLASH_CEILING 72116 RAM_CEILING 13424)
+      FLASH_CEILING 71892 RAM_CEILING 13424)
     add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
     target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)
     target_link_libraries(lieact_controller_mxt_test PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_mxt
@@ -150,9 +151,10 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     # + 1 KiB with only the timing fields validated at boot (FixedPartChecked); 107 172 B +
     # 1 KiB with the task's configuration built in place (ConfigMaker; static RAM 14 752 B,
     # under the RAM ceiling kept); 107 004 B + 1 KiB with the model copied from its table
-    # whole; docs/mxt.md).
+    # whole; 106 604 B + 1 KiB with the zero default member initialisers through one
+    # out-of-line zero_of per type; docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 4240 MEASURED_BY hil_m3_mxt_production
-      FLASH_CEILING 108028 RAM_CEILING 15760)
+      FLASH_CEILING 107628 RAM_CEILING 15760)
   endif()
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
   add_executable(lieact_controller controller_linux.cpp)

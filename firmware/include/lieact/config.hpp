@@ -25,6 +25,14 @@
 #else
 #define LIEACT_OWN_FRAME
 #endif
+/// A small helper called from many places that an image built for size keeps out of line (one
+/// body, each use a call), where inlining it everywhere costs more code than the call. Other
+/// builds: no attribute, the compiler decides as before.
+#if defined(LIEACT_SIZE_OVER_SPEED)
+#define LIEACT_SIZE_OUTLINE [[gnu::noinline]]
+#else
+#define LIEACT_SIZE_OUTLINE
+#endif
 
 extern "C" [[noreturn]] void lieact_assert_failed(const char* expr, const char* file, int line);
 

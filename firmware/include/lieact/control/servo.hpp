@@ -155,15 +155,15 @@ ConfigError validate(const ServoConfig<Pose, N, Plan>& c) noexcept {
 template <typename Pose>
 struct ServoInput {
   SE3<Pose> target{};
-  Twist<Pose> target_twist = Twist<Pose>::Zero();
+  Twist<Pose> target_twist = zero_of<Twist<Pose>>();
   bool guard = true;
 };
 
 template <typename Pose, int N>
 struct ServoOutput {
-  JointVector<Pose, N> q = JointVector<Pose, N>::Zero();    ///< joint command (rad)
-  JointVector<Pose, N> qd = JointVector<Pose, N>::Zero();   ///< its velocity (finite difference)
-  JointVector<Pose, N> qdd = JointVector<Pose, N>::Zero();  ///< its acceleration (finite difference)
+  JointVector<Pose, N> q = zero_of<JointVector<Pose, N>>();    ///< joint command (rad)
+  JointVector<Pose, N> qd = zero_of<JointVector<Pose, N>>();   ///< its velocity (finite difference)
+  JointVector<Pose, N> qdd = zero_of<JointVector<Pose, N>>();  ///< its acceleration (finite difference)
   SE3<Pose> pose{};                                         ///< tool pose the command reaches (first order)
   Pose limit_scale = Pose(1);                               ///< joint-limit scale of this cycle (1 = not slowed)
   Pose speed_override = Pose(1);                            ///< generator override after this cycle
@@ -577,7 +577,7 @@ class CartesianServo {
   /// was when the stop began if it was inside the margin already), widened to the reference.
   bool limit_stop_ = false;
   JointArray<Plan, N> limit_lo_{}, limit_hi_{};
-  Vec fk_q_ = Vec::Zero();  ///< joints of the last step's forward kinematics
+  Vec fk_q_ = zero_of<Vec>();  ///< joints of the last step's forward kinematics
   Transform fk_pose_{};     ///< base_T_flange(fk_q_)
   bool have_fk_ = false;
   /// Fixed point: what the cycle needs of the configuration alone, formed once (the period's

@@ -314,9 +314,9 @@ S scalar_from_decimal(std::int64_t n, int k) noexcept {
 /// there and the task does not use them). Empty when Plan == Pose: the task uses model.limits.
 template <typename Pose, typename Plan, int N>
 struct PlanJointRates {
-  JointVector<Plan, N> velocity = JointVector<Plan, N>::Zero();
-  JointVector<Plan, N> acceleration = JointVector<Plan, N>::Zero();
-  JointVector<Plan, N> jerk = JointVector<Plan, N>::Zero();
+  JointVector<Plan, N> velocity = zero_of<JointVector<Plan, N>>();
+  JointVector<Plan, N> acceleration = zero_of<JointVector<Plan, N>>();
+  JointVector<Plan, N> jerk = zero_of<JointVector<Plan, N>>();
 };
 template <typename S, int N>
 struct PlanJointRates<S, S, N> {};
@@ -597,8 +597,8 @@ template <typename S, int N>
 struct ArmFeedback {
   TimeNs time = 0;                                   ///< when the arm took the sample (controller time)
   std::uint32_t sequence = 0;                        ///< the arm's sample counter
-  JointVector<S, N> q = JointVector<S, N>::Zero();   ///< rad
-  JointVector<S, N> qd = JointVector<S, N>::Zero();  ///< rad/s
+  JointVector<S, N> q = zero_of<JointVector<S, N>>();   ///< rad
+  JointVector<S, N> qd = zero_of<JointVector<S, N>>();  ///< rad/s
   std::uint32_t fault_code = 0;                      ///< 0 = none
   bool fresh = false;                                ///< a new sample arrived this cycle (read_feedback returned Ok or Fault)
   bool valid = false;                                ///< q / qd hold a sample (the newest one, possibly old)
@@ -618,7 +618,7 @@ inline constexpr std::size_t kMaxEvents = 16;
 template <typename S, int N>
 struct CycleOutput {
   bool send_command = false;                                ///< false until the first valid feedback
-  JointVector<S, N> q_command = JointVector<S, N>::Zero();  ///< joint set-point (rad)
+  JointVector<S, N> q_command = zero_of<JointVector<S, N>>();  ///< joint set-point (rad)
   GripperRequest gripper{};                                 ///< at most one gripper request per cycle
   wire::Status<S> status{};                                 ///< to publish
   State state = State::Idle;

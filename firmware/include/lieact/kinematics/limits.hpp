@@ -69,9 +69,9 @@ struct JointLimits {
 /// applied increments.
 template <typename S, int N>
 struct JointState {
-  JointVector<S, N> q = JointVector<S, N>::Zero();
-  JointVector<S, N> qd = JointVector<S, N>::Zero();
-  JointVector<S, N> qdd = JointVector<S, N>::Zero();
+  JointVector<S, N> q = zero_of<JointVector<S, N>>();
+  JointVector<S, N> qd = zero_of<JointVector<S, N>>();
+  JointVector<S, N> qdd = zero_of<JointVector<S, N>>();
 
   /// After applying dq over one period: q += dq, qd = dq / dt, qdd = (qd_new - qd_old) / dt.
   void advance(const JointVector<S, N>& dq, S period) noexcept {
@@ -321,9 +321,9 @@ struct CycleLimits {
 /// (dq_prev = qd dt, ddq_prev = qdd dt^2 of JointState).
 template <typename S, int N>
 struct CycleState {
-  JointVector<S, N> q = JointVector<S, N>::Zero();
-  JointVector<S, N> dq_prev = JointVector<S, N>::Zero();
-  JointVector<S, N> ddq_prev = JointVector<S, N>::Zero();
+  JointVector<S, N> q = zero_of<JointVector<S, N>>();
+  JointVector<S, N> dq_prev = zero_of<JointVector<S, N>>();
+  JointVector<S, N> ddq_prev = zero_of<JointVector<S, N>>();
 
   void advance(const JointVector<S, N>& dq) noexcept {
     ddq_prev = dq - dq_prev;

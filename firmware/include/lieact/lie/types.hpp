@@ -28,6 +28,16 @@ template <typename S> using Twist = Eigen::Matrix<S, 6, 1>;
 /// Element of se(2) ordered (w, vx, vy).
 template <typename S> using Twist2 = Eigen::Matrix<S, 3, 1>;
 
+/// M::Zero() as a value, for default member initialisers (`Vec v = zero_of<Vec>();`): the
+/// member is initialised from the prvalue in place (no copy), with the same values as
+/// `M::Zero()` for every scalar. In an image built for size (LIEACT_SIZE_OUTLINE) it is one
+/// out-of-line body per M, so each such member costs a call with its address instead of the
+/// fill's inlined set-up (the production MXT image's construction).
+template <typename M>
+LIEACT_SIZE_OUTLINE M zero_of() noexcept {
+  return M::Zero();
+}
+
 /// Fixed-point (LieFixed, Q28) aliases: suffix fx (SE3fx, SO3fx, ...; `q` is the joint vector).
 using Twistfx = Twist<LieFixed>;
 using Vec3fx = Vec3<LieFixed>;

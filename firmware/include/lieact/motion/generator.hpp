@@ -383,18 +383,18 @@ class MotionGenerator {
   SE3<Pose> target_;
   Vec p_;         ///< origin (Plan; pose_.translation() is its rounding to Pose)
   Vec target_p_;  ///< target origin (Plan)
-  Vec phi_carry_{Vec::Zero()};  ///< rounding of the last rotation increment to Pose (Pose != Plan)
+  Vec phi_carry_{zero_of<Vec>()};  ///< rounding of the last rotation increment to Pose (Pose != Plan)
   std::uint32_t cycles_{0};     ///< re-orthonormalisation counter (bounded Pose)
-  Vec v_{Vec::Zero()};      ///< p_dot
-  Vec a_{Vec::Zero()};      ///< p_ddot
-  Vec w_{Vec::Zero()};      ///< angular velocity (base frame)
-  Vec alpha_{Vec::Zero()};  ///< angular acceleration (base frame)
+  Vec v_{zero_of<Vec>()};      ///< p_dot
+  Vec a_{zero_of<Vec>()};      ///< p_ddot
+  Vec w_{zero_of<Vec>()};      ///< angular velocity (base frame)
+  Vec alpha_{zero_of<Vec>()};  ///< angular acceleration (base frame)
   /// Last period's jerks: float and double the jerks applied (they only order the per-axis
   /// law's evaluations); bounded scalars the law's own (desired) jerks, where its stop-surface
   /// search starts (motion::detail::stop_surface_jerk_warm: a jerk at an end of its interval
   /// starts the cold search, a projected one would not be at the end).
-  Vec j_lin_{Vec::Zero()};
-  Vec j_ang_{Vec::Zero()};
+  Vec j_lin_{zero_of<Vec>()};
+  Vec j_ang_{zero_of<Vec>()};
   motion::LawCache<Plan> law_lin_;  ///< the per-axis law's constants (static goal) of each part
   motion::LawCache<Plan> law_ang_;
   Plan override_{Plan(1)};
@@ -405,17 +405,17 @@ class MotionGenerator {
   Plan a_ang_w_{Plan(1)};
   Plan j_ang_w_{Plan(1)};
   [[no_unique_address]] std::conditional_t<kKeepsWorking, Kept, NothingKept> kept_{};
-  Vec e_lin_{Vec::Zero()};  ///< target origin - origin (integrated state)
-  Vec e_carry_{Vec::Zero()};  ///< compensation of e_lin_'s sum (floating point)
-  Vec tp_carry_{Vec::Zero()};  ///< compensation of a moving target's origin (floating point)
-  Vec e_ang_{Vec::Zero()};  ///< log(R_target R^T) (valid while err_cached_)
+  Vec e_lin_{zero_of<Vec>()};  ///< target origin - origin (integrated state)
+  Vec e_carry_{zero_of<Vec>()};  ///< compensation of e_lin_'s sum (floating point)
+  Vec tp_carry_{zero_of<Vec>()};  ///< compensation of a moving target's origin (floating point)
+  Vec e_ang_{zero_of<Vec>()};  ///< log(R_target R^T) (valid while err_cached_)
   Quaternion<Plan> q_err_{};   ///< unit quaternion of R_target R^T (error state)
   Quaternion<Plan> q_p_{};     ///< unit quaternion of the pose's rotation (error state)
   Quaternion<Plan> q_t_{};     ///< unit quaternion of the target's rotation (error state)
   bool err_state_{false};   ///< float/double: the errors are the integrated state
   bool fresh_{true};        ///< float/double: target or state set since the last step
-  Vec u_lin_{Vec::Zero()};  ///< target origin velocity (feed-forward)
-  Vec u_ang_{Vec::Zero()};  ///< target angular velocity (base frame)
+  Vec u_lin_{zero_of<Vec>()};  ///< target origin velocity (feed-forward)
+  Vec u_ang_{zero_of<Vec>()};  ///< target angular velocity (base frame)
   bool moving_{false};
   bool line_lin_{true};     ///< translation on its error's line at the last step (on_line)
   bool line_ang_{true};     ///< rotation likewise

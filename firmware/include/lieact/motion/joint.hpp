@@ -200,7 +200,7 @@ class JointMotionGenerator {
   JointArray<Limits1, N> lim_;
   S period_;
   VecN target_;
-  VecN target_vel_{VecN::Zero()};
+  VecN target_vel_{zero_of<VecN>()};
   JointArray<motion::AxisState<S>, N> x_{};
   JointArray<S, N> scale_{};
   S override_{S(1)};

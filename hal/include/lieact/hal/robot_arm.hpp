@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <lieact/activation/time.hpp>
 #include <lieact/hal/status.hpp>
+#include <lieact/lie/types.hpp>
 
 namespace lieact::hal {
 
@@ -18,8 +19,8 @@ template <typename S, int N>
 struct JointFeedback {
   TimeNs time = 0;                       ///< controller time the sample was taken by the arm
   std::uint32_t sequence = 0;            ///< increments by one per new sample
-  Eigen::Matrix<S, N, 1> q = Eigen::Matrix<S, N, 1>::Zero();   ///< measured positions, rad
-  Eigen::Matrix<S, N, 1> qd = Eigen::Matrix<S, N, 1>::Zero();  ///< measured velocities, rad/s
+  Eigen::Matrix<S, N, 1> q = zero_of<Eigen::Matrix<S, N, 1>>();   ///< measured positions, rad
+  Eigen::Matrix<S, N, 1> qd = zero_of<Eigen::Matrix<S, N, 1>>();  ///< measured velocities, rad/s
   std::uint32_t fault_code = 0;          ///< backend-specific, 0 = none
 };
 

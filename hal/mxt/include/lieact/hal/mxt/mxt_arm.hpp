@@ -104,9 +104,9 @@ struct MxtArmCounters {
 /// The controller's answer as last received (all monitor slots as joints, where they are).
 template <typename S, int N>
 struct MxtSample {
-  Eigen::Matrix<S, N, 1> commanded = Eigen::Matrix<S, N, 1>::Zero();
-  Eigen::Matrix<S, N, 1> filtered = Eigen::Matrix<S, N, 1>::Zero();
-  Eigen::Matrix<S, N, 1> encoder = Eigen::Matrix<S, N, 1>::Zero();
+  Eigen::Matrix<S, N, 1> commanded = zero_of<Eigen::Matrix<S, N, 1>>();
+  Eigen::Matrix<S, N, 1> filtered = zero_of<Eigen::Matrix<S, N, 1>>();
+  Eigen::Matrix<S, N, 1> encoder = zero_of<Eigen::Matrix<S, N, 1>>();
   std::uint16_t tcount = 0;
   std::uint16_t io_data = 0;
   std::uint16_t error = 0;
@@ -520,8 +520,8 @@ class MxtArm final : public RobotArm<S, N> {
   TimeNs last_send_ = 0;
   TimeNs last_command_time_ = 0;
   std::uint16_t hand_bits_ = 0;
-  Vector setpoint_ = Vector::Zero();  ///< last sent
-  Vector target_ = Vector::Zero();    ///< last commanded
+  Vector setpoint_ = zero_of<Vector>();  ///< last sent
+  Vector target_ = zero_of<Vector>();    ///< last commanded
   JointFeedback<S, N> sample_{};
   MxtSample<S, N> reply_{};
   MxtArmCounters counters_{};
