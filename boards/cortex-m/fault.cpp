@@ -20,20 +20,12 @@ void put_hex(const char* label, std::uint32_t v) {
   put(buf);
 }
 
-struct Bit {
-  std::uint32_t mask;
-  const char* name;
-};
-
-constexpr Bit kCfsrBits[] = {
-    {1u << 0, " IACCVIOL"},  {1u << 1, " DACCVIOL"},   {1u << 3, " MUNSTKERR"},
-    {1u << 4, " MSTKERR"},   {1u << 5, " MLSPERR"},    {1u << 7, " MMARVALID"},
-    {1u << 8, " IBUSERR"},   {1u << 9, " PRECISERR"},  {1u << 10, " IMPRECISERR"},
-    {1u << 11, " UNSTKERR"}, {1u << 12, " STKERR"},    {1u << 13, " LSPERR"},
-    {1u << 15, " BFARVALID"}, {1u << 16, " UNDEFINSTR"}, {1u << 17, " INVSTATE"},
-    {1u << 18, " INVPC"},    {1u << 19, " NOCP"},      {1u << 24, " UNALIGNED"},
-    {1u << 25, " DIVBYZERO"},
-};
+/// The CFSR's bit names by bit number, each ended by a 0 (an empty name: a reserved bit),
+/// bits 0..25 (the manual's MMFSR, BFSR and UFSR): one string, no table of pointers.
+constexpr char kCfsrNames[] =
+    "IACCVIOL\0DACCVIOL\0\0MUNSTKERR\0MSTKERR\0MLSPERR\0\0MMARVALID\0"
+    "IBUSERR\0PRECISERR\0IMPRECISERR\0UNSTKERR\0STKERR\0LSPERR\0\0BFARVALID\0"
+    "UNDEFINSTR\0INVSTATE\0INVPC\0NOCP\0\0\0\0\0UNALIGNED\0DIVBYZERO";
 
 const char* exception_name(std::uint32_t ipsr) {
   switch (ipsr & 0x1FFu) {
@@ -59,8 +51,15 @@ extern "C" [[noreturn]] __attribute__((used)) void lieact_fault_report(const std
   put(")\n  CFSR");
   put_hex(" = ", cfsr);
   put(":");
-  for (const Bit& b : kCfsrBits)
-    if ((cfsr & b.mask) != 0u) put(b.name);
+  const char* name = kCfsrNames;
+  for (std::uint32_t bit = 0; bit < 26; ++bit) {
+    if (*name != 0 && (cfsr & (1u << bit)) != 0u) {
+      put(" ");
+      put(name);
+    }
+    while (*name != 0) ++name;
+    ++name;
+  }
   put_hex("\n  HFSR = ", hfsr);
   if ((hfsr & (1u << 30)) != 0u) put(" FORCED");
   if ((hfsr & (1u << 1)) != 0u) put(" VECTTBL");

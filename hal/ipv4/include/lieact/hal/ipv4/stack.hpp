@@ -31,7 +31,9 @@
 // - Malformed input (short frames, lengths that disagree, bad checksums) is dropped and counted
 //   (in_malformed), never read beyond the frame.
 #include <array>
+#include <bit>
 #include <cstddef>
+#include <cstring>
 #include <cstdint>
 #include <lieact/hal/clock.hpp>
 #include <lieact/hal/datagram_socket.hpp>
@@ -235,21 +237,31 @@ class BasicUdpSocket final : private detail::UdpRing<Depth, SlotBytes, UdpSocket
 // Implementation.
 
 namespace detail {
-inline std::uint16_t get16(const std::uint8_t* p) noexcept { return static_cast<std::uint16_t>((p[0] << 8) | p[1]); }
-inline std::uint32_t get32(const std::uint8_t* p) noexcept {
-  return (static_cast<std::uint32_t>(get16(p)) << 16) | get16(p + 2);
+// Network byte order at any alignment: one (unaligned) load or store and a byte swap on a
+// little-endian machine (the Cortex-M3/M4 take unaligned halfwords and words), the plain
+// access on a big-endian one.
+inline std::uint16_t get16(const std::uint8_t* p) noexcept {
+  std::uint16_t v;
+  std::memcpy(&v, p, 2);
+  if constexpr (std::endian::native == std::endian::little) v = __builtin_bswap16(v);
+  return v;
 }
-inline void put16(std::uint8_t* p, std::uint32_t v) noexcept {
-  p[0] = static_cast<std::uint8_t>(v >> 8);
-  p[1] = static_cast<std::uint8_t>(v);
+inline std::uint32_t get32(const std::uint8_t* p) noexcept {
+  std::uint32_t v;
+  std::memcpy(&v, p, 4);
+  if constexpr (std::endian::native == std::endian::little) v = __builtin_bswap32(v);
+  return v;
+}
+inline void put16(std::uint8_t* p, std::uint32_t v32) noexcept {
+  auto v = static_cast<std::uint16_t>(v32);
+  if constexpr (std::endian::native == std::endian::little) v = __builtin_bswap16(v);
+  std::memcpy(p, &v, 2);
 }
 inline void put32(std::uint8_t* p, std::uint32_t v) noexcept {
-  put16(p, v >> 16);
-  put16(p + 2, v);
+  if constexpr (std::endian::native == std::endian::little) v = __builtin_bswap32(v);
+  std::memcpy(p, &v, 4);
 }
-inline void copy(std::uint8_t* d, const std::uint8_t* s, std::size_t n) noexcept {
-  for (std::size_t k = 0; k < n; ++k) d[k] = s[k];
-}
+inline void copy(std::uint8_t* d, const std::uint8_t* s, std::size_t n) noexcept { std::memcpy(d, s, n); }
 /// The ones' complement sum of p[0..n) as big-endian 16-bit words (an odd last byte padded with
 /// zero), added to `sum` and not yet folded (RFC 1071).
 inline std::uint32_t sum16(const std::uint8_t* p, std::size_t n, std::uint32_t sum = 0) noexcept {
@@ -630,7 +642,7 @@ inline void UdpSocketBase::deliver(const std::uint8_t* d, std::size_t n, const E
 
 inline HalStatus UdpSocketBase::send_to(const Endpoint& peer, const std::uint8_t* data, std::size_t n) noexcept {
   if (!open_) return HalStatus::NotStarted;
-  if (n == 0 || n > kMaxDatagram || data == nullptr || peer.port == 0) return HalStatus::BadArgument;
+  // send_udp checks the rest (n == 0, n > max_payload() <= kMaxDatagram, null data, port 0).
   const HalStatus s = stack_.send_udp(local_.port, peer, data, n);
   if (s != HalStatus::Ok) ++tx_errors_;
   return s;
