@@ -1,6 +1,9 @@
 #include <lieact/board/cortex_m.hpp>
 #include <lieact/board/lan9118.hpp>
 
+#include <bit>
+#include <cstring>
+
 extern "C" void lieact_unexpected_irq();
 
 namespace lieact::board {
@@ -27,6 +30,15 @@ constexpr int kSpin = 100000;  ///< bounded waits (the device answers within a f
 constexpr std::uint8_t kIrqPriority = 0x60;
 
 Lan9118Driver* g_instance = nullptr;
+
+// The FIFOs carry a frame's bytes in little-endian words, the Cortex-M's own order: a word is
+// the bytes as they lie in memory.
+static_assert(std::endian::native == std::endian::little);
+
+/// +1 on a counter only the interrupt handler writes (one writer: no read-modify-write loop).
+void bump(std::atomic<std::uint32_t>& c, std::uint32_t by = 1) noexcept {
+  c.store(c.load(std::memory_order_relaxed) + by, std::memory_order_relaxed);
+}
 }  // namespace
 
 std::uint32_t Lan9118Driver::reg(std::uint32_t off) const noexcept { return cortex_m::reg32(base_ + off); }
@@ -121,12 +133,11 @@ hal::HalStatus Lan9118Driver::send(const std::uint8_t* frame, std::size_t n) noe
   const auto len = static_cast<std::uint32_t>(n);
   set(kTxData, kTxFirst | kTxLast | len);
   set(kTxData, ((++tx_tag_ & 0xFFFFu) << 16) | len);
-  for (std::uint32_t w = 0; w < words; ++w) {
+  for (std::size_t at = 0; at < n; at += 4) {
     std::uint32_t v = 0;
-    for (std::uint32_t b = 0; b < 4; ++b) {
-      const std::size_t at = 4 * w + b;
-      if (at < n) v |= static_cast<std::uint32_t>(frame[at]) << (8 * b);
-    }
+    if (at + 4 <= n) std::memcpy(&v, frame + at, 4);  // one (unaligned) load
+    else
+      for (std::size_t k = at; k < n; ++k) v |= static_cast<std::uint32_t>(frame[k]) << (8 * (k - at));
     set(kTxData, v);
   }
   ++tx_frames_;
@@ -145,28 +156,25 @@ void Lan9118Driver::drain_rx() noexcept {
     const bool full = tail - head >= rx_slots_;
     if (bad || oversize || full) {
       for (std::uint32_t w = 0; w < words; ++w) static_cast<void>(reg(kRxData));
-      rx_errors_.fetch_add(bad ? 1u : 0u, std::memory_order_relaxed);
-      rx_oversize_.fetch_add(oversize ? 1u : 0u, std::memory_order_relaxed);
-      rx_dropped_.fetch_add(full && !bad && !oversize ? 1u : 0u, std::memory_order_relaxed);
+      bump(bad ? rx_errors_ : oversize ? rx_oversize_ : rx_dropped_);
       continue;
     }
     std::uint8_t* const data = rx_data_ + (tail % rx_slots_) * rx_frame_bytes_;
     const std::size_t n = len - 4;
-    for (std::uint32_t w = 0; w < words; ++w) {
+    for (std::size_t at = 0; at < 4 * std::size_t{words}; at += 4) {
       const std::uint32_t v = reg(kRxData);
-      for (std::uint32_t b = 0; b < 4; ++b) {
-        const std::size_t at = 4 * w + b;
-        if (at < n) data[at] = static_cast<std::uint8_t>(v >> (8 * b));
-      }
+      if (at + 4 <= n) std::memcpy(data + at, &v, 4);  // one (unaligned) store
+      else
+        for (std::size_t k = at; k < n; ++k) data[k] = static_cast<std::uint8_t>(v >> (8 * (k - at)));  // the FCS's bytes dropped
     }
     rx_len_[tail % rx_slots_] = n;
     rx_tail_.store(tail + 1, std::memory_order_release);
-    rx_frames_.fetch_add(1, std::memory_order_relaxed);
+    bump(rx_frames_);
   }
 }
 
 void Lan9118Driver::on_interrupt() noexcept {
-  rx_irqs_.fetch_add(1, std::memory_order_relaxed);
+  bump(rx_irqs_);
   drain_rx();
   set(kIntSts, kIntRsfl);
 }
