@@ -134,7 +134,7 @@ alignas(Controller) unsigned char g_storage[sizeof(Controller)];
 
 [[gnu::noinline]] void report(const Controller& c) noexcept {
   const Task& t = c.task;
-  board::write("controller: state ");
+  lieact::app::report::tell("state ");
   board::write(lieact::control::to_string(t.state()));
   board::write(" (");
   board::write(lieact::control::to_string(t.reason()));
@@ -191,11 +191,11 @@ struct Booted {
   b.robot = net.robot;
   b.xyz = net.xyz;
   if (g_wakeup.start() != HalStatus::Ok || g_clock.start() != HalStatus::Ok || g_uart.start(921600) != HalStatus::Ok) {
-    board::write("controller: clock or UART did not start\n");
+    lieact::app::report::tell("clock or UART did not start\n");
     lieact_board_exit(2);
   }
   if (g_nic.start(net.net.mac) != HalStatus::Ok || g_stack.start(net.net, g_dev, g_clock) != HalStatus::Ok) {
-    board::write("controller: Ethernet (LAN9118) did not start\n");
+    lieact::app::report::tell("Ethernet (LAN9118) did not start\n");
     lieact_board_exit(2);
   }
   b.port = &g_uart;
@@ -214,10 +214,10 @@ struct Booted {
     static_cast<void>(g_wakeup.wait_until(g_clock.now() + 1'000'000));
   }
   if (c.task.config_error() != lieact::control::ConfigError::None || c.loop.start() != HalStatus::Ok) {
-    board::write("controller: configuration refused or robot controller not reachable\n");
+    lieact::app::report::tell("configuration refused or robot controller not reachable\n");
     lieact_board_exit(3);
   }
-  board::write("controller: ready (MXT over Ethernet)\n");
+  lieact::app::report::tell("ready (MXT over Ethernet)\n");
   std::uint32_t phase = 0;
   for (std::uint32_t i = 0; cycles == 0 || i < cycles; ++i) {
     c.link.poll();

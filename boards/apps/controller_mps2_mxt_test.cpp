@@ -85,11 +85,11 @@ int main() {
   mb::NetSettings net;
   if (!mb::net_settings(w, net)) lieact_board_exit(64);
   if (g_wakeup.start() != HalStatus::Ok || g_clock.start() != HalStatus::Ok) {
-    board::write("controller: clock did not start\n");
+    lieact::app::report::tell("clock did not start\n");
     lieact_board_exit(2);
   }
   if (g_nic.start(net.net.mac) != HalStatus::Ok || g_stack.start(net.net, g_dev, g_clock) != HalStatus::Ok) {
-    board::write("controller: Ethernet (LAN9118) did not start\n");
+    lieact::app::report::tell("Ethernet (LAN9118) did not start\n");
     lieact_board_exit(2);
   }
   auto* arm = new (g_arm_storage)
@@ -106,7 +106,7 @@ int main() {
     static_cast<void>(node->report());
     lieact_board_exit(3);
   }
-  board::write(net.xyz ? "controller: ready (MXT over Ethernet, XYZ moves)\n" : "controller: ready (MXT over Ethernet)\n");
+  lieact::app::report::tell(net.xyz ? "ready (MXT over Ethernet, XYZ moves)\n" : "ready (MXT over Ethernet)\n");
   for (std::uint32_t i = 0; i < cycles; ++i) {
     node->cycle();
     g_stack.poll();  // ARP and ping between the cycles too

@@ -115,8 +115,9 @@ inline int read_cmdline(char* cmd, std::size_t cap) noexcept {
 }
 
 /// Reads the image's words from `cmd` (the semihosting command line: the image's name first).
-/// On a bad word prints it and the words the image takes, and returns 64 (the image exits with
-/// it); 0 to go on.
+/// On a bad word prints it (a bad number with its word's form, range and default:
+/// describe_error) and the names of the words the image takes, and returns 64 (the image exits
+/// with it); 0 to go on.
 template <std::size_t N>
 int refuse_bad_words(board::options::Words<N>& w, const char* cmd) noexcept {
   if (w.parse(cmd, true) == board::options::Error::None) return 0;
@@ -126,10 +127,8 @@ int refuse_bad_words(board::options::Words<N>& w, const char* cmd) noexcept {
   board::write(line);
   board::write("\ncontroller: the words:");
   for (std::size_t i = 0; i < N; ++i) {
-    board::options::Words<N>::describe_option(w.option(i), line, sizeof line, 0);
     board::write(" ");
-    board::write(line);
-    board::write(";");
+    board::write(w.option(i).name);
   }
   board::write("\n");
   return 64;

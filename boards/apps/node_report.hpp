@@ -11,6 +11,12 @@
 namespace lieact::app::report {
 
 inline void say(const char* s) noexcept { board::write(s); }
+/// One of the controller's own lines: "controller: " and `text` (the prefix stored once, not in
+/// every message).
+[[gnu::noinline]] inline void tell(const char* text) noexcept {
+  board::write("controller: ");
+  board::write(text);
+}
 
 inline void num_u(std::uint64_t v) noexcept {
   char b[24];

@@ -88,33 +88,33 @@ class BasicWireV2Mps2 {
       have_key = true;
 #endif
     }
-    if (have_key && insecure_) return refuse("controller: a key and insecure-v1 exclude each other\n", 64);
+    if (have_key && insecure_) return refuse("a key and insecure-v1 exclude each other\n", 64);
     if (insecure_) {
-      board::write("controller: wire v1 (insecure)\n");
+      report::tell("wire v1 (insecure)\n");
       return 0;
     }
     if (!have_key && no_host_link) {
-      board::write("controller: no host link (selffeed)\n");
+      report::tell("no host link (selffeed)\n");
       return 0;
     }
     if (!have_key)
-      return refuse("controller: refusing to start: no key=<file> for wire v2 (anyone on the link could command "
+      return refuse("refusing to start: no key=<file> for wire v2 (anyone on the link could command "
                     "the arm); insecure-v1 runs the unauthenticated v1 link\n", 64);
     if (!cmdline_text(cmd, "boot=", path, sizeof path))
-      return refuse("controller: refusing to start: no boot=<file> (the persistent boot counter keeps the "
+      return refuse("refusing to start: no boot=<file> (the persistent boot counter keeps the "
                     "handshake nonces fresh across resets)\n", 64);
     std::uint64_t boot = 0;
     if (!next_boot(path, boot)) return 2;
     const bool keyed = session_.set_key(k.key_id, k.bytes, k.size);
     nonces_.start(session_, boot);  // the session's keyed state (no second one)
     std::memset(k.bytes, 0, sizeof k.bytes);
-    if (!keyed) return refuse("controller: key refused\n", 2);
+    if (!keyed) return refuse("key refused\n", 2);
     port_ = new (port_storage_) Port(*port, session_, nonces_, Port::Policy::V2Only, max_raw);
     port = port_;
     char id[12], b[24];
     fmt::put_hex32(id, sizeof id, k.key_id);
     fmt::put_u64(b, sizeof b, boot);
-    board::write("controller: wire v2, key id ");
+    report::tell("wire v2, key id ");
     board::write(id);
     board::write(", boot ");
     board::write(b);
@@ -133,7 +133,7 @@ class BasicWireV2Mps2 {
 
  private:
   static int refuse(const char* why, int code) noexcept {
-    board::write(why);
+    report::tell(why);
     return code;
   }
 
@@ -141,7 +141,7 @@ class BasicWireV2Mps2 {
     char text[512];
     const int n = board::semihosting_read_file(path, text, sizeof text);
     if (n < 0) {
-      board::write("controller: key=");
+      report::tell("key=");
       board::write(path);
       board::write(": cannot read\n");
       return false;
@@ -151,7 +151,7 @@ class BasicWireV2Mps2 {
     if (r.ok()) return true;
     char line[24];
     fmt::put_u64(line, sizeof line, static_cast<std::uint64_t>(r.line));
-    board::write("controller: key=");
+    report::tell("key=");
     board::write(path);
     board::write(": line ");
     board::write(line);
@@ -186,7 +186,7 @@ class BasicWireV2Mps2 {
   }
 
   static bool bad_boot(const char* path) noexcept {
-    board::write("controller: boot=");
+    report::tell("boot=");
     board::write(path);
     board::write(": not a decimal counter, or cannot be written\n");
     return false;

@@ -121,7 +121,7 @@ class ControlTask {
   /// item: pending resets first, then the stop, so a stop always wins.
   [[nodiscard]] bool push(const Item& item) noexcept {
     if (item.kind() == ItemKind::Command && item.command().kind == wire::CommandKind::Stop) {
-      stop_req_.fetch_add(1u, std::memory_order_release);
+      stop_req_.fetch_add(1u, std::memory_order_release);  // the cycle takes it (exchange): two writers
       return true;
     }
     if (item.kind() == ItemKind::Command && item.command().kind == wire::CommandKind::Reset) {
@@ -129,7 +129,7 @@ class ControlTask {
       return true;
     }
     if (inbox_.try_push(item)) return true;
-    dropped_.fetch_add(1u, std::memory_order_relaxed);
+    bump(dropped_, std::memory_order_relaxed);
     return false;
   }
   [[nodiscard]] bool push_feature(const wire::FeatureMessage<Pose>& m) noexcept { return push(Item(m)); }
@@ -149,7 +149,7 @@ class ControlTask {
   }
   /// A new peer on the command link (its sequence numbers start afresh): the next sequenced
   /// item is accepted whatever its number. Producer side.
-  void restart_sequence() noexcept { seq_restart_.fetch_add(1u, std::memory_order_release); }
+  void restart_sequence() noexcept { bump(seq_restart_, std::memory_order_release); }
   std::uint32_t inbox_dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
 
   // ---- consumer side ----
@@ -290,6 +290,12 @@ class ControlTask {
   JointMotionGenerator<Plan, N> jog_;
   ServoOutput<Pose, N> sout_{};
   Inbox inbox_{};
+  /// +1 on a counter of the producer side that the consumer only reads (dropped_,
+  /// seq_restart_; not stop_req_ or resets_merged_, which the cycle takes with an exchange):
+  /// its one writer, so a load and a store with `order`, no read-modify-write loop.
+  static void bump(std::atomic<std::uint32_t>& c, std::memory_order order) noexcept {
+    c.store(c.load(std::memory_order_relaxed) + 1u, order);
+  }
   std::atomic<std::uint32_t> dropped_{0};
   SpscQueue<TimeNs, 4> resets_{};                 ///< latched Reset stamps
   std::atomic<std::uint32_t> stop_req_{0};        ///< latched Stop requests

@@ -133,20 +133,22 @@ class StackBase {
   HalStatus emit(const std::uint8_t* f, std::size_t n) noexcept;
   void flush_held() noexcept;
 
-  NetConfig cfg_{};
-  FrameDevice* dev_ = nullptr;
-  const Clock* clock_ = nullptr;
-  StackCounters counters_{};
+  // The constructor's arguments first, then every member whose initial value is zero in one
+  // block (the constructor clears it at once; start() sets cfg_).
   std::uint8_t* frame_;
   std::uint8_t* held_;
   std::size_t frame_bytes_;
+  std::uint16_t next_port_ = kFirstEphemeralPort;
+  std::uint16_t ip_id_ = 0;
+  NetConfig cfg_{0, 0, 0, {}};
+  FrameDevice* dev_ = nullptr;
+  const Clock* clock_ = nullptr;
+  StackCounters counters_{};
   std::array<ArpEntry, kArpEntries> arp_{};
   std::array<UdpSocketBase*, kSockets> sockets_{};
   std::size_t held_n_ = 0;  ///< 0: nothing held
   std::uint32_t held_hop_ = 0;
   TimeNs held_since_ = 0, last_request_ = 0;
-  std::uint16_t ip_id_ = 0;
-  std::uint16_t next_port_ = kFirstEphemeralPort;
 };
 
 namespace detail {
