@@ -98,11 +98,10 @@ class BasicWireV2Mps2 {
       return 0;
     }
     if (!have_key)
-      return refuse("refusing to start: no key=<file> for wire v2 (anyone on the link could command "
-                    "the arm); insecure-v1 runs the unauthenticated v1 link\n", 64);
+      return refuse("refusing to start: no key=<file> (wire v2: else anyone on the link commands the arm; "
+                    "insecure-v1 asks for v1)\n", 64);
     if (!cmdline_text(cmd, "boot=", path, sizeof path))
-      return refuse("refusing to start: no boot=<file> (the persistent boot counter keeps the "
-                    "handshake nonces fresh across resets)\n", 64);
+      return refuse("refusing to start: no boot=<file> (the boot counter keeps wire v2's nonces fresh)\n", 64);
     std::uint64_t boot = 0;
     if (!next_boot(path, boot)) return 2;
     const bool keyed = session_.set_key(k.key_id, k.bytes, k.size);
