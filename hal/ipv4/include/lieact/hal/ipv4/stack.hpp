@@ -554,7 +554,7 @@ inline HalStatus StackBase::send_udp(std::uint16_t from_port, const Endpoint& to
     }
     return HalStatus::Ok;
   }
-  if (now - e->learned >= kArpRefreshNs && now - last_request_ >= kArpRetryNs) {
+  if (e != nullptr && now - e->learned >= kArpRefreshNs && now - last_request_ >= kArpRetryNs) {  // not broadcast
     // Used while a new request refreshes it; the datagram first (the request reuses the frame).
     const HalStatus s = emit(f, len);
     last_request_ = now;
