@@ -167,7 +167,8 @@ class BasicStack final : private detail::StackBuffers<FrameBytes>, public StackB
 
 /// DatagramSocket over a started stack. Received datagrams wait in a ring of slots it does not
 /// own (BasicUdpSocket<Depth, SlotBytes> owns one; a full ring drops the newest, rx_dropped;
-/// a datagram larger than a slot is received as Overflow). local address 0 or the stack's.
+/// a datagram larger than a slot is received as Overflow). local address 0 or the stack's;
+/// local_endpoint() names the stack's address either way (the endpoint a peer sends to).
 class UdpSocketBase : public DatagramSocket {
  public:
   UdpSocketBase(const UdpSocketBase&) = delete;
@@ -599,7 +600,7 @@ inline HalStatus UdpSocketBase::open(const Endpoint& local) noexcept {
   local_ = Endpoint{};  // not matched by the stack while binding
   const HalStatus s = stack_.bind(*this, port);
   if (s != HalStatus::Ok) return s == HalStatus::WouldBlock ? HalStatus::IoError : s;
-  local_ = Endpoint{local.address, port};
+  local_ = Endpoint{stack_.config().address, port};  // 0 (any) is the one interface's address
   open_ = true;
   head_ = size_ = 0;
   return HalStatus::Ok;
