@@ -1,6 +1,7 @@
 # Fuzzing of every wire decoder (feature, command, status, clock-sync frames; COBS), of the
 # controller's communication side that dispatches them (WireLink), and of the MXT datagram
-# decoder with the robot controller model behind it (mxt).
+# decoder with the robot controller model behind it (mxt), and of the IPv4 stack's frame input
+# (ipv4: hal/ipv4 with a bound socket, clock steps and sends; every sent frame checked).
 #
 # With LIEACT_FUZZ=ON (preset host-fuzz: clang++-14) each target is a libFuzzer binary with
 # AddressSanitizer and UBSan; its CTest test (label "fuzz") runs it for a bounded time from
@@ -13,7 +14,7 @@ option(LIEACT_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
 # diff_<decoder>: the fixed-point (Q28) decoder against the double one on the same bytes
 # (fuzz_diff.hpp); seeded from the decoder's own corpus.
-set(LIEACT_FUZZ_DECODERS feature command status clock_sync cobs wire_link diff_feature diff_command diff_status canopen mxt)
+set(LIEACT_FUZZ_DECODERS feature command status clock_sync cobs wire_link diff_feature diff_command diff_status canopen mxt ipv4)
 set(LIEACT_FUZZ_RUNS 200000 CACHE STRING "libFuzzer -runs per target in the fuzz tests")
 set(LIEACT_FUZZ_MAX_TIME 10 CACHE STRING "libFuzzer -max_total_time (s) per target in the fuzz tests")
 
@@ -24,7 +25,7 @@ if(LIEACT_FUZZ)
   foreach(_d ${LIEACT_FUZZ_DECODERS})
     string(REGEX REPLACE "^diff_" "" _corpus ${_d})
     add_executable(fuzz_${_d} fuzz_${_d}.cpp)
-    target_link_libraries(fuzz_${_d} PRIVATE lieact::core lieact::hal_sim lieact::hal_canopen lieact::hal_mxt)
+    target_link_libraries(fuzz_${_d} PRIVATE lieact::core lieact::hal_sim lieact::hal_canopen lieact::hal_mxt lieact::hal_ipv4)
     target_compile_options(fuzz_${_d} PRIVATE -fsanitize=fuzzer,address,undefined
                            -fno-sanitize-recover=all -fno-omit-frame-pointer)
     target_link_options(fuzz_${_d} PRIVATE -fsanitize=fuzzer,address,undefined)
@@ -41,7 +42,7 @@ elseif(LIEACT_HOST_NATIVE)
   foreach(_d ${LIEACT_FUZZ_DECODERS})
     string(REGEX REPLACE "^diff_" "" _corpus ${_d})
     add_executable(fuzz_replay_${_d} fuzz_${_d}.cpp replay_main.cpp)
-    target_link_libraries(fuzz_replay_${_d} PRIVATE lieact::core lieact::hal_sim lieact::hal_canopen lieact::hal_mxt lieact_test_warnings)
+    target_link_libraries(fuzz_replay_${_d} PRIVATE lieact::core lieact::hal_sim lieact::hal_canopen lieact::hal_mxt lieact::hal_ipv4 lieact_test_warnings)
     file(GLOB _seeds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${_corpus}/*)
     add_test(NAME fuzz_replay_${_d} COMMAND fuzz_replay_${_d} ${_seeds})
     set_tests_properties(fuzz_replay_${_d} PROPERTIES LABELS fuzz-replay TIMEOUT 60)
