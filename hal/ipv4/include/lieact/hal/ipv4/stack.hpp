@@ -394,7 +394,6 @@ inline void StackBase::input_arp(std::size_t n) noexcept {
     std::uint8_t mac[6];
     detail::copy(mac, a + 8, 6);
     send_arp(2, mac, sender);
-    ++counters_.arp_replies;
   }
 }
 
@@ -413,8 +412,8 @@ inline void StackBase::send_arp(std::uint16_t op, const std::uint8_t* to_mac, st
   detail::put32(a + 14, cfg_.address);
   for (int k = 0; k < 6; ++k) a[18 + k] = op == 1 ? 0 : to_mac[k];
   detail::put32(a + 24, to_ip);
-  if (op == 1) ++counters_.arp_requests;
-  static_cast<void>(emit(f, kEthHeader + kArpBody));
+  const HalStatus s = emit(f, kEthHeader + kArpBody);
+  if (s == HalStatus::Ok) ++(op == 1 ? counters_.arp_requests : counters_.arp_replies);  // sent ones
 }
 
 inline void StackBase::put_ip(std::uint8_t* f, const std::uint8_t* to_mac, std::uint32_t to_ip, std::uint8_t proto,
