@@ -119,7 +119,11 @@ class StackBase {
   void learn(std::uint32_t ip, const std::uint8_t* mac, bool add) noexcept;
   ArpEntry* lookup(std::uint32_t ip) noexcept;
   bool on_subnet(std::uint32_t ip) const noexcept { return ((ip ^ cfg_.address) & cfg_.netmask) == 0; }
-  bool is_broadcast(std::uint32_t ip) const noexcept { return ip == 0xFFFFFFFFu || (on_subnet(ip) && (ip | cfg_.netmask) == 0xFFFFFFFFu); }
+  /// 255.255.255.255 or the subnet's broadcast; a /31 or /32 has none (RFC 3021: both of a /31's
+  /// addresses are hosts).
+  bool is_broadcast(std::uint32_t ip) const noexcept {
+    return ip == 0xFFFFFFFFu || (cfg_.netmask < 0xFFFFFFFEu && on_subnet(ip) && (ip | cfg_.netmask) == 0xFFFFFFFFu);
+  }
   void send_arp(std::uint16_t op, const std::uint8_t* to_mac, std::uint32_t to_ip) noexcept;
   /// Ethernet and IPv4 headers into frame[0..34): from us to `to_ip` / `to_mac`, `payload`
   /// bytes of protocol `proto` after them.
