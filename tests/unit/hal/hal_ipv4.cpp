@@ -1134,6 +1134,50 @@ LIEACT_TEST(ipv4_arp_entry_refreshed_when_old) {
   LIEACT_CHECK(r.dev.sent() == 4 && parse(r.dev.sent_frame(3), kMaxFrame).dst == kPeer2Mac);
 }
 
+LIEACT_TEST(ipv4_counters_count_what_was_sent) {
+  // arp_replies and arp_requests are frames sent (as echo_replies): a busy device sends none.
+  Rig& r = rig();
+  r.dev.busy = true;
+  r.feed(arp(1, kPeerMac, kPeerIp, kZeroMac, kOurIp, kAllMac));
+  const std::uint8_t d[4] = {1, 2, 3, 4};
+  LIEACT_CHECK(r.sock.send_to(Endpoint{kPeer2Ip, kPeerPort}, d, 4) == HalStatus::Ok);  // held, its request lost
+  r.feed(echo_request(kOurMac, kPeerMac, kPeerIp, kOurIp, 1, d, 4));
+  const StackCounters& c = r.stack.counters();
+  LIEACT_CHECK(c.out_busy == 3 && c.frames_out == 0);
+  LIEACT_CHECK(c.arp_replies == 0 && c.arp_requests == 0 && c.echo_replies == 0);
+  r.dev.busy = false;
+  r.clock.advance(StackBase::kArpRetryNs);
+  r.stack.poll();  // the retry goes out
+  LIEACT_CHECK(c.arp_requests == 1 && c.frames_out == 1 && r.dev.sent() == 1);
+}
+
+LIEACT_TEST(ipv4_point_to_point_31) {
+  // RFC 3021: a /31 has no broadcast address; both addresses are hosts. 10.0.0.2/31, the peer
+  // 10.0.0.3: resolved by ARP, learned, sent to its MAC.
+  Rig& r = fresh<Rig>();
+  NetConfig cfg = our_config();
+  cfg.netmask = 0xFFFFFFFEu;
+  LIEACT_CHECK(r.stack.start(cfg, r.dev, r.clock) == HalStatus::Ok);
+  LIEACT_CHECK(r.sock.open(Endpoint{0, kPort}) == HalStatus::Ok);
+  const std::uint8_t d[4] = {1, 2, 3, 4};
+  LIEACT_CHECK(r.sock.send_to(Endpoint{kPeer2Ip, kPeerPort}, d, 4) == HalStatus::Ok);
+  LIEACT_CHECK(r.dev.sent() == 1);
+  Parsed p = parse(r.dev.sent_frame(0), kMaxFrame);
+  LIEACT_CHECK(p.ok && p.type == 0x0806 && p.op == 1 && p.tpa == kPeer2Ip);
+  r.feed(arp(2, kPeer2Mac, kPeer2Ip, kOurMac, kOurIp, kOurMac));
+  LIEACT_CHECK(r.dev.sent() == 2);
+  p = parse(r.dev.sent_frame(1), kMaxFrame);
+  LIEACT_CHECK(p.ok && p.type == 0x0800 && p.dst == kPeer2Mac && p.ip_dst == kPeer2Ip);
+  // 255.255.255.255 stays broadcast; the peer's address is not (a UDP to it is not ours).
+  r.feed(udp(kAllMac, kPeer2Mac, kOurIp, kPeerPort, kPeer2Ip, kPort, d, 4));
+  LIEACT_CHECK(r.stack.counters().in_dropped == 1);
+  r.feed(udp(kAllMac, kPeer2Mac, kPeer2Ip, kPeerPort, 0xFFFFFFFFu, kPort, d, 4));
+  std::uint8_t buf[8];
+  std::size_t got = 0;
+  Endpoint from;
+  LIEACT_CHECK(r.sock.receive(buf, sizeof buf, got, from) == HalStatus::Ok && got == 4);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Sockets
 
