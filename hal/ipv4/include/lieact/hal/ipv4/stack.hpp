@@ -19,7 +19,8 @@
 //   header checksum and lengths, options skipped; fragments are dropped and counted (the MXT
 //   datagram is 196 bytes); ICMP echo requests with a valid checksum get their reply (the
 //   request's options are not copied); UDP with a valid checksum (0: none) goes to the socket
-//   bound to its port, else an ICMP port unreachable goes back.
+//   bound to its port, else an ICMP port unreachable goes back. No ICMP goes to a source that
+//   is not one host, nor for a link-layer broadcast (RFC 1122 3.2.2).
 // - Sent: UDP datagrams with a checksum, TTL 64, don't-fragment, to an address of the subnet
 //   (ARP for it) or through the gateway (gateway 0: no route, IoError), broadcast to
 //   ff:ff:ff:ff:ff:ff. The first datagram to a next hop without an ARP entry waits in the
@@ -123,6 +124,10 @@ class StackBase {
   /// addresses are hosts).
   bool is_broadcast(std::uint32_t ip) const noexcept {
     return ip == 0xFFFFFFFFu || (cfg_.netmask < 0xFFFFFFFEu && on_subnet(ip) && (ip | cfg_.netmask) == 0xFFFFFFFFu);
+  }
+  /// One host (RFC 1122 3.2.1.3): not 0, loopback, broadcast, multicast or class E.
+  bool is_host(std::uint32_t ip) const noexcept {
+    return ip != 0 && (ip >> 24) != 127 && ip < 0xE0000000u && !is_broadcast(ip);
   }
   void send_arp(std::uint16_t op, const std::uint8_t* to_mac, std::uint32_t to_ip) noexcept;
   /// Ethernet and IPv4 headers into frame[0..34): from us to `to_ip` / `to_mac`, `payload`
@@ -467,7 +472,7 @@ inline void StackBase::input_ip(std::size_t n) noexcept {
       ++counters_.in_malformed;
       return;
     }
-    if (p[0] != 8 || p[1] != 0) {  // an echo request only
+    if (p[0] != 8 || p[1] != 0 || !is_host(src)) {  // an echo request from one host only
       ++counters_.in_dropped;
       return;
     }
@@ -502,7 +507,9 @@ inline void StackBase::input_ip(std::size_t n) noexcept {
     }
   }
   ++counters_.udp_no_socket;
-  if (!unicast) return;
+  // No ICMP error for a broadcast, a link-layer broadcast or multicast, or a source that is not
+  // one host (RFC 1122 3.2.2).
+  if (!unicast || (f[0] & 1u) != 0 || !is_host(src)) return;
   // Port unreachable (type 3, code 3) with the datagram's IP header and 8 bytes (RFC 792),
   // to the sender through the frame's source MAC.
   const std::size_t quoted = ihl + 8;
