@@ -876,6 +876,28 @@ LIEACT_TEST(ipv4_udp_port_unreachable) {
   LIEACT_CHECK(r.dev.sent() == 0 && r.stack.counters().udp_no_socket == 4);
 }
 
+LIEACT_TEST(ipv4_no_icmp_to_what_is_not_one_host) {
+  // RFC 1122 3.2.2: no ICMP error for a datagram sent as a link-layer broadcast or multicast,
+  // or whose source is not one host (0, loopback, broadcast, multicast, class E); 3.2.1.3: such
+  // sources are discarded, so no echo reply either.
+  Rig& r = rig();
+  const std::uint8_t d[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+  const StackCounters& c = r.stack.counters();
+  r.feed(udp(kAllMac, kPeerMac, kPeerIp, 5555, kOurIp, 7777, d, 8));  // our address, broadcast MAC
+  r.feed(udp(Mac{0x01, 0x00, 0x5E, 0, 0, 1}, kPeerMac, kPeerIp, 5555, kOurIp, 7777, d, 8));  // multicast MAC
+  LIEACT_CHECK(c.in_dropped == 1);  // the multicast MAC is not ours
+  for (std::uint32_t src : {0u, 0x7F000001u, kSubnetBcast, 0xFFFFFFFFu, 0xE0000001u, 0xF0000001u}) {
+    r.feed(udp(kOurMac, kPeerMac, src, 5555, kOurIp, 7777, d, 8));
+    r.feed(echo_request(kOurMac, kPeerMac, src, kOurIp, 1, d, 8));
+  }
+  LIEACT_CHECK(r.dev.sent() == 0);
+  LIEACT_CHECK(c.udp_no_socket == 7 && c.in_dropped == 7 && c.echo_replies == 0);
+  // From one host, both are answered.
+  r.feed(udp(kOurMac, kPeerMac, kPeerIp, 5555, kOurIp, 7777, d, 8));
+  r.feed(echo_request(kOurMac, kPeerMac, kFarIp, kOurIp, 1, d, 8));
+  LIEACT_CHECK(r.dev.sent() == 2 && c.echo_replies == 1);
+}
+
 LIEACT_TEST(ipv4_udp_ring_full_and_overflow) {
   Rig& r = rig(0, false);
   BasicUdpSocket<2, 64> s(r.stack);
