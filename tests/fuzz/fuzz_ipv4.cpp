@@ -89,6 +89,9 @@ class CheckingDevice final : public FrameDevice {
     if (h[9] == 1) {
       LIEACT_FUZZ_REQUIRE(len >= 8 && oc_add(0, p, len) == 0xFFFF);
       LIEACT_FUZZ_REQUIRE((p[0] == 0 && p[1] == 0) || (p[0] == 3 && p[1] == 3));
+      // ICMP to one host only (RFC 1122 3.2.2).
+      const std::uint32_t dst = rd32(h + 16);
+      LIEACT_FUZZ_REQUIRE(dst != 0 && (dst >> 24) != 127 && dst < 0xE0000000u && dst != 0x0A0000FFu);
       return;
     }
     LIEACT_FUZZ_REQUIRE(h[9] == 17 && len >= 8 && rd16(p + 4) == len && rd16(p + 6) != 0);

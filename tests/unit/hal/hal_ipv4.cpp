@@ -259,6 +259,8 @@ Parsed parse(const Frame& f, std::size_t frame_bytes) {
   p.payload_n = f.n - 34;
   if (p.proto == 1) {
     if (p.payload_n < 8 || oc_sum(p.payload, p.payload_n) != 0xFFFF) return fail("ICMP checksum");
+    if (p.ip_dst == 0 || (p.ip_dst >> 24) == 127 || p.ip_dst >= 0xE0000000u || p.ip_dst == kSubnetBcast)
+      return fail("ICMP to no single host");
     p.ok = true;
     return p;
   }
@@ -886,7 +888,7 @@ LIEACT_TEST(ipv4_no_icmp_to_what_is_not_one_host) {
   r.feed(udp(kAllMac, kPeerMac, kPeerIp, 5555, kOurIp, 7777, d, 8));  // our address, broadcast MAC
   r.feed(udp(Mac{0x01, 0x00, 0x5E, 0, 0, 1}, kPeerMac, kPeerIp, 5555, kOurIp, 7777, d, 8));  // multicast MAC
   LIEACT_CHECK(c.in_dropped == 1);  // the multicast MAC is not ours
-  for (std::uint32_t src : {0u, 0x7F000001u, kSubnetBcast, 0xFFFFFFFFu, 0xE0000001u, 0xF0000001u}) {
+  for (std::uint32_t src : std::array<std::uint32_t, 6>{0u, 0x7F000001u, kSubnetBcast, 0xFFFFFFFFu, 0xE0000001u, 0xF0000001u}) {
     r.feed(udp(kOurMac, kPeerMac, src, 5555, kOurIp, 7777, d, 8));
     r.feed(echo_request(kOurMac, kPeerMac, src, kOurIp, 1, d, 8));
   }
@@ -1088,7 +1090,7 @@ LIEACT_TEST(ipv4_udp_send_routes_and_errors) {
     LIEACT_CHECK(r.sock.send_to(Endpoint{kFarIp, 53}, d, 4) == HalStatus::IoError);
     LIEACT_CHECK(r.stack.counters().tx_no_route == 1 && r.dev.sent() == 0 && r.sock.tx_errors() == 1);
     // Broadcast: to ff:ff:ff:ff:ff:ff without ARP.
-    for (std::uint32_t bc : {0xFFFFFFFFu, kSubnetBcast}) {
+    for (std::uint32_t bc : std::array<std::uint32_t, 2>{0xFFFFFFFFu, kSubnetBcast}) {
       r.dev.clear_sent();
       LIEACT_CHECK(r.sock.send_to(Endpoint{bc, 9}, d, 4) == HalStatus::Ok);
       LIEACT_CHECK(r.dev.sent() == 1);
