@@ -178,6 +178,9 @@ class BasicStack final : private detail::StackBuffers<FrameBytes>, public StackB
 /// own (BasicUdpSocket<Depth, SlotBytes> owns one; a full ring drops the newest, rx_dropped;
 /// a datagram larger than a slot is received as Overflow). local address 0 or the stack's;
 /// local_endpoint() names the stack's address either way (the endpoint a peer sends to).
+/// close() an open socket before it is destroyed: the destructor is trivial (the images'
+/// sockets are globals, never destroyed; a destructor would cost an atexit registration), so
+/// a socket destroyed open stays bound and the stack delivers into freed memory.
 class UdpSocketBase : public DatagramSocket {
  public:
   UdpSocketBase(const UdpSocketBase&) = delete;
