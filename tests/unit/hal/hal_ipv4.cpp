@@ -939,6 +939,7 @@ LIEACT_TEST(ipv4_udp_ring_full_and_overflow) {
   d2.push(udp(kOurMac, kPeerMac, kPeerIp, kPeerPort, kOurIp, 9, data, 2));
   small.poll();
   LIEACT_CHECK(small.counters().udp_no_socket == 1 && d2.sent() == 0);
+  s.close();  // before it goes out of scope (the stack outlives it)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1129,6 +1130,7 @@ LIEACT_TEST(ipv4_udp_send_routes_and_errors) {
     LIEACT_CHECK(sock.send_to(Endpoint{0xFFFFFFFFu, 9}, big, 215) == HalStatus::BadArgument);
     LIEACT_CHECK(sock.send_to(Endpoint{0xFFFFFFFFu, 9}, big, 214) == HalStatus::Ok);
     LIEACT_CHECK(dev.sent() == 1 && dev.sent_frame(0).n == 256 && parse(dev.sent_frame(0), 256).ok);
+    sock.close();
   }
 }
 
@@ -1156,6 +1158,53 @@ LIEACT_TEST(ipv4_arp_entry_refreshed_when_old) {
   r.clock.advance(StackBase::kArpRetryNs);
   LIEACT_CHECK(r.sock.send_to(peer, d, 4) == HalStatus::Ok);
   LIEACT_CHECK(r.dev.sent() == 4 && parse(r.dev.sent_frame(3), kMaxFrame).dst == kPeer2Mac);
+}
+
+LIEACT_TEST(ipv4_arp_table_replaces_the_oldest) {
+  // kArpEntries (2): a third host learned from its request for us replaces the oldest entry.
+  Rig& r = rig();
+  static_assert(StackBase::kArpEntries == 2);
+  const Mac third_mac = {0x52, 0x54, 0x00, 0x33, 0x33, 0x33};
+  constexpr std::uint32_t kThirdIp = 0x0A000004u;
+  r.learn_peer(kPeerIp, kPeerMac);
+  r.clock.advance(kMs);
+  r.learn_peer(kPeer2Ip, kPeer2Mac);
+  r.clock.advance(kMs);
+  r.learn_peer(kPeerIp, kPeerMac);  // the peer again: now the newer of the two
+  r.clock.advance(kMs);
+  r.learn_peer(kThirdIp, third_mac);  // replaces peer 2
+  const std::uint8_t d[2] = {1, 2};
+  LIEACT_CHECK(r.sock.send_to(Endpoint{kPeerIp, kPeerPort}, d, 2) == HalStatus::Ok);
+  LIEACT_CHECK(r.sock.send_to(Endpoint{kThirdIp, kPeerPort}, d, 2) == HalStatus::Ok);
+  LIEACT_CHECK(r.dev.sent() == 2);
+  LIEACT_CHECK(parse(r.dev.sent_frame(0), kMaxFrame).dst == kPeerMac);
+  LIEACT_CHECK(parse(r.dev.sent_frame(1), kMaxFrame).dst == third_mac);
+  LIEACT_CHECK(r.sock.send_to(Endpoint{kPeer2Ip, kPeerPort}, d, 2) == HalStatus::Ok);
+  const Parsed p = parse(r.dev.sent_frame(2), kMaxFrame);
+  LIEACT_CHECK(r.dev.sent() == 3 && p.type == 0x0806 && p.tpa == kPeer2Ip);  // forgotten: asked again
+}
+
+LIEACT_TEST(ipv4_held_datagram_for_another_hop_replaced) {
+  // One held frame: a datagram to a second unresolved hop replaces the first one's (counted)
+  // and asks for the new hop; the first hop's late reply sends nothing, the second's sends it.
+  Rig& r = rig();
+  const std::uint8_t a[3] = {0xA, 0xA, 0xA}, b[5] = {0xB, 0xB, 0xB, 0xB, 0xB};
+  LIEACT_CHECK(r.sock.send_to(Endpoint{kPeerIp, kPeerPort}, a, 3) == HalStatus::Ok);
+  r.clock.advance(100 * kMs);
+  LIEACT_CHECK(r.sock.send_to(Endpoint{kPeer2Ip, kPeerPort}, b, 5) == HalStatus::Ok);
+  LIEACT_CHECK(r.stack.counters().tx_replaced == 1 && r.dev.sent() == 2);
+  LIEACT_CHECK(parse(r.dev.sent_frame(1), kMaxFrame).tpa == kPeer2Ip);
+  r.feed(arp(2, kPeerMac, kPeerIp, kOurMac, kOurIp, kOurMac));
+  LIEACT_CHECK(r.dev.sent() == 2);
+  // Its give-up counts from its own request: 1.9 s after it, still held.
+  for (int k = 0; k < 19; ++k) {
+    r.clock.advance(100 * kMs);
+    r.stack.poll();
+  }
+  LIEACT_CHECK(r.stack.counters().tx_unresolved == 0);
+  r.feed(arp(2, kPeer2Mac, kPeer2Ip, kOurMac, kOurIp, kOurMac));
+  const Parsed p = parse(r.dev.sent_frame(r.dev.sent() - 1), kMaxFrame);
+  LIEACT_CHECK(p.ok && p.type == 0x0800 && p.dst == kPeer2Mac && p.data_n == 5 && same(p.data, b, 5));
 }
 
 LIEACT_TEST(ipv4_counters_count_what_was_sent) {
