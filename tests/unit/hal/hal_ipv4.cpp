@@ -628,7 +628,7 @@ LIEACT_TEST(ipv4_echo_reply_exact) {
   Rig& r = rig();
   std::uint8_t data[56];
   fill_pattern(data, sizeof data, 0x10);
-  for (std::size_t n : {std::size_t{56}, std::size_t{0}, std::size_t{1}, std::size_t{57 - 1}, std::size_t{1}}) {
+  for (std::size_t n : {std::size_t{56}, std::size_t{0}, std::size_t{1}, std::size_t{55}, std::size_t{2}}) {
     r.dev.clear_sent();
     const std::uint32_t id_seq = 0x4D2A0000u + static_cast<std::uint32_t>(n);
     IpOpts o;
@@ -644,15 +644,18 @@ LIEACT_TEST(ipv4_echo_reply_exact) {
     LIEACT_CHECK(oc_sum(s.b.data() + 14, 20) == 0xFFFF && oc_sum(s.b.data() + 34, s.n - 34) == 0xFFFF);
   }
   LIEACT_CHECK(r.stack.counters().echo_replies == 5);
-  // An odd length and a large one.
-  std::uint8_t big[1400];
+  // The largest (a 1514-byte frame) and an odd length below it.
+  static std::uint8_t big[1472];
   fill_pattern(big, sizeof big, 3);
-  r.dev.clear_sent();
-  r.feed(echo_request(kOurMac, kPeerMac, kPeerIp, kOurIp, 0x00010203u, big, 1400));
-  LIEACT_CHECK(r.dev.sent() == 1);
-  const Parsed p = parse(r.dev.sent_frame(0), kMaxFrame);
-  const Frame e = expected_echo_reply(0x00010203u, big, 1400, p.ip_id);
-  LIEACT_CHECK(p.ok && r.dev.sent_frame(0).n == e.n && same(r.dev.sent_frame(0).b.data(), e.b.data(), e.n));
+  for (std::size_t n : {std::size_t{1472}, std::size_t{1471}}) {
+    r.dev.clear_sent();
+    r.feed(echo_request(kOurMac, kPeerMac, kPeerIp, kOurIp, 0x00010203u, big, n));
+    LIEACT_CHECK(r.dev.sent() == 1);
+    const Parsed p = parse(r.dev.sent_frame(0), kMaxFrame);
+    const Frame e = expected_echo_reply(0x00010203u, big, n, p.ip_id);
+    LIEACT_CHECK(p.ok && r.dev.sent_frame(0).n == e.n && same(r.dev.sent_frame(0).b.data(), e.b.data(), e.n));
+    LIEACT_CHECK(e.n == 14 + 20 + 8 + n);
+  }
   // An echo request to broadcast MAC (and our address) is answered to the sender's MAC.
   r.dev.clear_sent();
   r.feed(echo_request(kAllMac, kPeerMac, kPeerIp, kOurIp, 0x1u, data, 8));
