@@ -19,7 +19,8 @@
 //   header checksum and lengths, options skipped; fragments are dropped and counted (the MXT
 //   datagram is 196 bytes); ICMP echo requests with a valid checksum get their reply (the
 //   request's options are not copied); UDP with a valid checksum (0: none) goes to the socket
-//   bound to its port, else an ICMP port unreachable goes back.
+//   bound to its port, else an ICMP port unreachable goes back. No ICMP goes to a source that
+//   is not one host, nor for a link-layer broadcast (RFC 1122 3.2.2).
 // - Sent: UDP datagrams with a checksum, TTL 64, don't-fragment, to an address of the subnet
 //   (ARP for it) or through the gateway (gateway 0: no route, IoError; the stack's own address
 //   has no loopback: IoError too), broadcast to
@@ -123,7 +124,15 @@ class StackBase {
   void learn(std::uint32_t ip, const std::uint8_t* mac, bool add) noexcept;
   ArpEntry* lookup(std::uint32_t ip) noexcept;
   bool on_subnet(std::uint32_t ip) const noexcept { return ((ip ^ cfg_.address) & cfg_.netmask) == 0; }
-  bool is_broadcast(std::uint32_t ip) const noexcept { return ip == 0xFFFFFFFFu || (on_subnet(ip) && (ip | cfg_.netmask) == 0xFFFFFFFFu); }
+  /// 255.255.255.255 or the subnet's broadcast; a /31 or /32 has none (RFC 3021: both of a /31's
+  /// addresses are hosts).
+  bool is_broadcast(std::uint32_t ip) const noexcept {
+    return ip == 0xFFFFFFFFu || (cfg_.netmask < 0xFFFFFFFEu && on_subnet(ip) && (ip | cfg_.netmask) == 0xFFFFFFFFu);
+  }
+  /// One host (RFC 1122 3.2.1.3): not 0, loopback, broadcast, multicast or class E.
+  bool is_host(std::uint32_t ip) const noexcept {
+    return ip != 0 && (ip >> 24) != 127 && ip < 0xE0000000u && !is_broadcast(ip);
+  }
   void send_arp(std::uint16_t op, const std::uint8_t* to_mac, std::uint32_t to_ip) noexcept;
   /// Ethernet and IPv4 headers into frame[0..34): from us to `to_ip` / `to_mac`, `payload`
   /// bytes of protocol `proto` after them.
@@ -174,7 +183,11 @@ class BasicStack final : private detail::StackBuffers<FrameBytes>, public StackB
 
 /// DatagramSocket over a started stack. Received datagrams wait in a ring of slots it does not
 /// own (BasicUdpSocket<Depth, SlotBytes> owns one; a full ring drops the newest, rx_dropped;
-/// a datagram larger than a slot is received as Overflow). local address 0 or the stack's.
+/// a datagram larger than a slot is received as Overflow). local address 0 or the stack's;
+/// local_endpoint() names the stack's address either way (the endpoint a peer sends to).
+/// close() an open socket before it is destroyed: the destructor is trivial (the images'
+/// sockets are globals, never destroyed; a destructor would cost an atexit registration), so
+/// a socket destroyed open stays bound and the stack delivers into freed memory.
 class UdpSocketBase : public DatagramSocket {
  public:
   UdpSocketBase(const UdpSocketBase&) = delete;
@@ -410,7 +423,6 @@ inline void StackBase::input_arp(std::size_t n) noexcept {
     std::uint8_t mac[6];
     detail::copy(mac, a + 8, 6);
     send_arp(2, mac, sender);
-    ++counters_.arp_replies;
   }
 }
 
@@ -429,8 +441,8 @@ inline void StackBase::send_arp(std::uint16_t op, const std::uint8_t* to_mac, st
   detail::put32(a + 14, cfg_.address);
   for (int k = 0; k < 6; ++k) a[18 + k] = op == 1 ? 0 : to_mac[k];
   detail::put32(a + 24, to_ip);
-  if (op == 1) ++counters_.arp_requests;
-  static_cast<void>(emit(f, kEthHeader + kArpBody));
+  const HalStatus s = emit(f, kEthHeader + kArpBody);
+  if (s == HalStatus::Ok) ++(op == 1 ? counters_.arp_requests : counters_.arp_replies);  // sent ones
 }
 
 inline void StackBase::put_ip(std::uint8_t* f, const std::uint8_t* to_mac, std::uint32_t to_ip, std::uint8_t proto,
@@ -480,7 +492,7 @@ inline void StackBase::input_ip(std::size_t n) noexcept {
       ++counters_.in_malformed;
       return;
     }
-    if (p[0] != 8 || p[1] != 0) {  // an echo request only
+    if (p[0] != 8 || p[1] != 0 || !is_host(src)) {  // an echo request from one host only
       ++counters_.in_dropped;
       return;
     }
@@ -515,7 +527,9 @@ inline void StackBase::input_ip(std::size_t n) noexcept {
     }
   }
   ++counters_.udp_no_socket;
-  if (!unicast) return;
+  // No ICMP error for a broadcast, a link-layer broadcast or multicast, or a source that is not
+  // one host (RFC 1122 3.2.2).
+  if (!unicast || (f[0] & 1u) != 0 || !is_host(src)) return;
   // Port unreachable (type 3, code 3) with the datagram's IP header and 8 bytes (RFC 792),
   // to the sender through the frame's source MAC.
   const std::size_t quoted = ihl + 8;
@@ -571,7 +585,7 @@ inline HalStatus StackBase::send_udp(std::uint16_t from_port, const Endpoint& to
     }
     return HalStatus::Ok;
   }
-  if (now - e->learned >= kArpRefreshNs && now - last_request_ >= kArpRetryNs) {
+  if (e != nullptr && now - e->learned >= kArpRefreshNs && now - last_request_ >= kArpRetryNs) {  // not broadcast
     // Used while a new request refreshes it; the datagram first (the request reuses the frame).
     const HalStatus s = emit(f, len);
     last_request_ = now;
@@ -616,7 +630,7 @@ inline HalStatus UdpSocketBase::open(const Endpoint& local) noexcept {
   local_ = Endpoint{};  // not matched by the stack while binding
   const HalStatus s = stack_.bind(*this, port);
   if (s != HalStatus::Ok) return s == HalStatus::WouldBlock ? HalStatus::IoError : s;
-  local_ = Endpoint{local.address, port};
+  local_ = Endpoint{stack_.config().address, port};  // 0 (any) is the one interface's address
   open_ = true;
   head_ = size_ = 0;
   return HalStatus::Ok;
