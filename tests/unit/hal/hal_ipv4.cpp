@@ -1093,6 +1093,9 @@ LIEACT_TEST(ipv4_udp_send_routes_and_errors) {
     Rig& r = rig();
     LIEACT_CHECK(r.sock.send_to(Endpoint{kFarIp, 53}, d, 4) == HalStatus::IoError);
     LIEACT_CHECK(r.stack.counters().tx_no_route == 1 && r.dev.sent() == 0 && r.sock.tx_errors() == 1);
+    // Our own address: no loopback on this stack, IoError at once (not an ARP for ourselves).
+    LIEACT_CHECK(r.sock.send_to(Endpoint{kOurIp, 53}, d, 4) == HalStatus::IoError);
+    LIEACT_CHECK(r.stack.counters().tx_no_route == 2 && r.dev.sent() == 0 && r.stack.counters().arp_requests == 0);
     // Broadcast: to ff:ff:ff:ff:ff:ff without ARP.
     for (std::uint32_t bc : std::array<std::uint32_t, 2>{0xFFFFFFFFu, kSubnetBcast}) {
       r.dev.clear_sent();
