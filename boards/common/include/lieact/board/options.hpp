@@ -20,6 +20,16 @@ enum class Kind : std::uint8_t {
   Text,    ///< key=<text, not empty, no space> (a path, an address: checked by its reader)
 };
 
+/// A word's help text: kept on Linux (CLI11's --help); the bare-metal images never print it, so
+/// there it is an empty member that takes no room in their tables.
+#ifdef LIEACT_BOARD_CPU_HZ
+struct OptionHelp {
+  constexpr OptionHelp(const char*) noexcept {}  // NOLINT(google-explicit-constructor): a text converts
+};
+#else
+using OptionHelp = const char*;
+#endif
+
 /// One word of an image's command line.
 struct Option {
   const char* name;  ///< the key, without '='
@@ -27,7 +37,7 @@ struct Option {
   std::uint32_t def;  ///< the default of a number (a flag: 0 = off)
   std::uint32_t min;
   std::uint32_t max;
-  const char* help;
+  [[no_unique_address]] OptionHelp help;
   Kind kind;
 };
 

@@ -138,6 +138,10 @@ class StackBase {
   /// bytes of protocol `proto` after them.
   void put_ip(std::uint8_t* frame, const std::uint8_t* to_mac, std::uint32_t to_ip, std::uint8_t proto,
               std::size_t payload) noexcept;
+  /// The ICMP message in frame_[34..34 + len) (its checksum field any) to `to_ip`, through the
+  /// received frame's source MAC (the sender, or the router it came through): its checksum, the
+  /// headers, sent. true when the device took it.
+  bool send_icmp(std::uint32_t to_ip, std::size_t len) noexcept;
   /// Sends f[0..n) (counts frames_out / out_busy); Ok or WouldBlock.
   HalStatus emit(const std::uint8_t* f, std::size_t n) noexcept;
   void flush_held() noexcept;
@@ -496,17 +500,10 @@ inline void StackBase::input_ip(std::size_t n) noexcept {
       ++counters_.in_dropped;
       return;
     }
-    // The reply in the working frame: the message moved behind a header without options,
-    // type 0, its checksum again; to the request's sender through the frame's source MAC.
-    std::uint8_t mac[6];
-    detail::copy(mac, f + 6, 6);
-    std::uint8_t* r = f + kUdpOffset;
-    for (std::size_t k = 0; k < len; ++k) r[k] = p[k];
-    r[0] = 0;
-    detail::put16(r + 2, 0);
-    detail::put16(r + 2, detail::fold(detail::sum16(r, len)));
-    put_ip(f, mac, src, 1, len);
-    if (emit(f, kUdpOffset + len) == HalStatus::Ok) ++counters_.echo_replies;
+    // The reply: the message moved behind a header without options, type 0.
+    std::memmove(f + kUdpOffset, p, len);
+    f[kUdpOffset] = 0;
+    if (send_icmp(src, len)) ++counters_.echo_replies;
     return;
   }
   if (h[9] != 17) {
@@ -534,17 +531,23 @@ inline void StackBase::input_ip(std::size_t n) noexcept {
   // to the sender through the frame's source MAC.
   const std::size_t quoted = ihl + 8;
   if (kUdpOffset + kIcmpHeader + quoted > frame_bytes_) return;
-  std::uint8_t mac[6];
-  detail::copy(mac, f + 6, 6);
   std::uint8_t* r = f + kUdpOffset;
-  std::uint8_t* q = r + kIcmpHeader;
-  for (std::size_t k = quoted; k-- > 0;) q[k] = h[k];  // backwards: the source overlaps from below
+  std::memmove(r + kIcmpHeader, h, quoted);
+  std::memset(r, 0, kIcmpHeader);
   r[0] = 3;
   r[1] = 3;
-  for (int k = 2; k < 8; ++k) r[k] = 0;
-  detail::put16(r + 2, detail::fold(detail::sum16(r, kIcmpHeader + quoted)));
-  put_ip(f, mac, src, 1, kIcmpHeader + quoted);
-  static_cast<void>(emit(f, kUdpOffset + kIcmpHeader + quoted));
+  static_cast<void>(send_icmp(src, kIcmpHeader + quoted));
+}
+
+inline bool StackBase::send_icmp(std::uint32_t to_ip, std::size_t len) noexcept {
+  std::uint8_t* f = frame_;
+  std::uint8_t* r = f + kUdpOffset;
+  std::uint8_t mac[6];
+  detail::copy(mac, f + 6, 6);
+  detail::put16(r + 2, 0);
+  detail::put16(r + 2, detail::fold(detail::sum16(r, len)));
+  put_ip(f, mac, to_ip, 1, len);
+  return emit(f, kUdpOffset + len) == HalStatus::Ok;
 }
 
 inline HalStatus StackBase::send_udp(std::uint16_t from_port, const Endpoint& to, const std::uint8_t* data,
@@ -602,10 +605,13 @@ inline HalStatus StackBase::bind(UdpSocketBase& s, std::uint16_t& port) noexcept
     return false;
   };
   if (port == 0) {
-    for (int k = 0; k < 16384 && taken(next_port_); ++k)
-      next_port_ = static_cast<std::uint16_t>(next_port_ == 0xFFFFu ? kFirstEphemeralPort : next_port_ + 1);
+    // The ephemeral ports are 0xC000..0xFFFF (the top 16384): the next one wraps by setting the
+    // two top bits again (0xFFFF + 1 -> 0 -> 0xC000).
+    static_assert(kFirstEphemeralPort == 0xC000u);
+    const auto advance = [this]() noexcept { next_port_ = static_cast<std::uint16_t>((next_port_ + 1u) | 0xC000u); };
+    for (int k = 0; k < 16384 && taken(next_port_); ++k) advance();
     port = next_port_;
-    next_port_ = static_cast<std::uint16_t>(next_port_ == 0xFFFFu ? kFirstEphemeralPort : next_port_ + 1);
+    advance();
   }
   if (taken(port)) return HalStatus::AlreadyStarted;
   for (UdpSocketBase*& slot : sockets_) {
