@@ -27,6 +27,9 @@ constexpr char kCfsrNames[] =
     "IBUSERR\0PRECISERR\0IMPRECISERR\0UNSTKERR\0STKERR\0LSPERR\0\0BFARVALID\0"
     "UNDEFINSTR\0INVSTATE\0INVPC\0NOCP\0\0\0\0\0UNALIGNED\0DIVBYZERO";
 
+/// The names of the exception frame's eight words, each ended by a 0.
+constexpr char kFrameNames[] = "R0\0R1\0R2\0R3\0R12\0LR\0PC\0xPSR";
+
 const char* exception_name(std::uint32_t ipsr) {
   switch (ipsr & 0x1FFu) {
     case 2: return "NMI";
@@ -65,14 +68,15 @@ extern "C" [[noreturn]] __attribute__((used)) void lieact_fault_report(const std
   if ((hfsr & (1u << 1)) != 0u) put(" VECTTBL");
   if ((cfsr & (1u << 7)) != 0u) put_hex("\n  MMFAR = ", reg(0xE000ED34u));
   if ((cfsr & (1u << 15)) != 0u) put_hex("\n  BFAR = ", reg(0xE000ED38u));
-  put_hex("\n  PC = ", frame[6]);
-  put_hex("  LR = ", frame[5]);
-  put_hex("  xPSR = ", frame[7]);
-  put_hex("\n  R0 = ", frame[0]);
-  put_hex("  R1 = ", frame[1]);
-  put_hex("  R2 = ", frame[2]);
-  put_hex("  R3 = ", frame[3]);
-  put_hex("  R12 = ", frame[4]);
+  // The stacked frame in its order (R0 R1 R2 R3 R12, then LR PC xPSR on a line of their own).
+  const char* reg_name = kFrameNames;
+  for (std::uint32_t i = 0; i < 8; ++i) {
+    put(i == 0 || i == 5 ? "\n  " : "  ");
+    put(reg_name);
+    put_hex(" = ", frame[i]);
+    while (*reg_name != 0) ++reg_name;
+    ++reg_name;
+  }
   put_hex("\n  EXC_RETURN = ", exc_return);
   put("\n");
   lieact_board_exit(lieact::board::kFatalExitCode);
