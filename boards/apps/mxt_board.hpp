@@ -118,13 +118,13 @@ void print_counters(const Arm& arm, const hal::ipv4::StackBase& stack, const Nic
   const std::uint64_t v[] = {m.sent, m.replies, m.misses, m.late, m.duplicates, m.reordered, m.implausible,
                              m.lost_events, m.tcount_changes, arm.fault_code(), nc.rx_irqs, nc.rx_dropped,
                              nc.rx_oversize, stack_used_bytes(), stack_size_bytes(), s.frames_in, s.frames_out,
-                             s.out_busy, s.in_dropped, s.in_malformed, s.in_fragments, s.arp_replies,
+                             s.out_busy, s.in_dropped, s.in_malformed, s.arp_replies,
                              s.arp_requests, s.echo_replies, s.udp_no_socket, s.tx_unresolved};
   report::kv_list("mxt_sent\0mxt_replies\0mxt_misses\0mxt_late\0mxt_duplicates\0mxt_reordered\0"
                   "mxt_implausible\0mxt_lost_events\0mxt_tcount_changes\0mxt_fault_code\0lan9118_rx_irqs\0"
                   "lan9118_rx_dropped\0lan9118_rx_oversize\0stack_high_water_bytes\0stack_size_bytes\0"
                   "net_frames_in\0net_frames_out\0net_out_busy\0net_in_dropped\0net_in_malformed\0"
-                  "net_in_fragments\0net_arp_replies\0net_arp_requests\0net_echo_replies\0"
+                  "net_arp_replies\0net_arp_requests\0net_echo_replies\0"
                   "net_udp_no_socket\0net_tx_unresolved",
                   v, std::size(v));
 }

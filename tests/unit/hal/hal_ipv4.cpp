@@ -1151,19 +1151,35 @@ LIEACT_TEST(ipv4_arp_entry_refreshed_when_old) {
   r.clock.advance(kMs);
   r.dev.clear_sent();
   LIEACT_CHECK(r.sock.send_to(peer, d, 4) == HalStatus::Ok);
-  LIEACT_CHECK(r.dev.sent() == 2);
+  LIEACT_CHECK(r.dev.sent() == 1);
   Parsed p = parse(r.dev.sent_frame(0), kMaxFrame);
-  LIEACT_CHECK(p.ok && p.type == 0x0800 && p.dst == kPeerMac);  // the datagram, old MAC, first
+  LIEACT_CHECK(p.ok && p.type == 0x0800 && p.dst == kPeerMac);  // the datagram, old MAC, at once
+  r.stack.poll();
+  LIEACT_CHECK(r.dev.sent() == 2);
   p = parse(r.dev.sent_frame(1), kMaxFrame);
-  LIEACT_CHECK(p.ok && p.type == 0x0806 && p.op == 1 && p.tpa == kPeerIp);  // then the refresh
-  // Right after: the datagram alone (the request was just sent).
+  LIEACT_CHECK(p.ok && p.type == 0x0806 && p.op == 1 && p.tpa == kPeerIp);  // then the refresh, at the poll
+  // Right after: the datagram alone (a request went out just now), its request one retry later.
   LIEACT_CHECK(r.sock.send_to(peer, d, 4) == HalStatus::Ok);
+  r.stack.poll();
   LIEACT_CHECK(r.dev.sent() == 3 && parse(r.dev.sent_frame(2), kMaxFrame).type == 0x0800);
+  r.clock.advance(StackBase::kArpRetryNs);
+  r.stack.poll();
+  LIEACT_CHECK(r.dev.sent() == 4 && parse(r.dev.sent_frame(3), kMaxFrame).type == 0x0806);
+  // No reply and no more datagrams: no more requests.
+  r.clock.advance(StackBase::kArpRetryNs);
+  r.stack.poll();
+  LIEACT_CHECK(r.dev.sent() == 4);
+  // A datagram again: the request again (the entry is still old).
+  LIEACT_CHECK(r.sock.send_to(peer, d, 4) == HalStatus::Ok);
+  r.stack.poll();
+  LIEACT_CHECK(r.dev.sent() == 6 && parse(r.dev.sent_frame(5), kMaxFrame).type == 0x0806);
+  r.dev.clear_sent();
   // The controller was replaced: its new MAC answers; the next datagram goes there, no request.
   r.feed(arp(2, kPeer2Mac, kPeerIp, kOurMac, kOurIp, kOurMac));
   r.clock.advance(StackBase::kArpRetryNs);
   LIEACT_CHECK(r.sock.send_to(peer, d, 4) == HalStatus::Ok);
-  LIEACT_CHECK(r.dev.sent() == 4 && parse(r.dev.sent_frame(3), kMaxFrame).dst == kPeer2Mac);
+  r.stack.poll();
+  LIEACT_CHECK(r.dev.sent() == 1 && parse(r.dev.sent_frame(0), kMaxFrame).dst == kPeer2Mac);
 }
 
 LIEACT_TEST(ipv4_arp_table_replaces_the_oldest) {

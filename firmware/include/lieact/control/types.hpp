@@ -229,21 +229,16 @@ class InboxItem {
   /// Precondition: kind() == ItemKind::Command.
   const Command& command() const noexcept { return command_; }
 
+  /// Both kinds are trivially destructible (asserted above): the new value is constructed over
+  /// whichever member was active, one copy constructor per kind and no assignment operators.
+  /// Precondition: the value is not this item's own member (operator= checks self-assignment).
   void set(const Feature& m) noexcept {
-    if (kind_ == ItemKind::Feature) {
-      feature_ = m;
-    } else {
-      ::new (static_cast<void*>(&feature_)) Feature(m);
-      kind_ = ItemKind::Feature;
-    }
+    ::new (static_cast<void*>(&feature_)) Feature(m);
+    kind_ = ItemKind::Feature;
   }
   void set(const Command& c) noexcept {
-    if (kind_ == ItemKind::Command) {
-      command_ = c;
-    } else {
-      ::new (static_cast<void*>(&command_)) Command(c);
-      kind_ = ItemKind::Command;
-    }
+    ::new (static_cast<void*>(&command_)) Command(c);
+    kind_ = ItemKind::Command;
   }
 
  private:

@@ -161,6 +161,7 @@ class StackBase {
   std::array<UdpSocketBase*, kSockets> sockets_{};
   std::size_t held_n_ = 0;  ///< 0: nothing held
   std::uint32_t held_hop_ = 0;
+  std::uint32_t stale_hop_ = 0;  ///< an old entry a datagram went to, for poll()'s request (0: none)
   TimeNs held_since_ = 0, last_request_ = 0;
 };
 
@@ -334,14 +335,19 @@ inline void StackBase::poll() noexcept {
     ++counters_.frames_in;
     input(n > frame_bytes_ ? frame_bytes_ : n);
   }
-  if (held_n_ == 0) return;
+  // The held datagram's next hop, else an old entry a datagram just went to: its request, at
+  // most every kArpRetryNs; the held datagram given up after kArpGiveUpNs. An old entry stays in
+  // use, and is asked for again only while datagrams go to it (send_udp marks it each time).
+  const std::uint32_t want = held_n_ != 0 ? held_hop_ : stale_hop_;
+  if (want == 0) return;
   const TimeNs now = clock_->now();
-  if (now - held_since_ >= kArpGiveUpNs) {
+  if (held_n_ != 0 && now - held_since_ >= kArpGiveUpNs) {
     held_n_ = 0;
     ++counters_.tx_unresolved;
   } else if (now - last_request_ >= kArpRetryNs) {
     last_request_ = now;
-    send_arp(1, detail::kBroadcastMac, held_hop_);
+    stale_hop_ = 0;
+    send_arp(1, detail::kBroadcastMac, want);
   }
 }
 
@@ -392,6 +398,7 @@ inline void StackBase::learn(std::uint32_t ip, const std::uint8_t* mac, bool add
   e->ip = ip;
   for (std::size_t k = 0; k < 6; ++k) e->mac[k] = mac[k];
   e->learned = clock_->now();
+  if (ip == stale_hop_) stale_hop_ = 0;
   if (held_n_ != 0 && held_hop_ == ip) flush_held();
 }
 
@@ -588,13 +595,8 @@ inline HalStatus StackBase::send_udp(std::uint16_t from_port, const Endpoint& to
     }
     return HalStatus::Ok;
   }
-  if (e != nullptr && now - e->learned >= kArpRefreshNs && now - last_request_ >= kArpRetryNs) {  // not broadcast
-    // Used while a new request refreshes it; the datagram first (the request reuses the frame).
-    const HalStatus s = emit(f, len);
-    last_request_ = now;
-    send_arp(1, detail::kBroadcastMac, hop);
-    return s;
-  }
+  // An old entry (not broadcast) is used while poll() refreshes it.
+  if (e != nullptr && now - e->learned >= kArpRefreshNs) stale_hop_ = hop;
   return emit(f, len);
 }
 
