@@ -23,10 +23,12 @@ endforeach()
 # which one, and the ratchet: the build fails above FLASH / RAM (today's sizes + about 1 KiB;
 # lower them when the image shrinks, raise them only with the reason in docs/mxt.md).
 function(lieact_production_image_check target)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "STACK_MEASURED;MEASURED_BY;FLASH_CEILING;RAM_CEILING" "")
+  # FLASH_GOAL / RAM_GOAL: issue 17's goal, the M4F image's (64 KiB, 16 KiB with the stack);
+  # without them the size is printed alone.
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "STACK_MEASURED;MEASURED_BY;FLASH_CEILING;RAM_CEILING;FLASH_GOAL;RAM_GOAL" "")
   add_custom_command(TARGET ${target} POST_BUILD
     COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE} -DIMAGE=$<TARGET_FILE:${target}>
-            -DFLASH_BUDGET=65536 -DRAM_BUDGET=16384 -DSTACK_MEASURED=${arg_STACK_MEASURED}
+            -DFLASH_BUDGET=${arg_FLASH_GOAL} -DRAM_BUDGET=${arg_RAM_GOAL} -DSTACK_MEASURED=${arg_STACK_MEASURED}
             -DSTACK_MEASURED_BY=${arg_MEASURED_BY} -DFLASH_CEILING=${arg_FLASH_CEILING}
             -DRAM_CEILING=${arg_RAM_CEILING} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_production_image.cmake
     VERBATIM)
@@ -101,9 +103,11 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     # validated at boot (FixedPartChecked); flash 71 308 B, static RAM 12 400 B + 1 KiB with the
     # task's configuration built in place (ConfigMaker); flash 71 092 B + 1 KiB with the model
     # copied from its table whole; flash 66 420 B, static RAM 10 808 B + 1 KiB on the image's
-    # own IPv4 stack (hal/ipv4 instead of lwIP); docs/mxt.md).
+    # own IPv4 stack (hal/ipv4 instead of lwIP); 65 380 B after the round of small steps that
+    # followed, docs/mxt.md). Now the ceilings are the goal itself: the flash stays within
+    # 64 KiB, the static RAM within 16 KiB less the stack's reserve (3 952 B).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 3048 MEASURED_BY hil_m4f_mxt_production
-      FLASH_CEILING 67444 RAM_CEILING 11832)
+      FLASH_CEILING 65536 RAM_CEILING 12432 FLASH_GOAL 65536 RAM_GOAL 16384)
     add_executable(lieact_controller_mxt_test controller_mps2_mxt_test.cpp)
     target_compile_definitions(lieact_controller_mxt_test PRIVATE NDEBUG)
     target_link_libraries(lieact_controller_mxt_test PRIVATE lieact::core lieact::hal lieact::hal_sim lieact::hal_mxt
@@ -153,9 +157,10 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     # 1 KiB with the task's configuration built in place (ConfigMaker; static RAM 14 752 B,
     # under the RAM ceiling kept); 107 004 B + 1 KiB with the model copied from its table
     # whole; flash 102 396 B, static RAM 13 160 B + 1 KiB on the image's own IPv4 stack
-    # (hal/ipv4 instead of lwIP); docs/mxt.md).
+    # (hal/ipv4 instead of lwIP); 101 184 B, 13 176 B + 1 KiB after the M4F's small steps;
+    # docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 4240 MEASURED_BY hil_m3_mxt_production
-      FLASH_CEILING 103420 RAM_CEILING 14184)
+      FLASH_CEILING 102208 RAM_CEILING 14200)
   endif()
 elseif(LIEACT_BOARD STREQUAL "linux" AND TARGET lieact_hal_posix AND TARGET lieact_hal_sim)
   add_executable(lieact_controller controller_linux.cpp)

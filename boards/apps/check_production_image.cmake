@@ -1,5 +1,5 @@
 # Checks a production image after linking and prints its size against its budget:
-#   cmake -DNM=<nm> -DSIZE=<size> -DIMAGE=<elf> -DFLASH_BUDGET=<bytes> -DRAM_BUDGET=<bytes>
+#   cmake -DNM=<nm> -DSIZE=<size> -DIMAGE=<elf> [-DFLASH_BUDGET=<bytes> -DRAM_BUDGET=<bytes>]
 #         -DSTACK_MEASURED=<bytes> -DSTACK_MEASURED_BY=<test> [-DFLASH_CEILING=<bytes> -DRAM_CEILING=<bytes>]
 #         -P check_production_image.cmake
 # (the stack's high-water mark is a run's figure, stated here as measured, with the run)
@@ -39,7 +39,26 @@ foreach(_sec vectors text ARM.exidx ARM.extab data bss stack)
 endforeach()
 math(EXPR _total "${_ram} + ${_stack}")
 get_filename_component(_name ${IMAGE} NAME)
-message("production image ${_name}: flash ${_flash} B (goal ${FLASH_BUDGET}), static RAM ${_ram} B + stack ${_stack} B = ${_total} B (goal ${RAM_BUDGET}); stack high-water ${STACK_MEASURED} B measured by ${STACK_MEASURED_BY}; no simulator, no test code")
+# Against each goal (when given: the M4F image's): "met" or "N B over".
+set(_flash_goal "")
+set(_ram_goal "")
+if(FLASH_BUDGET)
+  if(_flash GREATER FLASH_BUDGET)
+    math(EXPR _over "${_flash} - ${FLASH_BUDGET}")
+    set(_flash_goal " (goal ${FLASH_BUDGET}: ${_over} B over)")
+  else()
+    set(_flash_goal " (goal ${FLASH_BUDGET}: met)")
+  endif()
+endif()
+if(RAM_BUDGET)
+  if(_total GREATER RAM_BUDGET)
+    math(EXPR _over "${_total} - ${RAM_BUDGET}")
+    set(_ram_goal " (goal ${RAM_BUDGET}: ${_over} B over)")
+  else()
+    set(_ram_goal " (goal ${RAM_BUDGET}: met)")
+  endif()
+endif()
+message("production image ${_name}: flash ${_flash} B${_flash_goal}, static RAM ${_ram} B + stack ${_stack} B = ${_total} B${_ram_goal}; stack high-water ${STACK_MEASURED} B measured by ${STACK_MEASURED_BY}; no simulator, no test code")
 if(DEFINED FLASH_CEILING AND _flash GREATER FLASH_CEILING)
   message(FATAL_ERROR "production image ${_name}: flash ${_flash} B above its ceiling ${FLASH_CEILING} B (boards/apps/CMakeLists.txt; what grew it: arm-none-eabi-nm --size-sort -S)")
 endif()
