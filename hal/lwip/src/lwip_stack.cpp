@@ -99,19 +99,8 @@ void on_udp(void* arg, struct udp_pcb*, struct pbuf* p, const ip_addr_t* addr, u
 }  // namespace
 
 void UdpSocketBase::deliver(struct pbuf* p, std::uint32_t from_addr, std::uint16_t from_port) noexcept {
-  if (size_ == depth_) {
-    ++rx_dropped_;
-  } else {
-    const std::size_t k = (head_ + size_) % depth_;
-    SlotInfo& s = info_[k];
-    s.from = Endpoint{from_addr, from_port};
-    if (p->tot_len > slot_bytes_) {
-      s.n = slot_bytes_ + 1;
-    } else {
-      s.n = pbuf_copy_partial(p, data_ + k * slot_bytes_, p->tot_len, 0);
-    }
-    ++size_;
-  }
+  if (std::uint8_t* slot = ring_.push(p->tot_len, Endpoint{from_addr, from_port}))
+    static_cast<void>(pbuf_copy_partial(p, slot, p->tot_len, 0));
   pbuf_free(p);
 }
 
@@ -128,7 +117,7 @@ HalStatus UdpSocketBase::open(const Endpoint& local) noexcept {
   }
   udp_recv(pcb_, &on_udp, this);
   local_ = Endpoint{local.address, pcb_->local_port};
-  head_ = size_ = 0;
+  ring_.clear();
   return HalStatus::Ok;
 }
 
@@ -136,7 +125,7 @@ void UdpSocketBase::close() noexcept {
   if (pcb_ != nullptr) udp_remove(pcb_);
   pcb_ = nullptr;
   local_ = Endpoint{};
-  head_ = size_ = 0;
+  ring_.clear();
 }
 
 HalStatus UdpSocketBase::send_to(const Endpoint& peer, const std::uint8_t* data, std::size_t n) noexcept {
@@ -156,17 +145,8 @@ HalStatus UdpSocketBase::send_to(const Endpoint& peer, const std::uint8_t* data,
 HalStatus UdpSocketBase::receive(std::uint8_t* buf, std::size_t cap, std::size_t& n_out, Endpoint& from_out) noexcept {
   n_out = 0;
   if (pcb_ == nullptr) return HalStatus::NotStarted;
-  if (size_ == 0) stack_.poll();
-  if (size_ == 0) return HalStatus::WouldBlock;
-  const SlotInfo& s = info_[head_];
-  const std::uint8_t* const d = data_ + head_ * slot_bytes_;
-  head_ = (head_ + 1) % depth_;
-  --size_;
-  from_out = s.from;
-  if (s.n > slot_bytes_ || s.n > cap) return HalStatus::Overflow;
-  for (std::size_t k = 0; k < s.n; ++k) buf[k] = d[k];
-  n_out = s.n;
-  return HalStatus::Ok;
+  if (ring_.empty()) stack_.poll();
+  return ring_.pop(buf, cap, n_out, from_out);
 }
 
 }  // namespace lieact::hal::lwip

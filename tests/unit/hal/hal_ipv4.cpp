@@ -1183,7 +1183,8 @@ LIEACT_TEST(ipv4_arp_entry_refreshed_when_old) {
 }
 
 LIEACT_TEST(ipv4_arp_table_replaces_the_oldest) {
-  // kArpEntries (2): a third host learned from its request for us replaces the oldest entry.
+  // kArpEntries (2): a third host that only ARPs us does not push a peer out of a full table;
+  // one the stack sends to (its reply to our request) replaces the oldest entry.
   Rig& r = rig();
   static_assert(StackBase::kArpEntries == 2);
   const Mac third_mac = {0x52, 0x54, 0x00, 0x33, 0x33, 0x33};
@@ -1194,16 +1195,24 @@ LIEACT_TEST(ipv4_arp_table_replaces_the_oldest) {
   r.clock.advance(kMs);
   r.learn_peer(kPeerIp, kPeerMac);  // the peer again: now the newer of the two
   r.clock.advance(kMs);
-  r.learn_peer(kThirdIp, third_mac);  // replaces peer 2
+  r.learn_peer(kThirdIp, third_mac);  // answered, not learned: the table is full
   const std::uint8_t d[2] = {1, 2};
   LIEACT_CHECK(r.sock.send_to(Endpoint{kPeerIp, kPeerPort}, d, 2) == HalStatus::Ok);
-  LIEACT_CHECK(r.sock.send_to(Endpoint{kThirdIp, kPeerPort}, d, 2) == HalStatus::Ok);
+  LIEACT_CHECK(r.sock.send_to(Endpoint{kPeer2Ip, kPeerPort}, d, 2) == HalStatus::Ok);
   LIEACT_CHECK(r.dev.sent() == 2);
   LIEACT_CHECK(parse(r.dev.sent_frame(0), kMaxFrame).dst == kPeerMac);
-  LIEACT_CHECK(parse(r.dev.sent_frame(1), kMaxFrame).dst == third_mac);
+  LIEACT_CHECK(parse(r.dev.sent_frame(1), kMaxFrame).dst == kPeer2Mac);
+  // To the third host: asked for, held; its reply replaces the oldest entry (peer 2).
+  LIEACT_CHECK(r.sock.send_to(Endpoint{kThirdIp, kPeerPort}, d, 2) == HalStatus::Ok);
+  Parsed p = parse(r.dev.sent_frame(2), kMaxFrame);
+  LIEACT_CHECK(r.dev.sent() == 3 && p.type == 0x0806 && p.tpa == kThirdIp);
+  r.feed(arp(2, third_mac, kThirdIp, kOurMac, kOurIp, kOurMac));
+  LIEACT_CHECK(r.dev.sent() == 4 && parse(r.dev.sent_frame(3), kMaxFrame).dst == third_mac);
+  LIEACT_CHECK(r.sock.send_to(Endpoint{kPeerIp, kPeerPort}, d, 2) == HalStatus::Ok);
+  LIEACT_CHECK(r.dev.sent() == 5 && parse(r.dev.sent_frame(4), kMaxFrame).dst == kPeerMac);
   LIEACT_CHECK(r.sock.send_to(Endpoint{kPeer2Ip, kPeerPort}, d, 2) == HalStatus::Ok);
-  const Parsed p = parse(r.dev.sent_frame(2), kMaxFrame);
-  LIEACT_CHECK(r.dev.sent() == 3 && p.type == 0x0806 && p.tpa == kPeer2Ip);  // forgotten: asked again
+  p = parse(r.dev.sent_frame(5), kMaxFrame);
+  LIEACT_CHECK(r.dev.sent() == 6 && p.type == 0x0806 && p.tpa == kPeer2Ip);  // forgotten: asked again
 }
 
 LIEACT_TEST(ipv4_held_datagram_for_another_hop_replaced) {

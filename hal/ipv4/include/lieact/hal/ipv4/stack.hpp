@@ -14,7 +14,8 @@
 // Behaviour, for a user wiring it:
 // - Received: Ethernet II frames to the interface's MAC or broadcast (others: in_dropped);
 //   ARP requests for the address are answered; ARP senders are learned as RFC 826 says (an
-//   entry is updated by any ARP from its address; added from a request or reply to us); IPv4
+//   entry is updated by any ARP from its address; added from a request or reply to us while
+//   the table has room, into a full one only for the held datagram's next hop); IPv4
 //   to the address (UDP also to 255.255.255.255 and the subnet's broadcast) with a valid
 //   header checksum and lengths, options skipped; fragments are dropped and counted (the MXT
 //   datagram is 196 bytes); ICMP echo requests with a valid checksum get their reply (the
@@ -37,6 +38,7 @@
 #include <cstring>
 #include <cstdint>
 #include <lieact/hal/clock.hpp>
+#include <lieact/hal/datagram_ring.hpp>
 #include <lieact/hal/datagram_socket.hpp>
 #include <lieact/hal/frame_device.hpp>
 
@@ -186,9 +188,9 @@ class BasicStack final : private detail::StackBuffers<FrameBytes>, public StackB
       : StackBase(detail::StackBuffers<FrameBytes>::frame.data(), detail::StackBuffers<FrameBytes>::held.data(), FrameBytes) {}
 };
 
-/// DatagramSocket over a started stack. Received datagrams wait in a ring of slots it does not
-/// own (BasicUdpSocket<Depth, SlotBytes> owns one; a full ring drops the newest, rx_dropped;
-/// a datagram larger than a slot is received as Overflow). local address 0 or the stack's;
+/// DatagramSocket over a started stack. Received datagrams wait in a hal::DatagramRing over
+/// slots it does not own (BasicUdpSocket<Depth, SlotBytes> owns them; a full ring drops the
+/// newest, rx_dropped; a datagram larger than a slot is received as Overflow). local address 0 or the stack's;
 /// local_endpoint() names the stack's address either way (the endpoint a peer sends to).
 /// close() an open socket before it is destroyed: the destructor is trivial (the images'
 /// sockets are globals, never destroyed; a destructor would cost an atexit registration), so
@@ -205,52 +207,39 @@ class UdpSocketBase : public DatagramSocket {
   HalStatus send_to(const Endpoint& peer, const std::uint8_t* data, std::size_t n) noexcept override;
   HalStatus receive(std::uint8_t* buf, std::size_t cap, std::size_t& n_out, Endpoint& from_out) noexcept override;
 
-  std::uint32_t rx_dropped() const noexcept { return rx_dropped_; }
+  std::uint32_t rx_dropped() const noexcept { return ring_.dropped(); }
   std::uint32_t tx_errors() const noexcept { return tx_errors_; }
   std::uint16_t port() const noexcept { return local_.port; }
 
   /// The stack's delivery (internal): one datagram from `from`.
-  void deliver(const std::uint8_t* d, std::size_t n, const Endpoint& from) noexcept;
+  void deliver(const std::uint8_t* d, std::size_t n, const Endpoint& from) noexcept {
+    if (std::uint8_t* slot = ring_.push(n, from)) std::memcpy(slot, d, n);
+  }
 
-  struct SlotInfo {     ///< one received datagram's length and sender
-    std::size_t n = 0;  ///< slot_bytes + 1: the datagram was larger (Overflow)
-    Endpoint from{};
-  };
+  using SlotInfo = DatagramRing::SlotInfo;
 
  protected:
   UdpSocketBase(StackBase& s, std::uint8_t* data, SlotInfo* info, std::size_t depth, std::size_t slot_bytes) noexcept
-      : stack_(s), data_(data), info_(info), depth_(depth), slot_bytes_(slot_bytes) {}
+      : stack_(s), ring_(data, info, depth, slot_bytes) {}
   ~UdpSocketBase() = default;
 
  private:
   StackBase& stack_;
-  std::uint8_t* data_;  ///< depth_ slots of slot_bytes_
-  SlotInfo* info_;
-  std::size_t depth_, slot_bytes_;
+  DatagramRing ring_;
   bool open_ = false;
   Endpoint local_{};
-  std::size_t head_ = 0, size_ = 0;
-  std::uint32_t rx_dropped_ = 0, tx_errors_ = 0;
+  std::uint32_t tx_errors_ = 0;
 };
-
-namespace detail {
-template <std::size_t Depth, std::size_t SlotBytes, class Info>
-struct UdpRing {
-  std::array<std::array<std::uint8_t, SlotBytes>, Depth> data;  // written before it is read
-  std::array<Info, Depth> info{};
-};
-}  // namespace detail
 
 /// The socket with its receive ring: Depth datagrams of up to SlotBytes.
 template <std::size_t Depth, std::size_t SlotBytes>
-class BasicUdpSocket final : private detail::UdpRing<Depth, SlotBytes, UdpSocketBase::SlotInfo>, public UdpSocketBase {
-  static_assert(Depth >= 1 && SlotBytes >= 1 && SlotBytes <= DatagramSocket::kMaxDatagram, "a ring of datagrams");
-  using Ring = detail::UdpRing<Depth, SlotBytes, UdpSocketBase::SlotInfo>;
+class BasicUdpSocket final : private hal::detail::DatagramSlots<Depth, SlotBytes>, public UdpSocketBase {
+  using Slots = hal::detail::DatagramSlots<Depth, SlotBytes>;
 
  public:
   static constexpr std::size_t kDepth = Depth;
   static constexpr std::size_t kSlotBytes = SlotBytes;
-  explicit BasicUdpSocket(StackBase& s) noexcept : UdpSocketBase(s, Ring::data[0].data(), Ring::info.data(), Depth, SlotBytes) {}
+  explicit BasicUdpSocket(StackBase& s) noexcept : UdpSocketBase(s, Slots::data[0].data(), Slots::info.data(), Depth, SlotBytes) {}
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -385,15 +374,20 @@ inline void StackBase::learn(std::uint32_t ip, const std::uint8_t* mac, bool add
   ArpEntry* e = lookup(ip);
   if (e == nullptr) {
     if (!add) return;
-    // A free entry, else the oldest.
+    // A free entry; a full table replaces its oldest only for the held datagram's next hop (the
+    // answer to our own request): a station that only ARPs us (to ping us: its replies go to the
+    // frame's source anyway) never pushes out a peer the stack sends to.
     e = &arp_[0];
+    bool free = false;
     for (ArpEntry& c : arp_) {
       if (c.ip == 0) {
         e = &c;
+        free = true;
         break;
       }
       if (c.learned < e->learned) e = &c;
     }
+    if (!free && !(held_n_ != 0 && held_hop_ == ip)) return;
   }
   e->ip = ip;
   for (std::size_t k = 0; k < 6; ++k) e->mac[k] = mac[k];
@@ -640,7 +634,7 @@ inline HalStatus UdpSocketBase::open(const Endpoint& local) noexcept {
   if (s != HalStatus::Ok) return s == HalStatus::WouldBlock ? HalStatus::IoError : s;
   local_ = Endpoint{stack_.config().address, port};  // 0 (any) is the one interface's address
   open_ = true;
-  head_ = size_ = 0;
+  ring_.clear();
   return HalStatus::Ok;
 }
 
@@ -648,20 +642,7 @@ inline void UdpSocketBase::close() noexcept {
   stack_.unbind(*this);
   open_ = false;
   local_ = Endpoint{};
-  head_ = size_ = 0;
-}
-
-inline void UdpSocketBase::deliver(const std::uint8_t* d, std::size_t n, const Endpoint& from) noexcept {
-  if (size_ == depth_) {
-    ++rx_dropped_;
-    return;
-  }
-  const std::size_t k = (head_ + size_) % depth_;
-  SlotInfo& s = info_[k];
-  s.from = from;
-  s.n = n > slot_bytes_ ? slot_bytes_ + 1 : n;
-  if (n <= slot_bytes_) detail::copy(data_ + k * slot_bytes_, d, n);
-  ++size_;
+  ring_.clear();
 }
 
 inline HalStatus UdpSocketBase::send_to(const Endpoint& peer, const std::uint8_t* data, std::size_t n) noexcept {
@@ -675,17 +656,8 @@ inline HalStatus UdpSocketBase::send_to(const Endpoint& peer, const std::uint8_t
 inline HalStatus UdpSocketBase::receive(std::uint8_t* buf, std::size_t cap, std::size_t& n_out, Endpoint& from_out) noexcept {
   n_out = 0;
   if (!open_) return HalStatus::NotStarted;
-  if (size_ == 0) stack_.poll();
-  if (size_ == 0) return HalStatus::WouldBlock;
-  const SlotInfo& s = info_[head_];
-  const std::uint8_t* const d = data_ + head_ * slot_bytes_;
-  head_ = (head_ + 1) % depth_;
-  --size_;
-  from_out = s.from;
-  if (s.n > slot_bytes_ || s.n > cap) return HalStatus::Overflow;
-  detail::copy(buf, d, s.n);
-  n_out = s.n;
-  return HalStatus::Ok;
+  if (ring_.empty()) stack_.poll();
+  return ring_.pop(buf, cap, n_out, from_out);
 }
 
 }  // namespace lieact::hal::ipv4

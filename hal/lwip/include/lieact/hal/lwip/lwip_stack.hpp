@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <lieact/hal/clock.hpp>
+#include <lieact/hal/datagram_ring.hpp>
 #include <lieact/hal/datagram_socket.hpp>
 #include <lieact/hal/frame_device.hpp>
 
@@ -99,54 +100,38 @@ class UdpSocketBase : public DatagramSocket {
   HalStatus send_to(const Endpoint& peer, const std::uint8_t* data, std::size_t n) noexcept override;
   HalStatus receive(std::uint8_t* buf, std::size_t cap, std::size_t& n_out, Endpoint& from_out) noexcept override;
 
-  std::uint32_t rx_dropped() const noexcept { return rx_dropped_; }
+  std::uint32_t rx_dropped() const noexcept { return ring_.dropped(); }
   std::uint32_t tx_errors() const noexcept { return tx_errors_; }
 
   // lwIP receive callback (internal).
   void deliver(struct pbuf* p, std::uint32_t from_addr, std::uint16_t from_port) noexcept;
 
  public:
-  struct SlotInfo {  ///< one received datagram's length and sender
-    std::size_t n = 0;  ///< slot_bytes + 1: the datagram was larger (Overflow)
-    Endpoint from{};
-  };
+  using SlotInfo = DatagramRing::SlotInfo;
 
  protected:
   UdpSocketBase(StackBase& s, std::uint8_t* data, SlotInfo* info, std::size_t depth, std::size_t slot_bytes) noexcept
-      : stack_(s), data_(data), info_(info), depth_(depth), slot_bytes_(slot_bytes) {}
+      : stack_(s), ring_(data, info, depth, slot_bytes) {}
   ~UdpSocketBase() = default;
 
  private:
   StackBase& stack_;
-  std::uint8_t* data_;  ///< depth_ slots of slot_bytes_
-  SlotInfo* info_;
-  std::size_t depth_, slot_bytes_;
+  DatagramRing ring_;  ///< the received datagrams (lieact/hal/datagram_ring.hpp, as hal/ipv4's)
   struct udp_pcb* pcb_ = nullptr;
   Endpoint local_{};
-  std::size_t head_ = 0, size_ = 0;
-  std::uint32_t rx_dropped_ = 0, tx_errors_ = 0;
+  std::uint32_t tx_errors_ = 0;
 };
-
-namespace detail {
-template <std::size_t Depth, std::size_t SlotBytes, class Info>
-struct UdpRing {
-  std::array<std::array<std::uint8_t, SlotBytes>, Depth> data{};
-  std::array<Info, Depth> info{};
-};
-}  // namespace detail
 
 /// The socket with its receive ring: Depth datagrams of up to SlotBytes. The ring is the first
 /// base, so it exists before the socket takes its address.
 template <std::size_t Depth, std::size_t SlotBytes>
-class BasicUdpSocket final : private detail::UdpRing<Depth, SlotBytes, UdpSocketBase::SlotInfo>, public UdpSocketBase {
-  static_assert(Depth >= 1 && SlotBytes >= 1 && SlotBytes <= DatagramSocket::kMaxDatagram, "a ring of datagrams");
-  using Ring = detail::UdpRing<Depth, SlotBytes, UdpSocketBase::SlotInfo>;
+class BasicUdpSocket final : private hal::detail::DatagramSlots<Depth, SlotBytes>, public UdpSocketBase {
+  using Slots = hal::detail::DatagramSlots<Depth, SlotBytes>;
 
  public:
   static constexpr std::size_t kDepth = Depth;
   static constexpr std::size_t kSlotBytes = SlotBytes;
-  explicit BasicUdpSocket(StackBase& s) noexcept
-      : Ring(), UdpSocketBase(s, Ring::data[0].data(), Ring::info.data(), Depth, SlotBytes) {}
+  explicit BasicUdpSocket(StackBase& s) noexcept : Slots(), UdpSocketBase(s, Slots::data[0].data(), Slots::info.data(), Depth, SlotBytes) {}
 };
 
 /// Four datagrams of any size (the board tests, the HIL image).
