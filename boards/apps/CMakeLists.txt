@@ -103,7 +103,7 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an386" AND TARGET lieact_hal_sim AND TARGET 
     # validated at boot (FixedPartChecked); flash 71 308 B, static RAM 12 400 B + 1 KiB with the
     # task's configuration built in place (ConfigMaker); flash 71 092 B + 1 KiB with the model
     # copied from its table whole; flash 66 420 B, static RAM 10 808 B + 1 KiB on the image's
-    # own IPv4 stack (hal/ipv4 instead of lwIP); 65 380 B after the round of small steps that
+    # own IPv4 stack (hal/ipv4 instead of lwIP); 65 420 B after the round of small steps that
     # followed, docs/mxt.md). Now the ceilings are the goal itself: the flash stays within
     # 64 KiB, the static RAM within 16 KiB less the stack's reserve (3 952 B).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 3048 MEASURED_BY hil_m4f_mxt_production
