@@ -55,7 +55,13 @@ refused() {  # <name>: nothing of the host was accepted, nothing shown to it
   [ "$(value features_accepted "$f")" = 0 ] || fail "$1: a feature was accepted"
   [ "$(value commands_accepted "$f")" = 0 ] || fail "$1: a command was accepted"
   [ "$(value stop_requests "$f")" = 0 ] || fail "$1: a stop was accepted"
-  grep -q "^state: idle" "$f" || fail "$1: the task left idle"
+  # Idle: the host moved nothing. A protective stop for a late cycle is the machine's, not the
+  # input's (an emulated board on a loaded host misses its period; seen on the M4F under a
+  # parallel build): accepted with a note, the checks above and below still hold.
+  if ! grep -q "^state: idle" "$f"; then
+    grep -q "^state: protective stop (late cycle)" "$f" || fail "$1: the task left idle"
+    echo "run-v2-refused: $1: late-cycle stop (a loaded host), nothing of the host accepted"
+  fi
   [ "$(value v2_sessions "$f")" = 0 ] || fail "$1: a session was established"
   [ "$(value v2_sealed "$f")" = 0 ] || fail "$1: status went out"
 }
