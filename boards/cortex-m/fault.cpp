@@ -30,6 +30,12 @@ constexpr char kCfsrNames[] =
 /// The names of the exception frame's eight words, each ended by a 0.
 constexpr char kFrameNames[] = "R0\0R1\0R2\0R3\0R12\0LR\0PC\0xPSR";
 
+/// The name after `name` in one of the 0-separated name strings above.
+const char* next_name(const char* name) {
+  while (*name != 0) ++name;
+  return name + 1;
+}
+
 const char* exception_name(std::uint32_t ipsr) {
   switch (ipsr & 0x1FFu) {
     case 2: return "NMI";
@@ -55,13 +61,11 @@ extern "C" [[noreturn]] __attribute__((used)) void lieact_fault_report(const std
   put_hex(" = ", cfsr);
   put(":");
   const char* name = kCfsrNames;
-  for (std::uint32_t bit = 0; bit < 26; ++bit) {
+  for (std::uint32_t bit = 0; bit < 26; ++bit, name = next_name(name)) {
     if (*name != 0 && (cfsr & (1u << bit)) != 0u) {
       put(" ");
       put(name);
     }
-    while (*name != 0) ++name;
-    ++name;
   }
   put_hex("\n  HFSR = ", hfsr);
   if ((hfsr & (1u << 30)) != 0u) put(" FORCED");
@@ -70,12 +74,10 @@ extern "C" [[noreturn]] __attribute__((used)) void lieact_fault_report(const std
   if ((cfsr & (1u << 15)) != 0u) put_hex("\n  BFAR = ", reg(0xE000ED38u));
   // The stacked frame in its order (R0 R1 R2 R3 R12, then LR PC xPSR on a line of their own).
   const char* reg_name = kFrameNames;
-  for (std::uint32_t i = 0; i < 8; ++i) {
+  for (std::uint32_t i = 0; i < 8; ++i, reg_name = next_name(reg_name)) {
     put(i == 0 || i == 5 ? "\n  " : "  ");
     put(reg_name);
     put_hex(" = ", frame[i]);
-    while (*reg_name != 0) ++reg_name;
-    ++reg_name;
   }
   put_hex("\n  EXC_RETURN = ", exc_return);
   put("\n");
