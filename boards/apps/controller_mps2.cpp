@@ -3,7 +3,8 @@
 // arm and gripper inside the firmware. Arguments: cycles=<n> (default 1400, about 10 s at the
 // MXT period), period_us=<p> (default 7110), selffeed=1 (no host: the node moves its own
 // target on a circle, for instruction counts under -icount), deadman_ms=<t> (command-link deadman,
-// default 500; 0 = off), idle_spin=<n> (idle in a delay loop of n iterations between clock
+// default 500; 0 = off), overrun_stop=<n> (consecutive overruns before the late-cycle stop,
+// default 3), idle_spin=<n> (idle in a delay loop of n iterations between clock
 // reads instead of WFI: the HIL under -icount sleep=off); the words, their ranges and
 // defaults: controller_options.hpp (an unknown word, a bad number: one line, exit 64). The link: wire v2 with key=<file> boot=<file> (or a build-time key),
 // or the unauthenticated v1 with insecure-v1 (wire_v2_mps2.hpp; neither: exit 64). Prints
@@ -104,6 +105,7 @@ int main() {
   opt.link_bytes_per_cycle = 2 * decltype(g_uart)::rx_capacity();  // the whole ring
   opt.status_every = w.number("status_every");  // the emulated UART's throughput (controller_node.hpp)
   opt.command_timeout_ns = static_cast<lieact::TimeNs>(w.number("deadman_ms")) * 1'000'000;
+  opt.overrun_stop_count = w.number("overrun_stop");
   g_clock.set_spin(w.number("idle_spin"));  // idle without WFI (the HIL under -icount sleep=off)
   if (g_wakeup.start() != lieact::hal::HalStatus::Ok || g_clock.start() != lieact::hal::HalStatus::Ok ||
       g_uart.start(921600) != lieact::hal::HalStatus::Ok) {

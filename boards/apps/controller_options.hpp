@@ -43,8 +43,8 @@ inline constexpr Option kUdpPort{"udp_port", "port", 5700, 1, 65535, help("link=
 inline constexpr Option kRobot{"robot", "", 0, 0, 0, help("the robot controller, <ip>[:<port>][:joint|:xyz] (10.0.0.1:10000, joint moves)"), Kind::Text};
 
 /// The M4F / M3 controller image (controller_mps2.cpp).
-inline constexpr Option kMps2[] = {kCycles, kPeriodUs, kSelfFeed, kStatusEvery, kDeadmanMs, kIdleSpin, kKey, kBoot, kInsecureV1,
-                                   kLink, kUdpPort};
+inline constexpr Option kMps2[] = {kCycles, kPeriodUs, kSelfFeed, kStatusEvery, kDeadmanMs, kOverrunStop, kIdleSpin, kKey, kBoot,
+                                   kInsecureV1, kLink, kUdpPort};
 /// The production MXT image (controller_mps2_mxt.cpp): runs until reset unless cycles= is given.
 inline constexpr Option kMps2Mxt[] = {Option{"cycles", "cycles", 0, 0, 1'000'000'000, help("control cycles to run (0: until reset)"), Kind::Number}, kPeriodUs, kDeadmanMs, kOverrunStop, kIp, kMask, kRobot,
                                       kKey, kBoot, kInsecureV1};

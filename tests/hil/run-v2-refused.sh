@@ -25,8 +25,11 @@ value() { awk -v k="$1: " 'index($0, k) == 1 { print substr($0, length(k) + 1); 
 
 controller() {  # <cycles>: the controller under key A on $dir/s, its output on stdout
   if [ "$board" = m4f ]; then
+    # overrun_stop=1000000: an emulated board on a loaded host misses its period (seen under a
+    # parallel build), and a late-cycle stop is the machine's doing, not the input's; these
+    # runs are about what the controller accepts, so the stop is kept out of them.
     LIEACT_QEMU_UART="unix:$dir/s" LIEACT_QEMU_TIMEOUT=60 "$ctl" mps2-an386 "$image" "cycles=$1" "key=$key_a" \
-      "boot=$key_a.boot"
+      "boot=$key_a.boot" overrun_stop=1000000
   else
     timeout 30 "$ctl" --link "unix:$dir/s" --key "$key_a" "cycles=$1"
   fi
@@ -55,13 +58,7 @@ refused() {  # <name>: nothing of the host was accepted, nothing shown to it
   [ "$(value features_accepted "$f")" = 0 ] || fail "$1: a feature was accepted"
   [ "$(value commands_accepted "$f")" = 0 ] || fail "$1: a command was accepted"
   [ "$(value stop_requests "$f")" = 0 ] || fail "$1: a stop was accepted"
-  # Idle: the host moved nothing. A protective stop for a late cycle is the machine's, not the
-  # input's (an emulated board on a loaded host misses its period; seen on the M4F under a
-  # parallel build): accepted with a note, the checks above and below still hold.
-  if ! grep -q "^state: idle" "$f"; then
-    grep -q "^state: protective stop (late cycle)" "$f" || fail "$1: the task left idle"
-    echo "run-v2-refused: $1: late-cycle stop (a loaded host), nothing of the host accepted"
-  fi
+  grep -q "^state: idle" "$f" || fail "$1: the task left idle"  # the host moved nothing
   [ "$(value v2_sessions "$f")" = 0 ] || fail "$1: a session was established"
   [ "$(value v2_sealed "$f")" = 0 ] || fail "$1: status went out"
 }

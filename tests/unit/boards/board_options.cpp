@@ -122,6 +122,11 @@ LIEACT_TEST(board_words_controller_tables) {
                m.number("deadman_ms") == 500u && m.number("selffeed") == 0u);
   bo::Words<std::size(words::kMps2)> s(words::kMps2);
   LIEACT_CHECK(s.parse("lieact_controller.elf cycles=700 selffeed=1 insecure-v1", true) == bo::Error::None && s.flag("insecure-v1"));
+  // run-v2-refused.sh keeps the late-cycle stop out of its security runs (default 3).
+  LIEACT_CHECK(s.number("overrun_stop") == 3u);
+  bo::Words<std::size(words::kMps2)> ov(words::kMps2);
+  LIEACT_CHECK(ov.parse("lieact_controller.elf cycles=420 key=/k boot=/k.boot overrun_stop=1000000", true) == bo::Error::None &&
+               ov.number("overrun_stop") == 1000000u);
   bo::Words<std::size(words::kMps2Mxt)> p(words::kMps2Mxt);
   LIEACT_CHECK(p.parse("lieact_controller_mxt.elf cycles=1400 ip=10.0.0.2 robot=10.0.0.1:10000 overrun_stop=1000000 key=/k boot=/k.boot",
                        true) == bo::Error::None);
