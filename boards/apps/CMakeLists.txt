@@ -157,7 +157,8 @@ elseif(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_hal_sim AND TAR
     # 1 KiB with the task's configuration built in place (ConfigMaker; static RAM 14 752 B,
     # under the RAM ceiling kept); 107 004 B + 1 KiB with the model copied from its table
     # whole; flash 102 396 B, static RAM 13 160 B + 1 KiB on the image's own IPv4 stack
-    # (hal/ipv4 instead of lwIP); 101 184 B, 13 176 B + 1 KiB after the M4F's small steps;
+    # (hal/ipv4 instead of lwIP); 101 184 B, 13 176 B + 1 KiB after the M4F's small steps
+    # (101 272 B with the shared datagram ring and the fault report's next_name);
     # docs/mxt.md).
     lieact_production_image_check(lieact_controller_mxt STACK_MEASURED 4240 MEASURED_BY hil_m3_mxt_production
       FLASH_CEILING 102208 RAM_CEILING 14200)
