@@ -29,8 +29,8 @@ lieact_add_suite(test_hal_bxcan HOST_ONLY SOURCES hal_bxcan.cpp LIBS lieact::hal
 lieact_add_suite(test_hal_mxt SOURCES hal_mxt.cpp LIBS lieact::hal_sim lieact::hal_mxt TIMEOUT 120)
 # The controller images' own IPv4 stack (hal/ipv4) against frames built by hand (its own RFC 1071
 # checksum, literal Linux frames), two stacks back to back, a seeded flood of mutated frames and
-# the DatagramSocket contract. Host and boards.
-lieact_add_suite(test_hal_ipv4 SOURCES hal_ipv4.cpp LIBS lieact::hal_ipv4 TIMEOUT 60)
+# the DatagramSocket contract. Host and boards (FIXED: the M3, whose production image runs it, too).
+lieact_add_suite(test_hal_ipv4 FIXED SOURCES hal_ipv4.cpp LIBS lieact::hal_ipv4 TIMEOUT 60)
 # The backend on fixed point (the Cortex-M3 image): the integer binary32 conversions against the
 # platform's (host: x86 long double, 400 000 seeded values; boards: double and libgcc's soft
 # float, 40 000; FIXED: the M3 runs it) and the edge cases, MxtArm<LieFixed> against the model. Host about
