@@ -158,6 +158,55 @@ LIEACT_TEST(wide_fixed_mul_div_exactly_rounded) {
   check_mul_div<W40>(504);
 }
 
+/// The operators' out-of-line product off the host (FixedRawOps<int64_t>::mul_checked: an
+/// operand below 2^32 from two partial products) against mul_portable, value and flag: random
+/// raw values (log-uniform, so about half the operands are below 2^32), one of them forced
+/// below 2^32 in a third of the cases, and every pair of the edge values (0, 1, 2^32 - 1,
+/// 2^32, the ends of the range, both signs), for formats on both sides of F = 32.
+template <int F>
+std::uint32_t mul_checked_disagreements(std::uint64_t salt) {
+  using Ops = lieact::detail::FixedRawOps<std::int64_t>;
+  auto rng = lieact::test::rng_for(salt);
+  const std::uint32_t n = count(400000, 6000);
+  std::uint32_t bad = 0;
+  const auto check = [&](std::int64_t a, std::int64_t b) {
+    std::uint8_t f1 = 0;
+    std::uint8_t f2 = 0;
+    const std::int64_t r1 = Ops::mul_checked<F>(a, b, f1);
+    const std::int64_t r2 = Ops::mul_portable<F>(a, b, f2);
+    if (r1 != r2 || f1 != f2) ++bad;
+  };
+  for (std::uint32_t i = 0; i < n; ++i) {
+    std::int64_t a = random_raw(rng);
+    const std::int64_t b = random_raw(rng);
+    if (rng.below(3) == 0) a = static_cast<std::int64_t>(a % (std::int64_t{1} << 32));
+    check(a, b);
+    check(b, a);
+  }
+  const std::int64_t e[] = {0, 1, 0xffffffffll, 0x100000000ll, 0x1ffffffffll, 1ll << 40, 1ll << 62,
+                            INT64_MAX, INT64_MAX - 1, 0x7fffffff00000000ll};
+  for (const std::int64_t x : e) {
+    for (const std::int64_t y : e) {
+      check(x, y);
+      check(-x, y);
+      check(x, -y);
+      check(-x, -y);
+    }
+    check(INT64_MIN, x);
+    check(x, INT64_MIN);
+    check(INT64_MIN, -x);
+  }
+  return bad;
+}
+
+LIEACT_TEST(wide_fixed_mul_checked_matches_portable) {
+  const std::uint32_t bad = mul_checked_disagreements<32>(508) + mul_checked_disagreements<33>(509) +
+                            mul_checked_disagreements<40>(510) + mul_checked_disagreements<48>(511) +
+                            mul_checked_disagreements<62>(512);
+  lieact::test::print_u64("mul_checked != mul_portable (value or flag)", bad);
+  LIEACT_CHECK(bad == 0);
+}
+
 LIEACT_TEST(wide_fixed_sqrt_and_hypot3_correctly_rounded) {
   using namespace lieact::detail::wide;
   auto rng = lieact::test::rng_for(502);

@@ -100,6 +100,11 @@ struct FixedRawOps<std::int64_t> {
   /// in memory made every product store its four words; issue 16).
   template <int F>
   static constexpr Raw mul_portable(Raw a, Raw b, std::uint8_t& fl) noexcept {
+    return mul_rounded<F>(a, b, fl);
+  }
+  /// mul_portable's body (always inlined: also mul_checked's general case).
+  template <int F>
+  [[gnu::always_inline]] static constexpr Raw mul_rounded(Raw a, Raw b, std::uint8_t& fl) noexcept {
     using namespace wide;
     static_assert(F > 0 && F < 64);
     const bool neg = (a < 0) != (b < 0);
@@ -123,6 +128,38 @@ struct FixedRawOps<std::int64_t> {
     }
     return neg ? static_cast<std::int64_t>(0u - r) : static_cast<std::int64_t>(r);
   }
+  /// mul_portable<F> as the operators run it off the host (mul; issue 16): the same value and
+  /// flag, out of line, with a product of an operand below 2^32 (|x| < 2^(32-F): the period,
+  /// T j, small errors and velocities) formed from two 32x32 partial products instead of
+  /// four. For F > 32 that product is below 2^63 2^32, so its quotient is below 2^(95-F) <=
+  /// 2^62 and cannot saturate; the rounding reads the same half and sticky bits. M3 control
+  /// cycle 47 080 -> 46 080 instructions (with the joint filter 100 040 -> 95 920); checked
+  /// against mul_portable by wide_fixed_mul_checked_matches_portable.
+  template <int F>
+  [[gnu::noinline]] static constexpr Raw mul_checked(Raw a, Raw b, std::uint8_t& fl) noexcept {
+    using namespace wide;
+    static_assert(F > 0 && F < 64);
+    const bool neg = (a < 0) != (b < 0);
+    const std::uint64_t ua = mag(a);
+    const std::uint64_t ub = mag(b);
+    if constexpr (F > 32) {
+      const auto a1 = static_cast<std::uint32_t>(ua >> 32);
+      const auto b1 = static_cast<std::uint32_t>(ub >> 32);
+      if (a1 == 0 || b1 == 0) {  // m = big small = x 2^32 + w0 < 2^63 2^32
+        const std::uint64_t big = b1 == 0 ? ua : ub;
+        const std::uint32_t small = b1 == 0 ? static_cast<std::uint32_t>(ub) : static_cast<std::uint32_t>(ua);
+        const std::uint64_t p0 = std::uint64_t{static_cast<std::uint32_t>(big)} * small;
+        const std::uint64_t x = (p0 >> 32) + (big >> 32) * small;  // < 2^64
+        const auto w0 = static_cast<std::uint32_t>(p0);
+        const std::uint64_t q = x >> (F - 32);  // < 2^(95-F) <= 2^62
+        constexpr std::uint64_t kHalf = std::uint64_t{1} << (F - 33);
+        const bool up = (x & kHalf) != 0 && ((x & (kHalf - 1)) != 0 || w0 != 0 || (q & 1u) != 0);
+        const std::uint64_t r = q + (up ? 1u : 0u);  // <= 2^62
+        return neg ? static_cast<std::int64_t>(0u - r) : static_cast<std::int64_t>(r);
+      }
+    }
+    return mul_rounded<F>(a, b, fl);
+  }
   /// Portable quotient: round((|a| 2^F) / |b|) by a 128/64 schoolbook division.
   template <int F>
   static constexpr Raw div_portable(Raw a, Raw b, std::uint8_t& fl) noexcept {
@@ -141,7 +178,8 @@ struct FixedRawOps<std::int64_t> {
     return saturate(neg, qq, fl);
   }
   /// The product and quotient the operators use: on __int128 where the compiler has it
-  /// (kUseInt128) outside constant evaluation, otherwise the portable forms (the same value).
+  /// (kUseInt128) outside constant evaluation, otherwise the portable forms (the same value;
+  /// the product at run time through mul_checked).
   template <int F>
   static constexpr Raw mul(Raw a, Raw b, std::uint8_t& fl) noexcept {
 #if defined(__SIZEOF_INT128__)
@@ -150,6 +188,10 @@ struct FixedRawOps<std::int64_t> {
       const wide::int128 half = static_cast<wide::int128>(1) << (F - 1);
       const wide::int128 q = (p + (half - 1) + ((p >> F) & 1)) >> F;
       return sat128(q, fl);
+    }
+#elif !defined(LIEACT_SIZE_OVER_SPEED)  // (an image built for size: mul_portable, 500 B less)
+    if (!__builtin_is_constant_evaluated()) {
+      return mul_checked<F>(a, b, fl);
     }
 #endif
     return mul_portable<F>(a, b, fl);
