@@ -661,6 +661,36 @@ double surface_root_d(const motion::AxisState<W>& xr, double lo, double hi, cons
 
 }  // namespace
 
+LIEACT_TEST(motion_fixed_axis_at_rest_on_its_goal_takes_zero) {
+  // static_goal_jerk gives an axis with e = v = a = 0 exactly the jerk 0 without running the
+  // law (detail::static_goal_jerk_bounded): the law's own value there, for limits from 1 LSB
+  // to Franka's, periods 0.25-8 ms, with and without the reciprocal constants, any last jerk.
+  auto rng = rng_for(632);
+  const int n = cases(20000, 400);
+  int bad = 0;
+  for (int c = 0; c < n; ++c) {
+    motion::AxisLimits<W> lim{w(0), w(0), w(0)};
+    W* f[3] = {&lim.v, &lim.a, &lim.j};
+    const motion::AxisLimits<double> l0 = random_axis(rng, static_cast<int>(rng.below(3)));
+    const double dv[3] = {l0.v, l0.a, l0.j};
+    for (int i = 0; i < 3; ++i) {
+      const int kind = static_cast<int>(rng.below(8));
+      *f[i] = kind == 0 ? W::lsb() : (kind == 1 ? W::from_raw(static_cast<std::int64_t>(rng.below(1u << 20))) : w(dv[i]));
+    }
+    const W T = w(rng.below(2) == 0 ? 1e-3 : log_uniform(rng, 2.5e-4, 8e-3));
+    const W jp = w(rng.uniform(-2, 2) * l0.j);
+    const motion::AxisState<W> x{W(0), W(0), W(0)};
+    const motion::LawConstants<W> kr = motion::law_constants_reciprocal(lim, T);
+    const motion::LawConstants<W> kp = motion::law_constants(lim, T);
+    const W j1 = motion::choose_jerk(x, W(0), lim, T, motion::AxisMode::Track, W(0), motion::kAxisRootIterations, &kr, &jp);
+    const W j2 = motion::choose_jerk(x, W(0), lim, T, motion::AxisMode::Track, W(0), motion::kAxisRootIterations, &kp, &jp);
+    const W j3 = motion::choose_jerk(x, W(0), lim, T);
+    if (!(j1 == W(0)) || !(j2 == W(0)) || !(j3 == W(0))) ++bad;
+  }
+  lieact::test::print_u64("zero states whose law is not 0", static_cast<std::uint64_t>(bad));
+  LIEACT_CHECK(bad == 0);
+}
+
 LIEACT_TEST(motion_fixed_warm_search_matches_cold_or_is_closer) {
   // Per cycle the law runs twice from the same state: with the axis' last jerk (the warm
   // start, two evaluations while the root moves little) and without (the cold

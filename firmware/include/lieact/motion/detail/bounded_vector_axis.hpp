@@ -73,7 +73,11 @@ LIEACT_HOT_INLINE bool inside_velocity_ball_bounded(const Vec3<S>&, S, S, const 
 
 /// static_goal_jerk: 1/sqrt(3) as a constant, correctly rounded, instead of a square root per
 /// cycle, and the three laws as three calls of the law, with the cached constants and their
-/// reciprocals when a cache is given (no Q40 division per law).
+/// reciprocals when a cache is given (no Q40 division per law). An axis at rest on its goal
+/// (e = v = a = 0 exactly, e.g. the third axis of a planar motion) takes 0 without the law:
+/// the law's value there for any limits >= 0 (its interval holds 0, as every bound it takes
+/// is >= 0 above and <= 0 below for a zero state and a goal at rest; the dead-beat jerks and
+/// every state of their steps are 0, inside the envelope).
 template <typename S>
 LIEACT_HOT_INLINE Vec3<S> static_goal_jerk_bounded(const Vec3<S>& e, const Vec3<S>& v, const Vec3<S>& a, const AxisLimits<S>& w, S T,
                                  const Vec3<S>* j_prev, LawCache<S>* cache) noexcept {
@@ -83,6 +87,10 @@ LIEACT_HOT_INLINE Vec3<S> static_goal_jerk_bounded(const Vec3<S>& e, const Vec3<
     const S z = lit<S>(0.0);
     Vec3<S> j;
     for (int i = 0; i < 3; ++i) {
+      if (e(i) == z && v(i) == z && a(i) == z) {
+        j(i) = z;
+        continue;
+      }
       j(i) = choose_jerk(AxisState<S>{z, v(i), a(i)}, e(i), li, T, AxisMode::Track, z, kAxisRootIterations, k,
                          j_prev != nullptr ? &(*j_prev)(i) : nullptr);
     }
