@@ -621,8 +621,8 @@ MotionSample<Pose> MotionGenerator<Plan, Pose>::step() noexcept {
   Vec dp;
   Vec phi;
   if constexpr (ScalarTraits<Plan>::bounded) {
-    // The same values: T/6 once, the halvings as shifts, and a part at rest with no jerk
-    // (every product 0) not integrated.
+    // The same values: T/6 once, the halvings as shifts, and a part (or an axis) at rest with
+    // no jerk (every product 0) not integrated.
     const Plan st = lit<Plan>(1.0 / 6.0) * T;
     const Plan ht = motion::detail::half_of(T);
     const auto integrate = [&](Vec& x1, Vec& x2, const Vec& j, Vec& d) {
@@ -631,6 +631,10 @@ MotionSample<Pose> MotionGenerator<Plan, Pose>::step() noexcept {
         return;
       }
       for (int i = 0; i < 3; ++i) {
+        if (x1(i) == Plan(0) && x2(i) == Plan(0) && j(i) == Plan(0)) {  // (an axis at rest: the same zeros)
+          d(i) = Plan(0);
+          continue;
+        }
         d(i) = T * (x1(i) + T * (motion::detail::half_of(x2(i)) + st * j(i)));
         x1(i) = x1(i) + T * (x2(i) + ht * j(i));
         x2(i) = x2(i) + T * j(i);

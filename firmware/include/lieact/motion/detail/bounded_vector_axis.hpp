@@ -45,22 +45,26 @@ LIEACT_HOT_INLINE S bound_left_bounded(S w, const Vec3<S>& x) noexcept {
 }
 
 /// next_in_envelope: the same tests of the same values, each vector formed only when the tests
-/// before it passed, T/2 and 2J as a shift and a sum, the halvings of a as shifts, T/6 once.
+/// before it passed, T/2 and 2J as a shift and a sum, the halvings of a as shifts, T/6 once,
+/// and no products for an axis whose terms are all 0 (their value is 0).
 template <typename S>
 bool next_in_envelope_bounded(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& j, const Vec3<S>& a1, S na1,
                               const AxisLimits<S>& h, S T) noexcept {
   if (!(na1 <= h.a)) return false;
+  const S z = lit<S>(0.0);
+  bool rest[3];  // an axis at rest with no jerk: its v1 and mean are 0 (every product 0)
+  for (int i = 0; i < 3; ++i) rest[i] = v(i) == z && a(i) == z && j(i) == z;
   const S ht = half_of(T);
   Vec3<S> v1;
-  for (int i = 0; i < 3; ++i) v1(i) = v(i) + T * (a(i) + ht * j(i));
+  for (int i = 0; i < 3; ++i) v1(i) = rest[i] ? z : v(i) + T * (a(i) + ht * j(i));
   if (!norm_le_bounded(v1, h.v)) return false;
   const S st = lit<S>(1.0 / 6.0) * T;
   Vec3<S> mean;
-  for (int i = 0; i < 3; ++i) mean(i) = v(i) + T * (half_of(a(i)) + st * j(i));
+  for (int i = 0; i < 3; ++i) mean(i) = rest[i] ? z : v(i) + T * (half_of(a(i)) + st * j(i));
   if (!norm_le_bounded(mean, h.v)) return false;
   const S c = na1 / twice_of(h.j) + ht;
   Vec3<S> rel;
-  for (int i = 0; i < 3; ++i) rel(i) = v1(i) + a1(i) * c;
+  for (int i = 0; i < 3; ++i) rel(i) = a1(i) == z ? v1(i) : v1(i) + a1(i) * c;  // (v1 + 0 c = v1)
   return norm_le_bounded(rel, h.v);
 }
 
