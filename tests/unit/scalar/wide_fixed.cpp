@@ -362,3 +362,45 @@ LIEACT_TEST(wide_fixed_isqrt_128_matches_bitwise) {
   lieact::test::print_u64("isqrt_128_round != bitwise reference", bad);
   LIEACT_CHECK(bad == 0);
 }
+
+LIEACT_TEST(wide_fixed_isqrt_128_one_division_matches_bitwise) {
+  // the one-division square root (isqrt_128_round_one_division, behind WideFixed's sqrt and
+  // hypot3) against the bitwise reference: the radicands of wide_fixed_isqrt_128_matches_bitwise,
+  // top words s1^2 + 2 s1 (r1 = 2 s1: the quotient 2^32 case) and s1^2 (r1 = 0) at every even
+  // normalisation shift, and Q40 radicands x 2^40 (WideFixed<40>::sqrt) against isqrt_128_round
+  using namespace lieact::detail::wide;
+  auto rng = lieact::test::rng_for(513);
+  const std::uint32_t n = count(400000, 6000);
+  std::uint32_t bad = 0;
+  const auto check = [&](U128 x) {
+    if (isqrt_128_round_one_division(x) != isqrt_128_round_bitwise(x)) ++bad;
+  };
+  for (std::uint32_t i = 0; i < n; ++i) {
+    U128 x{(rng.next_u64() >> 2) >> rng.below(64), rng.next_u64() >> rng.below(64)};
+    const std::uint32_t kind = static_cast<std::uint32_t>(rng.below(5));
+    if (kind == 1) {  // r^2 + e, r^2 - e, (r + 1/2)^2 neighbours
+      const std::uint64_t r = (rng.next_u64() >> 1) >> rng.below(63);
+      const U128 sq = mul_u64(r, r);
+      const std::uint64_t e = rng.below(3);
+      x = (rng.next_u64() & 1u) != 0 ? add(sq, U128{0, e + (rng.below(2) != 0 ? r : 0)}) : sq;
+      if (!less(x, U128{std::uint64_t{1} << 62, 0})) x = shr(x, 2);
+    } else if (kind == 2) {  // top word 0, 1, or a single high bit
+      x.hi = rng.below(3);
+    } else if (kind == 3) {  // normalised top word s1^2 + 2 s1 or s1^2, shifted back by 2j
+      const std::uint64_t s1 = (std::uint64_t{1} << 31) | (rng.next_u64() >> 33) | (rng.below(4) == 0 ? 0x7fffffffu : 0u);
+      const U128 m{s1 * s1 + (rng.below(2) != 0 ? 2 * s1 : 0), rng.below(3) == 0 ? ~std::uint64_t{0} : rng.next_u64()};
+      x = shr(m, 2 * static_cast<int>(1 + rng.below(31)));
+    } else if (kind == 4) {  // x 2^40 for a raw Q40 value x
+      x = shl(U128{0, rng.next_u64() >> (1 + rng.below(63))}, 40);
+      if (isqrt_128_round_one_division(x) != isqrt_128_round(x)) ++bad;
+    }
+    check(x);
+  }
+  const U128 edges[] = {{0, 0}, {0, 1}, {0, ~std::uint64_t{0}}, {1, 0}, {1, ~std::uint64_t{0}},
+                        {(std::uint64_t{1} << 62) - 1, ~std::uint64_t{0}}, {std::uint64_t{1} << 60, 0},
+                        {(std::uint64_t{1} << 62) - 1, 0}, {0x3fffffffffffffffull >> 2, ~std::uint64_t{0}},
+                        mul_u64((std::uint64_t{1} << 63) - 1, (std::uint64_t{1} << 63) - 1)};
+  for (const U128& e : edges) check(e);
+  lieact::test::print_u64("isqrt_128_round_one_division != bitwise reference", bad);
+  LIEACT_CHECK(bad == 0);
+}

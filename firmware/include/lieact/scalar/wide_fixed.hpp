@@ -30,6 +30,46 @@
 
 namespace lieact {
 
+namespace detail::wide {
+
+/// round(sqrt(n)) for n < 2^126: the value of isqrt_128_round (int128.hpp) from one step of
+/// Zimmermann's divide-and-conquer square root in base 2^32 on the root of the top word, so
+/// one 64/32 division instead of two and no 128-bit squares (issue 16: the motion law's stop
+/// takes one per evaluation). n is shifted by an even 2k to m with m.hi >= 2^62; s1 =
+/// floor(sqrt(m.hi)) in [2^31, 2^32) with r1 = m.hi - s1^2 <= 2 s1; (q, u) = divmod(r1 2^32 +
+/// a1, 2 s1) as floor((r1 2^32 + a1) / 2) / s1 (a1, a0 the words of m.lo); s = s1 2^32 + q is
+/// floor(sqrt(m)) or one more, one more exactly when u 2^32 + a0 < q^2 (Zimmermann 1999,
+/// "Karatsuba square root": the top word >= 2^62 is the normalisation that bounds the error
+/// by one). q = 2^32 only for r1 = 2 s1 (then it is always one more). floor(sqrt(n)) =
+/// floor(s / 2^k), rounded up when n - f^2 > f. Tested against isqrt_128_round_bitwise
+/// (wide_fixed_isqrt_128_one_division_matches_bitwise).
+constexpr std::uint64_t isqrt_128_round_one_division(U128 n) noexcept {
+  if (n.hi == 0) return fixed::isqrt64_round(n.lo);
+  const int k = __builtin_clzll(n.hi) >> 1;  // n.hi < 2^62: k >= 1
+  const U128 m = shl(n, 2 * k);              // m.hi >= 2^62
+  const std::uint64_t s1 = fixed::isqrt64(m.hi);
+  const std::uint64_t r1 = m.hi - s1 * s1;  // <= 2 s1 < 2^33
+  const auto a1 = static_cast<std::uint32_t>(m.lo >> 32);
+  const auto a0 = static_cast<std::uint32_t>(m.lo);
+  const std::uint64_t half = (r1 << 31) | (a1 >> 1);  // floor((r1 2^32 + a1) / 2) < 2^64
+  const auto y = static_cast<std::uint32_t>(s1);
+  std::uint64_t s = 0;
+  if (static_cast<std::uint32_t>(half >> 32) >= y) {  // r1 = 2 s1: q = 2^32, u = a1, r < 0
+    s = (s1 << 32) | 0xFFFFFFFFu;
+  } else {
+    std::uint32_t rem = 0;
+    const std::uint32_t q = fixed::udivrem64_32(half, y, rem);
+    const std::uint64_t u = (std::uint64_t{rem} << 1) | (a1 & 1u);  // < 2 s1
+    s = (s1 << 32) + q;
+    if ((u >> 32) == 0 && ((u << 32) | a0) < std::uint64_t{q} * q) --s;  // u 2^32 + a0 - q^2 < 0
+  }
+  const std::uint64_t f = s >> k;
+  const std::uint64_t rem = n.lo - f * f;  // n - f^2 in [0, 2 f], exact modulo 2^64
+  return f + (rem > f ? 1u : 0u);
+}
+
+}  // namespace detail::wide
+
 namespace detail {
 
 /// The int64 raw type of BasicFixed: products and quotients widened to 128 bits.
@@ -217,7 +257,7 @@ struct FixedRawOps<std::int64_t> {
   template <int F>
   [[gnu::always_inline]] static constexpr Raw sqrt(Raw x) noexcept {
     const wide::U128 n = wide::shl(wide::U128{0, static_cast<std::uint64_t>(x)}, F);
-    return static_cast<std::int64_t>(wide::isqrt_128_round(n));
+    return static_cast<std::int64_t>(wide::isqrt_128_round_one_division(n));
   }
 
  private:
@@ -274,7 +314,7 @@ struct ScalarTraits<WideFixed<F>> : detail::FixedScalarTraits<WideFixed<F>> {
       for (std::uint64_t& v : m) v >>= 2;
     }
     const U128 s = add(add(mul_u64(m[0], m[0]), mul_u64(m[1], m[1])), mul_u64(m[2], m[2]));
-    const std::uint64_t r = isqrt_128_round(s);  // < 2^62 * sqrt(3) < 2^63
+    const std::uint64_t r = isqrt_128_round_one_division(s);  // < 2^62 * sqrt(3) < 2^63
     if (sh != 0 && (r >> 61) != 0) return Scalar::max();
     return Scalar::from_raw(static_cast<std::int64_t>(r << sh));
   }
