@@ -21,7 +21,10 @@ template <typename S>
 S stop_displacement_bounded(S v, S a, S A, S J, S iJ, S iA, bool rc) noexcept {
   using ST = ScalarTraits<S>;
   const S sixth = lit<S>(1.0 / 6.0);
-  const bool mirror = v + half_of(a * ST::abs(a)) * iJ < lit<S>(0.0);
+  // v + (a |a| / 2) / J < 0 (iJ > 0): known from the signs when v and a do not differ in
+  // sign (the sum of two terms of one sign keeps it, also when it saturates); formed otherwise.
+  const S z = lit<S>(0.0);
+  const bool mirror = (v < z) == (a < z) || a == z ? v < z : v + half_of(a * ST::abs(a)) * iJ < z;
   if (mirror) {
     v = -v;
     a = -a;
