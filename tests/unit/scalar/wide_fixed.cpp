@@ -404,3 +404,35 @@ LIEACT_TEST(wide_fixed_isqrt_128_one_division_matches_bitwise) {
   lieact::test::print_u64("isqrt_128_round_one_division != bitwise reference", bad);
   LIEACT_CHECK(bad == 0);
 }
+
+LIEACT_TEST(wide_fixed_hypot3_le_bounds_decide_as_the_squares) {
+  // hypot3_le's shortcuts (max |x_i| > r: false; sum |x_i| <= r: true) against the exact
+  // comparison of the squares (128-bit) on vectors and radii of unrelated sizes, so that the
+  // vector is often far outside or inside the ball, with zero and equal components
+  using namespace lieact::detail::wide;
+  auto rng = lieact::test::rng_for(514);
+  const std::uint32_t n = count(200000, 3000);
+  std::uint32_t bad = 0;
+  std::uint32_t decided = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    W v[3];
+    for (W& c : v) {
+      const std::uint32_t k = static_cast<std::uint32_t>(rng.below(4));
+      c = W::from_raw(k == 0 ? 0 : random_raw(rng) >> 2);
+    }
+    if (rng.below(4) == 0) v[1] = v[0];
+    const W r = W::from_raw(rng.below(3) == 0 ? static_cast<std::int64_t>(mag(v[rng.below(3)].raw()))
+                                              : (random_raw(rng) & 0x3fffffffffffffffll));
+    const U128 s = add(add(mul_u64(mag(v[0].raw()), mag(v[0].raw())), mul_u64(mag(v[1].raw()), mag(v[1].raw()))),
+                       mul_u64(mag(v[2].raw()), mag(v[2].raw())));
+    const std::uint64_t rr = static_cast<std::uint64_t>(r.raw());
+    const bool exact = !less(mul_u64(rr, rr), s);
+    const bool got = lieact::ScalarTraits<W>::hypot3_le(v[0], v[1], v[2], r);
+    if (got != exact) ++bad;
+    const std::uint64_t m0 = mag(v[0].raw()), m1 = mag(v[1].raw()), m2 = mag(v[2].raw());
+    if (m0 > rr || m1 > rr || m2 > rr || m0 + m1 + m2 <= rr) ++decided;
+  }
+  lieact::test::print_u64("cases decided by a bound", decided);
+  lieact::test::print_u64("hypot3_le != exact comparison of squares", bad);
+  LIEACT_CHECK(bad == 0);
+}

@@ -325,8 +325,13 @@ struct ScalarTraits<WideFixed<F>> : detail::FixedScalarTraits<WideFixed<F>> {
     if (r.raw() < 0) return false;
     const std::uint64_t m[3] = {mag(x.raw()), mag(y.raw()), mag(z.raw())};
     if (((m[0] | m[1] | m[2]) >> 62) != 0) return hypot3(x, y, z) <= r;
-    const U128 s = add(add(mul_u64(m[0], m[0]), mul_u64(m[1], m[1])), mul_u64(m[2], m[2]));
+    // The same decision from bounds of the norm where they settle it (max |x_i| <= |x| <=
+    // sum |x_i|): no squares for a vector far outside or inside the ball.
     const std::uint64_t rr = static_cast<std::uint64_t>(r.raw());
+    if (m[0] > rr || m[1] > rr || m[2] > rr) return false;
+    const std::uint64_t m01 = m[0] + m[1];  // <= 2 r < 2^64
+    if (m01 <= rr && m[2] <= rr - m01) return true;
+    const U128 s = add(add(mul_u64(m[0], m[0]), mul_u64(m[1], m[1])), mul_u64(m[2], m[2]));
     return !less(mul_u64(rr, rr), s);
   }
 };
