@@ -241,6 +241,7 @@ class MotionGenerator {
            (Plan(1) + target_p_.cwiseAbs().maxCoeff());
   }
   Plan reach_tolerance_ang() const noexcept {
+    if constexpr (kConstTolerances) return kTolAng;
     return motion::lit<Plan>(64.0) * static_cast<Plan>(ScalarTraits<Pose>::epsilon());
   }
 
@@ -250,7 +251,19 @@ class MotionGenerator {
   Plan noise_lin() const noexcept {
     return motion::lit<Plan>(4.0) * ScalarTraits<Plan>::epsilon() * (Plan(1) + target_p_.cwiseAbs().maxCoeff());
   }
-  Plan noise_ang() const noexcept { return motion::lit<Plan>(4.0) * static_cast<Plan>(ScalarTraits<Pose>::epsilon()); }
+  Plan noise_ang() const noexcept {
+    if constexpr (kConstTolerances) return kNoiseAng;
+    return motion::lit<Plan>(4.0) * static_cast<Plan>(ScalarTraits<Pose>::epsilon());
+  }
+
+  /// Bounded scalars: the products of constants in the tolerances above and in step() formed
+  /// at compile time (the same values; at run time each was a Q40 product of two constants).
+  static constexpr bool kConstTolerances = ScalarTraits<Plan>::bounded;
+  static constexpr Plan kTolAng = motion::lit<Plan>(64.0) * static_cast<Plan>(ScalarTraits<Pose>::epsilon());
+  static constexpr Plan kNoiseAng = motion::lit<Plan>(4.0) * static_cast<Plan>(ScalarTraits<Pose>::epsilon());
+  static constexpr Plan kEps4 = motion::lit<Plan>(4.0) * ScalarTraits<Plan>::epsilon();
+  static constexpr Plan kEps8 = motion::lit<Plan>(8.0) * ScalarTraits<Plan>::epsilon();
+  static constexpr Plan kEps64 = motion::lit<Plan>(64.0) * ScalarTraits<Plan>::epsilon();
 
   /// Working (time-scaled, overridden) limits of translation and rotation this cycle
   /// (bounded scalars: the velocity bounds kept from when the override or the scales changed,
@@ -577,7 +590,7 @@ MotionSample<Pose> MotionGenerator<Plan, Pose>::step() noexcept {
   // Within the reach tolerance an axis settles with the stop law (no position feedback, so
   // rounding of absolute poses cannot make it dither); override 0 brings both to rest.
   const Plan xs = Plan(1) + target_p_.cwiseAbs().maxCoeff();  // (static target: the same below)
-  const Plan tol_p = lit<Plan>(64.0) * ScalarTraits<Plan>::epsilon() * xs;
+  const Plan tol_p = kConstTolerances ? kEps64 * xs : lit<Plan>(64.0) * ScalarTraits<Plan>::epsilon() * xs;
   const Plan tol_r = reach_tolerance_ang();
   const bool still = stopping_ || !(override_ > Plan(0));
   const AxisMode mode_lin = (still || norm_le(e_lin, tol_p)) ? AxisMode::Stop : mode;
@@ -597,7 +610,7 @@ MotionSample<Pose> MotionGenerator<Plan, Pose>::step() noexcept {
     line_ang_ = lines_next_ang_;
     lines_next_ = false;
   } else {
-    line_lin_ = motion::on_line(e_lin, v_, a_, u_lin, hard_lin, noise_lin(), line_lin_);
+    line_lin_ = motion::on_line(e_lin, v_, a_, u_lin, hard_lin, kConstTolerances ? kEps4 * xs : noise_lin(), line_lin_);
     line_ang_ = motion::on_line(e_ang, w_, alpha_, u_ang, hard_ang, noise_ang(), line_ang_);
   }
   const Vec jd_lin = desired_jerk(e_lin, v_, a_, u_lin, wl, T, mode_lin, line_lin_, &j_lin_, &law_lin_);
@@ -719,7 +732,7 @@ MotionSample<Pose> MotionGenerator<Plan, Pose>::step() noexcept {
   // Rest: |v| <= 8 eps X / T, |a| <= 8 eps X / T^2 (X = 1 + |p_target|_inf for translation,
   // 4 for rotation): holding (v = a = 0) then changes the finite differences of the emitted
   // poses by no more than the rounding of those differences themselves.
-  const Plan k = lit<Plan>(8.0) * ScalarTraits<Plan>::epsilon();
+  const Plan k = kConstTolerances ? kEps8 : lit<Plan>(8.0) * ScalarTraits<Plan>::epsilon();
   bool rest = false;
   if constexpr (ScalarTraits<Plan>::bounded) {  // the same thresholds, divided when k X changes
     const Plan kx = k * xs;
