@@ -196,8 +196,18 @@ LIEACT_HOT_INLINE Vec3<S> safe_jerk(const Vec3<S>& v, const Vec3<S>& a, const Ve
     (void)memo;
     na = norm_of(a);
   }
-  const S slack = lit<S>(64.0) * ST::epsilon();
-  if (na > h.a * (lit<S>(1.0) + slack)) return a * (-h.j / na);
+  S slack;
+  S one_slack;
+  if constexpr (ST::bounded) {  // (the constants' product and sum at compile time: the same values)
+    constexpr S k = lit<S>(64.0) * ST::epsilon();
+    constexpr S k1 = lit<S>(1.0) + k;
+    slack = k;
+    one_slack = k1;
+  } else {
+    slack = lit<S>(64.0) * ST::epsilon();
+    one_slack = lit<S>(1.0) + slack;
+  }
+  if (na > h.a * one_slack) return a * (-h.j / na);
   Vec3<S> j1 = clip_norm(j_des, h.j);
   Vec3<S> a1 = a + T * j1;
   const S na1 = norm_of(a1);
