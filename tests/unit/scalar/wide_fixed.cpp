@@ -158,6 +158,55 @@ LIEACT_TEST(wide_fixed_mul_div_exactly_rounded) {
   check_mul_div<W40>(504);
 }
 
+/// The operators' out-of-line product off the host (FixedRawOps<int64_t>::mul_checked: an
+/// operand below 2^32 from two partial products) against mul_portable, value and flag: random
+/// raw values (log-uniform, so about half the operands are below 2^32), one of them forced
+/// below 2^32 in a third of the cases, and every pair of the edge values (0, 1, 2^32 - 1,
+/// 2^32, the ends of the range, both signs), for formats on both sides of F = 32.
+template <int F>
+std::uint32_t mul_checked_disagreements(std::uint64_t salt) {
+  using Ops = lieact::detail::FixedRawOps<std::int64_t>;
+  auto rng = lieact::test::rng_for(salt);
+  const std::uint32_t n = count(400000, 6000);
+  std::uint32_t bad = 0;
+  const auto check = [&](std::int64_t a, std::int64_t b) {
+    std::uint8_t f1 = 0;
+    std::uint8_t f2 = 0;
+    const std::int64_t r1 = Ops::mul_checked<F>(a, b, f1);
+    const std::int64_t r2 = Ops::mul_portable<F>(a, b, f2);
+    if (r1 != r2 || f1 != f2) ++bad;
+  };
+  for (std::uint32_t i = 0; i < n; ++i) {
+    std::int64_t a = random_raw(rng);
+    const std::int64_t b = random_raw(rng);
+    if (rng.below(3) == 0) a = static_cast<std::int64_t>(a % (std::int64_t{1} << 32));
+    check(a, b);
+    check(b, a);
+  }
+  const std::int64_t e[] = {0, 1, 0xffffffffll, 0x100000000ll, 0x1ffffffffll, 1ll << 40, 1ll << 62,
+                            INT64_MAX, INT64_MAX - 1, 0x7fffffff00000000ll};
+  for (const std::int64_t x : e) {
+    for (const std::int64_t y : e) {
+      check(x, y);
+      check(-x, y);
+      check(x, -y);
+      check(-x, -y);
+    }
+    check(INT64_MIN, x);
+    check(x, INT64_MIN);
+    check(INT64_MIN, -x);
+  }
+  return bad;
+}
+
+LIEACT_TEST(wide_fixed_mul_checked_matches_portable) {
+  const std::uint32_t bad = mul_checked_disagreements<32>(508) + mul_checked_disagreements<33>(509) +
+                            mul_checked_disagreements<40>(510) + mul_checked_disagreements<48>(511) +
+                            mul_checked_disagreements<62>(512);
+  lieact::test::print_u64("mul_checked != mul_portable (value or flag)", bad);
+  LIEACT_CHECK(bad == 0);
+}
+
 LIEACT_TEST(wide_fixed_sqrt_and_hypot3_correctly_rounded) {
   using namespace lieact::detail::wide;
   auto rng = lieact::test::rng_for(502);
@@ -311,5 +360,79 @@ LIEACT_TEST(wide_fixed_isqrt_128_matches_bitwise) {
     if (isqrt_128_round(e) != isqrt_128_round_bitwise(e)) ++bad;
   }
   lieact::test::print_u64("isqrt_128_round != bitwise reference", bad);
+  LIEACT_CHECK(bad == 0);
+}
+
+LIEACT_TEST(wide_fixed_isqrt_128_one_division_matches_bitwise) {
+  // the one-division square root (isqrt_128_round_one_division, behind WideFixed's sqrt and
+  // hypot3) against the bitwise reference: the radicands of wide_fixed_isqrt_128_matches_bitwise,
+  // top words s1^2 + 2 s1 (r1 = 2 s1: the quotient 2^32 case) and s1^2 (r1 = 0) at every even
+  // normalisation shift, and Q40 radicands x 2^40 (WideFixed<40>::sqrt) against isqrt_128_round
+  using namespace lieact::detail::wide;
+  auto rng = lieact::test::rng_for(513);
+  const std::uint32_t n = count(400000, 6000);
+  std::uint32_t bad = 0;
+  const auto check = [&](U128 x) {
+    if (isqrt_128_round_one_division(x) != isqrt_128_round_bitwise(x)) ++bad;
+  };
+  for (std::uint32_t i = 0; i < n; ++i) {
+    U128 x{(rng.next_u64() >> 2) >> rng.below(64), rng.next_u64() >> rng.below(64)};
+    const std::uint32_t kind = static_cast<std::uint32_t>(rng.below(5));
+    if (kind == 1) {  // r^2 + e, r^2 - e, (r + 1/2)^2 neighbours
+      const std::uint64_t r = (rng.next_u64() >> 1) >> rng.below(63);
+      const U128 sq = mul_u64(r, r);
+      const std::uint64_t e = rng.below(3);
+      x = (rng.next_u64() & 1u) != 0 ? add(sq, U128{0, e + (rng.below(2) != 0 ? r : 0)}) : sq;
+      if (!less(x, U128{std::uint64_t{1} << 62, 0})) x = shr(x, 2);
+    } else if (kind == 2) {  // top word 0, 1, or a single high bit
+      x.hi = rng.below(3);
+    } else if (kind == 3) {  // normalised top word s1^2 + 2 s1 or s1^2, shifted back by 2j
+      const std::uint64_t s1 = (std::uint64_t{1} << 31) | (rng.next_u64() >> 33) | (rng.below(4) == 0 ? 0x7fffffffu : 0u);
+      const U128 m{s1 * s1 + (rng.below(2) != 0 ? 2 * s1 : 0), rng.below(3) == 0 ? ~std::uint64_t{0} : rng.next_u64()};
+      x = shr(m, 2 * static_cast<int>(1 + rng.below(31)));
+    } else if (kind == 4) {  // x 2^40 for a raw Q40 value x
+      x = shl(U128{0, rng.next_u64() >> (1 + rng.below(63))}, 40);
+      if (isqrt_128_round_one_division(x) != isqrt_128_round(x)) ++bad;
+    }
+    check(x);
+  }
+  const U128 edges[] = {{0, 0}, {0, 1}, {0, ~std::uint64_t{0}}, {1, 0}, {1, ~std::uint64_t{0}},
+                        {(std::uint64_t{1} << 62) - 1, ~std::uint64_t{0}}, {std::uint64_t{1} << 60, 0},
+                        {(std::uint64_t{1} << 62) - 1, 0}, {0x3fffffffffffffffull >> 2, ~std::uint64_t{0}},
+                        mul_u64((std::uint64_t{1} << 63) - 1, (std::uint64_t{1} << 63) - 1)};
+  for (const U128& e : edges) check(e);
+  lieact::test::print_u64("isqrt_128_round_one_division != bitwise reference", bad);
+  LIEACT_CHECK(bad == 0);
+}
+
+LIEACT_TEST(wide_fixed_hypot3_le_bounds_decide_as_the_squares) {
+  // hypot3_le's shortcuts (max |x_i| > r: false; sum |x_i| <= r: true) against the exact
+  // comparison of the squares (128-bit) on vectors and radii of unrelated sizes, so that the
+  // vector is often far outside or inside the ball, with zero and equal components
+  using namespace lieact::detail::wide;
+  auto rng = lieact::test::rng_for(514);
+  const std::uint32_t n = count(200000, 3000);
+  std::uint32_t bad = 0;
+  std::uint32_t decided = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    W v[3];
+    for (W& c : v) {
+      const std::uint32_t k = static_cast<std::uint32_t>(rng.below(4));
+      c = W::from_raw(k == 0 ? 0 : random_raw(rng) >> 2);
+    }
+    if (rng.below(4) == 0) v[1] = v[0];
+    const W r = W::from_raw(rng.below(3) == 0 ? static_cast<std::int64_t>(mag(v[rng.below(3)].raw()))
+                                              : (random_raw(rng) & 0x3fffffffffffffffll));
+    const U128 s = add(add(mul_u64(mag(v[0].raw()), mag(v[0].raw())), mul_u64(mag(v[1].raw()), mag(v[1].raw()))),
+                       mul_u64(mag(v[2].raw()), mag(v[2].raw())));
+    const std::uint64_t rr = static_cast<std::uint64_t>(r.raw());
+    const bool exact = !less(mul_u64(rr, rr), s);
+    const bool got = lieact::ScalarTraits<W>::hypot3_le(v[0], v[1], v[2], r);
+    if (got != exact) ++bad;
+    const std::uint64_t m0 = mag(v[0].raw()), m1 = mag(v[1].raw()), m2 = mag(v[2].raw());
+    if (m0 > rr || m1 > rr || m2 > rr || m0 + m1 + m2 <= rr) ++decided;
+  }
+  lieact::test::print_u64("cases decided by a bound", decided);
+  lieact::test::print_u64("hypot3_le != exact comparison of squares", bad);
   LIEACT_CHECK(bad == 0);
 }

@@ -30,6 +30,46 @@
 
 namespace lieact {
 
+namespace detail::wide {
+
+/// round(sqrt(n)) for n < 2^126: the value of isqrt_128_round (int128.hpp) from one step of
+/// Zimmermann's divide-and-conquer square root in base 2^32 on the root of the top word, so
+/// one 64/32 division instead of two and no 128-bit squares (issue 16: the motion law's stop
+/// takes one per evaluation). n is shifted by an even 2k to m with m.hi >= 2^62; s1 =
+/// floor(sqrt(m.hi)) in [2^31, 2^32) with r1 = m.hi - s1^2 <= 2 s1; (q, u) = divmod(r1 2^32 +
+/// a1, 2 s1) as floor((r1 2^32 + a1) / 2) / s1 (a1, a0 the words of m.lo); s = s1 2^32 + q is
+/// floor(sqrt(m)) or one more, one more exactly when u 2^32 + a0 < q^2 (Zimmermann 1999,
+/// "Karatsuba square root": the top word >= 2^62 is the normalisation that bounds the error
+/// by one). q = 2^32 only for r1 = 2 s1 (then it is always one more). floor(sqrt(n)) =
+/// floor(s / 2^k), rounded up when n - f^2 > f. Tested against isqrt_128_round_bitwise
+/// (wide_fixed_isqrt_128_one_division_matches_bitwise).
+constexpr std::uint64_t isqrt_128_round_one_division(U128 n) noexcept {
+  if (n.hi == 0) return fixed::isqrt64_round(n.lo);
+  const int k = __builtin_clzll(n.hi) >> 1;  // n.hi < 2^62: k >= 1
+  const U128 m = shl(n, 2 * k);              // m.hi >= 2^62
+  const std::uint64_t s1 = fixed::isqrt64(m.hi);
+  const std::uint64_t r1 = m.hi - s1 * s1;  // <= 2 s1 < 2^33
+  const auto a1 = static_cast<std::uint32_t>(m.lo >> 32);
+  const auto a0 = static_cast<std::uint32_t>(m.lo);
+  const std::uint64_t half = (r1 << 31) | (a1 >> 1);  // floor((r1 2^32 + a1) / 2) < 2^64
+  const auto y = static_cast<std::uint32_t>(s1);
+  std::uint64_t s = 0;
+  if (static_cast<std::uint32_t>(half >> 32) >= y) {  // r1 = 2 s1: q = 2^32, u = a1, r < 0
+    s = (s1 << 32) | 0xFFFFFFFFu;
+  } else {
+    std::uint32_t rem = 0;
+    const std::uint32_t q = fixed::udivrem64_32(half, y, rem);
+    const std::uint64_t u = (std::uint64_t{rem} << 1) | (a1 & 1u);  // < 2 s1
+    s = (s1 << 32) + q;
+    if ((u >> 32) == 0 && ((u << 32) | a0) < std::uint64_t{q} * q) --s;  // u 2^32 + a0 - q^2 < 0
+  }
+  const std::uint64_t f = s >> k;
+  const std::uint64_t rem = n.lo - f * f;  // n - f^2 in [0, 2 f], exact modulo 2^64
+  return f + (rem > f ? 1u : 0u);
+}
+
+}  // namespace detail::wide
+
 namespace detail {
 
 /// The int64 raw type of BasicFixed: products and quotients widened to 128 bits.
@@ -100,6 +140,11 @@ struct FixedRawOps<std::int64_t> {
   /// in memory made every product store its four words; issue 16).
   template <int F>
   static constexpr Raw mul_portable(Raw a, Raw b, std::uint8_t& fl) noexcept {
+    return mul_rounded<F>(a, b, fl);
+  }
+  /// mul_portable's body (always inlined: also mul_checked's general case).
+  template <int F>
+  [[gnu::always_inline]] static constexpr Raw mul_rounded(Raw a, Raw b, std::uint8_t& fl) noexcept {
     using namespace wide;
     static_assert(F > 0 && F < 64);
     const bool neg = (a < 0) != (b < 0);
@@ -123,6 +168,38 @@ struct FixedRawOps<std::int64_t> {
     }
     return neg ? static_cast<std::int64_t>(0u - r) : static_cast<std::int64_t>(r);
   }
+  /// mul_portable<F> as the operators run it off the host (mul; issue 16): the same value and
+  /// flag, out of line, with a product of an operand below 2^32 (|x| < 2^(32-F): the period,
+  /// T j, small errors and velocities) formed from two 32x32 partial products instead of
+  /// four. For F > 32 that product is below 2^63 2^32, so its quotient is below 2^(95-F) <=
+  /// 2^62 and cannot saturate; the rounding reads the same half and sticky bits. M3 control
+  /// cycle 47 080 -> 46 080 instructions (with the joint filter 100 040 -> 95 920); checked
+  /// against mul_portable by wide_fixed_mul_checked_matches_portable.
+  template <int F>
+  [[gnu::noinline]] static constexpr Raw mul_checked(Raw a, Raw b, std::uint8_t& fl) noexcept {
+    using namespace wide;
+    static_assert(F > 0 && F < 64);
+    const bool neg = (a < 0) != (b < 0);
+    const std::uint64_t ua = mag(a);
+    const std::uint64_t ub = mag(b);
+    if constexpr (F > 32) {
+      const auto a1 = static_cast<std::uint32_t>(ua >> 32);
+      const auto b1 = static_cast<std::uint32_t>(ub >> 32);
+      if (a1 == 0 || b1 == 0) {  // m = big small = x 2^32 + w0 < 2^63 2^32
+        const std::uint64_t big = b1 == 0 ? ua : ub;
+        const std::uint32_t small = b1 == 0 ? static_cast<std::uint32_t>(ub) : static_cast<std::uint32_t>(ua);
+        const std::uint64_t p0 = std::uint64_t{static_cast<std::uint32_t>(big)} * small;
+        const std::uint64_t x = (p0 >> 32) + (big >> 32) * small;  // < 2^64
+        const auto w0 = static_cast<std::uint32_t>(p0);
+        const std::uint64_t q = x >> (F - 32);  // < 2^(95-F) <= 2^62
+        constexpr std::uint64_t kHalf = std::uint64_t{1} << (F - 33);
+        const bool up = (x & kHalf) != 0 && ((x & (kHalf - 1)) != 0 || w0 != 0 || (q & 1u) != 0);
+        const std::uint64_t r = q + (up ? 1u : 0u);  // <= 2^62
+        return neg ? static_cast<std::int64_t>(0u - r) : static_cast<std::int64_t>(r);
+      }
+    }
+    return mul_rounded<F>(a, b, fl);
+  }
   /// Portable quotient: round((|a| 2^F) / |b|) by a 128/64 schoolbook division.
   template <int F>
   static constexpr Raw div_portable(Raw a, Raw b, std::uint8_t& fl) noexcept {
@@ -141,7 +218,8 @@ struct FixedRawOps<std::int64_t> {
     return saturate(neg, qq, fl);
   }
   /// The product and quotient the operators use: on __int128 where the compiler has it
-  /// (kUseInt128) outside constant evaluation, otherwise the portable forms (the same value).
+  /// (kUseInt128) outside constant evaluation, otherwise the portable forms (the same value;
+  /// the product at run time through mul_checked).
   template <int F>
   static constexpr Raw mul(Raw a, Raw b, std::uint8_t& fl) noexcept {
 #if defined(__SIZEOF_INT128__)
@@ -150,6 +228,10 @@ struct FixedRawOps<std::int64_t> {
       const wide::int128 half = static_cast<wide::int128>(1) << (F - 1);
       const wide::int128 q = (p + (half - 1) + ((p >> F) & 1)) >> F;
       return sat128(q, fl);
+    }
+#elif !defined(LIEACT_SIZE_OVER_SPEED)  // (an image built for size: mul_portable, 500 B less)
+    if (!__builtin_is_constant_evaluated()) {
+      return mul_checked<F>(a, b, fl);
     }
 #endif
     return mul_portable<F>(a, b, fl);
@@ -175,7 +257,7 @@ struct FixedRawOps<std::int64_t> {
   template <int F>
   [[gnu::always_inline]] static constexpr Raw sqrt(Raw x) noexcept {
     const wide::U128 n = wide::shl(wide::U128{0, static_cast<std::uint64_t>(x)}, F);
-    return static_cast<std::int64_t>(wide::isqrt_128_round(n));
+    return static_cast<std::int64_t>(wide::isqrt_128_round_one_division(n));
   }
 
  private:
@@ -232,7 +314,7 @@ struct ScalarTraits<WideFixed<F>> : detail::FixedScalarTraits<WideFixed<F>> {
       for (std::uint64_t& v : m) v >>= 2;
     }
     const U128 s = add(add(mul_u64(m[0], m[0]), mul_u64(m[1], m[1])), mul_u64(m[2], m[2]));
-    const std::uint64_t r = isqrt_128_round(s);  // < 2^62 * sqrt(3) < 2^63
+    const std::uint64_t r = isqrt_128_round_one_division(s);  // < 2^62 * sqrt(3) < 2^63
     if (sh != 0 && (r >> 61) != 0) return Scalar::max();
     return Scalar::from_raw(static_cast<std::int64_t>(r << sh));
   }
@@ -243,8 +325,13 @@ struct ScalarTraits<WideFixed<F>> : detail::FixedScalarTraits<WideFixed<F>> {
     if (r.raw() < 0) return false;
     const std::uint64_t m[3] = {mag(x.raw()), mag(y.raw()), mag(z.raw())};
     if (((m[0] | m[1] | m[2]) >> 62) != 0) return hypot3(x, y, z) <= r;
-    const U128 s = add(add(mul_u64(m[0], m[0]), mul_u64(m[1], m[1])), mul_u64(m[2], m[2]));
+    // The same decision from bounds of the norm where they settle it (max |x_i| <= |x| <=
+    // sum |x_i|): no squares for a vector far outside or inside the ball.
     const std::uint64_t rr = static_cast<std::uint64_t>(r.raw());
+    if (m[0] > rr || m[1] > rr || m[2] > rr) return false;
+    const std::uint64_t m01 = m[0] + m[1];  // <= 2 r < 2^64
+    if (m01 <= rr && m[2] <= rr - m01) return true;
+    const U128 s = add(add(mul_u64(m[0], m[0]), mul_u64(m[1], m[1])), mul_u64(m[2], m[2]));
     return !less(mul_u64(rr, rr), s);
   }
 };
