@@ -192,7 +192,8 @@ LIEACT_TEST(fixed_divisor_matches_division) {
 }
 
 /// The fused rounding + saturation (fixed::round_shift_saturate<F>, the Q28 product's, and its
-/// run-time-shift form, PivotReciprocal's) gives
+/// run-time-shift form, PivotReciprocal's; on ARMv7-M its four-instruction form for F in
+/// 25..30) gives
 /// saturate(round_shift(v, F)) bit for bit, with the same flag: random v over round_shift's
 /// domain at every magnitude, and v next to the ties and the saturation edges.
 template <int F>
@@ -228,6 +229,7 @@ LIEACT_TEST(fixed_round_shift_saturate_matches_parts) {
   round_shift_saturate_against_parts<30>(16);
   round_shift_saturate_against_parts<3>(17);
   round_shift_saturate_against_parts<31>(18);
+  round_shift_saturate_against_parts<25>(20);  // the ARMv7-M form's smallest F (25..30)
   // run-time shifts of 32 and 33 (PivotReciprocal's largest) take the general form
   auto rng = lieact::test::rng_for(19);
   for (int i = 0; i < 2000; ++i) {

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 /// lieact::BasicFixed<Raw, F>: signed fixed point, value = raw * 2^-F, one template for both
 /// raw types. Fixed<F> = BasicFixed<int32_t, F>: int32 storage, int64 intermediates, range
@@ -127,9 +128,38 @@ constexpr std::int64_t round_shift(std::int64_t v, int sh) noexcept {
   }
   return static_cast<std::int32_t>((static_cast<std::uint32_t>(sum) >> sh) | (static_cast<std::uint32_t>(h) << (32 - sh)));
 }
+///
+/// On ARMv7-M (Thumb-2) for 25 <= F <= 30 the rounded sum is formed by four instructions
+/// (issue 16: two fewer per rounding than GCC's ubfx / add / sub / adds / adc / adc): LSLS
+/// puts bit F of the low word (the parity of floor(v / 2^F)) into the carry, SBCS lo, lo,
+/// #-(2^(F-1)) adds NOT(-(2^(F-1))) + C = 2^(F-1) - 1 + bit (the bias, a constant GCC cannot
+/// encode as an immediate of an ADD) with its carry out, and two ADCs form h + 2^(F-1) (for
+/// the range test) and h. The same sum, the same value and flag.
 template <int F>
 [[gnu::always_inline]] constexpr std::int32_t round_shift_saturate(std::int64_t v, std::uint8_t& flags) noexcept {
   static_assert(F >= 1 && F <= 31);
+#if defined(__thumb2__) && (defined(__ARM_ARCH_7M__) || defined(__ARM_ARCH_7EM__))
+  if constexpr (F >= 25 && F <= 30) {
+    if (!std::is_constant_evaluated()) {
+      auto lo = static_cast<std::uint32_t>(v);
+      auto hi = static_cast<std::uint32_t>(static_cast<std::uint64_t>(v) >> 32);
+      std::uint32_t hc;  // h + 2^(F-1)
+      std::uint32_t t;   // scratch
+      asm("lsls %[t], %[lo], %[n]\n\t"
+          "sbcs %[lo], %[lo], %[nb]\n\t"
+          "adc %[hc], %[hi], %[half]\n\t"
+          "adc %[hi], %[hi], #0"
+          : [t] "=&r"(t), [lo] "+r"(lo), [hc] "=&r"(hc), [hi] "+r"(hi)
+          : [n] "i"(32 - F), [nb] "i"(-(std::int32_t{1} << (F - 1))), [half] "i"(std::int32_t{1} << (F - 1))
+          : "cc");
+      if (hc >= (std::uint32_t{1} << F)) [[unlikely]] {
+        flags = static_cast<std::uint8_t>(flags | FixedStatus::kOverflow);
+        return static_cast<std::int32_t>(static_cast<std::int32_t>(hi) < 0 ? kRawMin : kRawMax);
+      }
+      return static_cast<std::int32_t>((lo >> F) | (hi << (32 - F)));
+    }
+  }
+#endif
   const auto bias = static_cast<std::int32_t>(((std::int32_t{1} << (F - 1)) - 1) +
                                               static_cast<std::int32_t>((static_cast<std::uint32_t>(v) >> F) & 1u));
   const std::int64_t sum = v + bias;
