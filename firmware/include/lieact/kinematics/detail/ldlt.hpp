@@ -210,8 +210,16 @@ struct Ldlt6Pivoted {
     else return x / d(k);
   }
 
+  /// a symmetric (exactly: the callers' Gram matrices and their damped copies are). Only the
+  /// lower triangle of the working copy is kept: every entry read below is some (i, c) with
+  /// i >= c >= j, the symmetric swap of rows and columns j and p moves those entries among
+  /// themselves, and the complement's update writes them; the same values as the full copy
+  /// with its row and column swaps and mirrored updates (issue 16: 5 - j swaps a pivot
+  /// instead of 12, no mirror stores, 21 entries copied instead of 36).
   bool factor(const Mat6<S>& a) noexcept {
-    Mat6<S> m = a;
+    Mat6<S> m;
+    for (int c = 0; c < 6; ++c)
+      for (int i = c; i < 6; ++i) m(i, c) = a(i, c);
     for (int k = 0; k < 6; ++k) perm[k] = k;
     l.setIdentity();
     for (int j = 0; j < 6; ++j) {
@@ -219,8 +227,14 @@ struct Ldlt6Pivoted {
       for (int i = j + 1; i < 6; ++i)
         if (m(i, i) > m(p, p)) p = i;
       if (p != j) {
-        m.row(j).swap(m.row(p));
-        m.col(j).swap(m.col(p));
+        const auto swap = [](S& x, S& y) {
+          const S t = x;
+          x = y;
+          y = t;
+        };
+        swap(m(j, j), m(p, p));  // (p, j) stays: it is (j, p) after the swap
+        for (int k = j + 1; k < p; ++k) swap(m(k, j), m(p, k));
+        for (int k = p + 1; k < 6; ++k) swap(m(k, j), m(k, p));
         for (int k = 0; k < j; ++k) {
           const S t = l(j, k);
           l(j, k) = l(p, k);
@@ -235,13 +249,9 @@ struct Ldlt6Pivoted {
       d(j) = dj;
       if constexpr (kRawFixed<S>) rd[j].set(dj);
       for (int i = j + 1; i < 6; ++i) l(i, j) = div_pivot(m(i, j), j);
-      // The Schur complement is symmetric: its lower triangle updated, then mirrored (half
-      // the products, and the complement stays exactly symmetric).
+      // The Schur complement is symmetric: its lower triangle updated (half the products).
       for (int i = j + 1; i < 6; ++i)
-        for (int c = j + 1; c <= i; ++c) {
-          m(i, c) -= l(i, j) * m(c, j);
-          m(c, i) = m(i, c);
-        }
+        for (int c = j + 1; c <= i; ++c) m(i, c) -= l(i, j) * m(c, j);
     }
     if constexpr (kRawFixed<S>) {
       std::uint32_t any = 0;  // the OR of |raw| over the strict lower triangle
