@@ -192,4 +192,40 @@ LIEACT_TEST(fixed_integer_kernels) {
   }
 }
 
+/// The 32-bit square root of even formats (sqrt_raw_even<F>, what sqrt<F> takes for even F)
+/// against isqrt64_round(x << F): random x of every bit length, x next to the squares of the
+/// result's neighbourhood (ties of the rounding cannot occur; the neighbours of k^2 and
+/// k^2 + k are where floor and round change), and the ends. Every x < 2^31 for F = 28 was
+/// checked once on the host (0 differences).
+template <int F>
+void sqrt_even_against_isqrt64(std::uint64_t salt) {
+  namespace fx = lieact::detail::fixed;
+  auto rng = lieact::test::rng_for(salt);
+  auto check = [](std::uint64_t x) {
+    if (x == 0 || x >= (std::uint64_t{1} << 31)) return;
+    LIEACT_CHECK(fx::sqrt_raw_even<F>(static_cast<std::uint32_t>(x)) == fx::isqrt64_round(x << F));
+  };
+  for (const std::uint64_t e : {std::uint64_t{1}, std::uint64_t{2}, std::uint64_t{3}, std::uint64_t{4},
+                                (std::uint64_t{1} << 31) - 1, (std::uint64_t{1} << 30), (std::uint64_t{1} << 30) - 1})
+    check(e);
+  const std::uint32_t n = count(200000, 1500);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint64_t x = (rng.next_u64() >> 33) >> rng.below(31);
+    check(x);
+    // n = x 2^F near k^2 + k (the rounding edge of round(sqrt(n))) and k^2: x = n / 2^F
+    const std::uint64_t k = fx::isqrt64(x << F);
+    for (const std::uint64_t m : {k * k, k * k + k, (k + 1) * (k + 1)}) {
+      const std::uint64_t xm = m >> F;
+      for (std::uint64_t d = 0; d < 3; ++d) check(xm + d - 1);
+    }
+  }
+}
+
+LIEACT_TEST(fixed_sqrt_even_matches_isqrt64) {
+  sqrt_even_against_isqrt64<28>(31);
+  sqrt_even_against_isqrt64<30>(32);
+  sqrt_even_against_isqrt64<16>(33);
+  sqrt_even_against_isqrt64<2>(34);
+}
+
 }  // namespace

@@ -113,6 +113,35 @@ constexpr std::uint64_t isqrt64_round(std::uint64_t n) noexcept {
   return (n - r * r > r) ? r + 1 : r;
 }
 
+/// round(sqrt(x 2^F)) for 0 < x < 2^31 and an even F (2 <= F <= 30), on 32-bit words
+/// (issue 16: about 30 instructions fewer than isqrt64_round(x << F) on ARMv7-M, the same
+/// value). round(sqrt(n)) = (floor(sqrt(4 n)) + 1) >> 1 for an integer n (sqrt(n) is never
+/// a half-integer), and isqrt64's normalised radicand of 4 n = x 2^(F+2) is
+/// m = x 2^(32 + e), e = clz(x) rounded down to even (F even): its top word is hi = x << e
+/// and its low word is 0. So isqrt64's steps run on hi alone (the same 16-bit root y, and
+/// Zimmermann's step with a1 = a0 = 0), s = floor(sqrt(m)) < 2^32 (formed modulo 2^32: a
+/// one-too-large s that wraps is corrected back), and floor(sqrt(4 n)) = s >> (e / 2 +
+/// (30 - F) / 2). Tested against isqrt64_round (`fixed_sqrt_even_matches_isqrt64`; every
+/// x < 2^31 for F = 28 in a one-off run).
+template <int F>
+constexpr std::uint32_t sqrt_raw_even(std::uint32_t x) noexcept {
+  static_assert(F % 2 == 0 && F >= 2 && F <= 30);
+  const int e = __builtin_clz(x) & ~1;
+  const std::uint32_t hi = x << e;  // [2^30, 2^32)
+  std::uint32_t y = 23171u + static_cast<std::uint32_t>((std::uint64_t{hi} * 46341u) >> 32);
+  y = (y + hi / y) >> 1;
+  y = (y + hi / y) >> 1;
+  y = (y + hi / y) >> 1;
+  if (std::uint64_t{y} * y > hi) --y;
+  const std::uint32_t half = (hi - y * y) << 15;  // r1 2^15, r1 <= 2 y < 2^17
+  const std::uint32_t q = half / y;
+  const std::uint32_t u = (half - q * y) << 1;  // remainder, < 2 y
+  std::uint32_t s = (y << 16) + q;
+  if ((std::uint64_t{u} << 16) < std::uint64_t{q} * q) --s;
+  const std::uint32_t t = s >> (e / 2 + (30 - F) / 2);  // floor(sqrt(4 x 2^F))
+  return (t + 1) >> 1;
+}
+
 /// sin z and cos z in Q31 for |z| <= pi/4 + small (Q31): Taylor to z^13 / z^14, whose
 /// truncation error is below 2^-37.
 constexpr void sincos31(std::int64_t z64, std::int64_t& s, std::int64_t& c) noexcept {
@@ -224,6 +253,10 @@ constexpr Fixed<F> sqrt(Fixed<F> x, FixedStatus& st) noexcept {
   if (x.raw() < 0) {
     st.set(FixedStatus::kDomain);
     return Fixed<F>{};
+  }
+  if constexpr (F % 2 == 0 && F >= 2) {
+    if (x.raw() == 0) return x;
+    return Fixed<F>::from_raw(static_cast<std::int32_t>(detail::fixed::sqrt_raw_even<F>(static_cast<std::uint32_t>(x.raw()))));
   }
   const std::uint64_t n = static_cast<std::uint64_t>(x.raw()) << F;
   return Fixed<F>::from_raw(static_cast<std::int32_t>(detail::fixed::isqrt64_round(n)));
