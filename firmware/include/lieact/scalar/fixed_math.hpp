@@ -75,9 +75,10 @@ constexpr std::uint64_t isqrt64_bitwise(std::uint64_t n) noexcept {
 
 /// floor(sqrt(n)), n < 2^64, straight-line code on 32-bit operations (about 60 instructions
 /// on ARMv7-M against about 500 for the bit-by-bit loop). n is shifted by an even amount so
-/// that m = n 2^(2k) >= 2^62; the 16-bit root y of the top word (>= 2^30) comes from three
+/// that m = n 2^(2k) >= 2^62; the 16-bit root y of the top word (>= 2^30) comes from two
 /// integer Newton steps from a tangent-line over-estimate (y0 >= sqrt, 6% high at most; the
-/// steps keep y >= floor(sqrt) and leave floor or floor + 1: checked for every top word),
+/// steps keep y >= floor(sqrt) and leave floor or floor + 1: checked for every top word, two
+/// steps as three were, issue 16),
 /// one correction makes it exact; then one step of Zimmermann's divide-and-conquer square
 /// root with base 2^16 (one 32-bit division by y, the result exact or one too large,
 /// decided by the sign of the remainder) gives floor(sqrt(m)); floor(sqrt(n)) is that
@@ -89,7 +90,6 @@ constexpr std::uint64_t isqrt64(std::uint64_t n) noexcept {
   const auto hi = static_cast<std::uint32_t>(m >> 32);  // [2^30, 2^32)
   // Tangent of sqrt at 2^31, rounded up: y0 = 23170.5 + hi / (2 sqrt(2^31)).
   std::uint32_t y = 23171u + static_cast<std::uint32_t>((std::uint64_t{hi} * 46341u) >> 32);
-  y = (y + hi / y) >> 1;
   y = (y + hi / y) >> 1;
   y = (y + hi / y) >> 1;
   if (std::uint64_t{y} * y > hi) --y;
@@ -129,7 +129,6 @@ constexpr std::uint32_t sqrt_raw_even(std::uint32_t x) noexcept {
   const int e = __builtin_clz(x) & ~1;
   const std::uint32_t hi = x << e;  // [2^30, 2^32)
   std::uint32_t y = 23171u + static_cast<std::uint32_t>((std::uint64_t{hi} * 46341u) >> 32);
-  y = (y + hi / y) >> 1;
   y = (y + hi / y) >> 1;
   y = (y + hi / y) >> 1;
   if (std::uint64_t{y} * y > hi) --y;
