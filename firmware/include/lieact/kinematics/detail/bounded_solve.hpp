@@ -55,6 +55,17 @@ S rayleigh_bounded(const Mat6<S>& a, const Twist<S>& y) noexcept {
   return fused_dot<S>(y, fused_mat6_vec<S>(a, y));
 }
 
+/// a . b of two vectors of at most 8 entries by the range-promised dot kernel (Fixed<F>
+/// only; the caller promises sum |a_k b_k| <= 2^63 - 2^F): fused_dot's value (the same exact
+/// sum, one rounding) by multiply-accumulate.
+template <typename S, typename A, typename B>
+S dot_promised_of(const A& a, const B& b) noexcept {
+  constexpr int n = static_cast<int>(A::SizeAtCompileTime);
+  std::uint8_t fl = 0;
+  return S::from_raw(fixed::dot_promised<S::kFracBits, n>(
+      0, n, [&](int k) { return a(k).raw(); }, [&](int k) { return b(k).raw(); }, fl));
+}
+
 template <typename S, int R>
 S max_abs_of(const Eigen::Matrix<S, R, 1>& v) noexcept {
   S m = S(0);
@@ -182,12 +193,19 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     // does not reach it).
     // Warm (SigmaWarmStart): last call's iterate, sigma_warm_iterations from there.
     const bool warm_start = warm != nullptr && warm->valid;
+    // y . y of the iteration's vectors: |y_i| <= 1 + 2^-27 (the start's constants; z (1 / m)
+    // or z / m with m = |z|_inf; the unit vectors scaled by 1 / |y| <= 1), so each product is
+    // below 2^57 and Fixed<F> takes the range-promised kernel (fused_dot's value).
+    const auto unit_dot = [](const Twist<S>& u, const Twist<S>& v) {
+      if constexpr (kRawFixed<S>) return dot_promised_of<S>(u, v);
+      else return fused_dot<S>(u, v);
+    };
     Twist<S> y;
     if (warm_start) {
       y = warm->y;
     } else {
       y << S(1), lit<S>(0.9), lit<S>(0.8), lit<S>(0.7), lit<S>(0.6), lit<S>(0.5);
-      y /= T::sqrt(fused_dot<S>(y, y));
+      y /= T::sqrt(unit_dot(y, y));
     }
     S scale = scale_pow2(f.min_pivot(), -kSigmaScaleShift);
     bool iteration_ok = true;
@@ -201,7 +219,15 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
         z = f.solve(Twist<S>(scale * y));
         m = max_abs_of<S, 6>(z);
       }
-      const S yz = fused_dot<S>(y, z);
+      // m < 2: |z_i raw| < 2^29, so each |y_i z_i| <= 2^60 and the six stay below 2^63 - 2^F
+      // (the range-promised kernel, Fixed<F>: fused_dot's value); otherwise the iteration
+      // stops below whatever y . z is.
+      S yz = S(0);
+      if constexpr (kRawFixed<S>) {
+        if (m < S(2)) yz = dot_promised_of<S>(y, z);
+      } else {
+        yz = fused_dot<S>(y, z);
+      }
       if (!(m > S(0)) || !(m < S(2)) || !(yz > S(0))) {  // lambda_min below the resolution of A'
         iteration_ok = false;
         break;
@@ -211,7 +237,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
       // |y|_inf = 1): 2 divisions instead of 12, entries within ~1 LSB of z / m / |z / m|.
       if (m >= lit<S>(0.25)) y = z * (S(1) / m);
       else y = z / m;
-      y *= S(1) / T::sqrt(fused_dot<S>(y, y));
+      y *= S(1) / T::sqrt(unit_dot(y, y));
       const S next = scale / m;
       scale = next < S(1) ? next : S(1);
     }
@@ -326,8 +352,13 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     }
     for (int i = 0; i < 6; ++i)
       if (!(T::abs(y(i)) < lit<S>(7.5))) return false;
+    // Fixed<F> with |y_i| <= 2: js = J / 2 has |raw| <= 2^30, each product is below 2^59 and
+    // the six below 2^62: the range-promised kernel (fused_dot's value).
+    bool y_below_2 = false;
+    if constexpr (kRawFixed<S>) y_below_2 = !(max_abs_of<S, 6>(y) > lit<S>(2.0));
     for (int i = 0; i < N; ++i) {
-      x(i) = fused_dot<S>(js.col(i), y);
+      if constexpr (kRawFixed<S>) x(i) = y_below_2 ? dot_promised_of<S>(js.col(i), y) : fused_dot<S>(js.col(i), y);
+      else x(i) = fused_dot<S>(js.col(i), y);
       if (!unit_w) x(i) *= w_inv(i);
     }
     for (int i = 0; i < N; ++i)
