@@ -82,6 +82,42 @@ struct RobotModel {
     using T = ScalarTraits<S>;
     const Mat3<S>& r = base_T_tool.rotation_matrix();
     if (!detail::all_finite(r) || !detail::all_finite(base_T_tool.translation())) return KinError::NonFinite;
+    if constexpr (detail::kRawFixed<S>) {
+      // Fixed<F> with every |r_ij| <= 4 (|raw| <= 2^30; a rotation's are <= 1): the same sums
+      // as below by the range-promised kernel (fixed::dot_promised, multiply-accumulate, one
+      // rounding; issue 16): each product of two entries is at most 2^60, of an entry and a
+      // cofactor (|raw| <= 2^31) 2^61, three of them below 2^63 - 2^F; the values of dot3.
+      std::uint32_t any = 0;
+      for (int c = 0; c < 3; ++c)
+        for (int i = 0; i < 3; ++i) {
+          const std::int32_t x = r(i, c).raw();
+          any |= static_cast<std::uint32_t>(x ^ (x >> 31));  // |x| or |x| - 1
+        }
+      if (any < (std::uint32_t{1} << 30)) {
+        constexpr int F = S::kFracBits;
+        std::uint8_t fl = 0;
+        const auto raw = [&](int i, int c) { return r(i, c).raw(); };
+        for (int a = 0; a < 3; ++a)
+          for (int b = a; b < 3; ++b) {
+            S e = S::from_raw(detail::fixed::dot_promised<F, 3>(
+                0, 3, [&](int k) { return raw(k, a); }, [&](int k) { return raw(k, b); }, fl));
+            if (a == b) e -= S(1);
+            if (T::abs(e) > tol) return KinError::NotRigid;
+          }
+        const auto two = [&](std::int32_t p0, std::int32_t q0, std::int32_t p1, std::int32_t q1) {
+          const std::int32_t u[2] = {p0, p1};
+          const std::int32_t v[2] = {q0, q1};
+          return detail::fixed::dot_promised<F, 2>(0, 2, [&](int k) { return u[k]; }, [&](int k) { return v[k]; }, fl);
+        };
+        const std::int32_t x[3] = {two(raw(1, 1), raw(2, 2), -raw(2, 1), raw(1, 2)),
+                                   two(raw(2, 1), raw(0, 2), -raw(0, 1), raw(2, 2)),
+                                   two(raw(0, 1), raw(1, 2), -raw(1, 1), raw(0, 2))};
+        if (!(detail::fixed::dot_promised<F, 3>(0, 3, [&](int k) { return raw(k, 0); }, [&](int k) { return x[k]; }, fl) > 0))
+          return KinError::NotRigid;
+        if (!workspace.contains(base_T_tool.translation())) return KinError::OutsideWorkspace;
+        return KinError::None;
+      }
+    }
     if constexpr (T::bounded) {
       // R^T R - I from its six distinct entries, each one fused dot product of two columns
       // (one rounding), and det R as the fused triple product c0 . (c1 x c2): half the
