@@ -82,6 +82,7 @@ struct RobotModel {
     using T = ScalarTraits<S>;
     const Mat3<S>& r = base_T_tool.rotation_matrix();
     if (!detail::all_finite(r) || !detail::all_finite(base_T_tool.translation())) return KinError::NonFinite;
+#if !defined(LIEACT_SIZE_OVER_SPEED)  // (left out of images built for size: flash)
     if constexpr (detail::kRawFixed<S>) {
       // Fixed<F> with every |r_ij| <= 4 (|raw| <= 2^30; a rotation's are <= 1): the same sums
       // as below by the range-promised kernel (fixed::dot_promised, multiply-accumulate, one
@@ -118,6 +119,7 @@ struct RobotModel {
         return KinError::None;
       }
     }
+#endif
     if constexpr (T::bounded) {
       // R^T R - I from its six distinct entries, each one fused dot product of two columns
       // (one rounding), and det R as the fused triple product c0 . (c1 x c2): half the

@@ -58,6 +58,12 @@ S rayleigh_bounded(const Mat6<S>& a, const Twist<S>& y) noexcept {
 /// a . b of two vectors of at most 8 entries by the range-promised dot kernel (Fixed<F>
 /// only; the caller promises sum |a_k b_k| <= 2^63 - 2^F): fused_dot's value (the same exact
 /// sum, one rounding) by multiply-accumulate.
+/// Whether solve_increment_bounded takes it (images built for size keep fused_dot: flash).
+#if defined(LIEACT_SIZE_OVER_SPEED)
+inline constexpr bool kSolveDotsPromised = false;
+#else
+inline constexpr bool kSolveDotsPromised = true;
+#endif
 template <typename S, typename A, typename B>
 S dot_promised_of(const A& a, const B& b) noexcept {
   constexpr int n = static_cast<int>(A::SizeAtCompileTime);
@@ -197,7 +203,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     // or z / m with m = |z|_inf; the unit vectors scaled by 1 / |y| <= 1), so each product is
     // below 2^57 and Fixed<F> takes the range-promised kernel (fused_dot's value).
     const auto unit_dot = [](const Twist<S>& u, const Twist<S>& v) {
-      if constexpr (kRawFixed<S>) return dot_promised_of<S>(u, v);
+      if constexpr (kRawFixed<S> && kSolveDotsPromised) return dot_promised_of<S>(u, v);
       else return fused_dot<S>(u, v);
     };
     Twist<S> y;
@@ -223,7 +229,7 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
       // (the range-promised kernel, Fixed<F>: fused_dot's value); otherwise the iteration
       // stops below whatever y . z is.
       S yz = S(0);
-      if constexpr (kRawFixed<S>) {
+      if constexpr (kRawFixed<S> && kSolveDotsPromised) {
         if (m < S(2)) yz = dot_promised_of<S>(y, z);
       } else {
         yz = fused_dot<S>(y, z);
@@ -355,9 +361,9 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     // Fixed<F> with |y_i| <= 2: js = J / 2 has |raw| <= 2^30, each product is below 2^59 and
     // the six below 2^62: the range-promised kernel (fused_dot's value).
     bool y_below_2 = false;
-    if constexpr (kRawFixed<S>) y_below_2 = !(max_abs_of<S, 6>(y) > lit<S>(2.0));
+    if constexpr (kRawFixed<S> && kSolveDotsPromised) y_below_2 = !(max_abs_of<S, 6>(y) > lit<S>(2.0));
     for (int i = 0; i < N; ++i) {
-      if constexpr (kRawFixed<S>) x(i) = y_below_2 ? dot_promised_of<S>(js.col(i), y) : fused_dot<S>(js.col(i), y);
+      if constexpr (kRawFixed<S> && kSolveDotsPromised) x(i) = y_below_2 ? dot_promised_of<S>(js.col(i), y) : fused_dot<S>(js.col(i), y);
       else x(i) = fused_dot<S>(js.col(i), y);
       if (!unit_w) x(i) *= w_inv(i);
     }

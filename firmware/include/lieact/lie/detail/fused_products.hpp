@@ -45,6 +45,7 @@ template <typename S>
 Eigen::Matrix<S, 3, 3> fused_mat3_mul(const Eigen::Matrix<S, 3, 3>& a, const Eigen::Matrix<S, 3, 3>& b) noexcept {
   using T = ScalarTraits<S>;
   Eigen::Matrix<S, 3, 3> m;
+#if !defined(LIEACT_SIZE_OVER_SPEED)  // (left out of images built for size: flash)
   if constexpr (kRawFixed<S>) {
     if (mat3_below_2(a)) {
       for (int j = 0; j < 3; ++j)
@@ -53,6 +54,7 @@ Eigen::Matrix<S, 3, 3> fused_mat3_mul(const Eigen::Matrix<S, 3, 3>& a, const Eig
       return m;
     }
   }
+#endif
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i) m(i, j) = T::dot3(a(i, 0), b(0, j), a(i, 1), b(1, j), a(i, 2), b(2, j));
   return m;
