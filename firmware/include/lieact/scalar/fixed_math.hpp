@@ -75,9 +75,10 @@ constexpr std::uint64_t isqrt64_bitwise(std::uint64_t n) noexcept {
 
 /// floor(sqrt(n)), n < 2^64, straight-line code on 32-bit operations (about 60 instructions
 /// on ARMv7-M against about 500 for the bit-by-bit loop). n is shifted by an even amount so
-/// that m = n 2^(2k) >= 2^62; the 16-bit root y of the top word (>= 2^30) comes from three
+/// that m = n 2^(2k) >= 2^62; the 16-bit root y of the top word (>= 2^30) comes from two
 /// integer Newton steps from a tangent-line over-estimate (y0 >= sqrt, 6% high at most; the
-/// steps keep y >= floor(sqrt) and leave floor or floor + 1: checked for every top word),
+/// steps keep y >= floor(sqrt) and leave floor or floor + 1: checked for every top word, two
+/// steps as three were, issue 16),
 /// one correction makes it exact; then one step of Zimmermann's divide-and-conquer square
 /// root with base 2^16 (one 32-bit division by y, the result exact or one too large,
 /// decided by the sign of the remainder) gives floor(sqrt(m)); floor(sqrt(n)) is that
@@ -89,7 +90,6 @@ constexpr std::uint64_t isqrt64(std::uint64_t n) noexcept {
   const auto hi = static_cast<std::uint32_t>(m >> 32);  // [2^30, 2^32)
   // Tangent of sqrt at 2^31, rounded up: y0 = 23170.5 + hi / (2 sqrt(2^31)).
   std::uint32_t y = 23171u + static_cast<std::uint32_t>((std::uint64_t{hi} * 46341u) >> 32);
-  y = (y + hi / y) >> 1;
   y = (y + hi / y) >> 1;
   y = (y + hi / y) >> 1;
   if (std::uint64_t{y} * y > hi) --y;
@@ -111,6 +111,34 @@ constexpr std::uint64_t isqrt64(std::uint64_t n) noexcept {
 constexpr std::uint64_t isqrt64_round(std::uint64_t n) noexcept {
   const std::uint64_t r = isqrt64(n);
   return (n - r * r > r) ? r + 1 : r;
+}
+
+/// round(sqrt(x 2^F)) for 0 < x < 2^31 and an even F (2 <= F <= 30), on 32-bit words
+/// (issue 16: about 30 instructions fewer than isqrt64_round(x << F) on ARMv7-M, the same
+/// value). round(sqrt(n)) = (floor(sqrt(4 n)) + 1) >> 1 for an integer n (sqrt(n) is never
+/// a half-integer), and isqrt64's normalised radicand of 4 n = x 2^(F+2) is
+/// m = x 2^(32 + e), e = clz(x) rounded down to even (F even): its top word is hi = x << e
+/// and its low word is 0. So isqrt64's steps run on hi alone (the same 16-bit root y, and
+/// Zimmermann's step with a1 = a0 = 0), s = floor(sqrt(m)) < 2^32 (formed modulo 2^32: a
+/// one-too-large s that wraps is corrected back), and floor(sqrt(4 n)) = s >> (e / 2 +
+/// (30 - F) / 2). Tested against isqrt64_round (`fixed_sqrt_even_matches_isqrt64`; every
+/// x < 2^31 for F = 28 in a one-off run).
+template <int F>
+constexpr std::uint32_t sqrt_raw_even(std::uint32_t x) noexcept {
+  static_assert(F % 2 == 0 && F >= 2 && F <= 30);
+  const int e = __builtin_clz(x) & ~1;
+  const std::uint32_t hi = x << e;  // [2^30, 2^32)
+  std::uint32_t y = 23171u + static_cast<std::uint32_t>((std::uint64_t{hi} * 46341u) >> 32);
+  y = (y + hi / y) >> 1;
+  y = (y + hi / y) >> 1;
+  if (std::uint64_t{y} * y > hi) --y;
+  const std::uint32_t half = (hi - y * y) << 15;  // r1 2^15, r1 <= 2 y < 2^17
+  const std::uint32_t q = half / y;
+  const std::uint32_t u = (half - q * y) << 1;  // remainder, < 2 y
+  std::uint32_t s = (y << 16) + q;
+  if ((std::uint64_t{u} << 16) < std::uint64_t{q} * q) --s;
+  const std::uint32_t t = s >> (e / 2 + (30 - F) / 2);  // floor(sqrt(4 x 2^F))
+  return (t + 1) >> 1;
 }
 
 /// sin z and cos z in Q31 for |z| <= pi/4 + small (Q31): Taylor to z^13 / z^14, whose
@@ -224,6 +252,10 @@ constexpr Fixed<F> sqrt(Fixed<F> x, FixedStatus& st) noexcept {
   if (x.raw() < 0) {
     st.set(FixedStatus::kDomain);
     return Fixed<F>{};
+  }
+  if constexpr (F % 2 == 0 && F >= 2) {
+    if (x.raw() == 0) return x;
+    return Fixed<F>::from_raw(static_cast<std::int32_t>(detail::fixed::sqrt_raw_even<F>(static_cast<std::uint32_t>(x.raw()))));
   }
   const std::uint64_t n = static_cast<std::uint64_t>(x.raw()) << F;
   return Fixed<F>::from_raw(static_cast<std::int32_t>(detail::fixed::isqrt64_round(n)));
