@@ -159,7 +159,8 @@ LIEACT_TEST(wide_fixed_mul_div_exactly_rounded) {
 }
 
 /// The operators' out-of-line product off the host (FixedRawOps<int64_t>::mul_checked: an
-/// operand below 2^32 from two partial products) against mul_portable, value and flag: random
+/// operand below 2^32 from two partial products; mul, the operators' dispatch, with its flag
+/// recovered from mul_flag at the ends of the range) against mul_portable, value and flag: random
 /// raw values (log-uniform, so about half the operands are below 2^32), one of them forced
 /// below 2^32 in a third of the cases, and every pair of the edge values (0, 1, 2^32 - 1,
 /// 2^32, the ends of the range, both signs), for formats on both sides of F = 32.
@@ -172,9 +173,13 @@ std::uint32_t mul_checked_disagreements(std::uint64_t salt) {
   const auto check = [&](std::int64_t a, std::int64_t b) {
     std::uint8_t f1 = 0;
     std::uint8_t f2 = 0;
+    std::uint8_t f3 = 0;
     const std::int64_t r1 = Ops::mul_checked<F>(a, b, f1);
     const std::int64_t r2 = Ops::mul_portable<F>(a, b, f2);
-    if (r1 != r2 || f1 != f2) ++bad;
+    // The operators' own dispatch (boards: the value without its flag, the flag formed only
+    // for a result at an end of the range; host: __int128).
+    const std::int64_t r3 = Ops::mul<F>(a, b, f3);
+    if (r1 != r2 || f1 != f2 || r3 != r2 || f3 != f2) ++bad;
   };
   for (std::uint32_t i = 0; i < n; ++i) {
     std::int64_t a = random_raw(rng);
@@ -203,7 +208,7 @@ LIEACT_TEST(wide_fixed_mul_checked_matches_portable) {
   const std::uint32_t bad = mul_checked_disagreements<32>(508) + mul_checked_disagreements<33>(509) +
                             mul_checked_disagreements<40>(510) + mul_checked_disagreements<48>(511) +
                             mul_checked_disagreements<62>(512);
-  lieact::test::print_u64("mul_checked != mul_portable (value or flag)", bad);
+  lieact::test::print_u64("mul_checked or mul != mul_portable (value or flag)", bad);
   LIEACT_CHECK(bad == 0);
 }
 

@@ -485,7 +485,9 @@ class BasicFixed {
   static constexpr BasicFixed sub_raw(BasicFixed a, BasicFixed b, std::uint8_t& fl) noexcept {
     return from_raw(detail::fixed::sub_sat(a.raw_, b.raw_, fl));
   }
-  static constexpr BasicFixed mul_raw(BasicFixed a, BasicFixed b, std::uint8_t& fl) noexcept {
+  /// (Always inlined: out of line GCC returned the product through memory and kept the flag
+  /// byte's address live; inlined, a flag nobody reads is dropped. Issue 16, M3 cycle -440.)
+  [[gnu::always_inline]] static constexpr BasicFixed mul_raw(BasicFixed a, BasicFixed b, std::uint8_t& fl) noexcept {
     return from_raw(Ops::template mul<FracBits>(a.raw_, b.raw_, fl));
   }
   /// x / 0 saturates with the sign of x and records kDivByZero (and kOverflow); 0 / 0 = 0.

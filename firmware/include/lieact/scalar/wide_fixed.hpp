@@ -177,6 +177,18 @@ struct FixedRawOps<std::int64_t> {
   /// against mul_portable by wide_fixed_mul_checked_matches_portable.
   template <int F>
   [[gnu::noinline]] static constexpr Raw mul_checked(Raw a, Raw b, std::uint8_t& fl) noexcept {
+    return mul_small_first<F>(a, b, fl);
+  }
+  /// mul_checked's value without its flag (the operators off the host: no flag byte in memory
+  /// and no pointer to it per product; mul recovers the flag from mul_flag where it can be set).
+  template <int F>
+  [[gnu::noinline]] static constexpr Raw mul_value(Raw a, Raw b) noexcept {
+    std::uint8_t fl = 0;
+    return mul_small_first<F>(a, b, fl);
+  }
+  /// The body of mul_checked and mul_value.
+  template <int F>
+  [[gnu::always_inline]] static constexpr Raw mul_small_first(Raw a, Raw b, std::uint8_t& fl) noexcept {
     using namespace wide;
     static_assert(F > 0 && F < 64);
     const bool neg = (a < 0) != (b < 0);
@@ -200,6 +212,15 @@ struct FixedRawOps<std::int64_t> {
     }
     return mul_rounded<F>(a, b, fl);
   }
+  /// The flag mul_portable<F> records for a * b. The product records kOverflow only when it
+  /// saturates, i.e. returns INT64_MAX or INT64_MIN, so mul asks for it only for those two
+  /// results (and a product that is exactly one of them gets its true flag, 0).
+  template <int F>
+  [[gnu::noinline, gnu::const, gnu::cold]] static constexpr std::uint8_t mul_flag(Raw a, Raw b) noexcept {
+    std::uint8_t fl = 0;
+    (void)mul_portable<F>(a, b, fl);
+    return fl;
+  }
   /// Portable quotient: round((|a| 2^F) / |b|) by a 128/64 schoolbook division.
   template <int F>
   static constexpr Raw div_portable(Raw a, Raw b, std::uint8_t& fl) noexcept {
@@ -221,7 +242,7 @@ struct FixedRawOps<std::int64_t> {
   /// (kUseInt128) outside constant evaluation, otherwise the portable forms (the same value;
   /// the product at run time through mul_checked).
   template <int F>
-  static constexpr Raw mul(Raw a, Raw b, std::uint8_t& fl) noexcept {
+  [[gnu::always_inline]] static constexpr Raw mul(Raw a, Raw b, std::uint8_t& fl) noexcept {
 #if defined(__SIZEOF_INT128__)
     if (!__builtin_is_constant_evaluated()) {
       const wide::int128 p = static_cast<wide::int128>(a) * b;
@@ -231,7 +252,9 @@ struct FixedRawOps<std::int64_t> {
     }
 #elif !defined(LIEACT_SIZE_OVER_SPEED)  // (an image built for size: mul_portable, 500 B less)
     if (!__builtin_is_constant_evaluated()) {
-      return mul_checked<F>(a, b, fl);
+      const Raw r = mul_value<F>(a, b);
+      if (r == INT64_MAX || r == INT64_MIN) [[unlikely]] fl = static_cast<std::uint8_t>(fl | mul_flag<F>(a, b));
+      return r;
     }
 #endif
     return mul_portable<F>(a, b, fl);
