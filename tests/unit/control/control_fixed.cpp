@@ -1021,3 +1021,65 @@ LIEACT_TEST(control_fixed_bad_feedback_faults) {
     p.check_same("lost feedback");
   }
 }
+
+// ------------------------------------------------------------------------------------------
+// Admission on fixed point
+
+LIEACT_TEST(admission_zero_activation_target_is_the_context) {
+  // admit_feature on fixed point takes the context p itself as the target of a feature with a
+  // zero activation (a pose target), with p's own check: the same target as exp(0) p, which
+  // is the exact identity times p, and so the same verdict. Checked on seeded contexts: unit
+  // quaternions' rotations (rounded to Q28, so not exactly rigid), rotations scaled off the
+  // rigidity tolerance, translations inside and outside the RV-6S workspace; each time the
+  // general path (apply, check_target) against what admit_feature returns.
+  auto rng = rng_for(4610);
+  const FixedControlConfig<6> cfg = fixed_config<6>(models::rv6s_table, 7110000);
+  const int n = cases(20000, 500);
+  int bad_target = 0, bad_verdict = 0, accepted = 0;
+  for (int i = 0; i < n; ++i) {
+    double qv[4];
+    double norm = 0.0;
+    for (double& x : qv) {
+      x = rng.uniform(-1.0, 1.0);
+      norm += x * x;
+    }
+    norm = std::sqrt(norm);
+    const double scale = rng.below(4) == 0 ? 1.0 + rng.uniform(-3e-4, 3e-4) : 1.0;
+    const Mat3<double> rd = Quaternion<double>::from_coeffs_unchecked(qv[0] / norm, qv[1] / norm, qv[2] / norm,
+                                                                       qv[3] / norm).rotation_matrix() * scale;
+    Mat3<Q> rq;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) rq(r, c) = Q(rd(r, c));
+    const Vec3<Q> t(Q(rng.uniform(-1.2, 1.2)), Q(rng.uniform(-1.2, 1.2)), Q(rng.uniform(-0.5, 1.5)));
+    FeatureSE3<Q> f;
+    f.p = SE3<Q>::from_rotation_translation_unchecked(rq, t);
+    f.t = TimeSpan::at(1'000'000);
+    const SE3<Q> general = apply(f);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        if (general.rotation_matrix()(r, c).raw() != rq(r, c).raw()) ++bad_target;
+    for (int k = 0; k < 3; ++k)
+      if (general.translation()(k).raw() != t(k).raw()) ++bad_target;
+    const Q tol = ::lieact::detail::lit<Q>(1e-4);
+    const KinError e_p = cfg.model.check_target(f.p, tol);
+    const KinError e_t = cfg.model.check_target(general, tol);
+    const bool accept = e_p != KinError::NotRigid && e_t == KinError::None;
+    const FeatureAdmission<Q> a = admit_feature(cfg, f, 1'000'000, nullptr);
+    if (a.accepted != accept) ++bad_verdict;
+    if (a.accepted) {
+      ++accepted;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+          if (a.target.rotation_matrix()(r, c).raw() != general.rotation_matrix()(r, c).raw()) ++bad_target;
+    } else if (a.reason != (e_p == KinError::NotRigid || e_t == KinError::NotRigid ? Reject::NotRigid : Reject::OutOfWorkspace)) {
+      ++bad_verdict;
+    }
+  }
+  lieact::test::print_u64("cases", static_cast<std::uint64_t>(n));
+  lieact::test::print_u64("accepted", static_cast<std::uint64_t>(accepted));
+  lieact::test::print_u64("exp(0) p != p or target != exp(0) p (entries)", static_cast<std::uint64_t>(bad_target));
+  lieact::test::print_u64("verdicts unlike the general path", static_cast<std::uint64_t>(bad_verdict));
+  LIEACT_CHECK(bad_target == 0);
+  LIEACT_CHECK(bad_verdict == 0);
+  LIEACT_CHECK(accepted > n / 40 && accepted < n);  // (the box is wider than the RV-6S workspace)
+}

@@ -63,9 +63,27 @@ template <typename Pose, int N, typename Plan>
     return a;
   }
   const Pose tol = ::lieact::detail::lit<Pose>(1e-4);
-  if (cfg.model.check_target(f.p, tol) == KinError::NotRigid) {
+  const KinError at_p = cfg.model.check_target(f.p, tol);
+  if (at_p == KinError::NotRigid) {
     a.reason = Reject::NotRigid;
     return a;
+  }
+  // Bounded scalars: a zero activation (a pose target) gives exp(0) p = p bit for bit (exp(0)
+  // is the exact identity and every entry of I p one exactly rounded sum of p's own entry), so
+  // the target is p and its check the one just made (issue 16: an SE3 exp, a product and a
+  // second check a feature; admission_zero_activation_target_is_the_context checks the identity).
+  if constexpr (ScalarTraits<Pose>::bounded) {
+    bool zero = true;
+    for (int i = 0; i < 6; ++i) zero = zero && f.s(i) == Pose(0);
+    if (zero) {
+      if (at_p != KinError::None) {
+        a.reason = at_p == KinError::NonFinite ? Reject::NonFinite : Reject::OutOfWorkspace;
+        return a;
+      }
+      a.accepted = true;
+      a.target = f.p;
+      return a;
+    }
   }
   const SE3<Pose> t = apply(f);
   switch (cfg.model.check_target(t, tol)) {
