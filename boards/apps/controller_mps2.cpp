@@ -48,7 +48,7 @@ namespace board = lieact::board;
 
 // Time from the free-running APB timer (no time lost when the emulator's host is busy);
 // SysTick at 1 kHz only wakes the WFI of wait_until.
-board::ApbTimerClock g_clock(board::mps2::kTimer0Base, board::mps2::kSysClkHz);
+board::SpinningApbTimerClock g_clock(board::mps2::kTimer0Base, board::mps2::kSysClkHz);
 board::SysTickClock g_wakeup(LIEACT_BOARD_CPU_HZ, 1000u);
 board::CmsdkUart<2048, 4096> g_uart({board::mps2::kUart[0].base, board::mps2::kUart[0].rx_irq,
                                      board::mps2::kUart[0].tx_irq, 0, board::mps2::kSysClkHz});

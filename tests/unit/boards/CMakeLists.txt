@@ -19,3 +19,6 @@ lieact_add_suite(test_board_mxt_config HOST_ONLY SOURCES board_mxt_config.cpp LI
 if(TARGET test_board_mxt_config)
   target_include_directories(test_board_mxt_config PRIVATE ${PROJECT_SOURCE_DIR}/boards/apps)
 endif()
+# The MPS2 clock's delay-loop idle (lieact/board/spin_pacer.hpp) against a simulated loop and
+# counter; host and boards; < 1 s on the host.
+lieact_add_suite(test_board_spin_pacer SOURCES board_spin_pacer.cpp LIBS lieact_board_api TIMEOUT 60)
