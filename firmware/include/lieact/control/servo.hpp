@@ -756,7 +756,10 @@ ServoResult CartesianServo<Pose, N, Plan, Cfg>::step(bool guard, Output& out) no
   const SpatialIncrement<Pose> x = spatial_increment(now_pose, smp.pose);
   SigmaWarmStart<Pose>* warm = nullptr;
   if constexpr (T::bounded) warm = &sigma_warm_;
-  const InverseResult<Pose, N> r = solve_increment(j, x, cfg_.inverse, static_cast<const JointVector<Pose, N>*>(nullptr), warm);
+  // The servo reads no manipulability (below: the kinds and the four measures of the
+  // look-ahead), so the bounded solve leaves it (six Q28 roots); float and double compute it.
+  const InverseResult<Pose, N> r = solve_increment(j, x, cfg_.inverse, static_cast<const JointVector<Pose, N>*>(nullptr), warm,
+                                                   SolveNeeds{false});
   if (!r.ok()) {
     gen_.protective_stop();
     Pose s0 = Pose(0);

@@ -157,6 +157,15 @@ struct SigmaWarmStart {
   bool valid = false;
 };
 
+/// What a caller of solve_increment reads of the result beyond dq, lambda, the singularity
+/// kinds and the measures the look-ahead compares (bounded scalars: a value not asked for is
+/// left at its default, SingularityReport's 0; float and double compute everything). The
+/// servo reads no manipulability (CartesianServo::step): on fixed point that is six Q28 square
+/// roots and six products a cycle it does not pay for.
+struct SolveNeeds {
+  bool manipulability = true;  ///< SingularityReport::manipulability
+};
+
 template <typename S, int N>
 struct [[nodiscard]] InverseResult {
   JointVector<S, N> dq;  ///< joint increment (zero on error)
@@ -188,7 +197,7 @@ template <typename S, int N>
 InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const SpatialIncrement<S>& dx,
                                             const InverseConfig<S, N>& cfg,
                                             const JointVector<S, N>* null_space,
-                                            SigmaWarmStart<S>* warm) noexcept;
+                                            SigmaWarmStart<S>* warm, SolveNeeds needs) noexcept;
 /// joint_limit_avoidance for bounded (fixed-point) scalars (detail/bounded_solve.hpp).
 template <typename S, int N>
 JointVector<S, N> joint_limit_avoidance_bounded(const JointVector<S, N>& q, const JointLimits<S, N>& lim,
@@ -200,16 +209,18 @@ JointVector<S, N> joint_limit_avoidance_bounded(const JointVector<S, N>& q, cons
 /// projected onto the null space. Errors: NonFinite (j, dx or null_space), BadArgument (cfg),
 /// Singular (pseudo-inverse or transpose with no usable direction); dq = 0 then, never NaN.
 /// `warm` (may be null): the sigma_min iteration's vector kept between calls (SigmaWarmStart).
+/// `needs` (the overload below): what the caller reads (SolveNeeds; bounded scalars skip the rest).
 template <typename S, int N>
 LIEACT_OWN_FRAME InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, const SpatialIncrement<S>& dx,
                                     const InverseConfig<S, N>& cfg,
-                                    const JointVector<S, N>* null_space = nullptr,
-                                    SigmaWarmStart<S>* warm = nullptr) noexcept {
+                                    const JointVector<S, N>* null_space, SigmaWarmStart<S>* warm,
+                                    SolveNeeds needs) noexcept {
   static_assert(N >= 6, "solve_increment needs at least 6 joints");
   if constexpr (ScalarTraits<S>::bounded) {
-    return detail::solve_increment_bounded<S, N>(j, dx, cfg, null_space, warm);
+    return detail::solve_increment_bounded<S, N>(j, dx, cfg, null_space, warm, needs);
   } else {
   (void)warm;
+  (void)needs;
   using T = ScalarTraits<S>;
   InverseResult<S, N> out{JointVector<S, N>::Zero(), S(0), SingularityReport<S>{}, KinError::None};
   const KinError bad = cfg.validate();
@@ -301,6 +312,14 @@ LIEACT_OWN_FRAME InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, co
   out.dq = dq;
   return out;
   }
+}
+
+/// solve_increment of everything (SolveNeeds{}).
+template <typename S, int N>
+InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, const SpatialIncrement<S>& dx, const InverseConfig<S, N>& cfg,
+                                    const JointVector<S, N>* null_space = nullptr,
+                                    SigmaWarmStart<S>* warm = nullptr) noexcept {
+  return solve_increment<S, N>(j, dx, cfg, null_space, warm, SolveNeeds{});
 }
 
 /// Null-space increment for joint-limit avoidance: z = -k dt grad H with

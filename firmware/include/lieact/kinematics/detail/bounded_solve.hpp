@@ -139,7 +139,7 @@ template <typename S, int N>
 InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const SpatialIncrement<S>& dx,
                                             const InverseConfig<S, N>& cfg,
                                             const JointVector<S, N>* null_space,
-                                            SigmaWarmStart<S>* warm) noexcept {
+                                            SigmaWarmStart<S>* warm, SolveNeeds needs) noexcept {
   using T = ScalarTraits<S>;
   InverseResult<S, N> out{JointVector<S, N>::Zero(), S(0), SingularityReport<S>{}, KinError::None};
   const KinError bad = cfg.validate();
@@ -187,9 +187,11 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
   const bool factored = f.factor(a);
   bool usable = false;  // factored and lambda_min resolved: the undamped factors may be used
   if (factored) {
-    S manip = S(1);  // sqrt(det A) = prod sqrt(d_k) / c
-    for (int k = 0; k < 6; ++k) manip *= T::sqrt(f.d(k)) * S(2);  // / c, c = 1/2 (the same value)
-    rep.manipulability = manip;
+    if (needs.manipulability) {
+      S manip = S(1);  // sqrt(det A) = prod sqrt(d_k) / c
+      for (int k = 0; k < 6; ++k) manip *= T::sqrt(f.d(k)) * S(2);  // / c, c = 1/2 (the same value)
+      rep.manipulability = manip;
+    }
     // Inverse iteration on unit vectors y with the right-hand side s y scaled so the solution
     // z = A'^-1 s y stays ~1 (the substitutions have room up to 8): s = smallest pivot / 8
     // first (lambda_min <= every pivot), repeated 2^-3 smaller while z could have saturated,
