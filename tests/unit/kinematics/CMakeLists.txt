@@ -3,6 +3,9 @@
 lieact_add_suite(test_kinematics_unit NO_SANITIZE SOURCES kinematics_chain.cpp kinematics_inverse.cpp kinematics_limits.cpp TIMEOUT 300)
 # Kinematics on Fixed<28> against double (host and the cortex-m3 board; fewer cases there).
 lieact_add_suite(test_kinematics_fixed FIXED NO_SANITIZE SOURCES kinematics_fixed.cpp TIMEOUT 300)
+# The servo's form of the fixed solve (no manipulability, the increment's exponent carried
+# from the last call) against the full procedure, on paths through each singularity.
+lieact_add_suite(test_kinematics_fixed_servo_solve FIXED NO_SANITIZE SOURCES kinematics_fixed_servo_solve.cpp TIMEOUT 300)
 
 if(LIEACT_HOST_NATIVE)
   find_package(orocos_kdl QUIET)

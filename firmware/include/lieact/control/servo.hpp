@@ -226,7 +226,10 @@ class CartesianServo {
     cs_.dq_prev.setZero();
     cs_.ddq_prev.setZero();
     have_ratio_ = false;
-    if constexpr (ScalarTraits<Pose>::bounded) sigma_warm_.valid = false;
+    if constexpr (ScalarTraits<Pose>::bounded) {
+      sigma_warm_.valid = false;
+      sigma_warm_.rhs_valid = false;
+    }
     rescaling_ = false;
     if constexpr (kHasUpdate) last_.have = false;
     limit_stop_ = false;

@@ -151,10 +151,23 @@ struct InverseConfig {
 /// matrix did not factor or the iteration failed: the next call starts cold). The estimate
 /// stays an upper bound of sigma_min either way (a Rayleigh quotient). The floating-point
 /// path ignores it and starts every call from the fixed vector, as it always did.
+///
+/// The same object carries the increment solve's power of two (bounded scalars): the solve
+/// scales its right-hand side by 2^k so that the solution's largest entry lands in
+/// [1/4, 1/2) (solve_increment_bounded's solve_scaled: a first pass at the k of mu / 4, then
+/// doublings). A servo's k rarely changes from one cycle to the next, so a call given a valid
+/// rhs_k first solves at that k alone and keeps it when the solution is strictly inside the
+/// window the doublings stop in (|y| in [1/4 + 1/64, 1/2 - 1/64), or the right-hand side at
+/// its own cap, and k not below the first pass's): one substitution instead of two, the same
+/// solve of the same scaled system whenever the two procedures choose the same k (the
+/// window's margin of 1/64 of the doubling test keeps them apart from its rounding); any
+/// other outcome runs the full procedure. rhs_valid = false starts it cold.
 template <typename S>
 struct SigmaWarmStart {
   Twist<S> y = Twist<S>::Zero();  ///< unit 2-norm when valid
   bool valid = false;
+  int rhs_k = 0;           ///< the last increment solve's exponent (bounded scalars)
+  bool rhs_valid = false;  ///< rhs_k may be tried
 };
 
 /// What a caller of solve_increment reads of the result beyond dq, lambda, the singularity

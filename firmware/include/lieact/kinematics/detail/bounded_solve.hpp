@@ -329,34 +329,61 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
   const S target = scale_pow2(mu, -2);
   // b is the right-hand side times 2^-pre (pre = 1: c e formed by the same shift, so a small
   // e keeps its bits).
-  auto solve_scaled = [&](const Twist<S>& b, int pre, JointVector<S, N>& x) {
+  // hint (may be null): the exponent of the last call to try first (SigmaWarmStart::rhs_k).
+  auto solve_scaled = [&](const Twist<S>& b, int pre, JointVector<S, N>& x, SigmaWarmStart<S>* hint) {
     // First pass: |rhs| ~ mu / 4, safe for the worst direction; second pass: the rhs scaled up
     // (|y| ~ 1/2, |rhs| <= 1/4) so a solution that is not along the weakest direction keeps
     // its bits too (the first pass would lose up to a factor cond(A')).
     int k = pow2_exponent<S, 6>(b, target + target, 28);  // (b 2^-pre) 2^k ~ target
-    Twist<S> bk = scale_pow2(b, k - pre);  // the right-hand side at k (formed once per k)
-    Twist<S> y = f.solve(bk);
-    S ym = max_abs_of<S, 6>(y);
-    for (int retry = 0; retry < 2 && !(ym < S(4)); ++retry) {  // mu overestimated: 2^-8 smaller
-      k -= 8;
-      bk = scale_pow2(b, k - pre);
-      y = f.solve(bk);
-      ym = max_abs_of<S, 6>(y);
+    Twist<S> y;
+    bool have_y = false;
+    if (hint != nullptr && hint->rhs_valid && hint->rhs_k > k && hint->rhs_k - k <= 24) {
+      // Above the first pass's k the doublings below stop at the first k with |y| >= 1/4 or
+      // |b 2^k| >= 1/8, so |y| < 1/2 and |b 2^k| < 1/4 there: the hinted k is kept where that
+      // holds with a margin of 1/64 (1/128 for b) on both sides of the window, against the
+      // doublings' rounding. (A hint equal to the first pass's k is that pass: not tried.)
+      const int kh = hint->rhs_k;
+      const Twist<S> bh = scale_pow2(b, kh - pre);
+      const Twist<S> yh = f.solve(bh);
+      const S ym = max_abs_of<S, 6>(yh);
+      const S bb = max_abs_of<S, 6>(bh);
+      constexpr S lo = lit<S>(0.25 + 1.0 / 64), hi = lit<S>(0.5 - 1.0 / 64);
+      constexpr S b_lo = lit<S>(0.125 + 1.0 / 128), b_hi = lit<S>(0.25 - 1.0 / 128);
+      if (ym < hi && bb < b_hi && (ym >= lo || (bb >= b_lo && ym > S(0) && ym < lit<S>(0.25) - lit<S>(1.0 / 64)))) {
+        k = kh;
+        y = yh;
+        have_y = true;
+      }
     }
-    if (!(ym < S(4))) return false;
-    if (ym > S(0)) {
-      int up = 0;
-      S yy = ym;
-      S bb = max_abs_of<S, 6>(bk);
-      while (up < 24 && yy < lit<S>(0.25) && bb < lit<S>(0.125)) {
-        yy += yy;
-        bb += bb;
-        ++up;
+    if (!have_y) {
+      Twist<S> bk = scale_pow2(b, k - pre);  // the right-hand side at k (formed once per k)
+      y = f.solve(bk);
+      S ym = max_abs_of<S, 6>(y);
+      for (int retry = 0; retry < 2 && !(ym < S(4)); ++retry) {  // mu overestimated: 2^-8 smaller
+        k -= 8;
+        bk = scale_pow2(b, k - pre);
+        y = f.solve(bk);
+        ym = max_abs_of<S, 6>(y);
       }
-      if (up > 0) {
-        k += up;
-        y = f.solve(scale_pow2(b, k - pre));
+      if (!(ym < S(4))) return false;
+      if (ym > S(0)) {
+        int up = 0;
+        S yy = ym;
+        S bb = max_abs_of<S, 6>(bk);
+        while (up < 24 && yy < lit<S>(0.25) && bb < lit<S>(0.125)) {
+          yy += yy;
+          bb += bb;
+          ++up;
+        }
+        if (up > 0) {
+          k += up;
+          y = f.solve(scale_pow2(b, k - pre));
+        }
       }
+    }
+    if (hint != nullptr) {
+      hint->rhs_k = k;
+      hint->rhs_valid = true;
     }
     for (int i = 0; i < 6; ++i)
       if (!(T::abs(y(i)) < lit<S>(7.5))) return false;
@@ -375,14 +402,15 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
     return true;
   };
   JointVector<S, N> dq;
-  if (!solve_scaled(e, 1, dq)) {
+  if (!solve_scaled(e, 1, dq, warm)) {
+    if (warm != nullptr) warm->rhs_valid = false;
     out.error = KinError::OutOfRange;
     return out;
   }
   if (null_space != nullptr) {
     const Twist<S> jz = js * *null_space;
     JointVector<S, N> pz;
-    if (!solve_scaled(jz, 0, pz)) {
+    if (!solve_scaled(jz, 0, pz, nullptr)) {
       out.error = KinError::OutOfRange;
       return out;
     }
