@@ -78,7 +78,13 @@ Vec3<S> closest_point(const Vec3<S>& pa, const Vec3<S>& wa, const Vec3<S>& pb, c
   // ~7 deg to parallel count as parallel (the shipped wrists have perpendicular axes).
   const S min_denom = ScalarTraits<S>::bounded ? lit<S>(1.0 / 64) : ScalarTraits<S>::sqrt_epsilon();
   if (!(denom > min_denom)) return pa;
-  return pa + ((sg_dot<S, P>(wa, d) - c * sg_dot<S, P>(wb, d)) / denom) * wa;
+  const S num = sg_dot<S, P>(wa, d) - c * sg_dot<S, P>(wb, d);
+  if constexpr (kRawFixed<S>) {
+    // Perpendicular axes (the shipped wrists: c of a few LSB, c c rounds to 0): denom is 1
+    // exactly and num / 1 is num exactly in Fixed<F> (|num| < 8), so no division (the same value).
+    if (denom == S(1)) return pa + num * wa;
+  }
+  return pa + (num / denom) * wa;
 }
 
 /// Fixed<F>: every |raw| of v <= 2^30.
