@@ -551,6 +551,16 @@ class CartesianServo {
   struct NoWarmStart {};
   [[no_unique_address]] std::conditional_t<ScalarTraits<Pose>::bounded, SigmaWarmStart<Pose>, NoWarmStart> sigma_warm_{};
   bool rescaling_ = false;
+  /// Fixed point: the look-ahead's joint speeds v = dq / dt of the increments dq it saw last
+  /// (each v is to_p(dq) times inv_.period, a function of dq alone, so an entry is valid
+  /// whatever cycle wrote it: next cycle's dq_prev is this dq unless the limits rescaled it);
+  /// nothing for float and double.
+  struct SpeedMemo {
+    JointArray<Pose, N> dq{};
+    JointArray<Plan, N> v{};
+  };
+  struct NoSpeedMemo {};
+  [[no_unique_address]] std::conditional_t<kCycleUnits, SpeedMemo, NoSpeedMemo> vmemo_{};
   /// update(): the target set last (have: there is one).
   struct LastTarget {
     bool have = false;
@@ -824,7 +834,17 @@ ServoResult CartesianServo<Pose, N, Plan, Cfg>::step(bool guard, Output& out) no
     using TP = ScalarTraits<Plan>;
     for (int i = 0; i < N; ++i) {
       const Plan v = over(to_p(r.dq(i)), period_p_, inv_.period);
-      const Plan v_prev = kCycleUnits ? to_p(cs_.dq_prev(i)) * inv_.period : to_p(js_.qd(i));
+      Plan v_prev;
+      if constexpr (kCycleUnits) {
+        // dq_prev times 1 / dt: the v of an earlier cycle when dq_prev is the increment it was
+        // formed from (the same product of the same values: no rescale since), else formed.
+        const std::size_t u = static_cast<std::size_t>(i);
+        v_prev = cs_.dq_prev(i) == vmemo_.dq[u] ? vmemo_.v[u] : to_p(cs_.dq_prev(i)) * inv_.period;
+        vmemo_.dq[u] = r.dq(i);
+        vmemo_.v[u] = v;
+      } else {
+        v_prev = to_p(js_.qd(i));
+      }
       const Plan dv = v - v_prev;  // only an acceleration toward the limit raises the speed
       const Plan a_j = (dv > Plan(0)) == (v > Plan(0)) ? over(dv, period_p_, inv_.period) : Plan(0);
       const Plan b_joint = over(v * v, Plan(2) * cfg_.acceleration_limit(i), inv_.two_a[static_cast<std::size_t>(i)]);
