@@ -243,20 +243,23 @@ InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const Spati
       lambda_est = scale / yz;
       // Normalised by reciprocals where they fit (m >= 1/4: 1 / m <= 4; 1 / |y| <= 1 since
       // |y|_inf = 1): 2 divisions instead of 12, entries within ~1 LSB of z / m / |z / m|.
-      // Fixed<F>, m < 1/4: z and m scaled by the same 2^p first (exact shifts of the raw
-      // values: |z_i| <= m, and m 2^p lands in [1/4, 1/2)), so the reciprocal fits too (issue 16:
-      // one division instead of six; the same ~1 LSB as the other branch).
+      // Fixed<F>, m < 1/4: z is shifted by 2^p (exact on the raw values: |z_i| <= m, and m 2^p
+      // lands in [1/4, 1/2)) and normalised at once, z' / |z'| with |z'|^2 in [1/16, 3/2]
+      // (one root and one division instead of seven divisions; each entry within ~1 LSB of
+      // z / |z|, as the other branch).
       if (m >= lit<S>(0.25)) {
         y = z * (S(1) / m);
+        y *= S(1) / T::sqrt(unit_dot(y, y));
       } else if constexpr (kRawFixed<S>) {
         const auto mr = static_cast<std::uint32_t>(m.raw());  // > 0
         const int p = __builtin_clz(mr) - (31 - (S::kFracBits - 2));  // m 2^p in [2^(F-2), 2^(F-1))
-        const S inv = S(1) / S::from_raw(static_cast<std::int32_t>(mr << p));
-        for (int i = 0; i < 6; ++i) y(i) = S::from_raw(static_cast<std::int32_t>(static_cast<std::uint32_t>(z(i).raw()) << p)) * inv;
+        Twist<S> zs;
+        for (int i = 0; i < 6; ++i) zs(i) = S::from_raw(static_cast<std::int32_t>(static_cast<std::uint32_t>(z(i).raw()) << p));
+        y = zs * (S(1) / T::sqrt(unit_dot(zs, zs)));
       } else {
         y = z / m;
+        y *= S(1) / T::sqrt(unit_dot(y, y));
       }
-      y *= S(1) / T::sqrt(unit_dot(y, y));
       const S next = scale / m;
       scale = next < S(1) ? next : S(1);
     }
