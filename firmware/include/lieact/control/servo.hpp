@@ -226,7 +226,10 @@ class CartesianServo {
     cs_.dq_prev.setZero();
     cs_.ddq_prev.setZero();
     have_ratio_ = false;
-    if constexpr (ScalarTraits<Pose>::bounded) sigma_warm_.valid = false;
+    if constexpr (ScalarTraits<Pose>::bounded) {
+      sigma_warm_.valid = false;
+      sigma_warm_.rhs_valid = false;
+    }
     rescaling_ = false;
     if constexpr (kHasUpdate) last_.have = false;
     limit_stop_ = false;
@@ -548,6 +551,16 @@ class CartesianServo {
   struct NoWarmStart {};
   [[no_unique_address]] std::conditional_t<ScalarTraits<Pose>::bounded, SigmaWarmStart<Pose>, NoWarmStart> sigma_warm_{};
   bool rescaling_ = false;
+  /// Fixed point: the look-ahead's joint speeds v = dq / dt of the increments dq it saw last
+  /// (each v is to_p(dq) times inv_.period, a function of dq alone, so an entry is valid
+  /// whatever cycle wrote it: next cycle's dq_prev is this dq unless the limits rescaled it);
+  /// nothing for float and double.
+  struct SpeedMemo {
+    JointArray<Pose, N> dq{};
+    JointArray<Plan, N> v{};
+  };
+  struct NoSpeedMemo {};
+  [[no_unique_address]] std::conditional_t<kCycleUnits, SpeedMemo, NoSpeedMemo> vmemo_{};
   /// update(): the target set last (have: there is one).
   struct LastTarget {
     bool have = false;
@@ -756,7 +769,10 @@ ServoResult CartesianServo<Pose, N, Plan, Cfg>::step(bool guard, Output& out) no
   const SpatialIncrement<Pose> x = spatial_increment(now_pose, smp.pose);
   SigmaWarmStart<Pose>* warm = nullptr;
   if constexpr (T::bounded) warm = &sigma_warm_;
-  const InverseResult<Pose, N> r = solve_increment(j, x, cfg_.inverse, static_cast<const JointVector<Pose, N>*>(nullptr), warm);
+  // The servo reads no manipulability (below: the kinds and the four measures of the
+  // look-ahead), so the bounded solve leaves it (six Q28 roots); float and double compute it.
+  const InverseResult<Pose, N> r = solve_increment(j, x, cfg_.inverse, static_cast<const JointVector<Pose, N>*>(nullptr), warm,
+                                                   SolveNeeds{false});
   if (!r.ok()) {
     gen_.protective_stop();
     Pose s0 = Pose(0);
@@ -818,7 +834,17 @@ ServoResult CartesianServo<Pose, N, Plan, Cfg>::step(bool guard, Output& out) no
     using TP = ScalarTraits<Plan>;
     for (int i = 0; i < N; ++i) {
       const Plan v = over(to_p(r.dq(i)), period_p_, inv_.period);
-      const Plan v_prev = kCycleUnits ? to_p(cs_.dq_prev(i)) * inv_.period : to_p(js_.qd(i));
+      Plan v_prev;
+      if constexpr (kCycleUnits) {
+        // dq_prev times 1 / dt: the v of an earlier cycle when dq_prev is the increment it was
+        // formed from (the same product of the same values: no rescale since), else formed.
+        const std::size_t u = static_cast<std::size_t>(i);
+        v_prev = cs_.dq_prev(i) == vmemo_.dq[u] ? vmemo_.v[u] : to_p(cs_.dq_prev(i)) * inv_.period;
+        vmemo_.dq[u] = r.dq(i);
+        vmemo_.v[u] = v;
+      } else {
+        v_prev = to_p(js_.qd(i));
+      }
       const Plan dv = v - v_prev;  // only an acceleration toward the limit raises the speed
       const Plan a_j = (dv > Plan(0)) == (v > Plan(0)) ? over(dv, period_p_, inv_.period) : Plan(0);
       const Plan b_joint = over(v * v, Plan(2) * cfg_.acceleration_limit(i), inv_.two_a[static_cast<std::size_t>(i)]);

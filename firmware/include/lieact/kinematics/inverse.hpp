@@ -151,10 +151,32 @@ struct InverseConfig {
 /// matrix did not factor or the iteration failed: the next call starts cold). The estimate
 /// stays an upper bound of sigma_min either way (a Rayleigh quotient). The floating-point
 /// path ignores it and starts every call from the fixed vector, as it always did.
+///
+/// The same object carries the increment solve's power of two (bounded scalars): the solve
+/// scales its right-hand side by 2^k so that the solution's largest entry lands in
+/// [1/4, 1/2) (solve_increment_bounded's solve_scaled: a first pass at the k of mu / 4, then
+/// doublings). A servo's k rarely changes from one cycle to the next, so a call given a valid
+/// rhs_k first solves at that k alone and keeps it when the solution is strictly inside the
+/// window the doublings stop in (|y| in [1/4 + 1/64, 1/2 - 1/64), or the right-hand side at
+/// its own cap, and k not below the first pass's): one substitution instead of two, the same
+/// solve of the same scaled system whenever the two procedures choose the same k (the
+/// window's margin of 1/64 of the doubling test keeps them apart from its rounding); any
+/// other outcome runs the full procedure. rhs_valid = false starts it cold.
 template <typename S>
 struct SigmaWarmStart {
   Twist<S> y = Twist<S>::Zero();  ///< unit 2-norm when valid
   bool valid = false;
+  int rhs_k = 0;           ///< the last increment solve's exponent (bounded scalars)
+  bool rhs_valid = false;  ///< rhs_k may be tried
+};
+
+/// What a caller of solve_increment reads of the result beyond dq, lambda, the singularity
+/// kinds and the measures the look-ahead compares (bounded scalars: a value not asked for is
+/// left at its default, SingularityReport's 0; float and double compute everything). The
+/// servo reads no manipulability (CartesianServo::step): on fixed point that is six Q28 square
+/// roots and six products a cycle it does not pay for.
+struct SolveNeeds {
+  bool manipulability = true;  ///< SingularityReport::manipulability
 };
 
 template <typename S, int N>
@@ -188,7 +210,7 @@ template <typename S, int N>
 InverseResult<S, N> solve_increment_bounded(const Jacobian<S, N>& j, const SpatialIncrement<S>& dx,
                                             const InverseConfig<S, N>& cfg,
                                             const JointVector<S, N>* null_space,
-                                            SigmaWarmStart<S>* warm) noexcept;
+                                            SigmaWarmStart<S>* warm, SolveNeeds needs) noexcept;
 /// joint_limit_avoidance for bounded (fixed-point) scalars (detail/bounded_solve.hpp).
 template <typename S, int N>
 JointVector<S, N> joint_limit_avoidance_bounded(const JointVector<S, N>& q, const JointLimits<S, N>& lim,
@@ -200,16 +222,18 @@ JointVector<S, N> joint_limit_avoidance_bounded(const JointVector<S, N>& q, cons
 /// projected onto the null space. Errors: NonFinite (j, dx or null_space), BadArgument (cfg),
 /// Singular (pseudo-inverse or transpose with no usable direction); dq = 0 then, never NaN.
 /// `warm` (may be null): the sigma_min iteration's vector kept between calls (SigmaWarmStart).
+/// `needs` (the overload below): what the caller reads (SolveNeeds; bounded scalars skip the rest).
 template <typename S, int N>
 LIEACT_OWN_FRAME InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, const SpatialIncrement<S>& dx,
                                     const InverseConfig<S, N>& cfg,
-                                    const JointVector<S, N>* null_space = nullptr,
-                                    SigmaWarmStart<S>* warm = nullptr) noexcept {
+                                    const JointVector<S, N>* null_space, SigmaWarmStart<S>* warm,
+                                    SolveNeeds needs) noexcept {
   static_assert(N >= 6, "solve_increment needs at least 6 joints");
   if constexpr (ScalarTraits<S>::bounded) {
-    return detail::solve_increment_bounded<S, N>(j, dx, cfg, null_space, warm);
+    return detail::solve_increment_bounded<S, N>(j, dx, cfg, null_space, warm, needs);
   } else {
   (void)warm;
+  (void)needs;
   using T = ScalarTraits<S>;
   InverseResult<S, N> out{JointVector<S, N>::Zero(), S(0), SingularityReport<S>{}, KinError::None};
   const KinError bad = cfg.validate();
@@ -301,6 +325,14 @@ LIEACT_OWN_FRAME InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, co
   out.dq = dq;
   return out;
   }
+}
+
+/// solve_increment of everything (SolveNeeds{}).
+template <typename S, int N>
+InverseResult<S, N> solve_increment(const Jacobian<S, N>& j, const SpatialIncrement<S>& dx, const InverseConfig<S, N>& cfg,
+                                    const JointVector<S, N>* null_space = nullptr,
+                                    SigmaWarmStart<S>* warm = nullptr) noexcept {
+  return solve_increment<S, N>(j, dx, cfg, null_space, warm, SolveNeeds{});
 }
 
 /// Null-space increment for joint-limit avoidance: z = -k dt grad H with
