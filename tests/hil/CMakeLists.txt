@@ -195,15 +195,15 @@ endif()
 # "The M3 HIL over UART"). On this clock a starved QEMU makes cycles late (overruns and a few
 # missed deadlines in the report, not checked here): the cycle's timing on the M3 is asserted
 # by instruction counts (tests/bench) and the UDP runs on the instruction clock below.
-# hil_m3_1khz (--period-us 1000, 32 000 cycles, instruction clock; worst cycle 0.26 ms of its
-# 0.75 ms budget): DISABLED, not 5 in a row yet over the UART: 2 of 2 alone (159-184 s), 1 of
-# 3 beside the 7.11 ms series (the tracking lag 22-25 mm, a 4 ms stop reaction against 3
-# periods). On the idle clock (--icount-shift 1) its checks pass but 14 570 of 32 000 cycles
-# overran: the host's scheduling, not the image. ctest -R hil_m3_1khz after removing DISABLED.
-# 2026-12-24, with the cycle at 55 920 instructions (docs/fixed_point.md, items (e), (f)): 5 of
-# 5 passed beside two helper builds (load average 2.2-4.3, 74-110 s each; stop reactions 0-2 ms
-# of 3, lag 3.9 mm of 17.5), 1 of 2 beside two CPU hogs as well (load 5.5-7: the failed run's
-# lag 20.2 mm, its input up to 170 ms old in controller time: the host starved). Still DISABLED.
+# hil_m3_1khz (--period-us 1000, 32 000 cycles, instruction clock -icount shift=0,sleep=off with
+# the image's delay-loop idle; worst cycle 0.15 ms of its 0.75 ms budget): the same scenario at
+# 1 kHz, about 70-110 s. Enabled since the idle spins in chunks sized from its measured rate
+# (SpinPacer, 2026-12-25): the idle loop had read the timer every 200 iterations, each read an
+# MMIO access under QEMU's global lock, and that kept QEMU's main loop (the UART's bytes) from
+# the lock on an idle host (0 of 3) and under load (1 of 2 beside two CPU hogs). With the
+# chunks: see docs/fixed_point.md, "The M3 HIL on the instruction clock" (runs alone and beside
+# helper builds at load 1.4-5; beside two CPU hogs and two builds, load 6.3, 1 of 2: the host
+# tool starved, features skipped by its flow control and the target jumping after the gaps).
 if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
   set(LIEACT_HOST_TOOLS_DIR "${PROJECT_SOURCE_DIR}/build/host/host" CACHE PATH
       "Directory of the host preset's tools (lieact_hil drives the board image)")
@@ -227,8 +227,7 @@ if(LIEACT_BOARD STREQUAL "qemu-mps2-an385" AND TARGET lieact_controller)
   add_test(NAME hil_m3_udp_loaded COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-loaded.sh 1 ${_m3_udp})
   set_tests_properties(hil_m3_udp_loaded PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS under load")
   add_test(NAME hil_m3_1khz COMMAND ${_m3_hil} --period-us 1000 --report ${CMAKE_BINARY_DIR}/reports/hil-m3-1khz)
-  set_tests_properties(hil_m3_1khz PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS"
-                       DISABLED TRUE)
+  set_tests_properties(hil_m3_1khz PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "lieact_hil: PASS")
 endif()
 
 # The M3 production MXT image (lieact_controller_mxt: fixed-point task, MXT backend on fixed
