@@ -12,3 +12,6 @@ lieact_add_suite(test_motion_fixed FIXED NO_SANITIZE SOURCES motion_fixed.cpp TI
 # The closed-form profiles (profiles.hpp) on PlanFixed against double: durations, samples,
 # limits, exact ends, the normalising roots and the min-jerk phase inference.
 lieact_add_suite(test_motion_profiles_fixed FIXED SOURCES motion_profiles_fixed.cpp TIMEOUT 300)
+# The stop-surface search's secant point on PlanFixed (issue 16, round (j)): inside the
+# bracket and within its documented bound of the exact secant point.
+lieact_add_suite(test_motion_secant_fixed FIXED SOURCES motion_secant_fixed.cpp TIMEOUT 300)

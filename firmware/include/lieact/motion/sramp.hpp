@@ -180,6 +180,8 @@ LawConstants<S> law_constants_bounded(const AxisLimits<S>& lim, S T) noexcept;
 template <typename S>
 void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept;
 template <typename S>
+S secant_point_bounded(S lo, S hi, S flo, S fhi) noexcept;
+template <typename S>
 LIEACT_HOT_INLINE S track_on_stop_surface_bounded(const AxisState<S>& xr, const JerkInterval<S>& iv, const AxisLimits<S>& lim, S T,
                                 int iterations, const LawConstants<S>& k, const LawConstants<S>* rk,
                                 const S* j_prev) noexcept;
@@ -409,14 +411,26 @@ bool deadbeat_jerk(const AxisState<S>& x, S goal, const AxisLimits<S>& lim, S T,
                            hi, j_out);
 }
 
+/// The secant point (lo f(hi) - hi f(lo)) / (f(hi) - f(lo)) of a bracket (bounded scalars:
+/// lo + (hi - lo) r with the ratio r = -f(lo) / (f(hi) - f(lo)) on 32-bit words,
+/// detail::secant_point_bounded, within (hi - lo) 2^-30 + 1 LSB of it and inside [lo, hi]).
+template <typename S>
+LIEACT_HOT_INLINE S secant_point(S lo, S hi, S flo, S fhi) noexcept {
+  if constexpr (ScalarTraits<S>::bounded) {
+    return detail::secant_point_bounded(lo, hi, flo, fhi);
+  } else {
+    const S den = fhi - flo;
+    return den > lit<S>(0.0) ? (lo * fhi - hi * flo) / den : lit<S>(0.5) * (lo + hi);
+  }
+}
+
 /// Root of the increasing function f on [lo, hi] with f(lo) < 0 < f(hi): `iterations`
 /// Illinois steps, then the secant estimate inside the final bracket.
 template <typename S, class F>
 S illinois_root(F&& f, S lo, S hi, S flo, S fhi, int iterations) noexcept {
   int side = 0;
   for (int it = 0; it < iterations; ++it) {
-    const S den = fhi - flo;
-    S m = den > lit<S>(0.0) ? (lo * fhi - hi * flo) / den : lit<S>(0.5) * (lo + hi);
+    S m = secant_point(lo, hi, flo, fhi);
     if (!(m > lo && m < hi)) m = lit<S>(0.5) * (lo + hi);
     const S fm = f(m);
     if (fm == lit<S>(0.0)) return m;
@@ -433,9 +447,7 @@ S illinois_root(F&& f, S lo, S hi, S flo, S fhi, int iterations) noexcept {
     }
   }
   // Final secant estimate inside the bracket (closer than either end).
-  const S den = fhi - flo;
-  const S m = den > lit<S>(0.0) ? (lo * fhi - hi * flo) / den : lit<S>(0.5) * (lo + hi);
-  return clamp_to(m, lo, hi);
+  return clamp_to(secant_point(lo, hi, flo, fhi), lo, hi);
 }
 
 /// The acceleration bound a stop is planned with: A lowered by min(J T/8, A/4). The ramp into

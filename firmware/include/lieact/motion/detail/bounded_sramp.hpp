@@ -179,6 +179,45 @@ void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept
   k.reciprocal = true;
 }
 
+/// secant_point on bounded scalars (issue 16, round (j)): the quotient of the secant, a Q40
+/// division (Knuth D on 64-bit digits, about 300 instructions on the Cortex-M3, one per
+/// secant of the stop-surface search), replaced by a ratio on 32-bit words. For
+/// f(lo) < 0 < f(hi) the secant point is lo + (hi - lo) r with r = n / d in (0, 1),
+/// n = -f(lo), d = f(hi) - f(lo) (exact in uint64: each term is below 2^63). Both are
+/// normalised by the same shift so that d's top bit is bit 63 (n < d keeps n below 2^64), and
+/// their top words n1 <= d1 (d1 >= 2^31) give q = floor(n1 2^31 / d1) <= 2^31 by one 64 / 32
+/// division (udivrem64_32: n1 2^31 / 2^32 < d1). |n1 / d1 - r| <= 1 / d1 <= 2^-31 (the
+/// dropped low words) and the floor 2^-31 more, so |q 2^-31 - r| <= 2^-30 and the point
+/// lo + floor((hi - lo) q 2^-31) is within (hi - lo) 2^-30 + 1 LSB of the exact secant point,
+/// and inside [lo, hi] (q <= 2^31). The root search keeps its bracket and its ends, so the
+/// law's jerk stays in its feasible interval whatever the ratio's rounding; only where in the
+/// bracket the secant lands moves, by at most 2^-30 of the bracket (J/8 at most on the warm
+/// start: 1.2e-10 J). A bracket whose values do not have the signs above takes the midpoint,
+/// as the general form does for den <= 0.
+/// (secant_point_is_within_its_bound checks the bound against the exact quotient.)
+template <typename S>
+S secant_point_bounded(S lo, S hi, S flo, S fhi) noexcept {
+  const S z = lit<S>(0.0);
+  if (!(flo < z && fhi > z && lo <= hi)) [[unlikely]] {
+    const S den = fhi - flo;
+    return den > z ? (lo * fhi - hi * flo) / den : half_of(lo + hi);
+  }
+  const auto n0 = static_cast<std::uint64_t>(-static_cast<std::int64_t>(flo.raw()));  // (raw > INT64_MIN: 2^63 at most)
+  const std::uint64_t d0 = n0 + static_cast<std::uint64_t>(static_cast<std::int64_t>(fhi.raw()));  // < 2^64
+  const int sh = __builtin_clzll(d0);
+  const auto n1 = static_cast<std::uint32_t>((n0 << sh) >> 32);
+  const auto d1 = static_cast<std::uint32_t>((d0 << sh) >> 32);  // >= 2^31
+  std::uint32_t rem = 0;
+  const std::uint32_t q = ::lieact::detail::fixed::udivrem64_32(std::uint64_t{n1} << 31, d1, rem);  // <= 2^31
+  const std::uint64_t w = static_cast<std::uint64_t>(static_cast<std::int64_t>(hi.raw())) -
+                          static_cast<std::uint64_t>(static_cast<std::int64_t>(lo.raw()));  // hi - lo < 2^64
+  const std::uint64_t p0 = std::uint64_t{static_cast<std::uint32_t>(w)} * q;
+  const std::uint64_t p1 = (w >> 32) * q;  // < 2^63
+  const std::uint64_t dw = (p1 << 1) + (p0 >> 31);  // floor(w q 2^-31) <= w
+  using Raw = decltype(lo.raw());
+  return S::from_raw(static_cast<Raw>(static_cast<std::int64_t>(static_cast<std::uint64_t>(static_cast<std::int64_t>(lo.raw())) + dw)));
+}
+
 /// The warm start's step (stop_surface_jerk_warm), a fraction of J (1/32 costs as much at the
 /// control bench's median and more at its p99).
 inline constexpr double kWarmStep = 1.0 / 8.0;  // (scaled_pow2<3> in stop_surface_jerk_warm)
