@@ -129,6 +129,7 @@ struct LawConstants {
   struct Products {
     S jT = S(0);
     S hjT = S(0);
+    S jT2s = S(0);  ///< (J T T) / 6 (the warm start's Newton slope, detail::newton_from_slope)
   };
   struct NoProducts {};
   [[no_unique_address]] std::conditional_t<ScalarTraits<S>::bounded, Products, NoProducts> pr{};

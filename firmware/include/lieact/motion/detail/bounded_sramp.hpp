@@ -17,8 +17,21 @@ namespace lieact::motion::detail {
 /// J t1 formed: J t1 = a + s, s^3 / (6 J^2) = s (s / J)^2 / 6), iJ = 1/J and, with rc,
 /// iA = 1/A (the plateau's division otherwise). The halvings are shifts (half_of) and the
 /// mirror's sign a negation, the values of the products by 1/2 and by -1 they replace.
+/// What the warm start's Newton step (newton_from_slope) needs of a stop evaluation: the
+/// mirrored state (vm, am) and s of the plain branch (no plateau, a + s > 0), where the stop
+/// displacement is D = (s^2 (s + am) - am^3 / 6) / J^2 and smooth in (v, a).
 template <typename S>
-S stop_displacement_bounded(S v, S a, S A, S J, S iJ, S iA, bool rc) noexcept {
+struct StopSlope {
+  S s;
+  S am;
+  S vm;
+  S q;  ///< am / J as t1 - r = (a + s) / J - s / J (the stop's own quotients: no product)
+  bool mirror = false;
+  bool smooth = false;
+};
+
+template <typename S>
+S stop_displacement_bounded(S v, S a, S A, S J, S iJ, S iA, bool rc, StopSlope<S>* info = nullptr) noexcept {
   using ST = ScalarTraits<S>;
   const S sixth = lit<S>(1.0 / 6.0);
   // v + (a |a| / 2) / J < 0 (iJ > 0): known from the signs when v and a do not differ in
@@ -35,10 +48,12 @@ S stop_displacement_bounded(S v, S a, S A, S J, S iJ, S iA, bool rc) noexcept {
     const S d = max_of(a + s, lit<S>(0.0));
     const S t1 = d * iJ;
     const S r = s * iJ;
+    if (info != nullptr) *info = StopSlope<S>{s, a, v, t1 - r, mirror, a + s > z};
     const S x = t1 * (v + t1 * (ha - sixth * d)) + sixth * s * (r * r);
     return mirror ? -x : x;
   }
   // Plateau at -A: a -> -A at -J (a > -A) or +J (a <= -A), jj t1 = -(a + A) both ways.
+  if (info != nullptr) info->smooth = false;
   const S d = a + A;
   const S t1 = ST::abs(d) * iJ;
   const S p1 = t1 * (v + t1 * (ha - sixth * d));
@@ -176,6 +191,7 @@ void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept
   k.jT2 = lim.j * T * T;
   k.pr.jT = lim.j * T;
   k.pr.hjT = half_of(lim.j) * T;
+  k.pr.jT2s = lit<S>(1.0 / 6.0) * k.jT2;
   k.reciprocal = true;
 }
 
@@ -241,10 +257,11 @@ inline constexpr double kWarmStep = 1.0 / 8.0;  // (scaled_pow2<3> in stop_surfa
 /// against 149 120 / 158 560.)
 template <typename S, class F>
 LIEACT_HOT_INLINE S stop_surface_jerk_warm(F&& f, const AxisState<S>& xr, const JerkInterval<S>& iv, S J, S T,
-                                           int iterations, S jp, const LawConstants<S>* k) noexcept {
+                                           int iterations, S jp, const LawConstants<S>* k,
+                                           const S* f_m0 = nullptr) noexcept {
   const S z = lit<S>(0.0);
   const S m0 = clamp_to(jp, iv.lo, iv.hi);
-  const S f0 = f(m0);
+  const S f0 = f_m0 != nullptr ? *f_m0 : f(m0);  // (f_m0: f(m0) already formed, newton_from_slope)
   // A start at an end of the interval (the last jerk saturated: a far or jumping goal) is the
   // cold search's first evaluation: the cold search from there, the same jerk and count.
   if (!(m0 < iv.hi)) {
@@ -279,6 +296,73 @@ LIEACT_HOT_INLINE S stop_surface_jerk_warm(F&& f, const AxisState<S>& xr, const 
   return stop_surface_root(f, xr, iv.lo, m1, flo, f1, J, T, iterations, k);
 }
 
+/// The Newton step of the warm start (issue 16, round (j)): from m0 (the last jerk, inside
+/// the interval) with f0 = f(m0) != 0 on the plain branch of the stop at m0 (sl: no plateau,
+/// a + s > 0), the slope of the stop surface f(j) = p0 + T^3 j / 6 + D(v0 + T^2 j / 2,
+/// a0 + T j) in closed form. With D = (s^2 (s + a) - a^3 / 6) / J^2, s^2 = J v + a^2 / 2
+/// (the plain branch multiplied out; mirrored: D(v, a) = -D(-v, -a), the same partials of the
+/// mirrored state):
+///   dD/dv = (3 s + 2 a) / (2 J),  dD/da = a (3 s + 2 a) / (2 J^2) + v / J,
+/// so f'(m0) = g T / J with g = J T^2 / 6 + T c / 4 + (a / J) c / 2 + v, c = 3 s + 2 a > 0
+/// (a + s > 0; a / J = t1 - r of the stop, no product), and the Newton jerk is
+/// m0 - f0 J / (g T): no square root and no second evaluation of the stop (the bracket
+/// search's second evaluation and secant cost about 850 instructions a moving axis on the
+/// Cortex-M3; this step about 300). Taken only when
+///  - the step is at most J / 64 (|f0| <= g T / 64; the control bench's circle moves the root
+///    by about 3e-4 J per period at the median),
+///  - the point is more than J / 64 inside both ends of the interval (near an end the search
+///    decides the end from f there, as the cold search does: a surface of one sign on the
+///    whole interval is never decided by the step), and
+///  - the step does not cross the kink of the surface (the release velocity W(next(j)) = 0,
+///    where the stop's mirror changes: W is increasing in j, so only a step toward it can).
+/// Otherwise false, and the warm start's bracket search runs from f0 (no evaluation repeated).
+/// A step across the plateau onset is not excluded (the suites saw none rejected when it
+/// was; it costs two products): it only moves the estimate within the step. The ratio
+/// f0 / (g T) in [-1/64, 1/64] on 32-bit words as secant_point_bounded forms its ratio
+/// (within 2^-30 of it). The jerk returned lies inside the interval, so every limit
+/// guarantee is the interval's, as for the search; Newton's error is second order in the
+/// step on one smooth piece (|f''| / (2 f') d^2), and the next period re-plans from its state.
+template <typename S>
+LIEACT_HOT_INLINE bool newton_from_slope(const AxisState<S>& xr, const JerkInterval<S>& iv, S J, S T, S v0, S m0,
+                                         S f0, const StopSlope<S>& sl, const LawConstants<S>& k,
+                                         S& j_out) noexcept {
+  const S z = lit<S>(0.0);
+  if (!sl.smooth) return false;
+  const S hc = sl.s + half_of(sl.s) + sl.am;  // c / 2 = (3 s + 2 a) / 2 > 0
+  const S gT = T * (k.pr.jT2s + T * half_of(hc) + sl.q * hc + sl.vm);  // f'(m0) J
+  if (!(gT > z)) return false;
+  const auto n0 = static_cast<std::uint64_t>(f0.raw() < 0 ? -static_cast<std::int64_t>(f0.raw()) : static_cast<std::int64_t>(f0.raw()));
+  const auto d0 = static_cast<std::uint64_t>(static_cast<std::int64_t>(gT.raw()));
+  if (n0 > (d0 >> 6)) return false;  // a step beyond J / 64
+  const int sh = __builtin_clzll(d0);
+  const auto n1 = static_cast<std::uint32_t>((n0 << sh) >> 32);
+  const auto d1 = static_cast<std::uint32_t>((d0 << sh) >> 32);  // >= 2^31
+  std::uint32_t rem = 0;
+  const std::uint32_t q = ::lieact::detail::fixed::udivrem64_32(std::uint64_t{n1} << 31, d1, rem);  // <= 2^25
+  const auto w = static_cast<std::uint64_t>(static_cast<std::int64_t>(J.raw()));
+  const std::uint64_t dj = (((w >> 32) * q) << 1) + ((std::uint64_t{static_cast<std::uint32_t>(w)} * q) >> 31);  // J q 2^-31
+  using Raw = decltype(m0.raw());
+  const S step = S::from_raw(static_cast<Raw>(dj));
+  const bool up = f0 < z;
+  const S j = up ? m0 + step : m0 - step;
+  // Within J / 64 of an end the end is decided as the search decides it (f there), so the
+  // search runs: the surface may have one sign on the whole interval (the ends), which a
+  // step of second-order error must not decide.
+  const S margin = scaled_pow2<6>(J);
+  if (!(j > iv.lo + margin && j < iv.hi - margin)) return false;
+  // The release velocity W(next(j)) is increasing in j, so the mirror (W < 0) can change only
+  // on a step toward the kink: up from a mirrored m0, down from one that is not.
+  if (up == sl.mirror) {
+    const S tj = T * j;
+    const S v = v0 + T * half_of(tj);
+    const S a = xr.a + tj;
+    const bool mirror = (v < z) == (a < z) || a == z ? v < z : v + half_of(a * ScalarTraits<S>::abs(a)) * k.iJ < z;
+    if (mirror != sl.mirror) return false;
+  }
+  j_out = j;
+  return true;
+}
+
 /// Step 3 of choose_jerk (track_on_stop_surface): rest_after with the j-free parts of the
 /// step formed once (6 products per evaluation instead of the 9 of advance; the nesting keeps
 /// T^3 j / 6 in its own unit, not T^3 / 6 = 183 LSB of Q40 times j), no far-goal shortcut
@@ -294,7 +378,23 @@ LIEACT_HOT_INLINE S track_on_stop_surface_bounded(const AxisState<S>& xr, const 
     const S tj = T * j;
     return p0 + T * (T * (lit<S>(1.0 / 6.0) * tj)) + stop_displacement(v0 + T * half_of(tj), xr.a + tj, k.a_plan, lim.j, rk);
   };
-  if (j_prev != nullptr && rk != nullptr) return stop_surface_jerk_warm(f, xr, iv, lim.j, T, iterations, *j_prev, rk);
+  if (j_prev != nullptr && rk != nullptr) {
+#if !defined(LIEACT_SIZE_OVER_SPEED)  // (left out of images built for size: +2.2 KB of flash at -Os)
+    // The warm start: f at the last jerk with the stop's slope data, a Newton step where it
+    // is small and does not cross the kink (newton_from_slope), else the bracket search.
+    const S m0 = clamp_to(*j_prev, iv.lo, iv.hi);
+    if (iv.lo < m0 && m0 < iv.hi) {
+      StopSlope<S> sl{};
+      const S tj = T * m0;
+      const S f0 = p0 + T * (T * (lit<S>(1.0 / 6.0) * tj)) +
+                   stop_displacement_bounded(v0 + T * half_of(tj), xr.a + tj, k.a_plan, lim.j, rk->iJ, rk->iA, true, &sl);
+      S jn = f0;
+      if (f0 != lit<S>(0.0) && newton_from_slope(xr, iv, lim.j, T, v0, m0, f0, sl, *rk, jn)) return jn;
+      return stop_surface_jerk_warm(f, xr, iv, lim.j, T, iterations, *j_prev, rk, &f0);
+    }
+#endif
+    return stop_surface_jerk_warm(f, xr, iv, lim.j, T, iterations, *j_prev, rk);
+  }
   return stop_surface_jerk(f, xr, iv, lim.j, T, iterations, false, rk);
 }
 
