@@ -103,7 +103,9 @@ S jerk_zero_release_bounded(S v, S a, S J, S T, const LawConstants<S>* k) noexce
 }
 
 /// feasible_jerks_rel: the same interval, 6 dv / T^2 without forming T^2, and with the
-/// reciprocals the test that the velocity bounds cannot bind (the float form's, with 1/J,
+/// reciprocals the acceleration bounds (A -+ a) / T only where they can be below J (A -+ a
+/// < J T, the cached product: a + T J <= A otherwise, to the rounding of J T, and safe_jerk
+/// projects a' onto |a'| <= A whatever the law asks) and the test that the velocity bounds cannot bind (the float form's, with 1/J,
 /// less a margin of 2^-20, 1e-6 in the unit of v, for the rounding of its few products).
 template <typename S>
 JerkInterval<S> feasible_jerks_rel_bounded(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T,
@@ -111,8 +113,13 @@ JerkInterval<S> feasible_jerks_rel_bounded(const AxisState<S>& x, S A, S J, S vh
   S lo = -J;
   S hi = J;
   const bool rc = has_reciprocals(k);
-  hi = min_of(hi, rc ? (A - x.a) * k->iT : (A - x.a) / T);
-  lo = max_of(lo, rc ? (-A - x.a) * k->iT : (-A - x.a) / T);
+  if (rc) {  // (A - a) / T binds only below J: A - a < J T (J T of these limits, add_reciprocals)
+    if (A - x.a < k->pr.jT) hi = min_of(hi, (A - x.a) * k->iT);
+    if (A + x.a < k->pr.jT) lo = max_of(lo, (-A - x.a) * k->iT);
+  } else {
+    hi = min_of(hi, (A - x.a) / T);
+    lo = max_of(lo, (-A - x.a) / T);
+  }
   if (hi < lo) {  // |a| > A on entry: reduce |a| at full jerk
     const S r = x.a > lit<S>(0.0) ? -J : J;
     return {r, r, false};
