@@ -4,6 +4,7 @@
 /// What the law relies on, checked here against an independent reference (the exact ratio of
 /// the raw integers in double, whose own error is below (hi - lo) 2^-49 + 1 LSB):
 /// the point lies in [lo, hi], and within (hi - lo) 2^-30 + 1 LSB of the exact secant point.
+/// (And the dead-beat test's early rejection, deadbeat_rejection_bound_decides_as_the_horner_test.)
 /// Brackets: widths from 1 LSB to 2 J = 2e4, ends anywhere in +-1e4, values f of 1 LSB to
 /// 1e6 (log-uniform magnitudes), equal and very unequal |f(lo)|, |f(hi)|; plus brackets
 /// without the signs (the general form's midpoint / quotient).
@@ -18,6 +19,7 @@
 using namespace lieact;
 using namespace lieact::motion_test;
 using lieact::test::rng_for;
+using lieact::detail::lit;
 
 namespace {
 
@@ -65,4 +67,64 @@ LIEACT_TEST(secant_point_is_within_its_bound) {
   LIEACT_CHECK(outside == 0);
   LIEACT_CHECK(beyond == 0);
   LIEACT_CHECK(bad_fallback == 0);
+}
+
+namespace {
+
+/// The dead-beat test of the 1-D law before round (j) (reciprocal constants): the Horner
+/// jerks by 1/T, then the steps' envelope; the reference of the new test below.
+bool deadbeat_before(const motion::AxisState<W>& x, W A, W J, W vhi, W vlo, W T, W lo, W hi, W& j_out,
+                     const motion::LawConstants<W>& k) {
+  const W e = x.p;
+  const W iT = k.iT;
+  const W eT = e * iT;
+  const W j1 = -(((eT + (x.v + x.v)) * iT + lit<W>(11.0 / 6.0) * x.a) * iT);
+  if (!(j1 >= lo && j1 <= hi)) return false;
+  const W j2 = (((e + e) * iT + ((x.v + x.v) + x.v)) * iT + lit<W>(7.0 / 6.0) * x.a) * iT;
+  const W j3 = -(((eT + x.v) * iT + lit<W>(1.0 / 3.0) * x.a) * iT);
+  if (!motion::deadbeat_steps_inside(x, A, J, vhi, vlo, T, j1, j2, j3)) return false;
+  j_out = j1;
+  return true;
+}
+
+}  // namespace
+
+LIEACT_TEST(deadbeat_rejection_bound_decides_as_the_horner_test) {
+  // deadbeat_jerk_rel_bounded rejects a state from j1 T^3 = -(e + 2 v T + (11/6) a T^2),
+  // formed by products by T, when |j1 T^3| > 2 J T^3 + 64 LSB, before the Horner jerks by
+  // 1/T. Asserted: the same verdict and jerk as the test without that rejection on states
+  // whose j1 is near +-J (1 +- 1e-6 .. 1 +- 1, where the verdict turns), near +-2 J (where the
+  // new bound turns) and anywhere; limits J = 1 .. 1e4, T = 0.25 .. 8 ms.
+  auto rng = rng_for(1632);
+  const int n = cases(200000, 3000);
+  int differ = 0;
+  std::uint64_t accepted = 0, rejected_early = 0;
+  for (int c = 0; c < n; ++c) {
+    const double J = log_uniform(rng, 1.0, 1e4), A = log_uniform(rng, 0.2, 50.0), V = log_uniform(rng, 0.02, 5.0);
+    const double T = rng.below(2) == 0 ? 1e-3 : log_uniform(rng, 2.5e-4, 8e-3);
+    const W Tw = W(T);
+    const motion::AxisLimits<W> lim{W(V), W(A), W(J)};
+    const motion::LawConstants<W> k = motion::law_constants_reciprocal(lim, Tw);
+    const double v = rng.uniform(-1.0, 1.0) * V * (rng.below(4) == 0 ? 1e-6 : 1.0);
+    const double a = rng.uniform(-1.0, 1.0) * A * (rng.below(4) == 0 ? 1e-6 : 1.0);
+    const int kind = static_cast<int>(rng.below(3));
+    const double target = kind == 0 ? (1.0 + (rng.below(2) ? 1.0 : -1.0) * log_uniform(rng, 1e-6, 1.0))
+                                    : (kind == 1 ? 2.0 * (1.0 + rng.uniform(-1e-3, 1e-3)) : rng.uniform(0.0, 50.0));
+    const double j1 = (rng.below(2) ? 1.0 : -1.0) * target * J;  // the wanted dead-beat jerk
+    const double e = -(j1 * T * T * T + 2.0 * v * T + 11.0 / 6.0 * a * T * T);
+    const motion::AxisState<W> x{W(e), W(v), W(a)};
+    const W lo = -lim.j, hi = lim.j;
+    W jn = W(0), jr = W(0);
+    const bool got = motion::deadbeat_jerk_rel(x, lim.a, lim.j, lim.v, lim.v, Tw, lo, hi, jn, &k);
+    const bool ref = deadbeat_before(x, lim.a, lim.j, lim.v, lim.v, Tw, lo, hi, jr, k);
+    if (got != ref || (got && jn.raw() != jr.raw())) ++differ;
+    if (got) ++accepted;
+    const W u1 = x.p + Tw * ((x.v + x.v) + lit<W>(11.0 / 6.0) * (Tw * x.a));
+    if (!(ScalarTraits<W>::abs(u1) <= k.pr.jT3)) ++rejected_early;
+  }
+  test::print_u64("states", static_cast<std::uint64_t>(n));
+  test::print_u64("dead-beat jerk taken", accepted);
+  test::print_u64("rejected by the bound (before the Horner jerks)", rejected_early);
+  test::print_u64("verdict or jerk different from the test without the bound", static_cast<std::uint64_t>(differ));
+  LIEACT_CHECK(differ == 0);
 }

@@ -161,6 +161,14 @@ bool deadbeat_jerk_rel_bounded(const AxisState<S>& x, S A, S J, S vhi, S vlo, S 
   S j2;
   S j3;
   if (has_reciprocals(kr)) {
+    // j1 T^3 = -(e + 2 v T + (11/6) a T^2) from three products by T (operands below 2^32:
+    // two partial products each) instead of the four by 1/T: beyond 2 J T^3 (+ 64 LSB for the
+    // roundings of both forms, each a few LSB of this position or a relative 2^-50 of j1) the
+    // Horner jerk below is beyond J, outside [lo, hi]: the same rejection, fewer instructions.
+#if !defined(LIEACT_SIZE_OVER_SPEED)  // (left out of images built for size: 350 B of flash at -Os)
+    const S u1 = e + T * (twice_of(x.v) + lit<S>(11.0 / 6.0) * (T * x.a));
+    if (!(ScalarTraits<S>::abs(u1) <= kr->pr.jT3)) return false;
+#endif
     const S iT = kr->iT;
     const S eT = e * iT;  // (j1 and j3 form the same product)
     j1 = -(((eT + twice_of(x.v)) * iT + lit<S>(11.0 / 6.0) * x.a) * iT);
@@ -199,6 +207,9 @@ void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept
   k.pr.jT = lim.j * T;
   k.pr.hjT = half_of(lim.j) * T;
   k.pr.jT2s = lit<S>(1.0 / 6.0) * k.jT2;
+#if !defined(LIEACT_SIZE_OVER_SPEED)  // (the dead-beat test's early rejection: not in images built for size)
+  k.pr.jT3 = twice_of(k.jT2 * T) + lit<S>(0.0000000000582076609134674072265625);  // (+ 2^-34: 64 LSB of Q40)
+#endif
   k.reciprocal = true;
 }
 
