@@ -15,3 +15,14 @@ lieact_add_suite(test_motion_profiles_fixed FIXED SOURCES motion_profiles_fixed.
 # The stop-surface search's secant point on PlanFixed (issue 16, round (j)): inside the
 # bracket and within its documented bound of the exact secant point.
 lieact_add_suite(test_motion_secant_fixed FIXED SOURCES motion_secant_fixed.cpp TIMEOUT 300)
+# The fixed law in the forms of the images built for size (LIEACT_SIZE_OVER_SPEED, config.hpp:
+# the production image lieact_controller_mxt): no Newton step in the warm start, no early
+# rejection in the dead-beat test, both acceleration bounds of the interval formed, the Q40
+# product's portable form. The assertions of test_motion_fixed and test_motion_jitter_fixed on
+# that law (host only; the target images run the fast forms).
+foreach(_suite fixed jitter_fixed)
+  lieact_add_suite(test_motion_${_suite}_size FIXED NO_SANITIZE HOST_ONLY SOURCES motion_${_suite}.cpp TIMEOUT 600)
+  if(TARGET test_motion_${_suite}_size)
+    target_compile_definitions(test_motion_${_suite}_size PRIVATE LIEACT_SIZE_OVER_SPEED)
+  endif()
+endforeach()

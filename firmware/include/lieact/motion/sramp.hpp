@@ -129,8 +129,8 @@ struct LawConstants {
   struct Products {
     S jT = S(0);
     S hjT = S(0);
+#if !defined(LIEACT_SIZE_OVER_SPEED)  // (not in images built for size: no Newton step, no early rejection in their dead-beat test)
     S jT2s = S(0);  ///< (J T T) / 6 (the warm start's Newton slope, detail::newton_from_slope)
-#if !defined(LIEACT_SIZE_OVER_SPEED)  // (not in images built for size: their dead-beat test has no early rejection)
     S jT3 = S(0);   ///< 2 (J T T) T + 2^-34 (the dead-beat test's rejection bound, deadbeat_jerk_rel_bounded)
 #endif
   };

@@ -105,7 +105,8 @@ S jerk_zero_release_bounded(S v, S a, S J, S T, const LawConstants<S>* k) noexce
 /// feasible_jerks_rel: the same interval, 6 dv / T^2 without forming T^2, and with the
 /// reciprocals the acceleration bounds (A -+ a) / T only where they can be below J (A -+ a
 /// < J T, the cached product: a + T J <= A otherwise, to the rounding of J T, and safe_jerk
-/// projects a' onto |a'| <= A whatever the law asks) and the test that the velocity bounds cannot bind (the float form's, with 1/J,
+/// projects a' onto |a'| <= A whatever the law asks; an image built for size forms both, the
+/// form before round (j)) and the test that the velocity bounds cannot bind (the float form's, with 1/J,
 /// less a margin of 2^-20, 1e-6 in the unit of v, for the rounding of its few products).
 template <typename S>
 JerkInterval<S> feasible_jerks_rel_bounded(const AxisState<S>& x, S A, S J, S vhi, S vlo, S T,
@@ -113,9 +114,14 @@ JerkInterval<S> feasible_jerks_rel_bounded(const AxisState<S>& x, S A, S J, S vh
   S lo = -J;
   S hi = J;
   const bool rc = has_reciprocals(k);
-  if (rc) {  // (A - a) / T binds only below J: A - a < J T (J T of these limits, add_reciprocals)
+  if (rc) {
+#if defined(LIEACT_SIZE_OVER_SPEED)  // (images built for size: both products, 168 B less flash at -Os)
+    hi = min_of(hi, (A - x.a) * k->iT);
+    lo = max_of(lo, (-A - x.a) * k->iT);
+#else  // (A - a) / T binds only below J: A - a < J T (J T of these limits, add_reciprocals)
     if (A - x.a < k->pr.jT) hi = min_of(hi, (A - x.a) * k->iT);
     if (A + x.a < k->pr.jT) lo = max_of(lo, (-A - x.a) * k->iT);
+#endif
   } else {
     hi = min_of(hi, (A - x.a) / T);
     lo = max_of(lo, (-A - x.a) / T);
@@ -206,8 +212,8 @@ void add_reciprocals(LawConstants<S>& k, const AxisLimits<S>& lim, S T) noexcept
   k.jT2 = lim.j * T * T;
   k.pr.jT = lim.j * T;
   k.pr.hjT = half_of(lim.j) * T;
+#if !defined(LIEACT_SIZE_OVER_SPEED)  // (the Newton step and the dead-beat test's early rejection: not in images built for size)
   k.pr.jT2s = lit<S>(1.0 / 6.0) * k.jT2;
-#if !defined(LIEACT_SIZE_OVER_SPEED)  // (the dead-beat test's early rejection: not in images built for size)
   k.pr.jT3 = twice_of(k.jT2 * T) + lit<S>(0.0000000000582076609134674072265625);  // (+ 2^-34: 64 LSB of Q40)
 #endif
   k.reciprocal = true;
