@@ -4,7 +4,8 @@
 /// What the law relies on, checked here against an independent reference (the exact ratio of
 /// the raw integers in double, whose own error is below (hi - lo) 2^-49 + 1 LSB):
 /// the point lies in [lo, hi], and within (hi - lo) 2^-30 + 1 LSB of the exact secant point.
-/// (And the dead-beat test's early rejection, deadbeat_rejection_bound_decides_as_the_horner_test.)
+/// (And the dead-beat test's early rejection, deadbeat_rejection_bound_decides_as_the_horner_test;
+/// the products by the period, mul_period_is_the_product.)
 /// Brackets: widths from 1 LSB to 2 J = 2e4, ends anywhere in +-1e4, values f of 1 LSB to
 /// 1e6 (log-uniform magnitudes), equal and very unequal |f(lo)|, |f(hi)|; plus brackets
 /// without the signs (the general form's midpoint / quotient).
@@ -127,4 +128,50 @@ LIEACT_TEST(deadbeat_rejection_bound_decides_as_the_horner_test) {
   test::print_u64("rejected by the bound (before the Horner jerks)", rejected_early);
   test::print_u64("verdict or jerk different from the test without the bound", static_cast<std::uint64_t>(differ));
   LIEACT_CHECK(differ == 0);
+}
+
+LIEACT_TEST(mul_period_is_the_product) {
+  // motion::detail::mul_period(t, x), the law's products by the period (issue 16, round (k)):
+  // its one-word path (0 <= t < 2^-8, t's raw value below 2^32) inlined, else the operator.
+  // The reference is the operator itself (on the host the 128-bit product rounded half to
+  // even, on the Cortex-M3 FixedRawOps::mul_small_first): equal raw values for every pair.
+  // t: 0, 1 LSB, 2^32 - 1 LSB (the largest one-word t), periods 1e-5 .. 3.9e-3 s, and
+  // beyond the word (2^32 LSB, 8 ms, negative: the operator's path); x: 0, +-1 LSB, the
+  // range's ends, log-uniform magnitudes of both signs, values ending in exact halves (ties
+  // of the rounding, to even).
+  auto rng = rng_for(1641);
+  const int n = cases(400000, 6000);
+  int differ = 0, one_word = 0;
+  const std::int64_t t_edges[] = {0, 1, 2, (std::int64_t{1} << 32) - 1, std::int64_t{1} << 32,
+                                  static_cast<std::int64_t>(8e-3 * 0x1.0p40), -1, -static_cast<std::int64_t>(1e-3 * 0x1.0p40)};
+  const std::int64_t x_edges[] = {0, 1, -1, INT64_MAX, INT64_MIN, INT64_MIN + 1, std::int64_t{1} << 40, -(std::int64_t{1} << 40),
+                                  std::int64_t{1} << 62, std::int64_t{0x80}, -std::int64_t{0x80}, std::int64_t{0x180}};
+  // Ties: t = 2^k LSB and x = (m + 1/2) 2^(40-k) LSB, m even and odd, both signs.
+  for (int k = 0; k <= 31; ++k) {
+    for (std::int64_t m = -4; m <= 4; ++m) {
+      const std::int64_t xr = (2 * m + 1) * (std::int64_t{1} << (39 - (k < 39 ? k : 38)));
+      const W t = W::from_raw(std::int64_t{1} << k), x = W::from_raw(xr);
+      if (motion::detail::mul_period(t, x).raw() != (t * x).raw()) ++differ;
+    }
+  }
+  for (int c = 0; c < n; ++c) {
+    std::int64_t tr;
+    const std::uint32_t kt = rng.below(8);
+    if (kt == 0) tr = t_edges[rng.below(8)];
+    else if (kt <= 5) tr = static_cast<std::int64_t>(std::floor(log_uniform(rng, 1e-5, 3.9e-3) * 0x1.0p40));
+    else tr = static_cast<std::int64_t>(rng.next_u64() & 0xffffffffu);
+    std::int64_t xr;
+    const std::uint32_t kx = rng.below(8);
+    if (kx == 0) xr = x_edges[rng.below(12)];
+    else if (kx == 1) xr = static_cast<std::int64_t>(rng.next_u64());
+    else xr = static_cast<std::int64_t>(std::floor(log_uniform(rng, 1.0, 0x1.0p62))) * (rng.below(2) ? 1 : -1);
+    const W t = W::from_raw(tr), x = W::from_raw(xr);
+    if (tr >= 0 && tr < (std::int64_t{1} << 32)) ++one_word;
+    if (motion::detail::mul_period(t, x).raw() != (t * x).raw()) ++differ;
+  }
+  test::print_u64("pairs", static_cast<std::uint64_t>(n));
+  test::print_u64("of them with a one-word t", static_cast<std::uint64_t>(one_word));
+  test::print_u64("mul_period(t, x) != t * x", static_cast<std::uint64_t>(differ));
+  LIEACT_CHECK(differ == 0);
+  LIEACT_CHECK(one_word > n / 2);
 }

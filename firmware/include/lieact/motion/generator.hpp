@@ -648,9 +648,10 @@ MotionSample<Pose> MotionGenerator<Plan, Pose>::step() noexcept {
           d(i) = Plan(0);
           continue;
         }
-        d(i) = T * (x1(i) + T * (motion::detail::half_of(x2(i)) + st * j(i)));
-        x1(i) = x1(i) + T * (x2(i) + ht * j(i));
-        x2(i) = x2(i) + T * j(i);
+        using motion::detail::mul_period;
+        d(i) = mul_period(T, x1(i) + mul_period(T, motion::detail::half_of(x2(i)) + mul_period(st, j(i))));
+        x1(i) = x1(i) + mul_period(T, x2(i) + mul_period(ht, j(i)));
+        x2(i) = x2(i) + mul_period(T, j(i));
       }
     };
     integrate(v_, a_, j_lin, dp);

@@ -90,15 +90,49 @@ template <typename S>
 constexpr S twice_of(S x) noexcept {
   return x + x;
 }
+/// t x, the value of t * x bit for bit, for the law's products by the period (bounded
+/// scalars). On a 64-bit raw type with F > 32 fraction bits (PlanFixed) and 0 <= t < 2^(32-F)
+/// (t's raw value one word: a period below 3.9 ms on Q40), the product's one-word path
+/// (FixedRawOps::mul_small_first: the exact product |t| |x| < 2^95 from two 32x32 partial
+/// products, rounded half to even; its quotient below 2^62 raw, never saturated) inlined at
+/// the call site: no call, no sign or magnitude of t, no test of the top words. Otherwise, and
+/// in images built for size, the operator.
+template <typename S>
+[[gnu::always_inline]] constexpr S mul_period(S t, S x) noexcept {  // (also for size: t * x there)
+#if !defined(LIEACT_SIZE_OVER_SPEED)
+  if constexpr (requires { S::kFracBits; x.raw(); }) {
+    using Raw = decltype(x.raw());
+    constexpr int F = S::kFracBits;
+    if constexpr (sizeof(Raw) == 8 && F > 32 && F < 64) {
+      const auto ut = static_cast<std::uint64_t>(t.raw());
+      if ((ut >> 32) == 0) {
+        const Raw xr = x.raw();
+        const std::uint64_t ux = xr < 0 ? 0u - static_cast<std::uint64_t>(xr) : static_cast<std::uint64_t>(xr);
+        const auto ts = static_cast<std::uint32_t>(ut);
+        const std::uint64_t p0 = std::uint64_t{static_cast<std::uint32_t>(ux)} * ts;
+        const std::uint64_t m = (p0 >> 32) + (ux >> 32) * ts;  // floor(|t x| 2^-32) < 2^63
+        const auto w0 = static_cast<std::uint32_t>(p0);
+        const std::uint64_t q = m >> (F - 32);
+        constexpr std::uint64_t kHalf = std::uint64_t{1} << (F - 33);
+        const bool up = (m & kHalf) != 0 && ((m & (kHalf - 1)) != 0 || w0 != 0 || (q & 1u) != 0);
+        const std::uint64_t r = q + (up ? 1u : 0u);
+        return S::from_raw(static_cast<Raw>(xr < 0 ? 0u - r : r));
+      }
+    }
+  }
+#endif
+  return t * x;
+}
 }  // namespace detail
 
 /// Exact constant-jerk step of length t.
 template <typename S>
 constexpr AxisState<S> advance(const AxisState<S>& x, S j, S t) noexcept {
   if constexpr (ScalarTraits<S>::bounded) {  // the same values, the halvings as shifts
+    using detail::mul_period;
     const S st = lit<S>(1.0 / 6.0) * t;
-    return {x.p + t * (x.v + t * (detail::half_of(x.a) + st * j)), x.v + t * (x.a + detail::half_of(t) * j),
-            x.a + t * j};
+    return {x.p + mul_period(t, x.v + mul_period(t, detail::half_of(x.a) + mul_period(st, j))),
+            x.v + mul_period(t, x.a + mul_period(detail::half_of(t), j)), x.a + mul_period(t, j)};
   }
   const S h = lit<S>(0.5);
   const S sixth = lit<S>(1.0 / 6.0);
@@ -351,15 +385,16 @@ LIEACT_HOT_INLINE bool deadbeat_steps_inside(const AxisState<S>& x, S A, S J, S 
     // The same tests on the same values: the positions are not tested (not formed), the mean
     // velocity is the inner sum of the next position (y.p + T mean, so one product serves
     // both), T/6 and T/2 formed once, the halvings as shifts.
+    using detail::mul_period;
     const S st = lit<S>(1.0 / 6.0) * T;
     const S ht = detail::half_of(T);
-    S yv = x.v + T * (x.a + ht * j1);
-    S ya = x.a + T * j1;
+    S yv = x.v + mul_period(T, x.a + mul_period(ht, j1));
+    S ya = x.a + mul_period(T, j1);
     const S js[2] = {j2, j3};
     for (int k = 0; k < 2; ++k) {
-      const S mean = yv + T * (detail::half_of(ya) + st * js[k]);
-      yv = yv + T * (ya + ht * js[k]);
-      ya = ya + T * js[k];
+      const S mean = yv + mul_period(T, detail::half_of(ya) + mul_period(st, js[k]));
+      yv = yv + mul_period(T, ya + mul_period(ht, js[k]));
+      ya = ya + mul_period(T, js[k]);
       if (!(ST::abs(ya) <= A && yv <= vhi && -yv <= vlo && mean <= vhi && -mean <= vlo)) return false;
     }
     return true;

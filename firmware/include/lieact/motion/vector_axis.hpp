@@ -209,7 +209,16 @@ LIEACT_HOT_INLINE Vec3<S> safe_jerk(const Vec3<S>& v, const Vec3<S>& a, const Ve
   }
   if (na > h.a * one_slack) return a * (-h.j / na);
   Vec3<S> j1 = clip_norm(j_des, h.j);
+#if defined(LIEACT_SIZE_OVER_SPEED)
   Vec3<S> a1 = a + T * j1;
+#else
+  Vec3<S> a1;
+  if constexpr (ST::bounded) {  // (the same values: a(i) + T j1(i))
+    for (int i = 0; i < 3; ++i) a1(i) = a(i) + detail::mul_period(T, j1(i));
+  } else {
+    a1 = a + T * j1;
+  }
+#endif
   const S na1 = norm_of(a1);
   if constexpr (ST::bounded) {
     if (memo != nullptr) memo->keep(a1, na1);

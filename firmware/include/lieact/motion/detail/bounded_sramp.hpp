@@ -134,7 +134,7 @@ JerkInterval<S> feasible_jerks_rel_bounded(const AxisState<S>& x, S A, S J, S vh
     using ST = ScalarTraits<S>;
     const S na = ST::abs(x.a);
     const S am = na + k->pr.jT;  // (J T and (J/2) T of these limits, formed once: add_reciprocals)
-    const S u = ST::abs(x.v) + T * (na + k->pr.hjT) + am * (half_of(am) * k->iJ + half_of(T));
+    const S u = ST::abs(x.v) + mul_period(T, na + k->pr.hjT) + am * (half_of(am) * k->iJ + half_of(T));
     if (u <= min_of(vhi, vlo) - lit<S>(0.00000095367431640625)) return {lo, hi, true};
   }
   const S mean_base = x.v + half_of(x.a) * T;
@@ -172,7 +172,7 @@ bool deadbeat_jerk_rel_bounded(const AxisState<S>& x, S A, S J, S vhi, S vlo, S 
     // roundings of both forms, each a few LSB of this position or a relative 2^-50 of j1) the
     // Horner jerk below is beyond J, outside [lo, hi]: the same rejection, fewer instructions.
 #if !defined(LIEACT_SIZE_OVER_SPEED)  // (left out of images built for size: 350 B of flash at -Os)
-    const S u1 = e + T * (twice_of(x.v) + lit<S>(11.0 / 6.0) * (T * x.a));
+    const S u1 = e + mul_period(T, twice_of(x.v) + lit<S>(11.0 / 6.0) * mul_period(T, x.a));
     if (!(ScalarTraits<S>::abs(u1) <= kr->pr.jT3)) return false;
 #endif
     const S iT = kr->iT;
@@ -353,7 +353,7 @@ LIEACT_HOT_INLINE bool newton_from_slope(const AxisState<S>& xr, const JerkInter
   const S z = lit<S>(0.0);
   if (!sl.smooth) return false;
   const S hc = sl.s + half_of(sl.s) + sl.am;  // c / 2 = (3 s + 2 a) / 2 > 0
-  const S gT = T * (k.pr.jT2s + T * half_of(hc) + sl.q * hc + sl.vm);  // f'(m0) J
+  const S gT = mul_period(T, k.pr.jT2s + mul_period(T, half_of(hc)) + sl.q * hc + sl.vm);  // f'(m0) J
   if (!(gT > z)) return false;
   const auto n0 = static_cast<std::uint64_t>(f0.raw() < 0 ? -static_cast<std::int64_t>(f0.raw()) : static_cast<std::int64_t>(f0.raw()));
   const auto d0 = static_cast<std::uint64_t>(static_cast<std::int64_t>(gT.raw()));
@@ -377,8 +377,8 @@ LIEACT_HOT_INLINE bool newton_from_slope(const AxisState<S>& xr, const JerkInter
   // The release velocity W(next(j)) is increasing in j, so the mirror (W < 0) can change only
   // on a step toward the kink: up from a mirrored m0, down from one that is not.
   if (up == sl.mirror) {
-    const S tj = T * j;
-    const S v = v0 + T * half_of(tj);
+    const S tj = mul_period(T, j);
+    const S v = v0 + mul_period(T, half_of(tj));
     const S a = xr.a + tj;
     const bool mirror = (v < z) == (a < z) || a == z ? v < z : v + half_of(a * ScalarTraits<S>::abs(a)) * k.iJ < z;
     if (mirror != sl.mirror) return false;
@@ -396,11 +396,12 @@ LIEACT_HOT_INLINE S track_on_stop_surface_bounded(const AxisState<S>& xr, const 
                                                               const AxisLimits<S>& lim, S T, int iterations,
                                                               const LawConstants<S>& k, const LawConstants<S>* rk,
                                                               const S* j_prev) noexcept {
-  const S p0 = xr.p + T * (xr.v + T * half_of(xr.a));
-  const S v0 = xr.v + T * xr.a;
+  const S p0 = xr.p + mul_period(T, xr.v + mul_period(T, half_of(xr.a)));
+  const S v0 = xr.v + mul_period(T, xr.a);
   const auto f = [&](S j) {
-    const S tj = T * j;
-    return p0 + T * (T * (lit<S>(1.0 / 6.0) * tj)) + stop_displacement(v0 + T * half_of(tj), xr.a + tj, k.a_plan, lim.j, rk);
+    const S tj = mul_period(T, j);
+    return p0 + mul_period(T, mul_period(T, lit<S>(1.0 / 6.0) * tj)) +
+           stop_displacement(v0 + mul_period(T, half_of(tj)), xr.a + tj, k.a_plan, lim.j, rk);
   };
   if (j_prev != nullptr && rk != nullptr) {
 #if !defined(LIEACT_SIZE_OVER_SPEED)  // (left out of images built for size: +2.2 KB of flash at -Os)
@@ -409,9 +410,9 @@ LIEACT_HOT_INLINE S track_on_stop_surface_bounded(const AxisState<S>& xr, const 
     const S m0 = clamp_to(*j_prev, iv.lo, iv.hi);
     if (iv.lo < m0 && m0 < iv.hi) {
       StopSlope<S> sl{};
-      const S tj = T * m0;
-      const S f0 = p0 + T * (T * (lit<S>(1.0 / 6.0) * tj)) +
-                   stop_displacement_bounded(v0 + T * half_of(tj), xr.a + tj, k.a_plan, lim.j, rk->iJ, rk->iA, true, &sl);
+      const S tj = mul_period(T, m0);
+      const S f0 = p0 + mul_period(T, mul_period(T, lit<S>(1.0 / 6.0) * tj)) +
+                   stop_displacement_bounded(v0 + mul_period(T, half_of(tj)), xr.a + tj, k.a_plan, lim.j, rk->iJ, rk->iA, true, &sl);
       S jn = f0;
       if (f0 != lit<S>(0.0) && newton_from_slope(xr, iv, lim.j, T, v0, m0, f0, sl, *rk, jn)) return jn;
       return stop_surface_jerk_warm(f, xr, iv, lim.j, T, iterations, *j_prev, rk, &f0);

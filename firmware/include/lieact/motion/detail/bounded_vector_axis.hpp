@@ -56,11 +56,11 @@ bool next_in_envelope_bounded(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>&
   for (int i = 0; i < 3; ++i) rest[i] = v(i) == z && a(i) == z && j(i) == z;
   const S ht = half_of(T);
   Vec3<S> v1;
-  for (int i = 0; i < 3; ++i) v1(i) = rest[i] ? z : v(i) + T * (a(i) + ht * j(i));
+  for (int i = 0; i < 3; ++i) v1(i) = rest[i] ? z : v(i) + mul_period(T, a(i) + mul_period(ht, j(i)));
   if (!norm_le_bounded(v1, h.v)) return false;
   const S st = lit<S>(1.0 / 6.0) * T;
   Vec3<S> mean;
-  for (int i = 0; i < 3; ++i) mean(i) = rest[i] ? z : v(i) + T * (half_of(a(i)) + st * j(i));
+  for (int i = 0; i < 3; ++i) mean(i) = rest[i] ? z : v(i) + mul_period(T, half_of(a(i)) + mul_period(st, j(i)));
   if (!norm_le_bounded(mean, h.v)) return false;
   const S c = na1 / twice_of(h.j) + ht;
   Vec3<S> rel;
